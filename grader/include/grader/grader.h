@@ -1,0 +1,78 @@
+// The grader's public API: load a task, check one submission, get a report. The command-line
+// tool and the end-to-end tests use only this header.
+#pragma once
+
+#include <expected>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/finding.h"
+#include "core/problem.h"
+#include "engine/context.h"
+#include "spec/task.h"
+
+namespace grader {
+
+// CONTRACT.md section 4: "pass", "fail", "compile_error", "link_error", "interface_error",
+// "timeout", "crash".
+enum class Verdict { pass, fail, compile_error, link_error, interface_error, timeout, crash };
+const char* verdict_name(Verdict verdict);
+
+struct TermReport {
+  std::string name;      // "ambient", ..., "geometry"
+  std::string status;    // "ok", "wrong", "untested"
+  double weight = 0;
+  std::size_t setups_judged = 0;
+  std::size_t setups_wrong = 0;
+  std::string worst_scene;
+  double fail_fraction = 0;     // of the object's pixels beyond tolerance, in worst_scene
+  float worst_excess = 0;       // how far beyond tolerance the worst pixel is
+  std::size_t non_finite = 0;   // NaN or Inf pixels, all setups
+  float tolerance = 0;          // absolute, per channel
+  float max_fail_fraction = 0;
+};
+
+struct Report {
+  std::string task;
+  std::string submission;       // the folder, or the two files
+  Verdict verdict = Verdict::fail;
+  double score = 0;
+  double max_score = 0;
+  std::vector<TermReport> terms;
+  std::vector<Finding> findings;
+  std::vector<Diagnostic> diagnostics;
+  std::string renderer;
+  int resolution = 0;
+  std::size_t renders = 0;
+  double seconds = 0;
+};
+
+// Where the shaders come from: a folder holding the task's files, or two explicit files.
+struct Submission {
+  std::string folder;
+  std::string vertex_path;
+  std::string fragment_path;
+};
+
+struct CheckOptions {
+  engine::Backend backend = engine::Backend::egl;
+  int resolution = 0;     // 0: the task's
+  std::string out_dir;    // when set, renders are written there
+};
+
+// The grader could not do its job (exit 2): the task or its reference is broken, or there is
+// no rendering backend. Everything the student causes is in the Report instead.
+struct GraderError {
+  std::string message;
+};
+
+// A task folder, a task.toml, or the name of a folder under the tasks directory.
+Result<spec::Task> load_task(const std::string& name_or_path);
+// Where task names are looked up: $GRADER_TASKS, ./tasks, then the source tree's tasks/.
+std::vector<std::string> task_search_path();
+
+std::expected<Report, GraderError> check(const spec::Task& task, const Submission& submission,
+                                         const CheckOptions& options);
+
+}  // namespace grader

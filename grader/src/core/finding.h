@@ -1,0 +1,38 @@
+// Findings and diagnostics: what the report tells a person. Plain data produced by the front
+// end and the judge, written by the report writers.
+#pragma once
+
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace grader {
+
+enum class Severity { error, warning, info };
+const char* severity_name(Severity severity);
+
+// A message from a compiler or linker, placed in the student's file.
+struct Diagnostic {
+  std::string stage;  // "vertex", "fragment" or "link"
+  std::string file;
+  int line = 0;
+  int column = 0;
+  Severity severity = Severity::error;
+  std::string message;
+  std::string source;  // "glslang" or "driver"
+};
+
+struct Finding {
+  Severity severity = Severity::error;
+  std::string term;   // "ambient", ..., "geometry"; empty when no single term is to blame
+  std::string code;   // stable, e.g. "diffuse.negative"
+  std::string message;
+  std::string hint;
+  std::string scene;  // "scene/light"; empty when not about one render
+  std::optional<std::array<int, 2>> pixel;  // x, y from the top left
+  std::optional<std::array<float, 3>> expected;
+  std::optional<std::array<float, 3>> actual;
+};
+
+}  // namespace grader

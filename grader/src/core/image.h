@@ -1,0 +1,32 @@
+// A float RGBA image as rendered, plus which pixels the object covers. Plain data shared by
+// the engine (which fills it) and the judge (which reads it); row 0 is the top row.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace grader {
+
+struct Image {
+  int width = 0;
+  int height = 0;
+  std::vector<float> rgba;              // 4 floats per pixel, row-major from the top
+  std::vector<std::uint8_t> covered;    // 1 where the object was drawn
+
+  Image() = default;
+  Image(int w, int h)
+      : width(w), height(h), rgba(static_cast<std::size_t>(w) * h * 4, 0.0f),
+        covered(static_cast<std::size_t>(w) * h, 0) {}
+
+  std::size_t index(int x, int y) const { return static_cast<std::size_t>(y) * width + x; }
+  std::array<float, 3> rgb(int x, int y) const {
+    const float* p = &rgba[index(x, y) * 4];
+    return {p[0], p[1], p[2]};
+  }
+  float channel(int x, int y, int c) const { return rgba[index(x, y) * 4 + c]; }
+  bool is_covered(int x, int y) const { return covered[index(x, y)] != 0; }
+  std::size_t pixel_count() const { return covered.size(); }
+};
+
+}  // namespace grader

@@ -1,0 +1,27 @@
+// Uniform values as the grader sets them: plain data from the planner to the engine.
+#pragma once
+
+#include <string>
+#include <variant>
+#include <vector>
+
+#include <glm/mat3x3.hpp>
+#include <glm/mat4x4.hpp>
+#include <glm/vec3.hpp>
+
+namespace grader {
+
+using UniformData = std::variant<float, glm::vec3, glm::mat3, glm::mat4>;
+
+struct UniformValue {
+  std::string name;
+  UniformData value;
+};
+
+using UniformSet = std::vector<UniformValue>;
+
+// Sets or replaces one value by name.
+void set_uniform(UniformSet& set, const std::string& name, UniformData value);
+const UniformData* find_uniform(const UniformSet& set, const std::string& name);
+
+}  // namespace grader

@@ -1,0 +1,50 @@
+// Offscreen GL contexts: the only backend-specific part of the engine. Each backend creates a
+// current OpenGL 3.3 core context with no window and hands out GL entry points.
+#pragma once
+
+#include <expected>
+#include <memory>
+#include <string>
+
+namespace grader::engine {
+
+enum class Backend {
+  egl,         // EGL, Mesa's surfaceless platform; falls back to the device platform
+  egl_device,  // EGL_EXT_platform_device: the first device (a GPU where there is one)
+  osmesa,      // Mesa's off-screen library
+};
+
+// "egl", "egl-device", "osmesa"
+const char* backend_name(Backend backend);
+std::expected<Backend, std::string> parse_backend(const std::string& name);
+
+class GlContext {
+ public:
+  virtual ~GlContext() = default;
+  // The address of a GL function, or nullptr.
+  virtual void* proc(const char* name) = 0;
+  // Which platform was used, e.g. "egl (surfaceless)".
+  virtual std::string platform() const = 0;
+};
+
+std::expected<std::unique_ptr<GlContext>, std::string> create_egl_context(bool device_platform);
+std::expected<std::unique_ptr<GlContext>, std::string> create_osmesa_context();
+
+inline std::expected<std::unique_ptr<GlContext>, std::string> create_context(Backend backend) {
+  switch (backend) {
+    case Backend::egl: {
+      auto surfaceless = create_egl_context(false);
+      if (surfaceless) return surfaceless;
+      auto device = create_egl_context(true);
+      if (device) return device;
+      return std::unexpected(surfaceless.error() + "; " + device.error());
+    }
+    case Backend::egl_device:
+      return create_egl_context(true);
+    case Backend::osmesa:
+      return create_osmesa_context();
+  }
+  return std::unexpected(std::string("unknown backend"));
+}
+
+}  // namespace grader::engine

@@ -1,0 +1,103 @@
+#include <EGL/egl.h>
+#include <EGL/eglext.h>
+
+#include <cstring>
+#include <vector>
+
+#include "engine/context.h"
+
+namespace grader::engine {
+namespace {
+
+std::string egl_error(const char* what) {
+  char code[32];
+  std::snprintf(code, sizeof code, "0x%04X", static_cast<unsigned>(eglGetError()));
+  return std::string(what) + " failed (EGL error " + code + ")";
+}
+
+class EglContext final : public GlContext {
+ public:
+  EglContext(EGLDisplay display, EGLContext context, std::string platform)
+      : display_(display), context_(context), platform_(std::move(platform)) {}
+  ~EglContext() override {
+    eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+    eglDestroyContext(display_, context_);
+    eglTerminate(display_);
+  }
+  void* proc(const char* name) override {
+    return reinterpret_cast<void*>(eglGetProcAddress(name));
+  }
+  std::string platform() const override { return platform_; }
+
+ private:
+  EGLDisplay display_;
+  EGLContext context_;
+  std::string platform_;
+};
+
+std::expected<EGLDisplay, std::string> device_display() {
+  auto query_devices =
+      reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(eglGetProcAddress("eglQueryDevicesEXT"));
+  if (query_devices == nullptr) return std::unexpected(std::string("no EGL_EXT_device_enumeration"));
+  EGLint count = 0;
+  if (!query_devices(0, nullptr, &count) || count == 0)
+    return std::unexpected(std::string("EGL lists no devices"));
+  std::vector<EGLDeviceEXT> devices(static_cast<std::size_t>(count));
+  query_devices(count, devices.data(), &count);
+  for (EGLDeviceEXT device : devices) {
+    EGLDisplay display = eglGetPlatformDisplay(EGL_PLATFORM_DEVICE_EXT, device, nullptr);
+    if (display != EGL_NO_DISPLAY) return display;
+  }
+  return std::unexpected(egl_error("eglGetPlatformDisplay(device)"));
+}
+
+}  // namespace
+
+std::expected<std::unique_ptr<GlContext>, std::string> create_egl_context(bool device_platform) {
+  EGLDisplay display = EGL_NO_DISPLAY;
+  std::string platform;
+  if (device_platform) {
+    auto found = device_display();
+    if (!found) return std::unexpected(found.error());
+    display = *found;
+    platform = "egl (device)";
+  } else {
+    display = eglGetPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
+    if (display == EGL_NO_DISPLAY) return std::unexpected(egl_error("eglGetPlatformDisplay(surfaceless)"));
+    platform = "egl (surfaceless)";
+  }
+  EGLint major = 0, minor = 0;
+  if (!eglInitialize(display, &major, &minor)) return std::unexpected(egl_error("eglInitialize"));
+  auto give_up = [&](const char* what) {
+    std::string message = egl_error(what);
+    eglTerminate(display);
+    return std::unexpected(message);
+  };
+  if (!eglBindAPI(EGL_OPENGL_API)) return give_up("eglBindAPI(OpenGL)");
+
+  const EGLint config_attribs[] = {EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_NONE};
+  EGLConfig config = nullptr;
+  EGLint config_count = 0;
+  if (!eglChooseConfig(display, config_attribs, &config, 1, &config_count) || config_count == 0) {
+    const char* extensions = eglQueryString(display, EGL_EXTENSIONS);
+    if (extensions == nullptr || std::strstr(extensions, "EGL_KHR_no_config_context") == nullptr)
+      return give_up("eglChooseConfig");
+    config = EGL_NO_CONFIG_KHR;
+  }
+  const EGLint context_attribs[] = {EGL_CONTEXT_MAJOR_VERSION, 3,
+                                    EGL_CONTEXT_MINOR_VERSION, 3,
+                                    EGL_CONTEXT_OPENGL_PROFILE_MASK,
+                                    EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
+                                    EGL_NONE};
+  EGLContext context = eglCreateContext(display, config, EGL_NO_CONTEXT, context_attribs);
+  if (context == EGL_NO_CONTEXT) return give_up("eglCreateContext(OpenGL 3.3 core)");
+  if (!eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, context)) {
+    std::string message = egl_error("eglMakeCurrent(no surface)");
+    eglDestroyContext(display, context);
+    eglTerminate(display);
+    return std::unexpected(message);
+  }
+  return std::make_unique<EglContext>(display, context, platform);
+}
+
+}  // namespace grader::engine

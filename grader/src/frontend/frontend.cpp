@@ -1,0 +1,202 @@
+#include "frontend/frontend.h"
+
+#include <mutex>
+#include <regex>
+#include <sstream>
+
+#include <glslang/Public/ResourceLimits.h>
+#include <glslang/Public/ShaderLang.h>
+
+namespace grader::frontend {
+namespace {
+
+std::vector<std::string> split_lines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::string line;
+  std::istringstream in(text);
+  while (std::getline(in, line)) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    lines.push_back(line);
+  }
+  return lines;
+}
+
+std::string trim(std::string s) {
+  const auto first = s.find_first_not_of(" \t");
+  const auto last = s.find_last_not_of(" \t");
+  return first == std::string::npos ? std::string() : s.substr(first, last - first + 1);
+}
+
+// GL type enums as reflected by glslang, spelled as in GLSL.
+std::string gl_type_name(int gl_type) {
+  switch (gl_type) {
+    case 0x1406: return "float";
+    case 0x8B50: return "vec2";
+    case 0x8B51: return "vec3";
+    case 0x8B52: return "vec4";
+    case 0x1404: return "int";
+    case 0x8B53: return "ivec2";
+    case 0x8B54: return "ivec3";
+    case 0x8B55: return "ivec4";
+    case 0x1405: return "uint";
+    case 0x8B56: return "bool";
+    case 0x8B5A: return "mat2";
+    case 0x8B5B: return "mat3";
+    case 0x8B5C: return "mat4";
+    case 0x8B5E: return "sampler2D";
+    default: return "type 0x" + [&] {
+      std::ostringstream hex;
+      hex << std::hex << gl_type;
+      return hex.str();
+    }();
+  }
+}
+
+// A glslang message names no column; where it quotes a token, the token's place in the line
+// is the column a person wants.
+int column_of(const std::vector<std::string>& lines, int line, const std::string& token) {
+  if (token.empty() || line < 1 || line > static_cast<int>(lines.size())) return 0;
+  const auto at = lines[static_cast<std::size_t>(line - 1)].find(token);
+  return at == std::string::npos ? 0 : static_cast<int>(at) + 1;
+}
+
+// "syntax error, unexpected X, expecting COMMA or SEMICOLON" is reported on the line after the
+// missing ';'. Say so, in words.
+std::string explain_missing_semicolon(const std::vector<std::string>& lines, int line,
+                                      const std::string& message) {
+  if (message.find("SEMICOLON") == std::string::npos) return message;
+  for (int previous = line - 1; previous >= 1; --previous) {
+    const std::string text = trim(lines[static_cast<std::size_t>(previous - 1)]);
+    if (text.empty()) continue;
+    const char last = text.back();
+    if (last != ';' && last != '{' && last != '}')
+      return message + " (is a ';' missing at the end of line " + std::to_string(previous) + "?)";
+    break;
+  }
+  return message;
+}
+
+void parse_glslang_log(const std::string& log, const std::string& stage, const ShaderFile& file,
+                       std::vector<Diagnostic>& out) {
+  static const std::regex placed(R"(^(ERROR|WARNING): (.*?):(\d+): '(.*?)' : *(.*?) *$)");
+  static const std::regex plain(R"(^(ERROR|WARNING): (.*?) *$)");
+  const std::vector<std::string> lines = split_lines(file.text);
+  for (const std::string& entry : split_lines(log)) {
+    std::smatch m;
+    Diagnostic d;
+    d.stage = stage;
+    d.file = file.name;
+    d.source = "glslang";
+    if (std::regex_match(entry, m, placed)) {
+      d.severity = m[1] == "ERROR" ? Severity::error : Severity::warning;
+      d.line = std::stoi(m[3]);
+      const std::string token = m[4];
+      std::string message = m[5];
+      if (token.empty() && message == "compilation terminated") continue;
+      d.column = column_of(lines, d.line, token);
+      message = token.empty() ? message : "'" + token + "': " + message;
+      d.message = explain_missing_semicolon(lines, d.line, message);
+    } else if (std::regex_match(entry, m, plain)) {
+      const std::string message = m[2];
+      if (message.find("compilation errors") != std::string::npos ||
+          message.find("No code generated") != std::string::npos)
+        continue;
+      d.severity = m[1] == "ERROR" ? Severity::error : Severity::warning;
+      d.message = message;
+    } else {
+      continue;
+    }
+    out.push_back(std::move(d));
+  }
+}
+
+void init_glslang() {
+  static std::once_flag once;
+  std::call_once(once, [] { glslang::InitializeProcess(); });
+}
+
+const EShMessages kMessages = static_cast<EShMessages>(EShMsgCascadingErrors);
+
+}  // namespace
+
+std::vector<Diagnostic> parse_driver_log(const std::string& log, const std::string& stage,
+                                         const std::string& file) {
+  // Mesa: "0:6(2): error: ..."; NVIDIA: "0(6) : error C1008: ..."
+  static const std::regex mesa(R"(^\d+:(\d+)\((\d+)\): (error|warning): *(.*)$)");
+  static const std::regex nvidia(R"(^\d+\((\d+)\) : (error|warning) [A-Z]\d+: *(.*)$)");
+  std::vector<Diagnostic> out;
+  for (const std::string& entry : split_lines(log)) {
+    std::smatch m;
+    Diagnostic d;
+    d.stage = stage;
+    d.file = file;
+    d.source = "driver";
+    if (std::regex_match(entry, m, mesa)) {
+      d.line = std::stoi(m[1]);
+      d.column = std::stoi(m[2]);
+      d.severity = m[3] == "error" ? Severity::error : Severity::warning;
+      d.message = m[4];
+    } else if (std::regex_match(entry, m, nvidia)) {
+      d.line = std::stoi(m[1]);
+      d.severity = m[2] == "error" ? Severity::error : Severity::warning;
+      d.message = m[3];
+    } else if (!trim(entry).empty()) {
+      d.message = trim(entry);
+      d.severity = entry.find("warning") != std::string::npos ? Severity::warning : Severity::error;
+    } else {
+      continue;
+    }
+    out.push_back(std::move(d));
+  }
+  return out;
+}
+
+Analysis analyze(const ShaderFile& vertex, const ShaderFile& fragment) {
+  init_glslang();
+  Analysis result;
+  glslang::TShader vs(EShLangVertex);
+  glslang::TShader fs(EShLangFragment);
+  auto compile = [&](glslang::TShader& shader, const ShaderFile& file, const char* stage) {
+    const char* text = file.text.c_str();
+    const int length = static_cast<int>(file.text.size());
+    const char* name = file.name.c_str();
+    shader.setStringsWithLengthsAndNames(&text, &length, &name, 1);
+    shader.setAutoMapLocations(false);
+    // No includer is given: glslang refuses #include, which is what we want.
+    const bool ok = shader.parse(GetDefaultResources(), 330, ECoreProfile, false, false, kMessages);
+    parse_glslang_log(shader.getInfoLog(), stage, file, result.diagnostics);
+    return ok;
+  };
+  result.vertex_compiled = compile(vs, vertex, "vertex");
+  result.fragment_compiled = compile(fs, fragment, "fragment");
+  if (!result.vertex_compiled || !result.fragment_compiled) return result;
+
+  glslang::TProgram program;
+  program.addShader(&vs);
+  program.addShader(&fs);
+  result.linked = program.link(kMessages);
+  ShaderFile link_file{"", program.getInfoLog()};
+  parse_glslang_log(program.getInfoLog(), "link", link_file, result.diagnostics);
+  if (!result.linked) return result;
+
+  program.buildReflection(EShReflectionDefault | EShReflectionSeparateBuffers);
+  for (int i = 0; i < program.getNumUniformVariables(); ++i) {
+    const glslang::TObjectReflection& u = program.getUniform(i);
+    std::string name = u.name;
+    if (u.size > 1 || name.find('[') != std::string::npos) name = name.substr(0, name.find('['));
+    result.uniforms.push_back({name, gl_type_name(u.glDefineType)});
+  }
+  for (int i = 0; i < program.getNumPipeInputs(); ++i) {
+    const glslang::TObjectReflection& in = program.getPipeInput(i);
+    if (in.name.rfind("gl_", 0) == 0) continue;
+    result.attributes.push_back({in.name, gl_type_name(in.glDefineType)});
+  }
+  for (int i = 0; i < program.getNumPipeOutputs(); ++i) {
+    const glslang::TObjectReflection& out = program.getPipeOutput(i);
+    if (out.name.rfind("gl_", 0) == 0) continue;
+    result.outputs.push_back({out.name, gl_type_name(out.glDefineType)});
+  }
+  return result;
+}
+
+}  // namespace grader::frontend

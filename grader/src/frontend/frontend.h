@@ -1,0 +1,40 @@
+// The front end: glslang compiles each stage as desktop GLSL 330 core before the driver sees
+// it, turns its messages into diagnostics placed in the student's files, and reflects the
+// linked program's interface. It never resolves #include.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/finding.h"
+
+namespace grader::frontend {
+
+struct ShaderFile {
+  std::string name;  // as shown to the student, e.g. "phong_frag.glsl"
+  std::string text;
+};
+
+struct Variable {
+  std::string name;
+  std::string type;  // GLSL spelling: "vec3", "mat4", ...
+};
+
+struct Analysis {
+  bool vertex_compiled = false;
+  bool fragment_compiled = false;
+  bool linked = false;
+  std::vector<Diagnostic> diagnostics;
+  std::vector<Variable> uniforms;    // active uniforms (either stage)
+  std::vector<Variable> attributes;  // active vertex-stage inputs
+  std::vector<Variable> outputs;     // fragment-stage outputs
+};
+
+Analysis analyze(const ShaderFile& vertex, const ShaderFile& fragment);
+
+// Parses a driver's info log (Mesa "0:6(2): error: ...", NVIDIA "0(6) : error C1008: ...")
+// into diagnostics for `file`.
+std::vector<Diagnostic> parse_driver_log(const std::string& log, const std::string& stage,
+                                         const std::string& file);
+
+}  // namespace grader::frontend

@@ -1,0 +1,113 @@
+#include "frontend/interface.h"
+
+#include <algorithm>
+
+#include "spec/contract.h"
+
+namespace grader::frontend {
+namespace {
+
+Finding interface_finding(Severity severity, std::string term, std::string code,
+                          std::string message, std::string hint) {
+  Finding f;
+  f.severity = severity;
+  f.term = std::move(term);
+  f.code = std::move(code);
+  f.message = std::move(message);
+  f.hint = std::move(hint);
+  return f;
+}
+
+const Variable* find(const std::vector<Variable>& list, const std::string& name) {
+  auto it = std::find_if(list.begin(), list.end(), [&](const Variable& v) { return v.name == name; });
+  return it == list.end() ? nullptr : &*it;
+}
+
+}  // namespace
+
+InterfaceCheck check_interface(const Analysis& analysis, const spec::Task& task) {
+  InterfaceCheck check;
+  auto fatal = [&](std::string code, std::string message, std::string hint) {
+    check.drivable = false;
+    check.findings.push_back(
+        interface_finding(Severity::error, "", std::move(code), std::move(message), std::move(hint)));
+  };
+
+  // Attributes: the grader feeds aPosition and aNormal, as vec3.
+  const Variable* position = find(analysis.attributes, "aPosition");
+  if (position == nullptr)
+    fatal("interface.no_position",
+          "The vertex shader never reads the attribute aPosition, so the grader cannot place the "
+          "object on screen.",
+          "Declare 'in vec3 aPosition;' and use it to compute gl_Position.");
+  for (const Variable& attribute : analysis.attributes) {
+    const bool known = attribute.name == "aPosition" || attribute.name == "aNormal";
+    if (!known) {
+      fatal("interface.unknown_attribute",
+            "The vertex shader reads the attribute '" + attribute.name +
+                "', which the course framework does not provide.",
+            "Only aPosition and aNormal are given; compute anything else from them or from the "
+            "uniforms.");
+    } else if (attribute.type != "vec3" && attribute.type != "vec4") {
+      fatal("interface.attribute_type",
+            "The attribute '" + attribute.name + "' is declared as " + attribute.type +
+                ", but the framework gives a vec3.",
+            "Declare it as 'in vec3 " + attribute.name + ";'.");
+    }
+  }
+
+  // The colour output.
+  std::vector<const Variable*> colours;
+  for (const Variable& out : analysis.outputs) colours.push_back(&out);
+  if (colours.empty()) {
+    fatal("interface.no_color_output",
+          "The fragment shader writes no colour output, so nothing can be seen.",
+          "Declare 'out vec4 fragColor;' and assign the final colour to it.");
+  } else {
+    const Variable* colour = colours.front();
+    if (colour->type != "vec4" && colour->type != "vec3")
+      fatal("interface.color_output_type",
+            "The colour output '" + colour->name + "' is a " + colour->type + ", not a vec4.",
+            "Declare it as 'out vec4 " + colour->name + ";' and write alpha 1.");
+    check.color_output = colour->name;
+    if (colours.size() > 1)
+      check.findings.push_back(interface_finding(
+          Severity::warning, "", "interface.several_outputs",
+          "The fragment shader has " + std::to_string(colours.size()) +
+              " outputs; the grader reads only '" + colour->name + "'.",
+          "Keep a single 'out vec4' for the colour."));
+  }
+
+  // Uniforms: known names must have the contract's type; unknown ones are never set.
+  for (const Variable& uniform : analysis.uniforms) {
+    const spec::ContractUniform* known = spec::find_contract_uniform(uniform.name);
+    if (known == nullptr) {
+      check.findings.push_back(interface_finding(
+          Severity::warning, "", "interface.unknown_uniform",
+          "The uniform '" + uniform.name + "' is not one the grader sets, so it stays zero.",
+          "Use the framework's uniforms (uKd, uLightDirection, ...) or a constant."));
+    } else if (uniform.type != known->type) {
+      fatal("interface.uniform_type",
+            "The uniform '" + uniform.name + "' is declared as " + uniform.type +
+                ", but the framework gives a " + known->type + ".",
+            std::string("Declare it as 'uniform ") + known->type + " " + uniform.name + ";'.");
+    }
+  }
+
+  // Required uniforms that the program ignores: a finding, the renders decide the verdict.
+  for (const std::string& name : task.required_uniforms) {
+    if (find(analysis.uniforms, name) != nullptr) continue;
+    const spec::ContractUniform* known = spec::find_contract_uniform(name);
+    std::string term = known && known->term ? spec::term_name(*known->term) : "";
+    if (!term.empty() && task.judged(*known->term) == nullptr) term.clear();
+    check.findings.push_back(interface_finding(
+        Severity::warning, term, "interface.uniform_unused",
+        "Your shaders never use the uniform '" + name +
+            "', so they cannot follow the scene's settings for it.",
+        "Use '" + name + "' instead of a fixed value; if it is declared, check that its value "
+        "reaches the colour you write."));
+  }
+  return check;
+}
+
+}  // namespace grader::frontend

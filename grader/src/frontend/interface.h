@@ -1,0 +1,22 @@
+// Checks a compiled program's interface against the task: the attributes the grader feeds,
+// the colour output, the uniform types of CONTRACT.md and the uniforms the task requires.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/finding.h"
+#include "frontend/frontend.h"
+#include "spec/task.h"
+
+namespace grader::frontend {
+
+struct InterfaceCheck {
+  bool drivable = true;             // false: interface_error, nothing can be rendered
+  std::string color_output;         // the fragment output to bind at location 0
+  std::vector<Finding> findings;
+};
+
+InterfaceCheck check_interface(const Analysis& analysis, const spec::Task& task);
+
+}  // namespace grader::frontend

@@ -1,0 +1,141 @@
+#include "judge/compare.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace grader::judge {
+namespace {
+
+float read(float value, ValueMode mode) {
+  if (mode == ValueMode::display) return std::clamp(value, 0.0f, 1.0f);
+  return std::min(value, 1.0f);
+}
+
+bool finite_rgb(const Image& image, std::size_t pixel) {
+  const float* p = &image.rgba[pixel * 4];
+  return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]);
+}
+
+std::array<float, 3> value_at(const Image& image, const Image* base, std::size_t pixel,
+                              ValueMode mode) {
+  std::array<float, 3> out;
+  for (std::size_t c = 0; c < 3; ++c) {
+    float v = read(image.rgba[pixel * 4 + c], mode);
+    if (base != nullptr) v -= read(base->rgba[pixel * 4 + c], mode);
+    out[c] = v;
+  }
+  return out;
+}
+
+float max_channel_difference(const std::array<float, 3>& a, const std::array<float, 3>& b) {
+  return std::max({std::abs(a[0] - b[0]), std::abs(a[1] - b[1]), std::abs(a[2] - b[2])});
+}
+
+}  // namespace
+
+std::vector<float> tolerance_image(const Image& reference, const spec::Tolerance& tolerance) {
+  return std::vector<float>(reference.pixel_count(), tolerance.absolute);
+}
+
+std::vector<std::uint8_t> non_finite_mask(const Image& image) {
+  std::vector<std::uint8_t> mask(image.pixel_count(), 0);
+  for (std::size_t i = 0; i < mask.size(); ++i)
+    mask[i] = image.covered[i] && !finite_rgb(image, i) ? 1 : 0;
+  return mask;
+}
+
+Comparison compare(const CompareInputs& in) {
+  const Image& ref = *in.reference;
+  const Image& sub = *in.submission;
+  Comparison result;
+  result.failing.assign(ref.pixel_count(), 0);
+  const bool base_usable = in.reference_base != nullptr && in.submission_base != nullptr;
+  const Image* ref_base = base_usable ? in.reference_base : nullptr;
+  const Image* sub_base = base_usable ? in.submission_base : nullptr;
+
+  for (int y = 0; y < ref.height; ++y) {
+    for (int x = 0; x < ref.width; ++x) {
+      const std::size_t i = ref.index(x, y);
+      if (!ref.covered[i] || !sub.covered[i]) continue;
+      if (in.ignore != nullptr && (*in.ignore)[i]) continue;
+      ++result.compared;
+      const float tolerance = (*in.tolerance)[i];
+      if (!finite_rgb(sub, i) || (sub_base && !finite_rgb(*sub_base, i))) {
+        ++result.non_finite;
+        ++result.failed;
+        result.failing[i] = 1;
+        if (!result.first_non_finite) {
+          const float nan = std::nanf("");
+          PixelReport report{x, y, value_at(ref, ref_base, i, in.mode), {}, nan, tolerance};
+          const float* p = &sub.rgba[i * 4];
+          report.actual = {p[0], p[1], p[2]};
+          result.first_non_finite = report;
+        }
+        continue;
+      }
+      const std::array<float, 3> actual = value_at(sub, sub_base, i, in.mode);
+      // Position deviation: the pixel matches if any reference pixel within the radius does.
+      float best = std::numeric_limits<float>::infinity();
+      std::array<float, 3> best_expected = value_at(ref, ref_base, i, in.mode);
+      for (int dy = -in.radius; dy <= in.radius && best > tolerance; ++dy) {
+        for (int dx = -in.radius; dx <= in.radius; ++dx) {
+          const int nx = x + dx, ny = y + dy;
+          if (nx < 0 || ny < 0 || nx >= ref.width || ny >= ref.height) continue;
+          const std::size_t j = ref.index(nx, ny);
+          if (!ref.covered[j] || !finite_rgb(ref, j)) continue;
+          const std::array<float, 3> expected = value_at(ref, ref_base, j, in.mode);
+          const float d = max_channel_difference(expected, actual);
+          if (d < best) {
+            best = d;
+            if (dx == 0 && dy == 0) best_expected = expected;
+          }
+          if (best <= tolerance) break;
+        }
+      }
+      if (best <= tolerance) continue;
+      ++result.failed;
+      result.failing[i] = 1;
+      const float excess = best - tolerance;
+      if (!result.worst || excess > result.worst_excess) {
+        result.worst_excess = excess;
+        result.worst = PixelReport{x, y, value_at(ref, ref_base, i, in.mode), actual,
+                                   max_channel_difference(value_at(ref, ref_base, i, in.mode), actual),
+                                   tolerance};
+      }
+      (void)best_expected;
+    }
+  }
+  return result;
+}
+
+CoverageComparison compare_coverage(const Image& reference, const Image& submission, int radius) {
+  CoverageComparison result;
+  for (int y = 0; y < reference.height; ++y) {
+    for (int x = 0; x < reference.width; ++x) {
+      const std::size_t i = reference.index(x, y);
+      const bool r = reference.covered[i] != 0, s = submission.covered[i] != 0;
+      if (r || s) ++result.union_covered;
+      if (r == s) continue;
+      // Excused when the reference's silhouette passes within the radius.
+      bool near_edge = false;
+      for (int dy = -radius; dy <= radius && !near_edge; ++dy)
+        for (int dx = -radius; dx <= radius; ++dx) {
+          const int nx = x + dx, ny = y + dy;
+          if (nx < 0 || ny < 0 || nx >= reference.width || ny >= reference.height) continue;
+          if ((reference.covered[reference.index(nx, ny)] != 0) != r) {
+            near_edge = true;
+            break;
+          }
+        }
+      if (near_edge) continue;
+      ++result.mismatched;
+      if (!result.worst_pixel) {
+        result.worst_pixel = std::array<int, 2>{x, y};
+        result.reference_covered_here = r;
+      }
+    }
+  }
+  return result;
+}
+
+}  // namespace grader::judge

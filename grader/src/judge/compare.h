@@ -1,0 +1,75 @@
+// Image comparison against a per-pixel tolerance image. Pure functions over float images;
+// nothing here touches GL.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "core/image.h"
+#include "spec/task.h"
+
+namespace grader::judge {
+
+// How the values are read before comparing.
+enum class ValueMode {
+  display,       // clamped to [0, 1]: what a viewer sees (full and pair renders)
+  contribution,  // capped at 1 but kept below 0: a term's own render, where a negative
+                 // contribution is wrong even though it displays as black
+};
+
+struct PixelReport {
+  int x = 0, y = 0;
+  std::array<float, 3> expected{};
+  std::array<float, 3> actual{};
+  float difference = 0;  // largest channel difference to the best-matching neighbour
+  float tolerance = 0;
+};
+
+struct Comparison {
+  std::size_t compared = 0;    // pixels both renders cover
+  std::size_t failed = 0;      // beyond tolerance, non-finite ones included
+  std::size_t non_finite = 0;  // NaN or Inf in the submission
+  float worst_excess = 0;      // largest (difference - tolerance) of a failing pixel
+  std::optional<PixelReport> worst;
+  std::optional<PixelReport> first_non_finite;
+  std::vector<std::uint8_t> failing;  // per pixel, 1 where it failed
+
+  double fail_fraction() const { return compared ? static_cast<double>(failed) / static_cast<double>(compared) : 0.0; }
+};
+
+// The tolerance image of a reference render: per pixel, how far a channel may be off.
+std::vector<float> tolerance_image(const Image& reference, const spec::Tolerance& tolerance);
+
+struct CompareInputs {
+  const Image* reference = nullptr;
+  const Image* submission = nullptr;
+  const std::vector<float>* tolerance = nullptr;
+  int radius = 1;                 // a pixel may match any reference pixel this near
+  ValueMode mode = ValueMode::display;
+  // Optional renders subtracted first (the dark pass: light that no uniform controls).
+  const Image* reference_base = nullptr;
+  const Image* submission_base = nullptr;
+  const std::vector<std::uint8_t>* ignore = nullptr;  // pixels left out (blamed elsewhere)
+};
+
+Comparison compare(const CompareInputs& inputs);
+
+struct CoverageComparison {
+  std::size_t union_covered = 0;
+  std::size_t mismatched = 0;  // covered in one only, and not within radius of an edge
+  std::optional<std::array<int, 2>> worst_pixel;
+  bool reference_covered_here = false;  // at worst_pixel
+  double mismatch_fraction() const {
+    return union_covered ? static_cast<double>(mismatched) / static_cast<double>(union_covered) : 0.0;
+  }
+};
+
+// Where the object lands: coverage differences away from the reference's silhouette.
+CoverageComparison compare_coverage(const Image& reference, const Image& submission, int radius);
+
+// Pixels (covered by the submission) where any channel is NaN or Inf.
+std::vector<std::uint8_t> non_finite_mask(const Image& image);
+
+}  // namespace grader::judge

@@ -1,0 +1,97 @@
+// What a student reads about a wrong term: what is wrong, where, and what to try.
+#include <cmath>
+#include <cstdio>
+
+#include "judge/judge.h"
+
+namespace grader::judge {
+namespace {
+
+using spec::Term;
+
+std::string percent(double fraction) {
+  char text[32];
+  if (fraction >= 0.1) std::snprintf(text, sizeof text, "%.0f%%", fraction * 100);
+  else std::snprintf(text, sizeof text, "%.1f%%", fraction * 100);
+  return text;
+}
+
+// How each term is built, as the lecture writes it.
+const char* recipe(Term term) {
+  switch (term) {
+    case Term::ambient: return "ambient = uKa * uLightAmbient.";
+    case Term::diffuse:
+      return "diffuse = uKd * uLightDiffuse * max(dot(n, l), 0.0), with n the normalized "
+             "view-space normal and l the unit vector towards the light.";
+    case Term::specular:
+      return "specular = uKs * uLightSpecular * pow(max(dot(r, v), 0.0), uShininess) where "
+             "dot(n, l) > 0, with r = reflect(-l, n) and v = normalize(-p).";
+    case Term::emission: return "emission = uKe, added as it is.";
+    case Term::geometry:
+      return "gl_Position = uProjectionMatrix * uModelViewMatrix * vec4(aPosition, 1.0).";
+  }
+  return "";
+}
+
+const char* negative_fix(Term term) {
+  switch (term) {
+    case Term::diffuse: return "Clamp the cosine: max(dot(n, l), 0.0).";
+    case Term::specular:
+      return "Clamp the base of pow with max(dot(r, v), 0.0), and add specular light only where "
+             "dot(n, l) > 0.";
+    default: return "A light contribution is never negative: clamp it at zero.";
+  }
+}
+
+}  // namespace
+
+Finding term_finding(const TermVerdict& v) {
+  Finding f;
+  f.severity = Severity::error;
+  f.term = spec::term_name(v.term);
+  const std::string name = f.term;
+  const std::string where = " in scene " + v.worst_setup;
+  f.scene = v.worst_setup;
+  if (v.pixel) {
+    f.pixel = std::array<int, 2>{v.pixel->x, v.pixel->y};
+    f.expected = v.pixel->expected;
+    f.actual = v.pixel->actual;
+  }
+  if (v.term == Term::geometry) {
+    f.code = "geometry.misplaced";
+    f.message = "The object is not where it should be on screen" + where + " (" +
+                percent(v.fail_fraction) + " of its pixels are off).";
+    f.hint = std::string("Transform the position by both matrices: ") + recipe(v.term);
+    return f;
+  }
+  f.code = name + "." + (v.how.empty() ? "wrong" : v.how);
+  const std::string share = percent(v.fail_fraction) + " of the object";
+  if (v.how == "nan") {
+    f.message = "Your " + name + " term produces NaN (not a number) on " +
+                std::to_string(v.non_finite) + " pixels" + where + ".";
+    f.hint = "NaN usually comes from pow() of a negative base or normalize() of a zero vector: "
+             "clamp the base with max(..., 0.0) before calling pow.";
+  } else if (v.how == "negative") {
+    f.message = "Your " + name + " light goes below zero on " + share + where +
+                "; alone it looks black, but it darkens the other terms.";
+    f.hint = negative_fix(v.term);
+  } else if (v.how == "hidden_negative") {
+    const std::string partner = v.partner ? spec::term_name(*v.partner) : "other";
+    f.message = "Your " + name + " term looks right alone, but together with the " + partner +
+                " term the picture is too dark on " + share + where +
+                ": it is negative where it should be zero.";
+    f.hint = negative_fix(v.term);
+  } else if (v.how == "missing") {
+    f.message = "Your shader adds no " + name + " light" + where + ".";
+    f.hint = std::string("Add the term: ") + recipe(v.term);
+  } else if (v.how == "unexpected") {
+    f.message = "Your " + name + " term shows light" + where + " where there should be none.";
+    f.hint = std::string("Check that the term follows the scene's light: ") + recipe(v.term);
+  } else {
+    f.message = "Your " + name + " term differs from the expected one on " + share + where + ".";
+    f.hint = std::string("Compare with the lecture's formula: ") + recipe(v.term);
+  }
+  return f;
+}
+
+}  // namespace grader::judge

@@ -1,0 +1,308 @@
+#include "judge/judge.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace grader::judge {
+namespace {
+
+using spec::Term;
+
+const spec::Tolerance& tolerance_of(const spec::Task& task, Term term) {
+  const spec::JudgedTerm* judged = task.judged(term);
+  return judged ? judged->tolerance : task.tolerance;
+}
+
+bool fails(const Comparison& c, const spec::Tolerance& tolerance) {
+  return c.non_finite > 0 || c.fail_fraction() > tolerance.max_fail_fraction;
+}
+
+// The largest |channel| of a reference render at a pixel, as the term contributes it.
+float magnitude(const Image& image, std::size_t pixel) {
+  const float* p = &image.rgba[pixel * 4];
+  return std::max({std::abs(p[0]), std::abs(p[1]), std::abs(p[2])});
+}
+
+// Of the pixels in `mask`, the share where the reference render of `term` is (near) zero.
+double share_where_zero(const Image& reference, const std::vector<std::uint8_t>& mask,
+                        float floor) {
+  std::size_t in_mask = 0, zero = 0;
+  for (std::size_t i = 0; i < mask.size(); ++i) {
+    if (!mask[i]) continue;
+    ++in_mask;
+    if (!reference.covered[i] || magnitude(reference, i) <= floor) ++zero;
+  }
+  return in_mask ? static_cast<double>(zero) / static_cast<double>(in_mask) : 0.0;
+}
+
+// Classifies a wrong isolated comparison for the feedback.
+std::string classify(const Comparison& c, const Image& reference, const Image& submission,
+                     float floor) {
+  if (c.non_finite > 0) return "nan";
+  bool any_light = false, any_negative = false;
+  for (std::size_t i = 0; i < submission.pixel_count(); ++i) {
+    if (!submission.covered[i]) continue;
+    const float* p = &submission.rgba[i * 4];
+    if (magnitude(submission, i) > floor) any_light = true;
+    if (std::min({p[0], p[1], p[2]}) < -floor) any_negative = true;
+  }
+  if (any_negative) return "negative";
+  bool reference_light = false;
+  for (std::size_t i = 0; i < reference.pixel_count(); ++i)
+    if (reference.covered[i] && magnitude(reference, i) > floor) reference_light = true;
+  if (!any_light && reference_light) return "missing";
+  if (any_light && !reference_light) return "unexpected";
+  return "wrong";
+}
+
+}  // namespace
+
+const char* status_name(Status status) {
+  switch (status) {
+    case Status::ok: return "ok";
+    case Status::wrong: return "wrong";
+    case Status::untested: return "untested";
+  }
+  return "?";
+}
+
+const PassRender* SetupRenders::find(const std::string& pass_name) const {
+  for (const PassRender& render : passes)
+    if (render.pass.name == pass_name) return &render;
+  return nullptr;
+}
+
+SetupJudgement judge_setup(const spec::Task& task, const SetupRenders& renders) {
+  SetupJudgement out;
+  out.label = renders.label;
+  const PassRender* full = renders.find("full");
+  const PassRender* dark = renders.find("dark");
+  const std::vector<Term> terms = plan::lighting_terms(task);
+
+  // Geometry: where the object lands, from the full render's coverage.
+  const spec::Tolerance& geometry_tolerance = tolerance_of(task, Term::geometry);
+  const CoverageComparison coverage =
+      compare_coverage(full->reference, full->submission, geometry_tolerance.edge_radius);
+  const bool geometry_wrong = coverage.mismatch_fraction() > geometry_tolerance.max_fail_fraction;
+  if (task.judged(Term::geometry)) {
+    TermCheck check{Term::geometry, geometry_wrong ? Status::wrong : Status::ok, {}, "misplaced", {}};
+    check.comparison.compared = coverage.union_covered;
+    check.comparison.failed = coverage.mismatched;
+    if (coverage.worst_pixel) {
+      const auto [x, y] = *coverage.worst_pixel;
+      check.comparison.worst = PixelReport{x, y, full->reference.rgb(x, y), full->submission.rgb(x, y), 1.0f,
+                                           0.0f};
+    }
+    out.terms.push_back(check);
+  }
+  if (geometry_wrong) {
+    // Lighting cannot be judged on an object that is somewhere else.
+    for (Term term : terms) out.terms.push_back({term, Status::untested, {}, "", {}});
+    return out;
+  }
+
+  // NaN that shows in the renders of several terms (0 * NaN is NaN, JUDGING.md 2) is blamed
+  // on the terms whose reference is zero there (pow of a negative base where the highlight
+  // should be dark); when no term fits, on every term whose render has it.
+  std::vector<std::vector<std::uint8_t>> nan_masks;
+  for (Term term : terms) nan_masks.push_back(non_finite_mask(renders.find(spec::term_name(term))->submission));
+  std::vector<std::uint8_t> shared(full->reference.pixel_count(), 0);
+  std::size_t shared_count = 0;
+  for (std::size_t i = 0; i < shared.size(); ++i) {
+    int with_nan = 0;
+    for (const auto& mask : nan_masks) with_nan += mask[i];
+    if (with_nan >= 2) {
+      shared[i] = 1;
+      ++shared_count;
+    }
+  }
+  std::vector<bool> blamed_for_shared(terms.size(), false);
+  if (shared_count > 0) {
+    bool any = false;
+    for (std::size_t t = 0; t < terms.size(); ++t) {
+      const Image& reference = renders.find(spec::term_name(terms[t]))->reference;
+      if (share_where_zero(reference, shared, tolerance_of(task, terms[t]).absolute) >= 0.95) {
+        blamed_for_shared[t] = true;
+        any = true;
+      }
+    }
+    if (!any)
+      for (std::size_t t = 0; t < terms.size(); ++t)
+        blamed_for_shared[t] = true;
+  }
+
+  // The dark pass: every term off. Light here is light that no uniform controls; it is
+  // subtracted before the terms are judged so it is not blamed on every term at once.
+  {
+    const std::vector<float> tolerance = tolerance_image(dark->reference, task.tolerance);
+    out.dark = compare({&dark->reference, &dark->submission, &tolerance, task.tolerance.edge_radius,
+                        ValueMode::contribution, nullptr, nullptr, &shared});
+    out.uncontrolled_light = out.dark.failed > out.dark.non_finite &&
+                             out.dark.fail_fraction() > task.tolerance.max_fail_fraction;
+  }
+
+  for (std::size_t t = 0; t < terms.size(); ++t) {
+    const Term term = terms[t];
+    const PassRender* render = renders.find(spec::term_name(term));
+    const spec::Tolerance& tolerance = tolerance_of(task, term);
+    const std::vector<float> tolerance_pixels = tolerance_image(render->reference, tolerance);
+    CompareInputs inputs{&render->reference, &render->submission, &tolerance_pixels,
+                         tolerance.edge_radius, ValueMode::contribution};
+    if (out.uncontrolled_light) {
+      inputs.reference_base = &dark->reference;
+      inputs.submission_base = &dark->submission;
+    }
+    if (!blamed_for_shared[t]) inputs.ignore = &shared;
+    TermCheck check{term, Status::ok, compare(inputs), "", {}};
+    if (fails(check.comparison, tolerance)) {
+      check.status = Status::wrong;
+      check.how = classify(check.comparison, render->reference, render->submission, tolerance.absolute);
+    }
+    out.terms.push_back(std::move(check));
+  }
+
+  // The full render, as a viewer sees it.
+  const std::vector<float> full_tolerance = tolerance_image(full->reference, task.tolerance);
+  const Comparison full_comparison = compare({&full->reference, &full->submission, &full_tolerance,
+                                              task.tolerance.edge_radius, ValueMode::display});
+  out.full_ok = !fails(full_comparison, task.tolerance);
+  const bool every_term_ok = std::all_of(out.terms.begin(), out.terms.end(),
+                                         [](const TermCheck& c) { return c.status != Status::wrong; });
+  if (out.full_ok || !every_term_ok || terms.size() < 2) {
+    if (!out.full_ok && every_term_ok) {
+      Finding f;
+      f.code = "combined.wrong";
+      f.message = "Each lighting term is right on its own, but their sum is not what it should be.";
+      f.hint = "Add the terms once each: colour = ambient + diffuse + specular.";
+      f.scene = renders.label;
+      out.findings.push_back(f);
+    }
+    return out;
+  }
+
+  // Every term is right alone but the sum is wrong: a term is negative where it should be
+  // zero and hides when alone (JUDGING.md 1). Pairs of terms tell which one.
+  bool explained = false;
+  for (std::size_t a = 0; a < terms.size(); ++a) {
+    for (std::size_t b = a + 1; b < terms.size(); ++b) {
+      const plan::Pass pair = plan::pair_pass(terms[a], terms[b]);
+      const PassRender* render = renders.find(pair.name);
+      if (render == nullptr) {
+        out.pairs_wanted.push_back(pair);
+        continue;
+      }
+      const std::vector<float> tolerance = tolerance_image(render->reference, task.tolerance);
+      const Comparison c = compare({&render->reference, &render->submission, &tolerance,
+                                    task.tolerance.edge_radius, ValueMode::display});
+      if (!fails(c, task.tolerance)) continue;
+      explained = true;
+      // Blame the term whose own reference is zero where the pair goes wrong.
+      for (auto [culprit, partner] : {std::pair{a, b}, std::pair{b, a}}) {
+        const Image& reference = renders.find(spec::term_name(terms[culprit]))->reference;
+        const Image& partner_reference = renders.find(spec::term_name(terms[partner]))->reference;
+        const float floor = task.tolerance.absolute;
+        if (share_where_zero(reference, c.failing, floor) >= 0.5 &&
+            share_where_zero(partner_reference, c.failing, floor) < 0.5) {
+          TermCheck& check = out.terms[static_cast<std::size_t>(
+              std::find_if(out.terms.begin(), out.terms.end(),
+                           [&](const TermCheck& tc) { return tc.term == terms[culprit]; }) -
+              out.terms.begin())];
+          if (check.status == Status::wrong) continue;
+          check.status = Status::wrong;
+          check.how = "hidden_negative";
+          check.partner = terms[partner];
+          check.comparison = c;
+        }
+      }
+    }
+  }
+  if (out.pairs_wanted.empty() && !explained) {
+    Finding f;
+    f.code = "combined.wrong";
+    f.message = "Each lighting term is right on its own, but their sum is not what it should be.";
+    f.hint = "Add the terms once each: colour = ambient + diffuse + specular.";
+    f.scene = renders.label;
+    out.findings.push_back(f);
+  }
+  return out;
+}
+
+Judgement combine(const spec::Task& task, const std::vector<SetupJudgement>& setups) {
+  Judgement out;
+  for (const spec::JudgedTerm& judged : task.terms) {
+    TermVerdict verdict;
+    verdict.term = judged.term;
+    verdict.tolerance = judged.tolerance;
+    const TermCheck* worst = nullptr;
+    const SetupJudgement* worst_setup = nullptr;
+    for (const SetupJudgement& setup : setups) {
+      for (const TermCheck& check : setup.terms) {
+        if (check.term != judged.term || check.status == Status::untested) continue;
+        ++verdict.setups_judged;
+        if (check.status != Status::wrong) continue;
+        ++verdict.setups_wrong;
+        verdict.non_finite += check.comparison.non_finite;
+        const bool worse = worst == nullptr ||
+                           check.comparison.fail_fraction() > worst->comparison.fail_fraction();
+        if (worse) {
+          worst = &check;
+          worst_setup = &setup;
+        }
+      }
+    }
+    if (verdict.setups_judged == 0) verdict.status = Status::untested;
+    else verdict.status = verdict.setups_wrong ? Status::wrong : Status::ok;
+    if (worst != nullptr) {
+      verdict.worst_setup = worst_setup->label;
+      verdict.fail_fraction = worst->comparison.fail_fraction();
+      verdict.worst_excess = worst->comparison.worst_excess;
+      verdict.pixel = worst->comparison.non_finite ? worst->comparison.first_non_finite
+                                                   : worst->comparison.worst;
+      verdict.how = worst->how;
+      verdict.partner = worst->partner;
+    }
+    out.terms.push_back(verdict);
+  }
+
+  for (const TermVerdict& verdict : out.terms)
+    if (verdict.status == Status::wrong) out.findings.push_back(term_finding(verdict));
+
+  // Light that no uniform controls: one finding, on the first setup that shows it.
+  for (const SetupJudgement& setup : setups) {
+    if (!setup.uncontrolled_light) continue;
+    Finding f;
+    f.severity = Severity::error;
+    f.term = task.judged(Term::ambient) ? "ambient" : "";
+    f.code = "light.uncontrolled";
+    f.message =
+        "Your shader adds light that no uniform controls: with every material coefficient and "
+        "light intensity set to zero, the object is still lit.";
+    f.hint = "Build every term from the uniforms (ambient is uKa * uLightAmbient) instead of fixed "
+             "numbers.";
+    f.scene = setup.label;
+    if (setup.dark.worst) {
+      f.pixel = std::array<int, 2>{setup.dark.worst->x, setup.dark.worst->y};
+      f.expected = setup.dark.worst->expected;
+      f.actual = setup.dark.worst->actual;
+    }
+    out.findings.push_back(f);
+    break;
+  }
+  bool combined_reported = false;
+  for (const SetupJudgement& setup : setups)
+    for (const Finding& f : setup.findings) {
+      if (f.code == "combined.wrong") {
+        if (combined_reported) continue;
+        combined_reported = true;
+      }
+      out.findings.push_back(f);
+    }
+
+  out.passed = std::none_of(out.terms.begin(), out.terms.end(),
+                            [](const TermVerdict& v) { return v.status != Status::ok; }) &&
+               std::none_of(out.findings.begin(), out.findings.end(),
+                            [](const Finding& f) { return f.severity == Severity::error; });
+  return out;
+}
+
+}  // namespace grader::judge

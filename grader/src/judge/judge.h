@@ -1,0 +1,79 @@
+// Term verdicts: from the reference and submission renders of every pass, which lighting
+// term is right, which is wrong, where it shows, and why in a student's words.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/finding.h"
+#include "core/image.h"
+#include "judge/compare.h"
+#include "plan/plan.h"
+#include "spec/task.h"
+
+namespace grader::judge {
+
+struct PassRender {
+  plan::Pass pass;
+  Image reference;
+  Image submission;
+};
+
+struct SetupRenders {
+  std::string label;  // "scene/light"
+  std::vector<PassRender> passes;
+  const PassRender* find(const std::string& pass_name) const;
+};
+
+enum class Status { ok, wrong, untested };
+const char* status_name(Status status);
+
+// One term in one setup.
+struct TermCheck {
+  spec::Term term;
+  Status status = Status::untested;
+  Comparison comparison;       // the comparison that decided it
+  std::string how;             // the code suffix: "negative", "nan", "missing", ...
+  std::optional<spec::Term> partner;  // for errors that show only in a pair
+};
+
+struct SetupJudgement {
+  std::string label;
+  std::vector<TermCheck> terms;  // lighting terms and geometry
+  bool full_ok = true;
+  bool uncontrolled_light = false;   // the dark pass is not dark
+  Comparison dark;
+  std::vector<plan::Pass> pairs_wanted;  // render these and judge again
+  std::vector<Finding> findings;     // setup-specific, beyond the per-term ones
+};
+
+SetupJudgement judge_setup(const spec::Task& task, const SetupRenders& renders);
+
+struct TermVerdict {
+  spec::Term term;
+  Status status = Status::untested;
+  std::size_t setups_judged = 0;
+  std::size_t setups_wrong = 0;
+  std::string worst_setup;           // where it shows most
+  double fail_fraction = 0;          // there
+  float worst_excess = 0;
+  std::size_t non_finite = 0;
+  std::optional<PixelReport> pixel;
+  spec::Tolerance tolerance;
+  std::string how;                    // as in TermCheck, from the worst setup
+  std::optional<spec::Term> partner;
+};
+
+struct Judgement {
+  std::vector<TermVerdict> terms;
+  std::vector<Finding> findings;
+  bool passed = false;
+};
+
+Judgement combine(const spec::Task& task, const std::vector<SetupJudgement>& setups);
+
+// The student-facing finding for a wrong term (judge/feedback.cpp).
+Finding term_finding(const TermVerdict& verdict);
+
+}  // namespace grader::judge

@@ -1,0 +1,53 @@
+// The render plan: which scenes x light setups are drawn, and which passes of each. A pass
+// switches lighting terms on or off by zeroing both the material coefficient and the light
+// intensity of every term that is off, so a shader that ignores one uniform cannot leak one
+// term into another's render.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/uniforms.h"
+#include "spec/task.h"
+
+namespace grader::plan {
+
+enum class PassKind {
+  full,      // every term on: what a viewer sees
+  isolated,  // one lighting term on
+  pair,      // two lighting terms on: attributes errors that show only in a sum
+  dark,      // every term off: what remains is light that no uniform controls
+};
+
+struct Pass {
+  PassKind kind = PassKind::full;
+  std::vector<spec::Term> terms;  // the lighting terms switched on
+  std::string name;               // "full", "ambient", "ambient+diffuse", "dark"
+};
+
+// One scene lit by one light setup.
+struct Setup {
+  std::size_t scene = 0;
+  std::size_t light = 0;
+  std::string label;  // "scene/light"
+  UniformSet uniforms;
+};
+
+Pass full_pass();
+Pass isolated_pass(spec::Term term);
+Pass pair_pass(spec::Term first, spec::Term second);
+Pass dark_pass();
+
+// The passes every setup renders up front: full, dark, and one isolated pass per judged
+// lighting term. Pairs are rendered only when the judge asks for them.
+std::vector<Pass> standard_passes(const spec::Task& task);
+
+std::vector<Setup> setups(const spec::Task& task, int width, int height);
+
+// The lighting terms a task judges, in a fixed order.
+std::vector<spec::Term> lighting_terms(const spec::Task& task);
+
+// The setup's uniforms with every lighting term not in the pass switched off.
+UniformSet pass_uniforms(const Setup& setup, const Pass& pass);
+
+}  // namespace grader::plan

@@ -1,0 +1,109 @@
+#include "report/json.h"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include <unistd.h>
+
+namespace grader::report {
+namespace {
+
+// JSON has no NaN or Inf: they are written as strings, so the report stays valid.
+nlohmann::json number(float value) {
+  if (std::isnan(value)) return "NaN";
+  if (std::isinf(value)) return value > 0 ? "Inf" : "-Inf";
+  return std::round(static_cast<double>(value) * 1e5) / 1e5;
+}
+
+nlohmann::json colour(const std::array<float, 3>& c) {
+  return nlohmann::json::array({number(c[0]), number(c[1]), number(c[2])});
+}
+
+}  // namespace
+
+nlohmann::json to_json(const Report& report) {
+  nlohmann::json out;
+  out["task"] = report.task;
+  out["submission"] = report.submission;
+  out["verdict"] = verdict_name(report.verdict);
+  out["score"] = std::round(report.score * 100) / 100;
+  out["max_score"] = report.max_score;
+  nlohmann::json terms = nlohmann::json::object();
+  for (const TermReport& term : report.terms) {
+    nlohmann::json t;
+    t["status"] = term.status;
+    t["weight"] = term.weight;
+    if (term.status != "untested") {
+      t["scenes_judged"] = term.setups_judged;
+      t["scenes_wrong"] = term.setups_wrong;
+    }
+    if (term.status == "wrong") {
+      t["worst_scene"] = term.worst_scene;
+      t["fail_fraction"] = std::round(term.fail_fraction * 1e5) / 1e5;
+      t["worst_excess"] = number(term.worst_excess);
+      t["non_finite_pixels"] = term.non_finite;
+    }
+    t["tolerance"] = {{"absolute", number(term.tolerance)},
+                      {"max_fail_fraction", number(term.max_fail_fraction)}};
+    terms[term.name] = t;
+  }
+  out["terms"] = terms;
+  nlohmann::json findings = nlohmann::json::array();
+  for (const Finding& f : report.findings) {
+    nlohmann::json j;
+    j["severity"] = severity_name(f.severity);
+    j["term"] = f.term.empty() ? nlohmann::json(nullptr) : nlohmann::json(f.term);
+    j["code"] = f.code;
+    j["message"] = f.message;
+    j["hint"] = f.hint;
+    if (!f.scene.empty()) j["scene"] = f.scene;
+    if (f.pixel) j["pixel"] = {(*f.pixel)[0], (*f.pixel)[1]};
+    if (f.expected) j["expected"] = colour(*f.expected);
+    if (f.actual) j["actual"] = colour(*f.actual);
+    findings.push_back(j);
+  }
+  out["findings"] = findings;
+  nlohmann::json diagnostics = nlohmann::json::array();
+  for (const Diagnostic& d : report.diagnostics) {
+    nlohmann::json j;
+    j["stage"] = d.stage;
+    j["file"] = d.file;
+    j["line"] = d.line;
+    j["column"] = d.column;
+    j["severity"] = severity_name(d.severity);
+    j["message"] = d.message;
+    j["source"] = d.source;
+    diagnostics.push_back(j);
+  }
+  out["diagnostics"] = diagnostics;
+  out["renderer"] = report.renderer;
+  out["resolution"] = report.resolution;
+  out["renders"] = report.renders;
+  out["timing"] = {{"seconds", std::round(report.seconds * 1e4) / 1e4}};
+  return out;
+}
+
+std::string write_file_atomically(const std::string& path, const std::string& text) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path target(path);
+  if (target.has_parent_path()) fs::create_directories(target.parent_path(), ec);
+  const std::string temporary = path + ".tmp." + std::to_string(::getpid());
+  {
+    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+    if (!out) return "cannot write " + temporary;
+    out << text;
+    out.flush();
+    if (!out) return "cannot write " + temporary;
+  }
+  fs::rename(temporary, target, ec);
+  if (ec) {
+    fs::remove(temporary, ec);
+    return "cannot write " + path;
+  }
+  return "";
+}
+
+}  // namespace grader::report

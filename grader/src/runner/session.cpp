@@ -1,0 +1,268 @@
+#include "runner/session.h"
+
+#include <malloc.h>
+
+#include <chrono>
+#include <filesystem>
+#include <mutex>
+
+#include "frontend/frontend.h"
+#include "frontend/interface.h"
+#include "judge/judge.h"
+#include "report/images.h"
+#include "report/json.h"
+#include "runner/submission_files.h"
+#include "scene/mesh.h"
+
+namespace grader::runner {
+namespace {
+
+namespace fs = std::filesystem;
+
+// glibc hands llvmpipe's per-draw memory back after every draw and faults it in again;
+// keeping it makes draws ~3x faster (shared/STACK.md).
+void tune_malloc() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    mallopt(M_TRIM_THRESHOLD, 256 << 20);
+    mallopt(M_MMAP_THRESHOLD, 64 << 20);
+  });
+}
+
+Result<scene::Mesh> build_mesh(const spec::MeshSpec& mesh) {
+  if (mesh.shape == "sphere") return scene::make_sphere(mesh.slices, mesh.stacks);
+  if (mesh.shape == "cube") return scene::make_cube();
+  if (mesh.shape == "plane") return scene::make_plane(mesh.divisions);
+  if (mesh.shape == "torus") return scene::make_torus(mesh.major, mesh.minor, mesh.rings, mesh.sides);
+  return scene::load_obj(mesh.file);
+}
+
+std::string mesh_key(const spec::MeshSpec& m) {
+  return m.shape + ":" + std::to_string(m.slices) + "x" + std::to_string(m.stacks) + ":" +
+         std::to_string(m.divisions) + ":" + std::to_string(m.major) + "," + std::to_string(m.minor) +
+         ":" + std::to_string(m.rings) + "x" + std::to_string(m.sides) + ":" + m.file;
+}
+
+std::vector<Diagnostic> driver_diagnostics(const engine::ProgramBuild& build,
+                                           const std::string& vertex_name,
+                                           const std::string& fragment_name) {
+  std::vector<Diagnostic> out;
+  auto add = [&](const std::string& log, const char* stage, const std::string& file) {
+    for (Diagnostic& d : frontend::parse_driver_log(log, stage, file)) out.push_back(std::move(d));
+  };
+  if (!build.vertex_compiled) add(build.vertex_log, "vertex", vertex_name);
+  if (!build.fragment_compiled) add(build.fragment_log, "fragment", fragment_name);
+  if (build.vertex_compiled && build.fragment_compiled && !build.linked)
+    add(build.link_log, "link", "");
+  return out;
+}
+
+double score_of(const spec::Task& task, const std::vector<TermReport>& terms) {
+  double total = 0, earned = 0;
+  for (const TermReport& term : terms) {
+    total += term.weight;
+    if (term.status == "ok") earned += term.weight;
+  }
+  return total > 0 ? task.max_score * earned / total : 0.0;
+}
+
+}  // namespace
+
+std::expected<std::unique_ptr<Session>, GraderError> Session::open(const spec::Task& task,
+                                                                   const CheckOptions& options) {
+  tune_malloc();
+  std::unique_ptr<Session> session(new Session(task, options));
+  session->width_ = session->height_ = options.resolution > 0 ? options.resolution : task.resolution;
+
+  auto engine = engine::Engine::create(options.backend);
+  if (!engine)
+    return std::unexpected(GraderError{"no rendering backend: " + std::string(engine::backend_name(options.backend)) +
+                                       ": " + engine.error()});
+  session->engine_ = std::move(*engine);
+  session->renderer_ = session->engine_->description();
+
+  // The reference solution: it must compile and link, or the task is broken.
+  std::string sources[2];
+  const std::string names[2] = {task.vertex_file, task.fragment_file};
+  for (int i = 0; i < 2; ++i) {
+    auto text = read_shader_file((fs::path(task.reference_dir) / names[i]).string(), names[i],
+                                 i == 0 ? "vertex" : "fragment", "");
+    if (!text)
+      return std::unexpected(GraderError{"task '" + task.name + "': reference " + text.error().message});
+    sources[i] = *text;
+  }
+  const frontend::Analysis analysis =
+      frontend::analyze({names[0], sources[0]}, {names[1], sources[1]});
+  const frontend::InterfaceCheck interface = frontend::check_interface(analysis, task);
+  const engine::ProgramBuild build = session->engine_->build_program({sources[0], sources[1], interface.color_output});
+  if (!build.linked || !analysis.linked || !interface.drivable) {
+    std::string log = build.vertex_log + build.fragment_log + build.link_log;
+    for (const Diagnostic& d : analysis.diagnostics) log += format_location({d.file, d.line, d.column}) + ": " + d.message + "\n";
+    for (const Finding& f : interface.findings) log += f.message + "\n";
+    return std::unexpected(GraderError{"task '" + task.name + "': the reference solution in " +
+                                       task.reference_dir + " does not build:\n" + log});
+  }
+  session->reference_program_ = build.id;
+
+  // Meshes, once per distinct description.
+  std::map<std::string, int> meshes;
+  session->setups_ = plan::setups(task, session->width_, session->height_);
+  for (const plan::Setup& setup : session->setups_) {
+    const spec::MeshSpec& spec_mesh = task.scenes[setup.scene].mesh;
+    const std::string key = mesh_key(spec_mesh);
+    auto found = meshes.find(key);
+    if (found == meshes.end()) {
+      Result<scene::Mesh> mesh = build_mesh(spec_mesh);
+      if (!mesh) {
+        Problem problem = mesh.error();
+        return std::unexpected(GraderError{format_problem(problem) + " (mesh of scene '" +
+                                           task.scenes[setup.scene].name + "' in " + task.spec_path + ")"});
+      }
+      found = meshes.emplace(key, session->engine_->upload_mesh(*mesh)).first;
+    }
+    session->setup_mesh_.push_back(found->second);
+  }
+  return session;
+}
+
+const Image& Session::reference_render(std::size_t setup, const plan::Pass& pass) {
+  const auto key = std::make_pair(setup, pass.name);
+  auto found = reference_cache_.find(key);
+  if (found != reference_cache_.end()) return found->second;
+  ++renders_;
+  Image image = engine_->render(reference_program_, setup_mesh_[setup],
+                                plan::pass_uniforms(setups_[setup], pass), width_, height_);
+  return reference_cache_.emplace(key, std::move(image)).first->second;
+}
+
+Report Session::check(const Submission& submission) {
+  const auto start = std::chrono::steady_clock::now();
+  renders_ = 0;
+  Report report;
+  report.task = task_.name;
+  report.max_score = task_.max_score;
+  report.renderer = renderer_;
+  report.resolution = width_;
+  report.submission = submission.folder.empty() ? submission.vertex_path + " " + submission.fragment_path
+                                                : submission.folder;
+  for (const spec::JudgedTerm& judged : task_.terms) {
+    TermReport term;
+    term.name = spec::term_name(judged.term);
+    term.status = "untested";
+    term.weight = judged.weight;
+    report.terms.push_back(term);
+  }
+  auto finish = [&](Report r) {
+    r.renders = renders_;
+    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return r;
+  };
+
+  // Read the two files.
+  std::string sources[2];
+  const std::string names[2] = {task_.vertex_file, task_.fragment_file};
+  bool files_ok = true;
+  for (int i = 0; i < 2; ++i) {
+    const std::string path = submission.folder.empty()
+                                 ? (i == 0 ? submission.vertex_path : submission.fragment_path)
+                                 : (fs::path(submission.folder) / names[i]).string();
+    const std::string shown = submission.folder.empty() ? fs::path(path).filename().string() : names[i];
+    auto text = read_shader_file(path, shown, i == 0 ? "vertex" : "fragment", submission.folder);
+    if (text) {
+      sources[i] = *text;
+    } else {
+      files_ok = false;
+      report.diagnostics.push_back(text.error());
+    }
+  }
+  const std::string vertex_name = submission.folder.empty() ? fs::path(submission.vertex_path).filename().string() : names[0];
+  const std::string fragment_name = submission.folder.empty() ? fs::path(submission.fragment_path).filename().string() : names[1];
+  if (!files_ok) {
+    report.verdict = Verdict::compile_error;
+    return finish(report);
+  }
+
+  // The front end: glslang first, then the interface.
+  const frontend::Analysis analysis = frontend::analyze({vertex_name, sources[0]}, {fragment_name, sources[1]});
+  report.diagnostics.insert(report.diagnostics.end(), analysis.diagnostics.begin(), analysis.diagnostics.end());
+  if (!analysis.vertex_compiled || !analysis.fragment_compiled) {
+    report.verdict = Verdict::compile_error;
+    return finish(report);
+  }
+  if (!analysis.linked) {
+    report.verdict = Verdict::link_error;
+    return finish(report);
+  }
+  const frontend::InterfaceCheck interface = frontend::check_interface(analysis, task_);
+  report.findings.insert(report.findings.end(), interface.findings.begin(), interface.findings.end());
+  if (!interface.drivable) {
+    report.verdict = Verdict::interface_error;
+    return finish(report);
+  }
+
+  // The driver, which may disagree with glslang.
+  const engine::ProgramBuild build = engine_->build_program({sources[0], sources[1], interface.color_output});
+  if (!build.linked) {
+    for (Diagnostic& d : driver_diagnostics(build, vertex_name, fragment_name)) report.diagnostics.push_back(std::move(d));
+    report.verdict = build.vertex_compiled && build.fragment_compiled ? Verdict::link_error : Verdict::compile_error;
+    return finish(report);
+  }
+  report = grade_program(std::move(report), build.id);
+  engine_->release_program(build.id);
+  return finish(report);
+}
+
+Report Session::grade_program(Report report, int program) {
+  std::vector<judge::SetupJudgement> judgements;
+  std::vector<judge::SetupRenders> all_renders;
+  for (std::size_t s = 0; s < setups_.size(); ++s) {
+    judge::SetupRenders renders;
+    renders.label = setups_[s].label;
+    auto render_pass = [&](const plan::Pass& pass) {
+      ++renders_;
+      Image submission = engine_->render(program, setup_mesh_[s], plan::pass_uniforms(setups_[s], pass), width_, height_);
+      renders.passes.push_back({pass, reference_render(s, pass), std::move(submission)});
+    };
+    for (const plan::Pass& pass : plan::standard_passes(task_)) render_pass(pass);
+    judge::SetupJudgement judgement = judge::judge_setup(task_, renders);
+    if (!judgement.pairs_wanted.empty()) {
+      for (const plan::Pass& pass : judgement.pairs_wanted) render_pass(pass);
+      judgement = judge::judge_setup(task_, renders);
+    }
+    judgements.push_back(std::move(judgement));
+    if (!options_.out_dir.empty()) all_renders.push_back(std::move(renders));
+  }
+  const judge::Judgement judgement = judge::combine(task_, judgements);
+  report.terms.clear();
+  for (const judge::TermVerdict& v : judgement.terms) {
+    TermReport term;
+    term.name = spec::term_name(v.term);
+    term.status = judge::status_name(v.status);
+    term.weight = task_.judged(v.term)->weight;
+    term.setups_judged = v.setups_judged;
+    term.setups_wrong = v.setups_wrong;
+    term.worst_scene = v.worst_setup;
+    term.fail_fraction = v.fail_fraction;
+    term.worst_excess = v.worst_excess;
+    term.non_finite = v.non_finite;
+    term.tolerance = v.tolerance.absolute;
+    term.max_fail_fraction = v.tolerance.max_fail_fraction;
+    report.terms.push_back(term);
+  }
+  report.findings.insert(report.findings.end(), judgement.findings.begin(), judgement.findings.end());
+  report.verdict = judgement.passed ? Verdict::pass : Verdict::fail;
+  report.score = score_of(task_, report.terms);
+  if (!options_.out_dir.empty()) {
+    if (auto written = report::write_renders(options_.out_dir, all_renders); !written)
+    {
+      Finding f;
+      f.severity = Severity::warning;
+      f.code = "output.images";
+      f.message = "The images could not be written: " + written.error();
+      report.findings.push_back(f);
+    }
+  }
+  return report;
+}
+
+}  // namespace grader::runner

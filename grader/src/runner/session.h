@@ -1,0 +1,40 @@
+// A grading session: one task, one engine, the reference program and meshes built once, and
+// the reference renders cached, so that many submissions cost only their own renders.
+#pragma once
+
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/engine.h"
+#include "grader/grader.h"
+#include "plan/plan.h"
+
+namespace grader::runner {
+
+class Session {
+ public:
+  static std::expected<std::unique_ptr<Session>, GraderError> open(const spec::Task& task,
+                                                                   const CheckOptions& options);
+  Report check(const Submission& submission);
+  const std::string& renderer() const { return renderer_; }
+
+ private:
+  Session(const spec::Task& task, const CheckOptions& options) : task_(task), options_(options) {}
+  const Image& reference_render(std::size_t setup, const plan::Pass& pass);
+  Report grade_program(Report report, int program);
+
+  spec::Task task_;
+  CheckOptions options_;
+  std::unique_ptr<engine::Engine> engine_;
+  std::string renderer_;
+  int width_ = 0, height_ = 0;
+  int reference_program_ = -1;
+  std::vector<plan::Setup> setups_;
+  std::vector<int> setup_mesh_;  // engine mesh per setup
+  std::map<std::pair<std::size_t, std::string>, Image> reference_cache_;
+  std::size_t renders_ = 0;
+};
+
+}  // namespace grader::runner

@@ -1,0 +1,22 @@
+// Reading a student's shader files without trusting them: size limit, regular files only, no
+// link that leaves the submission's folder, text only.
+#pragma once
+
+#include <expected>
+#include <string>
+
+#include "core/finding.h"
+
+namespace grader::runner {
+
+inline constexpr std::size_t kMaxShaderBytes = 256 * 1024;
+
+// Reads `path` (shown to the student as `display_name`). `folder`, when not empty, is the
+// submission folder the file must stay inside, links resolved. A problem comes back as a
+// diagnostic for the report.
+std::expected<std::string, Diagnostic> read_shader_file(const std::string& path,
+                                                        const std::string& display_name,
+                                                        const std::string& stage,
+                                                        const std::string& folder);
+
+}  // namespace grader::runner

@@ -1,0 +1,611 @@
+// Procedural meshes, face and vertex normals, and OBJ loading (see mesh.h).
+//
+// Numerical notes: normals are computed in double precision from the float corners, so
+// neither overflow (corners up to FLT_MAX) nor underflow (tiny triangles) of the cross
+// product can turn into inf or NaN, and every normal that comes out is either a unit vector
+// or the zero vector / a documented fallback.
+#include "scene/mesh.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <string>
+#include <string_view>
+#include <system_error>
+#include <unordered_map>
+#include <utility>
+#include <vector>
+
+#include <glm/glm.hpp>
+#include <glm/gtc/constants.hpp>
+#include <tiny_obj_loader.h>
+
+#include "core/problem.h"
+
+namespace grader::scene {
+
+namespace {
+
+using dvec3 = glm::dvec3;
+
+constexpr double kPi = glm::pi<double>();
+
+// Largest tessellation count accepted by the procedural shapes. Larger requests are clamped
+// so the vertex count stays far below what 32-bit indices (and memory) can hold.
+constexpr int kMaxTessellation = 4096;
+
+// A triangle whose edge cross product is shorter than this fraction of |e1| * |e2| (the sine
+// of its sharpest possible angle) is treated as degenerate: its normal direction would be
+// rounding noise.
+constexpr double kDegenerateSine = 1e-10;
+
+// A normal (or a sum of unit face normals) shorter than this cannot be normalized reliably.
+constexpr double kMinNormalLength = 1e-20;
+constexpr double kMinNormalSum = 1e-6;
+
+bool is_finite(const dvec3& v) {
+  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
+
+bool is_finite(const glm::vec3& v) {
+  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
+
+glm::vec3 to_float(const dvec3& v) {
+  return glm::vec3(static_cast<float>(v.x), static_cast<float>(v.y), static_cast<float>(v.z));
+}
+
+// Writes the unit vector of v (in float) to out; false when v cannot be normalized.
+bool normalize_double(const dvec3& v, double min_length, glm::vec3& out) {
+  if (!is_finite(v)) return false;
+  const double len = glm::length(v);
+  if (!std::isfinite(len) || !(len > min_length)) return false;
+  const glm::vec3 n = to_float(v / len);
+  if (!is_finite(n)) return false;
+  out = n;
+  return true;
+}
+
+// (x, y, z), a unit vector in double, rounded to float and renormalized there.
+glm::vec3 unit_float(double x, double y, double z) {
+  glm::vec3 n = to_float(dvec3(x, y, z));
+  const double len = glm::length(dvec3(n));
+  if (len > 0.0) n = to_float(dvec3(n) / len);
+  return n;
+}
+
+std::uint32_t u32(std::size_t i) { return static_cast<std::uint32_t>(i); }
+
+void push_triangle(Mesh& mesh, std::size_t a, std::size_t b, std::size_t c) {
+  mesh.indices.push_back(u32(a));
+  mesh.indices.push_back(u32(b));
+  mesh.indices.push_back(u32(c));
+}
+
+int clamp_count(int value, int minimum) { return std::clamp(value, minimum, kMaxTessellation); }
+
+bool triangle_in_range(const Mesh& mesh, std::size_t t) {
+  const std::size_t n = mesh.positions.size();
+  return mesh.indices[3 * t] < n && mesh.indices[3 * t + 1] < n && mesh.indices[3 * t + 2] < n;
+}
+
+// Vertex normals from the faces, for every position (see compute_vertex_normals).
+std::vector<glm::vec3> vertex_normals_from_faces(const Mesh& mesh) {
+  const std::size_t n = mesh.positions.size();
+  std::vector<dvec3> sum(n, dvec3(0.0));
+  std::vector<glm::vec3> first(n, glm::vec3(0.0f));
+  std::vector<bool> has_first(n, false);
+
+  for (std::size_t t = 0; t < mesh.triangle_count(); ++t) {
+    if (!triangle_in_range(mesh, t)) continue;  // out-of-range indices: skip the triangle
+    const std::uint32_t ia = mesh.indices[3 * t];
+    const std::uint32_t ib = mesh.indices[3 * t + 1];
+    const std::uint32_t ic = mesh.indices[3 * t + 2];
+    const glm::vec3 fn = face_normal(mesh.positions[ia], mesh.positions[ib], mesh.positions[ic]);
+    if (fn == glm::vec3(0.0f)) continue;  // degenerate: adds nothing
+    // A non-degenerate triangle has three distinct corners, so each vertex gets it once.
+    for (std::uint32_t v : {ia, ib, ic}) {
+      sum[v] += dvec3(fn);
+      if (!has_first[v]) {
+        first[v] = fn;
+        has_first[v] = true;
+      }
+    }
+  }
+
+  std::vector<glm::vec3> out(n);
+  for (std::size_t v = 0; v < n; ++v) {
+    glm::vec3 normal;
+    if (normalize_double(sum[v], kMinNormalSum, normal)) {
+      out[v] = normal;
+    } else if (has_first[v]) {
+      out[v] = first[v];
+    } else {
+      out[v] = glm::vec3(0.0f, 0.0f, 1.0f);
+    }
+  }
+  return out;
+}
+
+// ---- OBJ pre-check ------------------------------------------------------------------------
+//
+// tinyobjloader only warns about faces that refer to vertices that do not exist (and may read
+// out of bounds when triangulating them), and silently reads "nan" as 0. So the text is
+// checked line by line first: coordinates of `v` lines must be finite numbers, and every face
+// corner must refer to an existing position / texture coordinate / normal.
+
+std::vector<std::string_view> split_words(std::string_view line) {
+  std::vector<std::string_view> words;
+  std::size_t i = 0;
+  while (i < line.size()) {
+    while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
+    const std::size_t start = i;
+    while (i < line.size() && line[i] != ' ' && line[i] != '\t') ++i;
+    if (i > start) words.push_back(line.substr(start, i - start));
+  }
+  return words;
+}
+
+bool parse_int(std::string_view text, long long& out) {
+  if (!text.empty() && text.front() == '+') text.remove_prefix(1);
+  if (text.empty()) return false;
+  const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), out);
+  return ec == std::errc() && ptr == text.data() + text.size();
+}
+
+enum class NumberKind { ok, not_a_number, not_finite };
+
+NumberKind parse_coordinate(std::string_view text) {
+  if (!text.empty() && text.front() == '+') text.remove_prefix(1);
+  if (text.empty()) return NumberKind::not_a_number;
+  double value = 0.0;
+  const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (ec == std::errc::result_out_of_range) {
+    // Too large for a double is not a usable coordinate; too small is just (almost) 0.
+    // from_chars leaves value alone here, so tell the two apart by the exponent.
+    const std::size_t e = text.find_first_of("eE");
+    long long exponent = 0;
+    const bool tiny = e != std::string_view::npos && parse_int(text.substr(e + 1), exponent) &&
+                      exponent < 0;
+    return tiny ? NumberKind::ok : NumberKind::not_finite;
+  }
+  if (ec != std::errc() || ptr != text.data() + text.size()) return NumberKind::not_a_number;
+  if (!std::isfinite(value) || std::abs(value) > std::numeric_limits<float>::max()) {
+    return NumberKind::not_finite;
+  }
+  return NumberKind::ok;
+}
+
+// Checks one index of a face corner against the count defined so far (OBJ indices are
+// 1-based; negative ones count back from the last defined element).
+std::string check_index(std::string_view text, std::size_t defined, const char* what,
+                        const char* plural, std::string_view corner) {
+  long long index = 0;
+  if (!parse_int(text, index)) {
+    return "cannot read the face corner '" + std::string(corner) + "': '" + std::string(text) +
+           "' is not a " + what + " index";
+  }
+  if (index == 0) {
+    return "the face corner '" + std::string(corner) + "' uses " + what +
+           " index 0, but OBJ indices start at 1";
+  }
+  const long long count = static_cast<long long>(defined);
+  const bool valid = index > 0 ? index <= count : -index <= count;
+  if (!valid) {
+    return "the face corner '" + std::string(corner) + "' refers to " + what + " " +
+           std::to_string(index) + ", but only " + std::to_string(count) + " " + plural +
+           (count == 1 ? " is" : " are") + " defined before this line";
+  }
+  return {};
+}
+
+struct PrecheckError {
+  int line = 0;
+  std::string message;
+};
+
+bool precheck_obj(std::string_view text, PrecheckError& error) {
+  std::size_t positions = 0;
+  std::size_t texcoords = 0;
+  std::size_t normals = 0;
+  int line_number = 0;
+  std::size_t pos = 0;
+  while (pos < text.size()) {
+    std::size_t end = pos;
+    while (end < text.size() && text[end] != '\n' && text[end] != '\r') ++end;
+    std::string_view line = text.substr(pos, end - pos);
+    // Line ends: "\n", "\r\n" or a lone "\r" (as tinyobjloader counts them).
+    if (end < text.size() && text[end] == '\r' && end + 1 < text.size() && text[end + 1] == '\n') {
+      ++end;
+    }
+    pos = end + 1;
+    ++line_number;
+
+    const std::vector<std::string_view> words = split_words(line);
+    if (words.empty() || words[0].front() == '#') continue;
+    const std::string_view key = words[0];
+
+    if (key == "v") {
+      if (words.size() < 4) {
+        error = {line_number, "a vertex position needs three coordinates"};
+        return false;
+      }
+      for (std::size_t i = 1; i <= 3; ++i) {
+        switch (parse_coordinate(words[i])) {
+          case NumberKind::ok:
+            break;
+          case NumberKind::not_a_number:
+            error = {line_number,
+                     "cannot read the vertex coordinate '" + std::string(words[i]) + "'"};
+            return false;
+          case NumberKind::not_finite:
+            error = {line_number, "the vertex coordinate '" + std::string(words[i]) +
+                                      "' is not a finite number (or too large for a float)"};
+            return false;
+        }
+      }
+      ++positions;
+    } else if (key == "vt") {
+      ++texcoords;
+    } else if (key == "vn") {
+      ++normals;  // bad normals are repaired later, not rejected
+    } else if (key == "f") {
+      for (std::size_t i = 1; i < words.size(); ++i) {
+        const std::string_view corner = words[i];
+        // "v", "v/vt", "v//vn" or "v/vt/vn"
+        std::string_view parts[3];
+        std::size_t count = 0;
+        std::size_t start = 0;
+        while (count < 3) {
+          const std::size_t slash = corner.find('/', start);
+          if (slash == std::string_view::npos) {
+            parts[count++] = corner.substr(start);
+            break;
+          }
+          parts[count++] = corner.substr(start, slash - start);
+          start = slash + 1;
+          if (count == 3) {  // a fourth part
+            error = {line_number, "cannot read the face corner '" + std::string(corner) + "'"};
+            return false;
+          }
+        }
+        std::string message = check_index(parts[0], positions, "vertex", "vertices", corner);
+        if (message.empty() && count >= 2 && !(count == 3 && parts[1].empty())) {
+          message = check_index(parts[1], texcoords, "texture coordinate",
+                                "texture coordinates", corner);
+        }
+        if (message.empty() && count == 3) {
+          message = check_index(parts[2], normals, "normal", "normals", corner);
+        }
+        if (!message.empty()) {
+          error = {line_number, std::move(message)};
+          return false;
+        }
+      }
+    }
+  }
+  return true;
+}
+
+// "... line 12 ..." / "line: 12" in a loader message, or 0.
+int line_in_message(std::string_view message) {
+  std::size_t at = 0;
+  while ((at = message.find("line", at)) != std::string_view::npos) {
+    std::size_t i = at + 4;
+    while (i < message.size() && (message[i] == ' ' || message[i] == ':')) ++i;
+    std::size_t digits = i;
+    while (digits < message.size() && message[digits] >= '0' && message[digits] <= '9') ++digits;
+    if (digits > i && digits - i < 10) {
+      int value = 0;
+      std::from_chars(message.data() + i, message.data() + digits, value);
+      if (value > 0) return value;
+    }
+    at += 4;
+  }
+  return 0;
+}
+
+std::string trimmed(std::string_view text) {
+  const std::size_t first = text.find_first_not_of(" \t\r\n");
+  if (first == std::string_view::npos) return {};
+  const std::size_t last = text.find_last_not_of(" \t\r\n");
+  return std::string(text.substr(first, last - first + 1));
+}
+
+}  // namespace
+
+// ---- procedural shapes --------------------------------------------------------------------
+
+// slices is clamped to [3, 4096] and stacks to [2, 4096]. One vertex at each pole (shared by
+// that pole's triangle fan, so no triangle is degenerate) and `slices` vertices on each of the
+// stacks - 1 inner rings: slices * (stacks - 1) + 2 vertices, 2 * slices * (stacks - 1)
+// triangles.
+Mesh make_sphere(int slices, int stacks) {
+  slices = clamp_count(slices, 3);
+  stacks = clamp_count(stacks, 2);
+  const std::size_t ns = static_cast<std::size_t>(slices);
+  const std::size_t rings = static_cast<std::size_t>(stacks) - 1;
+
+  Mesh mesh;
+  mesh.positions.reserve(ns * rings + 2);
+  mesh.positions.emplace_back(0.0f, 1.0f, 0.0f);  // north pole, index 0
+  for (std::size_t r = 1; r <= rings; ++r) {
+    const double phi = kPi * static_cast<double>(r) / static_cast<double>(stacks);
+    const double y = std::cos(phi);
+    const double radius = std::sin(phi);
+    for (std::size_t s = 0; s < ns; ++s) {
+      const double theta = 2.0 * kPi * static_cast<double>(s) / static_cast<double>(slices);
+      mesh.positions.push_back(
+          unit_float(radius * std::cos(theta), y, -radius * std::sin(theta)));
+    }
+  }
+  mesh.positions.emplace_back(0.0f, -1.0f, 0.0f);  // south pole, last
+  mesh.normals = mesh.positions;                   // unit sphere: normal == position
+
+  const std::size_t south = mesh.positions.size() - 1;
+  auto ring_vertex = [&](std::size_t r, std::size_t s) { return 1 + (r - 1) * ns + (s % ns); };
+  mesh.indices.reserve(6 * ns * rings);
+  for (std::size_t s = 0; s < ns; ++s) push_triangle(mesh, 0, ring_vertex(1, s), ring_vertex(1, s + 1));
+  for (std::size_t r = 1; r < rings; ++r) {
+    for (std::size_t s = 0; s < ns; ++s) {
+      const std::size_t a = ring_vertex(r, s);
+      const std::size_t b = ring_vertex(r + 1, s);
+      const std::size_t c = ring_vertex(r + 1, s + 1);
+      const std::size_t d = ring_vertex(r, s + 1);
+      push_triangle(mesh, a, b, c);
+      push_triangle(mesh, a, c, d);
+    }
+  }
+  for (std::size_t s = 0; s < ns; ++s) {
+    push_triangle(mesh, south, ring_vertex(rings, s + 1), ring_vertex(rings, s));
+  }
+  return mesh;
+}
+
+Mesh make_cube() {
+  struct Face {
+    glm::vec3 n, u, v;  // u x v == n, so (-u-v, u-v, u+v, -u+v) runs counter-clockwise
+  };
+  const Face faces[6] = {
+      {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}},  {{-1, 0, 0}, {0, 0, 1}, {0, 1, 0}},
+      {{0, 1, 0}, {0, 0, 1}, {1, 0, 0}},  {{0, -1, 0}, {1, 0, 0}, {0, 0, 1}},
+      {{0, 0, 1}, {1, 0, 0}, {0, 1, 0}},  {{0, 0, -1}, {0, 1, 0}, {1, 0, 0}},
+  };
+  const float corners[4][2] = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}};
+  Mesh mesh;
+  mesh.positions.reserve(24);
+  mesh.normals.reserve(24);
+  mesh.indices.reserve(36);
+  for (const Face& f : faces) {
+    const std::size_t base = mesh.positions.size();
+    for (const auto& c : corners) {
+      mesh.positions.push_back(f.n + c[0] * f.u + c[1] * f.v);
+      mesh.normals.push_back(f.n);
+    }
+    push_triangle(mesh, base, base + 1, base + 2);
+    push_triangle(mesh, base, base + 2, base + 3);
+  }
+  return mesh;
+}
+
+// divisions is clamped to [1, 4096]: (divisions + 1)^2 vertices, 2 * divisions^2 triangles.
+Mesh make_plane(int divisions) {
+  divisions = clamp_count(divisions, 1);
+  const std::size_t n = static_cast<std::size_t>(divisions);
+  Mesh mesh;
+  mesh.positions.reserve((n + 1) * (n + 1));
+  for (std::size_t j = 0; j <= n; ++j) {
+    const double y = -1.0 + 2.0 * static_cast<double>(j) / static_cast<double>(n);
+    for (std::size_t i = 0; i <= n; ++i) {
+      const double x = -1.0 + 2.0 * static_cast<double>(i) / static_cast<double>(n);
+      mesh.positions.push_back(to_float(dvec3(x, y, 0.0)));
+    }
+  }
+  mesh.normals.assign(mesh.positions.size(), glm::vec3(0.0f, 0.0f, 1.0f));
+  auto at = [&](std::size_t i, std::size_t j) { return j * (n + 1) + i; };
+  mesh.indices.reserve(6 * n * n);
+  for (std::size_t j = 0; j < n; ++j) {
+    for (std::size_t i = 0; i < n; ++i) {
+      push_triangle(mesh, at(i, j), at(i + 1, j), at(i + 1, j + 1));
+      push_triangle(mesh, at(i, j), at(i + 1, j + 1), at(i, j + 1));
+    }
+  }
+  return mesh;
+}
+
+// rings and sides are clamped to [3, 4096]. minor is clamped to [1e-3, 1e6] (a non-finite
+// value counts as the minimum), and major to [minor * 1.001, 2e6] so the tube never reaches
+// the axis (no self-intersection, no degenerate triangles). rings * sides vertices (no seam
+// duplicates), 2 * rings * sides triangles.
+Mesh make_torus(float major, float minor, int rings, int sides) {
+  rings = clamp_count(rings, 3);
+  sides = clamp_count(sides, 3);
+  double r_minor = std::isfinite(minor) ? static_cast<double>(minor) : 0.0;
+  r_minor = std::clamp(r_minor, 1e-3, 1e6);
+  double r_major = std::isfinite(major) ? static_cast<double>(major) : 0.0;
+  r_major = std::clamp(r_major, r_minor * 1.001, 2e6);
+
+  const std::size_t nr = static_cast<std::size_t>(rings);
+  const std::size_t ns = static_cast<std::size_t>(sides);
+  Mesh mesh;
+  mesh.positions.reserve(nr * ns);
+  mesh.normals.reserve(nr * ns);
+  for (std::size_t i = 0; i < nr; ++i) {
+    const double u = 2.0 * kPi * static_cast<double>(i) / static_cast<double>(rings);
+    const double cu = std::cos(u);
+    const double su = -std::sin(u);
+    for (std::size_t j = 0; j < ns; ++j) {
+      const double v = 2.0 * kPi * static_cast<double>(j) / static_cast<double>(sides);
+      const double cv = std::cos(v);
+      const double sv = std::sin(v);
+      const dvec3 normal(cv * cu, sv, cv * su);
+      const dvec3 centre(r_major * cu, 0.0, r_major * su);
+      mesh.positions.push_back(to_float(centre + r_minor * normal));
+      mesh.normals.push_back(unit_float(normal.x, normal.y, normal.z));
+    }
+  }
+  auto at = [&](std::size_t i, std::size_t j) { return (i % nr) * ns + (j % ns); };
+  mesh.indices.reserve(6 * nr * ns);
+  for (std::size_t i = 0; i < nr; ++i) {
+    for (std::size_t j = 0; j < ns; ++j) {
+      push_triangle(mesh, at(i, j), at(i + 1, j), at(i + 1, j + 1));
+      push_triangle(mesh, at(i, j), at(i + 1, j + 1), at(i, j + 1));
+    }
+  }
+  return mesh;
+}
+
+// ---- normals ------------------------------------------------------------------------------
+
+glm::vec3 face_normal(const glm::vec3& a, const glm::vec3& b, const glm::vec3& c) {
+  if (!is_finite(a) || !is_finite(b) || !is_finite(c)) return glm::vec3(0.0f);
+  const dvec3 e1 = dvec3(b) - dvec3(a);
+  const dvec3 e2 = dvec3(c) - dvec3(a);
+  const dvec3 n = glm::cross(e1, e2);
+  const double len = glm::length(n);
+  const double scale = glm::length(e1) * glm::length(e2);
+  if (!std::isfinite(len) || !(len > 0.0) || !(len > kDegenerateSine * scale)) {
+    return glm::vec3(0.0f);
+  }
+  glm::vec3 out;
+  if (!normalize_double(n, 0.0, out)) return glm::vec3(0.0f);
+  return out;
+}
+
+void compute_vertex_normals(Mesh& mesh) { mesh.normals = vertex_normals_from_faces(mesh); }
+
+// Normals missing at the end of mesh.normals (fewer than positions) count as zero-length and
+// are replaced; extra ones are dropped. A normal is normalizable when it is finite and longer
+// than 1e-20.
+std::size_t repair_normals(Mesh& mesh) {
+  const std::size_t n = mesh.positions.size();
+  std::size_t replaced = 0;
+  std::vector<bool> bad(n, false);
+  const std::size_t given = std::min(n, mesh.normals.size());
+  mesh.normals.resize(n, glm::vec3(0.0f));
+  for (std::size_t v = 0; v < n; ++v) {
+    glm::vec3 unit;
+    if (v < given && normalize_double(dvec3(mesh.normals[v]), kMinNormalLength, unit)) {
+      mesh.normals[v] = unit;
+    } else {
+      bad[v] = true;
+      ++replaced;
+    }
+  }
+  if (replaced > 0) {
+    const std::vector<glm::vec3> computed = vertex_normals_from_faces(mesh);
+    for (std::size_t v = 0; v < n; ++v) {
+      if (bad[v]) mesh.normals[v] = computed[v];
+    }
+  }
+  return replaced;
+}
+
+// ---- OBJ ----------------------------------------------------------------------------------
+
+Result<Mesh> load_obj(const std::string& path) {
+  const SourceLoc file{path, 0, 0};
+
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    return fail(file, "cannot open the mesh file: it is a directory");
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return fail(file, "cannot open the mesh file");
+  std::ostringstream buffer;
+  buffer << in.rdbuf();
+  if (in.bad()) return fail(file, "cannot read the mesh file");
+  const std::string text = buffer.str();
+
+  PrecheckError pre;
+  if (!precheck_obj(text, pre)) return fail(SourceLoc{path, pre.line, 0}, pre.message);
+
+  tinyobj::ObjReaderConfig config;
+  config.triangulate = true;
+  config.vertex_color = false;
+  tinyobj::ObjReader reader;
+  // From the text already read (materials are not used, so no .mtl is looked up).
+  if (!reader.ParseFromString(text, "", config)) {
+    std::string message = trimmed(reader.Error());
+    if (message.empty()) message = "the mesh file could not be read";
+    return fail(SourceLoc{path, line_in_message(reader.Error()), 0}, message);
+  }
+
+  const tinyobj::attrib_t& attrib = reader.GetAttrib();
+  const std::size_t position_count = attrib.vertices.size() / 3;
+  const std::size_t normal_count = attrib.normals.size() / 3;
+
+  Mesh mesh;
+  // One vertex per distinct (position index, normal index) pair; normal index -1 = none.
+  std::unordered_map<std::uint64_t, std::uint32_t> vertex_of;
+  bool any_normal = false;
+
+  for (const tinyobj::shape_t& shape : reader.GetShapes()) {
+    const std::vector<tinyobj::index_t>& idx = shape.mesh.indices;
+    std::size_t offset = 0;
+    for (const unsigned int corners : shape.mesh.num_face_vertices) {
+      const std::size_t fv = corners;
+      if (offset + fv > idx.size()) break;
+      if (fv != 3) {  // the loader triangulates; anything else is skipped
+        offset += fv;
+        continue;
+      }
+      for (std::size_t k = 0; k < 3; ++k) {
+        const tinyobj::index_t& corner = idx[offset + k];
+        if (corner.vertex_index < 0 ||
+            static_cast<std::size_t>(corner.vertex_index) >= position_count) {
+          return fail(file, "a face refers to a vertex that does not exist");
+        }
+        int normal_index = corner.normal_index;
+        if (normal_index >= 0 && static_cast<std::size_t>(normal_index) >= normal_count) {
+          return fail(file, "a face refers to a normal that does not exist");
+        }
+        if (normal_index < 0) normal_index = -1;
+        const std::uint64_t key =
+            (static_cast<std::uint64_t>(static_cast<std::uint32_t>(corner.vertex_index)) << 32) |
+            static_cast<std::uint32_t>(normal_index + 1);
+        auto [it, inserted] = vertex_of.try_emplace(key, u32(mesh.positions.size()));
+        if (inserted) {
+          const std::size_t p = static_cast<std::size_t>(corner.vertex_index);
+          const glm::vec3 position(static_cast<float>(attrib.vertices[3 * p]),
+                                   static_cast<float>(attrib.vertices[3 * p + 1]),
+                                   static_cast<float>(attrib.vertices[3 * p + 2]));
+          if (!is_finite(position)) {
+            return fail(file, "a vertex coordinate in the mesh file is not a finite number");
+          }
+          glm::vec3 normal(0.0f);
+          if (normal_index >= 0) {
+            const std::size_t q = static_cast<std::size_t>(normal_index);
+            normal = glm::vec3(static_cast<float>(attrib.normals[3 * q]),
+                               static_cast<float>(attrib.normals[3 * q + 1]),
+                               static_cast<float>(attrib.normals[3 * q + 2]));
+            any_normal = true;
+          }
+          mesh.positions.push_back(position);
+          mesh.normals.push_back(normal);
+        }
+        mesh.indices.push_back(it->second);
+      }
+      offset += fv;
+    }
+  }
+
+  if (mesh.indices.empty()) return fail(file, "the mesh file has no triangles");
+
+  if (!any_normal) {
+    compute_vertex_normals(mesh);
+  } else {
+    // Corners without a normal carry a zero normal here, so they are computed from the faces
+    // along with the file's zero-length or non-finite normals.
+    repair_normals(mesh);
+  }
+  return mesh;
+}
+
+}  // namespace grader::scene

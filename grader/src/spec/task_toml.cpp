@@ -1,0 +1,413 @@
+// Reading task.toml with toml++: every node carries its source position, so each error names
+// file, line and column.
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <initializer_list>
+#include <set>
+#include <sstream>
+
+#include <glm/geometric.hpp>
+#include <toml++/toml.h>
+
+#include "spec/task.h"
+
+namespace grader::spec {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Thrown inside this file only; parse_task turns it into a Result.
+struct SpecError {
+  Problem problem;
+};
+
+class Reader {
+ public:
+  explicit Reader(std::string path) : path_(std::move(path)) {}
+
+  SourceLoc where(const toml::node& node) const {
+    const toml::source_region& region = node.source();
+    return {path_, static_cast<int>(region.begin.line), static_cast<int>(region.begin.column)};
+  }
+  [[noreturn]] void error(const toml::node& node, const std::string& message) const {
+    throw SpecError{{where(node), message}};
+  }
+
+  // Every key of `table` must be one of `allowed`: a misspelt key is an error, not ignored.
+  void only_keys(const toml::table& table, const std::string& what,
+                 std::initializer_list<const char*> allowed) const {
+    for (const auto& [key, value] : table) {
+      const bool known = std::any_of(allowed.begin(), allowed.end(),
+                                     [&](const char* name) { return key.str() == name; });
+      if (known) continue;
+      std::string list;
+      for (const char* name : allowed) list += std::string(list.empty() ? "" : ", ") + name;
+      error(value, "unknown key '" + std::string(key.str()) + "' in " + what +
+                       " (expected one of: " + list + ")");
+    }
+  }
+
+  const toml::table& table(const toml::node& node, const std::string& what) const {
+    if (const toml::table* t = node.as_table()) return *t;
+    error(node, what + " must be a table");
+  }
+
+  std::string string(const toml::node& node, const std::string& what) const {
+    if (auto value = node.value<std::string>()) {
+      if (value->empty()) error(node, what + " must not be empty");
+      return *value;
+    }
+    error(node, what + " must be a string");
+  }
+
+  double number(const toml::node& node, const std::string& what) const {
+    std::optional<double> value;
+    if (node.is_integer()) value = static_cast<double>(*node.value<std::int64_t>());
+    else if (node.is_floating_point()) value = node.value<double>();
+    if (!value) error(node, what + " must be a number");
+    if (!std::isfinite(*value)) error(node, what + " must be a finite number");
+    return *value;
+  }
+
+  double number_in(const toml::node& node, const std::string& what, double low, double high) const {
+    const double value = number(node, what);
+    if (value < low || value > high) {
+      std::ostringstream message;
+      message << what << " is " << value << ", but must be between " << low << " and " << high;
+      error(node, message.str());
+    }
+    return value;
+  }
+
+  int integer_in(const toml::node& node, const std::string& what, int low, int high) const {
+    if (!node.is_integer()) error(node, what + " must be a whole number");
+    const auto value = *node.value<std::int64_t>();
+    if (value < low || value > high)
+      error(node, what + " is " + std::to_string(value) + ", but must be between " +
+                      std::to_string(low) + " and " + std::to_string(high));
+    return static_cast<int>(value);
+  }
+
+  glm::vec3 vec3(const toml::node& node, const std::string& what) const {
+    const toml::array* array = node.as_array();
+    if (array == nullptr || array->size() != 3)
+      error(node, what + " must be a list of three numbers, like [0.5, 0.5, 0.5]");
+    glm::vec3 out;
+    for (int i = 0; i < 3; ++i)
+      out[i] = static_cast<float>(number((*array)[static_cast<std::size_t>(i)], what));
+    return out;
+  }
+
+  glm::vec3 colour(const toml::node& node, const std::string& what) const {
+    glm::vec3 out = vec3(node, what);
+    for (int i = 0; i < 3; ++i)
+      if (out[i] < 0.0f) error(node, what + " must not be negative");
+    return out;
+  }
+
+  glm::vec3 nonzero(const toml::node& node, const std::string& what) const {
+    glm::vec3 out = vec3(node, what);
+    if (out.x == 0.0f && out.y == 0.0f && out.z == 0.0f)
+      error(node, what + " must not be the zero vector");
+    return out;
+  }
+
+  std::vector<std::string> strings(const toml::node& node, const std::string& what) const {
+    const toml::array* array = node.as_array();
+    if (array == nullptr) error(node, what + " must be a list of strings");
+    std::vector<std::string> out;
+    for (const toml::node& item : *array) out.push_back(string(item, what));
+    return out;
+  }
+
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
+const toml::node& required(const Reader& reader, const toml::table& table, const char* key,
+                           const std::string& what) {
+  if (const toml::node* node = table.get(key)) return *node;
+  reader.error(table, what + " needs the key '" + key + "'");
+}
+
+Tolerance read_tolerance(const Reader& r, const toml::table& t, Tolerance base,
+                         const std::string& what) {
+  if (auto* n = t.get("absolute"))
+    base.absolute = static_cast<float>(r.number_in(*n, what + ".absolute", 0.0, 1.0));
+  if (auto* n = t.get("edge_radius")) base.edge_radius = r.integer_in(*n, what + ".edge_radius", 0, 8);
+  if (auto* n = t.get("max_fail_fraction"))
+    base.max_fail_fraction =
+        static_cast<float>(r.number_in(*n, what + ".max_fail_fraction", 0.0, 1.0));
+  return base;
+}
+
+MeshSpec read_mesh(const Reader& r, const toml::node& node, const fs::path& base_dir) {
+  MeshSpec mesh;
+  mesh.where = r.where(node);
+  const toml::table& t = r.table(node, "mesh");
+  r.only_keys(t, "mesh",
+              {"shape", "slices", "stacks", "divisions", "major", "minor", "rings", "sides", "file"});
+  mesh.shape = r.string(required(r, t, "shape", "mesh"), "mesh.shape");
+  const std::set<std::string> shapes = {"sphere", "cube", "plane", "torus", "obj"};
+  if (!shapes.contains(mesh.shape))
+    r.error(*t.get("shape"), "unknown mesh shape '" + mesh.shape +
+                                 "' (choose sphere, cube, plane, torus or obj)");
+  if (auto* n = t.get("slices")) mesh.slices = r.integer_in(*n, "mesh.slices", 3, 1024);
+  if (auto* n = t.get("stacks")) mesh.stacks = r.integer_in(*n, "mesh.stacks", 2, 1024);
+  if (auto* n = t.get("divisions")) mesh.divisions = r.integer_in(*n, "mesh.divisions", 1, 1024);
+  if (auto* n = t.get("rings")) mesh.rings = r.integer_in(*n, "mesh.rings", 3, 1024);
+  if (auto* n = t.get("sides")) mesh.sides = r.integer_in(*n, "mesh.sides", 3, 1024);
+  if (auto* n = t.get("major")) mesh.major = static_cast<float>(r.number_in(*n, "mesh.major", 1e-6, 1e6));
+  if (auto* n = t.get("minor")) mesh.minor = static_cast<float>(r.number_in(*n, "mesh.minor", 1e-6, 1e6));
+  if (mesh.shape == "obj") {
+    const toml::node& file = required(r, t, "file", "an obj mesh");
+    mesh.file = (base_dir / r.string(file, "mesh.file")).lexically_normal().string();
+  } else if (t.get("file")) {
+    r.error(*t.get("file"), "mesh.file is only for shape = \"obj\"");
+  }
+  return mesh;
+}
+
+Transform read_transform(const Reader& r, const toml::node& node) {
+  Transform model;
+  const toml::table& t = r.table(node, "model");
+  r.only_keys(t, "model", {"scale", "rotate", "translate"});
+  if (auto* n = t.get("scale")) {
+    model.scale = r.vec3(*n, "model.scale");
+    for (int i = 0; i < 3; ++i)
+      if (std::abs(model.scale[i]) < 1e-6f)
+        r.error(*n, "model.scale must not be zero along any axis (the normal matrix would not exist)");
+  }
+  if (auto* n = t.get("rotate")) model.rotate_degrees = r.vec3(*n, "model.rotate");
+  if (auto* n = t.get("translate")) model.translate = r.vec3(*n, "model.translate");
+  return model;
+}
+
+Camera read_camera(const Reader& r, const toml::node& node) {
+  Camera camera;
+  const toml::table& t = r.table(node, "camera");
+  r.only_keys(t, "camera", {"eye", "target", "up", "fov", "near", "far"});
+  if (auto* n = t.get("eye")) camera.eye = r.vec3(*n, "camera.eye");
+  if (auto* n = t.get("target")) camera.target = r.vec3(*n, "camera.target");
+  if (auto* n = t.get("up")) camera.up = r.nonzero(*n, "camera.up");
+  if (auto* n = t.get("fov")) camera.fov_degrees = static_cast<float>(r.number_in(*n, "camera.fov", 1, 170));
+  if (auto* n = t.get("near")) camera.near_plane = static_cast<float>(r.number_in(*n, "camera.near", 1e-6, 1e6));
+  if (auto* n = t.get("far")) camera.far_plane = static_cast<float>(r.number_in(*n, "camera.far", 1e-6, 1e9));
+  if (camera.far_plane <= camera.near_plane) r.error(node, "camera.far must be beyond camera.near");
+  const glm::vec3 forward = camera.target - camera.eye;
+  if (glm::vec3(0) == forward) r.error(node, "camera.eye and camera.target must differ");
+  const glm::vec3 side = glm::cross(forward, camera.up);
+  if (side == glm::vec3(0)) r.error(node, "camera.up must not point along the viewing direction");
+  return camera;
+}
+
+Material read_material(const Reader& r, const toml::node& node) {
+  Material material;
+  const toml::table& t = r.table(node, "material");
+  r.only_keys(t, "material", {"ka", "kd", "ks", "ke", "shininess"});
+  if (auto* n = t.get("ka")) material.ka = r.colour(*n, "material.ka");
+  if (auto* n = t.get("kd")) material.kd = r.colour(*n, "material.kd");
+  if (auto* n = t.get("ks")) material.ks = r.colour(*n, "material.ks");
+  if (auto* n = t.get("ke")) material.ke = r.colour(*n, "material.ke");
+  if (auto* n = t.get("shininess"))
+    material.shininess = static_cast<float>(r.number_in(*n, "material.shininess", 1.0, 1e6));
+  return material;
+}
+
+Light read_light(const Reader& r, const std::string& name, const toml::node& node) {
+  Light light;
+  light.name = name;
+  light.where = r.where(node);
+  const std::string what = "light '" + name + "'";
+  const toml::table& t = r.table(node, what);
+  r.only_keys(t, what,
+              {"type", "direction", "position", "ambient", "diffuse", "specular", "cutoff",
+               "exponent"});
+  const std::string kind = r.string(required(r, t, "type", what), what + ".type");
+  if (kind == "directional") light.kind = LightKind::directional;
+  else if (kind == "point") light.kind = LightKind::point;
+  else if (kind == "spot") light.kind = LightKind::spot;
+  else r.error(*t.get("type"), "unknown light type '" + kind + "' (choose directional, point or spot)");
+
+  const bool needs_direction = light.kind != LightKind::point;
+  const bool needs_position = light.kind != LightKind::directional;
+  if (needs_direction)
+    light.direction = r.nonzero(required(r, t, "direction", what), what + ".direction");
+  else if (t.get("direction"))
+    r.error(*t.get("direction"), "a point light has no direction");
+  if (needs_position) light.position = r.vec3(required(r, t, "position", what), what + ".position");
+  else if (t.get("position"))
+    r.error(*t.get("position"), "a directional light has no position (give its direction)");
+  if (auto* n = t.get("ambient")) light.ambient = r.colour(*n, what + ".ambient");
+  if (auto* n = t.get("diffuse")) light.diffuse = r.colour(*n, what + ".diffuse");
+  if (auto* n = t.get("specular")) light.specular = r.colour(*n, what + ".specular");
+  if (light.kind == LightKind::spot) {
+    if (auto* n = t.get("cutoff"))
+      light.spot_cutoff_degrees = static_cast<float>(r.number_in(*n, what + ".cutoff", 0.0, 90.0));
+    if (auto* n = t.get("exponent"))
+      light.spot_exponent = static_cast<float>(r.number_in(*n, what + ".exponent", 0.0, 1e4));
+  } else {
+    for (const char* key : {"cutoff", "exponent"})
+      if (t.get(key)) r.error(*t.get(key), std::string("only a spot light has a ") + key);
+  }
+  return light;
+}
+
+Task read_task(const Reader& r, const toml::table& root) {
+  const fs::path base_dir = fs::path(r.path()).parent_path();
+  Task task;
+  task.spec_path = r.path();
+  task.folder = base_dir.string();
+  r.only_keys(root, "the task file",
+              {"name", "title", "max_score", "resolution", "files", "reference", "interface",
+               "terms", "tolerance", "lights", "scenes"});
+  task.name = r.string(required(r, root, "name", "the task file"), "name");
+  if (auto* n = root.get("title")) task.title = r.string(*n, "title");
+  if (auto* n = root.get("max_score")) task.max_score = r.number_in(*n, "max_score", 0.0, 1e6);
+  if (auto* n = root.get("resolution")) task.resolution = r.integer_in(*n, "resolution", 16, 2048);
+
+  const toml::table& files = r.table(required(r, root, "files", "the task file"), "[files]");
+  r.only_keys(files, "[files]", {"vertex", "fragment"});
+  task.vertex_file = r.string(required(r, files, "vertex", "[files]"), "files.vertex");
+  task.fragment_file = r.string(required(r, files, "fragment", "[files]"), "files.fragment");
+  for (const std::string* file : {&task.vertex_file, &task.fragment_file})
+    if (file->find('/') != std::string::npos || *file == "." || *file == "..")
+      r.error(files, "shader file names are plain names inside the submission folder: '" + *file + "'");
+  if (task.vertex_file == task.fragment_file)
+    r.error(files, "the vertex and fragment files must have different names");
+
+  const toml::table& reference = r.table(required(r, root, "reference", "the task file"), "[reference]");
+  r.only_keys(reference, "[reference]", {"folder"});
+  const toml::node& folder = required(r, reference, "folder", "[reference]");
+  task.reference_dir = (base_dir / r.string(folder, "reference.folder")).lexically_normal().string();
+  if (!fs::is_directory(task.reference_dir))
+    r.error(folder, "the reference folder '" + task.reference_dir + "' does not exist");
+
+  if (auto* n = root.get("interface")) {
+    const toml::table& t = r.table(*n, "[interface]");
+    r.only_keys(t, "[interface]", {"required_uniforms"});
+    if (auto* u = t.get("required_uniforms"))
+      task.required_uniforms = r.strings(*u, "interface.required_uniforms");
+  }
+
+  if (auto* n = root.get("tolerance")) {
+    const toml::table& t = r.table(*n, "[tolerance]");
+    r.only_keys(t, "[tolerance]", {"absolute", "edge_radius", "max_fail_fraction"});
+    task.tolerance = read_tolerance(r, t, task.tolerance, "tolerance");
+  }
+
+  const toml::table& terms = r.table(required(r, root, "terms", "the task file"), "[terms]");
+  for (const auto& [key, value] : terms) {
+    const std::string name(key.str());
+    std::optional<Term> term = parse_term(name);
+    if (!term)
+      r.error(value, "unknown term '" + name +
+                         "' (choose ambient, diffuse, specular, emission or geometry)");
+    const toml::table& t = r.table(value, "terms." + name);
+    r.only_keys(t, "terms." + name, {"weight", "absolute", "edge_radius", "max_fail_fraction"});
+    JudgedTerm judged{*term, 1.0, read_tolerance(r, t, task.tolerance, "terms." + name)};
+    if (auto* w = t.get("weight")) judged.weight = r.number_in(*w, "terms." + name + ".weight", 0.0, 1e6);
+    task.terms.push_back(judged);
+  }
+  if (task.terms.empty()) r.error(terms, "[terms] must judge at least one term");
+
+  const toml::table& lights = r.table(required(r, root, "lights", "the task file"), "[lights]");
+  for (const auto& [key, value] : lights) task.lights.push_back(read_light(r, std::string(key.str()), value));
+  if (task.lights.empty()) r.error(lights, "[lights] must define at least one light setup");
+
+  const toml::node& scenes_node = required(r, root, "scenes", "the task file");
+  const toml::array* scenes = scenes_node.as_array();
+  if (scenes == nullptr || scenes->empty())
+    r.error(scenes_node, "scenes must be a list of [[scenes]] tables, at least one");
+  std::set<std::string> scene_names;
+  for (const toml::node& node : *scenes) {
+    const toml::table& t = r.table(node, "a scene");
+    r.only_keys(t, "a scene", {"name", "mesh", "model", "camera", "material", "lights"});
+    Scene scene;
+    scene.where = r.where(node);
+    scene.name = r.string(required(r, t, "name", "a scene"), "scene name");
+    if (!scene_names.insert(scene.name).second)
+      r.error(*t.get("name"), "a second scene is named '" + scene.name + "'");
+    scene.mesh = read_mesh(r, required(r, t, "mesh", "scene '" + scene.name + "'"), base_dir);
+    if (auto* n = t.get("model")) scene.model = read_transform(r, *n);
+    if (auto* n = t.get("camera")) scene.camera = read_camera(r, *n);
+    if (auto* n = t.get("material")) scene.material = read_material(r, *n);
+    const toml::node& light_names = required(r, t, "lights", "scene '" + scene.name + "'");
+    scene.lights = r.strings(light_names, "scene lights");
+    if (scene.lights.empty()) r.error(light_names, "a scene needs at least one light setup");
+    for (const std::string& light_name : scene.lights)
+      if (task.light(light_name) == nullptr)
+        r.error(light_names, "scene '" + scene.name + "' names the light '" + light_name +
+                                 "', which [lights] does not define");
+    task.scenes.push_back(std::move(scene));
+  }
+  return task;
+}
+
+}  // namespace
+
+const char* term_name(Term term) {
+  switch (term) {
+    case Term::ambient: return "ambient";
+    case Term::diffuse: return "diffuse";
+    case Term::specular: return "specular";
+    case Term::emission: return "emission";
+    case Term::geometry: return "geometry";
+  }
+  return "?";
+}
+
+std::optional<Term> parse_term(const std::string& name) {
+  for (Term term : {Term::ambient, Term::diffuse, Term::specular, Term::emission, Term::geometry})
+    if (name == term_name(term)) return term;
+  return std::nullopt;
+}
+
+const char* light_kind_name(LightKind kind) {
+  switch (kind) {
+    case LightKind::directional: return "directional";
+    case LightKind::point: return "point";
+    case LightKind::spot: return "spot";
+  }
+  return "?";
+}
+
+const JudgedTerm* Task::judged(Term term) const {
+  for (const JudgedTerm& judged_term : terms)
+    if (judged_term.term == term) return &judged_term;
+  return nullptr;
+}
+
+const Light* Task::light(const std::string& light_name) const {
+  for (const Light& entry : lights)
+    if (entry.name == light_name) return &entry;
+  return nullptr;
+}
+
+Result<Task> parse_task(const std::string& text, const std::string& spec_path) {
+  Reader reader(spec_path);
+  try {
+    toml::table root = toml::parse(text, spec_path);
+    return read_task(reader, root);
+  } catch (const toml::parse_error& error) {
+    const toml::source_region& region = error.source();
+    return fail({spec_path, static_cast<int>(region.begin.line), static_cast<int>(region.begin.column)},
+                "this is not valid TOML: " + std::string(error.description()));
+  } catch (const SpecError& error) {
+    return std::unexpected(error.problem);
+  }
+}
+
+Result<Task> load_task(const std::string& spec_path) {
+  std::ifstream in(spec_path, std::ios::binary);
+  if (!in) return fail({spec_path, 0, 0}, "cannot read the task file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_task(text.str(), spec_path);
+}
+
+}  // namespace grader::spec

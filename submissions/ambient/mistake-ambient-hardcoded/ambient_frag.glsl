@@ -1,0 +1,13 @@
+#version 330 core
+
+// Ambient shading - fragment shader
+
+uniform vec3 uKa;
+uniform vec3 uLightAmbient;
+
+out vec4 fragColor;
+
+void main() {
+    vec3 ambient = vec3(0.1);
+    fragColor = vec4(ambient, 1.0);
+}

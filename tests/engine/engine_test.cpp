@@ -1,0 +1,93 @@
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "engine/engine.h"
+
+namespace grader::engine {
+namespace {
+
+scene::Mesh fullscreen_triangle() {
+  scene::Mesh mesh;
+  mesh.positions = {{-1, -1, 0}, {3, -1, 0}, {-1, 3, 0}};
+  mesh.normals = {{0, 0, 1}, {0, 0, 1}, {0, 0, 1}};
+  mesh.indices = {0, 1, 2};
+  return mesh;
+}
+
+scene::Mesh lower_left_triangle() {
+  scene::Mesh mesh;
+  mesh.positions = {{-1, -1, 0}, {1, -1, 0}, {-1, 1, 0}};
+  mesh.normals = {{0, 0, 1}, {0, 0, 1}, {0, 0, 1}};
+  mesh.indices = {0, 1, 2};
+  return mesh;
+}
+
+const char* kVertex = R"(#version 330 core
+in vec3 aPosition;
+in vec3 aNormal;
+uniform mat4 uModelViewMatrix;
+out vec3 vNormal;
+void main() { vNormal = aNormal; gl_Position = uModelViewMatrix * vec4(aPosition, 1.0); })";
+
+const char* kFragment = R"(#version 330 core
+in vec3 vNormal;
+uniform vec3 uKd;
+uniform float uShininess;
+out vec4 colour;
+void main() { colour = vec4(uKd * vNormal.z, uShininess); })";
+
+class EngineTest : public ::testing::TestWithParam<Backend> {};
+
+TEST_P(EngineTest, FloatValuesOutsideUnitRangeAndNanSurviveReadback) {
+  auto engine = Engine::create(GetParam());
+  ASSERT_TRUE(engine.has_value()) << engine.error();
+  ProgramBuild build = (*engine)->build_program({kVertex, kFragment, "colour"});
+  ASSERT_TRUE(build.linked) << build.vertex_log << build.fragment_log << build.link_log;
+  const int mesh = (*engine)->upload_mesh(fullscreen_triangle());
+  UniformSet uniforms = {{"uModelViewMatrix", glm::mat4(1.0f)},
+                         {"uKd", glm::vec3(2.5f, -0.75f, NAN)},
+                         {"uShininess", 1.0f},
+                         {"uNotInTheShader", 3.0f}};
+  Image image = (*engine)->render(build.id, mesh, uniforms, 16, 8);
+  ASSERT_EQ(image.width, 16);
+  ASSERT_EQ(image.height, 8);
+  for (int y = 0; y < 8; ++y)
+    for (int x = 0; x < 16; ++x) {
+      EXPECT_TRUE(image.is_covered(x, y));
+      EXPECT_FLOAT_EQ(image.channel(x, y, 0), 2.5f);
+      EXPECT_FLOAT_EQ(image.channel(x, y, 1), -0.75f);
+      EXPECT_TRUE(std::isnan(image.channel(x, y, 2)));
+    }
+}
+
+TEST_P(EngineTest, CoverageMarksOnlyDrawnPixelsWithTopRowFirst) {
+  auto engine = Engine::create(GetParam());
+  ASSERT_TRUE(engine.has_value()) << engine.error();
+  ProgramBuild build = (*engine)->build_program({kVertex, kFragment, ""});
+  ASSERT_TRUE(build.linked);
+  const int mesh = (*engine)->upload_mesh(lower_left_triangle());
+  UniformSet uniforms = {{"uModelViewMatrix", glm::mat4(1.0f)}, {"uKd", glm::vec3(1.0f)}};
+  Image image = (*engine)->render(build.id, mesh, uniforms, 32, 32);
+  EXPECT_TRUE(image.is_covered(1, 30));    // bottom left is drawn
+  EXPECT_FALSE(image.is_covered(30, 1));   // top right is not
+  EXPECT_FLOAT_EQ(image.channel(30, 1, 0), 0.0f);
+}
+
+TEST_P(EngineTest, ReportsCompileAndLinkFailuresWithLogs) {
+  auto engine = Engine::create(GetParam());
+  ASSERT_TRUE(engine.has_value()) << engine.error();
+  ProgramBuild bad = (*engine)->build_program({kVertex, "#version 330 core\nvoid main() { x; }", ""});
+  EXPECT_TRUE(bad.vertex_compiled);
+  EXPECT_FALSE(bad.fragment_compiled);
+  EXPECT_FALSE(bad.linked);
+  EXPECT_LT(bad.id, 0);
+  EXPECT_NE(bad.fragment_log.find("x"), std::string::npos) << bad.fragment_log;
+}
+
+INSTANTIATE_TEST_SUITE_P(Backends, EngineTest,
+                         ::testing::Values(Backend::egl, Backend::osmesa),
+                         [](const auto& param_info) { return std::string(backend_name(param_info.param)); });
+
+}  // namespace
+}  // namespace grader::engine
