@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "judge/judge.h"
+#include "spec/contract.h"
 
 namespace grader::judge {
 namespace {
@@ -31,6 +32,13 @@ const char* recipe(Term term) {
       return "gl_Position = uProjectionMatrix * uModelViewMatrix * vec4(aPosition, 1.0).";
   }
   return "";
+}
+
+// The uniforms that carry a term, as a person reads them.
+std::string switches(Term term) {
+  std::string out;
+  for (const char* name : spec::term_switches(term)) out += (out.empty() ? "" : " and ") + std::string(name);
+  return out;
 }
 
 const char* negative_fix(Term term) {
@@ -82,8 +90,10 @@ Finding term_finding(const TermVerdict& v) {
                 ": it is negative where it should be zero.";
     f.hint = negative_fix(v.term);
   } else if (v.how == "missing") {
-    f.message = "Your shader adds no " + name + " light" + where + ".";
-    f.hint = std::string("Add the term: ") + recipe(v.term);
+    f.message = "With only the " + name + " uniforms (" + switches(v.term) +
+                ") switched on, your shader shows no light" + where +
+                ": the term is missing, or built from other uniforms.";
+    f.hint = std::string("Build it from its own uniforms: ") + recipe(v.term);
   } else if (v.how == "unexpected") {
     f.message = "Your " + name + " term shows light" + where + " where there should be none.";
     f.hint = std::string("Check that the term follows the scene's light: ") + recipe(v.term);

@@ -1,0 +1,148 @@
+// The command line as a person uses it: exit codes (CONTRACT.md section 3), the JSON file,
+// and the terminal summary.
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CommandResult {
+  int exit_code = -1;
+  std::string output;
+};
+
+CommandResult run(const std::string& arguments) {
+  const std::string command = std::string(GRADER_BINARY) + " " + arguments + " 2>&1";
+  CommandResult result;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (pipe == nullptr) return result;
+  char buffer[4096];
+  while (std::size_t n = fread(buffer, 1, sizeof buffer, pipe)) result.output.append(buffer, n);
+  const int status = pclose(pipe);
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return result;
+}
+
+std::string sample(const std::string& task, const std::string& name) {
+  return std::string(GRADER_SOURCE_DIR) + "/submissions/" + task + "/" + name;
+}
+
+nlohmann::json read_json(const fs::path& path) {
+  std::ifstream in(path);
+  return nlohmann::json::parse(in);
+}
+
+class CliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("grader_cli_test_" + std::to_string(::getpid()));
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path dir_;
+};
+
+TEST_F(CliTest, UnclampedDiffuseFailsWithOnlyDiffuseWrong) {
+  const fs::path json = dir_ / "report.json";
+  CommandResult r = run("check phong " + sample("phong", "mistake-diffuse-not-clamped") + " --json " + json.string());
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  const nlohmann::json report = read_json(json);
+  EXPECT_EQ(report["task"], "phong");
+  EXPECT_EQ(report["verdict"], "fail");
+  EXPECT_EQ(report["terms"]["diffuse"]["status"], "wrong");
+  EXPECT_EQ(report["terms"]["ambient"]["status"], "ok");
+  EXPECT_EQ(report["terms"]["specular"]["status"], "ok");
+  bool diffuse_finding = false;
+  for (const auto& f : report["findings"])
+    if (f["term"] == "diffuse" && f["code"] == "diffuse.negative") {
+      diffuse_finding = true;
+      EXPECT_TRUE(f.contains("pixel"));
+      EXPECT_TRUE(f.contains("expected"));
+      EXPECT_TRUE(f.contains("actual"));
+      EXPECT_NE(f["hint"].get<std::string>().find("max(dot(n, l), 0.0)"), std::string::npos);
+    }
+  EXPECT_TRUE(diffuse_finding) << report.dump(2);
+  EXPECT_NE(r.output.find("diffuse"), std::string::npos);
+}
+
+TEST_F(CliTest, CorrectFormulationPassesWithExitZero) {
+  CommandResult r = run("check phong " + sample("phong", "correct-manual-reflect"));
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("pass"), std::string::npos);
+}
+
+TEST_F(CliTest, SyntaxErrorGivesCompileErrorWithFileAndLine) {
+  const fs::path json = dir_ / "report.json";
+  CommandResult r = run("check phong " + sample("phong", "compile-error-typo") + " --json " + json.string());
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  const nlohmann::json report = read_json(json);
+  EXPECT_EQ(report["verdict"], "compile_error");
+  ASSERT_FALSE(report["diagnostics"].empty());
+  EXPECT_EQ(report["diagnostics"][0]["file"], "phong_vert.glsl");
+  EXPECT_EQ(report["diagnostics"][0]["line"], 19);
+  // Editors jump to "file:line:column: error:".
+  EXPECT_NE(r.output.find("phong_vert.glsl:19:"), std::string::npos) << r.output;
+}
+
+TEST_F(CliTest, ExplicitFilesWorkLikeAFolder) {
+  const std::string folder = sample("phong", "mistake-specular-not-gated");
+  const fs::path json = dir_ / "report.json";
+  CommandResult r = run("check phong --vert " + folder + "/phong_vert.glsl --frag " + folder + "/phong_frag.glsl --json " + json.string());
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_EQ(read_json(json)["terms"]["specular"]["status"], "wrong");
+}
+
+TEST_F(CliTest, OsmesaBackendGivesTheSameVerdict) {
+  const fs::path json = dir_ / "report.json";
+  CommandResult r = run("check diffuse " + sample("diffuse", "mistake-normal-not-renormalized") + " --backend osmesa --json " + json.string());
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  const nlohmann::json report = read_json(json);
+  EXPECT_EQ(report["terms"]["diffuse"]["status"], "wrong");
+  EXPECT_NE(report["renderer"].get<std::string>().find("osmesa"), std::string::npos);
+}
+
+TEST_F(CliTest, OutWritesTheReportAndImages) {
+  CommandResult r = run("check ambient " + sample("ambient", "reference") + " --out " + dir_.string());
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(dir_ / "report.json"));
+  EXPECT_TRUE(fs::exists(dir_ / "sphere-warm" / "full_reference.png"));
+  EXPECT_TRUE(fs::exists(dir_ / "sphere-warm" / "full_submission.png"));
+  EXPECT_TRUE(fs::exists(dir_ / "sphere-warm" / "ambient_submission.exr"));
+}
+
+TEST_F(CliTest, GraderProblemsExitTwo) {
+  EXPECT_EQ(run("check no-such-task " + sample("phong", "reference")).exit_code, 2);
+  EXPECT_EQ(run("check phong " + (dir_ / "missing").string()).exit_code, 2);
+  EXPECT_EQ(run("check phong").exit_code, 2);
+  EXPECT_EQ(run("check phong " + sample("phong", "reference") + " --backend vulkan").exit_code, 2);
+  EXPECT_EQ(run("frobnicate").exit_code, 2);
+}
+
+TEST_F(CliTest, BrokenTaskFileNamesFileAndLine) {
+  fs::create_directories(dir_ / "broken");
+  std::ofstream(dir_ / "broken" / "task.toml") << "name = \"broken\"\n[files]\nvertex = \"a.glsl\"\nfragment = 3\n";
+  CommandResult r = run("check " + (dir_ / "broken").string() + " " + sample("phong", "reference"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("task.toml:4:"), std::string::npos) << r.output;
+}
+
+TEST_F(CliTest, MissingShaderFileIsTheStudentsCompileError) {
+  fs::create_directories(dir_ / "student");
+  std::ofstream(dir_ / "student" / "phong_vert.glsl") << "#version 330 core\nvoid main() {}\n";
+  const fs::path json = dir_ / "report.json";
+  CommandResult r = run("check phong " + (dir_ / "student").string() + " --json " + json.string());
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  const nlohmann::json report = read_json(json);
+  EXPECT_EQ(report["verdict"], "compile_error");
+  EXPECT_NE(report["diagnostics"][0]["message"].get<std::string>().find("missing"), std::string::npos);
+}
+
+}  // namespace

@@ -1,0 +1,133 @@
+// End to end: every sample submission under submissions/ is graded through the public API and
+// must get the verdict and the wrong terms its expect.toml states. The samples double as tests
+// of the grader's judgment: a correct formulation that fails, or a mistake that passes, is a bug.
+#include <algorithm>
+#include <filesystem>
+#include <map>
+#include <set>
+
+#include <gtest/gtest.h>
+#include <toml++/toml.h>
+
+#include "grader/grader.h"
+#include "report/json.h"
+#include "runner/session.h"
+
+namespace grader {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Sample {
+  std::string task;
+  std::string folder;
+  std::string verdict;
+  std::set<std::string> wrong;
+};
+
+std::vector<Sample> samples() {
+  std::vector<Sample> out;
+  const fs::path root = fs::path(GRADER_SOURCE_DIR) / "submissions";
+  for (const auto& task_dir : fs::directory_iterator(root)) {
+    if (!task_dir.is_directory()) continue;
+    for (const auto& sample_dir : fs::directory_iterator(task_dir)) {
+      const fs::path expect = sample_dir.path() / "expect.toml";
+      if (!fs::exists(expect)) continue;
+      toml::table table = toml::parse_file(expect.string());
+      Sample s{task_dir.path().filename().string(), sample_dir.path().string(),
+               table["verdict"].value_or(std::string("?")), {}};
+      if (const toml::array* wrong = table["wrong"].as_array())
+        for (const toml::node& term : *wrong) s.wrong.insert(term.value_or(std::string("?")));
+      out.push_back(s);
+    }
+  }
+  std::sort(out.begin(), out.end(), [](const Sample& a, const Sample& b) { return a.folder < b.folder; });
+  return out;
+}
+
+// One session per task, shared by its samples (as `grade` does).
+runner::Session& session_for(const std::string& task_name) {
+  static std::map<std::string, std::pair<spec::Task, std::unique_ptr<runner::Session>>> sessions;
+  auto found = sessions.find(task_name);
+  if (found == sessions.end()) {
+    auto task = load_task(task_name);
+    EXPECT_TRUE(task.has_value()) << (task ? "" : format_problem(task.error()));
+    auto session = runner::Session::open(*task, CheckOptions{});
+    EXPECT_TRUE(session.has_value()) << (session ? "" : session.error().message);
+    found = sessions.emplace(task_name, std::make_pair(*task, std::move(*session))).first;
+  }
+  return *found->second.second;
+}
+
+class SampleTest : public ::testing::TestWithParam<Sample> {};
+
+TEST_P(SampleTest, GetsItsLabelledVerdictAndWrongTerms) {
+  const Sample& sample = GetParam();
+  Report report = session_for(sample.task).check(Submission{sample.folder, "", ""});
+  const nlohmann::json json = report::to_json(report);
+  EXPECT_EQ(verdict_name(report.verdict), sample.verdict) << json.dump(2);
+  std::set<std::string> wrong;
+  for (const TermReport& term : report.terms)
+    if (term.status == "wrong") wrong.insert(term.name);
+  EXPECT_EQ(wrong, sample.wrong) << json.dump(2);
+
+  // Every wrong term is explained by an error finding on that term, with where and how much.
+  for (const std::string& term : wrong) {
+    const auto finding = std::find_if(report.findings.begin(), report.findings.end(), [&](const Finding& f) {
+      return f.term == term && f.severity == Severity::error && f.code.rfind(term + ".", 0) == 0;
+    });
+    ASSERT_NE(finding, report.findings.end()) << "no finding for " << term << "\n" << json.dump(2);
+    EXPECT_FALSE(finding->message.empty());
+    EXPECT_FALSE(finding->hint.empty());
+    EXPECT_FALSE(finding->scene.empty());
+    EXPECT_TRUE(finding->pixel.has_value());
+  }
+  // A geometry mistake leaves the lighting untested rather than blaming it.
+  if (wrong.contains("geometry")) {
+    for (const TermReport& term : report.terms) {
+      if (term.name != "geometry") {
+        EXPECT_EQ(term.status, "untested");
+      }
+    }
+  }
+  if (sample.verdict == "compile_error") {
+    ASSERT_FALSE(report.diagnostics.empty());
+    EXPECT_GT(report.diagnostics.front().line, 0) << json.dump(2);
+  }
+  if (sample.verdict == "pass") {
+    EXPECT_DOUBLE_EQ(report.score, report.max_score);
+  } else {
+    EXPECT_LT(report.score, report.max_score);
+  }
+}
+
+std::string sample_name(const ::testing::TestParamInfo<Sample>& param_info) {
+  std::string name = param_info.param.task + "_" + fs::path(param_info.param.folder).filename().string();
+  for (char& c : name)
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  return name;
+}
+
+INSTANTIATE_TEST_SUITE_P(Submissions, SampleTest, ::testing::ValuesIn(samples()), sample_name);
+
+TEST(SampleCorpus, EachTaskHasReferenceCorrectVariantsMistakesAndACompileError) {
+  std::map<std::string, std::map<std::string, int>> counts;
+  std::map<std::string, std::set<std::string>> wrong_terms;
+  for (const Sample& s : samples()) {
+    counts[s.task][s.verdict]++;
+    wrong_terms[s.task].insert(s.wrong.begin(), s.wrong.end());
+  }
+  for (const char* task_name : {"ambient", "diffuse", "phong"}) {
+    SCOPED_TRACE(task_name);
+    EXPECT_GE(counts[task_name]["pass"], 3);  // the reference and two or more formulations
+    EXPECT_GE(counts[task_name]["fail"], 6);
+    EXPECT_GE(counts[task_name]["compile_error"], 1);
+    auto task = load_task(task_name);
+    ASSERT_TRUE(task.has_value());
+    for (const spec::JudgedTerm& judged : task->terms)  // every judged term is touched by a mistake
+      EXPECT_TRUE(wrong_terms[task_name].contains(spec::term_name(judged.term))) << spec::term_name(judged.term);
+  }
+}
+
+}  // namespace
+}  // namespace grader

@@ -1,0 +1,406 @@
+// Tests for spec/task: reading task.toml, and errors that name file, line and column.
+#include "spec/task.h"
+
+#include <filesystem>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "core/problem.h"
+
+namespace grader::spec {
+namespace {
+
+// A spec path inside tasks/phong/, so "../../reference/phong" resolves to a real folder. The
+// file itself need not exist: parse_task only uses the path for messages and relative paths.
+const std::string kSpecPath = std::string(GRADER_SOURCE_DIR) + "/tasks/phong/test.toml";
+
+// Line numbers below count from 1 at "name".
+const std::string kHead =
+    "name = \"mini\"\n"                      // 1
+    "[files]\n"                              // 2
+    "vertex = \"mini_vert.glsl\"\n"          // 3
+    "fragment = \"mini_frag.glsl\"\n"        // 4
+    "[reference]\n"                          // 5
+    "folder = \"../../reference/phong\"\n"   // 6
+    "[terms.ambient]\n"                      // 7
+    "weight = 3\n"                           // 8
+    "[terms.diffuse]\n"                      // 9
+    "weight = 7\n";                          // 10
+
+const std::string kLight =
+    "[lights.key]\n"                         // 11
+    "type = \"directional\"\n"               // 12
+    "direction = [-1.0, -0.8, -1.0]\n"       // 13
+    "ambient = [0.25, 0.25, 0.3]\n"          // 14
+    "diffuse = [0.9, 0.85, 0.8]\n";          // 15
+
+const std::string kScene =
+    "[[scenes]]\n"                           // 16
+    "name = \"sphere\"\n"                    // 17
+    "mesh = { shape = \"sphere\" }\n"        // 18
+    "lights = [\"key\"]\n";                  // 19
+
+const std::string kMinimal = kHead + kLight + kScene;
+
+// Parses text that must fail and returns the problem.
+Problem parse_error(const std::string& text) {
+  Result<Task> task = parse_task(text, kSpecPath);
+  EXPECT_FALSE(task.has_value()) << "the spec was accepted";
+  if (task.has_value()) return {};
+  return task.error();
+}
+
+std::string location(int line, int column) {
+  return kSpecPath + ":" + std::to_string(line) + ":" + std::to_string(column) + ": ";
+}
+
+TEST(SpecTask, MinimalSpecParses) {
+  Result<Task> task = parse_task(kMinimal, kSpecPath);
+  ASSERT_TRUE(task.has_value()) << format_problem(task.error());
+  EXPECT_EQ(task->name, "mini");
+  EXPECT_EQ(task->vertex_file, "mini_vert.glsl");
+  EXPECT_EQ(task->fragment_file, "mini_frag.glsl");
+  EXPECT_EQ(task->spec_path, kSpecPath);
+  EXPECT_TRUE(std::filesystem::equivalent(task->reference_dir,
+                                          std::string(GRADER_SOURCE_DIR) + "/reference/phong"));
+  ASSERT_EQ(task->terms.size(), 2u);
+  EXPECT_EQ(task->terms[0].term, Term::ambient);
+  EXPECT_DOUBLE_EQ(task->terms[0].weight, 3.0);
+  EXPECT_EQ(task->terms[1].term, Term::diffuse);
+  EXPECT_DOUBLE_EQ(task->terms[1].weight, 7.0);
+  EXPECT_NE(task->judged(Term::diffuse), nullptr);
+  EXPECT_EQ(task->judged(Term::specular), nullptr);
+  // Defaults where the file says nothing.
+  EXPECT_DOUBLE_EQ(task->max_score, 10.0);
+  EXPECT_EQ(task->resolution, 128);
+  EXPECT_FLOAT_EQ(task->tolerance.absolute, 3.0f / 255.0f);
+  EXPECT_EQ(task->terms[0].tolerance.edge_radius, task->tolerance.edge_radius);
+
+  ASSERT_EQ(task->lights.size(), 1u);
+  const Light& light = task->lights[0];
+  EXPECT_EQ(light.name, "key");
+  EXPECT_EQ(light.kind, LightKind::directional);
+  EXPECT_FLOAT_EQ(light.direction.y, -0.8f);
+  EXPECT_FLOAT_EQ(light.ambient.z, 0.3f);
+  EXPECT_FLOAT_EQ(light.diffuse.x, 0.9f);
+  EXPECT_EQ(light.where.line, 11);
+  EXPECT_EQ(task->light("key"), &task->lights[0]);
+  EXPECT_EQ(task->light("nope"), nullptr);
+
+  ASSERT_EQ(task->scenes.size(), 1u);
+  EXPECT_EQ(task->scenes[0].name, "sphere");
+  EXPECT_EQ(task->scenes[0].mesh.shape, "sphere");
+  ASSERT_EQ(task->scenes[0].lights.size(), 1u);
+  EXPECT_EQ(task->scenes[0].lights[0], "key");
+}
+
+TEST(SpecTask, FullSpecValuesAndPerTermTolerance) {
+  const std::string text =
+      "name = \"full\"\n"
+      "title = \"A title\"\n"
+      "max_score = 20\n"
+      "resolution = 64\n"
+      "[files]\n"
+      "vertex = \"v.glsl\"\n"
+      "fragment = \"f.glsl\"\n"
+      "[reference]\n"
+      "folder = \"../../reference/phong\"\n"
+      "[interface]\n"
+      "required_uniforms = [\"uKa\", \"uKd\"]\n"
+      "[tolerance]\n"
+      "absolute = 0.02\n"
+      "edge_radius = 2\n"
+      "max_fail_fraction = 0.05\n"
+      "[terms.geometry]\n"
+      "weight = 0\n"
+      "[terms.specular]\n"
+      "weight = 4\n"
+      "absolute = 0.1\n"
+      "[lights.lamp]\n"
+      "type = \"spot\"\n"
+      "direction = [0, 0, -1]\n"
+      "position = [0, 0, 3]\n"
+      "specular = [1, 1, 1]\n"
+      "cutoff = 25\n"
+      "exponent = 4\n"
+      "[[scenes]]\n"
+      "name = \"torus\"\n"
+      "mesh = { shape = \"torus\", major = 0.75, minor = 0.35, rings = 32, sides = 16 }\n"
+      "model = { scale = [1.2, 0.8, 1.0], rotate = [40.0, 0.0, 20.0], translate = [0.4, -0.2, 0.0] }\n"
+      "camera = { eye = [0.5, 1.5, 3.5], fov = 50 }\n"
+      "material = { ks = [0.7, 0.7, 0.5], shininess = 20 }\n"
+      "lights = [\"lamp\"]\n";
+  Result<Task> task = parse_task(text, kSpecPath);
+  ASSERT_TRUE(task.has_value()) << format_problem(task.error());
+  EXPECT_EQ(task->title, "A title");
+  EXPECT_DOUBLE_EQ(task->max_score, 20.0);
+  EXPECT_EQ(task->resolution, 64);
+  ASSERT_EQ(task->required_uniforms.size(), 2u);
+  EXPECT_EQ(task->required_uniforms[1], "uKd");
+  EXPECT_FLOAT_EQ(task->tolerance.absolute, 0.02f);
+  EXPECT_EQ(task->tolerance.edge_radius, 2);
+  EXPECT_FLOAT_EQ(task->tolerance.max_fail_fraction, 0.05f);
+  ASSERT_EQ(task->terms.size(), 2u);
+  EXPECT_EQ(task->terms[0].term, Term::geometry);  // file order
+  EXPECT_DOUBLE_EQ(task->terms[0].weight, 0.0);
+  EXPECT_FLOAT_EQ(task->terms[0].tolerance.absolute, 0.02f);  // inherits [tolerance]
+  EXPECT_EQ(task->terms[1].term, Term::specular);
+  EXPECT_FLOAT_EQ(task->terms[1].tolerance.absolute, 0.1f);   // its own
+  EXPECT_EQ(task->terms[1].tolerance.edge_radius, 2);          // the rest inherited
+  const Light& lamp = task->lights.at(0);
+  EXPECT_EQ(lamp.kind, LightKind::spot);
+  EXPECT_FLOAT_EQ(lamp.position.z, 3.0f);
+  EXPECT_FLOAT_EQ(lamp.spot_cutoff_degrees, 25.0f);
+  EXPECT_FLOAT_EQ(lamp.spot_exponent, 4.0f);
+  const Scene& scene = task->scenes.at(0);
+  EXPECT_EQ(scene.mesh.shape, "torus");
+  EXPECT_EQ(scene.mesh.rings, 32);
+  EXPECT_FLOAT_EQ(scene.mesh.minor, 0.35f);
+  EXPECT_FLOAT_EQ(scene.model.scale.y, 0.8f);
+  EXPECT_FLOAT_EQ(scene.model.rotate_degrees.x, 40.0f);
+  EXPECT_FLOAT_EQ(scene.model.translate.x, 0.4f);
+  EXPECT_FLOAT_EQ(scene.camera.eye.y, 1.5f);
+  EXPECT_FLOAT_EQ(scene.camera.fov_degrees, 50.0f);
+  EXPECT_FLOAT_EQ(scene.material.shininess, 20.0f);
+  EXPECT_FLOAT_EQ(scene.material.ks.z, 0.5f);
+  EXPECT_EQ(scene.where.line, 28);
+}
+
+TEST(SpecTask, InvalidTomlSyntaxNamesFileAndLine) {
+  // Line 8 is broken: a value is missing after '='.
+  std::string text = kMinimal;
+  text.replace(text.find("weight = 3\n"), 11, "weight = \n");
+  const Problem problem = parse_error(text);
+  EXPECT_EQ(problem.where.file, kSpecPath);
+  EXPECT_EQ(problem.where.line, 8);
+  EXPECT_GT(problem.where.column, 0);
+  EXPECT_NE(problem.message.find("not valid TOML"), std::string::npos) << problem.message;
+  EXPECT_EQ(format_problem(problem).rfind(kSpecPath + ":8:", 0), 0u) << format_problem(problem);
+}
+
+TEST(SpecTask, UnknownKeyReportsItsLine) {
+  // A typo in a multi-line material table: the error is on the misspelt key's line.
+  const std::string text = kMinimal +
+                           "[scenes.material]\n"        // 20
+                           "kd = [0.5, 0.5, 0.5]\n"     // 21
+                           "shinyness = 20\n";          // 22
+  const Problem problem = parse_error(text);
+  EXPECT_EQ(problem.where.line, 22);
+  EXPECT_GT(problem.where.column, 0);
+  EXPECT_NE(problem.message.find("unknown key 'shinyness'"), std::string::npos) << problem.message;
+  EXPECT_NE(problem.message.find("material"), std::string::npos) << problem.message;
+  EXPECT_NE(problem.message.find("shininess"), std::string::npos)
+      << "the message should list the allowed keys: " << problem.message;
+  EXPECT_EQ(format_problem(problem).rfind(kSpecPath + ":22:", 0), 0u) << format_problem(problem);
+}
+
+TEST(SpecTask, UnknownTopLevelKeyIsAnError) {
+  const Problem problem = parse_error("resolutoin = 64\n" + kMinimal);
+  EXPECT_EQ(problem.where.line, 1);
+  EXPECT_NE(problem.message.find("unknown key 'resolutoin'"), std::string::npos) << problem.message;
+}
+
+TEST(SpecTask, WrongTypeStringForNumber) {
+  const Problem problem = parse_error("max_score = \"ten\"\n" + kMinimal);
+  EXPECT_EQ(format_problem(problem), location(1, 13) + "max_score must be a number");
+}
+
+TEST(SpecTask, WrongTypeStringForWholeNumber) {
+  const Problem problem = parse_error("resolution = 64.5\n" + kMinimal);
+  EXPECT_EQ(problem.where.line, 1);
+  EXPECT_NE(problem.message.find("resolution must be a whole number"), std::string::npos)
+      << problem.message;
+}
+
+TEST(SpecTask, SceneNamingUndefinedLight) {
+  std::string text = kMinimal;
+  text.replace(text.find("lights = [\"key\"]"), 16, "lights = [\"kye\"]");
+  const Problem problem = parse_error(text);
+  EXPECT_EQ(problem.where.line, 19);
+  EXPECT_EQ(problem.where.column, 10);  // the list
+  EXPECT_NE(problem.message.find("'kye'"), std::string::npos) << problem.message;
+  EXPECT_NE(problem.message.find("scene 'sphere'"), std::string::npos) << problem.message;
+  EXPECT_NE(problem.message.find("[lights] does not define"), std::string::npos) << problem.message;
+}
+
+TEST(SpecTask, UnknownMeshShape) {
+  std::string text = kMinimal;
+  text.replace(text.find("shape = \"sphere\""), 16, "shape = \"cone\"");
+  const Problem problem = parse_error(text);
+  EXPECT_EQ(problem.where.line, 18);
+  EXPECT_EQ(problem.where.column, 18);  // the value "cone"
+  EXPECT_NE(problem.message.find("unknown mesh shape 'cone'"), std::string::npos) << problem.message;
+  EXPECT_NE(problem.message.find("torus"), std::string::npos) << problem.message;
+}
+
+TEST(SpecTask, MissingFilesTable) {
+  std::string text = kMinimal;
+  text.erase(text.find("[files]"), std::string("[files]\nvertex = \"mini_vert.glsl\"\nfragment = \"mini_frag.glsl\"\n").size());
+  const Problem problem = parse_error(text);
+  EXPECT_EQ(problem.where.file, kSpecPath);
+  EXPECT_GT(problem.where.line, 0) << "a missing table still names a place in the file";
+  EXPECT_NE(problem.message.find("'files'"), std::string::npos) << problem.message;
+}
+
+TEST(SpecTask, MissingFragmentFileKey) {
+  std::string text = kMinimal;
+  text.erase(text.find("fragment = "), std::string("fragment = \"mini_frag.glsl\"\n").size());
+  const Problem problem = parse_error(text);
+  EXPECT_EQ(problem.where.line, 2);  // the [files] table
+  EXPECT_NE(problem.message.find("[files] needs the key 'fragment'"), std::string::npos)
+      << problem.message;
+}
+
+TEST(SpecTask, NegativeColour) {
+  std::string text = kMinimal;
+  text.replace(text.find("ambient = [0.25"), 15, "ambient = [-0.25");
+  const Problem problem = parse_error(text);
+  EXPECT_EQ(format_problem(problem), location(14, 11) + "light 'key'.ambient must not be negative");
+}
+
+TEST(SpecTask, NegativeMaterialColour) {
+  const Problem problem = parse_error(kMinimal + "material = { kd = [0.5, -0.1, 0.5] }\n");  // 20
+  EXPECT_EQ(problem.where.line, 20);
+  EXPECT_NE(problem.message.find("material.kd must not be negative"), std::string::npos)
+      << problem.message;
+}
+
+TEST(SpecTask, ZeroModelScale) {
+  const Problem problem = parse_error(kMinimal + "model = { scale = [1.0, 0.0, 1.0] }\n");  // 20
+  EXPECT_EQ(problem.where.line, 20);
+  EXPECT_EQ(problem.where.column, 19);  // the list
+  EXPECT_NE(problem.message.find("model.scale must not be zero"), std::string::npos)
+      << problem.message;
+}
+
+TEST(SpecTask, DuplicateSceneNames) {
+  const std::string text = kMinimal +
+                           "[[scenes]]\n"                    // 20
+                           "name = \"sphere\"\n"             // 21
+                           "mesh = { shape = \"cube\" }\n"   // 22
+                           "lights = [\"key\"]\n";           // 23
+  const Problem problem = parse_error(text);
+  EXPECT_EQ(format_problem(problem), location(21, 8) + "a second scene is named 'sphere'");
+}
+
+TEST(SpecTask, PointLightGivenDirection) {
+  const std::string text = kHead +
+                           "[lights.bulb]\n"                 // 11
+                           "type = \"point\"\n"              // 12
+                           "position = [1.0, 2.0, 3.0]\n"    // 13
+                           "direction = [0.0, 0.0, -1.0]\n"  // 14
+                           "diffuse = [1.0, 1.0, 1.0]\n"     // 15
+                           "[[scenes]]\n"
+                           "name = \"sphere\"\n"
+                           "mesh = { shape = \"sphere\" }\n"
+                           "lights = [\"bulb\"]\n";
+  const Problem problem = parse_error(text);
+  EXPECT_EQ(format_problem(problem), location(14, 13) + "a point light has no direction");
+}
+
+TEST(SpecTask, PointLightWithPositionParses) {
+  const std::string text = kHead +
+                           "[lights.bulb]\n"
+                           "type = \"point\"\n"
+                           "position = [1.0, 2.0, 3.0]\n"
+                           "diffuse = [1.0, 1.0, 1.0]\n"
+                           "[[scenes]]\n"
+                           "name = \"sphere\"\n"
+                           "mesh = { shape = \"sphere\" }\n"
+                           "lights = [\"bulb\"]\n";
+  Result<Task> task = parse_task(text, kSpecPath);
+  ASSERT_TRUE(task.has_value()) << format_problem(task.error());
+  EXPECT_EQ(task->lights.at(0).kind, LightKind::point);
+  EXPECT_FLOAT_EQ(task->lights.at(0).position.y, 2.0f);
+}
+
+TEST(SpecTask, DirectionalLightWithoutDirection) {
+  std::string text = kMinimal;
+  text.erase(text.find("direction = "), std::string("direction = [-1.0, -0.8, -1.0]\n").size());
+  const Problem problem = parse_error(text);
+  EXPECT_EQ(problem.where.line, 11);  // the [lights.key] table
+  EXPECT_NE(problem.message.find("needs the key 'direction'"), std::string::npos) << problem.message;
+}
+
+TEST(SpecTask, UnknownTerm) {
+  std::string text = kMinimal;
+  text.replace(text.find("[terms.diffuse]"), 15, "[terms.difuse]");
+  const Problem problem = parse_error(text);
+  EXPECT_EQ(problem.where.line, 9);
+  EXPECT_NE(problem.message.find("unknown term 'difuse'"), std::string::npos) << problem.message;
+}
+
+TEST(SpecTask, ReferenceFolderMustExist) {
+  std::string text = kMinimal;
+  text.replace(text.find("reference/phong"), 15, "reference/nowhere");
+  const Problem problem = parse_error(text);
+  EXPECT_EQ(problem.where.line, 6);
+  EXPECT_EQ(problem.where.column, 10);
+  EXPECT_NE(problem.message.find("does not exist"), std::string::npos) << problem.message;
+}
+
+TEST(SpecTask, ToleranceOutOfRange) {
+  std::string text = kMinimal;
+  text.replace(text.find("weight = 7\n"), 11, "weight = 7\nabsolute = 2\n");  // 11
+  const Problem problem = parse_error(text);
+  EXPECT_EQ(problem.where.line, 11);
+  EXPECT_NE(problem.message.find("terms.diffuse.absolute is 2, but must be between 0 and 1"),
+            std::string::npos)
+      << problem.message;
+}
+
+TEST(SpecTask, LoadTaskOfMissingFile) {
+  const std::string path = std::string(GRADER_SOURCE_DIR) + "/tasks/phong/no-such-task.toml";
+  Result<Task> task = load_task(path);
+  ASSERT_FALSE(task.has_value());
+  EXPECT_EQ(task.error().where.file, path);
+  EXPECT_NE(task.error().message.find("cannot read"), std::string::npos) << task.error().message;
+}
+
+class SpecShippedTask : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(SpecShippedTask, Loads) {
+  const std::string name = GetParam();
+  const std::string path = std::string(GRADER_SOURCE_DIR) + "/tasks/" + name + "/task.toml";
+  Result<Task> task = load_task(path);
+  ASSERT_TRUE(task.has_value()) << format_problem(task.error());
+  EXPECT_EQ(task->name, name);
+  EXPECT_EQ(task->spec_path, path);
+  EXPECT_EQ(task->vertex_file, name + "_vert.glsl");
+  EXPECT_EQ(task->fragment_file, name + "_frag.glsl");
+  EXPECT_TRUE(std::filesystem::is_directory(task->reference_dir)) << task->reference_dir;
+  EXPECT_TRUE(std::filesystem::exists(std::filesystem::path(task->reference_dir) / task->fragment_file));
+  EXPECT_NE(task->judged(Term::ambient), nullptr);
+  EXPECT_FALSE(task->lights.empty());
+  EXPECT_FALSE(task->scenes.empty());
+  for (const Scene& scene : task->scenes) {
+    EXPECT_FALSE(scene.lights.empty()) << scene.name;
+    for (const std::string& light : scene.lights) EXPECT_NE(task->light(light), nullptr) << light;
+  }
+  EXPECT_FALSE(task->required_uniforms.empty());
+}
+
+INSTANTIATE_TEST_SUITE_P(SpecTask, SpecShippedTask,
+                         ::testing::Values("ambient", "diffuse", "phong"));
+
+TEST(SpecTask, ShippedPhongTermsInFileOrder) {
+  Result<Task> task = load_task(std::string(GRADER_SOURCE_DIR) + "/tasks/phong/task.toml");
+  ASSERT_TRUE(task.has_value()) << format_problem(task.error());
+  ASSERT_EQ(task->terms.size(), 4u);
+  EXPECT_EQ(task->terms[0].term, Term::geometry);
+  EXPECT_EQ(task->terms[1].term, Term::ambient);
+  EXPECT_EQ(task->terms[2].term, Term::diffuse);
+  EXPECT_EQ(task->terms[3].term, Term::specular);
+  EXPECT_EQ(task->lights.size(), 3u);
+}
+
+TEST(SpecTask, TermNamesRoundTrip) {
+  for (Term term : {Term::ambient, Term::diffuse, Term::specular, Term::emission, Term::geometry})
+    EXPECT_EQ(parse_term(term_name(term)), term);
+  EXPECT_FALSE(parse_term("shininess").has_value());
+  EXPECT_STREQ(light_kind_name(LightKind::spot), "spot");
+}
+
+}  // namespace
+}  // namespace grader::spec
