@@ -7,10 +7,10 @@
 #include <set>
 
 #include <gtest/gtest.h>
-#include <toml++/toml.h>
 
 #include "grader/grader.h"
 #include "report/json.h"
+#include "runner/samples.h"
 #include "runner/session.h"
 
 namespace grader {
@@ -18,31 +18,12 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Sample {
-  std::string task;
-  std::string folder;
-  std::string verdict;
-  std::set<std::string> wrong;
-};
+using runner::Sample;
 
 std::vector<Sample> samples() {
-  std::vector<Sample> out;
-  const fs::path root = fs::path(GRADER_SOURCE_DIR) / "submissions";
-  for (const auto& task_dir : fs::directory_iterator(root)) {
-    if (!task_dir.is_directory()) continue;
-    for (const auto& sample_dir : fs::directory_iterator(task_dir)) {
-      const fs::path expect = sample_dir.path() / "expect.toml";
-      if (!fs::exists(expect)) continue;
-      toml::table table = toml::parse_file(expect.string());
-      Sample s{task_dir.path().filename().string(), sample_dir.path().string(),
-               table["verdict"].value_or(std::string("?")), {}};
-      if (const toml::array* wrong = table["wrong"].as_array())
-        for (const toml::node& term : *wrong) s.wrong.insert(term.value_or(std::string("?")));
-      out.push_back(s);
-    }
-  }
-  std::sort(out.begin(), out.end(), [](const Sample& a, const Sample& b) { return a.folder < b.folder; });
-  return out;
+  auto found = runner::find_samples(std::string(GRADER_SOURCE_DIR) + "/submissions");
+  EXPECT_TRUE(found.has_value()) << (found ? "" : format_problem(found.error()));
+  return found ? *found : std::vector<Sample>{};
 }
 
 // One session per task, shared by its samples (as `grade` does).
@@ -66,10 +47,10 @@ TEST_P(SampleTest, GetsItsLabelledVerdictAndWrongTerms) {
   Report report = session_for(sample.task).check(Submission{sample.folder, "", ""});
   const nlohmann::json json = report::to_json(report);
   EXPECT_EQ(verdict_name(report.verdict), sample.verdict) << json.dump(2);
-  std::set<std::string> wrong;
-  for (const TermReport& term : report.terms)
-    if (term.status == "wrong") wrong.insert(term.name);
+  const runner::SampleOutcome outcome = runner::compare_with_expectation(sample, report);
+  const std::set<std::string>& wrong = outcome.got_wrong;
   EXPECT_EQ(wrong, sample.wrong) << json.dump(2);
+  EXPECT_TRUE(outcome.matches);
 
   // Every wrong term is explained by an error finding on that term, with where and how much.
   for (const std::string& term : wrong) {
@@ -102,7 +83,7 @@ TEST_P(SampleTest, GetsItsLabelledVerdictAndWrongTerms) {
 }
 
 std::string sample_name(const ::testing::TestParamInfo<Sample>& param_info) {
-  std::string name = param_info.param.task + "_" + fs::path(param_info.param.folder).filename().string();
+  std::string name = param_info.param.task + "_" + param_info.param.name;
   for (char& c : name)
     if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
   return name;

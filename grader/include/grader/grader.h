@@ -71,6 +71,8 @@ struct GraderError {
 Result<spec::Task> load_task(const std::string& name_or_path);
 // Where task names are looked up: $GRADER_TASKS, ./tasks, then the source tree's tasks/.
 std::vector<std::string> task_search_path();
+// The names of the tasks in the first folder of the search path that exists, sorted.
+std::vector<std::string> list_tasks();
 
 std::expected<Report, GraderError> check(const spec::Task& task, const Submission& submission,
                                          const CheckOptions& options);

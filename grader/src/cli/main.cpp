@@ -4,12 +4,15 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <set>
 
 #include <CLI/CLI.hpp>
 
 #include "grader/grader.h"
 #include "report/json.h"
 #include "report/text.h"
+#include "runner/samples.h"
+#include "runner/verify.h"
 
 namespace {
 
@@ -62,6 +65,47 @@ int run_check(const std::string& task_name, const std::string& folder, const std
   return report->verdict == grader::Verdict::pass ? kPass : kFail;
 }
 
+std::string join(const std::set<std::string>& items) {
+  std::string out;
+  for (const std::string& item : items) out += (out.empty() ? "" : ",") + item;
+  return "[" + out + "]";
+}
+
+int run_verify(std::vector<std::string> tasks, const std::string& samples_root,
+               const std::string& backend_name, bool colour) {
+  auto backend = grader::engine::parse_backend(backend_name);
+  if (!backend) return grader_error(backend.error());
+  if (tasks.empty()) tasks = grader::list_tasks();
+  if (tasks.empty()) return grader_error("no tasks found");
+  auto samples = grader::runner::find_samples(samples_root);
+  if (!samples) return grader_error(grader::format_problem(samples.error()));
+  auto paint = [&](const char* code, const std::string& text) {
+    return colour ? std::string("\033[") + code + "m" + text + "\033[0m" : text;
+  };
+  grader::CheckOptions options;
+  options.backend = *backend;
+  std::size_t total = 0, mismatched = 0;
+  for (const std::string& name : tasks) {
+    auto task = grader::load_task(name);
+    if (!task) return grader_error(grader::format_problem(task.error()));
+    std::cout << "task " << task->name << "\n";
+    auto verified = grader::runner::verify_task(*task, *samples, options, [&](const grader::runner::VerifyRow& row) {
+      ++total;
+      if (!row.outcome.matches) ++mismatched;
+      char line[512];
+      std::snprintf(line, sizeof line, "  %-44s %-16s %-22s %6.0f ms", row.sample.name.c_str(),
+                    row.outcome.got_verdict.c_str(), join(row.outcome.got_wrong).c_str(), row.seconds * 1000);
+      std::cout << (row.outcome.matches ? paint("32", "ok  ") : paint("31;1", "BAD ")) << line;
+      if (!row.outcome.matches)
+        std::cout << "  (expected " << row.sample.verdict << " " << join(row.sample.wrong) << ")";
+      std::cout << "\n" << std::flush;
+    });
+    if (!verified) return grader_error(verified.error().message);
+  }
+  std::cout << (total - mismatched) << " passed, " << mismatched << " failed\n";
+  return mismatched == 0 ? kPass : kFail;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -83,6 +127,14 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(16, 2048));
   check->add_flag("--quiet", quiet, "print nothing; the exit code says it all");
 
+  std::vector<std::string> verify_tasks;
+  std::string samples_root = grader::runner::default_samples_root();
+  CLI::App* verify = app.add_subcommand(
+      "verify", "CI for the tasks: the reference passes, and every sample submission gets its labelled verdict.");
+  verify->add_option("TASK", verify_tasks, "tasks to verify (default: all)");
+  verify->add_option("--samples", samples_root, "folder of sample submissions, one sub-folder per task");
+  verify->add_option("--backend", backend, "egl (default), egl-device or osmesa");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -91,5 +143,7 @@ int main(int argc, char** argv) {
   }
   if (check->parsed())
     return run_check(task, folder, vertex, fragment, json_path, out_dir, backend, resolution, quiet);
+  if (verify->parsed()) return run_verify(verify_tasks, samples_root, backend, isatty(STDOUT_FILENO) != 0);
+  if (verify->parsed()) return run_verify(verify_tasks, samples_root, backend, isatty(STDOUT_FILENO) != 0);
   return kGraderError;
 }

@@ -1,4 +1,5 @@
 // The public API (grader/grader.h) over the session.
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 
@@ -28,6 +29,19 @@ std::vector<std::string> task_search_path() {
   path.emplace_back("tasks");
   path.emplace_back(std::string(GRADER_SOURCE_DIR) + "/tasks");
   return path;
+}
+
+std::vector<std::string> list_tasks() {
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (const std::string& dir : task_search_path()) {
+    if (!fs::is_directory(dir, ec)) continue;
+    for (const auto& entry : fs::directory_iterator(dir, ec))
+      if (fs::exists(entry.path() / "task.toml", ec)) names.push_back(entry.path().filename().string());
+    break;
+  }
+  std::sort(names.begin(), names.end());
+  return names;
 }
 
 Result<spec::Task> load_task(const std::string& name_or_path) {

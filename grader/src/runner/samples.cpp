@@ -1,0 +1,73 @@
+#include "runner/samples.h"
+
+#include <algorithm>
+#include <filesystem>
+
+#include <toml++/toml.h>
+
+namespace grader::runner {
+
+namespace fs = std::filesystem;
+
+Result<std::vector<Sample>> find_samples(const std::string& root) {
+  std::vector<Sample> out;
+  std::error_code ec;
+  if (!fs::is_directory(root, ec)) return fail({root, 0, 0}, "the samples folder does not exist");
+  for (const auto& task_dir : fs::directory_iterator(root, ec)) {
+    if (!task_dir.is_directory()) continue;
+    for (const auto& sample_dir : fs::directory_iterator(task_dir.path(), ec)) {
+      const fs::path expect = sample_dir.path() / "expect.toml";
+      if (!fs::exists(expect, ec)) continue;
+      Sample sample;
+      sample.task = task_dir.path().filename().string();
+      sample.name = sample_dir.path().filename().string();
+      sample.folder = sample_dir.path().string();
+      try {
+        toml::table table = toml::parse_file(expect.string());
+        auto where = [&](const toml::node* node) {
+          const auto& begin = node ? node->source().begin : table.source().begin;
+          return SourceLoc{expect.string(), static_cast<int>(begin.line), static_cast<int>(begin.column)};
+        };
+        const toml::node* verdict = table.get("verdict");
+        if (verdict == nullptr || !verdict->is_string())
+          return fail(where(verdict), "expect.toml needs verdict = \"pass\" (or fail, compile_error, ...)");
+        sample.verdict = *verdict->value<std::string>();
+        sample.description = table["description"].value_or(std::string());
+        if (const toml::node* wrong = table.get("wrong")) {
+          const toml::array* list = wrong->as_array();
+          if (list == nullptr) return fail(where(wrong), "wrong must be a list of term names");
+          for (const toml::node& term : *list) {
+            if (!term.is_string()) return fail(where(&term), "wrong must be a list of term names");
+            sample.wrong.insert(*term.value<std::string>());
+          }
+        }
+      } catch (const toml::parse_error& error) {
+        return fail({expect.string(), static_cast<int>(error.source().begin.line),
+                     static_cast<int>(error.source().begin.column)},
+                    "this is not valid TOML: " + std::string(error.description()));
+      }
+      out.push_back(std::move(sample));
+    }
+  }
+  std::sort(out.begin(), out.end(), [](const Sample& a, const Sample& b) {
+    return a.task != b.task ? a.task < b.task : a.name < b.name;
+  });
+  return out;
+}
+
+SampleOutcome compare_with_expectation(const Sample& sample, const Report& report) {
+  SampleOutcome outcome;
+  outcome.got_verdict = verdict_name(report.verdict);
+  for (const TermReport& term : report.terms)
+    if (term.status == "wrong") outcome.got_wrong.insert(term.name);
+  outcome.matches = outcome.got_verdict == sample.verdict && outcome.got_wrong == sample.wrong;
+  return outcome;
+}
+
+std::string default_samples_root() {
+  std::error_code ec;
+  if (fs::is_directory("submissions", ec)) return "submissions";
+  return std::string(GRADER_SOURCE_DIR) + "/submissions";
+}
+
+}  // namespace grader::runner

@@ -1,0 +1,300 @@
+// Tests for frontend/frontend: glslang diagnostics placed in the student's files, reflection
+// of the program's interface, and driver info logs.
+#include "frontend/frontend.h"
+
+#include <algorithm>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+namespace grader::frontend {
+namespace {
+
+const ShaderFile kVertex{"test_vert.glsl",
+                         "#version 330 core\n"
+                         "in vec3 aPosition;\n"
+                         "in vec3 aNormal;\n"
+                         "uniform mat4 uProjectionMatrix;\n"
+                         "uniform mat4 uModelViewMatrix;\n"
+                         "uniform mat3 uNormalMatrix;\n"
+                         "out vec3 vNormal;\n"
+                         "void main() {\n"
+                         "  vNormal = uNormalMatrix * aNormal;\n"
+                         "  gl_Position = uProjectionMatrix * uModelViewMatrix * vec4(aPosition, 1.0);\n"
+                         "}\n"};
+
+const ShaderFile kFragment{"test_frag.glsl",
+                           "#version 330 core\n"
+                           "in vec3 vNormal;\n"
+                           "uniform vec3 uKa;\n"
+                           "uniform vec3 uLightAmbient;\n"
+                           "uniform float uShininess;\n"
+                           "uniform vec3 uKs;  // declared, never used: not active\n"
+                           "out vec4 fragColor;\n"
+                           "void main() {\n"
+                           "  fragColor = vec4(uKa * uLightAmbient * uShininess + 0.0 * vNormal, 1.0);\n"
+                           "}\n"};
+
+const Variable* find(const std::vector<Variable>& list, const std::string& name) {
+  auto it = std::find_if(list.begin(), list.end(), [&](const Variable& v) { return v.name == name; });
+  return it == list.end() ? nullptr : &*it;
+}
+
+std::string dump(const std::vector<Diagnostic>& diagnostics) {
+  std::string out;
+  for (const Diagnostic& d : diagnostics)
+    out += d.stage + " " + d.file + ":" + std::to_string(d.line) + ":" + std::to_string(d.column) +
+           ": " + severity_name(d.severity) + ": " + d.message + "\n";
+  return out;
+}
+
+std::size_t error_count(const std::vector<Diagnostic>& diagnostics) {
+  return static_cast<std::size_t>(std::count_if(diagnostics.begin(), diagnostics.end(), [](const Diagnostic& d) {
+    return d.severity == Severity::error;
+  }));
+}
+
+TEST(FrontendAnalyze, ValidProgramCompilesLinksAndReflects) {
+  const Analysis a = analyze(kVertex, kFragment);
+  EXPECT_TRUE(a.vertex_compiled);
+  EXPECT_TRUE(a.fragment_compiled);
+  EXPECT_TRUE(a.linked);
+  EXPECT_EQ(error_count(a.diagnostics), 0u) << dump(a.diagnostics);
+
+  const struct { const char* name; const char* type; } uniforms[] = {
+      {"uProjectionMatrix", "mat4"}, {"uModelViewMatrix", "mat4"}, {"uNormalMatrix", "mat3"},
+      {"uKa", "vec3"}, {"uLightAmbient", "vec3"}, {"uShininess", "float"}};
+  for (const auto& expected : uniforms) {
+    const Variable* u = find(a.uniforms, expected.name);
+    ASSERT_NE(u, nullptr) << expected.name;
+    EXPECT_EQ(u->type, expected.type) << expected.name;
+  }
+  EXPECT_EQ(find(a.uniforms, "uKs"), nullptr) << "an unused uniform is not active";
+  EXPECT_EQ(a.uniforms.size(), std::size(uniforms));
+
+  ASSERT_EQ(a.attributes.size(), 2u);
+  ASSERT_NE(find(a.attributes, "aPosition"), nullptr);
+  EXPECT_EQ(find(a.attributes, "aPosition")->type, "vec3");
+  ASSERT_NE(find(a.attributes, "aNormal"), nullptr);
+  EXPECT_EQ(find(a.attributes, "aNormal")->type, "vec3");
+
+  ASSERT_EQ(a.outputs.size(), 1u);
+  EXPECT_EQ(a.outputs[0].name, "fragColor");
+  EXPECT_EQ(a.outputs[0].type, "vec4");
+}
+
+TEST(FrontendAnalyze, ReflectsOtherTypeNames) {
+  const ShaderFile fragment{"t_frag.glsl",
+                            "#version 330 core\n"
+                            "uniform int uCount;\n"
+                            "uniform vec2 uOffset;\n"
+                            "uniform vec4 uTint;\n"
+                            "uniform bool uFlag;\n"
+                            "out vec4 fragColor;\n"
+                            "void main() {\n"
+                            "  float f = float(uCount) + uOffset.x + (uFlag ? 1.0 : 0.0);\n"
+                            "  fragColor = uTint * f;\n"
+                            "}\n"};
+  const Analysis a = analyze(kVertex, fragment);
+  ASSERT_TRUE(a.linked) << dump(a.diagnostics);
+  ASSERT_NE(find(a.uniforms, "uCount"), nullptr);
+  EXPECT_EQ(find(a.uniforms, "uCount")->type, "int");
+  ASSERT_NE(find(a.uniforms, "uOffset"), nullptr);
+  EXPECT_EQ(find(a.uniforms, "uOffset")->type, "vec2");
+  ASSERT_NE(find(a.uniforms, "uTint"), nullptr);
+  EXPECT_EQ(find(a.uniforms, "uTint")->type, "vec4");
+  ASSERT_NE(find(a.uniforms, "uFlag"), nullptr);
+  EXPECT_EQ(find(a.uniforms, "uFlag")->type, "bool");
+}
+
+TEST(FrontendAnalyze, MissingSemicolonIsExplained) {
+  const ShaderFile fragment{"broken_frag.glsl",
+                            "#version 330 core\n"            // 1
+                            "out vec4 fragColor;\n"          // 2
+                            "void main() {\n"                // 3
+                            "  vec3 c = vec3(1.0)\n"         // 4: no ';'
+                            "  fragColor = vec4(c, 1.0);\n"  // 5: where glslang notices
+                            "}\n"};
+  const Analysis a = analyze(kVertex, fragment);
+  EXPECT_TRUE(a.vertex_compiled);
+  EXPECT_FALSE(a.fragment_compiled);
+  EXPECT_FALSE(a.linked);
+  ASSERT_FALSE(a.diagnostics.empty());
+  const Diagnostic& d = a.diagnostics.front();
+  EXPECT_EQ(d.stage, "fragment");
+  EXPECT_EQ(d.file, "broken_frag.glsl");
+  EXPECT_EQ(d.severity, Severity::error);
+  EXPECT_EQ(d.source, "glslang");
+  EXPECT_EQ(d.line, 5);
+  EXPECT_EQ(d.column, 3) << "the column of the quoted token 'fragColor'";
+  EXPECT_NE(d.message.find("'fragColor'"), std::string::npos) << d.message;
+  EXPECT_NE(d.message.find("is a ';' missing at the end of line 4?"), std::string::npos) << d.message;
+}
+
+TEST(FrontendAnalyze, UndeclaredIdentifierPlacedAtToken) {
+  const ShaderFile fragment{"u_frag.glsl",
+                            "#version 330 core\n"
+                            "out vec4 fragColor;\n"
+                            "void main() {\n"
+                            "  fragColor = vec4(colour, 1.0);\n"
+                            "}\n"};
+  const Analysis a = analyze(kVertex, fragment);
+  EXPECT_FALSE(a.fragment_compiled);
+  ASSERT_FALSE(a.diagnostics.empty()) << dump(a.diagnostics);
+  const Diagnostic& d = a.diagnostics.front();
+  EXPECT_EQ(d.line, 4);
+  EXPECT_EQ(d.column, 20);  // "  fragColor = vec4(" is 19 characters
+  EXPECT_NE(d.message.find("'colour'"), std::string::npos) << d.message;
+  EXPECT_NE(d.message.find("undeclared identifier"), std::string::npos) << d.message;
+  EXPECT_EQ(d.message.find("missing at the end"), std::string::npos) << d.message;
+  for (const Diagnostic& any : a.diagnostics)
+    EXPECT_EQ(any.message.find("compilation terminated"), std::string::npos) << dump(a.diagnostics);
+}
+
+TEST(FrontendAnalyze, CascadingErrorsGiveSeveralDiagnostics) {
+  const ShaderFile fragment{"many_frag.glsl",
+                            "#version 330 core\n"
+                            "out vec4 fragColor;\n"
+                            "void main() {\n"
+                            "  vec3 a = first;\n"     // 4
+                            "  vec3 b = second;\n"    // 5
+                            "  fragColor = vec4(a + b, 1.0);\n"
+                            "}\n"};
+  const Analysis a = analyze(kVertex, fragment);
+  EXPECT_FALSE(a.fragment_compiled);
+  EXPECT_GE(error_count(a.diagnostics), 2u) << dump(a.diagnostics);
+  bool line4 = false, line5 = false;
+  for (const Diagnostic& d : a.diagnostics) {
+    line4 = line4 || (d.line == 4 && d.message.find("'first'") != std::string::npos);
+    line5 = line5 || (d.line == 5 && d.message.find("'second'") != std::string::npos);
+  }
+  EXPECT_TRUE(line4) << dump(a.diagnostics);
+  EXPECT_TRUE(line5) << dump(a.diagnostics);
+}
+
+TEST(FrontendAnalyze, ErrorsAfterASyntaxErrorAreStillReported) {
+  const ShaderFile fragment{"syntax_frag.glsl",
+                            "#version 330 core\n"
+                            "out vec4 fragColor;\n"
+                            "void main() {\n"
+                            "  vec3 c = vec3(1.0)\n"          // 4: no ';'
+                            "  fragColor = vec4(c, 1.0);\n"   // 5
+                            "}\n"
+                            "void other() {\n"
+                            "  float x = missing;\n"          // 8
+                            "}\n"};
+  const Analysis a = analyze(kVertex, fragment);
+  EXPECT_FALSE(a.fragment_compiled);
+  EXPECT_GE(error_count(a.diagnostics), 2u) << dump(a.diagnostics);
+}
+
+TEST(FrontendAnalyze, IncludeIsRefused) {
+  const ShaderFile fragment{"inc_frag.glsl",
+                            "#version 330 core\n"
+                            "#include \"lighting.glsl\"\n"
+                            "out vec4 fragColor;\n"
+                            "void main() { fragColor = vec4(1.0); }\n"};
+  const Analysis a = analyze(kVertex, fragment);
+  EXPECT_FALSE(a.fragment_compiled);
+  EXPECT_FALSE(a.linked);
+  ASSERT_GE(error_count(a.diagnostics), 1u);
+  EXPECT_EQ(a.diagnostics.front().line, 2) << dump(a.diagnostics);
+  EXPECT_NE(a.diagnostics.front().message.find("include"), std::string::npos) << dump(a.diagnostics);
+}
+
+TEST(FrontendAnalyze, IncludeIsRefusedEvenWithTheExtension) {
+  const ShaderFile fragment{"inc_frag.glsl",
+                            "#version 330 core\n"
+                            "#extension GL_GOOGLE_include_directive : require\n"
+                            "#include \"lighting.glsl\"\n"
+                            "out vec4 fragColor;\n"
+                            "void main() { fragColor = vec4(1.0); }\n"};
+  const Analysis a = analyze(kVertex, fragment);
+  EXPECT_FALSE(a.fragment_compiled) << dump(a.diagnostics);
+  EXPECT_GE(error_count(a.diagnostics), 1u);
+}
+
+TEST(FrontendAnalyze, VertexErrorsNameTheVertexStage) {
+  const ShaderFile vertex{"bad_vert.glsl",
+                          "#version 330 core\n"
+                          "in vec3 aPosition;\n"
+                          "void main() {\n"
+                          "  gl_Position = vec4(aPosition, 1.0) * nothing;\n"
+                          "}\n"};
+  const Analysis a = analyze(vertex, kFragment);
+  EXPECT_FALSE(a.vertex_compiled);
+  EXPECT_FALSE(a.linked);
+  ASSERT_FALSE(a.diagnostics.empty());
+  EXPECT_EQ(a.diagnostics.front().stage, "vertex");
+  EXPECT_EQ(a.diagnostics.front().file, "bad_vert.glsl");
+  EXPECT_EQ(a.diagnostics.front().line, 4);
+  EXPECT_EQ(a.diagnostics.front().column, 40);
+}
+
+TEST(FrontendAnalyze, LinkErrorWhenVaryingIsMissing) {
+  const ShaderFile fragment{"link_frag.glsl",
+                            "#version 330 core\n"
+                            "in vec3 vColour;  // the vertex shader writes no vColour\n"
+                            "out vec4 fragColor;\n"
+                            "void main() { fragColor = vec4(vColour, 1.0); }\n"};
+  const Analysis a = analyze(kVertex, fragment);
+  EXPECT_TRUE(a.vertex_compiled);
+  EXPECT_TRUE(a.fragment_compiled);
+  // glslang links separate stages leniently; when it does refuse, it says so in a diagnostic.
+  if (!a.linked) {
+    EXPECT_GE(error_count(a.diagnostics), 1u);
+    EXPECT_EQ(a.diagnostics.back().stage, "link");
+  }
+}
+
+TEST(FrontendDriverLog, Mesa) {
+  const std::vector<Diagnostic> out = parse_driver_log(
+      "0:6(2): error: `colour' undeclared\n"
+      "\n"
+      "0:9(14): warning: unused variable `x'\n",
+      "fragment", "phong_frag.glsl");
+  ASSERT_EQ(out.size(), 2u);
+  EXPECT_EQ(out[0].stage, "fragment");
+  EXPECT_EQ(out[0].file, "phong_frag.glsl");
+  EXPECT_EQ(out[0].line, 6);
+  EXPECT_EQ(out[0].column, 2);
+  EXPECT_EQ(out[0].severity, Severity::error);
+  EXPECT_EQ(out[0].message, "`colour' undeclared");
+  EXPECT_EQ(out[0].source, "driver");
+  EXPECT_EQ(out[1].line, 9);
+  EXPECT_EQ(out[1].column, 14);
+  EXPECT_EQ(out[1].severity, Severity::warning);
+  EXPECT_EQ(out[1].message, "unused variable `x'");
+}
+
+TEST(FrontendDriverLog, Nvidia) {
+  const std::vector<Diagnostic> out = parse_driver_log(
+      "0(6) : error C1008: undefined variable \"colour\"\r\n"
+      "0(12) : warning C7050: \"x\" might be used before being initialized\n",
+      "vertex", "phong_vert.glsl");
+  ASSERT_EQ(out.size(), 2u);
+  EXPECT_EQ(out[0].stage, "vertex");
+  EXPECT_EQ(out[0].file, "phong_vert.glsl");
+  EXPECT_EQ(out[0].line, 6);
+  EXPECT_EQ(out[0].column, 0);
+  EXPECT_EQ(out[0].severity, Severity::error);
+  EXPECT_EQ(out[0].message, "undefined variable \"colour\"");
+  EXPECT_EQ(out[1].line, 12);
+  EXPECT_EQ(out[1].severity, Severity::warning);
+  EXPECT_EQ(out[1].message, "\"x\" might be used before being initialized");
+}
+
+TEST(FrontendDriverLog, UnrecognisedLinesAreKeptWhole) {
+  const std::vector<Diagnostic> out =
+      parse_driver_log("  Link failed: too many varyings  \n\n", "link", "");
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].line, 0);
+  EXPECT_EQ(out[0].column, 0);
+  EXPECT_EQ(out[0].severity, Severity::error);
+  EXPECT_EQ(out[0].message, "Link failed: too many varyings");
+  EXPECT_TRUE(parse_driver_log("", "fragment", "f.glsl").empty());
+}
+
+}  // namespace
+}  // namespace grader::frontend

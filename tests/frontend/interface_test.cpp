@@ -1,0 +1,264 @@
+// Tests for frontend/interface: whether the grader can drive a compiled program, and the
+// warnings about uniforms it ignores or does not know.
+#include "frontend/interface.h"
+
+#include <algorithm>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "frontend/frontend.h"
+#include "spec/task.h"
+
+namespace grader::frontend {
+namespace {
+
+const std::string kGoodVertex =
+    "#version 330 core\n"
+    "in vec3 aPosition;\n"
+    "in vec3 aNormal;\n"
+    "uniform mat4 uProjectionMatrix;\n"
+    "uniform mat4 uModelViewMatrix;\n"
+    "out vec3 vNormal;\n"
+    "void main() {\n"
+    "  vNormal = aNormal;\n"
+    "  gl_Position = uProjectionMatrix * uModelViewMatrix * vec4(aPosition, 1.0);\n"
+    "}\n";
+
+// uKa * uLightAmbient + uKd * uLightDiffuse * vNormal.z, with `shininess` spliced in.
+std::string fragment_source(const std::string& declarations, const std::string& extra) {
+  return "#version 330 core\n"
+         "in vec3 vNormal;\n"
+         "uniform vec3 uKa;\n"
+         "uniform vec3 uKd;\n"
+         "uniform vec3 uLightAmbient;\n"
+         "uniform vec3 uLightDiffuse;\n" +
+         declarations +
+         "out vec4 fragColor;\n"
+         "void main() {\n"
+         "  vec3 c = uKa * uLightAmbient + uKd * uLightDiffuse * max(vNormal.z, 0.0);\n"
+         "  fragColor = vec4(c" + extra + ", 1.0);\n"
+         "}\n";
+}
+
+spec::Task task_requiring(std::vector<std::string> required) {
+  spec::Task task;
+  task.name = "interface";
+  task.required_uniforms = std::move(required);
+  task.terms = {{spec::Term::ambient, 1.0, {}}, {spec::Term::diffuse, 1.0, {}}};
+  return task;
+}
+
+const spec::Task kTask = task_requiring(
+    {"uProjectionMatrix", "uModelViewMatrix", "uKa", "uKd", "uLightAmbient", "uLightDiffuse"});
+
+InterfaceCheck check(const std::string& vertex, const std::string& fragment,
+                     const spec::Task& task = kTask) {
+  const Analysis analysis = analyze({"t_vert.glsl", vertex}, {"t_frag.glsl", fragment});
+  EXPECT_TRUE(analysis.linked) << "the test shaders must compile and link";
+  return check_interface(analysis, task);
+}
+
+const Finding* find_code(const InterfaceCheck& c, const std::string& code) {
+  auto it = std::find_if(c.findings.begin(), c.findings.end(),
+                         [&](const Finding& f) { return f.code == code; });
+  return it == c.findings.end() ? nullptr : &*it;
+}
+
+std::string codes(const InterfaceCheck& c) {
+  std::string out;
+  for (const Finding& f : c.findings) out += f.code + " ";
+  return out;
+}
+
+TEST(InterfaceCheck, GoodProgramIsDrivable) {
+  const InterfaceCheck c = check(kGoodVertex, fragment_source("", ""));
+  EXPECT_TRUE(c.drivable) << codes(c);
+  EXPECT_EQ(c.color_output, "fragColor");
+  EXPECT_TRUE(c.findings.empty()) << codes(c);
+}
+
+TEST(InterfaceCheck, MissingPositionIsNotDrivable) {
+  const std::string vertex =
+      "#version 330 core\n"
+      "in vec3 aNormal;\n"
+      "out vec3 vNormal;\n"
+      "void main() {\n"
+      "  vNormal = aNormal;\n"
+      "  gl_Position = vec4(aNormal, 1.0);\n"
+      "}\n";
+  const InterfaceCheck c = check(vertex, fragment_source("", ""));
+  EXPECT_FALSE(c.drivable);
+  const Finding* f = find_code(c, "interface.no_position");
+  ASSERT_NE(f, nullptr) << codes(c);
+  EXPECT_EQ(f->severity, Severity::error);
+  EXPECT_NE(f->message.find("aPosition"), std::string::npos);
+  EXPECT_FALSE(f->hint.empty());
+}
+
+TEST(InterfaceCheck, DeclaredButUnusedPositionIsNotDrivable) {
+  const std::string vertex =
+      "#version 330 core\n"
+      "in vec3 aPosition;\n"
+      "in vec3 aNormal;\n"
+      "out vec3 vNormal;\n"
+      "void main() {\n"
+      "  vNormal = aNormal;\n"
+      "  gl_Position = vec4(aNormal, 1.0);\n"
+      "}\n";
+  const InterfaceCheck c = check(vertex, fragment_source("", ""));
+  EXPECT_FALSE(c.drivable);
+  EXPECT_NE(find_code(c, "interface.no_position"), nullptr) << codes(c);
+}
+
+TEST(InterfaceCheck, Vec2PositionIsNotDrivable) {
+  const std::string vertex =
+      "#version 330 core\n"
+      "in vec2 aPosition;\n"
+      "in vec3 aNormal;\n"
+      "out vec3 vNormal;\n"
+      "void main() {\n"
+      "  vNormal = aNormal;\n"
+      "  gl_Position = vec4(aPosition, 0.0, 1.0);\n"
+      "}\n";
+  const InterfaceCheck c = check(vertex, fragment_source("", ""));
+  EXPECT_FALSE(c.drivable);
+  const Finding* f = find_code(c, "interface.attribute_type");
+  ASSERT_NE(f, nullptr) << codes(c);
+  EXPECT_NE(f->message.find("vec2"), std::string::npos) << f->message;
+  EXPECT_NE(f->hint.find("in vec3 aPosition;"), std::string::npos) << f->hint;
+}
+
+TEST(InterfaceCheck, UnknownAttributeIsNotDrivable) {
+  const std::string vertex =
+      "#version 330 core\n"
+      "in vec3 aPosition;\n"
+      "in vec2 aTexCoord;\n"
+      "out vec3 vNormal;\n"
+      "void main() {\n"
+      "  vNormal = vec3(aTexCoord, 1.0);\n"
+      "  gl_Position = vec4(aPosition, 1.0);\n"
+      "}\n";
+  const InterfaceCheck c = check(vertex, fragment_source("", ""));
+  EXPECT_FALSE(c.drivable);
+  EXPECT_NE(find_code(c, "interface.unknown_attribute"), nullptr) << codes(c);
+}
+
+TEST(InterfaceCheck, NoColourOutputIsNotDrivable) {
+  const std::string fragment =
+      "#version 330 core\n"
+      "in vec3 vNormal;\n"
+      "uniform vec3 uKa;\n"
+      "void main() {\n"
+      "  vec3 c = uKa * vNormal;\n"
+      "}\n";
+  const InterfaceCheck c = check(kGoodVertex, fragment, task_requiring({}));
+  EXPECT_FALSE(c.drivable);
+  EXPECT_NE(find_code(c, "interface.no_color_output"), nullptr) << codes(c);
+  EXPECT_TRUE(c.color_output.empty());
+}
+
+TEST(InterfaceCheck, FloatColourOutputIsNotDrivable) {
+  const std::string fragment =
+      "#version 330 core\n"
+      "in vec3 vNormal;\n"
+      "out float fragColor;\n"
+      "void main() { fragColor = vNormal.x; }\n";
+  const InterfaceCheck c = check(kGoodVertex, fragment, task_requiring({}));
+  EXPECT_FALSE(c.drivable);
+  EXPECT_NE(find_code(c, "interface.color_output_type"), nullptr) << codes(c);
+}
+
+TEST(InterfaceCheck, IntShininessHasTheWrongType) {
+  const InterfaceCheck c =
+      check(kGoodVertex, fragment_source("uniform int uShininess;\n", " * float(uShininess)"));
+  EXPECT_FALSE(c.drivable);
+  const Finding* f = find_code(c, "interface.uniform_type");
+  ASSERT_NE(f, nullptr) << codes(c);
+  EXPECT_EQ(f->severity, Severity::error);
+  EXPECT_NE(f->message.find("uShininess"), std::string::npos) << f->message;
+  EXPECT_NE(f->message.find("int"), std::string::npos) << f->message;
+  EXPECT_NE(f->message.find("float"), std::string::npos) << f->message;
+  EXPECT_NE(f->hint.find("uniform float uShininess;"), std::string::npos) << f->hint;
+}
+
+TEST(InterfaceCheck, FloatShininessIsFine) {
+  const InterfaceCheck c =
+      check(kGoodVertex, fragment_source("uniform float uShininess;\n", " * uShininess"));
+  EXPECT_TRUE(c.drivable) << codes(c);
+  EXPECT_EQ(find_code(c, "interface.uniform_type"), nullptr) << codes(c);
+}
+
+TEST(InterfaceCheck, UnusedRequiredUniformWarnsButStaysDrivable) {
+  // A hard-coded diffuse light: uLightDiffuse is declared but never reaches the colour.
+  const std::string fragment =
+      "#version 330 core\n"
+      "in vec3 vNormal;\n"
+      "uniform vec3 uKa;\n"
+      "uniform vec3 uKd;\n"
+      "uniform vec3 uLightAmbient;\n"
+      "uniform vec3 uLightDiffuse;\n"
+      "out vec4 fragColor;\n"
+      "void main() {\n"
+      "  vec3 c = uKa * uLightAmbient + uKd * vec3(0.8) * max(vNormal.z, 0.0);\n"
+      "  fragColor = vec4(c, 1.0);\n"
+      "}\n";
+  const InterfaceCheck c = check(kGoodVertex, fragment);
+  EXPECT_TRUE(c.drivable) << codes(c);
+  ASSERT_EQ(c.findings.size(), 1u) << codes(c);
+  const Finding& f = c.findings[0];
+  EXPECT_EQ(f.code, "interface.uniform_unused");
+  EXPECT_EQ(f.severity, Severity::warning);
+  EXPECT_EQ(f.term, "diffuse");  // uLightDiffuse carries the judged diffuse term
+  EXPECT_NE(f.message.find("uLightDiffuse"), std::string::npos) << f.message;
+}
+
+TEST(InterfaceCheck, UnusedRequiredUniformOfAnUnjudgedTermHasNoTerm) {
+  // uKs carries specular, which this task does not judge.
+  spec::Task task = task_requiring({"uKs"});
+  const InterfaceCheck c = check(kGoodVertex, fragment_source("", ""), task);
+  EXPECT_TRUE(c.drivable);
+  const Finding* f = find_code(c, "interface.uniform_unused");
+  ASSERT_NE(f, nullptr) << codes(c);
+  EXPECT_EQ(f->term, "");
+}
+
+TEST(InterfaceCheck, UnknownUniformWarns) {
+  const InterfaceCheck c =
+      check(kGoodVertex, fragment_source("uniform vec3 uColour;\n", " + uColour"));
+  EXPECT_TRUE(c.drivable) << codes(c);
+  const Finding* f = find_code(c, "interface.unknown_uniform");
+  ASSERT_NE(f, nullptr) << codes(c);
+  EXPECT_EQ(f->severity, Severity::warning);
+  EXPECT_NE(f->message.find("uColour"), std::string::npos) << f->message;
+}
+
+TEST(InterfaceCheck, SeveralOutputsWarnAndBindTheFirst) {
+  const std::string fragment =
+      "#version 330 core\n"
+      "in vec3 vNormal;\n"
+      "layout(location = 0) out vec4 fragColor;\n"
+      "layout(location = 1) out vec4 extra;\n"
+      "void main() { fragColor = vec4(vNormal, 1.0); extra = vec4(1.0); }\n";
+  const InterfaceCheck c = check(kGoodVertex, fragment, task_requiring({}));
+  EXPECT_TRUE(c.drivable) << codes(c);
+  EXPECT_NE(find_code(c, "interface.several_outputs"), nullptr) << codes(c);
+  EXPECT_EQ(c.color_output, "fragColor");
+}
+
+TEST(InterfaceCheck, HandBuiltAnalysis) {
+  Analysis a;
+  a.linked = true;
+  a.attributes = {{"aPosition", "vec3"}};
+  a.outputs = {{"outColour", "vec4"}};
+  a.uniforms = {{"uKa", "vec3"}, {"uLightAmbient", "mat3"}};
+  const InterfaceCheck c = check_interface(a, task_requiring({"uKa", "uLightAmbient"}));
+  EXPECT_FALSE(c.drivable);
+  EXPECT_EQ(c.color_output, "outColour");
+  const Finding* f = find_code(c, "interface.uniform_type");
+  ASSERT_NE(f, nullptr) << codes(c);
+  EXPECT_NE(f->message.find("uLightAmbient"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace grader::frontend

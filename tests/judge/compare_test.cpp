@@ -1,0 +1,421 @@
+// Tests for judge/compare: per-pixel tolerance, position deviation, non-finite values, value
+// modes, ignore masks, base subtraction and coverage.
+#include "judge/compare.h"
+
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <utility>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "core/image.h"
+#include "spec/task.h"
+
+namespace grader::judge {
+namespace {
+
+constexpr int kSize = 8;
+
+// An image whose every pixel is covered and has the colour (v, v, v).
+Image flat(float v, int w = kSize, int h = kSize) {
+  Image image(w, h);
+  for (std::size_t i = 0; i < image.pixel_count(); ++i) {
+    image.covered[i] = 1;
+    for (std::size_t c = 0; c < 3; ++c) image.rgba[i * 4 + c] = v;
+    image.rgba[i * 4 + 3] = 1.0f;
+  }
+  return image;
+}
+
+void set(Image& image, int x, int y, float v) {
+  for (std::size_t c = 0; c < 3; ++c) image.rgba[image.index(x, y) * 4 + c] = v;
+}
+
+void set_channel(Image& image, int x, int y, std::size_t c, float v) {
+  image.rgba[image.index(x, y) * 4 + c] = v;
+}
+
+// Black for x < edge, white from `edge` on.
+Image step(int edge) {
+  Image image = flat(0.0f);
+  for (int y = 0; y < kSize; ++y)
+    for (int x = edge; x < kSize; ++x) set(image, x, y, 1.0f);
+  return image;
+}
+
+spec::Tolerance tolerance(float absolute) {
+  spec::Tolerance t;
+  t.absolute = absolute;
+  return t;
+}
+
+// 1/16 is exact in binary, so the boundary probes below are exact.
+constexpr float kTol = 0.0625f;
+
+struct Setup {
+  Image reference;
+  Image submission;
+  std::vector<float> tolerance_pixels;
+  CompareInputs inputs(int radius = 1, ValueMode mode = ValueMode::display) const {
+    CompareInputs in;
+    in.reference = &reference;
+    in.submission = &submission;
+    in.tolerance = &tolerance_pixels;
+    in.radius = radius;
+    in.mode = mode;
+    return in;
+  }
+};
+
+Setup make(Image reference, Image submission, float absolute = kTol) {
+  Setup s{std::move(reference), std::move(submission), {}};
+  s.tolerance_pixels = tolerance_image(s.reference, tolerance(absolute));
+  return s;
+}
+
+TEST(CompareTolerance, ImageHoldsTheAbsoluteTolerancePerPixel) {
+  const Image reference = flat(0.5f, 5, 3);
+  const std::vector<float> t = tolerance_image(reference, tolerance(0.02f));
+  ASSERT_EQ(t.size(), 15u);
+  for (float v : t) EXPECT_FLOAT_EQ(v, 0.02f);
+}
+
+TEST(CompareImages, IdenticalImagesHaveNoFailures) {
+  const Setup s = make(step(4), step(4));
+  const Comparison c = compare(s.inputs(0));
+  EXPECT_EQ(c.compared, static_cast<std::size_t>(kSize * kSize));
+  EXPECT_EQ(c.failed, 0u);
+  EXPECT_EQ(c.non_finite, 0u);
+  EXPECT_DOUBLE_EQ(c.fail_fraction(), 0.0);
+  EXPECT_FALSE(c.worst.has_value());
+  ASSERT_EQ(c.failing.size(), static_cast<std::size_t>(kSize * kSize));
+  for (std::uint8_t f : c.failing) EXPECT_EQ(f, 0);
+}
+
+TEST(CompareImages, JustBelowTolerancePasses) {
+  Setup s = make(flat(0.5f), flat(0.5f));
+  set_channel(s.submission, 3, 3, 1, 0.5f + kTol * 0.99f);
+  set_channel(s.submission, 4, 4, 2, 0.5f - kTol * 0.99f);
+  EXPECT_EQ(compare(s.inputs(0)).failed, 0u);
+  EXPECT_EQ(compare(s.inputs(1)).failed, 0u);
+}
+
+TEST(CompareImages, ExactlyAtTolerancePasses) {
+  Setup s = make(flat(0.5f), flat(0.5f));
+  set_channel(s.submission, 3, 3, 0, 0.5f + kTol);
+  EXPECT_EQ(compare(s.inputs(0)).failed, 0u);
+}
+
+TEST(CompareImages, JustAboveToleranceFails) {
+  Setup s = make(flat(0.5f), flat(0.5f));
+  set_channel(s.submission, 3, 2, 1, 0.5f + kTol * 1.01f);
+  const Comparison c = compare(s.inputs(0));
+  EXPECT_EQ(c.compared, static_cast<std::size_t>(kSize * kSize));
+  EXPECT_EQ(c.failed, 1u);
+  EXPECT_EQ(c.non_finite, 0u);
+  EXPECT_EQ(c.failing[s.reference.index(3, 2)], 1);
+  EXPECT_DOUBLE_EQ(c.fail_fraction(), 1.0 / (kSize * kSize));
+  ASSERT_TRUE(c.worst.has_value());
+  EXPECT_EQ(c.worst->x, 3);
+  EXPECT_EQ(c.worst->y, 2);
+  EXPECT_FLOAT_EQ(c.worst->expected[1], 0.5f);
+  EXPECT_FLOAT_EQ(c.worst->actual[1], 0.5f + kTol * 1.01f);
+  EXPECT_NEAR(c.worst->difference, kTol * 1.01f, 1e-6f);
+  EXPECT_FLOAT_EQ(c.worst->tolerance, kTol);
+  EXPECT_NEAR(c.worst_excess, kTol * 0.01f, 1e-6f);
+}
+
+TEST(CompareImages, JustBelowAndAboveInOneImage) {
+  // Filament's imagediff style: probe both sides of the threshold in one run.
+  Setup s = make(flat(0.25f), flat(0.25f));
+  set(s.submission, 1, 1, 0.25f + kTol * 0.999f);
+  set(s.submission, 6, 6, 0.25f + kTol * 1.001f);
+  set(s.submission, 1, 6, 0.25f - kTol * 0.999f);
+  set(s.submission, 6, 1, 0.25f - kTol * 1.001f);
+  const Comparison c = compare(s.inputs(1));
+  EXPECT_EQ(c.failed, 2u);
+  EXPECT_EQ(c.failing[s.reference.index(6, 6)], 1);
+  EXPECT_EQ(c.failing[s.reference.index(6, 1)], 1);
+  EXPECT_EQ(c.failing[s.reference.index(1, 1)], 0);
+  EXPECT_EQ(c.failing[s.reference.index(1, 6)], 0);
+}
+
+TEST(CompareImages, WorstIsTheLargestExcess) {
+  Setup s = make(flat(0.5f), flat(0.5f));
+  set(s.submission, 1, 1, 0.7f);
+  set(s.submission, 5, 5, 0.9f);
+  set(s.submission, 6, 2, 0.6f);
+  const Comparison c = compare(s.inputs(0));
+  EXPECT_EQ(c.failed, 3u);
+  ASSERT_TRUE(c.worst.has_value());
+  EXPECT_EQ(c.worst->x, 5);
+  EXPECT_EQ(c.worst->y, 5);
+  EXPECT_NEAR(c.worst_excess, 0.4f - kTol, 1e-6f);
+}
+
+TEST(CompareImages, OneChannelIsEnoughToFail) {
+  Setup s = make(flat(0.5f), flat(0.5f));
+  set_channel(s.submission, 2, 2, 2, 0.0f);
+  EXPECT_EQ(compare(s.inputs(0)).failed, 1u);
+}
+
+TEST(ComparePositionDeviation, OnePixelEdgeShiftPassesWithRadiusOne) {
+  const Setup s = make(step(4), step(5));
+  EXPECT_EQ(compare(s.inputs(1)).failed, 0u);
+}
+
+TEST(ComparePositionDeviation, OnePixelEdgeShiftFailsWithRadiusZero) {
+  const Setup s = make(step(4), step(5));
+  const Comparison c = compare(s.inputs(0));
+  EXPECT_EQ(c.failed, static_cast<std::size_t>(kSize));  // the column x = 4
+  for (int y = 0; y < kSize; ++y) EXPECT_EQ(c.failing[s.reference.index(4, y)], 1) << y;
+}
+
+TEST(ComparePositionDeviation, TwoPixelShiftFailsWithRadiusOne) {
+  const Setup s = make(step(3), step(5));
+  const Comparison c = compare(s.inputs(1));
+  EXPECT_EQ(c.failed, static_cast<std::size_t>(kSize));  // the column x = 3
+  EXPECT_EQ(compare(s.inputs(2)).failed, 0u);
+}
+
+TEST(ComparePositionDeviation, ShiftInTheOtherDirectionAndVertically) {
+  // Left shift of the edge, and a horizontal edge moved down a row.
+  EXPECT_EQ(compare(make(step(4), step(3)).inputs(1)).failed, 0u);
+  Image top = flat(0.0f), lower = flat(0.0f);
+  for (int x = 0; x < kSize; ++x) {
+    for (int y = 4; y < kSize; ++y) set(top, x, y, 1.0f);
+    for (int y = 5; y < kSize; ++y) set(lower, x, y, 1.0f);
+  }
+  const Setup s = make(top, lower);
+  EXPECT_EQ(compare(s.inputs(1)).failed, 0u);
+  EXPECT_EQ(compare(s.inputs(0)).failed, static_cast<std::size_t>(kSize));
+}
+
+TEST(CompareNonFinite, NanAndInfFail) {
+  Setup s = make(flat(0.5f), flat(0.5f));
+  set_channel(s.submission, 2, 3, 0, std::numeric_limits<float>::quiet_NaN());
+  set_channel(s.submission, 5, 5, 2, std::numeric_limits<float>::infinity());
+  set_channel(s.submission, 6, 6, 1, -std::numeric_limits<float>::infinity());
+  for (int radius : {0, 1}) {
+    for (ValueMode mode : {ValueMode::display, ValueMode::contribution}) {
+      const Comparison c = compare(s.inputs(radius, mode));
+      EXPECT_EQ(c.failed, 3u);
+      EXPECT_EQ(c.non_finite, 3u);
+      EXPECT_EQ(c.failing[s.reference.index(2, 3)], 1);
+      EXPECT_EQ(c.failing[s.reference.index(5, 5)], 1);
+      EXPECT_EQ(c.failing[s.reference.index(6, 6)], 1);
+      ASSERT_TRUE(c.first_non_finite.has_value());
+      EXPECT_EQ(c.first_non_finite->x, 2);  // in reading order
+      EXPECT_EQ(c.first_non_finite->y, 3);
+      EXPECT_TRUE(std::isnan(c.first_non_finite->actual[0]));
+      EXPECT_FLOAT_EQ(c.first_non_finite->expected[0], 0.5f);
+    }
+  }
+}
+
+TEST(CompareNonFinite, NanNeverHidesInsideTheNeighbourhood) {
+  // A NaN next to a reference pixel of any value still fails: NaN compares false with all.
+  Setup s = make(step(4), step(4));
+  set(s.submission, 4, 4, std::numeric_limits<float>::quiet_NaN());
+  const Comparison c = compare(s.inputs(2));
+  EXPECT_EQ(c.failed, 1u);
+  EXPECT_EQ(c.non_finite, 1u);
+}
+
+TEST(CompareNonFinite, MaskMarksCoveredNonFinitePixels) {
+  Image image = flat(0.5f);
+  set_channel(image, 1, 0, 2, std::numeric_limits<float>::quiet_NaN());
+  set_channel(image, 2, 0, 0, std::numeric_limits<float>::infinity());
+  set_channel(image, 3, 0, 1, std::numeric_limits<float>::quiet_NaN());
+  image.covered[image.index(3, 0)] = 0;  // not drawn: not the student's fault
+  const std::vector<std::uint8_t> mask = non_finite_mask(image);
+  ASSERT_EQ(mask.size(), image.pixel_count());
+  EXPECT_EQ(mask[image.index(0, 0)], 0);
+  EXPECT_EQ(mask[image.index(1, 0)], 1);
+  EXPECT_EQ(mask[image.index(2, 0)], 1);
+  EXPECT_EQ(mask[image.index(3, 0)], 0);
+  std::size_t count = 0;
+  for (std::uint8_t m : mask) count += m;
+  EXPECT_EQ(count, 2u);
+}
+
+TEST(CompareValueMode, ContributionKeepsNegativeValues) {
+  Setup s = make(flat(0.0f), flat(0.0f));
+  set(s.submission, 2, 2, -0.3f);
+  const Comparison c = compare(s.inputs(1, ValueMode::contribution));
+  EXPECT_EQ(c.failed, 1u);
+  ASSERT_TRUE(c.worst.has_value());
+  EXPECT_FLOAT_EQ(c.worst->actual[0], -0.3f);
+  EXPECT_FLOAT_EQ(c.worst->expected[0], 0.0f);
+}
+
+TEST(CompareValueMode, DisplayClampsNegativeValues) {
+  Setup s = make(flat(0.0f), flat(0.0f));
+  set(s.submission, 2, 2, -0.3f);
+  EXPECT_EQ(compare(s.inputs(1, ValueMode::display)).failed, 0u);
+}
+
+TEST(CompareValueMode, ValuesAboveOneAreCappedInBothModes) {
+  Setup s = make(flat(1.0f), flat(1.0f));
+  set(s.submission, 4, 4, 1.5f);
+  set(s.reference, 5, 5, 3.0f);  // a reference above one caps too
+  for (ValueMode mode : {ValueMode::display, ValueMode::contribution})
+    EXPECT_EQ(compare(s.inputs(0, mode)).failed, 0u);
+}
+
+TEST(CompareValueMode, CappingDoesNotHideTooDarkValues) {
+  Setup s = make(flat(1.5f), flat(0.9f));
+  for (ValueMode mode : {ValueMode::display, ValueMode::contribution})
+    EXPECT_EQ(compare(s.inputs(0, mode)).failed, static_cast<std::size_t>(kSize * kSize));
+}
+
+TEST(CompareMasks, IgnoredPixelsAreLeftOut) {
+  Setup s = make(flat(0.5f), flat(0.5f));
+  set(s.submission, 1, 1, 0.0f);
+  set(s.submission, 6, 6, std::numeric_limits<float>::quiet_NaN());
+  std::vector<std::uint8_t> ignore(s.reference.pixel_count(), 0);
+  ignore[s.reference.index(1, 1)] = 1;
+  ignore[s.reference.index(6, 6)] = 1;
+  CompareInputs in = s.inputs(0);
+  EXPECT_EQ(compare(in).failed, 2u);
+  in.ignore = &ignore;
+  const Comparison c = compare(in);
+  EXPECT_EQ(c.failed, 0u);
+  EXPECT_EQ(c.non_finite, 0u);
+  EXPECT_EQ(c.compared, static_cast<std::size_t>(kSize * kSize - 2));
+}
+
+TEST(CompareMasks, OnlyPixelsBothRendersCoverAreCompared) {
+  Setup s = make(flat(0.5f), flat(0.9f));
+  for (int x = 0; x < kSize; ++x) {
+    s.reference.covered[s.reference.index(x, 0)] = 0;
+    s.submission.covered[s.submission.index(x, 1)] = 0;
+  }
+  const Comparison c = compare(s.inputs(0));
+  EXPECT_EQ(c.compared, static_cast<std::size_t>(kSize * (kSize - 2)));
+  EXPECT_EQ(c.failed, c.compared);
+  EXPECT_DOUBLE_EQ(c.fail_fraction(), 1.0);
+}
+
+TEST(CompareMasks, UncoveredReferenceNeighboursDoNotExcuse) {
+  // The submission matches the value of a neighbour the reference did not draw.
+  Setup s = make(flat(0.5f), flat(0.5f));
+  set(s.reference, 3, 4, 0.9f);
+  s.reference.covered[s.reference.index(3, 4)] = 0;
+  set(s.submission, 4, 4, 0.9f);
+  EXPECT_EQ(compare(s.inputs(1)).failed, 1u);
+}
+
+TEST(CompareBase, SubtractingTheDarkRendersFromBothSides) {
+  // Both renders carry a base; the submission's base is 0.3 brighter.
+  const Image reference = flat(0.2f), reference_base = flat(0.0f);
+  const Image submission = flat(0.5f), submission_base = flat(0.3f);
+  const std::vector<float> t = tolerance_image(reference, tolerance(kTol));
+  CompareInputs in;
+  in.reference = &reference;
+  in.submission = &submission;
+  in.tolerance = &t;
+  in.radius = 0;
+  in.mode = ValueMode::contribution;
+  EXPECT_EQ(compare(in).failed, reference.pixel_count()) << "without the bases they differ";
+  in.reference_base = &reference_base;
+  in.submission_base = &submission_base;
+  const Comparison c = compare(in);
+  EXPECT_EQ(c.failed, 0u);
+  EXPECT_EQ(c.compared, reference.pixel_count());
+}
+
+TEST(CompareBase, BaseSubtractionStillFindsAWrongTerm) {
+  const Image reference = flat(0.2f), reference_base = flat(0.1f);
+  const Image submission = flat(0.5f), submission_base = flat(0.1f);
+  const std::vector<float> t = tolerance_image(reference, tolerance(kTol));
+  CompareInputs in{&reference, &submission, &t, 0, ValueMode::contribution, &reference_base,
+                   &submission_base, nullptr};
+  const Comparison c = compare(in);
+  EXPECT_EQ(c.failed, reference.pixel_count());
+  ASSERT_TRUE(c.worst.has_value());
+  EXPECT_NEAR(c.worst->expected[0], 0.1f, 1e-6f);
+  EXPECT_NEAR(c.worst->actual[0], 0.4f, 1e-6f);
+}
+
+TEST(CompareBase, NonFiniteBaseFails) {
+  const Image reference = flat(0.2f), reference_base = flat(0.0f);
+  const Image submission = flat(0.2f);
+  Image submission_base = flat(0.0f);
+  set(submission_base, 2, 2, std::numeric_limits<float>::quiet_NaN());
+  const std::vector<float> t = tolerance_image(reference, tolerance(kTol));
+  CompareInputs in{&reference, &submission, &t, 0, ValueMode::contribution, &reference_base,
+                   &submission_base, nullptr};
+  const Comparison c = compare(in);
+  EXPECT_EQ(c.failed, 1u);
+  EXPECT_EQ(c.non_finite, 1u);
+}
+
+// A w x w square of covered pixels with its top-left corner at (x0, y0).
+Image square(int size, int x0, int y0, int w) {
+  Image image(size, size);
+  for (int y = y0; y < y0 + w; ++y)
+    for (int x = x0; x < x0 + w; ++x) {
+      image.covered[image.index(x, y)] = 1;
+      set(image, x, y, 0.5f);
+    }
+  return image;
+}
+
+TEST(CompareCoverage, IdenticalCoverageMatches) {
+  const Image a = square(16, 4, 4, 6);
+  const CoverageComparison c = compare_coverage(a, a, 1);
+  EXPECT_EQ(c.union_covered, 36u);
+  EXPECT_EQ(c.mismatched, 0u);
+  EXPECT_FALSE(c.worst_pixel.has_value());
+  EXPECT_DOUBLE_EQ(c.mismatch_fraction(), 0.0);
+}
+
+TEST(CompareCoverage, OnePixelSilhouetteShiftIsExcusedWithRadiusOne) {
+  const Image reference = square(16, 4, 4, 6);
+  for (const auto& [dx, dy] : {std::pair{1, 0}, std::pair{-1, 0}, std::pair{0, 1}, std::pair{1, 1}}) {
+    const Image submission = square(16, 4 + dx, 4 + dy, 6);
+    const CoverageComparison c = compare_coverage(reference, submission, 1);
+    EXPECT_EQ(c.mismatched, 0u) << dx << "," << dy;
+    EXPECT_GT(c.union_covered, 36u);
+  }
+}
+
+TEST(CompareCoverage, OnePixelShiftCountsWithRadiusZero) {
+  const Image reference = square(16, 4, 4, 6);
+  const Image submission = square(16, 5, 4, 6);
+  const CoverageComparison c = compare_coverage(reference, submission, 0);
+  EXPECT_EQ(c.union_covered, 42u);
+  EXPECT_EQ(c.mismatched, 12u);  // the column x = 4 (lost) and x = 10 (gained)
+  ASSERT_TRUE(c.worst_pixel.has_value());
+  EXPECT_EQ((*c.worst_pixel)[0], 4);  // the first in reading order
+  EXPECT_EQ((*c.worst_pixel)[1], 4);
+  EXPECT_TRUE(c.reference_covered_here);
+}
+
+TEST(CompareCoverage, ShiftedObjectIsNotExcused) {
+  const Image reference = square(24, 2, 2, 8);
+  const Image submission = square(24, 14, 2, 8);  // moved right by more than its width
+  const CoverageComparison c = compare_coverage(reference, submission, 1);
+  EXPECT_EQ(c.union_covered, 128u);
+  // Only the 28 pixels on the reference square's border are near its silhouette; its 36
+  // interior pixels and all 64 of the submission's are not.
+  EXPECT_EQ(c.mismatched, 100u);
+  EXPECT_GT(c.mismatch_fraction(), 0.25);
+  ASSERT_TRUE(c.worst_pixel.has_value());
+}
+
+TEST(CompareCoverage, MissingObjectIsNotExcused) {
+  const Image reference = square(16, 4, 4, 6);
+  const Image submission(16, 16);
+  const CoverageComparison c = compare_coverage(reference, submission, 1);
+  EXPECT_EQ(c.union_covered, 36u);
+  EXPECT_EQ(c.mismatched, 16u);  // the 4x4 interior, away from the silhouette
+  ASSERT_TRUE(c.worst_pixel.has_value());
+  EXPECT_TRUE(c.reference_covered_here);
+}
+
+}  // namespace
+}  // namespace grader::judge
