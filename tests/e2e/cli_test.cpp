@@ -146,3 +146,18 @@ TEST_F(CliTest, MissingShaderFileIsTheStudentsCompileError) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST_F(CliTest, AnEndlessLoopTimesOutWithAReport) {
+  const fs::path json = dir_ / "report.json";
+  CommandResult r = run("check phong " + std::string(GRADER_SOURCE_DIR) +
+                        "/tests/data/hostile/endless-loop --timeout 2 --json " + json.string());
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  const nlohmann::json report = read_json(json);
+  EXPECT_EQ(report["verdict"], "timeout");
+  EXPECT_EQ(report["findings"][0]["code"], "submission.timeout");
+  EXPECT_EQ(report["terms"]["diffuse"]["status"], "untested");
+}
+
+}  // namespace

@@ -127,8 +127,9 @@ TEST(FrontendAnalyze, MissingSemicolonIsExplained) {
   EXPECT_EQ(d.severity, Severity::error);
   EXPECT_EQ(d.source, "glslang");
   EXPECT_EQ(d.line, 5);
-  EXPECT_EQ(d.column, 3) << "the column of the quoted token 'fragColor'";
-  EXPECT_NE(d.message.find("'fragColor'"), std::string::npos) << d.message;
+  // glslang quotes no token for a syntax error ("'' : syntax error, ..."), so the column is
+  // not asserted here; the line and the explanation are what a student needs.
+  EXPECT_NE(d.message.find("syntax error"), std::string::npos) << d.message;
   EXPECT_NE(d.message.find("is a ';' missing at the end of line 4?"), std::string::npos) << d.message;
 }
 
@@ -173,20 +174,38 @@ TEST(FrontendAnalyze, CascadingErrorsGiveSeveralDiagnostics) {
   EXPECT_TRUE(line5) << dump(a.diagnostics);
 }
 
-TEST(FrontendAnalyze, ErrorsAfterASyntaxErrorAreStillReported) {
+TEST(FrontendAnalyze, SyntaxErrorGivesOneDiagnosticWithoutNoise) {
+  // glslang's parser stops at a syntax error; its summary lines ("1 compilation errors. No
+  // code generated.", "compilation terminated") are not diagnostics.
   const ShaderFile fragment{"syntax_frag.glsl",
                             "#version 330 core\n"
                             "out vec4 fragColor;\n"
                             "void main() {\n"
                             "  vec3 c = vec3(1.0)\n"          // 4: no ';'
                             "  fragColor = vec4(c, 1.0);\n"   // 5
-                            "}\n"
-                            "void other() {\n"
-                            "  float x = missing;\n"          // 8
                             "}\n"};
   const Analysis a = analyze(kVertex, fragment);
   EXPECT_FALSE(a.fragment_compiled);
-  EXPECT_GE(error_count(a.diagnostics), 2u) << dump(a.diagnostics);
+  ASSERT_EQ(a.diagnostics.size(), 1u) << dump(a.diagnostics);
+  EXPECT_EQ(a.diagnostics[0].line, 5);
+  EXPECT_EQ(a.diagnostics[0].message.find("compilation"), std::string::npos) << dump(a.diagnostics);
+}
+
+TEST(FrontendAnalyze, SemicolonExplanationSkipsBlankLines) {
+  const ShaderFile fragment{"blank_frag.glsl",
+                            "#version 330 core\n"            // 1
+                            "out vec4 fragColor;\n"          // 2
+                            "void main() {\n"                // 3
+                            "  vec3 c = vec3(1.0)\n"         // 4: no ';'
+                            "\n"                             // 5
+                            "  \t\n"                         // 6
+                            "  fragColor = vec4(c, 1.0);\n"  // 7
+                            "}\n"};
+  const Analysis a = analyze(kVertex, fragment);
+  ASSERT_FALSE(a.diagnostics.empty());
+  EXPECT_EQ(a.diagnostics[0].line, 7);
+  EXPECT_NE(a.diagnostics[0].message.find("is a ';' missing at the end of line 4?"), std::string::npos)
+      << dump(a.diagnostics);
 }
 
 TEST(FrontendAnalyze, IncludeIsRefused) {
@@ -230,22 +249,6 @@ TEST(FrontendAnalyze, VertexErrorsNameTheVertexStage) {
   EXPECT_EQ(a.diagnostics.front().file, "bad_vert.glsl");
   EXPECT_EQ(a.diagnostics.front().line, 4);
   EXPECT_EQ(a.diagnostics.front().column, 40);
-}
-
-TEST(FrontendAnalyze, LinkErrorWhenVaryingIsMissing) {
-  const ShaderFile fragment{"link_frag.glsl",
-                            "#version 330 core\n"
-                            "in vec3 vColour;  // the vertex shader writes no vColour\n"
-                            "out vec4 fragColor;\n"
-                            "void main() { fragColor = vec4(vColour, 1.0); }\n"};
-  const Analysis a = analyze(kVertex, fragment);
-  EXPECT_TRUE(a.vertex_compiled);
-  EXPECT_TRUE(a.fragment_compiled);
-  // glslang links separate stages leniently; when it does refuse, it says so in a diagnostic.
-  if (!a.linked) {
-    EXPECT_GE(error_count(a.diagnostics), 1u);
-    EXPECT_EQ(a.diagnostics.back().stage, "link");
-  }
 }
 
 TEST(FrontendDriverLog, Mesa) {

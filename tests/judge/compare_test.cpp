@@ -54,7 +54,7 @@ spec::Tolerance tolerance(float absolute) {
 // 1/16 is exact in binary, so the boundary probes below are exact.
 constexpr float kTol = 0.0625f;
 
-struct Setup {
+struct Renders {
   Image reference;
   Image submission;
   std::vector<float> tolerance_pixels;
@@ -69,8 +69,8 @@ struct Setup {
   }
 };
 
-Setup make(Image reference, Image submission, float absolute = kTol) {
-  Setup s{std::move(reference), std::move(submission), {}};
+Renders make(Image reference, Image submission, float absolute = kTol) {
+  Renders s{std::move(reference), std::move(submission), {}};
   s.tolerance_pixels = tolerance_image(s.reference, tolerance(absolute));
   return s;
 }
@@ -83,7 +83,7 @@ TEST(CompareTolerance, ImageHoldsTheAbsoluteTolerancePerPixel) {
 }
 
 TEST(CompareImages, IdenticalImagesHaveNoFailures) {
-  const Setup s = make(step(4), step(4));
+  const Renders s = make(step(4), step(4));
   const Comparison c = compare(s.inputs(0));
   EXPECT_EQ(c.compared, static_cast<std::size_t>(kSize * kSize));
   EXPECT_EQ(c.failed, 0u);
@@ -95,7 +95,7 @@ TEST(CompareImages, IdenticalImagesHaveNoFailures) {
 }
 
 TEST(CompareImages, JustBelowTolerancePasses) {
-  Setup s = make(flat(0.5f), flat(0.5f));
+  Renders s = make(flat(0.5f), flat(0.5f));
   set_channel(s.submission, 3, 3, 1, 0.5f + kTol * 0.99f);
   set_channel(s.submission, 4, 4, 2, 0.5f - kTol * 0.99f);
   EXPECT_EQ(compare(s.inputs(0)).failed, 0u);
@@ -103,13 +103,13 @@ TEST(CompareImages, JustBelowTolerancePasses) {
 }
 
 TEST(CompareImages, ExactlyAtTolerancePasses) {
-  Setup s = make(flat(0.5f), flat(0.5f));
+  Renders s = make(flat(0.5f), flat(0.5f));
   set_channel(s.submission, 3, 3, 0, 0.5f + kTol);
   EXPECT_EQ(compare(s.inputs(0)).failed, 0u);
 }
 
 TEST(CompareImages, JustAboveToleranceFails) {
-  Setup s = make(flat(0.5f), flat(0.5f));
+  Renders s = make(flat(0.5f), flat(0.5f));
   set_channel(s.submission, 3, 2, 1, 0.5f + kTol * 1.01f);
   const Comparison c = compare(s.inputs(0));
   EXPECT_EQ(c.compared, static_cast<std::size_t>(kSize * kSize));
@@ -129,7 +129,7 @@ TEST(CompareImages, JustAboveToleranceFails) {
 
 TEST(CompareImages, JustBelowAndAboveInOneImage) {
   // Filament's imagediff style: probe both sides of the threshold in one run.
-  Setup s = make(flat(0.25f), flat(0.25f));
+  Renders s = make(flat(0.25f), flat(0.25f));
   set(s.submission, 1, 1, 0.25f + kTol * 0.999f);
   set(s.submission, 6, 6, 0.25f + kTol * 1.001f);
   set(s.submission, 1, 6, 0.25f - kTol * 0.999f);
@@ -143,7 +143,7 @@ TEST(CompareImages, JustBelowAndAboveInOneImage) {
 }
 
 TEST(CompareImages, WorstIsTheLargestExcess) {
-  Setup s = make(flat(0.5f), flat(0.5f));
+  Renders s = make(flat(0.5f), flat(0.5f));
   set(s.submission, 1, 1, 0.7f);
   set(s.submission, 5, 5, 0.9f);
   set(s.submission, 6, 2, 0.6f);
@@ -156,25 +156,25 @@ TEST(CompareImages, WorstIsTheLargestExcess) {
 }
 
 TEST(CompareImages, OneChannelIsEnoughToFail) {
-  Setup s = make(flat(0.5f), flat(0.5f));
+  Renders s = make(flat(0.5f), flat(0.5f));
   set_channel(s.submission, 2, 2, 2, 0.0f);
   EXPECT_EQ(compare(s.inputs(0)).failed, 1u);
 }
 
 TEST(ComparePositionDeviation, OnePixelEdgeShiftPassesWithRadiusOne) {
-  const Setup s = make(step(4), step(5));
+  const Renders s = make(step(4), step(5));
   EXPECT_EQ(compare(s.inputs(1)).failed, 0u);
 }
 
 TEST(ComparePositionDeviation, OnePixelEdgeShiftFailsWithRadiusZero) {
-  const Setup s = make(step(4), step(5));
+  const Renders s = make(step(4), step(5));
   const Comparison c = compare(s.inputs(0));
   EXPECT_EQ(c.failed, static_cast<std::size_t>(kSize));  // the column x = 4
   for (int y = 0; y < kSize; ++y) EXPECT_EQ(c.failing[s.reference.index(4, y)], 1) << y;
 }
 
 TEST(ComparePositionDeviation, TwoPixelShiftFailsWithRadiusOne) {
-  const Setup s = make(step(3), step(5));
+  const Renders s = make(step(3), step(5));
   const Comparison c = compare(s.inputs(1));
   EXPECT_EQ(c.failed, static_cast<std::size_t>(kSize));  // the column x = 3
   EXPECT_EQ(compare(s.inputs(2)).failed, 0u);
@@ -188,13 +188,13 @@ TEST(ComparePositionDeviation, ShiftInTheOtherDirectionAndVertically) {
     for (int y = 4; y < kSize; ++y) set(top, x, y, 1.0f);
     for (int y = 5; y < kSize; ++y) set(lower, x, y, 1.0f);
   }
-  const Setup s = make(top, lower);
+  const Renders s = make(top, lower);
   EXPECT_EQ(compare(s.inputs(1)).failed, 0u);
   EXPECT_EQ(compare(s.inputs(0)).failed, static_cast<std::size_t>(kSize));
 }
 
 TEST(CompareNonFinite, NanAndInfFail) {
-  Setup s = make(flat(0.5f), flat(0.5f));
+  Renders s = make(flat(0.5f), flat(0.5f));
   set_channel(s.submission, 2, 3, 0, std::numeric_limits<float>::quiet_NaN());
   set_channel(s.submission, 5, 5, 2, std::numeric_limits<float>::infinity());
   set_channel(s.submission, 6, 6, 1, -std::numeric_limits<float>::infinity());
@@ -217,7 +217,7 @@ TEST(CompareNonFinite, NanAndInfFail) {
 
 TEST(CompareNonFinite, NanNeverHidesInsideTheNeighbourhood) {
   // A NaN next to a reference pixel of any value still fails: NaN compares false with all.
-  Setup s = make(step(4), step(4));
+  Renders s = make(step(4), step(4));
   set(s.submission, 4, 4, std::numeric_limits<float>::quiet_NaN());
   const Comparison c = compare(s.inputs(2));
   EXPECT_EQ(c.failed, 1u);
@@ -242,7 +242,7 @@ TEST(CompareNonFinite, MaskMarksCoveredNonFinitePixels) {
 }
 
 TEST(CompareValueMode, ContributionKeepsNegativeValues) {
-  Setup s = make(flat(0.0f), flat(0.0f));
+  Renders s = make(flat(0.0f), flat(0.0f));
   set(s.submission, 2, 2, -0.3f);
   const Comparison c = compare(s.inputs(1, ValueMode::contribution));
   EXPECT_EQ(c.failed, 1u);
@@ -252,13 +252,13 @@ TEST(CompareValueMode, ContributionKeepsNegativeValues) {
 }
 
 TEST(CompareValueMode, DisplayClampsNegativeValues) {
-  Setup s = make(flat(0.0f), flat(0.0f));
+  Renders s = make(flat(0.0f), flat(0.0f));
   set(s.submission, 2, 2, -0.3f);
   EXPECT_EQ(compare(s.inputs(1, ValueMode::display)).failed, 0u);
 }
 
 TEST(CompareValueMode, ValuesAboveOneAreCappedInBothModes) {
-  Setup s = make(flat(1.0f), flat(1.0f));
+  Renders s = make(flat(1.0f), flat(1.0f));
   set(s.submission, 4, 4, 1.5f);
   set(s.reference, 5, 5, 3.0f);  // a reference above one caps too
   for (ValueMode mode : {ValueMode::display, ValueMode::contribution})
@@ -266,13 +266,13 @@ TEST(CompareValueMode, ValuesAboveOneAreCappedInBothModes) {
 }
 
 TEST(CompareValueMode, CappingDoesNotHideTooDarkValues) {
-  Setup s = make(flat(1.5f), flat(0.9f));
+  Renders s = make(flat(1.5f), flat(0.9f));
   for (ValueMode mode : {ValueMode::display, ValueMode::contribution})
     EXPECT_EQ(compare(s.inputs(0, mode)).failed, static_cast<std::size_t>(kSize * kSize));
 }
 
 TEST(CompareMasks, IgnoredPixelsAreLeftOut) {
-  Setup s = make(flat(0.5f), flat(0.5f));
+  Renders s = make(flat(0.5f), flat(0.5f));
   set(s.submission, 1, 1, 0.0f);
   set(s.submission, 6, 6, std::numeric_limits<float>::quiet_NaN());
   std::vector<std::uint8_t> ignore(s.reference.pixel_count(), 0);
@@ -288,7 +288,7 @@ TEST(CompareMasks, IgnoredPixelsAreLeftOut) {
 }
 
 TEST(CompareMasks, OnlyPixelsBothRendersCoverAreCompared) {
-  Setup s = make(flat(0.5f), flat(0.9f));
+  Renders s = make(flat(0.5f), flat(0.9f));
   for (int x = 0; x < kSize; ++x) {
     s.reference.covered[s.reference.index(x, 0)] = 0;
     s.submission.covered[s.submission.index(x, 1)] = 0;
@@ -301,7 +301,7 @@ TEST(CompareMasks, OnlyPixelsBothRendersCoverAreCompared) {
 
 TEST(CompareMasks, UncoveredReferenceNeighboursDoNotExcuse) {
   // The submission matches the value of a neighbour the reference did not draw.
-  Setup s = make(flat(0.5f), flat(0.5f));
+  Renders s = make(flat(0.5f), flat(0.5f));
   set(s.reference, 3, 4, 0.9f);
   s.reference.covered[s.reference.index(3, 4)] = 0;
   set(s.submission, 4, 4, 0.9f);

@@ -65,11 +65,10 @@ TEST(SpecTask, MinimalSpecParses) {
   EXPECT_TRUE(std::filesystem::equivalent(task->reference_dir,
                                           std::string(GRADER_SOURCE_DIR) + "/reference/phong"));
   ASSERT_EQ(task->terms.size(), 2u);
-  EXPECT_EQ(task->terms[0].term, Term::ambient);
-  EXPECT_DOUBLE_EQ(task->terms[0].weight, 3.0);
-  EXPECT_EQ(task->terms[1].term, Term::diffuse);
-  EXPECT_DOUBLE_EQ(task->terms[1].weight, 7.0);
-  EXPECT_NE(task->judged(Term::diffuse), nullptr);
+  ASSERT_NE(task->judged(Term::ambient), nullptr);
+  EXPECT_DOUBLE_EQ(task->judged(Term::ambient)->weight, 3.0);
+  ASSERT_NE(task->judged(Term::diffuse), nullptr);
+  EXPECT_DOUBLE_EQ(task->judged(Term::diffuse)->weight, 7.0);
   EXPECT_EQ(task->judged(Term::specular), nullptr);
   // Defaults where the file says nothing.
   EXPECT_DOUBLE_EQ(task->max_score, 10.0);
@@ -142,12 +141,15 @@ TEST(SpecTask, FullSpecValuesAndPerTermTolerance) {
   EXPECT_EQ(task->tolerance.edge_radius, 2);
   EXPECT_FLOAT_EQ(task->tolerance.max_fail_fraction, 0.05f);
   ASSERT_EQ(task->terms.size(), 2u);
-  EXPECT_EQ(task->terms[0].term, Term::geometry);  // file order
-  EXPECT_DOUBLE_EQ(task->terms[0].weight, 0.0);
-  EXPECT_FLOAT_EQ(task->terms[0].tolerance.absolute, 0.02f);  // inherits [tolerance]
-  EXPECT_EQ(task->terms[1].term, Term::specular);
-  EXPECT_FLOAT_EQ(task->terms[1].tolerance.absolute, 0.1f);   // its own
-  EXPECT_EQ(task->terms[1].tolerance.edge_radius, 2);          // the rest inherited
+  const JudgedTerm* geometry = task->judged(Term::geometry);
+  const JudgedTerm* specular = task->judged(Term::specular);
+  ASSERT_NE(geometry, nullptr);
+  ASSERT_NE(specular, nullptr);
+  EXPECT_DOUBLE_EQ(geometry->weight, 0.0);
+  EXPECT_FLOAT_EQ(geometry->tolerance.absolute, 0.02f);  // inherits [tolerance]
+  EXPECT_DOUBLE_EQ(specular->weight, 4.0);
+  EXPECT_FLOAT_EQ(specular->tolerance.absolute, 0.1f);   // its own
+  EXPECT_EQ(specular->tolerance.edge_radius, 2);          // the rest inherited
   const Light& lamp = task->lights.at(0);
   EXPECT_EQ(lamp.kind, LightKind::spot);
   EXPECT_FLOAT_EQ(lamp.position.z, 3.0f);
@@ -238,9 +240,8 @@ TEST(SpecTask, MissingFilesTable) {
   std::string text = kMinimal;
   text.erase(text.find("[files]"), std::string("[files]\nvertex = \"mini_vert.glsl\"\nfragment = \"mini_frag.glsl\"\n").size());
   const Problem problem = parse_error(text);
-  EXPECT_EQ(problem.where.file, kSpecPath);
-  EXPECT_GT(problem.where.line, 0) << "a missing table still names a place in the file";
-  EXPECT_NE(problem.message.find("'files'"), std::string::npos) << problem.message;
+  // A missing table still names a place: the top of the file.
+  EXPECT_EQ(format_problem(problem), location(1, 1) + "the task file needs the key 'files'");
 }
 
 TEST(SpecTask, MissingFragmentFileKey) {
@@ -384,15 +385,40 @@ TEST_P(SpecShippedTask, Loads) {
 INSTANTIATE_TEST_SUITE_P(SpecTask, SpecShippedTask,
                          ::testing::Values("ambient", "diffuse", "phong"));
 
-TEST(SpecTask, ShippedPhongTermsInFileOrder) {
+TEST(SpecTask, ShippedPhongJudgesFourTerms) {
   Result<Task> task = load_task(std::string(GRADER_SOURCE_DIR) + "/tasks/phong/task.toml");
   ASSERT_TRUE(task.has_value()) << format_problem(task.error());
   ASSERT_EQ(task->terms.size(), 4u);
-  EXPECT_EQ(task->terms[0].term, Term::geometry);
-  EXPECT_EQ(task->terms[1].term, Term::ambient);
-  EXPECT_EQ(task->terms[2].term, Term::diffuse);
-  EXPECT_EQ(task->terms[3].term, Term::specular);
+  for (Term term : {Term::geometry, Term::ambient, Term::diffuse, Term::specular})
+    EXPECT_NE(task->judged(term), nullptr) << term_name(term);
+  EXPECT_EQ(task->judged(Term::emission), nullptr);
+  EXPECT_DOUBLE_EQ(task->judged(Term::geometry)->weight, 0.0);
   EXPECT_EQ(task->lights.size(), 3u);
+  EXPECT_NE(task->light("back"), nullptr);
+}
+
+TEST(SpecTask, ShippedPhongTermsInReportOrder) {
+  // Geometry first, then the lighting terms as the lecture orders them: what reports list.
+  Result<Task> phong = load_task(std::string(GRADER_SOURCE_DIR) + "/tasks/phong/task.toml");
+  ASSERT_TRUE(phong.has_value()) << format_problem(phong.error());
+  ASSERT_EQ(phong->terms.size(), 4u);
+  EXPECT_EQ(phong->terms[0].term, Term::geometry);
+  EXPECT_EQ(phong->terms[1].term, Term::ambient);
+  EXPECT_EQ(phong->terms[2].term, Term::diffuse);
+  EXPECT_EQ(phong->terms[3].term, Term::specular);
+}
+
+TEST(SpecTask, TermOrderDoesNotDependOnKeyNames) {
+  // [terms.specular] before [terms.emission] before [terms.ambient] in the file.
+  std::string text = kMinimal;
+  text.replace(text.find("[terms.ambient]"), 15, "[terms.specular]\nweight = 1\n[terms.emission]");
+  text.replace(text.find("[terms.diffuse]"), 15, "[terms.ambient]");
+  Result<Task> task = parse_task(text, kSpecPath);
+  ASSERT_TRUE(task.has_value()) << format_problem(task.error());
+  ASSERT_EQ(task->terms.size(), 3u);
+  EXPECT_EQ(task->terms[0].term, Term::ambient);
+  EXPECT_EQ(task->terms[1].term, Term::specular);
+  EXPECT_EQ(task->terms[2].term, Term::emission);
 }
 
 TEST(SpecTask, TermNamesRoundTrip) {

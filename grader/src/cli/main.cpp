@@ -11,12 +11,14 @@
 #include "grader/grader.h"
 #include "report/json.h"
 #include "report/text.h"
+#include "runner/isolate.h"
 #include "runner/samples.h"
 #include "runner/verify.h"
 
 namespace {
 
 namespace fs = std::filesystem;
+using grader::runner::IsolationResult;
 
 constexpr int kPass = 0, kFail = 1, kGraderError = 2;
 
@@ -25,44 +27,100 @@ int grader_error(const std::string& message) {
   return kGraderError;
 }
 
-int run_check(const std::string& task_name, const std::string& folder, const std::string& vertex,
-              const std::string& fragment, const std::string& json_path, const std::string& out_dir,
-              const std::string& backend_name, int resolution, bool quiet) {
-  auto task = grader::load_task(task_name);
-  if (!task) return grader_error(grader::format_problem(task.error()));
-  auto backend = grader::engine::parse_backend(backend_name);
-  if (!backend) return grader_error(backend.error());
-  grader::Submission submission;
-  if (!folder.empty()) {
-    if (!vertex.empty() || !fragment.empty())
-      return grader_error("give either a SUBMISSION folder or --vert and --frag, not both");
-    std::error_code ec;
-    if (!fs::is_directory(folder, ec)) return grader_error("the submission folder '" + folder + "' does not exist");
-    submission.folder = folder;
-  } else {
-    if (vertex.empty() || fragment.empty())
-      return grader_error("give a SUBMISSION folder, or both --vert FILE and --frag FILE");
-    submission.vertex_path = vertex;
-    submission.fragment_path = fragment;
-  }
-  grader::CheckOptions options;
-  options.backend = *backend;
-  options.resolution = resolution;
-  options.out_dir = out_dir;
-  auto report = grader::check(*task, submission, options);
-  if (!report) return grader_error(report.error().message);
-
-  const std::string json = grader::report::to_json(*report).dump(2) + "\n";
+// Writes the report where it was asked for and prints the summary; returns the exit code.
+int deliver(const grader::Report& report, const std::string& json_path, const std::string& out_dir,
+            bool quiet) {
+  const std::string json = grader::report::to_json(report).dump(2) + "\n";
   if (!json_path.empty()) {
     if (json_path == "-") std::cout << json;
     else if (std::string e = grader::report::write_file_atomically(json_path, json); !e.empty())
       return grader_error(e);
   }
   if (!out_dir.empty())
-    if (std::string e = grader::report::write_file_atomically((fs::path(out_dir) / "report.json").string(), json); !e.empty())
+    if (std::string e = grader::report::write_file_atomically((fs::path(out_dir) / "report.json").string(), json);
+        !e.empty())
       return grader_error(e);
-  if (!quiet && json_path != "-") std::cout << grader::report::summary(*report, isatty(STDOUT_FILENO) != 0);
-  return report->verdict == grader::Verdict::pass ? kPass : kFail;
+  if (!quiet && json_path != "-") std::cout << grader::report::summary(report, isatty(STDOUT_FILENO) != 0);
+  std::cout << std::flush;
+  return report.verdict == grader::Verdict::pass ? kPass : kFail;
+}
+
+// The report for a submission whose grading did not finish: an endless loop, or a crash.
+grader::Report unfinished_report(const grader::spec::Task& task, const std::string& submission,
+                                 const IsolationResult& ended, double timeout) {
+  grader::Report report;
+  report.task = task.name;
+  report.submission = submission;
+  report.max_score = task.max_score;
+  for (const grader::spec::JudgedTerm& judged : task.terms) {
+    grader::TermReport term;
+    term.name = grader::spec::term_name(judged.term);
+    term.status = "untested";
+    term.weight = judged.weight;
+    report.terms.push_back(term);
+  }
+  grader::Finding f;
+  if (ended.ending == IsolationResult::Ending::timed_out) {
+    report.verdict = grader::Verdict::timeout;
+    f.code = "submission.timeout";
+    f.message = "Grading your shaders took longer than " + std::to_string(static_cast<int>(timeout)) +
+                " s, so it was stopped. A loop that never ends, or runs for very long, is the usual cause.";
+    f.hint = "Check the condition of every loop; lighting one point by one light needs no loop.";
+  } else {
+    report.verdict = grader::Verdict::crash;
+    f.code = "submission.crash";
+    f.message = "The shader compiler or the GL driver crashed on your shaders (" + ended.message + ").";
+    f.hint = "Simplify the code you changed last; if it still crashes, show it to the teaching staff.";
+  }
+  report.findings.push_back(f);
+  return report;
+}
+
+struct CheckArgs {
+  std::string task, folder, vertex, fragment, json_path, out_dir, backend = "egl";
+  int resolution = 0;
+  double timeout = 60;
+  bool quiet = false;
+};
+
+int run_check(const CheckArgs& a) {
+  auto task = grader::load_task(a.task);
+  if (!task) return grader_error(grader::format_problem(task.error()));
+  auto backend = grader::engine::parse_backend(a.backend);
+  if (!backend) return grader_error(backend.error());
+  grader::Submission submission;
+  if (!a.folder.empty()) {
+    if (!a.vertex.empty() || !a.fragment.empty())
+      return grader_error("give either a SUBMISSION folder or --vert and --frag, not both");
+    std::error_code ec;
+    if (!fs::is_directory(a.folder, ec)) return grader_error("the submission folder '" + a.folder + "' does not exist");
+    submission.folder = a.folder;
+  } else {
+    if (a.vertex.empty() || a.fragment.empty())
+      return grader_error("give a SUBMISSION folder, or both --vert FILE and --frag FILE");
+    submission.vertex_path = a.vertex;
+    submission.fragment_path = a.fragment;
+  }
+  grader::CheckOptions options;
+  options.backend = *backend;
+  options.resolution = a.resolution;
+  options.out_dir = a.out_dir;
+  auto work = [&]() -> int {
+    auto report = grader::check(*task, submission, options);
+    if (!report) return grader_error(report.error().message);
+    return deliver(*report, a.json_path, a.out_dir, a.quiet);
+  };
+  if (a.timeout <= 0) return work();
+  // The grading runs in a child process: an endless loop or a crash ends only the child.
+  const IsolationResult ended = grader::runner::run_isolated(work, {a.timeout, 0});
+  switch (ended.ending) {
+    case IsolationResult::Ending::exited: return ended.exit_code;
+    case IsolationResult::Ending::not_started: return grader_error(ended.message);
+    case IsolationResult::Ending::timed_out:
+    case IsolationResult::Ending::crashed: break;
+  }
+  const std::string shown = submission.folder.empty() ? a.vertex + " " + a.fragment : submission.folder;
+  return deliver(unfinished_report(*task, shown, ended, a.timeout), a.json_path, a.out_dir, a.quiet);
 }
 
 std::string join(const std::set<std::string>& items) {
@@ -96,8 +154,7 @@ int run_verify(std::vector<std::string> tasks, const std::string& samples_root,
       std::snprintf(line, sizeof line, "  %-44s %-16s %-22s %6.0f ms", row.sample.name.c_str(),
                     row.outcome.got_verdict.c_str(), join(row.outcome.got_wrong).c_str(), row.seconds * 1000);
       std::cout << (row.outcome.matches ? paint("32", "ok  ") : paint("31;1", "BAD ")) << line;
-      if (!row.outcome.matches)
-        std::cout << "  (expected " << row.sample.verdict << " " << join(row.sample.wrong) << ")";
+      if (!row.outcome.matches) std::cout << "  (expected " << row.sample.verdict << " " << join(row.sample.wrong) << ")";
       std::cout << "\n" << std::flush;
     });
     if (!verified) return grader_error(verified.error().message);
@@ -112,28 +169,29 @@ int main(int argc, char** argv) {
   CLI::App app{"Grades GLSL lighting assignments term by term."};
   app.require_subcommand(1);
 
-  std::string task, folder, vertex, fragment, json_path, out_dir, backend = "egl";
-  int resolution = 0;
-  bool quiet = false;
+  CheckArgs a;
   CLI::App* check = app.add_subcommand("check", "Grade one submission.");
-  check->add_option("TASK", task, "task folder, or the name of one under tasks/")->required();
-  check->add_option("SUBMISSION", folder, "folder holding the shader files the task names");
-  check->add_option("--vert", vertex, "the vertex shader file");
-  check->add_option("--frag", fragment, "the fragment shader file");
-  check->add_option("--json", json_path, "write the JSON report here ('-': standard output)");
-  check->add_option("--out", out_dir, "write the report and the renders into this folder");
-  check->add_option("--backend", backend, "egl (default), egl-device or osmesa");
-  check->add_option("--resolution", resolution, "render size in pixels (default: the task's)")
+  check->add_option("TASK", a.task, "task folder, or the name of one under tasks/")->required();
+  check->add_option("SUBMISSION", a.folder, "folder holding the shader files the task names");
+  check->add_option("--vert", a.vertex, "the vertex shader file");
+  check->add_option("--frag", a.fragment, "the fragment shader file");
+  check->add_option("--json", a.json_path, "write the JSON report here ('-': standard output)");
+  check->add_option("--out", a.out_dir, "write the report and the renders into this folder");
+  check->add_option("--backend", a.backend, "egl (default), egl-device or osmesa");
+  check->add_option("--resolution", a.resolution, "render size in pixels (default: the task's)")
       ->check(CLI::Range(16, 2048));
-  check->add_flag("--quiet", quiet, "print nothing; the exit code says it all");
+  check->add_option("--timeout", a.timeout, "seconds before grading is stopped (verdict timeout); 0: no limit")
+      ->check(CLI::Range(0.0, 86400.0));
+  check->add_flag("--quiet", a.quiet, "print nothing; the exit code says it all");
 
   std::vector<std::string> verify_tasks;
   std::string samples_root = grader::runner::default_samples_root();
+  std::string verify_backend = "egl";
   CLI::App* verify = app.add_subcommand(
       "verify", "CI for the tasks: the reference passes, and every sample submission gets its labelled verdict.");
   verify->add_option("TASK", verify_tasks, "tasks to verify (default: all)");
   verify->add_option("--samples", samples_root, "folder of sample submissions, one sub-folder per task");
-  verify->add_option("--backend", backend, "egl (default), egl-device or osmesa");
+  verify->add_option("--backend", verify_backend, "egl (default), egl-device or osmesa");
 
   try {
     app.parse(argc, argv);
@@ -141,9 +199,7 @@ int main(int argc, char** argv) {
     const int code = app.exit(e);
     return code == 0 ? 0 : kGraderError;
   }
-  if (check->parsed())
-    return run_check(task, folder, vertex, fragment, json_path, out_dir, backend, resolution, quiet);
-  if (verify->parsed()) return run_verify(verify_tasks, samples_root, backend, isatty(STDOUT_FILENO) != 0);
-  if (verify->parsed()) return run_verify(verify_tasks, samples_root, backend, isatty(STDOUT_FILENO) != 0);
+  if (check->parsed()) return run_check(a);
+  if (verify->parsed()) return run_verify(verify_tasks, samples_root, verify_backend, isatty(STDOUT_FILENO) != 0);
   return kGraderError;
 }

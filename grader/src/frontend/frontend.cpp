@@ -76,6 +76,31 @@ std::string explain_missing_semicolon(const std::vector<std::string>& lines, int
   return message;
 }
 
+// glslang spells types its own way ("' temp 4-component vector of float'"): say them as GLSL.
+std::string glsl_type_words(std::string message) {
+  static const std::regex qualifiers(R"(' (?:temp |const |global |uniform |smooth |flat |in |out |highp |mediump |lowp )+)");
+  static const std::regex vector(R"((\d)-component vector of (float|int|uint|bool))");
+  static const std::regex matrix(R"((\d)X(\d) matrix of float)");
+  message = std::regex_replace(message, qualifiers, "'");
+  message = std::regex_replace(message, matrix, "mat$1x$2");
+  std::smatch m;
+  std::string out;
+  auto begin = message.cbegin();
+  while (std::regex_search(begin, message.cend(), m, vector)) {
+    const std::string base = m[2];
+    const std::string prefix = base == "float" ? "" : base == "int" ? "i" : base == "uint" ? "u" : "b";
+    out.append(begin, m[0].first);
+    out += prefix + "vec" + std::string(m[1]);
+    begin = m[0].second;
+  }
+  out.append(begin, message.cend());
+  for (const char* square : {"mat2x2", "mat3x3", "mat4x4"}) {
+    const std::string from = square;
+    for (std::size_t at; (at = out.find(from)) != std::string::npos;) out.replace(at, from.size(), from.substr(0, 4));
+  }
+  return out;
+}
+
 void parse_glslang_log(const std::string& log, const std::string& stage, const ShaderFile& file,
                        std::vector<Diagnostic>& out) {
   static const std::regex placed(R"(^(ERROR|WARNING): (.*?):(\d+): '(.*?)' : *(.*?) *$)");
@@ -94,7 +119,7 @@ void parse_glslang_log(const std::string& log, const std::string& stage, const S
       std::string message = m[5];
       if (token.empty() && message == "compilation terminated") continue;
       d.column = column_of(lines, d.line, token);
-      message = token.empty() ? message : "'" + token + "': " + message;
+      message = glsl_type_words(token.empty() ? message : "'" + token + "': " + message);
       d.message = explain_missing_semicolon(lines, d.line, message);
     } else if (std::regex_match(entry, m, plain)) {
       const std::string message = m[2];

@@ -76,7 +76,7 @@ Finding term_finding(const TermVerdict& v) {
   const std::string share = percent(v.fail_fraction) + " of the object";
   if (v.how == "nan") {
     f.message = "Your " + name + " term produces NaN (not a number) on " +
-                std::to_string(v.non_finite) + " pixels" + where + ".";
+                std::to_string(v.worst_non_finite) + " pixels" + where + ".";
     f.hint = "NaN usually comes from pow() of a negative base or normalize() of a zero vector: "
              "clamp the base with max(..., 0.0) before calling pow.";
   } else if (v.how == "negative") {

@@ -163,8 +163,13 @@ SetupJudgement judge_setup(const spec::Task& task, const SetupRenders& renders) 
 
   // The full render, as a viewer sees it.
   const std::vector<float> full_tolerance = tolerance_image(full->reference, task.tolerance);
-  const Comparison full_comparison = compare({&full->reference, &full->submission, &full_tolerance,
-                                              task.tolerance.edge_radius, ValueMode::display});
+  // Light that no uniform controls is its own finding; it is taken out of the sums as well, so
+  // it is not blamed on a term through them.
+  const Image* reference_base = out.uncontrolled_light ? &dark->reference : nullptr;
+  const Image* submission_base = out.uncontrolled_light ? &dark->submission : nullptr;
+  const Comparison full_comparison =
+      compare({&full->reference, &full->submission, &full_tolerance, task.tolerance.edge_radius,
+               ValueMode::display, reference_base, submission_base});
   out.full_ok = !fails(full_comparison, task.tolerance);
   const bool every_term_ok = std::all_of(out.terms.begin(), out.terms.end(),
                                          [](const TermCheck& c) { return c.status != Status::wrong; });
@@ -193,7 +198,8 @@ SetupJudgement judge_setup(const spec::Task& task, const SetupRenders& renders) 
       }
       const std::vector<float> tolerance = tolerance_image(render->reference, task.tolerance);
       const Comparison c = compare({&render->reference, &render->submission, &tolerance,
-                                    task.tolerance.edge_radius, ValueMode::display});
+                                    task.tolerance.edge_radius, ValueMode::display, reference_base,
+                                    submission_base});
       if (!fails(c, task.tolerance)) continue;
       explained = true;
       // Blame the term whose own reference is zero where the pair goes wrong.
@@ -256,6 +262,7 @@ Judgement combine(const spec::Task& task, const std::vector<SetupJudgement>& set
       verdict.worst_setup = worst_setup->label;
       verdict.fail_fraction = worst->comparison.fail_fraction();
       verdict.worst_excess = worst->comparison.worst_excess;
+      verdict.worst_non_finite = worst->comparison.non_finite;
       verdict.pixel = worst->comparison.non_finite ? worst->comparison.first_non_finite
                                                    : worst->comparison.worst;
       verdict.how = worst->how;

@@ -58,7 +58,8 @@ struct TermVerdict {
   std::string worst_setup;           // where it shows most
   double fail_fraction = 0;          // there
   float worst_excess = 0;
-  std::size_t non_finite = 0;
+  std::size_t non_finite = 0;         // all setups together
+  std::size_t worst_non_finite = 0;   // in worst_setup
   std::optional<PixelReport> pixel;
   spec::Tolerance tolerance;
   std::string how;                    // as in TermCheck, from the worst setup

@@ -186,6 +186,23 @@ Report Session::check(const Submission& submission) {
   const frontend::Analysis analysis = frontend::analyze({vertex_name, sources[0]}, {fragment_name, sources[1]});
   report.diagnostics.insert(report.diagnostics.end(), analysis.diagnostics.begin(), analysis.diagnostics.end());
   if (!analysis.vertex_compiled || !analysis.fragment_compiled) {
+    // Say so when the GL driver would have taken a stage that glslang refuses: the student's
+    // own machine may accept it, and the difference is worth knowing.
+    const engine::ProgramBuild driver = engine_->build_program({sources[0], sources[1], ""});
+    if (driver.linked) engine_->release_program(driver.id);
+    const std::pair<bool, bool> stages[2] = {{analysis.vertex_compiled, driver.vertex_compiled},
+                                             {analysis.fragment_compiled, driver.fragment_compiled}};
+    for (int i = 0; i < 2; ++i) {
+      if (stages[i].first || !stages[i].second) continue;
+      Diagnostic d;
+      d.stage = i == 0 ? "vertex" : "fragment";
+      d.file = i == 0 ? vertex_name : fragment_name;
+      d.severity = Severity::info;
+      d.source = "driver";
+      d.message = "this GL driver (" + renderer_ + ") accepts this file, but GLSL 3.30 core does not: "
+                  "other drivers will refuse it too";
+      report.diagnostics.push_back(d);
+    }
     report.verdict = Verdict::compile_error;
     return finish(report);
   }

@@ -99,7 +99,7 @@ struct Task {
   std::string fragment_file;
   std::string reference_dir;   // resolved
   std::vector<std::string> required_uniforms;
-  std::vector<JudgedTerm> terms;  // lighting terms and geometry, in file order
+  std::vector<JudgedTerm> terms;  // geometry first, then the lighting terms in enum order
   double max_score = 10.0;
   int resolution = 128;
   Tolerance tolerance;            // defaults for every term

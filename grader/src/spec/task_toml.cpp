@@ -314,6 +314,10 @@ Task read_task(const Reader& r, const toml::table& root) {
     task.terms.push_back(judged);
   }
   if (task.terms.empty()) r.error(terms, "[terms] must judge at least one term");
+  // Reports list geometry first, then the lighting terms in the order of the lecture.
+  const auto rank = [](Term term) { return term == Term::geometry ? -1 : static_cast<int>(term); };
+  std::sort(task.terms.begin(), task.terms.end(),
+            [&](const JudgedTerm& a, const JudgedTerm& b) { return rank(a.term) < rank(b.term); });
 
   const toml::table& lights = r.table(required(r, root, "lights", "the task file"), "[lights]");
   for (const auto& [key, value] : lights) task.lights.push_back(read_light(r, std::string(key.str()), value));

@@ -1,0 +1,453 @@
+// Tests for judge/judge: term verdicts from synthetic renders of the standard passes.
+#include "judge/judge.h"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "core/image.h"
+#include "plan/plan.h"
+#include "spec/task.h"
+
+namespace grader::judge {
+namespace {
+
+using spec::Term;
+
+constexpr int kSize = 16;
+
+// A tiny task: ambient + diffuse, one light, one scene, default tolerances.
+spec::Task tiny_task(bool judge_geometry = false) {
+  spec::Task task;
+  task.name = "tiny";
+  task.vertex_file = "tiny_vert.glsl";
+  task.fragment_file = "tiny_frag.glsl";
+  if (judge_geometry) task.terms.push_back({Term::geometry, 0.0, task.tolerance});
+  task.terms.push_back({Term::ambient, 3.0, task.tolerance});
+  task.terms.push_back({Term::diffuse, 7.0, task.tolerance});
+  spec::Light light;
+  light.name = "key";
+  light.ambient = glm::vec3(0.25f);
+  light.diffuse = glm::vec3(0.9f);
+  task.lights.push_back(light);
+  spec::Scene scene;
+  scene.name = "sphere";
+  scene.lights = {"key"};
+  task.scenes.push_back(scene);
+  return task;
+}
+
+using Shade = std::function<float(int x, int y)>;
+
+// The reference: ambient is flat; diffuse is lit from the right and zero for x <= 8, so the
+// unlit side is more than half the disc.
+float reference_ambient(int, int) { return 0.1f; }
+float reference_diffuse(int x, int) {
+  return std::max(0.0f, (static_cast<float>(x) - 8.5f) / 6.0f) * 0.6f;
+}
+
+// What a submission computes. Each pass switches terms on and off through the uniforms, so a
+// pass's render is the sum of the terms it switches on plus light no uniform controls.
+struct Shader {
+  Shade ambient = reference_ambient;
+  Shade diffuse = reference_diffuse;
+  Shade uncontrolled = [](int, int) { return 0.0f; };
+  // Overrides of the sum of both terms (full and pair renders), for errors that show only there.
+  std::function<float(int x, int y, float sum)> combined;
+  std::vector<std::pair<int, int>> nan_pixels;  // NaN in every pass (0 * NaN is NaN)
+  int shift = 0;  // the object lands this many pixels to the right
+};
+
+bool in_disc(int x, int y, int shift) {
+  const float dx = static_cast<float>(x - shift) - 7.5f, dy = static_cast<float>(y) - 7.5f;
+  return dx * dx + dy * dy <= 6.5f * 6.5f;
+}
+
+Image render(const Shader& shader, const plan::Pass& pass) {
+  const bool ambient_on = std::find(pass.terms.begin(), pass.terms.end(), Term::ambient) != pass.terms.end();
+  const bool diffuse_on = std::find(pass.terms.begin(), pass.terms.end(), Term::diffuse) != pass.terms.end();
+  Image image(kSize, kSize);
+  for (int y = 0; y < kSize; ++y) {
+    for (int x = 0; x < kSize; ++x) {
+      if (!in_disc(x, y, shader.shift)) continue;
+      const std::size_t i = image.index(x, y);
+      image.covered[i] = 1;
+      // Shading happens in the object's own frame, so it moves with it.
+      const int ox = x - shader.shift;
+      float v = shader.uncontrolled(ox, y);
+      float sum = (ambient_on ? shader.ambient(ox, y) : 0.0f) + (diffuse_on ? shader.diffuse(ox, y) : 0.0f);
+      if (ambient_on && diffuse_on && shader.combined) sum = shader.combined(ox, y, sum);
+      v += sum;
+      for (std::size_t c = 0; c < 3; ++c) image.rgba[i * 4 + c] = v;
+      image.rgba[i * 4 + 3] = 1.0f;
+    }
+  }
+  for (const auto& [x, y] : shader.nan_pixels)
+    for (std::size_t c = 0; c < 3; ++c)
+      image.rgba[image.index(x, y) * 4 + c] = std::numeric_limits<float>::quiet_NaN();
+  return image;
+}
+
+SetupRenders renders_of(const spec::Task& task, const Shader& submission, bool with_pair = false) {
+  SetupRenders renders;
+  renders.label = "sphere/key";
+  std::vector<plan::Pass> passes = plan::standard_passes(task);
+  if (with_pair) passes.push_back(plan::pair_pass(Term::ambient, Term::diffuse));
+  const Shader reference;
+  for (const plan::Pass& pass : passes)
+    renders.passes.push_back({pass, render(reference, pass), render(submission, pass)});
+  return renders;
+}
+
+const TermCheck& check_of(const SetupJudgement& judgement, Term term) {
+  auto it = std::find_if(judgement.terms.begin(), judgement.terms.end(),
+                         [&](const TermCheck& c) { return c.term == term; });
+  if (it != judgement.terms.end()) return *it;
+  ADD_FAILURE() << "no check of " << spec::term_name(term);
+  static const TermCheck none = [] {
+    TermCheck c;
+    c.term = Term::geometry;
+    return c;
+  }();
+  return none;
+}
+
+const TermVerdict& verdict_of(const Judgement& judgement, Term term) {
+  auto it = std::find_if(judgement.terms.begin(), judgement.terms.end(),
+                         [&](const TermVerdict& v) { return v.term == term; });
+  if (it != judgement.terms.end()) return *it;
+  ADD_FAILURE() << "no verdict on " << spec::term_name(term);
+  static const TermVerdict none = [] {
+    TermVerdict v;
+    v.term = Term::geometry;
+    return v;
+  }();
+  return none;
+}
+
+const Finding* finding(const Judgement& judgement, const std::string& code) {
+  auto it = std::find_if(judgement.findings.begin(), judgement.findings.end(),
+                         [&](const Finding& f) { return f.code == code; });
+  return it == judgement.findings.end() ? nullptr : &*it;
+}
+
+std::string codes(const Judgement& judgement) {
+  std::string out;
+  for (const Finding& f : judgement.findings) out += f.code + " ";
+  return out;
+}
+
+TEST(JudgeSetup, StandardPassesAreNamedAsTheJudgeExpects) {
+  const std::vector<plan::Pass> passes = plan::standard_passes(tiny_task());
+  ASSERT_EQ(passes.size(), 4u);
+  EXPECT_EQ(passes[0].name, "full");
+  EXPECT_EQ(passes[0].kind, plan::PassKind::full);
+  EXPECT_EQ(passes[1].name, "dark");
+  EXPECT_EQ(passes[1].kind, plan::PassKind::dark);
+  EXPECT_EQ(passes[2].name, "ambient");
+  EXPECT_EQ(passes[3].name, "diffuse");
+  EXPECT_EQ(passes[3].kind, plan::PassKind::isolated);
+  EXPECT_EQ(plan::pair_pass(Term::ambient, Term::diffuse).name, "ambient+diffuse");
+}
+
+TEST(JudgeSetup, IdenticalSubmissionPasses) {
+  const spec::Task task = tiny_task();
+  const SetupJudgement j = judge_setup(task, renders_of(task, Shader{}));
+  EXPECT_EQ(j.label, "sphere/key");
+  ASSERT_EQ(j.terms.size(), 2u);
+  for (const TermCheck& c : j.terms) {
+    EXPECT_EQ(c.status, Status::ok) << spec::term_name(c.term);
+    EXPECT_EQ(c.comparison.failed, 0u);
+    EXPECT_GT(c.comparison.compared, 100u);
+  }
+  EXPECT_TRUE(j.full_ok);
+  EXPECT_FALSE(j.uncontrolled_light);
+  EXPECT_TRUE(j.pairs_wanted.empty());
+  EXPECT_TRUE(j.findings.empty());
+
+  const Judgement all = combine(task, {j});
+  EXPECT_TRUE(all.passed);
+  EXPECT_TRUE(all.findings.empty()) << codes(all);
+  ASSERT_EQ(all.terms.size(), 2u);
+  for (const TermVerdict& v : all.terms) {
+    EXPECT_EQ(v.status, Status::ok);
+    EXPECT_EQ(v.setups_judged, 1u);
+    EXPECT_EQ(v.setups_wrong, 0u);
+  }
+}
+
+TEST(JudgeSetup, GeometryJudgedAndRightWhenIdentical) {
+  const spec::Task task = tiny_task(true);
+  const SetupJudgement j = judge_setup(task, renders_of(task, Shader{}));
+  EXPECT_EQ(check_of(j, Term::geometry).status, Status::ok);
+  EXPECT_TRUE(combine(task, {j}).passed);
+}
+
+TEST(JudgeSetup, OnePixelShiftIsWithinTolerance) {
+  const spec::Task task = tiny_task(true);
+  Shader shifted;
+  shifted.shift = 1;
+  const SetupJudgement j = judge_setup(task, renders_of(task, shifted));
+  EXPECT_EQ(check_of(j, Term::geometry).status, Status::ok);
+  EXPECT_EQ(check_of(j, Term::ambient).status, Status::ok);
+  EXPECT_EQ(check_of(j, Term::diffuse).status, Status::ok);
+  EXPECT_TRUE(combine(task, {j}).passed);
+}
+
+TEST(JudgeSetup, NegativeDiffuseIsWrongAndAmbientOk) {
+  const spec::Task task = tiny_task();
+  Shader unclamped;
+  unclamped.diffuse = [](int x, int) { return (static_cast<float>(x) - 8.5f) / 6.0f * 0.6f; };
+  const SetupJudgement j = judge_setup(task, renders_of(task, unclamped));
+  EXPECT_EQ(check_of(j, Term::ambient).status, Status::ok);
+  const TermCheck& diffuse = check_of(j, Term::diffuse);
+  EXPECT_EQ(diffuse.status, Status::wrong);
+  EXPECT_EQ(diffuse.how, "negative");
+  EXPECT_GT(diffuse.comparison.fail_fraction(), 0.3);
+  EXPECT_FALSE(j.full_ok);
+  EXPECT_FALSE(j.uncontrolled_light);
+
+  const Judgement all = combine(task, {j});
+  EXPECT_FALSE(all.passed);
+  EXPECT_EQ(verdict_of(all, Term::ambient).status, Status::ok);
+  const TermVerdict& v = verdict_of(all, Term::diffuse);
+  EXPECT_EQ(v.status, Status::wrong);
+  EXPECT_EQ(v.how, "negative");
+  EXPECT_EQ(v.worst_setup, "sphere/key");
+  const Finding* f = finding(all, "diffuse.negative");
+  ASSERT_NE(f, nullptr) << codes(all);
+  EXPECT_EQ(f->term, "diffuse");
+  EXPECT_EQ(f->severity, Severity::error);
+  EXPECT_EQ(f->scene, "sphere/key");
+  ASSERT_TRUE(f->pixel.has_value());
+  ASSERT_TRUE(f->actual.has_value());
+  EXPECT_LT((*f->actual)[0], 0.0f);
+}
+
+TEST(JudgeSetup, MissingDiffuseIsClassifiedMissing) {
+  const spec::Task task = tiny_task();
+  Shader none;
+  none.diffuse = [](int, int) { return 0.0f; };
+  const SetupJudgement j = judge_setup(task, renders_of(task, none));
+  EXPECT_EQ(check_of(j, Term::ambient).status, Status::ok);
+  EXPECT_EQ(check_of(j, Term::diffuse).status, Status::wrong);
+  EXPECT_EQ(check_of(j, Term::diffuse).how, "missing");
+  EXPECT_NE(finding(combine(task, {j}), "diffuse.missing"), nullptr);
+}
+
+TEST(JudgeSetup, SharedNanIsBlamedOnTheTermWhoseReferenceIsZero) {
+  // NaN shows in both isolated renders (and the full and dark ones), but only where the
+  // diffuse reference is zero: pow of a negative base on the unlit side.
+  const spec::Task task = tiny_task();
+  Shader nan;
+  nan.nan_pixels = {{4, 7}, {4, 8}, {5, 8}};
+  const SetupJudgement j = judge_setup(task, renders_of(task, nan));
+  const TermCheck& ambient = check_of(j, Term::ambient);
+  EXPECT_EQ(ambient.status, Status::ok);
+  EXPECT_EQ(ambient.comparison.non_finite, 0u);
+  const TermCheck& diffuse = check_of(j, Term::diffuse);
+  EXPECT_EQ(diffuse.status, Status::wrong);
+  EXPECT_EQ(diffuse.how, "nan");
+  EXPECT_EQ(diffuse.comparison.non_finite, 3u);
+  EXPECT_FALSE(j.uncontrolled_light) << "the shared NaN is not light in the dark pass";
+
+  const Judgement all = combine(task, {j});
+  EXPECT_FALSE(all.passed);
+  EXPECT_EQ(verdict_of(all, Term::ambient).status, Status::ok);
+  EXPECT_EQ(verdict_of(all, Term::diffuse).non_finite, 3u);
+  const Finding* f = finding(all, "diffuse.nan");
+  ASSERT_NE(f, nullptr) << codes(all);
+  ASSERT_TRUE(f->pixel.has_value());
+  EXPECT_EQ((*f->pixel)[0], 4);
+  EXPECT_EQ((*f->pixel)[1], 7);
+  EXPECT_EQ(finding(all, "ambient.nan"), nullptr) << codes(all);
+  EXPECT_EQ(finding(all, "light.uncontrolled"), nullptr) << codes(all);
+}
+
+TEST(JudgeSetup, SharedNanWhereNoTermIsZeroIsBlamedOnBoth) {
+  const spec::Task task = tiny_task();
+  Shader nan;
+  nan.nan_pixels = {{11, 7}, {12, 8}};  // both references are lit there
+  const SetupJudgement j = judge_setup(task, renders_of(task, nan));
+  EXPECT_EQ(check_of(j, Term::ambient).status, Status::wrong);
+  EXPECT_EQ(check_of(j, Term::ambient).how, "nan");
+  EXPECT_EQ(check_of(j, Term::diffuse).status, Status::wrong);
+  EXPECT_EQ(check_of(j, Term::diffuse).how, "nan");
+}
+
+TEST(JudgeSetup, NanInOneIsolatedRenderIsThatTerms) {
+  const spec::Task task = tiny_task();
+  SetupRenders renders = renders_of(task, Shader{});
+  for (PassRender& r : renders.passes)
+    if (r.pass.name == "ambient")
+      r.submission.rgba[r.submission.index(7, 7) * 4] = std::numeric_limits<float>::infinity();
+  const SetupJudgement j = judge_setup(task, renders);
+  EXPECT_EQ(check_of(j, Term::ambient).status, Status::wrong);
+  EXPECT_EQ(check_of(j, Term::ambient).how, "nan");
+  EXPECT_EQ(check_of(j, Term::diffuse).status, Status::ok);
+}
+
+TEST(JudgeSetup, DarkPassThatIsNotDarkIsUncontrolledLight) {
+  // A hard-coded 0.2 is added in every pass: no uniform switches it off.
+  const spec::Task task = tiny_task();
+  Shader constant;
+  constant.uncontrolled = [](int, int) { return 0.2f; };
+  const SetupJudgement j = judge_setup(task, renders_of(task, constant));
+  EXPECT_TRUE(j.uncontrolled_light);
+  EXPECT_GT(j.dark.failed, 100u);
+  // Subtracting the dark renders keeps the constant off each term.
+  EXPECT_EQ(check_of(j, Term::ambient).status, Status::ok);
+  EXPECT_EQ(check_of(j, Term::diffuse).status, Status::ok);
+
+  const Judgement all = combine(task, {j});
+  EXPECT_FALSE(all.passed);
+  const Finding* f = finding(all, "light.uncontrolled");
+  ASSERT_NE(f, nullptr) << codes(all);
+  EXPECT_EQ(f->severity, Severity::error);
+  EXPECT_EQ(f->term, "ambient");
+  EXPECT_EQ(f->scene, "sphere/key");
+  ASSERT_TRUE(f->actual.has_value());
+  EXPECT_NEAR((*f->actual)[0], 0.2f, 1e-6f);
+  ASSERT_TRUE(f->expected.has_value());
+  EXPECT_NEAR((*f->expected)[0], 0.0f, 1e-6f);
+}
+
+TEST(JudgeSetup, UncontrolledLightIsNotBlamedOnATermThroughThePairs) {
+  // As the session does it: judge, render the pairs it asks for, judge again. The constant
+  // light makes the sum too bright; that is light.uncontrolled, not a term that is "negative
+  // where it should be zero".
+  const spec::Task task = tiny_task();
+  Shader constant;
+  constant.uncontrolled = [](int, int) { return 0.2f; };
+  SetupJudgement j = judge_setup(task, renders_of(task, constant));
+  if (!j.pairs_wanted.empty()) j = judge_setup(task, renders_of(task, constant, true));
+  EXPECT_TRUE(j.uncontrolled_light);
+  EXPECT_EQ(check_of(j, Term::ambient).status, Status::ok) << check_of(j, Term::ambient).how;
+  EXPECT_EQ(check_of(j, Term::diffuse).status, Status::ok) << check_of(j, Term::diffuse).how;
+  const Judgement all = combine(task, {j});
+  EXPECT_NE(finding(all, "light.uncontrolled"), nullptr) << codes(all);
+  EXPECT_EQ(finding(all, "diffuse.hidden_negative"), nullptr) << codes(all);
+}
+
+TEST(JudgeSetup, WrongSumWithRightTermsWantsThePair) {
+  // Each term right alone, the sum too dark on the unlit side: a term negative where it
+  // should be zero that hides when it is alone.
+  const spec::Task task = tiny_task();
+  Shader hidden;
+  hidden.combined = [](int x, int, float sum) { return x <= 8 ? sum - 0.08f : sum; };
+  const SetupJudgement j = judge_setup(task, renders_of(task, hidden));
+  EXPECT_EQ(check_of(j, Term::ambient).status, Status::ok);
+  EXPECT_EQ(check_of(j, Term::diffuse).status, Status::ok);
+  EXPECT_FALSE(j.full_ok);
+  ASSERT_EQ(j.pairs_wanted.size(), 1u);
+  EXPECT_EQ(j.pairs_wanted[0].name, "ambient+diffuse");
+  EXPECT_EQ(j.pairs_wanted[0].kind, plan::PassKind::pair);
+  EXPECT_TRUE(j.findings.empty()) << "no verdict on the sum before the pair is rendered";
+}
+
+TEST(JudgeSetup, PairRenderBlamesTheTermThatIsZeroThere) {
+  const spec::Task task = tiny_task();
+  Shader hidden;
+  hidden.combined = [](int x, int, float sum) { return x <= 8 ? sum - 0.08f : sum; };
+  const SetupJudgement j = judge_setup(task, renders_of(task, hidden, true));
+  EXPECT_TRUE(j.pairs_wanted.empty());
+  EXPECT_EQ(check_of(j, Term::ambient).status, Status::ok);
+  const TermCheck& diffuse = check_of(j, Term::diffuse);
+  EXPECT_EQ(diffuse.status, Status::wrong);
+  EXPECT_EQ(diffuse.how, "hidden_negative");
+  ASSERT_TRUE(diffuse.partner.has_value());
+  EXPECT_EQ(*diffuse.partner, Term::ambient);
+
+  const Judgement all = combine(task, {j});
+  EXPECT_FALSE(all.passed);
+  const Finding* f = finding(all, "diffuse.hidden_negative");
+  ASSERT_NE(f, nullptr) << codes(all);
+  EXPECT_NE(f->message.find("ambient"), std::string::npos) << f->message;
+}
+
+TEST(JudgeSetup, PairThatIsRightGivesCombinedWrong) {
+  // Only the full render is off: the pair cannot explain it.
+  const spec::Task task = tiny_task();
+  Shader reference;
+  SetupRenders renders = renders_of(task, reference, true);
+  for (PassRender& r : renders.passes)
+    if (r.pass.name == "full")
+      for (std::size_t i = 0; i < r.submission.pixel_count(); ++i) r.submission.rgba[i * 4 + 1] *= 0.5f;
+  const SetupJudgement j = judge_setup(task, renders);
+  EXPECT_FALSE(j.full_ok);
+  EXPECT_TRUE(j.pairs_wanted.empty());
+  ASSERT_EQ(j.findings.size(), 1u);
+  EXPECT_EQ(j.findings[0].code, "combined.wrong");
+  const Judgement all = combine(task, {j, j});
+  EXPECT_FALSE(all.passed);
+  EXPECT_EQ(std::count_if(all.findings.begin(), all.findings.end(),
+                          [](const Finding& f) { return f.code == "combined.wrong"; }),
+            1)
+      << "reported once, however many setups show it";
+}
+
+TEST(JudgeSetup, MisplacedGeometryLeavesLightingUntested) {
+  const spec::Task task = tiny_task(true);
+  Shader moved;
+  moved.shift = 6;
+  const SetupJudgement j = judge_setup(task, renders_of(task, moved));
+  const TermCheck& geometry = check_of(j, Term::geometry);
+  EXPECT_EQ(geometry.status, Status::wrong);
+  EXPECT_EQ(geometry.how, "misplaced");
+  EXPECT_EQ(check_of(j, Term::ambient).status, Status::untested);
+  EXPECT_EQ(check_of(j, Term::diffuse).status, Status::untested);
+
+  const Judgement all = combine(task, {j});
+  EXPECT_FALSE(all.passed);
+  EXPECT_EQ(verdict_of(all, Term::geometry).status, Status::wrong);
+  EXPECT_EQ(verdict_of(all, Term::ambient).status, Status::untested);
+  EXPECT_EQ(verdict_of(all, Term::ambient).setups_judged, 0u);
+  EXPECT_EQ(verdict_of(all, Term::diffuse).status, Status::untested);
+  const Finding* f = finding(all, "geometry.misplaced");
+  ASSERT_NE(f, nullptr) << codes(all);
+  EXPECT_EQ(f->term, "geometry");
+}
+
+TEST(JudgeSetup, MisplacedGeometryGatesEvenWhenGeometryIsNotScored) {
+  const spec::Task task = tiny_task(false);
+  Shader moved;
+  moved.shift = 6;
+  const SetupJudgement j = judge_setup(task, renders_of(task, moved));
+  ASSERT_EQ(j.terms.size(), 2u);
+  EXPECT_EQ(check_of(j, Term::ambient).status, Status::untested);
+  EXPECT_EQ(check_of(j, Term::diffuse).status, Status::untested);
+  EXPECT_FALSE(combine(task, {j}).passed);
+}
+
+TEST(JudgeCombine, WrongInOneSetupOfTwoIsWrong) {
+  const spec::Task task = tiny_task();
+  Shader unclamped;
+  unclamped.diffuse = [](int x, int) { return (static_cast<float>(x) - 8.5f) / 6.0f * 0.6f; };
+  SetupRenders good = renders_of(task, Shader{});
+  good.label = "sphere/front";
+  SetupRenders bad = renders_of(task, unclamped);
+  bad.label = "sphere/back";
+  const Judgement all = combine(task, {judge_setup(task, good), judge_setup(task, bad)});
+  const TermVerdict& diffuse = verdict_of(all, Term::diffuse);
+  EXPECT_EQ(diffuse.status, Status::wrong);
+  EXPECT_EQ(diffuse.setups_judged, 2u);
+  EXPECT_EQ(diffuse.setups_wrong, 1u);
+  EXPECT_EQ(diffuse.worst_setup, "sphere/back");
+  EXPECT_EQ(verdict_of(all, Term::ambient).setups_judged, 2u);
+  EXPECT_EQ(verdict_of(all, Term::ambient).status, Status::ok);
+}
+
+TEST(JudgeCombine, StatusNames) {
+  EXPECT_STREQ(status_name(Status::ok), "ok");
+  EXPECT_STREQ(status_name(Status::wrong), "wrong");
+  EXPECT_STREQ(status_name(Status::untested), "untested");
+}
+
+}  // namespace
+}  // namespace grader::judge

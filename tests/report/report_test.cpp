@@ -1,0 +1,234 @@
+// Tests for report/json and report/text: the contract's JSON fields, NaN kept valid, and the
+// terminal summary.
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "grader/grader.h"
+#include "report/json.h"
+#include "report/text.h"
+
+namespace grader::report {
+namespace {
+
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+
+Report sample_report() {
+  Report r;
+  r.task = "phong";
+  r.submission = "submissions/alice";
+  r.verdict = Verdict::fail;
+  r.score = 7.5;
+  r.max_score = 10;
+  r.renderer = "llvmpipe";
+  r.resolution = 128;
+  r.renders = 42;
+  r.seconds = 1.23456;
+
+  TermReport ambient;
+  ambient.name = "ambient";
+  ambient.status = "ok";
+  ambient.weight = 2;
+  ambient.setups_judged = 5;
+  ambient.tolerance = 0.0118f;
+  ambient.max_fail_fraction = 0.01f;
+  TermReport diffuse;
+  diffuse.name = "diffuse";
+  diffuse.status = "wrong";
+  diffuse.weight = 4;
+  diffuse.setups_judged = 5;
+  diffuse.setups_wrong = 2;
+  diffuse.worst_scene = "sphere/back";
+  diffuse.fail_fraction = 0.25;
+  diffuse.worst_excess = 0.3f;
+  diffuse.tolerance = 0.0118f;
+  TermReport specular;
+  specular.name = "specular";
+  specular.status = "untested";
+  specular.weight = 4;
+  r.terms = {ambient, diffuse, specular};
+
+  Finding f;
+  f.severity = Severity::error;
+  f.term = "diffuse";
+  f.code = "diffuse.negative";
+  f.message = "Your diffuse light goes below zero.";
+  f.hint = "Clamp the cosine: max(dot(n, l), 0.0).";
+  f.scene = "sphere/back";
+  f.pixel = std::array<int, 2>{12, 40};
+  f.expected = std::array<float, 3>{0.1f, 0.0f, 0.0f};
+  f.actual = std::array<float, 3>{-0.3f, 0.0f, 0.0f};
+  Finding warning;
+  warning.severity = Severity::warning;
+  warning.code = "interface.unknown_uniform";
+  warning.message = "The uniform 'uColour' is not one the grader sets.";
+  warning.hint = "Use the framework's uniforms.";
+  r.findings = {f, warning};
+
+  Diagnostic d;
+  d.stage = "fragment";
+  d.file = "phong_frag.glsl";
+  d.line = 12;
+  d.column = 5;
+  d.severity = Severity::error;
+  d.message = "'colour' : undeclared identifier";
+  d.source = "glslang";
+  r.diagnostics = {d};
+  return r;
+}
+
+TEST(ReportJson, ContractFields) {
+  const nlohmann::json j = to_json(sample_report());
+  EXPECT_EQ(j.at("task"), "phong");
+  EXPECT_EQ(j.at("verdict"), "fail");
+  EXPECT_DOUBLE_EQ(j.at("score").get<double>(), 7.5);
+  EXPECT_DOUBLE_EQ(j.at("max_score").get<double>(), 10.0);
+
+  const nlohmann::json& terms = j.at("terms");
+  ASSERT_TRUE(terms.is_object());
+  EXPECT_EQ(terms.size(), 3u);
+  EXPECT_EQ(terms.at("ambient").at("status"), "ok");
+  EXPECT_EQ(terms.at("diffuse").at("status"), "wrong");
+  EXPECT_EQ(terms.at("specular").at("status"), "untested");
+  EXPECT_EQ(terms.at("diffuse").at("worst_scene"), "sphere/back");
+
+  const nlohmann::json& findings = j.at("findings");
+  ASSERT_TRUE(findings.is_array());
+  ASSERT_EQ(findings.size(), 2u);
+  const nlohmann::json& f = findings[0];
+  EXPECT_EQ(f.at("severity"), "error");
+  EXPECT_EQ(f.at("term"), "diffuse");
+  EXPECT_EQ(f.at("code"), "diffuse.negative");
+  EXPECT_EQ(f.at("message"), "Your diffuse light goes below zero.");
+  EXPECT_EQ(f.at("hint"), "Clamp the cosine: max(dot(n, l), 0.0).");
+  EXPECT_EQ(f.at("scene"), "sphere/back");
+  EXPECT_EQ(f.at("pixel"), nlohmann::json::array({12, 40}));
+  ASSERT_EQ(f.at("expected").size(), 3u);
+  EXPECT_NEAR(f.at("expected")[0].get<double>(), 0.1, 1e-5);
+  EXPECT_NEAR(f.at("expected")[1].get<double>(), 0.0, 1e-9);
+  ASSERT_EQ(f.at("actual").size(), 3u);
+  EXPECT_NEAR(f.at("actual")[0].get<double>(), -0.3, 1e-5);
+
+  const nlohmann::json& w = findings[1];
+  EXPECT_EQ(w.at("severity"), "warning");
+  EXPECT_TRUE(w.at("term").is_null()) << "no single term is to blame";
+  EXPECT_EQ(w.at("code"), "interface.unknown_uniform");
+  EXPECT_FALSE(w.contains("pixel"));
+  EXPECT_FALSE(w.contains("expected"));
+  EXPECT_FALSE(w.contains("actual"));
+  EXPECT_FALSE(w.contains("scene"));
+
+  const nlohmann::json& diagnostics = j.at("diagnostics");
+  ASSERT_EQ(diagnostics.size(), 1u);
+  const nlohmann::json& d = diagnostics[0];
+  EXPECT_EQ(d.at("stage"), "fragment");
+  EXPECT_EQ(d.at("file"), "phong_frag.glsl");
+  EXPECT_EQ(d.at("line"), 12);
+  EXPECT_EQ(d.at("column"), 5);
+  EXPECT_EQ(d.at("severity"), "error");
+  EXPECT_EQ(d.at("message"), "'colour' : undeclared identifier");
+}
+
+TEST(ReportJson, EveryVerdictName) {
+  Report r = sample_report();
+  const struct { Verdict verdict; const char* name; } cases[] = {
+      {Verdict::pass, "pass"}, {Verdict::fail, "fail"}, {Verdict::compile_error, "compile_error"},
+      {Verdict::link_error, "link_error"}, {Verdict::interface_error, "interface_error"},
+      {Verdict::timeout, "timeout"}, {Verdict::crash, "crash"}};
+  for (const auto& c : cases) {
+    r.verdict = c.verdict;
+    EXPECT_EQ(to_json(r).at("verdict"), c.name);
+  }
+}
+
+TEST(ReportJson, EmptyReportHasEmptyCollections) {
+  Report r;
+  r.task = "ambient";
+  r.verdict = Verdict::compile_error;
+  const nlohmann::json j = to_json(r);
+  EXPECT_TRUE(j.at("terms").is_object());
+  EXPECT_TRUE(j.at("terms").empty());
+  EXPECT_TRUE(j.at("findings").is_array());
+  EXPECT_TRUE(j.at("findings").empty());
+  EXPECT_TRUE(j.at("diagnostics").is_array());
+  EXPECT_EQ(j.at("verdict"), "compile_error");
+}
+
+TEST(ReportJson, NanComesOutAsAStringAndTheJsonStaysValid) {
+  Report r = sample_report();
+  r.findings[0].actual = std::array<float, 3>{kNaN, 0.5f, std::numeric_limits<float>::infinity()};
+  r.findings[0].expected = std::array<float, 3>{0.1f, -std::numeric_limits<float>::infinity(), 0.0f};
+  r.terms[1].worst_excess = kNaN;
+  const std::string text = to_json(r).dump(2);
+  EXPECT_EQ(text.find("nan"), std::string::npos) << text;
+
+  const nlohmann::json back = nlohmann::json::parse(text);  // throws when invalid
+  const nlohmann::json& actual = back.at("findings")[0].at("actual");
+  EXPECT_EQ(actual[0], "NaN");
+  EXPECT_NEAR(actual[1].get<double>(), 0.5, 1e-9);
+  EXPECT_EQ(actual[2], "Inf");
+  EXPECT_EQ(back.at("findings")[0].at("expected")[1], "-Inf");
+  EXPECT_EQ(back.at("terms").at("diffuse").at("worst_excess"), "NaN");
+  EXPECT_EQ(back.at("task"), "phong");
+}
+
+TEST(ReportJson, DumpParsesBackToTheSameDocument) {
+  const nlohmann::json j = to_json(sample_report());
+  EXPECT_EQ(nlohmann::json::parse(j.dump()), j);
+}
+
+TEST(ReportText, DiagnosticsAsFileLineColumn) {
+  const std::string text = summary(sample_report(), false);
+  EXPECT_NE(text.find("phong_frag.glsl:12:5: error: 'colour' : undeclared identifier\n"),
+            std::string::npos)
+      << text;
+  EXPECT_EQ(text.rfind("phong_frag.glsl:12:5: error: ", 0), 0u) << "diagnostics come first: " << text;
+}
+
+TEST(ReportText, DiagnosticWithoutColumnOrFile) {
+  Report r = sample_report();
+  r.diagnostics[0].column = 0;
+  r.diagnostics[0].severity = Severity::warning;
+  Diagnostic link;
+  link.stage = "link";
+  link.message = "missing output";
+  r.diagnostics.push_back(link);
+  const std::string text = summary(r, false);
+  EXPECT_NE(text.find("phong_frag.glsl:12: warning: "), std::string::npos) << text;
+  EXPECT_EQ(text.find("phong_frag.glsl:12:0"), std::string::npos) << text;
+  EXPECT_NE(text.find("<link>: error: missing output\n"), std::string::npos) << text;
+}
+
+TEST(ReportText, NoAnsiEscapesWithoutColour) {
+  const std::string text = summary(sample_report(), false);
+  EXPECT_EQ(text.find('\033'), std::string::npos) << text;
+  // The rest of the summary: verdict, score, terms, findings with hints and the pixel.
+  EXPECT_NE(text.find("phong: fail"), std::string::npos) << text;
+  EXPECT_NE(text.find("7.5 / 10"), std::string::npos) << text;
+  EXPECT_NE(text.find("diffuse"), std::string::npos) << text;
+  EXPECT_NE(text.find("wrong"), std::string::npos) << text;
+  EXPECT_NE(text.find("[diffuse.negative]"), std::string::npos) << text;
+  EXPECT_NE(text.find("Clamp the cosine"), std::string::npos) << text;
+  EXPECT_NE(text.find("(12, 40)"), std::string::npos) << text;
+  EXPECT_NE(text.find("-0.300"), std::string::npos) << text;
+}
+
+TEST(ReportText, ColourAddsAnsiEscapes) {
+  const std::string coloured = summary(sample_report(), true);
+  EXPECT_NE(coloured.find("\033["), std::string::npos);
+  EXPECT_NE(coloured.find("\033[0m"), std::string::npos);
+}
+
+TEST(ReportText, NanPixelValuesDoNotBreakTheSummary) {
+  Report r = sample_report();
+  r.findings[0].actual = std::array<float, 3>{kNaN, 0.0f, 0.0f};
+  const std::string text = summary(r, false);
+  EXPECT_NE(text.find("[diffuse.negative]"), std::string::npos) << text;
+  EXPECT_NE(text.find("nan"), std::string::npos) << text;
+}
+
+}  // namespace
+}  // namespace grader::report
