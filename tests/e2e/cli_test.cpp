@@ -161,3 +161,29 @@ TEST_F(CliTest, AnEndlessLoopTimesOutWithAReport) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST_F(CliTest, VerifyPassesForEveryShippedTaskAndWritesJUnit) {
+  const fs::path junit = dir_ / "verify.xml";
+  CommandResult r = run("verify --samples " + std::string(GRADER_SOURCE_DIR) + "/submissions --junit " + junit.string());
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find(" passed, 0 failed"), std::string::npos) << r.output;
+  std::ifstream in(junit);
+  const std::string xml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(xml.find("<testsuite name=\"phong\""), std::string::npos);
+  EXPECT_EQ(xml.find("<failure"), std::string::npos) << xml;
+}
+
+TEST_F(CliTest, VerifyFailsWhenASampleIsMislabelled) {
+  const fs::path samples = dir_ / "samples";
+  fs::create_directories(samples / "phong");
+  fs::copy(sample("phong", "mistake-specular-not-gated"), samples / "phong" / "labelled-wrong");
+  std::ofstream(samples / "phong" / "labelled-wrong" / "expect.toml") << "verdict = \"pass\"\nwrong = []\n";
+  CommandResult r = run("verify phong --samples " + samples.string());
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("BAD"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("expected pass"), std::string::npos) << r.output;
+}
+
+}  // namespace

@@ -13,6 +13,11 @@
 #include "runner/samples.h"
 #include "runner/session.h"
 
+namespace grader::runner {
+// How gtest names a sample in its output.
+void PrintTo(const Sample& sample, std::ostream* os) { *os << sample.task << "/" << sample.name; }
+}  // namespace grader::runner
+
 namespace grader {
 namespace {
 

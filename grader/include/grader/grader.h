@@ -33,6 +33,12 @@ struct TermReport {
   float max_fail_fraction = 0;
 };
 
+// One scene under one light setup: which terms it found wrong.
+struct SceneReport {
+  std::string name;  // "scene/light"
+  std::vector<std::string> wrong;
+};
+
 struct Report {
   std::string task;
   std::string submission;       // the folder, or the two files
@@ -40,6 +46,7 @@ struct Report {
   double score = 0;
   double max_score = 0;
   std::vector<TermReport> terms;
+  std::vector<SceneReport> scenes;
   std::vector<Finding> findings;
   std::vector<Diagnostic> diagnostics;
   std::string renderer;

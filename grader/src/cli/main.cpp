@@ -1,6 +1,7 @@
 // The command-line tool: argument parsing and exit codes only (CONTRACT.md section 3).
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -10,6 +11,7 @@
 
 #include "grader/grader.h"
 #include "report/json.h"
+#include "report/junit.h"
 #include "report/text.h"
 #include "runner/isolate.h"
 #include "runner/samples.h"
@@ -129,8 +131,8 @@ std::string join(const std::set<std::string>& items) {
   return "[" + out + "]";
 }
 
-int run_verify(std::vector<std::string> tasks, const std::string& samples_root,
-               const std::string& backend_name, bool colour) {
+int run_verify(std::vector<std::string> tasks, const std::string& samples_root, const std::string& backend_name,
+               const std::string& junit_path, bool colour) {
   auto backend = grader::engine::parse_backend(backend_name);
   if (!backend) return grader_error(backend.error());
   if (tasks.empty()) tasks = grader::list_tasks();
@@ -140,27 +142,83 @@ int run_verify(std::vector<std::string> tasks, const std::string& samples_root,
   auto paint = [&](const char* code, const std::string& text) {
     return colour ? std::string("\033[") + code + "m" + text + "\033[0m" : text;
   };
+  auto mark = [&](bool ok) { return ok ? paint("32", "ok  ") : paint("31;1", "BAD "); };
   grader::CheckOptions options;
   options.backend = *backend;
-  std::size_t total = 0, mismatched = 0;
+  std::size_t total = 0, failed = 0;
+  std::vector<grader::report::JUnitCase> junit;
   for (const std::string& name : tasks) {
     auto task = grader::load_task(name);
     if (!task) return grader_error(grader::format_problem(task.error()));
-    std::cout << "task " << task->name << "\n";
-    auto verified = grader::runner::verify_task(*task, *samples, options, [&](const grader::runner::VerifyRow& row) {
+    std::cout << "task " << task->name << ": samples\n";
+    grader::runner::VerifyCallbacks callbacks;
+    bool mistakes_heading = false;
+    callbacks.on_row = [&](const grader::runner::VerifyRow& row) {
       ++total;
-      if (!row.outcome.matches) ++mismatched;
+      if (!row.outcome.matches) ++failed;
       char line[512];
       std::snprintf(line, sizeof line, "  %-44s %-16s %-22s %6.0f ms", row.sample.name.c_str(),
                     row.outcome.got_verdict.c_str(), join(row.outcome.got_wrong).c_str(), row.seconds * 1000);
-      std::cout << (row.outcome.matches ? paint("32", "ok  ") : paint("31;1", "BAD ")) << line;
-      if (!row.outcome.matches) std::cout << "  (expected " << row.sample.verdict << " " << join(row.sample.wrong) << ")";
-      std::cout << "\n" << std::flush;
-    });
+      std::string failure;
+      if (!row.outcome.matches) failure = "expected " + row.sample.verdict + " " + join(row.sample.wrong);
+      std::cout << mark(row.outcome.matches) << line << (failure.empty() ? "" : "  (" + failure + ")") << "\n" << std::flush;
+      junit.push_back({task->name, "sample " + row.sample.name, failure, row.seconds});
+    };
+    callbacks.on_mistake = [&](const grader::runner::MistakeRow& row) {
+      if (!mistakes_heading) std::cout << "task " << task->name << ": mistake library\n";
+      mistakes_heading = true;
+      ++total;
+      if (!row.ok()) ++failed;
+      std::set<std::string> expected;
+      for (grader::spec::Term term : row.mistake.terms) expected.insert(grader::spec::term_name(term));
+      char line[512];
+      std::snprintf(line, sizeof line, "  %-44s %-16s %-22s %6.0f ms", row.mistake.code.c_str(),
+                    row.got_verdict.c_str(), join(row.got_wrong).c_str(), row.seconds * 1000);
+      std::string failure;
+      if (!row.detected) failure = "not detected: expected fail " + join(expected);
+      else if (!row.named) failure = "detected, but the report does not name " + row.mistake.code;
+      std::cout << mark(row.ok()) << line << (failure.empty() ? "" : "  (" + failure + ")") << "\n" << std::flush;
+      junit.push_back({task->name, "mistake " + row.mistake.code, failure, row.seconds});
+    };
+    bool oracle_heading = false;
+    callbacks.on_oracle = [&](const grader::runner::OracleRow& row) {
+      if (!oracle_heading) std::cout << "task " << task->name << ": reference against the CPU oracle (double precision)\n";
+      oracle_heading = true;
+      ++total;
+      if (!row.ok) ++failed;
+      char line[512];
+      std::snprintf(line, sizeof line, "  %-30s %-18s %6.3f%% beyond tolerance, worst excess %.4f, coverage %.3f%%",
+                    row.setup.c_str(), row.pass.c_str(), row.fail_fraction * 100, row.worst_excess,
+                    row.coverage_mismatch * 100);
+      std::cout << mark(row.ok) << line << "\n";
+      junit.push_back({task->name, "oracle " + row.setup + " " + row.pass, row.ok ? "" : std::string(line), 0});
+    };
+    auto verified = grader::runner::verify_task(*task, *samples, options, callbacks);
     if (!verified) return grader_error(verified.error().message);
+    if (!verified->mistakes.empty()) {
+      // Which scene detects which mistake.
+      std::cout << "task " << task->name << ": scenes that detect each mistake\n";
+      for (std::size_t s = 0; s < verified->setups.size(); ++s)
+        std::cout << "  " << std::string(46, ' ') << std::string(2 * s, ' ') << "." << " " << verified->setups[s] << "\n";
+      for (const grader::runner::MistakeRow& row : verified->mistakes) {
+        char line[128];
+        std::snprintf(line, sizeof line, "  %-44s ", row.mistake.code.c_str());
+        std::cout << line;
+        for (const std::string& setup : verified->setups) {
+          const bool here = std::find(row.detected_by.begin(), row.detected_by.end(), setup) != row.detected_by.end();
+          std::cout << (here ? " X" : " .");
+        }
+        std::cout << "\n";
+      }
+      for (const std::string& setup : verified->redundant)
+        std::cout << "  redundant: " << setup << " detects no mistake that another scene does not\n";
+    }
   }
-  std::cout << (total - mismatched) << " passed, " << mismatched << " failed\n";
-  return mismatched == 0 ? kPass : kFail;
+  std::cout << (total - failed) << " passed, " << failed << " failed\n";
+  if (!junit_path.empty())
+    if (std::string e = grader::report::write_file_atomically(junit_path, grader::report::junit_xml(junit)); !e.empty())
+      return grader_error(e);
+  return failed == 0 ? kPass : kFail;
 }
 
 }  // namespace
@@ -192,6 +250,8 @@ int main(int argc, char** argv) {
   verify->add_option("TASK", verify_tasks, "tasks to verify (default: all)");
   verify->add_option("--samples", samples_root, "folder of sample submissions, one sub-folder per task");
   verify->add_option("--backend", verify_backend, "egl (default), egl-device or osmesa");
+  std::string junit_path;
+  verify->add_option("--junit", junit_path, "also write the results as JUnit XML to this file");
 
   try {
     app.parse(argc, argv);
@@ -200,6 +260,6 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : kGraderError;
   }
   if (check->parsed()) return run_check(a);
-  if (verify->parsed()) return run_verify(verify_tasks, samples_root, verify_backend, isatty(STDOUT_FILENO) != 0);
+  if (verify->parsed()) return run_verify(verify_tasks, samples_root, verify_backend, junit_path, isatty(STDOUT_FILENO) != 0);
   return kGraderError;
 }

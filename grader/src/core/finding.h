@@ -33,6 +33,10 @@ struct Finding {
   std::optional<std::array<int, 2>> pixel;  // x, y from the top left
   std::optional<std::array<float, 3>> expected;
   std::optional<std::array<float, 3>> actual;
+  // Set when a library mistake explains the submission: its code, and the share of the
+  // compared pixels on which the two agree (within tolerance) where they agree least.
+  std::string mistake;
+  double agreement = 0;
 };
 
 }  // namespace grader

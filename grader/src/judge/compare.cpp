@@ -60,6 +60,7 @@ Comparison compare(const CompareInputs& in) {
       if (in.ignore != nullptr && (*in.ignore)[i]) continue;
       ++result.compared;
       const float tolerance = (*in.tolerance)[i];
+      if (in.nan_matches_nan && !finite_rgb(sub, i) && !finite_rgb(ref, i)) continue;
       if (!finite_rgb(sub, i) || (sub_base && !finite_rgb(*sub_base, i))) {
         ++result.non_finite;
         ++result.failed;

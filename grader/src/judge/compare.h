@@ -52,6 +52,8 @@ struct CompareInputs {
   const Image* reference_base = nullptr;
   const Image* submission_base = nullptr;
   const std::vector<std::uint8_t>* ignore = nullptr;  // pixels left out (blamed elsewhere)
+  // When comparing with a mistake's render: NaN where the mistake has NaN too is a match.
+  bool nan_matches_nan = false;
 };
 
 Comparison compare(const CompareInputs& inputs);

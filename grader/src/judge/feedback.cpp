@@ -104,4 +104,12 @@ Finding term_finding(const TermVerdict& v) {
   return f;
 }
 
+void explain_with_mistake(Finding& finding, const spec::Mistake& mistake, double agreement) {
+  finding.code = mistake.code;
+  finding.message = mistake.message + (finding.scene.empty() ? "" : " It shows most in scene " + finding.scene + ".");
+  finding.hint = mistake.hint;
+  finding.mistake = mistake.code;
+  finding.agreement = agreement;
+}
+
 }  // namespace grader::judge

@@ -233,6 +233,42 @@ SetupJudgement judge_setup(const spec::Task& task, const SetupRenders& renders) 
   return out;
 }
 
+std::optional<double> mistake_agreement(const spec::Task& task, Term term,
+                                        const std::vector<std::pair<const Image*, const Image*>>& pairs) {
+  const spec::Tolerance& tolerance = tolerance_of(task, term);
+  double worst = 0;
+  for (const auto& [submission, mistake] : pairs) {
+    double fraction = 0;
+    if (term == Term::geometry) {
+      fraction = compare_coverage(*mistake, *submission, tolerance.edge_radius).mismatch_fraction();
+    } else {
+      const std::vector<float> tolerance_pixels = tolerance_image(*mistake, tolerance);
+      CompareInputs inputs{mistake, submission, &tolerance_pixels, tolerance.edge_radius, ValueMode::contribution};
+      inputs.nan_matches_nan = true;
+      const Comparison c = compare(inputs);
+      fraction = c.fail_fraction();
+      // Coverage must agree too: compare() looks only where both cover.
+      fraction = std::max(fraction, compare_coverage(*mistake, *submission, tolerance.edge_radius).mismatch_fraction());
+    }
+    if (fraction > tolerance.max_fail_fraction) return std::nullopt;
+    worst = std::max(worst, fraction);
+  }
+  if (pairs.empty()) return std::nullopt;
+  return 1.0 - worst;
+}
+
+double picture_agreement(const spec::Task& task, const std::vector<std::pair<const Image*, const Image*>>& pairs) {
+  double worst = 0;
+  for (const auto& [submission, mistake] : pairs) {
+    const std::vector<float> tolerance = tolerance_image(*mistake, task.tolerance);
+    CompareInputs inputs{mistake, submission, &tolerance, task.tolerance.edge_radius, ValueMode::display};
+    inputs.nan_matches_nan = true;
+    const double coverage = compare_coverage(*mistake, *submission, task.tolerance.edge_radius).mismatch_fraction();
+    worst = std::max({worst, compare(inputs).fail_fraction(), coverage});
+  }
+  return 1.0 - worst;
+}
+
 Judgement combine(const spec::Task& task, const std::vector<SetupJudgement>& setups) {
   Judgement out;
   for (const spec::JudgedTerm& judged : task.terms) {

@@ -77,4 +77,17 @@ Judgement combine(const spec::Task& task, const std::vector<SetupJudgement>& set
 // The student-facing finding for a wrong term (judge/feedback.cpp).
 Finding term_finding(const TermVerdict& verdict);
 
+// Diagnosis: does a library mistake explain the submission's wrong term? `pairs` holds, per
+// setup, the submission's render and the mistake's render of the pass that judges the term
+// (the isolated pass; the full pass for geometry). Returns the agreement (1 - the largest
+// failing fraction) when every setup matches within the term's tolerance.
+std::optional<double> mistake_agreement(const spec::Task& task, spec::Term term,
+                                        const std::vector<std::pair<const Image*, const Image*>>& pairs);
+// How well two full renders agree, as a viewer sees them: 1 - the largest failing fraction.
+// Breaks ties between mistakes that isolate the same (a missing term, or a term built from
+// another term's uniforms, both render nothing alone).
+double picture_agreement(const spec::Task& task, const std::vector<std::pair<const Image*, const Image*>>& pairs);
+// Rewrites a term's finding to name the mistake that explains it.
+void explain_with_mistake(Finding& finding, const spec::Mistake& mistake, double agreement);
+
 }  // namespace grader::judge

@@ -50,6 +50,9 @@ nlohmann::json to_json(const Report& report) {
     terms[term.name] = t;
   }
   out["terms"] = terms;
+  nlohmann::json scenes = nlohmann::json::object();
+  for (const SceneReport& scene : report.scenes) scenes[scene.name] = {{"wrong", scene.wrong}};
+  out["scenes"] = scenes;
   nlohmann::json findings = nlohmann::json::array();
   for (const Finding& f : report.findings) {
     nlohmann::json j;
@@ -62,6 +65,8 @@ nlohmann::json to_json(const Report& report) {
     if (f.pixel) j["pixel"] = {(*f.pixel)[0], (*f.pixel)[1]};
     if (f.expected) j["expected"] = colour(*f.expected);
     if (f.actual) j["actual"] = colour(*f.actual);
+    if (!f.mistake.empty())
+      j["mistake"] = {{"code", f.mistake}, {"agreement", std::round(f.agreement * 1e4) / 1e4}};
     findings.push_back(j);
   }
   out["findings"] = findings;

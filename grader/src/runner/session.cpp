@@ -5,6 +5,8 @@
 #include <chrono>
 #include <filesystem>
 #include <mutex>
+#include <set>
+#include <tuple>
 
 #include "frontend/frontend.h"
 #include "frontend/interface.h"
@@ -27,14 +29,6 @@ void tune_malloc() {
     mallopt(M_TRIM_THRESHOLD, 256 << 20);
     mallopt(M_MMAP_THRESHOLD, 64 << 20);
   });
-}
-
-Result<scene::Mesh> build_mesh(const spec::MeshSpec& mesh) {
-  if (mesh.shape == "sphere") return scene::make_sphere(mesh.slices, mesh.stacks);
-  if (mesh.shape == "cube") return scene::make_cube();
-  if (mesh.shape == "plane") return scene::make_plane(mesh.divisions);
-  if (mesh.shape == "torus") return scene::make_torus(mesh.major, mesh.minor, mesh.rings, mesh.sides);
-  return scene::load_obj(mesh.file);
 }
 
 std::string mesh_key(const spec::MeshSpec& m) {
@@ -112,7 +106,7 @@ std::expected<std::unique_ptr<Session>, GraderError> Session::open(const spec::T
     const std::string key = mesh_key(spec_mesh);
     auto found = meshes.find(key);
     if (found == meshes.end()) {
-      Result<scene::Mesh> mesh = build_mesh(spec_mesh);
+      Result<scene::Mesh> mesh = scene::build_mesh(spec_mesh);
       if (!mesh) {
         Problem problem = mesh.error();
         return std::unexpected(GraderError{format_problem(problem) + " (mesh of scene '" +
@@ -133,6 +127,79 @@ const Image& Session::reference_render(std::size_t setup, const plan::Pass& pass
   Image image = engine_->render(reference_program_, setup_mesh_[setup],
                                 plan::pass_uniforms(setups_[setup], pass), width_, height_);
   return reference_cache_.emplace(key, std::move(image)).first->second;
+}
+
+const Image* Session::mistake_render(std::size_t mistake, std::size_t setup, const plan::Pass& pass) {
+  auto program = mistake_programs_.find(mistake);
+  if (program == mistake_programs_.end()) {
+    const spec::Mistake& m = task_.mistakes[mistake];
+    int id = -1;
+    auto vertex = read_shader_file((fs::path(m.folder) / task_.vertex_file).string(), task_.vertex_file, "vertex", "");
+    auto fragment = read_shader_file((fs::path(m.folder) / task_.fragment_file).string(), task_.fragment_file, "fragment", "");
+    if (vertex && fragment) {
+      const engine::ProgramBuild build = engine_->build_program({*vertex, *fragment, ""});
+      id = build.id;
+    }
+    program = mistake_programs_.emplace(mistake, id).first;
+  }
+  if (program->second < 0) return nullptr;
+  const auto key = std::make_tuple(mistake, setup, pass.name);
+  auto found = mistake_cache_.find(key);
+  if (found == mistake_cache_.end()) {
+    ++renders_;
+    Image image = engine_->render(program->second, setup_mesh_[setup], plan::pass_uniforms(setups_[setup], pass),
+                                  width_, height_);
+    found = mistake_cache_.emplace(key, std::move(image)).first;
+  }
+  return &found->second;
+}
+
+// For each wrong term, the library mistake whose renders agree with the submission's in every
+// setup, if there is one; the term's finding then names it. Nothing is claimed otherwise.
+void Session::diagnose(Report& report, const std::vector<judge::SetupRenders>& renders) {
+  std::set<spec::Term> wrong_terms;
+  for (const TermReport& term : report.terms)
+    if (term.status == "wrong") wrong_terms.insert(*spec::parse_term(term.name));
+  for (Finding& finding : report.findings) {
+    if (finding.severity != Severity::error || finding.term.empty()) continue;
+    const std::optional<spec::Term> term = spec::parse_term(finding.term);
+    if (!term || finding.code.rfind(finding.term + ".", 0) != 0) continue;
+    const plan::Pass pass = *term == spec::Term::geometry ? plan::full_pass() : plan::isolated_pass(*term);
+    struct Candidate {
+      std::size_t mistake;
+      double agreement;  // on the pass that judges the term
+      double picture;    // on the full picture, to break ties
+      bool same_terms;   // makes exactly the terms wrong that the submission has wrong
+      auto key() const { return std::make_tuple(same_terms, agreement, picture); }
+    };
+    std::optional<Candidate> best;
+    const plan::Pass full = plan::full_pass();
+    for (std::size_t m = 0; m < task_.mistakes.size(); ++m) {
+      const spec::Mistake& mistake = task_.mistakes[m];
+      if (std::find(mistake.terms.begin(), mistake.terms.end(), *term) == mistake.terms.end()) continue;
+      std::vector<std::pair<const Image*, const Image*>> pairs, pictures;
+      bool usable = true;
+      for (std::size_t s = 0; s < setups_.size() && usable; ++s) {
+        const judge::PassRender* submission = renders[s].find(pass.name);
+        const judge::PassRender* submission_full = renders[s].find(full.name);
+        const Image* expected = mistake_render(m, s, pass);
+        const Image* expected_full = mistake_render(m, s, full);
+        if (!submission || !submission_full || !expected || !expected_full) {
+          usable = false;
+        } else {
+          pairs.emplace_back(&submission->submission, expected);
+          pictures.emplace_back(&submission_full->submission, expected_full);
+        }
+      }
+      if (!usable) continue;
+      const std::optional<double> agreement = judge::mistake_agreement(task_, *term, pairs);
+      if (!agreement) continue;
+      const std::set<spec::Term> terms(mistake.terms.begin(), mistake.terms.end());
+      const Candidate candidate{m, *agreement, judge::picture_agreement(task_, pictures), terms == wrong_terms};
+      if (!best || candidate.key() > best->key()) best = candidate;
+    }
+    if (best) judge::explain_with_mistake(finding, task_.mistakes[best->mistake], best->agreement);
+  }
 }
 
 Report Session::check(const Submission& submission) {
@@ -247,9 +314,15 @@ Report Session::grade_program(Report report, int program) {
       judgement = judge::judge_setup(task_, renders);
     }
     judgements.push_back(std::move(judgement));
-    if (!options_.out_dir.empty()) all_renders.push_back(std::move(renders));
+    all_renders.push_back(std::move(renders));
   }
   const judge::Judgement judgement = judge::combine(task_, judgements);
+  for (const judge::SetupJudgement& setup : judgements) {
+    SceneReport scene{setup.label, {}};
+    for (const judge::TermCheck& check : setup.terms)
+      if (check.status == judge::Status::wrong) scene.wrong.push_back(spec::term_name(check.term));
+    report.scenes.push_back(std::move(scene));
+  }
   report.terms.clear();
   for (const judge::TermVerdict& v : judgement.terms) {
     TermReport term;
@@ -269,6 +342,7 @@ Report Session::grade_program(Report report, int program) {
   report.findings.insert(report.findings.end(), judgement.findings.begin(), judgement.findings.end());
   report.verdict = judgement.passed ? Verdict::pass : Verdict::fail;
   report.score = score_of(task_, report.terms);
+  if (!task_.mistakes.empty()) diagnose(report, all_renders);
   if (!options_.out_dir.empty()) {
     if (auto written = report::write_renders(options_.out_dir, all_renders); !written)
     {

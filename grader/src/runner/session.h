@@ -5,10 +5,12 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "engine/engine.h"
 #include "grader/grader.h"
+#include "judge/judge.h"
 #include "plan/plan.h"
 
 namespace grader::runner {
@@ -19,10 +21,16 @@ class Session {
                                                                    const CheckOptions& options);
   Report check(const Submission& submission);
   const std::string& renderer() const { return renderer_; }
+  const std::vector<plan::Setup>& setups() const { return setups_; }
+  int resolution() const { return width_; }
+  // The reference solution's render of one pass (rendered once, then cached).
+  const Image& reference_render(std::size_t setup, const plan::Pass& pass);
 
  private:
   Session(const spec::Task& task, const CheckOptions& options) : task_(task), options_(options) {}
-  const Image& reference_render(std::size_t setup, const plan::Pass& pass);
+  // A library mistake's render, or nullptr when its shaders do not build.
+  const Image* mistake_render(std::size_t mistake, std::size_t setup, const plan::Pass& pass);
+  void diagnose(Report& report, const std::vector<judge::SetupRenders>& renders);
   Report grade_program(Report report, int program);
 
   spec::Task task_;
@@ -34,6 +42,8 @@ class Session {
   std::vector<plan::Setup> setups_;
   std::vector<int> setup_mesh_;  // engine mesh per setup
   std::map<std::pair<std::size_t, std::string>, Image> reference_cache_;
+  std::map<std::size_t, int> mistake_programs_;  // -1: does not build
+  std::map<std::tuple<std::size_t, std::size_t, std::string>, Image> mistake_cache_;
   std::size_t renders_ = 0;
 };
 

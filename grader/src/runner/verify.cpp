@@ -1,18 +1,25 @@
 #include "runner/verify.h"
 
 #include <algorithm>
+#include <map>
 
+#include "judge/compare.h"
+#include "oracle/oracle.h"
 #include "runner/session.h"
+#include "scene/mesh.h"
 
 namespace grader::runner {
 
 bool TaskVerification::ok() const {
-  return std::all_of(rows.begin(), rows.end(), [](const VerifyRow& row) { return row.outcome.matches; });
+  return std::all_of(rows.begin(), rows.end(), [](const VerifyRow& row) { return row.outcome.matches; }) &&
+         std::all_of(mistakes.begin(), mistakes.end(), [](const MistakeRow& row) { return row.ok(); }) &&
+         std::all_of(oracle.begin(), oracle.end(), [](const OracleRow& row) { return row.ok; });
 }
 
-std::expected<TaskVerification, GraderError> verify_task(
-    const spec::Task& task, const std::vector<Sample>& samples, const CheckOptions& options,
-    const std::function<void(const VerifyRow&)>& on_row) {
+std::expected<TaskVerification, GraderError> verify_task(const spec::Task& task,
+                                                         const std::vector<Sample>& samples,
+                                                         const CheckOptions& options,
+                                                         const VerifyCallbacks& callbacks) {
   auto session = Session::open(task, options);
   if (!session) return std::unexpected(session.error());
   TaskVerification result;
@@ -26,8 +33,76 @@ std::expected<TaskVerification, GraderError> verify_task(
   for (const Sample& sample : work) {
     const Report report = (*session)->check(Submission{sample.folder, "", ""});
     VerifyRow row{sample, compare_with_expectation(sample, report), report.seconds};
-    if (on_row) on_row(row);
+    if (result.setups.empty())
+      for (const SceneReport& scene : report.scenes) result.setups.push_back(scene.name);
+    if (callbacks.on_row) callbacks.on_row(row);
     result.rows.push_back(std::move(row));
+  }
+
+  // Mutation testing: each library mistake, graded as a submission.
+  for (const spec::Mistake& mistake : task.mistakes) {
+    const Report report = (*session)->check(Submission{mistake.folder, "", ""});
+    MistakeRow row;
+    row.mistake = mistake;
+    row.got_verdict = verdict_name(report.verdict);
+    for (const TermReport& term : report.terms)
+      if (term.status == "wrong") row.got_wrong.insert(term.name);
+    std::set<std::string> expected;
+    for (spec::Term term : mistake.terms) expected.insert(spec::term_name(term));
+    row.detected = report.verdict == Verdict::fail && row.got_wrong == expected;
+    row.named = std::any_of(report.findings.begin(), report.findings.end(),
+                            [&](const Finding& f) { return f.code == mistake.code; });
+    for (const SceneReport& scene : report.scenes) {
+      const bool shows = std::any_of(scene.wrong.begin(), scene.wrong.end(),
+                                     [&](const std::string& term) { return expected.contains(term); });
+      if (shows) row.detected_by.push_back(scene.name);
+    }
+    row.seconds = report.seconds;
+    if (callbacks.on_mistake) callbacks.on_mistake(row);
+    result.mistakes.push_back(std::move(row));
+  }
+
+  // A setup is redundant when every mistake it detects is detected elsewhere too.
+  if (!result.mistakes.empty()) {
+    for (const std::string& setup : result.setups) {
+      bool needed = false;
+      for (const MistakeRow& row : result.mistakes) {
+        const bool here = std::find(row.detected_by.begin(), row.detected_by.end(), setup) != row.detected_by.end();
+        if (here && row.detected_by.size() == 1) needed = true;
+      }
+      if (!needed) result.redundant.push_back(setup);
+    }
+  }
+
+  // The reference means what the contract says: an independent CPU evaluation agrees with it.
+  if (oracle::knows_task(task.name)) {
+    std::map<std::size_t, scene::Mesh> meshes;
+    const int size = (*session)->resolution();
+    for (std::size_t s = 0; s < (*session)->setups().size(); ++s) {
+      const plan::Setup& setup = (*session)->setups()[s];
+      auto mesh = meshes.find(setup.scene);
+      if (mesh == meshes.end()) {
+        Result<scene::Mesh> built = scene::build_mesh(task.scenes[setup.scene].mesh);
+        if (!built) return std::unexpected(GraderError{format_problem(built.error())});
+        mesh = meshes.emplace(setup.scene, std::move(*built)).first;
+      }
+      for (const plan::Pass& pass : plan::standard_passes(task)) {
+        const Image& reference = (*session)->reference_render(s, pass);
+        const std::optional<Image> expected =
+            oracle::render(task.name, mesh->second, plan::pass_uniforms(setup, pass), size, size);
+        const std::vector<float> tolerance = judge::tolerance_image(*expected, task.tolerance);
+        const judge::ValueMode mode =
+            pass.kind == plan::PassKind::isolated ? judge::ValueMode::contribution : judge::ValueMode::display;
+        const judge::Comparison c =
+            judge::compare({&*expected, &reference, &tolerance, task.tolerance.edge_radius, mode});
+        OracleRow row{setup.label, pass.name, c.fail_fraction(), c.worst_excess, c.non_finite,
+                      judge::compare_coverage(*expected, reference, 1).mismatch_fraction(), false};
+        row.ok = c.non_finite == 0 && row.fail_fraction <= task.tolerance.max_fail_fraction &&
+                 row.coverage_mismatch <= task.tolerance.max_fail_fraction;
+        if (callbacks.on_oracle) callbacks.on_oracle(row);
+        result.oracle.push_back(row);
+      }
+    }
   }
   return result;
 }

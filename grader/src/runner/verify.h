@@ -1,8 +1,11 @@
-// `grader verify`: CI for the tasks. The reference passes its own task, and every sample
-// submission gets the verdict and the wrong terms it is labelled with.
+// `grader verify`: CI for the tasks. The reference passes its own task; every sample
+// submission gets the verdict and the wrong terms it is labelled with; every library mistake is
+// detected (exactly its terms wrong) and named in the report; and which scenes detect which
+// mistake, so a scene that adds nothing is reported as redundant.
 #pragma once
 
 #include <functional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -17,17 +20,50 @@ struct VerifyRow {
   double seconds = 0;
 };
 
+struct MistakeRow {
+  spec::Mistake mistake;
+  std::string got_verdict;
+  std::set<std::string> got_wrong;
+  bool detected = false;  // verdict fail with exactly the mistake's terms wrong
+  bool named = false;     // a finding carries the mistake's code
+  std::vector<std::string> detected_by;  // the setups where one of its terms is wrong
+  double seconds = 0;
+  bool ok() const { return detected && named; }
+};
+
+// The CPU oracle against the reference render, for one pass of one setup.
+struct OracleRow {
+  std::string setup;
+  std::string pass;
+  double fail_fraction = 0;
+  float worst_excess = 0;
+  std::size_t non_finite = 0;
+  double coverage_mismatch = 0;
+  bool ok = false;
+};
+
 struct TaskVerification {
   std::string task;
   std::string renderer;
   std::vector<VerifyRow> rows;
+  std::vector<MistakeRow> mistakes;
+  std::vector<std::string> setups;     // every scene/light of the task
+  std::vector<std::string> redundant;  // setups that detect no mistake no other setup detects
+  std::vector<OracleRow> oracle;       // empty when the oracle does not know the task
   bool ok() const;
 };
 
-// Verifies one task against the samples under `samples_root`; `on_row` sees each row as it is
-// done. A task whose reference does not build is a GraderError.
-std::expected<TaskVerification, GraderError> verify_task(
-    const spec::Task& task, const std::vector<Sample>& samples, const CheckOptions& options,
-    const std::function<void(const VerifyRow&)>& on_row);
+struct VerifyCallbacks {
+  std::function<void(const VerifyRow&)> on_row;
+  std::function<void(const MistakeRow&)> on_mistake;
+  std::function<void(const OracleRow&)> on_oracle;
+};
+
+// Verifies one task against the samples under `samples_root`. A task whose reference does not
+// build is a GraderError.
+std::expected<TaskVerification, GraderError> verify_task(const spec::Task& task,
+                                                         const std::vector<Sample>& samples,
+                                                         const CheckOptions& options,
+                                                         const VerifyCallbacks& callbacks);
 
 }  // namespace grader::runner

@@ -55,3 +55,12 @@ std::size_t repair_normals(Mesh& mesh);
 Result<Mesh> load_obj(const std::string& path);
 
 }  // namespace grader::scene
+
+#include "spec/task.h"
+
+namespace grader::scene {
+
+// The mesh a scene describes: a procedural shape or an OBJ file.
+Result<Mesh> build_mesh(const spec::MeshSpec& mesh);
+
+}  // namespace grader::scene

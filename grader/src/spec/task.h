@@ -90,6 +90,18 @@ struct JudgedTerm {
   Tolerance tolerance;
 };
 
+// A library mistake: a variant of the reference solution that makes one typical mistake, read
+// from tasks/<task>/mistakes/<name>/mistake.toml beside the variant's two shader files.
+struct Mistake {
+  std::string name;            // the folder's name
+  std::string folder;
+  std::string code;            // stable, "<term>.<what>"
+  std::vector<Term> terms;     // the terms it makes wrong
+  std::string message;         // for the student
+  std::string hint;
+  SourceLoc where;
+};
+
 struct Task {
   std::string name;
   std::string title;
@@ -105,6 +117,7 @@ struct Task {
   Tolerance tolerance;            // defaults for every term
   std::vector<Light> lights;
   std::vector<Scene> scenes;
+  std::vector<Mistake> mistakes;  // sorted by name
 
   const JudgedTerm* judged(Term term) const;
   const Light* light(const std::string& light_name) const;

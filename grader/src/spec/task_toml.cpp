@@ -352,6 +352,67 @@ Task read_task(const Reader& r, const toml::table& root) {
   return task;
 }
 
+Mistake read_mistake(const Reader& r, const toml::table& root, const Task& task, const fs::path& folder) {
+  Mistake mistake;
+  mistake.name = folder.filename().string();
+  mistake.folder = folder.string();
+  mistake.where = r.where(root);
+  r.only_keys(root, "mistake.toml", {"code", "terms", "message", "hint"});
+  const toml::node& code = required(r, root, "code", "mistake.toml");
+  mistake.code = r.string(code, "code");
+  const bool code_ok = mistake.code.find('.') != std::string::npos &&
+                       std::all_of(mistake.code.begin(), mistake.code.end(), [](char c) {
+                         return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' || c == '.';
+                       });
+  if (!code_ok) r.error(code, "code must look like \"diffuse.not_clamped\": lowercase letters, digits, '_' and '.'");
+  const toml::node& terms = required(r, root, "terms", "mistake.toml");
+  for (const std::string& name : r.strings(terms, "terms")) {
+    std::optional<Term> term = parse_term(name);
+    if (!term) r.error(terms, "unknown term '" + name + "'");
+    if (task.judged(*term) == nullptr) r.error(terms, "the task does not judge the term '" + name + "'");
+    mistake.terms.push_back(*term);
+  }
+  if (mistake.terms.empty()) r.error(terms, "a mistake makes at least one term wrong");
+  mistake.message = r.string(required(r, root, "message", "mistake.toml"), "message");
+  mistake.hint = r.string(required(r, root, "hint", "mistake.toml"), "hint");
+  return mistake;
+}
+
+// The mistake library: every mistakes/<name>/mistake.toml beside the task file.
+Result<std::vector<Mistake>> load_mistakes(const Task& task) {
+  std::vector<Mistake> out;
+  const fs::path root = fs::path(task.folder) / "mistakes";
+  std::error_code ec;
+  if (!fs::is_directory(root, ec)) return out;
+  std::vector<fs::path> folders;
+  for (const auto& entry : fs::directory_iterator(root, ec))
+    if (entry.is_directory()) folders.push_back(entry.path());
+  std::sort(folders.begin(), folders.end());
+  std::set<std::string> codes;
+  for (const fs::path& folder : folders) {
+    const std::string path = (folder / "mistake.toml").string();
+    std::ifstream in(path, std::ios::binary);
+    if (!in) return fail({path, 0, 0}, "every folder under mistakes/ needs a mistake.toml");
+    std::ostringstream text;
+    text << in.rdbuf();
+    Reader reader(path);
+    try {
+      toml::table table = toml::parse(text.str(), path);
+      Mistake mistake = read_mistake(reader, table, task, folder);
+      if (!codes.insert(mistake.code).second)
+        reader.error(*table.get("code"), "a second mistake has the code '" + mistake.code + "'");
+      out.push_back(std::move(mistake));
+    } catch (const toml::parse_error& error) {
+      const toml::source_region& region = error.source();
+      return fail({path, static_cast<int>(region.begin.line), static_cast<int>(region.begin.column)},
+                  "this is not valid TOML: " + std::string(error.description()));
+    } catch (const SpecError& error) {
+      return std::unexpected(error.problem);
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 const char* term_name(Term term) {
@@ -396,7 +457,11 @@ Result<Task> parse_task(const std::string& text, const std::string& spec_path) {
   Reader reader(spec_path);
   try {
     toml::table root = toml::parse(text, spec_path);
-    return read_task(reader, root);
+    Task task = read_task(reader, root);
+    Result<std::vector<Mistake>> mistakes = load_mistakes(task);
+    if (!mistakes) return std::unexpected(mistakes.error());
+    task.mistakes = std::move(*mistakes);
+    return task;
   } catch (const toml::parse_error& error) {
     const toml::source_region& region = error.source();
     return fail({spec_path, static_cast<int>(region.begin.line), static_cast<int>(region.begin.column)},

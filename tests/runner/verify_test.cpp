@@ -1,0 +1,123 @@
+// `verify` as CI for a task: mutation testing through the mistake library, the scene table,
+// and the CPU oracle that proves the reference means what the contract says.
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "grader/grader.h"
+#include "runner/session.h"
+#include "runner/verify.h"
+
+namespace grader::runner {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kMini = std::string(GRADER_SOURCE_DIR) + "/tests/data/tasks/phong-mini";
+
+TEST(Verify, EveryLibraryMistakeIsDetectedAndNamed) {
+  auto task = load_task(kMini);
+  ASSERT_TRUE(task.has_value()) << format_problem(task.error());
+  ASSERT_EQ(task->mistakes.size(), 3u);
+  auto verified = verify_task(*task, {}, CheckOptions{}, {});
+  ASSERT_TRUE(verified.has_value()) << verified.error().message;
+  EXPECT_TRUE(verified->ok());
+  ASSERT_EQ(verified->mistakes.size(), 3u);
+  for (const MistakeRow& row : verified->mistakes) {
+    SCOPED_TRACE(row.mistake.code);
+    EXPECT_TRUE(row.detected);
+    EXPECT_TRUE(row.named);
+    EXPECT_FALSE(row.detected_by.empty());
+  }
+  // The ungated highlight shows only with the light from behind.
+  const auto gated = std::find_if(verified->mistakes.begin(), verified->mistakes.end(),
+                                  [](const MistakeRow& r) { return r.mistake.code == "specular.not_gated"; });
+  ASSERT_NE(gated, verified->mistakes.end());
+  EXPECT_EQ(gated->detected_by, std::vector<std::string>{"sphere/back"});
+  // The wrong reflection shows only with the light in front, so each setup is needed.
+  const auto reflect = std::find_if(verified->mistakes.begin(), verified->mistakes.end(),
+                                    [](const MistakeRow& r) { return r.mistake.code == "specular.reflect_sign"; });
+  ASSERT_NE(reflect, verified->mistakes.end());
+  EXPECT_EQ(reflect->detected_by, std::vector<std::string>{"sphere/key"});
+  EXPECT_TRUE(verified->redundant.empty());
+}
+
+TEST(Verify, ASetupThatAddsNothingIsRedundant) {
+  auto task = load_task(kMini);
+  ASSERT_TRUE(task.has_value());
+  // Without the wrong reflection, sphere/key detects nothing that sphere/back does not.
+  std::erase_if(task->mistakes, [](const spec::Mistake& m) { return m.code == "specular.reflect_sign"; });
+  auto verified = verify_task(*task, {}, CheckOptions{}, {});
+  ASSERT_TRUE(verified.has_value());
+  EXPECT_EQ(verified->redundant, std::vector<std::string>{"sphere/key"});
+}
+
+TEST(Verify, TheOracleAgreesWithTheReference) {
+  auto task = load_task(kMini);
+  ASSERT_TRUE(task.has_value());
+  auto verified = verify_task(*task, {}, CheckOptions{}, {});
+  ASSERT_TRUE(verified.has_value());
+  ASSERT_EQ(verified->oracle.size(), 2u * 5u);  // two setups x (full, dark, three terms)
+  for (const OracleRow& row : verified->oracle) {
+    SCOPED_TRACE(row.setup + " " + row.pass);
+    EXPECT_TRUE(row.ok);
+    EXPECT_EQ(row.non_finite, 0u);
+  }
+}
+
+class BrokenReference : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("grader_verify_test_" + std::to_string(::getpid()));
+    fs::create_directories(dir_ / "reference");
+    std::ifstream in(kMini + "/task.toml");
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::string from = "folder = \"../../../../reference/phong\"";
+    text.replace(text.find(from), from.size(), "folder = \"reference\"");
+    std::ofstream(dir_ / "task.toml") << text;
+    // A "reference" that does not clamp n.l: a task built on it cannot tell that mistake.
+    for (const char* file : {"phong_vert.glsl", "phong_frag.glsl"})
+      fs::copy_file(kMini + "/mistakes/diffuse-not-clamped/" + file, dir_ / "reference" / file);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path dir_;
+};
+
+TEST_F(BrokenReference, TheOracleCatchesAReferenceThatMeansSomethingElse) {
+  auto task = load_task(dir_.string());
+  ASSERT_TRUE(task.has_value()) << format_problem(task.error());
+  auto verified = verify_task(*task, {}, CheckOptions{}, {});
+  ASSERT_TRUE(verified.has_value());
+  EXPECT_FALSE(verified->ok());
+  const auto bad = std::count_if(verified->oracle.begin(), verified->oracle.end(),
+                                 [](const OracleRow& r) { return !r.ok; });
+  EXPECT_GT(bad, 0);
+  for (const OracleRow& row : verified->oracle) {
+    if (row.pass == "diffuse") {
+      EXPECT_FALSE(row.ok) << row.setup;  // negative diffuse where it should be 0
+    }
+  }
+}
+
+TEST(Verify, AMalformedMistakeNamesItsFileAndLine) {
+  const fs::path dir = fs::temp_directory_path() / ("grader_mistake_test_" + std::to_string(::getpid()));
+  fs::create_directories(dir / "mistakes" / "typo");
+  std::ifstream in(kMini + "/task.toml");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string from = "folder = \"../../../../reference/phong\"";
+  text.replace(text.find(from), from.size(), "folder = \"" + std::string(GRADER_SOURCE_DIR) + "/reference/phong\"");
+  std::ofstream(dir / "task.toml") << text;
+  std::ofstream(dir / "mistakes" / "typo" / "mistake.toml")
+      << "code = \"diffuse.x\"\nterms = [\"difuse\"]\nmessage = \"m\"\nhint = \"h\"\n";
+  auto task = load_task(dir.string());
+  ASSERT_FALSE(task.has_value());
+  EXPECT_EQ(task.error().where.file, (dir / "mistakes" / "typo" / "mistake.toml").string());
+  EXPECT_EQ(task.error().where.line, 2);
+  EXPECT_NE(task.error().message.find("difuse"), std::string::npos);
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace grader::runner
