@@ -451,3 +451,42 @@ TEST(JudgeCombine, StatusNames) {
 
 }  // namespace
 }  // namespace grader::judge
+
+namespace grader::judge {
+namespace {
+
+TEST(NanBlame, IsDecidedOverEverySetupTogether) {
+  const spec::Task task = tiny_task();
+  // In one setup the NaN sits where the diffuse reference is zero: alone, that blames diffuse.
+  Shader unlit_nan;
+  for (int y = 6; y <= 9; ++y) unlit_nan.nan_pixels.emplace_back(4, y);
+  const SetupRenders first = renders_of(task, unlit_nan);
+  const std::vector<bool> alone = blame_shared_nan(task, {first});
+  ASSERT_EQ(alone.size(), 2u);  // ambient, diffuse
+  EXPECT_FALSE(alone[0]);
+  EXPECT_TRUE(alone[1]);
+  // In another setup the same shader has NaN where diffuse is lit: over both, no term is zero
+  // on 95% of the NaN pixels, so no single term can be blamed and every term is.
+  Shader lit_nan;
+  for (int y = 4; y <= 11; ++y) lit_nan.nan_pixels.emplace_back(12, y);
+  const SetupRenders second = renders_of(task, lit_nan);
+  const std::vector<bool> together = blame_shared_nan(task, {first, second});
+  EXPECT_TRUE(together[0]);
+  EXPECT_TRUE(together[1]);
+  // judge_setup follows the blame it is given.
+  const SetupJudgement j = judge_setup(task, first, &together);
+  EXPECT_EQ(check_of(j, Term::ambient).status, Status::wrong);
+  EXPECT_EQ(check_of(j, Term::diffuse).status, Status::wrong);
+  const SetupJudgement k = judge_setup(task, first, &alone);
+  EXPECT_EQ(check_of(k, Term::ambient).status, Status::ok);
+  EXPECT_EQ(check_of(k, Term::diffuse).how, "nan");
+}
+
+TEST(NanBlame, NoSharedNanBlamesNothing) {
+  const spec::Task task = tiny_task();
+  const std::vector<bool> blame = blame_shared_nan(task, {renders_of(task, Shader{})});
+  EXPECT_EQ(blame, (std::vector<bool>{false, false}));
+}
+
+}  // namespace
+}  // namespace grader::judge

@@ -72,7 +72,49 @@ const PassRender* SetupRenders::find(const std::string& pass_name) const {
   return nullptr;
 }
 
-SetupJudgement judge_setup(const spec::Task& task, const SetupRenders& renders) {
+std::vector<std::uint8_t> shared_nan_mask(const spec::Task& task, const SetupRenders& renders) {
+  std::vector<std::vector<std::uint8_t>> masks;
+  for (Term term : plan::lighting_terms(task))
+    if (const PassRender* render = renders.find(spec::term_name(term)))
+      masks.push_back(non_finite_mask(render->submission));
+  std::vector<std::uint8_t> shared(masks.empty() ? 0 : masks.front().size(), 0);
+  for (std::size_t i = 0; i < shared.size(); ++i) {
+    int with_nan = 0;
+    for (const auto& mask : masks) with_nan += mask[i];
+    shared[i] = with_nan >= 2 ? 1 : 0;
+  }
+  return shared;
+}
+
+std::vector<bool> blame_shared_nan(const spec::Task& task, const std::vector<SetupRenders>& setups) {
+  const std::vector<Term> terms = plan::lighting_terms(task);
+  std::vector<std::size_t> zero(terms.size(), 0);
+  std::size_t shared_total = 0;
+  for (const SetupRenders& renders : setups) {
+    const std::vector<std::uint8_t> shared = shared_nan_mask(task, renders);
+    const std::size_t count = static_cast<std::size_t>(std::count(shared.begin(), shared.end(), 1));
+    if (count == 0) continue;
+    shared_total += count;
+    for (std::size_t t = 0; t < terms.size(); ++t) {
+      const PassRender* render = renders.find(spec::term_name(terms[t]));
+      if (render == nullptr) continue;
+      const double share = share_where_zero(render->reference, shared, tolerance_of(task, terms[t]).absolute);
+      zero[t] += static_cast<std::size_t>(std::llround(share * static_cast<double>(count)));
+    }
+  }
+  std::vector<bool> blamed(terms.size(), false);
+  if (shared_total == 0) return blamed;
+  bool any = false;
+  for (std::size_t t = 0; t < terms.size(); ++t) {
+    blamed[t] = static_cast<double>(zero[t]) >= 0.95 * static_cast<double>(shared_total);
+    any = any || blamed[t];
+  }
+  if (!any) std::fill(blamed.begin(), blamed.end(), true);
+  return blamed;
+}
+
+SetupJudgement judge_setup(const spec::Task& task, const SetupRenders& renders,
+                           const std::vector<bool>* nan_blame) {
   SetupJudgement out;
   out.label = renders.label;
   const PassRender* full = renders.find("full");
@@ -101,35 +143,8 @@ SetupJudgement judge_setup(const spec::Task& task, const SetupRenders& renders) 
     return out;
   }
 
-  // NaN that shows in the renders of several terms (0 * NaN is NaN, JUDGING.md 2) is blamed
-  // on the terms whose reference is zero there (pow of a negative base where the highlight
-  // should be dark); when no term fits, on every term whose render has it.
-  std::vector<std::vector<std::uint8_t>> nan_masks;
-  for (Term term : terms) nan_masks.push_back(non_finite_mask(renders.find(spec::term_name(term))->submission));
-  std::vector<std::uint8_t> shared(full->reference.pixel_count(), 0);
-  std::size_t shared_count = 0;
-  for (std::size_t i = 0; i < shared.size(); ++i) {
-    int with_nan = 0;
-    for (const auto& mask : nan_masks) with_nan += mask[i];
-    if (with_nan >= 2) {
-      shared[i] = 1;
-      ++shared_count;
-    }
-  }
-  std::vector<bool> blamed_for_shared(terms.size(), false);
-  if (shared_count > 0) {
-    bool any = false;
-    for (std::size_t t = 0; t < terms.size(); ++t) {
-      const Image& reference = renders.find(spec::term_name(terms[t]))->reference;
-      if (share_where_zero(reference, shared, tolerance_of(task, terms[t]).absolute) >= 0.95) {
-        blamed_for_shared[t] = true;
-        any = true;
-      }
-    }
-    if (!any)
-      for (std::size_t t = 0; t < terms.size(); ++t)
-        blamed_for_shared[t] = true;
-  }
+  const std::vector<std::uint8_t> shared = shared_nan_mask(task, renders);
+  const std::vector<bool> blamed_for_shared = nan_blame ? *nan_blame : blame_shared_nan(task, {renders});
 
   // The dark pass: every term off. Light here is light that no uniform controls; it is
   // subtracted before the terms are judged so it is not blamed on every term at once.

@@ -48,7 +48,18 @@ struct SetupJudgement {
   std::vector<Finding> findings;     // setup-specific, beyond the per-term ones
 };
 
-SetupJudgement judge_setup(const spec::Task& task, const SetupRenders& renders);
+// NaN that shows in the renders of several terms (0 * NaN is NaN, JUDGING.md 2) is blamed on
+// the terms whose reference is zero on 95% of those pixels, over every setup together (a pow of
+// a negative base where the highlight should be dark); when no term fits, on every term. One
+// flag per plan::lighting_terms(task).
+std::vector<bool> blame_shared_nan(const spec::Task& task, const std::vector<SetupRenders>& setups);
+// Pixels where the renders of two or more isolated terms hold NaN or Inf.
+std::vector<std::uint8_t> shared_nan_mask(const spec::Task& task, const SetupRenders& renders);
+
+// Judges one setup. `nan_blame` (from blame_shared_nan over all setups) says which terms the
+// NaN shared between terms is blamed on; without it, this setup alone decides.
+SetupJudgement judge_setup(const spec::Task& task, const SetupRenders& renders,
+                           const std::vector<bool>* nan_blame = nullptr);
 
 struct TermVerdict {
   spec::Term term;

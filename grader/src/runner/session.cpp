@@ -297,24 +297,25 @@ Report Session::check(const Submission& submission) {
 }
 
 Report Session::grade_program(Report report, int program) {
-  std::vector<judge::SetupJudgement> judgements;
-  std::vector<judge::SetupRenders> all_renders;
+  std::vector<judge::SetupRenders> all_renders(setups_.size());
+  auto render_pass = [&](std::size_t s, const plan::Pass& pass) {
+    ++renders_;
+    Image submission = engine_->render(program, setup_mesh_[s], plan::pass_uniforms(setups_[s], pass), width_, height_);
+    all_renders[s].passes.push_back({pass, reference_render(s, pass), std::move(submission)});
+  };
   for (std::size_t s = 0; s < setups_.size(); ++s) {
-    judge::SetupRenders renders;
-    renders.label = setups_[s].label;
-    auto render_pass = [&](const plan::Pass& pass) {
-      ++renders_;
-      Image submission = engine_->render(program, setup_mesh_[s], plan::pass_uniforms(setups_[s], pass), width_, height_);
-      renders.passes.push_back({pass, reference_render(s, pass), std::move(submission)});
-    };
-    for (const plan::Pass& pass : plan::standard_passes(task_)) render_pass(pass);
-    judge::SetupJudgement judgement = judge::judge_setup(task_, renders);
+    all_renders[s].label = setups_[s].label;
+    for (const plan::Pass& pass : plan::standard_passes(task_)) render_pass(s, pass);
+  }
+  const std::vector<bool> nan_blame = judge::blame_shared_nan(task_, all_renders);
+  std::vector<judge::SetupJudgement> judgements;
+  for (std::size_t s = 0; s < setups_.size(); ++s) {
+    judge::SetupJudgement judgement = judge::judge_setup(task_, all_renders[s], &nan_blame);
     if (!judgement.pairs_wanted.empty()) {
-      for (const plan::Pass& pass : judgement.pairs_wanted) render_pass(pass);
-      judgement = judge::judge_setup(task_, renders);
+      for (const plan::Pass& pass : judgement.pairs_wanted) render_pass(s, pass);
+      judgement = judge::judge_setup(task_, all_renders[s], &nan_blame);
     }
     judgements.push_back(std::move(judgement));
-    all_renders.push_back(std::move(renders));
   }
   const judge::Judgement judgement = judge::combine(task_, judgements);
   for (const judge::SetupJudgement& setup : judgements) {
