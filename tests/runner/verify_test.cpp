@@ -121,3 +121,48 @@ TEST(Verify, AMalformedMistakeNamesItsFileAndLine) {
 
 }  // namespace
 }  // namespace grader::runner
+
+namespace grader::runner {
+namespace {
+
+// A copy of the mini task whose only scene uses an OBJ mesh.
+std::string obj_task(const fs::path& dir, const std::string& mesh_file) {
+  fs::create_directories(dir);
+  std::ifstream in(kMini + "/task.toml");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string from = "folder = \"../../../../reference/phong\"";
+  text.replace(text.find(from), from.size(), "folder = \"" + std::string(GRADER_SOURCE_DIR) + "/reference/phong\"");
+  const std::string mesh = "mesh = { shape = \"sphere\", slices = 32, stacks = 16 }";
+  text.replace(text.find(mesh), mesh.size(), "mesh = { shape = \"obj\", file = \"" + mesh_file + "\" }");
+  std::ofstream(dir / "task.toml") << text;
+  return dir.string();
+}
+
+TEST(ObjScenes, AnObjMeshIsRenderedAndJudged) {
+  const fs::path dir = fs::temp_directory_path() / ("grader_obj_task_" + std::to_string(::getpid()));
+  auto task = load_task(obj_task(dir, std::string(GRADER_SOURCE_DIR) + "/tests/data/meshes/cube_normals.obj"));
+  ASSERT_TRUE(task.has_value()) << format_problem(task.error());
+  auto session = Session::open(*task, CheckOptions{});
+  ASSERT_TRUE(session.has_value()) << session.error().message;
+  const Report pass = (*session)->check({std::string(GRADER_SOURCE_DIR) + "/submissions/phong/correct-clamp", "", ""});
+  EXPECT_EQ(pass.verdict, Verdict::pass);
+  const Report fail = (*session)->check({std::string(GRADER_SOURCE_DIR) + "/submissions/phong/mistake-ambient-uses-kd", "", ""});
+  EXPECT_EQ(fail.verdict, Verdict::fail);
+  fs::remove_all(dir);
+}
+
+TEST(ObjScenes, AMalformedMeshIsTheTasksProblemWithFileAndLine) {
+  const fs::path dir = fs::temp_directory_path() / ("grader_obj_bad_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  std::ofstream(dir / "bad.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 7\n";
+  auto task = load_task(obj_task(dir, (dir / "bad.obj").string()));
+  ASSERT_TRUE(task.has_value()) << format_problem(task.error());
+  auto session = Session::open(*task, CheckOptions{});
+  ASSERT_FALSE(session.has_value());
+  EXPECT_NE(session.error().message.find((dir / "bad.obj").string() + ":4"), std::string::npos)
+      << session.error().message;
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace grader::runner
