@@ -62,7 +62,7 @@ TEST_F(CliTest, UnclampedDiffuseFailsWithOnlyDiffuseWrong) {
   EXPECT_EQ(report["terms"]["specular"]["status"], "ok");
   bool diffuse_finding = false;
   for (const auto& f : report["findings"])
-    if (f["term"] == "diffuse" && f["code"] == "diffuse.negative") {
+    if (f["term"] == "diffuse" && (f["code"] == "diffuse.negative" || f["code"] == "diffuse.not_clamped")) {
       diffuse_finding = true;
       EXPECT_TRUE(f.contains("pixel"));
       EXPECT_TRUE(f.contains("expected"));

@@ -60,13 +60,20 @@ TEST_P(SampleTest, GetsItsLabelledVerdictAndWrongTerms) {
   // Every wrong term is explained by an error finding on that term, with where and how much.
   for (const std::string& term : wrong) {
     const auto finding = std::find_if(report.findings.begin(), report.findings.end(), [&](const Finding& f) {
-      return f.term == term && f.severity == Severity::error && f.code.rfind(term + ".", 0) == 0;
+      return f.term == term && f.severity == Severity::error;
     });
     ASSERT_NE(finding, report.findings.end()) << "no finding for " << term << "\n" << json.dump(2);
     EXPECT_FALSE(finding->message.empty());
     EXPECT_FALSE(finding->hint.empty());
     EXPECT_FALSE(finding->scene.empty());
     EXPECT_TRUE(finding->pixel.has_value());
+    // Its code is the term's own ("diffuse.negative"), or a library mistake's that matched.
+    if (finding->mistake.empty()) {
+      EXPECT_EQ(finding->code.rfind(term + ".", 0), 0u) << finding->code;
+    } else {
+      EXPECT_EQ(finding->code, finding->mistake);
+      EXPECT_GT(finding->agreement, 0.98);
+    }
   }
   // A geometry mistake leaves the lighting untested rather than blaming it.
   if (wrong.contains("geometry")) {

@@ -101,7 +101,7 @@ SetupRenders renders_of(const spec::Task& task, const Shader& submission, bool w
   if (with_pair) passes.push_back(plan::pair_pass(Term::ambient, Term::diffuse));
   const Shader reference;
   for (const plan::Pass& pass : passes)
-    renders.passes.push_back({pass, render(reference, pass), render(submission, pass)});
+    renders.passes.push_back({pass, render(reference, pass), render(submission, pass), {}});
   return renders;
 }
 

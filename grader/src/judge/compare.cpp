@@ -33,8 +33,28 @@ float max_channel_difference(const std::array<float, 3>& a, const std::array<flo
 
 }  // namespace
 
-std::vector<float> tolerance_image(const Image& reference, const spec::Tolerance& tolerance) {
-  return std::vector<float>(reference.pixel_count(), tolerance.absolute);
+std::vector<float> tolerance_image(const Image& reference, const spec::Tolerance& tolerance,
+                                   const std::vector<float>& sensitivity) {
+  std::vector<float> out(reference.pixel_count(), std::max(tolerance.absolute, spec::kQuantizationFloor));
+  if (sensitivity.size() == out.size())
+    for (std::size_t i = 0; i < out.size(); ++i)
+      if (std::isfinite(sensitivity[i])) out[i] += tolerance.sensitivity * sensitivity[i];
+  return out;
+}
+
+std::vector<float> sensitivity_image(const Image& reference, const std::vector<Image>& perturbed) {
+  std::vector<float> out(reference.pixel_count(), 0.0f);
+  for (const Image& other : perturbed) {
+    if (other.pixel_count() != out.size()) continue;
+    for (std::size_t i = 0; i < out.size(); ++i) {
+      if (!reference.covered[i] || !other.covered[i]) continue;
+      for (std::size_t c = 0; c < 3; ++c) {
+        const float d = std::abs(std::min(reference.rgba[i * 4 + c], 1.0f) - std::min(other.rgba[i * 4 + c], 1.0f));
+        if (std::isfinite(d)) out[i] = std::max(out[i], d);
+      }
+    }
+  }
+  return out;
 }
 
 std::vector<std::uint8_t> non_finite_mask(const Image& image) {

@@ -39,8 +39,17 @@ struct Comparison {
   double fail_fraction() const { return compared ? static_cast<double>(failed) / static_cast<double>(compared) : 0.0; }
 };
 
-// The tolerance image of a reference render: per pixel, how far a channel may be off.
-std::vector<float> tolerance_image(const Image& reference, const spec::Tolerance& tolerance);
+// The tolerance image of a reference render: per pixel, how far a channel may be off. It is
+// the absolute tolerance (never below what an 8-bit display can show) plus, where measured,
+// `tolerance.sensitivity` times the reference's own change under small perturbations of its
+// inputs: tight where the lighting is stable, open at steep highlights, the terminator and a
+// spot cone's edge.
+std::vector<float> tolerance_image(const Image& reference, const spec::Tolerance& tolerance,
+                                   const std::vector<float>& sensitivity = {});
+
+// Per pixel, the largest channel difference between `reference` and any of `perturbed`
+// (pixels that only one covers count as unchanged: coverage has its own allowance).
+std::vector<float> sensitivity_image(const Image& reference, const std::vector<Image>& perturbed);
 
 struct CompareInputs {
   const Image* reference = nullptr;

@@ -160,7 +160,7 @@ SetupJudgement judge_setup(const spec::Task& task, const SetupRenders& renders,
     const Term term = terms[t];
     const PassRender* render = renders.find(spec::term_name(term));
     const spec::Tolerance& tolerance = tolerance_of(task, term);
-    const std::vector<float> tolerance_pixels = tolerance_image(render->reference, tolerance);
+    const std::vector<float> tolerance_pixels = tolerance_image(render->reference, tolerance, render->sensitivity);
     CompareInputs inputs{&render->reference, &render->submission, &tolerance_pixels,
                          tolerance.edge_radius, ValueMode::contribution};
     if (out.uncontrolled_light) {
@@ -177,7 +177,7 @@ SetupJudgement judge_setup(const spec::Task& task, const SetupRenders& renders,
   }
 
   // The full render, as a viewer sees it.
-  const std::vector<float> full_tolerance = tolerance_image(full->reference, task.tolerance);
+  const std::vector<float> full_tolerance = tolerance_image(full->reference, task.tolerance, full->sensitivity);
   // Light that no uniform controls is its own finding; it is taken out of the sums as well, so
   // it is not blamed on a term through them.
   const Image* reference_base = out.uncontrolled_light ? &dark->reference : nullptr;
@@ -211,7 +211,7 @@ SetupJudgement judge_setup(const spec::Task& task, const SetupRenders& renders,
         out.pairs_wanted.push_back(pair);
         continue;
       }
-      const std::vector<float> tolerance = tolerance_image(render->reference, task.tolerance);
+      const std::vector<float> tolerance = tolerance_image(render->reference, task.tolerance, render->sensitivity);
       const Comparison c = compare({&render->reference, &render->submission, &tolerance,
                                     task.tolerance.edge_radius, ValueMode::display, reference_base,
                                     submission_base});
@@ -296,6 +296,7 @@ Judgement combine(const spec::Task& task, const std::vector<SetupJudgement>& set
       for (const TermCheck& check : setup.terms) {
         if (check.term != judged.term || check.status == Status::untested) continue;
         ++verdict.setups_judged;
+        verdict.fail_fraction = std::max(verdict.fail_fraction, check.comparison.fail_fraction());
         if (check.status != Status::wrong) continue;
         ++verdict.setups_wrong;
         verdict.non_finite += check.comparison.non_finite;

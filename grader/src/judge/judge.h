@@ -18,6 +18,9 @@ struct PassRender {
   plan::Pass pass;
   Image reference;
   Image submission;
+  // Per pixel, how much the reference changes when its inputs are perturbed slightly
+  // (plan::perturbations); empty when not measured.
+  std::vector<float> sensitivity;
 };
 
 struct SetupRenders {
@@ -67,7 +70,7 @@ struct TermVerdict {
   std::size_t setups_judged = 0;
   std::size_t setups_wrong = 0;
   std::string worst_setup;           // where it shows most
-  double fail_fraction = 0;          // there
+  double fail_fraction = 0;          // there; for a term that is ok, the largest of any setup
   float worst_excess = 0;
   std::size_t non_finite = 0;         // all setups together
   std::size_t worst_non_finite = 0;   // in worst_setup

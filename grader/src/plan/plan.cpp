@@ -1,6 +1,11 @@
 #include "plan/plan.h"
 
 #include <algorithm>
+#include <cmath>
+
+#include <glm/geometric.hpp>
+#include <glm/gtc/constants.hpp>
+#include <glm/gtc/matrix_transform.hpp>
 
 #include "scene/view.h"
 #include "spec/contract.h"
@@ -43,7 +48,7 @@ std::vector<Setup> setups(const spec::Task& task, int width, int height) {
     for (const std::string& light_name : scene.lights) {
       const spec::Light* light = task.light(light_name);
       const auto l = static_cast<std::size_t>(light - task.lights.data());
-      out.push_back({s, l, scene.name + "/" + light_name, scene::scene_uniforms(scene, *light, aspect)});
+      out.push_back({s, l, scene.name + "/" + light_name, light->kind, scene::scene_uniforms(scene, *light, aspect)});
     }
   }
   return out;
@@ -56,6 +61,74 @@ UniformSet pass_uniforms(const Setup& setup, const Pass& pass) {
     for (const char* name : spec::term_switches(term)) set_uniform(uniforms, name, glm::vec3(0.0f));
   }
   return uniforms;
+}
+
+namespace {
+
+// Two unit axes perpendicular to `v` (any two, when v is zero).
+std::pair<glm::vec3, glm::vec3> perpendicular_axes(const glm::vec3& v) {
+  const float length = glm::length(v);
+  const glm::vec3 n = length > 0 ? v / length : glm::vec3(0, 0, 1);
+  const glm::vec3 helper = std::abs(n.x) < 0.9f ? glm::vec3(1, 0, 0) : glm::vec3(0, 1, 0);
+  const glm::vec3 a = glm::normalize(glm::cross(n, helper));
+  return {a, glm::cross(n, a)};
+}
+
+glm::mat3 rotation(const glm::vec3& axis, float degrees) {
+  return glm::mat3(glm::rotate(glm::mat4(1.0f), glm::radians(degrees), axis));
+}
+
+}  // namespace
+
+std::vector<UniformSet> perturbations(const Setup& setup, const UniformSet& uniforms, float degrees) {
+  std::vector<UniformSet> out;
+  if (degrees <= 0) return out;
+  auto vec = [&](const char* name) {
+    const UniformData* d = find_uniform(uniforms, name);
+    return d ? std::get<glm::vec3>(*d) : glm::vec3(0);
+  };
+  const glm::mat4 model_view = std::get<glm::mat4>(*find_uniform(uniforms, "uModelViewMatrix"));
+  const glm::vec3 centre = glm::vec3(model_view[3]);  // the object's origin in view space
+  // The light.
+  if (setup.light_kind == spec::LightKind::directional) {
+    const glm::vec3 direction = vec("uLightDirection");
+    const auto [a, b] = perpendicular_axes(direction);
+    for (const glm::vec3& axis : {a, b}) {
+      UniformSet u = uniforms;
+      set_uniform(u, "uLightDirection", rotation(axis, degrees) * direction);
+      out.push_back(std::move(u));
+    }
+  } else {
+    // Turn the light's position about the object's centre.
+    const glm::vec3 offset = vec("uLightPosition") - centre;
+    const auto [a, b] = perpendicular_axes(offset);
+    for (const glm::vec3& axis : {a, b}) {
+      UniformSet u = uniforms;
+      set_uniform(u, "uLightPosition", centre + rotation(axis, degrees) * offset);
+      out.push_back(std::move(u));
+    }
+    if (setup.light_kind == spec::LightKind::spot) {
+      UniformSet u = uniforms;
+      const float cutoff = std::get<float>(*find_uniform(uniforms, "uSpotCosCutoff"));
+      const float angle = std::acos(std::clamp(cutoff, -1.0f, 1.0f));
+      set_uniform(u, "uSpotCosCutoff", std::cos(std::min(angle + glm::radians(degrees), glm::pi<float>())));
+      out.push_back(std::move(u));
+    }
+  }
+  // The normals: the normal matrix turned about two axes of view space.
+  const glm::mat3 normal = std::get<glm::mat3>(*find_uniform(uniforms, "uNormalMatrix"));
+  for (const glm::vec3& axis : {glm::vec3(1, 0, 0), glm::vec3(0, 1, 0)}) {
+    UniformSet u = uniforms;
+    set_uniform(u, "uNormalMatrix", rotation(axis, degrees) * normal);
+    out.push_back(std::move(u));
+  }
+  // The exponent.
+  if (const UniformData* shininess = find_uniform(uniforms, "uShininess")) {
+    UniformSet u = uniforms;
+    set_uniform(u, "uShininess", std::get<float>(*shininess) * (1.0f + degrees / 100.0f));
+    out.push_back(std::move(u));
+  }
+  return out;
 }
 
 }  // namespace grader::plan

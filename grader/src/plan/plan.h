@@ -30,6 +30,7 @@ struct Setup {
   std::size_t scene = 0;
   std::size_t light = 0;
   std::string label;  // "scene/light"
+  spec::LightKind light_kind = spec::LightKind::directional;
   UniformSet uniforms;
 };
 
@@ -49,5 +50,11 @@ std::vector<spec::Term> lighting_terms(const spec::Task& task);
 
 // The setup's uniforms with every lighting term not in the pass switched off.
 UniformSet pass_uniforms(const Setup& setup, const Pass& pass);
+
+// Small changes of the inputs that a correct shader may compute a little differently: the
+// light (its direction, or its position seen from the object) and the normals turned by
+// `degrees` about two axes, the exponent changed by `degrees` percent, and a spot cone widened.
+// Rendering the reference under each shows where the lighting is numerically sensitive.
+std::vector<UniformSet> perturbations(const Setup& setup, const UniformSet& uniforms, float degrees);
 
 }  // namespace grader::plan

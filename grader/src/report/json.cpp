@@ -38,10 +38,10 @@ nlohmann::json to_json(const Report& report) {
     if (term.status != "untested") {
       t["scenes_judged"] = term.setups_judged;
       t["scenes_wrong"] = term.setups_wrong;
+      t["fail_fraction"] = std::round(term.fail_fraction * 1e5) / 1e5;
     }
     if (term.status == "wrong") {
       t["worst_scene"] = term.worst_scene;
-      t["fail_fraction"] = std::round(term.fail_fraction * 1e5) / 1e5;
       t["worst_excess"] = number(term.worst_excess);
       t["non_finite_pixels"] = term.non_finite;
     }

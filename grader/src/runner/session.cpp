@@ -129,6 +129,32 @@ const Image& Session::reference_render(std::size_t setup, const plan::Pass& pass
   return reference_cache_.emplace(key, std::move(image)).first->second;
 }
 
+const std::vector<float>& Session::sensitivity(std::size_t setup, const plan::Pass& pass) {
+  const auto key = std::make_pair(setup, pass.name);
+  if (auto found = sensitivity_cache_.find(key); found != sensitivity_cache_.end()) return found->second;
+  std::vector<float> result;
+  if (pass.kind == plan::PassKind::isolated) {
+    const spec::JudgedTerm* judged = task_.judged(pass.terms.front());
+    const float degrees = judged ? judged->tolerance.sensitivity_degrees : task_.tolerance.sensitivity_degrees;
+    std::vector<Image> perturbed;
+    for (const UniformSet& uniforms : plan::perturbations(setups_[setup], plan::pass_uniforms(setups_[setup], pass), degrees)) {
+      ++renders_;
+      perturbed.push_back(engine_->render(reference_program_, setup_mesh_[setup], uniforms, width_, height_));
+    }
+    if (!perturbed.empty()) result = judge::sensitivity_image(reference_render(setup, pass), perturbed);
+  } else if (pass.kind != plan::PassKind::dark) {
+    // A sum of terms is as sensitive as its terms together.
+    for (spec::Term term : plan::lighting_terms(task_)) {
+      if (std::find(pass.terms.begin(), pass.terms.end(), term) == pass.terms.end()) continue;
+      const std::vector<float>& part = sensitivity(setup, plan::isolated_pass(term));
+      if (part.empty()) continue;
+      if (result.empty()) result.assign(part.size(), 0.0f);
+      for (std::size_t i = 0; i < part.size(); ++i) result[i] += part[i];
+    }
+  }
+  return sensitivity_cache_.emplace(key, std::move(result)).first->second;
+}
+
 const Image* Session::mistake_render(std::size_t mistake, std::size_t setup, const plan::Pass& pass) {
   auto program = mistake_programs_.find(mistake);
   if (program == mistake_programs_.end()) {
@@ -301,7 +327,7 @@ Report Session::grade_program(Report report, int program) {
   auto render_pass = [&](std::size_t s, const plan::Pass& pass) {
     ++renders_;
     Image submission = engine_->render(program, setup_mesh_[s], plan::pass_uniforms(setups_[s], pass), width_, height_);
-    all_renders[s].passes.push_back({pass, reference_render(s, pass), std::move(submission)});
+    all_renders[s].passes.push_back({pass, reference_render(s, pass), std::move(submission), sensitivity(s, pass)});
   };
   for (std::size_t s = 0; s < setups_.size(); ++s) {
     all_renders[s].label = setups_[s].label;

@@ -28,6 +28,9 @@ class Session {
 
  private:
   Session(const spec::Task& task, const CheckOptions& options) : task_(task), options_(options) {}
+  // How much the reference's render of a pass changes under small perturbations of its inputs
+  // (plan::perturbations): measured for each term alone, summed for full and pair renders.
+  const std::vector<float>& sensitivity(std::size_t setup, const plan::Pass& pass);
   // A library mistake's render, or nullptr when its shaders do not build.
   const Image* mistake_render(std::size_t mistake, std::size_t setup, const plan::Pass& pass);
   void diagnose(Report& report, const std::vector<judge::SetupRenders>& renders);
@@ -42,6 +45,7 @@ class Session {
   std::vector<plan::Setup> setups_;
   std::vector<int> setup_mesh_;  // engine mesh per setup
   std::map<std::pair<std::size_t, std::string>, Image> reference_cache_;
+  std::map<std::pair<std::size_t, std::string>, std::vector<float>> sensitivity_cache_;
   std::map<std::size_t, int> mistake_programs_;  // -1: does not build
   std::map<std::tuple<std::size_t, std::size_t, std::string>, Image> mistake_cache_;
   std::size_t renders_ = 0;

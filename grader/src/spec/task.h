@@ -82,7 +82,15 @@ struct Tolerance {
   float absolute = 3.0f / 255.0f;   // per channel, in display units (1 = full white)
   int edge_radius = 1;              // pixels: a pixel may match a reference neighbour this near
   float max_fail_fraction = 0.002f; // of the covered pixels, before the term is wrong
+  // Numeric sensitivity: the reference is rendered again with the light and the normals turned
+  // by this angle (and the exponent changed by this share of itself, in percent), and the
+  // tolerance opens by `sensitivity` times the largest change seen. 0 turns it off.
+  float sensitivity_degrees = 1.0f;
+  float sensitivity = 1.0f;
 };
+
+// What an 8-bit display cannot show: no tolerance is tighter than half a step.
+inline constexpr float kQuantizationFloor = 0.5f / 255.0f;
 
 struct JudgedTerm {
   Term term;
@@ -123,9 +131,11 @@ struct Task {
   const Light* light(const std::string& light_name) const;
 };
 
-// Reads and validates a task file. Every problem names the file, line and column.
+// Reads and validates a task file and its mistake library (mistakes/ beside it). Every problem
+// names the file, line and column.
 Result<Task> load_task(const std::string& spec_path);
-// The same from text; `spec_path` is used for messages and to resolve relative paths.
+// The task file alone, from text; `spec_path` is used for messages and to resolve relative
+// paths. The mistake library is not read.
 Result<Task> parse_task(const std::string& text, const std::string& spec_path);
 
 }  // namespace grader::spec

@@ -142,6 +142,10 @@ Tolerance read_tolerance(const Reader& r, const toml::table& t, Tolerance base,
   if (auto* n = t.get("max_fail_fraction"))
     base.max_fail_fraction =
         static_cast<float>(r.number_in(*n, what + ".max_fail_fraction", 0.0, 1.0));
+  if (auto* n = t.get("sensitivity_degrees"))
+    base.sensitivity_degrees = static_cast<float>(r.number_in(*n, what + ".sensitivity_degrees", 0.0, 10.0));
+  if (auto* n = t.get("sensitivity"))
+    base.sensitivity = static_cast<float>(r.number_in(*n, what + ".sensitivity", 0.0, 10.0));
   return base;
 }
 
@@ -296,7 +300,7 @@ Task read_task(const Reader& r, const toml::table& root) {
 
   if (auto* n = root.get("tolerance")) {
     const toml::table& t = r.table(*n, "[tolerance]");
-    r.only_keys(t, "[tolerance]", {"absolute", "edge_radius", "max_fail_fraction"});
+    r.only_keys(t, "[tolerance]", {"absolute", "edge_radius", "max_fail_fraction", "sensitivity_degrees", "sensitivity"});
     task.tolerance = read_tolerance(r, t, task.tolerance, "tolerance");
   }
 
@@ -308,7 +312,8 @@ Task read_task(const Reader& r, const toml::table& root) {
       r.error(value, "unknown term '" + name +
                          "' (choose ambient, diffuse, specular, emission or geometry)");
     const toml::table& t = r.table(value, "terms." + name);
-    r.only_keys(t, "terms." + name, {"weight", "absolute", "edge_radius", "max_fail_fraction"});
+    r.only_keys(t, "terms." + name, {"weight", "absolute", "edge_radius", "max_fail_fraction", "sensitivity_degrees",
+                                            "sensitivity"});
     JudgedTerm judged{*term, 1.0, read_tolerance(r, t, task.tolerance, "terms." + name)};
     if (auto* w = t.get("weight")) judged.weight = r.number_in(*w, "terms." + name + ".weight", 0.0, 1e6);
     task.terms.push_back(judged);
@@ -457,11 +462,7 @@ Result<Task> parse_task(const std::string& text, const std::string& spec_path) {
   Reader reader(spec_path);
   try {
     toml::table root = toml::parse(text, spec_path);
-    Task task = read_task(reader, root);
-    Result<std::vector<Mistake>> mistakes = load_mistakes(task);
-    if (!mistakes) return std::unexpected(mistakes.error());
-    task.mistakes = std::move(*mistakes);
-    return task;
+    return read_task(reader, root);
   } catch (const toml::parse_error& error) {
     const toml::source_region& region = error.source();
     return fail({spec_path, static_cast<int>(region.begin.line), static_cast<int>(region.begin.column)},
@@ -476,7 +477,12 @@ Result<Task> load_task(const std::string& spec_path) {
   if (!in) return fail({spec_path, 0, 0}, "cannot read the task file");
   std::ostringstream text;
   text << in.rdbuf();
-  return parse_task(text.str(), spec_path);
+  Result<Task> task = parse_task(text.str(), spec_path);
+  if (!task) return task;
+  Result<std::vector<Mistake>> mistakes = load_mistakes(*task);
+  if (!mistakes) return std::unexpected(mistakes.error());
+  task->mistakes = std::move(*mistakes);
+  return task;
 }
 
 }  // namespace grader::spec
