@@ -490,3 +490,25 @@ TEST(NanBlame, NoSharedNanBlamesNothing) {
 
 }  // namespace
 }  // namespace grader::judge
+
+namespace grader::judge {
+namespace {
+
+TEST(NanBlame, AnOverflowIsBlamedOnTheTermWhoseRenderHoldsInf) {
+  const spec::Task task = tiny_task();
+  SetupRenders renders = renders_of(task, Shader{});
+  // The diffuse term overflows to Inf; multiplied by ambient's zero coefficient it is NaN there.
+  for (PassRender& render : renders.passes) {
+    for (int y = 6; y <= 9; ++y) {
+      const std::size_t i = render.submission.index(12, y);
+      const float value = render.pass.name == "diffuse" ? std::numeric_limits<float>::infinity()
+                                                        : std::numeric_limits<float>::quiet_NaN();
+      for (std::size_t c = 0; c < 3; ++c) render.submission.rgba[i * 4 + c] = value;
+    }
+  }
+  // Diffuse is lit at x = 12, so the zero rule alone would blame no term, hence every term.
+  EXPECT_EQ(blame_shared_nan(task, {renders}), (std::vector<bool>{false, true}));
+}
+
+}  // namespace
+}  // namespace grader::judge

@@ -88,7 +88,7 @@ std::vector<std::uint8_t> shared_nan_mask(const spec::Task& task, const SetupRen
 
 std::vector<bool> blame_shared_nan(const spec::Task& task, const std::vector<SetupRenders>& setups) {
   const std::vector<Term> terms = plan::lighting_terms(task);
-  std::vector<std::size_t> zero(terms.size(), 0);
+  std::vector<std::size_t> zero(terms.size(), 0), infinite(terms.size(), 0);
   std::size_t shared_total = 0;
   for (const SetupRenders& renders : setups) {
     const std::vector<std::uint8_t> shared = shared_nan_mask(task, renders);
@@ -100,11 +100,23 @@ std::vector<bool> blame_shared_nan(const spec::Task& task, const std::vector<Set
       if (render == nullptr) continue;
       const double share = share_where_zero(render->reference, shared, tolerance_of(task, terms[t]).absolute);
       zero[t] += static_cast<std::size_t>(std::llround(share * static_cast<double>(count)));
+      for (std::size_t i = 0; i < shared.size(); ++i) {
+        if (!shared[i]) continue;
+        const float* p = &render->submission.rgba[i * 4];
+        const bool any_nan = std::isnan(p[0]) || std::isnan(p[1]) || std::isnan(p[2]);
+        if (!any_nan && (std::isinf(p[0]) || std::isinf(p[1]) || std::isinf(p[2]))) ++infinite[t];
+      }
     }
   }
   std::vector<bool> blamed(terms.size(), false);
   if (shared_total == 0) return blamed;
+  // An overflow shows as Inf in the term that made it and as NaN (0 * Inf) in the others.
   bool any = false;
+  for (std::size_t t = 0; t < terms.size(); ++t) {
+    blamed[t] = 2 * infinite[t] >= shared_total;
+    any = any || blamed[t];
+  }
+  if (any) return blamed;
   for (std::size_t t = 0; t < terms.size(); ++t) {
     blamed[t] = static_cast<double>(zero[t]) >= 0.95 * static_cast<double>(shared_total);
     any = any || blamed[t];

@@ -51,10 +51,11 @@ struct SetupJudgement {
   std::vector<Finding> findings;     // setup-specific, beyond the per-term ones
 };
 
-// NaN that shows in the renders of several terms (0 * NaN is NaN, JUDGING.md 2) is blamed on
-// the terms whose reference is zero on 95% of those pixels, over every setup together (a pow of
-// a negative base where the highlight should be dark); when no term fits, on every term. One
-// flag per plan::lighting_terms(task).
+// NaN that shows in the renders of several terms (0 * NaN is NaN, JUDGING.md 2) is blamed,
+// over every setup together: on the terms whose own render holds Inf there (an overflow, which
+// turns into NaN when multiplied by another term's zero); else on the terms whose reference is
+// zero on 95% of those pixels (a pow of a negative base where the highlight should be dark);
+// else on every term. One flag per plan::lighting_terms(task).
 std::vector<bool> blame_shared_nan(const spec::Task& task, const std::vector<SetupRenders>& setups);
 // Pixels where the renders of two or more isolated terms hold NaN or Inf.
 std::vector<std::uint8_t> shared_nan_mask(const spec::Task& task, const SetupRenders& renders);

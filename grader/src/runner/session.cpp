@@ -203,6 +203,10 @@ void Session::diagnose(Report& report, const std::vector<judge::SetupRenders>& r
     for (std::size_t m = 0; m < task_.mistakes.size(); ++m) {
       const spec::Mistake& mistake = task_.mistakes[m];
       if (std::find(mistake.terms.begin(), mistake.terms.end(), *term) == mistake.terms.end()) continue;
+      // A mistake that would make a term wrong that the submission has right cannot be it.
+      const bool within = std::all_of(mistake.terms.begin(), mistake.terms.end(),
+                                      [&](spec::Term t) { return wrong_terms.contains(t); });
+      if (!within) continue;
       std::vector<std::pair<const Image*, const Image*>> pairs, pictures;
       bool usable = true;
       for (std::size_t s = 0; s < setups_.size() && usable; ++s) {
