@@ -4,6 +4,8 @@
 #include <filesystem>
 #include <string>
 
+#include <algorithm>
+
 #include <gtest/gtest.h>
 
 #include "core/problem.h"
@@ -393,8 +395,13 @@ TEST(SpecTask, ShippedPhongJudgesFourTerms) {
     EXPECT_NE(task->judged(term), nullptr) << term_name(term);
   EXPECT_EQ(task->judged(Term::emission), nullptr);
   EXPECT_DOUBLE_EQ(task->judged(Term::geometry)->weight, 0.0);
-  EXPECT_EQ(task->lights.size(), 3u);
   EXPECT_NE(task->light("back"), nullptr);
+  // The hard cases of the tolerance model are shipped with it.
+  for (const char* light : {"behind", "grazing"}) EXPECT_NE(task->light(light), nullptr) << light;
+  std::vector<std::string> scenes;
+  for (const spec::Scene& scene : task->scenes) scenes.push_back(scene.name);
+  for (const char* scene : {"sharp-highlight", "grazing-plane", "tiny-far", "huge-mirrored", "degenerate-mesh"})
+    EXPECT_NE(std::find(scenes.begin(), scenes.end(), scene), scenes.end()) << scene;
 }
 
 TEST(SpecTask, ShippedPhongTermsInReportOrder) {
