@@ -19,8 +19,8 @@ struct CommandResult {
   std::string output;
 };
 
-CommandResult run(const std::string& arguments) {
-  const std::string command = std::string(GRADER_BINARY) + " " + arguments + " 2>&1";
+CommandResult run(const std::string& arguments, const std::string& environment = "") {
+  const std::string command = environment + " " + std::string(GRADER_BINARY) + " " + arguments + " 2>&1";
   CommandResult result;
   FILE* pipe = popen(command.c_str(), "r");
   if (pipe == nullptr) return result;
@@ -116,6 +116,7 @@ TEST_F(CliTest, OutWritesTheReportAndImages) {
   EXPECT_TRUE(fs::exists(dir_ / "sphere-warm" / "full_reference.png"));
   EXPECT_TRUE(fs::exists(dir_ / "sphere-warm" / "full_submission.png"));
   EXPECT_TRUE(fs::exists(dir_ / "sphere-warm" / "ambient_submission.exr"));
+  EXPECT_TRUE(fs::exists(dir_ / "sphere-warm" / "ambient_tolerance.exr"));
 }
 
 TEST_F(CliTest, GraderProblemsExitTwo) {
@@ -184,6 +185,19 @@ TEST_F(CliTest, VerifyFailsWhenASampleIsMislabelled) {
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_NE(r.output.find("BAD"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("expected pass"), std::string::npos) << r.output;
+}
+
+}  // namespace
+
+namespace {
+
+// softpipe is a second rasterizer with different arithmetic: every sample, every library
+// mistake and the CPU oracle must come out as on llvmpipe, whose verdicts the labels are.
+TEST_F(CliTest, SoftpipeGivesTheSameVerdictsOnPhong) {
+  CommandResult r = run("verify phong --samples " + std::string(GRADER_SOURCE_DIR) + "/submissions",
+                        "GALLIUM_DRIVER=softpipe");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find(" passed, 0 failed"), std::string::npos) << r.output;
 }
 
 }  // namespace

@@ -77,7 +77,7 @@ std::expected<void, std::string> write_image(const std::string& path, int width,
   return {};
 }
 
-std::expected<void, std::string> write_renders(const std::string& dir,
+std::expected<void, std::string> write_renders(const std::string& dir, const spec::Task& task,
                                                const std::vector<judge::SetupRenders>& renders) {
   for (const judge::SetupRenders& setup : renders) {
     const fs::path folder = fs::path(dir) / file_name(setup.label);
@@ -93,6 +93,16 @@ std::expected<void, std::string> write_renders(const std::string& dir,
         if (pass.pass.kind == plan::PassKind::full)
           if (auto ok = write_image(base + ".png", image->width, image->height, rgb); !ok) return ok;
       }
+      const spec::JudgedTerm* judged =
+          pass.pass.kind == plan::PassKind::isolated ? task.judged(pass.pass.terms.front()) : nullptr;
+      const std::vector<float> tolerance =
+          judge::tolerance_image(pass.reference, judged ? judged->tolerance : task.tolerance, pass.sensitivity);
+      std::vector<float> rgb(tolerance.size() * 3);
+      for (std::size_t i = 0; i < tolerance.size(); ++i) rgb[i * 3] = rgb[i * 3 + 1] = rgb[i * 3 + 2] = tolerance[i];
+      if (auto ok = write_image((folder / (stem + "_tolerance.exr")).string(), pass.reference.width,
+                                pass.reference.height, rgb);
+          !ok)
+        return ok;
     }
   }
   return {};

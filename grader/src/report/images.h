@@ -10,7 +10,10 @@
 
 namespace grader::report {
 
-std::expected<void, std::string> write_renders(const std::string& dir,
+// Per setup a folder "<scene>-<light>", per pass "<pass>_reference", "<pass>_submission" (EXR,
+// and PNG for the full picture) and "<pass>_tolerance.exr": the per-pixel tolerance the
+// comparison used (one value, in all three channels).
+std::expected<void, std::string> write_renders(const std::string& dir, const spec::Task& task,
                                                const std::vector<judge::SetupRenders>& renders);
 
 // One image: RGB float data, 3 channels per pixel, rows from the top. ".png" clamps to [0,1]

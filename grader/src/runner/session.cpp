@@ -375,7 +375,7 @@ Report Session::grade_program(Report report, int program) {
   report.score = score_of(task_, report.terms);
   if (!task_.mistakes.empty()) diagnose(report, all_renders);
   if (!options_.out_dir.empty()) {
-    if (auto written = report::write_renders(options_.out_dir, all_renders); !written)
+    if (auto written = report::write_renders(options_.out_dir, task_, all_renders); !written)
     {
       Finding f;
       f.severity = Severity::warning;

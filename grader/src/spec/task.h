@@ -85,7 +85,7 @@ struct Tolerance {
   // Numeric sensitivity: the reference is rendered again with the light and the normals turned
   // by this angle (and the exponent changed by this share of itself, in percent), and the
   // tolerance opens by `sensitivity` times the largest change seen. 0 turns it off.
-  float sensitivity_degrees = 1.0f;
+  float sensitivity_degrees = 0.5f;
   float sensitivity = 1.0f;
 };
 
