@@ -66,7 +66,13 @@ struct CheckOptions {
   engine::Backend backend = engine::Backend::egl;
   int resolution = 0;     // 0: the task's
   std::string out_dir;    // when set, renders are written there
+  // Where renders of the grader's own programs are kept between runs (runner/render_cache.h);
+  // empty: not kept. load_task's callers usually pass default_cache_dir().
+  std::string cache_dir;
 };
+
+// $GRADER_CACHE_DIR, else $XDG_CACHE_HOME/shader-grader, else ~/.cache/shader-grader.
+std::string default_cache_dir();
 
 // The grader could not do its job (exit 2): the task or its reference is broken, or there is
 // no rendering backend. Everything the student causes is in the Report instead.

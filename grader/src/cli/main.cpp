@@ -83,6 +83,8 @@ struct CheckArgs {
   int resolution = 0;
   double timeout = 60;
   bool quiet = false;
+  std::string cache_dir = grader::default_cache_dir();
+  bool no_cache = false;
 };
 
 int run_check(const CheckArgs& a) {
@@ -107,6 +109,7 @@ int run_check(const CheckArgs& a) {
   options.backend = *backend;
   options.resolution = a.resolution;
   options.out_dir = a.out_dir;
+  options.cache_dir = a.no_cache ? "" : a.cache_dir;
   auto work = [&]() -> int {
     auto report = grader::check(*task, submission, options);
     if (!report) return grader_error(report.error().message);
@@ -132,7 +135,7 @@ std::string join(const std::set<std::string>& items) {
 }
 
 int run_verify(std::vector<std::string> tasks, const std::string& samples_root, const std::string& backend_name,
-               const std::string& junit_path, bool colour) {
+               const std::string& junit_path, const std::string& cache_dir, bool colour) {
   auto backend = grader::engine::parse_backend(backend_name);
   if (!backend) return grader_error(backend.error());
   if (tasks.empty()) tasks = grader::list_tasks();
@@ -145,6 +148,7 @@ int run_verify(std::vector<std::string> tasks, const std::string& samples_root, 
   auto mark = [&](bool ok) { return ok ? paint("32", "ok  ") : paint("31;1", "BAD "); };
   grader::CheckOptions options;
   options.backend = *backend;
+  options.cache_dir = cache_dir;
   std::size_t total = 0, failed = 0;
   std::vector<grader::report::JUnitCase> junit;
   for (const std::string& name : tasks) {
@@ -241,6 +245,8 @@ int main(int argc, char** argv) {
   check->add_option("--timeout", a.timeout, "seconds before grading is stopped (verdict timeout); 0: no limit")
       ->check(CLI::Range(0.0, 86400.0));
   check->add_flag("--quiet", a.quiet, "print nothing; the exit code says it all");
+  check->add_option("--cache", a.cache_dir, "keep renders of the reference here between runs")->capture_default_str();
+  check->add_flag("--no-cache", a.no_cache, "render everything afresh and keep nothing");
 
   std::vector<std::string> verify_tasks;
   std::string samples_root = grader::runner::default_samples_root();
@@ -252,6 +258,10 @@ int main(int argc, char** argv) {
   verify->add_option("--backend", verify_backend, "egl (default), egl-device or osmesa");
   std::string junit_path;
   verify->add_option("--junit", junit_path, "also write the results as JUnit XML to this file");
+  std::string verify_cache = grader::default_cache_dir();
+  bool verify_no_cache = false;
+  verify->add_option("--cache", verify_cache, "keep renders of the reference and the mistakes here")->capture_default_str();
+  verify->add_flag("--no-cache", verify_no_cache, "render everything afresh and keep nothing");
 
   try {
     app.parse(argc, argv);
@@ -260,6 +270,7 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : kGraderError;
   }
   if (check->parsed()) return run_check(a);
-  if (verify->parsed()) return run_verify(verify_tasks, samples_root, verify_backend, junit_path, isatty(STDOUT_FILENO) != 0);
+  if (verify->parsed()) return run_verify(verify_tasks, samples_root, verify_backend, junit_path,
+                                              verify_no_cache ? "" : verify_cache, isatty(STDOUT_FILENO) != 0);
   return kGraderError;
 }

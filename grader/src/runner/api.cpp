@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "grader/grader.h"
+#include "runner/render_cache.h"
 #include "runner/session.h"
 
 namespace grader {
@@ -30,6 +31,8 @@ std::vector<std::string> task_search_path() {
   path.emplace_back(std::string(GRADER_SOURCE_DIR) + "/tasks");
   return path;
 }
+
+std::string default_cache_dir() { return runner::RenderCache::default_dir(); }
 
 std::vector<std::string> list_tasks() {
   std::vector<std::string> names;

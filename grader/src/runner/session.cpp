@@ -13,6 +13,7 @@
 #include "judge/judge.h"
 #include "report/images.h"
 #include "report/json.h"
+#include "runner/render_cache.h"
 #include "runner/submission_files.h"
 #include "scene/mesh.h"
 
@@ -97,6 +98,7 @@ std::expected<std::unique_ptr<Session>, GraderError> Session::open(const spec::T
                                        task.reference_dir + " does not build:\n" + log});
   }
   session->reference_program_ = build.id;
+  session->reference_sources_ = sources[0] + '\0' + sources[1];
 
   // Meshes, once per distinct description.
   std::map<std::string, int> meshes;
@@ -113,19 +115,36 @@ std::expected<std::unique_ptr<Session>, GraderError> Session::open(const spec::T
                                            task.scenes[setup.scene].name + "' in " + task.spec_path + ")"});
       }
       found = meshes.emplace(key, session->engine_->upload_mesh(*mesh)).first;
+      session->mesh_hash_[found->second] = CacheKey().add(*mesh).hex();
     }
     session->setup_mesh_.push_back(found->second);
   }
   return session;
 }
 
+CacheKey Session::render_key(const std::string& sources, std::size_t setup, const UniformSet& uniforms,
+                             const char* what) const {
+  CacheKey key;
+  key.add(std::string("grader render cache ") + std::to_string(kRenderCacheVersion)).add(what);
+  key.add(renderer_).add(sources).add(mesh_hash_.at(setup_mesh_[setup])).add(uniforms);
+  key.add(static_cast<std::int64_t>(width_)).add(static_cast<std::int64_t>(height_));
+  return key;
+}
+
+Image Session::render_ours(int program, const std::string& sources, std::size_t setup, const UniformSet& uniforms) {
+  const CacheKey key = render_key(sources, setup, uniforms, "image");
+  if (std::optional<Image> cached = cache_.load_image(key); cached && cached->width == width_) return *cached;
+  ++renders_;
+  Image image = engine_->render(program, setup_mesh_[setup], uniforms, width_, height_);
+  cache_.store_image(key, image);
+  return image;
+}
+
 const Image& Session::reference_render(std::size_t setup, const plan::Pass& pass) {
   const auto key = std::make_pair(setup, pass.name);
   auto found = reference_cache_.find(key);
   if (found != reference_cache_.end()) return found->second;
-  ++renders_;
-  Image image = engine_->render(reference_program_, setup_mesh_[setup],
-                                plan::pass_uniforms(setups_[setup], pass), width_, height_);
+  Image image = render_ours(reference_program_, reference_sources_, setup, plan::pass_uniforms(setups_[setup], pass));
   return reference_cache_.emplace(key, std::move(image)).first->second;
 }
 
@@ -136,12 +155,21 @@ const std::vector<float>& Session::sensitivity(std::size_t setup, const plan::Pa
   if (pass.kind == plan::PassKind::isolated) {
     const spec::JudgedTerm* judged = task_.judged(pass.terms.front());
     const float degrees = judged ? judged->tolerance.sensitivity_degrees : task_.tolerance.sensitivity_degrees;
-    std::vector<Image> perturbed;
-    for (const UniformSet& uniforms : plan::perturbations(setups_[setup], plan::pass_uniforms(setups_[setup], pass), degrees)) {
-      ++renders_;
-      perturbed.push_back(engine_->render(reference_program_, setup_mesh_[setup], uniforms, width_, height_));
+    const UniformSet uniforms = plan::pass_uniforms(setups_[setup], pass);
+    CacheKey cache_key = render_key(reference_sources_, setup, uniforms, "sensitivity");
+    cache_key.add(&degrees, sizeof degrees);
+    if (std::optional<std::vector<float>> cached = cache_.load_floats(cache_key);
+        cached && cached->size() == static_cast<std::size_t>(width_) * height_) {
+      result = std::move(*cached);
+    } else {
+      std::vector<Image> perturbed;
+      for (const UniformSet& changed : plan::perturbations(setups_[setup], uniforms, degrees)) {
+        ++renders_;
+        perturbed.push_back(engine_->render(reference_program_, setup_mesh_[setup], changed, width_, height_));
+      }
+      if (!perturbed.empty()) result = judge::sensitivity_image(reference_render(setup, pass), perturbed);
+      cache_.store_floats(cache_key, result);
     }
-    if (!perturbed.empty()) result = judge::sensitivity_image(reference_render(setup, pass), perturbed);
   } else if (pass.kind != plan::PassKind::dark) {
     // A sum of terms is as sensitive as its terms together.
     for (spec::Term term : plan::lighting_terms(task_)) {
@@ -158,26 +186,39 @@ const std::vector<float>& Session::sensitivity(std::size_t setup, const plan::Pa
 const Image* Session::mistake_render(std::size_t mistake, std::size_t setup, const plan::Pass& pass) {
   auto program = mistake_programs_.find(mistake);
   if (program == mistake_programs_.end()) {
+    // The sources are read now; the program is built only when a render is not on disk.
     const spec::Mistake& m = task_.mistakes[mistake];
-    int id = -1;
     auto vertex = read_shader_file((fs::path(m.folder) / task_.vertex_file).string(), task_.vertex_file, "vertex", "");
     auto fragment = read_shader_file((fs::path(m.folder) / task_.fragment_file).string(), task_.fragment_file, "fragment", "");
+    MistakeProgram entry;
     if (vertex && fragment) {
-      const engine::ProgramBuild build = engine_->build_program({*vertex, *fragment, ""});
-      id = build.id;
+      entry.sources = *vertex + '\0' + *fragment;
+      entry.readable = true;
     }
-    program = mistake_programs_.emplace(mistake, id).first;
+    program = mistake_programs_.emplace(mistake, std::move(entry)).first;
   }
-  if (program->second < 0) return nullptr;
+  MistakeProgram& entry = program->second;
+  if (!entry.readable) return nullptr;
   const auto key = std::make_tuple(mistake, setup, pass.name);
   auto found = mistake_cache_.find(key);
-  if (found == mistake_cache_.end()) {
+  if (found != mistake_cache_.end()) return &found->second;
+  const UniformSet uniforms = plan::pass_uniforms(setups_[setup], pass);
+  const CacheKey cache_key = render_key(entry.sources, setup, uniforms, "image");
+  std::optional<Image> image = cache_.load_image(cache_key);
+  if (!image || image->width != width_) {
+    if (entry.id < 0 && !entry.build_failed) {
+      const std::size_t split = entry.sources.find('\0');
+      const engine::ProgramBuild build =
+          engine_->build_program({entry.sources.substr(0, split), entry.sources.substr(split + 1), ""});
+      entry.id = build.id;
+      entry.build_failed = !build.linked;
+    }
+    if (entry.build_failed) return nullptr;
     ++renders_;
-    Image image = engine_->render(program->second, setup_mesh_[setup], plan::pass_uniforms(setups_[setup], pass),
-                                  width_, height_);
-    found = mistake_cache_.emplace(key, std::move(image)).first;
+    image = engine_->render(entry.id, setup_mesh_[setup], uniforms, width_, height_);
+    cache_.store_image(cache_key, *image);
   }
-  return &found->second;
+  return &mistake_cache_.emplace(key, std::move(*image)).first->second;
 }
 
 // For each wrong term, the library mistake whose renders agree with the submission's in every

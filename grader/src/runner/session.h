@@ -12,6 +12,7 @@
 #include "grader/grader.h"
 #include "judge/judge.h"
 #include "plan/plan.h"
+#include "runner/render_cache.h"
 
 namespace grader::runner {
 
@@ -21,13 +22,21 @@ class Session {
                                                                    const CheckOptions& options);
   Report check(const Submission& submission);
   const std::string& renderer() const { return renderer_; }
+  const RenderCache& cache() const { return cache_; }
   const std::vector<plan::Setup>& setups() const { return setups_; }
   int resolution() const { return width_; }
   // The reference solution's render of one pass (rendered once, then cached).
   const Image& reference_render(std::size_t setup, const plan::Pass& pass);
 
  private:
-  Session(const spec::Task& task, const CheckOptions& options) : task_(task), options_(options) {}
+  Session(const spec::Task& task, const CheckOptions& options)
+      : task_(task), options_(options), cache_(options.cache_dir) {}
+  // Bump when the engine's output for the same inputs changes (it is part of every cache key).
+  static constexpr int kRenderCacheVersion = 1;
+  CacheKey render_key(const std::string& sources, std::size_t setup, const UniformSet& uniforms,
+                      const char* what) const;
+  // A render of one of the grader's own programs, through the disk cache.
+  Image render_ours(int program, const std::string& sources, std::size_t setup, const UniformSet& uniforms);
   // How much the reference's render of a pass changes under small perturbations of its inputs
   // (plan::perturbations): measured for each term alone, summed for full and pair renders.
   const std::vector<float>& sensitivity(std::size_t setup, const plan::Pass& pass);
@@ -46,7 +55,16 @@ class Session {
   std::vector<int> setup_mesh_;  // engine mesh per setup
   std::map<std::pair<std::size_t, std::string>, Image> reference_cache_;
   std::map<std::pair<std::size_t, std::string>, std::vector<float>> sensitivity_cache_;
-  std::map<std::size_t, int> mistake_programs_;  // -1: does not build
+  struct MistakeProgram {
+    std::string sources;  // vertex '\0' fragment
+    bool readable = false;
+    int id = -1;          // built on the first render that is not cached
+    bool build_failed = false;
+  };
+  std::map<std::size_t, MistakeProgram> mistake_programs_;
+  RenderCache cache_;
+  std::string reference_sources_;
+  std::map<int, std::string> mesh_hash_;  // engine mesh -> content hash
   std::map<std::tuple<std::size_t, std::size_t, std::string>, Image> mistake_cache_;
   std::size_t renders_ = 0;
 };

@@ -1,0 +1,167 @@
+#include "runner/render_cache.h"
+
+#include <unistd.h>
+
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+#include <glm/gtc/type_ptr.hpp>
+
+namespace grader::runner {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr char kMagic[8] = {'G', 'R', 'C', 'A', 'C', 'H', 'E', '1'};
+
+}  // namespace
+
+CacheKey& CacheKey::add(const void* data, std::size_t size) {
+  const auto* bytes = static_cast<const unsigned char*>(data);
+  for (std::size_t i = 0; i < size; ++i) {
+    a_ = (a_ ^ bytes[i]) * 0x100000001b3ull;
+    b_ = (b_ ^ (bytes[i] + 0x9e)) * 0x100000001b3ull;
+    b_ ^= b_ >> 29;
+  }
+  // The length goes in too, so parts cannot run into each other.
+  const std::uint64_t length = size;
+  const auto* l = reinterpret_cast<const unsigned char*>(&length);
+  for (std::size_t i = 0; i < sizeof length; ++i) a_ = (a_ ^ l[i]) * 0x100000001b3ull;
+  return *this;
+}
+
+CacheKey& CacheKey::add(const std::string& text) { return add(text.data(), text.size()); }
+CacheKey& CacheKey::add(std::int64_t value) { return add(&value, sizeof value); }
+
+CacheKey& CacheKey::add(const scene::Mesh& mesh) {
+  add(mesh.positions.data(), mesh.positions.size() * sizeof(glm::vec3));
+  add(mesh.normals.data(), mesh.normals.size() * sizeof(glm::vec3));
+  return add(mesh.indices.data(), mesh.indices.size() * sizeof(std::uint32_t));
+}
+
+CacheKey& CacheKey::add(const UniformSet& uniforms) {
+  for (const UniformValue& u : uniforms) {
+    add(u.name);
+    add(static_cast<std::int64_t>(u.value.index()));
+    std::visit(
+        [&](const auto& value) {
+          using T = std::decay_t<decltype(value)>;
+          if constexpr (std::is_same_v<T, float>) add(&value, sizeof value);
+          else add(glm::value_ptr(value), sizeof(T));
+        },
+        u.value);
+  }
+  return *this;
+}
+
+std::string CacheKey::hex() const {
+  char text[33];
+  std::snprintf(text, sizeof text, "%016llx%016llx", static_cast<unsigned long long>(a_),
+                static_cast<unsigned long long>(b_));
+  return text;
+}
+
+std::string RenderCache::default_dir() {
+  if (const char* dir = std::getenv("GRADER_CACHE_DIR"); dir && *dir) return dir;
+  if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg && *xdg) return std::string(xdg) + "/shader-grader";
+  if (const char* home = std::getenv("HOME"); home && *home) return std::string(home) + "/.cache/shader-grader";
+  return "";
+}
+
+std::string RenderCache::path(const CacheKey& key, const char* kind) const {
+  const std::string hex = key.hex();
+  return dir_ + "/" + hex.substr(0, 2) + "/" + hex + "." + kind;
+}
+
+std::optional<std::string> RenderCache::read(const CacheKey& key, const char* kind) const {
+  if (!enabled()) return std::nullopt;
+  std::ifstream in(path(key, kind), std::ios::binary);
+  if (!in) {
+    ++misses_;
+    return std::nullopt;
+  }
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  return bytes.str();
+}
+
+void RenderCache::write(const CacheKey& key, const char* kind, const std::string& bytes) const {
+  if (!enabled()) return;
+  const std::string target = path(key, kind);
+  std::error_code ec;
+  fs::create_directories(fs::path(target).parent_path(), ec);
+  if (ec) return;  // a cache that cannot be written is only slower
+  std::random_device random;
+  const std::string temporary = target + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(random());
+  {
+    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    if (!out) {
+      fs::remove(temporary, ec);
+      return;
+    }
+  }
+  fs::rename(temporary, target, ec);
+  if (ec) fs::remove(temporary, ec);
+}
+
+std::optional<Image> RenderCache::load_image(const CacheKey& key) const {
+  const std::optional<std::string> bytes = read(key, "image");
+  if (!bytes) return std::nullopt;
+  std::int32_t size[2];
+  const std::size_t header = sizeof kMagic + sizeof size;
+  if (bytes->size() < header || std::memcmp(bytes->data(), kMagic, sizeof kMagic) != 0) {
+    ++misses_;
+    return std::nullopt;
+  }
+  std::memcpy(size, bytes->data() + sizeof kMagic, sizeof size);
+  if (size[0] <= 0 || size[1] <= 0 || size[0] > 8192 || size[1] > 8192) {
+    ++misses_;
+    return std::nullopt;
+  }
+  Image image(size[0], size[1]);
+  const std::size_t colour = image.rgba.size() * sizeof(float);
+  if (bytes->size() != header + colour + image.covered.size()) {
+    ++misses_;  // damaged or cut short: render again
+    return std::nullopt;
+  }
+  std::memcpy(image.rgba.data(), bytes->data() + header, colour);
+  std::memcpy(image.covered.data(), bytes->data() + header + colour, image.covered.size());
+  ++hits_;
+  return image;
+}
+
+void RenderCache::store_image(const CacheKey& key, const Image& image) const {
+  std::string bytes(kMagic, sizeof kMagic);
+  const std::int32_t size[2] = {image.width, image.height};
+  bytes.append(reinterpret_cast<const char*>(size), sizeof size);
+  bytes.append(reinterpret_cast<const char*>(image.rgba.data()), image.rgba.size() * sizeof(float));
+  bytes.append(reinterpret_cast<const char*>(image.covered.data()), image.covered.size());
+  write(key, "image", bytes);
+}
+
+std::optional<std::vector<float>> RenderCache::load_floats(const CacheKey& key) const {
+  const std::optional<std::string> bytes = read(key, "floats");
+  if (!bytes) return std::nullopt;
+  if (bytes->size() < sizeof kMagic || std::memcmp(bytes->data(), kMagic, sizeof kMagic) != 0 ||
+      (bytes->size() - sizeof kMagic) % sizeof(float) != 0) {
+    ++misses_;
+    return std::nullopt;
+  }
+  std::vector<float> values((bytes->size() - sizeof kMagic) / sizeof(float));
+  std::memcpy(values.data(), bytes->data() + sizeof kMagic, values.size() * sizeof(float));
+  ++hits_;
+  return values;
+}
+
+void RenderCache::store_floats(const CacheKey& key, const std::vector<float>& values) const {
+  std::string bytes(kMagic, sizeof kMagic);
+  bytes.append(reinterpret_cast<const char*>(values.data()), values.size() * sizeof(float));
+  write(key, "floats", bytes);
+}
+
+}  // namespace grader::runner
