@@ -1,0 +1,23 @@
+#version 330 core
+
+// Point light - vertex shader
+
+layout(location = 0) in vec3 aPosition;
+layout(location = 1) in vec3 aNormal;
+
+uniform mat4 uProjectionMatrix;
+uniform mat4 uModelViewMatrix;
+uniform mat3 uNormalMatrix;
+uniform vec3 uLightPosition;
+
+out vec3 vToLight;
+out vec3 vToEye;
+out vec3 vNormal;
+
+void main() {
+    vec4 viewPosition = uModelViewMatrix * vec4(aPosition, 1.0);
+    vToLight = uLightPosition - viewPosition.xyz;
+    vToEye = -viewPosition.xyz;
+    vNormal = uNormalMatrix * aNormal;
+    gl_Position = uProjectionMatrix * viewPosition;
+}

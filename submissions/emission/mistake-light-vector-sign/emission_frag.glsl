@@ -1,0 +1,44 @@
+#version 330 core
+
+// Phong shading with emission, point light - fragment shader
+
+in vec3 vPosition;
+in vec3 vNormal;
+
+uniform vec3 uKe;
+uniform vec3 uKa;
+uniform vec3 uKd;
+uniform vec3 uKs;
+uniform float uShininess;
+
+uniform vec3 uLightAmbient;
+uniform vec3 uLightDiffuse;
+uniform vec3 uLightSpecular;
+uniform vec3 uLightPosition;
+
+out vec4 fragColor;
+
+void main() {
+    vec3 n = normalize(vNormal);
+
+    vec3 l = normalize(vPosition - uLightPosition);
+
+    vec3 v = normalize(-vPosition);
+
+    vec3 emission = uKe;
+
+    vec3 ambient = uKa * uLightAmbient;
+
+    float nDotL = dot(n, l);
+    vec3 diffuse = uKd * uLightDiffuse * max(nDotL, 0.0);
+
+    vec3 specular = vec3(0.0);
+    if (nDotL > 0.0) {
+        vec3 r = reflect(-l, n);
+
+        float rDotV = max(dot(r, v), 0.0);
+        specular = uKs * uLightSpecular * pow(rDotV, uShininess);
+    }
+
+    fragColor = vec4(emission + ambient + diffuse + specular, 1.0);
+}

@@ -1,0 +1,25 @@
+#version 330 core
+
+// Phong shading, point light - vertex shader
+
+layout(location = 0) in vec3 aPosition;
+layout(location = 1) in vec3 aNormal;
+
+uniform mat4 uProjectionMatrix;
+uniform mat4 uModelViewMatrix;
+uniform vec3 uLightPosition;
+uniform mat3 uNormalMatrix;
+
+out vec3 vPosition;
+out vec3 vLight;
+out vec3 vNormal;
+
+void main() {
+    vec4 viewPosition = uModelViewMatrix * vec4(aPosition, 1.0);
+    vPosition = viewPosition.xyz;
+    vLight = normalize(uLightPosition - viewPosition.xyz);
+
+    vNormal = uNormalMatrix * aNormal;
+
+    gl_Position = uProjectionMatrix * viewPosition;
+}

@@ -1,0 +1,23 @@
+#version 330 core
+
+// Spot light - vertex shader
+
+layout(location = 0) in vec3 aPosition;
+layout(location = 1) in vec3 aNormal;
+
+uniform mat4 uProjectionMatrix;
+uniform mat4 uModelViewMatrix;
+uniform mat3 uNormalMatrix;
+uniform vec3 uLightPosition;
+
+out vec3 vPosition;
+out vec3 vNormal;
+out vec3 vToLight;
+
+void main() {
+    vec4 viewPosition = uModelViewMatrix * vec4(aPosition, 1.0);
+    vPosition = viewPosition.xyz;
+    vNormal = uNormalMatrix * aNormal;
+    vToLight = uLightPosition - viewPosition.xyz;
+    gl_Position = uProjectionMatrix * viewPosition;
+}

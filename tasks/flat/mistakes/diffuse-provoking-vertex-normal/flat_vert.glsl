@@ -1,0 +1,29 @@
+#version 330 core
+
+// Flat shading with a point light: vertex shader.
+//
+// Flat shading lights every triangle with its own face normal, so each triangle looks
+// like a flat facet. The face normal is not a vertex attribute: the fragment shader
+// derives it from the view-space position, so this shader needs no normal and passes
+// only the position on.
+
+layout(location = 0) in vec3 aPosition; // object-space position
+// MISTAKE (diffuse.provoking_vertex_normal): see mistake.toml
+layout(location = 1) in vec3 aNormal;   // object-space unit normal
+
+uniform mat4 uProjectionMatrix; // view space -> clip space
+uniform mat4 uModelViewMatrix;  // object space -> view space
+// MISTAKE (diffuse.provoking_vertex_normal): see mistake.toml
+uniform mat3 uNormalMatrix;     // inverse transpose of the upper-left 3x3 of uModelViewMatrix
+
+out vec3 vPosition; // view-space position: the face normal, l and v come from it
+// MISTAKE (diffuse.provoking_vertex_normal): see mistake.toml
+flat out vec3 vNormal; // one vertex normal per triangle
+
+void main() {
+    vec4 viewPosition = uModelViewMatrix * vec4(aPosition, 1.0);
+    vPosition = viewPosition.xyz;
+    // MISTAKE (diffuse.provoking_vertex_normal): see mistake.toml
+    vNormal = uNormalMatrix * aNormal;
+    gl_Position = uProjectionMatrix * viewPosition;
+}

@@ -1,0 +1,16 @@
+#version 330 core
+
+// Gouraud shading: fragment shader.
+//
+// All the lighting happened in the vertex shader. The rasterizer has interpolated the
+// three vertex colours of the triangle (a smooth blend, without the `flat` qualifier);
+// the fragment shader only writes the result.
+
+// MISTAKE (diffuse.flat_qualifier): see mistake.toml
+flat in vec3 vColour; // the vertex colours, interpolated
+
+out vec4 fragColor;
+
+void main() {
+    fragColor = vec4(vColour, 1.0);
+}
