@@ -55,6 +55,16 @@ std::string classify(const Comparison& c, const Image& reference, const Image& s
   return "wrong";
 }
 
+// Every term right alone, the sum wrong, and no pair of terms to blame.
+Finding combined_wrong(const std::string& setup) {
+  Finding f;
+  f.code = "combined.wrong";
+  f.message = "Each lighting term is right on its own, but their sum is not what it should be.";
+  f.hint = "Add the terms once each: colour = ambient + diffuse + specular.";
+  f.scene = setup;
+  return f;
+}
+
 }  // namespace
 
 const char* status_name(Status status) {
@@ -201,14 +211,7 @@ SetupJudgement judge_setup(const spec::Task& task, const SetupRenders& renders,
   const bool every_term_ok = std::all_of(out.terms.begin(), out.terms.end(),
                                          [](const TermCheck& c) { return c.status != Status::wrong; });
   if (out.full_ok || !every_term_ok || terms.size() < 2) {
-    if (!out.full_ok && every_term_ok) {
-      Finding f;
-      f.code = "combined.wrong";
-      f.message = "Each lighting term is right on its own, but their sum is not what it should be.";
-      f.hint = "Add the terms once each: colour = ambient + diffuse + specular.";
-      f.scene = renders.label;
-      out.findings.push_back(f);
-    }
+    if (!out.full_ok && every_term_ok) out.findings.push_back(combined_wrong(renders.label));
     return out;
   }
 
@@ -250,12 +253,7 @@ SetupJudgement judge_setup(const spec::Task& task, const SetupRenders& renders,
     }
   }
   if (out.pairs_wanted.empty() && !explained) {
-    Finding f;
-    f.code = "combined.wrong";
-    f.message = "Each lighting term is right on its own, but their sum is not what it should be.";
-    f.hint = "Add the terms once each: colour = ambient + diffuse + specular.";
-    f.scene = renders.label;
-    out.findings.push_back(f);
+    out.findings.push_back(combined_wrong(renders.label));
   }
   return out;
 }
