@@ -27,6 +27,9 @@ class Session {
   int resolution() const { return width_; }
   // The reference solution's render of one pass (rendered once, then cached).
   const Image& reference_render(std::size_t setup, const plan::Pass& pass);
+  // How much the reference's render of a pass changes under small perturbations of its inputs
+  // (plan::perturbations): measured for each term alone, summed for full and pair renders.
+  const std::vector<float>& sensitivity(std::size_t setup, const plan::Pass& pass);
 
  private:
   Session(const spec::Task& task, const CheckOptions& options)
@@ -37,9 +40,6 @@ class Session {
                       const char* what) const;
   // A render of one of the grader's own programs, through the disk cache.
   Image render_ours(int program, const std::string& sources, std::size_t setup, const UniformSet& uniforms);
-  // How much the reference's render of a pass changes under small perturbations of its inputs
-  // (plan::perturbations): measured for each term alone, summed for full and pair renders.
-  const std::vector<float>& sensitivity(std::size_t setup, const plan::Pass& pass);
   // A library mistake's render, or nullptr when its shaders do not build.
   const Image* mistake_render(std::size_t mistake, std::size_t setup, const plan::Pass& pass);
   void diagnose(Report& report, const std::vector<judge::SetupRenders>& renders);

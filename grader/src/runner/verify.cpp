@@ -90,7 +90,11 @@ std::expected<TaskVerification, GraderError> verify_task(const spec::Task& task,
         const Image& reference = (*session)->reference_render(s, pass);
         const std::optional<Image> expected =
             oracle::render(task.name, mesh->second, plan::pass_uniforms(setup, pass), size, size);
-        const std::vector<float> tolerance = judge::tolerance_image(*expected, task.tolerance);
+        // The same tolerance the grader judges submissions with, sensitivity included.
+        const spec::JudgedTerm* judged =
+            pass.kind == plan::PassKind::isolated ? task.judged(pass.terms.front()) : nullptr;
+        const std::vector<float> tolerance = judge::tolerance_image(
+            *expected, judged ? judged->tolerance : task.tolerance, (*session)->sensitivity(s, pass));
         const judge::ValueMode mode =
             pass.kind == plan::PassKind::isolated ? judge::ValueMode::contribution : judge::ValueMode::display;
         const judge::Comparison c =
