@@ -52,7 +52,8 @@ class CliTest : public ::testing::Test {
 
 TEST_F(CliTest, UnclampedDiffuseFailsWithOnlyDiffuseWrong) {
   const fs::path json = dir_ / "report.json";
-  CommandResult r = run("check phong " + sample("phong", "mistake-diffuse-not-clamped") + " --json " + json.string());
+  CommandResult r =
+      run("check phong " + sample("phong", "mistake-diffuse-not-clamped") + " --json " + json.string());
   EXPECT_EQ(r.exit_code, 1) << r.output;
   const nlohmann::json report = read_json(json);
   EXPECT_EQ(report["task"], "phong");
@@ -95,14 +96,16 @@ TEST_F(CliTest, SyntaxErrorGivesCompileErrorWithFileAndLine) {
 TEST_F(CliTest, ExplicitFilesWorkLikeAFolder) {
   const std::string folder = sample("phong", "mistake-specular-not-gated");
   const fs::path json = dir_ / "report.json";
-  CommandResult r = run("check phong --vert " + folder + "/phong_vert.glsl --frag " + folder + "/phong_frag.glsl --json " + json.string());
+  CommandResult r = run("check phong --vert " + folder + "/phong_vert.glsl --frag " + folder +
+                        "/phong_frag.glsl --json " + json.string());
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_EQ(read_json(json)["terms"]["specular"]["status"], "wrong");
 }
 
 TEST_F(CliTest, OsmesaBackendGivesTheSameVerdict) {
   const fs::path json = dir_ / "report.json";
-  CommandResult r = run("check diffuse " + sample("diffuse", "mistake-normal-not-renormalized") + " --backend osmesa --json " + json.string());
+  CommandResult r = run("check diffuse " + sample("diffuse", "mistake-normal-not-renormalized") +
+                        " --backend osmesa --json " + json.string());
   EXPECT_EQ(r.exit_code, 1) << r.output;
   const nlohmann::json report = read_json(json);
   EXPECT_EQ(report["terms"]["diffuse"]["status"], "wrong");
@@ -129,7 +132,8 @@ TEST_F(CliTest, GraderProblemsExitTwo) {
 
 TEST_F(CliTest, BrokenTaskFileNamesFileAndLine) {
   fs::create_directories(dir_ / "broken");
-  std::ofstream(dir_ / "broken" / "task.toml") << "name = \"broken\"\n[files]\nvertex = \"a.glsl\"\nfragment = 3\n";
+  std::ofstream(dir_ / "broken" / "task.toml")
+      << "name = \"broken\"\n[files]\nvertex = \"a.glsl\"\nfragment = 3\n";
   CommandResult r = run("check " + (dir_ / "broken").string() + " " + sample("phong", "reference"));
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.output.find("task.toml:4:"), std::string::npos) << r.output;
@@ -167,7 +171,8 @@ namespace {
 
 TEST_F(CliTest, VerifyPassesForEveryShippedTaskAndWritesJUnit) {
   const fs::path junit = dir_ / "verify.xml";
-  CommandResult r = run("verify --samples " + std::string(GRADER_SOURCE_DIR) + "/submissions --junit " + junit.string());
+  CommandResult r =
+      run("verify --samples " + std::string(GRADER_SOURCE_DIR) + "/submissions --junit " + junit.string());
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find(" passed, 0 failed"), std::string::npos) << r.output;
   std::ifstream in(junit);

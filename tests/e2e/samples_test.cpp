@@ -110,17 +110,18 @@ TEST(SampleCorpus, EachTaskHasReferenceCorrectVariantsMistakesAndACompileError) 
     counts[s.task][s.verdict]++;
     wrong_terms[s.task].insert(s.wrong.begin(), s.wrong.end());
   }
-  for (const char* task_name : {"headlight", "ambient", "diffuse", "phong", "point", "spot", "blinn", "emission",
-                                "gouraud", "flat"}) {
+  for (const char* task_name : {"headlight", "ambient", "diffuse", "phong", "point", "spot", "blinn",
+                                "emission", "gouraud", "flat"}) {
     SCOPED_TRACE(task_name);
     EXPECT_GE(counts[task_name]["pass"], 3);  // the reference and two or more formulations
     EXPECT_GE(counts[task_name]["fail"], 6);
     EXPECT_GE(counts[task_name]["compile_error"], 1);
     auto task = load_task(task_name);
     ASSERT_TRUE(task.has_value());
-    EXPECT_GE(task->mistakes.size(), 6u);  // and a mistake library
+    EXPECT_GE(task->mistakes.size(), 6u);               // and a mistake library
     for (const spec::JudgedTerm& judged : task->terms)  // every judged term is touched by a mistake
-      EXPECT_TRUE(wrong_terms[task_name].contains(spec::term_name(judged.term))) << spec::term_name(judged.term);
+      EXPECT_TRUE(wrong_terms[task_name].contains(spec::term_name(judged.term)))
+          << spec::term_name(judged.term);
   }
 }
 

@@ -69,8 +69,8 @@ TEST_P(EngineTest, CoverageMarksOnlyDrawnPixelsWithTopRowFirst) {
   const int mesh = (*engine)->upload_mesh(lower_left_triangle());
   UniformSet uniforms = {{"uModelViewMatrix", glm::mat4(1.0f)}, {"uKd", glm::vec3(1.0f)}};
   Image image = (*engine)->render(build.id, mesh, uniforms, 32, 32);
-  EXPECT_TRUE(image.is_covered(1, 30));    // bottom left is drawn
-  EXPECT_FALSE(image.is_covered(30, 1));   // top right is not
+  EXPECT_TRUE(image.is_covered(1, 30));   // bottom left is drawn
+  EXPECT_FALSE(image.is_covered(30, 1));  // top right is not
   EXPECT_FLOAT_EQ(image.channel(30, 1, 0), 0.0f);
 }
 
@@ -85,8 +85,7 @@ TEST_P(EngineTest, ReportsCompileAndLinkFailuresWithLogs) {
   EXPECT_NE(bad.fragment_log.find("x"), std::string::npos) << bad.fragment_log;
 }
 
-INSTANTIATE_TEST_SUITE_P(Backends, EngineTest,
-                         ::testing::Values(Backend::egl, Backend::osmesa),
+INSTANTIATE_TEST_SUITE_P(Backends, EngineTest, ::testing::Values(Backend::egl, Backend::osmesa),
                          [](const auto& param_info) { return std::string(backend_name(param_info.param)); });
 
 }  // namespace

@@ -44,15 +44,15 @@ const Variable* find(const std::vector<Variable>& list, const std::string& name)
 std::string dump(const std::vector<Diagnostic>& diagnostics) {
   std::string out;
   for (const Diagnostic& d : diagnostics)
-    out += d.stage + " " + d.file + ":" + std::to_string(d.line) + ":" + std::to_string(d.column) +
-           ": " + severity_name(d.severity) + ": " + d.message + "\n";
+    out += d.stage + " " + d.file + ":" + std::to_string(d.line) + ":" + std::to_string(d.column) + ": " +
+           severity_name(d.severity) + ": " + d.message + "\n";
   return out;
 }
 
 std::size_t error_count(const std::vector<Diagnostic>& diagnostics) {
-  return static_cast<std::size_t>(std::count_if(diagnostics.begin(), diagnostics.end(), [](const Diagnostic& d) {
-    return d.severity == Severity::error;
-  }));
+  return static_cast<std::size_t>(
+      std::count_if(diagnostics.begin(), diagnostics.end(),
+                    [](const Diagnostic& d) { return d.severity == Severity::error; }));
 }
 
 TEST(FrontendAnalyze, ValidProgramCompilesLinksAndReflects) {
@@ -62,9 +62,12 @@ TEST(FrontendAnalyze, ValidProgramCompilesLinksAndReflects) {
   EXPECT_TRUE(a.linked);
   EXPECT_EQ(error_count(a.diagnostics), 0u) << dump(a.diagnostics);
 
-  const struct { const char* name; const char* type; } uniforms[] = {
-      {"uProjectionMatrix", "mat4"}, {"uModelViewMatrix", "mat4"}, {"uNormalMatrix", "mat3"},
-      {"uKa", "vec3"}, {"uLightAmbient", "vec3"}, {"uShininess", "float"}};
+  const struct {
+    const char* name;
+    const char* type;
+  } uniforms[] = {{"uProjectionMatrix", "mat4"}, {"uModelViewMatrix", "mat4"},
+                  {"uNormalMatrix", "mat3"},     {"uKa", "vec3"},
+                  {"uLightAmbient", "vec3"},     {"uShininess", "float"}};
   for (const auto& expected : uniforms) {
     const Variable* u = find(a.uniforms, expected.name);
     ASSERT_NE(u, nullptr) << expected.name;
@@ -158,8 +161,8 @@ TEST(FrontendAnalyze, CascadingErrorsGiveSeveralDiagnostics) {
                             "#version 330 core\n"
                             "out vec4 fragColor;\n"
                             "void main() {\n"
-                            "  vec3 a = first;\n"     // 4
-                            "  vec3 b = second;\n"    // 5
+                            "  vec3 a = first;\n"   // 4
+                            "  vec3 b = second;\n"  // 5
                             "  fragColor = vec4(a + b, 1.0);\n"
                             "}\n"};
   const Analysis a = analyze(kVertex, fragment);
@@ -181,8 +184,8 @@ TEST(FrontendAnalyze, SyntaxErrorGivesOneDiagnosticWithoutNoise) {
                             "#version 330 core\n"
                             "out vec4 fragColor;\n"
                             "void main() {\n"
-                            "  vec3 c = vec3(1.0)\n"          // 4: no ';'
-                            "  fragColor = vec4(c, 1.0);\n"   // 5
+                            "  vec3 c = vec3(1.0)\n"         // 4: no ';'
+                            "  fragColor = vec4(c, 1.0);\n"  // 5
                             "}\n"};
   const Analysis a = analyze(kVertex, fragment);
   EXPECT_FALSE(a.fragment_compiled);
@@ -289,8 +292,7 @@ TEST(FrontendDriverLog, Nvidia) {
 }
 
 TEST(FrontendDriverLog, UnrecognisedLinesAreKeptWhole) {
-  const std::vector<Diagnostic> out =
-      parse_driver_log("  Link failed: too many varyings  \n\n", "link", "");
+  const std::vector<Diagnostic> out = parse_driver_log("  Link failed: too many varyings  \n\n", "link", "");
   ASSERT_EQ(out.size(), 1u);
   EXPECT_EQ(out[0].line, 0);
   EXPECT_EQ(out[0].column, 0);

@@ -37,7 +37,9 @@ std::string fragment_source(const std::string& declarations, const std::string& 
          "out vec4 fragColor;\n"
          "void main() {\n"
          "  vec3 c = uKa * uLightAmbient + uKd * uLightDiffuse * max(vNormal.z, 0.0);\n"
-         "  fragColor = vec4(c" + extra + ", 1.0);\n"
+         "  fragColor = vec4(c" +
+         extra +
+         ", 1.0);\n"
          "}\n";
 }
 
@@ -49,19 +51,18 @@ spec::Task task_requiring(std::vector<std::string> required) {
   return task;
 }
 
-const spec::Task kTask = task_requiring(
-    {"uProjectionMatrix", "uModelViewMatrix", "uKa", "uKd", "uLightAmbient", "uLightDiffuse"});
+const spec::Task kTask =
+    task_requiring({"uProjectionMatrix", "uModelViewMatrix", "uKa", "uKd", "uLightAmbient", "uLightDiffuse"});
 
-InterfaceCheck check(const std::string& vertex, const std::string& fragment,
-                     const spec::Task& task = kTask) {
+InterfaceCheck check(const std::string& vertex, const std::string& fragment, const spec::Task& task = kTask) {
   const Analysis analysis = analyze({"t_vert.glsl", vertex}, {"t_frag.glsl", fragment});
   EXPECT_TRUE(analysis.linked) << "the test shaders must compile and link";
   return check_interface(analysis, task);
 }
 
 const Finding* find_code(const InterfaceCheck& c, const std::string& code) {
-  auto it = std::find_if(c.findings.begin(), c.findings.end(),
-                         [&](const Finding& f) { return f.code == code; });
+  auto it =
+      std::find_if(c.findings.begin(), c.findings.end(), [&](const Finding& f) { return f.code == code; });
   return it == c.findings.end() ? nullptr : &*it;
 }
 
@@ -224,8 +225,7 @@ TEST(InterfaceCheck, UnusedRequiredUniformOfAnUnjudgedTermHasNoTerm) {
 }
 
 TEST(InterfaceCheck, UnknownUniformWarns) {
-  const InterfaceCheck c =
-      check(kGoodVertex, fragment_source("uniform vec3 uColour;\n", " + uColour"));
+  const InterfaceCheck c = check(kGoodVertex, fragment_source("uniform vec3 uColour;\n", " + uColour"));
   EXPECT_TRUE(c.drivable) << codes(c);
   const Finding* f = find_code(c, "interface.unknown_uniform");
   ASSERT_NE(f, nullptr) << codes(c);

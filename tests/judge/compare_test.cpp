@@ -331,8 +331,8 @@ TEST(CompareBase, BaseSubtractionStillFindsAWrongTerm) {
   const Image reference = flat(0.2f), reference_base = flat(0.1f);
   const Image submission = flat(0.5f), submission_base = flat(0.1f);
   const std::vector<float> t = tolerance_image(reference, tolerance(kTol));
-  CompareInputs in{&reference, &submission, &t, 0, ValueMode::contribution, &reference_base,
-                   &submission_base, nullptr};
+  CompareInputs in{&reference,      &submission,      &t,     0, ValueMode::contribution,
+                   &reference_base, &submission_base, nullptr};
   const Comparison c = compare(in);
   EXPECT_EQ(c.failed, reference.pixel_count());
   ASSERT_TRUE(c.worst.has_value());
@@ -346,8 +346,8 @@ TEST(CompareBase, NonFiniteBaseFails) {
   Image submission_base = flat(0.0f);
   set(submission_base, 2, 2, std::numeric_limits<float>::quiet_NaN());
   const std::vector<float> t = tolerance_image(reference, tolerance(kTol));
-  CompareInputs in{&reference, &submission, &t, 0, ValueMode::contribution, &reference_base,
-                   &submission_base, nullptr};
+  CompareInputs in{&reference,      &submission,      &t,     0, ValueMode::contribution,
+                   &reference_base, &submission_base, nullptr};
   const Comparison c = compare(in);
   EXPECT_EQ(c.failed, 1u);
   EXPECT_EQ(c.non_finite, 1u);

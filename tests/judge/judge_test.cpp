@@ -48,9 +48,7 @@ using Shade = std::function<float(int x, int y)>;
 // The reference: ambient is flat; diffuse is lit from the right and zero for x <= 8, so the
 // unlit side is more than half the disc.
 float reference_ambient(int, int) { return 0.1f; }
-float reference_diffuse(int x, int) {
-  return std::max(0.0f, (static_cast<float>(x) - 8.5f) / 6.0f) * 0.6f;
-}
+float reference_diffuse(int x, int) { return std::max(0.0f, (static_cast<float>(x) - 8.5f) / 6.0f) * 0.6f; }
 
 // What a submission computes. Each pass switches terms on and off through the uniforms, so a
 // pass's render is the sum of the terms it switches on plus light no uniform controls.
@@ -61,7 +59,7 @@ struct Shader {
   // Overrides of the sum of both terms (full and pair renders), for errors that show only there.
   std::function<float(int x, int y, float sum)> combined;
   std::vector<std::pair<int, int>> nan_pixels;  // NaN in every pass (0 * NaN is NaN)
-  int shift = 0;  // the object lands this many pixels to the right
+  int shift = 0;                                // the object lands this many pixels to the right
 };
 
 bool in_disc(int x, int y, int shift) {

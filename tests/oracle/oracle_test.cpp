@@ -25,8 +25,8 @@ UniformSet sphere_uniforms() {
 }
 
 TEST(Oracle, KnowsTheTenTasksOfTheContract) {
-  for (const char* name : {"headlight", "ambient", "diffuse", "phong", "point", "spot", "blinn", "emission",
-                           "gouraud", "flat"})
+  for (const char* name :
+       {"headlight", "ambient", "diffuse", "phong", "point", "spot", "blinn", "emission", "gouraud", "flat"})
     EXPECT_TRUE(knows_task(name)) << name;
   EXPECT_FALSE(knows_task("toon"));
   EXPECT_FALSE(render("toon", scene::make_sphere(8, 4), sphere_uniforms(), 8, 8).has_value());

@@ -134,10 +134,16 @@ TEST(ReportJson, ContractFields) {
 
 TEST(ReportJson, EveryVerdictName) {
   Report r = sample_report();
-  const struct { Verdict verdict; const char* name; } cases[] = {
-      {Verdict::pass, "pass"}, {Verdict::fail, "fail"}, {Verdict::compile_error, "compile_error"},
-      {Verdict::link_error, "link_error"}, {Verdict::interface_error, "interface_error"},
-      {Verdict::timeout, "timeout"}, {Verdict::crash, "crash"}};
+  const struct {
+    Verdict verdict;
+    const char* name;
+  } cases[] = {{Verdict::pass, "pass"},
+               {Verdict::fail, "fail"},
+               {Verdict::compile_error, "compile_error"},
+               {Verdict::link_error, "link_error"},
+               {Verdict::interface_error, "interface_error"},
+               {Verdict::timeout, "timeout"},
+               {Verdict::crash, "crash"}};
   for (const auto& c : cases) {
     r.verdict = c.verdict;
     EXPECT_EQ(to_json(r).at("verdict"), c.name);
@@ -182,8 +188,7 @@ TEST(ReportJson, DumpParsesBackToTheSameDocument) {
 
 TEST(ReportText, DiagnosticsAsFileLineColumn) {
   const std::string text = summary(sample_report(), false);
-  EXPECT_NE(text.find("phong_frag.glsl:12:5: error: 'colour' : undeclared identifier\n"),
-            std::string::npos)
+  EXPECT_NE(text.find("phong_frag.glsl:12:5: error: 'colour' : undeclared identifier\n"), std::string::npos)
       << text;
   EXPECT_EQ(text.rfind("phong_frag.glsl:12:5: error: ", 0), 0u) << "diagnostics come first: " << text;
 }

@@ -16,19 +16,23 @@ TEST(Isolate, PassesTheExitCodeThrough) {
 }
 
 TEST(Isolate, StopsWorkThatRunsTooLong) {
-  const IsolationResult r = run_isolated([] {
-    std::this_thread::sleep_for(std::chrono::seconds(30));
-    return 0;
-  }, {0.3, 0});
+  const IsolationResult r = run_isolated(
+      [] {
+        std::this_thread::sleep_for(std::chrono::seconds(30));
+        return 0;
+      },
+      {0.3, 0});
   EXPECT_EQ(r.ending, IsolationResult::Ending::timed_out);
   EXPECT_NE(r.message.find("longer than"), std::string::npos);
 }
 
 TEST(Isolate, ASegfaultEndsOnlyTheChild) {
-  const IsolationResult r = run_isolated([] {
-    std::raise(SIGSEGV);
-    return 0;
-  }, {10.0, 0});
+  const IsolationResult r = run_isolated(
+      [] {
+        std::raise(SIGSEGV);
+        return 0;
+      },
+      {10.0, 0});
   EXPECT_EQ(r.ending, IsolationResult::Ending::crashed);
   EXPECT_EQ(r.signal, SIGSEGV);
   EXPECT_NE(r.message.find("signal"), std::string::npos);
@@ -41,10 +45,12 @@ TEST(Isolate, AnAbortEndsOnlyTheChild) {
 }
 
 TEST(Isolate, AMemoryLimitStopsAnAllocationThatIsTooLarge) {
-  const IsolationResult r = run_isolated([] {
-    void* p = std::malloc(std::size_t{2} << 30);  // 2 GiB against a 512 MiB limit
-    return p == nullptr ? 3 : 0;
-  }, {10.0, std::size_t{512} << 20});
+  const IsolationResult r = run_isolated(
+      [] {
+        void* p = std::malloc(std::size_t{2} << 30);  // 2 GiB against a 512 MiB limit
+        return p == nullptr ? 3 : 0;
+      },
+      {10.0, std::size_t{512} << 20});
   EXPECT_EQ(r.ending, IsolationResult::Ending::exited);
   EXPECT_EQ(r.exit_code, 3);
 }

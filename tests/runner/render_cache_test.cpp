@@ -41,7 +41,8 @@ TEST(CacheKeyTest, ChangesWithEveryInput) {
   const std::string base = CacheKey().add("vs").add(mesh).add(uniforms).add(std::int64_t{64}).hex();
   EXPECT_EQ(base, CacheKey().add("vs").add(mesh).add(uniforms).add(std::int64_t{64}).hex());
   EXPECT_NE(base, CacheKey().add("vs ").add(mesh).add(uniforms).add(std::int64_t{64}).hex());
-  EXPECT_NE(base, CacheKey().add("vs").add(scene::make_sphere(6, 5)).add(uniforms).add(std::int64_t{64}).hex());
+  EXPECT_NE(base,
+            CacheKey().add("vs").add(scene::make_sphere(6, 5)).add(uniforms).add(std::int64_t{64}).hex());
   UniformSet other = uniforms;
   set_uniform(other, "uShininess", 8.0001f);
   EXPECT_NE(base, CacheKey().add("vs").add(mesh).add(other).add(std::int64_t{64}).hex());
@@ -116,7 +117,8 @@ TEST_F(RenderCacheTest, ASecondSessionRendersOnlyTheSubmissionAndReportsTheSame)
   ASSERT_TRUE(task.has_value());
   CheckOptions options;
   options.cache_dir = dir_.string();
-  const Submission submission{std::string(GRADER_SOURCE_DIR) + "/submissions/phong/mistake-specular-not-gated", "", ""};
+  const Submission submission{
+      std::string(GRADER_SOURCE_DIR) + "/submissions/phong/mistake-specular-not-gated", "", ""};
   auto first = Session::open(*task, options);
   ASSERT_TRUE(first.has_value());
   const Report cold = (*first)->check(submission);

@@ -37,8 +37,9 @@ TEST(Verify, EveryLibraryMistakeIsDetectedAndNamed) {
   ASSERT_NE(gated, verified->mistakes.end());
   EXPECT_EQ(gated->detected_by, std::vector<std::string>{"sphere/back"});
   // The wrong reflection shows only with the light in front, so each setup is needed.
-  const auto reflect = std::find_if(verified->mistakes.begin(), verified->mistakes.end(),
-                                    [](const MistakeRow& r) { return r.mistake.code == "specular.reflect_sign"; });
+  const auto reflect =
+      std::find_if(verified->mistakes.begin(), verified->mistakes.end(),
+                   [](const MistakeRow& r) { return r.mistake.code == "specular.reflect_sign"; });
   ASSERT_NE(reflect, verified->mistakes.end());
   EXPECT_EQ(reflect->detected_by, std::vector<std::string>{"sphere/key"});
   EXPECT_TRUE(verified->redundant.empty());
@@ -107,7 +108,8 @@ TEST(Verify, AMalformedMistakeNamesItsFileAndLine) {
   std::ifstream in(kMini + "/task.toml");
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   const std::string from = "folder = \"../../../../reference/phong\"";
-  text.replace(text.find(from), from.size(), "folder = \"" + std::string(GRADER_SOURCE_DIR) + "/reference/phong\"");
+  text.replace(text.find(from), from.size(),
+               "folder = \"" + std::string(GRADER_SOURCE_DIR) + "/reference/phong\"");
   std::ofstream(dir / "task.toml") << text;
   std::ofstream(dir / "mistakes" / "typo" / "mistake.toml")
       << "code = \"diffuse.x\"\nterms = [\"difuse\"]\nmessage = \"m\"\nhint = \"h\"\n";
@@ -131,7 +133,8 @@ std::string obj_task(const fs::path& dir, const std::string& mesh_file) {
   std::ifstream in(kMini + "/task.toml");
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   const std::string from = "folder = \"../../../../reference/phong\"";
-  text.replace(text.find(from), from.size(), "folder = \"" + std::string(GRADER_SOURCE_DIR) + "/reference/phong\"");
+  text.replace(text.find(from), from.size(),
+               "folder = \"" + std::string(GRADER_SOURCE_DIR) + "/reference/phong\"");
   const std::string mesh = "mesh = { shape = \"sphere\", slices = 32, stacks = 16 }";
   text.replace(text.find(mesh), mesh.size(), "mesh = { shape = \"obj\", file = \"" + mesh_file + "\" }");
   std::ofstream(dir / "task.toml") << text;
@@ -140,13 +143,16 @@ std::string obj_task(const fs::path& dir, const std::string& mesh_file) {
 
 TEST(ObjScenes, AnObjMeshIsRenderedAndJudged) {
   const fs::path dir = fs::temp_directory_path() / ("grader_obj_task_" + std::to_string(::getpid()));
-  auto task = load_task(obj_task(dir, std::string(GRADER_SOURCE_DIR) + "/tests/data/meshes/cube_normals.obj"));
+  auto task =
+      load_task(obj_task(dir, std::string(GRADER_SOURCE_DIR) + "/tests/data/meshes/cube_normals.obj"));
   ASSERT_TRUE(task.has_value()) << format_problem(task.error());
   auto session = Session::open(*task, CheckOptions{});
   ASSERT_TRUE(session.has_value()) << session.error().message;
-  const Report pass = (*session)->check({std::string(GRADER_SOURCE_DIR) + "/submissions/phong/correct-clamp", "", ""});
+  const Report pass =
+      (*session)->check({std::string(GRADER_SOURCE_DIR) + "/submissions/phong/correct-clamp", "", ""});
   EXPECT_EQ(pass.verdict, Verdict::pass);
-  const Report fail = (*session)->check({std::string(GRADER_SOURCE_DIR) + "/submissions/phong/mistake-ambient-uses-kd", "", ""});
+  const Report fail = (*session)->check(
+      {std::string(GRADER_SOURCE_DIR) + "/submissions/phong/mistake-ambient-uses-kd", "", ""});
   EXPECT_EQ(fail.verdict, Verdict::fail);
   fs::remove_all(dir);
 }

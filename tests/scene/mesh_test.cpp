@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include <glm/glm.hpp>
 #include <gtest/gtest.h>
+#include <glm/glm.hpp>
 
 #include "core/problem.h"
 
@@ -22,9 +22,7 @@ std::string mesh_path(const std::string& name) {
   return std::string(GRADER_SOURCE_DIR) + "/tests/data/meshes/" + name;
 }
 
-bool finite(const glm::vec3& v) {
-  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
-}
+bool finite(const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
 void expect_near_vec(const glm::vec3& actual, const glm::vec3& expected, float tol = kTol) {
   EXPECT_NEAR(actual.x, expected.x, tol);
@@ -50,8 +48,7 @@ void expect_well_formed(const Mesh& mesh, bool normals_agree = true) {
   expect_unit_normals(mesh);
   for (std::uint32_t i : mesh.indices) ASSERT_LT(i, mesh.positions.size());
   for (std::size_t t = 0; t < mesh.triangle_count(); ++t) {
-    const std::uint32_t a = mesh.indices[3 * t], b = mesh.indices[3 * t + 1],
-                        c = mesh.indices[3 * t + 2];
+    const std::uint32_t a = mesh.indices[3 * t], b = mesh.indices[3 * t + 1], c = mesh.indices[3 * t + 2];
     const glm::vec3 fn = face_normal(mesh.positions[a], mesh.positions[b], mesh.positions[c]);
     ASSERT_NEAR(glm::length(fn), 1.0f, kTol) << "triangle " << t << " is degenerate";
     if (!normals_agree) continue;
@@ -186,8 +183,7 @@ TEST(MeshPlane, CountsBoundsAndFacing) {
   EXPECT_EQ(lo, glm::vec3(-1.0f, -1.0f, 0.0f));
   EXPECT_EQ(hi, glm::vec3(1.0f, 1.0f, 0.0f));
   for (std::size_t t = 0; t < m.triangle_count(); ++t) {
-    const glm::vec3 fn = face_normal(m.positions[m.indices[3 * t]],
-                                     m.positions[m.indices[3 * t + 1]],
+    const glm::vec3 fn = face_normal(m.positions[m.indices[3 * t]], m.positions[m.indices[3 * t + 1]],
                                      m.positions[m.indices[3 * t + 2]]);
     expect_near_vec(fn, glm::vec3(0.0f, 0.0f, 1.0f));
   }
@@ -228,9 +224,9 @@ TEST(MeshTorus, CountsAndExactNormals) {
 }
 
 TEST(MeshTorus, InvalidParametersAreClamped) {
-  for (const Mesh& m : {make_torus(0.0f, 0.0f, 0, 0), make_torus(-1.0f, 2.0f, 3, 3),
-                        make_torus(std::numeric_limits<float>::quiet_NaN(),
-                                   std::numeric_limits<float>::infinity(), 2, 1)}) {
+  for (const Mesh& m :
+       {make_torus(0.0f, 0.0f, 0, 0), make_torus(-1.0f, 2.0f, 3, 3),
+        make_torus(std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(), 2, 1)}) {
     EXPECT_EQ(m.positions.size(), 9u);
     EXPECT_EQ(m.triangle_count(), 18u);
     expect_well_formed(m);
@@ -247,9 +243,9 @@ TEST(MeshFaceNormal, CounterClockwiseIsFront) {
 
 TEST(MeshFaceNormal, DegenerateTrianglesGiveZero) {
   const glm::vec3 zero(0.0f);
-  EXPECT_EQ(face_normal({1, 2, 3}, {1, 2, 3}, {1, 2, 3}), zero);   // a point
-  EXPECT_EQ(face_normal({0, 0, 0}, {0, 0, 0}, {0, 1, 0}), zero);   // repeated corner
-  EXPECT_EQ(face_normal({0, 0, 0}, {1, 1, 1}, {2, 2, 2}), zero);   // collinear
+  EXPECT_EQ(face_normal({1, 2, 3}, {1, 2, 3}, {1, 2, 3}), zero);       // a point
+  EXPECT_EQ(face_normal({0, 0, 0}, {0, 0, 0}, {0, 1, 0}), zero);       // repeated corner
+  EXPECT_EQ(face_normal({0, 0, 0}, {1, 1, 1}, {2, 2, 2}), zero);       // collinear
   EXPECT_EQ(face_normal({0, 0, 0}, {1, 0, 0}, {2, 1e-13f, 0}), zero);  // almost collinear
   const float nan = std::numeric_limits<float>::quiet_NaN();
   const float inf = std::numeric_limits<float>::infinity();
@@ -475,8 +471,7 @@ TEST(MeshObj, NonFiniteCoordinates) {
     const auto mesh = load_obj(path);
     ASSERT_FALSE(mesh.has_value()) << name;
     EXPECT_EQ(mesh.error().where.file, path);
-    EXPECT_NE(mesh.error().message.find("not a finite number"), std::string::npos)
-        << mesh.error().message;
+    EXPECT_NE(mesh.error().message.find("not a finite number"), std::string::npos) << mesh.error().message;
   }
   EXPECT_EQ(load_obj(mesh_path("nan_vertex.obj")).error().where.line, 3);
   EXPECT_EQ(load_obj(mesh_path("huge_vertex.obj")).error().where.line, 2);

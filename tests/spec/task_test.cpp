@@ -19,29 +19,29 @@ const std::string kSpecPath = std::string(GRADER_SOURCE_DIR) + "/tasks/phong/tes
 
 // Line numbers below count from 1 at "name".
 const std::string kHead =
-    "name = \"mini\"\n"                      // 1
-    "[files]\n"                              // 2
-    "vertex = \"mini_vert.glsl\"\n"          // 3
-    "fragment = \"mini_frag.glsl\"\n"        // 4
-    "[reference]\n"                          // 5
-    "folder = \"../../reference/phong\"\n"   // 6
-    "[terms.ambient]\n"                      // 7
-    "weight = 3\n"                           // 8
-    "[terms.diffuse]\n"                      // 9
-    "weight = 7\n";                          // 10
+    "name = \"mini\"\n"                     // 1
+    "[files]\n"                             // 2
+    "vertex = \"mini_vert.glsl\"\n"         // 3
+    "fragment = \"mini_frag.glsl\"\n"       // 4
+    "[reference]\n"                         // 5
+    "folder = \"../../reference/phong\"\n"  // 6
+    "[terms.ambient]\n"                     // 7
+    "weight = 3\n"                          // 8
+    "[terms.diffuse]\n"                     // 9
+    "weight = 7\n";                         // 10
 
 const std::string kLight =
-    "[lights.key]\n"                         // 11
-    "type = \"directional\"\n"               // 12
-    "direction = [-1.0, -0.8, -1.0]\n"       // 13
-    "ambient = [0.25, 0.25, 0.3]\n"          // 14
-    "diffuse = [0.9, 0.85, 0.8]\n";          // 15
+    "[lights.key]\n"                    // 11
+    "type = \"directional\"\n"          // 12
+    "direction = [-1.0, -0.8, -1.0]\n"  // 13
+    "ambient = [0.25, 0.25, 0.3]\n"     // 14
+    "diffuse = [0.9, 0.85, 0.8]\n";     // 15
 
 const std::string kScene =
-    "[[scenes]]\n"                           // 16
-    "name = \"sphere\"\n"                    // 17
-    "mesh = { shape = \"sphere\" }\n"        // 18
-    "lights = [\"key\"]\n";                  // 19
+    "[[scenes]]\n"                     // 16
+    "name = \"sphere\"\n"              // 17
+    "mesh = { shape = \"sphere\" }\n"  // 18
+    "lights = [\"key\"]\n";            // 19
 
 const std::string kMinimal = kHead + kLight + kScene;
 
@@ -64,8 +64,8 @@ TEST(SpecTask, MinimalSpecParses) {
   EXPECT_EQ(task->vertex_file, "mini_vert.glsl");
   EXPECT_EQ(task->fragment_file, "mini_frag.glsl");
   EXPECT_EQ(task->spec_path, kSpecPath);
-  EXPECT_TRUE(std::filesystem::equivalent(task->reference_dir,
-                                          std::string(GRADER_SOURCE_DIR) + "/reference/phong"));
+  EXPECT_TRUE(
+      std::filesystem::equivalent(task->reference_dir, std::string(GRADER_SOURCE_DIR) + "/reference/phong"));
   ASSERT_EQ(task->terms.size(), 2u);
   ASSERT_NE(task->judged(Term::ambient), nullptr);
   EXPECT_DOUBLE_EQ(task->judged(Term::ambient)->weight, 3.0);
@@ -150,8 +150,8 @@ TEST(SpecTask, FullSpecValuesAndPerTermTolerance) {
   EXPECT_DOUBLE_EQ(geometry->weight, 0.0);
   EXPECT_FLOAT_EQ(geometry->tolerance.absolute, 0.02f);  // inherits [tolerance]
   EXPECT_DOUBLE_EQ(specular->weight, 4.0);
-  EXPECT_FLOAT_EQ(specular->tolerance.absolute, 0.1f);   // its own
-  EXPECT_EQ(specular->tolerance.edge_radius, 2);          // the rest inherited
+  EXPECT_FLOAT_EQ(specular->tolerance.absolute, 0.1f);  // its own
+  EXPECT_EQ(specular->tolerance.edge_radius, 2);        // the rest inherited
   const Light& lamp = task->lights.at(0);
   EXPECT_EQ(lamp.kind, LightKind::spot);
   EXPECT_FLOAT_EQ(lamp.position.z, 3.0f);
@@ -186,9 +186,9 @@ TEST(SpecTask, InvalidTomlSyntaxNamesFileAndLine) {
 TEST(SpecTask, UnknownKeyReportsItsLine) {
   // A typo in a multi-line material table: the error is on the misspelt key's line.
   const std::string text = kMinimal +
-                           "[scenes.material]\n"        // 20
-                           "kd = [0.5, 0.5, 0.5]\n"     // 21
-                           "shinyness = 20\n";          // 22
+                           "[scenes.material]\n"     // 20
+                           "kd = [0.5, 0.5, 0.5]\n"  // 21
+                           "shinyness = 20\n";       // 22
   const Problem problem = parse_error(text);
   EXPECT_EQ(problem.where.line, 22);
   EXPECT_GT(problem.where.column, 0);
@@ -213,8 +213,7 @@ TEST(SpecTask, WrongTypeStringForNumber) {
 TEST(SpecTask, WrongTypeStringForWholeNumber) {
   const Problem problem = parse_error("resolution = 64.5\n" + kMinimal);
   EXPECT_EQ(problem.where.line, 1);
-  EXPECT_NE(problem.message.find("resolution must be a whole number"), std::string::npos)
-      << problem.message;
+  EXPECT_NE(problem.message.find("resolution must be a whole number"), std::string::npos) << problem.message;
 }
 
 TEST(SpecTask, SceneNamingUndefinedLight) {
@@ -240,7 +239,8 @@ TEST(SpecTask, UnknownMeshShape) {
 
 TEST(SpecTask, MissingFilesTable) {
   std::string text = kMinimal;
-  text.erase(text.find("[files]"), std::string("[files]\nvertex = \"mini_vert.glsl\"\nfragment = \"mini_frag.glsl\"\n").size());
+  text.erase(text.find("[files]"),
+             std::string("[files]\nvertex = \"mini_vert.glsl\"\nfragment = \"mini_frag.glsl\"\n").size());
   const Problem problem = parse_error(text);
   // A missing table still names a place: the top of the file.
   EXPECT_EQ(format_problem(problem), location(1, 1) + "the task file needs the key 'files'");
@@ -251,8 +251,7 @@ TEST(SpecTask, MissingFragmentFileKey) {
   text.erase(text.find("fragment = "), std::string("fragment = \"mini_frag.glsl\"\n").size());
   const Problem problem = parse_error(text);
   EXPECT_EQ(problem.where.line, 2);  // the [files] table
-  EXPECT_NE(problem.message.find("[files] needs the key 'fragment'"), std::string::npos)
-      << problem.message;
+  EXPECT_NE(problem.message.find("[files] needs the key 'fragment'"), std::string::npos) << problem.message;
 }
 
 TEST(SpecTask, NegativeColour) {
@@ -265,24 +264,22 @@ TEST(SpecTask, NegativeColour) {
 TEST(SpecTask, NegativeMaterialColour) {
   const Problem problem = parse_error(kMinimal + "material = { kd = [0.5, -0.1, 0.5] }\n");  // 20
   EXPECT_EQ(problem.where.line, 20);
-  EXPECT_NE(problem.message.find("material.kd must not be negative"), std::string::npos)
-      << problem.message;
+  EXPECT_NE(problem.message.find("material.kd must not be negative"), std::string::npos) << problem.message;
 }
 
 TEST(SpecTask, ZeroModelScale) {
   const Problem problem = parse_error(kMinimal + "model = { scale = [1.0, 0.0, 1.0] }\n");  // 20
   EXPECT_EQ(problem.where.line, 20);
   EXPECT_EQ(problem.where.column, 19);  // the list
-  EXPECT_NE(problem.message.find("model.scale must not be zero"), std::string::npos)
-      << problem.message;
+  EXPECT_NE(problem.message.find("model.scale must not be zero"), std::string::npos) << problem.message;
 }
 
 TEST(SpecTask, DuplicateSceneNames) {
   const std::string text = kMinimal +
-                           "[[scenes]]\n"                    // 20
-                           "name = \"sphere\"\n"             // 21
-                           "mesh = { shape = \"cube\" }\n"   // 22
-                           "lights = [\"key\"]\n";           // 23
+                           "[[scenes]]\n"                   // 20
+                           "name = \"sphere\"\n"            // 21
+                           "mesh = { shape = \"cube\" }\n"  // 22
+                           "lights = [\"key\"]\n";          // 23
   const Problem problem = parse_error(text);
   EXPECT_EQ(format_problem(problem), location(21, 8) + "a second scene is named 'sphere'");
 }
@@ -384,8 +381,7 @@ TEST_P(SpecShippedTask, Loads) {
   EXPECT_FALSE(task->required_uniforms.empty());
 }
 
-INSTANTIATE_TEST_SUITE_P(SpecTask, SpecShippedTask,
-                         ::testing::Values("ambient", "diffuse", "phong"));
+INSTANTIATE_TEST_SUITE_P(SpecTask, SpecShippedTask, ::testing::Values("ambient", "diffuse", "phong"));
 
 TEST(SpecTask, ShippedPhongJudgesFourTerms) {
   Result<Task> task = load_task(std::string(GRADER_SOURCE_DIR) + "/tasks/phong/task.toml");
@@ -400,7 +396,8 @@ TEST(SpecTask, ShippedPhongJudgesFourTerms) {
   for (const char* light : {"behind", "grazing"}) EXPECT_NE(task->light(light), nullptr) << light;
   std::vector<std::string> scenes;
   for (const spec::Scene& scene : task->scenes) scenes.push_back(scene.name);
-  for (const char* scene : {"sharp-highlight", "grazing-plane", "tiny-far", "huge-mirrored", "degenerate-mesh"})
+  for (const char* scene :
+       {"sharp-highlight", "grazing-plane", "tiny-far", "huge-mirrored", "degenerate-mesh"})
     EXPECT_NE(std::find(scenes.begin(), scenes.end(), scene), scenes.end()) << scene;
 }
 

@@ -20,16 +20,16 @@ enum class Verdict { pass, fail, compile_error, link_error, interface_error, tim
 const char* verdict_name(Verdict verdict);
 
 struct TermReport {
-  std::string name;      // "ambient", ..., "geometry"
-  std::string status;    // "ok", "wrong", "untested"
+  std::string name;    // "ambient", ..., "geometry"
+  std::string status;  // "ok", "wrong", "untested"
   double weight = 0;
   std::size_t setups_judged = 0;
   std::size_t setups_wrong = 0;
   std::string worst_scene;
-  double fail_fraction = 0;     // of the object's pixels beyond tolerance, in worst_scene
-  float worst_excess = 0;       // how far beyond tolerance the worst pixel is
-  std::size_t non_finite = 0;   // NaN or Inf pixels, all setups
-  float tolerance = 0;          // absolute, per channel
+  double fail_fraction = 0;    // of the object's pixels beyond tolerance, in worst_scene
+  float worst_excess = 0;      // how far beyond tolerance the worst pixel is
+  std::size_t non_finite = 0;  // NaN or Inf pixels, all setups
+  float tolerance = 0;         // absolute, per channel
   float max_fail_fraction = 0;
 };
 
@@ -41,7 +41,7 @@ struct SceneReport {
 
 struct Report {
   std::string task;
-  std::string submission;       // the folder, or the two files
+  std::string submission;  // the folder, or the two files
   Verdict verdict = Verdict::fail;
   double score = 0;
   double max_score = 0;
@@ -64,8 +64,8 @@ struct Submission {
 
 struct CheckOptions {
   engine::Backend backend = engine::Backend::egl;
-  int resolution = 0;     // 0: the task's
-  std::string out_dir;    // when set, renders are written there
+  int resolution = 0;   // 0: the task's
+  std::string out_dir;  // when set, renders are written there
   // Where renders of the grader's own programs are kept between runs (runner/render_cache.h);
   // empty: not kept. load_task's callers usually pass default_cache_dir().
   std::string cache_dir;

@@ -34,12 +34,14 @@ int deliver(const grader::Report& report, const std::string& json_path, const st
             bool quiet) {
   const std::string json = grader::report::to_json(report).dump(2) + "\n";
   if (!json_path.empty()) {
-    if (json_path == "-") std::cout << json;
+    if (json_path == "-")
+      std::cout << json;
     else if (std::string e = grader::report::write_file_atomically(json_path, json); !e.empty())
       return grader_error(e);
   }
   if (!out_dir.empty())
-    if (std::string e = grader::report::write_file_atomically((fs::path(out_dir) / "report.json").string(), json);
+    if (std::string e =
+            grader::report::write_file_atomically((fs::path(out_dir) / "report.json").string(), json);
         !e.empty())
       return grader_error(e);
   if (!quiet && json_path != "-") std::cout << grader::report::summary(report, isatty(STDOUT_FILENO) != 0);
@@ -97,7 +99,8 @@ int run_check(const CheckArgs& a) {
     if (!a.vertex.empty() || !a.fragment.empty())
       return grader_error("give either a SUBMISSION folder or --vert and --frag, not both");
     std::error_code ec;
-    if (!fs::is_directory(a.folder, ec)) return grader_error("the submission folder '" + a.folder + "' does not exist");
+    if (!fs::is_directory(a.folder, ec))
+      return grader_error("the submission folder '" + a.folder + "' does not exist");
     submission.folder = a.folder;
   } else {
     if (a.vertex.empty() || a.fragment.empty())
@@ -119,10 +122,13 @@ int run_check(const CheckArgs& a) {
   // The grading runs in a child process: an endless loop or a crash ends only the child.
   const IsolationResult ended = grader::runner::run_isolated(work, {a.timeout, 0});
   switch (ended.ending) {
-    case IsolationResult::Ending::exited: return ended.exit_code;
-    case IsolationResult::Ending::not_started: return grader_error(ended.message);
+    case IsolationResult::Ending::exited:
+      return ended.exit_code;
+    case IsolationResult::Ending::not_started:
+      return grader_error(ended.message);
     case IsolationResult::Ending::timed_out:
-    case IsolationResult::Ending::crashed: break;
+    case IsolationResult::Ending::crashed:
+      break;
   }
   const std::string shown = submission.folder.empty() ? a.vertex + " " + a.fragment : submission.folder;
   return deliver(unfinished_report(*task, shown, ended, a.timeout), a.json_path, a.out_dir, a.quiet);
@@ -134,8 +140,9 @@ std::string join(const std::set<std::string>& items) {
   return "[" + out + "]";
 }
 
-int run_verify(std::vector<std::string> tasks, const std::string& samples_root, const std::string& backend_name,
-               const std::string& junit_path, const std::string& cache_dir, bool colour) {
+int run_verify(std::vector<std::string> tasks, const std::string& samples_root,
+               const std::string& backend_name, const std::string& junit_path, const std::string& cache_dir,
+               bool colour) {
   auto backend = grader::engine::parse_backend(backend_name);
   if (!backend) return grader_error(backend.error());
   if (tasks.empty()) tasks = grader::list_tasks();
@@ -165,7 +172,8 @@ int run_verify(std::vector<std::string> tasks, const std::string& samples_root, 
                     row.outcome.got_verdict.c_str(), join(row.outcome.got_wrong).c_str(), row.seconds * 1000);
       std::string failure;
       if (!row.outcome.matches) failure = "expected " + row.sample.verdict + " " + join(row.sample.wrong);
-      std::cout << mark(row.outcome.matches) << line << (failure.empty() ? "" : "  (" + failure + ")") << "\n" << std::flush;
+      std::cout << mark(row.outcome.matches) << line << (failure.empty() ? "" : "  (" + failure + ")") << "\n"
+                << std::flush;
       junit.push_back({task->name, "sample " + row.sample.name, failure, row.seconds});
     };
     callbacks.on_mistake = [&](const grader::runner::MistakeRow& row) {
@@ -179,23 +187,29 @@ int run_verify(std::vector<std::string> tasks, const std::string& samples_root, 
       std::snprintf(line, sizeof line, "  %-44s %-16s %-22s %6.0f ms", row.mistake.code.c_str(),
                     row.got_verdict.c_str(), join(row.got_wrong).c_str(), row.seconds * 1000);
       std::string failure;
-      if (!row.detected) failure = "not detected: expected fail " + join(expected);
-      else if (!row.named) failure = "detected, but the report does not name " + row.mistake.code;
-      std::cout << mark(row.ok()) << line << (failure.empty() ? "" : "  (" + failure + ")") << "\n" << std::flush;
+      if (!row.detected)
+        failure = "not detected: expected fail " + join(expected);
+      else if (!row.named)
+        failure = "detected, but the report does not name " + row.mistake.code;
+      std::cout << mark(row.ok()) << line << (failure.empty() ? "" : "  (" + failure + ")") << "\n"
+                << std::flush;
       junit.push_back({task->name, "mistake " + row.mistake.code, failure, row.seconds});
     };
     bool oracle_heading = false;
     callbacks.on_oracle = [&](const grader::runner::OracleRow& row) {
-      if (!oracle_heading) std::cout << "task " << task->name << ": reference against the CPU oracle (double precision)\n";
+      if (!oracle_heading)
+        std::cout << "task " << task->name << ": reference against the CPU oracle (double precision)\n";
       oracle_heading = true;
       ++total;
       if (!row.ok) ++failed;
       char line[512];
-      std::snprintf(line, sizeof line, "  %-30s %-18s %6.3f%% beyond tolerance, worst excess %.4f, coverage %.3f%%",
+      std::snprintf(line, sizeof line,
+                    "  %-30s %-18s %6.3f%% beyond tolerance, worst excess %.4f, coverage %.3f%%",
                     row.setup.c_str(), row.pass.c_str(), row.fail_fraction * 100, row.worst_excess,
                     row.coverage_mismatch * 100);
       std::cout << mark(row.ok) << line << "\n";
-      junit.push_back({task->name, "oracle " + row.setup + " " + row.pass, row.ok ? "" : std::string(line), 0});
+      junit.push_back(
+          {task->name, "oracle " + row.setup + " " + row.pass, row.ok ? "" : std::string(line), 0});
     };
     auto verified = grader::runner::verify_task(*task, *samples, options, callbacks);
     if (!verified) return grader_error(verified.error().message);
@@ -203,13 +217,15 @@ int run_verify(std::vector<std::string> tasks, const std::string& samples_root, 
       // Which scene detects which mistake.
       std::cout << "task " << task->name << ": scenes that detect each mistake\n";
       for (std::size_t s = 0; s < verified->setups.size(); ++s)
-        std::cout << "  " << std::string(46, ' ') << std::string(2 * s, ' ') << "." << " " << verified->setups[s] << "\n";
+        std::cout << "  " << std::string(46, ' ') << std::string(2 * s, ' ') << "."
+                  << " " << verified->setups[s] << "\n";
       for (const grader::runner::MistakeRow& row : verified->mistakes) {
         char line[128];
         std::snprintf(line, sizeof line, "  %-44s ", row.mistake.code.c_str());
         std::cout << line;
         for (const std::string& setup : verified->setups) {
-          const bool here = std::find(row.detected_by.begin(), row.detected_by.end(), setup) != row.detected_by.end();
+          const bool here =
+              std::find(row.detected_by.begin(), row.detected_by.end(), setup) != row.detected_by.end();
           std::cout << (here ? " X" : " .");
         }
         std::cout << "\n";
@@ -220,7 +236,8 @@ int run_verify(std::vector<std::string> tasks, const std::string& samples_root, 
   }
   std::cout << (total - failed) << " passed, " << failed << " failed\n";
   if (!junit_path.empty())
-    if (std::string e = grader::report::write_file_atomically(junit_path, grader::report::junit_xml(junit)); !e.empty())
+    if (std::string e = grader::report::write_file_atomically(junit_path, grader::report::junit_xml(junit));
+        !e.empty())
       return grader_error(e);
   return failed == 0 ? kPass : kFail;
 }
@@ -242,17 +259,20 @@ int main(int argc, char** argv) {
   check->add_option("--backend", a.backend, "egl (default), egl-device or osmesa");
   check->add_option("--resolution", a.resolution, "render size in pixels (default: the task's)")
       ->check(CLI::Range(16, 2048));
-  check->add_option("--timeout", a.timeout, "seconds before grading is stopped (verdict timeout); 0: no limit")
+  check
+      ->add_option("--timeout", a.timeout, "seconds before grading is stopped (verdict timeout); 0: no limit")
       ->check(CLI::Range(0.0, 86400.0));
   check->add_flag("--quiet", a.quiet, "print nothing; the exit code says it all");
-  check->add_option("--cache", a.cache_dir, "keep renders of the reference here between runs")->capture_default_str();
+  check->add_option("--cache", a.cache_dir, "keep renders of the reference here between runs")
+      ->capture_default_str();
   check->add_flag("--no-cache", a.no_cache, "render everything afresh and keep nothing");
 
   std::vector<std::string> verify_tasks;
   std::string samples_root = grader::runner::default_samples_root();
   std::string verify_backend = "egl";
   CLI::App* verify = app.add_subcommand(
-      "verify", "CI for the tasks: the reference passes, and every sample submission gets its labelled verdict.");
+      "verify",
+      "CI for the tasks: the reference passes, and every sample submission gets its labelled verdict.");
   verify->add_option("TASK", verify_tasks, "tasks to verify (default: all)");
   verify->add_option("--samples", samples_root, "folder of sample submissions, one sub-folder per task");
   verify->add_option("--backend", verify_backend, "egl (default), egl-device or osmesa");
@@ -260,7 +280,8 @@ int main(int argc, char** argv) {
   verify->add_option("--junit", junit_path, "also write the results as JUnit XML to this file");
   std::string verify_cache = grader::default_cache_dir();
   bool verify_no_cache = false;
-  verify->add_option("--cache", verify_cache, "keep renders of the reference and the mistakes here")->capture_default_str();
+  verify->add_option("--cache", verify_cache, "keep renders of the reference and the mistakes here")
+      ->capture_default_str();
   verify->add_flag("--no-cache", verify_no_cache, "render everything afresh and keep nothing");
 
   try {
@@ -270,7 +291,8 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : kGraderError;
   }
   if (check->parsed()) return run_check(a);
-  if (verify->parsed()) return run_verify(verify_tasks, samples_root, verify_backend, junit_path,
-                                              verify_no_cache ? "" : verify_cache, isatty(STDOUT_FILENO) != 0);
+  if (verify->parsed())
+    return run_verify(verify_tasks, samples_root, verify_backend, junit_path,
+                      verify_no_cache ? "" : verify_cache, isatty(STDOUT_FILENO) != 0);
   return kGraderError;
 }

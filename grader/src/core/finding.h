@@ -25,11 +25,11 @@ struct Diagnostic {
 
 struct Finding {
   Severity severity = Severity::error;
-  std::string term;   // "ambient", ..., "geometry"; empty when no single term is to blame
-  std::string code;   // stable, e.g. "diffuse.negative"
+  std::string term;  // "ambient", ..., "geometry"; empty when no single term is to blame
+  std::string code;  // stable, e.g. "diffuse.negative"
   std::string message;
   std::string hint;
-  std::string scene;  // "scene/light"; empty when not about one render
+  std::string scene;                        // "scene/light"; empty when not about one render
   std::optional<std::array<int, 2>> pixel;  // x, y from the top left
   std::optional<std::array<float, 3>> expected;
   std::optional<std::array<float, 3>> actual;

@@ -11,12 +11,14 @@ namespace grader {
 struct Image {
   int width = 0;
   int height = 0;
-  std::vector<float> rgba;              // 4 floats per pixel, row-major from the top
-  std::vector<std::uint8_t> covered;    // 1 where the object was drawn
+  std::vector<float> rgba;            // 4 floats per pixel, row-major from the top
+  std::vector<std::uint8_t> covered;  // 1 where the object was drawn
 
   Image() = default;
   Image(int w, int h)
-      : width(w), height(h), rgba(static_cast<std::size_t>(w) * h * 4, 0.0f),
+      : width(w),
+        height(h),
+        rgba(static_cast<std::size_t>(w) * h * 4, 0.0f),
         covered(static_cast<std::size_t>(w) * h, 0) {}
 
   std::size_t index(int x, int y) const { return static_cast<std::size_t>(y) * width + x; }

@@ -24,9 +24,7 @@ class EglContext final : public GlContext {
     eglDestroyContext(display_, context_);
     eglTerminate(display_);
   }
-  void* proc(const char* name) override {
-    return reinterpret_cast<void*>(eglGetProcAddress(name));
-  }
+  void* proc(const char* name) override { return reinterpret_cast<void*>(eglGetProcAddress(name)); }
   std::string platform() const override { return platform_; }
 
  private:
@@ -36,8 +34,7 @@ class EglContext final : public GlContext {
 };
 
 std::expected<EGLDisplay, std::string> device_display() {
-  auto query_devices =
-      reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(eglGetProcAddress("eglQueryDevicesEXT"));
+  auto query_devices = reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(eglGetProcAddress("eglQueryDevicesEXT"));
   if (query_devices == nullptr) return std::unexpected(std::string("no EGL_EXT_device_enumeration"));
   EGLint count = 0;
   if (!query_devices(0, nullptr, &count) || count == 0)
@@ -84,8 +81,10 @@ std::expected<std::unique_ptr<GlContext>, std::string> create_egl_context(bool d
       return give_up("eglChooseConfig");
     config = EGL_NO_CONFIG_KHR;
   }
-  const EGLint context_attribs[] = {EGL_CONTEXT_MAJOR_VERSION, 3,
-                                    EGL_CONTEXT_MINOR_VERSION, 3,
+  const EGLint context_attribs[] = {EGL_CONTEXT_MAJOR_VERSION,
+                                    3,
+                                    EGL_CONTEXT_MINOR_VERSION,
+                                    3,
                                     EGL_CONTEXT_OPENGL_PROFILE_MASK,
                                     EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
                                     EGL_NONE};

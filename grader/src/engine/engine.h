@@ -42,8 +42,7 @@ class Engine {
   virtual void release_program(int program) = 0;
   virtual int upload_mesh(const scene::Mesh& mesh) = 0;
   // Draws and waits for the result. Uniforms the program does not have are skipped.
-  virtual Image render(int program, int mesh, const UniformSet& uniforms, int width,
-                       int height) = 0;
+  virtual Image render(int program, int mesh, const UniformSet& uniforms, int width, int height) = 0;
 };
 
 }  // namespace grader::engine

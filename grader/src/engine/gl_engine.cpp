@@ -26,8 +26,7 @@ struct GpuProgram {
 
 class GlEngine final : public Engine {
  public:
-  GlEngine(std::unique_ptr<GlContext> context, GlApi gl)
-      : context_(std::move(context)), gl_(gl) {
+  GlEngine(std::unique_ptr<GlContext> context, GlApi gl) : context_(std::move(context)), gl_(gl) {
     gl_.GenVertexArrays(1, &vertex_array_);
     gl_.BindVertexArray(vertex_array_);
     gl_.GenFramebuffers(1, &framebuffer_);
@@ -54,8 +53,7 @@ class GlEngine final : public Engine {
   ProgramBuild build_program(const ProgramSource& source) override {
     ProgramBuild build;
     GLuint vs = compile(GL_VERTEX_SHADER, source.vertex, build.vertex_compiled, build.vertex_log);
-    GLuint fs = compile(GL_FRAGMENT_SHADER, source.fragment, build.fragment_compiled,
-                        build.fragment_log);
+    GLuint fs = compile(GL_FRAGMENT_SHADER, source.fragment, build.fragment_compiled, build.fragment_log);
     if (!build.vertex_compiled || !build.fragment_compiled) {
       gl_.DeleteShader(vs);
       gl_.DeleteShader(fs);
@@ -66,8 +64,7 @@ class GlEngine final : public Engine {
     gl_.AttachShader(program, fs);
     gl_.BindAttribLocation(program, 0, "aPosition");
     gl_.BindAttribLocation(program, 1, "aNormal");
-    if (!source.color_output.empty())
-      gl_.BindFragDataLocation(program, 0, source.color_output.c_str());
+    if (!source.color_output.empty()) gl_.BindFragDataLocation(program, 0, source.color_output.c_str());
     gl_.LinkProgram(program);
     gl_.DeleteShader(vs);
     gl_.DeleteShader(fs);
@@ -111,19 +108,17 @@ class GlEngine final : public Engine {
     gl_.GenBuffers(1, &gpu.index_buffer);
     gl_.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, gpu.index_buffer);
     gl_.BufferData(GL_ELEMENT_ARRAY_BUFFER,
-                   static_cast<GLsizeiptr>(mesh.indices.size() * sizeof(std::uint32_t)),
-                   mesh.indices.data(), GL_STATIC_DRAW);
+                   static_cast<GLsizeiptr>(mesh.indices.size() * sizeof(std::uint32_t)), mesh.indices.data(),
+                   GL_STATIC_DRAW);
     gpu.index_count = static_cast<GLsizei>(mesh.indices.size());
     meshes_.push_back(gpu);
     return static_cast<int>(meshes_.size() - 1);
   }
 
-  Image render(int program_id, int mesh_id, const UniformSet& uniforms, int width,
-               int height) override {
+  Image render(int program_id, int mesh_id, const UniformSet& uniforms, int width, int height) override {
     Image image(width, height);
     auto found = programs_.find(program_id);
-    if (found == programs_.end() || mesh_id < 0 || mesh_id >= static_cast<int>(meshes_.size()))
-      return image;
+    if (found == programs_.end() || mesh_id < 0 || mesh_id >= static_cast<int>(meshes_.size())) return image;
     GpuProgram& program = found->second;
     const GpuMesh& mesh = meshes_[static_cast<std::size_t>(mesh_id)];
     ensure_targets(width, height);
@@ -202,28 +197,28 @@ class GlEngine final : public Engine {
     if (location < 0) return;
     const auto index = static_cast<GLuint>(location);
     gl_.EnableVertexAttribArray(index);
-    gl_.VertexAttribPointer(index, 3, GL_FLOAT, GL_FALSE, stride,
-                            reinterpret_cast<const void*>(offset));
+    gl_.VertexAttribPointer(index, 3, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<const void*>(offset));
   }
 
   void set_uniform(GpuProgram& program, const UniformValue& uniform) {
     auto cached = program.uniform_locations.find(uniform.name);
     if (cached == program.uniform_locations.end())
       cached = program.uniform_locations
-                   .emplace(uniform.name, gl_.GetUniformLocation(program.program,
-                                                                 uniform.name.c_str()))
+                   .emplace(uniform.name, gl_.GetUniformLocation(program.program, uniform.name.c_str()))
                    .first;
     const GLint location = cached->second;
     if (location < 0) return;
     std::visit(
         [&](const auto& value) {
           using T = std::decay_t<decltype(value)>;
-          if constexpr (std::is_same_v<T, float>) gl_.Uniform1f(location, value);
+          if constexpr (std::is_same_v<T, float>)
+            gl_.Uniform1f(location, value);
           else if constexpr (std::is_same_v<T, glm::vec3>)
             gl_.Uniform3fv(location, 1, glm::value_ptr(value));
           else if constexpr (std::is_same_v<T, glm::mat3>)
             gl_.UniformMatrix3fv(location, 1, GL_FALSE, glm::value_ptr(value));
-          else gl_.UniformMatrix4fv(location, 1, GL_FALSE, glm::value_ptr(value));
+          else
+            gl_.UniformMatrix4fv(location, 1, GL_FALSE, glm::value_ptr(value));
         },
         uniform.value);
   }
@@ -240,10 +235,8 @@ class GlEngine final : public Engine {
     gl_.BindRenderbuffer(GL_RENDERBUFFER, depth_buffer_);
     gl_.RenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, width, height);
     gl_.BindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
-    gl_.FramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, colour_texture_,
-                             0);
-    gl_.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER,
-                                depth_buffer_);
+    gl_.FramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, colour_texture_, 0);
+    gl_.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth_buffer_);
     const GLenum draw_buffer = GL_COLOR_ATTACHMENT0;
     gl_.DrawBuffers(1, &draw_buffer);
     target_width_ = width;
@@ -272,9 +265,7 @@ class GlEngine final : public Engine {
   std::vector<GpuMesh> meshes_;
 };
 
-void* load_from_context(const char* name, void* user) {
-  return static_cast<GlContext*>(user)->proc(name);
-}
+void* load_from_context(const char* name, void* user) { return static_cast<GlContext*>(user)->proc(name); }
 
 }  // namespace
 
@@ -295,9 +286,12 @@ std::expected<std::unique_ptr<Engine>, std::string> Engine::create(Backend backe
 
 const char* backend_name(Backend backend) {
   switch (backend) {
-    case Backend::egl: return "egl";
-    case Backend::egl_device: return "egl-device";
-    case Backend::osmesa: return "osmesa";
+    case Backend::egl:
+      return "egl";
+    case Backend::egl_device:
+      return "egl-device";
+    case Backend::osmesa:
+      return "osmesa";
   }
   return "?";
 }

@@ -13,9 +13,7 @@ class OsmesaContext final : public GlContext {
  public:
   explicit OsmesaContext(OSMesaContext context) : context_(context) {}
   ~OsmesaContext() override { OSMesaDestroyContext(context_); }
-  void* proc(const char* name) override {
-    return reinterpret_cast<void*>(OSMesaGetProcAddress(name));
-  }
+  void* proc(const char* name) override { return reinterpret_cast<void*>(OSMesaGetProcAddress(name)); }
   std::string platform() const override { return "osmesa"; }
 
   // OSMesa needs a colour buffer to make a context current; the engine renders into its own
@@ -29,11 +27,16 @@ class OsmesaContext final : public GlContext {
 }  // namespace
 
 std::expected<std::unique_ptr<GlContext>, std::string> create_osmesa_context() {
-  const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA,
-                         OSMESA_DEPTH_BITS, 0,
-                         OSMESA_PROFILE, OSMESA_CORE_PROFILE,
-                         OSMESA_CONTEXT_MAJOR_VERSION, 3,
-                         OSMESA_CONTEXT_MINOR_VERSION, 3,
+  const int attribs[] = {OSMESA_FORMAT,
+                         OSMESA_RGBA,
+                         OSMESA_DEPTH_BITS,
+                         0,
+                         OSMESA_PROFILE,
+                         OSMESA_CORE_PROFILE,
+                         OSMESA_CONTEXT_MAJOR_VERSION,
+                         3,
+                         OSMESA_CONTEXT_MINOR_VERSION,
+                         3,
                          0};
   OSMesaContext raw = OSMesaCreateContextAttribs(attribs, nullptr);
   if (raw == nullptr) return std::unexpected(std::string("OSMesaCreateContextAttribs(3.3 core) failed"));

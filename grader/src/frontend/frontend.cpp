@@ -30,25 +30,40 @@ std::string trim(std::string s) {
 // GL type enums as reflected by glslang, spelled as in GLSL.
 std::string gl_type_name(int gl_type) {
   switch (gl_type) {
-    case 0x1406: return "float";
-    case 0x8B50: return "vec2";
-    case 0x8B51: return "vec3";
-    case 0x8B52: return "vec4";
-    case 0x1404: return "int";
-    case 0x8B53: return "ivec2";
-    case 0x8B54: return "ivec3";
-    case 0x8B55: return "ivec4";
-    case 0x1405: return "uint";
-    case 0x8B56: return "bool";
-    case 0x8B5A: return "mat2";
-    case 0x8B5B: return "mat3";
-    case 0x8B5C: return "mat4";
-    case 0x8B5E: return "sampler2D";
-    default: return "type 0x" + [&] {
-      std::ostringstream hex;
-      hex << std::hex << gl_type;
-      return hex.str();
-    }();
+    case 0x1406:
+      return "float";
+    case 0x8B50:
+      return "vec2";
+    case 0x8B51:
+      return "vec3";
+    case 0x8B52:
+      return "vec4";
+    case 0x1404:
+      return "int";
+    case 0x8B53:
+      return "ivec2";
+    case 0x8B54:
+      return "ivec3";
+    case 0x8B55:
+      return "ivec4";
+    case 0x1405:
+      return "uint";
+    case 0x8B56:
+      return "bool";
+    case 0x8B5A:
+      return "mat2";
+    case 0x8B5B:
+      return "mat3";
+    case 0x8B5C:
+      return "mat4";
+    case 0x8B5E:
+      return "sampler2D";
+    default:
+      return "type 0x" + [&] {
+        std::ostringstream hex;
+        hex << std::hex << gl_type;
+        return hex.str();
+      }();
   }
 }
 
@@ -78,7 +93,8 @@ std::string explain_missing_semicolon(const std::vector<std::string>& lines, int
 
 // glslang spells types its own way ("' temp 4-component vector of float'"): say them as GLSL.
 std::string glsl_type_words(std::string message) {
-  static const std::regex qualifiers(R"(' (?:temp |const |global |uniform |smooth |flat |in |out |highp |mediump |lowp )+)");
+  static const std::regex qualifiers(
+      R"(' (?:temp |const |global |uniform |smooth |flat |in |out |highp |mediump |lowp )+)");
   static const std::regex vector(R"((\d)-component vector of (float|int|uint|bool))");
   static const std::regex matrix(R"((\d)X(\d) matrix of float)");
   message = std::regex_replace(message, qualifiers, "'");
@@ -96,7 +112,8 @@ std::string glsl_type_words(std::string message) {
   out.append(begin, message.cend());
   for (const char* square : {"mat2x2", "mat3x3", "mat4x4"}) {
     const std::string from = square;
-    for (std::size_t at; (at = out.find(from)) != std::string::npos;) out.replace(at, from.size(), from.substr(0, 4));
+    for (std::size_t at; (at = out.find(from)) != std::string::npos;)
+      out.replace(at, from.size(), from.substr(0, 4));
   }
   return out;
 }

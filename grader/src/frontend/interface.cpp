@@ -7,8 +7,8 @@
 namespace grader::frontend {
 namespace {
 
-Finding interface_finding(Severity severity, std::string term, std::string code,
-                          std::string message, std::string hint) {
+Finding interface_finding(Severity severity, std::string term, std::string code, std::string message,
+                          std::string hint) {
   Finding f;
   f.severity = severity;
   f.term = std::move(term);
@@ -60,8 +60,7 @@ InterfaceCheck check_interface(const Analysis& analysis, const spec::Task& task)
   std::vector<const Variable*> colours;
   for (const Variable& out : analysis.outputs) colours.push_back(&out);
   if (colours.empty()) {
-    fatal("interface.no_color_output",
-          "The fragment shader writes no colour output, so nothing can be seen.",
+    fatal("interface.no_color_output", "The fragment shader writes no colour output, so nothing can be seen.",
           "Declare 'out vec4 fragColor;' and assign the final colour to it.");
   } else {
     const Variable* colour = colours.front();
@@ -71,11 +70,11 @@ InterfaceCheck check_interface(const Analysis& analysis, const spec::Task& task)
             "Declare it as 'out vec4 " + colour->name + ";' and write alpha 1.");
     check.color_output = colour->name;
     if (colours.size() > 1)
-      check.findings.push_back(interface_finding(
-          Severity::warning, "", "interface.several_outputs",
-          "The fragment shader has " + std::to_string(colours.size()) +
-              " outputs; the grader reads only '" + colour->name + "'.",
-          "Keep a single 'out vec4' for the colour."));
+      check.findings.push_back(interface_finding(Severity::warning, "", "interface.several_outputs",
+                                                 "The fragment shader has " + std::to_string(colours.size()) +
+                                                     " outputs; the grader reads only '" + colour->name +
+                                                     "'.",
+                                                 "Keep a single 'out vec4' for the colour."));
   }
 
   // Uniforms: known names must have the contract's type; unknown ones are never set.
@@ -100,12 +99,13 @@ InterfaceCheck check_interface(const Analysis& analysis, const spec::Task& task)
     const spec::ContractUniform* known = spec::find_contract_uniform(name);
     std::string term = known && known->term ? spec::term_name(*known->term) : "";
     if (!term.empty() && task.judged(*known->term) == nullptr) term.clear();
-    check.findings.push_back(interface_finding(
-        Severity::warning, term, "interface.uniform_unused",
-        "Your shaders never use the uniform '" + name +
-            "', so they cannot follow the scene's settings for it.",
-        "Use '" + name + "' instead of a fixed value; if it is declared, check that its value "
-        "reaches the colour you write."));
+    check.findings.push_back(
+        interface_finding(Severity::warning, term, "interface.uniform_unused",
+                          "Your shaders never use the uniform '" + name +
+                              "', so they cannot follow the scene's settings for it.",
+                          "Use '" + name +
+                              "' instead of a fixed value; if it is declared, check that its value "
+                              "reaches the colour you write."));
   }
   return check;
 }

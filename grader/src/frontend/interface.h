@@ -12,8 +12,8 @@
 namespace grader::frontend {
 
 struct InterfaceCheck {
-  bool drivable = true;             // false: interface_error, nothing can be rendered
-  std::string color_output;         // the fragment output to bind at location 0
+  bool drivable = true;      // false: interface_error, nothing can be rendered
+  std::string color_output;  // the fragment output to bind at location 0
   std::vector<Finding> findings;
 };
 

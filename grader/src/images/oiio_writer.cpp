@@ -18,9 +18,10 @@ void set_error(char* error, int size, const std::string& message) {
 
 }  // namespace
 
-extern "C" __attribute__((visibility("default"))) int grader_write_image(
-    const char* path, int width, int height, int channels, const float* data, char* error,
-    int error_size) {
+extern "C" __attribute__((visibility("default"))) int grader_write_image(const char* path, int width,
+                                                                         int height, int channels,
+                                                                         const float* data, char* error,
+                                                                         int error_size) {
   const std::string file(path);
   const bool png = file.size() > 4 && file.compare(file.size() - 4, 4, ".png") == 0;
   auto out = OIIO::ImageOutput::create(file);

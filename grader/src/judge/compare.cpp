@@ -16,8 +16,7 @@ bool finite_rgb(const Image& image, std::size_t pixel) {
   return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]);
 }
 
-std::array<float, 3> value_at(const Image& image, const Image* base, std::size_t pixel,
-                              ValueMode mode) {
+std::array<float, 3> value_at(const Image& image, const Image* base, std::size_t pixel, ValueMode mode) {
   std::array<float, 3> out;
   for (std::size_t c = 0; c < 3; ++c) {
     float v = read(image.rgba[pixel * 4 + c], mode);
@@ -49,7 +48,8 @@ std::vector<float> sensitivity_image(const Image& reference, const std::vector<I
     for (std::size_t i = 0; i < out.size(); ++i) {
       if (!reference.covered[i] || !other.covered[i]) continue;
       for (std::size_t c = 0; c < 3; ++c) {
-        const float d = std::abs(std::min(reference.rgba[i * 4 + c], 1.0f) - std::min(other.rgba[i * 4 + c], 1.0f));
+        const float d =
+            std::abs(std::min(reference.rgba[i * 4 + c], 1.0f) - std::min(other.rgba[i * 4 + c], 1.0f));
         if (std::isfinite(d)) out[i] = std::max(out[i], d);
       }
     }
@@ -59,8 +59,7 @@ std::vector<float> sensitivity_image(const Image& reference, const std::vector<I
 
 std::vector<std::uint8_t> non_finite_mask(const Image& image) {
   std::vector<std::uint8_t> mask(image.pixel_count(), 0);
-  for (std::size_t i = 0; i < mask.size(); ++i)
-    mask[i] = image.covered[i] && !finite_rgb(image, i) ? 1 : 0;
+  for (std::size_t i = 0; i < mask.size(); ++i) mask[i] = image.covered[i] && !finite_rgb(image, i) ? 1 : 0;
   return mask;
 }
 
@@ -119,7 +118,10 @@ Comparison compare(const CompareInputs& in) {
       const float excess = best - tolerance;
       if (!result.worst || excess > result.worst_excess) {
         result.worst_excess = excess;
-        result.worst = PixelReport{x, y, value_at(ref, ref_base, i, in.mode), actual,
+        result.worst = PixelReport{x,
+                                   y,
+                                   value_at(ref, ref_base, i, in.mode),
+                                   actual,
                                    max_channel_difference(value_at(ref, ref_base, i, in.mode), actual),
                                    tolerance};
       }

@@ -36,7 +36,9 @@ struct Comparison {
   std::optional<PixelReport> first_non_finite;
   std::vector<std::uint8_t> failing;  // per pixel, 1 where it failed
 
-  double fail_fraction() const { return compared ? static_cast<double>(failed) / static_cast<double>(compared) : 0.0; }
+  double fail_fraction() const {
+    return compared ? static_cast<double>(failed) / static_cast<double>(compared) : 0.0;
+  }
 };
 
 // The tolerance image of a reference render: per pixel, how far a channel may be off. It is
@@ -55,7 +57,7 @@ struct CompareInputs {
   const Image* reference = nullptr;
   const Image* submission = nullptr;
   const std::vector<float>* tolerance = nullptr;
-  int radius = 1;                 // a pixel may match any reference pixel this near
+  int radius = 1;  // a pixel may match any reference pixel this near
   ValueMode mode = ValueMode::display;
   // Optional renders subtracted first (the dark pass: light that no uniform controls).
   const Image* reference_base = nullptr;

@@ -12,22 +12,26 @@ using spec::Term;
 
 std::string percent(double fraction) {
   char text[32];
-  if (fraction >= 0.1) std::snprintf(text, sizeof text, "%.0f%%", fraction * 100);
-  else std::snprintf(text, sizeof text, "%.1f%%", fraction * 100);
+  if (fraction >= 0.1)
+    std::snprintf(text, sizeof text, "%.0f%%", fraction * 100);
+  else
+    std::snprintf(text, sizeof text, "%.1f%%", fraction * 100);
   return text;
 }
 
 // How each term is built, as the lecture writes it.
 const char* recipe(Term term) {
   switch (term) {
-    case Term::ambient: return "ambient = uKa * uLightAmbient.";
+    case Term::ambient:
+      return "ambient = uKa * uLightAmbient.";
     case Term::diffuse:
       return "diffuse = uKd * uLightDiffuse * max(dot(n, l), 0.0), with n the normalized "
              "view-space normal and l the unit vector towards the light.";
     case Term::specular:
       return "specular = uKs * uLightSpecular * pow(max(dot(r, v), 0.0), uShininess) where "
              "dot(n, l) > 0, with r = reflect(-l, n) and v = normalize(-p).";
-    case Term::emission: return "emission = uKe, added as it is.";
+    case Term::emission:
+      return "emission = uKe, added as it is.";
     case Term::geometry:
       return "gl_Position = uProjectionMatrix * uModelViewMatrix * vec4(aPosition, 1.0).";
   }
@@ -43,11 +47,13 @@ std::string switches(Term term) {
 
 const char* negative_fix(Term term) {
   switch (term) {
-    case Term::diffuse: return "Clamp the cosine: max(dot(n, l), 0.0).";
+    case Term::diffuse:
+      return "Clamp the cosine: max(dot(n, l), 0.0).";
     case Term::specular:
       return "Clamp the base of pow with max(dot(r, v), 0.0), and add specular light only where "
              "dot(n, l) > 0.";
-    default: return "A light contribution is never negative: clamp it at zero.";
+    default:
+      return "A light contribution is never negative: clamp it at zero.";
   }
 }
 
@@ -67,8 +73,8 @@ Finding term_finding(const TermVerdict& v) {
   }
   if (v.term == Term::geometry) {
     f.code = "geometry.misplaced";
-    f.message = "The object is not where it should be on screen" + where + " (" +
-                percent(v.fail_fraction) + " of its pixels are off).";
+    f.message = "The object is not where it should be on screen" + where + " (" + percent(v.fail_fraction) +
+                " of its pixels are off).";
     f.hint = std::string("Transform the position by both matrices: ") + recipe(v.term);
     return f;
   }
@@ -77,8 +83,9 @@ Finding term_finding(const TermVerdict& v) {
   if (v.how == "nan") {
     f.message = "Your " + name + " term produces NaN (not a number) on " +
                 std::to_string(v.worst_non_finite) + " pixels" + where + ".";
-    f.hint = "NaN usually comes from pow() of a negative base or normalize() of a zero vector: "
-             "clamp the base with max(..., 0.0) before calling pow.";
+    f.hint =
+        "NaN usually comes from pow() of a negative base or normalize() of a zero vector: "
+        "clamp the base with max(..., 0.0) before calling pow.";
   } else if (v.how == "negative") {
     f.message = "Your " + name + " light goes below zero on " + share + where +
                 "; alone it looks black, but it darkens the other terms.";
@@ -106,7 +113,8 @@ Finding term_finding(const TermVerdict& v) {
 
 void explain_with_mistake(Finding& finding, const spec::Mistake& mistake, double agreement) {
   finding.code = mistake.code;
-  finding.message = mistake.message + (finding.scene.empty() ? "" : " It shows most in scene " + finding.scene + ".");
+  finding.message =
+      mistake.message + (finding.scene.empty() ? "" : " It shows most in scene " + finding.scene + ".");
   finding.hint = mistake.hint;
   finding.mistake = mistake.code;
   finding.agreement = agreement;

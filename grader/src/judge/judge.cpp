@@ -24,8 +24,7 @@ float magnitude(const Image& image, std::size_t pixel) {
 }
 
 // Of the pixels in `mask`, the share where the reference render of `term` is (near) zero.
-double share_where_zero(const Image& reference, const std::vector<std::uint8_t>& mask,
-                        float floor) {
+double share_where_zero(const Image& reference, const std::vector<std::uint8_t>& mask, float floor) {
   std::size_t in_mask = 0, zero = 0;
   for (std::size_t i = 0; i < mask.size(); ++i) {
     if (!mask[i]) continue;
@@ -36,8 +35,7 @@ double share_where_zero(const Image& reference, const std::vector<std::uint8_t>&
 }
 
 // Classifies a wrong isolated comparison for the feedback.
-std::string classify(const Comparison& c, const Image& reference, const Image& submission,
-                     float floor) {
+std::string classify(const Comparison& c, const Image& reference, const Image& submission, float floor) {
   if (c.non_finite > 0) return "nan";
   bool any_light = false, any_negative = false;
   for (std::size_t i = 0; i < submission.pixel_count(); ++i) {
@@ -69,9 +67,12 @@ Finding combined_wrong(const std::string& setup) {
 
 const char* status_name(Status status) {
   switch (status) {
-    case Status::ok: return "ok";
-    case Status::wrong: return "wrong";
-    case Status::untested: return "untested";
+    case Status::ok:
+      return "ok";
+    case Status::wrong:
+      return "wrong";
+    case Status::untested:
+      return "untested";
   }
   return "?";
 }
@@ -154,8 +155,8 @@ SetupJudgement judge_setup(const spec::Task& task, const SetupRenders& renders,
     check.comparison.failed = coverage.mismatched;
     if (coverage.worst_pixel) {
       const auto [x, y] = *coverage.worst_pixel;
-      check.comparison.worst = PixelReport{x, y, full->reference.rgb(x, y), full->submission.rgb(x, y), 1.0f,
-                                           0.0f};
+      check.comparison.worst =
+          PixelReport{x, y, full->reference.rgb(x, y), full->submission.rgb(x, y), 1.0f, 0.0f};
     }
     out.terms.push_back(check);
   }
@@ -174,17 +175,18 @@ SetupJudgement judge_setup(const spec::Task& task, const SetupRenders& renders,
     const std::vector<float> tolerance = tolerance_image(dark->reference, task.tolerance);
     out.dark = compare({&dark->reference, &dark->submission, &tolerance, task.tolerance.edge_radius,
                         ValueMode::contribution, nullptr, nullptr, &shared});
-    out.uncontrolled_light = out.dark.failed > out.dark.non_finite &&
-                             out.dark.fail_fraction() > task.tolerance.max_fail_fraction;
+    out.uncontrolled_light =
+        out.dark.failed > out.dark.non_finite && out.dark.fail_fraction() > task.tolerance.max_fail_fraction;
   }
 
   for (std::size_t t = 0; t < terms.size(); ++t) {
     const Term term = terms[t];
     const PassRender* render = renders.find(spec::term_name(term));
     const spec::Tolerance& tolerance = tolerance_of(task, term);
-    const std::vector<float> tolerance_pixels = tolerance_image(render->reference, tolerance, render->sensitivity);
-    CompareInputs inputs{&render->reference, &render->submission, &tolerance_pixels,
-                         tolerance.edge_radius, ValueMode::contribution};
+    const std::vector<float> tolerance_pixels =
+        tolerance_image(render->reference, tolerance, render->sensitivity);
+    CompareInputs inputs{&render->reference, &render->submission, &tolerance_pixels, tolerance.edge_radius,
+                         ValueMode::contribution};
     if (out.uncontrolled_light) {
       inputs.reference_base = &dark->reference;
       inputs.submission_base = &dark->submission;
@@ -199,7 +201,8 @@ SetupJudgement judge_setup(const spec::Task& task, const SetupRenders& renders,
   }
 
   // The full render, as a viewer sees it.
-  const std::vector<float> full_tolerance = tolerance_image(full->reference, task.tolerance, full->sensitivity);
+  const std::vector<float> full_tolerance =
+      tolerance_image(full->reference, task.tolerance, full->sensitivity);
   // Light that no uniform controls is its own finding; it is taken out of the sums as well, so
   // it is not blamed on a term through them.
   const Image* reference_base = out.uncontrolled_light ? &dark->reference : nullptr;
@@ -226,10 +229,11 @@ SetupJudgement judge_setup(const spec::Task& task, const SetupRenders& renders,
         out.pairs_wanted.push_back(pair);
         continue;
       }
-      const std::vector<float> tolerance = tolerance_image(render->reference, task.tolerance, render->sensitivity);
-      const Comparison c = compare({&render->reference, &render->submission, &tolerance,
-                                    task.tolerance.edge_radius, ValueMode::display, reference_base,
-                                    submission_base});
+      const std::vector<float> tolerance =
+          tolerance_image(render->reference, task.tolerance, render->sensitivity);
+      const Comparison c =
+          compare({&render->reference, &render->submission, &tolerance, task.tolerance.edge_radius,
+                   ValueMode::display, reference_base, submission_base});
       if (!fails(c, task.tolerance)) continue;
       explained = true;
       // Blame the term whose own reference is zero where the pair goes wrong.
@@ -268,12 +272,14 @@ std::optional<double> mistake_agreement(const spec::Task& task, Term term,
       fraction = compare_coverage(*mistake, *submission, tolerance.edge_radius).mismatch_fraction();
     } else {
       const std::vector<float> tolerance_pixels = tolerance_image(*mistake, tolerance);
-      CompareInputs inputs{mistake, submission, &tolerance_pixels, tolerance.edge_radius, ValueMode::contribution};
+      CompareInputs inputs{mistake, submission, &tolerance_pixels, tolerance.edge_radius,
+                           ValueMode::contribution};
       inputs.nan_matches_nan = true;
       const Comparison c = compare(inputs);
       fraction = c.fail_fraction();
       // Coverage must agree too: compare() looks only where both cover.
-      fraction = std::max(fraction, compare_coverage(*mistake, *submission, tolerance.edge_radius).mismatch_fraction());
+      fraction = std::max(fraction,
+                          compare_coverage(*mistake, *submission, tolerance.edge_radius).mismatch_fraction());
     }
     if (fraction > tolerance.max_fail_fraction) return std::nullopt;
     worst = std::max(worst, fraction);
@@ -282,13 +288,15 @@ std::optional<double> mistake_agreement(const spec::Task& task, Term term,
   return 1.0 - worst;
 }
 
-double picture_agreement(const spec::Task& task, const std::vector<std::pair<const Image*, const Image*>>& pairs) {
+double picture_agreement(const spec::Task& task,
+                         const std::vector<std::pair<const Image*, const Image*>>& pairs) {
   double worst = 0;
   for (const auto& [submission, mistake] : pairs) {
     const std::vector<float> tolerance = tolerance_image(*mistake, task.tolerance);
     CompareInputs inputs{mistake, submission, &tolerance, task.tolerance.edge_radius, ValueMode::display};
     inputs.nan_matches_nan = true;
-    const double coverage = compare_coverage(*mistake, *submission, task.tolerance.edge_radius).mismatch_fraction();
+    const double coverage =
+        compare_coverage(*mistake, *submission, task.tolerance.edge_radius).mismatch_fraction();
     worst = std::max({worst, compare(inputs).fail_fraction(), coverage});
   }
   return 1.0 - worst;
@@ -310,23 +318,25 @@ Judgement combine(const spec::Task& task, const std::vector<SetupJudgement>& set
         if (check.status != Status::wrong) continue;
         ++verdict.setups_wrong;
         verdict.non_finite += check.comparison.non_finite;
-        const bool worse = worst == nullptr ||
-                           check.comparison.fail_fraction() > worst->comparison.fail_fraction();
+        const bool worse =
+            worst == nullptr || check.comparison.fail_fraction() > worst->comparison.fail_fraction();
         if (worse) {
           worst = &check;
           worst_setup = &setup;
         }
       }
     }
-    if (verdict.setups_judged == 0) verdict.status = Status::untested;
-    else verdict.status = verdict.setups_wrong ? Status::wrong : Status::ok;
+    if (verdict.setups_judged == 0)
+      verdict.status = Status::untested;
+    else
+      verdict.status = verdict.setups_wrong ? Status::wrong : Status::ok;
     if (worst != nullptr) {
       verdict.worst_setup = worst_setup->label;
       verdict.fail_fraction = worst->comparison.fail_fraction();
       verdict.worst_excess = worst->comparison.worst_excess;
       verdict.worst_non_finite = worst->comparison.non_finite;
-      verdict.pixel = worst->comparison.non_finite ? worst->comparison.first_non_finite
-                                                   : worst->comparison.worst;
+      verdict.pixel =
+          worst->comparison.non_finite ? worst->comparison.first_non_finite : worst->comparison.worst;
       verdict.how = worst->how;
       verdict.partner = worst->partner;
     }
@@ -346,8 +356,9 @@ Judgement combine(const spec::Task& task, const std::vector<SetupJudgement>& set
     f.message =
         "Your shader adds light that no uniform controls: with every material coefficient and "
         "light intensity set to zero, the object is still lit.";
-    f.hint = "Build every term from the uniforms (ambient is uKa * uLightAmbient) instead of fixed "
-             "numbers.";
+    f.hint =
+        "Build every term from the uniforms (ambient is uKa * uLightAmbient) instead of fixed "
+        "numbers.";
     f.scene = setup.label;
     if (setup.dark.worst) {
       f.pixel = std::array<int, 2>{setup.dark.worst->x, setup.dark.worst->y};

@@ -36,8 +36,8 @@ const char* status_name(Status status);
 struct TermCheck {
   spec::Term term;
   Status status = Status::untested;
-  Comparison comparison;       // the comparison that decided it
-  std::string how;             // the code suffix: "negative", "nan", "missing", ...
+  Comparison comparison;              // the comparison that decided it
+  std::string how;                    // the code suffix: "negative", "nan", "missing", ...
   std::optional<spec::Term> partner;  // for errors that show only in a pair
 };
 
@@ -45,10 +45,10 @@ struct SetupJudgement {
   std::string label;
   std::vector<TermCheck> terms;  // lighting terms and geometry
   bool full_ok = true;
-  bool uncontrolled_light = false;   // the dark pass is not dark
+  bool uncontrolled_light = false;  // the dark pass is not dark
   Comparison dark;
   std::vector<plan::Pass> pairs_wanted;  // render these and judge again
-  std::vector<Finding> findings;     // setup-specific, beyond the per-term ones
+  std::vector<Finding> findings;         // setup-specific, beyond the per-term ones
 };
 
 // NaN that shows in the renders of several terms (0 * NaN is NaN, JUDGING.md 2) is blamed,
@@ -70,14 +70,14 @@ struct TermVerdict {
   Status status = Status::untested;
   std::size_t setups_judged = 0;
   std::size_t setups_wrong = 0;
-  std::string worst_setup;           // where it shows most
-  double fail_fraction = 0;          // there; for a term that is ok, the largest of any setup
+  std::string worst_setup;   // where it shows most
+  double fail_fraction = 0;  // there; for a term that is ok, the largest of any setup
   float worst_excess = 0;
-  std::size_t non_finite = 0;         // all setups together
-  std::size_t worst_non_finite = 0;   // in worst_setup
+  std::size_t non_finite = 0;        // all setups together
+  std::size_t worst_non_finite = 0;  // in worst_setup
   std::optional<PixelReport> pixel;
   spec::Tolerance tolerance;
-  std::string how;                    // as in TermCheck, from the worst setup
+  std::string how;  // as in TermCheck, from the worst setup
   std::optional<spec::Term> partner;
 };
 
@@ -101,7 +101,8 @@ std::optional<double> mistake_agreement(const spec::Task& task, spec::Term term,
 // How well two full renders agree, as a viewer sees them: 1 - the largest failing fraction.
 // Breaks ties between mistakes that isolate the same (a missing term, or a term built from
 // another term's uniforms, both render nothing alone).
-double picture_agreement(const spec::Task& task, const std::vector<std::pair<const Image*, const Image*>>& pairs);
+double picture_agreement(const spec::Task& task,
+                         const std::vector<std::pair<const Image*, const Image*>>& pairs);
 // Rewrites a term's finding to name the mistake that explains it.
 void explain_with_mistake(Finding& finding, const spec::Mistake& mistake, double agreement);
 

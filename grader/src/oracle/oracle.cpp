@@ -18,10 +18,11 @@ enum class Frequency { fragment, vertex, face };
 
 std::optional<Model> model_of(const std::string& name) {
   static const std::pair<const char*, Model> names[] = {
-      {"headlight", Model::headlight}, {"ambient", Model::ambient}, {"diffuse", Model::diffuse},
-      {"phong", Model::phong},         {"point", Model::point},     {"spot", Model::spot},
-      {"blinn", Model::blinn},         {"emission", Model::emission}, {"gouraud", Model::gouraud},
-      {"flat", Model::flat}};
+      {"headlight", Model::headlight}, {"ambient", Model::ambient},
+      {"diffuse", Model::diffuse},     {"phong", Model::phong},
+      {"point", Model::point},         {"spot", Model::spot},
+      {"blinn", Model::blinn},         {"emission", Model::emission},
+      {"gouraud", Model::gouraud},     {"flat", Model::flat}};
   for (const auto& [n, m] : names)
     if (name == n) return m;
   return std::nullopt;
@@ -42,13 +43,23 @@ Values read(const UniformSet& uniforms) {
   auto num = [&](const char* name, double& out) {
     if (const UniformData* d = find_uniform(uniforms, name)) out = std::get<float>(*d);
   };
-  if (const UniformData* d = find_uniform(uniforms, "uProjectionMatrix")) v.projection = glm::dmat4(std::get<glm::mat4>(*d));
-  if (const UniformData* d = find_uniform(uniforms, "uModelViewMatrix")) v.model_view = glm::dmat4(std::get<glm::mat4>(*d));
+  if (const UniformData* d = find_uniform(uniforms, "uProjectionMatrix"))
+    v.projection = glm::dmat4(std::get<glm::mat4>(*d));
+  if (const UniformData* d = find_uniform(uniforms, "uModelViewMatrix"))
+    v.model_view = glm::dmat4(std::get<glm::mat4>(*d));
   v.normal_matrix = glm::transpose(glm::inverse(glm::dmat3(v.model_view)));  // computed here, in double
-  vec("uKa", v.ka); vec("uKd", v.kd); vec("uKs", v.ks); vec("uKe", v.ke);
-  vec("uLightAmbient", v.la); vec("uLightDiffuse", v.ld); vec("uLightSpecular", v.ls);
-  vec("uLightPosition", v.light_position); vec("uLightDirection", v.light_direction);
-  num("uShininess", v.shininess); num("uSpotCosCutoff", v.spot_cos_cutoff); num("uSpotExponent", v.spot_exponent);
+  vec("uKa", v.ka);
+  vec("uKd", v.kd);
+  vec("uKs", v.ks);
+  vec("uKe", v.ke);
+  vec("uLightAmbient", v.la);
+  vec("uLightDiffuse", v.ld);
+  vec("uLightSpecular", v.ls);
+  vec("uLightPosition", v.light_position);
+  vec("uLightDirection", v.light_direction);
+  num("uShininess", v.shininess);
+  num("uSpotCosCutoff", v.spot_cos_cutoff);
+  num("uSpotExponent", v.spot_exponent);
   return v;
 }
 
@@ -122,7 +133,8 @@ std::optional<Image> render(const std::string& task_name, const scene::Mesh& mes
   }
 
   Image image(width, height);
-  std::vector<double> depth(static_cast<std::size_t>(width) * height, std::numeric_limits<double>::infinity());
+  std::vector<double> depth(static_cast<std::size_t>(width) * height,
+                            std::numeric_limits<double>::infinity());
   for (std::size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
     const std::uint32_t index[3] = {mesh.indices[t], mesh.indices[t + 1], mesh.indices[t + 2]};
     if (index[0] >= count || index[1] >= count || index[2] >= count) continue;
@@ -163,9 +175,11 @@ std::optional<Image> render(const std::string& task_name, const scene::Mesh& mes
         for (double& weight : w) weight /= sum;
         dvec3 colour;
         if (frequency == Frequency::vertex) {
-          colour = w[0] * vertex_colour[index[0]] + w[1] * vertex_colour[index[1]] + w[2] * vertex_colour[index[2]];
+          colour = w[0] * vertex_colour[index[0]] + w[1] * vertex_colour[index[1]] +
+                   w[2] * vertex_colour[index[2]];
         } else {
-          const dvec3 p = w[0] * view_position[index[0]] + w[1] * view_position[index[1]] + w[2] * view_position[index[2]];
+          const dvec3 p = w[0] * view_position[index[0]] + w[1] * view_position[index[1]] +
+                          w[2] * view_position[index[2]];
           const dvec3 n = frequency == Frequency::face
                               ? face
                               : safe_normalize(w[0] * view_normal[index[0]] + w[1] * view_normal[index[1]] +

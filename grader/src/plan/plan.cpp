@@ -28,8 +28,8 @@ Pass full_pass() {
 Pass isolated_pass(spec::Term term) { return {PassKind::isolated, {term}, spec::term_name(term)}; }
 
 Pass pair_pass(spec::Term first, spec::Term second) {
-  return {PassKind::pair, {first, second},
-          std::string(spec::term_name(first)) + "+" + spec::term_name(second)};
+  return {
+      PassKind::pair, {first, second}, std::string(spec::term_name(first)) + "+" + spec::term_name(second)};
 }
 
 Pass dark_pass() { return {PassKind::dark, {}, "dark"}; }
@@ -48,7 +48,8 @@ std::vector<Setup> setups(const spec::Task& task, int width, int height) {
     for (const std::string& light_name : scene.lights) {
       const spec::Light* light = task.light(light_name);
       const auto l = static_cast<std::size_t>(light - task.lights.data());
-      out.push_back({s, l, scene.name + "/" + light_name, light->kind, scene::scene_uniforms(scene, *light, aspect)});
+      out.push_back(
+          {s, l, scene.name + "/" + light_name, light->kind, scene::scene_uniforms(scene, *light, aspect)});
     }
   }
   return out;

@@ -86,7 +86,8 @@ std::expected<void, std::string> write_renders(const std::string& dir, const spe
     if (ec) return std::unexpected("cannot create " + folder.string());
     for (const judge::PassRender& pass : setup.passes) {
       const std::string stem = file_name(pass.pass.name);
-      for (auto [image, who] : {std::pair{&pass.reference, "reference"}, std::pair{&pass.submission, "submission"}}) {
+      for (auto [image, who] :
+           {std::pair{&pass.reference, "reference"}, std::pair{&pass.submission, "submission"}}) {
         const std::vector<float> rgb = rgb_of(*image);
         const std::string base = (folder / (stem + "_" + who)).string();
         if (auto ok = write_image(base + ".exr", image->width, image->height, rgb); !ok) return ok;
@@ -95,10 +96,11 @@ std::expected<void, std::string> write_renders(const std::string& dir, const spe
       }
       const spec::JudgedTerm* judged =
           pass.pass.kind == plan::PassKind::isolated ? task.judged(pass.pass.terms.front()) : nullptr;
-      const std::vector<float> tolerance =
-          judge::tolerance_image(pass.reference, judged ? judged->tolerance : task.tolerance, pass.sensitivity);
+      const std::vector<float> tolerance = judge::tolerance_image(
+          pass.reference, judged ? judged->tolerance : task.tolerance, pass.sensitivity);
       std::vector<float> rgb(tolerance.size() * 3);
-      for (std::size_t i = 0; i < tolerance.size(); ++i) rgb[i * 3] = rgb[i * 3 + 1] = rgb[i * 3 + 2] = tolerance[i];
+      for (std::size_t i = 0; i < tolerance.size(); ++i)
+        rgb[i * 3] = rgb[i * 3 + 1] = rgb[i * 3 + 2] = tolerance[i];
       if (auto ok = write_image((folder / (stem + "_tolerance.exr")).string(), pass.reference.width,
                                 pass.reference.height, rgb);
           !ok)

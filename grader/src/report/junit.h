@@ -7,7 +7,7 @@
 namespace grader::report {
 
 struct JUnitCase {
-  std::string suite;    // e.g. the task
+  std::string suite;  // e.g. the task
   std::string name;
   std::string failure;  // empty: passed
   double seconds = 0;

@@ -15,14 +15,14 @@ std::string summary(const Report& report, bool colour) {
     if (d.line > 0) place += ":" + std::to_string(d.line);
     if (d.line > 0 && d.column > 0) place += ":" + std::to_string(d.column);
     const std::string severity = severity_name(d.severity);
-    out << place << ": " << paint(d.severity == Severity::error ? "31" : "33", severity) << ": "
-        << d.message << "\n";
+    out << place << ": " << paint(d.severity == Severity::error ? "31" : "33", severity) << ": " << d.message
+        << "\n";
   }
   const bool passed = report.verdict == Verdict::pass;
   char score[64];
   std::snprintf(score, sizeof score, "%.1f / %.0f", report.score, report.max_score);
-  out << report.task << ": " << paint(passed ? "32;1" : "31;1", verdict_name(report.verdict))
-      << "  (score " << score << ")\n";
+  out << report.task << ": " << paint(passed ? "32;1" : "31;1", verdict_name(report.verdict)) << "  (score "
+      << score << ")\n";
   for (const TermReport& term : report.terms) {
     const char* code = term.status == "ok" ? "32" : term.status == "wrong" ? "31" : "33";
     out << "  " << term.name << std::string(term.name.size() < 10 ? 10 - term.name.size() : 1, ' ')
@@ -30,11 +30,12 @@ std::string summary(const Report& report, bool colour) {
   }
   for (const Finding& f : report.findings) {
     const char* code = f.severity == Severity::error ? "31" : f.severity == Severity::warning ? "33" : "36";
-    out << "  " << paint(code, std::string("- ") + severity_name(f.severity)) << " [" << f.code
-        << "] " << f.message << "\n";
+    out << "  " << paint(code, std::string("- ") + severity_name(f.severity)) << " [" << f.code << "] "
+        << f.message << "\n";
     if (f.pixel && f.expected && f.actual) {
       char where[160];
-      std::snprintf(where, sizeof where, "      at pixel (%d, %d): expected (%.3f, %.3f, %.3f), yours (%.3f, %.3f, %.3f)",
+      std::snprintf(where, sizeof where,
+                    "      at pixel (%d, %d): expected (%.3f, %.3f, %.3f), yours (%.3f, %.3f, %.3f)",
                     (*f.pixel)[0], (*f.pixel)[1], (*f.expected)[0], (*f.expected)[1], (*f.expected)[2],
                     (*f.actual)[0], (*f.actual)[1], (*f.actual)[2]);
       out << where << "\n";

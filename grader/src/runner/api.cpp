@@ -13,13 +13,20 @@ namespace fs = std::filesystem;
 
 const char* verdict_name(Verdict verdict) {
   switch (verdict) {
-    case Verdict::pass: return "pass";
-    case Verdict::fail: return "fail";
-    case Verdict::compile_error: return "compile_error";
-    case Verdict::link_error: return "link_error";
-    case Verdict::interface_error: return "interface_error";
-    case Verdict::timeout: return "timeout";
-    case Verdict::crash: return "crash";
+    case Verdict::pass:
+      return "pass";
+    case Verdict::fail:
+      return "fail";
+    case Verdict::compile_error:
+      return "compile_error";
+    case Verdict::link_error:
+      return "link_error";
+    case Verdict::interface_error:
+      return "interface_error";
+    case Verdict::timeout:
+      return "timeout";
+    case Verdict::crash:
+      return "crash";
   }
   return "?";
 }
@@ -53,7 +60,8 @@ Result<spec::Task> load_task(const std::string& name_or_path) {
   if (fs::is_regular_file(given, ec)) return spec::load_task(given.string());
   if (fs::is_directory(given, ec) && fs::exists(given / "task.toml", ec))
     return spec::load_task((given / "task.toml").string());
-  const bool plain_name = given.filename() == given && !name_or_path.empty() && name_or_path != "." && name_or_path != "..";
+  const bool plain_name =
+      given.filename() == given && !name_or_path.empty() && name_or_path != "." && name_or_path != "..";
   if (plain_name) {
     for (const std::string& dir : task_search_path()) {
       const fs::path candidate = fs::path(dir) / name_or_path / "task.toml";
@@ -62,7 +70,8 @@ Result<spec::Task> load_task(const std::string& name_or_path) {
   }
   std::string searched;
   for (const std::string& dir : task_search_path()) searched += (searched.empty() ? "" : ", ") + dir;
-  return fail({name_or_path, 0, 0}, "no such task: give a task folder, its task.toml, or the name of a folder under " + searched);
+  return fail({name_or_path, 0, 0},
+              "no such task: give a task folder, its task.toml, or the name of a folder under " + searched);
 }
 
 std::expected<Report, GraderError> check(const spec::Task& task, const Submission& submission,

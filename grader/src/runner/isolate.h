@@ -8,15 +8,15 @@
 namespace grader::runner {
 
 struct IsolationLimits {
-  double seconds = 60.0;               // wall clock; <= 0: none
-  std::size_t memory_bytes = 0;        // address space; 0: none
+  double seconds = 60.0;         // wall clock; <= 0: none
+  std::size_t memory_bytes = 0;  // address space; 0: none
 };
 
 struct IsolationResult {
   enum class Ending { exited, timed_out, crashed, not_started } ending = Ending::not_started;
-  int exit_code = -1;    // when exited
-  int signal = 0;        // when crashed
-  std::string message;   // what happened, in words
+  int exit_code = -1;   // when exited
+  int signal = 0;       // when crashed
+  std::string message;  // what happened, in words
 };
 
 // Forks; the child runs `work` and exits with its return value. Call it before any GL context

@@ -50,8 +50,10 @@ CacheKey& CacheKey::add(const UniformSet& uniforms) {
     std::visit(
         [&](const auto& value) {
           using T = std::decay_t<decltype(value)>;
-          if constexpr (std::is_same_v<T, float>) add(&value, sizeof value);
-          else add(glm::value_ptr(value), sizeof(T));
+          if constexpr (std::is_same_v<T, float>)
+            add(&value, sizeof value);
+          else
+            add(glm::value_ptr(value), sizeof(T));
         },
         u.value);
   }
@@ -67,8 +69,10 @@ std::string CacheKey::hex() const {
 
 std::string RenderCache::default_dir() {
   if (const char* dir = std::getenv("GRADER_CACHE_DIR"); dir && *dir) return dir;
-  if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg && *xdg) return std::string(xdg) + "/shader-grader";
-  if (const char* home = std::getenv("HOME"); home && *home) return std::string(home) + "/.cache/shader-grader";
+  if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg && *xdg)
+    return std::string(xdg) + "/shader-grader";
+  if (const char* home = std::getenv("HOME"); home && *home)
+    return std::string(home) + "/.cache/shader-grader";
   return "";
 }
 
@@ -96,7 +100,8 @@ void RenderCache::write(const CacheKey& key, const char* kind, const std::string
   fs::create_directories(fs::path(target).parent_path(), ec);
   if (ec) return;  // a cache that cannot be written is only slower
   std::random_device random;
-  const std::string temporary = target + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(random());
+  const std::string temporary =
+      target + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(random());
   {
     std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
     out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));

@@ -34,12 +34,11 @@ void tune_malloc() {
 
 std::string mesh_key(const spec::MeshSpec& m) {
   return m.shape + ":" + std::to_string(m.slices) + "x" + std::to_string(m.stacks) + ":" +
-         std::to_string(m.divisions) + ":" + std::to_string(m.major) + "," + std::to_string(m.minor) +
-         ":" + std::to_string(m.rings) + "x" + std::to_string(m.sides) + ":" + m.file;
+         std::to_string(m.divisions) + ":" + std::to_string(m.major) + "," + std::to_string(m.minor) + ":" +
+         std::to_string(m.rings) + "x" + std::to_string(m.sides) + ":" + m.file;
 }
 
-std::vector<Diagnostic> driver_diagnostics(const engine::ProgramBuild& build,
-                                           const std::string& vertex_name,
+std::vector<Diagnostic> driver_diagnostics(const engine::ProgramBuild& build, const std::string& vertex_name,
                                            const std::string& fragment_name) {
   std::vector<Diagnostic> out;
   auto add = [&](const std::string& log, const char* stage, const std::string& file) {
@@ -47,8 +46,7 @@ std::vector<Diagnostic> driver_diagnostics(const engine::ProgramBuild& build,
   };
   if (!build.vertex_compiled) add(build.vertex_log, "vertex", vertex_name);
   if (!build.fragment_compiled) add(build.fragment_log, "fragment", fragment_name);
-  if (build.vertex_compiled && build.fragment_compiled && !build.linked)
-    add(build.link_log, "link", "");
+  if (build.vertex_compiled && build.fragment_compiled && !build.linked) add(build.link_log, "link", "");
   return out;
 }
 
@@ -71,8 +69,9 @@ std::expected<std::unique_ptr<Session>, GraderError> Session::open(const spec::T
 
   auto engine = engine::Engine::create(options.backend);
   if (!engine)
-    return std::unexpected(GraderError{"no rendering backend: " + std::string(engine::backend_name(options.backend)) +
-                                       ": " + engine.error()});
+    return std::unexpected(
+        GraderError{"no rendering backend: " + std::string(engine::backend_name(options.backend)) + ": " +
+                    engine.error()});
   session->engine_ = std::move(*engine);
   session->renderer_ = session->engine_->description();
 
@@ -86,13 +85,14 @@ std::expected<std::unique_ptr<Session>, GraderError> Session::open(const spec::T
       return std::unexpected(GraderError{"task '" + task.name + "': reference " + text.error().message});
     sources[i] = *text;
   }
-  const frontend::Analysis analysis =
-      frontend::analyze({names[0], sources[0]}, {names[1], sources[1]});
+  const frontend::Analysis analysis = frontend::analyze({names[0], sources[0]}, {names[1], sources[1]});
   const frontend::InterfaceCheck interface = frontend::check_interface(analysis, task);
-  const engine::ProgramBuild build = session->engine_->build_program({sources[0], sources[1], interface.color_output});
+  const engine::ProgramBuild build =
+      session->engine_->build_program({sources[0], sources[1], interface.color_output});
   if (!build.linked || !analysis.linked || !interface.drivable) {
     std::string log = build.vertex_log + build.fragment_log + build.link_log;
-    for (const Diagnostic& d : analysis.diagnostics) log += format_location({d.file, d.line, d.column}) + ": " + d.message + "\n";
+    for (const Diagnostic& d : analysis.diagnostics)
+      log += format_location({d.file, d.line, d.column}) + ": " + d.message + "\n";
     for (const Finding& f : interface.findings) log += f.message + "\n";
     return std::unexpected(GraderError{"task '" + task.name + "': the reference solution in " +
                                        task.reference_dir + " does not build:\n" + log});
@@ -131,7 +131,8 @@ CacheKey Session::render_key(const std::string& sources, std::size_t setup, cons
   return key;
 }
 
-Image Session::render_ours(int program, const std::string& sources, std::size_t setup, const UniformSet& uniforms) {
+Image Session::render_ours(int program, const std::string& sources, std::size_t setup,
+                           const UniformSet& uniforms) {
   const CacheKey key = render_key(sources, setup, uniforms, "image");
   if (std::optional<Image> cached = cache_.load_image(key); cached && cached->width == width_) return *cached;
   ++renders_;
@@ -144,7 +145,8 @@ const Image& Session::reference_render(std::size_t setup, const plan::Pass& pass
   const auto key = std::make_pair(setup, pass.name);
   auto found = reference_cache_.find(key);
   if (found != reference_cache_.end()) return found->second;
-  Image image = render_ours(reference_program_, reference_sources_, setup, plan::pass_uniforms(setups_[setup], pass));
+  Image image =
+      render_ours(reference_program_, reference_sources_, setup, plan::pass_uniforms(setups_[setup], pass));
   return reference_cache_.emplace(key, std::move(image)).first->second;
 }
 
@@ -154,7 +156,8 @@ const std::vector<float>& Session::sensitivity(std::size_t setup, const plan::Pa
   std::vector<float> result;
   if (pass.kind == plan::PassKind::isolated) {
     const spec::JudgedTerm* judged = task_.judged(pass.terms.front());
-    const float degrees = judged ? judged->tolerance.sensitivity_degrees : task_.tolerance.sensitivity_degrees;
+    const float degrees =
+        judged ? judged->tolerance.sensitivity_degrees : task_.tolerance.sensitivity_degrees;
     const UniformSet uniforms = plan::pass_uniforms(setups_[setup], pass);
     CacheKey cache_key = render_key(reference_sources_, setup, uniforms, "sensitivity");
     cache_key.add(&degrees, sizeof degrees);
@@ -165,7 +168,8 @@ const std::vector<float>& Session::sensitivity(std::size_t setup, const plan::Pa
       std::vector<Image> perturbed;
       for (const UniformSet& changed : plan::perturbations(setups_[setup], uniforms, degrees)) {
         ++renders_;
-        perturbed.push_back(engine_->render(reference_program_, setup_mesh_[setup], changed, width_, height_));
+        perturbed.push_back(
+            engine_->render(reference_program_, setup_mesh_[setup], changed, width_, height_));
       }
       if (!perturbed.empty()) result = judge::sensitivity_image(reference_render(setup, pass), perturbed);
       cache_.store_floats(cache_key, result);
@@ -188,8 +192,10 @@ const Image* Session::mistake_render(std::size_t mistake, std::size_t setup, con
   if (program == mistake_programs_.end()) {
     // The sources are read now; the program is built only when a render is not on disk.
     const spec::Mistake& m = task_.mistakes[mistake];
-    auto vertex = read_shader_file((fs::path(m.folder) / task_.vertex_file).string(), task_.vertex_file, "vertex", "");
-    auto fragment = read_shader_file((fs::path(m.folder) / task_.fragment_file).string(), task_.fragment_file, "fragment", "");
+    auto vertex =
+        read_shader_file((fs::path(m.folder) / task_.vertex_file).string(), task_.vertex_file, "vertex", "");
+    auto fragment = read_shader_file((fs::path(m.folder) / task_.fragment_file).string(), task_.fragment_file,
+                                     "fragment", "");
     MistakeProgram entry;
     if (vertex && fragment) {
       entry.sources = *vertex + '\0' + *fragment;
@@ -266,7 +272,8 @@ void Session::diagnose(Report& report, const std::vector<judge::SetupRenders>& r
       const std::optional<double> agreement = judge::mistake_agreement(task_, *term, pairs);
       if (!agreement) continue;
       const std::set<spec::Term> terms(mistake.terms.begin(), mistake.terms.end());
-      const Candidate candidate{m, *agreement, judge::picture_agreement(task_, pictures), terms == wrong_terms};
+      const Candidate candidate{m, *agreement, judge::picture_agreement(task_, pictures),
+                                terms == wrong_terms};
       if (!best || candidate.key() > best->key()) best = candidate;
     }
     if (best) judge::explain_with_mistake(finding, task_.mistakes[best->mistake], best->agreement);
@@ -281,8 +288,8 @@ Report Session::check(const Submission& submission) {
   report.max_score = task_.max_score;
   report.renderer = renderer_;
   report.resolution = width_;
-  report.submission = submission.folder.empty() ? submission.vertex_path + " " + submission.fragment_path
-                                                : submission.folder;
+  report.submission =
+      submission.folder.empty() ? submission.vertex_path + " " + submission.fragment_path : submission.folder;
   for (const spec::JudgedTerm& judged : task_.terms) {
     TermReport term;
     term.name = spec::term_name(judged.term);
@@ -313,16 +320,20 @@ Report Session::check(const Submission& submission) {
       report.diagnostics.push_back(text.error());
     }
   }
-  const std::string vertex_name = submission.folder.empty() ? fs::path(submission.vertex_path).filename().string() : names[0];
-  const std::string fragment_name = submission.folder.empty() ? fs::path(submission.fragment_path).filename().string() : names[1];
+  const std::string vertex_name =
+      submission.folder.empty() ? fs::path(submission.vertex_path).filename().string() : names[0];
+  const std::string fragment_name =
+      submission.folder.empty() ? fs::path(submission.fragment_path).filename().string() : names[1];
   if (!files_ok) {
     report.verdict = Verdict::compile_error;
     return finish(report);
   }
 
   // The front end: glslang first, then the interface.
-  const frontend::Analysis analysis = frontend::analyze({vertex_name, sources[0]}, {fragment_name, sources[1]});
-  report.diagnostics.insert(report.diagnostics.end(), analysis.diagnostics.begin(), analysis.diagnostics.end());
+  const frontend::Analysis analysis =
+      frontend::analyze({vertex_name, sources[0]}, {fragment_name, sources[1]});
+  report.diagnostics.insert(report.diagnostics.end(), analysis.diagnostics.begin(),
+                            analysis.diagnostics.end());
   if (!analysis.vertex_compiled || !analysis.fragment_compiled) {
     // Say so when the GL driver would have taken a stage that glslang refuses: the student's
     // own machine may accept it, and the difference is worth knowing.
@@ -337,7 +348,8 @@ Report Session::check(const Submission& submission) {
       d.file = i == 0 ? vertex_name : fragment_name;
       d.severity = Severity::info;
       d.source = "driver";
-      d.message = "this GL driver (" + renderer_ + ") accepts this file, but GLSL 3.30 core does not: "
+      d.message = "this GL driver (" + renderer_ +
+                  ") accepts this file, but GLSL 3.30 core does not: "
                   "other drivers will refuse it too";
       report.diagnostics.push_back(d);
     }
@@ -358,8 +370,10 @@ Report Session::check(const Submission& submission) {
   // The driver, which may disagree with glslang.
   const engine::ProgramBuild build = engine_->build_program({sources[0], sources[1], interface.color_output});
   if (!build.linked) {
-    for (Diagnostic& d : driver_diagnostics(build, vertex_name, fragment_name)) report.diagnostics.push_back(std::move(d));
-    report.verdict = build.vertex_compiled && build.fragment_compiled ? Verdict::link_error : Verdict::compile_error;
+    for (Diagnostic& d : driver_diagnostics(build, vertex_name, fragment_name))
+      report.diagnostics.push_back(std::move(d));
+    report.verdict =
+        build.vertex_compiled && build.fragment_compiled ? Verdict::link_error : Verdict::compile_error;
     return finish(report);
   }
   report = grade_program(std::move(report), build.id);
@@ -371,8 +385,10 @@ Report Session::grade_program(Report report, int program) {
   std::vector<judge::SetupRenders> all_renders(setups_.size());
   auto render_pass = [&](std::size_t s, const plan::Pass& pass) {
     ++renders_;
-    Image submission = engine_->render(program, setup_mesh_[s], plan::pass_uniforms(setups_[s], pass), width_, height_);
-    all_renders[s].passes.push_back({pass, reference_render(s, pass), std::move(submission), sensitivity(s, pass)});
+    Image submission =
+        engine_->render(program, setup_mesh_[s], plan::pass_uniforms(setups_[s], pass), width_, height_);
+    all_renders[s].passes.push_back(
+        {pass, reference_render(s, pass), std::move(submission), sensitivity(s, pass)});
   };
   for (std::size_t s = 0; s < setups_.size(); ++s) {
     all_renders[s].label = setups_[s].label;
@@ -416,8 +432,7 @@ Report Session::grade_program(Report report, int program) {
   report.score = score_of(task_, report.terms);
   if (!task_.mistakes.empty()) diagnose(report, all_renders);
   if (!options_.out_dir.empty()) {
-    if (auto written = report::write_renders(options_.out_dir, task_, all_renders); !written)
-    {
+    if (auto written = report::write_renders(options_.out_dir, task_, all_renders); !written) {
       Finding f;
       f.severity = Severity::warning;
       f.code = "output.images";

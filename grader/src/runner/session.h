@@ -58,7 +58,7 @@ class Session {
   struct MistakeProgram {
     std::string sources;  // vertex '\0' fragment
     bool readable = false;
-    int id = -1;          // built on the first render that is not cached
+    int id = -1;  // built on the first render that is not cached
     bool build_failed = false;
   };
   std::map<std::size_t, MistakeProgram> mistake_programs_;

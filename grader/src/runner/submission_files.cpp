@@ -16,11 +16,16 @@ bool valid_utf8(const std::string& text) {
   while (i < text.size()) {
     const auto c = static_cast<unsigned char>(text[i]);
     std::size_t extra = 0;
-    if (c < 0x80) extra = 0;
-    else if ((c >> 5) == 0x6) extra = 1;
-    else if ((c >> 4) == 0xE) extra = 2;
-    else if ((c >> 3) == 0x1E) extra = 3;
-    else return false;
+    if (c < 0x80)
+      extra = 0;
+    else if ((c >> 5) == 0x6)
+      extra = 1;
+    else if ((c >> 4) == 0xE)
+      extra = 2;
+    else if ((c >> 3) == 0x1E)
+      extra = 3;
+    else
+      return false;
     if (i + extra >= text.size()) return false;  // a sequence cut off at the end
     for (std::size_t k = 1; k <= extra; ++k)
       if ((static_cast<unsigned char>(text[i + k]) >> 6) != 0x2) return false;
@@ -33,8 +38,7 @@ bool valid_utf8(const std::string& text) {
 
 std::expected<std::string, Diagnostic> read_shader_file(const std::string& path,
                                                         const std::string& display_name,
-                                                        const std::string& stage,
-                                                        const std::string& folder) {
+                                                        const std::string& stage, const std::string& folder) {
   Diagnostic d;
   d.stage = stage;
   d.file = display_name;
@@ -52,16 +56,16 @@ std::expected<std::string, Diagnostic> read_shader_file(const std::string& path,
     const fs::path root = fs::weakly_canonical(folder, ec);
     const auto rel = real.lexically_relative(root);
     if (ec || rel.empty() || rel.native().starts_with(".."))
-      return problem(display_name + " is a link to a file outside the submission folder; submit the file itself");
+      return problem(display_name +
+                     " is a link to a file outside the submission folder; submit the file itself");
   }
   const fs::file_status status = fs::status(path, ec);
-  if (ec || !fs::is_regular_file(status))
-    return problem(display_name + " is not a regular file");
+  if (ec || !fs::is_regular_file(status)) return problem(display_name + " is not a regular file");
   const auto size = fs::file_size(path, ec);
   if (ec) return problem("cannot read " + display_name);
   if (size > kMaxShaderBytes)
-    return problem(display_name + " is " + std::to_string(size / 1024) + " KiB; shader files may be at most " +
-                   std::to_string(kMaxShaderBytes / 1024) + " KiB");
+    return problem(display_name + " is " + std::to_string(size / 1024) +
+                   " KiB; shader files may be at most " + std::to_string(kMaxShaderBytes / 1024) + " KiB");
   std::ifstream in(path, std::ios::binary);
   if (!in) return problem("cannot read " + display_name);
   std::ostringstream text;

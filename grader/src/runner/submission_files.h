@@ -16,7 +16,6 @@ inline constexpr std::size_t kMaxShaderBytes = 256 * 1024;
 // diagnostic for the report.
 std::expected<std::string, Diagnostic> read_shader_file(const std::string& path,
                                                         const std::string& display_name,
-                                                        const std::string& stage,
-                                                        const std::string& folder);
+                                                        const std::string& stage, const std::string& folder);
 
 }  // namespace grader::runner

@@ -67,7 +67,8 @@ std::expected<TaskVerification, GraderError> verify_task(const spec::Task& task,
     for (const std::string& setup : result.setups) {
       bool needed = false;
       for (const MistakeRow& row : result.mistakes) {
-        const bool here = std::find(row.detected_by.begin(), row.detected_by.end(), setup) != row.detected_by.end();
+        const bool here =
+            std::find(row.detected_by.begin(), row.detected_by.end(), setup) != row.detected_by.end();
         if (here && row.detected_by.size() == 1) needed = true;
       }
       if (!needed) result.redundant.push_back(setup);
@@ -95,12 +96,17 @@ std::expected<TaskVerification, GraderError> verify_task(const spec::Task& task,
             pass.kind == plan::PassKind::isolated ? task.judged(pass.terms.front()) : nullptr;
         const std::vector<float> tolerance = judge::tolerance_image(
             *expected, judged ? judged->tolerance : task.tolerance, (*session)->sensitivity(s, pass));
-        const judge::ValueMode mode =
-            pass.kind == plan::PassKind::isolated ? judge::ValueMode::contribution : judge::ValueMode::display;
+        const judge::ValueMode mode = pass.kind == plan::PassKind::isolated ? judge::ValueMode::contribution
+                                                                            : judge::ValueMode::display;
         const judge::Comparison c =
             judge::compare({&*expected, &reference, &tolerance, task.tolerance.edge_radius, mode});
-        OracleRow row{setup.label, pass.name, c.fail_fraction(), c.worst_excess, c.non_finite,
-                      judge::compare_coverage(*expected, reference, 1).mismatch_fraction(), false};
+        OracleRow row{setup.label,
+                      pass.name,
+                      c.fail_fraction(),
+                      c.worst_excess,
+                      c.non_finite,
+                      judge::compare_coverage(*expected, reference, 1).mismatch_fraction(),
+                      false};
         row.ok = c.non_finite == 0 && row.fail_fraction <= task.tolerance.max_fail_fraction &&
                  row.coverage_mismatch <= task.tolerance.max_fail_fraction;
         if (callbacks.on_oracle) callbacks.on_oracle(row);

@@ -15,7 +15,7 @@
 namespace grader::runner {
 
 struct VerifyRow {
-  Sample sample;          // for the reference check: name "(reference)", verdict "pass"
+  Sample sample;  // for the reference check: name "(reference)", verdict "pass"
   SampleOutcome outcome;
   double seconds = 0;
 };
@@ -24,8 +24,8 @@ struct MistakeRow {
   spec::Mistake mistake;
   std::string got_verdict;
   std::set<std::string> got_wrong;
-  bool detected = false;  // verdict fail with exactly the mistake's terms wrong
-  bool named = false;     // a finding carries the mistake's code
+  bool detected = false;                 // verdict fail with exactly the mistake's terms wrong
+  bool named = false;                    // a finding carries the mistake's code
   std::vector<std::string> detected_by;  // the setups where one of its terms is wrong
   double seconds = 0;
   bool ok() const { return detected && named; }

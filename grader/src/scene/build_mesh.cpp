@@ -3,7 +3,6 @@
 
 namespace grader::scene {
 
-
 Result<Mesh> build_mesh(const spec::MeshSpec& mesh) {
   if (mesh.shape == "sphere") return make_sphere(mesh.slices, mesh.stacks);
   if (mesh.shape == "cube") return make_cube();

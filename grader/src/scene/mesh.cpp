@@ -22,9 +22,9 @@
 #include <utility>
 #include <vector>
 
+#include <tiny_obj_loader.h>
 #include <glm/glm.hpp>
 #include <glm/gtc/constants.hpp>
-#include <tiny_obj_loader.h>
 
 #include "core/problem.h"
 
@@ -49,13 +49,9 @@ constexpr double kDegenerateSine = 1e-10;
 constexpr double kMinNormalLength = 1e-20;
 constexpr double kMinNormalSum = 1e-6;
 
-bool is_finite(const dvec3& v) {
-  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
-}
+bool is_finite(const dvec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
-bool is_finite(const glm::vec3& v) {
-  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
-}
+bool is_finite(const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
 glm::vec3 to_float(const dvec3& v) {
   return glm::vec3(static_cast<float>(v.x), static_cast<float>(v.y), static_cast<float>(v.z));
@@ -171,8 +167,7 @@ NumberKind parse_coordinate(std::string_view text) {
     // from_chars leaves value alone here, so tell the two apart by the exponent.
     const std::size_t e = text.find_first_of("eE");
     long long exponent = 0;
-    const bool tiny = e != std::string_view::npos && parse_int(text.substr(e + 1), exponent) &&
-                      exponent < 0;
+    const bool tiny = e != std::string_view::npos && parse_int(text.substr(e + 1), exponent) && exponent < 0;
     return tiny ? NumberKind::ok : NumberKind::not_finite;
   }
   if (ec != std::errc() || ptr != text.data() + text.size()) return NumberKind::not_a_number;
@@ -184,8 +179,8 @@ NumberKind parse_coordinate(std::string_view text) {
 
 // Checks one index of a face corner against the count defined so far (OBJ indices are
 // 1-based; negative ones count back from the last defined element).
-std::string check_index(std::string_view text, std::size_t defined, const char* what,
-                        const char* plural, std::string_view corner) {
+std::string check_index(std::string_view text, std::size_t defined, const char* what, const char* plural,
+                        std::string_view corner) {
   long long index = 0;
   if (!parse_int(text, index)) {
     return "cannot read the face corner '" + std::string(corner) + "': '" + std::string(text) +
@@ -198,9 +193,9 @@ std::string check_index(std::string_view text, std::size_t defined, const char* 
   const long long count = static_cast<long long>(defined);
   const bool valid = index > 0 ? index <= count : -index <= count;
   if (!valid) {
-    return "the face corner '" + std::string(corner) + "' refers to " + what + " " +
-           std::to_string(index) + ", but only " + std::to_string(count) + " " + plural +
-           (count == 1 ? " is" : " are") + " defined before this line";
+    return "the face corner '" + std::string(corner) + "' refers to " + what + " " + std::to_string(index) +
+           ", but only " + std::to_string(count) + " " + plural + (count == 1 ? " is" : " are") +
+           " defined before this line";
   }
   return {};
 }
@@ -241,8 +236,7 @@ bool precheck_obj(std::string_view text, PrecheckError& error) {
           case NumberKind::ok:
             break;
           case NumberKind::not_a_number:
-            error = {line_number,
-                     "cannot read the vertex coordinate '" + std::string(words[i]) + "'"};
+            error = {line_number, "cannot read the vertex coordinate '" + std::string(words[i]) + "'"};
             return false;
           case NumberKind::not_finite:
             error = {line_number, "the vertex coordinate '" + std::string(words[i]) +
@@ -277,8 +271,7 @@ bool precheck_obj(std::string_view text, PrecheckError& error) {
         }
         std::string message = check_index(parts[0], positions, "vertex", "vertices", corner);
         if (message.empty() && count >= 2 && !(count == 3 && parts[1].empty())) {
-          message = check_index(parts[1], texcoords, "texture coordinate",
-                                "texture coordinates", corner);
+          message = check_index(parts[1], texcoords, "texture coordinate", "texture coordinates", corner);
         }
         if (message.empty() && count == 3) {
           message = check_index(parts[2], normals, "normal", "normals", corner);
@@ -341,8 +334,7 @@ Mesh make_sphere(int slices, int stacks) {
     const double radius = std::sin(phi);
     for (std::size_t s = 0; s < ns; ++s) {
       const double theta = 2.0 * kPi * static_cast<double>(s) / static_cast<double>(slices);
-      mesh.positions.push_back(
-          unit_float(radius * std::cos(theta), y, -radius * std::sin(theta)));
+      mesh.positions.push_back(unit_float(radius * std::cos(theta), y, -radius * std::sin(theta)));
     }
   }
   mesh.positions.emplace_back(0.0f, -1.0f, 0.0f);  // south pole, last
@@ -373,9 +365,9 @@ Mesh make_cube() {
     glm::vec3 n, u, v;  // u x v == n, so (-u-v, u-v, u+v, -u+v) runs counter-clockwise
   };
   const Face faces[6] = {
-      {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}},  {{-1, 0, 0}, {0, 0, 1}, {0, 1, 0}},
-      {{0, 1, 0}, {0, 0, 1}, {1, 0, 0}},  {{0, -1, 0}, {1, 0, 0}, {0, 0, 1}},
-      {{0, 0, 1}, {1, 0, 0}, {0, 1, 0}},  {{0, 0, -1}, {0, 1, 0}, {1, 0, 0}},
+      {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}, {{-1, 0, 0}, {0, 0, 1}, {0, 1, 0}},
+      {{0, 1, 0}, {0, 0, 1}, {1, 0, 0}}, {{0, -1, 0}, {1, 0, 0}, {0, 0, 1}},
+      {{0, 0, 1}, {1, 0, 0}, {0, 1, 0}}, {{0, 0, -1}, {0, 1, 0}, {1, 0, 0}},
   };
   const float corners[4][2] = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}};
   Mesh mesh;
@@ -558,8 +550,7 @@ Result<Mesh> load_obj(const std::string& path) {
       }
       for (std::size_t k = 0; k < 3; ++k) {
         const tinyobj::index_t& corner = idx[offset + k];
-        if (corner.vertex_index < 0 ||
-            static_cast<std::size_t>(corner.vertex_index) >= position_count) {
+        if (corner.vertex_index < 0 || static_cast<std::size_t>(corner.vertex_index) >= position_count) {
           return fail(file, "a face refers to a vertex that does not exist");
         }
         int normal_index = corner.normal_index;

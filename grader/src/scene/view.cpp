@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/matrix_inverse.hpp>
+#include <glm/gtc/matrix_transform.hpp>
 
 namespace grader::scene {
 
@@ -20,13 +20,10 @@ glm::mat4 view_matrix(const spec::Camera& camera) {
 }
 
 glm::mat4 projection_matrix(const spec::Camera& camera, float aspect) {
-  return glm::perspective(glm::radians(camera.fov_degrees), aspect, camera.near_plane,
-                          camera.far_plane);
+  return glm::perspective(glm::radians(camera.fov_degrees), aspect, camera.near_plane, camera.far_plane);
 }
 
-glm::mat3 normal_matrix(const glm::mat4& model_view) {
-  return glm::inverseTranspose(glm::mat3(model_view));
-}
+glm::mat3 normal_matrix(const glm::mat4& model_view) { return glm::inverseTranspose(glm::mat3(model_view)); }
 
 UniformSet scene_uniforms(const spec::Scene& scene, const spec::Light& light, float aspect) {
   const glm::mat4 view = view_matrix(scene.camera);

@@ -14,9 +14,9 @@ enum class UniformRole { transform, material, light, exponent };
 
 struct ContractUniform {
   const char* name;
-  const char* type;              // GLSL type
+  const char* type;  // GLSL type
   UniformRole role;
-  std::optional<Term> term;      // the lighting term it carries, if any
+  std::optional<Term> term;  // the lighting term it carries, if any
 };
 
 inline constexpr ContractUniform kContractUniforms[] = {
@@ -50,11 +50,16 @@ inline std::span<const char* const> term_switches(Term term) {
   static const char* const specular[] = {"uKs", "uLightSpecular"};
   static const char* const emission[] = {"uKe"};
   switch (term) {
-    case Term::ambient: return ambient;
-    case Term::diffuse: return diffuse;
-    case Term::specular: return specular;
-    case Term::emission: return emission;
-    case Term::geometry: break;
+    case Term::ambient:
+      return ambient;
+    case Term::diffuse:
+      return diffuse;
+    case Term::specular:
+      return specular;
+    case Term::emission:
+      return emission;
+    case Term::geometry:
+      break;
   }
   return {};
 }

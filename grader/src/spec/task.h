@@ -16,8 +16,7 @@ namespace grader::spec {
 
 // What the report judges. The first four are the lighting components of CONTRACT.md.
 enum class Term { ambient, diffuse, specular, emission, geometry };
-inline constexpr Term kLightingTerms[] = {Term::ambient, Term::diffuse, Term::specular,
-                                          Term::emission};
+inline constexpr Term kLightingTerms[] = {Term::ambient, Term::diffuse, Term::specular, Term::emission};
 const char* term_name(Term term);
 std::optional<Term> parse_term(const std::string& name);
 
@@ -29,8 +28,8 @@ struct MeshSpec {
   int slices = 48, stacks = 24;  // sphere
   int divisions = 8;             // plane
   float major = 0.7f, minor = 0.3f;
-  int rings = 48, sides = 24;    // torus
-  std::string file;              // obj: resolved path
+  int rings = 48, sides = 24;  // torus
+  std::string file;            // obj: resolved path
   SourceLoc where;
 };
 
@@ -79,9 +78,9 @@ struct Scene {
 
 // How far a submission's pixel may be from the reference before it counts as wrong.
 struct Tolerance {
-  float absolute = 3.0f / 255.0f;   // per channel, in display units (1 = full white)
-  int edge_radius = 1;              // pixels: a pixel may match a reference neighbour this near
-  float max_fail_fraction = 0.002f; // of the covered pixels, before the term is wrong
+  float absolute = 3.0f / 255.0f;    // per channel, in display units (1 = full white)
+  int edge_radius = 1;               // pixels: a pixel may match a reference neighbour this near
+  float max_fail_fraction = 0.002f;  // of the covered pixels, before the term is wrong
   // Numeric sensitivity: the reference is rendered again with the light and the normals turned
   // by this angle (and the exponent changed by this share of itself, in percent), and the
   // tolerance opens by `sensitivity` times the largest change seen. 0 turns it off.
@@ -101,11 +100,11 @@ struct JudgedTerm {
 // A library mistake: a variant of the reference solution that makes one typical mistake, read
 // from tasks/<task>/mistakes/<name>/mistake.toml beside the variant's two shader files.
 struct Mistake {
-  std::string name;            // the folder's name
+  std::string name;  // the folder's name
   std::string folder;
-  std::string code;            // stable, "<term>.<what>"
-  std::vector<Term> terms;     // the terms it makes wrong
-  std::string message;         // for the student
+  std::string code;         // stable, "<term>.<what>"
+  std::vector<Term> terms;  // the terms it makes wrong
+  std::string message;      // for the student
   std::string hint;
   SourceLoc where;
 };
@@ -113,16 +112,16 @@ struct Mistake {
 struct Task {
   std::string name;
   std::string title;
-  std::string spec_path;       // the task.toml that was read
-  std::string folder;          // its folder
-  std::string vertex_file;     // file names inside a submission folder
+  std::string spec_path;    // the task.toml that was read
+  std::string folder;       // its folder
+  std::string vertex_file;  // file names inside a submission folder
   std::string fragment_file;
-  std::string reference_dir;   // resolved
+  std::string reference_dir;  // resolved
   std::vector<std::string> required_uniforms;
   std::vector<JudgedTerm> terms;  // geometry first, then the lighting terms in enum order
   double max_score = 10.0;
   int resolution = 128;
-  Tolerance tolerance;            // defaults for every term
+  Tolerance tolerance;  // defaults for every term
   std::vector<Light> lights;
   std::vector<Scene> scenes;
   std::vector<Mistake> mistakes;  // sorted by name

@@ -8,8 +8,8 @@
 #include <set>
 #include <sstream>
 
-#include <glm/geometric.hpp>
 #include <toml++/toml.h>
+#include <glm/geometric.hpp>
 
 #include "spec/task.h"
 
@@ -39,13 +39,13 @@ class Reader {
   void only_keys(const toml::table& table, const std::string& what,
                  std::initializer_list<const char*> allowed) const {
     for (const auto& [key, value] : table) {
-      const bool known = std::any_of(allowed.begin(), allowed.end(),
-                                     [&](const char* name) { return key.str() == name; });
+      const bool known =
+          std::any_of(allowed.begin(), allowed.end(), [&](const char* name) { return key.str() == name; });
       if (known) continue;
       std::string list;
       for (const char* name : allowed) list += std::string(list.empty() ? "" : ", ") + name;
-      error(value, "unknown key '" + std::string(key.str()) + "' in " + what +
-                       " (expected one of: " + list + ")");
+      error(value,
+            "unknown key '" + std::string(key.str()) + "' in " + what + " (expected one of: " + list + ")");
     }
   }
 
@@ -64,8 +64,10 @@ class Reader {
 
   double number(const toml::node& node, const std::string& what) const {
     std::optional<double> value;
-    if (node.is_integer()) value = static_cast<double>(*node.value<std::int64_t>());
-    else if (node.is_floating_point()) value = node.value<double>();
+    if (node.is_integer())
+      value = static_cast<double>(*node.value<std::int64_t>());
+    else if (node.is_floating_point())
+      value = node.value<double>();
     if (!value) error(node, what + " must be a number");
     if (!std::isfinite(*value)) error(node, what + " must be a finite number");
     return *value;
@@ -85,8 +87,8 @@ class Reader {
     if (!node.is_integer()) error(node, what + " must be a whole number");
     const auto value = *node.value<std::int64_t>();
     if (value < low || value > high)
-      error(node, what + " is " + std::to_string(value) + ", but must be between " +
-                      std::to_string(low) + " and " + std::to_string(high));
+      error(node, what + " is " + std::to_string(value) + ", but must be between " + std::to_string(low) +
+                      " and " + std::to_string(high));
     return static_cast<int>(value);
   }
 
@@ -109,8 +111,7 @@ class Reader {
 
   glm::vec3 nonzero(const toml::node& node, const std::string& what) const {
     glm::vec3 out = vec3(node, what);
-    if (out.x == 0.0f && out.y == 0.0f && out.z == 0.0f)
-      error(node, what + " must not be the zero vector");
+    if (out.x == 0.0f && out.y == 0.0f && out.z == 0.0f) error(node, what + " must not be the zero vector");
     return out;
   }
 
@@ -134,14 +135,12 @@ const toml::node& required(const Reader& reader, const toml::table& table, const
   reader.error(table, what + " needs the key '" + key + "'");
 }
 
-Tolerance read_tolerance(const Reader& r, const toml::table& t, Tolerance base,
-                         const std::string& what) {
+Tolerance read_tolerance(const Reader& r, const toml::table& t, Tolerance base, const std::string& what) {
   if (auto* n = t.get("absolute"))
     base.absolute = static_cast<float>(r.number_in(*n, what + ".absolute", 0.0, 1.0));
   if (auto* n = t.get("edge_radius")) base.edge_radius = r.integer_in(*n, what + ".edge_radius", 0, 8);
   if (auto* n = t.get("max_fail_fraction"))
-    base.max_fail_fraction =
-        static_cast<float>(r.number_in(*n, what + ".max_fail_fraction", 0.0, 1.0));
+    base.max_fail_fraction = static_cast<float>(r.number_in(*n, what + ".max_fail_fraction", 0.0, 1.0));
   if (auto* n = t.get("sensitivity_degrees"))
     base.sensitivity_degrees = static_cast<float>(r.number_in(*n, what + ".sensitivity_degrees", 0.0, 10.0));
   if (auto* n = t.get("sensitivity"))
@@ -158,8 +157,8 @@ MeshSpec read_mesh(const Reader& r, const toml::node& node, const fs::path& base
   mesh.shape = r.string(required(r, t, "shape", "mesh"), "mesh.shape");
   const std::set<std::string> shapes = {"sphere", "cube", "plane", "torus", "obj"};
   if (!shapes.contains(mesh.shape))
-    r.error(*t.get("shape"), "unknown mesh shape '" + mesh.shape +
-                                 "' (choose sphere, cube, plane, torus or obj)");
+    r.error(*t.get("shape"),
+            "unknown mesh shape '" + mesh.shape + "' (choose sphere, cube, plane, torus or obj)");
   if (auto* n = t.get("slices")) mesh.slices = r.integer_in(*n, "mesh.slices", 3, 1024);
   if (auto* n = t.get("stacks")) mesh.stacks = r.integer_in(*n, "mesh.stacks", 2, 1024);
   if (auto* n = t.get("divisions")) mesh.divisions = r.integer_in(*n, "mesh.divisions", 1, 1024);
@@ -199,7 +198,8 @@ Camera read_camera(const Reader& r, const toml::node& node) {
   if (auto* n = t.get("target")) camera.target = r.vec3(*n, "camera.target");
   if (auto* n = t.get("up")) camera.up = r.nonzero(*n, "camera.up");
   if (auto* n = t.get("fov")) camera.fov_degrees = static_cast<float>(r.number_in(*n, "camera.fov", 1, 170));
-  if (auto* n = t.get("near")) camera.near_plane = static_cast<float>(r.number_in(*n, "camera.near", 1e-6, 1e6));
+  if (auto* n = t.get("near"))
+    camera.near_plane = static_cast<float>(r.number_in(*n, "camera.near", 1e-6, 1e6));
   if (auto* n = t.get("far")) camera.far_plane = static_cast<float>(r.number_in(*n, "camera.far", 1e-6, 1e9));
   if (camera.far_plane <= camera.near_plane) r.error(node, "camera.far must be beyond camera.near");
   const glm::vec3 forward = camera.target - camera.eye;
@@ -229,13 +229,16 @@ Light read_light(const Reader& r, const std::string& name, const toml::node& nod
   const std::string what = "light '" + name + "'";
   const toml::table& t = r.table(node, what);
   r.only_keys(t, what,
-              {"type", "direction", "position", "ambient", "diffuse", "specular", "cutoff",
-               "exponent"});
+              {"type", "direction", "position", "ambient", "diffuse", "specular", "cutoff", "exponent"});
   const std::string kind = r.string(required(r, t, "type", what), what + ".type");
-  if (kind == "directional") light.kind = LightKind::directional;
-  else if (kind == "point") light.kind = LightKind::point;
-  else if (kind == "spot") light.kind = LightKind::spot;
-  else r.error(*t.get("type"), "unknown light type '" + kind + "' (choose directional, point or spot)");
+  if (kind == "directional")
+    light.kind = LightKind::directional;
+  else if (kind == "point")
+    light.kind = LightKind::point;
+  else if (kind == "spot")
+    light.kind = LightKind::spot;
+  else
+    r.error(*t.get("type"), "unknown light type '" + kind + "' (choose directional, point or spot)");
 
   const bool needs_direction = light.kind != LightKind::point;
   const bool needs_position = light.kind != LightKind::directional;
@@ -243,7 +246,8 @@ Light read_light(const Reader& r, const std::string& name, const toml::node& nod
     light.direction = r.nonzero(required(r, t, "direction", what), what + ".direction");
   else if (t.get("direction"))
     r.error(*t.get("direction"), "a point light has no direction");
-  if (needs_position) light.position = r.vec3(required(r, t, "position", what), what + ".position");
+  if (needs_position)
+    light.position = r.vec3(required(r, t, "position", what), what + ".position");
   else if (t.get("position"))
     r.error(*t.get("position"), "a directional light has no position (give its direction)");
   if (auto* n = t.get("ambient")) light.ambient = r.colour(*n, what + ".ambient");
@@ -267,8 +271,8 @@ Task read_task(const Reader& r, const toml::table& root) {
   task.spec_path = r.path();
   task.folder = base_dir.string();
   r.only_keys(root, "the task file",
-              {"name", "title", "max_score", "resolution", "files", "reference", "interface",
-               "terms", "tolerance", "lights", "scenes"});
+              {"name", "title", "max_score", "resolution", "files", "reference", "interface", "terms",
+               "tolerance", "lights", "scenes"});
   task.name = r.string(required(r, root, "name", "the task file"), "name");
   if (auto* n = root.get("title")) task.title = r.string(*n, "title");
   if (auto* n = root.get("max_score")) task.max_score = r.number_in(*n, "max_score", 0.0, 1e6);
@@ -300,7 +304,8 @@ Task read_task(const Reader& r, const toml::table& root) {
 
   if (auto* n = root.get("tolerance")) {
     const toml::table& t = r.table(*n, "[tolerance]");
-    r.only_keys(t, "[tolerance]", {"absolute", "edge_radius", "max_fail_fraction", "sensitivity_degrees", "sensitivity"});
+    r.only_keys(t, "[tolerance]",
+                {"absolute", "edge_radius", "max_fail_fraction", "sensitivity_degrees", "sensitivity"});
     task.tolerance = read_tolerance(r, t, task.tolerance, "tolerance");
   }
 
@@ -309,11 +314,11 @@ Task read_task(const Reader& r, const toml::table& root) {
     const std::string name(key.str());
     std::optional<Term> term = parse_term(name);
     if (!term)
-      r.error(value, "unknown term '" + name +
-                         "' (choose ambient, diffuse, specular, emission or geometry)");
+      r.error(value, "unknown term '" + name + "' (choose ambient, diffuse, specular, emission or geometry)");
     const toml::table& t = r.table(value, "terms." + name);
-    r.only_keys(t, "terms." + name, {"weight", "absolute", "edge_radius", "max_fail_fraction", "sensitivity_degrees",
-                                            "sensitivity"});
+    r.only_keys(
+        t, "terms." + name,
+        {"weight", "absolute", "edge_radius", "max_fail_fraction", "sensitivity_degrees", "sensitivity"});
     JudgedTerm judged{*term, 1.0, read_tolerance(r, t, task.tolerance, "terms." + name)};
     if (auto* w = t.get("weight")) judged.weight = r.number_in(*w, "terms." + name + ".weight", 0.0, 1e6);
     task.terms.push_back(judged);
@@ -369,7 +374,8 @@ Mistake read_mistake(const Reader& r, const toml::table& root, const Task& task,
                        std::all_of(mistake.code.begin(), mistake.code.end(), [](char c) {
                          return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' || c == '.';
                        });
-  if (!code_ok) r.error(code, "code must look like \"diffuse.not_clamped\": lowercase letters, digits, '_' and '.'");
+  if (!code_ok)
+    r.error(code, "code must look like \"diffuse.not_clamped\": lowercase letters, digits, '_' and '.'");
   const toml::node& terms = required(r, root, "terms", "mistake.toml");
   for (const std::string& name : r.strings(terms, "terms")) {
     std::optional<Term> term = parse_term(name);
@@ -422,11 +428,16 @@ Result<std::vector<Mistake>> load_mistakes(const Task& task) {
 
 const char* term_name(Term term) {
   switch (term) {
-    case Term::ambient: return "ambient";
-    case Term::diffuse: return "diffuse";
-    case Term::specular: return "specular";
-    case Term::emission: return "emission";
-    case Term::geometry: return "geometry";
+    case Term::ambient:
+      return "ambient";
+    case Term::diffuse:
+      return "diffuse";
+    case Term::specular:
+      return "specular";
+    case Term::emission:
+      return "emission";
+    case Term::geometry:
+      return "geometry";
   }
   return "?";
 }
@@ -439,9 +450,12 @@ std::optional<Term> parse_term(const std::string& name) {
 
 const char* light_kind_name(LightKind kind) {
   switch (kind) {
-    case LightKind::directional: return "directional";
-    case LightKind::point: return "point";
-    case LightKind::spot: return "spot";
+    case LightKind::directional:
+      return "directional";
+    case LightKind::point:
+      return "point";
+    case LightKind::spot:
+      return "spot";
   }
   return "?";
 }
