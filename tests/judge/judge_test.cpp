@@ -510,3 +510,26 @@ TEST(NanBlame, AnOverflowIsBlamedOnTheTermWhoseRenderHoldsInf) {
 
 }  // namespace
 }  // namespace grader::judge
+
+namespace grader::judge {
+namespace {
+
+TEST(NanBlame, AClearMajorityIsBlamedWhenNoTermFitsEverywhere) {
+  const spec::Task task = tiny_task();
+  // A per-vertex NaN spreads over whole triangles: 7 of its 10 pixels lie where diffuse should
+  // be dark, 3 where it is lit; ambient is lit on all of them.
+  Shader spread;
+  for (int y = 4; y <= 10; ++y) spread.nan_pixels.emplace_back(4, y);
+  for (int y = 6; y <= 8; ++y) spread.nan_pixels.emplace_back(12, y);
+  EXPECT_EQ(blame_shared_nan(task, {renders_of(task, spread)}), (std::vector<bool>{false, true}));
+  // Half and half is no clear majority: every term is blamed.
+  Shader even;
+  for (int y = 5; y <= 9; ++y) {
+    even.nan_pixels.emplace_back(4, y);
+    even.nan_pixels.emplace_back(12, y);
+  }
+  EXPECT_EQ(blame_shared_nan(task, {renders_of(task, even)}), (std::vector<bool>{true, true}));
+}
+
+}  // namespace
+}  // namespace grader::judge

@@ -132,6 +132,18 @@ std::vector<bool> blame_shared_nan(const spec::Task& task, const std::vector<Set
     blamed[t] = static_cast<double>(zero[t]) >= 0.95 * static_cast<double>(shared_total);
     any = any || blamed[t];
   }
+  // Else a clear majority: NaN spread over whole triangles (a per-vertex NaN is interpolated)
+  // reaches pixels where the term that made it is lit, but far fewer than for any other term.
+  if (!any) {
+    const auto most = static_cast<std::size_t>(std::max_element(zero.begin(), zero.end()) - zero.begin());
+    const bool clear = 2 * zero[most] > shared_total &&
+                       std::all_of(zero.begin(), zero.end(),
+                                   [&](std::size_t z) { return z == zero[most] || 4 * z <= zero[most]; });
+    if (clear) {
+      for (std::size_t t = 0; t < terms.size(); ++t) blamed[t] = zero[t] == zero[most];
+      any = true;
+    }
+  }
   if (!any) std::fill(blamed.begin(), blamed.end(), true);
   return blamed;
 }

@@ -55,6 +55,8 @@ struct SetupJudgement {
 // over every setup together: on the terms whose own render holds Inf there (an overflow, which
 // turns into NaN when multiplied by another term's zero); else on the terms whose reference is
 // zero on 95% of those pixels (a pow of a negative base where the highlight should be dark);
+// else on the term whose reference is zero on most of them, when that is over half and at
+// least four times any other term's count (a per-vertex NaN spread over whole triangles);
 // else on every term. One flag per plan::lighting_terms(task).
 std::vector<bool> blame_shared_nan(const spec::Task& task, const std::vector<SetupRenders>& setups);
 // Pixels where the renders of two or more isolated terms hold NaN or Inf.
