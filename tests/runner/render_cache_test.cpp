@@ -132,7 +132,6 @@ TEST_F(RenderCacheTest, ASecondSessionRendersOnlyTheSubmissionAndReportsTheSame)
   nlohmann::json a = report::to_json(cold), b = report::to_json(warm);
   for (nlohmann::json* j : {&a, &b}) {
     j->erase("timing");
-    j->erase("renders");
   }
   EXPECT_EQ(a, b);
 }

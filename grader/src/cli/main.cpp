@@ -2,9 +2,12 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <set>
 
 #include <CLI/CLI.hpp>
@@ -12,7 +15,9 @@
 #include "grader/grader.h"
 #include "report/json.h"
 #include "report/junit.h"
+#include "report/summary.h"
 #include "report/text.h"
+#include "runner/bulk.h"
 #include "runner/isolate.h"
 #include "runner/samples.h"
 #include "runner/verify.h"
@@ -242,6 +247,79 @@ int run_verify(std::vector<std::string> tasks, const std::string& samples_root,
   return failed == 0 ? kPass : kFail;
 }
 
+volatile int g_stop = 0;
+extern "C" void on_interrupt(int) { g_stop = 1; }
+
+struct GradeArgs {
+  std::string task, root, out_dir, backend = "egl", shard = "0/1";
+  int workers = 0;
+  double timeout = 60;
+  int memory_mb = 0;
+  std::string cache_dir = grader::default_cache_dir();
+  bool no_cache = false;
+};
+
+int run_grade(const GradeArgs& a) {
+  auto task = grader::load_task(a.task);
+  if (!task) return grader_error(grader::format_problem(task.error()));
+  auto backend = grader::engine::parse_backend(a.backend);
+  if (!backend) return grader_error(backend.error());
+  grader::runner::GradeOptions options;
+  options.check.backend = *backend;
+  options.check.cache_dir = a.no_cache ? "" : a.cache_dir;
+  options.out_dir = a.out_dir;
+  options.workers = a.workers;
+  options.timeout_seconds = a.timeout;
+  options.memory_bytes = static_cast<std::size_t>(a.memory_mb) << 20;
+  if (std::sscanf(a.shard.c_str(), "%d/%d", &options.shard_index, &options.shard_count) != 2 ||
+      options.shard_count < 1 || options.shard_index < 0 || options.shard_index >= options.shard_count)
+    return grader_error("--shard takes K/N with 0 <= K < N, e.g. --shard 2/8");
+  std::signal(SIGINT, on_interrupt);
+  std::signal(SIGTERM, on_interrupt);
+  const bool tty = isatty(STDERR_FILENO) != 0;
+  const auto start = std::chrono::steady_clock::now();
+  std::size_t resumed = 0;
+  auto progress = [&](const grader::runner::GradeProgress& p) {
+    if (p.last == nullptr) {
+      resumed = p.done;
+      std::cerr << "resuming: " << p.done << " of " << p.total << " already graded\n";
+      return;
+    }
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double rate = elapsed > 0 ? static_cast<double>(p.done - resumed) / elapsed : 0;
+    const double left = rate > 0 ? static_cast<double>(p.total - p.done) / rate : 0;
+    char line[512];
+    std::snprintf(line, sizeof line, "[%zu/%zu] %.1f/s, %.0f s left  %s: %s (%.1f)", p.done, p.total, rate,
+                  left, p.last->student.c_str(), p.last->verdict.c_str(), p.last->score);
+    if (tty)
+      std::cerr << "\r\033[K" << line << std::flush;
+    else
+      std::cerr << line << "\n";
+  };
+  auto results = grader::runner::grade_class(*task, a.root, options, progress, &g_stop);
+  if (tty) std::cerr << "\n";
+  if (!results) return grader_error(results.error().message);
+  std::vector<grader::report::StudentRow> rows;
+  for (const grader::runner::StudentResult& r : *results)
+    rows.push_back({r.student, r.verdict, r.score, r.max_score, r.wrong, r.codes});
+  const std::string suffix = options.shard_count > 1 ? "." + std::to_string(options.shard_index) : "";
+  if (std::string e = grader::report::write_file_atomically(
+          (fs::path(a.out_dir) / ("summary" + suffix + ".json")).string(),
+          grader::report::class_summary(task->name, rows).dump(2) + "\n");
+      !e.empty())
+    return grader_error(e);
+  if (std::string e = grader::report::write_file_atomically(
+          (fs::path(a.out_dir) / ("summary" + suffix + ".csv")).string(), grader::report::class_csv(rows));
+      !e.empty())
+    return grader_error(e);
+  std::map<std::string, std::size_t> verdicts;
+  for (const auto& row : rows) ++verdicts[row.verdict];
+  std::cout << rows.size() << " submissions:";
+  for (const auto& [verdict, count] : verdicts) std::cout << " " << count << " " << verdict;
+  std::cout << "\nreports and summary.json, summary.csv in " << a.out_dir << "\n";
+  return kPass;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -284,6 +362,23 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   verify->add_flag("--no-cache", verify_no_cache, "render everything afresh and keep nothing");
 
+  GradeArgs g;
+  CLI::App* grade = app.add_subcommand("grade", "Grade a whole class: one sub-folder per student.");
+  grade->add_option("TASK", g.task, "task folder, or the name of one under tasks/")->required();
+  grade->add_option("SUBMISSIONS_ROOT", g.root, "folder with one sub-folder per student")->required();
+  grade->add_option("--out", g.out_dir, "reports go to DIR/<student>/report.json; the summary beside them")
+      ->required();
+  grade->add_option("--workers", g.workers, "worker processes (default: the number of cores)")
+      ->check(CLI::Range(0, 256));
+  grade->add_option("--timeout", g.timeout, "seconds per submission before it is stopped (verdict timeout)")
+      ->check(CLI::Range(0.0, 86400.0));
+  grade->add_option("--memory-mb", g.memory_mb, "address-space limit per worker, MiB (default: none)")
+      ->check(CLI::Range(0, 1 << 20));
+  grade->add_option("--shard", g.shard, "K/N: grade every N-th student starting at K (for many machines)");
+  grade->add_option("--backend", g.backend, "egl (default), egl-device or osmesa");
+  grade->add_option("--cache", g.cache_dir, "keep renders of the reference here")->capture_default_str();
+  grade->add_flag("--no-cache", g.no_cache, "render everything afresh and keep nothing");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -291,6 +386,7 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : kGraderError;
   }
   if (check->parsed()) return run_check(a);
+  if (grade->parsed()) return run_grade(g);
   if (verify->parsed())
     return run_verify(verify_tasks, samples_root, verify_backend, junit_path,
                       verify_no_cache ? "" : verify_cache, isatty(STDOUT_FILENO) != 0);

@@ -85,8 +85,9 @@ nlohmann::json to_json(const Report& report) {
   out["diagnostics"] = diagnostics;
   out["renderer"] = report.renderer;
   out["resolution"] = report.resolution;
-  out["renders"] = report.renders;
-  out["timing"] = {{"seconds", std::round(report.seconds * 1e4) / 1e4}};
+  // Everything that depends on the run rather than the submission (time, and how many renders
+  // the cache saved) sits under "timing", so reports compare equal without it.
+  out["timing"] = {{"seconds", std::round(report.seconds * 1e4) / 1e4}, {"renders", report.renders}};
   return out;
 }
 

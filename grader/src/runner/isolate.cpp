@@ -1,6 +1,7 @@
 #include "runner/isolate.h"
 
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -21,7 +22,8 @@ IsolationResult run_isolated(const std::function<int()>& work, const IsolationLi
     return result;
   }
   if (child == 0) {
-    setpgid(0, 0);  // its own group, so a timeout also ends what it started
+    setpgid(0, 0);                     // its own group, so a timeout also ends what it started
+    prctl(PR_SET_PDEATHSIG, SIGKILL);  // and it ends with the grader, however that ends
     if (limits.memory_bytes > 0) {
       const rlimit limit{limits.memory_bytes, limits.memory_bytes};
       setrlimit(RLIMIT_AS, &limit);

@@ -1,0 +1,317 @@
+#include "runner/bulk.h"
+
+#include <poll.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+#include <nlohmann/json.hpp>
+
+#include "report/json.h"
+#include "runner/session.h"
+
+namespace grader::runner {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+struct Worker {
+  pid_t pid = -1;
+  int to_worker = -1;    // the coordinator writes student indices here
+  int from_worker = -1;  // and reads them back when done
+  long busy_with = -1;   // the student index, or -1 when idle
+  Clock::time_point started;
+  std::string buffer;
+};
+
+std::string report_path(const std::string& out_dir, const std::string& student) {
+  return (fs::path(out_dir) / student / "report.json").string();
+}
+
+Report unfinished(const spec::Task& task, const std::string& folder, bool timed_out, double timeout,
+                  const std::string& what) {
+  Report report;
+  report.task = task.name;
+  report.submission = folder;
+  report.max_score = task.max_score;
+  for (const spec::JudgedTerm& judged : task.terms) {
+    TermReport term;
+    term.name = spec::term_name(judged.term);
+    term.status = "untested";
+    term.weight = judged.weight;
+    report.terms.push_back(term);
+  }
+  Finding f;
+  if (timed_out) {
+    report.verdict = Verdict::timeout;
+    f.code = "submission.timeout";
+    f.message = "Grading your shaders took longer than " + std::to_string(static_cast<int>(timeout)) +
+                " s, so it was stopped. A loop that never ends, or runs for very long, is the usual cause.";
+    f.hint = "Check the condition of every loop; lighting one point by one light needs no loop.";
+  } else {
+    report.verdict = Verdict::crash;
+    f.code = "submission.crash";
+    f.message = "The shader compiler or the GL driver crashed on your shaders (" + what + ").";
+    f.hint = "Simplify the code you changed last; if it still crashes, show it to the teaching staff.";
+  }
+  report.findings.push_back(f);
+  return report;
+}
+
+bool write_report(const std::string& out_dir, const std::string& student, const Report& report) {
+  const std::string json = report::to_json(report).dump(2) + "\n";
+  return report::write_file_atomically(report_path(out_dir, student), json).empty();
+}
+
+// For the tests of isolation: GRADER_FAULT_INJECTION="segv:NAME" (or abort:, hang:) makes the
+// worker crash, abort or hang when it reaches the student NAME, as a driver might.
+void inject_fault(const std::string& student) {
+  const char* spec = std::getenv("GRADER_FAULT_INJECTION");
+  if (spec == nullptr) return;
+  const std::string text(spec);
+  const auto colon = text.find(':');
+  if (colon == std::string::npos || text.substr(colon + 1) != student) return;
+  const std::string kind = text.substr(0, colon);
+  if (kind == "segv") raise(SIGSEGV);
+  if (kind == "abort") std::abort();
+  if (kind == "hang")
+    for (;;) pause();
+}
+
+// The worker: one session, then submission after submission until its pipe closes.
+[[noreturn]] void worker_main(const spec::Task& task, const std::string& root,
+                              const std::vector<std::string>& students, const GradeOptions& options, int in,
+                              int out) {
+  signal(SIGINT, SIG_IGN);           // the coordinator decides when to stop
+  prctl(PR_SET_PDEATHSIG, SIGKILL);  // and a coordinator killed with -9 takes its workers along
+  if (getppid() == 1) _exit(0);
+  if (options.memory_bytes > 0) {
+    const rlimit limit{options.memory_bytes, options.memory_bytes};
+    setrlimit(RLIMIT_AS, &limit);
+  }
+  auto session = Session::open(task, options.check);
+  if (!session) {
+    const std::string message = "E" + session.error().message + "\n";
+    [[maybe_unused]] auto written = ::write(out, message.data(), message.size());
+    _exit(2);
+  }
+  std::string line;
+  char c;
+  while (::read(in, &c, 1) == 1) {
+    if (c != '\n') {
+      line += c;
+      continue;
+    }
+    const std::size_t index = std::stoul(line);
+    line.clear();
+    const std::string folder = (fs::path(root) / students[index]).string();
+    inject_fault(students[index]);
+    Report report = (*session)->check(Submission{folder, "", ""});
+    report.submission = students[index];  // not the coordinator's paths: reports are the same anywhere
+    const std::string reply =
+        (write_report(options.out_dir, students[index], report) ? "D" : "W") + std::to_string(index) + "\n";
+    if (::write(out, reply.data(), reply.size()) < 0) break;
+  }
+  _exit(0);
+}
+
+}  // namespace
+
+std::vector<std::string> list_students(const std::string& root) {
+  std::vector<std::string> out;
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(root, ec)) {
+    if (entry.is_symlink(ec) || !entry.is_directory(ec)) continue;
+    out.push_back(entry.path().filename().string());
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+bool read_result(const std::string& path, StudentResult& result) {
+  std::ifstream in(path);
+  if (!in) return false;
+  try {
+    const nlohmann::json j = nlohmann::json::parse(in);
+    result.verdict = j.at("verdict").get<std::string>();
+    result.score = j.at("score").get<double>();
+    result.max_score = j.at("max_score").get<double>();
+    result.wrong.clear();
+    for (const auto& [name, term] : j.at("terms").items())
+      if (term.at("status") == "wrong") result.wrong.push_back(name);
+    result.codes.clear();
+    for (const auto& f : j.at("findings"))
+      if (f.at("severity") == "error") result.codes.push_back(f.at("code").get<std::string>());
+    return true;
+  } catch (...) {
+    return false;  // not whole: grade it again
+  }
+}
+
+std::expected<std::vector<StudentResult>, GraderError> grade_class(
+    const spec::Task& task, const std::string& root, const GradeOptions& options,
+    const std::function<void(const GradeProgress&)>& progress, const volatile int* stop_requested) {
+  std::error_code ec;
+  if (!fs::is_directory(root, ec))
+    return std::unexpected(GraderError{"the class folder '" + root + "' does not exist"});
+  fs::create_directories(options.out_dir, ec);
+  if (ec) return std::unexpected(GraderError{"cannot create " + options.out_dir});
+
+  std::vector<std::string> students;
+  {
+    const std::vector<std::string> all = list_students(root);
+    for (std::size_t i = 0; i < all.size(); ++i)
+      if (static_cast<int>(i % static_cast<std::size_t>(options.shard_count)) == options.shard_index)
+        students.push_back(all[i]);
+  }
+  std::vector<StudentResult> results(students.size());
+  std::vector<std::size_t> todo;
+  GradeProgress state{0, students.size(), nullptr};
+  for (std::size_t i = 0; i < students.size(); ++i) {
+    results[i].student = students[i];
+    if (read_result(report_path(options.out_dir, students[i]), results[i])) {
+      results[i].resumed = true;
+      ++state.done;
+    } else {
+      todo.push_back(i);
+    }
+  }
+  if (progress && state.done > 0) progress(state);
+
+  const int wanted =
+      options.workers > 0 ? options.workers : static_cast<int>(std::max(1L, sysconf(_SC_NPROCESSORS_ONLN)));
+  const int pool = std::max(1, std::min<int>(wanted, static_cast<int>(todo.size())));
+  std::vector<Worker> workers;
+  std::string startup_error;
+  auto start_worker = [&]() -> Worker {
+    int down[2], up[2];
+    Worker w;
+    if (pipe(down) != 0 || pipe(up) != 0) return w;
+    std::fflush(nullptr);
+    const pid_t pid = fork();
+    if (pid == 0) {
+      close(down[1]);
+      close(up[0]);
+      for (const Worker& other : workers) {
+        close(other.to_worker);
+        close(other.from_worker);
+      }
+      worker_main(task, root, students, options, down[0], up[1]);
+    }
+    close(down[0]);
+    close(up[1]);
+    w.pid = pid;
+    w.to_worker = down[1];
+    w.from_worker = up[0];
+    return w;
+  };
+  auto stop_worker = [](Worker& w, bool kill_it) {
+    close(w.to_worker);
+    close(w.from_worker);
+    if (kill_it) kill(w.pid, SIGKILL);
+    waitpid(w.pid, nullptr, 0);
+    w.pid = -1;
+  };
+  auto finish = [&](std::size_t index) {
+    StudentResult& r = results[index];
+    read_result(report_path(options.out_dir, students[index]), r);
+    ++state.done;
+    state.last = &r;
+    if (progress) progress(state);
+  };
+  signal(SIGPIPE, SIG_IGN);
+  for (int i = 0; i < pool && !todo.empty(); ++i) workers.push_back(start_worker());
+
+  std::size_t next = 0;
+  auto assign = [&](Worker& w) {
+    if (next >= todo.size() || (stop_requested && *stop_requested)) return;
+    const std::string line = std::to_string(todo[next]) + "\n";
+    if (::write(w.to_worker, line.data(), line.size()) == static_cast<ssize_t>(line.size())) {
+      w.busy_with = static_cast<long>(todo[next]);
+      w.started = Clock::now();
+      ++next;
+    }
+  };
+  for (Worker& w : workers) assign(w);
+
+  while (true) {
+    const bool any_busy =
+        std::any_of(workers.begin(), workers.end(), [](const Worker& w) { return w.busy_with >= 0; });
+    if (!any_busy) break;
+    std::vector<pollfd> fds;
+    for (const Worker& w : workers) fds.push_back({w.from_worker, POLLIN, 0});
+    poll(fds.data(), fds.size(), 50);
+    for (std::size_t k = 0; k < workers.size(); ++k) {
+      Worker& w = workers[k];
+      bool died = false;
+      if (fds[k].revents & (POLLIN | POLLHUP | POLLERR)) {
+        char chunk[256];
+        const ssize_t n = ::read(w.from_worker, chunk, sizeof chunk);
+        if (n <= 0)
+          died = true;
+        else
+          w.buffer.append(chunk, static_cast<std::size_t>(n));
+      }
+      for (std::size_t at; (at = w.buffer.find('\n')) != std::string::npos;) {
+        const std::string message = w.buffer.substr(0, at);
+        w.buffer.erase(0, at + 1);
+        if (!message.empty() && message[0] == 'E') {
+          startup_error = message.substr(1);
+          died = true;
+          continue;
+        }
+        if (w.busy_with >= 0) {
+          finish(static_cast<std::size_t>(w.busy_with));
+          w.busy_with = -1;
+        }
+        assign(w);
+      }
+      const bool late =
+          w.busy_with >= 0 && options.timeout_seconds > 0 &&
+          std::chrono::duration<double>(Clock::now() - w.started).count() > options.timeout_seconds;
+      if (!died && !late) continue;
+      // This submission ends here; a fresh worker takes its place.
+      if (!startup_error.empty()) {
+        for (Worker& other : workers)
+          if (other.pid > 0) stop_worker(other, true);
+        return std::unexpected(GraderError{startup_error});
+      }
+      const long index = w.busy_with;
+      int status = 0;
+      if (late) kill(w.pid, SIGKILL);
+      close(w.to_worker);
+      close(w.from_worker);
+      waitpid(w.pid, &status, 0);
+      if (index >= 0) {
+        const std::string what = WIFSIGNALED(status)
+                                     ? std::string("signal ") + std::to_string(WTERMSIG(status)) + " (" +
+                                           strsignal(WTERMSIG(status)) + ")"
+                                     : "the worker exited with status " + std::to_string(WEXITSTATUS(status));
+        Report report =
+            unfinished(task, students[static_cast<std::size_t>(index)], late, options.timeout_seconds, what);
+        write_report(options.out_dir, students[static_cast<std::size_t>(index)], report);
+        finish(static_cast<std::size_t>(index));
+      }
+      w = start_worker();
+      assign(w);
+    }
+  }
+  for (Worker& w : workers)
+    if (w.pid > 0) stop_worker(w, false);
+  if (stop_requested && *stop_requested)
+    return std::unexpected(GraderError{"stopped; run the same command again to grade the rest"});
+  return results;
+}
+
+}  // namespace grader::runner

@@ -1,0 +1,243 @@
+// `grader grade` over a class with hostile folders, crashing and hanging workers, a kill -9
+// and a resume: every good submission's report is right and nothing is lost or graded twice.
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <thread>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CommandResult {
+  int exit_code = -1;
+  std::string output;
+};
+
+CommandResult grader(const std::string& arguments, const std::string& environment = "") {
+  const std::string command = environment + " " + std::string(GRADER_BINARY) + " " + arguments + " 2>&1";
+  CommandResult result;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (pipe == nullptr) return result;
+  char buffer[4096];
+  while (std::size_t n = fread(buffer, 1, sizeof buffer, pipe)) result.output.append(buffer, n);
+  const int status = pclose(pipe);
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return result;
+}
+
+nlohmann::json read_json(const fs::path& path) {
+  std::ifstream in(path);
+  return nlohmann::json::parse(in);
+}
+
+std::string slurp(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+const fs::path kSamples = fs::path(GRADER_SOURCE_DIR) / "submissions" / "phong";
+
+class GradeTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("grader_grade_test_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    root_ = dir_ / "class";
+    fs::create_directories(root_);
+    // Good submissions, copied under student names (one with a space and unicode).
+    copy("reference", "alice");
+    copy("mistake-diffuse-not-clamped", "bob");
+    copy("mistake-specular-not-gated", "chloé martin");
+    copy("compile-error-typo", "dan");
+    copy("correct-manual-reflect", "erin");
+    // Hostile folders.
+    fs::copy(fs::path(GRADER_SOURCE_DIR) / "tests/data/hostile/endless-loop", root_ / "loop");
+    fs::create_directories(root_ / "empty");
+    fs::create_directories(root_ / "binary");
+    std::ofstream(root_ / "binary" / "phong_vert.glsl", std::ios::binary) << std::string(
+        "\x7f"
+        "ELF\0\0\x01",
+        7);
+    std::ofstream(root_ / "binary" / "phong_frag.glsl", std::ios::binary)
+        << std::string("\xff\xfe\x00\x41", 4);
+    fs::create_directories(root_ / "leak");  // shader files that are links to a secret elsewhere
+    std::ofstream(dir_ / "secret.txt") << "THE-SECRET-ANSWER-42";
+    fs::create_symlink(dir_ / "secret.txt", root_ / "leak" / "phong_vert.glsl");
+    fs::create_symlink(dir_ / "secret.txt", root_ / "leak" / "phong_frag.glsl");
+    fs::create_directories(root_ / "include");
+    fs::copy(kSamples / "reference" / "phong_vert.glsl", root_ / "include" / "phong_vert.glsl");
+    std::ofstream(root_ / "include" / "phong_frag.glsl")
+        << "#version 330 core\n#include \"" << (dir_ / "secret.txt").string()
+        << "\"\nout vec4 c;\nvoid main() { c = vec4(1.0); }\n";
+    fs::create_directories(root_ / "huge");
+    fs::copy(kSamples / "reference" / "phong_vert.glsl", root_ / "huge" / "phong_vert.glsl");
+    std::ofstream(root_ / "huge" / "phong_frag.glsl") << std::string(600 * 1024, '/');
+    fs::create_directory_symlink(kSamples / "reference", root_ / "linked-folder");  // not a student
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  void copy(const std::string& sample, const std::string& student) {
+    fs::copy(kSamples / sample, root_ / student);
+  }
+  nlohmann::json report(const std::string& student) {
+    return read_json(dir_ / "out" / student / "report.json");
+  }
+  std::string all_reports() {
+    std::string text;
+    for (const auto& entry : fs::recursive_directory_iterator(dir_ / "out"))
+      if (entry.is_regular_file()) text += slurp(entry.path());
+    return text;
+  }
+
+  fs::path dir_, root_;
+};
+
+TEST_F(GradeTest, EverySubmissionGetsItsReportAndHostileOnesCostOnlyThemselves) {
+  CommandResult r = grader("grade phong " + root_.string() + " --out " + (dir_ / "out").string() +
+                           " --timeout 4 --workers 2");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(report("alice")["verdict"], "pass");
+  EXPECT_EQ(report("bob")["verdict"], "fail");
+  EXPECT_EQ(report("bob")["terms"]["diffuse"]["status"], "wrong");
+  EXPECT_EQ(report("chloé martin")["terms"]["specular"]["status"], "wrong");
+  EXPECT_EQ(report("dan")["verdict"], "compile_error");
+  EXPECT_EQ(report("erin")["verdict"], "pass");
+  EXPECT_EQ(report("loop")["verdict"], "timeout");
+  for (const char* student : {"empty", "binary", "leak", "include", "huge"}) {
+    SCOPED_TRACE(student);
+    const nlohmann::json j = report(student);
+    EXPECT_EQ(j["verdict"], "compile_error");
+    ASSERT_FALSE(j["diagnostics"].empty());
+    EXPECT_FALSE(j["diagnostics"][0]["message"].get<std::string>().empty());
+  }
+  EXPECT_NE(report("leak")["diagnostics"][0]["message"].get<std::string>().find("outside"),
+            std::string::npos);
+  EXPECT_NE(report("huge")["diagnostics"][0]["message"].get<std::string>().find("KiB"), std::string::npos);
+  // Not a byte of a file outside a submission reaches any report, whatever the trick.
+  EXPECT_EQ(all_reports().find("THE-SECRET-ANSWER-42"), std::string::npos);
+  EXPECT_FALSE(fs::exists(dir_ / "out" / "linked-folder"));
+
+  const nlohmann::json summary = read_json(dir_ / "out" / "summary.json");
+  EXPECT_EQ(summary["students"], 11);
+  EXPECT_EQ(summary["verdicts"]["pass"], 2);
+  EXPECT_EQ(summary["verdicts"]["timeout"], 1);
+  EXPECT_EQ(summary["verdicts"]["compile_error"], 6);
+  const std::string csv = slurp(dir_ / "out" / "summary.csv");
+  EXPECT_EQ(csv.rfind("student,verdict,score,max_score,wrong_terms,findings\n", 0), 0u);
+  EXPECT_NE(csv.find("bob,fail,6,10,diffuse,diffuse.not_clamped"), std::string::npos) << csv;
+}
+
+TEST_F(GradeTest, ACrashingOrAbortingWorkerEndsOnlyItsSubmission) {
+  for (const char* fault : {"segv:bob", "abort:dan"}) {
+    SCOPED_TRACE(fault);
+    fs::remove_all(dir_ / "out");
+    CommandResult r =
+        grader("grade phong " + root_.string() + " --out " + (dir_ / "out").string() + " --timeout 4",
+               std::string("GRADER_FAULT_INJECTION=") + fault);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const std::string victim = std::string(fault).substr(std::string(fault).find(':') + 1);
+    const nlohmann::json crashed = report(victim);
+    EXPECT_EQ(crashed["verdict"], "crash");
+    EXPECT_EQ(crashed["findings"][0]["code"], "submission.crash");
+    EXPECT_EQ(report("alice")["verdict"], "pass");
+    EXPECT_EQ(report("erin")["verdict"], "pass");
+    EXPECT_EQ(read_json(dir_ / "out" / "summary.json")["students"], 11);
+  }
+}
+
+TEST_F(GradeTest, AKillMinusNineLosesNothingAndTheResumeGradesNothingTwice) {
+  const fs::path out = dir_ / "out";
+  // A clean run to compare with.
+  ASSERT_EQ(grader("grade phong " + root_.string() + " --out " + (dir_ / "clean").string() + " --timeout 4")
+                .exit_code,
+            0);
+  // The same run, killed with SIGKILL while the endless loop holds a worker.
+  const pid_t child = fork();
+  if (child == 0) {
+    execl(GRADER_BINARY, GRADER_BINARY, "grade", "phong", root_.c_str(), "--out", out.c_str(), "--timeout",
+          "30", "--workers", "1", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // Wait until some reports exist, then kill the whole run.
+  for (int i = 0; i < 200; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    if (fs::exists(out / "dan" / "report.json")) break;
+  }
+  kill(child, SIGKILL);
+  waitpid(child, nullptr, 0);
+  // The workers die with their coordinator's pipes; give them a moment.
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  std::map<std::string, fs::file_time_type> before;
+  for (const auto& entry : fs::directory_iterator(out))
+    if (fs::exists(entry.path() / "report.json"))
+      before[entry.path().filename()] = fs::last_write_time(entry.path() / "report.json");
+  ASSERT_FALSE(before.empty());
+  ASSERT_LT(before.size(), 11u);
+  for (const auto& entry : fs::recursive_directory_iterator(out)) {  // no half-written report
+    if (entry.is_regular_file()) {
+      EXPECT_EQ(entry.path().filename(), "report.json") << entry.path();
+    }
+  }
+
+  CommandResult resumed = grader("grade phong " + root_.string() + " --out " + out.string() + " --timeout 4");
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
+  EXPECT_NE(resumed.output.find("resuming: " + std::to_string(before.size()) + " of 11"), std::string::npos)
+      << resumed.output;
+  for (const auto& [student, time] : before)  // what was graded before the kill was kept, not redone
+    EXPECT_EQ(fs::last_write_time(out / student / "report.json"), time) << student;
+  // And the result is the clean run's, report for report, apart from timing.
+  for (const auto& entry : fs::directory_iterator(dir_ / "clean")) {
+    if (!entry.is_directory()) continue;
+    const std::string student = entry.path().filename();
+    nlohmann::json a = read_json(entry.path() / "report.json"), b = read_json(out / student / "report.json");
+    a.erase("timing");
+    b.erase("timing");
+    if (student == "loop") continue;  // its timeout was 30 s in the killed run, 4 s here
+    EXPECT_EQ(a, b) << student;
+  }
+}
+
+TEST_F(GradeTest, ReportsAreTheSameWhateverTheWorkerCount) {
+  ASSERT_EQ(grader("grade phong " + root_.string() + " --out " + (dir_ / "one").string() +
+                   " --workers 1 --timeout 4")
+                .exit_code,
+            0);
+  ASSERT_EQ(grader("grade phong " + root_.string() + " --out " + (dir_ / "three").string() +
+                   " --workers 3 --timeout 4")
+                .exit_code,
+            0);
+  for (const auto& entry : fs::directory_iterator(dir_ / "one")) {
+    if (!entry.is_directory()) continue;
+    nlohmann::json a = read_json(entry.path() / "report.json");
+    nlohmann::json b = read_json(dir_ / "three" / entry.path().filename() / "report.json");
+    a.erase("timing");
+    b.erase("timing");
+    EXPECT_EQ(a.dump(2), b.dump(2)) << entry.path().filename();
+  }
+  EXPECT_EQ(slurp(dir_ / "one" / "summary.csv"), slurp(dir_ / "three" / "summary.csv"));
+}
+
+TEST_F(GradeTest, ShardsSplitTheClassAndTogetherCoverIt) {
+  std::size_t total = 0;
+  for (int k = 0; k < 3; ++k) {
+    CommandResult r = grader("grade phong " + root_.string() + " --out " + (dir_ / "out").string() +
+                             " --timeout 4 --shard " + std::to_string(k) + "/3");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    total +=
+        read_json(dir_ / "out" / ("summary." + std::to_string(k) + ".json"))["students"].get<std::size_t>();
+  }
+  EXPECT_EQ(total, 11u);
+  EXPECT_EQ(
+      grader("grade phong " + root_.string() + " --out " + (dir_ / "x").string() + " --shard 3/3").exit_code,
+      2);
+}
+
+}  // namespace
