@@ -235,6 +235,14 @@ TEST_F(GradeTest, ShardsSplitTheClassAndTogetherCoverIt) {
         read_json(dir_ / "out" / ("summary." + std::to_string(k) + ".json"))["students"].get<std::size_t>();
   }
   EXPECT_EQ(total, 11u);
+  // The merge step builds the class summary from the shards' reports.
+  CommandResult merged = grader("merge " + (dir_ / "out").string());
+  ASSERT_EQ(merged.exit_code, 0) << merged.output;
+  const nlohmann::json summary = read_json(dir_ / "out" / "summary.json");
+  EXPECT_EQ(summary["students"], 11);
+  EXPECT_EQ(summary["task"], "phong");
+  EXPECT_EQ(summary["verdicts"]["timeout"], 1);
+  EXPECT_EQ(grader("merge " + (dir_ / "nothing-here").string()).exit_code, 2);
   EXPECT_EQ(
       grader("grade phong " + root_.string() + " --out " + (dir_ / "x").string() + " --shard 3/3").exit_code,
       2);

@@ -6,11 +6,13 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <map>
 #include <set>
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include "grader/grader.h"
 #include "report/json.h"
@@ -247,6 +249,51 @@ int run_verify(std::vector<std::string> tasks, const std::string& samples_root,
   return failed == 0 ? kPass : kFail;
 }
 
+// summary<suffix>.json and .csv in `dir`.
+int write_summary(const std::string& dir, const std::string& suffix, const std::string& task,
+                  const std::vector<grader::report::StudentRow>& rows) {
+  const fs::path base = fs::path(dir) / ("summary" + suffix);
+  if (std::string e = grader::report::write_file_atomically(
+          base.string() + ".json", grader::report::class_summary(task, rows).dump(2) + "\n");
+      !e.empty())
+    return grader_error(e);
+  if (std::string e =
+          grader::report::write_file_atomically(base.string() + ".csv", grader::report::class_csv(rows));
+      !e.empty())
+    return grader_error(e);
+  return kPass;
+}
+
+// The class summary from every report under `dir` (after shards have run, on any machine).
+int run_merge(const std::string& dir) {
+  std::vector<grader::report::StudentRow> rows;
+  std::string task;
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return grader_error("the results folder '" + dir + "' does not exist");
+  std::vector<std::string> students;
+  for (const auto& entry : fs::directory_iterator(dir, ec))
+    if (entry.is_directory() && fs::exists(entry.path() / "report.json"))
+      students.push_back(entry.path().filename().string());
+  std::sort(students.begin(), students.end());
+  for (const std::string& student : students) {
+    const std::string path = (fs::path(dir) / student / "report.json").string();
+    grader::runner::StudentResult r;
+    if (!grader::runner::read_result(path, r))
+      return grader_error(path + " is not a whole report; grade that student again");
+    std::ifstream in(path);
+    const std::string this_task = nlohmann::json::parse(in).value("task", "");
+    if (!task.empty() && this_task != task)
+      return grader_error(path + " is a report for task '" + this_task + "', the others are for '" + task +
+                          "'");
+    task = this_task;
+    rows.push_back({student, r.verdict, r.score, r.max_score, r.wrong, r.codes});
+  }
+  if (rows.empty()) return grader_error("no reports under " + dir);
+  if (int code = write_summary(dir, "", task, rows); code != kPass) return code;
+  std::cout << rows.size() << " reports: summary.json and summary.csv in " << dir << "\n";
+  return kPass;
+}
+
 volatile int g_stop = 0;
 extern "C" void on_interrupt(int) { g_stop = 1; }
 
@@ -303,15 +350,7 @@ int run_grade(const GradeArgs& a) {
   for (const grader::runner::StudentResult& r : *results)
     rows.push_back({r.student, r.verdict, r.score, r.max_score, r.wrong, r.codes});
   const std::string suffix = options.shard_count > 1 ? "." + std::to_string(options.shard_index) : "";
-  if (std::string e = grader::report::write_file_atomically(
-          (fs::path(a.out_dir) / ("summary" + suffix + ".json")).string(),
-          grader::report::class_summary(task->name, rows).dump(2) + "\n");
-      !e.empty())
-    return grader_error(e);
-  if (std::string e = grader::report::write_file_atomically(
-          (fs::path(a.out_dir) / ("summary" + suffix + ".csv")).string(), grader::report::class_csv(rows));
-      !e.empty())
-    return grader_error(e);
+  if (int code = write_summary(a.out_dir, suffix, task->name, rows); code != kPass) return code;
   std::map<std::string, std::size_t> verdicts;
   for (const auto& row : rows) ++verdicts[row.verdict];
   std::cout << rows.size() << " submissions:";
@@ -379,6 +418,10 @@ int main(int argc, char** argv) {
   grade->add_option("--cache", g.cache_dir, "keep renders of the reference here")->capture_default_str();
   grade->add_flag("--no-cache", g.no_cache, "render everything afresh and keep nothing");
 
+  std::string merge_dir;
+  CLI::App* merge = app.add_subcommand("merge", "Build the class summary from the reports of every shard.");
+  merge->add_option("DIR", merge_dir, "the --out folder the shards wrote into")->required();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -387,6 +430,7 @@ int main(int argc, char** argv) {
   }
   if (check->parsed()) return run_check(a);
   if (grade->parsed()) return run_grade(g);
+  if (merge->parsed()) return run_merge(merge_dir);
   if (verify->parsed())
     return run_verify(verify_tasks, samples_root, verify_backend, junit_path,
                       verify_no_cache ? "" : verify_cache, isatty(STDOUT_FILENO) != 0);
