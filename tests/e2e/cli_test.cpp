@@ -198,8 +198,8 @@ namespace {
 
 // softpipe is a second rasterizer with different arithmetic: every sample, every library
 // mistake and the CPU oracle must come out as on llvmpipe, whose verdicts the labels are.
-TEST_F(CliTest, SoftpipeGivesTheSameVerdictsOnPhong) {
-  CommandResult r = run("verify phong --samples " + std::string(GRADER_SOURCE_DIR) + "/submissions",
+TEST_F(CliTest, SoftpipeGivesTheSameVerdictsOnTheHardCases) {
+  CommandResult r = run("verify phong point --samples " + std::string(GRADER_SOURCE_DIR) + "/submissions",
                         "GALLIUM_DRIVER=softpipe");
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find(" passed, 0 failed"), std::string::npos) << r.output;

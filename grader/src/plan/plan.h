@@ -52,8 +52,9 @@ std::vector<spec::Term> lighting_terms(const spec::Task& task);
 UniformSet pass_uniforms(const Setup& setup, const Pass& pass);
 
 // Small changes of the inputs that a correct shader may compute a little differently: the
-// light (its direction, or its position seen from the object) and the normals turned by
-// `degrees` about two axes, the exponent changed by `degrees` percent, and a spot cone widened.
+// light (its direction, or its position seen from the object), the normals and the view (the
+// object turned about its centre) turned by `degrees` about two axes, the exponent changed by
+// `degrees` percent, and a spot cone widened.
 // Rendering the reference under each shows where the lighting is numerically sensitive.
 std::vector<UniformSet> perturbations(const Setup& setup, const UniformSet& uniforms, float degrees);
 
