@@ -138,3 +138,40 @@ TEST_F(RenderCacheTest, ASecondSessionRendersOnlyTheSubmissionAndReportsTheSame)
 
 }  // namespace
 }  // namespace grader::runner
+
+namespace grader::runner {
+namespace {
+
+TEST_F(RenderCacheTest, TrimRemovesTheEntriesUsedLongestAgo) {
+  RenderCache cache(dir_.string());
+  const Image image = sample_image();
+  std::vector<CacheKey> keys;
+  for (int i = 0; i < 8; ++i) {
+    keys.push_back(CacheKey().add(std::int64_t{i}));
+    cache.store_image(keys.back(), image);
+  }
+  // Age them: entry i was used i hours ago; then entry 7, the oldest, is used again now.
+  const auto now = fs::file_time_type::clock::now();
+  std::uintmax_t one = 0;
+  for (const auto& entry : fs::recursive_directory_iterator(dir_)) {
+    if (!entry.is_regular_file()) continue;
+    one = entry.file_size();
+    for (int i = 0; i < 8; ++i)
+      if (entry.path().filename().string().starts_with(keys[static_cast<std::size_t>(i)].hex()))
+        fs::last_write_time(entry.path(), now - std::chrono::hours(i + 1));
+  }
+  ASSERT_TRUE(cache.load_image(keys[7]).has_value());
+  // Room for four entries: trimmed to three (three quarters), the least recently used go.
+  EXPECT_EQ(cache.trim(4 * one), 5u);
+  EXPECT_TRUE(cache.load_image(keys[7]).has_value());
+  EXPECT_TRUE(cache.load_image(keys[0]).has_value());
+  EXPECT_TRUE(cache.load_image(keys[1]).has_value());
+  EXPECT_FALSE(cache.load_image(keys[6]).has_value());
+  EXPECT_FALSE(cache.load_image(keys[2]).has_value());
+  // Within the hour it does not scan again.
+  for (int i = 0; i < 8; ++i) cache.store_image(CacheKey().add(std::int64_t{100 + i}), image);
+  EXPECT_EQ(cache.trim(one), 0u);
+}
+
+}  // namespace
+}  // namespace grader::runner

@@ -127,7 +127,8 @@ std::vector<UniformSet> perturbations(const Setup& setup, const UniformSet& unif
   // view vector meets every point at a slightly different angle.
   for (const glm::vec3& axis : {glm::vec3(1, 0, 0), glm::vec3(0, 1, 0)}) {
     UniformSet u = uniforms;
-    const glm::mat4 turn = glm::translate(glm::mat4(1.0f), centre) * glm::rotate(glm::mat4(1.0f), glm::radians(degrees), axis) *
+    const glm::mat4 turn = glm::translate(glm::mat4(1.0f), centre) *
+                           glm::rotate(glm::mat4(1.0f), glm::radians(degrees), axis) *
                            glm::translate(glm::mat4(1.0f), -centre);
     set_uniform(u, "uModelViewMatrix", turn * model_view);
     set_uniform(u, "uNormalMatrix", rotation(axis, degrees) * normal);

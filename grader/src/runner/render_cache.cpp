@@ -2,6 +2,8 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -83,14 +85,61 @@ std::string RenderCache::path(const CacheKey& key, const char* kind) const {
 
 std::optional<std::string> RenderCache::read(const CacheKey& key, const char* kind) const {
   if (!enabled()) return std::nullopt;
-  std::ifstream in(path(key, kind), std::ios::binary);
+  const std::string file = path(key, kind);
+  std::ifstream in(file, std::ios::binary);
   if (!in) {
     ++misses_;
     return std::nullopt;
   }
   std::ostringstream bytes;
   bytes << in.rdbuf();
+  std::error_code ec;
+  fs::last_write_time(file, fs::file_time_type::clock::now(), ec);  // used now: trimmed last
   return bytes.str();
+}
+
+std::uintmax_t RenderCache::default_max_bytes() {
+  if (const char* mb = std::getenv("GRADER_CACHE_MAX_MB"); mb && *mb) {
+    char* end = nullptr;
+    const unsigned long long value = std::strtoull(mb, &end, 10);
+    if (end != mb && *end == '\0') return static_cast<std::uintmax_t>(value) << 20;
+  }
+  return std::uintmax_t{2048} << 20;
+}
+
+std::size_t RenderCache::trim(std::uintmax_t max_bytes) const {
+  if (!enabled()) return 0;
+  std::error_code ec;
+  const fs::path marker = fs::path(dir_) / ".last-trim";
+  const auto now = fs::file_time_type::clock::now();
+  if (fs::exists(marker, ec) && now - fs::last_write_time(marker, ec) < std::chrono::hours(1)) return 0;
+  fs::create_directories(dir_, ec);
+  std::ofstream(marker, std::ios::trunc) << "";
+  struct Entry {
+    fs::file_time_type used;
+    std::uintmax_t size;
+    fs::path path;
+  };
+  std::vector<Entry> entries;
+  std::uintmax_t total = 0;
+  for (auto it = fs::recursive_directory_iterator(dir_, ec); !ec && it != fs::recursive_directory_iterator();
+       it.increment(ec)) {
+    if (!it->is_regular_file(ec) || it->path() == marker) continue;
+    const std::uintmax_t size = it->file_size(ec);
+    entries.push_back({it->last_write_time(ec), size, it->path()});
+    total += size;
+  }
+  if (total <= max_bytes) return 0;
+  std::sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& b) { return a.used < b.used; });
+  std::size_t removed = 0;
+  for (const Entry& entry : entries) {
+    if (total <= max_bytes / 4 * 3) break;
+    if (fs::remove(entry.path, ec)) {
+      total -= entry.size;
+      ++removed;
+    }
+  }
+  return removed;
 }
 
 void RenderCache::write(const CacheKey& key, const char* kind, const std::string& bytes) const {

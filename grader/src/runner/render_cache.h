@@ -45,6 +45,13 @@ class RenderCache {
   std::optional<std::vector<float>> load_floats(const CacheKey& key) const;
   void store_floats(const CacheKey& key, const std::vector<float>& values) const;
 
+  // Keeps the cache under `max_bytes`: removes the entries used longest ago (a hit renews an
+  // entry) until it is under three quarters of it. Scans at most once an hour; returns how
+  // many entries it removed.
+  std::size_t trim(std::uintmax_t max_bytes) const;
+  // $GRADER_CACHE_MAX_MB, default 2048.
+  static std::uintmax_t default_max_bytes();
+
   std::size_t hits() const { return hits_; }
   std::size_t misses() const { return misses_; }
 

@@ -66,6 +66,7 @@ std::expected<std::unique_ptr<Session>, GraderError> Session::open(const spec::T
   tune_malloc();
   std::unique_ptr<Session> session(new Session(task, options));
   session->width_ = session->height_ = options.resolution > 0 ? options.resolution : task.resolution;
+  session->cache_.trim(RenderCache::default_max_bytes());
 
   auto engine = engine::Engine::create(options.backend);
   if (!engine)
