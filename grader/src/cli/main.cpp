@@ -22,6 +22,7 @@
 #include "runner/bulk.h"
 #include "runner/isolate.h"
 #include "runner/samples.h"
+#include "runner/unfinished.h"
 #include "runner/verify.h"
 
 namespace {
@@ -54,37 +55,6 @@ int deliver(const grader::Report& report, const std::string& json_path, const st
   if (!quiet && json_path != "-") std::cout << grader::report::summary(report, isatty(STDOUT_FILENO) != 0);
   std::cout << std::flush;
   return report.verdict == grader::Verdict::pass ? kPass : kFail;
-}
-
-// The report for a submission whose grading did not finish: an endless loop, or a crash.
-grader::Report unfinished_report(const grader::spec::Task& task, const std::string& submission,
-                                 const IsolationResult& ended, double timeout) {
-  grader::Report report;
-  report.task = task.name;
-  report.submission = submission;
-  report.max_score = task.max_score;
-  for (const grader::spec::JudgedTerm& judged : task.terms) {
-    grader::TermReport term;
-    term.name = grader::spec::term_name(judged.term);
-    term.status = "untested";
-    term.weight = judged.weight;
-    report.terms.push_back(term);
-  }
-  grader::Finding f;
-  if (ended.ending == IsolationResult::Ending::timed_out) {
-    report.verdict = grader::Verdict::timeout;
-    f.code = "submission.timeout";
-    f.message = "Grading your shaders took longer than " + std::to_string(static_cast<int>(timeout)) +
-                " s, so it was stopped. A loop that never ends, or runs for very long, is the usual cause.";
-    f.hint = "Check the condition of every loop; lighting one point by one light needs no loop.";
-  } else {
-    report.verdict = grader::Verdict::crash;
-    f.code = "submission.crash";
-    f.message = "The shader compiler or the GL driver crashed on your shaders (" + ended.message + ").";
-    f.hint = "Simplify the code you changed last; if it still crashes, show it to the teaching staff.";
-  }
-  report.findings.push_back(f);
-  return report;
 }
 
 struct CheckArgs {
@@ -138,7 +108,9 @@ int run_check(const CheckArgs& a) {
       break;
   }
   const std::string shown = submission.folder.empty() ? a.vertex + " " + a.fragment : submission.folder;
-  return deliver(unfinished_report(*task, shown, ended, a.timeout), a.json_path, a.out_dir, a.quiet);
+  const bool timed_out = ended.ending == IsolationResult::Ending::timed_out;
+  return deliver(grader::runner::unfinished_report(*task, shown, timed_out, a.timeout, ended.message),
+                 a.json_path, a.out_dir, a.quiet);
 }
 
 std::string join(const std::set<std::string>& items) {

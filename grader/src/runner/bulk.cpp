@@ -19,6 +19,7 @@
 
 #include "report/json.h"
 #include "runner/session.h"
+#include "runner/unfinished.h"
 
 namespace grader::runner {
 namespace {
@@ -37,36 +38,6 @@ struct Worker {
 
 std::string report_path(const std::string& out_dir, const std::string& student) {
   return (fs::path(out_dir) / student / "report.json").string();
-}
-
-Report unfinished(const spec::Task& task, const std::string& folder, bool timed_out, double timeout,
-                  const std::string& what) {
-  Report report;
-  report.task = task.name;
-  report.submission = folder;
-  report.max_score = task.max_score;
-  for (const spec::JudgedTerm& judged : task.terms) {
-    TermReport term;
-    term.name = spec::term_name(judged.term);
-    term.status = "untested";
-    term.weight = judged.weight;
-    report.terms.push_back(term);
-  }
-  Finding f;
-  if (timed_out) {
-    report.verdict = Verdict::timeout;
-    f.code = "submission.timeout";
-    f.message = "Grading your shaders took longer than " + std::to_string(static_cast<int>(timeout)) +
-                " s, so it was stopped. A loop that never ends, or runs for very long, is the usual cause.";
-    f.hint = "Check the condition of every loop; lighting one point by one light needs no loop.";
-  } else {
-    report.verdict = Verdict::crash;
-    f.code = "submission.crash";
-    f.message = "The shader compiler or the GL driver crashed on your shaders (" + what + ").";
-    f.hint = "Simplify the code you changed last; if it still crashes, show it to the teaching staff.";
-  }
-  report.findings.push_back(f);
-  return report;
 }
 
 bool write_report(const std::string& out_dir, const std::string& student, const Report& report) {
@@ -298,8 +269,8 @@ std::expected<std::vector<StudentResult>, GraderError> grade_class(
                                      ? std::string("signal ") + std::to_string(WTERMSIG(status)) + " (" +
                                            strsignal(WTERMSIG(status)) + ")"
                                      : "the worker exited with status " + std::to_string(WEXITSTATUS(status));
-        Report report =
-            unfinished(task, students[static_cast<std::size_t>(index)], late, options.timeout_seconds, what);
+        Report report = unfinished_report(task, students[static_cast<std::size_t>(index)], late,
+                                          options.timeout_seconds, what);
         write_report(options.out_dir, students[static_cast<std::size_t>(index)], report);
         finish(static_cast<std::size_t>(index));
       }

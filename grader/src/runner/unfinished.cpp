@@ -1,0 +1,35 @@
+#include "runner/unfinished.h"
+
+namespace grader::runner {
+
+Report unfinished_report(const spec::Task& task, const std::string& folder, bool timed_out, double timeout,
+                         const std::string& what) {
+  Report report;
+  report.task = task.name;
+  report.submission = folder;
+  report.max_score = task.max_score;
+  for (const spec::JudgedTerm& judged : task.terms) {
+    TermReport term;
+    term.name = spec::term_name(judged.term);
+    term.status = "untested";
+    term.weight = judged.weight;
+    report.terms.push_back(term);
+  }
+  Finding f;
+  if (timed_out) {
+    report.verdict = Verdict::timeout;
+    f.code = "submission.timeout";
+    f.message = "Grading your shaders took longer than " + std::to_string(static_cast<int>(timeout)) +
+                " s, so it was stopped. A loop that never ends, or runs for very long, is the usual cause.";
+    f.hint = "Check the condition of every loop; lighting one point by one light needs no loop.";
+  } else {
+    report.verdict = Verdict::crash;
+    f.code = "submission.crash";
+    f.message = "The shader compiler or the GL driver crashed on your shaders (" + what + ").";
+    f.hint = "Simplify the code you changed last; if it still crashes, show it to the teaching staff.";
+  }
+  report.findings.push_back(f);
+  return report;
+}
+
+}  // namespace grader::runner
