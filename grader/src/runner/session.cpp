@@ -15,6 +15,7 @@
 #include "report/json.h"
 #include "runner/render_cache.h"
 #include "runner/submission_files.h"
+#include "runner/unfinished.h"
 #include "scene/mesh.h"
 
 namespace grader::runner {
@@ -284,20 +285,11 @@ void Session::diagnose(Report& report, const std::vector<judge::SetupRenders>& r
 Report Session::check(const Submission& submission) {
   const auto start = std::chrono::steady_clock::now();
   renders_ = 0;
-  Report report;
-  report.task = task_.name;
-  report.max_score = task_.max_score;
+  Report report = untested_report(task_, submission.folder.empty()
+                                             ? submission.vertex_path + " " + submission.fragment_path
+                                             : submission.folder);
   report.renderer = renderer_;
   report.resolution = width_;
-  report.submission =
-      submission.folder.empty() ? submission.vertex_path + " " + submission.fragment_path : submission.folder;
-  for (const spec::JudgedTerm& judged : task_.terms) {
-    TermReport term;
-    term.name = spec::term_name(judged.term);
-    term.status = "untested";
-    term.weight = judged.weight;
-    report.terms.push_back(term);
-  }
   auto finish = [&](Report r) {
     r.renders = renders_;
     r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -2,11 +2,10 @@
 
 namespace grader::runner {
 
-Report unfinished_report(const spec::Task& task, const std::string& folder, bool timed_out, double timeout,
-                         const std::string& what) {
+Report untested_report(const spec::Task& task, const std::string& submission) {
   Report report;
   report.task = task.name;
-  report.submission = folder;
+  report.submission = submission;
   report.max_score = task.max_score;
   for (const spec::JudgedTerm& judged : task.terms) {
     TermReport term;
@@ -15,6 +14,12 @@ Report unfinished_report(const spec::Task& task, const std::string& folder, bool
     term.weight = judged.weight;
     report.terms.push_back(term);
   }
+  return report;
+}
+
+Report unfinished_report(const spec::Task& task, const std::string& folder, bool timed_out, double timeout,
+                         const std::string& what) {
+  Report report = untested_report(task, folder);
   Finding f;
   if (timed_out) {
     report.verdict = Verdict::timeout;

@@ -8,6 +8,9 @@
 
 namespace grader::runner {
 
+// A report for `submission` with every judged term untested and no score yet.
+Report untested_report(const spec::Task& task, const std::string& submission);
+
 Report unfinished_report(const spec::Task& task, const std::string& submission, bool timed_out,
                          double timeout_seconds, const std::string& what_happened);
 
