@@ -249,3 +249,38 @@ TEST_F(GradeTest, ShardsSplitTheClassAndTogetherCoverIt) {
 }
 
 }  // namespace
+
+namespace {
+
+// The Gradescope autograder script, run against a folder laid out like /autograder.
+TEST_F(GradeTest, TheGradescopeAutograderWritesResultsJson) {
+  const fs::path autograder = dir_ / "autograder";
+  fs::create_directories(autograder / "source" / "gradescope");
+  fs::create_directories(autograder / "source" / "build" / "bin");
+  fs::create_symlink(GRADER_BINARY, autograder / "source" / "build" / "bin" / "grader");
+  fs::copy(fs::path(GRADER_SOURCE_DIR) / "gradescope" / "run_autograder", autograder / "run_autograder");
+  std::ofstream(autograder / "source" / "gradescope" / "TASK") << "phong\n";
+  fs::copy(kSamples / "mistake-diffuse-not-clamped", autograder / "submission");
+  const std::string command =
+      "AUTOGRADER_ROOT=" + autograder.string() + " " + (autograder / "run_autograder").string();
+  ASSERT_EQ(std::system(command.c_str()), 0);
+  const nlohmann::json results = read_json(autograder / "results" / "results.json");
+  EXPECT_DOUBLE_EQ(results["score"].get<double>(), 6.0);
+  std::map<std::string, nlohmann::json> tests;
+  for (const auto& t : results["tests"]) tests[t["name"]] = t;
+  ASSERT_EQ(tests.size(), 3u);  // ambient, diffuse, specular; geometry is a gate with no points
+  EXPECT_EQ(tests["diffuse"]["status"], "failed");
+  EXPECT_DOUBLE_EQ(tests["diffuse"]["score"].get<double>(), 0.0);
+  EXPECT_DOUBLE_EQ(tests["diffuse"]["max_score"].get<double>(), 4.0);
+  EXPECT_NE(tests["diffuse"]["output"].get<std::string>().find("max(dot(n, l), 0.0)"), std::string::npos);
+  EXPECT_EQ(tests["ambient"]["status"], "passed");
+  EXPECT_EQ(tests["ambient"]["visibility"], "visible");
+  // A task that does not exist still leaves results that say what happened.
+  std::ofstream(autograder / "source" / "gradescope" / "TASK", std::ios::trunc) << "no-such-task\n";
+  ASSERT_EQ(std::system(command.c_str()), 0);
+  const nlohmann::json broken = read_json(autograder / "results" / "results.json");
+  EXPECT_EQ(broken["score"], 0);
+  EXPECT_NE(broken["output"].get<std::string>().find("no such task"), std::string::npos) << broken.dump(2);
+}
+
+}  // namespace

@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "grader/grader.h"
+#include "report/gradescope.h"
 #include "report/json.h"
 #include "report/junit.h"
 #include "report/summary.h"
@@ -39,7 +40,7 @@ int grader_error(const std::string& message) {
 
 // Writes the report where it was asked for and prints the summary; returns the exit code.
 int deliver(const grader::Report& report, const std::string& json_path, const std::string& out_dir,
-            bool quiet) {
+            bool quiet, const std::string& gradescope_path) {
   const std::string json = grader::report::to_json(report).dump(2) + "\n";
   if (!json_path.empty()) {
     if (json_path == "-")
@@ -52,13 +53,18 @@ int deliver(const grader::Report& report, const std::string& json_path, const st
             grader::report::write_file_atomically((fs::path(out_dir) / "report.json").string(), json);
         !e.empty())
       return grader_error(e);
+  if (!gradescope_path.empty())
+    if (std::string e = grader::report::write_file_atomically(
+            gradescope_path, grader::report::gradescope_results(report).dump(2) + "\n");
+        !e.empty())
+      return grader_error(e);
   if (!quiet && json_path != "-") std::cout << grader::report::summary(report, isatty(STDOUT_FILENO) != 0);
   std::cout << std::flush;
   return report.verdict == grader::Verdict::pass ? kPass : kFail;
 }
 
 struct CheckArgs {
-  std::string task, folder, vertex, fragment, json_path, out_dir, backend = "egl";
+  std::string task, folder, vertex, fragment, json_path, out_dir, backend = "egl", gradescope;
   int resolution = 0;
   double timeout = 60;
   bool quiet = false;
@@ -93,7 +99,7 @@ int run_check(const CheckArgs& a) {
   auto work = [&]() -> int {
     auto report = grader::check(*task, submission, options);
     if (!report) return grader_error(report.error().message);
-    return deliver(*report, a.json_path, a.out_dir, a.quiet);
+    return deliver(*report, a.json_path, a.out_dir, a.quiet, a.gradescope);
   };
   if (a.timeout <= 0) return work();
   // The grading runs in a child process: an endless loop or a crash ends only the child.
@@ -110,7 +116,7 @@ int run_check(const CheckArgs& a) {
   const std::string shown = submission.folder.empty() ? a.vertex + " " + a.fragment : submission.folder;
   const bool timed_out = ended.ending == IsolationResult::Ending::timed_out;
   return deliver(grader::runner::unfinished_report(*task, shown, timed_out, a.timeout, ended.message),
-                 a.json_path, a.out_dir, a.quiet);
+                 a.json_path, a.out_dir, a.quiet, a.gradescope);
 }
 
 std::string join(const std::set<std::string>& items) {
@@ -352,6 +358,7 @@ int main(int argc, char** argv) {
       ->add_option("--timeout", a.timeout, "seconds before grading is stopped (verdict timeout); 0: no limit")
       ->check(CLI::Range(0.0, 86400.0));
   check->add_flag("--quiet", a.quiet, "print nothing; the exit code says it all");
+  check->add_option("--gradescope", a.gradescope, "also write Gradescope's results.json here");
   check->add_option("--cache", a.cache_dir, "keep renders of the reference here between runs")
       ->capture_default_str();
   check->add_flag("--no-cache", a.no_cache, "render everything afresh and keep nothing");
