@@ -102,7 +102,7 @@ class GradeTest : public ::testing::Test {
 
 TEST_F(GradeTest, EverySubmissionGetsItsReportAndHostileOnesCostOnlyThemselves) {
   CommandResult r = grader("grade phong " + root_.string() + " --out " + (dir_ / "out").string() +
-                           " --timeout 4 --workers 2");
+                           " --timeout 4 --workers 2 --junit " + (dir_ / "junit.xml").string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(report("alice")["verdict"], "pass");
   EXPECT_EQ(report("bob")["verdict"], "fail");
@@ -133,6 +133,10 @@ TEST_F(GradeTest, EverySubmissionGetsItsReportAndHostileOnesCostOnlyThemselves) 
   const std::string csv = slurp(dir_ / "out" / "summary.csv");
   EXPECT_EQ(csv.rfind("student,verdict,score,max_score,wrong_terms,findings\n", 0), 0u);
   EXPECT_NE(csv.find("bob,fail,6,10,diffuse,diffuse.not_clamped"), std::string::npos) << csv;
+  const std::string junit = slurp(dir_ / "junit.xml");
+  EXPECT_NE(junit.find("tests=\"11\" failures=\"9\""), std::string::npos) << junit;
+  EXPECT_NE(junit.find("name=\"alice\" time=\"0.000\"/>"), std::string::npos) << junit;
+  EXPECT_NE(junit.find("<failure message=\"timeout submission.timeout\"/>"), std::string::npos) << junit;
 }
 
 TEST_F(GradeTest, ACrashingOrAbortingWorkerEndsOnlyItsSubmission) {

@@ -276,7 +276,7 @@ volatile int g_stop = 0;
 extern "C" void on_interrupt(int) { g_stop = 1; }
 
 struct GradeArgs {
-  std::string task, root, out_dir, backend = "egl", shard = "0/1";
+  std::string task, root, out_dir, backend = "egl", shard = "0/1", junit;
   int workers = 0;
   double timeout = 60;
   int memory_mb = 0;
@@ -329,6 +329,20 @@ int run_grade(const GradeArgs& a) {
     rows.push_back({r.student, r.verdict, r.score, r.max_score, r.wrong, r.codes});
   const std::string suffix = options.shard_count > 1 ? "." + std::to_string(options.shard_index) : "";
   if (int code = write_summary(a.out_dir, suffix, task->name, rows); code != kPass) return code;
+  if (!a.junit.empty()) {
+    std::vector<grader::report::JUnitCase> cases;
+    for (const auto& row : rows) {
+      std::string failure;
+      if (row.verdict != "pass") {
+        failure = row.verdict;
+        for (const std::string& code : row.codes) failure += " " + code;
+      }
+      cases.push_back({task->name, row.student, failure, 0});
+    }
+    if (std::string e = grader::report::write_file_atomically(a.junit, grader::report::junit_xml(cases));
+        !e.empty())
+      return grader_error(e);
+  }
   std::map<std::string, std::size_t> verdicts;
   for (const auto& row : rows) ++verdicts[row.verdict];
   std::cout << rows.size() << " submissions:";
@@ -394,6 +408,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 1 << 20));
   grade->add_option("--shard", g.shard, "K/N: grade every N-th student starting at K (for many machines)");
   grade->add_option("--backend", g.backend, "egl (default), egl-device or osmesa");
+  grade->add_option("--junit", g.junit, "also write one JUnit test case per student to this file");
   grade->add_option("--cache", g.cache_dir, "keep renders of the reference here")->capture_default_str();
   grade->add_flag("--no-cache", g.no_cache, "render everything afresh and keep nothing");
 
