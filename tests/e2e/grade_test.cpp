@@ -157,6 +157,17 @@ TEST_F(GradeTest, ACrashingOrAbortingWorkerEndsOnlyItsSubmission) {
   }
 }
 
+TEST_F(GradeTest, RunningOutOfMemoryEndsOnlyThatSubmission) {
+  CommandResult r = grader("grade phong " + root_.string() + " --out " + (dir_ / "out").string() +
+                               " --timeout 20 --memory-mb 2048",
+                           "GRADER_FAULT_INJECTION=oom:bob");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(report("bob")["verdict"], "crash");
+  EXPECT_EQ(report("alice")["verdict"], "pass");
+  EXPECT_EQ(report("chloé martin")["terms"]["specular"]["status"], "wrong");
+  EXPECT_EQ(read_json(dir_ / "out" / "summary.json")["students"], 11);
+}
+
 TEST_F(GradeTest, AKillMinusNineLosesNothingAndTheResumeGradesNothingTwice) {
   const fs::path out = dir_ / "out";
   // A clean run to compare with.

@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <memory>
 
 #include <nlohmann/json.hpp>
 
@@ -45,8 +46,9 @@ bool write_report(const std::string& out_dir, const std::string& student, const 
   return report::write_file_atomically(report_path(out_dir, student), json).empty();
 }
 
-// For the tests of isolation: GRADER_FAULT_INJECTION="segv:NAME" (or abort:, hang:) makes the
-// worker crash, abort or hang when it reaches the student NAME, as a driver might.
+// For the tests of isolation: GRADER_FAULT_INJECTION="segv:NAME" (or abort:, hang:, oom:) makes
+// the worker crash, abort, hang or take all memory when it reaches the student NAME, as a driver
+// might.
 void inject_fault(const std::string& student) {
   const char* spec = std::getenv("GRADER_FAULT_INJECTION");
   if (spec == nullptr) return;
@@ -58,6 +60,13 @@ void inject_fault(const std::string& student) {
   if (kind == "abort") std::abort();
   if (kind == "hang")
     for (;;) pause();
+  if (kind == "oom") {  // take memory until there is none: the worker's limit must stop it
+    std::vector<std::unique_ptr<char[]>> hoard;
+    for (;;) {
+      hoard.emplace_back(new char[64 << 20]);
+      std::memset(hoard.back().get(), 1, 64 << 20);
+    }
+  }
 }
 
 // The worker: one session, then submission after submission until its pipe closes.
