@@ -159,7 +159,7 @@ TEST_F(GradeTest, ACrashingOrAbortingWorkerEndsOnlyItsSubmission) {
 
 TEST_F(GradeTest, RunningOutOfMemoryEndsOnlyThatSubmission) {
   CommandResult r = grader("grade phong " + root_.string() + " --out " + (dir_ / "out").string() +
-                               " --timeout 20 --memory-mb 2048",
+                               " --timeout 8 --memory-mb 2048",
                            "GRADER_FAULT_INJECTION=oom:bob");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(report("bob")["verdict"], "crash");
