@@ -158,9 +158,9 @@ TEST_F(GradeTest, ACrashingOrAbortingWorkerEndsOnlyItsSubmission) {
 }
 
 TEST_F(GradeTest, RunningOutOfMemoryEndsOnlyThatSubmission) {
-  CommandResult r = grader("grade phong " + root_.string() + " --out " + (dir_ / "out").string() +
-                               " --timeout 8 --memory-mb 2048",
-                           "GRADER_FAULT_INJECTION=oom:bob");
+  CommandResult r = grader(
+      "grade phong " + root_.string() + " --out " + (dir_ / "out").string() + " --timeout 8 --memory-mb 2048",
+      "GRADER_FAULT_INJECTION=oom:bob");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(report("bob")["verdict"], "crash");
   EXPECT_EQ(report("alice")["verdict"], "pass");
@@ -218,6 +218,33 @@ TEST_F(GradeTest, AKillMinusNineLosesNothingAndTheResumeGradesNothingTwice) {
     if (student == "loop") continue;  // its timeout was 30 s in the killed run, 4 s here
     EXPECT_EQ(a, b) << student;
   }
+}
+
+TEST_F(GradeTest, CtrlCStopsCleanlyAndTheRunResumes) {
+  const fs::path out = dir_ / "out";
+  const pid_t child = fork();
+  if (child == 0) {
+    execl(GRADER_BINARY, GRADER_BINARY, "grade", "phong", root_.c_str(), "--out", out.c_str(), "--timeout",
+          "4", "--workers", "1", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  for (int i = 0; i < 200 && !fs::exists(out / "bob" / "report.json"); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  kill(child, SIGINT);
+  int status = 0;
+  waitpid(child, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 2);  // it did not finish its job, and says so
+  std::size_t done = 0;
+  for (const auto& entry : fs::directory_iterator(out))
+    if (fs::exists(entry.path() / "report.json")) ++done;
+  EXPECT_GT(done, 0u);
+  EXPECT_LT(done, 11u);
+  CommandResult resumed = grader("grade phong " + root_.string() + " --out " + out.string() + " --timeout 4");
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
+  EXPECT_NE(resumed.output.find("resuming: " + std::to_string(done) + " of 11"), std::string::npos)
+      << resumed.output;
+  EXPECT_EQ(read_json(out / "summary.json")["students"], 11);
 }
 
 TEST_F(GradeTest, ReportsAreTheSameWhateverTheWorkerCount) {
