@@ -96,7 +96,6 @@ Comparison compare(const CompareInputs& in) {
       const std::array<float, 3> actual = value_at(sub, sub_base, i, in.mode);
       // Position deviation: the pixel matches if any reference pixel within the radius does.
       float best = std::numeric_limits<float>::infinity();
-      std::array<float, 3> best_expected = value_at(ref, ref_base, i, in.mode);
       for (int dy = -in.radius; dy <= in.radius && best > tolerance; ++dy) {
         for (int dx = -in.radius; dx <= in.radius; ++dx) {
           const int nx = x + dx, ny = y + dy;
@@ -105,10 +104,7 @@ Comparison compare(const CompareInputs& in) {
           if (!ref.covered[j] || !finite_rgb(ref, j)) continue;
           const std::array<float, 3> expected = value_at(ref, ref_base, j, in.mode);
           const float d = max_channel_difference(expected, actual);
-          if (d < best) {
-            best = d;
-            if (dx == 0 && dy == 0) best_expected = expected;
-          }
+          best = std::min(best, d);
           if (best <= tolerance) break;
         }
       }
@@ -118,14 +114,10 @@ Comparison compare(const CompareInputs& in) {
       const float excess = best - tolerance;
       if (!result.worst || excess > result.worst_excess) {
         result.worst_excess = excess;
-        result.worst = PixelReport{x,
-                                   y,
-                                   value_at(ref, ref_base, i, in.mode),
-                                   actual,
-                                   max_channel_difference(value_at(ref, ref_base, i, in.mode), actual),
-                                   tolerance};
+        const std::array<float, 3> expected = value_at(ref, ref_base, i, in.mode);
+        result.worst =
+            PixelReport{x, y, expected, actual, max_channel_difference(expected, actual), tolerance};
       }
-      (void)best_expected;
     }
   }
   return result;
