@@ -326,3 +326,94 @@ TEST_F(GradeTest, TheGradescopeAutograderWritesResultsJson) {
 }
 
 }  // namespace
+
+namespace {
+
+// The whole scenario in one run: a class of 200-odd generated submissions with endless
+// loops, crashing workers and hostile folders; killed with -9 part way, then resumed.
+TEST(GradeClass, TwoHundredSubmissionsSurviveAKillAndResumeWithNothingLost) {
+  const fs::path dir = fs::temp_directory_path() / ("grader_class_test_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  const fs::path root = dir / "class", out = dir / "out";
+  fs::create_directories(root);
+  std::map<std::string, std::string> expected;  // student -> verdict
+  for (int copy = 0; copy < 7; ++copy) {
+    for (const auto& sample : fs::directory_iterator(kSamples)) {
+      const std::string student = "s" + std::to_string(copy) + "-" + sample.path().filename().string();
+      fs::copy(sample.path(), root / student);
+      std::ifstream in(sample.path() / "expect.toml");
+      for (std::string line; std::getline(in, line);)
+        if (line.rfind("verdict = \"", 0) == 0) expected[student] = line.substr(11, line.find('"', 11) - 11);
+    }
+  }
+  for (int i = 0; i < 3; ++i) {
+    fs::copy(fs::path(GRADER_SOURCE_DIR) / "tests/data/hostile/endless-loop",
+             root / ("loop-" + std::to_string(i)));
+    expected["loop-" + std::to_string(i)] = "timeout";
+  }
+  for (const char* student : {"crash-segv", "crash-abort"}) {
+    fs::copy(kSamples / "reference", root / student);
+    expected[student] = "crash";
+  }
+  fs::create_directories(root / "empty");
+  expected["empty"] = "compile_error";
+  fs::create_directories(root / "binary");
+  std::ofstream(root / "binary" / "phong_vert.glsl", std::ios::binary) << std::string("\0\1\2\3", 4);
+  std::ofstream(root / "binary" / "phong_frag.glsl", std::ios::binary) << std::string("\0\1\2\3", 4);
+  expected["binary"] = "compile_error";
+  ASSERT_GE(expected.size(), 200u);
+
+  const std::string faults = "segv:crash-segv,abort:crash-abort";
+  setenv("GRADER_FAULT_INJECTION", faults.c_str(), 1);
+  const pid_t child = fork();
+  if (child == 0) {
+    execl(GRADER_BINARY, GRADER_BINARY, "grade", "phong", root.c_str(), "--out", out.c_str(), "--timeout",
+          "3", "--gradescope", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  auto reports = [&] {
+    std::size_t n = 0;
+    if (fs::exists(out))
+      for (const auto& entry : fs::directory_iterator(out))
+        n += fs::exists(entry.path() / "report.json") ? 1 : 0;
+    return n;
+  };
+  for (int i = 0; i < 600 && reports() < 60; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  kill(child, SIGKILL);
+  waitpid(child, nullptr, 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  std::map<std::string, fs::file_time_type> before;
+  for (const auto& entry : fs::directory_iterator(out))
+    if (fs::exists(entry.path() / "report.json"))
+      before[entry.path().filename().string()] = fs::last_write_time(entry.path() / "report.json");
+  ASSERT_GE(before.size(), 60u);
+  ASSERT_LT(before.size(), expected.size());
+
+  CommandResult resumed =
+      grader("grade phong " + root.string() + " --out " + out.string() + " --timeout 3 --gradescope",
+             "GRADER_FAULT_INJECTION=" + faults);
+  unsetenv("GRADER_FAULT_INJECTION");
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
+  for (const auto& [student, time] : before)  // nothing graded twice
+    EXPECT_EQ(fs::last_write_time(out / student / "report.json"), time) << student;
+  for (const auto& [student, verdict] : expected) {  // nothing lost, every verdict right
+    SCOPED_TRACE(student);
+    ASSERT_TRUE(fs::exists(out / student / "report.json"));
+    EXPECT_EQ(read_json(out / student / "report.json")["verdict"], verdict);
+    // And Gradescope's results.json beside it, valid: a score and a test per scored term.
+    const nlohmann::json results = read_json(out / student / "results.json");
+    EXPECT_TRUE(results["score"].is_number());
+    EXPECT_EQ(results["tests"].size(), 3u);
+    for (const auto& test : results["tests"]) {
+      EXPECT_TRUE(test["max_score"].is_number());
+      EXPECT_TRUE(test["status"] == "passed" || test["status"] == "failed");
+    }
+  }
+  const nlohmann::json summary = read_json(out / "summary.json");
+  EXPECT_EQ(summary["students"].get<std::size_t>(), expected.size());
+  EXPECT_EQ(summary["verdicts"]["timeout"], 3);
+  EXPECT_EQ(summary["verdicts"]["crash"], 2);
+  fs::remove_all(dir);
+}
+
+}  // namespace

@@ -282,6 +282,7 @@ struct GradeArgs {
   int memory_mb = 0;
   std::string cache_dir = grader::default_cache_dir();
   bool no_cache = false;
+  bool gradescope = false;
 };
 
 int run_grade(const GradeArgs& a) {
@@ -294,6 +295,7 @@ int run_grade(const GradeArgs& a) {
   options.check.cache_dir = a.no_cache ? "" : a.cache_dir;
   options.out_dir = a.out_dir;
   options.workers = a.workers;
+  options.gradescope = a.gradescope;
   options.timeout_seconds = a.timeout;
   options.memory_bytes = static_cast<std::size_t>(a.memory_mb) << 20;
   if (std::sscanf(a.shard.c_str(), "%d/%d", &options.shard_index, &options.shard_count) != 2 ||
@@ -409,6 +411,7 @@ int main(int argc, char** argv) {
   grade->add_option("--shard", g.shard, "K/N: grade every N-th student starting at K (for many machines)");
   grade->add_option("--backend", g.backend, "egl (default), egl-device or osmesa");
   grade->add_option("--junit", g.junit, "also write one JUnit test case per student to this file");
+  grade->add_flag("--gradescope", g.gradescope, "also write Gradescope's results.json beside each report");
   grade->add_option("--cache", g.cache_dir, "keep renders of the reference here")->capture_default_str();
   grade->add_flag("--no-cache", g.no_cache, "render everything afresh and keep nothing");
 

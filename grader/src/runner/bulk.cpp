@@ -15,9 +15,11 @@
 #include <fstream>
 #include <map>
 #include <memory>
+#include <sstream>
 
 #include <nlohmann/json.hpp>
 
+#include "report/gradescope.h"
 #include "report/json.h"
 #include "runner/session.h"
 #include "runner/unfinished.h"
@@ -41,9 +43,18 @@ std::string report_path(const std::string& out_dir, const std::string& student) 
   return (fs::path(out_dir) / student / "report.json").string();
 }
 
-bool write_report(const std::string& out_dir, const std::string& student, const Report& report) {
+// The report, and Gradescope's results.json beside it when asked for. The report is written
+// last: its presence means the student is done.
+bool write_report(const GradeOptions& options, const std::string& student, const Report& report) {
+  if (options.gradescope) {
+    const std::string results = report::gradescope_results(report).dump(2) + "\n";
+    if (!report::write_file_atomically((fs::path(options.out_dir) / student / "results.json").string(),
+                                       results)
+             .empty())
+      return false;
+  }
   const std::string json = report::to_json(report).dump(2) + "\n";
-  return report::write_file_atomically(report_path(out_dir, student), json).empty();
+  return report::write_file_atomically(report_path(options.out_dir, student), json).empty();
 }
 
 // For the tests of isolation: GRADER_FAULT_INJECTION="segv:NAME" (or abort:, hang:, oom:) makes
@@ -52,10 +63,13 @@ bool write_report(const std::string& out_dir, const std::string& student, const 
 void inject_fault(const std::string& student) {
   const char* spec = std::getenv("GRADER_FAULT_INJECTION");
   if (spec == nullptr) return;
-  const std::string text(spec);
-  const auto colon = text.find(':');
-  if (colon == std::string::npos || text.substr(colon + 1) != student) return;
-  const std::string kind = text.substr(0, colon);
+  // A comma-separated list of kind:student.
+  std::string kind;
+  std::stringstream list(spec);
+  for (std::string item; std::getline(list, item, ',');) {
+    const auto colon = item.find(':');
+    if (colon != std::string::npos && item.substr(colon + 1) == student) kind = item.substr(0, colon);
+  }
   if (kind == "segv") raise(SIGSEGV);
   if (kind == "abort") std::abort();
   if (kind == "hang")
@@ -100,7 +114,7 @@ void inject_fault(const std::string& student) {
     Report report = (*session)->check(Submission{folder, "", ""});
     report.submission = students[index];  // not the coordinator's paths: reports are the same anywhere
     const std::string reply =
-        (write_report(options.out_dir, students[index], report) ? "D" : "W") + std::to_string(index) + "\n";
+        (write_report(options, students[index], report) ? "D" : "W") + std::to_string(index) + "\n";
     if (::write(out, reply.data(), reply.size()) < 0) break;
   }
   _exit(0);
@@ -280,7 +294,7 @@ std::expected<std::vector<StudentResult>, GraderError> grade_class(
                                      : "the worker exited with status " + std::to_string(WEXITSTATUS(status));
         Report report = unfinished_report(task, students[static_cast<std::size_t>(index)], late,
                                           options.timeout_seconds, what);
-        write_report(options.out_dir, students[static_cast<std::size_t>(index)], report);
+        write_report(options, students[static_cast<std::size_t>(index)], report);
         finish(static_cast<std::size_t>(index));
       }
       w = start_worker();

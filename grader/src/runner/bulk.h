@@ -22,6 +22,7 @@ struct GradeOptions {
   double timeout_seconds = 60;           // per submission
   std::size_t memory_bytes = 0;          // per worker (address space); 0: no limit
   int shard_index = 0, shard_count = 1;  // grade only the students whose sorted position % count == index
+  bool gradescope = false;               // also write <student>/results.json for Gradescope
 };
 
 struct StudentResult {
