@@ -235,5 +235,20 @@ TEST(ReportText, NanPixelValuesDoNotBreakTheSummary) {
   EXPECT_NE(text.find("nan"), std::string::npos) << text;
 }
 
+TEST(ReportText, AMistakeOnSeveralTermsIsPrintedOnceWithEachTermsPixel) {
+  Report r = sample_report();
+  Finding second = r.findings[0];
+  second.term = "specular";
+  second.pixel = std::array<int, 2>{30, 31};
+  r.findings.push_back(second);
+  const std::string text = summary(r, false);
+  const std::string header = "[" + r.findings[0].code + "]";
+  EXPECT_EQ(text.find(header), text.rfind(header)) << text;  // the words once
+  EXPECT_NE(text.find("diffuse at pixel (12, 40)"), std::string::npos) << text;
+  EXPECT_NE(text.find("specular at pixel (30, 31)"), std::string::npos) << text;
+  const std::string hint = "try: " + r.findings[0].hint;
+  EXPECT_EQ(text.find(hint), text.rfind(hint)) << text;  // and the hint once
+}
+
 }  // namespace
 }  // namespace grader::report

@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <sstream>
+#include <vector>
 
 namespace grader::report {
 
@@ -28,17 +29,28 @@ std::string summary(const Report& report, bool colour) {
     out << "  " << term.name << std::string(term.name.size() < 10 ? 10 - term.name.size() : 1, ' ')
         << paint(code, term.status) << "\n";
   }
-  for (const Finding& f : report.findings) {
+  // A mistake that makes several terms wrong has a finding per term with the same words:
+  // print them once, with every term's pixel under it.
+  std::vector<bool> shown(report.findings.size(), false);
+  auto pixel_line = [](const Finding& f) {
+    char where[200];
+    std::snprintf(where, sizeof where,
+                  "      %s%sat pixel (%d, %d): expected (%.3f, %.3f, %.3f), yours (%.3f, %.3f, %.3f)\n",
+                  f.term.c_str(), f.term.empty() ? "" : " ", (*f.pixel)[0], (*f.pixel)[1], (*f.expected)[0],
+                  (*f.expected)[1], (*f.expected)[2], (*f.actual)[0], (*f.actual)[1], (*f.actual)[2]);
+    return std::string(where);
+  };
+  for (std::size_t i = 0; i < report.findings.size(); ++i) {
+    if (shown[i]) continue;
+    const Finding& f = report.findings[i];
     const char* code = f.severity == Severity::error ? "31" : f.severity == Severity::warning ? "33" : "36";
     out << "  " << paint(code, std::string("- ") + severity_name(f.severity)) << " [" << f.code << "] "
         << f.message << "\n";
-    if (f.pixel && f.expected && f.actual) {
-      char where[160];
-      std::snprintf(where, sizeof where,
-                    "      at pixel (%d, %d): expected (%.3f, %.3f, %.3f), yours (%.3f, %.3f, %.3f)",
-                    (*f.pixel)[0], (*f.pixel)[1], (*f.expected)[0], (*f.expected)[1], (*f.expected)[2],
-                    (*f.actual)[0], (*f.actual)[1], (*f.actual)[2]);
-      out << where << "\n";
+    for (std::size_t j = i; j < report.findings.size(); ++j) {
+      const Finding& same = report.findings[j];
+      if (j != i && (same.code != f.code || same.message != f.message)) continue;
+      shown[j] = true;
+      if (same.pixel && same.expected && same.actual) out << pixel_line(same);
     }
     if (!f.hint.empty()) out << "      try: " << f.hint << "\n";
   }
