@@ -1,6 +1,11 @@
 // The command line as a person uses it: exit codes (CONTRACT.md section 3), the JSON file,
 // and the terminal summary.
 #include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <csignal>
+#include <thread>
 
 #include <cstdio>
 #include <filesystem>
@@ -203,6 +208,44 @@ TEST_F(CliTest, SoftpipeGivesTheSameVerdictsOnTheHardCases) {
                         "GALLIUM_DRIVER=softpipe");
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find(" passed, 0 failed"), std::string::npos) << r.output;
+}
+
+}  // namespace
+
+namespace {
+
+TEST_F(CliTest, WatchGradesAgainWhenAShaderIsSaved) {
+  const fs::path student = dir_ / "student", log = dir_ / "watch.log";
+  fs::copy(sample("phong", "reference"), student);
+  const pid_t child = fork();
+  if (child == 0) {
+    FILE* out = std::freopen(log.c_str(), "w", stdout);
+    (void)out;
+    execl(GRADER_BINARY, GRADER_BINARY, "check", "phong", student.c_str(), "--watch",
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  auto count = [&](const std::string& what) {
+    std::ifstream in(log);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::size_t n = 0;
+    for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+    return n;
+  };
+  for (int i = 0; i < 200 && count("watching") < 1; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  EXPECT_EQ(count("phong: pass"), 1u);
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  fs::copy_file(sample("phong", "mistake-diffuse-not-clamped") + "/phong_frag.glsl",
+                student / "phong_frag.glsl", fs::copy_options::overwrite_existing);
+  for (int i = 0; i < 200 && count("watching") < 2; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  EXPECT_EQ(count("phong: fail"), 1u);
+  EXPECT_EQ(count("diffuse.not_clamped"), 1u);
+  kill(child, SIGINT);
+  int status = 0;
+  waitpid(child, &status, 0);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include <iostream>
 #include <map>
 #include <set>
+#include <thread>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -63,8 +64,12 @@ int deliver(const grader::Report& report, const std::string& json_path, const st
   return report.verdict == grader::Verdict::pass ? kPass : kFail;
 }
 
+volatile int g_stop = 0;
+extern "C" void on_interrupt(int) { g_stop = 1; }
+
 struct CheckArgs {
   std::string task, folder, vertex, fragment, json_path, out_dir, backend = "egl", gradescope;
+  bool watch = false;
   int resolution = 0;
   double timeout = 60;
   bool quiet = false;
@@ -101,6 +106,39 @@ int run_check(const CheckArgs& a) {
     if (!report) return grader_error(report.error().message);
     return deliver(*report, a.json_path, a.out_dir, a.quiet, a.gradescope);
   };
+  if (a.watch) {
+    // Grade again each time a shader file is saved, until Ctrl-C.
+    const std::string files[2] = {
+        submission.folder.empty() ? a.vertex : (fs::path(submission.folder) / task->vertex_file).string(),
+        submission.folder.empty() ? a.fragment
+                                  : (fs::path(submission.folder) / task->fragment_file).string()};
+    auto stamp = [&] {
+      std::string s;
+      for (const std::string& file : files) {
+        std::error_code ec;
+        const auto time = fs::last_write_time(file, ec);
+        s += ec ? "-" : std::to_string(time.time_since_epoch().count());
+        s += "/" + std::to_string(fs::file_size(file, ec));
+      }
+      return s;
+    };
+    std::signal(SIGINT, on_interrupt);
+    std::string seen;
+    while (!g_stop) {
+      if (const std::string now = stamp(); now != seen) {
+        seen = now;
+        const IsolationResult ended = grader::runner::run_isolated(work, {a.timeout, 0});
+        if (ended.ending != IsolationResult::Ending::exited)
+          deliver(grader::runner::unfinished_report(*task, a.folder,
+                                                    ended.ending == IsolationResult::Ending::timed_out,
+                                                    a.timeout, ended.message),
+                  a.json_path, a.out_dir, a.quiet, a.gradescope);
+        std::cout << "watching " << files[0] << " and " << files[1] << " (Ctrl-C to stop)\n" << std::flush;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    }
+    return kPass;
+  }
   if (a.timeout <= 0) return work();
   // The grading runs in a child process: an endless loop or a crash ends only the child.
   const IsolationResult ended = grader::runner::run_isolated(work, {a.timeout, 0});
@@ -272,9 +310,6 @@ int run_merge(const std::string& dir) {
   return kPass;
 }
 
-volatile int g_stop = 0;
-extern "C" void on_interrupt(int) { g_stop = 1; }
-
 struct GradeArgs {
   std::string task, root, out_dir, backend = "egl", shard = "0/1", junit;
   int workers = 0;
@@ -375,6 +410,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 86400.0));
   check->add_flag("--quiet", a.quiet, "print nothing; the exit code says it all");
   check->add_option("--gradescope", a.gradescope, "also write Gradescope's results.json here");
+  check->add_flag("--watch", a.watch, "grade again each time a shader file is saved (Ctrl-C to stop)");
   check->add_option("--cache", a.cache_dir, "keep renders of the reference here between runs")
       ->capture_default_str();
   check->add_flag("--no-cache", a.no_cache, "render everything afresh and keep nothing");
