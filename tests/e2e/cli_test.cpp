@@ -15,34 +15,22 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "command.h"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-struct CommandResult {
-  int exit_code = -1;
-  std::string output;
-};
+using grader::testing::CommandResult;
+using grader::testing::read_json;
+using grader::testing::slurp;
 
 CommandResult run(const std::string& arguments, const std::string& environment = "") {
-  const std::string command = environment + " " + std::string(GRADER_BINARY) + " " + arguments + " 2>&1";
-  CommandResult result;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return result;
-  char buffer[4096];
-  while (std::size_t n = fread(buffer, 1, sizeof buffer, pipe)) result.output.append(buffer, n);
-  const int status = pclose(pipe);
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return result;
+  return grader::testing::run_grader(arguments, environment);
 }
 
 std::string sample(const std::string& task, const std::string& name) {
   return std::string(GRADER_SOURCE_DIR) + "/submissions/" + task + "/" + name;
-}
-
-nlohmann::json read_json(const fs::path& path) {
-  std::ifstream in(path);
-  return nlohmann::json::parse(in);
 }
 
 class CliTest : public ::testing::Test {

@@ -17,6 +17,17 @@ namespace fs = std::filesystem;
 
 const std::string kMini = std::string(GRADER_SOURCE_DIR) + "/tests/data/tasks/phong-mini";
 
+// The mini task's text with its reference folder replaced by `folder` (the copy lives elsewhere).
+std::string mini_task_text(const std::string& folder) {
+  std::ifstream in(kMini + "/task.toml");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string from = "folder = \"../../../../reference/phong\"";
+  text.replace(text.find(from), from.size(), "folder = \"" + folder + "\"");
+  return text;
+}
+
+const std::string kReferenceFolder = std::string(GRADER_SOURCE_DIR) + "/reference/phong";
+
 TEST(Verify, EveryLibraryMistakeIsDetectedAndNamed) {
   auto task = load_task(kMini);
   ASSERT_TRUE(task.has_value()) << format_problem(task.error());
@@ -73,11 +84,7 @@ class BrokenReference : public ::testing::Test {
   void SetUp() override {
     dir_ = fs::temp_directory_path() / ("grader_verify_test_" + std::to_string(::getpid()));
     fs::create_directories(dir_ / "reference");
-    std::ifstream in(kMini + "/task.toml");
-    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    const std::string from = "folder = \"../../../../reference/phong\"";
-    text.replace(text.find(from), from.size(), "folder = \"reference\"");
-    std::ofstream(dir_ / "task.toml") << text;
+    std::ofstream(dir_ / "task.toml") << mini_task_text("reference");
     // A "reference" that does not clamp n.l: a task built on it cannot tell that mistake.
     for (const char* file : {"phong_vert.glsl", "phong_frag.glsl"})
       fs::copy_file(kMini + "/mistakes/diffuse-not-clamped/" + file, dir_ / "reference" / file);
@@ -105,12 +112,7 @@ TEST_F(BrokenReference, TheOracleCatchesAReferenceThatMeansSomethingElse) {
 TEST(Verify, AMalformedMistakeNamesItsFileAndLine) {
   const fs::path dir = fs::temp_directory_path() / ("grader_mistake_test_" + std::to_string(::getpid()));
   fs::create_directories(dir / "mistakes" / "typo");
-  std::ifstream in(kMini + "/task.toml");
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const std::string from = "folder = \"../../../../reference/phong\"";
-  text.replace(text.find(from), from.size(),
-               "folder = \"" + std::string(GRADER_SOURCE_DIR) + "/reference/phong\"");
-  std::ofstream(dir / "task.toml") << text;
+  std::ofstream(dir / "task.toml") << mini_task_text(kReferenceFolder);
   std::ofstream(dir / "mistakes" / "typo" / "mistake.toml")
       << "code = \"diffuse.x\"\nterms = [\"difuse\"]\nmessage = \"m\"\nhint = \"h\"\n";
   auto task = load_task(dir.string());
@@ -130,11 +132,7 @@ namespace {
 // A copy of the mini task whose only scene uses an OBJ mesh.
 std::string obj_task(const fs::path& dir, const std::string& mesh_file) {
   fs::create_directories(dir);
-  std::ifstream in(kMini + "/task.toml");
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const std::string from = "folder = \"../../../../reference/phong\"";
-  text.replace(text.find(from), from.size(),
-               "folder = \"" + std::string(GRADER_SOURCE_DIR) + "/reference/phong\"");
+  std::string text = mini_task_text(kReferenceFolder);
   const std::string mesh = "mesh = { shape = \"sphere\", slices = 32, stacks = 16 }";
   text.replace(text.find(mesh), mesh.size(), "mesh = { shape = \"obj\", file = \"" + mesh_file + "\" }");
   std::ofstream(dir / "task.toml") << text;
