@@ -146,6 +146,9 @@ TEST_F(GradeTest, RunningOutOfMemoryEndsOnlyThatSubmission) {
       "GRADER_FAULT_INJECTION=oom:bob");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(report("bob")["verdict"], "crash");
+  EXPECT_NE(report("bob")["findings"][0]["message"].get<std::string>().find("memory limit of 2048 MB"),
+            std::string::npos)
+      << report("bob").dump(2);
   EXPECT_EQ(report("alice")["verdict"], "pass");
   EXPECT_EQ(report("chloé martin")["terms"]["specular"]["status"], "wrong");
   EXPECT_EQ(read_json(dir_ / "out" / "summary.json")["students"], 11);

@@ -15,6 +15,7 @@
 #include <fstream>
 #include <map>
 #include <memory>
+#include <new>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -57,6 +58,9 @@ bool write_report(const GradeOptions& options, const std::string& student, const
   return report::write_file_atomically(report_path(options.out_dir, student), json).empty();
 }
 
+// A worker's exit status when it reached its memory limit.
+constexpr int kOutOfMemoryStatus = 86;
+
 // For the tests of isolation: GRADER_FAULT_INJECTION="segv:NAME" (or abort:, hang:, oom:) makes
 // the worker crash, abort, hang or take all memory when it reaches the student NAME, as a driver
 // might.
@@ -75,10 +79,13 @@ void inject_fault(const std::string& student) {
   if (kind == "hang")
     for (;;) pause();
   if (kind == "oom") {  // take memory until there is none: the worker's limit must stop it
+    // The limit is on address space (RLIMIT_AS), so reserving is enough to reach it. Touching
+    // every page as well made this take longer than the time limit on machines where a page
+    // fault is slow (sandboxed CI), and the test saw a timeout instead of the crash it injects.
     std::vector<std::unique_ptr<char[]>> hoard;
     for (;;) {
       hoard.emplace_back(new char[64 << 20]);
-      std::memset(hoard.back().get(), 1, 64 << 20);
+      hoard.back()[0] = 1;
     }
   }
 }
@@ -93,6 +100,9 @@ void inject_fault(const std::string& student) {
   if (options.memory_bytes > 0) {
     const rlimit limit{options.memory_bytes, options.memory_bytes};
     setrlimit(RLIMIT_AS, &limit);
+    // Running into the limit in C++ code ends the worker with a status the coordinator can
+    // name, rather than an abort that looks like any other crash.
+    std::set_new_handler([] { _exit(kOutOfMemoryStatus); });
   }
   auto session = Session::open(task, options.check);
   if (!session) {
@@ -288,10 +298,14 @@ std::expected<std::vector<StudentResult>, GraderError> grade_class(
       close(w.from_worker);
       waitpid(w.pid, &status, 0);
       if (index >= 0) {
-        const std::string what = WIFSIGNALED(status)
-                                     ? std::string("signal ") + std::to_string(WTERMSIG(status)) + " (" +
-                                           strsignal(WTERMSIG(status)) + ")"
-                                     : "the worker exited with status " + std::to_string(WEXITSTATUS(status));
+        std::string what;
+        if (WIFSIGNALED(status))
+          what = std::string("signal ") + std::to_string(WTERMSIG(status)) + " (" +
+                 strsignal(WTERMSIG(status)) + ")";
+        else if (WEXITSTATUS(status) == kOutOfMemoryStatus)
+          what = "it used up the memory limit of " + std::to_string(options.memory_bytes >> 20) + " MB";
+        else
+          what = "the worker exited with status " + std::to_string(WEXITSTATUS(status));
         Report report = unfinished_report(task, students[static_cast<std::size_t>(index)], late,
                                           options.timeout_seconds, what);
         write_report(options, students[static_cast<std::size_t>(index)], report);
