@@ -1,7 +1,8 @@
 # The grading library: one folder per part (see README.md, "Architecture").
 file(GLOB GRADER_LIB_SOURCES CONFIGURE_DEPENDS
   src/core/*.cpp src/spec/*.cpp src/frontend/*.cpp src/scene/*.cpp src/plan/*.cpp
-  src/engine/*.cpp src/judge/*.cpp src/oracle/*.cpp src/report/*.cpp src/runner/*.cpp)
+  src/engine/*.cpp src/judge/*.cpp src/oracle/*.cpp src/report/*.cpp src/runner/*.cpp
+  src/bench/*.cpp)
 add_library(grader_lib STATIC ${GRADER_LIB_SOURCES})
 target_include_directories(grader_lib PUBLIC include src)
 target_compile_definitions(grader_lib PRIVATE GRADER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

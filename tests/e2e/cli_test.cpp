@@ -105,14 +105,26 @@ TEST_F(CliTest, OsmesaBackendGivesTheSameVerdict) {
   EXPECT_NE(report["renderer"].get<std::string>().find("osmesa"), std::string::npos);
 }
 
-TEST_F(CliTest, OutWritesTheReportAndImages) {
+TEST_F(CliTest, OutWritesTheReportsAndPicturesOfEveryPass) {
   CommandResult r = run("check ambient " + sample("ambient", "reference") + " --out " + dir_.string());
   EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("report with pictures: " + (dir_ / "report.html").string()), std::string::npos);
   EXPECT_TRUE(fs::exists(dir_ / "report.json"));
-  EXPECT_TRUE(fs::exists(dir_ / "sphere-warm" / "full_reference.png"));
-  EXPECT_TRUE(fs::exists(dir_ / "sphere-warm" / "full_submission.png"));
+  EXPECT_TRUE(fs::exists(dir_ / "report.html"));
+  for (const char* pass : {"full", "dark", "ambient"})
+    for (const char* kind : {"reference", "submission", "difference", "tolerance"})
+      EXPECT_TRUE(fs::exists(dir_ / "sphere-warm" / (std::string(pass) + "_" + kind + ".png"))) << pass << kind;
+  EXPECT_FALSE(fs::exists(dir_ / "sphere-warm" / "ambient_submission.exr"));  // only on request
+}
+
+TEST_F(CliTest, ExrKeepsTheFloatsOfRendersAndTolerances) {
+  CommandResult r =
+      run("check ambient " + sample("ambient", "reference") + " --out " + dir_.string() + " --exr");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(fs::exists(dir_ / "sphere-warm" / "ambient_submission.exr"));
+  EXPECT_TRUE(fs::exists(dir_ / "sphere-warm" / "ambient_reference.exr"));
   EXPECT_TRUE(fs::exists(dir_ / "sphere-warm" / "ambient_tolerance.exr"));
+  EXPECT_TRUE(fs::exists(dir_ / "sphere-warm" / "ambient_difference.png"));
 }
 
 TEST_F(CliTest, GraderProblemsExitTwo) {

@@ -182,9 +182,15 @@ TEST_F(GradeTest, AKillMinusNineLosesNothingAndTheResumeGradesNothingTwice) {
       before[entry.path().filename()] = fs::last_write_time(entry.path() / "report.json");
   ASSERT_FALSE(before.empty());
   ASSERT_LT(before.size(), 11u);
-  for (const auto& entry : fs::recursive_directory_iterator(out)) {  // no half-written report
-    if (entry.is_regular_file()) {
-      EXPECT_EQ(entry.path().filename(), "report.json") << entry.path();
+  // No half-written file under its own name: every file is written to a temporary and renamed.
+  for (const auto& entry : fs::recursive_directory_iterator(out)) {
+    if (!entry.is_regular_file()) continue;
+    const std::string name = entry.path().filename();
+    if (name.find(".tmp") != std::string::npos) continue;  // the resume clears these
+    EXPECT_TRUE(name == "report.json" || name == "report.html" || entry.path().extension() == ".png")
+        << entry.path();
+    if (name == "report.json") {
+      EXPECT_NO_THROW(read_json(entry.path())) << entry.path();
     }
   }
 
@@ -203,7 +209,10 @@ TEST_F(GradeTest, AKillMinusNineLosesNothingAndTheResumeGradesNothingTwice) {
     b.erase("timing");
     if (student == "loop") continue;  // its timeout was 30 s in the killed run, 4 s here
     EXPECT_EQ(a, b) << student;
+    EXPECT_EQ(slurp(entry.path() / "report.html"), slurp(out / student / "report.html")) << student;
   }
+  for (const auto& entry : fs::recursive_directory_iterator(out))  // nothing left of the killed run
+    EXPECT_EQ(entry.path().filename().string().find(".tmp"), std::string::npos) << entry.path();
 }
 
 TEST_F(GradeTest, CtrlCStopsCleanlyAndTheRunResumes) {
@@ -249,20 +258,35 @@ TEST_F(GradeTest, ReportsAreTheSameWhateverTheWorkerCount) {
     a.erase("timing");
     b.erase("timing");
     EXPECT_EQ(a.dump(2), b.dump(2)) << entry.path().filename();
+    // The page and its pictures hold no timing at all.
+    for (const auto& file : fs::recursive_directory_iterator(entry.path())) {
+      if (file.path().extension() != ".html" && file.path().extension() != ".png") continue;
+      EXPECT_EQ(slurp(file.path()), slurp(dir_ / "three" / fs::relative(file.path(), dir_ / "one")))
+          << file.path();
+    }
   }
+  EXPECT_TRUE(fs::exists(dir_ / "one" / "bob" / "report.html"));
   EXPECT_EQ(slurp(dir_ / "one" / "summary.csv"), slurp(dir_ / "three" / "summary.csv"));
+  EXPECT_EQ(slurp(dir_ / "one" / "index.html"), slurp(dir_ / "three" / "index.html"));
 }
 
 TEST_F(GradeTest, ShardsSplitTheClassAndTogetherCoverIt) {
   std::size_t total = 0;
   for (int k = 0; k < 3; ++k) {
-    CommandResult r = grader("grade phong " + root_.string() + " --out " + (dir_ / "out").string() +
-                             " --timeout 4 --shard " + std::to_string(k) + "/3");
+    // One shard without pages, as a machine with no need of them would run it.
+    CommandResult r =
+        grader("grade phong " + root_.string() + " --out " + (dir_ / "out").string() +
+               " --timeout 4 --shard " + std::to_string(k) + "/3" + (k == 1 ? " --no-html" : ""));
     ASSERT_EQ(r.exit_code, 0) << r.output;
     total +=
         read_json(dir_ / "out" / ("summary." + std::to_string(k) + ".json"))["students"].get<std::size_t>();
   }
   EXPECT_EQ(total, 11u);
+  EXPECT_FALSE(fs::exists(dir_ / "out" / "index.html"));  // a shard knows only its part of the class
+  // Sorted: alice binary bob chloé... ; shard 1 holds the second, fifth, ... student.
+  EXPECT_TRUE(fs::exists(dir_ / "out" / "alice" / "report.html"));
+  EXPECT_FALSE(fs::exists(dir_ / "out" / "binary" / "report.html"));
+  EXPECT_TRUE(fs::exists(dir_ / "out" / "binary" / "report.json"));
   // The merge step builds the class summary from the shards' reports.
   CommandResult merged = grader("merge " + (dir_ / "out").string());
   ASSERT_EQ(merged.exit_code, 0) << merged.output;
@@ -270,10 +294,18 @@ TEST_F(GradeTest, ShardsSplitTheClassAndTogetherCoverIt) {
   EXPECT_EQ(summary["students"], 11);
   EXPECT_EQ(summary["task"], "phong");
   EXPECT_EQ(summary["verdicts"]["timeout"], 1);
+  const std::string index = slurp(dir_ / "out" / "index.html");
+  EXPECT_NE(index.find("<a href=\"alice/report.html\">alice</a>"), std::string::npos);
+  EXPECT_NE(index.find("<a href=\"binary/report.json\">binary</a>"), std::string::npos);
   EXPECT_EQ(grader("merge " + (dir_ / "nothing-here").string()).exit_code, 2);
   EXPECT_EQ(
       grader("grade phong " + root_.string() + " --out " + (dir_ / "x").string() + " --shard 3/3").exit_code,
       2);
+  // Reports inside the class folder would be graded as a student next time: refused.
+  CommandResult inside = grader("grade phong " + root_.string() + " --out " + (root_ / "results").string());
+  EXPECT_EQ(inside.exit_code, 2);
+  EXPECT_NE(inside.output.find("is inside the class folder"), std::string::npos) << inside.output;
+  EXPECT_FALSE(fs::exists(root_ / "results"));
 }
 
 }  // namespace

@@ -419,3 +419,24 @@ TEST(CompareCoverage, MissingObjectIsNotExcused) {
 
 }  // namespace
 }  // namespace grader::judge
+
+namespace grader::judge {
+namespace {
+
+TEST(CompareImages, ExcessSaysHowFarAndWhichWayEachFailingPixelIsOff) {
+  Renders s = make(flat(0.5f), flat(0.5f));
+  set_channel(s.submission, 1, 1, 0, 0.5f + kTol * 3);  // brighter, three tolerances off
+  set_channel(s.submission, 5, 5, 2, 0.5f - kTol * 6);  // darker, six off
+  set_channel(s.submission, 6, 2, 1, std::nanf(""));
+  set_channel(s.submission, 2, 6, 1, 0.5f + kTol * 0.5f);  // within tolerance
+  const Comparison c = compare(s.inputs(0));
+  ASSERT_EQ(c.excess.size(), static_cast<std::size_t>(kSize * kSize));
+  EXPECT_NEAR(c.excess[s.reference.index(1, 1)], 3.0f, 1e-3f);
+  EXPECT_NEAR(c.excess[s.reference.index(5, 5)], -6.0f, 1e-3f);
+  EXPECT_TRUE(std::isnan(c.excess[s.reference.index(6, 2)]));
+  EXPECT_EQ(c.excess[s.reference.index(2, 6)], 0.0f);
+  EXPECT_EQ(c.excess[s.reference.index(0, 0)], 0.0f);
+}
+
+}  // namespace
+}  // namespace grader::judge

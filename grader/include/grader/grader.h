@@ -39,6 +39,12 @@ struct SceneReport {
   std::vector<std::string> wrong;
 };
 
+// A shader file as the grader read it, so that diagnostics can be shown in place (HTML).
+struct SourceFile {
+  std::string name;  // as the diagnostics name it
+  std::string text;
+};
+
 struct Report {
   std::string task;
   std::string submission;  // the folder, or the two files
@@ -53,6 +59,10 @@ struct Report {
   int resolution = 0;
   std::size_t renders = 0;
   double seconds = 0;
+  // For the HTML report, not part of the JSON one: the files read, and the setups ("scene/
+  // light") whose images were written beside the report (report/images.h names them).
+  std::vector<SourceFile> sources;
+  std::vector<std::string> imaged_setups;
 };
 
 // Where the shaders come from: a folder holding the task's files, or two explicit files.
@@ -66,6 +76,10 @@ struct CheckOptions {
   engine::Backend backend = engine::Backend::egl;
   int resolution = 0;   // 0: the task's
   std::string out_dir;  // when set, renders are written there
+  // Which setups get images in out_dir: every one, or only those the HTML report shows (where
+  // each wrong term shows most; one setup when nothing is wrong), as `grade` writes them.
+  enum class Images { all, shown } images = Images::all;
+  bool exr = false;  // float EXR files as well as the PNGs
   // Where renders of the grader's own programs are kept between runs (runner/render_cache.h);
   // empty: not kept. load_task's callers usually pass default_cache_dir().
   std::string cache_dir;

@@ -15,8 +15,10 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "bench/bench.h"
 #include "grader/grader.h"
 #include "report/gradescope.h"
+#include "report/html.h"
 #include "report/json.h"
 #include "report/junit.h"
 #include "report/summary.h"
@@ -49,17 +51,26 @@ int deliver(const grader::Report& report, const std::string& json_path, const st
     else if (std::string e = grader::report::write_file_atomically(json_path, json); !e.empty())
       return grader_error(e);
   }
-  if (!out_dir.empty())
+  const std::string html_path = out_dir.empty() ? "" : (fs::path(out_dir) / "report.html").string();
+  if (!out_dir.empty()) {
     if (std::string e =
             grader::report::write_file_atomically((fs::path(out_dir) / "report.json").string(), json);
         !e.empty())
       return grader_error(e);
+    if (std::string e =
+            grader::report::write_file_atomically(html_path, grader::report::submission_html(report));
+        !e.empty())
+      return grader_error(e);
+  }
   if (!gradescope_path.empty())
     if (std::string e = grader::report::write_file_atomically(
             gradescope_path, grader::report::gradescope_results(report).dump(2) + "\n");
         !e.empty())
       return grader_error(e);
-  if (!quiet && json_path != "-") std::cout << grader::report::summary(report, isatty(STDOUT_FILENO) != 0);
+  if (!quiet && json_path != "-") {
+    std::cout << grader::report::summary(report, isatty(STDOUT_FILENO) != 0);
+    if (!html_path.empty()) std::cout << "report with pictures: " << html_path << "\n";
+  }
   std::cout << std::flush;
   return report.verdict == grader::Verdict::pass ? kPass : kFail;
 }
@@ -69,7 +80,7 @@ extern "C" void on_interrupt(int) { g_stop = 1; }
 
 struct CheckArgs {
   std::string task, folder, vertex, fragment, json_path, out_dir, backend = "egl", gradescope;
-  bool watch = false;
+  bool watch = false, exr = false;
   int resolution = 0;
   double timeout = 60;
   bool quiet = false;
@@ -100,6 +111,7 @@ int run_check(const CheckArgs& a) {
   options.backend = *backend;
   options.resolution = a.resolution;
   options.out_dir = a.out_dir;
+  options.exr = a.exr;
   options.cache_dir = a.no_cache ? "" : a.cache_dir;
   auto work = [&]() -> int {
     auto report = grader::check(*task, submission, options);
@@ -265,14 +277,19 @@ int run_verify(std::vector<std::string> tasks, const std::string& samples_root,
   return failed == 0 ? kPass : kFail;
 }
 
-// summary<suffix>.json and .csv in `dir`.
-int write_summary(const std::string& dir, const std::string& suffix, const std::string& task,
+// summary<suffix>.json and .csv in `dir`; index.html too for the whole class (no suffix).
+int write_summary(const std::string& dir, const std::string& suffix, const grader::spec::Task& task,
                   const std::vector<grader::report::StudentRow>& rows) {
   const fs::path base = fs::path(dir) / ("summary" + suffix);
   if (std::string e = grader::report::write_file_atomically(
-          base.string() + ".json", grader::report::class_summary(task, rows).dump(2) + "\n");
+          base.string() + ".json", grader::report::class_summary(task.name, rows).dump(2) + "\n");
       !e.empty())
     return grader_error(e);
+  if (suffix.empty())
+    if (std::string e = grader::report::write_file_atomically((fs::path(dir) / "index.html").string(),
+                                                              grader::report::class_index_html(task, rows));
+        !e.empty())
+      return grader_error(e);
   if (std::string e =
           grader::report::write_file_atomically(base.string() + ".csv", grader::report::class_csv(rows));
       !e.empty())
@@ -302,11 +319,16 @@ int run_merge(const std::string& dir) {
       return grader_error(path + " is a report for task '" + this_task + "', the others are for '" + task +
                           "'");
     task = this_task;
-    rows.push_back({student, r.verdict, r.score, r.max_score, r.wrong, r.codes});
+    rows.push_back({student, r.verdict, r.score, r.max_score, r.wrong, r.codes,
+                    fs::exists(fs::path(dir) / student / "report.html")});
   }
   if (rows.empty()) return grader_error("no reports under " + dir);
-  if (int code = write_summary(dir, "", task, rows); code != kPass) return code;
-  std::cout << rows.size() << " reports: summary.json and summary.csv in " << dir << "\n";
+  // The task's mistake library words the class index; without the task here, its codes do.
+  grader::spec::Task spec;
+  spec.name = task;
+  if (auto loaded = grader::load_task(task)) spec = *loaded;
+  if (int code = write_summary(dir, "", spec, rows); code != kPass) return code;
+  std::cout << rows.size() << " reports: summary.json, summary.csv and index.html in " << dir << "\n";
   return kPass;
 }
 
@@ -318,6 +340,7 @@ struct GradeArgs {
   std::string cache_dir = grader::default_cache_dir();
   bool no_cache = false;
   bool gradescope = false;
+  bool no_html = false;
 };
 
 int run_grade(const GradeArgs& a) {
@@ -331,6 +354,7 @@ int run_grade(const GradeArgs& a) {
   options.out_dir = a.out_dir;
   options.workers = a.workers;
   options.gradescope = a.gradescope;
+  options.html = !a.no_html;
   options.timeout_seconds = a.timeout;
   options.memory_bytes = static_cast<std::size_t>(a.memory_mb) << 20;
   if (std::sscanf(a.shard.c_str(), "%d/%d", &options.shard_index, &options.shard_count) != 2 ||
@@ -363,9 +387,10 @@ int run_grade(const GradeArgs& a) {
   if (!results) return grader_error(results.error().message);
   std::vector<grader::report::StudentRow> rows;
   for (const grader::runner::StudentResult& r : *results)
-    rows.push_back({r.student, r.verdict, r.score, r.max_score, r.wrong, r.codes});
+    rows.push_back({r.student, r.verdict, r.score, r.max_score, r.wrong, r.codes,
+                    fs::exists(fs::path(a.out_dir) / r.student / "report.html")});
   const std::string suffix = options.shard_count > 1 ? "." + std::to_string(options.shard_index) : "";
-  if (int code = write_summary(a.out_dir, suffix, task->name, rows); code != kPass) return code;
+  if (int code = write_summary(a.out_dir, suffix, *task, rows); code != kPass) return code;
   if (!a.junit.empty()) {
     std::vector<grader::report::JUnitCase> cases;
     for (const auto& row : rows) {
@@ -384,7 +409,8 @@ int run_grade(const GradeArgs& a) {
   for (const auto& row : rows) ++verdicts[row.verdict];
   std::cout << rows.size() << " submissions:";
   for (const auto& [verdict, count] : verdicts) std::cout << " " << count << " " << verdict;
-  std::cout << "\nreports and summary.json, summary.csv in " << a.out_dir << "\n";
+  std::cout << "\nreports and summary.json, summary.csv" << (suffix.empty() ? ", index.html" : "") << " in "
+            << a.out_dir << "\n";
   return kPass;
 }
 
@@ -401,7 +427,9 @@ int main(int argc, char** argv) {
   check->add_option("--vert", a.vertex, "the vertex shader file");
   check->add_option("--frag", a.fragment, "the fragment shader file");
   check->add_option("--json", a.json_path, "write the JSON report here ('-': standard output)");
-  check->add_option("--out", a.out_dir, "write the report and the renders into this folder");
+  check->add_option("--out", a.out_dir,
+                    "write report.json, report.html and the pictures of every scene into this folder");
+  check->add_flag("--exr", a.exr, "with --out: float EXR files of the renders and tolerances too");
   check->add_option("--backend", a.backend, "egl (default), egl-device or osmesa");
   check->add_option("--resolution", a.resolution, "render size in pixels (default: the task's)")
       ->check(CLI::Range(16, 2048));
@@ -448,12 +476,48 @@ int main(int argc, char** argv) {
   grade->add_option("--backend", g.backend, "egl (default), egl-device or osmesa");
   grade->add_option("--junit", g.junit, "also write one JUnit test case per student to this file");
   grade->add_flag("--gradescope", g.gradescope, "also write Gradescope's results.json beside each report");
+  grade->add_flag("--no-html", g.no_html, "write no report.html and no pictures (faster)");
   grade->add_option("--cache", g.cache_dir, "keep renders of the reference here")->capture_default_str();
   grade->add_flag("--no-cache", g.no_cache, "render everything afresh and keep nothing");
 
   std::string merge_dir;
   CLI::App* merge = app.add_subcommand("merge", "Build the class summary from the reports of every shard.");
   merge->add_option("DIR", merge_dir, "the --out folder the shards wrote into")->required();
+
+  grader::bench::BenchOptions bench_options;
+  bench_options.samples_root = grader::runner::default_samples_root();
+  std::string bench_json;
+  CLI::App* bench = app.add_subcommand(
+      "bench", "Speed against error: stage times, check latency, bulk throughput, baselines and sweeps.");
+  bench->add_option("TASK", bench_options.tasks, "tasks to measure (default: all)");
+  bench->add_option("--task", bench_options.tasks, "a task to measure (may repeat)");
+  bench->add_flag("--quick", bench_options.quick, "a few repetitions only (for tests)");
+  bench->add_option("--json", bench_json, "write the results as JSON here ('-': standard output)");
+  bench->add_option("--samples", bench_options.samples_root,
+                    "folder of sample submissions, one sub-folder per task");
+  bench->add_option("--workers", bench_options.workers, "bulk workers (default: the number of cores)");
+  bench->add_option("--submissions", bench_options.bulk_submissions,
+                    "bulk: at least this many (default 200)");
+  bench->add_option("--runs", bench_options.latency_runs, "`grader check` runs timed (default 5)");
+  bench->add_option("--naive-renders", bench_options.naive_renders,
+                    "fresh-process renders timed (default 8)");
+  std::string sweep_axes, sweep_resolutions, sweep_backends, sweep_threads;
+  bench->add_option("--sweep", sweep_axes, "axes, comma-separated: resolution, scenes, backend, threads, all");
+  bench->add_option("--resolutions", sweep_resolutions, "sweep: sizes (default 32,64,128,256,512)");
+  bench->add_option("--backends", sweep_backends, "sweep: egl, osmesa, softpipe (default all three)");
+  bench->add_option("--threads", sweep_threads, "sweep: LP_NUM_THREADS values (default 1,2,4)");
+  bench->add_flag("--sweep-only", bench_options.sweep_only, "only the sweeps");
+
+  // The naive harness's unit of work: one render in a fresh process (hidden).
+  std::string render_task, render_folder, render_setup, render_pass, render_out;
+  int render_resolution = 0;
+  CLI::App* bench_render = app.add_subcommand("bench-render", "")->group("");
+  bench_render->add_option("TASK", render_task)->required();
+  bench_render->add_option("SUBMISSION", render_folder)->required();
+  bench_render->add_option("SETUP", render_setup)->required();
+  bench_render->add_option("PASS", render_pass)->required();
+  bench_render->add_option("--resolution", render_resolution);
+  bench_render->add_option("--out", render_out)->required();
 
   try {
     app.parse(argc, argv);
@@ -464,6 +528,30 @@ int main(int argc, char** argv) {
   if (check->parsed()) return run_check(a);
   if (grade->parsed()) return run_grade(g);
   if (merge->parsed()) return run_merge(merge_dir);
+  if (bench->parsed()) {
+    if (std::string problem = grader::bench::parse_lists(bench_options, sweep_axes, sweep_resolutions,
+                                                         sweep_backends, sweep_threads);
+        !problem.empty())
+      return grader_error(problem);
+    if (std::string problem = grader::bench::validate(bench_options); !problem.empty())
+      return grader_error(problem);
+    char self[4096];
+    const ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
+    bench_options.grader_binary = n > 0 ? std::string(self, static_cast<std::size_t>(n)) : argv[0];
+    std::ostream& text = bench_json == "-" ? std::cerr : std::cout;
+    auto result = grader::bench::run(bench_options, text);
+    if (!result) return grader_error(result.error());
+    const std::string dumped = result->dump(2) + "\n";
+    if (bench_json == "-")
+      std::cout << dumped << std::flush;
+    else if (!bench_json.empty())
+      if (std::string e = grader::report::write_file_atomically(bench_json, dumped); !e.empty())
+        return grader_error(e);
+    return kPass;
+  }
+  if (bench_render->parsed())
+    return grader::bench::render_one(render_task, render_folder, render_setup, render_pass, render_resolution,
+                                     render_out);
   if (verify->parsed())
     return run_verify(verify_tasks, samples_root, verify_backend, junit_path,
                       verify_no_cache ? "" : verify_cache, isatty(STDOUT_FILENO) != 0);

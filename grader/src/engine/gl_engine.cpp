@@ -5,6 +5,7 @@
 
 #include <glm/gtc/type_ptr.hpp>
 
+#include "core/stage_times.h"
 #include "engine/engine.h"
 #include "engine/gl_api.h"
 
@@ -22,6 +23,7 @@ struct GpuProgram {
   GLint position_location = -1;
   GLint normal_location = -1;
   std::map<std::string, GLint> uniform_locations;
+  bool drawn = false;  // the first draw compiles the program's code (llvmpipe's JIT)
 };
 
 class GlEngine final : public Engine {
@@ -121,6 +123,11 @@ class GlEngine final : public Engine {
     if (found == programs_.end() || mesh_id < 0 || mesh_id >= static_cast<int>(meshes_.size())) return image;
     GpuProgram& program = found->second;
     const GpuMesh& mesh = meshes_[static_cast<std::size_t>(mesh_id)];
+    // For `grader bench`: the first draw of a program (the JIT) apart from the others.
+    StageTimes* times = active_stage_times();
+    if (times) ++(program.drawn ? times->renders : times->first_renders);
+    StageTimer draw_timer(program.drawn ? &StageTimes::draws : &StageTimes::first_draw);
+    program.drawn = true;
     ensure_targets(width, height);
 
     gl_.BindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
@@ -144,6 +151,8 @@ class GlEngine final : public Engine {
     bind_attribute(program.normal_location, stride, 3 * sizeof(float));
     gl_.DrawElements(GL_TRIANGLES, mesh.index_count, GL_UNSIGNED_INT, nullptr);
     gl_.Finish();
+    draw_timer.stop();
+    StageTimer readback_timer(&StageTimes::readback);
 
     // Read back, flipping rows so that row 0 is the top of the picture.
     std::vector<float> colour(static_cast<std::size_t>(width) * height * 4);

@@ -68,6 +68,7 @@ Comparison compare(const CompareInputs& in) {
   const Image& sub = *in.submission;
   Comparison result;
   result.failing.assign(ref.pixel_count(), 0);
+  result.excess.assign(ref.pixel_count(), 0.0f);
   const bool base_usable = in.reference_base != nullptr && in.submission_base != nullptr;
   const Image* ref_base = base_usable ? in.reference_base : nullptr;
   const Image* sub_base = base_usable ? in.submission_base : nullptr;
@@ -84,6 +85,7 @@ Comparison compare(const CompareInputs& in) {
         ++result.non_finite;
         ++result.failed;
         result.failing[i] = 1;
+        result.excess[i] = std::nanf("");
         if (!result.first_non_finite) {
           const float nan = std::nanf("");
           PixelReport report{x, y, value_at(ref, ref_base, i, in.mode), {}, nan, tolerance};
@@ -112,9 +114,11 @@ Comparison compare(const CompareInputs& in) {
       ++result.failed;
       result.failing[i] = 1;
       const float excess = best - tolerance;
+      const std::array<float, 3> expected = value_at(ref, ref_base, i, in.mode);
+      const float brighter = (actual[0] + actual[1] + actual[2]) - (expected[0] + expected[1] + expected[2]);
+      result.excess[i] = std::copysign(best / tolerance, brighter);
       if (!result.worst || excess > result.worst_excess) {
         result.worst_excess = excess;
-        const std::array<float, 3> expected = value_at(ref, ref_base, i, in.mode);
         result.worst =
             PixelReport{x, y, expected, actual, max_channel_difference(expected, actual), tolerance};
       }

@@ -35,6 +35,10 @@ struct Comparison {
   std::optional<PixelReport> worst;
   std::optional<PixelReport> first_non_finite;
   std::vector<std::uint8_t> failing;  // per pixel, 1 where it failed
+  // Per pixel, for the difference heat maps: 0 where it matched or was not compared; where it
+  // failed, how many times the tolerance the difference is, positive where the submission is
+  // brighter than the reference and negative where it is darker; NaN where it is not finite.
+  std::vector<float> excess;
 
   double fail_fraction() const {
     return compared ? static_cast<double>(failed) / static_cast<double>(compared) : 0.0;

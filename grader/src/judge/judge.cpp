@@ -219,10 +219,9 @@ SetupJudgement judge_setup(const spec::Task& task, const SetupRenders& renders,
   // it is not blamed on a term through them.
   const Image* reference_base = out.uncontrolled_light ? &dark->reference : nullptr;
   const Image* submission_base = out.uncontrolled_light ? &dark->submission : nullptr;
-  const Comparison full_comparison =
-      compare({&full->reference, &full->submission, &full_tolerance, task.tolerance.edge_radius,
-               ValueMode::display, reference_base, submission_base});
-  out.full_ok = !fails(full_comparison, task.tolerance);
+  out.full = compare({&full->reference, &full->submission, &full_tolerance, task.tolerance.edge_radius,
+                      ValueMode::display, reference_base, submission_base});
+  out.full_ok = !fails(out.full, task.tolerance);
   const bool every_term_ok = std::all_of(out.terms.begin(), out.terms.end(),
                                          [](const TermCheck& c) { return c.status != Status::wrong; });
   if (out.full_ok || !every_term_ok || terms.size() < 2) {

@@ -47,6 +47,7 @@ struct SetupJudgement {
   bool full_ok = true;
   bool uncontrolled_light = false;  // the dark pass is not dark
   Comparison dark;
+  Comparison full;  // the full render, as a viewer sees it
   std::vector<plan::Pass> pairs_wanted;  // render these and judge again
   std::vector<Finding> findings;         // setup-specific, beyond the per-term ones
 };

@@ -4,7 +4,9 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <cctype>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <mutex>
@@ -71,40 +73,133 @@ std::expected<void, std::string> write_image(const std::string& path, int width,
                                              const std::vector<float>& rgb) {
   auto writer = load_writer();
   if (!writer) return std::unexpected(writer.error());
+  // Through a temporary file and a rename, as the reports: a run that is killed leaves no half
+  // picture. The temporary keeps the extension, which picks the format.
+  const fs::path target(path);
+  const std::string temporary =
+      (target.parent_path() /
+       (target.stem().string() + ".tmp" + std::to_string(::getpid()) + target.extension().string()))
+          .string();
   char error[512] = {0};
-  if ((*writer)(path.c_str(), width, height, 3, rgb.data(), error, sizeof error) != 0)
+  if ((*writer)(temporary.c_str(), width, height, 3, rgb.data(), error, sizeof error) != 0) {
+    std::error_code ec;
+    fs::remove(temporary, ec);
     return std::unexpected(std::string(error));
+  }
+  std::error_code ec;
+  fs::rename(temporary, target, ec);
+  if (ec) {
+    fs::remove(temporary, ec);
+    return std::unexpected("cannot write " + path);
+  }
   return {};
 }
 
+std::string image_path(const std::string& setup_label, const std::string& pass, const std::string& kind,
+                       const std::string& extension) {
+  return file_name(setup_label) + "/" + file_name(pass) + "_" + kind + "." + extension;
+}
+
+std::vector<float> difference_heat_map(const Image& reference, const Image& submission,
+                                       const std::vector<float>& excess) {
+  using Colour = std::array<float, 3>;
+  auto mix = [](const Colour& a, const Colour& b, float t) {
+    return Colour{a[0] + (b[0] - a[0]) * t, a[1] + (b[1] - a[1]) * t, a[2] + (b[2] - a[2]) * t};
+  };
+  constexpr Colour kEmpty{0.08f, 0.08f, 0.08f}, kMisplaced{1.0f, 0.85f, 0.0f}, kNonFinite{0.2f, 1.0f, 0.2f};
+  constexpr Colour kBrighter{1.0f, 0.6f, 0.2f}, kMuchBrighter{0.8f, 0.0f, 0.0f};
+  constexpr Colour kDarker{0.45f, 0.8f, 1.0f}, kMuchDarker{0.0f, 0.15f, 0.85f};
+  std::vector<float> rgb(reference.pixel_count() * 3);
+  for (std::size_t i = 0; i < reference.pixel_count(); ++i) {
+    const bool r = reference.covered[i] != 0, s = i < submission.pixel_count() && submission.covered[i] != 0;
+    Colour c = kEmpty;
+    if (r != s) {
+      c = kMisplaced;
+    } else if (r) {
+      const float e = i < excess.size() ? excess[i] : 0.0f;
+      if (std::isnan(e)) {
+        c = kNonFinite;
+      } else if (e != 0.0f) {
+        const float t = std::clamp(std::log2(std::abs(e)) / 4.0f, 0.0f, 1.0f);
+        c = e > 0 ? mix(kBrighter, kMuchBrighter, t) : mix(kDarker, kMuchDarker, t);
+      } else {
+        float luminance = 0;
+        for (std::size_t k = 0; k < 3; ++k) {
+          const float v = reference.rgba[i * 4 + k];
+          luminance += (std::isfinite(v) ? std::clamp(v, 0.0f, 1.0f) : 0.0f) / 3.0f;
+        }
+        c.fill(0.15f + 0.35f * luminance);
+      }
+    }
+    for (std::size_t k = 0; k < 3; ++k) rgb[i * 3 + k] = c[k];
+  }
+  return rgb;
+}
+
+std::vector<float> tolerance_picture(const std::vector<float>& tolerance) {
+  const float tightest = tolerance.empty() ? 0.0f : *std::min_element(tolerance.begin(), tolerance.end());
+  std::vector<float> rgb(tolerance.size() * 3);
+  for (std::size_t i = 0; i < tolerance.size(); ++i) {
+    const float open = std::max(0.0f, tolerance[i] - tightest);
+    rgb[i * 3] = rgb[i * 3 + 1] = rgb[i * 3 + 2] = std::sqrt(std::min(open / 0.25f, 1.0f));
+  }
+  return rgb;
+}
+
 std::expected<void, std::string> write_renders(const std::string& dir, const spec::Task& task,
-                                               const std::vector<judge::SetupRenders>& renders) {
-  for (const judge::SetupRenders& setup : renders) {
-    const fs::path folder = fs::path(dir) / file_name(setup.label);
+                                               const std::vector<judge::SetupRenders>& renders,
+                                               const std::vector<judge::SetupJudgement>& judgements,
+                                               const ImageOptions& options) {
+  for (std::size_t s = 0; s < renders.size(); ++s) {
+    const judge::SetupRenders& setup = renders[s];
+    if (!options.setups.empty() &&
+        std::find(options.setups.begin(), options.setups.end(), setup.label) == options.setups.end())
+      continue;
+    const judge::SetupJudgement* judgement = s < judgements.size() ? &judgements[s] : nullptr;
     std::error_code ec;
-    fs::create_directories(folder, ec);
-    if (ec) return std::unexpected("cannot create " + folder.string());
+    fs::create_directories(fs::path(dir) / file_name(setup.label), ec);
+    if (ec) return std::unexpected("cannot create " + (fs::path(dir) / file_name(setup.label)).string());
     for (const judge::PassRender& pass : setup.passes) {
-      const std::string stem = file_name(pass.pass.name);
+      if (!options.passes.empty() &&
+          std::find(options.passes.begin(), options.passes.end(), pass.pass.name) == options.passes.end())
+        continue;
+      auto path = [&](const char* kind, const char* extension) {
+        return (fs::path(dir) / image_path(setup.label, pass.pass.name, kind, extension)).string();
+      };
+      const int w = pass.reference.width, h = pass.reference.height;
       for (auto [image, who] :
            {std::pair{&pass.reference, "reference"}, std::pair{&pass.submission, "submission"}}) {
         const std::vector<float> rgb = rgb_of(*image);
-        const std::string base = (folder / (stem + "_" + who)).string();
-        if (auto ok = write_image(base + ".exr", image->width, image->height, rgb); !ok) return ok;
-        if (pass.pass.kind == plan::PassKind::full)
-          if (auto ok = write_image(base + ".png", image->width, image->height, rgb); !ok) return ok;
+        if (auto ok = write_image(path(who, "png"), w, h, rgb); !ok) return ok;
+        if (options.exr)
+          if (auto ok = write_image(path(who, "exr"), w, h, rgb); !ok) return ok;
+      }
+      // The comparison that judged this pass; pairs are judged inside judge_setup only.
+      const judge::Comparison* comparison = nullptr;
+      if (judgement != nullptr) {
+        if (pass.pass.kind == plan::PassKind::full) comparison = &judgement->full;
+        if (pass.pass.kind == plan::PassKind::dark) comparison = &judgement->dark;
+        if (pass.pass.kind == plan::PassKind::isolated)
+          for (const judge::TermCheck& check : judgement->terms)
+            if (check.term == pass.pass.terms.front()) comparison = &check.comparison;
+      }
+      if (comparison != nullptr || pass.pass.kind == plan::PassKind::full) {
+        static const std::vector<float> none;
+        const std::vector<float> heat =
+            difference_heat_map(pass.reference, pass.submission, comparison ? comparison->excess : none);
+        if (auto ok = write_image(path("difference", "png"), w, h, heat); !ok) return ok;
       }
       const spec::JudgedTerm* judged =
           pass.pass.kind == plan::PassKind::isolated ? task.judged(pass.pass.terms.front()) : nullptr;
       const std::vector<float> tolerance = judge::tolerance_image(
           pass.reference, judged ? judged->tolerance : task.tolerance, pass.sensitivity);
-      std::vector<float> rgb(tolerance.size() * 3);
-      for (std::size_t i = 0; i < tolerance.size(); ++i)
-        rgb[i * 3] = rgb[i * 3 + 1] = rgb[i * 3 + 2] = tolerance[i];
-      if (auto ok = write_image((folder / (stem + "_tolerance.exr")).string(), pass.reference.width,
-                                pass.reference.height, rgb);
-          !ok)
-        return ok;
+      if (auto ok = write_image(path("tolerance", "png"), w, h, tolerance_picture(tolerance)); !ok) return ok;
+      if (options.exr) {
+        std::vector<float> rgb(tolerance.size() * 3);
+        for (std::size_t i = 0; i < tolerance.size(); ++i)
+          rgb[i * 3] = rgb[i * 3 + 1] = rgb[i * 3 + 2] = tolerance[i];
+        if (auto ok = write_image(path("tolerance", "exr"), w, h, rgb); !ok) return ok;
+      }
     }
   }
   return {};

@@ -1,4 +1,4 @@
-// Image files of the renders (--out): float EXR of every pass and PNG of what a viewer sees.
+// Image files of the renders (--out): what a person looks at to see a lighting mistake.
 // OpenImageIO lives in a module loaded only here (it costs ~0.4 s of start-up per process).
 #pragma once
 
@@ -10,11 +10,38 @@
 
 namespace grader::report {
 
-// Per setup a folder "<scene>-<light>", per pass "<pass>_reference", "<pass>_submission" (EXR,
-// and PNG for the full picture) and "<pass>_tolerance.exr": the per-pixel tolerance the
-// comparison used (one value, in all three channels).
+// Where the images of one pass of one setup are, relative to the output folder:
+// "<scene>-<light>/<pass>_<kind>.<ext>", kind one of "reference", "submission", "difference"
+// (the heat map), "tolerance". Every writer and reader of these files goes through here.
+std::string image_path(const std::string& setup_label, const std::string& pass, const std::string& kind,
+                       const std::string& extension = "png");
+
+struct ImageOptions {
+  std::vector<std::string> setups;  // the labels to write; empty: every setup
+  std::vector<std::string> passes;  // the passes to write ("full", "specular", ...); empty: every pass
+  bool exr = false;                 // float EXR of the renders and tolerances as well
+};
+
+// For each setup and pass: the reference and the submission (PNG, clamped as a display shows
+// them), the difference heat map of the comparison that judged it (difference_heat_map) and
+// the tolerance image (tolerance_picture); with `exr`, the renders and the tolerance as float
+// EXR too, NaN and Inf kept. `judgements` are judge_setup's, in the order of `renders`.
 std::expected<void, std::string> write_renders(const std::string& dir, const spec::Task& task,
-                                               const std::vector<judge::SetupRenders>& renders);
+                                               const std::vector<judge::SetupRenders>& renders,
+                                               const std::vector<judge::SetupJudgement>& judgements,
+                                               const ImageOptions& options);
+
+// The heat map, RGB rows from the top. Where the pixel matched: the reference, dimmed to grey,
+// so the object shows where it is. Where it failed: orange to deep red where the submission
+// is brighter than the reference, light to deep blue where it is darker, deeper the further
+// beyond the tolerance (1x to 16x and more, `excess` of judge::Comparison); NaN or Inf: green;
+// covered by one render only (the object is not where it should be): yellow.
+std::vector<float> difference_heat_map(const Image& reference, const Image& submission,
+                                       const std::vector<float>& excess);
+
+// The tolerance image as a picture: black is the tightest tolerance, white 0.25 or more (a
+// square-root scale, so the narrow bands where it opens show).
+std::vector<float> tolerance_picture(const std::vector<float>& tolerance);
 
 // One image: RGB float data, 3 channels per pixel, rows from the top. ".png" clamps to [0,1]
 // and writes 8 bits; ".exr" keeps floats, NaN and Inf included.

@@ -4,34 +4,10 @@
 #include <map>
 #include <sstream>
 
+#include "report/markup.h"
+
 namespace grader::report {
 namespace {
-
-std::string escape(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20 && c != '\n' && c != '\t')
-          out += ' ';
-        else
-          out += c;
-    }
-  }
-  return out;
-}
 
 std::string seconds(double value) {
   char text[32];
@@ -53,15 +29,15 @@ std::string junit_xml(const std::vector<JUnitCase>& cases) {
       failures += c->failure.empty() ? 0 : 1;
       total += c->seconds;
     }
-    out << "  <testsuite name=\"" << escape(suite) << "\" tests=\"" << members.size() << "\" failures=\""
-        << failures << "\" time=\"" << seconds(total) << "\">\n";
+    out << "  <testsuite name=\"" << escape_markup(suite) << "\" tests=\"" << members.size()
+        << "\" failures=\"" << failures << "\" time=\"" << seconds(total) << "\">\n";
     for (const JUnitCase* c : members) {
-      out << "    <testcase classname=\"" << escape(suite) << "\" name=\"" << escape(c->name) << "\" time=\""
-          << seconds(c->seconds) << "\"";
+      out << "    <testcase classname=\"" << escape_markup(suite) << "\" name=\"" << escape_markup(c->name)
+          << "\" time=\"" << seconds(c->seconds) << "\"";
       if (c->failure.empty()) {
         out << "/>\n";
       } else {
-        out << ">\n      <failure message=\"" << escape(c->failure) << "\"/>\n    </testcase>\n";
+        out << ">\n      <failure message=\"" << escape_markup(c->failure) << "\"/>\n    </testcase>\n";
       }
     }
     out << "  </testsuite>\n";

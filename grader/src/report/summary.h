@@ -16,6 +16,7 @@ struct StudentRow {
   double max_score = 0;
   std::vector<std::string> wrong;
   std::vector<std::string> codes;
+  bool has_html = true;  // <student>/report.html exists (the class index links to it, else to report.json)
 };
 
 nlohmann::json class_summary(const std::string& task, const std::vector<StudentRow>& rows);

@@ -21,6 +21,7 @@
 #include <nlohmann/json.hpp>
 
 #include "report/gradescope.h"
+#include "report/html.h"
 #include "report/json.h"
 #include "runner/session.h"
 #include "runner/unfinished.h"
@@ -44,9 +45,14 @@ std::string report_path(const std::string& out_dir, const std::string& student) 
   return (fs::path(out_dir) / student / "report.json").string();
 }
 
-// The report, and Gradescope's results.json beside it when asked for. The report is written
-// last: its presence means the student is done.
+// The report, and beside it report.html and Gradescope's results.json when asked for. The JSON
+// report is written last: its presence means the student is done.
 bool write_report(const GradeOptions& options, const std::string& student, const Report& report) {
+  if (options.html &&
+      !report::write_file_atomically((fs::path(options.out_dir) / student / "report.html").string(),
+                                     report::submission_html(report))
+           .empty())
+    return false;
   if (options.gradescope) {
     const std::string results = report::gradescope_results(report).dump(2) + "\n";
     if (!report::write_file_atomically((fs::path(options.out_dir) / student / "results.json").string(),
@@ -56,6 +62,18 @@ bool write_report(const GradeOptions& options, const std::string& student, const
   }
   const std::string json = report::to_json(report).dump(2) + "\n";
   return report::write_file_atomically(report_path(options.out_dir, student), json).empty();
+}
+
+// What a run that was killed left of the files it was writing for a student it had not
+// finished (every file is written to a temporary name and renamed, report/json.h).
+void remove_temporaries(const std::string& folder) {
+  std::error_code ec;
+  std::vector<fs::path> stale;
+  for (auto it = fs::recursive_directory_iterator(folder, ec);
+       !ec && it != fs::recursive_directory_iterator(); it.increment(ec))
+    if (it->is_regular_file(ec) && it->path().filename().string().find(".tmp") != std::string::npos)
+      stale.push_back(it->path());
+  for (const fs::path& path : stale) fs::remove(path, ec);
 }
 
 // A worker's exit status when it reached its memory limit.
@@ -104,7 +122,9 @@ void inject_fault(const std::string& student) {
     // name, rather than an abort that looks like any other crash.
     std::set_new_handler([] { _exit(kOutOfMemoryStatus); });
   }
-  auto session = Session::open(task, options.check);
+  CheckOptions check_options = options.check;
+  check_options.images = CheckOptions::Images::shown;  // the pictures report.html shows, no more
+  auto session = Session::open(task, check_options);
   if (!session) {
     const std::string message = "E" + session.error().message + "\n";
     [[maybe_unused]] auto written = ::write(out, message.data(), message.size());
@@ -121,7 +141,9 @@ void inject_fault(const std::string& student) {
     line.clear();
     const std::string folder = (fs::path(root) / students[index]).string();
     inject_fault(students[index]);
-    Report report = (*session)->check(Submission{folder, "", ""});
+    Report report =
+        (*session)->check(Submission{folder, "", ""},
+                          options.html ? (fs::path(options.out_dir) / students[index]).string() : "");
     report.submission = students[index];  // not the coordinator's paths: reports are the same anywhere
     const std::string reply =
         (write_report(options, students[index], report) ? "D" : "W") + std::to_string(index) + "\n";
@@ -169,6 +191,15 @@ std::expected<std::vector<StudentResult>, GraderError> grade_class(
   std::error_code ec;
   if (!fs::is_directory(root, ec))
     return std::unexpected(GraderError{"the class folder '" + root + "' does not exist"});
+  {
+    // Reports inside the class folder would be taken for a student on the next run.
+    const fs::path class_folder = fs::weakly_canonical(root, ec),
+                   out = fs::weakly_canonical(options.out_dir, ec);
+    const auto [end, _] = std::mismatch(class_folder.begin(), class_folder.end(), out.begin(), out.end());
+    if (end == class_folder.end())
+      return std::unexpected(GraderError{"--out '" + options.out_dir + "' is inside the class folder '" +
+                                         root + "'; put the reports somewhere else"});
+  }
   fs::create_directories(options.out_dir, ec);
   if (ec) return std::unexpected(GraderError{"cannot create " + options.out_dir});
 
@@ -189,6 +220,7 @@ std::expected<std::vector<StudentResult>, GraderError> grade_class(
       ++state.done;
     } else {
       todo.push_back(i);
+      remove_temporaries((fs::path(options.out_dir) / students[i]).string());
     }
   }
   if (progress && state.done > 0) progress(state);

@@ -23,6 +23,8 @@ struct GradeOptions {
   std::size_t memory_bytes = 0;          // per worker (address space); 0: no limit
   int shard_index = 0, shard_count = 1;  // grade only the students whose sorted position % count == index
   bool gradescope = false;               // also write <student>/results.json for Gradescope
+  // Also write <student>/report.html and the pictures it shows (CheckOptions::Images::shown).
+  bool html = true;
 };
 
 struct StudentResult {

@@ -2,12 +2,14 @@
 
 #include <malloc.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <mutex>
 #include <set>
 #include <tuple>
 
+#include "core/stage_times.h"
 #include "frontend/frontend.h"
 #include "frontend/interface.h"
 #include "judge/judge.h"
@@ -69,7 +71,10 @@ std::expected<std::unique_ptr<Session>, GraderError> Session::open(const spec::T
   session->width_ = session->height_ = options.resolution > 0 ? options.resolution : task.resolution;
   session->cache_.trim(RenderCache::default_max_bytes());
 
+  StageTimer context_timer(&StageTimes::context);
   auto engine = engine::Engine::create(options.backend);
+  context_timer.stop();
+  StageTimer setup_timer(&StageTimes::setup);
   if (!engine)
     return std::unexpected(
         GraderError{"no rendering backend: " + std::string(engine::backend_name(options.backend)) + ": " +
@@ -136,9 +141,12 @@ CacheKey Session::render_key(const std::string& sources, std::size_t setup, cons
 Image Session::render_ours(int program, const std::string& sources, std::size_t setup,
                            const UniformSet& uniforms) {
   const CacheKey key = render_key(sources, setup, uniforms, "image");
+  StageTimer load_timer(&StageTimes::cache);
   if (std::optional<Image> cached = cache_.load_image(key); cached && cached->width == width_) return *cached;
+  load_timer.stop();
   ++renders_;
   Image image = engine_->render(program, setup_mesh_[setup], uniforms, width_, height_);
+  StageTimer store_timer(&StageTimes::cache);
   cache_.store_image(key, image);
   return image;
 }
@@ -163,8 +171,10 @@ const std::vector<float>& Session::sensitivity(std::size_t setup, const plan::Pa
     const UniformSet uniforms = plan::pass_uniforms(setups_[setup], pass);
     CacheKey cache_key = render_key(reference_sources_, setup, uniforms, "sensitivity");
     cache_key.add(&degrees, sizeof degrees);
-    if (std::optional<std::vector<float>> cached = cache_.load_floats(cache_key);
-        cached && cached->size() == static_cast<std::size_t>(width_) * height_) {
+    StageTimer load_timer(&StageTimes::cache);
+    std::optional<std::vector<float>> cached = cache_.load_floats(cache_key);
+    load_timer.stop();
+    if (cached && cached->size() == static_cast<std::size_t>(width_) * height_) {
       result = std::move(*cached);
     } else {
       std::vector<Image> perturbed;
@@ -174,6 +184,7 @@ const std::vector<float>& Session::sensitivity(std::size_t setup, const plan::Pa
             engine_->render(reference_program_, setup_mesh_[setup], changed, width_, height_));
       }
       if (!perturbed.empty()) result = judge::sensitivity_image(reference_render(setup, pass), perturbed);
+      StageTimer store_timer(&StageTimes::cache);
       cache_.store_floats(cache_key, result);
     }
   } else if (pass.kind != plan::PassKind::dark) {
@@ -212,7 +223,9 @@ const Image* Session::mistake_render(std::size_t mistake, std::size_t setup, con
   if (found != mistake_cache_.end()) return &found->second;
   const UniformSet uniforms = plan::pass_uniforms(setups_[setup], pass);
   const CacheKey cache_key = render_key(entry.sources, setup, uniforms, "image");
+  StageTimer load_timer(&StageTimes::cache);
   std::optional<Image> image = cache_.load_image(cache_key);
+  load_timer.stop();
   if (!image || image->width != width_) {
     if (entry.id < 0 && !entry.build_failed) {
       const std::size_t split = entry.sources.find('\0');
@@ -224,6 +237,7 @@ const Image* Session::mistake_render(std::size_t mistake, std::size_t setup, con
     if (entry.build_failed) return nullptr;
     ++renders_;
     image = engine_->render(entry.id, setup_mesh_[setup], uniforms, width_, height_);
+    StageTimer store_timer(&StageTimes::cache);
     cache_.store_image(cache_key, *image);
   }
   return &mistake_cache_.emplace(key, std::move(*image)).first->second;
@@ -256,33 +270,44 @@ void Session::diagnose(Report& report, const std::vector<judge::SetupRenders>& r
       const bool within = std::all_of(mistake.terms.begin(), mistake.terms.end(),
                                       [&](spec::Term t) { return wrong_terms.contains(t); });
       if (!within) continue;
-      std::vector<std::pair<const Image*, const Image*>> pairs, pictures;
+      // Setup by setup, so that a mistake that disagrees in one setup costs no more renders,
+      // loads or memory; the agreement is the same as over all setups at once (1 - the worst).
       bool usable = true;
+      double agreement = 1.0;
       for (std::size_t s = 0; s < setups_.size() && usable; ++s) {
         const judge::PassRender* submission = renders[s].find(pass.name);
-        const judge::PassRender* submission_full = renders[s].find(full.name);
-        const Image* expected = mistake_render(m, s, pass);
-        const Image* expected_full = mistake_render(m, s, full);
-        if (!submission || !submission_full || !expected || !expected_full) {
+        const Image* expected = submission ? mistake_render(m, s, pass) : nullptr;
+        if (!expected) {
           usable = false;
-        } else {
-          pairs.emplace_back(&submission->submission, expected);
-          pictures.emplace_back(&submission_full->submission, expected_full);
+          break;
         }
+        StageTimer diagnose_timer(&StageTimes::diagnose);
+        const std::optional<double> here = judge::mistake_agreement(task_, *term, {{&submission->submission, expected}});
+        if (here)
+          agreement = std::min(agreement, *here);
+        else
+          usable = false;
       }
-      if (!usable) continue;
-      const std::optional<double> agreement = judge::mistake_agreement(task_, *term, pairs);
-      if (!agreement) continue;
+      std::vector<std::pair<const Image*, const Image*>> pictures;
+      for (std::size_t s = 0; s < setups_.size() && usable; ++s) {
+        const judge::PassRender* submission_full = renders[s].find(full.name);
+        const Image* expected_full = submission_full ? mistake_render(m, s, full) : nullptr;
+        if (expected_full)
+          pictures.emplace_back(&submission_full->submission, expected_full);
+        else
+          usable = false;
+      }
+      if (!usable || setups_.empty()) continue;
+      StageTimer diagnose_timer(&StageTimes::diagnose);
       const std::set<spec::Term> terms(mistake.terms.begin(), mistake.terms.end());
-      const Candidate candidate{m, *agreement, judge::picture_agreement(task_, pictures),
-                                terms == wrong_terms};
+      const Candidate candidate{m, agreement, judge::picture_agreement(task_, pictures), terms == wrong_terms};
       if (!best || candidate.key() > best->key()) best = candidate;
     }
     if (best) judge::explain_with_mistake(finding, task_.mistakes[best->mistake], best->agreement);
   }
 }
 
-Report Session::check(const Submission& submission) {
+Report Session::check(const Submission& submission, const std::string& out_dir) {
   const auto start = std::chrono::steady_clock::now();
   renders_ = 0;
   Report report = untested_report(task_, submission.folder.empty()
@@ -308,6 +333,7 @@ Report Session::check(const Submission& submission) {
     auto text = read_shader_file(path, shown, i == 0 ? "vertex" : "fragment", submission.folder);
     if (text) {
       sources[i] = *text;
+      report.sources.push_back({shown, *text});
     } else {
       files_ok = false;
       report.diagnostics.push_back(text.error());
@@ -323,10 +349,12 @@ Report Session::check(const Submission& submission) {
   }
 
   // The front end: glslang first, then the interface.
+  StageTimer frontend_timer(&StageTimes::frontend);
   const frontend::Analysis analysis =
       frontend::analyze({vertex_name, sources[0]}, {fragment_name, sources[1]});
   report.diagnostics.insert(report.diagnostics.end(), analysis.diagnostics.begin(),
                             analysis.diagnostics.end());
+  frontend_timer.stop();
   if (!analysis.vertex_compiled || !analysis.fragment_compiled) {
     // Say so when the GL driver would have taken a stage that glslang refuses: the student's
     // own machine may accept it, and the difference is worth knowing.
@@ -353,7 +381,9 @@ Report Session::check(const Submission& submission) {
     report.verdict = Verdict::link_error;
     return finish(report);
   }
+  StageTimer interface_timer(&StageTimes::frontend);
   const frontend::InterfaceCheck interface = frontend::check_interface(analysis, task_);
+  interface_timer.stop();
   report.findings.insert(report.findings.end(), interface.findings.begin(), interface.findings.end());
   if (!interface.drivable) {
     report.verdict = Verdict::interface_error;
@@ -361,7 +391,9 @@ Report Session::check(const Submission& submission) {
   }
 
   // The driver, which may disagree with glslang.
+  StageTimer compile_timer(&StageTimes::compile);
   const engine::ProgramBuild build = engine_->build_program({sources[0], sources[1], interface.color_output});
+  compile_timer.stop();
   if (!build.linked) {
     for (Diagnostic& d : driver_diagnostics(build, vertex_name, fragment_name))
       report.diagnostics.push_back(std::move(d));
@@ -369,12 +401,39 @@ Report Session::check(const Submission& submission) {
         build.vertex_compiled && build.fragment_compiled ? Verdict::link_error : Verdict::compile_error;
     return finish(report);
   }
-  report = grade_program(std::move(report), build.id);
+  report = grade_program(std::move(report), build.id, out_dir);
   engine_->release_program(build.id);
   return finish(report);
 }
 
-Report Session::grade_program(Report report, int program) {
+namespace {
+
+// The images the HTML report shows (report/html.h): the whole picture and each wrong term
+// alone, where each wrong term shows most and in the scenes the findings name; the whole
+// picture of the first setup when nothing is wrong, so there is a picture to compare.
+report::ImageOptions shown_images(const Report& report) {
+  report::ImageOptions out;
+  auto add = [](std::vector<std::string>& list, const std::string& item) {
+    if (!item.empty() && std::find(list.begin(), list.end(), item) == list.end()) list.push_back(item);
+  };
+  add(out.passes, "full");
+  for (const TermReport& term : report.terms)
+    if (term.status == "wrong") {
+      add(out.setups, term.worst_scene);
+      add(out.passes, term.name);
+    }
+  for (const Finding& finding : report.findings)
+    if (finding.severity == Severity::error) {
+      add(out.setups, finding.scene);
+      add(out.passes, finding.term);
+    }
+  if (out.setups.empty() && !report.scenes.empty()) add(out.setups, report.scenes.front().name);
+  return out;
+}
+
+}  // namespace
+
+Report Session::grade_program(Report report, int program, const std::string& out_dir) {
   std::vector<judge::SetupRenders> all_renders(setups_.size());
   auto render_pass = [&](std::size_t s, const plan::Pass& pass) {
     ++renders_;
@@ -387,17 +446,24 @@ Report Session::grade_program(Report report, int program) {
     all_renders[s].label = setups_[s].label;
     for (const plan::Pass& pass : plan::standard_passes(task_)) render_pass(s, pass);
   }
+  StageTimer nan_timer(&StageTimes::compare);
   const std::vector<bool> nan_blame = judge::blame_shared_nan(task_, all_renders);
+  nan_timer.stop();
   std::vector<judge::SetupJudgement> judgements;
   for (std::size_t s = 0; s < setups_.size(); ++s) {
+    StageTimer compare_timer(&StageTimes::compare);
     judge::SetupJudgement judgement = judge::judge_setup(task_, all_renders[s], &nan_blame);
+    compare_timer.stop();
     if (!judgement.pairs_wanted.empty()) {
       for (const plan::Pass& pass : judgement.pairs_wanted) render_pass(s, pass);
+      StageTimer again_timer(&StageTimes::compare);
       judgement = judge::judge_setup(task_, all_renders[s], &nan_blame);
     }
     judgements.push_back(std::move(judgement));
   }
+  StageTimer combine_timer(&StageTimes::compare);
   const judge::Judgement judgement = judge::combine(task_, judgements);
+  combine_timer.stop();
   for (const judge::SetupJudgement& setup : judgements) {
     SceneReport scene{setup.label, {}};
     for (const judge::TermCheck& check : setup.terms)
@@ -424,13 +490,21 @@ Report Session::grade_program(Report report, int program) {
   report.verdict = judgement.passed ? Verdict::pass : Verdict::fail;
   report.score = score_of(task_, report.terms);
   if (!task_.mistakes.empty()) diagnose(report, all_renders);
-  if (!options_.out_dir.empty()) {
-    if (auto written = report::write_renders(options_.out_dir, task_, all_renders); !written) {
+  if (!out_dir.empty()) {
+    report::ImageOptions images;
+    if (options_.images == CheckOptions::Images::shown) images = shown_images(report);
+    images.exr = options_.exr;
+    if (auto written = report::write_renders(out_dir, task_, all_renders, judgements, images); !written) {
       Finding f;
       f.severity = Severity::warning;
       f.code = "output.images";
       f.message = "The images could not be written: " + written.error();
       report.findings.push_back(f);
+    } else {
+      for (const judge::SetupRenders& setup : all_renders)
+        if (images.setups.empty() ||
+            std::find(images.setups.begin(), images.setups.end(), setup.label) != images.setups.end())
+          report.imaged_setups.push_back(setup.label);
     }
   }
   return report;

@@ -20,7 +20,9 @@ class Session {
  public:
   static std::expected<std::unique_ptr<Session>, GraderError> open(const spec::Task& task,
                                                                    const CheckOptions& options);
-  Report check(const Submission& submission);
+  Report check(const Submission& submission) { return check(submission, options_.out_dir); }
+  // The same, with the images (CheckOptions::images) written to `out_dir` (none when empty).
+  Report check(const Submission& submission, const std::string& out_dir);
   const std::string& renderer() const { return renderer_; }
   const RenderCache& cache() const { return cache_; }
   const std::vector<plan::Setup>& setups() const { return setups_; }
@@ -43,7 +45,7 @@ class Session {
   // A library mistake's render, or nullptr when its shaders do not build.
   const Image* mistake_render(std::size_t mistake, std::size_t setup, const plan::Pass& pass);
   void diagnose(Report& report, const std::vector<judge::SetupRenders>& renders);
-  Report grade_program(Report report, int program);
+  Report grade_program(Report report, int program, const std::string& out_dir);
 
   spec::Task task_;
   CheckOptions options_;

@@ -32,7 +32,11 @@ std::expected<TaskVerification, GraderError> verify_task(const spec::Task& task,
     if (sample.task == task.name) work.push_back(sample);
   for (const Sample& sample : work) {
     const Report report = (*session)->check(Submission{sample.folder, "", ""});
-    VerifyRow row{sample, compare_with_expectation(sample, report), report.seconds};
+    VerifyRow row{sample, compare_with_expectation(sample, report), report.seconds, 0, 0};
+    for (const TermReport& term : report.terms) {
+      row.worst_excess = std::max(row.worst_excess, term.worst_excess);
+      row.worst_fail_fraction = std::max(row.worst_fail_fraction, term.fail_fraction);
+    }
     if (result.setups.empty())
       for (const SceneReport& scene : report.scenes) result.setups.push_back(scene.name);
     if (callbacks.on_row) callbacks.on_row(row);
@@ -58,6 +62,10 @@ std::expected<TaskVerification, GraderError> verify_task(const spec::Task& task,
       if (shows) row.detected_by.push_back(scene.name);
     }
     row.seconds = report.seconds;
+    row.weakest_fail_fraction = 1.0;
+    for (const TermReport& term : report.terms)
+      if (expected.contains(term.name))
+        row.weakest_fail_fraction = std::min(row.weakest_fail_fraction, term.fail_fraction);
     if (callbacks.on_mistake) callbacks.on_mistake(row);
     result.mistakes.push_back(std::move(row));
   }

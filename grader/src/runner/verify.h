@@ -18,6 +18,9 @@ struct VerifyRow {
   Sample sample;  // for the reference check: name "(reference)", verdict "pass"
   SampleOutcome outcome;
   double seconds = 0;
+  // Over the judged terms: how close the submission came to failing (for `grader bench`).
+  float worst_excess = 0;          // largest excess of a pixel beyond tolerance
+  double worst_fail_fraction = 0;  // largest share of pixels beyond tolerance
 };
 
 struct MistakeRow {
@@ -28,6 +31,9 @@ struct MistakeRow {
   bool named = false;                    // a finding carries the mistake's code
   std::vector<std::string> detected_by;  // the setups where one of its terms is wrong
   double seconds = 0;
+  // How plainly it shows: the smallest, over its terms, of the share of pixels beyond tolerance
+  // in the setup where the term shows most (wrong needs more than max_fail_fraction).
+  double weakest_fail_fraction = 0;
   bool ok() const { return detected && named; }
 };
 

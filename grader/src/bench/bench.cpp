@@ -1,0 +1,655 @@
+#include "bench/bench.h"
+
+#include <malloc.h>
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <ostream>
+#include <set>
+
+#include "bench/child.h"
+#include "bench/sweep.h"
+#include "core/stage_times.h"
+#include "engine/engine.h"
+#include "plan/plan.h"
+#include "report/json.h"
+#include "report/text.h"
+#include "runner/bulk.h"
+#include "runner/samples.h"
+#include "runner/session.h"
+#include "runner/submission_files.h"
+#include "scene/mesh.h"
+
+namespace grader::bench {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+using nlohmann::json;
+
+// The stages in the order of a check, with the words the table shows.
+struct StageName {
+  const char* key;
+  const char* label;
+  double StageTimes::* field;
+};
+const StageName kStages[] = {
+    {"context", "context (EGL, engine)", &StageTimes::context},
+    {"setup", "reference program, meshes", &StageTimes::setup},
+    {"frontend", "front end (glslang)", &StageTimes::frontend},
+    {"compile", "GL compile + link", &StageTimes::compile},
+    {"first_draw", "first draw (llvmpipe JIT)", &StageTimes::first_draw},
+    {"draws", "draws", &StageTimes::draws},
+    {"readback", "readback", &StageTimes::readback},
+    {"cache", "render cache (disk)", &StageTimes::cache},
+    {"compare", "comparison", &StageTimes::compare},
+    {"diagnose", "diagnosis (mistake match)", &StageTimes::diagnose},
+    {"report", "report (JSON, summary)", &StageTimes::report},
+};
+
+// Milliseconds per stage, divided by `count`; "other" is what no stage accounts for.
+json stage_json(const StageTimes& t, double total_seconds, double count) {
+  json j;
+  double sum = 0;
+  for (const StageName& s : kStages) {
+    j[s.key] = t.*(s.field) * 1000 / count;
+    sum += t.*(s.field);
+  }
+  j["other"] = std::max(0.0, total_seconds - sum) * 1000 / count;
+  j["total"] = total_seconds * 1000 / count;
+  j["renders"] = static_cast<double>(t.renders + t.first_renders) / count;
+  return j;
+}
+
+// The report stage, as `check` and `grade` do it: the JSON text and the summary.
+void time_report(const Report& report) {
+  StageTimer timer(&StageTimes::report);
+  const std::string json_text = report::to_json(report).dump(2);
+  const std::string summary = report::summary(report, false);
+  if (json_text.empty() || summary.empty()) std::abort();
+}
+
+std::vector<runner::Sample> corpus_of(const spec::Task& task, const std::vector<runner::Sample>& all,
+                                      bool quick) {
+  std::vector<runner::Sample> corpus;
+  for (const runner::Sample& s : all)
+    if (s.task == task.name) corpus.push_back(s);
+  if (corpus.empty()) corpus.push_back({task.name, "reference", task.reference_dir, "", "pass", {}});
+  if (quick && corpus.size() > 6) {
+    // Evenly spread, so compile errors, passes and mistakes all stay.
+    std::vector<runner::Sample> few;
+    for (std::size_t i = 0; i < 6; ++i) few.push_back(corpus[i * corpus.size() / 6]);
+    corpus = few;
+  }
+  return corpus;
+}
+
+std::string temp_dir(const std::string& what) {
+  std::string pattern = (fs::temp_directory_path() / ("grader-bench-" + what + "-XXXXXX")).string();
+  if (mkdtemp(pattern.data()) == nullptr) return "";
+  return pattern;
+}
+
+struct TaskContext {
+  const spec::Task& task;
+  const std::vector<runner::Sample>& corpus;
+  const BenchOptions& options;
+  std::string cache_dir;
+  std::string scratch;
+};
+
+CheckOptions check_options(const TaskContext& c) {
+  CheckOptions o;
+  o.cache_dir = c.cache_dir;
+  return o;
+}
+
+// A fresh process, an empty render cache: open a session and check the reference solution.
+std::expected<json, std::string> cold_check(const TaskContext& c) {
+  return in_child([&]() -> json {
+    StageTimes times;
+    set_active_stage_times(&times);
+    const auto start = Clock::now();
+    auto session = runner::Session::open(c.task, check_options(c));
+    if (!session) throw std::runtime_error(session.error().message);
+    const Report report = (*session)->check(Submission{c.task.reference_dir, "", ""});
+    time_report(report);
+    const double total = seconds_since(start);
+    set_active_stage_times(nullptr);
+    return {{"stages", stage_json(times, total, 1)},
+            {"renders", report.renders},
+            {"verdict", verdict_name(report.verdict)},
+            {"renderer", (*session)->renderer()},
+            {"setups", (*session)->setups().size()},
+            {"resolution", (*session)->resolution()}};
+  });
+}
+
+// A fresh process, the render cache warm: open a session and check the reference (the latency
+// of one check, from inside); then the corpus once to warm every cache, and again, timed: the
+// steady cost of one submission in a worker.
+std::expected<json, std::string> warm_and_steady(const TaskContext& c, const Environment& environment = {}) {
+  return in_child([&]() -> json {
+    StageTimes warm;
+    set_active_stage_times(&warm);
+    const auto start = Clock::now();
+    auto session = runner::Session::open(c.task, check_options(c));
+    if (!session) throw std::runtime_error(session.error().message);
+    const double rss_open = peak_rss_mb();
+    const Report first = (*session)->check(Submission{c.task.reference_dir, "", ""});
+    time_report(first);
+    const double rss_first = peak_rss_mb();
+    const double warm_total = seconds_since(start);
+    set_active_stage_times(nullptr);
+    for (const runner::Sample& s : c.corpus) (*session)->check(Submission{s.folder, "", ""});
+    StageTimes steady;
+    set_active_stage_times(&steady);
+    json samples = json::array();
+    double steady_total = 0;
+    for (const runner::Sample& s : c.corpus) {
+      const auto t0 = Clock::now();
+      const Report report = (*session)->check(Submission{s.folder, "", ""});
+      time_report(report);
+      const double seconds = seconds_since(t0);
+      steady_total += seconds;
+      samples.push_back({{"name", s.name}, {"seconds", seconds}, {"renders", report.renders}});
+    }
+    set_active_stage_times(nullptr);
+    return {{"warm", stage_json(warm, warm_total, 1)},
+            {"steady", stage_json(steady, steady_total, static_cast<double>(c.corpus.size()))},
+            {"steady_seconds", steady_total},
+            {"samples", samples},
+            {"peak_rss_mb", peak_rss_mb()},
+            {"peak_rss_mb_after_open", rss_open},
+            {"peak_rss_mb_after_first_check", rss_first}};
+  }, environment);
+}
+
+// The bare minimum: one context, the programs, exactly the draws grading needs, read back;
+// no front end, comparison, diagnosis or report.
+std::expected<json, std::string> bare_minimum(const TaskContext& c) {
+  return in_child([&]() -> json {
+    mallopt(M_TRIM_THRESHOLD, 256 << 20);  // as the session does (shared/STACK.md)
+    mallopt(M_MMAP_THRESHOLD, 64 << 20);
+    const spec::Task& task = c.task;
+    const auto start = Clock::now();
+    auto engine = engine::Engine::create(engine::Backend::egl);
+    if (!engine) throw std::runtime_error(engine.error());
+    auto read = [&](const std::string& folder, std::string (&sources)[2]) {
+      const std::string names[2] = {task.vertex_file, task.fragment_file};
+      for (int i = 0; i < 2; ++i) {
+        auto text = runner::read_shader_file((fs::path(folder) / names[i]).string(), names[i], "", folder);
+        if (!text) return false;
+        sources[i] = *text;
+      }
+      return true;
+    };
+    const int size = task.resolution;
+    const std::vector<plan::Setup> setups = plan::setups(task, size, size);
+    const std::vector<plan::Pass> passes = plan::standard_passes(task);
+    std::map<std::size_t, int> meshes;
+    for (const plan::Setup& s : setups) {
+      if (meshes.contains(s.scene)) continue;
+      Result<scene::Mesh> mesh = scene::build_mesh(task.scenes[s.scene].mesh);
+      if (!mesh) throw std::runtime_error(format_problem(mesh.error()));
+      meshes[s.scene] = (*engine)->upload_mesh(*mesh);
+    }
+    std::size_t draws = 0;
+    auto draw_all = [&](int program) {
+      for (const plan::Setup& s : setups)
+        for (const plan::Pass& p : passes) {
+          const Image image = (*engine)->render(program, meshes[s.scene], plan::pass_uniforms(s, p), size, size);
+          if (image.width != size) std::abort();
+          ++draws;
+        }
+    };
+    std::string reference[2];
+    if (!read(task.reference_dir, reference)) throw std::runtime_error("cannot read the reference");
+    const engine::ProgramBuild ref = (*engine)->build_program({reference[0], reference[1], ""});
+    draw_all(ref.id);
+    // The reference as a submission: the single check of the bare minimum.
+    const engine::ProgramBuild again = (*engine)->build_program({reference[0], reference[1], ""});
+    draw_all(again.id);
+    (*engine)->release_program(again.id);
+    const double single = seconds_since(start);
+    const std::size_t single_draws = draws;
+    draws = 0;
+    json samples = json::array();
+    double total = 0;
+    for (const runner::Sample& s : c.corpus) {
+      const auto t0 = Clock::now();
+      std::string sources[2];
+      if (read(s.folder, sources)) {
+        const engine::ProgramBuild build = (*engine)->build_program({sources[0], sources[1], ""});
+        if (build.linked) {
+          draw_all(build.id);
+          (*engine)->release_program(build.id);
+        }
+      }
+      const double seconds = seconds_since(t0);
+      total += seconds;
+      samples.push_back({{"name", s.name}, {"seconds", seconds}});
+    }
+    return {{"single_check_ms", single * 1000},
+            {"single_check_draws", single_draws},
+            {"per_submission_ms", total * 1000 / static_cast<double>(c.corpus.size())},
+            {"draws_per_submission", static_cast<double>(draws) / static_cast<double>(c.corpus.size())},
+            {"samples", samples},
+            {"peak_rss_mb", peak_rss_mb()}};
+  });
+}
+
+// `grade` over the corpus repeated to at least `target` students, timed from outside; the peak
+// resident memory of the largest worker.
+std::expected<json, std::string> bulk(const TaskContext& c, int target, const Environment& environment,
+                                      const std::string& label) {
+  const fs::path root = fs::path(c.scratch) / ("class-" + label);
+  std::error_code ec;
+  fs::remove_all(root, ec);
+  fs::create_directories(root, ec);
+  std::size_t students = 0;
+  for (int copy = 0; students < static_cast<std::size_t>(target); ++copy)
+    for (const runner::Sample& s : c.corpus) {
+      char prefix[16];
+      std::snprintf(prefix, sizeof prefix, "%03d-", copy);
+      fs::copy(s.folder, root / (prefix + s.name), fs::copy_options::recursive | fs::copy_options::copy_symlinks,
+               ec);
+      ++students;
+    }
+  const fs::path out = fs::path(c.scratch) / ("results-" + label);
+  fs::remove_all(out, ec);
+  const int workers =
+      c.options.workers > 0 ? c.options.workers : static_cast<int>(std::max(1L, sysconf(_SC_NPROCESSORS_ONLN)));
+  // As a person runs it: `grader grade` in its own process, timed from outside.
+  const ProcessRun run =
+      run_process({c.options.grader_binary, "grade", c.task.spec_path, root.string(), "--out", out.string(),
+                   "--cache", c.cache_dir, "--workers", std::to_string(workers)},
+                  environment);
+  if (run.exit_code != 0)
+    return std::unexpected("`grader grade` exited with status " + std::to_string(run.exit_code));
+  const double n = static_cast<double>(students);
+  return json{{"submissions", students},
+              {"workers", workers},
+              {"seconds", run.seconds},
+              {"per_second", n / run.seconds},
+              {"peak_rss_mb_per_worker", run.peak_rss_mb}};
+}
+
+// The naive harness: every render in its own process (`grader bench-render`), nothing cached.
+// `count` renders are timed; a naive check needs as many as an uncached check draws.
+json naive(const TaskContext& c, int count, const std::string& submission_folder) {
+  const std::vector<plan::Setup> setups = plan::setups(c.task, c.task.resolution, c.task.resolution);
+  const std::vector<plan::Pass> passes = plan::standard_passes(c.task);
+  std::vector<double> times;
+  int failures = 0;
+  const std::string out = (fs::path(c.scratch) / "naive.bin").string();
+  for (int i = 0; i < count; ++i) {
+    const plan::Setup& setup = setups[static_cast<std::size_t>(i) % setups.size()];
+    const plan::Pass& pass = passes[static_cast<std::size_t>(i / 2) % passes.size()];
+    const std::string& folder = i % 2 == 0 ? c.task.reference_dir : submission_folder;
+    const ProcessRun run =
+        run_process({c.options.grader_binary, "bench-render", c.task.spec_path, folder, setup.label, pass.name,
+                     "--resolution", std::to_string(c.task.resolution), "--out", out});
+    if (run.exit_code != 0) ++failures;
+    times.push_back(run.seconds);
+  }
+  double mean = 0;
+  for (double t : times) mean += t;
+  mean /= static_cast<double>(std::max<std::size_t>(1, times.size()));
+  return {{"renders_timed", times.size()}, {"failures", failures}, {"per_render_ms", mean * 1000},
+          {"median_render_ms", median(times) * 1000}};
+}
+
+json latency(const TaskContext& c, int runs, bool cached) {
+  std::vector<double> times;
+  int bad = 0;
+  for (int i = 0; i < runs; ++i) {
+    std::vector<std::string> argv = {c.options.grader_binary, "check", c.task.spec_path, c.task.reference_dir,
+                                     "--quiet"};
+    if (cached) {
+      argv.push_back("--cache");
+      argv.push_back(c.cache_dir);
+    } else {
+      argv.push_back("--no-cache");
+    }
+    const ProcessRun run = run_process(argv);
+    if (run.exit_code != 0) ++bad;
+    times.push_back(run.seconds * 1000);
+  }
+  return {{"runs", runs},
+          {"median_ms", median(times)},
+          {"min_ms", *std::min_element(times.begin(), times.end())},
+          {"max_ms", *std::max_element(times.begin(), times.end())},
+          {"not_pass", bad}};
+}
+
+void print_stages(std::ostream& out, const json& cold, const json& warm, const json& steady, const json& fresh,
+                  std::size_t n) {
+  char line[256];
+  std::snprintf(line, sizeof line, "  %-28s %12s %12s %16s %16s\n", "stage (ms)", "check, cold", "check, warm",
+                "per submission", "per submission,");
+  out << line;
+  std::snprintf(line, sizeof line, "  %-28s %12s %12s %16s %16s\n", "", "cache", "cache",
+                ("(steady, n=" + std::to_string(n) + ")").c_str(), "Mesa cache off");
+  out << line;
+  auto cell = [&](const json& column, const char* key, const char* format) {
+    char text[32] = "-";
+    if (column.is_object()) std::snprintf(text, sizeof text, format, column[key].get<double>());
+    return std::string(text);
+  };
+  auto row = [&](const char* key, const char* label, const char* format) {
+    std::snprintf(line, sizeof line, "  %-28s %12s %12s %16s %16s\n", label, cell(cold, key, format).c_str(),
+                  cell(warm, key, format).c_str(), cell(steady, key, format).c_str(),
+                  cell(fresh, key, format).c_str());
+    out << line;
+  };
+  for (const StageName& s : kStages) row(s.key, s.label, "%.1f");
+  row("other", "other (unattributed)", "%.1f");
+  row("total", "total", "%.1f");
+  row("renders", "renders", "%.1f");
+}
+
+// What ours does beyond the bare minimum, per submission: the largest such stage.
+std::string largest_overhead(const json& stages) {
+  std::string best;
+  double most = -1;
+  for (const char* key : {"frontend", "cache", "compare", "diagnose", "report", "other"})
+    if (stages[key].get<double>() > most) {
+      most = stages[key].get<double>();
+      best = key;
+    }
+  return best + " (" + std::to_string(static_cast<int>(most)) + " ms per submission)";
+}
+
+// Which stage of a stage table takes longest.
+std::string largest_stage(const json& stages) {
+  std::string best;
+  double most = -1;
+  for (const StageName& s : kStages)
+    if (stages[s.key].get<double>() > most) {
+      most = stages[s.key].get<double>();
+      best = s.key;
+    }
+  return best + " (" + std::to_string(static_cast<int>(most)) + " ms)";
+}
+
+std::expected<json, std::string> bench_task(const spec::Task& task, const std::vector<runner::Sample>& all,
+                                            const BenchOptions& options, const std::string& cache_dir,
+                                            const std::string& scratch, std::ostream& out) {
+  const std::vector<runner::Sample> corpus = corpus_of(task, all, options.quick);
+  TaskContext c{task, corpus, options, cache_dir, scratch};
+  json result;
+  result["task"] = task.name;
+  result["corpus"] = corpus.size();
+
+  auto cold = cold_check(c);
+  if (!cold) return std::unexpected(cold.error());
+  auto warm = warm_and_steady(c);
+  if (!warm) return std::unexpected(warm.error());
+  result["renderer"] = (*cold)["renderer"];
+  result["setups"] = (*cold)["setups"];
+  result["resolution"] = (*cold)["resolution"];
+  result["stages"] = {{"cold", (*cold)["stages"]}, {"warm", (*warm)["warm"]}, {"steady", (*warm)["steady"]}};
+  result["session_peak_rss_mb"] = {{"after_open", (*warm)["peak_rss_mb_after_open"]},
+                                   {"after_first_check", (*warm)["peak_rss_mb_after_first_check"]},
+                                   {"after_corpus", (*warm)["peak_rss_mb"]}};
+  out << "task " << task.name << ": " << (*cold)["setups"].get<int>() << " setups, "
+      << (*cold)["resolution"].get<int>() << " px, " << corpus.size() << " samples; "
+      << (*cold)["renderer"].get<std::string>() << "\n";
+  json fresh;  // every submission's program compiled afresh, as for distinct students
+  if (!options.quick) {
+    auto run_fresh = warm_and_steady(c, {{"MESA_SHADER_CACHE_DISABLE", "true"}});
+    if (!run_fresh) return std::unexpected(run_fresh.error());
+    fresh = (*run_fresh)["steady"];
+    result["stages"]["steady_no_mesa_shader_cache"] = fresh;
+  }
+  print_stages(out, (*cold)["stages"], (*warm)["warm"], (*warm)["steady"], fresh, corpus.size());
+
+  const int runs = options.latency_runs > 0 ? options.latency_runs : (options.quick ? 1 : 5);
+  const json latency_warm = latency(c, runs, true);
+  const json latency_cold = latency(c, options.quick ? 1 : std::max(1, runs / 2 + 1), false);
+  result["check_latency"] = {{"warm_cache", latency_warm}, {"no_cache", latency_cold}};
+  char line[512];
+  std::snprintf(line, sizeof line,
+                "  grader check (fresh process, reference): cache warm median %.0f ms (min %.0f, max %.0f, n=%d); "
+                "no cache median %.0f ms (n=%d)\n",
+                latency_warm["median_ms"].get<double>(), latency_warm["min_ms"].get<double>(),
+                latency_warm["max_ms"].get<double>(), runs, latency_cold["median_ms"].get<double>(),
+                latency_cold["runs"].get<int>());
+  out << line;
+
+  const int target = options.bulk_submissions > 0 ? options.bulk_submissions : (options.quick ? 6 : 200);
+  auto bulk_run = bulk(c, target, {}, "default");
+  if (!bulk_run) return std::unexpected(bulk_run.error());
+  result["bulk"] = *bulk_run;
+  std::snprintf(line, sizeof line,
+                "  grade: %d submissions in %.2f s with %d workers: %.1f submissions/s; peak RSS %.0f MB per worker\n",
+                (*bulk_run)["submissions"].get<int>(), (*bulk_run)["seconds"].get<double>(),
+                (*bulk_run)["workers"].get<int>(), (*bulk_run)["per_second"].get<double>(),
+                (*bulk_run)["peak_rss_mb_per_worker"].get<double>());
+  out << line;
+  if (!options.quick) {
+    // Every submission's program compiled afresh, as for a class of distinct students (the
+    // repeated corpus would otherwise hit Mesa's own shader cache).
+    auto distinct = bulk(c, target, {{"MESA_SHADER_CACHE_DISABLE", "true"}}, "no-mesa-cache");
+    if (!distinct) return std::unexpected(distinct.error());
+    result["bulk_no_mesa_shader_cache"] = *distinct;
+    std::snprintf(line, sizeof line,
+                  "  grade, Mesa shader cache off: %.1f submissions/s; peak RSS %.0f MB per worker\n",
+                  (*distinct)["per_second"].get<double>(), (*distinct)["peak_rss_mb_per_worker"].get<double>());
+    out << line;
+  }
+
+  auto bare = bare_minimum(c);
+  if (!bare) return std::unexpected(bare.error());
+  result["bare"] = *bare;
+  std::string rendered_sample = task.reference_dir;
+  for (const json& s : (*warm)["samples"])
+    if (s["renders"].get<int>() > 0 && s["name"] != "reference") {
+      for (const runner::Sample& sample : corpus)
+        if (sample.name == s["name"]) rendered_sample = sample.folder;
+      break;
+    }
+  const int naive_count = options.naive_renders > 0 ? options.naive_renders : (options.quick ? 2 : 8);
+  json naive_run = naive(c, naive_count, rendered_sample);
+  const double naive_renders = (*cold)["renders"].get<double>();
+  const double steady_ms = (*warm)["steady"]["total"].get<double>();
+  const double naive_check_ms =
+      naive_renders * naive_run["per_render_ms"].get<double>() + (*warm)["steady"]["compare"].get<double>();
+  naive_run["renders_per_check"] = naive_renders;
+  naive_run["per_check_ms"] = naive_check_ms;
+  result["naive"] = naive_run;
+
+  const double bulk_per_submission_ms =
+      1000.0 * (*bulk_run)["workers"].get<double>() / (*bulk_run)["per_second"].get<double>();
+  const double warm_in_process_ms = (*warm)["warm"]["total"].get<double>();
+  json ratios = {
+      {"ours_over_bare_per_submission", steady_ms / (*bare)["per_submission_ms"].get<double>()},
+      {"ours_over_bare_single_check", warm_in_process_ms / (*bare)["single_check_ms"].get<double>()},
+      {"naive_over_ours_check", naive_check_ms / latency_warm["median_ms"].get<double>()},
+      {"naive_over_ours_bulk", naive_check_ms / bulk_per_submission_ms},
+  };
+  result["ratios"] = ratios;
+  std::snprintf(line, sizeof line,
+                "  bare minimum: %.1f ms per submission (%.0f draws), single check %.0f ms in-process; "
+                "ours %.1f and %.0f ms: ours/bare %.2fx per submission, %.2fx single check\n",
+                (*bare)["per_submission_ms"].get<double>(), (*bare)["draws_per_submission"].get<double>(),
+                (*bare)["single_check_ms"].get<double>(), steady_ms, warm_in_process_ms,
+                ratios["ours_over_bare_per_submission"].get<double>(),
+                ratios["ours_over_bare_single_check"].get<double>());
+  out << line;
+  std::snprintf(line, sizeof line,
+                "  naive harness: %.0f ms per render in its own process (%d timed) x %.0f renders = %.1f s per "
+                "check: naive/ours %.0fx against `grader check`, %.0fx against bulk\n",
+                naive_run["per_render_ms"].get<double>(), naive_count, naive_renders, naive_check_ms / 1000,
+                ratios["naive_over_ours_check"].get<double>(), ratios["naive_over_ours_bulk"].get<double>());
+  out << line;
+  result["slowest_stage"] = {{"check_warm", largest_stage((*warm)["warm"])},
+                             {"per_submission", largest_stage((*warm)["steady"])},
+                             {"over_bare", largest_overhead((*warm)["steady"])}};
+  out << "  largest stage: " << result["slowest_stage"]["check_warm"].get<std::string>()
+      << " in a warm check, " << result["slowest_stage"]["per_submission"].get<std::string>()
+      << " per submission\n"
+      << std::flush;
+  return result;
+}
+
+// The targets of issue 7, for phong (benchmark figures, not tests).
+json targets(const json& r, std::ostream& out) {
+  const double check_ms = r["check_latency"]["warm_cache"]["median_ms"].get<double>();
+  const double per_second = r["bulk"]["per_second"].get<double>();
+  const double bare = r["ratios"]["ours_over_bare_per_submission"].get<double>();
+  const double naive = r["ratios"]["naive_over_ours_check"].get<double>();
+  const double rss = r["bulk"]["peak_rss_mb_per_worker"].get<double>();
+  json t = json::array();
+  auto add = [&](const std::string& what, double value, const std::string& goal, bool met, const std::string& note) {
+    t.push_back({{"target", what}, {"value", value}, {"goal", goal}, {"met", met}});
+    char line[512];
+    std::snprintf(line, sizeof line, "  %-34s %10.2f  %-10s %s%s\n", what.c_str(), value, goal.c_str(),
+                  met ? "met" : "MISSED", met || note.empty() ? "" : ("; held back by " + note).c_str());
+    out << line;
+  };
+  out << "targets (" << r["task"].get<std::string>() << "):\n";
+  add("check latency, ms (warm cache)", check_ms, "< 500", check_ms < 500,
+      r["slowest_stage"]["check_warm"].get<std::string>());
+  add("bulk, submissions/s", per_second, ">= 8", per_second >= 8,
+      r["slowest_stage"]["per_submission"].get<std::string>());
+  add("ours / bare minimum", bare, "<= 1.3", bare <= 1.3, r["slowest_stage"]["over_bare"].get<std::string>());
+  if (r.contains("bulk_no_mesa_shader_cache")) {
+    const double distinct = r["bulk_no_mesa_shader_cache"]["per_second"].get<double>();
+    add("bulk, Mesa shader cache off, /s", distinct, ">= 8", distinct >= 8,
+        "first draw (llvmpipe JIT) of every submission's program");
+  }
+  add("naive / ours", naive, ">= 10", naive >= 10, "");
+  add("peak RSS per worker, MB", rss, "< 300", rss < 300, "resident memory of the worker");
+  return t;
+}
+
+}  // namespace
+
+std::string parse_lists(BenchOptions& o, const std::string& axes, const std::string& resolutions,
+                        const std::string& backends, const std::string& threads) {
+  auto split = [](const std::string& text) {
+    std::vector<std::string> items;
+    std::string item;
+    for (char ch : text + ",") {
+      if (ch != ',') {
+        item += ch;
+      } else if (!item.empty()) {
+        items.push_back(item);
+        item.clear();
+      }
+    }
+    return items;
+  };
+  auto numbers = [&](const std::string& text, const char* what, std::vector<int>& into) -> std::string {
+    for (const std::string& item : split(text)) {
+      std::size_t used = 0;
+      int value = 0;
+      try {
+        value = std::stoi(item, &used);
+      } catch (...) {
+        used = 0;
+      }
+      if (used != item.size()) return std::string("bad ") + what + " '" + item + "' (a whole number)";
+      into.push_back(value);
+    }
+    return "";
+  };
+  for (const std::string& axis : split(axes)) {
+    if (axis == "all")
+      o.sweep.assign(std::begin(kSweepAxes), std::end(kSweepAxes));
+    else if (axis != "none")
+      o.sweep.push_back(axis);
+  }
+  if (!backends.empty()) o.backends = split(backends);
+  if (std::string e = numbers(resolutions, "resolution", o.resolutions); !e.empty()) return e;
+  return numbers(threads, "thread count", o.threads);
+}
+
+std::string validate(BenchOptions& o) {
+  for (const std::string& name : o.tasks)
+    if (auto task = load_task(name); !task) return format_problem(task.error());
+  for (const std::string& axis : o.sweep)
+    if (std::find(std::begin(kSweepAxes), std::end(kSweepAxes), axis) == std::end(kSweepAxes))
+      return "unknown sweep axis '" + axis + "' (choose resolution, scenes, backend, threads or all)";
+  for (int r : o.resolutions)
+    if (r < 1 || r > 4096) return "bad resolution " + std::to_string(r) + " (1 to 4096 pixels)";
+  for (int t : o.threads)
+    if (t < 0 || t > 64) return "bad llvmpipe thread count " + std::to_string(t) + " (0 to 64)";
+  for (const std::string& b : o.backends)
+    if (b != "softpipe" && !engine::parse_backend(b))
+      return "unknown backend '" + b + "' (choose egl, egl-device, osmesa or softpipe)";
+  if (o.bulk_submissions < 0 || o.latency_runs < 0 || o.naive_renders < 0 || o.workers < 0)
+    return "counts must not be negative";
+  return "";
+}
+
+std::expected<json, std::string> run(const BenchOptions& options, std::ostream& out) {
+  std::vector<std::string> names = options.tasks.empty() ? list_tasks() : options.tasks;
+  if (names.empty()) return std::unexpected(std::string("no tasks found"));
+  auto samples = runner::find_samples(options.samples_root);
+  if (!samples) return std::unexpected(format_problem(samples.error()));
+  const std::string scratch = temp_dir("scratch");
+  const std::string cache = temp_dir("cache");
+  if (scratch.empty() || cache.empty()) return std::unexpected(std::string("cannot make a temporary folder"));
+  struct Cleanup {
+    std::string a, b;
+    ~Cleanup() {
+      std::error_code ec;
+      fs::remove_all(a, ec);
+      fs::remove_all(b, ec);
+    }
+  } cleanup{scratch, cache};
+
+  json result;
+  result["machine"] = {{"cores", sysconf(_SC_NPROCESSORS_ONLN)}};
+  result["quick"] = options.quick;
+  result["tasks"] = json::array();
+  result["sweep"] = json::array();
+  std::vector<spec::Task> tasks;
+  for (const std::string& name : names) {
+    auto task = load_task(name);
+    if (!task) return std::unexpected(format_problem(task.error()));
+    tasks.push_back(std::move(*task));
+  }
+  if (!options.sweep_only) {
+    for (const spec::Task& task : tasks) {
+      auto r = bench_task(task, *samples, options, cache, scratch, out);
+      if (!r) return std::unexpected("task " + task.name + ": " + r.error());
+      result["tasks"].push_back(*r);
+    }
+    // One line per task, then the targets.
+    out << "\nsummary (medians of this run)\n";
+    char line[512];
+    std::snprintf(line, sizeof line, "  %-10s %10s %10s %10s %10s %10s %10s\n", "task", "check ms", "bulk /s",
+                  "worker MB", "ours/bare", "naive/ours", "steady ms");
+    out << line;
+    for (const json& r : result["tasks"]) {
+      std::snprintf(line, sizeof line, "  %-10s %10.0f %10.1f %10.0f %10.2f %10.0f %10.1f\n",
+                    r["task"].get<std::string>().c_str(), r["check_latency"]["warm_cache"]["median_ms"].get<double>(),
+                    r["bulk"]["per_second"].get<double>(), r["bulk"]["peak_rss_mb_per_worker"].get<double>(),
+                    r["ratios"]["ours_over_bare_per_submission"].get<double>(),
+                    r["ratios"]["naive_over_ours_check"].get<double>(), r["stages"]["steady"]["total"].get<double>());
+      out << line;
+    }
+    for (const json& r : result["tasks"])
+      if (r["task"] == "phong") result["targets"] = targets(r, out);
+  }
+  for (const spec::Task& task : tasks) {
+    if (options.sweep.empty()) break;
+    auto swept = sweep_task(task, *samples, options, cache, out);
+    if (!swept) return std::unexpected("task " + task.name + ": " + swept.error());
+    result["sweep"].push_back(*swept);
+  }
+  out << std::flush;
+  return result;
+}
+
+}  // namespace grader::bench

@@ -1,0 +1,455 @@
+#include "report/html.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cstdio>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "report/images.h"
+#include "report/markup.h"
+
+namespace grader::report {
+namespace {
+
+std::string esc(const std::string& text) { return escape_markup(text); }
+
+// One style sheet for both pages: readable without it, no web fonts, light and dark schemes.
+constexpr const char* kStyle = R"css(
+:root { color-scheme: light dark; --ok: #1a7f37; --wrong: #c62828; --untested: #9a6700;
+  --muted: #6b7280; --line: #d0d7de; --mark: #fff3b0; --code: #f6f8fa; }
+@media (prefers-color-scheme: dark) { :root { --line: #3d444d; --mark: #4d3d00; --code: #161b22;
+  --muted: #9ba3af; } }
+* { box-sizing: border-box; }
+body { font: 15px/1.5 system-ui, sans-serif; margin: 0 auto; max-width: 72rem; padding: 0 1rem 3rem; }
+header.banner { border-radius: 0 0 10px 10px; padding: 1rem 1.25rem; color: #fff; background: var(--wrong); }
+header.banner.pass { background: var(--ok); }
+header.banner.class { background: #374151; }
+td.score { white-space: nowrap; }
+header.banner .verdict { font-size: 1.6rem; font-weight: 650; }
+header.banner .score { font-size: 1.2rem; }
+header.banner .meta { opacity: .9; }
+h2 { margin-top: 2rem; border-bottom: 1px solid var(--line); }
+code, pre, .listing { font-family: ui-monospace, monospace; font-size: 13px; }
+.status-ok { color: var(--ok); } .status-wrong { color: var(--wrong); } .status-untested { color: var(--untested); }
+ul.terms { list-style: none; padding: 0; display: flex; flex-wrap: wrap; gap: .5rem 1.5rem; }
+ul.terms li { font-weight: 600; }
+article.finding { border: 1px solid var(--line); border-left: 6px solid var(--wrong); border-radius: 6px;
+  padding: .25rem 1rem 1rem; margin: 1rem 0; }
+article.finding.warning { border-left-color: var(--untested); }
+article.finding h3 { margin-bottom: .25rem; }
+.hint { font-weight: 600; } .hint::before { content: "Try: "; }
+.mistake, .where { color: var(--muted); }
+.row { display: flex; flex-wrap: wrap; gap: 1rem; margin: .75rem 0; }
+.row h4 { flex-basis: 100%; margin: .5rem 0 0; }
+figure { margin: 0; text-align: center; }
+figcaption { font-size: 13px; color: var(--muted); max-width: 256px; }
+.stack { position: relative; width: 256px; height: 256px; }
+.stack img { position: absolute; inset: 0; width: 256px; height: 256px; image-rendering: pixelated;
+  border: 1px solid var(--line); }
+.flip .sub { visibility: hidden; }
+.flip:hover .sub, .flip.swapped .sub { visibility: visible; }
+.flip:hover.swapped .sub { visibility: hidden; }
+.marker { position: absolute; width: 18px; height: 18px; margin: -9px 0 0 -9px; border: 2px solid #ff0;
+  border-radius: 50%; box-shadow: 0 0 0 1px #000; pointer-events: none; }
+button { font: inherit; padding: .2rem .6rem; cursor: pointer; }
+.legend span.swatch { display: inline-block; width: 1em; height: 1em; vertical-align: -.15em;
+  border: 1px solid var(--line); margin-right: .3em; }
+.listing { border: 1px solid var(--line); border-radius: 6px; background: var(--code); overflow-x: auto;
+  margin: .5rem 0 1rem; }
+.listing table { border-collapse: collapse; width: 100%; }
+.listing td { padding: 0 .6rem; white-space: pre; vertical-align: top; }
+.listing td.ln { text-align: right; color: var(--muted); user-select: none; width: 1%; }
+.listing tr.marked { background: var(--mark); }
+.listing tr.message td { white-space: pre-wrap; color: var(--wrong); font-weight: 600; }
+.listing tr.message.warning td { color: var(--untested); }
+.listing tr.gap td { color: var(--muted); }
+table.data { border-collapse: collapse; width: 100%; }
+table.data th, table.data td { text-align: left; padding: .3rem .6rem; border-bottom: 1px solid var(--line); }
+table.data th button { border: 0; background: none; font-weight: 700; padding: 0; }
+table.data th[aria-sort="ascending"] button::after { content: " \25B2"; }
+table.data th[aria-sort="descending"] button::after { content: " \25BC"; }
+.bar { display: inline-block; height: .8em; background: var(--wrong); vertical-align: -.05em; }
+footer { margin-top: 3rem; color: var(--muted); font-size: 13px; }
+)css";
+
+constexpr const char* kSwapScript = R"js(
+for (const button of document.querySelectorAll("button.swap")) {
+  button.addEventListener("click", () => {
+    const figure = button.closest("figure");
+    const swapped = figure.classList.toggle("swapped");
+    button.setAttribute("aria-pressed", swapped ? "true" : "false");
+    button.textContent = swapped ? "Showing yours: show the reference" : "Showing the reference: show yours";
+  });
+}
+)js";
+
+constexpr const char* kSortScript = R"js(
+const table = document.getElementById("students");
+for (const header of table.querySelectorAll("th[data-key]")) {
+  header.querySelector("button").addEventListener("click", () => {
+    const column = [...header.parentNode.children].indexOf(header);
+    const ascending = header.getAttribute("aria-sort") !== "ascending";
+    for (const other of table.querySelectorAll("th[data-key]")) other.removeAttribute("aria-sort");
+    header.setAttribute("aria-sort", ascending ? "ascending" : "descending");
+    const numeric = header.dataset.type === "number";
+    const body = table.tBodies[0];
+    const rows = [...body.rows];
+    rows.sort((a, b) => {
+      const x = a.cells[column].dataset.value, y = b.cells[column].dataset.value;
+      const order = numeric ? Number(x) - Number(y) : x.localeCompare(y);
+      return ascending ? order : -order;
+    });
+    for (const row of rows) body.appendChild(row);
+  });
+}
+)js";
+
+std::string page(const std::string& title, const std::string& body, const char* script) {
+  std::ostringstream out;
+  out << "<!doctype html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
+      << "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n"
+      << "<title>" << esc(title) << "</title>\n<style>" << kStyle << "</style>\n</head>\n<body>\n"
+      << body << "<script>" << script << "</script>\n</body>\n</html>\n";
+  return out.str();
+}
+
+std::string number(double value, const char* format = "%.1f") {
+  char text[64];
+  std::snprintf(text, sizeof text, format, value);
+  return text;
+}
+
+std::string rgb_text(const std::array<float, 3>& c) {
+  return "(" + number(c[0], "%.3f") + ", " + number(c[1], "%.3f") + ", " + number(c[2], "%.3f") + ")";
+}
+
+std::string headline(const Report& report, std::size_t wrong_terms) {
+  switch (report.verdict) {
+    case Verdict::pass:
+      return "Passed: every term matches the reference";
+    case Verdict::fail:
+      if (wrong_terms == 0) return "Not yet: the picture differs from the reference";
+      return "Not yet: " + std::to_string(wrong_terms) +
+             (wrong_terms == 1 ? " term differs" : " terms differ") + " from the reference";
+    case Verdict::compile_error:
+      return "Your shaders do not compile yet";
+    case Verdict::link_error:
+      return "Your shaders compile but do not link";
+    case Verdict::interface_error:
+      return "Your shaders lack what the task needs to drive them";
+    case Verdict::timeout:
+      return "Grading your shaders took too long";
+    case Verdict::crash:
+      return "The shader compiler or driver crashed on your shaders";
+  }
+  return verdict_name(report.verdict);
+}
+
+// The yellow ring on the pixel a finding talks about.
+std::string marker(const Finding& f, int resolution) {
+  if (!f.pixel || resolution <= 0) return "";
+  const double x = 100.0 * ((*f.pixel)[0] + 0.5) / resolution, y = 100.0 * ((*f.pixel)[1] + 0.5) / resolution;
+  return "<span class=\"marker\" style=\"left:" + number(x, "%.2f") + "%;top:" + number(y, "%.2f") +
+         "%\"></span>";
+}
+
+std::string image(const std::string& path, const std::string& alt, const char* cls = nullptr) {
+  return std::string("<img") + (cls ? std::string(" class=\"") + cls + "\"" : "") + " src=\"" + esc(path) +
+         "\" alt=\"" + esc(alt) + "\" width=\"256\" height=\"256\">";
+}
+
+// One pass of one setup: the swap control, reference, submission and heat map side by side.
+std::string pass_row(const std::string& setup, const std::string& pass, const std::string& title,
+                     const std::string& ring) {
+  const std::string reference = image_path(setup, pass, "reference");
+  const std::string submission = image_path(setup, pass, "submission");
+  const std::string difference = image_path(setup, pass, "difference");
+  std::ostringstream out;
+  out << "<div class=\"row\" data-pass=\"" << esc(pass) << "\">\n<h4>" << esc(title) << "</h4>\n"
+      << "<figure class=\"flip\"><div class=\"stack\">" << image(reference, "reference: " + title, "ref")
+      << image(submission, "yours: " + title, "sub") << ring << "</div>\n"
+      << "<figcaption><button type=\"button\" class=\"swap\" aria-pressed=\"false\">Showing the reference: "
+         "show yours</button><br>or hold the pointer over the picture</figcaption></figure>\n"
+      << "<figure><div class=\"stack\">" << image(reference, "reference") << ring
+      << "</div><figcaption>Reference</figcaption></figure>\n"
+      << "<figure><div class=\"stack\">" << image(submission, "yours") << ring
+      << "</div><figcaption>Yours</figcaption></figure>\n"
+      << "<figure><div class=\"stack\">" << image(difference, "difference") << ring
+      << "</div><figcaption>Difference (key below; <a href=\"" << esc(image_path(setup, pass, "tolerance"))
+      << "\">tolerance</a>)</figcaption></figure>\n</div>\n";
+  return out.str();
+}
+
+bool imaged(const Report& report, const std::string& setup) {
+  return std::find(report.imaged_setups.begin(), report.imaged_setups.end(), setup) !=
+         report.imaged_setups.end();
+}
+
+std::string scene_words(const std::string& label) {
+  const auto slash = label.find('/');
+  if (slash == std::string::npos) return "scene " + label;
+  return "scene " + label.substr(0, slash) + " under light " + label.substr(slash + 1);
+}
+
+bool is_lighting_term(const std::string& term) {
+  return term == "ambient" || term == "diffuse" || term == "specular" || term == "emission";
+}
+
+// Findings with the same code and words (a mistake that makes several terms wrong) as one.
+std::string findings_section(const Report& report) {
+  std::ostringstream out;
+  std::vector<bool> shown(report.findings.size(), false);
+  std::size_t count = 0;
+  for (std::size_t i = 0; i < report.findings.size(); ++i) {
+    const Finding& f = report.findings[i];
+    if (shown[i] || f.severity == Severity::info) continue;
+    std::vector<const Finding*> group;
+    for (std::size_t j = i; j < report.findings.size(); ++j) {
+      const Finding& same = report.findings[j];
+      if (j != i && (same.code != f.code || same.message != f.message)) continue;
+      shown[j] = true;
+      group.push_back(&same);
+    }
+    std::vector<std::string> terms;
+    for (const Finding* g : group)
+      if (!g->term.empty()) terms.push_back(g->term);
+    const bool error = f.severity == Severity::error;
+    std::string heading = error ? "Something is wrong" : "Worth a look";
+    if (!terms.empty()) {
+      heading.clear();
+      for (std::size_t t = 0; t < terms.size(); ++t)
+        heading += (t == 0 ? "" : t + 1 == terms.size() ? " and " : ", ") + terms[t];
+      if (error) heading += terms.size() > 1 ? " are wrong" : " is wrong";
+    }
+    heading[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(heading[0])));
+    out << "<article class=\"finding" << (error ? "" : " warning") << "\" id=\"finding-" << ++count
+        << "\" data-code=\"" << esc(f.code) << "\">\n<h3>" << esc(heading) << " <code>" << esc(f.code)
+        << "</code></h3>\n<p class=\"message\">" << esc(f.message) << "</p>\n";
+    if (!f.hint.empty()) out << "<p class=\"hint\">" << esc(f.hint) << "</p>\n";
+    if (!f.mistake.empty())
+      out << "<p class=\"mistake\">A known mistake (<code>" << esc(f.mistake)
+          << "</code>) renders like yours, within the tolerance, on " << number(100.0 * f.agreement)
+          << "% of the pixels or more in every scene.</p>\n";
+    std::set<std::string> full_rows;
+    for (const Finding* g : group) {
+      if (g->scene.empty()) continue;
+      out << "<p class=\"where\">" << esc(g->term.empty() ? std::string("It") : g->term) << " shows most in "
+          << esc(scene_words(g->scene));
+      if (g->pixel && g->expected && g->actual)
+        out << "; at the ringed pixel (" << (*g->pixel)[0] << ", " << (*g->pixel)[1] << ") the reference is "
+            << rgb_text(*g->expected) << " and yours " << rgb_text(*g->actual);
+      out << ".</p>\n";
+      if (!imaged(report, g->scene)) continue;
+      const std::string ring = marker(*g, report.resolution);
+      if (full_rows.insert(g->scene).second)
+        out << pass_row(g->scene, "full", "The whole picture, " + scene_words(g->scene), ring);
+      if (is_lighting_term(g->term))
+        out << pass_row(g->scene, g->term, "The " + g->term + " term alone", ring);
+    }
+    out << "</article>\n";
+  }
+  if (count == 0) return "";
+  return "<section id=\"findings\">\n<h2>What to look at</h2>\n" + out.str() + "</section>\n";
+}
+
+// Columns count code points, as editors do; a tab moves to the next multiple of four.
+std::string expand_tabs(const std::string& line, int column, int* visual_column) {
+  std::string out;
+  int visual = 0, character = 0;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const auto byte = static_cast<unsigned char>(line[i]);
+    const bool starts_character = (byte & 0xC0) != 0x80;
+    if (starts_character) {
+      ++character;
+      if (character == column && visual_column) *visual_column = visual;
+    }
+    if (line[i] == '\t') {
+      const int to = (visual / 4 + 1) * 4;
+      out.append(static_cast<std::size_t>(to - visual), ' ');
+      visual = to;
+      continue;
+    }
+    if (line[i] == '\r') continue;
+    out += line[i];
+    if (starts_character) ++visual;
+  }
+  if (visual_column && column > character) *visual_column = visual;
+  return out;
+}
+
+std::string diagnostics_section(const Report& report) {
+  if (report.diagnostics.empty()) return "";
+  std::ostringstream out;
+  out << "<section id=\"diagnostics\">\n<h2>Compiler messages</h2>\n";
+  std::set<std::string> listed;
+  for (const SourceFile& source : report.sources) {
+    std::vector<const Diagnostic*> here;
+    for (const Diagnostic& d : report.diagnostics)
+      if (d.file == source.name && d.line > 0) here.push_back(&d);
+    if (here.empty()) continue;
+    listed.insert(source.name);
+    std::vector<std::string> lines;
+    std::stringstream text(source.text);
+    for (std::string line; std::getline(text, line);) lines.push_back(line);
+    std::set<int> show;
+    for (const Diagnostic* d : here)
+      for (int l = d->line - 2; l <= d->line + 2; ++l)
+        if (l >= 1 && l <= static_cast<int>(lines.size())) show.insert(l);
+    out << "<h3><code>" << esc(source.name) << "</code></h3>\n<div class=\"listing\" data-file=\""
+        << esc(source.name) << "\"><table>\n";
+    int previous = 0;
+    for (int l : show) {
+      if (previous != 0 && l != previous + 1)
+        out << "<tr class=\"gap\"><td class=\"ln\">&#8942;</td><td></td></tr>\n";
+      previous = l;
+      bool marked = false;
+      for (const Diagnostic* d : here) marked |= d->line == l;
+      out << "<tr" << (marked ? " class=\"marked\"" : "") << " data-line=\"" << l << "\"><td class=\"ln\">"
+          << l << "</td><td>" << esc(expand_tabs(lines[static_cast<std::size_t>(l - 1)], 0, nullptr))
+          << "</td></tr>\n";
+      for (const Diagnostic* d : here) {
+        if (d->line != l) continue;
+        int caret = 0;
+        if (d->column > 0) expand_tabs(lines[static_cast<std::size_t>(l - 1)], d->column, &caret);
+        out << "<tr class=\"message" << (d->severity == Severity::error ? "" : " warning")
+            << "\"><td></td><td>"
+            << (d->column > 0 ? std::string(static_cast<std::size_t>(caret), ' ') + "^ " : std::string())
+            << esc(std::string(severity_name(d->severity)) + ": " + d->message) << "</td></tr>\n";
+      }
+    }
+    out << "</table></div>\n";
+  }
+  // Messages that have no line to show them at (a missing file, the linker).
+  std::ostringstream rest;
+  for (const Diagnostic& d : report.diagnostics) {
+    if (listed.count(d.file) && d.line > 0) continue;
+    std::string place = d.file.empty() ? std::string("link") : d.file;
+    if (d.line > 0) place += ":" + std::to_string(d.line);
+    rest << "<li><code>" << esc(place)
+         << "</code>: " << esc(std::string(severity_name(d.severity)) + ": " + d.message) << "</li>\n";
+  }
+  if (!rest.str().empty()) out << "<ul class=\"messages\">\n" << rest.str() << "</ul>\n";
+  out << "</section>\n";
+  return out.str();
+}
+
+std::string gallery_section(const Report& report) {
+  if (report.imaged_setups.empty()) return "";
+  std::ostringstream out;
+  out << "<section id=\"scenes\">\n<h2>Every scene</h2>\n";
+  for (const std::string& setup : report.imaged_setups) {
+    std::string wrong;
+    for (const SceneReport& scene : report.scenes)
+      if (scene.name == setup)
+        for (const std::string& term : scene.wrong) wrong += (wrong.empty() ? "" : ", ") + term;
+    out << pass_row(
+        setup, "full",
+        scene_words(setup) + (wrong.empty() ? std::string(": no term wrong here") : ": wrong here: " + wrong),
+        "");
+  }
+  out << "</section>\n";
+  return out.str();
+}
+
+constexpr const char* kLegend = R"html(<section class="legend" id="legend">
+<h2>Reading the difference pictures</h2>
+<p><span class="swatch" style="background:#4d4d4d"></span>grey: matches the reference (the object, dimmed)
+&nbsp; <span class="swatch" style="background:#ff9933"></span><span class="swatch" style="background:#cc0000"></span>orange to red:
+yours is brighter, redder the further beyond the tolerance
+&nbsp; <span class="swatch" style="background:#73ccff"></span><span class="swatch" style="background:#0026d9"></span>light to deep
+blue: yours is darker
+&nbsp; <span class="swatch" style="background:#33ff33"></span>green: NaN or infinity
+&nbsp; <span class="swatch" style="background:#ffd900"></span>yellow: the object covers different pixels.</p>
+<p>Each term is also rendered alone, with the other terms switched off, so a wrong term shows by itself.</p>
+</section>
+)html";
+
+}  // namespace
+
+std::string submission_html(const Report& report) {
+  std::size_t wrong = 0;
+  for (const TermReport& term : report.terms) wrong += term.status == "wrong" ? 1 : 0;
+  std::ostringstream body;
+  const bool passed = report.verdict == Verdict::pass;
+  body << "<header class=\"banner" << (passed ? " pass" : "") << "\" data-verdict=\""
+       << verdict_name(report.verdict) << "\">\n<div class=\"verdict\">" << esc(headline(report, wrong))
+       << "</div>\n<div class=\"score\">Score " << number(report.score) << " of "
+       << number(report.max_score, "%.0f") << "</div>\n<div class=\"meta\">Task <b>" << esc(report.task)
+       << "</b>, " << esc(report.submission) << "</div>\n</header>\n<main>\n";
+  if (!report.terms.empty()) {
+    body << "<section id=\"terms\">\n<h2>Terms</h2>\n<ul class=\"terms\">\n";
+    for (const TermReport& term : report.terms)
+      body << "<li data-term=\"" << esc(term.name) << "\">" << esc(term.name) << ": <span class=\"status-"
+           << esc(term.status) << "\">" << esc(term.status) << "</span></li>\n";
+    body << "</ul>\n</section>\n";
+  }
+  body << diagnostics_section(report) << findings_section(report);
+  if (!report.imaged_setups.empty()) body << gallery_section(report) << kLegend;
+  if (report.verdict == Verdict::pass || report.verdict == Verdict::fail)
+    body << "<footer>Rendered by " << esc(report.renderer) << " at " << report.resolution << " x "
+         << report.resolution << " pixels.</footer>\n";
+  body << "</main>\n";
+  return page(report.task + ": " + verdict_name(report.verdict), body.str(), kSwapScript);
+}
+
+std::string class_index_html(const spec::Task& task, const std::vector<StudentRow>& rows) {
+  static const std::vector<std::string> order = {
+      "pass", "fail", "compile_error", "link_error", "interface_error", "timeout", "crash"};
+  auto rank = [&](const std::string& verdict) {
+    const auto at = std::find(order.begin(), order.end(), verdict);
+    return static_cast<int>(at - order.begin());
+  };
+  const nlohmann::json summary = class_summary(task.name, rows);
+  std::ostringstream body;
+  body << "<header class=\"banner class\">\n<div class=\"verdict\">"
+       << esc(task.title.empty() ? task.name : task.title) << "</div>\n<div class=\"meta\">" << rows.size()
+       << (rows.size() == 1 ? " student" : " students");
+  for (const auto& [verdict, count] : summary["verdicts"].items())
+    body << ", " << count.get<std::size_t>() << " " << esc(verdict);
+  if (summary["scores"].contains("median"))
+    body << "; median score " << number(summary["scores"]["median"].get<double>()) << " of "
+         << number(summary["scores"]["max_score"].get<double>(), "%.0f");
+  body << "</div>\n</header>\n<main>\n<section id=\"common\">\n<h2>Most common mistakes</h2>\n";
+  if (summary["common_findings"].empty()) {
+    body << "<p>No mistakes: every student passed.</p>\n";
+  } else {
+    body
+        << "<table class=\"data\">\n<thead><tr><th>Students</th><th>Share</th><th>What</th><th>Code</th></tr>"
+           "</thead>\n<tbody>\n";
+    for (const auto& common : summary["common_findings"]) {
+      const std::string code = common["code"].get<std::string>();
+      std::string what = code;
+      for (const spec::Mistake& mistake : task.mistakes)
+        if (mistake.code == code) what = mistake.message;
+      const double share = common["share"].get<double>();
+      body << "<tr><td>" << common["students"].get<std::size_t>()
+           << "</td><td><span class=\"bar\" style=\"width:" << number(share * 8, "%.2f") << "rem\"></span> "
+           << number(100 * share, "%.0f") << "%</td><td>" << esc(what) << "</td><td><code>" << esc(code)
+           << "</code></td></tr>\n";
+    }
+    body << "</tbody></table>\n";
+  }
+  body << "</section>\n<section>\n<h2>Students</h2>\n<table class=\"data\" id=\"students\">\n<thead><tr>"
+       << "<th data-key=\"student\"><button type=\"button\">Student</button></th>"
+       << "<th data-key=\"verdict\"><button type=\"button\">Verdict</button></th>"
+       << "<th data-key=\"score\" data-type=\"number\"><button type=\"button\">Score</button></th>"
+       << "<th>Wrong terms</th><th>Findings</th></tr></thead>\n<tbody>\n";
+  for (const StudentRow& row : rows) {
+    std::string wrong, codes;
+    for (const std::string& term : row.wrong) wrong += (wrong.empty() ? "" : ", ") + term;
+    for (const std::string& code : row.codes) codes += (codes.empty() ? "" : " ") + code;
+    body << "<tr><td data-value=\"" << esc(row.student) << "\"><a href=\"" << esc(url_segment(row.student))
+         << (row.has_html ? "/report.html" : "/report.json") << "\">" << esc(row.student)
+         << "</a></td><td data-value=\"" << rank(row.verdict) << "-" << esc(row.verdict)
+         << "\" class=\"status-" << (row.verdict == "pass" ? "ok" : "wrong") << "\">" << esc(row.verdict)
+         << "</td><td class=\"score\" data-value=\"" << number(row.score, "%.4f") << "\">"
+         << number(row.score) << " / " << number(row.max_score, "%.0f") << "</td><td>" << esc(wrong)
+         << "</td><td><code>" << esc(codes) << "</code></td></tr>\n";
+  }
+  body << "</tbody></table>\n</section>\n</main>\n";
+  return page(task.name + ": class report", body.str(), kSortScript);
+}
+
+}  // namespace grader::report

@@ -1,0 +1,110 @@
+// `grader bench`: it measures every stage, runs its baselines, and its sweep tells an absurd
+// setting from one that loses nothing. Behaviour only: no assertion on how fast anything is.
+#include <unistd.h>
+
+#include <filesystem>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "../e2e/command.h"
+#include "bench/sweep.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using grader::testing::read_json;
+using grader::testing::run_grader;
+
+const std::string kMini = std::string(GRADER_SOURCE_DIR) + "/tests/data/tasks/phong-mini";
+
+class BenchTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("grader_bench_test_" + std::to_string(::getpid()));
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path dir_;
+};
+
+TEST_F(BenchTest, QuickRunMeasuresEveryStageAndPrintsTheRatios) {
+  const fs::path out = dir_ / "bench.json";
+  const auto result = run_grader("bench --quick phong --json " + out.string());
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_NE(result.output.find("ours/bare"), std::string::npos) << result.output;
+  EXPECT_NE(result.output.find("naive/ours"), std::string::npos);
+  const nlohmann::json j = read_json(out);
+  ASSERT_EQ(j["tasks"].size(), 1u);
+  const nlohmann::json& task = j["tasks"][0];
+  EXPECT_EQ(task["task"], "phong");
+  // A check from nothing goes through every stage but diagnosis (the reference passes).
+  for (const char* stage : {"context", "setup", "frontend", "compile", "first_draw", "draws", "readback", "cache",
+                            "compare", "report", "total"}) {
+    SCOPED_TRACE(stage);
+    EXPECT_GT(task["stages"]["cold"][stage].get<double>(), 0.0);
+    EXPECT_GT(task["stages"]["warm"][stage].get<double>(), 0.0);
+  }
+  // The corpus holds mistakes, so the steady state diagnoses too; it never opens a context.
+  EXPECT_GT(task["stages"]["steady"]["diagnose"].get<double>(), 0.0);
+  EXPECT_EQ(task["stages"]["steady"]["context"].get<double>(), 0.0);
+  // A warm cache draws only the submission's renders.
+  EXPECT_LT(task["stages"]["warm"]["renders"].get<double>(), task["stages"]["cold"]["renders"].get<double>());
+  for (const char* ratio : {"ours_over_bare_per_submission", "ours_over_bare_single_check", "naive_over_ours_check",
+                            "naive_over_ours_bulk"}) {
+    SCOPED_TRACE(ratio);
+    EXPECT_GT(task["ratios"][ratio].get<double>(), 0.0);
+  }
+  EXPECT_GT(task["check_latency"]["warm_cache"]["median_ms"].get<double>(), 0.0);
+  EXPECT_EQ(task["check_latency"]["warm_cache"]["not_pass"], 0);
+  EXPECT_GE(task["bulk"]["submissions"].get<int>(), 6);
+  EXPECT_GT(task["bulk"]["per_second"].get<double>(), 0.0);
+  EXPECT_GT(task["bulk"]["peak_rss_mb_per_worker"].get<double>(), 0.0);
+  EXPECT_EQ(task["naive"]["failures"], 0);
+  EXPECT_EQ(j["targets"].size(), 5u);
+}
+
+TEST_F(BenchTest, AnAbsurdResolutionMissesMistakesAndTheTasksOwnMissesNone) {
+  // The mini task has two setups: the phong samples are not its business, its mistake library is.
+  const fs::path out = dir_ / "sweep.json";
+  fs::create_directories(dir_ / "no-samples");
+  const auto result = run_grader("bench " + kMini + " --sweep-only --sweep resolution --resolutions 4 --samples " +
+                                 (dir_ / "no-samples").string() + " --json " + out.string());
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  const nlohmann::json j = read_json(out);
+  ASSERT_EQ(j["sweep"].size(), 1u);
+  const nlohmann::json& points = j["sweep"][0]["points"];
+  ASSERT_EQ(points.size(), 2u);
+  EXPECT_EQ(points[0]["axis"], "default");
+  EXPECT_EQ(points[0]["mistakes_missed"], 0) << points[0].dump(2);
+  EXPECT_EQ(points[0]["correct_failed"], 0) << points[0].dump(2);
+  EXPECT_TRUE(points[0]["loses_nothing"].get<bool>());
+  EXPECT_EQ(points[1]["value"], "4 px");
+  EXPECT_GT(points[1]["mistakes_missed"].get<int>(), 0) << points[1].dump(2);
+  EXPECT_FALSE(points[1]["loses_nothing"].get<bool>());
+  EXPECT_EQ(j["sweep"][0]["fastest_lossless"]["axis"], "default");
+}
+
+TEST_F(BenchTest, MistakesOfAPersonAreUsageErrors) {
+  for (const std::string arguments :
+       {"bench no-such-task", "bench phong --sweep bogus", "bench phong --sweep resolution --resolutions 0",
+        "bench phong --sweep resolution --resolutions abc", "bench phong --sweep threads --threads -1",
+        "bench phong --sweep backend --backends vulkan"}) {
+    SCOPED_TRACE(arguments);
+    const auto result = run_grader(arguments);
+    EXPECT_EQ(result.exit_code, 2) << result.output;
+    EXPECT_FALSE(result.output.empty());
+  }
+  EXPECT_NE(run_grader("bench no-such-task").output.find("no such task"), std::string::npos);
+}
+
+TEST(BenchSceneSet, TheSmallestSetDetectsEveryMistakeOnce) {
+  const std::vector<std::string> setups = {"a/key", "a/back", "b/key", "c/key"};
+  // a/key and b/key each detect something only they detect; c/key detects what a/back does.
+  const std::vector<std::vector<std::string>> detected_by = {
+      {"a/key"}, {"b/key", "a/back"}, {"b/key"}, {}, {"a/back", "c/key", "a/key"}};
+  EXPECT_EQ(grader::bench::smallest_detecting_set(setups, detected_by),
+            (std::vector<std::string>{"a/key", "b/key"}));
+}
+
+}  // namespace

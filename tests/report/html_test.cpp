@@ -1,0 +1,247 @@
+// Tests for report/html and the pictures of report/images: what the page shows, where its
+// images are, compile errors in place, everything a student wrote escaped, and the heat map's
+// colours. That the pages render in a real browser is tested in tests/e2e/browser_test.cpp.
+#include "report/html.h"
+
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "report/images.h"
+#include "report/markup.h"
+
+namespace grader::report {
+namespace {
+
+std::size_t count(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+Report wrong_specular() {
+  Report r;
+  r.task = "phong";
+  r.submission = "alice";
+  r.verdict = Verdict::fail;
+  r.score = 6;
+  r.max_score = 10;
+  r.resolution = 128;
+  for (const char* name : {"ambient", "diffuse", "specular"}) {
+    TermReport t;
+    t.name = name;
+    t.status = std::string(name) == "specular" ? "wrong" : "ok";
+    t.worst_scene = "sphere/key";
+    r.terms.push_back(t);
+  }
+  r.scenes = {{"sphere/key", {"specular"}}, {"cube/rim", {}}};
+  Finding f;
+  f.term = "specular";
+  f.code = "specular.reflect_or_view_sign";
+  f.mistake = "specular.reflect_or_view_sign";
+  f.agreement = 0.998;
+  f.message = "r . v has the wrong sign.";
+  f.hint = "Reflect the direction in which the light arrives, r = reflect(-l, n).";
+  f.scene = "sphere/key";
+  f.pixel = std::array<int, 2>{64, 32};
+  f.expected = std::array<float, 3>{0.9f, 0.9f, 0.9f};
+  f.actual = std::array<float, 3>{0.1f, 0.1f, 0.1f};
+  r.findings.push_back(f);
+  return r;
+}
+
+TEST(HtmlSubmission, VerdictAndScoreComeFirst) {
+  const std::string html = submission_html(wrong_specular());
+  const auto banner = html.find("<header class=\"banner\" data-verdict=\"fail\">");
+  ASSERT_NE(banner, std::string::npos);
+  EXPECT_LT(html.find("Not yet: 1 term differs from the reference"), html.find("id=\"terms\""));
+  EXPECT_NE(html.find("Score 6.0 of 10"), std::string::npos);
+  EXPECT_LT(banner, html.find("id=\"findings\""));
+}
+
+TEST(HtmlSubmission, APassGetsTheGreenBanner) {
+  Report r = wrong_specular();
+  r.verdict = Verdict::pass;
+  r.findings.clear();
+  for (TermReport& t : r.terms) t.status = "ok";
+  const std::string html = submission_html(r);
+  EXPECT_NE(html.find("<header class=\"banner pass\""), std::string::npos);
+  EXPECT_NE(html.find("Passed: every term matches the reference"), std::string::npos);
+  EXPECT_EQ(html.find("id=\"findings\""), std::string::npos);
+}
+
+TEST(HtmlSubmission, AWrongTermShowsItsWordsAndTheScenesWhereItShowsMost) {
+  Report r = wrong_specular();
+  r.imaged_setups = {"sphere/key"};
+  const std::string html = submission_html(r);
+  EXPECT_NE(html.find("Specular is wrong"), std::string::npos);
+  EXPECT_NE(html.find("r . v has the wrong sign."), std::string::npos);
+  EXPECT_NE(html.find("<p class=\"hint\">Reflect the direction"), std::string::npos);
+  EXPECT_NE(html.find("A known mistake (<code>specular.reflect_or_view_sign</code>)"), std::string::npos);
+  EXPECT_NE(html.find("99.8%"), std::string::npos);
+  // The whole picture and the term alone, each with the swap control, reference, yours and
+  // the heat map; the finding's pixel ringed on each.
+  for (const char* pass : {"full", "specular"}) {
+    SCOPED_TRACE(pass);
+    for (const char* kind : {"reference", "submission", "difference"})
+      EXPECT_NE(html.find("src=\"sphere-key/" + std::string(pass) + "_" + kind + ".png\""),
+                std::string::npos);
+    EXPECT_NE(html.find("<div class=\"row\" data-pass=\"" + std::string(pass) + "\">"), std::string::npos);
+  }
+  EXPECT_NE(html.find("href=\"sphere-key/specular_tolerance.png\""), std::string::npos);
+  EXPECT_GE(count(html, "<button type=\"button\" class=\"swap\""), 2u);
+  EXPECT_NE(html.find("left:50.39%;top:25.39%"), std::string::npos);  // pixel (64, 32) of 128
+  EXPECT_NE(html.find("the reference is (0.900, 0.900, 0.900) and yours (0.100, 0.100, 0.100)"),
+            std::string::npos);
+  EXPECT_NE(html.find("id=\"legend\""), std::string::npos);
+}
+
+TEST(HtmlSubmission, OnlyImagesThatWereWrittenAreShown) {
+  const std::string html = submission_html(wrong_specular());  // no imaged setups
+  EXPECT_EQ(html.find("<img"), std::string::npos);
+  EXPECT_NE(html.find("r . v has the wrong sign."), std::string::npos);
+  EXPECT_NE(html.find("shows most in scene sphere under light key"), std::string::npos);
+}
+
+TEST(HtmlSubmission, AMistakeOnSeveralTermsIsOneArticle) {
+  Report r = wrong_specular();
+  Finding second = r.findings.front();
+  second.term = "diffuse";
+  r.findings.push_back(second);
+  const std::string html = submission_html(r);
+  EXPECT_EQ(count(html, "<article class=\"finding\""), 1u);
+  EXPECT_NE(html.find("Specular and diffuse are wrong"), std::string::npos);
+}
+
+TEST(HtmlSubmission, CompileErrorsAreShownInTheSourceWithTheLineMarked) {
+  Report r;
+  r.task = "phong";
+  r.verdict = Verdict::compile_error;
+  std::string text;
+  for (int line = 1; line <= 12; ++line)
+    text += line == 4 ? "\tgl_position = p;\n" : "// line " + std::to_string(line) + "\n";
+  r.sources.push_back({"phong_vert.glsl", text});
+  r.sources.push_back({"phong_frag.glsl", "void main() {}\n"});
+  Diagnostic d;
+  d.file = "phong_vert.glsl";
+  d.line = 4;
+  d.column = 2;  // the token after the tab
+  d.message = "'gl_position': undeclared identifier";
+  r.diagnostics.push_back(d);
+  Diagnostic missing;
+  missing.file = "phong_frag.glsl";
+  missing.message = "no main";
+  r.diagnostics.push_back(missing);
+  const std::string html = submission_html(r);
+  EXPECT_NE(html.find("Your shaders do not compile yet"), std::string::npos);
+  EXPECT_NE(
+      html.find("<tr class=\"marked\" data-line=\"4\"><td class=\"ln\">4</td><td>    gl_position = p;</td>"),
+      std::string::npos)
+      << html;
+  // The caret under the column, past the tab expanded to four spaces.
+  EXPECT_NE(html.find("<td>    ^ error: &#39;gl_position&#39;: undeclared identifier</td>"),
+            std::string::npos);
+  // Two lines of context each side, no more.
+  EXPECT_NE(html.find("data-line=\"2\""), std::string::npos);
+  EXPECT_NE(html.find("data-line=\"6\""), std::string::npos);
+  EXPECT_EQ(html.find("data-line=\"1\""), std::string::npos);
+  EXPECT_EQ(html.find("data-line=\"7\""), std::string::npos);
+  // A message with no line is listed, not placed; the other file is not listed at all.
+  EXPECT_NE(html.find("<code>phong_frag.glsl</code>: error: no main"), std::string::npos);
+  EXPECT_EQ(html.find("data-file=\"phong_frag.glsl\""), std::string::npos);
+}
+
+TEST(HtmlSubmission, EverythingAStudentWroteIsEscaped) {
+  Report r = wrong_specular();
+  r.submission = "<script>alert(1)</script>";
+  r.sources.push_back({"phong_frag.glsl", "x</script><img src=x onerror=alert(2)>\n"});
+  Diagnostic d;
+  d.file = "phong_frag.glsl";
+  d.line = 1;
+  d.message = "unexpected '<'";
+  r.diagnostics.push_back(d);
+  const std::string html = submission_html(r);
+  EXPECT_EQ(html.find("<script>alert"), std::string::npos);
+  EXPECT_EQ(html.find("<img src=x"), std::string::npos);
+  EXPECT_NE(html.find("&lt;script&gt;alert(1)&lt;/script&gt;"), std::string::npos);
+  EXPECT_NE(html.find("x&lt;/script&gt;&lt;img src=x onerror=alert(2)&gt;"), std::string::npos);
+  EXPECT_EQ(count(html, "<script>"), 1u);  // the page's own
+}
+
+TEST(HtmlIndex, LinksEveryStudentSortablyWithTheClassMistakesInWords) {
+  spec::Task task;
+  task.name = "phong";
+  task.title = "Phong lighting";
+  spec::Mistake mistake;
+  mistake.code = "diffuse.not_clamped";
+  mistake.message = "n.l is not clamped.";
+  task.mistakes.push_back(mistake);
+  const std::vector<StudentRow> rows = {
+      {"<b>ob & chloé", "fail", 6, 10, {"diffuse"}, {"diffuse.not_clamped"}},
+      {"alice", "pass", 10, 10, {}, {}},
+      {"dan", "compile_error", 0, 10, {}, {}},
+  };
+  const std::string html = class_index_html(task, rows);
+  EXPECT_NE(html.find("3 students"), std::string::npos);
+  EXPECT_NE(html.find("<a href=\"%3Cb%3Eob%20%26%20chlo%C3%A9/report.html\">&lt;b&gt;ob &amp; chloé</a>"),
+            std::string::npos)
+      << html;
+  EXPECT_NE(html.find("<a href=\"alice/report.html\">alice</a>"), std::string::npos);
+  EXPECT_EQ(html.find("<b>ob"), std::string::npos);
+  // Sort keys: verdicts in the order of CONTRACT.md, scores as numbers.
+  EXPECT_NE(html.find("data-value=\"0-pass\""), std::string::npos);
+  EXPECT_NE(html.find("data-value=\"2-compile_error\""), std::string::npos);
+  EXPECT_NE(html.find("data-value=\"6.0000\""), std::string::npos);
+  EXPECT_NE(html.find("<th data-key=\"score\" data-type=\"number\">"), std::string::npos);
+  // The class's mistakes in the library's words.
+  EXPECT_NE(html.find("<td>n.l is not clamped.</td><td><code>diffuse.not_clamped</code>"), std::string::npos);
+}
+
+TEST(Markup, UrlSegmentsKeepOnlyUnreservedBytes) {
+  EXPECT_EQ(url_segment("a-b_c.d~e"), "a-b_c.d~e");
+  EXPECT_EQ(url_segment("a b/c?d#e"), "a%20b%2Fc%3Fd%23e");
+  EXPECT_EQ(escape_markup("a<b>&\"'\x01"), "a&lt;b&gt;&amp;&quot;&#39; ");
+}
+
+TEST(HeatMap, ColoursSayWhichWayAndHowFarAPixelIsOff) {
+  Image reference(6, 1), submission(6, 1);
+  for (int x = 0; x < 5; ++x) reference.covered[static_cast<std::size_t>(x)] = 1;
+  for (int x = 0; x < 4; ++x) submission.covered[static_cast<std::size_t>(x)] = 1;
+  for (int c = 0; c < 3; ++c) reference.rgba[static_cast<std::size_t>(c)] = 1.0f;  // white where it matched
+  const std::vector<float> excess = {0.0f, 16.0f, -1.0001f, std::numeric_limits<float>::quiet_NaN(),
+                                     0.0f, 0.0f};
+  const std::vector<float> rgb = difference_heat_map(reference, submission, excess);
+  ASSERT_EQ(rgb.size(), 18u);
+  auto pixel = [&](int x) { return std::array<float, 3>{rgb[x * 3], rgb[x * 3 + 1], rgb[x * 3 + 2]}; };
+  EXPECT_NEAR(pixel(0)[0], 0.5f, 1e-5f);  // grey: the reference, dimmed
+  EXPECT_EQ(pixel(0)[0], pixel(0)[2]);
+  EXPECT_GT(pixel(1)[0], 0.7f);  // far brighter: deep red
+  EXPECT_LT(pixel(1)[1], 0.05f);
+  EXPECT_GT(pixel(2)[2], 0.9f);  // just darker: light blue
+  EXPECT_GT(pixel(2)[1], 0.7f);
+  EXPECT_GT(pixel(3)[1], 0.9f);  // NaN: green
+  EXPECT_LT(pixel(3)[0], 0.5f);
+  EXPECT_GT(pixel(4)[0], 0.9f);  // covered by one only: yellow
+  EXPECT_GT(pixel(4)[1], 0.8f);
+  EXPECT_LT(pixel(4)[2], 0.1f);
+  EXPECT_LT(pixel(5)[0], 0.1f);  // nothing there
+}
+
+TEST(HeatMap, TolerancePictureRunsFromTheTightestToOpen) {
+  const std::vector<float> rgb = tolerance_picture({0.0118f, 0.0118f + 0.0625f, 0.0118f + 0.25f, 2.0f});
+  EXPECT_FLOAT_EQ(rgb[0], 0.0f);
+  EXPECT_NEAR(rgb[3], 0.5f, 1e-5f);
+  EXPECT_FLOAT_EQ(rgb[6], 1.0f);
+  EXPECT_FLOAT_EQ(rgb[9], 1.0f);
+}
+
+TEST(ImagePaths, NameTheSetupFolderAndThePass) {
+  EXPECT_EQ(image_path("sphere/key", "specular", "difference"), "sphere-key/specular_difference.png");
+  EXPECT_EQ(image_path("sphere/key", "ambient+diffuse", "reference", "exr"),
+            "sphere-key/ambient-diffuse_reference.exr");
+}
+
+}  // namespace
+}  // namespace grader::report
