@@ -69,7 +69,10 @@ int deliver(const grader::Report& report, const std::string& json_path, const st
       return grader_error(e);
   if (!quiet && json_path != "-") {
     std::cout << grader::report::summary(report, isatty(STDOUT_FILENO) != 0);
-    if (!html_path.empty()) std::cout << "report with pictures: " << html_path << "\n";
+    if (!html_path.empty())
+      std::cout << "report with pictures: " << html_path << "\n";
+    else if (report.verdict == grader::Verdict::fail)
+      std::cout << "to see where it differs: add --out DIR, then open DIR/report.html\n";
   }
   std::cout << std::flush;
   return report.verdict == grader::Verdict::pass ? kPass : kFail;
