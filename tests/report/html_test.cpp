@@ -80,7 +80,7 @@ TEST(HtmlSubmission, AWrongTermShowsItsWordsAndTheScenesWhereItShowsMost) {
   EXPECT_NE(html.find("r . v has the wrong sign."), std::string::npos);
   EXPECT_NE(html.find("<p class=\"hint\">Reflect the direction"), std::string::npos);
   EXPECT_NE(html.find("A known mistake (<code>specular.reflect_or_view_sign</code>)"), std::string::npos);
-  EXPECT_NE(html.find("99.8%"), std::string::npos);
+  EXPECT_NE(html.find("on at least 99.8% of the pixels of every scene"), std::string::npos);
   // The whole picture and the term alone, each with the swap control, reference, yours and
   // the heat map; the finding's pixel ringed on each.
   for (const char* pass : {"full", "specular"}) {

@@ -230,8 +230,11 @@ std::string findings_section(const Report& report) {
     if (!f.hint.empty()) out << "<p class=\"hint\">" << esc(f.hint) << "</p>\n";
     if (!f.mistake.empty())
       out << "<p class=\"mistake\">A known mistake (<code>" << esc(f.mistake)
-          << "</code>) renders like yours, within the tolerance, on " << number(100.0 * f.agreement)
-          << "% of the pixels or more in every scene.</p>\n";
+          << "</code>) renders like yours, within the tolerance, "
+          << (f.agreement >= 0.9995
+                  ? std::string("on every pixel of every scene")
+                  : "on at least " + number(100.0 * f.agreement) + "% of the pixels of every scene")
+          << ".</p>\n";
     std::set<std::string> full_rows;
     for (const Finding* g : group) {
       if (g->scene.empty()) continue;
