@@ -39,8 +39,8 @@ TEST_F(BenchTest, QuickRunMeasuresEveryStageAndPrintsTheRatios) {
   const nlohmann::json& task = j["tasks"][0];
   EXPECT_EQ(task["task"], "phong");
   // A check from nothing goes through every stage but diagnosis (the reference passes).
-  for (const char* stage : {"context", "setup", "frontend", "compile", "first_draw", "draws", "readback", "cache",
-                            "compare", "report", "total"}) {
+  for (const char* stage : {"context", "setup", "frontend", "compile", "first_draw", "draws", "readback",
+                            "cache", "compare", "report", "total"}) {
     SCOPED_TRACE(stage);
     EXPECT_GT(task["stages"]["cold"][stage].get<double>(), 0.0);
     EXPECT_GT(task["stages"]["warm"][stage].get<double>(), 0.0);
@@ -50,8 +50,8 @@ TEST_F(BenchTest, QuickRunMeasuresEveryStageAndPrintsTheRatios) {
   EXPECT_EQ(task["stages"]["steady"]["context"].get<double>(), 0.0);
   // A warm cache draws only the submission's renders.
   EXPECT_LT(task["stages"]["warm"]["renders"].get<double>(), task["stages"]["cold"]["renders"].get<double>());
-  for (const char* ratio : {"ours_over_bare_per_submission", "ours_over_bare_single_check", "naive_over_ours_check",
-                            "naive_over_ours_bulk"}) {
+  for (const char* ratio : {"ours_over_bare_per_submission", "ours_over_bare_single_check",
+                            "naive_over_ours_check", "naive_over_ours_bulk"}) {
     SCOPED_TRACE(ratio);
     EXPECT_GT(task["ratios"][ratio].get<double>(), 0.0);
   }
@@ -68,8 +68,9 @@ TEST_F(BenchTest, AnAbsurdResolutionMissesMistakesAndTheTasksOwnMissesNone) {
   // The mini task has two setups: the phong samples are not its business, its mistake library is.
   const fs::path out = dir_ / "sweep.json";
   fs::create_directories(dir_ / "no-samples");
-  const auto result = run_grader("bench " + kMini + " --sweep-only --sweep resolution --resolutions 4 --samples " +
-                                 (dir_ / "no-samples").string() + " --json " + out.string());
+  const auto result =
+      run_grader("bench " + kMini + " --sweep-only --sweep resolution --resolutions 4 --samples " +
+                 (dir_ / "no-samples").string() + " --json " + out.string());
   ASSERT_EQ(result.exit_code, 0) << result.output;
   const nlohmann::json j = read_json(out);
   ASSERT_EQ(j["sweep"].size(), 1u);

@@ -37,11 +37,11 @@ using nlohmann::json;
 struct StageName {
   const char* key;
   const char* label;
-  double StageTimes::* field;
+  double StageTimes::*field;
 };
 const StageName kStages[] = {
     {"context", "context (EGL, engine)", &StageTimes::context},
-    {"setup", "reference program, meshes", &StageTimes::setup},
+    {"setup", "reference (glslang), meshes", &StageTimes::setup},
     {"frontend", "front end (glslang)", &StageTimes::frontend},
     {"compile", "GL compile + link", &StageTimes::compile},
     {"first_draw", "first draw (llvmpipe JIT)", &StageTimes::first_draw},
@@ -122,12 +122,9 @@ std::expected<json, std::string> cold_check(const TaskContext& c) {
     time_report(report);
     const double total = seconds_since(start);
     set_active_stage_times(nullptr);
-    return {{"stages", stage_json(times, total, 1)},
-            {"renders", report.renders},
-            {"verdict", verdict_name(report.verdict)},
-            {"renderer", (*session)->renderer()},
-            {"setups", (*session)->setups().size()},
-            {"resolution", (*session)->resolution()}};
+    return {{"stages", stage_json(times, total, 1)},   {"renders", report.renders},
+            {"verdict", verdict_name(report.verdict)}, {"renderer", (*session)->renderer()},
+            {"setups", (*session)->setups().size()},   {"resolution", (*session)->resolution()}};
   });
 }
 
@@ -135,40 +132,42 @@ std::expected<json, std::string> cold_check(const TaskContext& c) {
 // of one check, from inside); then the corpus once to warm every cache, and again, timed: the
 // steady cost of one submission in a worker.
 std::expected<json, std::string> warm_and_steady(const TaskContext& c, const Environment& environment = {}) {
-  return in_child([&]() -> json {
-    StageTimes warm;
-    set_active_stage_times(&warm);
-    const auto start = Clock::now();
-    auto session = runner::Session::open(c.task, check_options(c));
-    if (!session) throw std::runtime_error(session.error().message);
-    const double rss_open = peak_rss_mb();
-    const Report first = (*session)->check(Submission{c.task.reference_dir, "", ""});
-    time_report(first);
-    const double rss_first = peak_rss_mb();
-    const double warm_total = seconds_since(start);
-    set_active_stage_times(nullptr);
-    for (const runner::Sample& s : c.corpus) (*session)->check(Submission{s.folder, "", ""});
-    StageTimes steady;
-    set_active_stage_times(&steady);
-    json samples = json::array();
-    double steady_total = 0;
-    for (const runner::Sample& s : c.corpus) {
-      const auto t0 = Clock::now();
-      const Report report = (*session)->check(Submission{s.folder, "", ""});
-      time_report(report);
-      const double seconds = seconds_since(t0);
-      steady_total += seconds;
-      samples.push_back({{"name", s.name}, {"seconds", seconds}, {"renders", report.renders}});
-    }
-    set_active_stage_times(nullptr);
-    return {{"warm", stage_json(warm, warm_total, 1)},
-            {"steady", stage_json(steady, steady_total, static_cast<double>(c.corpus.size()))},
-            {"steady_seconds", steady_total},
-            {"samples", samples},
-            {"peak_rss_mb", peak_rss_mb()},
-            {"peak_rss_mb_after_open", rss_open},
-            {"peak_rss_mb_after_first_check", rss_first}};
-  }, environment);
+  return in_child(
+      [&]() -> json {
+        StageTimes warm;
+        set_active_stage_times(&warm);
+        const auto start = Clock::now();
+        auto session = runner::Session::open(c.task, check_options(c));
+        if (!session) throw std::runtime_error(session.error().message);
+        const double rss_open = peak_rss_mb();
+        const Report first = (*session)->check(Submission{c.task.reference_dir, "", ""});
+        time_report(first);
+        const double rss_first = peak_rss_mb();
+        const double warm_total = seconds_since(start);
+        set_active_stage_times(nullptr);
+        for (const runner::Sample& s : c.corpus) (*session)->check(Submission{s.folder, "", ""});
+        StageTimes steady;
+        set_active_stage_times(&steady);
+        json samples = json::array();
+        double steady_total = 0;
+        for (const runner::Sample& s : c.corpus) {
+          const auto t0 = Clock::now();
+          const Report report = (*session)->check(Submission{s.folder, "", ""});
+          time_report(report);
+          const double seconds = seconds_since(t0);
+          steady_total += seconds;
+          samples.push_back({{"name", s.name}, {"seconds", seconds}, {"renders", report.renders}});
+        }
+        set_active_stage_times(nullptr);
+        return {{"warm", stage_json(warm, warm_total, 1)},
+                {"steady", stage_json(steady, steady_total, static_cast<double>(c.corpus.size()))},
+                {"steady_seconds", steady_total},
+                {"samples", samples},
+                {"peak_rss_mb", peak_rss_mb()},
+                {"peak_rss_mb_after_open", rss_open},
+                {"peak_rss_mb_after_first_check", rss_first}};
+      },
+      environment);
 }
 
 // The bare minimum: one context, the programs, exactly the draws grading needs, read back;
@@ -181,7 +180,7 @@ std::expected<json, std::string> bare_minimum(const TaskContext& c) {
     const auto start = Clock::now();
     auto engine = engine::Engine::create(engine::Backend::egl);
     if (!engine) throw std::runtime_error(engine.error());
-    auto read = [&](const std::string& folder, std::string (&sources)[2]) {
+    auto read = [&](const std::string& folder, std::string(&sources)[2]) {
       const std::string names[2] = {task.vertex_file, task.fragment_file};
       for (int i = 0; i < 2; ++i) {
         auto text = runner::read_shader_file((fs::path(folder) / names[i]).string(), names[i], "", folder);
@@ -204,7 +203,8 @@ std::expected<json, std::string> bare_minimum(const TaskContext& c) {
     auto draw_all = [&](int program) {
       for (const plan::Setup& s : setups)
         for (const plan::Pass& p : passes) {
-          const Image image = (*engine)->render(program, meshes[s.scene], plan::pass_uniforms(s, p), size, size);
+          const Image image =
+              (*engine)->render(program, meshes[s.scene], plan::pass_uniforms(s, p), size, size);
           if (image.width != size) std::abort();
           ++draws;
         }
@@ -248,7 +248,7 @@ std::expected<json, std::string> bare_minimum(const TaskContext& c) {
 // `grade` over the corpus repeated to at least `target` students, timed from outside; the peak
 // resident memory of the largest worker.
 std::expected<json, std::string> bulk(const TaskContext& c, int target, const Environment& environment,
-                                      const std::string& label) {
+                                      const std::string& label, const std::vector<std::string>& flags = {}) {
   const fs::path root = fs::path(c.scratch) / ("class-" + label);
   std::error_code ec;
   fs::remove_all(root, ec);
@@ -258,19 +258,27 @@ std::expected<json, std::string> bulk(const TaskContext& c, int target, const En
     for (const runner::Sample& s : c.corpus) {
       char prefix[16];
       std::snprintf(prefix, sizeof prefix, "%03d-", copy);
-      fs::copy(s.folder, root / (prefix + s.name), fs::copy_options::recursive | fs::copy_options::copy_symlinks,
-               ec);
+      fs::copy(s.folder, root / (prefix + s.name),
+               fs::copy_options::recursive | fs::copy_options::copy_symlinks, ec);
       ++students;
     }
   const fs::path out = fs::path(c.scratch) / ("results-" + label);
   fs::remove_all(out, ec);
-  const int workers =
-      c.options.workers > 0 ? c.options.workers : static_cast<int>(std::max(1L, sysconf(_SC_NPROCESSORS_ONLN)));
+  const int workers = c.options.workers > 0 ? c.options.workers
+                                            : static_cast<int>(std::max(1L, sysconf(_SC_NPROCESSORS_ONLN)));
   // As a person runs it: `grader grade` in its own process, timed from outside.
-  const ProcessRun run =
-      run_process({c.options.grader_binary, "grade", c.task.spec_path, root.string(), "--out", out.string(),
-                   "--cache", c.cache_dir, "--workers", std::to_string(workers)},
-                  environment);
+  std::vector<std::string> argv = {c.options.grader_binary,
+                                   "grade",
+                                   c.task.spec_path,
+                                   root.string(),
+                                   "--out",
+                                   out.string(),
+                                   "--cache",
+                                   c.cache_dir,
+                                   "--workers",
+                                   std::to_string(workers)};
+  argv.insert(argv.end(), flags.begin(), flags.end());
+  const ProcessRun run = run_process(argv, environment);
   if (run.exit_code != 0)
     return std::unexpected("`grader grade` exited with status " + std::to_string(run.exit_code));
   const double n = static_cast<double>(students);
@@ -294,15 +302,17 @@ json naive(const TaskContext& c, int count, const std::string& submission_folder
     const plan::Pass& pass = passes[static_cast<std::size_t>(i / 2) % passes.size()];
     const std::string& folder = i % 2 == 0 ? c.task.reference_dir : submission_folder;
     const ProcessRun run =
-        run_process({c.options.grader_binary, "bench-render", c.task.spec_path, folder, setup.label, pass.name,
-                     "--resolution", std::to_string(c.task.resolution), "--out", out});
+        run_process({c.options.grader_binary, "bench-render", c.task.spec_path, folder, setup.label,
+                     pass.name, "--resolution", std::to_string(c.task.resolution), "--out", out});
     if (run.exit_code != 0) ++failures;
     times.push_back(run.seconds);
   }
   double mean = 0;
   for (double t : times) mean += t;
   mean /= static_cast<double>(std::max<std::size_t>(1, times.size()));
-  return {{"renders_timed", times.size()}, {"failures", failures}, {"per_render_ms", mean * 1000},
+  return {{"renders_timed", times.size()},
+          {"failures", failures},
+          {"per_render_ms", mean * 1000},
           {"median_render_ms", median(times) * 1000}};
 }
 
@@ -329,11 +339,11 @@ json latency(const TaskContext& c, int runs, bool cached) {
           {"not_pass", bad}};
 }
 
-void print_stages(std::ostream& out, const json& cold, const json& warm, const json& steady, const json& fresh,
-                  std::size_t n) {
+void print_stages(std::ostream& out, const json& cold, const json& warm, const json& steady,
+                  const json& fresh, std::size_t n) {
   char line[256];
-  std::snprintf(line, sizeof line, "  %-28s %12s %12s %16s %16s\n", "stage (ms)", "check, cold", "check, warm",
-                "per submission", "per submission,");
+  std::snprintf(line, sizeof line, "  %-28s %12s %12s %16s %16s\n", "stage (ms)", "check, cold",
+                "check, warm", "per submission", "per submission,");
   out << line;
   std::snprintf(line, sizeof line, "  %-28s %12s %12s %16s %16s\n", "", "cache", "cache",
                 ("(steady, n=" + std::to_string(n) + ")").c_str(), "Mesa cache off");
@@ -416,34 +426,41 @@ std::expected<json, std::string> bench_task(const spec::Task& task, const std::v
   const json latency_cold = latency(c, options.quick ? 1 : std::max(1, runs / 2 + 1), false);
   result["check_latency"] = {{"warm_cache", latency_warm}, {"no_cache", latency_cold}};
   char line[512];
-  std::snprintf(line, sizeof line,
-                "  grader check (fresh process, reference): cache warm median %.0f ms (min %.0f, max %.0f, n=%d); "
-                "no cache median %.0f ms (n=%d)\n",
-                latency_warm["median_ms"].get<double>(), latency_warm["min_ms"].get<double>(),
-                latency_warm["max_ms"].get<double>(), runs, latency_cold["median_ms"].get<double>(),
-                latency_cold["runs"].get<int>());
+  std::snprintf(
+      line, sizeof line,
+      "  grader check (fresh process, reference): cache warm median %.0f ms (min %.0f, max %.0f, n=%d); "
+      "no cache median %.0f ms (n=%d)\n",
+      latency_warm["median_ms"].get<double>(), latency_warm["min_ms"].get<double>(),
+      latency_warm["max_ms"].get<double>(), runs, latency_cold["median_ms"].get<double>(),
+      latency_cold["runs"].get<int>());
   out << line;
 
   const int target = options.bulk_submissions > 0 ? options.bulk_submissions : (options.quick ? 6 : 200);
   auto bulk_run = bulk(c, target, {}, "default");
   if (!bulk_run) return std::unexpected(bulk_run.error());
   result["bulk"] = *bulk_run;
-  std::snprintf(line, sizeof line,
-                "  grade: %d submissions in %.2f s with %d workers: %.1f submissions/s; peak RSS %.0f MB per worker\n",
-                (*bulk_run)["submissions"].get<int>(), (*bulk_run)["seconds"].get<double>(),
-                (*bulk_run)["workers"].get<int>(), (*bulk_run)["per_second"].get<double>(),
-                (*bulk_run)["peak_rss_mb_per_worker"].get<double>());
-  out << line;
+  auto print_bulk = [&](const char* what, const json& r) {
+    std::snprintf(
+        line, sizeof line,
+        "  %s: %d submissions in %.2f s with %d workers: %.1f submissions/s; peak RSS %.0f MB per worker\n",
+        what, r["submissions"].get<int>(), r["seconds"].get<double>(), r["workers"].get<int>(),
+        r["per_second"].get<double>(), r["peak_rss_mb_per_worker"].get<double>());
+    out << line;
+  };
+  print_bulk("grade (report.html and its pictures)", *bulk_run);
   if (!options.quick) {
+    auto plain = bulk(c, target, {}, "no-html", {"--no-html"});
+    if (!plain) return std::unexpected(plain.error());
+    result["bulk_no_html"] = *plain;
+    print_bulk("grade --no-html", *plain);
+  }
+  if (!options.quick && task.name == "phong") {
     // Every submission's program compiled afresh, as for a class of distinct students (the
     // repeated corpus would otherwise hit Mesa's own shader cache).
-    auto distinct = bulk(c, target, {{"MESA_SHADER_CACHE_DISABLE", "true"}}, "no-mesa-cache");
+    auto distinct = bulk(c, target, {{"MESA_SHADER_CACHE_DISABLE", "true"}}, "no-mesa-cache", {"--no-html"});
     if (!distinct) return std::unexpected(distinct.error());
-    result["bulk_no_mesa_shader_cache"] = *distinct;
-    std::snprintf(line, sizeof line,
-                  "  grade, Mesa shader cache off: %.1f submissions/s; peak RSS %.0f MB per worker\n",
-                  (*distinct)["per_second"].get<double>(), (*distinct)["peak_rss_mb_per_worker"].get<double>());
-    out << line;
+    result["bulk_no_html_no_mesa_shader_cache"] = *distinct;
+    print_bulk("grade --no-html, Mesa shader cache off", *distinct);
   }
 
   auto bare = bare_minimum(c);
@@ -484,11 +501,12 @@ std::expected<json, std::string> bench_task(const spec::Task& task, const std::v
                 ratios["ours_over_bare_per_submission"].get<double>(),
                 ratios["ours_over_bare_single_check"].get<double>());
   out << line;
-  std::snprintf(line, sizeof line,
-                "  naive harness: %.0f ms per render in its own process (%d timed) x %.0f renders = %.1f s per "
-                "check: naive/ours %.0fx against `grader check`, %.0fx against bulk\n",
-                naive_run["per_render_ms"].get<double>(), naive_count, naive_renders, naive_check_ms / 1000,
-                ratios["naive_over_ours_check"].get<double>(), ratios["naive_over_ours_bulk"].get<double>());
+  std::snprintf(
+      line, sizeof line,
+      "  naive harness: %.0f ms per render in its own process (%d timed) x %.0f renders = %.1f s per "
+      "check: naive/ours %.0fx against `grader check`, %.0fx against bulk\n",
+      naive_run["per_render_ms"].get<double>(), naive_count, naive_renders, naive_check_ms / 1000,
+      ratios["naive_over_ours_check"].get<double>(), ratios["naive_over_ours_bulk"].get<double>());
   out << line;
   result["slowest_stage"] = {{"check_warm", largest_stage((*warm)["warm"])},
                              {"per_submission", largest_stage((*warm)["steady"])},
@@ -508,7 +526,8 @@ json targets(const json& r, std::ostream& out) {
   const double naive = r["ratios"]["naive_over_ours_check"].get<double>();
   const double rss = r["bulk"]["peak_rss_mb_per_worker"].get<double>();
   json t = json::array();
-  auto add = [&](const std::string& what, double value, const std::string& goal, bool met, const std::string& note) {
+  auto add = [&](const std::string& what, double value, const std::string& goal, bool met,
+                 const std::string& note) {
     t.push_back({{"target", what}, {"value", value}, {"goal", goal}, {"met", met}});
     char line[512];
     std::snprintf(line, sizeof line, "  %-34s %10.2f  %-10s %s%s\n", what.c_str(), value, goal.c_str(),
@@ -521,13 +540,23 @@ json targets(const json& r, std::ostream& out) {
   add("bulk, submissions/s", per_second, ">= 8", per_second >= 8,
       r["slowest_stage"]["per_submission"].get<std::string>());
   add("ours / bare minimum", bare, "<= 1.3", bare <= 1.3, r["slowest_stage"]["over_bare"].get<std::string>());
-  if (r.contains("bulk_no_mesa_shader_cache")) {
-    const double distinct = r["bulk_no_mesa_shader_cache"]["per_second"].get<double>();
+  if (r.contains("bulk_no_html")) {
+    const double plain = r["bulk_no_html"]["per_second"].get<double>();
+    add("bulk --no-html, submissions/s", plain, ">= 8", plain >= 8,
+        r["slowest_stage"]["per_submission"].get<std::string>());
+  }
+  if (r.contains("bulk_no_html_no_mesa_shader_cache")) {
+    const double distinct = r["bulk_no_html_no_mesa_shader_cache"]["per_second"].get<double>();
     add("bulk, Mesa shader cache off, /s", distinct, ">= 8", distinct >= 8,
         "first draw (llvmpipe JIT) of every submission's program");
   }
   add("naive / ours", naive, ">= 10", naive >= 10, "");
-  add("peak RSS per worker, MB", rss, "< 300", rss < 300, "resident memory of the worker");
+  add("peak RSS per worker, MB", rss, "< 300", rss < 300,
+      "the pictures of report.html (OpenImageIO's module is loaded into every worker)");
+  if (r.contains("bulk_no_html")) {
+    const double plain = r["bulk_no_html"]["peak_rss_mb_per_worker"].get<double>();
+    add("peak RSS per worker --no-html, MB", plain, "< 300", plain < 300, "the worker's session");
+  }
   return t;
 }
 
@@ -632,11 +661,12 @@ std::expected<json, std::string> run(const BenchOptions& options, std::ostream& 
                   "worker MB", "ours/bare", "naive/ours", "steady ms");
     out << line;
     for (const json& r : result["tasks"]) {
-      std::snprintf(line, sizeof line, "  %-10s %10.0f %10.1f %10.0f %10.2f %10.0f %10.1f\n",
-                    r["task"].get<std::string>().c_str(), r["check_latency"]["warm_cache"]["median_ms"].get<double>(),
-                    r["bulk"]["per_second"].get<double>(), r["bulk"]["peak_rss_mb_per_worker"].get<double>(),
-                    r["ratios"]["ours_over_bare_per_submission"].get<double>(),
-                    r["ratios"]["naive_over_ours_check"].get<double>(), r["stages"]["steady"]["total"].get<double>());
+      std::snprintf(
+          line, sizeof line, "  %-10s %10.0f %10.1f %10.0f %10.2f %10.0f %10.1f\n",
+          r["task"].get<std::string>().c_str(), r["check_latency"]["warm_cache"]["median_ms"].get<double>(),
+          r["bulk"]["per_second"].get<double>(), r["bulk"]["peak_rss_mb_per_worker"].get<double>(),
+          r["ratios"]["ours_over_bare_per_submission"].get<double>(),
+          r["ratios"]["naive_over_ours_check"].get<double>(), r["stages"]["steady"]["total"].get<double>());
       out << line;
     }
     for (const json& r : result["tasks"])

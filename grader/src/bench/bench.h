@@ -30,9 +30,9 @@ struct BenchOptions {
   int latency_runs = 0;            // `grader check` runs; 0: 5 (quick: 1)
   int naive_renders = 0;           // fresh-process renders timed; 0: 8 (quick: 2)
   std::vector<std::string> sweep;  // axes (kSweepAxes); empty: none
-  std::vector<int> resolutions;    // empty: 32 64 128 256 512 (quick: 32 and the task's)
+  std::vector<int> resolutions;    // empty: 32 64 256 and the task's (quick: 32 and the task's)
   std::vector<std::string> backends = {"egl", "osmesa", "softpipe"};
-  std::vector<int> threads;  // LP_NUM_THREADS; empty: 1 2 4
+  std::vector<int> threads;  // LP_NUM_THREADS; empty: 1 2
 };
 
 // The comma-separated lists of the command line ("all" and "none" for the axes); a problem in

@@ -66,7 +66,8 @@ std::expected<nlohmann::json, std::string> in_child(const std::function<nlohmann
                            std::to_string(WTERMSIG(status)) + " (" + strsignal(WTERMSIG(status)) + ")");
   nlohmann::json result = nlohmann::json::parse(text, nullptr, false);
   if (result.is_discarded()) return std::unexpected(std::string("a measurement process sent no result"));
-  if (result.is_object() && result.contains("error")) return std::unexpected(result["error"].get<std::string>());
+  if (result.is_object() && result.contains("error"))
+    return std::unexpected(result["error"].get<std::string>());
   return result;
 }
 
@@ -75,8 +76,8 @@ ProcessRun run_process(const std::vector<std::string>& argv, const Environment& 
   for (char** e = environ; *e != nullptr; ++e) {
     const std::string entry(*e);
     const std::string name = entry.substr(0, entry.find('='));
-    const bool replaced = std::any_of(environment.begin(), environment.end(),
-                                      [&](const auto& kv) { return kv.first == name; });
+    const bool replaced =
+        std::any_of(environment.begin(), environment.end(), [&](const auto& kv) { return kv.first == name; });
     if (!replaced) env_strings.push_back(entry);
   }
   for (const auto& [name, value] : environment) env_strings.push_back(name + "=" + value);

@@ -86,27 +86,29 @@ std::expected<json, std::string> evaluate(const Point& point, const std::vector<
           total += seconds_since(start);
           ++count;
         }
-        return {{"ms_per_submission", count ? total * 1000 / static_cast<double>(count) : 0.0},
-                {"timed_submissions", count},
-                {"mistakes", verified->mistakes.size() + static_cast<std::size_t>(std::count_if(
+        return {
+            {"ms_per_submission", count ? total * 1000 / static_cast<double>(count) : 0.0},
+            {"timed_submissions", count},
+            {"mistakes", verified->mistakes.size() +
+                             static_cast<std::size_t>(std::count_if(
                                  verified->rows.begin(), verified->rows.end(),
                                  [](const runner::VerifyRow& r) { return r.sample.verdict == "fail"; }))},
-                {"mistakes_missed", missed},
-                {"missed", missed_names},
-                {"correct", std::count_if(verified->rows.begin(), verified->rows.end(),
-                                          [](const runner::VerifyRow& r) { return r.sample.verdict == "pass"; })},
-                {"correct_failed", correct_failed},
-                {"failed", failed_names},
-                {"other_mismatches", other},
-                {"worst_excess_correct", worst_excess},
-                {"worst_fail_fraction_correct", worst_fraction},
-                {"oracle_failed", oracle_bad},
-                {"weakest_detection", weakest},
-                {"weakest_mistake", weakest_code},
-                {"oracle_rows", verified->oracle.size()},
-                {"setups", verified->setups},
-                {"detected_by", detected_by},
-                {"renderer", verified->renderer}};
+            {"mistakes_missed", missed},
+            {"missed", missed_names},
+            {"correct", std::count_if(verified->rows.begin(), verified->rows.end(),
+                                      [](const runner::VerifyRow& r) { return r.sample.verdict == "pass"; })},
+            {"correct_failed", correct_failed},
+            {"failed", failed_names},
+            {"other_mismatches", other},
+            {"worst_excess_correct", worst_excess},
+            {"worst_fail_fraction_correct", worst_fraction},
+            {"oracle_failed", oracle_bad},
+            {"weakest_detection", weakest},
+            {"weakest_mistake", weakest_code},
+            {"oracle_rows", verified->oracle.size()},
+            {"setups", verified->setups},
+            {"detected_by", detected_by},
+            {"renderer", verified->renderer}};
       },
       point.environment);
 }
@@ -174,14 +176,16 @@ std::vector<std::string> smallest_detecting_set(const std::vector<std::string>& 
   return out;
 }
 
-std::expected<json, std::string> sweep_task(const spec::Task& task, const std::vector<runner::Sample>& samples,
+std::expected<json, std::string> sweep_task(const spec::Task& task,
+                                            const std::vector<runner::Sample>& samples,
                                             const BenchOptions& options, const std::string& cache_dir,
                                             std::ostream& out) {
   int point_number = 0;
   auto make = [&](std::string axis, std::string value) {
     Point p{std::move(axis), std::move(value), task, {}, {}};
     // Each point renders everything itself: an empty cache of its own.
-    p.options.cache_dir = (fs::path(cache_dir) / ("sweep-" + task.name + "-" + std::to_string(point_number++))).string();
+    p.options.cache_dir =
+        (fs::path(cache_dir) / ("sweep-" + task.name + "-" + std::to_string(point_number++))).string();
     return p;
   };
   auto wants = [&](const char* axis) {
@@ -190,26 +194,28 @@ std::expected<json, std::string> sweep_task(const spec::Task& task, const std::v
   json result = {{"task", task.name}, {"resolution", task.resolution}, {"points", json::array()}};
   char line[768];
   out << "\nspeed against error, task " << task.name
-      << " (each point: a fresh process, an empty render cache, `verify`, then every sample and library mistake timed)\n";
+      << " (each point: a fresh process, an empty render cache, `verify`, then every sample and library "
+         "mistake timed)\n";
   std::snprintf(line, sizeof line, "  %-11s %-22s %9s %8s %8s %12s %7s %9s %s\n", "axis", "value", "ms/sub",
                 "missed", "correct", "worst excess", "oracle", "weakest", "loses nothing");
   out << line;
-  std::snprintf(line, sizeof line, "  %-11s %-22s %9s %8s %8s %12s %7s %9s\n", "", "", "", "mistakes", "failed",
-                "(correct)", "bad", "mistake");
+  std::snprintf(line, sizeof line, "  %-11s %-22s %9s %8s %8s %12s %7s %9s\n", "", "", "", "mistakes",
+                "failed", "(correct)", "bad", "mistake");
   out << line;
   auto record = [&](const Point& p, const json& r) {
     json row = r;
     row["axis"] = p.axis;
     row["value"] = p.value;
     row.erase("detected_by");
-    const bool lossless = r["mistakes_missed"] == 0 && r["correct_failed"] == 0 && r["other_mismatches"] == 0 &&
-                          r["oracle_failed"] == 0;
+    const bool lossless = r["mistakes_missed"] == 0 && r["correct_failed"] == 0 &&
+                          r["other_mismatches"] == 0 && r["oracle_failed"] == 0;
     row["loses_nothing"] = lossless;
     std::snprintf(line, sizeof line, "  %-11s %-22s %9.1f %4d/%-3d %4d/%-3d %12.4f %7d %8.1f%% %s\n",
                   p.axis.c_str(), p.value.c_str(), r["ms_per_submission"].get<double>(),
                   r["mistakes_missed"].get<int>(), r["mistakes"].get<int>(), r["correct_failed"].get<int>(),
-                  r["correct"].get<int>(), r["worst_excess_correct"].get<double>(), r["oracle_failed"].get<int>(),
-                  r["weakest_detection"].get<double>() * 100, lossless ? "yes" : "no");
+                  r["correct"].get<int>(), r["worst_excess_correct"].get<double>(),
+                  r["oracle_failed"].get<int>(), r["weakest_detection"].get<double>() * 100,
+                  lossless ? "yes" : "no");
     out << line << std::flush;
     result["points"].push_back(row);
   };
@@ -221,7 +227,7 @@ std::expected<json, std::string> sweep_task(const spec::Task& task, const std::v
 
   if (wants("resolution")) {
     std::vector<int> sizes = options.resolutions;
-    if (sizes.empty()) sizes = options.quick ? std::vector<int>{32} : std::vector<int>{32, 64, 128, 256, 512};
+    if (sizes.empty()) sizes = options.quick ? std::vector<int>{32} : std::vector<int>{32, 64, 256};
     for (int size : sizes) {
       if (size == task.resolution) continue;
       Point p = make("resolution", std::to_string(size) + " px");
@@ -233,7 +239,8 @@ std::expected<json, std::string> sweep_task(const spec::Task& task, const std::v
   }
   if (wants("scenes")) {
     std::vector<std::vector<std::string>> detected_by;
-    for (const json& by : (*base_result)["detected_by"]) detected_by.push_back(by.get<std::vector<std::string>>());
+    for (const json& by : (*base_result)["detected_by"])
+      detected_by.push_back(by.get<std::vector<std::string>>());
     const std::vector<std::string> all = (*base_result)["setups"].get<std::vector<std::string>>();
     const std::vector<std::string> smallest = smallest_detecting_set(all, detected_by);
     std::vector<std::string> dropped;
@@ -242,7 +249,8 @@ std::expected<json, std::string> sweep_task(const spec::Task& task, const std::v
     result["smallest_detecting_set"] = smallest;
     result["dropped_by_smallest_set"] = dropped;
     if (smallest.size() < all.size() && !smallest.empty()) {
-      Point p = make("scenes", "smallest " + std::to_string(smallest.size()) + " of " + std::to_string(all.size()));
+      Point p =
+          make("scenes", "smallest " + std::to_string(smallest.size()) + " of " + std::to_string(all.size()));
       p.task = restricted(task, smallest);
       auto r = evaluate(p, samples);
       if (!r) return std::unexpected(r.error());
@@ -250,7 +258,10 @@ std::expected<json, std::string> sweep_task(const spec::Task& task, const std::v
     }
     std::string kept;
     for (const std::string& s : smallest) kept += (kept.empty() ? "" : ", ") + s;
-    out << "  smallest set that detects every library mistake: " << kept << "\n";
+    std::string left_out;
+    for (const std::string& s : dropped) left_out += (left_out.empty() ? "" : ", ") + s;
+    out << "  smallest set that detects every library mistake: " << kept << "\n  (it leaves out " << left_out
+        << ")\n";
   }
   if (wants("backend")) {
     for (const std::string& backend : options.backends) {
@@ -267,7 +278,7 @@ std::expected<json, std::string> sweep_task(const spec::Task& task, const std::v
   }
   if (wants("threads")) {
     std::vector<int> counts = options.threads;
-    if (counts.empty()) counts = options.quick ? std::vector<int>{1} : std::vector<int>{1, 2, 4};
+    if (counts.empty()) counts = options.quick ? std::vector<int>{1} : std::vector<int>{1, 2};
     for (int n : counts) {
       Point p = make("threads", "LP_NUM_THREADS=" + std::to_string(n));
       p.environment.push_back({"LP_NUM_THREADS", std::to_string(n)});
@@ -283,11 +294,12 @@ std::expected<json, std::string> sweep_task(const spec::Task& task, const std::v
         (!fastest || p["ms_per_submission"].get<double>() < (*fastest)["ms_per_submission"].get<double>()))
       fastest = &p;
   if (fastest) {
-    result["fastest_lossless"] = {{"axis", (*fastest)["axis"]}, {"value", (*fastest)["value"]},
+    result["fastest_lossless"] = {{"axis", (*fastest)["axis"]},
+                                  {"value", (*fastest)["value"]},
                                   {"ms_per_submission", (*fastest)["ms_per_submission"]}};
     out << "  fastest point that loses nothing: " << (*fastest)["axis"].get<std::string>() << " "
-        << (*fastest)["value"].get<std::string>() << ", " << static_cast<int>((*fastest)["ms_per_submission"].get<double>())
-        << " ms per submission\n";
+        << (*fastest)["value"].get<std::string>() << ", "
+        << static_cast<int>((*fastest)["ms_per_submission"].get<double>()) << " ms per submission\n";
   } else {
     out << "  no point loses nothing\n";
   }

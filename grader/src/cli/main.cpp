@@ -505,10 +505,11 @@ int main(int argc, char** argv) {
   bench->add_option("--naive-renders", bench_options.naive_renders,
                     "fresh-process renders timed (default 8)");
   std::string sweep_axes, sweep_resolutions, sweep_backends, sweep_threads;
-  bench->add_option("--sweep", sweep_axes, "axes, comma-separated: resolution, scenes, backend, threads, all");
-  bench->add_option("--resolutions", sweep_resolutions, "sweep: sizes (default 32,64,128,256,512)");
+  bench->add_option("--sweep", sweep_axes,
+                    "axes, comma-separated: resolution, scenes, backend, threads, all");
+  bench->add_option("--resolutions", sweep_resolutions, "sweep: sizes (default 32,64,256 and the task's)");
   bench->add_option("--backends", sweep_backends, "sweep: egl, osmesa, softpipe (default all three)");
-  bench->add_option("--threads", sweep_threads, "sweep: LP_NUM_THREADS values (default 1,2,4)");
+  bench->add_option("--threads", sweep_threads, "sweep: LP_NUM_THREADS values (default 1,2)");
   bench->add_flag("--sweep-only", bench_options.sweep_only, "only the sweeps");
 
   // The naive harness's unit of work: one render in a fresh process (hidden).

@@ -10,7 +10,7 @@ namespace grader {
 
 struct StageTimes {
   double context = 0;     // the GL context and the engine (Session::open)
-  double setup = 0;       // the reference program, the meshes (the rest of Session::open)
+  double setup = 0;       // the reference (glslang, GL program), the meshes: the rest of Session::open
   double frontend = 0;    // glslang: parse, link, reflection, the interface check
   double compile = 0;     // the GL driver's compile and link of the submission
   double first_draw = 0;  // the first draw of each program: llvmpipe compiles it (JIT)
@@ -34,7 +34,7 @@ void set_active_stage_times(StageTimes* times);
 // accumulator; does nothing when none is active.
 class StageTimer {
  public:
-  explicit StageTimer(double StageTimes::* field) : times_(active_stage_times()), field_(field) {
+  explicit StageTimer(double StageTimes::*field) : times_(active_stage_times()), field_(field) {
     if (times_) start_ = std::chrono::steady_clock::now();
   }
   ~StageTimer() { stop(); }
@@ -48,7 +48,7 @@ class StageTimer {
 
  private:
   StageTimes* times_;
-  double StageTimes::* field_;
+  double StageTimes::*field_;
   std::chrono::steady_clock::time_point start_;
 };
 

@@ -282,7 +282,8 @@ void Session::diagnose(Report& report, const std::vector<judge::SetupRenders>& r
           break;
         }
         StageTimer diagnose_timer(&StageTimes::diagnose);
-        const std::optional<double> here = judge::mistake_agreement(task_, *term, {{&submission->submission, expected}});
+        const std::optional<double> here =
+            judge::mistake_agreement(task_, *term, {{&submission->submission, expected}});
         if (here)
           agreement = std::min(agreement, *here);
         else
@@ -300,7 +301,8 @@ void Session::diagnose(Report& report, const std::vector<judge::SetupRenders>& r
       if (!usable || setups_.empty()) continue;
       StageTimer diagnose_timer(&StageTimes::diagnose);
       const std::set<spec::Term> terms(mistake.terms.begin(), mistake.terms.end());
-      const Candidate candidate{m, agreement, judge::picture_agreement(task_, pictures), terms == wrong_terms};
+      const Candidate candidate{m, agreement, judge::picture_agreement(task_, pictures),
+                                terms == wrong_terms};
       if (!best || candidate.key() > best->key()) best = candidate;
     }
     if (best) judge::explain_with_mistake(finding, task_.mistakes[best->mistake], best->agreement);
