@@ -72,6 +72,14 @@ Comparison compare(const CompareInputs& in) {
   const bool base_usable = in.reference_base != nullptr && in.submission_base != nullptr;
   const Image* ref_base = base_usable ? in.reference_base : nullptr;
   const Image* sub_base = base_usable ? in.submission_base : nullptr;
+  // The reference as compared, read once: each pixel is a neighbour of up to (2r+1)^2 others.
+  std::vector<std::array<float, 3>> expected_at(ref.pixel_count());
+  std::vector<std::uint8_t> matchable(ref.pixel_count(), 0);
+  for (std::size_t j = 0; j < ref.pixel_count(); ++j) {
+    if (!ref.covered[j] || !finite_rgb(ref, j)) continue;
+    matchable[j] = 1;
+    expected_at[j] = value_at(ref, ref_base, j, in.mode);
+  }
 
   for (int y = 0; y < ref.height; ++y) {
     for (int x = 0; x < ref.width; ++x) {
@@ -97,15 +105,16 @@ Comparison compare(const CompareInputs& in) {
       }
       const std::array<float, 3> actual = value_at(sub, sub_base, i, in.mode);
       // Position deviation: the pixel matches if any reference pixel within the radius does.
+      // Most match the pixel itself, so it is tried first.
       float best = std::numeric_limits<float>::infinity();
+      if (matchable[i]) best = max_channel_difference(expected_at[i], actual);
       for (int dy = -in.radius; dy <= in.radius && best > tolerance; ++dy) {
         for (int dx = -in.radius; dx <= in.radius; ++dx) {
           const int nx = x + dx, ny = y + dy;
           if (nx < 0 || ny < 0 || nx >= ref.width || ny >= ref.height) continue;
           const std::size_t j = ref.index(nx, ny);
-          if (!ref.covered[j] || !finite_rgb(ref, j)) continue;
-          const std::array<float, 3> expected = value_at(ref, ref_base, j, in.mode);
-          const float d = max_channel_difference(expected, actual);
+          if (!matchable[j]) continue;
+          const float d = max_channel_difference(expected_at[j], actual);
           best = std::min(best, d);
           if (best <= tolerance) break;
         }

@@ -43,6 +43,14 @@ std::vector<float> difference_heat_map(const Image& reference, const Image& subm
 // square-root scale, so the narrow bands where it opens show).
 std::vector<float> tolerance_picture(const std::vector<float>& tolerance);
 
+// Image files written by another process: `grade` starts one writer for the whole run
+// (runner/image_writer.h), so the OpenImageIO module (about 120 MB resident, 260 libraries) is
+// loaded once instead of in every worker. After write_images_through(socket), write_image
+// sends its files over `socket`, a connected stream socket (-1: write them here again).
+void write_images_through(int socket);
+// The writer's side: writes the files asked for on `socket` until it closes.
+void serve_image_requests(int socket);
+
 // One image: RGB float data, 3 channels per pixel, rows from the top. ".png" clamps to [0,1]
 // and writes 8 bits; ".exr" keeps floats, NaN and Inf included.
 std::expected<void, std::string> write_image(const std::string& path, int width, int height,

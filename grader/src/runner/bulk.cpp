@@ -23,6 +23,7 @@
 #include "report/gradescope.h"
 #include "report/html.h"
 #include "report/json.h"
+#include "runner/image_writer.h"
 #include "runner/session.h"
 #include "runner/unfinished.h"
 
@@ -228,6 +229,10 @@ std::expected<std::vector<StudentResult>, GraderError> grade_class(
   const int wanted =
       options.workers > 0 ? options.workers : static_cast<int>(std::max(1L, sysconf(_SC_NPROCESSORS_ONLN)));
   const int pool = std::max(1, std::min<int>(wanted, static_cast<int>(todo.size())));
+  // One process writes every worker's pictures; without it, each worker writes its own.
+  std::unique_ptr<ImageWriter> writer;
+  if (options.html && !todo.empty())
+    if (auto started = ImageWriter::start()) writer = std::move(*started);
   std::vector<Worker> workers;
   std::string startup_error;
   auto start_worker = [&]() -> Worker {
@@ -243,6 +248,7 @@ std::expected<std::vector<StudentResult>, GraderError> grade_class(
         close(other.to_worker);
         close(other.from_worker);
       }
+      if (writer) writer->use();
       worker_main(task, root, students, options, down[0], up[1]);
     }
     close(down[0]);

@@ -1,0 +1,34 @@
+// The process that writes the image files of every worker of a `grade` run. Writing a PNG
+// needs the OpenImageIO module, about 120 MB resident once loaded (report/images.h); loaded
+// in one process for the whole run, it costs that once instead of once per worker.
+#pragma once
+
+#include <sys/types.h>
+
+#include <expected>
+#include <memory>
+#include <string>
+
+namespace grader::runner {
+
+class ImageWriter {
+ public:
+  // Forks the writer. Call it while this process runs no other thread and holds no GL context.
+  static std::expected<std::unique_ptr<ImageWriter>, std::string> start();
+  ~ImageWriter();  // ends the writer (after the workers, whose files it writes)
+  ImageWriter(const ImageWriter&) = delete;
+  ImageWriter& operator=(const ImageWriter&) = delete;
+
+  // In a worker: from now on this process's image files are written by the writer. False when
+  // it cannot be reached; they are then written here, as without a writer.
+  bool use() const;
+
+ private:
+  ImageWriter(pid_t pid, int listener, std::string name)
+      : pid_(pid), listener_(listener), name_(std::move(name)) {}
+  pid_t pid_;
+  int listener_;
+  std::string name_;  // the abstract socket's name
+};
+
+}  // namespace grader::runner
