@@ -476,7 +476,26 @@ std::expected<json, std::string> bench_task(const spec::Task& task, const std::v
   const int naive_count = options.naive_renders > 0 ? options.naive_renders : (options.quick ? 2 : 8);
   json naive_run = naive(c, naive_count, rendered_sample);
   const double naive_renders = (*cold)["renders"].get<double>();
-  const double steady_ms = (*warm)["steady"]["total"].get<double>();
+  // Ours and the bare minimum per submission, in alternating rounds (each in a fresh child):
+  // the draws dominate both and drift from minute to minute on a shared machine, so the ratio
+  // is taken of the medians of rounds run side by side, not of one run of each.
+  std::vector<double> ours_rounds = {(*warm)["steady"]["total"].get<double>()};
+  std::vector<double> bare_rounds = {(*bare)["per_submission_ms"].get<double>()};
+  for (int round = 1; round < (options.quick ? 1 : 3); ++round) {
+    auto ours_again = warm_and_steady(c);
+    auto bare_again = bare_minimum(c);
+    if (!ours_again) return std::unexpected(ours_again.error());
+    if (!bare_again) return std::unexpected(bare_again.error());
+    ours_rounds.push_back((*ours_again)["steady"]["total"].get<double>());
+    bare_rounds.push_back((*bare_again)["per_submission_ms"].get<double>());
+  }
+  auto median_of = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v.size() % 2 ? v[v.size() / 2] : (v[v.size() / 2 - 1] + v[v.size() / 2]) / 2;
+  };
+  result["ratio_rounds"] = {{"ours_per_submission_ms", ours_rounds}, {"bare_per_submission_ms", bare_rounds}};
+  const double steady_ms = median_of(ours_rounds);
+  const double bare_ms = median_of(bare_rounds);
   const double naive_check_ms =
       naive_renders * naive_run["per_render_ms"].get<double>() + (*warm)["steady"]["compare"].get<double>();
   naive_run["renders_per_check"] = naive_renders;
@@ -487,16 +506,17 @@ std::expected<json, std::string> bench_task(const spec::Task& task, const std::v
       1000.0 * (*bulk_run)["workers"].get<double>() / (*bulk_run)["per_second"].get<double>();
   const double warm_in_process_ms = (*warm)["warm"]["total"].get<double>();
   json ratios = {
-      {"ours_over_bare_per_submission", steady_ms / (*bare)["per_submission_ms"].get<double>()},
+      {"ours_over_bare_per_submission", steady_ms / bare_ms},
       {"ours_over_bare_single_check", warm_in_process_ms / (*bare)["single_check_ms"].get<double>()},
       {"naive_over_ours_check", naive_check_ms / latency_warm["median_ms"].get<double>()},
       {"naive_over_ours_bulk", naive_check_ms / bulk_per_submission_ms},
   };
   result["ratios"] = ratios;
   std::snprintf(line, sizeof line,
-                "  bare minimum: %.1f ms per submission (%.0f draws), single check %.0f ms in-process; "
-                "ours %.1f and %.0f ms: ours/bare %.2fx per submission, %.2fx single check\n",
-                (*bare)["per_submission_ms"].get<double>(), (*bare)["draws_per_submission"].get<double>(),
+                "  bare minimum: %.1f ms per submission (%.0f draws; median of %zu rounds alternating with "
+                "ours), single check %.0f ms in-process; ours %.1f and %.0f ms: ours/bare %.2fx per "
+                "submission, %.2fx single check\n",
+                bare_ms, (*bare)["draws_per_submission"].get<double>(), bare_rounds.size(),
                 (*bare)["single_check_ms"].get<double>(), steady_ms, warm_in_process_ms,
                 ratios["ours_over_bare_per_submission"].get<double>(),
                 ratios["ours_over_bare_single_check"].get<double>());
