@@ -67,7 +67,7 @@ BrowserRun open_in_browser(const fs::path& page, const std::string& harness_scri
   const std::string command =
       "timeout 120 '" + chromium +
       "' --headless --no-sandbox --disable-gpu --disable-background-networking --disable-component-update"
-      " --disable-sync --disable-quic --no-first-run --no-default-browser-check --allow-file-access-from-files"
+      " --disable-sync --disable-quic --disable-dev-shm-usage --no-first-run --no-default-browser-check --allow-file-access-from-files"
       " --enable-logging=stderr --v=0 --virtual-time-budget=10000 --user-data-dir='" +
       (scratch / "profile").string() + "' --dump-dom 'file://" + fs::absolute(harness).string() + "' 2>'" +
       (scratch / "chromium.log").string() + "'";
