@@ -440,3 +440,26 @@ TEST(CompareImages, ExcessSaysHowFarAndWhichWayEachFailingPixelIsOff) {
 
 }  // namespace
 }  // namespace grader::judge
+
+namespace grader::judge {
+namespace {
+
+TEST(CompareImages, AKeptReferenceViewGivesTheSameComparison) {
+  Renders s = make(step(4), step(4));
+  set_channel(s.submission, 2, 2, 0, 0.9f);
+  set_channel(s.submission, 6, 1, 1, std::nanf(""));
+  for (ValueMode mode : {ValueMode::display, ValueMode::contribution}) {
+    const Comparison fresh = compare(s.inputs(1, mode));
+    const ReferenceView view = prepare_reference(s.reference, nullptr, mode);
+    CompareInputs kept = s.inputs(1, mode);
+    kept.view = &view;
+    const Comparison again = compare(kept);
+    EXPECT_EQ(again.failed, fresh.failed);
+    EXPECT_EQ(again.non_finite, fresh.non_finite);
+    EXPECT_EQ(again.failing, fresh.failing);
+    EXPECT_FLOAT_EQ(again.worst_excess, fresh.worst_excess);
+  }
+}
+
+}  // namespace
+}  // namespace grader::judge

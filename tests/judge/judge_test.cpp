@@ -533,3 +533,36 @@ TEST(NanBlame, AClearMajorityIsBlamedWhenNoTermFitsEverywhere) {
 
 }  // namespace
 }  // namespace grader::judge
+
+namespace grader::judge {
+namespace {
+
+TEST(PassRenderKeeps, WhatItDerivesFromTheReferenceOncePerKey) {
+  Image reference(4, 4);
+  for (std::size_t i = 0; i < reference.pixel_count(); ++i) {
+    reference.covered[i] = 1;
+    reference.rgba[i * 4] = 0.25f * static_cast<float>(i % 4);
+  }
+  const PassRender pass{plan::full_pass(), reference, reference, std::vector<float>(16, 0.1f)};
+  spec::Tolerance tolerance;
+  const std::vector<float>& with = pass.tolerance(tolerance, true);
+  EXPECT_EQ(&with, &pass.tolerance(tolerance, true));  // made once
+  EXPECT_FLOAT_EQ(with[0], tolerance.absolute + tolerance.sensitivity * 0.1f);
+  const std::vector<float>& without = pass.tolerance(tolerance, false);
+  EXPECT_NE(&with, &without);
+  EXPECT_FLOAT_EQ(without[0], tolerance.absolute);
+  spec::Tolerance wider = tolerance;
+  wider.absolute = 0.1f;
+  EXPECT_FLOAT_EQ(pass.tolerance(wider, false)[0], 0.1f);
+  EXPECT_EQ(&with, &pass.tolerance(tolerance, true));  // still where it was
+  const ReferenceView& display = pass.view(ValueMode::display, nullptr);
+  EXPECT_EQ(&display, &pass.view(ValueMode::display, nullptr));
+  EXPECT_NE(&display, &pass.view(ValueMode::contribution, nullptr));
+  const ReferenceView& based = pass.view(ValueMode::display, &reference);
+  EXPECT_NE(&display, &based);
+  EXPECT_FLOAT_EQ(based.value[3][0], 0.0f);  // the base taken off
+  EXPECT_FLOAT_EQ(display.value[3][0], 0.75f);
+}
+
+}  // namespace
+}  // namespace grader::judge

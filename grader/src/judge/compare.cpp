@@ -63,6 +63,18 @@ std::vector<std::uint8_t> non_finite_mask(const Image& image) {
   return mask;
 }
 
+ReferenceView prepare_reference(const Image& reference, const Image* base, ValueMode mode) {
+  ReferenceView view;
+  view.value.resize(reference.pixel_count());
+  view.matchable.assign(reference.pixel_count(), 0);
+  for (std::size_t j = 0; j < reference.pixel_count(); ++j) {
+    if (!reference.covered[j] || !finite_rgb(reference, j)) continue;
+    view.matchable[j] = 1;
+    view.value[j] = value_at(reference, base, j, mode);
+  }
+  return view;
+}
+
 Comparison compare(const CompareInputs& in) {
   const Image& ref = *in.reference;
   const Image& sub = *in.submission;
@@ -72,15 +84,12 @@ Comparison compare(const CompareInputs& in) {
   const bool base_usable = in.reference_base != nullptr && in.submission_base != nullptr;
   const Image* ref_base = base_usable ? in.reference_base : nullptr;
   const Image* sub_base = base_usable ? in.submission_base : nullptr;
-  // The reference as compared, read once: each pixel is a neighbour of up to (2r+1)^2 others.
-  std::vector<std::array<float, 3>> expected_at(ref.pixel_count());
-  std::vector<std::uint8_t> matchable(ref.pixel_count(), 0);
-  for (std::size_t j = 0; j < ref.pixel_count(); ++j) {
-    if (!ref.covered[j] || !finite_rgb(ref, j)) continue;
-    matchable[j] = 1;
-    expected_at[j] = value_at(ref, ref_base, j, in.mode);
-  }
-
+  // The reference as compared, read once (each pixel is a neighbour of up to (2r+1)^2 others),
+  // or kept by the caller across submissions. Reading it all first measured faster than
+  // reading it as needed, even for a comparison made once (diagnosis).
+  ReferenceView made;
+  if (in.view == nullptr) made = prepare_reference(ref, ref_base, in.mode);
+  const ReferenceView& view = in.view != nullptr ? *in.view : made;
   for (int y = 0; y < ref.height; ++y) {
     for (int x = 0; x < ref.width; ++x) {
       const std::size_t i = ref.index(x, y);
@@ -107,14 +116,14 @@ Comparison compare(const CompareInputs& in) {
       // Position deviation: the pixel matches if any reference pixel within the radius does.
       // Most match the pixel itself, so it is tried first.
       float best = std::numeric_limits<float>::infinity();
-      if (matchable[i]) best = max_channel_difference(expected_at[i], actual);
+      if (view.matchable[i]) best = max_channel_difference(view.value[i], actual);
       for (int dy = -in.radius; dy <= in.radius && best > tolerance; ++dy) {
         for (int dx = -in.radius; dx <= in.radius; ++dx) {
           const int nx = x + dx, ny = y + dy;
           if (nx < 0 || ny < 0 || nx >= ref.width || ny >= ref.height) continue;
           const std::size_t j = ref.index(nx, ny);
-          if (!matchable[j]) continue;
-          const float d = max_channel_difference(expected_at[j], actual);
+          if (!view.matchable[j]) continue;
+          const float d = max_channel_difference(view.value[j], actual);
           best = std::min(best, d);
           if (best <= tolerance) break;
         }

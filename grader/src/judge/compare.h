@@ -57,6 +57,16 @@ std::vector<float> tolerance_image(const Image& reference, const spec::Tolerance
 // (pixels that only one covers count as unchanged: coverage has its own allowance).
 std::vector<float> sensitivity_image(const Image& reference, const std::vector<Image>& perturbed);
 
+// The reference as compare() reads it: per pixel its value (in the comparison's value mode,
+// less the base when there is one) and whether it can match at all (covered and finite). It
+// depends on the reference alone, so a session that compares many submissions with the same
+// reference makes it once (PassRender::view).
+struct ReferenceView {
+  std::vector<std::array<float, 3>> value;
+  std::vector<std::uint8_t> matchable;
+};
+ReferenceView prepare_reference(const Image& reference, const Image* base, ValueMode mode);
+
 struct CompareInputs {
   const Image* reference = nullptr;
   const Image* submission = nullptr;
@@ -69,6 +79,8 @@ struct CompareInputs {
   const std::vector<std::uint8_t>* ignore = nullptr;  // pixels left out (blamed elsewhere)
   // When comparing with a mistake's render: NaN where the mistake has NaN too is a match.
   bool nan_matches_nan = false;
+  // prepare_reference(*reference, reference_base, mode), when the caller keeps one; else made here.
+  const ReferenceView* view = nullptr;
 };
 
 Comparison compare(const CompareInputs& inputs);

@@ -148,6 +148,24 @@ std::vector<bool> blame_shared_nan(const spec::Task& task, const std::vector<Set
   return blamed;
 }
 
+const std::vector<float>& PassRender::tolerance(const spec::Tolerance& spec, bool with_sensitivity) const {
+  for (const KeptTolerance& kept : kept_tolerances_)
+    if (kept.absolute == spec.absolute && kept.sensitivity == spec.sensitivity &&
+        kept.with_sensitivity == with_sensitivity)
+      return kept.pixels;
+  kept_tolerances_.push_back(
+      {spec.absolute, spec.sensitivity, with_sensitivity,
+       tolerance_image(reference, spec, with_sensitivity ? sensitivity : std::vector<float>{})});
+  return kept_tolerances_.back().pixels;
+}
+
+const ReferenceView& PassRender::view(ValueMode mode, const Image* base) const {
+  for (const KeptView& kept : kept_views_)
+    if (kept.mode == mode && kept.with_base == (base != nullptr)) return kept.view;
+  kept_views_.push_back({mode, base != nullptr, prepare_reference(reference, base, mode)});
+  return kept_views_.back().view;
+}
+
 SetupJudgement judge_setup(const spec::Task& task, const SetupRenders& renders,
                            const std::vector<bool>* nan_blame) {
   SetupJudgement out;
@@ -184,9 +202,16 @@ SetupJudgement judge_setup(const spec::Task& task, const SetupRenders& renders,
   // The dark pass: every term off. Light here is light that no uniform controls; it is
   // subtracted before the terms are judged so it is not blamed on every term at once.
   {
-    const std::vector<float> tolerance = tolerance_image(dark->reference, task.tolerance);
-    out.dark = compare({&dark->reference, &dark->submission, &tolerance, task.tolerance.edge_radius,
-                        ValueMode::contribution, nullptr, nullptr, &shared});
+    CompareInputs inputs{&dark->reference,
+                         &dark->submission,
+                         &dark->tolerance(task.tolerance, false),
+                         task.tolerance.edge_radius,
+                         ValueMode::contribution,
+                         nullptr,
+                         nullptr,
+                         &shared};
+    inputs.view = &dark->view(inputs.mode, nullptr);
+    out.dark = compare(inputs);
     out.uncontrolled_light =
         out.dark.failed > out.dark.non_finite && out.dark.fail_fraction() > task.tolerance.max_fail_fraction;
   }
@@ -195,14 +220,13 @@ SetupJudgement judge_setup(const spec::Task& task, const SetupRenders& renders,
     const Term term = terms[t];
     const PassRender* render = renders.find(spec::term_name(term));
     const spec::Tolerance& tolerance = tolerance_of(task, term);
-    const std::vector<float> tolerance_pixels =
-        tolerance_image(render->reference, tolerance, render->sensitivity);
-    CompareInputs inputs{&render->reference, &render->submission, &tolerance_pixels, tolerance.edge_radius,
-                         ValueMode::contribution};
+    CompareInputs inputs{&render->reference, &render->submission, &render->tolerance(tolerance, true),
+                         tolerance.edge_radius, ValueMode::contribution};
     if (out.uncontrolled_light) {
       inputs.reference_base = &dark->reference;
       inputs.submission_base = &dark->submission;
     }
+    inputs.view = &render->view(inputs.mode, inputs.reference_base);
     if (!blamed_for_shared[t]) inputs.ignore = &shared;
     TermCheck check{term, Status::ok, compare(inputs), "", {}};
     if (fails(check.comparison, tolerance)) {
@@ -213,14 +237,17 @@ SetupJudgement judge_setup(const spec::Task& task, const SetupRenders& renders,
   }
 
   // The full render, as a viewer sees it.
-  const std::vector<float> full_tolerance =
-      tolerance_image(full->reference, task.tolerance, full->sensitivity);
+  const std::vector<float>& full_tolerance = full->tolerance(task.tolerance, true);
   // Light that no uniform controls is its own finding; it is taken out of the sums as well, so
   // it is not blamed on a term through them.
   const Image* reference_base = out.uncontrolled_light ? &dark->reference : nullptr;
   const Image* submission_base = out.uncontrolled_light ? &dark->submission : nullptr;
-  out.full = compare({&full->reference, &full->submission, &full_tolerance, task.tolerance.edge_radius,
-                      ValueMode::display, reference_base, submission_base});
+  {
+    CompareInputs inputs{&full->reference,   &full->submission, &full_tolerance, task.tolerance.edge_radius,
+                         ValueMode::display, reference_base,    submission_base};
+    inputs.view = &full->view(inputs.mode, reference_base);
+    out.full = compare(inputs);
+  }
   out.full_ok = !fails(out.full, task.tolerance);
   const bool every_term_ok = std::all_of(out.terms.begin(), out.terms.end(),
                                          [](const TermCheck& c) { return c.status != Status::wrong; });
@@ -240,11 +267,15 @@ SetupJudgement judge_setup(const spec::Task& task, const SetupRenders& renders,
         out.pairs_wanted.push_back(pair);
         continue;
       }
-      const std::vector<float> tolerance =
-          tolerance_image(render->reference, task.tolerance, render->sensitivity);
-      const Comparison c =
-          compare({&render->reference, &render->submission, &tolerance, task.tolerance.edge_radius,
-                   ValueMode::display, reference_base, submission_base});
+      CompareInputs inputs{&render->reference,
+                           &render->submission,
+                           &render->tolerance(task.tolerance, true),
+                           task.tolerance.edge_radius,
+                           ValueMode::display,
+                           reference_base,
+                           submission_base};
+      inputs.view = &render->view(inputs.mode, reference_base);
+      const Comparison c = compare(inputs);
       if (!fails(c, task.tolerance)) continue;
       explained = true;
       // Blame the term whose own reference is zero where the pair goes wrong.

@@ -2,6 +2,7 @@
 // term is right, which is wrong, where it shows, and why in a student's words.
 #pragma once
 
+#include <list>
 #include <optional>
 #include <string>
 #include <vector>
@@ -15,12 +16,48 @@
 namespace grader::judge {
 
 struct PassRender {
+  PassRender() = default;
+  PassRender(PassRender&&) noexcept = default;
+  PassRender& operator=(PassRender&&) noexcept = default;
+  PassRender(const PassRender&) = default;
+  PassRender& operator=(const PassRender&) = default;
+  PassRender(plan::Pass pass_, Image reference_, Image submission_, std::vector<float> sensitivity_ = {})
+      : pass(std::move(pass_)),
+        reference(std::move(reference_)),
+        submission(std::move(submission_)),
+        sensitivity(std::move(sensitivity_)) {}
+
   plan::Pass pass;
   Image reference;
   Image submission;
   // Per pixel, how much the reference changes when its inputs are perturbed slightly
   // (plan::perturbations); empty when not measured.
   std::vector<float> sensitivity;
+
+  // What depends on the reference alone, made on first use and kept here: a session judges
+  // every submission against the same passes (runner/session.cpp), so it is made once per
+  // session. The reference and the sensitivity must not change once these have been asked for.
+  // The tolerance image (tolerance_image, with the sensitivity or without it).
+  const std::vector<float>& tolerance(const spec::Tolerance& tolerance, bool with_sensitivity) const;
+  // The reference as compare() reads it (prepare_reference). A base, when given, is always the
+  // same image (the setup's dark reference), so it is kept by whether there is one.
+  const ReferenceView& view(ValueMode mode, const Image* base) const;
+
+ private:
+  struct KeptTolerance {
+    float absolute, sensitivity;
+    bool with_sensitivity;
+    std::vector<float> pixels;
+  };
+  struct KeptView {
+    ValueMode mode;
+    bool with_base;
+    ReferenceView view;
+  };
+  // Lists: what was handed out stays where it is when more is kept, and a PassRender moves
+  // without copying (a list's move cannot throw, so a vector of passes moves them too).
+  mutable std::list<KeptTolerance> kept_tolerances_;
+  mutable std::list<KeptView> kept_views_;
 };
 
 struct SetupRenders {
@@ -47,7 +84,7 @@ struct SetupJudgement {
   bool full_ok = true;
   bool uncontrolled_light = false;  // the dark pass is not dark
   Comparison dark;
-  Comparison full;  // the full render, as a viewer sees it
+  Comparison full;                       // the full render, as a viewer sees it
   std::vector<plan::Pass> pairs_wanted;  // render these and judge again
   std::vector<Finding> findings;         // setup-specific, beyond the per-term ones
 };

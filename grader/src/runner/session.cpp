@@ -437,13 +437,35 @@ report::ImageOptions shown_images(const Report& report) {
 
 Report Session::grade_program(Report report, int program, const std::string& out_dir) {
   std::vector<judge::SetupRenders> all_renders(setups_.size());
+  kept_passes_.resize(setups_.size());
+  // A pass is lent from kept_passes_ for this submission and given back at the end, so what the
+  // judge derives from the reference alone (judge::PassRender) is made once per session.
   auto render_pass = [&](std::size_t s, const plan::Pass& pass) {
     ++renders_;
     Image submission =
         engine_->render(program, setup_mesh_[s], plan::pass_uniforms(setups_[s], pass), width_, height_);
-    all_renders[s].passes.push_back(
-        {pass, reference_render(s, pass), std::move(submission), sensitivity(s, pass)});
+    auto kept = kept_passes_[s].find(pass.name);
+    if (kept == kept_passes_[s].end())
+      kept = kept_passes_[s]
+                 .emplace(pass.name,
+                          judge::PassRender{pass, reference_render(s, pass), Image(), sensitivity(s, pass)})
+                 .first;
+    all_renders[s].passes.push_back(std::move(kept->second));
+    kept_passes_[s].erase(kept);
+    all_renders[s].passes.back().submission = std::move(submission);
   };
+  struct GiveBack {
+    std::vector<judge::SetupRenders>& renders;
+    std::vector<std::map<std::string, judge::PassRender>>& kept;
+    ~GiveBack() {
+      for (std::size_t s = 0; s < renders.size(); ++s)
+        for (judge::PassRender& pass : renders[s].passes) {
+          pass.submission = Image();
+          const std::string name = pass.pass.name;
+          kept[s].insert_or_assign(name, std::move(pass));
+        }
+    }
+  } give_back{all_renders, kept_passes_};
   for (std::size_t s = 0; s < setups_.size(); ++s) {
     all_renders[s].label = setups_[s].label;
     for (const plan::Pass& pass : plan::standard_passes(task_)) render_pass(s, pass);

@@ -56,6 +56,9 @@ class Session {
   std::vector<plan::Setup> setups_;
   std::vector<int> setup_mesh_;  // engine mesh per setup
   std::map<std::pair<std::size_t, std::string>, Image> reference_cache_;
+  // Per setup, the passes judged so far (reference, sensitivity and what the judge derives from
+  // them), by name; lent to each submission's judgement (grade_program).
+  std::vector<std::map<std::string, judge::PassRender>> kept_passes_;
   std::map<std::pair<std::size_t, std::string>, std::vector<float>> sensitivity_cache_;
   struct MistakeProgram {
     std::string sources;  // vertex '\0' fragment
