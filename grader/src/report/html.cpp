@@ -194,7 +194,8 @@ std::string scene_words(const std::string& label) {
 }
 
 bool is_lighting_term(const std::string& term) {
-  return term == "ambient" || term == "diffuse" || term == "specular" || term == "emission";
+  const std::optional<spec::Term> parsed = spec::parse_term(term);
+  return parsed && *parsed != spec::Term::geometry;
 }
 
 // Findings with the same code and words (a mistake that makes several terms wrong) as one.

@@ -15,6 +15,7 @@
 #include <mutex>
 
 #include "images/image_module.h"
+#include "report/json.h"
 
 namespace grader::report {
 namespace {
@@ -164,24 +165,12 @@ void serve_image_requests(int socket) {
 
 std::expected<void, std::string> write_image(const std::string& path, int width, int height,
                                              const std::vector<float>& rgb) {
-  // Through a temporary file and a rename, as the reports: a run that is killed leaves no half
-  // picture. The temporary keeps the extension, which picks the format.
-  const fs::path target(path);
-  const std::string temporary =
-      (target.parent_path() /
-       (target.stem().string() + ".tmp" + std::to_string(::getpid()) + target.extension().string()))
-          .string();
-  if (auto encoded = encode(temporary, width, height, rgb); !encoded) {
-    std::error_code ec;
-    fs::remove(temporary, ec);
-    return encoded;
-  }
-  std::error_code ec;
-  fs::rename(temporary, target, ec);
-  if (ec) {
-    fs::remove(temporary, ec);
-    return std::unexpected("cannot write " + path);
-  }
+  // As the reports are written: a run that is killed leaves no half picture.
+  std::string error = write_atomically(path, [&](const std::string& temporary) {
+    auto encoded = encode(temporary, width, height, rgb);
+    return encoded ? std::string() : encoded.error();
+  });
+  if (!error.empty()) return std::unexpected(error);
   return {};
 }
 
@@ -236,10 +225,10 @@ std::vector<float> tolerance_picture(const std::vector<float>& tolerance) {
   return rgb;
 }
 
-std::expected<void, std::string> write_renders(const std::string& dir, const spec::Task& task,
-                                               const std::vector<judge::SetupRenders>& renders,
-                                               const std::vector<judge::SetupJudgement>& judgements,
-                                               const ImageOptions& options) {
+std::expected<std::vector<std::string>, std::string> write_renders(
+    const std::string& dir, const spec::Task& task, const std::vector<judge::SetupRenders>& renders,
+    const std::vector<judge::SetupJudgement>& judgements, const ImageOptions& options) {
+  std::vector<std::string> written;
   for (std::size_t s = 0; s < renders.size(); ++s) {
     const judge::SetupRenders& setup = renders[s];
     if (!options.setups.empty() &&
@@ -249,6 +238,7 @@ std::expected<void, std::string> write_renders(const std::string& dir, const spe
     std::error_code ec;
     fs::create_directories(fs::path(dir) / file_name(setup.label), ec);
     if (ec) return std::unexpected("cannot create " + (fs::path(dir) / file_name(setup.label)).string());
+    written.push_back(setup.label);
     for (const judge::PassRender& pass : setup.passes) {
       if (!options.passes.empty() &&
           std::find(options.passes.begin(), options.passes.end(), pass.pass.name) == options.passes.end())
@@ -260,9 +250,9 @@ std::expected<void, std::string> write_renders(const std::string& dir, const spe
       for (auto [image, who] :
            {std::pair{&pass.reference, "reference"}, std::pair{&pass.submission, "submission"}}) {
         const std::vector<float> rgb = rgb_of(*image);
-        if (auto ok = write_image(path(who, "png"), w, h, rgb); !ok) return ok;
+        if (auto ok = write_image(path(who, "png"), w, h, rgb); !ok) return std::unexpected(ok.error());
         if (options.exr)
-          if (auto ok = write_image(path(who, "exr"), w, h, rgb); !ok) return ok;
+          if (auto ok = write_image(path(who, "exr"), w, h, rgb); !ok) return std::unexpected(ok.error());
       }
       // The comparison that judged this pass; pairs are judged inside judge_setup only.
       const judge::Comparison* comparison = nullptr;
@@ -277,22 +267,25 @@ std::expected<void, std::string> write_renders(const std::string& dir, const spe
         static const std::vector<float> none;
         const std::vector<float> heat =
             difference_heat_map(pass.reference, pass.submission, comparison ? comparison->excess : none);
-        if (auto ok = write_image(path("difference", "png"), w, h, heat); !ok) return ok;
+        if (auto ok = write_image(path("difference", "png"), w, h, heat); !ok)
+          return std::unexpected(ok.error());
       }
       const spec::JudgedTerm* judged =
           pass.pass.kind == plan::PassKind::isolated ? task.judged(pass.pass.terms.front()) : nullptr;
       const std::vector<float> tolerance = judge::tolerance_image(
           pass.reference, judged ? judged->tolerance : task.tolerance, pass.sensitivity);
-      if (auto ok = write_image(path("tolerance", "png"), w, h, tolerance_picture(tolerance)); !ok) return ok;
+      if (auto ok = write_image(path("tolerance", "png"), w, h, tolerance_picture(tolerance)); !ok)
+        return std::unexpected(ok.error());
       if (options.exr) {
         std::vector<float> rgb(tolerance.size() * 3);
         for (std::size_t i = 0; i < tolerance.size(); ++i)
           rgb[i * 3] = rgb[i * 3 + 1] = rgb[i * 3 + 2] = tolerance[i];
-        if (auto ok = write_image(path("tolerance", "exr"), w, h, rgb); !ok) return ok;
+        if (auto ok = write_image(path("tolerance", "exr"), w, h, rgb); !ok)
+          return std::unexpected(ok.error());
       }
     }
   }
-  return {};
+  return written;
 }
 
 }  // namespace grader::report

@@ -26,10 +26,10 @@ struct ImageOptions {
 // them), the difference heat map of the comparison that judged it (difference_heat_map) and
 // the tolerance image (tolerance_picture); with `exr`, the renders and the tolerance as float
 // EXR too, NaN and Inf kept. `judgements` are judge_setup's, in the order of `renders`.
-std::expected<void, std::string> write_renders(const std::string& dir, const spec::Task& task,
-                                               const std::vector<judge::SetupRenders>& renders,
-                                               const std::vector<judge::SetupJudgement>& judgements,
-                                               const ImageOptions& options);
+// Returns the labels of the setups written.
+std::expected<std::vector<std::string>, std::string> write_renders(
+    const std::string& dir, const spec::Task& task, const std::vector<judge::SetupRenders>& renders,
+    const std::vector<judge::SetupJudgement>& judgements, const ImageOptions& options);
 
 // The heat map, RGB rows from the top. Where the pixel matched: the reference, dimmed to grey,
 // so the object shows where it is. Where it failed: orange to deep red where the submission

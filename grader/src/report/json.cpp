@@ -91,18 +91,18 @@ nlohmann::json to_json(const Report& report) {
   return out;
 }
 
-std::string write_file_atomically(const std::string& path, const std::string& text) {
+std::string write_atomically(const std::string& path,
+                             const std::function<std::string(const std::string& temporary)>& write) {
   namespace fs = std::filesystem;
   std::error_code ec;
   const fs::path target(path);
-  if (target.has_parent_path()) fs::create_directories(target.parent_path(), ec);
-  const std::string temporary = path + ".tmp." + std::to_string(::getpid());
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out) return "cannot write " + temporary;
-    out << text;
-    out.flush();
-    if (!out) return "cannot write " + temporary;
+  const std::string temporary =
+      (target.parent_path() /
+       (target.stem().string() + ".tmp" + std::to_string(::getpid()) + target.extension().string()))
+          .string();
+  if (std::string error = write(temporary); !error.empty()) {
+    fs::remove(temporary, ec);
+    return error;
   }
   fs::rename(temporary, target, ec);
   if (ec) {
@@ -110,6 +110,20 @@ std::string write_file_atomically(const std::string& path, const std::string& te
     return "cannot write " + path;
   }
   return "";
+}
+
+std::string write_file_atomically(const std::string& path, const std::string& text) {
+  std::error_code ec;
+  if (const std::filesystem::path target(path); target.has_parent_path())
+    std::filesystem::create_directories(target.parent_path(), ec);
+  return write_atomically(path, [&](const std::string& temporary) -> std::string {
+    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+    if (!out) return "cannot write " + temporary;
+    out << text;
+    out.flush();
+    if (!out) return "cannot write " + temporary;
+    return "";
+  });
 }
 
 }  // namespace grader::report

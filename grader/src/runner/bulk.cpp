@@ -66,7 +66,7 @@ bool write_report(const GradeOptions& options, const std::string& student, const
 }
 
 // What a run that was killed left of the files it was writing for a student it had not
-// finished (every file is written to a temporary name and renamed, report/json.h).
+// finished (every file is written to a ".tmp<pid>" name and renamed, report::write_atomically).
 void remove_temporaries(const std::string& folder) {
   std::error_code ec;
   std::vector<fs::path> stale;

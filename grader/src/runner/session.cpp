@@ -525,10 +525,7 @@ Report Session::grade_program(Report report, int program, const std::string& out
       f.message = "The images could not be written: " + written.error();
       report.findings.push_back(f);
     } else {
-      for (const judge::SetupRenders& setup : all_renders)
-        if (images.setups.empty() ||
-            std::find(images.setups.begin(), images.setups.end(), setup.label) != images.setups.end())
-          report.imaged_setups.push_back(setup.label);
+      report.imaged_setups = std::move(*written);
     }
   }
   return report;
