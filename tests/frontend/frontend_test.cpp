@@ -254,6 +254,107 @@ TEST(FrontendAnalyze, VertexErrorsNameTheVertexStage) {
   EXPECT_EQ(a.diagnostics.front().column, 40);
 }
 
+TEST(FrontendAnalyze, SyntaxErrorIsPlacedAtTheUnexpectedMark) {
+  // glslang names the token only by the parser's name ("unexpected STAR"); a mark that occurs
+  // once in the line is where the error is.
+  const ShaderFile fragment{"star_frag.glsl",
+                            "#version 330 core\n"
+                            "out vec4 fragColor;\n"
+                            "void main() {\n"
+                            "  float x = 1.0 +* 2.0;\n"  // 4: '*' at column 18
+                            "  fragColor = vec4(x);\n"
+                            "}\n"};
+  const Analysis a = analyze(kVertex, fragment);
+  ASSERT_EQ(a.diagnostics.size(), 1u) << dump(a.diagnostics);
+  EXPECT_EQ(a.diagnostics[0].line, 4);
+  EXPECT_EQ(a.diagnostics[0].column, 18) << dump(a.diagnostics);
+}
+
+TEST(FrontendAnalyze, AmbiguousUnexpectedMarkLeavesTheColumnToTheDriver) {
+  const ShaderFile fragment{"stars_frag.glsl",
+                            "#version 330 core\n"
+                            "out vec4 fragColor;\n"
+                            "void main() {\n"
+                            "  float x = 1.0 * * 2.0;\n"  // 4: two '*', the second is wrong
+                            "  fragColor = vec4(x);\n"
+                            "}\n"};
+  Analysis a = analyze(kVertex, fragment);
+  ASSERT_EQ(a.diagnostics.size(), 1u) << dump(a.diagnostics);
+  EXPECT_EQ(a.diagnostics[0].column, 0) << "a guess between two marks would be a lie";
+  const std::vector<Diagnostic> driver =
+      parse_driver_log("0:4(19): error: syntax error, unexpected '*'\n", "fragment", "stars_frag.glsl");
+  take_driver_columns(a.diagnostics, driver);
+  EXPECT_EQ(a.diagnostics[0].column, 19);
+}
+
+TEST(FrontendDriverColumns, OnlyTheSameStageAndLineLendAColumn) {
+  std::vector<Diagnostic> ours(3);
+  ours[0].stage = "fragment", ours[0].line = 4, ours[0].source = "glslang";
+  ours[1].stage = "vertex", ours[1].line = 4, ours[1].source = "glslang";
+  ours[2].stage = "fragment", ours[2].line = 7, ours[2].column = 3, ours[2].source = "glslang";
+  const std::vector<Diagnostic> driver = parse_driver_log(
+      "0:4(9): error: a\n0:7(12): error: b\n", "fragment", "f.glsl");
+  take_driver_columns(ours, driver);
+  EXPECT_EQ(ours[0].column, 9);
+  EXPECT_EQ(ours[1].column, 0) << "the driver spoke of the fragment stage";
+  EXPECT_EQ(ours[2].column, 3) << "a column glslang gave is kept";
+}
+
+ShaderFile with_version(const std::string& line) {
+  return {"version_frag.glsl", line +
+                                   "out vec4 fragColor;\n"
+                                   "void main() { fragColor = vec4(1.0); }\n"};
+}
+
+TEST(FrontendAnalyze, OnlyGlsl330CoreIsAccepted) {
+  for (const char* fine : {"#version 330 core\n", "#version 330\n", "  #  version 330 core // course\n",
+                           "// lighting\n#version 330 core\n"}) {
+    const Analysis a = analyze(kVertex, with_version(fine));
+    EXPECT_TRUE(a.fragment_compiled) << fine << dump(a.diagnostics);
+    EXPECT_EQ(error_count(a.diagnostics), 0u) << fine << dump(a.diagnostics);
+  }
+  for (const char* other : {"#version 300 es\nprecision mediump float;\n", "#version 430 core\n",
+                            "#version 330 compatibility\n", "#version 450\n", "// comment\n#version 130\n"}) {
+    const Analysis a = analyze(kVertex, with_version(other));
+    EXPECT_FALSE(a.fragment_compiled) << other;
+    const auto refusal = std::find_if(a.diagnostics.begin(), a.diagnostics.end(),
+                                      [](const Diagnostic& d) { return d.source == "grader"; });
+    ASSERT_NE(refusal, a.diagnostics.end()) << other << dump(a.diagnostics);
+    EXPECT_EQ(refusal->severity, Severity::error);
+    EXPECT_EQ(refusal->file, "version_frag.glsl");
+    EXPECT_EQ(refusal->line, std::string(other).starts_with("//") ? 2 : 1) << other;
+    EXPECT_NE(refusal->message.find("#version 330 core"), std::string::npos) << refusal->message;
+  }
+}
+
+TEST(FrontendAnalyze, MissingVersionIsRefused) {
+  const Analysis a = analyze(kVertex, with_version(""));
+  EXPECT_FALSE(a.fragment_compiled);
+  ASSERT_EQ(error_count(a.diagnostics), 1u) << dump(a.diagnostics);
+  EXPECT_EQ(a.diagnostics[0].line, 1);
+  EXPECT_NE(a.diagnostics[0].message.find("no '#version' line"), std::string::npos) << dump(a.diagnostics);
+}
+
+TEST(FrontendAnalyze, LinkerDetailsStayWithTheirMessage) {
+  const ShaderFile vertex{"mismatch_vert.glsl",
+                          "#version 330 core\n"
+                          "in vec3 aPosition;\n"
+                          "out vec3 vNormal;\n"
+                          "void main() { vNormal = aPosition; gl_Position = vec4(aPosition, 1.0); }\n"};
+  const ShaderFile fragment{"mismatch_frag.glsl",
+                            "#version 330 core\n"
+                            "in vec4 vNormal;\n"
+                            "out vec4 fragColor;\n"
+                            "void main() { fragColor = vNormal; }\n"};
+  const Analysis a = analyze(vertex, fragment);
+  EXPECT_FALSE(a.linked);
+  ASSERT_EQ(a.diagnostics.size(), 1u) << dump(a.diagnostics);
+  EXPECT_EQ(a.diagnostics[0].stage, "link");
+  EXPECT_NE(a.diagnostics[0].message.find("vertex stage: \"vec3 vNormal\"; fragment stage: \"vec4 vNormal\""),
+            std::string::npos)
+      << dump(a.diagnostics);
+}
+
 TEST(FrontendDriverLog, Mesa) {
   const std::vector<Diagnostic> out = parse_driver_log(
       "0:6(2): error: `colour' undeclared\n"

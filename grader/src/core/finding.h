@@ -20,7 +20,7 @@ struct Diagnostic {
   int column = 0;
   Severity severity = Severity::error;
   std::string message;
-  std::string source;  // "glslang" or "driver"
+  std::string source;  // "glslang", "driver", or "grader" (the course's own rules: #version, file checks)
 };
 
 struct Finding {

@@ -1,5 +1,6 @@
 #include "frontend/frontend.h"
 
+#include <algorithm>
 #include <mutex>
 #include <regex>
 #include <sstream>
@@ -75,6 +76,29 @@ int column_of(const std::vector<std::string>& lines, int line, const std::string
   return at == std::string::npos ? 0 : static_cast<int>(at) + 1;
 }
 
+// A syntax error ("syntax error, unexpected STAR") quotes no token, only the parser's name for
+// it. Where that names a punctuation mark that occurs once in the line, its place is the column.
+int column_of_unexpected(const std::vector<std::string>& lines, int line, const std::string& message) {
+  static const std::regex unexpected(R"(unexpected ([A-Z_]+))");
+  static const std::pair<const char*, const char*> spellings[] = {
+      {"STAR", "*"},         {"SLASH", "/"},         {"PLUS", "+"},          {"DASH", "-"},
+      {"PERCENT", "%"},      {"SEMICOLON", ";"},     {"COMMA", ","},         {"COLON", ":"},
+      {"DOT", "."},          {"EQUAL", "="},         {"LEFT_PAREN", "("},    {"RIGHT_PAREN", ")"},
+      {"LEFT_BRACE", "{"},   {"RIGHT_BRACE", "}"},   {"LEFT_BRACKET", "["},  {"RIGHT_BRACKET", "]"},
+      {"BANG", "!"},         {"TILDE", "~"},         {"QUESTION", "?"},      {"CARET", "^"},
+      {"AMPERSAND", "&"},    {"VERTICAL_BAR", "|"},  {"LEFT_ANGLE", "<"},    {"RIGHT_ANGLE", ">"}};
+  std::smatch m;
+  if (line < 1 || line > static_cast<int>(lines.size()) || !std::regex_search(message, m, unexpected)) return 0;
+  const std::string& text = lines[static_cast<std::size_t>(line - 1)];
+  for (const auto& [name, spelling] : spellings) {
+    if (m[1] != name) continue;
+    const auto at = text.find(spelling);
+    if (at == std::string::npos || text.find(spelling, at + 1) != std::string::npos) return 0;
+    return static_cast<int>(at) + 1;
+  }
+  return 0;
+}
+
 // "syntax error, unexpected X, expecting COMMA or SEMICOLON" is reported on the line after the
 // missing ';'. Say so, in words.
 std::string explain_missing_semicolon(const std::vector<std::string>& lines, int line,
@@ -135,7 +159,7 @@ void parse_glslang_log(const std::string& log, const std::string& stage, const S
       const std::string token = m[4];
       std::string message = m[5];
       if (token.empty() && message == "compilation terminated") continue;
-      d.column = column_of(lines, d.line, token);
+      d.column = token.empty() ? column_of_unexpected(lines, d.line, message) : column_of(lines, d.line, token);
       message = glsl_type_words(token.empty() ? message : "'" + token + "': " + message);
       d.message = explain_missing_semicolon(lines, d.line, message);
     } else if (std::regex_match(entry, m, plain)) {
@@ -145,11 +169,52 @@ void parse_glslang_log(const std::string& log, const std::string& stage, const S
         continue;
       d.severity = m[1] == "ERROR" ? Severity::error : Severity::warning;
       d.message = message;
+    } else if (!out.empty() && (entry.starts_with(' ') || entry.starts_with('\t')) && !trim(entry).empty()) {
+      // The linker explains on indented lines below its message ("    vertex stage: \" vec3
+      // vNormal\""): they belong to it.
+      std::string detail = trim(entry);
+      for (std::size_t at; (at = detail.find("\" ")) != std::string::npos;) detail.erase(at + 1, 1);
+      Diagnostic& last = out.back();
+      last.message += (last.message.ends_with(':') ? " " : "; ") + detail;
+      continue;
     } else {
       continue;
     }
     out.push_back(std::move(d));
   }
+}
+
+// The course's GLSL is 3.30 core. glslang takes 330 only as the default for a file without a
+// #version, and accepts any other version a file names; the grader's GL context may too. A
+// file that names another version (or none, which GL reads as 1.10) is refused here, at its
+// #version line, so it is not graded under rules the course does not teach.
+void check_version(const ShaderFile& file, const std::string& stage, std::vector<Diagnostic>& out) {
+  static const std::regex directive(R"(^\s*#\s*version\b\s*(\S*)\s*(\S*)\s*(?://.*)?$)");
+  const std::vector<std::string> lines = split_lines(file.text);
+  Diagnostic d;
+  d.stage = stage;
+  d.file = file.name;
+  d.source = "grader";
+  d.severity = Severity::error;
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    std::smatch m;
+    if (!std::regex_match(lines[i], m, directive)) continue;
+    const std::string version = m[1];
+    const std::string profile = m[2];
+    if (version == "330" && (profile.empty() || profile == "core")) return;
+    d.line = static_cast<int>(i) + 1;
+    d.column = static_cast<int>(lines[i].find('#')) + 1;
+    d.message = "this file asks for '#version " + version + (profile.empty() ? "" : " " + profile) +
+                "', but the course's shaders are GLSL 3.30 core: write '#version 330 core' instead";
+    out.push_back(std::move(d));
+    return;
+  }
+  d.line = 1;
+  d.column = 1;
+  d.message =
+      "this file has no '#version' line, so GL reads it as GLSL 1.10, which a core profile refuses: "
+      "start it with '#version 330 core'";
+  out.push_back(std::move(d));
 }
 
 void init_glslang() {
@@ -193,6 +258,16 @@ std::vector<Diagnostic> parse_driver_log(const std::string& log, const std::stri
   return out;
 }
 
+void take_driver_columns(std::vector<Diagnostic>& diagnostics, const std::vector<Diagnostic>& driver) {
+  for (Diagnostic& d : diagnostics) {
+    if (d.source != "glslang" || d.column > 0 || d.line < 1) continue;
+    const auto same_place = std::find_if(driver.begin(), driver.end(), [&](const Diagnostic& from) {
+      return from.stage == d.stage && from.line == d.line && from.column > 0;
+    });
+    if (same_place != driver.end()) d.column = same_place->column;
+  }
+}
+
 Analysis analyze(const ShaderFile& vertex, const ShaderFile& fragment) {
   init_glslang();
   Analysis result;
@@ -207,7 +282,9 @@ Analysis analyze(const ShaderFile& vertex, const ShaderFile& fragment) {
     // No includer is given: glslang refuses #include, which is what we want.
     const bool ok = shader.parse(GetDefaultResources(), 330, ECoreProfile, false, false, kMessages);
     parse_glslang_log(shader.getInfoLog(), stage, file, result.diagnostics);
-    return ok;
+    const std::size_t before = result.diagnostics.size();
+    check_version(file, stage, result.diagnostics);
+    return ok && result.diagnostics.size() == before;
   };
   result.vertex_compiled = compile(vs, vertex, "vertex");
   result.fragment_compiled = compile(fs, fragment, "fragment");

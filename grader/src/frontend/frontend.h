@@ -37,4 +37,9 @@ Analysis analyze(const ShaderFile& vertex, const ShaderFile& fragment);
 std::vector<Diagnostic> parse_driver_log(const std::string& log, const std::string& stage,
                                          const std::string& file);
 
+// glslang places a syntax error on a line only; the driver, given the same file, often names
+// the column too. Each glslang diagnostic without a column takes the column of the driver's
+// first diagnostic on the same stage and line.
+void take_driver_columns(std::vector<Diagnostic>& diagnostics, const std::vector<Diagnostic>& driver);
+
 }  // namespace grader::frontend

@@ -362,12 +362,21 @@ Report Session::check(const Submission& submission, const std::string& out_dir) 
     // own machine may accept it, and the difference is worth knowing.
     const engine::ProgramBuild driver = engine_->build_program({sources[0], sources[1], ""});
     if (driver.linked) engine_->release_program(driver.id);
+    std::vector<Diagnostic> driver_places;
+    for (const auto& [log, stage, file] : {std::tuple{&driver.vertex_log, "vertex", &vertex_name},
+                                           std::tuple{&driver.fragment_log, "fragment", &fragment_name}})
+      for (Diagnostic& d : frontend::parse_driver_log(*log, stage, *file)) driver_places.push_back(std::move(d));
+    frontend::take_driver_columns(report.diagnostics, driver_places);
     const std::pair<bool, bool> stages[2] = {{analysis.vertex_compiled, driver.vertex_compiled},
                                              {analysis.fragment_compiled, driver.fragment_compiled}};
     for (int i = 0; i < 2; ++i) {
       if (stages[i].first || !stages[i].second) continue;
       Diagnostic d;
       d.stage = i == 0 ? "vertex" : "fragment";
+      // A file refused for its #version is refused by the course's rule, not by GLSL.
+      if (std::any_of(report.diagnostics.begin(), report.diagnostics.end(),
+                      [&](const Diagnostic& e) { return e.stage == d.stage && e.source == "grader"; }))
+        continue;
       d.file = i == 0 ? vertex_name : fragment_name;
       d.severity = Severity::info;
       d.source = "driver";
