@@ -292,8 +292,8 @@ TEST(FrontendDriverColumns, OnlyTheSameStageAndLineLendAColumn) {
   ours[0].stage = "fragment", ours[0].line = 4, ours[0].source = "glslang";
   ours[1].stage = "vertex", ours[1].line = 4, ours[1].source = "glslang";
   ours[2].stage = "fragment", ours[2].line = 7, ours[2].column = 3, ours[2].source = "glslang";
-  const std::vector<Diagnostic> driver = parse_driver_log(
-      "0:4(9): error: a\n0:7(12): error: b\n", "fragment", "f.glsl");
+  const std::vector<Diagnostic> driver =
+      parse_driver_log("0:4(9): error: a\n0:7(12): error: b\n", "fragment", "f.glsl");
   take_driver_columns(ours, driver);
   EXPECT_EQ(ours[0].column, 9);
   EXPECT_EQ(ours[1].column, 0) << "the driver spoke of the fragment stage";

@@ -81,14 +81,15 @@ int column_of(const std::vector<std::string>& lines, int line, const std::string
 int column_of_unexpected(const std::vector<std::string>& lines, int line, const std::string& message) {
   static const std::regex unexpected(R"(unexpected ([A-Z_]+))");
   static const std::pair<const char*, const char*> spellings[] = {
-      {"STAR", "*"},         {"SLASH", "/"},         {"PLUS", "+"},          {"DASH", "-"},
-      {"PERCENT", "%"},      {"SEMICOLON", ";"},     {"COMMA", ","},         {"COLON", ":"},
-      {"DOT", "."},          {"EQUAL", "="},         {"LEFT_PAREN", "("},    {"RIGHT_PAREN", ")"},
-      {"LEFT_BRACE", "{"},   {"RIGHT_BRACE", "}"},   {"LEFT_BRACKET", "["},  {"RIGHT_BRACKET", "]"},
-      {"BANG", "!"},         {"TILDE", "~"},         {"QUESTION", "?"},      {"CARET", "^"},
-      {"AMPERSAND", "&"},    {"VERTICAL_BAR", "|"},  {"LEFT_ANGLE", "<"},    {"RIGHT_ANGLE", ">"}};
+      {"STAR", "*"},       {"SLASH", "/"},        {"PLUS", "+"},         {"DASH", "-"},
+      {"PERCENT", "%"},    {"SEMICOLON", ";"},    {"COMMA", ","},        {"COLON", ":"},
+      {"DOT", "."},        {"EQUAL", "="},        {"LEFT_PAREN", "("},   {"RIGHT_PAREN", ")"},
+      {"LEFT_BRACE", "{"}, {"RIGHT_BRACE", "}"},  {"LEFT_BRACKET", "["}, {"RIGHT_BRACKET", "]"},
+      {"BANG", "!"},       {"TILDE", "~"},        {"QUESTION", "?"},     {"CARET", "^"},
+      {"AMPERSAND", "&"},  {"VERTICAL_BAR", "|"}, {"LEFT_ANGLE", "<"},   {"RIGHT_ANGLE", ">"}};
   std::smatch m;
-  if (line < 1 || line > static_cast<int>(lines.size()) || !std::regex_search(message, m, unexpected)) return 0;
+  if (line < 1 || line > static_cast<int>(lines.size()) || !std::regex_search(message, m, unexpected))
+    return 0;
   const std::string& text = lines[static_cast<std::size_t>(line - 1)];
   for (const auto& [name, spelling] : spellings) {
     if (m[1] != name) continue;
@@ -159,7 +160,8 @@ void parse_glslang_log(const std::string& log, const std::string& stage, const S
       const std::string token = m[4];
       std::string message = m[5];
       if (token.empty() && message == "compilation terminated") continue;
-      d.column = token.empty() ? column_of_unexpected(lines, d.line, message) : column_of(lines, d.line, token);
+      d.column =
+          token.empty() ? column_of_unexpected(lines, d.line, message) : column_of(lines, d.line, token);
       message = glsl_type_words(token.empty() ? message : "'" + token + "': " + message);
       d.message = explain_missing_semicolon(lines, d.line, message);
     } else if (std::regex_match(entry, m, plain)) {

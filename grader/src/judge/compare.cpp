@@ -19,9 +19,11 @@ bool finite_rgb(const Image& image, std::size_t pixel) {
 std::array<float, 3> value_at(const Image& image, const Image* base, std::size_t pixel, ValueMode mode) {
   std::array<float, 3> out;
   for (std::size_t c = 0; c < 3; ++c) {
-    float v = read(image.rgba[pixel * 4 + c], mode);
-    if (base != nullptr) v -= read(base->rgba[pixel * 4 + c], mode);
-    out[c] = v;
+    // The base is taken away before the display's clamp: a picture that saturates with the
+    // base added is still right without it.
+    float v = image.rgba[pixel * 4 + c];
+    if (base != nullptr) v -= base->rgba[pixel * 4 + c];
+    out[c] = read(v, mode);
   }
   return out;
 }

@@ -96,6 +96,13 @@ Finding term_finding(const TermVerdict& v) {
                 " term the picture is too dark on " + share + where +
                 ": it is negative where it should be zero.";
     f.hint = negative_fix(v.term);
+  } else if (v.how == "wrong_together") {
+    const std::string partner = v.partner ? spec::term_name(*v.partner) : "other";
+    f.message = "Your " + name + " and " + partner +
+                " terms each look right alone, but together the picture differs on " + share + where +
+                ": one of them uses a uniform of the other.";
+    f.hint = "Build each term from its own uniforms only: " + std::string(recipe(v.term)) + " " +
+             (v.partner ? recipe(*v.partner) : "");
   } else if (v.how == "missing") {
     f.message = "With only the " + name + " uniforms (" + switches(v.term) +
                 ") switched on, your shader shows no light" + where +

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <set>
 
 namespace grader::judge {
 namespace {
@@ -278,23 +279,38 @@ SetupJudgement judge_setup(const spec::Task& task, const SetupRenders& renders,
       const Comparison c = compare(inputs);
       if (!fails(c, task.tolerance)) continue;
       explained = true;
+      auto check_of = [&](std::size_t t) -> TermCheck& {
+        return *std::find_if(out.terms.begin(), out.terms.end(),
+                             [&](const TermCheck& tc) { return tc.term == terms[t]; });
+      };
       // Blame the term whose own reference is zero where the pair goes wrong.
+      bool blamed = false;
       for (auto [culprit, partner] : {std::pair{a, b}, std::pair{b, a}}) {
         const Image& reference = renders.find(spec::term_name(terms[culprit]))->reference;
         const Image& partner_reference = renders.find(spec::term_name(terms[partner]))->reference;
         const float floor = task.tolerance.absolute;
         if (share_where_zero(reference, c.failing, floor) >= 0.5 &&
             share_where_zero(partner_reference, c.failing, floor) < 0.5) {
-          TermCheck& check = out.terms[static_cast<std::size_t>(
-              std::find_if(out.terms.begin(), out.terms.end(),
-                           [&](const TermCheck& tc) { return tc.term == terms[culprit]; }) -
-              out.terms.begin())];
+          blamed = true;
+          TermCheck& check = check_of(culprit);
           if (check.status == Status::wrong) continue;
           check.status = Status::wrong;
           check.how = "hidden_negative";
           check.partner = terms[partner];
           check.comparison = c;
         }
+      }
+      if (blamed) continue;
+      // Neither term hides a negative part: the two are wrong only together (one uses the
+      // other's uniforms, say uKd with uLightSpecular, which no render of one term alone
+      // switches on). Both are blamed, each naming the other.
+      for (auto [one, other] : {std::pair{a, b}, std::pair{b, a}}) {
+        TermCheck& check = check_of(one);
+        if (check.status == Status::wrong) continue;
+        check.status = Status::wrong;
+        check.how = "wrong_together";
+        check.partner = terms[other];
+        check.comparison = c;
       }
     }
   }
@@ -346,6 +362,16 @@ double picture_agreement(const spec::Task& task,
 
 Judgement combine(const spec::Task& task, const std::vector<SetupJudgement>& setups) {
   Judgement out;
+  // Terms wrong by their own renders somewhere. Two terms wrong only together, where one of
+  // them is wrong alone in another scene, are explained by that one: the other is not blamed.
+  std::set<Term> wrong_alone;
+  for (const SetupJudgement& setup : setups)
+    for (const TermCheck& check : setup.terms)
+      if (check.status == Status::wrong && check.how != "wrong_together") wrong_alone.insert(check.term);
+  auto explained_elsewhere = [&](const TermCheck& check) {
+    return check.how == "wrong_together" && check.partner && wrong_alone.contains(*check.partner) &&
+           !wrong_alone.contains(check.term);
+  };
   for (const spec::JudgedTerm& judged : task.terms) {
     TermVerdict verdict;
     verdict.term = judged.term;
@@ -356,6 +382,7 @@ Judgement combine(const spec::Task& task, const std::vector<SetupJudgement>& set
       for (const TermCheck& check : setup.terms) {
         if (check.term != judged.term || check.status == Status::untested) continue;
         ++verdict.setups_judged;
+        if (explained_elsewhere(check)) continue;
         verdict.fail_fraction = std::max(verdict.fail_fraction, check.comparison.fail_fraction());
         if (check.status != Status::wrong) continue;
         ++verdict.setups_wrong;
@@ -393,7 +420,19 @@ Judgement combine(const spec::Task& task, const std::vector<SetupJudgement>& set
     if (!setup.uncontrolled_light) continue;
     Finding f;
     f.severity = Severity::error;
-    f.term = task.judged(Term::ambient) ? "ambient" : "";
+    // Constant light is what the emission or the ambient term adds; a task without them blames the first term
+    // it judges, which is as wrong in its own renders as ambient would be. The term's status
+    // says so too, so the report never blames a term it calls ok.
+    std::optional<Term> blamed;
+    if (task.judged(Term::emission))
+      blamed = Term::emission;  // light of its own, which the task asks for
+    else if (task.judged(Term::ambient))
+      blamed = Term::ambient;
+    for (const TermVerdict& v : out.terms)
+      if (!blamed && v.term != Term::geometry && v.status != Status::untested) blamed = v.term;
+    for (TermVerdict& v : out.terms)
+      if (blamed && v.term == *blamed && v.status == Status::ok) v.status = Status::wrong;
+    f.term = blamed ? spec::term_name(*blamed) : "";
     f.code = "light.uncontrolled";
     f.message =
         "Your shader adds light that no uniform controls: with every material coefficient and "

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
+#include <map>
 #include <mutex>
 #include <set>
 #include <tuple>
@@ -53,12 +54,23 @@ std::vector<Diagnostic> driver_diagnostics(const engine::ProgramBuild& build, co
   return out;
 }
 
-double score_of(const spec::Task& task, const std::vector<TermReport>& terms) {
-  double total = 0, earned = 0;
+// Each term earns its weight when it is ok and no error names it. An error that no term can be
+// blamed for (the picture is wrong though every term and pair of terms is right) costs the
+// smallest weight of any term, so a submission that fails never gets the full score.
+double score_of(const spec::Task& task, const std::vector<TermReport>& terms,
+                const std::vector<Finding>& findings) {
+  double total = 0, earned = 0, smallest = 0;
+  bool unblamed = false;
+  for (const Finding& f : findings) unblamed |= f.severity == Severity::error && f.term.empty();
   for (const TermReport& term : terms) {
     total += term.weight;
-    if (term.status == "ok") earned += term.weight;
+    if (term.weight > 0 && (smallest == 0 || term.weight < smallest)) smallest = term.weight;
+    const bool named = std::any_of(findings.begin(), findings.end(), [&](const Finding& f) {
+      return f.severity == Severity::error && f.term == term.name;
+    });
+    if (term.status == "ok" && !named) earned += term.weight;
   }
+  if (unblamed && earned == total) earned -= smallest;
   return total > 0 ? task.max_score * earned / total : 0.0;
 }
 
@@ -244,25 +256,58 @@ const Image* Session::mistake_render(std::size_t mistake, std::size_t setup, con
 }
 
 // For each wrong term, the library mistake whose renders agree with the submission's in every
-// setup, if there is one; the term's finding then names it. Nothing is claimed otherwise.
+// setup, if there is one; the term's finding then names it. Nothing is claimed otherwise. A
+// mistake must agree on the render of every term it makes wrong, not only the finding's: a
+// mistake that borrows another term's uniform renders nothing alone, like many others do, and
+// only its other terms tell it apart (ambient from uKd is not the swapped light intensities).
 void Session::diagnose(Report& report, const std::vector<judge::SetupRenders>& renders) {
   std::set<spec::Term> wrong_terms;
   for (const TermReport& term : report.terms)
     if (term.status == "wrong") wrong_terms.insert(*spec::parse_term(term.name));
+  struct Candidate {
+    std::size_t mistake;
+    double agreement;  // the worst over the renders of every term it makes wrong
+    double picture;    // on the full picture, to break ties
+    bool same_terms;   // makes exactly the terms wrong that the submission has wrong
+    auto key() const { return std::make_tuple(same_terms, agreement, picture); }
+  };
+  std::map<std::size_t, std::optional<Candidate>> judged;  // each mistake is judged once
+  const plan::Pass full = plan::full_pass();
+  auto judge_mistake = [&](std::size_t m) -> std::optional<Candidate> {
+    const spec::Mistake& mistake = task_.mistakes[m];
+    double agreement = 1.0;
+    // Term by term and setup by setup, so that a mistake that disagrees early costs no more
+    // renders, loads or memory.
+    for (spec::Term term : mistake.terms) {
+      const plan::Pass pass = term == spec::Term::geometry ? full : plan::isolated_pass(term);
+      for (std::size_t s = 0; s < setups_.size(); ++s) {
+        const judge::PassRender* submission = renders[s].find(pass.name);
+        const Image* expected = submission ? mistake_render(m, s, pass) : nullptr;
+        if (!expected) return std::nullopt;
+        StageTimer diagnose_timer(&StageTimes::diagnose);
+        const std::optional<double> here =
+            judge::mistake_agreement(task_, term, {{&submission->submission, expected}});
+        if (!here) return std::nullopt;
+        agreement = std::min(agreement, *here);
+      }
+    }
+    std::vector<std::pair<const Image*, const Image*>> pictures;
+    for (std::size_t s = 0; s < setups_.size(); ++s) {
+      const judge::PassRender* submission_full = renders[s].find(full.name);
+      const Image* expected_full = submission_full ? mistake_render(m, s, full) : nullptr;
+      if (!expected_full) return std::nullopt;
+      pictures.emplace_back(&submission_full->submission, expected_full);
+    }
+    if (setups_.empty() || mistake.terms.empty()) return std::nullopt;
+    StageTimer diagnose_timer(&StageTimes::diagnose);
+    const std::set<spec::Term> terms(mistake.terms.begin(), mistake.terms.end());
+    return Candidate{m, agreement, judge::picture_agreement(task_, pictures), terms == wrong_terms};
+  };
   for (Finding& finding : report.findings) {
     if (finding.severity != Severity::error || finding.term.empty()) continue;
     const std::optional<spec::Term> term = spec::parse_term(finding.term);
     if (!term || finding.code.rfind(finding.term + ".", 0) != 0) continue;
-    const plan::Pass pass = *term == spec::Term::geometry ? plan::full_pass() : plan::isolated_pass(*term);
-    struct Candidate {
-      std::size_t mistake;
-      double agreement;  // on the pass that judges the term
-      double picture;    // on the full picture, to break ties
-      bool same_terms;   // makes exactly the terms wrong that the submission has wrong
-      auto key() const { return std::make_tuple(same_terms, agreement, picture); }
-    };
     std::optional<Candidate> best;
-    const plan::Pass full = plan::full_pass();
     for (std::size_t m = 0; m < task_.mistakes.size(); ++m) {
       const spec::Mistake& mistake = task_.mistakes[m];
       if (std::find(mistake.terms.begin(), mistake.terms.end(), *term) == mistake.terms.end()) continue;
@@ -270,40 +315,10 @@ void Session::diagnose(Report& report, const std::vector<judge::SetupRenders>& r
       const bool within = std::all_of(mistake.terms.begin(), mistake.terms.end(),
                                       [&](spec::Term t) { return wrong_terms.contains(t); });
       if (!within) continue;
-      // Setup by setup, so that a mistake that disagrees in one setup costs no more renders,
-      // loads or memory; the agreement is the same as over all setups at once (1 - the worst).
-      bool usable = true;
-      double agreement = 1.0;
-      for (std::size_t s = 0; s < setups_.size() && usable; ++s) {
-        const judge::PassRender* submission = renders[s].find(pass.name);
-        const Image* expected = submission ? mistake_render(m, s, pass) : nullptr;
-        if (!expected) {
-          usable = false;
-          break;
-        }
-        StageTimer diagnose_timer(&StageTimes::diagnose);
-        const std::optional<double> here =
-            judge::mistake_agreement(task_, *term, {{&submission->submission, expected}});
-        if (here)
-          agreement = std::min(agreement, *here);
-        else
-          usable = false;
-      }
-      std::vector<std::pair<const Image*, const Image*>> pictures;
-      for (std::size_t s = 0; s < setups_.size() && usable; ++s) {
-        const judge::PassRender* submission_full = renders[s].find(full.name);
-        const Image* expected_full = submission_full ? mistake_render(m, s, full) : nullptr;
-        if (expected_full)
-          pictures.emplace_back(&submission_full->submission, expected_full);
-        else
-          usable = false;
-      }
-      if (!usable || setups_.empty()) continue;
-      StageTimer diagnose_timer(&StageTimes::diagnose);
-      const std::set<spec::Term> terms(mistake.terms.begin(), mistake.terms.end());
-      const Candidate candidate{m, agreement, judge::picture_agreement(task_, pictures),
-                                terms == wrong_terms};
-      if (!best || candidate.key() > best->key()) best = candidate;
+      auto found = judged.find(m);
+      if (found == judged.end()) found = judged.emplace(m, judge_mistake(m)).first;
+      const std::optional<Candidate>& candidate = found->second;
+      if (candidate && (!best || candidate->key() > best->key())) best = candidate;
     }
     if (best) judge::explain_with_mistake(finding, task_.mistakes[best->mistake], best->agreement);
   }
@@ -365,7 +380,8 @@ Report Session::check(const Submission& submission, const std::string& out_dir) 
     std::vector<Diagnostic> driver_places;
     for (const auto& [log, stage, file] : {std::tuple{&driver.vertex_log, "vertex", &vertex_name},
                                            std::tuple{&driver.fragment_log, "fragment", &fragment_name}})
-      for (Diagnostic& d : frontend::parse_driver_log(*log, stage, *file)) driver_places.push_back(std::move(d));
+      for (Diagnostic& d : frontend::parse_driver_log(*log, stage, *file))
+        driver_places.push_back(std::move(d));
     frontend::take_driver_columns(report.diagnostics, driver_places);
     const std::pair<bool, bool> stages[2] = {{analysis.vertex_compiled, driver.vertex_compiled},
                                              {analysis.fragment_compiled, driver.fragment_compiled}};
@@ -499,8 +515,15 @@ Report Session::grade_program(Report report, int program, const std::string& out
   combine_timer.stop();
   for (const judge::SetupJudgement& setup : judgements) {
     SceneReport scene{setup.label, {}};
-    for (const judge::TermCheck& check : setup.terms)
-      if (check.status == judge::Status::wrong) scene.wrong.push_back(spec::term_name(check.term));
+    for (const judge::TermCheck& check : setup.terms) {
+      // A term the whole judgement clears (wrong only together with a term wrong alone
+      // elsewhere) is not listed as wrong in any scene either.
+      const bool cleared = std::any_of(judgement.terms.begin(), judgement.terms.end(), [&](const auto& v) {
+        return v.term == check.term && v.status != judge::Status::wrong;
+      });
+      if (check.status == judge::Status::wrong && !cleared)
+        scene.wrong.push_back(spec::term_name(check.term));
+    }
     report.scenes.push_back(std::move(scene));
   }
   report.terms.clear();
@@ -521,7 +544,7 @@ Report Session::grade_program(Report report, int program, const std::string& out
   }
   report.findings.insert(report.findings.end(), judgement.findings.begin(), judgement.findings.end());
   report.verdict = judgement.passed ? Verdict::pass : Verdict::fail;
-  report.score = score_of(task_, report.terms);
+  report.score = score_of(task_, report.terms, report.findings);
   if (!task_.mistakes.empty()) diagnose(report, all_renders);
   if (!out_dir.empty()) {
     report::ImageOptions images;
