@@ -18,7 +18,12 @@ find_package(OpenGL REQUIRED COMPONENTS EGL)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 find_package(glm CONFIG REQUIRED)
-find_package(glslang 12 CONFIG REQUIRED)
+# glslang 12 or later: its version file accepts only the same major version, so a plain
+# "glslang 12" would refuse Ubuntu 24.04's glslang 14 (the Gradescope image).
+find_package(glslang CONFIG REQUIRED)
+if(glslang_VERSION VERSION_LESS 12)
+  message(FATAL_ERROR "glslang ${glslang_VERSION} found; the grader needs glslang 12 or later")
+endif()
 find_package(OpenImageIO CONFIG REQUIRED)
 get_target_property(_oiio_inc OpenImageIO::OpenImageIO INTERFACE_INCLUDE_DIRECTORIES)
 list(FILTER _oiio_inc EXCLUDE REGEX "opencv4")  # Debian's target lists a path that is not installed

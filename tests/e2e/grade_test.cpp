@@ -1,6 +1,8 @@
 // `grader grade` over a class with hostile folders, crashing and hanging workers, a kill -9
 // and a resume: every good submission's report is right and nothing is lost or graded twice.
+#include <poll.h>
 #include <signal.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -9,11 +11,13 @@
 #include <fstream>
 #include <map>
 #include <thread>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "command.h"
+#include "report/markup.h"
 
 namespace {
 
@@ -64,7 +68,11 @@ class GradeTest : public ::testing::Test {
     fs::create_directories(root_ / "huge");
     fs::copy(kSamples / "reference" / "phong_vert.glsl", root_ / "huge" / "phong_vert.glsl");
     std::ofstream(root_ / "huge" / "phong_frag.glsl") << std::string(600 * 1024, '/');
-    fs::create_directory_symlink(kSamples / "reference", root_ / "linked-folder");  // not a student
+    // A student folder that is a link: not followed, but the student gets a report saying so.
+    fs::create_directory_symlink(kSamples / "reference", root_ / "linked-folder");
+    // Not students: a hidden folder and what macOS's zip adds.
+    fs::copy(kSamples / "reference", root_ / ".git");
+    fs::copy(kSamples / "reference", root_ / "__MACOSX");
   }
   void TearDown() override { fs::remove_all(dir_); }
   void copy(const std::string& sample, const std::string& student) {
@@ -106,19 +114,30 @@ TEST_F(GradeTest, EverySubmissionGetsItsReportAndHostileOnesCostOnlyThemselves) 
   EXPECT_NE(report("huge")["diagnostics"][0]["message"].get<std::string>().find("KiB"), std::string::npos);
   // Not a byte of a file outside a submission reaches any report, whatever the trick.
   EXPECT_EQ(all_reports().find("THE-SECRET-ANSWER-42"), std::string::npos);
-  EXPECT_FALSE(fs::exists(dir_ / "out" / "linked-folder"));
+  const nlohmann::json linked = report("linked-folder");
+  EXPECT_EQ(linked["verdict"], "compile_error");
+  ASSERT_EQ(linked["diagnostics"].size(), 1u);
+  EXPECT_NE(linked["diagnostics"][0]["message"].get<std::string>().find("is a link"), std::string::npos)
+      << linked.dump(2);
+  EXPECT_FALSE(fs::exists(dir_ / "out" / ".git"));
+  EXPECT_FALSE(fs::exists(dir_ / "out" / "__MACOSX"));
 
   const nlohmann::json summary = read_json(dir_ / "out" / "summary.json");
-  EXPECT_EQ(summary["students"], 11);
+  EXPECT_EQ(summary["students"], 12);
   EXPECT_EQ(summary["verdicts"]["pass"], 2);
   EXPECT_EQ(summary["verdicts"]["timeout"], 1);
-  EXPECT_EQ(summary["verdicts"]["compile_error"], 6);
+  EXPECT_EQ(summary["verdicts"]["compile_error"], 7);
   const std::string csv = slurp(dir_ / "out" / "summary.csv");
   EXPECT_EQ(csv.rfind("student,verdict,score,max_score,wrong_terms,findings\n", 0), 0u);
   EXPECT_NE(csv.find("bob,fail,6,10,diffuse,diffuse.not_clamped"), std::string::npos) << csv;
   const std::string junit = slurp(dir_ / "junit.xml");
-  EXPECT_NE(junit.find("tests=\"11\" failures=\"9\""), std::string::npos) << junit;
-  EXPECT_NE(junit.find("name=\"alice\" time=\"0.000\"/>"), std::string::npos) << junit;
+  EXPECT_NE(junit.find("tests=\"12\" failures=\"10\""), std::string::npos) << junit;
+  // Each case takes the time its report says grading took.
+  const auto alice = junit.find("name=\"alice\" time=\"");
+  ASSERT_NE(alice, std::string::npos) << junit;
+  const double alice_seconds = std::stod(junit.substr(alice + 19));
+  EXPECT_GT(alice_seconds, 0) << junit;
+  EXPECT_NEAR(alice_seconds, report("alice")["timing"]["seconds"].get<double>(), 0.0006) << junit;
   EXPECT_NE(junit.find("<failure message=\"timeout submission.timeout\"/>"), std::string::npos) << junit;
 }
 
@@ -136,7 +155,7 @@ TEST_F(GradeTest, ACrashingOrAbortingWorkerEndsOnlyItsSubmission) {
     EXPECT_EQ(crashed["findings"][0]["code"], "submission.crash");
     EXPECT_EQ(report("alice")["verdict"], "pass");
     EXPECT_EQ(report("erin")["verdict"], "pass");
-    EXPECT_EQ(read_json(dir_ / "out" / "summary.json")["students"], 11);
+    EXPECT_EQ(read_json(dir_ / "out" / "summary.json")["students"], 12);
   }
 }
 
@@ -151,7 +170,7 @@ TEST_F(GradeTest, RunningOutOfMemoryEndsOnlyThatSubmission) {
       << report("bob").dump(2);
   EXPECT_EQ(report("alice")["verdict"], "pass");
   EXPECT_EQ(report("chloé martin")["terms"]["specular"]["status"], "wrong");
-  EXPECT_EQ(read_json(dir_ / "out" / "summary.json")["students"], 11);
+  EXPECT_EQ(read_json(dir_ / "out" / "summary.json")["students"], 12);
 }
 
 TEST_F(GradeTest, AKillMinusNineLosesNothingAndTheResumeGradesNothingTwice) {
@@ -181,7 +200,7 @@ TEST_F(GradeTest, AKillMinusNineLosesNothingAndTheResumeGradesNothingTwice) {
     if (fs::exists(entry.path() / "report.json"))
       before[entry.path().filename()] = fs::last_write_time(entry.path() / "report.json");
   ASSERT_FALSE(before.empty());
-  ASSERT_LT(before.size(), 11u);
+  ASSERT_LT(before.size(), 12u);
   // No half-written file under its own name: every file is written to a temporary and renamed.
   for (const auto& entry : fs::recursive_directory_iterator(out)) {
     if (!entry.is_regular_file()) continue;
@@ -196,7 +215,7 @@ TEST_F(GradeTest, AKillMinusNineLosesNothingAndTheResumeGradesNothingTwice) {
 
   CommandResult resumed = grader("grade phong " + root_.string() + " --out " + out.string() + " --timeout 4");
   ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
-  EXPECT_NE(resumed.output.find("resuming: " + std::to_string(before.size()) + " of 11"), std::string::npos)
+  EXPECT_NE(resumed.output.find("resuming: " + std::to_string(before.size()) + " of 12"), std::string::npos)
       << resumed.output;
   for (const auto& [student, time] : before)  // what was graded before the kill was kept, not redone
     EXPECT_EQ(fs::last_write_time(out / student / "report.json"), time) << student;
@@ -234,12 +253,12 @@ TEST_F(GradeTest, CtrlCStopsCleanlyAndTheRunResumes) {
   for (const auto& entry : fs::directory_iterator(out))
     if (fs::exists(entry.path() / "report.json")) ++done;
   EXPECT_GT(done, 0u);
-  EXPECT_LT(done, 11u);
+  EXPECT_LT(done, 12u);
   CommandResult resumed = grader("grade phong " + root_.string() + " --out " + out.string() + " --timeout 4");
   ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
-  EXPECT_NE(resumed.output.find("resuming: " + std::to_string(done) + " of 11"), std::string::npos)
+  EXPECT_NE(resumed.output.find("resuming: " + std::to_string(done) + " of 12"), std::string::npos)
       << resumed.output;
-  EXPECT_EQ(read_json(out / "summary.json")["students"], 11);
+  EXPECT_EQ(read_json(out / "summary.json")["students"], 12);
 }
 
 TEST_F(GradeTest, ReportsAreTheSameWhateverTheWorkerCount) {
@@ -273,15 +292,25 @@ TEST_F(GradeTest, ReportsAreTheSameWhateverTheWorkerCount) {
 TEST_F(GradeTest, ShardsSplitTheClassAndTogetherCoverIt) {
   std::size_t total = 0;
   for (int k = 0; k < 3; ++k) {
-    // One shard without pages, as a machine with no need of them would run it.
+    // One shard without pages, as a machine with no need of them would run it. The time limit
+    // leaves a loaded machine (ctest -j) room for every good submission: only the endless loop
+    // may time out. A worker's start-up does not count towards it.
     CommandResult r =
         grader("grade phong " + root_.string() + " --out " + (dir_ / "out").string() +
-               " --timeout 4 --shard " + std::to_string(k) + "/3" + (k == 1 ? " --no-html" : ""));
+               " --timeout 8 --shard " + std::to_string(k) + "/3" + (k == 1 ? " --no-html" : ""));
     ASSERT_EQ(r.exit_code, 0) << r.output;
-    total +=
-        read_json(dir_ / "out" / ("summary." + std::to_string(k) + ".json"))["students"].get<std::size_t>();
+    const nlohmann::json part = read_json(dir_ / "out" / ("summary." + std::to_string(k) + ".json"));
+    total += part["students"].get<std::size_t>();
+    EXPECT_EQ(part["shard"], nlohmann::json({{"index", k}, {"count", 3}}));
+    if (k == 0) {
+      // Until every shard has finished, merge refuses to build a summary of part of the class.
+      CommandResult early = grader("merge " + (dir_ / "out").string());
+      EXPECT_EQ(early.exit_code, 2) << early.output;
+      EXPECT_NE(early.output.find("shards 1/3, 2/3 have not finished"), std::string::npos) << early.output;
+      EXPECT_FALSE(fs::exists(dir_ / "out" / "summary.json"));
+    }
   }
-  EXPECT_EQ(total, 11u);
+  EXPECT_EQ(total, 12u);
   EXPECT_FALSE(fs::exists(dir_ / "out" / "index.html"));  // a shard knows only its part of the class
   // Sorted: alice binary bob chloé... ; shard 1 holds the second, fifth, ... student.
   EXPECT_TRUE(fs::exists(dir_ / "out" / "alice" / "report.html"));
@@ -291,16 +320,28 @@ TEST_F(GradeTest, ShardsSplitTheClassAndTogetherCoverIt) {
   CommandResult merged = grader("merge " + (dir_ / "out").string());
   ASSERT_EQ(merged.exit_code, 0) << merged.output;
   const nlohmann::json summary = read_json(dir_ / "out" / "summary.json");
-  EXPECT_EQ(summary["students"], 11);
+  EXPECT_EQ(summary["students"], 12);
   EXPECT_EQ(summary["task"], "phong");
-  EXPECT_EQ(summary["verdicts"]["timeout"], 1);
+  EXPECT_EQ(summary["verdicts"]["timeout"], 1) << summary.dump(2);
   const std::string index = slurp(dir_ / "out" / "index.html");
   EXPECT_NE(index.find("<a href=\"alice/report.html\">alice</a>"), std::string::npos);
   EXPECT_NE(index.find("<a href=\"binary/report.json\">binary</a>"), std::string::npos);
+  // A report lost from a shard (a disk that was not shared, a student removed by hand) is noticed.
+  fs::remove(dir_ / "out" / "bob" / "report.json");
+  CommandResult lost = grader("merge " + (dir_ / "out").string());
+  EXPECT_EQ(lost.exit_code, 2) << lost.output;
+  EXPECT_NE(lost.output.find("the shards graded 12 students"), std::string::npos) << lost.output;
   EXPECT_EQ(grader("merge " + (dir_ / "nothing-here").string()).exit_code, 2);
   EXPECT_EQ(
       grader("grade phong " + root_.string() + " --out " + (dir_ / "x").string() + " --shard 3/3").exit_code,
       2);
+  for (const char* junk : {"1/3junk", "1/", "/3", "1/3/5", "2/1", "1.5/3"}) {
+    CommandResult bad = grader("grade phong " + root_.string() + " --out " + (dir_ / "x").string() +
+                               " --shard '" + junk + "'");
+    EXPECT_EQ(bad.exit_code, 2) << junk;
+    EXPECT_NE(bad.output.find("--shard takes K/N"), std::string::npos) << junk << ": " << bad.output;
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "x"));
   // Reports inside the class folder would be graded as a student next time: refused.
   CommandResult inside = grader("grade phong " + root_.string() + " --out " + (root_ / "results").string());
   EXPECT_EQ(inside.exit_code, 2);
@@ -312,14 +353,41 @@ TEST_F(GradeTest, ShardsSplitTheClassAndTogetherCoverIt) {
 
 namespace {
 
-// The Gradescope autograder script, run against a folder laid out like /autograder.
-TEST_F(GradeTest, TheGradescopeAutograderWritesResultsJson) {
-  const fs::path autograder = dir_ / "autograder";
-  fs::create_directories(autograder / "source" / "gradescope");
-  fs::create_directories(autograder / "source" / "build" / "bin");
-  fs::create_symlink(GRADER_BINARY, autograder / "source" / "build" / "bin" / "grader");
-  fs::copy(fs::path(GRADER_SOURCE_DIR) / "gradescope" / "run_autograder", autograder / "run_autograder");
-  std::ofstream(autograder / "source" / "gradescope" / "TASK") << "phong\n";
+// The Gradescope package as gradescope/README.md says to build it (gradescope/make-zip),
+// unpacked as Gradescope does (the zip into /autograder/source, source/run_autograder copied to
+// /autograder/run_autograder), in a folder laid out like /autograder. The build that setup.sh
+// runs is stood in for by this build's binary.
+TEST_F(GradeTest, TheGradescopePackageBuiltAsDocumentedInstallsAndWritesResultsJson) {
+  const fs::path autograder = dir_ / "autograder", zip = dir_ / "autograder.zip";
+  const std::string readme = slurp(fs::path(GRADER_SOURCE_DIR) / "gradescope" / "README.md");
+  ASSERT_NE(readme.find("`gradescope/make-zip autograder.zip`"), std::string::npos)
+      << "the README no longer documents the command this test runs";
+  ASSERT_EQ(std::system(("cd " + dir_.string() + " && " + GRADER_SOURCE_DIR + "/gradescope/make-zip " +
+                         zip.string() + " > /dev/null")
+                            .c_str()),
+            0);
+  fs::create_directories(autograder / "source");
+  ASSERT_EQ(std::system(("unzip -q " + zip.string() + " -d " + (autograder / "source").string()).c_str()), 0);
+  const fs::path source = autograder / "source";
+  ASSERT_TRUE(fs::exists(source / "setup.sh"));
+  ASSERT_TRUE(fs::exists(source / "run_autograder"));
+  EXPECT_TRUE(fs::exists(source / "scripts" / "build"));
+  EXPECT_FALSE(fs::exists(source / "source")) << "the zip must not nest the repository";
+  EXPECT_FALSE(fs::exists(source / "build")) << "no build folder in the zip";
+  // setup.sh finds everything it builds from where Gradescope puts it.
+  const std::string setup_check = "AUTOGRADER_ROOT=" + autograder.string() + " bash " +
+                                  (source / "setup.sh").string() + " --check > /dev/null";
+  ASSERT_EQ(std::system(setup_check.c_str()), 0);
+  // And what it installs is what the README of the package names (Ubuntu 24.04's packages).
+  const std::string setup = slurp(source / "setup.sh");
+  EXPECT_NE(setup.find("Ubuntu 24.04"), std::string::npos);
+  EXPECT_NE(readme.find("Ubuntu 24.04"), std::string::npos);
+  EXPECT_NE(setup.find("scripts/setup-deps"), std::string::npos);
+
+  fs::copy(source / "run_autograder", autograder / "run_autograder");
+  fs::create_directories(source / "build" / "bin");
+  fs::create_symlink(GRADER_BINARY, source / "build" / "bin" / "grader");
+  std::ofstream(source / "gradescope" / "TASK", std::ios::trunc) << "phong\n";
   fs::copy(kSamples / "mistake-diffuse-not-clamped", autograder / "submission");
   const std::string command =
       "AUTOGRADER_ROOT=" + autograder.string() + " " + (autograder / "run_autograder").string();
@@ -327,20 +395,268 @@ TEST_F(GradeTest, TheGradescopeAutograderWritesResultsJson) {
   const nlohmann::json results = read_json(autograder / "results" / "results.json");
   EXPECT_DOUBLE_EQ(results["score"].get<double>(), 6.0);
   std::map<std::string, nlohmann::json> tests;
-  for (const auto& t : results["tests"]) tests[t["name"]] = t;
+  double max_total = 0, total = 0;
+  for (const auto& t : results["tests"]) {
+    tests[t["name"]] = t;
+    max_total += t["max_score"].get<double>();
+    total += t["score"].get<double>();
+  }
   ASSERT_EQ(tests.size(), 3u);  // ambient, diffuse, specular; geometry is a gate with no points
+  EXPECT_DOUBLE_EQ(max_total, 10.0);
+  EXPECT_DOUBLE_EQ(total, 6.0);
   EXPECT_EQ(tests["diffuse"]["status"], "failed");
   EXPECT_DOUBLE_EQ(tests["diffuse"]["score"].get<double>(), 0.0);
   EXPECT_DOUBLE_EQ(tests["diffuse"]["max_score"].get<double>(), 4.0);
   EXPECT_NE(tests["diffuse"]["output"].get<std::string>().find("max(dot(n, l), 0.0)"), std::string::npos);
   EXPECT_EQ(tests["ambient"]["status"], "passed");
   EXPECT_EQ(tests["ambient"]["visibility"], "visible");
-  // A task that does not exist still leaves results that say what happened.
-  std::ofstream(autograder / "source" / "gradescope" / "TASK", std::ios::trunc) << "no-such-task\n";
+
+  // A wrong geometry, which scores nothing of its own: its words are in the overall output.
+  fs::remove_all(autograder / "submission");
+  fs::copy(kSamples / "mistake-no-projection", autograder / "submission");
   ASSERT_EQ(std::system(command.c_str()), 0);
-  const nlohmann::json broken = read_json(autograder / "results" / "results.json");
+  const nlohmann::json geometry = read_json(autograder / "results" / "results.json");
+  EXPECT_NE(geometry["output"].get<std::string>().find("projection matrix"), std::string::npos)
+      << geometry.dump(2);
+
+  // A grader that cannot do its job still leaves valid results that say what happened, even
+  // when its error message holds control characters and bytes that are not UTF-8.
+  std::ofstream(source / "gradescope" / "TASK", std::ios::trunc) << "no-such-task\x01\x1b[31m\xff\n";
+  ASSERT_EQ(std::system(command.c_str()), 0);
+  nlohmann::json broken;
+  ASSERT_NO_THROW(broken = read_json(autograder / "results" / "results.json"))
+      << slurp(autograder / "results" / "results.json");
   EXPECT_EQ(broken["score"], 0);
   EXPECT_NE(broken["output"].get<std::string>().find("no such task"), std::string::npos) << broken.dump(2);
+}
+
+}  // namespace
+
+namespace {
+
+// A small class of good submissions: alice passes, bob fails on diffuse, erin passes.
+fs::path small_class(const fs::path& root) {
+  fs::create_directories(root);
+  fs::copy(kSamples / "reference", root / "alice");
+  fs::copy(kSamples / "mistake-diffuse-not-clamped", root / "bob");
+  fs::copy(kSamples / "correct-manual-reflect", root / "erin");
+  return root;
+}
+
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  const auto at = text.find(from);
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
+
+TEST_F(GradeTest, OddTextAndFolderNamesGetAClearReportAndTheRunFinishes) {
+  const fs::path odd = dir_ / "odd", out = dir_ / "odd-out";
+  const std::string vert = slurp(kSamples / "reference" / "phong_vert.glsl"),
+                    frag = slurp(kSamples / "reference" / "phong_frag.glsl");
+  auto student = [&](const std::string& name, const std::string& fragment) {
+    fs::create_directories(odd / name);
+    std::ofstream(odd / name / "phong_vert.glsl", std::ios::binary) << vert;
+    if (!fragment.empty()) std::ofstream(odd / name / "phong_frag.glsl", std::ios::binary) << fragment;
+  };
+  student("x\xff", frag);  // a folder name that is not UTF-8, and a correct submission
+  ASSERT_NE(frag.find("vec3 ambient = uKa * uLightAmbient;"), std::string::npos);
+  student("accent", replaced(frag, "vec3 ambient = uKa", "vec3 ambient = \xc3\xa9 + uKa"));
+  student("smart-quote", replaced(frag, "vec3 ambient = uKa", "vec3 ambient = \xe2\x80\x9cuKa"));
+  student("bom", "\xef\xbb\xbf" + frag);
+  student("latin1", replaced(frag, "// Phong lighting", "// Phong lighting, caf\xe9"));
+  // Outside a comment, but on a preprocessor line: glslang reads it and quotes one byte of it.
+  student("directive",
+          replaced(replaced(frag, "\nin vec3 vPosition;", "\n#define AMB caf\xc3\xa9\nin vec3 vPosition;"),
+                   "vec3 ambient = uKa * uLightAmbient;", "vec3 ambient = AMB;"));
+  student("fifo", "");
+  ASSERT_EQ(mkfifo((odd / "fifo" / "phong_frag.glsl").c_str(), 0644), 0);
+  student("linked-dir", "");
+  fs::create_directories(dir_ / "secretdir");
+  std::ofstream(dir_ / "secretdir" / "phong_frag.glsl") << "THE-SECRET-ANSWER-42";
+  fs::create_directory_symlink(dir_ / "secretdir", odd / "linked-dir" / "d");
+  fs::create_symlink("d/phong_frag.glsl", odd / "linked-dir" / "phong_frag.glsl");
+
+  CommandResult r =
+      grader("grade phong " + odd.string() + " --out " + out.string() + " --workers 2 --timeout 20");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  auto report = [&](const std::string& name) { return read_json(out / name / "report.json"); };
+  auto first_message = [&](const std::string& name) {
+    const nlohmann::json j = report(name);
+    EXPECT_EQ(j["verdict"], "compile_error") << name;
+    return j["diagnostics"].empty() ? std::string() : j["diagnostics"][0]["message"].get<std::string>();
+  };
+  EXPECT_EQ(report("x\xff")["verdict"], "pass");
+  EXPECT_EQ(report("x\xff")["submission"], "x\xef\xbf\xbd");
+  EXPECT_NE(first_message("accent").find("the character '\xc3\xa9'"), std::string::npos);
+  EXPECT_EQ(report("accent")["diagnostics"][0]["line"], 46);
+  EXPECT_NE(first_message("smart-quote").find("'\xe2\x80\x9c'"), std::string::npos);
+  EXPECT_NE(first_message("bom").find("byte-order mark"), std::string::npos);
+  EXPECT_NE(first_message("latin1").find("not UTF-8"), std::string::npos);
+  EXPECT_FALSE(first_message("directive").empty());
+  EXPECT_NE(first_message("fifo").find("not a regular file"), std::string::npos);
+  EXPECT_NE(first_message("linked-dir").find("outside the submission folder"), std::string::npos);
+  EXPECT_EQ(read_json(out / "summary.json")["students"], 8);
+  // Every file written is valid UTF-8, and not a byte of the file behind the link is in any.
+  for (const auto& entry : fs::recursive_directory_iterator(out)) {
+    if (!entry.is_regular_file() || entry.path().extension() == ".png") continue;
+    const std::string text = slurp(entry.path());
+    EXPECT_EQ(grader::report::valid_utf8(text), text) << entry.path();
+    EXPECT_EQ(text.find("THE-SECRET-ANSWER-42"), std::string::npos) << entry.path();
+  }
+  // Run again: everything is kept, nothing dies on the odd name.
+  CommandResult again = grader("grade phong " + odd.string() + " --out " + out.string() + " --timeout 20");
+  ASSERT_EQ(again.exit_code, 0) << again.output;
+  EXPECT_NE(again.output.find("resuming: 8 of 8 already graded"), std::string::npos) << again.output;
+  // `check` on its own: the student's error, exit 1, with file, line and the character.
+  CommandResult accent = grader("check phong " + (odd / "accent").string());
+  EXPECT_EQ(accent.exit_code, 1) << accent.output;
+  EXPECT_NE(accent.output.find("phong_frag.glsl:46:"), std::string::npos) << accent.output;
+  CommandResult directive = grader("check phong " + (odd / "directive").string() + " --json -");
+  EXPECT_EQ(directive.exit_code, 1) << directive.output;
+  EXPECT_NO_THROW(nlohmann::json::parse(directive.output)) << directive.output;
+}
+
+TEST_F(GradeTest, ReportsForAnotherTaskAreRefusedAndChangedSubmissionsAreGradedAgain) {
+  const fs::path root = small_class(dir_ / "small"), out = dir_ / "small-out";
+  ASSERT_EQ(grader("grade phong " + root.string() + " --out " + out.string() + " --timeout 20").exit_code, 0);
+  auto stamp = [&](const std::string& s) { return fs::last_write_time(out / s / "report.json"); };
+  const auto alice = stamp("alice"), bob = stamp("bob"), erin = stamp("erin");
+  const nlohmann::json inputs = read_json(out / "alice" / "report.json")["inputs"];
+  EXPECT_EQ(inputs["task"].get<std::string>().size(), 16u) << inputs;
+  EXPECT_EQ(inputs["submission"].get<std::string>().size(), 16u) << inputs;
+  EXPECT_NE(inputs["submission"], read_json(out / "bob" / "report.json")["inputs"]["submission"]);
+
+  // Another task into the same folder: refused before anything is written.
+  CommandResult other = grader("grade diffuse " + root.string() + " --out " + out.string());
+  EXPECT_EQ(other.exit_code, 2) << other.output;
+  EXPECT_NE(other.output.find("holds reports for task 'phong'"), std::string::npos) << other.output;
+  EXPECT_EQ(stamp("alice"), alice);
+  EXPECT_EQ(read_json(out / "summary.json")["task"], "phong");
+
+  // bob submits again; alice's report comes from an older grader that wrote no inputs.
+  std::ofstream(root / "bob" / "phong_frag.glsl", std::ios::app) << "\n// submitted again\n";
+  nlohmann::json old = read_json(out / "alice" / "report.json");
+  old.erase("inputs");
+  std::ofstream(out / "alice" / "report.json", std::ios::trunc) << old.dump(2) << "\n";
+  const auto alice_old = stamp("alice");
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  CommandResult again = grader("grade phong " + root.string() + " --out " + out.string() + " --timeout 20");
+  ASSERT_EQ(again.exit_code, 0) << again.output;
+  EXPECT_NE(again.output.find("resuming: 1 of 3 already graded; 2 graded again"), std::string::npos)
+      << again.output;
+  EXPECT_NE(stamp("bob"), bob);
+  EXPECT_NE(stamp("alice"), alice_old);
+  EXPECT_EQ(stamp("erin"), erin);
+  EXPECT_EQ(read_json(out / "bob" / "report.json")["verdict"], "fail");
+  EXPECT_TRUE(read_json(out / "alice" / "report.json").contains("inputs"));
+}
+
+// Runs `grader ARGS...` with its standard error on a pipe the test reads.
+struct Running {
+  pid_t pid = -1;
+  int err = -1;
+  std::string stderr_text;
+  bool wait_for(const std::string& text, double seconds) {
+    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+    while (stderr_text.find(text) == std::string::npos) {
+      if (std::chrono::steady_clock::now() > end) return false;
+      pollfd fd{err, POLLIN, 0};
+      if (poll(&fd, 1, 50) > 0) {
+        char chunk[512];
+        const ssize_t n = read(err, chunk, sizeof chunk);
+        if (n <= 0) return stderr_text.find(text) != std::string::npos;
+        stderr_text.append(chunk, static_cast<std::size_t>(n));
+      }
+    }
+    return true;
+  }
+};
+
+Running start(const std::vector<std::string>& args) {
+  int pipe_fds[2];
+  EXPECT_EQ(pipe(pipe_fds), 0);
+  Running r;
+  r.pid = fork();
+  if (r.pid == 0) {
+    dup2(pipe_fds[1], STDERR_FILENO);
+    close(pipe_fds[0]);
+    std::vector<char*> argv{const_cast<char*>(GRADER_BINARY)};
+    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    execv(GRADER_BINARY, argv.data());
+    _exit(127);
+  }
+  close(pipe_fds[1]);
+  r.err = pipe_fds[0];
+  return r;
+}
+
+TEST_F(GradeTest, ASecondCtrlCStopsAtOnceAndTheResumeGradesWhatWasInFlight) {
+  const fs::path root = dir_ / "ctrlc", out = dir_ / "ctrlc-out";
+  fs::create_directories(root);
+  fs::copy(kSamples / "reference", root / "alice");
+  fs::copy(fs::path(GRADER_SOURCE_DIR) / "tests/data/hostile/endless-loop", root / "loop");
+  Running run =
+      start({"grade", "phong", root.string(), "--out", out.string(), "--workers", "1", "--timeout", "60"});
+  // alice first, then the endless loop, which holds the only worker until its 60 s run out.
+  for (int i = 0; i < 600 && !fs::exists(out / "alice" / "report.json"); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  ASSERT_TRUE(fs::exists(out / "alice" / "report.json"));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the loop is in flight now
+  kill(run.pid, SIGINT);
+  EXPECT_TRUE(run.wait_for("stopping after the 1 submission in flight; Ctrl-C again to stop now", 10))
+      << run.stderr_text;
+  const auto second = std::chrono::steady_clock::now();
+  kill(run.pid, SIGINT);
+  int status = 0;
+  waitpid(run.pid, &status, 0);
+  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - second).count();
+  run.wait_for("\x01", 0.5);  // the rest of its standard error
+  close(run.err);
+  EXPECT_LT(took, 5.0) << "the second Ctrl-C must not wait for the endless loop's 60 s";
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 2);
+  EXPECT_NE(run.stderr_text.find("stopped at once"), std::string::npos) << run.stderr_text;
+  EXPECT_FALSE(fs::exists(out / "loop" / "report.json"));
+  EXPECT_FALSE(fs::exists(out / "summary.json"));
+  for (const auto& entry : fs::recursive_directory_iterator(out))
+    EXPECT_EQ(entry.path().filename().string().find(".tmp"), std::string::npos) << entry.path();
+  CommandResult resumed = grader("grade phong " + root.string() + " --out " + out.string() + " --timeout 2");
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
+  EXPECT_NE(resumed.output.find("resuming: 1 of 2"), std::string::npos) << resumed.output;
+  EXPECT_EQ(read_json(out / "loop" / "report.json")["verdict"], "timeout");
+}
+
+TEST_F(GradeTest, TheTimeLimitStartsWhenTheWorkerIsReadyNotWhenItStarts) {
+  // Every worker takes 4 s to start, longer than the 2.5 s a submission may take: no one may
+  // time out for it, not even the first student of each fresh worker.
+  const fs::path root = small_class(dir_ / "slow"), out = dir_ / "slow-out";
+  CommandResult r = grader(
+      "grade phong " + root.string() + " --out " + out.string() + " --timeout 2.5 --workers 1 --no-html",
+      "GRADER_FAULT_INJECTION=slow-start:4");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(read_json(out / "alice" / "report.json")["verdict"], "pass");
+  EXPECT_EQ(read_json(out / "bob" / "report.json")["verdict"], "fail");
+  EXPECT_EQ(read_json(out / "erin" / "report.json")["verdict"], "pass");
+}
+
+TEST_F(GradeTest, EveryWorkerHasAMemoryLimitByDefault) {
+  const fs::path root = small_class(dir_ / "memory"), out = dir_ / "memory-out";
+  CommandResult r =
+      grader("grade phong " + root.string() + " --out " + out.string() + " --timeout 30 --no-html",
+             "GRADER_FAULT_INJECTION=oom:bob");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json bob = read_json(out / "bob" / "report.json");
+  EXPECT_EQ(bob["verdict"], "crash");
+  EXPECT_NE(bob["findings"][0]["message"].get<std::string>().find("memory limit of 4096 MB"),
+            std::string::npos)
+      << bob.dump(2);
+  EXPECT_EQ(read_json(out / "alice" / "report.json")["verdict"], "pass");
+  for (const char* command : {"grade", "check"}) {
+    const CommandResult help = grader(std::string(command) + " --help");
+    EXPECT_NE(help.output.find("--memory-mb"), std::string::npos) << help.output;
+    EXPECT_NE(help.output.find("4096"), std::string::npos) << help.output;
+  }
 }
 
 }  // namespace

@@ -55,5 +55,20 @@ TEST(Isolate, AMemoryLimitStopsAnAllocationThatIsTooLarge) {
   EXPECT_EQ(r.exit_code, 3);
 }
 
+TEST(Isolate, ByDefaultTheChildHasAMemoryLimitAndReachingItIsACrashThatSaysSo) {
+  IsolationLimits limits;
+  limits.seconds = 20;
+  EXPECT_EQ(limits.memory_bytes, std::size_t{4096} << 20);
+  const IsolationResult r = run_isolated(
+      [] {
+        char* volatile block = new char[std::size_t{8} << 30];  // 8 GiB, past the default 4 GiB
+        block[0] = 1;
+        return 0;
+      },
+      limits);
+  EXPECT_EQ(r.ending, IsolationResult::Ending::crashed);
+  EXPECT_NE(r.message.find("memory limit of 4096 MB"), std::string::npos) << r.message;
+}
+
 }  // namespace
 }  // namespace grader::runner

@@ -44,7 +44,7 @@ int grader_error(const std::string& message) {
 // Writes the report where it was asked for and prints the summary; returns the exit code.
 int deliver(const grader::Report& report, const std::string& json_path, const std::string& out_dir,
             bool quiet, const std::string& gradescope_path) {
-  const std::string json = grader::report::to_json(report).dump(2) + "\n";
+  const std::string json = grader::report::dump_json(grader::report::to_json(report));
   if (!json_path.empty()) {
     if (json_path == "-")
       std::cout << json;
@@ -64,7 +64,7 @@ int deliver(const grader::Report& report, const std::string& json_path, const st
   }
   if (!gradescope_path.empty())
     if (std::string e = grader::report::write_file_atomically(
-            gradescope_path, grader::report::gradescope_results(report).dump(2) + "\n");
+            gradescope_path, grader::report::dump_json(grader::report::gradescope_results(report)));
         !e.empty())
       return grader_error(e);
   if (!quiet && json_path != "-") {
@@ -78,14 +78,17 @@ int deliver(const grader::Report& report, const std::string& json_path, const st
   return report.verdict == grader::Verdict::pass ? kPass : kFail;
 }
 
+// How many times Ctrl-C (or SIGTERM) came: `grade` finishes what is in flight after the first
+// and stops at once after the second.
 volatile int g_stop = 0;
-extern "C" void on_interrupt(int) { g_stop = 1; }
+extern "C" void on_interrupt(int) { g_stop = g_stop + 1; }
 
 struct CheckArgs {
   std::string task, folder, vertex, fragment, json_path, out_dir, backend = "egl", gradescope;
   bool watch = false, exr = false;
   int resolution = 0;
   double timeout = 60;
+  int memory_mb = static_cast<int>(grader::runner::kDefaultMemoryBytes >> 20);
   bool quiet = false;
   std::string cache_dir = grader::default_cache_dir();
   bool no_cache = false;
@@ -116,6 +119,7 @@ int run_check(const CheckArgs& a) {
   options.out_dir = a.out_dir;
   options.exr = a.exr;
   options.cache_dir = a.no_cache ? "" : a.cache_dir;
+  const std::size_t memory = static_cast<std::size_t>(a.memory_mb) << 20;
   auto work = [&]() -> int {
     auto report = grader::check(*task, submission, options);
     if (!report) return grader_error(report.error().message);
@@ -142,7 +146,7 @@ int run_check(const CheckArgs& a) {
     while (!g_stop) {
       if (const std::string now = stamp(); now != seen) {
         seen = now;
-        const IsolationResult ended = grader::runner::run_isolated(work, {a.timeout, 0});
+        const IsolationResult ended = grader::runner::run_isolated(work, {a.timeout, memory});
         if (ended.ending != IsolationResult::Ending::exited)
           deliver(grader::runner::unfinished_report(*task, a.folder,
                                                     ended.ending == IsolationResult::Ending::timed_out,
@@ -154,9 +158,10 @@ int run_check(const CheckArgs& a) {
     }
     return kPass;
   }
-  if (a.timeout <= 0) return work();
-  // The grading runs in a child process: an endless loop or a crash ends only the child.
-  const IsolationResult ended = grader::runner::run_isolated(work, {a.timeout, 0});
+  if (a.timeout <= 0 && a.memory_mb == 0) return work();
+  // The grading runs in a child process: an endless loop, a crash or running out of memory ends
+  // only the child.
+  const IsolationResult ended = grader::runner::run_isolated(work, {a.timeout, memory});
   switch (ended.ending) {
     case IsolationResult::Ending::exited:
       return ended.exit_code;
@@ -180,7 +185,7 @@ std::string join(const std::set<std::string>& items) {
 
 int run_verify(std::vector<std::string> tasks, const std::string& samples_root,
                const std::string& backend_name, const std::string& junit_path, const std::string& cache_dir,
-               bool colour) {
+               bool colour, const std::vector<std::string>& scenes) {
   auto backend = grader::engine::parse_backend(backend_name);
   if (!backend) return grader_error(backend.error());
   if (tasks.empty()) tasks = grader::list_tasks();
@@ -209,7 +214,11 @@ int run_verify(std::vector<std::string> tasks, const std::string& samples_root,
       std::snprintf(line, sizeof line, "  %-44s %-16s %-22s %6.0f ms", row.sample.name.c_str(),
                     row.outcome.got_verdict.c_str(), join(row.outcome.got_wrong).c_str(), row.seconds * 1000);
       std::string failure;
-      if (!row.outcome.matches) failure = "expected " + row.sample.verdict + " " + join(row.sample.wrong);
+      if (!row.outcome.matches) {
+        failure = "expected " + row.sample.verdict + " " + join(row.sample.wrong);
+        if (row.sample.codes && *row.sample.codes != row.outcome.got_codes)
+          failure += ", codes " + join(*row.sample.codes) + ", got " + join(row.outcome.got_codes);
+      }
       std::cout << mark(row.outcome.matches) << line << (failure.empty() ? "" : "  (" + failure + ")") << "\n"
                 << std::flush;
       junit.push_back({task->name, "sample " + row.sample.name, failure, row.seconds});
@@ -249,8 +258,12 @@ int run_verify(std::vector<std::string> tasks, const std::string& samples_root,
       junit.push_back(
           {task->name, "oracle " + row.setup + " " + row.pass, row.ok ? "" : std::string(line), 0});
     };
-    auto verified = grader::runner::verify_task(*task, *samples, options, callbacks);
+    auto verified = grader::runner::verify_task(*task, *samples, options, callbacks, scenes);
     if (!verified) return grader_error(verified.error().message);
+    if (verified->oracle.empty())
+      std::cout << "task " << task->name
+                << ": no CPU oracle: it knows the lighting models of the shipped tasks by their names "
+                   "(CONTRACT.md section 2), and this task has another name\n";
     if (!verified->mistakes.empty()) {
       // Which scene detects which mistake.
       std::cout << "task " << task->name << ": scenes that detect each mistake\n";
@@ -268,8 +281,15 @@ int run_verify(std::vector<std::string> tasks, const std::string& samples_root,
         }
         std::cout << "\n";
       }
-      for (const std::string& setup : verified->redundant)
-        std::cout << "  redundant: " << setup << " detects no mistake that another scene does not\n";
+      for (const std::string& scene : verified->redundant)
+        std::cout << "  redundant: scene " << scene << " detects no mistake that another scene does not\n";
+      if (verified->droppable_together.size() > 1) {
+        std::string list;
+        for (const std::string& scene : verified->droppable_together)
+          list += (list.empty() ? "" : ", ") + scene;
+        std::cout << "  together, these scenes could go with no mistake undetected: " << list
+                  << " (hard cases are there for stability, not detection)\n";
+      }
     }
   }
   std::cout << (total - failed) << " passed, " << failed << " failed\n";
@@ -280,12 +300,16 @@ int run_verify(std::vector<std::string> tasks, const std::string& samples_root,
   return failed == 0 ? kPass : kFail;
 }
 
-// summary<suffix>.json and .csv in `dir`; index.html too for the whole class (no suffix).
+// summary<suffix>.json and .csv in `dir`; index.html too for the whole class (no suffix). A
+// shard's summary says which shard it is, so that `merge` can tell when one is missing.
 int write_summary(const std::string& dir, const std::string& suffix, const grader::spec::Task& task,
-                  const std::vector<grader::report::StudentRow>& rows) {
+                  const std::vector<grader::report::StudentRow>& rows, int shard_index = 0,
+                  int shard_count = 1) {
   const fs::path base = fs::path(dir) / ("summary" + suffix);
-  if (std::string e = grader::report::write_file_atomically(
-          base.string() + ".json", grader::report::class_summary(task.name, rows).dump(2) + "\n");
+  nlohmann::json summary = grader::report::class_summary(task.name, rows);
+  if (shard_count > 1) summary["shard"] = {{"index", shard_index}, {"count", shard_count}};
+  if (std::string e =
+          grader::report::write_file_atomically(base.string() + ".json", grader::report::dump_json(summary));
       !e.empty())
     return grader_error(e);
   if (suffix.empty())
@@ -300,12 +324,69 @@ int write_summary(const std::string& dir, const std::string& suffix, const grade
   return kPass;
 }
 
+// "K/N" with 0 <= K < N, and nothing else.
+bool parse_shard(const std::string& text, int& index, int& count) {
+  int used = 0;
+  if (std::sscanf(text.c_str(), "%d/%d%n", &index, &count, &used) != 2) return false;
+  return static_cast<std::size_t>(used) == text.size() && text.find_first_of(" +-") == std::string::npos &&
+         count >= 1 && index >= 0 && index < count;
+}
+
+// The summaries the shards of a `grade --shard K/N` run wrote into `dir`: an error when one of
+// them is missing, or they disagree on N, so that `merge` never builds a class summary of part
+// of a class. `shard_students` is the number of students the shards graded together (0: no
+// shard summaries, the run was not sharded).
+std::string check_shards(const std::string& dir, std::size_t& shard_students) {
+  shard_students = 0;
+  std::map<int, int> counts;  // index -> count
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    int index = 0, used = 0;
+    if (std::sscanf(name.c_str(), "summary.%d.json%n", &index, &used) != 1 ||
+        static_cast<std::size_t>(used) != name.size())
+      continue;
+    try {
+      std::ifstream in(entry.path());
+      const nlohmann::json j = nlohmann::json::parse(in);
+      counts[index] = j.at("shard").at("count").get<int>();
+      shard_students += j.at("students").get<std::size_t>();
+    } catch (...) {
+      return entry.path().string() +
+             " is not a shard summary of `grader grade --shard`; remove it, or grade "
+             "that shard again";
+    }
+  }
+  if (counts.empty()) return "";
+  const int count = counts.begin()->second;
+  for (const auto& [index, n] : counts)
+    if (n != count)
+      return "the shard summaries in " + dir + " disagree: summary." + std::to_string(index) +
+             ".json is one of " + std::to_string(n) + " shards, summary." +
+             std::to_string(counts.begin()->first) + ".json one of " + std::to_string(count) +
+             "; remove the summaries of the older run and grade again";
+  std::string missing;
+  int absent = 0;
+  for (int k = 0; k < count; ++k)
+    if (!counts.contains(k)) {
+      missing += (missing.empty() ? "" : ", ") + std::to_string(k) + "/" + std::to_string(count);
+      ++absent;
+    }
+  if (absent > 0)
+    return (absent == 1 ? "shard " + missing + " has not finished (no summary of it in "
+                        : "shards " + missing + " have not finished (no summary of them in ") +
+           dir + "); run `grader grade ... --shard K/N` for each, then merge again";
+  return "";
+}
+
 // The class summary from every report under `dir` (after shards have run, on any machine).
 int run_merge(const std::string& dir) {
   std::vector<grader::report::StudentRow> rows;
   std::string task;
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) return grader_error("the results folder '" + dir + "' does not exist");
+  std::size_t shard_students = 0;
+  if (std::string problem = check_shards(dir, shard_students); !problem.empty()) return grader_error(problem);
   std::vector<std::string> students;
   for (const auto& entry : fs::directory_iterator(dir, ec))
     if (entry.is_directory() && fs::exists(entry.path() / "report.json"))
@@ -316,16 +397,16 @@ int run_merge(const std::string& dir) {
     grader::runner::StudentResult r;
     if (!grader::runner::read_result(path, r))
       return grader_error(path + " is not a whole report; grade that student again");
-    std::ifstream in(path);
-    const std::string this_task = nlohmann::json::parse(in).value("task", "");
-    if (!task.empty() && this_task != task)
-      return grader_error(path + " is a report for task '" + this_task + "', the others are for '" + task +
-                          "'");
-    task = this_task;
+    if (!task.empty() && r.task != task)
+      return grader_error(path + " is a report for task '" + r.task + "', the others are for '" + task + "'");
+    task = r.task;
     rows.push_back({student, r.verdict, r.score, r.max_score, r.wrong, r.codes,
                     fs::exists(fs::path(dir) / student / "report.html")});
   }
   if (rows.empty()) return grader_error("no reports under " + dir);
+  if (shard_students > rows.size())
+    return grader_error("the shards graded " + std::to_string(shard_students) + " students, but " + dir +
+                        " holds " + std::to_string(rows.size()) + " reports; grade the missing ones again");
   // The task's mistake library words the class index; without the task here, its codes do.
   grader::spec::Task spec;
   spec.name = task;
@@ -339,7 +420,7 @@ struct GradeArgs {
   std::string task, root, out_dir, backend = "egl", shard = "0/1", junit;
   int workers = 0;
   double timeout = 60;
-  int memory_mb = 0;
+  int memory_mb = static_cast<int>(grader::runner::kDefaultMemoryBytes >> 20);
   std::string cache_dir = grader::default_cache_dir();
   bool no_cache = false;
   bool gradescope = false;
@@ -347,11 +428,13 @@ struct GradeArgs {
 };
 
 int run_grade(const GradeArgs& a) {
+  grader::runner::GradeOptions options;
+  if (!parse_shard(a.shard, options.shard_index, options.shard_count))
+    return grader_error("--shard takes K/N with 0 <= K < N, e.g. --shard 2/8 (got '" + a.shard + "')");
   auto task = grader::load_task(a.task);
   if (!task) return grader_error(grader::format_problem(task.error()));
   auto backend = grader::engine::parse_backend(a.backend);
   if (!backend) return grader_error(backend.error());
-  grader::runner::GradeOptions options;
   options.check.backend = *backend;
   options.check.cache_dir = a.no_cache ? "" : a.cache_dir;
   options.out_dir = a.out_dir;
@@ -360,18 +443,25 @@ int run_grade(const GradeArgs& a) {
   options.html = !a.no_html;
   options.timeout_seconds = a.timeout;
   options.memory_bytes = static_cast<std::size_t>(a.memory_mb) << 20;
-  if (std::sscanf(a.shard.c_str(), "%d/%d", &options.shard_index, &options.shard_count) != 2 ||
-      options.shard_count < 1 || options.shard_index < 0 || options.shard_index >= options.shard_count)
-    return grader_error("--shard takes K/N with 0 <= K < N, e.g. --shard 2/8");
   std::signal(SIGINT, on_interrupt);
   std::signal(SIGTERM, on_interrupt);
   const bool tty = isatty(STDERR_FILENO) != 0;
   const auto start = std::chrono::steady_clock::now();
   std::size_t resumed = 0;
+  using Event = grader::runner::GradeProgress::Event;
   auto progress = [&](const grader::runner::GradeProgress& p) {
-    if (p.last == nullptr) {
+    if (p.event == Event::resumed) {
       resumed = p.done;
-      std::cerr << "resuming: " << p.done << " of " << p.total << " already graded\n";
+      std::cerr << "resuming: " << p.done << " of " << p.total << " already graded";
+      if (p.stale > 0)
+        std::cerr << "; " << p.stale << " graded again (their files or the task changed since)";
+      std::cerr << "\n";
+      return;
+    }
+    if (p.event == Event::stopping) {
+      std::cerr << (tty ? "\n" : "") << "stopping after the " << p.in_flight << " submission"
+                << (p.in_flight == 1 ? "" : "s") << " in flight; Ctrl-C again to stop now\n"
+                << std::flush;
       return;
     }
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -393,16 +483,18 @@ int run_grade(const GradeArgs& a) {
     rows.push_back({r.student, r.verdict, r.score, r.max_score, r.wrong, r.codes,
                     fs::exists(fs::path(a.out_dir) / r.student / "report.html")});
   const std::string suffix = options.shard_count > 1 ? "." + std::to_string(options.shard_index) : "";
-  if (int code = write_summary(a.out_dir, suffix, *task, rows); code != kPass) return code;
+  if (int code = write_summary(a.out_dir, suffix, *task, rows, options.shard_index, options.shard_count);
+      code != kPass)
+    return code;
   if (!a.junit.empty()) {
     std::vector<grader::report::JUnitCase> cases;
-    for (const auto& row : rows) {
+    for (const grader::runner::StudentResult& r : *results) {
       std::string failure;
-      if (row.verdict != "pass") {
-        failure = row.verdict;
-        for (const std::string& code : row.codes) failure += " " + code;
+      if (r.verdict != "pass") {
+        failure = r.verdict;
+        for (const std::string& code : r.codes) failure += " " + code;
       }
-      cases.push_back({task->name, row.student, failure, 0});
+      cases.push_back({task->name, r.student, failure, r.seconds});
     }
     if (std::string e = grader::report::write_file_atomically(a.junit, grader::report::junit_xml(cases));
         !e.empty())
@@ -412,8 +504,8 @@ int run_grade(const GradeArgs& a) {
   for (const auto& row : rows) ++verdicts[row.verdict];
   std::cout << rows.size() << " submissions:";
   for (const auto& [verdict, count] : verdicts) std::cout << " " << count << " " << verdict;
-  std::cout << "\nreports and summary.json, summary.csv" << (suffix.empty() ? ", index.html" : "") << " in "
-            << a.out_dir << "\n";
+  std::cout << "\nreports and summary" << suffix << ".json, summary" << suffix << ".csv"
+            << (suffix.empty() ? ", index.html" : "") << " in " << a.out_dir << "\n";
   return kPass;
 }
 
@@ -439,6 +531,12 @@ int main(int argc, char** argv) {
   check
       ->add_option("--timeout", a.timeout, "seconds before grading is stopped (verdict timeout); 0: no limit")
       ->check(CLI::Range(0.0, 86400.0));
+  check
+      ->add_option(
+          "--memory-mb", a.memory_mb,
+          "address-space limit of the grading process, MiB; 0: no limit (verdict crash when reached)")
+      ->check(CLI::Range(0, 1 << 20))
+      ->capture_default_str();
   check->add_flag("--quiet", a.quiet, "print nothing; the exit code says it all");
   check->add_option("--gradescope", a.gradescope, "also write Gradescope's results.json here");
   check->add_flag("--watch", a.watch, "grade again each time a shader file is saved (Ctrl-C to stop)");
@@ -462,6 +560,11 @@ int main(int argc, char** argv) {
   verify->add_option("--cache", verify_cache, "keep renders of the reference and the mistakes here")
       ->capture_default_str();
   verify->add_flag("--no-cache", verify_no_cache, "render everything afresh and keep nothing");
+  std::vector<std::string> verify_scenes;
+  verify->add_option("--scenes", verify_scenes,
+                     "only these scenes (or scene/light setups), comma-separated: a correct formulation must "
+                     "pass them, a mistake they do not show may")
+      ->delimiter(',');
 
   GradeArgs g;
   CLI::App* grade = app.add_subcommand("grade", "Grade a whole class: one sub-folder per student.");
@@ -471,10 +574,17 @@ int main(int argc, char** argv) {
       ->required();
   grade->add_option("--workers", g.workers, "worker processes (default: the number of cores)")
       ->check(CLI::Range(0, 256));
-  grade->add_option("--timeout", g.timeout, "seconds per submission before it is stopped (verdict timeout)")
-      ->check(CLI::Range(0.0, 86400.0));
-  grade->add_option("--memory-mb", g.memory_mb, "address-space limit per worker, MiB (default: none)")
-      ->check(CLI::Range(0, 1 << 20));
+  grade
+      ->add_option(
+          "--timeout", g.timeout,
+          "seconds per submission, from when its worker is ready, before it is stopped (verdict timeout)")
+      ->check(CLI::Range(0.0, 86400.0))
+      ->capture_default_str();
+  grade
+      ->add_option("--memory-mb", g.memory_mb,
+                   "address-space limit per worker, MiB; 0: no limit (verdict crash when reached)")
+      ->check(CLI::Range(0, 1 << 20))
+      ->capture_default_str();
   grade->add_option("--shard", g.shard, "K/N: grade every N-th student starting at K (for many machines)");
   grade->add_option("--backend", g.backend, "egl (default), egl-device or osmesa");
   grade->add_option("--junit", g.junit, "also write one JUnit test case per student to this file");
@@ -558,6 +668,6 @@ int main(int argc, char** argv) {
                                      render_out);
   if (verify->parsed())
     return run_verify(verify_tasks, samples_root, verify_backend, junit_path,
-                      verify_no_cache ? "" : verify_cache, isatty(STDOUT_FILENO) != 0);
+                      verify_no_cache ? "" : verify_cache, isatty(STDOUT_FILENO) != 0, verify_scenes);
   return kGraderError;
 }

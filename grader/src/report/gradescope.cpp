@@ -3,20 +3,30 @@
 #include <cmath>
 #include <sstream>
 
+#include "report/json.h"
+
 namespace grader::report {
 namespace {
 
 double rounded(double value) { return std::round(value * 100) / 100; }
 
+void write_finding(std::ostringstream& out, const Finding& f) {
+  out << f.message << "\n";
+  if (!f.hint.empty()) out << "Try: " << f.hint << "\n";
+}
+
 // What a student reads under a test: the findings on that term, each with its hint.
 std::string term_output(const Report& report, const std::string& term) {
   std::ostringstream out;
-  for (const Finding& f : report.findings) {
-    if (f.term != term) continue;
-    out << f.message << "\n";
-    if (!f.hint.empty()) out << "Try: " << f.hint << "\n";
-  }
+  for (const Finding& f : report.findings)
+    if (f.term == term) write_finding(out, f);
   return out.str();
+}
+
+bool error_on(const Report& report, const std::string& term) {
+  for (const Finding& f : report.findings)
+    if (f.severity == Severity::error && f.term == term) return true;
+  return false;
 }
 
 }  // namespace
@@ -27,26 +37,71 @@ nlohmann::json gradescope_results(const Report& report) {
   out["execution_time"] = rounded(report.seconds);
   out["visibility"] = "visible";
   out["stdout_visibility"] = "hidden";
+  // The scored terms, in the report's order. A term earns its share when it is ok and no error
+  // finding names it; an error that no term is blamed for costs the smallest term's share, as
+  // the grader's own score does, so the tests add up to the score.
   double total_weight = 0;
-  for (const TermReport& term : report.terms) total_weight += term.weight;
+  std::vector<const TermReport*> scored;
+  for (const TermReport& term : report.terms)
+    if (term.weight > 0) {  // a gate like geometry scores through the other terms
+      scored.push_back(&term);
+      total_weight += term.weight;
+    }
+  bool unblamed = false;
+  for (const Finding& f : report.findings) unblamed |= f.severity == Severity::error && f.term.empty();
+  std::vector<bool> earned;
+  bool all_earned = true;
+  for (const TermReport* term : scored) {
+    earned.push_back(term->status == "ok" && !error_on(report, term->name));
+    all_earned = all_earned && earned.back();
+  }
+  std::size_t docked = scored.size();  // the test that pays for an unblamed error, if any
+  if (unblamed && all_earned)
+    for (std::size_t i = 0; i < scored.size(); ++i)
+      if (docked == scored.size() || scored[i]->weight < scored[docked]->weight) docked = i;
+  if (docked < scored.size()) earned[docked] = false;
+
+  bool geometry_wrong = false;
+  for (const TermReport& term : report.terms)
+    geometry_wrong |= term.name == "geometry" && term.status == "wrong";
   nlohmann::json tests = nlohmann::json::array();
-  for (const TermReport& term : report.terms) {
-    if (term.weight <= 0) continue;  // a gate like geometry scores through the other terms
-    const double max_score = total_weight > 0 ? report.max_score * term.weight / total_weight : 0;
+  double max_so_far = 0;
+  for (std::size_t i = 0; i < scored.size(); ++i) {
+    const TermReport& term = *scored[i];
+    // Each test's share, rounded to hundredths; the last takes what rounding left, so the tests'
+    // max_score add up to the submission's exactly.
+    const double share = total_weight > 0 ? report.max_score * term.weight / total_weight : 0;
+    const double max_score = i + 1 == scored.size() ? rounded(report.max_score - max_so_far) : rounded(share);
+    max_so_far += max_score;
     nlohmann::json t;
     t["name"] = term.name;
-    t["max_score"] = rounded(max_score);
-    t["score"] = term.status == "ok" ? rounded(max_score) : 0.0;
-    t["status"] = term.status == "ok" ? "passed" : "failed";
+    t["max_score"] = max_score;
+    t["score"] = earned[i] ? max_score : 0.0;
+    t["status"] = earned[i] ? "passed" : "failed";
     std::string output = term_output(report, term.name);
+    if (i == docked)
+      output +=
+          "This term is right, but the whole picture is wrong in a way no single term explains (see the "
+          "overall output); that costs this term's points.\n";
     if (output.empty() && term.status == "untested")
-      output = "Not tested: " + std::string(verdict_name(report.verdict)) + " (see the overall output).";
+      output = geometry_wrong ? "Not tested: the object does not land where it should on screen (geometry is "
+                                "wrong), so the lighting could not be compared; see the overall output."
+                              : "Not tested: " + std::string(verdict_name(report.verdict)) +
+                                    " (see the overall output).";
     t["output"] = output;
     t["visibility"] = "visible";
     tests.push_back(t);
   }
   out["tests"] = tests;
-  // Compile errors and findings that belong to no term go in the overall output.
+  // The tests' scores are the score, so that Gradescope's total and the tests agree to the cent
+  // (the grader's own score differs from their sum by a rounding at most).
+  if (!scored.empty()) {
+    double sum = 0;
+    for (const nlohmann::json& t : tests) sum += t["score"].get<double>();
+    out["score"] = rounded(sum);
+  }
+  // Compile errors, and findings that belong to no test (no term, or a term that scores nothing,
+  // such as geometry), go in the overall output.
   std::ostringstream general;
   general << "Verdict: " << verdict_name(report.verdict) << "\n";
   for (const Diagnostic& d : report.diagnostics) {
@@ -56,12 +111,12 @@ nlohmann::json gradescope_results(const Report& report) {
     general << ": " << severity_name(d.severity) << ": " << d.message << "\n";
   }
   for (const Finding& f : report.findings) {
-    if (!f.term.empty()) continue;
-    general << f.message << "\n";
-    if (!f.hint.empty()) general << "Try: " << f.hint << "\n";
+    bool has_test = false;
+    for (const TermReport* term : scored) has_test |= !f.term.empty() && term->name == f.term;
+    if (!has_test) write_finding(general, f);
   }
   out["output"] = general.str();
-  return out;
+  return with_valid_utf8(std::move(out));
 }
 
 }  // namespace grader::report

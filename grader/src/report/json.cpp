@@ -7,6 +7,8 @@
 
 #include <unistd.h>
 
+#include "report/markup.h"
+
 namespace grader::report {
 namespace {
 
@@ -22,6 +24,24 @@ nlohmann::json colour(const std::array<float, 3>& c) {
 }
 
 }  // namespace
+
+nlohmann::json with_valid_utf8(nlohmann::json document) {
+  if (document.is_string()) return valid_utf8(document.get_ref<const std::string&>());
+  if (document.is_array()) {
+    for (nlohmann::json& item : document) item = with_valid_utf8(std::move(item));
+    return document;
+  }
+  if (document.is_object()) {
+    nlohmann::json out = nlohmann::json::object();
+    for (auto& [key, value] : document.items()) out[valid_utf8(key)] = with_valid_utf8(value);
+    return out;
+  }
+  return document;
+}
+
+std::string dump_json(const nlohmann::json& document) {
+  return document.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
+}
 
 nlohmann::json to_json(const Report& report) {
   nlohmann::json out;
@@ -65,6 +85,7 @@ nlohmann::json to_json(const Report& report) {
     if (f.pixel) j["pixel"] = {(*f.pixel)[0], (*f.pixel)[1]};
     if (f.expected) j["expected"] = colour(*f.expected);
     if (f.actual) j["actual"] = colour(*f.actual);
+    if (f.tolerance) j["tolerance_at_pixel"] = number(*f.tolerance);
     if (!f.mistake.empty())
       j["mistake"] = {{"code", f.mistake}, {"agreement", std::round(f.agreement * 1e4) / 1e4}};
     findings.push_back(j);
@@ -88,7 +109,7 @@ nlohmann::json to_json(const Report& report) {
   // Everything that depends on the run rather than the submission (time, and how many renders
   // the cache saved) sits under "timing", so reports compare equal without it.
   out["timing"] = {{"seconds", std::round(report.seconds * 1e4) / 1e4}, {"renders", report.renders}};
-  return out;
+  return with_valid_utf8(std::move(out));
 }
 
 std::string write_atomically(const std::string& path,

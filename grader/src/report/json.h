@@ -11,6 +11,15 @@
 namespace grader::report {
 
 nlohmann::json to_json(const Report& report);
+
+// The text of a JSON document, indented by 2, with a final line break. It never throws: a
+// string that is not valid UTF-8 (what a student wrote, a compiler's message quoting one byte of
+// a character, a folder name in another encoding) has each bad byte written as U+FFFD. Every
+// JSON file the grader writes goes through this.
+std::string dump_json(const nlohmann::json& document);
+// `document` with every string and key made valid UTF-8 (report::valid_utf8), for writers that
+// hand the document on rather than dump it.
+nlohmann::json with_valid_utf8(nlohmann::json document);
 // Writes `text` to `path` through a temporary file and a rename, so no reader ever sees half
 // of it; the folders above it are made. Returns an error message, or an empty string.
 std::string write_file_atomically(const std::string& path, const std::string& text);

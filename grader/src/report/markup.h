@@ -2,11 +2,22 @@
 #pragma once
 
 #include <string>
+#include <string_view>
 
 namespace grader::report {
 
-// Text or an attribute value: & < > " ' escaped; control characters other than tab and line
-// break become spaces (XML 1.0 allows none of them).
+// `text` as valid UTF-8: each byte that does not belong to a well-formed UTF-8 sequence (a
+// Latin-1 letter, half of a character that glslang quoted, a folder name in another encoding)
+// becomes U+FFFD, the replacement character; everything else is kept as it is. Every writer
+// passes what it did not write itself through this, so no output is ever invalid UTF-8.
+std::string valid_utf8(std::string_view text);
+
+// The length of the well-formed UTF-8 sequence at `text[at]` (1 to 4), or 0 when there is none
+// there (strict, as RFC 3629: no overlong forms, no surrogates, nothing above U+10FFFF).
+std::size_t utf8_sequence_length(std::string_view text, std::size_t at);
+
+// Text or an attribute value, made valid UTF-8: & < > " ' escaped; control characters other
+// than tab and line break become spaces (XML 1.0 allows none of them).
 std::string escape_markup(const std::string& text);
 
 // A path segment of a URL: every byte but A-Z a-z 0-9 - . _ ~ percent-encoded, so a folder

@@ -6,11 +6,15 @@
 #include <set>
 #include <sstream>
 
+#include "report/json.h"
+#include "report/markup.h"
+
 namespace grader::report {
 namespace {
 
 // RFC 4180: quote a field that holds a comma, a quote or a line break.
-std::string csv_field(const std::string& text) {
+std::string csv_field(const std::string& raw) {
+  const std::string text = valid_utf8(raw);  // a folder name in another encoding, too
   if (text.find_first_of(",\"\n\r") == std::string::npos) return text;
   std::string out = "\"";
   for (char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
@@ -70,15 +74,17 @@ nlohmann::json class_summary(const std::string& task, const std::vector<StudentR
   std::stable_sort(ranked.begin(), ranked.end(),
                    [](const auto& a, const auto& b) { return a.second > b.second; });
   nlohmann::json common = nlohmann::json::array();
+  // The share of the class, to 4 decimals (0.0714, not 0.07139999999999999: rounding the
+  // percentage and dividing by 100 again gave a double next to the one meant).
   for (const auto& [code, count] : ranked)
     common.push_back({{"code", code},
                       {"students", count},
                       {"share", rows.empty() ? 0.0
-                                             : rounded(100.0 * static_cast<double>(count) /
-                                                       static_cast<double>(rows.size())) /
-                                                   100}});
+                                             : std::round(1e4 * static_cast<double>(count) /
+                                                          static_cast<double>(rows.size())) /
+                                                   1e4}});
   out["common_findings"] = common;
-  return out;
+  return with_valid_utf8(std::move(out));
 }
 
 std::string class_csv(const std::vector<StudentRow>& rows) {

@@ -4,6 +4,8 @@
 #include <sstream>
 #include <vector>
 
+#include "report/markup.h"
+
 namespace grader::report {
 
 std::string summary(const Report& report, bool colour) {
@@ -54,7 +56,7 @@ std::string summary(const Report& report, bool colour) {
     }
     if (!f.hint.empty()) out << "      try: " << f.hint << "\n";
   }
-  return out.str();
+  return valid_utf8(out.str());  // a compiler's message may quote one byte of a character
 }
 
 }  // namespace grader::report

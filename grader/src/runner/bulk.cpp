@@ -9,6 +9,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -17,6 +19,8 @@
 #include <memory>
 #include <new>
 #include <sstream>
+#include <string_view>
+#include <thread>
 
 #include <nlohmann/json.hpp>
 
@@ -25,6 +29,7 @@
 #include "report/json.h"
 #include "runner/image_writer.h"
 #include "runner/session.h"
+#include "runner/submission_files.h"
 #include "runner/unfinished.h"
 
 namespace grader::runner {
@@ -38,31 +43,112 @@ struct Worker {
   int to_worker = -1;    // the coordinator writes student indices here
   int from_worker = -1;  // and reads them back when done
   long busy_with = -1;   // the student index, or -1 when idle
-  Clock::time_point started;
+  bool ready = false;    // its session is open: the clock of its submission runs from then
+  Clock::time_point spawned, started;
   std::string buffer;
 };
+
+// How long a fresh worker may take to open its session (a GL context, the reference renders
+// when the render cache is cold) before the run is given up as broken.
+constexpr double kStartupSeconds = 180;
 
 std::string report_path(const std::string& out_dir, const std::string& student) {
   return (fs::path(out_dir) / student / "report.json").string();
 }
 
+// What a report was made from, written into it as "inputs" so that a later run can tell whether
+// it still holds: the task spec and the student's files.
+struct Inputs {
+  std::string task, submission;
+};
+
+// 64-bit FNV-1a: enough to tell files apart, not a defence against anyone.
+struct Digest {
+  std::uint64_t state = 1469598103934665603ULL;
+  void add(std::string_view bytes) {
+    for (char c : bytes) {
+      state ^= static_cast<unsigned char>(c);
+      state *= 1099511628211ULL;
+    }
+    add_length(bytes.size());
+  }
+  void add_length(std::size_t n) {
+    for (int k = 0; k < 8; ++k) {
+      state ^= (n >> (8 * k)) & 0xFF;
+      state *= 1099511628211ULL;
+    }
+  }
+  std::string hex() const {
+    char text[20];
+    std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(state));
+    return text;
+  }
+};
+
+// Every file of the task's folder (task.toml, the mistake library), of the reference and each
+// mesh file, by path relative to its folder and content.
+std::string task_digest(const spec::Task& task) {
+  Digest digest;
+  auto add_tree = [&](const std::string& folder) {
+    std::error_code ec;
+    std::vector<fs::path> files;
+    for (auto it = fs::recursive_directory_iterator(folder, ec);
+         !ec && it != fs::recursive_directory_iterator(); it.increment(ec))
+      if (it->is_regular_file(ec)) files.push_back(it->path());
+    std::sort(files.begin(), files.end());
+    for (const fs::path& file : files) {
+      std::ifstream in(file, std::ios::binary);
+      std::ostringstream text;
+      text << in.rdbuf();
+      digest.add(file.lexically_relative(folder).string());
+      digest.add(text.str());
+    }
+  };
+  digest.add(task.name);
+  add_tree(task.folder);
+  add_tree(task.reference_dir);
+  for (const spec::Scene& scene : task.scenes)
+    if (!scene.mesh.file.empty()) {
+      std::ifstream in(scene.mesh.file, std::ios::binary);
+      std::ostringstream text;
+      text << in.rdbuf();
+      digest.add(text.str());
+    }
+  return digest.hex();
+}
+
+// The two shader files as grading reads them (read_shader_file: no link followed out of the
+// folder, so nothing outside it reaches the digest), or what is wrong with them.
+std::string submission_digest(const spec::Task& task, const std::string& folder) {
+  Digest digest;
+  for (const std::string& name : {task.vertex_file, task.fragment_file}) {
+    auto text = read_shader_file((fs::path(folder) / name).string(), name, "", folder);
+    digest.add(text ? "file" : "problem");
+    digest.add(text ? *text : text.error().message);
+  }
+  return digest.hex();
+}
+
 // The report, and beside it report.html and Gradescope's results.json when asked for. The JSON
 // report is written last: its presence means the student is done.
-bool write_report(const GradeOptions& options, const std::string& student, const Report& report) {
+bool write_report(const GradeOptions& options, const std::string& student, const Report& report,
+                  const Inputs& inputs) {
   if (options.html &&
       !report::write_file_atomically((fs::path(options.out_dir) / student / "report.html").string(),
                                      report::submission_html(report))
            .empty())
     return false;
   if (options.gradescope) {
-    const std::string results = report::gradescope_results(report).dump(2) + "\n";
+    const std::string results = report::dump_json(report::gradescope_results(report));
     if (!report::write_file_atomically((fs::path(options.out_dir) / student / "results.json").string(),
                                        results)
              .empty())
       return false;
   }
-  const std::string json = report::to_json(report).dump(2) + "\n";
-  return report::write_file_atomically(report_path(options.out_dir, student), json).empty();
+  nlohmann::json json = report::to_json(report);
+  json["inputs"] = {{"task", inputs.task}, {"submission", inputs.submission}};
+  return report::write_file_atomically(report_path(options.out_dir, student), report::dump_json(json))
+      .empty();
 }
 
 // What a run that was killed left of the files it was writing for a student it had not
@@ -76,9 +162,6 @@ void remove_temporaries(const std::string& folder) {
       stale.push_back(it->path());
   for (const fs::path& path : stale) fs::remove(path, ec);
 }
-
-// A worker's exit status when it reached its memory limit.
-constexpr int kOutOfMemoryStatus = 86;
 
 // For the tests of isolation: GRADER_FAULT_INJECTION="segv:NAME" (or abort:, hang:, oom:) makes
 // the worker crash, abort, hang or take all memory when it reaches the student NAME, as a driver
@@ -109,28 +192,35 @@ void inject_fault(const std::string& student) {
   }
 }
 
-// The worker: one session, then submission after submission until its pipe closes.
+// The worker: one session, then submission after submission until its pipe closes. It says
+// "R" when its session is open, "D<index>" (or "W<index>" when the report could not be written)
+// after each submission, and "E<message>" when it cannot open a session.
 [[noreturn]] void worker_main(const spec::Task& task, const std::string& root,
-                              const std::vector<std::string>& students, const GradeOptions& options, int in,
-                              int out) {
-  signal(SIGINT, SIG_IGN);           // the coordinator decides when to stop
+                              const std::vector<std::string>& students, const std::vector<Inputs>& inputs,
+                              const GradeOptions& options, int in, int out) {
+  signal(SIGINT, SIG_IGN);  // the coordinator decides when to stop
+  signal(SIGTERM, SIG_DFL);
   prctl(PR_SET_PDEATHSIG, SIGKILL);  // and a coordinator killed with -9 takes its workers along
   if (getppid() == 1) _exit(0);
-  if (options.memory_bytes > 0) {
-    const rlimit limit{options.memory_bytes, options.memory_bytes};
-    setrlimit(RLIMIT_AS, &limit);
-    // Running into the limit in C++ code ends the worker with a status the coordinator can
-    // name, rather than an abort that looks like any other crash.
-    std::set_new_handler([] { _exit(kOutOfMemoryStatus); });
+  limit_memory(options.memory_bytes);
+  // For the test of the time limit: GRADER_FAULT_INJECTION="slow-start:SECONDS" makes every
+  // worker take that much longer to start, as a cold driver or a loaded machine might.
+  if (const char* spec = std::getenv("GRADER_FAULT_INJECTION"); spec != nullptr) {
+    const std::string faults = spec;
+    if (const auto at = faults.find("slow-start:"); at != std::string::npos)
+      std::this_thread::sleep_for(std::chrono::duration<double>(std::atof(faults.c_str() + at + 11)));
   }
   CheckOptions check_options = options.check;
   check_options.images = CheckOptions::Images::shown;  // the pictures report.html shows, no more
   auto session = Session::open(task, check_options);
-  if (!session) {
-    const std::string message = "E" + session.error().message + "\n";
+  auto say = [&](const std::string& message) {
     [[maybe_unused]] auto written = ::write(out, message.data(), message.size());
+  };
+  if (!session) {
+    say("E" + session.error().message + "\n");
     _exit(2);
   }
+  say("R\n");
   std::string line;
   char c;
   while (::read(in, &c, 1) == 1) {
@@ -146,8 +236,8 @@ void inject_fault(const std::string& student) {
         (*session)->check(Submission{folder, "", ""},
                           options.html ? (fs::path(options.out_dir) / students[index]).string() : "");
     report.submission = students[index];  // not the coordinator's paths: reports are the same anywhere
-    const std::string reply =
-        (write_report(options, students[index], report) ? "D" : "W") + std::to_string(index) + "\n";
+    const std::string reply = (write_report(options, students[index], report, inputs[index]) ? "D" : "W") +
+                              std::to_string(index) + "\n";
     if (::write(out, reply.data(), reply.size()) < 0) break;
   }
   _exit(0);
@@ -159,8 +249,17 @@ std::vector<std::string> list_students(const std::string& root) {
   std::vector<std::string> out;
   std::error_code ec;
   for (const auto& entry : fs::directory_iterator(root, ec)) {
-    if (entry.is_symlink(ec) || !entry.is_directory(ec)) continue;
-    out.push_back(entry.path().filename().string());
+    const std::string name = entry.path().filename().string();
+    if (name.starts_with(".") || name == "__MACOSX") continue;  // not students: .git, macOS's zip
+    std::error_code type_ec;
+    if (entry.is_symlink(type_ec)) {
+      // A link to a folder, or one that leads nowhere, stands for a student; a link to a file
+      // is a stray file like any other.
+      const fs::file_status target = fs::status(entry.path(), type_ec);
+      if (fs::is_directory(target) || !fs::exists(target)) out.push_back(name);
+      continue;
+    }
+    if (entry.is_directory(type_ec)) out.push_back(name);
   }
   std::sort(out.begin(), out.end());
   return out;
@@ -171,15 +270,22 @@ bool read_result(const std::string& path, StudentResult& result) {
   if (!in) return false;
   try {
     const nlohmann::json j = nlohmann::json::parse(in);
+    result.task = j.at("task").get<std::string>();
     result.verdict = j.at("verdict").get<std::string>();
     result.score = j.at("score").get<double>();
     result.max_score = j.at("max_score").get<double>();
+    result.seconds = j.contains("timing") ? j["timing"].value("seconds", 0.0) : 0.0;
     result.wrong.clear();
     for (const auto& [name, term] : j.at("terms").items())
       if (term.at("status") == "wrong") result.wrong.push_back(name);
     result.codes.clear();
     for (const auto& f : j.at("findings"))
       if (f.at("severity") == "error") result.codes.push_back(f.at("code").get<std::string>());
+    result.task_digest = result.submission_digest = "";
+    if (j.contains("inputs")) {
+      result.task_digest = j["inputs"].value("task", "");
+      result.submission_digest = j["inputs"].value("submission", "");
+    }
     return true;
   } catch (...) {
     return false;  // not whole: grade it again
@@ -201,8 +307,6 @@ std::expected<std::vector<StudentResult>, GraderError> grade_class(
       return std::unexpected(GraderError{"--out '" + options.out_dir + "' is inside the class folder '" +
                                          root + "'; put the reports somewhere else"});
   }
-  fs::create_directories(options.out_dir, ec);
-  if (ec) return std::unexpected(GraderError{"cannot create " + options.out_dir});
 
   std::vector<std::string> students;
   {
@@ -211,20 +315,69 @@ std::expected<std::vector<StudentResult>, GraderError> grade_class(
       if (static_cast<int>(i % static_cast<std::size_t>(options.shard_count)) == options.shard_index)
         students.push_back(all[i]);
   }
+  auto stop_level = [&] { return stop_requested ? *stop_requested : 0; };
+  // What each report is made from: a report of an earlier run counts only when it was made for
+  // this task, from the same task spec and the same files.
+  const std::string task_inputs = task_digest(task);
+  std::vector<Inputs> inputs(students.size());
+  std::vector<bool> linked(students.size(), false);
+  for (std::size_t i = 0; i < students.size(); ++i) {
+    const fs::path folder = fs::path(root) / students[i];
+    linked[i] = fs::is_symlink(folder, ec);
+    inputs[i] = {task_inputs, linked[i] ? std::string("link") : submission_digest(task, folder.string())};
+  }
   std::vector<StudentResult> results(students.size());
   std::vector<std::size_t> todo;
-  GradeProgress state{0, students.size(), nullptr};
+  GradeProgress state{GradeProgress::Event::resumed, 0, students.size(), 0, 0, nullptr};
+  std::vector<std::string> foreign;  // reports for another task
   for (std::size_t i = 0; i < students.size(); ++i) {
     results[i].student = students[i];
-    if (read_result(report_path(options.out_dir, students[i]), results[i])) {
-      results[i].resumed = true;
-      ++state.done;
-    } else {
-      todo.push_back(i);
-      remove_temporaries((fs::path(options.out_dir) / students[i]).string());
+    StudentResult prior;
+    prior.student = students[i];
+    if (read_result(report_path(options.out_dir, students[i]), prior)) {
+      if (prior.task != task.name) {
+        foreign.push_back(prior.task);
+        continue;
+      }
+      if (prior.task_digest == inputs[i].task && prior.submission_digest == inputs[i].submission) {
+        results[i] = prior;
+        results[i].resumed = true;
+        ++state.done;
+        continue;
+      }
+      ++state.stale;
     }
+    todo.push_back(i);
   }
-  if (progress && state.done > 0) progress(state);
+  if (!foreign.empty())
+    return std::unexpected(
+        GraderError{"--out '" + options.out_dir + "' holds reports for task '" + foreign.front() + "' (" +
+                    std::to_string(foreign.size()) + " of them); this run grades '" + task.name +
+                    "'. Give it another --out folder, or remove those reports to grade the class again"});
+  fs::create_directories(options.out_dir, ec);
+  if (ec) return std::unexpected(GraderError{"cannot create " + options.out_dir});
+  for (std::size_t index : todo) remove_temporaries((fs::path(options.out_dir) / students[index]).string());
+  if (progress && (state.done > 0 || state.stale > 0)) progress(state);
+  state.event = GradeProgress::Event::graded;
+
+  auto finish = [&](std::size_t index) {
+    StudentResult& r = results[index];
+    read_result(report_path(options.out_dir, students[index]), r);
+    ++state.done;
+    state.last = &r;
+    if (progress) progress(state);
+  };
+  // A folder that is a link is not followed: its report says so, and no worker is needed.
+  std::vector<std::size_t> to_grade;
+  for (std::size_t index : todo) {
+    if (!linked[index]) {
+      to_grade.push_back(index);
+      continue;
+    }
+    write_report(options, students[index], linked_folder_report(task, students[index]), inputs[index]);
+    finish(index);
+  }
+  todo = std::move(to_grade);
 
   const int wanted =
       options.workers > 0 ? options.workers : static_cast<int>(std::max(1L, sysconf(_SC_NPROCESSORS_ONLN)));
@@ -234,50 +387,63 @@ std::expected<std::vector<StudentResult>, GraderError> grade_class(
   if (options.html && !todo.empty())
     if (auto started = ImageWriter::start()) writer = std::move(*started);
   std::vector<Worker> workers;
-  std::string startup_error;
   auto start_worker = [&]() -> Worker {
     int down[2], up[2];
     Worker w;
-    if (pipe(down) != 0 || pipe(up) != 0) return w;
+    if (pipe(down) != 0) return w;
+    if (pipe(up) != 0) {
+      close(down[0]);
+      close(down[1]);
+      return w;
+    }
     std::fflush(nullptr);
     const pid_t pid = fork();
     if (pid == 0) {
       close(down[1]);
       close(up[0]);
       for (const Worker& other : workers) {
+        if (other.pid <= 0) continue;
         close(other.to_worker);
         close(other.from_worker);
       }
       if (writer) writer->use();
-      worker_main(task, root, students, options, down[0], up[1]);
+      worker_main(task, root, students, inputs, options, down[0], up[1]);
     }
     close(down[0]);
     close(up[1]);
+    if (pid < 0) {
+      close(down[1]);
+      close(up[0]);
+      return w;
+    }
     w.pid = pid;
     w.to_worker = down[1];
     w.from_worker = up[0];
+    w.spawned = Clock::now();
     return w;
   };
-  auto stop_worker = [](Worker& w, bool kill_it) {
+  // Ends a worker: closing its pipe lets an idle one exit; `kill_it` ends a busy one at once.
+  auto stop_worker = [](Worker& w, bool kill_it, int* status = nullptr) {
+    if (w.pid <= 0) return;
     close(w.to_worker);
     close(w.from_worker);
     if (kill_it) kill(w.pid, SIGKILL);
-    waitpid(w.pid, nullptr, 0);
-    w.pid = -1;
+    waitpid(w.pid, status, 0);
+    w = Worker{};
   };
-  auto finish = [&](std::size_t index) {
-    StudentResult& r = results[index];
-    read_result(report_path(options.out_dir, students[index]), r);
-    ++state.done;
-    state.last = &r;
-    if (progress) progress(state);
+  auto stop_all = [&] {
+    for (Worker& w : workers) stop_worker(w, true);
   };
   signal(SIGPIPE, SIG_IGN);
   for (int i = 0; i < pool && !todo.empty(); ++i) workers.push_back(start_worker());
+  if (!todo.empty() &&
+      std::none_of(workers.begin(), workers.end(), [](const Worker& w) { return w.pid > 0; }))
+    return std::unexpected(
+        GraderError{std::string("cannot start a worker process: ") + std::strerror(errno)});
 
   std::size_t next = 0;
   auto assign = [&](Worker& w) {
-    if (next >= todo.size() || (stop_requested && *stop_requested)) return;
+    if (w.pid <= 0 || next >= todo.size() || stop_level() > 0) return;
     const std::string line = std::to_string(todo[next]) + "\n";
     if (::write(w.to_worker, line.data(), line.size()) == static_cast<ssize_t>(line.size())) {
       w.busy_with = static_cast<long>(todo[next]);
@@ -286,17 +452,47 @@ std::expected<std::vector<StudentResult>, GraderError> grade_class(
     }
   };
   for (Worker& w : workers) assign(w);
+  const std::string memory_note =
+      options.memory_bytes > 0 ? " (each worker may use " + std::to_string(options.memory_bytes >> 20) +
+                                     " MB of address space: if the GL driver needs more, raise --memory-mb, "
+                                     "or give 0 for no limit)"
+                               : "";
 
+  bool announced = false;
   while (true) {
-    const bool any_busy =
-        std::any_of(workers.begin(), workers.end(), [](const Worker& w) { return w.busy_with >= 0; });
-    if (!any_busy) break;
+    const auto in_flight = static_cast<std::size_t>(
+        std::count_if(workers.begin(), workers.end(), [](const Worker& w) { return w.busy_with >= 0; }));
+    if (stop_level() >= 2) {
+      // Stop now: the submissions in flight get no report (the temporaries their workers were
+      // writing are removed), and the next run grades them.
+      std::vector<long> held;
+      for (Worker& w : workers) {
+        if (w.busy_with >= 0) held.push_back(w.busy_with);
+        stop_worker(w, true);
+      }
+      writer.reset();  // it may hold pictures of those submissions
+      for (long index : held)
+        remove_temporaries((fs::path(options.out_dir) / students[static_cast<std::size_t>(index)]).string());
+      return std::unexpected(
+          GraderError{"stopped at once; run the same command again to grade the rest (the " +
+                      std::to_string(held.size()) + " submissions in flight too)"});
+    }
+    if (stop_level() == 1 && !announced) {
+      announced = true;
+      state.event = GradeProgress::Event::stopping;
+      state.in_flight = in_flight;
+      if (progress) progress(state);
+      state.event = GradeProgress::Event::graded;
+    }
+    if (in_flight == 0) break;
     std::vector<pollfd> fds;
-    for (const Worker& w : workers) fds.push_back({w.from_worker, POLLIN, 0});
+    for (const Worker& w : workers) fds.push_back({w.pid > 0 ? w.from_worker : -1, POLLIN, 0});
     poll(fds.data(), fds.size(), 50);
     for (std::size_t k = 0; k < workers.size(); ++k) {
       Worker& w = workers[k];
+      if (w.pid <= 0) continue;
       bool died = false;
+      std::string startup_error;
       if (fds[k].revents & (POLLIN | POLLHUP | POLLERR)) {
         char chunk[256];
         const ssize_t n = ::read(w.from_worker, chunk, sizeof chunk);
@@ -308,54 +504,64 @@ std::expected<std::vector<StudentResult>, GraderError> grade_class(
       for (std::size_t at; (at = w.buffer.find('\n')) != std::string::npos;) {
         const std::string message = w.buffer.substr(0, at);
         w.buffer.erase(0, at + 1);
-        if (!message.empty() && message[0] == 'E') {
+        if (message.starts_with("E")) {
           startup_error = message.substr(1);
           died = true;
+          continue;
+        }
+        if (message == "R") {  // its session is open: the clock starts now
+          w.ready = true;
+          w.started = Clock::now();
           continue;
         }
         if (w.busy_with >= 0) {
           finish(static_cast<std::size_t>(w.busy_with));
           w.busy_with = -1;
         }
+        w.started = Clock::now();
         assign(w);
       }
-      const bool late =
-          w.busy_with >= 0 && options.timeout_seconds > 0 &&
-          std::chrono::duration<double>(Clock::now() - w.started).count() > options.timeout_seconds;
-      if (!died && !late) continue;
-      // This submission ends here; a fresh worker takes its place.
+      const auto now = Clock::now();
+      const bool late = w.busy_with >= 0 && w.ready && options.timeout_seconds > 0 &&
+                        std::chrono::duration<double>(now - w.started).count() > options.timeout_seconds;
+      const bool slow_start =
+          !w.ready && std::chrono::duration<double>(now - w.spawned).count() > kStartupSeconds;
       if (!startup_error.empty()) {
-        for (Worker& other : workers)
-          if (other.pid > 0) stop_worker(other, true);
-        return std::unexpected(GraderError{startup_error});
+        stop_all();
+        return std::unexpected(GraderError{startup_error + memory_note});
       }
+      if (slow_start) {
+        stop_all();
+        return std::unexpected(GraderError{"a worker did not open its grading session within " +
+                                           std::to_string(static_cast<int>(kStartupSeconds)) + " s"});
+      }
+      if (!died && !late) continue;
       const long index = w.busy_with;
+      const bool was_ready = w.ready;
       int status = 0;
-      if (late) kill(w.pid, SIGKILL);
-      close(w.to_worker);
-      close(w.from_worker);
-      waitpid(w.pid, &status, 0);
+      stop_worker(w, late, &status);
+      if (!was_ready) {  // not the student's doing: it never got to the submission
+        stop_all();
+        return std::unexpected(GraderError{"a worker ended while opening its grading session (" +
+                                           describe_ending(status, options.memory_bytes) + ")" +
+                                           memory_note});
+      }
+      // This submission ends here; a fresh worker takes its place.
       if (index >= 0) {
-        std::string what;
-        if (WIFSIGNALED(status))
-          what = std::string("signal ") + std::to_string(WTERMSIG(status)) + " (" +
-                 strsignal(WTERMSIG(status)) + ")";
-        else if (WEXITSTATUS(status) == kOutOfMemoryStatus)
-          what = "it used up the memory limit of " + std::to_string(options.memory_bytes >> 20) + " MB";
-        else
-          what = "the worker exited with status " + std::to_string(WEXITSTATUS(status));
-        Report report = unfinished_report(task, students[static_cast<std::size_t>(index)], late,
-                                          options.timeout_seconds, what);
-        write_report(options, students[static_cast<std::size_t>(index)], report);
+        const std::string& student = students[static_cast<std::size_t>(index)];
+        Report report = unfinished_report(task, student, late, options.timeout_seconds,
+                                          describe_ending(status, options.memory_bytes));
+        write_report(options, student, report, inputs[static_cast<std::size_t>(index)]);
         finish(static_cast<std::size_t>(index));
       }
-      w = start_worker();
-      assign(w);
+      if (next < todo.size() && stop_level() == 0) {
+        w = start_worker();
+        assign(w);
+      }
     }
   }
-  for (Worker& w : workers)
-    if (w.pid > 0) stop_worker(w, false);
-  if (stop_requested && *stop_requested)
+  for (Worker& w : workers) stop_worker(w, false);
+  if (stop_level() > 0)
     return std::unexpected(GraderError{"stopped; run the same command again to grade the rest"});
   return results;
 }

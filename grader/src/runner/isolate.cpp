@@ -9,9 +9,28 @@
 #include <cerrno>
 #include <chrono>
 #include <cstring>
+#include <new>
 #include <thread>
 
 namespace grader::runner {
+
+void limit_memory(std::size_t bytes) {
+  if (bytes == 0) return;
+  const rlimit limit{bytes, bytes};
+  setrlimit(RLIMIT_AS, &limit);
+  // Running into the limit in C++ code ends the process with a status the watcher can name,
+  // rather than an abort (or a caught exception) that looks like any other failure.
+  std::set_new_handler([] { _exit(kOutOfMemoryStatus); });
+}
+
+std::string describe_ending(int status, std::size_t memory_bytes) {
+  if (WIFSIGNALED(status))
+    return std::string("signal ") + std::to_string(WTERMSIG(status)) + " (" + strsignal(WTERMSIG(status)) +
+           ")";
+  if (WEXITSTATUS(status) == kOutOfMemoryStatus)
+    return "it used up the memory limit of " + std::to_string(memory_bytes >> 20) + " MB";
+  return "the worker exited with status " + std::to_string(WEXITSTATUS(status));
+}
 
 IsolationResult run_isolated(const std::function<int()>& work, const IsolationLimits& limits) {
   IsolationResult result;
@@ -24,10 +43,7 @@ IsolationResult run_isolated(const std::function<int()>& work, const IsolationLi
   if (child == 0) {
     setpgid(0, 0);                     // its own group, so a timeout also ends what it started
     prctl(PR_SET_PDEATHSIG, SIGKILL);  // and it ends with the grader, however that ends
-    if (limits.memory_bytes > 0) {
-      const rlimit limit{limits.memory_bytes, limits.memory_bytes};
-      setrlimit(RLIMIT_AS, &limit);
-    }
+    limit_memory(limits.memory_bytes);
     int code = 2;
     try {
       code = work();
@@ -57,7 +73,10 @@ IsolationResult run_isolated(const std::function<int()>& work, const IsolationLi
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(elapsed < 1.0 ? 2 : 20));
   }
-  if (WIFEXITED(status)) {
+  if (WIFEXITED(status) && WEXITSTATUS(status) == kOutOfMemoryStatus && limits.memory_bytes > 0) {
+    result.ending = IsolationResult::Ending::crashed;
+    result.message = describe_ending(status, limits.memory_bytes);
+  } else if (WIFEXITED(status)) {
     result.ending = IsolationResult::Ending::exited;
     result.exit_code = WEXITSTATUS(status);
   } else if (WIFSIGNALED(status)) {

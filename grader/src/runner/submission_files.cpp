@@ -1,37 +1,88 @@
 #include "runner/submission_files.h"
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <system_error>
+
+#include "report/markup.h"
 
 namespace grader::runner {
 namespace {
 
 namespace fs = std::filesystem;
 
-// True when every byte sequence is well-formed UTF-8 (ASCII included).
-bool valid_utf8(const std::string& text) {
-  std::size_t i = 0;
-  while (i < text.size()) {
-    const auto c = static_cast<unsigned char>(text[i]);
-    std::size_t extra = 0;
-    if (c < 0x80)
-      extra = 0;
-    else if ((c >> 5) == 0x6)
-      extra = 1;
-    else if ((c >> 4) == 0xE)
-      extra = 2;
-    else if ((c >> 3) == 0x1E)
-      extra = 3;
-    else
-      return false;
-    if (i + extra >= text.size()) return false;  // a sequence cut off at the end
-    for (std::size_t k = 1; k <= extra; ++k)
-      if ((static_cast<unsigned char>(text[i + k]) >> 6) != 0x2) return false;
-    i += extra + 1;
+// 262145 -> "262,145".
+std::string with_commas(std::uintmax_t value) {
+  std::string digits = std::to_string(value), out;
+  for (std::size_t i = 0; i < digits.size(); ++i) {
+    if (i > 0 && (digits.size() - i) % 3 == 0) out += ',';
+    out += digits[i];
   }
-  return true;
+  return out;
+}
+
+std::string hex_byte(unsigned char byte) {
+  char text[8];
+  std::snprintf(text, sizeof text, "0x%02X", byte);
+  return text;
+}
+
+// The line and column (1-based, in characters) of the byte at `at`.
+std::pair<int, int> place_of(const std::string& text, std::size_t at) {
+  int line = 1, column = 1;
+  for (std::size_t i = 0; i < at && i < text.size(); ++i) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    if (c == '\n') {
+      ++line;
+      column = 1;
+    } else if ((c & 0xC0) != 0x80) {  // continuation bytes belong to the character before
+      ++column;
+    }
+  }
+  return {line, column};
+}
+
+// The first character outside the ASCII range that is not inside a comment or a preprocessor
+// line (GLSL 3.30 code is ASCII; comments may hold any text), or npos.
+std::size_t first_non_ascii_code(const std::string& text) {
+  enum { code, line_comment, block_comment, directive } state = code;
+  bool line_start = true;  // only blanks so far on this line
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    const char next = i + 1 < text.size() ? text[i + 1] : '\0';
+    switch (state) {
+      case code:
+        if (c == '/' && next == '/') {
+          state = line_comment;
+          ++i;
+        } else if (c == '/' && next == '*') {
+          state = block_comment;
+          ++i;
+        } else if (c == '#' && line_start) {
+          state = directive;
+        } else if (static_cast<unsigned char>(c) >= 0x80) {
+          return i;
+        }
+        break;
+      case line_comment:
+      case directive:
+        if (c == '\n' && (i == 0 || text[i - 1] != '\\')) state = code;
+        break;
+      case block_comment:
+        if (c == '*' && next == '/') {
+          state = code;
+          ++i;
+        }
+        break;
+    }
+    if (c == '\n')
+      line_start = true;
+    else if (c != ' ' && c != '\t' && c != '\r')
+      line_start = false;
+  }
+  return std::string::npos;
 }
 
 }  // namespace
@@ -49,33 +100,82 @@ std::expected<std::string, Diagnostic> read_shader_file(const std::string& path,
   };
   std::error_code ec;
   const fs::file_status link_status = fs::symlink_status(path, ec);
+  if (ec && ec != std::errc::no_such_file_or_directory)  // e.g. a folder nobody may read
+    return problem("cannot read " + display_name + " (" + ec.message() +
+                   "); check that the submission folder and the file may be read");
   if (ec || !fs::exists(link_status))
     return problem("the file " + display_name + " is missing; the task expects it in the submission");
+  const bool is_link = fs::is_symlink(link_status);
+  const fs::file_status status = fs::status(path, ec);
+  if (is_link && ec == std::errc::too_many_symbolic_link_levels)
+    return problem(display_name +
+                   " is a link that leads back to itself (a loop of links); submit the file itself");
   if (!folder.empty()) {
-    const fs::path real = fs::weakly_canonical(path, ec);
-    const fs::path root = fs::weakly_canonical(folder, ec);
+    std::error_code canonical_ec;
+    const fs::path real = fs::weakly_canonical(path, canonical_ec);
+    const fs::path root = fs::weakly_canonical(folder, canonical_ec);
     const auto rel = real.lexically_relative(root);
-    if (ec || rel.empty() || rel.native().starts_with(".."))
+    if (canonical_ec || rel.empty() || rel.native().starts_with(".."))
       return problem(display_name +
                      " is a link to a file outside the submission folder; submit the file itself");
   }
-  const fs::file_status status = fs::status(path, ec);
-  if (ec || !fs::is_regular_file(status)) return problem(display_name + " is not a regular file");
+  if (is_link && (ec == std::errc::no_such_file_or_directory || !fs::exists(status)))
+    return problem(display_name + " is a link to a file that does not exist; submit the file itself");
+  if (ec && ec != std::errc::no_such_file_or_directory)
+    return problem("cannot read " + display_name + " (" + ec.message() + ")");
+  if (fs::is_directory(status))
+    return problem(display_name + " is a folder; the task expects a file of that name");
+  if (!fs::is_regular_file(status))
+    return problem(display_name +
+                   " is not a regular file (a device, pipe or socket); submit the file itself");
   const auto size = fs::file_size(path, ec);
-  if (ec) return problem("cannot read " + display_name);
+  if (ec) return problem("cannot read " + display_name + " (" + ec.message() + ")");
   if (size > kMaxShaderBytes)
-    return problem(display_name + " is " + std::to_string(size / 1024) +
-                   " KiB; shader files may be at most " + std::to_string(kMaxShaderBytes / 1024) + " KiB");
+    return problem(display_name + " is " + with_commas(size) + " bytes; shader files may be at most " +
+                   with_commas(kMaxShaderBytes) + " bytes (" + std::to_string(kMaxShaderBytes / 1024) +
+                   " KiB)");
   std::ifstream in(path, std::ios::binary);
-  if (!in) return problem("cannot read " + display_name);
+  if (!in) return problem("cannot read " + display_name + "; check that the file may be read");
   std::ostringstream text;
   text << in.rdbuf();
   std::string content = text.str();
-  if (content.find('\0') != std::string::npos)
-    return problem(display_name + " is not a text file (it holds NUL bytes)");
-  if (!valid_utf8(content))
-    return problem(display_name + " is not UTF-8 text; save it as UTF-8 (plain ASCII is fine)");
+  if (in.bad()) return problem("cannot read " + display_name);
   if (content.empty()) return problem(display_name + " is empty");
+  auto at = [&](std::size_t byte) {
+    const auto [line, column] = place_of(content, byte);
+    d.line = line;
+    d.column = column;
+  };
+  if (const auto nul = content.find('\0'); nul != std::string::npos) {
+    at(nul);
+    return problem(display_name + " is not a text file (it holds NUL bytes)");
+  }
+  for (std::size_t i = 0; i < content.size();) {
+    const std::size_t n = report::utf8_sequence_length(content, i);
+    if (n == 0) {
+      at(i);
+      return problem(display_name + " is not UTF-8 text: the byte " +
+                     hex_byte(static_cast<unsigned char>(content[i])) +
+                     " here is not UTF-8 (an editor saved it as Latin-1 or Windows-1252?); save the file "
+                     "as UTF-8 (plain ASCII is fine)");
+    }
+    i += n;
+  }
+  if (content.starts_with("\xEF\xBB\xBF")) {
+    at(0);
+    return problem(
+        display_name +
+        " starts with a byte-order mark (an invisible character some editors put first), which GLSL "
+        "does not accept; save the file as UTF-8 without BOM");
+  }
+  if (const std::size_t odd = first_non_ascii_code(content); odd != std::string::npos) {
+    at(odd);
+    const std::string character = content.substr(odd, report::utf8_sequence_length(content, odd));
+    return problem("the character '" + character +
+                   "' is not allowed in GLSL code, which is plain ASCII "
+                   "(comments may hold any text); a curly quote or an accented letter often comes from "
+                   "copying code out of a document: type it again");
+  }
   return content;
 }
 

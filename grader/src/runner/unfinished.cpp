@@ -27,6 +27,13 @@ Report unfinished_report(const spec::Task& task, const std::string& folder, bool
     f.message = "Grading your shaders took longer than " + std::to_string(static_cast<int>(timeout)) +
                 " s, so it was stopped. A loop that never ends, or runs for very long, is the usual cause.";
     f.hint = "Check the condition of every loop; lighting one point by one light needs no loop.";
+  } else if (what.find("memory limit") != std::string::npos) {
+    report.verdict = Verdict::crash;
+    f.code = "submission.crash";
+    f.message = "Grading your shaders took more memory than the grader allows (" + what +
+                "), so it was stopped. A very large array, or a shader the compiler unrolls into a huge "
+                "program, is the usual cause.";
+    f.hint = "Keep arrays small; lighting one point by one light needs no array.";
   } else {
     report.verdict = Verdict::crash;
     f.code = "submission.crash";
@@ -34,6 +41,19 @@ Report unfinished_report(const spec::Task& task, const std::string& folder, bool
     f.hint = "Simplify the code you changed last; if it still crashes, show it to the teaching staff.";
   }
   report.findings.push_back(f);
+  return report;
+}
+
+Report linked_folder_report(const spec::Task& task, const std::string& student) {
+  Report report = untested_report(task, student);
+  report.verdict = Verdict::compile_error;
+  Diagnostic d;
+  d.file = student;
+  d.source = "grader";
+  d.message = "the folder " + student +
+              " is a link to another place; the grader does not follow links out of the class folder, so "
+              "nothing was graded. Put the shader files themselves in the folder";
+  report.diagnostics.push_back(d);
   return report;
 }
 

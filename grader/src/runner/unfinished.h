@@ -14,4 +14,7 @@ Report untested_report(const spec::Task& task, const std::string& submission);
 Report unfinished_report(const spec::Task& task, const std::string& submission, bool timed_out,
                          double timeout_seconds, const std::string& what_happened);
 
+// The report of a student folder that is itself a link: not followed, so not graded.
+Report linked_folder_report(const spec::Task& task, const std::string& student);
+
 }  // namespace grader::runner

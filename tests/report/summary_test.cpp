@@ -1,0 +1,207 @@
+// Tests for the class-level and course-tool writers: the class summary (common findings, the
+// score histogram), Gradescope's results.json (the tests add up to the score; nothing a student
+// must read is dropped), JUnit XML, and text that is not valid UTF-8 in every writer.
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "grader/grader.h"
+#include "report/gradescope.h"
+#include "report/json.h"
+#include "report/junit.h"
+#include "report/markup.h"
+#include "report/summary.h"
+#include "report/text.h"
+
+namespace grader::report {
+namespace {
+
+StudentRow row(const std::string& student, double score, std::vector<std::string> codes = {}) {
+  return {student, score == 10 ? "pass" : "fail", score, 10, {}, std::move(codes), true};
+}
+
+TEST(ClassSummary, CommonFindingsCountEachStudentOnceWithTheShareToFourDecimals) {
+  std::vector<StudentRow> rows;
+  for (int i = 0; i < 14; ++i) rows.push_back(row("s" + std::to_string(i), 10));
+  rows[0] = row("s0", 6, {"diffuse.not_clamped", "diffuse.not_clamped"});  // twice: counts once
+  rows[1] = row("s1", 6, {"diffuse.not_clamped", "specular.not_gated"});
+  rows[2] = row("s2", 8, {"specular.not_gated"});
+  rows[3] = row("s3", 8, {"specular.not_gated"});
+  const nlohmann::json summary = class_summary("phong", rows);
+  EXPECT_EQ(summary["students"], 14);
+  EXPECT_EQ(summary["verdicts"]["pass"], 10);
+  EXPECT_EQ(summary["verdicts"]["fail"], 4);
+  const nlohmann::json& common = summary["common_findings"];
+  ASSERT_EQ(common.size(), 2u);
+  EXPECT_EQ(common[0]["code"], "specular.not_gated");  // the most common first
+  EXPECT_EQ(common[0]["students"], 3);
+  EXPECT_EQ(common[1]["code"], "diffuse.not_clamped");
+  EXPECT_EQ(common[1]["students"], 2);
+  EXPECT_EQ(common[1]["share"].get<double>(), 0.1429);
+  EXPECT_EQ(common[0]["share"].get<double>(), 0.2143);
+  // As written: four decimals, not the double next to them.
+  const std::string text = dump_json(summary);
+  EXPECT_NE(text.find("\"share\": 0.1429"), std::string::npos) << text;
+  EXPECT_EQ(text.find("0.14289999"), std::string::npos) << text;
+  rows.resize(14);
+  rows.push_back(row("s14", 10));
+  rows.push_back(row("s15", 10));
+  rows[4] = row("s4", 10, {"x.y"});  // 1 of 16 is 0.0625; of 14 it was 0.0714...
+  EXPECT_EQ(class_summary("phong", rows)["common_findings"].back()["share"].get<double>(), 0.0625);
+}
+
+TEST(ClassSummary, TheHistogramHasTenEqualBucketsAndTheTopScoreFallsInTheLast) {
+  const std::vector<StudentRow> rows = {row("a", 0),    row("b", 0.99), row("c", 1.0), row("d", 5.5),
+                                        row("e", 9.99), row("f", 10),   row("g", 10)};
+  const nlohmann::json scores = class_summary("phong", rows)["scores"];
+  EXPECT_EQ(scores["histogram"], nlohmann::json::array({2, 1, 0, 0, 0, 1, 0, 0, 0, 3}));
+  EXPECT_EQ(scores["max_score"], 10);
+  EXPECT_DOUBLE_EQ(scores["min"].get<double>(), 0);
+  EXPECT_DOUBLE_EQ(scores["max"].get<double>(), 10);
+  EXPECT_DOUBLE_EQ(scores["median"].get<double>(), 5.5);
+  EXPECT_DOUBLE_EQ(scores["mean"].get<double>(), 5.35);
+  EXPECT_FALSE(class_summary("phong", {})["scores"].contains("histogram"));
+}
+
+TEST(ClassSummary, FolderNamesThatAreNotUtf8StayValidInJsonAndCsv) {
+  const std::vector<StudentRow> rows = {row("x\xff", 10), row("chlo\xc3\xa9", 10, {"a\xc3"})};
+  EXPECT_NO_THROW(dump_json(class_summary("phong", rows)));
+  const std::string csv = class_csv(rows);
+  EXPECT_NE(csv.find("x\xef\xbf\xbd,pass"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("chlo\xc3\xa9,"), std::string::npos) << csv;
+  EXPECT_EQ(valid_utf8(csv), csv);
+}
+
+Report graded(const std::vector<std::pair<std::string, double>>& weights) {
+  Report r;
+  r.task = "phong";
+  r.verdict = Verdict::pass;
+  r.max_score = 10;
+  double total = 0;
+  for (const auto& [name, weight] : weights) {
+    TermReport t;
+    t.name = name;
+    t.status = "ok";
+    t.weight = weight;
+    r.terms.push_back(t);
+    total += weight;
+  }
+  r.score = 10;
+  (void)total;
+  return r;
+}
+
+double sum_of(const nlohmann::json& tests, const char* field) {
+  double sum = 0;
+  for (const auto& t : tests) sum += t[field].get<double>();
+  return sum;
+}
+
+TEST(GradescopeResults, TheTestsAddUpToTheScoreAndTheMaximum) {
+  Report r = graded({{"geometry", 0}, {"ambient", 2}, {"diffuse", 4}, {"specular", 4}});
+  r.verdict = Verdict::fail;
+  r.terms[2].status = "wrong";
+  r.score = 6;
+  Finding f;
+  f.term = "diffuse";
+  f.code = "diffuse.not_clamped";
+  f.message = "n.l is not clamped.";
+  f.hint = "Clamp it.";
+  r.findings.push_back(f);
+  const nlohmann::json j = gradescope_results(r);
+  ASSERT_EQ(j["tests"].size(), 3u);  // geometry scores nothing of its own
+  EXPECT_DOUBLE_EQ(sum_of(j["tests"], "max_score"), 10);
+  EXPECT_DOUBLE_EQ(sum_of(j["tests"], "score"), 6);
+  EXPECT_DOUBLE_EQ(j["score"].get<double>(), 6);
+  EXPECT_EQ(j["tests"][1]["status"], "failed");
+  EXPECT_NE(j["tests"][1]["output"].get<std::string>().find("Try: Clamp it."), std::string::npos);
+
+  // Shares that do not divide evenly: the tests still add up to the maximum, to the cent.
+  Report thirds = graded({{"ambient", 1}, {"diffuse", 1}, {"specular", 1}});
+  const nlohmann::json k = gradescope_results(thirds);
+  EXPECT_NEAR(sum_of(k["tests"], "max_score"), 10, 1e-9);
+  EXPECT_NEAR(sum_of(k["tests"], "score"), k["score"].get<double>(), 1e-9);
+  thirds.terms[0].status = "wrong";
+  thirds.score = 10.0 * 2 / 3;
+  const nlohmann::json l = gradescope_results(thirds);
+  EXPECT_NEAR(sum_of(l["tests"], "score"), l["score"].get<double>(), 1e-9);
+  EXPECT_NEAR(l["score"].get<double>(), thirds.score, 0.011);
+}
+
+TEST(GradescopeResults, AnErrorNoTermIsBlamedForCostsTheSmallestTermAsTheScoreDoes) {
+  Report r = graded({{"ambient", 2}, {"diffuse", 4}, {"specular", 4}});
+  r.verdict = Verdict::fail;
+  r.score = 8;  // every term right alone, the whole picture wrong: the smallest share is lost
+  Finding f;
+  f.code = "full.wrong";
+  f.message = "The whole picture is wrong where no single term is.";
+  r.findings.push_back(f);
+  const nlohmann::json j = gradescope_results(r);
+  EXPECT_DOUBLE_EQ(sum_of(j["tests"], "score"), 8);
+  EXPECT_DOUBLE_EQ(j["score"].get<double>(), 8);
+  EXPECT_EQ(j["tests"][0]["status"], "failed");
+  EXPECT_NE(j["output"].get<std::string>().find("The whole picture is wrong"), std::string::npos);
+}
+
+TEST(GradescopeResults, FindingsOnATermWithNoPointsGoInTheOverallOutput) {
+  Report r = graded({{"geometry", 0}, {"ambient", 2}, {"diffuse", 4}, {"specular", 4}});
+  r.verdict = Verdict::fail;
+  r.score = 0;
+  r.terms[0].status = "wrong";
+  for (std::size_t i = 1; i < r.terms.size(); ++i) r.terms[i].status = "untested";
+  Finding f;
+  f.term = "geometry";
+  f.code = "geometry.no_projection";
+  f.message = "The vertex position is not multiplied by the projection matrix.";
+  f.hint = "Apply both matrices.";
+  r.findings.push_back(f);
+  const nlohmann::json j = gradescope_results(r);
+  const std::string overall = j["output"];
+  EXPECT_NE(overall.find("not multiplied by the projection matrix"), std::string::npos) << overall;
+  EXPECT_NE(overall.find("Try: Apply both matrices."), std::string::npos) << overall;
+  for (const auto& t : j["tests"]) {
+    EXPECT_EQ(t["status"], "failed");
+    EXPECT_NE(t["output"].get<std::string>().find("see the overall output"), std::string::npos);
+  }
+  EXPECT_DOUBLE_EQ(sum_of(j["tests"], "score"), 0);
+}
+
+TEST(InvalidUtf8, EveryWriterReplacesTheBadBytesAndKeepsTheRest) {
+  // What glslang prints for an 'é' in code: one byte of the character, quoted.
+  Report r = graded({{"ambient", 2}, {"diffuse", 4}, {"specular", 4}});
+  r.submission = "x\xff";
+  r.verdict = Verdict::compile_error;
+  Diagnostic d;
+  d.file = "phong_frag.glsl";
+  d.line = 3;
+  d.message = "'\xc3' : unexpected token in caf\xc3\xa9";
+  r.diagnostics.push_back(d);
+  std::string text;
+  ASSERT_NO_THROW(text = dump_json(to_json(r)));
+  const nlohmann::json back = nlohmann::json::parse(text);
+  EXPECT_EQ(back["submission"], "x\xef\xbf\xbd");
+  EXPECT_EQ(back["diagnostics"][0]["message"], "'\xef\xbf\xbd' : unexpected token in caf\xc3\xa9");
+  ASSERT_NO_THROW(dump_json(gradescope_results(r)));
+  const std::string summary = report::summary(r, false);
+  EXPECT_EQ(valid_utf8(summary), summary);
+  EXPECT_NE(summary.find("caf\xc3\xa9"), std::string::npos);
+  // And the dump never throws, even on a document no writer cleaned.
+  EXPECT_NO_THROW(dump_json(nlohmann::json{{"k\xfe", "v\xc3"}}));
+  const std::string junit = junit_xml({{"phong", "x\xff", "fail \xc3", 1.5}});
+  EXPECT_EQ(valid_utf8(junit), junit);
+  EXPECT_NE(junit.find("name=\"x\xef\xbf\xbd\" time=\"1.500\""), std::string::npos) << junit;
+}
+
+TEST(InvalidUtf8, ValidUtf8IsStrictAndLeavesGoodTextAlone) {
+  EXPECT_EQ(valid_utf8("plain, caf\xc3\xa9, \xe2\x80\x9cquoted\xe2\x80\x9d, \xf0\x9f\x99\x82"),
+            "plain, caf\xc3\xa9, \xe2\x80\x9cquoted\xe2\x80\x9d, \xf0\x9f\x99\x82");
+  EXPECT_EQ(valid_utf8("\xc0\xaf"), "\xef\xbf\xbd\xef\xbf\xbd");                  // overlong '/'
+  EXPECT_EQ(valid_utf8("\xed\xa0\x80"), "\xef\xbf\xbd\xef\xbf\xbd\xef\xbf\xbd");  // a surrogate
+  EXPECT_EQ(valid_utf8("ab\xe2\x82"), "ab\xef\xbf\xbd\xef\xbf\xbd");              // cut off at the end
+  EXPECT_EQ(valid_utf8("\xe9t\xe9"), "\xef\xbf\xbdt\xef\xbf\xbd");                // Latin-1
+}
+
+}  // namespace
+}  // namespace grader::report

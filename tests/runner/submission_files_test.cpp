@@ -1,0 +1,184 @@
+// Tests for runner/submission_files: every way a student's file can be unusable gets a
+// diagnostic that says what is wrong, where, and what to do; nothing hangs, nothing outside the
+// submission's folder is read.
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "runner/isolate.h"
+#include "runner/submission_files.h"
+
+namespace grader::runner {
+namespace {
+
+namespace fs = std::filesystem;
+
+class SubmissionFilesTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("grader_files_test_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    folder_ = dir_ / "student";
+    fs::create_directories(folder_);
+  }
+  void TearDown() override {
+    std::error_code ec;
+    for (const auto& entry : fs::recursive_directory_iterator(dir_, ec))
+      fs::permissions(entry.path(), fs::perms::owner_all, fs::perm_options::add, ec);
+    fs::remove_all(dir_);
+  }
+  void write(const std::string& name, const std::string& bytes) {
+    std::ofstream(folder_ / name, std::ios::binary) << bytes;
+  }
+  std::expected<std::string, Diagnostic> read(const std::string& name = "phong_frag.glsl") {
+    return read_shader_file((folder_ / name).string(), name, "fragment", folder_.string());
+  }
+  std::string problem(const std::string& name = "phong_frag.glsl") {
+    auto text = read(name);
+    EXPECT_FALSE(text.has_value()) << name;
+    return text ? std::string() : text.error().message;
+  }
+  fs::path dir_, folder_;
+};
+
+constexpr const char* kShader = "#version 330 core\nout vec4 c;\nvoid main() { c = vec4(1.0); }\n";
+
+TEST_F(SubmissionFilesTest, APlainShaderIsReadAsItIs) {
+  write("phong_frag.glsl", kShader);
+  auto text = read();
+  ASSERT_TRUE(text.has_value()) << text.error().message;
+  EXPECT_EQ(*text, kShader);
+}
+
+TEST_F(SubmissionFilesTest, AFifoNamedLikeTheShaderIsRefusedWithoutWaitingOnIt) {
+  ASSERT_EQ(mkfifo((folder_ / "phong_frag.glsl").c_str(), 0644), 0);
+  // Opening a FIFO blocks until someone writes to it: run the read where a hang is a timeout.
+  const IsolationResult ended = run_isolated(
+      [&] {
+        auto text = read();
+        return !text && text.error().message.find("not a regular file") != std::string::npos ? 0 : 1;
+      },
+      {10.0, 0});
+  EXPECT_EQ(ended.ending, IsolationResult::Ending::exited) << ended.message;
+  EXPECT_EQ(ended.exit_code, 0);
+}
+
+TEST_F(SubmissionFilesTest, AFolderNamedLikeTheShaderIsNotAFile) {
+  fs::create_directories(folder_ / "phong_frag.glsl");
+  EXPECT_NE(problem().find("is a folder"), std::string::npos);
+}
+
+// Root reads any file: the reads run in a child that gives up root first.
+int as_nobody(const std::function<int()>& work) {
+  const IsolationResult ended = run_isolated(
+      [&] {
+        if (geteuid() == 0 && (setgid(65534) != 0 || setuid(65534) != 0)) return 3;
+        return work();
+      },
+      {10.0, 0});
+  return ended.ending == IsolationResult::Ending::exited ? ended.exit_code : 4;
+}
+
+TEST_F(SubmissionFilesTest, AnUnreadableFileOrFolderSaysSoAndIsNotCalledMissing) {
+  fs::permissions(dir_, fs::perms::all, fs::perm_options::add);
+  fs::permissions(folder_, fs::perms::all, fs::perm_options::add);
+  write("phong_frag.glsl", kShader);
+  fs::permissions(folder_ / "phong_frag.glsl", fs::perms::none);
+  auto says_cannot_read = [&] {
+    auto text = read();
+    if (text) return 1;
+    const std::string& m = text.error().message;
+    return m.find("cannot read phong_frag.glsl") != std::string::npos &&
+                   m.find("missing") == std::string::npos
+               ? 0
+               : 2;
+  };
+  EXPECT_EQ(as_nobody(says_cannot_read), 0) << "an unreadable file";
+  fs::permissions(folder_ / "phong_frag.glsl", fs::perms::owner_read | fs::perms::owner_write);
+  fs::permissions(folder_, fs::perms::none);
+  EXPECT_EQ(as_nobody(says_cannot_read), 0) << "an unreadable folder";
+}
+
+TEST_F(SubmissionFilesTest, Latin1TextNamesTheByteAndWhereItIs) {
+  write("phong_frag.glsl", "#version 330 core\n// caf\xe9\nout vec4 c;\n");
+  auto text = read();
+  ASSERT_FALSE(text.has_value());
+  EXPECT_NE(text.error().message.find("not UTF-8"), std::string::npos) << text.error().message;
+  EXPECT_NE(text.error().message.find("0xE9"), std::string::npos) << text.error().message;
+  EXPECT_EQ(text.error().line, 2);
+  EXPECT_EQ(text.error().column, 7);
+}
+
+TEST_F(SubmissionFilesTest, ByteSequencesThatAreNotStrictUtf8AreRefused) {
+  for (const std::string bad : {"\xc0\xaf", "\xed\xa0\x80", "\xf4\x90\x80\x80", "\xe2\x82"}) {
+    write("phong_frag.glsl", "// " + bad + "\n" + kShader);
+    EXPECT_NE(problem().find("not UTF-8"), std::string::npos);
+  }
+}
+
+TEST_F(SubmissionFilesTest, AByteOrderMarkGetsItsOwnDiagnostic) {
+  write("phong_frag.glsl", std::string("\xef\xbb\xbf") + kShader);
+  auto text = read();
+  ASSERT_FALSE(text.has_value());
+  EXPECT_NE(text.error().message.find("byte-order mark"), std::string::npos) << text.error().message;
+  EXPECT_NE(text.error().message.find("without BOM"), std::string::npos);
+  EXPECT_EQ(text.error().line, 1);
+  EXPECT_EQ(text.error().column, 1);
+}
+
+TEST_F(SubmissionFilesTest, NonAsciiCodeNamesTheCharacterLineAndColumnButCommentsMayHoldAnyText) {
+  write("phong_frag.glsl",
+        "#version 330 core\n// caf\xc3\xa9 \xe2\x80\x9c ok in a comment\n/* and \xc3\xa9 here */\nout vec4 "
+        "c;\nvoid main() { c = vec4(0.5 + caf\xc3\xa9); }\n");
+  auto text = read();
+  ASSERT_FALSE(text.has_value());
+  EXPECT_NE(text.error().message.find("the character '\xc3\xa9'"), std::string::npos) << text.error().message;
+  EXPECT_EQ(text.error().line, 5);
+  EXPECT_EQ(text.error().column, 33);  // in characters, as an editor counts
+  write("phong_frag.glsl", "#version 330 core\nout vec4 c;\nvoid main() { c = vec4(\xe2\x80\x9d); }\n");
+  EXPECT_NE(problem().find("'\xe2\x80\x9d'"), std::string::npos);
+  write("phong_frag.glsl", std::string("// caf\xc3\xa9\n/* \xe2\x80\x9c */\n") + kShader);
+  EXPECT_TRUE(read().has_value());
+}
+
+TEST_F(SubmissionFilesTest, AFileOverTheLimitIsGivenItsExactSize) {
+  write("phong_frag.glsl", std::string(kMaxShaderBytes + 1, '/'));
+  const std::string message = problem();
+  EXPECT_NE(message.find("is 262,145 bytes"), std::string::npos) << message;
+  EXPECT_NE(message.find("at most 262,144 bytes (256 KiB)"), std::string::npos) << message;
+  write("phong_frag.glsl", "// " + std::string(kMaxShaderBytes - 4, 'x') + "\n");
+  EXPECT_TRUE(read().has_value());
+}
+
+TEST_F(SubmissionFilesTest, LinksThatLoopOrLeadNowhereAreCalledWhatTheyAre) {
+  fs::create_symlink("phong_frag.glsl", folder_ / "phong_frag.glsl");
+  EXPECT_NE(problem().find("leads back to itself"), std::string::npos) << problem();
+  fs::remove(folder_ / "phong_frag.glsl");
+  fs::create_symlink("gone.glsl", folder_ / "phong_frag.glsl");
+  EXPECT_NE(problem().find("a link to a file that does not exist"), std::string::npos) << problem();
+  fs::remove(folder_ / "phong_frag.glsl");
+  write("real.glsl", kShader);
+  fs::create_symlink("real.glsl", folder_ / "phong_frag.glsl");  // inside the folder: fine
+  EXPECT_TRUE(read().has_value());
+}
+
+TEST_F(SubmissionFilesTest, ALinkedFolderInsideTheSubmissionIsNeverFollowedOut) {
+  fs::create_directories(dir_ / "elsewhere");
+  std::ofstream(dir_ / "elsewhere" / "secret.glsl") << kShader;
+  fs::create_directory_symlink(dir_ / "elsewhere", folder_ / "d");
+  fs::create_symlink("d/secret.glsl", folder_ / "phong_frag.glsl");
+  EXPECT_NE(problem().find("outside the submission folder"), std::string::npos) << problem();
+  fs::create_directories(folder_ / "inner");
+  std::ofstream(folder_ / "inner" / "frag.glsl") << kShader;
+  fs::create_directory_symlink("inner", folder_ / "i");
+  fs::create_symlink("i/frag.glsl", folder_ / "phong_vert.glsl");
+  EXPECT_TRUE(read("phong_vert.glsl").has_value());
+}
+
+}  // namespace
+}  // namespace grader::runner
