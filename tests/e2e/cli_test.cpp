@@ -113,7 +113,8 @@ TEST_F(CliTest, OutWritesTheReportsAndPicturesOfEveryPass) {
   EXPECT_TRUE(fs::exists(dir_ / "report.html"));
   for (const char* pass : {"full", "dark", "ambient"})
     for (const char* kind : {"reference", "submission", "difference", "tolerance"})
-      EXPECT_TRUE(fs::exists(dir_ / "sphere-warm" / (std::string(pass) + "_" + kind + ".png"))) << pass << kind;
+      EXPECT_TRUE(fs::exists(dir_ / "sphere-warm" / (std::string(pass) + "_" + kind + ".png")))
+          << pass << kind;
   EXPECT_FALSE(fs::exists(dir_ / "sphere-warm" / "ambient_submission.exr"));  // only on request
 }
 
@@ -203,11 +204,76 @@ namespace {
 
 // softpipe is a second rasterizer with different arithmetic: every sample, every library
 // mistake and the CPU oracle must come out as on llvmpipe, whose verdicts the labels are.
-TEST_F(CliTest, SoftpipeGivesTheSameVerdictsOnTheHardCases) {
-  CommandResult r = run("verify phong point --samples " + std::string(GRADER_SOURCE_DIR) + "/submissions",
-                        "GALLIUM_DRIVER=softpipe");
+// Softpipe, Mesa's second rasterizer, with arithmetic of its own, on every shipped task's hard
+// cases (verify --scenes, one test per task so that ctest spreads them): every correct
+// formulation among the samples passes; every library mistake that shows there is blamed on its
+// own terms only; the CPU oracle agrees. (The same verify
+// over every scene, on llvmpipe, is VerifyPassesForEveryShippedTaskAndWritesJUnit.)
+struct HardCases {
+  const char* task;
+  const char* scenes;  // scenes and scene/light setups; empty: every scene (the task is small)
+};
+
+void PrintTo(const HardCases& cases, std::ostream* os) { *os << cases.task; }
+
+class SoftpipeTest : public ::testing::TestWithParam<HardCases> {};
+
+TEST_P(SoftpipeTest, GivesTheSameVerdictsOnTheHardCases) {
+  const HardCases& cases = GetParam();
+  // The correct formulations among the samples; the mistakes are the library's (softpipe is slow).
+  const fs::path samples =
+      fs::temp_directory_path() / ("grader_softpipe_" + std::string(cases.task) + std::to_string(::getpid()));
+  fs::create_directories(samples / cases.task);
+  for (const auto& entry :
+       fs::directory_iterator(std::string(GRADER_SOURCE_DIR) + "/submissions/" + cases.task))
+    if (slurp(entry.path() / "expect.toml").find("verdict = \"pass\"") != std::string::npos)
+      fs::copy(entry.path(), samples / cases.task / entry.path().filename(), fs::copy_options::recursive);
+  std::string arguments = std::string("verify ") + cases.task + " --samples " + samples.string();
+  if (*cases.scenes) arguments += std::string(" --scenes ") + cases.scenes;
+  CommandResult r = run(arguments, "GALLIUM_DRIVER=softpipe");
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find(" passed, 0 failed"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("reference against the CPU oracle"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("correct-"), std::string::npos) << r.output;  // the formulations were graded
+  fs::remove_all(samples);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    EveryTask, SoftpipeTest,
+    ::testing::Values(
+        HardCases{"headlight", ""}, HardCases{"ambient", ""},
+        HardCases{"diffuse", "sphere/behind,grazing-plane,tiny-far,huge-mirrored"},
+        HardCases{"phong",
+                  "sphere/behind,sharp-highlight,grazing-plane,tiny-far,huge-mirrored,degenerate-mesh"},
+        HardCases{"point",
+                  "sphere/behind,plane/on-surface,plane/just-above,hard-plane,tiny-far,huge-mirrored"},
+        HardCases{"spot", "sphere/key,sphere/behind,hard-plane,tiny-far,huge-mirrored"},
+        HardCases{"blinn", "sphere/behind,hard-plane,tiny-far,huge-mirrored"},
+        HardCases{"emission", "sphere/behind,hard-plane,tiny-far,huge-mirrored"},
+        HardCases{"gouraud", "coarse-sphere/behind,hard-plane,tiny-far,huge-mirrored"},
+        HardCases{"flat", "coarse-sphere/behind,hard-plane,tiny-far,huge-mirrored"}),
+    [](const ::testing::TestParamInfo<HardCases>& param_info) { return std::string(param_info.param.task); });
+
+TEST_F(CliTest, SoftpipeIsASecondRasterizer) {
+  // The tests above are worth something only if GALLIUM_DRIVER really switches the renderer.
+  const fs::path json = dir_ / "report.json";
+  CommandResult r = run("check ambient " + sample("ambient", "reference") + " --json " + json.string(),
+                        "GALLIUM_DRIVER=softpipe");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(read_json(json)["renderer"].get<std::string>().find("softpipe"), std::string::npos);
+}
+
+TEST_F(CliTest, VerifyOfSomeScenesOnlyAcceptsAMistakeTheyDoNotShow) {
+  // The ungated highlight shows only with the light from behind: on sphere/key alone it passes,
+  // and that is no failure of a scoped verify; an unknown scene is the caller's error (exit 2).
+  CommandResult r = run("verify phong --samples " + dir_.string() + " --scenes sphere/key");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  const std::size_t line = r.output.find("specular.not_gated");
+  ASSERT_NE(line, std::string::npos) << r.output;
+  EXPECT_NE(r.output.substr(line, r.output.find('\n', line) - line).find("pass"), std::string::npos)
+      << r.output;
+  EXPECT_EQ(r.output.find("tiny-far"), std::string::npos) << r.output;  // only the scene asked for
+  EXPECT_EQ(run("verify phong --samples " + dir_.string() + " --scenes no-such-scene").exit_code, 2);
 }
 
 }  // namespace

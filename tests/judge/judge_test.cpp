@@ -5,6 +5,7 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -562,6 +563,164 @@ TEST(PassRenderKeeps, WhatItDerivesFromTheReferenceOncePerKey) {
   EXPECT_NE(&display, &based);
   EXPECT_FLOAT_EQ(based.value[3][0], 0.0f);  // the base taken off
   EXPECT_FLOAT_EQ(display.value[3][0], 0.75f);
+}
+
+}  // namespace
+}  // namespace grader::judge
+
+namespace grader::judge {
+namespace {
+
+// A task of three terms and one setup whose renders are drawn per term and pixel:
+// `reference(term, x, y)` is a term's reference value, `submission(pass, x, y)` the submission's
+// value in a pass, or nothing for the reference's own sum.
+using PassShade = std::function<std::optional<float>(const plan::Pass& pass, int x, int y)>;
+spec::Task three_term_task() {
+  spec::Task task = tiny_task();
+  task.terms.push_back({Term::specular, 4.0, task.tolerance});
+  return task;
+}
+SetupRenders three_term_renders(const spec::Task& task, const std::function<float(Term, int, int)>& reference,
+                                const PassShade& submission) {
+  SetupRenders renders;
+  renders.label = "scene/light";
+  for (const plan::Pass& pass : plan::standard_passes(task)) {
+    Image expected(kSize, kSize), actual(kSize, kSize);
+    for (int y = 0; y < kSize; ++y) {
+      for (int x = 0; x < kSize; ++x) {
+        if (!in_disc(x, y, 0)) continue;
+        const std::size_t i = expected.index(x, y);
+        expected.covered[i] = actual.covered[i] = 1;
+        float sum = 0;
+        for (Term term : pass.terms)
+          if (task.judged(term)) sum += reference(term, x, y);
+        const float value = submission(pass, x, y).value_or(sum);
+        for (std::size_t c = 0; c < 3; ++c) {
+          expected.rgba[i * 4 + c] = sum;
+          actual.rgba[i * 4 + c] = value;
+        }
+        expected.rgba[i * 4 + 3] = actual.rgba[i * 4 + 3] = 1.0f;
+      }
+    }
+    renders.passes.push_back({pass, std::move(expected), std::move(actual), {}});
+  }
+  return renders;
+}
+bool switches_on(const plan::Pass& pass, Term term) {
+  return std::find(pass.terms.begin(), pass.terms.end(), term) != pass.terms.end();
+}
+
+// The spot light's millimetre scene with the normal never normalized (1000 long there): the
+// specular pow overflows to Inf wherever the base is over 1. Inside the cone the specular render
+// holds the Inf; outside it the cone's zero factor makes it NaN (0 * Inf), and so do the zero
+// coefficients of every other render. Ambient made none of it.
+TEST(NanBlame, AnOverflowIsNotBlamedOnATermThatOnlyItsZeroCoefficientsReach) {
+  const spec::Task task = three_term_task();
+  const float inf = std::numeric_limits<float>::infinity(), nan = std::numeric_limits<float>::quiet_NaN();
+  auto in_cone = [](int x) { return x >= 11; };
+  const SetupRenders renders = three_term_renders(
+      task,
+      [&](Term term, int x, int) {
+        if (term == Term::ambient) return 0.1f;
+        if (term == Term::diffuse) return in_cone(x) ? 0.5f : 0.0f;
+        return x >= 12 ? 0.4f : 0.0f;  // the highlight, in the cone
+      },
+      [&](const plan::Pass& pass, int x, int y) -> std::optional<float> {
+        if (y < 3 || y > 12) return std::nullopt;  // where the base of pow is over 1
+        return switches_on(pass, Term::specular) && in_cone(x) ? inf : nan;
+      });
+  // No term holds Inf on half of the shared pixels, and no term's reference is zero on 95% of
+  // them or on a clear majority: read as a whole, every term would be blamed.
+  const std::vector<bool> blame = blame_shared_nan(task, {renders});
+  EXPECT_EQ(blame, (std::vector<bool>{false, true, true}));  // ambient, diffuse, specular
+  const SetupJudgement j = judge_setup(task, renders, &blame);
+  EXPECT_EQ(check_of(j, Term::ambient).status, Status::ok);
+  EXPECT_EQ(check_of(j, Term::ambient).comparison.non_finite, 0u);
+  EXPECT_EQ(check_of(j, Term::specular).status, Status::wrong);
+  EXPECT_EQ(check_of(j, Term::specular).how, "nan");
+}
+
+// A per-vertex pow of a negative base (Gouraud) spreads NaN over whole triangles: here over the
+// dark side, where diffuse and specular are both zero and so tell nothing, and over a band where
+// diffuse is lit and only the specular is zero, and a little into the highlight.
+TEST(NanBlame, PixelsWhereTwoTermsAreZeroDoNotDecideTheMajority) {
+  const spec::Task task = three_term_task();
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const SetupRenders renders = three_term_renders(
+      task,
+      [](Term term, int x, int) {
+        if (term == Term::ambient) return 0.1f;
+        if (term == Term::diffuse) return x >= 6 ? 0.5f : 0.0f;
+        return x >= 12 ? 0.4f : 0.0f;
+      },
+      [&](const plan::Pass&, int x, int y) -> std::optional<float> {
+        const bool spread = (x <= 5 && y >= 4 && y <= 11) || (x >= 6 && x <= 12 && y >= 6 && y <= 9);
+        return spread ? std::optional<float>(nan) : std::nullopt;
+      });
+  EXPECT_EQ(blame_shared_nan(task, {renders}), (std::vector<bool>{false, false, true}));
+}
+}  // namespace
+}  // namespace grader::judge
+
+namespace grader::judge {
+namespace {
+
+TEST(TermFinding, ANonFiniteTermSaysHowManyPixelsWhereAndWhetherNanOrInf) {
+  TermVerdict v;
+  v.term = Term::specular;
+  v.status = Status::wrong;
+  v.how = "nan";
+  v.worst_setup = "sphere/key";
+  v.worst_non_finite = 37;
+  const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+  v.pixel = PixelReport{12, 40, {0.1f, 0.2f, 0.3f}, {nan, nan, nan}, nan, 0.025f};
+  Finding f = term_finding(v);
+  EXPECT_EQ(f.code, "specular.nan");
+  EXPECT_EQ(f.term, "specular");
+  EXPECT_EQ(f.scene, "sphere/key");
+  EXPECT_NE(f.message.find("NaN or Inf"), std::string::npos) << f.message;
+  EXPECT_NE(f.message.find("37 pixels"), std::string::npos) << f.message;
+  EXPECT_NE(f.message.find("sphere/key"), std::string::npos) << f.message;
+  EXPECT_NE(f.message.find("NaN (not a number)"), std::string::npos) << f.message;
+  // The usual causes of both.
+  EXPECT_NE(f.hint.find("pow()"), std::string::npos) << f.hint;
+  EXPECT_NE(f.hint.find("normalize()"), std::string::npos) << f.hint;
+  EXPECT_NE(f.hint.find("overflow"), std::string::npos) << f.hint;
+  ASSERT_TRUE(f.pixel.has_value());
+  EXPECT_EQ((*f.pixel)[0], 12);
+  EXPECT_EQ((*f.pixel)[1], 40);
+  ASSERT_TRUE(f.tolerance.has_value());  // the threshold at that pixel
+  EXPECT_FLOAT_EQ(*f.tolerance, 0.025f);
+
+  v.pixel->actual = {inf, 0.5f, inf};  // an overflow is told apart
+  f = term_finding(v);
+  EXPECT_EQ(f.code, "specular.nan");  // the code stays
+  EXPECT_NE(f.message.find("Inf (an overflow)"), std::string::npos) << f.message;
+  EXPECT_EQ(f.message.find("NaN (not a number)"), std::string::npos) << f.message;
+}
+
+TEST(TermFinding, AWrongTermGivesTheToleranceAtItsWorstPixel) {
+  TermVerdict v;
+  v.term = Term::diffuse;
+  v.status = Status::wrong;
+  v.how = "wrong";
+  v.worst_setup = "sphere/key";
+  v.fail_fraction = 0.2;
+  v.pixel = PixelReport{3, 4, {0.5f, 0.5f, 0.5f}, {0.1f, 0.1f, 0.1f}, 0.4f, 0.0312f};
+  const Finding f = term_finding(v);
+  ASSERT_TRUE(f.tolerance.has_value());
+  EXPECT_FLOAT_EQ(*f.tolerance, 0.0312f);
+}
+
+TEST(JudgeCombine, ATermWrongOnlyThroughNanHasAnUnboundedExcess) {
+  const spec::Task task = tiny_task();
+  Shader nan;
+  nan.nan_pixels = {{4, 7}, {4, 8}, {5, 8}};  // where the diffuse reference is zero: diffuse's
+  const Judgement all = combine(task, {judge_setup(task, renders_of(task, nan))});
+  const TermVerdict& diffuse = verdict_of(all, Term::diffuse);
+  ASSERT_EQ(diffuse.status, Status::wrong);
+  EXPECT_TRUE(std::isinf(diffuse.worst_excess)) << diffuse.worst_excess;
+  EXPECT_EQ(verdict_of(all, Term::ambient).worst_excess, 0.0f);
 }
 
 }  // namespace

@@ -1,8 +1,19 @@
+#include <algorithm>
 #include <cmath>
+#include <string>
+#include <type_traits>
+#include <variant>
+#include <vector>
 
 #include <gtest/gtest.h>
+#include <glm/geometric.hpp>
+#include <glm/gtc/type_ptr.hpp>
 
+#include "grader/grader.h"
+#include "judge/compare.h"
 #include "oracle/oracle.h"
+#include "plan/plan.h"
+#include "scene/mesh.h"
 #include "scene/view.h"
 #include "spec/task.h"
 
@@ -103,6 +114,110 @@ TEST(Oracle, ADegenerateMeshGivesNoNan) {
     for (float v : image->rgba) EXPECT_FALSE(std::isnan(v)) << task;
   }
 }
+
+}  // namespace
+}  // namespace grader::oracle
+
+namespace grader::oracle {
+namespace {
+
+bool finite(const UniformData& value) {
+  return std::visit(
+      [](const auto& v) {
+        if constexpr (std::is_same_v<std::decay_t<decltype(v)>, float>) {
+          return std::isfinite(v);
+        } else {
+          const float* p = glm::value_ptr(v);
+          for (std::size_t i = 0; i < sizeof(v) / sizeof(float); ++i)
+            if (!std::isfinite(p[i])) return false;
+          return true;
+        }
+      },
+      value);
+}
+
+// The first uniform that is not finite, or "" when all are.
+std::string non_finite_uniform(const UniformSet& uniforms) {
+  for (const UniformValue& u : uniforms)
+    if (!finite(u.value)) return u.name;
+  return "";
+}
+
+// How many covered pixels of an image hold NaN or Inf.
+std::size_t non_finite_pixels(const Image& image) {
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < image.pixel_count(); ++i)
+    if (image.covered[i] && !(std::isfinite(image.rgba[i * 4]) && std::isfinite(image.rgba[i * 4 + 1]) &&
+                              std::isfinite(image.rgba[i * 4 + 2])))
+      ++n;
+  return n;
+}
+
+class ShippedTask : public ::testing::TestWithParam<std::string> {};
+
+// Every scene of every shipped task, the hard cases among them (grazing light, light behind or
+// on the surface, exponents of 1 and 1000, millimetre and kilometre scales, mirrored and
+// degenerate meshes): the grader's own CPU code gives finite numbers. The planner's uniforms
+// and their perturbations, the meshes, the CPU oracle's renders of every pass, and the
+// sensitivity and tolerance images made from the oracle's renders of the perturbations.
+TEST_P(ShippedTask, TheGradersOwnNumbersAreFiniteOnEveryScene) {
+  const auto task = load_task(GetParam());
+  ASSERT_TRUE(task.has_value()) << format_problem(task.error());
+  ASSERT_TRUE(knows_task(task->name));
+  const int size = task->resolution;
+  std::vector<scene::Mesh> meshes;
+  for (const spec::Scene& scene : task->scenes) {
+    Result<scene::Mesh> mesh = scene::build_mesh(scene.mesh);
+    ASSERT_TRUE(mesh.has_value()) << format_problem(mesh.error());
+    for (std::size_t i = 0; i < mesh->positions.size(); ++i) {
+      const glm::vec3 p = mesh->positions[i], n = mesh->normals[i];
+      ASSERT_TRUE(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)) << scene.name;
+      // Zero-length normals are repaired from the faces: every normal is a unit vector.
+      ASSERT_NEAR(glm::length(n), 1.0f, 1e-4f) << scene.name << " vertex " << i;
+    }
+    meshes.push_back(std::move(*mesh));
+  }
+  for (const plan::Setup& setup : plan::setups(*task, size, size)) {
+    SCOPED_TRACE(setup.label);
+    for (const plan::Pass& pass : plan::standard_passes(*task)) {
+      SCOPED_TRACE(pass.name);
+      const UniformSet uniforms = plan::pass_uniforms(setup, pass);
+      EXPECT_EQ(non_finite_uniform(uniforms), "");
+      const std::optional<Image> image = render(task->name, meshes[setup.scene], uniforms, size, size);
+      ASSERT_TRUE(image.has_value());
+      EXPECT_GT(std::count(image->covered.begin(), image->covered.end(), 1), 100);  // the object is seen
+      EXPECT_EQ(non_finite_pixels(*image), 0u);
+      if (pass.kind != plan::PassKind::isolated) continue;
+      const spec::JudgedTerm* judged = task->judged(pass.terms.front());
+      ASSERT_NE(judged, nullptr);
+      const std::vector<UniformSet> changed =
+          plan::perturbations(setup, uniforms, judged->tolerance.sensitivity_degrees);
+      EXPECT_GE(changed.size(), 6u);  // the light, the normals and the view, each two ways
+      std::vector<Image> perturbed;
+      for (const UniformSet& u : changed) {
+        EXPECT_EQ(non_finite_uniform(u), "");
+        std::optional<Image> other = render(task->name, meshes[setup.scene], u, size, size);
+        ASSERT_TRUE(other.has_value());
+        EXPECT_EQ(non_finite_pixels(*other), 0u);
+        perturbed.push_back(std::move(*other));
+      }
+      const std::vector<float> sensitivity = judge::sensitivity_image(*image, perturbed);
+      const std::vector<float> tolerance = judge::tolerance_image(*image, judged->tolerance, sensitivity);
+      ASSERT_EQ(tolerance.size(), image->pixel_count());
+      std::size_t bad = 0;
+      for (std::size_t i = 0; i < tolerance.size(); ++i)
+        if (!std::isfinite(sensitivity[i]) || !std::isfinite(tolerance[i]) || tolerance[i] <= 0) ++bad;
+      EXPECT_EQ(bad, 0u);
+    }
+  }
+}
+
+std::string task_name(const ::testing::TestParamInfo<std::string>& info) { return info.param; }
+
+INSTANTIATE_TEST_SUITE_P(Tasks, ShippedTask,
+                         ::testing::Values("headlight", "ambient", "diffuse", "phong", "point", "spot",
+                                           "blinn", "emission", "gouraud", "flat"),
+                         task_name);
 
 }  // namespace
 }  // namespace grader::oracle

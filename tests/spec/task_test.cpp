@@ -434,3 +434,48 @@ TEST(SpecTask, TermNamesRoundTrip) {
 
 }  // namespace
 }  // namespace grader::spec
+
+namespace grader::spec {
+namespace {
+
+TEST(SpecTask, SensitivityIsSetPerTaskAndOverriddenPerTerm) {
+  const std::string text = kHead +
+                           "[tolerance]\n"
+                           "sensitivity_degrees = 0.25\n"
+                           "sensitivity = 2.0\n"
+                           "[terms.specular]\n"
+                           "weight = 4\n"
+                           "sensitivity_degrees = 1.5\n"
+                           "sensitivity = 0\n" +
+                           kLight + kScene;
+  Result<Task> task = parse_task(text, kSpecPath);
+  ASSERT_TRUE(task.has_value()) << format_problem(task.error());
+  EXPECT_FLOAT_EQ(task->tolerance.sensitivity_degrees, 0.25f);
+  EXPECT_FLOAT_EQ(task->tolerance.sensitivity, 2.0f);
+  const JudgedTerm* diffuse = task->judged(Term::diffuse);
+  const JudgedTerm* specular = task->judged(Term::specular);
+  ASSERT_NE(diffuse, nullptr);
+  ASSERT_NE(specular, nullptr);
+  EXPECT_FLOAT_EQ(diffuse->tolerance.sensitivity_degrees, 0.25f);  // inherits [tolerance]
+  EXPECT_FLOAT_EQ(diffuse->tolerance.sensitivity, 2.0f);
+  EXPECT_FLOAT_EQ(specular->tolerance.sensitivity_degrees, 1.5f);  // its own
+  EXPECT_FLOAT_EQ(specular->tolerance.sensitivity, 0.0f);          // 0 turns it off
+}
+
+TEST(SpecTask, SensitivityDefaultsWhenNotGiven) {
+  Result<Task> task = parse_task(kMinimal, kSpecPath);
+  ASSERT_TRUE(task.has_value()) << format_problem(task.error());
+  EXPECT_FLOAT_EQ(task->tolerance.sensitivity_degrees, 0.5f);
+  EXPECT_FLOAT_EQ(task->tolerance.sensitivity, 1.0f);
+  EXPECT_FLOAT_EQ(task->judged(Term::ambient)->tolerance.sensitivity_degrees, 0.5f);
+}
+
+TEST(SpecTask, SensitivityOutOfRangeNamesTheKey) {
+  const Problem p = parse_error(kHead + "[terms.specular]\nsensitivity_degrees = 45\n" + kLight + kScene);
+  EXPECT_NE(p.message.find("terms.specular.sensitivity_degrees"), std::string::npos) << p.message;
+  const Problem q = parse_error(kHead + "[tolerance]\nsensitivity = -1\n" + kLight + kScene);
+  EXPECT_NE(q.message.find("tolerance.sensitivity"), std::string::npos) << q.message;
+}
+
+}  // namespace
+}  // namespace grader::spec

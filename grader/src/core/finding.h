@@ -33,6 +33,9 @@ struct Finding {
   std::optional<std::array<int, 2>> pixel;  // x, y from the top left
   std::optional<std::array<float, 3>> expected;
   std::optional<std::array<float, 3>> actual;
+  // The tolerance at `pixel`, per channel: the threshold it broke (the absolute allowance plus
+  // the sensitivity there), when the finding is about a pixel beyond tolerance.
+  std::optional<float> tolerance;
   // Set when a library mistake explains the submission: its code, and the share of the
   // compared pixels on which the two agree (within tolerance) where they agree least.
   std::string mistake;

@@ -70,6 +70,7 @@ Finding term_finding(const TermVerdict& v) {
     f.pixel = std::array<int, 2>{v.pixel->x, v.pixel->y};
     f.expected = v.pixel->expected;
     f.actual = v.pixel->actual;
+    if (v.term != Term::geometry && std::isfinite(v.pixel->tolerance)) f.tolerance = v.pixel->tolerance;
   }
   if (v.term == Term::geometry) {
     f.code = "geometry.misplaced";
@@ -81,11 +82,23 @@ Finding term_finding(const TermVerdict& v) {
   f.code = name + "." + (v.how.empty() ? "wrong" : v.how);
   const std::string share = percent(v.fail_fraction) + " of the object";
   if (v.how == "nan") {
-    f.message = "Your " + name + " term produces NaN (not a number) on " +
-                std::to_string(v.worst_non_finite) + " pixels" + where + ".";
+    // NaN (an undefined result) and Inf (an overflow) each have their usual causes.
+    bool inf_at_pixel = false, nan_at_pixel = false;
+    if (v.pixel)
+      for (float c : v.pixel->actual) {
+        inf_at_pixel = inf_at_pixel || std::isinf(c);
+        nan_at_pixel = nan_at_pixel || std::isnan(c);
+      }
+    const std::string kind = nan_at_pixel   ? "NaN (not a number)"
+                             : inf_at_pixel ? "Inf (an overflow)"
+                                            : "NaN or Inf";
+    f.message = "Your " + name + " term produces NaN or Inf (values that are not finite numbers) on " +
+                std::to_string(v.worst_non_finite) + " pixels" + where + "; at the pixel shown it is " +
+                kind + ".";
     f.hint =
-        "NaN usually comes from pow() of a negative base or normalize() of a zero vector: "
-        "clamp the base with max(..., 0.0) before calling pow.";
+        "NaN usually comes from pow() of a negative base or normalize() of a zero vector: clamp the "
+        "base with max(..., 0.0) before calling pow. Inf comes from an overflow, such as pow() of a "
+        "base above 1, which a vector that is not normalized gives.";
   } else if (v.how == "negative") {
     f.message = "Your " + name + " light goes below zero on " + share + where +
                 "; alone it looks black, but it darkens the other terms.";

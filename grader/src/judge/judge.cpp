@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <set>
 
 namespace grader::judge {
@@ -22,6 +23,13 @@ bool fails(const Comparison& c, const spec::Tolerance& tolerance) {
 float magnitude(const Image& image, std::size_t pixel) {
   const float* p = &image.rgba[pixel * 4];
   return std::max({std::abs(p[0]), std::abs(p[1]), std::abs(p[2])});
+}
+
+// Whether a render holds Inf at a pixel, in some channel, and NaN in none.
+bool holds_infinity(const Image& image, std::size_t pixel) {
+  const float* p = &image.rgba[pixel * 4];
+  const bool any_nan = std::isnan(p[0]) || std::isnan(p[1]) || std::isnan(p[2]);
+  return !any_nan && (std::isinf(p[0]) || std::isinf(p[1]) || std::isinf(p[2]));
 }
 
 // Of the pixels in `mask`, the share where the reference render of `term` is (near) zero.
@@ -100,52 +108,77 @@ std::vector<std::uint8_t> shared_nan_mask(const spec::Task& task, const SetupRen
 
 std::vector<bool> blame_shared_nan(const spec::Task& task, const std::vector<SetupRenders>& setups) {
   const std::vector<Term> terms = plan::lighting_terms(task);
-  std::vector<std::size_t> zero(terms.size(), 0), infinite(terms.size(), 0);
-  std::size_t shared_total = 0;
+  // Per term: the shared pixels where its own render holds Inf (and no NaN), and, of the shared
+  // pixels where no render holds Inf, those where its reference is (near) zero.
+  // Of the latter, also those where its reference alone is zero.
+  std::vector<std::size_t> infinite(terms.size(), 0), zero(terms.size(), 0), alone(terms.size(), 0);
+  std::size_t shared_total = 0, overflow_total = 0, nan_total = 0, ambiguous = 0;
   for (const SetupRenders& renders : setups) {
     const std::vector<std::uint8_t> shared = shared_nan_mask(task, renders);
-    const std::size_t count = static_cast<std::size_t>(std::count(shared.begin(), shared.end(), 1));
-    if (count == 0) continue;
-    shared_total += count;
-    for (std::size_t t = 0; t < terms.size(); ++t) {
-      const PassRender* render = renders.find(spec::term_name(terms[t]));
-      if (render == nullptr) continue;
-      const double share = share_where_zero(render->reference, shared, tolerance_of(task, terms[t]).absolute);
-      zero[t] += static_cast<std::size_t>(std::llround(share * static_cast<double>(count)));
-      for (std::size_t i = 0; i < shared.size(); ++i) {
-        if (!shared[i]) continue;
-        const float* p = &render->submission.rgba[i * 4];
-        const bool any_nan = std::isnan(p[0]) || std::isnan(p[1]) || std::isnan(p[2]);
-        if (!any_nan && (std::isinf(p[0]) || std::isinf(p[1]) || std::isinf(p[2]))) ++infinite[t];
+    std::vector<const PassRender*> isolated(terms.size(), nullptr);
+    for (std::size_t t = 0; t < terms.size(); ++t) isolated[t] = renders.find(spec::term_name(terms[t]));
+    for (std::size_t i = 0; i < shared.size(); ++i) {
+      if (!shared[i]) continue;
+      ++shared_total;
+      bool overflow = false;
+      for (std::size_t t = 0; t < terms.size(); ++t) {
+        if (isolated[t] == nullptr || !holds_infinity(isolated[t]->submission, i)) continue;
+        ++infinite[t];
+        overflow = true;
       }
+      if (overflow) {
+        ++overflow_total;
+        continue;
+      }
+      ++nan_total;
+      std::size_t zero_here = 0, which = 0;
+      for (std::size_t t = 0; t < terms.size(); ++t) {
+        if (isolated[t] == nullptr) continue;
+        const Image& reference = isolated[t]->reference;
+        if (reference.covered[i] && magnitude(reference, i) > tolerance_of(task, terms[t]).absolute) continue;
+        ++zero[t];
+        ++zero_here;
+        which = t;
+      }
+      if (zero_here == 1) ++alone[which];
+      if (zero_here >= 2) ++ambiguous;
     }
   }
   std::vector<bool> blamed(terms.size(), false);
   if (shared_total == 0) return blamed;
-  // An overflow shows as Inf in the term that made it and as NaN (0 * Inf) in the others.
+  // An overflow shows as Inf in the render of the term that made it, where its own coefficients
+  // scale it, and as NaN (0 * Inf) in the renders of the others. Its own render may be NaN on
+  // some of those pixels too, where a factor of its own is zero (a spot light's cone), so
+  // those pixels are left to the rules below.
+  for (std::size_t t = 0; t < terms.size(); ++t)
+    blamed[t] = infinite[t] > 0 && 20 * infinite[t] >= overflow_total;
+  if (nan_total == 0) return blamed;
+  // NaN that no render holds as Inf: a pow of a negative base, say, where the highlight should
+  // be dark. Blamed on the terms whose reference is zero on 95% of those pixels.
+  std::vector<bool> by_zero(terms.size(), false);
   bool any = false;
   for (std::size_t t = 0; t < terms.size(); ++t) {
-    blamed[t] = 2 * infinite[t] >= shared_total;
-    any = any || blamed[t];
-  }
-  if (any) return blamed;
-  for (std::size_t t = 0; t < terms.size(); ++t) {
-    blamed[t] = static_cast<double>(zero[t]) >= 0.95 * static_cast<double>(shared_total);
-    any = any || blamed[t];
+    by_zero[t] = static_cast<double>(zero[t]) >= 0.95 * static_cast<double>(nan_total);
+    any = any || by_zero[t];
   }
   // Else a clear majority: NaN spread over whole triangles (a per-vertex NaN is interpolated)
   // reaches pixels where the term that made it is lit, but far fewer than for any other term.
+  // Pixels where two terms' references are both zero (a light from behind) cannot tell them
+  // apart, so only those where one alone is zero are counted.
   if (!any) {
-    const auto most = static_cast<std::size_t>(std::max_element(zero.begin(), zero.end()) - zero.begin());
-    const bool clear = 2 * zero[most] > shared_total &&
-                       std::all_of(zero.begin(), zero.end(),
-                                   [&](std::size_t z) { return z == zero[most] || 4 * z <= zero[most]; });
+    const auto most = static_cast<std::size_t>(std::max_element(alone.begin(), alone.end()) - alone.begin());
+    const bool clear = 2 * alone[most] > nan_total - ambiguous &&
+                       std::all_of(alone.begin(), alone.end(),
+                                   [&](std::size_t z) { return z == alone[most] || 4 * z <= alone[most]; });
     if (clear) {
-      for (std::size_t t = 0; t < terms.size(); ++t) blamed[t] = zero[t] == zero[most];
+      for (std::size_t t = 0; t < terms.size(); ++t) by_zero[t] = alone[t] == alone[most];
       any = true;
     }
   }
-  if (!any) std::fill(blamed.begin(), blamed.end(), true);
+  // Else, beside an overflow, that NaN is the overflow's too (it crossed a zero factor of the
+  // term that made it); with no overflow to follow, no term can be told apart: all are blamed.
+  const bool overflowed = std::find(blamed.begin(), blamed.end(), true) != blamed.end();
+  for (std::size_t t = 0; t < terms.size(); ++t) blamed[t] = blamed[t] || (any ? by_zero[t] : !overflowed);
   return blamed;
 }
 
@@ -348,16 +381,18 @@ std::optional<double> mistake_agreement(const spec::Task& task, Term term,
 
 double picture_agreement(const spec::Task& task,
                          const std::vector<std::pair<const Image*, const Image*>>& pairs) {
-  double worst = 0;
+  // The mean over the setups, not the worst: where a second mistake spoils one scene for
+  // every candidate alike, the other scenes still tell the candidates apart.
+  double sum = 0;
   for (const auto& [submission, mistake] : pairs) {
     const std::vector<float> tolerance = tolerance_image(*mistake, task.tolerance);
     CompareInputs inputs{mistake, submission, &tolerance, task.tolerance.edge_radius, ValueMode::display};
     inputs.nan_matches_nan = true;
     const double coverage =
         compare_coverage(*mistake, *submission, task.tolerance.edge_radius).mismatch_fraction();
-    worst = std::max({worst, compare(inputs).fail_fraction(), coverage});
+    sum += std::max(compare(inputs).fail_fraction(), coverage);
   }
-  return 1.0 - worst;
+  return pairs.empty() ? 0.0 : 1.0 - sum / static_cast<double>(pairs.size());
 }
 
 Judgement combine(const spec::Task& task, const std::vector<SetupJudgement>& setups) {
@@ -402,7 +437,9 @@ Judgement combine(const spec::Task& task, const std::vector<SetupJudgement>& set
     if (worst != nullptr) {
       verdict.worst_setup = worst_setup->label;
       verdict.fail_fraction = worst->comparison.fail_fraction();
-      verdict.worst_excess = worst->comparison.worst_excess;
+      // A NaN or Inf pixel is beyond any tolerance: the excess is unbounded.
+      verdict.worst_excess = worst->comparison.non_finite ? std::numeric_limits<float>::infinity()
+                                                          : worst->comparison.worst_excess;
       verdict.worst_non_finite = worst->comparison.non_finite;
       verdict.pixel =
           worst->comparison.non_finite ? worst->comparison.first_non_finite : worst->comparison.worst;

@@ -90,12 +90,15 @@ struct SetupJudgement {
 };
 
 // NaN that shows in the renders of several terms (0 * NaN is NaN, JUDGING.md 2) is blamed,
-// over every setup together: on the terms whose own render holds Inf there (an overflow, which
-// turns into NaN when multiplied by another term's zero); else on the terms whose reference is
-// zero on 95% of those pixels (a pow of a negative base where the highlight should be dark);
-// else on the term whose reference is zero on most of them, when that is over half and at
-// least four times any other term's count (a per-vertex NaN spread over whole triangles);
-// else on every term. One flag per plan::lighting_terms(task).
+// over every setup together, pixel by pixel. Where some term's own render holds Inf, the term(s)
+// holding it made an overflow (0 * Inf is NaN in the others): they are blamed when they hold it
+// on at least 5% of those pixels. The NaN that no render holds as Inf is blamed on the terms
+// whose reference is zero on 95% of it (a pow of a negative base where the highlight should be
+// dark); else on the term whose reference alone is zero on most of it (pixels where two terms are
+// zero tell nothing), when that is over half and at least four times any other term's count (a
+// per-vertex NaN spread over whole triangles); else,
+// beside an overflow, it is the overflow's (a zero factor of that term's own); else every term is
+// blamed. One flag per plan::lighting_terms(task).
 std::vector<bool> blame_shared_nan(const spec::Task& task, const std::vector<SetupRenders>& setups);
 // Pixels where the renders of two or more isolated terms hold NaN or Inf.
 std::vector<std::uint8_t> shared_nan_mask(const spec::Task& task, const SetupRenders& renders);
@@ -138,7 +141,7 @@ Finding term_finding(const TermVerdict& verdict);
 // failing fraction) when every setup matches within the term's tolerance.
 std::optional<double> mistake_agreement(const spec::Task& task, spec::Term term,
                                         const std::vector<std::pair<const Image*, const Image*>>& pairs);
-// How well two full renders agree, as a viewer sees them: 1 - the largest failing fraction.
+// How well two full renders agree, as a viewer sees them: 1 - the mean failing fraction.
 // Breaks ties between mistakes that isolate the same (a missing term, or a term built from
 // another term's uniforms, both render nothing alone).
 double picture_agreement(const spec::Task& task,

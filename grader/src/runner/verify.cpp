@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <map>
+#include <set>
 
 #include "judge/compare.h"
 #include "oracle/oracle.h"
@@ -10,16 +11,47 @@
 
 namespace grader::runner {
 
+namespace {
+
+// On some of the task's scenes only, a sample labelled fail may pass (they do not show its
+// mistake), or fail on some of its terms; never on a term it is not labelled with. The mistake
+// that its findings name is not held to its label: telling apart mistakes that look alike needs
+// the scenes left out.
+bool matches_in_scope(const Sample& sample, const SampleOutcome& outcome) {
+  if (outcome.matches || sample.verdict != "fail") return outcome.matches;
+  if (outcome.got_verdict == "pass") return outcome.got_wrong.empty();
+  return outcome.got_verdict == "fail" && !outcome.got_wrong.empty() &&
+         std::includes(sample.wrong.begin(), sample.wrong.end(), outcome.got_wrong.begin(),
+                       outcome.got_wrong.end());
+}
+
+}  // namespace
+
+bool MistakeRow::ok() const {
+  if (!scoped) return detected && named;
+  // On some scenes only (see matches_in_scope), the name is not held either.
+  std::set<std::string> own;
+  for (spec::Term term : mistake.terms) own.insert(spec::term_name(term));
+  if (got_verdict == "pass") return got_wrong.empty();
+  return got_verdict == "fail" && !got_wrong.empty() &&
+         std::includes(own.begin(), own.end(), got_wrong.begin(), got_wrong.end());
+}
+
 bool TaskVerification::ok() const {
   return std::all_of(rows.begin(), rows.end(), [](const VerifyRow& row) { return row.outcome.matches; }) &&
          std::all_of(mistakes.begin(), mistakes.end(), [](const MistakeRow& row) { return row.ok(); }) &&
          std::all_of(oracle.begin(), oracle.end(), [](const OracleRow& row) { return row.ok; });
 }
 
-std::expected<TaskVerification, GraderError> verify_task(const spec::Task& task,
+std::expected<TaskVerification, GraderError> verify_task(const spec::Task& whole_task,
                                                          const std::vector<Sample>& samples,
                                                          const CheckOptions& options,
-                                                         const VerifyCallbacks& callbacks) {
+                                                         const VerifyCallbacks& callbacks,
+                                                         const std::vector<std::string>& only) {
+  const bool scoped = !only.empty();
+  const Result<spec::Task> scoped_task = scoped ? spec::only_scenes(whole_task, only) : whole_task;
+  if (!scoped_task) return std::unexpected(GraderError{format_problem(scoped_task.error())});
+  const spec::Task& task = *scoped_task;
   auto session = Session::open(task, options);
   if (!session) return std::unexpected(session.error());
   TaskVerification result;
@@ -27,12 +59,13 @@ std::expected<TaskVerification, GraderError> verify_task(const spec::Task& task,
   result.renderer = (*session)->renderer();
 
   std::vector<Sample> work;
-  work.push_back({task.name, "(reference)", task.reference_dir, "the reference solution", "pass", {}});
+  work.push_back({task.name, "(reference)", task.reference_dir, "the reference solution", "pass", {}, {}});
   for (const Sample& sample : samples)
     if (sample.task == task.name) work.push_back(sample);
   for (const Sample& sample : work) {
     const Report report = (*session)->check(Submission{sample.folder, "", ""});
     VerifyRow row{sample, compare_with_expectation(sample, report), report.seconds, 0, 0};
+    if (scoped) row.outcome.matches = matches_in_scope(sample, row.outcome);
     for (const TermReport& term : report.terms) {
       row.worst_excess = std::max(row.worst_excess, term.worst_excess);
       row.worst_fail_fraction = std::max(row.worst_fail_fraction, term.fail_fraction);
@@ -48,6 +81,7 @@ std::expected<TaskVerification, GraderError> verify_task(const spec::Task& task,
     const Report report = (*session)->check(Submission{mistake.folder, "", ""});
     MistakeRow row;
     row.mistake = mistake;
+    row.scoped = scoped;
     row.got_verdict = verdict_name(report.verdict);
     for (const TermReport& term : report.terms)
       if (term.status == "wrong") row.got_wrong.insert(term.name);
@@ -70,17 +104,37 @@ std::expected<TaskVerification, GraderError> verify_task(const spec::Task& task,
     result.mistakes.push_back(std::move(row));
   }
 
-  // A setup is redundant when every mistake it detects is detected elsewhere too.
+  // A scene is redundant when every mistake it detects (in any of its light setups) is detected
+  // by another scene too. Scenes that can each be dropped alone may not all go together, so
+  // the largest set that can go at once is found as well (greedily, scene order).
   if (!result.mistakes.empty()) {
-    for (const std::string& setup : result.setups) {
-      bool needed = false;
-      for (const MistakeRow& row : result.mistakes) {
-        const bool here =
-            std::find(row.detected_by.begin(), row.detected_by.end(), setup) != row.detected_by.end();
-        if (here && row.detected_by.size() == 1) needed = true;
-      }
-      if (!needed) result.redundant.push_back(setup);
+    auto scene_of = [](const std::string& setup) { return setup.substr(0, setup.find('/')); };
+    std::vector<std::string> scene_names;
+    for (const std::string& setup : result.setups)
+      if (std::find(scene_names.begin(), scene_names.end(), scene_of(setup)) == scene_names.end())
+        scene_names.push_back(scene_of(setup));
+    // Which scenes detect each mistake.
+    std::vector<std::set<std::string>> detecting;
+    for (const MistakeRow& row : result.mistakes) {
+      std::set<std::string> by;
+      for (const std::string& setup : row.detected_by) by.insert(scene_of(setup));
+      detecting.push_back(std::move(by));
     }
+    auto still_detected = [&](const std::set<std::string>& dropped) {
+      return std::all_of(detecting.begin(), detecting.end(), [&](const std::set<std::string>& by) {
+        return by.empty() ||
+               std::any_of(by.begin(), by.end(), [&](const std::string& s) { return !dropped.contains(s); });
+      });
+    };
+    std::set<std::string> together;
+    for (const std::string& scene : scene_names) {
+      if (still_detected({scene})) result.redundant.push_back(scene);
+      std::set<std::string> more = together;
+      more.insert(scene);
+      if (still_detected(more)) together = std::move(more);
+    }
+    for (const std::string& scene : scene_names)
+      if (together.contains(scene)) result.droppable_together.push_back(scene);
   }
 
   // The reference means what the contract says: an independent CPU evaluation agrees with it.

@@ -1,7 +1,8 @@
 // `grader verify`: CI for the tasks. The reference passes its own task; every sample
 // submission gets the verdict and the wrong terms it is labelled with; every library mistake is
 // detected (exactly its terms wrong) and named in the report; and which scenes detect which
-// mistake, so a scene that adds nothing is reported as redundant.
+// mistake, so a scene that adds nothing is reported as redundant (a hard-case scene, there for
+// numeric stability, detects nothing by design).
 #pragma once
 
 #include <functional>
@@ -34,7 +35,11 @@ struct MistakeRow {
   // How plainly it shows: the smallest, over its terms, of the share of pixels beyond tolerance
   // in the setup where the term shows most (wrong needs more than max_fail_fraction).
   double weakest_fail_fraction = 0;
-  bool ok() const { return detected && named; }
+  // Verified on some of the task's scenes only (verify_task's `only`): a mistake that they do
+  // not show may pass there, and one they show may be named after a look-alike, but it is
+  // never blamed on a term it does not make wrong.
+  bool scoped = false;
+  bool ok() const;
 };
 
 // The CPU oracle against the reference render, for one pass of one setup.
@@ -53,9 +58,10 @@ struct TaskVerification {
   std::string renderer;
   std::vector<VerifyRow> rows;
   std::vector<MistakeRow> mistakes;
-  std::vector<std::string> setups;     // every scene/light of the task
-  std::vector<std::string> redundant;  // setups that detect no mistake no other setup detects
-  std::vector<OracleRow> oracle;       // empty when the oracle does not know the task
+  std::vector<std::string> setups;              // every scene/light of the task
+  std::vector<std::string> redundant;           // scenes that detect no mistake no other scene detects
+  std::vector<std::string> droppable_together;  // redundant scenes that could all go at once
+  std::vector<OracleRow> oracle;                // empty when the oracle does not know the task
   bool ok() const;
 };
 
@@ -66,10 +72,14 @@ struct VerifyCallbacks {
 };
 
 // Verifies one task against the samples under `samples_root`. A task whose reference does not
-// build is a GraderError.
+// build is a GraderError. With `only` (spec::only_scenes names: "tiny-far", "sphere/behind"),
+// only those are rendered, so a slow renderer can verify the hard cases alone: every correct
+// formulation must pass them, and a mistake or a failing sample must be blamed on none but its
+// own terms, but may pass (and may be named after a look-alike mistake).
 std::expected<TaskVerification, GraderError> verify_task(const spec::Task& task,
                                                          const std::vector<Sample>& samples,
                                                          const CheckOptions& options,
-                                                         const VerifyCallbacks& callbacks);
+                                                         const VerifyCallbacks& callbacks,
+                                                         const std::vector<std::string>& only = {});
 
 }  // namespace grader::runner

@@ -117,6 +117,7 @@ struct Task {
   std::string vertex_file;  // file names inside a submission folder
   std::string fragment_file;
   std::string reference_dir;  // resolved
+  SourceLoc reference_where;  // where the task file names it
   std::vector<std::string> required_uniforms;
   std::vector<JudgedTerm> terms;  // geometry first, then the lighting terms in enum order
   double max_score = 10.0;
@@ -136,5 +137,8 @@ Result<Task> load_task(const std::string& spec_path);
 // The task file alone, from text; `spec_path` is used for messages and to resolve relative
 // paths. The mistake library is not read.
 Result<Task> parse_task(const std::string& text, const std::string& spec_path);
+// The task with only the named scenes: each name is a scene ("tiny-far", every light setup of
+// it) or one setup ("sphere/behind"); a name the task does not have is a problem.
+Result<Task> only_scenes(const Task& task, const std::vector<std::string>& names);
 
 }  // namespace grader::spec

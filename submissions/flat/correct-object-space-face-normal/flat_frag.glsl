@@ -20,7 +20,8 @@ out vec4 fragColor;
 
 void main() {
     vec3 faceNormal = cross(dFdx(vObjPos), dFdy(vObjPos));
-    vec3 n = normalize(uNormalMatrix * faceNormal);
+    // cross(M a, M b) = det(M) M^-T (a x b): a mirrored model (det < 0) turns it inward.
+    vec3 n = sign(determinant(uNormalMatrix)) * normalize(uNormalMatrix * faceNormal);
     vec3 l = normalize(uLightPosition - vViewPos);
     vec3 v = normalize(-vViewPos);
 
