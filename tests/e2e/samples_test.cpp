@@ -67,8 +67,11 @@ TEST_P(SampleTest, GetsItsLabelledVerdictAndWrongTerms) {
     EXPECT_FALSE(finding->hint.empty());
     EXPECT_FALSE(finding->scene.empty());
     EXPECT_TRUE(finding->pixel.has_value());
-    // Its code is the term's own ("diffuse.negative"), or a library mistake's that matched.
-    if (finding->mistake.empty()) {
+    // Its code is the term's own ("diffuse.negative"), light that no uniform controls (which
+    // the emission or ambient term answers for), or a library mistake's that matched.
+    if (finding->code == "light.uncontrolled") {
+      EXPECT_TRUE(term == "ambient" || term == "emission") << term;
+    } else if (finding->mistake.empty()) {
       EXPECT_EQ(finding->code.rfind(term + ".", 0), 0u) << finding->code;
     } else {
       EXPECT_EQ(finding->code, finding->mistake);

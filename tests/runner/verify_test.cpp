@@ -56,14 +56,27 @@ TEST(Verify, EveryLibraryMistakeIsDetectedAndNamed) {
   EXPECT_TRUE(verified->redundant.empty());
 }
 
-TEST(Verify, ASetupThatAddsNothingIsRedundant) {
+TEST(Verify, RedundancyIsJudgedPerSceneOverAllItsLights) {
   auto task = load_task(kMini);
   ASSERT_TRUE(task.has_value());
-  // Without the wrong reflection, sphere/key detects nothing that sphere/back does not.
-  std::erase_if(task->mistakes, [](const spec::Mistake& m) { return m.code == "specular.reflect_sign"; });
+  // The mini task's one scene is needed: only it detects anything.
+  auto alone = verify_task(*task, {}, CheckOptions{}, {});
+  ASSERT_TRUE(alone.has_value());
+  EXPECT_TRUE(alone->redundant.empty());
+  // Its twin detects the same mistakes, so each of the two could go alone, but not both.
+  spec::Scene twin = task->scenes.front();
+  twin.name = "twin";
+  task->scenes.push_back(twin);
   auto verified = verify_task(*task, {}, CheckOptions{}, {});
   ASSERT_TRUE(verified.has_value());
-  EXPECT_EQ(verified->redundant, std::vector<std::string>{"sphere/key"});
+  EXPECT_EQ(verified->redundant, (std::vector<std::string>{"sphere", "twin"}));
+  EXPECT_EQ(verified->droppable_together, std::vector<std::string>{"sphere"});
+  // A setup that adds nothing inside a needed scene does not make the scene redundant.
+  std::erase_if(task->mistakes, [](const spec::Mistake& m) { return m.code == "specular.reflect_sign"; });
+  task->scenes.pop_back();
+  auto fewer = verify_task(*task, {}, CheckOptions{}, {});
+  ASSERT_TRUE(fewer.has_value());
+  EXPECT_TRUE(fewer->redundant.empty());
 }
 
 TEST(Verify, TheOracleAgreesWithTheReference) {

@@ -1,6 +1,7 @@
 #include <EGL/egl.h>
 #include <EGL/eglext.h>
 
+#include <algorithm>
 #include <cstring>
 #include <vector>
 
@@ -33,36 +34,9 @@ class EglContext final : public GlContext {
   std::string platform_;
 };
 
-std::expected<EGLDisplay, std::string> device_display() {
-  auto query_devices = reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(eglGetProcAddress("eglQueryDevicesEXT"));
-  if (query_devices == nullptr) return std::unexpected(std::string("no EGL_EXT_device_enumeration"));
-  EGLint count = 0;
-  if (!query_devices(0, nullptr, &count) || count == 0)
-    return std::unexpected(std::string("EGL lists no devices"));
-  std::vector<EGLDeviceEXT> devices(static_cast<std::size_t>(count));
-  query_devices(count, devices.data(), &count);
-  for (EGLDeviceEXT device : devices) {
-    EGLDisplay display = eglGetPlatformDisplay(EGL_PLATFORM_DEVICE_EXT, device, nullptr);
-    if (display != EGL_NO_DISPLAY) return display;
-  }
-  return std::unexpected(egl_error("eglGetPlatformDisplay(device)"));
-}
-
-}  // namespace
-
-std::expected<std::unique_ptr<GlContext>, std::string> create_egl_context(bool device_platform) {
-  EGLDisplay display = EGL_NO_DISPLAY;
-  std::string platform;
-  if (device_platform) {
-    auto found = device_display();
-    if (!found) return std::unexpected(found.error());
-    display = *found;
-    platform = "egl (device)";
-  } else {
-    display = eglGetPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
-    if (display == EGL_NO_DISPLAY) return std::unexpected(egl_error("eglGetPlatformDisplay(surfaceless)"));
-    platform = "egl (surfaceless)";
-  }
+// Initializes `display` and makes a GL 3.3 core context current on it, without a surface.
+std::expected<std::unique_ptr<GlContext>, std::string> open_on(EGLDisplay display,
+                                                               const std::string& platform) {
   EGLint major = 0, minor = 0;
   if (!eglInitialize(display, &major, &minor)) return std::unexpected(egl_error("eglInitialize"));
   auto give_up = [&](const char* what) {
@@ -97,6 +71,47 @@ std::expected<std::unique_ptr<GlContext>, std::string> create_egl_context(bool d
     return std::unexpected(message);
   }
   return std::make_unique<EglContext>(display, context, platform);
+}
+
+// The EGL device platform, as a GPU offers it: every device in turn, GPUs before Mesa's
+// software device, until one gives a context. A device that cannot (a GPU without the GL
+// driver, say) does not hide the next one.
+std::expected<std::unique_ptr<GlContext>, std::string> open_device() {
+  auto query_devices = reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(eglGetProcAddress("eglQueryDevicesEXT"));
+  auto query_string =
+      reinterpret_cast<PFNEGLQUERYDEVICESTRINGEXTPROC>(eglGetProcAddress("eglQueryDeviceStringEXT"));
+  if (query_devices == nullptr) return std::unexpected(std::string("no EGL_EXT_device_enumeration"));
+  EGLint count = 0;
+  if (!query_devices(0, nullptr, &count) || count == 0)
+    return std::unexpected(std::string("EGL lists no devices"));
+  std::vector<EGLDeviceEXT> devices(static_cast<std::size_t>(count));
+  query_devices(count, devices.data(), &count);
+  devices.resize(static_cast<std::size_t>(std::max(count, 0)));
+  auto software = [&](EGLDeviceEXT device) {
+    const char* extensions = query_string ? query_string(device, EGL_EXTENSIONS) : nullptr;
+    return extensions != nullptr && std::strstr(extensions, "EGL_MESA_device_software") != nullptr;
+  };
+  std::stable_partition(devices.begin(), devices.end(), [&](EGLDeviceEXT d) { return !software(d); });
+  std::string errors;
+  for (std::size_t i = 0; i < devices.size(); ++i) {
+    EGLDisplay display = eglGetPlatformDisplay(EGL_PLATFORM_DEVICE_EXT, devices[i], nullptr);
+    std::expected<std::unique_ptr<GlContext>, std::string> opened =
+        display == EGL_NO_DISPLAY ? std::unexpected(egl_error("eglGetPlatformDisplay(device)"))
+                                  : open_on(display, "egl (device)");
+    if (opened) return opened;
+    errors +=
+        (errors.empty() ? "" : "; ") + std::string("device ") + std::to_string(i) + ": " + opened.error();
+  }
+  return std::unexpected("no EGL device gave an OpenGL 3.3 core context (" + errors + ")");
+}
+
+}  // namespace
+
+std::expected<std::unique_ptr<GlContext>, std::string> create_egl_context(bool device_platform) {
+  if (device_platform) return open_device();
+  EGLDisplay display = eglGetPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
+  if (display == EGL_NO_DISPLAY) return std::unexpected(egl_error("eglGetPlatformDisplay(surfaceless)"));
+  return open_on(display, "egl (surfaceless)");
 }
 
 }  // namespace grader::engine

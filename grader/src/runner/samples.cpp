@@ -41,6 +41,19 @@ Result<std::vector<Sample>> find_samples(const std::string& root) {
             sample.wrong.insert(*term.value<std::string>());
           }
         }
+        if (const toml::node* codes = table.get("codes")) {
+          const toml::array* list = codes->as_array();
+          if (list == nullptr) return fail(where(codes), "codes must be a list of finding codes");
+          sample.codes.emplace();
+          for (const toml::node& code : *list) {
+            if (!code.is_string()) return fail(where(&code), "codes must be a list of finding codes");
+            sample.codes->insert(*code.value<std::string>());
+          }
+        }
+        for (const auto& [key, value] : table)
+          if (key != "description" && key != "verdict" && key != "wrong" && key != "codes")
+            return fail(where(&value), "expect.toml has no key '" + std::string(key.str()) +
+                                           "' (it knows description, verdict, wrong and codes)");
       } catch (const toml::parse_error& error) {
         return fail({expect.string(), static_cast<int>(error.source().begin.line),
                      static_cast<int>(error.source().begin.column)},
@@ -60,7 +73,10 @@ SampleOutcome compare_with_expectation(const Sample& sample, const Report& repor
   outcome.got_verdict = verdict_name(report.verdict);
   for (const TermReport& term : report.terms)
     if (term.status == "wrong") outcome.got_wrong.insert(term.name);
-  outcome.matches = outcome.got_verdict == sample.verdict && outcome.got_wrong == sample.wrong;
+  for (const Finding& f : report.findings)
+    if (f.severity == Severity::error) outcome.got_codes.insert(f.code);
+  outcome.matches = outcome.got_verdict == sample.verdict && outcome.got_wrong == sample.wrong &&
+                    (!sample.codes || *sample.codes == outcome.got_codes);
   return outcome;
 }
 

@@ -2,6 +2,7 @@
 // the verdict and the wrong terms the grader must find. They double as tests of its judgment.
 #pragma once
 
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -18,6 +19,9 @@ struct Sample {
   std::string description;
   std::string verdict;          // expected
   std::set<std::string> wrong;  // expected wrong terms
+  // The codes of the report's error findings ("diffuse.not_clamped": the library mistake it
+  // must name), when expect.toml gives them.
+  std::optional<std::set<std::string>> codes;
 };
 
 // Every sample of every task under `root`, sorted by task and name; a malformed expect.toml
@@ -28,6 +32,7 @@ struct SampleOutcome {
   bool matches = false;
   std::string got_verdict;
   std::set<std::string> got_wrong;
+  std::set<std::string> got_codes;  // of the error findings
 };
 
 SampleOutcome compare_with_expectation(const Sample& sample, const Report& report);

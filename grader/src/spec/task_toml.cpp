@@ -11,6 +11,7 @@
 #include <toml++/toml.h>
 #include <glm/geometric.hpp>
 
+#include "spec/contract.h"
 #include "spec/task.h"
 
 namespace grader::spec {
@@ -294,12 +295,23 @@ Task read_task(const Reader& r, const toml::table& root) {
   task.reference_dir = (base_dir / r.string(folder, "reference.folder")).lexically_normal().string();
   if (!fs::is_directory(task.reference_dir))
     r.error(folder, "the reference folder '" + task.reference_dir + "' does not exist");
+  task.reference_where = r.where(folder);
 
   if (auto* n = root.get("interface")) {
     const toml::table& t = r.table(*n, "[interface]");
     r.only_keys(t, "[interface]", {"required_uniforms"});
-    if (auto* u = t.get("required_uniforms"))
+    if (auto* u = t.get("required_uniforms")) {
       task.required_uniforms = r.strings(*u, "interface.required_uniforms");
+      // A misspelt name would be reported as unused in every submission, the reference too.
+      for (std::size_t i = 0; i < task.required_uniforms.size(); ++i) {
+        if (find_contract_uniform(task.required_uniforms[i]) != nullptr) continue;
+        std::string known;
+        for (const ContractUniform& c : kContractUniforms)
+          known += (known.empty() ? "" : ", ") + std::string(c.name);
+        r.error(*u->as_array()->get(i), "'" + task.required_uniforms[i] +
+                                            "' is not a uniform the grader sets (it sets " + known + ")");
+      }
+    }
   }
 
   if (auto* n = root.get("tolerance")) {
@@ -324,6 +336,9 @@ Task read_task(const Reader& r, const toml::table& root) {
     task.terms.push_back(judged);
   }
   if (task.terms.empty()) r.error(terms, "[terms] must judge at least one term");
+  if (std::all_of(task.terms.begin(), task.terms.end(), [](const JudgedTerm& j) { return j.weight == 0; }))
+    r.error(terms,
+            "every term has weight 0, so no submission could earn a point: give at least one a weight");
   // Reports list geometry first, then the lighting terms in the order of the lecture.
   const auto rank = [](Term term) { return term == Term::geometry ? -1 : static_cast<int>(term); };
   std::sort(task.terms.begin(), task.terms.end(),
@@ -410,6 +425,12 @@ Result<std::vector<Mistake>> load_mistakes(const Task& task) {
     try {
       toml::table table = toml::parse(text.str(), path);
       Mistake mistake = read_mistake(reader, table, task, folder);
+      for (const std::string* file : {&task.vertex_file, &task.fragment_file}) {
+        std::error_code file_ec;
+        if (!fs::is_regular_file(folder / *file, file_ec))
+          reader.error(table, "the mistake's folder has no " + *file +
+                                  ": a mistake is a whole copy of the reference with one thing changed");
+      }
       if (!codes.insert(mistake.code).second)
         reader.error(*table.get("code"), "a second mistake has the code '" + mistake.code + "'");
       out.push_back(std::move(mistake));
@@ -493,6 +514,19 @@ Result<Task> load_task(const std::string& spec_path) {
   text << in.rdbuf();
   Result<Task> task = parse_task(text.str(), spec_path);
   if (!task) return task;
+  // The files the task names, each blamed on the line that names it.
+  for (const std::string* file : {&task->vertex_file, &task->fragment_file}) {
+    std::error_code ec;
+    if (!fs::is_regular_file(fs::path(task->reference_dir) / *file, ec))
+      return fail(task->reference_where, "the reference folder '" + task->reference_dir + "' has no " +
+                                             *file + " (the shader file that [files] names)");
+  }
+  for (const Scene& scene : task->scenes) {
+    std::error_code ec;
+    if (scene.mesh.shape == "obj" && !fs::is_regular_file(scene.mesh.file, ec))
+      return fail(scene.mesh.where,
+                  "the mesh file '" + scene.mesh.file + "' of scene '" + scene.name + "' does not exist");
+  }
   Result<std::vector<Mistake>> mistakes = load_mistakes(*task);
   if (!mistakes) return std::unexpected(mistakes.error());
   task->mistakes = std::move(*mistakes);
