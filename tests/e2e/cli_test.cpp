@@ -10,6 +10,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <set>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -218,6 +220,21 @@ void PrintTo(const HardCases& cases, std::ostream* os) { *os << cases.task; }
 
 class SoftpipeTest : public ::testing::TestWithParam<HardCases> {};
 
+// From verify's output: each sample's and library mistake's row, name -> "verdict [wrong terms]".
+std::map<std::string, std::string> verdict_rows(const std::string& output) {
+  static const std::set<std::string> verdicts = {
+      "pass", "fail", "compile_error", "link_error", "interface_error", "timeout", "crash"};
+  std::map<std::string, std::string> rows;
+  std::istringstream lines(output);
+  for (std::string line; std::getline(lines, line);) {
+    std::istringstream words(line);
+    std::string mark, name, verdict, wrong;
+    if (!(words >> mark >> name >> verdict >> wrong) || !verdicts.contains(verdict)) continue;
+    rows[name] = verdict + " " + wrong;
+  }
+  return rows;
+}
+
 TEST_P(SoftpipeTest, GivesTheSameVerdictsOnTheHardCases) {
   const HardCases& cases = GetParam();
   // The correct formulations among the samples; the mistakes are the library's (softpipe is slow).
@@ -235,6 +252,15 @@ TEST_P(SoftpipeTest, GivesTheSameVerdictsOnTheHardCases) {
   EXPECT_NE(r.output.find(" passed, 0 failed"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("reference against the CPU oracle"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("correct-"), std::string::npos) << r.output;  // the formulations were graded
+  // The same verdicts as llvmpipe on the same scenes, row by row: every correct formulation and
+  // every library mistake, the wrong terms included (a mistake that passes on these scenes
+  // passes on both rasterizers).
+  CommandResult llvmpipe = run(arguments);
+  EXPECT_EQ(llvmpipe.exit_code, 0) << llvmpipe.output;
+  const std::map<std::string, std::string> soft = verdict_rows(r.output),
+                                           llvm = verdict_rows(llvmpipe.output);
+  EXPECT_GT(soft.size(), 5u) << r.output;
+  EXPECT_EQ(soft, llvm) << "softpipe:\n" << r.output << "\nllvmpipe:\n" << llvmpipe.output;
   fs::remove_all(samples);
 }
 

@@ -93,7 +93,7 @@ Finding term_finding(const TermVerdict& v) {
                              : inf_at_pixel ? "Inf (an overflow)"
                                             : "NaN or Inf";
     f.message = "Your " + name + " term produces NaN or Inf (values that are not finite numbers) on " +
-                std::to_string(v.worst_non_finite) + " pixels" + where + "; at the pixel shown it is " +
+                std::to_string(v.worst_non_finite) + (v.worst_non_finite == 1 ? " pixel" : " pixels") + where + "; at the pixel shown it is " +
                 kind + ".";
     f.hint =
         "NaN usually comes from pow() of a negative base or normalize() of a zero vector: clamp the "
