@@ -232,7 +232,12 @@ const Image* Session::mistake_render(std::size_t mistake, std::size_t setup, con
   if (!entry.readable) return nullptr;
   const auto key = std::make_tuple(mistake, setup, pass.name);
   auto found = mistake_cache_.find(key);
-  if (found != mistake_cache_.end()) return &found->second;
+  if (found != mistake_cache_.end()) {
+    // Used last, dropped last: the renders diagnose() holds at once are always the newest.
+    mistake_order_.erase(std::find(mistake_order_.begin(), mistake_order_.end(), key));
+    mistake_order_.push_back(key);
+    return &found->second;
+  }
   const UniformSet uniforms = plan::pass_uniforms(setups_[setup], pass);
   const CacheKey cache_key = render_key(entry.sources, setup, uniforms, "image");
   StageTimer load_timer(&StageTimes::cache);
@@ -252,6 +257,16 @@ const Image* Session::mistake_render(std::size_t mistake, std::size_t setup, con
     StageTimer store_timer(&StageTimes::cache);
     cache_.store_image(cache_key, *image);
   }
+  // 64 MiB of mistake renders (about 240 at 128 px), and never fewer than one mistake's renders
+  // of every pass in every setup, which diagnose() holds at once.
+  const std::size_t image_bytes = image->rgba.size() * sizeof(float) + image->covered.size();
+  const std::size_t kept =
+      std::max<std::size_t>((64u << 20) / std::max<std::size_t>(image_bytes, 1), 4 * setups_.size() + 4);
+  while (mistake_cache_.size() >= kept && !mistake_order_.empty()) {
+    mistake_cache_.erase(mistake_order_.front());
+    mistake_order_.pop_front();
+  }
+  mistake_order_.push_back(key);
   return &mistake_cache_.emplace(key, std::move(*image)).first->second;
 }
 
@@ -273,12 +288,15 @@ void Session::diagnose(Report& report, const std::vector<judge::SetupRenders>& r
   };
   std::map<std::size_t, std::optional<Candidate>> judged;  // each mistake is judged once
   const plan::Pass full = plan::full_pass();
-  auto judge_mistake = [&](std::size_t m) -> std::optional<Candidate> {
+  auto judge_mistake = [&](std::size_t m, spec::Term first) -> std::optional<Candidate> {
     const spec::Mistake& mistake = task_.mistakes[m];
     double agreement = 1.0;
     // Term by term and setup by setup, so that a mistake that disagrees early costs no more
-    // renders, loads or memory.
-    for (spec::Term term : mistake.terms) {
+    // renders, loads or memory; the finding's own term first, where most candidates fail.
+    std::vector<spec::Term> order{first};
+    for (spec::Term term : mistake.terms)
+      if (term != first) order.push_back(term);
+    for (spec::Term term : order) {
       const plan::Pass pass = term == spec::Term::geometry ? full : plan::isolated_pass(term);
       for (std::size_t s = 0; s < setups_.size(); ++s) {
         const judge::PassRender* submission = renders[s].find(pass.name);
@@ -316,7 +334,7 @@ void Session::diagnose(Report& report, const std::vector<judge::SetupRenders>& r
                                       [&](spec::Term t) { return wrong_terms.contains(t); });
       if (!within) continue;
       auto found = judged.find(m);
-      if (found == judged.end()) found = judged.emplace(m, judge_mistake(m)).first;
+      if (found == judged.end()) found = judged.emplace(m, judge_mistake(m, *term)).first;
       const std::optional<Candidate>& candidate = found->second;
       if (candidate && (!best || candidate->key() > best->key())) best = candidate;
     }

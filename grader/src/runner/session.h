@@ -2,6 +2,7 @@
 // the reference renders cached, so that many submissions cost only their own renders.
 #pragma once
 
+#include <deque>
 #include <map>
 #include <memory>
 #include <string>
@@ -70,7 +71,11 @@ class Session {
   RenderCache cache_;
   std::string reference_sources_;
   std::map<int, std::string> mesh_hash_;  // engine mesh -> content hash
-  std::map<std::tuple<std::size_t, std::size_t, std::string>, Image> mistake_cache_;
+  // The library mistakes' renders in memory, oldest dropped past a budget (the disk cache keeps
+  // them all): a worker would otherwise hold hundreds of them for the whole class.
+  using MistakeKey = std::tuple<std::size_t, std::size_t, std::string>;
+  std::map<MistakeKey, Image> mistake_cache_;
+  std::deque<MistakeKey> mistake_order_;
   std::size_t renders_ = 0;
 };
 
