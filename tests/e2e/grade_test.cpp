@@ -522,8 +522,8 @@ TEST_F(GradeTest, ReportsForAnotherTaskAreRefusedAndChangedSubmissionsAreGradedA
   auto stamp = [&](const std::string& s) { return fs::last_write_time(out / s / "report.json"); };
   const auto alice = stamp("alice"), bob = stamp("bob"), erin = stamp("erin");
   const nlohmann::json inputs = read_json(out / "alice" / "report.json")["inputs"];
-  EXPECT_EQ(inputs["task"].get<std::string>().size(), 16u) << inputs;
-  EXPECT_EQ(inputs["submission"].get<std::string>().size(), 16u) << inputs;
+  EXPECT_EQ(inputs["task"].get<std::string>().size(), 32u) << inputs;  // 128-bit hex digests
+  EXPECT_EQ(inputs["submission"].get<std::string>().size(), 32u) << inputs;
   EXPECT_NE(inputs["submission"], read_json(out / "bob" / "report.json")["inputs"]["submission"]);
 
   // Another task into the same folder: refused before anything is written.

@@ -94,6 +94,13 @@ struct CheckArgs {
   bool no_cache = false;
 };
 
+// Why a grading child that did not exit on its own ended.
+grader::runner::Unfinished unfinished_why(const IsolationResult& ended) {
+  if (ended.ending == IsolationResult::Ending::timed_out) return grader::runner::Unfinished::timed_out;
+  return ended.out_of_memory ? grader::runner::Unfinished::out_of_memory
+                             : grader::runner::Unfinished::crashed;
+}
+
 int run_check(const CheckArgs& a) {
   auto task = grader::load_task(a.task);
   if (!task) return grader_error(grader::format_problem(task.error()));
@@ -148,9 +155,8 @@ int run_check(const CheckArgs& a) {
         seen = now;
         const IsolationResult ended = grader::runner::run_isolated(work, {a.timeout, memory});
         if (ended.ending != IsolationResult::Ending::exited)
-          deliver(grader::runner::unfinished_report(*task, a.folder,
-                                                    ended.ending == IsolationResult::Ending::timed_out,
-                                                    a.timeout, ended.message),
+          deliver(grader::runner::unfinished_report(*task, a.folder, unfinished_why(ended), a.timeout,
+                                                    ended.message),
                   a.json_path, a.out_dir, a.quiet, a.gradescope);
         std::cout << "watching " << files[0] << " and " << files[1] << " (Ctrl-C to stop)\n" << std::flush;
       }
@@ -172,9 +178,9 @@ int run_check(const CheckArgs& a) {
       break;
   }
   const std::string shown = submission.folder.empty() ? a.vertex + " " + a.fragment : submission.folder;
-  const bool timed_out = ended.ending == IsolationResult::Ending::timed_out;
-  return deliver(grader::runner::unfinished_report(*task, shown, timed_out, a.timeout, ended.message),
-                 a.json_path, a.out_dir, a.quiet, a.gradescope);
+  return deliver(
+      grader::runner::unfinished_report(*task, shown, unfinished_why(ended), a.timeout, ended.message),
+      a.json_path, a.out_dir, a.quiet, a.gradescope);
 }
 
 std::string join(const std::set<std::string>& items) {
@@ -561,9 +567,10 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   verify->add_flag("--no-cache", verify_no_cache, "render everything afresh and keep nothing");
   std::vector<std::string> verify_scenes;
-  verify->add_option("--scenes", verify_scenes,
-                     "only these scenes (or scene/light setups), comma-separated: a correct formulation must "
-                     "pass them, a mistake they do not show may")
+  verify
+      ->add_option("--scenes", verify_scenes,
+                   "only these scenes (or scene/light setups), comma-separated: a correct formulation must "
+                   "pass them, a mistake they do not show may")
       ->delimiter(',');
 
   GradeArgs g;

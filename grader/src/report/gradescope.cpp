@@ -3,6 +3,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "core/score.h"
 #include "report/json.h"
 
 namespace grader::report {
@@ -23,12 +24,6 @@ std::string term_output(const Report& report, const std::string& term) {
   return out.str();
 }
 
-bool error_on(const Report& report, const std::string& term) {
-  for (const Finding& f : report.findings)
-    if (f.severity == Severity::error && f.term == term) return true;
-  return false;
-}
-
 }  // namespace
 
 nlohmann::json gradescope_results(const Report& report) {
@@ -37,29 +32,22 @@ nlohmann::json gradescope_results(const Report& report) {
   out["execution_time"] = rounded(report.seconds);
   out["visibility"] = "visible";
   out["stdout_visibility"] = "hidden";
-  // The scored terms, in the report's order. A term earns its share when it is ok and no error
-  // finding names it; an error that no term is blamed for costs the smallest term's share, as
-  // the grader's own score does, so the tests add up to the score.
+  // The scored terms, in the report's order, each earning its share by the rule of the
+  // grader's own score (core/score.h), so the tests add up to the score.
+  const std::vector<bool> earned_by_term = earned_terms(report);
   double total_weight = 0;
   std::vector<const TermReport*> scored;
-  for (const TermReport& term : report.terms)
-    if (term.weight > 0) {  // a gate like geometry scores through the other terms
-      scored.push_back(&term);
-      total_weight += term.weight;
-    }
-  bool unblamed = false;
-  for (const Finding& f : report.findings) unblamed |= f.severity == Severity::error && f.term.empty();
   std::vector<bool> earned;
-  bool all_earned = true;
-  for (const TermReport* term : scored) {
-    earned.push_back(term->status == "ok" && !error_on(report, term->name));
-    all_earned = all_earned && earned.back();
-  }
-  std::size_t docked = scored.size();  // the test that pays for an unblamed error, if any
-  if (unblamed && all_earned)
-    for (std::size_t i = 0; i < scored.size(); ++i)
-      if (docked == scored.size() || scored[i]->weight < scored[docked]->weight) docked = i;
-  if (docked < scored.size()) earned[docked] = false;
+  for (std::size_t i = 0; i < report.terms.size(); ++i)
+    if (report.terms[i].weight > 0) {  // a gate like geometry scores through the other terms
+      scored.push_back(&report.terms[i]);
+      earned.push_back(earned_by_term[i]);
+      total_weight += report.terms[i].weight;
+    }
+  // The test that pays for an error no term is blamed for: ok, named by no error, yet not earned.
+  auto docked = [&](std::size_t i) {
+    return !earned[i] && scored[i]->status == "ok" && !named_by_error(report, scored[i]->name);
+  };
 
   bool geometry_wrong = false;
   for (const TermReport& term : report.terms)
@@ -79,7 +67,7 @@ nlohmann::json gradescope_results(const Report& report) {
     t["score"] = earned[i] ? max_score : 0.0;
     t["status"] = earned[i] ? "passed" : "failed";
     std::string output = term_output(report, term.name);
-    if (i == docked)
+    if (docked(i))
       output +=
           "This term is right, but the whole picture is wrong in a way no single term explains (see the "
           "overall output); that costs this term's points.\n";

@@ -9,7 +9,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -28,6 +27,7 @@
 #include "report/html.h"
 #include "report/json.h"
 #include "runner/image_writer.h"
+#include "runner/render_cache.h"
 #include "runner/session.h"
 #include "runner/submission_files.h"
 #include "runner/unfinished.h"
@@ -62,33 +62,16 @@ struct Inputs {
   std::string task, submission;
 };
 
-// 64-bit FNV-1a: enough to tell files apart, not a defence against anyone.
-struct Digest {
-  std::uint64_t state = 1469598103934665603ULL;
-  void add(std::string_view bytes) {
-    for (char c : bytes) {
-      state ^= static_cast<unsigned char>(c);
-      state *= 1099511628211ULL;
-    }
-    add_length(bytes.size());
-  }
-  void add_length(std::size_t n) {
-    for (int k = 0; k < 8; ++k) {
-      state ^= (n >> (8 * k)) & 0xFF;
-      state *= 1099511628211ULL;
-    }
-  }
-  std::string hex() const {
-    char text[20];
-    std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(state));
-    return text;
-  }
-};
-
 // Every file of the task's folder (task.toml, the mistake library), of the reference and each
 // mesh file, by path relative to its folder and content.
 std::string task_digest(const spec::Task& task) {
-  Digest digest;
+  CacheKey digest;  // the render cache's content hash
+  auto add_file = [&](const fs::path& file) {
+    std::ifstream in(file, std::ios::binary);
+    std::ostringstream text;
+    text << in.rdbuf();
+    digest.add(text.str());
+  };
   auto add_tree = [&](const std::string& folder) {
     std::error_code ec;
     std::vector<fs::path> files;
@@ -97,33 +80,25 @@ std::string task_digest(const spec::Task& task) {
       if (it->is_regular_file(ec)) files.push_back(it->path());
     std::sort(files.begin(), files.end());
     for (const fs::path& file : files) {
-      std::ifstream in(file, std::ios::binary);
-      std::ostringstream text;
-      text << in.rdbuf();
       digest.add(file.lexically_relative(folder).string());
-      digest.add(text.str());
+      add_file(file);
     }
   };
   digest.add(task.name);
   add_tree(task.folder);
   add_tree(task.reference_dir);
   for (const spec::Scene& scene : task.scenes)
-    if (!scene.mesh.file.empty()) {
-      std::ifstream in(scene.mesh.file, std::ios::binary);
-      std::ostringstream text;
-      text << in.rdbuf();
-      digest.add(text.str());
-    }
+    if (!scene.mesh.file.empty()) add_file(scene.mesh.file);
   return digest.hex();
 }
 
 // The two shader files as grading reads them (read_shader_file: no link followed out of the
 // folder, so nothing outside it reaches the digest), or what is wrong with them.
 std::string submission_digest(const spec::Task& task, const std::string& folder) {
-  Digest digest;
+  CacheKey digest;
   for (const std::string& name : {task.vertex_file, task.fragment_file}) {
     auto text = read_shader_file((fs::path(folder) / name).string(), name, "", folder);
-    digest.add(text ? "file" : "problem");
+    digest.add(std::string(text ? "file" : "problem"));
     digest.add(text ? *text : text.error().message);
   }
   return digest.hex();
@@ -549,7 +524,10 @@ std::expected<std::vector<StudentResult>, GraderError> grade_class(
       // This submission ends here; a fresh worker takes its place.
       if (index >= 0) {
         const std::string& student = students[static_cast<std::size_t>(index)];
-        Report report = unfinished_report(task, student, late, options.timeout_seconds,
+        const Unfinished why = late                        ? Unfinished::timed_out
+                               : ran_out_of_memory(status) ? Unfinished::out_of_memory
+                                                           : Unfinished::crashed;
+        Report report = unfinished_report(task, student, why, options.timeout_seconds,
                                           describe_ending(status, options.memory_bytes));
         write_report(options, student, report, inputs[static_cast<std::size_t>(index)]);
         finish(static_cast<std::size_t>(index));

@@ -23,11 +23,13 @@ void limit_memory(std::size_t bytes) {
   std::set_new_handler([] { _exit(kOutOfMemoryStatus); });
 }
 
+bool ran_out_of_memory(int status) { return WIFEXITED(status) && WEXITSTATUS(status) == kOutOfMemoryStatus; }
+
 std::string describe_ending(int status, std::size_t memory_bytes) {
   if (WIFSIGNALED(status))
     return std::string("signal ") + std::to_string(WTERMSIG(status)) + " (" + strsignal(WTERMSIG(status)) +
            ")";
-  if (WEXITSTATUS(status) == kOutOfMemoryStatus)
+  if (ran_out_of_memory(status))
     return "it used up the memory limit of " + std::to_string(memory_bytes >> 20) + " MB";
   return "the worker exited with status " + std::to_string(WEXITSTATUS(status));
 }
@@ -73,8 +75,9 @@ IsolationResult run_isolated(const std::function<int()>& work, const IsolationLi
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(elapsed < 1.0 ? 2 : 20));
   }
-  if (WIFEXITED(status) && WEXITSTATUS(status) == kOutOfMemoryStatus && limits.memory_bytes > 0) {
+  if (ran_out_of_memory(status) && limits.memory_bytes > 0) {
     result.ending = IsolationResult::Ending::crashed;
+    result.out_of_memory = true;
     result.message = describe_ending(status, limits.memory_bytes);
   } else if (WIFEXITED(status)) {
     result.ending = IsolationResult::Ending::exited;

@@ -27,14 +27,17 @@ inline constexpr int kOutOfMemoryStatus = 86;
 // end it with kOutOfMemoryStatus.
 void limit_memory(std::size_t bytes);
 
-// Words for a child that ended with `status` (from waitpid), for a crash report.
+// Whether a child that ended with `status` (from waitpid) reached its memory limit.
+bool ran_out_of_memory(int status);
+// Words for a child that ended with `status`, for a crash report.
 std::string describe_ending(int status, std::size_t memory_bytes);
 
 struct IsolationResult {
   enum class Ending { exited, timed_out, crashed, not_started } ending = Ending::not_started;
-  int exit_code = -1;   // when exited
-  int signal = 0;       // when crashed
-  std::string message;  // what happened, in words
+  int exit_code = -1;          // when exited
+  int signal = 0;              // when crashed
+  bool out_of_memory = false;  // crashed at its memory limit
+  std::string message;         // what happened, in words
 };
 
 // Forks; the child runs `work` and exits with its return value. Call it before any GL context

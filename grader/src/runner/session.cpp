@@ -10,6 +10,7 @@
 #include <set>
 #include <tuple>
 
+#include "core/score.h"
 #include "core/stage_times.h"
 #include "frontend/frontend.h"
 #include "frontend/interface.h"
@@ -52,26 +53,6 @@ std::vector<Diagnostic> driver_diagnostics(const engine::ProgramBuild& build, co
   if (!build.fragment_compiled) add(build.fragment_log, "fragment", fragment_name);
   if (build.vertex_compiled && build.fragment_compiled && !build.linked) add(build.link_log, "link", "");
   return out;
-}
-
-// Each term earns its weight when it is ok and no error names it. An error that no term can be
-// blamed for (the picture is wrong though every term and pair of terms is right) costs the
-// smallest weight of any term, so a submission that fails never gets the full score.
-double score_of(const spec::Task& task, const std::vector<TermReport>& terms,
-                const std::vector<Finding>& findings) {
-  double total = 0, earned = 0, smallest = 0;
-  bool unblamed = false;
-  for (const Finding& f : findings) unblamed |= f.severity == Severity::error && f.term.empty();
-  for (const TermReport& term : terms) {
-    total += term.weight;
-    if (term.weight > 0 && (smallest == 0 || term.weight < smallest)) smallest = term.weight;
-    const bool named = std::any_of(findings.begin(), findings.end(), [&](const Finding& f) {
-      return f.severity == Severity::error && f.term == term.name;
-    });
-    if (term.status == "ok" && !named) earned += term.weight;
-  }
-  if (unblamed && earned == total) earned -= smallest;
-  return total > 0 ? task.max_score * earned / total : 0.0;
 }
 
 }  // namespace
@@ -234,9 +215,8 @@ const Image* Session::mistake_render(std::size_t mistake, std::size_t setup, con
   auto found = mistake_cache_.find(key);
   if (found != mistake_cache_.end()) {
     // Used last, dropped last: the renders diagnose() holds at once are always the newest.
-    mistake_order_.erase(std::find(mistake_order_.begin(), mistake_order_.end(), key));
-    mistake_order_.push_back(key);
-    return &found->second;
+    mistake_order_.splice(mistake_order_.end(), mistake_order_, found->second.second);
+    return &found->second.first;
   }
   const UniformSet uniforms = plan::pass_uniforms(setups_[setup], pass);
   const CacheKey cache_key = render_key(entry.sources, setup, uniforms, "image");
@@ -257,8 +237,8 @@ const Image* Session::mistake_render(std::size_t mistake, std::size_t setup, con
     StageTimer store_timer(&StageTimes::cache);
     cache_.store_image(cache_key, *image);
   }
-  // 64 MiB of mistake renders (about 240 at 128 px), and never fewer than one mistake's renders
-  // of every pass in every setup, which diagnose() holds at once.
+  // 64 MiB of mistake renders (about 240 at 128 px), and never fewer than four per setup:
+  // diagnose() holds one mistake's full renders of every setup at once.
   const std::size_t image_bytes = image->rgba.size() * sizeof(float) + image->covered.size();
   const std::size_t kept =
       std::max<std::size_t>((64u << 20) / std::max<std::size_t>(image_bytes, 1), 4 * setups_.size() + 4);
@@ -267,7 +247,8 @@ const Image* Session::mistake_render(std::size_t mistake, std::size_t setup, con
     mistake_order_.pop_front();
   }
   mistake_order_.push_back(key);
-  return &mistake_cache_.emplace(key, std::move(*image)).first->second;
+  return &mistake_cache_.emplace(key, std::pair{std::move(*image), std::prev(mistake_order_.end())})
+              .first->second.first;
 }
 
 // For each wrong term, the library mistake whose renders agree with the submission's in every
@@ -562,7 +543,7 @@ Report Session::grade_program(Report report, int program, const std::string& out
   }
   report.findings.insert(report.findings.end(), judgement.findings.begin(), judgement.findings.end());
   report.verdict = judgement.passed ? Verdict::pass : Verdict::fail;
-  report.score = score_of(task_, report.terms, report.findings);
+  report.score = score_of(report);
   if (!task_.mistakes.empty()) diagnose(report, all_renders);
   if (!out_dir.empty()) {
     report::ImageOptions images;

@@ -2,7 +2,7 @@
 // the reference renders cached, so that many submissions cost only their own renders.
 #pragma once
 
-#include <deque>
+#include <list>
 #include <map>
 #include <memory>
 #include <string>
@@ -74,8 +74,8 @@ class Session {
   // The library mistakes' renders in memory, oldest dropped past a budget (the disk cache keeps
   // them all): a worker would otherwise hold hundreds of them for the whole class.
   using MistakeKey = std::tuple<std::size_t, std::size_t, std::string>;
-  std::map<MistakeKey, Image> mistake_cache_;
-  std::deque<MistakeKey> mistake_order_;
+  std::list<MistakeKey> mistake_order_;  // least recently used first
+  std::map<MistakeKey, std::pair<Image, std::list<MistakeKey>::iterator>> mistake_cache_;
   std::size_t renders_ = 0;
 };
 

@@ -17,17 +17,17 @@ Report untested_report(const spec::Task& task, const std::string& submission) {
   return report;
 }
 
-Report unfinished_report(const spec::Task& task, const std::string& folder, bool timed_out, double timeout,
+Report unfinished_report(const spec::Task& task, const std::string& folder, Unfinished why, double timeout,
                          const std::string& what) {
   Report report = untested_report(task, folder);
   Finding f;
-  if (timed_out) {
+  if (why == Unfinished::timed_out) {
     report.verdict = Verdict::timeout;
     f.code = "submission.timeout";
     f.message = "Grading your shaders took longer than " + std::to_string(static_cast<int>(timeout)) +
                 " s, so it was stopped. A loop that never ends, or runs for very long, is the usual cause.";
     f.hint = "Check the condition of every loop; lighting one point by one light needs no loop.";
-  } else if (what.find("memory limit") != std::string::npos) {
+  } else if (why == Unfinished::out_of_memory) {
     report.verdict = Verdict::crash;
     f.code = "submission.crash";
     f.message = "Grading your shaders took more memory than the grader allows (" + what +

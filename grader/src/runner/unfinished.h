@@ -11,7 +11,10 @@ namespace grader::runner {
 // A report for `submission` with every judged term untested and no score yet.
 Report untested_report(const spec::Task& task, const std::string& submission);
 
-Report unfinished_report(const spec::Task& task, const std::string& submission, bool timed_out,
+// Why grading did not finish.
+enum class Unfinished { timed_out, out_of_memory, crashed };
+
+Report unfinished_report(const spec::Task& task, const std::string& submission, Unfinished why,
                          double timeout_seconds, const std::string& what_happened);
 
 // The report of a student folder that is itself a link: not followed, so not graded.
