@@ -13,28 +13,29 @@ namespace grader::runner {
 
 namespace {
 
-// On some of the task's scenes only, a sample labelled fail may pass (they do not show its
-// mistake), or fail on some of its terms; never on a term it is not labelled with. The mistake
-// that its findings name is not held to its label: telling apart mistakes that look alike needs
-// the scenes left out.
+// On some of the task's scenes only, a submission labelled with the wrong terms `own` may pass
+// (the scenes do not show its mistake) or fail on some of them; never on a term not among them.
+// The mistake its findings name is not held to its label: telling apart mistakes that look
+// alike needs the scenes left out.
+bool within_own_terms(const std::string& verdict, const std::set<std::string>& wrong,
+                      const std::set<std::string>& own) {
+  if (verdict == "pass") return wrong.empty();
+  return verdict == "fail" && !wrong.empty() &&
+         std::includes(own.begin(), own.end(), wrong.begin(), wrong.end());
+}
+
 bool matches_in_scope(const Sample& sample, const SampleOutcome& outcome) {
   if (outcome.matches || sample.verdict != "fail") return outcome.matches;
-  if (outcome.got_verdict == "pass") return outcome.got_wrong.empty();
-  return outcome.got_verdict == "fail" && !outcome.got_wrong.empty() &&
-         std::includes(sample.wrong.begin(), sample.wrong.end(), outcome.got_wrong.begin(),
-                       outcome.got_wrong.end());
+  return within_own_terms(outcome.got_verdict, outcome.got_wrong, sample.wrong);
 }
 
 }  // namespace
 
 bool MistakeRow::ok() const {
   if (!scoped) return detected && named;
-  // On some scenes only (see matches_in_scope), the name is not held either.
   std::set<std::string> own;
   for (spec::Term term : mistake.terms) own.insert(spec::term_name(term));
-  if (got_verdict == "pass") return got_wrong.empty();
-  return got_verdict == "fail" && !got_wrong.empty() &&
-         std::includes(own.begin(), own.end(), got_wrong.begin(), got_wrong.end());
+  return within_own_terms(got_verdict, got_wrong, own);
 }
 
 bool TaskVerification::ok() const {
