@@ -376,12 +376,7 @@ Report Session::check(const Submission& submission, const std::string& out_dir) 
     // own machine may accept it, and the difference is worth knowing.
     const engine::ProgramBuild driver = engine_->build_program({sources[0], sources[1], ""});
     if (driver.linked) engine_->release_program(driver.id);
-    std::vector<Diagnostic> driver_places;
-    for (const auto& [log, stage, file] : {std::tuple{&driver.vertex_log, "vertex", &vertex_name},
-                                           std::tuple{&driver.fragment_log, "fragment", &fragment_name}})
-      for (Diagnostic& d : frontend::parse_driver_log(*log, stage, *file))
-        driver_places.push_back(std::move(d));
-    frontend::take_driver_columns(report.diagnostics, driver_places);
+    frontend::take_driver_columns(report.diagnostics, driver_diagnostics(driver, vertex_name, fragment_name));
     const std::pair<bool, bool> stages[2] = {{analysis.vertex_compiled, driver.vertex_compiled},
                                              {analysis.fragment_compiled, driver.fragment_compiled}};
     for (int i = 0; i < 2; ++i) {
