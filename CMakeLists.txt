@@ -9,13 +9,21 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE RelWithDebInfo)
 endif()
 
-# One warning set for the whole tree, warnings as errors.
-add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -Werror)
+# One warning set for the whole tree. Warnings are errors in the project's own builds
+# (scripts/build and CI turn this on), not in a user's or a packager's: another compiler or
+# optimisation level may warn where ours does not.
+option(GRADER_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+if(GRADER_WARNINGS_AS_ERRORS)
+  add_compile_options(-Werror)
+endif()
 
-# Dependencies: Debian packages only (see README.md, scripts/setup-deps).
+# Dependencies: Debian packages only (see docs/building.md, scripts/setup-deps).
 find_package(Threads REQUIRED)  # must come before glslang: its targets use Threads::Threads
-find_package(OpenGL REQUIRED COMPONENTS EGL)
 find_package(PkgConfig REQUIRED)
+# EGL through pkg-config, not find_package(OpenGL COMPONENTS EGL): FindOpenGL also demands
+# libOpenGL.so (libopengl-dev), which the grader never links (it loads GL functions itself).
+pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 find_package(glm CONFIG REQUIRED)
 # glslang 12 or later: its version file accepts only the same major version, so a plain
@@ -24,16 +32,22 @@ find_package(glslang CONFIG REQUIRED)
 if(glslang_VERSION VERSION_LESS 12)
   message(FATAL_ERROR "glslang ${glslang_VERSION} found; the grader needs glslang 12 or later")
 endif()
-find_package(OpenImageIO CONFIG REQUIRED)
-get_target_property(_oiio_inc OpenImageIO::OpenImageIO INTERFACE_INCLUDE_DIRECTORIES)
-list(FILTER _oiio_inc EXCLUDE REGEX "opencv4")  # Debian's target lists a path that is not installed
-set_target_properties(OpenImageIO::OpenImageIO PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_oiio_inc}")
+# OpenImageIO through pkg-config: Debian's CMake config of it refuses to load unless its
+# command-line tools (openimageio-tools, which pulls in Qt) are installed, and it names an
+# include folder of OpenCV that is not.
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO>=2.4)
 find_package(nlohmann_json CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(tomlplusplus CONFIG REQUIRED)
 find_package(tinyobjloader CONFIG REQUIRED)
 
 add_subdirectory(grader)
+
+# Fuzzer binaries (scripts/fuzz): the tree compiled with AFL++'s compiler, nothing else.
+option(GRADER_FUZZ "Build the fuzz targets (needs AFL++: scripts/fuzz)" OFF)
+if(GRADER_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
 
 include(CTest)
 if(BUILD_TESTING)

@@ -8,15 +8,15 @@ target_include_directories(grader_lib PUBLIC include src)
 target_compile_definitions(grader_lib PRIVATE GRADER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(grader_lib
   PUBLIC glm::glm nlohmann_json::nlohmann_json
-  PRIVATE Threads::Threads OpenGL::EGL PkgConfig::OSMESA glslang::glslang
+  PRIVATE Threads::Threads PkgConfig::EGL PkgConfig::OSMESA glslang::glslang
           glslang::glslang-default-resource-limits tomlplusplus::tomlplusplus
           tinyobjloader::tinyobjloader ${CMAKE_DL_LIBS})
 
 # Image files (PNG/EXR through OpenImageIO) live in a module that is loaded only when images
-# are written: linking OpenImageIO costs ~0.4 s of start-up per process (shared/STACK.md).
+# are written: linking OpenImageIO costs ~0.4 s of start-up per process (docs/platform.md).
 add_library(grader_images MODULE src/images/oiio_writer.cpp)
 target_include_directories(grader_images PRIVATE src)
-target_link_libraries(grader_images PRIVATE OpenImageIO::OpenImageIO)
+target_link_libraries(grader_images PRIVATE PkgConfig::OIIO)
 set_target_properties(grader_images PROPERTIES PREFIX "" OUTPUT_NAME "grader_images"
   LIBRARY_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
 

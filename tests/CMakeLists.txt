@@ -1,6 +1,6 @@
 # One test binary; the folders mirror grader/src/.
 file(GLOB GRADER_TEST_SOURCES CONFIGURE_DEPENDS */*_test.cpp)
-add_executable(grader_tests ${GRADER_TEST_SOURCES})
+add_executable(grader_tests ${GRADER_TEST_SOURCES} fuzz/targets.cpp)
 target_link_libraries(grader_tests PRIVATE grader_lib GTest::gtest GTest::gtest_main)
 target_compile_definitions(grader_tests PRIVATE
   GRADER_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

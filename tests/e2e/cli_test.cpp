@@ -1,8 +1,10 @@
-// The command line as a person uses it: exit codes (CONTRACT.md section 3), the JSON file,
+// The command line as a person uses it: exit codes (docs/report.md section 2), the JSON file,
 // and the terminal summary.
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <thread>
@@ -161,6 +163,52 @@ TEST_F(CliTest, MissingShaderFileIsTheStudentsCompileError) {
 }  // namespace
 
 namespace {
+
+// Hostile inputs found by probing, as a person meets them at the command line: each gets a
+// clear answer, never a crash, a hang or a misleading message.
+TEST_F(CliTest, ALineDirectiveWithAMissingSemicolonIsACompileErrorOnTheFilesOwnLine) {
+  fs::copy(sample("phong", "reference"), dir_ / "s");
+  std::string text = slurp(dir_ / "s" / "phong_frag.glsl");
+  text.insert(text.find('\n') + 1, "#line 2147483640\n");
+  const auto at = text.find("vec3 n = normalize(vNormal);");
+  ASSERT_NE(at, std::string::npos);
+  text.erase(text.find(';', at), 1);
+  std::ofstream(dir_ / "s" / "phong_frag.glsl", std::ios::trunc) << text;
+  const int lines = static_cast<int>(std::count(text.begin(), text.end(), '\n'));
+  for (const char* limits : {"", " --timeout 0 --memory-mb 0"}) {
+    SCOPED_TRACE(limits);
+    CommandResult r = run("check phong " + (dir_ / "s").string() + " --json -" + limits);
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    const nlohmann::json report = nlohmann::json::parse(r.output);
+    EXPECT_EQ(report["verdict"], "compile_error");
+    ASSERT_FALSE(report["diagnostics"].empty());
+    for (const auto& d : report["diagnostics"]) {
+      EXPECT_GE(d["line"].get<int>(), 0);
+      EXPECT_LE(d["line"].get<int>(), lines) << d.dump();
+    }
+  }
+}
+
+TEST_F(CliTest, ATaskFileThatIsAPipeIsRefusedAtOnce) {
+  const fs::path fifo = dir_ / "task.toml";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  // `timeout` guards the test, not the grader: a grader that waits on the pipe fails here.
+  CommandResult r = run("check " + fifo.string() + " " + sample("phong", "reference"), "timeout 20");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("named pipe"), std::string::npos) << r.output;
+  CommandResult folder = run("check " + dir_.string() + " " + sample("phong", "reference"), "timeout 20");
+  EXPECT_EQ(folder.exit_code, 2) << folder.output;
+  EXPECT_NE(folder.output.find("named pipe"), std::string::npos) << folder.output;
+}
+
+TEST_F(CliTest, AMemoryLimitTooSmallForTheDriverSaysSoWithTheOptionToChange) {
+  CommandResult r = run("check phong " + sample("phong", "reference") + " --memory-mb 200");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("raise --memory-mb"), std::string::npos) << r.output;
+  CommandResult big = run("check phong " + sample("phong", "reference") + " --resolution 2048");
+  EXPECT_EQ(big.exit_code, 2) << big.output;
+  EXPECT_NE(big.output.find("px is the most that fits"), std::string::npos) << big.output;
+}
 
 TEST_F(CliTest, AnEndlessLoopTimesOutWithAReport) {
   const fs::path json = dir_ / "report.json";

@@ -159,6 +159,71 @@ TEST_F(GradeTest, ACrashingOrAbortingWorkerEndsOnlyItsSubmission) {
   }
 }
 
+// A student folder that is gone for a moment while its worker reads it (a sync tool, an
+// instructor moving files) gets a report on what the worker saw; the next run grades that
+// student again, because the report's inputs are the files as the worker read them, not as
+// they were when the run started.
+TEST_F(GradeTest, AResumeGradesAgainAStudentWhoseFolderWasGoneWhileItWasRead) {
+  const std::string command = "grade phong " + root_.string() + " --out " + (dir_ / "out").string() +
+                              " --timeout 8 --no-html";
+  CommandResult first = grader(command, "GRADER_FAULT_INJECTION=vanish:bob");
+  ASSERT_EQ(first.exit_code, 0) << first.output;
+  ASSERT_TRUE(fs::is_directory(root_ / "bob")) << "the fault puts the folder back";
+  EXPECT_EQ(report("bob")["verdict"], "compile_error") << report("bob").dump(2);
+  CommandResult second = grader(command);
+  ASSERT_EQ(second.exit_code, 0) << second.output;
+  EXPECT_NE(second.output.find("resuming: 11 of 12 already graded"), std::string::npos) << second.output;
+  EXPECT_EQ(report("bob")["verdict"], "fail") << report("bob").dump(2);
+  EXPECT_EQ(report("bob")["terms"]["diffuse"]["status"], "wrong");
+}
+
+// A disk that fills up while the class is graded: the first report that cannot be written
+// stops the run with the reason ("No space left on device"), nothing is shown as graded that
+// has no report, and once there is room the same command grades exactly the rest. An --out
+// that cannot be written at all is refused before anyone is graded. (A small tmpfs stands in
+// for the full disk; mounting one needs root, as CI and the fresh machine run.)
+TEST_F(GradeTest, AFullDiskStopsTheRunWithTheReasonAndTheClassResumes) {
+  if (::geteuid() != 0) GTEST_SKIP() << "mounting a small file system needs root";
+  const fs::path out = dir_ / "small-disk";
+  fs::create_directories(out);
+  ASSERT_EQ(std::system(("mount -t tmpfs -o size=24k tmpfs " + out.string()).c_str()), 0);
+  struct Unmount {
+    fs::path at;
+    ~Unmount() { [[maybe_unused]] int rc = std::system(("umount " + at.string()).c_str()); }
+  } unmount{out};
+  const std::string command =
+      "grade phong " + root_.string() + " --out " + out.string() + " --timeout 8 --no-html --workers 2";
+  CommandResult full = grader(command);
+  EXPECT_EQ(full.exit_code, 2) << full.output;
+  EXPECT_NE(full.output.find("No space left on device"), std::string::npos) << full.output;
+  EXPECT_NE(full.output.find("run the same command again"), std::string::npos) << full.output;
+  EXPECT_EQ(full.output.find("summary"), std::string::npos) << "no summary of a class half graded\n"
+                                                             << full.output;
+  std::size_t written = 0;
+  for (const auto& entry : fs::directory_iterator(out))
+    if (fs::exists(entry.path() / "report.json")) {
+      ++written;
+      EXPECT_NO_THROW(read_json(entry.path() / "report.json")) << entry.path();  // never half-written
+    }
+  EXPECT_LT(written, 12u) << full.output;
+
+  ASSERT_EQ(std::system(("mount -o remount,size=8m " + out.string()).c_str()), 0);
+  CommandResult resumed = grader(command);
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
+  if (written > 0) {
+    EXPECT_NE(resumed.output.find("resuming: " + std::to_string(written) + " of 12"), std::string::npos)
+        << resumed.output;
+  }
+  EXPECT_EQ(read_json(out / "summary.json")["students"], 12);
+  EXPECT_EQ(read_json(out / "bob" / "report.json")["terms"]["diffuse"]["status"], "wrong");
+
+  // Read-only: refused at once, nothing graded.
+  ASSERT_EQ(std::system(("mount -o remount,ro " + out.string()).c_str()), 0);
+  CommandResult read_only = grader("grade phong " + root_.string() + " --out " + (out / "new").string());
+  EXPECT_EQ(read_only.exit_code, 2) << read_only.output;
+  EXPECT_NE(read_only.output.find("Read-only file system"), std::string::npos) << read_only.output;
+}
+
 TEST_F(GradeTest, RunningOutOfMemoryEndsOnlyThatSubmission) {
   CommandResult r = grader(
       "grade phong " + root_.string() + " --out " + (dir_ / "out").string() + " --timeout 8 --memory-mb 2048",
@@ -367,7 +432,7 @@ TEST_F(GradeTest, TheGradescopePackageBuiltAsDocumentedInstallsAndWritesResultsJ
                             .c_str()),
             0);
   fs::create_directories(autograder / "source");
-  ASSERT_EQ(std::system(("unzip -q " + zip.string() + " -d " + (autograder / "source").string()).c_str()), 0);
+  ASSERT_EQ(std::system(("cd " + (autograder / "source").string() + " && cmake -E tar xf " + zip.string()).c_str()), 0);
   const fs::path source = autograder / "source";
   ASSERT_TRUE(fs::exists(source / "setup.sh"));
   ASSERT_TRUE(fs::exists(source / "run_autograder"));

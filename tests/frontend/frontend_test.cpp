@@ -282,7 +282,7 @@ TEST(FrontendAnalyze, AmbiguousUnexpectedMarkLeavesTheColumnToTheDriver) {
   ASSERT_EQ(a.diagnostics.size(), 1u) << dump(a.diagnostics);
   EXPECT_EQ(a.diagnostics[0].column, 0) << "a guess between two marks would be a lie";
   const std::vector<Diagnostic> driver =
-      parse_driver_log("0:4(19): error: syntax error, unexpected '*'\n", "fragment", "stars_frag.glsl");
+      parse_driver_log("0:4(19): error: syntax error, unexpected '*'\n", "fragment", {"stars_frag.glsl", ""});
   take_driver_columns(a.diagnostics, driver);
   EXPECT_EQ(a.diagnostics[0].column, 19);
 }
@@ -293,7 +293,7 @@ TEST(FrontendDriverColumns, OnlyTheSameStageAndLineLendAColumn) {
   ours[1].stage = "vertex", ours[1].line = 4, ours[1].source = "glslang";
   ours[2].stage = "fragment", ours[2].line = 7, ours[2].column = 3, ours[2].source = "glslang";
   const std::vector<Diagnostic> driver =
-      parse_driver_log("0:4(9): error: a\n0:7(12): error: b\n", "fragment", "f.glsl");
+      parse_driver_log("0:4(9): error: a\n0:7(12): error: b\n", "fragment", {"f.glsl", ""});
   take_driver_columns(ours, driver);
   EXPECT_EQ(ours[0].column, 9);
   EXPECT_EQ(ours[1].column, 0) << "the driver spoke of the fragment stage";
@@ -355,12 +355,57 @@ TEST(FrontendAnalyze, LinkerDetailsStayWithTheirMessage) {
       << dump(a.diagnostics);
 }
 
+// `#line N` renumbers the lines after it, so the compilers report lines the file does not have
+// (or numbers past any int). Diagnostics stay on the file's own lines, and nothing indexes the
+// file by a reported number (issue: `#line` crashed the front end).
+ShaderFile fragment_with_line_directive(const std::string& directive) {
+  return {"line_frag.glsl",
+          "#version 330 core\n"              // 1
+          + directive + "\n"                  // 2
+          "out vec4 fragColor;\n"            // 3
+          "void main() {\n"                  // 4
+          "  vec3 c = vec3(1.0)\n"           // 5: the ';' is missing
+          "  fragColor = vec4(c, 1.0);\n"    // 6: where the parser notices
+          "}\n"};
+}
+
+TEST(FrontendLineDirective, ErrorsStayOnTheFilesOwnLines) {
+  for (const std::string directive : {"#line 100", "#line 2147483640", "#line 4294967295", "#line 3 7",
+                                      "#line 99999999999999999999999", "#line 0"}) {
+    const Analysis a = analyze(kVertex, fragment_with_line_directive(directive));
+    EXPECT_FALSE(a.fragment_compiled) << directive;
+    ASSERT_GE(error_count(a.diagnostics), 1u) << directive << "\n" << dump(a.diagnostics);
+    for (const Diagnostic& d : a.diagnostics) {
+      EXPECT_GE(d.line, 0) << directive;
+      EXPECT_LE(d.line, 7) << directive << ": a line the file does not have\n" << dump(a.diagnostics);
+    }
+  }
+  // Where the numbering can be followed back, the error is on line 6, and the hint names line 5.
+  const Analysis a = analyze(kVertex, fragment_with_line_directive("#line 100"));
+  ASSERT_FALSE(a.diagnostics.empty());
+  EXPECT_EQ(a.diagnostics[0].line, 6) << dump(a.diagnostics);
+  EXPECT_NE(a.diagnostics[0].message.find("missing at the end of line 5"), std::string::npos)
+      << dump(a.diagnostics);
+}
+
+TEST(FrontendLineDirective, DriverLogLinesAreMappedBackToo) {
+  const ShaderFile file = fragment_with_line_directive("#line 100");
+  const std::vector<Diagnostic> out =
+      parse_driver_log("0:103(3): error: a\n0:2147483650(1): error: b\n0:7(1): error: c\n", "fragment", file);
+  ASSERT_EQ(out.size(), 3u);
+  EXPECT_EQ(out[0].line, 6);
+  EXPECT_EQ(out[0].column, 3);
+  EXPECT_EQ(out[1].line, 0);  // no line of the file: the message stays, placed nowhere
+  EXPECT_EQ(out[1].column, 0);
+  EXPECT_EQ(out[2].line, 0);
+}
+
 TEST(FrontendDriverLog, Mesa) {
   const std::vector<Diagnostic> out = parse_driver_log(
       "0:6(2): error: `colour' undeclared\n"
       "\n"
       "0:9(14): warning: unused variable `x'\n",
-      "fragment", "phong_frag.glsl");
+      "fragment", {"phong_frag.glsl", ""});
   ASSERT_EQ(out.size(), 2u);
   EXPECT_EQ(out[0].stage, "fragment");
   EXPECT_EQ(out[0].file, "phong_frag.glsl");
@@ -379,7 +424,7 @@ TEST(FrontendDriverLog, Nvidia) {
   const std::vector<Diagnostic> out = parse_driver_log(
       "0(6) : error C1008: undefined variable \"colour\"\r\n"
       "0(12) : warning C7050: \"x\" might be used before being initialized\n",
-      "vertex", "phong_vert.glsl");
+      "vertex", {"phong_vert.glsl", ""});
   ASSERT_EQ(out.size(), 2u);
   EXPECT_EQ(out[0].stage, "vertex");
   EXPECT_EQ(out[0].file, "phong_vert.glsl");
@@ -393,13 +438,13 @@ TEST(FrontendDriverLog, Nvidia) {
 }
 
 TEST(FrontendDriverLog, UnrecognisedLinesAreKeptWhole) {
-  const std::vector<Diagnostic> out = parse_driver_log("  Link failed: too many varyings  \n\n", "link", "");
+  const std::vector<Diagnostic> out = parse_driver_log("  Link failed: too many varyings  \n\n", "link", {});
   ASSERT_EQ(out.size(), 1u);
   EXPECT_EQ(out[0].line, 0);
   EXPECT_EQ(out[0].column, 0);
   EXPECT_EQ(out[0].severity, Severity::error);
   EXPECT_EQ(out[0].message, "Link failed: too many varyings");
-  EXPECT_TRUE(parse_driver_log("", "fragment", "f.glsl").empty());
+  EXPECT_TRUE(parse_driver_log("", "fragment", {"f.glsl", ""}).empty());
 }
 
 }  // namespace

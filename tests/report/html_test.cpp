@@ -190,7 +190,7 @@ TEST(HtmlIndex, LinksEveryStudentSortablyWithTheClassMistakesInWords) {
       << html;
   EXPECT_NE(html.find("<a href=\"alice/report.html\">alice</a>"), std::string::npos);
   EXPECT_EQ(html.find("<b>ob"), std::string::npos);
-  // Sort keys: verdicts in the order of CONTRACT.md, scores as numbers.
+  // Sort keys: verdicts in the order of docs/report.md section 3, scores as numbers.
   EXPECT_NE(html.find("data-value=\"0-pass\""), std::string::npos);
   EXPECT_NE(html.find("data-value=\"2-compile_error\""), std::string::npos);
   EXPECT_NE(html.find("data-value=\"6.0000\""), std::string::npos);

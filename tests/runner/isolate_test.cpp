@@ -1,5 +1,6 @@
 #include <csignal>
 #include <cstdlib>
+#include <functional>
 #include <thread>
 
 #include <gtest/gtest.h>
@@ -24,6 +25,30 @@ TEST(Isolate, StopsWorkThatRunsTooLong) {
       {0.3, 0});
   EXPECT_EQ(r.ending, IsolationResult::Ending::timed_out);
   EXPECT_NE(r.message.find("longer than"), std::string::npos);
+}
+
+// The time limit is the student's: it counts from when the work says it is ready (its grading
+// session open), so a slow start-up of the grader is not a timeout of the submission.
+TEST(Isolate, TheTimeLimitCountsFromWhenTheWorkIsReady) {
+  const IsolationResult slow_start = run_isolated(
+      [](const std::function<void()>& ready) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(800));
+        ready();
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+        return 3;
+      },
+      {0.4, 0});
+  EXPECT_EQ(slow_start.ending, IsolationResult::Ending::exited) << slow_start.message;
+  EXPECT_EQ(slow_start.exit_code, 3);
+  const IsolationResult slow_work = run_isolated(
+      [](const std::function<void()>& ready) {
+        ready();
+        std::this_thread::sleep_for(std::chrono::seconds(30));
+        return 0;
+      },
+      {0.3, 0});
+  EXPECT_EQ(slow_work.ending, IsolationResult::Ending::timed_out);
+  EXPECT_NE(slow_work.message.find("longer than 0.3 s"), std::string::npos) << slow_work.message;
 }
 
 TEST(Isolate, ASegfaultEndsOnlyTheChild) {

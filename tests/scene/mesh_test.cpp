@@ -1,6 +1,9 @@
 // Tests for scene/mesh: procedural shapes, face and vertex normals, OBJ loading.
 #include "scene/mesh.h"
 
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -430,7 +433,7 @@ TEST(MeshObj, MissingFile) {
   const auto mesh = load_obj(path);
   ASSERT_FALSE(mesh.has_value());
   EXPECT_EQ(mesh.error().where.file, path);
-  EXPECT_NE(mesh.error().message.find("cannot open"), std::string::npos) << mesh.error().message;
+  EXPECT_NE(mesh.error().message.find("does not exist"), std::string::npos) << mesh.error().message;
 }
 
 TEST(MeshObj, DirectoryIsNotAMesh) {
@@ -483,6 +486,38 @@ TEST(MeshObj, NoTriangles) {
   ASSERT_FALSE(mesh.has_value());
   EXPECT_EQ(mesh.error().where.file, path);
   EXPECT_EQ(mesh.error().message, "the mesh file has no triangles");
+}
+
+// Meshes that load but that the grader cannot render within float range, or that would draw
+// nothing: refused at their line, with what is wrong.
+TEST(MeshObj, CoordinatesBeyondWhatTheGraderRendersAreRefusedAtTheirLine) {
+  const auto mesh = load_obj(mesh_path("far_vertex.obj"));
+  ASSERT_FALSE(mesh.has_value());
+  EXPECT_EQ(mesh.error().where.line, 2);
+  EXPECT_NE(mesh.error().message.find("between -1e6 and 1e6"), std::string::npos) << mesh.error().message;
+}
+
+TEST(MeshObj, AMeshOfOnlyZeroAreaTrianglesIsRefused) {
+  const auto mesh = load_obj(mesh_path("zero_area.obj"));
+  ASSERT_FALSE(mesh.has_value());
+  EXPECT_NE(mesh.error().message.find("zero area"), std::string::npos) << mesh.error().message;
+}
+
+// Not a file: refused at once (a FIFO would block a read for ever, /dev/zero never ends), each
+// saying what it is rather than "does not exist".
+TEST(MeshObj, WhatIsNotARegularFileIsRefusedAtOnceSayingWhatItIs) {
+  const auto zero = load_obj("/dev/zero");
+  ASSERT_FALSE(zero.has_value());
+  EXPECT_NE(zero.error().message.find("character device"), std::string::npos) << zero.error().message;
+  const auto folder = load_obj(std::string(GRADER_SOURCE_DIR) + "/tests/data/meshes");
+  ASSERT_FALSE(folder.has_value());
+  EXPECT_NE(folder.error().message.find("is a folder"), std::string::npos) << folder.error().message;
+  const std::string fifo = ::testing::TempDir() + "/mesh-fifo-" + std::to_string(::getpid()) + ".obj";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const auto pipe = load_obj(fifo);  // must not wait for a writer
+  ::unlink(fifo.c_str());
+  ASSERT_FALSE(pipe.has_value());
+  EXPECT_NE(pipe.error().message.find("named pipe"), std::string::npos) << pipe.error().message;
 }
 
 TEST(MeshObj, LoaderErrorKeepsItsLine) {

@@ -1,6 +1,7 @@
 // Task specs that parse but cannot mean what their author wants: a misspelt uniform, no term
 // that earns a point, a file the task names that is not there. Each is an error that names
 // the task file's line, before any submission is graded against it.
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -121,6 +122,79 @@ TEST_F(SpecValidation, AMistakeWithoutBothShadersIsRefused) {
   ASSERT_FALSE(task.has_value());
   EXPECT_EQ(task.error().where.file, (mistake / "mistake.toml").string());
   EXPECT_NE(task.error().message.find("has no phong_frag.glsl"), std::string::npos) << task.error().message;
+}
+
+// A task path that is not a regular file is refused at once, saying what it is: a FIFO would
+// block the reader for ever, a link to /dev/zero would read until memory runs out, a folder
+// read as a file said "needs the key 'name'".
+TEST_F(SpecValidation, ATaskFileThatIsNotARegularFileIsRefusedAtOnce) {
+  const fs::path fifo = dir_ / "fifo.toml";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  Result<Task> from_fifo = load_task(fifo.string());
+  ASSERT_FALSE(from_fifo.has_value());
+  EXPECT_EQ(from_fifo.error().where.file, fifo.string());
+  EXPECT_NE(from_fifo.error().message.find("named pipe"), std::string::npos) << from_fifo.error().message;
+
+  const fs::path zero = dir_ / "zero.toml";
+  fs::create_symlink("/dev/zero", zero);
+  Result<Task> from_zero = load_task(zero.string());
+  ASSERT_FALSE(from_zero.has_value());
+  EXPECT_NE(from_zero.error().message.find("character device"), std::string::npos) << from_zero.error().message;
+
+  fs::create_directories(dir_ / "folder.toml");
+  Result<Task> from_folder = load_task((dir_ / "folder.toml").string());
+  ASSERT_FALSE(from_folder.has_value());
+  EXPECT_NE(from_folder.error().message.find("is a folder"), std::string::npos) << from_folder.error().message;
+
+  write(dir_ / "huge.toml", std::string(2 << 20, '#'));
+  Result<Task> from_huge = load_task((dir_ / "huge.toml").string());
+  ASSERT_FALSE(from_huge.has_value());
+  EXPECT_NE(from_huge.error().message.find("at most 1 MiB"), std::string::npos) << from_huge.error().message;
+}
+
+TEST_F(SpecValidation, AMeshThatIsNotARegularFileIsNamedForWhatItIs) {
+  fs::create_symlink("/dev/zero", dir_ / "zero.obj");
+  fs::create_directories(dir_ / "folder.obj");
+  for (const auto& [file, words] : {std::pair{"zero.obj", "character device"}, std::pair{"folder.obj", "is a folder"}}) {
+    SCOPED_TRACE(file);
+    std::string text = text_ + "\n[[scenes]]\nname = \"odd\"\nmesh = { shape = \"obj\", file = \"" + file +
+                       "\" }\nlights = [\"key\"]\n";
+    write(dir_ / "task.toml", text);
+    Result<Task> task = load_task((dir_ / "task.toml").string());
+    ASSERT_FALSE(task.has_value());
+    EXPECT_EQ(task.error().where.line, line_of(text, file));
+    EXPECT_NE(task.error().message.find(words), std::string::npos) << task.error().message;
+  }
+}
+
+// Numbers that are finite as doubles but not as the GPU's floats, or large enough that what is
+// derived from them overflows, are refused at their line; so is a resolution the grader could
+// not grade within its own memory limit.
+TEST_F(SpecValidation, NumbersTheGraderCannotRenderAreRefusedAtTheirLine) {
+  const std::pair<std::string, std::string> cases[] = {
+      {"ka = [0.3, 0.15, 0.1]", "ka = [1e39, 0.15, 0.1]"},
+      {"kd = [0.2, 0.55, 0.8]", "kd = [2000.0, 0.55, 0.8]"},
+      {"rotate = [20.0, 35.0, 0.0]", "rotate = [20.0, 35.0, 0.0], translate = [1e30, 0.0, 0.0]"},
+      {"rotate = [20.0, 35.0, 0.0]", "rotate = [20.0, 35.0, 0.0], scale = [1e30, 1.0, 1.0]"},
+      {"direction = [-1.0, -0.8, -1.0]", "direction = [-1e30, -0.8, -1.0]"},
+      {"resolution = 64", "resolution = 2048"},
+  };
+  for (const auto& [from, to] : cases) {
+    SCOPED_TRACE(to);
+    std::string text = text_;
+    replace(text, from, to);
+    if (to.starts_with("resolution")) {  // the mini task has two setups: give it the 13 of phong
+      for (int i = 0; i < 6; ++i)
+        text += "\n[[scenes]]\nname = \"more" + std::to_string(i) +
+                "\"\nmesh = { shape = \"sphere\", slices = 16, stacks = 8 }\nlights = [\"key\", \"back\"]\n";
+    }
+    write(dir_ / "task.toml", text);
+    Result<Task> task = load_task((dir_ / "task.toml").string());
+    ASSERT_FALSE(task.has_value());
+    const std::string first_word = to.substr(0, to.find(' '));
+    EXPECT_EQ(task.error().where.line, line_of(text, to)) << format_problem(task.error());
+    EXPECT_FALSE(task.error().message.empty());
+  }
 }
 
 }  // namespace

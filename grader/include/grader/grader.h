@@ -3,6 +3,7 @@
 #pragma once
 
 #include <expected>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -14,7 +15,7 @@
 
 namespace grader {
 
-// CONTRACT.md section 4: "pass", "fail", "compile_error", "link_error", "interface_error",
+// docs/report.md section 3: "pass", "fail", "compile_error", "link_error", "interface_error",
 // "timeout", "crash".
 enum class Verdict { pass, fail, compile_error, link_error, interface_error, timeout, crash };
 const char* verdict_name(Verdict verdict);
@@ -101,7 +102,10 @@ std::vector<std::string> task_search_path();
 // The names of the tasks in the first folder of the search path that exists, sorted.
 std::vector<std::string> list_tasks();
 
+// Grades one submission. `on_ready`, when given, is called once the grading session is open (GL
+// context, reference renders): what follows is the submission's own time.
 std::expected<Report, GraderError> check(const spec::Task& task, const Submission& submission,
-                                         const CheckOptions& options);
+                                         const CheckOptions& options,
+                                         const std::function<void()>& on_ready = {});
 
 }  // namespace grader

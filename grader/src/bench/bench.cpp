@@ -174,7 +174,7 @@ std::expected<json, std::string> warm_and_steady(const TaskContext& c, const Env
 // no front end, comparison, diagnosis or report.
 std::expected<json, std::string> bare_minimum(const TaskContext& c) {
   return in_child([&]() -> json {
-    mallopt(M_TRIM_THRESHOLD, 256 << 20);  // as the session does (shared/STACK.md)
+    mallopt(M_TRIM_THRESHOLD, 256 << 20);  // as the session does (docs/platform.md section 5)
     mallopt(M_MMAP_THRESHOLD, 64 << 20);
     const spec::Task& task = c.task;
     const auto start = Clock::now();

@@ -1,4 +1,4 @@
-// The command-line tool: argument parsing and exit codes only (CONTRACT.md section 3).
+// The command-line tool: argument parsing and exit codes only (docs/report.md sections 1 and 2).
 #include <unistd.h>
 
 #include <algorithm>
@@ -88,7 +88,7 @@ struct CheckArgs {
   bool watch = false, exr = false;
   int resolution = 0;
   double timeout = 60;
-  int memory_mb = static_cast<int>(grader::runner::kDefaultMemoryBytes >> 20);
+  int memory_mb = static_cast<int>(grader::kDefaultMemoryBytes >> 20);
   bool quiet = false;
   std::string cache_dir = grader::default_cache_dir();
   bool no_cache = false;
@@ -127,9 +127,14 @@ int run_check(const CheckArgs& a) {
   options.exr = a.exr;
   options.cache_dir = a.no_cache ? "" : a.cache_dir;
   const std::size_t memory = static_cast<std::size_t>(a.memory_mb) << 20;
-  auto work = [&]() -> int {
-    auto report = grader::check(*task, submission, options);
-    if (!report) return grader_error(report.error().message);
+  if (std::string problem =
+          grader::spec::memory_problem(*task, a.resolution > 0 ? a.resolution : task->resolution, memory);
+      !problem.empty())
+    return grader_error(problem + (a.resolution > 0 ? " (lower --resolution, or raise --memory-mb)"
+                                                    : " (raise --memory-mb, or give 0 for no limit)"));
+  auto work = [&](const std::function<void()>& ready) -> int {
+    auto report = grader::check(*task, submission, options, ready);
+    if (!report) return grader_error(report.error().message + grader::runner::memory_limit_hint(memory));
     return deliver(*report, a.json_path, a.out_dir, a.quiet, a.gradescope);
   };
   if (a.watch) {
@@ -154,7 +159,9 @@ int run_check(const CheckArgs& a) {
       if (const std::string now = stamp(); now != seen) {
         seen = now;
         const IsolationResult ended = grader::runner::run_isolated(work, {a.timeout, memory});
-        if (ended.ending != IsolationResult::Ending::exited)
+        if (ended.ending == IsolationResult::Ending::slow_start || ended.ending == IsolationResult::Ending::not_started)
+          grader_error(ended.message);
+        else if (ended.ending != IsolationResult::Ending::exited)
           deliver(grader::runner::unfinished_report(*task, a.folder, unfinished_why(ended), a.timeout,
                                                     ended.message),
                   a.json_path, a.out_dir, a.quiet, a.gradescope);
@@ -164,7 +171,7 @@ int run_check(const CheckArgs& a) {
     }
     return kPass;
   }
-  if (a.timeout <= 0 && a.memory_mb == 0) return work();
+  if (a.timeout <= 0 && a.memory_mb == 0) return work({});
   // The grading runs in a child process: an endless loop, a crash or running out of memory ends
   // only the child.
   const IsolationResult ended = grader::runner::run_isolated(work, {a.timeout, memory});
@@ -172,6 +179,7 @@ int run_check(const CheckArgs& a) {
     case IsolationResult::Ending::exited:
       return ended.exit_code;
     case IsolationResult::Ending::not_started:
+    case IsolationResult::Ending::slow_start:  // the grader's own start-up, not the student's
       return grader_error(ended.message);
     case IsolationResult::Ending::timed_out:
     case IsolationResult::Ending::crashed:
@@ -269,7 +277,7 @@ int run_verify(std::vector<std::string> tasks, const std::string& samples_root,
     if (verified->oracle.empty())
       std::cout << "task " << task->name
                 << ": no CPU oracle: it knows the lighting models of the shipped tasks by their names "
-                   "(CONTRACT.md section 2), and this task has another name\n";
+                   "(docs/tasks.md section 2), and this task has another name\n";
     if (!verified->mistakes.empty()) {
       // Which scene detects which mistake.
       std::cout << "task " << task->name << ": scenes that detect each mistake\n";
@@ -426,7 +434,7 @@ struct GradeArgs {
   std::string task, root, out_dir, backend = "egl", shard = "0/1", junit;
   int workers = 0;
   double timeout = 60;
-  int memory_mb = static_cast<int>(grader::runner::kDefaultMemoryBytes >> 20);
+  int memory_mb = static_cast<int>(grader::kDefaultMemoryBytes >> 20);
   std::string cache_dir = grader::default_cache_dir();
   bool no_cache = false;
   bool gradescope = false;
@@ -449,6 +457,9 @@ int run_grade(const GradeArgs& a) {
   options.html = !a.no_html;
   options.timeout_seconds = a.timeout;
   options.memory_bytes = static_cast<std::size_t>(a.memory_mb) << 20;
+  if (std::string problem = grader::spec::memory_problem(*task, task->resolution, options.memory_bytes);
+      !problem.empty())
+    return grader_error(problem + " (raise --memory-mb, or give 0 for no limit)");
   std::signal(SIGINT, on_interrupt);
   std::signal(SIGTERM, on_interrupt);
   const bool tty = isatty(STDERR_FILENO) != 0;

@@ -5,8 +5,13 @@ namespace grader {
 std::string format_location(const SourceLoc& where) {
   std::string out = where.file.empty() ? std::string("<input>") : where.file;
   if (where.line > 0) {
-    out += ":" + std::to_string(where.line);
-    if (where.column > 0) out += ":" + std::to_string(where.column);
+    // Appended piece by piece: GCC 12 at -O3 warns falsely (-Wrestrict) on ":" + std::string.
+    out += ':';
+    out += std::to_string(where.line);
+    if (where.column > 0) {
+      out += ':';
+      out += std::to_string(where.column);
+    }
   }
   return out;
 }

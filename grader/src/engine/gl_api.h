@@ -1,5 +1,5 @@
 // The GL entry points the engine uses, loaded at run time from the backend's
-// get-proc-address (no loader library: libepoxy aborts under OSMesa, shared/STACK.md).
+// get-proc-address (no loader library: libepoxy aborts under OSMesa, docs/platform.md section 3).
 #pragma once
 
 #include <GL/glcorearb.h>

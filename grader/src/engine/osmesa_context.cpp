@@ -1,4 +1,4 @@
-// Kept apart from every other GL header: osmesa.h includes gl.h (shared/STACK.md).
+// Kept apart from every other GL header: osmesa.h includes gl.h (docs/platform.md section 2).
 #include <GL/osmesa.h>
 
 #include <memory>

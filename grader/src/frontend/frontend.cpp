@@ -1,6 +1,10 @@
 #include "frontend/frontend.h"
 
 #include <algorithm>
+#include <charconv>
+#include <cstdint>
+#include <optional>
+#include <limits>
 #include <mutex>
 #include <regex>
 #include <sstream>
@@ -68,6 +72,55 @@ std::string gl_type_name(int gl_type) {
   }
 }
 
+// `#line N` makes the compilers number the lines after it from N (GLSL 3.30, section 3.4), so
+// their messages name lines the file does not have, or numbers past any int. A person (and an
+// editor) wants the file's own line: this maps a reported line back to the first line of the
+// file that the compiler numbers so, and to 0 (no line) when none is.
+class LineMap {
+ public:
+  explicit LineMap(const std::vector<std::string>& lines) {
+    static const std::regex directive(R"(^\s*#\s*line\s+(\d+)\b.*$)");
+    numbers_.reserve(lines.size());
+    long long next = 1;
+    for (const std::string& text : lines) {
+      numbers_.push_back(next);
+      std::smatch m;
+      if (std::regex_match(text, m, directive)) {
+        renumbered_ = true;
+        // A number too long for any counter: no reported line can be the ones after it.
+        next = parse(m[1]).value_or(std::numeric_limits<long long>::min() / 2);
+      } else {
+        ++next;
+      }
+    }
+  }
+
+  // The file's line for a line number as a compiler reported it (decimal digits, perhaps
+  // negative where the compiler's 32-bit counter wrapped: compared modulo 2^32).
+  int file_line(const std::string& reported) const {
+    const std::optional<long long> number = parse(reported);
+    if (!number) return 0;
+    if (!renumbered_)
+      return *number > 0 && *number <= std::numeric_limits<int>::max() ? static_cast<int>(*number) : 0;
+    for (std::size_t i = 0; i < numbers_.size(); ++i)
+      if (static_cast<std::uint32_t>(numbers_[i]) == static_cast<std::uint32_t>(*number))
+        return static_cast<int>(i) + 1;
+    return 0;
+  }
+
+ private:
+  // Empty where the text is not a number that fits.
+  static std::optional<long long> parse(const std::string& digits) {
+    long long value = 0;
+    const auto [end, error] = std::from_chars(digits.data(), digits.data() + digits.size(), value);
+    if (error != std::errc() || end != digits.data() + digits.size()) return std::nullopt;
+    return value;
+  }
+
+  std::vector<long long> numbers_;  // the compiler's number for each line of the file
+  bool renumbered_ = false;
+};
+
 // A glslang message names no column; where it quotes a token, the token's place in the line
 // is the column a person wants.
 int column_of(const std::vector<std::string>& lines, int line, const std::string& token) {
@@ -101,13 +154,16 @@ int column_of_unexpected(const std::vector<std::string>& lines, int line, const 
 }
 
 // "syntax error, unexpected X, expecting COMMA or SEMICOLON" is reported on the line after the
-// missing ';'. Say so, in words.
+// missing ';'. Say so, in words. `line` is a line of the file (or 0, or past its end).
 std::string explain_missing_semicolon(const std::vector<std::string>& lines, int line,
                                       const std::string& message) {
   if (message.find("SEMICOLON") == std::string::npos) return message;
-  for (int previous = line - 1; previous >= 1; --previous) {
-    const std::string text = trim(lines[static_cast<std::size_t>(previous - 1)]);
-    if (text.empty()) continue;
+  const int last_line = static_cast<int>(lines.size());
+  for (int previous = std::min(line - 1, last_line); previous >= 1; --previous) {
+    std::string text = lines[static_cast<std::size_t>(previous - 1)];
+    if (const auto comment = text.find("//"); comment != std::string::npos) text.erase(comment);
+    text = trim(text);
+    if (text.empty()) continue;  // blank, or only a comment
     const char last = text.back();
     if (last != ';' && last != '{' && last != '}')
       return message + " (is a ';' missing at the end of line " + std::to_string(previous) + "?)";
@@ -145,9 +201,11 @@ std::string glsl_type_words(std::string message) {
 
 void parse_glslang_log(const std::string& log, const std::string& stage, const ShaderFile& file,
                        std::vector<Diagnostic>& out) {
-  static const std::regex placed(R"(^(ERROR|WARNING): (.*?):(\d+): '(.*?)' : *(.*?) *$)");
+  // The line may be negative: glslang's line counter wraps past 2^31 after a large `#line`.
+  static const std::regex placed(R"(^(ERROR|WARNING): (.*?):(-?\d+): '(.*?)' : *(.*?) *$)");
   static const std::regex plain(R"(^(ERROR|WARNING): (.*?) *$)");
   const std::vector<std::string> lines = split_lines(file.text);
+  const LineMap line_map(lines);
   for (const std::string& entry : split_lines(log)) {
     std::smatch m;
     Diagnostic d;
@@ -156,7 +214,7 @@ void parse_glslang_log(const std::string& log, const std::string& stage, const S
     d.source = "glslang";
     if (std::regex_match(entry, m, placed)) {
       d.severity = m[1] == "ERROR" ? Severity::error : Severity::warning;
-      d.line = std::stoi(m[3]);
+      d.line = line_map.file_line(m[3]);
       const std::string token = m[4];
       std::string message = m[5];
       if (token.empty() && message == "compilation terminated") continue;
@@ -229,7 +287,13 @@ const EShMessages kMessages = static_cast<EShMessages>(EShMsgCascadingErrors);
 }  // namespace
 
 std::vector<Diagnostic> parse_driver_log(const std::string& log, const std::string& stage,
-                                         const std::string& file) {
+                                         const ShaderFile& file) {
+  const LineMap line_map(split_lines(file.text));
+  auto small_number = [](const std::string& digits) {
+    int value = 0;
+    const auto [end, error] = std::from_chars(digits.data(), digits.data() + digits.size(), value);
+    return error == std::errc() && end == digits.data() + digits.size() ? value : 0;
+  };
   // Mesa: "0:6(2): error: ..."; NVIDIA: "0(6) : error C1008: ..."
   static const std::regex mesa(R"(^\d+:(\d+)\((\d+)\): (error|warning): *(.*)$)");
   static const std::regex nvidia(R"(^\d+\((\d+)\) : (error|warning) [A-Z]\d+: *(.*)$)");
@@ -238,15 +302,15 @@ std::vector<Diagnostic> parse_driver_log(const std::string& log, const std::stri
     std::smatch m;
     Diagnostic d;
     d.stage = stage;
-    d.file = file;
+    d.file = file.name;
     d.source = "driver";
     if (std::regex_match(entry, m, mesa)) {
-      d.line = std::stoi(m[1]);
-      d.column = std::stoi(m[2]);
+      d.line = line_map.file_line(m[1]);
+      d.column = d.line > 0 ? small_number(m[2]) : 0;
       d.severity = m[3] == "error" ? Severity::error : Severity::warning;
       d.message = m[4];
     } else if (std::regex_match(entry, m, nvidia)) {
-      d.line = std::stoi(m[1]);
+      d.line = line_map.file_line(m[1]);
       d.severity = m[2] == "error" ? Severity::error : Severity::warning;
       d.message = m[3];
     } else if (!trim(entry).empty()) {

@@ -33,9 +33,9 @@ struct Analysis {
 Analysis analyze(const ShaderFile& vertex, const ShaderFile& fragment);
 
 // Parses a driver's info log (Mesa "0:6(2): error: ...", NVIDIA "0(6) : error C1008: ...")
-// into diagnostics for `file`.
+// into diagnostics for `file`, placed on the file's own lines (see `#line` in frontend.cpp).
 std::vector<Diagnostic> parse_driver_log(const std::string& log, const std::string& stage,
-                                         const std::string& file);
+                                         const ShaderFile& file);
 
 // glslang places a syntax error on a line only; the driver, given the same file, often names
 // the column too. Each glslang diagnostic without a column takes the column of the driver's

@@ -1,5 +1,5 @@
 // Checks a compiled program's interface against the task: the attributes the grader feeds,
-// the colour output, the uniform types of CONTRACT.md and the uniforms the task requires.
+// the colour output, the uniform types of docs/interface.md and the uniforms the task requires.
 #pragma once
 
 #include <string>

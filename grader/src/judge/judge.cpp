@@ -291,7 +291,7 @@ SetupJudgement judge_setup(const spec::Task& task, const SetupRenders& renders,
   }
 
   // Every term is right alone but the sum is wrong: a term is negative where it should be
-  // zero and hides when alone (JUDGING.md 1). Pairs of terms tell which one.
+  // zero and hides when alone (docs/judging.md section 3). Pairs of terms tell which one.
   bool explained = false;
   for (std::size_t a = 0; a < terms.size(); ++a) {
     for (std::size_t b = a + 1; b < terms.size(); ++b) {

@@ -89,7 +89,7 @@ struct SetupJudgement {
   std::vector<Finding> findings;         // setup-specific, beyond the per-term ones
 };
 
-// NaN that shows in the renders of several terms (0 * NaN is NaN, JUDGING.md 2) is blamed,
+// NaN that shows in the renders of several terms (0 * NaN is NaN, docs/judging.md section 4) is blamed,
 // over every setup together, pixel by pixel. Where some term's own render holds Inf, the term(s)
 // holding it made an overflow (0 * Inf is NaN in the others): they are blamed when they hold it
 // on at least 5% of those pixels. The NaN that no render holds as Inf is blamed on the terms

@@ -68,7 +68,7 @@ dvec3 safe_normalize(const dvec3& v) {
   return length > 0 ? v / length : dvec3(0);
 }
 
-// The colour of CONTRACT.md section 2 at view-space point p with unit normal n.
+// The colour of docs/tasks.md section 2 at view-space point p with unit normal n.
 dvec3 shade(Model model, const Values& u, const dvec3& p, const dvec3& n) {
   const dvec3 v = safe_normalize(-p);
   if (model == Model::headlight) return glm::mix(u.kd / 4.0, u.kd, std::abs(glm::dot(n, v)));

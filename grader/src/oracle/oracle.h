@@ -1,4 +1,4 @@
-// An independent evaluation of each shipped task's lighting model (CONTRACT.md section 2) on
+// An independent evaluation of each shipped task's lighting model (docs/tasks.md section 2) on
 // the CPU, in double precision, at pixel centres: a small rasterizer plus the formulas. It
 // shares no code with the shaders; `grader verify` compares it with the reference render so the
 // reference provably means what the contract says.
@@ -13,7 +13,7 @@
 
 namespace grader::oracle {
 
-// True when the oracle knows the task's model (the ten tasks of CONTRACT.md).
+// True when the oracle knows the task's model (the ten tasks of docs/tasks.md).
 bool knows_task(const std::string& task_name);
 
 // Renders `mesh` with the uniform values of one pass (as the engine would receive them).

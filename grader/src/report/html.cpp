@@ -122,7 +122,14 @@ std::string number(double value, const char* format = "%.1f") {
 }
 
 std::string rgb_text(const std::array<float, 3>& c) {
-  return "(" + number(c[0], "%.3f") + ", " + number(c[1], "%.3f") + ", " + number(c[2], "%.3f") + ")";
+  std::string out(1, '(');  // not "(" + std::string: GCC 12 at -O3 warns falsely (-Wrestrict)
+  out += number(c[0], "%.3f");
+  out += ", ";
+  out += number(c[1], "%.3f");
+  out += ", ";
+  out += number(c[2], "%.3f");
+  out += ')';
+  return out;
 }
 
 std::string headline(const Report& report, std::size_t wrong_terms) {
@@ -330,7 +337,7 @@ std::string diagnostics_section(const Report& report) {
   for (const Diagnostic& d : report.diagnostics) {
     if (listed.count(d.file) && d.line > 0) continue;
     std::string place = d.file.empty() ? std::string("link") : d.file;
-    if (d.line > 0) place += ":" + std::to_string(d.line);
+    if (d.line > 0) place += ':' + std::to_string(d.line);
     rest << "<li><code>" << esc(place)
          << "</code>: " << esc(std::string(severity_name(d.severity)) + ": " + d.message) << "</li>\n";
   }

@@ -1,7 +1,9 @@
 #include "report/json.h"
 
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
@@ -127,8 +129,9 @@ std::string write_atomically(const std::string& path,
   }
   fs::rename(temporary, target, ec);
   if (ec) {
+    const std::string why = ec.message();
     fs::remove(temporary, ec);
-    return "cannot write " + path;
+    return "cannot write " + path + ": " + why;
   }
   return "";
 }
@@ -138,11 +141,18 @@ std::string write_file_atomically(const std::string& path, const std::string& te
   if (const std::filesystem::path target(path); target.has_parent_path())
     std::filesystem::create_directories(target.parent_path(), ec);
   return write_atomically(path, [&](const std::string& temporary) -> std::string {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out) return "cannot write " + temporary;
-    out << text;
-    out.flush();
-    if (!out) return "cannot write " + temporary;
+    // The reason (errno: "No space left on device", "Permission denied") is what a person
+    // needs to act on, so a failed open, write or close says it.
+    auto failed = [&] { return "cannot write " + path + ": " + std::strerror(errno ? errno : EIO); };
+    errno = 0;
+    std::FILE* out = std::fopen(temporary.c_str(), "wb");
+    if (out == nullptr) return failed();
+    const bool written = std::fwrite(text.data(), 1, text.size(), out) == text.size() && std::fflush(out) == 0;
+    const int write_errno = errno;
+    if (std::fclose(out) != 0 || !written) {
+      if (!written) errno = write_errno;
+      return failed();
+    }
     return "";
   });
 }

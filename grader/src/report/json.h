@@ -1,4 +1,4 @@
-// The JSON report of CONTRACT.md section 4.
+// The JSON report of docs/report.md section 4.
 #pragma once
 
 #include <functional>

@@ -57,7 +57,9 @@ std::vector<std::string> list_tasks() {
 Result<spec::Task> load_task(const std::string& name_or_path) {
   std::error_code ec;
   const fs::path given(name_or_path);
-  if (fs::is_regular_file(given, ec)) return spec::load_task(given.string());
+  // A path that names something: the task file itself (spec::load_task says what is wrong
+  // with it when it is a pipe, a device or a folder), or a folder that holds one.
+  if (fs::exists(given, ec) && !fs::is_directory(given, ec)) return spec::load_task(given.string());
   if (fs::is_directory(given, ec) && fs::exists(given / "task.toml", ec))
     return spec::load_task((given / "task.toml").string());
   const bool plain_name =
@@ -75,9 +77,10 @@ Result<spec::Task> load_task(const std::string& name_or_path) {
 }
 
 std::expected<Report, GraderError> check(const spec::Task& task, const Submission& submission,
-                                         const CheckOptions& options) {
+                                         const CheckOptions& options, const std::function<void()>& on_ready) {
   auto session = runner::Session::open(task, options);
   if (!session) return std::unexpected(session.error());
+  if (on_ready) on_ready();
   return (*session)->check(submission);
 }
 

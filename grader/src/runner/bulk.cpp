@@ -48,10 +48,6 @@ struct Worker {
   std::string buffer;
 };
 
-// How long a fresh worker may take to open its session (a GL context, the reference renders
-// when the render cache is cold) before the run is given up as broken.
-constexpr double kStartupSeconds = 180;
-
 std::string report_path(const std::string& out_dir, const std::string& student) {
   return (fs::path(out_dir) / student / "report.json").string();
 }
@@ -104,26 +100,48 @@ std::string submission_digest(const spec::Task& task, const std::string& folder)
   return digest.hex();
 }
 
+// The same digest of what a report was made from: the files as the session read them (the
+// report's sources), or the problem it had reading each. A folder that changed between the
+// coordinator's look and the worker's read (a sync tool, an instructor moving files) then gets
+// a report whose inputs say what the worker saw, and the next run grades it again.
+std::string submission_digest(const spec::Task& task, const Report& report) {
+  CacheKey digest;
+  for (const std::string& name : {task.vertex_file, task.fragment_file}) {
+    const auto source = std::find_if(report.sources.begin(), report.sources.end(),
+                                     [&](const SourceFile& s) { return s.name == name; });
+    if (source != report.sources.end()) {
+      digest.add(std::string("file"));
+      digest.add(source->text);
+      continue;
+    }
+    const auto problem = std::find_if(report.diagnostics.begin(), report.diagnostics.end(),
+                                      [&](const Diagnostic& d) { return d.file == name; });
+    digest.add(std::string("problem"));
+    digest.add(problem != report.diagnostics.end() ? problem->message : std::string("not read"));
+  }
+  return digest.hex();
+}
+
 // The report, and beside it report.html and Gradescope's results.json when asked for. The JSON
 // report is written last: its presence means the student is done.
-bool write_report(const GradeOptions& options, const std::string& student, const Report& report,
-                  const Inputs& inputs) {
-  if (options.html &&
-      !report::write_file_atomically((fs::path(options.out_dir) / student / "report.html").string(),
-                                     report::submission_html(report))
-           .empty())
-    return false;
-  if (options.gradescope) {
-    const std::string results = report::dump_json(report::gradescope_results(report));
-    if (!report::write_file_atomically((fs::path(options.out_dir) / student / "results.json").string(),
-                                       results)
-             .empty())
-      return false;
-  }
+// Returns what went wrong (a file that could not be written, and why), or "" when all was
+// written.
+std::string write_report(const GradeOptions& options, const std::string& student, const Report& report,
+                         const Inputs& inputs) {
+  if (options.html)
+    if (std::string error = report::write_file_atomically(
+            (fs::path(options.out_dir) / student / "report.html").string(), report::submission_html(report));
+        !error.empty())
+      return error;
+  if (options.gradescope)
+    if (std::string error =
+            report::write_file_atomically((fs::path(options.out_dir) / student / "results.json").string(),
+                                          report::dump_json(report::gradescope_results(report)));
+        !error.empty())
+      return error;
   nlohmann::json json = report::to_json(report);
   json["inputs"] = {{"task", inputs.task}, {"submission", inputs.submission}};
-  return report::write_file_atomically(report_path(options.out_dir, student), report::dump_json(json))
-      .empty();
+  return report::write_file_atomically(report_path(options.out_dir, student), report::dump_json(json));
 }
 
 // What a run that was killed left of the files it was writing for a student it had not
@@ -141,15 +159,23 @@ void remove_temporaries(const std::string& folder) {
 // For the tests of isolation: GRADER_FAULT_INJECTION="segv:NAME" (or abort:, hang:, oom:) makes
 // the worker crash, abort, hang or take all memory when it reaches the student NAME, as a driver
 // might.
-void inject_fault(const std::string& student) {
+// Returns true for "vanish": the student's folder has been moved to "<folder>.away" for the
+// worker's read (as a sync tool or an instructor moving files might), and the worker puts it
+// back once the submission is graded.
+bool inject_fault(const std::string& student, const std::string& folder) {
   const char* spec = std::getenv("GRADER_FAULT_INJECTION");
-  if (spec == nullptr) return;
+  if (spec == nullptr) return false;
   // A comma-separated list of kind:student.
   std::string kind;
   std::stringstream list(spec);
   for (std::string item; std::getline(list, item, ',');) {
     const auto colon = item.find(':');
     if (colon != std::string::npos && item.substr(colon + 1) == student) kind = item.substr(0, colon);
+  }
+  if (kind == "vanish") {
+    std::error_code ec;
+    fs::rename(folder, folder + ".away", ec);
+    return !ec;
   }
   if (kind == "segv") raise(SIGSEGV);
   if (kind == "abort") std::abort();
@@ -165,6 +191,7 @@ void inject_fault(const std::string& student) {
       hoard.back()[0] = 1;
     }
   }
+  return false;
 }
 
 // The worker: one session, then submission after submission until its pipe closes. It says
@@ -206,13 +233,21 @@ void inject_fault(const std::string& student) {
     const std::size_t index = std::stoul(line);
     line.clear();
     const std::string folder = (fs::path(root) / students[index]).string();
-    inject_fault(students[index]);
+    const bool vanished = inject_fault(students[index], folder);
     Report report =
         (*session)->check(Submission{folder, "", ""},
                           options.html ? (fs::path(options.out_dir) / students[index]).string() : "");
+    if (vanished) {
+      std::error_code ec;
+      fs::rename(folder + ".away", folder, ec);
+    }
     report.submission = students[index];  // not the coordinator's paths: reports are the same anywhere
-    const std::string reply = (write_report(options, students[index], report, inputs[index]) ? "D" : "W") +
-                              std::to_string(index) + "\n";
+    const Inputs read{inputs[index].task, submission_digest(task, report)};
+    // "W<index> <why>" when the report could not be written (no newline can be in `why`).
+    std::string error = write_report(options, students[index], report, read);
+    std::replace(error.begin(), error.end(), '\n', ' ');
+    const std::string reply =
+        (error.empty() ? "D" + std::to_string(index) : "W" + std::to_string(index) + " " + error) + "\n";
     if (::write(out, reply.data(), reply.size()) < 0) break;
   }
   _exit(0);
@@ -330,11 +365,27 @@ std::expected<std::vector<StudentResult>, GraderError> grade_class(
                     std::to_string(foreign.size()) + " of them); this run grades '" + task.name +
                     "'. Give it another --out folder, or remove those reports to grade the class again"});
   fs::create_directories(options.out_dir, ec);
-  if (ec) return std::unexpected(GraderError{"cannot create " + options.out_dir});
+  if (ec) return std::unexpected(GraderError{"cannot create --out '" + options.out_dir + "': " + ec.message()});
+  // An --out that cannot be written is refused before anyone is graded.
+  {
+    const std::string probe = (fs::path(options.out_dir) / ".grader-write-test").string();
+    if (std::string error = report::write_file_atomically(probe, std::string(4096, '\n')); !error.empty())
+      return std::unexpected(GraderError{"--out '" + options.out_dir + "' cannot be written (" + error + ")"});
+    fs::remove(probe, ec);
+  }
   for (std::size_t index : todo) remove_temporaries((fs::path(options.out_dir) / students[index]).string());
   if (progress && (state.done > 0 || state.stale > 0)) progress(state);
   state.event = GradeProgress::Event::graded;
 
+  // The first report that could not be written (a full disk, a folder made read-only): no
+  // submission is given out after it, those in flight finish, and the run ends with the
+  // reason; every report written so far stays, so the same command resumes.
+  std::string write_error;
+  std::size_t unwritten = 0;
+  auto not_written = [&](std::size_t index, const std::string& error) {
+    ++unwritten;
+    if (write_error.empty()) write_error = "the report of '" + students[index] + "' could not be written: " + error;
+  };
   auto finish = [&](std::size_t index) {
     StudentResult& r = results[index];
     read_result(report_path(options.out_dir, students[index]), r);
@@ -349,8 +400,12 @@ std::expected<std::vector<StudentResult>, GraderError> grade_class(
       to_grade.push_back(index);
       continue;
     }
-    write_report(options, students[index], linked_folder_report(task, students[index]), inputs[index]);
-    finish(index);
+    if (std::string error =
+            write_report(options, students[index], linked_folder_report(task, students[index]), inputs[index]);
+        !error.empty())
+      not_written(index, error);
+    else
+      finish(index);
   }
   todo = std::move(to_grade);
 
@@ -418,7 +473,7 @@ std::expected<std::vector<StudentResult>, GraderError> grade_class(
 
   std::size_t next = 0;
   auto assign = [&](Worker& w) {
-    if (w.pid <= 0 || next >= todo.size() || stop_level() > 0) return;
+    if (w.pid <= 0 || next >= todo.size() || stop_level() > 0 || !write_error.empty()) return;
     const std::string line = std::to_string(todo[next]) + "\n";
     if (::write(w.to_worker, line.data(), line.size()) == static_cast<ssize_t>(line.size())) {
       w.busy_with = static_cast<long>(todo[next]);
@@ -427,11 +482,7 @@ std::expected<std::vector<StudentResult>, GraderError> grade_class(
     }
   };
   for (Worker& w : workers) assign(w);
-  const std::string memory_note =
-      options.memory_bytes > 0 ? " (each worker may use " + std::to_string(options.memory_bytes >> 20) +
-                                     " MB of address space: if the GL driver needs more, raise --memory-mb, "
-                                     "or give 0 for no limit)"
-                               : "";
+  const std::string memory_note = memory_limit_hint(options.memory_bytes);
 
   bool announced = false;
   while (true) {
@@ -490,7 +541,12 @@ std::expected<std::vector<StudentResult>, GraderError> grade_class(
           continue;
         }
         if (w.busy_with >= 0) {
-          finish(static_cast<std::size_t>(w.busy_with));
+          if (message.starts_with("W"))
+            not_written(static_cast<std::size_t>(w.busy_with),
+                        message.find(' ') == std::string::npos ? std::string("unknown error")
+                                                               : message.substr(message.find(' ') + 1));
+          else
+            finish(static_cast<std::size_t>(w.busy_with));
           w.busy_with = -1;
         }
         w.started = Clock::now();
@@ -529,16 +585,26 @@ std::expected<std::vector<StudentResult>, GraderError> grade_class(
                                                            : Unfinished::crashed;
         Report report = unfinished_report(task, student, why, options.timeout_seconds,
                                           describe_ending(status, options.memory_bytes));
-        write_report(options, student, report, inputs[static_cast<std::size_t>(index)]);
-        finish(static_cast<std::size_t>(index));
+        if (std::string error = write_report(options, student, report, inputs[static_cast<std::size_t>(index)]);
+            !error.empty())
+          not_written(static_cast<std::size_t>(index), error);
+        else
+          finish(static_cast<std::size_t>(index));
       }
-      if (next < todo.size() && stop_level() == 0) {
+      if (next < todo.size() && stop_level() == 0 && write_error.empty()) {
         w = start_worker();
         assign(w);
       }
     }
   }
   for (Worker& w : workers) stop_worker(w, false);
+  if (!write_error.empty()) {
+    const std::size_t left = todo.size() - next + unwritten;
+    return std::unexpected(GraderError{
+        write_error + ". Grading stopped there, and every report written before is kept: make room (or give "
+                      "another --out) and run the same command again to grade the " +
+        std::to_string(left) + " submission" + (left == 1 ? "" : "s") + " without a report"});
+  }
   if (stop_level() > 0)
     return std::unexpected(GraderError{"stopped; run the same command again to grade the rest"});
   return results;

@@ -6,10 +6,14 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <fcntl.h>
+
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cstring>
 #include <new>
+#include <sstream>
 #include <thread>
 
 namespace grader::runner {
@@ -34,47 +38,85 @@ std::string describe_ending(int status, std::size_t memory_bytes) {
   return "the worker exited with status " + std::to_string(WEXITSTATUS(status));
 }
 
-IsolationResult run_isolated(const std::function<int()>& work, const IsolationLimits& limits) {
+std::string memory_limit_hint(std::size_t memory_bytes, const std::string& option) {
+  if (memory_bytes == 0) return "";
+  return " (grading may use " + std::to_string(memory_bytes >> 20) + " MB of address space: if the GL driver needs "
+         "more, raise " + option + ", or give 0 for no limit)";
+}
+
+IsolationResult run_isolated(const std::function<int(const std::function<void()>& ready)>& work,
+                             const IsolationLimits& limits) {
   IsolationResult result;
+  int ready_pipe[2];
+  if (pipe2(ready_pipe, O_CLOEXEC) != 0) {
+    result.message = std::string("cannot start a worker process: ") + std::strerror(errno);
+    return result;
+  }
   std::fflush(nullptr);
   const pid_t child = fork();
   if (child < 0) {
     result.message = std::string("cannot start a worker process: ") + std::strerror(errno);
+    close(ready_pipe[0]);
+    close(ready_pipe[1]);
     return result;
   }
   if (child == 0) {
     setpgid(0, 0);                     // its own group, so a timeout also ends what it started
     prctl(PR_SET_PDEATHSIG, SIGKILL);  // and it ends with the grader, however that ends
+    close(ready_pipe[0]);
     limit_memory(limits.memory_bytes);
+    const int ready_fd = ready_pipe[1];
+    auto ready = [ready_fd] { [[maybe_unused]] const ssize_t n = ::write(ready_fd, "R", 1); };
     int code = 2;
     try {
-      code = work();
+      code = work(ready);
     } catch (...) {
       code = 2;
     }
     std::fflush(nullptr);
     _exit(code);
   }
-  const auto start = std::chrono::steady_clock::now();
+  close(ready_pipe[1]);
+  fcntl(ready_pipe[0], F_SETFL, O_NONBLOCK);
+  auto start = std::chrono::steady_clock::now();
+  bool ready = false;
   int status = 0;
   for (;;) {
     const pid_t done = waitpid(child, &status, WNOHANG);
     if (done == child) break;
     if (done < 0 && errno != EINTR) {
       result.message = std::string("lost the worker process: ") + std::strerror(errno);
+      close(ready_pipe[0]);
       return result;
     }
+    char byte;
+    if (!ready && ::read(ready_pipe[0], &byte, 1) == 1) {
+      ready = true;
+      start = std::chrono::steady_clock::now();  // the student's time starts now
+    }
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (limits.seconds > 0 && elapsed > limits.seconds) {
+    // Before it is ready, the work has the start-up allowance (or the limit, if longer).
+    const double allowed = ready ? limits.seconds : std::max(limits.seconds, kStartupSeconds);
+    if (limits.seconds > 0 && elapsed > allowed) {
       kill(-child, SIGKILL);
       kill(child, SIGKILL);
       waitpid(child, &status, 0);
+      close(ready_pipe[0]);
+      if (!ready) {
+        result.ending = IsolationResult::Ending::slow_start;
+        result.message = "the grader could not open its grading session within " +
+                         std::to_string(static_cast<int>(allowed)) + " s" + memory_limit_hint(limits.memory_bytes);
+        return result;
+      }
       result.ending = IsolationResult::Ending::timed_out;
-      result.message = "it ran longer than " + std::to_string(static_cast<int>(limits.seconds)) + " s";
+      std::ostringstream seconds;
+      seconds << limits.seconds;
+      result.message = "it ran longer than " + seconds.str() + " s";
       return result;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(elapsed < 1.0 ? 2 : 20));
   }
+  close(ready_pipe[0]);
   if (ran_out_of_memory(status) && limits.memory_bytes > 0) {
     result.ending = IsolationResult::Ending::crashed;
     result.out_of_memory = true;

@@ -6,18 +6,24 @@
 #include <functional>
 #include <string>
 
+#include "core/limits.h"
+
 namespace grader::runner {
 
-// The default memory limit of `check` and of each `grade` worker. A grading session maps about
-// 0.9 GB of address space (llvmpipe on 2 cores, libraries included; each further core's render
-// thread adds some 70 MB), so 4 GiB leaves room and still stops a runaway shader (a huge array,
-// a compiler that unrolls without end) long before the machine runs short.
-inline constexpr std::size_t kDefaultMemoryBytes = std::size_t{4096} << 20;
+// kDefaultMemoryBytes, the default memory limit, is in core/limits.h.
 
 struct IsolationLimits {
-  double seconds = 60.0;                           // wall clock; <= 0: none
+  double seconds = 60.0;                           // wall clock, from when the work says it is ready; <= 0: none
   std::size_t memory_bytes = kDefaultMemoryBytes;  // address space; 0: none
 };
+
+// How long a child may take to get ready (its GL context and the reference): a cold driver on a
+// loaded machine is slow, but not this slow. The grader's own start-up, not the student's time.
+inline constexpr double kStartupSeconds = 180;
+
+// What to tell a person whose grading could not start under a memory limit: the GL driver
+// itself may need more than the limit allows ("" when there is no limit).
+std::string memory_limit_hint(std::size_t memory_bytes, const std::string& option = "--memory-mb");
 
 // The exit status of a child that reached its memory limit in C++ code (operator new failed):
 // the watcher reports it as a crash that used up the memory limit, not as the grader's error.
@@ -33,15 +39,26 @@ bool ran_out_of_memory(int status);
 std::string describe_ending(int status, std::size_t memory_bytes);
 
 struct IsolationResult {
-  enum class Ending { exited, timed_out, crashed, not_started } ending = Ending::not_started;
+  // timed_out: the work ran past its limit after it was ready; slow_start: it never got ready.
+  enum class Ending { exited, timed_out, slow_start, crashed, not_started } ending = Ending::not_started;
   int exit_code = -1;          // when exited
   int signal = 0;              // when crashed
   bool out_of_memory = false;  // crashed at its memory limit
   std::string message;         // what happened, in words
 };
 
-// Forks; the child runs `work` and exits with its return value. Call it before any GL context
-// exists in this process.
-IsolationResult run_isolated(const std::function<int()>& work, const IsolationLimits& limits);
+// Forks; the child runs `work` and exits with its return value. `work` calls `ready()` once its
+// own set-up is done (a grading session open): the time limit counts from then, so a slow
+// start-up of the grader never reads as the student's shader taking too long. Work that never
+// calls it is timed from the start. Call this before any GL context exists in this process.
+IsolationResult run_isolated(const std::function<int(const std::function<void()>& ready)>& work,
+                             const IsolationLimits& limits);
+// Work with no set-up of its own: timed from the start.
+inline IsolationResult run_isolated(const std::function<int()>& work, const IsolationLimits& limits) {
+  return run_isolated([&](const std::function<void()>& ready) {
+    ready();
+    return work();
+  }, limits);
+}
 
 }  // namespace grader::runner

@@ -5,6 +5,8 @@
 
 #include <toml++/toml.h>
 
+#include "core/input_file.h"
+
 namespace grader::runner {
 
 namespace fs = std::filesystem;
@@ -22,8 +24,10 @@ Result<std::vector<Sample>> find_samples(const std::string& root) {
       sample.task = task_dir.path().filename().string();
       sample.name = sample_dir.path().filename().string();
       sample.folder = sample_dir.path().string();
+      Result<std::string> text = read_input_file(expect.string(), kMaxSpecBytes, "expectation file");
+      if (!text) return std::unexpected(text.error());
       try {
-        toml::table table = toml::parse_file(expect.string());
+        toml::table table = toml::parse(*text, expect.string());
         auto where = [&](const toml::node* node) {
           const auto& begin = node ? node->source().begin : table.source().begin;
           return SourceLoc{expect.string(), static_cast<int>(begin.line), static_cast<int>(begin.column)};

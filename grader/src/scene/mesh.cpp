@@ -26,6 +26,7 @@
 #include <glm/glm.hpp>
 #include <glm/gtc/constants.hpp>
 
+#include "core/input_file.h"
 #include "core/problem.h"
 
 namespace grader::scene {
@@ -155,7 +156,11 @@ bool parse_int(std::string_view text, long long& out) {
   return ec == std::errc() && ptr == text.data() + text.size();
 }
 
-enum class NumberKind { ok, not_a_number, not_finite };
+enum class NumberKind { ok, not_a_number, not_finite, too_large };
+
+// The largest vertex coordinate an OBJ file may hold: as for the task file's coordinates, far
+// enough inside float range that transformed positions and squared distances stay finite.
+constexpr double kMaxObjCoordinate = 1e6;
 
 NumberKind parse_coordinate(std::string_view text) {
   if (!text.empty() && text.front() == '+') text.remove_prefix(1);
@@ -174,7 +179,7 @@ NumberKind parse_coordinate(std::string_view text) {
   if (!std::isfinite(value) || std::abs(value) > std::numeric_limits<float>::max()) {
     return NumberKind::not_finite;
   }
-  return NumberKind::ok;
+  return std::abs(value) > kMaxObjCoordinate ? NumberKind::too_large : NumberKind::ok;
 }
 
 // Checks one index of a face corner against the count defined so far (OBJ indices are
@@ -241,6 +246,11 @@ bool precheck_obj(std::string_view text, PrecheckError& error) {
           case NumberKind::not_finite:
             error = {line_number, "the vertex coordinate '" + std::string(words[i]) +
                                       "' is not a finite number (or too large for a float)"};
+            return false;
+          case NumberKind::too_large:
+            error = {line_number, "the vertex coordinate '" + std::string(words[i]) +
+                                      "' is too large: coordinates must be between -1e6 and 1e6 (scale the "
+                                      "object with the scene's model.scale instead)"};
             return false;
         }
       }
@@ -502,19 +512,13 @@ std::size_t repair_normals(Mesh& mesh) {
 // ---- OBJ ----------------------------------------------------------------------------------
 
 Result<Mesh> load_obj(const std::string& path) {
+  Result<std::string> read = read_input_file(path, kMaxMeshBytes, "mesh file");
+  if (!read) return std::unexpected(read.error());
+  return parse_obj(*read, path);
+}
+
+Result<Mesh> parse_obj(const std::string& text, const std::string& path) {
   const SourceLoc file{path, 0, 0};
-
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) {
-    return fail(file, "cannot open the mesh file: it is a directory");
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return fail(file, "cannot open the mesh file");
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  if (in.bad()) return fail(file, "cannot read the mesh file");
-  const std::string text = buffer.str();
-
   PrecheckError pre;
   if (!precheck_obj(text, pre)) return fail(SourceLoc{path, pre.line, 0}, pre.message);
 
@@ -588,6 +592,13 @@ Result<Mesh> load_obj(const std::string& path) {
   }
 
   if (mesh.indices.empty()) return fail(file, "the mesh file has no triangles");
+  bool any_area = false;
+  for (std::size_t t = 0; t + 2 < mesh.indices.size() && !any_area; t += 3)
+    any_area = face_normal(mesh.positions[mesh.indices[t]], mesh.positions[mesh.indices[t + 1]],
+                           mesh.positions[mesh.indices[t + 2]]) != glm::vec3(0.0f);
+  if (!any_area)
+    return fail(file, "every triangle of the mesh file has zero area (its corners are on one line), so "
+                      "nothing of it would be drawn");
 
   if (!any_normal) {
     compute_vertex_normals(mesh);

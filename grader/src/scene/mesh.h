@@ -53,6 +53,8 @@ std::size_t repair_normals(Mesh& mesh);
 // triangulated. When the file has no normals, vertex normals are computed; bad normals in the
 // file are repaired. Errors name the file (and the line where the loader says).
 Result<Mesh> load_obj(const std::string& path);
+// The same for OBJ text already read; `path` names it in errors.
+Result<Mesh> parse_obj(const std::string& text, const std::string& path);
 
 }  // namespace grader::scene
 

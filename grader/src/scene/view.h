@@ -16,7 +16,7 @@ glm::mat4 projection_matrix(const spec::Camera& camera, float aspect);
 // Inverse transpose of the upper-left 3x3 of the model-view matrix.
 glm::mat3 normal_matrix(const glm::mat4& model_view);
 
-// Every uniform of CONTRACT.md section 1 for one scene lit by one light setup.
+// Every uniform of docs/interface.md section 3 for one scene lit by one light setup.
 UniformSet scene_uniforms(const spec::Scene& scene, const spec::Light& light, float aspect);
 
 }  // namespace grader::scene

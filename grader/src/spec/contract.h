@@ -1,4 +1,4 @@
-// The uniforms of CONTRACT.md section 1: their GLSL types and, for the lighting ones, the
+// The uniforms of docs/interface.md section 3: their GLSL types and, for the lighting ones, the
 // term they carry. Plain data.
 #pragma once
 

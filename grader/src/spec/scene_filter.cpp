@@ -22,10 +22,15 @@ Result<Task> only_scenes(const Task& task, const std::vector<std::string>& wante
     }
     if (!kept.lights.empty()) out.scenes.push_back(std::move(kept));
   }
-  for (std::size_t w = 0; w < wanted.size(); ++w)
-    if (!used[w])
-      return std::unexpected(Problem{
-          {task.spec_path, 0, 0}, "task " + task.name + " has no scene or scene/light '" + wanted[w] + "'"});
+  for (std::size_t w = 0; w < wanted.size(); ++w) {
+    if (used[w]) continue;
+    // Built member by member: a braced temporary here makes GCC 12 at -O3 warn falsely
+    // (-Wmaybe-uninitialized).
+    Problem problem;
+    problem.where.file = task.spec_path;
+    problem.message = "task " + task.name + " has no scene or scene/light '" + wanted[w] + "'";
+    return std::unexpected(std::move(problem));
+  }
   return out;
 }
 

@@ -14,7 +14,7 @@
 
 namespace grader::spec {
 
-// What the report judges. The first four are the lighting components of CONTRACT.md.
+// What the report judges. The first four are the lighting components of docs/tasks.md section 1.
 enum class Term { ambient, diffuse, specular, emission, geometry };
 inline constexpr Term kLightingTerms[] = {Term::ambient, Term::diffuse, Term::specular, Term::emission};
 const char* term_name(Term term);
@@ -130,6 +130,12 @@ struct Task {
   const JudgedTerm* judged(Term term) const;
   const Light* light(const std::string& light_name) const;
 };
+
+// What is wrong with grading `task` at `resolution` pixels within `memory_bytes` of address
+// space (0: no limit), in words, with the largest resolution that fits; "" when it fits. The
+// task reader asks it for the task's own resolution and the default limit; the command line for
+// a --resolution or --memory-mb a person gives.
+std::string memory_problem(const Task& task, int resolution, std::size_t memory_bytes);
 
 // Reads and validates a task file and its mistake library (mistakes/ beside it). Every problem
 // names the file, line and column.

@@ -11,6 +11,8 @@
 #include <toml++/toml.h>
 #include <glm/geometric.hpp>
 
+#include "core/input_file.h"
+#include "core/limits.h"
 #include "spec/contract.h"
 #include "spec/task.h"
 
@@ -18,6 +20,13 @@ namespace grader::spec {
 namespace {
 
 namespace fs = std::filesystem;
+
+// The largest coordinate (positions, translations, scale factors, directions) and the
+// largest colour (coefficients, light intensities) a task may give. A kilometre-sized object
+// (1e3) and a millimetre one (1e-3) are shipped hard cases; 1e6 leaves squared distances and
+// matrix products far inside float range (3.4e38). See docs/tasks.md section 9.
+constexpr double kMaxCoordinate = 1e6;
+constexpr double kMaxColour = 1e3;
 
 // Thrown inside this file only; parse_task turns it into a Result.
 struct SpecError {
@@ -93,18 +102,31 @@ class Reader {
     return static_cast<int>(value);
   }
 
-  glm::vec3 vec3(const toml::node& node, const std::string& what) const {
+  // Three numbers, each between -limit and limit. Every vector of a task is bounded so that
+  // what the grader derives from it (matrices, light vectors, squared distances, sums of
+  // terms) stays finite in the 32-bit floats the GPU computes with: a number finite as a
+  // double, such as 1e39, is not finite as a float.
+  glm::vec3 vec3(const toml::node& node, const std::string& what, double limit = kMaxCoordinate) const {
     const toml::array* array = node.as_array();
     if (array == nullptr || array->size() != 3)
       error(node, what + " must be a list of three numbers, like [0.5, 0.5, 0.5]");
     glm::vec3 out;
-    for (int i = 0; i < 3; ++i)
-      out[i] = static_cast<float>(number((*array)[static_cast<std::size_t>(i)], what));
+    for (int i = 0; i < 3; ++i) {
+      const toml::node& item = (*array)[static_cast<std::size_t>(i)];
+      const double value = number(item, what);
+      if (std::abs(value) > limit) {
+        std::ostringstream message;
+        message << what << " has " << value << ", but each of its numbers must be between " << -limit << " and "
+                << limit;
+        error(item, message.str());
+      }
+      out[i] = static_cast<float>(value);
+    }
     return out;
   }
 
   glm::vec3 colour(const toml::node& node, const std::string& what) const {
-    glm::vec3 out = vec3(node, what);
+    glm::vec3 out = vec3(node, what, kMaxColour);
     for (int i = 0; i < 3; ++i)
       if (out[i] < 0.0f) error(node, what + " must not be negative");
     return out;
@@ -186,7 +208,7 @@ Transform read_transform(const Reader& r, const toml::node& node) {
       if (std::abs(model.scale[i]) < 1e-6f)
         r.error(*n, "model.scale must not be zero along any axis (the normal matrix would not exist)");
   }
-  if (auto* n = t.get("rotate")) model.rotate_degrees = r.vec3(*n, "model.rotate");
+  if (auto* n = t.get("rotate")) model.rotate_degrees = r.vec3(*n, "model.rotate", 3600.0);
   if (auto* n = t.get("translate")) model.translate = r.vec3(*n, "model.translate");
   return model;
 }
@@ -374,6 +396,8 @@ Task read_task(const Reader& r, const toml::table& root) {
                                  "', which [lights] does not define");
     task.scenes.push_back(std::move(scene));
   }
+  if (std::string problem = memory_problem(task, task.resolution, kDefaultMemoryBytes); !problem.empty())
+    r.error(root.get("resolution") ? *root.get("resolution") : scenes_node, problem);
   return task;
 }
 
@@ -417,13 +441,13 @@ Result<std::vector<Mistake>> load_mistakes(const Task& task) {
   std::set<std::string> codes;
   for (const fs::path& folder : folders) {
     const std::string path = (folder / "mistake.toml").string();
-    std::ifstream in(path, std::ios::binary);
-    if (!in) return fail({path, 0, 0}, "every folder under mistakes/ needs a mistake.toml");
-    std::ostringstream text;
-    text << in.rdbuf();
+    if (not_a_regular_file(path) == "does not exist")
+      return fail({path, 0, 0}, "every folder under mistakes/ needs a mistake.toml");
+    Result<std::string> text = read_input_file(path, kMaxSpecBytes, "mistake file");
+    if (!text) return std::unexpected(text.error());
     Reader reader(path);
     try {
-      toml::table table = toml::parse(text.str(), path);
+      toml::table table = toml::parse(*text, path);
       Mistake mistake = read_mistake(reader, table, task, folder);
       for (const std::string* file : {&task.vertex_file, &task.fragment_file}) {
         std::error_code file_ec;
@@ -493,6 +517,29 @@ const Light* Task::light(const std::string& light_name) const {
   return nullptr;
 }
 
+std::string memory_problem(const Task& task, int resolution, std::size_t memory_bytes) {
+  if (memory_bytes == 0) return "";
+  std::size_t setups = 0;
+  for (const Scene& scene : task.scenes) setups += scene.lights.size();
+  if (setups == 0 || resolution <= 0) return "";
+  const auto pixels = static_cast<std::size_t>(resolution) * static_cast<std::size_t>(resolution);
+  const std::size_t needed = kBaseGradingBytes + setups * pixels * kBytesPerPixelAndSetup;
+  if (needed <= memory_bytes) return "";
+  // The largest resolution (a multiple of 16) whose renders fit.
+  int fits = 0;
+  if (memory_bytes > kBaseGradingBytes) {
+    const double room = static_cast<double>(memory_bytes - kBaseGradingBytes) /
+                        static_cast<double>(setups * kBytesPerPixelAndSetup);
+    fits = static_cast<int>(std::sqrt(room)) / 16 * 16;
+  }
+  return "grading " + std::to_string(setups) + " scene x light setups at " + std::to_string(resolution) +
+         " px needs about " + std::to_string(needed >> 20) + " MB of memory, more than the " +
+         std::to_string(memory_bytes >> 20) + " MB a grading process may use" +
+         (fits >= 16 ? ": " + std::to_string(fits) + " px is the most that fits (or use fewer setups)"
+                     : ": the GL driver and the grader alone need about " +
+                           std::to_string(kBaseGradingBytes >> 20) + " MB");
+}
+
 Result<Task> parse_task(const std::string& text, const std::string& spec_path) {
   Reader reader(spec_path);
   try {
@@ -508,11 +555,9 @@ Result<Task> parse_task(const std::string& text, const std::string& spec_path) {
 }
 
 Result<Task> load_task(const std::string& spec_path) {
-  std::ifstream in(spec_path, std::ios::binary);
-  if (!in) return fail({spec_path, 0, 0}, "cannot read the task file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  Result<Task> task = parse_task(text.str(), spec_path);
+  Result<std::string> text = read_input_file(spec_path, kMaxSpecBytes, "task file");
+  if (!text) return std::unexpected(text.error());
+  Result<Task> task = parse_task(*text, spec_path);
   if (!task) return task;
   // The files the task names, each blamed on the line that names it.
   for (const std::string* file : {&task->vertex_file, &task->fragment_file}) {
@@ -523,9 +568,9 @@ Result<Task> load_task(const std::string& spec_path) {
   }
   for (const Scene& scene : task->scenes) {
     std::error_code ec;
-    if (scene.mesh.shape == "obj" && !fs::is_regular_file(scene.mesh.file, ec))
-      return fail(scene.mesh.where,
-                  "the mesh file '" + scene.mesh.file + "' of scene '" + scene.name + "' does not exist");
+    if (scene.mesh.shape != "obj") continue;
+    if (std::string kind = not_a_regular_file(scene.mesh.file); !kind.empty())
+      return fail(scene.mesh.where, "the mesh file '" + scene.mesh.file + "' of scene '" + scene.name + "' " + kind);
   }
   Result<std::vector<Mistake>> mistakes = load_mistakes(*task);
   if (!mistakes) return std::unexpected(mistakes.error());

@@ -1,0 +1,7 @@
+// The fuzzer binary fuzz_frontend (libFuzzer's entry point; scripts/fuzz links AFL++'s driver).
+#include "targets.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  grader::fuzz::frontend(data, size);
+  return 0;
+}
