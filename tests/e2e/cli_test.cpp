@@ -210,6 +210,25 @@ TEST_F(CliTest, AMemoryLimitTooSmallForTheDriverSaysSoWithTheOptionToChange) {
   EXPECT_NE(big.output.find("px is the most that fits"), std::string::npos) << big.output;
 }
 
+// A scene whose object the camera never sees cannot tell right from wrong: the task is refused
+// at that scene, naming it, before any submission is judged.
+TEST_F(CliTest, ASceneThatDrawsNothingIsRefusedAtItsLine) {
+  std::string text = slurp(fs::path(GRADER_SOURCE_DIR) / "tests/data/tasks/phong-mini/task.toml");
+  const std::string folder = "folder = \"../../../../reference/phong\"";
+  ASSERT_NE(text.find(folder), std::string::npos);
+  text.replace(text.find(folder), folder.size(),
+               "folder = \"" + std::string(GRADER_SOURCE_DIR) + "/reference/phong\"");
+  const std::string model = "model = { rotate = [20.0, 35.0, 0.0] }";
+  ASSERT_NE(text.find(model), std::string::npos);
+  text.replace(text.find(model), model.size(), "model = { rotate = [20.0, 35.0, 0.0], translate = [500.0, 0.0, 0.0] }");
+  std::ofstream(dir_ / "task.toml") << text;
+  CommandResult r = run("check " + (dir_ / "task.toml").string() + " " + sample("phong", "reference") + " --no-cache");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  const int scene_line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + text.find("[[scenes]]"), '\n'));
+  EXPECT_NE(r.output.find("task.toml:" + std::to_string(scene_line) + ":"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("draws nothing of scene 'sphere'"), std::string::npos) << r.output;
+}
+
 TEST_F(CliTest, AnEndlessLoopTimesOutWithAReport) {
   const fs::path json = dir_ / "report.json";
   CommandResult r = run("check phong " + std::string(GRADER_SOURCE_DIR) +

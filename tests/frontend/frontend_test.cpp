@@ -437,6 +437,18 @@ TEST(FrontendDriverLog, Nvidia) {
   EXPECT_EQ(out[1].message, "\"x\" might be used before being initialized");
 }
 
+// Mesa's linker runs its errors together on one line; one diagnostic each, the rest counted.
+TEST(FrontendDriverLog, ErrorsRunTogetherAreSplitAndTheRestCounted) {
+  std::string log = "error: ";
+  for (int i = 0; i < 48; ++i) log += "insufficient contiguous locations available for vX" + std::to_string(i) + ".error: ";
+  log.erase(log.size() - 7);
+  const std::vector<Diagnostic> out = parse_driver_log(log + "\n", "link", {});
+  ASSERT_EQ(out.size(), 4u);
+  EXPECT_EQ(out[0].message, "insufficient contiguous locations available for vX0.");
+  EXPECT_EQ(out[2].message, "insufficient contiguous locations available for vX2.");
+  EXPECT_EQ(out[3].message, "and 45 more errors like these");
+}
+
 TEST(FrontendDriverLog, UnrecognisedLinesAreKeptWhole) {
   const std::vector<Diagnostic> out = parse_driver_log("  Link failed: too many varyings  \n\n", "link", {});
   ASSERT_EQ(out.size(), 1u);

@@ -79,6 +79,51 @@ TEST(InterfaceCheck, GoodProgramIsDrivable) {
   EXPECT_TRUE(c.findings.empty()) << codes(c);
 }
 
+// More values between the stages than GLSL 3.30 promises (15 vec4): not drivable, the same on
+// every driver (one refuses such a program with a page of errors, another crashes on it).
+std::string vertex_with_varyings(int count, const std::string& type) {
+  std::string declarations, writes;
+  for (int i = 0; i < count; ++i) {
+    declarations += "out " + type + " vX" + std::to_string(i) + ";\n";
+    writes += "  vX" + std::to_string(i) + " = " + type + "(" + std::to_string(i) + ".0);\n";
+  }
+  return "#version 330 core\nin vec3 aPosition;\nin vec3 aNormal;\nuniform mat4 uProjectionMatrix;\n"
+         "uniform mat4 uModelViewMatrix;\nout vec3 vNormal;\n" +
+         declarations + "void main() {\n" + writes +
+         "  vNormal = aNormal;\n  gl_Position = uProjectionMatrix * uModelViewMatrix * vec4(aPosition, 1.0);\n}\n";
+}
+
+// The fragment shader that reads them all.
+std::string fragment_reading(int count, const std::string& type) {
+  std::string declarations, sum = "0.0";
+  for (int i = 0; i < count; ++i) {
+    declarations += "in " + type + " vX" + std::to_string(i) + ";\n";
+    sum += " + vX" + std::to_string(i) + "[0][0]";
+  }
+  if (type.starts_with("vec")) {
+    for (std::size_t at; (at = sum.find("[0][0]")) != std::string::npos;) sum.replace(at, 6, ".x");
+  }
+  return fragment_source(declarations, " * (1.0 + 1e-30 * (" + sum + "))");
+}
+
+TEST(InterfaceCheck, MoreVaryingsThanGlsl330PromisesAreNotDrivable) {
+  const InterfaceCheck many = check(vertex_with_varyings(200, "vec4"), fragment_reading(200, "vec4"));
+  EXPECT_FALSE(many.drivable);
+  const Finding* f = find_code(many, "interface.too_many_varyings");
+  ASSERT_NE(f, nullptr) << codes(many);
+  EXPECT_NE(f->message.find("201 vec4 values"), std::string::npos) << f->message;  // vNormal too
+  EXPECT_NE(f->message.find("GL_MAX_VARYING_COMPONENTS"), std::string::npos) << f->message;
+  // A mat4 takes four locations: 4 of them and vNormal are 17.
+  EXPECT_NE(find_code(check(vertex_with_varyings(4, "mat4"), fragment_reading(4, "mat4")),
+                      "interface.too_many_varyings"),
+            nullptr);
+  // 14 and vNormal fit; and what the fragment shader does not read does not count.
+  const InterfaceCheck fits = check(vertex_with_varyings(14, "vec4"), fragment_reading(14, "vec4"));
+  EXPECT_EQ(find_code(fits, "interface.too_many_varyings"), nullptr) << codes(fits);
+  const InterfaceCheck unread = check(vertex_with_varyings(40, "vec4"), fragment_source("", ""));
+  EXPECT_EQ(find_code(unread, "interface.too_many_varyings"), nullptr) << codes(unread);
+}
+
 TEST(InterfaceCheck, MissingPositionIsNotDrivable) {
   const std::string vertex =
       "#version 330 core\n"

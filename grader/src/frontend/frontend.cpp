@@ -7,10 +7,12 @@
 #include <limits>
 #include <mutex>
 #include <regex>
+#include <set>
 #include <sstream>
 
 #include <glslang/Public/ResourceLimits.h>
 #include <glslang/Public/ShaderLang.h>
+#include <glslang/MachineIndependent/localintermediate.h>  // TIntermediate::computeTypeLocationSize
 
 namespace grader::frontend {
 namespace {
@@ -314,8 +316,29 @@ std::vector<Diagnostic> parse_driver_log(const std::string& log, const std::stri
       d.severity = m[2] == "error" ? Severity::error : Severity::warning;
       d.message = m[3];
     } else if (!trim(entry).empty()) {
-      d.message = trim(entry);
-      d.severity = entry.find("warning") != std::string::npos ? Severity::warning : Severity::error;
+      // Mesa's linker runs its messages together on one line ("error: a.error: b."): one
+      // diagnostic each, and after a few, one that counts the rest.
+      std::vector<std::string> parts;
+      std::string rest = trim(entry);
+      if (rest.starts_with("error: ")) rest.erase(0, 7);
+      for (std::size_t at; (at = rest.find("error: ")) != std::string::npos;) {
+        parts.push_back(trim(rest.substr(0, at)));
+        rest.erase(0, at + 7);
+      }
+      parts.push_back(trim(rest));
+      constexpr std::size_t kShown = 3;
+      for (std::size_t i = 0; i < parts.size() && i < kShown; ++i) {
+        Diagnostic part = d;
+        part.message = parts[i];
+        part.severity = parts[i].find("warning") != std::string::npos ? Severity::warning : Severity::error;
+        out.push_back(std::move(part));
+      }
+      if (parts.size() > kShown) {
+        d.message = "and " + std::to_string(parts.size() - kShown) + " more errors like these";
+        d.severity = Severity::error;
+        out.push_back(std::move(d));
+      }
+      continue;
     } else {
       continue;
     }
@@ -380,6 +403,27 @@ Analysis analyze(const ShaderFile& vertex, const ShaderFile& fragment) {
     const glslang::TObjectReflection& out = program.getPipeOutput(i);
     if (out.name.rfind("gl_", 0) == 0) continue;
     result.outputs.push_back({out.name, gl_type_name(out.glDefineType)});
+  }
+
+  // What the vertex stage passes on and the fragment stage reads: the outputs of a program of
+  // the vertex stage alone that a program of the fragment stage alone takes in (the reflection
+  // of the whole program names only its first stage's inputs and last stage's outputs).
+  glslang::TProgram vertex_only, fragment_only;
+  vertex_only.addShader(&vs);
+  fragment_only.addShader(&fs);
+  // EShReflectionIntermediateIO: a one-stage program's own outputs (or inputs) are its pipe
+  // outputs (inputs); without it glslang reflects vertex inputs and fragment outputs only.
+  const auto options = static_cast<EShReflectionOptions>(EShReflectionIntermediateIO);
+  if (vertex_only.link(kMessages) && vertex_only.buildReflection(options) && fragment_only.link(kMessages) &&
+      fragment_only.buildReflection(options)) {
+    std::set<std::string> read;
+    for (int i = 0; i < fragment_only.getNumPipeInputs(); ++i) read.insert(fragment_only.getPipeInput(i).name);
+    for (int i = 0; i < vertex_only.getNumPipeOutputs(); ++i) {
+      const glslang::TObjectReflection& out = vertex_only.getPipeOutput(i);
+      if (out.name.rfind("gl_", 0) == 0 || out.getType() == nullptr || !read.count(out.name)) continue;
+      result.varyings.push_back({out.name, gl_type_name(out.glDefineType)});
+      result.varying_slots += glslang::TIntermediate::computeTypeLocationSize(*out.getType(), EShLangVertex);
+    }
   }
   return result;
 }

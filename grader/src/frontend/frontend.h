@@ -28,6 +28,8 @@ struct Analysis {
   std::vector<Variable> uniforms;    // active uniforms (either stage)
   std::vector<Variable> attributes;  // active vertex-stage inputs
   std::vector<Variable> outputs;     // fragment-stage outputs
+  std::vector<Variable> varyings;    // vertex-stage outputs the fragment stage reads (not gl_*)
+  int varying_slots = 0;             // the vec4 locations they take (a mat3 takes 3, an array each element)
 };
 
 Analysis analyze(const ShaderFile& vertex, const ShaderFile& fragment);

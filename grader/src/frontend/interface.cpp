@@ -25,6 +25,10 @@ const Variable* find(const std::vector<Variable>& list, const std::string& name)
 
 }  // namespace
 
+// The vec4 locations between the stages that GLSL 3.30 guarantees: GL_MAX_VARYING_COMPONENTS,
+// at least 60, over 4.
+constexpr int kMaxVaryingSlots = 15;
+
 InterfaceCheck check_interface(const Analysis& analysis, const spec::Task& task) {
   InterfaceCheck check;
   auto fatal = [&](std::string code, std::string message, std::string hint) {
@@ -32,6 +36,25 @@ InterfaceCheck check_interface(const Analysis& analysis, const spec::Task& task)
     check.findings.push_back(
         interface_finding(Severity::error, "", std::move(code), std::move(message), std::move(hint)));
   };
+
+  // What the vertex shader passes to the fragment shader must fit what every GLSL 3.30 driver
+  // takes (GL_MAX_VARYING_COMPONENTS is at least 60: 15 vec4 locations). Beyond that one
+  // driver refuses the program with a page of errors, another crashes on it (Mesa has); the
+  // course's lighting needs a handful. The same answer on every driver.
+  if (analysis.varying_slots > kMaxVaryingSlots) {
+    std::string names;
+    for (std::size_t i = 0; i < analysis.varyings.size() && i < 4; ++i)
+      names += (i ? ", " : "") + analysis.varyings[i].name;
+    if (analysis.varyings.size() > 4) names += ", ...";
+    fatal("interface.too_many_varyings",
+          "The vertex shader passes " + std::to_string(analysis.varying_slots) +
+              " vec4 values to the fragment shader (" + names + "), more than the " +
+              std::to_string(kMaxVaryingSlots) +
+              " that GLSL 3.30 promises (60 components, GL_MAX_VARYING_COMPONENTS); a GL driver may refuse "
+              "such a program or crash on it.",
+          "Pass only what the fragment shader needs, such as the view-space position and normal, and "
+          "compute the rest per fragment.");
+  }
 
   // Attributes: the grader feeds aPosition and aNormal, as vec3.
   const Variable* position = find(analysis.attributes, "aPosition");

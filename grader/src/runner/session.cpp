@@ -119,6 +119,20 @@ std::expected<std::unique_ptr<Session>, GraderError> Session::open(const spec::T
     }
     session->setup_mesh_.push_back(found->second);
   }
+  // A scene whose object the reference puts nowhere on screen (outside the camera's view,
+  // behind it, too small for a pixel) cannot tell a right answer from a wrong one: every
+  // submission that draws nothing there would agree with it. The task is broken at that scene.
+  // (Every check renders these anyway; they are cached from here on.)
+  for (std::size_t s = 0; s < session->setups_.size(); ++s) {
+    const Image& full = session->reference_render(s, plan::full_pass());
+    if (std::find(full.covered.begin(), full.covered.end(), std::uint8_t{1}) != full.covered.end()) continue;
+    const spec::Scene& scene = task.scenes[session->setups_[s].scene];
+    return std::unexpected(GraderError{
+        format_location(scene.where) + ": the reference draws nothing of scene '" + scene.name + "' under light '" +
+        task.lights[session->setups_[s].light].name +
+        "': the object is not in the camera's view (look at camera.eye, camera.target, model.translate and "
+        "model.scale), so no submission could be judged there"});
+  }
   return session;
 }
 
