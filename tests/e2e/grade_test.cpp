@@ -224,6 +224,21 @@ TEST_F(GradeTest, AFullDiskStopsTheRunWithTheReasonAndTheClassResumes) {
   EXPECT_NE(read_only.output.find("Read-only file system"), std::string::npos) << read_only.output;
 }
 
+// A student folder named like a file grade writes for the class in --out (summary.json,
+// index.html, a shard's summary.3.csv) would stand where it is written: refused before grading.
+TEST_F(GradeTest, AStudentFolderNamedLikeAClassFileIsRefusedBeforeGrading) {
+  for (const char* name : {"summary.json", "index.html", "summary.3.csv"}) {
+    SCOPED_TRACE(name);
+    fs::remove_all(dir_ / "small");
+    fs::create_directories(dir_ / "small");
+    fs::copy(kSamples / "reference", dir_ / "small" / name);
+    CommandResult r = grader("grade phong " + (dir_ / "small").string() + " --out " + (dir_ / "out").string());
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_NE(r.output.find(std::string("named '") + name + "'"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(dir_ / "out" / name / "report.json"));
+  }
+}
+
 TEST_F(GradeTest, RunningOutOfMemoryEndsOnlyThatSubmission) {
   CommandResult r = grader(
       "grade phong " + root_.string() + " --out " + (dir_ / "out").string() + " --timeout 8 --memory-mb 2048",

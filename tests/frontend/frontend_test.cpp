@@ -287,6 +287,16 @@ TEST(FrontendAnalyze, AmbiguousUnexpectedMarkLeavesTheColumnToTheDriver) {
   EXPECT_EQ(a.diagnostics[0].column, 19);
 }
 
+// Mesa's columns count a line's indentation as one character: a column inside it is the line's
+// first mark.
+TEST(FrontendDriverColumns, AColumnInsideTheIndentationIsTheLinesFirstMark) {
+  std::vector<Diagnostic> ours(1);
+  ours[0].stage = "fragment", ours[0].line = 2, ours[0].source = "glslang";
+  const ShaderFile fragment{"f.glsl", "void main() {\n        float x = 1.0\n}\n"};
+  take_driver_columns(ours, parse_driver_log("0:2(2): error: a\n", "fragment", fragment), nullptr, &fragment);
+  EXPECT_EQ(ours[0].column, 9);
+}
+
 TEST(FrontendDriverColumns, OnlyTheSameStageAndLineLendAColumn) {
   std::vector<Diagnostic> ours(3);
   ours[0].stage = "fragment", ours[0].line = 4, ours[0].source = "glslang";
@@ -370,15 +380,18 @@ ShaderFile fragment_with_line_directive(const std::string& directive) {
 }
 
 TEST(FrontendLineDirective, ErrorsStayOnTheFilesOwnLines) {
-  for (const std::string directive : {"#line 100", "#line 2147483640", "#line 4294967295", "#line 3 7",
-                                      "#line 99999999999999999999999", "#line 0"}) {
+  for (const std::string directive :
+       {"#line 100", "#line 2147483640", "#line 4294967295", "#line 3 7", "#line 99999999999999999999999",
+        "#line 0", "#line 0x10", "#line 010", "#line 10+5", "#line (100)", "#define L 100\n#line L",
+        "#if 0\n#line 500\n#endif"}) {
     const Analysis a = analyze(kVertex, fragment_with_line_directive(directive));
     EXPECT_FALSE(a.fragment_compiled) << directive;
     ASSERT_GE(error_count(a.diagnostics), 1u) << directive << "\n" << dump(a.diagnostics);
-    for (const Diagnostic& d : a.diagnostics) {
-      EXPECT_GE(d.line, 0) << directive;
-      EXPECT_LE(d.line, 7) << directive << ": a line the file does not have\n" << dump(a.diagnostics);
-    }
+    // The error is where the ';' is missed, whatever the directive: line 6, after its own lines.
+    const int extra = static_cast<int>(std::count(directive.begin(), directive.end(), '\n'));
+    const auto error = std::find_if(a.diagnostics.begin(), a.diagnostics.end(),
+                                    [](const Diagnostic& d) { return d.severity == Severity::error; });
+    EXPECT_EQ(error->line, 6 + extra) << directive << "\n" << dump(a.diagnostics);
   }
   // Where the numbering can be followed back, the error is on line 6, and the hint names line 5.
   const Analysis a = analyze(kVertex, fragment_with_line_directive("#line 100"));
@@ -388,16 +401,18 @@ TEST(FrontendLineDirective, ErrorsStayOnTheFilesOwnLines) {
       << dump(a.diagnostics);
 }
 
-TEST(FrontendLineDirective, DriverLogLinesAreMappedBackToo) {
-  const ShaderFile file = fragment_with_line_directive("#line 100");
+// What a compiler sees has no `#line` (frontend::without_line_directives): the lines stay, empty.
+TEST(FrontendLineDirective, TheDirectivesAreLeftOutOfWhatIsCompiled) {
+  EXPECT_EQ(without_line_directives("a\n#line 100\n  # line 5 7\nb\n#linear\n"), "a\n\n\nb\n#linear\n");
+  EXPECT_EQ(without_line_directives("#line 1"), "");
+  // A driver's log names lines past any int only when something went wrong: no line, then.
   const std::vector<Diagnostic> out =
-      parse_driver_log("0:103(3): error: a\n0:2147483650(1): error: b\n0:7(1): error: c\n", "fragment", file);
-  ASSERT_EQ(out.size(), 3u);
-  EXPECT_EQ(out[0].line, 6);
-  EXPECT_EQ(out[0].column, 3);
-  EXPECT_EQ(out[1].line, 0);  // no line of the file: the message stays, placed nowhere
-  EXPECT_EQ(out[1].column, 0);
-  EXPECT_EQ(out[2].line, 0);
+      parse_driver_log("0:2147483650(1): error: b\n0:7(3): error: c\n", "fragment", {"f.glsl", ""});
+  ASSERT_EQ(out.size(), 2u);
+  EXPECT_EQ(out[0].line, 0);
+  EXPECT_EQ(out[0].column, 0);
+  EXPECT_EQ(out[1].line, 7);
+  EXPECT_EQ(out[1].column, 3);
 }
 
 TEST(FrontendDriverLog, Mesa) {

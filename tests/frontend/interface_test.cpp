@@ -100,8 +100,9 @@ std::string fragment_reading(int count, const std::string& type) {
     declarations += "in " + type + " vX" + std::to_string(i) + ";\n";
     sum += " + vX" + std::to_string(i) + "[0][0]";
   }
-  if (type.starts_with("vec")) {
-    for (std::size_t at; (at = sum.find("[0][0]")) != std::string::npos;) sum.replace(at, 6, ".x");
+  if (!type.starts_with("mat")) {  // a matrix's first number is [0][0]; a vector's .x; a float itself
+    const std::string element = type == "float" ? "" : ".x";
+    for (std::size_t at; (at = sum.find("[0][0]")) != std::string::npos;) sum.replace(at, 6, element);
   }
   return fragment_source(declarations, " * (1.0 + 1e-30 * (" + sum + "))");
 }
@@ -111,15 +112,18 @@ TEST(InterfaceCheck, MoreVaryingsThanGlsl330PromisesAreNotDrivable) {
   EXPECT_FALSE(many.drivable);
   const Finding* f = find_code(many, "interface.too_many_varyings");
   ASSERT_NE(f, nullptr) << codes(many);
-  EXPECT_NE(f->message.find("201 vec4 values"), std::string::npos) << f->message;  // vNormal too
+  EXPECT_NE(f->message.find("803 numbers"), std::string::npos) << f->message;  // vNormal's 3 too
   EXPECT_NE(f->message.find("GL_MAX_VARYING_COMPONENTS"), std::string::npos) << f->message;
-  // A mat4 takes four locations: 4 of them and vNormal are 17.
+  // A mat4 holds 16 numbers: 4 of them and vNormal are 67.
   EXPECT_NE(find_code(check(vertex_with_varyings(4, "mat4"), fragment_reading(4, "mat4")),
                       "interface.too_many_varyings"),
             nullptr);
-  // 14 and vNormal fit; and what the fragment shader does not read does not count.
+  // 14 vec4 and vNormal (59) fit, so do 50 floats (53); and what the fragment shader does not
+  // read does not count.
   const InterfaceCheck fits = check(vertex_with_varyings(14, "vec4"), fragment_reading(14, "vec4"));
   EXPECT_EQ(find_code(fits, "interface.too_many_varyings"), nullptr) << codes(fits);
+  const InterfaceCheck floats = check(vertex_with_varyings(50, "float"), fragment_reading(50, "float"));
+  EXPECT_EQ(find_code(floats, "interface.too_many_varyings"), nullptr) << codes(floats);
   const InterfaceCheck unread = check(vertex_with_varyings(40, "vec4"), fragment_source("", ""));
   EXPECT_EQ(find_code(unread, "interface.too_many_varyings"), nullptr) << codes(unread);
 }

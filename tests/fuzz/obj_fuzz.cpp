@@ -1,4 +1,4 @@
-// The fuzzer binary fuzz_obj (libFuzzer's entry point; scripts/fuzz links AFL++'s driver).
+// The fuzzer binary fuzz_obj: libFuzzer's entry point (scripts/fuzz links libFuzzer).
 #include "targets.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

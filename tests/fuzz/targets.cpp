@@ -34,9 +34,9 @@ const char* const kVertex =
 }  // namespace
 
 void task_file(const std::uint8_t* data, std::size_t size) {
-  // A folder that does not exist: the reader refuses the reference folder at its line, after
-  // reading everything else.
-  [[maybe_unused]] auto task = spec::parse_task(text_of(data, size), "/nonexistent/fuzz/task.toml");
+  // As if beside the shipped tasks, so that a task file's "../../reference/<task>" exists and
+  // the reader goes on to the terms, lights and scenes after it.
+  [[maybe_unused]] auto task = spec::parse_task(text_of(data, size), GRADER_SOURCE_DIR "/tasks/fuzz/task.toml");
 }
 
 void obj(const std::uint8_t* data, std::size_t size) {

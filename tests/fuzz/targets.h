@@ -1,7 +1,7 @@
 // Fuzz targets: the readers of what a person writes (a task file, an OBJ mesh, a pair of
 // shaders), each taking any bytes. Whatever is wrong with the input must come back as a
 // problem or a diagnostic, never as a crash, a hang or unbounded memory. scripts/fuzz runs them
-// under AFL++ (each *_fuzz.cpp is one fuzzer binary); tests/fuzz/regression_test.cpp runs them
+// under libFuzzer (each *_fuzz.cpp is one fuzzer binary); tests/fuzz/regression_test.cpp runs them
 // on every input a fuzzer ever found to crash (tests/data/fuzz/<target>/).
 #pragma once
 

@@ -51,6 +51,19 @@ TEST(Isolate, TheTimeLimitCountsFromWhenTheWorkIsReady) {
   EXPECT_NE(slow_work.message.find("longer than 0.3 s"), std::string::npos) << slow_work.message;
 }
 
+// Work that is done (its report delivered) when the limit strikes, while its process ends, is
+// not a timeout: one check, one report (found by probing: a pass and then a timeout).
+TEST(Isolate, WorkThatIsDoneWhenTheLimitStrikesIsNotATimeout) {
+  const IsolationResult r = run_isolated(
+      [](const std::function<void()>& ready) {
+        ready();
+        return 5;
+      },
+      {1e-9, 0});
+  EXPECT_EQ(r.ending, IsolationResult::Ending::exited) << r.message;
+  EXPECT_EQ(r.exit_code, 5);
+}
+
 TEST(Isolate, ASegfaultEndsOnlyTheChild) {
   const IsolationResult r = run_isolated(
       [] {

@@ -497,6 +497,15 @@ TEST(MeshObj, CoordinatesBeyondWhatTheGraderRendersAreRefusedAtTheirLine) {
   EXPECT_NE(mesh.error().message.find("between -1e6 and 1e6"), std::string::npos) << mesh.error().message;
 }
 
+TEST(MeshObj, AFaceOfTooManyCornersIsRefusedAtItsLine) {
+  std::string text = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf";
+  for (int i = 0; i < 300; ++i) text += " " + std::to_string(1 + i % 3);
+  const auto mesh = parse_obj(text + "\n", "many.obj");
+  ASSERT_FALSE(mesh.has_value());
+  EXPECT_EQ(mesh.error().where.line, 4);
+  EXPECT_NE(mesh.error().message.find("300 corners"), std::string::npos) << mesh.error().message;
+}
+
 TEST(MeshObj, AMeshOfOnlyZeroAreaTrianglesIsRefused) {
   const auto mesh = load_obj(mesh_path("zero_area.obj"));
   ASSERT_FALSE(mesh.has_value());

@@ -197,5 +197,17 @@ TEST_F(SpecValidation, NumbersTheGraderCannotRenderAreRefusedAtTheirLine) {
   }
 }
 
+// A dotted key of thousands of parts made the TOML reader recurse until the stack overflowed
+// (found by probing): refused at its line, in the task file and in a mistake file alike.
+TEST_F(SpecValidation, AKeyOfThousandsOfDottedPartsIsRefusedAtItsLine) {
+  std::string key = "a";
+  for (int i = 0; i < 35000; ++i) key += ".a";
+  text_ += "\n[" + key + "]\n";
+  Result<Task> task = load();
+  ASSERT_FALSE(task.has_value());
+  EXPECT_EQ(task.error().where.line, line_of(text_, "[a.a.a"));
+  EXPECT_NE(task.error().message.find("dotted parts"), std::string::npos) << task.error().message;
+}
+
 }  // namespace
 }  // namespace grader::spec

@@ -469,8 +469,9 @@ std::expected<json, std::string> bench_task(const spec::Task& task, const std::v
   std::string rendered_sample = task.reference_dir;
   for (const json& s : (*warm)["samples"])
     if (s["renders"].get<int>() > 0 && s["name"] != "reference") {
+      const std::string name = s["name"].get<std::string>();  // a string, not a json, to compare with
       for (const runner::Sample& sample : corpus)
-        if (sample.name == s["name"]) rendered_sample = sample.folder;
+        if (sample.name == name) rendered_sample = sample.folder;
       break;
     }
   const int naive_count = options.naive_renders > 0 ? options.naive_renders : (options.quick ? 2 : 8);

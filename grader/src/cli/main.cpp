@@ -24,6 +24,7 @@
 #include "report/summary.h"
 #include "report/text.h"
 #include "runner/bulk.h"
+#include "core/input_file.h"
 #include "runner/isolate.h"
 #include "runner/samples.h"
 #include "runner/unfinished.h"
@@ -39,6 +40,12 @@ constexpr int kPass = 0, kFail = 1, kGraderError = 2;
 int grader_error(const std::string& message) {
   std::cerr << "grader: " << message << "\n";
   return kGraderError;
+}
+
+// Whether a file is there; a path the filesystem refuses counts as not there.
+bool file_exists(const fs::path& path) {
+  std::error_code ec;
+  return fs::exists(path, ec);
 }
 
 // Writes the report where it was asked for and prints the summary; returns the exit code.
@@ -111,8 +118,13 @@ int run_check(const CheckArgs& a) {
     if (!a.vertex.empty() || !a.fragment.empty())
       return grader_error("give either a SUBMISSION folder or --vert and --frag, not both");
     std::error_code ec;
-    if (!fs::is_directory(a.folder, ec))
-      return grader_error("the submission folder '" + a.folder + "' does not exist");
+    if (!fs::is_directory(a.folder, ec)) {
+      const std::string kind = grader::not_a_regular_file(a.folder);
+      if (kind.empty())  // a file: the usual slip is to give one of the shaders
+        return grader_error("'" + a.folder + "' is a file; give the folder that holds " + task->vertex_file +
+                            " and " + task->fragment_file + ", or give the files with --vert and --frag");
+      return grader_error("the submission folder '" + a.folder + "' " + kind);
+    }
     submission.folder = a.folder;
   } else {
     if (a.vertex.empty() || a.fragment.empty())
@@ -134,7 +146,10 @@ int run_check(const CheckArgs& a) {
                                                     : " (raise --memory-mb, or give 0 for no limit)"));
   auto work = [&](const std::function<void()>& ready) -> int {
     auto report = grader::check(*task, submission, options, ready);
-    if (!report) return grader_error(report.error().message + grader::runner::memory_limit_hint(memory));
+    if (!report)
+      return grader_error(report.error().message + (grader::runner::is_backend_failure(report.error().message)
+                                                         ? grader::runner::memory_limit_hint(memory)
+                                                         : std::string()));
     return deliver(*report, a.json_path, a.out_dir, a.quiet, a.gradescope);
   };
   if (a.watch) {
@@ -403,7 +418,7 @@ int run_merge(const std::string& dir) {
   if (std::string problem = check_shards(dir, shard_students); !problem.empty()) return grader_error(problem);
   std::vector<std::string> students;
   for (const auto& entry : fs::directory_iterator(dir, ec))
-    if (entry.is_directory() && fs::exists(entry.path() / "report.json"))
+    if (std::error_code entry_ec; entry.is_directory(entry_ec) && fs::exists(entry.path() / "report.json", entry_ec))
       students.push_back(entry.path().filename().string());
   std::sort(students.begin(), students.end());
   for (const std::string& student : students) {
@@ -415,7 +430,7 @@ int run_merge(const std::string& dir) {
       return grader_error(path + " is a report for task '" + r.task + "', the others are for '" + task + "'");
     task = r.task;
     rows.push_back({student, r.verdict, r.score, r.max_score, r.wrong, r.codes,
-                    fs::exists(fs::path(dir) / student / "report.html")});
+                    file_exists(fs::path(dir) / student / "report.html")});
   }
   if (rows.empty()) return grader_error("no reports under " + dir);
   if (shard_students > rows.size())
@@ -498,7 +513,7 @@ int run_grade(const GradeArgs& a) {
   std::vector<grader::report::StudentRow> rows;
   for (const grader::runner::StudentResult& r : *results)
     rows.push_back({r.student, r.verdict, r.score, r.max_score, r.wrong, r.codes,
-                    fs::exists(fs::path(a.out_dir) / r.student / "report.html")});
+                    file_exists(fs::path(a.out_dir) / r.student / "report.html")});
   const std::string suffix = options.shard_count > 1 ? "." + std::to_string(options.shard_index) : "";
   if (int code = write_summary(a.out_dir, suffix, *task, rows, options.shard_index, options.shard_count);
       code != kPass)
@@ -528,7 +543,7 @@ int run_grade(const GradeArgs& a) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+static int run(int argc, char** argv) {
   CLI::App app{"Grades GLSL lighting assignments term by term."};
   app.require_subcommand(1);
 
@@ -688,4 +703,17 @@ int main(int argc, char** argv) {
     return run_verify(verify_tasks, samples_root, verify_backend, junit_path,
                       verify_no_cache ? "" : verify_cache, isatty(STDOUT_FILENO) != 0, verify_scenes);
   return kGraderError;
+}
+
+
+// Every error a person can cause comes back as a value; should a library throw all the same,
+// the grader says so and exits 2 instead of aborting.
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& error) {
+    return grader_error(std::string("internal error: ") + error.what() + " (please report it, with the command)");
+  } catch (...) {
+    return grader_error("internal error (please report it, with the command)");
+  }
 }

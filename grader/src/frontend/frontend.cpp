@@ -12,7 +12,7 @@
 
 #include <glslang/Public/ResourceLimits.h>
 #include <glslang/Public/ShaderLang.h>
-#include <glslang/MachineIndependent/localintermediate.h>  // TIntermediate::computeTypeLocationSize
+#include <glslang/Include/Types.h>  // TType::computeNumComponents
 
 namespace grader::frontend {
 namespace {
@@ -74,54 +74,13 @@ std::string gl_type_name(int gl_type) {
   }
 }
 
-// `#line N` makes the compilers number the lines after it from N (GLSL 3.30, section 3.4), so
-// their messages name lines the file does not have, or numbers past any int. A person (and an
-// editor) wants the file's own line: this maps a reported line back to the first line of the
-// file that the compiler numbers so, and to 0 (no line) when none is.
-class LineMap {
- public:
-  explicit LineMap(const std::vector<std::string>& lines) {
-    static const std::regex directive(R"(^\s*#\s*line\s+(\d+)\b.*$)");
-    numbers_.reserve(lines.size());
-    long long next = 1;
-    for (const std::string& text : lines) {
-      numbers_.push_back(next);
-      std::smatch m;
-      if (std::regex_match(text, m, directive)) {
-        renumbered_ = true;
-        // A number too long for any counter: no reported line can be the ones after it.
-        next = parse(m[1]).value_or(std::numeric_limits<long long>::min() / 2);
-      } else {
-        ++next;
-      }
-    }
-  }
-
-  // The file's line for a line number as a compiler reported it (decimal digits, perhaps
-  // negative where the compiler's 32-bit counter wrapped: compared modulo 2^32).
-  int file_line(const std::string& reported) const {
-    const std::optional<long long> number = parse(reported);
-    if (!number) return 0;
-    if (!renumbered_)
-      return *number > 0 && *number <= std::numeric_limits<int>::max() ? static_cast<int>(*number) : 0;
-    for (std::size_t i = 0; i < numbers_.size(); ++i)
-      if (static_cast<std::uint32_t>(numbers_[i]) == static_cast<std::uint32_t>(*number))
-        return static_cast<int>(i) + 1;
-    return 0;
-  }
-
- private:
-  // Empty where the text is not a number that fits.
-  static std::optional<long long> parse(const std::string& digits) {
-    long long value = 0;
-    const auto [end, error] = std::from_chars(digits.data(), digits.data() + digits.size(), value);
-    if (error != std::errc() || end != digits.data() + digits.size()) return std::nullopt;
-    return value;
-  }
-
-  std::vector<long long> numbers_;  // the compiler's number for each line of the file
-  bool renumbered_ = false;
-};
+// A line number as a compiler reported it (decimal digits, perhaps negative), or 0 where it is
+// not one (a number past any int, or below 1).
+int reported_line(const std::string& digits) {
+  int value = 0;
+  const auto [end, error] = std::from_chars(digits.data(), digits.data() + digits.size(), value);
+  return error == std::errc() && end == digits.data() + digits.size() && value > 0 ? value : 0;
+}
 
 // A glslang message names no column; where it quotes a token, the token's place in the line
 // is the column a person wants.
@@ -207,7 +166,6 @@ void parse_glslang_log(const std::string& log, const std::string& stage, const S
   static const std::regex placed(R"(^(ERROR|WARNING): (.*?):(-?\d+): '(.*?)' : *(.*?) *$)");
   static const std::regex plain(R"(^(ERROR|WARNING): (.*?) *$)");
   const std::vector<std::string> lines = split_lines(file.text);
-  const LineMap line_map(lines);
   for (const std::string& entry : split_lines(log)) {
     std::smatch m;
     Diagnostic d;
@@ -216,7 +174,7 @@ void parse_glslang_log(const std::string& log, const std::string& stage, const S
     d.source = "glslang";
     if (std::regex_match(entry, m, placed)) {
       d.severity = m[1] == "ERROR" ? Severity::error : Severity::warning;
-      d.line = line_map.file_line(m[3]);
+      d.line = reported_line(m[3]);
       const std::string token = m[4];
       std::string message = m[5];
       if (token.empty() && message == "compilation terminated") continue;
@@ -288,9 +246,24 @@ const EShMessages kMessages = static_cast<EShMessages>(EShMsgCascadingErrors);
 
 }  // namespace
 
+std::string without_line_directives(const std::string& text) {
+  static const std::regex directive(R"(^[ \t]*#[ \t]*line\b)");
+  std::string out;
+  out.reserve(text.size());
+  std::size_t start = 0;
+  while (start < text.size()) {
+    std::size_t end = text.find('\n', start);
+    if (end == std::string::npos) end = text.size();
+    const std::string line = text.substr(start, end - start);
+    if (!std::regex_search(line, directive)) out += line;
+    if (end < text.size()) out += '\n';
+    start = end + 1;
+  }
+  return out;
+}
+
 std::vector<Diagnostic> parse_driver_log(const std::string& log, const std::string& stage,
                                          const ShaderFile& file) {
-  const LineMap line_map(split_lines(file.text));
   auto small_number = [](const std::string& digits) {
     int value = 0;
     const auto [end, error] = std::from_chars(digits.data(), digits.data() + digits.size(), value);
@@ -307,12 +280,12 @@ std::vector<Diagnostic> parse_driver_log(const std::string& log, const std::stri
     d.file = file.name;
     d.source = "driver";
     if (std::regex_match(entry, m, mesa)) {
-      d.line = line_map.file_line(m[1]);
+      d.line = reported_line(m[1]);
       d.column = d.line > 0 ? small_number(m[2]) : 0;
       d.severity = m[3] == "error" ? Severity::error : Severity::warning;
       d.message = m[4];
     } else if (std::regex_match(entry, m, nvidia)) {
-      d.line = line_map.file_line(m[1]);
+      d.line = reported_line(m[1]);
       d.severity = m[2] == "error" ? Severity::error : Severity::warning;
       d.message = m[3];
     } else if (!trim(entry).empty()) {
@@ -347,13 +320,25 @@ std::vector<Diagnostic> parse_driver_log(const std::string& log, const std::stri
   return out;
 }
 
-void take_driver_columns(std::vector<Diagnostic>& diagnostics, const std::vector<Diagnostic>& driver) {
+void take_driver_columns(std::vector<Diagnostic>& diagnostics, const std::vector<Diagnostic>& driver,
+                         const ShaderFile* vertex, const ShaderFile* fragment) {
   for (Diagnostic& d : diagnostics) {
     if (d.source != "glslang" || d.column > 0 || d.line < 1) continue;
     const auto same_place = std::find_if(driver.begin(), driver.end(), [&](const Diagnostic& from) {
       return from.stage == d.stage && from.line == d.line && from.column > 0;
     });
-    if (same_place != driver.end()) d.column = same_place->column;
+    if (same_place == driver.end()) continue;
+    d.column = same_place->column;
+    // Mesa counts columns in its preprocessed text, where a line's indentation has shrunk to
+    // one character: a column inside the indentation means the line's first mark.
+    const ShaderFile* file = d.stage == "vertex" ? vertex : d.stage == "fragment" ? fragment : nullptr;
+    if (file == nullptr) continue;
+    const std::vector<std::string> lines = split_lines(file->text);
+    if (d.line > static_cast<int>(lines.size())) continue;
+    const std::string& text = lines[static_cast<std::size_t>(d.line - 1)];
+    const auto first_mark = text.find_first_not_of(" \t");
+    if (first_mark != std::string::npos && d.column <= static_cast<int>(first_mark))
+      d.column = static_cast<int>(first_mark) + 1;
   }
 }
 
@@ -362,9 +347,11 @@ Analysis analyze(const ShaderFile& vertex, const ShaderFile& fragment) {
   Analysis result;
   glslang::TShader vs(EShLangVertex);
   glslang::TShader fs(EShLangFragment);
+  const std::string compiled[2] = {without_line_directives(vertex.text), without_line_directives(fragment.text)};
   auto compile = [&](glslang::TShader& shader, const ShaderFile& file, const char* stage) {
-    const char* text = file.text.c_str();
-    const int length = static_cast<int>(file.text.size());
+    const std::string& source = &file == &vertex ? compiled[0] : compiled[1];
+    const char* text = source.c_str();
+    const int length = static_cast<int>(source.size());
     const char* name = file.name.c_str();
     shader.setStringsWithLengthsAndNames(&text, &length, &name, 1);
     shader.setAutoMapLocations(false);
@@ -422,7 +409,7 @@ Analysis analyze(const ShaderFile& vertex, const ShaderFile& fragment) {
       const glslang::TObjectReflection& out = vertex_only.getPipeOutput(i);
       if (out.name.rfind("gl_", 0) == 0 || out.getType() == nullptr || !read.count(out.name)) continue;
       result.varyings.push_back({out.name, gl_type_name(out.glDefineType)});
-      result.varying_slots += glslang::TIntermediate::computeTypeLocationSize(*out.getType(), EShLangVertex);
+      result.varying_components += out.getType()->computeNumComponents();
     }
   }
   return result;

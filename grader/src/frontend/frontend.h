@@ -29,19 +29,29 @@ struct Analysis {
   std::vector<Variable> attributes;  // active vertex-stage inputs
   std::vector<Variable> outputs;     // fragment-stage outputs
   std::vector<Variable> varyings;    // vertex-stage outputs the fragment stage reads (not gl_*)
-  int varying_slots = 0;             // the vec4 locations they take (a mat3 takes 3, an array each element)
+  int varying_components = 0;        // the floats they hold (a vec3 3, a mat3 9, an array each element's)
 };
 
 Analysis analyze(const ShaderFile& vertex, const ShaderFile& fragment);
 
+// `text` with every `#line` directive left out of its line (the line stays, empty). `#line N`
+// makes a compiler number the lines after it from N, so its messages would name lines the file
+// does not have (even past 2^31, or through a macro, or inside `#if 0`); the grader compiles
+// what a student wrote without them, so that every line in a message is the file's own line.
+// Only __LINE__ could tell the difference.
+std::string without_line_directives(const std::string& text);
+
 // Parses a driver's info log (Mesa "0:6(2): error: ...", NVIDIA "0(6) : error C1008: ...")
-// into diagnostics for `file`, placed on the file's own lines (see `#line` in frontend.cpp).
+// into diagnostics for `file`.
 std::vector<Diagnostic> parse_driver_log(const std::string& log, const std::string& stage,
                                          const ShaderFile& file);
 
 // glslang places a syntax error on a line only; the driver, given the same file, often names
 // the column too. Each glslang diagnostic without a column takes the column of the driver's
 // first diagnostic on the same stage and line.
-void take_driver_columns(std::vector<Diagnostic>& diagnostics, const std::vector<Diagnostic>& driver);
+// With the files, a column inside a line's indentation (Mesa counts columns after its
+// preprocessor has shrunk it) becomes the line's first mark.
+void take_driver_columns(std::vector<Diagnostic>& diagnostics, const std::vector<Diagnostic>& driver,
+                         const ShaderFile* vertex = nullptr, const ShaderFile* fragment = nullptr);
 
 }  // namespace grader::frontend

@@ -25,9 +25,9 @@ const Variable* find(const std::vector<Variable>& list, const std::string& name)
 
 }  // namespace
 
-// The vec4 locations between the stages that GLSL 3.30 guarantees: GL_MAX_VARYING_COMPONENTS,
-// at least 60, over 4.
-constexpr int kMaxVaryingSlots = 15;
+// The components between the stages that GLSL 3.30 guarantees: GL_MAX_VARYING_COMPONENTS is at
+// least 60.
+constexpr int kMaxVaryingComponents = 60;
 
 InterfaceCheck check_interface(const Analysis& analysis, const spec::Task& task) {
   InterfaceCheck check;
@@ -38,20 +38,20 @@ InterfaceCheck check_interface(const Analysis& analysis, const spec::Task& task)
   };
 
   // What the vertex shader passes to the fragment shader must fit what every GLSL 3.30 driver
-  // takes (GL_MAX_VARYING_COMPONENTS is at least 60: 15 vec4 locations). Beyond that one
-  // driver refuses the program with a page of errors, another crashes on it (Mesa has); the
-  // course's lighting needs a handful. The same answer on every driver.
-  if (analysis.varying_slots > kMaxVaryingSlots) {
+  // takes (GL_MAX_VARYING_COMPONENTS is at least 60). Beyond that one driver refuses the
+  // program with a page of errors, another crashes on it (Mesa has); the course's lighting
+  // needs a handful. The same answer on every driver.
+  if (analysis.varying_components > kMaxVaryingComponents) {
     std::string names;
     for (std::size_t i = 0; i < analysis.varyings.size() && i < 4; ++i)
       names += (i ? ", " : "") + analysis.varyings[i].name;
     if (analysis.varyings.size() > 4) names += ", ...";
     fatal("interface.too_many_varyings",
-          "The vertex shader passes " + std::to_string(analysis.varying_slots) +
-              " vec4 values to the fragment shader (" + names + "), more than the " +
-              std::to_string(kMaxVaryingSlots) +
-              " that GLSL 3.30 promises (60 components, GL_MAX_VARYING_COMPONENTS); a GL driver may refuse "
-              "such a program or crash on it.",
+          "The vertex shader passes " + std::to_string(analysis.varying_components) +
+              " numbers to the fragment shader (" + names + "), more than the " +
+              std::to_string(kMaxVaryingComponents) +
+              " that GLSL 3.30 promises (GL_MAX_VARYING_COMPONENTS); a GL driver may refuse such a "
+              "program or crash on it.",
           "Pass only what the fragment shader needs, such as the view-space position and normal, and "
           "compute the rest per fragment.");
   }

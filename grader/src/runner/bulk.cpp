@@ -17,6 +17,7 @@
 #include <map>
 #include <memory>
 #include <new>
+#include <regex>
 #include <sstream>
 #include <string_view>
 #include <thread>
@@ -321,6 +322,14 @@ std::expected<std::vector<StudentResult>, GraderError> grade_class(
   std::vector<std::string> students;
   {
     const std::vector<std::string> all = list_students(root);
+    // The class's own files in --out (summary.json, summary.csv, index.html, a shard's
+    // summary.K.json): a student folder of that name would stand where they are written.
+    static const std::regex reserved(R"(summary(\.[0-9]+)?\.(json|csv)|index\.html)");
+    for (const std::string& name : all)
+      if (std::regex_match(name, reserved))
+        return std::unexpected(GraderError{"the class folder has a student folder named '" + name +
+                                           "', the name of a file grade writes for the class in --out; "
+                                           "rename that folder and run again"});
     for (std::size_t i = 0; i < all.size(); ++i)
       if (static_cast<int>(i % static_cast<std::size_t>(options.shard_count)) == options.shard_index)
         students.push_back(all[i]);
@@ -559,7 +568,8 @@ std::expected<std::vector<StudentResult>, GraderError> grade_class(
           !w.ready && std::chrono::duration<double>(now - w.spawned).count() > kStartupSeconds;
       if (!startup_error.empty()) {
         stop_all();
-        return std::unexpected(GraderError{startup_error + memory_note});
+        return std::unexpected(
+            GraderError{startup_error + (is_backend_failure(startup_error) ? memory_note : std::string())});
       }
       if (slow_start) {
         stop_all();

@@ -74,12 +74,17 @@ IsolationResult run_isolated(const std::function<int(const std::function<void()>
       code = 2;
     }
     std::fflush(nullptr);
+    // "D" and the exit code: the work is done (its report delivered), so a time limit that
+    // strikes while the process ends is not a timeout.
+    const char done[2] = {'D', static_cast<char>(code)};
+    [[maybe_unused]] const ssize_t n = ::write(ready_fd, done, sizeof done);
     _exit(code);
   }
   close(ready_pipe[1]);
   fcntl(ready_pipe[0], F_SETFL, O_NONBLOCK);
   auto start = std::chrono::steady_clock::now();
   bool ready = false;
+  int done_code = -1;  // the exit code the work reported as done with, -1 until then
   int status = 0;
   for (;;) {
     const pid_t done = waitpid(child, &status, WNOHANG);
@@ -89,10 +94,13 @@ IsolationResult run_isolated(const std::function<int(const std::function<void()>
       close(ready_pipe[0]);
       return result;
     }
-    char byte;
-    if (!ready && ::read(ready_pipe[0], &byte, 1) == 1) {
-      ready = true;
-      start = std::chrono::steady_clock::now();  // the student's time starts now
+    for (char byte; ::read(ready_pipe[0], &byte, 1) == 1;) {
+      if (byte == 'R' && !ready) {
+        ready = true;
+        start = std::chrono::steady_clock::now();  // the student's time starts now
+      } else if (byte == 'D' && ::read(ready_pipe[0], &byte, 1) == 1) {
+        done_code = static_cast<unsigned char>(byte);
+      }
     }
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     // Before it is ready, the work has the start-up allowance (or the limit, if longer).
@@ -101,11 +109,19 @@ IsolationResult run_isolated(const std::function<int(const std::function<void()>
       kill(-child, SIGKILL);
       kill(child, SIGKILL);
       waitpid(child, &status, 0);
+      for (char byte; ::read(ready_pipe[0], &byte, 1) == 1;)  // what it said before the kill
+        if (byte == 'D' && ::read(ready_pipe[0], &byte, 1) == 1) done_code = static_cast<unsigned char>(byte);
       close(ready_pipe[0]);
+      // It finished (and delivered its report) before the limit struck: not a timeout.
+      if (done_code >= 0 || WIFEXITED(status)) {
+        result.ending = IsolationResult::Ending::exited;
+        result.exit_code = done_code >= 0 ? done_code : WEXITSTATUS(status);
+        return result;
+      }
       if (!ready) {
         result.ending = IsolationResult::Ending::slow_start;
         result.message = "the grader could not open its grading session within " +
-                         std::to_string(static_cast<int>(allowed)) + " s" + memory_limit_hint(limits.memory_bytes);
+                         std::to_string(static_cast<int>(allowed)) + " s";
         return result;
       }
       result.ending = IsolationResult::Ending::timed_out;

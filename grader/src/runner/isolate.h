@@ -23,7 +23,13 @@ inline constexpr double kStartupSeconds = 180;
 
 // What to tell a person whose grading could not start under a memory limit: the GL driver
 // itself may need more than the limit allows ("" when there is no limit).
+// Only for a failure that can come from the limit: a GL context that could not be made.
 std::string memory_limit_hint(std::size_t memory_bytes, const std::string& option = "--memory-mb");
+// Whether a grader error says that no GL context could be made (what a memory limit below the
+// driver's needs looks like).
+inline bool is_backend_failure(const std::string& message) {
+  return message.starts_with("no rendering backend");
+}
 
 // The exit status of a child that reached its memory limit in C++ code (operator new failed):
 // the watcher reports it as a crash that used up the memory limit, not as the grader's error.

@@ -16,7 +16,7 @@ Result<std::vector<Sample>> find_samples(const std::string& root) {
   std::error_code ec;
   if (!fs::is_directory(root, ec)) return fail({root, 0, 0}, "the samples folder does not exist");
   for (const auto& task_dir : fs::directory_iterator(root, ec)) {
-    if (!task_dir.is_directory()) continue;
+    if (std::error_code dir_ec; !task_dir.is_directory(dir_ec)) continue;
     for (const auto& sample_dir : fs::directory_iterator(task_dir.path(), ec)) {
       const fs::path expect = sample_dir.path() / "expect.toml";
       if (!fs::exists(expect, ec)) continue;
@@ -26,6 +26,7 @@ Result<std::vector<Sample>> find_samples(const std::string& root) {
       sample.folder = sample_dir.path().string();
       Result<std::string> text = read_input_file(expect.string(), kMaxSpecBytes, "expectation file");
       if (!text) return std::unexpected(text.error());
+      if (std::optional<Problem> deep = spec::toml_too_deep(*text, expect.string())) return std::unexpected(*deep);
       try {
         toml::table table = toml::parse(*text, expect.string());
         auto where = [&](const toml::node* node) {

@@ -90,10 +90,16 @@ std::expected<std::unique_ptr<Session>, GraderError> Session::open(const spec::T
   const engine::ProgramBuild build =
       session->engine_->build_program({sources[0], sources[1], interface.color_output});
   if (!build.linked || !analysis.linked || !interface.drivable) {
-    std::string log = build.vertex_log + build.fragment_log + build.link_log;
+    // What went wrong first, in the task author's terms: glslang's errors when it refused the
+    // reference (then the interface check and the driver only repeat it), else the interface's,
+    // else the driver's log.
+    std::string log;
     for (const Diagnostic& d : analysis.diagnostics)
       log += format_location({d.file, d.line, d.column}) + ": " + d.message + "\n";
-    for (const Finding& f : interface.findings) log += f.message + "\n";
+    if (analysis.linked)
+      for (const Finding& f : interface.findings)
+        if (f.severity == Severity::error) log += f.message + "\n";
+    if (log.empty()) log = build.vertex_log + build.fragment_log + build.link_log;
     return std::unexpected(GraderError{"task '" + task.name + "': the reference solution in " +
                                        task.reference_dir + " does not build:\n" + log});
   }
@@ -119,10 +125,19 @@ std::expected<std::unique_ptr<Session>, GraderError> Session::open(const spec::T
     }
     session->setup_mesh_.push_back(found->second);
   }
+  // What every check needs of the reference, made now, before the session counts as open, so
+  // that a time limit counted from then is the submission's own time: each standard pass of the
+  // reference with its sensitivity renders (drawn, or read from the render cache). A check does
+  // all of it anyway. (glslang's first parse in the process, some 65 ms, was the reference's.)
+  session->kept_passes_.resize(session->setups_.size());
+  for (std::size_t s = 0; s < session->setups_.size(); ++s)
+    for (const plan::Pass& pass : plan::standard_passes(task))
+      session->kept_passes_[s].try_emplace(pass.name, judge::PassRender{pass, session->reference_render(s, pass),
+                                                                        Image(), session->sensitivity(s, pass)});
+
   // A scene whose object the reference puts nowhere on screen (outside the camera's view,
   // behind it, too small for a pixel) cannot tell a right answer from a wrong one: every
   // submission that draws nothing there would agree with it. The task is broken at that scene.
-  // (Every check renders these anyway; they are cached from here on.)
   for (std::size_t s = 0; s < session->setups_.size(); ++s) {
     const Image& full = session->reference_render(s, plan::full_pass());
     if (std::find(full.covered.begin(), full.covered.end(), std::uint8_t{1}) != full.covered.end()) continue;
@@ -130,8 +145,8 @@ std::expected<std::unique_ptr<Session>, GraderError> Session::open(const spec::T
     return std::unexpected(GraderError{
         format_location(scene.where) + ": the reference draws nothing of scene '" + scene.name + "' under light '" +
         task.lights[session->setups_[s].light].name +
-        "': the object is not in the camera's view (look at camera.eye, camera.target, model.translate and "
-        "model.scale), so no submission could be judged there"});
+        "': the object is outside the camera's view or too small to cover a pixel (look at camera.eye, "
+        "camera.target, model.translate and model.scale), so no submission could be judged there"});
   }
   return session;
 }
@@ -378,6 +393,11 @@ Report Session::check(const Submission& submission, const std::string& out_dir) 
     return finish(report);
   }
 
+  // What the compilers see: the files without their `#line` directives, so that every line a
+  // compiler names is the file's own (frontend::without_line_directives).
+  const std::string compiled[2] = {frontend::without_line_directives(sources[0]),
+                                   frontend::without_line_directives(sources[1])};
+
   // The front end: glslang first, then the interface.
   StageTimer frontend_timer(&StageTimes::frontend);
   const frontend::Analysis analysis =
@@ -388,9 +408,11 @@ Report Session::check(const Submission& submission, const std::string& out_dir) 
   if (!analysis.vertex_compiled || !analysis.fragment_compiled) {
     // Say so when the GL driver would have taken a stage that glslang refuses: the student's
     // own machine may accept it, and the difference is worth knowing.
-    const engine::ProgramBuild driver = engine_->build_program({sources[0], sources[1], ""});
+    const engine::ProgramBuild driver = engine_->build_program({compiled[0], compiled[1], ""});
     if (driver.linked) engine_->release_program(driver.id);
-    frontend::take_driver_columns(report.diagnostics, driver_diagnostics(driver, {vertex_name, sources[0]}, {fragment_name, sources[1]}));
+    const frontend::ShaderFile files[2] = {{vertex_name, sources[0]}, {fragment_name, sources[1]}};
+    frontend::take_driver_columns(report.diagnostics, driver_diagnostics(driver, files[0], files[1]), &files[0],
+                                  &files[1]);
     const std::pair<bool, bool> stages[2] = {{analysis.vertex_compiled, driver.vertex_compiled},
                                              {analysis.fragment_compiled, driver.fragment_compiled}};
     for (int i = 0; i < 2; ++i) {
@@ -427,7 +449,7 @@ Report Session::check(const Submission& submission, const std::string& out_dir) 
 
   // The driver, which may disagree with glslang.
   StageTimer compile_timer(&StageTimes::compile);
-  const engine::ProgramBuild build = engine_->build_program({sources[0], sources[1], interface.color_output});
+  const engine::ProgramBuild build = engine_->build_program({compiled[0], compiled[1], interface.color_output});
   compile_timer.stop();
   if (!build.linked) {
     for (Diagnostic& d : driver_diagnostics(build, {vertex_name, sources[0]}, {fragment_name, sources[1]}))

@@ -260,6 +260,14 @@ bool precheck_obj(std::string_view text, PrecheckError& error) {
     } else if (key == "vn") {
       ++normals;  // bad normals are repaired later, not rejected
     } else if (key == "f") {
+      // The loader triangulates a polygon in time that grows with the square of its corners
+      // (100,000 took 20 s): no mesh needs more than a few per face.
+      constexpr std::size_t kMaxCorners = 256;
+      if (words.size() - 1 > kMaxCorners) {
+        error = {line_number, "this face has " + std::to_string(words.size() - 1) + " corners; the grader takes "
+                              "faces of at most " + std::to_string(kMaxCorners) + " (split it into triangles)"};
+        return false;
+      }
       for (std::size_t i = 1; i < words.size(); ++i) {
         const std::string_view corner = words[i];
         // "v", "v/vt", "v//vn" or "v/vt/vn"

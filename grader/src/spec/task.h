@@ -137,6 +137,10 @@ struct Task {
 // a --resolution or --memory-mb a person gives.
 std::string memory_problem(const Task& task, int resolution, std::size_t memory_bytes);
 
+// A problem at its line when `text` holds TOML nested deeper than the TOML reader can follow
+// (a dotted key of thousands of parts overflows its stack); nothing when it is readable.
+std::optional<Problem> toml_too_deep(const std::string& text, const std::string& path);
+
 // Reads and validates a task file and its mistake library (mistakes/ beside it). Every problem
 // names the file, line and column.
 Result<Task> load_task(const std::string& spec_path);

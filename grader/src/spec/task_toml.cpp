@@ -315,7 +315,10 @@ Task read_task(const Reader& r, const toml::table& root) {
   r.only_keys(reference, "[reference]", {"folder"});
   const toml::node& folder = required(r, reference, "folder", "[reference]");
   task.reference_dir = (base_dir / r.string(folder, "reference.folder")).lexically_normal().string();
-  if (!fs::is_directory(task.reference_dir))
+  // The error_code forms throughout: a path the filesystem refuses (a name too long, a loop of
+  // links) is a problem at its line, not an exception.
+  std::error_code reference_ec;
+  if (!fs::is_directory(task.reference_dir, reference_ec))
     r.error(folder, "the reference folder '" + task.reference_dir + "' does not exist");
   task.reference_where = r.where(folder);
 
@@ -436,7 +439,7 @@ Result<std::vector<Mistake>> load_mistakes(const Task& task) {
   if (!fs::is_directory(root, ec)) return out;
   std::vector<fs::path> folders;
   for (const auto& entry : fs::directory_iterator(root, ec))
-    if (entry.is_directory()) folders.push_back(entry.path());
+    if (std::error_code entry_ec; entry.is_directory(entry_ec)) folders.push_back(entry.path());
   std::sort(folders.begin(), folders.end());
   std::set<std::string> codes;
   for (const fs::path& folder : folders) {
@@ -445,6 +448,7 @@ Result<std::vector<Mistake>> load_mistakes(const Task& task) {
       return fail({path, 0, 0}, "every folder under mistakes/ needs a mistake.toml");
     Result<std::string> text = read_input_file(path, kMaxSpecBytes, "mistake file");
     if (!text) return std::unexpected(text.error());
+    if (std::optional<Problem> deep = toml_too_deep(*text, path)) return std::unexpected(*deep);
     Reader reader(path);
     try {
       toml::table table = toml::parse(*text, path);
@@ -540,7 +544,40 @@ std::string memory_problem(const Task& task, int resolution, std::size_t memory_
                            std::to_string(kBaseGradingBytes >> 20) + " MB");
 }
 
+std::optional<Problem> toml_too_deep(const std::string& text, const std::string& path) {
+  // toml++ limits the nesting of arrays and inline tables, but follows a dotted key
+  // (a.b.c.d...) by recursion, one level a part: a key of some 35,000 parts overflows the stack.
+  // No task needs more than a few parts; 64 dots outside strings and comments in one line is
+  // refused at that line.
+  constexpr int kMaxDots = 64;
+  int line = 1, dots = 0;
+  char quote = 0;
+  bool comment = false;
+  for (const char c : text) {
+    if (c == '\n') {
+      ++line;
+      dots = 0;
+      comment = false;
+      if (quote != 0 && quote != 'M') quote = 0;  // a plain string ends with its line
+      continue;
+    }
+    if (comment) continue;
+    if (quote != 0) {
+      if (c == quote) quote = 0;
+      continue;
+    }
+    if (c == '#') comment = true;
+    if (c == '"' || c == '\'') quote = c;
+    if (c == '.' && ++dots > kMaxDots)
+      return Problem{{path, line, 0},
+                     "this line has a key of more than " + std::to_string(kMaxDots) + " dotted parts, "
+                     "deeper than any task needs"};
+  }
+  return std::nullopt;
+}
+
 Result<Task> parse_task(const std::string& text, const std::string& spec_path) {
+  if (std::optional<Problem> deep = toml_too_deep(text, spec_path)) return std::unexpected(*deep);
   Reader reader(spec_path);
   try {
     toml::table root = toml::parse(text, spec_path);
