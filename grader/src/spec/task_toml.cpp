@@ -568,10 +568,14 @@ std::optional<Problem> toml_too_deep(const std::string& text, const std::string&
     }
     if (c == '#') comment = true;
     if (c == '"' || c == '\'') quote = c;
-    if (c == '.' && ++dots > kMaxDots)
-      return Problem{{path, line, 0},
-                     "this line has a key of more than " + std::to_string(kMaxDots) + " dotted parts, "
-                     "deeper than any task needs"};
+    if (c == '.' && ++dots > kMaxDots) {
+      Problem problem;  // member by member: a braced temporary makes GCC 12 at -O3 warn falsely
+      problem.where.file = path;
+      problem.where.line = line;
+      problem.message = "this line has a key of more than " + std::to_string(kMaxDots) +
+                        " dotted parts, deeper than any task needs";
+      return problem;
+    }
   }
   return std::nullopt;
 }
