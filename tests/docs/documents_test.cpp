@@ -79,8 +79,8 @@ TEST(Documents, EveryLinkBetweenDocumentsLeadsToAFile) {
     for (auto m = std::sregex_iterator(text.begin(), text.end(), link); m != std::sregex_iterator(); ++m) {
       const fs::path target = (document.parent_path() / (*m)[1].str()).lexically_normal();
       EXPECT_TRUE(fs::exists(target)) << document.lexically_relative(kRoot).string() << ":"
-                                      << line_at(text, static_cast<std::size_t>(m->position())) << " links to "
-                                      << (*m)[1] << ", which does not exist";
+                                      << line_at(text, static_cast<std::size_t>(m->position()))
+                                      << " links to " << (*m)[1] << ", which does not exist";
     }
   }
 }

@@ -220,11 +220,14 @@ TEST_F(CliTest, ASceneThatDrawsNothingIsRefusedAtItsLine) {
                "folder = \"" + std::string(GRADER_SOURCE_DIR) + "/reference/phong\"");
   const std::string model = "model = { rotate = [20.0, 35.0, 0.0] }";
   ASSERT_NE(text.find(model), std::string::npos);
-  text.replace(text.find(model), model.size(), "model = { rotate = [20.0, 35.0, 0.0], translate = [500.0, 0.0, 0.0] }");
+  text.replace(text.find(model), model.size(),
+               "model = { rotate = [20.0, 35.0, 0.0], translate = [500.0, 0.0, 0.0] }");
   std::ofstream(dir_ / "task.toml") << text;
-  CommandResult r = run("check " + (dir_ / "task.toml").string() + " " + sample("phong", "reference") + " --no-cache");
+  CommandResult r =
+      run("check " + (dir_ / "task.toml").string() + " " + sample("phong", "reference") + " --no-cache");
   EXPECT_EQ(r.exit_code, 2) << r.output;
-  const int scene_line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + text.find("[[scenes]]"), '\n'));
+  const int scene_line =
+      1 + static_cast<int>(std::count(text.begin(), text.begin() + text.find("[[scenes]]"), '\n'));
   EXPECT_NE(r.output.find("task.toml:" + std::to_string(scene_line) + ":"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("draws nothing of scene 'sphere'"), std::string::npos) << r.output;
 }

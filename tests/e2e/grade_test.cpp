@@ -164,8 +164,8 @@ TEST_F(GradeTest, ACrashingOrAbortingWorkerEndsOnlyItsSubmission) {
 // student again, because the report's inputs are the files as the worker read them, not as
 // they were when the run started.
 TEST_F(GradeTest, AResumeGradesAgainAStudentWhoseFolderWasGoneWhileItWasRead) {
-  const std::string command = "grade phong " + root_.string() + " --out " + (dir_ / "out").string() +
-                              " --timeout 8 --no-html";
+  const std::string command =
+      "grade phong " + root_.string() + " --out " + (dir_ / "out").string() + " --timeout 8 --no-html";
   CommandResult first = grader(command, "GRADER_FAULT_INJECTION=vanish:bob");
   ASSERT_EQ(first.exit_code, 0) << first.output;
   ASSERT_TRUE(fs::is_directory(root_ / "bob")) << "the fault puts the folder back";
@@ -198,7 +198,7 @@ TEST_F(GradeTest, AFullDiskStopsTheRunWithTheReasonAndTheClassResumes) {
   EXPECT_NE(full.output.find("No space left on device"), std::string::npos) << full.output;
   EXPECT_NE(full.output.find("run the same command again"), std::string::npos) << full.output;
   EXPECT_EQ(full.output.find("summary"), std::string::npos) << "no summary of a class half graded\n"
-                                                             << full.output;
+                                                            << full.output;
   std::size_t written = 0;
   for (const auto& entry : fs::directory_iterator(out))
     if (fs::exists(entry.path() / "report.json")) {
@@ -232,7 +232,8 @@ TEST_F(GradeTest, AStudentFolderNamedLikeAClassFileIsRefusedBeforeGrading) {
     fs::remove_all(dir_ / "small");
     fs::create_directories(dir_ / "small");
     fs::copy(kSamples / "reference", dir_ / "small" / name);
-    CommandResult r = grader("grade phong " + (dir_ / "small").string() + " --out " + (dir_ / "out").string());
+    CommandResult r =
+        grader("grade phong " + (dir_ / "small").string() + " --out " + (dir_ / "out").string());
     EXPECT_EQ(r.exit_code, 2) << r.output;
     EXPECT_NE(r.output.find(std::string("named '") + name + "'"), std::string::npos) << r.output;
     EXPECT_FALSE(fs::exists(dir_ / "out" / name / "report.json"));
@@ -447,7 +448,9 @@ TEST_F(GradeTest, TheGradescopePackageBuiltAsDocumentedInstallsAndWritesResultsJ
                             .c_str()),
             0);
   fs::create_directories(autograder / "source");
-  ASSERT_EQ(std::system(("cd " + (autograder / "source").string() + " && cmake -E tar xf " + zip.string()).c_str()), 0);
+  ASSERT_EQ(
+      std::system(("cd " + (autograder / "source").string() + " && cmake -E tar xf " + zip.string()).c_str()),
+      0);
   const fs::path source = autograder / "source";
   ASSERT_TRUE(fs::exists(source / "setup.sh"));
   ASSERT_TRUE(fs::exists(source / "run_autograder"));

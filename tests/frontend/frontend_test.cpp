@@ -370,13 +370,14 @@ TEST(FrontendAnalyze, LinkerDetailsStayWithTheirMessage) {
 // file by a reported number (issue: `#line` crashed the front end).
 ShaderFile fragment_with_line_directive(const std::string& directive) {
   return {"line_frag.glsl",
-          "#version 330 core\n"              // 1
-          + directive + "\n"                  // 2
-          "out vec4 fragColor;\n"            // 3
-          "void main() {\n"                  // 4
-          "  vec3 c = vec3(1.0)\n"           // 5: the ';' is missing
-          "  fragColor = vec4(c, 1.0);\n"    // 6: where the parser notices
-          "}\n"};
+          "#version 330 core\n"  // 1
+              + directive +
+              "\n"                             // 2
+              "out vec4 fragColor;\n"          // 3
+              "void main() {\n"                // 4
+              "  vec3 c = vec3(1.0)\n"         // 5: the ';' is missing
+              "  fragColor = vec4(c, 1.0);\n"  // 6: where the parser notices
+              "}\n"};
 }
 
 TEST(FrontendLineDirective, ErrorsStayOnTheFilesOwnLines) {
@@ -455,7 +456,8 @@ TEST(FrontendDriverLog, Nvidia) {
 // Mesa's linker runs its errors together on one line; one diagnostic each, the rest counted.
 TEST(FrontendDriverLog, ErrorsRunTogetherAreSplitAndTheRestCounted) {
   std::string log = "error: ";
-  for (int i = 0; i < 48; ++i) log += "insufficient contiguous locations available for vX" + std::to_string(i) + ".error: ";
+  for (int i = 0; i < 48; ++i)
+    log += "insufficient contiguous locations available for vX" + std::to_string(i) + ".error: ";
   log.erase(log.size() - 7);
   const std::vector<Diagnostic> out = parse_driver_log(log + "\n", "link", {});
   ASSERT_EQ(out.size(), 4u);

@@ -90,7 +90,8 @@ std::string vertex_with_varyings(int count, const std::string& type) {
   return "#version 330 core\nin vec3 aPosition;\nin vec3 aNormal;\nuniform mat4 uProjectionMatrix;\n"
          "uniform mat4 uModelViewMatrix;\nout vec3 vNormal;\n" +
          declarations + "void main() {\n" + writes +
-         "  vNormal = aNormal;\n  gl_Position = uProjectionMatrix * uModelViewMatrix * vec4(aPosition, 1.0);\n}\n";
+         "  vNormal = aNormal;\n  gl_Position = uProjectionMatrix * uModelViewMatrix * vec4(aPosition, "
+         "1.0);\n}\n";
 }
 
 // The fragment shader that reads them all.

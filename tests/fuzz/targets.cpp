@@ -36,7 +36,8 @@ const char* const kVertex =
 void task_file(const std::uint8_t* data, std::size_t size) {
   // As if beside the shipped tasks, so that a task file's "../../reference/<task>" exists and
   // the reader goes on to the terms, lights and scenes after it.
-  [[maybe_unused]] auto task = spec::parse_task(text_of(data, size), GRADER_SOURCE_DIR "/tasks/fuzz/task.toml");
+  [[maybe_unused]] auto task =
+      spec::parse_task(text_of(data, size), GRADER_SOURCE_DIR "/tasks/fuzz/task.toml");
 }
 
 void obj(const std::uint8_t* data, std::size_t size) {
@@ -46,8 +47,10 @@ void obj(const std::uint8_t* data, std::size_t size) {
 void frontend(const std::uint8_t* data, std::size_t size) {
   const std::string text = text_of(data, size);
   const auto nul = text.find('\0');
-  const frontend::ShaderFile vertex{"fuzz_vert.glsl", nul == std::string::npos ? kVertex : text.substr(0, nul)};
-  const frontend::ShaderFile fragment{"fuzz_frag.glsl", nul == std::string::npos ? text : text.substr(nul + 1)};
+  const frontend::ShaderFile vertex{"fuzz_vert.glsl",
+                                    nul == std::string::npos ? kVertex : text.substr(0, nul)};
+  const frontend::ShaderFile fragment{"fuzz_frag.glsl",
+                                      nul == std::string::npos ? text : text.substr(nul + 1)};
   [[maybe_unused]] auto analysis = frontend::analyze(vertex, fragment);
   [[maybe_unused]] auto log = frontend::parse_driver_log(text, "fragment", fragment);
 }

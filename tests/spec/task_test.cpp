@@ -355,7 +355,8 @@ TEST(SpecTask, LoadTaskOfMissingFile) {
   Result<Task> task = load_task(path);
   ASSERT_FALSE(task.has_value());
   EXPECT_EQ(task.error().where.file, path);
-  EXPECT_NE(task.error().message.find("the task file does not exist"), std::string::npos) << task.error().message;
+  EXPECT_NE(task.error().message.find("the task file does not exist"), std::string::npos)
+      << task.error().message;
 }
 
 class SpecShippedTask : public ::testing::TestWithParam<const char*> {};

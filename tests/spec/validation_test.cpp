@@ -139,12 +139,14 @@ TEST_F(SpecValidation, ATaskFileThatIsNotARegularFileIsRefusedAtOnce) {
   fs::create_symlink("/dev/zero", zero);
   Result<Task> from_zero = load_task(zero.string());
   ASSERT_FALSE(from_zero.has_value());
-  EXPECT_NE(from_zero.error().message.find("character device"), std::string::npos) << from_zero.error().message;
+  EXPECT_NE(from_zero.error().message.find("character device"), std::string::npos)
+      << from_zero.error().message;
 
   fs::create_directories(dir_ / "folder.toml");
   Result<Task> from_folder = load_task((dir_ / "folder.toml").string());
   ASSERT_FALSE(from_folder.has_value());
-  EXPECT_NE(from_folder.error().message.find("is a folder"), std::string::npos) << from_folder.error().message;
+  EXPECT_NE(from_folder.error().message.find("is a folder"), std::string::npos)
+      << from_folder.error().message;
 
   write(dir_ / "huge.toml", std::string(2 << 20, '#'));
   Result<Task> from_huge = load_task((dir_ / "huge.toml").string());
@@ -155,7 +157,8 @@ TEST_F(SpecValidation, ATaskFileThatIsNotARegularFileIsRefusedAtOnce) {
 TEST_F(SpecValidation, AMeshThatIsNotARegularFileIsNamedForWhatItIs) {
   fs::create_symlink("/dev/zero", dir_ / "zero.obj");
   fs::create_directories(dir_ / "folder.obj");
-  for (const auto& [file, words] : {std::pair{"zero.obj", "character device"}, std::pair{"folder.obj", "is a folder"}}) {
+  for (const auto& [file, words] :
+       {std::pair{"zero.obj", "character device"}, std::pair{"folder.obj", "is a folder"}}) {
     SCOPED_TRACE(file);
     std::string text = text_ + "\n[[scenes]]\nname = \"odd\"\nmesh = { shape = \"obj\", file = \"" + file +
                        "\" }\nlights = [\"key\"]\n";

@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "bench/bench.h"
+#include "core/input_file.h"
 #include "grader/grader.h"
 #include "report/gradescope.h"
 #include "report/html.h"
@@ -24,7 +25,6 @@
 #include "report/summary.h"
 #include "report/text.h"
 #include "runner/bulk.h"
-#include "core/input_file.h"
 #include "runner/isolate.h"
 #include "runner/samples.h"
 #include "runner/unfinished.h"
@@ -148,8 +148,8 @@ int run_check(const CheckArgs& a) {
     auto report = grader::check(*task, submission, options, ready);
     if (!report)
       return grader_error(report.error().message + (grader::runner::is_backend_failure(report.error().message)
-                                                         ? grader::runner::memory_limit_hint(memory)
-                                                         : std::string()));
+                                                        ? grader::runner::memory_limit_hint(memory)
+                                                        : std::string()));
     return deliver(*report, a.json_path, a.out_dir, a.quiet, a.gradescope);
   };
   if (a.watch) {
@@ -174,7 +174,8 @@ int run_check(const CheckArgs& a) {
       if (const std::string now = stamp(); now != seen) {
         seen = now;
         const IsolationResult ended = grader::runner::run_isolated(work, {a.timeout, memory});
-        if (ended.ending == IsolationResult::Ending::slow_start || ended.ending == IsolationResult::Ending::not_started)
+        if (ended.ending == IsolationResult::Ending::slow_start ||
+            ended.ending == IsolationResult::Ending::not_started)
           grader_error(ended.message);
         else if (ended.ending != IsolationResult::Ending::exited)
           deliver(grader::runner::unfinished_report(*task, a.folder, unfinished_why(ended), a.timeout,
@@ -418,7 +419,8 @@ int run_merge(const std::string& dir) {
   if (std::string problem = check_shards(dir, shard_students); !problem.empty()) return grader_error(problem);
   std::vector<std::string> students;
   for (const auto& entry : fs::directory_iterator(dir, ec))
-    if (std::error_code entry_ec; entry.is_directory(entry_ec) && fs::exists(entry.path() / "report.json", entry_ec))
+    if (std::error_code entry_ec;
+        entry.is_directory(entry_ec) && fs::exists(entry.path() / "report.json", entry_ec))
       students.push_back(entry.path().filename().string());
   std::sort(students.begin(), students.end());
   for (const std::string& student : students) {
@@ -705,14 +707,14 @@ static int run(int argc, char** argv) {
   return kGraderError;
 }
 
-
 // Every error a person can cause comes back as a value; should a library throw all the same,
 // the grader says so and exits 2 instead of aborting.
 int main(int argc, char** argv) {
   try {
     return run(argc, argv);
   } catch (const std::exception& error) {
-    return grader_error(std::string("internal error: ") + error.what() + " (please report it, with the command)");
+    return grader_error(std::string("internal error: ") + error.what() +
+                        " (please report it, with the command)");
   } catch (...) {
     return grader_error("internal error (please report it, with the command)");
   }

@@ -1,6 +1,7 @@
 #include "core/input_file.h"
 
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
 
 #include <fcntl.h>
@@ -21,9 +22,16 @@ std::string kind_of(mode_t mode) {
 }
 
 std::string megabytes(std::uintmax_t bytes) {
-  if (bytes >= (1u << 20)) return std::to_string(bytes >> 20) + " MiB";
-  if (bytes >= (1u << 10)) return std::to_string(bytes >> 10) + " KiB";
-  return std::to_string(bytes) + " bytes";
+  char text[32];
+  if (bytes >= (1u << 20))
+    std::snprintf(text, sizeof text, "%.1f MiB", static_cast<double>(bytes) / (1u << 20));
+  else if (bytes >= (1u << 10))
+    std::snprintf(text, sizeof text, "%.1f KiB", static_cast<double>(bytes) / (1u << 10));
+  else
+    std::snprintf(text, sizeof text, "%ju bytes", bytes);
+  std::string out = text;
+  if (const auto point = out.find(".0 "); point != std::string::npos) out.erase(point, 2);  // "1 MiB"
+  return out;
 }
 
 }  // namespace
@@ -33,16 +41,19 @@ std::string not_a_regular_file(const std::string& path) {
   if (::stat(path.c_str(), &st) != 0) {
     if (errno == ENOENT || errno == ENOTDIR) {
       struct stat link {};
-      return ::lstat(path.c_str(), &link) == 0 ? "is a link to something that does not exist" : "does not exist";
+      return ::lstat(path.c_str(), &link) == 0 ? "is a link to something that does not exist"
+                                               : "does not exist";
     }
     return std::string("cannot be read: ") + std::strerror(errno);
   }
   return kind_of(st.st_mode);
 }
 
-Result<std::string> read_input_file(const std::string& path, std::uintmax_t max_bytes, const std::string& what) {
+Result<std::string> read_input_file(const std::string& path, std::uintmax_t max_bytes,
+                                    const std::string& what) {
   const SourceLoc where{path, 0, 0};
-  if (std::string kind = not_a_regular_file(path); !kind.empty()) return fail(where, "the " + what + " " + kind);
+  if (std::string kind = not_a_regular_file(path); !kind.empty())
+    return fail(where, "the " + what + " " + kind);
   // O_NONBLOCK: should a FIFO take the file's place after the check above, open does not wait
   // for a writer; fstat below then refuses it.
   const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);

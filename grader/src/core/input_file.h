@@ -12,7 +12,8 @@ namespace grader {
 
 // The whole text of the regular file at `path` (links are followed), at most `max_bytes`
 // long. `what` names the file in messages ("task file", "mesh file").
-Result<std::string> read_input_file(const std::string& path, std::uintmax_t max_bytes, const std::string& what);
+Result<std::string> read_input_file(const std::string& path, std::uintmax_t max_bytes,
+                                    const std::string& what);
 
 // What is at `path`, in words, when it is not a regular file that can be read: "does not
 // exist", "is a folder, not a file", "is a named pipe (FIFO), not a file", ...; empty when it

@@ -3,16 +3,16 @@
 #include <algorithm>
 #include <charconv>
 #include <cstdint>
-#include <optional>
 #include <limits>
 #include <mutex>
+#include <optional>
 #include <regex>
 #include <set>
 #include <sstream>
 
+#include <glslang/Include/Types.h>  // TType::computeNumComponents
 #include <glslang/Public/ResourceLimits.h>
 #include <glslang/Public/ShaderLang.h>
-#include <glslang/Include/Types.h>  // TType::computeNumComponents
 
 namespace grader::frontend {
 namespace {
@@ -347,7 +347,8 @@ Analysis analyze(const ShaderFile& vertex, const ShaderFile& fragment) {
   Analysis result;
   glslang::TShader vs(EShLangVertex);
   glslang::TShader fs(EShLangFragment);
-  const std::string compiled[2] = {without_line_directives(vertex.text), without_line_directives(fragment.text)};
+  const std::string compiled[2] = {without_line_directives(vertex.text),
+                                   without_line_directives(fragment.text)};
   auto compile = [&](glslang::TShader& shader, const ShaderFile& file, const char* stage) {
     const std::string& source = &file == &vertex ? compiled[0] : compiled[1];
     const char* text = source.c_str();
@@ -404,7 +405,8 @@ Analysis analyze(const ShaderFile& vertex, const ShaderFile& fragment) {
   if (vertex_only.link(kMessages) && vertex_only.buildReflection(options) && fragment_only.link(kMessages) &&
       fragment_only.buildReflection(options)) {
     std::set<std::string> read;
-    for (int i = 0; i < fragment_only.getNumPipeInputs(); ++i) read.insert(fragment_only.getPipeInput(i).name);
+    for (int i = 0; i < fragment_only.getNumPipeInputs(); ++i)
+      read.insert(fragment_only.getPipeInput(i).name);
     for (int i = 0; i < vertex_only.getNumPipeOutputs(); ++i) {
       const glslang::TObjectReflection& out = vertex_only.getPipeOutput(i);
       if (out.name.rfind("gl_", 0) == 0 || out.getType() == nullptr || !read.count(out.name)) continue;

@@ -147,7 +147,8 @@ std::string write_file_atomically(const std::string& path, const std::string& te
     errno = 0;
     std::FILE* out = std::fopen(temporary.c_str(), "wb");
     if (out == nullptr) return failed();
-    const bool written = std::fwrite(text.data(), 1, text.size(), out) == text.size() && std::fflush(out) == 0;
+    const bool written =
+        std::fwrite(text.data(), 1, text.size(), out) == text.size() && std::fflush(out) == 0;
     const int write_errno = errno;
     if (std::fclose(out) != 0 || !written) {
       if (!written) errno = write_errno;

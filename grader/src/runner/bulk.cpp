@@ -374,12 +374,14 @@ std::expected<std::vector<StudentResult>, GraderError> grade_class(
                     std::to_string(foreign.size()) + " of them); this run grades '" + task.name +
                     "'. Give it another --out folder, or remove those reports to grade the class again"});
   fs::create_directories(options.out_dir, ec);
-  if (ec) return std::unexpected(GraderError{"cannot create --out '" + options.out_dir + "': " + ec.message()});
+  if (ec)
+    return std::unexpected(GraderError{"cannot create --out '" + options.out_dir + "': " + ec.message()});
   // An --out that cannot be written is refused before anyone is graded.
   {
     const std::string probe = (fs::path(options.out_dir) / ".grader-write-test").string();
     if (std::string error = report::write_file_atomically(probe, std::string(4096, '\n')); !error.empty())
-      return std::unexpected(GraderError{"--out '" + options.out_dir + "' cannot be written (" + error + ")"});
+      return std::unexpected(
+          GraderError{"--out '" + options.out_dir + "' cannot be written (" + error + ")"});
     fs::remove(probe, ec);
   }
   for (std::size_t index : todo) remove_temporaries((fs::path(options.out_dir) / students[index]).string());
@@ -393,7 +395,8 @@ std::expected<std::vector<StudentResult>, GraderError> grade_class(
   std::size_t unwritten = 0;
   auto not_written = [&](std::size_t index, const std::string& error) {
     ++unwritten;
-    if (write_error.empty()) write_error = "the report of '" + students[index] + "' could not be written: " + error;
+    if (write_error.empty())
+      write_error = "the report of '" + students[index] + "' could not be written: " + error;
   };
   auto finish = [&](std::size_t index) {
     StudentResult& r = results[index];
@@ -409,8 +412,8 @@ std::expected<std::vector<StudentResult>, GraderError> grade_class(
       to_grade.push_back(index);
       continue;
     }
-    if (std::string error =
-            write_report(options, students[index], linked_folder_report(task, students[index]), inputs[index]);
+    if (std::string error = write_report(options, students[index],
+                                         linked_folder_report(task, students[index]), inputs[index]);
         !error.empty())
       not_written(index, error);
     else
@@ -551,9 +554,9 @@ std::expected<std::vector<StudentResult>, GraderError> grade_class(
         }
         if (w.busy_with >= 0) {
           if (message.starts_with("W"))
-            not_written(static_cast<std::size_t>(w.busy_with),
-                        message.find(' ') == std::string::npos ? std::string("unknown error")
-                                                               : message.substr(message.find(' ') + 1));
+            not_written(static_cast<std::size_t>(w.busy_with), message.find(' ') == std::string::npos
+                                                                   ? std::string("unknown error")
+                                                                   : message.substr(message.find(' ') + 1));
           else
             finish(static_cast<std::size_t>(w.busy_with));
           w.busy_with = -1;
@@ -595,7 +598,8 @@ std::expected<std::vector<StudentResult>, GraderError> grade_class(
                                                            : Unfinished::crashed;
         Report report = unfinished_report(task, student, why, options.timeout_seconds,
                                           describe_ending(status, options.memory_bytes));
-        if (std::string error = write_report(options, student, report, inputs[static_cast<std::size_t>(index)]);
+        if (std::string error =
+                write_report(options, student, report, inputs[static_cast<std::size_t>(index)]);
             !error.empty())
           not_written(static_cast<std::size_t>(index), error);
         else
@@ -610,10 +614,11 @@ std::expected<std::vector<StudentResult>, GraderError> grade_class(
   for (Worker& w : workers) stop_worker(w, false);
   if (!write_error.empty()) {
     const std::size_t left = todo.size() - next + unwritten;
-    return std::unexpected(GraderError{
-        write_error + ". Grading stopped there, and every report written before is kept: make room (or give "
-                      "another --out) and run the same command again to grade the " +
-        std::to_string(left) + " submission" + (left == 1 ? "" : "s") + " without a report"});
+    return std::unexpected(
+        GraderError{write_error +
+                    ". Grading stopped there, and every report written before is kept: make room (or give "
+                    "another --out) and run the same command again to grade the " +
+                    std::to_string(left) + " submission" + (left == 1 ? "" : "s") + " without a report"});
   }
   if (stop_level() > 0)
     return std::unexpected(GraderError{"stopped; run the same command again to grade the rest"});

@@ -40,8 +40,10 @@ std::string describe_ending(int status, std::size_t memory_bytes) {
 
 std::string memory_limit_hint(std::size_t memory_bytes, const std::string& option) {
   if (memory_bytes == 0) return "";
-  return " (grading may use " + std::to_string(memory_bytes >> 20) + " MB of address space: if the GL driver needs "
-         "more, raise " + option + ", or give 0 for no limit)";
+  return " (grading may use " + std::to_string(memory_bytes >> 20) +
+         " MB of address space: if the GL driver needs "
+         "more, raise " +
+         option + ", or give 0 for no limit)";
 }
 
 IsolationResult run_isolated(const std::function<int(const std::function<void()>& ready)>& work,

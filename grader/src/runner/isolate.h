@@ -13,7 +13,7 @@ namespace grader::runner {
 // kDefaultMemoryBytes, the default memory limit, is in core/limits.h.
 
 struct IsolationLimits {
-  double seconds = 60.0;                           // wall clock, from when the work says it is ready; <= 0: none
+  double seconds = 60.0;  // wall clock, from when the work says it is ready; <= 0: none
   std::size_t memory_bytes = kDefaultMemoryBytes;  // address space; 0: none
 };
 
@@ -61,10 +61,12 @@ IsolationResult run_isolated(const std::function<int(const std::function<void()>
                              const IsolationLimits& limits);
 // Work with no set-up of its own: timed from the start.
 inline IsolationResult run_isolated(const std::function<int()>& work, const IsolationLimits& limits) {
-  return run_isolated([&](const std::function<void()>& ready) {
-    ready();
-    return work();
-  }, limits);
+  return run_isolated(
+      [&](const std::function<void()>& ready) {
+        ready();
+        return work();
+      },
+      limits);
 }
 
 }  // namespace grader::runner

@@ -26,7 +26,8 @@ Result<std::vector<Sample>> find_samples(const std::string& root) {
       sample.folder = sample_dir.path().string();
       Result<std::string> text = read_input_file(expect.string(), kMaxSpecBytes, "expectation file");
       if (!text) return std::unexpected(text.error());
-      if (std::optional<Problem> deep = spec::toml_too_deep(*text, expect.string())) return std::unexpected(*deep);
+      if (std::optional<Problem> deep = spec::toml_too_deep(*text, expect.string()))
+        return std::unexpected(*deep);
       try {
         toml::table table = toml::parse(*text, expect.string());
         auto where = [&](const toml::node* node) {

@@ -43,7 +43,8 @@ std::string mesh_key(const spec::MeshSpec& m) {
          std::to_string(m.rings) + "x" + std::to_string(m.sides) + ":" + m.file;
 }
 
-std::vector<Diagnostic> driver_diagnostics(const engine::ProgramBuild& build, const frontend::ShaderFile& vertex,
+std::vector<Diagnostic> driver_diagnostics(const engine::ProgramBuild& build,
+                                           const frontend::ShaderFile& vertex,
                                            const frontend::ShaderFile& fragment) {
   std::vector<Diagnostic> out;
   auto add = [&](const std::string& log, const char* stage, const frontend::ShaderFile& file) {
@@ -132,8 +133,9 @@ std::expected<std::unique_ptr<Session>, GraderError> Session::open(const spec::T
   session->kept_passes_.resize(session->setups_.size());
   for (std::size_t s = 0; s < session->setups_.size(); ++s)
     for (const plan::Pass& pass : plan::standard_passes(task))
-      session->kept_passes_[s].try_emplace(pass.name, judge::PassRender{pass, session->reference_render(s, pass),
-                                                                        Image(), session->sensitivity(s, pass)});
+      session->kept_passes_[s].try_emplace(
+          pass.name, judge::PassRender{pass, session->reference_render(s, pass), Image(),
+                                       session->sensitivity(s, pass)});
 
   // A scene whose object the reference puts nowhere on screen (outside the camera's view,
   // behind it, too small for a pixel) cannot tell a right answer from a wrong one: every
@@ -143,8 +145,8 @@ std::expected<std::unique_ptr<Session>, GraderError> Session::open(const spec::T
     if (std::find(full.covered.begin(), full.covered.end(), std::uint8_t{1}) != full.covered.end()) continue;
     const spec::Scene& scene = task.scenes[session->setups_[s].scene];
     return std::unexpected(GraderError{
-        format_location(scene.where) + ": the reference draws nothing of scene '" + scene.name + "' under light '" +
-        task.lights[session->setups_[s].light].name +
+        format_location(scene.where) + ": the reference draws nothing of scene '" + scene.name +
+        "' under light '" + task.lights[session->setups_[s].light].name +
         "': the object is outside the camera's view or too small to cover a pixel (look at camera.eye, "
         "camera.target, model.translate and model.scale), so no submission could be judged there"});
   }
@@ -411,8 +413,8 @@ Report Session::check(const Submission& submission, const std::string& out_dir) 
     const engine::ProgramBuild driver = engine_->build_program({compiled[0], compiled[1], ""});
     if (driver.linked) engine_->release_program(driver.id);
     const frontend::ShaderFile files[2] = {{vertex_name, sources[0]}, {fragment_name, sources[1]}};
-    frontend::take_driver_columns(report.diagnostics, driver_diagnostics(driver, files[0], files[1]), &files[0],
-                                  &files[1]);
+    frontend::take_driver_columns(report.diagnostics, driver_diagnostics(driver, files[0], files[1]),
+                                  &files[0], &files[1]);
     const std::pair<bool, bool> stages[2] = {{analysis.vertex_compiled, driver.vertex_compiled},
                                              {analysis.fragment_compiled, driver.fragment_compiled}};
     for (int i = 0; i < 2; ++i) {
@@ -449,7 +451,8 @@ Report Session::check(const Submission& submission, const std::string& out_dir) 
 
   // The driver, which may disagree with glslang.
   StageTimer compile_timer(&StageTimes::compile);
-  const engine::ProgramBuild build = engine_->build_program({compiled[0], compiled[1], interface.color_output});
+  const engine::ProgramBuild build =
+      engine_->build_program({compiled[0], compiled[1], interface.color_output});
   compile_timer.stop();
   if (!build.linked) {
     for (Diagnostic& d : driver_diagnostics(build, {vertex_name, sources[0]}, {fragment_name, sources[1]}))

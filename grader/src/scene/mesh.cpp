@@ -199,7 +199,8 @@ std::string check_index(std::string_view text, std::size_t defined, const char* 
   const bool valid = index > 0 ? index <= count : -index <= count;
   if (!valid) {
     return "the face corner '" + std::string(corner) + "' refers to " + what + " " + std::to_string(index) +
-           ", but only " + std::to_string(count) + " " + plural + (count == 1 ? " is" : " are") +
+           ", but only " + std::to_string(count) + " " +
+           (count == 1 ? std::string(what) + " is" : std::string(plural) + " are") +
            " defined before this line";
   }
   return {};
@@ -264,8 +265,10 @@ bool precheck_obj(std::string_view text, PrecheckError& error) {
       // (100,000 took 20 s): no mesh needs more than a few per face.
       constexpr std::size_t kMaxCorners = 256;
       if (words.size() - 1 > kMaxCorners) {
-        error = {line_number, "this face has " + std::to_string(words.size() - 1) + " corners; the grader takes "
-                              "faces of at most " + std::to_string(kMaxCorners) + " (split it into triangles)"};
+        error = {line_number, "this face has " + std::to_string(words.size() - 1) +
+                                  " corners; the grader takes "
+                                  "faces of at most " +
+                                  std::to_string(kMaxCorners) + " (split it into triangles)"};
         return false;
       }
       for (std::size_t i = 1; i < words.size(); ++i) {
@@ -605,8 +608,9 @@ Result<Mesh> parse_obj(const std::string& text, const std::string& path) {
     any_area = face_normal(mesh.positions[mesh.indices[t]], mesh.positions[mesh.indices[t + 1]],
                            mesh.positions[mesh.indices[t + 2]]) != glm::vec3(0.0f);
   if (!any_area)
-    return fail(file, "every triangle of the mesh file has zero area (its corners are on one line), so "
-                      "nothing of it would be drawn");
+    return fail(file,
+                "every triangle of the mesh file has zero area (its corners are on one line), so "
+                "nothing of it would be drawn");
 
   if (!any_normal) {
     compute_vertex_normals(mesh);

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <initializer_list>
+#include <limits>
 #include <set>
 #include <sstream>
 
@@ -106,7 +107,8 @@ class Reader {
   // what the grader derives from it (matrices, light vectors, squared distances, sums of
   // terms) stays finite in the 32-bit floats the GPU computes with: a number finite as a
   // double, such as 1e39, is not finite as a float.
-  glm::vec3 vec3(const toml::node& node, const std::string& what, double limit = kMaxCoordinate) const {
+  glm::vec3 vec3(const toml::node& node, const std::string& what, double limit = kMaxCoordinate,
+                 double low = -kMaxCoordinate) const {
     const toml::array* array = node.as_array();
     if (array == nullptr || array->size() != 3)
       error(node, what + " must be a list of three numbers, like [0.5, 0.5, 0.5]");
@@ -114,10 +116,13 @@ class Reader {
     for (int i = 0; i < 3; ++i) {
       const toml::node& item = (*array)[static_cast<std::size_t>(i)];
       const double value = number(item, what);
-      if (std::abs(value) > limit) {
+      if (value > limit || value < low) {
         std::ostringstream message;
-        message << what << " has " << value << ", but each of its numbers must be between " << -limit << " and "
-                << limit;
+        message << what << " has " << value << ", but each of its numbers must be ";
+        if (low == std::numeric_limits<double>::lowest())
+          message << "at most " << limit;
+        else
+          message << "between " << low << " and " << limit;
         error(item, message.str());
       }
       out[i] = static_cast<float>(value);
@@ -126,7 +131,8 @@ class Reader {
   }
 
   glm::vec3 colour(const toml::node& node, const std::string& what) const {
-    glm::vec3 out = vec3(node, what, kMaxColour);
+    // No lower bound here: a negative colour gets its own message below.
+    glm::vec3 out = vec3(node, what, kMaxColour, std::numeric_limits<double>::lowest());
     for (int i = 0; i < 3; ++i)
       if (out[i] < 0.0f) error(node, what + " must not be negative");
     return out;
@@ -208,7 +214,7 @@ Transform read_transform(const Reader& r, const toml::node& node) {
       if (std::abs(model.scale[i]) < 1e-6f)
         r.error(*n, "model.scale must not be zero along any axis (the normal matrix would not exist)");
   }
-  if (auto* n = t.get("rotate")) model.rotate_degrees = r.vec3(*n, "model.rotate", 3600.0);
+  if (auto* n = t.get("rotate")) model.rotate_degrees = r.vec3(*n, "model.rotate", 3600.0, -3600.0);
   if (auto* n = t.get("translate")) model.translate = r.vec3(*n, "model.translate");
   return model;
 }
@@ -611,7 +617,8 @@ Result<Task> load_task(const std::string& spec_path) {
     std::error_code ec;
     if (scene.mesh.shape != "obj") continue;
     if (std::string kind = not_a_regular_file(scene.mesh.file); !kind.empty())
-      return fail(scene.mesh.where, "the mesh file '" + scene.mesh.file + "' of scene '" + scene.name + "' " + kind);
+      return fail(scene.mesh.where,
+                  "the mesh file '" + scene.mesh.file + "' of scene '" + scene.name + "' " + kind);
   }
   Result<std::vector<Mistake>> mistakes = load_mistakes(*task);
   if (!mistakes) return std::unexpected(mistakes.error());
