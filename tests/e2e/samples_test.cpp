@@ -82,7 +82,7 @@ TEST_P(SampleTest, GetsItsLabelledVerdictAndWrongTerms) {
   if (wrong.contains("geometry")) {
     for (const TermReport& term : report.terms) {
       if (term.name != "geometry") {
-        EXPECT_EQ(term.status, "untested");
+        EXPECT_EQ(term.status, TermStatus::untested);
       }
     }
   }

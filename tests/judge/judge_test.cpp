@@ -442,12 +442,6 @@ TEST(JudgeCombine, WrongInOneSetupOfTwoIsWrong) {
   EXPECT_EQ(verdict_of(all, Term::ambient).status, Status::ok);
 }
 
-TEST(JudgeCombine, StatusNames) {
-  EXPECT_STREQ(status_name(Status::ok), "ok");
-  EXPECT_STREQ(status_name(Status::wrong), "wrong");
-  EXPECT_STREQ(status_name(Status::untested), "untested");
-}
-
 }  // namespace
 }  // namespace grader::judge
 

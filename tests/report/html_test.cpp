@@ -32,7 +32,7 @@ Report wrong_specular() {
   for (const char* name : {"ambient", "diffuse", "specular"}) {
     TermReport t;
     t.name = name;
-    t.status = std::string(name) == "specular" ? "wrong" : "ok";
+    t.status = std::string(name) == "specular" ? TermStatus::wrong : TermStatus::ok;
     t.worst_scene = "sphere/key";
     r.terms.push_back(t);
   }
@@ -65,7 +65,7 @@ TEST(HtmlSubmission, APassGetsTheGreenBanner) {
   Report r = wrong_specular();
   r.verdict = Verdict::pass;
   r.findings.clear();
-  for (TermReport& t : r.terms) t.status = "ok";
+  for (TermReport& t : r.terms) t.status = TermStatus::ok;
   const std::string html = submission_html(r);
   EXPECT_NE(html.find("<header class=\"banner pass\""), std::string::npos);
   EXPECT_NE(html.find("Passed: every term matches the reference"), std::string::npos);

@@ -30,14 +30,14 @@ Report sample_report() {
 
   TermReport ambient;
   ambient.name = "ambient";
-  ambient.status = "ok";
+  ambient.status = TermStatus::ok;
   ambient.weight = 2;
   ambient.setups_judged = 5;
   ambient.tolerance = 0.0118f;
   ambient.max_fail_fraction = 0.01f;
   TermReport diffuse;
   diffuse.name = "diffuse";
-  diffuse.status = "wrong";
+  diffuse.status = TermStatus::wrong;
   diffuse.weight = 4;
   diffuse.setups_judged = 5;
   diffuse.setups_wrong = 2;
@@ -47,7 +47,7 @@ Report sample_report() {
   diffuse.tolerance = 0.0118f;
   TermReport specular;
   specular.name = "specular";
-  specular.status = "untested";
+  specular.status = TermStatus::untested;
   specular.weight = 4;
   r.terms = {ambient, diffuse, specular};
 
@@ -78,6 +78,12 @@ Report sample_report() {
   d.source = "glslang";
   r.diagnostics = {d};
   return r;
+}
+
+TEST(ReportJson, TermStatusesAreSpelledAsTheReportFormatSays) {
+  EXPECT_STREQ(term_status_name(TermStatus::ok), "ok");
+  EXPECT_STREQ(term_status_name(TermStatus::wrong), "wrong");
+  EXPECT_STREQ(term_status_name(TermStatus::untested), "untested");
 }
 
 TEST(ReportJson, ContractFields) {

@@ -83,7 +83,7 @@ Report graded(const std::vector<std::pair<std::string, double>>& weights) {
   for (const auto& [name, weight] : weights) {
     TermReport t;
     t.name = name;
-    t.status = "ok";
+    t.status = TermStatus::ok;
     t.weight = weight;
     r.terms.push_back(t);
     total += weight;
@@ -102,7 +102,7 @@ double sum_of(const nlohmann::json& tests, const char* field) {
 TEST(GradescopeResults, TheTestsAddUpToTheScoreAndTheMaximum) {
   Report r = graded({{"geometry", 0}, {"ambient", 2}, {"diffuse", 4}, {"specular", 4}});
   r.verdict = Verdict::fail;
-  r.terms[2].status = "wrong";
+  r.terms[2].status = TermStatus::wrong;
   r.score = 6;
   Finding f;
   f.term = "diffuse";
@@ -123,7 +123,7 @@ TEST(GradescopeResults, TheTestsAddUpToTheScoreAndTheMaximum) {
   const nlohmann::json k = gradescope_results(thirds);
   EXPECT_NEAR(sum_of(k["tests"], "max_score"), 10, 1e-9);
   EXPECT_NEAR(sum_of(k["tests"], "score"), k["score"].get<double>(), 1e-9);
-  thirds.terms[0].status = "wrong";
+  thirds.terms[0].status = TermStatus::wrong;
   thirds.score = 10.0 * 2 / 3;
   const nlohmann::json l = gradescope_results(thirds);
   EXPECT_NEAR(sum_of(l["tests"], "score"), l["score"].get<double>(), 1e-9);
@@ -149,8 +149,8 @@ TEST(GradescopeResults, FindingsOnATermWithNoPointsGoInTheOverallOutput) {
   Report r = graded({{"geometry", 0}, {"ambient", 2}, {"diffuse", 4}, {"specular", 4}});
   r.verdict = Verdict::fail;
   r.score = 0;
-  r.terms[0].status = "wrong";
-  for (std::size_t i = 1; i < r.terms.size(); ++i) r.terms[i].status = "untested";
+  r.terms[0].status = TermStatus::wrong;
+  for (std::size_t i = 1; i < r.terms.size(); ++i) r.terms[i].status = TermStatus::untested;
   Finding f;
   f.term = "geometry";
   f.code = "geometry.no_projection";

@@ -21,8 +21,8 @@ enum class Verdict { pass, fail, compile_error, link_error, interface_error, tim
 const char* verdict_name(Verdict verdict);
 
 struct TermReport {
-  std::string name;    // "ambient", ..., "geometry"
-  std::string status;  // "ok", "wrong", "untested"
+  std::string name;  // "ambient", ..., "geometry"
+  TermStatus status = TermStatus::untested;
   double weight = 0;
   std::size_t setups_judged = 0;
   std::size_t setups_wrong = 0;

@@ -12,6 +12,10 @@ namespace grader {
 enum class Severity { error, warning, info };
 const char* severity_name(Severity severity);
 
+// A judged term's state, from the judge to the report writers, which alone turn it into text
+// (report::term_status_name).
+enum class TermStatus { ok, wrong, untested };
+
 // A message from a compiler or linker, placed in the student's file.
 struct Diagnostic {
   std::string stage;  // "vertex", "fragment" or "link"

@@ -12,7 +12,7 @@ bool named_by_error(const Report& report, const std::string& term) {
 std::vector<bool> earned_terms(const Report& report) {
   std::vector<bool> earned;
   for (const TermReport& term : report.terms)
-    earned.push_back(term.status == "ok" && !named_by_error(report, term.name));
+    earned.push_back(term.status == TermStatus::ok && !named_by_error(report, term.name));
   const bool unblamed = named_by_error(report, "");
   const bool all_earned = std::all_of(earned.begin(), earned.end(), [](bool e) { return e; });
   if (unblamed && all_earned) {

@@ -74,18 +74,6 @@ Finding combined_wrong(const std::string& setup) {
 
 }  // namespace
 
-const char* status_name(Status status) {
-  switch (status) {
-    case Status::ok:
-      return "ok";
-    case Status::wrong:
-      return "wrong";
-    case Status::untested:
-      return "untested";
-  }
-  return "?";
-}
-
 const PassRender* SetupRenders::find(const std::string& pass_name) const {
   for (const PassRender& render : passes)
     if (render.pass.name == pass_name) return &render;

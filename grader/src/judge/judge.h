@@ -66,8 +66,7 @@ struct SetupRenders {
   const PassRender* find(const std::string& pass_name) const;
 };
 
-enum class Status { ok, wrong, untested };
-const char* status_name(Status status);
+using Status = TermStatus;
 
 // One term in one setup.
 struct TermCheck {

@@ -46,12 +46,12 @@ nlohmann::json gradescope_results(const Report& report) {
     }
   // The test that pays for an error no term is blamed for: ok, named by no error, yet not earned.
   auto docked = [&](std::size_t i) {
-    return !earned[i] && scored[i]->status == "ok" && !named_by_error(report, scored[i]->name);
+    return !earned[i] && scored[i]->status == TermStatus::ok && !named_by_error(report, scored[i]->name);
   };
 
   bool geometry_wrong = false;
   for (const TermReport& term : report.terms)
-    geometry_wrong |= term.name == "geometry" && term.status == "wrong";
+    geometry_wrong |= term.name == "geometry" && term.status == TermStatus::wrong;
   nlohmann::json tests = nlohmann::json::array();
   double max_so_far = 0;
   for (std::size_t i = 0; i < scored.size(); ++i) {
@@ -71,7 +71,7 @@ nlohmann::json gradescope_results(const Report& report) {
       output +=
           "This term is right, but the whole picture is wrong in a way no single term explains (see the "
           "overall output); that costs this term's points.\n";
-    if (output.empty() && term.status == "untested")
+    if (output.empty() && term.status == TermStatus::untested)
       output = geometry_wrong ? "Not tested: the object does not land where it should on screen (geometry is "
                                 "wrong), so the lighting could not be compared; see the overall output."
                               : "Not tested: " + std::string(verdict_name(report.verdict)) +

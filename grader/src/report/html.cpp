@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "report/images.h"
+#include "report/json.h"
 #include "report/markup.h"
 
 namespace grader::report {
@@ -381,7 +382,7 @@ blue: yours is darker
 
 std::string submission_html(const Report& report) {
   std::size_t wrong = 0;
-  for (const TermReport& term : report.terms) wrong += term.status == "wrong" ? 1 : 0;
+  for (const TermReport& term : report.terms) wrong += term.status == TermStatus::wrong ? 1 : 0;
   std::ostringstream body;
   const bool passed = report.verdict == Verdict::pass;
   body << "<header class=\"banner" << (passed ? " pass" : "") << "\" data-verdict=\""
@@ -393,7 +394,7 @@ std::string submission_html(const Report& report) {
     body << "<section id=\"terms\">\n<h2>Terms</h2>\n<ul class=\"terms\">\n";
     for (const TermReport& term : report.terms)
       body << "<li data-term=\"" << esc(term.name) << "\">" << esc(term.name) << ": <span class=\"status-"
-           << esc(term.status) << "\">" << esc(term.status) << "</span></li>\n";
+           << term_status_name(term.status) << "\">" << term_status_name(term.status) << "</span></li>\n";
     body << "</ul>\n</section>\n";
   }
   body << diagnostics_section(report) << findings_section(report);

@@ -55,14 +55,14 @@ nlohmann::json to_json(const Report& report) {
   nlohmann::json terms = nlohmann::json::object();
   for (const TermReport& term : report.terms) {
     nlohmann::json t;
-    t["status"] = term.status;
+    t["status"] = term_status_name(term.status);
     t["weight"] = term.weight;
-    if (term.status != "untested") {
+    if (term.status != TermStatus::untested) {
       t["scenes_judged"] = term.setups_judged;
       t["scenes_wrong"] = term.setups_wrong;
       t["fail_fraction"] = std::round(term.fail_fraction * 1e5) / 1e5;
     }
-    if (term.status == "wrong") {
+    if (term.status == TermStatus::wrong) {
       t["worst_scene"] = term.worst_scene;
       t["worst_excess"] = number(term.worst_excess);
       t["non_finite_pixels"] = term.non_finite;
@@ -112,6 +112,18 @@ nlohmann::json to_json(const Report& report) {
   // the cache saved) sits under "timing", so reports compare equal without it.
   out["timing"] = {{"seconds", std::round(report.seconds * 1e4) / 1e4}, {"renders", report.renders}};
   return with_valid_utf8(std::move(out));
+}
+
+const char* term_status_name(TermStatus status) {
+  switch (status) {
+    case TermStatus::ok:
+      return "ok";
+    case TermStatus::wrong:
+      return "wrong";
+    case TermStatus::untested:
+      break;
+  }
+  return "untested";
 }
 
 std::string write_atomically(const std::string& path,

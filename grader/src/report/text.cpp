@@ -4,6 +4,7 @@
 #include <sstream>
 #include <vector>
 
+#include "report/json.h"
 #include "report/markup.h"
 
 namespace grader::report {
@@ -27,9 +28,9 @@ std::string summary(const Report& report, bool colour) {
   out << report.task << ": " << paint(passed ? "32;1" : "31;1", verdict_name(report.verdict)) << "  (score "
       << score << ")\n";
   for (const TermReport& term : report.terms) {
-    const char* code = term.status == "ok" ? "32" : term.status == "wrong" ? "31" : "33";
+    const char* code = term.status == TermStatus::ok ? "32" : term.status == TermStatus::wrong ? "31" : "33";
     out << "  " << term.name << std::string(term.name.size() < 10 ? 10 - term.name.size() : 1, ' ')
-        << paint(code, term.status) << "\n";
+        << paint(code, term_status_name(term.status)) << "\n";
   }
   // A mistake that makes several terms wrong has a finding per term with the same words:
   // print them once, with every term's pixel under it.

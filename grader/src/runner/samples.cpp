@@ -78,7 +78,7 @@ SampleOutcome compare_with_expectation(const Sample& sample, const Report& repor
   SampleOutcome outcome;
   outcome.got_verdict = verdict_name(report.verdict);
   for (const TermReport& term : report.terms)
-    if (term.status == "wrong") outcome.got_wrong.insert(term.name);
+    if (term.status == TermStatus::wrong) outcome.got_wrong.insert(term.name);
   for (const Finding& f : report.findings)
     if (f.severity == Severity::error) outcome.got_codes.insert(f.code);
   outcome.matches = outcome.got_verdict == sample.verdict && outcome.got_wrong == sample.wrong &&

@@ -290,7 +290,7 @@ const Image* Session::mistake_render(std::size_t mistake, std::size_t setup, con
 void Session::diagnose(Report& report, const std::vector<judge::SetupRenders>& renders) {
   std::set<spec::Term> wrong_terms;
   for (const TermReport& term : report.terms)
-    if (term.status == "wrong") wrong_terms.insert(*spec::parse_term(term.name));
+    if (term.status == TermStatus::wrong) wrong_terms.insert(*spec::parse_term(term.name));
   struct Candidate {
     std::size_t mistake;
     double agreement;  // the worst over the renders of every term it makes wrong
@@ -478,7 +478,7 @@ report::ImageOptions shown_images(const Report& report) {
   };
   add(out.passes, "full");
   for (const TermReport& term : report.terms)
-    if (term.status == "wrong") {
+    if (term.status == TermStatus::wrong) {
       add(out.setups, term.worst_scene);
       add(out.passes, term.name);
     }
@@ -563,7 +563,7 @@ Report Session::grade_program(Report report, int program, const std::string& out
   for (const judge::TermVerdict& v : judgement.terms) {
     TermReport term;
     term.name = spec::term_name(v.term);
-    term.status = judge::status_name(v.status);
+    term.status = v.status;
     term.weight = task_.judged(v.term)->weight;
     term.setups_judged = v.setups_judged;
     term.setups_wrong = v.setups_wrong;

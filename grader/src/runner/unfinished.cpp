@@ -12,7 +12,7 @@ Report untested_report(const spec::Task& task, const std::string& submission) {
   for (const spec::JudgedTerm& judged : task.terms) {
     TermReport term;
     term.name = spec::term_name(judged.term);
-    term.status = "untested";
+    term.status = TermStatus::untested;
     term.weight = judged.weight;
     report.terms.push_back(term);
   }

@@ -85,7 +85,7 @@ std::expected<TaskVerification, GraderError> verify_task(const spec::Task& whole
     row.scoped = scoped;
     row.got_verdict = verdict_name(report.verdict);
     for (const TermReport& term : report.terms)
-      if (term.status == "wrong") row.got_wrong.insert(term.name);
+      if (term.status == TermStatus::wrong) row.got_wrong.insert(term.name);
     std::set<std::string> expected;
     for (spec::Term term : mistake.terms) expected.insert(spec::term_name(term));
     row.detected = report.verdict == Verdict::fail && row.got_wrong == expected;
