@@ -282,7 +282,7 @@ TEST(FrontendAnalyze, AmbiguousUnexpectedMarkLeavesTheColumnToTheDriver) {
   ASSERT_EQ(a.diagnostics.size(), 1u) << dump(a.diagnostics);
   EXPECT_EQ(a.diagnostics[0].column, 0) << "a guess between two marks would be a lie";
   const std::vector<Diagnostic> driver =
-      parse_driver_log("0:4(19): error: syntax error, unexpected '*'\n", "fragment", {"stars_frag.glsl", ""});
+      parse_driver_log("0:4(19): error: syntax error, unexpected '*'\n", "fragment", "stars_frag.glsl");
   take_driver_columns(a.diagnostics, driver);
   EXPECT_EQ(a.diagnostics[0].column, 19);
 }
@@ -293,7 +293,8 @@ TEST(FrontendDriverColumns, AColumnInsideTheIndentationIsTheLinesFirstMark) {
   std::vector<Diagnostic> ours(1);
   ours[0].stage = "fragment", ours[0].line = 2, ours[0].source = "glslang";
   const ShaderFile fragment{"f.glsl", "void main() {\n        float x = 1.0\n}\n"};
-  take_driver_columns(ours, parse_driver_log("0:2(2): error: a\n", "fragment", fragment), nullptr, &fragment);
+  take_driver_columns(ours, parse_driver_log("0:2(2): error: a\n", "fragment", fragment.name), nullptr,
+                      &fragment);
   EXPECT_EQ(ours[0].column, 9);
 }
 
@@ -303,7 +304,7 @@ TEST(FrontendDriverColumns, OnlyTheSameStageAndLineLendAColumn) {
   ours[1].stage = "vertex", ours[1].line = 4, ours[1].source = "glslang";
   ours[2].stage = "fragment", ours[2].line = 7, ours[2].column = 3, ours[2].source = "glslang";
   const std::vector<Diagnostic> driver =
-      parse_driver_log("0:4(9): error: a\n0:7(12): error: b\n", "fragment", {"f.glsl", ""});
+      parse_driver_log("0:4(9): error: a\n0:7(12): error: b\n", "fragment", "f.glsl");
   take_driver_columns(ours, driver);
   EXPECT_EQ(ours[0].column, 9);
   EXPECT_EQ(ours[1].column, 0) << "the driver spoke of the fragment stage";
@@ -408,7 +409,7 @@ TEST(FrontendLineDirective, TheDirectivesAreLeftOutOfWhatIsCompiled) {
   EXPECT_EQ(without_line_directives("#line 1"), "");
   // A driver's log names lines past any int only when something went wrong: no line, then.
   const std::vector<Diagnostic> out =
-      parse_driver_log("0:2147483650(1): error: b\n0:7(3): error: c\n", "fragment", {"f.glsl", ""});
+      parse_driver_log("0:2147483650(1): error: b\n0:7(3): error: c\n", "fragment", "f.glsl");
   ASSERT_EQ(out.size(), 2u);
   EXPECT_EQ(out[0].line, 0);
   EXPECT_EQ(out[0].column, 0);
@@ -421,7 +422,7 @@ TEST(FrontendDriverLog, Mesa) {
       "0:6(2): error: `colour' undeclared\n"
       "\n"
       "0:9(14): warning: unused variable `x'\n",
-      "fragment", {"phong_frag.glsl", ""});
+      "fragment", "phong_frag.glsl");
   ASSERT_EQ(out.size(), 2u);
   EXPECT_EQ(out[0].stage, "fragment");
   EXPECT_EQ(out[0].file, "phong_frag.glsl");
@@ -440,7 +441,7 @@ TEST(FrontendDriverLog, Nvidia) {
   const std::vector<Diagnostic> out = parse_driver_log(
       "0(6) : error C1008: undefined variable \"colour\"\r\n"
       "0(12) : warning C7050: \"x\" might be used before being initialized\n",
-      "vertex", {"phong_vert.glsl", ""});
+      "vertex", "phong_vert.glsl");
   ASSERT_EQ(out.size(), 2u);
   EXPECT_EQ(out[0].stage, "vertex");
   EXPECT_EQ(out[0].file, "phong_vert.glsl");
@@ -459,7 +460,7 @@ TEST(FrontendDriverLog, ErrorsRunTogetherAreSplitAndTheRestCounted) {
   for (int i = 0; i < 48; ++i)
     log += "insufficient contiguous locations available for vX" + std::to_string(i) + ".error: ";
   log.erase(log.size() - 7);
-  const std::vector<Diagnostic> out = parse_driver_log(log + "\n", "link", {});
+  const std::vector<Diagnostic> out = parse_driver_log(log + "\n", "link", "");
   ASSERT_EQ(out.size(), 4u);
   EXPECT_EQ(out[0].message, "insufficient contiguous locations available for vX0.");
   EXPECT_EQ(out[2].message, "insufficient contiguous locations available for vX2.");
@@ -467,13 +468,13 @@ TEST(FrontendDriverLog, ErrorsRunTogetherAreSplitAndTheRestCounted) {
 }
 
 TEST(FrontendDriverLog, UnrecognisedLinesAreKeptWhole) {
-  const std::vector<Diagnostic> out = parse_driver_log("  Link failed: too many varyings  \n\n", "link", {});
+  const std::vector<Diagnostic> out = parse_driver_log("  Link failed: too many varyings  \n\n", "link", "");
   ASSERT_EQ(out.size(), 1u);
   EXPECT_EQ(out[0].line, 0);
   EXPECT_EQ(out[0].column, 0);
   EXPECT_EQ(out[0].severity, Severity::error);
   EXPECT_EQ(out[0].message, "Link failed: too many varyings");
-  EXPECT_TRUE(parse_driver_log("", "fragment", {"f.glsl", ""}).empty());
+  EXPECT_TRUE(parse_driver_log("", "fragment", "f.glsl").empty());
 }
 
 }  // namespace

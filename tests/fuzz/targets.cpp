@@ -52,7 +52,7 @@ void frontend(const std::uint8_t* data, std::size_t size) {
   const frontend::ShaderFile fragment{"fuzz_frag.glsl",
                                       nul == std::string::npos ? text : text.substr(nul + 1)};
   [[maybe_unused]] auto analysis = frontend::analyze(vertex, fragment);
-  [[maybe_unused]] auto log = frontend::parse_driver_log(text, "fragment", fragment);
+  [[maybe_unused]] auto log = frontend::parse_driver_log(text, "fragment", fragment.name);
 }
 
 }  // namespace grader::fuzz

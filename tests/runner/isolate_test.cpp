@@ -1,3 +1,5 @@
+#include <sys/wait.h>
+
 #include <csignal>
 #include <cstdlib>
 #include <functional>
@@ -52,16 +54,22 @@ TEST(Isolate, TheTimeLimitCountsFromWhenTheWorkIsReady) {
 }
 
 // Work that is done (its report delivered) when the limit strikes, while its process ends, is
-// not a timeout: one check, one report (found by probing: a pass and then a timeout).
-TEST(Isolate, WorkThatIsDoneWhenTheLimitStrikesIsNotATimeout) {
-  const IsolationResult r = run_isolated(
-      [](const std::function<void()>& ready) {
-        ready();
-        return 5;
-      },
-      {1e-9, 0});
-  EXPECT_EQ(r.ending, IsolationResult::Ending::exited) << r.message;
-  EXPECT_EQ(r.exit_code, 5);
+// not a timeout: one check, one report (found by probing: a pass and then a timeout). The race
+// itself cannot be staged reliably, so the decision taken at the limit is tested on each case.
+TEST(Isolate, AtTheLimitWorkThatIsDoneIsNotATimeout) {
+  const int killed = W_EXITCODE(0, SIGKILL);
+  const IsolationResult said_done = ending_at_limit(killed, 5, true, 0.3);
+  EXPECT_EQ(said_done.ending, IsolationResult::Ending::exited);
+  EXPECT_EQ(said_done.exit_code, 5);
+  const IsolationResult exited_first = ending_at_limit(W_EXITCODE(1, 0), -1, true, 0.3);
+  EXPECT_EQ(exited_first.ending, IsolationResult::Ending::exited);
+  EXPECT_EQ(exited_first.exit_code, 1);
+  const IsolationResult running = ending_at_limit(killed, -1, true, 0.3);
+  EXPECT_EQ(running.ending, IsolationResult::Ending::timed_out);
+  EXPECT_EQ(running.message, "it ran longer than 0.3 s");
+  const IsolationResult never_ready = ending_at_limit(killed, -1, false, 180);
+  EXPECT_EQ(never_ready.ending, IsolationResult::Ending::slow_start);
+  EXPECT_NE(never_ready.message.find("within 180 s"), std::string::npos) << never_ready.message;
 }
 
 TEST(Isolate, ASegfaultEndsOnlyTheChild) {

@@ -146,10 +146,7 @@ int run_check(const CheckArgs& a) {
                                                     : " (raise --memory-mb, or give 0 for no limit)"));
   auto work = [&](const std::function<void()>& ready) -> int {
     auto report = grader::check(*task, submission, options, ready);
-    if (!report)
-      return grader_error(report.error().message + (grader::runner::is_backend_failure(report.error().message)
-                                                        ? grader::runner::memory_limit_hint(memory)
-                                                        : std::string()));
+    if (!report) return grader_error(grader::runner::with_memory_hint(report.error().message, memory));
     return deliver(*report, a.json_path, a.out_dir, a.quiet, a.gradescope);
   };
   if (a.watch) {

@@ -2,10 +2,7 @@
 
 #include <algorithm>
 #include <charconv>
-#include <cstdint>
-#include <limits>
 #include <mutex>
-#include <optional>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -74,9 +71,9 @@ std::string gl_type_name(int gl_type) {
   }
 }
 
-// A line number as a compiler reported it (decimal digits, perhaps negative), or 0 where it is
-// not one (a number past any int, or below 1).
-int reported_line(const std::string& digits) {
+// A line or column as a compiler reported it (decimal digits), or 0 where it is not one (a
+// number past any int, or 0).
+int reported_number(const std::string& digits) {
   int value = 0;
   const auto [end, error] = std::from_chars(digits.data(), digits.data() + digits.size(), value);
   return error == std::errc() && end == digits.data() + digits.size() && value > 0 ? value : 0;
@@ -162,8 +159,7 @@ std::string glsl_type_words(std::string message) {
 
 void parse_glslang_log(const std::string& log, const std::string& stage, const ShaderFile& file,
                        std::vector<Diagnostic>& out) {
-  // The line may be negative: glslang's line counter wraps past 2^31 after a large `#line`.
-  static const std::regex placed(R"(^(ERROR|WARNING): (.*?):(-?\d+): '(.*?)' : *(.*?) *$)");
+  static const std::regex placed(R"(^(ERROR|WARNING): (.*?):(\d+): '(.*?)' : *(.*?) *$)");
   static const std::regex plain(R"(^(ERROR|WARNING): (.*?) *$)");
   const std::vector<std::string> lines = split_lines(file.text);
   for (const std::string& entry : split_lines(log)) {
@@ -174,7 +170,7 @@ void parse_glslang_log(const std::string& log, const std::string& stage, const S
     d.source = "glslang";
     if (std::regex_match(entry, m, placed)) {
       d.severity = m[1] == "ERROR" ? Severity::error : Severity::warning;
-      d.line = reported_line(m[3]);
+      d.line = reported_number(m[3]);
       const std::string token = m[4];
       std::string message = m[5];
       if (token.empty() && message == "compilation terminated") continue;
@@ -263,12 +259,7 @@ std::string without_line_directives(const std::string& text) {
 }
 
 std::vector<Diagnostic> parse_driver_log(const std::string& log, const std::string& stage,
-                                         const ShaderFile& file) {
-  auto small_number = [](const std::string& digits) {
-    int value = 0;
-    const auto [end, error] = std::from_chars(digits.data(), digits.data() + digits.size(), value);
-    return error == std::errc() && end == digits.data() + digits.size() ? value : 0;
-  };
+                                         const std::string& file) {
   // Mesa: "0:6(2): error: ..."; NVIDIA: "0(6) : error C1008: ..."
   static const std::regex mesa(R"(^\d+:(\d+)\((\d+)\): (error|warning): *(.*)$)");
   static const std::regex nvidia(R"(^\d+\((\d+)\) : (error|warning) [A-Z]\d+: *(.*)$)");
@@ -277,15 +268,15 @@ std::vector<Diagnostic> parse_driver_log(const std::string& log, const std::stri
     std::smatch m;
     Diagnostic d;
     d.stage = stage;
-    d.file = file.name;
+    d.file = file;
     d.source = "driver";
     if (std::regex_match(entry, m, mesa)) {
-      d.line = reported_line(m[1]);
-      d.column = d.line > 0 ? small_number(m[2]) : 0;
+      d.line = reported_number(m[1]);
+      d.column = d.line > 0 ? reported_number(m[2]) : 0;
       d.severity = m[3] == "error" ? Severity::error : Severity::warning;
       d.message = m[4];
     } else if (std::regex_match(entry, m, nvidia)) {
-      d.line = reported_line(m[1]);
+      d.line = reported_number(m[1]);
       d.severity = m[2] == "error" ? Severity::error : Severity::warning;
       d.message = m[3];
     } else if (!trim(entry).empty()) {

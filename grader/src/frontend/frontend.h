@@ -44,7 +44,7 @@ std::string without_line_directives(const std::string& text);
 // Parses a driver's info log (Mesa "0:6(2): error: ...", NVIDIA "0(6) : error C1008: ...")
 // into diagnostics for `file`.
 std::vector<Diagnostic> parse_driver_log(const std::string& log, const std::string& stage,
-                                         const ShaderFile& file);
+                                         const std::string& file);
 
 // glslang places a syntax error on a line only; the driver, given the same file, often names
 // the column too. Each glslang diagnostic without a column takes the column of the driver's

@@ -405,6 +405,13 @@ std::expected<std::vector<StudentResult>, GraderError> grade_class(
     state.last = &r;
     if (progress) progress(state);
   };
+  // A report the coordinator writes itself (a linked folder, a timeout, a crash).
+  auto write_and_finish = [&](std::size_t index, const Report& report) {
+    if (std::string error = write_report(options, students[index], report, inputs[index]); !error.empty())
+      not_written(index, error);
+    else
+      finish(index);
+  };
   // A folder that is a link is not followed: its report says so, and no worker is needed.
   std::vector<std::size_t> to_grade;
   for (std::size_t index : todo) {
@@ -412,12 +419,7 @@ std::expected<std::vector<StudentResult>, GraderError> grade_class(
       to_grade.push_back(index);
       continue;
     }
-    if (std::string error = write_report(options, students[index],
-                                         linked_folder_report(task, students[index]), inputs[index]);
-        !error.empty())
-      not_written(index, error);
-    else
-      finish(index);
+    write_and_finish(index, linked_folder_report(task, students[index]));
   }
   todo = std::move(to_grade);
 
@@ -571,8 +573,7 @@ std::expected<std::vector<StudentResult>, GraderError> grade_class(
           !w.ready && std::chrono::duration<double>(now - w.spawned).count() > kStartupSeconds;
       if (!startup_error.empty()) {
         stop_all();
-        return std::unexpected(
-            GraderError{startup_error + (is_backend_failure(startup_error) ? memory_note : std::string())});
+        return std::unexpected(GraderError{with_memory_hint(startup_error, options.memory_bytes)});
       }
       if (slow_start) {
         stop_all();
@@ -598,12 +599,7 @@ std::expected<std::vector<StudentResult>, GraderError> grade_class(
                                                            : Unfinished::crashed;
         Report report = unfinished_report(task, student, why, options.timeout_seconds,
                                           describe_ending(status, options.memory_bytes));
-        if (std::string error =
-                write_report(options, student, report, inputs[static_cast<std::size_t>(index)]);
-            !error.empty())
-          not_written(static_cast<std::size_t>(index), error);
-        else
-          finish(static_cast<std::size_t>(index));
+        write_and_finish(static_cast<std::size_t>(index), report);
       }
       if (next < todo.size() && stop_level() == 0 && write_error.empty()) {
         w = start_worker();

@@ -38,12 +38,39 @@ std::string describe_ending(int status, std::size_t memory_bytes) {
   return "the worker exited with status " + std::to_string(WEXITSTATUS(status));
 }
 
+std::string seconds_text(double seconds) {
+  std::ostringstream text;
+  text << seconds;
+  return text.str();
+}
+
+std::string with_memory_hint(const std::string& message, std::size_t memory_bytes) {
+  return message.starts_with("no rendering backend") ? message + memory_limit_hint(memory_bytes) : message;
+}
+
 std::string memory_limit_hint(std::size_t memory_bytes, const std::string& option) {
   if (memory_bytes == 0) return "";
   return " (grading may use " + std::to_string(memory_bytes >> 20) +
          " MB of address space: if the GL driver needs "
          "more, raise " +
          option + ", or give 0 for no limit)";
+}
+
+IsolationResult ending_at_limit(int status, int done_code, bool ready, double seconds) {
+  IsolationResult result;
+  // It finished (and delivered its report) before the limit struck: not a timeout.
+  if (done_code >= 0 || WIFEXITED(status)) {
+    result.ending = IsolationResult::Ending::exited;
+    result.exit_code = done_code >= 0 ? done_code : WEXITSTATUS(status);
+  } else if (!ready) {
+    result.ending = IsolationResult::Ending::slow_start;
+    result.message = "the grader could not open its grading session within " +
+                     std::to_string(static_cast<int>(seconds)) + " s";
+  } else {
+    result.ending = IsolationResult::Ending::timed_out;
+    result.message = "it ran longer than " + seconds_text(seconds) + " s";
+  }
+  return result;
 }
 
 IsolationResult run_isolated(const std::function<int(const std::function<void()>& ready)>& work,
@@ -87,6 +114,17 @@ IsolationResult run_isolated(const std::function<int(const std::function<void()>
   auto start = std::chrono::steady_clock::now();
   bool ready = false;
   int done_code = -1;  // the exit code the work reported as done with, -1 until then
+  // Reads what the child has said: "R" (ready: the student's time starts now), "D" and a code.
+  auto listen = [&] {
+    for (char byte; ::read(ready_pipe[0], &byte, 1) == 1;) {
+      if (byte == 'R' && !ready) {
+        ready = true;
+        start = std::chrono::steady_clock::now();
+      } else if (byte == 'D' && ::read(ready_pipe[0], &byte, 1) == 1) {
+        done_code = static_cast<unsigned char>(byte);
+      }
+    }
+  };
   int status = 0;
   for (;;) {
     const pid_t done = waitpid(child, &status, WNOHANG);
@@ -96,14 +134,7 @@ IsolationResult run_isolated(const std::function<int(const std::function<void()>
       close(ready_pipe[0]);
       return result;
     }
-    for (char byte; ::read(ready_pipe[0], &byte, 1) == 1;) {
-      if (byte == 'R' && !ready) {
-        ready = true;
-        start = std::chrono::steady_clock::now();  // the student's time starts now
-      } else if (byte == 'D' && ::read(ready_pipe[0], &byte, 1) == 1) {
-        done_code = static_cast<unsigned char>(byte);
-      }
-    }
+    listen();
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     // Before it is ready, the work has the start-up allowance (or the limit, if longer).
     const double allowed = ready ? limits.seconds : std::max(limits.seconds, kStartupSeconds);
@@ -111,26 +142,9 @@ IsolationResult run_isolated(const std::function<int(const std::function<void()>
       kill(-child, SIGKILL);
       kill(child, SIGKILL);
       waitpid(child, &status, 0);
-      for (char byte; ::read(ready_pipe[0], &byte, 1) == 1;)  // what it said before the kill
-        if (byte == 'D' && ::read(ready_pipe[0], &byte, 1) == 1) done_code = static_cast<unsigned char>(byte);
+      listen();  // what it said before the kill
       close(ready_pipe[0]);
-      // It finished (and delivered its report) before the limit struck: not a timeout.
-      if (done_code >= 0 || WIFEXITED(status)) {
-        result.ending = IsolationResult::Ending::exited;
-        result.exit_code = done_code >= 0 ? done_code : WEXITSTATUS(status);
-        return result;
-      }
-      if (!ready) {
-        result.ending = IsolationResult::Ending::slow_start;
-        result.message = "the grader could not open its grading session within " +
-                         std::to_string(static_cast<int>(allowed)) + " s";
-        return result;
-      }
-      result.ending = IsolationResult::Ending::timed_out;
-      std::ostringstream seconds;
-      seconds << limits.seconds;
-      result.message = "it ran longer than " + seconds.str() + " s";
-      return result;
+      return ending_at_limit(status, done_code, ready, allowed);
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(elapsed < 1.0 ? 2 : 20));
   }

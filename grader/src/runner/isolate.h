@@ -23,13 +23,13 @@ inline constexpr double kStartupSeconds = 180;
 
 // What to tell a person whose grading could not start under a memory limit: the GL driver
 // itself may need more than the limit allows ("" when there is no limit).
-// Only for a failure that can come from the limit: a GL context that could not be made.
 std::string memory_limit_hint(std::size_t memory_bytes, const std::string& option = "--memory-mb");
-// Whether a grader error says that no GL context could be made (what a memory limit below the
-// driver's needs looks like).
-inline bool is_backend_failure(const std::string& message) {
-  return message.starts_with("no rendering backend");
-}
+// `message` with that hint where it says that no GL context could be made (what a memory limit
+// below the driver's needs looks like); any other message as it is.
+std::string with_memory_hint(const std::string& message, std::size_t memory_bytes);
+
+// A number of seconds as a person wrote it: 0.3, 60.
+std::string seconds_text(double seconds);
 
 // The exit status of a child that reached its memory limit in C++ code (operator new failed):
 // the watcher reports it as a crash that used up the memory limit, not as the grader's error.
@@ -52,6 +52,11 @@ struct IsolationResult {
   bool out_of_memory = false;  // crashed at its memory limit
   std::string message;         // what happened, in words
 };
+
+// How a child that was stopped at its limit of `seconds` ended (`status` from waitpid): done, when
+// it had said so (`done_code`, its exit code, -1 when it had not) or had exited before the kill
+// landed; else slow_start when it never got `ready`, and timed_out when it did.
+IsolationResult ending_at_limit(int status, int done_code, bool ready, double seconds);
 
 // Forks; the child runs `work` and exits with its return value. `work` calls `ready()` once its
 // own set-up is done (a grading session open): the time limit counts from then, so a slow

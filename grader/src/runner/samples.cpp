@@ -5,8 +5,6 @@
 
 #include <toml++/toml.h>
 
-#include "core/input_file.h"
-
 namespace grader::runner {
 
 namespace fs = std::filesystem;
@@ -24,10 +22,8 @@ Result<std::vector<Sample>> find_samples(const std::string& root) {
       sample.task = task_dir.path().filename().string();
       sample.name = sample_dir.path().filename().string();
       sample.folder = sample_dir.path().string();
-      Result<std::string> text = read_input_file(expect.string(), kMaxSpecBytes, "expectation file");
+      Result<std::string> text = spec::read_toml_file(expect.string(), "expectation file");
       if (!text) return std::unexpected(text.error());
-      if (std::optional<Problem> deep = spec::toml_too_deep(*text, expect.string()))
-        return std::unexpected(*deep);
       try {
         toml::table table = toml::parse(*text, expect.string());
         auto where = [&](const toml::node* node) {

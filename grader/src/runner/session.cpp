@@ -43,16 +43,15 @@ std::string mesh_key(const spec::MeshSpec& m) {
          std::to_string(m.rings) + "x" + std::to_string(m.sides) + ":" + m.file;
 }
 
-std::vector<Diagnostic> driver_diagnostics(const engine::ProgramBuild& build,
-                                           const frontend::ShaderFile& vertex,
-                                           const frontend::ShaderFile& fragment) {
+std::vector<Diagnostic> driver_diagnostics(const engine::ProgramBuild& build, const std::string& vertex_name,
+                                           const std::string& fragment_name) {
   std::vector<Diagnostic> out;
-  auto add = [&](const std::string& log, const char* stage, const frontend::ShaderFile& file) {
+  auto add = [&](const std::string& log, const char* stage, const std::string& file) {
     for (Diagnostic& d : frontend::parse_driver_log(log, stage, file)) out.push_back(std::move(d));
   };
-  if (!build.vertex_compiled) add(build.vertex_log, "vertex", vertex);
-  if (!build.fragment_compiled) add(build.fragment_log, "fragment", fragment);
-  if (build.vertex_compiled && build.fragment_compiled && !build.linked) add(build.link_log, "link", {});
+  if (!build.vertex_compiled) add(build.vertex_log, "vertex", vertex_name);
+  if (!build.fragment_compiled) add(build.fragment_log, "fragment", fragment_name);
+  if (build.vertex_compiled && build.fragment_compiled && !build.linked) add(build.link_log, "link", "");
   return out;
 }
 
@@ -413,7 +412,7 @@ Report Session::check(const Submission& submission, const std::string& out_dir) 
     const engine::ProgramBuild driver = engine_->build_program({compiled[0], compiled[1], ""});
     if (driver.linked) engine_->release_program(driver.id);
     const frontend::ShaderFile files[2] = {{vertex_name, sources[0]}, {fragment_name, sources[1]}};
-    frontend::take_driver_columns(report.diagnostics, driver_diagnostics(driver, files[0], files[1]),
+    frontend::take_driver_columns(report.diagnostics, driver_diagnostics(driver, vertex_name, fragment_name),
                                   &files[0], &files[1]);
     const std::pair<bool, bool> stages[2] = {{analysis.vertex_compiled, driver.vertex_compiled},
                                              {analysis.fragment_compiled, driver.fragment_compiled}};
@@ -455,7 +454,7 @@ Report Session::check(const Submission& submission, const std::string& out_dir) 
       engine_->build_program({compiled[0], compiled[1], interface.color_output});
   compile_timer.stop();
   if (!build.linked) {
-    for (Diagnostic& d : driver_diagnostics(build, {vertex_name, sources[0]}, {fragment_name, sources[1]}))
+    for (Diagnostic& d : driver_diagnostics(build, vertex_name, fragment_name))
       report.diagnostics.push_back(std::move(d));
     report.verdict =
         build.vertex_compiled && build.fragment_compiled ? Verdict::link_error : Verdict::compile_error;

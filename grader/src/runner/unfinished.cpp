@@ -1,6 +1,6 @@
 #include "runner/unfinished.h"
 
-#include <sstream>
+#include "runner/isolate.h"
 
 namespace grader::runner {
 
@@ -26,9 +26,7 @@ Report unfinished_report(const spec::Task& task, const std::string& folder, Unfi
   if (why == Unfinished::timed_out) {
     report.verdict = Verdict::timeout;
     f.code = "submission.timeout";
-    std::ostringstream seconds;  // 0.3 s stays 0.3 s
-    seconds << timeout;
-    f.message = "Grading your shaders took longer than " + seconds.str() +
+    f.message = "Grading your shaders took longer than " + seconds_text(timeout) +
                 " s, so it was stopped. A loop that never ends, or runs for very long, is the usual cause.";
     f.hint = "Check the condition of every loop; lighting one point by one light needs no loop.";
   } else if (why == Unfinished::out_of_memory) {

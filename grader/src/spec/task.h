@@ -137,9 +137,11 @@ struct Task {
 // a --resolution or --memory-mb a person gives.
 std::string memory_problem(const Task& task, int resolution, std::size_t memory_bytes);
 
-// A problem at its line when `text` holds TOML nested deeper than the TOML reader can follow
-// (a dotted key of thousands of parts overflows its stack); nothing when it is readable.
-std::optional<Problem> toml_too_deep(const std::string& text, const std::string& path);
+// The text of a TOML file a person wrote (a mistake.toml, an expect.toml): read as
+// read_input_file reads (a regular file, at most 1 MiB), and refused when it is nested deeper
+// than the TOML reader can follow (a dotted key of thousands of parts overflows its stack).
+// `what` names it in messages.
+Result<std::string> read_toml_file(const std::string& path, const std::string& what);
 
 // Reads and validates a task file and its mistake library (mistakes/ beside it). Every problem
 // names the file, line and column.

@@ -450,11 +450,10 @@ Result<std::vector<Mistake>> load_mistakes(const Task& task) {
   std::set<std::string> codes;
   for (const fs::path& folder : folders) {
     const std::string path = (folder / "mistake.toml").string();
-    if (not_a_regular_file(path) == "does not exist")
+    if (std::error_code link_ec; fs::symlink_status(path, link_ec).type() == fs::file_type::not_found)
       return fail({path, 0, 0}, "every folder under mistakes/ needs a mistake.toml");
-    Result<std::string> text = read_input_file(path, kMaxSpecBytes, "mistake file");
+    Result<std::string> text = read_toml_file(path, "mistake file");
     if (!text) return std::unexpected(text.error());
-    if (std::optional<Problem> deep = toml_too_deep(*text, path)) return std::unexpected(*deep);
     Reader reader(path);
     try {
       toml::table table = toml::parse(*text, path);
@@ -550,7 +549,9 @@ std::string memory_problem(const Task& task, int resolution, std::size_t memory_
                            std::to_string(kBaseGradingBytes >> 20) + " MB");
 }
 
-std::optional<Problem> toml_too_deep(const std::string& text, const std::string& path) {
+// A problem at its line when `text` holds TOML nested deeper than the TOML reader can follow
+// (a dotted key of thousands of parts overflows its stack); nothing when it is readable.
+static std::optional<Problem> toml_too_deep(const std::string& text, const std::string& path) {
   // toml++ limits the nesting of arrays and inline tables, but follows a dotted key
   // (a.b.c.d...) by recursion, one level a part: a key of some 35,000 parts overflows the stack.
   // No task needs more than a few parts; 64 dots outside strings and comments in one line is
@@ -564,7 +565,7 @@ std::optional<Problem> toml_too_deep(const std::string& text, const std::string&
       ++line;
       dots = 0;
       comment = false;
-      if (quote != 0 && quote != 'M') quote = 0;  // a plain string ends with its line
+      quote = 0;  // a string ends with its line (a multi-line one is only counted more loosely)
       continue;
     }
     if (comment) continue;
@@ -584,6 +585,13 @@ std::optional<Problem> toml_too_deep(const std::string& text, const std::string&
     }
   }
   return std::nullopt;
+}
+
+Result<std::string> read_toml_file(const std::string& path, const std::string& what) {
+  Result<std::string> text = read_input_file(path, kMaxSpecBytes, what);
+  if (!text) return text;
+  if (std::optional<Problem> deep = toml_too_deep(*text, path)) return std::unexpected(*deep);
+  return text;
 }
 
 Result<Task> parse_task(const std::string& text, const std::string& spec_path) {
