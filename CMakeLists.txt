@@ -41,6 +41,12 @@ find_package(CLI11 CONFIG REQUIRED)
 find_package(tomlplusplus CONFIG REQUIRED)
 find_package(tinyobjloader CONFIG REQUIRED)
 
+include(CTest)  # defines BUILD_TESTING, which the test hooks below follow
+
+# Test hooks (GRADER_FAULT_INJECTION: a worker that crashes, hangs or runs out of memory on
+# purpose) are compiled only into builds with the tests; an installed or Release grader has none.
+option(GRADER_TEST_HOOKS "Compile the fault-injection hooks the tests use" ${BUILD_TESTING})
+
 add_subdirectory(grader)
 
 # Fuzzer binaries (scripts/fuzz): the tree compiled with AFL++'s compiler, nothing else.
@@ -49,7 +55,6 @@ if(GRADER_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()
 
-include(CTest)
 if(BUILD_TESTING)
   find_package(GTest CONFIG REQUIRED)
   add_subdirectory(tests)

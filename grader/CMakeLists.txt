@@ -6,6 +6,9 @@ file(GLOB GRADER_LIB_SOURCES CONFIGURE_DEPENDS
 add_library(grader_lib STATIC ${GRADER_LIB_SOURCES})
 target_include_directories(grader_lib PUBLIC include src)
 target_compile_definitions(grader_lib PRIVATE GRADER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+if(GRADER_TEST_HOOKS)
+  target_compile_definitions(grader_lib PRIVATE GRADER_TEST_HOOKS=1)
+endif()
 target_link_libraries(grader_lib
   PUBLIC glm::glm nlohmann_json::nlohmann_json
   PRIVATE Threads::Threads PkgConfig::EGL PkgConfig::OSMESA glslang::glslang
