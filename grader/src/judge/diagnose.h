@@ -1,0 +1,46 @@
+// Diagnosis: which library mistake (tasks/<name>/mistakes/) explains a submission's wrong
+// terms. The judge asks for the mistakes' renders through MistakeRenders and never draws them
+// itself: whoever owns the engine draws (runner/render_store.h), and a test can hand in images.
+#pragma once
+
+#include <cstddef>
+#include <set>
+#include <vector>
+
+#include "core/finding.h"
+#include "core/image.h"
+#include "judge/judge.h"
+#include "plan/plan.h"
+#include "spec/task.h"
+
+namespace grader::judge {
+
+// The renders of the task's library mistakes, drawn on demand.
+class MistakeRenders {
+ public:
+  virtual ~MistakeRenders() = default;
+  // \param mistake  an index into task.mistakes
+  // \param setup    an index into the setups the submission's renders are in
+  // \param pass     the pass to draw (full, or one term alone)
+  // \return the mistake's render, or nullptr when its shaders cannot be read or built. The
+  //         image stays valid while at most 4 * setups + 4 further renders are asked for.
+  virtual const Image* mistake_render(std::size_t mistake, std::size_t setup, const plan::Pass& pass) = 0;
+};
+
+// For each error finding about a wrong term (its code is the term's: "diffuse.negative"), the
+// library mistake whose renders agree with the submission's in every setup, if there is one;
+// the finding is then rewritten to name it (explain_with_mistake). Nothing is claimed otherwise.
+// A mistake must agree on the render of every term it makes wrong, not only the finding's, and
+// may make no term wrong that the submission has right. Among those that agree, the one that
+// makes exactly the submission's wrong terms wrong wins, then the closest agreement, then the
+// full picture's agreement.
+// \param task         the task, with its mistake library
+// \param renders      the submission's renders, one SetupRenders per setup
+// \param wrong_terms  the terms the judgement found wrong
+// \param mistakes     where the mistakes' renders come from
+// \param findings     the findings to explain, rewritten in place
+void explain_findings(const spec::Task& task, const std::vector<SetupRenders>& renders,
+                      const std::set<spec::Term>& wrong_terms, MistakeRenders& mistakes,
+                      std::vector<Finding>& findings);
+
+}  // namespace grader::judge

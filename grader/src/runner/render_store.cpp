@@ -1,0 +1,215 @@
+#include "runner/render_store.h"
+
+#include <algorithm>
+#include <filesystem>
+
+#include "core/stage_times.h"
+#include "runner/submission_files.h"
+#include "scene/mesh.h"
+
+namespace grader::runner {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string mesh_key(const spec::MeshSpec& m) {
+  return m.shape + ":" + std::to_string(m.slices) + "x" + std::to_string(m.stacks) + ":" +
+         std::to_string(m.divisions) + ":" + std::to_string(m.major) + "," + std::to_string(m.minor) + ":" +
+         std::to_string(m.rings) + "x" + std::to_string(m.sides) + ":" + m.file;
+}
+
+}  // namespace
+
+RenderStore::RenderStore(const spec::Task& task, engine::Engine& engine, std::vector<plan::Setup> setups,
+                         int width, int height, const std::string& cache_dir)
+    : task_(task),
+      engine_(engine),
+      renderer_(engine.description()),
+      setups_(std::move(setups)),
+      width_(width),
+      height_(height),
+      cache_(cache_dir),
+      kept_passes_(setups_.size()) {}
+
+std::expected<void, GraderError> RenderStore::load_meshes() {
+  std::map<std::string, int> meshes;
+  for (const plan::Setup& setup : setups_) {
+    const spec::MeshSpec& spec_mesh = task_.scenes[setup.scene].mesh;
+    const std::string key = mesh_key(spec_mesh);
+    auto found = meshes.find(key);
+    if (found == meshes.end()) {
+      Result<scene::Mesh> mesh = scene::build_mesh(spec_mesh);
+      if (!mesh) {
+        Problem problem = mesh.error();
+        return std::unexpected(GraderError{format_problem(problem) + " (mesh of scene '" +
+                                           task_.scenes[setup.scene].name + "' in " + task_.spec_path + ")"});
+      }
+      found = meshes.emplace(key, engine_.upload_mesh(*mesh)).first;
+      mesh_hash_[found->second] = CacheKey().add(*mesh).hex();
+    }
+    setup_mesh_.push_back(found->second);
+  }
+  return {};
+}
+
+void RenderStore::set_reference(int program, std::string sources) {
+  reference_program_ = program;
+  reference_sources_ = std::move(sources);
+}
+
+CacheKey RenderStore::render_key(const std::string& sources, std::size_t setup, const UniformSet& uniforms,
+                                 const char* what) const {
+  CacheKey key;
+  key.add(std::string("grader render cache ") + std::to_string(kRenderCacheVersion)).add(what);
+  key.add(renderer_).add(sources).add(mesh_hash_.at(setup_mesh_[setup])).add(uniforms);
+  key.add(static_cast<std::int64_t>(width_)).add(static_cast<std::int64_t>(height_));
+  return key;
+}
+
+Image RenderStore::render_ours(int program, const std::string& sources, std::size_t setup,
+                               const UniformSet& uniforms) {
+  const CacheKey key = render_key(sources, setup, uniforms, "image");
+  StageTimer load_timer(&StageTimes::cache);
+  if (std::optional<Image> cached = cache_.load_image(key); cached && cached->width == width_) return *cached;
+  load_timer.stop();
+  ++renders_;
+  Image image = engine_.render(program, setup_mesh_[setup], uniforms, width_, height_);
+  StageTimer store_timer(&StageTimes::cache);
+  cache_.store_image(key, image);
+  return image;
+}
+
+const Image& RenderStore::reference_render(std::size_t setup, const plan::Pass& pass) {
+  const auto key = std::make_pair(setup, pass.name);
+  auto found = reference_cache_.find(key);
+  if (found != reference_cache_.end()) return found->second;
+  Image image =
+      render_ours(reference_program_, reference_sources_, setup, plan::pass_uniforms(setups_[setup], pass));
+  return reference_cache_.emplace(key, std::move(image)).first->second;
+}
+
+const std::vector<float>& RenderStore::sensitivity(std::size_t setup, const plan::Pass& pass) {
+  const auto key = std::make_pair(setup, pass.name);
+  if (auto found = sensitivity_cache_.find(key); found != sensitivity_cache_.end()) return found->second;
+  std::vector<float> result;
+  if (pass.kind == plan::PassKind::isolated) {
+    const spec::JudgedTerm* judged = task_.judged(pass.terms.front());
+    const float degrees =
+        judged ? judged->tolerance.sensitivity_degrees : task_.tolerance.sensitivity_degrees;
+    const UniformSet uniforms = plan::pass_uniforms(setups_[setup], pass);
+    CacheKey cache_key = render_key(reference_sources_, setup, uniforms, "sensitivity");
+    cache_key.add(&degrees, sizeof degrees);
+    StageTimer load_timer(&StageTimes::cache);
+    std::optional<std::vector<float>> cached = cache_.load_floats(cache_key);
+    load_timer.stop();
+    if (cached && cached->size() == static_cast<std::size_t>(width_) * height_) {
+      result = std::move(*cached);
+    } else {
+      std::vector<Image> perturbed;
+      for (const UniformSet& changed : plan::perturbations(setups_[setup], uniforms, degrees)) {
+        ++renders_;
+        perturbed.push_back(engine_.render(reference_program_, setup_mesh_[setup], changed, width_, height_));
+      }
+      if (!perturbed.empty()) result = judge::sensitivity_image(reference_render(setup, pass), perturbed);
+      StageTimer store_timer(&StageTimes::cache);
+      cache_.store_floats(cache_key, result);
+    }
+  } else if (pass.kind != plan::PassKind::dark) {
+    // A sum of terms is as sensitive as its terms together.
+    for (spec::Term term : plan::lighting_terms(task_)) {
+      if (std::find(pass.terms.begin(), pass.terms.end(), term) == pass.terms.end()) continue;
+      const std::vector<float>& part = sensitivity(setup, plan::isolated_pass(term));
+      if (part.empty()) continue;
+      if (result.empty()) result.assign(part.size(), 0.0f);
+      for (std::size_t i = 0; i < part.size(); ++i) result[i] += part[i];
+    }
+  }
+  return sensitivity_cache_.emplace(key, std::move(result)).first->second;
+}
+
+const Image* RenderStore::mistake_render(std::size_t mistake, std::size_t setup, const plan::Pass& pass) {
+  auto program = mistake_programs_.find(mistake);
+  if (program == mistake_programs_.end()) {
+    // The sources are read now; the program is built only when a render is not on disk.
+    const spec::Mistake& m = task_.mistakes[mistake];
+    auto vertex =
+        read_shader_file((fs::path(m.folder) / task_.vertex_file).string(), task_.vertex_file, "vertex", "");
+    auto fragment = read_shader_file((fs::path(m.folder) / task_.fragment_file).string(), task_.fragment_file,
+                                     "fragment", "");
+    MistakeProgram entry;
+    if (vertex && fragment) {
+      entry.sources = *vertex + '\0' + *fragment;
+      entry.readable = true;
+    }
+    program = mistake_programs_.emplace(mistake, std::move(entry)).first;
+  }
+  MistakeProgram& entry = program->second;
+  if (!entry.readable) return nullptr;
+  const auto key = std::make_tuple(mistake, setup, pass.name);
+  auto found = mistake_cache_.find(key);
+  if (found != mistake_cache_.end()) {
+    // Used last, dropped last: the renders a diagnosis holds at once are always the newest.
+    mistake_order_.splice(mistake_order_.end(), mistake_order_, found->second.second);
+    return &found->second.first;
+  }
+  const UniformSet uniforms = plan::pass_uniforms(setups_[setup], pass);
+  const CacheKey cache_key = render_key(entry.sources, setup, uniforms, "image");
+  StageTimer load_timer(&StageTimes::cache);
+  std::optional<Image> image = cache_.load_image(cache_key);
+  load_timer.stop();
+  if (!image || image->width != width_) {
+    if (entry.id < 0 && !entry.build_failed) {
+      const std::size_t split = entry.sources.find('\0');
+      const engine::ProgramBuild build =
+          engine_.build_program({entry.sources.substr(0, split), entry.sources.substr(split + 1), ""});
+      entry.id = build.id;
+      entry.build_failed = !build.linked;
+    }
+    if (entry.build_failed) return nullptr;
+    ++renders_;
+    image = engine_.render(entry.id, setup_mesh_[setup], uniforms, width_, height_);
+    StageTimer store_timer(&StageTimes::cache);
+    cache_.store_image(cache_key, *image);
+  }
+  // 64 MiB of mistake renders (about 240 at 128 px), and never fewer than four per setup: a
+  // diagnosis holds one mistake's full renders of every setup at once.
+  const std::size_t image_bytes = image->rgba.size() * sizeof(float) + image->covered.size();
+  const std::size_t kept =
+      std::max<std::size_t>((64u << 20) / std::max<std::size_t>(image_bytes, 1), 4 * setups_.size() + 4);
+  while (mistake_cache_.size() >= kept && !mistake_order_.empty()) {
+    mistake_cache_.erase(mistake_order_.front());
+    mistake_order_.pop_front();
+  }
+  mistake_order_.push_back(key);
+  return &mistake_cache_.emplace(key, std::pair{std::move(*image), std::prev(mistake_order_.end())})
+              .first->second.first;
+}
+
+void RenderStore::prepare(std::size_t setup, const plan::Pass& pass) {
+  kept_passes_[setup].try_emplace(
+      pass.name, judge::PassRender{pass, reference_render(setup, pass), Image(), sensitivity(setup, pass)});
+}
+
+judge::PassRender RenderStore::render_submission(int program, std::size_t setup, const plan::Pass& pass) {
+  ++renders_;
+  Image submission =
+      engine_.render(program, setup_mesh_[setup], plan::pass_uniforms(setups_[setup], pass), width_, height_);
+  prepare(setup, pass);
+  auto kept = kept_passes_[setup].find(pass.name);
+  judge::PassRender lent = std::move(kept->second);
+  kept_passes_[setup].erase(kept);
+  lent.submission = std::move(submission);
+  return lent;
+}
+
+void RenderStore::give_back(std::vector<judge::SetupRenders>& renders) {
+  for (std::size_t s = 0; s < renders.size() && s < kept_passes_.size(); ++s)
+    for (judge::PassRender& pass : renders[s].passes) {
+      pass.submission = Image();
+      const std::string name = pass.pass.name;
+      kept_passes_[s].insert_or_assign(name, std::move(pass));
+    }
+  renders.clear();
+}
+
+}  // namespace grader::runner

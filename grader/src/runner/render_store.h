@@ -1,0 +1,99 @@
+// Every draw a session makes: the reference and its perturbations (the sensitivity), the
+// library's mistakes, and the submission's own passes. The grader's own programs' renders are
+// kept in memory and on disk (runner/render_cache.h), so no reference is drawn twice across a
+// class or across runs; the submission's are counted (Report::renders).
+#pragma once
+
+#include <cstddef>
+#include <expected>
+#include <list>
+#include <map>
+#include <memory>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include "engine/engine.h"
+#include "grader/grader.h"
+#include "judge/diagnose.h"
+#include "judge/judge.h"
+#include "plan/plan.h"
+#include "runner/render_cache.h"
+
+namespace grader::runner {
+
+class RenderStore final : public judge::MistakeRenders {
+ public:
+  // \param engine     draws; must outlive the store
+  // \param cache_dir  where renders of the grader's own programs are kept; empty: nowhere
+  RenderStore(const spec::Task& task, engine::Engine& engine, std::vector<plan::Setup> setups, int width,
+              int height, const std::string& cache_dir);
+
+  // Uploads each scene's mesh, once per distinct description. The error names the scene.
+  std::expected<void, GraderError> load_meshes();
+  // The reference program (built by the caller) and its sources, vertex '\0' fragment.
+  void set_reference(int program, std::string sources);
+
+  const std::vector<plan::Setup>& setups() const { return setups_; }
+  int width() const { return width_; }
+  const RenderCache& cache() const { return cache_; }
+
+  // The reference solution's render of one pass (drawn once, then kept).
+  const Image& reference_render(std::size_t setup, const plan::Pass& pass);
+  // How much the reference's render of a pass changes under small perturbations of its inputs
+  // (plan::perturbations): measured for each term alone, summed for full and pair renders.
+  const std::vector<float>& sensitivity(std::size_t setup, const plan::Pass& pass);
+  const Image* mistake_render(std::size_t mistake, std::size_t setup, const plan::Pass& pass) override;
+
+  // Makes now what each submission's render of this pass will be judged against (the reference,
+  // its sensitivity, what the judge derives from them), so that no check pays for it.
+  void prepare(std::size_t setup, const plan::Pass& pass);
+  // A pass of the submission's `program`, drawn, with what the judge derived from the reference
+  // (judge::PassRender) lent for the submission; give_back() returns the lent parts, so they are
+  // made once per session.
+  judge::PassRender render_submission(int program, std::size_t setup, const plan::Pass& pass);
+  void give_back(std::vector<judge::SetupRenders>& renders);
+
+  // Draws since the last reset_count() (a render read from disk is not one).
+  std::size_t renders() const { return renders_; }
+  void reset_count() { renders_ = 0; }
+
+ private:
+  // Bump when the engine's output for the same inputs changes (it is part of every cache key).
+  static constexpr int kRenderCacheVersion = 1;
+  CacheKey render_key(const std::string& sources, std::size_t setup, const UniformSet& uniforms,
+                      const char* what) const;
+  // A render of one of the grader's own programs, through the disk cache.
+  Image render_ours(int program, const std::string& sources, std::size_t setup, const UniformSet& uniforms);
+
+  const spec::Task& task_;
+  engine::Engine& engine_;
+  std::string renderer_;  // the engine's description, part of every cache key
+  std::vector<plan::Setup> setups_;
+  int width_, height_;
+  RenderCache cache_;
+  int reference_program_ = -1;
+  std::string reference_sources_;
+  std::vector<int> setup_mesh_;           // engine mesh per setup
+  std::map<int, std::string> mesh_hash_;  // engine mesh -> content hash
+  std::map<std::pair<std::size_t, std::string>, Image> reference_cache_;
+  std::map<std::pair<std::size_t, std::string>, std::vector<float>> sensitivity_cache_;
+  // Per setup, the passes judged so far (reference, sensitivity and what the judge derives from
+  // them), by name; lent to each submission (render_submission, give_back).
+  std::vector<std::map<std::string, judge::PassRender>> kept_passes_;
+  struct MistakeProgram {
+    std::string sources;  // vertex '\0' fragment
+    bool readable = false;
+    int id = -1;  // built on the first render that is not cached
+    bool build_failed = false;
+  };
+  std::map<std::size_t, MistakeProgram> mistake_programs_;
+  // The library mistakes' renders in memory, oldest dropped past a budget (the disk cache keeps
+  // them all): a worker would otherwise hold hundreds of them for the whole class.
+  using MistakeKey = std::tuple<std::size_t, std::size_t, std::string>;
+  std::list<MistakeKey> mistake_order_;  // least recently used first
+  std::map<MistakeKey, std::pair<Image, std::list<MistakeKey>::iterator>> mistake_cache_;
+  std::size_t renders_ = 0;
+};
+
+}  // namespace grader::runner
