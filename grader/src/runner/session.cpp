@@ -81,6 +81,7 @@ struct Session::Grading {
   std::string sources[2];  // as read
   std::vector<SourceFile> files;
   // compile, check_interface
+  frontend::Analysis analysis;  // glslang's, of both stages
   std::vector<Diagnostic> diagnostics;
   std::vector<Finding> findings;  // the interface's, the judgement's, the images'
   std::string color_output;
@@ -221,21 +222,13 @@ bool Session::read_files(Grading& g) {
 // knowing. The driver's columns are taken where glslang gives none.
 bool Session::compile(Grading& g) {
   StageTimer frontend_timer(&StageTimes::frontend);
-  const frontend::Analysis analysis =
-      frontend::analyze({g.names[0], g.sources[0]}, {g.names[1], g.sources[1]});
+  frontend::Analysis analysis = frontend::analyze({g.names[0], g.sources[0]}, {g.names[1], g.sources[1]});
   g.diagnostics.insert(g.diagnostics.end(), analysis.diagnostics.begin(), analysis.diagnostics.end());
   frontend_timer.stop();
   if (analysis.vertex_compiled && analysis.fragment_compiled) {
-    if (analysis.linked) {
-      StageTimer interface_timer(&StageTimes::frontend);
-      const frontend::InterfaceCheck interface = frontend::check_interface(analysis, task_);
-      g.findings.insert(g.findings.end(), interface.findings.begin(), interface.findings.end());
-      g.color_output = interface.drivable ? interface.color_output : "";
-      if (!interface.drivable) g.verdict = Verdict::interface_error;
-      return true;
-    }
-    g.verdict = Verdict::link_error;
-    return false;
+    if (!analysis.linked) g.verdict = Verdict::link_error;
+    g.analysis = std::move(analysis);
+    return analysis.linked;
   }
   const engine::ProgramBuild driver = engine_->build_program(
       {frontend::without_line_directives(g.sources[0]), frontend::without_line_directives(g.sources[1]), ""});
@@ -265,9 +258,20 @@ bool Session::compile(Grading& g) {
   return false;
 }
 
-// The interface check ran with the compile (it needs glslang's reflection); a submission the
-// grader cannot drive (no colour output, a missing attribute) stops here.
-bool Session::check_interface(Grading& g) { return g.verdict != Verdict::interface_error; }
+// The interface against the task (frontend/interface.h), from glslang's reflection: its findings
+// go into the report; a submission the grader cannot drive (no colour output, a missing
+// attribute) stops here.
+bool Session::check_interface(Grading& g) {
+  StageTimer interface_timer(&StageTimes::frontend);
+  const frontend::InterfaceCheck interface = frontend::check_interface(g.analysis, task_);
+  g.findings.insert(g.findings.end(), interface.findings.begin(), interface.findings.end());
+  if (!interface.drivable) {
+    g.verdict = Verdict::interface_error;
+    return false;
+  }
+  g.color_output = interface.color_output;
+  return true;
+}
 
 // The GL driver's compile and link, which may disagree with glslang. The compilers see the files
 // without their `#line` directives, so that every line a compiler names is the file's own.
