@@ -1,19 +1,60 @@
-# The grading library: one folder per part (see README.md, "Architecture").
-file(GLOB GRADER_LIB_SOURCES CONFIGURE_DEPENDS
-  src/core/*.cpp src/spec/*.cpp src/frontend/*.cpp src/scene/*.cpp src/plan/*.cpp
-  src/engine/*.cpp src/judge/*.cpp src/oracle/*.cpp src/report/*.cpp src/runner/*.cpp
-  src/bench/*.cpp)
-add_library(grader_lib STATIC ${GRADER_LIB_SOURCES})
-target_include_directories(grader_lib PUBLIC include src)
-target_compile_definitions(grader_lib PRIVATE GRADER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The grading library, one static library per layer (see README.md, "Architecture"). A layer
+# sees only the headers of the layers it names here, and of theirs: each compiles against a view
+# of grader/src/ (symbolic links under the build folder) holding just those folders, so an
+# include of a layer it may not use (GL in the judge, processes in the report writers) fails to
+# compile instead of compiling quietly. The public headers (include/grader/) are seen by all.
+set(GRADER_SRC "${CMAKE_CURRENT_SOURCE_DIR}/src")
+set(GRADER_LAYER_VIEWS "${PROJECT_BINARY_DIR}/layers")
+
+# grader_layer(NAME [LAYERS layer...] [HEADERS folder...] [PUBLIC lib...] [PRIVATE lib...]):
+# the library grader_NAME of src/NAME/*.cpp, linked to the grader_ libraries of LAYERS; HEADERS
+# are folders whose headers it may include without linking them (images/, a loaded module).
+function(grader_layer name)
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "" "LAYERS;HEADERS;PUBLIC;PRIVATE")
+  # What the layer sees: itself, its layers and everything they see.
+  set(seen ${name} ${arg_HEADERS})
+  foreach(layer IN LISTS arg_LAYERS)
+    get_property(theirs GLOBAL PROPERTY GRADER_SEES_${layer})
+    list(APPEND seen ${layer} ${theirs})
+  endforeach()
+  list(REMOVE_DUPLICATES seen)
+  set_property(GLOBAL PROPERTY GRADER_SEES_${name} ${seen})
+  set(view "${GRADER_LAYER_VIEWS}/${name}")
+  file(REMOVE_RECURSE "${view}")
+  file(MAKE_DIRECTORY "${view}")
+  foreach(folder IN LISTS seen)
+    file(CREATE_LINK "${GRADER_SRC}/${folder}" "${view}/${folder}" SYMBOLIC)
+  endforeach()
+
+  file(GLOB sources CONFIGURE_DEPENDS "${GRADER_SRC}/${name}/*.cpp")
+  add_library(grader_${name} STATIC ${sources})
+  target_include_directories(grader_${name} PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/include" PRIVATE "${view}")
+  list(TRANSFORM arg_LAYERS PREPEND grader_ OUTPUT_VARIABLE layer_targets)
+  target_link_libraries(grader_${name} PUBLIC ${layer_targets} ${arg_PUBLIC} PRIVATE ${arg_PRIVATE})
+endfunction()
+
+grader_layer(core PUBLIC glm::glm nlohmann_json::nlohmann_json)
+grader_layer(spec LAYERS core PRIVATE tomlplusplus::tomlplusplus)
+grader_layer(scene LAYERS core spec PRIVATE tinyobjloader::tinyobjloader)
+grader_layer(frontend LAYERS core spec
+  PRIVATE glslang::glslang glslang::glslang-default-resource-limits)
+grader_layer(plan LAYERS core scene spec)
+grader_layer(engine LAYERS core scene PRIVATE PkgConfig::EGL PkgConfig::OSMESA ${CMAKE_DL_LIBS})
+grader_layer(judge LAYERS core plan spec)
+grader_layer(oracle LAYERS core scene spec)
+grader_layer(report LAYERS core judge HEADERS images PRIVATE ${CMAKE_DL_LIBS})
+grader_layer(runner LAYERS core spec frontend scene plan engine judge oracle report
+  PRIVATE Threads::Threads tomlplusplus::tomlplusplus)
+grader_layer(bench LAYERS runner)
+target_compile_definitions(grader_runner PRIVATE GRADER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(GRADER_TEST_HOOKS)
-  target_compile_definitions(grader_lib PRIVATE GRADER_TEST_HOOKS=1)
+  target_compile_definitions(grader_runner PRIVATE GRADER_TEST_HOOKS=1)
 endif()
-target_link_libraries(grader_lib
-  PUBLIC glm::glm nlohmann_json::nlohmann_json
-  PRIVATE Threads::Threads PkgConfig::EGL PkgConfig::OSMESA glslang::glslang
-          glslang::glslang-default-resource-limits tomlplusplus::tomlplusplus
-          tinyobjloader::tinyobjloader ${CMAKE_DL_LIBS})
+
+# Everything, for the tests and the fuzzers, which may include any header.
+add_library(grader_lib INTERFACE)
+target_link_libraries(grader_lib INTERFACE grader_bench)
+target_include_directories(grader_lib INTERFACE "${GRADER_SRC}")
 
 # Image files (PNG/EXR through OpenImageIO) live in a module that is loaded only when images
 # are written: linking OpenImageIO costs ~0.4 s of start-up per process (docs/platform.md).
@@ -23,7 +64,16 @@ target_link_libraries(grader_images PRIVATE PkgConfig::OIIO)
 set_target_properties(grader_images PROPERTIES PREFIX "" OUTPUT_NAME "grader_images"
   LIBRARY_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
 
+# The command line: it sees the layers it calls, not the engine or the judge.
+set(cli_view "${GRADER_LAYER_VIEWS}/cli")
+file(REMOVE_RECURSE "${cli_view}")
+file(MAKE_DIRECTORY "${cli_view}")
+get_property(cli_sees GLOBAL PROPERTY GRADER_SEES_bench)
+foreach(folder IN LISTS cli_sees)
+  file(CREATE_LINK "${GRADER_SRC}/${folder}" "${cli_view}/${folder}" SYMBOLIC)
+endforeach()
 add_executable(grader src/cli/main.cpp)
-target_link_libraries(grader PRIVATE grader_lib CLI11::CLI11)
+target_include_directories(grader PRIVATE "${cli_view}")
+target_link_libraries(grader PRIVATE grader_bench CLI11::CLI11)
 set_target_properties(grader PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
 add_dependencies(grader grader_images)

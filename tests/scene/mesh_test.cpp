@@ -14,7 +14,7 @@
 #include <gtest/gtest.h>
 #include <glm/glm.hpp>
 
-#include "core/problem.h"
+#include "grader/problem.h"
 
 namespace grader::scene {
 namespace {

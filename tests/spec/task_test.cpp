@@ -8,7 +8,7 @@
 
 #include <gtest/gtest.h>
 
-#include "core/problem.h"
+#include "grader/problem.h"
 
 namespace grader::spec {
 namespace {

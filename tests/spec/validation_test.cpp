@@ -11,7 +11,7 @@
 
 #include <gtest/gtest.h>
 
-#include "core/problem.h"
+#include "grader/problem.h"
 #include "spec/task.h"
 
 namespace grader::spec {

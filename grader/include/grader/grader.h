@@ -8,10 +8,10 @@
 #include <string>
 #include <vector>
 
-#include "core/finding.h"
-#include "core/problem.h"
-#include "engine/context.h"
-#include "spec/task.h"
+#include "grader/backend.h"
+#include "grader/finding.h"
+#include "grader/problem.h"
+#include "grader/task.h"
 
 namespace grader {
 

@@ -29,6 +29,7 @@
 #include "runner/samples.h"
 #include "runner/unfinished.h"
 #include "runner/verify.h"
+#include "spec/task.h"
 
 namespace {
 

@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <string>
 
-#include "core/problem.h"
+#include "grader/problem.h"
 
 namespace grader {
 

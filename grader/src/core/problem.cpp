@@ -1,4 +1,4 @@
-#include "core/problem.h"
+#include "grader/problem.h"
 
 namespace grader {
 
@@ -22,7 +22,7 @@ std::string format_problem(const Problem& problem) {
 
 }  // namespace grader
 
-#include "core/finding.h"
+#include "grader/finding.h"
 
 namespace grader {
 

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "core/finding.h"
+#include "grader/finding.h"
 
 namespace grader::frontend {
 

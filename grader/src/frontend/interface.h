@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "core/finding.h"
+#include "grader/finding.h"
 #include "frontend/frontend.h"
 #include "spec/task.h"
 

@@ -7,7 +7,7 @@
 #include <set>
 #include <vector>
 
-#include "core/finding.h"
+#include "grader/finding.h"
 #include "core/image.h"
 #include "judge/judge.h"
 #include "plan/plan.h"

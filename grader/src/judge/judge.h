@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "core/finding.h"
+#include "grader/finding.h"
 #include "core/image.h"
 #include "judge/compare.h"
 #include "plan/plan.h"

@@ -5,6 +5,8 @@
 
 #include <toml++/toml.h>
 
+#include "spec/task.h"
+
 namespace grader::runner {
 
 namespace fs = std::filesystem;

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "core/problem.h"
+#include "grader/problem.h"
 #include "grader/grader.h"
 
 namespace grader::runner {

@@ -5,7 +5,7 @@
 #include <expected>
 #include <string>
 
-#include "core/finding.h"
+#include "grader/finding.h"
 
 namespace grader::runner {
 

@@ -27,7 +27,7 @@
 #include <glm/gtc/constants.hpp>
 
 #include "core/input_file.h"
-#include "core/problem.h"
+#include "grader/problem.h"
 
 namespace grader::scene {
 

@@ -8,7 +8,7 @@
 
 #include <glm/vec3.hpp>
 
-#include "core/problem.h"
+#include "grader/problem.h"
 
 namespace grader::scene {
 

@@ -1,0 +1,134 @@
+// A task: plain data read from tasks/<name>/task.toml (spec/task.h reads it). It says which files a
+// submission holds, which uniforms it must use, the scenes and light setups to render, which terms are
+// judged, with their tolerances and score weights. Nothing here renders or judges.
+#pragma once
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "grader/problem.h"
+
+namespace grader::spec {
+
+// What the report judges. The first four are the lighting components of docs/tasks.md section 1.
+enum class Term { ambient, diffuse, specular, emission, geometry };
+inline constexpr Term kLightingTerms[] = {Term::ambient, Term::diffuse, Term::specular, Term::emission};
+const char* term_name(Term term);
+std::optional<Term> parse_term(const std::string& name);
+
+enum class LightKind { directional, point, spot };
+const char* light_kind_name(LightKind kind);
+
+struct MeshSpec {
+  std::string shape = "sphere";  // sphere | cube | plane | torus | obj
+  int slices = 48, stacks = 24;  // sphere
+  int divisions = 8;             // plane
+  float major = 0.7f, minor = 0.3f;
+  int rings = 48, sides = 24;  // torus
+  std::string file;            // obj: resolved path
+  SourceLoc where;
+};
+
+// Applied to the mesh in this order: scale, rotate about X then Y then Z, translate.
+struct Transform {
+  glm::vec3 scale{1.0f};
+  glm::vec3 rotate_degrees{0.0f};
+  glm::vec3 translate{0.0f};
+};
+
+struct Camera {
+  glm::vec3 eye{0.0f, 0.0f, 4.0f};
+  glm::vec3 target{0.0f};
+  glm::vec3 up{0.0f, 1.0f, 0.0f};
+  float fov_degrees = 40.0f;
+  float near_plane = 0.1f;
+  float far_plane = 100.0f;
+};
+
+struct Material {
+  glm::vec3 ka{0.0f}, kd{0.0f}, ks{0.0f}, ke{0.0f};
+  float shininess = 32.0f;
+};
+
+// A light setup, in world space (the planner converts it to view space).
+struct Light {
+  std::string name;
+  LightKind kind = LightKind::directional;
+  glm::vec3 direction{0.0f, 0.0f, -1.0f};  // along which the light travels
+  glm::vec3 position{0.0f};
+  glm::vec3 ambient{0.0f}, diffuse{0.0f}, specular{0.0f};
+  float spot_cutoff_degrees = 30.0f;
+  float spot_exponent = 0.0f;
+  SourceLoc where;
+};
+
+struct Scene {
+  std::string name;
+  MeshSpec mesh;
+  Transform model;
+  Camera camera;
+  Material material;
+  std::vector<std::string> lights;  // names of light setups; each pairing is rendered
+  SourceLoc where;
+};
+
+// How far a submission's pixel may be from the reference before it counts as wrong.
+struct Tolerance {
+  float absolute = 3.0f / 255.0f;    // per channel, in display units (1 = full white)
+  int edge_radius = 1;               // pixels: a pixel may match a reference neighbour this near
+  float max_fail_fraction = 0.002f;  // of the covered pixels, before the term is wrong
+  // Numeric sensitivity: the reference is rendered again with the light and the normals turned
+  // by this angle (and the exponent changed by this share of itself, in percent), and the
+  // tolerance opens by `sensitivity` times the largest change seen. 0 turns it off.
+  float sensitivity_degrees = 0.5f;
+  float sensitivity = 1.0f;
+};
+
+// What an 8-bit display cannot show: no tolerance is tighter than half a step.
+inline constexpr float kQuantizationFloor = 0.5f / 255.0f;
+
+struct JudgedTerm {
+  Term term;
+  double weight = 1.0;
+  Tolerance tolerance;
+};
+
+// A library mistake: a variant of the reference solution that makes one typical mistake, read
+// from tasks/<task>/mistakes/<name>/mistake.toml beside the variant's two shader files.
+struct Mistake {
+  std::string name;  // the folder's name
+  std::string folder;
+  std::string code;         // stable, "<term>.<what>"
+  std::vector<Term> terms;  // the terms it makes wrong
+  std::string message;      // for the student
+  std::string hint;
+  SourceLoc where;
+};
+
+struct Task {
+  std::string name;
+  std::string title;
+  std::string spec_path;    // the task.toml that was read
+  std::string folder;       // its folder
+  std::string vertex_file;  // file names inside a submission folder
+  std::string fragment_file;
+  std::string reference_dir;  // resolved
+  SourceLoc reference_where;  // where the task file names it
+  std::vector<std::string> required_uniforms;
+  std::vector<JudgedTerm> terms;  // geometry first, then the lighting terms in enum order
+  double max_score = 10.0;
+  int resolution = 128;
+  Tolerance tolerance;  // defaults for every term
+  std::vector<Light> lights;
+  std::vector<Scene> scenes;
+  std::vector<Mistake> mistakes;  // sorted by name
+
+  const JudgedTerm* judged(Term term) const;
+  const Light* light(const std::string& light_name) const;
+};
+
+}  // namespace grader::spec

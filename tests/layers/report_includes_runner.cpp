@@ -1,0 +1,2 @@
+// Must not compile: the report writers cannot reach the process code of runner/.
+#include "runner/isolate.h"
