@@ -1,0 +1,137 @@
+// Tests for judge/diagnose: naming the library mistake that explains a wrong term, with a test
+// double for the mistakes' renders (no engine).
+#include "judge/diagnose.h"
+
+#include <map>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "core/image.h"
+#include "plan/plan.h"
+#include "spec/task.h"
+
+namespace grader::judge {
+namespace {
+
+using spec::Term;
+
+constexpr int kSize = 8;
+
+// One grey level over the whole image, all of it covered.
+Image flat(float value) {
+  Image image(kSize, kSize);
+  for (std::size_t i = 0; i < image.pixel_count(); ++i) {
+    image.covered[i] = 1;
+    for (int c = 0; c < 3; ++c) image.rgba[i * 4 + c] = value;
+    image.rgba[i * 4 + 3] = 1.0f;
+  }
+  return image;
+}
+
+spec::Mistake mistake(const std::string& code, std::vector<Term> terms) {
+  spec::Mistake m;
+  m.name = code;
+  m.code = code;
+  m.terms = std::move(terms);
+  m.message = "message of " + code;
+  m.hint = "hint of " + code;
+  return m;
+}
+
+// Ambient and diffuse judged; two library mistakes.
+spec::Task task_with_mistakes() {
+  spec::Task task;
+  task.name = "tiny";
+  task.terms.push_back({Term::ambient, 1.0, task.tolerance});
+  task.terms.push_back({Term::diffuse, 1.0, task.tolerance});
+  task.mistakes.push_back(mistake("diffuse.halved", {Term::diffuse}));
+  task.mistakes.push_back(mistake("ambient.and_diffuse", {Term::ambient, Term::diffuse}));
+  return task;
+}
+
+// The submission's renders of one setup: its diffuse alone and its full picture.
+std::vector<SetupRenders> submission(float diffuse, float full) {
+  SetupRenders setup;
+  setup.label = "square/key";
+  setup.passes.push_back({plan::isolated_pass(Term::diffuse), flat(diffuse), flat(diffuse)});
+  setup.passes.push_back({plan::full_pass(), flat(full), flat(full)});
+  return {setup};
+}
+
+// The mistakes' renders from a table, and which were asked for.
+class FakeMistakes : public MistakeRenders {
+ public:
+  std::map<std::tuple<std::size_t, std::string>, Image> images;
+  std::vector<std::string> asked;
+  const Image* mistake_render(std::size_t mistake, std::size_t, const plan::Pass& pass) override {
+    asked.push_back(std::to_string(mistake) + ":" + pass.name);
+    auto found = images.find({mistake, pass.name});
+    return found == images.end() ? nullptr : &found->second;
+  }
+};
+
+Finding diffuse_finding() {
+  Finding f;
+  f.term = "diffuse";
+  f.code = "diffuse.wrong";
+  f.message = "Your diffuse term differs.";
+  f.scene = "square/key";
+  return f;
+}
+
+TEST(Diagnose, NamesTheMistakeWhoseRendersAgree) {
+  const spec::Task task = task_with_mistakes();
+  FakeMistakes mistakes;
+  mistakes.images[{0, "diffuse"}] = flat(0.25f);
+  mistakes.images[{0, "full"}] = flat(0.4f);
+  std::vector<Finding> findings{diffuse_finding()};
+  explain_findings(task, submission(0.25f, 0.4f), {Term::diffuse}, mistakes, findings);
+  EXPECT_EQ(findings[0].code, "diffuse.halved");
+  EXPECT_EQ(findings[0].mistake, "diffuse.halved");
+  EXPECT_EQ(findings[0].message, "message of diffuse.halved It shows most in scene square/key.");
+  EXPECT_DOUBLE_EQ(findings[0].agreement, 1.0);
+  // The mistake that would make ambient wrong too is never rendered: ambient is right.
+  for (const std::string& call : mistakes.asked) EXPECT_EQ(call.rfind("0:", 0), 0u) << call;
+}
+
+TEST(Diagnose, ClaimsNothingWhenNoMistakeAgrees) {
+  const spec::Task task = task_with_mistakes();
+  FakeMistakes mistakes;
+  mistakes.images[{0, "diffuse"}] = flat(0.6f);  // far from the submission's 0.25
+  mistakes.images[{0, "full"}] = flat(0.4f);
+  std::vector<Finding> findings{diffuse_finding()};
+  explain_findings(task, submission(0.25f, 0.4f), {Term::diffuse}, mistakes, findings);
+  EXPECT_EQ(findings[0].code, "diffuse.wrong");
+  EXPECT_TRUE(findings[0].mistake.empty());
+}
+
+TEST(Diagnose, AMistakeThatCannotBeDrawnExplainsNothing) {
+  const spec::Task task = task_with_mistakes();
+  FakeMistakes mistakes;  // every render nullptr: the mistake's shaders do not build
+  std::vector<Finding> findings{diffuse_finding()};
+  explain_findings(task, submission(0.25f, 0.4f), {Term::diffuse}, mistakes, findings);
+  EXPECT_EQ(findings[0].code, "diffuse.wrong");
+  EXPECT_FALSE(mistakes.asked.empty());
+}
+
+TEST(Diagnose, OnlyErrorFindingsWithTheirTermsCodeAreExplained) {
+  const spec::Task task = task_with_mistakes();
+  FakeMistakes mistakes;
+  mistakes.images[{0, "diffuse"}] = flat(0.25f);
+  mistakes.images[{0, "full"}] = flat(0.4f);
+  Finding warning = diffuse_finding();
+  warning.severity = Severity::warning;
+  Finding other = diffuse_finding();
+  other.code = "interface.uniform_unused";  // about the diffuse term, but not its verdict
+  std::vector<Finding> findings{warning, other};
+  explain_findings(task, submission(0.25f, 0.4f), {Term::diffuse}, mistakes, findings);
+  EXPECT_EQ(findings[0].code, "diffuse.wrong");
+  EXPECT_EQ(findings[1].code, "interface.uniform_unused");
+  EXPECT_TRUE(mistakes.asked.empty());
+}
+
+}  // namespace
+}  // namespace grader::judge
