@@ -1,18 +1,15 @@
 #include "report/images.h"
 
 #include <dlfcn.h>
-#include <sys/socket.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <array>
 #include <cctype>
-#include <cerrno>
 #include <cmath>
-#include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <mutex>
+#include <utility>
 
 #include "images/image_module.h"
 #include "report/json.h"
@@ -71,103 +68,33 @@ std::vector<float> rgb_of(const Image& image) {
   return rgb;
 }
 
-// Where write_image sends its files instead of writing them here (write_images_through).
-int g_image_socket = -1;
-
-bool send_all(int fd, const void* data, std::size_t size) {
-  const char* p = static_cast<const char*>(data);
-  while (size > 0) {
-    const ssize_t n = ::send(fd, p, size, MSG_NOSIGNAL);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) return false;
-    p += n;
-    size -= static_cast<std::size_t>(n);
-  }
-  return true;
-}
-
-bool receive_all(int fd, void* data, std::size_t size) {
-  char* p = static_cast<char*>(data);
-  while (size > 0) {
-    const ssize_t n = ::recv(fd, p, size, 0);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) return false;
-    p += n;
-    size -= static_cast<std::size_t>(n);
-  }
-  return true;
-}
-
-// One request: width, height, the path's length; the path; width x height x 3 floats. The
-// reply: 0 or not, the message's length; the message.
-struct RequestHeader {
-  std::int32_t width = 0, height = 0;
-  std::uint32_t path_size = 0;
-};
-struct ReplyHeader {
-  std::int32_t status = 0;
-  std::uint32_t message_size = 0;
-};
-
-// Encodes one file here, through the module.
-std::expected<void, std::string> encode_here(const std::string& path, int width, int height,
-                                             const float* rgb) {
-  auto writer = load_writer();
-  if (!writer) return std::unexpected(writer.error());
-  char error[512] = {0};
-  if ((*writer)(path.c_str(), width, height, 3, rgb, error, sizeof error) != 0)
-    return std::unexpected(std::string(error));
-  return {};
-}
-
-std::expected<void, std::string> encode(const std::string& path, int width, int height,
-                                        const std::vector<float>& rgb) {
-  if (g_image_socket < 0) return encode_here(path, width, height, rgb.data());
-  const RequestHeader header{width, height, static_cast<std::uint32_t>(path.size())};
-  ReplyHeader reply;
-  std::string message;
-  if (send_all(g_image_socket, &header, sizeof header) &&
-      send_all(g_image_socket, path.data(), path.size()) &&
-      send_all(g_image_socket, rgb.data(), rgb.size() * sizeof(float)) &&
-      receive_all(g_image_socket, &reply, sizeof reply) && reply.message_size < (1u << 16)) {
-    message.resize(reply.message_size);
-    if (receive_all(g_image_socket, message.data(), message.size())) {
-      if (reply.status == 0) return {};
-      return std::unexpected(message);
-    }
-  }
-  return std::unexpected(std::string("the image writer process is gone"));
+// What write_image encodes through (set_image_encoder); empty: encode_image.
+ImageEncoder& image_encoder() {
+  static ImageEncoder encoder;
+  return encoder;
 }
 
 }  // namespace
 
-void write_images_through(int socket) { g_image_socket = socket; }
-
-void serve_image_requests(int socket) {
-  for (;;) {
-    RequestHeader header;
-    if (!receive_all(socket, &header, sizeof header)) return;
-    if (header.width <= 0 || header.height <= 0 || header.width > 16384 || header.height > 16384 ||
-        header.path_size == 0 || header.path_size > 4096)
-      return;  // not a request of ours
-    std::string path(header.path_size, '\0');
-    std::vector<float> rgb(static_cast<std::size_t>(header.width) * static_cast<std::size_t>(header.height) *
-                           3);
-    if (!receive_all(socket, path.data(), path.size()) ||
-        !receive_all(socket, rgb.data(), rgb.size() * sizeof(float)))
-      return;
-    const auto written = encode_here(path, header.width, header.height, rgb.data());
-    const std::string message = written ? std::string() : written.error();
-    const ReplyHeader reply{written ? 0 : 1, static_cast<std::uint32_t>(message.size())};
-    if (!send_all(socket, &reply, sizeof reply) || !send_all(socket, message.data(), message.size())) return;
-  }
+std::expected<void, std::string> encode_image(const std::string& path, int width, int height,
+                                              const std::vector<float>& rgb) {
+  auto writer = load_writer();
+  if (!writer) return std::unexpected(writer.error());
+  char error[512] = {0};
+  if ((*writer)(path.c_str(), width, height, 3, rgb.data(), error, sizeof error) != 0)
+    return std::unexpected(std::string(error));
+  return {};
 }
+
+void set_image_encoder(ImageEncoder encoder) { image_encoder() = std::move(encoder); }
 
 std::expected<void, std::string> write_image(const std::string& path, int width, int height,
                                              const std::vector<float>& rgb) {
   // As the reports are written: a run that is killed leaves no half picture.
   std::string error = write_atomically(path, [&](const std::string& temporary) {
-    auto encoded = encode(temporary, width, height, rgb);
+    const ImageEncoder& encoder = image_encoder();
+    auto encoded =
+        encoder ? encoder(temporary, width, height, rgb) : encode_image(temporary, width, height, rgb);
     return encoded ? std::string() : encoded.error();
   });
   if (!error.empty()) return std::unexpected(error);

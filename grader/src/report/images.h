@@ -3,6 +3,7 @@
 #pragma once
 
 #include <expected>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -43,16 +44,22 @@ std::vector<float> difference_heat_map(const Image& reference, const Image& subm
 // square-root scale, so the narrow bands where it opens show).
 std::vector<float> tolerance_picture(const std::vector<float>& tolerance);
 
-// Image files written by another process: `grade` starts one writer for the whole run
-// (runner/image_writer.h), so the OpenImageIO module (about 120 MB resident, 260 libraries) is
-// loaded once instead of in every worker. After write_images_through(socket), write_image
-// sends its files over `socket`, a connected stream socket (-1: write them here again).
-void write_images_through(int socket);
-// The writer's side: writes the files asked for on `socket` until it closes.
-void serve_image_requests(int socket);
+// One image: RGB float data, 3 channels per pixel, rows from the top; ".png" clamps to [0,1]
+// and writes 8 bits, ".exr" keeps floats, NaN and Inf included. Encodes it to `path` here,
+// through the OpenImageIO module.
+std::expected<void, std::string> encode_image(const std::string& path, int width, int height,
+                                              const std::vector<float>& rgb);
 
-// One image: RGB float data, 3 channels per pixel, rows from the top. ".png" clamps to [0,1]
-// and writes 8 bits; ".exr" keeps floats, NaN and Inf included.
+// What write_image encodes its files through: encode_image unless set otherwise. `grade` sets
+// one in each worker that has the one writer process encode them (runner/image_writer.h), so
+// the module (about 120 MB resident, 260 libraries) is loaded once, not in every worker.
+using ImageEncoder = std::function<std::expected<void, std::string>(
+    const std::string& path, int width, int height, const std::vector<float>& rgb)>;
+// Sets it for this process; an empty one: encode_image again.
+void set_image_encoder(ImageEncoder encoder);
+
+// One image file (as encode_image), written whole or not at all: encoded to a temporary
+// through the encoder, then renamed.
 std::expected<void, std::string> write_image(const std::string& path, int width, int height,
                                              const std::vector<float>& rgb);
 

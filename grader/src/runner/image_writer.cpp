@@ -9,8 +9,10 @@
 
 #include <atomic>
 #include <cerrno>
+#include <cstdint>
 #include <cstring>
 #include <thread>
+#include <vector>
 
 #include "report/images.h"
 
@@ -25,6 +27,85 @@ sockaddr_un address_of(const std::string& name, socklen_t& length) {
   std::memcpy(address.sun_path + 1, name.data(), std::min(name.size(), sizeof address.sun_path - 2));
   length = static_cast<socklen_t>(offsetof(sockaddr_un, sun_path) + 1 + name.size());
   return address;
+}
+
+bool send_all(int fd, const void* data, std::size_t size) {
+  const char* p = static_cast<const char*>(data);
+  while (size > 0) {
+    const ssize_t n = ::send(fd, p, size, MSG_NOSIGNAL);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return false;
+    p += n;
+    size -= static_cast<std::size_t>(n);
+  }
+  return true;
+}
+
+bool receive_all(int fd, void* data, std::size_t size) {
+  char* p = static_cast<char*>(data);
+  while (size > 0) {
+    const ssize_t n = ::recv(fd, p, size, 0);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return false;
+    p += n;
+    size -= static_cast<std::size_t>(n);
+  }
+  return true;
+}
+
+// One request: width, height, the path's length; the path; width x height x 3 floats. The
+// reply: 0 or not, the message's length; the message.
+struct RequestHeader {
+  std::int32_t width = 0, height = 0;
+  std::uint32_t path_size = 0;
+};
+struct ReplyHeader {
+  std::int32_t status = 0;
+  std::uint32_t message_size = 0;
+};
+
+// The worker's side: has the writer on `socket` encode one file and waits for its answer.
+std::expected<void, std::string> send_request(int socket, const std::string& path, int width, int height,
+                                              const std::vector<float>& rgb) {
+  RequestHeader header;
+  header.width = width;
+  header.height = height;
+  header.path_size = static_cast<std::uint32_t>(path.size());
+  ReplyHeader reply;
+  std::string message;
+  if (send_all(socket, &header, sizeof header) && send_all(socket, path.data(), path.size()) &&
+      send_all(socket, rgb.data(), rgb.size() * sizeof(float)) && receive_all(socket, &reply, sizeof reply) &&
+      reply.message_size < (1u << 16)) {
+    message.resize(reply.message_size);
+    if (receive_all(socket, message.data(), message.size())) {
+      if (reply.status == 0) return {};
+      return std::unexpected(message);
+    }
+  }
+  return std::unexpected(std::string("the image writer process is gone"));
+}
+
+// The writer's side: encodes the files asked for on `socket` until it closes.
+void serve_requests(int socket) {
+  for (;;) {
+    RequestHeader header;
+    if (!receive_all(socket, &header, sizeof header)) return;
+    if (header.width <= 0 || header.height <= 0 || header.width > 16384 || header.height > 16384 ||
+        header.path_size == 0 || header.path_size > 4096)
+      return;  // not a request of ours
+    std::string path(header.path_size, '\0');
+    std::vector<float> rgb(static_cast<std::size_t>(header.width) * static_cast<std::size_t>(header.height) *
+                           3);
+    if (!receive_all(socket, path.data(), path.size()) ||
+        !receive_all(socket, rgb.data(), rgb.size() * sizeof(float)))
+      return;
+    const auto written = report::encode_image(path, header.width, header.height, rgb);
+    const std::string message = written ? std::string() : written.error();
+    ReplyHeader reply;
+    reply.status = written ? 0 : 1;
+    reply.message_size = static_cast<std::uint32_t>(message.size());
+    if (!send_all(socket, &reply, sizeof reply) || !send_all(socket, message.data(), message.size())) return;
+  }
 }
 
 }  // namespace
@@ -60,7 +141,7 @@ std::expected<std::unique_ptr<ImageWriter>, std::string> ImageWriter::start() {
         _exit(0);
       }
       std::thread([connection] {
-        report::serve_image_requests(connection);
+        serve_requests(connection);
         ::close(connection);
       }).detach();
     }
@@ -84,7 +165,11 @@ bool ImageWriter::use() const {
     return false;
   }
   ::close(listener_);  // a worker never accepts
-  report::write_images_through(fd);
+  // The descriptor stays open for the rest of this process: every image goes through it.
+  report::set_image_encoder(
+      [fd](const std::string& path, int width, int height, const std::vector<float>& rgb) {
+        return send_request(fd, path, width, height, rgb);
+      });
   return true;
 }
 

@@ -1,6 +1,7 @@
 // The process that writes the image files of every worker of a `grade` run. Writing a PNG
 // needs the OpenImageIO module, about 120 MB resident once loaded (report/images.h); loaded
-// in one process for the whole run, it costs that once instead of once per worker.
+// in one process for the whole run, it costs that once instead of once per worker. Workers
+// send it their files over a Unix socket (report::set_image_encoder), and it answers each.
 #pragma once
 
 #include <sys/types.h>
@@ -19,8 +20,9 @@ class ImageWriter {
   ImageWriter(const ImageWriter&) = delete;
   ImageWriter& operator=(const ImageWriter&) = delete;
 
-  // In a worker: from now on this process's image files are written by the writer. False when
-  // it cannot be reached; they are then written here, as without a writer.
+  // In a worker: from now on this process's image files are written by the writer (through
+  // report::set_image_encoder). False when it cannot be reached; they are then written here,
+  // as without a writer.
   bool use() const;
 
  private:

@@ -1,0 +1,136 @@
+#include "report/verify_table.h"
+
+#include <algorithm>
+#include <cstdio>
+
+namespace grader::report {
+namespace {
+
+std::string paint(const char* code, const std::string& text, bool colour) {
+  if (!colour) return text;
+  std::string painted = "\033[";
+  painted += code;
+  painted += "m";
+  painted += text;
+  painted += "\033[0m";
+  return painted;
+}
+
+}  // namespace
+
+std::string verify_mark(bool ok, bool colour) {
+  return ok ? paint("32", "ok  ", colour) : paint("31;1", "BAD ", colour);
+}
+
+std::string bracketed(const std::set<std::string>& items) {
+  std::string out;
+  for (const std::string& item : items) {
+    if (!out.empty()) out += ",";
+    out += item;
+  }
+  return "[" + out + "]";
+}
+
+std::string verify_line(const VerifyLine& line, bool colour) {
+  char text[512];
+  std::snprintf(text, sizeof text, "  %-44s %-16s %-22s %6.0f ms", line.name.c_str(), line.verdict.c_str(),
+                bracketed(line.wrong).c_str(), line.seconds * 1000);
+  std::string out = verify_mark(line.ok, colour);
+  out += text;
+  if (!line.failure.empty()) {
+    out += "  (";
+    out += line.failure;
+    out += ")";
+  }
+  out += "\n";
+  return out;
+}
+
+std::string sample_failure(const std::string& verdict, const std::set<std::string>& wrong,
+                           const std::optional<std::set<std::string>>& codes,
+                           const std::set<std::string>& got_codes) {
+  std::string failure = "expected " + verdict + " " + bracketed(wrong);
+  if (codes && *codes != got_codes) {
+    failure += ", codes ";
+    failure += bracketed(*codes);
+    failure += ", got ";
+    failure += bracketed(got_codes);
+  }
+  return failure;
+}
+
+std::string mistake_failure(bool detected, bool named, const std::string& code,
+                            const std::set<std::string>& terms) {
+  if (!detected) return "not detected: expected fail " + bracketed(terms);
+  if (!named) return "detected, but the report does not name " + code;
+  return "";
+}
+
+std::string oracle_line(const std::string& setup, const std::string& pass, double fail_fraction,
+                        double worst_excess, double coverage_mismatch) {
+  char line[512];
+  std::snprintf(line, sizeof line,
+                "  %-30s %-18s %6.3f%% beyond tolerance, worst excess %.4f, coverage %.3f%%", setup.c_str(),
+                pass.c_str(), fail_fraction * 100, worst_excess, coverage_mismatch * 100);
+  return line;
+}
+
+std::string verify_heading(const std::string& task, VerifySection section) {
+  std::string heading = "task " + task + ": ";
+  switch (section) {
+    case VerifySection::samples:
+      return heading + "samples\n";
+    case VerifySection::mistakes:
+      return heading + "mistake library\n";
+    case VerifySection::oracle:
+      return heading + "reference against the CPU oracle (double precision)\n";
+    case VerifySection::no_oracle:
+      return heading +
+             "no CPU oracle: it knows the lighting models of the shipped tasks by their names "
+             "(docs/tasks.md section 2), and this task has another name\n";
+  }
+  return heading;
+}
+
+std::string verify_totals(std::size_t passed, std::size_t failed) {
+  std::string totals = std::to_string(passed);
+  totals += " passed, ";
+  totals += std::to_string(failed);
+  totals += " failed\n";
+  return totals;
+}
+
+std::string detection_matrix(const DetectionTable& table) {
+  std::string out = "task " + table.task + ": scenes that detect each mistake\n";
+  for (std::size_t s = 0; s < table.setups.size(); ++s) {
+    out.append(2 + 46 + 2 * s, ' ');  // each setup's column a step to the right of the one before
+    out += ". ";
+    out += table.setups[s];
+    out += "\n";
+  }
+  for (const DetectionTable::Row& row : table.rows) {
+    char line[128];
+    std::snprintf(line, sizeof line, "  %-44s ", row.code.c_str());
+    out += line;
+    for (const std::string& setup : table.setups) {
+      const bool here =
+          std::find(row.detected_by.begin(), row.detected_by.end(), setup) != row.detected_by.end();
+      out += here ? " X" : " .";
+    }
+    out += "\n";
+  }
+  for (const std::string& scene : table.redundant)
+    out += "  redundant: scene " + scene + " detects no mistake that another scene does not\n";
+  if (table.droppable_together.size() > 1) {
+    std::string list;
+    for (const std::string& scene : table.droppable_together) {
+      if (!list.empty()) list += ", ";
+      list += scene;
+    }
+    out += "  together, these scenes could go with no mistake undetected: " + list +
+           " (hard cases are there for stability, not detection)\n";
+  }
+  return out;
+}
+
+}  // namespace grader::report

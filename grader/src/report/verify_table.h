@@ -1,0 +1,67 @@
+// The text of `grader verify`: a line per sample, library mistake and oracle check, and the
+// matrix of the scenes that detect each mistake. It formats; the caller prints.
+#pragma once
+
+#include <cstddef>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace grader::report {
+
+// "ok  " in green, or "BAD " in bold red; plain without colour.
+std::string verify_mark(bool ok, bool colour);
+
+// A set as "[a,b]".
+std::string bracketed(const std::set<std::string>& items);
+
+// One sample or library mistake as checked.
+struct VerifyLine {
+  bool ok = false;
+  std::string name;             // the sample's name, or the mistake's code
+  std::string verdict;          // got
+  std::set<std::string> wrong;  // got
+  double seconds = 0;
+  std::string failure;  // why it is not as expected (sample_failure, mistake_failure)
+};
+// Its line, mark first, "\n" last.
+std::string verify_line(const VerifyLine& line, bool colour);
+
+// Why a sample did not get its label: "expected fail [diffuse]", and the codes when the label
+// gives them and they differ.
+std::string sample_failure(const std::string& verdict, const std::set<std::string>& wrong,
+                           const std::optional<std::set<std::string>>& codes,
+                           const std::set<std::string>& got_codes);
+// Why a library mistake is not right: not detected (`terms`: the ones it makes wrong), or not
+// named `code` in the report; empty when it is both.
+std::string mistake_failure(bool detected, bool named, const std::string& code,
+                            const std::set<std::string>& terms);
+
+// One check of the reference against the CPU oracle, without mark or "\n" (it is the JUnit
+// failure as well).
+std::string oracle_line(const std::string& setup, const std::string& pass, double fail_fraction,
+                        double worst_excess, double coverage_mismatch);
+
+enum class VerifySection { samples, mistakes, oracle, no_oracle };
+// "task <task>: samples" and the others, "\n" last.
+std::string verify_heading(const std::string& task, VerifySection section);
+// "<passed> passed, <failed> failed\n"
+std::string verify_totals(std::size_t passed, std::size_t failed);
+
+// Which scene detects which mistake, and the scenes that add nothing.
+struct DetectionTable {
+  std::string task;
+  std::vector<std::string> setups;  // the columns
+  struct Row {
+    std::string code;
+    std::vector<std::string> detected_by;  // setups
+  };
+  std::vector<Row> rows;
+  std::vector<std::string> redundant;           // scenes that detect no mistake no other does
+  std::vector<std::string> droppable_together;  // ones that could all go at once
+};
+// Its heading, a row per mistake under a column per setup, and the notes on redundant scenes.
+std::string detection_matrix(const DetectionTable& table);
+
+}  // namespace grader::report
