@@ -1,22 +1,17 @@
 #include "runner/bulk.h"
 
-#include <poll.h>
 #include <signal.h>
-#include <sys/prctl.h>
-#include <sys/resource.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <map>
 #include <memory>
 #include <new>
+#include <optional>
 #include <regex>
 #include <sstream>
 #include <string_view>
@@ -32,22 +27,12 @@
 #include "runner/session.h"
 #include "runner/submission_files.h"
 #include "runner/unfinished.h"
+#include "runner/worker_pool.h"
 
 namespace grader::runner {
 namespace {
 
 namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
-
-struct Worker {
-  pid_t pid = -1;
-  int to_worker = -1;    // the coordinator writes student indices here
-  int from_worker = -1;  // and reads them back when done
-  long busy_with = -1;   // the student index, or -1 when idle
-  bool ready = false;    // its session is open: the clock of its submission runs from then
-  Clock::time_point spawned, started;
-  std::string buffer;
-};
 
 std::string report_path(const std::string& out_dir, const std::string& student) {
   return (fs::path(out_dir) / student / "report.json").string();
@@ -157,6 +142,7 @@ void remove_temporaries(const std::string& folder) {
   for (const fs::path& path : stale) fs::remove(path, ec);
 }
 
+#if defined(GRADER_TEST_HOOKS)
 // For the tests of isolation: GRADER_FAULT_INJECTION="segv:NAME" (or abort:, hang:, oom:) makes
 // the worker crash, abort, hang or take all memory when it reaches the student NAME, as a driver
 // might.
@@ -195,63 +181,290 @@ bool inject_fault(const std::string& student, const std::string& folder) {
   return false;
 }
 
-// The worker: one session, then submission after submission until its pipe closes. It says
-// "R" when its session is open, "D<index>" (or "W<index>" when the report could not be written)
-// after each submission, and "E<message>" when it cannot open a session.
-[[noreturn]] void worker_main(const spec::Task& task, const std::string& root,
-                              const std::vector<std::string>& students, const std::vector<Inputs>& inputs,
-                              const GradeOptions& options, int in, int out) {
-  signal(SIGINT, SIG_IGN);  // the coordinator decides when to stop
-  signal(SIGTERM, SIG_DFL);
-  prctl(PR_SET_PDEATHSIG, SIGKILL);  // and a coordinator killed with -9 takes its workers along
-  if (getppid() == 1) _exit(0);
-  limit_memory(options.memory_bytes);
-  // For the test of the time limit: GRADER_FAULT_INJECTION="slow-start:SECONDS" makes every
-  // worker take that much longer to start, as a cold driver or a loaded machine might.
+// For the test of the time limit: GRADER_FAULT_INJECTION="slow-start:SECONDS" makes every
+// worker take that much longer to start, as a cold driver or a loaded machine might.
+void inject_slow_start() {
   if (const char* spec = std::getenv("GRADER_FAULT_INJECTION"); spec != nullptr) {
     const std::string faults = spec;
     if (const auto at = faults.find("slow-start:"); at != std::string::npos)
       std::this_thread::sleep_for(std::chrono::duration<double>(std::atof(faults.c_str() + at + 11)));
   }
-  CheckOptions check_options = options.check;
-  check_options.images = CheckOptions::Images::shown;  // the pictures report.html shows, no more
-  auto session = Session::open(task, check_options);
-  auto say = [&](const std::string& message) {
-    [[maybe_unused]] auto written = ::write(out, message.data(), message.size());
-  };
-  if (!session) {
-    say("E" + session.error().message + "\n");
-    _exit(2);
+}
+#else
+// A build without the test hooks (GRADER_TEST_HOOKS) injects no fault.
+bool inject_fault(const std::string&, const std::string&) { return false; }
+void inject_slow_start() {}
+#endif
+
+// The books of one grade_class run: the class, what each report is made from, the results and
+// the progress told so far.
+class ClassRun {
+ public:
+  ClassRun(const spec::Task& task, const std::string& root, const GradeOptions& options,
+           const std::function<void(const GradeProgress&)>& progress, std::vector<std::string> students)
+      : task_(task),
+        root_(root),
+        options_(options),
+        progress_(progress),
+        students_(std::move(students)),
+        results_(students_.size()) {
+    state_.event = GradeProgress::Event::resumed;
+    state_.total = students_.size();
   }
-  say("R\n");
-  std::string line;
-  char c;
-  while (::read(in, &c, 1) == 1) {
-    if (c != '\n') {
-      line += c;
+
+  std::expected<std::vector<std::size_t>, GraderError> resume();
+  std::optional<GraderError> start(const std::vector<std::size_t>& todo);
+  std::vector<std::size_t> write_linked(const std::vector<std::size_t>& todo);
+  std::optional<GraderError> grade(const std::vector<std::size_t>& todo, const volatile int* stop_requested);
+  std::vector<StudentResult>& results() { return results_; }
+
+ private:
+  // Where the files of student `index` are written.
+  std::string out_folder(std::size_t index) const {
+    return (fs::path(options_.out_dir) / students_[index]).string();
+  }
+  void not_written(std::size_t index, const std::string& error);
+  void finish(std::size_t index);
+  void write_and_finish(std::size_t index, const Report& report);
+  void take(const WorkerPool::Outcome& outcome);
+  void stopping(std::size_t in_flight);
+  WorkerPool::Open worker_body(const ImageWriter* writer) const;
+  std::string grade_in_worker(Session& session, std::size_t index) const;
+
+  const spec::Task& task_;
+  const std::string& root_;
+  const GradeOptions& options_;
+  const std::function<void(const GradeProgress&)>& progress_;
+  const std::vector<std::string> students_;  // this shard's, sorted
+  std::vector<Inputs> inputs_;               // what each report is to be made from
+  std::vector<bool> linked_;                 // the student's folder is a link
+  std::vector<StudentResult> results_;
+  GradeProgress state_;
+  // The first report that could not be written (a full disk, a folder made read-only): no
+  // submission is given out after it, those in flight finish, and the run ends with the
+  // reason; every report written so far stays, so the same command resumes.
+  std::string write_error_;
+  std::size_t unwritten_ = 0;
+};
+
+// What each report is made from: a report of an earlier run counts only when it was made for
+// this task, from the same task spec and the same files. Those are kept (their results read
+// back and counted as done), the others counted as stale. Returns the students to grade, or
+// the error when --out holds reports for another task.
+std::expected<std::vector<std::size_t>, GraderError> ClassRun::resume() {
+  std::error_code ec;
+  const std::string task_inputs = task_digest(task_);
+  inputs_.resize(students_.size());
+  linked_.assign(students_.size(), false);
+  for (std::size_t i = 0; i < students_.size(); ++i) {
+    const fs::path folder = fs::path(root_) / students_[i];
+    linked_[i] = fs::is_symlink(folder, ec);
+    inputs_[i] = {task_inputs, linked_[i] ? std::string("link") : submission_digest(task_, folder.string())};
+  }
+  std::vector<std::size_t> todo;
+  std::vector<std::string> foreign;  // reports for another task
+  for (std::size_t i = 0; i < students_.size(); ++i) {
+    results_[i].student = students_[i];
+    StudentResult prior;
+    prior.student = students_[i];
+    if (read_result(report_path(options_.out_dir, students_[i]), prior)) {
+      if (prior.task != task_.name) {
+        foreign.push_back(prior.task);
+        continue;
+      }
+      if (prior.task_digest == inputs_[i].task && prior.submission_digest == inputs_[i].submission) {
+        results_[i] = prior;
+        results_[i].resumed = true;
+        ++state_.done;
+        continue;
+      }
+      ++state_.stale;
+    }
+    todo.push_back(i);
+  }
+  if (!foreign.empty())
+    return std::unexpected(
+        GraderError{"--out '" + options_.out_dir + "' holds reports for task '" + foreign.front() + "' (" +
+                    std::to_string(foreign.size()) + " of them); this run grades '" + task_.name +
+                    "'. Give it another --out folder, or remove those reports to grade the class again"});
+  return todo;
+}
+
+// Makes --out ready for the students `todo`: created, refused when it cannot be written,
+// cleared of what a killed run left half written. Then tells what the resume kept.
+// Returns why --out cannot be used, or nothing.
+std::optional<GraderError> ClassRun::start(const std::vector<std::size_t>& todo) {
+  std::error_code ec;
+  fs::create_directories(options_.out_dir, ec);
+  if (ec) return GraderError{"cannot create --out '" + options_.out_dir + "': " + ec.message()};
+  // An --out that cannot be written is refused before anyone is graded.
+  const std::string probe = (fs::path(options_.out_dir) / ".grader-write-test").string();
+  if (std::string error = report::write_file_atomically(probe, std::string(4096, '\n')); !error.empty())
+    return GraderError{"--out '" + options_.out_dir + "' cannot be written (" + error + ")"};
+  fs::remove(probe, ec);
+  for (std::size_t index : todo) remove_temporaries(out_folder(index));
+  if (progress_ && (state_.done > 0 || state_.stale > 0)) progress_(state_);
+  state_.event = GradeProgress::Event::graded;
+  return std::nullopt;
+}
+
+void ClassRun::not_written(std::size_t index, const std::string& error) {
+  ++unwritten_;
+  if (write_error_.empty())
+    write_error_ = "the report of '" + students_[index] + "' could not be written: " + error;
+}
+
+// Student `index` has its report: its result is read back from it and the progress told.
+void ClassRun::finish(std::size_t index) {
+  StudentResult& r = results_[index];
+  read_result(report_path(options_.out_dir, students_[index]), r);
+  ++state_.done;
+  state_.last = &r;
+  if (progress_) progress_(state_);
+}
+
+// A report the coordinator writes itself (a linked folder, a timeout, a crash).
+void ClassRun::write_and_finish(std::size_t index, const Report& report) {
+  if (std::string error = write_report(options_, students_[index], report, inputs_[index]); !error.empty())
+    not_written(index, error);
+  else
+    finish(index);
+}
+
+// A folder that is a link is not followed: its report says so, and no worker is needed.
+// Returns the students of `todo` left to grade.
+std::vector<std::size_t> ClassRun::write_linked(const std::vector<std::size_t>& todo) {
+  std::vector<std::size_t> to_grade;
+  for (std::size_t index : todo) {
+    if (!linked_[index]) {
+      to_grade.push_back(index);
       continue;
     }
-    const std::size_t index = std::stoul(line);
-    line.clear();
-    const std::string folder = (fs::path(root) / students[index]).string();
-    const bool vanished = inject_fault(students[index], folder);
-    Report report =
-        (*session)->check(Submission{folder, "", ""},
-                          options.html ? (fs::path(options.out_dir) / students[index]).string() : "");
-    if (vanished) {
-      std::error_code ec;
-      fs::rename(folder + ".away", folder, ec);
-    }
-    report.submission = students[index];  // not the coordinator's paths: reports are the same anywhere
-    const Inputs read{inputs[index].task, submission_digest(task, report)};
-    // "W<index> <why>" when the report could not be written (no newline can be in `why`).
-    std::string error = write_report(options, students[index], report, read);
-    std::replace(error.begin(), error.end(), '\n', ' ');
-    const std::string reply =
-        (error.empty() ? "D" + std::to_string(index) : "W" + std::to_string(index) + " " + error) + "\n";
-    if (::write(out, reply.data(), reply.size()) < 0) break;
+    write_and_finish(index, linked_folder_report(task_, students_[index]));
   }
-  _exit(0);
+  return to_grade;
+}
+
+// What the pool says of a submission: its worker wrote the report (or could not), or it did not
+// finish and its report is written here.
+void ClassRun::take(const WorkerPool::Outcome& outcome) {
+  using Kind = WorkerPool::Outcome::Kind;
+  if (outcome.kind == Kind::done) return finish(outcome.job);
+  if (outcome.kind == Kind::not_written) return not_written(outcome.job, outcome.why);
+  const Unfinished why = outcome.kind == Kind::timed_out       ? Unfinished::timed_out
+                         : outcome.kind == Kind::out_of_memory ? Unfinished::out_of_memory
+                                                               : Unfinished::crashed;
+  Report report =
+      unfinished_report(task_, students_[outcome.job], why, options_.timeout_seconds, outcome.why);
+  write_and_finish(outcome.job, report);
+}
+
+// The first stop request: the submissions in flight finish, no more start.
+void ClassRun::stopping(std::size_t in_flight) {
+  state_.event = GradeProgress::Event::stopping;
+  state_.in_flight = in_flight;
+  if (progress_) progress_(state_);
+  state_.event = GradeProgress::Event::graded;
+}
+
+// In a worker: grades student `index` with `session` and writes the report. Returns "" or why
+// the report could not be written.
+std::string ClassRun::grade_in_worker(Session& session, std::size_t index) const {
+  const std::string folder = (fs::path(root_) / students_[index]).string();
+  const bool vanished = inject_fault(students_[index], folder);
+  Report report = session.check(Submission{folder, "", ""}, options_.html ? out_folder(index) : "");
+  if (vanished) {
+    std::error_code ec;
+    fs::rename(folder + ".away", folder, ec);
+  }
+  report.submission = students_[index];  // not the coordinator's paths: reports are the same anywhere
+  const Inputs read{inputs_[index].task, submission_digest(task_, report)};
+  return write_report(options_, students_[index], report, read);
+}
+
+// What each worker runs: it sends its pictures to `writer` (when there is one), opens one
+// grading session, then grades submission after submission with it.
+WorkerPool::Open ClassRun::worker_body(const ImageWriter* writer) const {
+  return [this, writer]() -> std::expected<WorkerPool::Job, std::string> {
+    if (writer) writer->use();
+    inject_slow_start();
+    CheckOptions check_options = options_.check;
+    check_options.images = CheckOptions::Images::shown;  // the pictures report.html shows, no more
+    auto session = Session::open(task_, check_options);
+    if (!session) return std::unexpected(session.error().message);
+    std::shared_ptr<Session> opened(std::move(*session));
+    return [this, opened](std::size_t index) { return grade_in_worker(*opened, index); };
+  };
+}
+
+// Grades the students `todo` in a pool of workers. Returns why grading ended early (a worker
+// that could not start, a stop request, a report that could not be written), or nothing.
+std::optional<GraderError> ClassRun::grade(const std::vector<std::size_t>& todo,
+                                           const volatile int* stop_requested) {
+  // One process writes every worker's pictures; without it, each worker writes its own.
+  std::unique_ptr<ImageWriter> writer;
+  if (options_.html && !todo.empty())
+    if (auto started = ImageWriter::start()) writer = std::move(*started);
+  IsolationLimits limits;
+  limits.seconds = options_.timeout_seconds;
+  limits.memory_bytes = options_.memory_bytes;
+  const WorkerPool pool(options_.workers, limits, worker_body(writer.get()));
+  WorkerPool::Listener listener;
+  listener.outcome = [this](const WorkerPool::Outcome& outcome) { take(outcome); };
+  listener.give_out = [this] { return write_error_.empty(); };
+  listener.stopping = [this](std::size_t in_flight) { stopping(in_flight); };
+  const WorkerPool::End end = pool.run(todo, stop_requested, listener);
+  if (!end.error.empty()) return GraderError{end.error};
+  if (end.stopped_now) {
+    // Stop now: the submissions in flight get no report (the temporaries their workers were
+    // writing are removed), and the next run grades them.
+    writer.reset();  // it may hold pictures of those submissions
+    for (std::size_t index : end.held) remove_temporaries(out_folder(index));
+    return GraderError{"stopped at once; run the same command again to grade the rest (the " +
+                       std::to_string(end.held.size()) + " submissions in flight too)"};
+  }
+  if (!write_error_.empty()) {
+    const std::size_t left = todo.size() - end.given_out + unwritten_;
+    return GraderError{write_error_ +
+                       ". Grading stopped there, and every report written before is kept: make room (or give "
+                       "another --out) and run the same command again to grade the " +
+                       std::to_string(left) + " submission" + (left == 1 ? "" : "s") + " without a report"};
+  }
+  return std::nullopt;
+}
+
+// Refuses a class folder that does not exist, and an --out inside it (its reports would be
+// taken for a student on the next run). Returns the refusal, or nothing.
+std::optional<GraderError> refuse_folders(const std::string& root, const GradeOptions& options) {
+  std::error_code ec;
+  if (!fs::is_directory(root, ec)) return GraderError{"the class folder '" + root + "' does not exist"};
+  const fs::path class_folder = fs::weakly_canonical(root, ec),
+                 out = fs::weakly_canonical(options.out_dir, ec);
+  const auto [end, _] = std::mismatch(class_folder.begin(), class_folder.end(), out.begin(), out.end());
+  if (end == class_folder.end())
+    return GraderError{"--out '" + options.out_dir + "' is inside the class folder '" + root +
+                       "'; put the reports somewhere else"};
+  return std::nullopt;
+}
+
+// The students of this shard (options.shard_index of options.shard_count), or the refusal of
+// a student folder named like one of the class's own files in --out.
+std::expected<std::vector<std::string>, GraderError> shard_students(const std::string& root,
+                                                                    const GradeOptions& options) {
+  const std::vector<std::string> all = list_students(root);
+  // The class's own files in --out (summary.json, summary.csv, index.html, a shard's
+  // summary.K.json): a student folder of that name would stand where they are written.
+  static const std::regex reserved(R"(summary(\.[0-9]+)?\.(json|csv)|index\.html)");
+  for (const std::string& name : all)
+    if (std::regex_match(name, reserved))
+      return std::unexpected(GraderError{"the class folder has a student folder named '" + name +
+                                         "', the name of a file grade writes for the class in --out; "
+                                         "rename that folder and run again"});
+  std::vector<std::string> students;
+  for (std::size_t i = 0; i < all.size(); ++i)
+    if (static_cast<int>(i % static_cast<std::size_t>(options.shard_count)) == options.shard_index)
+      students.push_back(all[i]);
+  return students;
 }
 
 }  // namespace
@@ -306,319 +519,17 @@ bool read_result(const std::string& path, StudentResult& result) {
 std::expected<std::vector<StudentResult>, GraderError> grade_class(
     const spec::Task& task, const std::string& root, const GradeOptions& options,
     const std::function<void(const GradeProgress&)>& progress, const volatile int* stop_requested) {
-  std::error_code ec;
-  if (!fs::is_directory(root, ec))
-    return std::unexpected(GraderError{"the class folder '" + root + "' does not exist"});
-  {
-    // Reports inside the class folder would be taken for a student on the next run.
-    const fs::path class_folder = fs::weakly_canonical(root, ec),
-                   out = fs::weakly_canonical(options.out_dir, ec);
-    const auto [end, _] = std::mismatch(class_folder.begin(), class_folder.end(), out.begin(), out.end());
-    if (end == class_folder.end())
-      return std::unexpected(GraderError{"--out '" + options.out_dir + "' is inside the class folder '" +
-                                         root + "'; put the reports somewhere else"});
-  }
-
-  std::vector<std::string> students;
-  {
-    const std::vector<std::string> all = list_students(root);
-    // The class's own files in --out (summary.json, summary.csv, index.html, a shard's
-    // summary.K.json): a student folder of that name would stand where they are written.
-    static const std::regex reserved(R"(summary(\.[0-9]+)?\.(json|csv)|index\.html)");
-    for (const std::string& name : all)
-      if (std::regex_match(name, reserved))
-        return std::unexpected(GraderError{"the class folder has a student folder named '" + name +
-                                           "', the name of a file grade writes for the class in --out; "
-                                           "rename that folder and run again"});
-    for (std::size_t i = 0; i < all.size(); ++i)
-      if (static_cast<int>(i % static_cast<std::size_t>(options.shard_count)) == options.shard_index)
-        students.push_back(all[i]);
-  }
-  auto stop_level = [&] { return stop_requested ? *stop_requested : 0; };
-  // What each report is made from: a report of an earlier run counts only when it was made for
-  // this task, from the same task spec and the same files.
-  const std::string task_inputs = task_digest(task);
-  std::vector<Inputs> inputs(students.size());
-  std::vector<bool> linked(students.size(), false);
-  for (std::size_t i = 0; i < students.size(); ++i) {
-    const fs::path folder = fs::path(root) / students[i];
-    linked[i] = fs::is_symlink(folder, ec);
-    inputs[i] = {task_inputs, linked[i] ? std::string("link") : submission_digest(task, folder.string())};
-  }
-  std::vector<StudentResult> results(students.size());
-  std::vector<std::size_t> todo;
-  GradeProgress state{GradeProgress::Event::resumed, 0, students.size(), 0, 0, nullptr};
-  std::vector<std::string> foreign;  // reports for another task
-  for (std::size_t i = 0; i < students.size(); ++i) {
-    results[i].student = students[i];
-    StudentResult prior;
-    prior.student = students[i];
-    if (read_result(report_path(options.out_dir, students[i]), prior)) {
-      if (prior.task != task.name) {
-        foreign.push_back(prior.task);
-        continue;
-      }
-      if (prior.task_digest == inputs[i].task && prior.submission_digest == inputs[i].submission) {
-        results[i] = prior;
-        results[i].resumed = true;
-        ++state.done;
-        continue;
-      }
-      ++state.stale;
-    }
-    todo.push_back(i);
-  }
-  if (!foreign.empty())
-    return std::unexpected(
-        GraderError{"--out '" + options.out_dir + "' holds reports for task '" + foreign.front() + "' (" +
-                    std::to_string(foreign.size()) + " of them); this run grades '" + task.name +
-                    "'. Give it another --out folder, or remove those reports to grade the class again"});
-  fs::create_directories(options.out_dir, ec);
-  if (ec)
-    return std::unexpected(GraderError{"cannot create --out '" + options.out_dir + "': " + ec.message()});
-  // An --out that cannot be written is refused before anyone is graded.
-  {
-    const std::string probe = (fs::path(options.out_dir) / ".grader-write-test").string();
-    if (std::string error = report::write_file_atomically(probe, std::string(4096, '\n')); !error.empty())
-      return std::unexpected(
-          GraderError{"--out '" + options.out_dir + "' cannot be written (" + error + ")"});
-    fs::remove(probe, ec);
-  }
-  for (std::size_t index : todo) remove_temporaries((fs::path(options.out_dir) / students[index]).string());
-  if (progress && (state.done > 0 || state.stale > 0)) progress(state);
-  state.event = GradeProgress::Event::graded;
-
-  // The first report that could not be written (a full disk, a folder made read-only): no
-  // submission is given out after it, those in flight finish, and the run ends with the
-  // reason; every report written so far stays, so the same command resumes.
-  std::string write_error;
-  std::size_t unwritten = 0;
-  auto not_written = [&](std::size_t index, const std::string& error) {
-    ++unwritten;
-    if (write_error.empty())
-      write_error = "the report of '" + students[index] + "' could not be written: " + error;
-  };
-  auto finish = [&](std::size_t index) {
-    StudentResult& r = results[index];
-    read_result(report_path(options.out_dir, students[index]), r);
-    ++state.done;
-    state.last = &r;
-    if (progress) progress(state);
-  };
-  // A report the coordinator writes itself (a linked folder, a timeout, a crash).
-  auto write_and_finish = [&](std::size_t index, const Report& report) {
-    if (std::string error = write_report(options, students[index], report, inputs[index]); !error.empty())
-      not_written(index, error);
-    else
-      finish(index);
-  };
-  // A folder that is a link is not followed: its report says so, and no worker is needed.
-  std::vector<std::size_t> to_grade;
-  for (std::size_t index : todo) {
-    if (!linked[index]) {
-      to_grade.push_back(index);
-      continue;
-    }
-    write_and_finish(index, linked_folder_report(task, students[index]));
-  }
-  todo = std::move(to_grade);
-
-  const int wanted =
-      options.workers > 0 ? options.workers : static_cast<int>(std::max(1L, sysconf(_SC_NPROCESSORS_ONLN)));
-  const int pool = std::max(1, std::min<int>(wanted, static_cast<int>(todo.size())));
-  // One process writes every worker's pictures; without it, each worker writes its own.
-  std::unique_ptr<ImageWriter> writer;
-  if (options.html && !todo.empty())
-    if (auto started = ImageWriter::start()) writer = std::move(*started);
-  std::vector<Worker> workers;
-  auto start_worker = [&]() -> Worker {
-    int down[2], up[2];
-    Worker w;
-    if (pipe(down) != 0) return w;
-    if (pipe(up) != 0) {
-      close(down[0]);
-      close(down[1]);
-      return w;
-    }
-    std::fflush(nullptr);
-    const pid_t pid = fork();
-    if (pid == 0) {
-      close(down[1]);
-      close(up[0]);
-      for (const Worker& other : workers) {
-        if (other.pid <= 0) continue;
-        close(other.to_worker);
-        close(other.from_worker);
-      }
-      if (writer) writer->use();
-      worker_main(task, root, students, inputs, options, down[0], up[1]);
-    }
-    close(down[0]);
-    close(up[1]);
-    if (pid < 0) {
-      close(down[1]);
-      close(up[0]);
-      return w;
-    }
-    w.pid = pid;
-    w.to_worker = down[1];
-    w.from_worker = up[0];
-    w.spawned = Clock::now();
-    return w;
-  };
-  // Ends a worker: closing its pipe lets an idle one exit; `kill_it` ends a busy one at once.
-  auto stop_worker = [](Worker& w, bool kill_it, int* status = nullptr) {
-    if (w.pid <= 0) return;
-    close(w.to_worker);
-    close(w.from_worker);
-    if (kill_it) kill(w.pid, SIGKILL);
-    waitpid(w.pid, status, 0);
-    w = Worker{};
-  };
-  auto stop_all = [&] {
-    for (Worker& w : workers) stop_worker(w, true);
-  };
-  signal(SIGPIPE, SIG_IGN);
-  for (int i = 0; i < pool && !todo.empty(); ++i) workers.push_back(start_worker());
-  if (!todo.empty() &&
-      std::none_of(workers.begin(), workers.end(), [](const Worker& w) { return w.pid > 0; }))
-    return std::unexpected(
-        GraderError{std::string("cannot start a worker process: ") + std::strerror(errno)});
-
-  std::size_t next = 0;
-  auto assign = [&](Worker& w) {
-    if (w.pid <= 0 || next >= todo.size() || stop_level() > 0 || !write_error.empty()) return;
-    const std::string line = std::to_string(todo[next]) + "\n";
-    if (::write(w.to_worker, line.data(), line.size()) == static_cast<ssize_t>(line.size())) {
-      w.busy_with = static_cast<long>(todo[next]);
-      w.started = Clock::now();
-      ++next;
-    }
-  };
-  for (Worker& w : workers) assign(w);
-  const std::string memory_note = memory_limit_hint(options.memory_bytes);
-
-  bool announced = false;
-  while (true) {
-    const auto in_flight = static_cast<std::size_t>(
-        std::count_if(workers.begin(), workers.end(), [](const Worker& w) { return w.busy_with >= 0; }));
-    if (stop_level() >= 2) {
-      // Stop now: the submissions in flight get no report (the temporaries their workers were
-      // writing are removed), and the next run grades them.
-      std::vector<long> held;
-      for (Worker& w : workers) {
-        if (w.busy_with >= 0) held.push_back(w.busy_with);
-        stop_worker(w, true);
-      }
-      writer.reset();  // it may hold pictures of those submissions
-      for (long index : held)
-        remove_temporaries((fs::path(options.out_dir) / students[static_cast<std::size_t>(index)]).string());
-      return std::unexpected(
-          GraderError{"stopped at once; run the same command again to grade the rest (the " +
-                      std::to_string(held.size()) + " submissions in flight too)"});
-    }
-    if (stop_level() == 1 && !announced) {
-      announced = true;
-      state.event = GradeProgress::Event::stopping;
-      state.in_flight = in_flight;
-      if (progress) progress(state);
-      state.event = GradeProgress::Event::graded;
-    }
-    if (in_flight == 0) break;
-    std::vector<pollfd> fds;
-    for (const Worker& w : workers) fds.push_back({w.pid > 0 ? w.from_worker : -1, POLLIN, 0});
-    poll(fds.data(), fds.size(), 50);
-    for (std::size_t k = 0; k < workers.size(); ++k) {
-      Worker& w = workers[k];
-      if (w.pid <= 0) continue;
-      bool died = false;
-      std::string startup_error;
-      if (fds[k].revents & (POLLIN | POLLHUP | POLLERR)) {
-        char chunk[256];
-        const ssize_t n = ::read(w.from_worker, chunk, sizeof chunk);
-        if (n <= 0)
-          died = true;
-        else
-          w.buffer.append(chunk, static_cast<std::size_t>(n));
-      }
-      for (std::size_t at; (at = w.buffer.find('\n')) != std::string::npos;) {
-        const std::string message = w.buffer.substr(0, at);
-        w.buffer.erase(0, at + 1);
-        if (message.starts_with("E")) {
-          startup_error = message.substr(1);
-          died = true;
-          continue;
-        }
-        if (message == "R") {  // its session is open: the clock starts now
-          w.ready = true;
-          w.started = Clock::now();
-          continue;
-        }
-        if (w.busy_with >= 0) {
-          if (message.starts_with("W"))
-            not_written(static_cast<std::size_t>(w.busy_with), message.find(' ') == std::string::npos
-                                                                   ? std::string("unknown error")
-                                                                   : message.substr(message.find(' ') + 1));
-          else
-            finish(static_cast<std::size_t>(w.busy_with));
-          w.busy_with = -1;
-        }
-        w.started = Clock::now();
-        assign(w);
-      }
-      const auto now = Clock::now();
-      const bool late = w.busy_with >= 0 && w.ready && options.timeout_seconds > 0 &&
-                        std::chrono::duration<double>(now - w.started).count() > options.timeout_seconds;
-      const bool slow_start =
-          !w.ready && std::chrono::duration<double>(now - w.spawned).count() > kStartupSeconds;
-      if (!startup_error.empty()) {
-        stop_all();
-        return std::unexpected(GraderError{with_memory_hint(startup_error, options.memory_bytes)});
-      }
-      if (slow_start) {
-        stop_all();
-        return std::unexpected(GraderError{"a worker did not open its grading session within " +
-                                           std::to_string(static_cast<int>(kStartupSeconds)) + " s"});
-      }
-      if (!died && !late) continue;
-      const long index = w.busy_with;
-      const bool was_ready = w.ready;
-      int status = 0;
-      stop_worker(w, late, &status);
-      if (!was_ready) {  // not the student's doing: it never got to the submission
-        stop_all();
-        return std::unexpected(GraderError{"a worker ended while opening its grading session (" +
-                                           describe_ending(status, options.memory_bytes) + ")" +
-                                           memory_note});
-      }
-      // This submission ends here; a fresh worker takes its place.
-      if (index >= 0) {
-        const std::string& student = students[static_cast<std::size_t>(index)];
-        const Unfinished why = late                        ? Unfinished::timed_out
-                               : ran_out_of_memory(status) ? Unfinished::out_of_memory
-                                                           : Unfinished::crashed;
-        Report report = unfinished_report(task, student, why, options.timeout_seconds,
-                                          describe_ending(status, options.memory_bytes));
-        write_and_finish(static_cast<std::size_t>(index), report);
-      }
-      if (next < todo.size() && stop_level() == 0 && write_error.empty()) {
-        w = start_worker();
-        assign(w);
-      }
-    }
-  }
-  for (Worker& w : workers) stop_worker(w, false);
-  if (!write_error.empty()) {
-    const std::size_t left = todo.size() - next + unwritten;
-    return std::unexpected(
-        GraderError{write_error +
-                    ". Grading stopped there, and every report written before is kept: make room (or give "
-                    "another --out) and run the same command again to grade the " +
-                    std::to_string(left) + " submission" + (left == 1 ? "" : "s") + " without a report"});
-  }
-  if (stop_level() > 0)
+  if (auto refused = refuse_folders(root, options)) return std::unexpected(*refused);
+  auto students = shard_students(root, options);
+  if (!students) return std::unexpected(students.error());
+  ClassRun run(task, root, options, progress, std::move(*students));
+  const auto todo = run.resume();
+  if (!todo) return std::unexpected(todo.error());
+  if (auto refused = run.start(*todo)) return std::unexpected(*refused);
+  if (auto ended = run.grade(run.write_linked(*todo), stop_requested)) return std::unexpected(*ended);
+  if (stop_requested && *stop_requested > 0)
     return std::unexpected(GraderError{"stopped; run the same command again to grade the rest"});
-  return results;
+  return std::move(run.results());
 }
 
 }  // namespace grader::runner
