@@ -60,7 +60,7 @@ TEST_P(SampleTest, GetsItsLabelledVerdictAndWrongTerms) {
   // Every wrong term is explained by an error finding on that term, with where and how much.
   for (const std::string& term : wrong) {
     const auto finding = std::find_if(report.findings.begin(), report.findings.end(), [&](const Finding& f) {
-      return f.term == term && f.severity == Severity::error;
+      return f.term && spec::term_name(*f.term) == term && f.severity == Severity::error;
     });
     ASSERT_NE(finding, report.findings.end()) << "no finding for " << term << "\n" << json.dump(2);
     EXPECT_FALSE(finding->message.empty());
@@ -69,12 +69,13 @@ TEST_P(SampleTest, GetsItsLabelledVerdictAndWrongTerms) {
     EXPECT_TRUE(finding->pixel.has_value());
     // Its code is the term's own ("diffuse.negative"), light that no uniform controls (which
     // the emission or ambient term answers for), or a library mistake's that matched.
-    if (finding->code == "light.uncontrolled") {
+    const std::string code = report::code_name(finding->code);
+    if (finding->code == FindingCode{Rule::light_uncontrolled}) {
       EXPECT_TRUE(term == "ambient" || term == "emission") << term;
     } else if (finding->mistake.empty()) {
-      EXPECT_EQ(finding->code.rfind(term + ".", 0), 0u) << finding->code;
+      EXPECT_EQ(code.rfind(term + ".", 0), 0u) << code;
     } else {
-      EXPECT_EQ(finding->code, finding->mistake);
+      EXPECT_EQ(code, finding->mistake);
       EXPECT_GT(finding->agreement, 0.98);
     }
   }

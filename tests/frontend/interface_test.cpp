@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "frontend/frontend.h"
+#include "report/names.h"
 #include "spec/task.h"
 
 namespace grader::frontend {
@@ -61,14 +62,14 @@ InterfaceCheck check(const std::string& vertex, const std::string& fragment, con
 }
 
 const Finding* find_code(const InterfaceCheck& c, const std::string& code) {
-  auto it =
-      std::find_if(c.findings.begin(), c.findings.end(), [&](const Finding& f) { return f.code == code; });
+  auto it = std::find_if(c.findings.begin(), c.findings.end(),
+                         [&](const Finding& f) { return report::code_name(f.code) == code; });
   return it == c.findings.end() ? nullptr : &*it;
 }
 
 std::string codes(const InterfaceCheck& c) {
   std::string out;
-  for (const Finding& f : c.findings) out += f.code + " ";
+  for (const Finding& f : c.findings) out += report::code_name(f.code) + " ";
   return out;
 }
 
@@ -258,9 +259,9 @@ TEST(InterfaceCheck, UnusedRequiredUniformWarnsButStaysDrivable) {
   EXPECT_TRUE(c.drivable) << codes(c);
   ASSERT_EQ(c.findings.size(), 1u) << codes(c);
   const Finding& f = c.findings[0];
-  EXPECT_EQ(f.code, "interface.uniform_unused");
+  EXPECT_EQ(f.code, FindingCode{Rule::interface_uniform_unused});
   EXPECT_EQ(f.severity, Severity::warning);
-  EXPECT_EQ(f.term, "diffuse");  // uLightDiffuse carries the judged diffuse term
+  EXPECT_EQ(f.term, spec::Term::diffuse);  // uLightDiffuse carries the judged diffuse term
   EXPECT_NE(f.message.find("uLightDiffuse"), std::string::npos) << f.message;
 }
 
@@ -271,7 +272,7 @@ TEST(InterfaceCheck, UnusedRequiredUniformOfAnUnjudgedTermHasNoTerm) {
   EXPECT_TRUE(c.drivable);
   const Finding* f = find_code(c, "interface.uniform_unused");
   ASSERT_NE(f, nullptr) << codes(c);
-  EXPECT_EQ(f->term, "");
+  EXPECT_FALSE(f->term.has_value());
 }
 
 TEST(InterfaceCheck, UnknownUniformWarns) {

@@ -75,8 +75,8 @@ class FakeMistakes : public MistakeRenders {
 
 Finding diffuse_finding() {
   Finding f;
-  f.term = "diffuse";
-  f.code = "diffuse.wrong";
+  f.term = Term::diffuse;
+  f.code = TermFaultCode{Term::diffuse, TermFault::wrong};
   f.message = "Your diffuse term differs.";
   f.scene = "square/key";
   return f;
@@ -89,7 +89,7 @@ TEST(Diagnose, NamesTheMistakeWhoseRendersAgree) {
   mistakes.images[{0, "full"}] = flat(0.4f);
   std::vector<Finding> findings{diffuse_finding()};
   explain_findings(task, submission(0.25f, 0.4f), {Term::diffuse}, mistakes, findings);
-  EXPECT_EQ(findings[0].code, "diffuse.halved");
+  EXPECT_EQ(findings[0].code, FindingCode{MistakeCode{"diffuse.halved"}});
   EXPECT_EQ(findings[0].mistake, "diffuse.halved");
   EXPECT_EQ(findings[0].message, "message of diffuse.halved It shows most in scene square/key.");
   EXPECT_DOUBLE_EQ(findings[0].agreement, 1.0);
@@ -104,7 +104,7 @@ TEST(Diagnose, ClaimsNothingWhenNoMistakeAgrees) {
   mistakes.images[{0, "full"}] = flat(0.4f);
   std::vector<Finding> findings{diffuse_finding()};
   explain_findings(task, submission(0.25f, 0.4f), {Term::diffuse}, mistakes, findings);
-  EXPECT_EQ(findings[0].code, "diffuse.wrong");
+  EXPECT_EQ(findings[0].code, (FindingCode{TermFaultCode{Term::diffuse, TermFault::wrong}}));
   EXPECT_TRUE(findings[0].mistake.empty());
 }
 
@@ -113,7 +113,7 @@ TEST(Diagnose, AMistakeThatCannotBeDrawnExplainsNothing) {
   FakeMistakes mistakes;  // every render nullptr: the mistake's shaders do not build
   std::vector<Finding> findings{diffuse_finding()};
   explain_findings(task, submission(0.25f, 0.4f), {Term::diffuse}, mistakes, findings);
-  EXPECT_EQ(findings[0].code, "diffuse.wrong");
+  EXPECT_EQ(findings[0].code, (FindingCode{TermFaultCode{Term::diffuse, TermFault::wrong}}));
   EXPECT_FALSE(mistakes.asked.empty());
 }
 
@@ -125,11 +125,11 @@ TEST(Diagnose, OnlyErrorFindingsWithTheirTermsCodeAreExplained) {
   Finding warning = diffuse_finding();
   warning.severity = Severity::warning;
   Finding other = diffuse_finding();
-  other.code = "interface.uniform_unused";  // about the diffuse term, but not its verdict
+  other.code = Rule::interface_uniform_unused;  // about the diffuse term, but not its verdict
   std::vector<Finding> findings{warning, other};
   explain_findings(task, submission(0.25f, 0.4f), {Term::diffuse}, mistakes, findings);
-  EXPECT_EQ(findings[0].code, "diffuse.wrong");
-  EXPECT_EQ(findings[1].code, "interface.uniform_unused");
+  EXPECT_EQ(findings[0].code, (FindingCode{TermFaultCode{Term::diffuse, TermFault::wrong}}));
+  EXPECT_EQ(findings[1].code, FindingCode{Rule::interface_uniform_unused});
   EXPECT_TRUE(mistakes.asked.empty());
 }
 

@@ -14,6 +14,7 @@
 
 #include "core/image.h"
 #include "plan/plan.h"
+#include "report/names.h"
 #include "spec/task.h"
 
 namespace grader::judge {
@@ -132,13 +133,13 @@ const TermVerdict& verdict_of(const Judgement& judgement, Term term) {
 
 const Finding* finding(const Judgement& judgement, const std::string& code) {
   auto it = std::find_if(judgement.findings.begin(), judgement.findings.end(),
-                         [&](const Finding& f) { return f.code == code; });
+                         [&](const Finding& f) { return report::code_name(f.code) == code; });
   return it == judgement.findings.end() ? nullptr : &*it;
 }
 
 std::string codes(const Judgement& judgement) {
   std::string out;
-  for (const Finding& f : judgement.findings) out += f.code + " ";
+  for (const Finding& f : judgement.findings) out += report::code_name(f.code) + " ";
   return out;
 }
 
@@ -207,7 +208,7 @@ TEST(JudgeSetup, NegativeDiffuseIsWrongAndAmbientOk) {
   EXPECT_EQ(check_of(j, Term::ambient).status, Status::ok);
   const TermCheck& diffuse = check_of(j, Term::diffuse);
   EXPECT_EQ(diffuse.status, Status::wrong);
-  EXPECT_EQ(diffuse.how, "negative");
+  EXPECT_EQ(diffuse.how, TermFault::negative);
   EXPECT_GT(diffuse.comparison.fail_fraction(), 0.3);
   EXPECT_FALSE(j.full_ok);
   EXPECT_FALSE(j.uncontrolled_light);
@@ -217,11 +218,11 @@ TEST(JudgeSetup, NegativeDiffuseIsWrongAndAmbientOk) {
   EXPECT_EQ(verdict_of(all, Term::ambient).status, Status::ok);
   const TermVerdict& v = verdict_of(all, Term::diffuse);
   EXPECT_EQ(v.status, Status::wrong);
-  EXPECT_EQ(v.how, "negative");
+  EXPECT_EQ(v.how, TermFault::negative);
   EXPECT_EQ(v.worst_setup, "sphere/key");
   const Finding* f = finding(all, "diffuse.negative");
   ASSERT_NE(f, nullptr) << codes(all);
-  EXPECT_EQ(f->term, "diffuse");
+  EXPECT_EQ(f->term, spec::Term::diffuse);
   EXPECT_EQ(f->severity, Severity::error);
   EXPECT_EQ(f->scene, "sphere/key");
   ASSERT_TRUE(f->pixel.has_value());
@@ -236,7 +237,7 @@ TEST(JudgeSetup, MissingDiffuseIsClassifiedMissing) {
   const SetupJudgement j = judge_setup(task, renders_of(task, none));
   EXPECT_EQ(check_of(j, Term::ambient).status, Status::ok);
   EXPECT_EQ(check_of(j, Term::diffuse).status, Status::wrong);
-  EXPECT_EQ(check_of(j, Term::diffuse).how, "missing");
+  EXPECT_EQ(check_of(j, Term::diffuse).how, TermFault::missing);
   EXPECT_NE(finding(combine(task, {j}), "diffuse.missing"), nullptr);
 }
 
@@ -252,7 +253,7 @@ TEST(JudgeSetup, SharedNanIsBlamedOnTheTermWhoseReferenceIsZero) {
   EXPECT_EQ(ambient.comparison.non_finite, 0u);
   const TermCheck& diffuse = check_of(j, Term::diffuse);
   EXPECT_EQ(diffuse.status, Status::wrong);
-  EXPECT_EQ(diffuse.how, "nan");
+  EXPECT_EQ(diffuse.how, TermFault::nan);
   EXPECT_EQ(diffuse.comparison.non_finite, 3u);
   EXPECT_FALSE(j.uncontrolled_light) << "the shared NaN is not light in the dark pass";
 
@@ -275,9 +276,9 @@ TEST(JudgeSetup, SharedNanWhereNoTermIsZeroIsBlamedOnBoth) {
   nan.nan_pixels = {{11, 7}, {12, 8}};  // both references are lit there
   const SetupJudgement j = judge_setup(task, renders_of(task, nan));
   EXPECT_EQ(check_of(j, Term::ambient).status, Status::wrong);
-  EXPECT_EQ(check_of(j, Term::ambient).how, "nan");
+  EXPECT_EQ(check_of(j, Term::ambient).how, TermFault::nan);
   EXPECT_EQ(check_of(j, Term::diffuse).status, Status::wrong);
-  EXPECT_EQ(check_of(j, Term::diffuse).how, "nan");
+  EXPECT_EQ(check_of(j, Term::diffuse).how, TermFault::nan);
 }
 
 TEST(JudgeSetup, NanInOneIsolatedRenderIsThatTerms) {
@@ -288,7 +289,7 @@ TEST(JudgeSetup, NanInOneIsolatedRenderIsThatTerms) {
       r.submission.rgba[r.submission.index(7, 7) * 4] = std::numeric_limits<float>::infinity();
   const SetupJudgement j = judge_setup(task, renders);
   EXPECT_EQ(check_of(j, Term::ambient).status, Status::wrong);
-  EXPECT_EQ(check_of(j, Term::ambient).how, "nan");
+  EXPECT_EQ(check_of(j, Term::ambient).how, TermFault::nan);
   EXPECT_EQ(check_of(j, Term::diffuse).status, Status::ok);
 }
 
@@ -309,7 +310,7 @@ TEST(JudgeSetup, DarkPassThatIsNotDarkIsUncontrolledLight) {
   const Finding* f = finding(all, "light.uncontrolled");
   ASSERT_NE(f, nullptr) << codes(all);
   EXPECT_EQ(f->severity, Severity::error);
-  EXPECT_EQ(f->term, "ambient");
+  EXPECT_EQ(f->term, spec::Term::ambient);
   EXPECT_EQ(f->scene, "sphere/key");
   ASSERT_TRUE(f->actual.has_value());
   EXPECT_NEAR((*f->actual)[0], 0.2f, 1e-6f);
@@ -327,8 +328,10 @@ TEST(JudgeSetup, UncontrolledLightIsNotBlamedOnATermThroughThePairs) {
   SetupJudgement j = judge_setup(task, renders_of(task, constant));
   if (!j.pairs_wanted.empty()) j = judge_setup(task, renders_of(task, constant, true));
   EXPECT_TRUE(j.uncontrolled_light);
-  EXPECT_EQ(check_of(j, Term::ambient).status, Status::ok) << check_of(j, Term::ambient).how;
-  EXPECT_EQ(check_of(j, Term::diffuse).status, Status::ok) << check_of(j, Term::diffuse).how;
+  EXPECT_EQ(check_of(j, Term::ambient).status, Status::ok)
+      << report::fault_name(check_of(j, Term::ambient).how);
+  EXPECT_EQ(check_of(j, Term::diffuse).status, Status::ok)
+      << report::fault_name(check_of(j, Term::diffuse).how);
   const Judgement all = combine(task, {j});
   EXPECT_NE(finding(all, "light.uncontrolled"), nullptr) << codes(all);
   EXPECT_EQ(finding(all, "diffuse.hidden_negative"), nullptr) << codes(all);
@@ -359,7 +362,7 @@ TEST(JudgeSetup, PairRenderBlamesTheTermThatIsZeroThere) {
   EXPECT_EQ(check_of(j, Term::ambient).status, Status::ok);
   const TermCheck& diffuse = check_of(j, Term::diffuse);
   EXPECT_EQ(diffuse.status, Status::wrong);
-  EXPECT_EQ(diffuse.how, "hidden_negative");
+  EXPECT_EQ(diffuse.how, TermFault::hidden_negative);
   ASSERT_TRUE(diffuse.partner.has_value());
   EXPECT_EQ(*diffuse.partner, Term::ambient);
 
@@ -382,11 +385,11 @@ TEST(JudgeSetup, PairThatIsRightGivesCombinedWrong) {
   EXPECT_FALSE(j.full_ok);
   EXPECT_TRUE(j.pairs_wanted.empty());
   ASSERT_EQ(j.findings.size(), 1u);
-  EXPECT_EQ(j.findings[0].code, "combined.wrong");
+  EXPECT_EQ(j.findings[0].code, FindingCode{Rule::combined_wrong});
   const Judgement all = combine(task, {j, j});
   EXPECT_FALSE(all.passed);
   EXPECT_EQ(std::count_if(all.findings.begin(), all.findings.end(),
-                          [](const Finding& f) { return f.code == "combined.wrong"; }),
+                          [](const Finding& f) { return f.code == FindingCode{Rule::combined_wrong}; }),
             1)
       << "reported once, however many setups show it";
 }
@@ -398,7 +401,7 @@ TEST(JudgeSetup, MisplacedGeometryLeavesLightingUntested) {
   const SetupJudgement j = judge_setup(task, renders_of(task, moved));
   const TermCheck& geometry = check_of(j, Term::geometry);
   EXPECT_EQ(geometry.status, Status::wrong);
-  EXPECT_EQ(geometry.how, "misplaced");
+  EXPECT_EQ(geometry.how, TermFault::misplaced);
   EXPECT_EQ(check_of(j, Term::ambient).status, Status::untested);
   EXPECT_EQ(check_of(j, Term::diffuse).status, Status::untested);
 
@@ -410,7 +413,7 @@ TEST(JudgeSetup, MisplacedGeometryLeavesLightingUntested) {
   EXPECT_EQ(verdict_of(all, Term::diffuse).status, Status::untested);
   const Finding* f = finding(all, "geometry.misplaced");
   ASSERT_NE(f, nullptr) << codes(all);
-  EXPECT_EQ(f->term, "geometry");
+  EXPECT_EQ(f->term, spec::Term::geometry);
 }
 
 TEST(JudgeSetup, MisplacedGeometryGatesEvenWhenGeometryIsNotScored) {
@@ -472,7 +475,7 @@ TEST(NanBlame, IsDecidedOverEverySetupTogether) {
   EXPECT_EQ(check_of(j, Term::diffuse).status, Status::wrong);
   const SetupJudgement k = judge_setup(task, first, &alone);
   EXPECT_EQ(check_of(k, Term::ambient).status, Status::ok);
-  EXPECT_EQ(check_of(k, Term::diffuse).how, "nan");
+  EXPECT_EQ(check_of(k, Term::diffuse).how, TermFault::nan);
 }
 
 TEST(NanBlame, NoSharedNanBlamesNothing) {
@@ -631,7 +634,7 @@ TEST(NanBlame, AnOverflowIsNotBlamedOnATermThatOnlyItsZeroCoefficientsReach) {
   EXPECT_EQ(check_of(j, Term::ambient).status, Status::ok);
   EXPECT_EQ(check_of(j, Term::ambient).comparison.non_finite, 0u);
   EXPECT_EQ(check_of(j, Term::specular).status, Status::wrong);
-  EXPECT_EQ(check_of(j, Term::specular).how, "nan");
+  EXPECT_EQ(check_of(j, Term::specular).how, TermFault::nan);
 }
 
 // A per-vertex pow of a negative base (Gouraud) spreads NaN over whole triangles: here over the
@@ -663,14 +666,14 @@ TEST(TermFinding, ANonFiniteTermSaysHowManyPixelsWhereAndWhetherNanOrInf) {
   TermVerdict v;
   v.term = Term::specular;
   v.status = Status::wrong;
-  v.how = "nan";
+  v.how = TermFault::nan;
   v.worst_setup = "sphere/key";
   v.worst_non_finite = 37;
   const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
   v.pixel = PixelReport{12, 40, {0.1f, 0.2f, 0.3f}, {nan, nan, nan}, nan, 0.025f};
   Finding f = term_finding(v);
-  EXPECT_EQ(f.code, "specular.nan");
-  EXPECT_EQ(f.term, "specular");
+  EXPECT_EQ(report::code_name(f.code), "specular.nan");
+  EXPECT_EQ(f.term, spec::Term::specular);
   EXPECT_EQ(f.scene, "sphere/key");
   EXPECT_NE(f.message.find("NaN or Inf"), std::string::npos) << f.message;
   EXPECT_NE(f.message.find("37 pixels"), std::string::npos) << f.message;
@@ -688,7 +691,7 @@ TEST(TermFinding, ANonFiniteTermSaysHowManyPixelsWhereAndWhetherNanOrInf) {
 
   v.pixel->actual = {inf, 0.5f, inf};  // an overflow is told apart
   f = term_finding(v);
-  EXPECT_EQ(f.code, "specular.nan");  // the code stays
+  EXPECT_EQ(report::code_name(f.code), "specular.nan");  // the code stays
   EXPECT_NE(f.message.find("Inf (an overflow)"), std::string::npos) << f.message;
   EXPECT_EQ(f.message.find("NaN (not a number)"), std::string::npos) << f.message;
 }
@@ -697,7 +700,7 @@ TEST(TermFinding, AWrongTermGivesTheToleranceAtItsWorstPixel) {
   TermVerdict v;
   v.term = Term::diffuse;
   v.status = Status::wrong;
-  v.how = "wrong";
+  v.how = TermFault::wrong;
   v.worst_setup = "sphere/key";
   v.fail_fraction = 0.2;
   v.pixel = PixelReport{3, 4, {0.5f, 0.5f, 0.5f}, {0.1f, 0.1f, 0.1f}, 0.4f, 0.0312f};

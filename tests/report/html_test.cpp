@@ -38,8 +38,8 @@ Report wrong_specular() {
   }
   r.scenes = {{"sphere/key", {"specular"}}, {"cube/rim", {}}};
   Finding f;
-  f.term = "specular";
-  f.code = "specular.reflect_or_view_sign";
+  f.term = spec::Term::specular;
+  f.code = MistakeCode{"specular.reflect_or_view_sign"};
   f.mistake = "specular.reflect_or_view_sign";
   f.agreement = 0.998;
   f.message = "r . v has the wrong sign.";
@@ -108,7 +108,7 @@ TEST(HtmlSubmission, OnlyImagesThatWereWrittenAreShown) {
 TEST(HtmlSubmission, AMistakeOnSeveralTermsIsOneArticle) {
   Report r = wrong_specular();
   Finding second = r.findings.front();
-  second.term = "diffuse";
+  second.term = spec::Term::diffuse;
   r.findings.push_back(second);
   const std::string html = submission_html(r);
   EXPECT_EQ(count(html, "<article class=\"finding\""), 1u);

@@ -53,8 +53,8 @@ Report sample_report() {
 
   Finding f;
   f.severity = Severity::error;
-  f.term = "diffuse";
-  f.code = "diffuse.negative";
+  f.term = spec::Term::diffuse;
+  f.code = TermFaultCode{spec::Term::diffuse, TermFault::negative};
   f.message = "Your diffuse light goes below zero.";
   f.hint = "Clamp the cosine: max(dot(n, l), 0.0).";
   f.scene = "sphere/back";
@@ -63,7 +63,7 @@ Report sample_report() {
   f.actual = std::array<float, 3>{-0.3f, 0.0f, 0.0f};
   Finding warning;
   warning.severity = Severity::warning;
-  warning.code = "interface.unknown_uniform";
+  warning.code = Rule::interface_unknown_uniform;
   warning.message = "The uniform 'uColour' is not one the grader sets.";
   warning.hint = "Use the framework's uniforms.";
   r.findings = {f, warning};
@@ -244,11 +244,11 @@ TEST(ReportText, NanPixelValuesDoNotBreakTheSummary) {
 TEST(ReportText, AMistakeOnSeveralTermsIsPrintedOnceWithEachTermsPixel) {
   Report r = sample_report();
   Finding second = r.findings[0];
-  second.term = "specular";
+  second.term = spec::Term::specular;
   second.pixel = std::array<int, 2>{30, 31};
   r.findings.push_back(second);
   const std::string text = summary(r, false);
-  const std::string header = "[" + r.findings[0].code + "]";
+  const std::string header = "[" + code_name(r.findings[0].code) + "]";
   EXPECT_EQ(text.find(header), text.rfind(header)) << text;  // the words once
   EXPECT_NE(text.find("diffuse at pixel (12, 40)"), std::string::npos) << text;
   EXPECT_NE(text.find("specular at pixel (30, 31)"), std::string::npos) << text;

@@ -105,8 +105,8 @@ TEST(GradescopeResults, TheTestsAddUpToTheScoreAndTheMaximum) {
   r.terms[2].status = TermStatus::wrong;
   r.score = 6;
   Finding f;
-  f.term = "diffuse";
-  f.code = "diffuse.not_clamped";
+  f.term = spec::Term::diffuse;
+  f.code = MistakeCode{"diffuse.not_clamped"};
   f.message = "n.l is not clamped.";
   f.hint = "Clamp it.";
   r.findings.push_back(f);
@@ -135,7 +135,7 @@ TEST(GradescopeResults, AnErrorNoTermIsBlamedForCostsTheSmallestTermAsTheScoreDo
   r.verdict = Verdict::fail;
   r.score = 8;  // every term right alone, the whole picture wrong: the smallest share is lost
   Finding f;
-  f.code = "full.wrong";
+  f.code = Rule::combined_wrong;
   f.message = "The whole picture is wrong where no single term is.";
   r.findings.push_back(f);
   const nlohmann::json j = gradescope_results(r);
@@ -152,8 +152,8 @@ TEST(GradescopeResults, FindingsOnATermWithNoPointsGoInTheOverallOutput) {
   r.terms[0].status = TermStatus::wrong;
   for (std::size_t i = 1; i < r.terms.size(); ++i) r.terms[i].status = TermStatus::untested;
   Finding f;
-  f.term = "geometry";
-  f.code = "geometry.no_projection";
+  f.term = spec::Term::geometry;
+  f.code = MistakeCode{"geometry.no_projection"};
   f.message = "The vertex position is not multiplied by the projection matrix.";
   f.hint = "Apply both matrices.";
   r.findings.push_back(f);

@@ -5,7 +5,10 @@
 #include <array>
 #include <optional>
 #include <string>
+#include <variant>
 #include <vector>
+
+#include "grader/task.h"
 
 namespace grader {
 
@@ -27,10 +30,56 @@ struct Diagnostic {
   std::string source;  // "glslang", "driver", or "grader" (the course's own rules: #version, file checks)
 };
 
+// How a judged term is wrong: the second half of its finding's code ("diffuse.negative").
+enum class TermFault {
+  wrong,            // differs from the reference
+  negative,         // negative somewhere (displays black, adds darkness to the sum)
+  nan,              // NaN or Inf pixels
+  missing,          // no light where the reference has some
+  unexpected,       // light where the reference has none
+  hidden_negative,  // right alone, but negative where it should be zero: shows in a pair
+  wrong_together,   // right alone, wrong only beside another term (it uses that term's uniforms)
+  misplaced,        // geometry: the object is not where it should be
+};
+
+// The grader's own findings, about no single term's verdict.
+enum class Rule {
+  light_uncontrolled,  // light that no uniform controls
+  combined_wrong,      // every term right alone, their sum wrong
+  output_images,       // the pictures could not be written
+  submission_timeout,
+  submission_crash,
+  interface_no_position,
+  interface_no_color_output,
+  interface_color_output_type,
+  interface_several_outputs,
+  interface_attribute_type,
+  interface_unknown_attribute,
+  interface_unknown_uniform,
+  interface_uniform_type,
+  interface_uniform_unused,
+  interface_too_many_varyings,
+};
+
+// A term's verdict: "<term>.<fault>".
+struct TermFaultCode {
+  spec::Term term = spec::Term::geometry;
+  TermFault fault = TermFault::wrong;
+  friend bool operator==(const TermFaultCode&, const TermFaultCode&) = default;
+};
+// A library mistake's code, as its mistake.toml spells it.
+struct MistakeCode {
+  std::string code;
+  friend bool operator==(const MistakeCode&, const MistakeCode&) = default;
+};
+// What a finding is, as a value; report::code_name spells it, stable across versions
+// (docs/report.md section 4).
+using FindingCode = std::variant<TermFaultCode, Rule, MistakeCode>;
+
 struct Finding {
   Severity severity = Severity::error;
-  std::string term;  // "ambient", ..., "geometry"; empty when no single term is to blame
-  std::string code;  // stable, e.g. "diffuse.negative"
+  std::optional<spec::Term> term;  // none when no single term is to blame
+  FindingCode code;                // every finding sets it
   std::string message;
   std::string hint;
   std::string scene;                        // "scene/light"; empty when not about one render

@@ -4,7 +4,7 @@
 
 namespace grader {
 
-bool named_by_error(const Report& report, const std::string& term) {
+bool named_by_error(const Report& report, std::optional<spec::Term> term) {
   return std::any_of(report.findings.begin(), report.findings.end(),
                      [&](const Finding& f) { return f.severity == Severity::error && f.term == term; });
 }
@@ -12,8 +12,8 @@ bool named_by_error(const Report& report, const std::string& term) {
 std::vector<bool> earned_terms(const Report& report) {
   std::vector<bool> earned;
   for (const TermReport& term : report.terms)
-    earned.push_back(term.status == TermStatus::ok && !named_by_error(report, term.name));
-  const bool unblamed = named_by_error(report, "");
+    earned.push_back(term.status == TermStatus::ok && !named_by_error(report, spec::parse_term(term.name)));
+  const bool unblamed = named_by_error(report, std::nullopt);
   const bool all_earned = std::all_of(earned.begin(), earned.end(), [](bool e) { return e; });
   if (unblamed && all_earned) {
     std::size_t docked = report.terms.size();

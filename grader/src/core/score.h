@@ -8,8 +8,8 @@
 
 namespace grader {
 
-// Whether an error finding names `term` ("" for an error no term is blamed for).
-bool named_by_error(const Report& report, const std::string& term);
+// Whether an error finding names `term` (none: an error no term is blamed for).
+bool named_by_error(const Report& report, std::optional<spec::Term> term);
 
 // Per entry of report.terms: whether it earns its weight. A term earns it when it is ok and no
 // error finding names it. An error that no term can be blamed for (the picture is wrong though

@@ -7,12 +7,12 @@
 namespace grader::frontend {
 namespace {
 
-Finding interface_finding(Severity severity, std::string term, std::string code, std::string message,
+Finding interface_finding(Severity severity, std::optional<spec::Term> term, Rule code, std::string message,
                           std::string hint) {
   Finding f;
   f.severity = severity;
-  f.term = std::move(term);
-  f.code = std::move(code);
+  f.term = term;
+  f.code = code;
   f.message = std::move(message);
   f.hint = std::move(hint);
   return f;
@@ -31,10 +31,10 @@ constexpr int kMaxVaryingComponents = 60;
 
 InterfaceCheck check_interface(const Analysis& analysis, const spec::Task& task) {
   InterfaceCheck check;
-  auto fatal = [&](std::string code, std::string message, std::string hint) {
+  auto fatal = [&](Rule code, std::string message, std::string hint) {
     check.drivable = false;
     check.findings.push_back(
-        interface_finding(Severity::error, "", std::move(code), std::move(message), std::move(hint)));
+        interface_finding(Severity::error, std::nullopt, code, std::move(message), std::move(hint)));
   };
 
   // What the vertex shader passes to the fragment shader must fit what every GLSL 3.30 driver
@@ -46,7 +46,7 @@ InterfaceCheck check_interface(const Analysis& analysis, const spec::Task& task)
     for (std::size_t i = 0; i < analysis.varyings.size() && i < 4; ++i)
       names += (i ? ", " : "") + analysis.varyings[i].name;
     if (analysis.varyings.size() > 4) names += ", ...";
-    fatal("interface.too_many_varyings",
+    fatal(Rule::interface_too_many_varyings,
           "The vertex shader passes " + std::to_string(analysis.varying_components) +
               " numbers to the fragment shader (" + names + "), more than the " +
               std::to_string(kMaxVaryingComponents) +
@@ -59,20 +59,20 @@ InterfaceCheck check_interface(const Analysis& analysis, const spec::Task& task)
   // Attributes: the grader feeds aPosition and aNormal, as vec3.
   const Variable* position = find(analysis.attributes, "aPosition");
   if (position == nullptr)
-    fatal("interface.no_position",
+    fatal(Rule::interface_no_position,
           "The vertex shader never reads the attribute aPosition, so the grader cannot place the "
           "object on screen.",
           "Declare 'in vec3 aPosition;' and use it to compute gl_Position.");
   for (const Variable& attribute : analysis.attributes) {
     const bool known = attribute.name == "aPosition" || attribute.name == "aNormal";
     if (!known) {
-      fatal("interface.unknown_attribute",
+      fatal(Rule::interface_unknown_attribute,
             "The vertex shader reads the attribute '" + attribute.name +
                 "', which the course framework does not provide.",
             "Only aPosition and aNormal are given; compute anything else from them or from the "
             "uniforms.");
     } else if (attribute.type != "vec3" && attribute.type != "vec4") {
-      fatal("interface.attribute_type",
+      fatal(Rule::interface_attribute_type,
             "The attribute '" + attribute.name + "' is declared as " + attribute.type +
                 ", but the framework gives a vec3.",
             "Declare it as 'in vec3 " + attribute.name + ";'.");
@@ -83,21 +83,22 @@ InterfaceCheck check_interface(const Analysis& analysis, const spec::Task& task)
   std::vector<const Variable*> colours;
   for (const Variable& out : analysis.outputs) colours.push_back(&out);
   if (colours.empty()) {
-    fatal("interface.no_color_output", "The fragment shader writes no colour output, so nothing can be seen.",
+    fatal(Rule::interface_no_color_output,
+          "The fragment shader writes no colour output, so nothing can be seen.",
           "Declare 'out vec4 fragColor;' and assign the final colour to it.");
   } else {
     const Variable* colour = colours.front();
     if (colour->type != "vec4" && colour->type != "vec3")
-      fatal("interface.color_output_type",
+      fatal(Rule::interface_color_output_type,
             "The colour output '" + colour->name + "' is a " + colour->type + ", not a vec4.",
             "Declare it as 'out vec4 " + colour->name + ";' and write alpha 1.");
     check.color_output = colour->name;
     if (colours.size() > 1)
-      check.findings.push_back(interface_finding(Severity::warning, "", "interface.several_outputs",
-                                                 "The fragment shader has " + std::to_string(colours.size()) +
-                                                     " outputs; the grader reads only '" + colour->name +
-                                                     "'.",
-                                                 "Keep a single 'out vec4' for the colour."));
+      check.findings.push_back(
+          interface_finding(Severity::warning, std::nullopt, Rule::interface_several_outputs,
+                            "The fragment shader has " + std::to_string(colours.size()) +
+                                " outputs; the grader reads only '" + colour->name + "'.",
+                            "Keep a single 'out vec4' for the colour."));
   }
 
   // Uniforms: known names must have the contract's type; unknown ones are never set.
@@ -105,11 +106,11 @@ InterfaceCheck check_interface(const Analysis& analysis, const spec::Task& task)
     const spec::ContractUniform* known = spec::find_contract_uniform(uniform.name);
     if (known == nullptr) {
       check.findings.push_back(interface_finding(
-          Severity::warning, "", "interface.unknown_uniform",
+          Severity::warning, std::nullopt, Rule::interface_unknown_uniform,
           "The uniform '" + uniform.name + "' is not one the grader sets, so it stays zero.",
           "Use the framework's uniforms (uKd, uLightDirection, ...) or a constant."));
     } else if (uniform.type != known->type) {
-      fatal("interface.uniform_type",
+      fatal(Rule::interface_uniform_type,
             "The uniform '" + uniform.name + "' is declared as " + uniform.type +
                 ", but the framework gives a " + known->type + ".",
             std::string("Declare it as 'uniform ") + known->type + " " + uniform.name + ";'.");
@@ -120,10 +121,10 @@ InterfaceCheck check_interface(const Analysis& analysis, const spec::Task& task)
   for (const std::string& name : task.required_uniforms) {
     if (find(analysis.uniforms, name) != nullptr) continue;
     const spec::ContractUniform* known = spec::find_contract_uniform(name);
-    std::string term = known && known->term ? spec::term_name(*known->term) : "";
-    if (!term.empty() && task.judged(*known->term) == nullptr) term.clear();
+    std::optional<spec::Term> term = known ? known->term : std::nullopt;
+    if (term && task.judged(*term) == nullptr) term.reset();
     check.findings.push_back(
-        interface_finding(Severity::warning, term, "interface.uniform_unused",
+        interface_finding(Severity::warning, term, Rule::interface_uniform_unused,
                           "Your shaders never use the uniform '" + name +
                               "', so they cannot follow the scene's settings for it.",
                           "Use '" + name +

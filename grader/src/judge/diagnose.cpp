@@ -62,9 +62,10 @@ void explain_findings(const spec::Task& task, const std::vector<SetupRenders>& r
                       std::vector<Finding>& findings) {
   std::map<std::size_t, std::optional<Candidate>> judged;  // each mistake is judged once
   for (Finding& finding : findings) {
-    if (finding.severity != Severity::error || finding.term.empty()) continue;
-    const std::optional<spec::Term> term = spec::parse_term(finding.term);
-    if (!term || finding.code.rfind(finding.term + ".", 0) != 0) continue;
+    // Only a term's own verdict ("diffuse.negative"), not a finding that merely names the term.
+    const auto* code = std::get_if<TermFaultCode>(&finding.code);
+    if (finding.severity != Severity::error || !code || finding.term != code->term) continue;
+    const std::optional<spec::Term> term = code->term;
     std::optional<Candidate> best;
     for (std::size_t m = 0; m < task.mistakes.size(); ++m) {
       const spec::Mistake& mistake = task.mistakes[m];

@@ -62,8 +62,8 @@ const char* negative_fix(Term term) {
 Finding term_finding(const TermVerdict& v) {
   Finding f;
   f.severity = Severity::error;
-  f.term = spec::term_name(v.term);
-  const std::string name = f.term;
+  f.term = v.term;
+  const std::string name = spec::term_name(v.term);
   const std::string where = " in scene " + v.worst_setup;
   f.scene = v.worst_setup;
   if (v.pixel) {
@@ -73,15 +73,15 @@ Finding term_finding(const TermVerdict& v) {
     if (v.term != Term::geometry && std::isfinite(v.pixel->tolerance)) f.tolerance = v.pixel->tolerance;
   }
   if (v.term == Term::geometry) {
-    f.code = "geometry.misplaced";
+    f.code = TermFaultCode{Term::geometry, TermFault::misplaced};
     f.message = "The object is not where it should be on screen" + where + " (" + percent(v.fail_fraction) +
                 " of its pixels are off).";
     f.hint = std::string("Transform the position by both matrices: ") + recipe(v.term);
     return f;
   }
-  f.code = name + "." + (v.how.empty() ? "wrong" : v.how);
+  f.code = TermFaultCode{v.term, v.how};
   const std::string share = percent(v.fail_fraction) + " of the object";
-  if (v.how == "nan") {
+  if (v.how == TermFault::nan) {
     // NaN (an undefined result) and Inf (an overflow) each have their usual causes.
     bool inf_at_pixel = false, nan_at_pixel = false;
     if (v.pixel)
@@ -93,35 +93,35 @@ Finding term_finding(const TermVerdict& v) {
                              : inf_at_pixel ? "Inf (an overflow)"
                                             : "NaN or Inf";
     f.message = "Your " + name + " term produces NaN or Inf (values that are not finite numbers) on " +
-                std::to_string(v.worst_non_finite) + (v.worst_non_finite == 1 ? " pixel" : " pixels") + where + "; at the pixel shown it is " +
-                kind + ".";
+                std::to_string(v.worst_non_finite) + (v.worst_non_finite == 1 ? " pixel" : " pixels") +
+                where + "; at the pixel shown it is " + kind + ".";
     f.hint =
         "NaN usually comes from pow() of a negative base or normalize() of a zero vector: clamp the "
         "base with max(..., 0.0) before calling pow. Inf comes from an overflow, such as pow() of a "
         "base above 1, which a vector that is not normalized gives.";
-  } else if (v.how == "negative") {
+  } else if (v.how == TermFault::negative) {
     f.message = "Your " + name + " light goes below zero on " + share + where +
                 "; alone it looks black, but it darkens the other terms.";
     f.hint = negative_fix(v.term);
-  } else if (v.how == "hidden_negative") {
+  } else if (v.how == TermFault::hidden_negative) {
     const std::string partner = v.partner ? spec::term_name(*v.partner) : "other";
     f.message = "Your " + name + " term looks right alone, but together with the " + partner +
                 " term the picture is too dark on " + share + where +
                 ": it is negative where it should be zero.";
     f.hint = negative_fix(v.term);
-  } else if (v.how == "wrong_together") {
+  } else if (v.how == TermFault::wrong_together) {
     const std::string partner = v.partner ? spec::term_name(*v.partner) : "other";
     f.message = "Your " + name + " and " + partner +
                 " terms each look right alone, but together the picture differs on " + share + where +
                 ": one of them uses a uniform of the other.";
     f.hint = "Build each term from its own uniforms only: " + std::string(recipe(v.term)) + " " +
              (v.partner ? recipe(*v.partner) : "");
-  } else if (v.how == "missing") {
+  } else if (v.how == TermFault::missing) {
     f.message = "With only the " + name + " uniforms (" + switches(v.term) +
                 ") switched on, your shader shows no light" + where +
                 ": the term is missing, or built from other uniforms.";
     f.hint = std::string("Build it from its own uniforms: ") + recipe(v.term);
-  } else if (v.how == "unexpected") {
+  } else if (v.how == TermFault::unexpected) {
     f.message = "Your " + name + " term shows light" + where + " where there should be none.";
     f.hint = std::string("Check that the term follows the scene's light: ") + recipe(v.term);
   } else {
@@ -132,7 +132,7 @@ Finding term_finding(const TermVerdict& v) {
 }
 
 void explain_with_mistake(Finding& finding, const spec::Mistake& mistake, double agreement) {
-  finding.code = mistake.code;
+  finding.code = MistakeCode{mistake.code};
   finding.message =
       mistake.message + (finding.scene.empty() ? "" : " It shows most in scene " + finding.scene + ".");
   finding.hint = mistake.hint;

@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "grader/finding.h"
 #include "core/image.h"
+#include "grader/finding.h"
 #include "judge/compare.h"
 #include "plan/plan.h"
 #include "spec/task.h"
@@ -73,7 +73,7 @@ struct TermCheck {
   spec::Term term;
   Status status = Status::untested;
   Comparison comparison;              // the comparison that decided it
-  std::string how;                    // the code suffix: "negative", "nan", "missing", ...
+  TermFault how = TermFault::wrong;   // how it is wrong, when it is
   std::optional<spec::Term> partner;  // for errors that show only in a pair
 };
 
@@ -88,22 +88,19 @@ struct SetupJudgement {
   std::vector<Finding> findings;         // setup-specific, beyond the per-term ones
 };
 
-// NaN that shows in the renders of several terms (0 * NaN is NaN, docs/judging.md section 4) is blamed,
-// over every setup together, pixel by pixel. Where some term's own render holds Inf, the term(s)
-// holding it made an overflow (0 * Inf is NaN in the others): they are blamed when they hold it
-// on at least 5% of those pixels. The NaN that no render holds as Inf is blamed on the terms
-// whose reference is zero on 95% of it (a pow of a negative base where the highlight should be
-// dark); else on the term whose reference alone is zero on most of it (pixels where two terms are
-// zero tell nothing), when that is over half and at least four times any other term's count (a
-// per-vertex NaN spread over whole triangles); else,
-// beside an overflow, it is the overflow's (a zero factor of that term's own); else every term is
-// blamed. One flag per plan::lighting_terms(task).
+// NaN that shows in the renders of several terms (0 * NaN is NaN) is blamed over every setup
+// together, pixel by pixel (docs/judging.md section 4; the rules in judge/nan_blame.h): on the
+// terms that overflowed (blame_overflow), and the rest of it by the first of blame_zero_reference,
+// blame_clear_majority, blame_leftovers_on_overflow and blame_every_term that names a term.
+// One flag per plan::lighting_terms(task).
 std::vector<bool> blame_shared_nan(const spec::Task& task, const std::vector<SetupRenders>& setups);
 // Pixels where the renders of two or more isolated terms hold NaN or Inf.
 std::vector<std::uint8_t> shared_nan_mask(const spec::Task& task, const SetupRenders& renders);
 
-// Judges one setup. `nan_blame` (from blame_shared_nan over all setups) says which terms the
-// NaN shared between terms is blamed on; without it, this setup alone decides.
+// Judges one setup: geometry, the dark pass, each term alone, the full picture and the pairs
+// (judge/rules.h, docs/judging.md section 8). `nan_blame` (from blame_shared_nan over all
+// setups) says which terms the NaN shared between terms is blamed on; without it, this setup
+// alone decides.
 SetupJudgement judge_setup(const spec::Task& task, const SetupRenders& renders,
                            const std::vector<bool>* nan_blame = nullptr);
 
@@ -119,7 +116,7 @@ struct TermVerdict {
   std::size_t worst_non_finite = 0;  // in worst_setup
   std::optional<PixelReport> pixel;
   spec::Tolerance tolerance;
-  std::string how;  // as in TermCheck, from the worst setup
+  TermFault how = TermFault::wrong;  // as in TermCheck, from the worst setup
   std::optional<spec::Term> partner;
 };
 
@@ -129,6 +126,8 @@ struct Judgement {
   bool passed = false;
 };
 
+// Over all setups: each term's verdict from its worst setup, less what is explained elsewhere,
+// the uncontrolled-light finding and one combined.wrong (judge/rules.h).
 Judgement combine(const spec::Task& task, const std::vector<SetupJudgement>& setups);
 
 // The student-facing finding for a wrong term (judge/feedback.cpp).

@@ -20,7 +20,7 @@ void write_finding(std::ostringstream& out, const Finding& f) {
 std::string term_output(const Report& report, const std::string& term) {
   std::ostringstream out;
   for (const Finding& f : report.findings)
-    if (f.term == term) write_finding(out, f);
+    if (f.term && spec::term_name(*f.term) == term) write_finding(out, f);
   return out.str();
 }
 
@@ -46,7 +46,8 @@ nlohmann::json gradescope_results(const Report& report) {
     }
   // The test that pays for an error no term is blamed for: ok, named by no error, yet not earned.
   auto docked = [&](std::size_t i) {
-    return !earned[i] && scored[i]->status == TermStatus::ok && !named_by_error(report, scored[i]->name);
+    return !earned[i] && scored[i]->status == TermStatus::ok &&
+           !named_by_error(report, spec::parse_term(scored[i]->name));
   };
 
   bool geometry_wrong = false;
@@ -100,7 +101,7 @@ nlohmann::json gradescope_results(const Report& report) {
   }
   for (const Finding& f : report.findings) {
     bool has_test = false;
-    for (const TermReport* term : scored) has_test |= !f.term.empty() && term->name == f.term;
+    for (const TermReport* term : scored) has_test |= f.term && term->name == spec::term_name(*f.term);
     if (!has_test) write_finding(general, f);
   }
   out["output"] = general.str();

@@ -223,7 +223,7 @@ std::string findings_section(const Report& report) {
     }
     std::vector<std::string> terms;
     for (const Finding* g : group)
-      if (!g->term.empty()) terms.push_back(g->term);
+      if (g->term) terms.push_back(spec::term_name(*g->term));
     const bool error = f.severity == Severity::error;
     std::string heading = error ? "Something is wrong" : "Worth a look";
     if (!terms.empty()) {
@@ -234,8 +234,8 @@ std::string findings_section(const Report& report) {
     }
     heading[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(heading[0])));
     out << "<article class=\"finding" << (error ? "" : " warning") << "\" id=\"finding-" << ++count
-        << "\" data-code=\"" << esc(f.code) << "\">\n<h3>" << esc(heading) << " <code>" << esc(f.code)
-        << "</code></h3>\n<p class=\"message\">" << esc(f.message) << "</p>\n";
+        << "\" data-code=\"" << esc(code_name(f.code)) << "\">\n<h3>" << esc(heading) << " <code>"
+        << esc(code_name(f.code)) << "</code></h3>\n<p class=\"message\">" << esc(f.message) << "</p>\n";
     if (!f.hint.empty()) out << "<p class=\"hint\">" << esc(f.hint) << "</p>\n";
     if (!f.mistake.empty())
       out << "<p class=\"mistake\">A known mistake (<code>" << esc(f.mistake)
@@ -247,7 +247,8 @@ std::string findings_section(const Report& report) {
     std::set<std::string> full_rows;
     for (const Finding* g : group) {
       if (g->scene.empty()) continue;
-      out << "<p class=\"where\">" << esc(g->term.empty() ? std::string("It") : g->term) << " shows most in "
+      const std::string term = g->term ? spec::term_name(*g->term) : "";
+      out << "<p class=\"where\">" << esc(term.empty() ? std::string("It") : term) << " shows most in "
           << esc(scene_words(g->scene));
       if (g->pixel && g->expected && g->actual)
         out << "; at the ringed pixel (" << (*g->pixel)[0] << ", " << (*g->pixel)[1] << ") the reference is "
@@ -257,8 +258,7 @@ std::string findings_section(const Report& report) {
       const std::string ring = marker(*g, report.resolution);
       if (full_rows.insert(g->scene).second)
         out << pass_row(g->scene, "full", "The whole picture, " + scene_words(g->scene), ring);
-      if (is_lighting_term(g->term))
-        out << pass_row(g->scene, g->term, "The " + g->term + " term alone", ring);
+      if (is_lighting_term(term)) out << pass_row(g->scene, term, "The " + term + " term alone", ring);
     }
     out << "</article>\n";
   }

@@ -79,8 +79,8 @@ nlohmann::json to_json(const Report& report) {
   for (const Finding& f : report.findings) {
     nlohmann::json j;
     j["severity"] = severity_name(f.severity);
-    j["term"] = f.term.empty() ? nlohmann::json(nullptr) : nlohmann::json(f.term);
-    j["code"] = f.code;
+    j["term"] = f.term ? nlohmann::json(spec::term_name(*f.term)) : nlohmann::json(nullptr);
+    j["code"] = code_name(f.code);
     j["message"] = f.message;
     j["hint"] = f.hint;
     if (!f.scene.empty()) j["scene"] = f.scene;
@@ -112,18 +112,6 @@ nlohmann::json to_json(const Report& report) {
   // the cache saved) sits under "timing", so reports compare equal without it.
   out["timing"] = {{"seconds", std::round(report.seconds * 1e4) / 1e4}, {"renders", report.renders}};
   return with_valid_utf8(std::move(out));
-}
-
-const char* term_status_name(TermStatus status) {
-  switch (status) {
-    case TermStatus::ok:
-      return "ok";
-    case TermStatus::wrong:
-      return "wrong";
-    case TermStatus::untested:
-      break;
-  }
-  return "untested";
 }
 
 std::string write_atomically(const std::string& path,

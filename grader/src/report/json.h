@@ -7,13 +7,11 @@
 #include <nlohmann/json.hpp>
 
 #include "grader/grader.h"
+#include "report/names.h"
 
 namespace grader::report {
 
 nlohmann::json to_json(const Report& report);
-
-// "ok", "wrong", "untested": a term's status as every report spells it.
-const char* term_status_name(TermStatus status);
 
 // The text of a JSON document, indented by 2, with a final line break. It never throws: a
 // string that is not valid UTF-8 (what a student wrote, a compiler's message quoting one byte of

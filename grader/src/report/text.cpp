@@ -39,16 +39,17 @@ std::string summary(const Report& report, bool colour) {
     char where[200];
     std::snprintf(where, sizeof where,
                   "      %s%sat pixel (%d, %d): expected (%.3f, %.3f, %.3f), yours (%.3f, %.3f, %.3f)\n",
-                  f.term.c_str(), f.term.empty() ? "" : " ", (*f.pixel)[0], (*f.pixel)[1], (*f.expected)[0],
-                  (*f.expected)[1], (*f.expected)[2], (*f.actual)[0], (*f.actual)[1], (*f.actual)[2]);
+                  f.term ? spec::term_name(*f.term) : "", f.term ? " " : "", (*f.pixel)[0], (*f.pixel)[1],
+                  (*f.expected)[0], (*f.expected)[1], (*f.expected)[2], (*f.actual)[0], (*f.actual)[1],
+                  (*f.actual)[2]);
     return std::string(where);
   };
   for (std::size_t i = 0; i < report.findings.size(); ++i) {
     if (shown[i]) continue;
     const Finding& f = report.findings[i];
     const char* code = f.severity == Severity::error ? "31" : f.severity == Severity::warning ? "33" : "36";
-    out << "  " << paint(code, std::string("- ") + severity_name(f.severity)) << " [" << f.code << "] "
-        << f.message << "\n";
+    out << "  " << paint(code, std::string("- ") + severity_name(f.severity)) << " [" << code_name(f.code)
+        << "] " << f.message << "\n";
     for (std::size_t j = i; j < report.findings.size(); ++j) {
       const Finding& same = report.findings[j];
       if (j != i && (same.code != f.code || same.message != f.message)) continue;

@@ -5,6 +5,7 @@
 
 #include <toml++/toml.h>
 
+#include "report/names.h"
 #include "spec/task.h"
 
 namespace grader::runner {
@@ -78,7 +79,7 @@ SampleOutcome compare_with_expectation(const Sample& sample, const Report& repor
   for (const TermReport& term : report.terms)
     if (term.status == TermStatus::wrong) outcome.got_wrong.insert(term.name);
   for (const Finding& f : report.findings)
-    if (f.severity == Severity::error) outcome.got_codes.insert(f.code);
+    if (f.severity == Severity::error) outcome.got_codes.insert(report::code_name(f.code));
   outcome.matches = outcome.got_verdict == sample.verdict && outcome.got_wrong == sample.wrong &&
                     (!sample.codes || *sample.codes == outcome.got_codes);
   return outcome;

@@ -64,7 +64,7 @@ report::ImageOptions shown_images(const judge::Judgement& judgement, const std::
   for (const Finding& finding : findings)
     if (finding.severity == Severity::error) {
       add(out.setups, finding.scene);
-      add(out.passes, finding.term);
+      if (finding.term) add(out.passes, spec::term_name(*finding.term));
     }
   if (out.setups.empty() && !setups.empty()) add(out.setups, setups.front().label);
   return out;
@@ -344,7 +344,7 @@ bool Session::write_images(Grading& g) {
   if (auto written = report::write_renders(g.out_dir, task_, g.renders, g.setups, images); !written) {
     Finding f;
     f.severity = Severity::warning;
-    f.code = "output.images";
+    f.code = Rule::output_images;
     f.message = "The images could not be written: " + written.error();
     g.findings.push_back(f);
   } else {

@@ -25,20 +25,20 @@ Report unfinished_report(const spec::Task& task, const std::string& folder, Unfi
   Finding f;
   if (why == Unfinished::timed_out) {
     report.verdict = Verdict::timeout;
-    f.code = "submission.timeout";
+    f.code = Rule::submission_timeout;
     f.message = "Grading your shaders took longer than " + seconds_text(timeout) +
                 " s, so it was stopped. A loop that never ends, or runs for very long, is the usual cause.";
     f.hint = "Check the condition of every loop; lighting one point by one light needs no loop.";
   } else if (why == Unfinished::out_of_memory) {
     report.verdict = Verdict::crash;
-    f.code = "submission.crash";
+    f.code = Rule::submission_crash;
     f.message = "Grading your shaders took more memory than the grader allows (" + what +
                 "), so it was stopped. A very large array, or a shader the compiler unrolls into a huge "
                 "program, is the usual cause.";
     f.hint = "Keep arrays small; lighting one point by one light needs no array.";
   } else {
     report.verdict = Verdict::crash;
-    f.code = "submission.crash";
+    f.code = Rule::submission_crash;
     f.message = "The shader compiler or the GL driver crashed on your shaders (" + what + ").";
     f.hint = "Simplify the code you changed last; if it still crashes, show it to the teaching staff.";
   }

@@ -6,6 +6,7 @@
 
 #include "judge/compare.h"
 #include "oracle/oracle.h"
+#include "report/names.h"
 #include "runner/session.h"
 #include "scene/mesh.h"
 
@@ -89,8 +90,9 @@ std::expected<TaskVerification, GraderError> verify_task(const spec::Task& whole
     std::set<std::string> expected;
     for (spec::Term term : mistake.terms) expected.insert(spec::term_name(term));
     row.detected = report.verdict == Verdict::fail && row.got_wrong == expected;
+    // Named as the report names it: a term's own finding may carry the same code.
     row.named = std::any_of(report.findings.begin(), report.findings.end(),
-                            [&](const Finding& f) { return f.code == mistake.code; });
+                            [&](const Finding& f) { return report::code_name(f.code) == mistake.code; });
     for (const SceneReport& scene : report.scenes) {
       const bool shows = std::any_of(scene.wrong.begin(), scene.wrong.end(),
                                      [&](const std::string& term) { return expected.contains(term); });

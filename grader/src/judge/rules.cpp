@@ -1,0 +1,316 @@
+// The judging rules, one function each (rules.h states their contracts; docs/judging.md
+// section 8 the reasons).
+#include "judge/rules.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <utility>
+
+namespace grader::judge {
+namespace {
+
+using spec::Term;
+
+// Of the pixels in `mask`, the share where a reference render is (near) zero.
+double share_where_zero(const Image& reference, const std::vector<std::uint8_t>& mask, float floor) {
+  std::size_t in_mask = 0, zero = 0;
+  for (std::size_t i = 0; i < mask.size(); ++i) {
+    if (!mask[i]) continue;
+    ++in_mask;
+    if (!reference.covered[i] || magnitude(reference, i) <= floor) ++zero;
+  }
+  return in_mask ? static_cast<double>(zero) / static_cast<double>(in_mask) : 0.0;
+}
+
+TermCheck& check_of(std::vector<TermCheck>& checks, Term term) {
+  return *std::find_if(checks.begin(), checks.end(),
+                       [&](const TermCheck& check) { return check.term == term; });
+}
+
+// Makes a term that was right alone wrong through a pair, naming its partner.
+void blame_in_pair(TermCheck& check, TermFault how, Term partner, const Comparison& pair) {
+  if (check.status == Status::wrong) return;
+  check.status = Status::wrong;
+  check.how = how;
+  check.partner = partner;
+  check.comparison = pair;
+}
+
+// The pair (a, b) is wrong: blames the term that hides a negative part (hides_negative), if
+// either does. Returns whether one did.
+bool blame_hidden_negative(const spec::Task& task, const SetupRenders& renders, Term a, Term b,
+                           const Comparison& pair, std::vector<TermCheck>& checks) {
+  bool blamed = false;
+  for (auto [culprit, partner] : {std::pair{a, b}, std::pair{b, a}}) {
+    const Image& reference = renders.find(spec::term_name(culprit))->reference;
+    const Image& partner_reference = renders.find(spec::term_name(partner))->reference;
+    if (!hides_negative(reference, partner_reference, pair.failing, task.tolerance.absolute)) continue;
+    blamed = true;
+    blame_in_pair(check_of(checks, culprit), TermFault::hidden_negative, partner, pair);
+  }
+  return blamed;
+}
+
+// The pair (a, b) is wrong and neither term hides a negative part: the two are wrong only
+// together (one uses the other's uniforms, say uKd with uLightSpecular, which no render of one
+// term alone switches on). Both are blamed, each naming the other.
+void blame_wrong_together(Term a, Term b, const Comparison& pair, std::vector<TermCheck>& checks) {
+  for (auto [one, other] : {std::pair{a, b}, std::pair{b, a}})
+    blame_in_pair(check_of(checks, one), TermFault::wrong_together, other, pair);
+}
+
+// Takes `check`, the term's worst wrong check so far, from `setup` into the verdict.
+void take_worst(TermVerdict& verdict, const TermCheck& check, const SetupJudgement& setup) {
+  verdict.worst_setup = setup.label;
+  verdict.fail_fraction = check.comparison.fail_fraction();
+  // A NaN or Inf pixel is beyond any tolerance: the excess is unbounded.
+  verdict.worst_excess =
+      check.comparison.non_finite ? std::numeric_limits<float>::infinity() : check.comparison.worst_excess;
+  verdict.worst_non_finite = check.comparison.non_finite;
+  verdict.pixel = check.comparison.non_finite ? check.comparison.first_non_finite : check.comparison.worst;
+  verdict.how = check.how;
+  verdict.partner = check.partner;
+}
+
+// The term that light no uniform controls is blamed on, if any.
+std::optional<Term> uncontrolled_light_term(const spec::Task& task,
+                                            const std::vector<TermVerdict>& verdicts) {
+  // Constant light is what the emission or the ambient term adds; a task without them blames
+  // the first term it judges, which is as wrong in its own renders as ambient would be.
+  if (task.judged(Term::emission)) return Term::emission;  // light of its own, which the task asks for
+  if (task.judged(Term::ambient)) return Term::ambient;
+  for (const TermVerdict& v : verdicts)
+    if (v.term != Term::geometry && v.status != Status::untested) return v.term;
+  return std::nullopt;
+}
+
+}  // namespace
+
+const spec::Tolerance& tolerance_of(const spec::Task& task, Term term) {
+  const spec::JudgedTerm* judged = task.judged(term);
+  return judged ? judged->tolerance : task.tolerance;
+}
+
+bool fails(const Comparison& c, const spec::Tolerance& tolerance) {
+  return c.non_finite > 0 || c.fail_fraction() > tolerance.max_fail_fraction;
+}
+
+float magnitude(const Image& image, std::size_t pixel) {
+  const float* p = &image.rgba[pixel * 4];
+  return std::max({std::abs(p[0]), std::abs(p[1]), std::abs(p[2])});
+}
+
+TermCheck judge_geometry(const spec::Task& task, const PassRender& full) {
+  const spec::Tolerance& tolerance = tolerance_of(task, Term::geometry);
+  const CoverageComparison coverage =
+      compare_coverage(full.reference, full.submission, tolerance.edge_radius);
+  const bool wrong = coverage.mismatch_fraction() > tolerance.max_fail_fraction;
+  TermCheck check{Term::geometry, wrong ? Status::wrong : Status::ok, {}, TermFault::misplaced, {}};
+  check.comparison.compared = coverage.union_covered;
+  check.comparison.failed = coverage.mismatched;
+  if (coverage.worst_pixel) {
+    const auto [x, y] = *coverage.worst_pixel;
+    check.comparison.worst =
+        PixelReport{x, y, full.reference.rgb(x, y), full.submission.rgb(x, y), 1.0f, 0.0f};
+  }
+  return check;
+}
+
+DarkPassVerdict judge_dark_pass(const spec::Task& task, const PassRender& dark,
+                                const std::vector<std::uint8_t>& shared) {
+  CompareInputs inputs{&dark.reference,
+                       &dark.submission,
+                       &dark.tolerance(task.tolerance, false),
+                       task.tolerance.edge_radius,
+                       ValueMode::contribution,
+                       nullptr,
+                       nullptr,
+                       &shared};
+  inputs.view = &dark.view(inputs.mode, nullptr);
+  DarkPassVerdict verdict;
+  verdict.comparison = compare(inputs);
+  const Comparison& c = verdict.comparison;
+  verdict.uncontrolled_light =
+      c.failed > c.non_finite && c.fail_fraction() > task.tolerance.max_fail_fraction;
+  return verdict;
+}
+
+TermCheck judge_term(const spec::Task& task, Term term, const PassRender& render, const PassRender* base,
+                     const std::vector<std::uint8_t>* ignore) {
+  const spec::Tolerance& tolerance = tolerance_of(task, term);
+  CompareInputs inputs{&render.reference, &render.submission, &render.tolerance(tolerance, true),
+                       tolerance.edge_radius, ValueMode::contribution};
+  if (base != nullptr) {
+    inputs.reference_base = &base->reference;
+    inputs.submission_base = &base->submission;
+  }
+  inputs.view = &render.view(inputs.mode, inputs.reference_base);
+  inputs.ignore = ignore;
+  TermCheck check{term, Status::ok, compare(inputs), TermFault::wrong, {}};
+  if (fails(check.comparison, tolerance)) {
+    check.status = Status::wrong;
+    check.how =
+        classify_wrong_term(check.comparison, render.reference, render.submission, tolerance.absolute);
+  }
+  return check;
+}
+
+TermFault classify_wrong_term(const Comparison& c, const Image& reference, const Image& submission,
+                              float floor) {
+  if (c.non_finite > 0) return TermFault::nan;
+  bool any_light = false, any_negative = false;
+  for (std::size_t i = 0; i < submission.pixel_count(); ++i) {
+    if (!submission.covered[i]) continue;
+    const float* p = &submission.rgba[i * 4];
+    if (magnitude(submission, i) > floor) any_light = true;
+    if (std::min({p[0], p[1], p[2]}) < -floor) any_negative = true;
+  }
+  if (any_negative) return TermFault::negative;
+  bool reference_light = false;
+  for (std::size_t i = 0; i < reference.pixel_count(); ++i)
+    if (reference.covered[i] && magnitude(reference, i) > floor) reference_light = true;
+  if (!any_light && reference_light) return TermFault::missing;
+  if (any_light && !reference_light) return TermFault::unexpected;
+  return TermFault::wrong;
+}
+
+Comparison judge_full_picture(const spec::Task& task, const PassRender& render, const PassRender* base) {
+  const Image* reference_base = base ? &base->reference : nullptr;
+  const Image* submission_base = base ? &base->submission : nullptr;
+  CompareInputs inputs{&render.reference,
+                       &render.submission,
+                       &render.tolerance(task.tolerance, true),
+                       task.tolerance.edge_radius,
+                       ValueMode::display,
+                       reference_base,
+                       submission_base};
+  inputs.view = &render.view(inputs.mode, reference_base);
+  return compare(inputs);
+}
+
+bool blame_hidden_terms_with_pairs(const spec::Task& task, const SetupRenders& renders,
+                                   const PassRender* base, std::vector<TermCheck>& checks,
+                                   std::vector<plan::Pass>& wanted) {
+  const std::vector<Term> terms = plan::lighting_terms(task);
+  bool explained = false;
+  for (std::size_t a = 0; a < terms.size(); ++a) {
+    for (std::size_t b = a + 1; b < terms.size(); ++b) {
+      plan::Pass pair = plan::pair_pass(terms[a], terms[b]);
+      const PassRender* render = renders.find(pair.name);
+      if (render == nullptr) {
+        wanted.push_back(std::move(pair));
+        continue;
+      }
+      const Comparison c = judge_full_picture(task, *render, base);
+      if (!fails(c, task.tolerance)) continue;
+      explained = true;
+      if (!blame_hidden_negative(task, renders, terms[a], terms[b], c, checks))
+        blame_wrong_together(terms[a], terms[b], c, checks);
+    }
+  }
+  return explained;
+}
+
+bool hides_negative(const Image& reference, const Image& partner_reference,
+                    const std::vector<std::uint8_t>& failing, float floor) {
+  return share_where_zero(reference, failing, floor) >= 0.5 &&
+         share_where_zero(partner_reference, failing, floor) < 0.5;
+}
+
+Finding combined_wrong(const std::string& setup) {
+  Finding f;
+  f.code = Rule::combined_wrong;
+  f.message = "Each lighting term is right on its own, but their sum is not what it should be.";
+  f.hint = "Add the terms once each: colour = ambient + diffuse + specular.";
+  f.scene = setup;
+  return f;
+}
+
+std::set<Term> terms_wrong_alone(const std::vector<SetupJudgement>& setups) {
+  std::set<Term> wrong_alone;
+  for (const SetupJudgement& setup : setups)
+    for (const TermCheck& check : setup.terms)
+      if (check.status == Status::wrong && check.how != TermFault::wrong_together)
+        wrong_alone.insert(check.term);
+  return wrong_alone;
+}
+
+bool explained_elsewhere(const TermCheck& check, const std::set<Term>& wrong_alone) {
+  return check.how == TermFault::wrong_together && check.partner && wrong_alone.contains(*check.partner) &&
+         !wrong_alone.contains(check.term);
+}
+
+TermVerdict judge_term_over_setups(const spec::JudgedTerm& judged, const std::vector<SetupJudgement>& setups,
+                                   const std::set<Term>& wrong_alone) {
+  TermVerdict verdict;
+  verdict.term = judged.term;
+  verdict.tolerance = judged.tolerance;
+  const TermCheck* worst = nullptr;
+  const SetupJudgement* worst_setup = nullptr;
+  for (const SetupJudgement& setup : setups) {
+    for (const TermCheck& check : setup.terms) {
+      if (check.term != judged.term || check.status == Status::untested) continue;
+      ++verdict.setups_judged;
+      if (explained_elsewhere(check, wrong_alone)) continue;
+      verdict.fail_fraction = std::max(verdict.fail_fraction, check.comparison.fail_fraction());
+      if (check.status != Status::wrong) continue;
+      ++verdict.setups_wrong;
+      verdict.non_finite += check.comparison.non_finite;
+      if (worst == nullptr || check.comparison.fail_fraction() > worst->comparison.fail_fraction()) {
+        worst = &check;
+        worst_setup = &setup;
+      }
+    }
+  }
+  if (verdict.setups_judged == 0)
+    verdict.status = Status::untested;
+  else
+    verdict.status = verdict.setups_wrong ? Status::wrong : Status::ok;
+  if (worst != nullptr) take_worst(verdict, *worst, *worst_setup);
+  return verdict;
+}
+
+std::optional<Finding> blame_uncontrolled_light(const spec::Task& task,
+                                                const std::vector<SetupJudgement>& setups,
+                                                std::vector<TermVerdict>& verdicts) {
+  const auto setup = std::find_if(setups.begin(), setups.end(),
+                                  [](const SetupJudgement& s) { return s.uncontrolled_light; });
+  if (setup == setups.end()) return std::nullopt;
+  // The term's status says so too, so the report never blames a term it calls ok.
+  const std::optional<Term> blamed = uncontrolled_light_term(task, verdicts);
+  for (TermVerdict& v : verdicts)
+    if (blamed && v.term == *blamed && v.status == Status::ok) v.status = Status::wrong;
+  Finding f;
+  f.severity = Severity::error;
+  f.term = blamed;
+  f.code = Rule::light_uncontrolled;
+  f.message =
+      "Your shader adds light that no uniform controls: with every material coefficient and "
+      "light intensity set to zero, the object is still lit.";
+  f.hint =
+      "Build every term from the uniforms (ambient is uKa * uLightAmbient) instead of fixed "
+      "numbers.";
+  f.scene = setup->label;
+  if (setup->dark.worst) {
+    f.pixel = std::array<int, 2>{setup->dark.worst->x, setup->dark.worst->y};
+    f.expected = setup->dark.worst->expected;
+    f.actual = setup->dark.worst->actual;
+  }
+  return f;
+}
+
+void add_setup_findings(const std::vector<SetupJudgement>& setups, std::vector<Finding>& findings) {
+  bool combined_reported = false;
+  for (const SetupJudgement& setup : setups)
+    for (const Finding& f : setup.findings) {
+      if (f.code == FindingCode{Rule::combined_wrong}) {
+        if (combined_reported) continue;
+        combined_reported = true;
+      }
+      findings.push_back(f);
+    }
+}
+
+}  // namespace grader::judge

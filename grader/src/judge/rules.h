@@ -1,0 +1,140 @@
+// The judging rules (docs/judging.md section 8), one function each: judge_setup applies the
+// per-setup rules in order and combine the rules over all setups (judge.h). Each rule is
+// declared here with its contract so that it can be read and tested alone; the NaN blame's
+// rules are in nan_blame.h.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "core/image.h"
+#include "grader/finding.h"
+#include "judge/compare.h"
+#include "judge/judge.h"
+#include "spec/task.h"
+
+namespace grader::judge {
+
+// What the rules share.
+
+// A term's tolerance: its own (`[terms.<term>]`) when the task judges it, else the task's.
+const spec::Tolerance& tolerance_of(const spec::Task& task, spec::Term term);
+// Whether a comparison fails: any NaN or Inf, or more than max_fail_fraction beyond tolerance.
+bool fails(const Comparison& comparison, const spec::Tolerance& tolerance);
+// The largest |channel| of a render at a pixel, as the term contributes it.
+float magnitude(const Image& image, std::size_t pixel);
+
+// Per setup (judge_setup), in this order.
+
+// Step 1, geometry: where the object lands, from the coverage of the full render.
+// \param task  the task: geometry's tolerance (edge_radius, max_fail_fraction)
+// \param full  the setup's full pass
+// \return      geometry's check: wrong ("misplaced") when the coverage that differs away from
+//              the reference's silhouette exceeds max_fail_fraction of the pixels either
+//              render covers, with the worst such pixel; ok otherwise
+TermCheck judge_geometry(const spec::Task& task, const PassRender& full);
+
+// Step 2, the dark pass: every coefficient and light intensity zero.
+struct DarkPassVerdict {
+  Comparison comparison;
+  bool uncontrolled_light = false;
+};
+// \param task    the task: its [tolerance] (no sensitivity: the reference is black)
+// \param dark    the setup's dark pass
+// \param shared  the shared NaN (shared_nan_mask), left out: it is blamed on terms, not light
+// \return        the comparison, and whether the shader adds light that no uniform controls:
+//                more than max_fail_fraction of the pixels beyond tolerance, NaN aside
+DarkPassVerdict judge_dark_pass(const spec::Task& task, const PassRender& dark,
+                                const std::vector<std::uint8_t>& shared);
+
+// Step 3, each term alone: the term's own render against its tolerance, on its float values
+// capped at 1 but not clamped at 0 (a negative term is wrong although it displays black).
+// \param task    the task: the term's tolerance, with the sensitivity
+// \param term    a lighting term
+// \param render  the term's isolated pass
+// \param base    the dark pass when its light is subtracted first (uncontrolled light), or null
+// \param ignore  pixels left out: the shared NaN not blamed on this term, or null
+// \return        ok, or wrong with `how` from classify_wrong_term; the comparison that decided
+TermCheck judge_term(const spec::Task& task, spec::Term term, const PassRender& render,
+                     const PassRender* base, const std::vector<std::uint8_t>* ignore);
+
+// Why a term's render is wrong, for the feedback, the first that holds: nan (NaN or Inf),
+// negative (a channel below -floor), missing (no light in the render while the reference has
+// some), unexpected (light while the reference has none), else wrong.
+// \param comparison  the term's failing comparison
+// \param floor       the term's absolute tolerance: light is a channel beyond it
+TermFault classify_wrong_term(const Comparison& comparison, const Image& reference, const Image& submission,
+                              float floor);
+
+// Step 4, the full picture: a sum of terms as a viewer sees it, clamped to [0, 1].
+// \param task    the task: its [tolerance], with the summed sensitivity of the terms on
+// \param render  the full pass, or a pair pass (blame_hidden_terms_with_pairs)
+// \param base    the dark pass when its light is subtracted first, or null
+// \return        the comparison (wrong when fails(comparison, task.tolerance))
+Comparison judge_full_picture(const spec::Task& task, const PassRender& render, const PassRender* base);
+
+// Step 4, the pair rule, when the full picture is wrong while every term alone is right: each
+// pair of lighting terms is compared; for a pair that is wrong, the term whose reference is zero
+// where the pair fails (hides_negative) is wrong, "hidden_negative"; when neither is, both are
+// wrong, "wrong_together" (one uses the other's uniforms). Each names the other as its partner;
+// a term already wrong keeps its check.
+// \param renders  the setup's renders, pairs included where rendered
+// \param base     the dark pass when its light is subtracted first, or null
+// \param checks   the setup's term checks, updated
+// \param wanted   pairs not rendered yet are appended: render them and judge again
+// \return         whether some pair is wrong (when none is and none is wanted: combined.wrong)
+bool blame_hidden_terms_with_pairs(const spec::Task& task, const SetupRenders& renders,
+                                   const PassRender* base, std::vector<TermCheck>& checks,
+                                   std::vector<plan::Pass>& wanted);
+
+// Whether a term hides a negative part in a pair: its reference is zero on at least half of the
+// pixels where the pair fails, and its partner's is not.
+// \param failing  per pixel, 1 where the pair fails
+// \param floor    the task's absolute tolerance: a reference at most this is zero
+bool hides_negative(const Image& reference, const Image& partner_reference,
+                    const std::vector<std::uint8_t>& failing, float floor);
+
+// Every term right alone, the sum wrong, and no pair of terms to blame.
+Finding combined_wrong(const std::string& setup);
+
+// Over all setups (combine), in this order.
+
+// The terms wrong by their own renders in some setup (not only together with another term).
+std::set<spec::Term> terms_wrong_alone(const std::vector<SetupJudgement>& setups);
+
+// The 'explained elsewhere' rule: two terms wrong only together, where one of them is wrong
+// alone in another setup, are explained by that one.
+// \param check       one term's check in one setup
+// \param wrong_alone from terms_wrong_alone
+// \return            whether the check is cleared: it is wrong_together with a partner that is
+//                    wrong alone somewhere, and its own term is not
+bool explained_elsewhere(const TermCheck& check, const std::set<spec::Term>& wrong_alone);
+
+// The worst setup per term: the term is wrong when it is wrong in any setup (checks explained
+// elsewhere aside); the verdict shows the setup where the largest share of pixels fails (the
+// first of equals), with its worst pixel, or its first NaN.
+// \param judged       the judged term, with its tolerance
+// \param setups       every setup's judgement
+// \param wrong_alone  from terms_wrong_alone
+// \return             untested when no setup judged the term, else wrong or ok
+TermVerdict judge_term_over_setups(const spec::JudgedTerm& judged, const std::vector<SetupJudgement>& setups,
+                                   const std::set<spec::Term>& wrong_alone);
+
+// The uncontrolled-light finding: light that no uniform controls is blamed on emission when the
+// task judges it, else ambient, else the first lighting term judged, which becomes wrong.
+// \param setups    every setup's judgement; the first with uncontrolled light is reported
+// \param verdicts  the term verdicts; the blamed term's is set wrong when it was ok
+// \return          the light.uncontrolled finding, or none when no setup has such light
+std::optional<Finding> blame_uncontrolled_light(const spec::Task& task,
+                                                const std::vector<SetupJudgement>& setups,
+                                                std::vector<TermVerdict>& verdicts);
+
+// The setups' own findings, in order, with the one combined.wrong finding: only the first
+// setup's is kept, however many show it.
+// \param findings  appended to
+void add_setup_findings(const std::vector<SetupJudgement>& setups, std::vector<Finding>& findings);
+
+}  // namespace grader::judge

@@ -1,0 +1,86 @@
+#include "report/names.h"
+
+namespace grader::report {
+
+const char* term_status_name(TermStatus status) {
+  switch (status) {
+    case TermStatus::ok:
+      return "ok";
+    case TermStatus::wrong:
+      return "wrong";
+    case TermStatus::untested:
+      break;
+  }
+  return "untested";
+}
+
+const char* fault_name(TermFault fault) {
+  switch (fault) {
+    case TermFault::wrong:
+      return "wrong";
+    case TermFault::negative:
+      return "negative";
+    case TermFault::nan:
+      return "nan";
+    case TermFault::missing:
+      return "missing";
+    case TermFault::unexpected:
+      return "unexpected";
+    case TermFault::hidden_negative:
+      return "hidden_negative";
+    case TermFault::wrong_together:
+      return "wrong_together";
+    case TermFault::misplaced:
+      return "misplaced";
+  }
+  return "wrong";
+}
+
+const char* rule_name(Rule rule) {
+  switch (rule) {
+    case Rule::light_uncontrolled:
+      return "light.uncontrolled";
+    case Rule::combined_wrong:
+      return "combined.wrong";
+    case Rule::output_images:
+      return "output.images";
+    case Rule::submission_timeout:
+      return "submission.timeout";
+    case Rule::submission_crash:
+      return "submission.crash";
+    case Rule::interface_no_position:
+      return "interface.no_position";
+    case Rule::interface_no_color_output:
+      return "interface.no_color_output";
+    case Rule::interface_color_output_type:
+      return "interface.color_output_type";
+    case Rule::interface_several_outputs:
+      return "interface.several_outputs";
+    case Rule::interface_attribute_type:
+      return "interface.attribute_type";
+    case Rule::interface_unknown_attribute:
+      return "interface.unknown_attribute";
+    case Rule::interface_unknown_uniform:
+      return "interface.unknown_uniform";
+    case Rule::interface_uniform_type:
+      return "interface.uniform_type";
+    case Rule::interface_uniform_unused:
+      return "interface.uniform_unused";
+    case Rule::interface_too_many_varyings:
+      return "interface.too_many_varyings";
+  }
+  return "?";
+}
+
+std::string code_name(const FindingCode& code) {
+  if (const auto* term = std::get_if<TermFaultCode>(&code)) {
+    std::string out = spec::term_name(term->term);
+    out += '.';
+    out += fault_name(term->fault);
+    return out;
+  }
+  if (const auto* rule = std::get_if<Rule>(&code)) return rule_name(*rule);
+  return std::get<MistakeCode>(code).code;
+}
+
+}  // namespace grader::report

@@ -1,0 +1,21 @@
+// The words of the reports: every typed value the judge hands on (a term's status, a finding's
+// code) is spelled here and nowhere else. What a report says is stable across versions
+// (docs/report.md section 4), so a name here never changes.
+#pragma once
+
+#include <string>
+
+#include "grader/finding.h"
+
+namespace grader::report {
+
+// "ok", "wrong", "untested": a term's status as every report spells it.
+const char* term_status_name(TermStatus status);
+// "negative", "hidden_negative", ...: the second half of a term's finding code.
+const char* fault_name(TermFault fault);
+// "light.uncontrolled", "interface.no_position", ...
+const char* rule_name(Rule rule);
+// "diffuse.negative", "combined.wrong", or a library mistake's own code.
+std::string code_name(const FindingCode& code);
+
+}  // namespace grader::report

@@ -1,0 +1,299 @@
+// Tests for the judging rules one at a time (judge/rules.h, judge/nan_blame.h), on renders of a
+// few pixels built by hand and on evidence counted by hand.
+#include "judge/rules.h"
+
+#include <limits>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "core/image.h"
+#include "judge/judge.h"
+#include "judge/nan_blame.h"
+#include "plan/plan.h"
+#include "spec/task.h"
+
+namespace grader::judge {
+namespace {
+
+using spec::Term;
+
+constexpr float kNan = std::numeric_limits<float>::quiet_NaN();
+constexpr float kInf = std::numeric_limits<float>::infinity();
+
+// Ambient, diffuse and specular, default tolerances; lighting_terms keeps this order.
+spec::Task three_terms() {
+  spec::Task task;
+  task.name = "rules";
+  for (Term term : {Term::ambient, Term::diffuse, Term::specular})
+    task.terms.push_back({term, 1.0, task.tolerance});
+  return task;
+}
+
+// A row of pixels, each grey at its value; nullopt leaves the pixel uncovered.
+Image row(const std::vector<std::optional<float>>& values) {
+  Image image(static_cast<int>(values.size()), 1);
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if (!values[i]) continue;
+    image.covered[i] = 1;
+    for (std::size_t c = 0; c < 3; ++c) image.rgba[i * 4 + c] = *values[i];
+    image.rgba[i * 4 + 3] = 1.0f;
+  }
+  return image;
+}
+
+// One setup of the isolated passes of ambient, diffuse and specular, each given as its
+// reference row and its submission row.
+SetupRenders isolated_renders(const std::vector<std::vector<std::optional<float>>>& references,
+                              const std::vector<std::vector<std::optional<float>>>& submissions) {
+  SetupRenders renders;
+  renders.label = "row/key";
+  const Term terms[] = {Term::ambient, Term::diffuse, Term::specular};
+  for (std::size_t t = 0; t < 3; ++t)
+    renders.passes.push_back({plan::isolated_pass(terms[t]), row(references[t]), row(submissions[t]), {}});
+  return renders;
+}
+
+NanEvidence evidence_of(std::size_t nan, std::size_t ambiguous, std::vector<std::size_t> zero,
+                        std::vector<std::size_t> alone) {
+  NanEvidence evidence(zero.size());
+  evidence.shared = evidence.nan = nan;
+  evidence.ambiguous = ambiguous;
+  evidence.zero = std::move(zero);
+  evidence.alone = std::move(alone);
+  return evidence;
+}
+
+TEST(NanEvidence, CountsOverflowZeroAloneAndAmbiguousPixels) {
+  const spec::Task task = three_terms();
+  // Pixel 0: NaN in all three, diffuse and specular dark there (ambiguous).
+  // Pixel 1: NaN in all three, only the specular dark (alone).
+  // Pixel 2: Inf in the specular render, NaN (0 * Inf) in the others: an overflow.
+  // Pixel 3: NaN in the ambient render only: not shared.
+  // Pixel 4: NaN in ambient and diffuse where no reference covers it: every term counts as zero.
+  const SetupRenders renders = isolated_renders(
+      {{0.1f, 0.1f, 0.1f, 0.1f, std::nullopt},
+       {0.0f, 0.5f, 0.5f, 0.5f, std::nullopt},
+       {0.0f, 0.0f, 0.3f, 0.3f, std::nullopt}},
+      {{kNan, kNan, kNan, kNan, kNan}, {kNan, kNan, kNan, 0.5f, kNan}, {kNan, kNan, kInf, 0.3f, 0.0f}});
+  const NanEvidence e = count_shared_nan(task, {renders});
+  EXPECT_EQ(e.shared, 4u);
+  EXPECT_EQ(e.overflow, 1u);
+  EXPECT_EQ(e.nan, 3u);
+  EXPECT_EQ(e.ambiguous, 2u);
+  EXPECT_EQ(e.infinite, (std::vector<std::size_t>{0, 0, 1}));
+  EXPECT_EQ(e.zero, (std::vector<std::size_t>{1, 2, 3}));
+  EXPECT_EQ(e.alone, (std::vector<std::size_t>{0, 0, 1}));
+  // Counted over setups together: the same setup twice counts twice.
+  const NanEvidence twice = count_shared_nan(task, {renders, renders});
+  EXPECT_EQ(twice.shared, 8u);
+  EXPECT_EQ(twice.zero, (std::vector<std::size_t>{2, 4, 6}));
+  // Applied in order: the specular overflowed, and its reference is zero on all the NaN.
+  EXPECT_EQ(blame_shared_nan(task, {renders}), (std::vector<bool>{false, false, true}));
+}
+
+TEST(NanRules, OverflowNeedsInfOnFivePercentOfTheOverflowPixels) {
+  NanEvidence e(3);
+  e.shared = e.overflow = 40;
+  e.infinite = {1, 2, 38};
+  EXPECT_EQ(blame_overflow(e), (std::vector<bool>{false, true, true}));  // 2 of 40 is 5%
+}
+
+TEST(NanRules, ZeroReferenceBlamesEveryTermZeroOnNinetyFivePercent) {
+  EXPECT_EQ(blame_zero_reference(evidence_of(100, 0, {95, 94, 100}, {0, 0, 0})),
+            (std::vector<bool>{true, false, true}));
+  // 18 of 19 is 94.7%: not enough.
+  EXPECT_EQ(blame_zero_reference(evidence_of(19, 0, {18, 0, 0}, {18, 0, 0})),
+            (std::vector<bool>{false, false, false}));
+}
+
+TEST(NanRules, ZeroReferenceOnSmallRenders) {
+  // NaN shared by all three renders on four pixels; the specular reference is dark on all four,
+  // diffuse on three. 95% of four is all four: specular alone is blamed.
+  const spec::Task task = three_terms();
+  const SetupRenders renders =
+      isolated_renders({{0.1f, 0.1f, 0.1f, 0.1f}, {0.0f, 0.0f, 0.0f, 0.6f}, {0.0f, 0.0f, 0.0f, 0.0f}},
+                       {{kNan, kNan, kNan, kNan}, {kNan, kNan, kNan, kNan}, {kNan, kNan, kNan, kNan}});
+  const NanEvidence e = count_shared_nan(task, {renders});
+  EXPECT_EQ(blame_zero_reference(e), (std::vector<bool>{false, false, true}));
+  EXPECT_EQ(blame_shared_nan(task, {renders}), (std::vector<bool>{false, false, true}));
+}
+
+TEST(NanRules, ClearMajorityPicksTheTermWhoseReferenceAloneIsZeroOnMostPixels) {
+  // Diffuse alone is zero on 7 of 10, ambient on 1: over half, and over four times any other.
+  EXPECT_EQ(blame_clear_majority(evidence_of(10, 0, {1, 7, 0}, {1, 7, 0})),
+            (std::vector<bool>{false, true, false}));
+  // Ambient on 2: 4 x 2 is more than 7, no clear majority.
+  EXPECT_EQ(blame_clear_majority(evidence_of(10, 0, {2, 7, 0}, {2, 7, 0})),
+            (std::vector<bool>{false, false, false}));
+  // 7 of 20 is no majority, unless the 8 pixels where two terms are zero are left out: they tell
+  // nothing.
+  EXPECT_EQ(blame_clear_majority(evidence_of(20, 0, {1, 7, 0}, {1, 7, 0})),
+            (std::vector<bool>{false, false, false}));
+  EXPECT_EQ(blame_clear_majority(evidence_of(20, 8, {9, 15, 8}, {1, 7, 0})),
+            (std::vector<bool>{false, true, false}));
+}
+
+TEST(NanRules, ClearMajorityOnSmallRenders) {
+  // Five NaN pixels shared by all three renders: the specular reference alone is dark on four,
+  // the diffuse alone on one. No term is dark on 95%, so the majority decides.
+  const spec::Task task = three_terms();
+  const SetupRenders renders = isolated_renders(
+      {{0.1f, 0.1f, 0.1f, 0.1f, 0.1f}, {0.5f, 0.5f, 0.5f, 0.5f, 0.0f}, {0.0f, 0.0f, 0.0f, 0.0f, 0.4f}},
+      {{kNan, kNan, kNan, kNan, kNan}, {kNan, kNan, kNan, kNan, kNan}, {kNan, kNan, kNan, kNan, kNan}});
+  const NanEvidence e = count_shared_nan(task, {renders});
+  EXPECT_EQ(e.alone, (std::vector<std::size_t>{0, 1, 4}));
+  EXPECT_EQ(blame_zero_reference(e), (std::vector<bool>{false, false, false}));
+  EXPECT_EQ(blame_clear_majority(e), (std::vector<bool>{false, false, true}));
+  EXPECT_EQ(blame_shared_nan(task, {renders}), (std::vector<bool>{false, false, true}));
+}
+
+TEST(NanRules, WhatNoRuleNamesIsTheOverflowsElseEveryTerms) {
+  EXPECT_EQ(blame_leftovers_on_overflow({false, true, false}), (std::vector<bool>{false, true, false}));
+  EXPECT_EQ(blame_every_term(3), (std::vector<bool>{true, true, true}));
+  // All lit where the NaN is: rules 2 and 3 name nothing, and with no overflow every term is blamed.
+  const spec::Task task = three_terms();
+  const SetupRenders renders = isolated_renders({{0.1f, 0.1f}, {0.5f, 0.5f}, {0.4f, 0.4f}},
+                                                {{kNan, kNan}, {kNan, kNan}, {kNan, kNan}});
+  EXPECT_EQ(blame_shared_nan(task, {renders}), (std::vector<bool>{true, true, true}));
+}
+
+TEST(PairRule, ATermHidesANegativeWhereItsReferenceIsZeroAndItsPartnersIsNot) {
+  const float floor = 3.0f / 255.0f;
+  const Image dark_left = row({0.0f, 0.0f, 0.5f, 0.5f});
+  const Image lit = row({0.1f, 0.1f, 0.1f, 0.1f});
+  const std::vector<std::uint8_t> left = {1, 1, 0, 0}, right = {0, 0, 1, 1}, one_left = {1, 0, 1, 1};
+  EXPECT_TRUE(hides_negative(dark_left, lit, left, floor));
+  EXPECT_FALSE(hides_negative(lit, dark_left, left, floor));
+  EXPECT_FALSE(hides_negative(dark_left, lit, right, floor));
+  EXPECT_FALSE(hides_negative(dark_left, lit, one_left, floor)) << "a third of the failing pixels";
+  EXPECT_FALSE(hides_negative(dark_left, dark_left, left, floor)) << "both zero: neither hides it";
+}
+
+TEST(PairRule, NeitherHidingTheErrorBlamesBothTogether) {
+  spec::Task task = three_terms();
+  task.terms.pop_back();  // ambient and diffuse
+  SetupRenders renders;
+  renders.label = "row/key";
+  const Image ambient = row({0.1f, 0.1f, 0.1f}), diffuse = row({0.5f, 0.5f, 0.5f});
+  renders.passes.push_back({plan::isolated_pass(Term::ambient), ambient, ambient, {}});
+  renders.passes.push_back({plan::isolated_pass(Term::diffuse), diffuse, diffuse, {}});
+  std::vector<TermCheck> checks = {{Term::ambient, Status::ok, {}, TermFault::wrong, {}},
+                                   {Term::diffuse, Status::ok, {}, TermFault::wrong, {}}};
+  std::vector<plan::Pass> wanted;
+  EXPECT_FALSE(blame_hidden_terms_with_pairs(task, renders, nullptr, checks, wanted));
+  ASSERT_EQ(wanted.size(), 1u);
+  EXPECT_EQ(wanted[0].name, "ambient+diffuse");
+  // The pair rendered, too bright everywhere: both terms are lit there.
+  renders.passes.push_back(
+      {plan::pair_pass(Term::ambient, Term::diffuse), row({0.6f, 0.6f, 0.6f}), row({0.9f, 0.9f, 0.9f}), {}});
+  wanted.clear();
+  EXPECT_TRUE(blame_hidden_terms_with_pairs(task, renders, nullptr, checks, wanted));
+  EXPECT_TRUE(wanted.empty());
+  for (const auto& [term, partner] :
+       {std::pair{Term::ambient, Term::diffuse}, std::pair{Term::diffuse, Term::ambient}}) {
+    const TermCheck& check = term == Term::ambient ? checks[0] : checks[1];
+    EXPECT_EQ(check.status, Status::wrong);
+    EXPECT_EQ(check.how, TermFault::wrong_together);
+    ASSERT_TRUE(check.partner.has_value());
+    EXPECT_EQ(*check.partner, partner);
+    EXPECT_EQ(check.comparison.failed, 3u);
+  }
+}
+
+TEST(TermRule, AWrongTermIsClassifiedInOrder) {
+  const float floor = 3.0f / 255.0f;
+  Comparison wrong;
+  wrong.compared = wrong.failed = 2;
+  const Image lit = row({0.4f, 0.2f}), black = row({0.0f, 0.0f});
+  EXPECT_EQ(classify_wrong_term(wrong, lit, black, floor), TermFault::missing);
+  EXPECT_EQ(classify_wrong_term(wrong, black, lit, floor), TermFault::unexpected);
+  EXPECT_EQ(classify_wrong_term(wrong, lit, row({0.4f, -0.1f}), floor), TermFault::negative);
+  EXPECT_EQ(classify_wrong_term(wrong, lit, row({0.1f, 0.1f}), floor), TermFault::wrong);
+  wrong.non_finite = 1;
+  EXPECT_EQ(classify_wrong_term(wrong, lit, row({0.4f, -0.1f}), floor), TermFault::nan);
+}
+
+SetupJudgement setup_of(const std::string& label, std::vector<TermCheck> checks) {
+  SetupJudgement setup;
+  setup.label = label;
+  setup.terms = std::move(checks);
+  return setup;
+}
+
+TermCheck check_with(Term term, Status status, TermFault how, std::optional<Term> partner,
+                     std::size_t failed) {
+  TermCheck c{term, status, {}, how, partner};
+  c.comparison.compared = 100;
+  c.comparison.failed = failed;
+  return c;
+}
+
+TEST(CombineRules, WrongTogetherIsExplainedByAPartnerWrongAloneElsewhere) {
+  const std::vector<SetupJudgement> setups = {
+      setup_of("a/key",
+               {check_with(Term::ambient, Status::wrong, TermFault::wrong_together, Term::diffuse, 5),
+                check_with(Term::diffuse, Status::wrong, TermFault::wrong_together, Term::ambient, 5)}),
+      setup_of("b/key", {check_with(Term::ambient, Status::ok, TermFault::wrong, std::nullopt, 0),
+                         check_with(Term::diffuse, Status::wrong, TermFault::wrong, std::nullopt, 30)})};
+  const std::set<Term> wrong_alone = terms_wrong_alone(setups);
+  EXPECT_EQ(wrong_alone, (std::set<Term>{Term::diffuse}));
+  EXPECT_TRUE(explained_elsewhere(setups[0].terms[0], wrong_alone));
+  EXPECT_FALSE(explained_elsewhere(setups[0].terms[1], wrong_alone)) << "diffuse is wrong alone itself";
+
+  const spec::Task task = three_terms();
+  const TermVerdict ambient = judge_term_over_setups(task.terms[0], setups, wrong_alone);
+  EXPECT_EQ(ambient.status, Status::ok);
+  EXPECT_EQ(ambient.setups_judged, 2u);
+  EXPECT_EQ(ambient.setups_wrong, 0u);
+  const TermVerdict diffuse = judge_term_over_setups(task.terms[1], setups, wrong_alone);
+  EXPECT_EQ(diffuse.status, Status::wrong);
+  EXPECT_EQ(diffuse.setups_wrong, 2u);
+  EXPECT_EQ(diffuse.worst_setup, "b/key");  // 30% there, 5% in a/key
+  EXPECT_EQ(diffuse.how, TermFault::wrong);
+  EXPECT_DOUBLE_EQ(diffuse.fail_fraction, 0.3);
+  const TermVerdict specular = judge_term_over_setups(task.terms[2], setups, wrong_alone);
+  EXPECT_EQ(specular.status, Status::untested);
+}
+
+TEST(CombineRules, UncontrolledLightWithoutEmissionOrAmbientBlamesTheFirstTermJudged) {
+  spec::Task task = three_terms();
+  task.terms.erase(task.terms.begin());  // diffuse and specular
+  SetupJudgement lit = setup_of("b/key", {});
+  lit.uncontrolled_light = true;
+  lit.dark.worst = PixelReport{3, 4, {0.0f, 0.0f, 0.0f}, {0.2f, 0.2f, 0.2f}, 0.2f, 0.01f};
+  SetupJudgement also = lit;
+  also.label = "c/key";
+  const std::vector<SetupJudgement> setups = {setup_of("a/key", {}), lit, also};
+  std::vector<TermVerdict> verdicts(2);
+  verdicts[0].term = Term::diffuse;
+  verdicts[0].status = Status::ok;
+  verdicts[1].term = Term::specular;
+  verdicts[1].status = Status::ok;
+  const std::optional<Finding> f = blame_uncontrolled_light(task, setups, verdicts);
+  ASSERT_TRUE(f.has_value());
+  EXPECT_EQ(f->code, FindingCode{Rule::light_uncontrolled});
+  EXPECT_EQ(f->term, spec::Term::diffuse);
+  EXPECT_EQ(f->scene, "b/key");  // the first setup that shows it
+  ASSERT_TRUE(f->pixel.has_value());
+  EXPECT_EQ((*f->pixel)[0], 3);
+  EXPECT_EQ(verdicts[0].status, Status::wrong);
+  EXPECT_EQ(verdicts[1].status, Status::ok);
+  EXPECT_FALSE(blame_uncontrolled_light(task, {setup_of("a/key", {})}, verdicts).has_value());
+}
+
+TEST(CombineRules, CombinedWrongIsAddedOnce) {
+  std::vector<SetupJudgement> setups = {setup_of("a/key", {}), setup_of("b/key", {})};
+  setups[0].findings.push_back(combined_wrong("a/key"));
+  setups[1].findings.push_back(combined_wrong("b/key"));
+  std::vector<Finding> findings;
+  add_setup_findings(setups, findings);
+  ASSERT_EQ(findings.size(), 1u);
+  EXPECT_EQ(findings[0].scene, "a/key");
+}
+
+}  // namespace
+}  // namespace grader::judge
