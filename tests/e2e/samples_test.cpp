@@ -89,7 +89,7 @@ TEST_P(SampleTest, GetsItsLabelledVerdictAndWrongTerms) {
   }
   if (sample.verdict == "compile_error") {
     ASSERT_FALSE(report.diagnostics.empty());
-    EXPECT_GT(report.diagnostics.front().line, 0) << json.dump(2);
+    EXPECT_GT(report.diagnostics.front().where.line, 0) << json.dump(2);
   }
   if (sample.verdict == "pass") {
     EXPECT_DOUBLE_EQ(report.score, report.max_score);

@@ -44,8 +44,8 @@ const Variable* find(const std::vector<Variable>& list, const std::string& name)
 std::string dump(const std::vector<Diagnostic>& diagnostics) {
   std::string out;
   for (const Diagnostic& d : diagnostics)
-    out += d.stage + " " + d.file + ":" + std::to_string(d.line) + ":" + std::to_string(d.column) + ": " +
-           severity_name(d.severity) + ": " + d.message + "\n";
+    out += d.stage + " " + d.where.file + ":" + std::to_string(d.where.line) + ":" +
+           std::to_string(d.where.column) + ": " + severity_name(d.severity) + ": " + d.message + "\n";
   return out;
 }
 
@@ -126,10 +126,10 @@ TEST(FrontendAnalyze, MissingSemicolonIsExplained) {
   ASSERT_FALSE(a.diagnostics.empty());
   const Diagnostic& d = a.diagnostics.front();
   EXPECT_EQ(d.stage, "fragment");
-  EXPECT_EQ(d.file, "broken_frag.glsl");
+  EXPECT_EQ(d.where.file, "broken_frag.glsl");
   EXPECT_EQ(d.severity, Severity::error);
   EXPECT_EQ(d.source, "glslang");
-  EXPECT_EQ(d.line, 5);
+  EXPECT_EQ(d.where.line, 5);
   // glslang quotes no token for a syntax error ("'' : syntax error, ..."), so the column is
   // not asserted here; the line and the explanation are what a student needs.
   EXPECT_NE(d.message.find("syntax error"), std::string::npos) << d.message;
@@ -147,8 +147,8 @@ TEST(FrontendAnalyze, UndeclaredIdentifierPlacedAtToken) {
   EXPECT_FALSE(a.fragment_compiled);
   ASSERT_FALSE(a.diagnostics.empty()) << dump(a.diagnostics);
   const Diagnostic& d = a.diagnostics.front();
-  EXPECT_EQ(d.line, 4);
-  EXPECT_EQ(d.column, 20);  // "  fragColor = vec4(" is 19 characters
+  EXPECT_EQ(d.where.line, 4);
+  EXPECT_EQ(d.where.column, 20);  // "  fragColor = vec4(" is 19 characters
   EXPECT_NE(d.message.find("'colour'"), std::string::npos) << d.message;
   EXPECT_NE(d.message.find("undeclared identifier"), std::string::npos) << d.message;
   EXPECT_EQ(d.message.find("missing at the end"), std::string::npos) << d.message;
@@ -170,8 +170,8 @@ TEST(FrontendAnalyze, CascadingErrorsGiveSeveralDiagnostics) {
   EXPECT_GE(error_count(a.diagnostics), 2u) << dump(a.diagnostics);
   bool line4 = false, line5 = false;
   for (const Diagnostic& d : a.diagnostics) {
-    line4 = line4 || (d.line == 4 && d.message.find("'first'") != std::string::npos);
-    line5 = line5 || (d.line == 5 && d.message.find("'second'") != std::string::npos);
+    line4 = line4 || (d.where.line == 4 && d.message.find("'first'") != std::string::npos);
+    line5 = line5 || (d.where.line == 5 && d.message.find("'second'") != std::string::npos);
   }
   EXPECT_TRUE(line4) << dump(a.diagnostics);
   EXPECT_TRUE(line5) << dump(a.diagnostics);
@@ -190,7 +190,7 @@ TEST(FrontendAnalyze, SyntaxErrorGivesOneDiagnosticWithoutNoise) {
   const Analysis a = analyze(kVertex, fragment);
   EXPECT_FALSE(a.fragment_compiled);
   ASSERT_EQ(a.diagnostics.size(), 1u) << dump(a.diagnostics);
-  EXPECT_EQ(a.diagnostics[0].line, 5);
+  EXPECT_EQ(a.diagnostics[0].where.line, 5);
   EXPECT_EQ(a.diagnostics[0].message.find("compilation"), std::string::npos) << dump(a.diagnostics);
 }
 
@@ -206,7 +206,7 @@ TEST(FrontendAnalyze, SemicolonExplanationSkipsBlankLines) {
                             "}\n"};
   const Analysis a = analyze(kVertex, fragment);
   ASSERT_FALSE(a.diagnostics.empty());
-  EXPECT_EQ(a.diagnostics[0].line, 7);
+  EXPECT_EQ(a.diagnostics[0].where.line, 7);
   EXPECT_NE(a.diagnostics[0].message.find("is a ';' missing at the end of line 4?"), std::string::npos)
       << dump(a.diagnostics);
 }
@@ -221,7 +221,7 @@ TEST(FrontendAnalyze, IncludeIsRefused) {
   EXPECT_FALSE(a.fragment_compiled);
   EXPECT_FALSE(a.linked);
   ASSERT_GE(error_count(a.diagnostics), 1u);
-  EXPECT_EQ(a.diagnostics.front().line, 2) << dump(a.diagnostics);
+  EXPECT_EQ(a.diagnostics.front().where.line, 2) << dump(a.diagnostics);
   EXPECT_NE(a.diagnostics.front().message.find("include"), std::string::npos) << dump(a.diagnostics);
 }
 
@@ -249,9 +249,9 @@ TEST(FrontendAnalyze, VertexErrorsNameTheVertexStage) {
   EXPECT_FALSE(a.linked);
   ASSERT_FALSE(a.diagnostics.empty());
   EXPECT_EQ(a.diagnostics.front().stage, "vertex");
-  EXPECT_EQ(a.diagnostics.front().file, "bad_vert.glsl");
-  EXPECT_EQ(a.diagnostics.front().line, 4);
-  EXPECT_EQ(a.diagnostics.front().column, 40);
+  EXPECT_EQ(a.diagnostics.front().where.file, "bad_vert.glsl");
+  EXPECT_EQ(a.diagnostics.front().where.line, 4);
+  EXPECT_EQ(a.diagnostics.front().where.column, 40);
 }
 
 TEST(FrontendAnalyze, SyntaxErrorIsPlacedAtTheUnexpectedMark) {
@@ -266,8 +266,8 @@ TEST(FrontendAnalyze, SyntaxErrorIsPlacedAtTheUnexpectedMark) {
                             "}\n"};
   const Analysis a = analyze(kVertex, fragment);
   ASSERT_EQ(a.diagnostics.size(), 1u) << dump(a.diagnostics);
-  EXPECT_EQ(a.diagnostics[0].line, 4);
-  EXPECT_EQ(a.diagnostics[0].column, 18) << dump(a.diagnostics);
+  EXPECT_EQ(a.diagnostics[0].where.line, 4);
+  EXPECT_EQ(a.diagnostics[0].where.column, 18) << dump(a.diagnostics);
 }
 
 TEST(FrontendAnalyze, AmbiguousUnexpectedMarkLeavesTheColumnToTheDriver) {
@@ -280,35 +280,35 @@ TEST(FrontendAnalyze, AmbiguousUnexpectedMarkLeavesTheColumnToTheDriver) {
                             "}\n"};
   Analysis a = analyze(kVertex, fragment);
   ASSERT_EQ(a.diagnostics.size(), 1u) << dump(a.diagnostics);
-  EXPECT_EQ(a.diagnostics[0].column, 0) << "a guess between two marks would be a lie";
+  EXPECT_EQ(a.diagnostics[0].where.column, 0) << "a guess between two marks would be a lie";
   const std::vector<Diagnostic> driver =
       parse_driver_log("0:4(19): error: syntax error, unexpected '*'\n", "fragment", "stars_frag.glsl");
   take_driver_columns(a.diagnostics, driver);
-  EXPECT_EQ(a.diagnostics[0].column, 19);
+  EXPECT_EQ(a.diagnostics[0].where.column, 19);
 }
 
 // Mesa's columns count a line's indentation as one character: a column inside it is the line's
 // first mark.
 TEST(FrontendDriverColumns, AColumnInsideTheIndentationIsTheLinesFirstMark) {
   std::vector<Diagnostic> ours(1);
-  ours[0].stage = "fragment", ours[0].line = 2, ours[0].source = "glslang";
+  ours[0].stage = "fragment", ours[0].where.line = 2, ours[0].source = "glslang";
   const ShaderFile fragment{"f.glsl", "void main() {\n        float x = 1.0\n}\n"};
   take_driver_columns(ours, parse_driver_log("0:2(2): error: a\n", "fragment", fragment.name), nullptr,
                       &fragment);
-  EXPECT_EQ(ours[0].column, 9);
+  EXPECT_EQ(ours[0].where.column, 9);
 }
 
 TEST(FrontendDriverColumns, OnlyTheSameStageAndLineLendAColumn) {
   std::vector<Diagnostic> ours(3);
-  ours[0].stage = "fragment", ours[0].line = 4, ours[0].source = "glslang";
-  ours[1].stage = "vertex", ours[1].line = 4, ours[1].source = "glslang";
-  ours[2].stage = "fragment", ours[2].line = 7, ours[2].column = 3, ours[2].source = "glslang";
+  ours[0].stage = "fragment", ours[0].where.line = 4, ours[0].source = "glslang";
+  ours[1].stage = "vertex", ours[1].where.line = 4, ours[1].source = "glslang";
+  ours[2].stage = "fragment", ours[2].where.line = 7, ours[2].where.column = 3, ours[2].source = "glslang";
   const std::vector<Diagnostic> driver =
       parse_driver_log("0:4(9): error: a\n0:7(12): error: b\n", "fragment", "f.glsl");
   take_driver_columns(ours, driver);
-  EXPECT_EQ(ours[0].column, 9);
-  EXPECT_EQ(ours[1].column, 0) << "the driver spoke of the fragment stage";
-  EXPECT_EQ(ours[2].column, 3) << "a column glslang gave is kept";
+  EXPECT_EQ(ours[0].where.column, 9);
+  EXPECT_EQ(ours[1].where.column, 0) << "the driver spoke of the fragment stage";
+  EXPECT_EQ(ours[2].where.column, 3) << "a column glslang gave is kept";
 }
 
 ShaderFile with_version(const std::string& line) {
@@ -332,8 +332,8 @@ TEST(FrontendAnalyze, OnlyGlsl330CoreIsAccepted) {
                                       [](const Diagnostic& d) { return d.source == "grader"; });
     ASSERT_NE(refusal, a.diagnostics.end()) << other << dump(a.diagnostics);
     EXPECT_EQ(refusal->severity, Severity::error);
-    EXPECT_EQ(refusal->file, "version_frag.glsl");
-    EXPECT_EQ(refusal->line, std::string(other).starts_with("//") ? 2 : 1) << other;
+    EXPECT_EQ(refusal->where.file, "version_frag.glsl");
+    EXPECT_EQ(refusal->where.line, std::string(other).starts_with("//") ? 2 : 1) << other;
     EXPECT_NE(refusal->message.find("#version 330 core"), std::string::npos) << refusal->message;
   }
 }
@@ -342,7 +342,7 @@ TEST(FrontendAnalyze, MissingVersionIsRefused) {
   const Analysis a = analyze(kVertex, with_version(""));
   EXPECT_FALSE(a.fragment_compiled);
   ASSERT_EQ(error_count(a.diagnostics), 1u) << dump(a.diagnostics);
-  EXPECT_EQ(a.diagnostics[0].line, 1);
+  EXPECT_EQ(a.diagnostics[0].where.line, 1);
   EXPECT_NE(a.diagnostics[0].message.find("no '#version' line"), std::string::npos) << dump(a.diagnostics);
 }
 
@@ -393,12 +393,12 @@ TEST(FrontendLineDirective, ErrorsStayOnTheFilesOwnLines) {
     const int extra = static_cast<int>(std::count(directive.begin(), directive.end(), '\n'));
     const auto error = std::find_if(a.diagnostics.begin(), a.diagnostics.end(),
                                     [](const Diagnostic& d) { return d.severity == Severity::error; });
-    EXPECT_EQ(error->line, 6 + extra) << directive << "\n" << dump(a.diagnostics);
+    EXPECT_EQ(error->where.line, 6 + extra) << directive << "\n" << dump(a.diagnostics);
   }
   // Where the numbering can be followed back, the error is on line 6, and the hint names line 5.
   const Analysis a = analyze(kVertex, fragment_with_line_directive("#line 100"));
   ASSERT_FALSE(a.diagnostics.empty());
-  EXPECT_EQ(a.diagnostics[0].line, 6) << dump(a.diagnostics);
+  EXPECT_EQ(a.diagnostics[0].where.line, 6) << dump(a.diagnostics);
   EXPECT_NE(a.diagnostics[0].message.find("missing at the end of line 5"), std::string::npos)
       << dump(a.diagnostics);
 }
@@ -411,10 +411,10 @@ TEST(FrontendLineDirective, TheDirectivesAreLeftOutOfWhatIsCompiled) {
   const std::vector<Diagnostic> out =
       parse_driver_log("0:2147483650(1): error: b\n0:7(3): error: c\n", "fragment", "f.glsl");
   ASSERT_EQ(out.size(), 2u);
-  EXPECT_EQ(out[0].line, 0);
-  EXPECT_EQ(out[0].column, 0);
-  EXPECT_EQ(out[1].line, 7);
-  EXPECT_EQ(out[1].column, 3);
+  EXPECT_EQ(out[0].where.line, 0);
+  EXPECT_EQ(out[0].where.column, 0);
+  EXPECT_EQ(out[1].where.line, 7);
+  EXPECT_EQ(out[1].where.column, 3);
 }
 
 TEST(FrontendDriverLog, Mesa) {
@@ -425,14 +425,14 @@ TEST(FrontendDriverLog, Mesa) {
       "fragment", "phong_frag.glsl");
   ASSERT_EQ(out.size(), 2u);
   EXPECT_EQ(out[0].stage, "fragment");
-  EXPECT_EQ(out[0].file, "phong_frag.glsl");
-  EXPECT_EQ(out[0].line, 6);
-  EXPECT_EQ(out[0].column, 2);
+  EXPECT_EQ(out[0].where.file, "phong_frag.glsl");
+  EXPECT_EQ(out[0].where.line, 6);
+  EXPECT_EQ(out[0].where.column, 2);
   EXPECT_EQ(out[0].severity, Severity::error);
   EXPECT_EQ(out[0].message, "`colour' undeclared");
   EXPECT_EQ(out[0].source, "driver");
-  EXPECT_EQ(out[1].line, 9);
-  EXPECT_EQ(out[1].column, 14);
+  EXPECT_EQ(out[1].where.line, 9);
+  EXPECT_EQ(out[1].where.column, 14);
   EXPECT_EQ(out[1].severity, Severity::warning);
   EXPECT_EQ(out[1].message, "unused variable `x'");
 }
@@ -444,12 +444,12 @@ TEST(FrontendDriverLog, Nvidia) {
       "vertex", "phong_vert.glsl");
   ASSERT_EQ(out.size(), 2u);
   EXPECT_EQ(out[0].stage, "vertex");
-  EXPECT_EQ(out[0].file, "phong_vert.glsl");
-  EXPECT_EQ(out[0].line, 6);
-  EXPECT_EQ(out[0].column, 0);
+  EXPECT_EQ(out[0].where.file, "phong_vert.glsl");
+  EXPECT_EQ(out[0].where.line, 6);
+  EXPECT_EQ(out[0].where.column, 0);
   EXPECT_EQ(out[0].severity, Severity::error);
   EXPECT_EQ(out[0].message, "undefined variable \"colour\"");
-  EXPECT_EQ(out[1].line, 12);
+  EXPECT_EQ(out[1].where.line, 12);
   EXPECT_EQ(out[1].severity, Severity::warning);
   EXPECT_EQ(out[1].message, "\"x\" might be used before being initialized");
 }
@@ -470,8 +470,8 @@ TEST(FrontendDriverLog, ErrorsRunTogetherAreSplitAndTheRestCounted) {
 TEST(FrontendDriverLog, UnrecognisedLinesAreKeptWhole) {
   const std::vector<Diagnostic> out = parse_driver_log("  Link failed: too many varyings  \n\n", "link", "");
   ASSERT_EQ(out.size(), 1u);
-  EXPECT_EQ(out[0].line, 0);
-  EXPECT_EQ(out[0].column, 0);
+  EXPECT_EQ(out[0].where.line, 0);
+  EXPECT_EQ(out[0].where.column, 0);
   EXPECT_EQ(out[0].severity, Severity::error);
   EXPECT_EQ(out[0].message, "Link failed: too many varyings");
   EXPECT_TRUE(parse_driver_log("", "fragment", "f.glsl").empty());

@@ -125,13 +125,13 @@ TEST(HtmlSubmission, CompileErrorsAreShownInTheSourceWithTheLineMarked) {
   r.sources.push_back({"phong_vert.glsl", text});
   r.sources.push_back({"phong_frag.glsl", "void main() {}\n"});
   Diagnostic d;
-  d.file = "phong_vert.glsl";
-  d.line = 4;
-  d.column = 2;  // the token after the tab
+  d.where.file = "phong_vert.glsl";
+  d.where.line = 4;
+  d.where.column = 2;  // the token after the tab
   d.message = "'gl_position': undeclared identifier";
   r.diagnostics.push_back(d);
   Diagnostic missing;
-  missing.file = "phong_frag.glsl";
+  missing.where.file = "phong_frag.glsl";
   missing.message = "no main";
   r.diagnostics.push_back(missing);
   const std::string html = submission_html(r);
@@ -158,8 +158,8 @@ TEST(HtmlSubmission, EverythingAStudentWroteIsEscaped) {
   r.submission = "<script>alert(1)</script>";
   r.sources.push_back({"phong_frag.glsl", "x</script><img src=x onerror=alert(2)>\n"});
   Diagnostic d;
-  d.file = "phong_frag.glsl";
-  d.line = 1;
+  d.where.file = "phong_frag.glsl";
+  d.where.line = 1;
   d.message = "unexpected '<'";
   r.diagnostics.push_back(d);
   const std::string html = submission_html(r);

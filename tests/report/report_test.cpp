@@ -70,9 +70,9 @@ Report sample_report() {
 
   Diagnostic d;
   d.stage = "fragment";
-  d.file = "phong_frag.glsl";
-  d.line = 12;
-  d.column = 5;
+  d.where.file = "phong_frag.glsl";
+  d.where.line = 12;
+  d.where.column = 5;
   d.severity = Severity::error;
   d.message = "'colour' : undeclared identifier";
   d.source = "glslang";
@@ -201,7 +201,7 @@ TEST(ReportText, DiagnosticsAsFileLineColumn) {
 
 TEST(ReportText, DiagnosticWithoutColumnOrFile) {
   Report r = sample_report();
-  r.diagnostics[0].column = 0;
+  r.diagnostics[0].where.column = 0;
   r.diagnostics[0].severity = Severity::warning;
   Diagnostic link;
   link.stage = "link";

@@ -174,8 +174,8 @@ TEST(InvalidUtf8, EveryWriterReplacesTheBadBytesAndKeepsTheRest) {
   r.submission = "x\xff";
   r.verdict = Verdict::compile_error;
   Diagnostic d;
-  d.file = "phong_frag.glsl";
-  d.line = 3;
+  d.where.file = "phong_frag.glsl";
+  d.where.line = 3;
   d.message = "'\xc3' : unexpected token in caf\xc3\xa9";
   r.diagnostics.push_back(d);
   std::string text;

@@ -110,8 +110,8 @@ TEST_F(SubmissionFilesTest, Latin1TextNamesTheByteAndWhereItIs) {
   ASSERT_FALSE(text.has_value());
   EXPECT_NE(text.error().message.find("not UTF-8"), std::string::npos) << text.error().message;
   EXPECT_NE(text.error().message.find("0xE9"), std::string::npos) << text.error().message;
-  EXPECT_EQ(text.error().line, 2);
-  EXPECT_EQ(text.error().column, 7);
+  EXPECT_EQ(text.error().where.line, 2);
+  EXPECT_EQ(text.error().where.column, 7);
 }
 
 TEST_F(SubmissionFilesTest, ByteSequencesThatAreNotStrictUtf8AreRefused) {
@@ -127,8 +127,8 @@ TEST_F(SubmissionFilesTest, AByteOrderMarkGetsItsOwnDiagnostic) {
   ASSERT_FALSE(text.has_value());
   EXPECT_NE(text.error().message.find("byte-order mark"), std::string::npos) << text.error().message;
   EXPECT_NE(text.error().message.find("without BOM"), std::string::npos);
-  EXPECT_EQ(text.error().line, 1);
-  EXPECT_EQ(text.error().column, 1);
+  EXPECT_EQ(text.error().where.line, 1);
+  EXPECT_EQ(text.error().where.column, 1);
 }
 
 TEST_F(SubmissionFilesTest, NonAsciiCodeNamesTheCharacterLineAndColumnButCommentsMayHoldAnyText) {
@@ -138,8 +138,8 @@ TEST_F(SubmissionFilesTest, NonAsciiCodeNamesTheCharacterLineAndColumnButComment
   auto text = read();
   ASSERT_FALSE(text.has_value());
   EXPECT_NE(text.error().message.find("the character '\xc3\xa9'"), std::string::npos) << text.error().message;
-  EXPECT_EQ(text.error().line, 5);
-  EXPECT_EQ(text.error().column, 33);  // in characters, as an editor counts
+  EXPECT_EQ(text.error().where.line, 5);
+  EXPECT_EQ(text.error().where.column, 33);  // in characters, as an editor counts
   write("phong_frag.glsl", "#version 330 core\nout vec4 c;\nvoid main() { c = vec4(\xe2\x80\x9d); }\n");
   EXPECT_NE(problem().find("'\xe2\x80\x9d'"), std::string::npos);
   write("phong_frag.glsl", std::string("// caf\xc3\xa9\n/* \xe2\x80\x9c */\n") + kShader);

@@ -8,6 +8,7 @@
 #include <variant>
 #include <vector>
 
+#include "grader/problem.h"
 #include "grader/task.h"
 
 namespace grader {
@@ -22,9 +23,7 @@ enum class TermStatus { ok, wrong, untested };
 // A message from a compiler or linker, placed in the student's file.
 struct Diagnostic {
   std::string stage;  // "vertex", "fragment" or "link"
-  std::string file;
-  int line = 0;
-  int column = 0;
+  SourceLoc where;    // the file as the student knows it; no file for the link stage
   Severity severity = Severity::error;
   std::string message;
   std::string source;  // "glslang", "driver", or "grader" (the course's own rules: #version, file checks)

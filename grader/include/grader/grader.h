@@ -1,5 +1,6 @@
-// The grader's public API: load a task, check one submission, get a report. The command-line
-// tool and the end-to-end tests use only this header.
+// The grader's public API: load a task, check one submission, get a report. It includes only
+// public headers (include/grader/); the command-line tool uses it and, for grading a class,
+// verify, merge and bench, the runner's and report writers' headers (README.md, "Architecture").
 #pragma once
 
 #include <expected>

@@ -166,18 +166,18 @@ void parse_glslang_log(const std::string& log, const std::string& stage, const S
     std::smatch m;
     Diagnostic d;
     d.stage = stage;
-    d.file = file.name;
+    d.where.file = file.name;
     d.source = "glslang";
     if (std::regex_match(entry, m, placed)) {
       d.severity = m[1] == "ERROR" ? Severity::error : Severity::warning;
-      d.line = reported_number(m[3]);
+      d.where.line = reported_number(m[3]);
       const std::string token = m[4];
       std::string message = m[5];
       if (token.empty() && message == "compilation terminated") continue;
-      d.column =
-          token.empty() ? column_of_unexpected(lines, d.line, message) : column_of(lines, d.line, token);
+      d.where.column = token.empty() ? column_of_unexpected(lines, d.where.line, message)
+                                     : column_of(lines, d.where.line, token);
       message = glsl_type_words(token.empty() ? message : "'" + token + "': " + message);
-      d.message = explain_missing_semicolon(lines, d.line, message);
+      d.message = explain_missing_semicolon(lines, d.where.line, message);
     } else if (std::regex_match(entry, m, plain)) {
       const std::string message = m[2];
       if (message.find("compilation errors") != std::string::npos ||
@@ -209,7 +209,7 @@ void check_version(const ShaderFile& file, const std::string& stage, std::vector
   const std::vector<std::string> lines = split_lines(file.text);
   Diagnostic d;
   d.stage = stage;
-  d.file = file.name;
+  d.where.file = file.name;
   d.source = "grader";
   d.severity = Severity::error;
   for (std::size_t i = 0; i < lines.size(); ++i) {
@@ -218,15 +218,15 @@ void check_version(const ShaderFile& file, const std::string& stage, std::vector
     const std::string version = m[1];
     const std::string profile = m[2];
     if (version == "330" && (profile.empty() || profile == "core")) return;
-    d.line = static_cast<int>(i) + 1;
-    d.column = static_cast<int>(lines[i].find('#')) + 1;
+    d.where.line = static_cast<int>(i) + 1;
+    d.where.column = static_cast<int>(lines[i].find('#')) + 1;
     d.message = "this file asks for '#version " + version + (profile.empty() ? "" : " " + profile) +
                 "', but the course's shaders are GLSL 3.30 core: write '#version 330 core' instead";
     out.push_back(std::move(d));
     return;
   }
-  d.line = 1;
-  d.column = 1;
+  d.where.line = 1;
+  d.where.column = 1;
   d.message =
       "this file has no '#version' line, so GL reads it as GLSL 1.10, which a core profile refuses: "
       "start it with '#version 330 core'";
@@ -268,15 +268,15 @@ std::vector<Diagnostic> parse_driver_log(const std::string& log, const std::stri
     std::smatch m;
     Diagnostic d;
     d.stage = stage;
-    d.file = file;
+    d.where.file = file;
     d.source = "driver";
     if (std::regex_match(entry, m, mesa)) {
-      d.line = reported_number(m[1]);
-      d.column = d.line > 0 ? reported_number(m[2]) : 0;
+      d.where.line = reported_number(m[1]);
+      d.where.column = d.where.line > 0 ? reported_number(m[2]) : 0;
       d.severity = m[3] == "error" ? Severity::error : Severity::warning;
       d.message = m[4];
     } else if (std::regex_match(entry, m, nvidia)) {
-      d.line = reported_number(m[1]);
+      d.where.line = reported_number(m[1]);
       d.severity = m[2] == "error" ? Severity::error : Severity::warning;
       d.message = m[3];
     } else if (!trim(entry).empty()) {
@@ -314,22 +314,22 @@ std::vector<Diagnostic> parse_driver_log(const std::string& log, const std::stri
 void take_driver_columns(std::vector<Diagnostic>& diagnostics, const std::vector<Diagnostic>& driver,
                          const ShaderFile* vertex, const ShaderFile* fragment) {
   for (Diagnostic& d : diagnostics) {
-    if (d.source != "glslang" || d.column > 0 || d.line < 1) continue;
+    if (d.source != "glslang" || d.where.column > 0 || d.where.line < 1) continue;
     const auto same_place = std::find_if(driver.begin(), driver.end(), [&](const Diagnostic& from) {
-      return from.stage == d.stage && from.line == d.line && from.column > 0;
+      return from.stage == d.stage && from.where.line == d.where.line && from.where.column > 0;
     });
     if (same_place == driver.end()) continue;
-    d.column = same_place->column;
+    d.where.column = same_place->where.column;
     // Mesa counts columns in its preprocessed text, where a line's indentation has shrunk to
     // one character: a column inside the indentation means the line's first mark.
     const ShaderFile* file = d.stage == "vertex" ? vertex : d.stage == "fragment" ? fragment : nullptr;
     if (file == nullptr) continue;
     const std::vector<std::string> lines = split_lines(file->text);
-    if (d.line > static_cast<int>(lines.size())) continue;
-    const std::string& text = lines[static_cast<std::size_t>(d.line - 1)];
+    if (d.where.line > static_cast<int>(lines.size())) continue;
+    const std::string& text = lines[static_cast<std::size_t>(d.where.line - 1)];
     const auto first_mark = text.find_first_not_of(" \t");
-    if (first_mark != std::string::npos && d.column <= static_cast<int>(first_mark))
-      d.column = static_cast<int>(first_mark) + 1;
+    if (first_mark != std::string::npos && d.where.column <= static_cast<int>(first_mark))
+      d.where.column = static_cast<int>(first_mark) + 1;
   }
 }
 

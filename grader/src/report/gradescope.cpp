@@ -94,9 +94,9 @@ nlohmann::json gradescope_results(const Report& report) {
   std::ostringstream general;
   general << "Verdict: " << verdict_name(report.verdict) << "\n";
   for (const Diagnostic& d : report.diagnostics) {
-    general << d.file;
-    if (d.line > 0) general << ":" << d.line;
-    if (d.line > 0 && d.column > 0) general << ":" << d.column;
+    general << d.where.file;
+    if (d.where.line > 0) general << ":" << d.where.line;
+    if (d.where.line > 0 && d.where.column > 0) general << ":" << d.where.column;
     general << ": " << severity_name(d.severity) << ": " << d.message << "\n";
   }
   for (const Finding& f : report.findings) {

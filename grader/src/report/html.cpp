@@ -299,7 +299,7 @@ std::string diagnostics_section(const Report& report) {
   for (const SourceFile& source : report.sources) {
     std::vector<const Diagnostic*> here;
     for (const Diagnostic& d : report.diagnostics)
-      if (d.file == source.name && d.line > 0) here.push_back(&d);
+      if (d.where.file == source.name && d.where.line > 0) here.push_back(&d);
     if (here.empty()) continue;
     listed.insert(source.name);
     std::vector<std::string> lines;
@@ -307,7 +307,7 @@ std::string diagnostics_section(const Report& report) {
     for (std::string line; std::getline(text, line);) lines.push_back(line);
     std::set<int> show;
     for (const Diagnostic* d : here)
-      for (int l = d->line - 2; l <= d->line + 2; ++l)
+      for (int l = d->where.line - 2; l <= d->where.line + 2; ++l)
         if (l >= 1 && l <= static_cast<int>(lines.size())) show.insert(l);
     out << "<h3><code>" << esc(source.name) << "</code></h3>\n<div class=\"listing\" data-file=\""
         << esc(source.name) << "\"><table>\n";
@@ -317,17 +317,18 @@ std::string diagnostics_section(const Report& report) {
         out << "<tr class=\"gap\"><td class=\"ln\">&#8942;</td><td></td></tr>\n";
       previous = l;
       bool marked = false;
-      for (const Diagnostic* d : here) marked |= d->line == l;
+      for (const Diagnostic* d : here) marked |= d->where.line == l;
       out << "<tr" << (marked ? " class=\"marked\"" : "") << " data-line=\"" << l << "\"><td class=\"ln\">"
           << l << "</td><td>" << esc(expand_tabs(lines[static_cast<std::size_t>(l - 1)], 0, nullptr))
           << "</td></tr>\n";
       for (const Diagnostic* d : here) {
-        if (d->line != l) continue;
+        if (d->where.line != l) continue;
         int caret = 0;
-        if (d->column > 0) expand_tabs(lines[static_cast<std::size_t>(l - 1)], d->column, &caret);
+        if (d->where.column > 0) expand_tabs(lines[static_cast<std::size_t>(l - 1)], d->where.column, &caret);
         out << "<tr class=\"message" << (d->severity == Severity::error ? "" : " warning")
             << "\"><td></td><td>"
-            << (d->column > 0 ? std::string(static_cast<std::size_t>(caret), ' ') + "^ " : std::string())
+            << (d->where.column > 0 ? std::string(static_cast<std::size_t>(caret), ' ') + "^ "
+                                    : std::string())
             << esc(std::string(severity_name(d->severity)) + ": " + d->message) << "</td></tr>\n";
       }
     }
@@ -336,9 +337,9 @@ std::string diagnostics_section(const Report& report) {
   // Messages that have no line to show them at (a missing file, the linker).
   std::ostringstream rest;
   for (const Diagnostic& d : report.diagnostics) {
-    if (listed.count(d.file) && d.line > 0) continue;
-    std::string place = d.file.empty() ? std::string("link") : d.file;
-    if (d.line > 0) place += ':' + std::to_string(d.line);
+    if (listed.count(d.where.file) && d.where.line > 0) continue;
+    std::string place = d.where.file.empty() ? std::string("link") : d.where.file;
+    if (d.where.line > 0) place += ':' + std::to_string(d.where.line);
     rest << "<li><code>" << esc(place)
          << "</code>: " << esc(std::string(severity_name(d.severity)) + ": " + d.message) << "</li>\n";
   }

@@ -97,9 +97,9 @@ nlohmann::json to_json(const Report& report) {
   for (const Diagnostic& d : report.diagnostics) {
     nlohmann::json j;
     j["stage"] = d.stage;
-    j["file"] = d.file;
-    j["line"] = d.line;
-    j["column"] = d.column;
+    j["file"] = d.where.file;
+    j["line"] = d.where.line;
+    j["column"] = d.where.column;
     j["severity"] = severity_name(d.severity);
     j["message"] = d.message;
     j["source"] = d.source;

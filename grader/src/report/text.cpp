@@ -15,9 +15,9 @@ std::string summary(const Report& report, bool colour) {
   };
   std::ostringstream out;
   for (const Diagnostic& d : report.diagnostics) {
-    std::string place = d.file.empty() ? std::string("<link>") : d.file;
-    if (d.line > 0) place += ':' + std::to_string(d.line);
-    if (d.line > 0 && d.column > 0) place += ':' + std::to_string(d.column);
+    std::string place = d.where.file.empty() ? std::string("<link>") : d.where.file;
+    if (d.where.line > 0) place += ':' + std::to_string(d.where.line);
+    if (d.where.line > 0 && d.where.column > 0) place += ':' + std::to_string(d.where.column);
     const std::string severity = severity_name(d.severity);
     out << place << ": " << paint(d.severity == Severity::error ? "31" : "33", severity) << ": " << d.message
         << "\n";

@@ -101,7 +101,7 @@ std::string submission_digest(const spec::Task& task, const Report& report) {
       continue;
     }
     const auto problem = std::find_if(report.diagnostics.begin(), report.diagnostics.end(),
-                                      [&](const Diagnostic& d) { return d.file == name; });
+                                      [&](const Diagnostic& d) { return d.where.file == name; });
     digest.add(std::string("problem"));
     digest.add(problem != report.diagnostics.end() ? problem->message : std::string("not read"));
   }

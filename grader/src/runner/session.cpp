@@ -144,8 +144,7 @@ std::expected<void, GraderError> Session::build_reference() {
   // reference (then the interface check and the driver only repeat it), else the interface's,
   // else the driver's log.
   std::string log;
-  for (const Diagnostic& d : analysis.diagnostics)
-    log += format_location({d.file, d.line, d.column}) + ": " + d.message + "\n";
+  for (const Diagnostic& d : analysis.diagnostics) log += format_location(d.where) + ": " + d.message + "\n";
   if (analysis.linked)
     for (const Finding& f : interface.findings)
       if (f.severity == Severity::error) log += f.message + "\n";
@@ -246,7 +245,7 @@ bool Session::compile(Grading& g) {
     if (std::any_of(g.diagnostics.begin(), g.diagnostics.end(),
                     [&](const Diagnostic& e) { return e.stage == d.stage && e.source == "grader"; }))
       continue;
-    d.file = g.names[i];
+    d.where.file = g.names[i];
     d.severity = Severity::info;
     d.source = "driver";
     d.message = "this GL driver (" + renderer_ +

@@ -92,7 +92,7 @@ std::expected<std::string, Diagnostic> read_shader_file(const std::string& path,
                                                         const std::string& stage, const std::string& folder) {
   Diagnostic d;
   d.stage = stage;
-  d.file = display_name;
+  d.where.file = display_name;
   d.source = "grader";
   auto problem = [&](std::string message) {
     d.message = std::move(message);
@@ -143,8 +143,8 @@ std::expected<std::string, Diagnostic> read_shader_file(const std::string& path,
   if (content.empty()) return problem(display_name + " is empty");
   auto at = [&](std::size_t byte) {
     const auto [line, column] = place_of(content, byte);
-    d.line = line;
-    d.column = column;
+    d.where.line = line;
+    d.where.column = column;
   };
   if (const auto nul = content.find('\0'); nul != std::string::npos) {
     at(nul);

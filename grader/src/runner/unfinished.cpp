@@ -50,7 +50,7 @@ Report linked_folder_report(const spec::Task& task, const std::string& student) 
   Report report = untested_report(task, student);
   report.verdict = Verdict::compile_error;
   Diagnostic d;
-  d.file = student;
+  d.where.file = student;
   d.source = "grader";
   d.message = "the folder " + student +
               " is a link to another place; the grader does not follow links out of the class folder, so "
