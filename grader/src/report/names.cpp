@@ -1,5 +1,30 @@
 #include "report/names.h"
 
+namespace grader {
+
+// Declared in grader/grader.h, the public API; spelled here with the report's other words.
+const char* verdict_name(Verdict verdict) {
+  switch (verdict) {
+    case Verdict::pass:
+      return "pass";
+    case Verdict::fail:
+      return "fail";
+    case Verdict::compile_error:
+      return "compile_error";
+    case Verdict::link_error:
+      return "link_error";
+    case Verdict::interface_error:
+      return "interface_error";
+    case Verdict::timeout:
+      return "timeout";
+    case Verdict::crash:
+      return "crash";
+  }
+  return "?";
+}
+
+}  // namespace grader
+
 namespace grader::report {
 
 const char* term_status_name(TermStatus status) {

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "grader/finding.h"
+#include "grader/grader.h"  // verdict_name, defined in names.cpp
 
 namespace grader::report {
 

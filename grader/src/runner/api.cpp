@@ -11,26 +11,6 @@ namespace grader {
 
 namespace fs = std::filesystem;
 
-const char* verdict_name(Verdict verdict) {
-  switch (verdict) {
-    case Verdict::pass:
-      return "pass";
-    case Verdict::fail:
-      return "fail";
-    case Verdict::compile_error:
-      return "compile_error";
-    case Verdict::link_error:
-      return "link_error";
-    case Verdict::interface_error:
-      return "interface_error";
-    case Verdict::timeout:
-      return "timeout";
-    case Verdict::crash:
-      return "crash";
-  }
-  return "?";
-}
-
 std::vector<std::string> task_search_path() {
   std::vector<std::string> path;
   if (const char* env = std::getenv("GRADER_TASKS"); env && *env) path.emplace_back(env);
