@@ -333,6 +333,8 @@ void take_driver_columns(std::vector<Diagnostic>& diagnostics, const std::vector
   }
 }
 
+// Longer than a screen on purpose: glslang's shader and program objects must live until the
+// reflection has been read, so parse, link and reflection stay in one scope.
 Analysis analyze(const ShaderFile& vertex, const ShaderFile& fragment) {
   init_glslang();
   Analysis result;

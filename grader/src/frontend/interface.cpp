@@ -23,20 +23,18 @@ const Variable* find(const std::vector<Variable>& list, const std::string& name)
   return it == list.end() ? nullptr : &*it;
 }
 
-}  // namespace
-
 // The components between the stages that GLSL 3.30 guarantees: GL_MAX_VARYING_COMPONENTS is at
 // least 60.
 constexpr int kMaxVaryingComponents = 60;
 
-InterfaceCheck check_interface(const Analysis& analysis, const spec::Task& task) {
-  InterfaceCheck check;
-  auto fatal = [&](Rule code, std::string message, std::string hint) {
-    check.drivable = false;
-    check.findings.push_back(
-        interface_finding(Severity::error, std::nullopt, code, std::move(message), std::move(hint)));
-  };
+// An error the grader cannot drive past: the submission is an interface_error.
+void refuse(InterfaceCheck& check, Rule code, std::string message, std::string hint) {
+  check.drivable = false;
+  check.findings.push_back(
+      interface_finding(Severity::error, std::nullopt, code, std::move(message), std::move(hint)));
+}
 
+void check_varyings(const Analysis& analysis, InterfaceCheck& check) {
   // What the vertex shader passes to the fragment shader must fit what every GLSL 3.30 driver
   // takes (GL_MAX_VARYING_COMPONENTS is at least 60). Beyond that one driver refuses the
   // program with a page of errors, another crashes on it (Mesa has); the course's lighting
@@ -46,52 +44,56 @@ InterfaceCheck check_interface(const Analysis& analysis, const spec::Task& task)
     for (std::size_t i = 0; i < analysis.varyings.size() && i < 4; ++i)
       names += (i ? ", " : "") + analysis.varyings[i].name;
     if (analysis.varyings.size() > 4) names += ", ...";
-    fatal(Rule::interface_too_many_varyings,
-          "The vertex shader passes " + std::to_string(analysis.varying_components) +
-              " numbers to the fragment shader (" + names + "), more than the " +
-              std::to_string(kMaxVaryingComponents) +
-              " that GLSL 3.30 promises (GL_MAX_VARYING_COMPONENTS); a GL driver may refuse such a "
-              "program or crash on it.",
-          "Pass only what the fragment shader needs, such as the view-space position and normal, and "
-          "compute the rest per fragment.");
+    refuse(check, Rule::interface_too_many_varyings,
+           "The vertex shader passes " + std::to_string(analysis.varying_components) +
+               " numbers to the fragment shader (" + names + "), more than the " +
+               std::to_string(kMaxVaryingComponents) +
+               " that GLSL 3.30 promises (GL_MAX_VARYING_COMPONENTS); a GL driver may refuse such a "
+               "program or crash on it.",
+           "Pass only what the fragment shader needs, such as the view-space position and normal, and "
+           "compute the rest per fragment.");
   }
+}
 
+void check_attributes(const Analysis& analysis, InterfaceCheck& check) {
   // Attributes: the grader feeds aPosition and aNormal, as vec3.
   const Variable* position = find(analysis.attributes, "aPosition");
   if (position == nullptr)
-    fatal(Rule::interface_no_position,
-          "The vertex shader never reads the attribute aPosition, so the grader cannot place the "
-          "object on screen.",
-          "Declare 'in vec3 aPosition;' and use it to compute gl_Position.");
+    refuse(check, Rule::interface_no_position,
+           "The vertex shader never reads the attribute aPosition, so the grader cannot place the "
+           "object on screen.",
+           "Declare 'in vec3 aPosition;' and use it to compute gl_Position.");
   for (const Variable& attribute : analysis.attributes) {
     const bool known = attribute.name == "aPosition" || attribute.name == "aNormal";
     if (!known) {
-      fatal(Rule::interface_unknown_attribute,
-            "The vertex shader reads the attribute '" + attribute.name +
-                "', which the course framework does not provide.",
-            "Only aPosition and aNormal are given; compute anything else from them or from the "
-            "uniforms.");
+      refuse(check, Rule::interface_unknown_attribute,
+             "The vertex shader reads the attribute '" + attribute.name +
+                 "', which the course framework does not provide.",
+             "Only aPosition and aNormal are given; compute anything else from them or from the "
+             "uniforms.");
     } else if (attribute.type != "vec3" && attribute.type != "vec4") {
-      fatal(Rule::interface_attribute_type,
-            "The attribute '" + attribute.name + "' is declared as " + attribute.type +
-                ", but the framework gives a vec3.",
-            "Declare it as 'in vec3 " + attribute.name + ";'.");
+      refuse(check, Rule::interface_attribute_type,
+             "The attribute '" + attribute.name + "' is declared as " + attribute.type +
+                 ", but the framework gives a vec3.",
+             "Declare it as 'in vec3 " + attribute.name + ";'.");
     }
   }
+}
 
+void check_color_output(const Analysis& analysis, InterfaceCheck& check) {
   // The colour output.
   std::vector<const Variable*> colours;
   for (const Variable& out : analysis.outputs) colours.push_back(&out);
   if (colours.empty()) {
-    fatal(Rule::interface_no_color_output,
-          "The fragment shader writes no colour output, so nothing can be seen.",
-          "Declare 'out vec4 fragColor;' and assign the final colour to it.");
+    refuse(check, Rule::interface_no_color_output,
+           "The fragment shader writes no colour output, so nothing can be seen.",
+           "Declare 'out vec4 fragColor;' and assign the final colour to it.");
   } else {
     const Variable* colour = colours.front();
     if (colour->type != "vec4" && colour->type != "vec3")
-      fatal(Rule::interface_color_output_type,
-            "The colour output '" + colour->name + "' is a " + colour->type + ", not a vec4.",
-            "Declare it as 'out vec4 " + colour->name + ";' and write alpha 1.");
+      refuse(check, Rule::interface_color_output_type,
+             "The colour output '" + colour->name + "' is a " + colour->type + ", not a vec4.",
+             "Declare it as 'out vec4 " + colour->name + ";' and write alpha 1.");
     check.color_output = colour->name;
     if (colours.size() > 1)
       check.findings.push_back(
@@ -100,7 +102,9 @@ InterfaceCheck check_interface(const Analysis& analysis, const spec::Task& task)
                                 " outputs; the grader reads only '" + colour->name + "'.",
                             "Keep a single 'out vec4' for the colour."));
   }
+}
 
+void check_uniforms(const Analysis& analysis, InterfaceCheck& check) {
   // Uniforms: known names must have the contract's type; unknown ones are never set.
   for (const Variable& uniform : analysis.uniforms) {
     const spec::ContractUniform* known = spec::find_contract_uniform(uniform.name);
@@ -110,13 +114,15 @@ InterfaceCheck check_interface(const Analysis& analysis, const spec::Task& task)
           "The uniform '" + uniform.name + "' is not one the grader sets, so it stays zero.",
           "Use the framework's uniforms (uKd, uLightDirection, ...) or a constant."));
     } else if (uniform.type != known->type) {
-      fatal(Rule::interface_uniform_type,
-            "The uniform '" + uniform.name + "' is declared as " + uniform.type +
-                ", but the framework gives a " + known->type + ".",
-            std::string("Declare it as 'uniform ") + known->type + " " + uniform.name + ";'.");
+      refuse(check, Rule::interface_uniform_type,
+             "The uniform '" + uniform.name + "' is declared as " + uniform.type +
+                 ", but the framework gives a " + known->type + ".",
+             std::string("Declare it as 'uniform ") + known->type + " " + uniform.name + ";'.");
     }
   }
+}
 
+void check_required_uniforms(const Analysis& analysis, const spec::Task& task, InterfaceCheck& check) {
   // Required uniforms that the program ignores: a finding, the renders decide the verdict.
   for (const std::string& name : task.required_uniforms) {
     if (find(analysis.uniforms, name) != nullptr) continue;
@@ -131,6 +137,17 @@ InterfaceCheck check_interface(const Analysis& analysis, const spec::Task& task)
                               "' instead of a fixed value; if it is declared, check that its value "
                               "reaches the colour you write."));
   }
+}
+
+}  // namespace
+
+InterfaceCheck check_interface(const Analysis& analysis, const spec::Task& task) {
+  InterfaceCheck check;
+  check_varyings(analysis, check);
+  check_attributes(analysis, check);
+  check_color_output(analysis, check);
+  check_uniforms(analysis, check);
+  check_required_uniforms(analysis, task, check);
   return check;
 }
 

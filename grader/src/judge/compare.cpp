@@ -77,6 +77,9 @@ ReferenceView prepare_reference(const Image& reference, const Image* base, Value
   return view;
 }
 
+// Longer than a screen on purpose: one pass over the pixels that does every per-pixel test
+// (coverage, NaN, the tolerance with its edge allowance, the worst pixel) at once, the
+// comparison's hot loop; split up, it would walk the image several times.
 Comparison compare(const CompareInputs& in) {
   const Image& ref = *in.reference;
   const Image& sub = *in.submission;

@@ -59,6 +59,8 @@ const char* negative_fix(Term term) {
 
 }  // namespace
 
+// Longer than a screen on purpose: one paragraph of the student's wording per way a term can be
+// wrong (TermFault), side by side so that they read alike.
 Finding term_finding(const TermVerdict& v) {
   Finding f;
   f.severity = Severity::error;

@@ -81,6 +81,8 @@ glm::mat3 rotation(const glm::vec3& axis, float degrees) {
 
 }  // namespace
 
+// Longer than a screen on purpose: the list of perturbations, one short block each (the light,
+// the normals, the view, the exponent), read best as one list.
 std::vector<UniformSet> perturbations(const Setup& setup, const UniformSet& uniforms, float degrees) {
   std::vector<UniformSet> out;
   if (degrees <= 0) return out;

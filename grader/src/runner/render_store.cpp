@@ -127,7 +127,7 @@ const std::vector<float>& RenderStore::sensitivity(std::size_t setup, const plan
   return sensitivity_cache_.emplace(key, std::move(result)).first->second;
 }
 
-const Image* RenderStore::mistake_render(std::size_t mistake, std::size_t setup, const plan::Pass& pass) {
+RenderStore::MistakeProgram& RenderStore::mistake_program(std::size_t mistake) {
   auto program = mistake_programs_.find(mistake);
   if (program == mistake_programs_.end()) {
     // The sources are read now; the program is built only when a render is not on disk.
@@ -143,7 +143,11 @@ const Image* RenderStore::mistake_render(std::size_t mistake, std::size_t setup,
     }
     program = mistake_programs_.emplace(mistake, std::move(entry)).first;
   }
-  MistakeProgram& entry = program->second;
+  return program->second;
+}
+
+const Image* RenderStore::mistake_render(std::size_t mistake, std::size_t setup, const plan::Pass& pass) {
+  MistakeProgram& entry = mistake_program(mistake);
   if (!entry.readable) return nullptr;
   const auto key = std::make_tuple(mistake, setup, pass.name);
   auto found = mistake_cache_.find(key);
@@ -171,9 +175,13 @@ const Image* RenderStore::mistake_render(std::size_t mistake, std::size_t setup,
     StageTimer store_timer(&StageTimes::cache);
     cache_.store_image(cache_key, *image);
   }
+  return keep_mistake_render(key, std::move(*image));
+}
+
+const Image* RenderStore::keep_mistake_render(const MistakeKey& key, Image image) {
   // 64 MiB of mistake renders (about 240 at 128 px), and never fewer than four per setup: a
   // diagnosis holds one mistake's full renders of every setup at once.
-  const std::size_t image_bytes = image->rgba.size() * sizeof(float) + image->covered.size();
+  const std::size_t image_bytes = image.rgba.size() * sizeof(float) + image.covered.size();
   const std::size_t kept =
       std::max<std::size_t>((64u << 20) / std::max<std::size_t>(image_bytes, 1), 4 * setups_.size() + 4);
   while (mistake_cache_.size() >= kept && !mistake_order_.empty()) {
@@ -181,7 +189,7 @@ const Image* RenderStore::mistake_render(std::size_t mistake, std::size_t setup,
     mistake_order_.pop_front();
   }
   mistake_order_.push_back(key);
-  return &mistake_cache_.emplace(key, std::pair{std::move(*image), std::prev(mistake_order_.end())})
+  return &mistake_cache_.emplace(key, std::pair{std::move(image), std::prev(mistake_order_.end())})
               .first->second.first;
 }
 

@@ -88,11 +88,15 @@ class RenderStore final : public judge::MistakeRenders {
     bool build_failed = false;
   };
   std::map<std::size_t, MistakeProgram> mistake_programs_;
+  // A mistake's sources, read on first use (the program is built on its first render not on disk).
+  MistakeProgram& mistake_program(std::size_t mistake);
   // The library mistakes' renders in memory, oldest dropped past a budget (the disk cache keeps
   // them all): a worker would otherwise hold hundreds of them for the whole class.
   using MistakeKey = std::tuple<std::size_t, std::size_t, std::string>;
   std::list<MistakeKey> mistake_order_;  // least recently used first
   std::map<MistakeKey, std::pair<Image, std::list<MistakeKey>::iterator>> mistake_cache_;
+  // Keeps a mistake's render in memory, dropping the least recently used past the budget.
+  const Image* keep_mistake_render(const MistakeKey& key, Image image);
   std::size_t renders_ = 0;
 };
 
