@@ -82,7 +82,7 @@ TEST_P(SampleTest, GetsItsLabelledVerdictAndWrongTerms) {
   // A geometry mistake leaves the lighting untested rather than blaming it.
   if (wrong.contains("geometry")) {
     for (const TermReport& term : report.terms) {
-      if (term.name != "geometry") {
+      if (term.term != spec::Term::geometry) {
         EXPECT_EQ(term.status, TermStatus::untested);
       }
     }

@@ -31,7 +31,7 @@ Report wrong_specular() {
   r.resolution = 128;
   for (const char* name : {"ambient", "diffuse", "specular"}) {
     TermReport t;
-    t.name = name;
+    t.term = *spec::parse_term(name);
     t.status = std::string(name) == "specular" ? TermStatus::wrong : TermStatus::ok;
     t.worst_scene = "sphere/key";
     r.terms.push_back(t);

@@ -29,14 +29,14 @@ Report sample_report() {
   r.seconds = 1.23456;
 
   TermReport ambient;
-  ambient.name = "ambient";
+  ambient.term = spec::Term::ambient;
   ambient.status = TermStatus::ok;
   ambient.weight = 2;
   ambient.setups_judged = 5;
   ambient.tolerance = 0.0118f;
   ambient.max_fail_fraction = 0.01f;
   TermReport diffuse;
-  diffuse.name = "diffuse";
+  diffuse.term = spec::Term::diffuse;
   diffuse.status = TermStatus::wrong;
   diffuse.weight = 4;
   diffuse.setups_judged = 5;
@@ -46,7 +46,7 @@ Report sample_report() {
   diffuse.worst_excess = 0.3f;
   diffuse.tolerance = 0.0118f;
   TermReport specular;
-  specular.name = "specular";
+  specular.term = spec::Term::specular;
   specular.status = TermStatus::untested;
   specular.weight = 4;
   r.terms = {ambient, diffuse, specular};

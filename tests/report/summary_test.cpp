@@ -82,7 +82,7 @@ Report graded(const std::vector<std::pair<std::string, double>>& weights) {
   double total = 0;
   for (const auto& [name, weight] : weights) {
     TermReport t;
-    t.name = name;
+    t.term = *spec::parse_term(name);
     t.status = TermStatus::ok;
     t.weight = weight;
     r.terms.push_back(t);

@@ -22,7 +22,7 @@ enum class Verdict { pass, fail, compile_error, link_error, interface_error, tim
 const char* verdict_name(Verdict verdict);
 
 struct TermReport {
-  std::string name;  // "ambient", ..., "geometry"
+  spec::Term term = spec::Term::geometry;
   TermStatus status = TermStatus::untested;
   double weight = 0;
   std::size_t setups_judged = 0;

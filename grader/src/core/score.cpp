@@ -12,7 +12,7 @@ bool named_by_error(const Report& report, std::optional<spec::Term> term) {
 std::vector<bool> earned_terms(const Report& report) {
   std::vector<bool> earned;
   for (const TermReport& term : report.terms)
-    earned.push_back(term.status == TermStatus::ok && !named_by_error(report, spec::parse_term(term.name)));
+    earned.push_back(term.status == TermStatus::ok && !named_by_error(report, term.term));
   const bool unblamed = named_by_error(report, std::nullopt);
   const bool all_earned = std::all_of(earned.begin(), earned.end(), [](bool e) { return e; });
   if (unblamed && all_earned) {

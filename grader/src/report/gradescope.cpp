@@ -17,10 +17,10 @@ void write_finding(std::ostringstream& out, const Finding& f) {
 }
 
 // What a student reads under a test: the findings on that term, each with its hint.
-std::string term_output(const Report& report, const std::string& term) {
+std::string term_output(const Report& report, spec::Term term) {
   std::ostringstream out;
   for (const Finding& f : report.findings)
-    if (f.term && spec::term_name(*f.term) == term) write_finding(out, f);
+    if (f.term == term) write_finding(out, f);
   return out.str();
 }
 
@@ -46,13 +46,12 @@ nlohmann::json gradescope_results(const Report& report) {
     }
   // The test that pays for an error no term is blamed for: ok, named by no error, yet not earned.
   auto docked = [&](std::size_t i) {
-    return !earned[i] && scored[i]->status == TermStatus::ok &&
-           !named_by_error(report, spec::parse_term(scored[i]->name));
+    return !earned[i] && scored[i]->status == TermStatus::ok && !named_by_error(report, scored[i]->term);
   };
 
   bool geometry_wrong = false;
   for (const TermReport& term : report.terms)
-    geometry_wrong |= term.name == "geometry" && term.status == TermStatus::wrong;
+    geometry_wrong |= term.term == spec::Term::geometry && term.status == TermStatus::wrong;
   nlohmann::json tests = nlohmann::json::array();
   double max_so_far = 0;
   for (std::size_t i = 0; i < scored.size(); ++i) {
@@ -63,11 +62,11 @@ nlohmann::json gradescope_results(const Report& report) {
     const double max_score = i + 1 == scored.size() ? rounded(report.max_score - max_so_far) : rounded(share);
     max_so_far += max_score;
     nlohmann::json t;
-    t["name"] = term.name;
+    t["name"] = spec::term_name(term.term);
     t["max_score"] = max_score;
     t["score"] = earned[i] ? max_score : 0.0;
     t["status"] = earned[i] ? "passed" : "failed";
-    std::string output = term_output(report, term.name);
+    std::string output = term_output(report, term.term);
     if (docked(i))
       output +=
           "This term is right, but the whole picture is wrong in a way no single term explains (see the "
@@ -101,7 +100,7 @@ nlohmann::json gradescope_results(const Report& report) {
   }
   for (const Finding& f : report.findings) {
     bool has_test = false;
-    for (const TermReport* term : scored) has_test |= f.term && term->name == spec::term_name(*f.term);
+    for (const TermReport* term : scored) has_test |= f.term == term->term;
     if (!has_test) write_finding(general, f);
   }
   out["output"] = general.str();

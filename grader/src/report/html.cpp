@@ -394,8 +394,9 @@ std::string submission_html(const Report& report) {
   if (!report.terms.empty()) {
     body << "<section id=\"terms\">\n<h2>Terms</h2>\n<ul class=\"terms\">\n";
     for (const TermReport& term : report.terms)
-      body << "<li data-term=\"" << esc(term.name) << "\">" << esc(term.name) << ": <span class=\"status-"
-           << term_status_name(term.status) << "\">" << term_status_name(term.status) << "</span></li>\n";
+      body << "<li data-term=\"" << spec::term_name(term.term) << "\">" << spec::term_name(term.term)
+           << ": <span class=\"status-" << term_status_name(term.status) << "\">"
+           << term_status_name(term.status) << "</span></li>\n";
     body << "</ul>\n</section>\n";
   }
   body << diagnostics_section(report) << findings_section(report);

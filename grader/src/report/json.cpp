@@ -69,7 +69,7 @@ nlohmann::json to_json(const Report& report) {
     }
     t["tolerance"] = {{"absolute", number(term.tolerance)},
                       {"max_fail_fraction", number(term.max_fail_fraction)}};
-    terms[term.name] = t;
+    terms[spec::term_name(term.term)] = t;
   }
   out["terms"] = terms;
   nlohmann::json scenes = nlohmann::json::object();

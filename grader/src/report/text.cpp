@@ -29,7 +29,8 @@ std::string summary(const Report& report, bool colour) {
       << score << ")\n";
   for (const TermReport& term : report.terms) {
     const char* code = term.status == TermStatus::ok ? "32" : term.status == TermStatus::wrong ? "31" : "33";
-    out << "  " << term.name << std::string(term.name.size() < 10 ? 10 - term.name.size() : 1, ' ')
+    const std::string name = spec::term_name(term.term);
+    out << "  " << name << std::string(name.size() < 10 ? 10 - name.size() : 1, ' ')
         << paint(code, term_status_name(term.status)) << "\n";
   }
   // A mistake that makes several terms wrong has a finding per term with the same words:

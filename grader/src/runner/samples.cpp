@@ -77,7 +77,7 @@ SampleOutcome compare_with_expectation(const Sample& sample, const Report& repor
   SampleOutcome outcome;
   outcome.got_verdict = verdict_name(report.verdict);
   for (const TermReport& term : report.terms)
-    if (term.status == TermStatus::wrong) outcome.got_wrong.insert(term.name);
+    if (term.status == TermStatus::wrong) outcome.got_wrong.insert(spec::term_name(term.term));
   for (const Finding& f : report.findings)
     if (f.severity == Severity::error) outcome.got_codes.insert(report::code_name(f.code));
   outcome.matches = outcome.got_verdict == sample.verdict && outcome.got_wrong == sample.wrong &&

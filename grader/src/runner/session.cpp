@@ -379,7 +379,7 @@ Report Session::report_of(Grading& g) const {
     report.terms.clear();
     for (const judge::TermVerdict& v : judgement.terms) {
       TermReport term;
-      term.name = spec::term_name(v.term);
+      term.term = v.term;
       term.status = v.status;
       term.weight = task_.judged(v.term)->weight;
       term.setups_judged = v.setups_judged;

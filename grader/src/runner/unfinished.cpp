@@ -11,7 +11,7 @@ Report untested_report(const spec::Task& task, const std::string& submission) {
   report.max_score = task.max_score;
   for (const spec::JudgedTerm& judged : task.terms) {
     TermReport term;
-    term.name = spec::term_name(judged.term);
+    term.term = judged.term;
     term.status = TermStatus::untested;
     term.weight = judged.weight;
     report.terms.push_back(term);

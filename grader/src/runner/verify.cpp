@@ -86,7 +86,7 @@ std::expected<TaskVerification, GraderError> verify_task(const spec::Task& whole
     row.scoped = scoped;
     row.got_verdict = verdict_name(report.verdict);
     for (const TermReport& term : report.terms)
-      if (term.status == TermStatus::wrong) row.got_wrong.insert(term.name);
+      if (term.status == TermStatus::wrong) row.got_wrong.insert(spec::term_name(term.term));
     std::set<std::string> expected;
     for (spec::Term term : mistake.terms) expected.insert(spec::term_name(term));
     row.detected = report.verdict == Verdict::fail && row.got_wrong == expected;
@@ -101,7 +101,7 @@ std::expected<TaskVerification, GraderError> verify_task(const spec::Task& whole
     row.seconds = report.seconds;
     row.weakest_fail_fraction = 1.0;
     for (const TermReport& term : report.terms)
-      if (expected.contains(term.name))
+      if (expected.contains(spec::term_name(term.term)))
         row.weakest_fail_fraction = std::min(row.weakest_fail_fraction, term.fail_fraction);
     if (callbacks.on_mistake) callbacks.on_mistake(row);
     result.mistakes.push_back(std::move(row));
