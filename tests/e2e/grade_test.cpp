@@ -784,8 +784,10 @@ TEST(GradeClass, TwoHundredSubmissionsSurviveAKillAndResumeWithNothingLost) {
   setenv("GRADER_FAULT_INJECTION", faults.c_str(), 1);
   const pid_t child = fork();
   if (child == 0) {
+    // 6 s: long enough that a correct submission on a fresh worker never reaches it on a loaded
+    // two-core machine (at 3 s one did, once in a run beside two builds), short for the loops.
     execl(GRADER_BINARY, GRADER_BINARY, "grade", "phong", root.c_str(), "--out", out.c_str(), "--timeout",
-          "3", "--gradescope", static_cast<char*>(nullptr));
+          "6", "--gradescope", static_cast<char*>(nullptr));
     _exit(127);
   }
   auto reports = [&] {
@@ -807,7 +809,7 @@ TEST(GradeClass, TwoHundredSubmissionsSurviveAKillAndResumeWithNothingLost) {
   ASSERT_LT(before.size(), expected.size());
 
   CommandResult resumed =
-      grader("grade phong " + root.string() + " --out " + out.string() + " --timeout 3 --gradescope",
+      grader("grade phong " + root.string() + " --out " + out.string() + " --timeout 6 --gradescope",
              "GRADER_FAULT_INJECTION=" + faults);
   unsetenv("GRADER_FAULT_INJECTION");
   ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
