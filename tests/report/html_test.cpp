@@ -36,7 +36,7 @@ Report wrong_specular() {
     t.worst_scene = "sphere/key";
     r.terms.push_back(t);
   }
-  r.scenes = {{"sphere/key", {"specular"}}, {"cube/rim", {}}};
+  r.scenes = {{"sphere/key", {spec::Term::specular}}, {"cube/rim", {}}};
   Finding f;
   f.term = spec::Term::specular;
   f.code = MistakeCode{"specular.reflect_or_view_sign"};

@@ -38,7 +38,7 @@ struct TermReport {
 // One scene under one light setup: which terms it found wrong.
 struct SceneReport {
   std::string name;  // "scene/light"
-  std::vector<std::string> wrong;
+  std::vector<spec::Term> wrong;
 };
 
 // A shader file as the grader read it, so that diagnostics can be shown in place (HTML).

@@ -356,7 +356,10 @@ std::string gallery_section(const Report& report) {
     std::string wrong;
     for (const SceneReport& scene : report.scenes)
       if (scene.name == setup)
-        for (const std::string& term : scene.wrong) wrong += (wrong.empty() ? "" : ", ") + term;
+        for (spec::Term term : scene.wrong) {
+          if (!wrong.empty()) wrong += ", ";
+          wrong += spec::term_name(term);
+        }
     out << pass_row(
         setup, "full",
         scene_words(setup) + (wrong.empty() ? std::string(": no term wrong here") : ": wrong here: " + wrong),

@@ -73,7 +73,11 @@ nlohmann::json to_json(const Report& report) {
   }
   out["terms"] = terms;
   nlohmann::json scenes = nlohmann::json::object();
-  for (const SceneReport& scene : report.scenes) scenes[scene.name] = {{"wrong", scene.wrong}};
+  for (const SceneReport& scene : report.scenes) {
+    nlohmann::json wrong = nlohmann::json::array();
+    for (spec::Term term : scene.wrong) wrong.push_back(spec::term_name(term));
+    scenes[scene.name] = {{"wrong", wrong}};
+  }
   out["scenes"] = scenes;
   nlohmann::json findings = nlohmann::json::array();
   for (const Finding& f : report.findings) {

@@ -372,7 +372,7 @@ Report Session::report_of(Grading& g) const {
         const bool cleared = std::any_of(judgement.terms.begin(), judgement.terms.end(), [&](const auto& v) {
           return v.term == check.term && v.status != TermStatus::wrong;
         });
-        if (check.status == TermStatus::wrong && !cleared) scene.wrong.push_back(spec::term_name(check.term));
+        if (check.status == TermStatus::wrong && !cleared) scene.wrong.push_back(check.term);
       }
       report.scenes.push_back(std::move(scene));
     }

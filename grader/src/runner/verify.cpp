@@ -94,8 +94,9 @@ std::expected<TaskVerification, GraderError> verify_task(const spec::Task& whole
     row.named = std::any_of(report.findings.begin(), report.findings.end(),
                             [&](const Finding& f) { return report::code_name(f.code) == mistake.code; });
     for (const SceneReport& scene : report.scenes) {
-      const bool shows = std::any_of(scene.wrong.begin(), scene.wrong.end(),
-                                     [&](const std::string& term) { return expected.contains(term); });
+      const bool shows = std::any_of(scene.wrong.begin(), scene.wrong.end(), [&](spec::Term term) {
+        return expected.contains(spec::term_name(term));
+      });
       if (shows) row.detected_by.push_back(scene.name);
     }
     row.seconds = report.seconds;
