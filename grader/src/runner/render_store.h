@@ -37,6 +37,8 @@ class RenderStore final : public judge::MistakeRenders {
   const std::vector<plan::Setup>& setups() const { return setups_; }
   int width() const { return width_; }
   const RenderCache& cache() const { return cache_; }
+  // The engine's description, as reports name the renderer.
+  const std::string& renderer() const { return renderer_; }
 
   // The reference solution's render of one pass (drawn once, then kept).
   const Image& reference_render(std::size_t setup, const plan::Pass& pass);

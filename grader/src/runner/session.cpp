@@ -110,7 +110,6 @@ std::expected<std::unique_ptr<Session>, GraderError> Session::open(const spec::T
         GraderError{"no rendering backend: " + std::string(engine::backend_name(options.backend)) + ": " +
                     engine.error()});
   session->engine_ = std::move(*engine);
-  session->renderer_ = session->engine_->description();
   session->store_ =
       std::make_unique<RenderStore>(session->task_, *session->engine_,
                                     plan::setups(session->task_, size, size), size, size, options.cache_dir);
@@ -248,7 +247,7 @@ bool Session::compile(Grading& g) {
     d.where.file = g.names[i];
     d.severity = Severity::info;
     d.source = "driver";
-    d.message = "this GL driver (" + renderer_ +
+    d.message = "this GL driver (" + renderer() +
                 ") accepts this file, but GLSL 3.30 core does not: "
                 "other drivers will refuse it too";
     g.diagnostics.push_back(d);
@@ -356,7 +355,7 @@ bool Session::write_images(Grading& g) {
 Report Session::report_of(Grading& g) const {
   const Submission& s = g.submission;
   Report report = untested_report(task_, s.folder.empty() ? s.vertex_path + " " + s.fragment_path : s.folder);
-  report.renderer = renderer_;
+  report.renderer = renderer();
   report.resolution = store_->width();
   report.verdict = g.verdict;
   report.diagnostics = std::move(g.diagnostics);

@@ -23,7 +23,7 @@ class Session {
   Report check(const Submission& submission) { return check(submission, options_.out_dir); }
   // The same, with the images (CheckOptions::images) written to `out_dir` (none when empty).
   Report check(const Submission& submission, const std::string& out_dir);
-  const std::string& renderer() const { return renderer_; }
+  const std::string& renderer() const { return store_->renderer(); }
   const RenderCache& cache() const { return store_->cache(); }
   const std::vector<plan::Setup>& setups() const { return store_->setups(); }
   int resolution() const { return store_->width(); }
@@ -55,7 +55,6 @@ class Session {
   spec::Task task_;
   CheckOptions options_;
   std::unique_ptr<engine::Engine> engine_;
-  std::string renderer_;
   std::unique_ptr<RenderStore> store_;
 };
 
