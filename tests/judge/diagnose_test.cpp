@@ -55,7 +55,7 @@ spec::Task task_with_mistakes() {
 // The submission's renders of one setup: its diffuse alone and its full picture.
 std::vector<SetupRenders> submission(float diffuse, float full) {
   SetupRenders setup;
-  setup.label = "square/key";
+  setup.name = {"square", "key"};
   setup.passes.push_back({plan::isolated_pass(Term::diffuse), flat(diffuse), flat(diffuse)});
   setup.passes.push_back({plan::full_pass(), flat(full), flat(full)});
   return {setup};
@@ -78,7 +78,7 @@ Finding diffuse_finding() {
   f.term = Term::diffuse;
   f.code = TermFaultCode{Term::diffuse, TermFault::wrong};
   f.message = "Your diffuse term differs.";
-  f.scene = "square/key";
+  f.scene = spec::SetupName{"square", "key"};
   return f;
 }
 

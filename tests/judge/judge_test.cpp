@@ -96,7 +96,7 @@ Image render(const Shader& shader, const plan::Pass& pass) {
 
 SetupRenders renders_of(const spec::Task& task, const Shader& submission, bool with_pair = false) {
   SetupRenders renders;
-  renders.label = "sphere/key";
+  renders.name = {"sphere", "key"};
   std::vector<plan::Pass> passes = plan::standard_passes(task);
   if (with_pair) passes.push_back(plan::pair_pass(Term::ambient, Term::diffuse));
   const Shader reference;
@@ -159,7 +159,7 @@ TEST(JudgeSetup, StandardPassesAreNamedAsTheJudgeExpects) {
 TEST(JudgeSetup, IdenticalSubmissionPasses) {
   const spec::Task task = tiny_task();
   const SetupJudgement j = judge_setup(task, renders_of(task, Shader{}));
-  EXPECT_EQ(j.label, "sphere/key");
+  EXPECT_EQ(spec::setup_label(j.name), "sphere/key");
   ASSERT_EQ(j.terms.size(), 2u);
   for (const TermCheck& c : j.terms) {
     EXPECT_EQ(c.status, Status::ok) << spec::term_name(c.term);
@@ -219,12 +219,12 @@ TEST(JudgeSetup, NegativeDiffuseIsWrongAndAmbientOk) {
   const TermVerdict& v = verdict_of(all, Term::diffuse);
   EXPECT_EQ(v.status, Status::wrong);
   EXPECT_EQ(v.how, TermFault::negative);
-  EXPECT_EQ(v.worst_setup, "sphere/key");
+  EXPECT_EQ(spec::setup_label(v.worst_setup), "sphere/key");
   const Finding* f = finding(all, "diffuse.negative");
   ASSERT_NE(f, nullptr) << codes(all);
   EXPECT_EQ(f->term, spec::Term::diffuse);
   EXPECT_EQ(f->severity, Severity::error);
-  EXPECT_EQ(f->scene, "sphere/key");
+  EXPECT_EQ(spec::setup_label(f->scene), "sphere/key");
   ASSERT_TRUE(f->pixel.has_value());
   ASSERT_TRUE(f->actual.has_value());
   EXPECT_LT((*f->actual)[0], 0.0f);
@@ -311,7 +311,7 @@ TEST(JudgeSetup, DarkPassThatIsNotDarkIsUncontrolledLight) {
   ASSERT_NE(f, nullptr) << codes(all);
   EXPECT_EQ(f->severity, Severity::error);
   EXPECT_EQ(f->term, spec::Term::ambient);
-  EXPECT_EQ(f->scene, "sphere/key");
+  EXPECT_EQ(spec::setup_label(f->scene), "sphere/key");
   ASSERT_TRUE(f->actual.has_value());
   EXPECT_NEAR((*f->actual)[0], 0.2f, 1e-6f);
   ASSERT_TRUE(f->expected.has_value());
@@ -432,15 +432,15 @@ TEST(JudgeCombine, WrongInOneSetupOfTwoIsWrong) {
   Shader unclamped;
   unclamped.diffuse = [](int x, int) { return (static_cast<float>(x) - 8.5f) / 6.0f * 0.6f; };
   SetupRenders good = renders_of(task, Shader{});
-  good.label = "sphere/front";
+  good.name = {"sphere", "front"};
   SetupRenders bad = renders_of(task, unclamped);
-  bad.label = "sphere/back";
+  bad.name = {"sphere", "back"};
   const Judgement all = combine(task, {judge_setup(task, good), judge_setup(task, bad)});
   const TermVerdict& diffuse = verdict_of(all, Term::diffuse);
   EXPECT_EQ(diffuse.status, Status::wrong);
   EXPECT_EQ(diffuse.setups_judged, 2u);
   EXPECT_EQ(diffuse.setups_wrong, 1u);
-  EXPECT_EQ(diffuse.worst_setup, "sphere/back");
+  EXPECT_EQ(spec::setup_label(diffuse.worst_setup), "sphere/back");
   EXPECT_EQ(verdict_of(all, Term::ambient).setups_judged, 2u);
   EXPECT_EQ(verdict_of(all, Term::ambient).status, Status::ok);
 }
@@ -580,7 +580,7 @@ spec::Task three_term_task() {
 SetupRenders three_term_renders(const spec::Task& task, const std::function<float(Term, int, int)>& reference,
                                 const PassShade& submission) {
   SetupRenders renders;
-  renders.label = "scene/light";
+  renders.name = {"scene", "light"};
   for (const plan::Pass& pass : plan::standard_passes(task)) {
     Image expected(kSize, kSize), actual(kSize, kSize);
     for (int y = 0; y < kSize; ++y) {
@@ -667,14 +667,14 @@ TEST(TermFinding, ANonFiniteTermSaysHowManyPixelsWhereAndWhetherNanOrInf) {
   v.term = Term::specular;
   v.status = Status::wrong;
   v.how = TermFault::nan;
-  v.worst_setup = "sphere/key";
+  v.worst_setup = spec::SetupName{"sphere", "key"};
   v.worst_non_finite = 37;
   const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
   v.pixel = PixelReport{12, 40, {0.1f, 0.2f, 0.3f}, {nan, nan, nan}, nan, 0.025f};
   Finding f = term_finding(v);
   EXPECT_EQ(report::code_name(f.code), "specular.nan");
   EXPECT_EQ(f.term, spec::Term::specular);
-  EXPECT_EQ(f.scene, "sphere/key");
+  EXPECT_EQ(spec::setup_label(f.scene), "sphere/key");
   EXPECT_NE(f.message.find("NaN or Inf"), std::string::npos) << f.message;
   EXPECT_NE(f.message.find("37 pixels"), std::string::npos) << f.message;
   EXPECT_NE(f.message.find("sphere/key"), std::string::npos) << f.message;
@@ -701,7 +701,7 @@ TEST(TermFinding, AWrongTermGivesTheToleranceAtItsWorstPixel) {
   v.term = Term::diffuse;
   v.status = Status::wrong;
   v.how = TermFault::wrong;
-  v.worst_setup = "sphere/key";
+  v.worst_setup = spec::SetupName{"sphere", "key"};
   v.fail_fraction = 0.2;
   v.pixel = PixelReport{3, 4, {0.5f, 0.5f, 0.5f}, {0.1f, 0.1f, 0.1f}, 0.4f, 0.0312f};
   const Finding f = term_finding(v);

@@ -50,7 +50,7 @@ Image row(const std::vector<std::optional<float>>& values) {
 SetupRenders isolated_renders(const std::vector<std::vector<std::optional<float>>>& references,
                               const std::vector<std::vector<std::optional<float>>>& submissions) {
   SetupRenders renders;
-  renders.label = "row/key";
+  renders.name = {"row", "key"};
   const Term terms[] = {Term::ambient, Term::diffuse, Term::specular};
   for (std::size_t t = 0; t < 3; ++t)
     renders.passes.push_back({plan::isolated_pass(terms[t]), row(references[t]), row(submissions[t]), {}});
@@ -177,7 +177,7 @@ TEST(PairRule, NeitherHidingTheErrorBlamesBothTogether) {
   spec::Task task = three_terms();
   task.terms.pop_back();  // ambient and diffuse
   SetupRenders renders;
-  renders.label = "row/key";
+  renders.name = {"row", "key"};
   const Image ambient = row({0.1f, 0.1f, 0.1f}), diffuse = row({0.5f, 0.5f, 0.5f});
   renders.passes.push_back({plan::isolated_pass(Term::ambient), ambient, ambient, {}});
   renders.passes.push_back({plan::isolated_pass(Term::diffuse), diffuse, diffuse, {}});
@@ -217,9 +217,9 @@ TEST(TermRule, AWrongTermIsClassifiedInOrder) {
   EXPECT_EQ(classify_wrong_term(wrong, lit, row({0.4f, -0.1f}), floor), TermFault::nan);
 }
 
-SetupJudgement setup_of(const std::string& label, std::vector<TermCheck> checks) {
+SetupJudgement setup_of(const std::string& scene, std::vector<TermCheck> checks) {
   SetupJudgement setup;
-  setup.label = label;
+  setup.name = {scene, "key"};
   setup.terms = std::move(checks);
   return setup;
 }
@@ -234,11 +234,10 @@ TermCheck check_with(Term term, Status status, TermFault how, std::optional<Term
 
 TEST(CombineRules, WrongTogetherIsExplainedByAPartnerWrongAloneElsewhere) {
   const std::vector<SetupJudgement> setups = {
-      setup_of("a/key",
-               {check_with(Term::ambient, Status::wrong, TermFault::wrong_together, Term::diffuse, 5),
-                check_with(Term::diffuse, Status::wrong, TermFault::wrong_together, Term::ambient, 5)}),
-      setup_of("b/key", {check_with(Term::ambient, Status::ok, TermFault::wrong, std::nullopt, 0),
-                         check_with(Term::diffuse, Status::wrong, TermFault::wrong, std::nullopt, 30)})};
+      setup_of("a", {check_with(Term::ambient, Status::wrong, TermFault::wrong_together, Term::diffuse, 5),
+                     check_with(Term::diffuse, Status::wrong, TermFault::wrong_together, Term::ambient, 5)}),
+      setup_of("b", {check_with(Term::ambient, Status::ok, TermFault::wrong, std::nullopt, 0),
+                     check_with(Term::diffuse, Status::wrong, TermFault::wrong, std::nullopt, 30)})};
   const std::set<Term> wrong_alone = terms_wrong_alone(setups);
   EXPECT_EQ(wrong_alone, (std::set<Term>{Term::diffuse}));
   EXPECT_TRUE(explained_elsewhere(setups[0].terms[0], wrong_alone));
@@ -252,7 +251,7 @@ TEST(CombineRules, WrongTogetherIsExplainedByAPartnerWrongAloneElsewhere) {
   const TermVerdict diffuse = judge_term_over_setups(task.terms[1], setups, wrong_alone);
   EXPECT_EQ(diffuse.status, Status::wrong);
   EXPECT_EQ(diffuse.setups_wrong, 2u);
-  EXPECT_EQ(diffuse.worst_setup, "b/key");  // 30% there, 5% in a/key
+  EXPECT_EQ(spec::setup_label(diffuse.worst_setup), "b/key");  // 30% there, 5% in a/key
   EXPECT_EQ(diffuse.how, TermFault::wrong);
   EXPECT_DOUBLE_EQ(diffuse.fail_fraction, 0.3);
   const TermVerdict specular = judge_term_over_setups(task.terms[2], setups, wrong_alone);
@@ -262,12 +261,12 @@ TEST(CombineRules, WrongTogetherIsExplainedByAPartnerWrongAloneElsewhere) {
 TEST(CombineRules, UncontrolledLightWithoutEmissionOrAmbientBlamesTheFirstTermJudged) {
   spec::Task task = three_terms();
   task.terms.erase(task.terms.begin());  // diffuse and specular
-  SetupJudgement lit = setup_of("b/key", {});
+  SetupJudgement lit = setup_of("b", {});
   lit.uncontrolled_light = true;
   lit.dark.worst = PixelReport{3, 4, {0.0f, 0.0f, 0.0f}, {0.2f, 0.2f, 0.2f}, 0.2f, 0.01f};
   SetupJudgement also = lit;
-  also.label = "c/key";
-  const std::vector<SetupJudgement> setups = {setup_of("a/key", {}), lit, also};
+  also.name = {"c", "key"};
+  const std::vector<SetupJudgement> setups = {setup_of("a", {}), lit, also};
   std::vector<TermVerdict> verdicts(2);
   verdicts[0].term = Term::diffuse;
   verdicts[0].status = Status::ok;
@@ -277,22 +276,22 @@ TEST(CombineRules, UncontrolledLightWithoutEmissionOrAmbientBlamesTheFirstTermJu
   ASSERT_TRUE(f.has_value());
   EXPECT_EQ(f->code, FindingCode{Rule::light_uncontrolled});
   EXPECT_EQ(f->term, spec::Term::diffuse);
-  EXPECT_EQ(f->scene, "b/key");  // the first setup that shows it
+  EXPECT_EQ(spec::setup_label(f->scene), "b/key");  // the first setup that shows it
   ASSERT_TRUE(f->pixel.has_value());
   EXPECT_EQ((*f->pixel)[0], 3);
   EXPECT_EQ(verdicts[0].status, Status::wrong);
   EXPECT_EQ(verdicts[1].status, Status::ok);
-  EXPECT_FALSE(blame_uncontrolled_light(task, {setup_of("a/key", {})}, verdicts).has_value());
+  EXPECT_FALSE(blame_uncontrolled_light(task, {setup_of("a", {})}, verdicts).has_value());
 }
 
 TEST(CombineRules, CombinedWrongIsAddedOnce) {
-  std::vector<SetupJudgement> setups = {setup_of("a/key", {}), setup_of("b/key", {})};
-  setups[0].findings.push_back(combined_wrong("a/key"));
-  setups[1].findings.push_back(combined_wrong("b/key"));
+  std::vector<SetupJudgement> setups = {setup_of("a", {}), setup_of("b", {})};
+  setups[0].findings.push_back(combined_wrong(spec::SetupName{"a", "key"}));
+  setups[1].findings.push_back(combined_wrong(spec::SetupName{"b", "key"}));
   std::vector<Finding> findings;
   add_setup_findings(setups, findings);
   ASSERT_EQ(findings.size(), 1u);
-  EXPECT_EQ(findings[0].scene, "a/key");
+  EXPECT_EQ(spec::setup_label(findings[0].scene), "a/key");
 }
 
 }  // namespace

@@ -178,7 +178,7 @@ TEST_P(ShippedTask, TheGradersOwnNumbersAreFiniteOnEveryScene) {
     meshes.push_back(std::move(*mesh));
   }
   for (const plan::Setup& setup : plan::setups(*task, size, size)) {
-    SCOPED_TRACE(setup.label);
+    SCOPED_TRACE(spec::setup_label(setup.name));
     for (const plan::Pass& pass : plan::standard_passes(*task)) {
       SCOPED_TRACE(pass.name);
       const UniformSet uniforms = plan::pass_uniforms(setup, pass);

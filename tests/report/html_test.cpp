@@ -33,10 +33,10 @@ Report wrong_specular() {
     TermReport t;
     t.term = *spec::parse_term(name);
     t.status = std::string(name) == "specular" ? TermStatus::wrong : TermStatus::ok;
-    t.worst_scene = "sphere/key";
+    t.worst_scene = spec::SetupName{"sphere", "key"};
     r.terms.push_back(t);
   }
-  r.scenes = {{"sphere/key", {spec::Term::specular}}, {"cube/rim", {}}};
+  r.scenes = {{{"sphere", "key"}, {spec::Term::specular}}, {{"cube", "rim"}, {}}};
   Finding f;
   f.term = spec::Term::specular;
   f.code = MistakeCode{"specular.reflect_or_view_sign"};
@@ -44,7 +44,7 @@ Report wrong_specular() {
   f.agreement = 0.998;
   f.message = "r . v has the wrong sign.";
   f.hint = "Reflect the direction in which the light arrives, r = reflect(-l, n).";
-  f.scene = "sphere/key";
+  f.scene = spec::SetupName{"sphere", "key"};
   f.pixel = std::array<int, 2>{64, 32};
   f.expected = std::array<float, 3>{0.9f, 0.9f, 0.9f};
   f.actual = std::array<float, 3>{0.1f, 0.1f, 0.1f};
@@ -74,7 +74,7 @@ TEST(HtmlSubmission, APassGetsTheGreenBanner) {
 
 TEST(HtmlSubmission, AWrongTermShowsItsWordsAndTheScenesWhereItShowsMost) {
   Report r = wrong_specular();
-  r.imaged_setups = {"sphere/key"};
+  r.imaged_setups = {{"sphere", "key"}};
   const std::string html = submission_html(r);
   EXPECT_NE(html.find("Specular is wrong"), std::string::npos);
   EXPECT_NE(html.find("r . v has the wrong sign."), std::string::npos);
@@ -238,8 +238,9 @@ TEST(HeatMap, TolerancePictureRunsFromTheTightestToOpen) {
 }
 
 TEST(ImagePaths, NameTheSetupFolderAndThePass) {
-  EXPECT_EQ(image_path("sphere/key", "specular", "difference"), "sphere-key/specular_difference.png");
-  EXPECT_EQ(image_path("sphere/key", "ambient+diffuse", "reference", "exr"),
+  EXPECT_EQ(image_path(spec::SetupName{"sphere", "key"}, "specular", "difference"),
+            "sphere-key/specular_difference.png");
+  EXPECT_EQ(image_path(spec::SetupName{"sphere", "key"}, "ambient+diffuse", "reference", "exr"),
             "sphere-key/ambient-diffuse_reference.exr");
 }
 

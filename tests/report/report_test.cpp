@@ -41,7 +41,7 @@ Report sample_report() {
   diffuse.weight = 4;
   diffuse.setups_judged = 5;
   diffuse.setups_wrong = 2;
-  diffuse.worst_scene = "sphere/back";
+  diffuse.worst_scene = spec::SetupName{"sphere", "back"};
   diffuse.fail_fraction = 0.25;
   diffuse.worst_excess = 0.3f;
   diffuse.tolerance = 0.0118f;
@@ -57,7 +57,7 @@ Report sample_report() {
   f.code = TermFaultCode{spec::Term::diffuse, TermFault::negative};
   f.message = "Your diffuse light goes below zero.";
   f.hint = "Clamp the cosine: max(dot(n, l), 0.0).";
-  f.scene = "sphere/back";
+  f.scene = spec::SetupName{"sphere", "back"};
   f.pixel = std::array<int, 2>{12, 40};
   f.expected = std::array<float, 3>{0.1f, 0.0f, 0.0f};
   f.actual = std::array<float, 3>{-0.3f, 0.0f, 0.0f};

@@ -46,8 +46,8 @@ TEST(VerifyTable, FailuresSayWhatWasExpected) {
             "detected, but the report does not name diffuse.not_clamped");
   EXPECT_EQ(mistake_failure(true, true, "diffuse.not_clamped", {"diffuse"}), "");
   EXPECT_EQ(
-      oracle_line("sphere-key", "full", 0.001, 0.5, 0),
-      "  sphere-key                     full                0.100% beyond tolerance, worst excess 0.5000, "
+      oracle_line({"sphere", "key"}, "full", 0.001, 0.5, 0),
+      "  sphere/key                     full                0.100% beyond tolerance, worst excess 0.5000, "
       "coverage 0.000%");
 }
 
@@ -63,10 +63,10 @@ TEST(VerifyTable, HeadingsAndTotals) {
 TEST(VerifyTable, TheMatrixMarksTheScenesThatDetectEachMistake) {
   DetectionTable table;
   table.task = "phong";
-  table.setups = {"a", "b", "c"};
+  table.setups = {{"a", "key"}, {"b", "key"}, {"c", "key"}};
   DetectionTable::Row row;
   row.code = "diffuse.not_clamped";
-  row.detected_by = {"a", "c"};
+  row.detected_by = {{"a", "key"}, {"c", "key"}};
   table.rows.push_back(row);
   table.redundant = {"b"};
   table.droppable_together = {"b"};
@@ -74,8 +74,8 @@ TEST(VerifyTable, TheMatrixMarksTheScenesThatDetectEachMistake) {
   EXPECT_EQ(detection_matrix(table),
             "task phong: scenes that detect each mistake\n"
             "  " +
-                pad + ". a\n" + "  " + pad + "  . b\n" + "  " + pad + "    . c\n" + "  diffuse.not_clamped" +
-                std::string(25, ' ') + "  X . X\n" +
+                pad + ". a/key\n" + "  " + pad + "  . b/key\n" + "  " + pad + "    . c/key\n" +
+                "  diffuse.not_clamped" + std::string(25, ' ') + "  X . X\n" +
                 "  redundant: scene b detects no mistake that another scene does not\n");
   table.droppable_together = {"b", "c"};
   EXPECT_NE(detection_matrix(table).find("  together, these scenes could go with no mistake undetected: b, c "

@@ -46,13 +46,13 @@ TEST(Verify, EveryLibraryMistakeIsDetectedAndNamed) {
   const auto gated = std::find_if(verified->mistakes.begin(), verified->mistakes.end(),
                                   [](const MistakeRow& r) { return r.mistake.code == "specular.not_gated"; });
   ASSERT_NE(gated, verified->mistakes.end());
-  EXPECT_EQ(gated->detected_by, std::vector<std::string>{"sphere/back"});
+  EXPECT_EQ(gated->detected_by, (std::vector<spec::SetupName>{{"sphere", "back"}}));
   // The wrong reflection shows only with the light in front, so each setup is needed.
   const auto reflect =
       std::find_if(verified->mistakes.begin(), verified->mistakes.end(),
                    [](const MistakeRow& r) { return r.mistake.code == "specular.reflect_sign"; });
   ASSERT_NE(reflect, verified->mistakes.end());
-  EXPECT_EQ(reflect->detected_by, std::vector<std::string>{"sphere/key"});
+  EXPECT_EQ(reflect->detected_by, (std::vector<spec::SetupName>{{"sphere", "key"}}));
   EXPECT_TRUE(verified->redundant.empty());
 }
 
@@ -86,7 +86,7 @@ TEST(Verify, TheOracleAgreesWithTheReference) {
   ASSERT_TRUE(verified.has_value());
   ASSERT_EQ(verified->oracle.size(), 2u * 5u);  // two setups x (full, dark, three terms)
   for (const OracleRow& row : verified->oracle) {
-    SCOPED_TRACE(row.setup + " " + row.pass);
+    SCOPED_TRACE(spec::setup_label(row.setup) + " " + row.pass);
     EXPECT_TRUE(row.ok);
     EXPECT_EQ(row.non_finite, 0u);
   }
@@ -117,7 +117,7 @@ TEST_F(BrokenReference, TheOracleCatchesAReferenceThatMeansSomethingElse) {
   EXPECT_GT(bad, 0);
   for (const OracleRow& row : verified->oracle) {
     if (row.pass == "diffuse") {
-      EXPECT_FALSE(row.ok) << row.setup;  // negative diffuse where it should be 0
+      EXPECT_FALSE(row.ok) << spec::setup_label(row.setup);  // negative diffuse where it should be 0
     }
   }
 }

@@ -81,7 +81,7 @@ struct Finding {
   FindingCode code;                // every finding sets it
   std::string message;
   std::string hint;
-  std::string scene;                        // "scene/light"; empty when not about one render
+  spec::SetupName scene;                    // empty when not about one render
   std::optional<std::array<int, 2>> pixel;  // x, y from the top left
   std::optional<std::array<float, 3>> expected;
   std::optional<std::array<float, 3>> actual;

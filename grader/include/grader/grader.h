@@ -27,7 +27,7 @@ struct TermReport {
   double weight = 0;
   std::size_t setups_judged = 0;
   std::size_t setups_wrong = 0;
-  std::string worst_scene;
+  spec::SetupName worst_scene;
   double fail_fraction = 0;    // of the object's pixels beyond tolerance, in worst_scene
   float worst_excess = 0;      // how far beyond tolerance the worst pixel is
   std::size_t non_finite = 0;  // NaN or Inf pixels, all setups
@@ -37,7 +37,7 @@ struct TermReport {
 
 // One scene under one light setup: which terms it found wrong.
 struct SceneReport {
-  std::string name;  // "scene/light"
+  spec::SetupName name;
   std::vector<spec::Term> wrong;
 };
 
@@ -61,10 +61,10 @@ struct Report {
   int resolution = 0;
   std::size_t renders = 0;
   double seconds = 0;
-  // For the HTML report, not part of the JSON one: the files read, and the setups ("scene/
-  // light") whose images were written beside the report (report/images.h names them).
+  // For the HTML report, not part of the JSON one: the files read, and the setups whose images
+  // were written beside the report (report/images.h names them).
   std::vector<SourceFile> sources;
-  std::vector<std::string> imaged_setups;
+  std::vector<spec::SetupName> imaged_setups;
 };
 
 // Where the shaders come from: a folder holding the task's files, or two explicit files.

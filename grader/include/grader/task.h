@@ -20,6 +20,17 @@ inline constexpr Term kLightingTerms[] = {Term::ambient, Term::diffuse, Term::sp
 const char* term_name(Term term);
 std::optional<Term> parse_term(const std::string& name);
 
+// One scene under one of its light setups, by the names the task file gives them. It is spelled
+// "scene/light" by setup_label alone (empty for no setup), for the reports and the feedback;
+// nothing splits it.
+struct SetupName {
+  std::string scene;
+  std::string light;
+  bool empty() const { return scene.empty() && light.empty(); }
+  friend bool operator==(const SetupName&, const SetupName&) = default;
+};
+std::string setup_label(const SetupName& name);
+
 enum class LightKind { directional, point, spot };
 const char* light_kind_name(LightKind kind);
 

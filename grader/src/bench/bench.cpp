@@ -301,9 +301,9 @@ json naive(const TaskContext& c, int count, const std::string& submission_folder
     const plan::Setup& setup = setups[static_cast<std::size_t>(i) % setups.size()];
     const plan::Pass& pass = passes[static_cast<std::size_t>(i / 2) % passes.size()];
     const std::string& folder = i % 2 == 0 ? c.task.reference_dir : submission_folder;
-    const ProcessRun run =
-        run_process({c.options.grader_binary, "bench-render", c.task.spec_path, folder, setup.label,
-                     pass.name, "--resolution", std::to_string(c.task.resolution), "--out", out});
+    const ProcessRun run = run_process({c.options.grader_binary, "bench-render", c.task.spec_path, folder,
+                                        spec::setup_label(setup.name), pass.name, "--resolution",
+                                        std::to_string(c.task.resolution), "--out", out});
     if (run.exit_code != 0) ++failures;
     times.push_back(run.seconds);
   }

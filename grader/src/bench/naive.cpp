@@ -27,7 +27,7 @@ int render_one(const std::string& task_name, const std::string& folder, const st
   const std::vector<plan::Setup> setups = plan::setups(*task, size, size);
   const plan::Setup* setup = nullptr;
   for (const plan::Setup& s : setups)
-    if (s.label == setup_label) setup = &s;
+    if (spec::setup_label(s.name) == setup_label) setup = &s;
   if (setup == nullptr) return fail("no setup '" + setup_label + "' in task " + task->name);
   std::optional<plan::Pass> pass;
   for (const plan::Pass& p : plan::standard_passes(*task))

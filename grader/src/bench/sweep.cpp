@@ -64,11 +64,16 @@ std::expected<json, std::string> evaluate(const Point& point, const std::vector<
             ++missed;
             missed_names.push_back(row.mistake.code);
           }
-          detected_by.push_back(row.ok() ? row.detected_by : std::vector<std::string>{});
+          json by = json::array();
+          if (row.ok())
+            for (const spec::SetupName& setup : row.detected_by) by.push_back(spec::setup_label(setup));
+          detected_by.push_back(std::move(by));
         }
         if (weakest_code.empty()) weakest = 0;
         for (const runner::OracleRow& row : verified->oracle)
           if (!row.ok) ++oracle_bad;
+        json setups = json::array();
+        for (const spec::SetupName& setup : verified->setups) setups.push_back(spec::setup_label(setup));
 
         // Time per submission: every sample, the render cache warm from verifying.
         auto session = runner::Session::open(point.task, point.options);
@@ -106,7 +111,7 @@ std::expected<json, std::string> evaluate(const Point& point, const std::vector<
             {"weakest_detection", weakest},
             {"weakest_mistake", weakest_code},
             {"oracle_rows", verified->oracle.size()},
-            {"setups", verified->setups},
+            {"setups", setups},
             {"detected_by", detected_by},
             {"renderer", verified->renderer}};
       },
@@ -120,7 +125,8 @@ spec::Task restricted(const spec::Task& task, const std::vector<std::string>& se
   for (spec::Scene scene : task.scenes) {
     std::vector<std::string> lights;
     for (const std::string& light : scene.lights)
-      if (std::find(setups.begin(), setups.end(), scene.name + "/" + light) != setups.end())
+      if (std::find(setups.begin(), setups.end(), spec::setup_label(spec::SetupName{scene.name, light})) !=
+          setups.end())
         lights.push_back(light);
     if (lights.empty()) continue;
     scene.lights = lights;

@@ -272,7 +272,7 @@ struct VerifyPrinter {
     const std::string line = grader::report::oracle_line(row.setup, row.pass, row.fail_fraction,
                                                          row.worst_excess, row.coverage_mismatch);
     std::cout << grader::report::verify_mark(row.ok, colour) << line << "\n";
-    count(row.ok, "oracle " + row.setup + " " + row.pass, row.ok ? "" : line, 0);
+    count(row.ok, "oracle " + grader::spec::setup_label(row.setup) + " " + row.pass, row.ok ? "" : line, 0);
   }
   // The callbacks of verify_task for `name`, its headings not yet printed.
   grader::runner::VerifyCallbacks callbacks_for(const std::string& name) {

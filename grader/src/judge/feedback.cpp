@@ -66,7 +66,7 @@ Finding term_finding(const TermVerdict& v) {
   f.severity = Severity::error;
   f.term = v.term;
   const std::string name = spec::term_name(v.term);
-  const std::string where = " in scene " + v.worst_setup;
+  const std::string where = " in scene " + spec::setup_label(v.worst_setup);
   f.scene = v.worst_setup;
   if (v.pixel) {
     f.pixel = std::array<int, 2>{v.pixel->x, v.pixel->y};
@@ -136,7 +136,8 @@ Finding term_finding(const TermVerdict& v) {
 void explain_with_mistake(Finding& finding, const spec::Mistake& mistake, double agreement) {
   finding.code = MistakeCode{mistake.code};
   finding.message =
-      mistake.message + (finding.scene.empty() ? "" : " It shows most in scene " + finding.scene + ".");
+      mistake.message +
+      (finding.scene.empty() ? "" : " It shows most in scene " + spec::setup_label(finding.scene) + ".");
   finding.hint = mistake.hint;
   finding.mistake = mistake.code;
   finding.agreement = agreement;

@@ -39,7 +39,7 @@ const ReferenceView& PassRender::view(ValueMode mode, const Image* base) const {
 SetupJudgement judge_setup(const spec::Task& task, const SetupRenders& renders,
                            const std::vector<bool>* nan_blame) {
   SetupJudgement out;
-  out.label = renders.label;
+  out.name = renders.name;
   const std::vector<Term> terms = plan::lighting_terms(task);
 
   // 1. Geometry first: lighting cannot be judged on an object that is somewhere else.
@@ -73,7 +73,7 @@ SetupJudgement judge_setup(const spec::Task& task, const SetupRenders& renders,
   if (out.full_ok || !every_term_ok) return out;
   const bool explained =
       terms.size() >= 2 && blame_hidden_terms_with_pairs(task, renders, base, out.terms, out.pairs_wanted);
-  if (out.pairs_wanted.empty() && !explained) out.findings.push_back(combined_wrong(renders.label));
+  if (out.pairs_wanted.empty() && !explained) out.findings.push_back(combined_wrong(renders.name));
   return out;
 }
 

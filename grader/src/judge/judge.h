@@ -61,7 +61,7 @@ struct PassRender {
 };
 
 struct SetupRenders {
-  std::string label;  // "scene/light"
+  spec::SetupName name;
   std::vector<PassRender> passes;
   const PassRender* find(const std::string& pass_name) const;
 };
@@ -78,7 +78,7 @@ struct TermCheck {
 };
 
 struct SetupJudgement {
-  std::string label;
+  spec::SetupName name;
   std::vector<TermCheck> terms;  // lighting terms and geometry
   bool full_ok = true;
   bool uncontrolled_light = false;  // the dark pass is not dark
@@ -109,8 +109,8 @@ struct TermVerdict {
   Status status = Status::untested;
   std::size_t setups_judged = 0;
   std::size_t setups_wrong = 0;
-  std::string worst_setup;   // where it shows most
-  double fail_fraction = 0;  // there; for a term that is ok, the largest of any setup
+  spec::SetupName worst_setup;  // where it shows most
+  double fail_fraction = 0;     // there; for a term that is ok, the largest of any setup
   float worst_excess = 0;
   std::size_t non_finite = 0;        // all setups together
   std::size_t worst_non_finite = 0;  // in worst_setup

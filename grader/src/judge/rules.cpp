@@ -63,7 +63,7 @@ void blame_wrong_together(Term a, Term b, const Comparison& pair, std::vector<Te
 
 // Takes `check`, the term's worst wrong check so far, from `setup` into the verdict.
 void take_worst(TermVerdict& verdict, const TermCheck& check, const SetupJudgement& setup) {
-  verdict.worst_setup = setup.label;
+  verdict.worst_setup = setup.name;
   verdict.fail_fraction = check.comparison.fail_fraction();
   // A NaN or Inf pixel is beyond any tolerance: the excess is unbounded.
   verdict.worst_excess =
@@ -219,7 +219,7 @@ bool hides_negative(const Image& reference, const Image& partner_reference,
          share_where_zero(partner_reference, failing, floor) < 0.5;
 }
 
-Finding combined_wrong(const std::string& setup) {
+Finding combined_wrong(const spec::SetupName& setup) {
   Finding f;
   f.code = Rule::combined_wrong;
   f.message = "Each lighting term is right on its own, but their sum is not what it should be.";
@@ -292,7 +292,7 @@ std::optional<Finding> blame_uncontrolled_light(const spec::Task& task,
   f.hint =
       "Build every term from the uniforms (ambient is uKa * uLightAmbient) instead of fixed "
       "numbers.";
-  f.scene = setup->label;
+  f.scene = setup->name;
   if (setup->dark.worst) {
     f.pixel = std::array<int, 2>{setup->dark.worst->x, setup->dark.worst->y};
     f.expected = setup->dark.worst->expected;

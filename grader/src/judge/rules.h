@@ -98,7 +98,7 @@ bool hides_negative(const Image& reference, const Image& partner_reference,
                     const std::vector<std::uint8_t>& failing, float floor);
 
 // Every term right alone, the sum wrong, and no pair of terms to blame.
-Finding combined_wrong(const std::string& setup);
+Finding combined_wrong(const spec::SetupName& setup);
 
 // Over all setups (combine), in this order.
 

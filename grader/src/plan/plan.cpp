@@ -48,8 +48,8 @@ std::vector<Setup> setups(const spec::Task& task, int width, int height) {
     for (const std::string& light_name : scene.lights) {
       const spec::Light* light = task.light(light_name);
       const auto l = static_cast<std::size_t>(light - task.lights.data());
-      out.push_back(
-          {s, l, scene.name + "/" + light_name, light->kind, scene::scene_uniforms(scene, *light, aspect)});
+      out.push_back({s, l, spec::SetupName{scene.name, light_name}, light->kind,
+                     scene::scene_uniforms(scene, *light, aspect)});
     }
   }
   return out;

@@ -29,7 +29,7 @@ struct Pass {
 struct Setup {
   std::size_t scene = 0;
   std::size_t light = 0;
-  std::string label;  // "scene/light"
+  spec::SetupName name;
   spec::LightKind light_kind = spec::LightKind::directional;
   UniformSet uniforms;
 };

@@ -169,7 +169,7 @@ std::string image(const std::string& path, const std::string& alt, const char* c
 }
 
 // One pass of one setup: the swap control, reference, submission and heat map side by side.
-std::string pass_row(const std::string& setup, const std::string& pass, const std::string& title,
+std::string pass_row(const spec::SetupName& setup, const std::string& pass, const std::string& title,
                      const std::string& ring) {
   const std::string reference = image_path(setup, pass, "reference");
   const std::string submission = image_path(setup, pass, "submission");
@@ -190,15 +190,13 @@ std::string pass_row(const std::string& setup, const std::string& pass, const st
   return out.str();
 }
 
-bool imaged(const Report& report, const std::string& setup) {
+bool imaged(const Report& report, const spec::SetupName& setup) {
   return std::find(report.imaged_setups.begin(), report.imaged_setups.end(), setup) !=
          report.imaged_setups.end();
 }
 
-std::string scene_words(const std::string& label) {
-  const auto slash = label.find('/');
-  if (slash == std::string::npos) return "scene " + label;
-  return "scene " + label.substr(0, slash) + " under light " + label.substr(slash + 1);
+std::string scene_words(const spec::SetupName& setup) {
+  return "scene " + setup.scene + " under light " + setup.light;
 }
 
 bool is_lighting_term(const std::string& term) {
@@ -244,7 +242,7 @@ std::string findings_section(const Report& report) {
                   ? std::string("on every pixel of every scene")
                   : "on at least " + number(100.0 * f.agreement) + "% of the pixels of every scene")
           << ".</p>\n";
-    std::set<std::string> full_rows;
+    std::vector<spec::SetupName> full_rows;
     for (const Finding* g : group) {
       if (g->scene.empty()) continue;
       const std::string term = g->term ? spec::term_name(*g->term) : "";
@@ -256,8 +254,10 @@ std::string findings_section(const Report& report) {
       out << ".</p>\n";
       if (!imaged(report, g->scene)) continue;
       const std::string ring = marker(*g, report.resolution);
-      if (full_rows.insert(g->scene).second)
+      if (std::find(full_rows.begin(), full_rows.end(), g->scene) == full_rows.end()) {
+        full_rows.push_back(g->scene);
         out << pass_row(g->scene, "full", "The whole picture, " + scene_words(g->scene), ring);
+      }
       if (is_lighting_term(term)) out << pass_row(g->scene, term, "The " + term + " term alone", ring);
     }
     out << "</article>\n";
@@ -352,7 +352,7 @@ std::string gallery_section(const Report& report) {
   if (report.imaged_setups.empty()) return "";
   std::ostringstream out;
   out << "<section id=\"scenes\">\n<h2>Every scene</h2>\n";
-  for (const std::string& setup : report.imaged_setups) {
+  for (const spec::SetupName& setup : report.imaged_setups) {
     std::string wrong;
     for (const SceneReport& scene : report.scenes)
       if (scene.name == setup)

@@ -101,9 +101,13 @@ std::expected<void, std::string> write_image(const std::string& path, int width,
   return {};
 }
 
-std::string image_path(const std::string& setup_label, const std::string& pass, const std::string& kind,
+std::string setup_folder(const spec::SetupName& setup) {
+  return file_name(setup.scene) + "-" + file_name(setup.light);
+}
+
+std::string image_path(const spec::SetupName& setup, const std::string& pass, const std::string& kind,
                        const std::string& extension) {
-  return file_name(setup_label) + "/" + file_name(pass) + "_" + kind + "." + extension;
+  return setup_folder(setup) + "/" + file_name(pass) + "_" + kind + "." + extension;
 }
 
 std::vector<float> difference_heat_map(const Image& reference, const Image& submission,
@@ -152,26 +156,27 @@ std::vector<float> tolerance_picture(const std::vector<float>& tolerance) {
   return rgb;
 }
 
-std::expected<std::vector<std::string>, std::string> write_renders(
+std::expected<std::vector<spec::SetupName>, std::string> write_renders(
     const std::string& dir, const spec::Task& task, const std::vector<judge::SetupRenders>& renders,
     const std::vector<judge::SetupJudgement>& judgements, const ImageOptions& options) {
-  std::vector<std::string> written;
+  std::vector<spec::SetupName> written;
   for (std::size_t s = 0; s < renders.size(); ++s) {
     const judge::SetupRenders& setup = renders[s];
     if (!options.setups.empty() &&
-        std::find(options.setups.begin(), options.setups.end(), setup.label) == options.setups.end())
+        std::find(options.setups.begin(), options.setups.end(), setup.name) == options.setups.end())
       continue;
     const judge::SetupJudgement* judgement = s < judgements.size() ? &judgements[s] : nullptr;
     std::error_code ec;
-    fs::create_directories(fs::path(dir) / file_name(setup.label), ec);
-    if (ec) return std::unexpected("cannot create " + (fs::path(dir) / file_name(setup.label)).string());
-    written.push_back(setup.label);
+    const fs::path folder = fs::path(dir) / setup_folder(setup.name);
+    fs::create_directories(folder, ec);
+    if (ec) return std::unexpected("cannot create " + folder.string());
+    written.push_back(setup.name);
     for (const judge::PassRender& pass : setup.passes) {
       if (!options.passes.empty() &&
           std::find(options.passes.begin(), options.passes.end(), pass.pass.name) == options.passes.end())
         continue;
       auto path = [&](const char* kind, const char* extension) {
-        return (fs::path(dir) / image_path(setup.label, pass.pass.name, kind, extension)).string();
+        return (fs::path(dir) / image_path(setup.name, pass.pass.name, kind, extension)).string();
       };
       const int w = pass.reference.width, h = pass.reference.height;
       for (auto [image, who] :

@@ -14,21 +14,21 @@ namespace grader::report {
 // Where the images of one pass of one setup are, relative to the output folder:
 // "<scene>-<light>/<pass>_<kind>.<ext>", kind one of "reference", "submission", "difference"
 // (the heat map), "tolerance". Every writer and reader of these files goes through here.
-std::string image_path(const std::string& setup_label, const std::string& pass, const std::string& kind,
+std::string image_path(const spec::SetupName& setup, const std::string& pass, const std::string& kind,
                        const std::string& extension = "png");
 
 struct ImageOptions {
-  std::vector<std::string> setups;  // the labels to write; empty: every setup
-  std::vector<std::string> passes;  // the passes to write ("full", "specular", ...); empty: every pass
-  bool exr = false;                 // float EXR of the renders and tolerances as well
+  std::vector<spec::SetupName> setups;  // the setups to write; empty: every setup
+  std::vector<std::string> passes;      // the passes to write ("full", "specular", ...); empty: every pass
+  bool exr = false;                     // float EXR of the renders and tolerances as well
 };
 
 // For each setup and pass: the reference and the submission (PNG, clamped as a display shows
 // them), the difference heat map of the comparison that judged it (difference_heat_map) and
 // the tolerance image (tolerance_picture); with `exr`, the renders and the tolerance as float
 // EXR too, NaN and Inf kept. `judgements` are judge_setup's, in the order of `renders`.
-// Returns the labels of the setups written.
-std::expected<std::vector<std::string>, std::string> write_renders(
+// Returns the setups written.
+std::expected<std::vector<spec::SetupName>, std::string> write_renders(
     const std::string& dir, const spec::Task& task, const std::vector<judge::SetupRenders>& renders,
     const std::vector<judge::SetupJudgement>& judgements, const ImageOptions& options);
 

@@ -63,7 +63,7 @@ nlohmann::json to_json(const Report& report) {
       t["fail_fraction"] = std::round(term.fail_fraction * 1e5) / 1e5;
     }
     if (term.status == TermStatus::wrong) {
-      t["worst_scene"] = term.worst_scene;
+      t["worst_scene"] = spec::setup_label(term.worst_scene);
       t["worst_excess"] = number(term.worst_excess);
       t["non_finite_pixels"] = term.non_finite;
     }
@@ -76,7 +76,7 @@ nlohmann::json to_json(const Report& report) {
   for (const SceneReport& scene : report.scenes) {
     nlohmann::json wrong = nlohmann::json::array();
     for (spec::Term term : scene.wrong) wrong.push_back(spec::term_name(term));
-    scenes[scene.name] = {{"wrong", wrong}};
+    scenes[spec::setup_label(scene.name)] = {{"wrong", wrong}};
   }
   out["scenes"] = scenes;
   nlohmann::json findings = nlohmann::json::array();
@@ -87,7 +87,7 @@ nlohmann::json to_json(const Report& report) {
     j["code"] = code_name(f.code);
     j["message"] = f.message;
     j["hint"] = f.hint;
-    if (!f.scene.empty()) j["scene"] = f.scene;
+    if (!f.scene.empty()) j["scene"] = spec::setup_label(f.scene);
     if (f.pixel) j["pixel"] = {(*f.pixel)[0], (*f.pixel)[1]};
     if (f.expected) j["expected"] = colour(*f.expected);
     if (f.actual) j["actual"] = colour(*f.actual);

@@ -66,12 +66,13 @@ std::string mistake_failure(bool detected, bool named, const std::string& code,
   return "";
 }
 
-std::string oracle_line(const std::string& setup, const std::string& pass, double fail_fraction,
+std::string oracle_line(const spec::SetupName& setup, const std::string& pass, double fail_fraction,
                         double worst_excess, double coverage_mismatch) {
   char line[512];
   std::snprintf(line, sizeof line,
-                "  %-30s %-18s %6.3f%% beyond tolerance, worst excess %.4f, coverage %.3f%%", setup.c_str(),
-                pass.c_str(), fail_fraction * 100, worst_excess, coverage_mismatch * 100);
+                "  %-30s %-18s %6.3f%% beyond tolerance, worst excess %.4f, coverage %.3f%%",
+                spec::setup_label(setup).c_str(), pass.c_str(), fail_fraction * 100, worst_excess,
+                coverage_mismatch * 100);
   return line;
 }
 
@@ -105,14 +106,14 @@ std::string detection_matrix(const DetectionTable& table) {
   for (std::size_t s = 0; s < table.setups.size(); ++s) {
     out.append(2 + 46 + 2 * s, ' ');  // each setup's column a step to the right of the one before
     out += ". ";
-    out += table.setups[s];
+    out += spec::setup_label(table.setups[s]);
     out += "\n";
   }
   for (const DetectionTable::Row& row : table.rows) {
     char line[128];
     std::snprintf(line, sizeof line, "  %-44s ", row.code.c_str());
     out += line;
-    for (const std::string& setup : table.setups) {
+    for (const spec::SetupName& setup : table.setups) {
       const bool here =
           std::find(row.detected_by.begin(), row.detected_by.end(), setup) != row.detected_by.end();
       out += here ? " X" : " .";

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "grader/task.h"
+
 namespace grader::report {
 
 // "ok  " in green, or "BAD " in bold red; plain without colour.
@@ -40,7 +42,7 @@ std::string mistake_failure(bool detected, bool named, const std::string& code,
 
 // One check of the reference against the CPU oracle, without mark or "\n" (it is the JUnit
 // failure as well).
-std::string oracle_line(const std::string& setup, const std::string& pass, double fail_fraction,
+std::string oracle_line(const spec::SetupName& setup, const std::string& pass, double fail_fraction,
                         double worst_excess, double coverage_mismatch);
 
 enum class VerifySection { samples, mistakes, oracle, no_oracle };
@@ -52,10 +54,10 @@ std::string verify_totals(std::size_t passed, std::size_t failed);
 // Which scene detects which mistake, and the scenes that add nothing.
 struct DetectionTable {
   std::string task;
-  std::vector<std::string> setups;  // the columns
+  std::vector<spec::SetupName> setups;  // the columns
   struct Row {
     std::string code;
-    std::vector<std::string> detected_by;  // setups
+    std::vector<spec::SetupName> detected_by;
   };
   std::vector<Row> rows;
   std::vector<std::string> redundant;           // scenes that detect no mistake no other does

@@ -52,7 +52,8 @@ std::vector<Diagnostic> driver_diagnostics(const engine::ProgramBuild& build, co
 report::ImageOptions shown_images(const judge::Judgement& judgement, const std::vector<Finding>& findings,
                                   const std::vector<judge::SetupJudgement>& setups) {
   report::ImageOptions out;
-  auto add = [](std::vector<std::string>& list, const std::string& item) {
+  auto add = [](auto& list, const auto& given) {
+    const typename std::decay_t<decltype(list)>::value_type item(given);
     if (!item.empty() && std::find(list.begin(), list.end(), item) == list.end()) list.push_back(item);
   };
   add(out.passes, "full");
@@ -66,7 +67,7 @@ report::ImageOptions shown_images(const judge::Judgement& judgement, const std::
       add(out.setups, finding.scene);
       if (finding.term) add(out.passes, spec::term_name(*finding.term));
     }
-  if (out.setups.empty() && !setups.empty()) add(out.setups, setups.front().label);
+  if (out.setups.empty() && !setups.empty()) add(out.setups, setups.front().name);
   return out;
 }
 
@@ -92,7 +93,7 @@ struct Session::Grading {
   std::vector<judge::SetupJudgement> setups;
   std::optional<judge::Judgement> judgement;
   // write_images
-  std::vector<std::string> imaged_setups;
+  std::vector<spec::SetupName> imaged_setups;
   Verdict verdict = Verdict::fail;
 };
 
@@ -295,7 +296,7 @@ bool Session::render_and_judge(Grading& g) {
   const std::vector<plan::Setup>& setups = store_->setups();
   g.renders.resize(setups.size());
   for (std::size_t s = 0; s < setups.size(); ++s) {
-    g.renders[s].label = setups[s].label;
+    g.renders[s].name = setups[s].name;
     for (const plan::Pass& pass : plan::standard_passes(task_))
       g.renders[s].passes.push_back(store_->render_submission(g.program, s, pass));
   }
@@ -364,7 +365,7 @@ Report Session::report_of(Grading& g) const {
   if (g.judgement) {
     const judge::Judgement& judgement = *g.judgement;
     for (const judge::SetupJudgement& setup : g.setups) {
-      SceneReport scene{setup.label, {}};
+      SceneReport scene{setup.name, {}};
       for (const judge::TermCheck& check : setup.terms) {
         // A term the whole judgement clears (wrong only together with a term wrong alone
         // elsewhere) is not listed as wrong in any scene either.

@@ -112,16 +112,15 @@ std::expected<TaskVerification, GraderError> verify_task(const spec::Task& whole
   // by another scene too. Scenes that can each be dropped alone may not all go together, so
   // the largest set that can go at once is found as well (greedily, scene order).
   if (!result.mistakes.empty()) {
-    auto scene_of = [](const std::string& setup) { return setup.substr(0, setup.find('/')); };
     std::vector<std::string> scene_names;
-    for (const std::string& setup : result.setups)
-      if (std::find(scene_names.begin(), scene_names.end(), scene_of(setup)) == scene_names.end())
-        scene_names.push_back(scene_of(setup));
+    for (const spec::SetupName& setup : result.setups)
+      if (std::find(scene_names.begin(), scene_names.end(), setup.scene) == scene_names.end())
+        scene_names.push_back(setup.scene);
     // Which scenes detect each mistake.
     std::vector<std::set<std::string>> detecting;
     for (const MistakeRow& row : result.mistakes) {
       std::set<std::string> by;
-      for (const std::string& setup : row.detected_by) by.insert(scene_of(setup));
+      for (const spec::SetupName& setup : row.detected_by) by.insert(setup.scene);
       detecting.push_back(std::move(by));
     }
     auto still_detected = [&](const std::set<std::string>& dropped) {
@@ -166,7 +165,7 @@ std::expected<TaskVerification, GraderError> verify_task(const spec::Task& whole
                                                                             : judge::ValueMode::display;
         const judge::Comparison c =
             judge::compare({&*expected, &reference, &tolerance, task.tolerance.edge_radius, mode});
-        OracleRow row{setup.label,
+        OracleRow row{setup.name,
                       pass.name,
                       c.fail_fraction(),
                       c.worst_excess,

@@ -28,9 +28,9 @@ struct MistakeRow {
   spec::Mistake mistake;
   std::string got_verdict;
   std::set<std::string> got_wrong;
-  bool detected = false;                 // verdict fail with exactly the mistake's terms wrong
-  bool named = false;                    // a finding carries the mistake's code
-  std::vector<std::string> detected_by;  // the setups where one of its terms is wrong
+  bool detected = false;                     // verdict fail with exactly the mistake's terms wrong
+  bool named = false;                        // a finding carries the mistake's code
+  std::vector<spec::SetupName> detected_by;  // the setups where one of its terms is wrong
   double seconds = 0;
   // How plainly it shows: the smallest, over its terms, of the share of pixels beyond tolerance
   // in the setup where the term shows most (wrong needs more than max_fail_fraction).
@@ -44,7 +44,7 @@ struct MistakeRow {
 
 // The CPU oracle against the reference render, for one pass of one setup.
 struct OracleRow {
-  std::string setup;
+  spec::SetupName setup;
   std::string pass;
   double fail_fraction = 0;
   float worst_excess = 0;
@@ -58,7 +58,7 @@ struct TaskVerification {
   std::string renderer;
   std::vector<VerifyRow> rows;
   std::vector<MistakeRow> mistakes;
-  std::vector<std::string> setups;              // every scene/light of the task
+  std::vector<spec::SetupName> setups;          // every scene/light of the task
   std::vector<std::string> redundant;           // scenes that detect no mistake no other scene detects
   std::vector<std::string> droppable_together;  // redundant scenes that could all go at once
   std::vector<OracleRow> oracle;                // empty when the oracle does not know the task

@@ -14,7 +14,7 @@ Result<Task> only_scenes(const Task& task, const std::vector<std::string>& wante
     kept.lights.clear();
     for (const std::string& light : scene.lights) {
       for (std::size_t w = 0; w < wanted.size(); ++w) {
-        if (wanted[w] != scene.name && wanted[w] != scene.name + "/" + light) continue;
+        if (wanted[w] != scene.name && wanted[w] != setup_label(SetupName{scene.name, light})) continue;
         used[w] = true;
         if (std::find(kept.lights.begin(), kept.lights.end(), light) == kept.lights.end())
           kept.lights.push_back(light);

@@ -480,6 +480,8 @@ Result<std::vector<Mistake>> load_mistakes(const Task& task) {
 
 }  // namespace
 
+std::string setup_label(const SetupName& name) { return name.empty() ? "" : name.scene + "/" + name.light; }
+
 const char* term_name(Term term) {
   switch (term) {
     case Term::ambient:
