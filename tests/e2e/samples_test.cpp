@@ -72,10 +72,10 @@ TEST_P(SampleTest, GetsItsLabelledVerdictAndWrongTerms) {
     const std::string code = report::code_name(finding->code);
     if (finding->code == FindingCode{Rule::light_uncontrolled}) {
       EXPECT_TRUE(term == "ambient" || term == "emission") << term;
-    } else if (finding->mistake.empty()) {
+    } else if (const MistakeCode* mistake = explaining_mistake(*finding); mistake == nullptr) {
       EXPECT_EQ(code.rfind(term + ".", 0), 0u) << code;
     } else {
-      EXPECT_EQ(code, finding->mistake);
+      EXPECT_EQ(code, mistake->code);
       EXPECT_GT(finding->agreement, 0.98);
     }
   }

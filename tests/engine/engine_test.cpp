@@ -41,7 +41,7 @@ class EngineTest : public ::testing::TestWithParam<Backend> {};
 
 TEST_P(EngineTest, FloatValuesOutsideUnitRangeAndNanSurviveReadback) {
   auto engine = Engine::create(GetParam());
-  ASSERT_TRUE(engine.has_value()) << engine.error();
+  ASSERT_TRUE(engine.has_value()) << format_problem(engine.error());
   ProgramBuild build = (*engine)->build_program({kVertex, kFragment, "colour"});
   ASSERT_TRUE(build.linked) << build.vertex_log << build.fragment_log << build.link_log;
   const int mesh = (*engine)->upload_mesh(fullscreen_triangle());
@@ -63,7 +63,7 @@ TEST_P(EngineTest, FloatValuesOutsideUnitRangeAndNanSurviveReadback) {
 
 TEST_P(EngineTest, CoverageMarksOnlyDrawnPixelsWithTopRowFirst) {
   auto engine = Engine::create(GetParam());
-  ASSERT_TRUE(engine.has_value()) << engine.error();
+  ASSERT_TRUE(engine.has_value()) << format_problem(engine.error());
   ProgramBuild build = (*engine)->build_program({kVertex, kFragment, ""});
   ASSERT_TRUE(build.linked);
   const int mesh = (*engine)->upload_mesh(lower_left_triangle());
@@ -76,7 +76,7 @@ TEST_P(EngineTest, CoverageMarksOnlyDrawnPixelsWithTopRowFirst) {
 
 TEST_P(EngineTest, ReportsCompileAndLinkFailuresWithLogs) {
   auto engine = Engine::create(GetParam());
-  ASSERT_TRUE(engine.has_value()) << engine.error();
+  ASSERT_TRUE(engine.has_value()) << format_problem(engine.error());
   ProgramBuild bad = (*engine)->build_program({kVertex, "#version 330 core\nvoid main() { x; }", ""});
   EXPECT_TRUE(bad.vertex_compiled);
   EXPECT_FALSE(bad.fragment_compiled);

@@ -90,7 +90,8 @@ TEST(Diagnose, NamesTheMistakeWhoseRendersAgree) {
   std::vector<Finding> findings{diffuse_finding()};
   explain_findings(task, submission(0.25f, 0.4f), {Term::diffuse}, mistakes, findings);
   EXPECT_EQ(findings[0].code, FindingCode{MistakeCode{"diffuse.halved"}});
-  EXPECT_EQ(findings[0].mistake, "diffuse.halved");
+  ASSERT_NE(explaining_mistake(findings[0]), nullptr);
+  EXPECT_EQ(explaining_mistake(findings[0])->code, "diffuse.halved");
   EXPECT_EQ(findings[0].message, "message of diffuse.halved It shows most in scene square/key.");
   EXPECT_DOUBLE_EQ(findings[0].agreement, 1.0);
   // The mistake that would make ambient wrong too is never rendered: ambient is right.
@@ -105,7 +106,7 @@ TEST(Diagnose, ClaimsNothingWhenNoMistakeAgrees) {
   std::vector<Finding> findings{diffuse_finding()};
   explain_findings(task, submission(0.25f, 0.4f), {Term::diffuse}, mistakes, findings);
   EXPECT_EQ(findings[0].code, (FindingCode{TermFaultCode{Term::diffuse, TermFault::wrong}}));
-  EXPECT_TRUE(findings[0].mistake.empty());
+  EXPECT_EQ(explaining_mistake(findings[0]), nullptr);
 }
 
 TEST(Diagnose, AMistakeThatCannotBeDrawnExplainsNothing) {

@@ -40,7 +40,6 @@ Report wrong_specular() {
   Finding f;
   f.term = spec::Term::specular;
   f.code = MistakeCode{"specular.reflect_or_view_sign"};
-  f.mistake = "specular.reflect_or_view_sign";
   f.agreement = 0.998;
   f.message = "r . v has the wrong sign.";
   f.hint = "Reflect the direction in which the light arrives, r = reflect(-l, n).";

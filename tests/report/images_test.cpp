@@ -22,13 +22,13 @@ TEST(ReportImages, WriteImageGoesThroughTheEncoderSetAndIsWholeOrNothing) {
   const fs::path dir = fs::temp_directory_path() / ("grader_images_hook_test_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   std::vector<std::string> asked;
-  set_image_encoder([&](const std::string& path, int width, int height,
-                        const std::vector<float>& rgb) -> std::expected<void, std::string> {
-    asked.push_back(path);
-    if (width == 1) return std::unexpected(std::string("refused"));
-    std::ofstream(path) << width << "x" << height << ":" << rgb.size();
-    return {};
-  });
+  set_image_encoder(
+      [&](const std::string& path, int width, int height, const std::vector<float>& rgb) -> Result<void> {
+        asked.push_back(path);
+        if (width == 1) return fail("refused");
+        std::ofstream(path) << width << "x" << height << ":" << rgb.size();
+        return {};
+      });
   const std::vector<float> rgb(4 * 2 * 3, 0.5f);
   ASSERT_TRUE(write_image((dir / "a.png").string(), 4, 2, rgb).has_value());
   ASSERT_EQ(asked.size(), 1u);
@@ -39,7 +39,7 @@ TEST(ReportImages, WriteImageGoesThroughTheEncoderSetAndIsWholeOrNothing) {
   EXPECT_EQ(text, "4x2:24");
   auto failed = write_image((dir / "b.png").string(), 1, 1, {0, 0, 0});
   ASSERT_FALSE(failed.has_value());
-  EXPECT_EQ(failed.error(), "refused");
+  EXPECT_EQ(failed.error().message, "refused");
   EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 1);  // a.png only
   // Without one, encoded here again (in a child: the module stays out of this process).
   const pid_t child = fork();

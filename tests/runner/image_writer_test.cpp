@@ -30,7 +30,7 @@ TEST(ImageWriter, AWorkersPicturesAreWrittenThereAndOpenImageIOStaysOutOfTheWork
   const fs::path dir = fs::temp_directory_path() / ("grader_image_writer_test_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   auto writer = ImageWriter::start();
-  ASSERT_TRUE(writer.has_value()) << writer.error();
+  ASSERT_TRUE(writer.has_value()) << format_problem(writer.error());
   const pid_t worker = fork();
   if (worker == 0) {
     if (!(*writer)->use()) _exit(3);
@@ -38,7 +38,7 @@ TEST(ImageWriter, AWorkersPicturesAreWrittenThereAndOpenImageIOStaysOutOfTheWork
     if (!report::write_image((dir / "a.png").string(), 4, 4, rgb)) _exit(4);
     // A failed write comes back with its reason, and the next one still works.
     auto failed = report::write_image((dir / "no-such-folder" / "b.png").string(), 4, 4, rgb);
-    if (failed || failed.error().empty()) _exit(5);
+    if (failed || failed.error().message.empty()) _exit(5);
     if (!report::write_image((dir / "c.exr").string(), 4, 4, rgb)) _exit(6);
     if (maps_hold("libOpenImageIO")) _exit(7);
     _exit(0);

@@ -55,7 +55,7 @@ TEST(MergeShard, ParseTakesKOverNAndNothingElse) {
 
 TEST_F(MergeTest, ShardsNotShardedCountNothing) {
   auto students = check_shards(dir_.string());
-  ASSERT_TRUE(students.has_value()) << students.error();
+  ASSERT_TRUE(students.has_value()) << format_problem(students.error());
   EXPECT_EQ(*students, 0u);
 }
 
@@ -63,7 +63,7 @@ TEST_F(MergeTest, ShardsAllThereAddUpTheirStudents) {
   shard(0, 2, 3);
   shard(1, 2, 4);
   auto students = check_shards(dir_.string());
-  ASSERT_TRUE(students.has_value()) << students.error();
+  ASSERT_TRUE(students.has_value()) << format_problem(students.error());
   EXPECT_EQ(*students, 7u);
 }
 
@@ -71,10 +71,11 @@ TEST_F(MergeTest, ShardsMissingAreNamed) {
   shard(0, 3, 3);
   auto students = check_shards(dir_.string());
   ASSERT_FALSE(students.has_value());
-  EXPECT_EQ(students.error(), "shards 1/3, 2/3 have not finished (no summary of them in " + dir_.string() +
-                                  "); run `grader grade ... --shard K/N` for each, then merge again");
+  EXPECT_EQ(students.error().message, "shards 1/3, 2/3 have not finished (no summary of them in " +
+                                          dir_.string() +
+                                          "); run `grader grade ... --shard K/N` for each, then merge again");
   shard(2, 3, 3);
-  EXPECT_EQ(check_shards(dir_.string()).error(),
+  EXPECT_EQ(check_shards(dir_.string()).error().message,
             "shard 1/3 has not finished (no summary of it in " + dir_.string() +
                 "); run `grader grade ... --shard K/N` for each, then merge again");
 }
@@ -82,7 +83,7 @@ TEST_F(MergeTest, ShardsMissingAreNamed) {
 TEST_F(MergeTest, ShardsOfTwoRunsDisagree) {
   shard(0, 2, 3);
   shard(1, 3, 3);
-  EXPECT_EQ(check_shards(dir_.string()).error(),
+  EXPECT_EQ(check_shards(dir_.string()).error().message,
             "the shard summaries in " + dir_.string() +
                 " disagree: summary.1.json is one of 3 shards, summary.0.json one of 2; remove the summaries "
                 "of the older run and grade again");
@@ -90,7 +91,7 @@ TEST_F(MergeTest, ShardsOfTwoRunsDisagree) {
 
 TEST_F(MergeTest, ShardSummaryThatIsNotOneIsNamed) {
   std::ofstream(dir_ / "summary.0.json") << "{";
-  EXPECT_EQ(check_shards(dir_.string()).error(),
+  EXPECT_EQ(check_shards(dir_.string()).error().message,
             (dir_ / "summary.0.json").string() +
                 " is not a shard summary of `grader grade --shard`; remove it, or grade that shard again");
 }
@@ -100,7 +101,7 @@ TEST_F(MergeTest, ReportsMergeIntoTheClassSummary) {
   report("alice", "phong", "pass");
   std::ofstream(dir_ / "alice" / "report.html") << "<html></html>";
   auto merged = merge_reports(dir_.string());
-  ASSERT_TRUE(merged.has_value()) << merged.error();
+  ASSERT_TRUE(merged.has_value()) << format_problem(merged.error());
   EXPECT_EQ(*merged, 2u);
   std::ifstream in(dir_ / "summary.json");
   const nlohmann::json summary = nlohmann::json::parse(in);
@@ -111,20 +112,22 @@ TEST_F(MergeTest, ReportsMergeIntoTheClassSummary) {
 }
 
 TEST_F(MergeTest, ReportsWithProblemsAreRefusedInWords) {
-  EXPECT_EQ(merge_reports((dir_ / "nothing-here").string()).error(),
+  EXPECT_EQ(merge_reports((dir_ / "nothing-here").string()).error().message,
             "the results folder '" + (dir_ / "nothing-here").string() + "' does not exist");
-  EXPECT_EQ(merge_reports(dir_.string()).error(), "no reports under " + dir_.string());
+  EXPECT_EQ(merge_reports(dir_.string()).error().message, "no reports under " + dir_.string());
   report("alice", "phong", "pass");
   report("bob", "blinn", "pass");
   const std::string bob = (dir_ / "bob" / "report.json").string();
-  EXPECT_EQ(merge_reports(dir_.string()).error(),
+  EXPECT_EQ(merge_reports(dir_.string()).error().message,
             bob + " is a report for task 'blinn', the others are for 'phong'");
   std::ofstream(bob) << "{";
-  EXPECT_EQ(merge_reports(dir_.string()).error(), bob + " is not a whole report; grade that student again");
+  EXPECT_EQ(merge_reports(dir_.string()).error().message,
+            bob + " is not a whole report; grade that student again");
   fs::remove_all(dir_ / "bob");
   shard(0, 1, 5);
-  EXPECT_EQ(merge_reports(dir_.string()).error(), "the shards graded 5 students, but " + dir_.string() +
-                                                      " holds 1 reports; grade the missing ones again");
+  EXPECT_EQ(merge_reports(dir_.string()).error().message,
+            "the shards graded 5 students, but " + dir_.string() +
+                " holds 1 reports; grade the missing ones again");
   EXPECT_FALSE(fs::exists(dir_ / "summary.json"));
 }
 

@@ -176,8 +176,10 @@ TEST(ObjScenes, AMalformedMeshIsTheTasksProblemWithFileAndLine) {
   ASSERT_TRUE(task.has_value()) << format_problem(task.error());
   auto session = Session::open(*task, CheckOptions{});
   ASSERT_FALSE(session.has_value());
-  EXPECT_NE(session.error().message.find((dir / "bad.obj").string() + ":4"), std::string::npos)
-      << session.error().message;
+  EXPECT_EQ(session.error().where.file, (dir / "bad.obj").string());
+  EXPECT_EQ(session.error().where.line, 4);
+  EXPECT_NE(format_problem(session.error()).find((dir / "bad.obj").string() + ":4"), std::string::npos)
+      << format_problem(session.error());
   fs::remove_all(dir);
 }
 

@@ -30,7 +30,7 @@ IsolationLimits limits(double seconds, std::size_t memory_bytes = 0) {
 
 // A worker body with nothing to open, whose job is `job`.
 WorkerPool::Open body(WorkerPool::Job job) {
-  return [job]() -> std::expected<WorkerPool::Job, std::string> { return job; };
+  return [job]() -> Result<WorkerPool::Job> { return job; };
 }
 
 std::vector<std::size_t> jobs(std::size_t count) {
@@ -56,7 +56,7 @@ Collected run(const WorkerPool& pool, const std::vector<std::size_t>& jobs,
 
 TEST(WorkerPool, EveryJobsOutcomeComesBackOnceUnderItsOwnNumber) {
   const std::vector<std::size_t> numbers = {3, 7, 0, 11, 42, 5, 8, 1, 19, 2};
-  const WorkerPool pool(3, limits(10), body([](std::size_t) { return std::string(); }));
+  const WorkerPool pool(3, limits(10), body([](std::size_t) { return Result<void>(); }));
   const Collected c = run(pool, numbers);
   EXPECT_EQ(c.end.error, "");
   EXPECT_FALSE(c.end.stopped_now);
@@ -70,7 +70,8 @@ TEST(WorkerPool, EveryJobsOutcomeComesBackOnceUnderItsOwnNumber) {
 
 TEST(WorkerPool, AResultThatCouldNotBeWrittenComesBackWithWhyOnOneLine) {
   const WorkerPool pool(2, limits(10), body([](std::size_t index) {
-                          return index == 2 ? std::string("disk\nfull") : std::string();
+                          if (index == 2) return Result<void>(fail("disk\nfull"));
+                          return Result<void>();
                         }));
   const Collected c = run(pool, jobs(4));
   ASSERT_EQ(c.outcomes.size(), 4u);
@@ -83,7 +84,7 @@ TEST(WorkerPool, AJobPastTheLimitTimesOutAndAFreshWorkerDoesTheRest) {
   // One worker: the jobs after the one that hangs can only be done by its successor.
   const WorkerPool pool(1, limits(0.3), body([](std::size_t index) {
                           if (index == 1) std::this_thread::sleep_for(std::chrono::seconds(30));
-                          return std::string();
+                          return Result<void>();
                         }));
   const auto start = std::chrono::steady_clock::now();
   const Collected c = run(pool, jobs(4));
@@ -99,7 +100,7 @@ TEST(WorkerPool, AJobPastTheLimitTimesOutAndAFreshWorkerDoesTheRest) {
 TEST(WorkerPool, ASegfaultIsACrashAndLaterJobsStillComplete) {
   const WorkerPool pool(1, limits(10), body([](std::size_t index) {
                           if (index == 2) std::raise(SIGSEGV);
-                          return std::string();
+                          return Result<void>();
                         }));
   const Collected c = run(pool, jobs(5));
   EXPECT_EQ(c.end.error, "");
@@ -116,7 +117,7 @@ TEST(WorkerPool, AJobPastTheMemoryLimitIsOutOfMemory) {
                             char* volatile block = new char[std::size_t{64} << 30];  // past 4 GiB
                             block[0] = 1;
                           }
-                          return std::string();
+                          return Result<void>();
                         }));
   const Collected c = run(pool, jobs(2));
   ASSERT_EQ(c.outcomes.size(), 2u);
@@ -127,11 +128,11 @@ TEST(WorkerPool, AJobPastTheMemoryLimitIsOutOfMemory) {
 
 // A slow start (a GL context, the reference) is not the job's time.
 TEST(WorkerPool, TheTimeLimitCountsFromWhenTheWorkerIsReady) {
-  const WorkerPool pool(2, limits(0.3), []() -> std::expected<WorkerPool::Job, std::string> {
+  const WorkerPool pool(2, limits(0.3), []() -> Result<WorkerPool::Job> {
     std::this_thread::sleep_for(std::chrono::milliseconds(700));
     return [](std::size_t) {
       std::this_thread::sleep_for(std::chrono::milliseconds(100));
-      return std::string();
+      return Result<void>();
     };
   });
   const Collected c = run(pool, jobs(4));
@@ -141,9 +142,8 @@ TEST(WorkerPool, TheTimeLimitCountsFromWhenTheWorkerIsReady) {
 }
 
 TEST(WorkerPool, AWorkerThatCannotOpenItsSessionEndsTheRunWithItsMessage) {
-  const WorkerPool pool(2, limits(10), []() -> std::expected<WorkerPool::Job, std::string> {
-    return std::unexpected(std::string("the reference does not compile"));
-  });
+  const WorkerPool pool(2, limits(10),
+                        []() -> Result<WorkerPool::Job> { return fail("the reference does not compile"); });
   const Collected c = run(pool, jobs(3));
   EXPECT_EQ(c.end.error, "the reference does not compile");
   EXPECT_TRUE(c.outcomes.empty());
@@ -154,9 +154,9 @@ TEST(WorkerPool, NoJobsStartNoWorker) {
   const std::filesystem::path mark =
       std::filesystem::temp_directory_path() / ("worker_pool_test_" + std::to_string(::getpid()));
   std::filesystem::remove(mark);
-  const WorkerPool pool(2, limits(10), [mark]() -> std::expected<WorkerPool::Job, std::string> {
+  const WorkerPool pool(2, limits(10), [mark]() -> Result<WorkerPool::Job> {
     std::ofstream(mark) << "opened";
-    return [](std::size_t) { return std::string(); };
+    return [](std::size_t) { return Result<void>(); };
   });
   const Collected c = run(pool, {});
   EXPECT_EQ(c.end.error, "");
@@ -167,7 +167,7 @@ TEST(WorkerPool, NoJobsStartNoWorker) {
 }
 
 TEST(WorkerPool, GiveOutFalseHoldsTheRestBackAndTheJobsInFlightFinish) {
-  const WorkerPool pool(1, limits(10), body([](std::size_t) { return std::string(); }));
+  const WorkerPool pool(1, limits(10), body([](std::size_t) { return Result<void>(); }));
   std::vector<std::size_t> seen;
   WorkerPool::Listener listener;
   listener.outcome = [&](const WorkerPool::Outcome& o) { seen.push_back(o.job); };
@@ -179,7 +179,7 @@ TEST(WorkerPool, GiveOutFalseHoldsTheRestBackAndTheJobsInFlightFinish) {
 }
 
 TEST(WorkerPool, AFirstStopRequestStartsNothingMoreAndIsToldOnce) {
-  const WorkerPool pool(2, limits(10), body([](std::size_t) { return std::string(); }));
+  const WorkerPool pool(2, limits(10), body([](std::size_t) { return Result<void>(); }));
   volatile int stop = 1;
   int told = 0;
   std::size_t in_flight = 99;
@@ -201,7 +201,7 @@ TEST(WorkerPool, ASecondStopRequestKillsTheWorkersAndNamesTheJobsTheyHeld) {
   // Two workers: job 1 hangs; when job 0 is done the stop count reaches 2.
   const WorkerPool pool(2, limits(30), body([](std::size_t index) {
                           if (index == 1) std::this_thread::sleep_for(std::chrono::seconds(30));
-                          return std::string();
+                          return Result<void>();
                         }));
   volatile int stop = 0;
   std::vector<std::size_t> seen;

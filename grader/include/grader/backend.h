@@ -4,6 +4,8 @@
 #include <expected>
 #include <string>
 
+#include "grader/problem.h"
+
 namespace grader::engine {
 
 enum class Backend {
@@ -14,6 +16,6 @@ enum class Backend {
 
 // "egl", "egl-device", "osmesa"
 const char* backend_name(Backend backend);
-std::expected<Backend, std::string> parse_backend(const std::string& name);
+Result<Backend> parse_backend(const std::string& name);
 
 }  // namespace grader::engine

@@ -88,10 +88,14 @@ struct Finding {
   // The tolerance at `pixel`, per channel: the threshold it broke (the absolute allowance plus
   // the sensitivity there), when the finding is about a pixel beyond tolerance.
   std::optional<float> tolerance;
-  // Set when a library mistake explains the submission: its code, and the share of the
-  // compared pixels on which the two agree (within tolerance) where they agree least.
-  std::string mistake;
+  // When a library mistake explains the submission (the code is its MistakeCode): the share of
+  // the compared pixels on which the two agree (within tolerance) where they agree least.
   double agreement = 0;
 };
+
+// The library mistake that explains a finding, or null when none does.
+inline const MistakeCode* explaining_mistake(const Finding& finding) {
+  return std::get_if<MistakeCode>(&finding.code);
+}
 
 }  // namespace grader

@@ -90,12 +90,6 @@ struct CheckOptions {
 // $GRADER_CACHE_DIR, else $XDG_CACHE_HOME/shader-grader, else ~/.cache/shader-grader.
 std::string default_cache_dir();
 
-// The grader could not do its job (exit 2): the task or its reference is broken, or there is
-// no rendering backend. Everything the student causes is in the Report instead.
-struct GraderError {
-  std::string message;
-};
-
 // A task folder, a task.toml, or the name of a folder under the tasks directory.
 Result<spec::Task> load_task(const std::string& name_or_path);
 // Where task names are looked up: $GRADER_TASKS, ./tasks, then the source tree's tasks/.
@@ -105,8 +99,9 @@ std::vector<std::string> list_tasks();
 
 // Grades one submission. `on_ready`, when given, is called once the grading session is open (GL
 // context, reference renders): what follows is the submission's own time.
-std::expected<Report, GraderError> check(const spec::Task& task, const Submission& submission,
-                                         const CheckOptions& options,
-                                         const std::function<void()>& on_ready = {});
+// An error (exit 2) says the grader could not do its job: the task or its reference is broken,
+// or there is no rendering backend. Everything the student causes is in the Report instead.
+Result<Report> check(const spec::Task& task, const Submission& submission, const CheckOptions& options,
+                     const std::function<void()>& on_ready = {});
 
 }  // namespace grader

@@ -111,7 +111,7 @@ CheckOptions check_options(const TaskContext& c) {
 }
 
 // A fresh process, an empty render cache: open a session and check the reference solution.
-std::expected<json, std::string> cold_check(const TaskContext& c) {
+Result<json> cold_check(const TaskContext& c) {
   return in_child([&]() -> json {
     StageTimes times;
     set_active_stage_times(&times);
@@ -131,7 +131,7 @@ std::expected<json, std::string> cold_check(const TaskContext& c) {
 // A fresh process, the render cache warm: open a session and check the reference (the latency
 // of one check, from inside); then the corpus once to warm every cache, and again, timed: the
 // steady cost of one submission in a worker.
-std::expected<json, std::string> warm_and_steady(const TaskContext& c, const Environment& environment = {}) {
+Result<json> warm_and_steady(const TaskContext& c, const Environment& environment = {}) {
   return in_child(
       [&]() -> json {
         StageTimes warm;
@@ -172,14 +172,14 @@ std::expected<json, std::string> warm_and_steady(const TaskContext& c, const Env
 
 // The bare minimum: one context, the programs, exactly the draws grading needs, read back;
 // no front end, comparison, diagnosis or report.
-std::expected<json, std::string> bare_minimum(const TaskContext& c) {
+Result<json> bare_minimum(const TaskContext& c) {
   return in_child([&]() -> json {
     mallopt(M_TRIM_THRESHOLD, 256 << 20);  // as the session does (docs/platform.md section 5)
     mallopt(M_MMAP_THRESHOLD, 64 << 20);
     const spec::Task& task = c.task;
     const auto start = Clock::now();
     auto engine = engine::Engine::create(engine::Backend::egl);
-    if (!engine) throw std::runtime_error(engine.error());
+    if (!engine) throw std::runtime_error(engine.error().message);
     auto read = [&](const std::string& folder, std::string(&sources)[2]) {
       const std::string names[2] = {task.vertex_file, task.fragment_file};
       for (int i = 0; i < 2; ++i) {
@@ -247,8 +247,8 @@ std::expected<json, std::string> bare_minimum(const TaskContext& c) {
 
 // `grade` over the corpus repeated to at least `target` students, timed from outside; the peak
 // resident memory of the largest worker.
-std::expected<json, std::string> bulk(const TaskContext& c, int target, const Environment& environment,
-                                      const std::string& label, const std::vector<std::string>& flags = {}) {
+Result<json> bulk(const TaskContext& c, int target, const Environment& environment, const std::string& label,
+                  const std::vector<std::string>& flags = {}) {
   const fs::path root = fs::path(c.scratch) / ("class-" + label);
   std::error_code ec;
   fs::remove_all(root, ec);
@@ -279,8 +279,7 @@ std::expected<json, std::string> bulk(const TaskContext& c, int target, const En
                                    std::to_string(workers)};
   argv.insert(argv.end(), flags.begin(), flags.end());
   const ProcessRun run = run_process(argv, environment);
-  if (run.exit_code != 0)
-    return std::unexpected("`grader grade` exited with status " + std::to_string(run.exit_code));
+  if (run.exit_code != 0) return fail("`grader grade` exited with status " + std::to_string(run.exit_code));
   const double n = static_cast<double>(students);
   return json{{"submissions", students},
               {"workers", workers},
@@ -389,9 +388,9 @@ std::string largest_stage(const json& stages) {
   return best + " (" + std::to_string(static_cast<int>(most)) + " ms)";
 }
 
-std::expected<json, std::string> bench_task(const spec::Task& task, const std::vector<runner::Sample>& all,
-                                            const BenchOptions& options, const std::string& cache_dir,
-                                            const std::string& scratch, std::ostream& out) {
+Result<json> bench_task(const spec::Task& task, const std::vector<runner::Sample>& all,
+                        const BenchOptions& options, const std::string& cache_dir, const std::string& scratch,
+                        std::ostream& out) {
   const std::vector<runner::Sample> corpus = corpus_of(task, all, options.quick);
   TaskContext c{task, corpus, options, cache_dir, scratch};
   json result;
@@ -641,14 +640,14 @@ std::string validate(BenchOptions& o) {
   return "";
 }
 
-std::expected<json, std::string> run(const BenchOptions& options, std::ostream& out) {
+Result<json> run(const BenchOptions& options, std::ostream& out) {
   std::vector<std::string> names = options.tasks.empty() ? list_tasks() : options.tasks;
-  if (names.empty()) return std::unexpected(std::string("no tasks found"));
+  if (names.empty()) return fail(std::string("no tasks found"));
   auto samples = runner::find_samples(options.samples_root);
-  if (!samples) return std::unexpected(format_problem(samples.error()));
+  if (!samples) return fail(format_problem(samples.error()));
   const std::string scratch = temp_dir("scratch");
   const std::string cache = temp_dir("cache");
-  if (scratch.empty() || cache.empty()) return std::unexpected(std::string("cannot make a temporary folder"));
+  if (scratch.empty() || cache.empty()) return fail(std::string("cannot make a temporary folder"));
   struct Cleanup {
     std::string a, b;
     ~Cleanup() {
@@ -666,13 +665,13 @@ std::expected<json, std::string> run(const BenchOptions& options, std::ostream& 
   std::vector<spec::Task> tasks;
   for (const std::string& name : names) {
     auto task = load_task(name);
-    if (!task) return std::unexpected(format_problem(task.error()));
+    if (!task) return fail(format_problem(task.error()));
     tasks.push_back(std::move(*task));
   }
   if (!options.sweep_only) {
     for (const spec::Task& task : tasks) {
       auto r = bench_task(task, *samples, options, cache, scratch, out);
-      if (!r) return std::unexpected("task " + task.name + ": " + r.error());
+      if (!r) return fail("task " + task.name + ": " + r.error().message);
       result["tasks"].push_back(*r);
     }
     // One line per task, then the targets.
@@ -696,7 +695,7 @@ std::expected<json, std::string> run(const BenchOptions& options, std::ostream& 
   for (const spec::Task& task : tasks) {
     if (options.sweep.empty()) break;
     auto swept = sweep_task(task, *samples, options, cache, out);
-    if (!swept) return std::unexpected("task " + task.name + ": " + swept.error());
+    if (!swept) return fail("task " + task.name + ": " + swept.error().message);
     result["sweep"].push_back(*swept);
   }
   out << std::flush;

@@ -15,6 +15,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "grader/problem.h"
+
 namespace grader::bench {
 
 inline const char* const kSweepAxes[] = {"resolution", "scenes", "backend", "threads"};
@@ -44,7 +46,7 @@ std::string parse_lists(BenchOptions& options, const std::string& axes, const st
 std::string validate(BenchOptions& options);
 
 // Runs everything, printing tables to `text` as it goes; the whole result as JSON.
-std::expected<nlohmann::json, std::string> run(const BenchOptions& options, std::ostream& text);
+Result<nlohmann::json> run(const BenchOptions& options, std::ostream& text);
 
 // The naive harness's unit of work, run as `grader bench-render` in a fresh process: one context,
 // one program, one mesh, one pass drawn and read back, the floats written to `out`.

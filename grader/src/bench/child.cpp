@@ -18,15 +18,14 @@ extern char** environ;
 
 namespace grader::bench {
 
-std::expected<nlohmann::json, std::string> in_child(const std::function<nlohmann::json()>& work,
-                                                    const Environment& environment) {
+Result<nlohmann::json> in_child(const std::function<nlohmann::json()>& work, const Environment& environment) {
   int fds[2];
-  if (pipe(fds) != 0) return std::unexpected(std::string("pipe: ") + std::strerror(errno));
+  if (pipe(fds) != 0) return fail(std::string("pipe: ") + std::strerror(errno));
   std::cout << std::flush;
   std::cerr << std::flush;
   std::fflush(nullptr);
   const pid_t pid = fork();
-  if (pid < 0) return std::unexpected(std::string("fork: ") + std::strerror(errno));
+  if (pid < 0) return fail(std::string("fork: ") + std::strerror(errno));
   if (pid == 0) {
     close(fds[0]);
     for (const auto& [name, value] : environment) setenv(name.c_str(), value.c_str(), 1);
@@ -62,12 +61,11 @@ std::expected<nlohmann::json, std::string> in_child(const std::function<nlohmann
   while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }
   if (WIFSIGNALED(status))
-    return std::unexpected(std::string("a measurement process died of signal ") +
-                           std::to_string(WTERMSIG(status)) + " (" + strsignal(WTERMSIG(status)) + ")");
+    return fail(std::string("a measurement process died of signal ") + std::to_string(WTERMSIG(status)) +
+                " (" + strsignal(WTERMSIG(status)) + ")");
   nlohmann::json result = nlohmann::json::parse(text, nullptr, false);
-  if (result.is_discarded()) return std::unexpected(std::string("a measurement process sent no result"));
-  if (result.is_object() && result.contains("error"))
-    return std::unexpected(result["error"].get<std::string>());
+  if (result.is_discarded()) return fail(std::string("a measurement process sent no result"));
+  if (result.is_object() && result.contains("error")) return fail(result["error"].get<std::string>());
   return result;
 }
 

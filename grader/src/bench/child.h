@@ -11,14 +11,16 @@
 
 #include <nlohmann/json.hpp>
 
+#include "grader/problem.h"
+
 namespace grader::bench {
 
 using Environment = std::vector<std::pair<std::string, std::string>>;
 
 // Forks; the child sets `environment`, runs `work` and sends its result back. The caller must
 // hold no GL context (this process never makes one). A child that crashes or throws is an error.
-std::expected<nlohmann::json, std::string> in_child(const std::function<nlohmann::json()>& work,
-                                                    const Environment& environment = {});
+Result<nlohmann::json> in_child(const std::function<nlohmann::json()>& work,
+                                const Environment& environment = {});
 
 // Runs a program (its output discarded) and waits: the wall time in seconds and the exit code.
 struct ProcessRun {

@@ -42,7 +42,7 @@ int render_one(const std::string& task_name, const std::string& folder, const st
     sources[i] = *text;
   }
   auto engine = engine::Engine::create(engine::Backend::egl);
-  if (!engine) return fail(engine.error());
+  if (!engine) return fail(engine.error().message);
   const engine::ProgramBuild build = (*engine)->build_program({sources[0], sources[1], ""});
   if (!build.linked) return fail("the program does not build");
   Result<scene::Mesh> mesh = scene::build_mesh(task->scenes[setup->scene].mesh);

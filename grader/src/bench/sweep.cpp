@@ -26,7 +26,7 @@ struct Point {
 };
 
 // Verifies the task at one point, then times a check of every sample (the cache now warm).
-std::expected<json, std::string> evaluate(const Point& point, const std::vector<runner::Sample>& samples) {
+Result<json> evaluate(const Point& point, const std::vector<runner::Sample>& samples) {
   return in_child(
       [&]() -> json {
         auto verified = runner::verify_task(point.task, samples, point.options, {});
@@ -182,10 +182,8 @@ std::vector<std::string> smallest_detecting_set(const std::vector<std::string>& 
   return out;
 }
 
-std::expected<json, std::string> sweep_task(const spec::Task& task,
-                                            const std::vector<runner::Sample>& samples,
-                                            const BenchOptions& options, const std::string& cache_dir,
-                                            std::ostream& out) {
+Result<json> sweep_task(const spec::Task& task, const std::vector<runner::Sample>& samples,
+                        const BenchOptions& options, const std::string& cache_dir, std::ostream& out) {
   int point_number = 0;
   auto make = [&](std::string axis, std::string value) {
     Point p{std::move(axis), std::move(value), task, {}, {}};

@@ -16,10 +16,9 @@
 
 namespace grader::bench {
 
-std::expected<nlohmann::json, std::string> sweep_task(const spec::Task& task,
-                                                      const std::vector<runner::Sample>& samples,
-                                                      const BenchOptions& options,
-                                                      const std::string& cache_dir, std::ostream& out);
+Result<nlohmann::json> sweep_task(const spec::Task& task, const std::vector<runner::Sample>& samples,
+                                  const BenchOptions& options, const std::string& cache_dir,
+                                  std::ostream& out);
 
 // The smallest set of setups ("scene/light") that holds, for every mistake, one setup that
 // detects it; `detected_by` holds each mistake's setups (mistakes no setup detects are skipped).

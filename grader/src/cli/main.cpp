@@ -46,6 +46,7 @@ int grader_error(const std::string& message) {
   std::cerr << "grader: " << message << "\n";
   return kGraderError;
 }
+int grader_error(const grader::Problem& problem) { return grader_error(grader::format_problem(problem)); }
 
 // Writes the report where it was asked for and prints the summary; returns the exit code.
 int deliver(const grader::Report& report, const std::string& json_path, const std::string& out_dir,
@@ -54,25 +55,25 @@ int deliver(const grader::Report& report, const std::string& json_path, const st
   if (!json_path.empty()) {
     if (json_path == "-")
       std::cout << json;
-    else if (std::string e = grader::report::write_file_atomically(json_path, json); !e.empty())
-      return grader_error(e);
+    else if (auto written = grader::report::write_file_atomically(json_path, json); !written)
+      return grader_error(written.error());
   }
   const std::string html_path = out_dir.empty() ? "" : (fs::path(out_dir) / "report.html").string();
   if (!out_dir.empty()) {
-    if (std::string e =
+    if (auto written =
             grader::report::write_file_atomically((fs::path(out_dir) / "report.json").string(), json);
-        !e.empty())
-      return grader_error(e);
-    if (std::string e =
+        !written)
+      return grader_error(written.error());
+    if (auto written =
             grader::report::write_file_atomically(html_path, grader::report::submission_html(report));
-        !e.empty())
-      return grader_error(e);
+        !written)
+      return grader_error(written.error());
   }
   if (!gradescope_path.empty())
-    if (std::string e = grader::report::write_file_atomically(
+    if (auto written = grader::report::write_file_atomically(
             gradescope_path, grader::report::dump_json(grader::report::gradescope_results(report)));
-        !e.empty())
-      return grader_error(e);
+        !written)
+      return grader_error(written.error());
   if (!quiet && json_path != "-") {
     std::cout << grader::report::summary(report, isatty(STDOUT_FILENO) != 0);
     if (!html_path.empty())
@@ -179,7 +180,7 @@ int isolated_check(const CheckArgs& a, const grader::spec::Task& task, const gra
 
 int run_check(const CheckArgs& a) {
   auto task = grader::load_task(a.task);
-  if (!task) return grader_error(grader::format_problem(task.error()));
+  if (!task) return grader_error(task.error());
   auto backend = grader::engine::parse_backend(a.backend);
   if (!backend) return grader_error(backend.error());
   grader::Submission submission;
@@ -199,7 +200,8 @@ int run_check(const CheckArgs& a) {
                                                     : " (raise --memory-mb, or give 0 for no limit)"));
   const CheckWork work = [&](const std::function<void()>& ready) -> int {
     auto report = grader::check(*task, submission, options, ready);
-    if (!report) return grader_error(grader::runner::with_memory_hint(report.error().message, memory));
+    if (!report)
+      return grader_error(grader::runner::with_memory_hint(grader::format_problem(report.error()), memory));
     return deliver(*report, a.json_path, a.out_dir, a.quiet, a.gradescope);
   };
   if (a.watch) return watch_check(a, *task, submission, work, memory);
@@ -309,7 +311,7 @@ int run_verify(const VerifyArgs& v, bool colour) {
   const std::vector<std::string> tasks = v.tasks.empty() ? grader::list_tasks() : v.tasks;
   if (tasks.empty()) return grader_error("no tasks found");
   auto samples = grader::runner::find_samples(v.samples_root);
-  if (!samples) return grader_error(grader::format_problem(samples.error()));
+  if (!samples) return grader_error(samples.error());
   grader::CheckOptions options;
   options.backend = *backend;
   options.cache_dir = v.no_cache ? "" : v.cache_dir;
@@ -317,11 +319,11 @@ int run_verify(const VerifyArgs& v, bool colour) {
   printer.colour = colour;
   for (const std::string& name : tasks) {
     auto task = grader::load_task(name);
-    if (!task) return grader_error(grader::format_problem(task.error()));
+    if (!task) return grader_error(task.error());
     std::cout << grader::report::verify_heading(task->name, grader::report::VerifySection::samples);
     auto verified =
         grader::runner::verify_task(*task, *samples, options, printer.callbacks_for(task->name), v.scenes);
-    if (!verified) return grader_error(verified.error().message);
+    if (!verified) return grader_error(verified.error());
     if (verified->oracle.empty())
       std::cout << grader::report::verify_heading(task->name, grader::report::VerifySection::no_oracle);
     if (!verified->mistakes.empty())
@@ -329,10 +331,10 @@ int run_verify(const VerifyArgs& v, bool colour) {
   }
   std::cout << grader::report::verify_totals(printer.total - printer.failed, printer.failed);
   if (!v.junit_path.empty())
-    if (std::string e =
+    if (auto written =
             grader::report::write_file_atomically(v.junit_path, grader::report::junit_xml(printer.junit));
-        !e.empty())
-      return grader_error(e);
+        !written)
+      return grader_error(written.error());
   return printer.failed == 0 ? kPass : kFail;
 }
 
@@ -404,7 +406,7 @@ int run_grade(const GradeArgs& a) {
   if (!grader::runner::parse_shard(a.shard, options.shard_index, options.shard_count))
     return grader_error("--shard takes K/N with 0 <= K < N, e.g. --shard 2/8 (got '" + a.shard + "')");
   auto task = grader::load_task(a.task);
-  if (!task) return grader_error(grader::format_problem(task.error()));
+  if (!task) return grader_error(task.error());
   auto backend = grader::engine::parse_backend(a.backend);
   if (!backend) return grader_error(backend.error());
   options.check.backend = *backend;
@@ -423,22 +425,22 @@ int run_grade(const GradeArgs& a) {
   const bool tty = isatty(STDERR_FILENO) != 0;
   auto results = grader::runner::grade_class(*task, a.root, options, progress_printer(tty), &g_stop);
   if (tty) std::cerr << "\n";
-  if (!results) return grader_error(results.error().message);
+  if (!results) return grader_error(results.error());
   const std::vector<grader::report::StudentRow> rows = grader::runner::summary_rows(*results, a.out_dir);
   std::string suffix;  // summary.<K>.json of shard K
   if (options.shard_count > 1) {
     suffix = ".";
     suffix += std::to_string(options.shard_index);
   }
-  if (std::string e = grader::runner::write_class_summary(a.out_dir, suffix, *task, rows, options.shard_index,
-                                                          options.shard_count);
-      !e.empty())
-    return grader_error(e);
+  if (auto written = grader::runner::write_class_summary(a.out_dir, suffix, *task, rows, options.shard_index,
+                                                         options.shard_count);
+      !written)
+    return grader_error(written.error());
   if (!a.junit.empty())
-    if (std::string e = grader::report::write_file_atomically(
+    if (auto written = grader::report::write_file_atomically(
             a.junit, grader::report::junit_xml(grader::runner::student_cases(task->name, *results)));
-        !e.empty())
-      return grader_error(e);
+        !written)
+      return grader_error(written.error());
   print_grade_totals(rows, suffix, a.out_dir);
   return kPass;
 }
@@ -567,8 +569,8 @@ int run_bench(BenchArgs& b, const char* argv0) {
   if (b.json == "-")
     std::cout << dumped << std::flush;
   else if (!b.json.empty())
-    if (std::string e = grader::report::write_file_atomically(b.json, dumped); !e.empty())
-      return grader_error(e);
+    if (auto written = grader::report::write_file_atomically(b.json, dumped); !written)
+      return grader_error(written.error());
   return kPass;
 }
 

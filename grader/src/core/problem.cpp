@@ -17,6 +17,7 @@ std::string format_location(const SourceLoc& where) {
 }
 
 std::string format_problem(const Problem& problem) {
+  if (problem.where.file.empty() && problem.where.line == 0) return problem.message;  // in no file
   return format_location(problem.where) + ": " + problem.message;
 }
 

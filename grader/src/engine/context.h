@@ -19,24 +19,24 @@ class GlContext {
   virtual std::string platform() const = 0;
 };
 
-std::expected<std::unique_ptr<GlContext>, std::string> create_egl_context(bool device_platform);
-std::expected<std::unique_ptr<GlContext>, std::string> create_osmesa_context();
+Result<std::unique_ptr<GlContext>> create_egl_context(bool device_platform);
+Result<std::unique_ptr<GlContext>> create_osmesa_context();
 
-inline std::expected<std::unique_ptr<GlContext>, std::string> create_context(Backend backend) {
+inline Result<std::unique_ptr<GlContext>> create_context(Backend backend) {
   switch (backend) {
     case Backend::egl: {
       auto surfaceless = create_egl_context(false);
       if (surfaceless) return surfaceless;
       auto device = create_egl_context(true);
       if (device) return device;
-      return std::unexpected(surfaceless.error() + "; " + device.error());
+      return fail(surfaceless.error().message + "; " + device.error().message);
     }
     case Backend::egl_device:
       return create_egl_context(true);
     case Backend::osmesa:
       return create_osmesa_context();
   }
-  return std::unexpected(std::string("unknown backend"));
+  return fail(std::string("unknown backend"));
 }
 
 }  // namespace grader::engine

@@ -35,14 +35,13 @@ class EglContext final : public GlContext {
 };
 
 // Initializes `display` and makes a GL 3.3 core context current on it, without a surface.
-std::expected<std::unique_ptr<GlContext>, std::string> open_on(EGLDisplay display,
-                                                               const std::string& platform) {
+Result<std::unique_ptr<GlContext>> open_on(EGLDisplay display, const std::string& platform) {
   EGLint major = 0, minor = 0;
-  if (!eglInitialize(display, &major, &minor)) return std::unexpected(egl_error("eglInitialize"));
+  if (!eglInitialize(display, &major, &minor)) return fail(egl_error("eglInitialize"));
   auto give_up = [&](const char* what) {
     std::string message = egl_error(what);
     eglTerminate(display);
-    return std::unexpected(message);
+    return fail(message);
   };
   if (!eglBindAPI(EGL_OPENGL_API)) return give_up("eglBindAPI(OpenGL)");
 
@@ -68,7 +67,7 @@ std::expected<std::unique_ptr<GlContext>, std::string> open_on(EGLDisplay displa
     std::string message = egl_error("eglMakeCurrent(no surface)");
     eglDestroyContext(display, context);
     eglTerminate(display);
-    return std::unexpected(message);
+    return fail(message);
   }
   return std::make_unique<EglContext>(display, context, platform);
 }
@@ -76,14 +75,13 @@ std::expected<std::unique_ptr<GlContext>, std::string> open_on(EGLDisplay displa
 // The EGL device platform, as a GPU offers it: every device in turn, GPUs before Mesa's
 // software device, until one gives a context. A device that cannot (a GPU without the GL
 // driver, say) does not hide the next one.
-std::expected<std::unique_ptr<GlContext>, std::string> open_device() {
+Result<std::unique_ptr<GlContext>> open_device() {
   auto query_devices = reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(eglGetProcAddress("eglQueryDevicesEXT"));
   auto query_string =
       reinterpret_cast<PFNEGLQUERYDEVICESTRINGEXTPROC>(eglGetProcAddress("eglQueryDeviceStringEXT"));
-  if (query_devices == nullptr) return std::unexpected(std::string("no EGL_EXT_device_enumeration"));
+  if (query_devices == nullptr) return fail(std::string("no EGL_EXT_device_enumeration"));
   EGLint count = 0;
-  if (!query_devices(0, nullptr, &count) || count == 0)
-    return std::unexpected(std::string("EGL lists no devices"));
+  if (!query_devices(0, nullptr, &count) || count == 0) return fail(std::string("EGL lists no devices"));
   std::vector<EGLDeviceEXT> devices(static_cast<std::size_t>(count));
   query_devices(count, devices.data(), &count);
   devices.resize(static_cast<std::size_t>(std::max(count, 0)));
@@ -95,22 +93,23 @@ std::expected<std::unique_ptr<GlContext>, std::string> open_device() {
   std::string errors;
   for (std::size_t i = 0; i < devices.size(); ++i) {
     EGLDisplay display = eglGetPlatformDisplay(EGL_PLATFORM_DEVICE_EXT, devices[i], nullptr);
-    std::expected<std::unique_ptr<GlContext>, std::string> opened =
-        display == EGL_NO_DISPLAY ? std::unexpected(egl_error("eglGetPlatformDisplay(device)"))
-                                  : open_on(display, "egl (device)");
+    Result<std::unique_ptr<GlContext>> opened =
+        display == EGL_NO_DISPLAY
+            ? Result<std::unique_ptr<GlContext>>(fail(egl_error("eglGetPlatformDisplay(device)")))
+            : open_on(display, "egl (device)");
     if (opened) return opened;
-    errors +=
-        (errors.empty() ? "" : "; ") + std::string("device ") + std::to_string(i) + ": " + opened.error();
+    errors += (errors.empty() ? "" : "; ") + std::string("device ") + std::to_string(i) + ": " +
+              opened.error().message;
   }
-  return std::unexpected("no EGL device gave an OpenGL 3.3 core context (" + errors + ")");
+  return fail("no EGL device gave an OpenGL 3.3 core context (" + errors + ")");
 }
 
 }  // namespace
 
-std::expected<std::unique_ptr<GlContext>, std::string> create_egl_context(bool device_platform) {
+Result<std::unique_ptr<GlContext>> create_egl_context(bool device_platform) {
   if (device_platform) return open_device();
   EGLDisplay display = eglGetPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
-  if (display == EGL_NO_DISPLAY) return std::unexpected(egl_error("eglGetPlatformDisplay(surfaceless)"));
+  if (display == EGL_NO_DISPLAY) return fail(egl_error("eglGetPlatformDisplay(surfaceless)"));
   return open_on(display, "egl (surfaceless)");
 }
 

@@ -13,6 +13,7 @@
 #include "core/image.h"
 #include "core/uniforms.h"
 #include "engine/context.h"
+#include "grader/problem.h"
 #include "scene/mesh.h"
 
 namespace grader::engine {
@@ -33,7 +34,7 @@ struct ProgramSource {
 
 class Engine {
  public:
-  static std::expected<std::unique_ptr<Engine>, std::string> create(Backend backend);
+  static Result<std::unique_ptr<Engine>> create(Backend backend);
   virtual ~Engine() = default;
 
   // e.g. "llvmpipe (LLVM 15.0.6, 256 bits) / 4.5 (Core Profile) Mesa 22.3.6 / egl (surfaceless)"

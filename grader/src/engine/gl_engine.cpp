@@ -278,18 +278,18 @@ void* load_from_context(const char* name, void* user) { return static_cast<GlCon
 
 }  // namespace
 
-std::expected<std::unique_ptr<Engine>, std::string> Engine::create(Backend backend) {
+Result<std::unique_ptr<Engine>> Engine::create(Backend backend) {
   auto context = create_context(backend);
   if (!context) return std::unexpected(context.error());
   GlApi gl;
   if (const char* missing = gl.load(&load_from_context, context->get()))
-    return std::unexpected(std::string("the GL driver lacks ") + missing);
+    return fail(std::string("the GL driver lacks ") + missing);
   GLint major = 0, minor = 0;
   gl.GetIntegerv(GL_MAJOR_VERSION, &major);
   gl.GetIntegerv(GL_MINOR_VERSION, &minor);
   if (major * 10 + minor < 33)
-    return std::unexpected("the GL context is version " + std::to_string(major) + "." +
-                           std::to_string(minor) + ", 3.3 core is needed");
+    return fail("the GL context is version " + std::to_string(major) + "." + std::to_string(minor) +
+                ", 3.3 core is needed");
   return std::make_unique<GlEngine>(std::move(*context), gl);
 }
 
@@ -305,11 +305,11 @@ const char* backend_name(Backend backend) {
   return "?";
 }
 
-std::expected<Backend, std::string> parse_backend(const std::string& name) {
+Result<Backend> parse_backend(const std::string& name) {
   if (name == "egl") return Backend::egl;
   if (name == "egl-device") return Backend::egl_device;
   if (name == "osmesa") return Backend::osmesa;
-  return std::unexpected("unknown backend '" + name + "' (choose egl, egl-device or osmesa)");
+  return fail("unknown backend '" + name + "' (choose egl, egl-device or osmesa)");
 }
 
 }  // namespace grader::engine

@@ -26,7 +26,7 @@ class OsmesaContext final : public GlContext {
 
 }  // namespace
 
-std::expected<std::unique_ptr<GlContext>, std::string> create_osmesa_context() {
+Result<std::unique_ptr<GlContext>> create_osmesa_context() {
   const int attribs[] = {OSMESA_FORMAT,
                          OSMESA_RGBA,
                          OSMESA_DEPTH_BITS,
@@ -39,10 +39,10 @@ std::expected<std::unique_ptr<GlContext>, std::string> create_osmesa_context() {
                          3,
                          0};
   OSMesaContext raw = OSMesaCreateContextAttribs(attribs, nullptr);
-  if (raw == nullptr) return std::unexpected(std::string("OSMesaCreateContextAttribs(3.3 core) failed"));
+  if (raw == nullptr) return fail(std::string("OSMesaCreateContextAttribs(3.3 core) failed"));
   auto context = std::make_unique<OsmesaContext>(raw);
   if (!OSMesaMakeCurrent(raw, context->buffer.data(), GL_UNSIGNED_BYTE, 1, 1))
-    return std::unexpected(std::string("OSMesaMakeCurrent failed"));
+    return fail(std::string("OSMesaMakeCurrent failed"));
   return context;
 }
 

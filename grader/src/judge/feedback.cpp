@@ -139,7 +139,6 @@ void explain_with_mistake(Finding& finding, const spec::Mistake& mistake, double
       mistake.message +
       (finding.scene.empty() ? "" : " It shows most in scene " + spec::setup_label(finding.scene) + ".");
   finding.hint = mistake.hint;
-  finding.mistake = mistake.code;
   finding.agreement = agreement;
 }
 

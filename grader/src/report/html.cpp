@@ -235,8 +235,8 @@ std::string findings_section(const Report& report) {
         << "\" data-code=\"" << esc(code_name(f.code)) << "\">\n<h3>" << esc(heading) << " <code>"
         << esc(code_name(f.code)) << "</code></h3>\n<p class=\"message\">" << esc(f.message) << "</p>\n";
     if (!f.hint.empty()) out << "<p class=\"hint\">" << esc(f.hint) << "</p>\n";
-    if (!f.mistake.empty())
-      out << "<p class=\"mistake\">A known mistake (<code>" << esc(f.mistake)
+    if (const MistakeCode* mistake = explaining_mistake(f))
+      out << "<p class=\"mistake\">A known mistake (<code>" << esc(mistake->code)
           << "</code>) renders like yours, within the tolerance, "
           << (f.agreement >= 0.9995
                   ? std::string("on every pixel of every scene")

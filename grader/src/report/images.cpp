@@ -27,7 +27,7 @@ fs::path executable_dir() {
 
 // Finds and loads the module once: $GRADER_IMAGES_MODULE, else beside the executable (where
 // the build puts it) or in ../lib/grader (an installed tree).
-std::expected<GraderWriteImageFn, std::string> load_writer() {
+Result<GraderWriteImageFn> load_writer() {
   static std::once_flag once;
   static GraderWriteImageFn writer = nullptr;
   static std::string error;
@@ -51,7 +51,7 @@ std::expected<GraderWriteImageFn, std::string> load_writer() {
     }
     if (error.empty()) error = "the image module grader_images.so was not found";
   });
-  if (writer == nullptr) return std::unexpected(error);
+  if (writer == nullptr) return fail(error);
   return writer;
 }
 
@@ -76,29 +76,23 @@ ImageEncoder& image_encoder() {
 
 }  // namespace
 
-std::expected<void, std::string> encode_image(const std::string& path, int width, int height,
-                                              const std::vector<float>& rgb) {
+Result<void> encode_image(const std::string& path, int width, int height, const std::vector<float>& rgb) {
   auto writer = load_writer();
   if (!writer) return std::unexpected(writer.error());
   char error[512] = {0};
   if ((*writer)(path.c_str(), width, height, 3, rgb.data(), error, sizeof error) != 0)
-    return std::unexpected(std::string(error));
+    return fail(std::string(error));
   return {};
 }
 
 void set_image_encoder(ImageEncoder encoder) { image_encoder() = std::move(encoder); }
 
-std::expected<void, std::string> write_image(const std::string& path, int width, int height,
-                                             const std::vector<float>& rgb) {
+Result<void> write_image(const std::string& path, int width, int height, const std::vector<float>& rgb) {
   // As the reports are written: a run that is killed leaves no half picture.
-  std::string error = write_atomically(path, [&](const std::string& temporary) {
+  return write_atomically(path, [&](const std::string& temporary) {
     const ImageEncoder& encoder = image_encoder();
-    auto encoded =
-        encoder ? encoder(temporary, width, height, rgb) : encode_image(temporary, width, height, rgb);
-    return encoded ? std::string() : encoded.error();
+    return encoder ? encoder(temporary, width, height, rgb) : encode_image(temporary, width, height, rgb);
   });
-  if (!error.empty()) return std::unexpected(error);
-  return {};
 }
 
 std::string setup_folder(const spec::SetupName& setup) {
@@ -156,9 +150,10 @@ std::vector<float> tolerance_picture(const std::vector<float>& tolerance) {
   return rgb;
 }
 
-std::expected<std::vector<spec::SetupName>, std::string> write_renders(
-    const std::string& dir, const spec::Task& task, const std::vector<judge::SetupRenders>& renders,
-    const std::vector<judge::SetupJudgement>& judgements, const ImageOptions& options) {
+Result<std::vector<spec::SetupName>> write_renders(const std::string& dir, const spec::Task& task,
+                                                   const std::vector<judge::SetupRenders>& renders,
+                                                   const std::vector<judge::SetupJudgement>& judgements,
+                                                   const ImageOptions& options) {
   std::vector<spec::SetupName> written;
   for (std::size_t s = 0; s < renders.size(); ++s) {
     const judge::SetupRenders& setup = renders[s];
@@ -169,7 +164,7 @@ std::expected<std::vector<spec::SetupName>, std::string> write_renders(
     std::error_code ec;
     const fs::path folder = fs::path(dir) / setup_folder(setup.name);
     fs::create_directories(folder, ec);
-    if (ec) return std::unexpected("cannot create " + folder.string());
+    if (ec) return fail("cannot create " + folder.string());
     written.push_back(setup.name);
     for (const judge::PassRender& pass : setup.passes) {
       if (!options.passes.empty() &&

@@ -28,9 +28,10 @@ struct ImageOptions {
 // the tolerance image (tolerance_picture); with `exr`, the renders and the tolerance as float
 // EXR too, NaN and Inf kept. `judgements` are judge_setup's, in the order of `renders`.
 // Returns the setups written.
-std::expected<std::vector<spec::SetupName>, std::string> write_renders(
-    const std::string& dir, const spec::Task& task, const std::vector<judge::SetupRenders>& renders,
-    const std::vector<judge::SetupJudgement>& judgements, const ImageOptions& options);
+Result<std::vector<spec::SetupName>> write_renders(const std::string& dir, const spec::Task& task,
+                                                   const std::vector<judge::SetupRenders>& renders,
+                                                   const std::vector<judge::SetupJudgement>& judgements,
+                                                   const ImageOptions& options);
 
 // The heat map, RGB rows from the top. Where the pixel matched: the reference, dimmed to grey,
 // so the object shows where it is. Where it failed: orange to deep red where the submission
@@ -47,20 +48,18 @@ std::vector<float> tolerance_picture(const std::vector<float>& tolerance);
 // One image: RGB float data, 3 channels per pixel, rows from the top; ".png" clamps to [0,1]
 // and writes 8 bits, ".exr" keeps floats, NaN and Inf included. Encodes it to `path` here,
 // through the OpenImageIO module.
-std::expected<void, std::string> encode_image(const std::string& path, int width, int height,
-                                              const std::vector<float>& rgb);
+Result<void> encode_image(const std::string& path, int width, int height, const std::vector<float>& rgb);
 
 // What write_image encodes its files through: encode_image unless set otherwise. `grade` sets
 // one in each worker that has the one writer process encode them (runner/image_writer.h), so
 // the module (about 120 MB resident, 260 libraries) is loaded once, not in every worker.
-using ImageEncoder = std::function<std::expected<void, std::string>(
-    const std::string& path, int width, int height, const std::vector<float>& rgb)>;
+using ImageEncoder = std::function<Result<void>(const std::string& path, int width, int height,
+                                                const std::vector<float>& rgb)>;
 // Sets it for this process; an empty one: encode_image again.
 void set_image_encoder(ImageEncoder encoder);
 
 // One image file (as encode_image), written whole or not at all: encoded to a temporary
 // through the encoder, then renamed.
-std::expected<void, std::string> write_image(const std::string& path, int width, int height,
-                                             const std::vector<float>& rgb);
+Result<void> write_image(const std::string& path, int width, int height, const std::vector<float>& rgb);
 
 }  // namespace grader::report

@@ -92,8 +92,8 @@ nlohmann::json to_json(const Report& report) {
     if (f.expected) j["expected"] = colour(*f.expected);
     if (f.actual) j["actual"] = colour(*f.actual);
     if (f.tolerance) j["tolerance_at_pixel"] = number(*f.tolerance);
-    if (!f.mistake.empty())
-      j["mistake"] = {{"code", f.mistake}, {"agreement", std::round(f.agreement * 1e4) / 1e4}};
+    if (const MistakeCode* mistake = explaining_mistake(f))
+      j["mistake"] = {{"code", mistake->code}, {"agreement", std::round(f.agreement * 1e4) / 1e4}};
     findings.push_back(j);
   }
   out["findings"] = findings;
@@ -118,8 +118,8 @@ nlohmann::json to_json(const Report& report) {
   return with_valid_utf8(std::move(out));
 }
 
-std::string write_atomically(const std::string& path,
-                             const std::function<std::string(const std::string& temporary)>& write) {
+Result<void> write_atomically(const std::string& path,
+                              const std::function<Result<void>(const std::string& temporary)>& write) {
   namespace fs = std::filesystem;
   std::error_code ec;
   const fs::path target(path);
@@ -127,27 +127,27 @@ std::string write_atomically(const std::string& path,
       (target.parent_path() /
        (target.stem().string() + ".tmp" + std::to_string(::getpid()) + target.extension().string()))
           .string();
-  if (std::string error = write(temporary); !error.empty()) {
+  if (Result<void> written = write(temporary); !written) {
     fs::remove(temporary, ec);
-    return error;
+    return written;
   }
   fs::rename(temporary, target, ec);
   if (ec) {
     const std::string why = ec.message();
     fs::remove(temporary, ec);
-    return "cannot write " + path + ": " + why;
+    return fail("cannot write " + path + ": " + why);
   }
-  return "";
+  return {};
 }
 
-std::string write_file_atomically(const std::string& path, const std::string& text) {
+Result<void> write_file_atomically(const std::string& path, const std::string& text) {
   std::error_code ec;
   if (const std::filesystem::path target(path); target.has_parent_path())
     std::filesystem::create_directories(target.parent_path(), ec);
-  return write_atomically(path, [&](const std::string& temporary) -> std::string {
+  return write_atomically(path, [&](const std::string& temporary) -> Result<void> {
     // The reason (errno: "No space left on device", "Permission denied") is what a person
     // needs to act on, so a failed open, write or close says it.
-    auto failed = [&] { return "cannot write " + path + ": " + std::strerror(errno ? errno : EIO); };
+    auto failed = [&] { return fail("cannot write " + path + ": " + std::strerror(errno ? errno : EIO)); };
     errno = 0;
     std::FILE* out = std::fopen(temporary.c_str(), "wb");
     if (out == nullptr) return failed();
@@ -158,7 +158,7 @@ std::string write_file_atomically(const std::string& path, const std::string& te
       if (!written) errno = write_errno;
       return failed();
     }
-    return "";
+    return {};
   });
 }
 

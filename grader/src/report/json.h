@@ -22,13 +22,12 @@ std::string dump_json(const nlohmann::json& document);
 // hand the document on rather than dump it.
 nlohmann::json with_valid_utf8(nlohmann::json document);
 // Writes `text` to `path` through a temporary file and a rename, so no reader ever sees half
-// of it; the folders above it are made. Returns an error message, or an empty string.
-std::string write_file_atomically(const std::string& path, const std::string& text);
+// of it; the folders above it are made.
+Result<void> write_file_atomically(const std::string& path, const std::string& text);
 // The same for any writer: `write` fills the temporary it is given (named after `path`, with
 // ".tmp<pid>" before the extension, which it keeps), which is then renamed to `path`; on failure
-// the temporary is removed. Unlike write_file_atomically it creates no folder. Returns an error
-// message, or an empty string.
-std::string write_atomically(const std::string& path,
-                             const std::function<std::string(const std::string& temporary)>& write);
+// the temporary is removed. Unlike write_file_atomically it creates no folder.
+Result<void> write_atomically(const std::string& path,
+                              const std::function<Result<void>(const std::string& temporary)>& write);
 
 }  // namespace grader::report

@@ -56,8 +56,8 @@ Result<spec::Task> load_task(const std::string& name_or_path) {
               "no such task: give a task folder, its task.toml, or the name of a folder under " + searched);
 }
 
-std::expected<Report, GraderError> check(const spec::Task& task, const Submission& submission,
-                                         const CheckOptions& options, const std::function<void()>& on_ready) {
+Result<Report> check(const spec::Task& task, const Submission& submission, const CheckOptions& options,
+                     const std::function<void()>& on_ready) {
   auto session = runner::Session::open(task, options);
   if (!session) return std::unexpected(session.error());
   if (on_ready) on_ready();

@@ -110,21 +110,20 @@ std::string submission_digest(const spec::Task& task, const Report& report) {
 
 // The report, and beside it report.html and Gradescope's results.json when asked for. The JSON
 // report is written last: its presence means the student is done.
-// Returns what went wrong (a file that could not be written, and why), or "" when all was
-// written.
-std::string write_report(const GradeOptions& options, const std::string& student, const Report& report,
-                         const Inputs& inputs) {
+// Returns what went wrong, if anything did: a file that could not be written, and why.
+Result<void> write_report(const GradeOptions& options, const std::string& student, const Report& report,
+                          const Inputs& inputs) {
   if (options.html)
-    if (std::string error = report::write_file_atomically(
+    if (auto written = report::write_file_atomically(
             (fs::path(options.out_dir) / student / "report.html").string(), report::submission_html(report));
-        !error.empty())
-      return error;
+        !written)
+      return written;
   if (options.gradescope)
-    if (std::string error =
+    if (auto written =
             report::write_file_atomically((fs::path(options.out_dir) / student / "results.json").string(),
                                           report::dump_json(report::gradescope_results(report)));
-        !error.empty())
-      return error;
+        !written)
+      return written;
   nlohmann::json json = report::to_json(report);
   json["inputs"] = {{"task", inputs.task}, {"submission", inputs.submission}};
   return report::write_file_atomically(report_path(options.out_dir, student), report::dump_json(json));
@@ -212,10 +211,10 @@ class ClassRun {
     state_.total = students_.size();
   }
 
-  std::expected<std::vector<std::size_t>, GraderError> resume();
-  std::optional<GraderError> start(const std::vector<std::size_t>& todo);
+  Result<std::vector<std::size_t>> resume();
+  Result<void> start(const std::vector<std::size_t>& todo);
   std::vector<std::size_t> write_linked(const std::vector<std::size_t>& todo);
-  std::optional<GraderError> grade(const std::vector<std::size_t>& todo, const volatile int* stop_requested);
+  Result<void> grade(const std::vector<std::size_t>& todo, const volatile int* stop_requested);
   std::vector<StudentResult>& results() { return results_; }
 
  private:
@@ -229,7 +228,7 @@ class ClassRun {
   void take(const WorkerPool::Outcome& outcome);
   void stopping(std::size_t in_flight);
   WorkerPool::Open worker_body(const ImageWriter* writer) const;
-  std::string grade_in_worker(Session& session, std::size_t index) const;
+  Result<void> grade_in_worker(Session& session, std::size_t index) const;
 
   const spec::Task& task_;
   const std::string& root_;
@@ -251,7 +250,7 @@ class ClassRun {
 // this task, from the same task spec and the same files. Those are kept (their results read
 // back and counted as done), the others counted as stale. Returns the students to grade, or
 // the error when --out holds reports for another task.
-std::expected<std::vector<std::size_t>, GraderError> ClassRun::resume() {
+Result<std::vector<std::size_t>> ClassRun::resume() {
   std::error_code ec;
   const std::string task_inputs = task_digest(task_);
   inputs_.resize(students_.size());
@@ -265,9 +264,9 @@ std::expected<std::vector<std::size_t>, GraderError> ClassRun::resume() {
   std::vector<std::string> foreign;  // reports for another task
   for (std::size_t i = 0; i < students_.size(); ++i) {
     results_[i].student = students_[i];
-    StudentResult prior;
-    prior.student = students_[i];
-    if (read_result(report_path(options_.out_dir, students_[i]), prior)) {
+    if (Result<StudentResult> read = read_result(report_path(options_.out_dir, students_[i]))) {
+      StudentResult& prior = *read;
+      prior.student = students_[i];
       if (prior.task != task_.name) {
         foreign.push_back(prior.task);
         continue;
@@ -283,29 +282,29 @@ std::expected<std::vector<std::size_t>, GraderError> ClassRun::resume() {
     todo.push_back(i);
   }
   if (!foreign.empty())
-    return std::unexpected(
-        GraderError{"--out '" + options_.out_dir + "' holds reports for task '" + foreign.front() + "' (" +
-                    std::to_string(foreign.size()) + " of them); this run grades '" + task_.name +
-                    "'. Give it another --out folder, or remove those reports to grade the class again"});
+    return fail("--out '" + options_.out_dir + "' holds reports for task '" + foreign.front() + "' (" +
+                std::to_string(foreign.size()) + " of them); this run grades '" + task_.name +
+                "'. Give it another --out folder, or remove those reports to grade the class again");
   return todo;
 }
 
 // Makes --out ready for the students `todo`: created, refused when it cannot be written,
 // cleared of what a killed run left half written. Then tells what the resume kept.
-// Returns why --out cannot be used, or nothing.
-std::optional<GraderError> ClassRun::start(const std::vector<std::size_t>& todo) {
+// Returns why --out cannot be used, if it cannot.
+Result<void> ClassRun::start(const std::vector<std::size_t>& todo) {
   std::error_code ec;
   fs::create_directories(options_.out_dir, ec);
-  if (ec) return GraderError{"cannot create --out '" + options_.out_dir + "': " + ec.message()};
+  if (ec) return fail("cannot create --out '" + options_.out_dir + "': " + ec.message());
   // An --out that cannot be written is refused before anyone is graded.
   const std::string probe = (fs::path(options_.out_dir) / ".grader-write-test").string();
-  if (std::string error = report::write_file_atomically(probe, std::string(4096, '\n')); !error.empty())
-    return GraderError{"--out '" + options_.out_dir + "' cannot be written (" + error + ")"};
+  if (auto written = report::write_file_atomically(probe, std::string(4096, '\n')); !written)
+    return fail("--out '" + options_.out_dir + "' cannot be written (" + format_problem(written.error()) +
+                ")");
   fs::remove(probe, ec);
   for (std::size_t index : todo) remove_temporaries(out_folder(index));
   if (progress_ && (state_.done > 0 || state_.stale > 0)) progress_(state_);
   state_.event = GradeProgress::Event::graded;
-  return std::nullopt;
+  return {};
 }
 
 void ClassRun::not_written(std::size_t index, const std::string& error) {
@@ -317,7 +316,10 @@ void ClassRun::not_written(std::size_t index, const std::string& error) {
 // Student `index` has its report: its result is read back from it and the progress told.
 void ClassRun::finish(std::size_t index) {
   StudentResult& r = results_[index];
-  read_result(report_path(options_.out_dir, students_[index]), r);
+  if (Result<StudentResult> read = read_result(report_path(options_.out_dir, students_[index]))) {
+    read->student = r.student;
+    r = std::move(*read);
+  }
   ++state_.done;
   state_.last = &r;
   if (progress_) progress_(state_);
@@ -325,8 +327,8 @@ void ClassRun::finish(std::size_t index) {
 
 // A report the coordinator writes itself (a linked folder, a timeout, a crash).
 void ClassRun::write_and_finish(std::size_t index, const Report& report) {
-  if (std::string error = write_report(options_, students_[index], report, inputs_[index]); !error.empty())
-    not_written(index, error);
+  if (auto written = write_report(options_, students_[index], report, inputs_[index]); !written)
+    not_written(index, format_problem(written.error()));
   else
     finish(index);
 }
@@ -369,7 +371,7 @@ void ClassRun::stopping(std::size_t in_flight) {
 
 // In a worker: grades student `index` with `session` and writes the report. Returns "" or why
 // the report could not be written.
-std::string ClassRun::grade_in_worker(Session& session, std::size_t index) const {
+Result<void> ClassRun::grade_in_worker(Session& session, std::size_t index) const {
   const std::string folder = (fs::path(root_) / students_[index]).string();
   const bool vanished = inject_fault(students_[index], folder);
   Report report = session.check(Submission{folder, "", ""}, options_.html ? out_folder(index) : "");
@@ -385,22 +387,21 @@ std::string ClassRun::grade_in_worker(Session& session, std::size_t index) const
 // What each worker runs: it sends its pictures to `writer` (when there is one), opens one
 // grading session, then grades submission after submission with it.
 WorkerPool::Open ClassRun::worker_body(const ImageWriter* writer) const {
-  return [this, writer]() -> std::expected<WorkerPool::Job, std::string> {
+  return [this, writer]() -> Result<WorkerPool::Job> {
     if (writer) writer->use();
     inject_slow_start();
     CheckOptions check_options = options_.check;
     check_options.images = CheckOptions::Images::shown;  // the pictures report.html shows, no more
     auto session = Session::open(task_, check_options);
-    if (!session) return std::unexpected(session.error().message);
+    if (!session) return std::unexpected(session.error());
     std::shared_ptr<Session> opened(std::move(*session));
     return [this, opened](std::size_t index) { return grade_in_worker(*opened, index); };
   };
 }
 
 // Grades the students `todo` in a pool of workers. Returns why grading ended early (a worker
-// that could not start, a stop request, a report that could not be written), or nothing.
-std::optional<GraderError> ClassRun::grade(const std::vector<std::size_t>& todo,
-                                           const volatile int* stop_requested) {
+// that could not start, a stop request, a report that could not be written), if it did.
+Result<void> ClassRun::grade(const std::vector<std::size_t>& todo, const volatile int* stop_requested) {
   // One process writes every worker's pictures; without it, each worker writes its own.
   std::unique_ptr<ImageWriter> writer;
   if (options_.html && !todo.empty())
@@ -414,52 +415,51 @@ std::optional<GraderError> ClassRun::grade(const std::vector<std::size_t>& todo,
   listener.give_out = [this] { return write_error_.empty(); };
   listener.stopping = [this](std::size_t in_flight) { stopping(in_flight); };
   const WorkerPool::End end = pool.run(todo, stop_requested, listener);
-  if (!end.error.empty()) return GraderError{end.error};
+  if (!end.error.empty()) return fail(end.error);
   if (end.stopped_now) {
     // Stop now: the submissions in flight get no report (the temporaries their workers were
     // writing are removed), and the next run grades them.
     writer.reset();  // it may hold pictures of those submissions
     for (std::size_t index : end.held) remove_temporaries(out_folder(index));
-    return GraderError{"stopped at once; run the same command again to grade the rest (the " +
-                       std::to_string(end.held.size()) + " submissions in flight too)"};
+    return fail("stopped at once; run the same command again to grade the rest (the " +
+                std::to_string(end.held.size()) + " submissions in flight too)");
   }
   if (!write_error_.empty()) {
     const std::size_t left = todo.size() - end.given_out + unwritten_;
-    return GraderError{write_error_ +
-                       ". Grading stopped there, and every report written before is kept: make room (or give "
-                       "another --out) and run the same command again to grade the " +
-                       std::to_string(left) + " submission" + (left == 1 ? "" : "s") + " without a report"};
+    return fail(write_error_ +
+                ". Grading stopped there, and every report written before is kept: make room (or give "
+                "another --out) and run the same command again to grade the " +
+                std::to_string(left) + " submission" + (left == 1 ? "" : "s") + " without a report");
   }
-  return std::nullopt;
+  return {};
 }
 
 // Refuses a class folder that does not exist, and an --out inside it (its reports would be
-// taken for a student on the next run). Returns the refusal, or nothing.
-std::optional<GraderError> refuse_folders(const std::string& root, const GradeOptions& options) {
+// taken for a student on the next run). Returns the refusal, if there is one.
+Result<void> refuse_folders(const std::string& root, const GradeOptions& options) {
   std::error_code ec;
-  if (!fs::is_directory(root, ec)) return GraderError{"the class folder '" + root + "' does not exist"};
+  if (!fs::is_directory(root, ec)) return fail("the class folder '" + root + "' does not exist");
   const fs::path class_folder = fs::weakly_canonical(root, ec),
                  out = fs::weakly_canonical(options.out_dir, ec);
   const auto [end, _] = std::mismatch(class_folder.begin(), class_folder.end(), out.begin(), out.end());
   if (end == class_folder.end())
-    return GraderError{"--out '" + options.out_dir + "' is inside the class folder '" + root +
-                       "'; put the reports somewhere else"};
-  return std::nullopt;
+    return fail("--out '" + options.out_dir + "' is inside the class folder '" + root +
+                "'; put the reports somewhere else");
+  return {};
 }
 
 // The students of this shard (options.shard_index of options.shard_count), or the refusal of
 // a student folder named like one of the class's own files in --out.
-std::expected<std::vector<std::string>, GraderError> shard_students(const std::string& root,
-                                                                    const GradeOptions& options) {
+Result<std::vector<std::string>> shard_students(const std::string& root, const GradeOptions& options) {
   const std::vector<std::string> all = list_students(root);
   // The class's own files in --out (summary.json, summary.csv, index.html, a shard's
   // summary.K.json): a student folder of that name would stand where they are written.
   static const std::regex reserved(R"(summary(\.[0-9]+)?\.(json|csv)|index\.html)");
   for (const std::string& name : all)
     if (std::regex_match(name, reserved))
-      return std::unexpected(GraderError{"the class folder has a student folder named '" + name +
-                                         "', the name of a file grade writes for the class in --out; "
-                                         "rename that folder and run again"});
+      return fail("the class folder has a student folder named '" + name +
+                  "', the name of a file grade writes for the class in --out; "
+                  "rename that folder and run again");
   std::vector<std::string> students;
   for (std::size_t i = 0; i < all.size(); ++i)
     if (static_cast<int>(i % static_cast<std::size_t>(options.shard_count)) == options.shard_index)
@@ -489,46 +489,46 @@ std::vector<std::string> list_students(const std::string& root) {
   return out;
 }
 
-bool read_result(const std::string& path, StudentResult& result) {
+Result<StudentResult> read_result(const std::string& path) {
   std::ifstream in(path);
-  if (!in) return false;
+  if (!in) return fail(SourceLoc{path}, "cannot be read");
   try {
+    StudentResult result;
     const nlohmann::json j = nlohmann::json::parse(in);
     result.task = j.at("task").get<std::string>();
     result.verdict = j.at("verdict").get<std::string>();
     result.score = j.at("score").get<double>();
     result.max_score = j.at("max_score").get<double>();
     result.seconds = j.contains("timing") ? j["timing"].value("seconds", 0.0) : 0.0;
-    result.wrong.clear();
     for (const auto& [name, term] : j.at("terms").items())
       if (term.at("status") == "wrong") result.wrong.push_back(name);
-    result.codes.clear();
     for (const auto& f : j.at("findings"))
       if (f.at("severity") == "error") result.codes.push_back(f.at("code").get<std::string>());
-    result.task_digest = result.submission_digest = "";
     if (j.contains("inputs")) {
       result.task_digest = j["inputs"].value("task", "");
       result.submission_digest = j["inputs"].value("submission", "");
     }
-    return true;
+    return result;
   } catch (...) {
-    return false;  // not whole: grade it again
+    return fail(SourceLoc{path}, "is not a whole report");  // grade it again
   }
 }
 
-std::expected<std::vector<StudentResult>, GraderError> grade_class(
-    const spec::Task& task, const std::string& root, const GradeOptions& options,
-    const std::function<void(const GradeProgress&)>& progress, const volatile int* stop_requested) {
-  if (auto refused = refuse_folders(root, options)) return std::unexpected(*refused);
+Result<std::vector<StudentResult>> grade_class(const spec::Task& task, const std::string& root,
+                                               const GradeOptions& options,
+                                               const std::function<void(const GradeProgress&)>& progress,
+                                               const volatile int* stop_requested) {
+  if (auto refused = refuse_folders(root, options); !refused) return std::unexpected(refused.error());
   auto students = shard_students(root, options);
   if (!students) return std::unexpected(students.error());
   ClassRun run(task, root, options, progress, std::move(*students));
   const auto todo = run.resume();
   if (!todo) return std::unexpected(todo.error());
-  if (auto refused = run.start(*todo)) return std::unexpected(*refused);
-  if (auto ended = run.grade(run.write_linked(*todo), stop_requested)) return std::unexpected(*ended);
+  if (auto started = run.start(*todo); !started) return std::unexpected(started.error());
+  if (auto graded = run.grade(run.write_linked(*todo), stop_requested); !graded)
+    return std::unexpected(graded.error());
   if (stop_requested && *stop_requested > 0)
-    return std::unexpected(GraderError{"stopped; run the same command again to grade the rest"});
+    return fail("stopped; run the same command again to grade the rest");
   return std::move(run.results());
 }
 

@@ -66,11 +66,13 @@ std::vector<std::string> list_students(const std::string& root);
 // submission starts and the ones in flight finish; at 2 the workers are killed at once and the
 // submissions they held get no report (the next run grades them). Reports for another task in
 // `out_dir` are refused, nothing graded.
-std::expected<std::vector<StudentResult>, GraderError> grade_class(
-    const spec::Task& task, const std::string& root, const GradeOptions& options,
-    const std::function<void(const GradeProgress&)>& progress, const volatile int* stop_requested);
+Result<std::vector<StudentResult>> grade_class(const spec::Task& task, const std::string& root,
+                                               const GradeOptions& options,
+                                               const std::function<void(const GradeProgress&)>& progress,
+                                               const volatile int* stop_requested);
 
-// Reads a report written by `grade` back into a result; false when it is missing or not whole.
-bool read_result(const std::string& report_path, StudentResult& result);
+// Reads a report written by `grade` back into a result (without its `student`, which the report
+// does not hold); an error when it is missing or not whole.
+Result<StudentResult> read_result(const std::string& report_path);
 
 }  // namespace grader::runner

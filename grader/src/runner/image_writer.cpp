@@ -65,8 +65,8 @@ struct ReplyHeader {
 };
 
 // The worker's side: has the writer on `socket` encode one file and waits for its answer.
-std::expected<void, std::string> send_request(int socket, const std::string& path, int width, int height,
-                                              const std::vector<float>& rgb) {
+Result<void> send_request(int socket, const std::string& path, int width, int height,
+                          const std::vector<float>& rgb) {
   RequestHeader header;
   header.width = width;
   header.height = height;
@@ -79,10 +79,10 @@ std::expected<void, std::string> send_request(int socket, const std::string& pat
     message.resize(reply.message_size);
     if (receive_all(socket, message.data(), message.size())) {
       if (reply.status == 0) return {};
-      return std::unexpected(message);
+      return fail(message);
     }
   }
-  return std::unexpected(std::string("the image writer process is gone"));
+  return fail(std::string("the image writer process is gone"));
 }
 
 // The writer's side: encodes the files asked for on `socket` until it closes.
@@ -100,7 +100,7 @@ void serve_requests(int socket) {
         !receive_all(socket, rgb.data(), rgb.size() * sizeof(float)))
       return;
     const auto written = report::encode_image(path, header.width, header.height, rgb);
-    const std::string message = written ? std::string() : written.error();
+    const std::string message = written ? std::string() : format_problem(written.error());
     ReplyHeader reply;
     reply.status = written ? 0 : 1;
     reply.message_size = static_cast<std::uint32_t>(message.size());
@@ -110,25 +110,25 @@ void serve_requests(int socket) {
 
 }  // namespace
 
-std::expected<std::unique_ptr<ImageWriter>, std::string> ImageWriter::start() {
+Result<std::unique_ptr<ImageWriter>> ImageWriter::start() {
   static std::atomic<int> count{0};
   const std::string name =
       "shader-grader-images-" + std::to_string(::getpid()) + "-" + std::to_string(count++);
   const int listener = ::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
-  if (listener < 0) return std::unexpected(std::string("socket: ") + std::strerror(errno));
+  if (listener < 0) return fail(std::string("socket: ") + std::strerror(errno));
   socklen_t length = 0;
   const sockaddr_un address = address_of(name, length);
   if (::bind(listener, reinterpret_cast<const sockaddr*>(&address), length) != 0 ||
       ::listen(listener, 64) != 0) {
     const std::string error = std::string("cannot listen for the image writer: ") + std::strerror(errno);
     ::close(listener);
-    return std::unexpected(error);
+    return fail(error);
   }
   std::fflush(nullptr);
   const pid_t pid = ::fork();
   if (pid < 0) {
     ::close(listener);
-    return std::unexpected(std::string("cannot start the image writer: ") + std::strerror(errno));
+    return fail(std::string("cannot start the image writer: ") + std::strerror(errno));
   }
   if (pid == 0) {
     prctl(PR_SET_PDEATHSIG, SIGKILL);  // it ends with the run, however that ends

@@ -10,12 +10,14 @@
 #include <memory>
 #include <string>
 
+#include "grader/problem.h"
+
 namespace grader::runner {
 
 class ImageWriter {
  public:
   // Forks the writer. Call it while this process runs no other thread and holds no GL context.
-  static std::expected<std::unique_ptr<ImageWriter>, std::string> start();
+  static Result<std::unique_ptr<ImageWriter>> start();
   ~ImageWriter();  // ends the writer (after the workers, whose files it writes)
   ImageWriter(const ImageWriter&) = delete;
   ImageWriter& operator=(const ImageWriter&) = delete;

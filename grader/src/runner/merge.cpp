@@ -35,8 +35,7 @@ std::vector<std::string> students_with_reports(const std::string& dir) {
 }
 
 // The shard counts of the shard summaries in `dir` by index, and the students they graded.
-std::expected<std::map<int, int>, std::string> read_shard_summaries(const std::string& dir,
-                                                                    std::size_t& students) {
+Result<std::map<int, int>> read_shard_summaries(const std::string& dir, std::size_t& students) {
   std::map<int, int> counts;  // index -> count
   std::error_code ec;
   for (const auto& entry : fs::directory_iterator(dir, ec)) {
@@ -51,9 +50,9 @@ std::expected<std::map<int, int>, std::string> read_shard_summaries(const std::s
       counts[index] = j.at("shard").at("count").get<int>();
       students += j.at("students").get<std::size_t>();
     } catch (...) {
-      return std::unexpected(entry.path().string() +
-                             " is not a shard summary of `grader grade --shard`; remove it, or grade "
-                             "that shard again");
+      return fail(entry.path().string() +
+                  " is not a shard summary of `grader grade --shard`; remove it, or grade "
+                  "that shard again");
     }
   }
   return counts;
@@ -98,20 +97,20 @@ std::vector<report::JUnitCase> student_cases(const std::string& task,
   return cases;
 }
 
-std::string write_class_summary(const std::string& dir, const std::string& suffix, const spec::Task& task,
-                                const std::vector<report::StudentRow>& rows, int shard_index,
-                                int shard_count) {
+Result<void> write_class_summary(const std::string& dir, const std::string& suffix, const spec::Task& task,
+                                 const std::vector<report::StudentRow>& rows, int shard_index,
+                                 int shard_count) {
   const fs::path base = fs::path(dir) / ("summary" + suffix);
   nlohmann::json summary = report::class_summary(task.name, rows);
   if (shard_count > 1) summary["shard"] = {{"index", shard_index}, {"count", shard_count}};
-  if (std::string e = report::write_file_atomically(base.string() + ".json", report::dump_json(summary));
-      !e.empty())
-    return e;
+  if (auto written = report::write_file_atomically(base.string() + ".json", report::dump_json(summary));
+      !written)
+    return written;
   if (suffix.empty())
-    if (std::string e = report::write_file_atomically((fs::path(dir) / "index.html").string(),
-                                                      report::class_index_html(task, rows));
-        !e.empty())
-      return e;
+    if (auto written = report::write_file_atomically((fs::path(dir) / "index.html").string(),
+                                                     report::class_index_html(task, rows));
+        !written)
+      return written;
   return report::write_file_atomically(base.string() + ".csv", report::class_csv(rows));
 }
 
@@ -122,7 +121,7 @@ bool parse_shard(const std::string& text, int& index, int& count) {
          count >= 1 && index >= 0 && index < count;
 }
 
-std::expected<std::size_t, std::string> check_shards(const std::string& dir) {
+Result<std::size_t> check_shards(const std::string& dir) {
   std::size_t students = 0;
   auto counts = read_shard_summaries(dir, students);
   if (!counts) return std::unexpected(counts.error());
@@ -130,11 +129,10 @@ std::expected<std::size_t, std::string> check_shards(const std::string& dir) {
   const int count = counts->begin()->second;
   for (const auto& [index, n] : *counts)
     if (n != count)
-      return std::unexpected("the shard summaries in " + dir + " disagree: summary." + std::to_string(index) +
-                             ".json is one of " + std::to_string(n) + " shards, summary." +
-                             std::to_string(counts->begin()->first) + ".json one of " +
-                             std::to_string(count) +
-                             "; remove the summaries of the older run and grade again");
+      return fail("the shard summaries in " + dir + " disagree: summary." + std::to_string(index) +
+                  ".json is one of " + std::to_string(n) + " shards, summary." +
+                  std::to_string(counts->begin()->first) + ".json one of " + std::to_string(count) +
+                  "; remove the summaries of the older run and grade again");
   std::string missing;
   int absent = 0;
   for (int k = 0; k < count; ++k)
@@ -146,45 +144,44 @@ std::expected<std::size_t, std::string> check_shards(const std::string& dir) {
       ++absent;
     }
   if (absent > 0)
-    return std::unexpected((absent == 1
-                                ? "shard " + missing + " has not finished (no summary of it in "
-                                : "shards " + missing + " have not finished (no summary of them in ") +
-                           dir + "); run `grader grade ... --shard K/N` for each, then merge again");
+    return fail((absent == 1 ? "shard " + missing + " has not finished (no summary of it in "
+                             : "shards " + missing + " have not finished (no summary of them in ") +
+                dir + "); run `grader grade ... --shard K/N` for each, then merge again");
   return students;
 }
 
-std::expected<std::size_t, std::string> merge_reports(const std::string& dir) {
+Result<std::size_t> merge_reports(const std::string& dir) {
   std::error_code ec;
-  if (!fs::is_directory(dir, ec)) return std::unexpected("the results folder '" + dir + "' does not exist");
+  if (!fs::is_directory(dir, ec)) return fail("the results folder '" + dir + "' does not exist");
   const auto shard_students = check_shards(dir);
   if (!shard_students) return std::unexpected(shard_students.error());
   std::vector<report::StudentRow> rows;
   std::string task;
   for (const std::string& student : students_with_reports(dir)) {
     const std::string path = (fs::path(dir) / student / "report.json").string();
-    StudentResult r;
-    if (!read_result(path, r))
-      return std::unexpected(path + " is not a whole report; grade that student again");
+    Result<StudentResult> read = read_result(path);
+    if (!read) return fail(path + " is not a whole report; grade that student again");
+    const StudentResult& r = *read;
     if (!task.empty() && r.task != task)
-      return std::unexpected(path + " is a report for task '" + r.task + "', the others are for '" + task +
-                             "'");
+      return fail(path + " is a report for task '" + r.task + "', the others are for '" + task + "'");
     task = r.task;
     rows.push_back(summary_row(student, r, dir));
   }
-  if (rows.empty()) return std::unexpected("no reports under " + dir);
+  if (rows.empty()) return fail("no reports under " + dir);
   if (*shard_students > rows.size()) {
     std::string problem = "the shards graded ";
     problem += std::to_string(*shard_students);
     problem += " students, but " + dir + " holds ";
     problem += std::to_string(rows.size());
     problem += " reports; grade the missing ones again";
-    return std::unexpected(problem);
+    return fail(problem);
   }
   // The task's mistake library words the class index; without the task here, its codes do.
   spec::Task spec;
   spec.name = task;
   if (auto loaded = load_task(task)) spec = *loaded;
-  if (std::string e = write_class_summary(dir, "", spec, rows); !e.empty()) return std::unexpected(e);
+  if (auto written = write_class_summary(dir, "", spec, rows); !written)
+    return std::unexpected(written.error());
   return rows.size();
 }
 

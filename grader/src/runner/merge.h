@@ -26,10 +26,9 @@ std::vector<report::JUnitCase> student_cases(const std::string& task,
 
 // summary<suffix>.json and .csv in `dir`; index.html too for the whole class (no suffix). A
 // shard's summary says which shard it is, so that `merge` can tell when one is missing.
-// Returns an error message, or an empty string.
-std::string write_class_summary(const std::string& dir, const std::string& suffix, const spec::Task& task,
-                                const std::vector<report::StudentRow>& rows, int shard_index = 0,
-                                int shard_count = 1);
+Result<void> write_class_summary(const std::string& dir, const std::string& suffix, const spec::Task& task,
+                                 const std::vector<report::StudentRow>& rows, int shard_index = 0,
+                                 int shard_count = 1);
 
 // "K/N" with 0 <= K < N, and nothing else.
 bool parse_shard(const std::string& text, int& index, int& count);
@@ -38,10 +37,10 @@ bool parse_shard(const std::string& text, int& index, int& count);
 // them is missing, or they disagree on N, so that `merge` never builds a class summary of part
 // of a class. Else the number of students the shards graded together (0: no shard summaries,
 // the run was not sharded).
-std::expected<std::size_t, std::string> check_shards(const std::string& dir);
+Result<std::size_t> check_shards(const std::string& dir);
 
 // `grader merge`: the class summary from every report under `dir` (after shards have run, on
 // any machine). Returns the number of reports, or what is wrong.
-std::expected<std::size_t, std::string> merge_reports(const std::string& dir);
+Result<std::size_t> merge_reports(const std::string& dir);
 
 }  // namespace grader::runner

@@ -31,7 +31,7 @@ RenderStore::RenderStore(const spec::Task& task, engine::Engine& engine, std::ve
       cache_(cache_dir),
       kept_passes_(setups_.size()) {}
 
-std::expected<void, GraderError> RenderStore::load_meshes() {
+Result<void> RenderStore::load_meshes() {
   std::map<std::string, int> meshes;
   for (const plan::Setup& setup : setups_) {
     const spec::MeshSpec& spec_mesh = task_.scenes[setup.scene].mesh;
@@ -40,9 +40,9 @@ std::expected<void, GraderError> RenderStore::load_meshes() {
     if (found == meshes.end()) {
       Result<scene::Mesh> mesh = scene::build_mesh(spec_mesh);
       if (!mesh) {
-        Problem problem = mesh.error();
-        return std::unexpected(GraderError{format_problem(problem) + " (mesh of scene '" +
-                                           task_.scenes[setup.scene].name + "' in " + task_.spec_path + ")"});
+        const Problem& problem = mesh.error();
+        return fail(problem.where, problem.message + " (mesh of scene '" + task_.scenes[setup.scene].name +
+                                       "' in " + task_.spec_path + ")");
       }
       found = meshes.emplace(key, engine_.upload_mesh(*mesh)).first;
       mesh_hash_[found->second] = CacheKey().add(*mesh).hex();

@@ -30,7 +30,7 @@ class RenderStore final : public judge::MistakeRenders {
               int height, const std::string& cache_dir);
 
   // Uploads each scene's mesh, once per distinct description. The error names the scene.
-  std::expected<void, GraderError> load_meshes();
+  Result<void> load_meshes();
   // The reference program (built by the caller) and its sources, vertex '\0' fragment.
   void set_reference(int program, std::string sources);
 

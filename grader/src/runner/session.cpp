@@ -97,8 +97,7 @@ struct Session::Grading {
   Verdict verdict = Verdict::fail;
 };
 
-std::expected<std::unique_ptr<Session>, GraderError> Session::open(const spec::Task& task,
-                                                                   const CheckOptions& options) {
+Result<std::unique_ptr<Session>> Session::open(const spec::Task& task, const CheckOptions& options) {
   tune_malloc();
   std::unique_ptr<Session> session(new Session(task, options));
   const int size = options.resolution > 0 ? options.resolution : task.resolution;
@@ -107,9 +106,8 @@ std::expected<std::unique_ptr<Session>, GraderError> Session::open(const spec::T
   context_timer.stop();
   StageTimer setup_timer(&StageTimes::setup);
   if (!engine)
-    return std::unexpected(
-        GraderError{"no rendering backend: " + std::string(engine::backend_name(options.backend)) + ": " +
-                    engine.error()});
+    return fail("no rendering backend: " + std::string(engine::backend_name(options.backend)) + ": " +
+                engine.error().message);
   session->engine_ = std::move(*engine);
   session->store_ =
       std::make_unique<RenderStore>(session->task_, *session->engine_,
@@ -123,14 +121,13 @@ std::expected<std::unique_ptr<Session>, GraderError> Session::open(const spec::T
 }
 
 // The reference solution: it must compile and link, or the task is broken.
-std::expected<void, GraderError> Session::build_reference() {
+Result<void> Session::build_reference() {
   std::string sources[2];
   const std::string names[2] = {task_.vertex_file, task_.fragment_file};
   for (int i = 0; i < 2; ++i) {
     auto text = read_shader_file((fs::path(task_.reference_dir) / names[i]).string(), names[i],
                                  i == 0 ? "vertex" : "fragment", "");
-    if (!text)
-      return std::unexpected(GraderError{"task '" + task_.name + "': reference " + text.error().message});
+    if (!text) return fail("task '" + task_.name + "': reference " + text.error().message);
     sources[i] = *text;
   }
   const frontend::Analysis analysis = frontend::analyze({names[0], sources[0]}, {names[1], sources[1]});
@@ -149,15 +146,15 @@ std::expected<void, GraderError> Session::build_reference() {
     for (const Finding& f : interface.findings)
       if (f.severity == Severity::error) log += f.message + "\n";
   if (log.empty()) log = build.vertex_log + build.fragment_log + build.link_log;
-  return std::unexpected(GraderError{"task '" + task_.name + "': the reference solution in " +
-                                     task_.reference_dir + " does not build:\n" + log});
+  return fail("task '" + task_.name + "': the reference solution in " + task_.reference_dir +
+              " does not build:\n" + log);
 }
 
 // What every check needs of the reference, made before the session counts as open, so that a
 // time limit counted from then is the submission's own time: each standard pass of the reference
 // with its sensitivity renders (drawn, or read from the render cache). A check does all of it
 // anyway. (glslang's first parse in the process, some 65 ms, was the reference's.)
-std::expected<void, GraderError> Session::prepare_reference_passes() {
+Result<void> Session::prepare_reference_passes() {
   const std::vector<plan::Setup>& setups = store_->setups();
   for (std::size_t s = 0; s < setups.size(); ++s)
     for (const plan::Pass& pass : plan::standard_passes(task_)) store_->prepare(s, pass);
@@ -168,11 +165,12 @@ std::expected<void, GraderError> Session::prepare_reference_passes() {
     const Image& full = store_->reference_render(s, plan::full_pass());
     if (std::find(full.covered.begin(), full.covered.end(), std::uint8_t{1}) != full.covered.end()) continue;
     const spec::Scene& scene = task_.scenes[setups[s].scene];
-    return std::unexpected(GraderError{
-        format_location(scene.where) + ": the reference draws nothing of scene '" + scene.name +
-        "' under light '" + task_.lights[setups[s].light].name +
-        "': the object is outside the camera's view or too small to cover a pixel (look at camera.eye, "
-        "camera.target, model.translate and model.scale), so no submission could be judged there"});
+    return fail(
+        scene.where,
+        "the reference draws nothing of scene '" + scene.name + "' under light '" +
+            task_.lights[setups[s].light].name +
+            "': the object is outside the camera's view or too small to cover a pixel (look at camera.eye, "
+            "camera.target, model.translate and model.scale), so no submission could be judged there");
   }
   return {};
 }
@@ -344,7 +342,7 @@ bool Session::write_images(Grading& g) {
     Finding f;
     f.severity = Severity::warning;
     f.code = Rule::output_images;
-    f.message = "The images could not be written: " + written.error();
+    f.message = "The images could not be written: " + format_problem(written.error());
     g.findings.push_back(f);
   } else {
     g.imaged_setups = std::move(*written);

@@ -18,8 +18,7 @@ namespace grader::runner {
 
 class Session {
  public:
-  static std::expected<std::unique_ptr<Session>, GraderError> open(const spec::Task& task,
-                                                                   const CheckOptions& options);
+  static Result<std::unique_ptr<Session>> open(const spec::Task& task, const CheckOptions& options);
   Report check(const Submission& submission) { return check(submission, options_.out_dir); }
   // The same, with the images (CheckOptions::images) written to `out_dir` (none when empty).
   Report check(const Submission& submission, const std::string& out_dir);
@@ -37,8 +36,8 @@ class Session {
  private:
   Session(const spec::Task& task, const CheckOptions& options) : task_(task), options_(options) {}
   // What open() does after the engine is made: each returns the reason the task is broken.
-  std::expected<void, GraderError> build_reference();
-  std::expected<void, GraderError> prepare_reference_passes();
+  Result<void> build_reference();
+  Result<void> prepare_reference_passes();
 
   // One submission's way through check(): what each step found, for the next and the report.
   struct Grading;

@@ -45,14 +45,12 @@ bool TaskVerification::ok() const {
          std::all_of(oracle.begin(), oracle.end(), [](const OracleRow& row) { return row.ok; });
 }
 
-std::expected<TaskVerification, GraderError> verify_task(const spec::Task& whole_task,
-                                                         const std::vector<Sample>& samples,
-                                                         const CheckOptions& options,
-                                                         const VerifyCallbacks& callbacks,
-                                                         const std::vector<std::string>& only) {
+Result<TaskVerification> verify_task(const spec::Task& whole_task, const std::vector<Sample>& samples,
+                                     const CheckOptions& options, const VerifyCallbacks& callbacks,
+                                     const std::vector<std::string>& only) {
   const bool scoped = !only.empty();
   const Result<spec::Task> scoped_task = scoped ? spec::only_scenes(whole_task, only) : whole_task;
-  if (!scoped_task) return std::unexpected(GraderError{format_problem(scoped_task.error())});
+  if (!scoped_task) return std::unexpected(scoped_task.error());
   const spec::Task& task = *scoped_task;
   auto session = Session::open(task, options);
   if (!session) return std::unexpected(session.error());
@@ -149,7 +147,7 @@ std::expected<TaskVerification, GraderError> verify_task(const spec::Task& whole
       auto mesh = meshes.find(setup.scene);
       if (mesh == meshes.end()) {
         Result<scene::Mesh> built = scene::build_mesh(task.scenes[setup.scene].mesh);
-        if (!built) return std::unexpected(GraderError{format_problem(built.error())});
+        if (!built) return std::unexpected(built.error());
         mesh = meshes.emplace(setup.scene, std::move(*built)).first;
       }
       for (const plan::Pass& pass : plan::standard_passes(task)) {

@@ -72,14 +72,12 @@ struct VerifyCallbacks {
 };
 
 // Verifies one task against the samples under `samples_root`. A task whose reference does not
-// build is a GraderError. With `only` (spec::only_scenes names: "tiny-far", "sphere/behind"),
+// build is an error. With `only` (spec::only_scenes names: "tiny-far", "sphere/behind"),
 // only those are rendered, so a slow renderer can verify the hard cases alone: every correct
 // formulation must pass them, and a mistake or a failing sample must be blamed on none but its
 // own terms, but may pass (and may be named after a look-alike mistake).
-std::expected<TaskVerification, GraderError> verify_task(const spec::Task& task,
-                                                         const std::vector<Sample>& samples,
-                                                         const CheckOptions& options,
-                                                         const VerifyCallbacks& callbacks,
-                                                         const std::vector<std::string>& only = {});
+Result<TaskVerification> verify_task(const spec::Task& task, const std::vector<Sample>& samples,
+                                     const CheckOptions& options, const VerifyCallbacks& callbacks,
+                                     const std::vector<std::string>& only = {});
 
 }  // namespace grader::runner

@@ -42,7 +42,7 @@ struct Worker {
     [[maybe_unused]] auto written = ::write(out, message.data(), message.size());
   };
   if (!job) {
-    say("E" + job.error() + "\n");
+    say("E" + format_problem(job.error()) + "\n");
     _exit(2);
   }
   say("R\n");
@@ -56,7 +56,8 @@ struct Worker {
     const std::size_t index = std::stoul(line);
     line.clear();
     // "W<index> <why>" when the result could not be written (no newline can be in `why`).
-    std::string error = (*job)(index);
+    const Result<void> done = (*job)(index);
+    std::string error = done ? "" : format_problem(done.error());
     std::replace(error.begin(), error.end(), '\n', ' ');
     const std::string reply =
         (error.empty() ? "D" + std::to_string(index) : "W" + std::to_string(index) + " " + error) + "\n";

@@ -18,18 +18,19 @@
 #include <utility>
 #include <vector>
 
+#include "grader/problem.h"
 #include "runner/isolate.h"
 
 namespace grader::runner {
 
 class WorkerPool {
  public:
-  // In a worker: does job `index`. Returns "" when it is done, else why its result could not be
-  // written (newlines in it become spaces).
-  using Job = std::function<std::string(std::size_t index)>;
+  // In a worker: does job `index`. An error says why its result could not be written
+  // (newlines in it become spaces).
+  using Job = std::function<Result<void>(std::size_t index)>;
   // In a worker, once, after its signals and memory limit are set: opens what the jobs need.
   // Returns the function that does each job, or why the worker cannot do any.
-  using Open = std::function<std::expected<Job, std::string>()>;
+  using Open = std::function<Result<Job>()>;
 
   // How one job ended. Every job given out gets exactly one, unless the run ends in an error
   // or is stopped at once.
