@@ -51,16 +51,17 @@ TEST_P(SampleTest, GetsItsLabelledVerdictAndWrongTerms) {
   const Sample& sample = GetParam();
   Report report = session_for(sample.task).check(Submission{sample.folder, "", ""});
   const nlohmann::json json = report::to_json(report);
-  EXPECT_EQ(verdict_name(report.verdict), sample.verdict) << json.dump(2);
+  EXPECT_EQ(report.verdict, sample.verdict) << json.dump(2);
   const runner::SampleOutcome outcome = runner::compare_with_expectation(sample, report);
-  const std::set<std::string>& wrong = outcome.got_wrong;
+  const std::set<spec::Term>& wrong = outcome.got_wrong;
   EXPECT_EQ(wrong, sample.wrong) << json.dump(2);
   EXPECT_TRUE(outcome.matches);
 
   // Every wrong term is explained by an error finding on that term, with where and how much.
-  for (const std::string& term : wrong) {
+  for (spec::Term wrong_term : wrong) {
+    const std::string term = spec::term_name(wrong_term);
     const auto finding = std::find_if(report.findings.begin(), report.findings.end(), [&](const Finding& f) {
-      return f.term && spec::term_name(*f.term) == term && f.severity == Severity::error;
+      return f.term == wrong_term && f.severity == Severity::error;
     });
     ASSERT_NE(finding, report.findings.end()) << "no finding for " << term << "\n" << json.dump(2);
     EXPECT_FALSE(finding->message.empty());
@@ -80,18 +81,18 @@ TEST_P(SampleTest, GetsItsLabelledVerdictAndWrongTerms) {
     }
   }
   // A geometry mistake leaves the lighting untested rather than blaming it.
-  if (wrong.contains("geometry")) {
+  if (wrong.contains(spec::Term::geometry)) {
     for (const TermReport& term : report.terms) {
       if (term.term != spec::Term::geometry) {
         EXPECT_EQ(term.status, TermStatus::untested);
       }
     }
   }
-  if (sample.verdict == "compile_error") {
+  if (sample.verdict == Verdict::compile_error) {
     ASSERT_FALSE(report.diagnostics.empty());
     EXPECT_GT(report.diagnostics.front().where.line, 0) << json.dump(2);
   }
-  if (sample.verdict == "pass") {
+  if (sample.verdict == Verdict::pass) {
     EXPECT_DOUBLE_EQ(report.score, report.max_score);
   } else {
     EXPECT_LT(report.score, report.max_score);
@@ -111,8 +112,8 @@ TEST(SampleCorpus, EachTaskHasReferenceCorrectVariantsMistakesAndACompileError) 
   std::map<std::string, std::map<std::string, int>> counts;
   std::map<std::string, std::set<std::string>> wrong_terms;
   for (const Sample& s : samples()) {
-    counts[s.task][s.verdict]++;
-    wrong_terms[s.task].insert(s.wrong.begin(), s.wrong.end());
+    counts[s.task][verdict_name(s.verdict)]++;
+    for (spec::Term term : s.wrong) wrong_terms[s.task].insert(spec::term_name(term));
   }
   for (const char* task_name : {"headlight", "ambient", "diffuse", "phong", "point", "spot", "blinn",
                                 "emission", "gouraud", "flat"}) {

@@ -13,15 +13,15 @@ TEST(VerifyTable, ALineHasItsColumnsAndWhyItIsBad) {
   VerifyLine line;
   line.ok = true;
   line.name = "reference";
-  line.verdict = "pass";
+  line.verdict = Verdict::pass;
   line.seconds = 0.0123;
   EXPECT_EQ(verify_line(line, false), "ok    " + std::string("reference") + std::string(35, ' ') + " pass" +
                                           std::string(12, ' ') + " []" + std::string(20, ' ') +
                                           "     12 ms\n");
   line.ok = false;
-  line.verdict = "fail";
-  line.wrong = {"specular", "diffuse"};
-  line.failure = sample_failure("pass", {}, std::nullopt, {});
+  line.verdict = Verdict::fail;
+  line.wrong = {spec::Term::specular, spec::Term::diffuse};
+  line.failure = sample_failure(Verdict::pass, {}, std::nullopt, {});
   const std::string bad = verify_line(line, false);
   EXPECT_EQ(bad.rfind("BAD   reference", 0), 0u) << bad;
   EXPECT_NE(bad.find(" [diffuse,specular] "), std::string::npos) << bad;
@@ -36,15 +36,16 @@ TEST(VerifyTable, ColourOnlyWhenAsked) {
 }
 
 TEST(VerifyTable, FailuresSayWhatWasExpected) {
-  EXPECT_EQ(sample_failure("fail", {"diffuse"}, std::set<std::string>{"diffuse.not_clamped"}, {}),
-            "expected fail [diffuse], codes [diffuse.not_clamped], got []");
-  EXPECT_EQ(sample_failure("fail", {"diffuse"}, std::set<std::string>{"a"}, {"a"}),
+  EXPECT_EQ(
+      sample_failure(Verdict::fail, {spec::Term::diffuse}, std::set<std::string>{"diffuse.not_clamped"}, {}),
+      "expected fail [diffuse], codes [diffuse.not_clamped], got []");
+  EXPECT_EQ(sample_failure(Verdict::fail, {spec::Term::diffuse}, std::set<std::string>{"a"}, {"a"}),
             "expected fail [diffuse]");
-  EXPECT_EQ(mistake_failure(false, false, "diffuse.not_clamped", {"diffuse"}),
+  EXPECT_EQ(mistake_failure(false, false, "diffuse.not_clamped", {spec::Term::diffuse}),
             "not detected: expected fail [diffuse]");
-  EXPECT_EQ(mistake_failure(true, false, "diffuse.not_clamped", {"diffuse"}),
+  EXPECT_EQ(mistake_failure(true, false, "diffuse.not_clamped", {spec::Term::diffuse}),
             "detected, but the report does not name diffuse.not_clamped");
-  EXPECT_EQ(mistake_failure(true, true, "diffuse.not_clamped", {"diffuse"}), "");
+  EXPECT_EQ(mistake_failure(true, true, "diffuse.not_clamped", {spec::Term::diffuse}), "");
   EXPECT_EQ(
       oracle_line({"sphere", "key"}, "full", 0.001, 0.5, 0),
       "  sphere/key                     full                0.100% beyond tolerance, worst excess 0.5000, "

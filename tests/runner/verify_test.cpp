@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "grader/grader.h"
+#include "runner/samples.h"
 #include "runner/session.h"
 #include "runner/verify.h"
 
@@ -181,6 +182,34 @@ TEST(ObjScenes, AMalformedMeshIsTheTasksProblemWithFileAndLine) {
   EXPECT_NE(format_problem(session.error()).find((dir / "bad.obj").string() + ":4"), std::string::npos)
       << format_problem(session.error());
   fs::remove_all(dir);
+}
+
+// A sample's expect.toml is read into typed values: a verdict or a term that does not exist is
+// its author's problem, at its line, not a label that can never match.
+TEST(Samples, AnUnknownVerdictOrTermInExpectTomlNamesItsFileAndLine) {
+  const fs::path root = fs::temp_directory_path() / ("grader_samples_bad_" + std::to_string(::getpid()));
+  const fs::path sample = root / "phong" / "typo";
+  fs::create_directories(sample);
+  std::ofstream(sample / "expect.toml") << "description = \"x\"\nverdict = \"fial\"\n";
+  auto found = find_samples(root.string());
+  ASSERT_FALSE(found.has_value());
+  EXPECT_EQ(found.error().where.file, (sample / "expect.toml").string());
+  EXPECT_EQ(found.error().where.line, 2);
+  EXPECT_NE(found.error().message.find("'fial' is not a verdict (one of pass, fail, compile_error"),
+            std::string::npos)
+      << found.error().message;
+  std::ofstream(sample / "expect.toml") << "verdict = \"fail\"\nwrong = [\"diffuse\", \"difuse\"]\n";
+  found = find_samples(root.string());
+  ASSERT_FALSE(found.has_value());
+  EXPECT_EQ(found.error().where.line, 2);
+  EXPECT_NE(found.error().message.find("'difuse' is not a term"), std::string::npos) << found.error().message;
+  std::ofstream(sample / "expect.toml") << "verdict = \"fail\"\nwrong = [\"diffuse\"]\n";
+  found = find_samples(root.string());
+  ASSERT_TRUE(found.has_value()) << format_problem(found.error());
+  ASSERT_EQ(found->size(), 1u);
+  EXPECT_EQ(found->front().verdict, Verdict::fail);
+  EXPECT_EQ(found->front().wrong, std::set<spec::Term>{spec::Term::diffuse});
+  fs::remove_all(root);
 }
 
 }  // namespace

@@ -80,7 +80,8 @@ std::vector<runner::Sample> corpus_of(const spec::Task& task, const std::vector<
   std::vector<runner::Sample> corpus;
   for (const runner::Sample& s : all)
     if (s.task == task.name) corpus.push_back(s);
-  if (corpus.empty()) corpus.push_back({task.name, "reference", task.reference_dir, "", "pass", {}, {}});
+  if (corpus.empty())
+    corpus.push_back({task.name, "reference", task.reference_dir, "", Verdict::pass, {}, {}});
   if (quick && corpus.size() > 6) {
     // Evenly spread, so compile errors, passes and mistakes all stay.
     std::vector<runner::Sample> few;

@@ -36,7 +36,7 @@ Result<json> evaluate(const Point& point, const std::vector<runner::Sample>& sam
         double worst_fraction = 0;
         json missed_names = json::array(), failed_names = json::array();
         for (const runner::VerifyRow& row : verified->rows) {
-          const bool correct = row.sample.verdict == "pass";
+          const bool correct = row.sample.verdict == Verdict::pass;
           if (correct) {
             worst_excess = std::max(worst_excess, row.worst_excess);
             worst_fraction = std::max(worst_fraction, row.worst_fail_fraction);
@@ -45,7 +45,7 @@ Result<json> evaluate(const Point& point, const std::vector<runner::Sample>& sam
           if (correct) {
             ++correct_failed;
             failed_names.push_back(row.sample.name);
-          } else if (row.sample.verdict == "fail") {
+          } else if (row.sample.verdict == Verdict::fail) {
             ++missed;
             missed_names.push_back(row.sample.name);
           } else {
@@ -91,29 +91,30 @@ Result<json> evaluate(const Point& point, const std::vector<runner::Sample>& sam
           total += seconds_since(start);
           ++count;
         }
-        return {
-            {"ms_per_submission", count ? total * 1000 / static_cast<double>(count) : 0.0},
-            {"timed_submissions", count},
-            {"mistakes", verified->mistakes.size() +
-                             static_cast<std::size_t>(std::count_if(
-                                 verified->rows.begin(), verified->rows.end(),
-                                 [](const runner::VerifyRow& r) { return r.sample.verdict == "fail"; }))},
-            {"mistakes_missed", missed},
-            {"missed", missed_names},
-            {"correct", std::count_if(verified->rows.begin(), verified->rows.end(),
-                                      [](const runner::VerifyRow& r) { return r.sample.verdict == "pass"; })},
-            {"correct_failed", correct_failed},
-            {"failed", failed_names},
-            {"other_mismatches", other},
-            {"worst_excess_correct", worst_excess},
-            {"worst_fail_fraction_correct", worst_fraction},
-            {"oracle_failed", oracle_bad},
-            {"weakest_detection", weakest},
-            {"weakest_mistake", weakest_code},
-            {"oracle_rows", verified->oracle.size()},
-            {"setups", setups},
-            {"detected_by", detected_by},
-            {"renderer", verified->renderer}};
+        return {{"ms_per_submission", count ? total * 1000 / static_cast<double>(count) : 0.0},
+                {"timed_submissions", count},
+                {"mistakes", verified->mistakes.size() + static_cast<std::size_t>(std::count_if(
+                                                             verified->rows.begin(), verified->rows.end(),
+                                                             [](const runner::VerifyRow& r) {
+                                                               return r.sample.verdict == Verdict::fail;
+                                                             }))},
+                {"mistakes_missed", missed},
+                {"missed", missed_names},
+                {"correct",
+                 std::count_if(verified->rows.begin(), verified->rows.end(),
+                               [](const runner::VerifyRow& r) { return r.sample.verdict == Verdict::pass; })},
+                {"correct_failed", correct_failed},
+                {"failed", failed_names},
+                {"other_mismatches", other},
+                {"worst_excess_correct", worst_excess},
+                {"worst_fail_fraction_correct", worst_fraction},
+                {"oracle_failed", oracle_bad},
+                {"weakest_detection", weakest},
+                {"weakest_mistake", weakest_code},
+                {"oracle_rows", verified->oracle.size()},
+                {"setups", setups},
+                {"detected_by", detected_by},
+                {"renderer", verified->renderer}};
       },
       point.environment);
 }

@@ -255,8 +255,7 @@ struct VerifyPrinter {
     if (!mistakes_heading)
       std::cout << grader::report::verify_heading(task, grader::report::VerifySection::mistakes);
     mistakes_heading = true;
-    std::set<std::string> expected;
-    for (grader::spec::Term term : row.mistake.terms) expected.insert(grader::spec::term_name(term));
+    const std::set<grader::spec::Term> expected(row.mistake.terms.begin(), row.mistake.terms.end());
     grader::report::VerifyLine line;
     line.ok = row.ok();
     line.name = row.mistake.code;

@@ -108,4 +108,25 @@ std::string code_name(const FindingCode& code) {
   return std::get<MistakeCode>(code).code;
 }
 
+namespace {
+constexpr Verdict kVerdicts[] = {
+    Verdict::pass,    Verdict::fail, Verdict::compile_error, Verdict::link_error, Verdict::interface_error,
+    Verdict::timeout, Verdict::crash};
+}  // namespace
+
+std::optional<Verdict> parse_verdict(const std::string& name) {
+  for (Verdict verdict : kVerdicts)
+    if (name == verdict_name(verdict)) return verdict;
+  return std::nullopt;
+}
+
+std::string verdict_names() {
+  std::string out;
+  for (Verdict verdict : kVerdicts) {
+    if (!out.empty()) out += ", ";
+    out += verdict_name(verdict);
+  }
+  return out;
+}
+
 }  // namespace grader::report

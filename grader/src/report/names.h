@@ -3,12 +3,18 @@
 // (docs/report.md section 4), so a name here never changes.
 #pragma once
 
+#include <optional>
 #include <string>
 
 #include "grader/finding.h"
 #include "grader/grader.h"  // verdict_name, defined in names.cpp
 
 namespace grader::report {
+
+// A verdict as verdict_name spells it, read back (an expect.toml); none for another word.
+std::optional<Verdict> parse_verdict(const std::string& name);
+// "pass, fail, compile_error, ...": every verdict, for a message that lists them.
+std::string verdict_names();
 
 // "ok", "wrong", "untested": a term's status as every report spells it.
 const char* term_status_name(TermStatus status);

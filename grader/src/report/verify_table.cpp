@@ -31,10 +31,16 @@ std::string bracketed(const std::set<std::string>& items) {
   return "[" + out + "]";
 }
 
+std::string bracketed(const std::set<spec::Term>& terms) {
+  std::set<std::string> names;
+  for (spec::Term term : terms) names.insert(spec::term_name(term));
+  return bracketed(names);
+}
+
 std::string verify_line(const VerifyLine& line, bool colour) {
   char text[512];
-  std::snprintf(text, sizeof text, "  %-44s %-16s %-22s %6.0f ms", line.name.c_str(), line.verdict.c_str(),
-                bracketed(line.wrong).c_str(), line.seconds * 1000);
+  std::snprintf(text, sizeof text, "  %-44s %-16s %-22s %6.0f ms", line.name.c_str(),
+                verdict_name(line.verdict), bracketed(line.wrong).c_str(), line.seconds * 1000);
   std::string out = verify_mark(line.ok, colour);
   out += text;
   if (!line.failure.empty()) {
@@ -46,10 +52,10 @@ std::string verify_line(const VerifyLine& line, bool colour) {
   return out;
 }
 
-std::string sample_failure(const std::string& verdict, const std::set<std::string>& wrong,
+std::string sample_failure(Verdict verdict, const std::set<spec::Term>& wrong,
                            const std::optional<std::set<std::string>>& codes,
                            const std::set<std::string>& got_codes) {
-  std::string failure = "expected " + verdict + " " + bracketed(wrong);
+  std::string failure = "expected " + std::string(verdict_name(verdict)) + " " + bracketed(wrong);
   if (codes && *codes != got_codes) {
     failure += ", codes ";
     failure += bracketed(*codes);
@@ -60,7 +66,7 @@ std::string sample_failure(const std::string& verdict, const std::set<std::strin
 }
 
 std::string mistake_failure(bool detected, bool named, const std::string& code,
-                            const std::set<std::string>& terms) {
+                            const std::set<spec::Term>& terms) {
   if (!detected) return "not detected: expected fail " + bracketed(terms);
   if (!named) return "detected, but the report does not name " + code;
   return "";

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "grader/task.h"
+#include "grader/grader.h"
 
 namespace grader::report {
 
@@ -17,13 +17,14 @@ std::string verify_mark(bool ok, bool colour);
 
 // A set as "[a,b]".
 std::string bracketed(const std::set<std::string>& items);
+std::string bracketed(const std::set<spec::Term>& terms);
 
 // One sample or library mistake as checked.
 struct VerifyLine {
   bool ok = false;
-  std::string name;             // the sample's name, or the mistake's code
-  std::string verdict;          // got
-  std::set<std::string> wrong;  // got
+  std::string name;                 // the sample's name, or the mistake's code
+  Verdict verdict = Verdict::pass;  // got
+  std::set<spec::Term> wrong;       // got
   double seconds = 0;
   std::string failure;  // why it is not as expected (sample_failure, mistake_failure)
 };
@@ -32,13 +33,13 @@ std::string verify_line(const VerifyLine& line, bool colour);
 
 // Why a sample did not get its label: "expected fail [diffuse]", and the codes when the label
 // gives them and they differ.
-std::string sample_failure(const std::string& verdict, const std::set<std::string>& wrong,
+std::string sample_failure(Verdict verdict, const std::set<spec::Term>& wrong,
                            const std::optional<std::set<std::string>>& codes,
                            const std::set<std::string>& got_codes);
 // Why a library mistake is not right: not detected (`terms`: the ones it makes wrong), or not
 // named `code` in the report; empty when it is both.
 std::string mistake_failure(bool detected, bool named, const std::string& code,
-                            const std::set<std::string>& terms);
+                            const std::set<spec::Term>& terms);
 
 // One check of the reference against the CPU oracle, without mark or "\n" (it is the JUnit
 // failure as well).

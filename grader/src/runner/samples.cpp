@@ -36,14 +36,23 @@ Result<std::vector<Sample>> find_samples(const std::string& root) {
         const toml::node* verdict = table.get("verdict");
         if (verdict == nullptr || !verdict->is_string())
           return fail(where(verdict), "expect.toml needs verdict = \"pass\" (or fail, compile_error, ...)");
-        sample.verdict = *verdict->value<std::string>();
+        const std::optional<Verdict> expected = report::parse_verdict(*verdict->value<std::string>());
+        if (!expected)
+          return fail(where(verdict), "'" + *verdict->value<std::string>() + "' is not a verdict (one of " +
+                                          report::verdict_names() + ")");
+        sample.verdict = *expected;
         sample.description = table["description"].value_or(std::string());
         if (const toml::node* wrong = table.get("wrong")) {
           const toml::array* list = wrong->as_array();
           if (list == nullptr) return fail(where(wrong), "wrong must be a list of term names");
           for (const toml::node& term : *list) {
             if (!term.is_string()) return fail(where(&term), "wrong must be a list of term names");
-            sample.wrong.insert(*term.value<std::string>());
+            const std::optional<spec::Term> known = spec::parse_term(*term.value<std::string>());
+            if (!known)
+              return fail(where(&term),
+                          "'" + *term.value<std::string>() +
+                              "' is not a term (ambient, diffuse, specular, emission or geometry)");
+            sample.wrong.insert(*known);
           }
         }
         if (const toml::node* codes = table.get("codes")) {
@@ -75,9 +84,9 @@ Result<std::vector<Sample>> find_samples(const std::string& root) {
 
 SampleOutcome compare_with_expectation(const Sample& sample, const Report& report) {
   SampleOutcome outcome;
-  outcome.got_verdict = verdict_name(report.verdict);
+  outcome.got_verdict = report.verdict;
   for (const TermReport& term : report.terms)
-    if (term.status == TermStatus::wrong) outcome.got_wrong.insert(spec::term_name(term.term));
+    if (term.status == TermStatus::wrong) outcome.got_wrong.insert(term.term);
   for (const Finding& f : report.findings)
     if (f.severity == Severity::error) outcome.got_codes.insert(report::code_name(f.code));
   outcome.matches = outcome.got_verdict == sample.verdict && outcome.got_wrong == sample.wrong &&

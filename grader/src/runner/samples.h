@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "grader/problem.h"
 #include "grader/grader.h"
+#include "grader/problem.h"
 
 namespace grader::runner {
 
@@ -17,8 +17,8 @@ struct Sample {
   std::string name;
   std::string folder;
   std::string description;
-  std::string verdict;          // expected
-  std::set<std::string> wrong;  // expected wrong terms
+  Verdict verdict = Verdict::pass;  // expected
+  std::set<spec::Term> wrong;       // expected wrong terms
   // The codes of the report's error findings ("diffuse.not_clamped": the library mistake it
   // must name), when expect.toml gives them.
   std::optional<std::set<std::string>> codes;
@@ -30,8 +30,8 @@ Result<std::vector<Sample>> find_samples(const std::string& root);
 
 struct SampleOutcome {
   bool matches = false;
-  std::string got_verdict;
-  std::set<std::string> got_wrong;
+  Verdict got_verdict = Verdict::pass;
+  std::set<spec::Term> got_wrong;
   std::set<std::string> got_codes;  // of the error findings
 };
 

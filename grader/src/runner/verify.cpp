@@ -18,15 +18,14 @@ namespace {
 // (the scenes do not show its mistake) or fail on some of them; never on a term not among them.
 // The mistake its findings name is not held to its label: telling apart mistakes that look
 // alike needs the scenes left out.
-bool within_own_terms(const std::string& verdict, const std::set<std::string>& wrong,
-                      const std::set<std::string>& own) {
-  if (verdict == "pass") return wrong.empty();
-  return verdict == "fail" && !wrong.empty() &&
+bool within_own_terms(Verdict verdict, const std::set<spec::Term>& wrong, const std::set<spec::Term>& own) {
+  if (verdict == Verdict::pass) return wrong.empty();
+  return verdict == Verdict::fail && !wrong.empty() &&
          std::includes(own.begin(), own.end(), wrong.begin(), wrong.end());
 }
 
 bool matches_in_scope(const Sample& sample, const SampleOutcome& outcome) {
-  if (outcome.matches || sample.verdict != "fail") return outcome.matches;
+  if (outcome.matches || sample.verdict != Verdict::fail) return outcome.matches;
   return within_own_terms(outcome.got_verdict, outcome.got_wrong, sample.wrong);
 }
 
@@ -34,8 +33,7 @@ bool matches_in_scope(const Sample& sample, const SampleOutcome& outcome) {
 
 bool MistakeRow::ok() const {
   if (!scoped) return detected && named;
-  std::set<std::string> own;
-  for (spec::Term term : mistake.terms) own.insert(spec::term_name(term));
+  const std::set<spec::Term> own(mistake.terms.begin(), mistake.terms.end());
   return within_own_terms(got_verdict, got_wrong, own);
 }
 
@@ -59,7 +57,8 @@ Result<TaskVerification> verify_task(const spec::Task& whole_task, const std::ve
   result.renderer = (*session)->renderer();
 
   std::vector<Sample> work;
-  work.push_back({task.name, "(reference)", task.reference_dir, "the reference solution", "pass", {}, {}});
+  work.push_back(
+      {task.name, "(reference)", task.reference_dir, "the reference solution", Verdict::pass, {}, {}});
   for (const Sample& sample : samples)
     if (sample.task == task.name) work.push_back(sample);
   for (const Sample& sample : work) {
@@ -82,25 +81,23 @@ Result<TaskVerification> verify_task(const spec::Task& whole_task, const std::ve
     MistakeRow row;
     row.mistake = mistake;
     row.scoped = scoped;
-    row.got_verdict = verdict_name(report.verdict);
+    row.got_verdict = report.verdict;
     for (const TermReport& term : report.terms)
-      if (term.status == TermStatus::wrong) row.got_wrong.insert(spec::term_name(term.term));
-    std::set<std::string> expected;
-    for (spec::Term term : mistake.terms) expected.insert(spec::term_name(term));
+      if (term.status == TermStatus::wrong) row.got_wrong.insert(term.term);
+    const std::set<spec::Term> expected(mistake.terms.begin(), mistake.terms.end());
     row.detected = report.verdict == Verdict::fail && row.got_wrong == expected;
     // Named as the report names it: a term's own finding may carry the same code.
     row.named = std::any_of(report.findings.begin(), report.findings.end(),
                             [&](const Finding& f) { return report::code_name(f.code) == mistake.code; });
     for (const SceneReport& scene : report.scenes) {
-      const bool shows = std::any_of(scene.wrong.begin(), scene.wrong.end(), [&](spec::Term term) {
-        return expected.contains(spec::term_name(term));
-      });
+      const bool shows = std::any_of(scene.wrong.begin(), scene.wrong.end(),
+                                     [&](spec::Term term) { return expected.contains(term); });
       if (shows) row.detected_by.push_back(scene.name);
     }
     row.seconds = report.seconds;
     row.weakest_fail_fraction = 1.0;
     for (const TermReport& term : report.terms)
-      if (expected.contains(spec::term_name(term.term)))
+      if (expected.contains(term.term))
         row.weakest_fail_fraction = std::min(row.weakest_fail_fraction, term.fail_fraction);
     if (callbacks.on_mistake) callbacks.on_mistake(row);
     result.mistakes.push_back(std::move(row));

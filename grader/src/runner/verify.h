@@ -26,8 +26,8 @@ struct VerifyRow {
 
 struct MistakeRow {
   spec::Mistake mistake;
-  std::string got_verdict;
-  std::set<std::string> got_wrong;
+  Verdict got_verdict = Verdict::pass;
+  std::set<spec::Term> got_wrong;
   bool detected = false;                     // verdict fail with exactly the mistake's terms wrong
   bool named = false;                        // a finding carries the mistake's code
   std::vector<spec::SetupName> detected_by;  // the setups where one of its terms is wrong
