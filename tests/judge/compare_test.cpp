@@ -127,6 +127,31 @@ TEST(CompareImages, JustAboveToleranceFails) {
   EXPECT_NEAR(c.worst_excess, kTol * 0.01f, 1e-6f);
 }
 
+// Where the term lives: the support counts the pixels where the reference shows, and the far
+// cluster the largest patch of neighbouring pixels at least kFarBeyond times the tolerance off.
+TEST(CompareRegions, TheSupportAndTheLargestFarPatchAreCounted) {
+  Image reference = flat(0.0f);
+  for (int y = 1; y <= 3; ++y)
+    for (int x = 1; x <= 3; ++x) set(reference, x, y, 0.8f);  // a 3x3 highlight
+  Renders s = make(reference, reference);
+  for (int y = 1; y <= 3; ++y)
+    for (int x = 1; x <= 2; ++x) set(s.submission, x, y, 0.8f - 3 * kTol);  // six pixels far off
+  set(s.submission, 6, 6, 4 * kTol);  // a speck apart, where the reference is black
+  CompareInputs in = s.inputs(0);
+  in.visible_floor = kTol;
+  const Comparison c = compare(in);
+  EXPECT_EQ(c.support, 9u);
+  EXPECT_EQ(c.failed_in_support, 6u);
+  EXPECT_EQ(c.failed, 7u);
+  EXPECT_EQ(c.largest_far_cluster, 6u);
+  // Just beyond the tolerance is not far: no patch.
+  for (int y = 1; y <= 3; ++y)
+    for (int x = 1; x <= 2; ++x) set(s.submission, x, y, 0.8f - 1.5f * kTol);
+  EXPECT_EQ(compare(in).largest_far_cluster, 1u);  // the speck alone
+  // Without a floor there is no support.
+  EXPECT_EQ(compare(s.inputs(0)).support, 0u);
+}
+
 TEST(CompareImages, JustBelowAndAboveInOneImage) {
   // Filament's imagediff style: probe both sides of the threshold in one run.
   Renders s = make(flat(0.25f), flat(0.25f));

@@ -67,6 +67,35 @@ NanEvidence evidence_of(std::size_t nan, std::size_t ambiguous, std::vector<std:
   return evidence;
 }
 
+// A term is wrong where it lives: a small region beyond tolerance counts, a speck does not.
+TEST(Rules, ASmallRegionFailsWhereTheTermLivesAndASpeckDoesNot) {
+  spec::Tolerance t;
+  t.max_fail_fraction = 0.01f;
+  Comparison c;
+  c.compared = 10000;
+  EXPECT_FALSE(fails(c, t));
+  c.failed = 101;  // more than 1% of the object
+  EXPECT_TRUE(fails(c, t));
+  // 40 of a 200-pixel highlight: 0.4% of the object, 20% of where the term shows.
+  c.failed = 40;
+  c.support = 200;
+  c.failed_in_support = 40;
+  EXPECT_TRUE(fails(c, t));
+  // Under 1% of the support, or fewer than kMinFailingPixels: not enough.
+  c.support = 5000;
+  EXPECT_FALSE(fails(c, t));
+  c.support = 100;
+  c.failed = c.failed_in_support = kMinFailingPixels - 1;
+  EXPECT_FALSE(fails(c, t));
+  // A patch of kMinFailingPixels far beyond tolerance counts on its own.
+  c.largest_far_cluster = kMinFailingPixels;
+  EXPECT_TRUE(fails(c, t));
+  c.largest_far_cluster = kMinFailingPixels - 1;
+  EXPECT_FALSE(fails(c, t));
+  c.non_finite = 1;  // one NaN is always wrong
+  EXPECT_TRUE(fails(c, t));
+}
+
 TEST(NanEvidence, CountsOverflowZeroAloneAndAmbiguousPixels) {
   const spec::Task task = three_terms();
   // Pixel 0: NaN in all three, diffuse and specular dark there (ambiguous).
@@ -230,6 +259,30 @@ TermCheck check_with(Term term, Status status, TermFault how, std::optional<Term
   c.comparison.compared = 100;
   c.comparison.failed = failed;
   return c;
+}
+
+// "Missing" is said only when the term is dark wherever it should show: dark in the worst setup
+// but lit in another, it is wrong.
+TEST(CombineRules, ATermDarkInOneSetupButLitInAnotherIsWrongNotMissing) {
+  TermCheck dark = check_with(Term::diffuse, Status::wrong, TermFault::missing, std::nullopt, 90);
+  dark.comparison.support = 90;
+  TermCheck lit = check_with(Term::diffuse, Status::wrong, TermFault::wrong, std::nullopt, 20);
+  lit.comparison.support = 80;
+  const spec::Task task = three_terms();
+  const std::vector<SetupJudgement> both = {setup_of("a", {dark}), setup_of("b", {lit})};
+  const TermVerdict diffuse = judge_term_over_setups(task.terms[1], both, terms_wrong_alone(both));
+  EXPECT_EQ(spec::setup_label(diffuse.worst_setup), "a/key");
+  EXPECT_EQ(diffuse.how, TermFault::wrong);
+  // Right where it shows (ok in b) counts as lit too.
+  lit.status = Status::ok;
+  const std::vector<SetupJudgement> right = {setup_of("a", {dark}), setup_of("b", {lit})};
+  EXPECT_EQ(judge_term_over_setups(task.terms[1], right, terms_wrong_alone(right)).how, TermFault::wrong);
+  // Dark in every setup where the reference shows it, or ok only where the reference is black:
+  // missing.
+  lit.comparison.support = 0;
+  const std::vector<SetupJudgement> dark_only = {setup_of("a", {dark}), setup_of("b", {lit})};
+  EXPECT_EQ(judge_term_over_setups(task.terms[1], dark_only, terms_wrong_alone(dark_only)).how,
+            TermFault::missing);
 }
 
 TEST(CombineRules, WrongTogetherIsExplainedByAPartnerWrongAloneElsewhere) {

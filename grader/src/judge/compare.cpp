@@ -65,6 +65,43 @@ std::vector<std::uint8_t> non_finite_mask(const Image& image) {
   return mask;
 }
 
+namespace {
+
+// The largest 8-connected group of pixels whose excess is at least kFarBeyond in magnitude, or
+// NaN (not finite), by a flood fill from each such pixel not yet in a group.
+std::size_t largest_far_cluster(const std::vector<float>& excess, int width, int height) {
+  auto far = [&](std::size_t i) { return std::isnan(excess[i]) || std::abs(excess[i]) >= kFarBeyond; };
+  std::vector<std::uint8_t> seen(excess.size(), 0);
+  std::vector<std::size_t> stack;
+  std::size_t largest = 0;
+  for (std::size_t start = 0; start < excess.size(); ++start) {
+    if (seen[start] || !far(start)) continue;
+    std::size_t size = 0;
+    seen[start] = 1;
+    stack.push_back(start);
+    while (!stack.empty()) {
+      const std::size_t i = stack.back();
+      stack.pop_back();
+      ++size;
+      const int x = static_cast<int>(i % static_cast<std::size_t>(width));
+      const int y = static_cast<int>(i / static_cast<std::size_t>(width));
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int nx = x + dx, ny = y + dy;
+          if (nx < 0 || ny < 0 || nx >= width || ny >= height) continue;
+          const std::size_t j = static_cast<std::size_t>(ny) * static_cast<std::size_t>(width) + nx;
+          if (seen[j] || !far(j)) continue;
+          seen[j] = 1;
+          stack.push_back(j);
+        }
+    }
+    largest = std::max(largest, size);
+  }
+  return largest;
+}
+
+}  // namespace
+
 ReferenceView prepare_reference(const Image& reference, const Image* base, ValueMode mode) {
   ReferenceView view;
   view.value.resize(reference.pixel_count());
@@ -101,11 +138,16 @@ Comparison compare(const CompareInputs& in) {
       if (!ref.covered[i] || !sub.covered[i]) continue;
       if (in.ignore != nullptr && (*in.ignore)[i]) continue;
       ++result.compared;
+      const bool shows = in.visible_floor >= 0 && view.matchable[i] &&
+                         std::max({std::abs(view.value[i][0]), std::abs(view.value[i][1]),
+                                   std::abs(view.value[i][2])}) > in.visible_floor;
+      if (shows) ++result.support;
       const float tolerance = (*in.tolerance)[i];
       if (in.nan_matches_nan && !finite_rgb(sub, i) && !finite_rgb(ref, i)) continue;
       if (!finite_rgb(sub, i) || (sub_base && !finite_rgb(*sub_base, i))) {
         ++result.non_finite;
         ++result.failed;
+        if (shows) ++result.failed_in_support;
         result.failing[i] = 1;
         result.excess[i] = std::nanf("");
         if (!result.first_non_finite) {
@@ -135,6 +177,7 @@ Comparison compare(const CompareInputs& in) {
       }
       if (best <= tolerance) continue;
       ++result.failed;
+      if (shows) ++result.failed_in_support;
       result.failing[i] = 1;
       const float excess = best - tolerance;
       const std::array<float, 3> expected = value_at(ref, ref_base, i, in.mode);
@@ -147,6 +190,7 @@ Comparison compare(const CompareInputs& in) {
       }
     }
   }
+  if (result.failed > 0) result.largest_far_cluster = largest_far_cluster(result.excess, ref.width, ref.height);
   return result;
 }
 

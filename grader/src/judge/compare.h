@@ -39,6 +39,14 @@ struct Comparison {
   // failed, how many times the tolerance the difference is, positive where the submission is
   // brighter than the reference and negative where it is darker; NaN where it is not finite.
   std::vector<float> excess;
+  // Where the term lives (CompareInputs::visible_floor): the compared pixels where the reference
+  // shows, and how many of them failed.
+  std::size_t support = 0;
+  std::size_t failed_in_support = 0;
+  // The largest group of neighbouring pixels (8-connected) that are all far beyond tolerance
+  // (kFarBeyond times it, or not finite): an error a person sees as a patch, however small a
+  // share of the object it is.
+  std::size_t largest_far_cluster = 0;
 
   double fail_fraction() const {
     return compared ? static_cast<double>(failed) / static_cast<double>(compared) : 0.0;
@@ -81,7 +89,13 @@ struct CompareInputs {
   bool nan_matches_nan = false;
   // prepare_reference(*reference, reference_base, mode), when the caller keeps one; else made here.
   const ReferenceView* view = nullptr;
+  // When not negative: a reference pixel "shows" where a channel's magnitude is above it (the
+  // term's absolute tolerance), and Comparison::support counts those pixels.
+  float visible_floor = -1.0f;
 };
+
+// How many times its tolerance a pixel's difference must be for it to count in a far cluster.
+inline constexpr float kFarBeyond = 2.0f;
 
 Comparison compare(const CompareInputs& inputs);
 

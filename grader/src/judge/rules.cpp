@@ -94,7 +94,12 @@ const spec::Tolerance& tolerance_of(const spec::Task& task, Term term) {
 }
 
 bool fails(const Comparison& c, const spec::Tolerance& tolerance) {
-  return c.non_finite > 0 || c.fail_fraction() > tolerance.max_fail_fraction;
+  if (c.non_finite > 0 || c.fail_fraction() > tolerance.max_fail_fraction) return true;
+  // Where the term lives: a highlight covers far less than max_fail_fraction of most objects.
+  const bool in_support = c.failed_in_support >= kMinFailingPixels &&
+                          static_cast<double>(c.failed_in_support) >
+                              tolerance.max_fail_fraction * static_cast<double>(c.support);
+  return in_support || c.largest_far_cluster >= kMinFailingPixels;
 }
 
 float magnitude(const Image& image, std::size_t pixel) {
@@ -148,6 +153,7 @@ TermCheck judge_term(const spec::Task& task, Term term, const PassRender& render
   }
   inputs.view = &render.view(inputs.mode, inputs.reference_base);
   inputs.ignore = ignore;
+  inputs.visible_floor = tolerance.absolute;
   TermCheck check{term, Status::ok, compare(inputs), TermFault::wrong, {}};
   if (fails(check.comparison, tolerance)) {
     check.status = Status::wrong;
@@ -187,6 +193,7 @@ Comparison judge_full_picture(const spec::Task& task, const PassRender& render, 
                        reference_base,
                        submission_base};
   inputs.view = &render.view(inputs.mode, reference_base);
+  inputs.visible_floor = task.tolerance.absolute;
   return compare(inputs);
 }
 
@@ -249,11 +256,14 @@ TermVerdict judge_term_over_setups(const spec::JudgedTerm& judged, const std::ve
   verdict.tolerance = judged.tolerance;
   const TermCheck* worst = nullptr;
   const SetupJudgement* worst_setup = nullptr;
+  bool shown = false;  // the submission's term shows light in some setup where it should
   for (const SetupJudgement& setup : setups) {
     for (const TermCheck& check : setup.terms) {
       if (check.term != judged.term || check.status == Status::untested) continue;
       ++verdict.setups_judged;
       if (explained_elsewhere(check, wrong_alone)) continue;
+      if (check.comparison.support > 0 && (check.status == Status::ok || check.how != TermFault::missing))
+        shown = true;
       verdict.fail_fraction = std::max(verdict.fail_fraction, check.comparison.fail_fraction());
       if (check.status != Status::wrong) continue;
       ++verdict.setups_wrong;
@@ -269,6 +279,8 @@ TermVerdict judge_term_over_setups(const spec::JudgedTerm& judged, const std::ve
   else
     verdict.status = verdict.setups_wrong ? Status::wrong : Status::ok;
   if (worst != nullptr) take_worst(verdict, *worst, *worst_setup);
+  // Dark in the worst setup but lit where it should be elsewhere: not missing, only wrong.
+  if (verdict.how == TermFault::missing && shown) verdict.how = TermFault::wrong;
   return verdict;
 }
 

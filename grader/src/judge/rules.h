@@ -22,7 +22,14 @@ namespace grader::judge {
 
 // A term's tolerance: its own (`[terms.<term>]`) when the task judges it, else the task's.
 const spec::Tolerance& tolerance_of(const spec::Task& task, spec::Term term);
-// Whether a comparison fails: any NaN or Inf, or more than max_fail_fraction beyond tolerance.
+// The fewest failing pixels that make a small region wrong (fails): fewer is a speck no one sees.
+inline constexpr std::size_t kMinFailingPixels = 6;
+// Whether a comparison fails, the first that holds: any NaN or Inf; more than
+// max_fail_fraction of the compared pixels beyond tolerance; more than max_fail_fraction of
+// the pixels where the reference shows (its support, at least kMinFailingPixels of them)
+// beyond tolerance; or a patch of kMinFailingPixels neighbouring pixels far beyond it
+// (Comparison::largest_far_cluster). The last two make an error confined to a small region,
+// such as a highlight, count however small a share of the object it is.
 bool fails(const Comparison& comparison, const spec::Tolerance& tolerance);
 // The largest |channel| of a render at a pixel, as the term contributes it.
 float magnitude(const Image& image, std::size_t pixel);
@@ -115,7 +122,8 @@ bool explained_elsewhere(const TermCheck& check, const std::set<spec::Term>& wro
 
 // The worst setup per term: the term is wrong when it is wrong in any setup (checks explained
 // elsewhere aside); the verdict shows the setup where the largest share of pixels fails (the
-// first of equals), with its worst pixel, or its first NaN.
+// first of equals), with its worst pixel, or its first NaN. Its `how` is that setup's, except
+// that a term dark there (missing) but lit where it should be in another setup is only wrong.
 // \param judged       the judged term, with its tolerance
 // \param setups       every setup's judgement
 // \param wrong_alone  from terms_wrong_alone

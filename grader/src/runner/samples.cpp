@@ -36,10 +36,16 @@ Result<std::vector<Sample>> find_samples(const std::string& root) {
         const toml::node* verdict = table.get("verdict");
         if (verdict == nullptr || !verdict->is_string())
           return fail(where(verdict), "expect.toml needs verdict = \"pass\" (or fail, compile_error, ...)");
-        const std::optional<Verdict> expected = report::parse_verdict(*verdict->value<std::string>());
-        if (!expected)
-          return fail(where(verdict), "'" + *verdict->value<std::string>() + "' is not a verdict (one of " +
-                                          report::verdict_names() + ")");
+        const std::string verdict_text = *verdict->value<std::string>();
+        const std::optional<Verdict> expected = report::parse_verdict(verdict_text);
+        if (!expected) {
+          std::string message = "'";
+          message += verdict_text;
+          message += "' is not a verdict (one of ";
+          message += report::verdict_names();
+          message += ")";
+          return fail(where(verdict), message);
+        }
         sample.verdict = *expected;
         sample.description = table["description"].value_or(std::string());
         if (const toml::node* wrong = table.get("wrong")) {
@@ -47,11 +53,15 @@ Result<std::vector<Sample>> find_samples(const std::string& root) {
           if (list == nullptr) return fail(where(wrong), "wrong must be a list of term names");
           for (const toml::node& term : *list) {
             if (!term.is_string()) return fail(where(&term), "wrong must be a list of term names");
-            const std::optional<spec::Term> known = spec::parse_term(*term.value<std::string>());
-            if (!known)
-              return fail(where(&term),
-                          "'" + *term.value<std::string>() +
-                              "' is not a term (ambient, diffuse, specular, emission or geometry)");
+            const std::string name = *term.value<std::string>();
+            const std::optional<spec::Term> known = spec::parse_term(name);
+            if (!known) {
+              // Appended piece by piece: GCC 12 at -O3 warns falsely (-Wrestrict) on "'" + std::string.
+              std::string message = "'";
+              message += name;
+              message += "' is not a term (ambient, diffuse, specular, emission or geometry)";
+              return fail(where(&term), message);
+            }
             sample.wrong.insert(*known);
           }
         }
