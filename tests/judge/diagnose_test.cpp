@@ -98,6 +98,32 @@ TEST(Diagnose, NamesTheMistakeWhoseRendersAgree) {
   for (const std::string& call : mistakes.asked) EXPECT_EQ(call.rfind("0:", 0), 0u) << call;
 }
 
+// A tie is not evidence: when the term alone is black, every mistake that leaves it black
+// agrees; only the whole picture can confirm one, and when it does not, none is named.
+TEST(Diagnose, OnABlackTermOnlyTheWholePictureConfirmsAMistake) {
+  spec::Task task = task_with_mistakes();
+  task.mistakes.push_back(mistake("diffuse.missing", {Term::diffuse}));
+  FakeMistakes mistakes;
+  mistakes.images[{0, "diffuse"}] = flat(0.0f);  // both leave diffuse black alone
+  mistakes.images[{2, "diffuse"}] = flat(0.0f);
+  mistakes.images[{0, "full"}] = flat(0.7f);  // neither gives the submission's picture
+  mistakes.images[{2, "full"}] = flat(0.1f);
+  std::vector<Finding> findings{diffuse_finding()};
+  findings[0].hint = "Compare.";
+  explain_findings(task, submission(0.0f, 0.4f), {Term::diffuse}, mistakes, findings);
+  EXPECT_EQ(findings[0].code, (FindingCode{TermFaultCode{Term::diffuse, TermFault::wrong}}));
+  EXPECT_EQ(explaining_mistake(findings[0]), nullptr);
+  EXPECT_EQ(findings[0].hint,
+            "Compare. It renders like the known mistakes diffuse.halved, diffuse.missing; the renders cannot "
+            "tell which, if any, it is.");
+  // When one mistake's whole picture is the submission's, it is the one.
+  mistakes.images[{2, "full"}] = flat(0.4f);
+  findings = {diffuse_finding()};
+  explain_findings(task, submission(0.0f, 0.4f), {Term::diffuse}, mistakes, findings);
+  ASSERT_NE(explaining_mistake(findings[0]), nullptr);
+  EXPECT_EQ(explaining_mistake(findings[0])->code, "diffuse.missing");
+}
+
 TEST(Diagnose, ClaimsNothingWhenNoMistakeAgrees) {
   const spec::Task task = task_with_mistakes();
   FakeMistakes mistakes;

@@ -6,17 +6,65 @@
 #include <tuple>
 
 #include "core/stage_times.h"
+#include "judge/rules.h"
 
 namespace grader::judge {
 namespace {
 
 struct Candidate {
   std::size_t mistake;
-  double agreement;  // the worst over the renders of every term it makes wrong
-  double picture;    // on the full picture, to break ties
-  bool same_terms;   // makes exactly the terms wrong that the submission has wrong
+  double agreement;      // the worst over the renders of every term it makes wrong
+  double picture;        // on the full picture, to break ties
+  bool picture_matches;  // the full picture agrees within tolerance in every setup
+  bool same_terms;       // makes exactly the terms wrong that the submission has wrong
   auto key() const { return std::make_tuple(same_terms, agreement, picture); }
 };
+
+// Whether the submission's render that a mistake of `term` is matched on is, as far as matching
+// can tell, blank in every setup: a black render would agree with the term alone (no more than
+// max_fail_fraction of it lit), or, for geometry, nothing is on screen. Every mistake that leaves
+// it dark then agrees with it, so that agreement is no evidence.
+bool blank_evidence(const spec::Task& task, const std::vector<SetupRenders>& renders, spec::Term term) {
+  const plan::Pass pass = term == spec::Term::geometry ? plan::full_pass() : plan::isolated_pass(term);
+  const spec::Tolerance& tolerance = tolerance_of(task, term);
+  for (const SetupRenders& setup : renders) {
+    const PassRender* render = setup.find(pass.name);
+    if (render == nullptr) return false;
+    const Image& image = render->submission;
+    std::size_t covered = 0, lit = 0;
+    for (std::size_t i = 0; i < image.pixel_count(); ++i) {
+      if (!image.covered[i]) continue;
+      ++covered;
+      if (term == spec::Term::geometry || magnitude(image, i) > tolerance.absolute) ++lit;
+    }
+    if (term == spec::Term::geometry
+            ? lit > 0
+            : static_cast<double>(lit) > tolerance.max_fail_fraction * static_cast<double>(covered))
+      return false;
+  }
+  return !renders.empty();
+}
+
+// Of the look-alikes of a blank render (sorted best first), the one its full picture confirms:
+// the only one whose picture agrees within tolerance in every setup, else, when none does, the
+// one that agrees on at least half the object where the next agrees on a quarter of it less.
+// Renders that a second mistake spoils in part still confirm the right one that way.
+std::optional<std::size_t> confirmed_by_picture(const std::vector<Candidate>& lookalikes) {
+  std::optional<std::size_t> matching;
+  std::size_t matches = 0;
+  for (std::size_t i = 0; i < lookalikes.size(); ++i)
+    if (lookalikes[i].picture_matches && matches++ == 0) matching = i;
+  if (matches == 1) return matching;
+  if (matches > 1 || lookalikes.empty()) return std::nullopt;
+  std::vector<const Candidate*> by_picture;
+  for (const Candidate& c : lookalikes) by_picture.push_back(&c);
+  std::stable_sort(by_picture.begin(), by_picture.end(),
+                   [](const Candidate* a, const Candidate* b) { return a->picture > b->picture; });
+  const Candidate& top = *by_picture.front();
+  if (top.picture < 0.5) return std::nullopt;
+  if (by_picture.size() > 1 && top.picture - by_picture[1]->picture < 0.25) return std::nullopt;
+  return static_cast<std::size_t>(&top - lookalikes.data());
+}
 
 // How well mistake `m` explains the submission, or nothing when some render disagrees.
 // Term by term and setup by setup, so that a mistake that disagrees early costs no more
@@ -52,7 +100,8 @@ std::optional<Candidate> judge_mistake(const spec::Task& task, const std::vector
   if (renders.empty() || mistake.terms.empty()) return std::nullopt;
   StageTimer diagnose_timer(&StageTimes::diagnose);
   const std::set<spec::Term> terms(mistake.terms.begin(), mistake.terms.end());
-  return Candidate{m, agreement, picture_agreement(task, pictures), terms == wrong_terms};
+  const PictureAgreement picture = picture_agreement(task, pictures);
+  return Candidate{m, agreement, picture.mean, picture.matches, terms == wrong_terms};
 }
 
 }  // namespace
@@ -67,6 +116,7 @@ void explain_findings(const spec::Task& task, const std::vector<SetupRenders>& r
     if (finding.severity != Severity::error || !code || finding.term != code->term) continue;
     const std::optional<spec::Term> term = code->term;
     std::optional<Candidate> best;
+    std::vector<Candidate> agreeing;
     for (std::size_t m = 0; m < task.mistakes.size(); ++m) {
       const spec::Mistake& mistake = task.mistakes[m];
       if (std::find(mistake.terms.begin(), mistake.terms.end(), *term) == mistake.terms.end()) continue;
@@ -78,9 +128,32 @@ void explain_findings(const spec::Task& task, const std::vector<SetupRenders>& r
       if (found == judged.end())
         found = judged.emplace(m, judge_mistake(task, renders, wrong_terms, mistakes, m, *term)).first;
       const std::optional<Candidate>& candidate = found->second;
-      if (candidate && (!best || candidate->key() > best->key())) best = candidate;
+      if (!candidate) continue;
+      agreeing.push_back(*candidate);
+      if (!best || candidate->key() > best->key()) best = candidate;
     }
-    if (best) explain_with_mistake(finding, task.mistakes[best->mistake], best->agreement);
+    if (!best) continue;
+    if (!blank_evidence(task, renders, *term)) {
+      explain_with_mistake(finding, task.mistakes[best->mistake], best->agreement);
+      continue;
+    }
+    // A tie is not evidence: on a blank render only the whole picture can confirm one mistake
+    // (confirmed_by_picture). Else the finding names none and lists the look-alikes.
+    std::stable_sort(agreeing.begin(), agreeing.end(),
+                     [](const Candidate& a, const Candidate& b) { return a.key() > b.key(); });
+    std::vector<Candidate> tied;
+    for (const Candidate& c : agreeing)
+      if (c.same_terms == best->same_terms) tied.push_back(c);
+    // Geometry is left as it was: a mistake that draws nothing is confirmed by a picture that is
+    // blank too, which every other mistake that draws nothing would match as well (a render
+    // that tells them apart is still to come).
+    if (const std::optional<std::size_t> confirmed = confirmed_by_picture(tied)) {
+      explain_with_mistake(finding, task.mistakes[tied[*confirmed].mistake], tied[*confirmed].agreement);
+      continue;
+    }
+    std::vector<const spec::Mistake*> lookalikes;
+    for (const Candidate& c : tied) lookalikes.push_back(&task.mistakes[c.mistake]);
+    list_lookalikes(finding, lookalikes);
   }
 }
 

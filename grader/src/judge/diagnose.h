@@ -33,7 +33,11 @@ class MistakeRenders {
 // A mistake must agree on the render of every term it makes wrong, not only the finding's, and
 // may make no term wrong that the submission has right. Among those that agree, the one that
 // makes exactly the submission's wrong terms wrong wins, then the closest agreement, then the
-// full picture's agreement.
+// full picture's agreement. A tie is not evidence: when the submission's render of the term is
+// blank (a black render would agree with it), every mistake that leaves it dark agrees, so one
+// is named only when its full picture confirms it (the only one agreeing within tolerance, or
+// agreeing on at least half the object where the next look-alike agrees on a quarter less);
+// otherwise the finding names none and lists them (list_lookalikes).
 // \param task         the task, with its mistake library
 // \param renders      the submission's renders, one SetupRenders per setup
 // \param wrong_terms  the terms the judgement found wrong

@@ -133,6 +133,22 @@ Finding term_finding(const TermVerdict& v) {
   return f;
 }
 
+void list_lookalikes(Finding& finding, const std::vector<const spec::Mistake*>& lookalikes) {
+  if (lookalikes.empty()) return;
+  std::string codes;
+  for (const spec::Mistake* mistake : lookalikes) {
+    if (!codes.empty()) codes += ", ";
+    codes += mistake->code;
+  }
+  finding.hint += (finding.hint.empty() ? "" : " ");
+  // Appended piece by piece: GCC 12 at -O3 warns falsely (-Wrestrict) on "..." + std::string.
+  finding.hint +=
+      lookalikes.size() == 1 ? "It renders like the known mistake " : "It renders like the known mistakes ";
+  finding.hint += codes;
+  finding.hint += lookalikes.size() == 1 ? ", but the renders cannot confirm that it is this one."
+                                         : "; the renders cannot tell which, if any, it is.";
+}
+
 void explain_with_mistake(Finding& finding, const spec::Mistake& mistake, double agreement) {
   finding.code = MistakeCode{mistake.code};
   finding.message =

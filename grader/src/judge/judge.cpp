@@ -103,20 +103,23 @@ std::optional<double> mistake_agreement(const spec::Task& task, Term term,
   return 1.0 - worst;
 }
 
-double picture_agreement(const spec::Task& task,
-                         const std::vector<std::pair<const Image*, const Image*>>& pairs) {
+PictureAgreement picture_agreement(const spec::Task& task,
+                                   const std::vector<std::pair<const Image*, const Image*>>& pairs) {
   // The mean over the setups, not the worst: where a second mistake spoils one scene for
   // every candidate alike, the other scenes still tell the candidates apart.
   double sum = 0;
+  bool matches = !pairs.empty();
   for (const auto& [submission, mistake] : pairs) {
     const std::vector<float> tolerance = tolerance_image(*mistake, task.tolerance);
     CompareInputs inputs{mistake, submission, &tolerance, task.tolerance.edge_radius, ValueMode::display};
     inputs.nan_matches_nan = true;
     const double coverage =
         compare_coverage(*mistake, *submission, task.tolerance.edge_radius).mismatch_fraction();
-    sum += std::max(compare(inputs).fail_fraction(), coverage);
+    const Comparison c = compare(inputs);
+    sum += std::max(c.fail_fraction(), coverage);
+    if (fails(c, task.tolerance) || coverage > task.tolerance.max_fail_fraction) matches = false;
   }
-  return pairs.empty() ? 0.0 : 1.0 - sum / static_cast<double>(pairs.size());
+  return {pairs.empty() ? 0.0 : 1.0 - sum / static_cast<double>(pairs.size()), matches};
 }
 
 Judgement combine(const spec::Task& task, const std::vector<SetupJudgement>& setups) {

@@ -139,12 +139,19 @@ Finding term_finding(const TermVerdict& verdict);
 // failing fraction) when every setup matches within the term's tolerance.
 std::optional<double> mistake_agreement(const spec::Task& task, spec::Term term,
                                         const std::vector<std::pair<const Image*, const Image*>>& pairs);
-// How well two full renders agree, as a viewer sees them: 1 - the mean failing fraction.
-// Breaks ties between mistakes that isolate the same (a missing term, or a term built from
-// another term's uniforms, both render nothing alone).
-double picture_agreement(const spec::Task& task,
-                         const std::vector<std::pair<const Image*, const Image*>>& pairs);
+// How well two full renders agree, as a viewer sees them, over the setups: `mean` is 1 - the
+// mean failing fraction (coverage included), which breaks ties between mistakes that isolate the
+// same; `matches` says whether every setup agrees within the task's tolerance.
+struct PictureAgreement {
+  double mean = 0;
+  bool matches = false;
+};
+PictureAgreement picture_agreement(const spec::Task& task,
+                                   const std::vector<std::pair<const Image*, const Image*>>& pairs);
 // Rewrites a term's finding to name the mistake that explains it.
 void explain_with_mistake(Finding& finding, const spec::Mistake& mistake, double agreement);
+// Adds to a term's finding the library mistakes that render it alike, none of which the renders
+// can tell apart from the others or confirm: the finding names none of them as the cause.
+void list_lookalikes(Finding& finding, const std::vector<const spec::Mistake*>& lookalikes);
 
 }  // namespace grader::judge
