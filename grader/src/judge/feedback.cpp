@@ -115,9 +115,10 @@ Finding term_finding(const TermVerdict& v) {
     const std::string partner = v.partner ? spec::term_name(*v.partner) : "other";
     f.message = "Your " + name + " and " + partner +
                 " terms each look right alone, but together the picture differs on " + share + where +
-                ": one of them uses a uniform of the other.";
-    f.hint = "Build each term from its own uniforms only: " + std::string(recipe(v.term)) + " " +
-             (v.partner ? recipe(*v.partner) : "");
+                ": one of them may use a uniform of the other, or the two are combined other than by adding "
+                "(clamped together, for example).";
+    f.hint = "Build each term from its own uniforms only, and add the terms as they are: " +
+             std::string(recipe(v.term)) + " " + (v.partner ? recipe(*v.partner) : "");
   } else if (v.how == TermFault::missing) {
     f.message = "With only the " + name + " uniforms (" + switches(v.term) +
                 ") switched on, your shader shows no light" + where +
