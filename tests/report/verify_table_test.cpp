@@ -61,6 +61,18 @@ TEST(VerifyTable, HeadingsAndTotals) {
   EXPECT_EQ(verify_totals(40, 2), "40 passed, 2 failed\n");
 }
 
+TEST(VerifyTable, TheDiagnosisLineGivesItsPrecisionOverTheLabelledNames) {
+  EXPECT_EQ(diagnosis_line("phong", 46, 43, 45, 45, 0),
+            "task phong: diagnosis: a library mistake named for 43 of 46 failing submissions; 45 of 45 names "
+            "as labelled (precision 100%)\n");
+  EXPECT_EQ(diagnosis_line("x", 4, 3, 3, 1, 1),
+            "task x: diagnosis: a library mistake named for 3 of 4 failing submissions; 1 of 2 names as "
+            "labelled (precision 50%), 1 not labelled\n");
+  EXPECT_EQ(diagnosis_line("x", 2, 0, 0, 0, 0),
+            "task x: diagnosis: a library mistake named for 0 of 2 failing submissions; 0 of 0 names as "
+            "labelled\n");
+}
+
 TEST(VerifyTable, TheMatrixMarksTheScenesThatDetectEachMistake) {
   DetectionTable table;
   table.task = "phong";

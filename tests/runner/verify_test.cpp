@@ -43,6 +43,13 @@ TEST(Verify, EveryLibraryMistakeIsDetectedAndNamed) {
     EXPECT_TRUE(row.named);
     EXPECT_FALSE(row.detected_by.empty());
   }
+  // The diagnosis in figures: the three mistakes fail and each is named as itself; the
+  // reference passes and is not counted.
+  EXPECT_EQ(verified->diagnosis.failing, 3u);
+  EXPECT_EQ(verified->diagnosis.named, 3u);
+  EXPECT_EQ(verified->diagnosis.names, 3u);
+  EXPECT_EQ(verified->diagnosis.right, 3u);
+  EXPECT_EQ(verified->diagnosis.unlabelled, 0u);
   // The ungated highlight shows only with the light from behind.
   const auto gated = std::find_if(verified->mistakes.begin(), verified->mistakes.end(),
                                   [](const MistakeRow& r) { return r.mistake.code == "specular.not_gated"; });

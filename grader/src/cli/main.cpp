@@ -327,6 +327,9 @@ int run_verify(const VerifyArgs& v, bool colour) {
       std::cout << grader::report::verify_heading(task->name, grader::report::VerifySection::no_oracle);
     if (!verified->mistakes.empty())
       std::cout << grader::report::detection_matrix(detection_table(task->name, *verified));
+    const grader::runner::DiagnosisFigures& d = verified->diagnosis;
+    std::cout << grader::report::diagnosis_line(task->name, d.failing, d.named, d.names, d.right,
+                                                d.unlabelled);
   }
   std::cout << grader::report::verify_totals(printer.total - printer.failed, printer.failed);
   if (!v.junit_path.empty())

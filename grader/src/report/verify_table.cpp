@@ -107,6 +107,24 @@ std::string verify_totals(std::size_t passed, std::size_t failed) {
   return totals;
 }
 
+std::string diagnosis_line(const std::string& task, std::size_t failing, std::size_t named, std::size_t names,
+                           std::size_t right, std::size_t unlabelled) {
+  const std::size_t labelled = names - unlabelled;
+  char text[256];
+  std::snprintf(text, sizeof text,
+                "task %s: diagnosis: a library mistake named for %zu of %zu failing submissions; %zu of %zu "
+                "names as labelled",
+                task.c_str(), named, failing, right, labelled);
+  std::string out = text;
+  if (labelled > 0) {
+    std::snprintf(text, sizeof text, " (precision %.0f%%)",
+                  100.0 * static_cast<double>(right) / static_cast<double>(labelled));
+    out += text;
+  }
+  if (unlabelled > 0) out += ", " + std::to_string(unlabelled) + " not labelled";
+  return out + "\n";
+}
+
 std::string detection_matrix(const DetectionTable& table) {
   std::string out = "task " + table.task + ": scenes that detect each mistake\n";
   for (std::size_t s = 0; s < table.setups.size(); ++s) {

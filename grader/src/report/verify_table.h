@@ -52,6 +52,11 @@ std::string verify_heading(const std::string& task, VerifySection section);
 // "<passed> passed, <failed> failed\n"
 std::string verify_totals(std::size_t passed, std::size_t failed);
 
+// "task <task>: diagnosis: a library mistake named for <named> of <failing> failing submissions;
+// <right> of <labelled names> names as labelled (precision <p>%)[, <unlabelled> not labelled]\n"
+std::string diagnosis_line(const std::string& task, std::size_t failing, std::size_t named, std::size_t names,
+                           std::size_t right, std::size_t unlabelled);
+
 // Which scene detects which mistake, and the scenes that add nothing.
 struct DetectionTable {
   std::string task;

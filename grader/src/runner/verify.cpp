@@ -61,8 +61,30 @@ Result<TaskVerification> verify_task(const spec::Task& whole_task, const std::ve
       {task.name, "(reference)", task.reference_dir, "the reference solution", Verdict::pass, {}, {}});
   for (const Sample& sample : samples)
     if (sample.task == task.name) work.push_back(sample);
+  // The library mistakes a report names, each once.
+  auto names_of = [](const Report& report) {
+    std::set<std::string> names;
+    for (const Finding& f : report.findings)
+      if (const MistakeCode* m = explaining_mistake(f)) names.insert(m->code);
+    return names;
+  };
+  auto count_diagnosis = [&](const Report& report, const std::optional<std::set<std::string>>& labelled) {
+    if (report.verdict != Verdict::fail) return;
+    DiagnosisFigures& d = result.diagnosis;
+    ++d.failing;
+    const std::set<std::string> names = names_of(report);
+    if (!names.empty()) ++d.named;
+    for (const std::string& name : names) {
+      ++d.names;
+      if (!labelled)
+        ++d.unlabelled;
+      else if (labelled->contains(name))
+        ++d.right;
+    }
+  };
   for (const Sample& sample : work) {
     const Report report = (*session)->check(Submission{sample.folder, "", ""});
+    count_diagnosis(report, sample.codes);
     VerifyRow row{sample, compare_with_expectation(sample, report), report.seconds, 0, 0};
     if (scoped) row.outcome.matches = matches_in_scope(sample, row.outcome);
     for (const TermReport& term : report.terms) {
@@ -78,6 +100,7 @@ Result<TaskVerification> verify_task(const spec::Task& whole_task, const std::ve
   // Mutation testing: each library mistake, graded as a submission.
   for (const spec::Mistake& mistake : task.mistakes) {
     const Report report = (*session)->check(Submission{mistake.folder, "", ""});
+    count_diagnosis(report, std::set<std::string>{mistake.code});
     MistakeRow row;
     row.mistake = mistake;
     row.scoped = scoped;

@@ -53,8 +53,21 @@ struct OracleRow {
   bool ok = false;
 };
 
+// How the diagnosis did over the failing samples and library mistakes: how many failed, for how
+// many some library mistake was named, and of the names, how many the label states (a library
+// mistake's own code; a sample's `codes`) and how many no label speaks of (a sample without
+// `codes`). Precision is right / (names - unlabelled).
+struct DiagnosisFigures {
+  std::size_t failing = 0;
+  std::size_t named = 0;
+  std::size_t names = 0;
+  std::size_t right = 0;
+  std::size_t unlabelled = 0;
+};
+
 struct TaskVerification {
   std::string task;
+  DiagnosisFigures diagnosis;
   std::string renderer;
   std::vector<VerifyRow> rows;
   std::vector<MistakeRow> mistakes;
