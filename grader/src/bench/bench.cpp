@@ -645,7 +645,7 @@ Result<json> run(const BenchOptions& options, std::ostream& out) {
   std::vector<std::string> names = options.tasks.empty() ? list_tasks() : options.tasks;
   if (names.empty()) return fail(std::string("no tasks found"));
   auto samples = runner::find_samples(options.samples_root);
-  if (!samples) return fail(format_problem(samples.error()));
+  if (!samples) return std::unexpected(samples.error());
   const std::string scratch = temp_dir("scratch");
   const std::string cache = temp_dir("cache");
   if (scratch.empty() || cache.empty()) return fail(std::string("cannot make a temporary folder"));
@@ -666,7 +666,7 @@ Result<json> run(const BenchOptions& options, std::ostream& out) {
   std::vector<spec::Task> tasks;
   for (const std::string& name : names) {
     auto task = load_task(name);
-    if (!task) return fail(format_problem(task.error()));
+    if (!task) return std::unexpected(task.error());
     tasks.push_back(std::move(*task));
   }
   if (!options.sweep_only) {

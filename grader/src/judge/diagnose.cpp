@@ -115,7 +115,6 @@ void explain_findings(const spec::Task& task, const std::vector<SetupRenders>& r
     const auto* code = std::get_if<TermFaultCode>(&finding.code);
     if (finding.severity != Severity::error || !code || finding.term != code->term) continue;
     const std::optional<spec::Term> term = code->term;
-    std::optional<Candidate> best;
     std::vector<Candidate> agreeing;
     for (std::size_t m = 0; m < task.mistakes.size(); ++m) {
       const spec::Mistake& mistake = task.mistakes[m];
@@ -127,26 +126,24 @@ void explain_findings(const spec::Task& task, const std::vector<SetupRenders>& r
       auto found = judged.find(m);
       if (found == judged.end())
         found = judged.emplace(m, judge_mistake(task, renders, wrong_terms, mistakes, m, *term)).first;
-      const std::optional<Candidate>& candidate = found->second;
-      if (!candidate) continue;
-      agreeing.push_back(*candidate);
-      if (!best || candidate->key() > best->key()) best = candidate;
+      if (found->second) agreeing.push_back(*found->second);
     }
-    if (!best) continue;
+    if (agreeing.empty()) continue;
+    // Best first; of equals, the first in the library.
+    std::stable_sort(agreeing.begin(), agreeing.end(),
+                     [](const Candidate& a, const Candidate& b) { return a.key() > b.key(); });
+    const Candidate& best = agreeing.front();
     if (!blank_evidence(task, renders, *term)) {
-      explain_with_mistake(finding, task.mistakes[best->mistake], best->agreement);
+      explain_with_mistake(finding, task.mistakes[best.mistake], best.agreement);
       continue;
     }
     // A tie is not evidence: on a blank render only the whole picture can confirm one mistake
-    // (confirmed_by_picture). Else the finding names none and lists the look-alikes.
-    std::stable_sort(agreeing.begin(), agreeing.end(),
-                     [](const Candidate& a, const Candidate& b) { return a.key() > b.key(); });
+    // (confirmed_by_picture). Else the finding names none and lists the look-alikes. Geometry
+    // takes the same rule, which is a known limit: a mistake that draws nothing is confirmed by
+    // a blank picture, which any other way of drawing nothing matches too.
     std::vector<Candidate> tied;
     for (const Candidate& c : agreeing)
-      if (c.same_terms == best->same_terms) tied.push_back(c);
-    // Geometry is left as it was: a mistake that draws nothing is confirmed by a picture that is
-    // blank too, which every other mistake that draws nothing would match as well (a render
-    // that tells them apart is still to come).
+      if (c.same_terms == best.same_terms) tied.push_back(c);
     if (const std::optional<std::size_t> confirmed = confirmed_by_picture(tied)) {
       explain_with_mistake(finding, task.mistakes[tied[*confirmed].mistake], tied[*confirmed].agreement);
       continue;

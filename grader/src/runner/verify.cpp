@@ -61,18 +61,14 @@ Result<TaskVerification> verify_task(const spec::Task& whole_task, const std::ve
       {task.name, "(reference)", task.reference_dir, "the reference solution", Verdict::pass, {}, {}});
   for (const Sample& sample : samples)
     if (sample.task == task.name) work.push_back(sample);
-  // The library mistakes a report names, each once.
-  auto names_of = [](const Report& report) {
-    std::set<std::string> names;
-    for (const Finding& f : report.findings)
-      if (const MistakeCode* m = explaining_mistake(f)) names.insert(m->code);
-    return names;
-  };
+  // Counts a failing report's library mistakes, each once, against the codes its label gives.
   auto count_diagnosis = [&](const Report& report, const std::optional<std::set<std::string>>& labelled) {
     if (report.verdict != Verdict::fail) return;
     DiagnosisFigures& d = result.diagnosis;
     ++d.failing;
-    const std::set<std::string> names = names_of(report);
+    std::set<std::string> names;
+    for (const Finding& f : report.findings)
+      if (const MistakeCode* m = explaining_mistake(f)) names.insert(m->code);
     if (!names.empty()) ++d.named;
     for (const std::string& name : names) {
       ++d.names;
