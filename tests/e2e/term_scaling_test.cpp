@@ -87,6 +87,14 @@ TEST(TermScaling, EveryTermScaledByThreeQuartersIsWrongAndNothingElse) {
         if (t.status == TermStatus::wrong) wrong.insert(t.term);
       // Never blamed on another term.
       EXPECT_TRUE(wrong.empty() || wrong == std::set<spec::Term>{m.term});
+      // verify's term-scaling mutant, the reference drawn with the term's coefficient scaled,
+      // is judged as this shader is: the two are the same mutant.
+      const Report scaled = (*session)->check_scaled(Submission{task->reference_dir, "", ""},
+                                                     {m.term, std::stof(m.scale)});
+      std::set<spec::Term> scaled_wrong;
+      for (const TermReport& t : scaled.terms)
+        if (t.status == TermStatus::wrong) scaled_wrong.insert(t.term);
+      EXPECT_EQ(scaled_wrong, wrong);
       if (m.scale == "0.75") {
         ++mutants_075;
         EXPECT_EQ(report.verdict, Verdict::fail);

@@ -71,7 +71,42 @@ class FakeMistakes : public MistakeRenders {
     auto found = images.find({mistake, pass.name});
     return found == images.end() ? nullptr : &found->second;
   }
+  std::map<std::string, Image> submission_images;  // by pass name
+  const Image* submission_render(std::size_t, const plan::Pass& pass) override {
+    asked.push_back("submission:" + pass.name);
+    auto found = submission_images.find(pass.name);
+    return found == submission_images.end() ? nullptr : &found->second;
+  }
 };
+
+// Nothing covered: an object that is nowhere on screen.
+Image nothing() { return Image(kSize, kSize); }
+
+// Geometry judged; two library mistakes that both draw nothing in the scene.
+spec::Task task_with_invisible_mistakes() {
+  spec::Task task;
+  task.name = "tiny";
+  task.terms.push_back({Term::geometry, 0.0, task.tolerance});
+  task.terms.push_back({Term::diffuse, 1.0, task.tolerance});
+  task.mistakes.push_back(mistake("geometry.no_projection", {Term::geometry}));
+  task.mistakes.push_back(mistake("geometry.behind_camera", {Term::geometry}));
+  return task;
+}
+
+Finding geometry_finding() {
+  Finding f;
+  f.term = Term::geometry;
+  f.code = TermFaultCode{Term::geometry, TermFault::misplaced};
+  f.message = "Your object is not where it should be.";
+  return f;
+}
+
+std::vector<SetupRenders> nothing_on_screen() {
+  SetupRenders setup;
+  setup.name = {"square", "key"};
+  setup.passes.push_back({plan::full_pass(), flat(0.5f), nothing()});
+  return {setup};
+}
 
 Finding diffuse_finding() {
   Finding f;
@@ -158,6 +193,40 @@ TEST(Diagnose, OnlyErrorFindingsWithTheirTermsCodeAreExplained) {
   EXPECT_EQ(findings[0].code, (FindingCode{TermFaultCode{Term::diffuse, TermFault::wrong}}));
   EXPECT_EQ(findings[1].code, FindingCode{Rule::interface_uniform_unused});
   EXPECT_TRUE(mistakes.asked.empty());
+}
+
+// Every mistake that draws nothing agrees with a submission that draws nothing, full picture
+// and all: the close-up, where skipping the projection still draws the object, tells them apart.
+TEST(Diagnose, GeometryThatDrawsNothingIsToldApartByTheCloseUp) {
+  const spec::Task task = task_with_invisible_mistakes();
+  FakeMistakes mistakes;
+  mistakes.images[{0, "full"}] = nothing();
+  mistakes.images[{1, "full"}] = nothing();
+  mistakes.images[{0, "close-up"}] = flat(0.3f);  // without a projection the close-up is on screen
+  mistakes.images[{1, "close-up"}] = nothing();
+  // A submission that skips the projection: on screen in the close-up like mistake 0.
+  mistakes.submission_images["close-up"] = flat(0.3f);
+  std::vector<Finding> findings{geometry_finding()};
+  explain_findings(task, nothing_on_screen(), {Term::geometry}, mistakes, findings);
+  EXPECT_EQ(findings[0].code, FindingCode{MistakeCode{"geometry.no_projection"}});
+
+  // A position that is nowhere in any case (w = 0): its close-up is blank too, which rules out
+  // the skipped projection but leaves the other way of drawing nothing a look-alike, not a fact.
+  mistakes.submission_images["close-up"] = nothing();
+  findings = {geometry_finding()};
+  explain_findings(task, nothing_on_screen(), {Term::geometry}, mistakes, findings);
+  EXPECT_EQ(findings[0].code, (FindingCode{TermFaultCode{Term::geometry, TermFault::misplaced}}));
+  EXPECT_NE(findings[0].hint.find("known mistake geometry.behind_camera,"), std::string::npos)
+      << findings[0].hint;
+  EXPECT_EQ(findings[0].hint.find("no_projection"), std::string::npos) << findings[0].hint;
+
+  // Drawn in the close-up, but like neither: neither is named nor listed.
+  mistakes.submission_images["close-up"] = flat(0.9f);
+  mistakes.images[{0, "close-up"}] = nothing();
+  findings = {geometry_finding()};
+  explain_findings(task, nothing_on_screen(), {Term::geometry}, mistakes, findings);
+  EXPECT_EQ(findings[0].code, (FindingCode{TermFaultCode{Term::geometry, TermFault::misplaced}}));
+  EXPECT_EQ(findings[0].hint.find("known mistake"), std::string::npos) << findings[0].hint;
 }
 
 }  // namespace

@@ -73,6 +73,19 @@ TEST(VerifyTable, TheDiagnosisLineGivesItsPrecisionOverTheLabelledNames) {
             "labelled\n");
 }
 
+TEST(VerifyTable, TheScalingLineCountsEachFactorAndNamesEachTermsMildestCatch) {
+  using spec::Term;
+  const std::vector<ScalingOutcome> outcomes = {
+      {Term::ambient, 0.9f, false}, {Term::ambient, 0.75f, true}, {Term::diffuse, 0.9f, true},
+      {Term::diffuse, 0.75f, true}, {Term::specular, 0.9f, false}, {Term::specular, 0.75f, false}};
+  EXPECT_EQ(scaling_line("phong", outcomes),
+            "task phong: term scaling: caught 1 of 3 at 0.9, 2 of 3 at 0.75; the mildest caught: ambient 0.75, "
+            "diffuse 0.9, specular none\n");
+  EXPECT_EQ(scaling_line("phong", {}), "");
+  EXPECT_EQ(scaling_failure(Term::diffuse, 0.75f, {Term::ambient, Term::specular}),
+            "term scaling: diffuse scaled by 0.75 made other terms wrong: ambient, specular");
+}
+
 TEST(VerifyTable, TheMatrixMarksTheScenesThatDetectEachMistake) {
   DetectionTable table;
   table.task = "phong";

@@ -275,13 +275,27 @@ struct VerifyPrinter {
     std::cout << grader::report::verify_mark(row.ok, colour) << line << "\n";
     count(row.ok, "oracle " + grader::spec::setup_label(row.setup) + " " + row.pass, row.ok ? "" : line, 0);
   }
+  std::vector<grader::report::ScalingOutcome> scaling;  // the task's, printed after its mistakes
+  void scaled(const grader::runner::ScalingRow& row) {
+    scaling.push_back({row.term, row.factor, row.caught});
+    std::string failure;
+    if (!row.ok()) {
+      failure = grader::report::scaling_failure(row.term, row.factor, row.others_wrong);
+      std::cout << grader::report::verify_mark(false, colour) << failure << "\n";
+    }
+    char factor[32];
+    std::snprintf(factor, sizeof factor, "%g", static_cast<double>(row.factor));
+    count(row.ok(), std::string("scaling ") + grader::spec::term_name(row.term) + " " + factor, failure, 0);
+  }
   // The callbacks of verify_task for `name`, its headings not yet printed.
   grader::runner::VerifyCallbacks callbacks_for(const std::string& name) {
     task = name;
     mistakes_heading = oracle_heading = false;
+    scaling.clear();
     grader::runner::VerifyCallbacks callbacks;
     callbacks.on_row = [this](const grader::runner::VerifyRow& row) { sample(row); };
     callbacks.on_mistake = [this](const grader::runner::MistakeRow& row) { mistake(row); };
+    callbacks.on_scaling = [this](const grader::runner::ScalingRow& row) { scaled(row); };
     callbacks.on_oracle = [this](const grader::runner::OracleRow& row) { oracle(row); };
     return callbacks;
   }
@@ -330,6 +344,7 @@ int run_verify(const VerifyArgs& v, bool colour) {
     const grader::runner::DiagnosisFigures& d = verified->diagnosis;
     std::cout << grader::report::diagnosis_line(task->name, d.failing, d.named, d.names, d.right,
                                                 d.unlabelled);
+    std::cout << grader::report::scaling_line(task->name, printer.scaling);
   }
   std::cout << grader::report::verify_totals(printer.total - printer.failed, printer.failed);
   if (!v.junit_path.empty())

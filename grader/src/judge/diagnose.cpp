@@ -66,6 +66,46 @@ std::optional<std::size_t> confirmed_by_picture(const std::vector<Candidate>& lo
   return static_cast<std::size_t>(&top - lookalikes.data());
 }
 
+// Geometry that puts nothing on screen: every mistake that draws nothing agrees with it, and
+// so does its full picture (the evidence itself), so the look-alikes are told apart by the
+// close-up (plan::close_up_pass), which a skipped projection cannot push out of view.
+struct CloseUp {
+  std::vector<Candidate> agreeing;  // whose close-up agrees with the submission's in every setup
+  bool drawn = false;               // the submission's close-up has something on screen
+};
+std::optional<CloseUp> agreeing_on_close_up(const spec::Task& task, std::size_t setups,
+                                            MistakeRenders& renders,
+                                            const std::vector<Candidate>& lookalikes) {
+  const plan::Pass close_up = plan::close_up_pass();
+  CloseUp result;
+  std::vector<Image> submission;
+  for (std::size_t s = 0; s < setups; ++s) {
+    const Image* image = renders.submission_render(s, close_up);
+    if (image == nullptr) return std::nullopt;
+    result.drawn =
+        result.drawn || std::find(image->covered.begin(), image->covered.end(), 1) != image->covered.end();
+    submission.push_back(*image);
+  }
+  for (Candidate c : lookalikes) {
+    double agreement = 1.0;
+    for (std::size_t s = 0; s < setups && agreement > 0; ++s) {
+      const Image* expected = renders.mistake_render(c.mistake, s, close_up);
+      StageTimer diagnose_timer(&StageTimes::diagnose);
+      const std::optional<double> here =
+          expected ? mistake_agreement(task, spec::Term::geometry, {{&submission[s], expected}})
+                   : std::nullopt;
+      agreement = here ? std::min(agreement, *here) : 0.0;
+    }
+    if (agreement > 0) {
+      c.agreement = agreement;
+      result.agreeing.push_back(c);
+    }
+  }
+  std::stable_sort(result.agreeing.begin(), result.agreeing.end(),
+                   [](const Candidate& a, const Candidate& b) { return a.agreement > b.agreement; });
+  return result;
+}
+
 // How well mistake `m` explains the submission, or nothing when some render disagrees.
 // Term by term and setup by setup, so that a mistake that disagrees early costs no more
 // renders, loads or memory; the finding's own term (`first`) first, where most candidates fail.
@@ -138,13 +178,22 @@ void explain_findings(const spec::Task& task, const std::vector<SetupRenders>& r
       continue;
     }
     // A tie is not evidence: on a blank render only the whole picture can confirm one mistake
-    // (confirmed_by_picture). Else the finding names none and lists the look-alikes. Geometry
-    // takes the same rule, which is a known limit: a mistake that draws nothing is confirmed by
-    // a blank picture, which any other way of drawing nothing matches too.
+    // (confirmed_by_picture), and for geometry, whose evidence is the whole picture, only the
+    // close-up (agreeing_on_close_up). Else the finding names none and lists the look-alikes.
     std::vector<Candidate> tied;
     for (const Candidate& c : agreeing)
       if (c.same_terms == best.same_terms) tied.push_back(c);
-    if (const std::optional<std::size_t> confirmed = confirmed_by_picture(tied)) {
+    if (*term == spec::Term::geometry) {
+      // The one whose close-up agrees, when the close-up draws something; when it draws
+      // nothing either, the mistakes that agree are still a tie.
+      const std::optional<CloseUp> close = agreeing_on_close_up(task, renders.size(), mistakes, tied);
+      if (close && close->drawn && close->agreeing.size() == 1) {
+        const Candidate& only = close->agreeing.front();
+        explain_with_mistake(finding, task.mistakes[only.mistake], only.agreement);
+        continue;
+      }
+      if (close) tied = close->agreeing;
+    } else if (const std::optional<std::size_t> confirmed = confirmed_by_picture(tied)) {
       explain_with_mistake(finding, task.mistakes[tied[*confirmed].mistake], tied[*confirmed].agreement);
       continue;
     }

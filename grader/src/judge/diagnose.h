@@ -25,6 +25,9 @@ class MistakeRenders {
   // \return the mistake's render, or nullptr when its shaders cannot be read or built. The
   //         image stays valid while at most 4 * setups + 4 further renders are asked for.
   virtual const Image* mistake_render(std::size_t mistake, std::size_t setup, const plan::Pass& pass) = 0;
+  // A pass of the submission that judging did not draw (plan::close_up_pass), drawn for the
+  // diagnosis only; nullptr when it cannot be drawn. Valid until the next call.
+  virtual const Image* submission_render(std::size_t setup, const plan::Pass& pass) = 0;
 };
 
 // For each error finding about a wrong term (its code is the term's: "diffuse.negative"), the

@@ -34,6 +34,13 @@ Pass pair_pass(spec::Term first, spec::Term second) {
 
 Pass dark_pass() { return {PassKind::dark, {}, "dark"}; }
 
+Pass close_up_pass() {
+  Pass pass = full_pass();
+  pass.kind = PassKind::close_up;
+  pass.name = "close-up";
+  return pass;
+}
+
 std::vector<Pass> standard_passes(const spec::Task& task) {
   std::vector<Pass> passes = {full_pass(), dark_pass()};
   for (spec::Term term : lighting_terms(task)) passes.push_back(isolated_pass(term));
@@ -57,11 +64,37 @@ std::vector<Setup> setups(const spec::Task& task, int width, int height) {
 
 UniformSet pass_uniforms(const Setup& setup, const Pass& pass) {
   UniformSet uniforms = setup.uniforms;
+  if (pass.kind == PassKind::close_up) {
+    // The model-view's turn and shape kept, its size made 0.15 (the meshes span about one
+    // unit from their centre) and its centre put 0.6 in front of the camera.
+    const glm::mat4 model_view = std::get<glm::mat4>(*find_uniform(uniforms, "uModelViewMatrix"));
+    const glm::mat3 linear(model_view);
+    const float size = std::max({glm::length(linear[0]), glm::length(linear[1]), glm::length(linear[2])});
+    glm::mat4 close_up(linear * (size > 0 ? 0.15f / size : 1.0f));
+    close_up[3] = glm::vec4(0.0f, 0.0f, -0.6f, 1.0f);
+    set_uniform(uniforms, "uModelViewMatrix", close_up);
+    set_uniform(uniforms, "uNormalMatrix", scene::normal_matrix(close_up));
+  }
   for (spec::Term term : spec::kLightingTerms) {
     if (std::find(pass.terms.begin(), pass.terms.end(), term) != pass.terms.end()) continue;
     for (const char* name : spec::term_switches(term)) set_uniform(uniforms, name, glm::vec3(0.0f));
   }
   return uniforms;
+}
+
+bool scalable(spec::Term term) {
+  return std::any_of(std::begin(spec::kContractUniforms), std::end(spec::kContractUniforms),
+                     [&](const spec::ContractUniform& u) {
+                       return u.role == spec::UniformRole::material && u.term == term;
+                     });
+}
+
+void scale_term(UniformSet& uniforms, const TermScale& scale) {
+  for (const spec::ContractUniform& u : spec::kContractUniforms) {
+    if (u.role != spec::UniformRole::material || u.term != scale.term) continue;
+    if (const UniformData* d = find_uniform(uniforms, u.name))
+      set_uniform(uniforms, u.name, std::get<glm::vec3>(*d) * scale.factor);
+  }
 }
 
 namespace {

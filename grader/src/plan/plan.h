@@ -17,6 +17,8 @@ enum class PassKind {
   isolated,  // one lighting term on
   pair,      // two lighting terms on: attributes errors that show only in a sum
   dark,      // every term off: what remains is light that no uniform controls
+  close_up,  // every term on, the object shrunk into the cube in front of the camera that the
+             // clip volume is without a projection: drawn only for a diagnosis (close_up_pass)
 };
 
 struct Pass {
@@ -38,6 +40,12 @@ Pass full_pass();
 Pass isolated_pass(spec::Term term);
 Pass pair_pass(spec::Term first, spec::Term second);
 Pass dark_pass();
+// The full picture of the object turned as the scene has it, but shrunk to 0.15 and moved 0.6 in
+// front of the camera, inside the unit cube of clip space: a shader that skips the projection
+// puts it on screen there as much as one that applies it, while a position that is nowhere in
+// any case (w = 0, NaN) stays nowhere. It tells apart the geometry mistakes that draw nothing
+// in every scene; never part of a verdict.
+Pass close_up_pass();
 
 // The passes every setup renders up front: full, dark, and one isolated pass per judged
 // lighting term. Pairs are rendered only when the judge asks for them.
@@ -50,6 +58,17 @@ std::vector<spec::Term> lighting_terms(const spec::Task& task);
 
 // The setup's uniforms with every lighting term not in the pass switched off.
 UniformSet pass_uniforms(const Setup& setup, const Pass& pass);
+
+// One lighting term scaled by `factor` through its material coefficient: every term is linear
+// in its coefficient, so the reference drawn with these uniforms renders what the reference
+// with that term written `factor * term` would (verify's term-scaling mutants).
+struct TermScale {
+  spec::Term term = spec::Term::diffuse;
+  float factor = 1.0f;
+};
+void scale_term(UniformSet& uniforms, const TermScale& scale);
+// Whether a term has a material coefficient to scale.
+bool scalable(spec::Term term);
 
 // Small changes of the inputs that a correct shader may compute a little differently: the
 // light (its direction, or its position seen from the object), the normals and the view (the

@@ -1,7 +1,9 @@
 #include "report/verify_table.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <optional>
 
 namespace grader::report {
 namespace {
@@ -123,6 +125,60 @@ std::string diagnosis_line(const std::string& task, std::size_t failing, std::si
   }
   if (unlabelled > 0) out += ", " + std::to_string(unlabelled) + " not labelled";
   return out + "\n";
+}
+
+std::string scaling_line(const std::string& task, const std::vector<ScalingOutcome>& outcomes) {
+  if (outcomes.empty()) return "";
+  std::vector<float> factors;
+  std::vector<spec::Term> terms;
+  for (const ScalingOutcome& o : outcomes) {
+    if (std::find(factors.begin(), factors.end(), o.factor) == factors.end()) factors.push_back(o.factor);
+    if (std::find(terms.begin(), terms.end(), o.term) == terms.end()) terms.push_back(o.term);
+  }
+  char number[32];
+  std::string out = "task " + task + ": term scaling: caught ";
+  for (std::size_t f = 0; f < factors.size(); ++f) {
+    const auto caught = std::count_if(outcomes.begin(), outcomes.end(), [&](const ScalingOutcome& o) {
+      return o.factor == factors[f] && o.caught;
+    });
+    std::snprintf(number, sizeof number, "%g", static_cast<double>(factors[f]));
+    out += (f == 0 ? "" : ", ") + std::to_string(caught) + " of " + std::to_string(terms.size()) + " at " +
+           number;
+  }
+  out += "; the mildest caught:";
+  for (std::size_t t = 0; t < terms.size(); ++t) {
+    std::optional<float> mildest;
+    for (const ScalingOutcome& o : outcomes)
+      if (o.term == terms[t] && o.caught && (!mildest || std::abs(1 - o.factor) < std::abs(1 - *mildest)))
+        mildest = o.factor;
+    out += t == 0 ? " " : ", ";
+    out += spec::term_name(terms[t]);
+    out += " ";
+    if (mildest) {
+      std::snprintf(number, sizeof number, "%g", static_cast<double>(*mildest));
+      out += number;
+    } else {
+      out += "none";
+    }
+  }
+  return out + "\n";
+}
+
+std::string scaling_failure(spec::Term term, float factor, const std::set<spec::Term>& others_wrong) {
+  char number[32];
+  std::snprintf(number, sizeof number, "%g", static_cast<double>(factor));
+  std::string out = "term scaling: ";
+  out += spec::term_name(term);
+  out += " scaled by ";
+  out += number;
+  out += " made other terms wrong: ";
+  bool first = true;
+  for (spec::Term other : others_wrong) {
+    out += first ? "" : ", ";
+    out += spec::term_name(other);
+    first = false;
+  }
+  return out;
 }
 
 std::string detection_matrix(const DetectionTable& table) {

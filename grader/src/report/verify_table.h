@@ -57,6 +57,18 @@ std::string verify_totals(std::size_t passed, std::size_t failed);
 std::string diagnosis_line(const std::string& task, std::size_t failing, std::size_t named, std::size_t names,
                            std::size_t right, std::size_t unlabelled);
 
+// A term-scaling mutant's outcome: the reference with `term` scaled by `factor`.
+struct ScalingOutcome {
+  spec::Term term = spec::Term::diffuse;
+  float factor = 1.0f;
+  bool caught = false;
+};
+// "task <task>: term scaling: caught <n> of <terms> at 0.95, ...; the mildest caught: ambient
+// 0.75, diffuse 0.95, ...\n" (a term caught at no factor: "none"); empty without outcomes.
+std::string scaling_line(const std::string& task, const std::vector<ScalingOutcome>& outcomes);
+// A scaled term blamed on other terms, without mark or "\n" (it is the JUnit failure as well).
+std::string scaling_failure(spec::Term term, float factor, const std::set<spec::Term>& others_wrong);
+
 // Which scene detects which mistake, and the scenes that add nothing.
 struct DetectionTable {
   std::string task;

@@ -178,6 +178,14 @@ const Image* RenderStore::mistake_render(std::size_t mistake, std::size_t setup,
   return keep_mistake_render(key, std::move(*image));
 }
 
+const Image* RenderStore::submission_render(std::size_t setup, const plan::Pass& pass) {
+  if (submission_program_ < 0 || setup >= setups_.size()) return nullptr;
+  ++renders_;
+  submission_extra_ = engine_.render(submission_program_, setup_mesh_[setup],
+                                     plan::pass_uniforms(setups_[setup], pass), width_, height_);
+  return &submission_extra_;
+}
+
 const Image* RenderStore::keep_mistake_render(const MistakeKey& key, Image image) {
   // 64 MiB of mistake renders (about 240 at 128 px), and never fewer than four per setup: a
   // diagnosis holds one mistake's full renders of every setup at once.
@@ -198,10 +206,12 @@ void RenderStore::prepare(std::size_t setup, const plan::Pass& pass) {
       pass.name, judge::PassRender{pass, reference_render(setup, pass), Image(), sensitivity(setup, pass)});
 }
 
-judge::PassRender RenderStore::render_submission(int program, std::size_t setup, const plan::Pass& pass) {
+judge::PassRender RenderStore::render_submission(int program, std::size_t setup, const plan::Pass& pass,
+                                                 const std::optional<plan::TermScale>& scale) {
   ++renders_;
-  Image submission =
-      engine_.render(program, setup_mesh_[setup], plan::pass_uniforms(setups_[setup], pass), width_, height_);
+  UniformSet uniforms = plan::pass_uniforms(setups_[setup], pass);
+  if (scale) plan::scale_term(uniforms, *scale);
+  Image submission = engine_.render(program, setup_mesh_[setup], uniforms, width_, height_);
   prepare(setup, pass);
   auto kept = kept_passes_[setup].find(pass.name);
   judge::PassRender lent = std::move(kept->second);

@@ -46,6 +46,10 @@ class RenderStore final : public judge::MistakeRenders {
   // (plan::perturbations): measured for each term alone, summed for full and pair renders.
   const std::vector<float>& sensitivity(std::size_t setup, const plan::Pass& pass);
   const Image* mistake_render(std::size_t mistake, std::size_t setup, const plan::Pass& pass) override;
+  // Draws the program that set_submission_program() names (nullptr when none is).
+  const Image* submission_render(std::size_t setup, const plan::Pass& pass) override;
+  // The submission a diagnosis may draw more of; -1: none.
+  void set_submission_program(int program) { submission_program_ = program; }
 
   // Makes now what each submission's render of this pass will be judged against (the reference,
   // its sensitivity, what the judge derives from them), so that no check pays for it.
@@ -53,7 +57,9 @@ class RenderStore final : public judge::MistakeRenders {
   // A pass of the submission's `program`, drawn, with what the judge derived from the reference
   // (judge::PassRender) lent for the submission; give_back() returns the lent parts, so they are
   // made once per session.
-  judge::PassRender render_submission(int program, std::size_t setup, const plan::Pass& pass);
+  // With `scale`, the submission's term is scaled (plan::scale_term) in this render.
+  judge::PassRender render_submission(int program, std::size_t setup, const plan::Pass& pass,
+                                      const std::optional<plan::TermScale>& scale = std::nullopt);
   void give_back(std::vector<judge::SetupRenders>& renders);
 
   // Draws since the last reset_count() (a render read from disk is not one).
@@ -99,6 +105,8 @@ class RenderStore final : public judge::MistakeRenders {
   std::map<MistakeKey, std::pair<Image, std::list<MistakeKey>::iterator>> mistake_cache_;
   // Keeps a mistake's render in memory, dropping the least recently used past the budget.
   const Image* keep_mistake_render(const MistakeKey& key, Image image);
+  int submission_program_ = -1;
+  Image submission_extra_;  // the last submission_render()
   std::size_t renders_ = 0;
 };
 

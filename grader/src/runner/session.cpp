@@ -76,6 +76,7 @@ report::ImageOptions shown_images(const judge::Judgement& judgement, const std::
 struct Session::Grading {
   Submission submission;
   std::string out_dir;
+  std::optional<plan::TermScale> scale;  // check_scaled's
   std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
   // read_files
   std::string names[2];    // the files as diagnostics name them
@@ -176,10 +177,20 @@ Result<void> Session::prepare_reference_passes() {
 }
 
 Report Session::check(const Submission& submission, const std::string& out_dir) {
+  return run_steps(submission, out_dir, std::nullopt);
+}
+
+Report Session::check_scaled(const Submission& submission, const plan::TermScale& scale) {
+  return run_steps(submission, "", scale);
+}
+
+Report Session::run_steps(const Submission& submission, const std::string& out_dir,
+                          const std::optional<plan::TermScale>& scale) {
   store_->reset_count();
   Grading g;
   g.submission = submission;
   g.out_dir = out_dir;
+  g.scale = scale;
   using Step = bool (Session::*)(Grading&);
   static constexpr Step kSteps[] = {
       &Session::read_files,       &Session::compile,  &Session::check_interface, &Session::build,
@@ -296,7 +307,7 @@ bool Session::render_and_judge(Grading& g) {
   for (std::size_t s = 0; s < setups.size(); ++s) {
     g.renders[s].name = setups[s].name;
     for (const plan::Pass& pass : plan::standard_passes(task_))
-      g.renders[s].passes.push_back(store_->render_submission(g.program, s, pass));
+      g.renders[s].passes.push_back(store_->render_submission(g.program, s, pass, g.scale));
   }
   StageTimer nan_timer(&StageTimes::compare);
   const std::vector<bool> nan_blame = judge::blame_shared_nan(task_, g.renders);
@@ -307,7 +318,7 @@ bool Session::render_and_judge(Grading& g) {
     compare_timer.stop();
     if (!judgement.pairs_wanted.empty()) {
       for (const plan::Pass& pass : judgement.pairs_wanted)
-        g.renders[s].passes.push_back(store_->render_submission(g.program, s, pass));
+        g.renders[s].passes.push_back(store_->render_submission(g.program, s, pass, g.scale));
       StageTimer again_timer(&StageTimes::compare);
       judgement = judge::judge_setup(task_, g.renders[s], &nan_blame);
     }
@@ -326,7 +337,9 @@ bool Session::diagnose(Grading& g) {
   std::set<spec::Term> wrong_terms;
   for (const judge::TermVerdict& v : g.judgement->terms)
     if (v.status == TermStatus::wrong) wrong_terms.insert(v.term);
+  store_->set_submission_program(g.program);
   judge::explain_findings(task_, g.renders, wrong_terms, *store_, g.findings);
+  store_->set_submission_program(-1);
   return true;
 }
 

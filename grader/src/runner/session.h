@@ -22,6 +22,9 @@ class Session {
   Report check(const Submission& submission) { return check(submission, options_.out_dir); }
   // The same, with the images (CheckOptions::images) written to `out_dir` (none when empty).
   Report check(const Submission& submission, const std::string& out_dir);
+  // The submission with one lighting term scaled in every render it is judged on
+  // (plan::scale_term): verify grades the reference so as the term-scaling mutants.
+  Report check_scaled(const Submission& submission, const plan::TermScale& scale);
   const std::string& renderer() const { return store_->renderer(); }
   const RenderCache& cache() const { return store_->cache(); }
   const std::vector<plan::Setup>& setups() const { return store_->setups(); }
@@ -41,6 +44,8 @@ class Session {
 
   // One submission's way through check(): what each step found, for the next and the report.
   struct Grading;
+  Report run_steps(const Submission& submission, const std::string& out_dir,
+                   const std::optional<plan::TermScale>& scale);
   // The steps, in order. Each returns false when grading stops there (the verdict is set).
   bool read_files(Grading& g);
   bool compile(Grading& g);

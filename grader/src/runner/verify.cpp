@@ -40,7 +40,8 @@ bool MistakeRow::ok() const {
 bool TaskVerification::ok() const {
   return std::all_of(rows.begin(), rows.end(), [](const VerifyRow& row) { return row.outcome.matches; }) &&
          std::all_of(mistakes.begin(), mistakes.end(), [](const MistakeRow& row) { return row.ok(); }) &&
-         std::all_of(oracle.begin(), oracle.end(), [](const OracleRow& row) { return row.ok; });
+         std::all_of(oracle.begin(), oracle.end(), [](const OracleRow& row) { return row.ok; }) &&
+         std::all_of(scaling.begin(), scaling.end(), [](const ScalingRow& row) { return row.ok(); });
 }
 
 Result<TaskVerification> verify_task(const spec::Task& whole_task, const std::vector<Sample>& samples,
@@ -120,6 +121,25 @@ Result<TaskVerification> verify_task(const spec::Task& whole_task, const std::ve
         row.weakest_fail_fraction = std::min(row.weakest_fail_fraction, term.fail_fraction);
     if (callbacks.on_mistake) callbacks.on_mistake(row);
     result.mistakes.push_back(std::move(row));
+  }
+
+  // Term-scaling mutants: how small an error in each term the scenes catch. On some scenes only
+  // a scaled term may pass, but is never blamed on another term.
+  for (spec::Term term : plan::lighting_terms(task)) {
+    if (!plan::scalable(term)) continue;
+    for (float factor : kScalingFactors) {
+      const Report report = (*session)->check_scaled(Submission{task.reference_dir, "", ""}, {term, factor});
+      ScalingRow row{term, factor, false, {}};
+      for (const TermReport& t : report.terms) {
+        if (t.status != TermStatus::wrong) continue;
+        if (t.term == term)
+          row.caught = true;
+        else
+          row.others_wrong.insert(t.term);
+      }
+      if (callbacks.on_scaling) callbacks.on_scaling(row);
+      result.scaling.push_back(std::move(row));
+    }
   }
 
   // A scene is redundant when every mistake it detects (in any of its light setups) is detected

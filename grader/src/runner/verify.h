@@ -65,6 +65,19 @@ struct DiagnosisFigures {
   std::size_t unlabelled = 0;
 };
 
+// A term-scaling mutant: the reference with one lighting term scaled by `factor`
+// (plan::scale_term), graded as a submission. Caught when that term is wrong; a mutant that
+// makes another term wrong is a fault of the judging and fails verify.
+struct ScalingRow {
+  spec::Term term = spec::Term::diffuse;
+  float factor = 1.0f;
+  bool caught = false;
+  std::set<spec::Term> others_wrong;  // wrong terms besides `term`
+  bool ok() const { return others_wrong.empty(); }
+};
+// The factors verify scales each term by, mildest first.
+inline constexpr float kScalingFactors[] = {0.95f, 0.9f, 0.75f, 0.5f};
+
 struct TaskVerification {
   std::string task;
   DiagnosisFigures diagnosis;
@@ -75,6 +88,7 @@ struct TaskVerification {
   std::vector<std::string> redundant;           // scenes that detect no mistake no other scene detects
   std::vector<std::string> droppable_together;  // redundant scenes that could all go at once
   std::vector<OracleRow> oracle;                // empty when the oracle does not know the task
+  std::vector<ScalingRow> scaling;              // per lighting term, per kScalingFactors
   bool ok() const;
 };
 
@@ -82,6 +96,7 @@ struct VerifyCallbacks {
   std::function<void(const VerifyRow&)> on_row;
   std::function<void(const MistakeRow&)> on_mistake;
   std::function<void(const OracleRow&)> on_oracle;
+  std::function<void(const ScalingRow&)> on_scaling;
 };
 
 // Verifies one task against the samples under `samples_root`. A task whose reference does not
