@@ -2,6 +2,7 @@
 file(GLOB GRADER_TEST_SOURCES CONFIGURE_DEPENDS */*_test.cpp)
 add_executable(grader_tests ${GRADER_TEST_SOURCES} fuzz/targets.cpp)
 target_link_libraries(grader_tests PRIVATE grader_lib GTest::gtest GTest::gtest_main)
+target_include_directories(grader_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(grader_tests PRIVATE
   GRADER_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   GRADER_BINARY="$<TARGET_FILE:grader>")

@@ -37,12 +37,17 @@ uniform float uShininess;
 out vec4 colour;
 void main() { colour = vec4(uKd * vNormal.z, uShininess); })";
 
+// The test shaders' sources, their attributes fed by name.
+ProgramSource source(const char* vertex, const char* fragment, const char* output) {
+  return {vertex, fragment, output, {"aPosition", -1}, {"aNormal", -1}};
+}
+
 class EngineTest : public ::testing::TestWithParam<Backend> {};
 
 TEST_P(EngineTest, FloatValuesOutsideUnitRangeAndNanSurviveReadback) {
   auto engine = Engine::create(GetParam());
   ASSERT_TRUE(engine.has_value()) << format_problem(engine.error());
-  ProgramBuild build = (*engine)->build_program({kVertex, kFragment, "colour"});
+  ProgramBuild build = (*engine)->build_program(source(kVertex, kFragment, "colour"));
   ASSERT_TRUE(build.linked) << build.vertex_log << build.fragment_log << build.link_log;
   const int mesh = (*engine)->upload_mesh(fullscreen_triangle());
   UniformSet uniforms = {{"uModelViewMatrix", glm::mat4(1.0f)},
@@ -61,10 +66,45 @@ TEST_P(EngineTest, FloatValuesOutsideUnitRangeAndNanSurviveReadback) {
     }
 }
 
+// A course whose attributes have other names, or fixed locations: both are fed.
+TEST_P(EngineTest, FeedsAttributesByTheirDeclaredNameOrLocation) {
+  auto engine = Engine::create(GetParam());
+  ASSERT_TRUE(engine.has_value()) << format_problem(engine.error());
+  const int mesh = (*engine)->upload_mesh(lower_left_triangle());
+  const UniformSet uniforms = {{"uKd", glm::vec3(1.0f)}};
+  const char* fragment = R"(#version 330 core
+in vec3 vNormal;
+uniform vec3 uKd;
+out vec4 colour;
+void main() { colour = vec4(uKd * vNormal.z, 1.0); })";
+  const char* by_name = R"(#version 330 core
+in vec3 inNormal;
+in vec3 inPosition;
+out vec3 vNormal;
+void main() { vNormal = inNormal; gl_Position = vec4(inPosition, 1.0); })";
+  const char* by_location = R"(#version 330 core
+layout(location = 3) in vec3 p;
+layout(location = 5) in vec3 n;
+out vec3 vNormal;
+void main() { vNormal = n; gl_Position = vec4(p, 1.0); })";
+  const ProgramSource sources[] = {{by_name, fragment, "", {"inPosition", -1}, {"inNormal", -1}},
+                                   {by_location, fragment, "", {"", 3}, {"", 5}},
+                                   {by_location, fragment, "", {"", 3}, {"aNormal", -1}}};
+  for (std::size_t i = 0; i < 3; ++i) {
+    SCOPED_TRACE(i);
+    ProgramBuild build = (*engine)->build_program(sources[i]);
+    ASSERT_TRUE(build.linked) << build.vertex_log << build.link_log;
+    const Image image = (*engine)->render(build.id, mesh, uniforms, 32, 32);
+    EXPECT_TRUE(image.is_covered(1, 30));
+    // The normal (0, 0, 1) reached the shader, unless it was never fed.
+    EXPECT_FLOAT_EQ(image.channel(1, 30, 0), i == 2 ? 0.0f : 1.0f);
+  }
+}
+
 TEST_P(EngineTest, CoverageMarksOnlyDrawnPixelsWithTopRowFirst) {
   auto engine = Engine::create(GetParam());
   ASSERT_TRUE(engine.has_value()) << format_problem(engine.error());
-  ProgramBuild build = (*engine)->build_program({kVertex, kFragment, ""});
+  ProgramBuild build = (*engine)->build_program(source(kVertex, kFragment, ""));
   ASSERT_TRUE(build.linked);
   const int mesh = (*engine)->upload_mesh(lower_left_triangle());
   UniformSet uniforms = {{"uModelViewMatrix", glm::mat4(1.0f)}, {"uKd", glm::vec3(1.0f)}};
@@ -77,7 +117,7 @@ TEST_P(EngineTest, CoverageMarksOnlyDrawnPixelsWithTopRowFirst) {
 TEST_P(EngineTest, ReportsCompileAndLinkFailuresWithLogs) {
   auto engine = Engine::create(GetParam());
   ASSERT_TRUE(engine.has_value()) << format_problem(engine.error());
-  ProgramBuild bad = (*engine)->build_program({kVertex, "#version 330 core\nvoid main() { x; }", ""});
+  ProgramBuild bad = (*engine)->build_program(source(kVertex, "#version 330 core\nvoid main() { x; }", ""));
   EXPECT_TRUE(bad.vertex_compiled);
   EXPECT_FALSE(bad.fragment_compiled);
   EXPECT_FALSE(bad.linked);

@@ -10,6 +10,7 @@
 #include "frontend/frontend.h"
 #include "report/names.h"
 #include "spec/task.h"
+#include "support/course_framework.h"
 
 namespace grader::frontend {
 namespace {
@@ -45,9 +46,9 @@ std::string fragment_source(const std::string& declarations, const std::string& 
 }
 
 spec::Task task_requiring(std::vector<std::string> required) {
-  spec::Task task;
+  spec::Task task = testing::course_framework_task();
   task.name = "interface";
-  task.required_uniforms = std::move(required);
+  task.interface.required_uniforms = std::move(required);
   task.terms = {{spec::Term::ambient, 1.0, {}}, {spec::Term::diffuse, 1.0, {}}};
   return task;
 }
@@ -309,6 +310,91 @@ TEST(InterfaceCheck, HandBuiltAnalysis) {
   const Finding* f = find_code(c, "interface.uniform_type");
   ASSERT_NE(f, nullptr) << codes(c);
   EXPECT_NE(f->message.find("uLightAmbient"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace grader::frontend
+
+namespace grader::frontend {
+namespace {
+
+// A course with a material struct, an array of light structs and attributes by location.
+spec::Task struct_course() {
+  spec::Task task;
+  task.name = "structs";
+  task.terms = {{spec::Term::diffuse, 1.0, {}}};
+  spec::Interface& in = task.interface;
+  in.uniforms = {{spec::Role::model_view, 0, "uMV", {}},
+                 {spec::Role::kd, 0, "mat.kd", {}},
+                 {spec::Role::shininess, 0, "mat.shininess", {}},
+                 {spec::Role::light_diffuse, 0, "lights[0].diffuse", {}},
+                 {spec::Role::light_diffuse, 1, "lights[1].diffuse", {}}};
+  in.light_slots = 2;
+  in.position = {"", 0, {}};
+  in.normal = {"", 1, {}};
+  in.required_uniforms = {"mat.kd", "lights[1].diffuse"};
+  return task;
+}
+
+const std::string kStructVertex =
+    "#version 330 core\n"
+    "layout(location = 0) in vec3 p;\n"
+    "layout(location = 1) in vec3 n;\n"
+    "uniform mat4 uMV;\n"
+    "out vec3 vN;\n"
+    "void main() { vN = n; gl_Position = uMV * vec4(p, 1.0); }\n";
+
+std::string struct_fragment(const std::string& shininess_type) {
+  return "#version 330 core\n"
+         "struct Material { vec3 kd; " +
+         shininess_type +
+         " shininess; };\n"
+         "struct Light { vec3 diffuse; };\n"
+         "uniform Material mat;\n"
+         "uniform Light lights[2];\n"
+         "in vec3 vN;\n"
+         "out vec4 colour;\n"
+         "void main() {\n"
+         "  vec3 c = mat.kd * (lights[0].diffuse + lights[1].diffuse) * max(vN.z, 0.0);\n"
+         "  colour = vec4(c * float(mat.shininess), 1.0);\n"
+         "}\n";
+}
+
+TEST(InterfaceCheck, StructMembersArrayElementsAndLocationsAreTheCoursesNames) {
+  const InterfaceCheck c = check(kStructVertex, struct_fragment("float"), struct_course());
+  EXPECT_TRUE(c.drivable) << codes(c);
+  EXPECT_EQ(find_code(c, "interface.unknown_uniform"), nullptr) << codes(c);
+  EXPECT_EQ(find_code(c, "interface.uniform_unused"), nullptr) << codes(c);
+  EXPECT_EQ(find_code(c, "interface.unknown_attribute"), nullptr) << codes(c);
+}
+
+TEST(InterfaceCheck, AStructMemberOfTheWrongTypeIsRefusedInItsOwnWords) {
+  const InterfaceCheck c = check(kStructVertex, struct_fragment("int"), struct_course());
+  EXPECT_FALSE(c.drivable);
+  const Finding* f = find_code(c, "interface.uniform_type");
+  ASSERT_NE(f, nullptr) << codes(c);
+  EXPECT_NE(f->message.find("'mat.shininess' is declared as int"), std::string::npos) << f->message;
+  EXPECT_EQ(f->hint, "Declare 'mat.shininess' as a float in its struct.");
+}
+
+TEST(InterfaceCheck, AnAttributeAtAnotherLocationIsNotTheCoursesPosition) {
+  std::string vertex = kStructVertex;
+  vertex.replace(vertex.find("location = 0"), 12, "location = 4");
+  const InterfaceCheck c = check(vertex, struct_fragment("float"), struct_course());
+  EXPECT_FALSE(c.drivable);
+  const Finding* f = find_code(c, "interface.no_position");
+  ASSERT_NE(f, nullptr) << codes(c);
+  EXPECT_NE(f->message.find("the attribute at location 0"), std::string::npos) << f->message;
+}
+
+TEST(InterfaceCheck, TheColourOutputTheCourseNamesIsTheOneRead) {
+  spec::Task task = kTask;
+  task.interface.output = "outColour";
+  const InterfaceCheck c = check(kGoodVertex, fragment_source("", ""), task);
+  EXPECT_FALSE(c.drivable);
+  const Finding* f = find_code(c, "interface.no_color_output");
+  ASSERT_NE(f, nullptr) << codes(c);
+  EXPECT_NE(f->message.find("no output named 'outColour'"), std::string::npos) << f->message;
 }
 
 }  // namespace

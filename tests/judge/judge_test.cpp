@@ -1,5 +1,6 @@
 // Tests for judge/judge: term verdicts from synthetic renders of the standard passes.
 #include "judge/judge.h"
+#include "support/course_framework.h"
 
 #include <algorithm>
 #include <cmath>
@@ -26,7 +27,7 @@ constexpr int kSize = 16;
 
 // A tiny task: ambient + diffuse, one light, one scene, default tolerances.
 spec::Task tiny_task(bool judge_geometry = false) {
-  spec::Task task;
+  spec::Task task = testing::course_framework_task();
   task.name = "tiny";
   task.vertex_file = "tiny_vert.glsl";
   task.fragment_file = "tiny_frag.glsl";
@@ -34,10 +35,9 @@ spec::Task tiny_task(bool judge_geometry = false) {
   task.terms.push_back({Term::ambient, 3.0, task.tolerance});
   task.terms.push_back({Term::diffuse, 7.0, task.tolerance});
   spec::Light light;
-  light.name = "key";
   light.ambient = glm::vec3(0.25f);
   light.diffuse = glm::vec3(0.9f);
-  task.lights.push_back(light);
+  task.lights.push_back({"key", {light}, {}});
   spec::Scene scene;
   scene.name = "sphere";
   scene.lights = {"key"};
@@ -671,7 +671,7 @@ TEST(TermFinding, ANonFiniteTermSaysHowManyPixelsWhereAndWhetherNanOrInf) {
   v.worst_non_finite = 37;
   const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
   v.pixel = PixelReport{12, 40, {0.1f, 0.2f, 0.3f}, {nan, nan, nan}, nan, 0.025f};
-  Finding f = term_finding(v);
+  Finding f = term_finding(tiny_task(), v);
   EXPECT_EQ(report::code_name(f.code), "specular.nan");
   EXPECT_EQ(f.term, spec::Term::specular);
   EXPECT_EQ(spec::setup_label(f.scene), "sphere/key");
@@ -690,7 +690,7 @@ TEST(TermFinding, ANonFiniteTermSaysHowManyPixelsWhereAndWhetherNanOrInf) {
   EXPECT_FLOAT_EQ(*f.tolerance, 0.025f);
 
   v.pixel->actual = {inf, 0.5f, inf};  // an overflow is told apart
-  f = term_finding(v);
+  f = term_finding(tiny_task(), v);
   EXPECT_EQ(report::code_name(f.code), "specular.nan");  // the code stays
   EXPECT_NE(f.message.find("Inf (an overflow)"), std::string::npos) << f.message;
   EXPECT_EQ(f.message.find("NaN (not a number)"), std::string::npos) << f.message;
@@ -704,7 +704,7 @@ TEST(TermFinding, AWrongTermGivesTheToleranceAtItsWorstPixel) {
   v.worst_setup = spec::SetupName{"sphere", "key"};
   v.fail_fraction = 0.2;
   v.pixel = PixelReport{3, 4, {0.5f, 0.5f, 0.5f}, {0.1f, 0.1f, 0.1f}, 0.4f, 0.0312f};
-  const Finding f = term_finding(v);
+  const Finding f = term_finding(tiny_task(), v);
   ASSERT_TRUE(f.tolerance.has_value());
   EXPECT_FLOAT_EQ(*f.tolerance, 0.0312f);
 }

@@ -16,6 +16,7 @@
 #include <gtest/gtest.h>
 
 #include "scene/view.h"
+#include "support/course_framework.h"
 
 namespace grader::plan {
 namespace {
@@ -23,17 +24,16 @@ namespace {
 constexpr float kDegrees = 0.5f;
 
 spec::Task task_with(spec::LightKind kind) {
-  spec::Task task;
+  spec::Task task = testing::course_framework_task();
   task.name = "perturbed";
   spec::Light light;
-  light.name = "lamp";
   light.kind = kind;
   light.direction = {-1.0f, -0.8f, -1.0f};
   light.position = {2.0f, 1.8f, 2.5f};
   light.spot_cutoff_degrees = 20.0f;
   light.spot_exponent = 3.0f;
   light.diffuse = glm::vec3(0.9f);
-  task.lights.push_back(light);
+  task.lights.push_back({"lamp", {light}, {}});
   spec::Scene scene;
   scene.name = "sphere";
   scene.model.rotate_degrees = {20.0f, 35.0f, 0.0f};
@@ -42,6 +42,17 @@ spec::Task task_with(spec::LightKind kind) {
   scene.lights = {"lamp"};
   task.scenes.push_back(scene);
   return task;
+}
+
+// The setup's values and their perturbations under the course framework's names.
+UniformSet uniforms_of(const spec::Task& task, const Setup& setup) {
+  return bind(task.interface, setup.state);
+}
+std::vector<UniformSet> perturbed(const spec::Task& task, const Setup& setup, float degrees) {
+  std::vector<UniformSet> out;
+  for (const scene::SceneState& state : perturbations(task, setup.state, degrees))
+    out.push_back(bind(task.interface, state));
+  return out;
 }
 
 template <typename T>
@@ -109,67 +120,161 @@ void expect_normals_view_and_exponent(const UniformSet& base, const std::vector<
 TEST(Perturbations, TurnADirectionalLightsDirectionAboutTwoAxes) {
   const spec::Task task = task_with(spec::LightKind::directional);
   const plan::Setup setup = setups(task, 64, 64).at(0);
-  const std::vector<UniformSet> p = perturbations(setup, setup.uniforms, kDegrees);
+  const UniformSet base = uniforms_of(task, setup);
+  const std::vector<UniformSet> p = perturbed(task, setup, kDegrees);
   ASSERT_GE(p.size(), 2u);
-  const glm::vec3 direction = value<glm::vec3>(setup.uniforms, "uLightDirection");
+  const glm::vec3 direction = value<glm::vec3>(base, "uLightDirection");
   glm::vec3 turned[2];
   for (std::size_t i = 0; i < 2; ++i) {
-    EXPECT_EQ(changed(setup.uniforms, p[i]), Names{"uLightDirection"});
+    EXPECT_EQ(changed(base, p[i]), Names{"uLightDirection"});
     turned[i] = value<glm::vec3>(p[i], "uLightDirection");
     EXPECT_NEAR(angle_degrees(direction, turned[i]), kDegrees, 0.02f * kDegrees);
   }
   // About two different axes: the two turned directions are not the same.
   EXPECT_GT(angle_degrees(turned[0], turned[1]), 0.5f * kDegrees);
-  expect_normals_view_and_exponent(setup.uniforms, p, 2);
+  expect_normals_view_and_exponent(base, p, 2);
 }
 
 TEST(Perturbations, TurnAPointLightsPositionAboutTheObjectsCentre) {
   const spec::Task task = task_with(spec::LightKind::point);
   const plan::Setup setup = setups(task, 64, 64).at(0);
-  const std::vector<UniformSet> p = perturbations(setup, setup.uniforms, kDegrees);
+  const UniformSet base = uniforms_of(task, setup);
+  const std::vector<UniformSet> p = perturbed(task, setup, kDegrees);
   ASSERT_GE(p.size(), 2u);
-  const glm::vec3 centre = glm::vec3(value<glm::mat4>(setup.uniforms, "uModelViewMatrix")[3]);
-  const glm::vec3 offset = value<glm::vec3>(setup.uniforms, "uLightPosition") - centre;
+  const glm::vec3 centre = glm::vec3(value<glm::mat4>(base, "uModelViewMatrix")[3]);
+  const glm::vec3 offset = value<glm::vec3>(base, "uLightPosition") - centre;
   for (std::size_t i = 0; i < 2; ++i) {
-    EXPECT_EQ(changed(setup.uniforms, p[i]), Names{"uLightPosition"});
+    EXPECT_EQ(changed(base, p[i]), Names{"uLightPosition"});
     const glm::vec3 moved = value<glm::vec3>(p[i], "uLightPosition") - centre;
     EXPECT_NEAR(glm::length(moved), glm::length(offset), 1e-4f);  // as far from the object
     EXPECT_NEAR(angle_degrees(offset, moved), kDegrees, 0.02f * kDegrees);
   }
-  expect_normals_view_and_exponent(setup.uniforms, p, 2);
+  expect_normals_view_and_exponent(base, p, 2);
 }
 
 TEST(Perturbations, WidenASpotsCone) {
   const spec::Task task = task_with(spec::LightKind::spot);
   const plan::Setup setup = setups(task, 64, 64).at(0);
-  const std::vector<UniformSet> p = perturbations(setup, setup.uniforms, kDegrees);
+  const UniformSet base = uniforms_of(task, setup);
+  const std::vector<UniformSet> p = perturbed(task, setup, kDegrees);
   ASSERT_GE(p.size(), 3u);
-  EXPECT_EQ(changed(setup.uniforms, p[0]), Names{"uLightPosition"});
-  EXPECT_EQ(changed(setup.uniforms, p[1]), Names{"uLightPosition"});
-  EXPECT_EQ(changed(setup.uniforms, p[2]), Names{"uSpotCosCutoff"});
-  const float before = glm::degrees(std::acos(value<float>(setup.uniforms, "uSpotCosCutoff")));
+  EXPECT_EQ(changed(base, p[0]), Names{"uLightPosition"});
+  EXPECT_EQ(changed(base, p[1]), Names{"uLightPosition"});
+  EXPECT_EQ(changed(base, p[2]), Names{"uSpotCosCutoff"});
+  const float before = glm::degrees(std::acos(value<float>(base, "uSpotCosCutoff")));
   const float after = glm::degrees(std::acos(value<float>(p[2], "uSpotCosCutoff")));
   EXPECT_NEAR(before, 20.0f, 1e-3f);
   EXPECT_NEAR(after - before, kDegrees, 1e-3f);  // wider, not narrower
-  expect_normals_view_and_exponent(setup.uniforms, p, 3);
+  expect_normals_view_and_exponent(base, p, 3);
 }
 
 TEST(Perturbations, NoneAtZeroDegrees) {
   const spec::Task task = task_with(spec::LightKind::point);
   const plan::Setup setup = setups(task, 64, 64).at(0);
-  EXPECT_TRUE(perturbations(setup, setup.uniforms, 0.0f).empty());
+  EXPECT_TRUE(perturbations(task, setup.state, 0.0f).empty());
 }
 
 TEST(Perturbations, ALightOnTheObjectsCentreStillGivesFiniteValues) {
   // A point light at the object's centre has no direction to turn about: the values stay
   // finite (no normalize of a zero vector).
   spec::Task task = task_with(spec::LightKind::point);
-  task.lights[0].position = task.scenes[0].model.translate;
+  task.lights[0].lights[0].position = task.scenes[0].model.translate;
   const plan::Setup setup = setups(task, 64, 64).at(0);
-  for (const UniformSet& u : perturbations(setup, setup.uniforms, kDegrees)) {
+  for (const UniformSet& u : perturbed(task, setup, kDegrees)) {
     const glm::vec3 position = value<glm::vec3>(u, "uLightPosition");
     EXPECT_TRUE(std::isfinite(position.x) && std::isfinite(position.y) && std::isfinite(position.z));
   }
+}
+
+}  // namespace
+}  // namespace grader::plan
+
+namespace grader::plan {
+namespace {
+
+// Two lights of one setup, one colour each or an intensity per term.
+spec::Task two_light_task(bool shared_colour) {
+  spec::Task task = testing::course_framework_task();
+  spec::Interface& in = task.interface;
+  in.uniforms.clear();
+  in.uniforms.push_back({spec::Role::ka, 0, "ka", {}});
+  in.uniforms.push_back({spec::Role::kd, 0, "kd", {}});
+  for (int light = 0; light < 2; ++light) {
+    const std::string at = "lights[" + std::to_string(light) + "].";
+    if (shared_colour) {
+      in.uniforms.push_back({spec::Role::light_colour, light, at + "colour", {}});
+    } else {
+      in.uniforms.push_back({spec::Role::light_ambient, light, at + "ambient", {}});
+      in.uniforms.push_back({spec::Role::light_diffuse, light, at + "diffuse", {}});
+    }
+  }
+  in.light_slots = 2;
+  task.terms = {{spec::Term::ambient, 1.0, {}}, {spec::Term::diffuse, 1.0, {}}};
+  spec::Light light;
+  light.ambient = light.diffuse = light.specular = glm::vec3(0.5f);
+  task.lights.push_back({"two", {light, light}, {}});
+  spec::Scene scene;
+  scene.name = "sphere";
+  scene.material.ka = scene.material.kd = glm::vec3(0.4f);
+  scene.lights = {"two"};
+  task.scenes.push_back(scene);
+  return task;
+}
+
+// Isolating a term zeroes its coefficient and its intensity on every light; with one light
+// colour for every term, only the coefficient, and the colour stays on.
+TEST(Passes, IsolationZeroesEveryLightOrWithOneColourOnlyTheCoefficient) {
+  for (bool shared : {false, true}) {
+    SCOPED_TRACE(shared ? "one colour" : "per term");
+    const spec::Task task = two_light_task(shared);
+    const plan::Setup setup = setups(task, 32, 32).at(0);
+    const UniformSet diffuse = pass_uniforms(task, setup, isolated_pass(spec::Term::diffuse));
+    EXPECT_EQ(value<glm::vec3>(diffuse, "ka"), glm::vec3(0.0f));
+    EXPECT_EQ(value<glm::vec3>(diffuse, "kd"), glm::vec3(0.4f));
+    for (const char* light : {"lights[0].", "lights[1]."}) {
+      if (shared) {
+        EXPECT_EQ(value<glm::vec3>(diffuse, (std::string(light) + "colour").c_str()), glm::vec3(0.5f));
+      } else {
+        EXPECT_EQ(value<glm::vec3>(diffuse, (std::string(light) + "ambient").c_str()), glm::vec3(0.0f));
+        EXPECT_EQ(value<glm::vec3>(diffuse, (std::string(light) + "diffuse").c_str()), glm::vec3(0.5f));
+      }
+    }
+  }
+}
+
+// A slot the setup does not fill is dark: no intensity.
+TEST(Passes, ALightSlotTheSetupLeavesEmptyIsDark) {
+  spec::Task task = two_light_task(false);
+  task.lights[0].lights.pop_back();
+  const plan::Setup setup = setups(task, 32, 32).at(0);
+  const UniformSet full = pass_uniforms(task, setup, full_pass());
+  EXPECT_EQ(value<glm::vec3>(full, "lights[0].diffuse"), glm::vec3(0.5f));
+  EXPECT_EQ(value<glm::vec3>(full, "lights[1].diffuse"), glm::vec3(0.0f));
+  EXPECT_EQ(value<glm::vec3>(full, "lights[1].ambient"), glm::vec3(0.0f));
+}
+
+// In world space the lights stay where the scene puts them and the camera is at its eye; the
+// normal matrix is the model matrix's.
+TEST(Passes, WorldSpaceSetsTheModelViewProjectionAndCameraConsistently) {
+  spec::Task task = task_with(spec::LightKind::point);
+  task.interface.space = spec::Space::world;
+  task.interface.uniforms.push_back({spec::Role::model, 0, "uModel", {}});
+  task.interface.uniforms.push_back({spec::Role::view, 0, "uView", {}});
+  task.interface.uniforms.push_back({spec::Role::camera_position, 0, "uEye", {}});
+  const plan::Setup setup = setups(task, 64, 64).at(0);
+  const UniformSet u = pass_uniforms(task, setup, full_pass());
+  const glm::mat4 model = value<glm::mat4>(u, "uModel"), view = value<glm::mat4>(u, "uView");
+  const glm::mat4 model_view = value<glm::mat4>(u, "uModelViewMatrix");
+  for (int c = 0; c < 4; ++c)
+    for (int r = 0; r < 4; ++r) EXPECT_NEAR((view * model)[c][r], model_view[c][r], 1e-5f);
+  EXPECT_EQ(value<glm::vec3>(u, "uLightPosition"), glm::vec3(2.0f, 1.8f, 2.5f));
+  EXPECT_EQ(value<glm::vec3>(u, "uEye"), task.scenes[0].camera.eye);
+  // The eye seen from the camera is the origin.
+  EXPECT_NEAR(glm::length(glm::vec3(view * glm::vec4(task.scenes[0].camera.eye, 1.0f))), 0.0f, 1e-5f);
+  const glm::mat3 normal = value<glm::mat3>(u, "uNormalMatrix");
+  const glm::mat3 expected = glm::transpose(glm::inverse(glm::mat3(model)));
+  for (int c = 0; c < 3; ++c)
+    for (int r = 0; r < 3; ++r) EXPECT_NEAR(normal[c][r], expected[c][r], 1e-5f);
 }
 
 }  // namespace

@@ -57,7 +57,6 @@ TEST(VerifyTable, HeadingsAndTotals) {
   EXPECT_EQ(verify_heading("phong", VerifySection::mistakes), "task phong: mistake library\n");
   EXPECT_EQ(verify_heading("phong", VerifySection::oracle),
             "task phong: reference against the CPU oracle (double precision)\n");
-  EXPECT_EQ(verify_heading("x", VerifySection::no_oracle).rfind("task x: no CPU oracle: ", 0), 0u);
   EXPECT_EQ(verify_totals(40, 2), "40 passed, 2 failed\n");
 }
 
@@ -76,11 +75,12 @@ TEST(VerifyTable, TheDiagnosisLineGivesItsPrecisionOverTheLabelledNames) {
 TEST(VerifyTable, TheScalingLineCountsEachFactorAndNamesEachTermsMildestCatch) {
   using spec::Term;
   const std::vector<ScalingOutcome> outcomes = {
-      {Term::ambient, 0.9f, false}, {Term::ambient, 0.75f, true}, {Term::diffuse, 0.9f, true},
+      {Term::ambient, 0.9f, false}, {Term::ambient, 0.75f, true},  {Term::diffuse, 0.9f, true},
       {Term::diffuse, 0.75f, true}, {Term::specular, 0.9f, false}, {Term::specular, 0.75f, false}};
-  EXPECT_EQ(scaling_line("phong", outcomes),
-            "task phong: term scaling: caught 1 of 3 at 0.9, 2 of 3 at 0.75; the mildest caught: ambient 0.75, "
-            "diffuse 0.9, specular none\n");
+  EXPECT_EQ(
+      scaling_line("phong", outcomes),
+      "task phong: term scaling: caught 1 of 3 at 0.9, 2 of 3 at 0.75; the mildest caught: ambient 0.75, "
+      "diffuse 0.9, specular none\n");
   EXPECT_EQ(scaling_line("phong", {}), "");
   EXPECT_EQ(scaling_failure(Term::diffuse, 0.75f, {Term::ambient, Term::specular}),
             "term scaling: diffuse scaled by 0.75 made other terms wrong: ambient, specular");

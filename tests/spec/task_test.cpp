@@ -43,11 +43,40 @@ const std::string kScene =
     "mesh = { shape = \"sphere\" }\n"  // 18
     "lights = [\"key\"]\n";            // 19
 
+// What the shaders and the grader agree on, and the lighting model: last, so that the lines
+// above keep their numbers.
+const std::string kInterface =
+    "[interface]\n"
+    "[interface.uniforms]\n"
+    "projection = \"uProjectionMatrix\"\n"
+    "model_view = \"uModelViewMatrix\"\n"
+    "ka = \"uKa\"\n"
+    "kd = \"uKd\"\n"
+    "ks = \"uKs\"\n"
+    "ke = \"uKe\"\n"
+    "shininess = \"uShininess\"\n"
+    "light_ambient = \"uLightAmbient\"\n"
+    "light_diffuse = \"uLightDiffuse\"\n"
+    "light_specular = \"uLightSpecular\"\n"
+    "light_direction = \"uLightDirection\"\n"
+    "light_position = \"uLightPosition\"\n"
+    "spot_direction = \"uSpotDirection\"\n"
+    "spot_cos_cutoff = \"uSpotCosCutoff\"\n"
+    "spot_exponent = \"uSpotExponent\"\n"
+    "[interface.attributes]\n"
+    "position = \"aPosition\"\n"
+    "normal = \"aNormal\"\n"
+    "[model]\n"
+    "lighting = \"phong\"\n";
+
 const std::string kMinimal = kHead + kLight + kScene;
+
+// A task file's text with kInterface after it.
+Result<Task> parse(const std::string& text) { return parse_task(text + kInterface, kSpecPath); }
 
 // Parses text that must fail and returns the problem.
 Problem parse_error(const std::string& text) {
-  Result<Task> task = parse_task(text, kSpecPath);
+  Result<Task> task = parse(text);
   EXPECT_FALSE(task.has_value()) << "the spec was accepted";
   if (task.has_value()) return {};
   return task.error();
@@ -58,7 +87,7 @@ std::string location(int line, int column) {
 }
 
 TEST(SpecTask, MinimalSpecParses) {
-  Result<Task> task = parse_task(kMinimal, kSpecPath);
+  Result<Task> task = parse(kMinimal);
   ASSERT_TRUE(task.has_value()) << format_problem(task.error());
   EXPECT_EQ(task->name, "mini");
   EXPECT_EQ(task->vertex_file, "mini_vert.glsl");
@@ -79,8 +108,9 @@ TEST(SpecTask, MinimalSpecParses) {
   EXPECT_EQ(task->terms[0].tolerance.edge_radius, task->tolerance.edge_radius);
 
   ASSERT_EQ(task->lights.size(), 1u);
-  const Light& light = task->lights[0];
-  EXPECT_EQ(light.name, "key");
+  ASSERT_EQ(task->lights[0].lights.size(), 1u);
+  const Light& light = task->lights[0].lights[0];
+  EXPECT_EQ(task->lights[0].name, "key");
   EXPECT_EQ(light.kind, LightKind::directional);
   EXPECT_FLOAT_EQ(light.direction.y, -0.8f);
   EXPECT_FLOAT_EQ(light.ambient.z, 0.3f);
@@ -107,8 +137,6 @@ TEST(SpecTask, FullSpecValuesAndPerTermTolerance) {
       "fragment = \"f.glsl\"\n"
       "[reference]\n"
       "folder = \"../../reference/phong\"\n"
-      "[interface]\n"
-      "required_uniforms = [\"uKa\", \"uKd\"]\n"
       "[tolerance]\n"
       "absolute = 0.02\n"
       "edge_radius = 2\n"
@@ -131,14 +159,17 @@ TEST(SpecTask, FullSpecValuesAndPerTermTolerance) {
       "model = { scale = [1.2, 0.8, 1.0], rotate = [40.0, 0.0, 20.0], translate = [0.4, -0.2, 0.0] }\n"
       "camera = { eye = [0.5, 1.5, 3.5], fov = 50 }\n"
       "material = { ks = [0.7, 0.7, 0.5], shininess = 20 }\n"
-      "lights = [\"lamp\"]\n";
+      "lights = [\"lamp\"]\n" +
+      std::string(kInterface)
+          .replace(0, std::string("[interface]\n").size(),
+                   "[interface]\nrequired_uniforms = [\"uKa\", \"uKd\"]\n");
   Result<Task> task = parse_task(text, kSpecPath);
   ASSERT_TRUE(task.has_value()) << format_problem(task.error());
   EXPECT_EQ(task->title, "A title");
   EXPECT_DOUBLE_EQ(task->max_score, 20.0);
   EXPECT_EQ(task->resolution, 64);
-  ASSERT_EQ(task->required_uniforms.size(), 2u);
-  EXPECT_EQ(task->required_uniforms[1], "uKd");
+  ASSERT_EQ(task->interface.required_uniforms.size(), 2u);
+  EXPECT_EQ(task->interface.required_uniforms[1], "uKd");
   EXPECT_FLOAT_EQ(task->tolerance.absolute, 0.02f);
   EXPECT_EQ(task->tolerance.edge_radius, 2);
   EXPECT_FLOAT_EQ(task->tolerance.max_fail_fraction, 0.05f);
@@ -152,7 +183,7 @@ TEST(SpecTask, FullSpecValuesAndPerTermTolerance) {
   EXPECT_DOUBLE_EQ(specular->weight, 4.0);
   EXPECT_FLOAT_EQ(specular->tolerance.absolute, 0.1f);  // its own
   EXPECT_EQ(specular->tolerance.edge_radius, 2);        // the rest inherited
-  const Light& lamp = task->lights.at(0);
+  const Light& lamp = task->lights.at(0).lights.at(0);
   EXPECT_EQ(lamp.kind, LightKind::spot);
   EXPECT_FLOAT_EQ(lamp.position.z, 3.0f);
   EXPECT_FLOAT_EQ(lamp.spot_cutoff_degrees, 25.0f);
@@ -168,7 +199,7 @@ TEST(SpecTask, FullSpecValuesAndPerTermTolerance) {
   EXPECT_FLOAT_EQ(scene.camera.fov_degrees, 50.0f);
   EXPECT_FLOAT_EQ(scene.material.shininess, 20.0f);
   EXPECT_FLOAT_EQ(scene.material.ks.z, 0.5f);
-  EXPECT_EQ(scene.where.line, 28);
+  EXPECT_EQ(scene.where.line, 26);
 }
 
 TEST(SpecTask, InvalidTomlSyntaxNamesFileAndLine) {
@@ -309,10 +340,10 @@ TEST(SpecTask, PointLightWithPositionParses) {
                            "name = \"sphere\"\n"
                            "mesh = { shape = \"sphere\" }\n"
                            "lights = [\"bulb\"]\n";
-  Result<Task> task = parse_task(text, kSpecPath);
+  Result<Task> task = parse(text);
   ASSERT_TRUE(task.has_value()) << format_problem(task.error());
-  EXPECT_EQ(task->lights.at(0).kind, LightKind::point);
-  EXPECT_FLOAT_EQ(task->lights.at(0).position.y, 2.0f);
+  EXPECT_EQ(task->lights.at(0).lights.at(0).kind, LightKind::point);
+  EXPECT_FLOAT_EQ(task->lights.at(0).lights.at(0).position.y, 2.0f);
 }
 
 TEST(SpecTask, DirectionalLightWithoutDirection) {
@@ -379,7 +410,7 @@ TEST_P(SpecShippedTask, Loads) {
     EXPECT_FALSE(scene.lights.empty()) << scene.name;
     for (const std::string& light : scene.lights) EXPECT_NE(task->light(light), nullptr) << light;
   }
-  EXPECT_FALSE(task->required_uniforms.empty());
+  EXPECT_FALSE(task->interface.required_uniforms.empty());
 }
 
 INSTANTIATE_TEST_SUITE_P(SpecTask, SpecShippedTask, ::testing::Values("ambient", "diffuse", "phong"));
@@ -418,7 +449,7 @@ TEST(SpecTask, TermOrderDoesNotDependOnKeyNames) {
   std::string text = kMinimal;
   text.replace(text.find("[terms.ambient]"), 15, "[terms.specular]\nweight = 1\n[terms.emission]");
   text.replace(text.find("[terms.diffuse]"), 15, "[terms.ambient]");
-  Result<Task> task = parse_task(text, kSpecPath);
+  Result<Task> task = parse(text);
   ASSERT_TRUE(task.has_value()) << format_problem(task.error());
   ASSERT_EQ(task->terms.size(), 3u);
   EXPECT_EQ(task->terms[0].term, Term::ambient);
@@ -449,7 +480,7 @@ TEST(SpecTask, SensitivityIsSetPerTaskAndOverriddenPerTerm) {
                            "sensitivity_degrees = 1.5\n"
                            "sensitivity = 0\n" +
                            kLight + kScene;
-  Result<Task> task = parse_task(text, kSpecPath);
+  Result<Task> task = parse(text);
   ASSERT_TRUE(task.has_value()) << format_problem(task.error());
   EXPECT_FLOAT_EQ(task->tolerance.sensitivity_degrees, 0.25f);
   EXPECT_FLOAT_EQ(task->tolerance.sensitivity, 2.0f);
@@ -464,7 +495,7 @@ TEST(SpecTask, SensitivityIsSetPerTaskAndOverriddenPerTerm) {
 }
 
 TEST(SpecTask, SensitivityDefaultsWhenNotGiven) {
-  Result<Task> task = parse_task(kMinimal, kSpecPath);
+  Result<Task> task = parse(kMinimal);
   ASSERT_TRUE(task.has_value()) << format_problem(task.error());
   EXPECT_FLOAT_EQ(task->tolerance.sensitivity_degrees, 0.5f);
   EXPECT_FLOAT_EQ(task->tolerance.sensitivity, 1.0f);
@@ -476,6 +507,118 @@ TEST(SpecTask, SensitivityOutOfRangeNamesTheKey) {
   EXPECT_NE(p.message.find("terms.specular.sensitivity_degrees"), std::string::npos) << p.message;
   const Problem q = parse_error(kHead + "[tolerance]\nsensitivity = -1\n" + kLight + kScene);
   EXPECT_NE(q.message.find("tolerance.sensitivity"), std::string::npos) << q.message;
+}
+
+}  // namespace
+}  // namespace grader::spec
+
+namespace grader::spec {
+namespace {
+
+// The declared interface: every name the grader sets, the space, the model.
+TEST(SpecInterface, ReadsStructMembersLightListsLocationsWorldSpaceAndTheModel) {
+  Result<Task> task = load_task(std::string(GRADER_SOURCE_DIR) + "/tests/data/course-world/task.toml");
+  ASSERT_TRUE(task.has_value()) << format_problem(task.error());
+  const Interface& in = task->interface;
+  EXPECT_EQ(in.space, Space::world);
+  EXPECT_EQ(in.output, "outColour");
+  EXPECT_EQ(in.light_slots, 2);
+  ASSERT_NE(in.find(Role::kd), nullptr);
+  EXPECT_EQ(in.find(Role::kd)->name, "material.diffuse");
+  EXPECT_EQ(in.find(Role::light_position, 0)->name, "uLamp.position");
+  EXPECT_EQ(in.find(Role::light_position, 1), nullptr);  // "": the sun has no position
+  EXPECT_EQ(in.find(Role::light_direction, 1)->name, "uSun.direction");
+  EXPECT_EQ(in.find_name("uEye")->role, Role::camera_position);
+  EXPECT_EQ(in.position.location, 0);
+  EXPECT_EQ(in.normal.location, 1);
+  EXPECT_TRUE(in.position.name.empty());
+  EXPECT_FALSE(in.shared_light_colour());
+  EXPECT_EQ(task->model.highlight, Highlight::blinn);
+  EXPECT_TRUE(task->model.attenuation);
+  EXPECT_FALSE(task->model.headlight);
+  const LightSetup* both = task->light("both");
+  ASSERT_NE(both, nullptr);
+  ASSERT_EQ(both->lights.size(), 2u);
+  EXPECT_EQ(both->lights[0].kind, LightKind::point);
+  EXPECT_FLOAT_EQ(both->lights[0].attenuation.y, 0.09f);
+  EXPECT_EQ(both->lights[1].kind, LightKind::directional);
+  EXPECT_EQ(task->light("lamp")->lights.size(), 1u);
+}
+
+TEST(SpecInterface, OneLightColourIsReadIntoEveryTerm) {
+  Result<Task> task = load_task(std::string(GRADER_SOURCE_DIR) + "/tests/data/course-colour/task.toml");
+  ASSERT_TRUE(task.has_value()) << format_problem(task.error());
+  EXPECT_TRUE(task->interface.shared_light_colour());
+  const Light& key = task->light("key")->lights.at(0);
+  EXPECT_FLOAT_EQ(key.ambient.y, 0.85f);
+  EXPECT_FLOAT_EQ(key.diffuse.y, 0.85f);
+  EXPECT_FLOAT_EQ(key.specular.y, 0.85f);
+}
+
+// kMinimal with its interface changed: the problem, which must be at the line of `at`.
+Problem interface_problem(const std::string& from, const std::string& to, const std::string& at) {
+  std::string interface = kInterface;
+  const auto found = interface.find(from);
+  EXPECT_NE(found, std::string::npos) << from;
+  if (found != std::string::npos) interface.replace(found, from.size(), to);
+  const std::string text = kMinimal + interface;
+  Result<Task> task = parse_task(text, kSpecPath);
+  EXPECT_FALSE(task.has_value()) << "accepted: " << to;
+  if (task.has_value()) return {};
+  const auto line = 1 + std::count(text.begin(), text.begin() + static_cast<long>(text.find(at)), '\n');
+  EXPECT_EQ(task.error().where.line, line) << format_problem(task.error());
+  return task.error();
+}
+
+TEST(SpecInterface, EachMistakeInTheDeclarationIsNamedAtItsLine) {
+  EXPECT_NE(interface_problem("kd = ", "kdd = ", "kdd = ").message.find("unknown role 'kdd'"),
+            std::string::npos);
+  EXPECT_NE(
+      interface_problem("ks = \"uKs\"", "ks = \"uKa\"", "ks = ").message.find("'uKa' is declared twice"),
+      std::string::npos);
+  EXPECT_NE(interface_problem("ka = \"uKa\"", "ka = [\"uKa\", \"uKa2\"]", "ka = ")
+                .message.find("is one value, not one per light"),
+            std::string::npos);
+  EXPECT_NE(interface_problem("light_ambient = \"uLightAmbient\"", "light_ambient = [\"uA0\", \"uA1\"]",
+                              "light_diffuse = ")
+                .message.find("names 1 light, but other per-light roles name 2"),
+            std::string::npos);
+  // A role the model needs: the directional light of kMinimal needs its direction.
+  EXPECT_NE(interface_problem("light_direction = \"uLightDirection\"\n", "", "[interface.uniforms]")
+                .message.find("needs 'light_direction' (light 'key' has a directional light)"),
+            std::string::npos);
+  EXPECT_NE(interface_problem("[model]\nlighting = \"phong\"", "[model]\nlighting = \"toon\"", "lighting = ")
+                .message.find("unknown lighting 'toon'"),
+            std::string::npos);
+  EXPECT_NE(interface_problem("position = \"aPosition\"", "position = 3.5", "position = 3.5")
+                .message.find("a name or a location"),
+            std::string::npos);
+}
+
+TEST(SpecInterface, LightsMustFitTheDeclaredInterfaceAndModel) {
+  // An attenuation the model does not apply, at the light.
+  std::string faded = kMinimal;
+  const std::string directional = "type = \"directional\"", direction = "direction = [-1.0, -0.8, -1.0]";
+  faded.replace(faded.find(directional), directional.size(), "type = \"point\"");
+  faded.replace(faded.find(direction), direction.size(),
+                "position = [1.0, 1.0, 2.0]\nattenuation = [1, 0.1, 0]");
+  Problem p = parse_error(faded);
+  EXPECT_EQ(p.where.line, 11);
+  EXPECT_NE(p.message.find("does not say attenuation = true"), std::string::npos) << p.message;
+  // A colour where each term has its own intensity.
+  p = parse_error(kHead + kLight + "colour = [1, 1, 1]\n" + kScene);
+  EXPECT_NE(p.message.find("needs the role light_colour"), std::string::npos) << p.message;
+  // Two lights where the interface names one.
+  const std::string two = kHead +
+                          "[[lights.key]]\ntype = \"directional\"\ndirection = [0, 0, -1]\n"
+                          "[[lights.key]]\ntype = \"directional\"\ndirection = [0, -1, 0]\n" +
+                          kScene;
+  p = parse_error(two);
+  EXPECT_NE(p.message.find("a light setup has 2 lights, but the per-light roles"), std::string::npos)
+      << p.message;
+  // No [interface] at all: nothing is assumed.
+  p = parse_task(kMinimal, kSpecPath).error();
+  EXPECT_NE(p.message.find("needs the key 'interface'"), std::string::npos) << p.message;
 }
 
 }  // namespace

@@ -70,13 +70,13 @@ TEST_F(SpecValidation, TheMiniTaskLoads) {
 }
 
 TEST_F(SpecValidation, AMisspeltRequiredUniformIsNamedAtItsLine) {
-  replace(text_, "[files]", "[interface]\nrequired_uniforms = [\"uKa\", \"uKdd\"]\n\n[files]");
+  replace(text_, "required_uniforms = [\"uProjectionMatrix\"",
+          "required_uniforms = [\"uKdd\", \"uProjectionMatrix\"");
   Result<Task> task = load();
   ASSERT_FALSE(task.has_value());
   EXPECT_EQ(task.error().where.line, line_of(text_, "required_uniforms"));
-  EXPECT_NE(task.error().message.find("'uKdd' is not a uniform the grader sets"), std::string::npos)
+  EXPECT_NE(task.error().message.find("'uKdd' is not declared in [interface.uniforms]"), std::string::npos)
       << task.error().message;
-  EXPECT_NE(task.error().message.find("uKd,"), std::string::npos) << "it lists the uniforms it sets";
 }
 
 TEST_F(SpecValidation, EveryWeightZeroIsRefused) {

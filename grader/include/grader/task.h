@@ -65,15 +65,117 @@ struct Material {
   float shininess = 32.0f;
 };
 
-// A light setup, in world space (the planner converts it to view space).
+// One light, in world space (the planner converts it to the space the shaders light in).
 struct Light {
-  std::string name;
   LightKind kind = LightKind::directional;
-  glm::vec3 direction{0.0f, 0.0f, -1.0f};  // along which the light travels
+  glm::vec3 direction{0.0f, 0.0f, -1.0f};  // along which the light travels (a spot: its axis)
   glm::vec3 position{0.0f};
+  // Its intensity per term; a task with one light colour for every term (the light_colour
+  // role) gives one `colour`, read into all three.
   glm::vec3 ambient{0.0f}, diffuse{0.0f}, specular{0.0f};
   float spot_cutoff_degrees = 30.0f;
   float spot_exponent = 0.0f;
+  glm::vec3 attenuation{1.0f, 0.0f, 0.0f};  // constant, linear, quadratic: 1 / (c + l d + q d^2)
+  SourceLoc where;
+};
+
+// A light setup: the lights that shine together in one render, one or several, of any types.
+struct LightSetup {
+  std::string name;
+  std::vector<Light> lights;
+  SourceLoc where;
+};
+
+// The values the grader sets, each a role (docs/tasks.md lists them with their meaning). The
+// task file says which GLSL name carries each (Interface); the planner computes the values.
+enum class Role {
+  projection,       // mat4: view space -> clip space
+  view,             // mat4: world space -> view space
+  model,            // mat4: object space -> world space
+  model_view,       // mat4: object space -> view space
+  normal_matrix,    // mat3: object-space normals -> the lighting space
+  camera_position,  // vec3: the eye, in the lighting space (view space: the origin)
+  ka,
+  kd,
+  ks,
+  ke,             // vec3: the material's coefficients per term (ke: emission)
+  shininess,      // float: the specular exponent
+  light_ambient,  // vec3, per light: its intensity for each term
+  light_diffuse,
+  light_specular,
+  light_colour,          // vec3, per light: one colour for every term
+  light_position,        // vec3, per light: a point or spot light's position
+  light_direction,       // vec3, per light: the way a directional light travels
+  spot_direction,        // vec3, per light: the way a spot light points
+  spot_cos_cutoff,       // float, per light: the cosine of the cone's half angle
+  spot_cutoff_degrees,   // float, per light: the cone's half angle in degrees
+  spot_exponent,         // float, per light
+  attenuation_constant,  // float, per light: c, l and q of 1 / (c + l d + q d^2)
+  attenuation_linear,
+  attenuation_quadratic,
+};
+
+struct RoleInfo {
+  Role role;
+  const char* name;  // as the task file spells it
+  const char* type;  // GLSL type
+  bool per_light;
+  std::optional<Term> term;  // the lighting term whose coefficient or intensity it is
+};
+// Every role, in the order above.
+const std::vector<RoleInfo>& roles();
+const RoleInfo& role_info(Role role);
+std::optional<Role> parse_role(const std::string& name);
+
+// The space the shaders light in: view space (the camera at the origin, lights and normals
+// turned with the camera) or world space (lights as the scene places them, a camera position).
+enum class Space { view, world };
+
+// One declared uniform: the GLSL name (a plain uniform, a struct member "mat.kd", an array
+// element "lights[1].position") that carries a role, for one light when the role is per light.
+struct UniformBinding {
+  Role role = Role::projection;
+  int light = 0;
+  std::string name;
+  SourceLoc where;
+};
+
+// A vertex attribute the grader feeds: by the name the shaders declare, or by its location.
+struct AttributeBinding {
+  std::string name;
+  int location = -1;  // >= 0: fed at this location, whatever its name
+  SourceLoc where;
+};
+
+// What the shaders and the grader agree on: read from the task file's [interface].
+struct Interface {
+  Space space = Space::view;
+  std::vector<UniformBinding> uniforms;
+  int light_slots = 0;  // how many lights the per-light roles name (a setup may use fewer)
+  AttributeBinding position, normal;
+  std::string output;  // the colour output's name; empty: the fragment shader's only output
+  std::vector<std::string> required_uniforms;  // declared names a submission must use
+  SourceLoc where;
+
+  const UniformBinding* find(Role role, int light = 0) const;
+  const UniformBinding* find_name(const std::string& name) const;
+  // One colour per light for every term (light_colour): isolating a term then zeroes only
+  // its coefficient.
+  bool shared_light_colour() const;
+};
+
+// The lighting model the reference implements, declared in [model]: the CPU oracle evaluates
+// it, and verify fails on a reference that disagrees with it. The lighting terms summed are
+// the judged ones; emission adds ke as it is.
+enum class Highlight { phong, blinn };  // pow(r.v, s) or pow(n.h, s)
+enum class Shading { fragment, vertex, face };
+struct Model {
+  bool headlight = false;  // the framework's headlight: kd/4 to kd by |n.v|, nothing else
+  Highlight highlight = Highlight::phong;
+  bool highlight_gated = true;  // no highlight where n.l <= 0
+  Shading shading = Shading::fragment;
+  bool attenuation = false;         // point and spot lights fade with distance
+  bool ambient_attenuated = false;  // attenuation and the spot factor scale ambient too
   SourceLoc where;
 };
 
@@ -129,17 +231,18 @@ struct Task {
   std::string fragment_file;
   std::string reference_dir;  // resolved
   SourceLoc reference_where;  // where the task file names it
-  std::vector<std::string> required_uniforms;
+  Interface interface;
+  Model model;
   std::vector<JudgedTerm> terms;  // geometry first, then the lighting terms in enum order
   double max_score = 10.0;
   int resolution = 128;
   Tolerance tolerance;  // defaults for every term
-  std::vector<Light> lights;
+  std::vector<LightSetup> lights;
   std::vector<Scene> scenes;
   std::vector<Mistake> mistakes;  // sorted by name
 
   const JudgedTerm* judged(Term term) const;
-  const Light* light(const std::string& light_name) const;
+  const LightSetup* light(const std::string& light_name) const;
 };
 
 }  // namespace grader::spec

@@ -205,17 +205,19 @@ Result<json> bare_minimum(const TaskContext& c) {
       for (const plan::Setup& s : setups)
         for (const plan::Pass& p : passes) {
           const Image image =
-              (*engine)->render(program, meshes[s.scene], plan::pass_uniforms(s, p), size, size);
+              (*engine)->render(program, meshes[s.scene], plan::pass_uniforms(task, s, p), size, size);
           if (image.width != size) std::abort();
           ++draws;
         }
     };
     std::string reference[2];
     if (!read(task.reference_dir, reference)) throw std::runtime_error("cannot read the reference");
-    const engine::ProgramBuild ref = (*engine)->build_program({reference[0], reference[1], ""});
+    const engine::ProgramBuild ref =
+        (*engine)->build_program(runner::program_source(task, reference[0], reference[1]));
     draw_all(ref.id);
     // The reference as a submission: the single check of the bare minimum.
-    const engine::ProgramBuild again = (*engine)->build_program({reference[0], reference[1], ""});
+    const engine::ProgramBuild again =
+        (*engine)->build_program(runner::program_source(task, reference[0], reference[1]));
     draw_all(again.id);
     (*engine)->release_program(again.id);
     const double single = seconds_since(start);
@@ -227,7 +229,8 @@ Result<json> bare_minimum(const TaskContext& c) {
       const auto t0 = Clock::now();
       std::string sources[2];
       if (read(s.folder, sources)) {
-        const engine::ProgramBuild build = (*engine)->build_program({sources[0], sources[1], ""});
+        const engine::ProgramBuild build =
+            (*engine)->build_program(runner::program_source(task, sources[0], sources[1]));
         if (build.linked) {
           draw_all(build.id);
           (*engine)->release_program(build.id);

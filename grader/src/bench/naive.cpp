@@ -8,6 +8,7 @@
 #include "engine/engine.h"
 #include "grader/grader.h"
 #include "plan/plan.h"
+#include "runner/render_store.h"
 #include "runner/submission_files.h"
 #include "scene/mesh.h"
 
@@ -43,12 +44,14 @@ int render_one(const std::string& task_name, const std::string& folder, const st
   }
   auto engine = engine::Engine::create(engine::Backend::egl);
   if (!engine) return fail(engine.error().message);
-  const engine::ProgramBuild build = (*engine)->build_program({sources[0], sources[1], ""});
+  const engine::ProgramBuild build =
+      (*engine)->build_program(runner::program_source(*task, sources[0], sources[1]));
   if (!build.linked) return fail("the program does not build");
   Result<scene::Mesh> mesh = scene::build_mesh(task->scenes[setup->scene].mesh);
   if (!mesh) return fail(format_problem(mesh.error()));
   const int mesh_id = (*engine)->upload_mesh(*mesh);
-  const Image image = (*engine)->render(build.id, mesh_id, plan::pass_uniforms(*setup, *pass), size, size);
+  const Image image =
+      (*engine)->render(build.id, mesh_id, plan::pass_uniforms(*task, *setup, *pass), size, size);
   std::FILE* file = std::fopen(out.c_str(), "wb");
   if (file == nullptr) return fail("cannot write " + out);
   std::fwrite(image.rgba.data(), sizeof(float), image.rgba.size(), file);

@@ -337,14 +337,13 @@ int run_verify(const VerifyArgs& v, bool colour) {
     auto verified =
         grader::runner::verify_task(*task, *samples, options, printer.callbacks_for(task->name), v.scenes);
     if (!verified) return grader_error(verified.error());
-    if (verified->oracle.empty())
-      std::cout << grader::report::verify_heading(task->name, grader::report::VerifySection::no_oracle);
     if (!verified->mistakes.empty())
       std::cout << grader::report::detection_matrix(detection_table(task->name, *verified));
     const grader::runner::DiagnosisFigures& d = verified->diagnosis;
     std::cout << grader::report::diagnosis_line(task->name, d.failing, d.named, d.names, d.right,
                                                 d.unlabelled);
     std::cout << grader::report::scaling_line(task->name, printer.scaling);
+    if (task->interface.shared_light_colour()) std::cout << grader::report::shared_colour_line(task->name);
   }
   std::cout << grader::report::verify_totals(printer.total - printer.failed, printer.failed);
   if (!v.junit_path.empty())

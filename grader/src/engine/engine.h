@@ -26,10 +26,18 @@ struct ProgramBuild {
   std::string vertex_log, fragment_log, link_log;
 };
 
+// Where the engine feeds a vertex attribute: to the input of that name, or to a fixed
+// location whatever its name. Neither: not fed.
+struct AttributeSlot {
+  std::string name;
+  int location = -1;
+};
+
 struct ProgramSource {
   std::string vertex;
   std::string fragment;
   std::string color_output;  // the fragment output to bind to location 0; empty: leave as is
+  AttributeSlot position, normal;
 };
 
 class Engine {

@@ -64,8 +64,13 @@ class GlEngine final : public Engine {
     GLuint program = gl_.CreateProgram();
     gl_.AttachShader(program, vs);
     gl_.AttachShader(program, fs);
-    gl_.BindAttribLocation(program, 0, "aPosition");
-    gl_.BindAttribLocation(program, 1, "aNormal");
+    // A named attribute is bound to the first location that no fixed one takes.
+    int next_free = 0;
+    for (const AttributeSlot* slot : {&source.position, &source.normal}) {
+      if (slot->name.empty()) continue;
+      while (next_free == source.position.location || next_free == source.normal.location) ++next_free;
+      gl_.BindAttribLocation(program, static_cast<GLuint>(next_free++), slot->name.c_str());
+    }
     if (!source.color_output.empty()) gl_.BindFragDataLocation(program, 0, source.color_output.c_str());
     gl_.LinkProgram(program);
     gl_.DeleteShader(vs);
@@ -80,8 +85,12 @@ class GlEngine final : public Engine {
     build.linked = true;
     GpuProgram entry;
     entry.program = program;
-    entry.position_location = gl_.GetAttribLocation(program, "aPosition");
-    entry.normal_location = gl_.GetAttribLocation(program, "aNormal");
+    auto location = [&](const AttributeSlot& slot) -> GLint {
+      if (slot.location >= 0) return slot.location;
+      return slot.name.empty() ? -1 : gl_.GetAttribLocation(program, slot.name.c_str());
+    };
+    entry.position_location = location(source.position);
+    entry.normal_location = location(source.normal);
     build.id = next_program_++;
     programs_.emplace(build.id, std::move(entry));
     return build;

@@ -335,6 +335,22 @@ void take_driver_columns(std::vector<Diagnostic>& diagnostics, const std::vector
 
 // Longer than a screen on purpose: glslang's shader and program objects must live until the
 // reflection has been read, so parse, link and reflection stay in one scope.
+const Variable* find_uniform(const std::vector<Variable>& uniforms, const std::string& name) {
+  for (const Variable& u : uniforms)
+    if (u.name == name) return &u;
+  // "name[i]": element i of an array of a plain type.
+  if (name.empty() || name.back() != ']') return nullptr;
+  const std::size_t open = name.rfind('[');
+  if (open == std::string::npos || open == 0) return nullptr;
+  const std::string index = name.substr(open + 1, name.size() - open - 2);
+  if (index.empty() || index.size() > 4 || !std::all_of(index.begin(), index.end(), ::isdigit))
+    return nullptr;
+  const std::string array = name.substr(0, open);
+  for (const Variable& u : uniforms)
+    if (u.name == array && std::stoi(index) < u.array_size) return &u;
+  return nullptr;
+}
+
 Analysis analyze(const ShaderFile& vertex, const ShaderFile& fragment) {
   init_glslang();
   Analysis result;
@@ -371,14 +387,19 @@ Analysis analyze(const ShaderFile& vertex, const ShaderFile& fragment) {
   program.buildReflection(EShReflectionDefault | EShReflectionSeparateBuffers);
   for (int i = 0; i < program.getNumUniformVariables(); ++i) {
     const glslang::TObjectReflection& u = program.getUniform(i);
+    // An array of a plain type is named by its first element ("uWeights[0]"): the array's name.
+    // Members of structs and of arrays of structs keep their path ("lights[1].position").
     std::string name = u.name;
-    if (u.size > 1 || name.find('[') != std::string::npos) name = name.substr(0, name.find('['));
-    result.uniforms.push_back({name, gl_type_name(u.glDefineType)});
+    if (name.size() > 3 && name.compare(name.size() - 3, 3, "[0]") == 0) name.resize(name.size() - 3);
+    result.uniforms.push_back({name, gl_type_name(u.glDefineType), -1, std::max(u.size, 1)});
   }
   for (int i = 0; i < program.getNumPipeInputs(); ++i) {
     const glslang::TObjectReflection& in = program.getPipeInput(i);
     if (in.name.rfind("gl_", 0) == 0) continue;
-    result.attributes.push_back({in.name, gl_type_name(in.glDefineType)});
+    int location = -1;
+    if (const glslang::TType* type = in.getType(); type && type->getQualifier().hasLocation())
+      location = static_cast<int>(type->getQualifier().layoutLocation);
+    result.attributes.push_back({in.name, gl_type_name(in.glDefineType), location});
   }
   for (int i = 0; i < program.getNumPipeOutputs(); ++i) {
     const glslang::TObjectReflection& out = program.getPipeOutput(i);

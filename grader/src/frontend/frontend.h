@@ -16,9 +16,15 @@ struct ShaderFile {
 };
 
 struct Variable {
-  std::string name;
-  std::string type;  // GLSL spelling: "vec3", "mat4", ...
+  std::string name;    // a struct member "mat.kd", an element of an array of structs "lights[1].position"
+  std::string type;    // GLSL spelling: "vec3", "mat4", ...
+  int location = -1;   // an attribute's layout(location = N), when it has one
+  int array_size = 1;  // a uniform array's elements
 };
+
+// The reflected uniform that a GLSL name a task declares refers to: the uniform of that name,
+// or, for "name[i]", element i of the array `name`; nullptr when the program has none.
+const Variable* find_uniform(const std::vector<Variable>& uniforms, const std::string& name);
 
 struct Analysis {
   bool vertex_compiled = false;

@@ -2,8 +2,6 @@
 
 #include <algorithm>
 
-#include "spec/contract.h"
-
 namespace grader::frontend {
 namespace {
 
@@ -16,11 +14,6 @@ Finding interface_finding(Severity severity, std::optional<spec::Term> term, Rul
   f.message = std::move(message);
   f.hint = std::move(hint);
   return f;
-}
-
-const Variable* find(const std::vector<Variable>& list, const std::string& name) {
-  auto it = std::find_if(list.begin(), list.end(), [&](const Variable& v) { return v.name == name; });
-  return it == list.end() ? nullptr : &*it;
 }
 
 // The components between the stages that GLSL 3.30 guarantees: GL_MAX_VARYING_COMPONENTS is at
@@ -55,22 +48,41 @@ void check_varyings(const Analysis& analysis, InterfaceCheck& check) {
   }
 }
 
-void check_attributes(const Analysis& analysis, InterfaceCheck& check) {
-  // Attributes: the grader feeds aPosition and aNormal, as vec3.
-  const Variable* position = find(analysis.attributes, "aPosition");
-  if (position == nullptr)
+// How a person reads an attribute binding: its name, or "the attribute at location 0".
+std::string attribute_words(const spec::AttributeBinding& b) {
+  return b.location >= 0 ? "the attribute at location " + std::to_string(b.location)
+                         : "the attribute " + b.name;
+}
+
+const Variable* find_attribute(const Analysis& analysis, const spec::AttributeBinding& b) {
+  for (const Variable& a : analysis.attributes)
+    if (b.location >= 0 ? a.location == b.location : a.name == b.name) return &a;
+  return nullptr;
+}
+
+void check_attributes(const Analysis& analysis, const spec::Task& task, InterfaceCheck& check) {
+  // Attributes: the grader feeds the position and the normal the task declares, as vec3.
+  const spec::AttributeBinding& position = task.interface.position;
+  const spec::AttributeBinding& normal = task.interface.normal;
+  if (find_attribute(analysis, position) == nullptr)
     refuse(check, Rule::interface_no_position,
-           "The vertex shader never reads the attribute aPosition, so the grader cannot place the "
-           "object on screen.",
-           "Declare 'in vec3 aPosition;' and use it to compute gl_Position.");
+           "The vertex shader never reads " + attribute_words(position) +
+               ", so the grader cannot place the object on screen.",
+           position.location >= 0
+               ? "Declare 'layout(location = " + std::to_string(position.location) +
+                     ") in vec3 ...;' and use it to compute gl_Position."
+               : "Declare 'in vec3 " + position.name + ";' and use it to compute gl_Position.");
   for (const Variable& attribute : analysis.attributes) {
-    const bool known = attribute.name == "aPosition" || attribute.name == "aNormal";
+    const bool known = attribute.location >= 0 && (attribute.location == position.location ||
+                                                   attribute.location == normal.location)
+                           ? true
+                           : attribute.name == position.name || attribute.name == normal.name;
     if (!known) {
       refuse(check, Rule::interface_unknown_attribute,
              "The vertex shader reads the attribute '" + attribute.name +
                  "', which the course framework does not provide.",
-             "Only aPosition and aNormal are given; compute anything else from them or from the "
-             "uniforms.");
+             "Only " + attribute_words(position) + " and " + attribute_words(normal) +
+                 " are given; compute anything else from them or from the uniforms.");
     } else if (attribute.type != "vec3" && attribute.type != "vec4") {
       refuse(check, Rule::interface_attribute_type,
              "The attribute '" + attribute.name + "' is declared as " + attribute.type +
@@ -80,54 +92,92 @@ void check_attributes(const Analysis& analysis, InterfaceCheck& check) {
   }
 }
 
-void check_color_output(const Analysis& analysis, InterfaceCheck& check) {
-  // The colour output.
+void check_color_output(const Analysis& analysis, const spec::Task& task, InterfaceCheck& check) {
+  // The colour output: the one the task names, else the only one.
   std::vector<const Variable*> colours;
   for (const Variable& out : analysis.outputs) colours.push_back(&out);
+  const std::string& declared = task.interface.output;
   if (colours.empty()) {
     refuse(check, Rule::interface_no_color_output,
            "The fragment shader writes no colour output, so nothing can be seen.",
-           "Declare 'out vec4 fragColor;' and assign the final colour to it.");
-  } else {
-    const Variable* colour = colours.front();
-    if (colour->type != "vec4" && colour->type != "vec3")
-      refuse(check, Rule::interface_color_output_type,
-             "The colour output '" + colour->name + "' is a " + colour->type + ", not a vec4.",
-             "Declare it as 'out vec4 " + colour->name + ";' and write alpha 1.");
-    check.color_output = colour->name;
-    if (colours.size() > 1)
-      check.findings.push_back(
-          interface_finding(Severity::warning, std::nullopt, Rule::interface_several_outputs,
-                            "The fragment shader has " + std::to_string(colours.size()) +
-                                " outputs; the grader reads only '" + colour->name + "'.",
-                            "Keep a single 'out vec4' for the colour."));
+           "Declare 'out vec4 " + (declared.empty() ? std::string("fragColor") : declared) +
+               ";' and assign the final colour to it.");
+    return;
   }
+  const Variable* colour = colours.front();
+  if (!declared.empty()) {
+    auto named =
+        std::find_if(colours.begin(), colours.end(), [&](const Variable* v) { return v->name == declared; });
+    if (named == colours.end()) {
+      refuse(check, Rule::interface_no_color_output,
+             "The fragment shader has no output named '" + declared +
+                 "', which is where the course reads the colour.",
+             "Declare 'out vec4 " + declared + ";' and assign the final colour to it.");
+      return;
+    }
+    colour = *named;
+  }
+  if (colour->type != "vec4" && colour->type != "vec3")
+    refuse(check, Rule::interface_color_output_type,
+           "The colour output '" + colour->name + "' is a " + colour->type + ", not a vec4.",
+           "Declare it as 'out vec4 " + colour->name + ";' and write alpha 1.");
+  check.color_output = colour->name;
+  if (colours.size() > 1)
+    check.findings.push_back(interface_finding(Severity::warning, std::nullopt,
+                                               Rule::interface_several_outputs,
+                                               "The fragment shader has " + std::to_string(colours.size()) +
+                                                   " outputs; the grader reads only '" + colour->name + "'.",
+                                               "Keep a single 'out vec4' for the colour."));
 }
 
-void check_uniforms(const Analysis& analysis, InterfaceCheck& check) {
-  // Uniforms: known names must have the contract's type; unknown ones are never set.
+// Two of the names the task gives, for a hint: its diffuse coefficient and its light's
+// direction ("uKd, uLightDirection, ..."), or the first two it declares.
+std::string some_declared_names(const spec::Task& task) {
+  std::vector<std::string> names;
+  for (spec::Role role : {spec::Role::kd, spec::Role::light_direction})
+    if (const spec::UniformBinding* b = task.interface.find(role)) names.push_back(b->name);
+  for (const spec::UniformBinding& b : task.interface.uniforms)
+    if (names.size() < 2 && std::find(names.begin(), names.end(), b.name) == names.end())
+      names.push_back(b.name);
+  std::string out;
+  for (const std::string& name : names) out += name + ", ";
+  return out + "...";
+}
+
+void check_uniforms(const Analysis& analysis, const spec::Task& task, InterfaceCheck& check) {
+  // Uniforms: a declared one must have its role's type; one the task does not declare is never set.
   for (const Variable& uniform : analysis.uniforms) {
-    const spec::ContractUniform* known = spec::find_contract_uniform(uniform.name);
-    if (known == nullptr) {
+    const spec::UniformBinding* declared = nullptr;
+    const std::vector<Variable> one{uniform};
+    for (const spec::UniformBinding& b : task.interface.uniforms)
+      if (find_uniform(one, b.name) != nullptr) {
+        declared = &b;
+        break;
+      }
+    if (declared == nullptr) {
       check.findings.push_back(interface_finding(
           Severity::warning, std::nullopt, Rule::interface_unknown_uniform,
           "The uniform '" + uniform.name + "' is not one the grader sets, so it stays zero.",
-          "Use the framework's uniforms (uKd, uLightDirection, ...) or a constant."));
-    } else if (uniform.type != known->type) {
+          "Use the framework's uniforms (" + some_declared_names(task) + ") or a constant."));
+      continue;
+    }
+    const char* type = spec::role_info(declared->role).type;
+    if (uniform.type != type)
       refuse(check, Rule::interface_uniform_type,
              "The uniform '" + uniform.name + "' is declared as " + uniform.type +
-                 ", but the framework gives a " + known->type + ".",
-             std::string("Declare it as 'uniform ") + known->type + " " + uniform.name + ";'.");
-    }
+                 ", but the framework gives a " + type + ".",
+             uniform.name.find_first_of(".[") == std::string::npos
+                 ? std::string("Declare it as 'uniform ") + type + " " + uniform.name + ";'."
+                 : std::string("Declare '") + uniform.name + "' as a " + type + " in its struct.");
   }
 }
 
 void check_required_uniforms(const Analysis& analysis, const spec::Task& task, InterfaceCheck& check) {
   // Required uniforms that the program ignores: a finding, the renders decide the verdict.
-  for (const std::string& name : task.required_uniforms) {
-    if (find(analysis.uniforms, name) != nullptr) continue;
-    const spec::ContractUniform* known = spec::find_contract_uniform(name);
-    std::optional<spec::Term> term = known ? known->term : std::nullopt;
+  for (const std::string& name : task.interface.required_uniforms) {
+    if (find_uniform(analysis.uniforms, name) != nullptr) continue;
+    const spec::UniformBinding* declared = task.interface.find_name(name);
+    std::optional<spec::Term> term = declared ? spec::role_info(declared->role).term : std::nullopt;
     if (term && task.judged(*term) == nullptr) term.reset();
     check.findings.push_back(
         interface_finding(Severity::warning, term, Rule::interface_uniform_unused,
@@ -144,9 +194,9 @@ void check_required_uniforms(const Analysis& analysis, const spec::Task& task, I
 InterfaceCheck check_interface(const Analysis& analysis, const spec::Task& task) {
   InterfaceCheck check;
   check_varyings(analysis, check);
-  check_attributes(analysis, check);
-  check_color_output(analysis, check);
-  check_uniforms(analysis, check);
+  check_attributes(analysis, task, check);
+  check_color_output(analysis, task, check);
+  check_uniforms(analysis, task, check);
   check_required_uniforms(analysis, task, check);
   return check;
 }

@@ -3,7 +3,6 @@
 #include <cstdio>
 
 #include "judge/judge.h"
-#include "spec/contract.h"
 
 namespace grader::judge {
 namespace {
@@ -19,29 +18,101 @@ std::string percent(double fraction) {
   return text;
 }
 
-// How each term is built, as the lecture writes it.
-const char* recipe(Term term) {
+using spec::Role;
+
+// The GLSL name the task gives a role (light 0's, written with [i] when the name indexes an
+// array of lights), or how a person would say it when the task gives none.
+std::string spelled(const spec::Task& task, Role role, const char* otherwise) {
+  const spec::UniformBinding* b = task.interface.find(role);
+  if (b == nullptr) return otherwise;
+  std::string name = b->name;
+  if (spec::role_info(role).per_light && task.interface.light_slots > 1)
+    if (const std::size_t at = name.find("[0]"); at != std::string::npos) name.replace(at, 3, "[i]");
+  return name;
+}
+
+// A term's light intensity: its own, or the one light colour.
+std::string intensity(const spec::Task& task, Role own, const char* otherwise) {
+  return task.interface.shared_light_colour() ? spelled(task, Role::light_colour, "the light's colour")
+                                              : spelled(task, own, otherwise);
+}
+
+}  // namespace
+
+std::string term_product(const spec::Task& task, Term term) {
   switch (term) {
     case Term::ambient:
-      return "ambient = uKa * uLightAmbient.";
+      return spelled(task, Role::ka, "the ambient coefficient") + " * " +
+             intensity(task, Role::light_ambient, "the light's ambient intensity");
     case Term::diffuse:
-      return "diffuse = uKd * uLightDiffuse * max(dot(n, l), 0.0), with n the normalized "
-             "view-space normal and l the unit vector towards the light.";
+      return spelled(task, Role::kd, "the diffuse coefficient") + " * " +
+             intensity(task, Role::light_diffuse, "the light's diffuse intensity");
     case Term::specular:
-      return "specular = uKs * uLightSpecular * pow(max(dot(r, v), 0.0), uShininess) where "
-             "dot(n, l) > 0, with r = reflect(-l, n) and v = normalize(-p).";
+      return spelled(task, Role::ks, "the specular coefficient") + " * " +
+             intensity(task, Role::light_specular, "the light's specular intensity");
     case Term::emission:
-      return "emission = uKe, added as it is.";
+      return spelled(task, Role::ke, "the emission colour");
     case Term::geometry:
-      return "gl_Position = uProjectionMatrix * uModelViewMatrix * vec4(aPosition, 1.0).";
+      break;
+  }
+  return "";
+}
+
+namespace {
+
+// How each term is built, as the lecture writes it, in the task's names.
+std::string recipe(const spec::Task& task, Term term) {
+  const bool several = task.interface.light_slots > 1;
+  const std::string over_lights = several ? ", summed over the lights" : "";
+  const std::string faded = task.model.attenuation ? " times the light's attenuation" : "";
+  const bool world = task.interface.space == spec::Space::world;
+  const std::string view_vector =
+      world ? "v = normalize(" + spelled(task, Role::camera_position, "the camera position") + " - p)"
+            : "v = normalize(-p)";
+  switch (term) {
+    case Term::ambient:
+      return "ambient = " + term_product(task, Term::ambient) + over_lights + ".";
+    case Term::diffuse:
+      if (task.model.headlight)
+        return "colour = mix(" + spelled(task, Role::kd, "kd") + " / 4.0, " + spelled(task, Role::kd, "kd") +
+               ", abs(dot(n, v))), with n the normalized normal and v the unit vector towards the camera.";
+      return "diffuse = " + spelled(task, Role::kd, "the diffuse coefficient") + " * " +
+             intensity(task, Role::light_diffuse, "the light's diffuse intensity") +
+             " * max(dot(n, l), 0.0)" + faded + over_lights + ", with n the normalized " +
+             (world ? "world" : "view") + "-space normal and l the unit vector towards the light.";
+    case Term::specular: {
+      const bool blinn = task.model.highlight == spec::Highlight::blinn;
+      return "specular = " + spelled(task, Role::ks, "the specular coefficient") + " * " +
+             intensity(task, Role::light_specular, "the light's specular intensity") + " * pow(max(dot(" +
+             (blinn ? "n, h" : "r, v") + "), 0.0), " + spelled(task, Role::shininess, "the exponent") + ")" +
+             faded + (task.model.highlight_gated ? " where dot(n, l) > 0" : "") + over_lights + ", with " +
+             (blinn ? "h = normalize(l + v)" : "r = reflect(-l, n)") + " and " + view_vector + ".";
+    }
+    case Term::emission:
+      return "emission = " + spelled(task, Role::ke, "the emission colour") + ", added as it is.";
+    case Term::geometry: {
+      const spec::AttributeBinding& position = task.interface.position;
+      const std::string attribute = position.location >= 0 ? "the position attribute" : position.name;
+      const std::string matrices = task.interface.find(Role::model_view)
+                                       ? spelled(task, Role::model_view, "the model-view matrix")
+                                       : spelled(task, Role::view, "the view matrix") + " * " +
+                                             spelled(task, Role::model, "the model matrix");
+      return "gl_Position = " + spelled(task, Role::projection, "the projection matrix") + " * " + matrices +
+             " * vec4(" + attribute + ", 1.0).";
+    }
   }
   return "";
 }
 
 // The uniforms that carry a term, as a person reads them.
-std::string switches(Term term) {
+std::string switches(const spec::Task& task, Term term) {
   std::string out;
-  for (const char* name : spec::term_switches(term)) out += (out.empty() ? "" : " and ") + std::string(name);
+  for (const spec::RoleInfo& info : spec::roles()) {
+    if (info.term != term || info.role == Role::shininess) continue;
+    if (info.per_light && task.interface.shared_light_colour()) continue;
+    if (task.interface.find(info.role) == nullptr) continue;
+    out += (out.empty() ? "" : " and ") + spelled(task, info.role, "");
+  }
   return out;
 }
 
@@ -61,7 +132,7 @@ const char* negative_fix(Term term) {
 
 // Longer than a screen on purpose: one paragraph of the student's wording per way a term can be
 // wrong (TermFault), side by side so that they read alike.
-Finding term_finding(const TermVerdict& v) {
+Finding term_finding(const spec::Task& task, const TermVerdict& v) {
   Finding f;
   f.severity = Severity::error;
   f.term = v.term;
@@ -78,7 +149,7 @@ Finding term_finding(const TermVerdict& v) {
     f.code = TermFaultCode{Term::geometry, TermFault::misplaced};
     f.message = "The object is not where it should be on screen" + where + " (" + percent(v.fail_fraction) +
                 " of its pixels are off).";
-    f.hint = std::string("Transform the position by both matrices: ") + recipe(v.term);
+    f.hint = "Transform the position by both matrices: " + recipe(task, v.term);
     return f;
   }
   f.code = TermFaultCode{v.term, v.how};
@@ -117,19 +188,20 @@ Finding term_finding(const TermVerdict& v) {
                 " terms each look right alone, but together the picture differs on " + share + where +
                 ": one of them may use a uniform of the other, or the two are combined other than by adding "
                 "(clamped together, for example).";
-    f.hint = "Build each term from its own uniforms only, and add the terms as they are: " +
-             std::string(recipe(v.term)) + " " + (v.partner ? recipe(*v.partner) : "");
+    f.hint =
+        "Build each term from its own uniforms only, and add the terms as they are: " + recipe(task, v.term) +
+        " " + (v.partner ? recipe(task, *v.partner) : "");
   } else if (v.how == TermFault::missing) {
-    f.message = "With only the " + name + " uniforms (" + switches(v.term) +
+    f.message = "With only the " + name + " uniforms (" + switches(task, v.term) +
                 ") switched on, your shader shows no light" + where +
                 ": the term is missing, or built from other uniforms.";
-    f.hint = std::string("Build it from its own uniforms: ") + recipe(v.term);
+    f.hint = "Build it from its own uniforms: " + recipe(task, v.term);
   } else if (v.how == TermFault::unexpected) {
     f.message = "Your " + name + " term shows light" + where + " where there should be none.";
-    f.hint = std::string("Check that the term follows the scene's light: ") + recipe(v.term);
+    f.hint = "Check that the term follows the scene's light: " + recipe(task, v.term);
   } else {
     f.message = "Your " + name + " term differs from the expected one on " + share + where + ".";
-    f.hint = std::string("Compare with the lecture's formula: ") + recipe(v.term);
+    f.hint = "Compare with the lecture's formula: " + recipe(task, v.term);
   }
   return f;
 }

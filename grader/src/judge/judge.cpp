@@ -130,7 +130,7 @@ Judgement combine(const spec::Task& task, const std::vector<SetupJudgement>& set
   for (const spec::JudgedTerm& judged : task.terms)
     out.terms.push_back(judge_term_over_setups(judged, setups, wrong_alone));
   for (const TermVerdict& verdict : out.terms)
-    if (verdict.status == Status::wrong) out.findings.push_back(term_finding(verdict));
+    if (verdict.status == Status::wrong) out.findings.push_back(term_finding(task, verdict));
   // Light that no uniform controls: one finding, on the first setup that shows it.
   if (std::optional<Finding> light = blame_uncontrolled_light(task, setups, out.terms))
     out.findings.push_back(std::move(*light));

@@ -131,7 +131,9 @@ struct Judgement {
 Judgement combine(const spec::Task& task, const std::vector<SetupJudgement>& setups);
 
 // The student-facing finding for a wrong term (judge/feedback.cpp).
-Finding term_finding(const TermVerdict& verdict);
+Finding term_finding(const spec::Task& task, const TermVerdict& verdict);
+// A term's coefficient times its light, in the task's names: "uKa * uLightAmbient".
+std::string term_product(const spec::Task& task, spec::Term term);
 
 // Diagnosis: does a library mistake explain the submission's wrong term? `pairs` holds, per
 // setup, the submission's render and the mistake's render of the pass that judges the term

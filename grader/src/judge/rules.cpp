@@ -96,9 +96,9 @@ const spec::Tolerance& tolerance_of(const spec::Task& task, Term term) {
 bool fails(const Comparison& c, const spec::Tolerance& tolerance) {
   if (c.non_finite > 0 || c.fail_fraction() > tolerance.max_fail_fraction) return true;
   // Where the term lives: a highlight covers far less than max_fail_fraction of most objects.
-  const bool in_support = c.failed_in_support >= kMinFailingPixels &&
-                          static_cast<double>(c.failed_in_support) >
-                              tolerance.max_fail_fraction * static_cast<double>(c.support);
+  const bool in_support =
+      c.failed_in_support >= kMinFailingPixels &&
+      static_cast<double>(c.failed_in_support) > tolerance.max_fail_fraction * static_cast<double>(c.support);
   return in_support || c.largest_far_cluster >= kMinFailingPixels;
 }
 
@@ -298,12 +298,13 @@ std::optional<Finding> blame_uncontrolled_light(const spec::Task& task,
   f.severity = Severity::error;
   f.term = blamed;
   f.code = Rule::light_uncontrolled;
-  f.message =
-      "Your shader adds light that no uniform controls: with every material coefficient and "
-      "light intensity set to zero, the object is still lit.";
-  f.hint =
-      "Build every term from the uniforms (ambient is uKa * uLightAmbient) instead of fixed "
-      "numbers.";
+  f.message = task.interface.shared_light_colour()
+                  ? "Your shader adds light that no uniform controls: with every material coefficient set to "
+                    "zero, the object is still lit."
+                  : "Your shader adds light that no uniform controls: with every material coefficient and "
+                    "light intensity set to zero, the object is still lit.";
+  f.hint = "Build every term from the uniforms (ambient is " + term_product(task, Term::ambient) +
+           ") instead of fixed numbers.";
   f.scene = setup->name;
   if (setup->dark.worst) {
     f.pixel = std::array<int, 2>{setup->dark.worst->x, setup->dark.worst->y};

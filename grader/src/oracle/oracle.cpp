@@ -13,53 +13,40 @@ namespace {
 using glm::dvec3;
 using glm::dvec4;
 
-enum class Model { headlight, ambient, diffuse, phong, point, spot, blinn, emission, gouraud, flat };
-enum class Frequency { fragment, vertex, face };
-
-std::optional<Model> model_of(const std::string& name) {
-  static const std::pair<const char*, Model> names[] = {
-      {"headlight", Model::headlight}, {"ambient", Model::ambient},
-      {"diffuse", Model::diffuse},     {"phong", Model::phong},
-      {"point", Model::point},         {"spot", Model::spot},
-      {"blinn", Model::blinn},         {"emission", Model::emission},
-      {"gouraud", Model::gouraud},     {"flat", Model::flat}};
-  for (const auto& [n, m] : names)
-    if (name == n) return m;
-  return std::nullopt;
-}
-
-struct Values {
-  glm::dmat4 projection{1.0}, model_view{1.0};
-  glm::dmat3 normal_matrix{1.0};
-  dvec3 ka{0}, kd{0}, ks{0}, ke{0}, la{0}, ld{0}, ls{0}, light_position{0}, light_direction{0, 0, -1};
-  double shininess = 1, spot_cos_cutoff = 0, spot_exponent = 0;
+struct Light {
+  spec::LightKind kind = spec::LightKind::directional;
+  dvec3 position{0}, direction{0, 0, -1}, ambient{0}, diffuse{0}, specular{0}, attenuation{1, 0, 0};
+  double spot_cos_cutoff = 1, spot_exponent = 0;
 };
 
-Values read(const UniformSet& uniforms) {
+struct Values {
+  bool in_view = true;
+  glm::dmat4 projection{1.0}, model_view{1.0}, model{1.0};
+  glm::dmat3 normal_matrix{1.0};
+  dvec3 eye{0};
+  dvec3 ka{0}, kd{0}, ks{0}, ke{0};
+  double shininess = 1;
+  std::vector<Light> lights;
+};
+
+Values read(const scene::SceneState& state) {
   Values v;
-  auto vec = [&](const char* name, dvec3& out) {
-    if (const UniformData* d = find_uniform(uniforms, name)) out = dvec3(std::get<glm::vec3>(*d));
-  };
-  auto num = [&](const char* name, double& out) {
-    if (const UniformData* d = find_uniform(uniforms, name)) out = std::get<float>(*d);
-  };
-  if (const UniformData* d = find_uniform(uniforms, "uProjectionMatrix"))
-    v.projection = glm::dmat4(std::get<glm::mat4>(*d));
-  if (const UniformData* d = find_uniform(uniforms, "uModelViewMatrix"))
-    v.model_view = glm::dmat4(std::get<glm::mat4>(*d));
-  v.normal_matrix = glm::transpose(glm::inverse(glm::dmat3(v.model_view)));  // computed here, in double
-  vec("uKa", v.ka);
-  vec("uKd", v.kd);
-  vec("uKs", v.ks);
-  vec("uKe", v.ke);
-  vec("uLightAmbient", v.la);
-  vec("uLightDiffuse", v.ld);
-  vec("uLightSpecular", v.ls);
-  vec("uLightPosition", v.light_position);
-  vec("uLightDirection", v.light_direction);
-  num("uShininess", v.shininess);
-  num("uSpotCosCutoff", v.spot_cos_cutoff);
-  num("uSpotExponent", v.spot_exponent);
+  v.in_view = state.space == spec::Space::view;
+  v.projection = glm::dmat4(state.projection);
+  v.model_view = glm::dmat4(state.model_view);
+  v.model = glm::dmat4(state.model);
+  // Computed here, in double, from the matrix that places the object in the lighting space.
+  v.normal_matrix = glm::transpose(glm::inverse(glm::dmat3(v.in_view ? v.model_view : v.model)));
+  v.eye = dvec3(state.camera_position);
+  const spec::Material& m = state.material;
+  v.ka = dvec3(m.ka);
+  v.kd = dvec3(m.kd);
+  v.ks = dvec3(m.ks);
+  v.ke = dvec3(m.ke);
+  v.shininess = m.shininess;
+  for (const scene::LightState& l : state.lights)
+    v.lights.push_back({l.kind, dvec3(l.position), dvec3(l.direction), dvec3(l.ambient), dvec3(l.diffuse),
+                        dvec3(l.specular), dvec3(l.attenuation), l.spot_cos_cutoff, l.spot_exponent});
   return v;
 }
 
@@ -68,68 +55,71 @@ dvec3 safe_normalize(const dvec3& v) {
   return length > 0 ? v / length : dvec3(0);
 }
 
-// The colour of docs/tasks.md section 2 at view-space point p with unit normal n.
-dvec3 shade(Model model, const Values& u, const dvec3& p, const dvec3& n) {
-  const dvec3 v = safe_normalize(-p);
-  if (model == Model::headlight) return glm::mix(u.kd / 4.0, u.kd, std::abs(glm::dot(n, v)));
-  const dvec3 ambient = u.ka * u.la;
-  if (model == Model::ambient) return ambient;
-  const bool directional = model == Model::diffuse || model == Model::phong;
-  const dvec3 l = directional ? safe_normalize(-u.light_direction) : safe_normalize(u.light_position - p);
-  const double n_dot_l = glm::dot(n, l);
-  dvec3 diffuse = u.kd * u.ld * std::max(n_dot_l, 0.0);
-  if (model == Model::diffuse) return ambient + diffuse;
-  dvec3 specular(0);
-  if (n_dot_l > 0) {
-    double base;
-    if (model == Model::blinn) {
-      base = std::max(glm::dot(n, safe_normalize(l + v)), 0.0);
-    } else {
-      const dvec3 r = 2.0 * n_dot_l * n - l;
-      base = std::max(glm::dot(r, v), 0.0);
-    }
-    specular = u.ks * u.ls * std::pow(base, u.shininess);
-  }
-  if (model == Model::spot) {
-    const double c = glm::dot(-l, safe_normalize(u.light_direction));
-    const double factor = c >= u.spot_cos_cutoff ? std::pow(std::max(c, 0.0), u.spot_exponent) : 0.0;
-    diffuse *= factor;
-    specular *= factor;
-  }
-  dvec3 colour = ambient + diffuse + specular;
-  if (model == Model::emission) colour += u.ke;
-  return colour;
-}
+// What the model sums, from the judged terms.
+struct Terms {
+  bool ambient = false, diffuse = false, specular = false, emission = false;
+};
 
-Model lit_model(Model model) {
-  return model == Model::gouraud || model == Model::flat ? Model::point : model;
+// The colour of docs/tasks.md section 2 at point p (lighting space) with unit normal n.
+dvec3 shade(const spec::Model& model, const Terms& terms, const Values& u, const dvec3& p, const dvec3& n) {
+  const dvec3 v = safe_normalize(u.eye - p);
+  if (model.headlight) return glm::mix(u.kd / 4.0, u.kd, std::abs(glm::dot(n, v)));
+  dvec3 colour(0);
+  for (const Light& light : u.lights) {
+    const bool directional = light.kind == spec::LightKind::directional;
+    const dvec3 to_light = light.position - p;
+    const dvec3 l = directional ? safe_normalize(-light.direction) : safe_normalize(to_light);
+    double factor = 1;  // attenuation and spot
+    if (!directional && model.attenuation) {
+      const double d = glm::length(to_light);
+      factor /= light.attenuation.x + light.attenuation.y * d + light.attenuation.z * d * d;
+    }
+    if (light.kind == spec::LightKind::spot) {
+      const double c = glm::dot(-l, safe_normalize(light.direction));
+      factor *= c >= light.spot_cos_cutoff ? std::pow(std::max(c, 0.0), light.spot_exponent) : 0.0;
+    }
+    const dvec3 ambient = u.ka * light.ambient * (model.ambient_attenuated ? factor : 1.0);
+    if (terms.ambient) colour += ambient;
+    const double n_dot_l = glm::dot(n, l);
+    if (terms.diffuse) colour += u.kd * light.diffuse * std::max(n_dot_l, 0.0) * factor;
+    if (terms.specular && (n_dot_l > 0 || !model.highlight_gated)) {
+      double base;
+      if (model.highlight == spec::Highlight::blinn) {
+        base = std::max(glm::dot(n, safe_normalize(l + v)), 0.0);
+      } else {
+        const dvec3 r = 2.0 * n_dot_l * n - l;
+        base = std::max(glm::dot(r, v), 0.0);
+      }
+      colour += u.ks * light.specular * std::pow(base, u.shininess) * factor;
+    }
+  }
+  if (terms.emission) colour += u.ke;
+  return colour;
 }
 
 }  // namespace
 
-bool knows_task(const std::string& task_name) { return model_of(task_name).has_value(); }
+Image render(const spec::Task& task, const scene::Mesh& mesh, const scene::SceneState& state, int width,
+             int height) {
+  const spec::Model& model = task.model;
+  Terms terms{task.judged(spec::Term::ambient) != nullptr, task.judged(spec::Term::diffuse) != nullptr,
+              task.judged(spec::Term::specular) != nullptr, task.judged(spec::Term::emission) != nullptr};
+  const spec::Shading frequency = model.shading;
+  const Values u = read(state);
 
-std::optional<Image> render(const std::string& task_name, const scene::Mesh& mesh, const UniformSet& uniforms,
-                            int width, int height) {
-  const std::optional<Model> found = model_of(task_name);
-  if (!found) return std::nullopt;
-  const Model model = lit_model(*found);
-  const Frequency frequency = *found == Model::gouraud ? Frequency::vertex
-                              : *found == Model::flat  ? Frequency::face
-                                                       : Frequency::fragment;
-  const Values u = read(uniforms);
-
-  // Per vertex: view-space position and normal, clip position, and (Gouraud) the colour.
+  // Per vertex: position and normal in the lighting space, clip position, and (Gouraud) the
+  // colour.
   const std::size_t count = mesh.positions.size();
   std::vector<dvec3> view_position(count), view_normal(count), vertex_colour(count);
   std::vector<dvec4> clip(count);
   for (std::size_t i = 0; i < count; ++i) {
-    const dvec4 p = u.model_view * dvec4(dvec3(mesh.positions[i]), 1.0);
-    view_position[i] = dvec3(p);
+    const dvec4 object(dvec3(mesh.positions[i]), 1.0);
+    const dvec4 p = u.model_view * object;
+    view_position[i] = u.in_view ? dvec3(p) : dvec3(u.model * object);
     view_normal[i] = u.normal_matrix * dvec3(mesh.normals[i]);
     clip[i] = u.projection * p;
-    if (frequency == Frequency::vertex)
-      vertex_colour[i] = shade(model, u, view_position[i], safe_normalize(view_normal[i]));
+    if (frequency == spec::Shading::vertex)
+      vertex_colour[i] = shade(model, terms, u, view_position[i], safe_normalize(view_normal[i]));
   }
 
   Image image(width, height);
@@ -156,7 +146,7 @@ std::optional<Image> render(const std::string& task_name, const scene::Mesh& mes
     // The face normal, turned toward the camera as normalize(cross(dFdx(p), dFdy(p))) is.
     dvec3 face = safe_normalize(glm::cross(view_position[index[1]] - view_position[index[0]],
                                            view_position[index[2]] - view_position[index[0]]));
-    if (glm::dot(face, -view_position[index[0]]) < 0) face = -face;
+    if (glm::dot(face, u.eye - view_position[index[0]]) < 0) face = -face;
     for (int y = y0; y <= y1; ++y) {
       for (int x = x0; x <= x1; ++x) {
         const double px = x + 0.5, py = y + 0.5;
@@ -174,17 +164,17 @@ std::optional<Image> render(const std::string& task_name, const scene::Mesh& mes
         for (int k = 0; k < 3; ++k) sum += (w[k] = b[k] * inv_w[k]);
         for (double& weight : w) weight /= sum;
         dvec3 colour;
-        if (frequency == Frequency::vertex) {
+        if (frequency == spec::Shading::vertex) {
           colour = w[0] * vertex_colour[index[0]] + w[1] * vertex_colour[index[1]] +
                    w[2] * vertex_colour[index[2]];
         } else {
           const dvec3 p = w[0] * view_position[index[0]] + w[1] * view_position[index[1]] +
                           w[2] * view_position[index[2]];
-          const dvec3 n = frequency == Frequency::face
+          const dvec3 n = frequency == spec::Shading::face
                               ? face
                               : safe_normalize(w[0] * view_normal[index[0]] + w[1] * view_normal[index[1]] +
                                                w[2] * view_normal[index[2]]);
-          colour = shade(model, u, p, n);
+          colour = shade(model, terms, u, p, n);
         }
         float* out = &image.rgba[at * 4];
         out[0] = static_cast<float>(colour.x);

@@ -8,7 +8,6 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "scene/view.h"
-#include "spec/contract.h"
 
 namespace grader::plan {
 
@@ -53,48 +52,193 @@ std::vector<Setup> setups(const spec::Task& task, int width, int height) {
   for (std::size_t s = 0; s < task.scenes.size(); ++s) {
     const spec::Scene& scene = task.scenes[s];
     for (const std::string& light_name : scene.lights) {
-      const spec::Light* light = task.light(light_name);
+      const spec::LightSetup* light = task.light(light_name);
       const auto l = static_cast<std::size_t>(light - task.lights.data());
-      out.push_back({s, l, spec::SetupName{scene.name, light_name}, light->kind,
-                     scene::scene_uniforms(scene, *light, aspect)});
+      out.push_back({s, l, spec::SetupName{scene.name, light_name},
+                     scene::scene_state(scene, *light, aspect, task.interface.space)});
     }
   }
   return out;
 }
 
-UniformSet pass_uniforms(const Setup& setup, const Pass& pass) {
-  UniformSet uniforms = setup.uniforms;
-  if (pass.kind == PassKind::close_up) {
-    // The model-view's turn and shape kept, its size made 0.15 (the meshes span about one
-    // unit from their centre) and its centre put 0.6 in front of the camera.
-    const glm::mat4 model_view = std::get<glm::mat4>(*find_uniform(uniforms, "uModelViewMatrix"));
-    const glm::mat3 linear(model_view);
-    const float size = std::max({glm::length(linear[0]), glm::length(linear[1]), glm::length(linear[2])});
-    glm::mat4 close_up(linear * (size > 0 ? 0.15f / size : 1.0f));
-    close_up[3] = glm::vec4(0.0f, 0.0f, -0.6f, 1.0f);
-    set_uniform(uniforms, "uModelViewMatrix", close_up);
-    set_uniform(uniforms, "uNormalMatrix", scene::normal_matrix(close_up));
+namespace {
+
+using spec::Role;
+
+// The material coefficient of a lighting term.
+glm::vec3& coefficient(spec::Material& m, spec::Term term) {
+  switch (term) {
+    case spec::Term::ambient:
+      return m.ka;
+    case spec::Term::diffuse:
+      return m.kd;
+    case spec::Term::specular:
+      return m.ks;
+    default:
+      return m.ke;
   }
-  for (spec::Term term : spec::kLightingTerms) {
-    if (std::find(pass.terms.begin(), pass.terms.end(), term) != pass.terms.end()) continue;
-    for (const char* name : spec::term_switches(term)) set_uniform(uniforms, name, glm::vec3(0.0f));
-  }
-  return uniforms;
 }
 
-bool scalable(spec::Term term) {
-  return std::any_of(std::begin(spec::kContractUniforms), std::end(spec::kContractUniforms),
-                     [&](const spec::ContractUniform& u) {
-                       return u.role == spec::UniformRole::material && u.term == term;
-                     });
+std::optional<Role> coefficient_role(spec::Term term) {
+  switch (term) {
+    case spec::Term::ambient:
+      return Role::ka;
+    case spec::Term::diffuse:
+      return Role::kd;
+    case spec::Term::specular:
+      return Role::ks;
+    case spec::Term::emission:
+      return Role::ke;
+    case spec::Term::geometry:
+      break;
+  }
+  return std::nullopt;
 }
 
-void scale_term(UniformSet& uniforms, const TermScale& scale) {
-  for (const spec::ContractUniform& u : spec::kContractUniforms) {
-    if (u.role != spec::UniformRole::material || u.term != scale.term) continue;
-    if (const UniformData* d = find_uniform(uniforms, u.name))
-      set_uniform(uniforms, u.name, std::get<glm::vec3>(*d) * scale.factor);
+// Switches a term off: its coefficient and, with a light intensity per term, its intensity on
+// every light.
+void switch_off(scene::SceneState& state, spec::Term term, bool shared_colour) {
+  coefficient(state.material, term) = glm::vec3(0.0f);
+  if (shared_colour) return;
+  for (scene::LightState& light : state.lights) {
+    if (term == spec::Term::ambient) light.ambient = glm::vec3(0.0f);
+    if (term == spec::Term::diffuse) light.diffuse = glm::vec3(0.0f);
+    if (term == spec::Term::specular) light.specular = glm::vec3(0.0f);
   }
+}
+
+// The close-up of plan::close_up_pass: the model-view's turn and shape kept, its size made 0.15
+// (the meshes span about one unit from their centre) and its centre put 0.6 in front of the
+// camera.
+void move_close_up(scene::SceneState& state) {
+  const glm::mat3 linear(state.model_view);
+  const float size = std::max({glm::length(linear[0]), glm::length(linear[1]), glm::length(linear[2])});
+  glm::mat4 close_up(linear * (size > 0 ? 0.15f / size : 1.0f));
+  close_up[3] = glm::vec4(0.0f, 0.0f, -0.6f, 1.0f);
+  state.model_view = close_up;
+  state.model = glm::inverse(state.view) * close_up;
+  state.normal_matrix =
+      scene::normal_matrix(state.space == spec::Space::view ? state.model_view : state.model);
+}
+
+}  // namespace
+
+bool scalable(const spec::Task& task, spec::Term term) {
+  const std::optional<Role> role = coefficient_role(term);
+  return role && task.interface.find(*role) != nullptr;
+}
+
+scene::SceneState pass_state(const spec::Task& task, const Setup& setup, const Pass& pass,
+                             const std::optional<TermScale>& scale) {
+  scene::SceneState state = setup.state;
+  if (pass.kind == PassKind::close_up) move_close_up(state);
+  for (spec::Term term : spec::kLightingTerms)
+    if (std::find(pass.terms.begin(), pass.terms.end(), term) == pass.terms.end())
+      switch_off(state, term, task.interface.shared_light_colour());
+  if (scale && scale->term != spec::Term::geometry) coefficient(state.material, scale->term) *= scale->factor;
+  return state;
+}
+
+UniformSet bind(const spec::Interface& interface, const scene::SceneState& state) {
+  UniformSet out;
+  out.reserve(interface.uniforms.size());
+  const scene::LightState dark{spec::LightKind::point,
+                               glm::vec3(0.0f),
+                               glm::vec3(0.0f, 0.0f, -1.0f),
+                               glm::vec3(0.0f),
+                               glm::vec3(0.0f),
+                               glm::vec3(0.0f),
+                               1.0f,
+                               0.0f,
+                               glm::vec3(1.0f, 0.0f, 0.0f)};
+  for (const spec::UniformBinding& b : interface.uniforms) {
+    const scene::LightState& light = b.light < static_cast<int>(state.lights.size())
+                                         ? state.lights[static_cast<std::size_t>(b.light)]
+                                         : dark;
+    const spec::Material& m = state.material;
+    UniformData value = 0.0f;
+    switch (b.role) {
+      case Role::projection:
+        value = state.projection;
+        break;
+      case Role::view:
+        value = state.view;
+        break;
+      case Role::model:
+        value = state.model;
+        break;
+      case Role::model_view:
+        value = state.model_view;
+        break;
+      case Role::normal_matrix:
+        value = state.normal_matrix;
+        break;
+      case Role::camera_position:
+        value = state.camera_position;
+        break;
+      case Role::ka:
+        value = m.ka;
+        break;
+      case Role::kd:
+        value = m.kd;
+        break;
+      case Role::ks:
+        value = m.ks;
+        break;
+      case Role::ke:
+        value = m.ke;
+        break;
+      case Role::shininess:
+        value = m.shininess;
+        break;
+      case Role::light_ambient:
+        value = light.ambient;
+        break;
+      case Role::light_diffuse:
+        value = light.diffuse;
+        break;
+      case Role::light_specular:
+        value = light.specular;
+        break;
+      case Role::light_colour:
+        value = light.diffuse;
+        break;
+      case Role::light_position:
+        value = light.position;
+        break;
+      case Role::light_direction:
+        value = light.direction;
+        break;
+      case Role::spot_direction:
+        value = light.direction;
+        break;
+      case Role::spot_cos_cutoff:
+        value = light.spot_cos_cutoff;
+        break;
+      case Role::spot_cutoff_degrees:
+        value = glm::degrees(std::acos(std::clamp(light.spot_cos_cutoff, -1.0f, 1.0f)));
+        break;
+      case Role::spot_exponent:
+        value = light.spot_exponent;
+        break;
+      case Role::attenuation_constant:
+        value = light.attenuation.x;
+        break;
+      case Role::attenuation_linear:
+        value = light.attenuation.y;
+        break;
+      case Role::attenuation_quadratic:
+        value = light.attenuation.z;
+        break;
+    }
+    out.push_back({b.name, value});
+  }
+  return out;
+}
+
+UniformSet pass_uniforms(const spec::Task& task, const Setup& setup, const Pass& pass,
+                         const std::optional<TermScale>& scale) {
+  return bind(task.interface, pass_state(task, setup, pass, scale));
 }
 
 namespace {
@@ -114,66 +258,71 @@ glm::mat3 rotation(const glm::vec3& axis, float degrees) {
 
 }  // namespace
 
-// Longer than a screen on purpose: the list of perturbations, one short block each (the light,
+// Longer than a screen on purpose: the list of perturbations, one short block each (the lights,
 // the normals, the view, the exponent), read best as one list.
-std::vector<UniformSet> perturbations(const Setup& setup, const UniformSet& uniforms, float degrees) {
-  std::vector<UniformSet> out;
+std::vector<scene::SceneState> perturbations(const spec::Task& task, const scene::SceneState& state,
+                                             float degrees) {
+  std::vector<scene::SceneState> out;
   if (degrees <= 0) return out;
-  auto vec = [&](const char* name) {
-    const UniformData* d = find_uniform(uniforms, name);
-    return d ? std::get<glm::vec3>(*d) : glm::vec3(0);
-  };
-  const glm::mat4 model_view = std::get<glm::mat4>(*find_uniform(uniforms, "uModelViewMatrix"));
-  const glm::vec3 centre = glm::vec3(model_view[3]);  // the object's origin in view space
-  // The light.
-  if (setup.light_kind == spec::LightKind::directional) {
-    const glm::vec3 direction = vec("uLightDirection");
-    const auto [a, b] = perpendicular_axes(direction);
-    for (const glm::vec3& axis : {a, b}) {
-      UniformSet u = uniforms;
-      set_uniform(u, "uLightDirection", rotation(axis, degrees) * direction);
-      out.push_back(std::move(u));
+  const bool in_view = state.space == spec::Space::view;
+  // The object's origin in the lighting space.
+  const glm::vec3 centre = glm::vec3(in_view ? state.model_view[3] : state.model[3]);
+  // The lights, every one turned at once about its own two axes: a direction about itself, a
+  // position about the object's centre.
+  for (int axis = 0; axis < 2 && !state.lights.empty(); ++axis) {
+    scene::SceneState changed = state;
+    for (scene::LightState& light : changed.lights) {
+      if (light.kind == spec::LightKind::directional) {
+        const auto [a, b] = perpendicular_axes(light.direction);
+        light.direction = rotation(axis == 0 ? a : b, degrees) * light.direction;
+      } else {
+        const glm::vec3 offset = light.position - centre;
+        const auto [a, b] = perpendicular_axes(offset);
+        light.position = centre + rotation(axis == 0 ? a : b, degrees) * offset;
+      }
     }
-  } else {
-    // Turn the light's position about the object's centre.
-    const glm::vec3 offset = vec("uLightPosition") - centre;
-    const auto [a, b] = perpendicular_axes(offset);
-    for (const glm::vec3& axis : {a, b}) {
-      UniformSet u = uniforms;
-      set_uniform(u, "uLightPosition", centre + rotation(axis, degrees) * offset);
-      out.push_back(std::move(u));
-    }
-    if (setup.light_kind == spec::LightKind::spot) {
-      UniformSet u = uniforms;
-      const float cutoff = std::get<float>(*find_uniform(uniforms, "uSpotCosCutoff"));
-      const float angle = std::acos(std::clamp(cutoff, -1.0f, 1.0f));
-      set_uniform(u, "uSpotCosCutoff", std::cos(std::min(angle + glm::radians(degrees), glm::pi<float>())));
-      out.push_back(std::move(u));
-    }
+    out.push_back(std::move(changed));
   }
-  // The normals: the normal matrix turned about two axes of view space.
-  const glm::mat3 normal = std::get<glm::mat3>(*find_uniform(uniforms, "uNormalMatrix"));
+  // The spot cones, widened.
+  const bool spots = std::any_of(state.lights.begin(), state.lights.end(),
+                                 [](const scene::LightState& l) { return l.kind == spec::LightKind::spot; });
+  if (spots) {
+    scene::SceneState changed = state;
+    for (scene::LightState& light : changed.lights) {
+      if (light.kind != spec::LightKind::spot) continue;
+      const float angle = std::acos(std::clamp(light.spot_cos_cutoff, -1.0f, 1.0f));
+      light.spot_cos_cutoff = std::cos(std::min(angle + glm::radians(degrees), glm::pi<float>()));
+    }
+    out.push_back(std::move(changed));
+  }
+  // The normals: the normal matrix turned about two axes of the lighting space.
   for (const glm::vec3& axis : {glm::vec3(1, 0, 0), glm::vec3(0, 1, 0)}) {
-    UniformSet u = uniforms;
-    set_uniform(u, "uNormalMatrix", rotation(axis, degrees) * normal);
-    out.push_back(std::move(u));
+    scene::SceneState changed = state;
+    changed.normal_matrix = rotation(axis, degrees) * state.normal_matrix;
+    out.push_back(std::move(changed));
   }
   // The view: the object turned about its own centre (positions and normals together), so the
   // view vector meets every point at a slightly different angle.
   for (const glm::vec3& axis : {glm::vec3(1, 0, 0), glm::vec3(0, 1, 0)}) {
-    UniformSet u = uniforms;
+    scene::SceneState changed = state;
     const glm::mat4 turn = glm::translate(glm::mat4(1.0f), centre) *
                            glm::rotate(glm::mat4(1.0f), glm::radians(degrees), axis) *
                            glm::translate(glm::mat4(1.0f), -centre);
-    set_uniform(u, "uModelViewMatrix", turn * model_view);
-    set_uniform(u, "uNormalMatrix", rotation(axis, degrees) * normal);
-    out.push_back(std::move(u));
+    if (in_view) {
+      changed.model_view = turn * state.model_view;
+      changed.model = glm::inverse(state.view) * changed.model_view;
+    } else {
+      changed.model = turn * state.model;
+      changed.model_view = state.view * changed.model;
+    }
+    changed.normal_matrix = rotation(axis, degrees) * state.normal_matrix;
+    out.push_back(std::move(changed));
   }
   // The exponent.
-  if (const UniformData* shininess = find_uniform(uniforms, "uShininess")) {
-    UniformSet u = uniforms;
-    set_uniform(u, "uShininess", std::get<float>(*shininess) * (1.0f + degrees / 100.0f));
-    out.push_back(std::move(u));
+  if (task.interface.find(Role::shininess)) {
+    scene::SceneState changed = state;
+    changed.material.shininess = state.material.shininess * (1.0f + degrees / 100.0f);
+    out.push_back(std::move(changed));
   }
   return out;
 }

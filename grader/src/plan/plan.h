@@ -1,13 +1,17 @@
-// The render plan: which scenes x light setups are drawn, and which passes of each. A pass
-// switches lighting terms on or off by zeroing both the material coefficient and the light
-// intensity of every term that is off, so a shader that ignores one uniform cannot leak one
-// term into another's render.
+// The render plan: which scenes x light setups are drawn, and which passes of each, and the
+// uniform values of each under the task's GLSL names (bind). A pass switches lighting terms on
+// or off by zeroing both the material coefficient and the light intensity of every term that
+// is off (on every light), so a shader that ignores one uniform cannot leak one term into
+// another's render; with one light colour for every term, only the coefficient.
 #pragma once
 
 #include <string>
 #include <vector>
 
+#include <optional>
+
 #include "core/uniforms.h"
+#include "scene/view.h"
 #include "spec/task.h"
 
 namespace grader::plan {
@@ -32,8 +36,7 @@ struct Setup {
   std::size_t scene = 0;
   std::size_t light = 0;
   spec::SetupName name;
-  spec::LightKind light_kind = spec::LightKind::directional;
-  UniformSet uniforms;
+  scene::SceneState state;  // every term on
 };
 
 Pass full_pass();
@@ -56,25 +59,32 @@ std::vector<Setup> setups(const spec::Task& task, int width, int height);
 // The lighting terms a task judges, in a fixed order.
 std::vector<spec::Term> lighting_terms(const spec::Task& task);
 
-// The setup's uniforms with every lighting term not in the pass switched off.
-UniformSet pass_uniforms(const Setup& setup, const Pass& pass);
-
 // One lighting term scaled by `factor` through its material coefficient: every term is linear
-// in its coefficient, so the reference drawn with these uniforms renders what the reference
-// with that term written `factor * term` would (verify's term-scaling mutants).
+// in its coefficient, so the reference drawn with these values renders what the reference with
+// that term written `factor * term` would (verify's term-scaling mutants).
 struct TermScale {
   spec::Term term = spec::Term::diffuse;
   float factor = 1.0f;
 };
-void scale_term(UniformSet& uniforms, const TermScale& scale);
-// Whether a term has a material coefficient to scale.
-bool scalable(spec::Term term);
+// Whether the task declares a coefficient for the term, to scale it by.
+bool scalable(const spec::Task& task, spec::Term term);
+
+// The setup's values with every lighting term not in the pass switched off (and `scale` applied).
+scene::SceneState pass_state(const spec::Task& task, const Setup& setup, const Pass& pass,
+                             const std::optional<TermScale>& scale = std::nullopt);
+// The values under the GLSL names the interface declares: every declared uniform, a light
+// slot the setup does not fill set dark (no intensity).
+UniformSet bind(const spec::Interface& interface, const scene::SceneState& state);
+// bind(pass_state(...)).
+UniformSet pass_uniforms(const spec::Task& task, const Setup& setup, const Pass& pass,
+                         const std::optional<TermScale>& scale = std::nullopt);
 
 // Small changes of the inputs that a correct shader may compute a little differently: the
-// light (its direction, or its position seen from the object), the normals and the view (the
+// lights (a direction, or a position seen from the object), the normals and the view (the
 // object turned about its centre) turned by `degrees` about two axes, the exponent changed by
-// `degrees` percent, and a spot cone widened.
+// `degrees` percent, and spot cones widened.
 // Rendering the reference under each shows where the lighting is numerically sensitive.
-std::vector<UniformSet> perturbations(const Setup& setup, const UniformSet& uniforms, float degrees);
+std::vector<scene::SceneState> perturbations(const spec::Task& task, const scene::SceneState& state,
+                                             float degrees);
 
 }  // namespace grader::plan

@@ -93,10 +93,6 @@ std::string verify_heading(const std::string& task, VerifySection section) {
       return heading + "mistake library\n";
     case VerifySection::oracle:
       return heading + "reference against the CPU oracle (double precision)\n";
-    case VerifySection::no_oracle:
-      return heading +
-             "no CPU oracle: it knows the lighting models of the shipped tasks by their names "
-             "(docs/tasks.md section 2), and this task has another name\n";
   }
   return heading;
 }
@@ -125,6 +121,14 @@ std::string diagnosis_line(const std::string& task, std::size_t failing, std::si
   }
   if (unlabelled > 0) out += ", " + std::to_string(unlabelled) + " not labelled";
   return out + "\n";
+}
+
+std::string shared_colour_line(const std::string& task) {
+  return "task " + task +
+         ": one light colour for every term, so isolating a term zeroes only the other terms' coefficients: "
+         "a "
+         "term built from another term's coefficient (diffuse from the ambient one) shows in that term's "
+         "render too and both are blamed, where a light intensity per term would blame it alone\n";
 }
 
 std::string scaling_line(const std::string& task, const std::vector<ScalingOutcome>& outcomes) {

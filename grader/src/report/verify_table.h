@@ -46,7 +46,7 @@ std::string mistake_failure(bool detected, bool named, const std::string& code,
 std::string oracle_line(const spec::SetupName& setup, const std::string& pass, double fail_fraction,
                         double worst_excess, double coverage_mismatch);
 
-enum class VerifySection { samples, mistakes, oracle, no_oracle };
+enum class VerifySection { samples, mistakes, oracle };
 // "task <task>: samples" and the others, "\n" last.
 std::string verify_heading(const std::string& task, VerifySection section);
 // "<passed> passed, <failed> failed\n"
@@ -56,6 +56,9 @@ std::string verify_totals(std::size_t passed, std::size_t failed);
 // <right> of <labelled names> names as labelled (precision <p>%)[, <unlabelled> not labelled]\n"
 std::string diagnosis_line(const std::string& task, std::size_t failing, std::size_t named, std::size_t names,
                            std::size_t right, std::size_t unlabelled);
+
+// For a task with one light colour for every term: what its renders can no longer tell apart.
+std::string shared_colour_line(const std::string& task);
 
 // A term-scaling mutant's outcome: the reference with `term` scaled by `factor`.
 struct ScalingOutcome {

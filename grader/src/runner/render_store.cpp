@@ -20,6 +20,14 @@ std::string mesh_key(const spec::MeshSpec& m) {
 
 }  // namespace
 
+engine::ProgramSource program_source(const spec::Task& task, std::string vertex, std::string fragment,
+                                     std::string color_output) {
+  engine::ProgramSource source{std::move(vertex), std::move(fragment), std::move(color_output), {}, {}};
+  source.position = {task.interface.position.name, task.interface.position.location};
+  source.normal = {task.interface.normal.name, task.interface.normal.location};
+  return source;
+}
+
 RenderStore::RenderStore(const spec::Task& task, engine::Engine& engine, std::vector<plan::Setup> setups,
                          int width, int height, const std::string& cache_dir)
     : task_(task),
@@ -83,8 +91,8 @@ const Image& RenderStore::reference_render(std::size_t setup, const plan::Pass& 
   const auto key = std::make_pair(setup, pass.name);
   auto found = reference_cache_.find(key);
   if (found != reference_cache_.end()) return found->second;
-  Image image =
-      render_ours(reference_program_, reference_sources_, setup, plan::pass_uniforms(setups_[setup], pass));
+  Image image = render_ours(reference_program_, reference_sources_, setup,
+                            plan::pass_uniforms(task_, setups_[setup], pass));
   return reference_cache_.emplace(key, std::move(image)).first->second;
 }
 
@@ -96,8 +104,9 @@ const std::vector<float>& RenderStore::sensitivity(std::size_t setup, const plan
     const spec::JudgedTerm* judged = task_.judged(pass.terms.front());
     const float degrees =
         judged ? judged->tolerance.sensitivity_degrees : task_.tolerance.sensitivity_degrees;
-    const UniformSet uniforms = plan::pass_uniforms(setups_[setup], pass);
-    CacheKey cache_key = render_key(reference_sources_, setup, uniforms, "sensitivity");
+    const scene::SceneState state = plan::pass_state(task_, setups_[setup], pass);
+    CacheKey cache_key =
+        render_key(reference_sources_, setup, plan::bind(task_.interface, state), "sensitivity");
     cache_key.add(&degrees, sizeof degrees);
     StageTimer load_timer(&StageTimes::cache);
     std::optional<std::vector<float>> cached = cache_.load_floats(cache_key);
@@ -106,9 +115,10 @@ const std::vector<float>& RenderStore::sensitivity(std::size_t setup, const plan
       result = std::move(*cached);
     } else {
       std::vector<Image> perturbed;
-      for (const UniformSet& changed : plan::perturbations(setups_[setup], uniforms, degrees)) {
+      for (const scene::SceneState& changed : plan::perturbations(task_, state, degrees)) {
         ++renders_;
-        perturbed.push_back(engine_.render(reference_program_, setup_mesh_[setup], changed, width_, height_));
+        perturbed.push_back(engine_.render(reference_program_, setup_mesh_[setup],
+                                           plan::bind(task_.interface, changed), width_, height_));
       }
       if (!perturbed.empty()) result = judge::sensitivity_image(reference_render(setup, pass), perturbed);
       StageTimer store_timer(&StageTimes::cache);
@@ -156,7 +166,7 @@ const Image* RenderStore::mistake_render(std::size_t mistake, std::size_t setup,
     mistake_order_.splice(mistake_order_.end(), mistake_order_, found->second.second);
     return &found->second.first;
   }
-  const UniformSet uniforms = plan::pass_uniforms(setups_[setup], pass);
+  const UniformSet uniforms = plan::pass_uniforms(task_, setups_[setup], pass);
   const CacheKey cache_key = render_key(entry.sources, setup, uniforms, "image");
   StageTimer load_timer(&StageTimes::cache);
   std::optional<Image> image = cache_.load_image(cache_key);
@@ -164,8 +174,8 @@ const Image* RenderStore::mistake_render(std::size_t mistake, std::size_t setup,
   if (!image || image->width != width_) {
     if (entry.id < 0 && !entry.build_failed) {
       const std::size_t split = entry.sources.find('\0');
-      const engine::ProgramBuild build =
-          engine_.build_program({entry.sources.substr(0, split), entry.sources.substr(split + 1), ""});
+      const engine::ProgramBuild build = engine_.build_program(
+          program_source(task_, entry.sources.substr(0, split), entry.sources.substr(split + 1)));
       entry.id = build.id;
       entry.build_failed = !build.linked;
     }
@@ -182,7 +192,7 @@ const Image* RenderStore::submission_render(std::size_t setup, const plan::Pass&
   if (submission_program_ < 0 || setup >= setups_.size()) return nullptr;
   ++renders_;
   submission_extra_ = engine_.render(submission_program_, setup_mesh_[setup],
-                                     plan::pass_uniforms(setups_[setup], pass), width_, height_);
+                                     plan::pass_uniforms(task_, setups_[setup], pass), width_, height_);
   return &submission_extra_;
 }
 
@@ -209,8 +219,7 @@ void RenderStore::prepare(std::size_t setup, const plan::Pass& pass) {
 judge::PassRender RenderStore::render_submission(int program, std::size_t setup, const plan::Pass& pass,
                                                  const std::optional<plan::TermScale>& scale) {
   ++renders_;
-  UniformSet uniforms = plan::pass_uniforms(setups_[setup], pass);
-  if (scale) plan::scale_term(uniforms, *scale);
+  const UniformSet uniforms = plan::pass_uniforms(task_, setups_[setup], pass, scale);
   Image submission = engine_.render(program, setup_mesh_[setup], uniforms, width_, height_);
   prepare(setup, pass);
   auto kept = kept_passes_[setup].find(pass.name);

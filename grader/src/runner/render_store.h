@@ -22,6 +22,10 @@
 
 namespace grader::runner {
 
+// A program's sources as the engine takes them, with the task's attributes ([interface.attributes]).
+engine::ProgramSource program_source(const spec::Task& task, std::string vertex, std::string fragment,
+                                     std::string color_output = "");
+
 class RenderStore final : public judge::MistakeRenders {
  public:
   // \param engine     draws; must outlive the store

@@ -122,6 +122,31 @@ Result<std::unique_ptr<Session>> Session::open(const spec::Task& task, const Che
 }
 
 // The reference solution: it must compile and link, or the task is broken.
+// The task's [interface.uniforms] against the reference: every name a role the model needs is
+// declared under must be a uniform the reference uses (else the name is misspelt, or the
+// reference does not follow the declared model), and every declared uniform the reference has
+// must have its role's type. Each error is at the declaration's line.
+Result<void> Session::check_declared_names(const frontend::Analysis& reference) const {
+  const std::vector<spec::NeededRole> needed = spec::needed_roles(task_);
+  for (const spec::UniformBinding& b : task_.interface.uniforms) {
+    const spec::RoleInfo& role = spec::role_info(b.role);
+    const frontend::Variable* found = frontend::find_uniform(reference.uniforms, b.name);
+    if (found != nullptr && found->type != role.type)
+      return fail(b.where, "'" + b.name + "' is a " + found->type + " in the reference (" +
+                               task_.reference_dir + "), but " + role.name + " is a " + role.type +
+                               ": declare the " + role.type + " that carries it, or correct the reference");
+    const bool is_needed = std::any_of(needed.begin(), needed.end(), [&](const spec::NeededRole& n) {
+      return n.role == b.role && n.light == b.light;
+    });
+    if (found == nullptr && is_needed)
+      return fail(b.where, "the reference (" + task_.reference_dir + ") uses no uniform '" + b.name +
+                               "', which " + role.name +
+                               " is declared as here and the task needs: the name is misspelt, or the "
+                               "reference computes it otherwise");
+  }
+  return {};
+}
+
 Result<void> Session::build_reference() {
   std::string sources[2];
   const std::string names[2] = {task_.vertex_file, task_.fragment_file};
@@ -132,8 +157,11 @@ Result<void> Session::build_reference() {
     sources[i] = *text;
   }
   const frontend::Analysis analysis = frontend::analyze({names[0], sources[0]}, {names[1], sources[1]});
+  if (analysis.linked)
+    if (Result<void> declared = check_declared_names(analysis); !declared) return declared;
   const frontend::InterfaceCheck interface = frontend::check_interface(analysis, task_);
-  const engine::ProgramBuild build = engine_->build_program({sources[0], sources[1], interface.color_output});
+  const engine::ProgramBuild build =
+      engine_->build_program(program_source(task_, sources[0], sources[1], interface.color_output));
   if (build.linked && analysis.linked && interface.drivable) {
     store_->set_reference(build.id, sources[0] + '\0' + sources[1]);
     return {};
@@ -238,8 +266,9 @@ bool Session::compile(Grading& g) {
     g.analysis = std::move(analysis);
     return analysis.linked;
   }
-  const engine::ProgramBuild driver = engine_->build_program(
-      {frontend::without_line_directives(g.sources[0]), frontend::without_line_directives(g.sources[1]), ""});
+  const engine::ProgramBuild driver =
+      engine_->build_program(program_source(task_, frontend::without_line_directives(g.sources[0]),
+                                            frontend::without_line_directives(g.sources[1])));
   if (driver.linked) engine_->release_program(driver.id);
   const frontend::ShaderFile files[2] = {{g.names[0], g.sources[0]}, {g.names[1], g.sources[1]}};
   frontend::take_driver_columns(g.diagnostics, driver_diagnostics(driver, g.names[0], g.names[1]), &files[0],
@@ -286,8 +315,8 @@ bool Session::check_interface(Grading& g) {
 bool Session::build(Grading& g) {
   StageTimer compile_timer(&StageTimes::compile);
   const engine::ProgramBuild build =
-      engine_->build_program({frontend::without_line_directives(g.sources[0]),
-                              frontend::without_line_directives(g.sources[1]), g.color_output});
+      engine_->build_program(program_source(task_, frontend::without_line_directives(g.sources[0]),
+                                            frontend::without_line_directives(g.sources[1]), g.color_output));
   compile_timer.stop();
   if (build.linked) {
     g.program = build.id;

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "engine/engine.h"
+#include "frontend/frontend.h"
 #include "grader/grader.h"
 #include "plan/plan.h"
 #include "runner/render_store.h"
@@ -40,6 +41,7 @@ class Session {
   Session(const spec::Task& task, const CheckOptions& options) : task_(task), options_(options) {}
   // What open() does after the engine is made: each returns the reason the task is broken.
   Result<void> build_reference();
+  Result<void> check_declared_names(const frontend::Analysis& reference) const;
   Result<void> prepare_reference_passes();
 
   // One submission's way through check(): what each step found, for the next and the report.

@@ -126,7 +126,7 @@ Result<TaskVerification> verify_task(const spec::Task& whole_task, const std::ve
   // Term-scaling mutants: how small an error in each term the scenes catch. On some scenes only
   // a scaled term may pass, but is never blamed on another term.
   for (spec::Term term : plan::lighting_terms(task)) {
-    if (!plan::scalable(term)) continue;
+    if (!plan::scalable(task, term)) continue;
     for (float factor : kScalingFactors) {
       const Report report = (*session)->check_scaled(Submission{task.reference_dir, "", ""}, {term, factor});
       ScalingRow row{term, factor, false, {}};
@@ -174,8 +174,9 @@ Result<TaskVerification> verify_task(const spec::Task& whole_task, const std::ve
       if (together.contains(scene)) result.droppable_together.push_back(scene);
   }
 
-  // The reference means what the contract says: an independent CPU evaluation agrees with it.
-  if (oracle::knows_task(task.name)) {
+  // The reference means what the task declares: an independent CPU evaluation of its [model]
+  // agrees with it.
+  {
     std::map<std::size_t, scene::Mesh> meshes;
     const int size = (*session)->resolution();
     for (std::size_t s = 0; s < (*session)->setups().size(); ++s) {
@@ -189,7 +190,7 @@ Result<TaskVerification> verify_task(const spec::Task& whole_task, const std::ve
       for (const plan::Pass& pass : plan::standard_passes(task)) {
         const Image& reference = (*session)->reference_render(s, pass);
         const std::optional<Image> expected =
-            oracle::render(task.name, mesh->second, plan::pass_uniforms(setup, pass), size, size);
+            oracle::render(task, mesh->second, plan::pass_state(task, setup, pass), size, size);
         // The same tolerance the grader judges submissions with, sensitivity included.
         const spec::JudgedTerm* judged =
             pass.kind == plan::PassKind::isolated ? task.judged(pass.terms.front()) : nullptr;

@@ -23,31 +23,35 @@ glm::mat4 projection_matrix(const spec::Camera& camera, float aspect) {
   return glm::perspective(glm::radians(camera.fov_degrees), aspect, camera.near_plane, camera.far_plane);
 }
 
-glm::mat3 normal_matrix(const glm::mat4& model_view) { return glm::inverseTranspose(glm::mat3(model_view)); }
+glm::mat3 normal_matrix(const glm::mat4& matrix) { return glm::inverseTranspose(glm::mat3(matrix)); }
 
-UniformSet scene_uniforms(const spec::Scene& scene, const spec::Light& light, float aspect) {
-  const glm::mat4 view = view_matrix(scene.camera);
-  const glm::mat4 model_view = view * model_matrix(scene.model);
-  const spec::Material& m = scene.material;
-  const glm::vec3 direction = glm::normalize(glm::mat3(view) * glm::normalize(light.direction));
-  const glm::vec3 position = glm::vec3(view * glm::vec4(light.position, 1.0f));
-  return {
-      {"uProjectionMatrix", projection_matrix(scene.camera, aspect)},
-      {"uModelViewMatrix", model_view},
-      {"uNormalMatrix", normal_matrix(model_view)},
-      {"uKa", m.ka},
-      {"uKd", m.kd},
-      {"uKs", m.ks},
-      {"uKe", m.ke},
-      {"uShininess", m.shininess},
-      {"uLightAmbient", light.ambient},
-      {"uLightDiffuse", light.diffuse},
-      {"uLightSpecular", light.specular},
-      {"uLightPosition", position},
-      {"uLightDirection", direction},
-      {"uSpotCosCutoff", std::cos(glm::radians(light.spot_cutoff_degrees))},
-      {"uSpotExponent", light.spot_exponent},
-  };
+SceneState scene_state(const spec::Scene& scene, const spec::LightSetup& setup, float aspect,
+                       spec::Space space) {
+  SceneState state;
+  state.space = space;
+  state.projection = projection_matrix(scene.camera, aspect);
+  state.view = view_matrix(scene.camera);
+  state.model = model_matrix(scene.model);
+  state.model_view = state.view * state.model;
+  const bool in_view = space == spec::Space::view;
+  state.normal_matrix = normal_matrix(in_view ? state.model_view : state.model);
+  state.camera_position = in_view ? glm::vec3(0.0f) : scene.camera.eye;
+  state.material = scene.material;
+  for (const spec::Light& light : setup.lights) {
+    LightState l;
+    l.kind = light.kind;
+    l.direction = in_view ? glm::normalize(glm::mat3(state.view) * glm::normalize(light.direction))
+                          : glm::normalize(light.direction);
+    l.position = in_view ? glm::vec3(state.view * glm::vec4(light.position, 1.0f)) : light.position;
+    l.ambient = light.ambient;
+    l.diffuse = light.diffuse;
+    l.specular = light.specular;
+    l.spot_cos_cutoff = std::cos(glm::radians(light.spot_cutoff_degrees));
+    l.spot_exponent = light.spot_exponent;
+    l.attenuation = light.attenuation;
+    state.lights.push_back(l);
+  }
+  return state;
 }
 
 }  // namespace grader::scene

@@ -23,6 +23,15 @@ std::string memory_problem(const Task& task, int resolution, std::size_t memory_
 // `what` names it in messages.
 Result<std::string> read_toml_file(const std::string& path, const std::string& what);
 
+// A role the declared model needs for the task's judged terms and light setups, for one light
+// slot, and why (in words for an error message).
+struct NeededRole {
+  Role role;
+  int light = 0;
+  std::string why;
+};
+std::vector<NeededRole> needed_roles(const Task& task);
+
 // Reads and validates a task file and its mistake library (mistakes/ beside it). Every problem
 // names the file, line and column.
 Result<Task> load_task(const std::string& spec_path);

@@ -14,7 +14,6 @@
 
 #include "core/input_file.h"
 #include "core/limits.h"
-#include "spec/contract.h"
 #include "spec/task.h"
 
 namespace grader::spec {
@@ -144,6 +143,11 @@ class Reader {
     return out;
   }
 
+  bool boolean(const toml::node& node, const std::string& what) const {
+    if (auto value = node.value<bool>()) return *value;
+    error(node, what + " must be true or false");
+  }
+
   std::vector<std::string> strings(const toml::node& node, const std::string& what) const {
     const toml::array* array = node.as_array();
     if (array == nullptr) error(node, what + " must be a list of strings");
@@ -251,14 +255,15 @@ Material read_material(const Reader& r, const toml::node& node) {
   return material;
 }
 
-Light read_light(const Reader& r, const std::string& name, const toml::node& node) {
+// One light of a setup. With one light colour for every term (`shared_colour`) it gives
+// `colour`; otherwise its intensity per term.
+Light read_light(const Reader& r, const std::string& what, const toml::node& node, bool shared_colour) {
   Light light;
-  light.name = name;
   light.where = r.where(node);
-  const std::string what = "light '" + name + "'";
   const toml::table& t = r.table(node, what);
   r.only_keys(t, what,
-              {"type", "direction", "position", "ambient", "diffuse", "specular", "cutoff", "exponent"});
+              {"type", "direction", "position", "ambient", "diffuse", "specular", "colour", "cutoff",
+               "exponent", "attenuation"});
   const std::string kind = r.string(required(r, t, "type", what), what + ".type");
   if (kind == "directional")
     light.kind = LightKind::directional;
@@ -279,9 +284,23 @@ Light read_light(const Reader& r, const std::string& name, const toml::node& nod
     light.position = r.vec3(required(r, t, "position", what), what + ".position");
   else if (t.get("position"))
     r.error(*t.get("position"), "a directional light has no position (give its direction)");
-  if (auto* n = t.get("ambient")) light.ambient = r.colour(*n, what + ".ambient");
-  if (auto* n = t.get("diffuse")) light.diffuse = r.colour(*n, what + ".diffuse");
-  if (auto* n = t.get("specular")) light.specular = r.colour(*n, what + ".specular");
+  if (shared_colour) {
+    for (const char* key : {"ambient", "diffuse", "specular"})
+      if (t.get(key))
+        r.error(*t.get(key), std::string("this task has one light colour for every term (light_colour in "
+                                         "[interface.uniforms]): give the light's colour, not its ") +
+                                 key + " intensity");
+    if (auto* n = t.get("colour"))
+      light.ambient = light.diffuse = light.specular = r.colour(*n, what + ".colour");
+  } else {
+    if (t.get("colour"))
+      r.error(*t.get("colour"),
+              "this task gives each term its own light intensity (ambient, diffuse, specular); a single "
+              "colour needs the role light_colour in [interface.uniforms]");
+    if (auto* n = t.get("ambient")) light.ambient = r.colour(*n, what + ".ambient");
+    if (auto* n = t.get("diffuse")) light.diffuse = r.colour(*n, what + ".diffuse");
+    if (auto* n = t.get("specular")) light.specular = r.colour(*n, what + ".specular");
+  }
   if (light.kind == LightKind::spot) {
     if (auto* n = t.get("cutoff"))
       light.spot_cutoff_degrees = static_cast<float>(r.number_in(*n, what + ".cutoff", 0.0, 90.0));
@@ -291,7 +310,215 @@ Light read_light(const Reader& r, const std::string& name, const toml::node& nod
     for (const char* key : {"cutoff", "exponent"})
       if (t.get(key)) r.error(*t.get(key), std::string("only a spot light has a ") + key);
   }
+  if (auto* n = t.get("attenuation")) {
+    if (light.kind == LightKind::directional)
+      r.error(*n, "a directional light is infinitely far: it has no attenuation");
+    light.attenuation = r.vec3(*n, what + ".attenuation", 1e6, 0.0);
+    if (light.attenuation.x <= 0.0f)
+      r.error(*n, what +
+                      ".attenuation's constant part (its first number) must be above 0, so that the light "
+                      "stays finite on the light itself");
+  }
   return light;
+}
+
+// A light setup: one light (a table) or several ([[lights.NAME]], an array of tables).
+LightSetup read_light_setup(const Reader& r, const std::string& name, const toml::node& node,
+                            bool shared_colour) {
+  LightSetup setup;
+  setup.name = name;
+  setup.where = r.where(node);
+  const std::string what = "light '" + name + "'";
+  if (const toml::array* several = node.as_array()) {
+    if (several->empty()) r.error(node, what + " must have at least one light");
+    for (std::size_t i = 0; i < several->size(); ++i)
+      setup.lights.push_back(read_light(r, what + " (its light " + std::to_string(i + 1) + ")",
+                                        *several->get(i), shared_colour));
+  } else {
+    setup.lights.push_back(read_light(r, what, node, shared_colour));
+  }
+  return setup;
+}
+
+// [interface]: the space the shaders light in, the GLSL name of every value the grader sets
+// ([interface.uniforms]: role = "name", or a list of names, one per light, for a per-light
+// role), the attributes, the colour output and the uniforms a submission must use.
+Interface read_interface(const Reader& r, const toml::node& node) {
+  Interface in;
+  in.where = r.where(node);
+  const toml::table& t = r.table(node, "[interface]");
+  r.only_keys(t, "[interface]", {"space", "output", "required_uniforms", "uniforms", "attributes"});
+  if (auto* n = t.get("space")) {
+    const std::string space = r.string(*n, "interface.space");
+    if (space == "view")
+      in.space = Space::view;
+    else if (space == "world")
+      in.space = Space::world;
+    else
+      r.error(*n, "unknown space '" + space + "' (choose view or world)");
+  }
+  if (auto* n = t.get("output")) in.output = r.string(*n, "interface.output");
+
+  const toml::node& uniforms_node = required(r, t, "uniforms", "[interface]");
+  const toml::table& uniforms = r.table(uniforms_node, "[interface.uniforms]");
+  std::string role_list;
+  for (const RoleInfo& info : roles()) role_list += (role_list.empty() ? "" : ", ") + std::string(info.name);
+  // Each role's names, by light.
+  std::vector<std::pair<const RoleInfo*, const toml::node*>> per_light;
+  auto declare = [&](Role role, int light, const toml::node& name_node) {
+    UniformBinding binding{role, light,
+                           r.string(name_node, "interface.uniforms." + std::string(role_info(role).name)),
+                           r.where(name_node)};
+    if (const UniformBinding* earlier = in.find_name(binding.name))
+      r.error(name_node, "'" + binding.name + "' is declared twice: for " + role_info(role).name +
+                             " here and for " + role_info(earlier->role).name + " at line " +
+                             std::to_string(earlier->where.line) + " (one GLSL name carries one value)");
+    in.uniforms.push_back(std::move(binding));
+  };
+  for (const auto& [key, value] : uniforms) {
+    const std::string name(key.str());
+    const std::optional<Role> role = parse_role(name);
+    if (!role)
+      r.error(value, "unknown role '" + name + "' in [interface.uniforms] (the roles: " + role_list + ")");
+    const RoleInfo& info = role_info(*role);
+    if (const toml::array* names = value.as_array()) {
+      if (!info.per_light)
+        r.error(value, "'" + name + "' is one value, not one per light: give one GLSL name, not a list");
+      if (names->empty()) r.error(value, "'" + name + "' must name at least one GLSL uniform");
+      // "" for a light that has none (a directional light has no position).
+      for (std::size_t i = 0; i < names->size(); ++i)
+        if (names->get(i)->value<std::string>() != std::string())
+          declare(*role, static_cast<int>(i), *names->get(i));
+      in.light_slots = std::max(in.light_slots, static_cast<int>(names->size()));
+    } else {
+      declare(*role, 0, value);
+      if (info.per_light) in.light_slots = std::max(in.light_slots, 1);
+    }
+    if (info.per_light) per_light.emplace_back(&info, &value);
+  }
+  // Every per-light role names every light.
+  for (const auto& [info, value] : per_light) {
+    const int count = value->as_array() ? static_cast<int>(value->as_array()->size()) : 1;
+    if (count != in.light_slots)
+      r.error(*value, std::string("'") + info->name + "' names " + std::to_string(count) + " light" +
+                          (count == 1 ? "" : "s") + ", but other per-light roles name " +
+                          std::to_string(in.light_slots) + ": give every per-light role one name per light");
+  }
+  for (Role pair : {Role::light_ambient, Role::light_diffuse, Role::light_specular})
+    if (in.shared_light_colour() && in.find(pair))
+      r.error(uniforms_node,
+              std::string("[interface.uniforms] has both light_colour (one colour for every term) "
+                          "and ") +
+                  role_info(pair).name + ": choose one colour or one intensity per term");
+
+  const toml::node& attributes_node = required(r, t, "attributes", "[interface]");
+  const toml::table& attributes = r.table(attributes_node, "[interface.attributes]");
+  r.only_keys(attributes, "[interface.attributes]", {"position", "normal"});
+  auto attribute = [&](const char* key) {
+    const toml::node& n = required(r, attributes, key, "[interface.attributes]");
+    AttributeBinding binding;
+    binding.where = r.where(n);
+    if (n.is_integer())
+      binding.location = r.integer_in(n, std::string("interface.attributes.") + key, 0, 15);
+    else
+      binding.name = r.string(n, std::string("interface.attributes.") + key + " (a name or a location)");
+    return binding;
+  };
+  in.position = attribute("position");
+  in.normal = attribute("normal");
+  if (in.position.location >= 0 && in.position.location == in.normal.location)
+    r.error(*attributes.get("normal"), "the position and the normal cannot share a location");
+  if (!in.position.name.empty() && in.position.name == in.normal.name)
+    r.error(*attributes.get("normal"), "the position and the normal cannot share a name");
+
+  if (auto* u = t.get("required_uniforms")) {
+    in.required_uniforms = r.strings(*u, "interface.required_uniforms");
+    // A misspelt name would be reported as unused in every submission, the reference too.
+    for (std::size_t i = 0; i < in.required_uniforms.size(); ++i)
+      if (in.find_name(in.required_uniforms[i]) == nullptr)
+        r.error(*u->as_array()->get(i), "'" + in.required_uniforms[i] +
+                                            "' is not declared in [interface.uniforms], so the grader never "
+                                            "sets it");
+  }
+  return in;
+}
+
+// [model]: the lighting model the reference implements.
+Model read_model(const Reader& r, const toml::node& node) {
+  Model model;
+  model.where = r.where(node);
+  const toml::table& t = r.table(node, "[model]");
+  r.only_keys(t, "[model]",
+              {"lighting", "highlight", "highlight_gated", "shading", "attenuation", "ambient_attenuated"});
+  const std::string lighting = r.string(required(r, t, "lighting", "[model]"), "model.lighting");
+  if (lighting == "headlight")
+    model.headlight = true;
+  else if (lighting != "phong")
+    r.error(*t.get("lighting"),
+            "unknown lighting '" + lighting +
+                "' (choose phong: the judged terms of the Phong model summed; or headlight: "
+                "kd / 4 to kd by |n.v|)");
+  if (auto* n = t.get("highlight")) {
+    const std::string highlight = r.string(*n, "model.highlight");
+    if (highlight == "phong")
+      model.highlight = Highlight::phong;
+    else if (highlight == "blinn")
+      model.highlight = Highlight::blinn;
+    else
+      r.error(*n, "unknown highlight '" + highlight + "' (choose phong: pow(r.v, s); or blinn: pow(n.h, s))");
+  }
+  if (auto* n = t.get("highlight_gated")) model.highlight_gated = r.boolean(*n, "model.highlight_gated");
+  if (auto* n = t.get("shading")) {
+    const std::string shading = r.string(*n, "model.shading");
+    if (shading == "fragment")
+      model.shading = Shading::fragment;
+    else if (shading == "vertex")
+      model.shading = Shading::vertex;
+    else if (shading == "face")
+      model.shading = Shading::face;
+    else
+      r.error(*n, "unknown shading '" + shading + "' (choose fragment, vertex or face)");
+  }
+  if (auto* n = t.get("attenuation")) model.attenuation = r.boolean(*n, "model.attenuation");
+  if (auto* n = t.get("ambient_attenuated"))
+    model.ambient_attenuated = r.boolean(*n, "model.ambient_attenuated");
+  return model;
+}
+
+// The first role the declared model needs that [interface.uniforms] does not declare is an
+// error at the table; a light with an attenuation that the model does not apply, at the light.
+void check_needed_roles(const Reader& r, const toml::node& uniforms_node, const Task& task) {
+  const Interface& in = task.interface;
+  if (!in.find(Role::model_view) && !(in.find(Role::model) && in.find(Role::view)))
+    r.error(uniforms_node,
+            "[interface.uniforms] needs 'model_view', or both 'model' and 'view', so that the object can be "
+            "placed");
+  if (in.find(Role::spot_cos_cutoff) && in.find(Role::spot_cutoff_degrees))
+    r.error(uniforms_node,
+            "[interface.uniforms] gives the spot cone twice (spot_cos_cutoff and "
+            "spot_cutoff_degrees): keep the one the course framework sets");
+  std::size_t most_lights = 0;
+  for (const LightSetup& setup : task.lights) {
+    most_lights = std::max(most_lights, setup.lights.size());
+    for (const Light& light : setup.lights)
+      if (light.attenuation != glm::vec3(1.0f, 0.0f, 0.0f) && !task.model.attenuation)
+        throw SpecError{
+            {light.where, "light '" + setup.name +
+                              "' has an attenuation, but [model] does not say attenuation = true: the "
+                              "reference would be held to a light that does not fade"}};
+  }
+  if (!task.model.headlight && static_cast<int>(most_lights) > std::max(in.light_slots, 1))
+    r.error(uniforms_node, "a light setup has " + std::to_string(most_lights) +
+                               " lights, but the per-light roles of [interface.uniforms] name " +
+                               std::to_string(in.light_slots) +
+                               ": give each one a list of names, one per light");
+  for (const NeededRole& needed : needed_roles(task)) {
+    if (in.find(needed.role, needed.light)) continue;
+    if (needed.role == Role::spot_cos_cutoff && in.find(Role::spot_cutoff_degrees, needed.light)) continue;
+    const std::string which = needed.light > 0 ? " of light " + std::to_string(needed.light + 1) : "";
+    r.error(uniforms_node, std::string("[interface.uniforms] needs '") + role_info(needed.role).name + "'" +
+                               which + " (" + needed.why + "): name the GLSL uniform that carries it");
+  }
 }
 
 Task read_task(const Reader& r, const toml::table& root) {
@@ -300,8 +527,8 @@ Task read_task(const Reader& r, const toml::table& root) {
   task.spec_path = r.path();
   task.folder = base_dir.string();
   r.only_keys(root, "the task file",
-              {"name", "title", "max_score", "resolution", "files", "reference", "interface", "terms",
-               "tolerance", "lights", "scenes"});
+              {"name", "title", "max_score", "resolution", "files", "reference", "interface", "model",
+               "terms", "tolerance", "lights", "scenes"});
   task.name = r.string(required(r, root, "name", "the task file"), "name");
   if (auto* n = root.get("title")) task.title = r.string(*n, "title");
   if (auto* n = root.get("max_score")) task.max_score = r.number_in(*n, "max_score", 0.0, 1e6);
@@ -328,22 +555,9 @@ Task read_task(const Reader& r, const toml::table& root) {
     r.error(folder, "the reference folder '" + task.reference_dir + "' does not exist");
   task.reference_where = r.where(folder);
 
-  if (auto* n = root.get("interface")) {
-    const toml::table& t = r.table(*n, "[interface]");
-    r.only_keys(t, "[interface]", {"required_uniforms"});
-    if (auto* u = t.get("required_uniforms")) {
-      task.required_uniforms = r.strings(*u, "interface.required_uniforms");
-      // A misspelt name would be reported as unused in every submission, the reference too.
-      for (std::size_t i = 0; i < task.required_uniforms.size(); ++i) {
-        if (find_contract_uniform(task.required_uniforms[i]) != nullptr) continue;
-        std::string known;
-        for (const ContractUniform& c : kContractUniforms)
-          known += (known.empty() ? "" : ", ") + std::string(c.name);
-        r.error(*u->as_array()->get(i), "'" + task.required_uniforms[i] +
-                                            "' is not a uniform the grader sets (it sets " + known + ")");
-      }
-    }
-  }
+  const toml::node& interface_node = required(r, root, "interface", "the task file");
+  task.interface = read_interface(r, interface_node);
+  task.model = read_model(r, required(r, root, "model", "the task file"));
 
   if (auto* n = root.get("tolerance")) {
     const toml::table& t = r.table(*n, "[tolerance]");
@@ -376,7 +590,9 @@ Task read_task(const Reader& r, const toml::table& root) {
             [&](const JudgedTerm& a, const JudgedTerm& b) { return rank(a.term) < rank(b.term); });
 
   const toml::table& lights = r.table(required(r, root, "lights", "the task file"), "[lights]");
-  for (const auto& [key, value] : lights) task.lights.push_back(read_light(r, std::string(key.str()), value));
+  for (const auto& [key, value] : lights)
+    task.lights.push_back(
+        read_light_setup(r, std::string(key.str()), value, task.interface.shared_light_colour()));
   if (task.lights.empty()) r.error(lights, "[lights] must define at least one light setup");
 
   const toml::node& scenes_node = required(r, root, "scenes", "the task file");
@@ -405,6 +621,7 @@ Task read_task(const Reader& r, const toml::table& root) {
                                  "', which [lights] does not define");
     task.scenes.push_back(std::move(scene));
   }
+  check_needed_roles(r, *interface_node.as_table()->get("uniforms"), task);
   if (std::string problem = memory_problem(task, task.resolution, kDefaultMemoryBytes); !problem.empty())
     r.error(root.get("resolution") ? *root.get("resolution") : scenes_node, problem);
   return task;
@@ -480,6 +697,72 @@ Result<std::vector<Mistake>> load_mistakes(const Task& task) {
 
 }  // namespace
 
+std::vector<NeededRole> needed_roles(const Task& task) {
+  const Interface& in = task.interface;
+  std::vector<NeededRole> out;
+  auto need = [&](Role role, std::string why, int light = 0) {
+    for (const NeededRole& n : out)
+      if (n.role == role && n.light == light) return;
+    out.push_back({role, light, std::move(why)});
+  };
+  need(Role::projection, "every position is projected");
+  if (in.find(Role::model_view)) {
+    need(Role::model_view, "the object is placed with it");
+  } else {
+    need(Role::model, "the object is placed with it");
+    need(Role::view, "the object is placed with it");
+  }
+  const bool specular = task.judged(Term::specular) != nullptr;
+  if (in.space == Space::world) {
+    need(Role::model, "this task lights in world space");
+    if (specular || task.model.headlight)
+      need(Role::camera_position, "in world space the view vector starts at the camera");
+  }
+  if (task.model.headlight) {
+    need(Role::kd, "the headlight shades with kd");
+    return out;
+  }
+  for (Term term : kLightingTerms) {
+    if (!task.judged(term)) continue;
+    const std::string why = std::string("the task judges the ") + term_name(term) + " term";
+    for (const RoleInfo& info : roles())
+      if (info.term == term && !info.per_light) need(info.role, why);
+  }
+  for (const LightSetup& setup : task.lights)
+    for (std::size_t i = 0; i < setup.lights.size(); ++i) {
+      const Light& light = setup.lights[i];
+      const int slot = static_cast<int>(i);
+      const std::string why =
+          std::string("light '") + setup.name + "' has a " + light_kind_name(light.kind) + " light";
+      for (Term term : {Term::ambient, Term::diffuse, Term::specular}) {
+        if (!task.judged(term)) continue;
+        const std::string judged = std::string("the task judges the ") + term_name(term) + " term";
+        if (in.shared_light_colour()) {
+          need(Role::light_colour, judged, slot);
+          continue;
+        }
+        for (const RoleInfo& info : roles())
+          if (info.term == term && info.per_light) need(info.role, judged, slot);
+      }
+      // Where the light is matters to the terms that depend on it.
+      const bool placed = task.judged(Term::diffuse) || task.judged(Term::specular) ||
+                          (task.judged(Term::ambient) && task.model.ambient_attenuated);
+      if (!placed) continue;
+      if (light.kind == LightKind::directional) need(Role::light_direction, why, slot);
+      if (light.kind != LightKind::directional) need(Role::light_position, why, slot);
+      if (light.kind == LightKind::spot) {
+        need(Role::spot_direction, why, slot);
+        need(Role::spot_exponent, why, slot);
+        need(in.find(Role::spot_cutoff_degrees, slot) ? Role::spot_cutoff_degrees : Role::spot_cos_cutoff,
+             why, slot);
+      }
+      if (task.model.attenuation && light.kind != LightKind::directional)
+        for (Role role : {Role::attenuation_constant, Role::attenuation_linear, Role::attenuation_quadratic})
+          need(role, "[model] has attenuation = true", slot);
+    }
+  return out;
+}
+
 std::string setup_label(const SetupName& name) { return name.empty() ? "" : name.scene + "/" + name.light; }
 
 const char* term_name(Term term) {
@@ -522,8 +805,8 @@ const JudgedTerm* Task::judged(Term term) const {
   return nullptr;
 }
 
-const Light* Task::light(const std::string& light_name) const {
-  for (const Light& entry : lights)
+const LightSetup* Task::light(const std::string& light_name) const {
+  for (const LightSetup& entry : lights)
     if (entry.name == light_name) return &entry;
   return nullptr;
 }

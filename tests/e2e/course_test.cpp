@@ -1,0 +1,98 @@
+// Other courses' conventions, from their task files alone (tests/data/course-*): a course that
+// lights in world space with the matrices apart, a material struct, two lights of fixed kinds
+// (one fading with distance), attributes by location and a named output; and a course whose
+// light has one colour for every term. Each is verified like a shipped task (samples, library,
+// CPU oracle of the declared model), and a student's shader is graded in the course's names.
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "command.h"
+
+namespace grader::testing {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kData = std::string(GRADER_SOURCE_DIR) + "/tests/data/";
+
+CommandResult verify_course(const std::string& course) {
+  return run_grader("verify " + kData + course + " --samples " + kData + course + "/submissions --no-cache");
+}
+
+TEST(Courses, AWorldSpaceCourseWithTwoLightsAndAttenuationVerifies) {
+  const CommandResult r = verify_course("course-world");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find(" passed, 0 failed"), std::string::npos) << r.output;
+  // Its correct alternative (lighting in view space) passes, each mistake gets its own terms,
+  // and the CPU oracle of the declared model (Blinn-Phong, attenuation, two lights) agrees.
+  EXPECT_NE(r.output.find("ok    correct-view-space"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("ok    mistake-sun-ignored"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("reference against the CPU oracle"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("one light colour"), std::string::npos) << r.output;
+}
+
+TEST(Courses, ACourseWithOneLightColourVerifiesAndSaysWhatItCannotTellApart) {
+  const CommandResult r = verify_course("course-colour");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("task course-colour: one light colour for every term"), std::string::npos)
+      << r.output;
+}
+
+// The student's feedback speaks the course's names: its struct members and its matrices.
+TEST(Courses, FeedbackUsesTheCoursesOwnNames) {
+  const CommandResult r =
+      run_grader("check " + kData + "course-world " + kData +
+                 "course-world/submissions/course-world/mistake-phong-for-blinn --no-cache");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("material.specular * uLamp.specular"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("h = normalize(l + v)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("normalize(uEye - p)"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("uKs"), std::string::npos) << r.output;
+}
+
+// A misspelt declaration, or one of the wrong type, is the task author's error at its line.
+TEST(Courses, ADeclaredNameTheReferenceLacksOrOfTheWrongTypeIsAnErrorAtItsLine) {
+  const fs::path dir = fs::temp_directory_path() / ("grader-course-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  fs::copy(kData + "course-world/reference", dir / "reference");
+  std::ifstream in(kData + "course-world/task.toml");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto line_of = [&](const std::string& t, const std::string& needle) {
+    return std::to_string(1 + std::count(t.begin(), t.begin() + static_cast<long>(t.find(needle)), '\n'));
+  };
+  const auto replaced = [](std::string t, const std::string& from, const std::string& to) {
+    for (auto at = t.find(from); at != std::string::npos; at = t.find(from, at + to.size()))
+      t.replace(at, from.size(), to);
+    return t;
+  };
+  {
+    const std::string misspelt = replaced(text, "\"material.diffuse\"", "\"material.difuse\"");
+    std::ofstream(dir / "task.toml") << misspelt;
+    const CommandResult r = run_grader("verify " + dir.string() + " --no-cache");
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_NE(r.output.find("task.toml:" + line_of(misspelt, "kd = ")), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("uses no uniform 'material.difuse'"), std::string::npos) << r.output;
+  }
+  {
+    // kd and shininess swapped: kd, a vec3, declared as the float.
+    std::string swapped = replaced(text, "kd = \"material.diffuse\"", "kd = \"material.SHININESS\"");
+    swapped = replaced(swapped, "shininess = \"material.shininess\"", "shininess = \"material.diffuse\"");
+    swapped = replaced(swapped, "material.SHININESS", "material.shininess");
+    std::ofstream(dir / "task.toml") << swapped;
+    const CommandResult r = run_grader("verify " + dir.string() + " --no-cache");
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_NE(r.output.find("task.toml:" + line_of(swapped, "kd = ")), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("'material.shininess' is a float in the reference"), std::string::npos)
+        << r.output;
+    EXPECT_NE(r.output.find("but kd is a vec3"), std::string::npos) << r.output;
+  }
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace grader::testing
