@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -92,6 +93,35 @@ TEST(Courses, ADeclaredNameTheReferenceLacksOrOfTheWrongTypeIsAnErrorAtItsLine) 
     EXPECT_NE(r.output.find("but kd is a vec3"), std::string::npos) << r.output;
   }
   fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace grader::testing
+
+namespace grader::testing {
+namespace {
+
+// `grader mutate phong`: every mutant graded; the figures in JSON; the survivors explained.
+TEST(Mutate, PhongsMutantsAreKilledOrExplained) {
+  const CommandResult r = run_grader("mutate phong --json - --no-cache");
+  EXPECT_EQ(r.exit_code, 0) << r.output;  // no blind spot
+  const auto json_start = r.output.find("[\n");
+  ASSERT_NE(json_start, std::string::npos) << r.output;
+  const nlohmann::json runs = nlohmann::json::parse(r.output.substr(json_start));
+  ASSERT_EQ(runs.size(), 1u);
+  const nlohmann::json& phong = runs[0];
+  EXPECT_EQ(phong["task"], "phong");
+  EXPECT_GE(phong["all"]["mutants"].get<int>(), 40);
+  EXPECT_EQ(phong["all"]["blind_spots"], 0);
+  EXPECT_EQ(phong["all"]["invalid"], 0);
+  EXPECT_GE(phong["operators"].size(), 10u);
+  std::map<std::string, std::string> fate;
+  for (const nlohmann::json& m : phong["mutants"]) fate[m["change"].get<std::string>()] = m["fate"];
+  // reflect(-l, -n) is reflect(-l, n): the same highlight.
+  EXPECT_EQ(fate["fragment line 60: n -> -n"], "equivalent");
+  // A tenth of the ambient term is under the 3/255 floor.
+  EXPECT_EQ(fate["fragment line 68: ambient -> (0.9 * ambient)"], "below tolerance");
+  EXPECT_EQ(fate["fragment line 51: max(nDotL, 0.0) -> nDotL"], "killed");
 }
 
 }  // namespace

@@ -89,8 +89,8 @@ TEST(TermScaling, EveryTermScaledByThreeQuartersIsWrongAndNothingElse) {
       EXPECT_TRUE(wrong.empty() || wrong == std::set<spec::Term>{m.term});
       // verify's term-scaling mutant, the reference drawn with the term's coefficient scaled,
       // is judged as this shader is: the two are the same mutant.
-      const Report scaled = (*session)->check_scaled(Submission{task->reference_dir, "", ""},
-                                                     {m.term, std::stof(m.scale)});
+      const Report scaled =
+          (*session)->check_scaled(Submission{task->reference_dir, "", ""}, {m.term, std::stof(m.scale)});
       std::set<spec::Term> scaled_wrong;
       for (const TermReport& t : scaled.terms)
         if (t.status == TermStatus::wrong) scaled_wrong.insert(t.term);
@@ -110,13 +110,13 @@ TEST(TermScaling, EveryTermScaledByThreeQuartersIsWrongAndNothingElse) {
   }
   EXPECT_EQ(mutants_075, 25u);
   // A tenth less of a term is caught wherever it shows: every diffuse, specular and emission
-  // term but Gouraud's highlight (spread over the triangles, a tenth of it stays within the
-  // tolerance), and the ambient term only in the ambient task (elsewhere k_a * i_a is near
-  // 0.075, a tenth of which is under the 3/255 absolute tolerance).
+  // term (Gouraud's highlight by its fine-sphere scene, added when `grader mutate` found it
+  // missed), and the ambient term only in the ambient task (elsewhere k_a * i_a is near 0.075,
+  // a tenth of which is under the 3/255 absolute tolerance).
   EXPECT_EQ(missed_09,
             (std::set<std::string>{"blinn-ambient-0.9", "diffuse-ambient-0.9", "emission-ambient-0.9",
-                                   "flat-ambient-0.9", "gouraud-ambient-0.9", "gouraud-specular-0.9",
-                                   "phong-ambient-0.9", "point-ambient-0.9", "spot-ambient-0.9"}));
+                                   "flat-ambient-0.9", "gouraud-ambient-0.9", "phong-ambient-0.9",
+                                   "point-ambient-0.9", "spot-ambient-0.9"}));
   EXPECT_EQ(caught_09 + missed_09.size(), mutants_09);
   fs::remove_all(root);
 }

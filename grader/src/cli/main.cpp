@@ -23,12 +23,14 @@
 #include "report/html.h"
 #include "report/json.h"
 #include "report/junit.h"
+#include "report/mutation_table.h"
 #include "report/summary.h"
 #include "report/text.h"
 #include "report/verify_table.h"
 #include "runner/bulk.h"
 #include "runner/isolate.h"
 #include "runner/merge.h"
+#include "runner/mutate.h"
 #include "runner/samples.h"
 #include "runner/unfinished.h"
 #include "runner/verify.h"
@@ -511,6 +513,68 @@ CLI::App* add_verify(CLI::App& app, VerifyArgs& v) {
   return verify;
 }
 
+struct MutateArgs {
+  std::vector<std::string> tasks;
+  std::string backend = "egl", json_path;
+  std::string cache_dir = grader::default_cache_dir();
+  bool no_cache = false;
+};
+
+CLI::App* add_mutate(CLI::App& app, MutateArgs& m) {
+  CLI::App* mutate = app.add_subcommand(
+      "mutate", "Mutation testing: grade one-change mutants of the reference and say which the scenes miss.");
+  mutate->add_option("TASK", m.tasks, "task folders, or names of tasks under tasks/ (default: all)");
+  mutate->add_option("--json", m.json_path, "also write the figures and every mutant as JSON (- for stdout)");
+  mutate->add_option("--backend", m.backend, "egl (default), egl-device or osmesa");
+  mutate->add_option("--cache", m.cache_dir, "keep renders of the reference here")->capture_default_str();
+  mutate->add_flag("--no-cache", m.no_cache, "render everything afresh and keep nothing");
+  return mutate;
+}
+
+// `grader mutate TASK...`: a line per mutant, the figures per operator, and JSON if asked.
+// Exit 1 when some mutant is a blind spot of the task's scenes.
+int run_mutate(const MutateArgs& m) {
+  auto backend = grader::engine::parse_backend(m.backend);
+  if (!backend) return grader_error(backend.error());
+  grader::CheckOptions options;
+  options.backend = *backend;
+  options.cache_dir = m.no_cache ? "" : m.cache_dir;
+  std::ostream& text = m.json_path == "-" ? std::cerr : std::cout;
+  nlohmann::json all = nlohmann::json::array();
+  bool blind_spots = false;
+  const std::vector<std::string> tasks = m.tasks.empty() ? grader::list_tasks() : m.tasks;
+  if (tasks.empty()) return grader_error("no tasks found");
+  for (const std::string& name : tasks) {
+    auto task = grader::load_task(name);
+    if (!task) return grader_error(task.error());
+    text << "task " << task->name << ": mutants of the reference\n";
+    std::vector<grader::report::MutantRow> rows;
+    auto run = grader::runner::mutate_task(*task, options, [&](const grader::runner::MutantOutcome& o) {
+      grader::report::MutantRow row{grader::frontend::operator_name(o.mutant.op),
+                                    o.mutant.description(),
+                                    grader::runner::fate_name(o.fate),
+                                    o.verdict,
+                                    o.wrong,
+                                    o.killer,
+                                    o.seconds};
+      text << grader::report::mutant_line(row) << std::flush;
+      rows.push_back(std::move(row));
+    });
+    if (!run) return grader_error(run.error());
+    text << grader::report::mutation_summary(task->name, rows, run->seconds, run->battery_setups);
+    all.push_back(grader::report::mutation_json(task->name, rows, run->seconds, run->battery_setups));
+    for (const grader::report::MutantRow& row : rows) blind_spots = blind_spots || row.fate == "blind spot";
+  }
+  if (!m.json_path.empty()) {
+    const std::string json = all.dump(2) + "\n";
+    if (m.json_path == "-")
+      std::cout << json;
+    else if (auto written = grader::report::write_file_atomically(m.json_path, json); !written)
+      return grader_error(written.error());
+  }
+  return blind_spots ? kFail : kPass;
+}
+
 CLI::App* add_grade(CLI::App& app, GradeArgs& g) {
   CLI::App* grade = app.add_subcommand("grade", "Grade a whole class: one sub-folder per student.");
   grade->add_option("TASK", g.task, "task folder, or the name of one under tasks/")->required();
@@ -618,6 +682,8 @@ static int run(int argc, char** argv) {
   CLI::App* verify = add_verify(app, v);
   GradeArgs g;
   CLI::App* grade = add_grade(app, g);
+  MutateArgs mu;
+  CLI::App* mutate = add_mutate(app, mu);
   std::string merge_dir;
   CLI::App* merge = app.add_subcommand("merge", "Build the class summary from the reports of every shard.");
   merge->add_option("DIR", merge_dir, "the --out folder the shards wrote into")->required();
@@ -638,6 +704,7 @@ static int run(int argc, char** argv) {
   if (bench_render->parsed())
     return grader::bench::render_one(r.task, r.folder, r.setup, r.pass, r.resolution, r.out);
   if (verify->parsed()) return run_verify(v, isatty(STDOUT_FILENO) != 0);
+  if (mutate->parsed()) return run_mutate(mu);
   return kGraderError;
 }
 

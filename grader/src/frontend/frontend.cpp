@@ -233,14 +233,14 @@ void check_version(const ShaderFile& file, const std::string& stage, std::vector
   out.push_back(std::move(d));
 }
 
+const EShMessages kMessages = static_cast<EShMessages>(EShMsgCascadingErrors);
+
+}  // namespace
+
 void init_glslang() {
   static std::once_flag once;
   std::call_once(once, [] { glslang::InitializeProcess(); });
 }
-
-const EShMessages kMessages = static_cast<EShMessages>(EShMsgCascadingErrors);
-
-}  // namespace
 
 std::string without_line_directives(const std::string& text) {
   static const std::regex directive(R"(^[ \t]*#[ \t]*line\b)");
@@ -333,8 +333,6 @@ void take_driver_columns(std::vector<Diagnostic>& diagnostics, const std::vector
   }
 }
 
-// Longer than a screen on purpose: glslang's shader and program objects must live until the
-// reflection has been read, so parse, link and reflection stay in one scope.
 const Variable* find_uniform(const std::vector<Variable>& uniforms, const std::string& name) {
   for (const Variable& u : uniforms)
     if (u.name == name) return &u;
@@ -351,6 +349,8 @@ const Variable* find_uniform(const std::vector<Variable>& uniforms, const std::s
   return nullptr;
 }
 
+// Longer than a screen on purpose: glslang's shader and program objects must live until the
+// reflection has been read, so parse, link and reflection stay in one scope.
 Analysis analyze(const ShaderFile& vertex, const ShaderFile& fragment) {
   init_glslang();
   Analysis result;

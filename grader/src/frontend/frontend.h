@@ -40,6 +40,9 @@ struct Analysis {
 
 Analysis analyze(const ShaderFile& vertex, const ShaderFile& fragment);
 
+// glslang's one set-up per process; every use of glslang calls it first.
+void init_glslang();
+
 // `text` with every `#line` directive left out of its line (the line stays, empty). `#line N`
 // makes a compiler number the lines after it from N, so its messages would name lines the file
 // does not have (even past 2^31, or through a macro, or inside `#if 0`); the grader compiles

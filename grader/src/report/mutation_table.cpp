@@ -1,0 +1,112 @@
+#include "report/mutation_table.h"
+
+#include <cstdio>
+#include <map>
+
+#include "report/names.h"
+
+namespace grader::report {
+namespace {
+
+struct Counts {
+  std::size_t mutants = 0, killed = 0, equivalent = 0, below = 0, blind_spots = 0, invalid = 0;
+  void add(const MutantRow& row) {
+    ++mutants;
+    if (row.fate == "killed") ++killed;
+    if (row.fate == "equivalent") ++equivalent;
+    if (row.fate == "below tolerance") ++below;
+    if (row.fate == "blind spot") ++blind_spots;
+    if (row.fate == "invalid") ++invalid;
+  }
+  // Killed of the mutants that could be killed: valid and not equivalent.
+  double score() const {
+    const std::size_t killable = killed + below + blind_spots;
+    return killable == 0 ? 1.0 : static_cast<double>(killed) / static_cast<double>(killable);
+  }
+};
+
+std::string terms_list(const std::set<spec::Term>& terms) {
+  std::string out = "[";
+  for (spec::Term t : terms) out += (out.size() > 1 ? "," : "") + std::string(spec::term_name(t));
+  return out + "]";
+}
+
+std::string counts_line(const std::string& label, const Counts& c) {
+  char text[256];
+  std::snprintf(text, sizeof text, "  %-18s %7zu %6zu %10zu %10zu %10zu %7zu  %5.1f%%\n", label.c_str(),
+                c.mutants, c.killed, c.equivalent, c.below, c.blind_spots, c.invalid, 100.0 * c.score());
+  return text;
+}
+
+}  // namespace
+
+std::string mutant_line(const MutantRow& row) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%-11s %-22s ", row.fate.c_str(),
+                row.fate == "killed" ? terms_list(row.wrong).c_str() : "");
+  std::string out = text + row.description;
+  if (row.fate == "blind spot") out += "  (the battery's " + spec::setup_label(row.killer) + " catches it)";
+  if (row.fate == "equivalent")
+    out += "  (renders as the reference on every battery setup, at the tolerance's floor)";
+  if (row.fate == "below tolerance") out += "  (differs on the battery, but less than the tolerance)";
+  if (row.fate == "invalid") out += "  (" + std::string(verdict_name(row.verdict)) + ")";
+  return out + "\n";
+}
+
+std::string mutation_summary(const std::string& task, const std::vector<MutantRow>& rows, double seconds,
+                             std::size_t battery_setups) {
+  std::map<std::string, Counts> by_operator;
+  Counts all;
+  for (const MutantRow& row : rows) {
+    by_operator[row.op].add(row);
+    all.add(row);
+  }
+  std::string out = "task " + task + ": mutants by operator\n";
+  out += "  operator           mutants killed equivalent below tol. blind spot invalid   score\n";
+  for (const auto& [op, counts] : by_operator) out += counts_line(op, counts);
+  out += counts_line("all", all);
+  char text[256];
+  std::snprintf(
+      text, sizeof text,
+      "task %s: %zu mutants in %.1f s; survivors graded again on %zu battery setups; mutation score "
+      "%.1f%% (killed, of the valid mutants that are not equivalent)\n",
+      task.c_str(), all.mutants, seconds, battery_setups, 100.0 * all.score());
+  return out + text;
+}
+
+nlohmann::json mutation_json(const std::string& task, const std::vector<MutantRow>& rows, double seconds,
+                             std::size_t battery_setups) {
+  std::map<std::string, Counts> by_operator;
+  Counts all;
+  nlohmann::json mutants = nlohmann::json::array();
+  for (const MutantRow& row : rows) {
+    by_operator[row.op].add(row);
+    all.add(row);
+    nlohmann::json m = {{"operator", row.op},
+                        {"change", row.description},
+                        {"fate", row.fate},
+                        {"verdict", verdict_name(row.verdict)},
+                        {"seconds", row.seconds}};
+    nlohmann::json wrong = nlohmann::json::array();
+    for (spec::Term t : row.wrong) wrong.push_back(spec::term_name(t));
+    m["wrong"] = wrong;
+    if (row.fate == "blind spot") m["caught_by"] = spec::setup_label(row.killer);
+    mutants.push_back(std::move(m));
+  }
+  auto counts_json = [](const Counts& c) {
+    return nlohmann::json{
+        {"mutants", c.mutants},       {"killed", c.killed},           {"equivalent", c.equivalent},
+        {"below_tolerance", c.below}, {"blind_spots", c.blind_spots}, {"invalid", c.invalid},
+        {"score", c.score()}};
+  };
+  nlohmann::json operators = nlohmann::json::object();
+  for (const auto& [op, counts] : by_operator) operators[op] = counts_json(counts);
+  return {{"task", task},
+          {"seconds", seconds},
+          {"battery_setups", battery_setups},
+          {"all", counts_json(all)},
+          {"operators", operators},
+          {"mutants", mutants}};
+}
+
+}  // namespace grader::report

@@ -1,0 +1,36 @@
+// What `grader mutate` prints and writes: a line per mutant, figures per operator, and the
+// same as JSON. Plain data in, text out.
+#pragma once
+
+#include <set>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "grader/grader.h"
+
+namespace grader::report {
+
+struct MutantRow {
+  std::string op;           // the operator's name
+  std::string description;  // "fragment line 51: max(nDotL, 0.0) -> nDotL"
+  std::string fate;         // killed, equivalent, blind spot, invalid
+  Verdict verdict = Verdict::pass;
+  std::set<spec::Term> wrong;
+  spec::SetupName killer;  // a blind spot's battery setup
+  double seconds = 0;
+};
+
+// "killed      [diffuse]            fragment line 51: max(nDotL, 0.0) -> nDotL", "\n" last.
+std::string mutant_line(const MutantRow& row);
+
+// Per operator and in all: mutants, killed, survived (equivalent, blind spots), invalid; the
+// mutation score (killed of the valid mutants that are not equivalent) and the time.
+std::string mutation_summary(const std::string& task, const std::vector<MutantRow>& rows, double seconds,
+                             std::size_t battery_setups);
+
+nlohmann::json mutation_json(const std::string& task, const std::vector<MutantRow>& rows, double seconds,
+                             std::size_t battery_setups);
+
+}  // namespace grader::report

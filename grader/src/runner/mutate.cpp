@@ -1,0 +1,188 @@
+#include "runner/mutate.h"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+
+#include "runner/session.h"
+#include "runner/submission_files.h"
+
+namespace grader::runner {
+namespace {
+
+namespace fs = std::filesystem;
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+spec::Scene standard_scene(const std::string& name, spec::MeshSpec mesh) {
+  spec::Scene scene;
+  scene.name = name;
+  scene.mesh = std::move(mesh);
+  scene.material.ka = {0.3f, 0.2f, 0.2f};
+  scene.material.kd = {0.5f, 0.6f, 0.7f};
+  scene.material.ks = {0.7f, 0.7f, 0.6f};
+  scene.material.ke = {0.1f, 0.05f, 0.0f};
+  scene.material.shininess = 16.0f;
+  return scene;
+}
+
+}  // namespace
+
+const char* fate_name(MutantFate fate) {
+  switch (fate) {
+    case MutantFate::killed:
+      return "killed";
+    case MutantFate::equivalent:
+      return "equivalent";
+    case MutantFate::below_tolerance:
+      return "below tolerance";
+    case MutantFate::blind_spot:
+      return "blind spot";
+    case MutantFate::invalid:
+      return "invalid";
+  }
+  return "?";
+}
+
+spec::Task battery_task(const spec::Task& task, bool strict) {
+  spec::Task battery = task;
+  if (strict) {
+    auto floor = [](spec::Tolerance& t) {
+      t.absolute = spec::kQuantizationFloor;
+      t.sensitivity = 0.0f;
+      t.max_fail_fraction = 0.0f;
+    };
+    floor(battery.tolerance);
+    for (spec::JudgedTerm& judged : battery.terms) floor(judged.tolerance);
+  }
+  battery.scenes.clear();
+  battery.mistakes.clear();
+  battery.resolution = std::min(task.resolution, 96);
+  spec::MeshSpec sphere;
+  sphere.shape = "sphere";
+  spec::MeshSpec coarse = sphere;
+  coarse.slices = 8;
+  coarse.stacks = 6;
+  spec::MeshSpec torus;
+  torus.shape = "torus";
+  torus.major = 0.75f;
+  torus.minor = 0.35f;
+  spec::MeshSpec plane;
+  plane.shape = "plane";
+  plane.divisions = 1;
+  std::vector<spec::Scene> scenes = {
+      standard_scene("battery-sphere", sphere), standard_scene("battery-ellipsoid", sphere),
+      standard_scene("battery-coarse-sphere", coarse), standard_scene("battery-torus", torus),
+      standard_scene("battery-perspective-plane", plane)};
+  scenes[0].model.rotate_degrees = {20.0f, 35.0f, 0.0f};
+  scenes[1].model.scale = {1.6f, 0.6f, 1.0f};
+  scenes[1].model.rotate_degrees = {0.0f, 0.0f, 30.0f};
+  scenes[2].model.rotate_degrees = {10.0f, 20.0f, 0.0f};
+  scenes[3].model.rotate_degrees = {30.0f, 0.0f, 15.0f};
+  scenes[3].camera.eye = {0.0f, 2.2f, 3.2f};
+  scenes[4].camera.eye = {0.0f, -1.8f, 0.45f};
+  scenes[4].camera.target = {0.0f, 0.2f, 0.0f};
+  for (spec::Scene& scene : scenes) {
+    for (const spec::LightSetup& light : task.lights) scene.lights.push_back(light.name);
+    battery.scenes.push_back(std::move(scene));
+  }
+  return battery;
+}
+
+Result<MutationRun> mutate_task(const spec::Task& task, const CheckOptions& options,
+                                const std::function<void(const MutantOutcome&)>& on_mutant) {
+  const auto start = std::chrono::steady_clock::now();
+  std::string sources[2];
+  const std::string names[2] = {task.vertex_file, task.fragment_file};
+  for (int i = 0; i < 2; ++i) {
+    auto text = read_shader_file((fs::path(task.reference_dir) / names[i]).string(), names[i],
+                                 i == 0 ? "vertex" : "fragment", "");
+    if (!text) return fail("task '" + task.name + "': reference " + text.error().message);
+    sources[i] = *text;
+  }
+  const std::vector<frontend::Mutant> mutants =
+      frontend::generate_mutants({names[0], sources[0]}, {names[1], sources[1]}, task.interface);
+  char pattern[] = "/tmp/grader-mutants-XXXXXX";
+  if (::mkdtemp(pattern) == nullptr) return fail("cannot make a folder for the mutants under /tmp");
+  const fs::path folder(pattern);
+  auto write_mutant = [&](const frontend::Mutant& mutant) {
+    std::ofstream(folder / names[0], std::ios::trunc) << mutant.vertex;
+    std::ofstream(folder / names[1], std::ios::trunc) << mutant.fragment;
+    return Submission{folder.string(), "", ""};
+  };
+  MutationRun run;
+  run.task = task.name;
+  // One session at a time: each owns a GL context of this thread. First every mutant on the
+  // task's scenes, then the survivors on the battery.
+  std::vector<std::size_t> survivors;
+  {
+    auto session = Session::open(task, options);
+    if (!session) return std::unexpected(session.error());
+    for (const frontend::Mutant& mutant : mutants) {
+      const auto mutant_start = std::chrono::steady_clock::now();
+      const Report report = (*session)->check(write_mutant(mutant));
+      MutantOutcome outcome;
+      outcome.mutant = mutant;
+      outcome.verdict = report.verdict;
+      for (const TermReport& t : report.terms)
+        if (t.status == TermStatus::wrong) outcome.wrong.insert(t.term);
+      if (report.verdict == Verdict::fail || report.verdict == Verdict::timeout ||
+          report.verdict == Verdict::crash)
+        outcome.fate = MutantFate::killed;
+      else if (report.verdict != Verdict::pass)
+        outcome.fate = MutantFate::invalid;
+      else
+        survivors.push_back(run.mutants.size());
+      outcome.seconds = seconds_since(mutant_start);
+      if (on_mutant && outcome.verdict != Verdict::pass) on_mutant(outcome);
+      run.mutants.push_back(std::move(outcome));
+    }
+  }
+  // The survivors on the battery, then those that pass it on the battery at the tolerance's
+  // floor.
+  std::vector<std::size_t> passing;
+  if (!survivors.empty()) {
+    auto battery = Session::open(battery_task(task), options);
+    if (!battery) return std::unexpected(battery.error());
+    run.battery_setups = (*battery)->setups().size();
+    for (std::size_t index : survivors) {
+      MutantOutcome& outcome = run.mutants[index];
+      const auto mutant_start = std::chrono::steady_clock::now();
+      const Report again = (*battery)->check(write_mutant(outcome.mutant));
+      outcome.seconds += seconds_since(mutant_start);
+      if (again.verdict == Verdict::pass) {
+        passing.push_back(index);
+        continue;
+      }
+      outcome.fate = MutantFate::blind_spot;
+      for (const SceneReport& scene : again.scenes)
+        if (!scene.wrong.empty()) {
+          outcome.killer = scene.name;
+          break;
+        }
+      if (on_mutant) on_mutant(outcome);
+    }
+  }
+  if (!passing.empty()) {
+    auto strict = Session::open(battery_task(task, true), options);
+    if (!strict) return std::unexpected(strict.error());
+    for (std::size_t index : passing) {
+      MutantOutcome& outcome = run.mutants[index];
+      const auto mutant_start = std::chrono::steady_clock::now();
+      const Report again = (*strict)->check(write_mutant(outcome.mutant));
+      outcome.seconds += seconds_since(mutant_start);
+      outcome.fate = again.verdict == Verdict::pass ? MutantFate::equivalent : MutantFate::below_tolerance;
+      if (on_mutant) on_mutant(outcome);
+    }
+  }
+  std::error_code ec;
+  fs::remove_all(folder, ec);
+  run.seconds = seconds_since(start);
+  return run;
+}
+
+}  // namespace grader::runner

@@ -1,0 +1,51 @@
+// `grader mutate TASK`: mutation testing of a task. Mutants of the reference
+// (frontend/mutants.h) are graded like submissions, in one session: killed (some term wrong),
+// survived (it passes) or invalid (it does not compile or link, or the grader cannot drive it).
+// A survivor is graded again on a standard battery of scenes (every light setup of the task on
+// a sphere, an ellipsoid, a coarse sphere, a torus and a plane under strong perspective): one
+// that fails there is a blind spot of the task's scenes, and the battery's setup that kills
+// it is named. One that passes there too is graded on the battery once more with the tolerance
+// at its floor (half an 8-bit step, no sensitivity, no failing pixel allowed): passing that, it
+// renders as the reference does, equivalent as far as the battery can tell; failing it, its
+// difference is real but smaller than the task's tolerance (below tolerance).
+#pragma once
+
+#include <functional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "frontend/mutants.h"
+#include "grader/grader.h"
+
+namespace grader::runner {
+
+enum class MutantFate { killed, equivalent, below_tolerance, blind_spot, invalid };
+const char* fate_name(MutantFate fate);
+
+struct MutantOutcome {
+  frontend::Mutant mutant;
+  MutantFate fate = MutantFate::invalid;
+  Verdict verdict = Verdict::pass;  // on the task's scenes
+  std::set<spec::Term> wrong;       // killed: the terms it makes wrong
+  spec::SetupName killer;           // blind spot: the battery's setup where it fails first
+  double seconds = 0;
+};
+
+struct MutationRun {
+  std::string task;
+  std::vector<MutantOutcome> mutants;
+  std::size_t battery_setups = 0;  // the survivors were graded on this many setups
+  double seconds = 0;
+};
+
+// The standard battery for `task`: its light setups on five standard scenes. `strict`: with
+// the tolerance at its floor.
+spec::Task battery_task(const spec::Task& task, bool strict = false);
+
+// Generates and grades every mutant of the task's reference; `on_mutant` sees each outcome as
+// it is known. A reference that cannot be read or does not build is a problem.
+Result<MutationRun> mutate_task(const spec::Task& task, const CheckOptions& options,
+                                const std::function<void(const MutantOutcome&)>& on_mutant = {});
+
+}  // namespace grader::runner

@@ -1,0 +1,110 @@
+// Tests for frontend/mutants: every mutant of a reference is the reference with one change,
+// found on the syntax tree, and compiles; each operator finds its sites.
+#include "frontend/mutants.h"
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "grader/grader.h"
+
+namespace grader::frontend {
+namespace {
+
+std::string read(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// The one region where two texts differ: [begin, end_a) in a, [begin, end_b) in b.
+struct Difference {
+  std::size_t begin = 0, end_a = 0, end_b = 0;
+};
+Difference difference(const std::string& a, const std::string& b) {
+  std::size_t begin = 0;
+  while (begin < a.size() && begin < b.size() && a[begin] == b[begin]) ++begin;
+  std::size_t ta = a.size(), tb = b.size();
+  while (ta > begin && tb > begin && a[ta - 1] == b[tb - 1]) --ta, --tb;
+  return {begin, ta, tb};
+}
+
+struct Reference {
+  spec::Task task;
+  ShaderFile vertex, fragment;
+};
+
+Reference reference_of(const std::string& task_name) {
+  Result<spec::Task> task = load_task(task_name);
+  EXPECT_TRUE(task.has_value()) << format_problem(task.error());
+  Reference r{*task, {}, {}};
+  r.vertex = {task->vertex_file, read(task->reference_dir + "/" + task->vertex_file)};
+  r.fragment = {task->fragment_file, read(task->reference_dir + "/" + task->fragment_file)};
+  return r;
+}
+
+TEST(Mutants, EachIsTheReferenceWithOneChangeAndCompiles) {
+  for (const char* name : {"phong", "gouraud", "spot"}) {
+    SCOPED_TRACE(name);
+    const Reference r = reference_of(name);
+    const std::vector<Mutant> mutants = generate_mutants(r.vertex, r.fragment, r.task.interface);
+    ASSERT_GT(mutants.size(), 30u);
+    std::set<std::string> distinct;
+    for (const Mutant& m : mutants) {
+      SCOPED_TRACE(m.description());
+      EXPECT_TRUE(distinct.insert(m.vertex + '\0' + m.fragment).second) << "a mutant twice";
+      const std::string& original = m.stage == 0 ? r.vertex.text : r.fragment.text;
+      const std::string& changed = m.stage == 0 ? m.vertex : m.fragment;
+      EXPECT_EQ(m.stage == 0 ? m.fragment : m.vertex, m.stage == 0 ? r.fragment.text : r.vertex.text);
+      // One contiguous change, which is the one described.
+      const Difference d = difference(original, changed);
+      EXPECT_NE(original, changed);
+      EXPECT_NE(m.before.find(original.substr(d.begin, d.end_a - d.begin)), std::string::npos);
+      EXPECT_NE(m.after.find(changed.substr(d.begin, d.end_b - d.begin)), std::string::npos);
+      const Analysis a = analyze({r.vertex.name, m.vertex}, {r.fragment.name, m.fragment});
+      EXPECT_TRUE(a.linked) << (a.diagnostics.empty() ? "" : a.diagnostics.front().message);
+    }
+  }
+}
+
+TEST(Mutants, PhongHasEveryOperatorAtItsSites) {
+  const Reference r = reference_of("phong");
+  std::map<MutationOperator, std::vector<std::string>> by_operator;
+  for (const Mutant& m : generate_mutants(r.vertex, r.fragment, r.task.interface))
+    by_operator[m.op].push_back(m.before + " -> " + m.after);
+  for (MutationOperator op : all_operators()) EXPECT_FALSE(by_operator[op].empty()) << operator_name(op);
+  const auto has = [&](MutationOperator op, const std::string& change) {
+    const std::vector<std::string>& list = by_operator[op];
+    return std::find(list.begin(), list.end(), change) != list.end();
+  };
+  EXPECT_TRUE(has(MutationOperator::drop_clamp, "max(nDotL, 0.0) -> nDotL"));
+  EXPECT_TRUE(has(MutationOperator::drop_normalize, "normalize(vNormal) -> (vNormal)"));
+  EXPECT_TRUE(has(MutationOperator::reflect_sign, "-l -> l"));
+  EXPECT_TRUE(has(MutationOperator::swap_uniform, "uKd -> uKa"));
+  EXPECT_TRUE(has(MutationOperator::swap_uniform, "uLightDiffuse -> uLightSpecular"));
+  EXPECT_FALSE(has(MutationOperator::swap_uniform, "uKd -> uLightDiffuse"));  // another kind of role
+  EXPECT_TRUE(has(MutationOperator::uniform_constant, "uKa -> vec3(0.5)"));
+  EXPECT_TRUE(has(MutationOperator::drop_summand, "specular -> vec3(0.0)"));
+  EXPECT_TRUE(has(MutationOperator::scale_term, "diffuse -> (0.75 * diffuse)"));
+  EXPECT_TRUE(has(MutationOperator::replace_exponent, "uShininess -> 1.0"));
+}
+
+// In another course's names: struct members and the same role of two lights.
+TEST(Mutants, SwapsStructMembersAndTheLightsOfASetup) {
+  const Reference r = reference_of(std::string(GRADER_SOURCE_DIR) + "/tests/data/course-world");
+  std::set<std::string> swaps;
+  for (const Mutant& m : generate_mutants(r.vertex, r.fragment, r.task.interface))
+    if (m.op == MutationOperator::swap_uniform) swaps.insert(m.before + " -> " + m.after);
+  EXPECT_TRUE(swaps.contains("material.ambient -> material.diffuse")) << swaps.size();
+  EXPECT_TRUE(swaps.contains("uLamp.diffuse -> uSun.diffuse"));
+  EXPECT_TRUE(swaps.contains("uSun.specular -> uLamp.specular"));
+}
+
+}  // namespace
+}  // namespace grader::frontend
