@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(shader_grader LANGUAGES CXX)
+project(shader_grader VERSION 0.7.0 LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 23)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

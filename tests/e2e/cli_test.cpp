@@ -10,6 +10,7 @@
 #include <thread>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -20,6 +21,7 @@
 #include <nlohmann/json.hpp>
 
 #include "command.h"
+#include "grader/grader.h"
 
 namespace {
 
@@ -86,8 +88,9 @@ TEST_F(CliTest, SyntaxErrorGivesCompileErrorWithFileAndLine) {
   ASSERT_FALSE(report["diagnostics"].empty());
   EXPECT_EQ(report["diagnostics"][0]["file"], "phong_vert.glsl");
   EXPECT_EQ(report["diagnostics"][0]["line"], 19);
-  // Editors jump to "file:line:column: error:".
-  EXPECT_NE(r.output.find("phong_vert.glsl:19:"), std::string::npos) << r.output;
+  // Editors jump to "file:line:column: error:", the file as the command line gave it.
+  EXPECT_NE(r.output.find(sample("phong", "compile-error-typo") + "/phong_vert.glsl:19:"), std::string::npos)
+      << r.output;
 }
 
 TEST_F(CliTest, ExplicitFilesWorkLikeAFolder) {
@@ -408,6 +411,77 @@ TEST_F(CliTest, WatchGradesAgainWhenAShaderIsSaved) {
   int status = 0;
   waitpid(child, &status, 0);
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+}
+
+}  // namespace
+
+namespace {
+
+// Runs `grader ARGUMENTS` with standard output and standard error apart.
+struct Streams {
+  int exit_code = -1;
+  std::string out, err;
+};
+Streams run_apart(const std::string& arguments, const fs::path& dir) {
+  const fs::path out = dir / "stdout", err = dir / "stderr";
+  const std::string command =
+      std::string(GRADER_BINARY) + " " + arguments + " > " + out.string() + " 2> " + err.string();
+  const int status = std::system(command.c_str());
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, grader::testing::slurp(out),
+          grader::testing::slurp(err)};
+}
+
+TEST_F(CliTest, VersionComesFromTheProject) {
+  const CommandResult r = run("--version");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(r.output.rfind("grader ", 0), 0u) << r.output;
+  EXPECT_NE(r.output.find('.'), std::string::npos) << r.output;
+}
+
+TEST_F(CliTest, AnUnknownCommandIsNamedWithTheClosestOne) {
+  CommandResult r = run("chek phong " + sample("phong", "reference"));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("unknown command 'chek'; did you mean 'check'?"), std::string::npos) << r.output;
+  r = run("frobnicate");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("unknown command 'frobnicate' (grader --help lists the commands)"),
+            std::string::npos)
+      << r.output;
+}
+
+TEST_F(CliTest, ColourFollowsTheColorOptionAndNoColor) {
+  const std::string check = "check phong " + sample("phong", "mistake-diffuse-not-clamped");
+  EXPECT_NE(run("--color=always " + check).output.find("\033["), std::string::npos);
+  EXPECT_NE(run(check + " --color always").output.find("\033["), std::string::npos);
+  EXPECT_EQ(run("--color=never " + check).output.find("\033["), std::string::npos);
+  EXPECT_EQ(run(check, "NO_COLOR=1").output.find("\033["), std::string::npos);
+  EXPECT_EQ(run("--color=sometimes " + check).exit_code, 2);
+}
+
+// "-" is standard output for every output-file option; what is for people goes to standard
+// error meanwhile, so that the output stays whole.
+TEST_F(CliTest, DashIsStandardOutputForEveryOutputFile) {
+  Streams s = run_apart("check phong " + sample("phong", "reference") + " --gradescope -", dir_);
+  EXPECT_EQ(s.exit_code, 0) << s.err;
+  EXPECT_EQ(nlohmann::json::parse(s.out)["score"], 10.0) << s.out;
+  EXPECT_FALSE(fs::exists("-"));
+  s = run_apart("verify phong --scenes sphere --junit -", dir_);
+  EXPECT_EQ(s.exit_code, 0) << s.err;
+  EXPECT_EQ(s.out.rfind("<?xml", 0), 0u) << s.out;
+  EXPECT_NE(s.err.find(" passed, 0 failed"), std::string::npos) << s.err;
+}
+
+// A tasks/ folder in the current directory adds its tasks; it hides none of the shipped ones.
+TEST_F(CliTest, ATasksFolderHereHidesNoShippedTask) {
+  fs::create_directories(dir_ / "tasks");
+  fs::copy(std::string(GRADER_SOURCE_DIR) + "/tests/data/course-colour", dir_ / "tasks" / "course-colour",
+           fs::copy_options::recursive);
+  const fs::path before = fs::current_path();
+  fs::current_path(dir_);
+  const std::vector<std::string> tasks = grader::list_tasks();
+  fs::current_path(before);
+  EXPECT_NE(std::find(tasks.begin(), tasks.end(), "course-colour"), tasks.end());
+  EXPECT_NE(std::find(tasks.begin(), tasks.end(), "phong"), tasks.end());
 }
 
 }  // namespace

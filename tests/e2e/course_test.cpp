@@ -102,8 +102,10 @@ namespace grader::testing {
 namespace {
 
 // `grader mutate phong`: every mutant graded; the figures in JSON; the survivors explained.
-TEST(Mutate, PhongsMutantsAreKilledOrExplained) {
-  const CommandResult r = run_grader("mutate phong --json - --no-cache");
+TEST(Mutate, PhongsMutantsAreKilledOrExplainedAndTheUnexplainedBecomeDrafts) {
+  const fs::path drafts = fs::temp_directory_path() / ("grader-drafts-" + std::to_string(::getpid()));
+  fs::remove_all(drafts);
+  const CommandResult r = run_grader("mutate phong --json - --no-cache --library " + drafts.string());
   EXPECT_EQ(r.exit_code, 0) << r.output;  // no blind spot
   const auto json_start = r.output.find("[\n");
   ASSERT_NE(json_start, std::string::npos) << r.output;
@@ -122,6 +124,42 @@ TEST(Mutate, PhongsMutantsAreKilledOrExplained) {
   // A tenth of the ambient term is under the 3/255 floor.
   EXPECT_EQ(fate["fragment line 68: ambient -> (0.9 * ambient)"], "below tolerance");
   EXPECT_EQ(fate["fragment line 51: max(nDotL, 0.0) -> nDotL"], "killed");
+  // The killed mutants that no library mistake names became draft mistake folders: the two
+  // files and a mistake.toml with the wrong terms and a message left to write. The library's
+  // own diffuse.not_clamped explains the dropped clamp, so it has no draft.
+  std::size_t folders = 0;
+  for (const auto& entry : fs::directory_iterator(drafts)) {
+    ++folders;
+    EXPECT_TRUE(fs::exists(entry.path() / "phong_vert.glsl")) << entry.path();
+    EXPECT_TRUE(fs::exists(entry.path() / "phong_frag.glsl")) << entry.path();
+    std::ifstream in(entry.path() / "mistake.toml");
+    const std::string toml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_NE(toml.find("terms = [\""), std::string::npos) << toml;
+    EXPECT_NE(toml.find("message = \"\""), std::string::npos) << toml;
+  }
+  EXPECT_GT(folders, 10u);
+  EXPECT_FALSE(fs::exists(drafts / "drop_clamp-fragment-51"));
+  fs::remove_all(drafts);
+}
+
+}  // namespace
+}  // namespace grader::testing
+
+namespace grader::testing {
+namespace {
+
+// `verify --mutants`: a blind spot of the task's scenes fails verify and says which scene of
+// the battery catches it. The world-space course has one: its highlight's clamp dropped shows
+// only on a coarse mesh, which none of its scenes has.
+TEST(Mutate, VerifyWithMutantsFailsOnABlindSpotAndNamesTheSceneThatCatchesIt) {
+  const CommandResult r = run_grader("verify " + kData + "course-world --mutants --no-cache");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("BAD   blind spot"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(
+                "max(dot(n, h), 0.0) -> (dot(n, h))  (the battery's battery-coarse-sphere/both catches it)"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("task course-world: mutants by operator"), std::string::npos) << r.output;
 }
 
 }  // namespace

@@ -329,7 +329,7 @@ TEST_F(GradeTest, CtrlCStopsCleanlyAndTheRunResumes) {
   int status = 0;
   waitpid(child, &status, 0);
   ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 2);  // it did not finish its job, and says so
+  EXPECT_EQ(WEXITSTATUS(status), 130);  // 128 + SIGINT: interrupted, not a failure of the grader
   std::size_t done = 0;
   for (const auto& entry : fs::directory_iterator(out))
     if (fs::exists(entry.path() / "report.json")) ++done;
@@ -698,7 +698,7 @@ TEST_F(GradeTest, ASecondCtrlCStopsAtOnceAndTheResumeGradesWhatWasInFlight) {
   close(run.err);
   EXPECT_LT(took, 5.0) << "the second Ctrl-C must not wait for the endless loop's 60 s";
   ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 2);
+  EXPECT_EQ(WEXITSTATUS(status), 130);
   EXPECT_NE(run.stderr_text.find("stopped at once"), std::string::npos) << run.stderr_text;
   EXPECT_FALSE(fs::exists(out / "loop" / "report.json"));
   EXPECT_FALSE(fs::exists(out / "summary.json"));

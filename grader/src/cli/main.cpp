@@ -8,6 +8,7 @@
 #include <functional>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <set>
 #include <string>
 #include <utility>
@@ -50,16 +51,47 @@ int grader_error(const std::string& message) {
 }
 int grader_error(const grader::Problem& problem) { return grader_error(grader::format_problem(problem)); }
 
+// Every output-file option takes "-" for standard output.
+grader::Result<void> write_output(const std::string& path, const std::string& text) {
+  if (path != "-") return grader::report::write_file_atomically(path, text);
+  std::cout << text << std::flush;
+  return {};
+}
+
+// While an output goes to standard output ("-"), what the command prints for people goes to
+// standard error instead, so that the output stays whole.
+class PeopleToStderr {
+ public:
+  explicit PeopleToStderr(bool active) : saved_(active ? std::cout.rdbuf(std::cerr.rdbuf()) : nullptr) {}
+  ~PeopleToStderr() { restore(); }
+  void restore() {
+    if (saved_ != nullptr) std::cout.rdbuf(saved_);
+    saved_ = nullptr;
+  }
+  PeopleToStderr(const PeopleToStderr&) = delete;
+  PeopleToStderr& operator=(const PeopleToStderr&) = delete;
+
+ private:
+  std::streambuf* saved_;
+};
+
+// Colour for people: --color=auto (a terminal, and NO_COLOR not set), always or never.
+std::string g_color = "auto";
+bool use_colour(int fd) {
+  if (g_color == "always") return true;
+  if (g_color == "never") return false;
+  const char* no_color = std::getenv("NO_COLOR");
+  if (no_color != nullptr && *no_color != '\0') return false;
+  return isatty(fd) != 0;
+}
+
 // Writes the report where it was asked for and prints the summary; returns the exit code.
 int deliver(const grader::Report& report, const std::string& json_path, const std::string& out_dir,
-            bool quiet, const std::string& gradescope_path) {
+            bool quiet, const std::string& gradescope_path,
+            const std::map<std::string, std::string>& paths = {}) {
   const std::string json = grader::report::dump_json(grader::report::to_json(report));
-  if (!json_path.empty()) {
-    if (json_path == "-")
-      std::cout << json;
-    else if (auto written = grader::report::write_file_atomically(json_path, json); !written)
-      return grader_error(written.error());
-  }
+  if (!json_path.empty())
+    if (auto written = write_output(json_path, json); !written) return grader_error(written.error());
   const std::string html_path = out_dir.empty() ? "" : (fs::path(out_dir) / "report.html").string();
   if (!out_dir.empty()) {
     if (auto written =
@@ -72,12 +104,12 @@ int deliver(const grader::Report& report, const std::string& json_path, const st
       return grader_error(written.error());
   }
   if (!gradescope_path.empty())
-    if (auto written = grader::report::write_file_atomically(
-            gradescope_path, grader::report::dump_json(grader::report::gradescope_results(report)));
+    if (auto written = write_output(gradescope_path,
+                                    grader::report::dump_json(grader::report::gradescope_results(report)));
         !written)
       return grader_error(written.error());
-  if (!quiet && json_path != "-") {
-    std::cout << grader::report::summary(report, isatty(STDOUT_FILENO) != 0);
+  if (!quiet && json_path != "-" && gradescope_path != "-") {
+    std::cout << grader::report::summary(report, use_colour(STDOUT_FILENO), paths);
     if (!html_path.empty())
       std::cout << "report with pictures: " << html_path << "\n";
     else if (report.verdict == grader::Verdict::fail)
@@ -90,7 +122,11 @@ int deliver(const grader::Report& report, const std::string& json_path, const st
 // How many times Ctrl-C (or SIGTERM) came: `grade` finishes what is in flight after the first
 // and stops at once after the second.
 volatile int g_stop = 0;
-extern "C" void on_interrupt(int) { g_stop = g_stop + 1; }
+volatile int g_signal = 0;  // the last signal that came
+extern "C" void on_interrupt(int signal) {
+  g_stop = g_stop + 1;
+  g_signal = signal;
+}
 
 struct CheckArgs {
   std::string task, folder, vertex, fragment, json_path, out_dir, backend = "egl", gradescope;
@@ -200,11 +236,20 @@ int run_check(const CheckArgs& a) {
       !problem.empty())
     return grader_error(problem + (a.resolution > 0 ? " (lower --resolution, or raise --memory-mb)"
                                                     : " (raise --memory-mb, or give 0 for no limit)"));
+  // Compile errors name the files as the user gave them, so an editor can jump there.
+  std::map<std::string, std::string> paths;
+  if (submission.folder.empty()) {
+    paths[fs::path(a.vertex).filename().string()] = a.vertex;
+    paths[fs::path(a.fragment).filename().string()] = a.fragment;
+  } else {
+    paths[task->vertex_file] = (fs::path(a.folder) / task->vertex_file).string();
+    paths[task->fragment_file] = (fs::path(a.folder) / task->fragment_file).string();
+  }
   const CheckWork work = [&](const std::function<void()>& ready) -> int {
     auto report = grader::check(*task, submission, options, ready);
     if (!report)
       return grader_error(grader::runner::with_memory_hint(grader::format_problem(report.error()), memory));
-    return deliver(*report, a.json_path, a.out_dir, a.quiet, a.gradescope);
+    return deliver(*report, a.json_path, a.out_dir, a.quiet, a.gradescope, paths);
   };
   if (a.watch) return watch_check(a, *task, submission, work, memory);
   if (a.timeout <= 0 && a.memory_mb == 0) return work({});
@@ -219,6 +264,7 @@ struct VerifyArgs {
   std::string backend = "egl", junit_path;
   std::string cache_dir = grader::default_cache_dir();
   bool no_cache = false;
+  bool mutants = false;
   std::vector<std::string> scenes;
 };
 
@@ -321,6 +367,7 @@ grader::report::DetectionTable detection_table(const std::string& task,
 }
 
 int run_verify(const VerifyArgs& v, bool colour) {
+  PeopleToStderr people(v.junit_path == "-");
   auto backend = grader::engine::parse_backend(v.backend);
   if (!backend) return grader_error(backend.error());
   const std::vector<std::string> tasks = v.tasks.empty() ? grader::list_tasks() : v.tasks;
@@ -346,12 +393,27 @@ int run_verify(const VerifyArgs& v, bool colour) {
                                                 d.unlabelled);
     std::cout << grader::report::scaling_line(task->name, printer.scaling);
     if (task->interface.shared_light_colour()) std::cout << grader::report::shared_colour_line(task->name);
+    if (v.mutants) {
+      // The mutants' figures; a blind spot is a failed check.
+      std::vector<grader::report::MutantRow> rows;
+      auto run = grader::runner::mutate_task(*task, options, [&](const grader::runner::MutantOutcome& o) {
+        rows.push_back({grader::frontend::operator_name(o.mutant.op), o.mutant.description(),
+                        grader::runner::fate_name(o.fate), o.verdict, o.wrong, o.killer, o.seconds});
+        if (o.fate == grader::runner::MutantFate::blind_spot)
+          std::cout << "BAD   " << grader::report::mutant_line(rows.back());
+        printer.count(
+            o.fate != grader::runner::MutantFate::blind_spot, "mutant " + o.mutant.description(),
+            o.fate == grader::runner::MutantFate::blind_spot ? grader::report::mutant_line(rows.back()) : "",
+            o.seconds);
+      });
+      if (!run) return grader_error(run.error());
+      std::cout << grader::report::mutation_summary(task->name, rows, run->seconds, run->battery_setups);
+    }
   }
   std::cout << grader::report::verify_totals(printer.total - printer.failed, printer.failed);
+  people.restore();
   if (!v.junit_path.empty())
-    if (auto written =
-            grader::report::write_file_atomically(v.junit_path, grader::report::junit_xml(printer.junit));
-        !written)
+    if (auto written = write_output(v.junit_path, grader::report::junit_xml(printer.junit)); !written)
       return grader_error(written.error());
   return printer.failed == 0 ? kPass : kFail;
 }
@@ -443,7 +505,15 @@ int run_grade(const GradeArgs& a) {
   const bool tty = isatty(STDERR_FILENO) != 0;
   auto results = grader::runner::grade_class(*task, a.root, options, progress_printer(tty), &g_stop);
   if (tty) std::cerr << "\n";
-  if (!results) return grader_error(results.error());
+  if (!results) {
+    // Stopped by Ctrl-C or SIGTERM: the shell's convention, 128 + the signal (130 for Ctrl-C),
+    // so that a script tells an interruption from a failure of the grader.
+    if (g_stop > 0) {
+      std::cerr << "grader: " << grader::format_problem(results.error()) << "\n";
+      return 128 + g_signal;
+    }
+    return grader_error(results.error());
+  }
   const std::vector<grader::report::StudentRow> rows = grader::runner::summary_rows(*results, a.out_dir);
   std::string suffix;  // summary.<K>.json of shard K
   if (options.shard_count > 1) {
@@ -455,10 +525,11 @@ int run_grade(const GradeArgs& a) {
       !written)
     return grader_error(written.error());
   if (!a.junit.empty())
-    if (auto written = grader::report::write_file_atomically(
+    if (auto written = write_output(
             a.junit, grader::report::junit_xml(grader::runner::student_cases(task->name, *results)));
         !written)
       return grader_error(written.error());
+  PeopleToStderr people(a.junit == "-");
   print_grade_totals(rows, suffix, a.out_dir);
   return kPass;
 }
@@ -505,6 +576,9 @@ CLI::App* add_verify(CLI::App& app, VerifyArgs& v) {
   verify->add_option("--cache", v.cache_dir, "keep renders of the reference and the mistakes here")
       ->capture_default_str();
   verify->add_flag("--no-cache", v.no_cache, "render everything afresh and keep nothing");
+  verify->add_flag(
+      "--mutants", v.mutants,
+      "also grade the reference's mutants (grader mutate): figures per operator; a blind spot fails");
   verify
       ->add_option("--scenes", v.scenes,
                    "only these scenes (or scene/light setups), comma-separated: a correct formulation must "
@@ -515,7 +589,7 @@ CLI::App* add_verify(CLI::App& app, VerifyArgs& v) {
 
 struct MutateArgs {
   std::vector<std::string> tasks;
-  std::string backend = "egl", json_path;
+  std::string backend = "egl", json_path, library_dir;
   std::string cache_dir = grader::default_cache_dir();
   bool no_cache = false;
 };
@@ -526,6 +600,8 @@ CLI::App* add_mutate(CLI::App& app, MutateArgs& m) {
   mutate->add_option("TASK", m.tasks, "task folders, or names of tasks under tasks/ (default: all)");
   mutate->add_option("--json", m.json_path, "also write the figures and every mutant as JSON (- for stdout)");
   mutate->add_option("--backend", m.backend, "egl (default), egl-device or osmesa");
+  mutate->add_option("--library", m.library_dir,
+                     "write the killed mutants no library mistake explains here, as draft mistake folders");
   mutate->add_option("--cache", m.cache_dir, "keep renders of the reference here")->capture_default_str();
   mutate->add_flag("--no-cache", m.no_cache, "render everything afresh and keep nothing");
   return mutate;
@@ -564,14 +640,18 @@ int run_mutate(const MutateArgs& m) {
     text << grader::report::mutation_summary(task->name, rows, run->seconds, run->battery_setups);
     all.push_back(grader::report::mutation_json(task->name, rows, run->seconds, run->battery_setups));
     for (const grader::report::MutantRow& row : rows) blind_spots = blind_spots || row.fate == "blind spot";
+    if (!m.library_dir.empty()) {
+      const std::string dir = tasks.size() == 1 ? m.library_dir : m.library_dir + "/" + task->name;
+      auto drafts = grader::runner::write_library_drafts(*task, *run, dir);
+      if (!drafts) return grader_error(drafts.error());
+      text << "task " << task->name << ": " << drafts->size()
+           << " draft library mistakes (killed mutants no library mistake explains) written to " << dir
+           << "\n";
+    }
   }
-  if (!m.json_path.empty()) {
-    const std::string json = all.dump(2) + "\n";
-    if (m.json_path == "-")
-      std::cout << json;
-    else if (auto written = grader::report::write_file_atomically(m.json_path, json); !written)
+  if (!m.json_path.empty())
+    if (auto written = write_output(m.json_path, all.dump(2) + "\n"); !written)
       return grader_error(written.error());
-  }
   return blind_spots ? kFail : kPass;
 }
 
@@ -673,9 +753,51 @@ CLI::App* add_bench_render(CLI::App& app, RenderArgs& r) {
 
 }  // namespace
 
+// The edit distance between two words (insertions, deletions, substitutions).
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t above = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = above;
+    }
+  }
+  return row[b.size()];
+}
+
+// "grader chek ...": the command is named, with the closest one when it is near.
+std::optional<std::string> unknown_command(const CLI::App& app, int argc, char** argv) {
+  if (argc < 2 || argv[1][0] == '-') return std::nullopt;
+  const std::string given = argv[1];
+  std::string closest;
+  std::size_t best = std::string::npos;
+  for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
+    if (sub->get_group().empty()) continue;  // hidden
+    if (sub->get_name() == given) return std::nullopt;
+    const std::size_t d = edit_distance(given, sub->get_name());
+    if (d < best) {
+      best = d;
+      closest = sub->get_name();
+    }
+  }
+  if (given == "bench-render") return std::nullopt;
+  std::string message = "unknown command '" + given + "'";
+  if (best <= 2) message += "; did you mean '" + closest + "'?";
+  return message + " (grader --help lists the commands)";
+}
+
 static int run(int argc, char** argv) {
   CLI::App app{"Grades GLSL lighting assignments term by term."};
   app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("grader ") + GRADER_VERSION);
+  app.add_option("--color", g_color,
+                 "colour in the terminal: auto (default: a terminal without NO_COLOR), always, never")
+      ->check(CLI::IsMember({"auto", "always", "never"}));
+  app.fallthrough();
   CheckArgs a;
   CLI::App* check = add_check(app, a);
   VerifyArgs v;
@@ -691,6 +813,7 @@ static int run(int argc, char** argv) {
   CLI::App* bench = add_bench(app, b);
   RenderArgs r;
   CLI::App* bench_render = add_bench_render(app, r);
+  if (std::optional<std::string> unknown = unknown_command(app, argc, argv)) return grader_error(*unknown);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -703,7 +826,7 @@ static int run(int argc, char** argv) {
   if (bench->parsed()) return run_bench(b, argv[0]);
   if (bench_render->parsed())
     return grader::bench::render_one(r.task, r.folder, r.setup, r.pass, r.resolution, r.out);
-  if (verify->parsed()) return run_verify(v, isatty(STDOUT_FILENO) != 0);
+  if (verify->parsed()) return run_verify(v, use_colour(v.junit_path == "-" ? STDERR_FILENO : STDOUT_FILENO));
   if (mutate->parsed()) return run_mutate(mu);
   return kGraderError;
 }

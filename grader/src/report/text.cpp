@@ -9,13 +9,16 @@
 
 namespace grader::report {
 
-std::string summary(const Report& report, bool colour) {
+std::string summary(const Report& report, bool colour, const std::map<std::string, std::string>& paths) {
   auto paint = [&](const char* code, const std::string& text) {
     return colour ? std::string("\033[") + code + "m" + text + "\033[0m" : text;
   };
   std::ostringstream out;
   for (const Diagnostic& d : report.diagnostics) {
-    std::string place = d.where.file.empty() ? std::string("<link>") : d.where.file;
+    const auto shown = paths.find(d.where.file);
+    std::string place = d.where.file.empty()   ? std::string("<link>")
+                        : shown != paths.end() ? shown->second
+                                               : d.where.file;
     if (d.where.line > 0) place += ':' + std::to_string(d.where.line);
     if (d.where.line > 0 && d.where.column > 0) place += ':' + std::to_string(d.where.column);
     const std::string severity = severity_name(d.severity);

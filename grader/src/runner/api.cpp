@@ -26,9 +26,14 @@ std::vector<std::string> list_tasks() {
   std::error_code ec;
   for (const std::string& dir : task_search_path()) {
     if (!fs::is_directory(dir, ec)) continue;
-    for (const auto& entry : fs::directory_iterator(dir, ec))
-      if (fs::exists(entry.path() / "task.toml", ec)) names.push_back(entry.path().filename().string());
-    break;
+    // Every place in order: a task found earlier hides one of its name found later, as
+    // load_task finds it, but a folder that holds some tasks hides none of the others.
+    for (const auto& entry : fs::directory_iterator(dir, ec)) {
+      const std::string name = entry.path().filename().string();
+      if (fs::exists(entry.path() / "task.toml", ec) &&
+          std::find(names.begin(), names.end(), name) == names.end())
+        names.push_back(name);
+    }
   }
   std::sort(names.begin(), names.end());
   return names;

@@ -130,6 +130,8 @@ Result<MutationRun> mutate_task(const spec::Task& task, const CheckOptions& opti
       outcome.verdict = report.verdict;
       for (const TermReport& t : report.terms)
         if (t.status == TermStatus::wrong) outcome.wrong.insert(t.term);
+      for (const Finding& f : report.findings)
+        if (const MistakeCode* code = explaining_mistake(f)) outcome.named.insert(code->code);
       if (report.verdict == Verdict::fail || report.verdict == Verdict::timeout ||
           report.verdict == Verdict::crash)
         outcome.fate = MutantFate::killed;
@@ -183,6 +185,49 @@ Result<MutationRun> mutate_task(const spec::Task& task, const CheckOptions& opti
   fs::remove_all(folder, ec);
   run.seconds = seconds_since(start);
   return run;
+}
+
+Result<std::vector<std::string>> write_library_drafts(const spec::Task& task, const MutationRun& run,
+                                                      const std::string& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) return fail(dir + ": cannot make the folder: " + ec.message());
+  std::vector<std::string> written;
+  for (const MutantOutcome& o : run.mutants) {
+    if (o.fate != MutantFate::killed || !o.named.empty() || o.wrong.empty()) continue;
+    const std::string op = frontend::operator_name(o.mutant.op);
+    const std::string base =
+        op + "-" + (o.mutant.stage == 0 ? "vertex" : "fragment") + "-" + std::to_string(o.mutant.line);
+    fs::path folder = fs::path(dir) / base;
+    for (int n = 2; fs::exists(folder, ec); ++n) folder = fs::path(dir) / (base + "-" + std::to_string(n));
+    if (!fs::create_directory(folder, ec) || ec) return fail(folder.string() + ": cannot make the folder");
+    // The first wrong term names the code; geometry only when nothing else is wrong.
+    spec::Term first = *o.wrong.begin();
+    for (spec::Term t : o.wrong)
+      if (t != spec::Term::geometry) {
+        first = t;
+        break;
+      }
+    std::string terms;
+    for (spec::Term t : o.wrong)
+      terms += (terms.empty() ? "\"" : ", \"") + std::string(spec::term_name(t)) + "\"";
+    std::string toml =
+        "# A draft made by `grader mutate " + task.name + "` from the reference: " + o.mutant.description() +
+        "\n# The renders show these terms wrong. Check the code, write the message and the hint\n"
+        "# (the task reader refuses them empty), then move the folder into the task's mistakes/.\n";
+    toml += "code = \"" + std::string(spec::term_name(first)) + "." + op + "\"\n";
+    toml += "terms = [" + terms + "]\n";
+    toml += "message = \"\"\nhint = \"\"\n";
+    const std::pair<std::string, std::string> files[] = {
+        {task.vertex_file, o.mutant.vertex}, {task.fragment_file, o.mutant.fragment}, {"mistake.toml", toml}};
+    for (const auto& [name, text] : files) {
+      std::ofstream out(folder / name);
+      out << text;
+      if (!out) return fail((folder / name).string() + ": cannot write the file");
+    }
+    written.push_back(folder.string());
+  }
+  return written;
 }
 
 }  // namespace grader::runner

@@ -29,6 +29,7 @@ struct MutantOutcome {
   Verdict verdict = Verdict::pass;  // on the task's scenes
   std::set<spec::Term> wrong;       // killed: the terms it makes wrong
   spec::SetupName killer;           // blind spot: the battery's setup where it fails first
+  std::set<std::string> named;      // killed: the library mistakes its report names
   double seconds = 0;
 };
 
@@ -47,5 +48,13 @@ spec::Task battery_task(const spec::Task& task, bool strict = false);
 // it is known. A reference that cannot be read or does not build is a problem.
 Result<MutationRun> mutate_task(const spec::Task& task, const CheckOptions& options,
                                 const std::function<void(const MutantOutcome&)>& on_mutant = {});
+
+// For each killed mutant that no library mistake explains, a draft library mistake under
+// `dir`: a folder with the mutant's two files and a mistake.toml with the terms the renders
+// show wrong, a code to check, and an empty message and hint for the instructor to write
+// (the task reader refuses an empty message, so a draft moved into mistakes/ unwritten says
+// so at its line). An existing folder is never overwritten. Returns the folders written.
+Result<std::vector<std::string>> write_library_drafts(const spec::Task& task, const MutationRun& run,
+                                                      const std::string& dir);
 
 }  // namespace grader::runner
