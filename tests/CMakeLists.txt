@@ -9,7 +9,26 @@ target_compile_definitions(grader_tests PRIVATE
 add_dependencies(grader_tests grader)
 set_target_properties(grader_tests PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
 include(GoogleTest)
-gtest_discover_tests(grader_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+# Labels, so that a part runs alone: `ctest -L unit` (seconds: no process of the grader's
+# own, no class), `-L e2e` (the grader run as a person runs it), `-L browser` (Chromium),
+# `-L slow` (the ones that take longest); `-LE slow` leaves those out. `-L` takes a regular
+# expression, so one label each serves: e2e-slow is e2e and slow (a list of labels does not
+# pass through gtest_discover_tests' PROPERTIES).
+set(GRADER_E2E_SLOW "CliTest.*:GradeTest.*:GradeClass.*:EveryTask/SoftpipeTest.*:TermScaling.*:Mutate.*")
+set(GRADER_E2E_FAST "Submissions/SampleTest.*:SampleCorpus.*:Courses.*")
+set(GRADER_BROWSER "BrowserTest.*")
+set(GRADER_BENCH "BenchTest.*")
+gtest_discover_tests(grader_tests DISCOVERY_TIMEOUT 60
+  TEST_FILTER "*-${GRADER_E2E_SLOW}:${GRADER_E2E_FAST}:${GRADER_BROWSER}:${GRADER_BENCH}"
+  PROPERTIES TIMEOUT 300 LABELS unit)
+gtest_discover_tests(grader_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "${GRADER_E2E_FAST}"
+  PROPERTIES TIMEOUT 300 LABELS e2e)
+gtest_discover_tests(grader_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "${GRADER_E2E_SLOW}"
+  PROPERTIES TIMEOUT 300 LABELS e2e-slow)
+gtest_discover_tests(grader_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "${GRADER_BROWSER}"
+  PROPERTIES TIMEOUT 300 LABELS e2e-browser)
+gtest_discover_tests(grader_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "${GRADER_BENCH}"
+  PROPERTIES TIMEOUT 300 LABELS slow)
 
 # The layers' walls (grader/CMakeLists.txt): a header of a layer a layer may not use is not
 # found when it is compiled, and what it may use is.
@@ -17,6 +36,7 @@ function(layer_probe name layer expect)
   add_test(NAME layers.${name}
     COMMAND ${CMAKE_CXX_COMPILER} -std=c++23 -fsyntax-only -I${PROJECT_SOURCE_DIR}/grader/include
             -I${PROJECT_BINARY_DIR}/layers/${layer} ${CMAKE_CURRENT_SOURCE_DIR}/layers/${name}.cpp)
+  set_tests_properties(layers.${name} PROPERTIES LABELS unit)
   if(expect)
     set_tests_properties(layers.${name} PROPERTIES PASS_REGULAR_EXPRESSION "${expect}: No such file")
   endif()

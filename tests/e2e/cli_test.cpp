@@ -260,6 +260,9 @@ TEST_F(CliTest, VerifyPassesForEveryShippedTaskAndWritesJUnit) {
   const std::string xml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_NE(xml.find("<testsuite name=\"phong\""), std::string::npos);
   EXPECT_EQ(xml.find("<failure"), std::string::npos) << xml;
+  const std::string xmllint = "xmllint --noout --schema " + std::string(GRADER_SOURCE_DIR) +
+                              "/tests/data/junit/junit-jenkins.xsd " + junit.string();
+  EXPECT_EQ(std::system(xmllint.c_str()), 0) << xml;
 }
 
 TEST_F(CliTest, VerifyFailsWhenASampleIsMislabelled) {

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -131,14 +132,25 @@ TEST_F(GradeTest, EverySubmissionGetsItsReportAndHostileOnesCostOnlyThemselves) 
   EXPECT_EQ(csv.rfind("student,verdict,score,max_score,wrong_terms,findings\n", 0), 0u);
   EXPECT_NE(csv.find("bob,fail,6,10,diffuse,diffuse.not_clamped"), std::string::npos) << csv;
   const std::string junit = slurp(dir_ / "junit.xml");
-  EXPECT_NE(junit.find("tests=\"12\" failures=\"10\""), std::string::npos) << junit;
+  // A time limit is an error (the submission could not be judged), the other verdicts failures.
+  EXPECT_NE(junit.find("tests=\"12\" failures=\"9\" errors=\"1\""), std::string::npos) << junit;
   // Each case takes the time its report says grading took.
   const auto alice = junit.find("name=\"alice\" time=\"");
   ASSERT_NE(alice, std::string::npos) << junit;
   const double alice_seconds = std::stod(junit.substr(alice + 19));
   EXPECT_GT(alice_seconds, 0) << junit;
   EXPECT_NEAR(alice_seconds, report("alice")["timing"]["seconds"].get<double>(), 0.0006) << junit;
-  EXPECT_NE(junit.find("<failure message=\"timeout submission.timeout\"/>"), std::string::npos) << junit;
+  EXPECT_NE(junit.find("<error message=\"timeout submission.timeout\" type=\"timeout\">"), std::string::npos)
+      << junit;
+  // A failure's text says what is wrong and what to try, where CI systems show it.
+  const auto bob = junit.find("<failure message=\"fail diffuse.not_clamped\" type=\"fail\">");
+  ASSERT_NE(bob, std::string::npos) << junit;
+  EXPECT_NE(junit.find("Try: ", bob), std::string::npos) << junit;
+  // It validates against the rules of Jenkins' schema.
+  const std::string xmllint = "xmllint --noout --schema " + std::string(GRADER_SOURCE_DIR) +
+                              "/tests/data/junit/junit-jenkins.xsd " + (dir_ / "junit.xml").string() +
+                              " 2>&1";
+  EXPECT_EQ(std::system(xmllint.c_str()), 0) << junit;
 }
 
 TEST_F(GradeTest, ACrashingOrAbortingWorkerEndsOnlyItsSubmission) {

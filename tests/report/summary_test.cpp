@@ -189,7 +189,12 @@ TEST(InvalidUtf8, EveryWriterReplacesTheBadBytesAndKeepsTheRest) {
   EXPECT_NE(summary.find("caf\xc3\xa9"), std::string::npos);
   // And the dump never throws, even on a document no writer cleaned.
   EXPECT_NO_THROW(dump_json(nlohmann::json{{"k\xfe", "v\xc3"}}));
-  const std::string junit = junit_xml({{"phong", "x\xff", "fail \xc3", 1.5}});
+  JUnitCase bad;
+  bad.suite = "phong";
+  bad.name = "x\xff";
+  bad.failure = "fail \xc3";
+  bad.seconds = 1.5;
+  const std::string junit = junit_xml({bad});
   EXPECT_EQ(valid_utf8(junit), junit);
   EXPECT_NE(junit.find("name=\"x\xef\xbf\xbd\" time=\"1.500\""), std::string::npos) << junit;
 }

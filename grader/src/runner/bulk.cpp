@@ -502,8 +502,21 @@ Result<StudentResult> read_result(const std::string& path) {
     result.seconds = j.contains("timing") ? j["timing"].value("seconds", 0.0) : 0.0;
     for (const auto& [name, term] : j.at("terms").items())
       if (term.at("status") == "wrong") result.wrong.push_back(name);
-    for (const auto& f : j.at("findings"))
-      if (f.at("severity") == "error") result.codes.push_back(f.at("code").get<std::string>());
+    for (const auto& f : j.at("findings")) {
+      if (f.at("severity") != "error") continue;
+      result.codes.push_back(f.at("code").get<std::string>());
+      std::string text = f.value("message", "");
+      if (const std::string hint = f.value("hint", ""); !hint.empty()) text += " Try: " + hint;
+      result.feedback.push_back(text);
+    }
+    if (j.contains("diagnostics"))
+      for (const auto& d : j["diagnostics"]) {
+        if (d.value("severity", "") != "error") continue;
+        std::string place = d.value("file", "");
+        if (d.value("line", 0) > 0) place += ":" + std::to_string(d.value("line", 0));
+        if (d.value("column", 0) > 0) place += ":" + std::to_string(d.value("column", 0));
+        result.diagnostics.push_back(place + ": " + d.value("message", ""));
+      }
     if (j.contains("inputs")) {
       result.task_digest = j["inputs"].value("task", "");
       result.submission_digest = j["inputs"].value("submission", "");

@@ -90,6 +90,11 @@ std::vector<report::JUnitCase> student_cases(const std::string& task,
     if (r.verdict != "pass") {
       c.failure = r.verdict;
       for (const std::string& code : r.codes) c.failure += " " + code;
+      // Crashed or out of time: not judged, an error; any other verdict is the student's.
+      c.error = r.verdict == "crash" || r.verdict == "timeout";
+      c.type = r.verdict;
+      for (const std::string& line : r.diagnostics) c.details += line + "\n";
+      for (const std::string& line : r.feedback) c.details += line + "\n";
     }
     c.seconds = r.seconds;
     cases.push_back(std::move(c));
