@@ -487,4 +487,15 @@ TEST_F(CliTest, ATasksFolderHereHidesNoShippedTask) {
   EXPECT_NE(std::find(tasks.begin(), tasks.end(), "phong"), tasks.end());
 }
 
+// A submission uploaded as a folder inside the folder is graded; its errors name the path.
+TEST_F(CliTest, AShaderInAFolderBelowIsGradedAndNamedByItsPath) {
+  fs::create_directories(dir_ / "upload" / "hw3");
+  for (const char* file : {"phong_vert.glsl", "phong_frag.glsl"})
+    fs::copy(sample("phong", "compile-error-typo") + "/" + file, dir_ / "upload" / "hw3" / file);
+  const CommandResult r = run("check phong " + (dir_ / "upload").string());
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find((dir_ / "upload").string() + "/hw3/phong_vert.glsl:19:"), std::string::npos)
+      << r.output;
+}
+
 }  // namespace

@@ -130,6 +130,35 @@ TEST(GradescopeResults, TheTestsAddUpToTheScoreAndTheMaximum) {
   EXPECT_NEAR(l["score"].get<double>(), thirds.score, 0.011);
 }
 
+// Markdown, which Gradescope renders: the findings as list items with their marks escaped, the
+// compiler's messages in a block of code, and each test tagged with its findings' codes.
+TEST(GradescopeResults, TheOutputIsMarkdownAndEachTestIsTaggedWithItsCodes) {
+  Report r = graded({{"ambient", 2}, {"diffuse", 4}, {"specular", 4}});
+  r.verdict = Verdict::fail;
+  r.terms[0].status = TermStatus::wrong;
+  Finding f;
+  f.term = spec::Term::ambient;
+  f.code = MistakeCode{"ambient.uses_kd"};
+  f.message = "ambient = uKd * uLightAmbient, not uKa_ * ...";
+  f.hint = "Use uKa.";
+  r.findings.push_back(f);
+  Diagnostic d;
+  d.where = {"phong_frag.glsl", 3, 7};
+  d.message = "'`x' : undeclared";
+  r.diagnostics.push_back(d);
+  const nlohmann::json j = gradescope_results(r);
+  EXPECT_EQ(j["output_format"], "md");
+  EXPECT_EQ(j["tests"][0]["output_format"], "md");
+  EXPECT_EQ(j["tests"][0]["tags"], nlohmann::json::array({"ambient.uses_kd"}));
+  EXPECT_EQ(j["tests"][1]["tags"], nlohmann::json::array());
+  EXPECT_EQ(j["tests"][0]["output"],
+            "- ambient = uKd \\* uLightAmbient, not uKa\\_ \\* ...\n  \n  Try: Use uKa.\n");
+  const std::string overall = j["output"];
+  EXPECT_EQ(
+      overall.rfind("**Verdict:** fail\n\n```\nphong_frag.glsl:3:7: error: ''x' : undeclared\n```\n", 0), 0u)
+      << overall;
+}
+
 TEST(GradescopeResults, AnErrorNoTermIsBlamedForCostsTheSmallestTermAsTheScoreDoes) {
   Report r = graded({{"ambient", 2}, {"diffuse", 4}, {"specular", 4}});
   r.verdict = Verdict::fail;

@@ -180,5 +180,43 @@ TEST_F(SubmissionFilesTest, ALinkedFolderInsideTheSubmissionIsNeverFollowedOut) 
   EXPECT_TRUE(read("phong_vert.glsl").has_value());
 }
 
+// Students upload folders: the task's file is found anywhere below the submission folder.
+TEST_F(SubmissionFilesTest, AFileInAFolderBelowIsFoundByItsPath) {
+  fs::create_directories(folder_ / "hw3" / "shaders");
+  std::ofstream(folder_ / "hw3" / "shaders" / "phong_frag.glsl") << "#version 330 core\n";
+  std::ofstream(folder_ / "hw3" / "notes.txt") << "x";
+  auto found = find_shader_file(folder_.string(), "phong_frag.glsl", "fragment");
+  ASSERT_TRUE(found.has_value()) << found.error().message;
+  EXPECT_EQ(*found, "hw3/shaders/phong_frag.glsl");
+  // The folder's own file comes first.
+  write("phong_frag.glsl", "#version 330 core\n");
+  EXPECT_EQ(find_shader_file(folder_.string(), "phong_frag.glsl", "fragment").value(), "phong_frag.glsl");
+}
+
+TEST_F(SubmissionFilesTest, TwoCandidatesOrNoneSayWhatWasFound) {
+  fs::create_directories(folder_ / "old");
+  fs::create_directories(folder_ / "new");
+  std::ofstream(folder_ / "old" / "phong_frag.glsl") << "a";
+  std::ofstream(folder_ / "new" / "phong_frag.glsl") << "b";
+  auto two = find_shader_file(folder_.string(), "phong_frag.glsl", "fragment");
+  ASSERT_FALSE(two.has_value());
+  EXPECT_EQ(
+      two.error().message,
+      "the submission holds 2 files named phong_frag.glsl (new/phong_frag.glsl, old/phong_frag.glsl); the "
+      "grader cannot tell which to grade: keep one");
+  auto none = find_shader_file(folder_.string(), "phong_vert.glsl", "vertex");
+  ASSERT_FALSE(none.has_value());
+  EXPECT_EQ(none.error().where.file, "phong_vert.glsl");
+  EXPECT_NE(none.error().message.find("which holds new/phong_frag.glsl, old/phong_frag.glsl: rename yours to "
+                                      "phong_vert.glsl"),
+            std::string::npos)
+      << none.error().message;
+  fs::remove_all(folder_ / "old");
+  fs::remove_all(folder_ / "new");
+  auto empty = find_shader_file(folder_.string(), "phong_vert.glsl", "vertex");
+  ASSERT_FALSE(empty.has_value());
+  EXPECT_NE(empty.error().message.find("no shader file at all"), std::string::npos) << empty.error().message;
+}
+
 }  // namespace
 }  // namespace grader::runner

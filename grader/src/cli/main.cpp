@@ -236,19 +236,20 @@ int run_check(const CheckArgs& a) {
       !problem.empty())
     return grader_error(problem + (a.resolution > 0 ? " (lower --resolution, or raise --memory-mb)"
                                                     : " (raise --memory-mb, or give 0 for no limit)"));
-  // Compile errors name the files as the user gave them, so an editor can jump there.
-  std::map<std::string, std::string> paths;
-  if (submission.folder.empty()) {
-    paths[fs::path(a.vertex).filename().string()] = a.vertex;
-    paths[fs::path(a.fragment).filename().string()] = a.fragment;
-  } else {
-    paths[task->vertex_file] = (fs::path(a.folder) / task->vertex_file).string();
-    paths[task->fragment_file] = (fs::path(a.folder) / task->fragment_file).string();
-  }
   const CheckWork work = [&](const std::function<void()>& ready) -> int {
     auto report = grader::check(*task, submission, options, ready);
     if (!report)
       return grader_error(grader::runner::with_memory_hint(grader::format_problem(report.error()), memory));
+    // Compile errors name the files as the user gave them, so an editor can jump there: the
+    // report names them inside the submission folder.
+    std::map<std::string, std::string> paths;
+    if (submission.folder.empty()) {
+      paths[fs::path(a.vertex).filename().string()] = a.vertex;
+      paths[fs::path(a.fragment).filename().string()] = a.fragment;
+    } else {
+      for (const grader::Diagnostic& d : report->diagnostics)
+        if (!d.where.file.empty()) paths[d.where.file] = (fs::path(a.folder) / d.where.file).string();
+    }
     return deliver(*report, a.json_path, a.out_dir, a.quiet, a.gradescope, paths);
   };
   if (a.watch) return watch_check(a, *task, submission, work, memory);

@@ -1,19 +1,34 @@
 #include "report/gradescope.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <string_view>
 
 #include "core/score.h"
 #include "report/json.h"
+#include "report/names.h"
 
 namespace grader::report {
 namespace {
 
 double rounded(double value) { return std::round(value * 100) / 100; }
 
+// Text as Markdown shows it: the marks that would format it (uKa * uLightAmbient, not_clamped)
+// escaped.
+std::string markdown_text(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    if (std::string_view("\\`*_[]<>#|~").find(c) != std::string_view::npos) out += '\\';
+    out += c;
+  }
+  return out;
+}
+
+// A finding as a Markdown list item: what is wrong, then on its own line what to try.
 void write_finding(std::ostringstream& out, const Finding& f) {
-  out << f.message << "\n";
-  if (!f.hint.empty()) out << "Try: " << f.hint << "\n";
+  out << "- " << markdown_text(f.message) << "\n";
+  if (!f.hint.empty()) out << "  \n  Try: " << markdown_text(f.hint) << "\n";
 }
 
 // What a student reads under a test: the findings on that term, each with its hint.
@@ -32,6 +47,7 @@ nlohmann::json gradescope_results(const Report& report) {
   out["execution_time"] = rounded(report.seconds);
   out["visibility"] = "visible";
   out["stdout_visibility"] = "hidden";
+  out["output_format"] = "md";
   // The scored terms, in the report's order, each earning its share by the rule of the
   // grader's own score (core/score.h), so the tests add up to the score.
   const std::vector<bool> earned_by_term = earned_terms(report);
@@ -77,6 +93,12 @@ nlohmann::json gradescope_results(const Report& report) {
                               : "Not tested: " + std::string(verdict_name(report.verdict)) +
                                     " (see the overall output).";
     t["output"] = output;
+    t["output_format"] = "md";
+    // The codes of its findings, for filtering and statistics on Gradescope.
+    nlohmann::json tags = nlohmann::json::array();
+    for (const Finding& f : report.findings)
+      if (f.term == term.term) tags.push_back(code_name(f.code));
+    t["tags"] = tags;
     t["visibility"] = "visible";
     tests.push_back(t);
   }
@@ -91,12 +113,19 @@ nlohmann::json gradescope_results(const Report& report) {
   // Compile errors, and findings that belong to no test (no term, or a term that scores nothing,
   // such as geometry), go in the overall output.
   std::ostringstream general;
-  general << "Verdict: " << verdict_name(report.verdict) << "\n";
-  for (const Diagnostic& d : report.diagnostics) {
-    general << d.where.file;
-    if (d.where.line > 0) general << ":" << d.where.line;
-    if (d.where.line > 0 && d.where.column > 0) general << ":" << d.where.column;
-    general << ": " << severity_name(d.severity) << ": " << d.message << "\n";
+  general << "**Verdict:** " << markdown_text(verdict_name(report.verdict)) << "\n\n";
+  // The compiler's messages as they are, in a block of code (a backquote in one would end it).
+  if (!report.diagnostics.empty()) {
+    general << "```\n";
+    for (const Diagnostic& d : report.diagnostics) {
+      general << d.where.file;
+      if (d.where.line > 0) general << ":" << d.where.line;
+      if (d.where.line > 0 && d.where.column > 0) general << ":" << d.where.column;
+      std::string message = d.message;
+      std::replace(message.begin(), message.end(), '`', '\'');
+      general << ": " << severity_name(d.severity) << ": " << message << "\n";
+    }
+    general << "```\n\n";
   }
   for (const Finding& f : report.findings) {
     bool has_test = false;

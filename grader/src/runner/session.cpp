@@ -237,10 +237,22 @@ bool Session::read_files(Grading& g) {
   bool files_ok = true;
   const std::string task_names[2] = {task_.vertex_file, task_.fragment_file};
   for (int i = 0; i < 2; ++i) {
+    const char* stage = i == 0 ? "vertex" : "fragment";
+    // In a folder: the task's file name, there or in one folder below (named by its path).
+    std::string relative = task_names[i];
+    if (!s.folder.empty()) {
+      auto found = find_shader_file(s.folder, task_names[i], stage);
+      if (!found) {
+        files_ok = false;
+        g.diagnostics.push_back(found.error());
+        continue;
+      }
+      relative = *found;
+    }
     const std::string path = s.folder.empty() ? (i == 0 ? s.vertex_path : s.fragment_path)
-                                              : (fs::path(s.folder) / task_names[i]).string();
-    g.names[i] = s.folder.empty() ? fs::path(path).filename().string() : task_names[i];
-    auto text = read_shader_file(path, g.names[i], i == 0 ? "vertex" : "fragment", s.folder);
+                                              : (fs::path(s.folder) / relative).string();
+    g.names[i] = s.folder.empty() ? fs::path(path).filename().string() : relative;
+    auto text = read_shader_file(path, g.names[i], stage, s.folder);
     if (text) {
       g.sources[i] = *text;
       g.files.push_back({g.names[i], *text});

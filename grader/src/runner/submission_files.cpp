@@ -1,10 +1,12 @@
 #include "runner/submission_files.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <system_error>
+#include <vector>
 
 #include "report/markup.h"
 
@@ -177,6 +179,53 @@ std::expected<std::string, Diagnostic> read_shader_file(const std::string& path,
                    "copying code out of a document: type it again");
   }
   return content;
+}
+
+std::expected<std::string, Diagnostic> find_shader_file(const std::string& folder, const std::string& name,
+                                                        const std::string& stage) {
+  std::error_code ec;
+  if (fs::exists(fs::symlink_status(fs::path(folder) / name, ec))) return name;
+  // Below the folder: the files of that name, and the shader files, for the message.
+  constexpr std::size_t kMostEntries = 5000;
+  constexpr int kDeepest = 6;
+  std::vector<std::string> candidates, shaders;
+  std::size_t seen = 0;
+  fs::recursive_directory_iterator it(folder, fs::directory_options::skip_permission_denied, ec);
+  for (; !ec && it != fs::recursive_directory_iterator() && seen < kMostEntries; it.increment(ec), ++seen) {
+    if (it.depth() >= kDeepest) it.disable_recursion_pending();
+    const fs::path& p = it->path();
+    std::error_code type_ec;
+    if (!it->is_regular_file(type_ec) && !it->is_symlink(type_ec)) continue;
+    const std::string relative = p.lexically_relative(folder).generic_string();
+    if (p.filename() == name) candidates.push_back(relative);
+    const std::string extension = p.extension().string();
+    for (const char* shader : {".glsl", ".vert", ".frag", ".vs", ".fs", ".vsh", ".fsh"})
+      if (extension == shader) shaders.push_back(relative);
+  }
+  std::sort(candidates.begin(), candidates.end());
+  std::sort(shaders.begin(), shaders.end());
+  if (candidates.size() == 1) return candidates.front();
+  auto listing = [](const std::vector<std::string>& files) {
+    std::string out;
+    for (std::size_t i = 0; i < files.size() && i < 8; ++i) out += (i ? ", " : "") + files[i];
+    if (files.size() > 8) out += ", and " + std::to_string(files.size() - 8) + " more";
+    return out;
+  };
+  Diagnostic d;
+  d.stage = stage;
+  d.where.file = name;
+  d.source = "grader";
+  if (candidates.size() > 1)
+    d.message = "the submission holds " + std::to_string(candidates.size()) + " files named " + name + " (" +
+                listing(candidates) + "); the grader cannot tell which to grade: keep one";
+  else if (shaders.empty())
+    d.message = "the file " + name +
+                " is missing; the task expects it in the submission, and the submission holds "
+                "no shader file at all";
+  else
+    d.message = "the file " + name + " is missing; the task expects it in the submission, which holds " +
+                listing(shaders) + ": rename yours to " + name;
+  return std::unexpected(d);
 }
 
 }  // namespace grader::runner

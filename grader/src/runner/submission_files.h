@@ -18,4 +18,12 @@ std::expected<std::string, Diagnostic> read_shader_file(const std::string& path,
                                                         const std::string& display_name,
                                                         const std::string& stage, const std::string& folder);
 
+// Where `name` is inside the submission `folder`, as a path relative to it: the folder's own
+// file, else the one file of that name anywhere below (students upload folders: "hw3/"). Links
+// to folders are not followed, and the search looks at no more than a few thousand entries.
+// None or several: a diagnostic for the report, listing what was found (the shader files
+// there, or the candidates) so the student sees what to rename or remove.
+std::expected<std::string, Diagnostic> find_shader_file(const std::string& folder, const std::string& name,
+                                                        const std::string& stage);
+
 }  // namespace grader::runner
