@@ -45,3 +45,13 @@ layer_probe(judge_includes_its_layers judge "")
 layer_probe(judge_includes_engine judge "engine/engine.h")
 layer_probe(report_includes_engine report "engine/engine.h")
 layer_probe(report_includes_runner report "runner/isolate.h")
+
+# The public headers compile on their own, with nothing but grader/include on the path (what an
+# installed library's user has).
+file(GLOB GRADER_PUBLIC_HEADERS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/grader/include/grader/*.h)
+foreach(header IN LISTS GRADER_PUBLIC_HEADERS)
+  get_filename_component(header_name ${header} NAME_WE)
+  add_test(NAME public_header.${header_name}
+    COMMAND ${CMAKE_CXX_COMPILER} -std=c++23 -fsyntax-only -x c++ -I${PROJECT_SOURCE_DIR}/grader/include ${header})
+  set_tests_properties(public_header.${header_name} PROPERTIES LABELS unit)
+endforeach()

@@ -397,16 +397,20 @@ int run_verify(const VerifyArgs& v, bool colour) {
     if (v.mutants) {
       // The mutants' figures; a blind spot is a failed check.
       std::vector<grader::report::MutantRow> rows;
-      auto run = grader::runner::mutate_task(*task, options, [&](const grader::runner::MutantOutcome& o) {
-        rows.push_back({grader::frontend::operator_name(o.mutant.op), o.mutant.description(),
-                        grader::runner::fate_name(o.fate), o.verdict, o.wrong, o.killer, o.seconds});
-        if (o.fate == grader::runner::MutantFate::blind_spot)
-          std::cout << "BAD   " << grader::report::mutant_line(rows.back());
-        printer.count(
-            o.fate != grader::runner::MutantFate::blind_spot, "mutant " + o.mutant.description(),
-            o.fate == grader::runner::MutantFate::blind_spot ? grader::report::mutant_line(rows.back()) : "",
-            o.seconds);
-      });
+      grader::runner::MutateOptions mutate_options;
+      mutate_options.check = options;
+      auto run =
+          grader::runner::mutate_task(*task, mutate_options, [&](const grader::runner::MutantOutcome& o) {
+            rows.push_back({grader::frontend::operator_name(o.mutant.op), o.mutant.description(),
+                            grader::runner::fate_name(o.fate), o.verdict, o.wrong, o.killer, o.seconds});
+            if (o.fate == grader::runner::MutantFate::blind_spot)
+              std::cout << "BAD   " << grader::report::mutant_line(rows.back());
+            printer.count(
+                o.fate != grader::runner::MutantFate::blind_spot, "mutant " + o.mutant.description(),
+                o.fate == grader::runner::MutantFate::blind_spot ? grader::report::mutant_line(rows.back())
+                                                                 : "",
+                o.seconds);
+          });
       if (!run) return grader_error(run.error());
       std::cout << grader::report::mutation_summary(task->name, rows, run->seconds, run->battery_setups);
     }
@@ -593,6 +597,7 @@ struct MutateArgs {
   std::string backend = "egl", json_path, library_dir;
   std::string cache_dir = grader::default_cache_dir();
   bool no_cache = false;
+  int workers = 0;
 };
 
 CLI::App* add_mutate(CLI::App& app, MutateArgs& m) {
@@ -605,6 +610,8 @@ CLI::App* add_mutate(CLI::App& app, MutateArgs& m) {
                      "write the killed mutants no library mistake explains here, as draft mistake folders");
   mutate->add_option("--cache", m.cache_dir, "keep renders of the reference here")->capture_default_str();
   mutate->add_flag("--no-cache", m.no_cache, "render everything afresh and keep nothing");
+  mutate->add_option("--workers", m.workers, "worker processes (default: the number of cores)")
+      ->check(CLI::Range(1, 256));
   return mutate;
 }
 
@@ -613,9 +620,10 @@ CLI::App* add_mutate(CLI::App& app, MutateArgs& m) {
 int run_mutate(const MutateArgs& m) {
   auto backend = grader::engine::parse_backend(m.backend);
   if (!backend) return grader_error(backend.error());
-  grader::CheckOptions options;
-  options.backend = *backend;
-  options.cache_dir = m.no_cache ? "" : m.cache_dir;
+  grader::runner::MutateOptions options;
+  options.check.backend = *backend;
+  options.check.cache_dir = m.no_cache ? "" : m.cache_dir;
+  options.workers = m.workers;
   std::ostream& text = m.json_path == "-" ? std::cerr : std::cout;
   nlohmann::json all = nlohmann::json::array();
   bool blind_spots = false;

@@ -5,8 +5,13 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <map>
 
-#include "runner/session.h"
+#include <nlohmann/json.hpp>
+
+#include "plan/plan.h"
+#include "report/names.h"
+#include "runner/bulk.h"
 #include "runner/submission_files.h"
 
 namespace grader::runner {
@@ -93,7 +98,53 @@ spec::Task battery_task(const spec::Task& task, bool strict) {
   return battery;
 }
 
-Result<MutationRun> mutate_task(const spec::Task& task, const CheckOptions& options,
+namespace {
+
+// Grades the mutants `which` of `mutants` as a class (runner/bulk.h): each in its own folder
+// m<index>, graded by `grade`'s worker processes, so they compile in parallel and one that
+// loops or crashes costs only itself. Returns each one's report as JSON, by index.
+Result<std::map<std::size_t, nlohmann::json>> grade_mutants(const spec::Task& task,
+                                                            const std::vector<frontend::Mutant>& mutants,
+                                                            const std::vector<std::size_t>& which,
+                                                            const MutateOptions& options,
+                                                            const fs::path& work, const std::string& round) {
+  const fs::path root = work / (round + "-class"), out = work / (round + "-reports");
+  std::error_code ec;
+  fs::create_directories(root, ec);
+  if (ec) return fail(root.string() + ": cannot make the folder: " + ec.message());
+  char name[32];
+  for (std::size_t index : which) {
+    std::snprintf(name, sizeof name, "m%05zu", index);
+    fs::create_directories(root / name, ec);
+    std::ofstream(root / name / task.vertex_file) << mutants[index].vertex;
+    std::ofstream(root / name / task.fragment_file) << mutants[index].fragment;
+  }
+  GradeOptions grade;
+  grade.check = options.check;
+  grade.out_dir = out.string();
+  grade.workers = options.workers;
+  grade.timeout_seconds = options.timeout_seconds;
+  grade.html = false;
+  auto results = grade_class(task, root.string(), grade, {}, nullptr);
+  if (!results) return std::unexpected(results.error());
+  std::map<std::size_t, nlohmann::json> reports;
+  for (std::size_t index : which) {
+    std::snprintf(name, sizeof name, "m%05zu", index);
+    std::ifstream in(out / name / "report.json");
+    nlohmann::json report = nlohmann::json::parse(in, nullptr, false);
+    if (report.is_discarded()) return fail((out / name / "report.json").string() + ": no report was written");
+    reports.emplace(index, std::move(report));
+  }
+  return reports;
+}
+
+double report_seconds(const nlohmann::json& report) {
+  return report.contains("timing") ? report["timing"].value("seconds", 0.0) : 0.0;
+}
+
+}  // namespace
+
+Result<MutationRun> mutate_task(const spec::Task& task, const MutateOptions& options,
                                 const std::function<void(const MutantOutcome&)>& on_mutant) {
   const auto start = std::chrono::steady_clock::now();
   std::string sources[2];
@@ -108,81 +159,90 @@ Result<MutationRun> mutate_task(const spec::Task& task, const CheckOptions& opti
       frontend::generate_mutants({names[0], sources[0]}, {names[1], sources[1]}, task.interface);
   char pattern[] = "/tmp/grader-mutants-XXXXXX";
   if (::mkdtemp(pattern) == nullptr) return fail("cannot make a folder for the mutants under /tmp");
-  const fs::path folder(pattern);
-  auto write_mutant = [&](const frontend::Mutant& mutant) {
-    std::ofstream(folder / names[0], std::ios::trunc) << mutant.vertex;
-    std::ofstream(folder / names[1], std::ios::trunc) << mutant.fragment;
-    return Submission{folder.string(), "", ""};
-  };
+  const fs::path work(pattern);
+  struct Cleanup {
+    fs::path folder;
+    ~Cleanup() {
+      std::error_code ec;
+      fs::remove_all(folder, ec);
+    }
+  } cleanup{work};
+
   MutationRun run;
   run.task = task.name;
-  // One session at a time: each owns a GL context of this thread. First every mutant on the
-  // task's scenes, then the survivors on the battery.
+  std::set<std::string> library;
+  for (const spec::Mistake& m : task.mistakes) library.insert(m.code);
+  // Every mutant on the task's scenes.
+  std::vector<std::size_t> all(mutants.size());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+  auto graded = grade_mutants(task, mutants, all, options, work, "task");
+  if (!graded) return std::unexpected(graded.error());
   std::vector<std::size_t> survivors;
-  {
-    auto session = Session::open(task, options);
-    if (!session) return std::unexpected(session.error());
-    for (const frontend::Mutant& mutant : mutants) {
-      const auto mutant_start = std::chrono::steady_clock::now();
-      const Report report = (*session)->check(write_mutant(mutant));
-      MutantOutcome outcome;
-      outcome.mutant = mutant;
-      outcome.verdict = report.verdict;
-      for (const TermReport& t : report.terms)
-        if (t.status == TermStatus::wrong) outcome.wrong.insert(t.term);
-      for (const Finding& f : report.findings)
-        if (const MistakeCode* code = explaining_mistake(f)) outcome.named.insert(code->code);
-      if (report.verdict == Verdict::fail || report.verdict == Verdict::timeout ||
-          report.verdict == Verdict::crash)
-        outcome.fate = MutantFate::killed;
-      else if (report.verdict != Verdict::pass)
-        outcome.fate = MutantFate::invalid;
-      else
-        survivors.push_back(run.mutants.size());
-      outcome.seconds = seconds_since(mutant_start);
-      if (on_mutant && outcome.verdict != Verdict::pass) on_mutant(outcome);
-      run.mutants.push_back(std::move(outcome));
-    }
+  for (std::size_t i = 0; i < mutants.size(); ++i) {
+    const nlohmann::json& report = graded->at(i);
+    MutantOutcome outcome;
+    outcome.mutant = mutants[i];
+    const std::optional<Verdict> verdict = report::parse_verdict(report.value("verdict", ""));
+    outcome.verdict = verdict.value_or(Verdict::crash);
+    if (report.contains("terms"))
+      for (const auto& [term, value] : report["terms"].items())
+        if (value.value("status", "") == "wrong")
+          if (std::optional<spec::Term> t = spec::parse_term(term)) outcome.wrong.insert(*t);
+    if (report.contains("findings"))
+      for (const auto& f : report["findings"])
+        if (library.contains(f.value("code", ""))) outcome.named.insert(f.value("code", ""));
+    outcome.seconds = report_seconds(report);
+    if (outcome.verdict == Verdict::fail || outcome.verdict == Verdict::timeout ||
+        outcome.verdict == Verdict::crash)
+      outcome.fate = MutantFate::killed;
+    else if (outcome.verdict != Verdict::pass)
+      outcome.fate = MutantFate::invalid;
+    else
+      survivors.push_back(i);
+    if (on_mutant && outcome.verdict != Verdict::pass) on_mutant(outcome);
+    run.mutants.push_back(std::move(outcome));
   }
   // The survivors on the battery, then those that pass it on the battery at the tolerance's
   // floor.
   std::vector<std::size_t> passing;
   if (!survivors.empty()) {
-    auto battery = Session::open(battery_task(task), options);
-    if (!battery) return std::unexpected(battery.error());
-    run.battery_setups = (*battery)->setups().size();
+    const spec::Task battery = battery_task(task);
+    run.battery_setups = plan::setups(battery, battery.resolution, battery.resolution).size();
+    auto again = grade_mutants(battery, mutants, survivors, options, work, "battery");
+    if (!again) return std::unexpected(again.error());
     for (std::size_t index : survivors) {
       MutantOutcome& outcome = run.mutants[index];
-      const auto mutant_start = std::chrono::steady_clock::now();
-      const Report again = (*battery)->check(write_mutant(outcome.mutant));
-      outcome.seconds += seconds_since(mutant_start);
-      if (again.verdict == Verdict::pass) {
+      const nlohmann::json& report = again->at(index);
+      outcome.seconds += report_seconds(report);
+      if (report.value("verdict", "") == "pass") {
         passing.push_back(index);
         continue;
       }
       outcome.fate = MutantFate::blind_spot;
-      for (const SceneReport& scene : again.scenes)
-        if (!scene.wrong.empty()) {
-          outcome.killer = scene.name;
-          break;
-        }
+      // The first setup where some term is wrong.
+      if (report.contains("scenes"))
+        for (const auto& [label, scene] : report["scenes"].items())
+          if (scene.contains("wrong") && !scene["wrong"].empty()) {
+            const auto slash = label.find('/');
+            outcome.killer = {label.substr(0, slash),
+                              slash == std::string::npos ? "" : label.substr(slash + 1)};
+            break;
+          }
       if (on_mutant) on_mutant(outcome);
     }
   }
   if (!passing.empty()) {
-    auto strict = Session::open(battery_task(task, true), options);
+    auto strict = grade_mutants(battery_task(task, true), mutants, passing, options, work, "strict");
     if (!strict) return std::unexpected(strict.error());
     for (std::size_t index : passing) {
       MutantOutcome& outcome = run.mutants[index];
-      const auto mutant_start = std::chrono::steady_clock::now();
-      const Report again = (*strict)->check(write_mutant(outcome.mutant));
-      outcome.seconds += seconds_since(mutant_start);
-      outcome.fate = again.verdict == Verdict::pass ? MutantFate::equivalent : MutantFate::below_tolerance;
+      const nlohmann::json& report = strict->at(index);
+      outcome.seconds += report_seconds(report);
+      outcome.fate =
+          report.value("verdict", "") == "pass" ? MutantFate::equivalent : MutantFate::below_tolerance;
       if (on_mutant) on_mutant(outcome);
     }
   }
-  std::error_code ec;
-  fs::remove_all(folder, ec);
   run.seconds = seconds_since(start);
   return run;
 }

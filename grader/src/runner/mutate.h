@@ -1,5 +1,5 @@
 // `grader mutate TASK`: mutation testing of a task. Mutants of the reference
-// (frontend/mutants.h) are graded like submissions, in one session: killed (some term wrong),
+// (frontend/mutants.h) are graded like a class (runner/bulk.h): killed (some term wrong),
 // survived (it passes) or invalid (it does not compile or link, or the grader cannot drive it).
 // A survivor is graded again on a standard battery of scenes (every light setup of the task on
 // a sphere, an ellipsoid, a coarse sphere, a torus and a plane under strong perspective): one
@@ -44,9 +44,17 @@ struct MutationRun {
 // the tolerance at its floor.
 spec::Task battery_task(const spec::Task& task, bool strict = false);
 
-// Generates and grades every mutant of the task's reference; `on_mutant` sees each outcome as
-// it is known. A reference that cannot be read or does not build is a problem.
-Result<MutationRun> mutate_task(const spec::Task& task, const CheckOptions& options,
+struct MutateOptions {
+  CheckOptions check;
+  int workers = 0;              // grade's worker processes; 0: the number of cores
+  double timeout_seconds = 30;  // per mutant: one that loops costs only itself
+};
+
+// Generates and grades every mutant of the task's reference, as `grade` grades a class (in
+// parallel worker processes: a mutant that loops or crashes costs only itself); `on_mutant`
+// sees each outcome as it is known. A reference that cannot be read or does not build is a
+// problem.
+Result<MutationRun> mutate_task(const spec::Task& task, const MutateOptions& options,
                                 const std::function<void(const MutantOutcome&)>& on_mutant = {});
 
 // For each killed mutant that no library mistake explains, a draft library mistake under
