@@ -43,6 +43,8 @@ grader_layer(engine LAYERS core scene PRIVATE PkgConfig::EGL PkgConfig::OSMESA $
 grader_layer(judge LAYERS core plan spec)
 grader_layer(oracle LAYERS core scene spec)
 grader_layer(report LAYERS core judge HEADERS images PRIVATE ${CMAKE_DL_LIBS})
+# Every report says which grader wrote it (project(VERSION) above).
+target_compile_definitions(grader_report PRIVATE GRADER_VERSION="${PROJECT_VERSION}")
 grader_layer(runner LAYERS core spec frontend scene plan engine judge oracle report
   PRIVATE Threads::Threads tomlplusplus::tomlplusplus)
 grader_layer(bench LAYERS runner)

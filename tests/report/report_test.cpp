@@ -138,6 +138,21 @@ TEST(ReportJson, ContractFields) {
   EXPECT_EQ(d.at("message"), "'colour' : undeclared identifier");
 }
 
+// For disputes: the version and the command that grades the same files again, quoted for a shell.
+TEST(ReportJson, SaysWhichGraderWroteItAndHowToGradeAgain) {
+  Report r;
+  r.task = "phong";
+  r.submission = "class/alice";
+  const nlohmann::json j = to_json(r);
+  EXPECT_FALSE(j["grader_version"].get<std::string>().empty());
+  EXPECT_EQ(j["reproduce"], "grader check phong class/alice");
+  r.submission = "my shaders/it's";
+  EXPECT_EQ(reproduce_command(r), "grader check phong 'my shaders/it'\\''s'");
+  r.submission = "a/v.glsl b/f.glsl";
+  r.submission_files = {"a/v.glsl", "b/f.glsl"};
+  EXPECT_EQ(reproduce_command(r), "grader check phong --vert a/v.glsl --frag b/f.glsl");
+}
+
 TEST(ReportJson, EveryVerdictName) {
   Report r = sample_report();
   const struct {

@@ -49,7 +49,8 @@ struct SourceFile {
 
 struct Report {
   std::string task;
-  std::string submission;  // the folder, or the two files
+  std::string submission;                     // the folder, or the two files
+  std::vector<std::string> submission_files;  // the two files when given as files; empty for a folder
   Verdict verdict = Verdict::fail;
   double score = 0;
   double max_score = 0;

@@ -48,6 +48,8 @@ nlohmann::json gradescope_results(const Report& report) {
   out["visibility"] = "visible";
   out["stdout_visibility"] = "hidden";
   out["output_format"] = "md";
+  // For disputes: which grader wrote it, and the command that grades the same files again.
+  out["extra_data"] = {{"grader_version", GRADER_VERSION}, {"reproduce", reproduce_command(report)}};
   // The scored terms, in the report's order, each earning its share by the rule of the
   // grader's own score (core/score.h), so the tests add up to the score.
   const std::vector<bool> earned_by_term = earned_terms(report);

@@ -404,9 +404,13 @@ std::string submission_html(const Report& report) {
   }
   body << diagnostics_section(report) << findings_section(report);
   if (!report.imaged_setups.empty()) body << gallery_section(report) << kLegend;
+  body << "<footer>";
   if (report.verdict == Verdict::pass || report.verdict == Verdict::fail)
-    body << "<footer>Rendered by " << esc(report.renderer) << " at " << report.resolution << " x "
-         << report.resolution << " pixels.</footer>\n";
+    body << "Rendered by " << esc(report.renderer) << " at " << report.resolution << " x "
+         << report.resolution << " pixels. ";
+  // For disputes: which grader, and the command that grades the same files again.
+  body << "Graded by grader " << GRADER_VERSION << "; again with <code>" << esc(reproduce_command(report))
+       << "</code>.</footer>\n";
   body << "</main>\n";
   return page(report.task + ": " + verdict_name(report.verdict), body.str(), kSwapScript);
 }

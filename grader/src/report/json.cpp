@@ -1,11 +1,14 @@
 #include "report/json.h"
 
+#include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <string_view>
 
 #include <unistd.h>
 
@@ -45,10 +48,37 @@ std::string dump_json(const nlohmann::json& document) {
   return document.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
 
+namespace {
+
+// A word as a POSIX shell reads it back: as it is when it is plain, else in single quotes.
+std::string shell_word(const std::string& word) {
+  const bool plain = !word.empty() && std::all_of(word.begin(), word.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) ||
+           std::string_view("_./-+=:,@").find(c) != std::string_view::npos;
+  });
+  if (plain) return word;
+  std::string out = "'";
+  for (char c : word) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+}  // namespace
+
+std::string reproduce_command(const Report& report) {
+  const std::string files = report.submission_files.size() == 2
+                                ? "--vert " + shell_word(report.submission_files[0]) + " --frag " +
+                                      shell_word(report.submission_files[1])
+                                : shell_word(report.submission);
+  return "grader check " + shell_word(report.task) + " " + files;
+}
+
 nlohmann::json to_json(const Report& report) {
   nlohmann::json out;
   out["task"] = report.task;
   out["submission"] = report.submission;
+  // For disputes: which grader wrote it, and the command that grades the same files again.
+  out["grader_version"] = GRADER_VERSION;
+  out["reproduce"] = reproduce_command(report);
   out["verdict"] = verdict_name(report.verdict);
   out["score"] = std::round(report.score * 100) / 100;
   out["max_score"] = report.max_score;

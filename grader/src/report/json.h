@@ -12,6 +12,8 @@
 namespace grader::report {
 
 nlohmann::json to_json(const Report& report);
+// The command that grades the same files again: "grader check phong submissions/phong/x".
+std::string reproduce_command(const Report& report);
 
 // The text of a JSON document, indented by 2, with a final line break. It never throws: a
 // string that is not valid UTF-8 (what a student wrote, a compiler's message quoting one byte of

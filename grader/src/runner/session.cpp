@@ -408,6 +408,7 @@ bool Session::write_images(Grading& g) {
 Report Session::report_of(Grading& g) const {
   const Submission& s = g.submission;
   Report report = untested_report(task_, s.folder.empty() ? s.vertex_path + " " + s.fragment_path : s.folder);
+  if (s.folder.empty()) report.submission_files = {s.vertex_path, s.fragment_path};
   report.renderer = renderer();
   report.resolution = store_->width();
   report.verdict = g.verdict;
