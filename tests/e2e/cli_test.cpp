@@ -498,4 +498,21 @@ TEST_F(CliTest, AShaderInAFolderBelowIsGradedAndNamedByItsPath) {
       << r.output;
 }
 
+// A student whose files are in a folder below is graded once: the next run keeps the report.
+TEST_F(CliTest, AStudentWithFilesInAFolderBelowIsNotGradedTwice) {
+  fs::create_directories(dir_ / "class" / "alice" / "hw3");
+  for (const char* file : {"phong_vert.glsl", "phong_frag.glsl"})
+    fs::copy(sample("phong", "reference") + "/" + file, dir_ / "class" / "alice" / "hw3" / file);
+  fs::create_directories(dir_ / "class" / "bob");  // nothing in it
+  const std::string grade = "grade phong " + (dir_ / "class").string() + " --out " + (dir_ / "out").string() +
+                            " --workers 1 --no-html";
+  CommandResult r = run(grade);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(read_json(dir_ / "out" / "alice" / "report.json")["verdict"], "pass");
+  r = run(grade);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("resuming: 2 of 2 already graded"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("graded again"), std::string::npos) << r.output;
+}
+
 }  // namespace

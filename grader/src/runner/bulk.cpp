@@ -78,8 +78,15 @@ std::string task_digest(const spec::Task& task) {
 // folder, so nothing outside it reaches the digest), or what is wrong with them.
 std::string submission_digest(const spec::Task& task, const std::string& folder) {
   CacheKey digest;
+  // Found as the session finds it (find_shader_file: in the folder, or once below it).
   for (const std::string& name : {task.vertex_file, task.fragment_file}) {
-    auto text = read_shader_file((fs::path(folder) / name).string(), name, "", folder);
+    auto found = find_shader_file(folder, name, "");
+    if (!found) {
+      digest.add(std::string("problem"));
+      digest.add(found.error().message);
+      continue;
+    }
+    auto text = read_shader_file((fs::path(folder) / *found).string(), *found, "", folder);
     digest.add(std::string(text ? "file" : "problem"));
     digest.add(text ? *text : text.error().message);
   }
@@ -92,16 +99,20 @@ std::string submission_digest(const spec::Task& task, const std::string& folder)
 // a report whose inputs say what the worker saw, and the next run grades it again.
 std::string submission_digest(const spec::Task& task, const Report& report) {
   CacheKey digest;
+  // A file found below the folder is named by its path there ("hw3/phong_frag.glsl").
+  const auto is = [](const std::string& shown, const std::string& name) {
+    return shown == name || (shown.size() > name.size() && shown.ends_with("/" + name));
+  };
   for (const std::string& name : {task.vertex_file, task.fragment_file}) {
     const auto source = std::find_if(report.sources.begin(), report.sources.end(),
-                                     [&](const SourceFile& s) { return s.name == name; });
+                                     [&](const SourceFile& s) { return is(s.name, name); });
     if (source != report.sources.end()) {
       digest.add(std::string("file"));
       digest.add(source->text);
       continue;
     }
     const auto problem = std::find_if(report.diagnostics.begin(), report.diagnostics.end(),
-                                      [&](const Diagnostic& d) { return d.where.file == name; });
+                                      [&](const Diagnostic& d) { return is(d.where.file, name); });
     digest.add(std::string("problem"));
     digest.add(problem != report.diagnostics.end() ? problem->message : std::string("not read"));
   }
