@@ -4,6 +4,7 @@
 #include <cctype>
 #include <optional>
 #include <set>
+#include <string_view>
 
 #include <glslang/Include/intermediate.h>
 #include <glslang/MachineIndependent/localintermediate.h>
@@ -159,6 +160,14 @@ struct Edit {
   std::string replacement;
 };
 
+// Pieces put together one after another: GCC 12 at -O3 warns falsely (-Wrestrict) on
+// "literal" + std::string.
+std::string cat(std::initializer_list<std::string_view> pieces) {
+  std::string out;
+  for (std::string_view piece : pieces) out.append(piece);
+  return out;
+}
+
 bool simple(const std::string& expression) {
   return std::all_of(expression.begin(), expression.end(), [](char c) {
     return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '.' || c == '[' || c == ']';
@@ -167,12 +176,12 @@ bool simple(const std::string& expression) {
 
 std::string negated(const std::string& expression) {
   if (!expression.empty() && expression[0] == '-') return expression.substr(1);
-  return simple(expression) ? "-" + expression : "-(" + expression + ")";
+  return simple(expression) ? cat({"-", expression}) : cat({"-(", expression, ")"});
 }
 
 std::string zero_of(const glslang::TType& type) {
   if (type.isScalar()) return "0.0";
-  return "vec" + std::to_string(type.getVectorSize()) + "(0.0)";
+  return cat({"vec", std::to_string(type.getVectorSize()), "(0.0)"});
 }
 
 // Collects the edits of one stage from its tree.
@@ -296,15 +305,16 @@ class Sites : public glslang::TIntermTraverser {
           if (arguments[1 - keep]->getAsConstantUnion()) {
             const std::string kept = piece(args[keep]);
             edits.push_back({MutationOperator::drop_clamp, call->begin, call->end,
-                             simple(kept) ? kept : "(" + kept + ")"});
+                             simple(kept) ? kept : cat({"(", kept, ")"})});
           }
         break;
       case glslang::EOpClamp:
-        edits.push_back({MutationOperator::drop_clamp, call->begin, call->end, "(" + piece(args[0]) + ")"});
+        edits.push_back(
+            {MutationOperator::drop_clamp, call->begin, call->end, cat({"(", piece(args[0]), ")"})});
         break;
       case glslang::EOpNormalize:
         edits.push_back(
-            {MutationOperator::drop_normalize, call->begin, call->end, "(" + piece(args[0]) + ")"});
+            {MutationOperator::drop_normalize, call->begin, call->end, cat({"(", piece(args[0]), ")"})});
         break;
       case glslang::EOpReflect:
         edits.push_back(
@@ -334,10 +344,9 @@ class Sites : public glslang::TIntermTraverser {
     if (!at || text_.compare(*at, name.size(), name) != 0) return;
     const std::size_t end = *at + name.size();
     edits.push_back({MutationOperator::drop_summand, *at, end, zero_of(symbol->getType())});
-    edits.push_back({MutationOperator::term_twice, *at, end, "(2.0 * " + name + ")"});
+    edits.push_back({MutationOperator::term_twice, *at, end, cat({"(2.0 * ", name, ")"})});
     for (const char* factor : {"0.9", "0.75"})
-      edits.push_back(
-          {MutationOperator::scale_term, *at, end, "(" + std::string(factor) + " * " + name + ")"});
+      edits.push_back({MutationOperator::scale_term, *at, end, cat({"(", factor, " * ", name, ")"})});
   }
 
   const std::string& text_;
@@ -385,8 +394,8 @@ const std::vector<MutationOperator>& all_operators() {
 }
 
 std::string Mutant::description() const {
-  return std::string(stage == 0 ? "vertex" : "fragment") + " line " + std::to_string(line) + ": " + before +
-         " -> " + after;
+  return cat(
+      {stage == 0 ? "vertex" : "fragment", " line ", std::to_string(line), ": ", before, " -> ", after});
 }
 
 std::vector<Mutant> generate_mutants(const ShaderFile& vertex, const ShaderFile& fragment,

@@ -27,7 +27,11 @@ struct Counts {
 
 std::string terms_list(const std::set<spec::Term>& terms) {
   std::string out = "[";
-  for (spec::Term t : terms) out += (out.size() > 1 ? "," : "") + std::string(spec::term_name(t));
+  for (spec::Term t : terms) {
+    // Appended piece by piece: GCC 12 at -O3 warns falsely (-Wrestrict) on "..." + std::string.
+    if (out.size() > 1) out += ",";
+    out += spec::term_name(t);
+  }
   return out + "]";
 }
 
@@ -49,7 +53,11 @@ std::string mutant_line(const MutantRow& row) {
   if (row.fate == "equivalent")
     out += "  (renders as the reference on every battery setup, at the tolerance's floor)";
   if (row.fate == "below tolerance") out += "  (differs on the battery, but less than the tolerance)";
-  if (row.fate == "invalid") out += "  (" + std::string(verdict_name(row.verdict)) + ")";
+  if (row.fate == "invalid") {
+    out += "  (";
+    out += verdict_name(row.verdict);
+    out += ")";
+  }
   return out + "\n";
 }
 

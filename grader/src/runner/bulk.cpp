@@ -517,16 +517,24 @@ Result<StudentResult> read_result(const std::string& path) {
       if (f.at("severity") != "error") continue;
       result.codes.push_back(f.at("code").get<std::string>());
       std::string text = f.value("message", "");
-      if (const std::string hint = f.value("hint", ""); !hint.empty()) text += " Try: " + hint;
+      if (const std::string hint = f.value("hint", ""); !hint.empty()) {
+        text += " Try: ";  // piece by piece: GCC 12 -O3 warns falsely (-Wrestrict) on "..." + string
+        text += hint;
+      }
       result.feedback.push_back(text);
     }
     if (j.contains("diagnostics"))
       for (const auto& d : j["diagnostics"]) {
         if (d.value("severity", "") != "error") continue;
         std::string place = d.value("file", "");
-        if (d.value("line", 0) > 0) place += ":" + std::to_string(d.value("line", 0));
-        if (d.value("column", 0) > 0) place += ":" + std::to_string(d.value("column", 0));
-        result.diagnostics.push_back(place + ": " + d.value("message", ""));
+        for (const char* key : {"line", "column"})
+          if (d.value(key, 0) > 0) {
+            place += ':';
+            place += std::to_string(d.value(key, 0));
+          }
+        place += ": ";
+        place += d.value("message", "");
+        result.diagnostics.push_back(place);
       }
     if (j.contains("inputs")) {
       result.task_digest = j["inputs"].value("task", "");
