@@ -147,16 +147,10 @@ double report_seconds(const nlohmann::json& report) {
 Result<MutationRun> mutate_task(const spec::Task& task, const MutateOptions& options,
                                 const std::function<void(const MutantOutcome&)>& on_mutant) {
   const auto start = std::chrono::steady_clock::now();
-  std::string sources[2];
-  const std::string names[2] = {task.vertex_file, task.fragment_file};
-  for (int i = 0; i < 2; ++i) {
-    auto text = read_shader_file((fs::path(task.reference_dir) / names[i]).string(), names[i],
-                                 i == 0 ? "vertex" : "fragment", "");
-    if (!text) return fail("task '" + task.name + "': reference " + text.error().message);
-    sources[i] = *text;
-  }
-  const std::vector<frontend::Mutant> mutants =
-      frontend::generate_mutants({names[0], sources[0]}, {names[1], sources[1]}, task.interface);
+  auto sources = read_reference(task);
+  if (!sources) return std::unexpected(sources.error());
+  const std::vector<frontend::Mutant> mutants = frontend::generate_mutants(
+      {task.vertex_file, (*sources)[0]}, {task.fragment_file, (*sources)[1]}, task.interface);
   char pattern[] = "/tmp/grader-mutants-XXXXXX";
   if (::mkdtemp(pattern) == nullptr) return fail("cannot make a folder for the mutants under /tmp");
   const fs::path work(pattern);

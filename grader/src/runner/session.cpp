@@ -148,15 +148,11 @@ Result<void> Session::check_declared_names(const frontend::Analysis& reference) 
 }
 
 Result<void> Session::build_reference() {
-  std::string sources[2];
-  const std::string names[2] = {task_.vertex_file, task_.fragment_file};
-  for (int i = 0; i < 2; ++i) {
-    auto text = read_shader_file((fs::path(task_.reference_dir) / names[i]).string(), names[i],
-                                 i == 0 ? "vertex" : "fragment", "");
-    if (!text) return fail("task '" + task_.name + "': reference " + text.error().message);
-    sources[i] = *text;
-  }
-  const frontend::Analysis analysis = frontend::analyze({names[0], sources[0]}, {names[1], sources[1]});
+  auto read = read_reference(task_);
+  if (!read) return std::unexpected(read.error());
+  const std::array<std::string, 2>& sources = *read;
+  const frontend::Analysis analysis =
+      frontend::analyze({task_.vertex_file, sources[0]}, {task_.fragment_file, sources[1]});
   if (analysis.linked)
     if (Result<void> declared = check_declared_names(analysis); !declared) return declared;
   const frontend::InterfaceCheck interface = frontend::check_interface(analysis, task_);

@@ -228,4 +228,16 @@ std::expected<std::string, Diagnostic> find_shader_file(const std::string& folde
   return std::unexpected(d);
 }
 
+Result<std::array<std::string, 2>> read_reference(const spec::Task& task) {
+  std::array<std::string, 2> sources;
+  const std::string names[2] = {task.vertex_file, task.fragment_file};
+  for (int i = 0; i < 2; ++i) {
+    auto text = read_shader_file((fs::path(task.reference_dir) / names[i]).string(), names[i],
+                                 i == 0 ? "vertex" : "fragment", "");
+    if (!text) return fail("task '" + task.name + "': reference " + text.error().message);
+    sources[static_cast<std::size_t>(i)] = *text;
+  }
+  return sources;
+}
+
 }  // namespace grader::runner

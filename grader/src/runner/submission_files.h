@@ -2,10 +2,13 @@
 // link that leaves the submission's folder, text only.
 #pragma once
 
+#include <array>
 #include <expected>
 #include <string>
 
 #include "grader/finding.h"
+#include "grader/problem.h"
+#include "grader/task.h"
 
 namespace grader::runner {
 
@@ -17,6 +20,10 @@ inline constexpr std::size_t kMaxShaderBytes = 256 * 1024;
 std::expected<std::string, Diagnostic> read_shader_file(const std::string& path,
                                                         const std::string& display_name,
                                                         const std::string& stage, const std::string& folder);
+
+// The task's reference solution: its vertex and fragment files, read as a submission's are; the
+// problem names the task.
+Result<std::array<std::string, 2>> read_reference(const spec::Task& task);
 
 // Where `name` is inside the submission `folder`, as a path relative to it: the folder's own
 // file, else the one file of that name anywhere below (students upload folders: "hw3/"). Links
