@@ -2,6 +2,8 @@
 // merge, and the class summary merged from the reports with each problem in words.
 #include "runner/merge.h"
 
+#include "runner/bulk.h"
+
 #include <unistd.h>
 
 #include <filesystem>
@@ -146,6 +148,25 @@ TEST(MergeRows, JUnitCasesFailWithTheVerdictAndCodes) {
   EXPECT_EQ(cases[1].name, "bob");
   EXPECT_EQ(cases[1].failure, "fail diffuse.not_clamped specular.not_gated");
   EXPECT_EQ(cases[1].seconds, 1.5);
+}
+
+// A mistake that explains two terms is two findings with one code: the student has it once, in
+// the class summary as in JUnit.
+TEST(MergeRows, OneMistakeOnTwoTermsIsOneCodeOfTheStudent) {
+  const fs::path path =
+      fs::temp_directory_path() / ("grader-read-result-" + std::to_string(::getpid()) + ".json");
+  std::ofstream(path) << R"({"task": "phong", "verdict": "fail", "score": 2, "max_score": 10,
+    "terms": {"diffuse": {"status": "wrong"}, "specular": {"status": "wrong"}},
+    "findings": [
+      {"severity": "error", "code": "diffuse.no_attenuation", "term": "diffuse", "message": "m", "hint": "h"},
+      {"severity": "error", "code": "diffuse.no_attenuation", "term": "specular", "message": "m", "hint": "h"},
+      {"severity": "warning", "code": "interface.uniform_unused", "message": "w"}]})";
+  auto result = read_result(path.string());
+  fs::remove(path);
+  ASSERT_TRUE(result.has_value()) << format_problem(result.error());
+  EXPECT_EQ(result->codes, std::vector<std::string>{"diffuse.no_attenuation"});
+  EXPECT_EQ(result->feedback, std::vector<std::string>{"m Try: h"});
+  EXPECT_EQ(result->wrong, (std::vector<std::string>{"diffuse", "specular"}));
 }
 
 }  // namespace

@@ -515,7 +515,10 @@ Result<StudentResult> read_result(const std::string& path) {
       if (term.at("status") == "wrong") result.wrong.push_back(name);
     for (const auto& f : j.at("findings")) {
       if (f.at("severity") != "error") continue;
-      result.codes.push_back(f.at("code").get<std::string>());
+      // One mistake that explains two terms is two findings of one code: the student has it once.
+      const std::string code = f.at("code").get<std::string>();
+      if (std::find(result.codes.begin(), result.codes.end(), code) != result.codes.end()) continue;
+      result.codes.push_back(code);
       std::string text = f.value("message", "");
       if (const std::string hint = f.value("hint", ""); !hint.empty()) {
         text += " Try: ";  // piece by piece: GCC 12 -O3 warns falsely (-Wrestrict) on "..." + string
