@@ -270,6 +270,17 @@ struct VerifyArgs {
 };
 
 // Prints the rows of `verify` as they come, and keeps count of them and their JUnit cases.
+// A mutant's outcome as the report writers take it.
+grader::report::MutantRow mutant_row(const grader::runner::MutantOutcome& o) {
+  return {grader::frontend::operator_name(o.mutant.op),
+          o.mutant.description(),
+          grader::runner::fate_name(o.fate),
+          o.verdict,
+          o.wrong,
+          o.killer,
+          o.seconds};
+}
+
 struct VerifyPrinter {
   bool colour = false;
   std::size_t total = 0, failed = 0;
@@ -332,9 +343,10 @@ struct VerifyPrinter {
       failure = grader::report::scaling_failure(row.term, row.factor, row.others_wrong);
       std::cout << grader::report::verify_mark(false, colour) << failure << "\n";
     }
-    char factor[32];
-    std::snprintf(factor, sizeof factor, "%g", static_cast<double>(row.factor));
-    count(row.ok(), std::string("scaling ") + grader::spec::term_name(row.term) + " " + factor, failure, 0);
+    count(row.ok(),
+          std::string("scaling ") + grader::spec::term_name(row.term) + " " +
+              grader::report::factor_text(row.factor),
+          failure, 0);
   }
   // The callbacks of verify_task for `name`, its headings not yet printed.
   grader::runner::VerifyCallbacks callbacks_for(const std::string& name) {
@@ -401,15 +413,11 @@ int run_verify(const VerifyArgs& v, bool colour) {
       mutate_options.check = options;
       auto run =
           grader::runner::mutate_task(*task, mutate_options, [&](const grader::runner::MutantOutcome& o) {
-            rows.push_back({grader::frontend::operator_name(o.mutant.op), o.mutant.description(),
-                            grader::runner::fate_name(o.fate), o.verdict, o.wrong, o.killer, o.seconds});
-            if (o.fate == grader::runner::MutantFate::blind_spot)
-              std::cout << "BAD   " << grader::report::mutant_line(rows.back());
-            printer.count(
-                o.fate != grader::runner::MutantFate::blind_spot, "mutant " + o.mutant.description(),
-                o.fate == grader::runner::MutantFate::blind_spot ? grader::report::mutant_line(rows.back())
-                                                                 : "",
-                o.seconds);
+            rows.push_back(mutant_row(o));
+            const bool blind_spot = o.fate == grader::runner::MutantFate::blind_spot;
+            const std::string line = blind_spot ? grader::report::mutant_line(rows.back()) : "";
+            if (blind_spot) std::cout << "BAD   " << line;
+            printer.count(!blind_spot, "mutant " + o.mutant.description(), line, o.seconds);
           });
       if (!run) return grader_error(run.error());
       std::cout << grader::report::mutation_summary(task->name, rows, run->seconds, run->battery_setups);
@@ -635,15 +643,8 @@ int run_mutate(const MutateArgs& m) {
     text << "task " << task->name << ": mutants of the reference\n";
     std::vector<grader::report::MutantRow> rows;
     auto run = grader::runner::mutate_task(*task, options, [&](const grader::runner::MutantOutcome& o) {
-      grader::report::MutantRow row{grader::frontend::operator_name(o.mutant.op),
-                                    o.mutant.description(),
-                                    grader::runner::fate_name(o.fate),
-                                    o.verdict,
-                                    o.wrong,
-                                    o.killer,
-                                    o.seconds};
-      text << grader::report::mutant_line(row) << std::flush;
-      rows.push_back(std::move(row));
+      rows.push_back(mutant_row(o));
+      text << grader::report::mutant_line(rows.back()) << std::flush;
     });
     if (!run) return grader_error(run.error());
     text << grader::report::mutation_summary(task->name, rows, run->seconds, run->battery_setups);
@@ -760,8 +761,6 @@ CLI::App* add_bench_render(CLI::App& app, RenderArgs& r) {
   return bench_render;
 }
 
-}  // namespace
-
 // The edit distance between two words (insertions, deletions, substitutions).
 std::size_t edit_distance(const std::string& a, const std::string& b) {
   std::vector<std::size_t> row(b.size() + 1);
@@ -785,19 +784,20 @@ std::optional<std::string> unknown_command(const CLI::App& app, int argc, char**
   std::string closest;
   std::size_t best = std::string::npos;
   for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
-    if (sub->get_group().empty()) continue;  // hidden
     if (sub->get_name() == given) return std::nullopt;
+    if (sub->get_group().empty()) continue;  // hidden: never suggested
     const std::size_t d = edit_distance(given, sub->get_name());
     if (d < best) {
       best = d;
       closest = sub->get_name();
     }
   }
-  if (given == "bench-render") return std::nullopt;
   std::string message = "unknown command '" + given + "'";
   if (best <= 2) message += "; did you mean '" + closest + "'?";
   return message + " (grader --help lists the commands)";
 }
+
+}  // namespace
 
 static int run(int argc, char** argv) {
   CLI::App app{"Grades GLSL lighting assignments term by term."};

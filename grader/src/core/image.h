@@ -2,6 +2,7 @@
 // the engine (which fills it) and the judge (which reads it); row 0 is the top row.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <vector>
@@ -29,6 +30,10 @@ struct Image {
   float channel(int x, int y, int c) const { return rgba[index(x, y) * 4 + c]; }
   bool is_covered(int x, int y) const { return covered[index(x, y)] != 0; }
   std::size_t pixel_count() const { return covered.size(); }
+  // Whether the object covers any pixel.
+  bool any_covered() const {
+    return std::find(covered.begin(), covered.end(), std::uint8_t{1}) != covered.end();
+  }
 };
 
 }  // namespace grader

@@ -333,19 +333,21 @@ void take_driver_columns(std::vector<Diagnostic>& diagnostics, const std::vector
   }
 }
 
+bool is_named(const Variable& uniform, const std::string& name) {
+  if (uniform.name == name) return true;
+  // "name[i]": element i of an array of a plain type.
+  if (name.empty() || name.back() != ']') return false;
+  const std::size_t open = name.rfind('[');
+  if (open == std::string::npos || open == 0) return false;
+  const std::string index = name.substr(open + 1, name.size() - open - 2);
+  if (index.empty() || index.size() > 4 || !std::all_of(index.begin(), index.end(), ::isdigit)) return false;
+  return name.compare(0, open, uniform.name) == 0 && open == uniform.name.size() &&
+         std::stoi(index) < uniform.array_size;
+}
+
 const Variable* find_uniform(const std::vector<Variable>& uniforms, const std::string& name) {
   for (const Variable& u : uniforms)
-    if (u.name == name) return &u;
-  // "name[i]": element i of an array of a plain type.
-  if (name.empty() || name.back() != ']') return nullptr;
-  const std::size_t open = name.rfind('[');
-  if (open == std::string::npos || open == 0) return nullptr;
-  const std::string index = name.substr(open + 1, name.size() - open - 2);
-  if (index.empty() || index.size() > 4 || !std::all_of(index.begin(), index.end(), ::isdigit))
-    return nullptr;
-  const std::string array = name.substr(0, open);
-  for (const Variable& u : uniforms)
-    if (u.name == array && std::stoi(index) < u.array_size) return &u;
+    if (is_named(u, name)) return &u;
   return nullptr;
 }
 

@@ -22,8 +22,10 @@ struct Variable {
   int array_size = 1;  // a uniform array's elements
 };
 
-// The reflected uniform that a GLSL name a task declares refers to: the uniform of that name,
-// or, for "name[i]", element i of the array `name`; nullptr when the program has none.
+// Whether a GLSL name a task declares refers to the reflected `uniform`: its name, or, for
+// "name[i]", element i of the array `name`.
+bool is_named(const Variable& uniform, const std::string& name);
+// The reflected uniform a declared name refers to; nullptr when the program has none.
 const Variable* find_uniform(const std::vector<Variable>& uniforms, const std::string& name);
 
 struct Analysis {

@@ -148,9 +148,8 @@ void check_uniforms(const Analysis& analysis, const spec::Task& task, InterfaceC
   // Uniforms: a declared one must have its role's type; one the task does not declare is never set.
   for (const Variable& uniform : analysis.uniforms) {
     const spec::UniformBinding* declared = nullptr;
-    const std::vector<Variable> one{uniform};
     for (const spec::UniformBinding& b : task.interface.uniforms)
-      if (find_uniform(one, b.name) != nullptr) {
+      if (is_named(uniform, b.name)) {
         declared = &b;
         break;
       }

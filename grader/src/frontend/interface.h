@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "grader/finding.h"
 #include "frontend/frontend.h"
+#include "grader/finding.h"
 #include "spec/task.h"
 
 namespace grader::frontend {

@@ -82,8 +82,7 @@ std::optional<CloseUp> agreeing_on_close_up(const spec::Task& task, std::size_t 
   for (std::size_t s = 0; s < setups; ++s) {
     const Image* image = renders.submission_render(s, close_up);
     if (image == nullptr) return std::nullopt;
-    result.drawn =
-        result.drawn || std::find(image->covered.begin(), image->covered.end(), 1) != image->covered.end();
+    result.drawn = result.drawn || image->any_covered();
     submission.push_back(*image);
   }
   for (Candidate c : lookalikes) {

@@ -76,20 +76,18 @@ std::string recipe(const spec::Task& task, Term term) {
       if (task.model.headlight)
         return "colour = mix(" + spelled(task, Role::kd, "kd") + " / 4.0, " + spelled(task, Role::kd, "kd") +
                ", abs(dot(n, v))), with n the normalized normal and v the unit vector towards the camera.";
-      return "diffuse = " + spelled(task, Role::kd, "the diffuse coefficient") + " * " +
-             intensity(task, Role::light_diffuse, "the light's diffuse intensity") +
-             " * max(dot(n, l), 0.0)" + faded + over_lights + ", with n the normalized " +
-             (world ? "world" : "view") + "-space normal and l the unit vector towards the light.";
+      return "diffuse = " + term_product(task, Term::diffuse) + " * max(dot(n, l), 0.0)" + faded +
+             over_lights + ", with n the normalized " + (world ? "world" : "view") +
+             "-space normal and l the unit vector towards the light.";
     case Term::specular: {
       const bool blinn = task.model.highlight == spec::Highlight::blinn;
-      return "specular = " + spelled(task, Role::ks, "the specular coefficient") + " * " +
-             intensity(task, Role::light_specular, "the light's specular intensity") + " * pow(max(dot(" +
+      return "specular = " + term_product(task, Term::specular) + " * pow(max(dot(" +
              (blinn ? "n, h" : "r, v") + "), 0.0), " + spelled(task, Role::shininess, "the exponent") + ")" +
              faded + (task.model.highlight_gated ? " where dot(n, l) > 0" : "") + over_lights + ", with " +
              (blinn ? "h = normalize(l + v)" : "r = reflect(-l, n)") + " and " + view_vector + ".";
     }
     case Term::emission:
-      return "emission = " + spelled(task, Role::ke, "the emission colour") + ", added as it is.";
+      return "emission = " + term_product(task, Term::emission) + ", added as it is.";
     case Term::geometry: {
       const spec::AttributeBinding& position = task.interface.position;
       const std::string attribute = position.location >= 0 ? "the position attribute" : position.name;

@@ -142,15 +142,7 @@ scene::SceneState pass_state(const spec::Task& task, const Setup& setup, const P
 UniformSet bind(const spec::Interface& interface, const scene::SceneState& state) {
   UniformSet out;
   out.reserve(interface.uniforms.size());
-  const scene::LightState dark{spec::LightKind::point,
-                               glm::vec3(0.0f),
-                               glm::vec3(0.0f, 0.0f, -1.0f),
-                               glm::vec3(0.0f),
-                               glm::vec3(0.0f),
-                               glm::vec3(0.0f),
-                               1.0f,
-                               0.0f,
-                               glm::vec3(1.0f, 0.0f, 0.0f)};
+  const scene::LightState dark{};  // a slot the setup leaves empty: no intensity
   for (const spec::UniformBinding& b : interface.uniforms) {
     const scene::LightState& light = b.light < static_cast<int>(state.lights.size())
                                          ? state.lights[static_cast<std::size_t>(b.light)]

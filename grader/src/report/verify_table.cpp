@@ -131,6 +131,12 @@ std::string shared_colour_line(const std::string& task) {
          "render too and both are blamed, where a light intensity per term would blame it alone\n";
 }
 
+std::string factor_text(float factor) {
+  char number[32];
+  std::snprintf(number, sizeof number, "%g", static_cast<double>(factor));
+  return number;
+}
+
 std::string scaling_line(const std::string& task, const std::vector<ScalingOutcome>& outcomes) {
   if (outcomes.empty()) return "";
   std::vector<float> factors;
@@ -139,15 +145,13 @@ std::string scaling_line(const std::string& task, const std::vector<ScalingOutco
     if (std::find(factors.begin(), factors.end(), o.factor) == factors.end()) factors.push_back(o.factor);
     if (std::find(terms.begin(), terms.end(), o.term) == terms.end()) terms.push_back(o.term);
   }
-  char number[32];
   std::string out = "task " + task + ": term scaling: caught ";
   for (std::size_t f = 0; f < factors.size(); ++f) {
     const auto caught = std::count_if(outcomes.begin(), outcomes.end(), [&](const ScalingOutcome& o) {
       return o.factor == factors[f] && o.caught;
     });
-    std::snprintf(number, sizeof number, "%g", static_cast<double>(factors[f]));
     out += (f == 0 ? "" : ", ") + std::to_string(caught) + " of " + std::to_string(terms.size()) + " at " +
-           number;
+           factor_text(factors[f]);
   }
   out += "; the mildest caught:";
   for (std::size_t t = 0; t < terms.size(); ++t) {
@@ -158,23 +162,16 @@ std::string scaling_line(const std::string& task, const std::vector<ScalingOutco
     out += t == 0 ? " " : ", ";
     out += spec::term_name(terms[t]);
     out += " ";
-    if (mildest) {
-      std::snprintf(number, sizeof number, "%g", static_cast<double>(*mildest));
-      out += number;
-    } else {
-      out += "none";
-    }
+    out += mildest ? factor_text(*mildest) : "none";
   }
   return out + "\n";
 }
 
 std::string scaling_failure(spec::Term term, float factor, const std::set<spec::Term>& others_wrong) {
-  char number[32];
-  std::snprintf(number, sizeof number, "%g", static_cast<double>(factor));
   std::string out = "term scaling: ";
   out += spec::term_name(term);
   out += " scaled by ";
-  out += number;
+  out += factor_text(factor);
   out += " made other terms wrong: ";
   bool first = true;
   for (spec::Term other : others_wrong) {

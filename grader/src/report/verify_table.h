@@ -60,6 +60,9 @@ std::string diagnosis_line(const std::string& task, std::size_t failing, std::si
 // For a task with one light colour for every term: what its renders can no longer tell apart.
 std::string shared_colour_line(const std::string& task);
 
+// A scale factor as the lines print it: "0.9".
+std::string factor_text(float factor);
+
 // A term-scaling mutant's outcome: the reference with `term` scaled by `factor`.
 struct ScalingOutcome {
   spec::Term term = spec::Term::diffuse;

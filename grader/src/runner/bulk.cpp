@@ -78,17 +78,11 @@ std::string task_digest(const spec::Task& task) {
 // folder, so nothing outside it reaches the digest), or what is wrong with them.
 std::string submission_digest(const spec::Task& task, const std::string& folder) {
   CacheKey digest;
-  // Found as the session finds it (find_shader_file: in the folder, or once below it).
+  // Found and read as the session finds and reads them (read_folder_file).
   for (const std::string& name : {task.vertex_file, task.fragment_file}) {
-    auto found = find_shader_file(folder, name, "");
-    if (!found) {
-      digest.add(std::string("problem"));
-      digest.add(found.error().message);
-      continue;
-    }
-    auto text = read_shader_file((fs::path(folder) / *found).string(), *found, "", folder);
-    digest.add(std::string(text ? "file" : "problem"));
-    digest.add(text ? *text : text.error().message);
+    auto file = read_folder_file(folder, name, "");
+    digest.add(std::string(file ? "file" : "problem"));
+    digest.add(file ? file->text : file.error().message);
   }
   return digest.hex();
 }
@@ -513,6 +507,9 @@ Result<StudentResult> read_result(const std::string& path) {
     result.seconds = j.contains("timing") ? j["timing"].value("seconds", 0.0) : 0.0;
     for (const auto& [name, term] : j.at("terms").items())
       if (term.at("status") == "wrong") result.wrong.push_back(name);
+    if (j.contains("scenes"))
+      for (const auto& [label, scene] : j["scenes"].items())
+        if (scene.contains("wrong") && !scene["wrong"].empty()) result.wrong_setups.push_back(label);
     for (const auto& f : j.at("findings")) {
       if (f.at("severity") != "error") continue;
       // One mistake that explains two terms is two findings of one code: the student has it once.

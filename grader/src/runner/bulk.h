@@ -35,9 +35,10 @@ struct StudentResult {
   std::string verdict;
   double score = 0;
   double max_score = 0;
-  double seconds = 0;                 // how long grading took (the report's timing)
-  std::vector<std::string> wrong;     // wrong terms
-  std::vector<std::string> codes;     // codes of the error findings
+  double seconds = 0;                     // how long grading took (the report's timing)
+  std::vector<std::string> wrong;         // wrong terms
+  std::vector<std::string> wrong_setups;  // the setups where some term is wrong, as the report spells them
+  std::vector<std::string> codes;         // codes of the error findings
   std::vector<std::string> feedback;  // each error finding as a person reads it: message, then "Try: " hint
   // A compiler's errors, "file:line:column: message".
   std::vector<std::string> diagnostics;

@@ -7,8 +7,6 @@
 #include <fstream>
 #include <map>
 
-#include <nlohmann/json.hpp>
-
 #include "plan/plan.h"
 #include "report/names.h"
 #include "runner/bulk.h"
@@ -102,44 +100,40 @@ namespace {
 
 // Grades the mutants `which` of `mutants` as a class (runner/bulk.h): each in its own folder
 // m<index>, graded by `grade`'s worker processes, so they compile in parallel and one that
-// loops or crashes costs only itself. Returns each one's report as JSON, by index.
-Result<std::map<std::size_t, nlohmann::json>> grade_mutants(const spec::Task& task,
-                                                            const std::vector<frontend::Mutant>& mutants,
-                                                            const std::vector<std::size_t>& which,
-                                                            const MutateOptions& options,
-                                                            const fs::path& work, const std::string& round) {
-  const fs::path root = work / (round + "-class"), out = work / (round + "-reports");
+// loops or crashes costs only itself. Returns each one's result, by index.
+Result<std::map<std::size_t, StudentResult>> grade_mutants(const spec::Task& task,
+                                                           const std::vector<frontend::Mutant>& mutants,
+                                                           const std::vector<std::size_t>& which,
+                                                           const MutateOptions& options, const fs::path& work,
+                                                           const std::string& round) {
+  const fs::path root = work / (round + "-class");
   std::error_code ec;
   fs::create_directories(root, ec);
   if (ec) return fail(root.string() + ": cannot make the folder: " + ec.message());
+  std::map<std::string, std::size_t> index_of;  // by folder name
   char name[32];
   for (std::size_t index : which) {
     std::snprintf(name, sizeof name, "m%05zu", index);
+    index_of[name] = index;
     fs::create_directories(root / name, ec);
     std::ofstream(root / name / task.vertex_file) << mutants[index].vertex;
     std::ofstream(root / name / task.fragment_file) << mutants[index].fragment;
   }
   GradeOptions grade;
   grade.check = options.check;
-  grade.out_dir = out.string();
+  grade.out_dir = (work / (round + "-reports")).string();
   grade.workers = options.workers;
   grade.timeout_seconds = options.timeout_seconds;
   grade.html = false;
   auto results = grade_class(task, root.string(), grade, {}, nullptr);
   if (!results) return std::unexpected(results.error());
-  std::map<std::size_t, nlohmann::json> reports;
-  for (std::size_t index : which) {
-    std::snprintf(name, sizeof name, "m%05zu", index);
-    std::ifstream in(out / name / "report.json");
-    nlohmann::json report = nlohmann::json::parse(in, nullptr, false);
-    if (report.is_discarded()) return fail((out / name / "report.json").string() + ": no report was written");
-    reports.emplace(index, std::move(report));
-  }
-  return reports;
-}
-
-double report_seconds(const nlohmann::json& report) {
-  return report.contains("timing") ? report["timing"].value("seconds", 0.0) : 0.0;
+  std::map<std::size_t, StudentResult> by_index;
+  for (StudentResult& r : *results)
+    if (auto found = index_of.find(r.student); found != index_of.end())
+      by_index.emplace(found->second, std::move(r));
+  if (by_index.size() != which.size())
+    return fail("the grading of the mutants (" + round + ") left some ungraded");
+  return by_index;
 }
 
 }  // namespace
@@ -173,19 +167,15 @@ Result<MutationRun> mutate_task(const spec::Task& task, const MutateOptions& opt
   if (!graded) return std::unexpected(graded.error());
   std::vector<std::size_t> survivors;
   for (std::size_t i = 0; i < mutants.size(); ++i) {
-    const nlohmann::json& report = graded->at(i);
+    const StudentResult& result = graded->at(i);
     MutantOutcome outcome;
     outcome.mutant = mutants[i];
-    const std::optional<Verdict> verdict = report::parse_verdict(report.value("verdict", ""));
-    outcome.verdict = verdict.value_or(Verdict::crash);
-    if (report.contains("terms"))
-      for (const auto& [term, value] : report["terms"].items())
-        if (value.value("status", "") == "wrong")
-          if (std::optional<spec::Term> t = spec::parse_term(term)) outcome.wrong.insert(*t);
-    if (report.contains("findings"))
-      for (const auto& f : report["findings"])
-        if (library.contains(f.value("code", ""))) outcome.named.insert(f.value("code", ""));
-    outcome.seconds = report_seconds(report);
+    outcome.verdict = report::parse_verdict(result.verdict).value_or(Verdict::crash);
+    for (const std::string& term : result.wrong)
+      if (std::optional<spec::Term> t = spec::parse_term(term)) outcome.wrong.insert(*t);
+    for (const std::string& code : result.codes)
+      if (library.contains(code)) outcome.named.insert(code);
+    outcome.seconds = result.seconds;
     if (outcome.verdict == Verdict::fail || outcome.verdict == Verdict::timeout ||
         outcome.verdict == Verdict::crash)
       outcome.fate = MutantFate::killed;
@@ -201,27 +191,25 @@ Result<MutationRun> mutate_task(const spec::Task& task, const MutateOptions& opt
   std::vector<std::size_t> passing;
   if (!survivors.empty()) {
     const spec::Task battery = battery_task(task);
-    run.battery_setups = plan::setups(battery, battery.resolution, battery.resolution).size();
+    const std::vector<plan::Setup> setups = plan::setups(battery, battery.resolution, battery.resolution);
+    run.battery_setups = setups.size();
     auto again = grade_mutants(battery, mutants, survivors, options, work, "battery");
     if (!again) return std::unexpected(again.error());
     for (std::size_t index : survivors) {
       MutantOutcome& outcome = run.mutants[index];
-      const nlohmann::json& report = again->at(index);
-      outcome.seconds += report_seconds(report);
-      if (report.value("verdict", "") == "pass") {
+      const StudentResult& result = again->at(index);
+      outcome.seconds += result.seconds;
+      if (result.verdict == "pass") {
         passing.push_back(index);
         continue;
       }
       outcome.fate = MutantFate::blind_spot;
-      // The first setup where some term is wrong.
-      if (report.contains("scenes"))
-        for (const auto& [label, scene] : report["scenes"].items())
-          if (scene.contains("wrong") && !scene["wrong"].empty()) {
-            const auto slash = label.find('/');
-            outcome.killer = {label.substr(0, slash),
-                              slash == std::string::npos ? "" : label.substr(slash + 1)};
-            break;
-          }
+      // The first setup, in the report's order, where some term is wrong.
+      for (const plan::Setup& setup : setups)
+        if (!result.wrong_setups.empty() && spec::setup_label(setup.name) == result.wrong_setups.front()) {
+          outcome.killer = setup.name;
+          break;
+        }
       if (on_mutant) on_mutant(outcome);
     }
   }
@@ -230,10 +218,9 @@ Result<MutationRun> mutate_task(const spec::Task& task, const MutateOptions& opt
     if (!strict) return std::unexpected(strict.error());
     for (std::size_t index : passing) {
       MutantOutcome& outcome = run.mutants[index];
-      const nlohmann::json& report = strict->at(index);
-      outcome.seconds += report_seconds(report);
-      outcome.fate =
-          report.value("verdict", "") == "pass" ? MutantFate::equivalent : MutantFate::below_tolerance;
+      const StudentResult& result = strict->at(index);
+      outcome.seconds += result.seconds;
+      outcome.fate = result.verdict == "pass" ? MutantFate::equivalent : MutantFate::below_tolerance;
       if (on_mutant) on_mutant(outcome);
     }
   }

@@ -141,14 +141,10 @@ RenderStore::MistakeProgram& RenderStore::mistake_program(std::size_t mistake) {
   auto program = mistake_programs_.find(mistake);
   if (program == mistake_programs_.end()) {
     // The sources are read now; the program is built only when a render is not on disk.
-    const spec::Mistake& m = task_.mistakes[mistake];
-    auto vertex =
-        read_shader_file((fs::path(m.folder) / task_.vertex_file).string(), task_.vertex_file, "vertex", "");
-    auto fragment = read_shader_file((fs::path(m.folder) / task_.fragment_file).string(), task_.fragment_file,
-                                     "fragment", "");
+    auto files = read_task_files(task_, task_.mistakes[mistake].folder, "mistake");
     MistakeProgram entry;
-    if (vertex && fragment) {
-      entry.sources = *vertex + '\0' + *fragment;
+    if (files) {
+      entry.sources = (*files)[0] + '\0' + (*files)[1];
       entry.readable = true;
     }
     program = mistake_programs_.emplace(mistake, std::move(entry)).first;

@@ -61,7 +61,7 @@ class RenderStore final : public judge::MistakeRenders {
   // A pass of the submission's `program`, drawn, with what the judge derived from the reference
   // (judge::PassRender) lent for the submission; give_back() returns the lent parts, so they are
   // made once per session.
-  // With `scale`, the submission's term is scaled (plan::scale_term) in this render.
+  // With `scale`, the submission's term is scaled (plan::pass_state) in this render.
   judge::PassRender render_submission(int program, std::size_t setup, const plan::Pass& pass,
                                       const std::optional<plan::TermScale>& scale = std::nullopt);
   void give_back(std::vector<judge::SetupRenders>& renders);

@@ -121,7 +121,6 @@ Result<std::unique_ptr<Session>> Session::open(const spec::Task& task, const Che
   return session;
 }
 
-// The reference solution: it must compile and link, or the task is broken.
 // The task's [interface.uniforms] against the reference: every name a role the model needs is
 // declared under must be a uniform the reference uses (else the name is misspelt, or the
 // reference does not follow the declared model), and every declared uniform the reference has
@@ -147,6 +146,7 @@ Result<void> Session::check_declared_names(const frontend::Analysis& reference) 
   return {};
 }
 
+// The reference solution: it must compile and link, or the task is broken.
 Result<void> Session::build_reference() {
   auto read = read_reference(task_);
   if (!read) return std::unexpected(read.error());
@@ -188,7 +188,7 @@ Result<void> Session::prepare_reference_passes() {
   // submission that draws nothing there would agree with it. The task is broken at that scene.
   for (std::size_t s = 0; s < setups.size(); ++s) {
     const Image& full = store_->reference_render(s, plan::full_pass());
-    if (std::find(full.covered.begin(), full.covered.end(), std::uint8_t{1}) != full.covered.end()) continue;
+    if (full.any_covered()) continue;
     const spec::Scene& scene = task_.scenes[setups[s].scene];
     return fail(
         scene.where,
@@ -234,27 +234,24 @@ bool Session::read_files(Grading& g) {
   const std::string task_names[2] = {task_.vertex_file, task_.fragment_file};
   for (int i = 0; i < 2; ++i) {
     const char* stage = i == 0 ? "vertex" : "fragment";
-    // In a folder: the task's file name, there or in one folder below (named by its path).
-    std::string relative = task_names[i];
-    if (!s.folder.empty()) {
-      auto found = find_shader_file(s.folder, task_names[i], stage);
-      if (!found) {
-        files_ok = false;
-        g.diagnostics.push_back(found.error());
-        continue;
-      }
-      relative = *found;
+    // In a folder: the task's file name, in it or below it (then named by its path there).
+    std::expected<FolderFile, Diagnostic> file;
+    if (s.folder.empty()) {
+      const std::string& path = i == 0 ? s.vertex_path : s.fragment_path;
+      const std::string name = fs::path(path).filename().string();
+      auto text = read_shader_file(path, name, stage, "");
+      file = text ? std::expected<FolderFile, Diagnostic>(FolderFile{name, std::move(*text)})
+                  : std::unexpected(text.error());
+    } else {
+      file = read_folder_file(s.folder, task_names[i], stage);
     }
-    const std::string path = s.folder.empty() ? (i == 0 ? s.vertex_path : s.fragment_path)
-                                              : (fs::path(s.folder) / relative).string();
-    g.names[i] = s.folder.empty() ? fs::path(path).filename().string() : relative;
-    auto text = read_shader_file(path, g.names[i], stage, s.folder);
-    if (text) {
-      g.sources[i] = *text;
-      g.files.push_back({g.names[i], *text});
+    if (file) {
+      g.names[i] = file->name;
+      g.sources[i] = file->text;
+      g.files.push_back({file->name, file->text});
     } else {
       files_ok = false;
-      g.diagnostics.push_back(text.error());
+      g.diagnostics.push_back(file.error());
     }
   }
   if (!files_ok) g.verdict = Verdict::compile_error;

@@ -24,7 +24,7 @@ class Session {
   // The same, with the images (CheckOptions::images) written to `out_dir` (none when empty).
   Report check(const Submission& submission, const std::string& out_dir);
   // The submission with one lighting term scaled in every render it is judged on
-  // (plan::scale_term): verify grades the reference so as the term-scaling mutants.
+  // (plan::pass_state): verify grades the reference so as the term-scaling mutants.
   Report check_scaled(const Submission& submission, const plan::TermScale& scale);
   const std::string& renderer() const { return store_->renderer(); }
   const RenderCache& cache() const { return store_->cache(); }

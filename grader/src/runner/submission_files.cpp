@@ -228,13 +228,23 @@ std::expected<std::string, Diagnostic> find_shader_file(const std::string& folde
   return std::unexpected(d);
 }
 
-Result<std::array<std::string, 2>> read_reference(const spec::Task& task) {
+std::expected<FolderFile, Diagnostic> read_folder_file(const std::string& folder, const std::string& name,
+                                                       const std::string& stage) {
+  auto found = find_shader_file(folder, name, stage);
+  if (!found) return std::unexpected(found.error());
+  auto text = read_shader_file((fs::path(folder) / *found).string(), *found, stage, folder);
+  if (!text) return std::unexpected(text.error());
+  return FolderFile{*found, std::move(*text)};
+}
+
+Result<std::array<std::string, 2>> read_task_files(const spec::Task& task, const std::string& folder,
+                                                   const std::string& what) {
   std::array<std::string, 2> sources;
   const std::string names[2] = {task.vertex_file, task.fragment_file};
   for (int i = 0; i < 2; ++i) {
-    auto text = read_shader_file((fs::path(task.reference_dir) / names[i]).string(), names[i],
+    auto text = read_shader_file((fs::path(folder) / names[i]).string(), names[i],
                                  i == 0 ? "vertex" : "fragment", "");
-    if (!text) return fail("task '" + task.name + "': reference " + text.error().message);
+    if (!text) return fail("task '" + task.name + "': " + what + " " + text.error().message);
     sources[static_cast<std::size_t>(i)] = *text;
   }
   return sources;

@@ -21,9 +21,14 @@ std::expected<std::string, Diagnostic> read_shader_file(const std::string& path,
                                                         const std::string& display_name,
                                                         const std::string& stage, const std::string& folder);
 
-// The task's reference solution: its vertex and fragment files, read as a submission's are; the
-// problem names the task.
-Result<std::array<std::string, 2>> read_reference(const spec::Task& task);
+// The task's two files in one of the grader's own folders (the reference, a library mistake),
+// read as a submission's are; the problem says what the folder is (`what`: "reference").
+Result<std::array<std::string, 2>> read_task_files(const spec::Task& task, const std::string& folder,
+                                                   const std::string& what);
+// The reference solution's two files.
+inline Result<std::array<std::string, 2>> read_reference(const spec::Task& task) {
+  return read_task_files(task, task.reference_dir, "reference");
+}
 
 // Where `name` is inside the submission `folder`, as a path relative to it: the folder's own
 // file, else the one file of that name anywhere below (students upload folders: "hw3/"). Links
@@ -32,5 +37,14 @@ Result<std::array<std::string, 2>> read_reference(const spec::Task& task);
 // there, or the candidates) so the student sees what to rename or remove.
 std::expected<std::string, Diagnostic> find_shader_file(const std::string& folder, const std::string& name,
                                                         const std::string& stage);
+
+// A shader file of a submission folder, found (find_shader_file) and read (read_shader_file):
+// `name` is its path inside the folder, as diagnostics name it.
+struct FolderFile {
+  std::string name;
+  std::string text;
+};
+std::expected<FolderFile, Diagnostic> read_folder_file(const std::string& folder, const std::string& name,
+                                                       const std::string& stage);
 
 }  // namespace grader::runner

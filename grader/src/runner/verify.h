@@ -66,7 +66,7 @@ struct DiagnosisFigures {
 };
 
 // A term-scaling mutant: the reference with one lighting term scaled by `factor`
-// (plan::scale_term), graded as a submission. Caught when that term is wrong; a mutant that
+// (plan::pass_state), graded as a submission. Caught when that term is wrong; a mutant that
 // makes another term wrong is a fault of the judging and fails verify.
 struct ScalingRow {
   spec::Term term = spec::Term::diffuse;
