@@ -41,13 +41,54 @@ find_package(CLI11 CONFIG REQUIRED)
 find_package(tomlplusplus CONFIG REQUIRED)
 find_package(tinyobjloader CONFIG REQUIRED)
 
+# A portable grader (scripts/bundle, the Gradescope zip): libstdc++ and libgcc linked in
+# statically and toml++ and tinyobjloader compiled in from their headers, so that it needs no
+# more of the machine it runs on than glibc, EGL and OSMesa (Ubuntu 22.04 has them all).
+option(GRADER_PORTABLE "Link the C++ run time, toml++ and tinyobjloader into the grader" OFF)
+add_library(grader_toml INTERFACE)
+add_library(grader_tinyobj INTERFACE)
+if(GRADER_PORTABLE)
+  add_link_options(-static-libstdc++ -static-libgcc)
+  get_target_property(toml_include tomlplusplus::tomlplusplus INTERFACE_INCLUDE_DIRECTORIES)
+  target_include_directories(grader_toml SYSTEM INTERFACE ${toml_include})
+  target_compile_definitions(grader_toml INTERFACE TOML_HEADER_ONLY=1)
+  get_target_property(tinyobj_include tinyobjloader::tinyobjloader INTERFACE_INCLUDE_DIRECTORIES)
+  target_include_directories(grader_tinyobj SYSTEM INTERFACE ${tinyobj_include})
+else()
+  target_link_libraries(grader_toml INTERFACE tomlplusplus::tomlplusplus)
+  target_link_libraries(grader_tinyobj INTERFACE tinyobjloader::tinyobjloader)
+endif()
+
 include(CTest)  # defines BUILD_TESTING, which the test hooks below follow
 
 # Test hooks (GRADER_FAULT_INJECTION: a worker that crashes, hangs or runs out of memory on
 # purpose) are compiled only into builds with the tests; an installed or Release grader has none.
 option(GRADER_TEST_HOOKS "Compile the fault-injection hooks the tests use" ${BUILD_TESTING})
 
+# Installed paths (GNUInstallDirs): the grader's data and its images module have folders of
+# their own.
+# The docs under the package's name, as Debian keeps them (/usr/share/doc/shader-grader).
+set(CMAKE_INSTALL_DOCDIR "share/doc/shader-grader" CACHE PATH "Documentation (DATAROOTDIR/doc/shader-grader)")
+include(GNUInstallDirs)
+set(GRADER_INSTALL_DATADIR "${CMAKE_INSTALL_DATADIR}/shader-grader")
+set(GRADER_INSTALL_MODULEDIR "${CMAKE_INSTALL_LIBDIR}/shader-grader")
+
 add_subdirectory(grader)
+
+# `cpack -G DEB` (scripts/package): a .deb whose dependencies dpkg-shlibdeps reads from the
+# binaries, plus Mesa's drivers, which EGL loads at run time where no linker sees them.
+set(CPACK_PACKAGE_NAME "shader-grader")
+set(CPACK_PACKAGE_VENDOR "shader-grader")
+set(CPACK_PACKAGE_CONTACT "shader-grader maintainers <shader-grader@localhost>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY
+  "Grades GLSL lighting assignments and says which term of the Phong model is wrong")
+set(CPACK_PACKAGING_INSTALL_PREFIX "/usr")
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "libgl1-mesa-dri, libegl-mesa0")
+set(CPACK_DEBIAN_PACKAGE_SECTION "education")
+set(CPACK_GENERATOR "DEB")
+include(CPack)
 
 # Fuzzer binaries (scripts/fuzz): the tree compiled with AFL++'s compiler, nothing else.
 option(GRADER_FUZZ "Build the fuzz targets (needs AFL++: scripts/fuzz)" OFF)

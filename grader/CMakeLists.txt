@@ -34,8 +34,22 @@ function(grader_layer name)
 endfunction()
 
 grader_layer(core PUBLIC glm::glm nlohmann_json::nlohmann_json)
-grader_layer(spec LAYERS core PRIVATE tomlplusplus::tomlplusplus)
-grader_layer(scene LAYERS core spec PRIVATE tinyobjloader::tinyobjloader)
+# Where the grader's own files are (core/install_paths.h): relative to the executable in an
+# installed tree, so that the tree can be moved (cmake --install --prefix, the .deb), else the
+# source tree.
+file(RELATIVE_PATH GRADER_DATA_FROM_BIN "${CMAKE_INSTALL_FULL_BINDIR}"
+  "${CMAKE_INSTALL_PREFIX}/${GRADER_INSTALL_DATADIR}")
+file(RELATIVE_PATH GRADER_MODULE_FROM_BIN "${CMAKE_INSTALL_FULL_BINDIR}"
+  "${CMAKE_INSTALL_PREFIX}/${GRADER_INSTALL_MODULEDIR}")
+target_compile_definitions(grader_core PRIVATE GRADER_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  GRADER_DATA_FROM_BIN="${GRADER_DATA_FROM_BIN}" GRADER_MODULE_FROM_BIN="${GRADER_MODULE_FROM_BIN}")
+grader_layer(spec LAYERS core PRIVATE grader_toml)
+grader_layer(scene LAYERS core spec PRIVATE grader_tinyobj)
+if(GRADER_PORTABLE)  # tinyobjloader's implementation, from its header (CMakeLists.txt, GRADER_PORTABLE)
+  target_sources(grader_scene PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/portable/tinyobjloader.cpp")
+  set_source_files_properties("${CMAKE_CURRENT_SOURCE_DIR}/portable/tinyobjloader.cpp" PROPERTIES
+    COMPILE_OPTIONS "-w")  # their code, not ours: no warnings of ours apply
+endif()
 grader_layer(frontend LAYERS core spec
   PRIVATE glslang::glslang glslang::glslang-default-resource-limits)
 grader_layer(plan LAYERS core scene spec)
@@ -46,9 +60,8 @@ grader_layer(report LAYERS core judge HEADERS images PRIVATE ${CMAKE_DL_LIBS})
 # Every report says which grader wrote it (project(VERSION) above).
 target_compile_definitions(grader_report PRIVATE GRADER_VERSION="${PROJECT_VERSION}")
 grader_layer(runner LAYERS core spec frontend scene plan engine judge oracle report
-  PRIVATE Threads::Threads tomlplusplus::tomlplusplus)
+  PRIVATE Threads::Threads grader_toml)
 grader_layer(bench LAYERS runner)
-target_compile_definitions(grader_runner PRIVATE GRADER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(GRADER_TEST_HOOKS)
   target_compile_definitions(grader_runner PRIVATE GRADER_TEST_HOOKS=1)
 endif()
@@ -80,3 +93,16 @@ target_link_libraries(grader PRIVATE grader_bench CLI11::CLI11)
 target_compile_definitions(grader PRIVATE GRADER_VERSION="${PROJECT_VERSION}")
 set_target_properties(grader PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
 add_dependencies(grader grader_images)
+if(GRADER_PORTABLE)  # glibc 2.35 is enough (CMakeLists.txt, GRADER_PORTABLE)
+  target_sources(grader PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/portable/glibc_compat.cpp")
+endif()
+
+# `cmake --install` (docs/building.md, "Installing"): the grader, its images module, and the
+# tasks, references and sample submissions it grades with, under the GNUInstallDirs paths. The
+# components (grader, images, data, docs) let the portable bundle leave the module out.
+install(TARGETS grader RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}" COMPONENT grader)
+install(TARGETS grader_images LIBRARY DESTINATION "${GRADER_INSTALL_MODULEDIR}" COMPONENT images)
+install(DIRECTORY "${PROJECT_SOURCE_DIR}/tasks" "${PROJECT_SOURCE_DIR}/reference"
+  "${PROJECT_SOURCE_DIR}/submissions" DESTINATION "${GRADER_INSTALL_DATADIR}" COMPONENT data)
+install(FILES "${PROJECT_SOURCE_DIR}/README.md" DESTINATION "${CMAKE_INSTALL_DOCDIR}" COMPONENT docs)
+install(DIRECTORY "${PROJECT_SOURCE_DIR}/docs" DESTINATION "${CMAKE_INSTALL_DOCDIR}" COMPONENT docs)

@@ -5,7 +5,9 @@ target_link_libraries(grader_tests PRIVATE grader_lib GTest::gtest GTest::gtest_
 target_include_directories(grader_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(grader_tests PRIVATE
   GRADER_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  GRADER_BINARY="$<TARGET_FILE:grader>")
+  GRADER_BINARY="$<TARGET_FILE:grader>"
+  GRADER_BUILD_DIR="${PROJECT_BINARY_DIR}"
+  CMAKE_COMMAND="${CMAKE_COMMAND}")
 add_dependencies(grader_tests grader)
 set_target_properties(grader_tests PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
 include(GoogleTest)
@@ -15,7 +17,7 @@ include(GoogleTest)
 # expression, so one label each serves: e2e-slow is e2e and slow (a list of labels does not
 # pass through gtest_discover_tests' PROPERTIES).
 set(GRADER_E2E_SLOW "CliTest.*:GradeTest.*:GradeClass.*:EveryTask/SoftpipeTest.*:TermScaling.*:Mutate.*")
-set(GRADER_E2E_FAST "Submissions/SampleTest.*:SampleCorpus.*:Courses.*")
+set(GRADER_E2E_FAST "Submissions/SampleTest.*:SampleCorpus.*:Courses.*:Install.*")
 set(GRADER_BROWSER "BrowserTest.*")
 set(GRADER_BENCH "BenchTest.*")
 gtest_discover_tests(grader_tests DISCOVERY_TIMEOUT 60

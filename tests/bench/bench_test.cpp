@@ -86,6 +86,32 @@ TEST_F(BenchTest, AnAbsurdResolutionMissesMistakesAndTheTasksOwnMissesNone) {
   EXPECT_EQ(j["sweep"][0]["fastest_lossless"]["axis"], "default");
 }
 
+// `--mutate` times `grader mutate` from outside, with one worker and with two, and takes the
+// mutants' count and the rounds' times from its JSON.
+TEST_F(BenchTest, MutateTimesEveryRoundWithOneWorkerAndWithSeveral) {
+  const fs::path out = dir_ / "mutate.json";
+  const auto result =
+      run_grader("bench " + kMini + " --sweep-only --mutate --quick --workers 2 --json " + out.string());
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_NE(result.output.find("`grader mutate`"), std::string::npos) << result.output;
+  const nlohmann::json j = read_json(out);
+  ASSERT_EQ(j["mutate"].size(), 1u);
+  const nlohmann::json& m = j["mutate"][0];
+  EXPECT_GT(m["mutants"].get<int>(), 10) << m.dump(2);
+  EXPECT_GT(m["killed"].get<int>(), 0);
+  EXPECT_GT(m["cold_cache"]["seconds"].get<double>(), 0.0);
+  ASSERT_EQ(m["warm_cache"].size(), 2u);
+  EXPECT_EQ(m["warm_cache"][0]["workers"], 1);
+  EXPECT_EQ(m["warm_cache"][1]["workers"], 2);
+  for (const nlohmann::json& point : m["warm_cache"]) {
+    EXPECT_GT(point["median_s"].get<double>(), 0.0);
+    EXPECT_GT(point["mutants_per_second"].get<double>(), 0.0);
+    EXPECT_GT(point["median_round_s"]["task"].get<double>(), 0.0);
+  }
+  EXPECT_EQ(j["tasks"].size(), 0u);  // --sweep-only: no check, bulk or baselines
+  EXPECT_EQ(run_grader("bench phong --mutate --mutate-runs -1").exit_code, 2);
+}
+
 TEST_F(BenchTest, MistakesOfAPersonAreUsageErrors) {
   for (const std::string arguments :
        {"bench no-such-task", "bench phong --sweep bogus", "bench phong --sweep resolution --resolutions 0",

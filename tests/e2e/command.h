@@ -17,9 +17,9 @@ struct CommandResult {
   std::string output;  // standard output and standard error together
 };
 
-// Runs `grader ARGUMENTS`, with `environment` ("NAME=value ...") before it.
-inline CommandResult run_grader(const std::string& arguments, const std::string& environment = "") {
-  const std::string command = environment + " " + std::string(GRADER_BINARY) + " " + arguments + " 2>&1";
+// Runs a shell command line, its standard error with its standard output.
+inline CommandResult run_shell(const std::string& command_line) {
+  const std::string command = command_line + " 2>&1";
   CommandResult result;
   FILE* pipe = popen(command.c_str(), "r");
   if (pipe == nullptr) return result;
@@ -28,6 +28,11 @@ inline CommandResult run_grader(const std::string& arguments, const std::string&
   const int status = pclose(pipe);
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return result;
+}
+
+// Runs `grader ARGUMENTS`, with `environment` ("NAME=value ...") before it.
+inline CommandResult run_grader(const std::string& arguments, const std::string& environment = "") {
+  return run_shell(environment + " " + std::string(GRADER_BINARY) + " " + arguments);
 }
 
 inline nlohmann::json read_json(const std::filesystem::path& path) {

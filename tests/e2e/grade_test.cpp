@@ -448,15 +448,20 @@ namespace {
 
 // The Gradescope package as gradescope/README.md says to build it (gradescope/make-zip),
 // unpacked as Gradescope does (the zip into /autograder/source, source/run_autograder copied to
-// /autograder/run_autograder), in a folder laid out like /autograder. The build that setup.sh
-// runs is stood in for by this build's binary.
+// /autograder/run_autograder), in a folder laid out like /autograder. The portable bundle that
+// scripts/bundle builds is stood in for by this build installed as one (the same components).
 TEST_F(GradeTest, TheGradescopePackageBuiltAsDocumentedInstallsAndWritesResultsJson) {
-  const fs::path autograder = dir_ / "autograder", zip = dir_ / "autograder.zip";
+  const fs::path autograder = dir_ / "autograder", zip = dir_ / "autograder.zip", bundle = dir_ / "bundle";
   const std::string readme = slurp(fs::path(GRADER_SOURCE_DIR) / "gradescope" / "README.md");
   ASSERT_NE(readme.find("`gradescope/make-zip autograder.zip`"), std::string::npos)
       << "the README no longer documents the command this test runs";
+  for (const char* component : {"grader", "data"})
+    ASSERT_EQ(std::system((std::string(CMAKE_COMMAND) + " --install " + GRADER_BUILD_DIR + " --prefix " +
+                           bundle.string() + " --component " + component + " > /dev/null")
+                              .c_str()),
+              0);
   ASSERT_EQ(std::system(("cd " + dir_.string() + " && " + GRADER_SOURCE_DIR + "/gradescope/make-zip " +
-                         zip.string() + " > /dev/null")
+                         zip.string() + " --bundle " + bundle.string() + " > /dev/null")
                             .c_str()),
             0);
   fs::create_directories(autograder / "source");
@@ -466,24 +471,25 @@ TEST_F(GradeTest, TheGradescopePackageBuiltAsDocumentedInstallsAndWritesResultsJ
   const fs::path source = autograder / "source";
   ASSERT_TRUE(fs::exists(source / "setup.sh"));
   ASSERT_TRUE(fs::exists(source / "run_autograder"));
-  EXPECT_TRUE(fs::exists(source / "scripts" / "build"));
+  EXPECT_TRUE(fs::exists(source / "grader" / "bin" / "grader"));
+  EXPECT_TRUE(fs::exists(source / "grader" / "share" / "shader-grader" / "tasks" / "phong" / "task.toml"));
   EXPECT_FALSE(fs::exists(source / "source")) << "the zip must not nest the repository";
   EXPECT_FALSE(fs::exists(source / "build")) << "no build folder in the zip";
-  // setup.sh finds everything it builds from where Gradescope puts it.
+  // setup.sh finds everything from where Gradescope puts it.
   const std::string setup_check = "AUTOGRADER_ROOT=" + autograder.string() + " bash " +
                                   (source / "setup.sh").string() + " --check > /dev/null";
   ASSERT_EQ(std::system(setup_check.c_str()), 0);
-  // And what it installs is what the README of the package names (Ubuntu 24.04's packages).
+  // It installs only Mesa's run-time packages, on either Ubuntu the README names.
   const std::string setup = slurp(source / "setup.sh");
-  EXPECT_NE(setup.find("Ubuntu 24.04"), std::string::npos);
-  EXPECT_NE(readme.find("Ubuntu 24.04"), std::string::npos);
-  EXPECT_NE(setup.find("scripts/setup-deps"), std::string::npos);
+  EXPECT_NE(setup.find("libegl1 libegl-mesa0 libgl1-mesa-dri libosmesa6"), std::string::npos);
+  EXPECT_EQ(setup.find("setup-deps"), std::string::npos) << "setup.sh must not build";
+  EXPECT_NE(readme.find("Ubuntu 22.04"), std::string::npos);
 
   fs::copy(source / "run_autograder", autograder / "run_autograder");
-  fs::create_directories(source / "build" / "bin");
-  fs::create_symlink(GRADER_BINARY, source / "build" / "bin" / "grader");
   std::ofstream(source / "gradescope" / "TASK", std::ios::trunc) << "phong\n";
-  fs::copy(kSamples / "mistake-diffuse-not-clamped", autograder / "submission");
+  // Uploaded in a folder of its own, as students often do.
+  fs::create_directories(autograder / "submission");
+  fs::copy(kSamples / "mistake-diffuse-not-clamped", autograder / "submission" / "hw3");
   const std::string command =
       "AUTOGRADER_ROOT=" + autograder.string() + " " + (autograder / "run_autograder").string();
   ASSERT_EQ(std::system(command.c_str()), 0);
@@ -523,6 +529,60 @@ TEST_F(GradeTest, TheGradescopePackageBuiltAsDocumentedInstallsAndWritesResultsJ
       << slurp(autograder / "results" / "results.json");
   EXPECT_EQ(broken["score"], 0);
   EXPECT_NE(broken["output"].get<std::string>().find("no such task"), std::string::npos) << broken.dump(2);
+}
+
+}  // namespace
+
+namespace {
+
+// PrairieLearn's external grading as prairielearn/README.md sets it up: the entrypoint run in a
+// folder laid out like /grade, the task named in tests/TASK. The installed grader is stood in
+// for by this build's binary (scripts/try-package runs the installed one).
+TEST_F(GradeTest, ThePrairieLearnEntrypointWritesResultsJsonInTheGradeLayout) {
+  const std::string entrypoint = std::string(GRADER_SOURCE_DIR) + "/prairielearn/run.sh";
+  auto job = [&](const std::string& name, const fs::path& submission, const std::string& task) {
+    const fs::path root = dir_ / name;
+    fs::create_directories(root / "tests");
+    fs::copy(submission, root / "student");
+    if (!task.empty()) std::ofstream(root / "tests" / "TASK") << task << "\n";
+    const std::string command = "GRADE_ROOT=" + root.string() + " GRADER=" + GRADER_BINARY + " " + entrypoint;
+    EXPECT_EQ(std::system(command.c_str()), 0);
+    return read_json(root / "results" / "results.json");
+  };
+  const nlohmann::json pass = job("pass", kSamples / "reference", "phong");
+  EXPECT_TRUE(pass["gradable"].get<bool>());
+  EXPECT_DOUBLE_EQ(pass["score"].get<double>(), 1.0);
+
+  const nlohmann::json fail = job("fail", kSamples / "mistake-diffuse-not-clamped", "phong");
+  EXPECT_TRUE(fail["gradable"].get<bool>());
+  EXPECT_DOUBLE_EQ(fail["score"].get<double>(), 0.6);
+  std::map<std::string, nlohmann::json> tests;
+  for (const auto& t : fail["tests"]) tests[t["name"]] = t;
+  ASSERT_EQ(tests.size(), 3u);
+  EXPECT_DOUBLE_EQ(tests["diffuse"]["points"].get<double>(), 0.0);
+  EXPECT_DOUBLE_EQ(tests["diffuse"]["max_points"].get<double>(), 4.0);
+  EXPECT_NE(tests["diffuse"]["message"].get<std::string>().find("max(dot(n, l), 0.0)"), std::string::npos);
+  // The picture of where it differs, and the two it compares, as data URIs under 1 MB in all.
+  ASSERT_EQ(fail["images"].size(), 3u) << fail.dump(2).substr(0, 2000);
+  EXPECT_EQ(fail["images"][0]["url"].get<std::string>().rfind("data:image/png;base64,iVBORw0KGgo", 0), 0u);
+  EXPECT_NE(fail["images"][0]["label"].get<std::string>().find("diffuse"), std::string::npos);
+  EXPECT_LT(slurp(dir_ / "fail" / "results" / "results.json").size(), 1000u * 1000u);
+
+  // A compile error: not gradable, and says where.
+  const nlohmann::json broken =
+      job("broken", fs::path(GRADER_SOURCE_DIR) / "submissions" / "phong" / "compile-error-typo", "phong");
+  EXPECT_FALSE(broken["gradable"].get<bool>());
+  ASSERT_FALSE(broken["format_errors"].empty());
+  EXPECT_NE(broken["format_errors"][0].get<std::string>().find("phong_vert.glsl:19:"), std::string::npos)
+      << broken.dump(2);
+
+  // A question set up wrong, or a grader that cannot run: still valid results, not gradable.
+  for (const auto& [name, task] :
+       {std::pair{"no-task", std::string()}, {"bad-task", std::string("nope\x01\xff")}}) {
+    const nlohmann::json j = job(name, kSamples / "reference", task);
+    EXPECT_FALSE(j["gradable"].get<bool>()) << j.dump(2);
+    EXPECT_NE(j["format_errors"][0].get<std::string>().find("could not grade"), std::string::npos);
+  }
 }
 
 }  // namespace

@@ -50,7 +50,8 @@ Reference reference_of(const std::string& task_name) {
 }
 
 TEST(Mutants, EachIsTheReferenceWithOneChangeAndCompiles) {
-  for (const char* name : {"phong", "gouraud", "spot"}) {
+  for (const char* name :
+       {"phong", "gouraud", "spot", "flat"}) {  // flat: derivatives stay in the fragment stage
     SCOPED_TRACE(name);
     const Reference r = reference_of(name);
     const std::vector<Mutant> mutants = generate_mutants(r.vertex, r.fragment, r.task.interface);
@@ -59,6 +60,22 @@ TEST(Mutants, EachIsTheReferenceWithOneChangeAndCompiles) {
     for (const Mutant& m : mutants) {
       SCOPED_TRACE(m.description());
       EXPECT_TRUE(distinct.insert(m.vertex + '\0' + m.fragment).second) << "a mutant twice";
+      const Analysis a = analyze({r.vertex.name, m.vertex}, {r.fragment.name, m.fragment});
+      EXPECT_TRUE(a.linked) << (a.diagnostics.empty() ? "" : a.diagnostics.front().message);
+      if (m.op == MutationOperator::move_to_vertex) {
+        // The call is gone from the fragment stage and is what the vertex stage hands on.
+        EXPECT_EQ(m.after, "grader_moved");
+        EXPECT_NE(m.vertex.find("grader_moved = " + m.before + ";"), std::string::npos) << m.vertex;
+        // declared after #version: "in vec3 grader_moved;"
+        const std::size_t declared = m.fragment.find('\n') + 1;
+        const std::string declaration =
+            m.fragment.substr(declared, m.fragment.find('\n', declared) - declared);
+        EXPECT_EQ(declaration.rfind("in ", 0), 0u) << declaration;
+        EXPECT_TRUE(declaration.ends_with(" grader_moved;")) << declaration;
+        const Difference d = difference(r.fragment.text, m.fragment);
+        EXPECT_NE(m.fragment.substr(d.begin, d.end_b - d.begin).find("grader_moved"), std::string::npos);
+        continue;
+      }
       const std::string& original = m.stage == 0 ? r.vertex.text : r.fragment.text;
       const std::string& changed = m.stage == 0 ? m.vertex : m.fragment;
       EXPECT_EQ(m.stage == 0 ? m.fragment : m.vertex, m.stage == 0 ? r.fragment.text : r.vertex.text);
@@ -67,8 +84,6 @@ TEST(Mutants, EachIsTheReferenceWithOneChangeAndCompiles) {
       EXPECT_NE(original, changed);
       EXPECT_NE(m.before.find(original.substr(d.begin, d.end_a - d.begin)), std::string::npos);
       EXPECT_NE(m.after.find(changed.substr(d.begin, d.end_b - d.begin)), std::string::npos);
-      const Analysis a = analyze({r.vertex.name, m.vertex}, {r.fragment.name, m.fragment});
-      EXPECT_TRUE(a.linked) << (a.diagnostics.empty() ? "" : a.diagnostics.front().message);
     }
   }
 }
@@ -93,6 +108,12 @@ TEST(Mutants, PhongHasEveryOperatorAtItsSites) {
   EXPECT_TRUE(has(MutationOperator::drop_summand, "specular -> vec3(0.0)"));
   EXPECT_TRUE(has(MutationOperator::scale_term, "diffuse -> (0.75 * diffuse)"));
   EXPECT_TRUE(has(MutationOperator::replace_exponent, "uShininess -> 1.0"));
+  // The normal and the view vector computed per vertex; the light's direction reads no vertex
+  // output, so moving it would change nothing.
+  EXPECT_TRUE(has(MutationOperator::move_to_vertex, "normalize(vNormal) -> grader_moved"));
+  EXPECT_TRUE(has(MutationOperator::move_to_vertex, "normalize(-vPosition) -> grader_moved"));
+  EXPECT_FALSE(has(MutationOperator::move_to_vertex, "normalize(-uLightDirection) -> grader_moved"));
+  EXPECT_EQ(by_operator[MutationOperator::move_to_vertex].size(), 2u);
 }
 
 // In another course's names: struct members and the same role of two lights.

@@ -12,6 +12,7 @@
 #include "report/json.h"
 #include "report/junit.h"
 #include "report/markup.h"
+#include "report/prairielearn.h"
 #include "report/summary.h"
 #include "report/text.h"
 
@@ -99,7 +100,8 @@ double sum_of(const nlohmann::json& tests, const char* field) {
   return sum;
 }
 
-TEST(GradescopeResults, TheTestsAddUpToTheScoreAndTheMaximum) {
+// Phong's four terms, diffuse wrong (not clamped, seen at a pixel of sphere/back): 6 of 10.
+Report diffuse_not_clamped(const std::string& message) {
   Report r = graded({{"geometry", 0}, {"ambient", 2}, {"diffuse", 4}, {"specular", 4}});
   r.verdict = Verdict::fail;
   r.terms[2].status = TermStatus::wrong;
@@ -107,10 +109,18 @@ TEST(GradescopeResults, TheTestsAddUpToTheScoreAndTheMaximum) {
   Finding f;
   f.term = spec::Term::diffuse;
   f.code = MistakeCode{"diffuse.not_clamped"};
-  f.message = "n.l is not clamped.";
+  f.message = message;
   f.hint = "Clamp it.";
+  f.scene = spec::SetupName{"sphere", "back"};
+  f.pixel = std::array<int, 2>{12, 40};
+  f.expected = std::array<float, 3>{0.1f, 0.0f, 0.0f};
+  f.actual = std::array<float, 3>{-0.3f, 0.0f, 0.0f};
   r.findings.push_back(f);
-  const nlohmann::json j = gradescope_results(r);
+  return r;
+}
+
+TEST(GradescopeResults, TheTestsAddUpToTheScoreAndTheMaximum) {
+  const nlohmann::json j = gradescope_results(diffuse_not_clamped("n.l is not clamped."));
   ASSERT_EQ(j["tests"].size(), 3u);  // geometry scores nothing of its own
   EXPECT_DOUBLE_EQ(sum_of(j["tests"], "max_score"), 10);
   EXPECT_DOUBLE_EQ(sum_of(j["tests"], "score"), 6);
@@ -197,6 +207,75 @@ TEST(GradescopeResults, FindingsOnATermWithNoPointsGoInTheOverallOutput) {
   EXPECT_DOUBLE_EQ(sum_of(j["tests"], "score"), 0);
 }
 
+// PrairieLearn: the score from 0 to 1 and tests whose points add up to it, with the findings
+// as plain text (PrairieLearn shows a message as it is) and where they were seen.
+TEST(PrairieLearnResults, TheScoreIsAShareAndTheTestsAddUpToIt) {
+  const nlohmann::json j = prairielearn_results(diffuse_not_clamped("n.l is not clamped: uKd * max(...)"));
+  EXPECT_TRUE(j["gradable"].get<bool>());
+  EXPECT_DOUBLE_EQ(j["score"].get<double>(), 0.6);
+  ASSERT_EQ(j["tests"].size(), 3u);
+  EXPECT_DOUBLE_EQ(sum_of(j["tests"], "max_points"), 10);
+  EXPECT_DOUBLE_EQ(sum_of(j["tests"], "points"), 6);
+  const nlohmann::json& diffuse = j["tests"][1];
+  EXPECT_EQ(diffuse["name"], "diffuse");
+  EXPECT_EQ(diffuse["message"], "n.l is not clamped: uKd * max(...)\nTry: Clamp it.\n");  // not escaped
+  EXPECT_NE(diffuse["output"].get<std::string>().find("scene sphere under light back, pixel (12, 40)"),
+            std::string::npos)
+      << diffuse["output"];
+  EXPECT_EQ(j["tests"][0]["message"], "Right on every scene and light.\n");
+  EXPECT_EQ(j["message"], "Verdict: fail; score 6.0 of 10.");
+  EXPECT_FALSE(j["grader_version"].get<std::string>().empty());
+  EXPECT_FALSE(j.contains("images"));
+  EXPECT_FALSE(j.contains("format_errors"));
+}
+
+// What does not compile, link or declare the interface is not gradable: the student keeps the
+// attempt and reads what to mend.
+TEST(PrairieLearnResults, ACompileErrorIsNotGradableAndSaysWhere) {
+  Report r = graded({{"ambient", 2}, {"diffuse", 4}, {"specular", 4}});
+  r.verdict = Verdict::compile_error;
+  r.score = 0;
+  for (TermReport& t : r.terms) t.status = TermStatus::untested;
+  Diagnostic d;
+  d.where = {"phong_frag.glsl", 3, 7};
+  d.message = "'x' : undeclared identifier";
+  r.diagnostics.push_back(d);
+  const nlohmann::json j = prairielearn_results(r);
+  EXPECT_FALSE(j["gradable"].get<bool>());
+  EXPECT_FALSE(j.contains("score"));
+  EXPECT_FALSE(j.contains("tests"));
+  ASSERT_EQ(j["format_errors"].size(), 1u);
+  EXPECT_EQ(j["format_errors"][0], "phong_frag.glsl:3:7: error: 'x' : undeclared identifier");
+  for (Verdict v : {Verdict::link_error, Verdict::interface_error}) {
+    r.verdict = v;
+    r.diagnostics.clear();
+    EXPECT_FALSE(prairielearn_results(r)["gradable"].get<bool>());
+    EXPECT_FALSE(prairielearn_results(r)["format_errors"].empty());  // never an empty list
+  }
+  // A shader that runs too long is graded: it is the student's, and it earns nothing.
+  r.verdict = Verdict::timeout;
+  const nlohmann::json t = prairielearn_results(r);
+  EXPECT_TRUE(t["gradable"].get<bool>());
+  EXPECT_DOUBLE_EQ(t["score"].get<double>(), 0);
+}
+
+// Pictures go in as data URIs, in order, while the file stays under PrairieLearn's 1 MB.
+TEST(PrairieLearnResults, PicturesAreDataUrisAndTheFileStaysUnderTheLimit) {
+  EXPECT_EQ(png_data_uri(""), "data:image/png;base64,");
+  EXPECT_EQ(png_data_uri("M"), "data:image/png;base64,TQ==");
+  EXPECT_EQ(png_data_uri("Ma"), "data:image/png;base64,TWE=");
+  EXPECT_EQ(png_data_uri("Man"), "data:image/png;base64,TWFu");
+  EXPECT_EQ(png_data_uri(std::string("\xff\x00\x10", 3)), "data:image/png;base64,/wAQ");
+  Report r = graded({{"ambient", 2}, {"diffuse", 4}, {"specular", 4}});
+  const std::string small(30000, 'a'), large(400000, 'b');
+  const nlohmann::json j = prairielearn_results(r, {{"heat map", small}, {"big", large}, {"bigger", large}});
+  ASSERT_EQ(j["images"].size(), 2u);  // the third would pass 1 MB once in base64
+  EXPECT_EQ(j["images"][0]["label"], "heat map");
+  EXPECT_EQ(j["images"][0]["url"], png_data_uri(small));
+  EXPECT_LT(j.dump().size(), kPrairieLearnResultsLimit);
+  EXPECT_FALSE(prairielearn_results(r, {{"huge", std::string(800000, 'c')}}).contains("images"));
+}
+
 TEST(InvalidUtf8, EveryWriterReplacesTheBadBytesAndKeepsTheRest) {
   // What glslang prints for an 'é' in code: one byte of the character, quoted.
   Report r = graded({{"ambient", 2}, {"diffuse", 4}, {"specular", 4}});
@@ -213,6 +292,7 @@ TEST(InvalidUtf8, EveryWriterReplacesTheBadBytesAndKeepsTheRest) {
   EXPECT_EQ(back["submission"], "x\xef\xbf\xbd");
   EXPECT_EQ(back["diagnostics"][0]["message"], "'\xef\xbf\xbd' : unexpected token in caf\xc3\xa9");
   ASSERT_NO_THROW(dump_json(gradescope_results(r)));
+  ASSERT_NO_THROW(dump_json(prairielearn_results(r)));
   const std::string summary = report::summary(r, false);
   EXPECT_EQ(valid_utf8(summary), summary);
   EXPECT_NE(summary.find("caf\xc3\xa9"), std::string::npos);

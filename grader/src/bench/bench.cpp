@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <ostream>
 #include <set>
@@ -584,6 +585,84 @@ json targets(const json& r, std::ostream& out) {
   return t;
 }
 
+// `grader mutate TASK` as a person runs it, a fresh process timed from outside: once with an
+// empty render cache, then `runs` times with it warm, with one worker and with `workers`. The
+// mutants' count and the time of each round come from its JSON.
+Result<json> mutate_timing(const spec::Task& task, const BenchOptions& options, const std::string& scratch,
+                           std::ostream& out) {
+  const int workers =
+      options.workers > 0 ? options.workers : static_cast<int>(std::max(1L, sysconf(_SC_NPROCESSORS_ONLN)));
+  const int runs = options.mutate_runs > 0 ? options.mutate_runs : (options.quick ? 1 : 3);
+  const std::string cache = (fs::path(scratch) / ("mutate-cache-" + task.name)).string();
+  const std::string figures = (fs::path(scratch) / "mutate.json").string();
+  std::error_code ec;
+  fs::remove_all(cache, ec);
+  struct Timed {
+    double seconds;
+    json figures;
+  };
+  auto once = [&](int w) -> Result<Timed> {
+    const ProcessRun run = run_process({options.grader_binary, "mutate", task.spec_path, "--json", figures,
+                                        "--workers", std::to_string(w), "--cache", cache});
+    // 1: a blind spot, which is a finding, not a failure of the run.
+    if (run.exit_code != 0 && run.exit_code != 1)
+      return fail("`grader mutate` exited with status " + std::to_string(run.exit_code));
+    std::ifstream in(figures);
+    json j = json::parse(in, nullptr, false);
+    if (!j.is_array() || j.empty()) return fail("`grader mutate` wrote no figures to " + figures);
+    return Timed{run.seconds, j[0]};
+  };
+  auto cold = once(workers);
+  if (!cold) return std::unexpected(cold.error());
+  const json& f = cold->figures;
+  json result = {{"task", task.name},
+                 {"mutants", f["mutants"].size()},
+                 {"killed", f["all"]["killed"]},
+                 {"cold_cache", {{"workers", workers}, {"seconds", cold->seconds}}},
+                 {"warm_cache", json::array()}};
+  char line[256];
+  std::snprintf(line, sizeof line, "task %s: `grader mutate`, %zu mutants, fresh processes, %d run%s each\n",
+                task.name.c_str(), f["mutants"].size(), runs, runs == 1 ? "" : "s");
+  out << line;
+  std::snprintf(line, sizeof line, "  %-8s %9s %7s %7s %10s %11s %9s %9s\n", "workers", "median s", "min s",
+                "max s", "mutants/s", "task round", "battery", "floor");
+  out << line;
+  std::vector<int> counts = {1};
+  if (workers != 1) counts.push_back(workers);
+  for (int w : counts) {
+    std::vector<double> times, task_round, battery, floor;
+    for (int i = 0; i < runs; ++i) {
+      auto timed = once(w);
+      if (!timed) return std::unexpected(timed.error());
+      times.push_back(timed->seconds);
+      const json& rounds = timed->figures["rounds_seconds"];
+      task_round.push_back(rounds["task"].get<double>());
+      battery.push_back(rounds["battery"].get<double>());
+      floor.push_back(rounds["strict"].get<double>());
+    }
+    const double m = median(times);
+    const double n = static_cast<double>(f["mutants"].size());
+    result["warm_cache"].push_back(
+        {{"workers", w},
+         {"runs", runs},
+         {"median_s", m},
+         {"min_s", *std::min_element(times.begin(), times.end())},
+         {"max_s", *std::max_element(times.begin(), times.end())},
+         {"mutants_per_second", n / m},
+         {"median_round_s",
+          {{"task", median(task_round)}, {"battery", median(battery)}, {"strict", median(floor)}}}});
+    std::snprintf(line, sizeof line, "  %-8d %9.2f %7.2f %7.2f %10.1f %11.2f %9.2f %9.2f\n", w, m,
+                  *std::min_element(times.begin(), times.end()),
+                  *std::max_element(times.begin(), times.end()), n / m, median(task_round), median(battery),
+                  median(floor));
+    out << line;
+  }
+  std::snprintf(line, sizeof line, "  empty render cache, %d workers: %.2f s\n", workers, cold->seconds);
+  out << line;
+  fs::remove_all(cache, ec);
+  return result;
+}
+
 }  // namespace
 
 std::string parse_lists(BenchOptions& o, const std::string& axes, const std::string& resolutions,
@@ -639,7 +718,8 @@ std::string validate(BenchOptions& o) {
   for (const std::string& b : o.backends)
     if (b != "softpipe" && !engine::parse_backend(b))
       return "unknown backend '" + b + "' (choose egl, egl-device, osmesa or softpipe)";
-  if (o.bulk_submissions < 0 || o.latency_runs < 0 || o.naive_renders < 0 || o.workers < 0)
+  if (o.bulk_submissions < 0 || o.latency_runs < 0 || o.naive_renders < 0 || o.workers < 0 ||
+      o.mutate_runs < 0)
     return "counts must not be negative";
   return "";
 }
@@ -695,6 +775,13 @@ Result<json> run(const BenchOptions& options, std::ostream& out) {
     }
     for (const json& r : result["tasks"])
       if (r["task"] == "phong") result["targets"] = targets(r, out);
+  }
+  result["mutate"] = json::array();
+  for (const spec::Task& task : tasks) {
+    if (!options.mutate) break;
+    auto timed = mutate_timing(task, options, scratch, out);
+    if (!timed) return fail("task " + task.name + ": " + timed.error().message);
+    result["mutate"].push_back(*timed);
   }
   for (const spec::Task& task : tasks) {
     if (options.sweep.empty()) break;

@@ -5,11 +5,13 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <iostream>
 #include <map>
 #include <optional>
 #include <set>
+#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -19,12 +21,15 @@
 
 #include "bench/bench.h"
 #include "core/input_file.h"
+#include "core/install_paths.h"
 #include "grader/grader.h"
 #include "report/gradescope.h"
 #include "report/html.h"
+#include "report/images.h"
 #include "report/json.h"
 #include "report/junit.h"
 #include "report/mutation_table.h"
+#include "report/prairielearn.h"
 #include "report/summary.h"
 #include "report/text.h"
 #include "report/verify_table.h"
@@ -85,10 +90,66 @@ bool use_colour(int fd) {
   return isatty(fd) != 0;
 }
 
+// How many times Ctrl-C (or SIGTERM) came: `grade` finishes what is in flight after the first
+// and stops at once after the second.
+volatile int g_stop = 0;
+volatile int g_signal = 0;  // the last signal that came
+extern "C" void on_interrupt(int signal) {
+  g_stop = g_stop + 1;
+  g_signal = signal;
+}
+
+struct CheckArgs {
+  std::string task, folder, vertex, fragment, json_path, out_dir, backend = "egl", gradescope, prairielearn;
+  bool watch = false, exr = false;
+  int resolution = 0;
+  double timeout = 60;
+  int memory_mb = static_cast<int>(grader::kDefaultMemoryBytes >> 20);
+  bool quiet = false;
+  std::string cache_dir = grader::default_cache_dir();
+  bool no_cache = false;
+  // Where the pictures are written: --out, or for --prairielearn alone a temporary folder.
+  std::string images_dir;
+};
+
+// The pictures PrairieLearn shows beside the tests: for the first error that names a setup,
+// the reference, the submission and where they differ, of its term alone (else the whole
+// picture).
+std::vector<grader::report::Picture> prairielearn_pictures(const grader::Report& report,
+                                                           const std::string& images_dir) {
+  std::vector<grader::report::Picture> out;
+  if (images_dir.empty()) return out;
+  for (const grader::Finding& f : report.findings) {
+    if (f.severity != grader::Severity::error || f.scene.scene.empty()) continue;
+    std::error_code ec;
+    std::string pass = f.term ? grader::spec::term_name(*f.term) : "full";
+    if (!fs::exists(fs::path(images_dir) / grader::report::image_path(f.scene, pass, "difference"), ec))
+      pass = "full";
+    const std::string where = "scene " + f.scene.scene + " under light " + f.scene.light +
+                              (pass == "full" ? std::string() : ", the " + pass + " term alone");
+    const std::pair<const char*, std::string> kinds[] = {
+        {"difference", "Where yours differs (orange: brighter, blue: darker), " + where},
+        {"submission", "Yours, " + where},
+        {"reference", "Expected, " + where}};
+    for (const auto& [kind, label] : kinds) {
+      const fs::path file = fs::path(images_dir) / grader::report::image_path(f.scene, pass, kind);
+      std::ifstream in(file, std::ios::binary);
+      if (!in) continue;
+      std::ostringstream bytes;
+      bytes << in.rdbuf();
+      out.push_back({label, bytes.str()});
+    }
+    break;
+  }
+  return out;
+}
+
 // Writes the report where it was asked for and prints the summary; returns the exit code.
-int deliver(const grader::Report& report, const std::string& json_path, const std::string& out_dir,
-            bool quiet, const std::string& gradescope_path,
+int deliver(const grader::Report& report, const CheckArgs& a,
             const std::map<std::string, std::string>& paths = {}) {
+  const std::string& json_path = a.json_path;
+  const std::string& out_dir = a.out_dir;
+  const std::string& gradescope_path = a.gradescope;
   const std::string json = grader::report::dump_json(grader::report::to_json(report));
   if (!json_path.empty())
     if (auto written = write_output(json_path, json); !written) return grader_error(written.error());
@@ -108,7 +169,13 @@ int deliver(const grader::Report& report, const std::string& json_path, const st
                                     grader::report::dump_json(grader::report::gradescope_results(report)));
         !written)
       return grader_error(written.error());
-  if (!quiet && json_path != "-" && gradescope_path != "-") {
+  if (!a.prairielearn.empty())
+    if (auto written =
+            write_output(a.prairielearn, grader::report::dump_json(grader::report::prairielearn_results(
+                                             report, prairielearn_pictures(report, a.images_dir))));
+        !written)
+      return grader_error(written.error());
+  if (!a.quiet && json_path != "-" && gradescope_path != "-" && a.prairielearn != "-") {
     std::cout << grader::report::summary(report, use_colour(STDOUT_FILENO), paths);
     if (!html_path.empty())
       std::cout << "report with pictures: " << html_path << "\n";
@@ -118,26 +185,6 @@ int deliver(const grader::Report& report, const std::string& json_path, const st
   std::cout << std::flush;
   return report.verdict == grader::Verdict::pass ? kPass : kFail;
 }
-
-// How many times Ctrl-C (or SIGTERM) came: `grade` finishes what is in flight after the first
-// and stops at once after the second.
-volatile int g_stop = 0;
-volatile int g_signal = 0;  // the last signal that came
-extern "C" void on_interrupt(int signal) {
-  g_stop = g_stop + 1;
-  g_signal = signal;
-}
-
-struct CheckArgs {
-  std::string task, folder, vertex, fragment, json_path, out_dir, backend = "egl", gradescope;
-  bool watch = false, exr = false;
-  int resolution = 0;
-  double timeout = 60;
-  int memory_mb = static_cast<int>(grader::kDefaultMemoryBytes >> 20);
-  bool quiet = false;
-  std::string cache_dir = grader::default_cache_dir();
-  bool no_cache = false;
-};
 
 // One grading of `check`, in whichever process runs it; returns the exit code.
 using CheckWork = std::function<int(const std::function<void()>& ready)>;
@@ -188,7 +235,7 @@ int watch_check(const CheckArgs& a, const grader::spec::Task& task, const grader
     else if (ended.ending != IsolationResult::Ending::exited)
       deliver(
           grader::runner::unfinished_report(task, a.folder, unfinished_why(ended), a.timeout, ended.message),
-          a.json_path, a.out_dir, a.quiet, a.gradescope);
+          a);
     std::cout << "watching " << files[0] << " and " << files[1] << " (Ctrl-C to stop)\n" << std::flush;
   };
   grader::runner::watch_files(files, grade, &g_stop);
@@ -212,11 +259,24 @@ int isolated_check(const CheckArgs& a, const grader::spec::Task& task, const gra
   }
   const std::string shown = submission.folder.empty() ? a.vertex + " " + a.fragment : submission.folder;
   return deliver(
-      grader::runner::unfinished_report(task, shown, unfinished_why(ended), a.timeout, ended.message),
-      a.json_path, a.out_dir, a.quiet, a.gradescope);
+      grader::runner::unfinished_report(task, shown, unfinished_why(ended), a.timeout, ended.message), a);
 }
 
-int run_check(const CheckArgs& a) {
+int run_check(const CheckArgs& given) {
+  CheckArgs a = given;
+  a.images_dir = a.out_dir;
+  // PrairieLearn's pictures need the images even when no --out folder is asked for.
+  struct Scratch {
+    std::string dir;
+    ~Scratch() {
+      std::error_code ec;
+      if (!dir.empty()) fs::remove_all(dir, ec);
+    }
+  } scratch;
+  if (!a.prairielearn.empty() && a.out_dir.empty()) {
+    std::string pattern = (fs::temp_directory_path() / "grader-pictures-XXXXXX").string();
+    if (::mkdtemp(pattern.data()) != nullptr) scratch.dir = a.images_dir = pattern;
+  }
   auto task = grader::load_task(a.task);
   if (!task) return grader_error(task.error());
   auto backend = grader::engine::parse_backend(a.backend);
@@ -227,7 +287,7 @@ int run_check(const CheckArgs& a) {
   grader::CheckOptions options;
   options.backend = *backend;
   options.resolution = a.resolution;
-  options.out_dir = a.out_dir;
+  options.out_dir = a.images_dir;
   options.exr = a.exr;
   options.cache_dir = a.no_cache ? "" : a.cache_dir;
   const std::size_t memory = static_cast<std::size_t>(a.memory_mb) << 20;
@@ -250,7 +310,7 @@ int run_check(const CheckArgs& a) {
       for (const grader::Diagnostic& d : report->diagnostics)
         if (!d.where.file.empty()) paths[d.where.file] = (fs::path(a.folder) / d.where.file).string();
     }
-    return deliver(*report, a.json_path, a.out_dir, a.quiet, a.gradescope, paths);
+    return deliver(*report, a, paths);
   };
   if (a.watch) return watch_check(a, *task, submission, work, memory);
   if (a.timeout <= 0 && a.memory_mb == 0) return work({});
@@ -420,7 +480,7 @@ int run_verify(const VerifyArgs& v, bool colour) {
             printer.count(!blind_spot, "mutant " + o.mutant.description(), line, o.seconds);
           });
       if (!run) return grader_error(run.error());
-      std::cout << grader::report::mutation_summary(task->name, rows, run->seconds, run->battery_setups);
+      std::cout << grader::report::mutation_summary(task->name, rows, run->figures);
     }
   }
   std::cout << grader::report::verify_totals(printer.total - printer.failed, printer.failed);
@@ -571,6 +631,8 @@ CLI::App* add_check(CLI::App& app, CheckArgs& a) {
       ->capture_default_str();
   check->add_flag("--quiet", a.quiet, "print nothing; the exit code says it all");
   check->add_option("--gradescope", a.gradescope, "also write Gradescope's results.json here");
+  check->add_option("--prairielearn", a.prairielearn,
+                    "also write PrairieLearn's results.json here (score 0 to 1, tests, pictures)");
   check->add_flag("--watch", a.watch, "grade again each time a shader file is saved (Ctrl-C to stop)");
   check->add_option("--cache", a.cache_dir, "keep renders of the reference here between runs")
       ->capture_default_str();
@@ -647,8 +709,8 @@ int run_mutate(const MutateArgs& m) {
       text << grader::report::mutant_line(rows.back()) << std::flush;
     });
     if (!run) return grader_error(run.error());
-    text << grader::report::mutation_summary(task->name, rows, run->seconds, run->battery_setups);
-    all.push_back(grader::report::mutation_json(task->name, rows, run->seconds, run->battery_setups));
+    text << grader::report::mutation_summary(task->name, rows, run->figures);
+    all.push_back(grader::report::mutation_json(task->name, rows, run->figures));
     for (const grader::report::MutantRow& row : rows) blind_spots = blind_spots || row.fate == "blind spot";
     if (!m.library_dir.empty()) {
       const std::string dir = tasks.size() == 1 ? m.library_dir : m.library_dir + "/" + task->name;
@@ -718,7 +780,11 @@ CLI::App* add_bench(CLI::App& app, BenchArgs& b) {
   bench->add_option("--resolutions", b.sweep_resolutions, "sweep: sizes (default 32,64,256 and the task's)");
   bench->add_option("--backends", b.sweep_backends, "sweep: egl, osmesa, softpipe (default all three)");
   bench->add_option("--threads", b.sweep_threads, "sweep: LP_NUM_THREADS values (default 1,2)");
-  bench->add_flag("--sweep-only", b.options.sweep_only, "only the sweeps");
+  bench->add_flag("--sweep-only", b.options.sweep_only, "only the sweeps (and --mutate)");
+  bench->add_flag("--mutate", b.options.mutate,
+                  "also time `grader mutate` of each task: one worker and --workers, fresh processes");
+  bench->add_option("--mutate-runs", b.options.mutate_runs,
+                    "`grader mutate` runs per worker count (default 3)");
   return bench;
 }
 
@@ -729,9 +795,8 @@ int run_bench(BenchArgs& b, const char* argv0) {
     return grader_error(problem);
   if (std::string problem = grader::bench::validate(b.options); !problem.empty())
     return grader_error(problem);
-  char self[4096];
-  const ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
-  b.options.grader_binary = n > 0 ? std::string(self, static_cast<std::size_t>(n)) : argv0;
+  const std::filesystem::path self = grader::executable_path();
+  b.options.grader_binary = self.empty() ? std::string(argv0) : self.string();
   std::ostream& text = b.json == "-" ? std::cerr : std::cout;
   auto result = grader::bench::run(b.options, text);
   if (!result) return grader_error(result.error());

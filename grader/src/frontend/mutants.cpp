@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <map>
 #include <optional>
 #include <set>
 #include <string_view>
@@ -97,6 +98,19 @@ std::optional<Call> call_at(const std::vector<Token>& tokens, std::size_t name_i
     }
   }
   return std::nullopt;
+}
+
+// The call of `name` in the text whose parentheses hold `inside`, the innermost.
+std::optional<Call> innermost_call(const std::vector<Token>& tokens, const std::string& text,
+                                   const char* name, std::size_t inside) {
+  std::optional<Call> best;
+  for (std::size_t t = 0; t < tokens.size(); ++t) {
+    if (!tokens[t].identifier || tokens[t].text != name || tokens[t].offset > inside) continue;
+    std::optional<Call> call = call_at(tokens, t, text);
+    if (call && call->begin < inside && inside < call->end && (!best || call->begin > best->begin))
+      best = call;
+  }
+  return best;
 }
 
 // Offsets of the starts of lines, for glslang's 1-based line and column.
@@ -273,18 +287,6 @@ class Sites : public glslang::TIntermTraverser {
     return placed(a.role) && placed(b.role) && a.light == b.light;
   }
 
-  // The call of `name` in the text whose parentheses hold `inside`, the innermost.
-  std::optional<Call> find_call(const char* name, std::size_t inside) const {
-    std::optional<Call> best;
-    for (std::size_t t = 0; t < tokens_.size(); ++t) {
-      if (!tokens_[t].identifier || tokens_[t].text != name || tokens_[t].offset > inside) continue;
-      std::optional<Call> call = call_at(tokens_, t, text_);
-      if (call && call->begin < inside && inside < call->end && (!best || call->begin > best->begin))
-        best = call;
-    }
-    return best;
-  }
-
   std::string piece(std::pair<std::size_t, std::size_t> extent) const {
     return text_.substr(extent.first, extent.second - extent.first);
   }
@@ -295,7 +297,7 @@ class Sites : public glslang::TIntermTraverser {
     const std::optional<glslang::TSourceLoc> leaf = first_leaf(arguments.front());
     const std::optional<std::size_t> at = leaf ? lines_.offset(*leaf) : std::nullopt;
     if (!at) return;
-    const std::optional<Call> call = find_call(name, *at);
+    const std::optional<Call> call = innermost_call(tokens_, text_, name, *at);
     if (!call || call->arguments.size() != arguments.size()) return;
     const auto& args = call->arguments;
     switch (op) {
@@ -356,6 +358,164 @@ class Sites : public glslang::TIntermTraverser {
   std::vector<glslang::TIntermSymbol*> uniform_uses_;
 };
 
+// The GLSL name of a float scalar, vector or matrix type; empty for any other.
+std::string glsl_type(const glslang::TType& type) {
+  if (type.getBasicType() != glslang::EbtFloat || type.isArray() || type.isStruct()) return "";
+  if (type.isScalar()) return "float";
+  if (type.isVector()) return cat({"vec", std::to_string(type.getVectorSize())});
+  if (type.isMatrix()) {
+    const std::string c = std::to_string(type.getMatrixCols()), r = std::to_string(type.getMatrixRows());
+    return c == r ? cat({"mat", c}) : cat({"mat", c, "x", r});
+  }
+  return "";
+}
+
+// What the vertex stage offers a computation moved into it: the plain outputs it writes, the
+// uniforms it reads and where the end of its main() is.
+struct VertexStage {
+  std::set<std::string> outputs;
+  std::set<std::string> uniforms;       // read in the tree
+  std::set<std::string> names;          // every identifier of the text
+  std::optional<std::size_t> main_end;  // the offset of main()'s closing brace
+};
+
+class VertexOutputs : public glslang::TIntermTraverser {
+ public:
+  explicit VertexOutputs(VertexStage& stage) : stage_(stage) {}
+  void visitSymbol(glslang::TIntermSymbol* node) override {
+    const glslang::TQualifier& q = node->getQualifier();
+    if (q.storage == glslang::EvqVaryingOut && q.builtIn == glslang::EbvNone && !q.flat &&
+        node->getType().getBasicType() != glslang::EbtBlock)
+      stage_.outputs.insert(node->getName().c_str());
+    if (q.storage == glslang::EvqUniform) stage_.uniforms.insert(node->getName().c_str());
+  }
+
+ private:
+  VertexStage& stage_;
+};
+
+// The closing brace of `void main() { ... }`, unless main returns early (then code placed at
+// its end would not always run).
+std::optional<std::size_t> main_end(const std::vector<Token>& tokens) {
+  for (std::size_t t = 0; t + 4 < tokens.size(); ++t) {
+    if (tokens[t].text != "void" || tokens[t + 1].text != "main" || tokens[t + 2].text != "(") continue;
+    std::size_t b = t + 3;
+    while (b < tokens.size() && tokens[b].text != "{") ++b;
+    int depth = 0;
+    for (std::size_t e = b; e < tokens.size(); ++e) {
+      if (tokens[e].text == "return") return std::nullopt;
+      if (tokens[e].text == "{") ++depth;
+      if (tokens[e].text == "}" && --depth == 0) return tokens[e].offset;
+    }
+  }
+  return std::nullopt;
+}
+
+// Where declarations can go that every function sees: after the #version line.
+std::size_t after_version(const std::string& text) {
+  const std::size_t version = text.find("#version");
+  if (version == std::string::npos) return 0;
+  const std::size_t eol = text.find('\n', version);
+  return eol == std::string::npos ? text.size() : eol + 1;
+}
+
+constexpr std::string_view moved_name = "grader_moved";
+
+// A computation of the fragment stage that reads only what the vertex stage has too (its
+// outputs, uniforms, constants): the outermost such call, moved into the vertex stage and
+// interpolated, as a student does who computes per vertex what belongs per fragment.
+struct Move {
+  std::size_t begin, end;  // the call in the fragment text
+  std::string type;
+  std::map<std::string, std::string> uniforms;  // read, with their types
+};
+
+class MoveSites : public glslang::TIntermTraverser {
+ public:
+  MoveSites(const std::string& text, const VertexStage& vertex)
+      : text_(text), tokens_(tokenize(text)), lines_(text), vertex_(vertex) {}
+
+  std::vector<Move> moves;
+
+  bool visitAggregate(glslang::TVisit visit, glslang::TIntermAggregate* node) override {
+    return visit != glslang::EvPreVisit || !try_move(node, node->getOp(), node->getSequence());
+  }
+  bool visitUnary(glslang::TVisit visit, glslang::TIntermUnary* node) override {
+    glslang::TIntermSequence operand;
+    operand.push_back(node->getOperand());
+    return visit != glslang::EvPreVisit || !try_move(node, node->getOp(), operand);
+  }
+
+ private:
+  struct Reads {
+    bool varying = false;
+    std::map<std::string, std::string> uniforms;
+  };
+
+  // Derivatives and interpolation functions, which the vertex stage does not have.
+  static bool fragment_only(glslang::TOperator op) {
+    return op >= glslang::EOpDPdx && op <= glslang::EOpInterpolateAtVertex;
+  }
+
+  bool readable(TIntermNode* node, Reads& reads) const {
+    if (auto* s = node->getAsSymbolNode()) {
+      const glslang::TQualifier& q = s->getQualifier();
+      const std::string name = s->getName().c_str();
+      if (q.storage == glslang::EvqUniform) {
+        const std::string type = glsl_type(s->getType());
+        if (!vertex_.uniforms.contains(name) && (type.empty() || vertex_.names.contains(name))) return false;
+        reads.uniforms[name] = type;
+        return true;
+      }
+      if (q.storage == glslang::EvqVaryingIn && q.builtIn == glslang::EbvNone && !q.flat &&
+          vertex_.outputs.contains(name)) {
+        reads.varying = true;
+        return true;
+      }
+      return false;
+    }
+    if (node->getAsConstantUnion()) return true;
+    if (auto* b = node->getAsBinaryNode()) {
+      if (b->modifiesState()) return false;
+      if (b->getOp() == glslang::EOpVectorSwizzle) return readable(b->getLeft(), reads);
+      return readable(b->getLeft(), reads) && readable(b->getRight(), reads);
+    }
+    if (auto* u = node->getAsUnaryNode())
+      return !u->modifiesState() && !fragment_only(u->getOp()) && readable(u->getOperand(), reads);
+    if (auto* a = node->getAsAggregate()) {
+      const glslang::TOperator op = a->getOp();
+      if (op == glslang::EOpFunctionCall || op == glslang::EOpSequence || op == glslang::EOpNull ||
+          op == glslang::EOpComma || fragment_only(op))
+        return false;
+      for (TIntermNode* child : a->getSequence())
+        if (!readable(child, reads)) return false;
+      return true;
+    }
+    return false;
+  }
+
+  bool try_move(glslang::TIntermTyped* node, glslang::TOperator op,
+                const glslang::TIntermSequence& arguments) {
+    const char* name = call_name(op);
+    if (name == nullptr || arguments.empty()) return false;
+    const std::string type = glsl_type(node->getType());
+    Reads reads;
+    if (type.empty() || !readable(node, reads) || !reads.varying) return false;
+    const std::optional<glslang::TSourceLoc> leaf = first_leaf(arguments.front());
+    const std::optional<std::size_t> at = leaf ? lines_.offset(*leaf) : std::nullopt;
+    if (!at) return false;
+    const std::optional<Call> best = innermost_call(tokens_, text_, name, *at);
+    if (!best || best->arguments.size() != arguments.size()) return false;
+    moves.push_back({best->begin, best->end, type, reads.uniforms});
+    return true;  // the outermost: nothing inside it moves alone
+  }
+
+  const std::string& text_;
+  std::vector<Token> tokens_;
+  Lines lines_;
+  const VertexStage& vertex_;
+};
+
 }  // namespace
 
 const char* operator_name(MutationOperator op) {
@@ -380,22 +540,26 @@ const char* operator_name(MutationOperator op) {
       return "scale_term";
     case MutationOperator::replace_exponent:
       return "replace_exponent";
+    case MutationOperator::move_to_vertex:
+      return "move_to_vertex";
   }
   return "?";
 }
 
 const std::vector<MutationOperator>& all_operators() {
   static const std::vector<MutationOperator> list = {
-      MutationOperator::drop_clamp,      MutationOperator::drop_normalize, MutationOperator::negate_vector,
-      MutationOperator::reflect_sign,    MutationOperator::swap_uniform,   MutationOperator::uniform_constant,
-      MutationOperator::drop_summand,    MutationOperator::term_twice,     MutationOperator::scale_term,
-      MutationOperator::replace_exponent};
+      MutationOperator::drop_clamp,    MutationOperator::drop_normalize,
+      MutationOperator::negate_vector, MutationOperator::reflect_sign,
+      MutationOperator::swap_uniform,  MutationOperator::uniform_constant,
+      MutationOperator::drop_summand,  MutationOperator::term_twice,
+      MutationOperator::scale_term,    MutationOperator::replace_exponent,
+      MutationOperator::move_to_vertex};
   return list;
 }
 
 std::string Mutant::description() const {
-  return cat(
-      {stage == 0 ? "vertex" : "fragment", " line ", std::to_string(line), ": ", before, " -> ", after});
+  return cat({stage == 0 ? "vertex" : "fragment", " line ", std::to_string(line), ": ", before, " -> ", after,
+              op == MutationOperator::move_to_vertex ? ", computed in the vertex shader" : ""});
 }
 
 std::vector<Mutant> generate_mutants(const ShaderFile& vertex, const ShaderFile& fragment,
@@ -404,6 +568,7 @@ std::vector<Mutant> generate_mutants(const ShaderFile& vertex, const ShaderFile&
   std::vector<Mutant> out;
   std::set<std::string> seen;
   const ShaderFile* files[2] = {&vertex, &fragment};
+  VertexStage vertex_stage;
   for (int stage = 0; stage < 2; ++stage) {
     const std::string text = without_line_directives(files[stage]->text);
     glslang::TShader shader(stage == 0 ? EShLangVertex : EShLangFragment);
@@ -417,19 +582,56 @@ std::vector<Mutant> generate_mutants(const ShaderFile& vertex, const ShaderFile&
     root->traverse(&sites);
     sites.add_uniform_edits();
     const Lines lines(text);
+    const auto add = [&](MutationOperator op, std::size_t begin, std::size_t end, const std::string& after,
+                         const std::string& vertex_text, const std::string& fragment_text) {
+      if (!seen.insert(vertex_text + '\0' + fragment_text).second) return;
+      Mutant m;
+      m.op = op;
+      m.stage = stage;
+      std::tie(m.line, m.column) = lines.line_column(begin);
+      m.before = text.substr(begin, end - begin);
+      m.after = after;
+      m.vertex = vertex_text;
+      m.fragment = fragment_text;
+      out.push_back(std::move(m));
+    };
     for (const Edit& edit : sites.edits) {
       std::string changed = text;
       changed.replace(edit.begin, edit.end - edit.begin, edit.replacement);
-      if (changed == text || !seen.insert(std::to_string(stage) + changed).second) continue;
-      Mutant m;
-      m.op = edit.op;
-      m.stage = stage;
-      std::tie(m.line, m.column) = lines.line_column(edit.begin);
-      m.before = text.substr(edit.begin, edit.end - edit.begin);
-      m.after = edit.replacement;
-      m.vertex = stage == 0 ? changed : vertex.text;
-      m.fragment = stage == 1 ? changed : fragment.text;
-      out.push_back(std::move(m));
+      if (changed == text) continue;
+      add(edit.op, edit.begin, edit.end, edit.replacement, stage == 0 ? changed : vertex.text,
+          stage == 1 ? changed : fragment.text);
+    }
+    if (stage == 0) {
+      VertexOutputs outputs(vertex_stage);
+      root->traverse(&outputs);
+      const std::vector<Token> tokens = tokenize(text);
+      for (const Token& t : tokens)
+        if (t.identifier) vertex_stage.names.insert(t.text);
+      vertex_stage.main_end = main_end(tokens);
+      continue;
+    }
+    // Moves into the vertex stage, which must be the text that was parsed above.
+    const std::string vertex_text = without_line_directives(vertex.text);
+    if (!vertex_stage.main_end || vertex_stage.names.contains(std::string(moved_name)) ||
+        text.find(moved_name) != std::string::npos)
+      continue;
+    MoveSites moves(text, vertex_stage);
+    root->traverse(&moves);
+    for (const Move& move : moves.moves) {
+      const std::string expression = text.substr(move.begin, move.end - move.begin);
+      std::string declarations = cat({"out ", move.type, " ", moved_name, ";\n"});
+      for (const auto& [name, type] : move.uniforms)
+        if (!vertex_stage.uniforms.contains(name)) declarations += cat({"uniform ", type, " ", name, ";\n"});
+      std::string changed_vertex = vertex_text;
+      changed_vertex.insert(*vertex_stage.main_end, cat({"    ", moved_name, " = ", expression, ";\n"}));
+      changed_vertex.insert(after_version(changed_vertex), declarations);
+      std::string changed_fragment = text;
+      changed_fragment.replace(move.begin, move.end - move.begin, moved_name);
+      changed_fragment.insert(after_version(changed_fragment),
+                              cat({"in ", move.type, " ", moved_name, ";\n"}));
+      add(MutationOperator::move_to_vertex, move.begin, move.end, std::string(moved_name), changed_vertex,
+          changed_fragment);
     }
   }
   return out;

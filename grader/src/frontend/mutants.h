@@ -25,13 +25,16 @@ enum class MutationOperator {
   term_twice,        // one vector operand of a sum doubled
   scale_term,        // one vector operand of a sum scaled by 0.9 or 0.75
   replace_exponent,  // the exponent of pow() replaced by 1.0
+  move_to_vertex,    // a call of the fragment stage that reads only vertex outputs, uniforms and
+                     // constants computed in the vertex stage instead and interpolated
+                     // (normalize(vNormal) per vertex), the outermost such call
 };
 const char* operator_name(MutationOperator op);
 const std::vector<MutationOperator>& all_operators();
 
 struct Mutant {
   MutationOperator op;
-  int stage = 1;  // 0 vertex, 1 fragment
+  int stage = 1;  // 0 vertex, 1 fragment: the stage of the edit (move_to_vertex changes both)
   int line = 0;   // where the edit starts, in that stage's file (1-based)
   int column = 0;
   std::string before, after;     // the text replaced, and what replaces it

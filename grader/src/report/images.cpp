@@ -11,6 +11,7 @@
 #include <mutex>
 #include <utility>
 
+#include "core/install_paths.h"
 #include "images/image_module.h"
 #include "report/json.h"
 
@@ -19,14 +20,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path executable_dir() {
-  std::error_code ec;
-  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
-  return ec ? fs::path() : self.parent_path();
-}
-
 // Finds and loads the module once: $GRADER_IMAGES_MODULE, else beside the executable (where
-// the build puts it) or in ../lib/grader (an installed tree).
+// the build puts it) or where an installed tree keeps it (core/install_paths.h).
 Result<GraderWriteImageFn> load_writer() {
   static std::once_flag once;
   static GraderWriteImageFn writer = nullptr;
@@ -36,7 +31,7 @@ Result<GraderWriteImageFn> load_writer() {
     if (const char* env = std::getenv("GRADER_IMAGES_MODULE")) candidates.emplace_back(env);
     const fs::path here = executable_dir();
     candidates.push_back(here / "grader_images.so");
-    candidates.push_back(here / "../lib/grader/grader_images.so");
+    candidates.push_back(installed_module_dir() / "grader_images.so");
     for (const fs::path& candidate : candidates) {
       std::error_code ec;
       if (!fs::exists(candidate, ec)) continue;

@@ -61,8 +61,8 @@ std::string mutant_line(const MutantRow& row) {
   return out + "\n";
 }
 
-std::string mutation_summary(const std::string& task, const std::vector<MutantRow>& rows, double seconds,
-                             std::size_t battery_setups) {
+std::string mutation_summary(const std::string& task, const std::vector<MutantRow>& rows,
+                             const MutationFigures& figures) {
   std::map<std::string, Counts> by_operator;
   Counts all;
   for (const MutantRow& row : rows) {
@@ -73,17 +73,19 @@ std::string mutation_summary(const std::string& task, const std::vector<MutantRo
   out += "  operator           mutants killed equivalent below tol. blind spot invalid   score\n";
   for (const auto& [op, counts] : by_operator) out += counts_line(op, counts);
   out += counts_line("all", all);
-  char text[256];
+  char text[384];
   std::snprintf(
       text, sizeof text,
-      "task %s: %zu mutants in %.1f s; survivors graded again on %zu battery setups; mutation score "
-      "%.1f%% (killed, of the valid mutants that are not equivalent)\n",
-      task.c_str(), all.mutants, seconds, battery_setups, 100.0 * all.score());
+      "task %s: %zu mutants in %.1f s (generated %.2f s; graded on the task's scenes %.1f s, the "
+      "battery %.1f s, at the floor %.1f s); survivors graded again on %zu battery setups; mutation "
+      "score %.1f%% (killed, of the valid mutants that are not equivalent)\n",
+      task.c_str(), all.mutants, figures.seconds, figures.generate, figures.task, figures.battery,
+      figures.strict, figures.battery_setups, 100.0 * all.score());
   return out + text;
 }
 
-nlohmann::json mutation_json(const std::string& task, const std::vector<MutantRow>& rows, double seconds,
-                             std::size_t battery_setups) {
+nlohmann::json mutation_json(const std::string& task, const std::vector<MutantRow>& rows,
+                             const MutationFigures& figures) {
   std::map<std::string, Counts> by_operator;
   Counts all;
   nlohmann::json mutants = nlohmann::json::array();
@@ -110,8 +112,13 @@ nlohmann::json mutation_json(const std::string& task, const std::vector<MutantRo
   nlohmann::json operators = nlohmann::json::object();
   for (const auto& [op, counts] : by_operator) operators[op] = counts_json(counts);
   return {{"task", task},
-          {"seconds", seconds},
-          {"battery_setups", battery_setups},
+          {"seconds", figures.seconds},
+          {"rounds_seconds",
+           {{"generate", figures.generate},
+            {"task", figures.task},
+            {"battery", figures.battery},
+            {"strict", figures.strict}}},
+          {"battery_setups", figures.battery_setups},
           {"all", counts_json(all)},
           {"operators", operators},
           {"mutants", mutants}};

@@ -22,15 +22,24 @@ struct MutantRow {
   double seconds = 0;
 };
 
+// The figures of one task's run besides its mutants: how many battery setups the survivors
+// were graded on, and where the time went (seconds): generating the mutants, then each round
+// of grading (the task's scenes, the battery, the battery at the tolerance's floor).
+struct MutationFigures {
+  std::size_t battery_setups = 0;
+  double seconds = 0;  // all of it
+  double generate = 0, task = 0, battery = 0, strict = 0;
+};
+
 // "killed      [diffuse]            fragment line 51: max(nDotL, 0.0) -> nDotL", "\n" last.
 std::string mutant_line(const MutantRow& row);
 
 // Per operator and in all: mutants, killed, survived (equivalent, blind spots), invalid; the
 // mutation score (killed of the valid mutants that are not equivalent) and the time.
-std::string mutation_summary(const std::string& task, const std::vector<MutantRow>& rows, double seconds,
-                             std::size_t battery_setups);
+std::string mutation_summary(const std::string& task, const std::vector<MutantRow>& rows,
+                             const MutationFigures& figures);
 
-nlohmann::json mutation_json(const std::string& task, const std::vector<MutantRow>& rows, double seconds,
-                             std::size_t battery_setups);
+nlohmann::json mutation_json(const std::string& task, const std::vector<MutantRow>& rows,
+                             const MutationFigures& figures);
 
 }  // namespace grader::report

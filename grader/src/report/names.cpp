@@ -129,4 +129,11 @@ std::string verdict_names() {
   return out;
 }
 
+std::string diagnostic_place(const Diagnostic& d, const std::string& file) {
+  std::string place = file;
+  if (d.where.line > 0) place += ':' + std::to_string(d.where.line);
+  if (d.where.line > 0 && d.where.column > 0) place += ':' + std::to_string(d.where.column);
+  return place;
+}
+
 }  // namespace grader::report

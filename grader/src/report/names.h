@@ -24,5 +24,8 @@ const char* fault_name(TermFault fault);
 const char* rule_name(Rule rule);
 // "diffuse.negative", "combined.wrong", or a library mistake's own code.
 std::string code_name(const FindingCode& code);
+// Where a diagnostic points, as editors read it: "file:line:column" (line and column when
+// known), with `file` for its file.
+std::string diagnostic_place(const Diagnostic& d, const std::string& file);
 
 }  // namespace grader::report

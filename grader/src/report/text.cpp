@@ -16,11 +16,9 @@ std::string summary(const Report& report, bool colour, const std::map<std::strin
   std::ostringstream out;
   for (const Diagnostic& d : report.diagnostics) {
     const auto shown = paths.find(d.where.file);
-    std::string place = d.where.file.empty()   ? std::string("<link>")
-                        : shown != paths.end() ? shown->second
-                                               : d.where.file;
-    if (d.where.line > 0) place += ':' + std::to_string(d.where.line);
-    if (d.where.line > 0 && d.where.column > 0) place += ':' + std::to_string(d.where.column);
+    const std::string place = diagnostic_place(d, d.where.file.empty()   ? std::string("<link>")
+                                                  : shown != paths.end() ? shown->second
+                                                                         : d.where.file);
     const std::string severity = severity_name(d.severity);
     out << place << ": " << paint(d.severity == Severity::error ? "31" : "33", severity) << ": " << d.message
         << "\n";

@@ -3,6 +3,7 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include "core/install_paths.h"
 #include "grader/grader.h"
 #include "runner/render_cache.h"
 #include "runner/session.h"
@@ -15,7 +16,7 @@ std::vector<std::string> task_search_path() {
   std::vector<std::string> path;
   if (const char* env = std::getenv("GRADER_TASKS"); env && *env) path.emplace_back(env);
   path.emplace_back("tasks");
-  path.emplace_back(std::string(GRADER_SOURCE_DIR) + "/tasks");
+  path.emplace_back((data_dir() / "tasks").string());
   return path;
 }
 

@@ -145,6 +145,8 @@ Result<MutationRun> mutate_task(const spec::Task& task, const MutateOptions& opt
   if (!sources) return std::unexpected(sources.error());
   const std::vector<frontend::Mutant> mutants = frontend::generate_mutants(
       {task.vertex_file, (*sources)[0]}, {task.fragment_file, (*sources)[1]}, task.interface);
+  MutationRun run;
+  run.figures.generate = seconds_since(start);
   char pattern[] = "/tmp/grader-mutants-XXXXXX";
   if (::mkdtemp(pattern) == nullptr) return fail("cannot make a folder for the mutants under /tmp");
   const fs::path work(pattern);
@@ -156,14 +158,15 @@ Result<MutationRun> mutate_task(const spec::Task& task, const MutateOptions& opt
     }
   } cleanup{work};
 
-  MutationRun run;
   run.task = task.name;
   std::set<std::string> library;
   for (const spec::Mistake& m : task.mistakes) library.insert(m.code);
   // Every mutant on the task's scenes.
   std::vector<std::size_t> all(mutants.size());
   for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+  auto round = std::chrono::steady_clock::now();
   auto graded = grade_mutants(task, mutants, all, options, work, "task");
+  run.figures.task = seconds_since(round);
   if (!graded) return std::unexpected(graded.error());
   std::vector<std::size_t> survivors;
   for (std::size_t i = 0; i < mutants.size(); ++i) {
@@ -192,8 +195,10 @@ Result<MutationRun> mutate_task(const spec::Task& task, const MutateOptions& opt
   if (!survivors.empty()) {
     const spec::Task battery = battery_task(task);
     const std::vector<plan::Setup> setups = plan::setups(battery, battery.resolution, battery.resolution);
-    run.battery_setups = setups.size();
+    run.figures.battery_setups = setups.size();
+    round = std::chrono::steady_clock::now();
     auto again = grade_mutants(battery, mutants, survivors, options, work, "battery");
+    run.figures.battery = seconds_since(round);
     if (!again) return std::unexpected(again.error());
     for (std::size_t index : survivors) {
       MutantOutcome& outcome = run.mutants[index];
@@ -214,7 +219,9 @@ Result<MutationRun> mutate_task(const spec::Task& task, const MutateOptions& opt
     }
   }
   if (!passing.empty()) {
+    round = std::chrono::steady_clock::now();
     auto strict = grade_mutants(battery_task(task, true), mutants, passing, options, work, "strict");
+    run.figures.strict = seconds_since(round);
     if (!strict) return std::unexpected(strict.error());
     for (std::size_t index : passing) {
       MutantOutcome& outcome = run.mutants[index];
@@ -224,7 +231,7 @@ Result<MutationRun> mutate_task(const spec::Task& task, const MutateOptions& opt
       if (on_mutant) on_mutant(outcome);
     }
   }
-  run.seconds = seconds_since(start);
+  run.figures.seconds = seconds_since(start);
   return run;
 }
 

@@ -17,6 +17,7 @@
 
 #include "frontend/mutants.h"
 #include "grader/grader.h"
+#include "report/mutation_table.h"
 
 namespace grader::runner {
 
@@ -36,8 +37,7 @@ struct MutantOutcome {
 struct MutationRun {
   std::string task;
   std::vector<MutantOutcome> mutants;
-  std::size_t battery_setups = 0;  // the survivors were graded on this many setups
-  double seconds = 0;
+  report::MutationFigures figures;  // battery setups, time per round
 };
 
 // The standard battery for `task`: its light setups on five standard scenes. `strict`: with

@@ -5,6 +5,7 @@
 
 #include <toml++/toml.h>
 
+#include "core/install_paths.h"
 #include "report/names.h"
 #include "spec/task.h"
 
@@ -107,7 +108,7 @@ SampleOutcome compare_with_expectation(const Sample& sample, const Report& repor
 std::string default_samples_root() {
   std::error_code ec;
   if (fs::is_directory("submissions", ec)) return "submissions";
-  return std::string(GRADER_SOURCE_DIR) + "/submissions";
+  return (data_dir() / "submissions").string();
 }
 
 }  // namespace grader::runner

@@ -1,0 +1,87 @@
+// `cmake --install`: the installed grader finds its tasks, references, samples and images module
+// relative to itself, wherever the tree is moved, and never the source tree it was built from.
+#include <unistd.h>
+
+#include <filesystem>
+
+#include <gtest/gtest.h>
+
+#include "command.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using grader::testing::run_shell;
+
+class Install : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("grader_install_test_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path dir_;
+};
+
+TEST_F(Install, TheInstalledTreeGradesFromWhereverItIsMoved) {
+  const fs::path first = dir_ / "first";
+  const auto installed = run_shell(std::string(CMAKE_COMMAND) + " --install " + GRADER_BUILD_DIR +
+                                   " --prefix " + first.string());
+  ASSERT_EQ(installed.exit_code, 0) << installed.output;
+  ASSERT_TRUE(fs::exists(first / "bin/grader"));
+  ASSERT_TRUE(fs::exists(first / "share/shader-grader/tasks/phong/task.toml"));
+  ASSERT_TRUE(fs::exists(first / "share/shader-grader/reference/phong"));
+  ASSERT_TRUE(fs::exists(first / "share/shader-grader/tasks/meshes"));
+  ASSERT_TRUE(fs::exists(first / "share/shader-grader/submissions/phong"));
+  // Moved, as a package manager or a bundle would place it.
+  const fs::path moved = dir_ / "elsewhere" / "grader";
+  fs::create_directories(moved.parent_path());
+  fs::rename(first, moved);
+  const fs::path work = dir_ / "work";  // an empty folder: no tasks/ in sight
+  fs::create_directories(work);
+  const std::string grader = "cd " + work.string() + " && " + (moved / "bin/grader").string();
+
+  // A task by name, a sample of the installed tree, and the pictures (the images module).
+  const fs::path sample = moved / "share/shader-grader/submissions/phong/mistake-diffuse-not-clamped";
+  ASSERT_TRUE(fs::is_directory(sample));
+  const auto check = run_shell(grader + " check phong " + sample.string() + " --out out");
+  EXPECT_EQ(check.exit_code, 1) << check.output;  // the sample's mistake: a fail
+  EXPECT_NE(check.output.find("diffuse"), std::string::npos) << check.output;
+  EXPECT_TRUE(fs::exists(work / "out/report.json"));
+  bool pictures = false;
+  for (const auto& entry : fs::recursive_directory_iterator(work / "out"))
+    pictures = pictures || entry.path().extension() == ".png";
+  EXPECT_TRUE(pictures) << "no picture written: the images module was not found";
+
+  // Where it looks for a task it does not have: the moved tree, not the source tree.
+  const auto missing = run_shell(grader + " check no-such-task " + sample.string());
+  EXPECT_EQ(missing.exit_code, 2) << missing.output;
+  EXPECT_NE(missing.output.find((moved / "share/shader-grader/tasks").string()), std::string::npos)
+      << missing.output;
+  EXPECT_EQ(missing.output.find(std::string(GRADER_SOURCE_DIR) + "/tasks"), std::string::npos)
+      << missing.output;
+
+  // Every shipped task is listed, and the samples verify there.
+  const auto verify = run_shell(grader + " verify ambient");
+  EXPECT_EQ(verify.exit_code, 0) << verify.output;
+}
+
+// scripts/check-portable, which every bundle passes (scripts/bundle), fails on what a bundle must
+// not hold: this build's grader links libstdc++ and toml++ from the system.
+TEST_F(Install, CheckPortableNamesWhatTiesAProgramToThisMachine) {
+  const std::string script = std::string(GRADER_SOURCE_DIR) + "/scripts/check-portable ";
+  fs::create_directories(dir_ / "tree" / "bin");
+  fs::copy_file(GRADER_BINARY, dir_ / "tree" / "bin" / "grader");
+  const auto tied = run_shell(script + (dir_ / "tree").string());
+  EXPECT_EQ(tied.exit_code, 1) << tied.output;
+  EXPECT_NE(tied.output.find("links libstdc++.so.6, which is not glibc, EGL or OSMesa"), std::string::npos)
+      << tied.output;
+  EXPECT_NE(tied.output.find("libtomlplusplus"), std::string::npos) << tied.output;
+  fs::create_directories(dir_ / "empty");
+  const auto empty = run_shell(script + (dir_ / "empty").string());
+  EXPECT_EQ(empty.exit_code, 1);
+  EXPECT_NE(empty.output.find("no ELF file"), std::string::npos) << empty.output;
+}
+
+}  // namespace
