@@ -67,7 +67,8 @@ BrowserRun open_in_browser(const fs::path& page, const std::string& harness_scri
   const std::string command =
       "timeout 120 '" + chromium +
       "' --headless --no-sandbox --disable-gpu --disable-background-networking --disable-component-update"
-      " --disable-sync --disable-quic --disable-dev-shm-usage --no-first-run --no-default-browser-check --allow-file-access-from-files"
+      " --disable-sync --disable-quic --disable-dev-shm-usage --no-first-run --no-default-browser-check "
+      "--allow-file-access-from-files"
       " --enable-logging=stderr --v=0 --virtual-time-budget=10000 --user-data-dir='" +
       (scratch / "profile").string() + "' --dump-dom 'file://" + fs::absolute(harness).string() + "' 2>'" +
       (scratch / "chromium.log").string() + "'";
@@ -134,16 +135,17 @@ TEST_F(BrowserTest, AWrongSpecularTermShowsWhereTheHighlightShouldBeAndWhereItIs
   out.hint = finding.querySelector('.hint').textContent;
   out.rows = [...finding.querySelectorAll('.row')].map(r => r.dataset.pass);
   out.row_images = [...finding.querySelectorAll('.row img')].map(i => i.getAttribute('src'));
-  // The swap control: the picture shows the reference, then the student's, then the reference.
+  // The swap control: the student's picture, then the reference in its place, then the student's.
   const button = finding.querySelector('button.swap');
-  const submission = button.closest('figure').querySelector('img.sub');
-  out.before = w.getComputedStyle(submission).visibility;
+  const reference = button.closest('figure').querySelector('img.ref');
+  out.before = w.getComputedStyle(reference).visibility;
   button.click();
-  out.after = w.getComputedStyle(submission).visibility;
+  out.after = w.getComputedStyle(reference).visibility;
   out.pressed = button.getAttribute('aria-pressed');
   out.label = button.textContent;
   button.click();
-  out.again = w.getComputedStyle(submission).visibility;
+  out.again = w.getComputedStyle(reference).visibility;
+  out.figures = [...finding.querySelector('.row').querySelectorAll('figcaption')].map(f => f.textContent);
   // The highlight: bright in the reference's specular term alone, missing in the student's.
   const brightest = (img) => {
     const c = d.createElement('canvas');
@@ -175,7 +177,10 @@ TEST_F(BrowserTest, AWrongSpecularTermShowsWhereTheHighlightShouldBeAndWhereItIs
   EXPECT_EQ(result["before"], "hidden");
   EXPECT_EQ(result["after"], "visible");
   EXPECT_EQ(result["pressed"], "true");
-  EXPECT_NE(result["label"].get<std::string>().find("Showing yours"), std::string::npos);
+  EXPECT_NE(result["label"].get<std::string>().find("Showing the reference"), std::string::npos);
+  // The reference once, yours (with the control), the heat map: no picture twice.
+  ASSERT_EQ(result["figures"].size(), 3u) << result.dump(2);
+  EXPECT_EQ(result["figures"][0], "Reference");
   EXPECT_EQ(result["again"], "hidden");
   EXPECT_GT(result["reference_highlight"].get<int>(), 60) << result.dump(2);
   EXPECT_LT(result["submission_highlight"].get<int>(), result["reference_highlight"].get<int>() / 4);

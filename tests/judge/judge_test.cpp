@@ -37,7 +37,7 @@ spec::Task tiny_task(bool judge_geometry = false) {
   spec::Light light;
   light.ambient = glm::vec3(0.25f);
   light.diffuse = glm::vec3(0.9f);
-  task.lights.push_back({"key", {light}, {}});
+  task.lights.push_back({"key", {light}, "", {}});
   spec::Scene scene;
   scene.name = "sphere";
   scene.lights = {"key"};

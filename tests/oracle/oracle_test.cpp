@@ -40,7 +40,7 @@ spec::LightSetup camera_light(spec::LightKind kind = spec::LightKind::directiona
   light.ambient = {1, 1, 1};
   light.diffuse = {1, 1, 1};
   light.specular = {1, 1, 1};
-  return {"key", {light}, {}};
+  return {"key", {light}, "", {}};
 }
 
 spec::Scene sphere_scene() {

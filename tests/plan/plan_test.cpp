@@ -33,7 +33,7 @@ spec::Task task_with(spec::LightKind kind) {
   light.spot_cutoff_degrees = 20.0f;
   light.spot_exponent = 3.0f;
   light.diffuse = glm::vec3(0.9f);
-  task.lights.push_back({"lamp", {light}, {}});
+  task.lights.push_back({"lamp", {light}, "", {}});
   spec::Scene scene;
   scene.name = "sphere";
   scene.model.rotate_degrees = {20.0f, 35.0f, 0.0f};
@@ -212,7 +212,7 @@ spec::Task two_light_task(bool shared_colour) {
   task.terms = {{spec::Term::ambient, 1.0, {}}, {spec::Term::diffuse, 1.0, {}}};
   spec::Light light;
   light.ambient = light.diffuse = light.specular = glm::vec3(0.5f);
-  task.lights.push_back({"two", {light, light}, {}});
+  task.lights.push_back({"two", {light, light}, "", {}});
   spec::Scene scene;
   scene.name = "sphere";
   scene.material.ka = scene.material.kd = glm::vec3(0.4f);

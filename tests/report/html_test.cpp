@@ -3,9 +3,12 @@
 // colours. That the pages render in a real browser is tested in tests/e2e/browser_test.cpp.
 #include "report/html.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -36,7 +39,8 @@ Report wrong_specular() {
     t.worst_scene = spec::SetupName{"sphere", "key"};
     r.terms.push_back(t);
   }
-  r.scenes = {{{"sphere", "key"}, {spec::Term::specular}}, {{"cube", "rim"}, {}}};
+  r.scenes = {{{"sphere", "key"}, {spec::Term::specular}, "a rotated sphere; light: from the upper right"},
+              {{"cube", "rim"}, {}, ""}};
   Finding f;
   f.term = spec::Term::specular;
   f.code = MistakeCode{"specular.reflect_or_view_sign"};
@@ -220,12 +224,56 @@ TEST(HeatMap, ColoursSayWhichWayAndHowFarAPixelIsOff) {
   EXPECT_LT(pixel(1)[1], 0.05f);
   EXPECT_GT(pixel(2)[2], 0.9f);  // just darker: light blue
   EXPECT_GT(pixel(2)[1], 0.7f);
-  EXPECT_GT(pixel(3)[1], 0.9f);  // NaN: green
-  EXPECT_LT(pixel(3)[0], 0.5f);
-  EXPECT_GT(pixel(4)[0], 0.9f);  // covered by one only: yellow
-  EXPECT_GT(pixel(4)[1], 0.8f);
-  EXPECT_LT(pixel(4)[2], 0.1f);
-  EXPECT_LT(pixel(5)[0], 0.1f);  // nothing there
+  EXPECT_EQ(pixel(3), kHeatNonFinite);  // NaN: white
+  EXPECT_EQ(pixel(4), kHeatMisplaced);  // covered by one only: purple
+  EXPECT_LT(pixel(5)[0], 0.1f);         // nothing there
+}
+
+// Machado, Oliveira and Fernandes (2009), severity 1: what a viewer with protanopia or
+// deuteranopia sees of a colour (in linear RGB; the colours are sRGB).
+Rgb seen_with(const float (&m)[3][3], const Rgb& srgb) {
+  auto to_linear = [](float c) { return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f); };
+  auto to_srgb = [](float c) {
+    c = std::clamp(c, 0.0f, 1.0f);
+    return c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
+  };
+  const Rgb linear{to_linear(srgb[0]), to_linear(srgb[1]), to_linear(srgb[2])};
+  Rgb out{};
+  for (int i = 0; i < 3; ++i)
+    out[i] = to_srgb(m[i][0] * linear[0] + m[i][1] * linear[1] + m[i][2] * linear[2]);
+  return out;
+}
+
+// Every colour of the key stays distinct from every other for normal vision, protanopia and
+// deuteranopia: no two closer than 0.3 (of the 1.73 between black and white) in sRGB.
+TEST(HeatMap, TheKeysColoursStayDistinctUnderProtanopiaAndDeuteranopia) {
+  static const float kIdentity[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  static const float kProtanopia[3][3] = {{0.152286f, 1.052583f, -0.204868f},
+                                          {0.114503f, 0.786281f, 0.099216f},
+                                          {-0.003882f, -0.048116f, 1.051998f}};
+  static const float kDeuteranopia[3][3] = {{0.367322f, 0.860646f, -0.227968f},
+                                            {0.280085f, 0.672501f, 0.047413f},
+                                            {-0.011820f, 0.042940f, 0.968881f}};
+  const std::vector<std::pair<const char*, Rgb>> key = {
+      {"empty", kHeatEmpty},          {"match", kHeatMatchLight},
+      {"brighter", kHeatBrighter},    {"much brighter", kHeatMuchBrighter},
+      {"darker", kHeatDarker},        {"much darker", kHeatMuchDarker},
+      {"non-finite", kHeatNonFinite}, {"misplaced", kHeatMisplaced}};
+  for (const auto& [vision, matrix] : {std::pair{"normal", &kIdentity}, std::pair{"protanopia", &kProtanopia},
+                                       std::pair{"deuteranopia", &kDeuteranopia}})
+    for (std::size_t a = 0; a < key.size(); ++a)
+      for (std::size_t b = a + 1; b < key.size(); ++b) {
+        const Rgb x = seen_with(*matrix, key[a].second), y = seen_with(*matrix, key[b].second);
+        const float d = std::sqrt((x[0] - y[0]) * (x[0] - y[0]) + (x[1] - y[1]) * (x[1] - y[1]) +
+                                  (x[2] - y[2]) * (x[2] - y[2]));
+        EXPECT_GE(d, 0.3f) << vision << ": " << key[a].first << " and " << key[b].first;
+      }
+  // The colours the old key had for NaN (green) and coverage (yellow) merge under protanopia:
+  // the test tells them apart from distinct ones.
+  const Rgb green = seen_with(kProtanopia, {0.2f, 1.0f, 0.2f}),
+            yellow = seen_with(kProtanopia, {1.0f, 0.85f, 0.0f});
+  EXPECT_LT(std::abs(green[0] - yellow[0]) + std::abs(green[1] - yellow[1]) + std::abs(green[2] - yellow[2]),
+            0.3f);
 }
 
 TEST(HeatMap, TolerancePictureRunsFromTheTightestToOpen) {

@@ -39,6 +39,7 @@ struct TermReport {
 struct SceneReport {
   spec::SetupName name;
   std::vector<spec::Term> wrong;
+  std::string description;  // spec::describe_setup: the setup in plain words; may be empty
 };
 
 // A shader file as the grader read it, so that diagnostics can be shown in place (HTML).

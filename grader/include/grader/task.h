@@ -76,6 +76,7 @@ struct Light {
   float spot_cutoff_degrees = 30.0f;
   float spot_exponent = 0.0f;
   glm::vec3 attenuation{1.0f, 0.0f, 0.0f};  // constant, linear, quadratic: 1 / (c + l d + q d^2)
+  std::string description;                  // in plain words, for people; may be empty
   SourceLoc where;
 };
 
@@ -83,6 +84,9 @@ struct Light {
 struct LightSetup {
   std::string name;
   std::vector<Light> lights;
+  // In plain words, for people ("from behind the object, toward the camera"): each light's
+  // `description`, joined with "; ". Empty when the task file gives none.
+  std::string description;
   SourceLoc where;
 };
 
@@ -186,6 +190,11 @@ struct Scene {
   Camera camera;
   Material material;
   std::vector<std::string> lights;  // names of light setups; each pairing is rendered
+  std::string description;          // in plain words, for people; may be empty
+  // A hard case (numerical stability: grazing light, huge or tiny scales, degenerate meshes),
+  // there to keep correct formulations passing rather than to show mistakes: a report features
+  // an ordinary scene where one shows the mistake.
+  bool hard = false;
   SourceLoc where;
 };
 
@@ -244,5 +253,9 @@ struct Task {
   const JudgedTerm* judged(Term term) const;
   const LightSetup* light(const std::string& light_name) const;
 };
+
+// A setup in plain words, from the task file's descriptions: "a rotated sphere; light: from
+// exactly behind the object, toward the camera". Empty when the task file describes neither.
+std::string describe_setup(const Task& task, const SetupName& name);
 
 }  // namespace grader::spec

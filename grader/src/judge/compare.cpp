@@ -100,6 +100,14 @@ std::size_t largest_far_cluster(const std::vector<float>& excess, int width, int
   return largest;
 }
 
+// The largest channel difference of two colours as a display shows them, clamped to [0, 1].
+float displayed_difference(const std::array<float, 3>& a, const std::array<float, 3>& b) {
+  float d = 0;
+  for (int c = 0; c < 3; ++c)
+    d = std::max(d, std::abs(std::clamp(a[c], 0.0f, 1.0f) - std::clamp(b[c], 0.0f, 1.0f)));
+  return d;
+}
+
 }  // namespace
 
 ReferenceView prepare_reference(const Image& reference, const Image* base, ValueMode mode) {
@@ -149,6 +157,7 @@ Comparison compare(const CompareInputs& in) {
         ++result.failed;
         if (shows) ++result.failed_in_support;
         result.failing[i] = 1;
+        result.visible_error += 1.0;
         result.excess[i] = std::nanf("");
         if (!result.first_non_finite) {
           const float nan = std::nanf("");
@@ -181,6 +190,7 @@ Comparison compare(const CompareInputs& in) {
       result.failing[i] = 1;
       const float excess = best - tolerance;
       const std::array<float, 3> expected = value_at(ref, ref_base, i, in.mode);
+      result.visible_error += displayed_difference(expected, actual);
       const float brighter = (actual[0] + actual[1] + actual[2]) - (expected[0] + expected[1] + expected[2]);
       result.excess[i] = std::copysign(best / tolerance, brighter);
       if (!result.worst || excess > result.worst_excess) {
@@ -190,7 +200,8 @@ Comparison compare(const CompareInputs& in) {
       }
     }
   }
-  if (result.failed > 0) result.largest_far_cluster = largest_far_cluster(result.excess, ref.width, ref.height);
+  if (result.failed > 0)
+    result.largest_far_cluster = largest_far_cluster(result.excess, ref.width, ref.height);
   return result;
 }
 

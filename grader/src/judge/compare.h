@@ -47,6 +47,10 @@ struct Comparison {
   // (kFarBeyond times it, or not finite): an error a person sees as a patch, however small a
   // share of the object it is.
   std::size_t largest_far_cluster = 0;
+  // How plainly a person sees the failing pixels: the sum over them of the largest channel
+  // difference as a display shows it (both values clamped to [0, 1]; a non-finite pixel counts
+  // 1). Large for a strong error on many pixels, small for a faint one, however many.
+  double visible_error = 0;
 
   double fail_fraction() const {
     return compared ? static_cast<double>(failed) / static_cast<double>(compared) : 0.0;

@@ -173,7 +173,7 @@ void explain_findings(const spec::Task& task, const std::vector<SetupRenders>& r
                      [](const Candidate& a, const Candidate& b) { return a.key() > b.key(); });
     const Candidate& best = agreeing.front();
     if (!blank_evidence(task, renders, *term)) {
-      explain_with_mistake(finding, task.mistakes[best.mistake], best.agreement);
+      explain_with_mistake(task, finding, task.mistakes[best.mistake], best.agreement);
       continue;
     }
     // A tie is not evidence: on a blank render only the whole picture can confirm one mistake
@@ -188,12 +188,13 @@ void explain_findings(const spec::Task& task, const std::vector<SetupRenders>& r
       const std::optional<CloseUp> close = agreeing_on_close_up(task, renders.size(), mistakes, tied);
       if (close && close->drawn && close->agreeing.size() == 1) {
         const Candidate& only = close->agreeing.front();
-        explain_with_mistake(finding, task.mistakes[only.mistake], only.agreement);
+        explain_with_mistake(task, finding, task.mistakes[only.mistake], only.agreement);
         continue;
       }
       if (close) tied = close->agreeing;
     } else if (const std::optional<std::size_t> confirmed = confirmed_by_picture(tied)) {
-      explain_with_mistake(finding, task.mistakes[tied[*confirmed].mistake], tied[*confirmed].agreement);
+      explain_with_mistake(task, finding, task.mistakes[tied[*confirmed].mistake],
+                           tied[*confirmed].agreement);
       continue;
     }
     std::vector<const spec::Mistake*> lookalikes;

@@ -7,8 +7,8 @@
 #include <set>
 #include <vector>
 
-#include "grader/finding.h"
 #include "core/image.h"
+#include "grader/finding.h"
 #include "judge/judge.h"
 #include "plan/plan.h"
 #include "spec/task.h"

@@ -126,6 +126,13 @@ const char* negative_fix(Term term) {
   }
 }
 
+// " in scene sphere/behind (a rotated sphere; light: from exactly behind ...)": the setup by
+// its label and, when the task file describes it, in plain words.
+std::string in_scene(const spec::Task& task, const spec::SetupName& setup) {
+  const std::string described = spec::describe_setup(task, setup);
+  return " in scene " + spec::setup_label(setup) + (described.empty() ? "" : " (" + described + ")");
+}
+
 }  // namespace
 
 // Longer than a screen on purpose: one paragraph of the student's wording per way a term can be
@@ -135,7 +142,7 @@ Finding term_finding(const spec::Task& task, const TermVerdict& v) {
   f.severity = Severity::error;
   f.term = v.term;
   const std::string name = spec::term_name(v.term);
-  const std::string where = " in scene " + spec::setup_label(v.worst_setup);
+  const std::string where = in_scene(task, v.worst_setup);
   f.scene = v.worst_setup;
   if (v.pixel) {
     f.pixel = std::array<int, 2>{v.pixel->x, v.pixel->y};
@@ -220,11 +227,11 @@ void list_lookalikes(Finding& finding, const std::vector<const spec::Mistake*>& 
                                          : "; the renders cannot tell which, if any, it is.";
 }
 
-void explain_with_mistake(Finding& finding, const spec::Mistake& mistake, double agreement) {
+void explain_with_mistake(const spec::Task& task, Finding& finding, const spec::Mistake& mistake,
+                          double agreement) {
   finding.code = MistakeCode{mistake.code};
   finding.message =
-      mistake.message +
-      (finding.scene.empty() ? "" : " It shows most in scene " + spec::setup_label(finding.scene) + ".");
+      mistake.message + (finding.scene.empty() ? "" : " It shows most" + in_scene(task, finding.scene) + ".");
   finding.hint = mistake.hint;
   finding.agreement = agreement;
 }

@@ -126,9 +126,12 @@ Judgement combine(const spec::Task& task, const std::vector<SetupJudgement>& set
   Judgement out;
   // A term wrong only together with one that is wrong alone elsewhere is explained by that one.
   const std::set<Term> wrong_alone = terms_wrong_alone(setups);
-  // Each term over all setups: wrong in any, shown where it is worst.
+  // Each term over all setups: wrong in any, shown where a person sees it best.
+  std::set<std::string> hard_scenes;
+  for (const spec::Scene& scene : task.scenes)
+    if (scene.hard) hard_scenes.insert(scene.name);
   for (const spec::JudgedTerm& judged : task.terms)
-    out.terms.push_back(judge_term_over_setups(judged, setups, wrong_alone));
+    out.terms.push_back(judge_term_over_setups(judged, setups, wrong_alone, hard_scenes));
   for (const TermVerdict& verdict : out.terms)
     if (verdict.status == Status::wrong) out.findings.push_back(term_finding(task, verdict));
   // Light that no uniform controls: one finding, on the first setup that shows it.

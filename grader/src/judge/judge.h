@@ -151,7 +151,8 @@ struct PictureAgreement {
 PictureAgreement picture_agreement(const spec::Task& task,
                                    const std::vector<std::pair<const Image*, const Image*>>& pairs);
 // Rewrites a term's finding to name the mistake that explains it.
-void explain_with_mistake(Finding& finding, const spec::Mistake& mistake, double agreement);
+void explain_with_mistake(const spec::Task& task, Finding& finding, const spec::Mistake& mistake,
+                          double agreement);
 // Adds to a term's finding the library mistakes that render it alike, none of which the renders
 // can tell apart from the others or confirm: the finding names none of them as the cause.
 void list_lookalikes(Finding& finding, const std::vector<const spec::Mistake*>& lookalikes);

@@ -249,8 +249,22 @@ bool explained_elsewhere(const TermCheck& check, const std::set<Term>& wrong_alo
          !wrong_alone.contains(check.term);
 }
 
+// Whether the wrong check `a` (in setup `a_setup`) is a better one to show a person than `b`:
+// an ordinary scene before a hard case, then the error seen more plainly (visible_error), then
+// the larger share of failing pixels; the first of equals stays.
+bool shows_better(const TermCheck& a, const SetupJudgement& a_setup, const TermCheck& b,
+                  const SetupJudgement& b_setup, const std::set<std::string>& hard_scenes) {
+  const bool a_hard = hard_scenes.contains(a_setup.name.scene),
+             b_hard = hard_scenes.contains(b_setup.name.scene);
+  if (a_hard != b_hard) return !a_hard;
+  if (a.comparison.visible_error != b.comparison.visible_error)
+    return a.comparison.visible_error > b.comparison.visible_error;
+  return a.comparison.fail_fraction() > b.comparison.fail_fraction();
+}
+
 TermVerdict judge_term_over_setups(const spec::JudgedTerm& judged, const std::vector<SetupJudgement>& setups,
-                                   const std::set<Term>& wrong_alone) {
+                                   const std::set<Term>& wrong_alone,
+                                   const std::set<std::string>& hard_scenes) {
   TermVerdict verdict;
   verdict.term = judged.term;
   verdict.tolerance = judged.tolerance;
@@ -268,7 +282,7 @@ TermVerdict judge_term_over_setups(const spec::JudgedTerm& judged, const std::ve
       if (check.status != Status::wrong) continue;
       ++verdict.setups_wrong;
       verdict.non_finite += check.comparison.non_finite;
-      if (worst == nullptr || check.comparison.fail_fraction() > worst->comparison.fail_fraction()) {
+      if (worst == nullptr || shows_better(check, setup, *worst, *worst_setup, hard_scenes)) {
         worst = &check;
         worst_setup = &setup;
       }

@@ -121,15 +121,20 @@ std::set<spec::Term> terms_wrong_alone(const std::vector<SetupJudgement>& setups
 bool explained_elsewhere(const TermCheck& check, const std::set<spec::Term>& wrong_alone);
 
 // The worst setup per term: the term is wrong when it is wrong in any setup (checks explained
-// elsewhere aside); the verdict shows the setup where the largest share of pixels fails (the
-// first of equals), with its worst pixel, or its first NaN. Its `how` is that setup's, except
-// that a term dark there (missing) but lit where it should be in another setup is only wrong.
+// elsewhere aside); the verdict features the setup where a person sees it best: an ordinary
+// scene before a hard case, then the most visible error (Comparison::visible_error: its
+// strength on the displayed picture over its pixels, not a share of the frame), then the
+// largest share of failing pixels (the first of equals), with its worst pixel, or its first
+// NaN. Its `how` is that setup's, except that a term dark there (missing) but lit where it
+// should be in another setup is only wrong.
 // \param judged       the judged term, with its tolerance
 // \param setups       every setup's judgement
 // \param wrong_alone  from terms_wrong_alone
+// \param hard_scenes  the names of the task's hard-case scenes (spec::Scene::hard)
 // \return             untested when no setup judged the term, else wrong or ok
 TermVerdict judge_term_over_setups(const spec::JudgedTerm& judged, const std::vector<SetupJudgement>& setups,
-                                   const std::set<spec::Term>& wrong_alone);
+                                   const std::set<spec::Term>& wrong_alone,
+                                   const std::set<std::string>& hard_scenes = {});
 
 // The uncontrolled-light finding: light that no uniform controls is blamed on emission when the
 // task judges it, else ambient, else the first lighting term judged, which becomes wrong.

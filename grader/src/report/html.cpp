@@ -49,9 +49,9 @@ figcaption { font-size: 13px; color: var(--muted); max-width: 256px; }
 .stack { position: relative; width: 256px; height: 256px; }
 .stack img { position: absolute; inset: 0; width: 256px; height: 256px; image-rendering: pixelated;
   border: 1px solid var(--line); }
-.flip .sub { visibility: hidden; }
-.flip:hover .sub, .flip.swapped .sub { visibility: visible; }
-.flip:hover.swapped .sub { visibility: hidden; }
+.flip .ref { visibility: hidden; }
+.flip:hover .ref, .flip.swapped .ref { visibility: visible; }
+.flip:hover.swapped .ref { visibility: hidden; }
 .marker { position: absolute; width: 18px; height: 18px; margin: -9px 0 0 -9px; border: 2px solid #ff0;
   border-radius: 50%; box-shadow: 0 0 0 1px #000; pointer-events: none; }
 button { font: inherit; padding: .2rem .6rem; cursor: pointer; }
@@ -81,7 +81,7 @@ for (const button of document.querySelectorAll("button.swap")) {
     const figure = button.closest("figure");
     const swapped = figure.classList.toggle("swapped");
     button.setAttribute("aria-pressed", swapped ? "true" : "false");
-    button.textContent = swapped ? "Showing yours: show the reference" : "Showing the reference: show yours";
+    button.textContent = swapped ? "Showing the reference: show yours" : "Showing yours: show the reference";
   });
 }
 )js";
@@ -175,16 +175,17 @@ std::string pass_row(const spec::SetupName& setup, const std::string& pass, cons
   const std::string submission = image_path(setup, pass, "submission");
   const std::string difference = image_path(setup, pass, "difference");
   std::ostringstream out;
+  // The reference, then yours with the control that shows the reference in its place (no second
+  // copy of the reference), then the heat map.
   out << "<div class=\"row\" data-pass=\"" << esc(pass) << "\">\n<h4>" << esc(title) << "</h4>\n"
-      << "<figure class=\"flip\"><div class=\"stack\">" << image(reference, "reference: " + title, "ref")
-      << image(submission, "yours: " + title, "sub") << ring << "</div>\n"
-      << "<figcaption><button type=\"button\" class=\"swap\" aria-pressed=\"false\">Showing the reference: "
-         "show yours</button><br>or hold the pointer over the picture</figcaption></figure>\n"
-      << "<figure><div class=\"stack\">" << image(reference, "reference") << ring
+      << "<figure><div class=\"stack\">" << image(reference, "The reference: " + title) << ring
       << "</div><figcaption>Reference</figcaption></figure>\n"
-      << "<figure><div class=\"stack\">" << image(submission, "yours") << ring
-      << "</div><figcaption>Yours</figcaption></figure>\n"
-      << "<figure><div class=\"stack\">" << image(difference, "difference") << ring
+      << "<figure class=\"flip\"><div class=\"stack\">" << image(submission, "Yours: " + title, "sub")
+      << image(reference, "The reference, in place of yours: " + title, "ref") << ring << "</div>\n"
+      << "<figcaption>Yours <button type=\"button\" class=\"swap\" aria-pressed=\"false\">Showing yours: "
+         "show the reference</button><br>or hold the pointer over the picture</figcaption></figure>\n"
+      << "<figure><div class=\"stack\">"
+      << image(difference, "Where yours differs from the reference (the heat map): " + title) << ring
       << "</div><figcaption>Difference (key below; <a href=\"" << esc(image_path(setup, pass, "tolerance"))
       << "\">tolerance</a>)</figcaption></figure>\n</div>\n";
   return out.str();
@@ -195,8 +196,13 @@ bool imaged(const Report& report, const spec::SetupName& setup) {
          report.imaged_setups.end();
 }
 
-std::string scene_words(const spec::SetupName& setup) {
-  return "scene " + setup.scene + " under light " + setup.light;
+// "scene sphere under light back (a rotated sphere; light: from behind ...)": the task file's
+// words for it when it has them.
+std::string scene_words(const Report& report, const spec::SetupName& setup) {
+  std::string words = "scene " + setup.scene + " under light " + setup.light;
+  for (const SceneReport& scene : report.scenes)
+    if (scene.name == setup && !scene.description.empty()) words += " (" + scene.description + ")";
+  return words;
 }
 
 bool is_lighting_term(const std::string& term) {
@@ -247,16 +253,17 @@ std::string findings_section(const Report& report) {
       if (g->scene.empty()) continue;
       const std::string term = g->term ? spec::term_name(*g->term) : "";
       out << "<p class=\"where\">" << esc(term.empty() ? std::string("It") : term) << " shows most in "
-          << esc(scene_words(g->scene));
+          << esc(scene_words(report, g->scene));
       if (g->pixel && g->expected && g->actual)
-        out << "; at the ringed pixel (" << (*g->pixel)[0] << ", " << (*g->pixel)[1] << ") the reference is "
-            << rgb_text(*g->expected) << " and yours " << rgb_text(*g->actual);
+        out << "; at the ringed pixel (" << (*g->pixel)[0] << ", " << (*g->pixel)[1]
+            << ", counted from the top left) the reference is " << rgb_text(*g->expected) << " and yours "
+            << rgb_text(*g->actual);
       out << ".</p>\n";
       if (!imaged(report, g->scene)) continue;
       const std::string ring = marker(*g, report.resolution);
       if (std::find(full_rows.begin(), full_rows.end(), g->scene) == full_rows.end()) {
         full_rows.push_back(g->scene);
-        out << pass_row(g->scene, "full", "The whole picture, " + scene_words(g->scene), ring);
+        out << pass_row(g->scene, "full", "The whole picture, " + scene_words(report, g->scene), ring);
       }
       if (is_lighting_term(term)) out << pass_row(g->scene, term, "The " + term + " term alone", ring);
     }
@@ -362,25 +369,29 @@ std::string gallery_section(const Report& report) {
         }
     out << pass_row(
         setup, "full",
-        scene_words(setup) + (wrong.empty() ? std::string(": no term wrong here") : ": wrong here: " + wrong),
+        scene_words(report, setup) +
+            (wrong.empty() ? std::string(": every term within tolerance here") : ": wrong here: " + wrong),
         "");
   }
   out << "</section>\n";
   return out.str();
 }
 
-constexpr const char* kLegend = R"html(<section class="legend" id="legend">
-<h2>Reading the difference pictures</h2>
-<p><span class="swatch" style="background:#4d4d4d"></span>grey: matches the reference (the object, dimmed)
-&nbsp; <span class="swatch" style="background:#ff9933"></span><span class="swatch" style="background:#cc0000"></span>orange to red:
-yours is brighter, redder the further beyond the tolerance
-&nbsp; <span class="swatch" style="background:#73ccff"></span><span class="swatch" style="background:#0026d9"></span>light to deep
-blue: yours is darker
-&nbsp; <span class="swatch" style="background:#33ff33"></span>green: NaN or infinity
-&nbsp; <span class="swatch" style="background:#ffd900"></span>yellow: the object covers different pixels.</p>
-<p>Each term is also rendered alone, with the other terms switched off, so a wrong term shows by itself.</p>
-</section>
-)html";
+// The key to the heat maps, in the colours report/images.h paints them.
+std::string legend() {
+  auto swatch = [](const Rgb& c) {
+    return "<span class=\"swatch\" style=\"background:" + css_colour(c) + "\"></span>";
+  };
+  return "<section class=\"legend\" id=\"legend\">\n<h2>Reading the difference pictures</h2>\n<p>" +
+         swatch(kHeatMatchLight) + "grey: matches the reference (the object, dimmed)\n&nbsp; " +
+         swatch(kHeatBrighter) + swatch(kHeatMuchBrighter) +
+         "orange to red: yours is brighter, redder the further beyond the tolerance\n&nbsp; " +
+         swatch(kHeatDarker) + swatch(kHeatMuchDarker) + "light to deep blue: yours is darker\n&nbsp; " +
+         swatch(kHeatNonFinite) + "white: NaN or infinity\n&nbsp; " + swatch(kHeatMisplaced) +
+         "purple: the object covers different pixels.</p>\n<p>Each term is also rendered alone, with the "
+         "other "
+         "terms switched off, so a wrong term shows by itself.</p>\n</section>\n";
+}
 
 }  // namespace
 
@@ -403,7 +414,7 @@ std::string submission_html(const Report& report) {
     body << "</ul>\n</section>\n";
   }
   body << diagnostics_section(report) << findings_section(report);
-  if (!report.imaged_setups.empty()) body << gallery_section(report) << kLegend;
+  if (!report.imaged_setups.empty()) body << gallery_section(report) << legend();
   body << "<footer>";
   if (report.verdict == Verdict::pass || report.verdict == Verdict::fail)
     body << "Rendered by " << esc(report.renderer) << " at " << report.resolution << " x "

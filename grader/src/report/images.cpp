@@ -6,6 +6,7 @@
 #include <array>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <mutex>
@@ -101,38 +102,42 @@ std::string image_path(const spec::SetupName& setup, const std::string& pass, co
 
 std::vector<float> difference_heat_map(const Image& reference, const Image& submission,
                                        const std::vector<float>& excess) {
-  using Colour = std::array<float, 3>;
-  auto mix = [](const Colour& a, const Colour& b, float t) {
-    return Colour{a[0] + (b[0] - a[0]) * t, a[1] + (b[1] - a[1]) * t, a[2] + (b[2] - a[2]) * t};
+  auto mix = [](const Rgb& a, const Rgb& b, float t) {
+    return Rgb{a[0] + (b[0] - a[0]) * t, a[1] + (b[1] - a[1]) * t, a[2] + (b[2] - a[2]) * t};
   };
-  constexpr Colour kEmpty{0.08f, 0.08f, 0.08f}, kMisplaced{1.0f, 0.85f, 0.0f}, kNonFinite{0.2f, 1.0f, 0.2f};
-  constexpr Colour kBrighter{1.0f, 0.6f, 0.2f}, kMuchBrighter{0.8f, 0.0f, 0.0f};
-  constexpr Colour kDarker{0.45f, 0.8f, 1.0f}, kMuchDarker{0.0f, 0.15f, 0.85f};
   std::vector<float> rgb(reference.pixel_count() * 3);
   for (std::size_t i = 0; i < reference.pixel_count(); ++i) {
     const bool r = reference.covered[i] != 0, s = i < submission.pixel_count() && submission.covered[i] != 0;
-    Colour c = kEmpty;
+    Rgb c = kHeatEmpty;
     if (r != s) {
-      c = kMisplaced;
+      c = kHeatMisplaced;
     } else if (r) {
       const float e = i < excess.size() ? excess[i] : 0.0f;
       if (std::isnan(e)) {
-        c = kNonFinite;
+        c = kHeatNonFinite;
       } else if (e != 0.0f) {
         const float t = std::clamp(std::log2(std::abs(e)) / 4.0f, 0.0f, 1.0f);
-        c = e > 0 ? mix(kBrighter, kMuchBrighter, t) : mix(kDarker, kMuchDarker, t);
+        c = e > 0 ? mix(kHeatBrighter, kHeatMuchBrighter, t) : mix(kHeatDarker, kHeatMuchDarker, t);
       } else {
         float luminance = 0;
         for (std::size_t k = 0; k < 3; ++k) {
           const float v = reference.rgba[i * 4 + k];
           luminance += (std::isfinite(v) ? std::clamp(v, 0.0f, 1.0f) : 0.0f) / 3.0f;
         }
-        c.fill(0.15f + 0.35f * luminance);
+        c = mix(kHeatMatchDark, kHeatMatchLight, luminance);
       }
     }
     for (std::size_t k = 0; k < 3; ++k) rgb[i * 3 + k] = c[k];
   }
   return rgb;
+}
+
+std::string css_colour(const Rgb& colour) {
+  char text[8];
+  std::snprintf(text, sizeof text, "#%02x%02x%02x", static_cast<unsigned>(std::lround(colour[0] * 255)),
+                static_cast<unsigned>(std::lround(colour[1] * 255)),
+                static_cast<unsigned>(std::lround(colour[2] * 255)));
+  return text;
 }
 
 std::vector<float> tolerance_picture(const std::vector<float>& tolerance) {

@@ -2,6 +2,7 @@
 // OpenImageIO lives in a module loaded only here (it costs ~0.4 s of start-up per process).
 #pragma once
 
+#include <array>
 #include <expected>
 #include <functional>
 #include <string>
@@ -33,11 +34,27 @@ Result<std::vector<spec::SetupName>> write_renders(const std::string& dir, const
                                                    const std::vector<judge::SetupJudgement>& judgements,
                                                    const ImageOptions& options);
 
+// The heat map's colours, which the HTML key shows too. Each stays distinct from every other
+// for a viewer with protanopia or deuteranopia as well (tests/report/images_test.cpp simulates
+// both): no green, no yellow beside orange.
+using Rgb = std::array<float, 3>;
+inline constexpr Rgb kHeatEmpty{0.08f, 0.08f, 0.08f};      // no object in either render
+inline constexpr Rgb kHeatMatchDark{0.15f, 0.15f, 0.15f};  // a match: the reference, dimmed,
+inline constexpr Rgb kHeatMatchLight{0.5f, 0.5f, 0.5f};    //   from its darkest to its lightest
+inline constexpr Rgb kHeatBrighter{1.0f, 0.6f, 0.2f};      // yours brighter, just beyond tolerance,
+inline constexpr Rgb kHeatMuchBrighter{0.8f, 0.0f, 0.0f};  //   to 16 times beyond it
+inline constexpr Rgb kHeatDarker{0.45f, 0.8f, 1.0f};       // yours darker, likewise
+inline constexpr Rgb kHeatMuchDarker{0.0f, 0.15f, 0.85f};
+inline constexpr Rgb kHeatNonFinite{1.0f, 1.0f, 1.0f};  // NaN or infinity: white
+inline constexpr Rgb kHeatMisplaced{0.5f, 0.0f, 0.5f};  // covered by one render only: purple
+// "#rrggbb", for the key.
+std::string css_colour(const Rgb& colour);
+
 // The heat map, RGB rows from the top. Where the pixel matched: the reference, dimmed to grey,
 // so the object shows where it is. Where it failed: orange to deep red where the submission
 // is brighter than the reference, light to deep blue where it is darker, deeper the further
-// beyond the tolerance (1x to 16x and more, `excess` of judge::Comparison); NaN or Inf: green;
-// covered by one render only (the object is not where it should be): yellow.
+// beyond the tolerance (1x to 16x and more, `excess` of judge::Comparison); NaN or Inf: white;
+// covered by one render only (the object is not where it should be): purple.
 std::vector<float> difference_heat_map(const Image& reference, const Image& submission,
                                        const std::vector<float>& excess);
 

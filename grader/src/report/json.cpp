@@ -106,7 +106,7 @@ nlohmann::json to_json(const Report& report) {
   for (const SceneReport& scene : report.scenes) {
     nlohmann::json wrong = nlohmann::json::array();
     for (spec::Term term : scene.wrong) wrong.push_back(spec::term_name(term));
-    scenes[spec::setup_label(scene.name)] = {{"wrong", wrong}};
+    scenes[spec::setup_label(scene.name)] = {{"wrong", wrong}, {"description", scene.description}};
   }
   out["scenes"] = scenes;
   nlohmann::json findings = nlohmann::json::array();

@@ -411,7 +411,7 @@ Report Session::report_of(Grading& g) const {
   if (g.judgement) {
     const judge::Judgement& judgement = *g.judgement;
     for (const judge::SetupJudgement& setup : g.setups) {
-      SceneReport scene{setup.name, {}};
+      SceneReport scene{setup.name, {}, spec::describe_setup(task_, setup.name)};
       for (const judge::TermCheck& check : setup.terms) {
         // A term the whole judgement clears (wrong only together with a term wrong alone
         // elsewhere) is not listed as wrong in any scene either.

@@ -263,7 +263,8 @@ Light read_light(const Reader& r, const std::string& what, const toml::node& nod
   const toml::table& t = r.table(node, what);
   r.only_keys(t, what,
               {"type", "direction", "position", "ambient", "diffuse", "specular", "colour", "cutoff",
-               "exponent", "attenuation"});
+               "exponent", "attenuation", "description"});
+  if (auto* n = t.get("description")) light.description = r.string(*n, what + ".description");
   const std::string kind = r.string(required(r, t, "type", what), what + ".type");
   if (kind == "directional")
     light.kind = LightKind::directional;
@@ -337,6 +338,9 @@ LightSetup read_light_setup(const Reader& r, const std::string& name, const toml
   } else {
     setup.lights.push_back(read_light(r, what, node, shared_colour));
   }
+  for (const Light& light : setup.lights)
+    if (!light.description.empty())
+      setup.description += (setup.description.empty() ? "" : "; ") + light.description;
   return setup;
 }
 
@@ -602,7 +606,8 @@ Task read_task(const Reader& r, const toml::table& root) {
   std::set<std::string> scene_names;
   for (const toml::node& node : *scenes) {
     const toml::table& t = r.table(node, "a scene");
-    r.only_keys(t, "a scene", {"name", "mesh", "model", "camera", "material", "lights"});
+    r.only_keys(t, "a scene",
+                {"name", "mesh", "model", "camera", "material", "lights", "description", "hard"});
     Scene scene;
     scene.where = r.where(node);
     scene.name = r.string(required(r, t, "name", "a scene"), "scene name");
@@ -612,6 +617,9 @@ Task read_task(const Reader& r, const toml::table& root) {
     if (auto* n = t.get("model")) scene.model = read_transform(r, *n);
     if (auto* n = t.get("camera")) scene.camera = read_camera(r, *n);
     if (auto* n = t.get("material")) scene.material = read_material(r, *n);
+    if (auto* n = t.get("description"))
+      scene.description = r.string(*n, "scene '" + scene.name + "'.description");
+    if (auto* n = t.get("hard")) scene.hard = r.boolean(*n, "scene '" + scene.name + "'.hard");
     const toml::node& light_names = required(r, t, "lights", "scene '" + scene.name + "'");
     scene.lights = r.strings(light_names, "scene lights");
     if (scene.lights.empty()) r.error(light_names, "a scene needs at least one light setup");
@@ -764,6 +772,15 @@ std::vector<NeededRole> needed_roles(const Task& task) {
 }
 
 std::string setup_label(const SetupName& name) { return name.empty() ? "" : name.scene + "/" + name.light; }
+
+std::string describe_setup(const Task& task, const SetupName& name) {
+  std::string scene, light;
+  for (const Scene& s : task.scenes)
+    if (s.name == name.scene) scene = s.description;
+  if (const LightSetup* l = task.light(name.light)) light = l->description;
+  if (light.empty()) return scene;
+  return scene.empty() ? "light: " + light : scene + "; light: " + light;
+}
 
 const char* term_name(Term term) {
   switch (term) {
