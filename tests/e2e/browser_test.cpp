@@ -110,6 +110,31 @@ constexpr const char* kImages = R"js(
                    .filter(u => /^[a-z]+:\/\//i.test(u));
 )js";
 
+// What an accessibility check of the page finds (none of them expected): not exactly one h1,
+// a heading that skips a level, a picture without words, a control without a name or that the
+// keyboard cannot reach, a table header without scope.
+constexpr const char* kAccessibility = R"js(
+  const problems = [];
+  const headings = [...d.querySelectorAll('h1, h2, h3, h4, h5, h6')];
+  if (d.querySelectorAll('h1').length !== 1) problems.push('h1 count ' + d.querySelectorAll('h1').length);
+  let level = 0;
+  for (const h of headings) {
+    const l = Number(h.tagName[1]);
+    if (l > level + 1) problems.push('heading skips from h' + level + ' to ' + h.tagName + ': ' + h.textContent.slice(0, 60));
+    level = l;
+  }
+  for (const i of d.images)
+    if (!(i.getAttribute('alt') || '').trim()) problems.push('image without alt: ' + i.getAttribute('src'));
+  for (const b of d.querySelectorAll('button, a[href]')) {
+    if (!b.textContent.trim() && !b.getAttribute('aria-label')) problems.push('control without a name');
+    if (b.tabIndex < 0) problems.push('control the keyboard cannot reach: ' + b.textContent.slice(0, 40));
+  }
+  for (const e of d.querySelectorAll('[onclick]'))
+    if (!['BUTTON', 'A', 'INPUT'].includes(e.tagName)) problems.push('clickable ' + e.tagName + ' that is no control');
+  if (!d.documentElement.getAttribute('lang')) problems.push('no lang on html');
+  out.accessibility = problems;
+)js";
+
 class BrowserTest : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -127,7 +152,7 @@ TEST_F(BrowserTest, AWrongSpecularTermShowsWhereTheHighlightShouldBeAndWhereItIs
   const fs::path out = dir_ / "report";
   CommandResult r = run_grader("check phong '" + sample + "' --out '" + out.string() + "' --quiet");
   ASSERT_EQ(r.exit_code, 1) << r.output;
-  const BrowserRun run = open_in_browser(out / "report.html", std::string(kImages) + R"js(
+  const BrowserRun run = open_in_browser(out / "report.html", std::string(kImages) + kAccessibility + R"js(
   out.verdict = d.querySelector('header.banner').dataset.verdict;
   const finding = d.querySelector('article.finding');
   out.code = finding.dataset.code;
@@ -158,6 +183,13 @@ TEST_F(BrowserTest, AWrongSpecularTermShowsWhereTheHighlightShouldBeAndWhereItIs
     return m;
   };
   const term = finding.querySelector('.row[data-pass=specular]');
+  // The pixel under the pointer: on the ringed one (the finding's, 63, 83 of 128), the readout
+  // gives the reference's, yours and the tolerance.
+  const stack = term.querySelector('.stack');
+  const box = stack.getBoundingClientRect();
+  stack.dispatchEvent(new MouseEvent('mousemove', {bubbles: true,
+      clientX: box.left + (63.5 / 128) * box.width, clientY: box.top + (83.5 / 128) * box.height}));
+  out.readout = term.querySelector('.readout').textContent;
   out.reference_highlight = brightest(term.querySelector('img.ref'));
   out.submission_highlight = brightest(term.querySelector('img.sub'));
 )js",
@@ -174,6 +206,7 @@ TEST_F(BrowserTest, AWrongSpecularTermShowsWhereTheHighlightShouldBeAndWhereItIs
   EXPECT_GT(result["images"].get<int>(), 16);
   EXPECT_EQ(result["broken"], nlohmann::json::array()) << result.dump(2);
   EXPECT_EQ(result["remote"], nlohmann::json::array());
+  EXPECT_EQ(result["accessibility"], nlohmann::json::array()) << result["accessibility"].dump(2);
   EXPECT_EQ(result["before"], "hidden");
   EXPECT_EQ(result["after"], "visible");
   EXPECT_EQ(result["pressed"], "true");
@@ -182,6 +215,12 @@ TEST_F(BrowserTest, AWrongSpecularTermShowsWhereTheHighlightShouldBeAndWhereItIs
   ASSERT_EQ(result["figures"].size(), 3u) << result.dump(2);
   EXPECT_EQ(result["figures"][0], "Reference");
   EXPECT_EQ(result["again"], "hidden");
+  const std::string readout = result["readout"];
+  EXPECT_EQ(readout.rfind("Pixel (63, 83) from the top left: reference (0.800, 0.800, 0.722), yours (0.000, "
+                          "0.000, 0.000), tolerance 0.",
+                          0),
+            0u)
+      << readout;
   EXPECT_GT(result["reference_highlight"].get<int>(), 60) << result.dump(2);
   EXPECT_LT(result["submission_highlight"].get<int>(), result["reference_highlight"].get<int>() / 4);
 }
@@ -200,7 +239,7 @@ TEST_F(BrowserTest, TheClassIndexLinksEveryStudentAndSorts) {
   CommandResult r =
       run_grader("grade phong '" + root.string() + "' --out '" + out.string() + "' --workers 2");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  const BrowserRun index = open_in_browser(out / "index.html", std::string(kImages) + R"js(
+  const BrowserRun index = open_in_browser(out / "index.html", std::string(kImages) + kAccessibility + R"js(
   out.links = [...d.querySelectorAll('#students a')].map(a => a.getAttribute('href'));
   const column = (n) => [...d.querySelectorAll('#students tbody tr')].map(r => r.cells[n].dataset.value);
   const sort = (key) => d.querySelector('th[data-key=' + key + '] button').click();
@@ -219,6 +258,7 @@ TEST_F(BrowserTest, TheClassIndexLinksEveryStudentAndSorts) {
   EXPECT_FALSE(result.contains("harness_error")) << result.dump(2);
   EXPECT_TRUE(index.console.empty()) << index.console.front();
   EXPECT_EQ(result["remote"], nlohmann::json::array());
+  EXPECT_EQ(result["accessibility"], nlohmann::json::array()) << result["accessibility"].dump(2);
   ASSERT_EQ(result["links"].size(), 4u);
   // Each link leads to that student's report, whatever the folder's name.
   for (const auto& link : result["links"]) {

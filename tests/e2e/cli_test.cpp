@@ -516,3 +516,41 @@ TEST_F(CliTest, AStudentWithFilesInAFolderBelowIsNotGradedTwice) {
 }
 
 }  // namespace
+
+namespace {
+
+// For disputes: every report names the task by a digest of its files, the same for the same
+// task whatever report it is (JSON, Gradescope, PrairieLearn, HTML), another once a file of the
+// task changes.
+TEST_F(CliTest, EveryReportCarriesTheTasksDigest) {
+  const std::string folder = sample("phong", "mistake-diffuse-not-clamped");
+  const fs::path out = dir_ / "out";
+  const auto r = run("check phong " + folder + " --json " + (dir_ / "r.json").string() + " --gradescope " +
+                     (dir_ / "gs.json").string() + " --prairielearn " + (dir_ / "pl.json").string() +
+                     " --out " + out.string() + " --quiet");
+  ASSERT_EQ(r.exit_code, 1) << r.output;
+  const std::string digest = read_json(dir_ / "r.json")["task_digest"];
+  EXPECT_EQ(digest.size(), 32u) << digest;
+  EXPECT_EQ(read_json(dir_ / "gs.json")["extra_data"]["task_digest"], digest);
+  EXPECT_EQ(read_json(dir_ / "pl.json")["task_digest"], digest);
+  EXPECT_NE(slurp(out / "report.html").find(digest.substr(0, 16)), std::string::npos);
+  // The same task in another folder is the same task; one changed word makes another.
+  const fs::path copy = dir_ / "tasks" / "phong";
+  fs::create_directories(copy.parent_path());
+  fs::copy(std::string(GRADER_SOURCE_DIR) + "/tasks/phong", copy, fs::copy_options::recursive);
+  fs::copy(std::string(GRADER_SOURCE_DIR) + "/tasks/meshes", copy.parent_path() / "meshes",
+           fs::copy_options::recursive);
+  std::string toml = slurp(copy / "task.toml");
+  const std::string folder_line = "folder = \"../../reference/phong\"";
+  toml.replace(toml.find(folder_line), folder_line.size(),
+               "folder = \"" + std::string(GRADER_SOURCE_DIR) + "/reference/phong\"");
+  std::ofstream(copy / "task.toml", std::ios::trunc) << toml;
+  run("check " + copy.string() + " " + folder + " --json " + (dir_ / "copy.json").string() + " --quiet");
+  const std::string copied = read_json(dir_ / "copy.json")["task_digest"];
+  EXPECT_NE(copied, digest);  // its task.toml names the reference by another path
+  std::ofstream(copy / "task.toml", std::ios::app) << "\n# a comment\n";
+  run("check " + copy.string() + " " + folder + " --json " + (dir_ / "changed.json").string() + " --quiet");
+  EXPECT_NE(read_json(dir_ / "changed.json")["task_digest"], copied);
+}
+
+}  // namespace

@@ -299,7 +299,8 @@ TEST_F(GradeTest, AKillMinusNineLosesNothingAndTheResumeGradesNothingTwice) {
     if (!entry.is_regular_file()) continue;
     const std::string name = entry.path().filename();
     if (name.find(".tmp") != std::string::npos) continue;  // the resume clears these
-    EXPECT_TRUE(name == "report.json" || name == "report.html" || entry.path().extension() == ".png")
+    EXPECT_TRUE(name == "report.json" || name == "report.html" || entry.path().extension() == ".png" ||
+                name.ends_with("_pixels.js"))
         << entry.path();
     if (name == "report.json") {
       EXPECT_NO_THROW(read_json(entry.path())) << entry.path();

@@ -14,6 +14,7 @@
 
 #include "report/images.h"
 #include "report/markup.h"
+#include "report/names.h"
 
 namespace grader::report {
 namespace {
@@ -91,8 +92,20 @@ TEST(HtmlSubmission, AWrongTermShowsItsWordsAndTheScenesWhereItShowsMost) {
     for (const char* kind : {"reference", "submission", "difference"})
       EXPECT_NE(html.find("src=\"sphere-key/" + std::string(pass) + "_" + kind + ".png\""),
                 std::string::npos);
-    EXPECT_NE(html.find("<div class=\"row\" data-pass=\"" + std::string(pass) + "\">"), std::string::npos);
+    // Its pixels read out under the pointer, from the script written beside the pictures.
+    EXPECT_NE(html.find("<div class=\"row\" data-pass=\"" + std::string(pass) +
+                        "\" data-pixels=\"sphere-key/" + pass + "\">"),
+              std::string::npos);
+    EXPECT_NE(html.find("<script src=\"sphere-key/" + std::string(pass) + "_pixels.js\"></script>"),
+              std::string::npos);
   }
+  // Every picture says what it is: which of the three, the pass and the setup.
+  EXPECT_NE(html.find("alt=\"The reference: The specular term alone, scene sphere under light key\""),
+            std::string::npos)
+      << html;
+  EXPECT_NE(html.find("alt=\"Where yours differs from the reference (the heat map): The specular term alone, "
+                      "scene sphere under light key\""),
+            std::string::npos);
   EXPECT_NE(html.find("href=\"sphere-key/specular_tolerance.png\""), std::string::npos);
   EXPECT_GE(count(html, "<button type=\"button\" class=\"swap\""), 2u);
   EXPECT_NE(html.find("left:50.39%;top:25.39%"), std::string::npos);  // pixel (64, 32) of 128
@@ -185,9 +198,10 @@ TEST(HtmlIndex, LinksEveryStudentSortablyWithTheClassMistakesInWords) {
       {"<b>ob & chloé", "fail", 6, 10, {"diffuse"}, {"diffuse.not_clamped"}},
       {"alice", "pass", 10, 10, {}, {}},
       {"dan", "compile_error", 0, 10, {}, {}},
+      {"erin", "fail", 8, 10, {"ambient"}, {"ambient.wrong", "light.uncontrolled"}},
   };
   const std::string html = class_index_html(task, rows);
-  EXPECT_NE(html.find("3 students"), std::string::npos);
+  EXPECT_NE(html.find("4 students"), std::string::npos);
   EXPECT_NE(html.find("<a href=\"%3Cb%3Eob%20%26%20chlo%C3%A9/report.html\">&lt;b&gt;ob &amp; chloé</a>"),
             std::string::npos)
       << html;
@@ -200,6 +214,34 @@ TEST(HtmlIndex, LinksEveryStudentSortablyWithTheClassMistakesInWords) {
   EXPECT_NE(html.find("<th data-key=\"score\" data-type=\"number\">"), std::string::npos);
   // The class's mistakes in the library's words.
   EXPECT_NE(html.find("<td>n.l is not clamped.</td><td><code>diffuse.not_clamped</code>"), std::string::npos);
+  // A finding no library mistake explains: a sentence, not its code again.
+  EXPECT_NE(
+      html.find("<td>The ambient term differs from the expected one.</td><td><code>ambient.wrong</code>"),
+      std::string::npos)
+      << html;
+  EXPECT_NE(html.find("<td>Light shows that no uniform controls: a constant colour is added.</td>"),
+            std::string::npos);
+  // The bar's length is the share of the class on a track of the whole class.
+  EXPECT_NE(html.find("<span class=\"bar\" style=\"width:25.0%\">"), std::string::npos);
+}
+
+// Every code the grader's own rules can give has a sentence for people, other than the code.
+TEST(CodeSentence, EveryTermFaultAndEveryRuleHasOne) {
+  for (int r = 0; r <= static_cast<int>(Rule::interface_too_many_varyings); ++r) {
+    const std::string code = rule_name(static_cast<Rule>(r));
+    SCOPED_TRACE(code);
+    EXPECT_GT(code_sentence(code).size(), 20u);
+  }
+  for (spec::Term term :
+       {spec::Term::ambient, spec::Term::diffuse, spec::Term::specular, spec::Term::emission})
+    for (int f = 0; f <= static_cast<int>(TermFault::misplaced); ++f) {
+      const std::string code = code_name(TermFaultCode{term, static_cast<TermFault>(f)});
+      SCOPED_TRACE(code);
+      EXPECT_GT(code_sentence(code).size(), 20u);
+      EXPECT_EQ(code_sentence(code).find(code), std::string::npos);
+    }
+  EXPECT_EQ(code_sentence("diffuse.not_clamped"), "");  // a library mistake's: its task has the words
+  EXPECT_EQ(code_sentence("nonsense"), "");
 }
 
 TEST(Markup, UrlSegmentsKeepOnlyUnreservedBytes) {

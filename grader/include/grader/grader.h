@@ -52,6 +52,9 @@ struct Report {
   std::string task;
   std::string submission;                     // the folder, or the two files
   std::vector<std::string> submission_files;  // the two files when given as files; empty for a folder
+  // What the task's files hash to (its folder, reference and meshes): the same digest, the same
+  // task. For disputes, with the grader's version and the command that grades it again.
+  std::string task_digest;
   Verdict verdict = Verdict::fail;
   double score = 0;
   double max_score = 0;

@@ -39,7 +39,9 @@ nlohmann::json gradescope_results(const Report& report) {
   out["stdout_visibility"] = "hidden";
   out["output_format"] = "md";
   // For disputes: which grader wrote it, and the command that grades the same files again.
-  out["extra_data"] = {{"grader_version", GRADER_VERSION}, {"reproduce", reproduce_command(report)}};
+  out["extra_data"] = {{"grader_version", GRADER_VERSION},
+                       {"task_digest", report.task_digest},
+                       {"reproduce", reproduce_command(report)}};
   // The scored terms, in the report's order (report/term_tests.h), so the tests add up to the score.
   const std::vector<TermTest> scored = term_tests(report);
   nlohmann::json tests = nlohmann::json::array();

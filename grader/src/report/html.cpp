@@ -28,7 +28,7 @@ header.banner { border-radius: 0 0 10px 10px; padding: 1rem 1.25rem; color: #fff
 header.banner.pass { background: var(--ok); }
 header.banner.class { background: #374151; }
 td.score { white-space: nowrap; }
-header.banner .verdict { font-size: 1.6rem; font-weight: 650; }
+header.banner .verdict { font-size: 1.6rem; font-weight: 650; margin: 0; }
 header.banner .score { font-size: 1.2rem; }
 header.banner .meta { opacity: .9; }
 h2 { margin-top: 2rem; border-bottom: 1px solid var(--line); }
@@ -52,6 +52,7 @@ figcaption { font-size: 13px; color: var(--muted); max-width: 256px; }
 .flip .ref { visibility: hidden; }
 .flip:hover .ref, .flip.swapped .ref { visibility: visible; }
 .flip:hover.swapped .ref { visibility: hidden; }
+.readout { font-size: .9rem; color: #374151; min-height: 1.3em; }
 .marker { position: absolute; width: 18px; height: 18px; margin: -9px 0 0 -9px; border: 2px solid #ff0;
   border-radius: 50%; box-shadow: 0 0 0 1px #000; pointer-events: none; }
 button { font: inherit; padding: .2rem .6rem; cursor: pointer; }
@@ -71,7 +72,9 @@ table.data th, table.data td { text-align: left; padding: .3rem .6rem; border-bo
 table.data th button { border: 0; background: none; font-weight: 700; padding: 0; }
 table.data th[aria-sort="ascending"] button::after { content: " \25B2"; }
 table.data th[aria-sort="descending"] button::after { content: " \25BC"; }
-.bar { display: inline-block; height: .8em; background: var(--wrong); vertical-align: -.05em; }
+.track { display: inline-block; width: 8rem; height: .9em; background: #e5e7eb; vertical-align: -.1em;
+  border-radius: 2px; overflow: hidden; }
+.bar { display: block; height: 100%; min-width: 2px; background: var(--wrong); }
 footer { margin-top: 3rem; color: var(--muted); font-size: 13px; }
 )css";
 
@@ -83,6 +86,30 @@ for (const button of document.querySelectorAll("button.swap")) {
     button.setAttribute("aria-pressed", swapped ? "true" : "false");
     button.textContent = swapped ? "Showing the reference: show yours" : "Showing yours: show the reference";
   });
+}
+// Under the pointer, the pixel of a finding's pictures: the reference's, yours and the
+// tolerance there, from the pass's pixels script (report/images.h, pixel_data_path).
+for (const row of document.querySelectorAll(".row[data-pixels]")) {
+  const data = (window.graderPixels || {})[row.dataset.pixels];
+  const out = row.querySelector(".readout");
+  if (!data || !out) continue;
+  const bytes = (text) => Uint8Array.from(atob(text), (c) => c.charCodeAt(0));
+  const ref = bytes(data.ref), sub = bytes(data.sub), tol = bytes(data.tol);
+  const colour = (a, i) => a[i * 4 + 3] === 0 ? "nothing (no object)" : a[i * 4 + 3] === 1 ? "NaN or infinity" :
+      "(" + [0, 1, 2].map((k) => (a[i * 4 + k] / 255).toFixed(3)).join(", ") + ")";
+  const idle = out.textContent;
+  for (const stack of row.querySelectorAll(".stack")) {
+    stack.addEventListener("mousemove", (e) => {
+      const r = stack.getBoundingClientRect();
+      const x = Math.max(0, Math.min(data.w - 1, Math.floor((e.clientX - r.left) / r.width * data.w)));
+      const y = Math.max(0, Math.min(data.h - 1, Math.floor((e.clientY - r.top) / r.height * data.h)));
+      const i = y * data.w + x;
+      out.textContent = "Pixel (" + x + ", " + y + ") from the top left: reference " + colour(ref, i) +
+          ", yours " + colour(sub, i) + ", tolerance " + (tol[i] >= 255 ? "0.25 or more" : (tol[i] / 1020).toFixed(3)) +
+          " (as the pictures show them, in steps of 1/255).";
+    });
+    stack.addEventListener("mouseleave", () => { out.textContent = idle; });
+  }
 }
 )js";
 
@@ -169,25 +196,39 @@ std::string image(const std::string& path, const std::string& alt, const char* c
 }
 
 // One pass of one setup: the swap control, reference, submission and heat map side by side.
+// `heading`: its title's level, one below the section it is in ("h3", "h4"). `readout`: the
+// row reads its pixels out under the pointer (its pixels script was written beside it).
 std::string pass_row(const spec::SetupName& setup, const std::string& pass, const std::string& title,
-                     const std::string& ring) {
+                     const std::string& ring, const char* heading, bool readout = false) {
   const std::string reference = image_path(setup, pass, "reference");
   const std::string submission = image_path(setup, pass, "submission");
   const std::string difference = image_path(setup, pass, "difference");
+  // What each picture is, for those who cannot see it: which of the three, the pass, the setup.
+  const std::string what =
+      title.find("scene ") == std::string::npos
+          ? title + ", scene " + setup.scene + " under light " + setup.light
+          : title;
   std::ostringstream out;
   // The reference, then yours with the control that shows the reference in its place (no second
   // copy of the reference), then the heat map.
-  out << "<div class=\"row\" data-pass=\"" << esc(pass) << "\">\n<h4>" << esc(title) << "</h4>\n"
-      << "<figure><div class=\"stack\">" << image(reference, "The reference: " + title) << ring
+  out << "<div class=\"row\" data-pass=\"" << esc(pass) << "\"";
+  if (readout) out << " data-pixels=\"" << esc(pixel_data_key(setup, pass)) << "\"";
+  out << ">\n<" << heading << ">" << esc(title) << "</" << heading << ">\n"
+      << "<figure><div class=\"stack\">" << image(reference, "The reference: " + what) << ring
       << "</div><figcaption>Reference</figcaption></figure>\n"
-      << "<figure class=\"flip\"><div class=\"stack\">" << image(submission, "Yours: " + title, "sub")
-      << image(reference, "The reference, in place of yours: " + title, "ref") << ring << "</div>\n"
+      << "<figure class=\"flip\"><div class=\"stack\">" << image(submission, "Yours: " + what, "sub")
+      << image(reference, "The reference, in place of yours: " + what, "ref") << ring << "</div>\n"
       << "<figcaption>Yours <button type=\"button\" class=\"swap\" aria-pressed=\"false\">Showing yours: "
          "show the reference</button><br>or hold the pointer over the picture</figcaption></figure>\n"
       << "<figure><div class=\"stack\">"
-      << image(difference, "Where yours differs from the reference (the heat map): " + title) << ring
+      << image(difference, "Where yours differs from the reference (the heat map): " + what) << ring
       << "</div><figcaption>Difference (key below; <a href=\"" << esc(image_path(setup, pass, "tolerance"))
-      << "\">tolerance</a>)</figcaption></figure>\n</div>\n";
+      << "\">tolerance</a>)</figcaption></figure>\n";
+  if (readout)
+    out << "<p class=\"readout\" aria-live=\"polite\">Point at a picture to read its pixel: the reference, "
+           "yours and the tolerance there.</p>\n<script src=\""
+        << esc(pixel_data_path(setup, pass)) << "\"></script>\n";
+  out << "</div>\n";
   return out.str();
 }
 
@@ -261,11 +302,14 @@ std::string findings_section(const Report& report) {
       out << ".</p>\n";
       if (!imaged(report, g->scene)) continue;
       const std::string ring = marker(*g, report.resolution);
+      const bool readout = g->severity == Severity::error;  // their pixels are written (runner/session.cpp)
       if (std::find(full_rows.begin(), full_rows.end(), g->scene) == full_rows.end()) {
         full_rows.push_back(g->scene);
-        out << pass_row(g->scene, "full", "The whole picture, " + scene_words(report, g->scene), ring);
+        out << pass_row(g->scene, "full", "The whole picture, " + scene_words(report, g->scene), ring, "h4",
+                        readout);
       }
-      if (is_lighting_term(term)) out << pass_row(g->scene, term, "The " + term + " term alone", ring);
+      if (is_lighting_term(term))
+        out << pass_row(g->scene, term, "The " + term + " term alone", ring, "h4", readout);
     }
     out << "</article>\n";
   }
@@ -371,7 +415,7 @@ std::string gallery_section(const Report& report) {
         setup, "full",
         scene_words(report, setup) +
             (wrong.empty() ? std::string(": every term within tolerance here") : ": wrong here: " + wrong),
-        "");
+        "", "h3");
   }
   out << "</section>\n";
   return out.str();
@@ -401,8 +445,8 @@ std::string submission_html(const Report& report) {
   std::ostringstream body;
   const bool passed = report.verdict == Verdict::pass;
   body << "<header class=\"banner" << (passed ? " pass" : "") << "\" data-verdict=\""
-       << verdict_name(report.verdict) << "\">\n<div class=\"verdict\">" << esc(headline(report, wrong))
-       << "</div>\n<div class=\"score\">Score " << number(report.score) << " of "
+       << verdict_name(report.verdict) << "\">\n<h1 class=\"verdict\">" << esc(headline(report, wrong))
+       << "</h1>\n<div class=\"score\">Score " << number(report.score) << " of "
        << number(report.max_score, "%.0f") << "</div>\n<div class=\"meta\">Task <b>" << esc(report.task)
        << "</b>, " << esc(report.submission) << "</div>\n</header>\n<main>\n";
   if (!report.terms.empty()) {
@@ -420,8 +464,10 @@ std::string submission_html(const Report& report) {
     body << "Rendered by " << esc(report.renderer) << " at " << report.resolution << " x "
          << report.resolution << " pixels. ";
   // For disputes: which grader, and the command that grades the same files again.
-  body << "Graded by grader " << GRADER_VERSION << "; again with <code>" << esc(reproduce_command(report))
-       << "</code>.</footer>\n";
+  body << "Graded by grader " << GRADER_VERSION << " with task " << esc(report.task);
+  if (!report.task_digest.empty())
+    body << " (digest <code>" << esc(report.task_digest.substr(0, 16)) << "</code>)";
+  body << "; again with <code>" << esc(reproduce_command(report)) << "</code>.</footer>\n";
   body << "</main>\n";
   return page(report.task + ": " + verdict_name(report.verdict), body.str(), kSwapScript);
 }
@@ -435,8 +481,8 @@ std::string class_index_html(const spec::Task& task, const std::vector<StudentRo
   };
   const nlohmann::json summary = class_summary(task.name, rows);
   std::ostringstream body;
-  body << "<header class=\"banner class\">\n<div class=\"verdict\">"
-       << esc(task.title.empty() ? task.name : task.title) << "</div>\n<div class=\"meta\">" << rows.size()
+  body << "<header class=\"banner class\">\n<h1 class=\"verdict\">"
+       << esc(task.title.empty() ? task.name : task.title) << "</h1>\n<div class=\"meta\">" << rows.size()
        << (rows.size() == 1 ? " student" : " students");
   for (const auto& [verdict, count] : summary["verdicts"].items())
     body << ", " << count.get<std::size_t>() << " " << esc(verdict);
@@ -452,14 +498,18 @@ std::string class_index_html(const spec::Task& task, const std::vector<StudentRo
            "</thead>\n<tbody>\n";
     for (const auto& common : summary["common_findings"]) {
       const std::string code = common["code"].get<std::string>();
-      std::string what = code;
+      // In words: the library mistake's message, else the code's sentence; the code beside it.
+      std::string what = code_sentence(code);
       for (const spec::Mistake& mistake : task.mistakes)
         if (mistake.code == code) what = mistake.message;
+      if (what.empty()) what = "A finding the grader has no sentence for.";
       const double share = common["share"].get<double>();
+      // The bar on a track of the whole class, so that its length reads at a glance.
       body << "<tr><td>" << common["students"].get<std::size_t>()
-           << "</td><td><span class=\"bar\" style=\"width:" << number(share * 8, "%.2f") << "rem\"></span> "
-           << number(100 * share, "%.0f") << "%</td><td>" << esc(what) << "</td><td><code>" << esc(code)
-           << "</code></td></tr>\n";
+           << "</td><td><span class=\"track\" role=\"img\" aria-label=\"" << number(100 * share, "%.0f")
+           << "% of the class\"><span class=\"bar\" style=\"width:" << number(100 * share, "%.1f")
+           << "%\"></span></span> " << number(100 * share, "%.0f") << "%</td><td>" << esc(what)
+           << "</td><td><code>" << esc(code) << "</code></td></tr>\n";
     }
     body << "</tbody></table>\n";
   }

@@ -15,6 +15,7 @@
 #include "core/install_paths.h"
 #include "images/image_module.h"
 #include "report/json.h"
+#include "report/markup.h"
 
 namespace grader::report {
 namespace {
@@ -150,6 +151,45 @@ std::vector<float> tolerance_picture(const std::vector<float>& tolerance) {
   return rgb;
 }
 
+std::string pixel_data_key(const spec::SetupName& setup, const std::string& pass) {
+  return setup_folder(setup) + "/" + file_name(pass);
+}
+
+std::string pixel_data_path(const spec::SetupName& setup, const std::string& pass) {
+  return pixel_data_key(setup, pass) + "_pixels.js";
+}
+
+namespace {
+
+// What write_renders' pixel_data_path script holds for one pass.
+std::string pixel_data_script(const spec::SetupName& setup, const judge::PassRender& pass,
+                              const std::vector<float>& tolerance) {
+  const Image& ref = pass.reference;
+  auto colours = [](const Image& image) {
+    std::string bytes(image.pixel_count() * 4, '\0');
+    for (std::size_t i = 0; i < image.pixel_count(); ++i) {
+      bool finite = true;
+      for (std::size_t k = 0; k < 3; ++k) {
+        const float v = image.rgba[i * 4 + k];
+        finite = finite && std::isfinite(v);
+        bytes[i * 4 + k] =
+            static_cast<char>(std::isfinite(v) ? std::lround(std::clamp(v, 0.0f, 1.0f) * 255) : 0);
+      }
+      bytes[i * 4 + 3] = static_cast<char>(!image.covered[i] ? 0 : finite ? 255 : 1);
+    }
+    return bytes;
+  };
+  std::string tol(tolerance.size(), '\0');
+  for (std::size_t i = 0; i < tolerance.size(); ++i)
+    tol[i] = static_cast<char>(std::lround(std::clamp(tolerance[i], 0.0f, 0.25f) * 1020));
+  return "(window.graderPixels = window.graderPixels || {})[\"" + pixel_data_key(setup, pass.pass.name) +
+         "\"] = {w: " + std::to_string(ref.width) + ", h: " + std::to_string(ref.height) + ", ref: \"" +
+         base64(colours(ref)) + "\", sub: \"" + base64(colours(pass.submission)) + "\", tol: \"" +
+         base64(tol) + "\"};\n";
+}
+
+}  // namespace
+
 Result<std::vector<spec::SetupName>> write_renders(const std::string& dir, const spec::Task& task,
                                                    const std::vector<judge::SetupRenders>& renders,
                                                    const std::vector<judge::SetupJudgement>& judgements,
@@ -203,6 +243,13 @@ Result<std::vector<spec::SetupName>> write_renders(const std::string& dir, const
           pass.reference, judged ? judged->tolerance : task.tolerance, pass.sensitivity);
       if (auto ok = write_image(path("tolerance", "png"), w, h, tolerance_picture(tolerance)); !ok)
         return std::unexpected(ok.error());
+      if (std::find(options.readout.begin(), options.readout.end(), std::pair{setup.name, pass.pass.name}) !=
+          options.readout.end())
+        if (auto ok =
+                write_file_atomically((fs::path(dir) / pixel_data_path(setup.name, pass.pass.name)).string(),
+                                      pixel_data_script(setup.name, pass, tolerance));
+            !ok)
+          return std::unexpected(ok.error());
       if (options.exr) {
         std::vector<float> rgb(tolerance.size() * 3);
         for (std::size_t i = 0; i < tolerance.size(); ++i)

@@ -6,6 +6,7 @@
 #include <expected>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "judge/judge.h"
@@ -22,7 +23,19 @@ struct ImageOptions {
   std::vector<spec::SetupName> setups;  // the setups to write; empty: every setup
   std::vector<std::string> passes;      // the passes to write ("full", "specular", ...); empty: every pass
   bool exr = false;                     // float EXR of the renders and tolerances as well
+  // The passes whose pixels a page reads out under the pointer: for each, pixel_data_path's
+  // script beside the images (write_pixel_data).
+  std::vector<std::pair<spec::SetupName, std::string>> readout;
 };
+
+// "<scene>-<light>/<pass>_pixels.js": a script that adds the pass's pixels, as the pictures
+// show them, to window.graderPixels["<scene>-<light>/<pass>"] = {w, h, ref, sub, tol}. ref and
+// sub: base64 of 4 bytes a pixel, the colour in 1/255 steps and 255 (covered), 1 (NaN or
+// infinity) or 0 (not covered); tol: base64 of a byte a pixel, the tolerance in 1/1020 steps,
+// 255 for 0.25 or more. A page that is opened from a folder can read no picture's pixels
+// (file:// pictures are another origin), so it reads these.
+std::string pixel_data_path(const spec::SetupName& setup, const std::string& pass);
+std::string pixel_data_key(const spec::SetupName& setup, const std::string& pass);
 
 // For each setup and pass: the reference and the submission (PNG, clamped as a display shows
 // them), the difference heat map of the comparison that judged it (difference_heat_map) and

@@ -79,6 +79,7 @@ nlohmann::json to_json(const Report& report) {
   // For disputes: which grader wrote it, and the command that grades the same files again.
   out["grader_version"] = GRADER_VERSION;
   out["reproduce"] = reproduce_command(report);
+  out["task_digest"] = report.task_digest;
   out["verdict"] = verdict_name(report.verdict);
   out["score"] = std::round(report.score * 100) / 100;
   out["max_score"] = report.max_score;

@@ -24,4 +24,7 @@ std::string escape_markup(const std::string& text);
 // named by a student ("<b>ob", "chloé martin") links correctly and injects nothing.
 std::string url_segment(const std::string& text);
 
+// `bytes` in base64 (RFC 4648, with padding), for data URIs and data held in a page.
+std::string base64(std::string_view bytes);
+
 }  // namespace grader::report

@@ -136,4 +136,80 @@ std::string diagnostic_place(const Diagnostic& d, const std::string& file) {
   return place;
 }
 
+namespace {
+
+std::string fault_sentence(spec::Term term, TermFault fault) {
+  const std::string t = spec::term_name(term);
+  switch (fault) {
+    case TermFault::wrong:
+      return "The " + t + " term differs from the expected one.";
+    case TermFault::negative:
+      return "The " + t + " light goes below zero: a clamp at zero is missing.";
+    case TermFault::nan:
+      return "The " + t + " term gives NaN or infinity.";
+    case TermFault::missing:
+      return "There is no " + t + " light where there should be some.";
+    case TermFault::unexpected:
+      return "There is " + t + " light where there should be none.";
+    case TermFault::hidden_negative:
+      return "The " + t + " term goes below zero where another term hides it.";
+    case TermFault::wrong_together:
+      return "The " + t + " term looks right alone but is wrong together with another term.";
+    case TermFault::misplaced:
+      return "The object is not where it should be on screen.";
+  }
+  return "";
+}
+
+const char* rule_sentence(Rule rule) {
+  switch (rule) {
+    case Rule::light_uncontrolled:
+      return "Light shows that no uniform controls: a constant colour is added.";
+    case Rule::combined_wrong:
+      return "Every term looks right alone, but the whole picture is wrong.";
+    case Rule::output_images:
+      return "The pictures of the report could not be written.";
+    case Rule::submission_timeout:
+      return "Grading took too long: a loop that does not end, or runs very long.";
+    case Rule::submission_crash:
+      return "The shaders crashed the shader compiler or the driver.";
+    case Rule::interface_no_position:
+      return "The vertex shader never writes gl_Position.";
+    case Rule::interface_no_color_output:
+      return "The fragment shader has no colour output.";
+    case Rule::interface_color_output_type:
+      return "The fragment shader's colour output has a type the grader cannot read.";
+    case Rule::interface_several_outputs:
+      return "The fragment shader has more than one output.";
+    case Rule::interface_attribute_type:
+      return "A vertex attribute is declared with another type than the framework gives it.";
+    case Rule::interface_unknown_attribute:
+      return "A vertex attribute is one the framework does not provide.";
+    case Rule::interface_unknown_uniform:
+      return "A uniform is one the grader does not set.";
+    case Rule::interface_uniform_type:
+      return "A uniform is declared with another type than the grader sets.";
+    case Rule::interface_uniform_unused:
+      return "A uniform the task requires is not used.";
+    case Rule::interface_too_many_varyings:
+      return "The shaders pass more values between the stages than the hardware allows.";
+  }
+  return "";
+}
+
+}  // namespace
+
+std::string code_sentence(const std::string& code) {
+  for (int r = 0; r <= static_cast<int>(Rule::interface_too_many_varyings); ++r)
+    if (code == rule_name(static_cast<Rule>(r))) return rule_sentence(static_cast<Rule>(r));
+  const std::size_t dot = code.find('.');
+  if (dot == std::string::npos) return "";
+  const std::optional<spec::Term> term = spec::parse_term(code.substr(0, dot));
+  if (!term) return "";
+  for (int f = 0; f <= static_cast<int>(TermFault::misplaced); ++f)
+    if (code.compare(dot + 1, std::string::npos, fault_name(static_cast<TermFault>(f))) == 0)
+      return fault_sentence(*term, static_cast<TermFault>(f));
+  return "";
+}
+
 }  // namespace grader::report

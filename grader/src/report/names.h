@@ -24,6 +24,12 @@ const char* fault_name(TermFault fault);
 const char* rule_name(Rule rule);
 // "diffuse.negative", "combined.wrong", or a library mistake's own code.
 std::string code_name(const FindingCode& code);
+// A finding's code in one sentence for people ("The diffuse light goes below zero."), for the
+// class index and anywhere a code stands alone: every term fault and every rule has one. A
+// library mistake's code ("diffuse.not_clamped") has none here: its task's mistake.toml holds
+// its message. Empty for a code that is neither.
+std::string code_sentence(const std::string& code);
+
 // Where a diagnostic points, as editors read it: "file:line:column" (line and column when
 // known), with `file` for its file.
 std::string diagnostic_place(const Diagnostic& d, const std::string& file);

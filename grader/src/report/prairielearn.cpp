@@ -3,6 +3,7 @@
 #include <sstream>
 
 #include "report/json.h"
+#include "report/markup.h"
 #include "report/names.h"
 #include "report/term_tests.h"
 
@@ -42,19 +43,7 @@ bool prairielearn_gradable(Verdict verdict) {
          verdict != Verdict::interface_error;
 }
 
-std::string png_data_uri(const std::string& png) {
-  static const char* const alphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out = "data:image/png;base64,";
-  out.reserve(out.size() + (png.size() + 2) / 3 * 4);
-  for (std::size_t i = 0; i < png.size(); i += 3) {
-    const std::size_t n = std::min<std::size_t>(3, png.size() - i);
-    unsigned value = 0;
-    for (std::size_t k = 0; k < 3; ++k)
-      value = value << 8 | (k < n ? static_cast<unsigned char>(png[i + k]) : 0u);
-    for (std::size_t k = 0; k < 4; ++k) out += k <= n ? alphabet[(value >> (18 - 6 * k)) & 63u] : '=';
-  }
-  return out;
-}
+std::string png_data_uri(const std::string& png) { return "data:image/png;base64," + base64(png); }
 
 nlohmann::json prairielearn_results(const Report& report, const std::vector<Picture>& pictures) {
   nlohmann::json out;
@@ -113,6 +102,7 @@ nlohmann::json prairielearn_results(const Report& report, const std::vector<Pict
   // For disputes: which grader wrote it, and the command that grades the same files again.
   out["grader_version"] = GRADER_VERSION;
   out["reproduce"] = reproduce_command(report);
+  out["task_digest"] = report.task_digest;
   out = with_valid_utf8(std::move(out));
   // Pictures while the file stays under the limit, the first ones first.
   nlohmann::json images = nlohmann::json::array();

@@ -26,6 +26,7 @@
 #include "runner/render_cache.h"
 #include "runner/session.h"
 #include "runner/submission_files.h"
+#include "runner/task_digest.h"
 #include "runner/unfinished.h"
 #include "runner/worker_pool.h"
 
@@ -43,36 +44,6 @@ std::string report_path(const std::string& out_dir, const std::string& student) 
 struct Inputs {
   std::string task, submission;
 };
-
-// Every file of the task's folder (task.toml, the mistake library), of the reference and each
-// mesh file, by path relative to its folder and content.
-std::string task_digest(const spec::Task& task) {
-  CacheKey digest;  // the render cache's content hash
-  auto add_file = [&](const fs::path& file) {
-    std::ifstream in(file, std::ios::binary);
-    std::ostringstream text;
-    text << in.rdbuf();
-    digest.add(text.str());
-  };
-  auto add_tree = [&](const std::string& folder) {
-    std::error_code ec;
-    std::vector<fs::path> files;
-    for (auto it = fs::recursive_directory_iterator(folder, ec);
-         !ec && it != fs::recursive_directory_iterator(); it.increment(ec))
-      if (it->is_regular_file(ec)) files.push_back(it->path());
-    std::sort(files.begin(), files.end());
-    for (const fs::path& file : files) {
-      digest.add(file.lexically_relative(folder).string());
-      add_file(file);
-    }
-  };
-  digest.add(task.name);
-  add_tree(task.folder);
-  add_tree(task.reference_dir);
-  for (const spec::Scene& scene : task.scenes)
-    if (!scene.mesh.file.empty()) add_file(scene.mesh.file);
-  return digest.hex();
-}
 
 // The two shader files as grading reads them (read_shader_file: no link followed out of the
 // folder, so nothing outside it reaches the digest), or what is wrong with them.

@@ -17,6 +17,7 @@
 #include "judge/judge.h"
 #include "report/images.h"
 #include "runner/submission_files.h"
+#include "runner/task_digest.h"
 #include "runner/unfinished.h"
 
 namespace grader::runner {
@@ -71,6 +72,23 @@ report::ImageOptions shown_images(const judge::Judgement& judgement, const std::
   return out;
 }
 
+// The passes the error findings show (report/html.cpp: the setup's whole picture and the term
+// alone), whose pixels the page reads out under the pointer.
+std::vector<std::pair<spec::SetupName, std::string>> readout_passes(const std::vector<Finding>& findings) {
+  std::vector<std::pair<spec::SetupName, std::string>> out;
+  auto add = [&](const spec::SetupName& setup, const std::string& pass) {
+    const std::pair<spec::SetupName, std::string> item{setup, pass};
+    if (std::find(out.begin(), out.end(), item) == out.end()) out.push_back(item);
+  };
+  for (const Finding& finding : findings) {
+    if (finding.severity != Severity::error || finding.scene.empty()) continue;
+    add(finding.scene, "full");
+    if (finding.term && *finding.term != spec::Term::geometry)
+      add(finding.scene, spec::term_name(*finding.term));
+  }
+  return out;
+}
+
 }  // namespace
 
 struct Session::Grading {
@@ -101,6 +119,7 @@ struct Session::Grading {
 Result<std::unique_ptr<Session>> Session::open(const spec::Task& task, const CheckOptions& options) {
   tune_malloc();
   std::unique_ptr<Session> session(new Session(task, options));
+  session->task_digest_ = task_digest(task);
   const int size = options.resolution > 0 ? options.resolution : task.resolution;
   StageTimer context_timer(&StageTimes::context);
   auto engine = engine::Engine::create(options.backend);
@@ -385,6 +404,7 @@ bool Session::write_images(Grading& g) {
   if (options_.images == CheckOptions::Images::shown)
     images = shown_images(*g.judgement, g.findings, g.setups);
   images.exr = options_.exr;
+  images.readout = readout_passes(g.findings);
   if (auto written = report::write_renders(g.out_dir, task_, g.renders, g.setups, images); !written) {
     Finding f;
     f.severity = Severity::warning;
@@ -402,6 +422,7 @@ Report Session::report_of(Grading& g) const {
   const Submission& s = g.submission;
   Report report = untested_report(task_, s.folder.empty() ? s.vertex_path + " " + s.fragment_path : s.folder);
   if (s.folder.empty()) report.submission_files = {s.vertex_path, s.fragment_path};
+  report.task_digest = task_digest_;
   report.renderer = renderer();
   report.resolution = store_->width();
   report.verdict = g.verdict;

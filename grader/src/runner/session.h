@@ -59,6 +59,7 @@ class Session {
   Report report_of(Grading& g) const;
 
   spec::Task task_;
+  std::string task_digest_;  // runner/task_digest.h, once per session: every report carries it
   CheckOptions options_;
   std::unique_ptr<engine::Engine> engine_;
   std::unique_ptr<RenderStore> store_;

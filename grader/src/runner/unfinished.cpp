@@ -1,6 +1,7 @@
 #include "runner/unfinished.h"
 
 #include "runner/isolate.h"
+#include "runner/task_digest.h"
 
 namespace grader::runner {
 
@@ -22,6 +23,7 @@ Report untested_report(const spec::Task& task, const std::string& submission) {
 Report unfinished_report(const spec::Task& task, const std::string& folder, Unfinished why, double timeout,
                          const std::string& what) {
   Report report = untested_report(task, folder);
+  report.task_digest = task_digest(task);
   Finding f;
   if (why == Unfinished::timed_out) {
     report.verdict = Verdict::timeout;
@@ -48,6 +50,7 @@ Report unfinished_report(const spec::Task& task, const std::string& folder, Unfi
 
 Report linked_folder_report(const spec::Task& task, const std::string& student) {
   Report report = untested_report(task, student);
+  report.task_digest = task_digest(task);
   report.verdict = Verdict::compile_error;
   Diagnostic d;
   d.where.file = student;
