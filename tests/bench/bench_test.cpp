@@ -112,6 +112,25 @@ TEST_F(BenchTest, MutateTimesEveryRoundWithOneWorkerAndWithSeveral) {
   EXPECT_EQ(run_grader("bench phong --mutate --mutate-runs -1").exit_code, 2);
 }
 
+// `--distinct`: a class of different programs (the samples, each copy made distinct), Mesa's
+// shader cache off, graded from outside, and the stage table of a session that sees each new.
+TEST_F(BenchTest, DistinctGradesAClassOfDifferentProgramsWithTheStageTable) {
+  const fs::path out = dir_ / "distinct.json";
+  const auto result =
+      run_grader("bench phong --sweep-only --distinct --quick --workers 2 --json " + out.string());
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_NE(result.output.find("distinct programs, Mesa's shader cache off"), std::string::npos)
+      << result.output;
+  const nlohmann::json j = read_json(out);
+  ASSERT_EQ(j["distinct"].size(), 1u);
+  const nlohmann::json& d = j["distinct"][0];
+  EXPECT_GE(d["grade"]["submissions"].get<int>(), 6);
+  EXPECT_GT(d["grade"]["per_second"].get<double>(), 0.0);
+  // Each program new to the session: every one compiles and draws for the first time.
+  EXPECT_GT(d["stages_per_submission"]["first_draw"].get<double>(), 0.0);
+  EXPECT_GT(d["stages_per_submission"]["compile"].get<double>(), 0.0);
+}
+
 TEST_F(BenchTest, MistakesOfAPersonAreUsageErrors) {
   for (const std::string arguments :
        {"bench no-such-task", "bench phong --sweep bogus", "bench phong --sweep resolution --resolutions 0",

@@ -133,7 +133,8 @@ Result<json> cold_check(const TaskContext& c) {
 // A fresh process, the render cache warm: open a session and check the reference (the latency
 // of one check, from inside); then the corpus once to warm every cache, and again, timed: the
 // steady cost of one submission in a worker.
-Result<json> warm_and_steady(const TaskContext& c, const Environment& environment = {}) {
+Result<json> warm_and_steady(const TaskContext& c, const Environment& environment = {},
+                             bool corpus_unseen = false) {
   return in_child(
       [&]() -> json {
         StageTimes warm;
@@ -147,7 +148,9 @@ Result<json> warm_and_steady(const TaskContext& c, const Environment& environmen
         const double rss_first = peak_rss_mb();
         const double warm_total = seconds_since(start);
         set_active_stage_times(nullptr);
-        for (const runner::Sample& s : c.corpus) (*session)->check(Submission{s.folder, "", ""});
+        // Warm every cache with the corpus first, unless each program must be new to the session.
+        if (!corpus_unseen)
+          for (const runner::Sample& s : c.corpus) (*session)->check(Submission{s.folder, "", ""});
         StageTimes steady;
         set_active_stage_times(&steady);
         json samples = json::array();
@@ -252,21 +255,36 @@ Result<json> bare_minimum(const TaskContext& c) {
 
 // `grade` over the corpus repeated to at least `target` students, timed from outside; the peak
 // resident memory of the largest worker.
-Result<json> bulk(const TaskContext& c, int target, const Environment& environment, const std::string& label,
-                  const std::vector<std::string>& flags = {}) {
-  const fs::path root = fs::path(c.scratch) / ("class-" + label);
+// The corpus repeated into `root` until it holds at least `target` submissions, "<copy>-<name>".
+// `distinct`: each copy's shader files end in a comment of their own, so that no two programs
+// are the same text (no shader cache, ours or Mesa's, serves one from another), as in a class.
+std::vector<runner::Sample> class_of(const TaskContext& c, int target, const fs::path& root, bool distinct) {
   std::error_code ec;
   fs::remove_all(root, ec);
   fs::create_directories(root, ec);
-  std::size_t students = 0;
-  for (int copy = 0; students < static_cast<std::size_t>(target); ++copy)
+  std::vector<runner::Sample> out;
+  for (int copy = 0; out.size() < static_cast<std::size_t>(target); ++copy)
     for (const runner::Sample& s : c.corpus) {
       char prefix[16];
       std::snprintf(prefix, sizeof prefix, "%03d-", copy);
-      fs::copy(s.folder, root / (prefix + s.name),
-               fs::copy_options::recursive | fs::copy_options::copy_symlinks, ec);
-      ++students;
+      runner::Sample student = s;
+      student.name = prefix + s.name;
+      student.folder = (root / student.name).string();
+      fs::copy(s.folder, student.folder, fs::copy_options::recursive | fs::copy_options::copy_symlinks, ec);
+      if (distinct)
+        for (const auto& entry : fs::recursive_directory_iterator(student.folder, ec))
+          if (entry.is_regular_file() && entry.path().extension() == ".glsl")
+            std::ofstream(entry.path(), std::ios::app) << "\n// student " << student.name << "\n";
+      out.push_back(std::move(student));
     }
+  return out;
+}
+
+Result<json> bulk(const TaskContext& c, int target, const Environment& environment, const std::string& label,
+                  const std::vector<std::string>& flags = {}, bool distinct = false) {
+  const fs::path root = fs::path(c.scratch) / ("class-" + label);
+  std::error_code ec;
+  const std::size_t students = class_of(c, target, root, distinct).size();
   const fs::path out = fs::path(c.scratch) / ("results-" + label);
   fs::remove_all(out, ec);
   const int workers = c.options.workers > 0 ? c.options.workers
@@ -461,7 +479,8 @@ Result<json> bench_task(const spec::Task& task, const std::vector<runner::Sample
   if (!options.quick && task.name == "phong") {
     // Every submission's program compiled afresh, as for a class of distinct students (the
     // repeated corpus would otherwise hit Mesa's own shader cache).
-    auto distinct = bulk(c, target, {{"MESA_SHADER_CACHE_DISABLE", "true"}}, "no-mesa-cache", {"--no-html"});
+    auto distinct =
+        bulk(c, target, {{"MESA_SHADER_CACHE_DISABLE", "true"}}, "no-mesa-cache", {"--no-html"}, true);
     if (!distinct) return std::unexpected(distinct.error());
     result["bulk_no_html_no_mesa_shader_cache"] = *distinct;
     print_bulk("grade --no-html, Mesa shader cache off", *distinct);
@@ -583,6 +602,38 @@ json targets(const json& r, std::ostream& out) {
     add("peak RSS per worker --no-html, MB", plain, "< 300", plain < 300, "the worker's session");
   }
   return t;
+}
+
+// A class of distinct students (--distinct): the corpus made into `target` different programs
+// (class_of), Mesa's shader cache off, graded by `grade --no-html` from outside; and the stage
+// table of a worker's session over the same programs, each new to it.
+Result<json> distinct_class(const spec::Task& task, const std::vector<runner::Sample>& all,
+                            const BenchOptions& options, const std::string& cache_dir,
+                            const std::string& scratch, std::ostream& out) {
+  const std::vector<runner::Sample> corpus = corpus_of(task, all, options.quick);
+  const int target = options.bulk_submissions > 0 ? options.bulk_submissions : (options.quick ? 6 : 200);
+  const Environment no_mesa_cache = {{"MESA_SHADER_CACHE_DISABLE", "true"}};
+  TaskContext c{task, corpus, options, cache_dir, scratch};
+  auto graded = bulk(c, target, no_mesa_cache, "distinct", {"--no-html"}, true);
+  if (!graded) return std::unexpected(graded.error());
+  const std::vector<runner::Sample> students =
+      class_of(c, target, fs::path(scratch) / "class-distinct-stages", true);
+  TaskContext each{task, students, options, cache_dir, scratch};
+  auto stages = warm_and_steady(each, no_mesa_cache, true);
+  if (!stages) return std::unexpected(stages.error());
+  char line[256];
+  std::snprintf(line, sizeof line,
+                "task %s: a class of %d distinct programs, Mesa's shader cache off, grade --no-html with %d "
+                "workers: %.2f s, %.1f submissions/s; peak RSS %.0f MB per worker\n",
+                task.name.c_str(), (*graded)["submissions"].get<int>(), (*graded)["workers"].get<int>(),
+                (*graded)["seconds"].get<double>(), (*graded)["per_second"].get<double>(),
+                (*graded)["peak_rss_mb_per_worker"].get<double>());
+  out << line;
+  print_stages(out, json(), json(), (*stages)["steady"], json(), students.size());
+  return json{{"task", task.name},
+              {"grade", *graded},
+              {"stages_per_submission", (*stages)["steady"]},
+              {"session_peak_rss_mb", (*stages)["peak_rss_mb"]}};
 }
 
 // `grader mutate TASK` as a person runs it, a fresh process timed from outside: once with an
@@ -775,6 +826,13 @@ Result<json> run(const BenchOptions& options, std::ostream& out) {
     }
     for (const json& r : result["tasks"])
       if (r["task"] == "phong") result["targets"] = targets(r, out);
+  }
+  result["distinct"] = json::array();
+  for (const spec::Task& task : tasks) {
+    if (!options.distinct) break;
+    auto measured = distinct_class(task, *samples, options, cache, scratch, out);
+    if (!measured) return fail("task " + task.name + ": " + measured.error().message);
+    result["distinct"].push_back(*measured);
   }
   result["mutate"] = json::array();
   for (const spec::Task& task : tasks) {

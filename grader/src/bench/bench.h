@@ -1,9 +1,10 @@
 // `grader bench`: speed and accuracy measured in one run. For each task: where the time of one
 // check goes, stage by stage; the latency of `grader check` as a student runs it; bulk throughput
 // and peak memory per worker; two baselines run beside it (the bare minimum and a naive harness);
-// the time of `grader mutate` with one worker and with several (--mutate); and sweeps of the settings
-// (resolution, scene set, backend, llvmpipe threads) against the error they cost (mistakes missed, correct
-// formulations failed, worst tolerance excess).
+// a class of distinct programs with Mesa's shader cache off, throughput and stage table
+// (--distinct); the time of `grader mutate` with one worker and with several (--mutate); and sweeps of the
+// settings (resolution, scene set, backend, llvmpipe threads) against the error they cost (mistakes missed,
+// correct formulations failed, worst tolerance excess).
 //
 // Every measurement that touches GL runs in a child process, so each starts from nothing and the
 // settings that Mesa reads once (LP_NUM_THREADS, GALLIUM_DRIVER) can differ between points.
@@ -26,6 +27,7 @@ struct BenchOptions {
   std::vector<std::string> tasks;  // names or folders; empty: every shipped task
   bool quick = false;              // a few repetitions only (for tests)
   bool sweep_only = false;         // skip stages, latency, bulk and baselines
+  bool distinct = false;           // also grade a class of distinct programs, Mesa's cache off
   bool mutate = false;             // also time `grader mutate` of each task
   int mutate_runs = 0;             // its runs per worker count; 0: 3 (quick: 1)
   std::string samples_root;        // the sample corpus: <root>/<task>/<sample>/

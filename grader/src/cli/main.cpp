@@ -780,7 +780,10 @@ CLI::App* add_bench(CLI::App& app, BenchArgs& b) {
   bench->add_option("--resolutions", b.sweep_resolutions, "sweep: sizes (default 32,64,256 and the task's)");
   bench->add_option("--backends", b.sweep_backends, "sweep: egl, osmesa, softpipe (default all three)");
   bench->add_option("--threads", b.sweep_threads, "sweep: LP_NUM_THREADS values (default 1,2)");
-  bench->add_flag("--sweep-only", b.options.sweep_only, "only the sweeps (and --mutate)");
+  bench->add_flag("--sweep-only", b.options.sweep_only, "only the sweeps (and --distinct, --mutate)");
+  bench->add_flag("--distinct", b.options.distinct,
+                  "also grade a class of --submissions distinct programs (the samples made distinct), Mesa's "
+                  "shader cache off, with the stage table");
   bench->add_flag("--mutate", b.options.mutate,
                   "also time `grader mutate` of each task: one worker and --workers, fresh processes");
   bench->add_option("--mutate-runs", b.options.mutate_runs,
