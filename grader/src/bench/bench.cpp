@@ -253,8 +253,6 @@ Result<json> bare_minimum(const TaskContext& c) {
   });
 }
 
-// `grade` over the corpus repeated to at least `target` students, timed from outside; the peak
-// resident memory of the largest worker.
 // The corpus repeated into `root` until it holds at least `target` submissions, "<copy>-<name>".
 // `distinct`: each copy's shader files end in a comment of their own, so that no two programs
 // are the same text (no shader cache, ours or Mesa's, serves one from another), as in a class.
@@ -280,11 +278,12 @@ std::vector<runner::Sample> class_of(const TaskContext& c, int target, const fs:
   return out;
 }
 
-Result<json> bulk(const TaskContext& c, int target, const Environment& environment, const std::string& label,
-                  const std::vector<std::string>& flags = {}, bool distinct = false) {
-  const fs::path root = fs::path(c.scratch) / ("class-" + label);
+// `grade` over the class in `root` (`students` of them, class_of), timed from outside; the peak
+// resident memory of the largest worker.
+Result<json> grade_timed(const TaskContext& c, const fs::path& root, std::size_t students,
+                         const Environment& environment, const std::string& label,
+                         const std::vector<std::string>& flags) {
   std::error_code ec;
-  const std::size_t students = class_of(c, target, root, distinct).size();
   const fs::path out = fs::path(c.scratch) / ("results-" + label);
   fs::remove_all(out, ec);
   const int workers = c.options.workers > 0 ? c.options.workers
@@ -309,6 +308,13 @@ Result<json> bulk(const TaskContext& c, int target, const Environment& environme
               {"seconds", run.seconds},
               {"per_second", n / run.seconds},
               {"peak_rss_mb_per_worker", run.peak_rss_mb}};
+}
+
+// `grade` over the corpus repeated to at least `target` students (class_of), timed.
+Result<json> bulk(const TaskContext& c, int target, const Environment& environment, const std::string& label,
+                  const std::vector<std::string>& flags = {}, bool distinct = false) {
+  const fs::path root = fs::path(c.scratch) / ("class-" + label);
+  return grade_timed(c, root, class_of(c, target, root, distinct).size(), environment, label, flags);
 }
 
 // The naive harness: every render in its own process (`grader bench-render`), nothing cached.
@@ -614,10 +620,12 @@ Result<json> distinct_class(const spec::Task& task, const std::vector<runner::Sa
   const int target = options.bulk_submissions > 0 ? options.bulk_submissions : (options.quick ? 6 : 200);
   const Environment no_mesa_cache = {{"MESA_SHADER_CACHE_DISABLE", "true"}};
   TaskContext c{task, corpus, options, cache_dir, scratch};
-  auto graded = bulk(c, target, no_mesa_cache, "distinct", {"--no-html"}, true);
+  // One class serves both: `grade` leaves the folders as they were, and caches no student's
+  // renders, so the session sees each program for the first time too.
+  const fs::path root = fs::path(scratch) / "class-distinct";
+  const std::vector<runner::Sample> students = class_of(c, target, root, true);
+  auto graded = grade_timed(c, root, students.size(), no_mesa_cache, "distinct", {"--no-html"});
   if (!graded) return std::unexpected(graded.error());
-  const std::vector<runner::Sample> students =
-      class_of(c, target, fs::path(scratch) / "class-distinct-stages", true);
   TaskContext each{task, students, options, cache_dir, scratch};
   auto stages = warm_and_steady(each, no_mesa_cache, true);
   if (!stages) return std::unexpected(stages.error());
@@ -693,19 +701,18 @@ Result<json> mutate_timing(const spec::Task& task, const BenchOptions& options, 
     }
     const double m = median(times);
     const double n = static_cast<double>(f["mutants"].size());
+    const auto [least, most] = std::minmax_element(times.begin(), times.end());
     result["warm_cache"].push_back(
         {{"workers", w},
          {"runs", runs},
          {"median_s", m},
-         {"min_s", *std::min_element(times.begin(), times.end())},
-         {"max_s", *std::max_element(times.begin(), times.end())},
+         {"min_s", *least},
+         {"max_s", *most},
          {"mutants_per_second", n / m},
          {"median_round_s",
           {{"task", median(task_round)}, {"battery", median(battery)}, {"strict", median(floor)}}}});
-    std::snprintf(line, sizeof line, "  %-8d %9.2f %7.2f %7.2f %10.1f %11.2f %9.2f %9.2f\n", w, m,
-                  *std::min_element(times.begin(), times.end()),
-                  *std::max_element(times.begin(), times.end()), n / m, median(task_round), median(battery),
-                  median(floor));
+    std::snprintf(line, sizeof line, "  %-8d %9.2f %7.2f %7.2f %10.1f %11.2f %9.2f %9.2f\n", w, m, *least,
+                  *most, n / m, median(task_round), median(battery), median(floor));
     out << line;
   }
   std::snprintf(line, sizeof line, "  empty render cache, %d workers: %.2f s\n", workers, cold->seconds);

@@ -2,9 +2,9 @@
 // check goes, stage by stage; the latency of `grader check` as a student runs it; bulk throughput
 // and peak memory per worker; two baselines run beside it (the bare minimum and a naive harness);
 // a class of distinct programs with Mesa's shader cache off, throughput and stage table
-// (--distinct); the time of `grader mutate` with one worker and with several (--mutate); and sweeps of the
-// settings (resolution, scene set, backend, llvmpipe threads) against the error they cost (mistakes missed,
-// correct formulations failed, worst tolerance excess).
+// (--distinct); the time of `grader mutate` with one worker and with several (--mutate); and
+// sweeps of the settings (resolution, scene set, backend, llvmpipe threads) against the error
+// they cost (mistakes missed, correct formulations failed, worst tolerance excess).
 //
 // Every measurement that touches GL runs in a child process, so each starts from nothing and the
 // settings that Mesa reads once (LP_NUM_THREADS, GALLIUM_DRIVER) can differ between points.

@@ -329,7 +329,6 @@ struct VerifyArgs {
   std::vector<std::string> scenes;
 };
 
-// Prints the rows of `verify` as they come, and keeps count of them and their JUnit cases.
 // A mutant's outcome as the report writers take it.
 grader::report::MutantRow mutant_row(const grader::runner::MutantOutcome& o) {
   return {grader::frontend::operator_name(o.mutant.op),
@@ -341,6 +340,7 @@ grader::report::MutantRow mutant_row(const grader::runner::MutantOutcome& o) {
           o.seconds};
 }
 
+// Prints the rows of `verify` as they come, and keeps count of them and their JUnit cases.
 struct VerifyPrinter {
   bool colour = false;
   std::size_t total = 0, failed = 0;

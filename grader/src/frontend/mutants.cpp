@@ -567,10 +567,11 @@ std::vector<Mutant> generate_mutants(const ShaderFile& vertex, const ShaderFile&
   init_glslang();
   std::vector<Mutant> out;
   std::set<std::string> seen;
-  const ShaderFile* files[2] = {&vertex, &fragment};
+  // The texts as parsed; a move changes both, the vertex stage's as parsed in the first round.
+  const std::string texts[2] = {without_line_directives(vertex.text), without_line_directives(fragment.text)};
   VertexStage vertex_stage;
   for (int stage = 0; stage < 2; ++stage) {
-    const std::string text = without_line_directives(files[stage]->text);
+    const std::string& text = texts[stage];
     glslang::TShader shader(stage == 0 ? EShLangVertex : EShLangFragment);
     const char* source = text.c_str();
     const int length = static_cast<int>(text.size());
@@ -611,8 +612,7 @@ std::vector<Mutant> generate_mutants(const ShaderFile& vertex, const ShaderFile&
       vertex_stage.main_end = main_end(tokens);
       continue;
     }
-    // Moves into the vertex stage, which must be the text that was parsed above.
-    const std::string vertex_text = without_line_directives(vertex.text);
+    // Moves into the vertex stage.
     if (!vertex_stage.main_end || vertex_stage.names.contains(std::string(moved_name)) ||
         text.find(moved_name) != std::string::npos)
       continue;
@@ -623,7 +623,7 @@ std::vector<Mutant> generate_mutants(const ShaderFile& vertex, const ShaderFile&
       std::string declarations = cat({"out ", move.type, " ", moved_name, ";\n"});
       for (const auto& [name, type] : move.uniforms)
         if (!vertex_stage.uniforms.contains(name)) declarations += cat({"uniform ", type, " ", name, ";\n"});
-      std::string changed_vertex = vertex_text;
+      std::string changed_vertex = texts[0];
       changed_vertex.insert(*vertex_stage.main_end, cat({"    ", moved_name, " = ", expression, ";\n"}));
       changed_vertex.insert(after_version(changed_vertex), declarations);
       std::string changed_fragment = text;

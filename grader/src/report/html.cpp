@@ -204,10 +204,9 @@ std::string pass_row(const spec::SetupName& setup, const std::string& pass, cons
   const std::string submission = image_path(setup, pass, "submission");
   const std::string difference = image_path(setup, pass, "difference");
   // What each picture is, for those who cannot see it: which of the three, the pass, the setup.
-  const std::string what =
-      title.find("scene ") == std::string::npos
-          ? title + ", scene " + setup.scene + " under light " + setup.light
-          : title;
+  const std::string what = title.find("scene ") == std::string::npos
+                               ? title + ", scene " + setup.scene + " under light " + setup.light
+                               : title;
   std::ostringstream out;
   // The reference, then yours with the control that shows the reference in its place (no second
   // copy of the reference), then the heat map.
@@ -433,8 +432,7 @@ std::string legend() {
          swatch(kHeatDarker) + swatch(kHeatMuchDarker) + "light to deep blue: yours is darker\n&nbsp; " +
          swatch(kHeatNonFinite) + "white: NaN or infinity\n&nbsp; " + swatch(kHeatMisplaced) +
          "purple: the object covers different pixels.</p>\n<p>Each term is also rendered alone, with the "
-         "other "
-         "terms switched off, so a wrong term shows by itself.</p>\n</section>\n";
+         "other terms switched off, so a wrong term shows by itself.</p>\n</section>\n";
 }
 
 }  // namespace

@@ -23,8 +23,8 @@ struct ImageOptions {
   std::vector<spec::SetupName> setups;  // the setups to write; empty: every setup
   std::vector<std::string> passes;      // the passes to write ("full", "specular", ...); empty: every pass
   bool exr = false;                     // float EXR of the renders and tolerances as well
-  // The passes whose pixels a page reads out under the pointer: for each, pixel_data_path's
-  // script beside the images (write_pixel_data).
+  // The passes whose pixels a page reads out under the pointer: for each, the script
+  // pixel_data_path names, beside the images.
   std::vector<std::pair<spec::SetupName, std::string>> readout;
 };
 
@@ -48,7 +48,7 @@ Result<std::vector<spec::SetupName>> write_renders(const std::string& dir, const
                                                    const ImageOptions& options);
 
 // The heat map's colours, which the HTML key shows too. Each stays distinct from every other
-// for a viewer with protanopia or deuteranopia as well (tests/report/images_test.cpp simulates
+// for a viewer with protanopia or deuteranopia as well (tests/report/html_test.cpp simulates
 // both): no green, no yellow beside orange.
 using Rgb = std::array<float, 3>;
 inline constexpr Rgb kHeatEmpty{0.08f, 0.08f, 0.08f};      // no object in either render
