@@ -553,4 +553,30 @@ TEST_F(CliTest, EveryReportCarriesTheTasksDigest) {
   EXPECT_NE(read_json(dir_ / "changed.json")["task_digest"], copied);
 }
 
+// A scene with its own resolution (tiny-far in phong: 64 px) is drawn, judged and reported at
+// it; --resolution scales it with the task's.
+TEST_F(CliTest, AScenesOwnResolutionIsWhatItIsDrawnAndReportedAt) {
+  const std::string folder = sample("phong", "mistake-diffuse-not-clamped");
+  const fs::path out = dir_ / "out";
+  ASSERT_EQ(run("check phong " + folder + " --json " + (dir_ / "r.json").string() + " --out " + out.string() +
+                " --quiet")
+                .exit_code,
+            1);
+  const nlohmann::json report = read_json(dir_ / "r.json");
+  EXPECT_EQ(report["resolution"], 128);
+  EXPECT_EQ(report["scenes"]["sphere/key"]["resolution"], 128);
+  EXPECT_EQ(report["scenes"]["tiny-far/key"]["resolution"], 64);
+  EXPECT_EQ(report["scenes"]["tiny-far/key"]["wrong"], nlohmann::json::array({"diffuse"}));
+  const std::string html = slurp(out / "report.html");
+  EXPECT_NE(html.find("at 128 x 128 pixels (some scenes at 64 x 64)"), std::string::npos);
+  ASSERT_EQ(
+      run("check phong " + folder + " --resolution 96 --json " + (dir_ / "r96.json").string() + " --quiet")
+          .exit_code,
+      1);
+  const nlohmann::json scaled = read_json(dir_ / "r96.json");
+  EXPECT_EQ(scaled["resolution"], 96);
+  EXPECT_EQ(scaled["scenes"]["sphere/key"]["resolution"], 96);
+  EXPECT_EQ(scaled["scenes"]["tiny-far/key"]["resolution"], 48);
+}
+
 }  // namespace

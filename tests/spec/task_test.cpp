@@ -305,6 +305,40 @@ TEST(SpecTask, ZeroModelScale) {
   EXPECT_NE(problem.message.find("model.scale must not be zero"), std::string::npos) << problem.message;
 }
 
+TEST(SpecTask, ASceneMaySetItsOwnResolutionWhichScalesWithTheTasks) {
+  Result<Task> task = parse(kMinimal + "resolution = 64\n");  // 20, in the scene
+  ASSERT_TRUE(task.has_value()) << format_problem(task.error());
+  const Scene& scene = task->scenes.at(0);
+  EXPECT_EQ(scene.resolution, 64);
+  EXPECT_EQ(scene_resolution(*task, scene, 128), 64);   // the task's own resolution
+  EXPECT_EQ(scene_resolution(*task, scene, 256), 128);  // --resolution 256: in proportion
+  EXPECT_EQ(scene_resolution(*task, scene, 100), 50);
+  EXPECT_EQ(scene_resolution(*task, scene, 16), 16);  // never below 16
+  Scene plain = scene;
+  plain.resolution = 0;
+  EXPECT_EQ(scene_resolution(*task, plain, 96), 96);
+}
+
+TEST(SpecTask, ASceneResolutionOutOfRangeNamesItsLine) {
+  const Problem problem = parse_error(kMinimal + "resolution = 8\n");  // 20
+  EXPECT_EQ(problem.where.line, 20);
+  EXPECT_NE(problem.message.find("scene 'sphere'.resolution"), std::string::npos) << problem.message;
+  EXPECT_NE(problem.message.find("16"), std::string::npos) << problem.message;
+}
+
+TEST(SpecTask, TheMemoryNeededCountsEachScenesOwnResolution) {
+  // Grading needs about 1 GB plus 400 bytes per pixel and setup (core/limits.h): one setup at
+  // 2048 px is 2.7 GB, more than 2 GB; the same scene at a sixteenth of the task's resolution
+  // (512 px when graded at 2048) is 1.1 GB.
+  Result<Task> task = parse(kMinimal);
+  ASSERT_TRUE(task.has_value()) << format_problem(task.error());
+  const std::size_t two_gb = std::size_t{2} << 30;
+  const std::string problem = memory_problem(*task, 2048, two_gb);
+  EXPECT_NE(problem.find("at 2048 px"), std::string::npos) << problem;
+  task->scenes[0].resolution = 32;
+  EXPECT_EQ(memory_problem(*task, 2048, two_gb), "");
+}
+
 TEST(SpecTask, DuplicateSceneNames) {
   const std::string text = kMinimal +
                            "[[scenes]]\n"                   // 20

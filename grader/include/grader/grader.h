@@ -40,6 +40,7 @@ struct SceneReport {
   spec::SetupName name;
   std::vector<spec::Term> wrong;
   std::string description;  // spec::describe_setup: the setup in plain words; may be empty
+  int resolution = 0;       // the pictures' size in pixels, square (a scene may set its own)
 };
 
 // A shader file as the grader read it, so that diagnostics can be shown in place (HTML).

@@ -195,6 +195,10 @@ struct Scene {
   // there to keep correct formulations passing rather than to show mistakes: a report features
   // an ordinary scene where one shows the mistake.
   bool hard = false;
+  // The picture's size in pixels, square, when the scene needs another than the task's (a small,
+  // far object needs few pixels; a sharp highlight many); 0: the task's resolution. A resolution
+  // given on the command line scales it in proportion (spec::scene_resolution).
+  int resolution = 0;
   SourceLoc where;
 };
 

@@ -1,6 +1,5 @@
 #include "bench/bench.h"
 
-#include <malloc.h>
 #include <sys/resource.h>
 #include <unistd.h>
 
@@ -16,6 +15,7 @@
 
 #include "bench/child.h"
 #include "bench/sweep.h"
+#include "core/heap.h"
 #include "core/stage_times.h"
 #include "engine/engine.h"
 #include "plan/plan.h"
@@ -179,8 +179,7 @@ Result<json> warm_and_steady(const TaskContext& c, const Environment& environmen
 // no front end, comparison, diagnosis or report.
 Result<json> bare_minimum(const TaskContext& c) {
   return in_child([&]() -> json {
-    mallopt(M_TRIM_THRESHOLD, 256 << 20);  // as the session does (docs/platform.md section 5)
-    mallopt(M_MMAP_THRESHOLD, 64 << 20);
+    tune_heap();  // as the session does (core/heap.h)
     const spec::Task& task = c.task;
     const auto start = Clock::now();
     auto engine = engine::Engine::create(engine::Backend::egl);
@@ -209,8 +208,8 @@ Result<json> bare_minimum(const TaskContext& c) {
       for (const plan::Setup& s : setups)
         for (const plan::Pass& p : passes) {
           const Image image =
-              (*engine)->render(program, meshes[s.scene], plan::pass_uniforms(task, s, p), size, size);
-          if (image.width != size) std::abort();
+              (*engine)->render(program, meshes[s.scene], plan::pass_uniforms(task, s, p), s.width, s.height);
+          if (image.width != s.width) std::abort();
           ++draws;
         }
     };

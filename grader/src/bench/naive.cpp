@@ -50,8 +50,8 @@ int render_one(const std::string& task_name, const std::string& folder, const st
   Result<scene::Mesh> mesh = scene::build_mesh(task->scenes[setup->scene].mesh);
   if (!mesh) return fail(format_problem(mesh.error()));
   const int mesh_id = (*engine)->upload_mesh(*mesh);
-  const Image image =
-      (*engine)->render(build.id, mesh_id, plan::pass_uniforms(*task, *setup, *pass), size, size);
+  const Image image = (*engine)->render(build.id, mesh_id, plan::pass_uniforms(*task, *setup, *pass),
+                                        setup->width, setup->height);
   std::FILE* file = std::fopen(out.c_str(), "wb");
   if (file == nullptr) return fail("cannot write " + out);
   std::fwrite(image.rgba.data(), sizeof(float), image.rgba.size(), file);

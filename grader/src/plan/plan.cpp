@@ -55,7 +55,9 @@ std::vector<Setup> setups(const spec::Task& task, int width, int height) {
       const spec::LightSetup* light = task.light(light_name);
       const auto l = static_cast<std::size_t>(light - task.lights.data());
       out.push_back({s, l, spec::SetupName{scene.name, light_name},
-                     scene::scene_state(scene, *light, aspect, task.interface.space)});
+                     scene::scene_state(scene, *light, aspect, task.interface.space),
+                     spec::scene_resolution(task, scene, width),
+                     spec::scene_resolution(task, scene, height)});
     }
   }
   return out;

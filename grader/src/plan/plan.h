@@ -36,7 +36,8 @@ struct Setup {
   std::size_t scene = 0;
   std::size_t light = 0;
   spec::SetupName name;
-  scene::SceneState state;  // every term on
+  scene::SceneState state;    // every term on
+  int width = 0, height = 0;  // the picture's size in pixels (spec::scene_resolution)
 };
 
 Pass full_pass();
@@ -54,6 +55,8 @@ Pass close_up_pass();
 // lighting term. Pairs are rendered only when the judge asks for them.
 std::vector<Pass> standard_passes(const spec::Task& task);
 
+// Every scene x light pairing of the task, drawn `width` x `height` pixels when graded at that
+// size, a scene with its own resolution at that scaled alike (spec::scene_resolution).
 std::vector<Setup> setups(const spec::Task& task, int width, int height);
 
 // The lighting terms a task judges, in a fixed order.

@@ -245,6 +245,13 @@ std::string scene_words(const Report& report, const spec::SetupName& setup) {
   return words;
 }
 
+// The size of a setup's pictures: its scene's own, or the report's.
+int setup_resolution(const Report& report, const spec::SetupName& setup) {
+  for (const SceneReport& scene : report.scenes)
+    if (scene.name == setup && scene.resolution > 0) return scene.resolution;
+  return report.resolution;
+}
+
 bool is_lighting_term(const std::string& term) {
   const std::optional<spec::Term> parsed = spec::parse_term(term);
   return parsed && *parsed != spec::Term::geometry;
@@ -300,7 +307,7 @@ std::string findings_section(const Report& report) {
             << rgb_text(*g->actual);
       out << ".</p>\n";
       if (!imaged(report, g->scene)) continue;
-      const std::string ring = marker(*g, report.resolution);
+      const std::string ring = marker(*g, setup_resolution(report, g->scene));
       const bool readout = g->severity == Severity::error;  // their pixels are written (runner/session.cpp)
       if (std::find(full_rows.begin(), full_rows.end(), g->scene) == full_rows.end()) {
         full_rows.push_back(g->scene);
@@ -458,9 +465,16 @@ std::string submission_html(const Report& report) {
   body << diagnostics_section(report) << findings_section(report);
   if (!report.imaged_setups.empty()) body << gallery_section(report) << legend();
   body << "<footer>";
-  if (report.verdict == Verdict::pass || report.verdict == Verdict::fail)
+  if (report.verdict == Verdict::pass || report.verdict == Verdict::fail) {
     body << "Rendered by " << esc(report.renderer) << " at " << report.resolution << " x "
-         << report.resolution << " pixels. ";
+         << report.resolution << " pixels";
+    std::set<int> others;
+    for (const SceneReport& scene : report.scenes)
+      if (scene.resolution > 0 && scene.resolution != report.resolution) others.insert(scene.resolution);
+    for (auto it = others.begin(); it != others.end(); ++it)
+      body << (it == others.begin() ? " (some scenes at " : ", ") << *it << " x " << *it;
+    body << (others.empty() ? ". " : "). ");
+  }
   // For disputes: which grader, and the command that grades the same files again.
   body << "Graded by grader " << GRADER_VERSION << " with task " << esc(report.task);
   if (!report.task_digest.empty())

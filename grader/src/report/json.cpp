@@ -107,7 +107,8 @@ nlohmann::json to_json(const Report& report) {
   for (const SceneReport& scene : report.scenes) {
     nlohmann::json wrong = nlohmann::json::array();
     for (spec::Term term : scene.wrong) wrong.push_back(spec::term_name(term));
-    scenes[spec::setup_label(scene.name)] = {{"wrong", wrong}, {"description", scene.description}};
+    scenes[spec::setup_label(scene.name)] = {
+        {"wrong", wrong}, {"description", scene.description}, {"resolution", scene.resolution}};
   }
   out["scenes"] = scenes;
   nlohmann::json findings = nlohmann::json::array();

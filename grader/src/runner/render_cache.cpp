@@ -9,7 +9,6 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
-#include <sstream>
 
 #include <glm/gtc/type_ptr.hpp>
 
@@ -86,16 +85,24 @@ std::string RenderCache::path(const CacheKey& key, const char* kind) const {
 std::optional<std::string> RenderCache::read(const CacheKey& key, const char* kind) const {
   if (!enabled()) return std::nullopt;
   const std::string file = path(key, kind);
-  std::ifstream in(file, std::ios::binary);
+  // Read in one go into a string of the file's size: a stream copied into a string grows its
+  // buffer by doubling and copies it again, which costs memory a check touches for nothing.
+  std::ifstream in(file, std::ios::binary | std::ios::ate);
+  const std::streamoff size = in ? static_cast<std::streamoff>(in.tellg()) : -1;
+  if (size < 0) {
+    ++misses_;
+    return std::nullopt;
+  }
+  std::string bytes(static_cast<std::size_t>(size), '\0');
+  in.seekg(0);
+  in.read(bytes.data(), static_cast<std::streamsize>(size));
   if (!in) {
     ++misses_;
     return std::nullopt;
   }
-  std::ostringstream bytes;
-  bytes << in.rdbuf();
   std::error_code ec;
   fs::last_write_time(file, fs::file_time_type::clock::now(), ec);  // used now: trimmed last
-  return bytes.str();
+  return bytes;
 }
 
 std::uintmax_t RenderCache::default_max_bytes() {

@@ -29,13 +29,12 @@ engine::ProgramSource program_source(const spec::Task& task, std::string vertex,
 }
 
 RenderStore::RenderStore(const spec::Task& task, engine::Engine& engine, std::vector<plan::Setup> setups,
-                         int width, int height, const std::string& cache_dir)
+                         int resolution, const std::string& cache_dir)
     : task_(task),
       engine_(engine),
       renderer_(engine.description()),
       setups_(std::move(setups)),
-      width_(width),
-      height_(height),
+      resolution_(resolution),
       cache_(cache_dir),
       kept_passes_(setups_.size()) {}
 
@@ -70,7 +69,8 @@ CacheKey RenderStore::render_key(const std::string& sources, std::size_t setup, 
   CacheKey key;
   key.add(std::string("grader render cache ") + std::to_string(kRenderCacheVersion)).add(what);
   key.add(renderer_).add(sources).add(mesh_hash_.at(setup_mesh_[setup])).add(uniforms);
-  key.add(static_cast<std::int64_t>(width_)).add(static_cast<std::int64_t>(height_));
+  key.add(static_cast<std::int64_t>(setups_[setup].width))
+      .add(static_cast<std::int64_t>(setups_[setup].height));
   return key;
 }
 
@@ -78,16 +78,23 @@ Image RenderStore::render_ours(int program, const std::string& sources, std::siz
                                const UniformSet& uniforms) {
   const CacheKey key = render_key(sources, setup, uniforms, "image");
   StageTimer load_timer(&StageTimes::cache);
-  if (std::optional<Image> cached = cache_.load_image(key); cached && cached->width == width_) return *cached;
+  const plan::Setup& size = setups_[setup];
+  if (std::optional<Image> cached = cache_.load_image(key);
+      cached && cached->width == size.width && cached->height == size.height)
+    return *cached;
   load_timer.stop();
   ++renders_;
-  Image image = engine_.render(program, setup_mesh_[setup], uniforms, width_, height_);
+  Image image = engine_.render(program, setup_mesh_[setup], uniforms, size.width, size.height);
   StageTimer store_timer(&StageTimes::cache);
   cache_.store_image(key, image);
   return image;
 }
 
 const Image& RenderStore::reference_render(std::size_t setup, const plan::Pass& pass) {
+  // A prepared pass holds the reference itself (not a copy of it); one lent to a submission
+  // is looked for below, and drawn again (or read from disk) only when it is not there either.
+  if (auto kept = kept_passes_[setup].find(pass.name); kept != kept_passes_[setup].end())
+    return kept->second.reference;
   const auto key = std::make_pair(setup, pass.name);
   auto found = reference_cache_.find(key);
   if (found != reference_cache_.end()) return found->second;
@@ -111,14 +118,15 @@ const std::vector<float>& RenderStore::sensitivity(std::size_t setup, const plan
     StageTimer load_timer(&StageTimes::cache);
     std::optional<std::vector<float>> cached = cache_.load_floats(cache_key);
     load_timer.stop();
-    if (cached && cached->size() == static_cast<std::size_t>(width_) * height_) {
+    if (cached && cached->size() == static_cast<std::size_t>(setups_[setup].width) * setups_[setup].height) {
       result = std::move(*cached);
     } else {
       std::vector<Image> perturbed;
       for (const scene::SceneState& changed : plan::perturbations(task_, state, degrees)) {
         ++renders_;
         perturbed.push_back(engine_.render(reference_program_, setup_mesh_[setup],
-                                           plan::bind(task_.interface, changed), width_, height_));
+                                           plan::bind(task_.interface, changed), setups_[setup].width,
+                                           setups_[setup].height));
       }
       if (!perturbed.empty()) result = judge::sensitivity_image(reference_render(setup, pass), perturbed);
       StageTimer store_timer(&StageTimes::cache);
@@ -167,7 +175,7 @@ const Image* RenderStore::mistake_render(std::size_t mistake, std::size_t setup,
   StageTimer load_timer(&StageTimes::cache);
   std::optional<Image> image = cache_.load_image(cache_key);
   load_timer.stop();
-  if (!image || image->width != width_) {
+  if (!image || image->width != setups_[setup].width || image->height != setups_[setup].height) {
     if (entry.id < 0 && !entry.build_failed) {
       const std::size_t split = entry.sources.find('\0');
       const engine::ProgramBuild build = engine_.build_program(
@@ -177,7 +185,8 @@ const Image* RenderStore::mistake_render(std::size_t mistake, std::size_t setup,
     }
     if (entry.build_failed) return nullptr;
     ++renders_;
-    image = engine_.render(entry.id, setup_mesh_[setup], uniforms, width_, height_);
+    image =
+        engine_.render(entry.id, setup_mesh_[setup], uniforms, setups_[setup].width, setups_[setup].height);
     StageTimer store_timer(&StageTimes::cache);
     cache_.store_image(cache_key, *image);
   }
@@ -188,7 +197,8 @@ const Image* RenderStore::submission_render(std::size_t setup, const plan::Pass&
   if (submission_program_ < 0 || setup >= setups_.size()) return nullptr;
   ++renders_;
   submission_extra_ = engine_.render(submission_program_, setup_mesh_[setup],
-                                     plan::pass_uniforms(task_, setups_[setup], pass), width_, height_);
+                                     plan::pass_uniforms(task_, setups_[setup], pass), setups_[setup].width,
+                                     setups_[setup].height);
   return &submission_extra_;
 }
 
@@ -208,15 +218,21 @@ const Image* RenderStore::keep_mistake_render(const MistakeKey& key, Image image
 }
 
 void RenderStore::prepare(std::size_t setup, const plan::Pass& pass) {
-  kept_passes_[setup].try_emplace(
-      pass.name, judge::PassRender{pass, reference_render(setup, pass), Image(), sensitivity(setup, pass)});
+  if (kept_passes_[setup].count(pass.name) != 0) return;
+  const std::vector<float>& sensitivity_pixels = sensitivity(setup, pass);  // may draw the reference
+  reference_render(setup, pass);
+  // The reference moves into the pass, which keeps it from now on (reference_render finds it there).
+  auto drawn = reference_cache_.extract(std::make_pair(setup, pass.name));
+  kept_passes_[setup].emplace(
+      pass.name, judge::PassRender{pass, std::move(drawn.mapped()), Image(), sensitivity_pixels});
 }
 
 judge::PassRender RenderStore::render_submission(int program, std::size_t setup, const plan::Pass& pass,
                                                  const std::optional<plan::TermScale>& scale) {
   ++renders_;
   const UniformSet uniforms = plan::pass_uniforms(task_, setups_[setup], pass, scale);
-  Image submission = engine_.render(program, setup_mesh_[setup], uniforms, width_, height_);
+  Image submission =
+      engine_.render(program, setup_mesh_[setup], uniforms, setups_[setup].width, setups_[setup].height);
   prepare(setup, pass);
   auto kept = kept_passes_[setup].find(pass.name);
   judge::PassRender lent = std::move(kept->second);

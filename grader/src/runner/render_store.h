@@ -28,10 +28,12 @@ engine::ProgramSource program_source(const spec::Task& task, std::string vertex,
 
 class RenderStore final : public judge::MistakeRenders {
  public:
-  // \param engine     draws; must outlive the store
-  // \param cache_dir  where renders of the grader's own programs are kept; empty: nowhere
-  RenderStore(const spec::Task& task, engine::Engine& engine, std::vector<plan::Setup> setups, int width,
-              int height, const std::string& cache_dir);
+  // \param engine      draws; must outlive the store
+  // \param setups      each drawn at its own size (plan::Setup::width, height)
+  // \param resolution  the size the task is graded at (the task's, or the command line's)
+  // \param cache_dir   where renders of the grader's own programs are kept; empty: nowhere
+  RenderStore(const spec::Task& task, engine::Engine& engine, std::vector<plan::Setup> setups, int resolution,
+              const std::string& cache_dir);
 
   // Uploads each scene's mesh, once per distinct description. The error names the scene.
   Result<void> load_meshes();
@@ -39,7 +41,7 @@ class RenderStore final : public judge::MistakeRenders {
   void set_reference(int program, std::string sources);
 
   const std::vector<plan::Setup>& setups() const { return setups_; }
-  int width() const { return width_; }
+  int resolution() const { return resolution_; }
   const RenderCache& cache() const { return cache_; }
   // The engine's description, as reports name the renderer.
   const std::string& renderer() const { return renderer_; }
@@ -82,12 +84,13 @@ class RenderStore final : public judge::MistakeRenders {
   engine::Engine& engine_;
   std::string renderer_;  // the engine's description, part of every cache key
   std::vector<plan::Setup> setups_;
-  int width_, height_;
+  int resolution_;
   RenderCache cache_;
   int reference_program_ = -1;
   std::string reference_sources_;
   std::vector<int> setup_mesh_;           // engine mesh per setup
   std::map<int, std::string> mesh_hash_;  // engine mesh -> content hash
+  // The reference's renders not (or no longer) held by a prepared pass in kept_passes_.
   std::map<std::pair<std::size_t, std::string>, Image> reference_cache_;
   std::map<std::pair<std::size_t, std::string>, std::vector<float>> sensitivity_cache_;
   // Per setup, the passes judged so far (reference, sensitivity and what the judge derives from

@@ -1,7 +1,5 @@
 #include "runner/session.h"
 
-#include <malloc.h>
-
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
@@ -9,6 +7,7 @@
 #include <optional>
 #include <set>
 
+#include "core/heap.h"
 #include "core/score.h"
 #include "core/stage_times.h"
 #include "frontend/frontend.h"
@@ -24,16 +23,6 @@ namespace grader::runner {
 namespace {
 
 namespace fs = std::filesystem;
-
-// glibc hands llvmpipe's per-draw memory back after every draw and faults it in again;
-// keeping it makes draws ~3x faster (docs/platform.md section 5).
-void tune_malloc() {
-  static std::once_flag once;
-  std::call_once(once, [] {
-    mallopt(M_TRIM_THRESHOLD, 256 << 20);
-    mallopt(M_MMAP_THRESHOLD, 64 << 20);
-  });
-}
 
 std::vector<Diagnostic> driver_diagnostics(const engine::ProgramBuild& build, const std::string& vertex_name,
                                            const std::string& fragment_name) {
@@ -117,7 +106,7 @@ struct Session::Grading {
 };
 
 Result<std::unique_ptr<Session>> Session::open(const spec::Task& task, const CheckOptions& options) {
-  tune_malloc();
+  tune_heap();  // core/heap.h: llvmpipe's per-draw memory kept, huge pages
   std::unique_ptr<Session> session(new Session(task, options));
   session->task_digest_ = task_digest(task);
   const int size = options.resolution > 0 ? options.resolution : task.resolution;
@@ -129,9 +118,8 @@ Result<std::unique_ptr<Session>> Session::open(const spec::Task& task, const Che
     return fail("no rendering backend: " + std::string(engine::backend_name(options.backend)) + ": " +
                 engine.error().message);
   session->engine_ = std::move(*engine);
-  session->store_ =
-      std::make_unique<RenderStore>(session->task_, *session->engine_,
-                                    plan::setups(session->task_, size, size), size, size, options.cache_dir);
+  session->store_ = std::make_unique<RenderStore>(
+      session->task_, *session->engine_, plan::setups(session->task_, size, size), size, options.cache_dir);
   session->store_->cache().trim(RenderCache::default_max_bytes());
   if (auto built = session->build_reference(); !built) return std::unexpected(built.error());
   if (auto meshes = session->store_->load_meshes(); !meshes) return std::unexpected(meshes.error());
@@ -424,15 +412,16 @@ Report Session::report_of(Grading& g) const {
   if (s.folder.empty()) report.submission_files = {s.vertex_path, s.fragment_path};
   report.task_digest = task_digest_;
   report.renderer = renderer();
-  report.resolution = store_->width();
+  report.resolution = store_->resolution();
   report.verdict = g.verdict;
   report.diagnostics = std::move(g.diagnostics);
   report.sources = std::move(g.files);
   report.imaged_setups = std::move(g.imaged_setups);
   if (g.judgement) {
     const judge::Judgement& judgement = *g.judgement;
-    for (const judge::SetupJudgement& setup : g.setups) {
-      SceneReport scene{setup.name, {}, spec::describe_setup(task_, setup.name)};
+    for (std::size_t i = 0; i < g.setups.size(); ++i) {
+      const judge::SetupJudgement& setup = g.setups[i];
+      SceneReport scene{setup.name, {}, spec::describe_setup(task_, setup.name), store_->setups()[i].width};
       for (const judge::TermCheck& check : setup.terms) {
         // A term the whole judgement clears (wrong only together with a term wrong alone
         // elsewhere) is not listed as wrong in any scene either.

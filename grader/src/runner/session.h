@@ -29,7 +29,7 @@ class Session {
   const std::string& renderer() const { return store_->renderer(); }
   const RenderCache& cache() const { return store_->cache(); }
   const std::vector<plan::Setup>& setups() const { return store_->setups(); }
-  int resolution() const { return store_->width(); }
+  int resolution() const { return store_->resolution(); }
   const Image& reference_render(std::size_t setup, const plan::Pass& pass) {
     return store_->reference_render(setup, pass);
   }

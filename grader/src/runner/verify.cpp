@@ -178,7 +178,6 @@ Result<TaskVerification> verify_task(const spec::Task& whole_task, const std::ve
   // agrees with it.
   {
     std::map<std::size_t, scene::Mesh> meshes;
-    const int size = (*session)->resolution();
     for (std::size_t s = 0; s < (*session)->setups().size(); ++s) {
       const plan::Setup& setup = (*session)->setups()[s];
       auto mesh = meshes.find(setup.scene);
@@ -189,8 +188,8 @@ Result<TaskVerification> verify_task(const spec::Task& whole_task, const std::ve
       }
       for (const plan::Pass& pass : plan::standard_passes(task)) {
         const Image& reference = (*session)->reference_render(s, pass);
-        const std::optional<Image> expected =
-            oracle::render(task, mesh->second, plan::pass_state(task, setup, pass), size, size);
+        const std::optional<Image> expected = oracle::render(
+            task, mesh->second, plan::pass_state(task, setup, pass), setup.width, setup.height);
         // The same tolerance the grader judges submissions with, sensitivity included.
         const spec::JudgedTerm* judged =
             pass.kind == plan::PassKind::isolated ? task.judged(pass.terms.front()) : nullptr;

@@ -17,6 +17,11 @@ namespace grader::spec {
 // a --resolution or --memory-mb a person gives.
 std::string memory_problem(const Task& task, int resolution, std::size_t memory_bytes);
 
+// The size in pixels (square) a scene is drawn at when the task is graded at `resolution`: the
+// scene's own resolution scaled by resolution / task.resolution (rounded, at least 16), or
+// `resolution` itself for a scene without one.
+int scene_resolution(const Task& task, const Scene& scene, int resolution);
+
 // The text of a TOML file a person wrote (a mistake.toml, an expect.toml): read as
 // read_input_file reads (a regular file, at most 1 MiB), and refused when it is nested deeper
 // than the TOML reader can follow (a dotted key of thousands of parts overflows its stack).

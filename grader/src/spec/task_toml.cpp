@@ -606,8 +606,9 @@ Task read_task(const Reader& r, const toml::table& root) {
   std::set<std::string> scene_names;
   for (const toml::node& node : *scenes) {
     const toml::table& t = r.table(node, "a scene");
-    r.only_keys(t, "a scene",
-                {"name", "mesh", "model", "camera", "material", "lights", "description", "hard"});
+    r.only_keys(
+        t, "a scene",
+        {"name", "mesh", "model", "camera", "material", "lights", "description", "hard", "resolution"});
     Scene scene;
     scene.where = r.where(node);
     scene.name = r.string(required(r, t, "name", "a scene"), "scene name");
@@ -620,6 +621,8 @@ Task read_task(const Reader& r, const toml::table& root) {
     if (auto* n = t.get("description"))
       scene.description = r.string(*n, "scene '" + scene.name + "'.description");
     if (auto* n = t.get("hard")) scene.hard = r.boolean(*n, "scene '" + scene.name + "'.hard");
+    if (auto* n = t.get("resolution"))
+      scene.resolution = r.integer_in(*n, "scene '" + scene.name + "'.resolution", 16, 2048);
     const toml::node& light_names = required(r, t, "lights", "scene '" + scene.name + "'");
     scene.lights = r.strings(light_names, "scene lights");
     if (scene.lights.empty()) r.error(light_names, "a scene needs at least one light setup");
@@ -828,21 +831,37 @@ const LightSetup* Task::light(const std::string& light_name) const {
   return nullptr;
 }
 
+int scene_resolution(const Task& task, const Scene& scene, int resolution) {
+  if (scene.resolution <= 0 || task.resolution <= 0) return resolution;
+  if (resolution == task.resolution) return scene.resolution;
+  const double scaled = static_cast<double>(scene.resolution) * resolution / task.resolution;
+  return std::max(16, static_cast<int>(std::lround(scaled)));
+}
+
+namespace {
+
+// The memory grading needs at `resolution`: every setup's renders at its scene's size.
+std::size_t grading_bytes(const Task& task, int resolution) {
+  std::size_t pixels = 0;
+  for (const Scene& scene : task.scenes) {
+    const auto side = static_cast<std::size_t>(scene_resolution(task, scene, resolution));
+    pixels += scene.lights.size() * side * side;
+  }
+  return kBaseGradingBytes + pixels * kBytesPerPixelAndSetup;
+}
+
+}  // namespace
+
 std::string memory_problem(const Task& task, int resolution, std::size_t memory_bytes) {
   if (memory_bytes == 0) return "";
   std::size_t setups = 0;
   for (const Scene& scene : task.scenes) setups += scene.lights.size();
   if (setups == 0 || resolution <= 0) return "";
-  const auto pixels = static_cast<std::size_t>(resolution) * static_cast<std::size_t>(resolution);
-  const std::size_t needed = kBaseGradingBytes + setups * pixels * kBytesPerPixelAndSetup;
+  const std::size_t needed = grading_bytes(task, resolution);
   if (needed <= memory_bytes) return "";
   // The largest resolution (a multiple of 16) whose renders fit.
-  int fits = 0;
-  if (memory_bytes > kBaseGradingBytes) {
-    const double room = static_cast<double>(memory_bytes - kBaseGradingBytes) /
-                        static_cast<double>(setups * kBytesPerPixelAndSetup);
-    fits = static_cast<int>(std::sqrt(room)) / 16 * 16;
-  }
+  int fits = resolution / 16 * 16;
+  while (fits >= 16 && grading_bytes(task, fits) > memory_bytes) fits -= 16;
   return "grading " + std::to_string(setups) + " scene x light setups at " + std::to_string(resolution) +
          " px needs about " + std::to_string(needed >> 20) + " MB of memory, more than the " +
          std::to_string(memory_bytes >> 20) + " MB a grading process may use" +
