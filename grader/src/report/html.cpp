@@ -196,17 +196,17 @@ std::string image(const std::string& path, const std::string& alt, const char* c
 }
 
 // One pass of one setup: the swap control, reference, submission and heat map side by side.
-// `heading`: its title's level, one below the section it is in ("h3", "h4"). `readout`: the
+// `names_setup`: the title says which scene and light already (else the pictures' alt text adds
+// it). `heading`: its title's level, one below the section it is in ("h3", "h4"). `readout`: the
 // row reads its pixels out under the pointer (its pixels script was written beside it).
 std::string pass_row(const spec::SetupName& setup, const std::string& pass, const std::string& title,
-                     const std::string& ring, const char* heading, bool readout = false) {
+                     bool names_setup, const std::string& ring, const char* heading, bool readout = false) {
   const std::string reference = image_path(setup, pass, "reference");
   const std::string submission = image_path(setup, pass, "submission");
   const std::string difference = image_path(setup, pass, "difference");
   // What each picture is, for those who cannot see it: which of the three, the pass, the setup.
-  const std::string what = title.find("scene ") == std::string::npos
-                               ? title + ", scene " + setup.scene + " under light " + setup.light
-                               : title;
+  const std::string what =
+      names_setup ? title : title + ", scene " + setup.scene + " under light " + setup.light;
   std::ostringstream out;
   // The reference, then yours with the control that shows the reference in its place (no second
   // copy of the reference), then the heat map.
@@ -260,6 +260,7 @@ bool is_lighting_term(const std::string& term) {
 // Findings with the same code and words (a mistake that makes several terms wrong) as one.
 std::string findings_section(const Report& report) {
   std::ostringstream out;
+  const std::vector<std::pair<spec::SetupName, std::string>> readouts = readout_passes(report.findings);
   std::vector<bool> shown(report.findings.size(), false);
   std::size_t count = 0;
   for (std::size_t i = 0; i < report.findings.size(); ++i) {
@@ -308,14 +309,17 @@ std::string findings_section(const Report& report) {
       out << ".</p>\n";
       if (!imaged(report, g->scene)) continue;
       const std::string ring = marker(*g, setup_resolution(report, g->scene));
-      const bool readout = g->severity == Severity::error;  // their pixels are written (runner/session.cpp)
+      // The passes whose pixels the session wrote (report::readout_passes) offer the readout.
+      auto readout = [&](const std::string& pass) {
+        return std::find(readouts.begin(), readouts.end(), std::pair{g->scene, pass}) != readouts.end();
+      };
       if (std::find(full_rows.begin(), full_rows.end(), g->scene) == full_rows.end()) {
         full_rows.push_back(g->scene);
-        out << pass_row(g->scene, "full", "The whole picture, " + scene_words(report, g->scene), ring, "h4",
-                        readout);
+        out << pass_row(g->scene, "full", "The whole picture, " + scene_words(report, g->scene), true, ring,
+                        "h4", readout("full"));
       }
       if (is_lighting_term(term))
-        out << pass_row(g->scene, term, "The " + term + " term alone", ring, "h4", readout);
+        out << pass_row(g->scene, term, "The " + term + " term alone", false, ring, "h4", readout(term));
     }
     out << "</article>\n";
   }
@@ -421,7 +425,7 @@ std::string gallery_section(const Report& report) {
         setup, "full",
         scene_words(report, setup) +
             (wrong.empty() ? std::string(": every term within tolerance here") : ": wrong here: " + wrong),
-        "", "h3");
+        true, "", "h3");
   }
   out << "</section>\n";
   return out.str();

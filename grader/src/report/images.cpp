@@ -155,6 +155,21 @@ std::string pixel_data_key(const spec::SetupName& setup, const std::string& pass
   return setup_folder(setup) + "/" + file_name(pass);
 }
 
+std::vector<std::pair<spec::SetupName, std::string>> readout_passes(const std::vector<Finding>& findings) {
+  std::vector<std::pair<spec::SetupName, std::string>> out;
+  auto add = [&](const spec::SetupName& setup, const std::string& pass) {
+    const std::pair<spec::SetupName, std::string> item{setup, pass};
+    if (std::find(out.begin(), out.end(), item) == out.end()) out.push_back(item);
+  };
+  for (const Finding& finding : findings) {
+    if (finding.severity != Severity::error || finding.scene.empty()) continue;
+    add(finding.scene, "full");
+    if (finding.term && *finding.term != spec::Term::geometry)
+      add(finding.scene, spec::term_name(*finding.term));
+  }
+  return out;
+}
+
 std::string pixel_data_path(const spec::SetupName& setup, const std::string& pass) {
   return pixel_data_key(setup, pass) + "_pixels.js";
 }

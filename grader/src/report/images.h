@@ -37,6 +37,12 @@ struct ImageOptions {
 std::string pixel_data_path(const spec::SetupName& setup, const std::string& pass);
 std::string pixel_data_key(const spec::SetupName& setup, const std::string& pass);
 
+// The passes whose pixels a report reads out under the pointer, from its findings: for each
+// error finding with a scene, that setup's whole picture and, for a lighting term, the term
+// alone (what the HTML's findings show). The session writes their pixel scripts and the page
+// offers the readout on exactly these.
+std::vector<std::pair<spec::SetupName, std::string>> readout_passes(const std::vector<Finding>& findings);
+
 // For each setup and pass: the reference and the submission (PNG, clamped as a display shows
 // them), the difference heat map of the comparison that judged it (difference_heat_map) and
 // the tolerance image (tolerance_picture); with `exr`, the renders and the tolerance as float

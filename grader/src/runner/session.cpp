@@ -61,23 +61,6 @@ report::ImageOptions shown_images(const judge::Judgement& judgement, const std::
   return out;
 }
 
-// The passes the error findings show (report/html.cpp: the setup's whole picture and the term
-// alone), whose pixels the page reads out under the pointer.
-std::vector<std::pair<spec::SetupName, std::string>> readout_passes(const std::vector<Finding>& findings) {
-  std::vector<std::pair<spec::SetupName, std::string>> out;
-  auto add = [&](const spec::SetupName& setup, const std::string& pass) {
-    const std::pair<spec::SetupName, std::string> item{setup, pass};
-    if (std::find(out.begin(), out.end(), item) == out.end()) out.push_back(item);
-  };
-  for (const Finding& finding : findings) {
-    if (finding.severity != Severity::error || finding.scene.empty()) continue;
-    add(finding.scene, "full");
-    if (finding.term && *finding.term != spec::Term::geometry)
-      add(finding.scene, spec::term_name(*finding.term));
-  }
-  return out;
-}
-
 }  // namespace
 
 struct Session::Grading {
@@ -392,7 +375,7 @@ bool Session::write_images(Grading& g) {
   if (options_.images == CheckOptions::Images::shown)
     images = shown_images(*g.judgement, g.findings, g.setups);
   images.exr = options_.exr;
-  images.readout = readout_passes(g.findings);
+  images.readout = report::readout_passes(g.findings);
   if (auto written = report::write_renders(g.out_dir, task_, g.renders, g.setups, images); !written) {
     Finding f;
     f.severity = Severity::warning;
