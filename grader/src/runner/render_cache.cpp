@@ -82,26 +82,36 @@ std::string RenderCache::path(const CacheKey& key, const char* kind) const {
   return dir_ + "/" + hex.substr(0, 2) + "/" + hex + "." + kind;
 }
 
-std::optional<std::string> RenderCache::read(const CacheKey& key, const char* kind) const {
+std::optional<RenderCache::OpenEntry> RenderCache::open(const CacheKey& key, const char* kind) const {
   if (!enabled()) return std::nullopt;
-  const std::string file = path(key, kind);
-  // Read in one go into a string of the file's size: a stream copied into a string grows its
-  // buffer by doubling and copies it again, which costs memory a check touches for nothing.
-  std::ifstream in(file, std::ios::binary | std::ios::ate);
-  const std::streamoff size = in ? static_cast<std::streamoff>(in.tellg()) : -1;
+  OpenEntry entry{std::ifstream(), path(key, kind), 0};
+  entry.in.open(entry.file, std::ios::binary | std::ios::ate);
+  const std::streamoff size = entry.in ? static_cast<std::streamoff>(entry.in.tellg()) : -1;
   if (size < 0) {
     ++misses_;
     return std::nullopt;
   }
-  std::string bytes(static_cast<std::size_t>(size), '\0');
-  in.seekg(0);
-  in.read(bytes.data(), static_cast<std::streamsize>(size));
-  if (!in) {
+  entry.size = static_cast<std::size_t>(size);
+  entry.in.seekg(0);
+  return entry;
+}
+
+void RenderCache::touch(const std::string& file) {
+  std::error_code ec;
+  fs::last_write_time(file, fs::file_time_type::clock::now(), ec);
+}
+
+std::optional<std::string> RenderCache::read(const CacheKey& key, const char* kind) const {
+  std::optional<OpenEntry> entry = open(key, kind);
+  if (!entry) return std::nullopt;
+  // Read in one go into a string of the file's size: a stream copied into a string grows its
+  // buffer by doubling and copies it again, which costs memory a check touches for nothing.
+  std::string bytes(entry->size, '\0');
+  if (!entry->in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()))) {
     ++misses_;
     return std::nullopt;
   }
-  std::error_code ec;
-  fs::last_write_time(file, fs::file_time_type::clock::now(), ec);  // used now: trimmed last
+  touch(entry->file);
   return bytes;
 }
 
@@ -171,27 +181,29 @@ void RenderCache::write(const CacheKey& key, const char* kind, const std::string
 }
 
 std::optional<Image> RenderCache::load_image(const CacheKey& key) const {
-  const std::optional<std::string> bytes = read(key, "image");
-  if (!bytes) return std::nullopt;
+  // Straight into the image's own pixels: no copy of the file in between.
+  std::optional<OpenEntry> entry = open(key, "image");
+  if (!entry) return std::nullopt;
+  char magic[sizeof kMagic];
   std::int32_t size[2];
-  const std::size_t header = sizeof kMagic + sizeof size;
-  if (bytes->size() < header || std::memcmp(bytes->data(), kMagic, sizeof kMagic) != 0) {
-    ++misses_;
-    return std::nullopt;
-  }
-  std::memcpy(size, bytes->data() + sizeof kMagic, sizeof size);
-  if (size[0] <= 0 || size[1] <= 0 || size[0] > 8192 || size[1] > 8192) {
+  const std::size_t header = sizeof magic + sizeof size;
+  if (entry->size < header || !entry->in.read(magic, sizeof magic) ||
+      !entry->in.read(reinterpret_cast<char*>(size), sizeof size) ||
+      std::memcmp(magic, kMagic, sizeof kMagic) != 0 || size[0] <= 0 || size[1] <= 0 || size[0] > 8192 ||
+      size[1] > 8192) {
     ++misses_;
     return std::nullopt;
   }
   Image image(size[0], size[1]);
   const std::size_t colour = image.rgba.size() * sizeof(float);
-  if (bytes->size() != header + colour + image.covered.size()) {
+  if (entry->size != header + colour + image.covered.size() ||
+      !entry->in.read(reinterpret_cast<char*>(image.rgba.data()), static_cast<std::streamsize>(colour)) ||
+      !entry->in.read(reinterpret_cast<char*>(image.covered.data()),
+                      static_cast<std::streamsize>(image.covered.size()))) {
     ++misses_;  // damaged or cut short: render again
     return std::nullopt;
   }
-  std::memcpy(image.rgba.data(), bytes->data() + header, colour);
-  std::memcpy(image.covered.data(), bytes->data() + header + colour, image.covered.size());
+  touch(entry->file);
   ++hits_;
   return image;
 }

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstdint>
+#include <fstream>
 #include <optional>
 #include <string>
 #include <vector>
@@ -57,6 +58,15 @@ class RenderCache {
 
  private:
   std::string path(const CacheKey& key, const char* kind) const;
+  // An entry's file opened at its start, with its size; nothing when it is absent (a miss).
+  struct OpenEntry {
+    std::ifstream in;
+    std::string file;
+    std::size_t size = 0;
+  };
+  std::optional<OpenEntry> open(const CacheKey& key, const char* kind) const;
+  // Marks an entry read in full as used now, so that trim() drops it last.
+  static void touch(const std::string& file);
   std::optional<std::string> read(const CacheKey& key, const char* kind) const;
   void write(const CacheKey& key, const char* kind, const std::string& bytes) const;
 

@@ -81,7 +81,7 @@ Image RenderStore::render_ours(int program, const std::string& sources, std::siz
   const plan::Setup& size = setups_[setup];
   if (std::optional<Image> cached = cache_.load_image(key);
       cached && cached->width == size.width && cached->height == size.height)
-    return *cached;
+    return std::move(*cached);
   load_timer.stop();
   ++renders_;
   Image image = engine_.render(program, setup_mesh_[setup], uniforms, size.width, size.height);
