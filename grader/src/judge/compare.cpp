@@ -6,17 +6,20 @@
 namespace grader::judge {
 namespace {
 
-float read(float value, ValueMode mode) {
+// The per-pixel helpers below are forced inline: GCC at -O2 called them, and the calls were a
+// third of the comparison's time (perf, phong, a class).
+[[gnu::always_inline]] inline float read(float value, ValueMode mode) {
   if (mode == ValueMode::display) return std::clamp(value, 0.0f, 1.0f);
   return std::min(value, 1.0f);
 }
 
-bool finite_rgb(const Image& image, std::size_t pixel) {
+[[gnu::always_inline]] inline bool finite_rgb(const Image& image, std::size_t pixel) {
   const float* p = &image.rgba[pixel * 4];
   return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]);
 }
 
-std::array<float, 3> value_at(const Image& image, const Image* base, std::size_t pixel, ValueMode mode) {
+[[gnu::always_inline]] inline std::array<float, 3> value_at(const Image& image, const Image* base,
+                                                            std::size_t pixel, ValueMode mode) {
   std::array<float, 3> out;
   for (std::size_t c = 0; c < 3; ++c) {
     // The base is taken away before the display's clamp: a picture that saturates with the
@@ -28,7 +31,8 @@ std::array<float, 3> value_at(const Image& image, const Image* base, std::size_t
   return out;
 }
 
-float max_channel_difference(const std::array<float, 3>& a, const std::array<float, 3>& b) {
+[[gnu::always_inline]] inline float max_channel_difference(const std::array<float, 3>& a,
+                                                           const std::array<float, 3>& b) {
   return std::max({std::abs(a[0] - b[0]), std::abs(a[1] - b[1]), std::abs(a[2] - b[2])});
 }
 
