@@ -16,6 +16,10 @@ namespace {
 
 std::atomic<bool> huge_pages{false};
 
+constexpr int kTrimThreshold = 256 << 20;  // freed memory kept, up to this much
+// Freed at once, the reserve must stay in the heap, which it does only below the threshold.
+static_assert(kHugeHeapBytes < static_cast<std::size_t>(kTrimThreshold));
+
 bool huge_pages_wanted() {
   const char* value = std::getenv("GRADER_HUGE_PAGES");
   return value == nullptr || std::strcmp(value, "0") != 0;
@@ -51,8 +55,8 @@ bool reserve_huge_heap() {
 void tune_heap() {
   static std::once_flag once;
   std::call_once(once, [] {
-    mallopt(M_TRIM_THRESHOLD, 256 << 20);  // keep up to 256 MiB of freed memory
-    mallopt(M_MMAP_THRESHOLD, 64 << 20);   // serve blocks below 64 MiB from the heap
+    mallopt(M_TRIM_THRESHOLD, kTrimThreshold);
+    mallopt(M_MMAP_THRESHOLD, 64 << 20);  // serve blocks below 64 MiB from the heap
     if (huge_pages_wanted()) huge_pages = reserve_huge_heap();
   });
 }

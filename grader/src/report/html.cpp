@@ -236,20 +236,26 @@ bool imaged(const Report& report, const spec::SetupName& setup) {
          report.imaged_setups.end();
 }
 
+// The report's entry for a setup, or nullptr.
+const SceneReport* scene_of(const Report& report, const spec::SetupName& setup) {
+  for (const SceneReport& scene : report.scenes)
+    if (scene.name == setup) return &scene;
+  return nullptr;
+}
+
 // "scene sphere under light back (a rotated sphere; light: from behind ...)": the task file's
 // words for it when it has them.
 std::string scene_words(const Report& report, const spec::SetupName& setup) {
   std::string words = "scene " + setup.scene + " under light " + setup.light;
-  for (const SceneReport& scene : report.scenes)
-    if (scene.name == setup && !scene.description.empty()) words += " (" + scene.description + ")";
+  const SceneReport* scene = scene_of(report, setup);
+  if (scene && !scene->description.empty()) words += " (" + scene->description + ")";
   return words;
 }
 
 // The size of a setup's pictures: its scene's own, or the report's.
 int setup_resolution(const Report& report, const spec::SetupName& setup) {
-  for (const SceneReport& scene : report.scenes)
-    if (scene.name == setup && scene.resolution > 0) return scene.resolution;
-  return report.resolution;
+  const SceneReport* scene = scene_of(report, setup);
+  return scene && scene->resolution > 0 ? scene->resolution : report.resolution;
 }
 
 bool is_lighting_term(const std::string& term) {
@@ -415,12 +421,11 @@ std::string gallery_section(const Report& report) {
   out << "<section id=\"scenes\">\n<h2>Every scene</h2>\n";
   for (const spec::SetupName& setup : report.imaged_setups) {
     std::string wrong;
-    for (const SceneReport& scene : report.scenes)
-      if (scene.name == setup)
-        for (spec::Term term : scene.wrong) {
-          if (!wrong.empty()) wrong += ", ";
-          wrong += spec::term_name(term);
-        }
+    if (const SceneReport* scene = scene_of(report, setup))
+      for (spec::Term term : scene->wrong) {
+        if (!wrong.empty()) wrong += ", ";
+        wrong += spec::term_name(term);
+      }
     out << pass_row(
         setup, "full",
         scene_words(report, setup) +

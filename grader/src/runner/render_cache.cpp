@@ -101,20 +101,6 @@ void RenderCache::touch(const std::string& file) {
   fs::last_write_time(file, fs::file_time_type::clock::now(), ec);
 }
 
-std::optional<std::string> RenderCache::read(const CacheKey& key, const char* kind) const {
-  std::optional<OpenEntry> entry = open(key, kind);
-  if (!entry) return std::nullopt;
-  // Read in one go into a string of the file's size: a stream copied into a string grows its
-  // buffer by doubling and copies it again, which costs memory a check touches for nothing.
-  std::string bytes(entry->size, '\0');
-  if (!entry->in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()))) {
-    ++misses_;
-    return std::nullopt;
-  }
-  touch(entry->file);
-  return bytes;
-}
-
 std::uintmax_t RenderCache::default_max_bytes() {
   if (const char* mb = std::getenv("GRADER_CACHE_MAX_MB"); mb && *mb) {
     char* end = nullptr;
@@ -218,15 +204,22 @@ void RenderCache::store_image(const CacheKey& key, const Image& image) const {
 }
 
 std::optional<std::vector<float>> RenderCache::load_floats(const CacheKey& key) const {
-  const std::optional<std::string> bytes = read(key, "floats");
-  if (!bytes) return std::nullopt;
-  if (bytes->size() < sizeof kMagic || std::memcmp(bytes->data(), kMagic, sizeof kMagic) != 0 ||
-      (bytes->size() - sizeof kMagic) % sizeof(float) != 0) {
+  // Straight into the values, as load_image does.
+  std::optional<OpenEntry> entry = open(key, "floats");
+  if (!entry) return std::nullopt;
+  char magic[sizeof kMagic];
+  if (entry->size < sizeof magic || (entry->size - sizeof magic) % sizeof(float) != 0 ||
+      !entry->in.read(magic, sizeof magic) || std::memcmp(magic, kMagic, sizeof kMagic) != 0) {
     ++misses_;
     return std::nullopt;
   }
-  std::vector<float> values((bytes->size() - sizeof kMagic) / sizeof(float));
-  std::memcpy(values.data(), bytes->data() + sizeof kMagic, values.size() * sizeof(float));
+  std::vector<float> values((entry->size - sizeof magic) / sizeof(float));
+  if (!entry->in.read(reinterpret_cast<char*>(values.data()),
+                      static_cast<std::streamsize>(values.size() * sizeof(float)))) {
+    ++misses_;
+    return std::nullopt;
+  }
+  touch(entry->file);
   ++hits_;
   return values;
 }

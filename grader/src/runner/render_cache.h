@@ -67,7 +67,6 @@ class RenderCache {
   std::optional<OpenEntry> open(const CacheKey& key, const char* kind) const;
   // Marks an entry read in full as used now, so that trim() drops it last.
   static void touch(const std::string& file);
-  std::optional<std::string> read(const CacheKey& key, const char* kind) const;
   void write(const CacheKey& key, const char* kind, const std::string& bytes) const;
 
   std::string dir_;

@@ -833,7 +833,6 @@ const LightSetup* Task::light(const std::string& light_name) const {
 
 int scene_resolution(const Task& task, const Scene& scene, int resolution) {
   if (scene.resolution <= 0 || task.resolution <= 0) return resolution;
-  if (resolution == task.resolution) return scene.resolution;
   const double scaled = static_cast<double>(scene.resolution) * resolution / task.resolution;
   return std::max(16, static_cast<int>(std::lround(scaled)));
 }
