@@ -302,7 +302,13 @@ WorkerPool::End Run::go() {
       announced = true;
       if (listener_.stopping) listener_.stopping(in_flight);
     }
-    if (in_flight == 0) break;
+    // Done when no job is in flight and none is left to give out, or no worker is left to take
+    // one. A worker that has no job while jobs are left (its first job could not be written:
+    // it ended before it read it, say on failing to open its session) is still listened to,
+    // so that what it said, or how it ended, decides the run.
+    const bool alive =
+        std::any_of(workers_.begin(), workers_.end(), [](const Worker& w) { return w.pid > 0; });
+    if (in_flight == 0 && (!may_give_out() || !alive)) break;
     std::vector<pollfd> fds;
     for (const Worker& w : workers_) fds.push_back({w.pid > 0 ? w.from_worker : -1, POLLIN, 0});
     poll(fds.data(), fds.size(), 50);
@@ -313,6 +319,7 @@ WorkerPool::End Run::go() {
         end.given_out = next_;
         return end;
       }
+      if (workers_[k].busy_with < 0) assign(workers_[k]);  // a job it could not be given before
     }
   }
   for (Worker& w : workers_) stop_worker(w, false);
