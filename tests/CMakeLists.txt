@@ -57,3 +57,9 @@ foreach(header IN LISTS GRADER_PUBLIC_HEADERS)
     COMMAND ${CMAKE_CXX_COMPILER} -std=c++23 -fsyntax-only -x c++ -I${PROJECT_SOURCE_DIR}/grader/include ${header})
   set_tests_properties(public_header.${header_name} PROPERTIES LABELS unit)
 endforeach()
+
+# glslang's public headers only: glslang 14 and later install nothing else (Debian 13, Ubuntu
+# 24.04), so a private one would build on Debian 12 alone.
+add_test(NAME layers.glslang_public_headers
+  COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/layers/glslang_public_headers.cmake)
+set_tests_properties(layers.glslang_public_headers PROPERTIES LABELS unit)

@@ -129,6 +129,13 @@ TEST(InterfaceCheck, MoreVaryingsThanGlsl330PromisesAreNotDrivable) {
   EXPECT_EQ(find_code(floats, "interface.too_many_varyings"), nullptr) << codes(floats);
   const InterfaceCheck unread = check(vertex_with_varyings(40, "vec4"), fragment_source("", ""));
   EXPECT_EQ(find_code(unread, "interface.too_many_varyings"), nullptr) << codes(unread);
+  // An array counts each element: 16 vec4 and vNormal are 67.
+  std::string vertex = vertex_with_varyings(0, "vec4");
+  vertex.replace(vertex.find("void main() {\n"), 14, "out vec4 vArr[16];\nvoid main() {\n  vArr[3] = vec4(1.0);\n");
+  const InterfaceCheck array = check(vertex, fragment_source("in vec4 vArr[16];\n", " * vArr[3].x"));
+  const Finding* a = find_code(array, "interface.too_many_varyings");
+  ASSERT_NE(a, nullptr) << codes(array);
+  EXPECT_NE(a->message.find("67 numbers"), std::string::npos) << a->message;
 }
 
 TEST(InterfaceCheck, MissingPositionIsNotDrivable) {

@@ -2,14 +2,16 @@
 
 #include <algorithm>
 #include <charconv>
+#include <map>
 #include <mutex>
 #include <regex>
 #include <set>
 #include <sstream>
 
-#include <glslang/Include/Types.h>  // TType::computeNumComponents
 #include <glslang/Public/ResourceLimits.h>
 #include <glslang/Public/ShaderLang.h>
+
+#include "frontend/glsl_syntax.h"
 
 namespace grader::frontend {
 namespace {
@@ -69,6 +71,44 @@ std::string gl_type_name(int gl_type) {
         return hex.str();
       }();
   }
+}
+
+// The floats (or ints) a value of a reflected GL type holds: a vec3 3, a mat3 9.
+int gl_type_components(int gl_type) {
+  switch (gl_type) {
+    case 0x1406: case 0x1404: case 0x1405: case 0x8B56: case 0x140A:  // float int uint bool double
+      return 1;
+    case 0x8B50: case 0x8B53: case 0x8DC6: case 0x8B57: case 0x8FFC:  // vec2 ivec2 uvec2 bvec2 dvec2
+      return 2;
+    case 0x8B51: case 0x8B54: case 0x8DC7: case 0x8B58: case 0x8FFD:  // the same of 3
+      return 3;
+    case 0x8B52: case 0x8B55: case 0x8DC8: case 0x8B59: case 0x8FFE:  // of 4
+      return 4;
+    case 0x8B5A:  // mat2
+      return 4;
+    case 0x8B5B:  // mat3
+      return 9;
+    case 0x8B5C:  // mat4
+      return 16;
+    case 0x8B65: case 0x8B67:  // mat2x3 mat3x2
+      return 6;
+    case 0x8B66: case 0x8B69:  // mat2x4 mat4x2
+      return 8;
+    case 0x8B68: case 0x8B6A:  // mat3x4 mat4x3
+      return 12;
+    default:
+      return 4;  // a type no varying has in GLSL 3.30: counted as one vec4's slot
+  }
+}
+
+// The layout(location = N) of each input of the vertex stage that has one, read from the
+// text (glslang's reflection does not say it in its installed headers).
+std::map<std::string, int> attribute_locations(const std::string& vertex_text) {
+  std::map<std::string, int> out;
+  if (const std::optional<glsl::Syntax> syntax = glsl::Syntax::read(vertex_text, false))
+    for (const glsl::Variable* v : syntax->global_variables())
+      if (v->storage == glsl::Storage::input && v->location >= 0) out[v->name] = v->location;
+  return out;
 }
 
 // A line or column as a compiler reported it (decimal digits), or 0 where it is not one (a
@@ -395,13 +435,13 @@ Analysis analyze(const ShaderFile& vertex, const ShaderFile& fragment) {
     if (name.size() > 3 && name.compare(name.size() - 3, 3, "[0]") == 0) name.resize(name.size() - 3);
     result.uniforms.push_back({name, gl_type_name(u.glDefineType), -1, std::max(u.size, 1)});
   }
+  const std::map<std::string, int> locations = attribute_locations(compiled[0]);
   for (int i = 0; i < program.getNumPipeInputs(); ++i) {
     const glslang::TObjectReflection& in = program.getPipeInput(i);
     if (in.name.rfind("gl_", 0) == 0) continue;
-    int location = -1;
-    if (const glslang::TType* type = in.getType(); type && type->getQualifier().hasLocation())
-      location = static_cast<int>(type->getQualifier().layoutLocation);
-    result.attributes.push_back({in.name, gl_type_name(in.glDefineType), location});
+    const auto location = locations.find(in.name);
+    result.attributes.push_back(
+        {in.name, gl_type_name(in.glDefineType), location == locations.end() ? -1 : location->second});
   }
   for (int i = 0; i < program.getNumPipeOutputs(); ++i) {
     const glslang::TObjectReflection& out = program.getPipeOutput(i);
@@ -425,9 +465,9 @@ Analysis analyze(const ShaderFile& vertex, const ShaderFile& fragment) {
       read.insert(fragment_only.getPipeInput(i).name);
     for (int i = 0; i < vertex_only.getNumPipeOutputs(); ++i) {
       const glslang::TObjectReflection& out = vertex_only.getPipeOutput(i);
-      if (out.name.rfind("gl_", 0) == 0 || out.getType() == nullptr || !read.count(out.name)) continue;
+      if (out.name.rfind("gl_", 0) == 0 || !read.count(out.name)) continue;
       result.varyings.push_back({out.name, gl_type_name(out.glDefineType)});
-      result.varying_components += out.getType()->computeNumComponents();
+      result.varying_components += gl_type_components(out.glDefineType) * std::max(out.size, 1);
     }
   }
   return result;

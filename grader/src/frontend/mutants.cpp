@@ -7,66 +7,17 @@
 #include <set>
 #include <string_view>
 
-#include <glslang/Include/intermediate.h>
-#include <glslang/MachineIndependent/localintermediate.h>
 #include <glslang/Public/ResourceLimits.h>
 #include <glslang/Public/ShaderLang.h>
+
+#include "frontend/glsl_syntax.h"
 
 namespace grader::frontend {
 namespace {
 
-// A mark of the source text: an identifier, a number or one punctuation character. Comments
-// and preprocessor lines are left out.
-struct Token {
-  std::string text;
-  std::size_t offset = 0;
-  bool identifier = false;
-};
-
-std::vector<Token> tokenize(const std::string& s) {
-  std::vector<Token> out;
-  std::size_t i = 0;
-  bool line_start = true;
-  while (i < s.size()) {
-    const char c = s[i];
-    if (c == '\n') {
-      line_start = true;
-      ++i;
-      continue;
-    }
-    if (std::isspace(static_cast<unsigned char>(c))) {
-      ++i;
-      continue;
-    }
-    if (line_start && c == '#') {  // a preprocessor line
-      while (i < s.size() && s[i] != '\n') ++i;
-      continue;
-    }
-    line_start = false;
-    if (c == '/' && i + 1 < s.size() && s[i + 1] == '/') {
-      while (i < s.size() && s[i] != '\n') ++i;
-      continue;
-    }
-    if (c == '/' && i + 1 < s.size() && s[i + 1] == '*') {
-      const std::size_t end = s.find("*/", i + 2);
-      i = end == std::string::npos ? s.size() : end + 2;
-      continue;
-    }
-    const std::size_t start = i;
-    if (std::isalpha(static_cast<unsigned char>(c)) || c == '_') {
-      while (i < s.size() && (std::isalnum(static_cast<unsigned char>(s[i])) || s[i] == '_')) ++i;
-      out.push_back({s.substr(start, i - start), start, true});
-    } else if (std::isdigit(static_cast<unsigned char>(c)) ||
-               (c == '.' && i + 1 < s.size() && std::isdigit(static_cast<unsigned char>(s[i + 1])))) {
-      while (i < s.size() && (std::isalnum(static_cast<unsigned char>(s[i])) || s[i] == '.')) ++i;
-      out.push_back({s.substr(start, i - start), start, false});
-    } else {
-      out.push_back({std::string(1, c), start, false});
-      ++i;
-    }
-  }
-  return out;
-}
+using glsl::Expression;
+using glsl::Storage;
+using glsl::Token;
 
 // A call in the text: the name's token, its parentheses and its arguments' extents.
 struct Call {
@@ -100,30 +51,12 @@ std::optional<Call> call_at(const std::vector<Token>& tokens, std::size_t name_i
   return std::nullopt;
 }
 
-// The call of `name` in the text whose parentheses hold `inside`, the innermost.
-std::optional<Call> innermost_call(const std::vector<Token>& tokens, const std::string& text,
-                                   const char* name, std::size_t inside) {
-  std::optional<Call> best;
-  for (std::size_t t = 0; t < tokens.size(); ++t) {
-    if (!tokens[t].identifier || tokens[t].text != name || tokens[t].offset > inside) continue;
-    std::optional<Call> call = call_at(tokens, t, text);
-    if (call && call->begin < inside && inside < call->end && (!best || call->begin > best->begin))
-      best = call;
-  }
-  return best;
-}
-
-// Offsets of the starts of lines, for glslang's 1-based line and column.
+// Offsets of the starts of lines, for a 1-based line and column.
 struct Lines {
   std::vector<std::size_t> starts{0};
   explicit Lines(const std::string& text) {
     for (std::size_t i = 0; i < text.size(); ++i)
       if (text[i] == '\n') starts.push_back(i + 1);
-  }
-  std::optional<std::size_t> offset(const glslang::TSourceLoc& loc) const {
-    if (loc.line < 1 || loc.column < 1 || static_cast<std::size_t>(loc.line) > starts.size())
-      return std::nullopt;
-    return starts[static_cast<std::size_t>(loc.line - 1)] + static_cast<std::size_t>(loc.column - 1);
   }
   std::pair<int, int> line_column(std::size_t offset) const {
     const auto after = std::upper_bound(starts.begin(), starts.end(), offset);
@@ -132,39 +65,11 @@ struct Lines {
   }
 };
 
-// The location of a subtree's first leaf (a symbol or a constant): glslang places calls and
-// operators elsewhere, but leaves where they are written.
-std::optional<glslang::TSourceLoc> first_leaf(TIntermNode* node) {
-  if (node == nullptr) return std::nullopt;
-  if (node->getAsSymbolNode() || node->getAsConstantUnion()) return node->getLoc();
-  if (auto* b = node->getAsBinaryNode()) return first_leaf(b->getLeft());
-  if (auto* u = node->getAsUnaryNode()) return first_leaf(u->getOperand());
-  if (auto* a = node->getAsAggregate())
-    for (TIntermNode* child : a->getSequence())
-      if (auto found = first_leaf(child)) return found;
-  if (auto* s = node->getAsSelectionNode()) return first_leaf(s->getCondition());
-  return std::nullopt;
-}
-
-const char* call_name(glslang::TOperator op) {
-  switch (op) {
-    case glslang::EOpMax:
-      return "max";
-    case glslang::EOpMin:
-      return "min";
-    case glslang::EOpClamp:
-      return "clamp";
-    case glslang::EOpNormalize:
-      return "normalize";
-    case glslang::EOpReflect:
-      return "reflect";
-    case glslang::EOpPow:
-      return "pow";
-    case glslang::EOpDot:
-      return "dot";
-    default:
-      return nullptr;
-  }
+// The built-in functions whose calls the operators edit.
+bool site_call(const Expression* e) {
+  static const std::set<std::string> names = {"max", "min", "clamp", "normalize", "reflect", "pow", "dot"};
+  return e->kind == Expression::Kind::call && e->callee == Expression::Callee::builtin && !e->constant &&
+         names.contains(e->op);
 }
 
 // An edit of one stage's text.
@@ -193,61 +98,54 @@ std::string negated(const std::string& expression) {
   return simple(expression) ? cat({"-", expression}) : cat({"-(", expression, ")"});
 }
 
-std::string zero_of(const glslang::TType& type) {
-  if (type.isScalar()) return "0.0";
-  return cat({"vec", std::to_string(type.getVectorSize()), "(0.0)"});
+std::string zero_of(const glsl::Type& type) {
+  if (type.scalar()) return "0.0";
+  return cat({"vec", std::to_string(type.rows), "(0.0)"});
 }
 
-// Collects the edits of one stage from its tree.
-class Sites : public glslang::TIntermTraverser {
+// Collects the edits of one stage from its syntax.
+class Sites {
  public:
-  Sites(const std::string& text, const spec::Interface& interface)
-      : text_(text), tokens_(tokenize(text)), lines_(text), interface_(interface) {}
+  Sites(const std::string& text, const glsl::Syntax& syntax, const spec::Interface& interface)
+      : text_(text), syntax_(syntax), interface_(interface) {
+    for (const glsl::Variable* v : syntax.global_variables())
+      if (v->storage == Storage::uniform) uniform_roots_.insert(v->name);
+    // In glslang's order: calls and sums as the walk meets them, then the uniforms' swaps and
+    // constants (they need every uniform the stage reads).
+    glsl::walk(syntax, [&](const Expression* e) {
+      visit(e);
+      return true;
+    });
+    add_uniform_edits();
+  }
 
   std::vector<Edit> edits;
-  std::set<std::string> uniform_roots;  // the uniforms this stage declares and reads
 
-  bool visitAggregate(glslang::TVisit visit, glslang::TIntermAggregate* node) override {
-    if (visit == glslang::EvPreVisit) on_call(node->getOp(), node->getSequence());
-    return true;
-  }
-  bool visitUnary(glslang::TVisit visit, glslang::TIntermUnary* node) override {
-    if (visit == glslang::EvPreVisit) {
-      glslang::TIntermSequence operand;
-      operand.push_back(node->getOperand());
-      on_call(node->getOp(), operand);
+ private:
+  void visit(const Expression* e) {
+    if (site_call(e)) on_call(e);
+    if (e->kind == Expression::Kind::binary && e->op == "+" && e->type.vector()) {
+      summand(e->operands[0], e->type);
+      summand(e->operands[1], e->type);
     }
-    return true;
-  }
-  bool visitBinary(glslang::TVisit visit, glslang::TIntermBinary* node) override {
-    if (visit != glslang::EvPreVisit) return true;
-    const glslang::TOperator op = node->getOp();
-    if ((op == glslang::EOpAdd || op == glslang::EOpAddAssign) && node->getType().isVector()) {
-      if (op == glslang::EOpAdd) summand(node->getLeft());
-      summand(node->getRight());
-    }
-    return true;
-  }
-  void visitSymbol(glslang::TIntermSymbol* node) override {
-    if (node->getQualifier().storage != glslang::EvqUniform) return;
-    uniform_roots.insert(std::string(node->getName().c_str()));
-    uniform_uses_.push_back(node);
+    if (e->kind == Expression::Kind::assignment && e->op == "+=" && e->type.vector())
+      summand(e->operands[1], e->type);
+    if (e->kind == Expression::Kind::identifier && e->variable != nullptr &&
+        e->variable->storage == Storage::uniform)
+      uniform_uses_.push_back(e->begin);
   }
 
-  // Swaps and constants need every uniform this stage reads, so they come after the walk.
   void add_uniform_edits() {
-    for (glslang::TIntermSymbol* symbol : uniform_uses_) {
-      const std::optional<std::size_t> at = lines_.offset(symbol->getLoc());
-      if (!at) continue;
+    for (const std::size_t at : uniform_uses_) {
       const spec::UniformBinding* binding = nullptr;
-      std::size_t end = *at;
+      std::size_t end = at;
       // The longest access written here that the task declares: "lights[1].position", "uKd".
-      for (std::size_t e = *at; e <= text_.size(); ++e) {
+      for (std::size_t e = at; e <= text_.size(); ++e) {
         if (e < text_.size() && (std::isalnum(static_cast<unsigned char>(text_[e])) || text_[e] == '_' ||
                                  text_[e] == '.' || text_[e] == '[' || text_[e] == ']'))
           continue;
-        for (std::size_t cut = e; cut > *at; --cut)
-          if (const spec::UniformBinding* b = interface_.find_name(text_.substr(*at, cut - *at))) {
+        for (std::size_t cut = e; cut > at; --cut)
+          if (const spec::UniformBinding* b = interface_.find_name(text_.substr(at, cut - at))) {
             binding = b;
             end = cut;
             break;
@@ -257,20 +155,19 @@ class Sites : public glslang::TIntermTraverser {
       if (binding == nullptr) continue;
       const spec::RoleInfo& role = spec::role_info(binding->role);
       if (std::string(role.type) == "vec3" || std::string(role.type) == "float")
-        edits.push_back({MutationOperator::uniform_constant, *at, end,
+        edits.push_back({MutationOperator::uniform_constant, at, end,
                          std::string(role.type) == "vec3" ? "vec3(0.5)" : "1.0"});
       for (const spec::UniformBinding& other : interface_.uniforms) {
         if (other.name == binding->name || std::string(spec::role_info(other.role).type) != role.type)
           continue;
         if (!swappable(*binding, other)) continue;
         const std::string root = other.name.substr(0, other.name.find_first_of(".["));
-        if (!uniform_roots.contains(root)) continue;  // the stage does not declare it
-        edits.push_back({MutationOperator::swap_uniform, *at, end, other.name});
+        if (!uniform_roots_.contains(root)) continue;  // the stage does not declare it
+        edits.push_back({MutationOperator::swap_uniform, at, end, other.name});
       }
     }
   }
 
- private:
   // Two roles a student mixes up: coefficients or light intensities of different terms, a
   // light's position and direction, or the same role of two lights.
   static bool swappable(const spec::UniformBinding& a, const spec::UniformBinding& b) {
@@ -291,108 +188,68 @@ class Sites : public glslang::TIntermTraverser {
     return text_.substr(extent.first, extent.second - extent.first);
   }
 
-  void on_call(glslang::TOperator op, const glslang::TIntermSequence& arguments) {
-    const char* name = call_name(op);
-    if (name == nullptr || arguments.empty()) return;
-    const std::optional<glslang::TSourceLoc> leaf = first_leaf(arguments.front());
-    const std::optional<std::size_t> at = leaf ? lines_.offset(*leaf) : std::nullopt;
-    if (!at) return;
-    const std::optional<Call> call = innermost_call(tokens_, text_, name, *at);
-    if (!call || call->arguments.size() != arguments.size()) return;
+  void on_call(const Expression* e) {
+    const std::optional<Call> call = call_at(syntax_.tokens(), e->token, text_);
+    if (!call || call->arguments.size() != e->operands.size()) return;
     const auto& args = call->arguments;
-    switch (op) {
-      case glslang::EOpMax:
-      case glslang::EOpMin:
-        for (std::size_t keep = 0; keep < 2; ++keep)
-          if (arguments[1 - keep]->getAsConstantUnion()) {
-            const std::string kept = piece(args[keep]);
-            edits.push_back({MutationOperator::drop_clamp, call->begin, call->end,
-                             simple(kept) ? kept : cat({"(", kept, ")"})});
-          }
-        break;
-      case glslang::EOpClamp:
-        edits.push_back(
-            {MutationOperator::drop_clamp, call->begin, call->end, cat({"(", piece(args[0]), ")"})});
-        break;
-      case glslang::EOpNormalize:
-        edits.push_back(
-            {MutationOperator::drop_normalize, call->begin, call->end, cat({"(", piece(args[0]), ")"})});
-        break;
-      case glslang::EOpReflect:
-        edits.push_back(
-            {MutationOperator::reflect_sign, args[0].first, args[0].second, negated(piece(args[0]))});
-        edits.push_back(
-            {MutationOperator::negate_vector, args[1].first, args[1].second, negated(piece(args[1]))});
-        break;
-      case glslang::EOpDot:
-        for (const auto& arg : args)
-          edits.push_back({MutationOperator::negate_vector, arg.first, arg.second, negated(piece(arg))});
-        break;
-      case glslang::EOpPow:
-        if (!arguments[1]->getAsConstantUnion())
-          edits.push_back({MutationOperator::replace_exponent, args[1].first, args[1].second, "1.0"});
-        break;
-      default:
-        break;
+    const std::string& name = e->op;
+    if ((name == "max" || name == "min") && args.size() == 2) {
+      for (std::size_t keep = 0; keep < 2; ++keep)
+        if (e->operands[1 - keep]->constant) {
+          const std::string kept = piece(args[keep]);
+          edits.push_back({MutationOperator::drop_clamp, call->begin, call->end,
+                           simple(kept) ? kept : cat({"(", kept, ")"})});
+        }
+    } else if (name == "clamp") {
+      edits.push_back({MutationOperator::drop_clamp, call->begin, call->end, cat({"(", piece(args[0]), ")"})});
+    } else if (name == "normalize") {
+      edits.push_back(
+          {MutationOperator::drop_normalize, call->begin, call->end, cat({"(", piece(args[0]), ")"})});
+    } else if (name == "reflect" && args.size() == 2) {
+      edits.push_back(
+          {MutationOperator::reflect_sign, args[0].first, args[0].second, negated(piece(args[0]))});
+      edits.push_back(
+          {MutationOperator::negate_vector, args[1].first, args[1].second, negated(piece(args[1]))});
+    } else if (name == "dot") {
+      for (const auto& arg : args)
+        edits.push_back({MutationOperator::negate_vector, arg.first, arg.second, negated(piece(arg))});
+    } else if (name == "pow" && args.size() == 2) {
+      if (!e->operands[1]->constant)
+        edits.push_back({MutationOperator::replace_exponent, args[1].first, args[1].second, "1.0"});
     }
   }
 
-  // A symbol added into a vector sum: dropped, doubled, scaled.
-  void summand(TIntermNode* operand) {
-    glslang::TIntermSymbol* symbol = operand->getAsSymbolNode();
-    if (symbol == nullptr) return;
-    const std::optional<std::size_t> at = lines_.offset(symbol->getLoc());
-    const std::string name = symbol->getName().c_str();
-    if (!at || text_.compare(*at, name.size(), name) != 0) return;
-    const std::size_t end = *at + name.size();
-    edits.push_back({MutationOperator::drop_summand, *at, end, zero_of(symbol->getType())});
-    edits.push_back({MutationOperator::term_twice, *at, end, cat({"(2.0 * ", name, ")"})});
+  // A variable added into a vector sum: dropped, doubled, scaled. (An operand of another type
+  // than the sum's is converted first, so it is no longer the variable alone.)
+  void summand(const Expression* operand, const glsl::Type& sum) {
+    if (operand->kind != Expression::Kind::identifier || operand->variable == nullptr || operand->constant ||
+        operand->variable->block_member || operand->type.base != sum.base)
+      return;
+    const std::size_t at = operand->begin, end = operand->end;
+    const std::string& name = operand->op;
+    edits.push_back({MutationOperator::drop_summand, at, end, zero_of(operand->type)});
+    edits.push_back({MutationOperator::term_twice, at, end, cat({"(2.0 * ", name, ")"})});
     for (const char* factor : {"0.9", "0.75"})
-      edits.push_back({MutationOperator::scale_term, *at, end, cat({"(", factor, " * ", name, ")"})});
+      edits.push_back({MutationOperator::scale_term, at, end, cat({"(", factor, " * ", name, ")"})});
   }
 
   const std::string& text_;
-  std::vector<Token> tokens_;
-  Lines lines_;
+  const glsl::Syntax& syntax_;
   const spec::Interface& interface_;
-  std::vector<glslang::TIntermSymbol*> uniform_uses_;
+  std::set<std::string> uniform_roots_;  // the uniforms this stage declares
+  std::vector<std::size_t> uniform_uses_;
 };
 
-// The GLSL name of a float scalar, vector or matrix type; empty for any other.
-std::string glsl_type(const glslang::TType& type) {
-  if (type.getBasicType() != glslang::EbtFloat || type.isArray() || type.isStruct()) return "";
-  if (type.isScalar()) return "float";
-  if (type.isVector()) return cat({"vec", std::to_string(type.getVectorSize())});
-  if (type.isMatrix()) {
-    const std::string c = std::to_string(type.getMatrixCols()), r = std::to_string(type.getMatrixRows());
-    return c == r ? cat({"mat", c}) : cat({"mat", c, "x", r});
-  }
-  return "";
-}
-
-// What the vertex stage offers a computation moved into it: the plain outputs it writes, the
-// uniforms it reads and where the end of its main() is.
+// What the vertex stage offers a computation moved into it: the plain outputs it declares, the
+// uniforms it declares and where the end of its main() is.
 struct VertexStage {
   std::set<std::string> outputs;
-  std::set<std::string> uniforms;       // read in the tree
+  std::set<std::string> uniforms;
   std::set<std::string> names;          // every identifier of the text
   std::optional<std::size_t> main_end;  // the offset of main()'s closing brace
 };
 
-class VertexOutputs : public glslang::TIntermTraverser {
- public:
-  explicit VertexOutputs(VertexStage& stage) : stage_(stage) {}
-  void visitSymbol(glslang::TIntermSymbol* node) override {
-    const glslang::TQualifier& q = node->getQualifier();
-    if (q.storage == glslang::EvqVaryingOut && q.builtIn == glslang::EbvNone && !q.flat &&
-        node->getType().getBasicType() != glslang::EbtBlock)
-      stage_.outputs.insert(node->getName().c_str());
-    if (q.storage == glslang::EvqUniform) stage_.uniforms.insert(node->getName().c_str());
-  }
-
- private:
-  VertexStage& stage_;
-};
+VertexStage vertex_stage_of(const glsl::Syntax& syntax);
 
 // The closing brace of `void main() { ... }`, unless main returns early (then code placed at
 // its end would not always run).
@@ -409,6 +266,20 @@ std::optional<std::size_t> main_end(const std::vector<Token>& tokens) {
     }
   }
   return std::nullopt;
+}
+
+VertexStage vertex_stage_of(const glsl::Syntax& syntax) {
+  VertexStage stage;
+  for (const glsl::Variable* v : syntax.global_variables()) {
+    if (v->storage == Storage::output && !v->builtin && !v->flat && !v->block_member &&
+        v->type.base != glsl::Type::Base::block)
+      stage.outputs.insert(v->name);
+    if (v->storage == Storage::uniform) stage.uniforms.insert(v->name);
+  }
+  for (const Token& t : syntax.tokens())
+    if (t.identifier()) stage.names.insert(t.text);
+  stage.main_end = main_end(syntax.tokens());
+  return stage;
 }
 
 // Where declarations can go that every function sees: after the #version line.
@@ -430,21 +301,14 @@ struct Move {
   std::map<std::string, std::string> uniforms;  // read, with their types
 };
 
-class MoveSites : public glslang::TIntermTraverser {
+class MoveSites {
  public:
-  MoveSites(const std::string& text, const VertexStage& vertex)
-      : text_(text), tokens_(tokenize(text)), lines_(text), vertex_(vertex) {}
+  MoveSites(const std::string& text, const glsl::Syntax& syntax, const VertexStage& vertex)
+      : text_(text), syntax_(syntax), vertex_(vertex) {
+    glsl::walk(syntax, [&](const Expression* e) { return !try_move(e); });
+  }
 
   std::vector<Move> moves;
-
-  bool visitAggregate(glslang::TVisit visit, glslang::TIntermAggregate* node) override {
-    return visit != glslang::EvPreVisit || !try_move(node, node->getOp(), node->getSequence());
-  }
-  bool visitUnary(glslang::TVisit visit, glslang::TIntermUnary* node) override {
-    glslang::TIntermSequence operand;
-    operand.push_back(node->getOperand());
-    return visit != glslang::EvPreVisit || !try_move(node, node->getOp(), operand);
-  }
 
  private:
   struct Reads {
@@ -453,68 +317,78 @@ class MoveSites : public glslang::TIntermTraverser {
   };
 
   // Derivatives and interpolation functions, which the vertex stage does not have.
-  static bool fragment_only(glslang::TOperator op) {
-    return op >= glslang::EOpDPdx && op <= glslang::EOpInterpolateAtVertex;
+  static bool fragment_only(const std::string& name) {
+    return name.starts_with("dFd") || name.starts_with("fwidth") || name.starts_with("interpolateAt");
   }
 
-  bool readable(TIntermNode* node, Reads& reads) const {
-    if (auto* s = node->getAsSymbolNode()) {
-      const glslang::TQualifier& q = s->getQualifier();
-      const std::string name = s->getName().c_str();
-      if (q.storage == glslang::EvqUniform) {
-        const std::string type = glsl_type(s->getType());
-        if (!vertex_.uniforms.contains(name) && (type.empty() || vertex_.names.contains(name))) return false;
-        reads.uniforms[name] = type;
-        return true;
-      }
-      if (q.storage == glslang::EvqVaryingIn && q.builtIn == glslang::EbvNone && !q.flat &&
-          vertex_.outputs.contains(name)) {
-        reads.varying = true;
-        return true;
-      }
-      return false;
-    }
-    if (node->getAsConstantUnion()) return true;
-    if (auto* b = node->getAsBinaryNode()) {
-      if (b->modifiesState()) return false;
-      if (b->getOp() == glslang::EOpVectorSwizzle) return readable(b->getLeft(), reads);
-      return readable(b->getLeft(), reads) && readable(b->getRight(), reads);
-    }
-    if (auto* u = node->getAsUnaryNode())
-      return !u->modifiesState() && !fragment_only(u->getOp()) && readable(u->getOperand(), reads);
-    if (auto* a = node->getAsAggregate()) {
-      const glslang::TOperator op = a->getOp();
-      if (op == glslang::EOpFunctionCall || op == glslang::EOpSequence || op == glslang::EOpNull ||
-          op == glslang::EOpComma || fragment_only(op))
+  bool readable(const Expression* e, Reads& reads) const {
+    if (e->constant) return true;  // glslang holds its value
+    using Kind = Expression::Kind;
+    switch (e->kind) {
+      case Kind::identifier: {
+        const glsl::Variable* v = e->variable;
+        if (v == nullptr) return false;
+        if (v->storage == Storage::uniform) {
+          // A member of a block without an instance name: read where the vertex stage has it.
+          if (v->block_member) return vertex_.uniforms.contains(v->name);
+          const std::string type = v->type.float_name();
+          if (!vertex_.uniforms.contains(v->name) && (type.empty() || vertex_.names.contains(v->name))) return false;
+          reads.uniforms[v->name] = type;
+          return true;
+        }
+        if (v->storage == Storage::input && !v->builtin && !v->flat && !v->block_member &&
+            v->type.base != glsl::Type::Base::block && vertex_.outputs.contains(v->name)) {
+          reads.varying = true;
+          return true;
+        }
         return false;
-      for (TIntermNode* child : a->getSequence())
-        if (!readable(child, reads)) return false;
-      return true;
+      }
+      case Kind::literal:
+        return true;
+      case Kind::member:
+        return readable(e->operands[0], reads);
+      case Kind::index:
+      case Kind::binary:
+        return readable(e->operands[0], reads) && readable(e->operands[1], reads);
+      case Kind::prefix:
+        return e->op != "++" && e->op != "--" && readable(e->operands[0], reads);
+      case Kind::call:
+        if (e->callee == Expression::Callee::function || e->callee == Expression::Callee::method ||
+            (e->callee == Expression::Callee::builtin && fragment_only(e->op)))
+          return false;
+        for (const Expression* a : e->operands)
+          if (!readable(a, reads)) return false;
+        return true;
+      default:  // assignments, ++ and --, ?: and the comma
+        return false;
     }
-    return false;
   }
 
-  bool try_move(glslang::TIntermTyped* node, glslang::TOperator op,
-                const glslang::TIntermSequence& arguments) {
-    const char* name = call_name(op);
-    if (name == nullptr || arguments.empty()) return false;
-    const std::string type = glsl_type(node->getType());
+  bool try_move(const Expression* e) {
+    if (!site_call(e)) return false;
+    const std::string type = e->type.float_name();
     Reads reads;
-    if (type.empty() || !readable(node, reads) || !reads.varying) return false;
-    const std::optional<glslang::TSourceLoc> leaf = first_leaf(arguments.front());
-    const std::optional<std::size_t> at = leaf ? lines_.offset(*leaf) : std::nullopt;
-    if (!at) return false;
-    const std::optional<Call> best = innermost_call(tokens_, text_, name, *at);
-    if (!best || best->arguments.size() != arguments.size()) return false;
-    moves.push_back({best->begin, best->end, type, reads.uniforms});
+    if (type.empty() || !readable(e, reads) || !reads.varying) return false;
+    const std::optional<Call> call = call_at(syntax_.tokens(), e->token, text_);
+    if (!call || call->arguments.size() != e->operands.size()) return false;
+    moves.push_back({call->begin, call->end, type, reads.uniforms});
     return true;  // the outermost: nothing inside it moves alone
   }
 
   const std::string& text_;
-  std::vector<Token> tokens_;
-  Lines lines_;
+  const glsl::Syntax& syntax_;
   const VertexStage& vertex_;
 };
+
+// Whether glslang compiles `text` as a stage of GLSL 3.30 core: the operators edit only texts
+// it accepts.
+bool compiles(const std::string& text, int stage) {
+  glslang::TShader shader(stage == 0 ? EShLangVertex : EShLangFragment);
+  const char* source = text.c_str();
+  const int length = static_cast<int>(text.size());
+  shader.setStringsWithLengths(&source, &length, 1);
+  return shader.parse(GetDefaultResources(), 330, ECoreProfile, false, false, EShMsgDefault);
+}
 
 }  // namespace
 
@@ -567,21 +441,15 @@ std::vector<Mutant> generate_mutants(const ShaderFile& vertex, const ShaderFile&
   init_glslang();
   std::vector<Mutant> out;
   std::set<std::string> seen;
-  // The texts as parsed; a move changes both, the vertex stage's as parsed in the first round.
+  // The texts as compiled; a move changes both, the vertex stage's as read in the first round.
   const std::string texts[2] = {without_line_directives(vertex.text), without_line_directives(fragment.text)};
   VertexStage vertex_stage;
   for (int stage = 0; stage < 2; ++stage) {
     const std::string& text = texts[stage];
-    glslang::TShader shader(stage == 0 ? EShLangVertex : EShLangFragment);
-    const char* source = text.c_str();
-    const int length = static_cast<int>(text.size());
-    shader.setStringsWithLengths(&source, &length, 1);
-    if (!shader.parse(GetDefaultResources(), 330, ECoreProfile, false, false, EShMsgDefault)) continue;
-    TIntermNode* root = shader.getIntermediate()->getTreeRoot();
-    if (root == nullptr) continue;
-    Sites sites(text, interface);
-    root->traverse(&sites);
-    sites.add_uniform_edits();
+    if (!compiles(text, stage)) continue;
+    const std::optional<glsl::Syntax> syntax = glsl::Syntax::read(text, stage == 1);
+    if (!syntax) continue;
+    const Sites sites(text, *syntax, interface);
     const Lines lines(text);
     const auto add = [&](MutationOperator op, std::size_t begin, std::size_t end, const std::string& after,
                          const std::string& vertex_text, const std::string& fragment_text) {
@@ -604,20 +472,14 @@ std::vector<Mutant> generate_mutants(const ShaderFile& vertex, const ShaderFile&
           stage == 1 ? changed : fragment.text);
     }
     if (stage == 0) {
-      VertexOutputs outputs(vertex_stage);
-      root->traverse(&outputs);
-      const std::vector<Token> tokens = tokenize(text);
-      for (const Token& t : tokens)
-        if (t.identifier) vertex_stage.names.insert(t.text);
-      vertex_stage.main_end = main_end(tokens);
+      vertex_stage = vertex_stage_of(*syntax);
       continue;
     }
     // Moves into the vertex stage.
     if (!vertex_stage.main_end || vertex_stage.names.contains(std::string(moved_name)) ||
         text.find(moved_name) != std::string::npos)
       continue;
-    MoveSites moves(text, vertex_stage);
-    root->traverse(&moves);
+    const MoveSites moves(text, *syntax, vertex_stage);
     for (const Move& move : moves.moves) {
       const std::string expression = text.substr(move.begin, move.end - move.begin);
       std::string declarations = cat({"out ", move.type, " ", moved_name, ";\n"});

@@ -1,8 +1,8 @@
 // Mutants of a pair of shaders: each is the pair with one minimal edit that models what
 // students get wrong (drop a clamp, negate a vector, drop a normalize, swap two uniforms of
-// different terms, ...). The sites are found on glslang's syntax tree, each edit placed in the
-// text by the tree's locations and the call's own parentheses, so that a mutant differs from
-// the original in that one place only.
+// different terms, ...). The sites are found on the shader's syntax as frontend/glsl_syntax reads
+// it from the text (glslang's installed headers offer no syntax tree), each edit placed at the
+// places of its tokens, so that a mutant differs from the original in that one place only.
 #pragma once
 
 #include <string>
