@@ -9,9 +9,11 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE RelWithDebInfo)
 endif()
 
-# One warning set for the whole tree. Warnings are errors in the project's own builds
-# (scripts/build and CI turn this on), not in a user's or a packager's: another compiler or
-# optimisation level may warn where ours does not.
+# One warning set for the whole tree, for GCC and clang. Warnings are errors in CI's builds only
+# (.ci/run sets GRADER_WERROR=1, which scripts/build and scripts/bundle turn into this option),
+# never in a build a user or a packager starts (the README's commands, a plain cmake,
+# scripts/package, scripts/bundle): another compiler or optimisation level may warn where ours
+# does not.
 option(GRADER_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 if(GRADER_WARNINGS_AS_ERRORS)
@@ -24,7 +26,8 @@ find_package(PkgConfig REQUIRED)
 # EGL through pkg-config, not find_package(OpenGL COMPONENTS EGL): FindOpenGL also demands
 # libOpenGL.so (libopengl-dev), which the grader never links (it loads GL functions itself).
 pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
-pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+# No OSMesa at build time: the osmesa backend loads libOSMesa with dlopen when asked for
+# (docs/platform.md section 2), since Mesa removed OSMesa after 25.0.
 find_package(glm CONFIG REQUIRED)
 # glslang 12 or later: its version file accepts only the same major version, so a plain
 # "glslang 12" would refuse Ubuntu 24.04's glslang 14 (the Gradescope image).
@@ -43,7 +46,7 @@ find_package(tinyobjloader CONFIG REQUIRED)
 
 # A portable grader (scripts/bundle, the Gradescope zip): libstdc++ and libgcc linked in
 # statically and toml++ and tinyobjloader compiled in from their headers, so that it needs no
-# more of the machine it runs on than glibc, EGL and OSMesa (Ubuntu 22.04 has them all).
+# more of the machine it runs on than glibc and EGL (Ubuntu 22.04 has them).
 option(GRADER_PORTABLE "Link the C++ run time, toml++ and tinyobjloader into the grader" OFF)
 add_library(grader_toml INTERFACE)
 add_library(grader_tinyobj INTERFACE)
@@ -86,6 +89,9 @@ set(CPACK_PACKAGING_INSTALL_PREFIX "/usr")
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 set(CPACK_DEBIAN_PACKAGE_DEPENDS "libgl1-mesa-dri, libegl-mesa0")
+# OSMesa only for `--backend osmesa`, loaded at run time (docs/platform.md section 2); newer
+# Debian has none.
+set(CPACK_DEBIAN_PACKAGE_SUGGESTS "libosmesa6")
 set(CPACK_DEBIAN_PACKAGE_SECTION "education")
 set(CPACK_GENERATOR "DEB")
 include(CPack)

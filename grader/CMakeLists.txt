@@ -53,7 +53,7 @@ endif()
 grader_layer(frontend LAYERS core spec
   PRIVATE glslang::glslang glslang::glslang-default-resource-limits)
 grader_layer(plan LAYERS core scene spec)
-grader_layer(engine LAYERS core scene PRIVATE PkgConfig::EGL PkgConfig::OSMESA ${CMAKE_DL_LIBS})
+grader_layer(engine LAYERS core scene PRIVATE PkgConfig::EGL ${CMAKE_DL_LIBS})  # OSMesa: dlopen
 grader_layer(judge LAYERS core plan spec)
 grader_layer(oracle LAYERS core scene spec)
 grader_layer(report LAYERS core judge HEADERS images PRIVATE ${CMAKE_DL_LIBS})

@@ -25,11 +25,12 @@ task=$(tr -d '[:space:]' < "$source_dir/gradescope/TASK")
 
 chmod +x "$grader" "$source_dir/run_autograder"
 [ -f "$root/run_autograder" ] && chmod +x "$root/run_autograder"
-# Mesa's EGL, OSMesa and llvmpipe, under names Ubuntu 22.04, 24.04 and Debian all have; the
-# grader needs nothing else of the machine but glibc.
+# Mesa's EGL and llvmpipe, under names Ubuntu 22.04, 24.04 and Debian all have; the grader
+# needs nothing else of the machine but glibc (OSMesa is only for `--backend osmesa`, which
+# run_autograder does not use, and newer Mesa has none: docs/platform.md section 2).
 log=$(mktemp)
 { apt-get update -q && DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends \
-  libegl1 libegl-mesa0 libgl1-mesa-dri libosmesa6; } > "$log" 2>&1 ||
+  libegl1 libegl-mesa0 libgl1-mesa-dri; } > "$log" 2>&1 ||
   { tail -n 30 "$log" >&2; fail "apt-get could not install Mesa's run-time packages"; }
 "$grader" --version
 # Grade the reference once: it checks that the grader runs here, and fills the render cache

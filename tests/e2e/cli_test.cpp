@@ -106,6 +106,9 @@ TEST_F(CliTest, OsmesaBackendGivesTheSameVerdict) {
   const fs::path json = dir_ / "report.json";
   CommandResult r = run("check diffuse " + sample("diffuse", "mistake-normal-not-renormalized") +
                         " --backend osmesa --json " + json.string());
+  // OSMesa is optional (docs/platform.md section 2); tests/e2e/install_test.cpp checks its absence.
+  if (r.exit_code == 2 && r.output.find("which is not installed here") != std::string::npos)
+    GTEST_SKIP() << "libOSMesa is not installed here (Debian package libosmesa6)";
   EXPECT_EQ(r.exit_code, 1) << r.output;
   const nlohmann::json report = read_json(json);
   EXPECT_EQ(report["terms"]["diffuse"]["status"], "wrong");

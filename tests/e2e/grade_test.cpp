@@ -482,7 +482,8 @@ TEST_F(GradeTest, TheGradescopePackageBuiltAsDocumentedInstallsAndWritesResultsJ
   ASSERT_EQ(std::system(setup_check.c_str()), 0);
   // It installs only Mesa's run-time packages, on either Ubuntu the README names.
   const std::string setup = slurp(source / "setup.sh");
-  EXPECT_NE(setup.find("libegl1 libegl-mesa0 libgl1-mesa-dri libosmesa6"), std::string::npos);
+  EXPECT_NE(setup.find("libegl1 libegl-mesa0 libgl1-mesa-dri;"), std::string::npos);
+  EXPECT_EQ(setup.find("libosmesa6"), std::string::npos) << "OSMesa is optional, and gone from newer Mesa";
   EXPECT_EQ(setup.find("setup-deps"), std::string::npos) << "setup.sh must not build";
   EXPECT_NE(readme.find("Ubuntu 22.04"), std::string::npos);
 
@@ -669,7 +670,7 @@ TEST_F(GradeTest, OddTextAndFolderNamesGetAClearReportAndTheRunFinishes) {
   EXPECT_NE(accent.output.find("phong_frag.glsl:46:"), std::string::npos) << accent.output;
   CommandResult directive = grader("check phong " + (odd / "directive").string() + " --json -");
   EXPECT_EQ(directive.exit_code, 1) << directive.output;
-  EXPECT_NO_THROW(nlohmann::json::parse(directive.output)) << directive.output;
+  EXPECT_TRUE(nlohmann::json::accept(directive.output)) << directive.output;
 }
 
 TEST_F(GradeTest, ReportsForAnotherTaskAreRefusedAndChangedSubmissionsAreGradedAgain) {

@@ -1,8 +1,11 @@
 // `cmake --install`: the installed grader finds its tasks, references, samples and images module
 // relative to itself, wherever the tree is moved, and never the source tree it was built from.
+#include <dlfcn.h>
+#include <link.h>
 #include <unistd.h>
 
 #include <filesystem>
+#include <fstream>
 
 #include <gtest/gtest.h>
 
@@ -75,13 +78,54 @@ TEST_F(Install, CheckPortableNamesWhatTiesAProgramToThisMachine) {
   fs::copy_file(GRADER_BINARY, dir_ / "tree" / "bin" / "grader");
   const auto tied = run_shell(script + (dir_ / "tree").string());
   EXPECT_EQ(tied.exit_code, 1) << tied.output;
-  EXPECT_NE(tied.output.find("links libstdc++.so.6, which is not glibc, EGL or OSMesa"), std::string::npos)
+  EXPECT_NE(tied.output.find("links libstdc++.so.6, which is not glibc or EGL"), std::string::npos)
       << tied.output;
   EXPECT_NE(tied.output.find("libtomlplusplus"), std::string::npos) << tied.output;
   fs::create_directories(dir_ / "empty");
   const auto empty = run_shell(script + (dir_ / "empty").string());
   EXPECT_EQ(empty.exit_code, 1);
   EXPECT_NE(empty.output.find("no ELF file"), std::string::npos) << empty.output;
+}
+
+// OSMesa is loaded at run time, only for `--backend osmesa` (docs/platform.md section 2): Mesa
+// removed it after 25.0, so the grader must not need it to start.
+TEST_F(Install, TheGraderDoesNotLinkOsmesa) {
+  if (run_shell("command -v readelf").exit_code != 0) GTEST_SKIP() << "readelf (binutils) is not installed";
+  const auto dynamic = run_shell("readelf -d " + std::string(GRADER_BINARY));
+  ASSERT_EQ(dynamic.exit_code, 0) << dynamic.output;
+  EXPECT_NE(dynamic.output.find("Shared library: [libEGL.so.1]"), std::string::npos) << dynamic.output;
+  EXPECT_EQ(dynamic.output.find("libOSMesa"), std::string::npos) << dynamic.output;
+}
+
+// Where libOSMesa is not installed, `check` grades with EGL (the default) and `--backend osmesa`
+// says what is missing, with the exit code of "no rendering backend". The library is hidden by
+// mounting an empty file over it in a private mount namespace, which needs root (as in CI).
+TEST_F(Install, WithoutOsmesaEglGradesAndOsmesaSaysWhatIsMissing) {
+  void* handle = dlopen("libOSMesa.so.8", RTLD_LAZY | RTLD_LOCAL);
+  if (handle == nullptr) GTEST_SKIP() << "libOSMesa.so.8 is not installed here: nothing to hide";
+  link_map* map = nullptr;
+  ASSERT_EQ(dlinfo(handle, RTLD_DI_LINKMAP, &map), 0) << dlerror();
+  const fs::path library = fs::canonical(map->l_name);  // the file behind every name of it
+  const fs::path empty = dir_ / "empty";
+  std::ofstream(empty).close();
+  const std::string hidden = "unshare --mount --propagation private sh -c 'mount --bind \"" + empty.string() +
+                             "\" \"" + library.string() + "\" && test ! -s \"" + library.string() + "\" && ";
+  const auto probe = run_shell(hidden + "true'");
+  if (probe.exit_code != 0)
+    GTEST_SKIP() << "cannot hide " << library << " in a private mount namespace (needs root): " << probe.output;
+
+  const std::string check = std::string(GRADER_BINARY) + " check phong \"" + GRADER_SOURCE_DIR +
+                            "/submissions/phong/reference\"";
+  const auto egl = run_shell(hidden + check + "'");
+  EXPECT_EQ(egl.exit_code, 0) << egl.output;
+  const auto osmesa = run_shell(hidden + check + " --backend osmesa'");
+  EXPECT_EQ(osmesa.exit_code, 2) << osmesa.output;
+  EXPECT_NE(osmesa.output.find("the OSMesa backend needs libOSMesa (Debian package libosmesa6), which is not "
+                               "installed here; use --backend egl (the default)"),
+            std::string::npos)
+      << osmesa.output;
+  // and no hint about memory limits, which have nothing to do with it
+  EXPECT_EQ(osmesa.output.find("--memory-mb"), std::string::npos) << osmesa.output;
 }
 
 }  // namespace

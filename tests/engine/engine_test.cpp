@@ -1,3 +1,5 @@
+#include <dlfcn.h>
+
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -42,7 +44,21 @@ ProgramSource source(const char* vertex, const char* fragment, const char* outpu
   return {vertex, fragment, output, {"aPosition", -1}, {"aNormal", -1}};
 }
 
-class EngineTest : public ::testing::TestWithParam<Backend> {};
+// OSMesa is optional, loaded at run time (docs/platform.md section 2): where libOSMesa is not
+// installed, its half of these tests skips (tests/e2e/install_test.cpp checks the grader without it).
+bool osmesa_installed() {
+  static const bool installed = dlopen("libOSMesa.so.8", RTLD_LAZY | RTLD_LOCAL) != nullptr ||
+                                dlopen("libOSMesa.so", RTLD_LAZY | RTLD_LOCAL) != nullptr;
+  return installed;
+}
+
+class EngineTest : public ::testing::TestWithParam<Backend> {
+ protected:
+  void SetUp() override {
+    if (GetParam() == Backend::osmesa && !osmesa_installed())
+      GTEST_SKIP() << "libOSMesa is not installed here (Debian package libosmesa6)";
+  }
+};
 
 TEST_P(EngineTest, FloatValuesOutsideUnitRangeAndNanSurviveReadback) {
   auto engine = Engine::create(GetParam());

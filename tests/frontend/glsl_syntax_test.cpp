@@ -131,6 +131,13 @@ TEST(GlslSyntax, WhatItDoesNotReadIsNoSyntax) {
   EXPECT_FALSE(Syntax::read("void main() {", true).has_value());
   EXPECT_FALSE(Syntax::read("#define F(x) x\nvoid main() { F(1) }", true).has_value());
   EXPECT_TRUE(Syntax::read("", true).has_value());
+  // Nesting made to exhaust the stack: unreadable, not a crash.
+  EXPECT_FALSE(Syntax::read("void main() { float x = " + std::string(100000, '(') + "1.0" +
+                                std::string(100000, ')') + "; }",
+                            true)
+                   .has_value());
+  EXPECT_FALSE(Syntax::read("void main() " + std::string(100000, '{') + std::string(100000, '}'), true).has_value());
+  EXPECT_FALSE(Syntax::read("void main() { float x = " + std::string(100000, '-') + "1.0; }", true).has_value());
 }
 
 }  // namespace

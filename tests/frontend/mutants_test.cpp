@@ -127,5 +127,24 @@ TEST(Mutants, SwapsStructMembersAndTheLightsOfASetup) {
   EXPECT_TRUE(swaps.contains("uSun.specular -> uLamp.specular"));
 }
 
+// Uniforms declared as members of a block without an instance name are the stage's uniforms
+// too: swapped with one another (glslang's tree named such a block "anon@0", and the generator
+// that walked it missed these swaps).
+TEST(Mutants, SwapsTheMembersOfAUniformBlockWithoutAnInstanceName) {
+  Reference r = reference_of("phong");
+  const std::string declared = "uniform vec3 uKa;         // material ambient reflectance k_a\n"
+                               "uniform vec3 uKd;         // material diffuse reflectance k_d\n"
+                               "uniform vec3 uKs;         // material specular reflectance k_s\n";
+  const std::size_t at = r.fragment.text.find(declared);
+  ASSERT_NE(at, std::string::npos) << "phong's reference changed: update this test";
+  r.fragment.text.replace(at, declared.size(), "layout(std140) uniform Material { vec3 uKa; vec3 uKd; vec3 uKs; };\n");
+  std::set<std::string> swaps;
+  for (const Mutant& m : generate_mutants(r.vertex, r.fragment, r.task.interface))
+    if (m.op == MutationOperator::swap_uniform) swaps.insert(m.before + " -> " + m.after);
+  EXPECT_TRUE(swaps.contains("uKd -> uKa")) << ::testing::PrintToString(swaps);
+  EXPECT_TRUE(swaps.contains("uKa -> uKs"));
+  EXPECT_TRUE(swaps.contains("uLightDiffuse -> uLightSpecular"));
+}
+
 }  // namespace
 }  // namespace grader::frontend

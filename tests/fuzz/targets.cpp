@@ -3,6 +3,7 @@
 #include <string>
 
 #include "frontend/frontend.h"
+#include "frontend/glsl_syntax.h"
 #include "scene/mesh.h"
 #include "spec/task.h"
 
@@ -52,6 +53,9 @@ void frontend(const std::uint8_t* data, std::size_t size) {
   const frontend::ShaderFile fragment{"fuzz_frag.glsl",
                                       nul == std::string::npos ? text : text.substr(nul + 1)};
   [[maybe_unused]] auto analysis = frontend::analyze(vertex, fragment);
+  // The grader's own GLSL reader, on any text (it is given only what glslang compiled, but
+  // must never crash or recurse without bound whatever it is given).
+  [[maybe_unused]] auto syntax = frontend::glsl::Syntax::read(fragment.text, true);
   [[maybe_unused]] auto log = frontend::parse_driver_log(text, "fragment", fragment.name);
 }
 

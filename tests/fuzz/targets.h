@@ -18,7 +18,8 @@ void task_file(const std::uint8_t* data, std::size_t size);
 void obj(const std::uint8_t* data, std::size_t size);
 // frontend::analyze on the bytes as a vertex shader, a NUL byte, then a fragment shader (no NUL:
 // the bytes are the fragment shader, with the phong reference's vertex shader); and the same
-// bytes as a GL driver's info log, placed in that fragment shader.
+// bytes as a GL driver's info log, placed in that fragment shader; and the grader's own GLSL
+// reader (frontend/glsl_syntax) on the fragment shader's text.
 void frontend(const std::uint8_t* data, std::size_t size);
 
 struct Target {

@@ -277,6 +277,12 @@ Result<json> sweep_task(const spec::Task& task, const std::vector<runner::Sample
       else
         p.options.backend = *engine::parse_backend(backend);
       auto r = evaluate(p, samples);
+      // Newer Mesa has no OSMesa (docs/platform.md section 2): where it is not installed, the
+      // sweep says so and goes on.
+      if (!r && backend == "osmesa" && r.error().message.find("not installed here") != std::string::npos) {
+        out << "  backend osmesa: skipped, libOSMesa is not installed here\n";
+        continue;
+      }
       if (!r) return std::unexpected(r.error());
       record(p, *r);
     }

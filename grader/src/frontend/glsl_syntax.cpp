@@ -230,7 +230,7 @@ Type arithmetic(const std::string& op, const Type& l, const Type& r) {
 
 class Parser {
  public:
-  Parser(const std::string& text, bool fragment) : text_(text) {
+  Parser(const std::string& text, bool fragment) {
     syntax_.tokens_ = tokenize(text);
     scopes_.emplace_back();
     declare_builtins(fragment);
@@ -615,6 +615,7 @@ class Parser {
   }
 
   Statement* statement_() {
+    const Deeper deeper(depth_);
     if (is("{")) return block();
     if (accept(";")) return statement(Statement::Kind::other);
     if (accept("if")) {
@@ -786,7 +787,18 @@ class Parser {
     return left;
   }
 
+  // Nesting deeper than any shader's: an input made to exhaust the stack is unreadable instead.
+  struct Deeper {
+    explicit Deeper(int& depth) : depth_(depth) {
+      if (++depth_ > kMaxDepth) throw Unreadable{};
+    }
+    ~Deeper() { --depth_; }
+    int& depth_;
+  };
+  static constexpr int kMaxDepth = 200;
+
   Expression* unary() {
+    const Deeper deeper(depth_);
     if (!at_end() && peek().kind == Token::Kind::mark &&
         (is("-") || is("+") || is("!") || is("~") || is("++") || is("--"))) {
       const Token& op = tokens()[pos_++];
@@ -966,9 +978,9 @@ class Parser {
   bool fragment_varying_ = false;
 
  private:
-  const std::string& text_;
   Syntax syntax_;
   std::size_t pos_ = 0;
+  int depth_ = 0;
   std::vector<std::map<std::string, const Variable*>> scopes_;
   std::map<std::string, std::vector<Field>> structs_;
   std::multimap<std::string, const Function*> functions_;

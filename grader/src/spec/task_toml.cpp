@@ -162,9 +162,12 @@ class Reader {
   std::string path_;
 };
 
-const toml::node& required(const Reader& reader, const toml::table& table, const char* key,
+// The node under key, never null: a missing key is an error at the table. A pointer, not a
+// reference: GCC 14's -Wdangling-reference takes a reference returned by a call that was given a
+// temporary (the std::string what) for one into that temporary.
+const toml::node* required(const Reader& reader, const toml::table& table, const char* key,
                            const std::string& what) {
-  if (const toml::node* node = table.get(key)) return *node;
+  if (const toml::node* node = table.get(key)) return node;
   reader.error(table, what + " needs the key '" + key + "'");
 }
 
@@ -187,7 +190,7 @@ MeshSpec read_mesh(const Reader& r, const toml::node& node, const fs::path& base
   const toml::table& t = r.table(node, "mesh");
   r.only_keys(t, "mesh",
               {"shape", "slices", "stacks", "divisions", "major", "minor", "rings", "sides", "file"});
-  mesh.shape = r.string(required(r, t, "shape", "mesh"), "mesh.shape");
+  mesh.shape = r.string(*required(r, t, "shape", "mesh"), "mesh.shape");
   const std::set<std::string> shapes = {"sphere", "cube", "plane", "torus", "obj"};
   if (!shapes.contains(mesh.shape))
     r.error(*t.get("shape"),
@@ -200,7 +203,7 @@ MeshSpec read_mesh(const Reader& r, const toml::node& node, const fs::path& base
   if (auto* n = t.get("major")) mesh.major = static_cast<float>(r.number_in(*n, "mesh.major", 1e-6, 1e6));
   if (auto* n = t.get("minor")) mesh.minor = static_cast<float>(r.number_in(*n, "mesh.minor", 1e-6, 1e6));
   if (mesh.shape == "obj") {
-    const toml::node& file = required(r, t, "file", "an obj mesh");
+    const toml::node& file = *required(r, t, "file", "an obj mesh");
     mesh.file = (base_dir / r.string(file, "mesh.file")).lexically_normal().string();
   } else if (t.get("file")) {
     r.error(*t.get("file"), "mesh.file is only for shape = \"obj\"");
@@ -265,7 +268,7 @@ Light read_light(const Reader& r, const std::string& what, const toml::node& nod
               {"type", "direction", "position", "ambient", "diffuse", "specular", "colour", "cutoff",
                "exponent", "attenuation", "description"});
   if (auto* n = t.get("description")) light.description = r.string(*n, what + ".description");
-  const std::string kind = r.string(required(r, t, "type", what), what + ".type");
+  const std::string kind = r.string(*required(r, t, "type", what), what + ".type");
   if (kind == "directional")
     light.kind = LightKind::directional;
   else if (kind == "point")
@@ -278,11 +281,11 @@ Light read_light(const Reader& r, const std::string& what, const toml::node& nod
   const bool needs_direction = light.kind != LightKind::point;
   const bool needs_position = light.kind != LightKind::directional;
   if (needs_direction)
-    light.direction = r.nonzero(required(r, t, "direction", what), what + ".direction");
+    light.direction = r.nonzero(*required(r, t, "direction", what), what + ".direction");
   else if (t.get("direction"))
     r.error(*t.get("direction"), "a point light has no direction");
   if (needs_position)
-    light.position = r.vec3(required(r, t, "position", what), what + ".position");
+    light.position = r.vec3(*required(r, t, "position", what), what + ".position");
   else if (t.get("position"))
     r.error(*t.get("position"), "a directional light has no position (give its direction)");
   if (shared_colour) {
@@ -363,7 +366,7 @@ Interface read_interface(const Reader& r, const toml::node& node) {
   }
   if (auto* n = t.get("output")) in.output = r.string(*n, "interface.output");
 
-  const toml::node& uniforms_node = required(r, t, "uniforms", "[interface]");
+  const toml::node& uniforms_node = *required(r, t, "uniforms", "[interface]");
   const toml::table& uniforms = r.table(uniforms_node, "[interface.uniforms]");
   std::string role_list;
   for (const RoleInfo& info : roles()) role_list += (role_list.empty() ? "" : ", ") + std::string(info.name);
@@ -415,11 +418,11 @@ Interface read_interface(const Reader& r, const toml::node& node) {
                           "and ") +
                   role_info(pair).name + ": choose one colour or one intensity per term");
 
-  const toml::node& attributes_node = required(r, t, "attributes", "[interface]");
+  const toml::node& attributes_node = *required(r, t, "attributes", "[interface]");
   const toml::table& attributes = r.table(attributes_node, "[interface.attributes]");
   r.only_keys(attributes, "[interface.attributes]", {"position", "normal"});
   auto attribute = [&](const char* key) {
-    const toml::node& n = required(r, attributes, key, "[interface.attributes]");
+    const toml::node& n = *required(r, attributes, key, "[interface.attributes]");
     AttributeBinding binding;
     binding.where = r.where(n);
     if (n.is_integer())
@@ -454,7 +457,7 @@ Model read_model(const Reader& r, const toml::node& node) {
   const toml::table& t = r.table(node, "[model]");
   r.only_keys(t, "[model]",
               {"lighting", "highlight", "highlight_gated", "shading", "attenuation", "ambient_attenuated"});
-  const std::string lighting = r.string(required(r, t, "lighting", "[model]"), "model.lighting");
+  const std::string lighting = r.string(*required(r, t, "lighting", "[model]"), "model.lighting");
   if (lighting == "headlight")
     model.headlight = true;
   else if (lighting != "phong")
@@ -533,24 +536,24 @@ Task read_task(const Reader& r, const toml::table& root) {
   r.only_keys(root, "the task file",
               {"name", "title", "max_score", "resolution", "files", "reference", "interface", "model",
                "terms", "tolerance", "lights", "scenes"});
-  task.name = r.string(required(r, root, "name", "the task file"), "name");
+  task.name = r.string(*required(r, root, "name", "the task file"), "name");
   if (auto* n = root.get("title")) task.title = r.string(*n, "title");
   if (auto* n = root.get("max_score")) task.max_score = r.number_in(*n, "max_score", 0.0, 1e6);
   if (auto* n = root.get("resolution")) task.resolution = r.integer_in(*n, "resolution", 16, 2048);
 
-  const toml::table& files = r.table(required(r, root, "files", "the task file"), "[files]");
+  const toml::table& files = r.table(*required(r, root, "files", "the task file"), "[files]");
   r.only_keys(files, "[files]", {"vertex", "fragment"});
-  task.vertex_file = r.string(required(r, files, "vertex", "[files]"), "files.vertex");
-  task.fragment_file = r.string(required(r, files, "fragment", "[files]"), "files.fragment");
+  task.vertex_file = r.string(*required(r, files, "vertex", "[files]"), "files.vertex");
+  task.fragment_file = r.string(*required(r, files, "fragment", "[files]"), "files.fragment");
   for (const std::string* file : {&task.vertex_file, &task.fragment_file})
     if (file->find('/') != std::string::npos || *file == "." || *file == "..")
       r.error(files, "shader file names are plain names inside the submission folder: '" + *file + "'");
   if (task.vertex_file == task.fragment_file)
     r.error(files, "the vertex and fragment files must have different names");
 
-  const toml::table& reference = r.table(required(r, root, "reference", "the task file"), "[reference]");
+  const toml::table& reference = r.table(*required(r, root, "reference", "the task file"), "[reference]");
   r.only_keys(reference, "[reference]", {"folder"});
-  const toml::node& folder = required(r, reference, "folder", "[reference]");
+  const toml::node& folder = *required(r, reference, "folder", "[reference]");
   task.reference_dir = (base_dir / r.string(folder, "reference.folder")).lexically_normal().string();
   // The error_code forms throughout: a path the filesystem refuses (a name too long, a loop of
   // links) is a problem at its line, not an exception.
@@ -559,9 +562,9 @@ Task read_task(const Reader& r, const toml::table& root) {
     r.error(folder, "the reference folder '" + task.reference_dir + "' does not exist");
   task.reference_where = r.where(folder);
 
-  const toml::node& interface_node = required(r, root, "interface", "the task file");
+  const toml::node& interface_node = *required(r, root, "interface", "the task file");
   task.interface = read_interface(r, interface_node);
-  task.model = read_model(r, required(r, root, "model", "the task file"));
+  task.model = read_model(r, *required(r, root, "model", "the task file"));
 
   if (auto* n = root.get("tolerance")) {
     const toml::table& t = r.table(*n, "[tolerance]");
@@ -570,7 +573,7 @@ Task read_task(const Reader& r, const toml::table& root) {
     task.tolerance = read_tolerance(r, t, task.tolerance, "tolerance");
   }
 
-  const toml::table& terms = r.table(required(r, root, "terms", "the task file"), "[terms]");
+  const toml::table& terms = r.table(*required(r, root, "terms", "the task file"), "[terms]");
   for (const auto& [key, value] : terms) {
     const std::string name(key.str());
     std::optional<Term> term = parse_term(name);
@@ -593,13 +596,13 @@ Task read_task(const Reader& r, const toml::table& root) {
   std::sort(task.terms.begin(), task.terms.end(),
             [&](const JudgedTerm& a, const JudgedTerm& b) { return rank(a.term) < rank(b.term); });
 
-  const toml::table& lights = r.table(required(r, root, "lights", "the task file"), "[lights]");
+  const toml::table& lights = r.table(*required(r, root, "lights", "the task file"), "[lights]");
   for (const auto& [key, value] : lights)
     task.lights.push_back(
         read_light_setup(r, std::string(key.str()), value, task.interface.shared_light_colour()));
   if (task.lights.empty()) r.error(lights, "[lights] must define at least one light setup");
 
-  const toml::node& scenes_node = required(r, root, "scenes", "the task file");
+  const toml::node& scenes_node = *required(r, root, "scenes", "the task file");
   const toml::array* scenes = scenes_node.as_array();
   if (scenes == nullptr || scenes->empty())
     r.error(scenes_node, "scenes must be a list of [[scenes]] tables, at least one");
@@ -611,10 +614,10 @@ Task read_task(const Reader& r, const toml::table& root) {
         {"name", "mesh", "model", "camera", "material", "lights", "description", "hard", "resolution"});
     Scene scene;
     scene.where = r.where(node);
-    scene.name = r.string(required(r, t, "name", "a scene"), "scene name");
+    scene.name = r.string(*required(r, t, "name", "a scene"), "scene name");
     if (!scene_names.insert(scene.name).second)
       r.error(*t.get("name"), "a second scene is named '" + scene.name + "'");
-    scene.mesh = read_mesh(r, required(r, t, "mesh", "scene '" + scene.name + "'"), base_dir);
+    scene.mesh = read_mesh(r, *required(r, t, "mesh", "scene '" + scene.name + "'"), base_dir);
     if (auto* n = t.get("model")) scene.model = read_transform(r, *n);
     if (auto* n = t.get("camera")) scene.camera = read_camera(r, *n);
     if (auto* n = t.get("material")) scene.material = read_material(r, *n);
@@ -623,7 +626,7 @@ Task read_task(const Reader& r, const toml::table& root) {
     if (auto* n = t.get("hard")) scene.hard = r.boolean(*n, "scene '" + scene.name + "'.hard");
     if (auto* n = t.get("resolution"))
       scene.resolution = r.integer_in(*n, "scene '" + scene.name + "'.resolution", 16, 2048);
-    const toml::node& light_names = required(r, t, "lights", "scene '" + scene.name + "'");
+    const toml::node& light_names = *required(r, t, "lights", "scene '" + scene.name + "'");
     scene.lights = r.strings(light_names, "scene lights");
     if (scene.lights.empty()) r.error(light_names, "a scene needs at least one light setup");
     for (const std::string& light_name : scene.lights)
@@ -644,7 +647,7 @@ Mistake read_mistake(const Reader& r, const toml::table& root, const Task& task,
   mistake.folder = folder.string();
   mistake.where = r.where(root);
   r.only_keys(root, "mistake.toml", {"code", "terms", "message", "hint"});
-  const toml::node& code = required(r, root, "code", "mistake.toml");
+  const toml::node& code = *required(r, root, "code", "mistake.toml");
   mistake.code = r.string(code, "code");
   const bool code_ok = mistake.code.find('.') != std::string::npos &&
                        std::all_of(mistake.code.begin(), mistake.code.end(), [](char c) {
@@ -652,7 +655,7 @@ Mistake read_mistake(const Reader& r, const toml::table& root, const Task& task,
                        });
   if (!code_ok)
     r.error(code, "code must look like \"diffuse.not_clamped\": lowercase letters, digits, '_' and '.'");
-  const toml::node& terms = required(r, root, "terms", "mistake.toml");
+  const toml::node& terms = *required(r, root, "terms", "mistake.toml");
   for (const std::string& name : r.strings(terms, "terms")) {
     std::optional<Term> term = parse_term(name);
     if (!term) r.error(terms, "unknown term '" + name + "'");
@@ -660,8 +663,8 @@ Mistake read_mistake(const Reader& r, const toml::table& root, const Task& task,
     mistake.terms.push_back(*term);
   }
   if (mistake.terms.empty()) r.error(terms, "a mistake makes at least one term wrong");
-  mistake.message = r.string(required(r, root, "message", "mistake.toml"), "message");
-  mistake.hint = r.string(required(r, root, "hint", "mistake.toml"), "hint");
+  mistake.message = r.string(*required(r, root, "message", "mistake.toml"), "message");
+  mistake.hint = r.string(*required(r, root, "hint", "mistake.toml"), "hint");
   return mistake;
 }
 
