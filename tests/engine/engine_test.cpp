@@ -41,7 +41,7 @@ void main() { colour = vec4(uKd * vNormal.z, uShininess); })";
 
 // The test shaders' sources, their attributes fed by name.
 ProgramSource source(const char* vertex, const char* fragment, const char* output) {
-  return {vertex, fragment, output, {"aPosition", -1}, {"aNormal", -1}};
+  return {vertex, fragment, output, {"aPosition", -1}, {"aNormal", -1}, {}, {}};
 }
 
 // OSMesa is optional, loaded at run time (docs/platform.md section 2): where libOSMesa is not
@@ -103,9 +103,9 @@ layout(location = 3) in vec3 p;
 layout(location = 5) in vec3 n;
 out vec3 vNormal;
 void main() { vNormal = n; gl_Position = vec4(p, 1.0); })";
-  const ProgramSource sources[] = {{by_name, fragment, "", {"inPosition", -1}, {"inNormal", -1}},
-                                   {by_location, fragment, "", {"", 3}, {"", 5}},
-                                   {by_location, fragment, "", {"", 3}, {"aNormal", -1}}};
+  const ProgramSource sources[] = {{by_name, fragment, "", {"inPosition", -1}, {"inNormal", -1}, {}, {}},
+                                   {by_location, fragment, "", {"", 3}, {"", 5}, {}, {}},
+                                   {by_location, fragment, "", {"", 3}, {"aNormal", -1}, {}, {}}};
   for (std::size_t i = 0; i < 3; ++i) {
     SCOPED_TRACE(i);
     ProgramBuild build = (*engine)->build_program(sources[i]);
@@ -115,6 +115,48 @@ void main() { vNormal = n; gl_Position = vec4(p, 1.0); })";
     // The normal (0, 0, 1) reached the shader, unless it was never fed.
     EXPECT_FLOAT_EQ(image.channel(1, 30, 0), i == 2 ? 0.0f : 1.0f);
   }
+}
+
+// The framework's other attributes: texture coordinates and tangents where the mesh has them,
+// by name or location, and the components GL gives a vec4: w = 0 for the normal (a direction),
+// w = 1 for the position.
+TEST_P(EngineTest, FeedsTextureCoordinatesTangentsAndTheNormalAsADirection) {
+  auto engine = Engine::create(GetParam());
+  ASSERT_TRUE(engine.has_value()) << format_problem(engine.error());
+  scene::Mesh mesh = lower_left_triangle();
+  mesh.texcoords = {{0.25f, 0.5f}, {0.25f, 0.5f}, {0.25f, 0.5f}};
+  mesh.tangents = {{0, 1, 0, -1}, {0, 1, 0, -1}, {0, 1, 0, -1}};
+  const int with = (*engine)->upload_mesh(mesh);
+  const int without = (*engine)->upload_mesh(lower_left_triangle());
+  const char* vertex = R"(#version 330 core
+in vec4 aPosition;
+in vec4 aNormal;
+layout(location = 7) in vec2 aTexCoord;
+in vec4 aTangent;
+out vec4 vColour;
+void main() {
+  vColour = vec4(aTexCoord, aNormal.w + aTangent.y, aPosition.w + aTangent.w);
+  gl_Position = vec4(aPosition.xyz, 1.0);
+})";
+  const char* fragment = R"(#version 330 core
+in vec4 vColour;
+out vec4 colour;
+void main() { colour = vColour; })";
+  const ProgramSource program{vertex, fragment, "", {"aPosition", -1}, {"aNormal", -1}, {"", 7}, {"aTangent", -1}};
+  const ProgramBuild build = (*engine)->build_program(program);
+  ASSERT_TRUE(build.linked) << build.vertex_log << build.link_log;
+  const Image fed = (*engine)->render(build.id, with, {}, 32, 32);
+  ASSERT_TRUE(fed.is_covered(1, 30));
+  EXPECT_FLOAT_EQ(fed.channel(1, 30, 0), 0.25f);
+  EXPECT_FLOAT_EQ(fed.channel(1, 30, 1), 0.5f);
+  EXPECT_FLOAT_EQ(fed.channel(1, 30, 2), 1.0f);  // normal w 0, tangent y 1
+  EXPECT_FLOAT_EQ(fed.channel(1, 30, 3), 0.0f);  // position w 1, handedness -1
+  // A mesh without them: GL's (0, 0, 0, 1) for both.
+  const Image unfed = (*engine)->render(build.id, without, {}, 32, 32);
+  EXPECT_FLOAT_EQ(unfed.channel(1, 30, 0), 0.0f);
+  EXPECT_FLOAT_EQ(unfed.channel(1, 30, 1), 0.0f);
+  EXPECT_FLOAT_EQ(unfed.channel(1, 30, 2), 0.0f);
+  EXPECT_FLOAT_EQ(unfed.channel(1, 30, 3), 2.0f);
 }
 
 TEST_P(EngineTest, CoverageMarksOnlyDrawnPixelsWithTopRowFirst) {

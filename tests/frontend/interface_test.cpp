@@ -199,9 +199,24 @@ TEST(InterfaceCheck, UnknownAttributeIsNotDrivable) {
       "  vNormal = vec3(aTexCoord, 1.0);\n"
       "  gl_Position = vec4(aPosition, 1.0);\n"
       "}\n";
-  const InterfaceCheck c = check(vertex, fragment_source("", ""));
+  // A task that declares no texture coordinates: aTexCoord is one it does not declare.
+  spec::Task task = kTask;
+  task.interface.texcoord = {};
+  const InterfaceCheck c = check(vertex, fragment_source("", ""), task);
   EXPECT_FALSE(c.drivable);
-  EXPECT_NE(find_code(c, "interface.unknown_attribute"), nullptr) << codes(c);
+  const Finding* f = find_code(c, "interface.unknown_attribute");
+  ASSERT_NE(f, nullptr) << codes(c);
+  EXPECT_NE(f->message.find("'aTexCoord', which this task does not declare"), std::string::npos) << f->message;
+  EXPECT_NE(f->hint.find("The grader feeds aPosition and aNormal"), std::string::npos) << f->hint;
+  // One that declares them, as the shipped tasks do: fed, as a vec2 (or wider), not as a float.
+  task.interface.texcoord.name = "aTexCoord";
+  EXPECT_EQ(find_code(check(vertex, fragment_source("", ""), task), "interface.unknown_attribute"), nullptr);
+  std::string scalar = vertex;
+  scalar.replace(scalar.find("in vec2 aTexCoord"), 17, "in float aTexCoord");
+  scalar.replace(scalar.find("vec3(aTexCoord, 1.0)"), 20, "vec3(aTexCoord)");
+  const Finding* type = find_code(check(scalar, fragment_source("", ""), task), "interface.attribute_type");
+  ASSERT_NE(type, nullptr);
+  EXPECT_NE(type->message.find("declared as float, but the grader gives a vec2"), std::string::npos) << type->message;
 }
 
 TEST(InterfaceCheck, NoColourOutputIsNotDrivable) {

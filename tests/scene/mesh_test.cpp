@@ -407,6 +407,58 @@ TEST(MeshObj, LoadsPerCornerNormals) {
   }
 }
 
+// Every procedural shape has texture coordinates in [0, 1] and unit tangents perpendicular to
+// its normals, one per vertex; the course framework feeds them (aTexCoord).
+TEST(MeshShapes, HaveTextureCoordinatesAndTangents) {
+  for (const Mesh& mesh : {make_sphere(16, 8), make_cube(), make_plane(4), make_torus(1.0f, 0.25f, 12, 8)}) {
+    ASSERT_EQ(mesh.texcoords.size(), mesh.positions.size());
+    ASSERT_EQ(mesh.tangents.size(), mesh.positions.size());
+    for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
+      EXPECT_GE(mesh.texcoords[i].x, 0.0f);
+      EXPECT_LE(mesh.texcoords[i].x, 1.0f);
+      EXPECT_GE(mesh.texcoords[i].y, 0.0f);
+      EXPECT_LE(mesh.texcoords[i].y, 1.0f);
+      const glm::vec3 t(mesh.tangents[i]);
+      EXPECT_NEAR(glm::length(t), 1.0f, 1e-5f);
+      EXPECT_FLOAT_EQ(mesh.tangents[i].w, 1.0f);
+      if (std::abs(mesh.normals[i].y) < 0.999f) {  // not at a pole, where the sphere has no u
+        EXPECT_NEAR(glm::dot(t, mesh.normals[i]), 0.0f, 1e-5f) << i;
+      }
+    }
+  }
+  // The plane's corners are the corners of [0, 1]^2; the sphere's v runs from south to north.
+  const Mesh plane = make_plane(1);
+  EXPECT_EQ(plane.texcoords.front(), glm::vec2(0.0f, 0.0f));
+  EXPECT_EQ(plane.texcoords.back(), glm::vec2(1.0f, 1.0f));
+  const Mesh sphere = make_sphere(8, 4);
+  EXPECT_EQ(sphere.texcoords.front(), glm::vec2(0.5f, 1.0f));
+  EXPECT_EQ(sphere.texcoords.back(), glm::vec2(0.5f, 0.0f));
+}
+
+TEST(MeshObj, KeepsTextureCoordinatesWhereTheFileHasThem) {
+  const std::string square =
+      "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n"
+      "f 1/1 2/2 3/3\nf 1/1 3/3 4/4\n";
+  const auto mesh = parse_obj(square, "square.obj");
+  ASSERT_TRUE(mesh.has_value()) << format_problem(mesh.error());
+  ASSERT_EQ(mesh->texcoords.size(), mesh->positions.size());
+  for (std::size_t i = 0; i < mesh->positions.size(); ++i)
+    EXPECT_EQ(mesh->texcoords[i], glm::vec2(mesh->positions[i]));  // vt k is v k's x and y here
+  EXPECT_TRUE(mesh->tangents.empty());
+  // One position with two texture coordinates is two vertices.
+  const auto seam = parse_obj("v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nvt 0.5 0.5\n"
+                              "f 1/1 2/2 3/3\nf 1/4 3/3 2/2\n",
+                              "seam.obj");
+  ASSERT_TRUE(seam.has_value()) << format_problem(seam.error());
+  EXPECT_EQ(seam->positions.size(), 4u);
+  // None in the file: none in the mesh; one that does not exist: refused.
+  const auto none = parse_obj("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "none.obj");
+  ASSERT_TRUE(none.has_value());
+  EXPECT_TRUE(none->texcoords.empty());
+  const auto bad = parse_obj("v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/1 2/2 3/1\n", "bad.obj");
+  ASSERT_FALSE(bad.has_value());
+}
+
 TEST(MeshObj, RepairsBadNormalsAndFlattensShapes) {
   const auto mesh = load_obj(mesh_path("quad_bad_normals.obj"));
   ASSERT_TRUE(mesh.has_value()) << format_problem(mesh.error());

@@ -86,6 +86,31 @@ std::string location(int line, int column) {
   return kSpecPath + ":" + std::to_string(line) + ":" + std::to_string(column) + ": ";
 }
 
+// The framework's other attributes: optional, by name or location; none fed twice.
+TEST(SpecTask, TextureCoordinatesAndTangentsAreDeclaredOrNot) {
+  Result<Task> plain = parse(kMinimal);
+  ASSERT_TRUE(plain.has_value()) << format_problem(plain.error());
+  EXPECT_FALSE(plain->interface.texcoord.declared());
+  EXPECT_EQ(plain->interface.declared_attributes(), (std::vector<Attribute>{Attribute::position, Attribute::normal}));
+  const auto with = [](const std::string& lines) {
+    std::string text = kMinimal + kInterface;
+    text.replace(text.find("normal = \"aNormal\"\n"), 18, "normal = \"aNormal\"\n" + lines);
+    return parse_task(text, kSpecPath);
+  };
+  Result<Task> both = with("texcoord = \"aTexCoord\"\ntangent = 4\n");
+  ASSERT_TRUE(both.has_value()) << format_problem(both.error());
+  EXPECT_EQ(both->interface.texcoord.name, "aTexCoord");
+  EXPECT_EQ(both->interface.tangent.location, 4);
+  EXPECT_EQ(both->interface.declared_attributes().size(), 4u);
+  Result<Task> twice = with("texcoord = \"aNormal\"\n");
+  ASSERT_FALSE(twice.has_value());
+  EXPECT_NE(twice.error().message.find("the normal and the texcoord cannot share a name"), std::string::npos)
+      << twice.error().message;
+  Result<Task> unknown = with("colour = \"aColour\"\n");
+  ASSERT_FALSE(unknown.has_value());
+  EXPECT_NE(unknown.error().message.find("tangent"), std::string::npos) << unknown.error().message;
+}
+
 TEST(SpecTask, MinimalSpecParses) {
   Result<Task> task = parse(kMinimal);
   ASSERT_TRUE(task.has_value()) << format_problem(task.error());

@@ -149,19 +149,31 @@ struct AttributeBinding {
   std::string name;
   int location = -1;  // >= 0: fed at this location, whatever its name
   SourceLoc where;
+
+  bool declared() const { return location >= 0 || !name.empty(); }
 };
+
+// What the grader can feed a vertex shader, as the task file's [interface.attributes] names it.
+enum class Attribute { position, normal, texcoord, tangent };
+// "position", "normal", "texcoord", "tangent"
+const char* attribute_key(Attribute a);
 
 // What the shaders and the grader agree on: read from the task file's [interface].
 struct Interface {
   Space space = Space::view;
   std::vector<UniformBinding> uniforms;
   int light_slots = 0;  // how many lights the per-light roles name (a setup may use fewer)
-  AttributeBinding position, normal;
+  // The position and the normal are always fed; texture coordinates and tangents where the task
+  // declares them (the course's framework feeds aTexCoord).
+  AttributeBinding position, normal, texcoord, tangent;
   std::string output;  // the colour output's name; empty: the fragment shader's only output
   std::vector<std::string> required_uniforms;  // declared names a submission must use
   SourceLoc where;
 
   const UniformBinding* find(Role role, int light = 0) const;
+  const AttributeBinding& attribute(Attribute a) const;
+  // The attributes the task declares, position and normal first.
+  std::vector<Attribute> declared_attributes() const;
   const UniformBinding* find_name(const std::string& name) const;
   // One colour per light for every term (light_colour): isolating a term then zeroes only
   // its coefficient.

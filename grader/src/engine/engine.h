@@ -37,7 +37,7 @@ struct ProgramSource {
   std::string vertex;
   std::string fragment;
   std::string color_output;  // the fragment output to bind to location 0; empty: leave as is
-  AttributeSlot position, normal;
+  AttributeSlot position, normal, texcoord, tangent;
 };
 
 class Engine {
@@ -49,6 +49,8 @@ class Engine {
   virtual std::string description() const = 0;
   virtual ProgramBuild build_program(const ProgramSource& source) = 0;
   virtual void release_program(int program) = 0;
+  // Feeds each vertex its position (w = 1), its normal (w = 0, as a direction), and where the
+  // mesh has them its texture coordinates and tangent (w the handedness).
   virtual int upload_mesh(const scene::Mesh& mesh) = 0;
   // Draws and waits for the result. Uniforms the program does not have are skipped.
   virtual Image render(int program, int mesh, const UniformSet& uniforms, int width, int height) = 0;

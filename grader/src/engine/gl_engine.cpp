@@ -12,16 +12,22 @@
 namespace grader::engine {
 namespace {
 
+// A vertex as uploaded: position (3), normal (4, w = 0), texture coordinates (2), tangent (4).
+constexpr std::size_t kVertexFloats = 13;
+
 struct GpuMesh {
   GLuint vertex_buffer = 0;
   GLuint index_buffer = 0;
   GLsizei index_count = 0;
+  bool texcoords = false, tangents = false;  // the mesh has them: fed, else left at GL's (0, 0, 0, 1)
 };
 
 struct GpuProgram {
   GLuint program = 0;
   GLint position_location = -1;
   GLint normal_location = -1;
+  GLint texcoord_location = -1;
+  GLint tangent_location = -1;
   std::map<std::string, GLint> uniform_locations;
   bool drawn = false;  // the first draw compiles the program's code (llvmpipe's JIT)
 };
@@ -65,10 +71,14 @@ class GlEngine final : public Engine {
     gl_.AttachShader(program, vs);
     gl_.AttachShader(program, fs);
     // A named attribute is bound to the first location that no fixed one takes.
+    const AttributeSlot* slots[] = {&source.position, &source.normal, &source.texcoord, &source.tangent};
+    const auto fixed = [&](int location) {
+      return std::any_of(std::begin(slots), std::end(slots), [&](const AttributeSlot* s) { return s->location == location; });
+    };
     int next_free = 0;
-    for (const AttributeSlot* slot : {&source.position, &source.normal}) {
+    for (const AttributeSlot* slot : slots) {
       if (slot->name.empty()) continue;
-      while (next_free == source.position.location || next_free == source.normal.location) ++next_free;
+      while (fixed(next_free)) ++next_free;
       gl_.BindAttribLocation(program, static_cast<GLuint>(next_free++), slot->name.c_str());
     }
     if (!source.color_output.empty()) gl_.BindFragDataLocation(program, 0, source.color_output.c_str());
@@ -91,6 +101,8 @@ class GlEngine final : public Engine {
     };
     entry.position_location = location(source.position);
     entry.normal_location = location(source.normal);
+    entry.texcoord_location = location(source.texcoord);
+    entry.tangent_location = location(source.tangent);
     build.id = next_program_++;
     programs_.emplace(build.id, std::move(entry));
     return build;
@@ -105,13 +117,17 @@ class GlEngine final : public Engine {
 
   int upload_mesh(const scene::Mesh& mesh) override {
     std::vector<float> interleaved;
-    interleaved.reserve(mesh.positions.size() * 6);
+    interleaved.reserve(mesh.positions.size() * kVertexFloats);
     for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
       const glm::vec3& p = mesh.positions[i];
       const glm::vec3 n = i < mesh.normals.size() ? mesh.normals[i] : glm::vec3(0, 0, 1);
-      interleaved.insert(interleaved.end(), {p.x, p.y, p.z, n.x, n.y, n.z});
+      const glm::vec2 t = i < mesh.texcoords.size() ? mesh.texcoords[i] : glm::vec2(0);
+      const glm::vec4 g = i < mesh.tangents.size() ? mesh.tangents[i] : glm::vec4(1, 0, 0, 1);
+      interleaved.insert(interleaved.end(), {p.x, p.y, p.z, n.x, n.y, n.z, 0.0f, t.x, t.y, g.x, g.y, g.z, g.w});
     }
     GpuMesh gpu;
+    gpu.texcoords = !mesh.texcoords.empty();
+    gpu.tangents = !mesh.tangents.empty();
     gl_.GenBuffers(1, &gpu.vertex_buffer);
     gl_.BindBuffer(GL_ARRAY_BUFFER, gpu.vertex_buffer);
     gl_.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(interleaved.size() * sizeof(float)),
@@ -154,10 +170,12 @@ class GlEngine final : public Engine {
     gl_.BindVertexArray(vertex_array_);
     gl_.BindBuffer(GL_ARRAY_BUFFER, mesh.vertex_buffer);
     gl_.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, mesh.index_buffer);
-    const GLsizei stride = 6 * sizeof(float);
+    const GLsizei stride = kVertexFloats * sizeof(float);
     for (GLuint location = 0; location < 16; ++location) gl_.DisableVertexAttribArray(location);
-    bind_attribute(program.position_location, stride, 0);
-    bind_attribute(program.normal_location, stride, 3 * sizeof(float));
+    bind_attribute(program.position_location, 3, stride, 0);
+    bind_attribute(program.normal_location, 4, stride, 3 * sizeof(float));
+    if (mesh.texcoords) bind_attribute(program.texcoord_location, 2, stride, 7 * sizeof(float));
+    if (mesh.tangents) bind_attribute(program.tangent_location, 4, stride, 9 * sizeof(float));
     gl_.DrawElements(GL_TRIANGLES, mesh.index_count, GL_UNSIGNED_INT, nullptr);
     gl_.Finish();
     draw_timer.stop();
@@ -211,11 +229,11 @@ class GlEngine final : public Engine {
     return log.c_str();
   }
 
-  void bind_attribute(GLint location, GLsizei stride, std::size_t offset) {
+  void bind_attribute(GLint location, GLint components, GLsizei stride, std::size_t offset) {
     if (location < 0) return;
     const auto index = static_cast<GLuint>(location);
     gl_.EnableVertexAttribArray(index);
-    gl_.VertexAttribPointer(index, 3, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<const void*>(offset));
+    gl_.VertexAttribPointer(index, components, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<const void*>(offset));
   }
 
   void set_uniform(GpuProgram& program, const UniformValue& uniform) {

@@ -1,6 +1,7 @@
 #include "frontend/interface.h"
 
 #include <algorithm>
+#include <optional>
 
 namespace grader::frontend {
 namespace {
@@ -60,10 +61,17 @@ const Variable* find_attribute(const Analysis& analysis, const spec::AttributeBi
   return nullptr;
 }
 
+// The GLSL types an attribute may be declared as: what the grader gives, or a vec4 (GL fills
+// the components it does not give: w = 1 for a position, 0 for a normal and the rest).
+bool attribute_type_fits(spec::Attribute kind, const std::string& type) {
+  if (kind == spec::Attribute::texcoord) return type == "vec2" || type == "vec3" || type == "vec4";
+  return type == "vec3" || type == "vec4";
+}
+
 void check_attributes(const Analysis& analysis, const spec::Task& task, InterfaceCheck& check) {
-  // Attributes: the grader feeds the position and the normal the task declares, as vec3.
+  // Attributes: the grader feeds the position and the normal the task declares, and texture
+  // coordinates and tangents where it declares them.
   const spec::AttributeBinding& position = task.interface.position;
-  const spec::AttributeBinding& normal = task.interface.normal;
   if (find_attribute(analysis, position) == nullptr)
     refuse(check, Rule::interface_no_position,
            "The vertex shader never reads " + attribute_words(position) +
@@ -72,22 +80,32 @@ void check_attributes(const Analysis& analysis, const spec::Task& task, Interfac
                ? "Declare 'layout(location = " + std::to_string(position.location) +
                      ") in vec3 ...;' and use it to compute gl_Position."
                : "Declare 'in vec3 " + position.name + ";' and use it to compute gl_Position.");
+  const std::vector<spec::Attribute> declared = task.interface.declared_attributes();
+  std::string fed;  // "aPosition, aNormal and aTexCoord", "the attributes at locations 0 and 1"
+  for (std::size_t i = 0; i < declared.size(); ++i) {
+    const spec::AttributeBinding& b = task.interface.attribute(declared[i]);
+    fed += (i == 0 ? "" : i + 1 == declared.size() ? " and " : ", ") +
+           (b.location >= 0 ? "the attribute at location " + std::to_string(b.location) : b.name);
+  }
   for (const Variable& attribute : analysis.attributes) {
-    const bool known = attribute.location >= 0 && (attribute.location == position.location ||
-                                                   attribute.location == normal.location)
-                           ? true
-                           : attribute.name == position.name || attribute.name == normal.name;
-    if (!known) {
+    std::optional<spec::Attribute> kind;
+    for (spec::Attribute a : declared) {
+      const spec::AttributeBinding& b = task.interface.attribute(a);
+      if (b.location >= 0 ? attribute.location == b.location : attribute.name == b.name) {
+        kind = a;
+        break;
+      }
+    }
+    if (!kind) {
       refuse(check, Rule::interface_unknown_attribute,
-             "The vertex shader reads the attribute '" + attribute.name +
-                 "', which the course framework does not provide.",
-             "Only " + attribute_words(position) + " and " + attribute_words(normal) +
-                 " are given; compute anything else from them or from the uniforms.");
-    } else if (attribute.type != "vec3" && attribute.type != "vec4") {
+             "The vertex shader reads the attribute '" + attribute.name + "', which this task does not declare.",
+             "The grader feeds " + fed + "; compute anything else from them or from the uniforms.");
+    } else if (!attribute_type_fits(*kind, attribute.type)) {
+      const std::string given = *kind == spec::Attribute::texcoord ? "vec2" : "vec3";
       refuse(check, Rule::interface_attribute_type,
-             "The attribute '" + attribute.name + "' is declared as " + attribute.type +
-                 ", but the framework gives a vec3.",
-             "Declare it as 'in vec3 " + attribute.name + ";'.");
+             "The attribute '" + attribute.name + "' is declared as " + attribute.type + ", but the grader gives a " +
+                 given + ".",
+             "Declare it as 'in " + given + " " + attribute.name + ";'.");
     }
   }
 }

@@ -184,7 +184,7 @@ const char* rule_sentence(Rule rule) {
     case Rule::interface_attribute_type:
       return "A vertex attribute is declared with another type than the framework gives it.";
     case Rule::interface_unknown_attribute:
-      return "A vertex attribute is one the framework does not provide.";
+      return "A vertex attribute is one the task does not declare.";
     case Rule::interface_unknown_uniform:
       return "A uniform is one the grader does not set.";
     case Rule::interface_uniform_type:

@@ -41,6 +41,8 @@ CacheKey& CacheKey::add(std::int64_t value) { return add(&value, sizeof value); 
 CacheKey& CacheKey::add(const scene::Mesh& mesh) {
   add(mesh.positions.data(), mesh.positions.size() * sizeof(glm::vec3));
   add(mesh.normals.data(), mesh.normals.size() * sizeof(glm::vec3));
+  add(mesh.texcoords.data(), mesh.texcoords.size() * sizeof(glm::vec2));
+  add(mesh.tangents.data(), mesh.tangents.size() * sizeof(glm::vec4));
   return add(mesh.indices.data(), mesh.indices.size() * sizeof(std::uint32_t));
 }
 

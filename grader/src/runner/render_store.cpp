@@ -22,9 +22,12 @@ std::string mesh_key(const spec::MeshSpec& m) {
 
 engine::ProgramSource program_source(const spec::Task& task, std::string vertex, std::string fragment,
                                      std::string color_output) {
-  engine::ProgramSource source{std::move(vertex), std::move(fragment), std::move(color_output), {}, {}};
-  source.position = {task.interface.position.name, task.interface.position.location};
-  source.normal = {task.interface.normal.name, task.interface.normal.location};
+  engine::ProgramSource source{std::move(vertex), std::move(fragment), std::move(color_output), {}, {}, {}, {}};
+  const spec::Interface& in = task.interface;
+  source.position = {in.position.name, in.position.location};
+  source.normal = {in.normal.name, in.normal.location};
+  source.texcoord = {in.texcoord.name, in.texcoord.location};
+  source.tangent = {in.tangent.name, in.tangent.location};
   return source;
 }
 
@@ -69,6 +72,11 @@ CacheKey RenderStore::render_key(const std::string& sources, std::size_t setup, 
   CacheKey key;
   key.add(std::string("grader render cache ") + std::to_string(kRenderCacheVersion)).add(what);
   key.add(renderer_).add(sources).add(mesh_hash_.at(setup_mesh_[setup])).add(uniforms);
+  // What is fed where: the same shaders read other attributes under another binding.
+  for (spec::Attribute a : task_.interface.declared_attributes()) {
+    const spec::AttributeBinding& b = task_.interface.attribute(a);
+    key.add(spec::attribute_key(a)).add(b.name).add(static_cast<std::int64_t>(b.location));
+  }
   key.add(static_cast<std::int64_t>(setups_[setup].width))
       .add(static_cast<std::int64_t>(setups_[setup].height));
   return key;

@@ -74,7 +74,8 @@ class RenderStore final : public judge::MistakeRenders {
 
  private:
   // Bump when the engine's output for the same inputs changes (it is part of every cache key).
-  static constexpr int kRenderCacheVersion = 1;
+  // 2: normals fed with w = 0, texture coordinates and tangents fed.
+  static constexpr int kRenderCacheVersion = 2;
   CacheKey render_key(const std::string& sources, std::size_t setup, const UniformSet& uniforms,
                       const char* what) const;
   // A render of one of the grader's own programs, through the disk cache.

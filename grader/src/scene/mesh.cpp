@@ -14,11 +14,12 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <sstream>
 #include <string>
 #include <string_view>
 #include <system_error>
-#include <unordered_map>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -336,6 +337,31 @@ std::string trimmed(std::string_view text) {
 
 // ---- procedural shapes --------------------------------------------------------------------
 
+namespace {
+
+// u around the axis, v from the south pole (0) to the north (1); tangents d/dtheta.
+void add_sphere_texture_frame(Mesh& mesh, int slices, int stacks) {
+  const std::size_t ns = static_cast<std::size_t>(slices);
+  const std::size_t rings = static_cast<std::size_t>(stacks) - 1;
+  mesh.texcoords.reserve(mesh.positions.size());
+  mesh.tangents.reserve(mesh.positions.size());
+  mesh.texcoords.emplace_back(0.5f, 1.0f);
+  mesh.tangents.emplace_back(1.0f, 0.0f, 0.0f, 1.0f);
+  for (std::size_t r = 1; r <= rings; ++r) {
+    for (std::size_t s = 0; s < ns; ++s) {
+      const double theta = 2.0 * kPi * static_cast<double>(s) / static_cast<double>(slices);
+      mesh.texcoords.emplace_back(static_cast<float>(static_cast<double>(s) / static_cast<double>(slices)),
+                                  static_cast<float>(1.0 - static_cast<double>(r) / static_cast<double>(stacks)));
+      // d/dtheta of the position: unit length as it is
+      mesh.tangents.emplace_back(static_cast<float>(-std::sin(theta)), 0.0f, static_cast<float>(-std::cos(theta)), 1.0f);
+    }
+  }
+  mesh.texcoords.emplace_back(0.5f, 0.0f);
+  mesh.tangents.emplace_back(1.0f, 0.0f, 0.0f, 1.0f);
+}
+
+}  // namespace
+
 // slices is clamped to [3, 4096] and stacks to [2, 4096]. One vertex at each pole (shared by
 // that pole's triangle fan, so no triangle is degenerate) and `slices` vertices on each of the
 // stacks - 1 inner rings: slices * (stacks - 1) + 2 vertices, 2 * slices * (stacks - 1)
@@ -359,6 +385,10 @@ Mesh make_sphere(int slices, int stacks) {
     }
   }
   mesh.positions.emplace_back(0.0f, -1.0f, 0.0f);  // south pole, last
+  // Texture coordinates and tangents in a function of their own, which calls no unit_float:
+  // computed in the loop above with it, they made GCC stop inlining unit_float there, and
+  // that changed the last bit of 200 of a sphere's 1106 positions, and so the renders.
+  add_sphere_texture_frame(mesh, slices, stacks);
   mesh.normals = mesh.positions;                   // unit sphere: normal == position
 
   const std::size_t south = mesh.positions.size() - 1;
@@ -400,6 +430,8 @@ Mesh make_cube() {
     for (const auto& c : corners) {
       mesh.positions.push_back(f.n + c[0] * f.u + c[1] * f.v);
       mesh.normals.push_back(f.n);
+      mesh.texcoords.emplace_back((c[0] + 1.0f) / 2.0f, (c[1] + 1.0f) / 2.0f);
+      mesh.tangents.emplace_back(f.u, 1.0f);
     }
     push_triangle(mesh, base, base + 1, base + 2);
     push_triangle(mesh, base, base + 2, base + 3);
@@ -418,9 +450,11 @@ Mesh make_plane(int divisions) {
     for (std::size_t i = 0; i <= n; ++i) {
       const double x = -1.0 + 2.0 * static_cast<double>(i) / static_cast<double>(n);
       mesh.positions.push_back(to_float(dvec3(x, y, 0.0)));
+      mesh.texcoords.emplace_back(static_cast<float>((x + 1.0) / 2.0), static_cast<float>((y + 1.0) / 2.0));
     }
   }
   mesh.normals.assign(mesh.positions.size(), glm::vec3(0.0f, 0.0f, 1.0f));
+  mesh.tangents.assign(mesh.positions.size(), glm::vec4(1.0f, 0.0f, 0.0f, 1.0f));
   auto at = [&](std::size_t i, std::size_t j) { return j * (n + 1) + i; };
   mesh.indices.reserve(6 * n * n);
   for (std::size_t j = 0; j < n; ++j) {
@@ -461,6 +495,16 @@ Mesh make_torus(float major, float minor, int rings, int sides) {
       const dvec3 centre(r_major * cu, 0.0, r_major * su);
       mesh.positions.push_back(to_float(centre + r_minor * normal));
       mesh.normals.push_back(unit_float(normal.x, normal.y, normal.z));
+    }
+  }
+  // In a loop of their own, as the sphere's (add_sphere_texture_frame).
+  for (std::size_t i = 0; i < nr; ++i) {
+    const double u = 2.0 * kPi * static_cast<double>(i) / static_cast<double>(rings);
+    for (std::size_t j = 0; j < ns; ++j) {
+      mesh.texcoords.emplace_back(static_cast<float>(static_cast<double>(i) / static_cast<double>(rings)),
+                                  static_cast<float>(static_cast<double>(j) / static_cast<double>(sides)));
+      // along the ring: d/du, unit length as it is
+      mesh.tangents.emplace_back(static_cast<float>(-std::sin(u)), 0.0f, static_cast<float>(-std::cos(u)), 1.0f);
     }
   }
   auto at = [&](std::size_t i, std::size_t j) { return (i % nr) * ns + (j % ns); };
@@ -547,11 +591,12 @@ Result<Mesh> parse_obj(const std::string& text, const std::string& path) {
   const tinyobj::attrib_t& attrib = reader.GetAttrib();
   const std::size_t position_count = attrib.vertices.size() / 3;
   const std::size_t normal_count = attrib.normals.size() / 3;
+  const std::size_t texcoord_count = attrib.texcoords.size() / 2;
 
   Mesh mesh;
-  // One vertex per distinct (position index, normal index) pair; normal index -1 = none.
-  std::unordered_map<std::uint64_t, std::uint32_t> vertex_of;
-  bool any_normal = false;
+  // One vertex per distinct (position, normal, texture coordinate) index triple; -1 = none.
+  std::map<std::tuple<int, int, int>, std::uint32_t> vertex_of;
+  bool any_normal = false, any_texcoord = false;
 
   for (const tinyobj::shape_t& shape : reader.GetShapes()) {
     const std::vector<tinyobj::index_t>& idx = shape.mesh.indices;
@@ -573,10 +618,13 @@ Result<Mesh> parse_obj(const std::string& text, const std::string& path) {
           return fail(file, "a face refers to a normal that does not exist");
         }
         if (normal_index < 0) normal_index = -1;
-        const std::uint64_t key =
-            (static_cast<std::uint64_t>(static_cast<std::uint32_t>(corner.vertex_index)) << 32) |
-            static_cast<std::uint32_t>(normal_index + 1);
-        auto [it, inserted] = vertex_of.try_emplace(key, u32(mesh.positions.size()));
+        int texcoord_index = corner.texcoord_index;
+        if (texcoord_index >= 0 && static_cast<std::size_t>(texcoord_index) >= texcoord_count) {
+          return fail(file, "a face refers to a texture coordinate that does not exist");
+        }
+        if (texcoord_index < 0) texcoord_index = -1;
+        auto [it, inserted] = vertex_of.try_emplace({corner.vertex_index, normal_index, texcoord_index},
+                                                    u32(mesh.positions.size()));
         if (inserted) {
           const std::size_t p = static_cast<std::size_t>(corner.vertex_index);
           const glm::vec3 position(static_cast<float>(attrib.vertices[3 * p]),
@@ -593,8 +641,17 @@ Result<Mesh> parse_obj(const std::string& text, const std::string& path) {
                                static_cast<float>(attrib.normals[3 * q + 2]));
             any_normal = true;
           }
+          glm::vec2 texcoord(0.0f);
+          if (texcoord_index >= 0) {
+            const std::size_t q = static_cast<std::size_t>(texcoord_index);
+            texcoord = glm::vec2(static_cast<float>(attrib.texcoords[2 * q]),
+                                 static_cast<float>(attrib.texcoords[2 * q + 1]));
+            if (!std::isfinite(texcoord.x) || !std::isfinite(texcoord.y)) texcoord = glm::vec2(0.0f);
+            any_texcoord = true;
+          }
           mesh.positions.push_back(position);
           mesh.normals.push_back(normal);
+          mesh.texcoords.push_back(texcoord);
         }
         mesh.indices.push_back(it->second);
       }
@@ -612,6 +669,7 @@ Result<Mesh> parse_obj(const std::string& text, const std::string& path) {
                 "every triangle of the mesh file has zero area (its corners are on one line), so "
                 "nothing of it would be drawn");
 
+  if (!any_texcoord) mesh.texcoords.clear();
   if (!any_normal) {
     compute_vertex_normals(mesh);
   } else {

@@ -6,7 +6,9 @@
 #include <string>
 #include <vector>
 
+#include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
 
 #include "grader/problem.h"
 
@@ -17,21 +19,31 @@ struct Mesh {
   std::vector<glm::vec3> positions;
   std::vector<glm::vec3> normals;
   std::vector<std::uint32_t> indices;  // three per triangle
+  // Texture coordinates in [0, 1], one per position, or none (an OBJ file without `vt`): a
+  // shader that reads them then gets (0, 0), GL's value of an attribute that is not fed.
+  std::vector<glm::vec2> texcoords;
+  // Unit tangents along the texture's u, w = +1 (the handedness), one per position, where the
+  // shape has them (the procedural ones); none for OBJ files.
+  std::vector<glm::vec4> tangents;
 
   std::size_t triangle_count() const { return indices.size() / 3; }
 };
 
 // Unit sphere centred at the origin, `slices` around the Y axis (>= 3) and `stacks` from pole
-// to pole (>= 2). Normals are the exact surface normals.
+// to pole (>= 2). Normals are the exact surface normals. Texture coordinates: u around the
+// axis (0 to (slices - 1) / slices: the seam is not duplicated, so one column of triangles
+// runs back to 0), v from 0 at the south pole to 1 at the north; tangents along u.
 Mesh make_sphere(int slices, int stacks);
 // Cube with side 2 centred at the origin; each face has its own four vertices carrying the
-// face normal (24 vertices, 12 triangles).
+// face normal (24 vertices, 12 triangles) and the corners of [0, 1]^2 as texture coordinates.
 Mesh make_cube();
 // Square [-1,1] x [-1,1] in the XY plane facing +Z, split into `divisions` x `divisions`
-// quads (>= 1), so per-vertex lighting has vertices to work with.
+// quads (>= 1), so per-vertex lighting has vertices to work with. Texture coordinates
+// ((x + 1) / 2, (y + 1) / 2); tangent +X.
 Mesh make_plane(int divisions);
 // Torus around the Y axis: `major` radius of the ring, `minor` radius of the tube, `rings`
-// segments around Y (>= 3) and `sides` around the tube (>= 3). Exact normals.
+// segments around Y (>= 3) and `sides` around the tube (>= 3). Exact normals. Texture
+// coordinates (ring / rings, side / sides), no seam duplicated; tangents along the ring.
 Mesh make_torus(float major, float minor, int rings, int sides);
 
 // Unit normal of triangle (a, b, c) by the cross product of two edges, counter-clockwise
@@ -51,7 +63,8 @@ std::size_t repair_normals(Mesh& mesh);
 
 // Loads a triangulated OBJ file with tinyobjloader. Faces with more than three corners are
 // triangulated. When the file has no normals, vertex normals are computed; bad normals in the
-// file are repaired. Errors name the file (and the line where the loader says).
+// file are repaired. Texture coordinates (`vt`) are kept where the file has them (a corner
+// without one gets (0, 0)); an OBJ mesh has no tangents. Errors name the file (and the line where the loader says).
 Result<Mesh> load_obj(const std::string& path);
 // The same for OBJ text already read; `path` names it in errors.
 Result<Mesh> parse_obj(const std::string& text, const std::string& path);

@@ -57,4 +57,39 @@ const UniformBinding* Interface::find_name(const std::string& glsl_name) const {
 
 bool Interface::shared_light_colour() const { return find(Role::light_colour) != nullptr; }
 
+const char* attribute_key(Attribute a) {
+  switch (a) {
+    case Attribute::position:
+      return "position";
+    case Attribute::normal:
+      return "normal";
+    case Attribute::texcoord:
+      return "texcoord";
+    case Attribute::tangent:
+      return "tangent";
+  }
+  return "?";
+}
+
+const AttributeBinding& Interface::attribute(Attribute a) const {
+  switch (a) {
+    case Attribute::position:
+      return position;
+    case Attribute::normal:
+      return normal;
+    case Attribute::texcoord:
+      return texcoord;
+    case Attribute::tangent:
+      return tangent;
+  }
+  return position;
+}
+
+std::vector<Attribute> Interface::declared_attributes() const {
+  std::vector<Attribute> out;
+  for (Attribute a : {Attribute::position, Attribute::normal, Attribute::texcoord, Attribute::tangent})
+    if (attribute(a).declared()) out.push_back(a);
+  return out;
+}
+
 }  // namespace grader::spec

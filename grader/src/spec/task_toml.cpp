@@ -420,23 +420,34 @@ Interface read_interface(const Reader& r, const toml::node& node) {
 
   const toml::node& attributes_node = *required(r, t, "attributes", "[interface]");
   const toml::table& attributes = r.table(attributes_node, "[interface.attributes]");
-  r.only_keys(attributes, "[interface.attributes]", {"position", "normal"});
-  auto attribute = [&](const char* key) {
-    const toml::node& n = *required(r, attributes, key, "[interface.attributes]");
+  r.only_keys(attributes, "[interface.attributes]", {"position", "normal", "texcoord", "tangent"});
+  auto attribute = [&](const char* key, bool needed) {
     AttributeBinding binding;
-    binding.where = r.where(n);
-    if (n.is_integer())
-      binding.location = r.integer_in(n, std::string("interface.attributes.") + key, 0, 15);
+    const toml::node* n = needed ? required(r, attributes, key, "[interface.attributes]") : attributes.get(key);
+    if (n == nullptr) return binding;
+    binding.where = r.where(*n);
+    if (n->is_integer())
+      binding.location = r.integer_in(*n, std::string("interface.attributes.") + key, 0, 15);
     else
-      binding.name = r.string(n, std::string("interface.attributes.") + key + " (a name or a location)");
+      binding.name = r.string(*n, std::string("interface.attributes.") + key + " (a name or a location)");
     return binding;
   };
-  in.position = attribute("position");
-  in.normal = attribute("normal");
-  if (in.position.location >= 0 && in.position.location == in.normal.location)
-    r.error(*attributes.get("normal"), "the position and the normal cannot share a location");
-  if (!in.position.name.empty() && in.position.name == in.normal.name)
-    r.error(*attributes.get("normal"), "the position and the normal cannot share a name");
+  in.position = attribute("position", true);
+  in.normal = attribute("normal", true);
+  in.texcoord = attribute("texcoord", false);
+  in.tangent = attribute("tangent", false);
+  // Two attributes fed at one location or to one name: the second would overwrite the first.
+  const std::vector<Attribute> declared = in.declared_attributes();
+  for (std::size_t i = 0; i < declared.size(); ++i)
+    for (std::size_t j = i + 1; j < declared.size(); ++j) {
+      const AttributeBinding& a = in.attribute(declared[i]);
+      const AttributeBinding& b = in.attribute(declared[j]);
+      const std::string pair = std::string("the ") + attribute_key(declared[i]) + " and the " + attribute_key(declared[j]);
+      if (a.location >= 0 && a.location == b.location)
+        r.error(*attributes.get(attribute_key(declared[j])), pair + " cannot share a location");
+      if (!a.name.empty() && a.name == b.name)
+        r.error(*attributes.get(attribute_key(declared[j])), pair + " cannot share a name");
+    }
 
   if (auto* u = t.get("required_uniforms")) {
     in.required_uniforms = r.strings(*u, "interface.required_uniforms");
