@@ -305,6 +305,36 @@ TEST(InterfaceCheck, UnknownUniformWarns) {
   ASSERT_NE(f, nullptr) << codes(c);
   EXPECT_EQ(f->severity, Severity::warning);
   EXPECT_NE(f->message.find("uColour"), std::string::npos) << f->message;
+  EXPECT_NE(f->message.find("so it stays zero"), std::string::npos) << f->message;
+  EXPECT_EQ(f->hint.find("Did you mean"), std::string::npos) << f->hint;  // nothing declared is near
+}
+
+// A uniform declared with an initializer keeps that value when the task does not set it (GL
+// sets it at link): the report says so, not "stays zero".
+TEST(InterfaceCheck, AnUnknownUniformWithAnInitializerKeepsItsValue) {
+  const InterfaceCheck c =
+      check(kGoodVertex, fragment_source("uniform vec3 uColour = vec3(1.0, 0.5, 0.0);\n", " * uColour"));
+  const Finding* f = find_code(c, "interface.unknown_uniform");
+  ASSERT_NE(f, nullptr) << codes(c);
+  EXPECT_NE(f->message.find("so it keeps the value it is declared with, vec3(1.0, 0.5, 0.0)"), std::string::npos)
+      << f->message;
+}
+
+// A name one or two edits from one the task declares: "did you mean", for uniforms and
+// attributes alike; none where two are as near.
+TEST(InterfaceCheck, ANameASlipAwayFromADeclaredOneGetsDidYouMean) {
+  const InterfaceCheck c =
+      check(kGoodVertex, fragment_source("uniform vec3 uLightAmbiant;\n", " + uLightAmbiant"));
+  const Finding* f = find_code(c, "interface.unknown_uniform");
+  ASSERT_NE(f, nullptr) << codes(c);
+  EXPECT_EQ(f->hint.rfind("Did you mean 'uLightAmbient'? ", 0), 0u) << f->hint;
+  std::string vertex = kGoodVertex;
+  vertex.replace(vertex.find("in vec3 aNormal;"), 16, "in vec3 aNormal;\nin vec2 aTexCoords;");
+  vertex.replace(vertex.find("gl_Position ="), 13, "gl_Position = vec4(aTexCoords, 0.0, 0.0) * 0.0 +");
+  const InterfaceCheck a = check(vertex, fragment_source("", ""));
+  const Finding* g = find_code(a, "interface.unknown_attribute");
+  ASSERT_NE(g, nullptr) << codes(a);
+  EXPECT_EQ(g->hint.rfind("Did you mean 'aTexCoord'? ", 0), 0u) << g->hint;
 }
 
 TEST(InterfaceCheck, SeveralOutputsWarnAndBindTheFirst) {

@@ -33,6 +33,7 @@ inline spec::Interface course_framework_interface() {
   in.light_slots = 1;
   in.position = {"aPosition", -1, {}};
   in.normal = {"aNormal", -1, {}};
+  in.texcoord = {"aTexCoord", -1, {}};  // fed by the framework, read by none of the references
   return in;
 }
 

@@ -111,6 +111,20 @@ std::map<std::string, int> attribute_locations(const std::string& vertex_text) {
   return out;
 }
 
+// The initializers of the uniforms either stage declares with one, as written.
+std::map<std::string, std::string> uniform_initializers(const std::string& vertex_text,
+                                                        const std::string& fragment_text) {
+  std::map<std::string, std::string> out;
+  for (int stage = 0; stage < 2; ++stage) {
+    const std::string& text = stage == 0 ? vertex_text : fragment_text;
+    if (const std::optional<glsl::Syntax> syntax = glsl::Syntax::read(text, stage == 1))
+      for (const glsl::Variable* v : syntax->global_variables())
+        if (v->storage == glsl::Storage::uniform && v->initialized)
+          out.emplace(v->name, text.substr(v->initializer_begin, v->initializer_end - v->initializer_begin));
+  }
+  return out;
+}
+
 // A line or column as a compiler reported it (decimal digits), or 0 where it is not one (a
 // number past any int, or 0).
 int reported_number(const std::string& digits) {
@@ -427,13 +441,16 @@ Analysis analyze(const ShaderFile& vertex, const ShaderFile& fragment) {
   if (!result.linked) return result;
 
   program.buildReflection(EShReflectionDefault | EShReflectionSeparateBuffers);
+  const std::map<std::string, std::string> initializers = uniform_initializers(compiled[0], compiled[1]);
   for (int i = 0; i < program.getNumUniformVariables(); ++i) {
     const glslang::TObjectReflection& u = program.getUniform(i);
     // An array of a plain type is named by its first element ("uWeights[0]"): the array's name.
     // Members of structs and of arrays of structs keep their path ("lights[1].position").
     std::string name = u.name;
     if (name.size() > 3 && name.compare(name.size() - 3, 3, "[0]") == 0) name.resize(name.size() - 3);
-    result.uniforms.push_back({name, gl_type_name(u.glDefineType), -1, std::max(u.size, 1)});
+    const auto initializer = initializers.find(name);
+    result.uniforms.push_back({name, gl_type_name(u.glDefineType), -1, std::max(u.size, 1),
+                               initializer == initializers.end() ? "" : initializer->second});
   }
   const std::map<std::string, int> locations = attribute_locations(compiled[0]);
   for (int i = 0; i < program.getNumPipeInputs(); ++i) {

@@ -20,6 +20,7 @@ struct Variable {
   std::string type;    // GLSL spelling: "vec3", "mat4", ...
   int location = -1;   // an attribute's layout(location = N), when it has one
   int array_size = 1;  // a uniform array's elements
+  std::string initializer{};  // a uniform's initializer as written ("vec3(1.0, 0.0, 0.0)"); empty: none
 };
 
 // Whether a GLSL name a task declares refers to the reflected `uniform`: its name, or, for

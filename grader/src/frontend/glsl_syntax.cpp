@@ -523,6 +523,9 @@ class Parser {
       }
       if (accept("=")) {
         Expression* init = assignment();
+        v.initialized = true;
+        v.initializer_begin = init->begin;
+        v.initializer_end = init->end;
         v.constant = q.constant && init->constant;
         // glslang keeps no node for a constant's or a uniform's initializer.
         if (!v.constant && v.storage != Storage::uniform) s.expressions.push_back(init);

@@ -63,6 +63,10 @@ struct Variable {
   bool builtin = false;       // gl_Position, gl_FragCoord, ...
   int location = -1;          // layout(location = N), where given
   std::size_t offset = 0;     // where its name is declared
+  // Its initializer's text, [initializer_begin, initializer_end), where it has one
+  // (`uniform vec3 x = vec3(1.0, 0.0, 0.0);` keeps that value when nothing sets it).
+  bool initialized = false;
+  std::size_t initializer_begin = 0, initializer_end = 0;
 };
 
 struct Expression {

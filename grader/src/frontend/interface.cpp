@@ -61,6 +61,42 @@ const Variable* find_attribute(const Analysis& analysis, const spec::AttributeBi
   return nullptr;
 }
 
+// The edits (insertions, deletions, substitutions) from a to b.
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t above = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = above;
+    }
+  }
+  return row[b.size()];
+}
+
+// "Did you mean 'uAmbientColor'? ": the one declared name one or two edits from `name` (a
+// slip of the keyboard: uAmbiantColor, aTexCoords), or nothing when there is none or several.
+std::string did_you_mean(const std::string& name, const std::vector<std::string>& declared) {
+  if (name.size() < 4) return "";
+  std::string best;
+  std::size_t best_distance = 3, ties = 0;
+  for (const std::string& d : declared) {
+    if (d.empty() || d == name) continue;
+    const std::size_t distance = edit_distance(name, d);
+    if (distance < best_distance) {
+      best = d;
+      best_distance = distance;
+      ties = 0;
+    } else if (distance == best_distance && d != best) {
+      ++ties;
+    }
+  }
+  return best.empty() || ties > 0 ? "" : "Did you mean '" + best + "'? ";
+}
+
 // The GLSL types an attribute may be declared as: what the grader gives, or a vec4 (GL fills
 // the components it does not give: w = 1 for a position, 0 for a normal and the rest).
 bool attribute_type_fits(spec::Attribute kind, const std::string& type) {
@@ -97,9 +133,12 @@ void check_attributes(const Analysis& analysis, const spec::Task& task, Interfac
       }
     }
     if (!kind) {
+      std::vector<std::string> names;
+      for (spec::Attribute a : declared) names.push_back(task.interface.attribute(a).name);
       refuse(check, Rule::interface_unknown_attribute,
              "The vertex shader reads the attribute '" + attribute.name + "', which this task does not declare.",
-             "The grader feeds " + fed + "; compute anything else from them or from the uniforms.");
+             did_you_mean(attribute.name, names) + "The grader feeds " + fed +
+                 "; compute anything else from them or from the uniforms.");
     } else if (!attribute_type_fits(*kind, attribute.type)) {
       const std::string given = *kind == spec::Attribute::texcoord ? "vec2" : "vec3";
       refuse(check, Rule::interface_attribute_type,
@@ -172,10 +211,17 @@ void check_uniforms(const Analysis& analysis, const spec::Task& task, InterfaceC
         break;
       }
     if (declared == nullptr) {
+      std::vector<std::string> names;
+      for (const spec::UniformBinding& b : task.interface.uniforms) names.push_back(b.name);
+      const std::string meant = did_you_mean(uniform.name, names);
+      // One declared with an initializer keeps that value (GL sets it when the program links).
+      const std::string stays = uniform.initializer.empty()
+                                    ? "so it stays zero"
+                                    : "so it keeps the value it is declared with, " + uniform.initializer;
       check.findings.push_back(interface_finding(
           Severity::warning, std::nullopt, Rule::interface_unknown_uniform,
-          "The uniform '" + uniform.name + "' is not one the grader sets, so it stays zero.",
-          "Use the framework's uniforms (" + some_declared_names(task) + ") or a constant."));
+          "The uniform '" + uniform.name + "' is not one the grader sets, " + stays + ".",
+          meant + "Use the framework's uniforms (" + some_declared_names(task) + ") or a constant."));
       continue;
     }
     const char* type = spec::role_info(declared->role).type;
