@@ -20,6 +20,7 @@
 #include <nlohmann/json.hpp>
 
 #include "bench/bench.h"
+#include "core/edit_distance.h"
 #include "core/input_file.h"
 #include "core/install_paths.h"
 #include "grader/grader.h"
@@ -829,22 +830,6 @@ CLI::App* add_bench_render(CLI::App& app, RenderArgs& r) {
   return bench_render;
 }
 
-// The edit distance between two words (insertions, deletions, substitutions).
-std::size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diagonal = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t above = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diagonal = above;
-    }
-  }
-  return row[b.size()];
-}
-
 // "grader chek ...": the command is named, with the closest one when it is near.
 std::optional<std::string> unknown_command(const CLI::App& app, int argc, char** argv) {
   if (argc < 2 || argv[1][0] == '-') return std::nullopt;
@@ -854,7 +839,7 @@ std::optional<std::string> unknown_command(const CLI::App& app, int argc, char**
   for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
     if (sub->get_name() == given) return std::nullopt;
     if (sub->get_group().empty()) continue;  // hidden: never suggested
-    const std::size_t d = edit_distance(given, sub->get_name());
+    const std::size_t d = grader::edit_distance(given, sub->get_name());
     if (d < best) {
       best = d;
       closest = sub->get_name();

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <optional>
 
+#include "core/edit_distance.h"
+
 namespace grader::frontend {
 namespace {
 
@@ -59,22 +61,6 @@ const Variable* find_attribute(const Analysis& analysis, const spec::AttributeBi
   for (const Variable& a : analysis.attributes)
     if (b.location >= 0 ? a.location == b.location : a.name == b.name) return &a;
   return nullptr;
-}
-
-// The edits (insertions, deletions, substitutions) from a to b.
-std::size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diagonal = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t above = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diagonal = above;
-    }
-  }
-  return row[b.size()];
 }
 
 // "Did you mean 'uAmbientColor'? ": the one declared name one or two edits from `name` (a
