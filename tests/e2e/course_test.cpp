@@ -95,6 +95,52 @@ TEST(Courses, ADeclaredNameTheReferenceLacksOrOfTheWrongTypeIsAnErrorAtItsLine) 
   fs::remove_all(dir);
 }
 
+// Uniforms no role covers that the task fixes ([interface.fixed]): a switch and a light count,
+// which stay 0 and black the picture out unless the task sets them.
+TEST(Courses, UniformsTheTaskFixesAreSetInEverySetup) {
+  const fs::path dir = fs::temp_directory_path() / ("grader-fixed-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir / "task");
+  fs::create_directories(dir / "student");
+  const std::string root = GRADER_SOURCE_DIR;
+  std::ifstream in(root + "/tasks/phong/task.toml");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (const std::string from : {"\"../../reference/phong\"", "\"../meshes/"}) {
+    const std::string to = from == "\"../meshes/" ? "\"" + root + "/tasks/meshes/" : "\"" + root + "/reference/phong\"";
+    for (auto at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size()))
+      text.replace(at, from.size(), to);
+  }
+  std::ofstream(dir / "task" / "task.toml") << text << "\n[interface.fixed]\nuLightingOn = true\nuLightCount = 1\n";
+  fs::copy(root + "/reference/phong/phong_vert.glsl", dir / "student" / "phong_vert.glsl");
+  std::ifstream fragment_in(root + "/reference/phong/phong_frag.glsl");
+  std::string fragment((std::istreambuf_iterator<char>(fragment_in)), std::istreambuf_iterator<char>());
+  fragment.replace(fragment.find("out vec4 fragColor;"), 19,
+                   "out vec4 fragColor;\nuniform bool uLightingOn;\nuniform int uLightCount;");
+  fragment.replace(fragment.find("vec4(ambient + diffuse + specular, 1.0)"), 39,
+                   "vec4((ambient + diffuse + specular) * float(uLightingOn) * float(uLightCount), 1.0)");
+  std::ofstream(dir / "student" / "phong_frag.glsl") << fragment;
+
+  const std::string student = (dir / "student").string();
+  const CommandResult fixed = run_grader("check " + (dir / "task").string() + " " + student + " --no-cache");
+  EXPECT_EQ(fixed.exit_code, 0) << fixed.output;
+  EXPECT_EQ(fixed.output.find("interface.unknown_uniform"), std::string::npos) << fixed.output;
+  // The shipped phong task fixes nothing: both stay 0, a warning each, and the picture is black.
+  const CommandResult unset = run_grader("check phong " + student + " --no-cache");
+  EXPECT_EQ(unset.exit_code, 1) << unset.output;
+  EXPECT_NE(unset.output.find("The uniform 'uLightingOn' is not one the grader sets, so it stays zero"),
+            std::string::npos)
+      << unset.output;
+  // A uniform of another type than the value the task gives it: the student's interface error.
+  fragment.replace(fragment.find("uniform int uLightCount;"), 24, "uniform vec3 uLightCount;");
+  fragment.replace(fragment.find("float(uLightCount)"), 18, "uLightCount.x");
+  std::ofstream(dir / "student" / "phong_frag.glsl") << fragment;
+  const CommandResult typed = run_grader("check " + (dir / "task").string() + " " + student + " --no-cache");
+  EXPECT_EQ(typed.exit_code, 1) << typed.output;
+  EXPECT_NE(typed.output.find("'uLightCount' is declared as vec3, but the task sets it to an int"), std::string::npos)
+      << typed.output;
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace grader::testing
 

@@ -217,6 +217,8 @@ bool finite(const UniformData& value) {
       [](const auto& v) {
         if constexpr (std::is_same_v<std::decay_t<decltype(v)>, float>) {
           return std::isfinite(v);
+        } else if constexpr (std::is_same_v<std::decay_t<decltype(v)>, int>) {
+          return true;
         } else {
           const float* p = glm::value_ptr(v);
           for (std::size_t i = 0; i < sizeof(v) / sizeof(float); ++i)

@@ -2,6 +2,7 @@
 #include "spec/task.h"
 
 #include <filesystem>
+#include <map>
 #include <string>
 
 #include <algorithm>
@@ -109,6 +110,30 @@ TEST(SpecTask, TextureCoordinatesAndTangentsAreDeclaredOrNot) {
   Result<Task> unknown = with("colour = \"aColour\"\n");
   ASSERT_FALSE(unknown.has_value());
   EXPECT_NE(unknown.error().message.find("tangent"), std::string::npos) << unknown.error().message;
+}
+
+// [interface.fixed]: a bool, an int, a float or a vec3, for uniforms no role covers; not one a
+// role sets, not a string.
+TEST(SpecTask, FixedUniformsAreReadWithTheirTypes) {
+  Result<Task> task = parse_task(kMinimal + kInterface +
+                                     "[interface.fixed]\nuOn = true\nuCount = 3\nuStrength = 0.5\n"
+                                     "uTint = [1.0, 0.5, 0.0]\n",
+                                 kSpecPath);
+  ASSERT_TRUE(task.has_value()) << format_problem(task.error());
+  std::map<std::string, std::string> types;
+  for (const FixedUniform& f : task->interface.fixed) types[f.name] = fixed_type(f);
+  EXPECT_EQ(types, (std::map<std::string, std::string>{
+                       {"uOn", "bool"}, {"uCount", "int"}, {"uStrength", "float"}, {"uTint", "vec3"}}));
+  Result<Task> role = parse_task(kMinimal + kInterface + "[interface.fixed]\nuKd = 1.0\n", kSpecPath);
+  ASSERT_FALSE(role.has_value());
+  EXPECT_NE(role.error().message.find("'uKd' is in [interface.uniforms] already"), std::string::npos)
+      << role.error().message;
+  Result<Task> text = parse_task(kMinimal + kInterface + "[interface.fixed]\nuMode = \"on\"\n", kSpecPath);
+  ASSERT_FALSE(text.has_value());
+  EXPECT_NE(text.error().message.find("must be true or false, a number, or a list of three numbers"),
+            std::string::npos)
+      << text.error().message;
+  EXPECT_GT(text.error().where.line, 0);
 }
 
 TEST(SpecTask, MinimalSpecParses) {

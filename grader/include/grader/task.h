@@ -6,6 +6,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include <glm/vec3.hpp>
@@ -158,6 +159,16 @@ enum class Attribute { position, normal, texcoord, tangent };
 // "position", "normal", "texcoord", "tangent"
 const char* attribute_key(Attribute a);
 
+// A uniform no role covers that the task sets to one value in every setup ([interface.fixed]): a
+// light count, a switch such as enablelighting, a strength the assignment fixes.
+struct FixedUniform {
+  std::string name;
+  std::variant<float, int, bool, glm::vec3> value;  // for a float, an int, a bool, a vec3
+  SourceLoc where;
+};
+// "float", "int", "bool", "vec3": the GLSL type a fixed value is for.
+const char* fixed_type(const FixedUniform& f);
+
 // What the shaders and the grader agree on: read from the task file's [interface].
 struct Interface {
   Space space = Space::view;
@@ -168,6 +179,7 @@ struct Interface {
   AttributeBinding position, normal, texcoord, tangent;
   std::string output;  // the colour output's name; empty: the fragment shader's only output
   std::vector<std::string> required_uniforms;  // declared names a submission must use
+  std::vector<FixedUniform> fixed;             // set to the same value in every setup
   SourceLoc where;
 
   const UniformBinding* find(Role role, int light = 0) const;

@@ -11,7 +11,9 @@
 
 namespace grader {
 
-using UniformData = std::variant<float, glm::vec3, glm::mat3, glm::mat4>;
+// int last: what it is set with (glUniform1i) also sets a bool; appended, so that the cache
+// keys of the other kinds (which hash the index) stay as they were.
+using UniformData = std::variant<float, glm::vec3, glm::mat3, glm::mat4, int>;
 
 struct UniformValue {
   std::string name;

@@ -67,6 +67,7 @@ namespace grader::engine {
   X(PFNGLGETATTRIBLOCATIONPROC, GetAttribLocation)               \
   X(PFNGLGETUNIFORMLOCATIONPROC, GetUniformLocation)             \
   X(PFNGLUNIFORM1FPROC, Uniform1f)                               \
+  X(PFNGLUNIFORM1IPROC, Uniform1i)                               \
   X(PFNGLUNIFORM3FVPROC, Uniform3fv)                             \
   X(PFNGLUNIFORMMATRIX3FVPROC, UniformMatrix3fv)                 \
   X(PFNGLUNIFORMMATRIX4FVPROC, UniformMatrix4fv)

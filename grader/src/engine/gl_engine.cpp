@@ -249,6 +249,8 @@ class GlEngine final : public Engine {
           using T = std::decay_t<decltype(value)>;
           if constexpr (std::is_same_v<T, float>)
             gl_.Uniform1f(location, value);
+          else if constexpr (std::is_same_v<T, int>)
+            gl_.Uniform1i(location, value);  // an int or a bool
           else if constexpr (std::is_same_v<T, glm::vec3>)
             gl_.Uniform3fv(location, 1, glm::value_ptr(value));
           else if constexpr (std::is_same_v<T, glm::mat3>)

@@ -197,7 +197,22 @@ void check_uniforms(const Analysis& analysis, const spec::Task& task, InterfaceC
         break;
       }
     if (declared == nullptr) {
+      // One the task fixes ([interface.fixed]): set, and of the type its value is for (an int
+      // and a bool are set alike).
+      const auto fixed = std::find_if(task.interface.fixed.begin(), task.interface.fixed.end(),
+                                      [&](const spec::FixedUniform& f) { return f.name == uniform.name; });
+      if (fixed != task.interface.fixed.end()) {
+        const std::string type = spec::fixed_type(*fixed);
+        const bool integral = (type == "int" || type == "bool") && (uniform.type == "int" || uniform.type == "bool");
+        if (uniform.type != type && !integral)
+          refuse(check, Rule::interface_uniform_type,
+                 "The uniform '" + uniform.name + "' is declared as " + uniform.type + ", but the task sets it to " +
+                     (type == "int" ? "an " : "a ") + type + ".",
+                 "Declare it as 'uniform " + type + " " + uniform.name + ";'.");
+        continue;
+      }
       std::vector<std::string> names;
+      for (const spec::FixedUniform& f : task.interface.fixed) names.push_back(f.name);
       for (const spec::UniformBinding& b : task.interface.uniforms) names.push_back(b.name);
       const std::string meant = did_you_mean(uniform.name, names);
       // One declared with an initializer keeps that value (GL sets it when the program links).

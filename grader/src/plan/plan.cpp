@@ -227,6 +227,16 @@ UniformSet bind(const spec::Interface& interface, const scene::SceneState& state
     }
     out.push_back({b.name, value});
   }
+  for (const spec::FixedUniform& f : interface.fixed)
+    std::visit(
+        [&](const auto& v) {
+          using T = std::decay_t<decltype(v)>;
+          if constexpr (std::is_same_v<T, bool>)
+            out.push_back({f.name, UniformData(v ? 1 : 0)});  // a bool is set as an int
+          else
+            out.push_back({f.name, UniformData(v)});
+        },
+        f.value);
   return out;
 }
 

@@ -53,7 +53,7 @@ CacheKey& CacheKey::add(const UniformSet& uniforms) {
     std::visit(
         [&](const auto& value) {
           using T = std::decay_t<decltype(value)>;
-          if constexpr (std::is_same_v<T, float>)
+          if constexpr (std::is_same_v<T, float> || std::is_same_v<T, int>)
             add(&value, sizeof value);
           else
             add(glm::value_ptr(value), sizeof(T));

@@ -57,6 +57,19 @@ const UniformBinding* Interface::find_name(const std::string& glsl_name) const {
 
 bool Interface::shared_light_colour() const { return find(Role::light_colour) != nullptr; }
 
+const char* fixed_type(const FixedUniform& f) {
+  switch (f.value.index()) {
+    case 0:
+      return "float";
+    case 1:
+      return "int";
+    case 2:
+      return "bool";
+    default:
+      return "vec3";
+  }
+}
+
 const char* attribute_key(Attribute a) {
   switch (a) {
     case Attribute::position:

@@ -354,7 +354,7 @@ Interface read_interface(const Reader& r, const toml::node& node) {
   Interface in;
   in.where = r.where(node);
   const toml::table& t = r.table(node, "[interface]");
-  r.only_keys(t, "[interface]", {"space", "output", "required_uniforms", "uniforms", "attributes"});
+  r.only_keys(t, "[interface]", {"space", "output", "required_uniforms", "uniforms", "attributes", "fixed"});
   if (auto* n = t.get("space")) {
     const std::string space = r.string(*n, "interface.space");
     if (space == "view")
@@ -457,6 +457,32 @@ Interface read_interface(const Reader& r, const toml::node& node) {
         r.error(*u->as_array()->get(i), "'" + in.required_uniforms[i] +
                                             "' is not declared in [interface.uniforms], so the grader never "
                                             "sets it");
+  }
+
+  // Uniforms no role covers, set to one value in every setup: a bool (true), an int (3), a
+  // float (0.5) or a vec3 ([1.0, 0.5, 0.0]).
+  if (auto* f = t.get("fixed")) {
+    const toml::table& fixed = r.table(*f, "[interface.fixed]");
+    for (const auto& [key, value] : fixed) {
+      const std::string name(key.str());
+      const std::string what = "interface.fixed." + name;
+      FixedUniform u;
+      u.name = name;
+      u.where = r.where(value);
+      if (in.find_name(name) != nullptr)
+        r.error(value, "'" + name + "' is in [interface.uniforms] already: the grader sets it by its role");
+      if (value.is_boolean())
+        u.value = *value.value<bool>();
+      else if (value.is_integer())
+        u.value = r.integer_in(value, what, -1000000, 1000000);
+      else if (value.is_floating_point())
+        u.value = static_cast<float>(r.number_in(value, what, -kMaxCoordinate, kMaxCoordinate));
+      else if (value.is_array())
+        u.value = r.vec3(value, what);
+      else
+        r.error(value, what + " must be true or false, a number, or a list of three numbers");
+      in.fixed.push_back(std::move(u));
+    }
   }
   return in;
 }
