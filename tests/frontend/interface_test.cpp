@@ -309,6 +309,21 @@ TEST(InterfaceCheck, UnknownUniformWarns) {
   EXPECT_EQ(f->hint.find("Did you mean"), std::string::npos) << f->hint;  // nothing declared is near
 }
 
+// A colour may be a vec4, as a framework's `uniform vec4 uColor` is (set with w = 1); nothing
+// else may change its type.
+TEST(InterfaceCheck, AColourMayBeAVec4AndNothingElseMayChangeItsType) {
+  std::string fragment = fragment_source("", "");
+  fragment.replace(fragment.find("uniform vec3 uKd;"), 17, "uniform vec4 uKd;");
+  fragment.replace(fragment.find("uKd * uLightDiffuse"), 19, "uKd.rgb * uLightDiffuse");
+  const InterfaceCheck colour = check(kGoodVertex, fragment);
+  EXPECT_TRUE(colour.drivable) << codes(colour);
+  EXPECT_EQ(find_code(colour, "interface.uniform_type"), nullptr) << codes(colour);
+  EXPECT_TRUE(spec::role_accepts(spec::Role::light_diffuse, "vec4"));
+  EXPECT_FALSE(spec::role_accepts(spec::Role::light_direction, "vec4"));
+  EXPECT_FALSE(spec::role_accepts(spec::Role::shininess, "vec4"));
+  EXPECT_FALSE(spec::role_accepts(spec::Role::kd, "float"));
+}
+
 // A uniform declared with an initializer keeps that value when the task does not set it (GL
 // sets it at link): the report says so, not "stays zero".
 TEST(InterfaceCheck, AnUnknownUniformWithAnInitializerKeepsItsValue) {

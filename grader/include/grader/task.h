@@ -130,6 +130,10 @@ struct RoleInfo {
 // Every role, in the order above.
 const std::vector<RoleInfo>& roles();
 const RoleInfo& role_info(Role role);
+// Whether a uniform declared with this GLSL type can carry the role: its own type, or a vec4
+// for a colour (a coefficient or a light's intensity; the grader sets w = 1), as a framework
+// that declares `uniform vec4 uColor` does.
+bool role_accepts(Role role, const std::string& glsl_type);
 std::optional<Role> parse_role(const std::string& name);
 
 // The space the shaders light in: view space (the camera at the origin, lights and normals

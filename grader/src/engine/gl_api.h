@@ -66,9 +66,12 @@ namespace grader::engine {
   X(PFNGLUSEPROGRAMPROC, UseProgram)                             \
   X(PFNGLGETATTRIBLOCATIONPROC, GetAttribLocation)               \
   X(PFNGLGETUNIFORMLOCATIONPROC, GetUniformLocation)             \
+  X(PFNGLGETUNIFORMINDICESPROC, GetUniformIndices)               \
+  X(PFNGLGETACTIVEUNIFORMSIVPROC, GetActiveUniformsiv)           \
   X(PFNGLUNIFORM1FPROC, Uniform1f)                               \
   X(PFNGLUNIFORM1IPROC, Uniform1i)                               \
   X(PFNGLUNIFORM3FVPROC, Uniform3fv)                             \
+  X(PFNGLUNIFORM4FPROC, Uniform4f)                               \
   X(PFNGLUNIFORMMATRIX3FVPROC, UniformMatrix3fv)                 \
   X(PFNGLUNIFORMMATRIX4FVPROC, UniformMatrix4fv)
 

@@ -28,7 +28,11 @@ struct GpuProgram {
   GLint normal_location = -1;
   GLint texcoord_location = -1;
   GLint tangent_location = -1;
-  std::map<std::string, GLint> uniform_locations;
+  struct UniformSlot {
+    GLint location = -1;
+    GLint type = 0;  // GL_FLOAT_VEC3, GL_FLOAT_VEC4, ...: as the shader declares it
+  };
+  std::map<std::string, UniformSlot> uniforms;
   bool drawn = false;  // the first draw compiles the program's code (llvmpipe's JIT)
 };
 
@@ -237,13 +241,19 @@ class GlEngine final : public Engine {
   }
 
   void set_uniform(GpuProgram& program, const UniformValue& uniform) {
-    auto cached = program.uniform_locations.find(uniform.name);
-    if (cached == program.uniform_locations.end())
-      cached = program.uniform_locations
-                   .emplace(uniform.name, gl_.GetUniformLocation(program.program, uniform.name.c_str()))
-                   .first;
-    const GLint location = cached->second;
+    auto cached = program.uniforms.find(uniform.name);
+    if (cached == program.uniforms.end()) {
+      GpuProgram::UniformSlot slot;
+      slot.location = gl_.GetUniformLocation(program.program, uniform.name.c_str());
+      const char* name = uniform.name.c_str();
+      GLuint index = GL_INVALID_INDEX;
+      gl_.GetUniformIndices(program.program, 1, &name, &index);
+      if (index != GL_INVALID_INDEX) gl_.GetActiveUniformsiv(program.program, 1, &index, GL_UNIFORM_TYPE, &slot.type);
+      cached = program.uniforms.emplace(uniform.name, slot).first;
+    }
+    const GLint location = cached->second.location;
     if (location < 0) return;
+    const GLint declared = cached->second.type;
     std::visit(
         [&](const auto& value) {
           using T = std::decay_t<decltype(value)>;
@@ -251,8 +261,11 @@ class GlEngine final : public Engine {
             gl_.Uniform1f(location, value);
           else if constexpr (std::is_same_v<T, int>)
             gl_.Uniform1i(location, value);  // an int or a bool
-          else if constexpr (std::is_same_v<T, glm::vec3>)
-            gl_.Uniform3fv(location, 1, glm::value_ptr(value));
+          else if constexpr (std::is_same_v<T, glm::vec3>) {
+            // A colour declared as a vec4 (a framework's `uniform vec4 uColor`): opaque.
+            if (declared == GL_FLOAT_VEC4) gl_.Uniform4f(location, value.x, value.y, value.z, 1.0f);
+            else gl_.Uniform3fv(location, 1, glm::value_ptr(value));
+          }
           else if constexpr (std::is_same_v<T, glm::mat3>)
             gl_.UniformMatrix3fv(location, 1, GL_FALSE, glm::value_ptr(value));
           else

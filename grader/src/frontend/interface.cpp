@@ -226,7 +226,7 @@ void check_uniforms(const Analysis& analysis, const spec::Task& task, InterfaceC
       continue;
     }
     const char* type = spec::role_info(declared->role).type;
-    if (uniform.type != type)
+    if (!spec::role_accepts(declared->role, uniform.type))
       refuse(check, Rule::interface_uniform_type,
              "The uniform '" + uniform.name + "' is declared as " + uniform.type +
                  ", but the framework gives a " + type + ".",

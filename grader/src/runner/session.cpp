@@ -120,7 +120,7 @@ Result<void> Session::check_declared_names(const frontend::Analysis& reference) 
   for (const spec::UniformBinding& b : task_.interface.uniforms) {
     const spec::RoleInfo& role = spec::role_info(b.role);
     const frontend::Variable* found = frontend::find_uniform(reference.uniforms, b.name);
-    if (found != nullptr && found->type != role.type)
+    if (found != nullptr && !spec::role_accepts(b.role, found->type))
       return fail(b.where, "'" + b.name + "' is a " + found->type + " in the reference (" +
                                task_.reference_dir + "), but " + role.name + " is a " + role.type +
                                ": declare the " + role.type + " that carries it, or correct the reference");

@@ -55,6 +55,14 @@ const UniformBinding* Interface::find_name(const std::string& glsl_name) const {
   return nullptr;
 }
 
+bool role_accepts(Role role, const std::string& glsl_type) {
+  if (glsl_type == role_info(role).type) return true;
+  const bool colour = role == Role::ka || role == Role::kd || role == Role::ks || role == Role::ke ||
+                      role == Role::light_ambient || role == Role::light_diffuse ||
+                      role == Role::light_specular || role == Role::light_colour;
+  return colour && glsl_type == "vec4";
+}
+
 bool Interface::shared_light_colour() const { return find(Role::light_colour) != nullptr; }
 
 const char* fixed_type(const FixedUniform& f) {
