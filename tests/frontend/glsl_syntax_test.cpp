@@ -131,6 +131,10 @@ TEST(GlslSyntax, WhatItDoesNotReadIsNoSyntax) {
   EXPECT_FALSE(Syntax::read("void main() {", true).has_value());
   EXPECT_FALSE(Syntax::read("#define F(x) x\nvoid main() { F(1) }", true).has_value());
   EXPECT_TRUE(Syntax::read("", true).has_value());
+  // A qualifier and a name with no ';' after them, to the end of the text: unreadable, and at
+  // once (it once looped past the end).
+  EXPECT_FALSE(Syntax::read("uniform Light", true).has_value());
+  EXPECT_FALSE(Syntax::read("layout(location = 0) out", true).has_value());
   // Nesting made to exhaust the stack: unreadable, not a crash.
   EXPECT_FALSE(Syntax::read("void main() { float x = " + std::string(100000, '(') + "1.0" +
                                 std::string(100000, ')') + "; }",

@@ -458,8 +458,12 @@ class Parser {
       return;
     }
     if (q.any && (is(";") || (peek().identifier() && !type_ahead()))) {
-      // "invariant gl_Position;", "layout(...) in;": a redeclaration, nothing new.
-      while (!accept(";")) ++pos_;
+      // "invariant gl_Position;", "layout(...) in;": a redeclaration, nothing new. Text that
+      // never ends it is unreadable (scripts/fuzz found this loop running past the end).
+      while (!accept(";")) {
+        if (at_end()) throw Unreadable{};
+        ++pos_;
+      }
       return;
     }
     const Type type = type_specifier();
