@@ -9,6 +9,7 @@
 #include <set>
 
 #include "bench/child.h"
+#include "engine/context.h"
 #include "runner/session.h"
 #include "runner/verify.h"
 
@@ -279,7 +280,7 @@ Result<json> sweep_task(const spec::Task& task, const std::vector<runner::Sample
       auto r = evaluate(p, samples);
       // Newer Mesa has no OSMesa (docs/platform.md section 2): where it is not installed, the
       // sweep says so and goes on.
-      if (!r && backend == "osmesa" && r.error().message.find("not installed here") != std::string::npos) {
+      if (!r && backend == "osmesa" && engine::says_not_installed(r.error().message)) {
         out << "  backend osmesa: skipped, libOSMesa is not installed here\n";
         continue;
       }

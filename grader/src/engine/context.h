@@ -5,6 +5,7 @@
 #include <expected>
 #include <memory>
 #include <string>
+#include <string_view>
 
 #include "grader/backend.h"
 
@@ -18,6 +19,14 @@ class GlContext {
   // Which platform was used, e.g. "egl (surfaceless)".
   virtual std::string platform() const = 0;
 };
+
+// What a backend whose library is absent says (OSMesa, gone from Mesa after 25.0), and how its
+// readers tell: no memory limit explains it (runner/isolate), and a benchmark skips that
+// backend (bench/sweep). The message may reach them as text from a child process.
+inline constexpr std::string_view kNotInstalled = "which is not installed here";
+inline bool says_not_installed(const std::string& message) {
+  return message.find(kNotInstalled) != std::string::npos;
+}
 
 Result<std::unique_ptr<GlContext>> create_egl_context(bool device_platform);
 Result<std::unique_ptr<GlContext>> create_osmesa_context();

@@ -56,9 +56,8 @@ const Osmesa& osmesa() {
       if (why != nullptr && detail.empty()) detail = why;
     }
     if (handle == nullptr) {
-      o.error =
-          "the OSMesa backend needs libOSMesa (Debian package libosmesa6), which is not installed here; "
-          "use --backend egl (the default)";
+      o.error = "the OSMesa backend needs libOSMesa (Debian package libosmesa6), " + std::string(kNotInstalled) +
+                "; use --backend egl (the default)";
       if (detail.find("No such file") == std::string::npos && !detail.empty()) o.error += " (" + detail + ")";
       return o;
     }

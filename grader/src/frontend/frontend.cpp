@@ -101,26 +101,27 @@ int gl_type_components(int gl_type) {
   }
 }
 
-// The layout(location = N) of each input of the vertex stage that has one, read from the
-// text (glslang's reflection does not say it in its installed headers).
-std::map<std::string, int> attribute_locations(const std::string& vertex_text) {
-  std::map<std::string, int> out;
-  if (const std::optional<glsl::Syntax> syntax = glsl::Syntax::read(vertex_text, false))
-    for (const glsl::Variable* v : syntax->global_variables())
-      if (v->storage == glsl::Storage::input && v->location >= 0) out[v->name] = v->location;
-  return out;
-}
+// What the reflection in glslang's installed headers does not say, read from the texts once:
+// the layout(location = N) of each vertex input that has one, and the initializer, as written,
+// of each uniform either stage declares with one.
+struct Declared {
+  std::map<std::string, int> attribute_locations;
+  std::map<std::string, std::string> uniform_initializers;
+};
 
-// The initializers of the uniforms either stage declares with one, as written.
-std::map<std::string, std::string> uniform_initializers(const std::string& vertex_text,
-                                                        const std::string& fragment_text) {
-  std::map<std::string, std::string> out;
+Declared read_declarations(const std::string& vertex_text, const std::string& fragment_text) {
+  Declared out;
   for (int stage = 0; stage < 2; ++stage) {
     const std::string& text = stage == 0 ? vertex_text : fragment_text;
-    if (const std::optional<glsl::Syntax> syntax = glsl::Syntax::read(text, stage == 1))
-      for (const glsl::Variable* v : syntax->global_variables())
-        if (v->storage == glsl::Storage::uniform && v->initialized)
-          out.emplace(v->name, text.substr(v->initializer_begin, v->initializer_end - v->initializer_begin));
+    const std::optional<glsl::Syntax> syntax = glsl::Syntax::read(text, stage == 1);
+    if (!syntax) continue;
+    for (const glsl::Variable* v : syntax->global_variables()) {
+      if (stage == 0 && v->storage == glsl::Storage::input && v->location >= 0)
+        out.attribute_locations[v->name] = v->location;
+      if (v->storage == glsl::Storage::uniform && v->initialized)
+        out.uniform_initializers.emplace(
+            v->name, text.substr(v->initializer_begin, v->initializer_end - v->initializer_begin));
+    }
   }
   return out;
 }
@@ -441,7 +442,8 @@ Analysis analyze(const ShaderFile& vertex, const ShaderFile& fragment) {
   if (!result.linked) return result;
 
   program.buildReflection(EShReflectionDefault | EShReflectionSeparateBuffers);
-  const std::map<std::string, std::string> initializers = uniform_initializers(compiled[0], compiled[1]);
+  const Declared declared = read_declarations(compiled[0], compiled[1]);
+  const std::map<std::string, std::string>& initializers = declared.uniform_initializers;
   for (int i = 0; i < program.getNumUniformVariables(); ++i) {
     const glslang::TObjectReflection& u = program.getUniform(i);
     // An array of a plain type is named by its first element ("uWeights[0]"): the array's name.
@@ -452,7 +454,7 @@ Analysis analyze(const ShaderFile& vertex, const ShaderFile& fragment) {
     result.uniforms.push_back({name, gl_type_name(u.glDefineType), -1, std::max(u.size, 1),
                                initializer == initializers.end() ? "" : initializer->second});
   }
-  const std::map<std::string, int> locations = attribute_locations(compiled[0]);
+  const std::map<std::string, int>& locations = declared.attribute_locations;
   for (int i = 0; i < program.getNumPipeInputs(); ++i) {
     const glslang::TObjectReflection& in = program.getPipeInput(i);
     if (in.name.rfind("gl_", 0) == 0) continue;

@@ -230,7 +230,7 @@ Type arithmetic(const std::string& op, const Type& l, const Type& r) {
 
 class Parser {
  public:
-  Parser(const std::string& text, bool fragment) {
+  Parser(const std::string& text, bool fragment) : fragment_(fragment) {
     syntax_.tokens_ = tokenize(text);
     scopes_.emplace_back();
     declare_builtins(fragment);
@@ -418,7 +418,7 @@ class Parser {
       else if (w == "uniform") q.storage = Storage::uniform;
       else if (w == "in" || w == "attribute") q.storage = Storage::input;
       else if (w == "out") q.storage = Storage::output;
-      else if (w == "varying") q.storage = fragment_varying_ ? Storage::input : Storage::output;
+      else if (w == "varying") q.storage = fragment_ ? Storage::input : Storage::output;
       else if (w == "layout") layout(q);
     }
     return q;
@@ -981,10 +981,8 @@ class Parser {
     }
   }
 
- public:
-  bool fragment_varying_ = false;
-
  private:
+  bool fragment_;  // the stage: which built-ins exist, and what `varying` declares
   Syntax syntax_;
   std::size_t pos_ = 0;
   int depth_ = 0;
@@ -994,9 +992,7 @@ class Parser {
 };
 
 std::optional<Syntax> Syntax::read(const std::string& text, bool stage_is_fragment) {
-  Parser parser(text, stage_is_fragment);
-  parser.fragment_varying_ = stage_is_fragment;
-  return parser.run();
+  return Parser(text, stage_is_fragment).run();
 }
 
 }  // namespace grader::frontend::glsl

@@ -57,9 +57,14 @@ std::string attribute_words(const spec::AttributeBinding& b) {
                          : "the attribute " + b.name;
 }
 
+// Whether the task's binding feeds this attribute: at its location, or by its name.
+bool binds(const spec::AttributeBinding& b, const Variable& a) {
+  return b.location >= 0 ? a.location == b.location : a.name == b.name;
+}
+
 const Variable* find_attribute(const Analysis& analysis, const spec::AttributeBinding& b) {
   for (const Variable& a : analysis.attributes)
-    if (b.location >= 0 ? a.location == b.location : a.name == b.name) return &a;
+    if (binds(b, a)) return &a;
   return nullptr;
 }
 
@@ -111,13 +116,11 @@ void check_attributes(const Analysis& analysis, const spec::Task& task, Interfac
   }
   for (const Variable& attribute : analysis.attributes) {
     std::optional<spec::Attribute> kind;
-    for (spec::Attribute a : declared) {
-      const spec::AttributeBinding& b = task.interface.attribute(a);
-      if (b.location >= 0 ? attribute.location == b.location : attribute.name == b.name) {
+    for (spec::Attribute a : declared)
+      if (binds(task.interface.attribute(a), attribute)) {
         kind = a;
         break;
       }
-    }
     if (!kind) {
       std::vector<std::string> names;
       for (spec::Attribute a : declared) names.push_back(task.interface.attribute(a).name);

@@ -16,6 +16,8 @@
 #include <sstream>
 #include <thread>
 
+#include "engine/context.h"
+
 namespace grader::runner {
 
 void limit_memory(std::size_t bytes) {
@@ -46,9 +48,9 @@ std::string seconds_text(double seconds) {
 
 std::string with_memory_hint(const std::string& message, std::size_t memory_bytes) {
   // Not where the backend's library is missing: no memory limit explains that.
-  const bool missing_library = message.find("not installed here") != std::string::npos;
-  return message.starts_with("no rendering backend") && !missing_library ? message + memory_limit_hint(memory_bytes)
-                                                                         : message;
+  return message.starts_with("no rendering backend") && !engine::says_not_installed(message)
+             ? message + memory_limit_hint(memory_bytes)
+             : message;
 }
 
 std::string memory_limit_hint(std::size_t memory_bytes, const std::string& option) {
