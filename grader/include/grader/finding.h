@@ -38,6 +38,8 @@ enum class TermFault {
   unexpected,       // light where the reference has none
   hidden_negative,  // right alone, but negative where it should be zero: shows in a pair
   wrong_together,   // right alone, wrong only beside another term (it uses that term's uniforms)
+  not_switched,     // stays on when its own uniforms switch it off: it shows in the render of
+                    // the term no uniform switches (a strength held in the shader)
   misplaced,        // geometry: the object is not where it should be
 };
 

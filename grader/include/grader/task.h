@@ -32,7 +32,9 @@ struct SetupName {
 };
 std::string setup_label(const SetupName& name);
 
-enum class LightKind { directional, point, spot };
+// A headlight sits at the camera and follows it: a point light at the eye that no uniform places
+// (the course framework's default shader, and assignments lit from the viewer).
+enum class LightKind { directional, point, spot, headlight };
 const char* light_kind_name(LightKind kind);
 
 struct MeshSpec {
@@ -64,6 +66,10 @@ struct Camera {
 struct Material {
   glm::vec3 ka{0.0f}, kd{0.0f}, ks{0.0f}, ke{0.0f};
   float shininess = 32.0f;
+  // The object's colour, which multiplies every term (the lecture's `(ambient + diffuse +
+  // specular) * objectColor`): a term's coefficient is then its strength times this colour. 1
+  // for a task whose coefficients are colours of their own.
+  glm::vec3 colour{1.0f};
 };
 
 // One light, in world space (the planner converts it to the space the shaders light in).
@@ -103,8 +109,10 @@ enum class Role {
   ka,
   kd,
   ks,
-  ke,             // vec3: the material's coefficients per term (ke: emission)
+  ke,             // vec3: the material's coefficients per term (ke: emission); a float where
+                  // the framework gives a scalar strength (set to the first channel)
   shininess,      // float: the specular exponent
+  object_colour,  // vec3: the object's colour, which multiplies every term
   light_ambient,  // vec3, per light: its intensity for each term
   light_diffuse,
   light_specular,
@@ -130,9 +138,11 @@ struct RoleInfo {
 // Every role, in the order above.
 const std::vector<RoleInfo>& roles();
 const RoleInfo& role_info(Role role);
-// Whether a uniform declared with this GLSL type can carry the role: its own type, or a vec4
-// for a colour (a coefficient or a light's intensity; the grader sets w = 1), as a framework
-// that declares `uniform vec4 uColor` does.
+// Whether a uniform declared with this GLSL type can carry the role: its own type, a vec4
+// for a colour (a coefficient, the object's colour or a light's intensity; the grader sets w =
+// 1), as a framework that declares `uniform vec4 uColor` does, or a float for a coefficient or
+// a light's intensity (a scalar strength such as `uniform float uAmbientStrength`: the grader
+// sets the first channel, and the task gives grey values).
 bool role_accepts(Role role, const std::string& glsl_type);
 std::optional<Role> parse_role(const std::string& name);
 
@@ -184,6 +194,10 @@ struct Interface {
   std::string output;  // the colour output's name; empty: the fragment shader's only output
   std::vector<std::string> required_uniforms;  // declared names a submission must use
   std::vector<FixedUniform> fixed;             // set to the same value in every setup
+  // Roles whose value the reference holds as a constant in its shader rather than reading a
+  // uniform ([interface] constants: the slides' `float specularStrength = 0.5;`, a white light):
+  // the task file still gives the value, for the oracle, and it is the same in every scene.
+  std::vector<Role> constants;
   SourceLoc where;
 
   const UniformBinding* find(Role role, int light = 0) const;
@@ -191,9 +205,10 @@ struct Interface {
   // The attributes the task declares, position and normal first.
   std::vector<Attribute> declared_attributes() const;
   const UniformBinding* find_name(const std::string& name) const;
-  // One colour per light for every term (light_colour): isolating a term then zeroes only
-  // its coefficient.
+  // One colour per light for every term (light_colour, a uniform or a constant): isolating a
+  // term then zeroes only its coefficient.
   bool shared_light_colour() const;
+  bool constant(Role role) const;
 };
 
 // The lighting model the reference implements, declared in [model]: the CPU oracle evaluates
@@ -285,6 +300,20 @@ struct Task {
   const JudgedTerm* judged(Term term) const;
   const LightSetup* light(const std::string& light_name) const;
 };
+
+// A role's value in a material or a light, as three numbers (a float role's on every channel);
+// none for a role that neither holds.
+std::optional<glm::vec3> material_value(const Material& material, Role role);
+std::optional<glm::vec3> light_value(const Light& light, Role role);
+// Why a role cannot be carried by a float uniform (a scalar strength): the scene or light whose
+// value of it is not grey; "" when every value is.
+std::string colour_problem(const Task& task, Role role);
+
+// The judged lighting term that no uniform switches off, if any: its coefficient is a constant of
+// the shader (the lecture's diffuse term, which has no strength of its own) and one light colour
+// lights every term. It is in every render but the dark one; the other terms' renders are
+// judged less the render of it alone (docs/judging.md section 13). A task has at most one.
+std::optional<Term> unswitched_term(const Task& task);
 
 // A setup in plain words, from the task file's descriptions: "a rotated sphere; light: from
 // exactly behind the object, toward the camera". Empty when the task file describes neither.

@@ -34,6 +34,15 @@ struct Image {
   bool any_covered() const {
     return std::find(covered.begin(), covered.end(), std::uint8_t{1}) != covered.end();
   }
+  // Takes another render of the same size away, channel by channel (NaN stays NaN); a pixel stays
+  // covered where both cover it. What one term adds to a render that holds another as well.
+  void subtract(const Image& other) {
+    if (other.pixel_count() != pixel_count()) return;
+    for (std::size_t i = 0; i < covered.size(); ++i) {
+      for (std::size_t c = 0; c < 3; ++c) rgba[i * 4 + c] -= other.rgba[i * 4 + c];
+      covered[i] = covered[i] && other.covered[i] ? 1 : 0;
+    }
+  }
 };
 
 }  // namespace grader

@@ -229,7 +229,9 @@ void check_uniforms(const Analysis& analysis, const spec::Task& task, InterfaceC
       continue;
     }
     const char* type = spec::role_info(declared->role).type;
-    if (!spec::role_accepts(declared->role, uniform.type))
+    const bool scalar_of_colour = uniform.type == "float" && type != std::string("float") &&
+                                  !spec::colour_problem(task, declared->role).empty();
+    if (!spec::role_accepts(declared->role, uniform.type) || scalar_of_colour)
       refuse(check, Rule::interface_uniform_type,
              "The uniform '" + uniform.name + "' is declared as " + uniform.type +
                  ", but the framework gives a " + type + ".",

@@ -60,10 +60,19 @@ SetupJudgement judge_setup(const spec::Task& task, const SetupRenders& renders,
   const PassRender* base = out.uncontrolled_light ? &dark : nullptr;
 
   // 3. Each term alone, leaving out the shared NaN not blamed on it.
+  // A render judged less the unswitched term's (plan::base_pass) has the dark light taken away
+  // already.
   const std::vector<bool> blamed = nan_blame ? *nan_blame : blame_shared_nan(task, {renders});
-  for (std::size_t t = 0; t < terms.size(); ++t)
-    out.terms.push_back(judge_term(task, terms[t], *renders.find(spec::term_name(terms[t])), base,
+  for (std::size_t t = 0; t < terms.size(); ++t) {
+    const PassRender& render = *renders.find(spec::term_name(terms[t]));
+    out.terms.push_back(judge_term(task, terms[t], render, plan::base_pass(task, render.pass) ? nullptr : base,
                                    blamed[t] ? nullptr : &shared));
+  }
+  // A term held in the shader shows in the render of the term that no uniform switches off.
+  if (const std::optional<Term> unswitched = spec::unswitched_term(task)) {
+    const auto u = static_cast<std::size_t>(std::find(terms.begin(), terms.end(), *unswitched) - terms.begin());
+    blame_unswitched_leaks(task, renders, u < terms.size() && !blamed[u] ? &shared : nullptr, out.terms);
+  }
 
   // 4. The full picture; when only it is wrong, the pairs of terms tell which term hides there.
   out.full = judge_full_picture(task, *renders.find("full"), base);

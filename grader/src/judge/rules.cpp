@@ -163,6 +163,117 @@ TermCheck judge_term(const spec::Task& task, Term term, const PassRender& render
   return check;
 }
 
+namespace {
+
+// Solves the small system a x = b (n <= 4) by Gaussian elimination with partial pivoting;
+// nullopt when it is singular.
+std::optional<std::vector<double>> solve(std::vector<std::vector<double>> a, std::vector<double> b) {
+  const std::size_t n = b.size();
+  for (std::size_t col = 0; col < n; ++col) {
+    std::size_t pivot = col;
+    for (std::size_t row = col + 1; row < n; ++row)
+      if (std::abs(a[row][col]) > std::abs(a[pivot][col])) pivot = row;
+    if (std::abs(a[pivot][col]) < 1e-12) return std::nullopt;
+    std::swap(a[col], a[pivot]);
+    std::swap(b[col], b[pivot]);
+    for (std::size_t row = col + 1; row < n; ++row) {
+      const double f = a[row][col] / a[col][col];
+      for (std::size_t k = col; k < n; ++k) a[row][k] -= f * a[col][k];
+      b[row] -= f * b[col];
+    }
+  }
+  std::vector<double> x(n);
+  for (std::size_t i = n; i-- > 0;) {
+    double sum = b[i];
+    for (std::size_t k = i + 1; k < n; ++k) sum -= a[i][k] * x[k];
+    x[i] = sum / a[i][i];
+  }
+  return x;
+}
+
+bool finite_covered(const Image& image, std::size_t i) {
+  const float* p = &image.rgba[i * 4];
+  return image.covered[i] && std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]);
+}
+
+}  // namespace
+
+bool blame_unswitched_leaks(const spec::Task& task, const SetupRenders& renders,
+                            const std::vector<std::uint8_t>* ignore, std::vector<TermCheck>& checks) {
+  const std::optional<Term> unswitched = spec::unswitched_term(task);
+  if (!unswitched) return false;
+  TermCheck& own = check_of(checks, *unswitched);
+  if (own.status != Status::wrong) return false;
+  const PassRender& base = *renders.find(spec::term_name(*unswitched));
+  std::vector<Term> others;
+  std::vector<const Image*> parts;
+  for (const TermCheck& check : checks)
+    if (check.term != Term::geometry && check.term != *unswitched) {
+      others.push_back(check.term);
+      parts.push_back(&renders.find(spec::term_name(check.term))->reference);
+    }
+  // The pixels every render holds a finite value at.
+  std::vector<std::size_t> pixels;
+  for (std::size_t i = 0; i < base.reference.pixel_count(); ++i) {
+    if (ignore != nullptr && (*ignore)[i]) continue;
+    bool usable = finite_covered(base.reference, i) && finite_covered(base.submission, i);
+    for (const Image* part : parts) usable = usable && finite_covered(*part, i);
+    if (usable) pixels.push_back(i);
+  }
+  // The excess of the submission over the reference as a sum of other terms' references: least
+  // squares over every pixel and channel, the terms with a share of at most 5% dropped.
+  std::vector<std::size_t> kept(others.size());
+  for (std::size_t k = 0; k < kept.size(); ++k) kept[k] = k;
+  std::vector<double> share;
+  while (!kept.empty()) {
+    std::vector<std::vector<double>> a(kept.size(), std::vector<double>(kept.size(), 0.0));
+    std::vector<double> b(kept.size(), 0.0);
+    for (std::size_t i : pixels)
+      for (std::size_t c = 0; c < 3; ++c) {
+        const double excess = base.submission.rgba[i * 4 + c] - base.reference.rgba[i * 4 + c];
+        for (std::size_t j = 0; j < kept.size(); ++j) {
+          const double pj = parts[kept[j]]->rgba[i * 4 + c];
+          b[j] += pj * excess;
+          for (std::size_t k = 0; k < kept.size(); ++k) a[j][k] += pj * parts[kept[k]]->rgba[i * 4 + c];
+        }
+      }
+    const std::optional<std::vector<double>> x = solve(a, b);
+    if (!x) return false;
+    const auto weak = std::find_if(x->begin(), x->end(), [](double v) { return v <= 0.05; });
+    if (weak == x->end()) {
+      share = *x;
+      break;
+    }
+    kept.erase(kept.begin() + (weak - x->begin()));
+  }
+  if (kept.empty()) return false;
+  // The unswitched term's render with those shares taken away must match its reference.
+  Image rest = base.submission;
+  for (std::size_t i = 0; i < rest.pixel_count(); ++i)
+    for (std::size_t j = 0; j < kept.size(); ++j)
+      for (std::size_t c = 0; c < 3; ++c)
+        rest.rgba[i * 4 + c] -= static_cast<float>(share[j]) * parts[kept[j]]->rgba[i * 4 + c];
+  const spec::Tolerance& tolerance = tolerance_of(task, *unswitched);
+  CompareInputs inputs{&base.reference, &rest, &base.tolerance(tolerance, true), tolerance.edge_radius,
+                       ValueMode::contribution};
+  inputs.view = &base.view(inputs.mode, nullptr);
+  inputs.ignore = ignore;
+  inputs.visible_floor = tolerance.absolute;
+  const Comparison corrected = compare(inputs);
+  if (fails(corrected, tolerance)) return false;
+  const Comparison shown = own.comparison;  // where the other terms show: the unswitched render
+  own.status = Status::ok;
+  own.comparison = corrected;
+  for (std::size_t j : kept) {
+    TermCheck& check = check_of(checks, others[j]);
+    if (check.status != Status::wrong) check.comparison = shown;
+    check.status = Status::wrong;
+    check.how = TermFault::not_switched;
+    check.partner = *unswitched;
+  }
+  return true;
+}
+
 TermFault classify_wrong_term(const Comparison& c, const Image& reference, const Image& submission,
                               float floor) {
   if (c.non_finite > 0) return TermFault::nan;
@@ -210,7 +321,8 @@ bool blame_hidden_terms_with_pairs(const spec::Task& task, const SetupRenders& r
         wanted.push_back(std::move(pair));
         continue;
       }
-      const Comparison c = judge_full_picture(task, *render, base);
+      // A pair judged less the unswitched term (plan::base_pass) has the dark light taken away.
+      const Comparison c = judge_full_picture(task, *render, plan::base_pass(task, pair) ? nullptr : base);
       if (!fails(c, task.tolerance)) continue;
       explained = true;
       if (!blame_hidden_negative(task, renders, terms[a], terms[b], c, checks))

@@ -68,6 +68,20 @@ DarkPassVerdict judge_dark_pass(const spec::Task& task, const PassRender& dark,
 TermCheck judge_term(const spec::Task& task, spec::Term term, const PassRender& render,
                      const PassRender* base, const std::vector<std::uint8_t>* ignore);
 
+// Step 3, with a term that no uniform switches off (spec::unswitched_term): its render holds
+// it alone, and every other term's render is judged less it (docs/judging.md section 13). A
+// shader that holds another term's strength in its shader (`0.1 * uLightColor` for ambient)
+// keeps that term on in the unswitched term's render, which then looks wrong while the other
+// term looks missing. When the unswitched term's render, less a non-negative multiple of other
+// terms' references (least squares), is within its tolerance, the unswitched term is right and
+// each term with a multiple above 5% is wrong, "not_switched", naming the unswitched term as its
+// partner and keeping its own check when that is wrong already.
+// \param renders  the setup's renders
+// \param ignore   the shared NaN not blamed on the unswitched term, or null
+// \param checks   the setup's term checks, updated
+// \return         whether a term was found on in the unswitched term's render
+bool blame_unswitched_leaks(const spec::Task& task, const SetupRenders& renders,
+                            const std::vector<std::uint8_t>* ignore, std::vector<TermCheck>& checks);
 // Why a term's render is wrong, for the feedback, the first that holds: nan (NaN or Inf),
 // negative (a channel below -floor), missing (no light in the render while the reference has
 // some), unexpected (light while the reference has none), else wrong.

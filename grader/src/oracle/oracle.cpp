@@ -39,9 +39,10 @@ Values read(const scene::SceneState& state) {
   v.normal_matrix = glm::transpose(glm::inverse(glm::dmat3(v.in_view ? v.model_view : v.model)));
   v.eye = dvec3(state.camera_position);
   const spec::Material& m = state.material;
-  v.ka = dvec3(m.ka);
-  v.kd = dvec3(m.kd);
-  v.ks = dvec3(m.ks);
+  // The object's colour multiplies the three terms of the Phong model (1 when the task has none).
+  v.ka = dvec3(m.ka) * dvec3(m.colour);
+  v.kd = dvec3(m.kd) * dvec3(m.colour);
+  v.ks = dvec3(m.ks) * dvec3(m.colour);
   v.ke = dvec3(m.ke);
   v.shininess = m.shininess;
   for (const scene::LightState& l : state.lights)
@@ -66,6 +67,7 @@ dvec3 shade(const spec::Model& model, const Terms& terms, const Values& u, const
   if (model.headlight) return glm::mix(u.kd / 4.0, u.kd, std::abs(glm::dot(n, v)));
   dvec3 colour(0);
   for (const Light& light : u.lights) {
+    // A headlight is a point light at the eye (scene::scene_state puts it there).
     const bool directional = light.kind == spec::LightKind::directional;
     const dvec3 to_light = light.position - p;
     const dvec3 l = directional ? safe_normalize(-light.direction) : safe_normalize(to_light);

@@ -33,6 +33,14 @@ Pass pair_pass(spec::Term first, spec::Term second) {
 
 Pass dark_pass() { return {PassKind::dark, {}, "dark"}; }
 
+std::optional<Pass> base_pass(const spec::Task& task, const Pass& pass) {
+  if (pass.kind != PassKind::isolated && pass.kind != PassKind::pair) return std::nullopt;
+  const std::optional<spec::Term> unswitched = spec::unswitched_term(task);
+  if (!unswitched || std::find(pass.terms.begin(), pass.terms.end(), *unswitched) != pass.terms.end())
+    return std::nullopt;
+  return isolated_pass(*unswitched);
+}
+
 Pass close_up_pass() {
   Pass pass = full_pass();
   pass.kind = PassKind::close_up;
@@ -134,9 +142,16 @@ scene::SceneState pass_state(const spec::Task& task, const Setup& setup, const P
                              const std::optional<TermScale>& scale) {
   scene::SceneState state = setup.state;
   if (pass.kind == PassKind::close_up) move_close_up(state);
+  // A term no uniform switches off stays in every render but the dark one, where the object's
+  // and the lights' colours go dark instead.
+  const std::optional<spec::Term> unswitched = spec::unswitched_term(task);
   for (spec::Term term : spec::kLightingTerms)
-    if (std::find(pass.terms.begin(), pass.terms.end(), term) == pass.terms.end())
+    if (std::find(pass.terms.begin(), pass.terms.end(), term) == pass.terms.end() && term != unswitched)
       switch_off(state, term, task.interface.shared_light_colour());
+  if (pass.kind == PassKind::dark && unswitched) {
+    state.material.colour = glm::vec3(0.0f);
+    for (scene::LightState& light : state.lights) light.ambient = light.diffuse = light.specular = glm::vec3(0.0f);
+  }
   if (scale && scale->term != spec::Term::geometry) coefficient(state.material, scale->term) *= scale->factor;
   return state;
 }
@@ -184,6 +199,9 @@ UniformSet bind(const spec::Interface& interface, const scene::SceneState& state
         break;
       case Role::shininess:
         value = m.shininess;
+        break;
+      case Role::object_colour:
+        value = m.colour;
         break;
       case Role::light_ambient:
         value = light.ambient;

@@ -51,6 +51,12 @@ Pass dark_pass();
 // in every scene; never part of a verdict.
 Pass close_up_pass();
 
+// The render a pass is judged less, when the task has a term that no uniform switches off
+// (spec::unswitched_term): that term is in every isolated and pair render, so each is judged as
+// its render less the render of that term alone (docs/judging.md section 13). None for the full,
+// dark and close-up passes, for that term's own pass, and for a task without such a term.
+std::optional<Pass> base_pass(const spec::Task& task, const Pass& pass);
+
 // The passes every setup renders up front: full, dark, and one isolated pass per judged
 // lighting term. Pairs are rendered only when the judge asks for them.
 std::vector<Pass> standard_passes(const spec::Task& task);

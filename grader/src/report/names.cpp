@@ -55,6 +55,8 @@ const char* fault_name(TermFault fault) {
       return "hidden_negative";
     case TermFault::wrong_together:
       return "wrong_together";
+    case TermFault::not_switched:
+      return "not_switched";
     case TermFault::misplaced:
       return "misplaced";
   }
@@ -155,6 +157,8 @@ std::string fault_sentence(spec::Term term, TermFault fault) {
       return "The " + t + " term goes below zero where another term hides it.";
     case TermFault::wrong_together:
       return "The " + t + " term looks right alone but is wrong together with another term.";
+    case TermFault::not_switched:
+      return "The " + t + " term does not follow its own uniforms: it stays on when they are zero.";
     case TermFault::misplaced:
       return "The object is not where it should be on screen.";
   }

@@ -108,6 +108,8 @@ const Image& RenderStore::reference_render(std::size_t setup, const plan::Pass& 
   if (found != reference_cache_.end()) return found->second;
   Image image = render_ours(reference_program_, reference_sources_, setup,
                             plan::pass_uniforms(task_, setups_[setup], pass));
+  if (const std::optional<plan::Pass> base = plan::base_pass(task_, pass))
+    image.subtract(reference_render(setup, *base));
   return reference_cache_.emplace(key, std::move(image)).first->second;
 }
 
@@ -120,8 +122,11 @@ const std::vector<float>& RenderStore::sensitivity(std::size_t setup, const plan
     const float degrees =
         judged ? judged->tolerance.sensitivity_degrees : task_.tolerance.sensitivity_degrees;
     const scene::SceneState state = plan::pass_state(task_, setups_[setup], pass);
+    // A pass judged less a base (plan::base_pass) is perturbed with its base, each change alike.
+    const std::optional<plan::Pass> base = plan::base_pass(task_, pass);
     CacheKey cache_key =
         render_key(reference_sources_, setup, plan::bind(task_.interface, state), "sensitivity");
+    if (base) cache_key.add("less " + base->name);
     cache_key.add(&degrees, sizeof degrees);
     StageTimer load_timer(&StageTimes::cache);
     std::optional<std::vector<float>> cached = cache_.load_floats(cache_key);
@@ -130,11 +135,18 @@ const std::vector<float>& RenderStore::sensitivity(std::size_t setup, const plan
       result = std::move(*cached);
     } else {
       std::vector<Image> perturbed;
-      for (const scene::SceneState& changed : plan::perturbations(task_, state, degrees)) {
+      auto draw = [&](const scene::SceneState& changed) {
         ++renders_;
-        perturbed.push_back(engine_.render(reference_program_, setup_mesh_[setup],
-                                           plan::bind(task_.interface, changed), setups_[setup].width,
-                                           setups_[setup].height));
+        return engine_.render(reference_program_, setup_mesh_[setup], plan::bind(task_.interface, changed),
+                              setups_[setup].width, setups_[setup].height);
+      };
+      for (const scene::SceneState& changed : plan::perturbations(task_, state, degrees))
+        perturbed.push_back(draw(changed));
+      if (base) {
+        const std::vector<scene::SceneState> base_changes =
+            plan::perturbations(task_, plan::pass_state(task_, setups_[setup], *base), degrees);
+        for (std::size_t i = 0; i < perturbed.size() && i < base_changes.size(); ++i)
+          perturbed[i].subtract(draw(base_changes[i]));
       }
       if (!perturbed.empty()) result = judge::sensitivity_image(reference_render(setup, pass), perturbed);
       StageTimer store_timer(&StageTimes::cache);
@@ -178,6 +190,14 @@ const Image* RenderStore::mistake_render(std::size_t mistake, std::size_t setup,
     mistake_order_.splice(mistake_order_.end(), mistake_order_, found->second.second);
     return &found->second.first;
   }
+  // A pass judged less a base: the mistake's base first (a copy: keeping the pass's render below
+  // may drop it from memory).
+  std::optional<Image> base_image;
+  if (const std::optional<plan::Pass> base = plan::base_pass(task_, pass)) {
+    const Image* drawn = mistake_render(mistake, setup, *base);
+    if (drawn == nullptr) return nullptr;
+    base_image = *drawn;
+  }
   const UniformSet uniforms = plan::pass_uniforms(task_, setups_[setup], pass);
   const CacheKey cache_key = render_key(entry.sources, setup, uniforms, "image");
   StageTimer load_timer(&StageTimes::cache);
@@ -198,16 +218,26 @@ const Image* RenderStore::mistake_render(std::size_t mistake, std::size_t setup,
     StageTimer store_timer(&StageTimes::cache);
     cache_.store_image(cache_key, *image);
   }
+  if (base_image) image->subtract(*base_image);
   return keep_mistake_render(key, std::move(*image));
 }
 
 const Image* RenderStore::submission_render(std::size_t setup, const plan::Pass& pass) {
   if (submission_program_ < 0 || setup >= setups_.size()) return nullptr;
-  ++renders_;
-  submission_extra_ = engine_.render(submission_program_, setup_mesh_[setup],
-                                     plan::pass_uniforms(task_, setups_[setup], pass), setups_[setup].width,
-                                     setups_[setup].height);
+  submission_extra_ = draw_pass(submission_program_, setup, pass, std::nullopt);
   return &submission_extra_;
+}
+
+Image RenderStore::draw_pass(int program, std::size_t setup, const plan::Pass& pass,
+                             const std::optional<plan::TermScale>& scale) {
+  auto draw = [&](const plan::Pass& p) {
+    ++renders_;
+    return engine_.render(program, setup_mesh_[setup], plan::pass_uniforms(task_, setups_[setup], p, scale),
+                          setups_[setup].width, setups_[setup].height);
+  };
+  Image image = draw(pass);
+  if (const std::optional<plan::Pass> base = plan::base_pass(task_, pass)) image.subtract(draw(*base));
+  return image;
 }
 
 const Image* RenderStore::keep_mistake_render(const MistakeKey& key, Image image) {
@@ -237,10 +267,7 @@ void RenderStore::prepare(std::size_t setup, const plan::Pass& pass) {
 
 judge::PassRender RenderStore::render_submission(int program, std::size_t setup, const plan::Pass& pass,
                                                  const std::optional<plan::TermScale>& scale) {
-  ++renders_;
-  const UniformSet uniforms = plan::pass_uniforms(task_, setups_[setup], pass, scale);
-  Image submission =
-      engine_.render(program, setup_mesh_[setup], uniforms, setups_[setup].width, setups_[setup].height);
+  Image submission = draw_pass(program, setup, pass, scale);
   prepare(setup, pass);
   auto kept = kept_passes_[setup].find(pass.name);
   judge::PassRender lent = std::move(kept->second);

@@ -78,6 +78,9 @@ class RenderStore final : public judge::MistakeRenders {
   static constexpr int kRenderCacheVersion = 2;
   CacheKey render_key(const std::string& sources, std::size_t setup, const UniformSet& uniforms,
                       const char* what) const;
+  // A submission's render of a pass, less its base (plan::base_pass), drawn now.
+  Image draw_pass(int program, std::size_t setup, const plan::Pass& pass,
+                  const std::optional<plan::TermScale>& scale);
   // A render of one of the grader's own programs, through the disk cache.
   Image render_ours(int program, const std::string& sources, std::size_t setup, const UniformSet& uniforms);
 

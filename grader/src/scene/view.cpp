@@ -43,6 +43,8 @@ SceneState scene_state(const spec::Scene& scene, const spec::LightSetup& setup, 
     l.direction = in_view ? glm::normalize(glm::mat3(state.view) * glm::normalize(light.direction))
                           : glm::normalize(light.direction);
     l.position = in_view ? glm::vec3(state.view * glm::vec4(light.position, 1.0f)) : light.position;
+    // A headlight is at the eye, wherever the scene puts the camera.
+    if (light.kind == spec::LightKind::headlight) l.position = state.camera_position;
     l.ambient = light.ambient;
     l.diffuse = light.diffuse;
     l.specular = light.specular;

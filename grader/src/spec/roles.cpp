@@ -18,6 +18,7 @@ const std::vector<RoleInfo>& roles() {
       {Role::ks, "ks", "vec3", false, Term::specular},
       {Role::ke, "ke", "vec3", false, Term::emission},
       {Role::shininess, "shininess", "float", false, Term::specular},
+      {Role::object_colour, "object_colour", "vec3", false, std::nullopt},
       {Role::light_ambient, "light_ambient", "vec3", true, Term::ambient},
       {Role::light_diffuse, "light_diffuse", "vec3", true, Term::diffuse},
       {Role::light_specular, "light_specular", "vec3", true, Term::specular},
@@ -57,13 +58,91 @@ const UniformBinding* Interface::find_name(const std::string& glsl_name) const {
 
 bool role_accepts(Role role, const std::string& glsl_type) {
   if (glsl_type == role_info(role).type) return true;
-  const bool colour = role == Role::ka || role == Role::kd || role == Role::ks || role == Role::ke ||
-                      role == Role::light_ambient || role == Role::light_diffuse ||
-                      role == Role::light_specular || role == Role::light_colour;
-  return colour && glsl_type == "vec4";
+  const bool strength = role == Role::ka || role == Role::kd || role == Role::ks || role == Role::ke ||
+                        role == Role::light_ambient || role == Role::light_diffuse ||
+                        role == Role::light_specular || role == Role::light_colour;
+  const bool colour = strength || role == Role::object_colour;
+  return (colour && glsl_type == "vec4") || (strength && glsl_type == "float");
 }
 
-bool Interface::shared_light_colour() const { return find(Role::light_colour) != nullptr; }
+bool Interface::constant(Role role) const {
+  return std::find(constants.begin(), constants.end(), role) != constants.end();
+}
+
+bool Interface::shared_light_colour() const {
+  return find(Role::light_colour) != nullptr || constant(Role::light_colour);
+}
+
+std::optional<glm::vec3> material_value(const Material& m, Role role) {
+  switch (role) {
+    case Role::ka:
+      return m.ka;
+    case Role::kd:
+      return m.kd;
+    case Role::ks:
+      return m.ks;
+    case Role::ke:
+      return m.ke;
+    case Role::shininess:
+      return glm::vec3(m.shininess);
+    case Role::object_colour:
+      return m.colour;
+    default:
+      return std::nullopt;
+  }
+}
+
+std::optional<glm::vec3> light_value(const Light& l, Role role) {
+  switch (role) {
+    case Role::light_ambient:
+      return l.ambient;
+    case Role::light_diffuse:
+    case Role::light_colour:
+      return l.diffuse;
+    case Role::light_specular:
+      return l.specular;
+    case Role::attenuation_constant:
+      return glm::vec3(l.attenuation.x);
+    case Role::attenuation_linear:
+      return glm::vec3(l.attenuation.y);
+    case Role::attenuation_quadratic:
+      return glm::vec3(l.attenuation.z);
+    case Role::spot_exponent:
+      return glm::vec3(l.spot_exponent);
+    default:
+      return std::nullopt;
+  }
+}
+
+std::string colour_problem(const Task& task, Role role) {
+  auto grey = [](const glm::vec3& v) { return v.x == v.y && v.y == v.z; };
+  for (const Scene& scene : task.scenes)
+    if (std::optional<glm::vec3> v = material_value(scene.material, role); v && !grey(*v))
+      return std::string("scene '") + scene.name + "' gives " + role_info(role).name + " channels that differ";
+  for (const LightSetup& setup : task.lights)
+    for (const Light& light : setup.lights)
+      if (std::optional<glm::vec3> v = light_value(light, role); v && !grey(*v))
+        return std::string("light '") + setup.name + "' gives " + role_info(role).name + " channels that differ";
+  return "";
+}
+
+std::optional<Term> unswitched_term(const Task& task) {
+  const Interface& in = task.interface;
+  for (Term term : kLightingTerms) {
+    if (!task.judged(term)) continue;
+    bool switched = false;
+    for (const RoleInfo& info : roles()) {
+      if (info.term != term || info.role == Role::shininess) continue;
+      // A coefficient always switches its term; a light's intensity per term, unless one colour
+      // lights every term.
+      if (info.per_light && in.shared_light_colour()) continue;
+      for (const UniformBinding& b : in.uniforms)
+        if (b.role == info.role) switched = true;
+    }
+    if (!switched) return term;
+  }
+  return std::nullopt;
+}
 
 const char* fixed_type(const FixedUniform& f) {
   switch (f.value.index()) {

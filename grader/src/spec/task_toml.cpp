@@ -129,7 +129,12 @@ class Reader {
     return out;
   }
 
+  // A colour: three numbers, or one for a grey (a scalar strength, the same on every channel).
   glm::vec3 colour(const toml::node& node, const std::string& what) const {
+    if (node.is_number()) {
+      const float grey = static_cast<float>(number_in(node, what, 0.0, kMaxColour));
+      return glm::vec3(grey);
+    }
     // No lower bound here: a negative colour gets its own message below.
     glm::vec3 out = vec3(node, what, kMaxColour, std::numeric_limits<double>::lowest());
     for (int i = 0; i < 3; ++i)
@@ -248,7 +253,8 @@ Camera read_camera(const Reader& r, const toml::node& node) {
 Material read_material(const Reader& r, const toml::node& node) {
   Material material;
   const toml::table& t = r.table(node, "material");
-  r.only_keys(t, "material", {"ka", "kd", "ks", "ke", "shininess"});
+  r.only_keys(t, "material", {"ka", "kd", "ks", "ke", "shininess", "colour"});
+  if (auto* n = t.get("colour")) material.colour = r.colour(*n, "material.colour");
   if (auto* n = t.get("ka")) material.ka = r.colour(*n, "material.ka");
   if (auto* n = t.get("kd")) material.kd = r.colour(*n, "material.kd");
   if (auto* n = t.get("ks")) material.ks = r.colour(*n, "material.ks");
@@ -275,19 +281,25 @@ Light read_light(const Reader& r, const std::string& what, const toml::node& nod
     light.kind = LightKind::point;
   else if (kind == "spot")
     light.kind = LightKind::spot;
+  else if (kind == "headlight")
+    light.kind = LightKind::headlight;
   else
-    r.error(*t.get("type"), "unknown light type '" + kind + "' (choose directional, point or spot)");
+    r.error(*t.get("type"),
+            "unknown light type '" + kind + "' (choose directional, point, spot or headlight)");
 
-  const bool needs_direction = light.kind != LightKind::point;
-  const bool needs_position = light.kind != LightKind::directional;
+  const bool headlight = light.kind == LightKind::headlight;
+  const bool needs_direction = light.kind == LightKind::directional || light.kind == LightKind::spot;
+  const bool needs_position = light.kind == LightKind::point || light.kind == LightKind::spot;
   if (needs_direction)
     light.direction = r.nonzero(*required(r, t, "direction", what), what + ".direction");
   else if (t.get("direction"))
-    r.error(*t.get("direction"), "a point light has no direction");
+    r.error(*t.get("direction"), headlight ? "a headlight shines from the camera: it has no direction"
+                                           : "a point light has no direction");
   if (needs_position)
     light.position = r.vec3(*required(r, t, "position", what), what + ".position");
   else if (t.get("position"))
-    r.error(*t.get("position"), "a directional light has no position (give its direction)");
+    r.error(*t.get("position"), headlight ? "a headlight sits at the camera: it has no position"
+                                          : "a directional light has no position (give its direction)");
   if (shared_colour) {
     for (const char* key : {"ambient", "diffuse", "specular"})
       if (t.get(key))
@@ -317,6 +329,7 @@ Light read_light(const Reader& r, const std::string& what, const toml::node& nod
   if (auto* n = t.get("attenuation")) {
     if (light.kind == LightKind::directional)
       r.error(*n, "a directional light is infinitely far: it has no attenuation");
+    if (headlight) r.error(*n, "a headlight is at the eye: the grader gives it no attenuation");
     light.attenuation = r.vec3(*n, what + ".attenuation", 1e6, 0.0);
     if (light.attenuation.x <= 0.0f)
       r.error(*n, what +
@@ -354,7 +367,8 @@ Interface read_interface(const Reader& r, const toml::node& node) {
   Interface in;
   in.where = r.where(node);
   const toml::table& t = r.table(node, "[interface]");
-  r.only_keys(t, "[interface]", {"space", "output", "required_uniforms", "uniforms", "attributes", "fixed"});
+  r.only_keys(t, "[interface]",
+              {"space", "output", "required_uniforms", "uniforms", "attributes", "fixed", "constants"});
   if (auto* n = t.get("space")) {
     const std::string space = r.string(*n, "interface.space");
     if (space == "view")
@@ -449,6 +463,28 @@ Interface read_interface(const Reader& r, const toml::node& node) {
         r.error(*attributes.get(attribute_key(declared[j])), pair + " cannot share a name");
     }
 
+  // Roles the reference holds in its shader: the task file gives their values all the same.
+  if (auto* c = t.get("constants")) {
+    const std::vector<std::string> names = r.strings(*c, "interface.constants");
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      const toml::node& item = *c->as_array()->get(i);
+      const std::optional<Role> role = parse_role(names[i]);
+      if (!role) r.error(item, "unknown role '" + names[i] + "' in interface.constants (the roles: " + role_list + ")");
+      const RoleInfo& info = role_info(*role);
+      const bool holdable = info.term.has_value() || *role == Role::light_colour || *role == Role::object_colour ||
+                            *role == Role::attenuation_constant || *role == Role::attenuation_linear ||
+                            *role == Role::attenuation_quadratic || *role == Role::spot_exponent;
+      if (!holdable)
+        r.error(item, "'" + names[i] +
+                          "' cannot be a constant of the shader: the grader moves the object, the camera and "
+                          "the lights between scenes, so it must set it");
+      if (in.find(*role) != nullptr)
+        r.error(item, "'" + names[i] + "' is in [interface.uniforms] already: a role is a uniform or a constant");
+      if (in.constant(*role)) r.error(item, "'" + names[i] + "' is listed twice");
+      in.constants.push_back(*role);
+    }
+  }
+
   if (auto* u = t.get("required_uniforms")) {
     in.required_uniforms = r.strings(*u, "interface.required_uniforms");
     // A misspelt name would be reported as unused in every submission, the reference too.
@@ -529,6 +565,56 @@ Model read_model(const Reader& r, const toml::node& node) {
   return model;
 }
 
+// Every judged lighting term but one must be switched off by a uniform (its coefficient, or its
+// light intensity): two terms in every render could not be told apart (docs/judging.md section 13).
+void check_switches(const Reader& r, const toml::node& uniforms_node, const Task& task) {
+  std::vector<std::string> unswitched;
+  for (Term term : kLightingTerms) {
+    if (!task.judged(term)) continue;
+    Task one = task;  // the term judged alone: is it switched?
+    one.terms.erase(std::remove_if(one.terms.begin(), one.terms.end(),
+                                   [&](const JudgedTerm& j) { return j.term != term; }),
+                    one.terms.end());
+    if (unswitched_term(one)) unswitched.push_back(term_name(term));
+  }
+  if (unswitched.size() >= 2)
+    r.error(uniforms_node,
+            "no uniform switches off the " + unswitched[0] + " or the " + unswitched[1] +
+                " term (their coefficients are constants of the shader, and one light colour lights every "
+                "term): the grader can tell one such term from the others, not two. Declare the uniform "
+                "that carries the strength of one of them (ka, kd, ks or ke in [interface.uniforms])");
+}
+
+// A role the reference holds in its shader has one value, so every scene (for a material's
+// role) or light (for a light's) must give the same.
+void check_constants(const Task& task) {
+  const Interface& in = task.interface;
+  for (Role role : in.constants) {
+    const char* name = role_info(role).name;
+    const Scene* first_scene = nullptr;
+    for (const Scene& scene : task.scenes) {
+      const std::optional<glm::vec3> v = material_value(scene.material, role);
+      if (!v) break;
+      if (first_scene == nullptr) first_scene = &scene;
+      else if (*v != *material_value(first_scene->material, role))
+        throw SpecError{{scene.where, "scene '" + scene.name + "' gives " + name + " another value than scene '" +
+                                          first_scene->name + "', but [interface] constants says the reference "
+                                          "holds it in its shader: one value for every scene"}};
+    }
+    const Light* first_light = nullptr;
+    for (const LightSetup& setup : task.lights)
+      for (const Light& light : setup.lights) {
+        const std::optional<glm::vec3> v = light_value(light, role);
+        if (!v) break;
+        if (first_light == nullptr) first_light = &light;
+        else if (*v != *light_value(*first_light, role))
+          throw SpecError{{light.where, "light '" + setup.name + "' gives " + name +
+                                            " another value than the first light, but [interface] constants "
+                                            "says the reference holds it in its shader: one value for every light"}};
+      }
+  }
+}
+
 // The first role the declared model needs that [interface.uniforms] does not declare is an
 // error at the table; a light with an attenuation that the model does not apply, at the light.
 void check_needed_roles(const Reader& r, const toml::node& uniforms_node, const Task& task) {
@@ -557,12 +643,16 @@ void check_needed_roles(const Reader& r, const toml::node& uniforms_node, const 
                                std::to_string(in.light_slots) +
                                ": give each one a list of names, one per light");
   for (const NeededRole& needed : needed_roles(task)) {
-    if (in.find(needed.role, needed.light)) continue;
+    if (in.find(needed.role, needed.light) || in.constant(needed.role)) continue;
     if (needed.role == Role::spot_cos_cutoff && in.find(Role::spot_cutoff_degrees, needed.light)) continue;
     const std::string which = needed.light > 0 ? " of light " + std::to_string(needed.light + 1) : "";
     r.error(uniforms_node, std::string("[interface.uniforms] needs '") + role_info(needed.role).name + "'" +
-                               which + " (" + needed.why + "): name the GLSL uniform that carries it");
+                               which + " (" + needed.why +
+                               "): name the GLSL uniform that carries it, or list the role in "
+                               "[interface] constants when the reference holds it in its shader");
   }
+  check_switches(r, uniforms_node, task);
+  check_constants(task);
 }
 
 Task read_task(const Reader& r, const toml::table& root) {
@@ -800,14 +890,14 @@ std::vector<NeededRole> needed_roles(const Task& task) {
                           (task.judged(Term::ambient) && task.model.ambient_attenuated);
       if (!placed) continue;
       if (light.kind == LightKind::directional) need(Role::light_direction, why, slot);
-      if (light.kind != LightKind::directional) need(Role::light_position, why, slot);
+      if (light.kind == LightKind::point || light.kind == LightKind::spot) need(Role::light_position, why, slot);
       if (light.kind == LightKind::spot) {
         need(Role::spot_direction, why, slot);
         need(Role::spot_exponent, why, slot);
         need(in.find(Role::spot_cutoff_degrees, slot) ? Role::spot_cutoff_degrees : Role::spot_cos_cutoff,
              why, slot);
       }
-      if (task.model.attenuation && light.kind != LightKind::directional)
+      if (task.model.attenuation && (light.kind == LightKind::point || light.kind == LightKind::spot))
         for (Role role : {Role::attenuation_constant, Role::attenuation_linear, Role::attenuation_quadratic})
           need(role, "[model] has attenuation = true", slot);
     }
@@ -855,6 +945,8 @@ const char* light_kind_name(LightKind kind) {
       return "point";
     case LightKind::spot:
       return "spot";
+    case LightKind::headlight:
+      return "headlight";
   }
   return "?";
 }
