@@ -90,7 +90,8 @@ TEST(Courses, ADeclaredNameTheReferenceLacksOrOfTheWrongTypeIsAnErrorAtItsLine) 
     EXPECT_NE(r.output.find("task.toml:" + line_of(swapped, "kd = ")), std::string::npos) << r.output;
     EXPECT_NE(r.output.find("'material.shininess' is a float in the reference"), std::string::npos)
         << r.output;
-    EXPECT_NE(r.output.find("but kd is a vec3"), std::string::npos) << r.output;
+    // A float may carry a strength, but this task's kd is a colour.
+    EXPECT_NE(r.output.find("gives kd channels that differ"), std::string::npos) << r.output;
   }
   fs::remove_all(dir);
 }

@@ -309,8 +309,8 @@ TEST(InterfaceCheck, UnknownUniformWarns) {
   EXPECT_EQ(f->hint.find("Did you mean"), std::string::npos) << f->hint;  // nothing declared is near
 }
 
-// A colour may be a vec4, as a framework's `uniform vec4 uColor` is (set with w = 1); nothing
-// else may change its type.
+// A colour may be a vec4, as a framework's `uniform vec4 uColor` is (set with w = 1), and a
+// coefficient or light intensity a float (a scalar strength); nothing else may change its type.
 TEST(InterfaceCheck, AColourMayBeAVec4AndNothingElseMayChangeItsType) {
   std::string fragment = fragment_source("", "");
   fragment.replace(fragment.find("uniform vec3 uKd;"), 17, "uniform vec4 uKd;");
@@ -321,7 +321,28 @@ TEST(InterfaceCheck, AColourMayBeAVec4AndNothingElseMayChangeItsType) {
   EXPECT_TRUE(spec::role_accepts(spec::Role::light_diffuse, "vec4"));
   EXPECT_FALSE(spec::role_accepts(spec::Role::light_direction, "vec4"));
   EXPECT_FALSE(spec::role_accepts(spec::Role::shininess, "vec4"));
-  EXPECT_FALSE(spec::role_accepts(spec::Role::kd, "float"));
+  EXPECT_TRUE(spec::role_accepts(spec::Role::object_colour, "vec4"));
+  EXPECT_FALSE(spec::role_accepts(spec::Role::object_colour, "float"));
+  EXPECT_TRUE(spec::role_accepts(spec::Role::kd, "float"));
+  EXPECT_FALSE(spec::role_accepts(spec::Role::projection, "float"));
+}
+
+// A float for a coefficient is a scalar strength: accepted where every value the task gives it is
+// grey, refused (with the type to declare) where the task's colour has channels that differ.
+TEST(InterfaceCheck, AFloatStrengthIsAcceptedOnlyWhereTheTaskGivesGreyValues) {
+  std::string fragment = fragment_source("", "");
+  fragment.replace(fragment.find("uniform vec3 uKd;"), 17, "uniform float uKd;");
+  spec::Task task = kTask;
+  task.scenes.resize(2);
+  task.scenes[0].material.kd = glm::vec3(0.5f);
+  task.scenes[1].material.kd = glm::vec3(0.2f, 0.5f, 0.8f);
+  const InterfaceCheck coloured = check(kGoodVertex, fragment, task);
+  const Finding* f = find_code(coloured, "interface.uniform_type");
+  ASSERT_NE(f, nullptr) << codes(coloured);
+  EXPECT_NE(f->message.find("'uKd' is declared as float"), std::string::npos) << f->message;
+  task.scenes[1].material.kd = glm::vec3(0.7f);
+  const InterfaceCheck accepted = check(kGoodVertex, fragment, task);
+  EXPECT_EQ(find_code(accepted, "interface.uniform_type"), nullptr) << codes(accepted);
 }
 
 // A uniform declared with an initializer keeps that value when the task does not set it (GL

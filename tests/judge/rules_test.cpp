@@ -210,8 +210,8 @@ TEST(PairRule, NeitherHidingTheErrorBlamesBothTogether) {
   const Image ambient = row({0.1f, 0.1f, 0.1f}), diffuse = row({0.5f, 0.5f, 0.5f});
   renders.passes.push_back({plan::isolated_pass(Term::ambient), ambient, ambient, {}});
   renders.passes.push_back({plan::isolated_pass(Term::diffuse), diffuse, diffuse, {}});
-  std::vector<TermCheck> checks = {{Term::ambient, Status::ok, {}, TermFault::wrong, {}},
-                                   {Term::diffuse, Status::ok, {}, TermFault::wrong, {}}};
+  std::vector<TermCheck> checks = {{Term::ambient, Status::ok, {}, TermFault::wrong, {}, {}},
+                                   {Term::diffuse, Status::ok, {}, TermFault::wrong, {}, {}}};
   std::vector<plan::Pass> wanted;
   EXPECT_FALSE(blame_hidden_terms_with_pairs(task, renders, nullptr, checks, wanted));
   ASSERT_EQ(wanted.size(), 1u);
@@ -255,7 +255,7 @@ SetupJudgement setup_of(const std::string& scene, std::vector<TermCheck> checks)
 
 TermCheck check_with(Term term, Status status, TermFault how, std::optional<Term> partner,
                      std::size_t failed) {
-  TermCheck c{term, status, {}, how, partner};
+  TermCheck c{term, status, {}, how, partner, {}};
   c.comparison.compared = 100;
   c.comparison.failed = failed;
   return c;

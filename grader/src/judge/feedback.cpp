@@ -39,16 +39,34 @@ std::string intensity(const spec::Task& task, Role own, const char* otherwise) {
 
 }  // namespace
 
+namespace {
+
+// A term's coefficient in a product: its uniform; a constant of the shader by its value (left out
+// when it is 1, as the lecture's diffuse term has none); else how a person says it.
+std::string coefficient(const spec::Task& task, Role role, const char* otherwise) {
+  if (task.interface.constant(role) && !task.scenes.empty())
+    if (std::optional<glm::vec3> v = spec::material_value(task.scenes.front().material, role);
+        v && v->x == v->y && v->y == v->z) {
+      if (v->x == 1.0f) return "";
+      char text[32];
+      std::snprintf(text, sizeof text, "%g * ", static_cast<double>(v->x));
+      return text;
+    }
+  return spelled(task, role, otherwise) + " * ";
+}
+
+}  // namespace
+
 std::string term_product(const spec::Task& task, Term term) {
   switch (term) {
     case Term::ambient:
-      return spelled(task, Role::ka, "the ambient coefficient") + " * " +
+      return coefficient(task, Role::ka, "the ambient coefficient") +
              intensity(task, Role::light_ambient, "the light's ambient intensity");
     case Term::diffuse:
-      return spelled(task, Role::kd, "the diffuse coefficient") + " * " +
+      return coefficient(task, Role::kd, "the diffuse coefficient") +
              intensity(task, Role::light_diffuse, "the light's diffuse intensity");
     case Term::specular:
-      return spelled(task, Role::ks, "the specular coefficient") + " * " +
+      return coefficient(task, Role::ks, "the specular coefficient") +
              intensity(task, Role::light_specular, "the light's specular intensity");
     case Term::emission:
       return spelled(task, Role::ke, "the emission colour");
@@ -69,22 +87,27 @@ std::string recipe(const spec::Task& task, Term term) {
   const std::string view_vector =
       world ? "v = normalize(" + spelled(task, Role::camera_position, "the camera position") + " - p)"
             : "v = normalize(-p)";
+  // The lecture's object colour multiplies the sum of the terms.
+  const std::string times_colour =
+      task.interface.find(Role::object_colour)
+          ? "; the sum of the terms is multiplied by " + spelled(task, Role::object_colour, "the object's colour")
+          : "";
   switch (term) {
     case Term::ambient:
-      return "ambient = " + term_product(task, Term::ambient) + over_lights + ".";
+      return "ambient = " + term_product(task, Term::ambient) + over_lights + times_colour + ".";
     case Term::diffuse:
       if (task.model.headlight)
         return "colour = mix(" + spelled(task, Role::kd, "kd") + " / 4.0, " + spelled(task, Role::kd, "kd") +
                ", abs(dot(n, v))), with n the normalized normal and v the unit vector towards the camera.";
       return "diffuse = " + term_product(task, Term::diffuse) + " * max(dot(n, l), 0.0)" + faded +
              over_lights + ", with n the normalized " + (world ? "world" : "view") +
-             "-space normal and l the unit vector towards the light.";
+             "-space normal and l the unit vector towards the light" + times_colour + ".";
     case Term::specular: {
       const bool blinn = task.model.highlight == spec::Highlight::blinn;
       return "specular = " + term_product(task, Term::specular) + " * pow(max(dot(" +
              (blinn ? "n, h" : "r, v") + "), 0.0), " + spelled(task, Role::shininess, "the exponent") + ")" +
              faded + (task.model.highlight_gated ? " where dot(n, l) > 0" : "") + over_lights + ", with " +
-             (blinn ? "h = normalize(l + v)" : "r = reflect(-l, n)") + " and " + view_vector + ".";
+             (blinn ? "h = normalize(l + v)" : "r = reflect(-l, n)") + " and " + view_vector + times_colour + ".";
     }
     case Term::emission:
       return "emission = " + term_product(task, Term::emission) + ", added as it is.";
@@ -124,6 +147,43 @@ const char* negative_fix(Term term) {
     default:
       return "A light contribution is never negative: clamp it at zero.";
   }
+}
+
+// What sets a term's strength, for a term wrong by `factor`: the constant the assignment fixes (with
+// the value the submission's render suggests), or the uniforms to use as they are.
+std::string strength_hint(const spec::Task& task, Term term, float factor) {
+  const std::optional<Role> coefficient = term == Term::ambient    ? std::optional(Role::ka)
+                                          : term == Term::diffuse  ? std::optional(Role::kd)
+                                          : term == Term::specular ? std::optional(Role::ks)
+                                          : term == Term::emission ? std::optional(Role::ke)
+                                                                   : std::nullopt;
+  std::string out;
+  auto fixed = [&](Role role, const std::string& what) {
+    if (!task.interface.constant(role) || task.scenes.empty()) return;
+    const std::optional<glm::vec3> value = spec::material_value(task.scenes.front().material, role);
+    if (!value || value->x != value->y || value->y != value->z) {
+      out += "The assignment fixes " + what + " in the shader; yours looks " + (factor > 1 ? "larger" : "smaller") +
+             ". ";
+      return;
+    }
+    char text[96];
+    std::snprintf(text, sizeof text, "The assignment fixes %s at %g; yours looks like %.3g. ", what.c_str(),
+                  static_cast<double>(value->x), static_cast<double>(value->x * factor));
+    out += text;
+  };
+  if (coefficient) fixed(*coefficient, std::string("the ") + spec::term_name(term) + " strength");
+  if (out.empty() && task.interface.constant(Role::light_colour) && !task.lights.empty() &&
+      !task.lights.front().lights.empty()) {
+    const glm::vec3 c = task.lights.front().lights.front().diffuse;
+    char text[128];
+    std::snprintf(text, sizeof text, "The light's colour is fixed at (%g, %g, %g). ", static_cast<double>(c.x),
+                  static_cast<double>(c.y), static_cast<double>(c.z));
+    out += text;
+  }
+  const std::string own = switches(task, term);
+  if (!own.empty()) out += "Use " + own + " as the grader sets " + (own.find(" and ") != std::string::npos ? "them" : "it") + ", with no factor of your own: ";
+  else out += "Compare with the lecture's formula: ";
+  return out;
 }
 
 // " in scene sphere/behind (a rotated sphere; light: from exactly behind ...)": the setup by
@@ -196,6 +256,13 @@ Finding term_finding(const spec::Task& task, const TermVerdict& v) {
     f.hint =
         "Build each term from its own uniforms only, and add the terms as they are: " + recipe(task, v.term) +
         " " + (v.partner ? recipe(task, *v.partner) : "");
+  } else if (v.how == TermFault::not_switched) {
+    const std::string own = switches(task, v.term);
+    const std::string shown = v.partner ? spec::term_name(*v.partner) : "other";
+    f.message = "Your " + name + " term stays on when " + (own.empty() ? "its uniforms are" : own + " is") +
+                " zero: it shows in the render of the " + shown + " term alone" + where +
+                ". It takes its strength from somewhere else, such as a number in the shader.";
+    f.hint = "Build it from the uniforms the grader sets: " + recipe(task, v.term);
   } else if (v.how == TermFault::missing) {
     f.message = "With only the " + name + " uniforms (" + switches(task, v.term) +
                 ") switched on, your shader shows no light" + where +
@@ -204,6 +271,12 @@ Finding term_finding(const spec::Task& task, const TermVerdict& v) {
   } else if (v.how == TermFault::unexpected) {
     f.message = "Your " + name + " term shows light" + where + " where there should be none.";
     f.hint = "Check that the term follows the scene's light: " + recipe(task, v.term);
+  } else if (v.scale) {
+    char factor[32];
+    std::snprintf(factor, sizeof factor, "%.2f", static_cast<double>(*v.scale));
+    f.message = "Your " + name + " term has the right shape but is " + factor + " times as bright as expected" +
+                where + ": its strength is off.";
+    f.hint = strength_hint(task, v.term, *v.scale) + recipe(task, v.term);
   } else {
     f.message = "Your " + name + " term differs from the expected one on " + share + where + ".";
     f.hint = "Compare with the lecture's formula: " + recipe(task, v.term);

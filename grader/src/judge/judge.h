@@ -75,6 +75,9 @@ struct TermCheck {
   Comparison comparison;              // the comparison that decided it
   TermFault how = TermFault::wrong;   // how it is wrong, when it is
   std::optional<spec::Term> partner;  // for errors that show only in a pair
+  // A term wrong only by a factor (its render matches the reference times this within
+  // tolerance): a strength or a constant changed (term_scale).
+  std::optional<float> scale;
 };
 
 struct SetupJudgement {
@@ -118,6 +121,7 @@ struct TermVerdict {
   spec::Tolerance tolerance;
   TermFault how = TermFault::wrong;  // as in TermCheck, from the worst setup
   std::optional<spec::Term> partner;
+  std::optional<float> scale;  // as in TermCheck, from the worst setup
 };
 
 struct Judgement {

@@ -72,6 +72,7 @@ void take_worst(TermVerdict& verdict, const TermCheck& check, const SetupJudgeme
   verdict.pixel = check.comparison.non_finite ? check.comparison.first_non_finite : check.comparison.worst;
   verdict.how = check.how;
   verdict.partner = check.partner;
+  verdict.scale = check.scale;
 }
 
 // The term that light no uniform controls is blamed on, if any.
@@ -112,7 +113,7 @@ TermCheck judge_geometry(const spec::Task& task, const PassRender& full) {
   const CoverageComparison coverage =
       compare_coverage(full.reference, full.submission, tolerance.edge_radius);
   const bool wrong = coverage.mismatch_fraction() > tolerance.max_fail_fraction;
-  TermCheck check{Term::geometry, wrong ? Status::wrong : Status::ok, {}, TermFault::misplaced, {}};
+  TermCheck check{Term::geometry, wrong ? Status::wrong : Status::ok, {}, TermFault::misplaced, {}, {}};
   check.comparison.compared = coverage.union_covered;
   check.comparison.failed = coverage.mismatched;
   if (coverage.worst_pixel) {
@@ -154,11 +155,12 @@ TermCheck judge_term(const spec::Task& task, Term term, const PassRender& render
   inputs.view = &render.view(inputs.mode, inputs.reference_base);
   inputs.ignore = ignore;
   inputs.visible_floor = tolerance.absolute;
-  TermCheck check{term, Status::ok, compare(inputs), TermFault::wrong, {}};
+  TermCheck check{term, Status::ok, compare(inputs), TermFault::wrong, {}, {}};
   if (fails(check.comparison, tolerance)) {
     check.status = Status::wrong;
     check.how =
         classify_wrong_term(check.comparison, render.reference, render.submission, tolerance.absolute);
+    if (check.how == TermFault::wrong && base == nullptr) check.scale = term_scale(task, term, render, ignore);
   }
   return check;
 }
@@ -197,6 +199,35 @@ bool finite_covered(const Image& image, std::size_t i) {
 }
 
 }  // namespace
+
+std::optional<float> term_scale(const spec::Task& task, Term term, const PassRender& render,
+                                const std::vector<std::uint8_t>* ignore) {
+  double sr = 0, rr = 0;
+  for (std::size_t i = 0; i < render.reference.pixel_count(); ++i) {
+    if ((ignore != nullptr && (*ignore)[i]) || !finite_covered(render.reference, i) ||
+        !finite_covered(render.submission, i))
+      continue;
+    for (std::size_t c = 0; c < 3; ++c) {
+      const double r = render.reference.rgba[i * 4 + c];
+      sr += r * render.submission.rgba[i * 4 + c];
+      rr += r * r;
+    }
+  }
+  if (rr <= 0) return std::nullopt;
+  const float factor = static_cast<float>(sr / rr);
+  if (!std::isfinite(factor) || factor <= 0 || std::abs(factor - 1.0f) < 0.02f) return std::nullopt;
+  Image scaled = render.reference;
+  for (std::size_t i = 0; i < scaled.pixel_count(); ++i)
+    for (std::size_t c = 0; c < 3; ++c) scaled.rgba[i * 4 + c] *= factor;
+  const spec::Tolerance& tolerance = tolerance_of(task, term);
+  const std::vector<float> tolerance_pixels = tolerance_image(scaled, tolerance, render.sensitivity);
+  CompareInputs inputs{&scaled, &render.submission, &tolerance_pixels, tolerance.edge_radius,
+                       ValueMode::contribution};
+  inputs.ignore = ignore;
+  inputs.visible_floor = tolerance.absolute;
+  if (fails(compare(inputs), tolerance)) return std::nullopt;
+  return factor;
+}
 
 bool blame_unswitched_leaks(const spec::Task& task, const SetupRenders& renders,
                             const std::vector<std::uint8_t>* ignore, std::vector<TermCheck>& checks) {
@@ -264,12 +295,14 @@ bool blame_unswitched_leaks(const spec::Task& task, const SetupRenders& renders,
   const Comparison shown = own.comparison;  // where the other terms show: the unswitched render
   own.status = Status::ok;
   own.comparison = corrected;
+  own.scale.reset();
   for (std::size_t j : kept) {
     TermCheck& check = check_of(checks, others[j]);
     if (check.status != Status::wrong) check.comparison = shown;
     check.status = Status::wrong;
     check.how = TermFault::not_switched;
     check.partner = *unswitched;
+    check.scale.reset();
   }
   return true;
 }
@@ -383,6 +416,9 @@ TermVerdict judge_term_over_setups(const spec::JudgedTerm& judged, const std::ve
   const TermCheck* worst = nullptr;
   const SetupJudgement* worst_setup = nullptr;
   bool shown = false;  // the submission's term shows light in some setup where it should
+  // A term wrong by one factor in every setup where it is wrong (a changed strength or constant).
+  float low = std::numeric_limits<float>::infinity(), high = 0;
+  bool scaled = true;
   for (const SetupJudgement& setup : setups) {
     for (const TermCheck& check : setup.terms) {
       if (check.term != judged.term || check.status == Status::untested) continue;
@@ -394,6 +430,8 @@ TermVerdict judge_term_over_setups(const spec::JudgedTerm& judged, const std::ve
       if (check.status != Status::wrong) continue;
       ++verdict.setups_wrong;
       verdict.non_finite += check.comparison.non_finite;
+      scaled = scaled && check.scale.has_value();
+      if (check.scale) low = std::min(low, *check.scale), high = std::max(high, *check.scale);
       if (worst == nullptr || shows_better(check, setup, *worst, *worst_setup, hard_scenes)) {
         worst = &check;
         worst_setup = &setup;
@@ -405,6 +443,7 @@ TermVerdict judge_term_over_setups(const spec::JudgedTerm& judged, const std::ve
   else
     verdict.status = verdict.setups_wrong ? Status::wrong : Status::ok;
   if (worst != nullptr) take_worst(verdict, *worst, *worst_setup);
+  if (!scaled || high > low * 1.05f) verdict.scale.reset();
   // Dark in the worst setup but lit where it should be elsewhere: not missing, only wrong.
   if (verdict.how == TermFault::missing && shown) verdict.how = TermFault::wrong;
   return verdict;

@@ -68,6 +68,12 @@ DarkPassVerdict judge_dark_pass(const spec::Task& task, const PassRender& dark,
 TermCheck judge_term(const spec::Task& task, spec::Term term, const PassRender& render,
                      const PassRender* base, const std::vector<std::uint8_t>* ignore);
 
+// Step 3, for a term that is wrong: whether it is wrong only by a factor. The factor is the least
+// squares fit of the submission's render to the reference's (over the pixels both cover, finite,
+// not ignored); it is returned when the reference times it matches the submission within the
+// term's tolerance and it is at least 2% away from 1.
+std::optional<float> term_scale(const spec::Task& task, spec::Term term, const PassRender& render,
+                                const std::vector<std::uint8_t>* ignore);
 // Step 3, with a term that no uniform switches off (spec::unswitched_term): its render holds
 // it alone, and every other term's render is judged less it (docs/judging.md section 13). A
 // shader that holds another term's strength in its shader (`0.1 * uLightColor` for ambient)
@@ -140,7 +146,8 @@ bool explained_elsewhere(const TermCheck& check, const std::set<spec::Term>& wro
 // strength on the displayed picture over its pixels, not a share of the frame), then the
 // largest share of failing pixels (the first of equals), with its worst pixel, or its first
 // NaN. Its `how` is that setup's, except that a term dark there (missing) but lit where it
-// should be in another setup is only wrong.
+// should be in another setup is only wrong. Its `scale` is that setup's when every setup where
+// it is wrong has one and they agree within 5% (one strength, changed everywhere alike).
 // \param judged       the judged term, with its tolerance
 // \param setups       every setup's judgement
 // \param wrong_alone  from terms_wrong_alone
