@@ -155,14 +155,15 @@ TEST_F(CliTest, BrokenTaskFileNamesFileAndLine) {
   EXPECT_NE(r.output.find("task.toml:4:"), std::string::npos) << r.output;
 }
 
-TEST_F(CliTest, MissingShaderFileIsTheStudentsCompileError) {
+// A file that is not there is its own verdict (the student's side, exit 1), not a compile error.
+TEST_F(CliTest, AMissingShaderFileIsItsOwnVerdict) {
   fs::create_directories(dir_ / "student");
   std::ofstream(dir_ / "student" / "phong_vert.glsl") << "#version 330 core\nvoid main() {}\n";
   const fs::path json = dir_ / "report.json";
   CommandResult r = run("check phong " + (dir_ / "student").string() + " --json " + json.string());
   EXPECT_EQ(r.exit_code, 1) << r.output;
   const nlohmann::json report = read_json(json);
-  EXPECT_EQ(report["verdict"], "compile_error");
+  EXPECT_EQ(report["verdict"], "missing_file");
   EXPECT_NE(report["diagnostics"][0]["message"].get<std::string>().find("missing"), std::string::npos);
 }
 

@@ -103,7 +103,10 @@ TEST_F(GradeTest, EverySubmissionGetsItsReportAndHostileOnesCostOnlyThemselves) 
   EXPECT_EQ(report("dan")["verdict"], "compile_error");
   EXPECT_EQ(report("erin")["verdict"], "pass");
   EXPECT_EQ(report("loop")["verdict"], "timeout");
-  for (const char* student : {"empty", "binary", "leak", "include", "huge"}) {
+  // An empty folder holds no file at all: its own verdict, with what the folder does hold.
+  EXPECT_EQ(report("empty")["verdict"], "missing_file");
+  EXPECT_NE(report("empty")["diagnostics"][0]["message"].get<std::string>().find("is missing"), std::string::npos);
+  for (const char* student : {"binary", "leak", "include", "huge"}) {
     SCOPED_TRACE(student);
     const nlohmann::json j = report(student);
     EXPECT_EQ(j["verdict"], "compile_error");
@@ -127,7 +130,8 @@ TEST_F(GradeTest, EverySubmissionGetsItsReportAndHostileOnesCostOnlyThemselves) 
   EXPECT_EQ(summary["students"], 12);
   EXPECT_EQ(summary["verdicts"]["pass"], 2);
   EXPECT_EQ(summary["verdicts"]["timeout"], 1);
-  EXPECT_EQ(summary["verdicts"]["compile_error"], 7);
+  EXPECT_EQ(summary["verdicts"]["compile_error"], 6);
+  EXPECT_EQ(summary["verdicts"]["missing_file"], 1);
   const std::string csv = slurp(dir_ / "out" / "summary.csv");
   EXPECT_EQ(csv.rfind("student,verdict,score,max_score,wrong_terms,findings\n", 0), 0u);
   EXPECT_NE(csv.find("bob,fail,6,10,diffuse,diffuse.not_clamped"), std::string::npos) << csv;
@@ -181,7 +185,7 @@ TEST_F(GradeTest, AResumeGradesAgainAStudentWhoseFolderWasGoneWhileItWasRead) {
   CommandResult first = grader(command, "GRADER_FAULT_INJECTION=vanish:bob");
   ASSERT_EQ(first.exit_code, 0) << first.output;
   ASSERT_TRUE(fs::is_directory(root_ / "bob")) << "the fault puts the folder back";
-  EXPECT_EQ(report("bob")["verdict"], "compile_error") << report("bob").dump(2);
+  EXPECT_EQ(report("bob")["verdict"], "missing_file") << report("bob").dump(2);
   CommandResult second = grader(command);
   ASSERT_EQ(second.exit_code, 0) << second.output;
   EXPECT_NE(second.output.find("resuming: 11 of 12 already graded"), std::string::npos) << second.output;
@@ -847,7 +851,7 @@ TEST(GradeClass, TwoHundredSubmissionsSurviveAKillAndResumeWithNothingLost) {
     expected[student] = "crash";
   }
   fs::create_directories(root / "empty");
-  expected["empty"] = "compile_error";
+  expected["empty"] = "missing_file";
   fs::create_directories(root / "binary");
   std::ofstream(root / "binary" / "phong_vert.glsl", std::ios::binary) << std::string("\0\1\2\3", 4);
   std::ofstream(root / "binary" / "phong_frag.glsl", std::ios::binary) << std::string("\0\1\2\3", 4);

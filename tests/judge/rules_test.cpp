@@ -349,3 +349,91 @@ TEST(CombineRules, CombinedWrongIsAddedOnce) {
 
 }  // namespace
 }  // namespace grader::judge
+
+namespace grader::judge {
+namespace {
+
+// The lecture's style: one light colour, strengths for ambient and specular, none for diffuse,
+// which no uniform switches off (spec::unswitched_term).
+spec::Task lecture_terms() {
+  spec::Task task = three_terms();
+  task.interface.uniforms = {{spec::Role::ka, 0, "uAmbientStrength", {}},
+                             {spec::Role::ks, 0, "uSpecularStrength", {}},
+                             {spec::Role::light_colour, 0, "uLightColor", {}}};
+  task.interface.constants = {spec::Role::kd};
+  return task;
+}
+
+std::vector<std::optional<float>> ramp(std::size_t n, float from, float to) {
+  std::vector<std::optional<float>> out;
+  for (std::size_t i = 0; i < n; ++i) out.push_back(from + (to - from) * static_cast<float>(i) / static_cast<float>(n - 1));
+  return out;
+}
+
+std::vector<std::optional<float>> plus(std::vector<std::optional<float>> a, const std::vector<std::optional<float>>& b,
+                                       float times = 1.0f) {
+  for (std::size_t i = 0; i < a.size(); ++i) *a[i] += times * *b[i];
+  return a;
+}
+
+std::vector<TermCheck> checks_of(const spec::Task& task, const SetupRenders& renders) {
+  std::vector<TermCheck> checks;
+  for (Term term : plan::lighting_terms(task))
+    checks.push_back(judge_term(task, term, *renders.find(spec::term_name(term)), nullptr, nullptr));
+  return checks;
+}
+
+// A strength held in the shader (ambient = 0.1 * uLightColor) keeps its term on when its uniform
+// is zero: it shows in the diffuse render, and its own render (less the diffuse one) is dark. The
+// rule clears diffuse and blames ambient.
+TEST(Rules, ATermHeldInTheShaderIsFoundInTheUnswitchedTermsRender) {
+  const spec::Task task = lecture_terms();
+  ASSERT_EQ(spec::unswitched_term(task), Term::diffuse);
+  const auto ambient = ramp(40, 0.1f, 0.1f), diffuse = ramp(40, 0.0f, 0.8f), specular = ramp(40, 0.0f, 0.0f);
+  SetupRenders renders = isolated_renders({ambient, diffuse, specular},
+                                          {ramp(40, 0.0f, 0.0f), plus(diffuse, ambient), specular});
+  std::vector<TermCheck> checks = checks_of(task, renders);
+  ASSERT_EQ(checks[0].status, Status::wrong);  // ambient: dark
+  ASSERT_EQ(checks[1].status, Status::wrong);  // diffuse: the ambient on top
+  EXPECT_TRUE(blame_unswitched_leaks(task, renders, nullptr, checks));
+  EXPECT_EQ(checks[1].status, Status::ok);
+  EXPECT_EQ(checks[0].status, Status::wrong);
+  EXPECT_EQ(checks[0].how, TermFault::not_switched);
+  EXPECT_EQ(checks[0].partner, Term::diffuse);
+  EXPECT_EQ(checks[2].status, Status::ok);  // no specular in the excess: not blamed
+}
+
+// A diffuse render wrong in its own way (not another term's light on top) stays wrong.
+TEST(Rules, ADiffuseRenderWrongInItsOwnShapeIsNotExplainedByAnotherTerm) {
+  const spec::Task task = lecture_terms();
+  const auto ambient = ramp(40, 0.1f, 0.1f), diffuse = ramp(40, 0.0f, 0.8f), specular = ramp(40, 0.0f, 0.0f);
+  SetupRenders renders =
+      isolated_renders({ambient, diffuse, specular}, {ambient, ramp(40, 0.8f, 0.0f), specular});
+  std::vector<TermCheck> checks = checks_of(task, renders);
+  ASSERT_EQ(checks[1].status, Status::wrong);
+  EXPECT_FALSE(blame_unswitched_leaks(task, renders, nullptr, checks));
+  EXPECT_EQ(checks[1].status, Status::wrong);
+  EXPECT_EQ(checks[0].status, Status::ok);
+  // And a task where every term has a switch has no such rule.
+  EXPECT_FALSE(blame_unswitched_leaks(three_terms(), renders, nullptr, checks));
+}
+
+// A term wrong by one factor everywhere (a strength or a constant changed) says the factor; one
+// wrong in shape does not.
+TEST(Rules, ATermWrongOnlyByAFactorSaysTheFactor) {
+  const spec::Task task = three_terms();
+  const auto diffuse = ramp(40, 0.05f, 0.6f);
+  const PassRender doubled{plan::isolated_pass(Term::diffuse), row(diffuse), row(plus(diffuse, diffuse)), {}};
+  const std::optional<float> factor = term_scale(task, Term::diffuse, doubled, nullptr);
+  ASSERT_TRUE(factor.has_value());
+  EXPECT_NEAR(*factor, 2.0f, 1e-4f);
+  const TermCheck check = judge_term(task, Term::diffuse, doubled, nullptr, nullptr);
+  EXPECT_EQ(check.status, Status::wrong);
+  ASSERT_TRUE(check.scale.has_value());
+  EXPECT_NEAR(*check.scale, 2.0f, 1e-4f);
+  const PassRender reversed{plan::isolated_pass(Term::diffuse), row(diffuse), row(ramp(40, 0.6f, 0.05f)), {}};
+  EXPECT_FALSE(term_scale(task, Term::diffuse, reversed, nullptr).has_value());
+}
+
+}  // namespace
+}  // namespace grader::judge

@@ -209,7 +209,7 @@ TEST(HtmlIndex, LinksEveryStudentSortablyWithTheClassMistakesInWords) {
   EXPECT_EQ(html.find("<b>ob"), std::string::npos);
   // Sort keys: verdicts in the order of docs/report.md section 3, scores as numbers.
   EXPECT_NE(html.find("data-value=\"0-pass\""), std::string::npos);
-  EXPECT_NE(html.find("data-value=\"2-compile_error\""), std::string::npos);
+  EXPECT_NE(html.find("data-value=\"3-compile_error\""), std::string::npos);
   EXPECT_NE(html.find("data-value=\"6.0000\""), std::string::npos);
   EXPECT_NE(html.find("<th data-key=\"score\" data-type=\"number\">"), std::string::npos);
   // The class's mistakes in the library's words.

@@ -186,7 +186,7 @@ TEST_F(SubmissionFilesTest, AFileInAFolderBelowIsFoundByItsPath) {
   std::ofstream(folder_ / "hw3" / "shaders" / "phong_frag.glsl") << "#version 330 core\n";
   std::ofstream(folder_ / "hw3" / "notes.txt") << "x";
   auto found = find_shader_file(folder_.string(), "phong_frag.glsl", "fragment");
-  ASSERT_TRUE(found.has_value()) << found.error().message;
+  ASSERT_TRUE(found.has_value()) << found.error().diagnostic.message;
   EXPECT_EQ(*found, "hw3/shaders/phong_frag.glsl");
   // The folder's own file comes first.
   write("phong_frag.glsl", "#version 330 core\n");
@@ -201,21 +201,46 @@ TEST_F(SubmissionFilesTest, TwoCandidatesOrNoneSayWhatWasFound) {
   auto two = find_shader_file(folder_.string(), "phong_frag.glsl", "fragment");
   ASSERT_FALSE(two.has_value());
   EXPECT_EQ(
-      two.error().message,
+      two.error().diagnostic.message,
       "the submission holds 2 files named phong_frag.glsl (new/phong_frag.glsl, old/phong_frag.glsl); the "
       "grader cannot tell which to grade: keep one");
   auto none = find_shader_file(folder_.string(), "phong_vert.glsl", "vertex");
   ASSERT_FALSE(none.has_value());
-  EXPECT_EQ(none.error().where.file, "phong_vert.glsl");
-  EXPECT_NE(none.error().message.find("which holds new/phong_frag.glsl, old/phong_frag.glsl: rename yours to "
+  EXPECT_EQ(none.error().diagnostic.where.file, "phong_vert.glsl");
+  EXPECT_NE(none.error().diagnostic.message.find("which holds new/phong_frag.glsl, old/phong_frag.glsl: rename yours to "
                                       "phong_vert.glsl"),
             std::string::npos)
-      << none.error().message;
+      << none.error().diagnostic.message;
   fs::remove_all(folder_ / "old");
   fs::remove_all(folder_ / "new");
   auto empty = find_shader_file(folder_.string(), "phong_vert.glsl", "vertex");
   ASSERT_FALSE(empty.has_value());
-  EXPECT_NE(empty.error().message.find("no shader file at all"), std::string::npos) << empty.error().message;
+  EXPECT_NE(empty.error().diagnostic.message.find("no shader file at all"), std::string::npos)
+      << empty.error().diagnostic.message;
+  EXPECT_TRUE(empty.error().missing);
+  EXPECT_FALSE(two.error().missing);  // there, twice: not missing, ambiguous
+}
+
+// A task may take several names for a stage (a framework's default_frag.glsl, the assignment's
+// phong_frag.glsl): the folder's own file of the first name there wins, then any one below.
+TEST_F(SubmissionFilesTest, ATaskThatTakesSeveralNamesFindsAnyOfThem) {
+  const std::vector<std::string> names = {"phong_frag.glsl", "default_frag.glsl"};
+  write("default_frag.glsl", "#version 330 core\n");
+  EXPECT_EQ(find_shader_file(folder_.string(), names, "fragment").value(), "default_frag.glsl");
+  write("phong_frag.glsl", "#version 330 core\n");
+  EXPECT_EQ(find_shader_file(folder_.string(), names, "fragment").value(), "phong_frag.glsl");
+  fs::remove(folder_ / "phong_frag.glsl");
+  fs::remove(folder_ / "default_frag.glsl");
+  fs::create_directories(folder_ / "hw3");
+  std::ofstream(folder_ / "hw3" / "default_frag.glsl") << "#version 330 core\n";
+  EXPECT_EQ(find_shader_file(folder_.string(), names, "fragment").value(), "hw3/default_frag.glsl");
+  fs::remove_all(folder_ / "hw3");
+  auto none = find_shader_file(folder_.string(), names, "fragment");
+  ASSERT_FALSE(none.has_value());
+  EXPECT_TRUE(none.error().missing);
+  EXPECT_NE(none.error().diagnostic.message.find("the file phong_frag.glsl or default_frag.glsl is missing"),
+            std::string::npos)
+      << none.error().diagnostic.message;
 }
 
 }  // namespace

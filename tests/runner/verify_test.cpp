@@ -202,7 +202,7 @@ TEST(Samples, AnUnknownVerdictOrTermInExpectTomlNamesItsFileAndLine) {
   ASSERT_FALSE(found.has_value());
   EXPECT_EQ(found.error().where.file, (sample / "expect.toml").string());
   EXPECT_EQ(found.error().where.line, 2);
-  EXPECT_NE(found.error().message.find("'fial' is not a verdict (one of pass, fail, compile_error"),
+  EXPECT_NE(found.error().message.find("'fial' is not a verdict (one of pass, fail, missing_file, compile_error"),
             std::string::npos)
       << found.error().message;
   std::ofstream(sample / "expect.toml") << "verdict = \"fail\"\nwrong = [\"diffuse\", \"difuse\"]\n";

@@ -18,7 +18,8 @@ namespace grader {
 
 // docs/report.md section 3: "pass", "fail", "compile_error", "link_error", "interface_error",
 // "timeout", "crash".
-enum class Verdict { pass, fail, compile_error, link_error, interface_error, timeout, crash };
+// missing_file: a shader file the task names is not in the submission (nothing was compiled).
+enum class Verdict { pass, fail, missing_file, compile_error, link_error, interface_error, timeout, crash };
 const char* verdict_name(Verdict verdict);
 
 struct TermReport {

@@ -283,8 +283,12 @@ struct Task {
   std::string title;
   std::string spec_path;    // the task.toml that was read
   std::string folder;       // its folder
-  std::string vertex_file;  // file names inside a submission folder
+  std::string vertex_file;  // file names inside a submission folder (the reference's, the mistakes')
   std::string fragment_file;
+  // Every name a submission's file may have for each stage, the first being the one above: a
+  // framework whose stock shaders are default_frag.glsl and whose assignment asks for
+  // phong_frag.glsl takes either.
+  std::vector<std::string> vertex_names, fragment_names;
   std::string reference_dir;  // resolved
   SourceLoc reference_where;  // where the task file names it
   Interface interface;

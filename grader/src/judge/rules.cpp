@@ -253,8 +253,14 @@ bool blame_unswitched_leaks(const spec::Task& task, const SetupRenders& renders,
   }
   // The excess of the submission over the reference as a sum of other terms' references: least
   // squares over every pixel and channel, the terms with a share of at most 5% dropped.
-  std::vector<std::size_t> kept(others.size());
-  for (std::size_t k = 0; k < kept.size(); ++k) kept[k] = k;
+  // A term dark in this setup's reference cannot be in the excess (and would make the fit singular).
+  std::vector<std::size_t> kept;
+  for (std::size_t k = 0; k < others.size(); ++k) {
+    double norm = 0;
+    for (std::size_t i : pixels)
+      for (std::size_t c = 0; c < 3; ++c) norm += std::abs(parts[k]->rgba[i * 4 + c]);
+    if (norm > 0) kept.push_back(k);
+  }
   std::vector<double> share;
   while (!kept.empty()) {
     std::vector<std::vector<double>> a(kept.size(), std::vector<double>(kept.size(), 0.0));

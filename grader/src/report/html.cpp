@@ -168,6 +168,8 @@ std::string headline(const Report& report, std::size_t wrong_terms) {
       if (wrong_terms == 0) return "Not yet: the picture differs from the reference";
       return "Not yet: " + std::to_string(wrong_terms) +
              (wrong_terms == 1 ? " term differs" : " terms differ") + " from the reference";
+    case Verdict::missing_file:
+      return "A shader file is missing from your submission";
     case Verdict::compile_error:
       return "Your shaders do not compile yet";
     case Verdict::link_error:
@@ -495,7 +497,7 @@ std::string submission_html(const Report& report) {
 
 std::string class_index_html(const spec::Task& task, const std::vector<StudentRow>& rows) {
   static const std::vector<std::string> order = {
-      "pass", "fail", "compile_error", "link_error", "interface_error", "timeout", "crash"};
+      "pass", "fail", "missing_file", "compile_error", "link_error", "interface_error", "timeout", "crash"};
   auto rank = [&](const std::string& verdict) {
     const auto at = std::find(order.begin(), order.end(), verdict);
     return static_cast<int>(at - order.begin());

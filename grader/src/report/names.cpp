@@ -13,6 +13,8 @@ const char* verdict_name(Verdict verdict) {
       return "compile_error";
     case Verdict::link_error:
       return "link_error";
+    case Verdict::missing_file:
+      return "missing_file";
     case Verdict::interface_error:
       return "interface_error";
     case Verdict::timeout:
@@ -112,7 +114,7 @@ std::string code_name(const FindingCode& code) {
 
 namespace {
 constexpr Verdict kVerdicts[] = {
-    Verdict::pass,    Verdict::fail, Verdict::compile_error, Verdict::link_error, Verdict::interface_error,
+    Verdict::pass,    Verdict::fail, Verdict::missing_file, Verdict::compile_error, Verdict::link_error, Verdict::interface_error,
     Verdict::timeout, Verdict::crash};
 }  // namespace
 

@@ -39,7 +39,7 @@ std::string diagnostic_text(const Diagnostic& d) {
 }  // namespace
 
 bool prairielearn_gradable(Verdict verdict) {
-  return verdict != Verdict::compile_error && verdict != Verdict::link_error &&
+  return verdict != Verdict::missing_file && verdict != Verdict::compile_error && verdict != Verdict::link_error &&
          verdict != Verdict::interface_error;
 }
 

@@ -50,10 +50,10 @@ struct Inputs {
 std::string submission_digest(const spec::Task& task, const std::string& folder) {
   CacheKey digest;
   // Found and read as the session finds and reads them (read_folder_file).
-  for (const std::string& name : {task.vertex_file, task.fragment_file}) {
-    auto file = read_folder_file(folder, name, "");
+  for (const std::vector<std::string>* names : {&task.vertex_names, &task.fragment_names}) {
+    auto file = read_folder_file(folder, *names, "");
     digest.add(std::string(file ? "file" : "problem"));
-    digest.add(file ? file->text : file.error().message);
+    digest.add(file ? file->text : file.error().diagnostic.message);
   }
   return digest.hex();
 }
@@ -68,9 +68,12 @@ std::string submission_digest(const spec::Task& task, const Report& report) {
   const auto is = [](const std::string& shown, const std::string& name) {
     return shown == name || (shown.size() > name.size() && shown.ends_with("/" + name));
   };
-  for (const std::string& name : {task.vertex_file, task.fragment_file}) {
-    const auto source = std::find_if(report.sources.begin(), report.sources.end(),
-                                     [&](const SourceFile& s) { return is(s.name, name); });
+  // Any of the names the task takes for a stage; a problem is named by the first.
+  for (const std::vector<std::string>* names : {&task.vertex_names, &task.fragment_names}) {
+    const std::string& name = names->front();
+    const auto source = std::find_if(report.sources.begin(), report.sources.end(), [&](const SourceFile& s) {
+      return std::any_of(names->begin(), names->end(), [&](const std::string& n) { return is(s.name, n); });
+    });
     if (source != report.sources.end()) {
       digest.add(std::string("file"));
       digest.add(source->text);

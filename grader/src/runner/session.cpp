@@ -226,19 +226,21 @@ Report Session::run_steps(const Submission& submission, const std::string& out_d
 bool Session::read_files(Grading& g) {
   const Submission& s = g.submission;
   bool files_ok = true;
-  const std::string task_names[2] = {task_.vertex_file, task_.fragment_file};
+  const std::vector<std::string>* task_names[2] = {&task_.vertex_names, &task_.fragment_names};
+  bool missing = false;
   for (int i = 0; i < 2; ++i) {
     const char* stage = i == 0 ? "vertex" : "fragment";
-    // In a folder: the task's file name, in it or below it (then named by its path there).
-    std::expected<FolderFile, Diagnostic> file;
+    // In a folder: one of the task's file names, in it or below it (then named by its path there).
+    std::expected<FolderFile, FileProblem> file;
     if (s.folder.empty()) {
       const std::string& path = i == 0 ? s.vertex_path : s.fragment_path;
       const std::string name = fs::path(path).filename().string();
       auto text = read_shader_file(path, name, stage, "");
-      file = text ? std::expected<FolderFile, Diagnostic>(FolderFile{name, std::move(*text)})
-                  : std::unexpected(text.error());
+      std::error_code ec;
+      file = text ? std::expected<FolderFile, FileProblem>(FolderFile{name, std::move(*text)})
+                  : std::unexpected(FileProblem{text.error(), !fs::exists(fs::symlink_status(path, ec))});
     } else {
-      file = read_folder_file(s.folder, task_names[i], stage);
+      file = read_folder_file(s.folder, *task_names[i], stage);
     }
     if (file) {
       g.names[i] = file->name;
@@ -246,10 +248,13 @@ bool Session::read_files(Grading& g) {
       g.files.push_back({file->name, file->text});
     } else {
       files_ok = false;
-      g.diagnostics.push_back(file.error());
+      missing = missing || file.error().missing;
+      g.diagnostics.push_back(file.error().diagnostic);
     }
   }
-  if (!files_ok) g.verdict = Verdict::compile_error;
+  // A file that is not there at all is its own verdict; one there but unreadable (too large,
+  // not text, a link out of the folder) is a compile_error.
+  if (!files_ok) g.verdict = missing ? Verdict::missing_file : Verdict::compile_error;
   return files_ok;
 }
 

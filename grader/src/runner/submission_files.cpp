@@ -181,11 +181,13 @@ std::expected<std::string, Diagnostic> read_shader_file(const std::string& path,
   return content;
 }
 
-std::expected<std::string, Diagnostic> find_shader_file(const std::string& folder, const std::string& name,
-                                                        const std::string& stage) {
+std::expected<std::string, FileProblem> find_shader_file(const std::string& folder,
+                                                         const std::vector<std::string>& names,
+                                                         const std::string& stage) {
   std::error_code ec;
-  if (fs::exists(fs::symlink_status(fs::path(folder) / name, ec))) return name;
-  // Below the folder: the files of that name, and the shader files, for the message.
+  for (const std::string& name : names)
+    if (fs::exists(fs::symlink_status(fs::path(folder) / name, ec))) return name;
+  // Below the folder: the files of those names, and the shader files, for the message.
   constexpr std::size_t kMostEntries = 5000;
   constexpr int kDeepest = 6;
   std::vector<std::string> candidates, shaders;
@@ -197,7 +199,7 @@ std::expected<std::string, Diagnostic> find_shader_file(const std::string& folde
     std::error_code type_ec;
     if (!it->is_regular_file(type_ec) && !it->is_symlink(type_ec)) continue;
     const std::string relative = p.lexically_relative(folder).generic_string();
-    if (p.filename() == name) candidates.push_back(relative);
+    if (std::find(names.begin(), names.end(), p.filename().string()) != names.end()) candidates.push_back(relative);
     const std::string extension = p.extension().string();
     for (const char* shader : {".glsl", ".vert", ".frag", ".vs", ".fs", ".vsh", ".fsh"})
       if (extension == shader) shaders.push_back(relative);
@@ -205,35 +207,45 @@ std::expected<std::string, Diagnostic> find_shader_file(const std::string& folde
   std::sort(candidates.begin(), candidates.end());
   std::sort(shaders.begin(), shaders.end());
   if (candidates.size() == 1) return candidates.front();
-  auto listing = [](const std::vector<std::string>& files) {
+  auto listing = [](const std::vector<std::string>& files, const char* last) {
     std::string out;
-    for (std::size_t i = 0; i < files.size() && i < 8; ++i) out += (i ? ", " : "") + files[i];
+    const std::size_t shown = std::min<std::size_t>(files.size(), 8);
+    for (std::size_t i = 0; i < shown; ++i)
+      out += (i == 0 ? "" : i + 1 == shown && files.size() <= 8 ? last : ", ") + files[i];
     if (files.size() > 8) out += ", and " + std::to_string(files.size() - 8) + " more";
     return out;
   };
-  Diagnostic d;
+  const std::string& name = names.front();
+  // "phong_frag.glsl", or "default_frag.glsl or phong_frag.glsl" for a task that takes either.
+  const std::string accepted = listing(names, " or ");
+  FileProblem problem;
+  Diagnostic& d = problem.diagnostic;
   d.stage = stage;
   d.where.file = name;
   d.source = "grader";
-  if (candidates.size() > 1)
-    d.message = "the submission holds " + std::to_string(candidates.size()) + " files named " + name + " (" +
-                listing(candidates) + "); the grader cannot tell which to grade: keep one";
-  else if (shaders.empty())
-    d.message = "the file " + name +
-                " is missing; the task expects it in the submission, and the submission holds "
-                "no shader file at all";
-  else
-    d.message = "the file " + name + " is missing; the task expects it in the submission, which holds " +
-                listing(shaders) + ": rename yours to " + name;
-  return std::unexpected(d);
+  if (candidates.size() > 1) {
+    d.message = "the submission holds " + std::to_string(candidates.size()) + " files named " + accepted + " (" +
+                listing(candidates, ", ") + "); the grader cannot tell which to grade: keep one";
+  } else {
+    problem.missing = true;
+    if (shaders.empty())
+      d.message = "the file " + accepted +
+                  " is missing; the task expects it in the submission, and the submission holds "
+                  "no shader file at all";
+    else
+      d.message = "the file " + accepted + " is missing; the task expects it in the submission, which holds " +
+                  listing(shaders, ", ") + ": rename yours to " + name;
+  }
+  return std::unexpected(problem);
 }
 
-std::expected<FolderFile, Diagnostic> read_folder_file(const std::string& folder, const std::string& name,
-                                                       const std::string& stage) {
-  auto found = find_shader_file(folder, name, stage);
+std::expected<FolderFile, FileProblem> read_folder_file(const std::string& folder,
+                                                        const std::vector<std::string>& names,
+                                                        const std::string& stage) {
+  auto found = find_shader_file(folder, names, stage);
   if (!found) return std::unexpected(found.error());
   auto text = read_shader_file((fs::path(folder) / *found).string(), *found, stage, folder);
-  if (!text) return std::unexpected(text.error());
+  if (!text) return std::unexpected(FileProblem{text.error(), false});
   return FolderFile{*found, std::move(*text)};
 }
 

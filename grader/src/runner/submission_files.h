@@ -5,6 +5,7 @@
 #include <array>
 #include <expected>
 #include <string>
+#include <vector>
 
 #include "grader/finding.h"
 #include "grader/problem.h"
@@ -30,13 +31,26 @@ inline Result<std::array<std::string, 2>> read_reference(const spec::Task& task)
   return read_task_files(task, task.reference_dir, "reference");
 }
 
-// Where `name` is inside the submission `folder`, as a path relative to it: the folder's own
-// file, else the one file of that name anywhere below (students upload folders: "hw3/"). Links
-// to folders are not followed, and the search looks at no more than a few thousand entries.
-// None or several: a diagnostic for the report, listing what was found (the shader files
+// Why a submission's shader file could not be had: the diagnostic for the report, and whether
+// the file is simply not there (the missing_file verdict) rather than there and unreadable.
+struct FileProblem {
+  Diagnostic diagnostic;
+  bool missing = false;
+};
+
+// Where a file of one of `names` (the names a task accepts for a stage, in its order) is inside
+// the submission `folder`, as a path relative to it: the folder's own file of the first name
+// there, else the one file of any of the names anywhere below (students upload folders: "hw3/").
+// Links to folders are not followed, and the search looks at no more than a few thousand
+// entries. None or several: a problem for the report, listing what was found (the shader files
 // there, or the candidates) so the student sees what to rename or remove.
-std::expected<std::string, Diagnostic> find_shader_file(const std::string& folder, const std::string& name,
-                                                        const std::string& stage);
+std::expected<std::string, FileProblem> find_shader_file(const std::string& folder,
+                                                         const std::vector<std::string>& names,
+                                                         const std::string& stage);
+inline std::expected<std::string, FileProblem> find_shader_file(const std::string& folder, const std::string& name,
+                                                                const std::string& stage) {
+  return find_shader_file(folder, std::vector<std::string>{name}, stage);
+}
 
 // A shader file of a submission folder, found (find_shader_file) and read (read_shader_file):
 // `name` is its path inside the folder, as diagnostics name it.
@@ -44,7 +58,8 @@ struct FolderFile {
   std::string name;
   std::string text;
 };
-std::expected<FolderFile, Diagnostic> read_folder_file(const std::string& folder, const std::string& name,
-                                                       const std::string& stage);
+std::expected<FolderFile, FileProblem> read_folder_file(const std::string& folder,
+                                                        const std::vector<std::string>& names,
+                                                        const std::string& stage);
 
 }  // namespace grader::runner

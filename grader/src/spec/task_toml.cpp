@@ -670,13 +670,28 @@ Task read_task(const Reader& r, const toml::table& root) {
 
   const toml::table& files = r.table(*required(r, root, "files", "the task file"), "[files]");
   r.only_keys(files, "[files]", {"vertex", "fragment"});
-  task.vertex_file = r.string(*required(r, files, "vertex", "[files]"), "files.vertex");
-  task.fragment_file = r.string(*required(r, files, "fragment", "[files]"), "files.fragment");
-  for (const std::string* file : {&task.vertex_file, &task.fragment_file})
-    if (file->find('/') != std::string::npos || *file == "." || *file == "..")
-      r.error(files, "shader file names are plain names inside the submission folder: '" + *file + "'");
-  if (task.vertex_file == task.fragment_file)
-    r.error(files, "the vertex and fragment files must have different names");
+  // One name, or a list of the names a submission's file may have (the first is the
+  // reference's).
+  auto file_names = [&](const char* key) {
+    const toml::node& node = *required(r, files, key, "[files]");
+    const std::string what = std::string("files.") + key;
+    std::vector<std::string> names = node.is_array() ? r.strings(node, what) : std::vector{r.string(node, what)};
+    if (names.empty()) r.error(node, what + " must name at least one file");
+    for (const std::string& file : names) {
+      if (file.empty() || file.find('/') != std::string::npos || file.find('\\') != std::string::npos ||
+          file == "." || file == "..")
+        r.error(node, "shader file names are plain names inside the submission folder: '" + file + "'");
+      if (std::count(names.begin(), names.end(), file) > 1) r.error(node, "'" + file + "' is named twice");
+    }
+    return names;
+  };
+  task.vertex_names = file_names("vertex");
+  task.fragment_names = file_names("fragment");
+  task.vertex_file = task.vertex_names.front();
+  task.fragment_file = task.fragment_names.front();
+  for (const std::string& name : task.vertex_names)
+    if (std::find(task.fragment_names.begin(), task.fragment_names.end(), name) != task.fragment_names.end())
+      r.error(files, "the vertex and fragment files must have different names ('" + name + "' is both)");
 
   const toml::table& reference = r.table(*required(r, root, "reference", "the task file"), "[reference]");
   r.only_keys(reference, "[reference]", {"folder"});

@@ -1,0 +1,168 @@
+// The lecture's own style in a task file (docs/tasks.md section 5): an object colour times the
+// sum, scalar strengths, a term with no strength of its own, values the reference holds in its
+// shader ([interface] constants), a headlight, and several file names per stage. Each wrong use
+// is refused at its line.
+#include <unistd.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "grader/problem.h"
+#include "plan/plan.h"
+#include "spec/task.h"
+
+namespace grader::spec {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string read(const fs::path& path) {
+  std::ifstream in(path);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+class CourseStyle : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("course-style-" + std::to_string(::getpid()) + "-" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  // A shipped task's file with its reference folder made absolute, edited by `edit`.
+  std::string task_text(const std::string& task) {
+    std::string text = read(fs::path(GRADER_SOURCE_DIR) / "tasks" / task / "task.toml");
+    replace(text, "folder = \"../../reference/" + task + "\"",
+            "folder = \"" + std::string(GRADER_SOURCE_DIR) + "/reference/" + task + "\"");
+    return text;
+  }
+  static void replace(std::string& text, const std::string& from, const std::string& to) {
+    const auto at = text.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+  }
+  static int line_of(const std::string& text, const std::string& needle) {
+    const auto at = text.find(needle);
+    return at == std::string::npos ? 0 : 1 + static_cast<int>(std::count(text.begin(), text.begin() + at, '\n'));
+  }
+  Result<Task> load(const std::string& text) {
+    std::ofstream(dir_ / "task.toml") << text;
+    return load_task((dir_ / "task.toml").string());
+  }
+  // The problem loading `text` gives, formatted with its place.
+  std::string problem(const std::string& text) {
+    Result<Task> task = load(text);
+    EXPECT_FALSE(task.has_value()) << "the task should be refused";
+    return task ? std::string() : format_problem(task.error());
+  }
+  fs::path dir_;
+};
+
+TEST_F(CourseStyle, TheFrameworkTaskReadsTheLecturesModel) {
+  Result<Task> task = load(task_text("framework-phong"));
+  ASSERT_TRUE(task.has_value()) << format_problem(task.error());
+  EXPECT_EQ(task->vertex_names, (std::vector<std::string>{"framework_vert.glsl", "default_vert.glsl"}));
+  EXPECT_EQ(task->vertex_file, "framework_vert.glsl");
+  EXPECT_EQ(task->fragment_names.back(), "default_frag.glsl");
+  EXPECT_EQ(task->interface.constants, std::vector<Role>{Role::kd});
+  EXPECT_TRUE(task->interface.shared_light_colour());
+  // No uniform switches the diffuse term off: it is the base of the other terms' renders.
+  EXPECT_EQ(unswitched_term(*task), Term::diffuse);
+  const Material& m = task->scenes.front().material;
+  EXPECT_EQ(m.ka, glm::vec3(0.1f));  // one number, a grey
+  EXPECT_EQ(m.kd, glm::vec3(1.0f));
+  EXPECT_EQ(m.colour, glm::vec3(0.6f, 0.35f, 0.2f));
+  EXPECT_FALSE(task->model.highlight_gated);
+  // The ambient render holds the diffuse term too and is judged less its render; the diffuse
+  // render, the full and the dark ones are judged as they are.
+  const std::optional<plan::Pass> base = plan::base_pass(*task, plan::isolated_pass(Term::ambient));
+  ASSERT_TRUE(base.has_value());
+  EXPECT_EQ(base->name, "diffuse");
+  EXPECT_FALSE(plan::base_pass(*task, plan::isolated_pass(Term::diffuse)));
+  EXPECT_FALSE(plan::base_pass(*task, plan::full_pass()));
+  EXPECT_FALSE(plan::base_pass(*task, plan::dark_pass()));
+  EXPECT_EQ(plan::base_pass(*task, plan::pair_pass(Term::ambient, Term::specular))->name, "diffuse");
+  // The dark pass puts out the object's colour and the light's, the only switches of that term.
+  const std::vector<plan::Setup> setups = plan::setups(*task, 32, 32);
+  const scene::SceneState dark = plan::pass_state(*task, setups.front(), plan::dark_pass());
+  EXPECT_EQ(dark.material.colour, glm::vec3(0.0f));
+  EXPECT_EQ(dark.lights.front().diffuse, glm::vec3(0.0f));
+  const scene::SceneState ambient = plan::pass_state(*task, setups.front(), plan::isolated_pass(Term::ambient));
+  EXPECT_EQ(ambient.material.kd, glm::vec3(1.0f));  // held in the shader: never switched
+  EXPECT_EQ(ambient.material.ks, glm::vec3(0.0f));
+}
+
+TEST_F(CourseStyle, AHeadlightSitsAtTheCameraAndHasNoPlace) {
+  std::string text = task_text("framework-headlight");
+  Result<Task> task = load(text);
+  ASSERT_TRUE(task.has_value()) << format_problem(task.error());
+  EXPECT_EQ(task->lights.front().lights.front().kind, LightKind::headlight);
+  EXPECT_TRUE(task->interface.constant(Role::light_colour));
+  EXPECT_TRUE(task->interface.shared_light_colour());
+  const std::vector<plan::Setup> setups = plan::setups(*task, 32, 32);
+  for (const plan::Setup& setup : setups) EXPECT_EQ(setup.state.lights.front().position, glm::vec3(0.0f));
+  replace(text, "type = \"headlight\"", "type = \"headlight\"\nposition = [1.0, 2.0, 3.0]");
+  const std::string why = problem(text);
+  EXPECT_NE(why.find(":" + std::to_string(line_of(text, "position = [1.0")) + ":"), std::string::npos) << why;
+  EXPECT_NE(why.find("a headlight sits at the camera: it has no position"), std::string::npos) << why;
+}
+
+TEST_F(CourseStyle, ARoleTheModelNeedsIsAUniformOrAConstant) {
+  std::string text = task_text("framework-phong");
+  replace(text, "constants = [\"kd\"]", "");
+  const std::string why = problem(text);
+  EXPECT_NE(why.find("needs 'kd'"), std::string::npos) << why;
+  EXPECT_NE(why.find("[interface] constants"), std::string::npos) << why;
+}
+
+TEST_F(CourseStyle, TwoTermsNoUniformSwitchesOffAreRefused) {
+  std::string text = task_text("framework-phong");
+  replace(text, "constants = [\"kd\"]", "constants = [\"kd\", \"ka\"]");
+  replace(text, "ka              = \"uAmbientStrength\"", "");
+  replace(text, "\"uAmbientStrength\", ", "");
+  const std::string why = problem(text);
+  EXPECT_NE(why.find("no uniform switches off the ambient or the diffuse term"), std::string::npos) << why;
+}
+
+TEST_F(CourseStyle, AConstantHasOneValueInEveryScene) {
+  std::string text = task_text("framework-phong");
+  replace(text, "ka = 0.3, kd = 1.0,", "ka = 0.3, kd = 0.9,");
+  const std::string why = problem(text);
+  EXPECT_NE(why.find("scene 'torus' gives kd another value than scene 'sphere'"), std::string::npos) << why;
+}
+
+TEST_F(CourseStyle, AConstantIsARoleOfTheMaterialOrTheLightNotAUniformToo) {
+  for (const auto& [constants, expected] :
+       std::vector<std::pair<std::string, std::string>>{
+           {"[\"kd\", \"model_view\"]", "'model_view' cannot be a constant of the shader"},
+           {"[\"kd\", \"ks\"]", "'ks' is in [interface.uniforms] already"},
+           {"[\"kd\", \"kd\"]", "'kd' is listed twice"},
+           {"[\"kd\", \"kdd\"]", "unknown role 'kdd'"}}) {
+    std::string text = task_text("framework-phong");
+    replace(text, "constants = [\"kd\"]", "constants = " + constants);
+    const std::string why = problem(text);
+    EXPECT_NE(why.find(":" + std::to_string(line_of(text, "constants = ")) + ":"), std::string::npos) << why;
+    EXPECT_NE(why.find(expected), std::string::npos) << why;
+  }
+}
+
+TEST_F(CourseStyle, FileNamesArePlainDistinctAndNamedOnce) {
+  for (const auto& [files, expected] : std::vector<std::pair<std::string, std::string>>{
+           {"vertex = [\"a.glsl\", \"a.glsl\"]\nfragment = \"b.glsl\"", "'a.glsl' is named twice"},
+           {"vertex = [\"a.glsl\", \"b.glsl\"]\nfragment = [\"b.glsl\"]", "'b.glsl' is both"},
+           {"vertex = [\"a.glsl\", \"x/b.glsl\"]\nfragment = \"c.glsl\"", "plain names"},
+           {"vertex = []\nfragment = \"c.glsl\"", "at least one file"}}) {
+    std::string text = task_text("framework-phong");
+    replace(text, "vertex = [\"framework_vert.glsl\", \"default_vert.glsl\"]\nfragment = [\"framework_frag.glsl\", \"default_frag.glsl\"]", files);
+    const std::string why = problem(text);
+    EXPECT_NE(why.find(expected), std::string::npos) << why;
+  }
+}
+
+}  // namespace
+}  // namespace grader::spec
