@@ -211,3 +211,137 @@ TEST(Mutate, VerifyWithMutantsFailsOnABlindSpotAndNamesTheSceneThatCatchesIt) {
 
 }  // namespace
 }  // namespace grader::testing
+
+namespace grader::testing {
+namespace {
+
+// The framework's own shaders and the lecture's lighting, as the shipped framework tasks have
+// them, copied into a folder to be changed.
+class FrameworkCopy : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("grader-framework-" + std::to_string(::getpid()) + "-" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_ / "task");
+    fs::create_directories(dir_ / "none");  // no samples
+    fs::copy(std::string(GRADER_SOURCE_DIR) + "/reference/framework-phong", dir_ / "reference");
+    std::ifstream in(std::string(GRADER_SOURCE_DIR) + "/tasks/framework-phong/task.toml");
+    text_.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    text_ = replaced(text_, "folder = \"../../reference/framework-phong\"", "folder = \"../reference\"");
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  static std::string replaced(std::string t, const std::string& from, const std::string& to) {
+    const auto at = t.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    if (at != std::string::npos) t.replace(at, from.size(), to);
+    return t;
+  }
+  CommandResult verify() {
+    std::ofstream(dir_ / "task" / "task.toml") << text_;
+    return run_grader("verify " + (dir_ / "task").string() + " --samples " + (dir_ / "none").string() +
+                      " --no-cache");
+  }
+  fs::path dir_;
+  std::string text_;
+};
+
+// A reference that disagrees with the oracle: verify names the likely cause. The framework's
+// stock vertex shader turns normals by the model-view matrix, which a non-uniform scale tilts.
+TEST_F(FrameworkCopy, VerifySaysTheReferenceTurnsNormalsByTheModelViewUnderAnUnevenScale) {
+  text_ = replaced(text_, "model = { rotate = [20.0, 35.0, 0.0] }", "model = { scale = [1.6, 0.6, 1.0], rotate = [20.0, 35.0, 0.0] }");
+  const CommandResult r = verify();
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("the reference reads no normal matrix, and scene 'sphere' scales unevenly"),
+            std::string::npos)
+      << r.output;
+}
+
+TEST_F(FrameworkCopy, VerifySaysTheReferenceReadsAUniformTheTaskNeverSets) {
+  std::ifstream in(dir_ / "reference" / "framework_frag.glsl");
+  std::string frag((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  in.close();
+  frag = replaced(frag, "uniform vec3 uColor;", "uniform vec3 uColor;\nuniform float uGain;");
+  frag = replaced(frag, "    fb_color = (ambient + diffuse + specular) * uColor;",
+                  "    fb_color = (ambient + diffuse + specular) * uColor * uGain;");
+  std::ofstream(dir_ / "reference" / "framework_frag.glsl") << frag;
+  const CommandResult r = verify();
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("the reference reads 'uGain', which the task neither declares nor fixes, so it stays zero"),
+            std::string::npos)
+      << r.output;
+}
+
+}  // namespace
+}  // namespace grader::testing
+
+namespace grader::testing {
+namespace {
+
+// A student's copy of a shipped framework task's reference, changed, and the findings its
+// report gives.
+class FrameworkStudent : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("grader-student-" + std::to_string(::getpid()) + "-" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_ / "student");
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  // The report's findings as "code | message | hint" lines, for the reference of `task` with
+  // `from` replaced by `to` in its fragment shader.
+  std::string findings(const std::string& task, const std::string& from, const std::string& to) {
+    const fs::path reference = fs::path(GRADER_SOURCE_DIR) / "reference" / task;
+    fs::copy(reference / "framework_vert.glsl", dir_ / "student" / "framework_vert.glsl",
+             fs::copy_options::overwrite_existing);
+    std::ifstream in(reference / "framework_frag.glsl");
+    std::string frag((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const auto at = frag.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    if (at == std::string::npos) return "";
+    for (auto a = frag.find(from); a != std::string::npos; a = frag.find(from, a + to.size())) frag.replace(a, from.size(), to);
+    std::ofstream(dir_ / "student" / "framework_frag.glsl") << frag;
+    const CommandResult r = run_grader("check " + task + " " + (dir_ / "student").string() + " --json " +
+                                       (dir_ / "report.json").string() + " --no-cache");
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    std::string out;
+    const nlohmann::json report = read_json(dir_ / "report.json");
+    for (const auto& f : report["findings"])
+      out += f["code"].get<std::string>() + " | " + f["message"].get<std::string>() + " | " +
+             f.value("hint", std::string()) + "\n";
+    return out;
+  }
+  fs::path dir_;
+};
+
+// A term that renders black because it reads a misspelt uniform names that uniform, and what
+// was meant; the library's look-alike mistakes do not replace that.
+TEST_F(FrameworkStudent, ADarkTermNamesTheUndeclaredUniformThatFeedsIt) {
+  const std::string f = findings("framework-phong", "uAmbientStrength", "uAmbiantStrength");
+  EXPECT_NE(f.find("ambient.missing | "), std::string::npos) << f;
+  EXPECT_NE(f.find("Your shader reads 'uAmbiantStrength', which this task does not declare, so it stays zero: did "
+                   "you mean 'uAmbientStrength'?"),
+            std::string::npos)
+      << f;
+}
+
+// A strength changed by a factor, in every scene alike, says the factor and what sets the
+// strength: the uniform to use as it is, or the value the assignment fixes in the shader.
+TEST_F(FrameworkStudent, AStrengthChangedByAFactorSaysTheFactorAndWhatSetsIt) {
+  const std::string uniform = findings("framework-phong", "    vec3 ambient = uAmbientStrength * uLightColor;",
+                                       "    vec3 ambient = 2.0 * uAmbientStrength * uLightColor;");
+  EXPECT_NE(uniform.find("Your ambient term has the right shape but is 2.00 times as bright as expected"),
+            std::string::npos)
+      << uniform;
+  EXPECT_NE(uniform.find("Use uAmbientStrength as the grader sets it, with no factor of your own"), std::string::npos)
+      << uniform;
+  const std::string constant = findings("framework-headlight", "    vec3 diffuse = diff * lightColor;",
+                                        "    vec3 diffuse = 0.8 * diff * lightColor;");
+  EXPECT_NE(constant.find("0.80 times as bright as expected"), std::string::npos) << constant;
+  EXPECT_NE(constant.find("The assignment fixes the diffuse strength at 1; yours looks like 0.8."), std::string::npos)
+      << constant;
+}
+
+}  // namespace
+}  // namespace grader::testing

@@ -466,6 +466,8 @@ int run_verify(const VerifyArgs& v, bool colour) {
     std::cout << grader::report::diagnosis_line(task->name, d.failing, d.named, d.names, d.right,
                                                 d.unlabelled);
     std::cout << grader::report::scaling_line(task->name, printer.scaling);
+    for (const std::string& hint : verified->oracle_hints)
+      std::cout << "task " << task->name << ": the reference disagrees with the oracle; " << hint << "\n";
     if (task->interface.shared_light_colour()) std::cout << grader::report::shared_colour_line(task->name);
     if (v.mutants) {
       // The mutants' figures; a blind spot is a failed check.

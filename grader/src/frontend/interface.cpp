@@ -70,7 +70,8 @@ const Variable* find_attribute(const Analysis& analysis, const spec::AttributeBi
 
 // "Did you mean 'uAmbientColor'? ": the one declared name one or two edits from `name` (a
 // slip of the keyboard: uAmbiantColor, aTexCoords), or nothing when there is none or several.
-std::string did_you_mean(const std::string& name, const std::vector<std::string>& declared) {
+// The one name of `declared` one or two edits from `name` (none for a short name, or a tie).
+std::string nearest_name(const std::string& name, const std::vector<std::string>& declared) {
   if (name.size() < 4) return "";
   std::string best;
   std::size_t best_distance = 3, ties = 0;
@@ -85,7 +86,12 @@ std::string did_you_mean(const std::string& name, const std::vector<std::string>
       ++ties;
     }
   }
-  return best.empty() || ties > 0 ? "" : "Did you mean '" + best + "'? ";
+  return ties > 0 ? "" : best;
+}
+
+std::string did_you_mean(const std::string& name, const std::vector<std::string>& declared) {
+  const std::string best = nearest_name(name, declared);
+  return best.empty() ? "" : "Did you mean '" + best + "'? ";
 }
 
 // The GLSL types an attribute may be declared as: what the grader gives, or a vec4 (GL fills
@@ -218,6 +224,7 @@ void check_uniforms(const Analysis& analysis, const spec::Task& task, InterfaceC
       for (const spec::FixedUniform& f : task.interface.fixed) names.push_back(f.name);
       for (const spec::UniformBinding& b : task.interface.uniforms) names.push_back(b.name);
       const std::string meant = did_you_mean(uniform.name, names);
+      check.unset.push_back({uniform.name, nearest_name(uniform.name, names), uniform.initializer.empty()});
       // One declared with an initializer keeps that value (GL sets it when the program links).
       const std::string stays = uniform.initializer.empty()
                                     ? "so it stays zero"

@@ -77,6 +77,7 @@ struct Session::Grading {
   std::vector<Diagnostic> diagnostics;
   std::vector<Finding> findings;  // the interface's, the judgement's, the images'
   std::string color_output;
+  std::vector<frontend::UnsetUniform> unset;  // used, but neither declared nor fixed by the task
   // build
   int program = -1;
   // render_and_judge
@@ -307,6 +308,7 @@ bool Session::check_interface(Grading& g) {
   StageTimer interface_timer(&StageTimes::frontend);
   const frontend::InterfaceCheck interface = frontend::check_interface(g.analysis, task_);
   g.findings.insert(g.findings.end(), interface.findings.begin(), interface.findings.end());
+  g.unset = interface.unset;
   if (!interface.drivable) {
     g.verdict = Verdict::interface_error;
     return false;
@@ -365,15 +367,59 @@ bool Session::render_and_judge(Grading& g) {
   return true;
 }
 
+namespace {
+
+// A term that renders black while the shader reads a uniform the grader never sets: the
+// finding names that uniform, the one a declared uniform of this term is one or two edits from
+// (uAmbiantColor for uAmbientColor), else the only such uniform that stays zero. Returns the
+// positions of the findings it named one in: that is their cause, not a library look-alike.
+std::vector<std::size_t> name_unset_uniforms(const spec::Task& task, const std::vector<frontend::UnsetUniform>& unset,
+                                             std::vector<Finding>& findings) {
+  std::vector<std::size_t> named_at;
+  for (std::size_t at = 0; at < findings.size(); ++at) {
+    Finding& f = findings[at];
+    const auto* code = std::get_if<TermFaultCode>(&f.code);
+    if (code == nullptr || code->fault != TermFault::missing || !f.term) continue;
+    const frontend::UnsetUniform* named = nullptr;
+    for (const frontend::UnsetUniform& u : unset) {
+      const spec::UniformBinding* near = u.nearest.empty() ? nullptr : task.interface.find_name(u.nearest);
+      if (near == nullptr || !u.zero) continue;
+      const spec::RoleInfo& role = spec::role_info(near->role);
+      const bool every_term = near->role == spec::Role::light_colour || near->role == spec::Role::object_colour;
+      if (every_term || (role.term.has_value() && *role.term == *f.term)) named = &u;
+    }
+    const auto zero = std::count_if(unset.begin(), unset.end(), [](const frontend::UnsetUniform& u) { return u.zero; });
+    if (named == nullptr && zero == 1)
+      named = &*std::find_if(unset.begin(), unset.end(), [](const frontend::UnsetUniform& u) { return u.zero; });
+    if (named == nullptr) continue;
+    f.message += " Your shader reads '" + named->name + "', which this task does not declare, so it stays zero" +
+                 (named->nearest.empty() ? "." : ": did you mean '" + named->nearest + "'?");
+    named_at.push_back(at);
+  }
+  return named_at;
+}
+
+}  // namespace
+
 // The library mistake that explains each wrong term, if one does (judge/diagnose.h).
 bool Session::diagnose(Grading& g) {
+  // A term dark because it reads a uniform the grader never sets is explained by that; the
+  // library explains the others.
+  const std::vector<std::size_t> named = name_unset_uniforms(task_, g.unset, g.findings);
   if (task_.mistakes.empty()) return true;
+  std::vector<std::pair<std::size_t, Finding>> kept;
+  for (auto at = named.rbegin(); at != named.rend(); ++at) {
+    kept.emplace_back(*at, std::move(g.findings[*at]));
+    g.findings.erase(g.findings.begin() + static_cast<std::ptrdiff_t>(*at));
+  }
   std::set<spec::Term> wrong_terms;
   for (const judge::TermVerdict& v : g.judgement->terms)
     if (v.status == TermStatus::wrong) wrong_terms.insert(v.term);
   store_->set_submission_program(g.program);
   judge::explain_findings(task_, g.renders, wrong_terms, *store_, g.findings);
   store_->set_submission_program(-1);
+  for (auto it = kept.rbegin(); it != kept.rend(); ++it)
+    g.findings.insert(g.findings.begin() + static_cast<std::ptrdiff_t>(it->first), std::move(it->second));
   return true;
 }
 

@@ -4,10 +4,13 @@
 #include <map>
 #include <set>
 
+#include "frontend/frontend.h"
+#include "frontend/interface.h"
 #include "judge/compare.h"
 #include "oracle/oracle.h"
 #include "report/names.h"
 #include "runner/session.h"
+#include "runner/submission_files.h"
 #include "scene/mesh.h"
 
 namespace grader::runner {
@@ -43,6 +46,43 @@ bool TaskVerification::ok() const {
          std::all_of(oracle.begin(), oracle.end(), [](const OracleRow& row) { return row.ok; }) &&
          std::all_of(scaling.begin(), scaling.end(), [](const ScalingRow& row) { return row.ok(); });
 }
+
+namespace {
+
+// Why a reference may disagree with the oracle, from its shaders and the failing setups.
+std::vector<std::string> oracle_hints(const spec::Task& task, const std::vector<OracleRow>& rows) {
+  std::vector<std::string> hints;
+  auto sources = read_reference(task);
+  if (!sources) return hints;
+  const frontend::Analysis analysis =
+      frontend::analyze({task.vertex_file, (*sources)[0]}, {task.fragment_file, (*sources)[1]});
+  if (!analysis.linked) return hints;
+  for (const frontend::UnsetUniform& u : frontend::check_interface(analysis, task).unset)
+    hints.push_back("the reference reads '" + u.name + "', which the task neither declares nor fixes, so it " +
+                    (u.zero ? "stays zero" : "keeps its initializer") +
+                    ": declare its role in [interface.uniforms], or set it in [interface.fixed]");
+  // Normals turned by the model-view matrix tilt off the surface under a non-uniform scale.
+  const spec::UniformBinding* normal = task.interface.find(spec::Role::normal_matrix);
+  const bool reads_normal_matrix = normal != nullptr && frontend::find_uniform(analysis.uniforms, normal->name);
+  if (!reads_normal_matrix && task.model.shading != spec::Shading::face) {
+    std::set<std::string> uneven;
+    for (const OracleRow& row : rows) {
+      if (row.ok) continue;
+      for (const spec::Scene& scene : task.scenes) {
+        const glm::vec3 s = glm::abs(scene.model.scale);
+        if (scene.name == row.setup.scene && (s.x != s.y || s.y != s.z)) uneven.insert(scene.name);
+      }
+    }
+    for (const std::string& scene : uneven)
+      hints.push_back("the reference reads no normal matrix" +
+                      (normal ? " ('" + normal->name + "')" : std::string()) + ", and scene '" + scene +
+                      "' scales unevenly: normals turned by the model-view matrix tilt off the surface there. "
+                      "Turn them by the inverse transpose, or give the scene a uniform scale");
+  }
+  return hints;
+}
+
+}  // namespace
 
 Result<TaskVerification> verify_task(const spec::Task& whole_task, const std::vector<Sample>& samples,
                                      const CheckOptions& options, const VerifyCallbacks& callbacks,
@@ -217,6 +257,8 @@ Result<TaskVerification> verify_task(const spec::Task& whole_task, const std::ve
       }
     }
   }
+  if (std::any_of(result.oracle.begin(), result.oracle.end(), [](const OracleRow& r) { return !r.ok; }))
+    result.oracle_hints = oracle_hints(task, result.oracle);
   return result;
 }
 

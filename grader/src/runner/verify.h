@@ -88,6 +88,10 @@ struct TaskVerification {
   std::vector<std::string> redundant;           // scenes that detect no mistake no other scene detects
   std::vector<std::string> droppable_together;  // redundant scenes that could all go at once
   std::vector<OracleRow> oracle;                // empty when the oracle does not know the task
+  // When the reference disagrees with the oracle, the likely causes the shaders show, in words:
+  // a uniform the reference reads that the task never sets, normals turned by the model-view
+  // matrix in a scene that scales unevenly.
+  std::vector<std::string> oracle_hints;
   std::vector<ScalingRow> scaling;              // per lighting term, per kScalingFactors
   bool ok() const;
 };
