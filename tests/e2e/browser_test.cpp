@@ -277,7 +277,7 @@ TEST_F(BrowserTest, TheClassIndexLinksEveryStudentAndSorts) {
   EXPECT_EQ(result["ascending"], nlohmann::json::array({0, 6, 6, 10})) << result.dump(2);
   EXPECT_EQ(result["aria"], "ascending");
   EXPECT_EQ(result["descending"], nlohmann::json::array({10, 6, 6, 0}));
-  EXPECT_EQ(result["verdicts"], nlohmann::json::array({"0-pass", "1-fail", "1-fail", "2-compile_error"}));
+  EXPECT_EQ(result["verdicts"], nlohmann::json::array({"0-pass", "1-fail", "1-fail", "3-compile_error"}));
   EXPECT_EQ(result["common"], 2);
 
   // A student's report from `grade` holds the pictures of where the mistake shows most.
