@@ -300,6 +300,10 @@ struct Task {
   std::vector<LightSetup> lights;
   std::vector<Scene> scenes;
   std::vector<Mistake> mistakes;  // sorted by name
+  // Judge this term as one that no uniform switches off although one does (unswitched_term): its
+  // switches stay on, and the other terms are judged less its render. Never read from a task
+  // file; for measuring that the two ways of judging agree (tests/e2e/base_pass_test.cpp).
+  std::optional<Term> judge_as_unswitched;
 
   const JudgedTerm* judged(Term term) const;
   const LightSetup* light(const std::string& light_name) const;

@@ -238,8 +238,10 @@ bool blame_unswitched_leaks(const spec::Task& task, const SetupRenders& renders,
   const PassRender& base = *renders.find(spec::term_name(*unswitched));
   std::vector<Term> others;
   std::vector<const Image*> parts;
+  // The candidates: the terms wrong in their own renders (the light held in the shader is missing
+  // from the render that switches it on).
   for (const TermCheck& check : checks)
-    if (check.term != Term::geometry && check.term != *unswitched) {
+    if (check.term != Term::geometry && check.term != *unswitched && check.status == Status::wrong) {
       others.push_back(check.term);
       parts.push_back(&renders.find(spec::term_name(check.term))->reference);
     }
@@ -252,38 +254,59 @@ bool blame_unswitched_leaks(const spec::Task& task, const SetupRenders& renders,
     if (usable) pixels.push_back(i);
   }
   // The excess of the submission over the reference as a sum of other terms' references: least
-  // squares over every pixel and channel, the terms with a share of at most 5% dropped.
-  // A term dark in this setup's reference cannot be in the excess (and would make the fit singular).
+  // squares over every pixel and channel, the terms with a share of at most 5% dropped. The
+  // unswitched term's own reference is in the fit as well: an excess that is mostly the term
+  // itself, brighter (a coefficient left out, a spot factor ignored), is its own error, not
+  // another term's light.
   std::vector<std::size_t> kept;
   for (std::size_t k = 0; k < others.size(); ++k) {
     double norm = 0;
     for (std::size_t i : pixels)
       for (std::size_t c = 0; c < 3; ++c) norm += std::abs(parts[k]->rgba[i * 4 + c]);
-    if (norm > 0) kept.push_back(k);
+    if (norm > 0) kept.push_back(k);  // a term dark here cannot be in the excess
   }
+  // The term's own reference joins the fit where it shows at all.
+  double own_norm = 0, excess_norm = 0;
+  for (std::size_t i : pixels)
+    for (std::size_t c = 0; c < 3; ++c) {
+      const double r = base.reference.rgba[i * 4 + c];
+      const double e = base.submission.rgba[i * 4 + c] - r;
+      own_norm += r * r;
+      excess_norm += e * e;
+    }
+  const bool with_own = own_norm > 0;
   std::vector<double> share;
+  double own_share = 0;
   while (!kept.empty()) {
-    std::vector<std::vector<double>> a(kept.size(), std::vector<double>(kept.size(), 0.0));
-    std::vector<double> b(kept.size(), 0.0);
+    std::vector<const Image*> basis;
+    if (with_own) basis.push_back(&base.reference);
+    for (std::size_t k : kept) basis.push_back(parts[k]);
+    const std::size_t n = basis.size();
+    std::vector<std::vector<double>> a(n, std::vector<double>(n, 0.0));
+    std::vector<double> b(n, 0.0);
     for (std::size_t i : pixels)
       for (std::size_t c = 0; c < 3; ++c) {
         const double excess = base.submission.rgba[i * 4 + c] - base.reference.rgba[i * 4 + c];
-        for (std::size_t j = 0; j < kept.size(); ++j) {
-          const double pj = parts[kept[j]]->rgba[i * 4 + c];
+        for (std::size_t j = 0; j < n; ++j) {
+          const double pj = basis[j]->rgba[i * 4 + c];
           b[j] += pj * excess;
-          for (std::size_t k = 0; k < kept.size(); ++k) a[j][k] += pj * parts[kept[k]]->rgba[i * 4 + c];
+          for (std::size_t k = 0; k < n; ++k) a[j][k] += pj * basis[k]->rgba[i * 4 + c];
         }
       }
     const std::optional<std::vector<double>> x = solve(a, b);
     if (!x) return false;
-    const auto weak = std::find_if(x->begin(), x->end(), [](double v) { return v <= 0.05; });
+    const std::ptrdiff_t first = with_own ? 1 : 0;
+    const auto weak = std::find_if(x->begin() + first, x->end(), [](double v) { return v <= 0.05; });
     if (weak == x->end()) {
-      share = *x;
+      own_share = with_own ? x->front() : 0.0;
+      share.assign(x->begin() + first, x->end());
       break;
     }
-    kept.erase(kept.begin() + (weak - x->begin()));
+    kept.erase(kept.begin() + (weak - x->begin() - first));
   }
-  if (kept.empty()) return false;
+  // How much of the excess the term itself, brighter or darker, accounts for: more than 5% of it
+  // (in energy) is the term's own error.
+  if (kept.empty() || own_share * own_share * own_norm > 0.05 * excess_norm) return false;
   // The unswitched term's render with those shares taken away must match its reference.
   Image rest = base.submission;
   for (std::size_t i = 0; i < rest.pixel_count(); ++i)
@@ -298,14 +321,11 @@ bool blame_unswitched_leaks(const spec::Task& task, const SetupRenders& renders,
   inputs.visible_floor = tolerance.absolute;
   const Comparison corrected = compare(inputs);
   if (fails(corrected, tolerance)) return false;
-  const Comparison shown = own.comparison;  // where the other terms show: the unswitched render
   own.status = Status::ok;
   own.comparison = corrected;
   own.scale.reset();
   for (std::size_t j : kept) {
     TermCheck& check = check_of(checks, others[j]);
-    if (check.status != Status::wrong) check.comparison = shown;
-    check.status = Status::wrong;
     check.how = TermFault::not_switched;
     check.partner = *unswitched;
     check.scale.reset();

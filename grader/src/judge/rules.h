@@ -78,10 +78,13 @@ std::optional<float> term_scale(const spec::Task& task, spec::Term term, const P
 // it alone, and every other term's render is judged less it (docs/judging.md section 13). A
 // shader that holds another term's strength in its shader (`0.1 * uLightColor` for ambient)
 // keeps that term on in the unswitched term's render, which then looks wrong while the other
-// term looks missing. When the unswitched term's render, less a non-negative multiple of other
-// terms' references (least squares), is within its tolerance, the unswitched term is right and
+// term looks missing. When the unswitched term's render, less a non-negative multiple of the
+// references of other terms that are wrong in their own renders (least squares, with the term's own reference in the fit, whose part must
+// stay within 5% of the excess's energy: an excess that is the term itself brighter is its own
+// error), is within its
+// tolerance, the unswitched term is right and
 // each term with a multiple above 5% is wrong, "not_switched", naming the unswitched term as its
-// partner and keeping its own check when that is wrong already.
+// partner.
 // \param renders  the setup's renders
 // \param ignore   the shared NaN not blamed on the unswitched term, or null
 // \param checks   the setup's term checks, updated

@@ -1,6 +1,7 @@
 #include "runner/render_store.h"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 
 #include "core/stage_times.h"
@@ -108,8 +109,16 @@ const Image& RenderStore::reference_render(std::size_t setup, const plan::Pass& 
   if (found != reference_cache_.end()) return found->second;
   Image image = render_ours(reference_program_, reference_sources_, setup,
                             plan::pass_uniforms(task_, setups_[setup], pass));
-  if (const std::optional<plan::Pass> base = plan::base_pass(task_, pass))
+  if (const std::optional<plan::Pass> base = plan::base_pass(task_, pass)) {
+    // Where the render is above 1 before its base is taken away, a shader that clamps its
+    // output (as a display does) gives less: that much is allowed (sensitivity()).
+    std::vector<float> over(image.pixel_count(), 0.0f);
+    for (std::size_t i = 0; i < over.size(); ++i)
+      for (std::size_t c = 0; c < 3; ++c)
+        if (std::isfinite(image.rgba[i * 4 + c])) over[i] = std::max(over[i], image.rgba[i * 4 + c] - 1.0f);
+    overshoot_[key] = std::move(over);
     image.subtract(reference_render(setup, *base));
+  }
   return reference_cache_.emplace(key, std::move(image)).first->second;
 }
 
@@ -118,6 +127,7 @@ const std::vector<float>& RenderStore::sensitivity(std::size_t setup, const plan
   if (auto found = sensitivity_cache_.find(key); found != sensitivity_cache_.end()) return found->second;
   std::vector<float> result;
   if (pass.kind == plan::PassKind::isolated) {
+    reference_render(setup, pass);  // its overshoot, for a pass judged less a base
     const spec::JudgedTerm* judged = task_.judged(pass.terms.front());
     const float degrees =
         judged ? judged->tolerance.sensitivity_degrees : task_.tolerance.sensitivity_degrees;
@@ -151,6 +161,10 @@ const std::vector<float>& RenderStore::sensitivity(std::size_t setup, const plan
       if (!perturbed.empty()) result = judge::sensitivity_image(reference_render(setup, pass), perturbed);
       StageTimer store_timer(&StageTimes::cache);
       cache_.store_floats(cache_key, result);
+    }
+    if (auto over = overshoot_.find(key); over != overshoot_.end()) {
+      if (result.empty()) result.assign(over->second.size(), 0.0f);
+      for (std::size_t i = 0; i < result.size() && i < over->second.size(); ++i) result[i] += over->second[i];
     }
   } else if (pass.kind != plan::PassKind::dark) {
     // A sum of terms is as sensitive as its terms together.

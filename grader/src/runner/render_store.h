@@ -97,6 +97,9 @@ class RenderStore final : public judge::MistakeRenders {
   // The reference's renders not (or no longer) held by a prepared pass in kept_passes_.
   std::map<std::pair<std::size_t, std::string>, Image> reference_cache_;
   std::map<std::pair<std::size_t, std::string>, std::vector<float>> sensitivity_cache_;
+  // Per pass judged less a base: how far above 1 the reference's render is before the base is
+  // taken away (per pixel, the largest channel), which sensitivity() allows.
+  std::map<std::pair<std::size_t, std::string>, std::vector<float>> overshoot_;
   // Per setup, the passes judged so far (reference, sensitivity and what the judge derives from
   // them), by name; lent to each submission (render_submission, give_back).
   std::vector<std::map<std::string, judge::PassRender>> kept_passes_;

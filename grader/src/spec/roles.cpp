@@ -127,6 +127,7 @@ std::string colour_problem(const Task& task, Role role) {
 }
 
 std::optional<Term> unswitched_term(const Task& task) {
+  if (task.judge_as_unswitched && task.judged(*task.judge_as_unswitched)) return task.judge_as_unswitched;
   const Interface& in = task.interface;
   for (Term term : kLightingTerms) {
     if (!task.judged(term)) continue;
