@@ -709,6 +709,50 @@ TEST(TermFinding, AWrongTermGivesTheToleranceAtItsWorstPixel) {
   EXPECT_FLOAT_EQ(*f.tolerance, 0.0312f);
 }
 
+// The feedback speaks the task's style: a lecture task's recipe ends with the object's colour, a
+// strength held in the shader is written as its value (the diffuse strength 1 left out), and a
+// held exponent is named as the value the assignment fixes.
+TEST(TermFinding, TheRecipeNamesTheObjectColourAndTheConstantsTheShaderHolds) {
+  spec::Task task = tiny_task();
+  task.terms.push_back({Term::specular, 1.0, task.tolerance});
+  task.interface.uniforms.erase(std::remove_if(task.interface.uniforms.begin(), task.interface.uniforms.end(),
+                                               [](const spec::UniformBinding& b) {
+                                                 return b.role == spec::Role::kd || b.role == spec::Role::shininess;
+                                               }),
+                                task.interface.uniforms.end());
+  task.interface.uniforms.push_back({spec::Role::object_colour, 0, "uColor", {}});
+  task.interface.constants = {spec::Role::kd, spec::Role::shininess};
+  task.scenes.front().material.kd = glm::vec3(1.0f);
+  task.scenes.front().material.shininess = 32.0f;
+  TermVerdict v;
+  v.status = Status::wrong;
+  v.worst_setup = spec::SetupName{"sphere", "key"};
+  v.term = Term::diffuse;
+  const Finding diffuse = term_finding(task, v);
+  EXPECT_NE(diffuse.hint.find("diffuse = uLightDiffuse * max(dot(n, l), 0.0)"), std::string::npos) << diffuse.hint;
+  EXPECT_NE(diffuse.hint.find("the sum of the terms is multiplied by uColor"), std::string::npos) << diffuse.hint;
+  v.term = Term::specular;
+  const Finding specular = term_finding(task, v);
+  EXPECT_NE(specular.hint.find("32 (the exponent the assignment fixes)"), std::string::npos) << specular.hint;
+  v.term = Term::diffuse;
+  v.scale = 0.8f;
+  const Finding scaled = term_finding(task, v);
+  EXPECT_NE(scaled.message.find("0.80 times as bright as expected"), std::string::npos) << scaled.message;
+  EXPECT_NE(scaled.hint.find("The assignment fixes the diffuse strength at 1; yours looks like 0.8."),
+            std::string::npos)
+      << scaled.hint;
+  v.how = TermFault::not_switched;
+  v.term = Term::ambient;
+  v.partner = Term::diffuse;
+  v.scale.reset();
+  const Finding held = term_finding(task, v);
+  EXPECT_EQ(report::code_name(held.code), "ambient.not_switched");
+  EXPECT_NE(held.message.find("stays on when uKa and uLightAmbient are zero: it shows in the render of the diffuse "
+                              "term alone"),
+            std::string::npos)
+      << held.message;
+}
+
 TEST(JudgeCombine, ATermWrongOnlyThroughNanHasAnUnboundedExcess) {
   const spec::Task task = tiny_task();
   Shader nan;

@@ -55,6 +55,16 @@ std::string coefficient(const spec::Task& task, Role role, const char* otherwise
   return spelled(task, role, otherwise) + " * ";
 }
 
+// The specular exponent: its uniform, or the value the assignment fixes in the shader.
+std::string exponent(const spec::Task& task) {
+  if (task.interface.constant(Role::shininess) && !task.scenes.empty()) {
+    char text[48];
+    std::snprintf(text, sizeof text, "%g", static_cast<double>(task.scenes.front().material.shininess));
+    return std::string(text) + " (the exponent the assignment fixes)";
+  }
+  return spelled(task, Role::shininess, "the exponent");
+}
+
 }  // namespace
 
 std::string term_product(const spec::Task& task, Term term) {
@@ -105,7 +115,7 @@ std::string recipe(const spec::Task& task, Term term) {
     case Term::specular: {
       const bool blinn = task.model.highlight == spec::Highlight::blinn;
       return "specular = " + term_product(task, Term::specular) + " * pow(max(dot(" +
-             (blinn ? "n, h" : "r, v") + "), 0.0), " + spelled(task, Role::shininess, "the exponent") + ")" +
+             (blinn ? "n, h" : "r, v") + "), 0.0), " + exponent(task) + ")" +
              faded + (task.model.highlight_gated ? " where dot(n, l) > 0" : "") + over_lights + ", with " +
              (blinn ? "h = normalize(l + v)" : "r = reflect(-l, n)") + " and " + view_vector + times_colour + ".";
     }
@@ -259,7 +269,9 @@ Finding term_finding(const spec::Task& task, const TermVerdict& v) {
   } else if (v.how == TermFault::not_switched) {
     const std::string own = switches(task, v.term);
     const std::string shown = v.partner ? spec::term_name(*v.partner) : "other";
-    f.message = "Your " + name + " term stays on when " + (own.empty() ? "its uniforms are" : own + " is") +
+    const bool several = own.empty() || own.find(" and ") != std::string::npos;
+    f.message = "Your " + name + " term stays on when " + (own.empty() ? "its uniforms" : own) +
+                (several ? " are" : " is") +
                 " zero: it shows in the render of the " + shown + " term alone" + where +
                 ". It takes its strength from somewhere else, such as a number in the shader.";
     f.hint = "Build it from the uniforms the grader sets: " + recipe(task, v.term);
