@@ -89,7 +89,22 @@ spec::Task battery_task(const spec::Task& task, bool strict) {
   scenes[3].camera.eye = {0.0f, 2.2f, 3.2f};
   scenes[4].camera.eye = {0.0f, -1.8f, 0.45f};
   scenes[4].camera.target = {0.0f, 0.2f, 0.0f};
+  // The task's own style: in a task with an object colour (the lecture's), a strength that every
+  // scene gives grey (a float uniform may carry it) is grey here too; a constant of the shader
+  // keeps its value; the object's colour is the task's.
+  const spec::Material& first = task.scenes.front().material;
+  const bool strengths = task.interface.find(spec::Role::object_colour) != nullptr ||
+                         task.interface.constant(spec::Role::object_colour);
   for (spec::Scene& scene : scenes) {
+    spec::Material& m = scene.material;
+    for (auto [role, value] : {std::pair{spec::Role::ka, &m.ka}, std::pair{spec::Role::kd, &m.kd},
+                               std::pair{spec::Role::ks, &m.ks}, std::pair{spec::Role::ke, &m.ke}}) {
+      if (task.interface.constant(role)) *value = *spec::material_value(first, role);
+      else if (strengths && spec::colour_problem(task, role).empty())
+        *value = glm::vec3((value->x + value->y + value->z) / 3.0f);
+    }
+    if (task.interface.constant(spec::Role::shininess)) m.shininess = first.shininess;
+    m.colour = first.colour;
     for (const spec::LightSetup& light : task.lights) scene.lights.push_back(light.name);
     battery.scenes.push_back(std::move(scene));
   }
