@@ -166,3 +166,30 @@ TEST_F(CourseStyle, FileNamesArePlainDistinctAndNamedOnce) {
 
 }  // namespace
 }  // namespace grader::spec
+
+namespace grader::spec {
+namespace {
+
+// A fall-off the reference writes as 1 / r^2 is three constants of the shader: the attenuation
+// roles need no uniform then, and every light must give the same fall-off.
+TEST_F(CourseStyle, AFallOffHeldInTheShaderIsAConstantOfEveryLight) {
+  std::string text = task_text("framework-phong");
+  replace(text, "constants = [\"kd\"]",
+          "constants = [\"kd\", \"attenuation_constant\", \"attenuation_linear\", \"attenuation_quadratic\"]");
+  replace(text, "light_direction = \"uLightDirection\"    # view space, the way the light travels",
+          "light_direction = \"uLightDirection\"\nlight_position = \"uLightPosition\"");
+  replace(text, "highlight_gated = false", "highlight_gated = false\nattenuation = true");
+  replace(text, "[lights.key]\ntype = \"directional\"\ndescription = \"from the upper right, in front of the object\"\ndirection = [-1.0, -0.8, -1.0]",
+          "[lights.key]\ntype = \"point\"\ndescription = \"a lamp near the object\"\nposition = [2.0, 2.0, 2.0]\nattenuation = [0.0001, 0.0, 1.0]");
+  Result<Task> task = load(text);
+  ASSERT_TRUE(task.has_value()) << format_problem(task.error());
+  EXPECT_TRUE(task->interface.constant(Role::attenuation_quadratic));
+  // Another light with another fall-off cannot be the same constant.
+  replace(text, "[lights.coloured]\ntype = \"directional\"\ndescription = \"a bluish light from the left\"\ndirection = [0.9, -0.4, -0.7]",
+          "[lights.coloured]\ntype = \"point\"\ndescription = \"a lamp to the left\"\nposition = [-3.0, 0.0, 0.0]\nattenuation = [1.0, 0.0, 0.0]");
+  const std::string why = problem(text);
+  EXPECT_NE(why.find("gives attenuation_constant another value than the first light"), std::string::npos) << why;
+}
+
+}  // namespace
+}  // namespace grader::spec

@@ -606,6 +606,11 @@ void check_constants(const Task& task) {
       for (const Light& light : setup.lights) {
         const std::optional<glm::vec3> v = light_value(light, role);
         if (!v) break;
+        // A fall-off is a point or spot light's; a spot exponent a spot's.
+        const bool fades = light.kind == LightKind::point || light.kind == LightKind::spot;
+        const bool attenuation = role == Role::attenuation_constant || role == Role::attenuation_linear ||
+                                 role == Role::attenuation_quadratic;
+        if ((attenuation && !fades) || (role == Role::spot_exponent && light.kind != LightKind::spot)) continue;
         if (first_light == nullptr) first_light = &light;
         else if (*v != *light_value(*first_light, role))
           throw SpecError{{light.where, "light '" + setup.name + "' gives " + name +
