@@ -249,8 +249,19 @@ Image RenderStore::draw_pass(int program, std::size_t setup, const plan::Pass& p
     return engine_.render(program, setup_mesh_[setup], plan::pass_uniforms(task_, setups_[setup], p, scale),
                           setups_[setup].width, setups_[setup].height);
   };
+  // The unswitched term's render is drawn once per submission and setup: it is a pass of its own
+  // and the base of the others (kept until give_back, when the program may be released).
+  const std::optional<spec::Term> unswitched = spec::unswitched_term(task_);
+  const std::optional<plan::Pass> base = plan::base_pass(task_, pass);
+  const bool is_base = unswitched && pass.kind == plan::PassKind::isolated && pass.terms.front() == *unswitched;
+  if (!base && !is_base) return draw(pass);
+  const plan::Pass base_of = base ? *base : pass;
+  const BaseKey key{program, setup, scale ? static_cast<int>(scale->term) : -1, scale ? scale->factor : 1.0f};
+  auto kept = submission_bases_.find(key);
+  if (kept == submission_bases_.end()) kept = submission_bases_.emplace(key, draw(base_of)).first;
+  if (is_base) return kept->second;
   Image image = draw(pass);
-  if (const std::optional<plan::Pass> base = plan::base_pass(task_, pass)) image.subtract(draw(*base));
+  image.subtract(kept->second);
   return image;
 }
 
@@ -291,6 +302,7 @@ judge::PassRender RenderStore::render_submission(int program, std::size_t setup,
 }
 
 void RenderStore::give_back(std::vector<judge::SetupRenders>& renders) {
+  submission_bases_.clear();
   for (std::size_t s = 0; s < renders.size() && s < kept_passes_.size(); ++s)
     for (judge::PassRender& pass : renders[s].passes) {
       pass.submission = Image();

@@ -121,6 +121,10 @@ class RenderStore final : public judge::MistakeRenders {
   const Image* keep_mistake_render(const MistakeKey& key, Image image);
   int submission_program_ = -1;
   Image submission_extra_;  // the last submission_render()
+  // The submission's render of the unswitched term's pass, per program, setup and scale (term,
+  // factor), drawn once for it and the passes judged less it; dropped by give_back().
+  using BaseKey = std::tuple<int, std::size_t, int, float>;
+  std::map<BaseKey, Image> submission_bases_;
   std::size_t renders_ = 0;
 };
 
