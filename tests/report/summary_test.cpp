@@ -319,3 +319,64 @@ TEST(InvalidUtf8, ValidUtf8IsStrictAndLeavesGoodTextAlone) {
 
 }  // namespace
 }  // namespace grader::report
+
+namespace grader::report {
+namespace {
+
+// A folder named like a formula is a cell a spreadsheet shows as text (OWASP's CSV injection
+// rule), and no control byte reaches the file.
+TEST(HostileNames, ACsvCellThatStartsLikeAFormulaIsNeutralised) {
+  for (const std::string& name : {std::string("+cmd|' /C calc'!A0"), std::string("-2+3"),
+                                  std::string("=HYPERLINK(\"http://x\")"), std::string("@SUM(1)"),
+                                  std::string("\tx"), std::string("\rx")}) {
+    SCOPED_TRACE(name);
+    const std::string text = csv_text(name);
+    EXPECT_EQ(text[0], '\'') << text;
+    const std::string csv = class_csv({row(name, 10)});
+    EXPECT_EQ(csv.find("\n" + name), std::string::npos) << csv;  // never raw at a row's start
+    EXPECT_EQ(csv.find_first_of(std::string("\t\r\x01\x1b", 4)), std::string::npos) << csv;
+  }
+  EXPECT_EQ(csv_text("alice"), "alice");
+  EXPECT_EQ(csv_text("a-b"), "a-b");  // only a formula's start counts
+  EXPECT_EQ(csv_text("ctl\x01\x1b[31m"), "ctl\xef\xbf\xbd\xef\xbf\xbd[31m");
+  const std::string csv = class_csv({row("=1+1", 10)});
+  EXPECT_NE(csv.find("\n'=1+1,pass"), std::string::npos) << csv;
+}
+
+// U+FFFE and U+FFFF are not XML characters: one in a folder name made the whole junit.xml
+// unreadable; they become U+FFFD, like the C0 controls become spaces.
+TEST(HostileNames, JUnitReplacesEveryCharacterXmlForbids) {
+  JUnitCase c;
+  c.suite = "phong";
+  c.name = "x\xef\xbf\xbey\xef\xbf\xbfz\x01";
+  c.failure = "fail";
+  const std::string junit = junit_xml({c});
+  EXPECT_EQ(junit.find("\xef\xbf\xbe"), std::string::npos) << junit;
+  EXPECT_EQ(junit.find("\xef\xbf\xbf"), std::string::npos) << junit;
+  EXPECT_NE(junit.find("name=\"x\xef\xbf\xbdy\xef\xbf\xbdz \""), std::string::npos) << junit;
+  // What XML allows stays: the characters just below, and those beyond the BMP.
+  EXPECT_EQ(escape_markup("\xef\xbf\xbd\xef\xbf\xbc\xf0\x9f\x99\x82"), "\xef\xbf\xbd\xef\xbf\xbc\xf0\x9f\x99\x82");
+}
+
+// On the terminal a name shows its control characters, and no escape sequence is obeyed.
+TEST(HostileNames, TheTerminalSeesControlCharactersAsTextNeverAsCommands) {
+  EXPECT_EQ(terminal_text("ctl\x01\x1b[31mred\x7f"), "ctl^A^[[31mred^?");
+  EXPECT_EQ(terminal_text("csi\xc2\x9b" "31m"), "csi\\u009B31m");  // the C1 CSI some terminals obey
+  EXPECT_EQ(terminal_text("chlo\xc3\xa9 \xe2\x80\x9cok\xe2\x80\x9d\tand\nmore"),
+            "chlo\xc3\xa9 \xe2\x80\x9cok\xe2\x80\x9d\tand\nmore");
+  EXPECT_EQ(terminal_text("x\xff"), "x\xef\xbf\xbd");
+  Report r;
+  r.task = "phong";
+  r.verdict = Verdict::compile_error;
+  Diagnostic d;
+  d.where.file = "hw\x1b]0;pwned\x07/phong_frag.glsl";
+  d.message = "#error \x1b[2J";
+  r.diagnostics.push_back(d);
+  const std::string text = summary(r, true);
+  EXPECT_EQ(text.find("\x1b]"), std::string::npos) << text;
+  EXPECT_EQ(text.find("\x1b[2J"), std::string::npos) << text;
+  EXPECT_NE(text.find("hw^[]0;pwned^G/phong_frag.glsl"), std::string::npos) << text;
+}
+
+}  // namespace
+}  // namespace grader::report

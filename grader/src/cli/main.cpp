@@ -28,6 +28,7 @@
 #include "report/html.h"
 #include "report/images.h"
 #include "report/json.h"
+#include "report/markup.h"
 #include "report/junit.h"
 #include "report/mutation_table.h"
 #include "report/prairielearn.h"
@@ -537,8 +538,10 @@ std::function<void(const grader::runner::GradeProgress&)> progress_printer(bool 
     const double rate = elapsed > 0 ? static_cast<double>(p.done - resumed) / elapsed : 0;
     const double left = rate > 0 ? static_cast<double>(p.total - p.done) / rate : 0;
     char line[512];
+    // The folder's name as a student chose it, with its control characters made visible.
+    const std::string student = grader::report::terminal_text(p.last->student);
     std::snprintf(line, sizeof line, "[%zu/%zu] %.1f/s, %.0f s left  %s: %s (%.1f)", p.done, p.total, rate,
-                  left, p.last->student.c_str(), p.last->verdict.c_str(), p.last->score);
+                  left, student.c_str(), p.last->verdict.c_str(), p.last->score);
     if (tty)
       std::cerr << "\r\033[K" << line << std::flush;
     else

@@ -76,6 +76,49 @@ std::string escape_markup(const std::string& raw) {
           out += c;
     }
   }
+  // U+FFFE and U+FFFF (EF BF BE, EF BF BF), which XML 1.0 forbids: the replacement character.
+  for (std::size_t at = out.find("\xEF\xBF"); at != std::string::npos; at = out.find("\xEF\xBF", at + 3))
+    if (at + 2 < out.size() && (out[at + 2] == '\xBE' || out[at + 2] == '\xBF')) out[at + 2] = '\xBD';
+  return out;
+}
+
+std::string terminal_text(const std::string& raw) {
+  const std::string text = valid_utf8(raw);
+  std::string out;
+  out.reserve(text.size());
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const auto byte = static_cast<unsigned char>(text[i]);
+    if (byte == '\n' || byte == '\t') {
+      out += text[i];
+    } else if (byte < 0x20 || byte == 0x7F) {
+      out += '^';
+      out += byte == 0x7F ? '?' : static_cast<char>(byte + 0x40);
+    } else if (byte == 0xC2 && i + 1 < text.size() && static_cast<unsigned char>(text[i + 1]) >= 0x80 &&
+               static_cast<unsigned char>(text[i + 1]) <= 0x9F) {
+      char code[8];
+      std::snprintf(code, sizeof code, "\\u%04X", static_cast<unsigned>(static_cast<unsigned char>(text[i + 1])));
+      out += code;
+      ++i;
+    } else {
+      out += text[i];
+    }
+  }
+  return out;
+}
+
+std::string csv_text(const std::string& raw) {
+  const std::string text = valid_utf8(raw);
+  std::string out;
+  if (!text.empty() && (text[0] == '=' || text[0] == '+' || text[0] == '-' || text[0] == '@' || text[0] == '\t' ||
+                        text[0] == '\r'))
+    out += '\'';
+  for (char c : text) {
+    const auto byte = static_cast<unsigned char>(c);
+    if (byte < 0x20 || byte == 0x7F)
+      out += "\xEF\xBF\xBD";
+    else
+      out += c;
+  }
   return out;
 }
 

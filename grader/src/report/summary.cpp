@@ -12,9 +12,10 @@
 namespace grader::report {
 namespace {
 
-// RFC 4180: quote a field that holds a comma, a quote or a line break.
+// RFC 4180: quote a field that holds a comma or a quote; neutralised first (csv_text: no formula,
+// no control character), and valid UTF-8 (a folder name in another encoding, too).
 std::string csv_field(const std::string& raw) {
-  const std::string text = valid_utf8(raw);  // a folder name in another encoding, too
+  const std::string text = csv_text(raw);
   if (text.find_first_of(",\"\n\r") == std::string::npos) return text;
   std::string out = "\"";
   for (char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);

@@ -20,8 +20,9 @@ std::string summary(const Report& report, bool colour, const std::map<std::strin
                                                   : shown != paths.end() ? shown->second
                                                                          : d.where.file);
     const std::string severity = severity_name(d.severity);
-    out << place << ": " << paint(d.severity == Severity::error ? "31" : "33", severity) << ": " << d.message
-        << "\n";
+    // A file's path and a compiler's message may hold what a student wrote: shown inert.
+    out << terminal_text(place) << ": " << paint(d.severity == Severity::error ? "31" : "33", severity) << ": "
+        << terminal_text(d.message) << "\n";
   }
   const bool passed = report.verdict == Verdict::pass;
   char score[64];
@@ -51,14 +52,14 @@ std::string summary(const Report& report, bool colour, const std::map<std::strin
     const Finding& f = report.findings[i];
     const char* code = f.severity == Severity::error ? "31" : f.severity == Severity::warning ? "33" : "36";
     out << "  " << paint(code, std::string("- ") + severity_name(f.severity)) << " [" << code_name(f.code)
-        << "] " << f.message << "\n";
+        << "] " << terminal_text(f.message) << "\n";
     for (std::size_t j = i; j < report.findings.size(); ++j) {
       const Finding& same = report.findings[j];
       if (j != i && (same.code != f.code || same.message != f.message)) continue;
       shown[j] = true;
       if (same.pixel && same.expected && same.actual) out << pixel_line(same);
     }
-    if (!f.hint.empty()) out << "      try: " << f.hint << "\n";
+    if (!f.hint.empty()) out << "      try: " << terminal_text(f.hint) << "\n";
   }
   return valid_utf8(out.str());  // a compiler's message may quote one byte of a character
 }
