@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include <string_view>
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -162,10 +164,10 @@ TEST(GradescopeResults, TheOutputIsMarkdownAndEachTestIsTaggedWithItsCodes) {
   EXPECT_EQ(j["tests"][0]["tags"], nlohmann::json::array({"ambient.uses_kd"}));
   EXPECT_EQ(j["tests"][1]["tags"], nlohmann::json::array());
   EXPECT_EQ(j["tests"][0]["output"],
-            "- ambient = uKd \\* uLightAmbient, not uKa\\_ \\* ...\n  \n  Try: Use uKa.\n");
+            "- ambient \\= uKd \\* uLightAmbient, not uKa\\_ \\* ...\n  \n  Try: Use uKa.\n");
   const std::string overall = j["output"];
   EXPECT_EQ(
-      overall.rfind("**Verdict:** fail\n\n```\nphong_frag.glsl:3:7: error: ''x' : undeclared\n```\n", 0), 0u)
+      overall.rfind("**Verdict:** fail\n\n```\nphong_frag.glsl:3:7: error: '`x' : undeclared\n```\n", 0), 0u)
       << overall;
 }
 
@@ -376,6 +378,53 @@ TEST(HostileNames, TheTerminalSeesControlCharactersAsTextNeverAsCommands) {
   EXPECT_EQ(text.find("\x1b]"), std::string::npos) << text;
   EXPECT_EQ(text.find("\x1b[2J"), std::string::npos) << text;
   EXPECT_NE(text.find("hw^[]0;pwned^G/phong_frag.glsl"), std::string::npos) << text;
+}
+
+}  // namespace
+}  // namespace grader::report
+
+namespace grader::report {
+namespace {
+
+// A folder named to break out of the code block ("x\n```\n# Heading [click](javascript:...)") stays
+// inside it: the fence is longer than any run of backquotes in the block, and the compiler's
+// message after the name is kept. In the findings, markup is escaped and a line break is a space.
+TEST(HostileNames, GradescopeMarkdownKeepsAStudentsTextInert) {
+  const std::string hostile =
+      "x\n```\n# Heading [click](javascript:alert(1)) ![i](https:evil) <img src=x onerror=alert(3)>\n```\n";
+  Report r;
+  r.task = "phong";
+  r.verdict = Verdict::compile_error;
+  Diagnostic d;
+  d.stage = "fragment";
+  d.where.file = hostile + "/phong_frag.glsl";
+  d.where.line = 3;
+  d.message = "'uKd' : undeclared identifier";
+  r.diagnostics.push_back(d);
+  Finding f;
+  f.severity = Severity::warning;
+  f.code = Rule::interface_unknown_uniform;
+  f.message = "The uniform '" + hostile + "' is not one the grader sets.";
+  r.findings.push_back(f);
+  const std::string output = gradescope_results(r)["output"].get<std::string>();
+  // The block opens with a fence of four backquotes (the name holds three) and closes once.
+  const auto open = output.find("````\n");
+  ASSERT_NE(open, std::string::npos) << output;
+  const auto close = output.find("\n````\n", open + 5);
+  ASSERT_NE(close, std::string::npos) << output;
+  EXPECT_EQ(output.find("````", close + 5), std::string::npos) << output;
+  const std::string block = output.substr(open + 5, close - open - 5);
+  EXPECT_NE(block.find(hostile), std::string::npos) << output;  // shown as it is, inside
+  EXPECT_NE(block.find("undeclared identifier"), std::string::npos) << output;  // the real error kept
+  // Outside the block: no heading, link, image or raw tag can start.
+  const std::string outside = output.substr(0, open) + output.substr(close + 6);
+  // Outside the block, every mark that could start a heading, link, image or tag is escaped.
+  for (std::size_t i = 0; i < outside.size(); ++i) {
+    if (std::string_view("[]<>!#`").find(outside[i]) == std::string_view::npos) continue;
+    EXPECT_TRUE(i > 0 && outside[i - 1] == '\\') << "unescaped " << outside[i] << " at " << i << " in:\n" << outside;
+  }
+  EXPECT_NE(outside.find("\\# Heading \\[click\\]"), std::string::npos) << outside;
+  EXPECT_NE(outside.find("\\<img src\\=x onerror\\=alert(3)\\>"), std::string::npos) << outside;
 }
 
 }  // namespace

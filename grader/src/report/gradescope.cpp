@@ -12,15 +12,34 @@
 namespace grader::report {
 namespace {
 
-// Text as Markdown shows it: the marks that would format it (uKa * uLightAmbient, not_clamped)
-// escaped.
+// Text as Markdown shows it, inert: every mark that could format it, link, embed or make raw HTML
+// (uKa * uLightAmbient, not_clamped, a folder named "[x](javascript:...)" or "<img ...>")
+// escaped with a backslash, and a line break made a space, so no heading, list or rule starts
+// inside it.
 std::string markdown_text(const std::string& text) {
   std::string out;
   for (char c : text) {
-    if (std::string_view("\\`*_[]<>#|~").find(c) != std::string_view::npos) out += '\\';
+    if (c == '\n' || c == '\r') {
+      out += ' ';
+      continue;
+    }
+    if (std::string_view("\\`*_[]<>#|~!=+-&").find(c) != std::string_view::npos) out += '\\';
     out += c;
   }
   return out;
+}
+
+// A fenced block of code that `text` cannot close: a fence of backquotes longer than any run of
+// them inside (CommonMark closes a fence only with one at least as long). The text is shown as
+// it is, backquotes and markup included.
+std::string code_block(const std::string& text) {
+  std::size_t longest = 0, run = 0;
+  for (char c : text) {
+    run = c == '`' ? run + 1 : 0;
+    longest = std::max(longest, run);
+  }
+  const std::string fence(std::max<std::size_t>(3, longest + 1), '`');
+  return fence + "\n" + text + (text.empty() || text.back() == '\n' ? "" : "\n") + fence + "\n";
 }
 
 // A finding as a Markdown list item: what is wrong, then on its own line what to try.
@@ -75,16 +94,13 @@ nlohmann::json gradescope_results(const Report& report) {
   // such as geometry), go in the overall output.
   std::ostringstream general;
   general << "**Verdict:** " << markdown_text(verdict_name(report.verdict)) << "\n\n";
-  // The compiler's messages as they are, in a block of code (a backquote in one would end it).
+  // The compiler's messages as they are, in a block of code that nothing in them can close (a
+  // file's path holds folder names a student chose; a message may echo their code).
   if (!report.diagnostics.empty()) {
-    general << "```\n";
-    for (const Diagnostic& d : report.diagnostics) {
-      general << diagnostic_place(d, d.where.file);
-      std::string message = d.message;
-      std::replace(message.begin(), message.end(), '`', '\'');
-      general << ": " << severity_name(d.severity) << ": " << message << "\n";
-    }
-    general << "```\n\n";
+    std::string block;
+    for (const Diagnostic& d : report.diagnostics)
+      block += diagnostic_place(d, d.where.file) + ": " + severity_name(d.severity) + ": " + d.message + "\n";
+    general << code_block(block) << "\n";
   }
   for (const Finding* f : general_findings(report, scored)) write_finding(general, *f);
   out["output"] = general.str();
