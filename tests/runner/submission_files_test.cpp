@@ -202,8 +202,8 @@ TEST_F(SubmissionFilesTest, TwoCandidatesOrNoneSayWhatWasFound) {
   ASSERT_FALSE(two.has_value());
   EXPECT_EQ(
       two.error().diagnostic.message,
-      "the submission holds 2 files named phong_frag.glsl (new/phong_frag.glsl, old/phong_frag.glsl); the "
-      "grader cannot tell which to grade: keep one");
+      "the submission holds 2 files named phong_frag.glsl at the same depth (new/phong_frag.glsl, "
+      "old/phong_frag.glsl); the grader cannot tell which to grade: keep one");
   auto none = find_shader_file(folder_.string(), "phong_vert.glsl", "vertex");
   ASSERT_FALSE(none.has_value());
   EXPECT_EQ(none.error().diagnostic.where.file, "phong_vert.glsl");
@@ -241,6 +241,112 @@ TEST_F(SubmissionFilesTest, ATaskThatTakesSeveralNamesFindsAnyOfThem) {
   EXPECT_NE(none.error().diagnostic.message.find("the file phong_frag.glsl or default_frag.glsl is missing"),
             std::string::npos)
       << none.error().diagnostic.message;
+}
+
+}  // namespace
+}  // namespace grader::runner
+
+namespace grader::runner {
+namespace {
+
+namespace fs = std::filesystem;
+
+// What students upload is their whole project: the search finds the shaders however the folder
+// is laid out, never looks where a submission cannot be, and says so when it stops short.
+class ShaderSearch : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    root_ = fs::temp_directory_path() /
+            ("shader-search-" + std::to_string(::getpid()) + "-" +
+             ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(root_);
+    fs::create_directories(root_);
+  }
+  void TearDown() override { fs::remove_all(root_); }
+  void file(const fs::path& relative, const std::string& text = "#version 330 core\n") {
+    fs::create_directories((root_ / relative).parent_path());
+    std::ofstream(root_ / relative) << text;
+  }
+  fs::path root_;
+};
+
+TEST_F(ShaderSearch, AProjectWithItsGitFolderIsFoundWhateverTheOrderOfTheDirectory) {
+  for (int i = 0; i < 6000; ++i) file(".git/objects/" + std::to_string(i % 60) + "/" + std::to_string(i), "");
+  file("homework/phong_frag.glsl");
+  auto found = find_shader_file(root_.string(), "phong_frag.glsl", "fragment");
+  ASSERT_TRUE(found.has_value()) << found.error().diagnostic.message;
+  EXPECT_EQ(*found, "homework/phong_frag.glsl");
+}
+
+TEST_F(ShaderSearch, ManyFilesBesideOrFiftyFoldersDeepAreNoReasonToMissIt) {
+  for (int i = 0; i < 20000; ++i) file("a/b/" + std::to_string(i), "");
+  file("a/b/phong_frag.glsl");
+  auto beside = find_shader_file(root_.string(), "phong_frag.glsl", "fragment");
+  ASSERT_TRUE(beside.has_value()) << beside.error().diagnostic.message;
+  fs::remove_all(root_ / "a");
+  std::string deep;
+  for (int i = 0; i < 50; ++i) deep += "d" + std::to_string(i) + "/";
+  file(deep + "phong_frag.glsl");
+  auto deepest = find_shader_file(root_.string(), "phong_frag.glsl", "fragment");
+  ASSERT_TRUE(deepest.has_value()) << deepest.error().diagnostic.message;
+  EXPECT_EQ(*deepest, deep + "phong_frag.glsl");
+}
+
+// A stray copy where a submission never is (macOS's __MACOSX, .git, node_modules, an editor's
+// hidden folder) is not a second candidate; a copy deeper down than the real one is not either.
+TEST_F(ShaderSearch, StrayCopiesWhereNoSubmissionIsAreLeftOut) {
+  file("hw3/phong_frag.glsl");
+  file("__MACOSX/hw3/phong_frag.glsl");
+  file(".git/phong_frag.glsl");
+  file("node_modules/x/phong_frag.glsl");
+  file(".vscode/phong_frag.glsl");
+  file("hw3/backup/old/phong_frag.glsl");
+  auto found = find_shader_file(root_.string(), "phong_frag.glsl", "fragment");
+  ASSERT_TRUE(found.has_value()) << found.error().diagnostic.message;
+  EXPECT_EQ(*found, "hw3/phong_frag.glsl");
+}
+
+TEST_F(ShaderSearch, ANameThatDiffersInCaseOrSpacesIsNamedAsTheNearMissItIs) {
+  file("PHONG_FRAG.GLSL");
+  file("src/phong_vert.glsl ");
+  auto upper = find_shader_file(root_.string(), "phong_frag.glsl", "fragment");
+  ASSERT_FALSE(upper.has_value());
+  EXPECT_TRUE(upper.error().missing);
+  EXPECT_NE(upper.error().diagnostic.message.find("holds PHONG_FRAG.GLSL, which differs only in upper and lower "
+                                                  "case or in spaces at its ends: rename it to phong_frag.glsl"),
+            std::string::npos)
+      << upper.error().diagnostic.message;
+  auto spaced = find_shader_file(root_.string(), "phong_vert.glsl", "vertex");
+  ASSERT_FALSE(spaced.has_value());
+  EXPECT_EQ(spaced.error().diagnostic.where.file, "phong_vert.glsl");
+  EXPECT_NE(spaced.error().diagnostic.message.find("holds src/phong_vert.glsl , which"), std::string::npos)
+      << spaced.error().diagnostic.message;
+}
+
+TEST_F(ShaderSearch, ALinkToAFolderIsNamedAndASearchCutShortSaysSo) {
+  fs::create_directories(root_ / "elsewhere");
+  std::ofstream(root_ / "elsewhere" / "phong_frag.glsl") << "#version 330 core\n";
+  fs::create_directories(root_ / "sub");
+  fs::create_directory_symlink(root_ / "elsewhere", root_ / "sub" / "shaders");
+  auto linked = find_shader_file((root_ / "sub").string(), "phong_frag.glsl", "fragment");
+  ASSERT_FALSE(linked.has_value());
+  EXPECT_NE(linked.error().diagnostic.message.find("the grader follows no link to a folder, and the submission has "
+                                                   "shaders"),
+            std::string::npos)
+      << linked.error().diagnostic.message;
+  for (int i = 0; i < 50; ++i) file("big/many/" + std::to_string(i), "");
+  file("big/many/z/phong_frag.glsl");
+  SearchLimits small;
+  small.entries = 20;
+  const std::string big = (root_ / "big").string();
+  auto cut = find_shader_file(big, std::vector<std::string>{"phong_frag.glsl"}, "fragment", small);
+  ASSERT_FALSE(cut.has_value());
+  EXPECT_NE(cut.error().diagnostic.message.find("The search stopped after 20 entries without reaching every folder: "
+                                                "put the shader files at the top of the submission"),
+            std::string::npos)
+      << cut.error().diagnostic.message;
+  // Within the default bounds it is found.
+  EXPECT_TRUE(find_shader_file(big, "phong_frag.glsl", "fragment").has_value());
 }
 
 }  // namespace

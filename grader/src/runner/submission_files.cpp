@@ -1,6 +1,8 @@
 #include "runner/submission_files.h"
 
 #include <algorithm>
+#include <cctype>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -181,31 +183,83 @@ std::expected<std::string, Diagnostic> read_shader_file(const std::string& path,
   return content;
 }
 
+namespace {
+
+// Folders a project upload holds that never hold the submission: version control, macOS's
+// resource forks, packages, and any hidden folder (an editor's, a tool's).
+bool skipped_folder(const std::string& name) {
+  return name.empty() || name[0] == '.' || name == "__MACOSX" || name == "node_modules";
+}
+
+// `name` in lower case, without the spaces at its ends: how a near miss of a file name looks
+// (PHONG_FRAG.GLSL from Windows or macOS, "phong_frag.glsl " with a space).
+std::string loosely(std::string name) {
+  while (!name.empty() && (name.back() == ' ' || name.back() == '\t')) name.pop_back();
+  while (!name.empty() && (name.front() == ' ' || name.front() == '\t')) name.erase(name.begin());
+  std::transform(name.begin(), name.end(), name.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return name;
+}
+
+}  // namespace
+
 std::expected<std::string, FileProblem> find_shader_file(const std::string& folder,
                                                          const std::vector<std::string>& names,
-                                                         const std::string& stage) {
+                                                         const std::string& stage, const SearchLimits& limits) {
   std::error_code ec;
   for (const std::string& name : names)
     if (fs::exists(fs::symlink_status(fs::path(folder) / name, ec))) return name;
-  // Below the folder: the files of those names, and the shader files, for the message.
-  constexpr std::size_t kMostEntries = 5000;
-  constexpr int kDeepest = 6;
-  std::vector<std::string> candidates, shaders;
+  // Below the folder, breadth first (the shallowest folders, where shaders are, first), skipping
+  // what never holds a submission; bounded in entries and in time. The files of those names at
+  // the shallowest depth that has any are the candidates; the shader files and the near misses
+  // are kept for the message.
+  std::vector<std::string> candidates, shaders, near_misses, links;
+  std::vector<std::string> loose_names;
+  for (const std::string& name : names) loose_names.push_back(loosely(name));
+  std::vector<fs::path> level = {fs::path(folder)};
   std::size_t seen = 0;
-  fs::recursive_directory_iterator it(folder, fs::directory_options::skip_permission_denied, ec);
-  for (; !ec && it != fs::recursive_directory_iterator() && seen < kMostEntries; it.increment(ec), ++seen) {
-    if (it.depth() >= kDeepest) it.disable_recursion_pending();
-    const fs::path& p = it->path();
-    std::error_code type_ec;
-    if (!it->is_regular_file(type_ec) && !it->is_symlink(type_ec)) continue;
-    const std::string relative = p.lexically_relative(folder).generic_string();
-    if (std::find(names.begin(), names.end(), p.filename().string()) != names.end()) candidates.push_back(relative);
-    const std::string extension = p.extension().string();
-    for (const char* shader : {".glsl", ".vert", ".frag", ".vs", ".fs", ".vsh", ".fsh"})
-      if (extension == shader) shaders.push_back(relative);
+  bool cut_short = false;
+  const auto start = std::chrono::steady_clock::now();
+  for (int depth = 0; !level.empty() && candidates.empty() && !cut_short; ++depth) {
+    std::vector<fs::path> next;
+    for (const fs::path& dir : level) {
+      std::error_code dir_ec;
+      fs::directory_iterator it(dir, fs::directory_options::skip_permission_denied, dir_ec);
+      for (; !dir_ec && it != fs::directory_iterator(); it.increment(dir_ec)) {
+        if (++seen > limits.entries || std::chrono::steady_clock::now() - start > limits.time) {
+          cut_short = true;
+          break;
+        }
+        const fs::path& p = it->path();
+        const std::string file = p.filename().string();
+        std::error_code type_ec;
+        // A link to a folder is not followed (it could lead out of the submission).
+        if (it->is_directory(type_ec)) {
+          if (it->is_symlink(type_ec))
+            links.push_back(p.lexically_relative(folder).generic_string());
+          else if (!skipped_folder(file))
+            next.push_back(p);
+          continue;
+        }
+        if (!it->is_regular_file(type_ec) && !it->is_symlink(type_ec)) continue;
+        const std::string relative = p.lexically_relative(folder).generic_string();
+        if (std::find(names.begin(), names.end(), file) != names.end()) {
+          if (depth > 0) candidates.push_back(relative);  // the folder's own is found above
+        } else if (std::find(loose_names.begin(), loose_names.end(), loosely(file)) != loose_names.end()) {
+          near_misses.push_back(relative);
+        }
+        const std::string extension = p.extension().string();
+        for (const char* shader : {".glsl", ".vert", ".frag", ".vs", ".fs", ".vsh", ".fsh"})
+          if (extension == shader) shaders.push_back(relative);
+      }
+      if (cut_short) break;
+    }
+    std::sort(next.begin(), next.end());
+    level = std::move(next);
   }
   std::sort(candidates.begin(), candidates.end());
   std::sort(shaders.begin(), shaders.end());
+  std::sort(near_misses.begin(), near_misses.end());
   if (candidates.size() == 1) return candidates.front();
   auto listing = [](const std::vector<std::string>& files, const char* last) {
     std::string out;
@@ -224,25 +278,36 @@ std::expected<std::string, FileProblem> find_shader_file(const std::string& fold
   d.where.file = name;
   d.source = "grader";
   if (candidates.size() > 1) {
-    d.message = "the submission holds " + std::to_string(candidates.size()) + " files named " + accepted + " (" +
-                listing(candidates, ", ") + "); the grader cannot tell which to grade: keep one";
-  } else {
-    problem.missing = true;
-    if (shaders.empty())
-      d.message = "the file " + accepted +
-                  " is missing; the task expects it in the submission, and the submission holds "
-                  "no shader file at all";
-    else
-      d.message = "the file " + accepted + " is missing; the task expects it in the submission, which holds " +
-                  listing(shaders, ", ") + ": rename yours to " + name;
+    d.message = "the submission holds " + std::to_string(candidates.size()) + " files named " + accepted +
+                " at the same depth (" + listing(candidates, ", ") + "); the grader cannot tell which to grade: keep one";
+    return std::unexpected(problem);
   }
+  problem.missing = true;
+  if (!near_misses.empty())
+    d.message = "the file " + accepted + " is missing, but the submission holds " + listing(near_misses, ", ") +
+                ", which differs only in upper and lower case or in spaces at its ends: rename it to " + name;
+  else if (shaders.empty())
+    d.message = "the file " + accepted + " is missing; the task expects it in the submission, and the submission holds "
+                "no shader file" + (cut_short ? " where the grader looked" : " at all");
+  else
+    d.message = "the file " + accepted + " is missing; the task expects it in the submission, which holds " +
+                listing(shaders, ", ") + ": rename yours to " + name;
+  std::sort(links.begin(), links.end());
+  if (!links.empty())
+    d.message += " (the grader follows no link to a folder, and the submission has " + listing(links, " and ") +
+                 ": put the files themselves there)";
+  if (cut_short)
+    d.message += ". The search stopped after " + std::to_string(limits.entries < seen ? limits.entries : seen) +
+                 " entries" + (std::chrono::steady_clock::now() - start > limits.time ? " (its time ran out)" : "") +
+                 " without reaching every folder: put the shader files at the top of the submission, or leave "
+                 "build folders and copies of other projects out";
   return std::unexpected(problem);
 }
 
 std::expected<FolderFile, FileProblem> read_folder_file(const std::string& folder,
                                                         const std::vector<std::string>& names,
                                                         const std::string& stage) {
-  auto found = find_shader_file(folder, names, stage);
+  auto found = find_shader_file(folder, names, stage, SearchLimits{});
   if (!found) return std::unexpected(found.error());
   auto text = read_shader_file((fs::path(folder) / *found).string(), *found, stage, folder);
   if (!text) return std::unexpected(FileProblem{text.error(), false});

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <array>
+#include <chrono>
 #include <expected>
 #include <string>
 #include <vector>
@@ -38,18 +39,33 @@ struct FileProblem {
   bool missing = false;
 };
 
+// How much of a submission folder the file search may look at: entries (files and folders)
+// and time. Reaching either stops it, and the problem it reports says so.
+struct SearchLimits {
+  std::size_t entries = 200000;
+  std::chrono::milliseconds time{3000};
+};
+
 // Where a file of one of `names` (the names a task accepts for a stage, in its order) is inside
 // the submission `folder`, as a path relative to it: the folder's own file of the first name
-// there, else the one file of any of the names anywhere below (students upload folders: "hw3/").
-// Links to folders are not followed, and the search looks at no more than a few thousand
-// entries. None or several: a problem for the report, listing what was found (the shader files
-// there, or the candidates) so the student sees what to rename or remove.
+// there, else the one file of any of the names at the shallowest depth below that has one
+// (students upload whole project folders: "hw3/", "src/shaders/"). The search goes breadth
+// first, never into .git, __MACOSX, node_modules or another hidden folder, follows no link to a
+// folder, and stops at `limits`. None or several at that depth: a problem for the report,
+// listing what was found (the shader files there, the candidates, a file that differs only in
+// case or in spaces at its ends), and saying when the search stopped short, so the student sees
+// what to rename, move or remove.
 std::expected<std::string, FileProblem> find_shader_file(const std::string& folder,
                                                          const std::vector<std::string>& names,
-                                                         const std::string& stage);
+                                                         const std::string& stage, const SearchLimits& limits);
+inline std::expected<std::string, FileProblem> find_shader_file(const std::string& folder,
+                                                                const std::vector<std::string>& names,
+                                                                const std::string& stage) {
+  return find_shader_file(folder, names, stage, SearchLimits{});
+}
 inline std::expected<std::string, FileProblem> find_shader_file(const std::string& folder, const std::string& name,
                                                                 const std::string& stage) {
-  return find_shader_file(folder, std::vector<std::string>{name}, stage);
+  return find_shader_file(folder, std::vector<std::string>{name}, stage, SearchLimits{});
 }
 
 // A shader file of a submission folder, found (find_shader_file) and read (read_shader_file):
