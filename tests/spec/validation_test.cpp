@@ -102,6 +102,40 @@ TEST_F(SpecValidation, AReferenceWithoutTheNamedShaderIsNamedAtTheFolderLine) {
   EXPECT_NE(task.error().message.find("has no phong_frag.glsl"), std::string::npos) << task.error().message;
 }
 
+// A reference folder or file that is something else is called what it is, not "missing".
+TEST_F(SpecValidation, AReferenceThatIsAFileOrAPipeIsCalledWhatItIs) {
+  const fs::path not_folder = dir_ / "reference-file";
+  write(not_folder, "x");
+  std::string text = text_;
+  replace(text, "folder = \"" + kReference + "\"", "folder = \"" + not_folder.string() + "\"");
+  write(dir_ / "task.toml", text);
+  Result<Task> file = load_task((dir_ / "task.toml").string());
+  ASSERT_FALSE(file.has_value());
+  EXPECT_NE(file.error().message.find("is a file, not a folder"), std::string::npos) << file.error().message;
+  const fs::path pipe_folder = dir_ / "reference-pipe";
+  ASSERT_EQ(::mkfifo(pipe_folder.c_str(), 0600), 0);
+  text = text_;
+  replace(text, "folder = \"" + kReference + "\"", "folder = \"" + pipe_folder.string() + "\"");
+  write(dir_ / "task.toml", text);
+  Result<Task> pipe = load_task((dir_ / "task.toml").string());
+  ASSERT_FALSE(pipe.has_value());
+  EXPECT_NE(pipe.error().message.find("is a named pipe (FIFO), not a folder"), std::string::npos)
+      << pipe.error().message;
+  // A reference file that is a link to a device.
+  const fs::path odd = dir_ / "odd-reference";
+  fs::create_directories(odd);
+  fs::copy_file(kReference + "/phong_vert.glsl", odd / "phong_vert.glsl");
+  fs::create_symlink("/dev/zero", odd / "phong_frag.glsl");
+  text = text_;
+  replace(text, "folder = \"" + kReference + "\"", "folder = \"" + odd.string() + "\"");
+  write(dir_ / "task.toml", text);
+  Result<Task> device = load_task((dir_ / "task.toml").string());
+  ASSERT_FALSE(device.has_value());
+  EXPECT_NE(device.error().message.find("phong_frag.glsl"), std::string::npos) << device.error().message;
+  EXPECT_NE(device.error().message.find("is a character device (such as /dev/zero), not a file"), std::string::npos)
+      << device.error().message;
+}
+
 TEST_F(SpecValidation, AMissingMeshFileIsNamedAtItsScene) {
   text_ +=
       "\n[[scenes]]\nname = \"bunny\"\nmesh = { shape = \"obj\", file = \"meshes/bunny.obj\" }\n"
@@ -198,6 +232,35 @@ TEST_F(SpecValidation, NumbersTheGraderCannotRenderAreRefusedAtTheirLine) {
     EXPECT_EQ(task.error().where.line, line_of(text, to)) << format_problem(task.error());
     EXPECT_FALSE(task.error().message.empty());
   }
+}
+
+// Scenes of their own size that do not fit are named at the largest one's line, with a size that
+// fits (lowering the task's resolution would not shrink them: they keep their own).
+TEST_F(SpecValidation, ScenesOfTheirOwnSizeThatDoNotFitAreNamedWithASizeThatFits) {
+  std::string scenes = "\n[[scenes]]\nname = \"huge\"\nresolution = 2048\n"
+                       "mesh = { shape = \"sphere\", slices = 16, stacks = 8 }\nlights = [\"key\", \"back\"]\n";
+  for (int i = 0; i < 6; ++i)
+    scenes += "\n[[scenes]]\nname = \"more" + std::to_string(i) +
+              "\"\nresolution = 1024\nmesh = { shape = \"sphere\", slices = 16, stacks = 8 }\nlights = [\"key\"]\n";
+  const std::string text = text_ + scenes;
+  write(dir_ / "task.toml", text);
+  Result<Task> task = load_task((dir_ / "task.toml").string());
+  ASSERT_FALSE(task.has_value());
+  const std::string why = format_problem(task.error());
+  EXPECT_EQ(task.error().where.line, line_of(text, "name = \"huge\"") - 1) << why;  // its [[scenes]] line
+  EXPECT_NE(why.find("scenes 'huge', 'more0'"), std::string::npos) << why;
+  EXPECT_NE(why.find("drawn at their own resolution (up to 2048 px)"), std::string::npos) << why;
+  const auto at = why.find("give each at most ");
+  ASSERT_NE(at, std::string::npos) << why;
+  // The advice works: every scene at that size loads.
+  const std::string size = why.substr(at + 18, why.find(' ', at + 18) - at - 18);
+  std::string fixed = text;
+  for (const char* from : {"resolution = 2048", "resolution = 1024"})
+    for (auto p = fixed.find(from); p != std::string::npos; p = fixed.find(from))
+      fixed.replace(p, std::string(from).size(), "resolution = " + size);
+  write(dir_ / "task.toml", fixed);
+  Result<Task> again = load_task((dir_ / "task.toml").string());
+  EXPECT_TRUE(again.has_value()) << (again ? "" : format_problem(again.error()));
 }
 
 // A dotted key of thousands of parts made the TOML reader recurse until the stack overflowed

@@ -660,6 +660,12 @@ void check_needed_roles(const Reader& r, const toml::node& uniforms_node, const 
   check_constants(task);
 }
 
+struct OwnSizeCap {
+  int cap = 0;
+  std::vector<std::size_t> scenes;  // the scenes drawn larger than `cap`, largest first
+};
+std::optional<OwnSizeCap> own_size_cap(const Task& task, std::size_t memory_bytes);
+
 Task read_task(const Reader& r, const toml::table& root) {
   const fs::path base_dir = fs::path(r.path()).parent_path();
   Task task;
@@ -705,8 +711,13 @@ Task read_task(const Reader& r, const toml::table& root) {
   // The error_code forms throughout: a path the filesystem refuses (a name too long, a loop of
   // links) is a problem at its line, not an exception.
   std::error_code reference_ec;
-  if (!fs::is_directory(task.reference_dir, reference_ec))
-    r.error(folder, "the reference folder '" + task.reference_dir + "' does not exist");
+  if (!fs::is_directory(task.reference_dir, reference_ec)) {
+    // What is there instead, in words: nothing, a file, a named pipe, a link to nowhere.
+    std::string kind = not_a_regular_file(task.reference_dir);
+    if (kind.empty()) kind = "is a file, not a folder";
+    if (const auto at = kind.find(", not a file"); at != std::string::npos) kind.replace(at, 12, ", not a folder");
+    r.error(folder, "the reference folder '" + task.reference_dir + "' " + kind);
+  }
   task.reference_where = r.where(folder);
 
   const toml::node& interface_node = *required(r, root, "interface", "the task file");
@@ -783,8 +794,24 @@ Task read_task(const Reader& r, const toml::table& root) {
     task.scenes.push_back(std::move(scene));
   }
   check_needed_roles(r, *interface_node.as_table()->get("uniforms"), task);
-  if (std::string problem = memory_problem(task, task.resolution, kDefaultMemoryBytes); !problem.empty())
+  if (std::string problem = memory_problem(task, task.resolution, kDefaultMemoryBytes); !problem.empty()) {
+    // A scene of its own size keeps it whatever the task's resolution: the advice is about those
+    // scenes, at the largest one's line, with the size each may have.
+    if (std::optional<OwnSizeCap> own = own_size_cap(task, kDefaultMemoryBytes); own && !own->scenes.empty()) {
+      const Scene& first = task.scenes[own->scenes.front()];
+      std::string names;
+      for (std::size_t i = 0; i < own->scenes.size() && i < 6; ++i)
+        names += (i ? ", '" : "'") + task.scenes[own->scenes[i]].name + "'";
+      if (own->scenes.size() > 6) names += " and " + std::to_string(own->scenes.size() - 6) + " more";
+      const std::string cap = std::to_string(own->cap);
+      throw SpecError{{first.where, std::string(own->scenes.size() == 1 ? "scene " : "scenes ") + names +
+                                        (own->scenes.size() == 1 ? " is" : " are") + " drawn at their own resolution (up to " +
+                                        std::to_string(first.resolution) + " px), and " +
+                                        problem.substr(0, problem.find(':')) + ": give " +
+                                        (own->scenes.size() == 1 ? "it" : "each") + " at most " + cap + " px"}};
+    }
     r.error(root.get("resolution") ? *root.get("resolution") : scenes_node, problem);
+  }
   return task;
 }
 
@@ -1001,6 +1028,30 @@ std::size_t grading_bytes(const Task& task, int resolution) {
   return kBaseGradingBytes + pixels * kBytesPerPixelAndSetup;
 }
 
+// When grading does not fit within `memory_bytes` and the scenes with a resolution of their own
+// are why: the largest size (a multiple of 16) every one of them may have for it to fit, and the
+// scenes above it, largest first; nothing when no such cap helps.
+std::optional<OwnSizeCap> own_size_cap(const Task& task, std::size_t memory_bytes) {
+  int largest = 0;
+  for (const Scene& scene : task.scenes) largest = std::max(largest, scene.resolution);
+  if (largest <= 0) return std::nullopt;
+  Task capped = task;
+  int cap = largest / 16 * 16;
+  for (; cap >= 16; cap -= 16) {
+    for (std::size_t s = 0; s < task.scenes.size(); ++s)
+      capped.scenes[s].resolution = task.scenes[s].resolution > 0 ? std::min(task.scenes[s].resolution, cap) : 0;
+    if (grading_bytes(capped, task.resolution) <= memory_bytes) break;
+  }
+  if (cap < 16) return std::nullopt;
+  OwnSizeCap out{cap, {}};
+  for (std::size_t s = 0; s < task.scenes.size(); ++s)
+    if (task.scenes[s].resolution > cap) out.scenes.push_back(s);
+  std::stable_sort(out.scenes.begin(), out.scenes.end(), [&](std::size_t a, std::size_t b) {
+    return task.scenes[a].resolution > task.scenes[b].resolution;
+  });
+  return out;
+}
+
 }  // namespace
 
 std::string memory_problem(const Task& task, int resolution, std::size_t memory_bytes) {
@@ -1088,10 +1139,12 @@ Result<Task> load_task(const std::string& spec_path) {
   if (!task) return task;
   // The files the task names, each blamed on the line that names it.
   for (const std::string* file : {&task->vertex_file, &task->fragment_file}) {
-    std::error_code ec;
-    if (!fs::is_regular_file(fs::path(task->reference_dir) / *file, ec))
+    const std::string path = (fs::path(task->reference_dir) / *file).string();
+    if (std::string kind = not_a_regular_file(path); kind == "does not exist")
       return fail(task->reference_where, "the reference folder '" + task->reference_dir + "' has no " +
                                              *file + " (the shader file that [files] names)");
+    else if (!kind.empty())
+      return fail(task->reference_where, "the reference's " + *file + " (" + path + ") " + kind);
   }
   for (const Scene& scene : task->scenes) {
     std::error_code ec;
