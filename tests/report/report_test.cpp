@@ -1,5 +1,8 @@
 // Tests for report/json and report/text: the contract's JSON fields, NaN kept valid, and the
 // terminal summary.
+#include <cstdio>
+#include <unistd.h>
+#include <fstream>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -9,6 +12,7 @@
 
 #include "grader/grader.h"
 #include "report/json.h"
+#include "report/markup.h"
 #include "report/text.h"
 
 namespace grader::report {
@@ -151,6 +155,32 @@ TEST(ReportJson, SaysWhichGraderWroteItAndHowToGradeAgain) {
   r.submission = "a/v.glsl b/f.glsl";
   r.submission_files = {"a/v.glsl", "b/f.glsl"};
   EXPECT_EQ(reproduce_command(r), "grader check phong --vert a/v.glsl --frag b/f.glsl");
+}
+
+// A folder whose name is not UTF-8, or holds control characters, is spelled with $'\xHH' so the
+// shell gets its bytes back (the report's UTF-8 would have turned them into U+FFFD), and the
+// report stays valid UTF-8.
+TEST(ReportJson, TheReproduceCommandGivesTheShellANonUtf8NameBack) {
+  Report r;
+  r.task = "phong";
+  r.submission = "class/x\xff it's\x1b";
+  const std::string command = reproduce_command(r);
+  EXPECT_EQ(command, "grader check phong $'class/x\\xFF it\\'s\\x1B'");
+  EXPECT_EQ(valid_utf8(command), command);
+  // bash reads it back to the very bytes.
+  const std::string word = command.substr(std::string("grader check phong ").size());
+  const std::string script = ::testing::TempDir() + "reproduce-" + std::to_string(::getpid()) + ".sh";
+  std::ofstream(script) << "printf %s " << word << "\n";
+  FILE* shell = ::popen(("bash " + script).c_str(), "r");
+  ASSERT_NE(shell, nullptr);
+  std::string back;
+  char buffer[256];
+  for (std::size_t n; (n = std::fread(buffer, 1, sizeof buffer, shell)) > 0;) back.append(buffer, n);
+  ::pclose(shell);
+  std::remove(script.c_str());
+  EXPECT_EQ(back, r.submission);
+  r.submission = "chlo\xc3\xa9 martin";  // valid UTF-8 with a space: plain quoting as before
+  EXPECT_EQ(reproduce_command(r), "grader check phong 'chlo\xc3\xa9 martin'");
 }
 
 TEST(ReportJson, EveryVerdictName) {

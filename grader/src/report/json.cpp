@@ -57,6 +57,37 @@ std::string shell_word(const std::string& word) {
            std::string_view("_./-+=:,@").find(c) != std::string_view::npos;
   });
   if (plain) return word;
+  // Bytes that are not valid UTF-8 (a folder named in another encoding) or are control characters
+  // would not survive the report's UTF-8 or a terminal: $'...' (bash, zsh, ksh) spells them as
+  // \xHH, so the command names the folder that exists, byte for byte.
+  bool awkward = false;
+  for (std::size_t i = 0; i < word.size();) {
+    const auto byte = static_cast<unsigned char>(word[i]);
+    const std::size_t length = byte < 0x80 ? 1 : utf8_sequence_length(word, i);
+    if (length == 0 || byte < 0x20 || byte == 0x7F) {
+      awkward = true;
+      break;
+    }
+    i += length;
+  }
+  if (awkward) {
+    std::string out = "$'";
+    for (std::size_t i = 0; i < word.size();) {
+      const auto byte = static_cast<unsigned char>(word[i]);
+      const std::size_t length = byte < 0x80 ? 1 : utf8_sequence_length(word, i);
+      if (length == 0 || byte < 0x20 || byte == 0x7F) {
+        char code[8];
+        std::snprintf(code, sizeof code, "\\x%02X", byte);
+        out += code;
+        ++i;
+      } else {
+        if (word[i] == '\'' || word[i] == '\\') out += '\\';
+        out.append(word, i, length);
+        i += length;
+      }
+    }
+    return out + "'";
+  }
   std::string out = "'";
   for (char c : word) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
   return out + "'";
