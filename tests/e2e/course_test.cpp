@@ -257,6 +257,21 @@ TEST_F(FrameworkCopy, VerifySaysTheReferenceTurnsNormalsByTheModelViewUnderAnUne
       << r.output;
 }
 
+// A scene whose object the oracle and the GPU cover differently (here a plane that reaches
+// behind the camera, which the oracle leaves out) fails with what to change, not only a number.
+TEST_F(FrameworkCopy, VerifySaysWhatToChangeWhenTheCoverageDiffers) {
+  text_ += "\n[[scenes]]\nname = \"behind-camera\"\nmesh = { shape = \"plane\", divisions = 1 }\n"
+           "camera = { eye = [0.0, -0.5, 0.3], target = [0.0, 1.0, 0.0] }\n"
+           "material = { colour = [0.5, 0.5, 0.5], ka = 0.1, kd = 1.0, ks = 0.5, shininess = 32 }\nlights = [\"key\"]\n";
+  const CommandResult r = verify();
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("the reference and the CPU oracle cover different pixels"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("in scene 'behind-camera' (its plane, drawn at 128 px)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("make it larger (the camera closer, a larger scale) or the scene's resolution higher"),
+            std::string::npos)
+      << r.output;
+}
+
 TEST_F(FrameworkCopy, VerifySaysTheReferenceReadsAUniformTheTaskNeverSets) {
   std::ifstream in(dir_ / "reference" / "framework_frag.glsl");
   std::string frag((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

@@ -395,7 +395,9 @@ struct VerifyPrinter {
     const std::string line = grader::report::oracle_line(row.setup, row.pass, row.fail_fraction,
                                                          row.worst_excess, row.coverage_mismatch);
     std::cout << grader::report::verify_mark(row.ok, colour) << line << "\n";
-    count(row.ok, "oracle " + grader::spec::setup_label(row.setup) + " " + row.pass, row.ok ? "" : line, 0);
+    if (!row.ok && !row.coverage_advice.empty()) std::cout << "      " << row.coverage_advice << "\n";
+    count(row.ok, "oracle " + grader::spec::setup_label(row.setup) + " " + row.pass,
+          row.ok ? "" : line + (row.coverage_advice.empty() ? "" : ": " + row.coverage_advice), 0);
   }
   std::vector<grader::report::ScalingOutcome> scaling;  // the task's, printed after its mistakes
   void scaled(const grader::runner::ScalingRow& row) {

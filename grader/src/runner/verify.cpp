@@ -243,15 +243,32 @@ Result<TaskVerification> verify_task(const spec::Task& whole_task, const std::ve
                                                                             : judge::ValueMode::display;
         const judge::Comparison c =
             judge::compare({&*expected, &reference, &tolerance, task.tolerance.edge_radius, mode});
+        const judge::CoverageComparison coverage = judge::compare_coverage(*expected, reference, 1);
         OracleRow row{setup.name,
                       pass.name,
                       c.fail_fraction(),
                       c.worst_excess,
                       c.non_finite,
-                      judge::compare_coverage(*expected, reference, 1).mismatch_fraction(),
-                      false};
+                      coverage.mismatch_fraction(),
+                      false,
+                      ""};
         row.ok = c.non_finite == 0 && row.fail_fraction <= task.tolerance.max_fail_fraction &&
                  row.coverage_mismatch <= task.tolerance.max_fail_fraction;
+        if (row.coverage_mismatch > task.tolerance.max_fail_fraction) {
+          const spec::Scene& scene = task.scenes[setup.scene];
+          const std::string shape =
+              scene.mesh.shape == "obj" ? "the OBJ mesh " + scene.mesh.file : "its " + scene.mesh.shape;
+          char text[512];
+          std::snprintf(text, sizeof text,
+                        "the reference and the CPU oracle cover different pixels: %.0f%% of the %zu either "
+                        "covers, in scene '%s' (%s, drawn at %d px). An object that small or thin on screen is "
+                        "rasterized differently by each renderer: make it larger (the camera closer, a larger "
+                        "scale) or the scene's resolution higher; an object cut by the near plane or partly "
+                        "behind the camera shows the same",
+                        row.coverage_mismatch * 100, coverage.union_covered, scene.name.c_str(), shape.c_str(),
+                        setup.width);
+          row.coverage_advice = text;
+        }
         if (callbacks.on_oracle) callbacks.on_oracle(row);
         result.oracle.push_back(row);
       }

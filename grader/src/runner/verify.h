@@ -51,6 +51,9 @@ struct OracleRow {
   std::size_t non_finite = 0;
   double coverage_mismatch = 0;
   bool ok = false;
+  // When the coverage is why it fails: what to change, in words (the scene, its mesh, its size
+  // on screen); empty otherwise.
+  std::string coverage_advice;
 };
 
 // How the diagnosis did over the failing samples and library mistakes: how many failed, for how
