@@ -12,7 +12,7 @@ struct Counts {
   std::size_t mutants = 0, killed = 0, equivalent = 0, below = 0, blind_spots = 0, invalid = 0;
   void add(const MutantRow& row) {
     ++mutants;
-    if (row.fate == "killed") ++killed;
+    if (row.fate == "killed" || row.fate == "timed out") ++killed;  // both detected
     if (row.fate == "equivalent") ++equivalent;
     if (row.fate == "below tolerance") ++below;
     if (row.fate == "blind spot") ++blind_spots;
@@ -53,6 +53,11 @@ std::string mutant_line(const MutantRow& row) {
   if (row.fate == "equivalent")
     out += "  (renders as the reference on every battery setup, at the tolerance's floor)";
   if (row.fate == "below tolerance") out += "  (differs on the battery, but less than the tolerance)";
+  if (row.fate == "timed out") {
+    char took[96];
+    std::snprintf(took, sizeof took, "  (stopped after %.1f s: the change makes a loop endless or very long)", row.seconds);
+    out += took;
+  }
   if (row.fate == "invalid") {
     out += "  (";
     out += verdict_name(row.verdict);

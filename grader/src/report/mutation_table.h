@@ -15,7 +15,7 @@ namespace grader::report {
 struct MutantRow {
   std::string op;           // the operator's name
   std::string description;  // "fragment line 51: max(nDotL, 0.0) -> nDotL"
-  std::string fate;         // killed, equivalent, blind spot, invalid
+  std::string fate;         // killed, timed out, equivalent, below tolerance, blind spot, invalid
   Verdict verdict = Verdict::pass;
   std::set<spec::Term> wrong;
   spec::SetupName killer;  // a blind spot's battery setup

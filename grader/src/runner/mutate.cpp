@@ -39,6 +39,8 @@ const char* fate_name(MutantFate fate) {
   switch (fate) {
     case MutantFate::killed:
       return "killed";
+    case MutantFate::timed_out:
+      return "timed out";
     case MutantFate::equivalent:
       return "equivalent";
     case MutantFate::below_tolerance:
@@ -194,9 +196,13 @@ Result<MutationRun> mutate_task(const spec::Task& task, const MutateOptions& opt
     for (const std::string& code : result.codes)
       if (library.contains(code)) outcome.named.insert(code);
     outcome.seconds = result.seconds;
-    if (outcome.verdict == Verdict::fail || outcome.verdict == Verdict::timeout ||
-        outcome.verdict == Verdict::crash)
+    if (outcome.verdict == Verdict::timeout) {
+      // Its report is the unfinished one, with no time of its own: it took the limit.
+      outcome.fate = MutantFate::timed_out;
+      outcome.seconds = options.timeout_seconds;
+    } else if (outcome.verdict == Verdict::fail || outcome.verdict == Verdict::crash) {
       outcome.fate = MutantFate::killed;
+    }
     else if (outcome.verdict != Verdict::pass)
       outcome.fate = MutantFate::invalid;
     else

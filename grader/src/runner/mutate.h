@@ -21,7 +21,10 @@
 
 namespace grader::runner {
 
-enum class MutantFate { killed, equivalent, below_tolerance, blind_spot, invalid };
+// timed_out: it ran past the time a mutant may take (a loop the change made endless): detected
+// like a killed one (a student's shader that does it gets `timeout`), told apart because its time
+// is the limit, not its grading.
+enum class MutantFate { killed, timed_out, equivalent, below_tolerance, blind_spot, invalid };
 const char* fate_name(MutantFate fate);
 
 struct MutantOutcome {
@@ -47,7 +50,9 @@ spec::Task battery_task(const spec::Task& task, bool strict = false);
 struct MutateOptions {
   CheckOptions check;
   int workers = 0;              // grade's worker processes; 0: the number of cores
-  double timeout_seconds = 30;  // per mutant: one that loops costs only itself
+  // Per mutant: one that loops costs only itself. A mutant's grading takes well under a second,
+  // so a few seconds tell a loop from a slow renderer.
+  double timeout_seconds = 8;
 };
 
 // Generates and grades every mutant of the task's reference, as `grade` grades a class (in
