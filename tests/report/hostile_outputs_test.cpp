@@ -1,0 +1,197 @@
+// Random hostile text in everything a student controls (folder and file names, compiler messages
+// that echo their code, findings that quote them) through every output format: JSON stays valid,
+// HTML escaped, Markdown inert, CSV cells neutralised, JUnit valid against the schema, the terminal
+// free of escape sequences. Seeded, so a failure is the same on every run; each case is printed.
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "report/gradescope.h"
+#include "report/html.h"
+#include "report/json.h"
+#include "report/junit.h"
+#include "report/markup.h"
+#include "report/prairielearn.h"
+#include "report/summary.h"
+#include "report/text.h"
+
+namespace grader::report {
+namespace {
+
+// Pieces of the text a hostile class writes: control and escape bytes, bytes that are not UTF-8,
+// non-characters, quotes and backquotes, markup, links, images, formula starts, line breaks.
+const std::vector<std::string> kPieces = {
+    "\x01", "\x07", "\x08", "\x1b", "\x1b[31m", "\x1b]0;x\x07", "\x7f", "\xc2\x9b", "\xff", "\xc3", "\xed\xa0\x80",
+    "\xef\xbf\xbe", "\xef\xbf\xbf", "'", "\"", "`", "```", "````", "<img src=x onerror=alert(1)>", "<script>",
+    "](javascript:alert(1))", "![i](https:evil)", "[click]", "# Heading", "\n# H\n", "*", "_", "=", "+", "-",
+    "@", "\t", "\r", "\n", ",", "\xc3\xa9", "\xf0\x9f\x99\x82", "&amp;", "]]>", "a", "phong_frag.glsl", " "};
+
+std::string hostile(std::mt19937& random) {
+  std::uniform_int_distribution<std::size_t> count(1, 8), piece(0, kPieces.size() - 1);
+  std::string out;
+  for (std::size_t n = count(random); n > 0; --n) out += kPieces[piece(random)];
+  return out;
+}
+
+// The bytes of `s`, escaped, for the failure messages.
+std::string shown(std::string_view s) {
+  std::string out;
+  for (char c : s) {
+    const auto byte = static_cast<unsigned char>(c);
+    if (byte >= 0x20 && byte < 0x7f) {
+      out += c;
+    } else {
+      char code[8];
+      std::snprintf(code, sizeof code, "\\x%02x", byte);
+      out += code;
+    }
+  }
+  return out;
+}
+
+std::size_t count_of(const std::string& text, const std::string& needle) {
+  std::size_t n = 0;
+  for (auto at = text.find(needle); at != std::string::npos; at = text.find(needle, at + 1)) ++n;
+  return n;
+}
+
+Report report_with(const std::string& text) {
+  Report r;
+  r.task = "phong";
+  r.submission = "class/" + text;
+  r.verdict = Verdict::compile_error;
+  r.max_score = 10;
+  Diagnostic d;
+  d.stage = "fragment";
+  d.where = {text + "/phong_frag.glsl", 3, 7};
+  d.message = "'" + text + "' : undeclared identifier";
+  r.diagnostics.push_back(d);
+  Finding f;
+  f.severity = Severity::warning;
+  f.code = Rule::interface_unknown_uniform;
+  f.message = "The uniform '" + text + "' is not one the grader sets.";
+  f.hint = "Did you mean '" + text + "'?";
+  r.findings.push_back(f);
+  r.sources.push_back({text + "/phong_frag.glsl", "void main() {} // " + text});
+  return r;
+}
+
+// Outside the fenced blocks of a Markdown text, every mark that could start a heading, a link, an
+// image or a tag is escaped; a fence is closed only by the same fence.
+void expect_inert_markdown(const std::string& markdown, const std::string& text) {
+  std::string outside;
+  std::string fence;  // the open fence, if any
+  std::size_t start = 0;
+  while (start < markdown.size()) {
+    const std::size_t end = markdown.find('\n', start);
+    const std::string line = markdown.substr(start, end == std::string::npos ? std::string::npos : end - start);
+    start = end == std::string::npos ? markdown.size() : end + 1;
+    const bool fence_line = !line.empty() && line.find_first_not_of('`') == std::string::npos && line.size() >= 3;
+    if (fence.empty()) {
+      if (fence_line) fence = line;
+      else outside += line + "\n";
+    } else if (line == fence) {
+      fence.clear();
+    } else {
+      // Inside a block, no line may close it early.
+      EXPECT_FALSE(fence_line && line.size() >= fence.size()) << "closes the block: " << shown(text);
+    }
+  }
+  EXPECT_TRUE(fence.empty()) << "a block left open: " << shown(text);
+  for (std::size_t i = 0; i < outside.size(); ++i) {
+    if (std::string_view("[]<>!#`").find(outside[i]) == std::string_view::npos) continue;
+    EXPECT_TRUE(i > 0 && outside[i - 1] == '\\') << "unescaped " << outside[i] << " for " << shown(text);
+  }
+}
+
+TEST(HostileOutputs, RandomHostileTextStaysInertInEveryOutputFormat) {
+  std::mt19937 random(20261224);
+  const std::filesystem::path xml = ::testing::TempDir() + "hostile-" + std::to_string(::getpid()) + ".xml";
+  const std::string schema = std::string(GRADER_SOURCE_DIR) + "/tests/data/junit/junit-jenkins.xsd";
+  const bool xmllint = std::system("command -v xmllint > /dev/null 2>&1") == 0;
+  std::vector<JUnitCase> cases;
+  std::vector<StudentRow> rows;
+  const std::string plain_html = submission_html(report_with("alice"));
+  for (int round = 0; round < 300; ++round) {
+    const std::string text = hostile(random);
+    SCOPED_TRACE(shown(text));
+    const Report r = report_with(text);
+    // JSON: written, valid UTF-8, read back.
+    for (const nlohmann::json& document : {to_json(r), gradescope_results(r), prairielearn_results(r)}) {
+      std::string dumped;
+      ASSERT_NO_THROW(dumped = dump_json(document));
+      EXPECT_EQ(valid_utf8(dumped), dumped);
+      EXPECT_TRUE(nlohmann::json::accept(dumped));
+    }
+    // Markdown (Gradescope's output, and each test's).
+    const nlohmann::json gradescope = gradescope_results(r);
+    expect_inert_markdown(gradescope["output"].get<std::string>(), text);
+    // HTML: nothing of the student's is markup: as many tags as for a harmless name.
+    const std::string html = submission_html(r);
+    EXPECT_EQ(html.find("<img src=x"), std::string::npos);
+    EXPECT_EQ(count_of(html, "<script"), count_of(plain_html, "<script"));
+    EXPECT_EQ(count_of(html, "<img"), count_of(plain_html, "<img"));
+    EXPECT_EQ(count_of(html, "<a "), count_of(plain_html, "<a "));
+    EXPECT_EQ(valid_utf8(html), html);
+    // The terminal: no control character but line breaks and tabs, no C1 control.
+    const std::string terminal = summary(r, false);
+    for (std::size_t i = 0; i < terminal.size(); ++i) {
+      const auto byte = static_cast<unsigned char>(terminal[i]);
+      EXPECT_FALSE((byte < 0x20 && byte != '\n' && byte != '\t') || byte == 0x7f) << "byte " << int(byte);
+      EXPECT_FALSE(byte == 0xc2 && i + 1 < terminal.size() && static_cast<unsigned char>(terminal[i + 1]) >= 0x80 &&
+                   static_cast<unsigned char>(terminal[i + 1]) <= 0x9f);
+    }
+    rows.push_back({text, "fail", 5, 10, {"diffuse"}, {text}, true});
+    JUnitCase c;
+    c.suite = "phong";
+    c.name = text;
+    c.failure = text;
+    c.details = text + "\n" + text;
+    c.type = "fail";
+    cases.push_back(c);
+  }
+  // CSV: one line per student, no control byte, no cell that starts like a formula.
+  const std::string csv = class_csv(rows);
+  EXPECT_EQ(valid_utf8(csv), csv);
+  std::size_t lines = 0;
+  for (std::size_t start = 0; start < csv.size();) {
+    const std::size_t end = csv.find('\n', start);
+    const std::string line = csv.substr(start, end - start);
+    start = end + 1;
+    ++lines;
+    for (char c : line) EXPECT_FALSE(static_cast<unsigned char>(c) < 0x20 || c == 0x7f) << shown(line);
+    // Each cell: after its opening quote, if any, not = + - @.
+    bool cell_start = true, quoted = false;
+    for (std::size_t i = 0; i < line.size(); ++i) {
+      if (cell_start) {
+        std::size_t at = i;
+        if (line[at] == '"') ++at;
+        if (at < line.size()) {
+          EXPECT_EQ(std::string_view("=+-@").find(line[at]), std::string_view::npos) << shown(line);
+        }
+        cell_start = false;
+      }
+      if (line[i] == '"') quoted = !quoted;
+      if (line[i] == ',' && !quoted) cell_start = true;
+    }
+  }
+  EXPECT_EQ(lines, rows.size() + 1);  // the header and one line each
+  // JUnit: valid against the schema the tests hold (junit-10.xsd's rules).
+  const std::string junit = junit_xml(cases);
+  EXPECT_EQ(valid_utf8(junit), junit);
+  if (!xmllint) GTEST_SKIP() << "xmllint is not installed (scripts/setup-deps --for-tests): the schema check is left out";
+  std::ofstream(xml) << junit;
+  EXPECT_EQ(std::system(("xmllint --noout --schema " + schema + " " + xml.string() + " 2>&1").c_str()), 0);
+  std::filesystem::remove(xml);
+}
+
+}  // namespace
+}  // namespace grader::report
