@@ -4,7 +4,7 @@
 add_library(grader_fuzz_targets STATIC targets.cpp)
 target_link_libraries(grader_fuzz_targets PUBLIC grader_lib)
 target_compile_definitions(grader_fuzz_targets PRIVATE GRADER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-foreach(target task_file obj frontend)
+foreach(target task_file obj frontend writers)
   add_executable(fuzz_${target} ${target}_fuzz.cpp)
   target_link_libraries(fuzz_${target} PRIVATE grader_fuzz_targets)
   target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)

@@ -2,8 +2,21 @@
 
 #include <string>
 
+#include <cstdio>
+#include <cstdlib>
+#include <string_view>
+#include <vector>
+
 #include "frontend/frontend.h"
 #include "frontend/glsl_syntax.h"
+#include "report/gradescope.h"
+#include "report/html.h"
+#include "report/json.h"
+#include "report/junit.h"
+#include "report/markup.h"
+#include "report/prairielearn.h"
+#include "report/summary.h"
+#include "report/text.h"
 #include "scene/mesh.h"
 #include "spec/task.h"
 
@@ -59,4 +72,84 @@ void frontend(const std::uint8_t* data, std::size_t size) {
   [[maybe_unused]] auto log = frontend::parse_driver_log(text, "fragment", fragment.name);
 }
 
+namespace {
+
+// A violated invariant: said on stderr, then a crash, which libFuzzer reports with the input.
+void require(bool holds, const char* what) {
+  if (holds) return;
+  std::fprintf(stderr, "writers: %s\n", what);
+  std::abort();
+}
+
+bool has_control(std::string_view text, bool allow_line_breaks) {
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const auto byte = static_cast<unsigned char>(text[i]);
+    if (allow_line_breaks && (byte == '\n' || byte == '\t')) continue;
+    if (byte < 0x20 || byte == 0x7f) return true;
+    if (byte == 0xc2 && i + 1 < text.size() && static_cast<unsigned char>(text[i + 1]) >= 0x80 &&
+        static_cast<unsigned char>(text[i + 1]) <= 0x9f)
+      return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+void writers(const std::uint8_t* data, std::size_t size) {
+  // Up to four texts, split at NUL bytes: the folder, the file, the compiler's message, a finding.
+  std::vector<std::string> parts(4);
+  std::size_t part = 0;
+  for (std::size_t i = 0; i < size; ++i) {
+    if (data[i] == 0 && part + 1 < parts.size()) {
+      ++part;
+      continue;
+    }
+    parts[part] += static_cast<char>(data[i]);
+  }
+  Report r;
+  r.task = "phong";
+  r.submission = "class/" + parts[0];
+  r.verdict = Verdict::compile_error;
+  r.max_score = 10;
+  Diagnostic d;
+  d.stage = "fragment";
+  d.where = {parts[0] + "/" + parts[1], 3, 7};
+  d.message = parts[2];
+  r.diagnostics.push_back(d);
+  Finding f;
+  f.severity = Severity::warning;
+  f.code = Rule::interface_unknown_uniform;
+  f.message = parts[3];
+  f.hint = parts[3];
+  r.findings.push_back(f);
+  r.sources.push_back({parts[1], parts[2]});
+  using report::valid_utf8;
+  for (const nlohmann::json& document :
+       {report::to_json(r), report::gradescope_results(r), report::prairielearn_results(r)}) {
+    const std::string dumped = report::dump_json(document);
+    require(valid_utf8(dumped) == dumped && nlohmann::json::accept(dumped), "a JSON document is not valid");
+  }
+  const std::string html = report::submission_html(r);
+  require(valid_utf8(html) == html, "the HTML is not UTF-8");
+  const std::string terminal = report::summary(r, false);
+  require(valid_utf8(terminal) == terminal, "the terminal text is not UTF-8");
+  require(!has_control(terminal, true), "the terminal text holds a control character");
+  report::StudentRow row{parts[0], "fail", 5, 10, {"diffuse"}, {parts[3]}, true};
+  const std::string csv = report::class_csv({row});
+  require(valid_utf8(csv) == csv, "the CSV is not UTF-8");
+  const std::string line = csv.substr(csv.find('\n') + 1);
+  require(line.find('\n') == line.size() - 1, "a CSV row spans lines");
+  require(!has_control(line.substr(0, line.size() - 1), false), "a CSV row holds a control byte");
+  const std::size_t first = line[0] == '"' ? 1 : 0;
+  require(first >= line.size() || std::string_view("=+-@").find(line[first]) == std::string_view::npos,
+          "a CSV cell starts like a formula");
+  report::JUnitCase c{"phong", parts[0], parts[2], false, "fail", parts[3], 1.0};
+  const std::string junit = report::junit_xml({c});
+  require(valid_utf8(junit) == junit, "the JUnit text is not UTF-8");
+  require(junit.find("\xef\xbf\xbe") == std::string::npos && junit.find("\xef\xbf\xbf") == std::string::npos,
+          "the JUnit text holds U+FFFE or U+FFFF");
+  require(!has_control(junit, true), "the JUnit text holds a control character");
+}
+
 }  // namespace grader::fuzz
+

@@ -70,15 +70,32 @@ std::string escape_markup(const std::string& raw) {
         out += "&#39;";
         break;
       default:
-        if (static_cast<unsigned char>(c) < 0x20 && c != '\n' && c != '\t')
+        if ((static_cast<unsigned char>(c) < 0x20 && c != '\n' && c != '\t') || c == '\x7F')
           out += ' ';
         else
           out += c;
     }
   }
-  // U+FFFE and U+FFFF (EF BF BE, EF BF BF), which XML 1.0 forbids: the replacement character.
+  // U+FFFE and U+FFFF (EF BF BE, EF BF BF), which XML 1.0 forbids, and the C1 controls (C2 80 to
+  // C2 9F), which it discourages and HTML calls errors: the replacement character.
   for (std::size_t at = out.find("\xEF\xBF"); at != std::string::npos; at = out.find("\xEF\xBF", at + 3))
     if (at + 2 < out.size() && (out[at + 2] == '\xBE' || out[at + 2] == '\xBF')) out[at + 2] = '\xBD';
+  return without_c1(out);
+}
+
+std::string without_c1(const std::string& text) {
+  std::string out;
+  out.reserve(text.size());
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const auto byte = static_cast<unsigned char>(text[i]);
+    if (byte == 0xC2 && i + 1 < text.size() && static_cast<unsigned char>(text[i + 1]) >= 0x80 &&
+        static_cast<unsigned char>(text[i + 1]) <= 0x9F) {
+      out += "\xEF\xBF\xBD";
+      ++i;
+    } else {
+      out += text[i];
+    }
+  }
   return out;
 }
 
@@ -119,7 +136,7 @@ std::string csv_text(const std::string& raw) {
     else
       out += c;
   }
-  return out;
+  return without_c1(out);
 }
 
 std::string url_segment(const std::string& text) {

@@ -17,9 +17,13 @@ std::string valid_utf8(std::string_view text);
 std::size_t utf8_sequence_length(std::string_view text, std::size_t at);
 
 // Text or an attribute value, made valid UTF-8: & < > " ' escaped; control characters other
-// than tab and line break become spaces, and U+FFFE and U+FFFF become U+FFFD (XML 1.0 allows
-// none of them: one such character makes a whole junit.xml unreadable).
+// than tab and line break (DEL too) become spaces, and U+FFFE, U+FFFF and the C1 controls become U+FFFD
+// (XML 1.0 allows none of the first: one makes a whole junit.xml unreadable).
 std::string escape_markup(const std::string& text);
+
+// Valid UTF-8 `text` with each C1 control (U+0080 to U+009F, which some terminals obey and XML
+// discourages) made U+FFFD.
+std::string without_c1(const std::string& text);
 
 // Text for a terminal, made valid UTF-8, with every control character made visible and inert:
 // C0 controls and DEL as ^X (ESC as ^[, so no escape sequence reaches the terminal), C1 controls
@@ -27,8 +31,8 @@ std::string escape_markup(const std::string& text);
 std::string terminal_text(const std::string& text);
 
 // A CSV cell's text, neutralised as OWASP advises against formula injection: a cell that starts
-// with = + - @, a tab or a carriage return gets a leading ', and every control character becomes
-// U+FFFD (a cell stays one line). Quoting (RFC 4180) is the writer's.
+// with = + - @, a tab or a carriage return gets a leading ', and every control character (C0,
+// DEL, C1) becomes U+FFFD (a cell stays one line). Quoting (RFC 4180) is the writer's.
 std::string csv_text(const std::string& text);
 
 // A path segment of a URL: every byte but A-Z a-z 0-9 - . _ ~ percent-encoded, so a folder
