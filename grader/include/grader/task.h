@@ -309,6 +309,9 @@ struct Task {
   const LightSetup* light(const std::string& light_name) const;
 };
 
+// The material coefficient role of a lighting term (ka for ambient, ...); none for geometry.
+std::optional<Role> coefficient_role(Term term);
+
 // A role's value in a material or a light, as three numbers (a float role's on every channel);
 // none for a role that neither holds.
 std::optional<glm::vec3> material_value(const Material& material, Role role);

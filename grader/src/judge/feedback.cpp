@@ -43,23 +43,30 @@ namespace {
 
 // A term's coefficient in a product: its uniform; a constant of the shader by its value (left out
 // when it is 1, as the lecture's diffuse term has none); else how a person says it.
+// The value of a material's role the reference holds in its shader ([interface] constants, the
+// same in every scene), when it is one number (grey); none otherwise.
+std::optional<float> held_value(const spec::Task& task, Role role) {
+  if (!task.interface.constant(role) || task.scenes.empty()) return std::nullopt;
+  const std::optional<glm::vec3> v = spec::material_value(task.scenes.front().material, role);
+  if (!v || v->x != v->y || v->y != v->z) return std::nullopt;
+  return v->x;
+}
+
 std::string coefficient(const spec::Task& task, Role role, const char* otherwise) {
-  if (task.interface.constant(role) && !task.scenes.empty())
-    if (std::optional<glm::vec3> v = spec::material_value(task.scenes.front().material, role);
-        v && v->x == v->y && v->y == v->z) {
-      if (v->x == 1.0f) return "";
-      char text[32];
-      std::snprintf(text, sizeof text, "%g * ", static_cast<double>(v->x));
-      return text;
-    }
+  if (const std::optional<float> held = held_value(task, role)) {
+    if (*held == 1.0f) return "";
+    char text[32];
+    std::snprintf(text, sizeof text, "%g * ", static_cast<double>(*held));
+    return text;
+  }
   return spelled(task, role, otherwise) + " * ";
 }
 
 // The specular exponent: its uniform, or the value the assignment fixes in the shader.
 std::string exponent(const spec::Task& task) {
-  if (task.interface.constant(Role::shininess) && !task.scenes.empty()) {
+  if (const std::optional<float> held = held_value(task, Role::shininess)) {
     char text[48];
-    std::snprintf(text, sizeof text, "%g", static_cast<double>(task.scenes.front().material.shininess));
+    std::snprintf(text, sizeof text, "%g", static_cast<double>(*held));
     return std::string(text) + " (the exponent the assignment fixes)";
   }
   return spelled(task, Role::shininess, "the exponent");
@@ -162,26 +169,20 @@ const char* negative_fix(Term term) {
 // What sets a term's strength, for a term wrong by `factor`: the constant the assignment fixes (with
 // the value the submission's render suggests), or the uniforms to use as they are.
 std::string strength_hint(const spec::Task& task, Term term, float factor) {
-  const std::optional<Role> coefficient = term == Term::ambient    ? std::optional(Role::ka)
-                                          : term == Term::diffuse  ? std::optional(Role::kd)
-                                          : term == Term::specular ? std::optional(Role::ks)
-                                          : term == Term::emission ? std::optional(Role::ke)
-                                                                   : std::nullopt;
+  const std::optional<Role> coefficient = spec::coefficient_role(term);
   std::string out;
-  auto fixed = [&](Role role, const std::string& what) {
-    if (!task.interface.constant(role) || task.scenes.empty()) return;
-    const std::optional<glm::vec3> value = spec::material_value(task.scenes.front().material, role);
-    if (!value || value->x != value->y || value->y != value->z) {
+  if (coefficient && task.interface.constant(*coefficient) && !task.scenes.empty()) {
+    const std::string what = std::string("the ") + spec::term_name(term) + " strength";
+    if (const std::optional<float> held = held_value(task, *coefficient)) {
+      char text[96];
+      std::snprintf(text, sizeof text, "The assignment fixes %s at %g; yours looks like %.3g. ", what.c_str(),
+                    static_cast<double>(*held), static_cast<double>(*held * factor));
+      out += text;
+    } else {
       out += "The assignment fixes " + what + " in the shader; yours looks " + (factor > 1 ? "larger" : "smaller") +
              ". ";
-      return;
     }
-    char text[96];
-    std::snprintf(text, sizeof text, "The assignment fixes %s at %g; yours looks like %.3g. ", what.c_str(),
-                  static_cast<double>(value->x), static_cast<double>(value->x * factor));
-    out += text;
-  };
-  if (coefficient) fixed(*coefficient, std::string("the ") + spec::term_name(term) + " strength");
+  }
   if (out.empty() && task.interface.constant(Role::light_colour) && !task.lights.empty() &&
       !task.lights.front().lights.empty()) {
     const glm::vec3 c = task.lights.front().lights.front().diffuse;

@@ -89,21 +89,6 @@ glm::vec3& coefficient(spec::Material& m, spec::Term term) {
   }
 }
 
-std::optional<Role> coefficient_role(spec::Term term) {
-  switch (term) {
-    case spec::Term::ambient:
-      return Role::ka;
-    case spec::Term::diffuse:
-      return Role::kd;
-    case spec::Term::specular:
-      return Role::ks;
-    case spec::Term::emission:
-      return Role::ke;
-    case spec::Term::geometry:
-      break;
-  }
-  return std::nullopt;
-}
 
 // Switches a term off: its coefficient and, with a light intensity per term, its intensity on
 // every light.
@@ -134,7 +119,7 @@ void move_close_up(scene::SceneState& state) {
 }  // namespace
 
 bool scalable(const spec::Task& task, spec::Term term) {
-  const std::optional<Role> role = coefficient_role(term);
+  const std::optional<Role> role = spec::coefficient_role(term);
   return role && task.interface.find(*role) != nullptr;
 }
 

@@ -83,13 +83,21 @@ std::string escape_markup(const std::string& raw) {
   return without_c1(out);
 }
 
+namespace {
+
+// Whether a C1 control (U+0080 to U+009F: C2 80 to C2 9F in UTF-8) starts at text[at].
+bool c1_at(const std::string& text, std::size_t at) {
+  return static_cast<unsigned char>(text[at]) == 0xC2 && at + 1 < text.size() &&
+         static_cast<unsigned char>(text[at + 1]) >= 0x80 && static_cast<unsigned char>(text[at + 1]) <= 0x9F;
+}
+
+}  // namespace
+
 std::string without_c1(const std::string& text) {
   std::string out;
   out.reserve(text.size());
   for (std::size_t i = 0; i < text.size(); ++i) {
-    const auto byte = static_cast<unsigned char>(text[i]);
-    if (byte == 0xC2 && i + 1 < text.size() && static_cast<unsigned char>(text[i + 1]) >= 0x80 &&
-        static_cast<unsigned char>(text[i + 1]) <= 0x9F) {
+    if (c1_at(text, i)) {
       out += "\xEF\xBF\xBD";
       ++i;
     } else {
@@ -110,8 +118,7 @@ std::string terminal_text(const std::string& raw) {
     } else if (byte < 0x20 || byte == 0x7F) {
       out += '^';
       out += byte == 0x7F ? '?' : static_cast<char>(byte + 0x40);
-    } else if (byte == 0xC2 && i + 1 < text.size() && static_cast<unsigned char>(text[i + 1]) >= 0x80 &&
-               static_cast<unsigned char>(text[i + 1]) <= 0x9F) {
+    } else if (c1_at(text, i)) {
       char code[8];
       std::snprintf(code, sizeof code, "\\u%04X", static_cast<unsigned>(static_cast<unsigned char>(text[i + 1])));
       out += code;

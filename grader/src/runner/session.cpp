@@ -376,6 +376,8 @@ namespace {
 std::vector<std::size_t> name_unset_uniforms(const spec::Task& task, const std::vector<frontend::UnsetUniform>& unset,
                                              std::vector<Finding>& findings) {
   std::vector<std::size_t> named_at;
+  const auto stays_zero = [](const frontend::UnsetUniform& u) { return u.zero; };
+  const auto zero = std::count_if(unset.begin(), unset.end(), stays_zero);
   for (std::size_t at = 0; at < findings.size(); ++at) {
     Finding& f = findings[at];
     const auto* code = std::get_if<TermFaultCode>(&f.code);
@@ -388,9 +390,7 @@ std::vector<std::size_t> name_unset_uniforms(const spec::Task& task, const std::
       const bool every_term = near->role == spec::Role::light_colour || near->role == spec::Role::object_colour;
       if (every_term || (role.term.has_value() && *role.term == *f.term)) named = &u;
     }
-    const auto zero = std::count_if(unset.begin(), unset.end(), [](const frontend::UnsetUniform& u) { return u.zero; });
-    if (named == nullptr && zero == 1)
-      named = &*std::find_if(unset.begin(), unset.end(), [](const frontend::UnsetUniform& u) { return u.zero; });
+    if (named == nullptr && zero == 1) named = &*std::find_if(unset.begin(), unset.end(), stays_zero);
     if (named == nullptr) continue;
     f.message += " Your shader reads '" + named->name + "', which this task does not declare, so it stays zero" +
                  (named->nearest.empty() ? "." : ": did you mean '" + named->nearest + "'?");

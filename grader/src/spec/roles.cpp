@@ -73,6 +73,22 @@ bool Interface::shared_light_colour() const {
   return find(Role::light_colour) != nullptr || constant(Role::light_colour);
 }
 
+std::optional<Role> coefficient_role(Term term) {
+  switch (term) {
+    case Term::ambient:
+      return Role::ka;
+    case Term::diffuse:
+      return Role::kd;
+    case Term::specular:
+      return Role::ks;
+    case Term::emission:
+      return Role::ke;
+    case Term::geometry:
+      break;
+  }
+  return std::nullopt;
+}
+
 std::optional<glm::vec3> material_value(const Material& m, Role role) {
   switch (role) {
     case Role::ka:
