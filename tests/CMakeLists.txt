@@ -10,6 +10,18 @@ target_compile_definitions(grader_tests PRIVATE
   CMAKE_COMMAND="${CMAKE_COMMAND}")
 add_dependencies(grader_tests grader)
 set_target_properties(grader_tests PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
+# cmark, the reference CommonMark parser (libcmark-dev, `scripts/setup-deps --for-tests`): the
+# hostile-output test renders every Markdown text the grader writes and counts the links, images,
+# headings and raw HTML in it. Without it that one test is skipped and says why.
+# (pkg-config, not cmark's CMake config: that one also demands the `cmark` program.)
+pkg_check_modules(CMARK IMPORTED_TARGET libcmark)
+if(CMARK_FOUND)
+  target_link_libraries(grader_tests PRIVATE PkgConfig::CMARK)
+  target_compile_definitions(grader_tests PRIVATE GRADER_HAVE_CMARK=1)
+else()
+  message(STATUS "libcmark not found: the test that renders Markdown with a CommonMark parser is skipped "
+                 "(scripts/setup-deps --for-tests installs it)")
+endif()
 include(GoogleTest)
 # Labels, so that a part runs alone: `ctest -L unit` (seconds: no process of the grader's
 # own, no class), `-L e2e` (the grader run as a person runs it), `-L browser` (Chromium),

@@ -7,12 +7,16 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <random>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include <gtest/gtest.h>
+#ifdef GRADER_HAVE_CMARK
+#include <cmark.h>
+#endif
 
 #include "report/gradescope.h"
 #include "report/html.h"
@@ -191,6 +195,80 @@ TEST(HostileOutputs, RandomHostileTextStaysInertInEveryOutputFormat) {
   std::ofstream(xml) << junit;
   EXPECT_EQ(std::system(("xmllint --noout --schema " + schema + " " + xml.string() + " 2>&1").c_str()), 0);
   std::filesystem::remove(xml);
+}
+
+#ifdef GRADER_HAVE_CMARK
+// How many nodes of each kind a CommonMark parser finds in `markdown`, but for plain text and soft
+// line breaks (those carry the student's words; every other node is structure).
+std::map<std::string, int> structure(const std::string& markdown) {
+  std::map<std::string, int> kinds;
+  cmark_node* document = cmark_parse_document(markdown.data(), markdown.size(), CMARK_OPT_DEFAULT);
+  cmark_iter* walk = cmark_iter_new(document);
+  for (cmark_event_type event; (event = cmark_iter_next(walk)) != CMARK_EVENT_DONE;) {
+    if (event != CMARK_EVENT_ENTER) continue;
+    cmark_node* node = cmark_iter_get_node(walk);
+    const cmark_node_type type = cmark_node_get_type(node);
+    if (type == CMARK_NODE_TEXT || type == CMARK_NODE_SOFTBREAK) continue;
+    ++kinds[cmark_node_get_type_string(node)];
+  }
+  cmark_iter_free(walk);
+  cmark_node_free(document);
+  return kinds;
+}
+
+std::string listed(const std::map<std::string, int>& kinds) {
+  std::string out;
+  for (const auto& [kind, n] : kinds) out += kind + " " + std::to_string(n) + ", ";
+  return out;
+}
+#endif
+
+// Every Markdown text the grader writes for Gradescope (the overall output and each test's), read
+// by cmark, the reference CommonMark parser: the same headings, links, images, raw HTML, code
+// blocks, lists and emphasis as for a harmless name, whatever the student's text holds.
+TEST(HostileOutputs, MarkdownParsedByCommonMarkHasOnlyTheGradersStructure) {
+#ifndef GRADER_HAVE_CMARK
+  GTEST_SKIP() << "libcmark is not installed (scripts/setup-deps --for-tests): the CommonMark check is left out";
+#else
+  auto texts = [](const Report& r) {
+    const nlohmann::json results = gradescope_results(r);
+    std::vector<std::string> out = {results["output"].get<std::string>()};
+    for (const nlohmann::json& test : results["tests"]) out.push_back(test["output"].get<std::string>());
+    return out;
+  };
+  // A harmless report with a scored term, so that the tests' outputs are there too.
+  auto with_term = [](Report r) {
+    r.verdict = Verdict::fail;
+    r.diagnostics.front().severity = Severity::warning;
+    TermReport term;
+    term.term = spec::Term::diffuse;
+    term.status = TermStatus::wrong;
+    term.weight = 1;
+    r.terms.push_back(term);
+    r.findings.front().term = spec::Term::diffuse;
+    return r;
+  };
+  const std::vector<std::string> plain = texts(with_term(report_with("alice")));
+  std::vector<std::map<std::string, int>> expected;
+  for (const std::string& markdown : plain) expected.push_back(structure(markdown));
+  // What the grader writes: its verdict in bold, the compiler's messages in one code block, a
+  // list of findings (cmark names the nodes: "strong", "code_block", "list", "item").
+  EXPECT_EQ(expected.front().count("strong"), 1u) << listed(expected.front());
+  EXPECT_EQ(expected.front().count("code_block"), 1u) << listed(expected.front());
+  ASSERT_EQ(plain.size(), 2u);
+  EXPECT_EQ(expected.back().count("item"), 1u) << listed(expected.back());
+  for (const char* foreign : {"heading", "link", "image", "html_block", "html_inline"})
+    for (const auto& kinds : expected) EXPECT_EQ(kinds.count(foreign), 0u) << foreign;
+  std::mt19937 random(20261225);
+  for (int round = 0; round < 300; ++round) {
+    const std::string text = hostile(random);
+    SCOPED_TRACE(shown(text));
+    const std::vector<std::string> markdown = texts(with_term(report_with(text)));
+    ASSERT_EQ(markdown.size(), expected.size());
+    for (std::size_t i = 0; i < markdown.size(); ++i)
+      EXPECT_EQ(listed(structure(markdown[i])), listed(expected[i])) << shown(markdown[i]);
+  }
+#endif
 }
 
 }  // namespace
