@@ -28,7 +28,7 @@ include(GoogleTest)
 # `-L slow` (the ones that take longest); `-LE slow` leaves those out. `-L` takes a regular
 # expression, so one label each serves: e2e-slow is e2e and slow (a list of labels does not
 # pass through gtest_discover_tests' PROPERTIES).
-set(GRADER_E2E_SLOW "CliTest.*:GradeTest.*:GradeClass.*:EveryTask/SoftpipeTest.*:TermScaling.*:Mutate.*:FeaturedSetup.*:BasePass.*")
+set(GRADER_E2E_SLOW "CliTest.*:GradeTest.*:GradeClass.*:EveryTask/SoftpipeTest.*:TermScaling.*:Mutate.*:FeaturedSetup.*:BasePass.*:Shipped/BasePassTask.*")
 set(GRADER_E2E_FAST "Submissions/SampleTest.*:SampleCorpus.*:Courses.*:Install.*:FrameworkCopy.*:FrameworkStudent.*")
 set(GRADER_BROWSER "BrowserTest.*")
 set(GRADER_BENCH "BenchTest.*")

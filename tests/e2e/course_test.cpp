@@ -272,6 +272,52 @@ TEST_F(FrameworkCopy, VerifySaysWhatToChangeWhenTheCoverageDiffers) {
       << r.output;
 }
 
+// The slides' shader verbatim: both strengths held in it (ambient 0.1, specular 0.5), so no
+// uniform switches off the ambient, diffuse or specular term. The grader splits their render by
+// moving the light and the eye (docs/judging.md section 13): verify holds each part to the CPU
+// oracle's term, the reference passes, and a strength changed in a copy is that term wrong alone.
+TEST_F(FrameworkCopy, TheSlidesShaderWithBothStrengthsHeldIsVerifiedAndGradedTermByTerm) {
+  text_ = replaced(text_, "constants = [\"kd\"]", "constants = [\"kd\", \"ka\", \"ks\"]");
+  text_ = replaced(text_, "\"uAmbientStrength\", \"uSpecularStrength\", ", "");
+  text_ = replaced(text_, "ka              = \"uAmbientStrength\"", "");
+  text_ = replaced(text_, "ks              = \"uSpecularStrength\"", "");
+  for (const std::string from : {"ka = 0.3,", "ka = 0.15,", "ks = 0.25,", "ks = 0.6,"})
+    while (text_.find(from) != std::string::npos)
+      text_ = replaced(text_, from, from.substr(0, 5) + (from[1] == 'a' ? "0.1," : "0.5,"));
+  const fs::path frag_file = dir_ / "reference" / "framework_frag.glsl";
+  std::ifstream in(frag_file);
+  std::string frag((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  in.close();
+  frag = replaced(frag, "uniform float uAmbientStrength;", "const float uAmbientStrength = 0.1;");
+  frag = replaced(frag, "uniform float uSpecularStrength;", "const float uSpecularStrength = 0.5;");
+  std::ofstream(frag_file) << frag;
+  const CommandResult verified = verify();
+  EXPECT_EQ(verified.exit_code, 0) << verified.output;
+  // Every part of every setup against the oracle's term alone.
+  EXPECT_NE(verified.output.find("ok    dull-sphere/behind             specular"), std::string::npos) << verified.output;
+  EXPECT_NE(verified.output.find("31 passed, 0 failed"), std::string::npos) << verified.output;
+  // A copy of the reference as a student hands it in, with one change, and its terms' statuses.
+  auto graded = [&](const std::string& from, const std::string& to) {
+    const fs::path student = dir_ / ("student-" + std::to_string(from.size() + to.size()));
+    fs::create_directories(student);
+    fs::copy(dir_ / "reference" / "framework_vert.glsl", student / "framework_vert.glsl");
+    std::ofstream(student / "framework_frag.glsl") << (from.empty() ? frag : replaced(frag, from, to));
+    const CommandResult r = run_grader("check " + (dir_ / "task").string() + " " + student.string() + " --json " +
+                                       (student / "report.json").string() + " --no-cache");
+    std::string out = std::to_string(r.exit_code);
+    const nlohmann::json report = read_json(student / "report.json");
+    for (const auto& [term, t] : report["terms"].items()) out += " " + term + "=" + t["status"].get<std::string>();
+    return out;
+  };
+  EXPECT_EQ(graded("", ""), "0 ambient=ok diffuse=ok geometry=ok specular=ok");
+  EXPECT_EQ(graded("const float uAmbientStrength = 0.1;", "const float uAmbientStrength = 0.3;"),
+            "1 ambient=wrong diffuse=ok geometry=ok specular=ok");
+  EXPECT_EQ(graded("const float uSpecularStrength = 0.5;", "const float uSpecularStrength = 0.2;"),
+            "1 ambient=ok diffuse=ok geometry=ok specular=wrong");
+  EXPECT_EQ(graded("float diff = max(dot(norm, lightDir), 0.0);", "float diff = 0.8 * max(dot(norm, lightDir), 0.0);"),
+            "1 ambient=ok diffuse=wrong geometry=ok specular=ok");
+}
+
 TEST_F(FrameworkCopy, VerifySaysTheReferenceReadsAUniformTheTaskNeverSets) {
   std::ifstream in(dir_ / "reference" / "framework_frag.glsl");
   std::string frag((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <string>
 
+#include <glm/geometric.hpp>
 #include <gtest/gtest.h>
 
 #include "grader/problem.h"
@@ -45,6 +46,18 @@ class CourseStyle : public ::testing::Test {
     const auto at = text.find(from);
     ASSERT_NE(at, std::string::npos) << from;
     text.replace(at, from.size(), to);
+  }
+  // A framework task's text with the ambient strength held in the shader as the slides hold it:
+  // a constant (0.1 in every scene) instead of the uniform `ka_line` binds.
+  std::string with_ambient_held(const std::string& task, const std::string& constants, const std::string& ka_line) {
+    std::string text = task_text(task);
+    replace(text, "constants = [" + constants + "]", "constants = [" + constants + ", \"ka\"]");
+    replace(text, ka_line, "");
+    const auto at = text.find("\"uAmbientStrength\",");
+    if (at != std::string::npos) text.erase(at, text.find('"', at + 1) + 2 - at);
+    for (const char* ka : {"ka = 0.3,", "ka = 0.15,"})
+      while (text.find(ka) != std::string::npos) replace(text, ka, "ka = 0.1,");
+    return text;
   }
   static int line_of(const std::string& text, const std::string& needle) {
     const auto at = text.find(needle);
@@ -120,13 +133,50 @@ TEST_F(CourseStyle, ARoleTheModelNeedsIsAUniformOrAConstant) {
   EXPECT_NE(why.find("[interface] constants"), std::string::npos) << why;
 }
 
-TEST_F(CourseStyle, TwoTermsNoUniformSwitchesOffAreRefused) {
-  std::string text = task_text("framework-phong");
-  replace(text, "constants = [\"kd\"]", "constants = [\"kd\", \"ka\"]");
-  replace(text, "ka              = \"uAmbientStrength\"", "");
-  replace(text, "\"uAmbientStrength\", ", "");
-  const std::string why = problem(text);
-  EXPECT_NE(why.find("no uniform switches off the ambient or the diffuse term"), std::string::npos) << why;
+// The slides hold the ambient strength in the shader as well: two terms no uniform switches off,
+// told apart by moving the light (docs/judging.md section 13).
+TEST_F(CourseStyle, TwoHeldTermsAreToldApartByMovingTheLight) {
+  Result<Task> task = load(with_ambient_held("framework-phong", "\"kd\"", "ka              = \"uAmbientStrength\""));
+  ASSERT_TRUE(task.has_value()) << format_problem(task.error());
+  EXPECT_EQ(unswitched_terms(*task), (std::vector<Term>{Term::ambient, Term::diffuse}));
+  EXPECT_EQ(unswitched_term(*task), Term::diffuse);  // what is left of their render
+  const std::optional<plan::Pass> held = plan::held_pass(*task);
+  ASSERT_TRUE(held.has_value());
+  EXPECT_EQ(held->name, "held");
+  // The specular render is judged less the held render; the ambient and diffuse renders are
+  // parts of it, the ambient one keeping the light no uniform controls.
+  EXPECT_EQ(plan::base_pass(*task, plan::isolated_pass(Term::specular))->name, "held");
+  EXPECT_FALSE(plan::base_pass(*task, plan::isolated_pass(Term::ambient)));
+  EXPECT_EQ(plan::held_parts(*task, plan::isolated_pass(Term::ambient)), std::vector<Term>{Term::ambient});
+  EXPECT_EQ(plan::held_parts(*task, plan::pair_pass(Term::diffuse, Term::specular)), std::vector<Term>{Term::diffuse});
+  EXPECT_TRUE(plan::held_parts(*task, plan::pair_pass(Term::ambient, Term::diffuse)).empty());  // the held render
+  EXPECT_TRUE(plan::keeps_dark_light(*task, plan::isolated_pass(Term::ambient)));
+  EXPECT_FALSE(plan::keeps_dark_light(*task, plan::isolated_pass(Term::diffuse)));
+  EXPECT_FALSE(plan::keeps_dark_light(*task, plan::isolated_pass(Term::specular)));
+  // Eight light probes, each across the view; five eye probes that keep every point's pixel.
+  const plan::Setup setup = plan::setups(*task, 32, 32).front();
+  const std::vector<scene::SceneState> lights = plan::light_probes(setup.state);
+  ASSERT_EQ(lights.size(), 8u);
+  const glm::vec3 to_eye = glm::normalize(-glm::vec3(setup.state.model_view[3]));
+  for (const scene::SceneState& probe : lights)
+    EXPECT_NEAR(glm::dot(probe.lights.front().direction, to_eye), 0.0f, 1e-5f);
+  const std::vector<scene::SceneState> eyes = plan::view_probes(setup.state);
+  ASSERT_EQ(eyes.size(), 5u);
+  const glm::vec4 point(0.3f, -0.2f, 0.5f, 1.0f);
+  const glm::vec4 clip = setup.state.projection * setup.state.model_view * point;
+  for (const scene::SceneState& probe : eyes) {
+    const glm::vec4 moved = probe.projection * probe.model_view * point;
+    for (int c = 0; c < 4; ++c) EXPECT_NEAR(moved[c], clip[c], 1e-4f);
+    EXPECT_GT(glm::length(glm::vec3(probe.model_view * point) - glm::vec3(setup.state.model_view * point)), 1.0f);
+  }
+}
+
+TEST_F(CourseStyle, HeldTermsThatCannotBeToldApartAreRefused) {
+  // A headlight cannot be moved, so a held ambient strength cannot be taken out of the render.
+  const std::string why = problem(
+      with_ambient_held("framework-headlight", "\"kd\", \"light_colour\"", "ka            = \"uAmbientStrength\""));
+  EXPECT_NE(why.find("no uniform switches off the ambient and the diffuse terms"), std::string::npos) << why;
+  EXPECT_NE(why.find("is a headlight, which cannot be moved to take out the ambient term"), std::string::npos) << why;
 }
 
 TEST_F(CourseStyle, AConstantHasOneValueInEveryScene) {

@@ -300,10 +300,10 @@ struct Task {
   std::vector<LightSetup> lights;
   std::vector<Scene> scenes;
   std::vector<Mistake> mistakes;  // sorted by name
-  // Judge this term as one that no uniform switches off although one does (unswitched_term): its
-  // switches stay on, and the other terms are judged less its render. Never read from a task
-  // file; for measuring that the two ways of judging agree (tests/e2e/base_pass_test.cpp).
-  std::optional<Term> judge_as_unswitched;
+  // Judge these terms as ones that no uniform switches off although one does (unswitched_terms):
+  // their switches stay on, and the terms are told apart as the lecture's style needs. Never
+  // read from a task file; for measuring that the ways of judging agree (tests/e2e/base_pass_test.cpp).
+  std::vector<Term> judge_as_unswitched;
 
   const JudgedTerm* judged(Term term) const;
   const LightSetup* light(const std::string& light_name) const;
@@ -320,11 +320,22 @@ std::optional<glm::vec3> light_value(const Light& light, Role role);
 // value of it is not grey; "" when every value is.
 std::string colour_problem(const Task& task, Role role);
 
-// The judged lighting term that no uniform switches off, if any: its coefficient is a constant of
-// the shader (the lecture's diffuse term, which has no strength of its own) and one light colour
-// lights every term. It is in every render but the dark one; the other terms' renders are
-// judged less the render of it alone (docs/judging.md section 13). A task has at most one.
+// The judged lighting terms that no uniform switches off, in enum order: each one's coefficient
+// is a constant of the shader (the lecture's diffuse term, which has no strength of its own; the
+// slides' `float ambientStrength = 0.1;`) and one light colour lights every term. They are in
+// every render but the dark one; the other terms' renders are judged less the render of them
+// together, and that render is split into its terms by moving the light and the eye
+// (docs/judging.md section 13).
+std::vector<Term> unswitched_terms(const Task& task);
+// Of those, the one left when the others are taken out of their render: the only one, or the
+// diffuse term among several (the light-independent part and the highlight are what moving the
+// light and the eye take out), or the first. Where a strength the task switches is held in the
+// shader, its light shows in this term's render.
 std::optional<Term> unswitched_term(const Task& task);
+// Why the terms no uniform switches off cannot be told apart in this task: "" when they can
+// (none or one; several, when the light can be moved for a light-independent one and the eye
+// for the highlight).
+std::string unswitched_problem(const Task& task);
 
 // A setup in plain words, from the task file's descriptions: "a rotated sphere; light: from
 // exactly behind the object, toward the camera". Empty when the task file describes neither.

@@ -43,6 +43,14 @@ struct Image {
       covered[i] = covered[i] && other.covered[i] ? 1 : 0;
     }
   }
+  // Adds another render of the same size, channel by channel; a pixel covered by either stays so.
+  void add(const Image& other) {
+    if (other.pixel_count() != pixel_count()) return;
+    for (std::size_t i = 0; i < covered.size(); ++i) {
+      for (std::size_t c = 0; c < 3; ++c) rgba[i * 4 + c] += other.rgba[i * 4 + c];
+      covered[i] = covered[i] || other.covered[i] ? 1 : 0;
+    }
+  }
 };
 
 }  // namespace grader

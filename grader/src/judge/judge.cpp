@@ -60,12 +60,12 @@ SetupJudgement judge_setup(const spec::Task& task, const SetupRenders& renders,
   const PassRender* base = out.uncontrolled_light ? &dark : nullptr;
 
   // 3. Each term alone, leaving out the shared NaN not blamed on it.
-  // A render judged less the unswitched term's (plan::base_pass) has the dark light taken away
-  // already.
+  // A render judged less the held render (plan::base_pass) has the dark light taken away already
+  // (plan::keeps_dark_light).
   const std::vector<bool> blamed = nan_blame ? *nan_blame : blame_shared_nan(task, {renders});
   for (std::size_t t = 0; t < terms.size(); ++t) {
     const PassRender& render = *renders.find(spec::term_name(terms[t]));
-    out.terms.push_back(judge_term(task, terms[t], render, plan::base_pass(task, render.pass) ? nullptr : base,
+    out.terms.push_back(judge_term(task, terms[t], render, plan::keeps_dark_light(task, render.pass) ? base : nullptr,
                                    blamed[t] ? nullptr : &shared));
   }
   // A term held in the shader shows in the render of the term that no uniform switches off.

@@ -380,8 +380,8 @@ bool blame_hidden_terms_with_pairs(const spec::Task& task, const SetupRenders& r
         wanted.push_back(std::move(pair));
         continue;
       }
-      // A pair judged less the unswitched term (plan::base_pass) has the dark light taken away.
-      const Comparison c = judge_full_picture(task, *render, plan::base_pass(task, pair) ? nullptr : base);
+      // A pair judged less the held render (plan::base_pass) has the dark light taken away.
+      const Comparison c = judge_full_picture(task, *render, plan::keeps_dark_light(task, pair) ? base : nullptr);
       if (!fails(c, task.tolerance)) continue;
       explained = true;
       if (!blame_hidden_negative(task, renders, terms[a], terms[b], c, checks))

@@ -33,12 +33,55 @@ Pass pair_pass(spec::Term first, spec::Term second) {
 
 Pass dark_pass() { return {PassKind::dark, {}, "dark"}; }
 
+std::optional<Pass> held_pass(const spec::Task& task) {
+  const std::vector<spec::Term> held = spec::unswitched_terms(task);
+  if (held.empty()) return std::nullopt;
+  if (held.size() == 1) return isolated_pass(held.front());
+  return Pass{PassKind::held, held, "held"};
+}
+
+namespace {
+
+bool contains(const std::vector<spec::Term>& terms, spec::Term term) {
+  return std::find(terms.begin(), terms.end(), term) != terms.end();
+}
+
+bool judged_from_held(const Pass& pass, const std::vector<spec::Term>& held) {
+  if (held.empty() || (pass.kind != PassKind::isolated && pass.kind != PassKind::pair)) return false;
+  // A pass that holds every held term is judged as its render is.
+  return !std::all_of(held.begin(), held.end(), [&](spec::Term t) { return contains(pass.terms, t); });
+}
+
+}  // namespace
+
 std::optional<Pass> base_pass(const spec::Task& task, const Pass& pass) {
-  if (pass.kind != PassKind::isolated && pass.kind != PassKind::pair) return std::nullopt;
-  const std::optional<spec::Term> unswitched = spec::unswitched_term(task);
-  if (!unswitched || std::find(pass.terms.begin(), pass.terms.end(), *unswitched) != pass.terms.end())
+  const std::vector<spec::Term> held = spec::unswitched_terms(task);
+  if (!judged_from_held(pass, held)) return std::nullopt;
+  // Nothing but held terms: made of the held render's parts alone.
+  if (std::all_of(pass.terms.begin(), pass.terms.end(), [&](spec::Term t) { return contains(held, t); }))
     return std::nullopt;
-  return isolated_pass(*unswitched);
+  return held_pass(task);
+}
+
+std::vector<spec::Term> held_parts(const spec::Task& task, const Pass& pass) {
+  const std::vector<spec::Term> held = spec::unswitched_terms(task);
+  std::vector<spec::Term> out;
+  if (!judged_from_held(pass, held)) return out;
+  for (spec::Term term : pass.terms)
+    if (contains(held, term)) out.push_back(term);
+  return out;
+}
+
+bool keeps_dark_light(const spec::Task& task, const Pass& pass) {
+  const std::vector<spec::Term> held = spec::unswitched_terms(task);
+  if (!judged_from_held(pass, held)) return true;
+  // The part that is not a difference of two renders: the light-independent term, or else the
+  // diffuse one (spec::unswitched_term), or else the first.
+  std::optional<spec::Term> root;
+  for (spec::Term t : {spec::Term::ambient, spec::Term::emission})
+    if (contains(held, t)) root = t;
+  if (!root) root = spec::unswitched_term(task);
+  return contains(pass.terms, *root);
 }
 
 Pass close_up_pass() {
@@ -129,11 +172,11 @@ scene::SceneState pass_state(const spec::Task& task, const Setup& setup, const P
   if (pass.kind == PassKind::close_up) move_close_up(state);
   // A term no uniform switches off stays in every render but the dark one, where the object's
   // and the lights' colours go dark instead.
-  const std::optional<spec::Term> unswitched = spec::unswitched_term(task);
+  const std::vector<spec::Term> unswitched = spec::unswitched_terms(task);
   for (spec::Term term : spec::kLightingTerms)
-    if (std::find(pass.terms.begin(), pass.terms.end(), term) == pass.terms.end() && term != unswitched)
+    if (!contains(pass.terms, term) && !contains(unswitched, term))
       switch_off(state, term, task.interface.shared_light_colour());
-  if (pass.kind == PassKind::dark && unswitched) {
+  if (pass.kind == PassKind::dark && !unswitched.empty()) {
     state.material.colour = glm::vec3(0.0f);
     for (scene::LightState& light : state.lights) light.ambient = light.diffuse = light.specular = glm::vec3(0.0f);
   }
@@ -246,6 +289,81 @@ UniformSet bind(const spec::Interface& interface, const scene::SceneState& state
 UniformSet pass_uniforms(const spec::Task& task, const Setup& setup, const Pass& pass,
                          const std::optional<TermScale>& scale) {
   return bind(task.interface, pass_state(task, setup, pass, scale));
+}
+
+scene::SceneState with_terms(const spec::Task& task, const scene::SceneState& state,
+                             const std::vector<spec::Term>& terms) {
+  scene::SceneState out = state;
+  for (spec::Term term : spec::kLightingTerms)
+    if (!contains(terms, term)) switch_off(out, term, task.interface.shared_light_colour());
+  return out;
+}
+
+namespace {
+
+// The object's centre in the lighting space, and the unit vector from it to the eye.
+std::pair<glm::vec3, glm::vec3> centre_and_eye(const scene::SceneState& state) {
+  const bool in_view = state.space == spec::Space::view;
+  const glm::vec3 centre = glm::vec3(in_view ? state.model_view[3] : state.model[3]);
+  const glm::vec3 to_eye = state.camera_position - centre;
+  const float length = glm::length(to_eye);
+  return {centre, length > 0 ? to_eye / length : glm::vec3(0, 0, 1)};
+}
+
+// Two unit axes perpendicular to unit `n`, the first as near the lighting space's x as can be.
+std::pair<glm::vec3, glm::vec3> across(const glm::vec3& n) {
+  const glm::vec3 helper = std::abs(n.y) < 0.9f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0);
+  const glm::vec3 a = glm::normalize(glm::cross(helper, n));
+  return {a, glm::cross(n, a)};
+}
+
+}  // namespace
+
+std::vector<scene::SceneState> light_probes(const scene::SceneState& state) {
+  const auto [centre, to_eye] = centre_and_eye(state);
+  const auto [a, b] = across(to_eye);
+  std::vector<scene::SceneState> out;
+  for (int k = 0; k < 8; ++k) {
+    const float angle = glm::radians(45.0f * static_cast<float>(k));
+    const glm::vec3 toward = std::cos(angle) * a + std::sin(angle) * b;
+    scene::SceneState probe = state;
+    for (scene::LightState& light : probe.lights) {
+      if (light.kind == spec::LightKind::directional) {
+        light.direction = -toward;  // the way the light travels
+      } else {
+        // Farther than the light was, so that its direction changes little across the object.
+        const float distance = std::max(4.0f * glm::length(light.position - centre), 4.0f);
+        light.position = centre + distance * toward;
+        if (light.kind == spec::LightKind::spot) light.direction = -toward;
+      }
+    }
+    out.push_back(std::move(probe));
+  }
+  return out;
+}
+
+std::vector<scene::SceneState> view_probes(const scene::SceneState& state) {
+  const auto [centre, to_eye] = centre_and_eye(state);
+  const auto [a, b] = across(to_eye);
+  const float distance = std::max(glm::length(state.camera_position - centre), 1.0f);
+  std::vector<scene::SceneState> out;
+  for (const glm::vec3& side : {a, -a, b, -b, -to_eye}) {
+    scene::SceneState probe = state;
+    const glm::vec3 eye = centre + distance * side;  // where the eye goes
+    if (state.space == spec::Space::view) {
+      // Everything moves by -eye, so the eye is at the origin again; the projection moves it back.
+      const glm::mat4 move = glm::translate(glm::mat4(1.0f), -eye);
+      probe.model_view = move * state.model_view;
+      probe.view = move * state.view;
+      probe.projection = state.projection * glm::translate(glm::mat4(1.0f), eye);
+      for (scene::LightState& light : probe.lights)
+        if (light.kind != spec::LightKind::directional) light.position -= eye;
+    } else {
+      probe.camera_position = eye;
+    }
+    out.push_back(std::move(probe));
+  }
+  return out;
 }
 
 namespace {

@@ -23,6 +23,8 @@ enum class PassKind {
   dark,      // every term off: what remains is light that no uniform controls
   close_up,  // every term on, the object shrunk into the cube in front of the camera that the
              // clip volume is without a projection: drawn only for a diagnosis (close_up_pass)
+  held,      // the terms no uniform switches off, together (held_pass): the base of the others
+             // when there are several; never judged itself
 };
 
 struct Pass {
@@ -51,11 +53,41 @@ Pass dark_pass();
 // in every scene; never part of a verdict.
 Pass close_up_pass();
 
-// The render a pass is judged less, when the task has a term that no uniform switches off
-// (spec::unswitched_term): that term is in every isolated and pair render, so each is judged as
-// its render less the render of that term alone (docs/judging.md section 13). None for the full,
-// dark and close-up passes, for that term's own pass, and for a task without such a term.
+// The render of the terms no uniform switches off (spec::unswitched_terms), every other term off:
+// that term's isolated pass when there is one, a pass of kind held ("held") when there are
+// several; none when every term is switched.
+std::optional<Pass> held_pass(const spec::Task& task);
+// The render a pass is judged less, when the task has terms that no uniform switches off: they
+// are in every isolated and pair render, so each is judged as its render less theirs
+// (docs/judging.md section 13), with the parts of that render that are its own terms added back
+// (held_parts). None for the full, dark and close-up passes, for a pass that holds every such
+// term, for one that holds nothing else, and for a task without such a term.
 std::optional<Pass> base_pass(const spec::Task& task, const Pass& pass);
+// The terms of an isolated or pair pass that no uniform switches off, when its judged render is
+// made of parts of the held render: that render split into its terms by moving the light (a term
+// that does not change with it: ambient, emission) and the eye (the highlight). Empty when the
+// pass's own render holds them as they are (it holds every such term, or there are none).
+std::vector<spec::Term> held_parts(const spec::Task& task, const Pass& pass);
+// Whether the judged render of a pass still holds the light that no uniform controls (what the
+// dark pass shows): every render but one judged less the held render, unless the held part it
+// adds back is the one that keeps it (the light-independent term, or else the diffuse one).
+bool keeps_dark_light(const spec::Task& task, const Pass& pass);
+
+// The setup's state with the lights moved where the diffuse and specular terms are dark for part
+// of the object: every light turned to shine across the view, from eight sides 45 degrees apart
+// (perpendicular to the direction from the object to the eye), a point or spot light four times
+// as far as it was (at least 4). At every pixel about half of them leave only the terms that do not change with the light.
+std::vector<scene::SceneState> light_probes(const scene::SceneState& state);
+// The setup's state with the eye moved, the picture kept: from five places around the object
+// (four sides, and behind it), the view space translated and the projection undoing it (in world
+// space, the camera position moved), the lights moved with the object. Every point keeps its
+// pixel, normal and light; only the view vector changes, so the terms that do not depend on the
+// view stay as they were while at every pixel one of them has no highlight.
+std::vector<scene::SceneState> view_probes(const scene::SceneState& state);
+// `state` with every lighting term not in `terms` switched off, whatever the task's switches
+// (for the CPU oracle, which can switch any term).
+scene::SceneState with_terms(const spec::Task& task, const scene::SceneState& state,
+                             const std::vector<spec::Term>& terms);
 
 // The passes every setup renders up front: full, dark, and one isolated pass per judged
 // lighting term. Pairs are rendered only when the judge asks for them.

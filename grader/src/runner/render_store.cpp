@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 
 #include "core/stage_times.h"
+#include "oracle/oracle.h"
 #include "runner/submission_files.h"
 #include "scene/mesh.h"
 
@@ -57,6 +59,8 @@ Result<void> RenderStore::load_meshes() {
       }
       found = meshes.emplace(key, engine_.upload_mesh(*mesh)).first;
       mesh_hash_[found->second] = CacheKey().add(*mesh).hex();
+      // The oracle picks the probes' pixels when several terms are held in the shader.
+      if (spec::unswitched_terms(task_).size() >= 2) cpu_meshes_.emplace(found->second, std::move(*mesh));
     }
     setup_mesh_.push_back(found->second);
   }
@@ -107,19 +111,160 @@ const Image& RenderStore::reference_render(std::size_t setup, const plan::Pass& 
   const auto key = std::make_pair(setup, pass.name);
   auto found = reference_cache_.find(key);
   if (found != reference_cache_.end()) return found->second;
-  Image image = render_ours(reference_program_, reference_sources_, setup,
-                            plan::pass_uniforms(task_, setups_[setup], pass));
-  if (const std::optional<plan::Pass> base = plan::base_pass(task_, pass)) {
-    // Where the render is above 1 before its base is taken away, a shader that clamps its
-    // output (as a display does) gives less: that much is allowed (sensitivity()).
-    std::vector<float> over(image.pixel_count(), 0.0f);
-    for (std::size_t i = 0; i < over.size(); ++i)
-      for (std::size_t c = 0; c < 3; ++c)
-        if (std::isfinite(image.rgba[i * 4 + c])) over[i] = std::max(over[i], image.rgba[i * 4 + c] - 1.0f);
-    overshoot_[key] = std::move(over);
-    image.subtract(reference_render(setup, *base));
+  const std::optional<plan::Pass> base = plan::base_pass(task_, pass);
+  const std::vector<spec::Term> parts = plan::held_parts(task_, pass);
+  if (!base && parts.empty()) {
+    Image image = render_ours(reference_program_, reference_sources_, setup,
+                              plan::pass_uniforms(task_, setups_[setup], pass));
+    return reference_cache_.emplace(key, std::move(image)).first->second;
   }
-  return reference_cache_.emplace(key, std::move(image)).first->second;
+  const HeldRenders& held = reference_held(setup);
+  std::optional<Image> drawn;
+  if (base)
+    drawn = render_ours(reference_program_, reference_sources_, setup, plan::pass_uniforms(task_, setups_[setup], pass));
+  // Where the render is above 1 before the held render is taken away, a shader that clamps its
+  // output (as a display does) gives less: that much is allowed (sensitivity()).
+  const Image& whole = drawn ? *drawn : held.held;
+  std::vector<float> over(whole.pixel_count(), 0.0f);
+  for (std::size_t i = 0; i < over.size(); ++i)
+    for (std::size_t c = 0; c < 3; ++c)
+      if (std::isfinite(whole.rgba[i * 4 + c])) over[i] = std::max(over[i], whole.rgba[i * 4 + c] - 1.0f);
+  overshoot_[key] = std::move(over);
+  return reference_cache_.emplace(key, judged_image(pass, drawn ? &*drawn : nullptr, held)).first->second;
+}
+
+const RenderStore::HeldRenders& RenderStore::reference_held(std::size_t setup) {
+  auto held = reference_held_.find(setup);
+  if (held == reference_held_.end()) {
+    const Draw draw = [&](const UniformSet& u) { return render_ours(reference_program_, reference_sources_, setup, u); };
+    held = reference_held_.emplace(setup, held_renders(setup, draw, std::nullopt, nullptr)).first;
+  }
+  return held->second;
+}
+
+const std::vector<std::uint8_t>& RenderStore::dark_probes(std::size_t setup) {
+  if (auto found = dark_probes_.find(setup); found != dark_probes_.end()) return found->second;
+  const plan::Setup& s = setups_[setup];
+  const scene::SceneState held = plan::pass_state(task_, s, *plan::held_pass(task_));
+  const std::vector<scene::SceneState> probes = plan::light_probes(held);
+  const scene::Mesh& mesh = cpu_meshes_.at(setup_mesh_[setup]);
+  std::vector<float> least(static_cast<std::size_t>(s.width) * s.height, std::numeric_limits<float>::infinity());
+  std::vector<std::uint8_t> dark(least.size(), 0), darkest(least.size(), 0);
+  for (std::size_t p = 0; p < probes.size() && p < 8; ++p) {
+    // The terms that change with the light, by the oracle: dark means no diffuse and no highlight.
+    const Image lit = oracle::render(
+        task_, mesh, plan::with_terms(task_, probes[p], {spec::Term::diffuse, spec::Term::specular}), s.width,
+        s.height);
+    for (std::size_t i = 0; i < least.size(); ++i) {
+      const float sum = lit.rgba[i * 4] + lit.rgba[i * 4 + 1] + lit.rgba[i * 4 + 2];
+      if (sum <= kDark) dark[i] = static_cast<std::uint8_t>(dark[i] | (1u << p));
+      if (sum < least[i]) {
+        least[i] = sum;
+        darkest[i] = static_cast<std::uint8_t>(1u << p);
+      }
+    }
+  }
+  for (std::size_t i = 0; i < dark.size(); ++i)
+    if (dark[i] == 0) dark[i] = darkest[i];  // none quite dark (never on the shipped scenes): the least lit
+  return dark_probes_.emplace(setup, std::move(dark)).first->second;
+}
+
+RenderStore::HeldRenders RenderStore::held_renders(std::size_t setup, const Draw& draw,
+                                                   const std::optional<plan::TermScale>& scale,
+                                                   const HeldRenders* reference) {
+  const std::vector<spec::Term> unswitched = spec::unswitched_terms(task_);
+  auto has = [&](spec::Term t) { return std::find(unswitched.begin(), unswitched.end(), t) != unswitched.end(); };
+  const scene::SceneState state = plan::pass_state(task_, setups_[setup], *plan::held_pass(task_), scale);
+  HeldRenders out;
+  out.held = draw(plan::bind(task_.interface, state));
+  if (unswitched.size() < 2) return out;
+  if (has(spec::Term::ambient) || has(spec::Term::emission)) {
+    // Per pixel, the light probes the oracle finds dark there: under each, what is left is the
+    // part that does not change with the light, so they agree; the least of them is taken (a
+    // light-dependent term adds light, if it adds any). A program's difference from the
+    // reference there is the same under each, unless its light-dependent terms are wrong (a
+    // diffuse term below zero, a highlight where the model has none): there the reference's part
+    // stands in for its own, and the error shows in the terms it belongs to.
+    std::vector<Image> drawn;
+    for (const scene::SceneState& probe : plan::light_probes(state)) drawn.push_back(draw(plan::bind(task_.interface, probe)));
+    const std::vector<std::uint8_t>& dark = dark_probes(setup);
+    const spec::Tolerance& tolerance =
+        task_.judged(has(spec::Term::ambient) ? spec::Term::ambient : spec::Term::emission)->tolerance;
+    Image image = out.held;
+    for (std::size_t i = 0; i < image.pixel_count() && i < dark.size(); ++i) {
+      float low[3] = {INFINITY, INFINITY, INFINITY};
+      float change_low[3] = {INFINITY, INFINITY, INFINITY}, change_high[3] = {-INFINITY, -INFINITY, -INFINITY};
+      std::size_t count = 0;
+      for (std::size_t p = 0; p < drawn.size(); ++p) {
+        if ((dark[i] & (1u << p)) == 0 || drawn[p].pixel_count() != image.pixel_count()) continue;
+        ++count;
+        for (std::size_t c = 0; c < 3; ++c) {
+          const float value = drawn[p].rgba[i * 4 + c];
+          low[c] = std::fmin(low[c], value);
+          if (reference == nullptr || p >= reference->light_probes.size()) continue;
+          const float change = value - reference->light_probes[p].rgba[i * 4 + c];
+          change_low[c] = std::fmin(change_low[c], change);
+          change_high[c] = std::fmax(change_high[c], change);
+        }
+      }
+      if (count == 0) continue;
+      // One probe alone cannot show that the part does not change with the light.
+      bool same_change = count >= 2;
+      for (std::size_t c = 0; c < 3; ++c) same_change = same_change && !(change_high[c] - change_low[c] > tolerance.absolute);
+      for (std::size_t c = 0; c < 3; ++c)
+        image.rgba[i * 4 + c] = reference == nullptr || same_change ? low[c] : reference->light_probe->rgba[i * 4 + c];
+    }
+    out.light_probe = std::move(image);
+    if (reference == nullptr) out.light_probes = std::move(drawn);  // for the others' comparison
+  }
+  if (has(spec::Term::specular)) {
+    // Per pixel and channel, the least of the held render and its renders with the eye moved:
+    // a highlight adds light, and every one is dark under one of them, while the other terms
+    // stay as they are (NaN left out: a NaN shows in the held render itself).
+    Image image = out.held;
+    for (const scene::SceneState& probe : plan::view_probes(state)) {
+      const Image moved = draw(plan::bind(task_.interface, probe));
+      if (moved.pixel_count() != image.pixel_count()) continue;
+      for (std::size_t i = 0; i < image.pixel_count(); ++i)
+        for (std::size_t c = 0; c < 3; ++c)
+          image.rgba[i * 4 + c] = std::fmin(image.rgba[i * 4 + c], moved.rgba[i * 4 + c]);
+    }
+    out.view_probe = std::move(image);
+  }
+  return out;
+}
+
+Image RenderStore::held_part(const HeldRenders& held, spec::Term term) const {
+  const std::vector<spec::Term> unswitched = spec::unswitched_terms(task_);
+  if (unswitched.size() < 2) return held.held;
+  switch (term) {
+    case spec::Term::ambient:
+    case spec::Term::emission:
+      return *held.light_probe;  // what does not change with the light
+    case spec::Term::specular: {
+      Image image = held.held;  // less what has no highlight
+      image.subtract(*held.view_probe);
+      return image;
+    }
+    default: {
+      Image image = held.view_probe ? *held.view_probe : held.held;
+      if (held.light_probe) image.subtract(*held.light_probe);
+      return image;
+    }
+  }
+}
+
+Image RenderStore::judged_image(const plan::Pass& pass, const Image* drawn, const HeldRenders& held) const {
+  Image image;
+  if (drawn != nullptr) {
+    image = *drawn;
+    image.subtract(held.held);
+  }
+  for (spec::Term term : plan::held_parts(task_, pass)) {
+    if (image.pixel_count() == 0) image = held_part(held, term);
+    else image.add(held_part(held, term));
+  }
+  return image;
 }
 
 const std::vector<float>& RenderStore::sensitivity(std::size_t setup, const plan::Pass& pass) {
@@ -158,7 +303,11 @@ const std::vector<float>& RenderStore::sensitivity(std::size_t setup, const plan
         for (std::size_t i = 0; i < perturbed.size() && i < base_changes.size(); ++i)
           perturbed[i].subtract(draw(base_changes[i]));
       }
-      if (!perturbed.empty()) result = judge::sensitivity_image(reference_render(setup, pass), perturbed);
+      // A pass made of held parts changes as the held render does: that render is what is perturbed.
+      const bool from_held = !base && !plan::held_parts(task_, pass).empty();
+      if (!perturbed.empty())
+        result = judge::sensitivity_image(from_held ? reference_held(setup).held : reference_render(setup, pass),
+                                          perturbed);
       StageTimer store_timer(&StageTimes::cache);
       cache_.store_floats(cache_key, result);
     }
@@ -204,20 +353,12 @@ const Image* RenderStore::mistake_render(std::size_t mistake, std::size_t setup,
     mistake_order_.splice(mistake_order_.end(), mistake_order_, found->second.second);
     return &found->second.first;
   }
-  // A pass judged less a base: the mistake's base first (a copy: keeping the pass's render below
-  // may drop it from memory).
-  std::optional<Image> base_image;
-  if (const std::optional<plan::Pass> base = plan::base_pass(task_, pass)) {
-    const Image* drawn = mistake_render(mistake, setup, *base);
-    if (drawn == nullptr) return nullptr;
-    base_image = *drawn;
-  }
-  const UniformSet uniforms = plan::pass_uniforms(task_, setups_[setup], pass);
-  const CacheKey cache_key = render_key(entry.sources, setup, uniforms, "image");
-  StageTimer load_timer(&StageTimes::cache);
-  std::optional<Image> image = cache_.load_image(cache_key);
-  load_timer.stop();
-  if (!image || image->width != setups_[setup].width || image->height != setups_[setup].height) {
+  auto draw = [&](const UniformSet& uniforms) -> std::optional<Image> {
+    const CacheKey cache_key = render_key(entry.sources, setup, uniforms, "image");
+    StageTimer load_timer(&StageTimes::cache);
+    std::optional<Image> image = cache_.load_image(cache_key);
+    load_timer.stop();
+    if (image && image->width == setups_[setup].width && image->height == setups_[setup].height) return image;
     if (entry.id < 0 && !entry.build_failed) {
       const std::size_t split = entry.sources.find('\0');
       const engine::ProgramBuild build = engine_.build_program(
@@ -225,15 +366,31 @@ const Image* RenderStore::mistake_render(std::size_t mistake, std::size_t setup,
       entry.id = build.id;
       entry.build_failed = !build.linked;
     }
-    if (entry.build_failed) return nullptr;
+    if (entry.build_failed) return std::nullopt;
     ++renders_;
-    image =
-        engine_.render(entry.id, setup_mesh_[setup], uniforms, setups_[setup].width, setups_[setup].height);
+    image = engine_.render(entry.id, setup_mesh_[setup], uniforms, setups_[setup].width, setups_[setup].height);
     StageTimer store_timer(&StageTimes::cache);
     cache_.store_image(cache_key, *image);
+    return image;
+  };
+  const std::optional<plan::Pass> base = plan::base_pass(task_, pass);
+  if (!base && plan::held_parts(task_, pass).empty()) {
+    std::optional<Image> image = draw(plan::pass_uniforms(task_, setups_[setup], pass));
+    return image ? keep_mistake_render(key, std::move(*image)) : nullptr;
   }
-  if (base_image) image->subtract(*base_image);
-  return keep_mistake_render(key, std::move(*image));
+  // A pass judged from the held render: the mistake's held renders first (from disk, after the
+  // first time; a program that does not build has none).
+  bool built = true;
+  const Draw draw_or_blank = [&](const UniformSet& uniforms) {
+    std::optional<Image> image = draw(uniforms);
+    built = built && image.has_value();
+    return image ? std::move(*image) : Image();
+  };
+  const HeldRenders held = held_renders(setup, draw_or_blank, std::nullopt, &reference_held(setup));
+  std::optional<Image> drawn;
+  if (base && built) drawn = draw(plan::pass_uniforms(task_, setups_[setup], pass));
+  if (!built || (base && !drawn)) return nullptr;
+  return keep_mistake_render(key, judged_image(pass, drawn ? &*drawn : nullptr, held));
 }
 
 const Image* RenderStore::submission_render(std::size_t setup, const plan::Pass& pass) {
@@ -244,25 +401,26 @@ const Image* RenderStore::submission_render(std::size_t setup, const plan::Pass&
 
 Image RenderStore::draw_pass(int program, std::size_t setup, const plan::Pass& pass,
                              const std::optional<plan::TermScale>& scale) {
-  auto draw = [&](const plan::Pass& p) {
+  const Draw draw = [&](const UniformSet& uniforms) {
     ++renders_;
-    return engine_.render(program, setup_mesh_[setup], plan::pass_uniforms(task_, setups_[setup], p, scale),
-                          setups_[setup].width, setups_[setup].height);
+    return engine_.render(program, setup_mesh_[setup], uniforms, setups_[setup].width, setups_[setup].height);
   };
-  // The unswitched term's render is drawn once per submission and setup: it is a pass of its own
-  // and the base of the others (kept until give_back, when the program may be released).
-  const std::optional<spec::Term> unswitched = spec::unswitched_term(task_);
+  // The held renders are drawn once per submission and setup: the held terms' passes are made of
+  // them and the others are judged less them (kept until give_back, when the program may be
+  // released). With one held term its own pass is that render.
+  const std::optional<plan::Pass> held_pass = plan::held_pass(task_);
   const std::optional<plan::Pass> base = plan::base_pass(task_, pass);
-  const bool is_base = unswitched && pass.kind == plan::PassKind::isolated && pass.terms.front() == *unswitched;
-  if (!base && !is_base) return draw(pass);
-  const plan::Pass base_of = base ? *base : pass;
+  const std::vector<spec::Term> parts = plan::held_parts(task_, pass);
+  const bool is_held = held_pass && pass.kind == held_pass->kind && pass.name == held_pass->name;
+  if (!base && parts.empty() && !is_held) return draw(plan::pass_uniforms(task_, setups_[setup], pass, scale));
   const BaseKey key{program, setup, scale ? static_cast<int>(scale->term) : -1, scale ? scale->factor : 1.0f};
   auto kept = submission_bases_.find(key);
-  if (kept == submission_bases_.end()) kept = submission_bases_.emplace(key, draw(base_of)).first;
-  if (is_base) return kept->second;
-  Image image = draw(pass);
-  image.subtract(kept->second);
-  return image;
+  if (kept == submission_bases_.end())
+    kept = submission_bases_.emplace(key, held_renders(setup, draw, scale, &reference_held(setup))).first;
+  if (is_held) return kept->second.held;
+  std::optional<Image> drawn;
+  if (base) drawn = draw(plan::pass_uniforms(task_, setups_[setup], pass, scale));
+  return judged_image(pass, drawn ? &*drawn : nullptr, kept->second);
 }
 
 const Image* RenderStore::keep_mistake_render(const MistakeKey& key, Image image) {

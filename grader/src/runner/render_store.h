@@ -6,6 +6,7 @@
 
 #include <cstddef>
 #include <expected>
+#include <functional>
 #include <list>
 #include <map>
 #include <memory>
@@ -19,6 +20,7 @@
 #include "judge/judge.h"
 #include "plan/plan.h"
 #include "runner/render_cache.h"
+#include "scene/mesh.h"
 
 namespace grader::runner {
 
@@ -81,6 +83,32 @@ class RenderStore final : public judge::MistakeRenders {
   // A submission's render of a pass, less its base (plan::base_pass), drawn now.
   Image draw_pass(int program, std::size_t setup, const plan::Pass& pass,
                   const std::optional<plan::TermScale>& scale);
+  // One program's render of the terms no uniform switches off (plan::held_pass), and with several
+  // such terms what is left of it where the light is moved (plan::light_probes: the part that does
+  // not change with the light) and where the eye is (plan::view_probes: all but the highlight).
+  struct HeldRenders {
+    Image held;
+    std::optional<Image> light_probe, view_probe;
+    std::vector<Image> light_probes;  // the reference's: each light probe's render
+  };
+  using Draw = std::function<Image(const UniformSet&)>;
+  // With `reference` (the reference's own), a pixel where a program's light-independent part is
+  // not the same under every light that leaves it alone takes the reference's part.
+  HeldRenders held_renders(std::size_t setup, const Draw& draw, const std::optional<plan::TermScale>& scale,
+                           const HeldRenders* reference);
+  const HeldRenders& reference_held(std::size_t setup);
+  // The part of the held render that is `term` (docs/judging.md section 13).
+  Image held_part(const HeldRenders& held, spec::Term term) const;
+  // The image a pass is judged on: the program's render of it (`drawn`; none for a pass made of
+  // held parts alone), less the held render, with the held parts of its own terms added back.
+  Image judged_image(const plan::Pass& pass, const Image* drawn, const HeldRenders& held) const;
+  // Per setup and pixel, the light probes (bits) the CPU oracle finds dark there: no diffuse
+  // term and no highlight, below kDark.
+  const std::vector<std::uint8_t>& dark_probes(std::size_t setup);
+  static constexpr float kDark = 1e-4f;
+  std::map<std::size_t, std::vector<std::uint8_t>> dark_probes_;
+  std::map<int, scene::Mesh> cpu_meshes_;  // engine mesh -> the mesh, for the oracle's probe choice
+  std::map<std::size_t, HeldRenders> reference_held_;  // per setup
   // A render of one of the grader's own programs, through the disk cache.
   Image render_ours(int program, const std::string& sources, std::size_t setup, const UniformSet& uniforms);
 
@@ -121,10 +149,10 @@ class RenderStore final : public judge::MistakeRenders {
   const Image* keep_mistake_render(const MistakeKey& key, Image image);
   int submission_program_ = -1;
   Image submission_extra_;  // the last submission_render()
-  // The submission's render of the unswitched term's pass, per program, setup and scale (term,
-  // factor), drawn once for it and the passes judged less it; dropped by give_back().
+  // The submission's held renders, per program, setup and scale (term, factor), drawn once for
+  // the held terms' passes and the passes judged less them; dropped by give_back().
   using BaseKey = std::tuple<int, std::size_t, int, float>;
-  std::map<BaseKey, Image> submission_bases_;
+  std::map<BaseKey, HeldRenders> submission_bases_;
   std::size_t renders_ = 0;
 };
 

@@ -228,12 +228,12 @@ Result<TaskVerification> verify_task(const spec::Task& whole_task, const std::ve
       }
       for (const plan::Pass& pass : plan::standard_passes(task)) {
         const Image& reference = (*session)->reference_render(s, pass);
-        std::optional<Image> expected = oracle::render(
-            task, mesh->second, plan::pass_state(task, setup, pass), setup.width, setup.height);
-        // A pass judged less the unswitched term's render (plan::base_pass): the oracle's too.
-        if (const std::optional<plan::Pass> base = plan::base_pass(task, pass))
-          expected->subtract(oracle::render(task, mesh->second, plan::pass_state(task, setup, *base), setup.width,
-                                            setup.height));
+        // The oracle can switch any term: a pass judged from the held render (plan::base_pass,
+        // held_parts) is, for it, its own terms alone, so the reference's split is checked too.
+        scene::SceneState state = plan::pass_state(task, setup, pass);
+        if (plan::base_pass(task, pass) || !plan::held_parts(task, pass).empty())
+          state = plan::with_terms(task, state, pass.terms);
+        std::optional<Image> expected = oracle::render(task, mesh->second, state, setup.width, setup.height);
         // The same tolerance the grader judges submissions with, sensitivity included.
         const spec::JudgedTerm* judged =
             pass.kind == plan::PassKind::isolated ? task.judged(pass.terms.front()) : nullptr;

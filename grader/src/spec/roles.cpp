@@ -142,8 +142,15 @@ std::string colour_problem(const Task& task, Role role) {
   return "";
 }
 
-std::optional<Term> unswitched_term(const Task& task) {
-  if (task.judge_as_unswitched && task.judged(*task.judge_as_unswitched)) return task.judge_as_unswitched;
+std::vector<Term> unswitched_terms(const Task& task) {
+  std::vector<Term> out;
+  if (!task.judge_as_unswitched.empty()) {
+    for (Term term : kLightingTerms)
+      if (task.judged(term) && std::find(task.judge_as_unswitched.begin(), task.judge_as_unswitched.end(), term) !=
+                                   task.judge_as_unswitched.end())
+        out.push_back(term);
+    return out;
+  }
   const Interface& in = task.interface;
   for (Term term : kLightingTerms) {
     if (!task.judged(term)) continue;
@@ -156,9 +163,54 @@ std::optional<Term> unswitched_term(const Task& task) {
       for (const UniformBinding& b : in.uniforms)
         if (b.role == info.role) switched = true;
     }
-    if (!switched) return term;
+    if (!switched) out.push_back(term);
   }
-  return std::nullopt;
+  return out;
+}
+
+std::optional<Term> unswitched_term(const Task& task) {
+  const std::vector<Term> held = unswitched_terms(task);
+  if (held.empty()) return std::nullopt;
+  if (held.size() >= 2 && std::find(held.begin(), held.end(), Term::diffuse) != held.end()) return Term::diffuse;
+  return held.front();
+}
+
+std::string unswitched_problem(const Task& task) {
+  const std::vector<Term> held = unswitched_terms(task);
+  if (held.size() < 2) return "";
+  auto has = [&](Term t) { return std::find(held.begin(), held.end(), t) != held.end(); };
+  std::string names;
+  for (std::size_t i = 0; i < held.size(); ++i)
+    names += (i == 0 ? "the " : i + 1 == held.size() ? " and the " : ", the ") + std::string(term_name(held[i]));
+  const std::string start = "no uniform switches off " + names +
+                            " terms (their strengths are constants of the shader, and one light colour lights "
+                            "every term): ";
+  const std::string fix = ". Declare the uniform that carries the strength of one of them (ka, kd, ks or ke in "
+                          "[interface.uniforms])";
+  if (has(Term::ambient) && has(Term::emission))
+    return start + "the ambient and the emission terms do not change when the light moves, so nothing tells them "
+                   "apart" + fix;
+  if (has(Term::ambient) || has(Term::emission)) {
+    // Taken out by moving the light where the other terms are dark.
+    if (task.model.headlight) return start + "the headlight cannot be moved to take out the " +
+                                     std::string(has(Term::ambient) ? "ambient" : "emission") + " term" + fix;
+    for (const LightSetup& setup : task.lights) {
+      if (setup.lights.empty())
+        return start + "light setup '" + setup.name + "' has no light to move, to take out the " +
+               (has(Term::ambient) ? "ambient" : "emission") + " term" + fix;
+      for (const Light& light : setup.lights)
+        if (light.kind == LightKind::headlight)
+          return start + "light setup '" + setup.name + "' is a headlight, which cannot be moved to take out the " +
+                 (has(Term::ambient) ? "ambient" : "emission") + " term" + fix;
+    }
+    if (has(Term::ambient) && task.model.ambient_attenuated)
+      return start + "the ambient term is attenuated ([model] ambient_attenuated), so it changes when the light "
+                     "moves" + fix;
+  }
+  if (has(Term::specular) && task.interface.space == Space::world && !task.interface.find(Role::camera_position))
+    return start + "the highlight is taken out by moving the eye, and this task lights in world space without "
+                   "a camera_position uniform" + fix;
+  return "";
 }
 
 const char* fixed_type(const FixedUniform& f) {

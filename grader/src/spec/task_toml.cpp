@@ -565,24 +565,11 @@ Model read_model(const Reader& r, const toml::node& node) {
   return model;
 }
 
-// Every judged lighting term but one must be switched off by a uniform (its coefficient, or its
-// light intensity): two terms in every render could not be told apart (docs/judging.md section 13).
+// The judged lighting terms no uniform switches off must be ones the grader can tell apart: one,
+// or several when the light can be moved for a light-independent one and the eye for the
+// highlight (docs/judging.md section 13).
 void check_switches(const Reader& r, const toml::node& uniforms_node, const Task& task) {
-  std::vector<std::string> unswitched;
-  for (Term term : kLightingTerms) {
-    if (!task.judged(term)) continue;
-    Task one = task;  // the term judged alone: is it switched?
-    one.terms.erase(std::remove_if(one.terms.begin(), one.terms.end(),
-                                   [&](const JudgedTerm& j) { return j.term != term; }),
-                    one.terms.end());
-    if (unswitched_term(one)) unswitched.push_back(term_name(term));
-  }
-  if (unswitched.size() >= 2)
-    r.error(uniforms_node,
-            "no uniform switches off the " + unswitched[0] + " or the " + unswitched[1] +
-                " term (their coefficients are constants of the shader, and one light colour lights every "
-                "term): the grader can tell one such term from the others, not two. Declare the uniform "
-                "that carries the strength of one of them (ka, kd, ks or ke in [interface.uniforms])");
+  if (const std::string problem = unswitched_problem(task); !problem.empty()) r.error(uniforms_node, problem);
 }
 
 // A role the reference holds in its shader has one value, so every scene (for a material's
