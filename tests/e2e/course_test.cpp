@@ -237,6 +237,44 @@ class FrameworkCopy : public ::testing::Test {
     if (at != std::string::npos) t.replace(at, from.size(), to);
     return t;
   }
+  // The slides' way: the reference holds both strengths (ambient 0.1, specular 0.5, the same in
+  // every scene), and the task lists them among its constants.
+  void hold_both_strengths() {
+    text_ = replaced(text_, "constants = [\"kd\"]", "constants = [\"kd\", \"ka\", \"ks\"]");
+    text_ = replaced(text_, "\"uAmbientStrength\", \"uSpecularStrength\", ", "");
+    text_ = replaced(text_, "ka              = \"uAmbientStrength\"", "");
+    text_ = replaced(text_, "ks              = \"uSpecularStrength\"", "");
+    for (const std::string from : {"ka = 0.3,", "ka = 0.15,", "ks = 0.25,", "ks = 0.6,"})
+      while (text_.find(from) != std::string::npos)
+        text_ = replaced(text_, from, from.substr(0, 5) + (from[1] == 'a' ? "0.1," : "0.5,"));
+    const fs::path frag_file = dir_ / "reference" / "framework_frag.glsl";
+    std::ifstream in(frag_file);
+    frag_.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    in.close();
+    frag_ = replaced(frag_, "uniform float uAmbientStrength;", "const float uAmbientStrength = 0.1;");
+    frag_ = replaced(frag_, "uniform float uSpecularStrength;\n", "");
+    frag_ = replaced(frag_, "const float uAmbientStrength = 0.1;", "const float uAmbientStrength = 0.1;\nconst float uSpecularStrength = 0.5;");
+    std::ofstream(frag_file) << frag_;
+  }
+  // A copy of the reference as a student hands it in, with `from` replaced by `to`, checked
+  // against the task as it stands: the exit code and every term's status; the findings as
+  // "code | message" lines into `findings`.
+  std::string graded(const std::string& from, const std::string& to, std::string* findings = nullptr) {
+    std::ofstream(dir_ / "task" / "task.toml") << text_;
+    const fs::path student = dir_ / ("student-" + std::to_string(++students_));
+    fs::create_directories(student);
+    fs::copy(dir_ / "reference" / "framework_vert.glsl", student / "framework_vert.glsl");
+    std::ofstream(student / "framework_frag.glsl") << (from.empty() ? frag_ : replaced(frag_, from, to));
+    const CommandResult r = run_grader("check " + (dir_ / "task").string() + " " + student.string() + " --json " +
+                                       (student / "report.json").string() + " --no-cache");
+    std::string out = std::to_string(r.exit_code);
+    const nlohmann::json report = read_json(student / "report.json");
+    for (const auto& [term, t] : report["terms"].items()) out += " " + term + "=" + t["status"].get<std::string>();
+    if (findings != nullptr)
+      for (const auto& f : report["findings"])
+        *findings += f["code"].get<std::string>() + " | " + f["message"].get<std::string>() + "\n";
+    return out;
+  }
   CommandResult verify() {
     std::ofstream(dir_ / "task" / "task.toml") << text_;
     return run_grader("verify " + (dir_ / "task").string() + " --samples " + (dir_ / "none").string() +
@@ -244,6 +282,8 @@ class FrameworkCopy : public ::testing::Test {
   }
   fs::path dir_;
   std::string text_;
+  std::string frag_;  // the reference's fragment shader, once hold_both_strengths() has run
+  int students_ = 0;
 };
 
 // A reference that disagrees with the oracle: verify names the likely cause. The framework's
@@ -277,43 +317,43 @@ TEST_F(FrameworkCopy, VerifySaysWhatToChangeWhenTheCoverageDiffers) {
 // moving the light and the eye (docs/judging.md section 13): verify holds each part to the CPU
 // oracle's term, the reference passes, and a strength changed in a copy is that term wrong alone.
 TEST_F(FrameworkCopy, TheSlidesShaderWithBothStrengthsHeldIsVerifiedAndGradedTermByTerm) {
-  text_ = replaced(text_, "constants = [\"kd\"]", "constants = [\"kd\", \"ka\", \"ks\"]");
-  text_ = replaced(text_, "\"uAmbientStrength\", \"uSpecularStrength\", ", "");
-  text_ = replaced(text_, "ka              = \"uAmbientStrength\"", "");
-  text_ = replaced(text_, "ks              = \"uSpecularStrength\"", "");
-  for (const std::string from : {"ka = 0.3,", "ka = 0.15,", "ks = 0.25,", "ks = 0.6,"})
-    while (text_.find(from) != std::string::npos)
-      text_ = replaced(text_, from, from.substr(0, 5) + (from[1] == 'a' ? "0.1," : "0.5,"));
-  const fs::path frag_file = dir_ / "reference" / "framework_frag.glsl";
-  std::ifstream in(frag_file);
-  std::string frag((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  in.close();
-  frag = replaced(frag, "uniform float uAmbientStrength;", "const float uAmbientStrength = 0.1;");
-  frag = replaced(frag, "uniform float uSpecularStrength;", "const float uSpecularStrength = 0.5;");
-  std::ofstream(frag_file) << frag;
+  hold_both_strengths();
   const CommandResult verified = verify();
   EXPECT_EQ(verified.exit_code, 0) << verified.output;
   // Every part of every setup against the oracle's term alone.
   EXPECT_NE(verified.output.find("ok    dull-sphere/behind             specular"), std::string::npos) << verified.output;
   EXPECT_NE(verified.output.find("31 passed, 0 failed"), std::string::npos) << verified.output;
-  // A copy of the reference as a student hands it in, with one change, and its terms' statuses.
-  auto graded = [&](const std::string& from, const std::string& to) {
-    const fs::path student = dir_ / ("student-" + std::to_string(from.size() + to.size()));
-    fs::create_directories(student);
-    fs::copy(dir_ / "reference" / "framework_vert.glsl", student / "framework_vert.glsl");
-    std::ofstream(student / "framework_frag.glsl") << (from.empty() ? frag : replaced(frag, from, to));
-    const CommandResult r = run_grader("check " + (dir_ / "task").string() + " " + student.string() + " --json " +
-                                       (student / "report.json").string() + " --no-cache");
-    std::string out = std::to_string(r.exit_code);
-    const nlohmann::json report = read_json(student / "report.json");
-    for (const auto& [term, t] : report["terms"].items()) out += " " + term + "=" + t["status"].get<std::string>();
-    return out;
-  };
   EXPECT_EQ(graded("", ""), "0 ambient=ok diffuse=ok geometry=ok specular=ok");
   EXPECT_EQ(graded("const float uAmbientStrength = 0.1;", "const float uAmbientStrength = 0.3;"),
             "1 ambient=wrong diffuse=ok geometry=ok specular=ok");
   EXPECT_EQ(graded("const float uSpecularStrength = 0.5;", "const float uSpecularStrength = 0.2;"),
             "1 ambient=ok diffuse=ok geometry=ok specular=wrong");
+  EXPECT_EQ(graded("float diff = max(dot(norm, lightDir), 0.0);", "float diff = 0.8 * max(dot(norm, lightDir), 0.0);"),
+            "1 ambient=ok diffuse=wrong geometry=ok specular=ok");
+}
+
+// "Phong with ka and ks of your choice": the strengths free, each student's own fitted, only the
+// form judged; a strength that is no single factor (the light's colour left out) is still wrong.
+TEST_F(FrameworkCopy, StrengthsEachStudentPicksAreFittedAndOnlyTheFormIsJudged) {
+  hold_both_strengths();
+  text_ = replaced(text_, "constants = [\"kd\", \"ka\", \"ks\"]", "constants = [\"kd\", \"ka\", \"ks\"]\nfree = [\"ka\", \"ks\"]");
+  const CommandResult verified = verify();
+  EXPECT_EQ(verified.exit_code, 0) << verified.output;
+  std::string findings;
+  EXPECT_EQ(graded("const float uAmbientStrength = 0.1;\nconst float uSpecularStrength = 0.5;",
+                   "const float uAmbientStrength = 0.25;\nconst float uSpecularStrength = 0.3;", &findings),
+            "0 ambient=ok diffuse=ok geometry=ok specular=ok");
+  EXPECT_NE(findings.find("ambient.chosen | Your ambient term uses a strength of your own, about 0.25 (the "
+                          "assignment's example is 0.1): the assignment lets you choose it"),
+            std::string::npos)
+      << findings;
+  EXPECT_NE(findings.find("specular.chosen | Your specular term uses a strength of your own, about 0.3 "),
+            std::string::npos)
+      << findings;
+  // A strength of one's own is no licence for another form: ambient without the light's colour
+  // is wrong under the bluish light, and the diffuse term has no free strength.
+  EXPECT_EQ(graded("vec3 ambient = uAmbientStrength * uLightColor;", "vec3 ambient = vec3(uAmbientStrength);"),
+            "1 ambient=wrong diffuse=ok geometry=ok specular=ok");
   EXPECT_EQ(graded("float diff = max(dot(norm, lightDir), 0.0);", "float diff = 0.8 * max(dot(norm, lightDir), 0.0);"),
             "1 ambient=ok diffuse=wrong geometry=ok specular=ok");
 }

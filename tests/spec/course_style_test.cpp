@@ -179,6 +179,28 @@ TEST_F(CourseStyle, HeldTermsThatCannotBeToldApartAreRefused) {
   EXPECT_NE(why.find("is a headlight, which cannot be moved to take out the ambient term"), std::string::npos) << why;
 }
 
+// Strengths each student picks are constants of the shader whose value is the student's; only a
+// strength can be free (one factor is fitted), never the exponent.
+TEST_F(CourseStyle, AFreeStrengthIsAConstantAndOnlyAStrengthIsFree) {
+  const std::string held = with_ambient_held("framework-phong", "\"kd\"", "ka              = \"uAmbientStrength\"");
+  std::string text = held;
+  replace(text, "constants = [\"kd\", \"ka\"]", "constants = [\"kd\", \"ka\"]\nfree = [\"ka\"]");
+  Result<Task> task = load(text);
+  ASSERT_TRUE(task.has_value()) << format_problem(task.error());
+  EXPECT_EQ(task->interface.free, std::vector<Role>{Role::ka});
+  for (const auto& [free, expected] : std::vector<std::pair<std::string, std::string>>{
+           {"[\"shininess\"]", "'shininess' cannot be free: only a term's strength (ka, kd, ks or ke) is fitted"},
+           {"[\"ks\"]", "'ks' must be among [interface] constants too"},
+           {"[\"ka\", \"ka\"]", "'ka' is listed twice"},
+           {"[\"kaa\"]", "unknown role 'kaa' in interface.free"}}) {
+    text = held;
+    replace(text, "constants = [\"kd\", \"ka\"]", "constants = [\"kd\", \"ka\"]\nfree = " + free);
+    const std::string why = problem(text);
+    EXPECT_NE(why.find(expected), std::string::npos) << why;
+    EXPECT_NE(why.find("task.toml:" + std::to_string(line_of(text, "free = ")) + ":"), std::string::npos) << why;
+  }
+}
+
 TEST_F(CourseStyle, AConstantHasOneValueInEveryScene) {
   std::string text = task_text("framework-phong");
   replace(text, "ka = 0.3, kd = 1.0,", "ka = 0.3, kd = 0.9,");

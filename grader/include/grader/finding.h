@@ -41,6 +41,7 @@ enum class TermFault {
   not_switched,     // stays on when its own uniforms switch it off: it shows in the render of
                     // the term no uniform switches (a strength held in the shader)
   misplaced,        // geometry: the object is not where it should be
+  chosen,           // right, with a strength the student picks ([interface] free): a note, not an error
 };
 
 // The grader's own findings, about no single term's verdict.

@@ -198,6 +198,10 @@ struct Interface {
   // uniform ([interface] constants: the slides' `float specularStrength = 0.5;`, a white light):
   // the task file still gives the value, for the oracle, and it is the same in every scene.
   std::vector<Role> constants;
+  // Of those, the strengths each student picks ([interface] free: "Phong with ka and ks of your
+  // choice"): a term whose strength is free is judged up to one factor, fitted, the same in every
+  // scene (docs/judging.md section 13); the task's value is the reference's.
+  std::vector<Role> free;
   SourceLoc where;
 
   const UniformBinding* find(Role role, int light = 0) const;

@@ -206,6 +206,30 @@ std::string in_scene(const spec::Task& task, const spec::SetupName& setup) {
 
 }  // namespace
 
+Finding chosen_finding(const spec::Task& task, const TermVerdict& v) {
+  Finding f;
+  f.severity = Severity::info;
+  f.term = v.term;
+  f.code = TermFaultCode{v.term, TermFault::chosen};
+  f.scene = v.worst_setup;
+  const std::string name = spec::term_name(v.term);
+  const std::optional<Role> strength = spec::coefficient_role(v.term);
+  const std::optional<float> example = strength ? held_value(task, *strength) : std::nullopt;
+  char text[256];
+  if (example && v.scale)
+    std::snprintf(text, sizeof text,
+                  "Your %s term uses a strength of your own, about %.2g (the assignment's example is %g): the "
+                  "assignment lets you choose it, so the term's form is judged, and it is right.",
+                  name.c_str(), static_cast<double>(*example * *v.scale), static_cast<double>(*example));
+  else
+    std::snprintf(text, sizeof text,
+                  "Your %s term uses a strength of your own, %.3g times the example's: the assignment lets you "
+                  "choose it, so the term's form is judged, and it is right.",
+                  name.c_str(), static_cast<double>(v.scale.value_or(1.0f)));
+  f.message = text;
+  return f;
+}
+
 // Longer than a screen on purpose: one paragraph of the student's wording per way a term can be
 // wrong (TermFault), side by side so that they read alike.
 Finding term_finding(const spec::Task& task, const TermVerdict& v) {

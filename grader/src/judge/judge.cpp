@@ -141,8 +141,21 @@ Judgement combine(const spec::Task& task, const std::vector<SetupJudgement>& set
     if (scene.hard) hard_scenes.insert(scene.name);
   for (const spec::JudgedTerm& judged : task.terms)
     out.terms.push_back(judge_term_over_setups(judged, setups, wrong_alone, hard_scenes));
-  for (const TermVerdict& verdict : out.terms)
+  // A term whose strength each student picks ([interface] free) is right when it is wrong by one
+  // factor alone, the same in every setup where it is wrong (docs/judging.md section 13).
+  for (TermVerdict& verdict : out.terms) {
+    const std::optional<spec::Role> strength = spec::coefficient_role(verdict.term);
+    const bool free = strength && std::find(task.interface.free.begin(), task.interface.free.end(), *strength) !=
+                                      task.interface.free.end();
+    if (free && verdict.status == Status::wrong && verdict.how == TermFault::wrong && verdict.scale) {
+      verdict.status = Status::ok;
+      verdict.how = TermFault::chosen;
+    }
+  }
+  for (const TermVerdict& verdict : out.terms) {
     if (verdict.status == Status::wrong) out.findings.push_back(term_finding(task, verdict));
+    if (verdict.how == TermFault::chosen) out.findings.push_back(chosen_finding(task, verdict));
+  }
   // Light that no uniform controls: one finding, on the first setup that shows it.
   if (std::optional<Finding> light = blame_uncontrolled_light(task, setups, out.terms))
     out.findings.push_back(std::move(*light));

@@ -136,6 +136,8 @@ Judgement combine(const spec::Task& task, const std::vector<SetupJudgement>& set
 
 // The student-facing finding for a wrong term (judge/feedback.cpp).
 Finding term_finding(const spec::Task& task, const TermVerdict& verdict);
+// The note for a term right with a strength the student picked (TermFault::chosen): the value.
+Finding chosen_finding(const spec::Task& task, const TermVerdict& verdict);
 // A term's coefficient times its light, in the task's names: "uKa * uLightAmbient".
 std::string term_product(const spec::Task& task, spec::Term term);
 

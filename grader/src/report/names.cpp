@@ -61,6 +61,8 @@ const char* fault_name(TermFault fault) {
       return "not_switched";
     case TermFault::misplaced:
       return "misplaced";
+    case TermFault::chosen:
+      return "chosen";
   }
   return "wrong";
 }
@@ -163,6 +165,8 @@ std::string fault_sentence(spec::Term term, TermFault fault) {
       return "The " + t + " term does not follow its own uniforms: it stays on when they are zero.";
     case TermFault::misplaced:
       return "The object is not where it should be on screen.";
+    case TermFault::chosen:
+      return "The " + t + " term is right, with a strength of the student's choice.";
   }
   return "";
 }

@@ -368,7 +368,7 @@ Interface read_interface(const Reader& r, const toml::node& node) {
   in.where = r.where(node);
   const toml::table& t = r.table(node, "[interface]");
   r.only_keys(t, "[interface]",
-              {"space", "output", "required_uniforms", "uniforms", "attributes", "fixed", "constants"});
+              {"space", "output", "required_uniforms", "uniforms", "attributes", "fixed", "constants", "free"});
   if (auto* n = t.get("space")) {
     const std::string space = r.string(*n, "interface.space");
     if (space == "view")
@@ -463,27 +463,49 @@ Interface read_interface(const Reader& r, const toml::node& node) {
         r.error(*attributes.get(attribute_key(declared[j])), pair + " cannot share a name");
     }
 
-  // Roles the reference holds in its shader: the task file gives their values all the same.
-  if (auto* c = t.get("constants")) {
-    const std::vector<std::string> names = r.strings(*c, "interface.constants");
+  // A list of role names under `key`, each parsed (an unknown one is an error at its item) and
+  // handed to `take` with its item and name.
+  auto each_role = [&](const char* key, const auto& take) {
+    const toml::node* list = t.get(key);
+    if (list == nullptr) return;
+    const std::vector<std::string> names = r.strings(*list, std::string("interface.") + key);
     for (std::size_t i = 0; i < names.size(); ++i) {
-      const toml::node& item = *c->as_array()->get(i);
+      const toml::node& item = *list->as_array()->get(i);
       const std::optional<Role> role = parse_role(names[i]);
-      if (!role) r.error(item, "unknown role '" + names[i] + "' in interface.constants (the roles: " + role_list + ")");
-      const RoleInfo& info = role_info(*role);
-      const bool holdable = info.term.has_value() || *role == Role::light_colour || *role == Role::object_colour ||
-                            *role == Role::attenuation_constant || *role == Role::attenuation_linear ||
-                            *role == Role::attenuation_quadratic || *role == Role::spot_exponent;
-      if (!holdable)
-        r.error(item, "'" + names[i] +
-                          "' cannot be a constant of the shader: the grader moves the object, the camera and "
-                          "the lights between scenes, so it must set it");
-      if (in.find(*role) != nullptr)
-        r.error(item, "'" + names[i] + "' is in [interface.uniforms] already: a role is a uniform or a constant");
-      if (in.constant(*role)) r.error(item, "'" + names[i] + "' is listed twice");
-      in.constants.push_back(*role);
+      if (!role)
+        r.error(item, "unknown role '" + names[i] + "' in interface." + key + " (the roles: " + role_list + ")");
+      take(item, names[i], *role);
     }
-  }
+  };
+  // Roles the reference holds in its shader: the task file gives their values all the same.
+  each_role("constants", [&](const toml::node& item, const std::string& name, Role role) {
+    const RoleInfo& info = role_info(role);
+    const bool holdable = info.term.has_value() || role == Role::light_colour || role == Role::object_colour ||
+                          role == Role::attenuation_constant || role == Role::attenuation_linear ||
+                          role == Role::attenuation_quadratic || role == Role::spot_exponent;
+    if (!holdable)
+      r.error(item, "'" + name +
+                        "' cannot be a constant of the shader: the grader moves the object, the camera and "
+                        "the lights between scenes, so it must set it");
+    if (in.find(role) != nullptr)
+      r.error(item, "'" + name + "' is in [interface.uniforms] already: a role is a uniform or a constant");
+    if (in.constant(role)) r.error(item, "'" + name + "' is listed twice");
+    in.constants.push_back(role);
+  });
+  // The strengths each student picks: constants of the shader whose value is the student's.
+  each_role("free", [&](const toml::node& item, const std::string& name, Role role) {
+    if (role != Role::ka && role != Role::kd && role != Role::ks && role != Role::ke)
+      r.error(item, "'" + name +
+                        "' cannot be free: only a term's strength (ka, kd, ks or ke) is fitted, by one factor; "
+                        "the exponent changes the highlight's shape, so a task states it (a uniform or a constant)");
+    if (!in.constant(role))
+      r.error(item, "'" + name +
+                        "' must be among [interface] constants too: a free strength is held in each student's "
+                        "shader, and the task's value is the reference's");
+    if (std::find(in.free.begin(), in.free.end(), role) != in.free.end())
+      r.error(item, "'" + name + "' is listed twice");
+    in.free.push_back(role);
+  });
 
   if (auto* u = t.get("required_uniforms")) {
     in.required_uniforms = r.strings(*u, "interface.required_uniforms");
