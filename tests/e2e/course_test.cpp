@@ -358,6 +358,32 @@ TEST_F(FrameworkCopy, StrengthsEachStudentPicksAreFittedAndOnlyTheFormIsJudged) 
             "1 ambient=ok diffuse=wrong geometry=ok specular=ok");
 }
 
+// "Phong with ka, ks and p of your choice": the exponent free too, fitted against the CPU oracle's
+// highlight; a highlight of another form (Blinn's half vector) is still wrong.
+TEST_F(FrameworkCopy, AnExponentEachStudentPicksIsFittedWithTheStrengths) {
+  hold_both_strengths();
+  text_ = replaced(text_, "constants = [\"kd\", \"ka\", \"ks\"]",
+                   "constants = [\"kd\", \"ka\", \"ks\", \"shininess\"]\nfree = [\"ka\", \"ks\", \"shininess\"]");
+  text_ = replaced(text_, "\"uShininess\"]", "]");
+  text_ = replaced(text_, "shininess       = \"uShininess\"", "");
+  for (const std::string from : {"shininess = 8 }", "shininess = 16 }", "shininess = 4 }", "shininess = 256 }"})
+    text_ = replaced(text_, from, "shininess = 32 }");
+  frag_ = replaced(frag_, "uniform float uShininess;", "const float uShininess = 32.0;");
+  std::ofstream(dir_ / "reference" / "framework_frag.glsl") << frag_;
+  const CommandResult verified = verify();
+  EXPECT_EQ(verified.exit_code, 0) << verified.output;
+  std::string findings;
+  EXPECT_EQ(graded("const float uShininess = 32.0;", "const float uShininess = 12.0;", &findings),
+            "0 ambient=ok diffuse=ok geometry=ok specular=ok");
+  EXPECT_NE(findings.find("specular.chosen | Your specular term uses an exponent of your own, about 12 (the "
+                          "assignment's example is 32)"),
+            std::string::npos)
+      << findings;
+  EXPECT_EQ(graded("vec3 reflectDir = reflect(-lightDir, norm);\n    // Clamp before pow: pow of a negative base is undefined (NaN in practice).\n    float spec = pow(max(dot(viewDir, reflectDir), 0.0), uShininess);",
+                   "float spec = pow(max(dot(norm, normalize(lightDir + viewDir)), 0.0), uShininess);"),
+            "1 ambient=ok diffuse=ok geometry=ok specular=wrong");
+}
+
 TEST_F(FrameworkCopy, VerifySaysTheReferenceReadsAUniformTheTaskNeverSets) {
   std::ifstream in(dir_ / "reference" / "framework_frag.glsl");
   std::string frag((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

@@ -180,7 +180,7 @@ TEST_F(CourseStyle, HeldTermsThatCannotBeToldApartAreRefused) {
 }
 
 // Strengths each student picks are constants of the shader whose value is the student's; only a
-// strength can be free (one factor is fitted), never the exponent.
+// strength (one factor is fitted) or the exponent can be free.
 TEST_F(CourseStyle, AFreeStrengthIsAConstantAndOnlyAStrengthIsFree) {
   const std::string held = with_ambient_held("framework-phong", "\"kd\"", "ka              = \"uAmbientStrength\"");
   std::string text = held;
@@ -189,7 +189,8 @@ TEST_F(CourseStyle, AFreeStrengthIsAConstantAndOnlyAStrengthIsFree) {
   ASSERT_TRUE(task.has_value()) << format_problem(task.error());
   EXPECT_EQ(task->interface.free, std::vector<Role>{Role::ka});
   for (const auto& [free, expected] : std::vector<std::pair<std::string, std::string>>{
-           {"[\"shininess\"]", "'shininess' cannot be free: only a term's strength (ka, kd, ks or ke) is fitted"},
+           {"[\"object_colour\"]", "'object_colour' cannot be free: a strength (ka, kd, ks or ke) or the exponent"},
+           {"[\"shininess\"]", "'shininess' must be among [interface] constants too"},
            {"[\"ks\"]", "'ks' must be among [interface] constants too"},
            {"[\"ka\", \"ka\"]", "'ka' is listed twice"},
            {"[\"kaa\"]", "unknown role 'kaa' in interface.free"}}) {

@@ -214,18 +214,30 @@ Finding chosen_finding(const spec::Task& task, const TermVerdict& v) {
   f.scene = v.worst_setup;
   const std::string name = spec::term_name(v.term);
   const std::optional<Role> strength = spec::coefficient_role(v.term);
-  const std::optional<float> example = strength ? held_value(task, *strength) : std::nullopt;
-  char text[256];
-  if (example && v.scale)
+  const std::optional<float> held = strength ? held_value(task, *strength) : std::nullopt;
+  const bool has_example = held.has_value();
+  const double example = held.value_or(0.0f), factor = v.scale.value_or(1.0f);
+  char text[320];
+  if (v.exponent) {
+    char own_strength[64] = "";
+    if (v.scale && has_example)
+      std::snprintf(own_strength, sizeof own_strength, ", and a strength of about %.2g", example * factor);
+    std::snprintf(text, sizeof text,
+                  "Your %s term uses an exponent of your own, about %.2g (the assignment's example is %g)%s: the "
+                  "assignment lets you choose it, so the highlight's form is judged, and it is right.",
+                  name.c_str(), static_cast<double>(*v.exponent),
+                  static_cast<double>(held_value(task, Role::shininess).value_or(0.0f)), own_strength);
+  } else if (has_example) {
     std::snprintf(text, sizeof text,
                   "Your %s term uses a strength of your own, about %.2g (the assignment's example is %g): the "
                   "assignment lets you choose it, so the term's form is judged, and it is right.",
-                  name.c_str(), static_cast<double>(*example * *v.scale), static_cast<double>(*example));
-  else
+                  name.c_str(), example * factor, example);
+  } else {
     std::snprintf(text, sizeof text,
                   "Your %s term uses a strength of your own, %.3g times the example's: the assignment lets you "
                   "choose it, so the term's form is judged, and it is right.",
-                  name.c_str(), static_cast<double>(v.scale.value_or(1.0f)));
+                  name.c_str(), factor);
+  }
   f.message = text;
   return f;
 }

@@ -122,6 +122,8 @@ struct TermVerdict {
   TermFault how = TermFault::wrong;  // as in TermCheck, from the worst setup
   std::optional<spec::Term> partner;
   std::optional<float> scale;  // as in TermCheck, from the worst setup
+  // A highlight right with an exponent of the student's ([interface] free): the exponent fitted.
+  std::optional<float> exponent;
 };
 
 struct Judgement {

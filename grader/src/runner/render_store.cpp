@@ -60,7 +60,10 @@ Result<void> RenderStore::load_meshes() {
       found = meshes.emplace(key, engine_.upload_mesh(*mesh)).first;
       mesh_hash_[found->second] = CacheKey().add(*mesh).hex();
       // The oracle picks the probes' pixels when several terms are held in the shader.
-      if (spec::unswitched_terms(task_).size() >= 2) cpu_meshes_.emplace(found->second, std::move(*mesh));
+      const std::vector<spec::Role>& free = task_.interface.free;
+      if (spec::unswitched_terms(task_).size() >= 2 ||
+          std::find(free.begin(), free.end(), spec::Role::shininess) != free.end())
+        cpu_meshes_.emplace(found->second, std::move(*mesh));
     }
     setup_mesh_.push_back(found->second);
   }
@@ -167,6 +170,13 @@ const std::vector<std::uint8_t>& RenderStore::dark_probes(std::size_t setup) {
   for (std::size_t i = 0; i < dark.size(); ++i)
     if (dark[i] == 0) dark[i] = darkest[i];  // none quite dark (never on the shipped scenes): the least lit
   return dark_probes_.emplace(setup, std::move(dark)).first->second;
+}
+
+Image RenderStore::oracle_term(std::size_t setup, spec::Term term, float shininess) {
+  const plan::Setup& s = setups_[setup];
+  scene::SceneState state = plan::with_terms(task_, plan::pass_state(task_, s, plan::isolated_pass(term)), {term});
+  state.material.shininess = shininess;
+  return oracle::render(task_, cpu_meshes_.at(setup_mesh_[setup]), state, s.width, s.height);
 }
 
 RenderStore::HeldRenders RenderStore::held_renders(std::size_t setup, const Draw& draw,

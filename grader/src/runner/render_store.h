@@ -70,6 +70,10 @@ class RenderStore final : public judge::MistakeRenders {
                                       const std::optional<plan::TermScale>& scale = std::nullopt);
   void give_back(std::vector<judge::SetupRenders>& renders);
 
+  // The CPU oracle's render of one term alone in a setup, with the exponent `shininess` (for a
+  // highlight whose exponent each student picks: [interface] free).
+  Image oracle_term(std::size_t setup, spec::Term term, float shininess);
+
   // Draws since the last reset_count() (a render read from disk is not one).
   std::size_t renders() const { return renders_; }
   void reset_count() { renders_ = 0; }

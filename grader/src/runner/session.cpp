@@ -15,6 +15,7 @@
 #include "judge/diagnose.h"
 #include "judge/judge.h"
 #include "report/images.h"
+#include "runner/free_exponent.h"
 #include "runner/submission_files.h"
 #include "runner/task_digest.h"
 #include "runner/unfinished.h"
@@ -362,6 +363,8 @@ bool Session::render_and_judge(Grading& g) {
   }
   StageTimer combine_timer(&StageTimes::compare);
   g.judgement = judge::combine(task_, g.setups);
+  // A highlight whose exponent each student picks: fitted, when the task says so.
+  fit_free_exponent(task_, *store_, g.renders, *g.judgement);
   g.findings.insert(g.findings.end(), g.judgement->findings.begin(), g.judgement->findings.end());
   g.verdict = g.judgement->passed ? Verdict::pass : Verdict::fail;
   return true;

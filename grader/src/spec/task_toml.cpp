@@ -494,10 +494,10 @@ Interface read_interface(const Reader& r, const toml::node& node) {
   });
   // The strengths each student picks: constants of the shader whose value is the student's.
   each_role("free", [&](const toml::node& item, const std::string& name, Role role) {
-    if (role != Role::ka && role != Role::kd && role != Role::ks && role != Role::ke)
+    if (role != Role::ka && role != Role::kd && role != Role::ks && role != Role::ke && role != Role::shininess)
       r.error(item, "'" + name +
-                        "' cannot be free: only a term's strength (ka, kd, ks or ke) is fitted, by one factor; "
-                        "the exponent changes the highlight's shape, so a task states it (a uniform or a constant)");
+                        "' cannot be free: a strength (ka, kd, ks or ke) or the exponent (shininess) is fitted, "
+                        "nothing else");
     if (!in.constant(role))
       r.error(item, "'" + name +
                         "' must be among [interface] constants too: a free strength is held in each student's "
