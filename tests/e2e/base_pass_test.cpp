@@ -129,14 +129,14 @@ TEST_P(BasePassTask, TheWaysOfTellingTermsApartGiveTheVerdictsOfIsolation) {
   // highlight where the model has none or of another shape, a diffuse term below zero, lit from
   // a fixed direction or from object-space normals, a light-dependent ambient term) is blamed on
   // a neighbouring term as well (docs/judging.md section 13). How many of each task's differ, at
-  // most (all samples: 46 of 366 when this was written; the verdict never changes but for one
+  // most (all samples: 39 of 366 when this was written; the verdict never changes but for one
   // correct shader whose diffuse term turns with the eye).
   spec::Task held = *task;
   for (spec::Term term : {spec::Term::ambient, spec::Term::diffuse, spec::Term::specular})
     if (task->judged(term)) held.judge_as_unswitched.push_back(term);
   ASSERT_EQ(spec::unswitched_problem(held), "");
-  const std::map<std::string, std::size_t> most = {{"blinn", 3}, {"diffuse", 1}, {"emission", 5}, {"flat", 4},
-                                                   {"gouraud", 11}, {"phong", 2}, {"point", 3}, {"spot", 3}};
+  const std::map<std::string, std::size_t> most = {{"blinn", 2}, {"diffuse", 1}, {"emission", 5}, {"flat", 4},
+                                                   {"gouraud", 7}, {"phong", 2}, {"point", 3}, {"spot", 3}};
   const Graded split_graded = grade(name, held, all);
   const std::map<std::string, std::string> split = differences(isolated, split_graded);
   if (!all) {

@@ -153,7 +153,7 @@ TEST_F(CourseStyle, TwoHeldTermsAreToldApartByMovingTheLight) {
   EXPECT_TRUE(plan::keeps_dark_light(*task, plan::isolated_pass(Term::ambient)));
   EXPECT_FALSE(plan::keeps_dark_light(*task, plan::isolated_pass(Term::diffuse)));
   EXPECT_FALSE(plan::keeps_dark_light(*task, plan::isolated_pass(Term::specular)));
-  // Eight light probes, each across the view; five eye probes that keep every point's pixel.
+  // Eight light probes, each across the view; nine eye probes that keep every point's pixel.
   const plan::Setup setup = plan::setups(*task, 32, 32).front();
   const std::vector<scene::SceneState> lights = plan::light_probes(setup.state);
   ASSERT_EQ(lights.size(), 8u);
@@ -161,7 +161,7 @@ TEST_F(CourseStyle, TwoHeldTermsAreToldApartByMovingTheLight) {
   for (const scene::SceneState& probe : lights)
     EXPECT_NEAR(glm::dot(probe.lights.front().direction, to_eye), 0.0f, 1e-5f);
   const std::vector<scene::SceneState> eyes = plan::view_probes(setup.state);
-  ASSERT_EQ(eyes.size(), 5u);
+  ASSERT_EQ(eyes.size(), 9u);
   const glm::vec4 point(0.3f, -0.2f, 0.5f, 1.0f);
   const glm::vec4 clip = setup.state.projection * setup.state.model_view * point;
   for (const scene::SceneState& probe : eyes) {

@@ -347,7 +347,8 @@ std::vector<scene::SceneState> view_probes(const scene::SceneState& state) {
   const auto [a, b] = across(to_eye);
   const float distance = std::max(glm::length(state.camera_position - centre), 1.0f);
   std::vector<scene::SceneState> out;
-  for (const glm::vec3& side : {a, -a, b, -b, -to_eye}) {
+  const float d = std::sqrt(0.5f);
+  for (const glm::vec3& side : {a, -a, b, -b, d * (a + b), d * (a - b), d * (b - a), -d * (a + b), -to_eye}) {
     scene::SceneState probe = state;
     const glm::vec3 eye = centre + distance * side;  // where the eye goes
     if (state.space == spec::Space::view) {

@@ -78,8 +78,8 @@ bool keeps_dark_light(const spec::Task& task, const Pass& pass);
 // (perpendicular to the direction from the object to the eye), a point or spot light four times
 // as far as it was (at least 4). At every pixel about half of them leave only the terms that do not change with the light.
 std::vector<scene::SceneState> light_probes(const scene::SceneState& state);
-// The setup's state with the eye moved, the picture kept: from five places around the object
-// (four sides, and behind it), the view space translated and the projection undoing it (in world
+// The setup's state with the eye moved, the picture kept: from nine places around the object
+// (eight sides 45 degrees apart, and behind it), the view space translated and the projection undoing it (in world
 // space, the camera position moved), the lights moved with the object. Every point keeps its
 // pixel, normal and light; only the view vector changes, so the terms that do not depend on the
 // view stay as they were while at every pixel one of them has no highlight.
