@@ -213,6 +213,8 @@ struct Interface {
   // term then zeroes only its coefficient.
   bool shared_light_colour() const;
   bool constant(Role role) const;
+  // Whether each student picks this role's value (it is in `free`).
+  bool is_free(Role role) const;
 };
 
 // The lighting model the reference implements, declared in [model]: the CPU oracle evaluates

@@ -145,9 +145,8 @@ Judgement combine(const spec::Task& task, const std::vector<SetupJudgement>& set
   // factor alone, the same in every setup where it is wrong (docs/judging.md section 13).
   for (TermVerdict& verdict : out.terms) {
     const std::optional<spec::Role> strength = spec::coefficient_role(verdict.term);
-    const bool free = strength && std::find(task.interface.free.begin(), task.interface.free.end(), *strength) !=
-                                      task.interface.free.end();
-    if (free && verdict.status == Status::wrong && verdict.how == TermFault::wrong && verdict.scale) {
+    if (strength && task.interface.is_free(*strength) && verdict.status == Status::wrong &&
+        verdict.how == TermFault::wrong && verdict.scale) {
       verdict.status = Status::ok;
       verdict.how = TermFault::chosen;
     }

@@ -59,10 +59,9 @@ Result<void> RenderStore::load_meshes() {
       }
       found = meshes.emplace(key, engine_.upload_mesh(*mesh)).first;
       mesh_hash_[found->second] = CacheKey().add(*mesh).hex();
-      // The oracle picks the probes' pixels when several terms are held in the shader.
-      const std::vector<spec::Role>& free = task_.interface.free;
-      if (spec::unswitched_terms(task_).size() >= 2 ||
-          std::find(free.begin(), free.end(), spec::Role::shininess) != free.end())
+      // The oracle picks the probes' pixels when several terms are held in the shader, and draws
+      // the highlights a free exponent is fitted to.
+      if (spec::unswitched_terms(task_).size() >= 2 || task_.interface.is_free(spec::Role::shininess))
         cpu_meshes_.emplace(found->second, std::move(*mesh));
     }
     setup_mesh_.push_back(found->second);

@@ -69,6 +69,8 @@ bool Interface::constant(Role role) const {
   return std::find(constants.begin(), constants.end(), role) != constants.end();
 }
 
+bool Interface::is_free(Role role) const { return std::find(free.begin(), free.end(), role) != free.end(); }
+
 bool Interface::shared_light_colour() const {
   return find(Role::light_colour) != nullptr || constant(Role::light_colour);
 }

@@ -502,8 +502,7 @@ Interface read_interface(const Reader& r, const toml::node& node) {
       r.error(item, "'" + name +
                         "' must be among [interface] constants too: a free strength is held in each student's "
                         "shader, and the task's value is the reference's");
-    if (std::find(in.free.begin(), in.free.end(), role) != in.free.end())
-      r.error(item, "'" + name + "' is listed twice");
+    if (in.is_free(role)) r.error(item, "'" + name + "' is listed twice");
     in.free.push_back(role);
   });
 
