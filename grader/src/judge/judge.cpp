@@ -160,11 +160,15 @@ Judgement combine(const spec::Task& task, const std::vector<SetupJudgement>& set
     out.findings.push_back(std::move(*light));
   // The setups' findings, with one combined.wrong however many setups show it.
   add_setup_findings(setups, out.findings);
-  out.passed = std::none_of(out.terms.begin(), out.terms.end(),
-                            [](const TermVerdict& v) { return v.status != Status::ok; }) &&
-               std::none_of(out.findings.begin(), out.findings.end(),
-                            [](const Finding& f) { return f.severity == Severity::error; });
+  out.passed = passes(out);
   return out;
+}
+
+bool passes(const Judgement& judgement) {
+  return std::none_of(judgement.terms.begin(), judgement.terms.end(),
+                      [](const TermVerdict& v) { return v.status != Status::ok; }) &&
+         std::none_of(judgement.findings.begin(), judgement.findings.end(),
+                      [](const Finding& f) { return f.severity == Severity::error; });
 }
 
 }  // namespace grader::judge

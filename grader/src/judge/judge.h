@@ -135,6 +135,8 @@ struct Judgement {
 // Over all setups: each term's verdict from its worst setup, less what is explained elsewhere,
 // the uncontrolled-light finding and one combined.wrong (judge/rules.h).
 Judgement combine(const spec::Task& task, const std::vector<SetupJudgement>& setups);
+// Judgement::passed: every term right and no finding an error.
+bool passes(const Judgement& judgement);
 
 // The student-facing finding for a wrong term (judge/feedback.cpp).
 Finding term_finding(const spec::Task& task, const TermVerdict& verdict);

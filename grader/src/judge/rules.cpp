@@ -200,32 +200,40 @@ bool finite_covered(const Image& image, std::size_t i) {
 
 }  // namespace
 
-std::optional<float> term_scale(const spec::Task& task, Term term, const PassRender& render,
-                                const std::vector<std::uint8_t>* ignore) {
-  double sr = 0, rr = 0;
-  for (std::size_t i = 0; i < render.reference.pixel_count(); ++i) {
-    if ((ignore != nullptr && (*ignore)[i]) || !finite_covered(render.reference, i) ||
-        !finite_covered(render.submission, i))
+LeastSquares least_squares(const Image& reference, const Image& submission, const std::vector<std::uint8_t>* ignore) {
+  LeastSquares out;
+  for (std::size_t i = 0; i < reference.pixel_count() && i < submission.pixel_count(); ++i) {
+    if ((ignore != nullptr && (*ignore)[i]) || !finite_covered(reference, i) || !finite_covered(submission, i))
       continue;
     for (std::size_t c = 0; c < 3; ++c) {
-      const double r = render.reference.rgba[i * 4 + c];
-      sr += r * render.submission.rgba[i * 4 + c];
-      rr += r * r;
+      const double r = reference.rgba[i * 4 + c], s = submission.rgba[i * 4 + c];
+      out.rr += r * r, out.rs += r * s, out.ss += s * s;
     }
   }
-  if (rr <= 0) return std::nullopt;
-  const float factor = static_cast<float>(sr / rr);
-  if (!std::isfinite(factor) || factor <= 0 || std::abs(factor - 1.0f) < 0.02f) return std::nullopt;
-  Image scaled = render.reference;
+  return out;
+}
+
+bool matches_scaled(const spec::Task& task, Term term, const Image& reference, float factor, const Image& submission,
+                    const std::vector<float>& sensitivity, const std::vector<std::uint8_t>* ignore) {
+  Image scaled = reference;
   for (std::size_t i = 0; i < scaled.pixel_count(); ++i)
     for (std::size_t c = 0; c < 3; ++c) scaled.rgba[i * 4 + c] *= factor;
   const spec::Tolerance& tolerance = tolerance_of(task, term);
-  const std::vector<float> tolerance_pixels = tolerance_image(scaled, tolerance, render.sensitivity);
-  CompareInputs inputs{&scaled, &render.submission, &tolerance_pixels, tolerance.edge_radius,
-                       ValueMode::contribution};
+  const std::vector<float> tolerance_pixels = tolerance_image(scaled, tolerance, sensitivity);
+  CompareInputs inputs{&scaled, &submission, &tolerance_pixels, tolerance.edge_radius, ValueMode::contribution};
   inputs.ignore = ignore;
   inputs.visible_floor = tolerance.absolute;
-  if (fails(compare(inputs), tolerance)) return std::nullopt;
+  return !fails(compare(inputs), tolerance);
+}
+
+std::optional<float> term_scale(const spec::Task& task, Term term, const PassRender& render,
+                                const std::vector<std::uint8_t>* ignore) {
+  const LeastSquares fit = least_squares(render.reference, render.submission, ignore);
+  if (fit.rr <= 0) return std::nullopt;
+  const float factor = static_cast<float>(fit.factor());
+  if (!std::isfinite(factor) || factor <= 0 || std::abs(factor - 1.0f) < 0.02f) return std::nullopt;
+  if (!matches_scaled(task, term, render.reference, factor, render.submission, render.sensitivity, ignore))
+    return std::nullopt;
   return factor;
 }
 

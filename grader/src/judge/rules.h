@@ -74,6 +74,20 @@ TermCheck judge_term(const spec::Task& task, spec::Term term, const PassRender& 
 // term's tolerance and it is at least 2% away from 1.
 std::optional<float> term_scale(const spec::Task& task, spec::Term term, const PassRender& render,
                                 const std::vector<std::uint8_t>* ignore);
+// The sums of a least-squares fit of `submission` by a multiple of `reference`, over the pixels
+// both cover with finite values and `ignore` leaves in (term_scale; a free exponent's fit).
+struct LeastSquares {
+  double rr = 0, rs = 0, ss = 0;  // reference . reference, reference . submission, submission . submission
+  double factor() const { return rr > 0 ? rs / rr : 0.0; }
+  double residual(double k) const { return ss - 2 * k * rs + k * k * rr; }  // with the factor k
+};
+LeastSquares least_squares(const Image& reference, const Image& submission,
+                           const std::vector<std::uint8_t>* ignore = nullptr);
+// Whether `reference` times `factor` matches `submission` within the term's tolerance (with the
+// reference's `sensitivity`, leaving out `ignore`).
+bool matches_scaled(const spec::Task& task, spec::Term term, const Image& reference, float factor,
+                    const Image& submission, const std::vector<float>& sensitivity,
+                    const std::vector<std::uint8_t>* ignore = nullptr);
 // Step 3, with a term that no uniform switches off (spec::unswitched_term): its render holds
 // it alone, and every other term's render is judged less it (docs/judging.md section 13). A
 // shader that holds another term's strength in its shader (`0.1 * uLightColor` for ambient)

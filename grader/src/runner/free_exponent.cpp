@@ -3,103 +3,80 @@
 #include <algorithm>
 #include <cmath>
 
-#include "judge/compare.h"
 #include "judge/rules.h"
 
 namespace grader::runner {
-namespace {
-
-// The factor that brings `oracle` closest to `submission` (least squares over finite covered
-// pixels and channels), and the squared error left.
-std::pair<double, double> fitted(const Image& oracle, const Image& submission, bool free_strength) {
-  double oo = 0, os = 0, ss = 0;
-  for (std::size_t i = 0; i < oracle.pixel_count() && i < submission.pixel_count(); ++i) {
-    if (!oracle.covered[i] || !submission.covered[i]) continue;
-    for (std::size_t c = 0; c < 3; ++c) {
-      const double o = oracle.rgba[i * 4 + c], s = submission.rgba[i * 4 + c];
-      if (!std::isfinite(o) || !std::isfinite(s)) continue;
-      oo += o * o, os += o * s, ss += s * s;
-    }
-  }
-  const double k = free_strength ? (oo > 0 ? std::max(os / oo, 0.0) : 1.0) : 1.0;
-  return {k, ss - 2 * k * os + k * k * oo};
-}
-
-}  // namespace
-
-bool free_exponent(const spec::Task& task) {
-  const std::vector<spec::Role>& free = task.interface.free;
-  return std::find(free.begin(), free.end(), spec::Role::shininess) != free.end();
-}
 
 bool fit_free_exponent(const spec::Task& task, RenderStore& store, const std::vector<judge::SetupRenders>& renders,
                        judge::Judgement& judgement) {
-  if (!free_exponent(task)) return false;
+  if (!task.interface.is_free(spec::Role::shininess)) return false;
   auto verdict = std::find_if(judgement.terms.begin(), judgement.terms.end(),
                               [](const judge::TermVerdict& v) { return v.term == spec::Term::specular; });
   if (verdict == judgement.terms.end() || verdict->status != judge::Status::wrong ||
       verdict->how == TermFault::nan || verdict->how == TermFault::negative)
     return false;
-  const std::vector<spec::Role>& free = task.interface.free;
-  const bool free_strength = std::find(free.begin(), free.end(), spec::Role::ks) != free.end();
+  const bool free_strength = task.interface.is_free(spec::Role::ks);
   // The submission's highlight in each setup (its specular render, as judged).
   std::vector<std::pair<std::size_t, const judge::PassRender*>> parts;
   for (std::size_t s = 0; s < renders.size(); ++s)
     if (const judge::PassRender* render = renders[s].find("specular")) parts.emplace_back(s, render);
   if (parts.empty()) return false;
-  // The error over every setup at exponent `p`, each setup's factor fitted.
-  auto error_at = [&](double p, std::vector<double>* factors) {
-    double sum = 0;
-    for (const auto& [s, render] : parts) {
-      const auto [k, e] = fitted(store.oracle_term(s, spec::Term::specular, static_cast<float>(p)), render->submission,
-                                 free_strength);
-      sum += e;
-      if (factors != nullptr) factors->push_back(k);
-    }
-    return sum;
+  // At exponent `p`: the oracle's highlight in each setup, the factor that brings it closest to the
+  // submission's (1 unless ks is free too), and the squared error left over every setup.
+  struct Candidate {
+    std::vector<Image> highlights;
+    std::vector<double> factors;
+    double error = 0;
   };
+  auto candidate = [&](double p) {
+    Candidate out;
+    for (const auto& [s, render] : parts) {
+      Image highlight = store.oracle_term(s, spec::Term::specular, static_cast<float>(p));
+      const judge::LeastSquares fit = judge::least_squares(highlight, render->submission);
+      const double k = free_strength && fit.rr > 0 ? std::max(fit.factor(), 0.0) : 1.0;
+      out.error += fit.residual(k);
+      out.factors.push_back(k);
+      out.highlights.push_back(std::move(highlight));
+    }
+    return out;
+  };
+  auto error_at = [&](double log_p) { return candidate(std::exp(log_p)).error; };
   // A coarse search over exponents 1 to 1024 (a ratio of 1.5 apart), then golden sections on
-  // the logarithm around the best.
+  // the logarithm around the best, one new error per section.
   double best = 1, best_error = INFINITY;
   for (double p = 1; p <= 1024; p *= 1.5)
-    if (const double e = error_at(p, nullptr); e < best_error) best = p, best_error = e;
-  double low = std::log(best / 1.5), high = std::log(best * 1.5);
+    if (const double e = candidate(p).error; e < best_error) best = p, best_error = e;
   const double golden = (std::sqrt(5.0) - 1) / 2;
+  double low = std::log(best / 1.5), high = std::log(best * 1.5);
+  double a = high - golden * (high - low), b = low + golden * (high - low);
+  double error_a = error_at(a), error_b = error_at(b);
   for (int step = 0; step < 10; ++step) {
-    const double a = high - golden * (high - low), b = low + golden * (high - low);
-    if (error_at(std::exp(a), nullptr) < error_at(std::exp(b), nullptr)) high = b;
-    else low = a;
+    if (error_a < error_b) {
+      high = b, b = a, error_b = error_a;
+      a = high - golden * (high - low), error_a = error_at(a);
+    } else {
+      low = a, a = b, error_a = error_b;
+      b = low + golden * (high - low), error_b = error_at(b);
+    }
   }
   const double exponent = std::exp((low + high) / 2);
-  std::vector<double> factors;
-  error_at(exponent, &factors);
+  const Candidate fit = candidate(exponent);
   // One strength everywhere, within 5%; the fitted highlight within tolerance in every setup.
-  const auto [least, most] = std::minmax_element(factors.begin(), factors.end());
+  const auto [least, most] = std::minmax_element(fit.factors.begin(), fit.factors.end());
   if (*most > *least * 1.05 + 1e-6) return false;
-  const spec::Tolerance& tolerance = judge::tolerance_of(task, spec::Term::specular);
-  for (std::size_t i = 0; i < parts.size(); ++i) {
-    const auto& [s, render] = parts[i];
-    Image expected = store.oracle_term(s, spec::Term::specular, static_cast<float>(exponent));
-    for (std::size_t p = 0; p < expected.pixel_count(); ++p)
-      for (std::size_t c = 0; c < 3; ++c) expected.rgba[p * 4 + c] *= static_cast<float>(factors[i]);
-    const std::vector<float> pixels = judge::tolerance_image(expected, tolerance, render->sensitivity);
-    judge::CompareInputs inputs{&expected, &render->submission, &pixels, tolerance.edge_radius,
-                                judge::ValueMode::contribution};
-    inputs.visible_floor = tolerance.absolute;
-    if (judge::fails(judge::compare(inputs), tolerance)) return false;
-  }
+  for (std::size_t i = 0; i < parts.size(); ++i)
+    if (!judge::matches_scaled(task, spec::Term::specular, fit.highlights[i], static_cast<float>(fit.factors[i]),
+                               parts[i].second->submission, parts[i].second->sensitivity))
+      return false;
   verdict->status = judge::Status::ok;
   verdict->how = TermFault::chosen;
   verdict->exponent = static_cast<float>(exponent);
-  verdict->scale = free_strength ? std::optional<float>(static_cast<float>(factors.front())) : std::nullopt;
+  verdict->scale = free_strength ? std::optional<float>(static_cast<float>(fit.factors.front())) : std::nullopt;
   std::erase_if(judgement.findings, [](const Finding& f) {
     return f.term == spec::Term::specular && f.severity == Severity::error;
   });
   judgement.findings.push_back(judge::chosen_finding(task, *verdict));
-  judgement.passed = std::none_of(judgement.terms.begin(), judgement.terms.end(),
-                                  [](const judge::TermVerdict& v) { return v.status != judge::Status::ok; }) &&
-                     std::none_of(judgement.findings.begin(), judgement.findings.end(),
-                                  [](const Finding& f) { return f.severity == Severity::error; });
+  judgement.passed = judge::passes(judgement);
   return true;
 }
 

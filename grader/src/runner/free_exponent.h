@@ -11,9 +11,6 @@
 
 namespace grader::runner {
 
-// Whether the task lets each student pick the exponent.
-bool free_exponent(const spec::Task& task);
-
 // When the specular verdict is wrong and a fitted exponent explains it: the verdict made right
 // (TermFault::chosen, with the exponent and the factor), its error findings replaced by the note,
 // and `judgement.passed` recomputed. Returns whether it did.
