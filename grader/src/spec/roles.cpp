@@ -194,16 +194,15 @@ std::string unswitched_problem(const Task& task) {
                    "apart" + fix;
   if (has(Term::ambient) || has(Term::emission)) {
     // Taken out by moving the light where the other terms are dark.
-    if (task.model.headlight) return start + "the headlight cannot be moved to take out the " +
-                                     std::string(has(Term::ambient) ? "ambient" : "emission") + " term" + fix;
+    const std::string term = std::string(has(Term::ambient) ? "ambient" : "emission") + " term" + fix;
+    if (task.model.headlight) return start + "the headlight cannot be moved to take out the " + term;
     for (const LightSetup& setup : task.lights) {
       if (setup.lights.empty())
-        return start + "light setup '" + setup.name + "' has no light to move, to take out the " +
-               (has(Term::ambient) ? "ambient" : "emission") + " term" + fix;
+        return start + "light setup '" + setup.name + "' has no light to move, to take out the " + term;
       for (const Light& light : setup.lights)
         if (light.kind == LightKind::headlight)
           return start + "light setup '" + setup.name + "' is a headlight, which cannot be moved to take out the " +
-                 (has(Term::ambient) ? "ambient" : "emission") + " term" + fix;
+                 term;
     }
     if (has(Term::ambient) && task.model.ambient_attenuated)
       return start + "the ambient term is attenuated ([model] ambient_attenuated), so it changes when the light "
