@@ -126,24 +126,22 @@ TEST_P(BasePassTask, TheWaysOfTellingTermsApartGiveTheVerdictsOfIsolation) {
   EXPECT_EQ(diffuse, expected) << listed(diffuse);
 
   // Every term held: told apart by what each depends on, so a mistake that changes that (a
-  // highlight where the model has none or of another shape, a diffuse term below zero, lit from
-  // a fixed direction or from object-space normals, a light-dependent ambient term) is blamed on
-  // a neighbouring term as well (docs/judging.md section 13). How many of each task's differ, at
-  // most (all samples: 39 of 366 when this was written; the verdict never changes but for one
-  // correct shader whose diffuse term turns with the eye).
+  // diffuse term lit from a fixed direction, which does not change with the light; a
+  // light-dependent ambient term; a held ambient term that reads the emission's switch) is
+  // blamed on a neighbouring term as well (docs/judging.md section 13). How many of each task's
+  // differ, at most (all samples: 15 of 366 when this was written); the verdict never changes.
   spec::Task held = *task;
   for (spec::Term term : {spec::Term::ambient, spec::Term::diffuse, spec::Term::specular})
     if (task->judged(term)) held.judge_as_unswitched.push_back(term);
   ASSERT_EQ(spec::unswitched_problem(held), "");
-  const std::map<std::string, std::size_t> most = {{"blinn", 2}, {"diffuse", 1}, {"emission", 5}, {"flat", 4},
-                                                   {"gouraud", 7}, {"phong", 2}, {"point", 3}, {"spot", 3}};
+  const std::map<std::string, std::size_t> most = {{"blinn", 1}, {"diffuse", 1}, {"emission", 3}, {"flat", 1},
+                                                   {"gouraud", 0}, {"phong", 1}, {"point", 1}, {"spot", 1}};
   const Graded split_graded = grade(name, held, all);
   const std::map<std::string, std::string> split = differences(isolated, split_graded);
   if (!all) {
     EXPECT_LE(split.size(), most.at(name)) << listed(split);
   }
   for (const auto& [label, what] : split) {
-    if (label == "flat/correct-face-toward-viewer") continue;
     const std::string before = what.substr(0, what.find(' '));
     const std::string after = what.substr(what.find("  vs  ") + 6);
     EXPECT_EQ(before, after.substr(0, after.find(' '))) << label << ": " << what;

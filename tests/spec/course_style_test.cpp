@@ -153,15 +153,21 @@ TEST_F(CourseStyle, TwoHeldTermsAreToldApartByMovingTheLight) {
   EXPECT_TRUE(plan::keeps_dark_light(*task, plan::isolated_pass(Term::ambient)));
   EXPECT_FALSE(plan::keeps_dark_light(*task, plan::isolated_pass(Term::diffuse)));
   EXPECT_FALSE(plan::keeps_dark_light(*task, plan::isolated_pass(Term::specular)));
-  // Eight light probes, each across the view; nine eye probes that keep every point's pixel.
+  // Sixteen light probes, eight across the view and eight from behind it; seventeen eye probes
+  // that keep every point's pixel, eight of them 45 degrees from the eye, one behind.
   const plan::Setup setup = plan::setups(*task, 32, 32).front();
   const std::vector<scene::SceneState> lights = plan::light_probes(setup.state);
-  ASSERT_EQ(lights.size(), 8u);
+  ASSERT_EQ(lights.size(), 16u);
   const glm::vec3 to_eye = glm::normalize(-glm::vec3(setup.state.model_view[3]));
-  for (const scene::SceneState& probe : lights)
-    EXPECT_NEAR(glm::dot(probe.lights.front().direction, to_eye), 0.0f, 1e-5f);
+  for (std::size_t p = 0; p < lights.size(); ++p)  // the direction the light travels
+    EXPECT_NEAR(glm::dot(lights[p].lights.front().direction, to_eye), p < 8 ? 0.0f : std::sqrt(0.5f), 1e-5f);
   const std::vector<scene::SceneState> eyes = plan::view_probes(setup.state);
-  ASSERT_EQ(eyes.size(), 9u);
+  ASSERT_EQ(eyes.size(), 17u);
+  const std::vector<glm::vec3> where = plan::view_probe_eyes(setup.state);
+  ASSERT_EQ(where.size(), 17u);
+  const glm::vec3 centre(setup.state.model_view[3]);
+  for (std::size_t e = 0; e < where.size(); ++e)
+    EXPECT_NEAR(glm::dot(glm::normalize(where[e] - centre), to_eye), e < 8 ? 0.0f : e < 16 ? std::sqrt(0.5f) : -1.0f, 1e-5f);
   const glm::vec4 point(0.3f, -0.2f, 0.5f, 1.0f);
   const glm::vec4 clip = setup.state.projection * setup.state.model_view * point;
   for (const scene::SceneState& probe : eyes) {

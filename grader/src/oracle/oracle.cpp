@@ -101,39 +101,33 @@ dvec3 shade(const spec::Model& model, const Terms& terms, const Values& u, const
 
 }  // namespace
 
-Image render(const spec::Task& task, const scene::Mesh& mesh, const scene::SceneState& state, int width,
-             int height) {
-  const spec::Model& model = task.model;
-  Terms terms{task.judged(spec::Term::ambient) != nullptr, task.judged(spec::Term::diffuse) != nullptr,
-              task.judged(spec::Term::specular) != nullptr, task.judged(spec::Term::emission) != nullptr};
-  const spec::Shading frequency = model.shading;
-  const Values u = read(state);
+namespace {
 
-  // Per vertex: position and normal in the lighting space, clip position, and (Gouraud) the
-  // colour.
+// A point of the object at a pixel centre: the nearest triangle's vertices and their
+// perspective-correct weights.
+struct Fragment {
+  std::size_t at;
+  std::uint32_t index[3];
+  double weight[3];
+  dvec3 face;  // the face normal, turned toward the camera
+};
+
+// Rasterizes `mesh` as GL does (pixel centres, perspective-correct weights, the nearest point
+// wins; triangles that reach behind the camera are left out), calling `shade` for every point
+// that is the nearest so far at its pixel.
+template <typename Shade>
+void rasterize(const scene::Mesh& mesh, const Values& u, const std::vector<dvec3>& position,
+               const std::vector<dvec4>& clip, int width, int height, Shade&& shade) {
   const std::size_t count = mesh.positions.size();
-  std::vector<dvec3> view_position(count), view_normal(count), vertex_colour(count);
-  std::vector<dvec4> clip(count);
-  for (std::size_t i = 0; i < count; ++i) {
-    const dvec4 object(dvec3(mesh.positions[i]), 1.0);
-    const dvec4 p = u.model_view * object;
-    view_position[i] = u.in_view ? dvec3(p) : dvec3(u.model * object);
-    view_normal[i] = u.normal_matrix * dvec3(mesh.normals[i]);
-    clip[i] = u.projection * p;
-    if (frequency == spec::Shading::vertex)
-      vertex_colour[i] = shade(model, terms, u, view_position[i], safe_normalize(view_normal[i]));
-  }
-
-  Image image(width, height);
-  std::vector<double> depth(static_cast<std::size_t>(width) * height,
-                            std::numeric_limits<double>::infinity());
+  std::vector<double> depth(static_cast<std::size_t>(width) * height, std::numeric_limits<double>::infinity());
   for (std::size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
-    const std::uint32_t index[3] = {mesh.indices[t], mesh.indices[t + 1], mesh.indices[t + 2]};
-    if (index[0] >= count || index[1] >= count || index[2] >= count) continue;
-    if (clip[index[0]].w <= 0 || clip[index[1]].w <= 0 || clip[index[2]].w <= 0) continue;
+    Fragment f{};
+    for (int k = 0; k < 3; ++k) f.index[k] = mesh.indices[t + k];
+    if (f.index[0] >= count || f.index[1] >= count || f.index[2] >= count) continue;
+    if (clip[f.index[0]].w <= 0 || clip[f.index[1]].w <= 0 || clip[f.index[2]].w <= 0) continue;
     double sx[3], sy[3], sz[3], inv_w[3];
     for (int k = 0; k < 3; ++k) {
-      const dvec4& c = clip[index[k]];
+      const dvec4& c = clip[f.index[k]];
       inv_w[k] = 1.0 / c.w;
       sx[k] = (c.x * inv_w[k] * 0.5 + 0.5) * width;
       sy[k] = (0.5 - c.y * inv_w[k] * 0.5) * height;  // row 0 at the top
@@ -146,9 +140,9 @@ Image render(const spec::Task& task, const scene::Mesh& mesh, const scene::Scene
     const int y0 = std::max(0, static_cast<int>(std::floor(std::min({sy[0], sy[1], sy[2]}))));
     const int y1 = std::min(height - 1, static_cast<int>(std::ceil(std::max({sy[0], sy[1], sy[2]}))));
     // The face normal, turned toward the camera as normalize(cross(dFdx(p), dFdy(p))) is.
-    dvec3 face = safe_normalize(glm::cross(view_position[index[1]] - view_position[index[0]],
-                                           view_position[index[2]] - view_position[index[0]]));
-    if (glm::dot(face, u.eye - view_position[index[0]]) < 0) face = -face;
+    f.face = safe_normalize(glm::cross(position[f.index[1]] - position[f.index[0]],
+                                       position[f.index[2]] - position[f.index[0]]));
+    if (glm::dot(f.face, u.eye - position[f.index[0]]) < 0) f.face = -f.face;
     for (int y = y0; y <= y1; ++y) {
       for (int x = x0; x <= x1; ++x) {
         const double px = x + 0.5, py = y + 0.5;
@@ -158,36 +152,96 @@ Image render(const spec::Task& task, const scene::Mesh& mesh, const scene::Scene
         b[2] = 1.0 - b[0] - b[1];
         if (b[0] < 0 || b[1] < 0 || b[2] < 0) continue;
         const double z = b[0] * sz[0] + b[1] * sz[1] + b[2] * sz[2];
-        const std::size_t at = image.index(x, y);
-        if (z < -1 || z > 1 || z >= depth[at]) continue;
-        depth[at] = z;
+        f.at = static_cast<std::size_t>(y) * width + x;
+        if (z < -1 || z > 1 || z >= depth[f.at]) continue;
+        depth[f.at] = z;
         // Perspective-correct weights, as GL interpolates smooth varyings.
-        double w[3], sum = 0;
-        for (int k = 0; k < 3; ++k) sum += (w[k] = b[k] * inv_w[k]);
-        for (double& weight : w) weight /= sum;
-        dvec3 colour;
-        if (frequency == spec::Shading::vertex) {
-          colour = w[0] * vertex_colour[index[0]] + w[1] * vertex_colour[index[1]] +
-                   w[2] * vertex_colour[index[2]];
-        } else {
-          const dvec3 p = w[0] * view_position[index[0]] + w[1] * view_position[index[1]] +
-                          w[2] * view_position[index[2]];
-          const dvec3 n = frequency == spec::Shading::face
-                              ? face
-                              : safe_normalize(w[0] * view_normal[index[0]] + w[1] * view_normal[index[1]] +
-                                               w[2] * view_normal[index[2]]);
-          colour = shade(model, terms, u, p, n);
-        }
-        float* out = &image.rgba[at * 4];
-        out[0] = static_cast<float>(colour.x);
-        out[1] = static_cast<float>(colour.y);
-        out[2] = static_cast<float>(colour.z);
-        out[3] = 1.0f;
-        image.covered[at] = 1;
+        double sum = 0;
+        for (int k = 0; k < 3; ++k) sum += (f.weight[k] = b[k] * inv_w[k]);
+        for (double& weight : f.weight) weight /= sum;
+        shade(static_cast<const Fragment&>(f));
       }
     }
   }
+}
+
+// Per vertex: the position and normal in the lighting space and the clip position.
+struct Vertices {
+  std::vector<dvec3> position, normal;
+  std::vector<dvec4> clip;
+};
+
+Vertices transform(const scene::Mesh& mesh, const Values& u) {
+  const std::size_t count = mesh.positions.size();
+  Vertices out{std::vector<dvec3>(count), std::vector<dvec3>(count), std::vector<dvec4>(count)};
+  for (std::size_t i = 0; i < count; ++i) {
+    const dvec4 object(dvec3(mesh.positions[i]), 1.0);
+    const dvec4 p = u.model_view * object;
+    out.position[i] = u.in_view ? dvec3(p) : dvec3(u.model * object);
+    out.normal[i] = u.normal_matrix * dvec3(mesh.normals[i]);
+    out.clip[i] = u.projection * p;
+  }
+  return out;
+}
+
+// The normal the model shades a fragment with: the face's, or the vertices' interpolated.
+dvec3 fragment_normal(spec::Shading frequency, const Vertices& v, const Fragment& f) {
+  if (frequency == spec::Shading::face) return f.face;
+  return safe_normalize(f.weight[0] * v.normal[f.index[0]] + f.weight[1] * v.normal[f.index[1]] +
+                        f.weight[2] * v.normal[f.index[2]]);
+}
+
+dvec3 fragment_position(const Vertices& v, const Fragment& f) {
+  return f.weight[0] * v.position[f.index[0]] + f.weight[1] * v.position[f.index[1]] +
+         f.weight[2] * v.position[f.index[2]];
+}
+
+}  // namespace
+
+Image render(const spec::Task& task, const scene::Mesh& mesh, const scene::SceneState& state, int width,
+             int height) {
+  const spec::Model& model = task.model;
+  Terms terms{task.judged(spec::Term::ambient) != nullptr, task.judged(spec::Term::diffuse) != nullptr,
+              task.judged(spec::Term::specular) != nullptr, task.judged(spec::Term::emission) != nullptr};
+  const spec::Shading frequency = model.shading;
+  const Values u = read(state);
+  const Vertices v = transform(mesh, u);
+  std::vector<dvec3> vertex_colour;  // Gouraud: the colour per vertex
+  if (frequency == spec::Shading::vertex)
+    for (std::size_t i = 0; i < v.position.size(); ++i)
+      vertex_colour.push_back(shade(model, terms, u, v.position[i], safe_normalize(v.normal[i])));
+
+  Image image(width, height);
+  rasterize(mesh, u, v.position, v.clip, width, height, [&](const Fragment& f) {
+    dvec3 colour;
+    if (frequency == spec::Shading::vertex) {
+      colour = f.weight[0] * vertex_colour[f.index[0]] + f.weight[1] * vertex_colour[f.index[1]] +
+               f.weight[2] * vertex_colour[f.index[2]];
+    } else {
+      colour = shade(model, terms, u, fragment_position(v, f), fragment_normal(frequency, v, f));
+    }
+    float* out = &image.rgba[f.at * 4];
+    out[0] = static_cast<float>(colour.x);
+    out[1] = static_cast<float>(colour.y);
+    out[2] = static_cast<float>(colour.z);
+    out[3] = 1.0f;
+    image.covered[f.at] = 1;
+  });
   return image;
+}
+
+Surface surface(const spec::Task& task, const scene::Mesh& mesh, const scene::SceneState& state, int width,
+                int height) {
+  const Values u = read(state);
+  const Vertices v = transform(mesh, u);
+  const std::size_t pixels = static_cast<std::size_t>(width) * height;
+  Surface out{std::vector<glm::vec3>(pixels), std::vector<glm::vec3>(pixels), std::vector<std::uint8_t>(pixels, 0)};
+  rasterize(mesh, u, v.position, v.clip, width, height, [&](const Fragment& f) {
+    out.position[f.at] = glm::vec3(fragment_position(v, f));
+    out.normal[f.at] = glm::vec3(fragment_normal(task.model.shading, v, f));
+    out.covered[f.at] = 1;
+  });
+  return out;
 }
 
 }  // namespace grader::oracle

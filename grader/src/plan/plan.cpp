@@ -323,9 +323,12 @@ std::vector<scene::SceneState> light_probes(const scene::SceneState& state) {
   const auto [centre, to_eye] = centre_and_eye(state);
   const auto [a, b] = across(to_eye);
   std::vector<scene::SceneState> out;
-  for (int k = 0; k < 8; ++k) {
-    const float angle = glm::radians(45.0f * static_cast<float>(k));
-    const glm::vec3 toward = std::cos(angle) * a + std::sin(angle) * b;
+  for (int k = 0; k < 16; ++k) {
+    // Eight across the view, which leave about half of what faces the eye dark each; eight from
+    // 45 degrees behind that, which leave all of it dark but what lies near the outline.
+    const float angle = glm::radians(45.0f * static_cast<float>(k % 8));
+    const glm::vec3 side = std::cos(angle) * a + std::sin(angle) * b;
+    const glm::vec3 toward = k < 8 ? side : std::sqrt(0.5f) * (side - to_eye);
     scene::SceneState probe = state;
     for (scene::LightState& light : probe.lights) {
       if (light.kind == spec::LightKind::directional) {
@@ -342,15 +345,23 @@ std::vector<scene::SceneState> light_probes(const scene::SceneState& state) {
   return out;
 }
 
-std::vector<scene::SceneState> view_probes(const scene::SceneState& state) {
+std::vector<glm::vec3> view_probe_eyes(const scene::SceneState& state) {
   const auto [centre, to_eye] = centre_and_eye(state);
   const auto [a, b] = across(to_eye);
   const float distance = std::max(glm::length(state.camera_position - centre), 1.0f);
-  std::vector<scene::SceneState> out;
+  std::vector<glm::vec3> out;
   const float d = std::sqrt(0.5f);
-  for (const glm::vec3& side : {a, -a, b, -b, d * (a + b), d * (a - b), d * (b - a), -d * (a + b), -to_eye}) {
+  for (const float tilt : {90.0f, 45.0f})
+    for (const glm::vec3& side : {a, -a, b, -b, d * (a + b), d * (a - b), d * (b - a), -d * (a + b)})
+      out.push_back(centre + distance * (std::cos(glm::radians(tilt)) * to_eye + std::sin(glm::radians(tilt)) * side));
+  out.push_back(centre - distance * to_eye);
+  return out;
+}
+
+std::vector<scene::SceneState> view_probes(const scene::SceneState& state) {
+  std::vector<scene::SceneState> out;
+  for (const glm::vec3& eye : view_probe_eyes(state)) {
     scene::SceneState probe = state;
-    const glm::vec3 eye = centre + distance * side;  // where the eye goes
     if (state.space == spec::Space::view) {
       // Everything moves by -eye, so the eye is at the origin again; the projection moves it back.
       const glm::mat4 move = glm::translate(glm::mat4(1.0f), -eye);

@@ -75,15 +75,20 @@ bool keeps_dark_light(const spec::Task& task, const Pass& pass);
 
 // The setup's state with the lights moved where the diffuse and specular terms are dark for part
 // of the object: every light turned to shine across the view, from eight sides 45 degrees apart
-// (perpendicular to the direction from the object to the eye), a point or spot light four times
-// as far as it was (at least 4). At every pixel about half of them leave only the terms that do not change with the light.
+// (perpendicular to the direction from the object to the eye), then from the same eight sides
+// 45 degrees behind the object; a point or spot light four times as far as it was (at least 4).
+// At every pixel several of the sixteen leave only the terms that do not change with the light.
 std::vector<scene::SceneState> light_probes(const scene::SceneState& state);
-// The setup's state with the eye moved, the picture kept: from nine places around the object
-// (eight sides 45 degrees apart, and behind it), the view space translated and the projection undoing it (in world
-// space, the camera position moved), the lights moved with the object. Every point keeps its
-// pixel, normal and light; only the view vector changes, so the terms that do not depend on the
-// view stay as they were while at every pixel one of them has no highlight.
+// The setup's state with the eye moved, the picture kept: from seventeen places around the
+// object (eight sides 45 degrees apart, across the view and then halfway between that and the
+// eye, and behind it), the view space translated and the projection undoing it (in world space,
+// the camera position moved), the lights moved with the object. Every point keeps its pixel,
+// normal and light; only the view vector changes, so the terms that do not depend on the view
+// stay as they were while at every pixel one of them has no highlight, and several see the
+// surface from in front.
 std::vector<scene::SceneState> view_probes(const scene::SceneState& state);
+// Where view_probes puts the eye, in the lighting space of `state`.
+std::vector<glm::vec3> view_probe_eyes(const scene::SceneState& state);
 // `state` with every lighting term not in `terms` switched off, whatever the task's switches
 // (for the CPU oracle, which can switch any term).
 scene::SceneState with_terms(const spec::Task& task, const scene::SceneState& state,

@@ -15,6 +15,12 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// Whether no uniform switches `term` off (spec::unswitched_terms).
+bool is_held(const spec::Task& task, spec::Term term) {
+  const std::vector<spec::Term> held = spec::unswitched_terms(task);
+  return std::find(held.begin(), held.end(), term) != held.end();
+}
+
 std::string mesh_key(const spec::MeshSpec& m) {
   return m.shape + ":" + std::to_string(m.slices) + "x" + std::to_string(m.stacks) + ":" +
          std::to_string(m.divisions) + ":" + std::to_string(m.major) + "," + std::to_string(m.minor) + ":" +
@@ -144,31 +150,50 @@ const RenderStore::HeldRenders& RenderStore::reference_held(std::size_t setup) {
   return held->second;
 }
 
-const std::vector<std::uint8_t>& RenderStore::dark_probes(std::size_t setup) {
-  if (auto found = dark_probes_.find(setup); found != dark_probes_.end()) return found->second;
+const RenderStore::ProbeBits& RenderStore::probe_bits(std::size_t setup) {
+  if (auto found = probe_bits_.find(setup); found != probe_bits_.end()) return found->second;
   const plan::Setup& s = setups_[setup];
   const scene::SceneState held = plan::pass_state(task_, s, *plan::held_pass(task_));
-  const std::vector<scene::SceneState> probes = plan::light_probes(held);
   const scene::Mesh& mesh = cpu_meshes_.at(setup_mesh_[setup]);
-  std::vector<float> least(static_cast<std::size_t>(s.width) * s.height, std::numeric_limits<float>::infinity());
-  std::vector<std::uint8_t> dark(least.size(), 0), darkest(least.size(), 0);
-  for (std::size_t p = 0; p < probes.size() && p < 8; ++p) {
-    // The terms that change with the light, by the oracle: dark means no diffuse and no highlight.
-    const Image lit = oracle::render(
-        task_, mesh, plan::with_terms(task_, probes[p], {spec::Term::diffuse, spec::Term::specular}), s.width,
-        s.height);
-    for (std::size_t i = 0; i < least.size(); ++i) {
-      const float sum = lit.rgba[i * 4] + lit.rgba[i * 4 + 1] + lit.rgba[i * 4 + 2];
-      if (sum <= kDark) dark[i] = static_cast<std::uint8_t>(dark[i] | (1u << p));
-      if (sum < least[i]) {
-        least[i] = sum;
-        darkest[i] = static_cast<std::uint8_t>(1u << p);
+  // Per pixel, bit p where the oracle's render of `terms` under states[p] is dark (the least lit
+  // one where none quite is: never on the shipped scenes).
+  auto dark_under = [&](const std::vector<scene::SceneState>& states, const std::vector<spec::Term>& terms) {
+    const std::size_t pixels = static_cast<std::size_t>(s.width) * s.height;
+    std::vector<float> least(pixels, std::numeric_limits<float>::infinity());
+    std::vector<std::uint32_t> dark(pixels, 0), darkest(pixels, 0);
+    for (std::size_t p = 0; p < states.size() && p < 32; ++p) {
+      const Image lit = oracle::render(task_, mesh, plan::with_terms(task_, states[p], terms), s.width, s.height);
+      for (std::size_t i = 0; i < pixels; ++i) {
+        const float sum = lit.rgba[i * 4] + lit.rgba[i * 4 + 1] + lit.rgba[i * 4 + 2];
+        if (sum <= kDark) dark[i] |= 1u << p;
+        if (sum < least[i]) {
+          least[i] = sum;
+          darkest[i] = 1u << p;
+        }
       }
     }
+    for (std::size_t i = 0; i < pixels; ++i)
+      if (dark[i] == 0) dark[i] = darkest[i];
+    return dark;
+  };
+  ProbeBits bits;
+  if (is_held(task_, spec::Term::ambient) || is_held(task_, spec::Term::emission))
+    bits.dark = dark_under(plan::light_probes(held), {spec::Term::diffuse, spec::Term::specular});
+  if (is_held(task_, spec::Term::specular)) {
+    // The held render, and the eye probes whose eye the surface faces there, not at grazing
+    // angles (kFacing): seen from behind or along its surface a point looks as no camera shows
+    // it, and a program that turns its normals toward the eye (two-sided lighting) is right to
+    // light it otherwise.
+    const oracle::Surface surface = oracle::surface(task_, mesh, held, s.width, s.height);
+    const std::vector<glm::vec3> eyes = plan::view_probe_eyes(held);
+    bits.front.assign(surface.covered.size(), 1u);
+    for (std::size_t i = 0; i < surface.covered.size(); ++i)
+      for (std::size_t e = 0; e < eyes.size() && e < 31; ++e)
+        if (surface.covered[i] != 0 &&
+            glm::dot(glm::normalize(eyes[e] - surface.position[i]), surface.normal[i]) > kFacing)
+          bits.front[i] |= 1u << (e + 1);
   }
-  for (std::size_t i = 0; i < dark.size(); ++i)
-    if (dark[i] == 0) dark[i] = darkest[i];  // none quite dark (never on the shipped scenes): the least lit
-  return dark_probes_.emplace(setup, std::move(dark)).first->second;
+  return probe_bits_.emplace(setup, std::move(bits)).first->second;
 }
 
 Image RenderStore::oracle_term(std::size_t setup, spec::Term term, float shininess) {
@@ -178,16 +203,96 @@ Image RenderStore::oracle_term(std::size_t setup, spec::Term term, float shinine
   return oracle::render(task_, cpu_meshes_.at(setup_mesh_[setup]), state, s.width, s.height);
 }
 
+namespace {
+
+// Per pixel and channel, the least of `drawn` over the renders whose bit is set in `dark` there.
+// With the reference's renders and part (`reference`, `reference_part`), a pixel where the
+// program's difference from the reference is not the same under each of them (by more than
+// `tolerance`, or NaN, or fewer than two to compare) takes the reference's part instead.
+Image least_where_dark(const std::vector<Image>& drawn, const std::vector<std::uint32_t>& dark,
+                       const std::vector<Image>* reference, const Image* reference_part, float tolerance) {
+  Image image = drawn.front();
+  for (std::size_t i = 0; i < image.pixel_count() && i < dark.size(); ++i) {
+    float low[3] = {INFINITY, INFINITY, INFINITY};
+    float change_low[3] = {INFINITY, INFINITY, INFINITY}, change_high[3] = {-INFINITY, -INFINITY, -INFINITY};
+    std::size_t count = 0;
+    bool nan = false;
+    for (std::size_t p = 0; p < drawn.size() && p < 32; ++p) {
+      if ((dark[i] & (1u << p)) == 0 || drawn[p].pixel_count() != image.pixel_count()) continue;
+      ++count;
+      for (std::size_t c = 0; c < 3; ++c) {
+        const float value = drawn[p].rgba[i * 4 + c];
+        nan = nan || std::isnan(value);
+        low[c] = std::fmin(low[c], value);
+        if (reference == nullptr || p >= reference->size()) continue;
+        const float change = value - (*reference)[p].rgba[i * 4 + c];
+        change_low[c] = std::fmin(change_low[c], change);
+        change_high[c] = std::fmax(change_high[c], change);
+      }
+    }
+    if (count == 0) continue;
+    bool same = count >= 2 && !nan;  // one render alone cannot show that the part stays the same
+    for (std::size_t c = 0; c < 3; ++c) same = same && !(change_high[c] - change_low[c] > tolerance);
+    for (std::size_t c = 0; c < 3; ++c)
+      image.rgba[i * 4 + c] = reference == nullptr || same ? low[c] : reference_part->rgba[i * 4 + c];
+  }
+  return image;
+}
+
+// Per pixel and channel, the least of `drawn`, the held render and its renders with the eye
+// moved: a highlight adds light and is dark in one of them, while the other terms stay as they
+// are. Two exceptions, with the reference's renders and part (`reference`, `reference_part`): a
+// NaN in any takes the reference's part (the NaN shows in the highlight, the held render less
+// this); and where the program differs from the reference by the same amount (within
+// `tolerance`) in the held render and in every other from an eye in front of the surface there
+// (`front` bits), its highlight is the reference's and its part is the reference's plus that
+// amount, whatever it shows seen from behind (a normal turned toward the eye is right).
+Image least_over_eyes(const std::vector<Image>& drawn, const std::vector<std::uint32_t>& front,
+                      const std::vector<Image>* reference, const Image* reference_part, float tolerance) {
+  Image image = drawn.front();
+  for (std::size_t i = 0; i < image.pixel_count() && i < front.size(); ++i) {
+    bool nan = false;
+    float low[3] = {INFINITY, INFINITY, INFINITY};
+    float change_low[3] = {INFINITY, INFINITY, INFINITY}, change_high[3] = {-INFINITY, -INFINITY, -INFINITY};
+    std::size_t in_front = 0;
+    for (std::size_t p = 0; p < drawn.size(); ++p) {
+      if (drawn[p].pixel_count() != image.pixel_count()) continue;
+      const bool compared = reference != nullptr && p < reference->size() && p < 32 && (front[i] & (1u << p)) != 0;
+      in_front += compared ? 1 : 0;
+      for (std::size_t c = 0; c < 3; ++c) {
+        const float value = drawn[p].rgba[i * 4 + c];
+        nan = nan || std::isnan(value);
+        low[c] = std::fmin(low[c], value);
+        if (!compared) continue;
+        const float change = value - (*reference)[p].rgba[i * 4 + c];
+        change_low[c] = std::fmin(change_low[c], change);
+        change_high[c] = std::fmax(change_high[c], change);
+      }
+    }
+    bool same = in_front >= 2;
+    for (std::size_t c = 0; c < 3; ++c) same = same && change_high[c] - change_low[c] <= tolerance;
+    for (std::size_t c = 0; c < 3; ++c) {
+      float& out = image.rgba[i * 4 + c];
+      if (reference == nullptr) out = low[c];
+      else if (nan) out = reference_part->rgba[i * 4 + c];
+      else if (same) out = reference_part->rgba[i * 4 + c] + (drawn.front().rgba[i * 4 + c] - reference->front().rgba[i * 4 + c]);
+      else out = low[c];
+    }
+  }
+  return image;
+}
+
+}  // namespace
+
 RenderStore::HeldRenders RenderStore::held_renders(std::size_t setup, const Draw& draw,
                                                    const std::optional<plan::TermScale>& scale,
                                                    const HeldRenders* reference) {
-  const std::vector<spec::Term> unswitched = spec::unswitched_terms(task_);
-  auto has = [&](spec::Term t) { return std::find(unswitched.begin(), unswitched.end(), t) != unswitched.end(); };
   const scene::SceneState state = plan::pass_state(task_, setups_[setup], *plan::held_pass(task_), scale);
   HeldRenders out;
   out.held = draw(plan::bind(task_.interface, state));
-  if (unswitched.size() < 2) return out;
-  if (has(spec::Term::ambient) || has(spec::Term::emission)) {
+  if (spec::unswitched_terms(task_).size() < 2) return out;
+  const ProbeBits& bits = probe_bits(setup);
+  if (!bits.dark.empty()) {
     // Per pixel, the light probes the oracle finds dark there: under each, what is left is the
     // part that does not change with the light, so they agree; the least of them is taken (a
     // light-dependent term adds light, if it adds any). A program's difference from the
@@ -196,49 +301,22 @@ RenderStore::HeldRenders RenderStore::held_renders(std::size_t setup, const Draw
     // stands in for its own, and the error shows in the terms it belongs to.
     std::vector<Image> drawn;
     for (const scene::SceneState& probe : plan::light_probes(state)) drawn.push_back(draw(plan::bind(task_.interface, probe)));
-    const std::vector<std::uint8_t>& dark = dark_probes(setup);
-    const spec::Tolerance& tolerance =
-        task_.judged(has(spec::Term::ambient) ? spec::Term::ambient : spec::Term::emission)->tolerance;
-    Image image = out.held;
-    for (std::size_t i = 0; i < image.pixel_count() && i < dark.size(); ++i) {
-      float low[3] = {INFINITY, INFINITY, INFINITY};
-      float change_low[3] = {INFINITY, INFINITY, INFINITY}, change_high[3] = {-INFINITY, -INFINITY, -INFINITY};
-      std::size_t count = 0;
-      for (std::size_t p = 0; p < drawn.size(); ++p) {
-        if ((dark[i] & (1u << p)) == 0 || drawn[p].pixel_count() != image.pixel_count()) continue;
-        ++count;
-        for (std::size_t c = 0; c < 3; ++c) {
-          const float value = drawn[p].rgba[i * 4 + c];
-          low[c] = std::fmin(low[c], value);
-          if (reference == nullptr || p >= reference->light_probes.size()) continue;
-          const float change = value - reference->light_probes[p].rgba[i * 4 + c];
-          change_low[c] = std::fmin(change_low[c], change);
-          change_high[c] = std::fmax(change_high[c], change);
-        }
-      }
-      if (count == 0) continue;
-      // One probe alone cannot show that the part does not change with the light.
-      bool same_change = count >= 2;
-      for (std::size_t c = 0; c < 3; ++c) same_change = same_change && !(change_high[c] - change_low[c] > tolerance.absolute);
-      for (std::size_t c = 0; c < 3; ++c)
-        image.rgba[i * 4 + c] = reference == nullptr || same_change ? low[c] : reference->light_probe->rgba[i * 4 + c];
-    }
-    out.light_probe = std::move(image);
+    const spec::Term term = is_held(task_, spec::Term::ambient) ? spec::Term::ambient : spec::Term::emission;
+    out.light_probe = least_where_dark(drawn, bits.dark, reference ? &reference->light_probes : nullptr,
+                                       reference ? &*reference->light_probe : nullptr,
+                                       task_.judged(term)->tolerance.absolute);
     if (reference == nullptr) out.light_probes = std::move(drawn);  // for the others' comparison
   }
-  if (has(spec::Term::specular)) {
-    // Per pixel and channel, the least of the held render and its renders with the eye moved:
-    // a highlight adds light, and every one is dark under one of them, while the other terms
-    // stay as they are (NaN left out: a NaN shows in the held render itself).
-    Image image = out.held;
-    for (const scene::SceneState& probe : plan::view_probes(state)) {
-      const Image moved = draw(plan::bind(task_.interface, probe));
-      if (moved.pixel_count() != image.pixel_count()) continue;
-      for (std::size_t i = 0; i < image.pixel_count(); ++i)
-        for (std::size_t c = 0; c < 3; ++c)
-          image.rgba[i * 4 + c] = std::fmin(image.rgba[i * 4 + c], moved.rgba[i * 4 + c]);
-    }
-    out.view_probe = std::move(image);
+  if (!bits.front.empty()) {
+    // Per pixel, the least of the held render and its renders with the eye moved (least_over_eyes:
+    // a highlight adds light, the other terms stay as they are), but for a NaN and for a program
+    // that differs from the reference alike from every eye in front of the surface.
+    std::vector<Image> drawn = {out.held};
+    for (const scene::SceneState& probe : plan::view_probes(state)) drawn.push_back(draw(plan::bind(task_.interface, probe)));
+    out.view_probe = least_over_eyes(drawn, bits.front, reference ? &reference->view_probes : nullptr,
+                                     reference ? &*reference->view_probe : nullptr,
+                                     task_.judged(spec::Term::specular)->tolerance.absolute);
+    if (reference == nullptr) out.view_probes = std::move(drawn);
   }
   return out;
 }

@@ -93,7 +93,7 @@ class RenderStore final : public judge::MistakeRenders {
   struct HeldRenders {
     Image held;
     std::optional<Image> light_probe, view_probe;
-    std::vector<Image> light_probes;  // the reference's: each light probe's render
+    std::vector<Image> light_probes, view_probes;  // the reference's: each probe's render
   };
   using Draw = std::function<Image(const UniformSet&)>;
   // With `reference` (the reference's own), a pixel where a program's light-independent part is
@@ -106,11 +106,17 @@ class RenderStore final : public judge::MistakeRenders {
   // The image a pass is judged on: the program's render of it (`drawn`; none for a pass made of
   // held parts alone), less the held render, with the held parts of its own terms added back.
   Image judged_image(const plan::Pass& pass, const Image* drawn, const HeldRenders& held) const;
-  // Per setup and pixel, the light probes (bits) the CPU oracle finds dark there: no diffuse
-  // term and no highlight, below kDark.
-  const std::vector<std::uint8_t>& dark_probes(std::size_t setup);
+  // Per setup and pixel, which probes (bits) leave what a held part needs, by the CPU oracle:
+  // `dark`, the light probes under which there is no diffuse term and no highlight (below
+  // kDark); `front`, the held render (bit 0) and the eye probes (bits 1..17) whose eye the
+  // surface faces there (a cosine above kFacing). Empty where no held term needs them.
+  struct ProbeBits {
+    std::vector<std::uint32_t> dark, front;
+  };
+  const ProbeBits& probe_bits(std::size_t setup);
   static constexpr float kDark = 1e-4f;
-  std::map<std::size_t, std::vector<std::uint8_t>> dark_probes_;
+  static constexpr float kFacing = 0.1f;  // the cosine an eye probe must make with the normal
+  std::map<std::size_t, ProbeBits> probe_bits_;
   std::map<int, scene::Mesh> cpu_meshes_;  // engine mesh -> the mesh, for the oracle's probe choice
   std::map<std::size_t, HeldRenders> reference_held_;  // per setup
   // A render of one of the grader's own programs, through the disk cache.
