@@ -310,10 +310,12 @@ std::pair<glm::vec3, glm::vec3> centre_and_eye(const scene::SceneState& state) {
   return {centre, length > 0 ? to_eye / length : glm::vec3(0, 0, 1)};
 }
 
-// Two unit axes perpendicular to unit `n`, the first as near the lighting space's x as can be.
-std::pair<glm::vec3, glm::vec3> across(const glm::vec3& n) {
-  const glm::vec3 helper = std::abs(n.y) < 0.9f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0);
-  const glm::vec3 a = glm::normalize(glm::cross(helper, n));
+// Two unit axes perpendicular to `v` (any two, when v is zero).
+std::pair<glm::vec3, glm::vec3> perpendicular_axes(const glm::vec3& v) {
+  const float length = glm::length(v);
+  const glm::vec3 n = length > 0 ? v / length : glm::vec3(0, 0, 1);
+  const glm::vec3 helper = std::abs(n.x) < 0.9f ? glm::vec3(1, 0, 0) : glm::vec3(0, 1, 0);
+  const glm::vec3 a = glm::normalize(glm::cross(n, helper));
   return {a, glm::cross(n, a)};
 }
 
@@ -321,7 +323,7 @@ std::pair<glm::vec3, glm::vec3> across(const glm::vec3& n) {
 
 std::vector<scene::SceneState> light_probes(const scene::SceneState& state) {
   const auto [centre, to_eye] = centre_and_eye(state);
-  const auto [a, b] = across(to_eye);
+  const auto [a, b] = perpendicular_axes(to_eye);
   std::vector<scene::SceneState> out;
   for (int k = 0; k < 16; ++k) {
     // Eight across the view, which leave about half of what faces the eye dark each; eight from
@@ -347,7 +349,7 @@ std::vector<scene::SceneState> light_probes(const scene::SceneState& state) {
 
 std::vector<glm::vec3> view_probe_eyes(const scene::SceneState& state) {
   const auto [centre, to_eye] = centre_and_eye(state);
-  const auto [a, b] = across(to_eye);
+  const auto [a, b] = perpendicular_axes(to_eye);
   const float distance = std::max(glm::length(state.camera_position - centre), 1.0f);
   std::vector<glm::vec3> out;
   const float d = std::sqrt(0.5f);
@@ -379,15 +381,6 @@ std::vector<scene::SceneState> view_probes(const scene::SceneState& state) {
 }
 
 namespace {
-
-// Two unit axes perpendicular to `v` (any two, when v is zero).
-std::pair<glm::vec3, glm::vec3> perpendicular_axes(const glm::vec3& v) {
-  const float length = glm::length(v);
-  const glm::vec3 n = length > 0 ? v / length : glm::vec3(0, 0, 1);
-  const glm::vec3 helper = std::abs(n.x) < 0.9f ? glm::vec3(1, 0, 0) : glm::vec3(0, 1, 0);
-  const glm::vec3 a = glm::normalize(glm::cross(n, helper));
-  return {a, glm::cross(n, a)};
-}
 
 glm::mat3 rotation(const glm::vec3& axis, float degrees) {
   return glm::mat3(glm::rotate(glm::mat4(1.0f), glm::radians(degrees), axis));
