@@ -59,11 +59,15 @@ grader_layer(oracle LAYERS core scene spec)
 grader_layer(report LAYERS core judge HEADERS images PRIVATE ${CMAKE_DL_LIBS})
 # Every report says which grader wrote it (project(VERSION) above).
 target_compile_definitions(grader_report PRIVATE GRADER_VERSION="${PROJECT_VERSION}")
-grader_layer(runner LAYERS core spec frontend scene plan engine judge oracle report
-  PRIVATE Threads::Threads grader_toml)
-grader_layer(bench LAYERS runner)
+# The runner, one folder per job: one submission's session (and a child process that watches
+# it), a class graded by a pool of such processes, and the task's own checks, which grade their
+# samples and mutants as a class. All three share the namespace grader::runner.
+grader_layer(session LAYERS core spec frontend scene plan engine judge oracle report PRIVATE Threads::Threads)
+grader_layer(classroom LAYERS session PRIVATE Threads::Threads)
+grader_layer(checks LAYERS classroom PRIVATE grader_toml)
+grader_layer(bench LAYERS checks)
 if(GRADER_TEST_HOOKS)
-  target_compile_definitions(grader_runner PRIVATE GRADER_TEST_HOOKS=1)
+  target_compile_definitions(grader_classroom PRIVATE GRADER_TEST_HOOKS=1)
 endif()
 
 # Everything, for the tests and the fuzzers, which may include any header.

@@ -58,7 +58,9 @@ endfunction()
 layer_probe(judge_includes_its_layers judge "")
 layer_probe(judge_includes_engine judge "engine/engine.h")
 layer_probe(report_includes_engine report "engine/engine.h")
-layer_probe(report_includes_runner report "runner/isolate.h")
+layer_probe(report_includes_session report "session/isolate.h")
+layer_probe(session_includes_classroom session "classroom/bulk.h")
+layer_probe(classroom_includes_checks classroom "checks/mutate.h")
 
 # The public headers compile on their own, with nothing but grader/include on the path (what an
 # installed library's user has).

@@ -13,8 +13,8 @@
 #include <gtest/gtest.h>
 
 #include "grader/grader.h"
-#include "runner/samples.h"
-#include "runner/session.h"
+#include "checks/samples.h"
+#include "session/session.h"
 
 namespace grader {
 namespace {

@@ -10,8 +10,8 @@
 
 #include "grader/grader.h"
 #include "report/json.h"
-#include "runner/samples.h"
-#include "runner/session.h"
+#include "checks/samples.h"
+#include "session/session.h"
 
 namespace grader::runner {
 // How gtest names a sample in its output.

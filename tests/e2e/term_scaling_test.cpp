@@ -12,7 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "grader/grader.h"
-#include "runner/session.h"
+#include "session/session.h"
 
 namespace grader {
 namespace {

@@ -1,5 +1,5 @@
 // Tests for report/images' encoder hook: write_image hands each file to the encoder that is set
-// (as runner/image_writer does in a worker), still whole or not at all, and an empty one
+// (as classroom/image_writer does in a worker), still whole or not at all, and an empty one
 // encodes here again.
 #include <sys/wait.h>
 #include <unistd.h>

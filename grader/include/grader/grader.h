@@ -89,7 +89,7 @@ struct CheckOptions {
   // each wrong term shows most; one setup when nothing is wrong), as `grade` writes them.
   enum class Images { all, shown } images = Images::all;
   bool exr = false;  // float EXR files as well as the PNGs
-  // Where renders of the grader's own programs are kept between runs (runner/render_cache.h);
+  // Where renders of the grader's own programs are kept between runs (session/render_cache.h);
   // empty: not kept. load_task's callers usually pass default_cache_dir().
   std::string cache_dir;
 };

@@ -21,10 +21,10 @@
 #include "plan/plan.h"
 #include "report/json.h"
 #include "report/text.h"
-#include "runner/bulk.h"
-#include "runner/samples.h"
-#include "runner/session.h"
-#include "runner/submission_files.h"
+#include "classroom/bulk.h"
+#include "checks/samples.h"
+#include "session/session.h"
+#include "session/submission_files.h"
 #include "scene/mesh.h"
 
 namespace grader::bench {

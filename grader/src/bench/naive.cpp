@@ -8,8 +8,8 @@
 #include "engine/engine.h"
 #include "grader/grader.h"
 #include "plan/plan.h"
-#include "runner/render_store.h"
-#include "runner/submission_files.h"
+#include "session/render_store.h"
+#include "session/submission_files.h"
 #include "scene/mesh.h"
 
 namespace grader::bench {

@@ -10,8 +10,8 @@
 
 #include "bench/child.h"
 #include "engine/context.h"
-#include "runner/session.h"
-#include "runner/verify.h"
+#include "session/session.h"
+#include "checks/verify.h"
 
 namespace grader::bench {
 namespace {

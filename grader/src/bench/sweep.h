@@ -1,5 +1,5 @@
 // Speed against error: the settings of a check varied one at a time from the task's own, each
-// point verified in a fresh process with an empty render cache (runner/verify.h judges it) and
+// point verified in a fresh process with an empty render cache (checks/verify.h judges it) and
 // then timed per submission over the samples.
 #pragma once
 
@@ -11,7 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "bench/bench.h"
-#include "runner/samples.h"
+#include "checks/samples.h"
 #include "spec/task.h"
 
 namespace grader::bench {

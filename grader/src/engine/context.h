@@ -21,7 +21,7 @@ class GlContext {
 };
 
 // What a backend whose library is absent says (OSMesa, gone from Mesa after 25.0), and how its
-// readers tell: no memory limit explains it (runner/isolate), and a benchmark skips that
+// readers tell: no memory limit explains it (session/isolate), and a benchmark skips that
 // backend (bench/sweep). The message may reach them as text from a child process.
 inline constexpr std::string_view kNotInstalled = "which is not installed here";
 inline bool says_not_installed(const std::string& message) {

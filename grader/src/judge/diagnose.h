@@ -1,6 +1,6 @@
 // Diagnosis: which library mistake (tasks/<name>/mistakes/) explains a submission's wrong
 // terms. The judge asks for the mistakes' renders through MistakeRenders and never draws them
-// itself: whoever owns the engine draws (runner/render_store.h), and a test can hand in images.
+// itself: whoever owns the engine draws (session/render_store.h), and a test can hand in images.
 #pragma once
 
 #include <cstddef>

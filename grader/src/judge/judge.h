@@ -35,7 +35,7 @@ struct PassRender {
   std::vector<float> sensitivity;
 
   // What depends on the reference alone, made on first use and kept here: a session judges
-  // every submission against the same passes (runner/session.cpp), so it is made once per
+  // every submission against the same passes (session/session.cpp), so it is made once per
   // session. The reference and the sensitivity must not change once these have been asked for.
   // The tolerance image (tolerance_image, with the sensitivity or without it).
   const std::vector<float>& tolerance(const spec::Tolerance& tolerance, bool with_sensitivity) const;

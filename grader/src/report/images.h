@@ -87,7 +87,7 @@ std::vector<float> tolerance_picture(const std::vector<float>& tolerance);
 Result<void> encode_image(const std::string& path, int width, int height, const std::vector<float>& rgb);
 
 // What write_image encodes its files through: encode_image unless set otherwise. `grade` sets
-// one in each worker that has the one writer process encode them (runner/image_writer.h), so
+// one in each worker that has the one writer process encode them (classroom/image_writer.h), so
 // the module (about 120 MB resident, 260 libraries) is loaded once, not in every worker.
 using ImageEncoder = std::function<Result<void>(const std::string& path, int width, int height,
                                                 const std::vector<float>& rgb)>;

@@ -1,0 +1,68 @@
+// A grading session: one task, one engine, the reference program and meshes built once and the
+// reference renders kept (session/render_store.h), so that many submissions cost only their own
+// renders. check() is an executor: it runs a submission through the steps of grading in order
+// (read, compile, interface, build, render and judge, diagnose, images), each step a member
+// function that says whether grading goes on, and builds the report once, at the end.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/engine.h"
+#include "frontend/frontend.h"
+#include "grader/grader.h"
+#include "plan/plan.h"
+#include "session/render_store.h"
+
+namespace grader::runner {
+
+class Session {
+ public:
+  static Result<std::unique_ptr<Session>> open(const spec::Task& task, const CheckOptions& options);
+  Report check(const Submission& submission) { return check(submission, options_.out_dir); }
+  // The same, with the images (CheckOptions::images) written to `out_dir` (none when empty).
+  Report check(const Submission& submission, const std::string& out_dir);
+  // The submission with one lighting term scaled in every render it is judged on
+  // (plan::pass_state): verify grades the reference so as the term-scaling mutants.
+  Report check_scaled(const Submission& submission, const plan::TermScale& scale);
+  const std::string& renderer() const { return store_->renderer(); }
+  const RenderCache& cache() const { return store_->cache(); }
+  const std::vector<plan::Setup>& setups() const { return store_->setups(); }
+  int resolution() const { return store_->resolution(); }
+  const Image& reference_render(std::size_t setup, const plan::Pass& pass) {
+    return store_->reference_render(setup, pass);
+  }
+  const std::vector<float>& sensitivity(std::size_t setup, const plan::Pass& pass) {
+    return store_->sensitivity(setup, pass);
+  }
+
+ private:
+  Session(const spec::Task& task, const CheckOptions& options) : task_(task), options_(options) {}
+  // What open() does after the engine is made: each returns the reason the task is broken.
+  Result<void> build_reference();
+  Result<void> check_declared_names(const frontend::Analysis& reference) const;
+  Result<void> prepare_reference_passes();
+
+  // One submission's way through check(): what each step found, for the next and the report.
+  struct Grading;
+  Report run_steps(const Submission& submission, const std::string& out_dir,
+                   const std::optional<plan::TermScale>& scale);
+  // The steps, in order. Each returns false when grading stops there (the verdict is set).
+  bool read_files(Grading& g);
+  bool compile(Grading& g);
+  bool check_interface(Grading& g);
+  bool build(Grading& g);
+  bool render_and_judge(Grading& g);
+  bool diagnose(Grading& g);
+  bool write_images(Grading& g);
+  Report report_of(Grading& g) const;
+
+  spec::Task task_;
+  std::string task_digest_;  // session/task_digest.h, once per session: every report carries it
+  CheckOptions options_;
+  std::unique_ptr<engine::Engine> engine_;
+  std::unique_ptr<RenderStore> store_;
+};
+
+}  // namespace grader::runner

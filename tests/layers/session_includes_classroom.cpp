@@ -1,0 +1,2 @@
+// Must not compile: one submission's session knows nothing of the class that may grade it.
+#include "classroom/bulk.h"
