@@ -35,24 +35,6 @@ spec::Scene standard_scene(const std::string& name, spec::MeshSpec mesh) {
 
 }  // namespace
 
-const char* fate_name(MutantFate fate) {
-  switch (fate) {
-    case MutantFate::killed:
-      return "killed";
-    case MutantFate::timed_out:
-      return "timed out";
-    case MutantFate::equivalent:
-      return "equivalent";
-    case MutantFate::below_tolerance:
-      return "below tolerance";
-    case MutantFate::blind_spot:
-      return "blind spot";
-    case MutantFate::invalid:
-      return "invalid";
-  }
-  return "?";
-}
-
 spec::Task battery_task(const spec::Task& task, bool strict) {
   spec::Task battery = task;
   if (strict) {

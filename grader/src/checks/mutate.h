@@ -21,11 +21,7 @@
 
 namespace grader::runner {
 
-// timed_out: it ran past the time a mutant may take (a loop the change made endless): detected
-// like a killed one (a student's shader that does it gets `timeout`), told apart because its time
-// is the limit, not its grading.
-enum class MutantFate { killed, timed_out, equivalent, below_tolerance, blind_spot, invalid };
-const char* fate_name(MutantFate fate);
+using report::MutantFate;
 
 struct MutantOutcome {
   frontend::Mutant mutant;

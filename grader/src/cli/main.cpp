@@ -335,7 +335,7 @@ struct VerifyArgs {
 grader::report::MutantRow mutant_row(const grader::runner::MutantOutcome& o) {
   return {grader::frontend::operator_name(o.mutant.op),
           o.mutant.description(),
-          grader::runner::fate_name(o.fate),
+          o.fate,
           o.verdict,
           o.wrong,
           o.killer,
@@ -719,7 +719,7 @@ int run_mutate(const MutateArgs& m) {
     if (!run) return grader_error(run.error());
     text << grader::report::mutation_summary(task->name, rows, run->figures);
     all.push_back(grader::report::mutation_json(task->name, rows, run->figures));
-    for (const grader::report::MutantRow& row : rows) blind_spots = blind_spots || row.fate == "blind spot";
+    for (const grader::report::MutantRow& row : rows) blind_spots = blind_spots || row.fate == grader::report::MutantFate::blind_spot;
     if (!m.library_dir.empty()) {
       const std::string dir = tasks.size() == 1 ? m.library_dir : m.library_dir + "/" + task->name;
       auto drafts = grader::runner::write_library_drafts(*task, *run, dir);

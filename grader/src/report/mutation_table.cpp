@@ -6,17 +6,35 @@
 #include "report/names.h"
 
 namespace grader::report {
+
+const char* fate_name(MutantFate fate) {
+  switch (fate) {
+    case MutantFate::killed:
+      return "killed";
+    case MutantFate::timed_out:
+      return "timed out";
+    case MutantFate::equivalent:
+      return "equivalent";
+    case MutantFate::below_tolerance:
+      return "below tolerance";
+    case MutantFate::blind_spot:
+      return "blind spot";
+    case MutantFate::invalid:
+      return "invalid";
+  }
+  return "?";
+}
 namespace {
 
 struct Counts {
   std::size_t mutants = 0, killed = 0, equivalent = 0, below = 0, blind_spots = 0, invalid = 0;
   void add(const MutantRow& row) {
     ++mutants;
-    if (row.fate == "killed" || row.fate == "timed out") ++killed;  // both detected
-    if (row.fate == "equivalent") ++equivalent;
-    if (row.fate == "below tolerance") ++below;
-    if (row.fate == "blind spot") ++blind_spots;
-    if (row.fate == "invalid") ++invalid;
+    if (row.fate == MutantFate::killed || row.fate == MutantFate::timed_out) ++killed;  // both detected
+    if (row.fate == MutantFate::equivalent) ++equivalent;
+    if (row.fate == MutantFate::below_tolerance) ++below;
+    if (row.fate == MutantFate::blind_spot) ++blind_spots;
+    if (row.fate == MutantFate::invalid) ++invalid;
   }
   // Killed of the mutants that could be killed: valid and not equivalent.
   double score() const {
@@ -46,19 +64,19 @@ std::string counts_line(const std::string& label, const Counts& c) {
 
 std::string mutant_line(const MutantRow& row) {
   char text[64];
-  std::snprintf(text, sizeof text, "%-11s %-22s ", row.fate.c_str(),
-                row.fate == "killed" ? terms_list(row.wrong).c_str() : "");
+  std::snprintf(text, sizeof text, "%-11s %-22s ", fate_name(row.fate),
+                row.fate == MutantFate::killed ? terms_list(row.wrong).c_str() : "");
   std::string out = text + row.description;
-  if (row.fate == "blind spot") out += "  (the battery's " + spec::setup_label(row.killer) + " catches it)";
-  if (row.fate == "equivalent")
+  if (row.fate == MutantFate::blind_spot) out += "  (the battery's " + spec::setup_label(row.killer) + " catches it)";
+  if (row.fate == MutantFate::equivalent)
     out += "  (renders as the reference on every battery setup, at the tolerance's floor)";
-  if (row.fate == "below tolerance") out += "  (differs on the battery, but less than the tolerance)";
-  if (row.fate == "timed out") {
+  if (row.fate == MutantFate::below_tolerance) out += "  (differs on the battery, but less than the tolerance)";
+  if (row.fate == MutantFate::timed_out) {
     char took[96];
     std::snprintf(took, sizeof took, "  (stopped after %.1f s: the change makes a loop endless or very long)", row.seconds);
     out += took;
   }
-  if (row.fate == "invalid") {
+  if (row.fate == MutantFate::invalid) {
     out += "  (";
     out += verdict_name(row.verdict);
     out += ")";
@@ -99,13 +117,13 @@ nlohmann::json mutation_json(const std::string& task, const std::vector<MutantRo
     all.add(row);
     nlohmann::json m = {{"operator", row.op},
                         {"change", row.description},
-                        {"fate", row.fate},
+                        {"fate", fate_name(row.fate)},
                         {"verdict", verdict_name(row.verdict)},
                         {"seconds", row.seconds}};
     nlohmann::json wrong = nlohmann::json::array();
     for (spec::Term t : row.wrong) wrong.push_back(spec::term_name(t));
     m["wrong"] = wrong;
-    if (row.fate == "blind spot") m["caught_by"] = spec::setup_label(row.killer);
+    if (row.fate == MutantFate::blind_spot) m["caught_by"] = spec::setup_label(row.killer);
     mutants.push_back(std::move(m));
   }
   auto counts_json = [](const Counts& c) {

@@ -12,10 +12,18 @@
 
 namespace grader::report {
 
+// What became of a mutant (checks/mutate.h says how each is found). timed_out: it ran past the
+// time a mutant may take (a loop the change made endless): detected like a killed one (a
+// student's shader that does it gets `timeout`), told apart because its time is the limit, not
+// its grading.
+enum class MutantFate { killed, timed_out, equivalent, below_tolerance, blind_spot, invalid };
+// "killed", "timed out", "equivalent", "below tolerance", "blind spot", "invalid".
+const char* fate_name(MutantFate fate);
+
 struct MutantRow {
   std::string op;           // the operator's name
   std::string description;  // "fragment line 51: max(nDotL, 0.0) -> nDotL"
-  std::string fate;         // killed, timed out, equivalent, below tolerance, blind spot, invalid
+  MutantFate fate = MutantFate::invalid;
   Verdict verdict = Verdict::pass;
   std::set<spec::Term> wrong;
   spec::SetupName killer;  // a blind spot's battery setup
