@@ -202,6 +202,7 @@ TEST(Oracle, ADegenerateMeshGivesNoNan) {
       spec::Model model;
       model.shading = shading;
       const Image image = render(model_task(kPhong, model), mesh, sphere_state(kind), 32, 32);
+      EXPECT_TRUE(image.any_covered());  // the one whole triangle is drawn, and lit
       for (float v : image.rgba) EXPECT_FALSE(std::isnan(v));
     }
 }

@@ -70,7 +70,10 @@ TEST(ClassSummary, TheHistogramHasTenEqualBucketsAndTheTopScoreFallsInTheLast) {
 
 TEST(ClassSummary, FolderNamesThatAreNotUtf8StayValidInJsonAndCsv) {
   const std::vector<StudentRow> rows = {row("x\xff", 10), row("chlo\xc3\xa9", 10, {"a\xc3"})};
-  EXPECT_NO_THROW(dump_json(class_summary("phong", rows)));
+  const std::string json = dump_json(class_summary("phong", rows));
+  EXPECT_EQ(valid_utf8(json), json);
+  EXPECT_NE(json.find("\"code\": \"a\xef\xbf\xbd\""), std::string::npos) << json;  // a student's finding code
+  EXPECT_EQ(nlohmann::json::parse(json)["students"], 2) << json;
   const std::string csv = class_csv(rows);
   EXPECT_NE(csv.find("x\xef\xbf\xbd,pass"), std::string::npos) << csv;
   EXPECT_NE(csv.find("chlo\xc3\xa9,"), std::string::npos) << csv;
@@ -298,8 +301,8 @@ TEST(InvalidUtf8, EveryWriterReplacesTheBadBytesAndKeepsTheRest) {
   const std::string summary = report::summary(r, false);
   EXPECT_EQ(valid_utf8(summary), summary);
   EXPECT_NE(summary.find("caf\xc3\xa9"), std::string::npos);
-  // And the dump never throws, even on a document no writer cleaned.
-  EXPECT_NO_THROW(dump_json(nlohmann::json{{"k\xfe", "v\xc3"}}));
+  // And the dump writes U+FFFD for each bad byte, even in a document no writer cleaned.
+  EXPECT_EQ(dump_json(nlohmann::json{{"k\xfe", "v\xc3"}}), "{\n  \"k\xef\xbf\xbd\": \"v\xef\xbf\xbd\"\n}\n");
   JUnitCase bad;
   bad.suite = "phong";
   bad.name = "x\xff";

@@ -319,6 +319,7 @@ TEST(MeshVertexNormals, CancellingFacesTakeTheFirstFace) {
   m.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
   m.indices = {0, 1, 2, 0, 2, 1};  // front and back of the same triangle
   compute_vertex_normals(m);
+  ASSERT_EQ(m.normals.size(), 3u);
   for (const glm::vec3& n : m.normals) expect_near_vec(n, {0, 0, 1});
 }
 
