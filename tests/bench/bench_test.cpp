@@ -9,6 +9,7 @@
 
 #include "../e2e/command.h"
 #include "bench/sweep.h"
+#include "support/temp_folder.h"
 
 namespace {
 
@@ -18,14 +19,8 @@ using grader::testing::run_grader;
 
 const std::string kMini = std::string(GRADER_SOURCE_DIR) + "/tests/data/tasks/phong-mini";
 
-class BenchTest : public ::testing::Test {
+class BenchTest : public grader::support::TempFolderTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("grader_bench_test_" + std::to_string(::getpid()));
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path dir_;
 };
 
 TEST_F(BenchTest, QuickRunMeasuresEveryStageAndPrintsTheRatios) {

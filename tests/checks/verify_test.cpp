@@ -10,6 +10,7 @@
 #include "checks/samples.h"
 #include "session/session.h"
 #include "checks/verify.h"
+#include "support/temp_folder.h"
 
 namespace grader::runner {
 namespace {
@@ -100,18 +101,16 @@ TEST(Verify, TheOracleAgreesWithTheReference) {
   }
 }
 
-class BrokenReference : public ::testing::Test {
+class BrokenReference : public grader::support::TempFolderTest {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("grader_verify_test_" + std::to_string(::getpid()));
+    grader::support::TempFolderTest::SetUp();
     fs::create_directories(dir_ / "reference");
     std::ofstream(dir_ / "task.toml") << mini_task_text("reference");
     // A "reference" that does not clamp n.l: a task built on it cannot tell that mistake.
     for (const char* file : {"phong_vert.glsl", "phong_frag.glsl"})
       fs::copy_file(kMini + "/mistakes/diffuse-not-clamped/" + file, dir_ / "reference" / file);
   }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path dir_;
 };
 
 TEST_F(BrokenReference, TheOracleCatchesAReferenceThatMeansSomethingElse) {

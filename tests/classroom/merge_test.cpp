@@ -12,20 +12,15 @@
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include "support/temp_folder.h"
 
 namespace grader::runner {
 namespace {
 
 namespace fs = std::filesystem;
 
-class MergeTest : public ::testing::Test {
+class MergeTest : public grader::support::TempFolderTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("grader_merge_test_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
   void write(const fs::path& path, const nlohmann::json& j) {
     fs::create_directories(path.parent_path());
     std::ofstream(path) << j.dump();
@@ -43,16 +38,18 @@ class MergeTest : public ::testing::Test {
            {"terms", {{"diffuse", {{"status", verdict == "pass" ? "ok" : "wrong"}}}}},
            {"findings", nlohmann::json::array()}});
   }
-  fs::path dir_;
 };
 
 TEST(MergeShard, ParseTakesKOverNAndNothingElse) {
-  int index = -1, count = -1;
-  EXPECT_TRUE(parse_shard("2/8", index, count));
-  EXPECT_EQ(index, 2);
-  EXPECT_EQ(count, 8);
-  for (const char* bad : {"8/8", "1/3junk", "1/", "/3", "1/3/5", "2/1", "1.5/3", "-1/3", "+1/3", " 1/3", ""})
-    EXPECT_FALSE(parse_shard(bad, index, count)) << bad;
+  const Result<Shard> shard = parse_shard("2/8");
+  ASSERT_TRUE(shard.has_value()) << shard.error().message;
+  EXPECT_EQ(shard->index, 2);
+  EXPECT_EQ(shard->count, 8);
+  for (const char* bad : {"8/8", "1/3junk", "1/", "/3", "1/3/5", "2/1", "1.5/3", "-1/3", "+1/3", " 1/3", ""}) {
+    const Result<Shard> wrong = parse_shard(bad);
+    ASSERT_FALSE(wrong.has_value()) << bad;
+    EXPECT_EQ(wrong.error().message, std::string("--shard takes K/N with 0 <= K < N, e.g. --shard 2/8 (got '") + bad + "')");
+  }
 }
 
 TEST_F(MergeTest, ShardsNotShardedCountNothing) {

@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "command.h"
+#include "support/temp_folder.h"
 
 namespace grader::testing {
 namespace {
@@ -135,15 +136,12 @@ constexpr const char* kAccessibility = R"js(
   out.accessibility = problems;
 )js";
 
-class BrowserTest : public ::testing::Test {
+class BrowserTest : public grader::support::TempFolderTest {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("grader_browser_test_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
+    grader::support::TempFolderTest::SetUp();
     fs::create_directories(dir_ / "scratch");
   }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path dir_;
 };
 
 TEST_F(BrowserTest, AWrongSpecularTermShowsWhereTheHighlightShouldBeAndWhereItIs) {

@@ -22,6 +22,7 @@
 
 #include "command.h"
 #include "grader/grader.h"
+#include "support/temp_folder.h"
 
 namespace {
 
@@ -39,14 +40,8 @@ std::string sample(const std::string& task, const std::string& name) {
   return std::string(GRADER_SOURCE_DIR) + "/submissions/" + task + "/" + name;
 }
 
-class CliTest : public ::testing::Test {
+class CliTest : public grader::support::TempFolderTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("grader_cli_test_" + std::to_string(::getpid()));
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path dir_;
 };
 
 TEST_F(CliTest, UnclampedDiffuseFailsWithOnlyDiffuseWrong) {

@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "command.h"
+#include "support/temp_folder.h"
 
 namespace grader::testing {
 namespace {
@@ -217,12 +218,10 @@ namespace {
 
 // The framework's own shaders and the lecture's lighting, as the shipped framework tasks have
 // them, copied into a folder to be changed.
-class FrameworkCopy : public ::testing::Test {
+class FrameworkCopy : public grader::support::TempFolderTest {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("grader-framework-" + std::to_string(::getpid()) + "-" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
+    grader::support::TempFolderTest::SetUp();
     fs::create_directories(dir_ / "task");
     fs::create_directories(dir_ / "none");  // no samples
     fs::copy(std::string(GRADER_SOURCE_DIR) + "/reference/framework-phong", dir_ / "reference");
@@ -230,7 +229,6 @@ class FrameworkCopy : public ::testing::Test {
     text_.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
     text_ = replaced(text_, "folder = \"../../reference/framework-phong\"", "folder = \"../reference\"");
   }
-  void TearDown() override { fs::remove_all(dir_); }
   static std::string replaced(std::string t, const std::string& from, const std::string& to) {
     const auto at = t.find(from);
     EXPECT_NE(at, std::string::npos) << from;
@@ -280,7 +278,6 @@ class FrameworkCopy : public ::testing::Test {
     return run_grader("verify " + (dir_ / "task").string() + " --samples " + (dir_ / "none").string() +
                       " --no-cache");
   }
-  fs::path dir_;
   std::string text_;
   std::string frag_;  // the reference's fragment shader, once hold_both_strengths() has run
   int students_ = 0;
@@ -407,15 +404,12 @@ namespace {
 
 // A student's copy of a shipped framework task's reference, changed, and the findings its
 // report gives.
-class FrameworkStudent : public ::testing::Test {
+class FrameworkStudent : public grader::support::TempFolderTest {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("grader-student-" + std::to_string(::getpid()) + "-" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
+    grader::support::TempFolderTest::SetUp();
     fs::create_directories(dir_ / "student");
   }
-  void TearDown() override { fs::remove_all(dir_); }
   // The report's findings as "code | message | hint" lines, for the reference of `task` with
   // `from` replaced by `to` in its fragment shader.
   std::string findings(const std::string& task, const std::string& from, const std::string& to) {
@@ -439,7 +433,6 @@ class FrameworkStudent : public ::testing::Test {
              f.value("hint", std::string()) + "\n";
     return out;
   }
-  fs::path dir_;
 };
 
 // A term that renders black because it reads a misspelt uniform names that uniform, and what

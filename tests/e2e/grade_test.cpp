@@ -19,6 +19,7 @@
 
 #include "command.h"
 #include "report/markup.h"
+#include "support/temp_folder.h"
 
 namespace {
 
@@ -34,11 +35,10 @@ CommandResult grader(const std::string& arguments, const std::string& environmen
 
 const fs::path kSamples = fs::path(GRADER_SOURCE_DIR) / "submissions" / "phong";
 
-class GradeTest : public ::testing::Test {
+class GradeTest : public grader::support::TempFolderTest {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("grader_grade_test_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
+    grader::support::TempFolderTest::SetUp();
     root_ = dir_ / "class";
     fs::create_directories(root_);
     // Good submissions, copied under student names (one with a space and unicode).
@@ -75,7 +75,6 @@ class GradeTest : public ::testing::Test {
     fs::copy(kSamples / "reference", root_ / ".git");
     fs::copy(kSamples / "reference", root_ / "__MACOSX");
   }
-  void TearDown() override { fs::remove_all(dir_); }
   void copy(const std::string& sample, const std::string& student) {
     fs::copy(kSamples / sample, root_ / student);
   }
@@ -89,7 +88,7 @@ class GradeTest : public ::testing::Test {
     return text;
   }
 
-  fs::path dir_, root_;
+  fs::path root_;
 };
 
 TEST_F(GradeTest, EverySubmissionGetsItsReportAndHostileOnesCostOnlyThemselves) {

@@ -10,21 +10,15 @@
 #include <gtest/gtest.h>
 
 #include "command.h"
+#include "support/temp_folder.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 using grader::testing::run_shell;
 
-class Install : public ::testing::Test {
+class Install : public grader::support::TempFolderTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("grader_install_test_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path dir_;
 };
 
 TEST_F(Install, TheInstalledTreeGradesFromWhereverItIsMoved) {

@@ -11,20 +11,19 @@
 #include "report/json.h"
 #include "session/render_cache.h"
 #include "session/session.h"
+#include "support/temp_folder.h"
 
 namespace grader::runner {
 namespace {
 
 namespace fs = std::filesystem;
 
-class RenderCacheTest : public ::testing::Test {
+class RenderCacheTest : public grader::support::TempFolderTest {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("grader_cache_test_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
+    grader::support::TempFolderTest::SetUp();
+    fs::remove_all(dir_);  // the cache makes its own folder
   }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path dir_;
 };
 
 Image sample_image() {

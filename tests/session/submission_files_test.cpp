@@ -12,17 +12,17 @@
 
 #include "session/isolate.h"
 #include "session/submission_files.h"
+#include "support/temp_folder.h"
 
 namespace grader::runner {
 namespace {
 
 namespace fs = std::filesystem;
 
-class SubmissionFilesTest : public ::testing::Test {
+class SubmissionFilesTest : public grader::support::TempFolderTest {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("grader_files_test_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
+    grader::support::TempFolderTest::SetUp();
     folder_ = dir_ / "student";
     fs::create_directories(folder_);
   }
@@ -43,7 +43,7 @@ class SubmissionFilesTest : public ::testing::Test {
     EXPECT_FALSE(text.has_value()) << name;
     return text ? std::string() : text.error().message;
   }
-  fs::path dir_, folder_;
+  fs::path folder_;
 };
 
 constexpr const char* kShader = "#version 330 core\nout vec4 c;\nvoid main() { c = vec4(1.0); }\n";

@@ -15,6 +15,7 @@
 #include "grader/problem.h"
 #include "plan/plan.h"
 #include "spec/task.h"
+#include "support/temp_folder.h"
 
 namespace grader::spec {
 namespace {
@@ -26,15 +27,8 @@ std::string read(const fs::path& path) {
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
-class CourseStyle : public ::testing::Test {
+class CourseStyle : public grader::support::TempFolderTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("course-style-" + std::to_string(::getpid()) + "-" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
   // A shipped task's file with its reference folder made absolute, edited by `edit`.
   std::string task_text(const std::string& task) {
     std::string text = read(fs::path(GRADER_SOURCE_DIR) / "tasks" / task / "task.toml");
@@ -73,7 +67,6 @@ class CourseStyle : public ::testing::Test {
     EXPECT_FALSE(task.has_value()) << "the task should be refused";
     return task ? std::string() : format_problem(task.error());
   }
-  fs::path dir_;
 };
 
 TEST_F(CourseStyle, TheFrameworkTaskReadsTheLecturesModel) {

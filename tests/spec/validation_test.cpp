@@ -13,6 +13,7 @@
 
 #include "grader/problem.h"
 #include "spec/task.h"
+#include "support/temp_folder.h"
 
 namespace grader::spec {
 namespace {
@@ -45,22 +46,17 @@ int line_of(const std::string& text, const std::string& needle) {
                                  : 1 + static_cast<int>(std::count(text.begin(), text.begin() + at, '\n'));
 }
 
-class SpecValidation : public ::testing::Test {
+class SpecValidation : public grader::support::TempFolderTest {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("spec-validation-" + std::to_string(::getpid()) + "-" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    grader::support::TempFolderTest::SetUp();
     text_ = read(kMini + "/task.toml");
     replace(text_, "folder = \"../../../../reference/phong\"", "folder = \"" + kReference + "\"");
   }
-  void TearDown() override { fs::remove_all(dir_); }
   Result<Task> load() {
     write(dir_ / "task.toml", text_);
     return load_task((dir_ / "task.toml").string());
   }
-  fs::path dir_;
   std::string text_;
 };
 

@@ -119,11 +119,14 @@ Result<void> write_class_summary(const std::string& dir, const std::string& suff
   return report::write_file_atomically(base.string() + ".csv", report::class_csv(rows));
 }
 
-bool parse_shard(const std::string& text, int& index, int& count) {
+Result<Shard> parse_shard(const std::string& text) {
+  Shard shard;
   int used = 0;
-  if (std::sscanf(text.c_str(), "%d/%d%n", &index, &count, &used) != 2) return false;
-  return static_cast<std::size_t>(used) == text.size() && text.find_first_of(" +-") == std::string::npos &&
-         count >= 1 && index >= 0 && index < count;
+  const bool read = std::sscanf(text.c_str(), "%d/%d%n", &shard.index, &shard.count, &used) == 2;
+  if (!read || static_cast<std::size_t>(used) != text.size() || text.find_first_of(" +-") != std::string::npos ||
+      shard.count < 1 || shard.index < 0 || shard.index >= shard.count)
+    return fail("--shard takes K/N with 0 <= K < N, e.g. --shard 2/8 (got '" + text + "')");
+  return shard;
 }
 
 Result<std::size_t> check_shards(const std::string& dir) {

@@ -30,8 +30,11 @@ Result<void> write_class_summary(const std::string& dir, const std::string& suff
                                  const std::vector<report::StudentRow>& rows, int shard_index = 0,
                                  int shard_count = 1);
 
-// "K/N" with 0 <= K < N, and nothing else.
-bool parse_shard(const std::string& text, int& index, int& count);
+// "K/N" with 0 <= K < N, and nothing else; the error says what --shard takes.
+struct Shard {
+  int index = 0, count = 1;
+};
+Result<Shard> parse_shard(const std::string& text);
 
 // The summaries the shards of a `grade --shard K/N` run wrote into `dir`: an error when one of
 // them is missing, or they disagree on N, so that `merge` never builds a class summary of part

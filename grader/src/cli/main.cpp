@@ -564,8 +564,10 @@ void print_grade_totals(const std::vector<grader::report::StudentRow>& rows, con
 
 int run_grade(const GradeArgs& a) {
   grader::runner::GradeOptions options;
-  if (!grader::runner::parse_shard(a.shard, options.shard_index, options.shard_count))
-    return grader_error("--shard takes K/N with 0 <= K < N, e.g. --shard 2/8 (got '" + a.shard + "')");
+  const auto shard = grader::runner::parse_shard(a.shard);
+  if (!shard) return grader_error(shard.error());
+  options.shard_index = shard->index;
+  options.shard_count = shard->count;
   auto task = grader::load_task(a.task);
   if (!task) return grader_error(task.error());
   auto backend = grader::engine::parse_backend(a.backend);
