@@ -6,10 +6,10 @@
 
 #include <gtest/gtest.h>
 
-#include "grader/grader.h"
 #include "checks/samples.h"
-#include "session/session.h"
 #include "checks/verify.h"
+#include "grader/grader.h"
+#include "session/session.h"
 #include "support/temp_folder.h"
 
 namespace grader::runner {

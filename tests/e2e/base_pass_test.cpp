@@ -12,8 +12,8 @@
 
 #include <gtest/gtest.h>
 
-#include "grader/grader.h"
 #include "checks/samples.h"
+#include "grader/grader.h"
 #include "session/session.h"
 
 namespace grader {

@@ -8,9 +8,9 @@
 
 #include <gtest/gtest.h>
 
+#include "checks/samples.h"
 #include "grader/grader.h"
 #include "report/json.h"
-#include "checks/samples.h"
 #include "session/session.h"
 
 namespace grader::runner {

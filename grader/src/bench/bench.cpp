@@ -15,17 +15,17 @@
 
 #include "bench/child.h"
 #include "bench/sweep.h"
+#include "checks/samples.h"
+#include "classroom/bulk.h"
 #include "core/heap.h"
 #include "core/stage_times.h"
 #include "engine/engine.h"
 #include "plan/plan.h"
 #include "report/json.h"
 #include "report/text.h"
-#include "classroom/bulk.h"
-#include "checks/samples.h"
+#include "scene/mesh.h"
 #include "session/session.h"
 #include "session/submission_files.h"
-#include "scene/mesh.h"
 
 namespace grader::bench {
 namespace {

@@ -8,9 +8,9 @@
 #include "engine/engine.h"
 #include "grader/grader.h"
 #include "plan/plan.h"
+#include "scene/mesh.h"
 #include "session/render_store.h"
 #include "session/submission_files.h"
-#include "scene/mesh.h"
 
 namespace grader::bench {
 

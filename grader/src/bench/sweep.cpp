@@ -9,9 +9,9 @@
 #include <set>
 
 #include "bench/child.h"
+#include "checks/verify.h"
 #include "engine/context.h"
 #include "session/session.h"
-#include "checks/verify.h"
 
 namespace grader::bench {
 namespace {

@@ -7,9 +7,9 @@
 #include <fstream>
 #include <map>
 
+#include "classroom/bulk.h"
 #include "plan/plan.h"
 #include "report/names.h"
-#include "classroom/bulk.h"
 #include "session/submission_files.h"
 
 namespace grader::runner {

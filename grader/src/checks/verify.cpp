@@ -9,9 +9,9 @@
 #include "judge/compare.h"
 #include "oracle/oracle.h"
 #include "report/names.h"
+#include "scene/mesh.h"
 #include "session/session.h"
 #include "session/submission_files.h"
-#include "scene/mesh.h"
 
 namespace grader::runner {
 

@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "grader/grader.h"
 #include "checks/samples.h"
+#include "grader/grader.h"
 
 namespace grader::runner {
 

@@ -19,16 +19,16 @@
 
 #include <nlohmann/json.hpp>
 
+#include "classroom/image_writer.h"
+#include "classroom/worker_pool.h"
 #include "report/gradescope.h"
 #include "report/html.h"
 #include "report/json.h"
-#include "classroom/image_writer.h"
 #include "session/render_cache.h"
 #include "session/session.h"
 #include "session/submission_files.h"
 #include "session/task_digest.h"
 #include "session/unfinished.h"
-#include "classroom/worker_pool.h"
 
 namespace grader::runner {
 namespace {

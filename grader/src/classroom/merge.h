@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
+#include "classroom/bulk.h"
 #include "report/junit.h"
 #include "report/summary.h"
-#include "classroom/bulk.h"
 
 namespace grader::runner {
 

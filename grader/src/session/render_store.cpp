@@ -7,8 +7,8 @@
 
 #include "core/stage_times.h"
 #include "oracle/oracle.h"
-#include "session/submission_files.h"
 #include "scene/mesh.h"
+#include "session/submission_files.h"
 
 namespace grader::runner {
 namespace {

@@ -19,8 +19,8 @@
 #include "judge/diagnose.h"
 #include "judge/judge.h"
 #include "plan/plan.h"
-#include "session/render_cache.h"
 #include "scene/mesh.h"
+#include "session/render_cache.h"
 
 namespace grader::runner {
 
