@@ -1,17 +1,48 @@
 # The grading library, one static library per layer (see README.md, "Architecture"). A layer
-# sees only the headers of the layers it names here, and of theirs: each compiles against a view
-# of grader/src/ (symbolic links under the build folder) holding just those folders, so an
-# include of a layer it may not use (GL in the judge, processes in the report writers) fails to
-# compile instead of compiling quietly. The public headers (include/grader/) are seen by all.
+# may include the headers of the layers it names here (LAYERS, HEADERS) and the public headers
+# (include/grader/), nothing else; two walls hold it to that:
+# - it compiles against a view of grader/src/ (symbolic links under the build folder) holding
+#   just those layers and what their own headers include in turn, so an include of a layer out
+#   of that reach (GL in the judge, processes in the report writers) is not found;
+# - before it compiles, cmake/layer_includes.cmake reads its files, and an include of a layer it
+#   does not name (plan/ in the report writers, whose judge/ headers include plan/) stops the
+#   build at that file and line.
 set(GRADER_SRC "${CMAKE_CURRENT_SOURCE_DIR}/src")
 set(GRADER_LAYER_VIEWS "${PROJECT_BINARY_DIR}/layers")
+set(GRADER_LAYER_CHECK "${CMAKE_CURRENT_SOURCE_DIR}/cmake/layer_includes.cmake")
+
+# grader_layer_view(NAME folder...): the view NAME of those folders of src/.
+function(grader_layer_view name)
+  set(view "${GRADER_LAYER_VIEWS}/${name}")
+  file(REMOVE_RECURSE "${view}")
+  file(MAKE_DIRECTORY "${view}")
+  foreach(folder IN LISTS ARGN)
+    file(CREATE_LINK "${GRADER_SRC}/${folder}" "${view}/${folder}" SYMBOLIC)
+  endforeach()
+endfunction()
+
+# grader_layer_includes(TARGET NAME FOLDER allowed...): the include check of the files of
+# src/FOLDER, run before TARGET compiles and again whenever one of them changes.
+function(grader_layer_includes target name folder)
+  file(GLOB files CONFIGURE_DEPENDS "${GRADER_SRC}/${folder}/*.cpp" "${GRADER_SRC}/${folder}/*.h")
+  string(REPLACE ";" "|" files_arg "${files}")
+  string(REPLACE ";" "|" allowed_arg "${ARGN}")
+  set(stamp "${GRADER_LAYER_VIEWS}/${name}.includes")
+  add_custom_command(OUTPUT "${stamp}"
+    COMMAND ${CMAKE_COMMAND} -DLAYER=${folder} -DALLOWED=${allowed_arg} -DFILES=${files_arg}
+            -DSTAMP=${stamp} -P "${GRADER_LAYER_CHECK}"
+    DEPENDS ${files} "${GRADER_LAYER_CHECK}"
+    COMMENT "Checking what the ${folder} layer includes" VERBATIM)
+  add_custom_target(${target}_includes DEPENDS "${stamp}")
+  add_dependencies(${target} ${target}_includes)
+endfunction()
 
 # grader_layer(NAME [LAYERS layer...] [HEADERS folder...] [PUBLIC lib...] [PRIVATE lib...]):
 # the library grader_NAME of src/NAME/*.cpp, linked to the grader_ libraries of LAYERS; HEADERS
 # are folders whose headers it may include without linking them (images/, a loaded module).
 function(grader_layer name)
   cmake_parse_arguments(PARSE_ARGV 1 arg "" "" "LAYERS;HEADERS;PUBLIC;PRIVATE")
-  # What the layer sees: itself, its layers and everything they see.
+  # What the layer sees: itself, its layers and everything they see (their headers' includes).
   set(seen ${name} ${arg_HEADERS})
   foreach(layer IN LISTS arg_LAYERS)
     get_property(theirs GLOBAL PROPERTY GRADER_SEES_${layer})
@@ -19,18 +50,16 @@ function(grader_layer name)
   endforeach()
   list(REMOVE_DUPLICATES seen)
   set_property(GLOBAL PROPERTY GRADER_SEES_${name} ${seen})
-  set(view "${GRADER_LAYER_VIEWS}/${name}")
-  file(REMOVE_RECURSE "${view}")
-  file(MAKE_DIRECTORY "${view}")
-  foreach(folder IN LISTS seen)
-    file(CREATE_LINK "${GRADER_SRC}/${folder}" "${view}/${folder}" SYMBOLIC)
-  endforeach()
+  grader_layer_view(${name} ${seen})
 
   file(GLOB sources CONFIGURE_DEPENDS "${GRADER_SRC}/${name}/*.cpp")
   add_library(grader_${name} STATIC ${sources})
-  target_include_directories(grader_${name} PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/include" PRIVATE "${view}")
+  target_include_directories(grader_${name} PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/include" PRIVATE
+    "${GRADER_LAYER_VIEWS}/${name}")
   list(TRANSFORM arg_LAYERS PREPEND grader_ OUTPUT_VARIABLE layer_targets)
   target_link_libraries(grader_${name} PUBLIC ${layer_targets} ${arg_PUBLIC} PRIVATE ${arg_PRIVATE})
+  grader_layer_includes(grader_${name} ${name} ${name} ${arg_LAYERS} ${arg_HEADERS})
+  set_property(GLOBAL PROPERTY GRADER_USES_${name} ${arg_LAYERS} ${arg_HEADERS})
 endfunction()
 
 grader_layer(core PUBLIC glm::glm nlohmann_json::nlohmann_json)
@@ -62,17 +91,22 @@ target_compile_definitions(grader_report PRIVATE GRADER_VERSION="${PROJECT_VERSI
 # The runner, one folder per job: one submission's session (and a child process that watches
 # it), a class graded by a pool of such processes, and the task's own checks, which grade their
 # samples and mutants as a class. All three share the namespace grader::runner.
-grader_layer(session LAYERS core spec frontend scene plan engine judge oracle report PRIVATE Threads::Threads)
-grader_layer(classroom LAYERS session PRIVATE Threads::Threads)
-grader_layer(checks LAYERS classroom PRIVATE grader_toml)
-grader_layer(bench LAYERS checks)
+grader_layer(session LAYERS core spec frontend scene plan engine judge oracle report
+  PRIVATE Threads::Threads)
+grader_layer(classroom LAYERS session report PRIVATE Threads::Threads)
+grader_layer(checks LAYERS classroom session core spec frontend scene plan judge oracle report
+  PRIVATE grader_toml)
+grader_layer(bench LAYERS checks classroom session core spec scene plan engine report)
+# What the commands print for people and the files `check` leaves: the runner's results on the
+# terminal, through the report writers.
+grader_layer(console LAYERS checks classroom report spec)
 if(GRADER_TEST_HOOKS)
   target_compile_definitions(grader_classroom PRIVATE GRADER_TEST_HOOKS=1)
 endif()
 
 # Everything, for the tests and the fuzzers, which may include any header.
 add_library(grader_lib INTERFACE)
-target_link_libraries(grader_lib INTERFACE grader_bench)
+target_link_libraries(grader_lib INTERFACE grader_bench grader_console)
 target_include_directories(grader_lib INTERFACE "${GRADER_SRC}")
 
 # Image files (PNG/EXR through OpenImageIO) live in a module that is loaded only when images
@@ -83,18 +117,23 @@ target_link_libraries(grader_images PRIVATE PkgConfig::OIIO)
 set_target_properties(grader_images PROPERTIES PREFIX "" OUTPUT_NAME "grader_images"
   LIBRARY_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
 
-# The command line: it sees the layers it calls, not the engine or the judge.
-set(cli_view "${GRADER_LAYER_VIEWS}/cli")
-file(REMOVE_RECURSE "${cli_view}")
-file(MAKE_DIRECTORY "${cli_view}")
-get_property(cli_sees GLOBAL PROPERTY GRADER_SEES_bench)
-foreach(folder IN LISTS cli_sees)
-  file(CREATE_LINK "${GRADER_SRC}/${folder}" "${cli_view}/${folder}" SYMBOLIC)
+# The command line: it includes the layers it calls (not the engine, the judge or the front
+# end), and sees what their headers include.
+set(GRADER_CLI_LAYERS bench checks classroom console core report session spec)
+set(cli_sees cli)
+foreach(layer IN LISTS GRADER_CLI_LAYERS)
+  get_property(theirs GLOBAL PROPERTY GRADER_SEES_${layer})
+  list(APPEND cli_sees ${layer} ${theirs})
 endforeach()
+list(REMOVE_DUPLICATES cli_sees)
+grader_layer_view(cli ${cli_sees})
+set(cli_view "${GRADER_LAYER_VIEWS}/cli")
 add_executable(grader src/cli/main.cpp)
 target_include_directories(grader PRIVATE "${cli_view}")
-target_link_libraries(grader PRIVATE grader_bench CLI11::CLI11)
+target_link_libraries(grader PRIVATE grader_bench grader_console CLI11::CLI11)
 target_compile_definitions(grader PRIVATE GRADER_VERSION="${PROJECT_VERSION}")
+grader_layer_includes(grader cli cli ${GRADER_CLI_LAYERS})
+set_property(GLOBAL PROPERTY GRADER_USES_cli ${GRADER_CLI_LAYERS})
 set_target_properties(grader PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
 add_dependencies(grader grader_images)
 if(GRADER_PORTABLE)  # glibc 2.35 is enough (CMakeLists.txt, GRADER_PORTABLE)

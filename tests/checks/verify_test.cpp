@@ -130,7 +130,8 @@ TEST_F(BrokenReference, TheOracleCatchesAReferenceThatMeansSomethingElse) {
 }
 
 TEST(Verify, AMalformedMistakeNamesItsFileAndLine) {
-  const fs::path dir = fs::temp_directory_path() / ("grader_mistake_test_" + std::to_string(::getpid()));
+  const grader::support::ScopedTestFolder dir_folder;
+  const fs::path& dir = dir_folder.path();
   fs::create_directories(dir / "mistakes" / "typo");
   std::ofstream(dir / "task.toml") << mini_task_text(kReferenceFolder);
   std::ofstream(dir / "mistakes" / "typo" / "mistake.toml")
@@ -140,7 +141,6 @@ TEST(Verify, AMalformedMistakeNamesItsFileAndLine) {
   EXPECT_EQ(task.error().where.file, (dir / "mistakes" / "typo" / "mistake.toml").string());
   EXPECT_EQ(task.error().where.line, 2);
   EXPECT_NE(task.error().message.find("difuse"), std::string::npos);
-  fs::remove_all(dir);
 }
 
 }  // namespace
@@ -160,7 +160,8 @@ std::string obj_task(const fs::path& dir, const std::string& mesh_file) {
 }
 
 TEST(ObjScenes, AnObjMeshIsRenderedAndJudged) {
-  const fs::path dir = fs::temp_directory_path() / ("grader_obj_task_" + std::to_string(::getpid()));
+  const grader::support::ScopedTestFolder dir_folder;
+  const fs::path& dir = dir_folder.path();
   auto task =
       load_task(obj_task(dir, std::string(GRADER_SOURCE_DIR) + "/tests/data/meshes/cube_normals.obj"));
   ASSERT_TRUE(task.has_value()) << format_problem(task.error());
@@ -172,11 +173,11 @@ TEST(ObjScenes, AnObjMeshIsRenderedAndJudged) {
   const Report fail = (*session)->check(
       {std::string(GRADER_SOURCE_DIR) + "/submissions/phong/mistake-ambient-uses-kd", "", ""});
   EXPECT_EQ(fail.verdict, Verdict::fail);
-  fs::remove_all(dir);
 }
 
 TEST(ObjScenes, AMalformedMeshIsTheTasksProblemWithFileAndLine) {
-  const fs::path dir = fs::temp_directory_path() / ("grader_obj_bad_" + std::to_string(::getpid()));
+  const grader::support::ScopedTestFolder dir_folder;
+  const fs::path& dir = dir_folder.path();
   fs::create_directories(dir);
   std::ofstream(dir / "bad.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 7\n";
   auto task = load_task(obj_task(dir, (dir / "bad.obj").string()));
@@ -187,13 +188,13 @@ TEST(ObjScenes, AMalformedMeshIsTheTasksProblemWithFileAndLine) {
   EXPECT_EQ(session.error().where.line, 4);
   EXPECT_NE(format_problem(session.error()).find((dir / "bad.obj").string() + ":4"), std::string::npos)
       << format_problem(session.error());
-  fs::remove_all(dir);
 }
 
 // A sample's expect.toml is read into typed values: a verdict or a term that does not exist is
 // its author's problem, at its line, not a label that can never match.
 TEST(Samples, AnUnknownVerdictOrTermInExpectTomlNamesItsFileAndLine) {
-  const fs::path root = fs::temp_directory_path() / ("grader_samples_bad_" + std::to_string(::getpid()));
+  const grader::support::ScopedTestFolder root_folder;
+  const fs::path& root = root_folder.path();
   const fs::path sample = root / "phong" / "typo";
   fs::create_directories(sample);
   std::ofstream(sample / "expect.toml") << "description = \"x\"\nverdict = \"fial\"\n";
@@ -215,7 +216,6 @@ TEST(Samples, AnUnknownVerdictOrTermInExpectTomlNamesItsFileAndLine) {
   ASSERT_EQ(found->size(), 1u);
   EXPECT_EQ(found->front().verdict, Verdict::fail);
   EXPECT_EQ(found->front().wrong, std::set<spec::Term>{spec::Term::diffuse});
-  fs::remove_all(root);
 }
 
 }  // namespace

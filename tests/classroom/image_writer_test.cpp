@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include "report/images.h"
+#include "support/temp_folder.h"
 
 namespace grader::runner {
 namespace {
@@ -27,7 +28,8 @@ bool maps_hold(const std::string& library) {
 }
 
 TEST(ImageWriter, AWorkersPicturesAreWrittenThereAndOpenImageIOStaysOutOfTheWorker) {
-  const fs::path dir = fs::temp_directory_path() / ("grader_image_writer_test_" + std::to_string(::getpid()));
+  const grader::support::ScopedTestFolder dir_folder;
+  const fs::path& dir = dir_folder.path();
   fs::create_directories(dir);
   auto writer = ImageWriter::start();
   ASSERT_TRUE(writer.has_value()) << format_problem(writer.error());
@@ -51,7 +53,6 @@ TEST(ImageWriter, AWorkersPicturesAreWrittenThereAndOpenImageIOStaysOutOfTheWork
   EXPECT_GT(fs::file_size(dir / "c.exr"), 0u);
   EXPECT_FALSE(maps_hold("libOpenImageIO"));  // nor in the process that started the writer
   writer->reset();
-  fs::remove_all(dir);
 }
 
 }  // namespace

@@ -133,10 +133,10 @@ TEST_F(MergeTest, ReportsWithProblemsAreRefusedInWords) {
 TEST(MergeRows, JUnitCasesFailWithTheVerdictAndCodes) {
   StudentResult pass, fail;
   pass.student = "alice";
-  pass.verdict = "pass";
+  pass.verdict = Verdict::pass;
   fail.student = "bob";
-  fail.verdict = "fail";
-  fail.codes = {"diffuse.not_clamped", "specular.not_gated"};
+  fail.verdict = Verdict::fail;
+  fail.codes = {MistakeCode{"diffuse.not_clamped"}, MistakeCode{"specular.not_gated"}};
   fail.seconds = 1.5;
   const auto cases = student_cases("phong", {pass, fail});
   ASSERT_EQ(cases.size(), 2u);
@@ -150,8 +150,8 @@ TEST(MergeRows, JUnitCasesFailWithTheVerdictAndCodes) {
 // A mistake that explains two terms is two findings with one code: the student has it once, in
 // the class summary as in JUnit.
 TEST(MergeRows, OneMistakeOnTwoTermsIsOneCodeOfTheStudent) {
-  const fs::path path =
-      fs::temp_directory_path() / ("grader-read-result-" + std::to_string(::getpid()) + ".json");
+  const grader::support::ScopedTestFolder folder;
+  const fs::path path = folder.path() / "report.json";
   std::ofstream(path) << R"({"task": "phong", "verdict": "fail", "score": 2, "max_score": 10,
     "terms": {"diffuse": {"status": "wrong"}, "specular": {"status": "wrong"}},
     "findings": [
@@ -161,9 +161,9 @@ TEST(MergeRows, OneMistakeOnTwoTermsIsOneCodeOfTheStudent) {
   auto result = read_result(path.string());
   fs::remove(path);
   ASSERT_TRUE(result.has_value()) << format_problem(result.error());
-  EXPECT_EQ(result->codes, std::vector<std::string>{"diffuse.no_attenuation"});
+  EXPECT_EQ(result->codes, std::vector<FindingCode>{MistakeCode{"diffuse.no_attenuation"}});
   EXPECT_EQ(result->feedback, std::vector<std::string>{"m Try: h"});
-  EXPECT_EQ(result->wrong, (std::vector<std::string>{"diffuse", "specular"}));
+  EXPECT_EQ(result->wrong, (std::vector<spec::Term>{spec::Term::diffuse, spec::Term::specular}));
 }
 
 }  // namespace

@@ -15,6 +15,7 @@
 #include <gtest/gtest.h>
 
 #include "classroom/worker_pool.h"
+#include "support/temp_folder.h"
 
 namespace grader::runner {
 namespace {
@@ -151,9 +152,8 @@ TEST(WorkerPool, AWorkerThatCannotOpenItsSessionEndsTheRunWithItsMessage) {
 
 TEST(WorkerPool, NoJobsStartNoWorker) {
   // A worker would leave this file behind when it opens.
-  const std::filesystem::path mark =
-      std::filesystem::temp_directory_path() / ("worker_pool_test_" + std::to_string(::getpid()));
-  std::filesystem::remove(mark);
+  const grader::support::ScopedTestFolder folder;
+  const std::filesystem::path mark = folder.path() / "opened";
   const WorkerPool pool(2, limits(10), [mark]() -> Result<WorkerPool::Job> {
     std::ofstream(mark) << "opened";
     return [](std::size_t) { return Result<void>(); };
@@ -163,7 +163,6 @@ TEST(WorkerPool, NoJobsStartNoWorker) {
   EXPECT_EQ(c.end.given_out, 0u);
   EXPECT_TRUE(c.outcomes.empty());
   EXPECT_FALSE(std::filesystem::exists(mark));
-  std::filesystem::remove(mark);
 }
 
 TEST(WorkerPool, GiveOutFalseHoldsTheRestBackAndTheJobsInFlightFinish) {

@@ -58,8 +58,8 @@ TEST(Courses, FeedbackUsesTheCoursesOwnNames) {
 
 // A misspelt declaration, or one of the wrong type, is the task author's error at its line.
 TEST(Courses, ADeclaredNameTheReferenceLacksOrOfTheWrongTypeIsAnErrorAtItsLine) {
-  const fs::path dir = fs::temp_directory_path() / ("grader-course-" + std::to_string(::getpid()));
-  fs::remove_all(dir);
+  const grader::support::ScopedTestFolder dir_folder;
+  const fs::path& dir = dir_folder.path();
   fs::create_directories(dir);
   fs::copy(kData + "course-world/reference", dir / "reference");
   std::ifstream in(kData + "course-world/task.toml");
@@ -94,14 +94,13 @@ TEST(Courses, ADeclaredNameTheReferenceLacksOrOfTheWrongTypeIsAnErrorAtItsLine) 
     // A float may carry a strength, but this task's kd is a colour.
     EXPECT_NE(r.output.find("gives kd channels that differ"), std::string::npos) << r.output;
   }
-  fs::remove_all(dir);
 }
 
 // Uniforms no role covers that the task fixes ([interface.fixed]): a switch and a light count,
 // which stay 0 and black the picture out unless the task sets them.
 TEST(Courses, UniformsTheTaskFixesAreSetInEverySetup) {
-  const fs::path dir = fs::temp_directory_path() / ("grader-fixed-" + std::to_string(::getpid()));
-  fs::remove_all(dir);
+  const grader::support::ScopedTestFolder dir_folder;
+  const fs::path& dir = dir_folder.path();
   fs::create_directories(dir / "task");
   fs::create_directories(dir / "student");
   const std::string root = GRADER_SOURCE_DIR;
@@ -140,74 +139,6 @@ TEST(Courses, UniformsTheTaskFixesAreSetInEverySetup) {
   EXPECT_EQ(typed.exit_code, 1) << typed.output;
   EXPECT_NE(typed.output.find("'uLightCount' is declared as vec3, but the task sets it to an int"), std::string::npos)
       << typed.output;
-  fs::remove_all(dir);
-}
-
-}  // namespace
-}  // namespace grader::testing
-
-namespace grader::testing {
-namespace {
-
-// `grader mutate phong`: every mutant graded; the figures in JSON; the survivors explained.
-TEST(Mutate, PhongsMutantsAreKilledOrExplainedAndTheUnexplainedBecomeDrafts) {
-  const fs::path drafts = fs::temp_directory_path() / ("grader-drafts-" + std::to_string(::getpid()));
-  fs::remove_all(drafts);
-  const CommandResult r = run_grader("mutate phong --json - --no-cache --library " + drafts.string());
-  EXPECT_EQ(r.exit_code, 0) << r.output;  // no blind spot
-  const auto json_start = r.output.find("[\n");
-  ASSERT_NE(json_start, std::string::npos) << r.output;
-  const nlohmann::json runs = nlohmann::json::parse(r.output.substr(json_start));
-  ASSERT_EQ(runs.size(), 1u);
-  const nlohmann::json& phong = runs[0];
-  EXPECT_EQ(phong["task"], "phong");
-  EXPECT_GE(phong["all"]["mutants"].get<int>(), 40);
-  EXPECT_EQ(phong["all"]["blind_spots"], 0);
-  EXPECT_EQ(phong["all"]["invalid"], 0);
-  EXPECT_GE(phong["operators"].size(), 10u);
-  std::map<std::string, std::string> fate;
-  for (const nlohmann::json& m : phong["mutants"]) fate[m["change"].get<std::string>()] = m["fate"];
-  // reflect(-l, -n) is reflect(-l, n): the same highlight.
-  EXPECT_EQ(fate["fragment line 60: n -> -n"], "equivalent");
-  // A tenth of the ambient term is under the 3/255 floor.
-  EXPECT_EQ(fate["fragment line 68: ambient -> (0.9 * ambient)"], "below tolerance");
-  EXPECT_EQ(fate["fragment line 51: max(nDotL, 0.0) -> nDotL"], "killed");
-  // The killed mutants that no library mistake names became draft mistake folders: the two
-  // files and a mistake.toml with the wrong terms and a message left to write. The library's
-  // own diffuse.not_clamped explains the dropped clamp, so it has no draft.
-  std::size_t folders = 0;
-  for (const auto& entry : fs::directory_iterator(drafts)) {
-    ++folders;
-    EXPECT_TRUE(fs::exists(entry.path() / "phong_vert.glsl")) << entry.path();
-    EXPECT_TRUE(fs::exists(entry.path() / "phong_frag.glsl")) << entry.path();
-    std::ifstream in(entry.path() / "mistake.toml");
-    const std::string toml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    EXPECT_NE(toml.find("terms = [\""), std::string::npos) << toml;
-    EXPECT_NE(toml.find("message = \"\""), std::string::npos) << toml;
-  }
-  EXPECT_GT(folders, 10u);
-  EXPECT_FALSE(fs::exists(drafts / "drop_clamp-fragment-51"));
-  fs::remove_all(drafts);
-}
-
-}  // namespace
-}  // namespace grader::testing
-
-namespace grader::testing {
-namespace {
-
-// `verify --mutants`: a blind spot of the task's scenes fails verify and says which scene of
-// the battery catches it. The world-space course has one: its highlight's clamp dropped shows
-// only on a coarse mesh, which none of its scenes has.
-TEST(Mutate, VerifyWithMutantsFailsOnABlindSpotAndNamesTheSceneThatCatchesIt) {
-  const CommandResult r = run_grader("verify " + kData + "course-world --mutants --no-cache");
-  EXPECT_EQ(r.exit_code, 1) << r.output;
-  EXPECT_NE(r.output.find("BAD   blind spot"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find(
-                "max(dot(n, h), 0.0) -> (dot(n, h))  (the battery's battery-coarse-sphere/both catches it)"),
-            std::string::npos)
-      << r.output;
-  EXPECT_NE(r.output.find("task course-world: mutants by operator"), std::string::npos) << r.output;
 }
 
 }  // namespace

@@ -1,6 +1,6 @@
 // Tests for report/html and the pictures of report/images: what the page shows, where its
 // images are, compile errors in place, everything a student wrote escaped, and the heat map's
-// colours. That the pages render in a real browser is tested in tests/e2e/browser_test.cpp.
+// colours. That the pages render in a real browser is tested in tests/e2e/browser/browser_test.cpp.
 #include "report/html.h"
 
 #include <algorithm>
@@ -195,10 +195,11 @@ TEST(HtmlIndex, LinksEveryStudentSortablyWithTheClassMistakesInWords) {
   mistake.message = "n.l is not clamped.";
   task.mistakes.push_back(mistake);
   const std::vector<StudentRow> rows = {
-      {"<b>ob & chloé", "fail", 6, 10, {"diffuse"}, {"diffuse.not_clamped"}},
-      {"alice", "pass", 10, 10, {}, {}},
-      {"dan", "compile_error", 0, 10, {}, {}},
-      {"erin", "fail", 8, 10, {"ambient"}, {"ambient.wrong", "light.uncontrolled"}},
+      {"<b>ob & chloé", Verdict::fail, 6, 10, {spec::Term::diffuse}, {MistakeCode{"diffuse.not_clamped"}}},
+      {"alice", Verdict::pass, 10, 10, {}, {}},
+      {"dan", Verdict::compile_error, 0, 10, {}, {}},
+      {"erin", Verdict::fail, 8, 10, {spec::Term::ambient},
+       {TermFaultCode{spec::Term::ambient, TermFault::wrong}, Rule::light_uncontrolled}},
   };
   const std::string html = class_index_html(task, rows);
   EXPECT_NE(html.find("4 students"), std::string::npos);
@@ -230,18 +231,32 @@ TEST(CodeSentence, EveryTermFaultAndEveryRuleHasOne) {
   for (int r = 0; r <= static_cast<int>(Rule::interface_too_many_varyings); ++r) {
     const std::string code = rule_name(static_cast<Rule>(r));
     SCOPED_TRACE(code);
-    EXPECT_GT(code_sentence(code).size(), 20u);
+    EXPECT_GT(code_sentence(static_cast<Rule>(r)).size(), 20u);
+    EXPECT_EQ(parse_code(code), FindingCode{static_cast<Rule>(r)});
   }
   for (spec::Term term :
        {spec::Term::ambient, spec::Term::diffuse, spec::Term::specular, spec::Term::emission})
     for (int f = 0; f <= static_cast<int>(TermFault::misplaced); ++f) {
-      const std::string code = code_name(TermFaultCode{term, static_cast<TermFault>(f)});
+      const FindingCode typed = TermFaultCode{term, static_cast<TermFault>(f)};
+      const std::string code = code_name(typed);
       SCOPED_TRACE(code);
-      EXPECT_GT(code_sentence(code).size(), 20u);
-      EXPECT_EQ(code_sentence(code).find(code), std::string::npos);
+      EXPECT_GT(code_sentence(typed).size(), 20u);
+      EXPECT_EQ(code_sentence(typed).find(code), std::string::npos);
+      EXPECT_EQ(parse_code(code), typed);
     }
-  EXPECT_EQ(code_sentence("diffuse.not_clamped"), "");  // a library mistake's: its task has the words
-  EXPECT_EQ(code_sentence("nonsense"), "");
+  // A library mistake's: its task has the words.
+  EXPECT_EQ(parse_code("diffuse.not_clamped"), FindingCode{MistakeCode{"diffuse.not_clamped"}});
+  EXPECT_EQ(code_sentence(parse_code("diffuse.not_clamped")), "");
+  EXPECT_EQ(code_sentence(parse_code("nonsense")), "");
+}
+
+// A setup's label read back: the scene, then the light; words that are not a label are none.
+TEST(SetupLabel, IsReadBackAsTheSceneAndTheLight) {
+  EXPECT_EQ(parse_setup_label("sphere/key"), (spec::SetupName{"sphere", "key"}));
+  EXPECT_EQ(parse_setup_label(spec::setup_label({"torus", "spot-low"})), (spec::SetupName{"torus", "spot-low"}));
+  EXPECT_EQ(parse_setup_label("sphere"), std::nullopt);
+  EXPECT_EQ(parse_setup_label("/key"), std::nullopt);
+  EXPECT_EQ(parse_setup_label("sphere/"), std::nullopt);
 }
 
 TEST(Markup, UrlSegmentsKeepOnlyUnreservedBytes) {

@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "report/images.h"
+#include "support/temp_folder.h"
 
 namespace grader::report {
 namespace {
@@ -19,7 +20,8 @@ namespace {
 namespace fs = std::filesystem;
 
 TEST(ReportImages, WriteImageGoesThroughTheEncoderSetAndIsWholeOrNothing) {
-  const fs::path dir = fs::temp_directory_path() / ("grader_images_hook_test_" + std::to_string(::getpid()));
+  const grader::support::ScopedTestFolder dir_folder;
+  const fs::path& dir = dir_folder.path();
   fs::create_directories(dir);
   std::vector<std::string> asked;
   set_image_encoder(
@@ -52,7 +54,6 @@ TEST(ReportImages, WriteImageGoesThroughTheEncoderSetAndIsWholeOrNothing) {
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
   EXPECT_GT(fs::file_size(dir / "c.png"), 0u);
   set_image_encoder({});
-  fs::remove_all(dir);
 }
 
 }  // namespace

@@ -253,16 +253,12 @@ namespace fs = std::filesystem;
 
 // What students upload is their whole project: the search finds the shaders however the folder
 // is laid out, never looks where a submission cannot be, and says so when it stops short.
-class ShaderSearch : public ::testing::Test {
+class ShaderSearch : public grader::support::TempFolderTest {
  protected:
   void SetUp() override {
-    root_ = fs::temp_directory_path() /
-            ("shader-search-" + std::to_string(::getpid()) + "-" +
-             ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(root_);
-    fs::create_directories(root_);
+    grader::support::TempFolderTest::SetUp();
+    root_ = dir_;
   }
-  void TearDown() override { fs::remove_all(root_); }
   void file(const fs::path& relative, const std::string& text = "#version 330 core\n") {
     fs::create_directories((root_ / relative).parent_path());
     std::ofstream(root_ / relative) << text;

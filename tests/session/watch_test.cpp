@@ -12,13 +12,16 @@
 
 #include <gtest/gtest.h>
 
+#include "support/temp_folder.h"
+
 namespace grader::runner {
 namespace {
 
 namespace fs = std::filesystem;
 
 TEST(Watch, AStampChangesWhenAFileIsSavedOrAppears) {
-  const fs::path dir = fs::temp_directory_path() / ("grader_watch_test_" + std::to_string(::getpid()));
+  const grader::support::ScopedTestFolder dir_folder;
+  const fs::path& dir = dir_folder.path();
   fs::create_directories(dir);
   const std::string a = (dir / "a.glsl").string(), b = (dir / "b.glsl").string();
   std::ofstream(a) << "void main() {}";
@@ -30,11 +33,11 @@ TEST(Watch, AStampChangesWhenAFileIsSavedOrAppears) {
   EXPECT_NE(appeared, before);
   std::ofstream(b) << "xy";
   EXPECT_NE(file_stamp({a, b}), appeared);
-  fs::remove_all(dir);
 }
 
 TEST(Watch, GradesAtOnceAgainAfterASaveAndStopsWhenAsked) {
-  const fs::path dir = fs::temp_directory_path() / ("grader_watch_loop_test_" + std::to_string(::getpid()));
+  const grader::support::ScopedTestFolder dir_folder;
+  const fs::path& dir = dir_folder.path();
   fs::create_directories(dir);
   const std::string file = (dir / "frag.glsl").string();
   std::ofstream(file) << "1";
@@ -53,7 +56,6 @@ TEST(Watch, GradesAtOnceAgainAfterASaveAndStopsWhenAsked) {
   EXPECT_EQ(graded, 2);
   stop = 1;
   watcher.join();
-  fs::remove_all(dir);
 }
 
 }  // namespace

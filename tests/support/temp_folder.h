@@ -1,7 +1,8 @@
 // A test's own folder under the system's temporary folder: named for the process and the test
 // (ctest runs tests in parallel processes, and a parameterised test's name holds its value),
 // empty when the test starts and removed when it ends. A fixture derives from TempFolderTest and
-// writes under dir_; one that sets up more calls TempFolderTest::SetUp() first.
+// writes under dir_; one that sets up more calls TempFolderTest::SetUp() first. A test with no
+// fixture holds a ScopedTestFolder instead.
 #pragma once
 
 #include <unistd.h>
@@ -25,6 +26,22 @@ inline std::filesystem::path fresh_test_folder() {
   std::filesystem::create_directories(dir);
   return dir;
 }
+
+// The same for one test that has no fixture: the folder while it is in scope.
+class ScopedTestFolder {
+ public:
+  ScopedTestFolder() : path_(fresh_test_folder()) {}
+  ~ScopedTestFolder() {
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
+  }
+  ScopedTestFolder(const ScopedTestFolder&) = delete;
+  ScopedTestFolder& operator=(const ScopedTestFolder&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+};
 
 class TempFolderTest : public ::testing::Test {
  protected:

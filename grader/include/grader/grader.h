@@ -7,6 +7,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "grader/backend.h"
@@ -68,10 +69,13 @@ struct Report {
   int resolution = 0;
   std::size_t renders = 0;
   double seconds = 0;
-  // For the HTML report, not part of the JSON one: the files read, and the setups whose images
-  // were written beside the report (report/images.h names them).
+  // For the HTML report and PrairieLearn's pictures, not part of the JSON one: the files read,
+  // the setups whose images were written beside the report (report/images.h names them), and
+  // the (setup, pass) pairs among them whose reference, submission and difference pictures were
+  // written, pass by its name ("full", "diffuse", ...).
   std::vector<SourceFile> sources;
   std::vector<spec::SetupName> imaged_setups;
+  std::vector<std::pair<spec::SetupName, std::string>> imaged_passes;
 };
 
 // Where the shaders come from: a folder holding the task's files, or two explicit files.

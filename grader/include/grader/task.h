@@ -308,7 +308,8 @@ struct Task {
   std::vector<Mistake> mistakes;  // sorted by name
   // Judge these terms as ones that no uniform switches off although one does (unswitched_terms):
   // their switches stay on, and the terms are told apart as the lecture's style needs. Never
-  // read from a task file; for measuring that the ways of judging agree (tests/e2e/base_pass_test.cpp).
+  // read from a task file; for measuring that the ways of judging agree
+  // (tests/e2e/slow/base_pass_test.cpp).
   std::vector<Term> judge_as_unswitched;
 
   const JudgedTerm* judged(Term term) const;

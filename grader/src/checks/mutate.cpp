@@ -172,11 +172,11 @@ Result<MutationRun> mutate_task(const spec::Task& task, const MutateOptions& opt
     const StudentResult& result = graded->at(i);
     MutantOutcome outcome;
     outcome.mutant = mutants[i];
-    outcome.verdict = report::parse_verdict(result.verdict).value_or(Verdict::crash);
-    for (const std::string& term : result.wrong)
-      if (std::optional<spec::Term> t = spec::parse_term(term)) outcome.wrong.insert(*t);
-    for (const std::string& code : result.codes)
-      if (library.contains(code)) outcome.named.insert(code);
+    outcome.verdict = result.verdict;
+    outcome.wrong.insert(result.wrong.begin(), result.wrong.end());
+    for (const FindingCode& code : result.codes)
+      if (const auto* mistake = std::get_if<MistakeCode>(&code); mistake && library.contains(mistake->code))
+        outcome.named.insert(mistake->code);
     outcome.seconds = result.seconds;
     if (outcome.verdict == Verdict::timeout) {
       // Its report is the unfinished one, with no time of its own: it took the limit.
@@ -207,17 +207,13 @@ Result<MutationRun> mutate_task(const spec::Task& task, const MutateOptions& opt
       MutantOutcome& outcome = run.mutants[index];
       const StudentResult& result = again->at(index);
       outcome.seconds += result.seconds;
-      if (result.verdict == "pass") {
+      if (result.verdict == Verdict::pass) {
         passing.push_back(index);
         continue;
       }
       outcome.fate = MutantFate::blind_spot;
-      // The first setup, in the report's order, where some term is wrong.
-      for (const plan::Setup& setup : setups)
-        if (!result.wrong_setups.empty() && spec::setup_label(setup.name) == result.wrong_setups.front()) {
-          outcome.killer = setup.name;
-          break;
-        }
+      // The first setup where some term is wrong, in the report's order (by label).
+      if (!result.wrong_setups.empty()) outcome.killer = result.wrong_setups.front();
       if (on_mutant) on_mutant(outcome);
     }
   }
@@ -230,7 +226,7 @@ Result<MutationRun> mutate_task(const spec::Task& task, const MutateOptions& opt
       MutantOutcome& outcome = run.mutants[index];
       const StudentResult& result = strict->at(index);
       outcome.seconds += result.seconds;
-      outcome.fate = result.verdict == "pass" ? MutantFate::equivalent : MutantFate::below_tolerance;
+      outcome.fate = result.verdict == Verdict::pass ? MutantFate::equivalent : MutantFate::below_tolerance;
       if (on_mutant) on_mutant(outcome);
     }
   }

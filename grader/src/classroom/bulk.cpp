@@ -21,9 +21,9 @@
 
 #include "classroom/image_writer.h"
 #include "classroom/worker_pool.h"
-#include "report/gradescope.h"
-#include "report/html.h"
 #include "report/json.h"
+#include "report/names.h"
+#include "report/outputs.h"
 #include "session/render_cache.h"
 #include "session/session.h"
 #include "session/submission_files.h"
@@ -87,25 +87,17 @@ std::string submission_digest(const spec::Task& task, const Report& report) {
   return digest.hex();
 }
 
-// The report, and beside it report.html and Gradescope's results.json when asked for. The JSON
-// report is written last: its presence means the student is done.
-// Returns what went wrong, if anything did: a file that could not be written, and why.
+// The report, and beside it report.html and Gradescope's results.json when asked for
+// (report::write_outputs: the JSON report last, so its presence means the student is done).
 Result<void> write_report(const GradeOptions& options, const std::string& student, const Report& report,
                           const Inputs& inputs) {
-  if (options.html)
-    if (auto written = report::write_file_atomically(
-            (fs::path(options.out_dir) / student / "report.html").string(), report::submission_html(report));
-        !written)
-      return written;
-  if (options.gradescope)
-    if (auto written =
-            report::write_file_atomically((fs::path(options.out_dir) / student / "results.json").string(),
-                                          report::dump_json(report::gradescope_results(report)));
-        !written)
-      return written;
-  nlohmann::json json = report::to_json(report);
-  json["inputs"] = {{"task", inputs.task}, {"submission", inputs.submission}};
-  return report::write_file_atomically(report_path(options.out_dir, student), report::dump_json(json));
+  const fs::path folder = fs::path(options.out_dir) / student;
+  report::OutputFiles files;
+  if (options.html) files.html = (folder / "report.html").string();
+  if (options.gradescope) files.gradescope = (folder / "results.json").string();
+  files.json = {report_path(options.out_dir, student)};
+  files.inputs = {{"task", inputs.task}, {"submission", inputs.submission}};
+  return report::write_outputs(report, files);
 }
 
 // What a run that was killed left of the files it was writing for a student it had not
@@ -471,23 +463,34 @@ std::vector<std::string> list_students(const std::string& root) {
 Result<StudentResult> read_result(const std::string& path) {
   std::ifstream in(path);
   if (!in) return fail(SourceLoc{path}, "cannot be read");
+  const auto not_whole = [&] { return fail(SourceLoc{path}, "is not a whole report"); };  // grade it again
   try {
     StudentResult result;
     const nlohmann::json j = nlohmann::json::parse(in);
     result.task = j.at("task").get<std::string>();
-    result.verdict = j.at("verdict").get<std::string>();
+    const std::optional<Verdict> verdict = report::parse_verdict(j.at("verdict").get<std::string>());
+    if (!verdict) return not_whole();
+    result.verdict = *verdict;
     result.score = j.at("score").get<double>();
     result.max_score = j.at("max_score").get<double>();
     result.seconds = j.contains("timing") ? j["timing"].value("seconds", 0.0) : 0.0;
     for (const auto& [name, term] : j.at("terms").items())
-      if (term.at("status") == "wrong") result.wrong.push_back(name);
+      if (term.at("status") == "wrong") {
+        const std::optional<spec::Term> wrong = spec::parse_term(name);
+        if (!wrong) return not_whole();
+        result.wrong.push_back(*wrong);
+      }
     if (j.contains("scenes"))
       for (const auto& [label, scene] : j["scenes"].items())
-        if (scene.contains("wrong") && !scene["wrong"].empty()) result.wrong_setups.push_back(label);
+        if (scene.contains("wrong") && !scene["wrong"].empty()) {
+          const std::optional<spec::SetupName> setup = report::parse_setup_label(label);
+          if (!setup) return not_whole();
+          result.wrong_setups.push_back(*setup);
+        }
     for (const auto& f : j.at("findings")) {
       if (f.at("severity") != "error") continue;
       // One mistake that explains two terms is two findings of one code: the student has it once.
-      const std::string code = f.at("code").get<std::string>();
+      const FindingCode code = report::parse_code(f.at("code").get<std::string>());
       if (std::find(result.codes.begin(), result.codes.end(), code) != result.codes.end()) continue;
       result.codes.push_back(code);
       std::string text = f.value("message", "");
@@ -500,15 +503,12 @@ Result<StudentResult> read_result(const std::string& path) {
     if (j.contains("diagnostics"))
       for (const auto& d : j["diagnostics"]) {
         if (d.value("severity", "") != "error") continue;
-        std::string place = d.value("file", "");
-        for (const char* key : {"line", "column"})
-          if (d.value(key, 0) > 0) {
-            place += ':';
-            place += std::to_string(d.value(key, 0));
-          }
-        place += ": ";
-        place += d.value("message", "");
-        result.diagnostics.push_back(place);
+        Diagnostic diagnostic;
+        diagnostic.stage = d.value("stage", "");
+        diagnostic.where = SourceLoc{d.value("file", ""), d.value("line", 0), d.value("column", 0)};
+        diagnostic.message = d.value("message", "");
+        diagnostic.source = d.value("source", "");
+        result.diagnostics.push_back(std::move(diagnostic));
       }
     if (j.contains("inputs")) {
       result.task_digest = j["inputs"].value("task", "");
@@ -516,7 +516,7 @@ Result<StudentResult> read_result(const std::string& path) {
     }
     return result;
   } catch (...) {
-    return fail(SourceLoc{path}, "is not a whole report");  // grade it again
+    return not_whole();
   }
 }
 

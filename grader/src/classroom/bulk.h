@@ -29,19 +29,20 @@ struct GradeOptions {
   bool html = true;
 };
 
+// What the class's books keep of a student's report: typed, as the report holds it, and
+// spelled only by the writers (the class summary, JUnit, the progress line).
 struct StudentResult {
   std::string student;  // the folder's name under the class root
   std::string task;     // the task the report was made for
-  std::string verdict;
+  Verdict verdict = Verdict::crash;
   double score = 0;
   double max_score = 0;
-  double seconds = 0;                     // how long grading took (the report's timing)
-  std::vector<std::string> wrong;         // wrong terms
-  std::vector<std::string> wrong_setups;  // the setups where some term is wrong, as the report spells them
-  std::vector<std::string> codes;         // codes of the error findings
+  double seconds = 0;                         // how long grading took (the report's timing)
+  std::vector<spec::Term> wrong;              // wrong terms, by name
+  std::vector<spec::SetupName> wrong_setups;  // the setups where some term is wrong, by label
+  std::vector<FindingCode> codes;             // codes of the error findings, each once
   std::vector<std::string> feedback;  // each error finding as a person reads it: message, then "Try: " hint
-  // A compiler's errors, "file:line:column: message".
-  std::vector<std::string> diagnostics;
+  std::vector<Diagnostic> diagnostics;  // a compiler's errors
   // What the report was made from (`grade` reports only): digests of the task (its folder, the
   // reference, the meshes) and of the student's two shader files as the grader read them.
   std::string task_digest, submission_digest;
@@ -76,7 +77,9 @@ Result<std::vector<StudentResult>> grade_class(const spec::Task& task, const std
                                                const volatile int* stop_requested);
 
 // Reads a report written by `grade` back into a result (without its `student`, which the report
-// does not hold); an error when it is missing or not whole.
+// does not hold); an error when it is missing or not whole. The one reader of a written report:
+// the coordinator reads what its workers wrote, a resumed run what an earlier one wrote, and
+// `merge` what the shards wrote.
 Result<StudentResult> read_result(const std::string& report_path);
 
 }  // namespace grader::runner

@@ -10,6 +10,7 @@
 
 #include "report/html.h"
 #include "report/json.h"
+#include "report/names.h"
 
 namespace grader::runner {
 namespace {
@@ -87,13 +88,14 @@ std::vector<report::JUnitCase> student_cases(const std::string& task,
     report::JUnitCase c;
     c.suite = task;
     c.name = r.student;
-    if (r.verdict != "pass") {
-      c.failure = r.verdict;
-      for (const std::string& code : r.codes) c.failure += " " + code;
+    if (r.verdict != Verdict::pass) {
+      c.failure = verdict_name(r.verdict);
+      for (const FindingCode& code : r.codes) c.failure += " " + report::code_name(code);
       // Crashed or out of time: not judged, an error; any other verdict is the student's.
-      c.error = r.verdict == "crash" || r.verdict == "timeout";
-      c.type = r.verdict;
-      for (const std::string& line : r.diagnostics) c.details += line + "\n";
+      c.error = r.verdict == Verdict::crash || r.verdict == Verdict::timeout;
+      c.type = verdict_name(r.verdict);
+      for (const Diagnostic& d : r.diagnostics)
+        c.details += report::diagnostic_place(d, d.where.file) + ": " + d.message + "\n";
       for (const std::string& line : r.feedback) c.details += line + "\n";
     }
     c.seconds = r.seconds;

@@ -1,45 +1,33 @@
 // The command-line tool: argument parsing and exit codes only (docs/report.md sections 1 and 2).
 #include <unistd.h>
 
-#include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <functional>
 #include <iostream>
 #include <map>
 #include <optional>
-#include <set>
-#include <sstream>
 #include <string>
-#include <utility>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include "bench/bench.h"
-#include "checks/mutate.h"
 #include "checks/samples.h"
-#include "checks/verify.h"
 #include "classroom/bulk.h"
 #include "classroom/merge.h"
+#include "console/check.h"
+#include "console/grade.h"
+#include "console/verify.h"
 #include "core/edit_distance.h"
 #include "core/input_file.h"
 #include "core/install_paths.h"
 #include "grader/grader.h"
-#include "report/gradescope.h"
-#include "report/html.h"
-#include "report/images.h"
 #include "report/json.h"
 #include "report/junit.h"
-#include "report/markup.h"
-#include "report/mutation_table.h"
-#include "report/prairielearn.h"
 #include "report/summary.h"
-#include "report/text.h"
-#include "report/verify_table.h"
 #include "session/isolate.h"
 #include "session/unfinished.h"
 #include "session/watch.h"
@@ -102,89 +90,26 @@ extern "C" void on_interrupt(int signal) {
 }
 
 struct CheckArgs {
-  std::string task, folder, vertex, fragment, json_path, out_dir, backend = "egl", gradescope, prairielearn;
+  std::string task, folder, vertex, fragment, backend = "egl";
+  // Where the report goes (--json, --out, --gradescope, --prairielearn, --quiet), and where the
+  // pictures are written: --out, or for --prairielearn alone a temporary folder.
+  grader::console::CheckOutputs out;
   bool watch = false, exr = false;
   int resolution = 0;
   double timeout = 60;
   int memory_mb = static_cast<int>(grader::kDefaultMemoryBytes >> 20);
-  bool quiet = false;
   std::string cache_dir = grader::default_cache_dir();
   bool no_cache = false;
-  // Where the pictures are written: --out, or for --prairielearn alone a temporary folder.
-  std::string images_dir;
 };
-
-// The pictures PrairieLearn shows beside the tests: for the first error that names a setup,
-// the reference, the submission and where they differ, of its term alone (else the whole
-// picture).
-std::vector<grader::report::Picture> prairielearn_pictures(const grader::Report& report,
-                                                           const std::string& images_dir) {
-  std::vector<grader::report::Picture> out;
-  if (images_dir.empty()) return out;
-  for (const grader::Finding& f : report.findings) {
-    if (f.severity != grader::Severity::error || f.scene.scene.empty()) continue;
-    std::error_code ec;
-    std::string pass = f.term ? grader::spec::term_name(*f.term) : "full";
-    if (!fs::exists(fs::path(images_dir) / grader::report::image_path(f.scene, pass, "difference"), ec))
-      pass = "full";
-    const std::string where = "scene " + f.scene.scene + " under light " + f.scene.light +
-                              (pass == "full" ? std::string() : ", the " + pass + " term alone");
-    const std::pair<const char*, std::string> kinds[] = {
-        {"difference", "Where yours differs (orange: brighter, blue: darker), " + where},
-        {"submission", "Yours, " + where},
-        {"reference", "Expected, " + where}};
-    for (const auto& [kind, label] : kinds) {
-      const fs::path file = fs::path(images_dir) / grader::report::image_path(f.scene, pass, kind);
-      std::ifstream in(file, std::ios::binary);
-      if (!in) continue;
-      std::ostringstream bytes;
-      bytes << in.rdbuf();
-      out.push_back({label, bytes.str()});
-    }
-    break;
-  }
-  return out;
-}
 
 // Writes the report where it was asked for and prints the summary; returns the exit code.
 int deliver(const grader::Report& report, const CheckArgs& a,
             const std::map<std::string, std::string>& paths = {}) {
-  const std::string& json_path = a.json_path;
-  const std::string& out_dir = a.out_dir;
-  const std::string& gradescope_path = a.gradescope;
-  const std::string json = grader::report::dump_json(grader::report::to_json(report));
-  if (!json_path.empty())
-    if (auto written = write_output(json_path, json); !written) return grader_error(written.error());
-  const std::string html_path = out_dir.empty() ? "" : (fs::path(out_dir) / "report.html").string();
-  if (!out_dir.empty()) {
-    if (auto written =
-            grader::report::write_file_atomically((fs::path(out_dir) / "report.json").string(), json);
-        !written)
-      return grader_error(written.error());
-    if (auto written =
-            grader::report::write_file_atomically(html_path, grader::report::submission_html(report));
-        !written)
-      return grader_error(written.error());
-  }
-  if (!gradescope_path.empty())
-    if (auto written = write_output(gradescope_path,
-                                    grader::report::dump_json(grader::report::gradescope_results(report)));
-        !written)
-      return grader_error(written.error());
-  if (!a.prairielearn.empty())
-    if (auto written =
-            write_output(a.prairielearn, grader::report::dump_json(grader::report::prairielearn_results(
-                                             report, prairielearn_pictures(report, a.images_dir))));
-        !written)
-      return grader_error(written.error());
-  if (!a.quiet && json_path != "-" && gradescope_path != "-" && a.prairielearn != "-") {
-    std::cout << grader::report::summary(report, use_colour(STDOUT_FILENO), paths);
-    if (!html_path.empty())
-      std::cout << "report with pictures: " << html_path << "\n";
-    else if (report.verdict == grader::Verdict::fail)
-      std::cout << "to see where it differs: add --out DIR, then open DIR/report.html\n";
-  }
-  std::cout << std::flush;
+  grader::console::CheckOutputs outputs = a.out;
+  outputs.colour = use_colour(STDOUT_FILENO);
+  outputs.paths = paths;
+  if (auto delivered = grader::console::deliver(report, outputs, std::cout); !delivered)
+    return grader_error(delivered.error());
   return report.verdict == grader::Verdict::pass ? kPass : kFail;
 }
 
@@ -266,7 +191,7 @@ int isolated_check(const CheckArgs& a, const grader::spec::Task& task, const gra
 
 int run_check(const CheckArgs& given) {
   CheckArgs a = given;
-  a.images_dir = a.out_dir;
+  a.out.images_dir = a.out.out_dir;
   // PrairieLearn's pictures need the images even when no --out folder is asked for.
   struct Scratch {
     std::string dir;
@@ -275,9 +200,9 @@ int run_check(const CheckArgs& given) {
       if (!dir.empty()) fs::remove_all(dir, ec);
     }
   } scratch;
-  if (!a.prairielearn.empty() && a.out_dir.empty()) {
+  if (!a.out.prairielearn.empty() && a.out.out_dir.empty()) {
     std::string pattern = (fs::temp_directory_path() / "grader-pictures-XXXXXX").string();
-    if (::mkdtemp(pattern.data()) != nullptr) scratch.dir = a.images_dir = pattern;
+    if (::mkdtemp(pattern.data()) != nullptr) scratch.dir = a.out.images_dir = pattern;
   }
   auto task = grader::load_task(a.task);
   if (!task) return grader_error(task.error());
@@ -289,7 +214,7 @@ int run_check(const CheckArgs& given) {
   grader::CheckOptions options;
   options.backend = *backend;
   options.resolution = a.resolution;
-  options.out_dir = a.images_dir;
+  options.out_dir = a.out.images_dir;
   options.exr = a.exr;
   options.cache_dir = a.no_cache ? "" : a.cache_dir;
   const std::size_t memory = static_cast<std::size_t>(a.memory_mb) << 20;
@@ -331,170 +256,25 @@ struct VerifyArgs {
   std::vector<std::string> scenes;
 };
 
-// A mutant's outcome as the report writers take it.
-grader::report::MutantRow mutant_row(const grader::runner::MutantOutcome& o) {
-  return {grader::frontend::operator_name(o.mutant.op),
-          o.mutant.description(),
-          o.fate,
-          o.verdict,
-          o.wrong,
-          o.killer,
-          o.seconds};
-}
-
-// Prints the rows of `verify` as they come, and keeps count of them and their JUnit cases.
-struct VerifyPrinter {
-  bool colour = false;
-  std::size_t total = 0, failed = 0;
-  std::vector<grader::report::JUnitCase> junit;
-  std::string task;  // the one being verified
-  bool mistakes_heading = false, oracle_heading = false;
-
-  void count(bool ok, const std::string& name, const std::string& failure, double seconds) {
-    ++total;
-    if (!ok) ++failed;
-    grader::report::JUnitCase c;
-    c.suite = task;
-    c.name = name;
-    c.failure = failure;
-    c.seconds = seconds;
-    junit.push_back(std::move(c));
-  }
-  void sample(const grader::runner::VerifyRow& row) {
-    grader::report::VerifyLine line;
-    line.ok = row.outcome.matches;
-    line.name = row.sample.name;
-    line.verdict = row.outcome.got_verdict;
-    line.wrong = row.outcome.got_wrong;
-    line.seconds = row.seconds;
-    if (!line.ok)
-      line.failure = grader::report::sample_failure(row.sample.verdict, row.sample.wrong, row.sample.codes,
-                                                    row.outcome.got_codes);
-    std::cout << grader::report::verify_line(line, colour) << std::flush;
-    count(line.ok, "sample " + row.sample.name, line.failure, row.seconds);
-  }
-  void mistake(const grader::runner::MistakeRow& row) {
-    if (!mistakes_heading)
-      std::cout << grader::report::verify_heading(task, grader::report::VerifySection::mistakes);
-    mistakes_heading = true;
-    const std::set<grader::spec::Term> expected(row.mistake.terms.begin(), row.mistake.terms.end());
-    grader::report::VerifyLine line;
-    line.ok = row.ok();
-    line.name = row.mistake.code;
-    line.verdict = row.got_verdict;
-    line.wrong = row.got_wrong;
-    line.seconds = row.seconds;
-    line.failure = grader::report::mistake_failure(row.detected, row.named, row.mistake.code, expected);
-    std::cout << grader::report::verify_line(line, colour) << std::flush;
-    count(line.ok, "mistake " + row.mistake.code, line.failure, row.seconds);
-  }
-  void oracle(const grader::runner::OracleRow& row) {
-    if (!oracle_heading)
-      std::cout << grader::report::verify_heading(task, grader::report::VerifySection::oracle);
-    oracle_heading = true;
-    const std::string line = grader::report::oracle_line(row.setup, row.pass, row.fail_fraction,
-                                                         row.worst_excess, row.coverage_mismatch);
-    std::cout << grader::report::verify_mark(row.ok, colour) << line << "\n";
-    if (!row.ok && !row.coverage_advice.empty()) std::cout << "      " << row.coverage_advice << "\n";
-    count(row.ok, "oracle " + grader::spec::setup_label(row.setup) + " " + row.pass,
-          row.ok ? "" : line + (row.coverage_advice.empty() ? "" : ": " + row.coverage_advice), 0);
-  }
-  std::vector<grader::report::ScalingOutcome> scaling;  // the task's, printed after its mistakes
-  void scaled(const grader::runner::ScalingRow& row) {
-    scaling.push_back({row.term, row.factor, row.caught});
-    std::string failure;
-    if (!row.ok()) {
-      failure = grader::report::scaling_failure(row.term, row.factor, row.others_wrong);
-      std::cout << grader::report::verify_mark(false, colour) << failure << "\n";
-    }
-    count(row.ok(),
-          std::string("scaling ") + grader::spec::term_name(row.term) + " " +
-              grader::report::factor_text(row.factor),
-          failure, 0);
-  }
-  // The callbacks of verify_task for `name`, its headings not yet printed.
-  grader::runner::VerifyCallbacks callbacks_for(const std::string& name) {
-    task = name;
-    mistakes_heading = oracle_heading = false;
-    scaling.clear();
-    grader::runner::VerifyCallbacks callbacks;
-    callbacks.on_row = [this](const grader::runner::VerifyRow& row) { sample(row); };
-    callbacks.on_mistake = [this](const grader::runner::MistakeRow& row) { mistake(row); };
-    callbacks.on_scaling = [this](const grader::runner::ScalingRow& row) { scaled(row); };
-    callbacks.on_oracle = [this](const grader::runner::OracleRow& row) { oracle(row); };
-    return callbacks;
-  }
-};
-
-// Which scene detects which mistake of `task`, as verify_task found.
-grader::report::DetectionTable detection_table(const std::string& task,
-                                               const grader::runner::TaskVerification& verified) {
-  grader::report::DetectionTable table;
-  table.task = task;
-  table.setups = verified.setups;
-  for (const grader::runner::MistakeRow& row : verified.mistakes) {
-    grader::report::DetectionTable::Row line;
-    line.code = row.mistake.code;
-    line.detected_by = row.detected_by;
-    table.rows.push_back(std::move(line));
-  }
-  table.redundant = verified.redundant;
-  table.droppable_together = verified.droppable_together;
-  return table;
-}
-
 int run_verify(const VerifyArgs& v, bool colour) {
   PeopleToStderr people(v.junit_path == "-");
   auto backend = grader::engine::parse_backend(v.backend);
   if (!backend) return grader_error(backend.error());
-  const std::vector<std::string> tasks = v.tasks.empty() ? grader::list_tasks() : v.tasks;
-  if (tasks.empty()) return grader_error("no tasks found");
-  auto samples = grader::runner::find_samples(v.samples_root);
-  if (!samples) return grader_error(samples.error());
-  grader::CheckOptions options;
-  options.backend = *backend;
-  options.cache_dir = v.no_cache ? "" : v.cache_dir;
-  VerifyPrinter printer;
-  printer.colour = colour;
-  for (const std::string& name : tasks) {
-    auto task = grader::load_task(name);
-    if (!task) return grader_error(task.error());
-    std::cout << grader::report::verify_heading(task->name, grader::report::VerifySection::samples);
-    auto verified =
-        grader::runner::verify_task(*task, *samples, options, printer.callbacks_for(task->name), v.scenes);
-    if (!verified) return grader_error(verified.error());
-    if (!verified->mistakes.empty())
-      std::cout << grader::report::detection_matrix(detection_table(task->name, *verified));
-    const grader::runner::DiagnosisFigures& d = verified->diagnosis;
-    std::cout << grader::report::diagnosis_line(task->name, d.failing, d.named, d.names, d.right,
-                                                d.unlabelled);
-    std::cout << grader::report::scaling_line(task->name, printer.scaling);
-    for (const std::string& hint : verified->oracle_hints)
-      std::cout << "task " << task->name << ": the reference disagrees with the oracle; " << hint << "\n";
-    if (task->interface.shared_light_colour()) std::cout << grader::report::shared_colour_line(task->name);
-    if (v.mutants) {
-      // The mutants' figures; a blind spot is a failed check.
-      std::vector<grader::report::MutantRow> rows;
-      grader::runner::MutateOptions mutate_options;
-      mutate_options.check = options;
-      auto run =
-          grader::runner::mutate_task(*task, mutate_options, [&](const grader::runner::MutantOutcome& o) {
-            rows.push_back(mutant_row(o));
-            const bool blind_spot = o.fate == grader::runner::MutantFate::blind_spot;
-            const std::string line = blind_spot ? grader::report::mutant_line(rows.back()) : "";
-            if (blind_spot) std::cout << "BAD   " << line;
-            printer.count(!blind_spot, "mutant " + o.mutant.description(), line, o.seconds);
-          });
-      if (!run) return grader_error(run.error());
-      std::cout << grader::report::mutation_summary(task->name, rows, run->figures);
-    }
-  }
-  std::cout << grader::report::verify_totals(printer.total - printer.failed, printer.failed);
+  grader::console::VerifyRequest request;
+  request.tasks = v.tasks;
+  request.samples_root = v.samples_root;
+  request.options.backend = *backend;
+  request.options.cache_dir = v.no_cache ? "" : v.cache_dir;
+  request.mutants = v.mutants;
+  request.scenes = v.scenes;
+  request.colour = colour;
+  auto totals = grader::console::verify(request, std::cout);
+  if (!totals) return grader_error(totals.error());
   people.restore();
   if (!v.junit_path.empty())
-    if (auto written = write_output(v.junit_path, grader::report::junit_xml(printer.junit)); !written)
+    if (auto written = write_output(v.junit_path, grader::report::junit_xml(totals->junit)); !written)
       return grader_error(written.error());
-  return printer.failed == 0 ? kPass : kFail;
+  return totals->failed == 0 ? kPass : kFail;
 }
 
 // `grader merge DIR`: the class summary from every report under DIR.
@@ -515,52 +295,6 @@ struct GradeArgs {
   bool gradescope = false;
   bool no_html = false;
 };
-
-// The progress of `grade` on standard error: on a terminal one line kept up to date, else a
-// line per submission.
-std::function<void(const grader::runner::GradeProgress&)> progress_printer(bool tty) {
-  using Event = grader::runner::GradeProgress::Event;
-  const auto start = std::chrono::steady_clock::now();
-  return [tty, start, resumed = std::size_t{0}](const grader::runner::GradeProgress& p) mutable {
-    if (p.event == Event::resumed) {
-      resumed = p.done;
-      std::cerr << "resuming: " << p.done << " of " << p.total << " already graded";
-      if (p.stale > 0)
-        std::cerr << "; " << p.stale << " graded again (their files or the task changed since)";
-      std::cerr << "\n";
-      return;
-    }
-    if (p.event == Event::stopping) {
-      std::cerr << (tty ? "\n" : "") << "stopping after the " << p.in_flight << " submission"
-                << (p.in_flight == 1 ? "" : "s") << " in flight; Ctrl-C again to stop now\n"
-                << std::flush;
-      return;
-    }
-    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    const double rate = elapsed > 0 ? static_cast<double>(p.done - resumed) / elapsed : 0;
-    const double left = rate > 0 ? static_cast<double>(p.total - p.done) / rate : 0;
-    char line[512];
-    // The folder's name as a student chose it, with its control characters made visible.
-    const std::string student = grader::report::terminal_text(p.last->student);
-    std::snprintf(line, sizeof line, "[%zu/%zu] %.1f/s, %.0f s left  %s: %s (%.1f)", p.done, p.total, rate,
-                  left, student.c_str(), p.last->verdict.c_str(), p.last->score);
-    if (tty)
-      std::cerr << "\r\033[K" << line << std::flush;
-    else
-      std::cerr << line << "\n";
-  };
-}
-
-// The last lines of `grade`: the verdicts counted, and where the reports and the summary are.
-void print_grade_totals(const std::vector<grader::report::StudentRow>& rows, const std::string& suffix,
-                        const std::string& out_dir) {
-  std::map<std::string, std::size_t> verdicts;
-  for (const auto& row : rows) ++verdicts[row.verdict];
-  std::cout << rows.size() << " submissions:";
-  for (const auto& [verdict, count] : verdicts) std::cout << " " << count << " " << verdict;
-  std::cout << "\nreports and summary" << suffix << ".json, summary" << suffix << ".csv"
-            << (suffix.empty() ? ", index.html" : "") << " in " << out_dir << "\n";
-}
 
 int run_grade(const GradeArgs& a) {
   grader::runner::GradeOptions options;
@@ -586,7 +320,8 @@ int run_grade(const GradeArgs& a) {
   std::signal(SIGINT, on_interrupt);
   std::signal(SIGTERM, on_interrupt);
   const bool tty = isatty(STDERR_FILENO) != 0;
-  auto results = grader::runner::grade_class(*task, a.root, options, progress_printer(tty), &g_stop);
+  auto results =
+      grader::runner::grade_class(*task, a.root, options, grader::console::progress_printer(tty, std::cerr), &g_stop);
   if (tty) std::cerr << "\n";
   if (!results) {
     // Stopped by Ctrl-C or SIGTERM: the shell's convention, 128 + the signal (130 for Ctrl-C),
@@ -613,7 +348,7 @@ int run_grade(const GradeArgs& a) {
         !written)
       return grader_error(written.error());
   PeopleToStderr people(a.junit == "-");
-  print_grade_totals(rows, suffix, a.out_dir);
+  grader::console::print_grade_totals(rows, suffix, a.out_dir, std::cout);
   return kPass;
 }
 
@@ -623,8 +358,8 @@ CLI::App* add_check(CLI::App& app, CheckArgs& a) {
   check->add_option("SUBMISSION", a.folder, "folder holding the shader files the task names");
   check->add_option("--vert", a.vertex, "the vertex shader file");
   check->add_option("--frag", a.fragment, "the fragment shader file");
-  check->add_option("--json", a.json_path, "write the JSON report here ('-': standard output)");
-  check->add_option("--out", a.out_dir,
+  check->add_option("--json", a.out.json, "write the JSON report here ('-': standard output)");
+  check->add_option("--out", a.out.out_dir,
                     "write report.json, report.html and the pictures of every scene into this folder");
   check->add_flag("--exr", a.exr, "with --out: float EXR files of the renders and tolerances too");
   check->add_option("--backend", a.backend, "egl (default), egl-device or osmesa");
@@ -639,9 +374,9 @@ CLI::App* add_check(CLI::App& app, CheckArgs& a) {
           "address-space limit of the grading process, MiB; 0: no limit (verdict crash when reached)")
       ->check(CLI::Range(0, 1 << 20))
       ->capture_default_str();
-  check->add_flag("--quiet", a.quiet, "print nothing; the exit code says it all");
-  check->add_option("--gradescope", a.gradescope, "also write Gradescope's results.json here");
-  check->add_option("--prairielearn", a.prairielearn,
+  check->add_flag("--quiet", a.out.quiet, "print nothing; the exit code says it all");
+  check->add_option("--gradescope", a.out.gradescope, "also write Gradescope's results.json here");
+  check->add_option("--prairielearn", a.out.prairielearn,
                     "also write PrairieLearn's results.json here (score 0 to 1, tests, pictures)");
   check->add_flag("--watch", a.watch, "grade again each time a shader file is saved (Ctrl-C to stop)");
   check->add_option("--cache", a.cache_dir, "keep renders of the reference here between runs")
@@ -700,41 +435,18 @@ CLI::App* add_mutate(CLI::App& app, MutateArgs& m) {
 int run_mutate(const MutateArgs& m) {
   auto backend = grader::engine::parse_backend(m.backend);
   if (!backend) return grader_error(backend.error());
-  grader::runner::MutateOptions options;
-  options.check.backend = *backend;
-  options.check.cache_dir = m.no_cache ? "" : m.cache_dir;
-  options.workers = m.workers;
-  std::ostream& text = m.json_path == "-" ? std::cerr : std::cout;
-  nlohmann::json all = nlohmann::json::array();
-  bool blind_spots = false;
-  const std::vector<std::string> tasks = m.tasks.empty() ? grader::list_tasks() : m.tasks;
-  if (tasks.empty()) return grader_error("no tasks found");
-  for (const std::string& name : tasks) {
-    auto task = grader::load_task(name);
-    if (!task) return grader_error(task.error());
-    text << "task " << task->name << ": mutants of the reference\n";
-    std::vector<grader::report::MutantRow> rows;
-    auto run = grader::runner::mutate_task(*task, options, [&](const grader::runner::MutantOutcome& o) {
-      rows.push_back(mutant_row(o));
-      text << grader::report::mutant_line(rows.back()) << std::flush;
-    });
-    if (!run) return grader_error(run.error());
-    text << grader::report::mutation_summary(task->name, rows, run->figures);
-    all.push_back(grader::report::mutation_json(task->name, rows, run->figures));
-    for (const grader::report::MutantRow& row : rows) blind_spots = blind_spots || row.fate == grader::report::MutantFate::blind_spot;
-    if (!m.library_dir.empty()) {
-      const std::string dir = tasks.size() == 1 ? m.library_dir : m.library_dir + "/" + task->name;
-      auto drafts = grader::runner::write_library_drafts(*task, *run, dir);
-      if (!drafts) return grader_error(drafts.error());
-      text << "task " << task->name << ": " << drafts->size()
-           << " draft library mistakes (killed mutants no library mistake explains) written to " << dir
-           << "\n";
-    }
-  }
+  grader::console::MutateRequest request;
+  request.tasks = m.tasks;
+  request.options.check.backend = *backend;
+  request.options.check.cache_dir = m.no_cache ? "" : m.cache_dir;
+  request.options.workers = m.workers;
+  request.library_dir = m.library_dir;
+  auto totals = grader::console::mutate(request, m.json_path == "-" ? std::cerr : std::cout);
+  if (!totals) return grader_error(totals.error());
   if (!m.json_path.empty())
-    if (auto written = write_output(m.json_path, all.dump(2) + "\n"); !written)
+    if (auto written = write_output(m.json_path, totals->tasks.dump(2) + "\n"); !written)
       return grader_error(written.error());
-  return blind_spots ? kFail : kPass;
+  return totals->blind_spots ? kFail : kPass;
 }
 
 CLI::App* add_grade(CLI::App& app, GradeArgs& g) {

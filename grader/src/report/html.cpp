@@ -496,39 +496,31 @@ std::string submission_html(const Report& report) {
 }
 
 std::string class_index_html(const spec::Task& task, const std::vector<StudentRow>& rows) {
-  static const std::vector<std::string> order = {
-      "pass", "fail", "missing_file", "compile_error", "link_error", "interface_error", "timeout", "crash"};
-  auto rank = [&](const std::string& verdict) {
-    const auto at = std::find(order.begin(), order.end(), verdict);
-    return static_cast<int>(at - order.begin());
-  };
-  const nlohmann::json summary = class_summary(task.name, rows);
+  const ClassFigures figures = class_figures(rows);
   std::ostringstream body;
   body << "<header class=\"banner class\">\n<h1 class=\"verdict\">"
        << esc(task.title.empty() ? task.name : task.title) << "</h1>\n<div class=\"meta\">" << rows.size()
        << (rows.size() == 1 ? " student" : " students");
-  for (const auto& [verdict, count] : summary["verdicts"].items())
-    body << ", " << count.get<std::size_t>() << " " << esc(verdict);
-  if (summary["scores"].contains("median"))
-    body << "; median score " << number(summary["scores"]["median"].get<double>()) << " of "
-         << number(summary["scores"]["max_score"].get<double>(), "%.0f");
+  for (const auto& [verdict, count] : figures.verdicts) body << ", " << count << " " << esc(verdict);
+  if (figures.median)
+    body << "; median score " << number(*figures.median) << " of " << number(figures.max_score, "%.0f");
   body << "</div>\n</header>\n<main>\n<section id=\"common\">\n<h2>Most common mistakes</h2>\n";
-  if (summary["common_findings"].empty()) {
+  if (figures.common.empty()) {
     body << "<p>No mistakes: every student passed.</p>\n";
   } else {
     body
         << "<table class=\"data\">\n<thead><tr><th>Students</th><th>Share</th><th>What</th><th>Code</th></tr>"
            "</thead>\n<tbody>\n";
-    for (const auto& common : summary["common_findings"]) {
-      const std::string code = common["code"].get<std::string>();
+    for (const ClassFigures::Common& common : figures.common) {
+      const std::string code = code_name(common.code);
       // In words: the library mistake's message, else the code's sentence; the code beside it.
-      std::string what = code_sentence(code);
+      std::string what = code_sentence(common.code);
       for (const spec::Mistake& mistake : task.mistakes)
         if (mistake.code == code) what = mistake.message;
       if (what.empty()) what = "A finding the grader has no sentence for.";
-      const double share = common["share"].get<double>();
+      const double share = common.share;
       // The bar on a track of the whole class, so that its length reads at a glance.
-      body << "<tr><td>" << common["students"].get<std::size_t>()
+      body << "<tr><td>" << common.students
            << "</td><td><span class=\"track\" role=\"img\" aria-label=\"" << number(100 * share, "%.0f")
            << "% of the class\"><span class=\"bar\" style=\"width:" << number(100 * share, "%.1f")
            << "%\"></span></span> " << number(100 * share, "%.0f") << "%</td><td>" << esc(what)
@@ -542,13 +534,12 @@ std::string class_index_html(const spec::Task& task, const std::vector<StudentRo
        << "<th data-key=\"score\" data-type=\"number\"><button type=\"button\">Score</button></th>"
        << "<th>Wrong terms</th><th>Findings</th></tr></thead>\n<tbody>\n";
   for (const StudentRow& row : rows) {
-    std::string wrong, codes;
-    for (const std::string& term : row.wrong) wrong += (wrong.empty() ? "" : ", ") + term;
-    for (const std::string& code : row.codes) codes += (codes.empty() ? "" : " ") + code;
+    const std::string wrong = spelled_terms(row.wrong, ", "), codes = spelled_codes(row.codes);
+    const std::string verdict = verdict_name(row.verdict);
     body << "<tr><td data-value=\"" << esc(row.student) << "\"><a href=\"" << esc(url_segment(row.student))
          << (row.has_html ? "/report.html" : "/report.json") << "\">" << esc(row.student)
-         << "</a></td><td data-value=\"" << rank(row.verdict) << "-" << esc(row.verdict)
-         << "\" class=\"status-" << (row.verdict == "pass" ? "ok" : "wrong") << "\">" << esc(row.verdict)
+         << "</a></td><td data-value=\"" << static_cast<int>(row.verdict) << "-" << esc(verdict)
+         << "\" class=\"status-" << (row.verdict == Verdict::pass ? "ok" : "wrong") << "\">" << esc(verdict)
          << "</td><td class=\"score\" data-value=\"" << number(row.score, "%.4f") << "\">"
          << number(row.score) << " / " << number(row.max_score, "%.0f") << "</td><td>" << esc(wrong)
          << "</td><td><code>" << esc(codes) << "</code></td></tr>\n";

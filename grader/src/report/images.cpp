@@ -205,11 +205,11 @@ std::string pixel_data_script(const spec::SetupName& setup, const judge::PassRen
 
 }  // namespace
 
-Result<std::vector<spec::SetupName>> write_renders(const std::string& dir, const spec::Task& task,
-                                                   const std::vector<judge::SetupRenders>& renders,
-                                                   const std::vector<judge::SetupJudgement>& judgements,
-                                                   const ImageOptions& options) {
-  std::vector<spec::SetupName> written;
+Result<WrittenImages> write_renders(const std::string& dir, const spec::Task& task,
+                                    const std::vector<judge::SetupRenders>& renders,
+                                    const std::vector<judge::SetupJudgement>& judgements,
+                                    const ImageOptions& options) {
+  WrittenImages written;
   for (std::size_t s = 0; s < renders.size(); ++s) {
     const judge::SetupRenders& setup = renders[s];
     if (!options.setups.empty() &&
@@ -220,7 +220,7 @@ Result<std::vector<spec::SetupName>> write_renders(const std::string& dir, const
     const fs::path folder = fs::path(dir) / setup_folder(setup.name);
     fs::create_directories(folder, ec);
     if (ec) return fail("cannot create " + folder.string());
-    written.push_back(setup.name);
+    written.setups.push_back(setup.name);
     for (const judge::PassRender& pass : setup.passes) {
       if (!options.passes.empty() &&
           std::find(options.passes.begin(), options.passes.end(), pass.pass.name) == options.passes.end())
@@ -251,11 +251,12 @@ Result<std::vector<spec::SetupName>> write_renders(const std::string& dir, const
             difference_heat_map(pass.reference, pass.submission, comparison ? comparison->excess : none);
         if (auto ok = write_image(path("difference", "png"), w, h, heat); !ok)
           return std::unexpected(ok.error());
+        written.passes.emplace_back(setup.name, pass.pass.name);
       }
       const spec::JudgedTerm* judged =
           pass.pass.kind == plan::PassKind::isolated ? task.judged(pass.pass.terms.front()) : nullptr;
-      const std::vector<float> tolerance = judge::tolerance_image(
-          pass.reference, judged ? judged->tolerance : task.tolerance, pass.sensitivity);
+      const std::vector<float>& tolerance =
+          pass.tolerance(judged ? judged->tolerance : task.tolerance, /*with_sensitivity=*/true);
       if (auto ok = write_image(path("tolerance", "png"), w, h, tolerance_picture(tolerance)); !ok)
         return std::unexpected(ok.error());
       if (std::find(options.readout.begin(), options.readout.end(), std::pair{setup.name, pass.pass.name}) !=

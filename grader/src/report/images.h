@@ -46,9 +46,14 @@ std::vector<std::pair<spec::SetupName, std::string>> readout_passes(const std::v
 // For each setup and pass: the reference and the submission (PNG, clamped as a display shows
 // them), the difference heat map of the comparison that judged it (difference_heat_map) and
 // the tolerance image (tolerance_picture); with `exr`, the renders and the tolerance as float
-// EXR too, NaN and Inf kept. `judgements` are judge_setup's, in the order of `renders`.
-// Returns the setups written.
-Result<std::vector<spec::SetupName>> write_renders(const std::string& dir, const spec::Task& task,
+// EXR too, NaN and Inf kept. `judgements` are judge_setup's, in the order of `renders`; the
+// tolerance image is the one the pass kept when it was judged (judge::PassRender::tolerance).
+// Returns the setups written and, of those, the passes with a difference picture.
+struct WrittenImages {
+  std::vector<spec::SetupName> setups;
+  std::vector<std::pair<spec::SetupName, std::string>> passes;
+};
+Result<WrittenImages> write_renders(const std::string& dir, const spec::Task& task,
                                                    const std::vector<judge::SetupRenders>& renders,
                                                    const std::vector<judge::SetupJudgement>& judgements,
                                                    const ImageOptions& options);

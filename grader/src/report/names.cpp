@@ -209,17 +209,27 @@ const char* rule_sentence(Rule rule) {
 
 }  // namespace
 
-std::string code_sentence(const std::string& code) {
+FindingCode parse_code(const std::string& name) {
   for (int r = 0; r <= static_cast<int>(Rule::interface_too_many_varyings); ++r)
-    if (code == rule_name(static_cast<Rule>(r))) return rule_sentence(static_cast<Rule>(r));
-  const std::size_t dot = code.find('.');
-  if (dot == std::string::npos) return "";
-  const std::optional<spec::Term> term = spec::parse_term(code.substr(0, dot));
-  if (!term) return "";
-  for (int f = 0; f <= static_cast<int>(TermFault::misplaced); ++f)
-    if (code.compare(dot + 1, std::string::npos, fault_name(static_cast<TermFault>(f))) == 0)
-      return fault_sentence(*term, static_cast<TermFault>(f));
+    if (name == rule_name(static_cast<Rule>(r))) return static_cast<Rule>(r);
+  if (const std::size_t dot = name.find('.'); dot != std::string::npos)
+    if (const std::optional<spec::Term> term = spec::parse_term(name.substr(0, dot)))
+      for (int f = 0; f <= static_cast<int>(TermFault::misplaced); ++f)
+        if (name.compare(dot + 1, std::string::npos, fault_name(static_cast<TermFault>(f))) == 0)
+          return TermFaultCode{*term, static_cast<TermFault>(f)};
+  return MistakeCode{name};
+}
+
+std::string code_sentence(const FindingCode& code) {
+  if (const auto* rule = std::get_if<Rule>(&code)) return rule_sentence(*rule);
+  if (const auto* term = std::get_if<TermFaultCode>(&code)) return fault_sentence(term->term, term->fault);
   return "";
+}
+
+std::optional<spec::SetupName> parse_setup_label(const std::string& label) {
+  const std::size_t slash = label.find('/');
+  if (slash == std::string::npos || slash == 0 || slash + 1 == label.size()) return std::nullopt;
+  return spec::SetupName{label.substr(0, slash), label.substr(slash + 1)};
 }
 
 }  // namespace grader::report

@@ -24,11 +24,18 @@ const char* fault_name(TermFault fault);
 const char* rule_name(Rule rule);
 // "diffuse.negative", "combined.wrong", or a library mistake's own code.
 std::string code_name(const FindingCode& code);
+// A code as code_name spells it, read back (a written report): a term's fault or a rule where
+// the words are one, else a library mistake's code. code_name(parse_code(s)) == s.
+FindingCode parse_code(const std::string& name);
 // A finding's code in one sentence for people ("The diffuse light goes below zero."), for the
 // class index and anywhere a code stands alone: every term fault and every rule has one. A
 // library mistake's code ("diffuse.not_clamped") has none here: its task's mistake.toml holds
-// its message. Empty for a code that is neither.
-std::string code_sentence(const std::string& code);
+// its message, so it is empty.
+std::string code_sentence(const FindingCode& code);
+
+// A setup as spec::setup_label spells it ("sphere/key"), read back (a written report); none
+// for words without a scene and a light.
+std::optional<spec::SetupName> parse_setup_label(const std::string& label);
 
 // Where a diagnostic points, as editors read it: "file:line:column" (line and column when
 // known), with `file` for its file.

@@ -1,7 +1,11 @@
 #include "report/prairielearn.h"
 
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
 #include <sstream>
 
+#include "report/images.h"
 #include "report/json.h"
 #include "report/markup.h"
 #include "report/names.h"
@@ -115,6 +119,34 @@ nlohmann::json prairielearn_results(const Report& report, const std::vector<Pict
     images.push_back(std::move(image));
   }
   if (!images.empty()) out["images"] = images;
+  return out;
+}
+
+std::vector<Picture> prairielearn_pictures(const Report& report, const std::string& images_dir) {
+  namespace fs = std::filesystem;
+  std::vector<Picture> out;
+  if (images_dir.empty()) return out;
+  for (const Finding& f : report.findings) {
+    if (f.severity != Severity::error || f.scene.scene.empty()) continue;
+    std::string pass = f.term ? spec::term_name(*f.term) : "full";
+    if (std::find(report.imaged_passes.begin(), report.imaged_passes.end(), std::pair{f.scene, pass}) ==
+        report.imaged_passes.end())
+      pass = "full";
+    const std::string where = "scene " + f.scene.scene + " under light " + f.scene.light +
+                              (pass == "full" ? std::string() : ", the " + pass + " term alone");
+    const std::pair<const char*, std::string> kinds[] = {
+        {"difference", "Where yours differs (orange: brighter, blue: darker), " + where},
+        {"submission", "Yours, " + where},
+        {"reference", "Expected, " + where}};
+    for (const auto& [kind, label] : kinds) {
+      std::ifstream in(fs::path(images_dir) / image_path(f.scene, pass, kind), std::ios::binary);
+      if (!in) continue;
+      std::ostringstream bytes;
+      bytes << in.rdbuf();
+      out.push_back({label, bytes.str()});
+    }
+    break;
+  }
   return out;
 }
 

@@ -23,6 +23,12 @@ struct Picture {
   std::string png;
 };
 
+// The pictures PrairieLearn shows beside the tests, read from the images written beside the
+// report in `images_dir` (none when it is empty): for the first error that names a setup, the
+// difference, the submission and the reference, of its term alone where that pass was imaged
+// (Report::imaged_passes), else of the whole picture. A file that cannot be read is left out.
+std::vector<Picture> prairielearn_pictures(const Report& report, const std::string& images_dir);
+
 // The results, with as many of `pictures` (in their order) as fit under the size limit.
 nlohmann::json prairielearn_results(const Report& report, const std::vector<Picture>& pictures = {});
 

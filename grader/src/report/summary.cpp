@@ -8,6 +8,7 @@
 
 #include "report/json.h"
 #include "report/markup.h"
+#include "report/names.h"
 
 namespace grader::report {
 namespace {
@@ -22,78 +23,102 @@ std::string csv_field(const std::string& raw) {
   return out + "\"";
 }
 
-std::string join(const std::vector<std::string>& items, const char* separator) {
-  std::string out;
-  for (const std::string& item : items) out += (out.empty() ? "" : separator) + item;
-  return out;
-}
-
 double rounded(double value) { return std::round(value * 100) / 100; }
 
 }  // namespace
 
-nlohmann::json class_summary(const std::string& task, const std::vector<StudentRow>& rows) {
-  nlohmann::json out;
-  out["task"] = task;
-  out["students"] = rows.size();
-  std::map<std::string, std::size_t> verdicts;
-  for (const StudentRow& row : rows) ++verdicts[row.verdict];
-  out["verdicts"] = verdicts;
-
+ClassFigures class_figures(const std::vector<StudentRow>& rows) {
+  ClassFigures out;
+  out.students = rows.size();
+  for (const StudentRow& row : rows) ++out.verdicts[verdict_name(row.verdict)];
   std::vector<double> scores;
-  double max_score = 0;
   for (const StudentRow& row : rows) {
     scores.push_back(row.score);
-    max_score = std::max(max_score, row.max_score);
+    out.max_score = std::max(out.max_score, row.max_score);
   }
   std::sort(scores.begin(), scores.end());
-  nlohmann::json distribution;
-  distribution["max_score"] = max_score;
   if (!scores.empty()) {
     double sum = 0;
     for (double s : scores) sum += s;
-    distribution["mean"] = rounded(sum / static_cast<double>(scores.size()));
+    out.mean = rounded(sum / static_cast<double>(scores.size()));
     const std::size_t n = scores.size();
-    distribution["median"] = rounded(n % 2 ? scores[n / 2] : (scores[n / 2 - 1] + scores[n / 2]) / 2);
-    distribution["min"] = rounded(scores.front());
-    distribution["max"] = rounded(scores.back());
+    out.median = rounded(n % 2 ? scores[n / 2] : (scores[n / 2 - 1] + scores[n / 2]) / 2);
+    out.min = rounded(scores.front());
+    out.max = rounded(scores.back());
     // Ten buckets of equal width over [0, max_score]; the last includes the top score.
-    std::vector<std::size_t> buckets(10, 0);
+    out.histogram.assign(10, 0);
     for (double s : scores) {
-      const double share = max_score > 0 ? s / max_score : 0;
-      ++buckets[std::min<std::size_t>(9, static_cast<std::size_t>(std::max(0.0, share) * 10))];
+      const double share = out.max_score > 0 ? s / out.max_score : 0;
+      ++out.histogram[std::min<std::size_t>(9, static_cast<std::size_t>(std::max(0.0, share) * 10))];
     }
-    distribution["histogram"] = buckets;
+  }
+  // By the code's spelling, as the summary has always sorted them (then most students first).
+  std::map<std::string, std::pair<FindingCode, std::size_t>> codes;
+  for (const StudentRow& row : rows) {
+    std::set<std::string> seen;
+    for (const FindingCode& code : row.codes) {
+      const std::string name = code_name(code);
+      if (!seen.insert(name).second) continue;
+      auto [at, added] = codes.try_emplace(name, code, 0);
+      ++at->second.second;
+    }
+  }
+  for (const auto& [name, counted] : codes) {
+    // The share of the class, to 4 decimals (0.0714, not 0.07139999999999999: rounding the
+    // percentage and dividing by 100 again gave a double next to the one meant).
+    const double share = rows.empty() ? 0.0
+                                      : std::round(1e4 * static_cast<double>(counted.second) /
+                                                   static_cast<double>(rows.size())) /
+                                            1e4;
+    out.common.push_back({counted.first, counted.second, share});
+  }
+  std::stable_sort(out.common.begin(), out.common.end(),
+                   [](const ClassFigures::Common& a, const ClassFigures::Common& b) { return a.students > b.students; });
+  return out;
+}
+
+nlohmann::json class_summary(const std::string& task, const std::vector<StudentRow>& rows) {
+  const ClassFigures figures = class_figures(rows);
+  nlohmann::json out;
+  out["task"] = task;
+  out["students"] = figures.students;
+  out["verdicts"] = figures.verdicts;
+  nlohmann::json distribution;
+  distribution["max_score"] = figures.max_score;
+  if (figures.median) {
+    distribution["mean"] = *figures.mean;
+    distribution["median"] = *figures.median;
+    distribution["min"] = *figures.min;
+    distribution["max"] = *figures.max;
+    distribution["histogram"] = figures.histogram;
   }
   out["scores"] = distribution;
-
-  // The most common findings: a student counts once per code.
-  std::map<std::string, std::size_t> codes;
-  for (const StudentRow& row : rows)
-    for (const std::string& code : std::set<std::string>(row.codes.begin(), row.codes.end())) ++codes[code];
-  std::vector<std::pair<std::string, std::size_t>> ranked(codes.begin(), codes.end());
-  std::stable_sort(ranked.begin(), ranked.end(),
-                   [](const auto& a, const auto& b) { return a.second > b.second; });
   nlohmann::json common = nlohmann::json::array();
-  // The share of the class, to 4 decimals (0.0714, not 0.07139999999999999: rounding the
-  // percentage and dividing by 100 again gave a double next to the one meant).
-  for (const auto& [code, count] : ranked)
-    common.push_back({{"code", code},
-                      {"students", count},
-                      {"share", rows.empty() ? 0.0
-                                             : std::round(1e4 * static_cast<double>(count) /
-                                                          static_cast<double>(rows.size())) /
-                                                   1e4}});
+  for (const ClassFigures::Common& c : figures.common)
+    common.push_back({{"code", code_name(c.code)}, {"students", c.students}, {"share", c.share}});
   out["common_findings"] = common;
   return with_valid_utf8(std::move(out));
+}
+
+// The row's terms and codes as the CSV and the class index list them.
+std::string spelled_terms(const std::vector<spec::Term>& terms, const char* separator) {
+  std::string out;
+  for (spec::Term term : terms) out += (out.empty() ? "" : separator) + std::string(spec::term_name(term));
+  return out;
+}
+std::string spelled_codes(const std::vector<FindingCode>& codes) {
+  std::string out;
+  for (const FindingCode& code : codes) out += (out.empty() ? "" : " ") + code_name(code);
+  return out;
 }
 
 std::string class_csv(const std::vector<StudentRow>& rows) {
   std::ostringstream out;
   out << "student,verdict,score,max_score,wrong_terms,findings\n";
   for (const StudentRow& row : rows)
-    out << csv_field(row.student) << ',' << row.verdict << ',' << rounded(row.score) << ',' << row.max_score
-        << ',' << csv_field(join(row.wrong, " ")) << ',' << csv_field(join(row.codes, " ")) << '\n';
+    out << csv_field(row.student) << ',' << verdict_name(row.verdict) << ',' << rounded(row.score) << ','
+        << row.max_score << ',' << csv_field(spelled_terms(row.wrong, " ")) << ','
+        << csv_field(spelled_codes(row.codes)) << '\n';
   return out.str();
 }
 

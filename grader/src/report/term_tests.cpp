@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "core/score.h"
+#include "report/score.h"
 #include "report/names.h"
 
 namespace grader::report {

@@ -21,7 +21,7 @@ struct TermTest {
 };
 
 // The scored terms (weight > 0; a gate like geometry scores through the others), in the
-// report's order, each earning its share by the grader's own rule (core/score.h). The shares
+// report's order, each earning its share by the grader's own rule (report/score.h). The shares
 // are rounded to hundredths and the last takes what rounding left, so they add up to the
 // task's max_score exactly.
 std::vector<TermTest> term_tests(const Report& report);

@@ -8,7 +8,7 @@
 #include <set>
 
 #include "core/heap.h"
-#include "core/score.h"
+#include "report/score.h"
 #include "core/stage_times.h"
 #include "frontend/frontend.h"
 #include "frontend/interface.h"
@@ -87,6 +87,7 @@ struct Session::Grading {
   std::optional<judge::Judgement> judgement;
   // write_images
   std::vector<spec::SetupName> imaged_setups;
+  std::vector<std::pair<spec::SetupName, std::string>> imaged_passes;
   Verdict verdict = Verdict::fail;
 };
 
@@ -442,7 +443,8 @@ bool Session::write_images(Grading& g) {
     f.message = "The images could not be written: " + format_problem(written.error());
     g.findings.push_back(f);
   } else {
-    g.imaged_setups = std::move(*written);
+    g.imaged_setups = std::move(written->setups);
+    g.imaged_passes = std::move(written->passes);
   }
   return true;
 }
@@ -459,6 +461,7 @@ Report Session::report_of(Grading& g) const {
   report.diagnostics = std::move(g.diagnostics);
   report.sources = std::move(g.files);
   report.imaged_setups = std::move(g.imaged_setups);
+  report.imaged_passes = std::move(g.imaged_passes);
   if (g.judgement) {
     const judge::Judgement& judgement = *g.judgement;
     for (std::size_t i = 0; i < g.setups.size(); ++i) {
@@ -492,7 +495,7 @@ Report Session::report_of(Grading& g) const {
     }
   }
   report.findings = std::move(g.findings);
-  if (g.judgement) report.score = score_of(report);
+  if (g.judgement) report.score = report::score_of(report);
   report.renders = store_->renders();
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - g.start).count();
   return report;

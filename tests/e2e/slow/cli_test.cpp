@@ -20,7 +20,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "command.h"
+#include "e2e/command.h"
 #include "grader/grader.h"
 #include "support/temp_folder.h"
 
@@ -313,8 +313,8 @@ std::map<std::string, std::string> verdict_rows(const std::string& output) {
 TEST_P(SoftpipeTest, GivesTheSameVerdictsOnTheHardCases) {
   const HardCases& cases = GetParam();
   // The correct formulations among the samples; the mistakes are the library's (softpipe is slow).
-  const fs::path samples =
-      fs::temp_directory_path() / ("grader_softpipe_" + std::string(cases.task) + std::to_string(::getpid()));
+  const grader::support::ScopedTestFolder samples_folder;
+  const fs::path& samples = samples_folder.path();
   fs::create_directories(samples / cases.task);
   for (const auto& entry :
        fs::directory_iterator(std::string(GRADER_SOURCE_DIR) + "/submissions/" + cases.task))
@@ -336,7 +336,6 @@ TEST_P(SoftpipeTest, GivesTheSameVerdictsOnTheHardCases) {
                                            llvm = verdict_rows(llvmpipe.output);
   EXPECT_GT(soft.size(), 5u) << r.output;
   EXPECT_EQ(soft, llvm) << "softpipe:\n" << r.output << "\nllvmpipe:\n" << llvmpipe.output;
-  fs::remove_all(samples);
 }
 
 INSTANTIATE_TEST_SUITE_P(

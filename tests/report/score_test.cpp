@@ -1,11 +1,11 @@
-// The score of a report (core/score.h): a term earns its weight when it is ok and no error names
+// The score of a report (report/score.h): a term earns its weight when it is ok and no error names
 // it; an error no term is blamed for costs the lightest term, so a failing report never scores
 // full marks.
-#include "core/score.h"
+#include "report/score.h"
 
 #include <gtest/gtest.h>
 
-namespace grader {
+namespace grader::report {
 namespace {
 
 Report report_of(std::vector<std::pair<TermStatus, double>> terms) {
@@ -65,4 +65,4 @@ TEST(Score, NoWeightAtAllScoresZero) {
 }
 
 }  // namespace
-}  // namespace grader
+}  // namespace grader::report

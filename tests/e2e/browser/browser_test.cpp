@@ -15,7 +15,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "command.h"
+#include "e2e/command.h"
 #include "support/temp_folder.h"
 
 namespace grader::testing {

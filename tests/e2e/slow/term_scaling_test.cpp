@@ -13,6 +13,7 @@
 
 #include "grader/grader.h"
 #include "session/session.h"
+#include "support/temp_folder.h"
 
 namespace grader {
 namespace {
@@ -69,7 +70,8 @@ std::vector<Mutant> mutants_of(const spec::Task& task, const fs::path& root) {
 }
 
 TEST(TermScaling, EveryTermScaledByThreeQuartersIsWrongAndNothingElse) {
-  const fs::path root = fs::temp_directory_path() / ("grader_term_scaling_" + std::to_string(::getpid()));
+  const grader::support::ScopedTestFolder root_folder;
+  const fs::path& root = root_folder.path();
   std::size_t caught_09 = 0, mutants_09 = 0, mutants_075 = 0;
   std::set<std::string> missed_09;
   for (const std::string& name : list_tasks()) {
@@ -118,7 +120,6 @@ TEST(TermScaling, EveryTermScaledByThreeQuartersIsWrongAndNothingElse) {
                                    "flat-ambient-0.9", "gouraud-ambient-0.9", "phong-ambient-0.9",
                                    "point-ambient-0.9", "spot-ambient-0.9"}));
   EXPECT_EQ(caught_09 + missed_09.size(), mutants_09);
-  fs::remove_all(root);
 }
 
 }  // namespace

@@ -17,7 +17,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "command.h"
+#include "e2e/command.h"
 #include "report/markup.h"
 #include "support/temp_folder.h"
 
@@ -826,8 +826,8 @@ namespace {
 // The whole scenario in one run: a class of 200-odd generated submissions with endless
 // loops, crashing workers and hostile folders; killed with -9 part way, then resumed.
 TEST(GradeClass, TwoHundredSubmissionsSurviveAKillAndResumeWithNothingLost) {
-  const fs::path dir = fs::temp_directory_path() / ("grader_class_test_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
+  const grader::support::ScopedTestFolder dir_folder;
+  const fs::path& dir = dir_folder.path();
   const fs::path root = dir / "class", out = dir / "out";
   fs::create_directories(root);
   std::map<std::string, std::string> expected;  // student -> verdict
@@ -909,7 +909,6 @@ TEST(GradeClass, TwoHundredSubmissionsSurviveAKillAndResumeWithNothingLost) {
   EXPECT_EQ(summary["students"].get<std::size_t>(), expected.size());
   EXPECT_EQ(summary["verdicts"]["timeout"], 3);
   EXPECT_EQ(summary["verdicts"]["crash"], 2);
-  fs::remove_all(dir);
 }
 
 }  // namespace

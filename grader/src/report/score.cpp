@@ -1,8 +1,8 @@
-#include "core/score.h"
+#include "report/score.h"
 
 #include <algorithm>
 
-namespace grader {
+namespace grader::report {
 
 bool named_by_error(const Report& report, std::optional<spec::Term> term) {
   return std::any_of(report.findings.begin(), report.findings.end(),
@@ -36,4 +36,4 @@ double score_of(const Report& report) {
   return total > 0 ? report.max_score * won / total : 0.0;
 }
 
-}  // namespace grader
+}  // namespace grader::report

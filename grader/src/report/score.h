@@ -6,7 +6,7 @@
 
 #include "grader/grader.h"
 
-namespace grader {
+namespace grader::report {
 
 // Whether an error finding names `term` (none: an error no term is blamed for).
 bool named_by_error(const Report& report, std::optional<spec::Term> term);
@@ -20,4 +20,4 @@ std::vector<bool> earned_terms(const Report& report);
 // report.max_score times the share of the weight that is earned.
 double score_of(const Report& report);
 
-}  // namespace grader
+}  // namespace grader::report

@@ -1,2 +1,0 @@
-// Must not compile: grading a class does not reach the task's own checks (verify, mutate).
-#include "checks/mutate.h"
