@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "../e2e/command.h"
+#include "bench/child.h"
 #include "bench/sweep.h"
 #include "support/temp_folder.h"
 
@@ -137,6 +138,67 @@ TEST_F(BenchTest, MistakesOfAPersonAreUsageErrors) {
     EXPECT_FALSE(result.output.empty());
   }
   EXPECT_NE(run_grader("bench no-such-task").output.find("no such task"), std::string::npos);
+}
+
+TEST(BenchLists, WholeNumbersAreReadAsStoiReadsThem) {
+  grader::bench::BenchOptions options;
+  ASSERT_TRUE(grader::bench::parse_lists(options, "all", "32, +64,-1", "egl,softpipe", "1"));
+  EXPECT_EQ(options.sweep.size(), std::size(grader::bench::kSweepAxes));
+  EXPECT_EQ(options.resolutions, (std::vector<int>{32, 64, -1}));
+  EXPECT_EQ(options.backends, (std::vector<std::string>{"egl", "softpipe"}));
+  EXPECT_EQ(options.threads, (std::vector<int>{1}));
+  for (const char* bad : {"abc", "12x", "+-3", "99999999999", "4 ", " "}) {
+    SCOPED_TRACE(bad);
+    grader::bench::BenchOptions again;
+    const grader::Result<void> parsed = grader::bench::parse_lists(again, "none", bad, "", "");
+    ASSERT_FALSE(parsed);
+    EXPECT_EQ(grader::format_problem(parsed.error()),
+              std::string("bad resolution '") + bad + "' (a whole number)");
+  }
+  grader::bench::BenchOptions threads;
+  const grader::Result<void> parsed = grader::bench::parse_lists(threads, "", "", "", "2,x");
+  ASSERT_FALSE(parsed);
+  EXPECT_EQ(parsed.error().message, "bad thread count 'x' (a whole number)");
+}
+
+TEST(BenchLists, ValidateSaysWhatIsWrongInTheCommandLinesWords) {
+  grader::bench::BenchOptions options;
+  options.sweep = {"colour"};
+  grader::Result<void> valid = grader::bench::validate(options);
+  ASSERT_FALSE(valid);
+  EXPECT_EQ(grader::format_problem(valid.error()),
+            "unknown sweep axis 'colour' (choose resolution, scenes, backend, threads or all)");
+  options.sweep.clear();
+  options.resolutions = {5000};
+  valid = grader::bench::validate(options);
+  ASSERT_FALSE(valid);
+  EXPECT_EQ(valid.error().message, "bad resolution 5000 (1 to 4096 pixels)");
+  options.resolutions.clear();
+  options.workers = -1;
+  valid = grader::bench::validate(options);
+  ASSERT_FALSE(valid);
+  EXPECT_EQ(valid.error().message, "counts must not be negative");
+  options.workers = 0;
+  EXPECT_TRUE(grader::bench::validate(options));
+}
+
+TEST(BenchChild, AProblemComesBackWithItsPlaceAndALibrarysExceptionAsAProblem) {
+  const auto problem = grader::bench::in_child([]() -> grader::Result<nlohmann::json> {
+    return grader::fail(grader::SourceLoc{"task.toml", 3, 7}, "no such light");
+  });
+  ASSERT_FALSE(problem);
+  EXPECT_EQ(grader::format_problem(problem.error()), "task.toml:3:7: no such light");
+  const auto thrown = grader::bench::in_child([]() -> grader::Result<nlohmann::json> {
+    return nlohmann::json::array().at(3);  // nlohmann::json throws out_of_range
+  });
+  ASSERT_FALSE(thrown);
+  EXPECT_TRUE(thrown.error().where.file.empty());
+  EXPECT_NE(thrown.error().message.find("out of range"), std::string::npos) << thrown.error().message;
+  const auto fine = grader::bench::in_child([]() -> grader::Result<nlohmann::json> {
+    return nlohmann::json{{"a", 1}};
+  });
+  ASSERT_TRUE(fine) << fine.error().message;
+  EXPECT_EQ((*fine)["a"], 1);
 }
 
 TEST(BenchSceneSet, TheSmallestSetDetectsEveryMistakeOnce) {

@@ -591,5 +591,25 @@ TEST(MeshObj, LoaderErrorKeepsItsLine) {
   EXPECT_FALSE(mesh.error().message.empty());
 }
 
+TEST(MeshObj, AMaterialLibraryIsNeverOpened) {
+  // tinyobjloader reads the text from memory and its materials from an empty text: an `mtllib`
+  // line names a file that is not looked for (scene/obj.cpp).
+  const auto mesh =
+      parse_obj("mtllib /no/such/folder/materials.mtl\nusemtl red\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n",
+                "material.obj");
+  ASSERT_TRUE(mesh.has_value()) << format_problem(mesh.error());
+  EXPECT_EQ(mesh->triangle_count(), 1u);
+}
+
+TEST(MeshObj, ABareKeyIsCaughtByTheBuildersGuard) {
+  // The one line the pass over the text and tinyobjloader take differently (scene/obj.cpp): a
+  // "vt" with nothing after it counts for the pass, not for tinyobjloader, so a face that uses
+  // it is refused when the mesh is built, naming the file only.
+  const auto mesh = parse_obj("vt\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1/1 2/1 3/1\n", "bare.obj");
+  ASSERT_FALSE(mesh.has_value());
+  EXPECT_EQ(format_problem(mesh.error()),
+            "bare.obj: a face refers to a texture coordinate that does not exist");
+}
+
 }  // namespace
 }  // namespace grader::scene

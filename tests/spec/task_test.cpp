@@ -383,10 +383,12 @@ TEST(SpecTask, TheMemoryNeededCountsEachScenesOwnResolution) {
   Result<Task> task = parse(kMinimal);
   ASSERT_TRUE(task.has_value()) << format_problem(task.error());
   const std::size_t two_gb = std::size_t{2} << 30;
-  const std::string problem = memory_problem(*task, 2048, two_gb);
-  EXPECT_NE(problem.find("at 2048 px"), std::string::npos) << problem;
+  const Result<void> fits = check_memory(*task, 2048, two_gb);
+  ASSERT_FALSE(fits.has_value());
+  EXPECT_NE(fits.error().message.find("at 2048 px"), std::string::npos) << fits.error().message;
+  EXPECT_EQ(format_problem(fits.error()), fits.error().message);  // in no file
   task->scenes[0].resolution = 32;
-  EXPECT_EQ(memory_problem(*task, 2048, two_gb), "");
+  EXPECT_TRUE(check_memory(*task, 2048, two_gb).has_value());
 }
 
 TEST(SpecTask, DuplicateSceneNames) {

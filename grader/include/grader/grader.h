@@ -1,6 +1,7 @@
 // The grader's public API: load a task, check one submission, get a report. It includes only
 // public headers (include/grader/); the command-line tool uses it and, for grading a class,
-// verify, merge and bench, the runner's and report writers' headers (README.md, "Architecture").
+// verify, mutate, merge and bench, the headers of the layers that do those and of console/,
+// which prints what they return (README.md, "Architecture").
 #pragma once
 
 #include <expected>

@@ -323,9 +323,9 @@ std::optional<Role> coefficient_role(Term term);
 // none for a role that neither holds.
 std::optional<glm::vec3> material_value(const Material& material, Role role);
 std::optional<glm::vec3> light_value(const Light& light, Role role);
-// Why a role cannot be carried by a float uniform (a scalar strength): the scene or light whose
-// value of it is not grey; "" when every value is.
-std::string colour_problem(const Task& task, Role role);
+// Whether a role can be carried by a float uniform (a scalar strength): every scene's and
+// light's value of it is grey; else the problem names the one whose value is not.
+Result<void> check_grey(const Task& task, Role role);
 
 // The judged lighting terms that no uniform switches off, in enum order: each one's coefficient
 // is a constant of the shader (the lecture's diffuse term, which has no strength of its own; the
@@ -339,10 +339,10 @@ std::vector<Term> unswitched_terms(const Task& task);
 // light and the eye take out), or the first. Where a strength the task switches is held in the
 // shader, its light shows in this term's render.
 std::optional<Term> unswitched_term(const Task& task);
-// Why the terms no uniform switches off cannot be told apart in this task: "" when they can
-// (none or one; several, when the light can be moved for a light-independent one and the eye
-// for the highlight).
-std::string unswitched_problem(const Task& task);
+// Whether the terms no uniform switches off can be told apart in this task (none or one;
+// several, when the light can be moved for a light-independent one and the eye for the
+// highlight); else the problem says why not and what to declare.
+Result<void> check_unswitched(const Task& task);
 
 // A setup in plain words, from the task file's descriptions: "a rotated sphere; light: from
 // exactly behind the object, toward the camera". Empty when the task file describes neither.

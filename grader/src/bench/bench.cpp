@@ -4,14 +4,18 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <charconv>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <ostream>
 #include <set>
+#include <string_view>
+#include <system_error>
 
 #include "bench/child.h"
 #include "bench/sweep.h"
@@ -114,19 +118,19 @@ CheckOptions check_options(const TaskContext& c) {
 
 // A fresh process, an empty render cache: open a session and check the reference solution.
 Result<json> cold_check(const TaskContext& c) {
-  return in_child([&]() -> json {
+  return in_child([&]() -> Result<json> {
     StageTimes times;
     set_active_stage_times(&times);
     const auto start = Clock::now();
     auto session = runner::Session::open(c.task, check_options(c));
-    if (!session) throw std::runtime_error(session.error().message);
+    if (!session) return std::unexpected(session.error());
     const Report report = (*session)->check(Submission{c.task.reference_dir, "", ""});
     time_report(report);
     const double total = seconds_since(start);
     set_active_stage_times(nullptr);
-    return {{"stages", stage_json(times, total, 1)},   {"renders", report.renders},
-            {"verdict", verdict_name(report.verdict)}, {"renderer", (*session)->renderer()},
-            {"setups", (*session)->setups().size()},   {"resolution", (*session)->resolution()}};
+    return json{{"stages", stage_json(times, total, 1)},   {"renders", report.renders},
+                {"verdict", verdict_name(report.verdict)}, {"renderer", (*session)->renderer()},
+                {"setups", (*session)->setups().size()},   {"resolution", (*session)->resolution()}};
   });
 }
 
@@ -136,12 +140,12 @@ Result<json> cold_check(const TaskContext& c) {
 Result<json> warm_and_steady(const TaskContext& c, const Environment& environment = {},
                              bool corpus_unseen = false) {
   return in_child(
-      [&]() -> json {
+      [&]() -> Result<json> {
         StageTimes warm;
         set_active_stage_times(&warm);
         const auto start = Clock::now();
         auto session = runner::Session::open(c.task, check_options(c));
-        if (!session) throw std::runtime_error(session.error().message);
+        if (!session) return std::unexpected(session.error());
         const double rss_open = peak_rss_mb();
         const Report first = (*session)->check(Submission{c.task.reference_dir, "", ""});
         time_report(first);
@@ -164,13 +168,13 @@ Result<json> warm_and_steady(const TaskContext& c, const Environment& environmen
           samples.push_back({{"name", s.name}, {"seconds", seconds}, {"renders", report.renders}});
         }
         set_active_stage_times(nullptr);
-        return {{"warm", stage_json(warm, warm_total, 1)},
-                {"steady", stage_json(steady, steady_total, static_cast<double>(c.corpus.size()))},
-                {"steady_seconds", steady_total},
-                {"samples", samples},
-                {"peak_rss_mb", peak_rss_mb()},
-                {"peak_rss_mb_after_open", rss_open},
-                {"peak_rss_mb_after_first_check", rss_first}};
+        return json{{"warm", stage_json(warm, warm_total, 1)},
+                    {"steady", stage_json(steady, steady_total, static_cast<double>(c.corpus.size()))},
+                    {"steady_seconds", steady_total},
+                    {"samples", samples},
+                    {"peak_rss_mb", peak_rss_mb()},
+                    {"peak_rss_mb_after_open", rss_open},
+                    {"peak_rss_mb_after_first_check", rss_first}};
       },
       environment);
 }
@@ -178,12 +182,12 @@ Result<json> warm_and_steady(const TaskContext& c, const Environment& environmen
 // The bare minimum: one context, the programs, exactly the draws grading needs, read back;
 // no front end, comparison, diagnosis or report.
 Result<json> bare_minimum(const TaskContext& c) {
-  return in_child([&]() -> json {
+  return in_child([&]() -> Result<json> {
     tune_heap();  // as the session does (core/heap.h)
     const spec::Task& task = c.task;
     const auto start = Clock::now();
     auto engine = engine::Engine::create(engine::Backend::egl);
-    if (!engine) throw std::runtime_error(engine.error().message);
+    if (!engine) return std::unexpected(engine.error());
     auto read = [&](const std::string& folder, std::string(&sources)[2]) {
       const std::string names[2] = {task.vertex_file, task.fragment_file};
       for (int i = 0; i < 2; ++i) {
@@ -200,7 +204,8 @@ Result<json> bare_minimum(const TaskContext& c) {
     for (const plan::Setup& s : setups) {
       if (meshes.contains(s.scene)) continue;
       Result<scene::Mesh> mesh = scene::build_mesh(task.scenes[s.scene].mesh);
-      if (!mesh) throw std::runtime_error(format_problem(mesh.error()));
+      // The mesh's place in the words: the task's line (bench::run) keeps only a problem's words.
+      if (!mesh) return fail(format_problem(mesh.error()));
       meshes[s.scene] = (*engine)->upload_mesh(*mesh);
     }
     std::size_t draws = 0;
@@ -214,7 +219,7 @@ Result<json> bare_minimum(const TaskContext& c) {
         }
     };
     std::string reference[2];
-    if (!read(task.reference_dir, reference)) throw std::runtime_error("cannot read the reference");
+    if (!read(task.reference_dir, reference)) return fail(std::string("cannot read the reference"));
     const engine::ProgramBuild ref =
         (*engine)->build_program(runner::program_source(task, reference[0], reference[1]));
     draw_all(ref.id);
@@ -243,12 +248,12 @@ Result<json> bare_minimum(const TaskContext& c) {
       total += seconds;
       samples.push_back({{"name", s.name}, {"seconds", seconds}});
     }
-    return {{"single_check_ms", single * 1000},
-            {"single_check_draws", single_draws},
-            {"per_submission_ms", total * 1000 / static_cast<double>(c.corpus.size())},
-            {"draws_per_submission", static_cast<double>(draws) / static_cast<double>(c.corpus.size())},
-            {"samples", samples},
-            {"peak_rss_mb", peak_rss_mb()}};
+    return json{{"single_check_ms", single * 1000},
+                {"single_check_draws", single_draws},
+                {"per_submission_ms", total * 1000 / static_cast<double>(c.corpus.size())},
+                {"draws_per_submission", static_cast<double>(draws) / static_cast<double>(c.corpus.size())},
+                {"samples", samples},
+                {"peak_rss_mb", peak_rss_mb()}};
   });
 }
 
@@ -416,57 +421,73 @@ std::string largest_stage(const json& stages) {
   return best + " (" + std::to_string(static_cast<int>(most)) + " ms)";
 }
 
-Result<json> bench_task(const spec::Task& task, const std::vector<runner::Sample>& all,
-                        const BenchOptions& options, const std::string& cache_dir, const std::string& scratch,
-                        std::ostream& out) {
-  const std::vector<runner::Sample> corpus = corpus_of(task, all, options.quick);
-  TaskContext c{task, corpus, options, cache_dir, scratch};
-  json result;
-  result["task"] = task.name;
-  result["corpus"] = corpus.size();
+// What the phases of bench_task measure and hand on to the later ones.
+struct TaskFigures {
+  json cold;          // cold_check
+  json warm;          // warm_and_steady
+  json latency_warm;  // `grader check` with the cache warm
+  json bulk;          // `grade` of the class, as it runs by default
+};
 
+// Where the time of one check goes, stage by stage: a check in a fresh process with an empty
+// render cache, one with it warm, and the steady cost of a submission (with Mesa's shader cache
+// off too, but for --quick).
+Result<void> measure_stages(const TaskContext& c, TaskFigures& f, json& result, std::ostream& out) {
   auto cold = cold_check(c);
   if (!cold) return std::unexpected(cold.error());
   auto warm = warm_and_steady(c);
   if (!warm) return std::unexpected(warm.error());
-  result["renderer"] = (*cold)["renderer"];
-  result["setups"] = (*cold)["setups"];
-  result["resolution"] = (*cold)["resolution"];
-  result["stages"] = {{"cold", (*cold)["stages"]}, {"warm", (*warm)["warm"]}, {"steady", (*warm)["steady"]}};
-  result["session_peak_rss_mb"] = {{"after_open", (*warm)["peak_rss_mb_after_open"]},
-                                   {"after_first_check", (*warm)["peak_rss_mb_after_first_check"]},
-                                   {"after_corpus", (*warm)["peak_rss_mb"]}};
-  out << "task " << task.name << ": " << (*cold)["setups"].get<int>() << " setups, "
-      << (*cold)["resolution"].get<int>() << " px, " << corpus.size() << " samples; "
-      << (*cold)["renderer"].get<std::string>() << "\n";
+  f.cold = *cold;
+  f.warm = *warm;
+  result["renderer"] = f.cold["renderer"];
+  result["setups"] = f.cold["setups"];
+  result["resolution"] = f.cold["resolution"];
+  result["stages"] = {{"cold", f.cold["stages"]}, {"warm", f.warm["warm"]}, {"steady", f.warm["steady"]}};
+  result["session_peak_rss_mb"] = {{"after_open", f.warm["peak_rss_mb_after_open"]},
+                                   {"after_first_check", f.warm["peak_rss_mb_after_first_check"]},
+                                   {"after_corpus", f.warm["peak_rss_mb"]}};
+  out << "task " << c.task.name << ": " << f.cold["setups"].get<int>() << " setups, "
+      << f.cold["resolution"].get<int>() << " px, " << c.corpus.size() << " samples; "
+      << f.cold["renderer"].get<std::string>() << "\n";
   json fresh;  // every submission's program compiled afresh, as for distinct students
-  if (!options.quick) {
+  if (!c.options.quick) {
     auto run_fresh = warm_and_steady(c, {{"MESA_SHADER_CACHE_DISABLE", "true"}});
     if (!run_fresh) return std::unexpected(run_fresh.error());
     fresh = (*run_fresh)["steady"];
     result["stages"]["steady_no_mesa_shader_cache"] = fresh;
   }
-  print_stages(out, (*cold)["stages"], (*warm)["warm"], (*warm)["steady"], fresh, corpus.size());
+  print_stages(out, f.cold["stages"], f.warm["warm"], f.warm["steady"], fresh, c.corpus.size());
+  return {};
+}
 
-  const int runs = options.latency_runs > 0 ? options.latency_runs : (options.quick ? 1 : 5);
-  const json latency_warm = latency(c, runs, true);
-  const json latency_cold = latency(c, options.quick ? 1 : std::max(1, runs / 2 + 1), false);
-  result["check_latency"] = {{"warm_cache", latency_warm}, {"no_cache", latency_cold}};
+// The latency of `grader check` as a student runs it, with the render cache warm and without.
+void measure_latency(const TaskContext& c, TaskFigures& f, json& result, std::ostream& out) {
+  const int runs = c.options.latency_runs > 0 ? c.options.latency_runs : (c.options.quick ? 1 : 5);
+  f.latency_warm = latency(c, runs, true);
+  const json latency_cold = latency(c, c.options.quick ? 1 : std::max(1, runs / 2 + 1), false);
+  result["check_latency"] = {{"warm_cache", f.latency_warm}, {"no_cache", latency_cold}};
   char line[512];
   std::snprintf(
       line, sizeof line,
       "  grader check (fresh process, reference): cache warm median %.0f ms (min %.0f, max %.0f, n=%d); "
       "no cache median %.0f ms (n=%d)\n",
-      latency_warm["median_ms"].get<double>(), latency_warm["min_ms"].get<double>(),
-      latency_warm["max_ms"].get<double>(), runs, latency_cold["median_ms"].get<double>(),
+      f.latency_warm["median_ms"].get<double>(), f.latency_warm["min_ms"].get<double>(),
+      f.latency_warm["max_ms"].get<double>(), runs, latency_cold["median_ms"].get<double>(),
       latency_cold["runs"].get<int>());
   out << line;
+}
 
+// Bulk throughput and peak memory per worker: `grade` of the class as it runs by default, and
+// but for --quick with --no-html, and (phong) with Mesa's shader cache off.
+Result<void> measure_bulk(const TaskContext& c, TaskFigures& f, json& result, std::ostream& out) {
+  const BenchOptions& options = c.options;
   const int target = options.bulk_submissions > 0 ? options.bulk_submissions : (options.quick ? 6 : 200);
   auto bulk_run = bulk(c, target, {}, "default");
   if (!bulk_run) return std::unexpected(bulk_run.error());
-  result["bulk"] = *bulk_run;
+  f.bulk = *bulk_run;
+  result["bulk"] = f.bulk;
   auto print_bulk = [&](const char* what, const json& r) {
+    char line[512];
     std::snprintf(
         line, sizeof line,
         "  %s: %d submissions in %.2f s with %d workers: %.1f submissions/s; peak RSS %.0f MB per worker\n",
@@ -474,14 +495,14 @@ Result<json> bench_task(const spec::Task& task, const std::vector<runner::Sample
         r["per_second"].get<double>(), r["peak_rss_mb_per_worker"].get<double>());
     out << line;
   };
-  print_bulk("grade (report.html and its pictures)", *bulk_run);
+  print_bulk("grade (report.html and its pictures)", f.bulk);
   if (!options.quick) {
     auto plain = bulk(c, target, {}, "no-html", {"--no-html"});
     if (!plain) return std::unexpected(plain.error());
     result["bulk_no_html"] = *plain;
     print_bulk("grade --no-html", *plain);
   }
-  if (!options.quick && task.name == "phong") {
+  if (!options.quick && c.task.name == "phong") {
     // Every submission's program compiled afresh, as for a class of distinct students (the
     // repeated corpus would otherwise hit Mesa's own shader cache).
     auto distinct =
@@ -490,57 +511,73 @@ Result<json> bench_task(const spec::Task& task, const std::vector<runner::Sample
     result["bulk_no_html_no_mesa_shader_cache"] = *distinct;
     print_bulk("grade --no-html, Mesa shader cache off", *distinct);
   }
+  return {};
+}
 
-  auto bare = bare_minimum(c);
-  if (!bare) return std::unexpected(bare.error());
-  result["bare"] = *bare;
-  std::string rendered_sample = task.reference_dir;
-  for (const json& s : (*warm)["samples"])
+// The folder of the first sample (not the reference) that the warm run rendered for: the naive
+// harness's submission. The reference where there is none.
+std::string rendered_sample(const TaskContext& c, const json& warm) {
+  std::string folder = c.task.reference_dir;
+  for (const json& s : warm["samples"])
     if (s["renders"].get<int>() > 0 && s["name"] != "reference") {
       const std::string name = s["name"].get<std::string>();  // a string, not a json, to compare with
-      for (const runner::Sample& sample : corpus)
-        if (sample.name == name) rendered_sample = sample.folder;
+      for (const runner::Sample& sample : c.corpus)
+        if (sample.name == name) folder = sample.folder;
       break;
     }
-  const int naive_count = options.naive_renders > 0 ? options.naive_renders : (options.quick ? 2 : 8);
-  json naive_run = naive(c, naive_count, rendered_sample);
-  const double naive_renders = (*cold)["renders"].get<double>();
-  // Ours and the bare minimum per submission, in alternating rounds (each in a fresh child):
-  // the draws dominate both and drift from minute to minute on a shared machine, so the ratio
-  // is taken of the medians of rounds run side by side, not of one run of each.
-  std::vector<double> ours_rounds = {(*warm)["steady"]["total"].get<double>()};
-  std::vector<double> bare_rounds = {(*bare)["per_submission_ms"].get<double>()};
-  for (int round = 1; round < (options.quick ? 1 : 3); ++round) {
+  return folder;
+}
+
+// Ours and the bare minimum per submission, in alternating rounds (each in a fresh child): the
+// draws dominate both and drift from minute to minute on a shared machine, so the ratio is taken
+// of the medians of rounds run side by side, not of one run of each. The first round is the
+// one already run (`warm`, `bare`).
+Result<void> ratio_rounds(const TaskContext& c, const json& warm, const json& bare, std::vector<double>& ours,
+                          std::vector<double>& bares) {
+  ours = {warm["steady"]["total"].get<double>()};
+  bares = {bare["per_submission_ms"].get<double>()};
+  for (int round = 1; round < (c.options.quick ? 1 : 3); ++round) {
     auto ours_again = warm_and_steady(c);
     auto bare_again = bare_minimum(c);
     if (!ours_again) return std::unexpected(ours_again.error());
     if (!bare_again) return std::unexpected(bare_again.error());
-    ours_rounds.push_back((*ours_again)["steady"]["total"].get<double>());
-    bare_rounds.push_back((*bare_again)["per_submission_ms"].get<double>());
+    ours.push_back((*ours_again)["steady"]["total"].get<double>());
+    bares.push_back((*bare_again)["per_submission_ms"].get<double>());
   }
-  auto median_of = [](std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    return v.size() % 2 ? v[v.size() / 2] : (v[v.size() / 2 - 1] + v[v.size() / 2]) / 2;
-  };
+  return {};
+}
+
+// The two baselines beside ours: the bare minimum (bare_minimum) and the naive harness (naive),
+// and the ratios of ours to them.
+Result<void> measure_baselines(const TaskContext& c, const TaskFigures& f, json& result, std::ostream& out) {
+  auto bare = bare_minimum(c);
+  if (!bare) return std::unexpected(bare.error());
+  result["bare"] = *bare;
+  const int naive_count = c.options.naive_renders > 0 ? c.options.naive_renders : (c.options.quick ? 2 : 8);
+  json naive_run = naive(c, naive_count, rendered_sample(c, f.warm));
+  const double naive_renders = f.cold["renders"].get<double>();
+  std::vector<double> ours_rounds, bare_rounds;
+  if (Result<void> rounds = ratio_rounds(c, f.warm, *bare, ours_rounds, bare_rounds); !rounds) return rounds;
   result["ratio_rounds"] = {{"ours_per_submission_ms", ours_rounds}, {"bare_per_submission_ms", bare_rounds}};
-  const double steady_ms = median_of(ours_rounds);
-  const double bare_ms = median_of(bare_rounds);
+  const double steady_ms = median(ours_rounds);
+  const double bare_ms = median(bare_rounds);
   const double naive_check_ms =
-      naive_renders * naive_run["per_render_ms"].get<double>() + (*warm)["steady"]["compare"].get<double>();
+      naive_renders * naive_run["per_render_ms"].get<double>() + f.warm["steady"]["compare"].get<double>();
   naive_run["renders_per_check"] = naive_renders;
   naive_run["per_check_ms"] = naive_check_ms;
   result["naive"] = naive_run;
 
   const double bulk_per_submission_ms =
-      1000.0 * (*bulk_run)["workers"].get<double>() / (*bulk_run)["per_second"].get<double>();
-  const double warm_in_process_ms = (*warm)["warm"]["total"].get<double>();
+      1000.0 * f.bulk["workers"].get<double>() / f.bulk["per_second"].get<double>();
+  const double warm_in_process_ms = f.warm["warm"]["total"].get<double>();
   json ratios = {
       {"ours_over_bare_per_submission", steady_ms / bare_ms},
       {"ours_over_bare_single_check", warm_in_process_ms / (*bare)["single_check_ms"].get<double>()},
-      {"naive_over_ours_check", naive_check_ms / latency_warm["median_ms"].get<double>()},
+      {"naive_over_ours_check", naive_check_ms / f.latency_warm["median_ms"].get<double>()},
       {"naive_over_ours_bulk", naive_check_ms / bulk_per_submission_ms},
   };
   result["ratios"] = ratios;
+  char line[512];
   std::snprintf(line, sizeof line,
                 "  bare minimum: %.1f ms per submission (%.0f draws; median of %zu rounds alternating with "
                 "ours), single check %.0f ms in-process; ours %.1f and %.0f ms: ours/bare %.2fx per "
@@ -557,9 +594,30 @@ Result<json> bench_task(const spec::Task& task, const std::vector<runner::Sample
       naive_run["per_render_ms"].get<double>(), naive_count, naive_renders, naive_check_ms / 1000,
       ratios["naive_over_ours_check"].get<double>(), ratios["naive_over_ours_bulk"].get<double>());
   out << line;
-  result["slowest_stage"] = {{"check_warm", largest_stage((*warm)["warm"])},
-                             {"per_submission", largest_stage((*warm)["steady"])},
-                             {"over_bare", largest_overhead((*warm)["steady"])}};
+  return {};
+}
+
+// One task's figures, phase by phase: the stage table, check latency, bulk throughput, the
+// baselines; then its slowest stages.
+Result<json> bench_task(const spec::Task& task, const std::vector<runner::Sample>& all,
+                        const BenchOptions& options, const std::string& cache_dir, const std::string& scratch,
+                        std::ostream& out) {
+  const std::vector<runner::Sample> corpus = corpus_of(task, all, options.quick);
+  TaskContext c{task, corpus, options, cache_dir, scratch};
+  json result;
+  result["task"] = task.name;
+  result["corpus"] = corpus.size();
+  TaskFigures f;
+  if (Result<void> stages = measure_stages(c, f, result, out); !stages)
+    return std::unexpected(stages.error());
+  measure_latency(c, f, result, out);
+  if (Result<void> bulk_runs = measure_bulk(c, f, result, out); !bulk_runs)
+    return std::unexpected(bulk_runs.error());
+  if (Result<void> baselines = measure_baselines(c, f, result, out); !baselines)
+    return std::unexpected(baselines.error());
+  result["slowest_stage"] = {{"check_warm", largest_stage(f.warm["warm"])},
+                             {"per_submission", largest_stage(f.warm["steady"])},
+                             {"over_bare", largest_overhead(f.warm["steady"])}};
   out << "  largest stage: " << result["slowest_stage"]["check_warm"].get<std::string>()
       << " in a warm check, " << result["slowest_stage"]["per_submission"].get<std::string>()
       << " per submission\n"
@@ -722,63 +780,82 @@ Result<json> mutate_timing(const spec::Task& task, const BenchOptions& options, 
 
 }  // namespace
 
-std::string parse_lists(BenchOptions& o, const std::string& axes, const std::string& resolutions,
-                        const std::string& backends, const std::string& threads) {
-  auto split = [](const std::string& text) {
-    std::vector<std::string> items;
-    std::string item;
-    for (char ch : text + ",") {
-      if (ch != ',') {
-        item += ch;
-      } else if (!item.empty()) {
-        items.push_back(item);
-        item.clear();
-      }
+namespace {
+
+// The comma-separated items of `text`, empty ones left out.
+std::vector<std::string> split_list(const std::string& text) {
+  std::vector<std::string> items;
+  std::string item;
+  for (char ch : text + ",") {
+    if (ch != ',') {
+      item += ch;
+    } else if (!item.empty()) {
+      items.push_back(item);
+      item.clear();
     }
-    return items;
-  };
-  auto numbers = [&](const std::string& text, const char* what, std::vector<int>& into) -> std::string {
-    for (const std::string& item : split(text)) {
-      std::size_t used = 0;
-      int value = 0;
-      try {
-        value = std::stoi(item, &used);
-      } catch (...) {
-        used = 0;
-      }
-      if (used != item.size()) return std::string("bad ") + what + " '" + item + "' (a whole number)";
-      into.push_back(value);
-    }
-    return "";
-  };
-  for (const std::string& axis : split(axes)) {
+  }
+  return items;
+}
+
+// A whole number as std::stoi reads one, all of `text`: blanks before it, then a sign, then
+// digits; nothing when that is not all of it or the number is out of int's range.
+std::optional<int> whole_number(std::string_view text) {
+  const std::size_t first = text.find_first_not_of(" \t\n\v\f\r");
+  if (first == std::string_view::npos) return std::nullopt;
+  text.remove_prefix(first);
+  if (text.front() == '+') {
+    text.remove_prefix(1);
+    if (text.empty() || text.front() == '-') return std::nullopt;
+  }
+  int value = 0;
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (error != std::errc() || end != text.data() + text.size()) return std::nullopt;
+  return value;
+}
+
+// The whole numbers of the list `text` appended to `into`; a problem at the first that is not
+// one (`what` names them).
+Result<void> numbers(const std::string& text, const char* what, std::vector<int>& into) {
+  for (const std::string& item : split_list(text)) {
+    const std::optional<int> value = whole_number(item);
+    if (!value) return fail(std::string("bad ") + what + " '" + item + "' (a whole number)");
+    into.push_back(*value);
+  }
+  return {};
+}
+
+}  // namespace
+
+Result<void> parse_lists(BenchOptions& o, const std::string& axes, const std::string& resolutions,
+                         const std::string& backends, const std::string& threads) {
+  for (const std::string& axis : split_list(axes)) {
     if (axis == "all")
       o.sweep.assign(std::begin(kSweepAxes), std::end(kSweepAxes));
     else if (axis != "none")
       o.sweep.push_back(axis);
   }
-  if (!backends.empty()) o.backends = split(backends);
-  if (std::string e = numbers(resolutions, "resolution", o.resolutions); !e.empty()) return e;
+  if (!backends.empty()) o.backends = split_list(backends);
+  if (Result<void> read = numbers(resolutions, "resolution", o.resolutions); !read) return read;
   return numbers(threads, "thread count", o.threads);
 }
 
-std::string validate(BenchOptions& o) {
+Result<void> validate(BenchOptions& o) {
   for (const std::string& name : o.tasks)
-    if (auto task = load_task(name); !task) return format_problem(task.error());
+    if (auto task = load_task(name); !task) return std::unexpected(task.error());
   for (const std::string& axis : o.sweep)
     if (std::find(std::begin(kSweepAxes), std::end(kSweepAxes), axis) == std::end(kSweepAxes))
-      return "unknown sweep axis '" + axis + "' (choose resolution, scenes, backend, threads or all)";
+      return fail("unknown sweep axis '" + axis + "' (choose resolution, scenes, backend, threads or all)");
   for (int r : o.resolutions)
-    if (r < 1 || r > 4096) return "bad resolution " + std::to_string(r) + " (1 to 4096 pixels)";
+    if (r < 1 || r > 4096) return fail("bad resolution " + std::to_string(r) + " (1 to 4096 pixels)");
   for (int t : o.threads)
-    if (t < 0 || t > 64) return "bad llvmpipe thread count " + std::to_string(t) + " (0 to 64)";
+    if (t < 0 || t > 64) return fail("bad llvmpipe thread count " + std::to_string(t) + " (0 to 64)");
   for (const std::string& b : o.backends)
     if (b != "softpipe" && !engine::parse_backend(b))
-      return "unknown backend '" + b + "' (choose egl, egl-device, osmesa or softpipe)";
+      return fail("unknown backend '" + b + "' (choose egl, egl-device, osmesa or softpipe)");
   if (o.bulk_submissions < 0 || o.latency_runs < 0 || o.naive_renders < 0 || o.workers < 0 ||
       o.mutate_runs < 0)
-    return "counts must not be negative";
-  return "";
+    return fail(std::string("counts must not be negative"));
+  return {};
 }
 
 Result<json> run(const BenchOptions& options, std::ostream& out) {

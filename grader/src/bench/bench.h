@@ -42,13 +42,14 @@ struct BenchOptions {
   std::vector<int> threads;  // LP_NUM_THREADS; empty: 1 2
 };
 
-// The comma-separated lists of the command line ("all" and "none" for the axes); a problem in
-// words, or empty.
-std::string parse_lists(BenchOptions& options, const std::string& axes, const std::string& resolutions,
-                        const std::string& backends, const std::string& threads);
+// The comma-separated lists of the command line ("all" and "none" for the axes) read into
+// `options`; a problem (in no file) at the first item that is not a whole number.
+Result<void> parse_lists(BenchOptions& options, const std::string& axes, const std::string& resolutions,
+                         const std::string& backends, const std::string& threads);
 
-// A problem with the options (unknown task, bad sweep value): the message for exit code 2.
-std::string validate(BenchOptions& options);
+// A problem with the options (unknown task, bad sweep value): the one for exit code 2. A task
+// that does not load gives its own problem, with its place.
+Result<void> validate(BenchOptions& options);
 
 // Runs everything, printing tables to `text` as it goes; the whole result as JSON.
 Result<nlohmann::json> run(const BenchOptions& options, std::ostream& text);

@@ -18,7 +18,39 @@ extern char** environ;
 
 namespace grader::bench {
 
-Result<nlohmann::json> in_child(const std::function<nlohmann::json()>& work, const Environment& environment) {
+namespace {
+
+// What a child sends back for a problem: its words and its place, as in_child reads them.
+std::string problem_message(const Problem& problem) {
+  return nlohmann::json{{"error", problem.message},
+                        {"file", problem.where.file},
+                        {"line", problem.where.line},
+                        {"column", problem.where.column}}
+      .dump();
+}
+
+// The child's work, run: its result's text, or the problem's (status 3).
+std::string run_work(const std::function<Result<nlohmann::json>()>& work, int& status) {
+  // The work returns its problems; nothing of ours throws one. This catch is only the last guard
+  // for an exception a library throws (nlohmann::json on a wrong type, std::bad_alloc,
+  // std::filesystem), which comes back as a problem in no file.
+  try {
+    Result<nlohmann::json> result = work();
+    if (result) return result->dump();
+    status = 3;
+    return problem_message(result.error());
+  } catch (const std::exception& e) {
+    status = 3;
+    Problem problem;
+    problem.message = e.what();
+    return problem_message(problem);
+  }
+}
+
+}  // namespace
+
+Result<nlohmann::json> in_child(const std::function<Result<nlohmann::json>()>& work,
+                                const Environment& environment) {
   int fds[2];
   if (pipe(fds) != 0) return fail(std::string("pipe: ") + std::strerror(errno));
   std::cout << std::flush;
@@ -29,14 +61,8 @@ Result<nlohmann::json> in_child(const std::function<nlohmann::json()>& work, con
   if (pid == 0) {
     close(fds[0]);
     for (const auto& [name, value] : environment) setenv(name.c_str(), value.c_str(), 1);
-    std::string text;
     int status = 0;
-    try {
-      text = work().dump();
-    } catch (const std::exception& e) {
-      text = nlohmann::json{{"error", e.what()}}.dump();
-      status = 3;
-    }
+    const std::string text = run_work(work, status);
     for (std::size_t at = 0; at < text.size();) {
       const ssize_t n = ::write(fds[1], text.data() + at, text.size() - at);
       if (n <= 0) break;
@@ -65,7 +91,10 @@ Result<nlohmann::json> in_child(const std::function<nlohmann::json()>& work, con
                 " (" + strsignal(WTERMSIG(status)) + ")");
   nlohmann::json result = nlohmann::json::parse(text, nullptr, false);
   if (result.is_discarded()) return fail(std::string("a measurement process sent no result"));
-  if (result.is_object() && result.contains("error")) return fail(result["error"].get<std::string>());
+  if (result.is_object() && result.contains("error"))
+    return fail(
+        SourceLoc{result.value("file", std::string()), result.value("line", 0), result.value("column", 0)},
+        result["error"].get<std::string>());
   return result;
 }
 

@@ -17,9 +17,11 @@ namespace grader::bench {
 
 using Environment = std::vector<std::pair<std::string, std::string>>;
 
-// Forks; the child sets `environment`, runs `work` and sends its result back. The caller must
-// hold no GL context (this process never makes one). A child that crashes or throws is an error.
-Result<nlohmann::json> in_child(const std::function<nlohmann::json()>& work,
+// Forks; the child sets `environment`, runs `work` and sends its result back: the JSON, or the
+// problem that stopped it (its place and words as they were). The caller must hold no GL context
+// (this process never makes one). A child that crashes, or that a library's exception stops, is
+// an error too.
+Result<nlohmann::json> in_child(const std::function<Result<nlohmann::json>()>& work,
                                 const Environment& environment = {});
 
 // Runs a program (its output discarded) and waits: the wall time in seconds and the exit code.

@@ -84,7 +84,7 @@ spec::Task battery_task(const spec::Task& task, bool strict) {
     for (auto [role, value] : {std::pair{spec::Role::ka, &m.ka}, std::pair{spec::Role::kd, &m.kd},
                                std::pair{spec::Role::ks, &m.ks}, std::pair{spec::Role::ke, &m.ke}}) {
       if (task.interface.constant(role)) *value = *spec::material_value(first, role);
-      else if (strengths && spec::colour_problem(task, role).empty())
+      else if (strengths && spec::check_grey(task, role))
         *value = glm::vec3((value->x + value->y + value->z) / 3.0f);
     }
     if (task.interface.constant(spec::Role::shininess)) m.shininess = first.shininess;

@@ -11,7 +11,6 @@
 #include <chrono>
 #include <cstdio>
 #include <cstring>
-#include <optional>
 
 namespace grader::runner {
 namespace {
@@ -98,13 +97,13 @@ class Run {
   bool may_give_out() const {
     return next_ < jobs_.size() && stop_level() == 0 && (!listener_.give_out || listener_.give_out());
   }
-  std::optional<std::string> start_workers();
+  Result<void> start_workers();
   Worker start_worker();
   void assign(Worker& w);
   WorkerPool::End stop_now();
-  std::optional<std::string> tend(Worker& w, short revents);
-  void listen(Worker& w, short revents, bool& died, std::string& startup_error);
-  std::optional<std::string> replace(Worker& w, bool late);
+  Result<void> tend(Worker& w, short revents);
+  Result<bool> listen(Worker& w, short revents);
+  Result<void> replace(Worker& w, bool late);
   void stop_all() {
     for (Worker& w : workers_) stop_worker(w, true);
   }
@@ -157,16 +156,16 @@ Worker Run::start_worker() {
 }
 
 // Starts the workers: `processes_` (0: one per core), no more than there are jobs, none for no
-// jobs. Returns why none could be started, or nothing when at least one was.
-std::optional<std::string> Run::start_workers() {
+// jobs. Returns why none could be started, if none could.
+Result<void> Run::start_workers() {
   const int wanted =
       processes_ > 0 ? processes_ : static_cast<int>(std::max(1L, sysconf(_SC_NPROCESSORS_ONLN)));
   const int pool = std::max(1, std::min<int>(wanted, static_cast<int>(jobs_.size())));
   for (int i = 0; i < pool && !jobs_.empty(); ++i) workers_.push_back(start_worker());
   if (!jobs_.empty() &&
       std::none_of(workers_.begin(), workers_.end(), [](const Worker& w) { return w.pid > 0; }))
-    return std::string("cannot start a worker process: ") + std::strerror(errno);
-  return std::nullopt;
+    return fail(std::string("cannot start a worker process: ") + std::strerror(errno));
+  return {};
 }
 
 // Gives worker `w` the next job, when it is running and one may be given out.
@@ -193,9 +192,10 @@ WorkerPool::End Run::stop_now() {
 }
 
 // Reads what worker `w` has said (`revents`: poll's answer for its pipe) and acts on each whole
-// line: "R" starts its clock, "D"/"W" report its job and give it the next. Sets `died` when its
-// pipe has closed or it could not open its session, and `startup_error` to the message of "E".
-void Run::listen(Worker& w, short revents, bool& died, std::string& startup_error) {
+// line: "R" starts its clock, "D"/"W" report its job and give it the next. Returns whether its
+// pipe has closed, or the message of "E": it could not open its session.
+Result<bool> Run::listen(Worker& w, short revents) {
+  bool died = false;
   if (revents & (POLLIN | POLLHUP | POLLERR)) {
     char chunk[256];
     const ssize_t n = ::read(w.from_worker, chunk, sizeof chunk);
@@ -207,11 +207,7 @@ void Run::listen(Worker& w, short revents, bool& died, std::string& startup_erro
   for (std::size_t at; (at = w.buffer.find('\n')) != std::string::npos;) {
     const std::string message = w.buffer.substr(0, at);
     w.buffer.erase(0, at + 1);
-    if (message.starts_with("E")) {
-      startup_error = message.substr(1);
-      died = true;
-      continue;
-    }
+    if (message.starts_with("E")) return fail(message.substr(1));
     if (message == "R") {  // its session is open: the clock starts now
       w.ready = true;
       w.started = Clock::now();
@@ -230,20 +226,21 @@ void Run::listen(Worker& w, short revents, bool& died, std::string& startup_erro
     w.started = Clock::now();
     assign(w);
   }
+  return died;
 }
 
 // Ends worker `w`, which has died or run past the time limit (`late`: kill it), reports the
 // job it held and starts a fresh worker in its place when jobs are left to give out. Returns
 // the error that ends the run when it was not ready yet (not its job's doing).
-std::optional<std::string> Run::replace(Worker& w, bool late) {
+Result<void> Run::replace(Worker& w, bool late) {
   const long index = w.busy_with;
   const bool was_ready = w.ready;
   int status = 0;
   stop_worker(w, late, &status);
   if (!was_ready) {  // not the job's doing: it never got to it
     stop_all();
-    return "a worker ended while opening its grading session (" +
-           describe_ending(status, limits_.memory_bytes) + ")" + memory_limit_hint(limits_.memory_bytes);
+    return fail("a worker ended while opening its grading session (" +
+                describe_ending(status, limits_.memory_bytes) + ")" + memory_limit_hint(limits_.memory_bytes));
   }
   // This job ends here; a fresh worker takes its place.
   if (index >= 0) {
@@ -257,30 +254,29 @@ std::optional<std::string> Run::replace(Worker& w, bool late) {
     w = start_worker();
     assign(w);
   }
-  return std::nullopt;
+  return {};
 }
 
 // Looks after worker `w` once poll has answered (`revents`): its messages, its time limit, its
 // start-up, its ending. Returns the error that ends the run, if any (every worker is killed).
-std::optional<std::string> Run::tend(Worker& w, short revents) {
-  bool died = false;
-  std::string startup_error;
-  listen(w, revents, died, startup_error);
+Result<void> Run::tend(Worker& w, short revents) {
+  const Result<bool> heard = listen(w, revents);
+  if (!heard) {  // it could not open its session
+    stop_all();
+    return fail(with_memory_hint(heard.error().message, limits_.memory_bytes));
+  }
+  const bool died = *heard;
   const auto now = Clock::now();
   const bool late = w.busy_with >= 0 && w.ready && limits_.seconds > 0 &&
                     std::chrono::duration<double>(now - w.started).count() > limits_.seconds;
   const bool slow_start =
       !w.ready && std::chrono::duration<double>(now - w.spawned).count() > kStartupSeconds;
-  if (!startup_error.empty()) {
-    stop_all();
-    return with_memory_hint(startup_error, limits_.memory_bytes);
-  }
   if (slow_start) {
     stop_all();
-    return "a worker did not open its grading session within " +
-           std::to_string(static_cast<int>(kStartupSeconds)) + " s";
+    return fail("a worker did not open its grading session within " +
+                std::to_string(static_cast<int>(kStartupSeconds)) + " s");
   }
-  if (!died && !late) return std::nullopt;
+  if (!died && !late) return {};
   return replace(w, late);
 }
 
@@ -288,8 +284,8 @@ std::optional<std::string> Run::tend(Worker& w, short revents) {
 WorkerPool::End Run::go() {
   signal(SIGPIPE, SIG_IGN);
   WorkerPool::End end;
-  if (auto error = start_workers()) {
-    end.error = *error;
+  if (auto started = start_workers(); !started) {
+    end.error = started.error().message;
     return end;
   }
   for (Worker& w : workers_) assign(w);
@@ -314,8 +310,8 @@ WorkerPool::End Run::go() {
     poll(fds.data(), fds.size(), 50);
     for (std::size_t k = 0; k < workers_.size(); ++k) {
       if (workers_[k].pid <= 0) continue;
-      if (auto error = tend(workers_[k], fds[k].revents)) {
-        end.error = *error;
+      if (auto tended = tend(workers_[k], fds[k].revents); !tended) {
+        end.error = tended.error().message;
         end.given_out = next_;
         return end;
       }

@@ -123,28 +123,28 @@ grader::runner::Unfinished unfinished_why(const IsolationResult& ended) {
                              : grader::runner::Unfinished::crashed;
 }
 
-// The submission `check` was given: a folder, or both shader files. An error message, or empty.
-std::string submission_of(const CheckArgs& a, const grader::spec::Task& task,
-                          grader::Submission& submission) {
+// The submission `check` was given: a folder, or both shader files; or what is wrong with them.
+grader::Result<grader::Submission> submission_of(const CheckArgs& a, const grader::spec::Task& task) {
+  grader::Submission submission;
   if (!a.folder.empty()) {
     if (!a.vertex.empty() || !a.fragment.empty())
-      return "give either a SUBMISSION folder or --vert and --frag, not both";
+      return grader::fail("give either a SUBMISSION folder or --vert and --frag, not both");
     std::error_code ec;
     if (!fs::is_directory(a.folder, ec)) {
       const std::string kind = grader::not_a_regular_file(a.folder);
       if (kind.empty())  // a file: the usual slip is to give one of the shaders
-        return "'" + a.folder + "' is a file; give the folder that holds " + task.vertex_file + " and " +
-               task.fragment_file + ", or give the files with --vert and --frag";
-      return "the submission folder '" + a.folder + "' " + kind;
+        return grader::fail("'" + a.folder + "' is a file; give the folder that holds " + task.vertex_file +
+                            " and " + task.fragment_file + ", or give the files with --vert and --frag");
+      return grader::fail("the submission folder '" + a.folder + "' " + kind);
     }
     submission.folder = a.folder;
-    return "";
+    return submission;
   }
   if (a.vertex.empty() || a.fragment.empty())
-    return "give a SUBMISSION folder, or both --vert FILE and --frag FILE";
+    return grader::fail("give a SUBMISSION folder, or both --vert FILE and --frag FILE");
   submission.vertex_path = a.vertex;
   submission.fragment_path = a.fragment;
-  return "";
+  return submission;
 }
 
 // `check --watch`: grades in a child process again each time a shader file is saved, until Ctrl-C.
@@ -208,9 +208,9 @@ int run_check(const CheckArgs& given) {
   if (!task) return grader_error(task.error());
   auto backend = grader::engine::parse_backend(a.backend);
   if (!backend) return grader_error(backend.error());
-  grader::Submission submission;
-  if (std::string problem = submission_of(a, *task, submission); !problem.empty())
-    return grader_error(problem);
+  const grader::Result<grader::Submission> given_submission = submission_of(a, *task);
+  if (!given_submission) return grader_error(given_submission.error());
+  const grader::Submission& submission = *given_submission;
   grader::CheckOptions options;
   options.backend = *backend;
   options.resolution = a.resolution;
@@ -218,10 +218,11 @@ int run_check(const CheckArgs& given) {
   options.exr = a.exr;
   options.cache_dir = a.no_cache ? "" : a.cache_dir;
   const std::size_t memory = static_cast<std::size_t>(a.memory_mb) << 20;
-  if (std::string problem =
-          grader::spec::memory_problem(*task, a.resolution > 0 ? a.resolution : task->resolution, memory);
-      !problem.empty())
-    return grader_error(problem + (a.resolution > 0 ? " (lower --resolution, or raise --memory-mb)"
+  if (grader::Result<void> fits =
+          grader::spec::check_memory(*task, a.resolution > 0 ? a.resolution : task->resolution, memory);
+      !fits)
+    return grader_error(fits.error().message + (a.resolution > 0
+                                                    ? " (lower --resolution, or raise --memory-mb)"
                                                     : " (raise --memory-mb, or give 0 for no limit)"));
   const CheckWork work = [&](const std::function<void()>& ready) -> int {
     auto report = grader::check(*task, submission, options, ready);
@@ -314,9 +315,9 @@ int run_grade(const GradeArgs& a) {
   options.html = !a.no_html;
   options.timeout_seconds = a.timeout;
   options.memory_bytes = static_cast<std::size_t>(a.memory_mb) << 20;
-  if (std::string problem = grader::spec::memory_problem(*task, task->resolution, options.memory_bytes);
-      !problem.empty())
-    return grader_error(problem + " (raise --memory-mb, or give 0 for no limit)");
+  if (grader::Result<void> fits = grader::spec::check_memory(*task, task->resolution, options.memory_bytes);
+      !fits)
+    return grader_error(fits.error().message + " (raise --memory-mb, or give 0 for no limit)");
   std::signal(SIGINT, on_interrupt);
   std::signal(SIGTERM, on_interrupt);
   const bool tty = isatty(STDERR_FILENO) != 0;
@@ -514,12 +515,12 @@ CLI::App* add_bench(CLI::App& app, BenchArgs& b) {
 }
 
 int run_bench(BenchArgs& b, const char* argv0) {
-  if (std::string problem = grader::bench::parse_lists(b.options, b.sweep_axes, b.sweep_resolutions,
-                                                       b.sweep_backends, b.sweep_threads);
-      !problem.empty())
-    return grader_error(problem);
-  if (std::string problem = grader::bench::validate(b.options); !problem.empty())
-    return grader_error(problem);
+  if (grader::Result<void> parsed = grader::bench::parse_lists(b.options, b.sweep_axes, b.sweep_resolutions,
+                                                               b.sweep_backends, b.sweep_threads);
+      !parsed)
+    return grader_error(parsed.error());
+  if (grader::Result<void> valid = grader::bench::validate(b.options); !valid)
+    return grader_error(valid.error());
   const std::filesystem::path self = grader::executable_path();
   b.options.grader_binary = self.empty() ? std::string(argv0) : self.string();
   std::ostream& text = b.json == "-" ? std::cerr : std::cout;

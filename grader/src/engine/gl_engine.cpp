@@ -264,7 +264,7 @@ class GlEngine final : public Engine {
           else if constexpr (std::is_same_v<T, glm::vec3>) {
             // A colour declared as a vec4 (a framework's `uniform vec4 uColor`): opaque.
             // A scalar strength (`uniform float uAmbientStrength`): the first channel (the task
-            // gives grey values for it, spec::colour_problem).
+            // gives grey values for it, spec::check_grey).
             if (declared == GL_FLOAT_VEC4) gl_.Uniform4f(location, value.x, value.y, value.z, 1.0f);
             else if (declared == GL_FLOAT) gl_.Uniform1f(location, value.x);
             else gl_.Uniform3fv(location, 1, glm::value_ptr(value));

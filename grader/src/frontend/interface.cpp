@@ -237,7 +237,7 @@ void check_uniforms(const Analysis& analysis, const spec::Task& task, InterfaceC
     }
     const char* type = spec::role_info(declared->role).type;
     const bool scalar_of_colour = uniform.type == "float" && type != std::string("float") &&
-                                  !spec::colour_problem(task, declared->role).empty();
+                                  !spec::check_grey(task, declared->role);
     if (!spec::role_accepts(declared->role, uniform.type) || scalar_of_colour)
       refuse(check, Rule::interface_uniform_type,
              "The uniform '" + uniform.name + "' is declared as " + uniform.type +

@@ -61,10 +61,11 @@ void compute_vertex_normals(Mesh& mesh);
 // replaced.
 std::size_t repair_normals(Mesh& mesh);
 
-// Loads a triangulated OBJ file with tinyobjloader. Faces with more than three corners are
-// triangulated. When the file has no normals, vertex normals are computed; bad normals in the
-// file are repaired. Texture coordinates (`vt`) are kept where the file has them (a corner
-// without one gets (0, 0)); an OBJ mesh has no tangents. Errors name the file (and the line where the loader says).
+// Loads an OBJ file (scene/obj.cpp): read once, checked line by line, its geometry parsed by
+// tinyobjloader from the text. Faces with more than three corners are triangulated. When the
+// file has no normals, vertex normals are computed; bad normals in the file are repaired.
+// Texture coordinates (`vt`) are kept where the file has them (a corner without one gets
+// (0, 0)); an OBJ mesh has no tangents. Errors name the file, and the line where there is one.
 Result<Mesh> load_obj(const std::string& path);
 // The same for OBJ text already read; `path` names it in errors.
 Result<Mesh> parse_obj(const std::string& text, const std::string& path);

@@ -128,9 +128,9 @@ Result<void> Session::check_declared_names(const frontend::Analysis& reference) 
                                task_.reference_dir + "), but " + role.name + " is a " + role.type +
                                ": declare the " + role.type + " that carries it, or correct the reference");
     if (found != nullptr && found->type == "float" && role.type != std::string("float"))
-      if (std::string problem = spec::colour_problem(task_, b.role); !problem.empty())
+      if (const Result<void> grey = spec::check_grey(task_, b.role); !grey)
         return fail(b.where, "'" + b.name + "' is a float in the reference (" + task_.reference_dir +
-                                 "), one strength for every channel, but " + problem +
+                                 "), one strength for every channel, but " + grey.error().message +
                                  ": give it one number (or a grey), or declare a vec3 in the reference");
     const bool is_needed = std::any_of(needed.begin(), needed.end(), [&](const spec::NeededRole& n) {
       return n.role == b.role && n.light == b.light;

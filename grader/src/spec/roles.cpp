@@ -132,16 +132,17 @@ std::optional<glm::vec3> light_value(const Light& l, Role role) {
   }
 }
 
-std::string colour_problem(const Task& task, Role role) {
+Result<void> check_grey(const Task& task, Role role) {
   auto grey = [](const glm::vec3& v) { return v.x == v.y && v.y == v.z; };
   for (const Scene& scene : task.scenes)
     if (std::optional<glm::vec3> v = material_value(scene.material, role); v && !grey(*v))
-      return std::string("scene '") + scene.name + "' gives " + role_info(role).name + " channels that differ";
+      return fail(std::string("scene '") + scene.name + "' gives " + role_info(role).name + " channels that differ");
   for (const LightSetup& setup : task.lights)
     for (const Light& light : setup.lights)
       if (std::optional<glm::vec3> v = light_value(light, role); v && !grey(*v))
-        return std::string("light '") + setup.name + "' gives " + role_info(role).name + " channels that differ";
-  return "";
+        return fail(std::string("light '") + setup.name + "' gives " + role_info(role).name +
+                    " channels that differ");
+  return {};
 }
 
 std::vector<Term> unswitched_terms(const Task& task) {
@@ -177,9 +178,9 @@ std::optional<Term> unswitched_term(const Task& task) {
   return held.front();
 }
 
-std::string unswitched_problem(const Task& task) {
+Result<void> check_unswitched(const Task& task) {
   const std::vector<Term> held = unswitched_terms(task);
-  if (held.size() < 2) return "";
+  if (held.size() < 2) return {};
   auto has = [&](Term t) { return std::find(held.begin(), held.end(), t) != held.end(); };
   std::string names;
   for (std::size_t i = 0; i < held.size(); ++i)
@@ -190,28 +191,28 @@ std::string unswitched_problem(const Task& task) {
   const std::string fix = ". Declare the uniform that carries the strength of one of them (ka, kd, ks or ke in "
                           "[interface.uniforms])";
   if (has(Term::ambient) && has(Term::emission))
-    return start + "the ambient and the emission terms do not change when the light moves, so nothing tells them "
-                   "apart" + fix;
+    return fail(start + "the ambient and the emission terms do not change when the light moves, so nothing tells them "
+                   "apart" + fix);
   if (has(Term::ambient) || has(Term::emission)) {
     // Taken out by moving the light where the other terms are dark.
     const std::string term = std::string(has(Term::ambient) ? "ambient" : "emission") + " term" + fix;
-    if (task.model.headlight) return start + "the headlight cannot be moved to take out the " + term;
+    if (task.model.headlight) return fail(start + "the headlight cannot be moved to take out the " + term);
     for (const LightSetup& setup : task.lights) {
       if (setup.lights.empty())
-        return start + "light setup '" + setup.name + "' has no light to move, to take out the " + term;
+        return fail(start + "light setup '" + setup.name + "' has no light to move, to take out the " + term);
       for (const Light& light : setup.lights)
         if (light.kind == LightKind::headlight)
-          return start + "light setup '" + setup.name + "' is a headlight, which cannot be moved to take out the " +
-                 term;
+          return fail(start + "light setup '" + setup.name + "' is a headlight, which cannot be moved to take out the " +
+                 term);
     }
     if (has(Term::ambient) && task.model.ambient_attenuated)
-      return start + "the ambient term is attenuated ([model] ambient_attenuated), so it changes when the light "
-                     "moves" + fix;
+      return fail(start + "the ambient term is attenuated ([model] ambient_attenuated), so it changes when the light "
+                     "moves" + fix);
   }
   if (has(Term::specular) && task.interface.space == Space::world && !task.interface.find(Role::camera_position))
-    return start + "the highlight is taken out by moving the eye, and this task lights in world space without "
-                   "a camera_position uniform" + fix;
-  return "";
+    return fail(start + "the highlight is taken out by moving the eye, and this task lights in world space without "
+                   "a camera_position uniform" + fix);
+  return {};
 }
 
 const char* fixed_type(const FixedUniform& f) {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -11,11 +12,21 @@
 
 namespace grader::spec {
 
-// What is wrong with grading `task` at `resolution` pixels within `memory_bytes` of address
-// space (0: no limit), in words, with the largest resolution that fits; "" when it fits. The
-// task reader asks it for the task's own resolution and the default limit; the command line for
-// a --resolution or --memory-mb a person gives.
-std::string memory_problem(const Task& task, int resolution, std::size_t memory_bytes);
+// Whether grading `task` at `resolution` pixels fits within `memory_bytes` of address space
+// (0: no limit): nothing when it fits, else a problem in no file that says what it needs, with
+// the largest resolution that fits. The task reader asks it for the task's own resolution and
+// the default limit; the command line for a --resolution or --memory-mb a person gives.
+Result<void> check_memory(const Task& task, int resolution, std::size_t memory_bytes);
+
+// When grading the task at its own resolution does not fit within `memory_bytes` and the scenes
+// with a resolution of their own are why: the largest size (a multiple of 16) every one of them
+// may have for it to fit, and the scenes above it, largest first; nothing when no such cap helps.
+// The task reader words its advice about those scenes with it.
+struct OwnSizeCap {
+  int cap = 0;
+  std::vector<std::size_t> scenes;  // indices into task.scenes of those drawn larger than `cap`
+};
+std::optional<OwnSizeCap> own_size_cap(const Task& task, std::size_t memory_bytes);
 
 // The size in pixels (square) a scene is drawn at when the task is graded at `resolution`: the
 // scene's own resolution scaled by resolution / task.resolution (rounded, at least 16), or

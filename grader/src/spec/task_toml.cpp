@@ -8,6 +8,7 @@
 #include <limits>
 #include <set>
 #include <sstream>
+#include <utility>
 
 #include <toml++/toml.h>
 #include <glm/geometric.hpp>
@@ -153,6 +154,17 @@ class Reader {
     error(node, what + " must be true or false");
   }
 
+  // One of `choices`, by the name the string at `node` gives (`what` names it in messages); an
+  // unknown name is an error at it: "unknown <noun> '<name>' <choose>".
+  template <typename E>
+  E choice(const toml::node& node, const std::string& what, const char* noun, const char* choose,
+           std::initializer_list<std::pair<const char*, E>> choices) const {
+    const std::string name = string(node, what);
+    for (const auto& [key, value] : choices)
+      if (name == key) return value;
+    error(node, std::string("unknown ") + noun + " '" + name + "' " + choose);
+  }
+
   std::vector<std::string> strings(const toml::node& node, const std::string& what) const {
     const toml::array* array = node.as_array();
     if (array == nullptr) error(node, what + " must be a list of strings");
@@ -274,18 +286,12 @@ Light read_light(const Reader& r, const std::string& what, const toml::node& nod
               {"type", "direction", "position", "ambient", "diffuse", "specular", "colour", "cutoff",
                "exponent", "attenuation", "description"});
   if (auto* n = t.get("description")) light.description = r.string(*n, what + ".description");
-  const std::string kind = r.string(*required(r, t, "type", what), what + ".type");
-  if (kind == "directional")
-    light.kind = LightKind::directional;
-  else if (kind == "point")
-    light.kind = LightKind::point;
-  else if (kind == "spot")
-    light.kind = LightKind::spot;
-  else if (kind == "headlight")
-    light.kind = LightKind::headlight;
-  else
-    r.error(*t.get("type"),
-            "unknown light type '" + kind + "' (choose directional, point, spot or headlight)");
+  light.kind = r.choice<LightKind>(*required(r, t, "type", what), what + ".type", "light type",
+                                   "(choose directional, point, spot or headlight)",
+                                   {{"directional", LightKind::directional},
+                                    {"point", LightKind::point},
+                                    {"spot", LightKind::spot},
+                                    {"headlight", LightKind::headlight}});
 
   const bool headlight = light.kind == LightKind::headlight;
   const bool needs_direction = light.kind == LightKind::directional || light.kind == LightKind::spot;
@@ -360,30 +366,17 @@ LightSetup read_light_setup(const Reader& r, const std::string& name, const toml
   return setup;
 }
 
-// [interface]: the space the shaders light in, the GLSL name of every value the grader sets
-// ([interface.uniforms]: role = "name", or a list of names, one per light, for a per-light
-// role), the attributes, the colour output and the uniforms a submission must use.
-Interface read_interface(const Reader& r, const toml::node& node) {
-  Interface in;
-  in.where = r.where(node);
-  const toml::table& t = r.table(node, "[interface]");
-  r.only_keys(t, "[interface]",
-              {"space", "output", "required_uniforms", "uniforms", "attributes", "fixed", "constants", "free"});
-  if (auto* n = t.get("space")) {
-    const std::string space = r.string(*n, "interface.space");
-    if (space == "view")
-      in.space = Space::view;
-    else if (space == "world")
-      in.space = Space::world;
-    else
-      r.error(*n, "unknown space '" + space + "' (choose view or world)");
-  }
-  if (auto* n = t.get("output")) in.output = r.string(*n, "interface.output");
+// Every role's name, for messages that list them.
+std::string role_list() {
+  std::string list;
+  for (const RoleInfo& info : roles()) list += (list.empty() ? "" : ", ") + std::string(info.name);
+  return list;
+}
 
+// [interface.uniforms]: role = "name", or a list of names, one per light, for a per-light role.
+void read_uniforms(const Reader& r, const toml::table& t, Interface& in) {
   const toml::node& uniforms_node = *required(r, t, "uniforms", "[interface]");
   const toml::table& uniforms = r.table(uniforms_node, "[interface.uniforms]");
-  std::string role_list;
-  for (const RoleInfo& info : roles()) role_list += (role_list.empty() ? "" : ", ") + std::string(info.name);
   // Each role's names, by light.
   std::vector<std::pair<const RoleInfo*, const toml::node*>> per_light;
   auto declare = [&](Role role, int light, const toml::node& name_node) {
@@ -400,7 +393,7 @@ Interface read_interface(const Reader& r, const toml::node& node) {
     const std::string name(key.str());
     const std::optional<Role> role = parse_role(name);
     if (!role)
-      r.error(value, "unknown role '" + name + "' in [interface.uniforms] (the roles: " + role_list + ")");
+      r.error(value, "unknown role '" + name + "' in [interface.uniforms] (the roles: " + role_list() + ")");
     const RoleInfo& info = role_info(*role);
     if (const toml::array* names = value.as_array()) {
       if (!info.per_light)
@@ -431,7 +424,11 @@ Interface read_interface(const Reader& r, const toml::node& node) {
               std::string("[interface.uniforms] has both light_colour (one colour for every term) "
                           "and ") +
                   role_info(pair).name + ": choose one colour or one intensity per term");
+}
 
+// [interface.attributes]: each attribute the grader feeds, by name or by location; the
+// position and the normal always.
+void read_attributes(const Reader& r, const toml::table& t, Interface& in) {
   const toml::node& attributes_node = *required(r, t, "attributes", "[interface]");
   const toml::table& attributes = r.table(attributes_node, "[interface.attributes]");
   r.only_keys(attributes, "[interface.attributes]", {"position", "normal", "texcoord", "tangent"});
@@ -462,23 +459,29 @@ Interface read_interface(const Reader& r, const toml::node& node) {
       if (!a.name.empty() && a.name == b.name)
         r.error(*attributes.get(attribute_key(declared[j])), pair + " cannot share a name");
     }
+}
 
-  // A list of role names under `key`, each parsed (an unknown one is an error at its item) and
-  // handed to `take` with its item and name.
-  auto each_role = [&](const char* key, const auto& take) {
-    const toml::node* list = t.get(key);
-    if (list == nullptr) return;
-    const std::vector<std::string> names = r.strings(*list, std::string("interface.") + key);
-    for (std::size_t i = 0; i < names.size(); ++i) {
-      const toml::node& item = *list->as_array()->get(i);
-      const std::optional<Role> role = parse_role(names[i]);
-      if (!role)
-        r.error(item, "unknown role '" + names[i] + "' in interface." + key + " (the roles: " + role_list + ")");
-      take(item, names[i], *role);
-    }
-  };
-  // Roles the reference holds in its shader: the task file gives their values all the same.
-  each_role("constants", [&](const toml::node& item, const std::string& name, Role role) {
+// A list of role names under `key` of [interface], each parsed (an unknown one is an error at
+// its item) and handed to `take` with its item and name.
+template <typename Take>
+void each_role(const Reader& r, const toml::table& t, const char* key, const Take& take) {
+  const toml::node* list = t.get(key);
+  if (list == nullptr) return;
+  const std::vector<std::string> names = r.strings(*list, std::string("interface.") + key);
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    const toml::node& item = *list->as_array()->get(i);
+    const std::optional<Role> role = parse_role(names[i]);
+    if (!role)
+      r.error(item,
+              "unknown role '" + names[i] + "' in interface." + key + " (the roles: " + role_list() + ")");
+    take(item, names[i], *role);
+  }
+}
+
+// [interface] constants (the roles the reference holds in its shader: the task file gives their
+// values all the same) and free (of those, the strengths each student picks).
+void read_constant_roles(const Reader& r, const toml::table& t, Interface& in) {
+  each_role(r, t, "constants", [&](const toml::node& item, const std::string& name, Role role) {
     const RoleInfo& info = role_info(role);
     const bool holdable = info.term.has_value() || role == Role::light_colour || role == Role::object_colour ||
                           role == Role::attenuation_constant || role == Role::attenuation_linear ||
@@ -492,8 +495,7 @@ Interface read_interface(const Reader& r, const toml::node& node) {
     if (in.constant(role)) r.error(item, "'" + name + "' is listed twice");
     in.constants.push_back(role);
   });
-  // The strengths each student picks: constants of the shader whose value is the student's.
-  each_role("free", [&](const toml::node& item, const std::string& name, Role role) {
+  each_role(r, t, "free", [&](const toml::node& item, const std::string& name, Role role) {
     if (role != Role::ka && role != Role::kd && role != Role::ks && role != Role::ke && role != Role::shininess)
       r.error(item, "'" + name +
                         "' cannot be free: a strength (ka, kd, ks or ke) or the exponent (shininess) is fitted, "
@@ -505,42 +507,68 @@ Interface read_interface(const Reader& r, const toml::node& node) {
     if (in.is_free(role)) r.error(item, "'" + name + "' is listed twice");
     in.free.push_back(role);
   });
+}
 
-  if (auto* u = t.get("required_uniforms")) {
-    in.required_uniforms = r.strings(*u, "interface.required_uniforms");
-    // A misspelt name would be reported as unused in every submission, the reference too.
-    for (std::size_t i = 0; i < in.required_uniforms.size(); ++i)
-      if (in.find_name(in.required_uniforms[i]) == nullptr)
-        r.error(*u->as_array()->get(i), "'" + in.required_uniforms[i] +
-                                            "' is not declared in [interface.uniforms], so the grader never "
-                                            "sets it");
-  }
+// [interface] required_uniforms: declared names a submission must use.
+void read_required_uniforms(const Reader& r, const toml::table& t, Interface& in) {
+  const toml::node* u = t.get("required_uniforms");
+  if (u == nullptr) return;
+  in.required_uniforms = r.strings(*u, "interface.required_uniforms");
+  // A misspelt name would be reported as unused in every submission, the reference too.
+  for (std::size_t i = 0; i < in.required_uniforms.size(); ++i)
+    if (in.find_name(in.required_uniforms[i]) == nullptr)
+      r.error(*u->as_array()->get(i), "'" + in.required_uniforms[i] +
+                                          "' is not declared in [interface.uniforms], so the grader never "
+                                          "sets it");
+}
 
-  // Uniforms no role covers, set to one value in every setup: a bool (true), an int (3), a
-  // float (0.5) or a vec3 ([1.0, 0.5, 0.0]).
-  if (auto* f = t.get("fixed")) {
-    const toml::table& fixed = r.table(*f, "[interface.fixed]");
-    for (const auto& [key, value] : fixed) {
-      const std::string name(key.str());
-      const std::string what = "interface.fixed." + name;
-      FixedUniform u;
-      u.name = name;
-      u.where = r.where(value);
-      if (in.find_name(name) != nullptr)
-        r.error(value, "'" + name + "' is in [interface.uniforms] already: the grader sets it by its role");
-      if (value.is_boolean())
-        u.value = *value.value<bool>();
-      else if (value.is_integer())
-        u.value = r.integer_in(value, what, -1000000, 1000000);
-      else if (value.is_floating_point())
-        u.value = static_cast<float>(r.number_in(value, what, -kMaxCoordinate, kMaxCoordinate));
-      else if (value.is_array())
-        u.value = r.vec3(value, what);
-      else
-        r.error(value, what + " must be true or false, a number, or a list of three numbers");
-      in.fixed.push_back(std::move(u));
-    }
+// [interface.fixed]: uniforms no role covers, set to one value in every setup: a bool (true), an
+// int (3), a float (0.5) or a vec3 ([1.0, 0.5, 0.0]).
+void read_fixed(const Reader& r, const toml::table& t, Interface& in) {
+  const toml::node* f = t.get("fixed");
+  if (f == nullptr) return;
+  const toml::table& fixed = r.table(*f, "[interface.fixed]");
+  for (const auto& [key, value] : fixed) {
+    const std::string name(key.str());
+    const std::string what = "interface.fixed." + name;
+    FixedUniform u;
+    u.name = name;
+    u.where = r.where(value);
+    if (in.find_name(name) != nullptr)
+      r.error(value, "'" + name + "' is in [interface.uniforms] already: the grader sets it by its role");
+    if (value.is_boolean())
+      u.value = *value.value<bool>();
+    else if (value.is_integer())
+      u.value = r.integer_in(value, what, -1000000, 1000000);
+    else if (value.is_floating_point())
+      u.value = static_cast<float>(r.number_in(value, what, -kMaxCoordinate, kMaxCoordinate));
+    else if (value.is_array())
+      u.value = r.vec3(value, what);
+    else
+      r.error(value, what + " must be true or false, a number, or a list of three numbers");
+    in.fixed.push_back(std::move(u));
   }
+}
+
+// [interface]: the space the shaders light in, the GLSL name of every value the grader sets
+// ([interface.uniforms]), the attributes, the colour output and the uniforms a submission must
+// use; the roles the reference holds in its shader, and the values no role covers.
+Interface read_interface(const Reader& r, const toml::node& node) {
+  Interface in;
+  in.where = r.where(node);
+  const toml::table& t = r.table(node, "[interface]");
+  r.only_keys(
+      t, "[interface]",
+      {"space", "output", "required_uniforms", "uniforms", "attributes", "fixed", "constants", "free"});
+  if (auto* n = t.get("space"))
+    in.space = r.choice<Space>(*n, "interface.space", "space", "(choose view or world)",
+                               {{"view", Space::view}, {"world", Space::world}});
+  if (auto* n = t.get("output")) in.output = r.string(*n, "interface.output");
+  read_uniforms(r, t, in);
+  read_attributes(r, t, in);
+  read_constant_roles(r, t, in);
+  read_required_uniforms(r, t, in);
+  read_fixed(r, t, in);
   return in;
 }
 
@@ -551,35 +579,19 @@ Model read_model(const Reader& r, const toml::node& node) {
   const toml::table& t = r.table(node, "[model]");
   r.only_keys(t, "[model]",
               {"lighting", "highlight", "highlight_gated", "shading", "attenuation", "ambient_attenuated"});
-  const std::string lighting = r.string(*required(r, t, "lighting", "[model]"), "model.lighting");
-  if (lighting == "headlight")
-    model.headlight = true;
-  else if (lighting != "phong")
-    r.error(*t.get("lighting"),
-            "unknown lighting '" + lighting +
-                "' (choose phong: the judged terms of the Phong model summed; or headlight: "
-                "kd / 4 to kd by |n.v|)");
-  if (auto* n = t.get("highlight")) {
-    const std::string highlight = r.string(*n, "model.highlight");
-    if (highlight == "phong")
-      model.highlight = Highlight::phong;
-    else if (highlight == "blinn")
-      model.highlight = Highlight::blinn;
-    else
-      r.error(*n, "unknown highlight '" + highlight + "' (choose phong: pow(r.v, s); or blinn: pow(n.h, s))");
-  }
+  model.headlight = r.choice<bool>(*required(r, t, "lighting", "[model]"), "model.lighting", "lighting",
+                                   "(choose phong: the judged terms of the Phong model summed; or headlight: "
+                                   "kd / 4 to kd by |n.v|)",
+                                   {{"phong", false}, {"headlight", true}});
+  if (auto* n = t.get("highlight"))
+    model.highlight = r.choice<Highlight>(*n, "model.highlight", "highlight",
+                                          "(choose phong: pow(r.v, s); or blinn: pow(n.h, s))",
+                                          {{"phong", Highlight::phong}, {"blinn", Highlight::blinn}});
   if (auto* n = t.get("highlight_gated")) model.highlight_gated = r.boolean(*n, "model.highlight_gated");
-  if (auto* n = t.get("shading")) {
-    const std::string shading = r.string(*n, "model.shading");
-    if (shading == "fragment")
-      model.shading = Shading::fragment;
-    else if (shading == "vertex")
-      model.shading = Shading::vertex;
-    else if (shading == "face")
-      model.shading = Shading::face;
-    else
-      r.error(*n, "unknown shading '" + shading + "' (choose fragment, vertex or face)");
-  }
+  if (auto* n = t.get("shading"))
+    model.shading = r.choice<Shading>(
+        *n, "model.shading", "shading", "(choose fragment, vertex or face)",
+        {{"fragment", Shading::fragment}, {"vertex", Shading::vertex}, {"face", Shading::face}});
   if (auto* n = t.get("attenuation")) model.attenuation = r.boolean(*n, "model.attenuation");
   if (auto* n = t.get("ambient_attenuated"))
     model.ambient_attenuated = r.boolean(*n, "model.ambient_attenuated");
@@ -590,7 +602,8 @@ Model read_model(const Reader& r, const toml::node& node) {
 // or several when the light can be moved for a light-independent one and the eye for the
 // highlight (docs/judging.md section 13).
 void check_switches(const Reader& r, const toml::node& uniforms_node, const Task& task) {
-  if (const std::string problem = unswitched_problem(task); !problem.empty()) r.error(uniforms_node, problem);
+  if (const Result<void> told_apart = check_unswitched(task); !told_apart)
+    r.error(uniforms_node, told_apart.error().message);
 }
 
 // A role the reference holds in its shader has one value, so every scene (for a material's
@@ -668,50 +681,37 @@ void check_needed_roles(const Reader& r, const toml::node& uniforms_node, const 
   check_constants(task);
 }
 
-struct OwnSizeCap {
-  int cap = 0;
-  std::vector<std::size_t> scenes;  // the scenes drawn larger than `cap`, largest first
-};
-std::optional<OwnSizeCap> own_size_cap(const Task& task, std::size_t memory_bytes);
+// [files]: one name, or a list of the names a submission's file may have (the first is the
+// reference's), for each stage.
+std::vector<std::string> read_file_names(const Reader& r, const toml::table& files, const char* key) {
+  const toml::node& node = *required(r, files, key, "[files]");
+  const std::string what = std::string("files.") + key;
+  std::vector<std::string> names =
+      node.is_array() ? r.strings(node, what) : std::vector{r.string(node, what)};
+  if (names.empty()) r.error(node, what + " must name at least one file");
+  for (const std::string& file : names) {
+    if (file.empty() || file.find('/') != std::string::npos || file.find('\\') != std::string::npos ||
+        file == "." || file == "..")
+      r.error(node, "shader file names are plain names inside the submission folder: '" + file + "'");
+    if (std::count(names.begin(), names.end(), file) > 1) r.error(node, "'" + file + "' is named twice");
+  }
+  return names;
+}
 
-Task read_task(const Reader& r, const toml::table& root) {
-  const fs::path base_dir = fs::path(r.path()).parent_path();
-  Task task;
-  task.spec_path = r.path();
-  task.folder = base_dir.string();
-  r.only_keys(root, "the task file",
-              {"name", "title", "max_score", "resolution", "files", "reference", "interface", "model",
-               "terms", "tolerance", "lights", "scenes"});
-  task.name = r.string(*required(r, root, "name", "the task file"), "name");
-  if (auto* n = root.get("title")) task.title = r.string(*n, "title");
-  if (auto* n = root.get("max_score")) task.max_score = r.number_in(*n, "max_score", 0.0, 1e6);
-  if (auto* n = root.get("resolution")) task.resolution = r.integer_in(*n, "resolution", 16, 2048);
-
+void read_files(const Reader& r, const toml::table& root, Task& task) {
   const toml::table& files = r.table(*required(r, root, "files", "the task file"), "[files]");
   r.only_keys(files, "[files]", {"vertex", "fragment"});
-  // One name, or a list of the names a submission's file may have (the first is the
-  // reference's).
-  auto file_names = [&](const char* key) {
-    const toml::node& node = *required(r, files, key, "[files]");
-    const std::string what = std::string("files.") + key;
-    std::vector<std::string> names = node.is_array() ? r.strings(node, what) : std::vector{r.string(node, what)};
-    if (names.empty()) r.error(node, what + " must name at least one file");
-    for (const std::string& file : names) {
-      if (file.empty() || file.find('/') != std::string::npos || file.find('\\') != std::string::npos ||
-          file == "." || file == "..")
-        r.error(node, "shader file names are plain names inside the submission folder: '" + file + "'");
-      if (std::count(names.begin(), names.end(), file) > 1) r.error(node, "'" + file + "' is named twice");
-    }
-    return names;
-  };
-  task.vertex_names = file_names("vertex");
-  task.fragment_names = file_names("fragment");
+  task.vertex_names = read_file_names(r, files, "vertex");
+  task.fragment_names = read_file_names(r, files, "fragment");
   task.vertex_file = task.vertex_names.front();
   task.fragment_file = task.fragment_names.front();
   for (const std::string& name : task.vertex_names)
     if (std::find(task.fragment_names.begin(), task.fragment_names.end(), name) != task.fragment_names.end())
       r.error(files, "the vertex and fragment files must have different names ('" + name + "' is both)");
+}
 
+// [reference]: the folder of the reference solution, which must be there.
+void read_reference(const Reader& r, const toml::table& root, const fs::path& base_dir, Task& task) {
   const toml::table& reference = r.table(*required(r, root, "reference", "the task file"), "[reference]");
   r.only_keys(reference, "[reference]", {"folder"});
   const toml::node& folder = *required(r, reference, "folder", "[reference]");
@@ -727,18 +727,11 @@ Task read_task(const Reader& r, const toml::table& root) {
     r.error(folder, "the reference folder '" + task.reference_dir + "' " + kind);
   }
   task.reference_where = r.where(folder);
+}
 
-  const toml::node& interface_node = *required(r, root, "interface", "the task file");
-  task.interface = read_interface(r, interface_node);
-  task.model = read_model(r, *required(r, root, "model", "the task file"));
-
-  if (auto* n = root.get("tolerance")) {
-    const toml::table& t = r.table(*n, "[tolerance]");
-    r.only_keys(t, "[tolerance]",
-                {"absolute", "edge_radius", "max_fail_fraction", "sensitivity_degrees", "sensitivity"});
-    task.tolerance = read_tolerance(r, t, task.tolerance, "tolerance");
-  }
-
+// [terms]: the judged terms, each with its weight and tolerance (the task's [tolerance] as its
+// defaults), geometry first.
+void read_terms(const Reader& r, const toml::table& root, Task& task) {
   const toml::table& terms = r.table(*required(r, root, "terms", "the task file"), "[terms]");
   for (const auto& [key, value] : terms) {
     const std::string name(key.str());
@@ -761,6 +754,108 @@ Task read_task(const Reader& r, const toml::table& root) {
   const auto rank = [](Term term) { return term == Term::geometry ? -1 : static_cast<int>(term); };
   std::sort(task.terms.begin(), task.terms.end(),
             [&](const JudgedTerm& a, const JudgedTerm& b) { return rank(a.term) < rank(b.term); });
+}
+
+// One [[scenes]] table; `task` holds the light setups it may name, `names` the scenes' names
+// so far (its own is added).
+Scene read_scene(const Reader& r, const toml::node& node, const fs::path& base_dir, const Task& task,
+                 std::set<std::string>& names) {
+  const toml::table& t = r.table(node, "a scene");
+  r.only_keys(t, "a scene",
+              {"name", "mesh", "model", "camera", "material", "lights", "description", "hard", "resolution"});
+  Scene scene;
+  scene.where = r.where(node);
+  scene.name = r.string(*required(r, t, "name", "a scene"), "scene name");
+  if (!names.insert(scene.name).second)
+    r.error(*t.get("name"), "a second scene is named '" + scene.name + "'");
+  scene.mesh = read_mesh(r, *required(r, t, "mesh", "scene '" + scene.name + "'"), base_dir);
+  if (auto* n = t.get("model")) scene.model = read_transform(r, *n);
+  if (auto* n = t.get("camera")) scene.camera = read_camera(r, *n);
+  if (auto* n = t.get("material")) scene.material = read_material(r, *n);
+  if (auto* n = t.get("description"))
+    scene.description = r.string(*n, "scene '" + scene.name + "'.description");
+  if (auto* n = t.get("hard")) scene.hard = r.boolean(*n, "scene '" + scene.name + "'.hard");
+  if (auto* n = t.get("resolution"))
+    scene.resolution = r.integer_in(*n, "scene '" + scene.name + "'.resolution", 16, 2048);
+  const toml::node& light_names = *required(r, t, "lights", "scene '" + scene.name + "'");
+  scene.lights = r.strings(light_names, "scene lights");
+  if (scene.lights.empty()) r.error(light_names, "a scene needs at least one light setup");
+  for (const std::string& light_name : scene.lights)
+    if (task.light(light_name) == nullptr)
+      r.error(light_names, "scene '" + scene.name + "' names the light '" + light_name +
+                               "', which [lights] does not define");
+  return scene;
+}
+
+// [[scenes]]: at least one, each named once. The node, for problems that concern them all.
+const toml::node& read_scenes(const Reader& r, const toml::table& root, const fs::path& base_dir,
+                              Task& task) {
+  const toml::node& scenes_node = *required(r, root, "scenes", "the task file");
+  const toml::array* scenes = scenes_node.as_array();
+  if (scenes == nullptr || scenes->empty())
+    r.error(scenes_node, "scenes must be a list of [[scenes]] tables, at least one");
+  std::set<std::string> scene_names;
+  for (const toml::node& node : *scenes)
+    task.scenes.push_back(read_scene(r, node, base_dir, task, scene_names));
+  return scenes_node;
+}
+
+// The task must be gradable at its own resolution within the default memory limit: a problem at
+// [resolution] (or at the scenes when the task file gives none), or at the largest scene when the
+// scenes drawn at their own resolution are why.
+void check_memory_fits(const Reader& r, const toml::table& root, const toml::node& scenes_node,
+                       const Task& task) {
+  const Result<void> fits = check_memory(task, task.resolution, kDefaultMemoryBytes);
+  if (fits) return;
+  const std::string& problem = fits.error().message;
+  // A scene of its own size keeps it whatever the task's resolution: the advice is about those
+  // scenes, at the largest one's line, with the size each may have.
+  if (std::optional<OwnSizeCap> own = own_size_cap(task, kDefaultMemoryBytes); own && !own->scenes.empty()) {
+    const Scene& first = task.scenes[own->scenes.front()];
+    std::string names;
+    for (std::size_t i = 0; i < own->scenes.size() && i < 6; ++i)
+      names += (i ? ", '" : "'") + task.scenes[own->scenes[i]].name + "'";
+    if (own->scenes.size() > 6) names += " and " + std::to_string(own->scenes.size() - 6) + " more";
+    const std::string cap = std::to_string(own->cap);
+    throw SpecError{{first.where, std::string(own->scenes.size() == 1 ? "scene " : "scenes ") + names +
+                                      (own->scenes.size() == 1 ? " is" : " are") +
+                                      " drawn at their own resolution (up to " +
+                                      std::to_string(first.resolution) + " px), and " +
+                                      problem.substr(0, problem.find(':')) + ": give " +
+                                      (own->scenes.size() == 1 ? "it" : "each") + " at most " + cap + " px"}};
+  }
+  r.error(root.get("resolution") ? *root.get("resolution") : scenes_node, problem);
+}
+
+// The task file, table by table in the order a task file gives them; then the checks that
+// concern several tables at once.
+Task read_task(const Reader& r, const toml::table& root) {
+  const fs::path base_dir = fs::path(r.path()).parent_path();
+  Task task;
+  task.spec_path = r.path();
+  task.folder = base_dir.string();
+  r.only_keys(root, "the task file",
+              {"name", "title", "max_score", "resolution", "files", "reference", "interface", "model",
+               "terms", "tolerance", "lights", "scenes"});
+  task.name = r.string(*required(r, root, "name", "the task file"), "name");
+  if (auto* n = root.get("title")) task.title = r.string(*n, "title");
+  if (auto* n = root.get("max_score")) task.max_score = r.number_in(*n, "max_score", 0.0, 1e6);
+  if (auto* n = root.get("resolution")) task.resolution = r.integer_in(*n, "resolution", 16, 2048);
+
+  read_files(r, root, task);
+  read_reference(r, root, base_dir, task);
+
+  const toml::node& interface_node = *required(r, root, "interface", "the task file");
+  task.interface = read_interface(r, interface_node);
+  task.model = read_model(r, *required(r, root, "model", "the task file"));
+
+  if (auto* n = root.get("tolerance")) {
+    const toml::table& t = r.table(*n, "[tolerance]");
+    r.only_keys(t, "[tolerance]",
+                {"absolute", "edge_radius", "max_fail_fraction", "sensitivity_degrees", "sensitivity"});
+    task.tolerance = read_tolerance(r, t, task.tolerance, "tolerance");
+  }
+  read_terms(r, root, task);
 
   const toml::table& lights = r.table(*required(r, root, "lights", "the task file"), "[lights]");
   for (const auto& [key, value] : lights)
@@ -768,58 +863,9 @@ Task read_task(const Reader& r, const toml::table& root) {
         read_light_setup(r, std::string(key.str()), value, task.interface.shared_light_colour()));
   if (task.lights.empty()) r.error(lights, "[lights] must define at least one light setup");
 
-  const toml::node& scenes_node = *required(r, root, "scenes", "the task file");
-  const toml::array* scenes = scenes_node.as_array();
-  if (scenes == nullptr || scenes->empty())
-    r.error(scenes_node, "scenes must be a list of [[scenes]] tables, at least one");
-  std::set<std::string> scene_names;
-  for (const toml::node& node : *scenes) {
-    const toml::table& t = r.table(node, "a scene");
-    r.only_keys(
-        t, "a scene",
-        {"name", "mesh", "model", "camera", "material", "lights", "description", "hard", "resolution"});
-    Scene scene;
-    scene.where = r.where(node);
-    scene.name = r.string(*required(r, t, "name", "a scene"), "scene name");
-    if (!scene_names.insert(scene.name).second)
-      r.error(*t.get("name"), "a second scene is named '" + scene.name + "'");
-    scene.mesh = read_mesh(r, *required(r, t, "mesh", "scene '" + scene.name + "'"), base_dir);
-    if (auto* n = t.get("model")) scene.model = read_transform(r, *n);
-    if (auto* n = t.get("camera")) scene.camera = read_camera(r, *n);
-    if (auto* n = t.get("material")) scene.material = read_material(r, *n);
-    if (auto* n = t.get("description"))
-      scene.description = r.string(*n, "scene '" + scene.name + "'.description");
-    if (auto* n = t.get("hard")) scene.hard = r.boolean(*n, "scene '" + scene.name + "'.hard");
-    if (auto* n = t.get("resolution"))
-      scene.resolution = r.integer_in(*n, "scene '" + scene.name + "'.resolution", 16, 2048);
-    const toml::node& light_names = *required(r, t, "lights", "scene '" + scene.name + "'");
-    scene.lights = r.strings(light_names, "scene lights");
-    if (scene.lights.empty()) r.error(light_names, "a scene needs at least one light setup");
-    for (const std::string& light_name : scene.lights)
-      if (task.light(light_name) == nullptr)
-        r.error(light_names, "scene '" + scene.name + "' names the light '" + light_name +
-                                 "', which [lights] does not define");
-    task.scenes.push_back(std::move(scene));
-  }
+  const toml::node& scenes_node = read_scenes(r, root, base_dir, task);
   check_needed_roles(r, *interface_node.as_table()->get("uniforms"), task);
-  if (std::string problem = memory_problem(task, task.resolution, kDefaultMemoryBytes); !problem.empty()) {
-    // A scene of its own size keeps it whatever the task's resolution: the advice is about those
-    // scenes, at the largest one's line, with the size each may have.
-    if (std::optional<OwnSizeCap> own = own_size_cap(task, kDefaultMemoryBytes); own && !own->scenes.empty()) {
-      const Scene& first = task.scenes[own->scenes.front()];
-      std::string names;
-      for (std::size_t i = 0; i < own->scenes.size() && i < 6; ++i)
-        names += (i ? ", '" : "'") + task.scenes[own->scenes[i]].name + "'";
-      if (own->scenes.size() > 6) names += " and " + std::to_string(own->scenes.size() - 6) + " more";
-      const std::string cap = std::to_string(own->cap);
-      throw SpecError{{first.where, std::string(own->scenes.size() == 1 ? "scene " : "scenes ") + names +
-                                        (own->scenes.size() == 1 ? " is" : " are") + " drawn at their own resolution (up to " +
-                                        std::to_string(first.resolution) + " px), and " +
-                                        problem.substr(0, problem.find(':')) + ": give " +
-                                        (own->scenes.size() == 1 ? "it" : "each") + " at most " + cap + " px"}};
-    }
-    r.error(root.get("resolution") ? *root.get("resolution") : scenes_node, problem);
-  }
+  check_memory_fits(r, root, scenes_node, task);
   return task;
 }
 
@@ -892,193 +938,6 @@ Result<std::vector<Mistake>> load_mistakes(const Task& task) {
 }
 
 }  // namespace
-
-std::vector<NeededRole> needed_roles(const Task& task) {
-  const Interface& in = task.interface;
-  std::vector<NeededRole> out;
-  auto need = [&](Role role, std::string why, int light = 0) {
-    for (const NeededRole& n : out)
-      if (n.role == role && n.light == light) return;
-    out.push_back({role, light, std::move(why)});
-  };
-  need(Role::projection, "every position is projected");
-  if (in.find(Role::model_view)) {
-    need(Role::model_view, "the object is placed with it");
-  } else {
-    need(Role::model, "the object is placed with it");
-    need(Role::view, "the object is placed with it");
-  }
-  const bool specular = task.judged(Term::specular) != nullptr;
-  if (in.space == Space::world) {
-    need(Role::model, "this task lights in world space");
-    if (specular || task.model.headlight)
-      need(Role::camera_position, "in world space the view vector starts at the camera");
-  }
-  if (task.model.headlight) {
-    need(Role::kd, "the headlight shades with kd");
-    return out;
-  }
-  for (Term term : kLightingTerms) {
-    if (!task.judged(term)) continue;
-    const std::string why = std::string("the task judges the ") + term_name(term) + " term";
-    for (const RoleInfo& info : roles())
-      if (info.term == term && !info.per_light) need(info.role, why);
-  }
-  for (const LightSetup& setup : task.lights)
-    for (std::size_t i = 0; i < setup.lights.size(); ++i) {
-      const Light& light = setup.lights[i];
-      const int slot = static_cast<int>(i);
-      const std::string why =
-          std::string("light '") + setup.name + "' has a " + light_kind_name(light.kind) + " light";
-      for (Term term : {Term::ambient, Term::diffuse, Term::specular}) {
-        if (!task.judged(term)) continue;
-        const std::string judged = std::string("the task judges the ") + term_name(term) + " term";
-        if (in.shared_light_colour()) {
-          need(Role::light_colour, judged, slot);
-          continue;
-        }
-        for (const RoleInfo& info : roles())
-          if (info.term == term && info.per_light) need(info.role, judged, slot);
-      }
-      // Where the light is matters to the terms that depend on it.
-      const bool placed = task.judged(Term::diffuse) || task.judged(Term::specular) ||
-                          (task.judged(Term::ambient) && task.model.ambient_attenuated);
-      if (!placed) continue;
-      if (light.kind == LightKind::directional) need(Role::light_direction, why, slot);
-      if (light.kind == LightKind::point || light.kind == LightKind::spot) need(Role::light_position, why, slot);
-      if (light.kind == LightKind::spot) {
-        need(Role::spot_direction, why, slot);
-        need(Role::spot_exponent, why, slot);
-        need(in.find(Role::spot_cutoff_degrees, slot) ? Role::spot_cutoff_degrees : Role::spot_cos_cutoff,
-             why, slot);
-      }
-      if (task.model.attenuation && (light.kind == LightKind::point || light.kind == LightKind::spot))
-        for (Role role : {Role::attenuation_constant, Role::attenuation_linear, Role::attenuation_quadratic})
-          need(role, "[model] has attenuation = true", slot);
-    }
-  return out;
-}
-
-std::string setup_label(const SetupName& name) { return name.empty() ? "" : name.scene + "/" + name.light; }
-
-std::string describe_setup(const Task& task, const SetupName& name) {
-  std::string scene, light;
-  for (const Scene& s : task.scenes)
-    if (s.name == name.scene) scene = s.description;
-  if (const LightSetup* l = task.light(name.light)) light = l->description;
-  if (light.empty()) return scene;
-  return scene.empty() ? "light: " + light : scene + "; light: " + light;
-}
-
-const char* term_name(Term term) {
-  switch (term) {
-    case Term::ambient:
-      return "ambient";
-    case Term::diffuse:
-      return "diffuse";
-    case Term::specular:
-      return "specular";
-    case Term::emission:
-      return "emission";
-    case Term::geometry:
-      return "geometry";
-  }
-  return "?";
-}
-
-std::optional<Term> parse_term(const std::string& name) {
-  for (Term term : {Term::ambient, Term::diffuse, Term::specular, Term::emission, Term::geometry})
-    if (name == term_name(term)) return term;
-  return std::nullopt;
-}
-
-const char* light_kind_name(LightKind kind) {
-  switch (kind) {
-    case LightKind::directional:
-      return "directional";
-    case LightKind::point:
-      return "point";
-    case LightKind::spot:
-      return "spot";
-    case LightKind::headlight:
-      return "headlight";
-  }
-  return "?";
-}
-
-const JudgedTerm* Task::judged(Term term) const {
-  for (const JudgedTerm& judged_term : terms)
-    if (judged_term.term == term) return &judged_term;
-  return nullptr;
-}
-
-const LightSetup* Task::light(const std::string& light_name) const {
-  for (const LightSetup& entry : lights)
-    if (entry.name == light_name) return &entry;
-  return nullptr;
-}
-
-int scene_resolution(const Task& task, const Scene& scene, int resolution) {
-  if (scene.resolution <= 0 || task.resolution <= 0) return resolution;
-  const double scaled = static_cast<double>(scene.resolution) * resolution / task.resolution;
-  return std::max(16, static_cast<int>(std::lround(scaled)));
-}
-
-namespace {
-
-// The memory grading needs at `resolution`: every setup's renders at its scene's size.
-std::size_t grading_bytes(const Task& task, int resolution) {
-  std::size_t pixels = 0;
-  for (const Scene& scene : task.scenes) {
-    const auto side = static_cast<std::size_t>(scene_resolution(task, scene, resolution));
-    pixels += scene.lights.size() * side * side;
-  }
-  return kBaseGradingBytes + pixels * kBytesPerPixelAndSetup;
-}
-
-// When grading does not fit within `memory_bytes` and the scenes with a resolution of their own
-// are why: the largest size (a multiple of 16) every one of them may have for it to fit, and the
-// scenes above it, largest first; nothing when no such cap helps.
-std::optional<OwnSizeCap> own_size_cap(const Task& task, std::size_t memory_bytes) {
-  int largest = 0;
-  for (const Scene& scene : task.scenes) largest = std::max(largest, scene.resolution);
-  if (largest <= 0) return std::nullopt;
-  Task capped = task;
-  int cap = largest / 16 * 16;
-  for (; cap >= 16; cap -= 16) {
-    for (std::size_t s = 0; s < task.scenes.size(); ++s)
-      capped.scenes[s].resolution = task.scenes[s].resolution > 0 ? std::min(task.scenes[s].resolution, cap) : 0;
-    if (grading_bytes(capped, task.resolution) <= memory_bytes) break;
-  }
-  if (cap < 16) return std::nullopt;
-  OwnSizeCap out{cap, {}};
-  for (std::size_t s = 0; s < task.scenes.size(); ++s)
-    if (task.scenes[s].resolution > cap) out.scenes.push_back(s);
-  std::stable_sort(out.scenes.begin(), out.scenes.end(), [&](std::size_t a, std::size_t b) {
-    return task.scenes[a].resolution > task.scenes[b].resolution;
-  });
-  return out;
-}
-
-}  // namespace
-
-std::string memory_problem(const Task& task, int resolution, std::size_t memory_bytes) {
-  if (memory_bytes == 0) return "";
-  std::size_t setups = 0;
-  for (const Scene& scene : task.scenes) setups += scene.lights.size();
-  if (setups == 0 || resolution <= 0) return "";
-  const std::size_t needed = grading_bytes(task, resolution);
-  if (needed <= memory_bytes) return "";
-  // The largest resolution (a multiple of 16) whose renders fit.
-  int fits = resolution / 16 * 16;
-  while (fits >= 16 && grading_bytes(task, fits) > memory_bytes) fits -= 16;
-  return "grading " + std::to_string(setups) + " scene x light setups at " + std::to_string(resolution) +
-         " px needs about " + std::to_string(needed >> 20) + " MB of memory, more than the " +
-         std::to_string(memory_bytes >> 20) + " MB a grading process may use" +
-         (fits >= 16 ? ": " + std::to_string(fits) + " px is the most that fits (or use fewer setups)"
-                     : ": the GL driver and the grader alone need about " +
-                           std::to_string(kBaseGradingBytes >> 20) + " MB");
-}
 
 // A problem at its line when `text` holds TOML nested deeper than the TOML reader can follow
 // (a dotted key of thousands of parts overflows its stack); nothing when it is readable.

@@ -133,7 +133,7 @@ TEST_P(BasePassTask, TheWaysOfTellingTermsApartGiveTheVerdictsOfIsolation) {
   spec::Task held = *task;
   for (spec::Term term : {spec::Term::ambient, spec::Term::diffuse, spec::Term::specular})
     if (task->judged(term)) held.judge_as_unswitched.push_back(term);
-  ASSERT_EQ(spec::unswitched_problem(held), "");
+  ASSERT_TRUE(spec::check_unswitched(held).has_value()) << spec::check_unswitched(held).error().message;
   const std::map<std::string, std::size_t> most = {{"blinn", 1}, {"diffuse", 1}, {"emission", 3}, {"flat", 1},
                                                    {"gouraud", 0}, {"phong", 1}, {"point", 1}, {"spot", 1}};
   const Graded split_graded = grade(name, held, all);
