@@ -84,115 +84,105 @@ std::vector<std::string> oracle_hints(const spec::Task& task, const std::vector<
 
 }  // namespace
 
-Result<TaskVerification> verify_task(const spec::Task& whole_task, const std::vector<Sample>& samples,
-                                     const CheckOptions& options, const VerifyCallbacks& callbacks,
-                                     const std::vector<std::string>& only) {
-  const bool scoped = !only.empty();
-  const Result<spec::Task> scoped_task = scoped ? spec::only_scenes(whole_task, only) : whole_task;
-  if (!scoped_task) return std::unexpected(scoped_task.error());
-  const spec::Task& task = *scoped_task;
-  auto session = Session::open(task, options);
-  if (!session) return std::unexpected(session.error());
-  TaskVerification result;
-  result.task = task.name;
-  result.renderer = (*session)->renderer();
+namespace {
 
-  std::vector<Sample> work;
-  work.push_back(
-      {task.name, "(reference)", task.reference_dir, "the reference solution", Verdict::pass, {}, {}});
-  for (const Sample& sample : samples)
-    if (sample.task == task.name) work.push_back(sample);
-  // Counts a failing report's library mistakes, each once, against the codes its label gives.
-  auto count_diagnosis = [&](const Report& report, const std::optional<std::set<std::string>>& labelled) {
-    if (report.verdict != Verdict::fail) return;
-    DiagnosisFigures& d = result.diagnosis;
-    ++d.failing;
-    std::set<std::string> names;
-    for (const Finding& f : report.findings)
-      if (const MistakeCode* m = explaining_mistake(f)) names.insert(m->code);
-    if (!names.empty()) ++d.named;
-    for (const std::string& name : names) {
-      ++d.names;
-      if (!labelled)
-        ++d.unlabelled;
-      else if (labelled->contains(name))
-        ++d.right;
+// One task's verification, phase by phase, each phase adding its rows to `result` and telling
+// the callbacks as they come.
+class Verifier {
+ public:
+  Verifier(const spec::Task& task, Session& session, const VerifyCallbacks& callbacks, bool scoped)
+      : task_(task), session_(session), callbacks_(callbacks), scoped_(scoped) {
+    result_.task = task.name;
+    result_.renderer = session.renderer();
+  }
+
+  // The reference and every sample of the task, each against its label.
+  void samples(const std::vector<Sample>& samples) {
+    std::vector<Sample> work;
+    work.push_back(
+        {task_.name, "(reference)", task_.reference_dir, "the reference solution", Verdict::pass, {}, {}});
+    for (const Sample& sample : samples)
+      if (sample.task == task_.name) work.push_back(sample);
+    for (const Sample& sample : work) {
+      const Report report = session_.check(Submission{sample.folder, "", ""});
+      count_diagnosis(report, sample.codes);
+      VerifyRow row{sample, compare_with_expectation(sample, report), report.seconds, 0, 0};
+      if (scoped_) row.outcome.matches = matches_in_scope(sample, row.outcome);
+      for (const TermReport& term : report.terms) {
+        row.worst_excess = std::max(row.worst_excess, term.worst_excess);
+        row.worst_fail_fraction = std::max(row.worst_fail_fraction, term.fail_fraction);
+      }
+      if (result_.setups.empty())
+        for (const SceneReport& scene : report.scenes) result_.setups.push_back(scene.name);
+      if (callbacks_.on_row) callbacks_.on_row(row);
+      result_.rows.push_back(std::move(row));
     }
-  };
-  for (const Sample& sample : work) {
-    const Report report = (*session)->check(Submission{sample.folder, "", ""});
-    count_diagnosis(report, sample.codes);
-    VerifyRow row{sample, compare_with_expectation(sample, report), report.seconds, 0, 0};
-    if (scoped) row.outcome.matches = matches_in_scope(sample, row.outcome);
-    for (const TermReport& term : report.terms) {
-      row.worst_excess = std::max(row.worst_excess, term.worst_excess);
-      row.worst_fail_fraction = std::max(row.worst_fail_fraction, term.fail_fraction);
-    }
-    if (result.setups.empty())
-      for (const SceneReport& scene : report.scenes) result.setups.push_back(scene.name);
-    if (callbacks.on_row) callbacks.on_row(row);
-    result.rows.push_back(std::move(row));
   }
 
   // Mutation testing: each library mistake, graded as a submission.
-  for (const spec::Mistake& mistake : task.mistakes) {
-    const Report report = (*session)->check(Submission{mistake.folder, "", ""});
-    count_diagnosis(report, std::set<std::string>{mistake.code});
-    MistakeRow row;
-    row.mistake = mistake;
-    row.scoped = scoped;
-    row.got_verdict = report.verdict;
-    for (const TermReport& term : report.terms)
-      if (term.status == TermStatus::wrong) row.got_wrong.insert(term.term);
-    const std::set<spec::Term> expected(mistake.terms.begin(), mistake.terms.end());
-    row.detected = report.verdict == Verdict::fail && row.got_wrong == expected;
-    // Named as the report names it: a term's own finding may carry the same code.
-    row.named = std::any_of(report.findings.begin(), report.findings.end(),
-                            [&](const Finding& f) { return report::code_name(f.code) == mistake.code; });
-    for (const SceneReport& scene : report.scenes) {
-      const bool shows = std::any_of(scene.wrong.begin(), scene.wrong.end(),
-                                     [&](spec::Term term) { return expected.contains(term); });
-      if (shows) row.detected_by.push_back(scene.name);
+  void mistakes() {
+    for (const spec::Mistake& mistake : task_.mistakes) {
+      const Report report = session_.check(Submission{mistake.folder, "", ""});
+      count_diagnosis(report, std::set<std::string>{mistake.code});
+      MistakeRow row;
+      row.mistake = mistake;
+      row.scoped = scoped_;
+      row.got_verdict = report.verdict;
+      for (const TermReport& term : report.terms)
+        if (term.status == TermStatus::wrong) row.got_wrong.insert(term.term);
+      const std::set<spec::Term> expected(mistake.terms.begin(), mistake.terms.end());
+      row.detected = report.verdict == Verdict::fail && row.got_wrong == expected;
+      // Named as the report names it: a term's own finding may carry the same code.
+      row.named = std::any_of(report.findings.begin(), report.findings.end(),
+                              [&](const Finding& f) { return report::code_name(f.code) == mistake.code; });
+      for (const SceneReport& scene : report.scenes) {
+        const bool shows = std::any_of(scene.wrong.begin(), scene.wrong.end(),
+                                       [&](spec::Term term) { return expected.contains(term); });
+        if (shows) row.detected_by.push_back(scene.name);
+      }
+      row.seconds = report.seconds;
+      row.weakest_fail_fraction = 1.0;
+      for (const TermReport& term : report.terms)
+        if (expected.contains(term.term))
+          row.weakest_fail_fraction = std::min(row.weakest_fail_fraction, term.fail_fraction);
+      if (callbacks_.on_mistake) callbacks_.on_mistake(row);
+      result_.mistakes.push_back(std::move(row));
     }
-    row.seconds = report.seconds;
-    row.weakest_fail_fraction = 1.0;
-    for (const TermReport& term : report.terms)
-      if (expected.contains(term.term))
-        row.weakest_fail_fraction = std::min(row.weakest_fail_fraction, term.fail_fraction);
-    if (callbacks.on_mistake) callbacks.on_mistake(row);
-    result.mistakes.push_back(std::move(row));
   }
 
   // Term-scaling mutants: how small an error in each term the scenes catch. On some scenes only
   // a scaled term may pass, but is never blamed on another term.
-  for (spec::Term term : plan::lighting_terms(task)) {
-    if (!plan::scalable(task, term)) continue;
-    for (float factor : kScalingFactors) {
-      const Report report = (*session)->check_scaled(Submission{task.reference_dir, "", ""}, {term, factor});
-      ScalingRow row{term, factor, false, {}};
-      for (const TermReport& t : report.terms) {
-        if (t.status != TermStatus::wrong) continue;
-        if (t.term == term)
-          row.caught = true;
-        else
-          row.others_wrong.insert(t.term);
+  void scaling() {
+    for (spec::Term term : plan::lighting_terms(task_)) {
+      if (!plan::scalable(task_, term)) continue;
+      for (float factor : kScalingFactors) {
+        const Report report = session_.check_scaled(Submission{task_.reference_dir, "", ""}, {term, factor});
+        ScalingRow row{term, factor, false, {}};
+        for (const TermReport& t : report.terms) {
+          if (t.status != TermStatus::wrong) continue;
+          if (t.term == term)
+            row.caught = true;
+          else
+            row.others_wrong.insert(t.term);
+        }
+        if (callbacks_.on_scaling) callbacks_.on_scaling(row);
+        result_.scaling.push_back(std::move(row));
       }
-      if (callbacks.on_scaling) callbacks.on_scaling(row);
-      result.scaling.push_back(std::move(row));
     }
   }
 
   // A scene is redundant when every mistake it detects (in any of its light setups) is detected
   // by another scene too. Scenes that can each be dropped alone may not all go together, so
   // the largest set that can go at once is found as well (greedily, scene order).
-  if (!result.mistakes.empty()) {
+  void redundant_scenes() {
+    if (result_.mistakes.empty()) return;
     std::vector<std::string> scene_names;
-    for (const spec::SetupName& setup : result.setups)
+    for (const spec::SetupName& setup : result_.setups)
       if (std::find(scene_names.begin(), scene_names.end(), setup.scene) == scene_names.end())
         scene_names.push_back(setup.scene);
     // Which scenes detect each mistake.
     std::vector<std::set<std::string>> detecting;
-    for (const MistakeRow& row : result.mistakes) {
+    for (const MistakeRow& row : result_.mistakes) {
       std::set<std::string> by;
       for (const spec::SetupName& setup : row.detected_by) by.insert(setup.scene);
       detecting.push_back(std::move(by));
@@ -205,78 +195,127 @@ Result<TaskVerification> verify_task(const spec::Task& whole_task, const std::ve
     };
     std::set<std::string> together;
     for (const std::string& scene : scene_names) {
-      if (still_detected({scene})) result.redundant.push_back(scene);
+      if (still_detected({scene})) result_.redundant.push_back(scene);
       std::set<std::string> more = together;
       more.insert(scene);
       if (still_detected(more)) together = std::move(more);
     }
     for (const std::string& scene : scene_names)
-      if (together.contains(scene)) result.droppable_together.push_back(scene);
+      if (together.contains(scene)) result_.droppable_together.push_back(scene);
   }
 
   // The reference means what the task declares: an independent CPU evaluation of its [model]
-  // agrees with it.
-  {
+  // agrees with it, in every setup and standard pass. A mesh that cannot be built is a problem.
+  Result<void> oracle() {
     std::map<std::size_t, scene::Mesh> meshes;
-    for (std::size_t s = 0; s < (*session)->setups().size(); ++s) {
-      const plan::Setup& setup = (*session)->setups()[s];
+    for (std::size_t s = 0; s < session_.setups().size(); ++s) {
+      const plan::Setup& setup = session_.setups()[s];
       auto mesh = meshes.find(setup.scene);
       if (mesh == meshes.end()) {
-        Result<scene::Mesh> built = scene::build_mesh(task.scenes[setup.scene].mesh);
+        Result<scene::Mesh> built = scene::build_mesh(task_.scenes[setup.scene].mesh);
         if (!built) return std::unexpected(built.error());
         mesh = meshes.emplace(setup.scene, std::move(*built)).first;
       }
-      for (const plan::Pass& pass : plan::standard_passes(task)) {
-        const Image& reference = (*session)->reference_render(s, pass);
-        // The oracle can switch any term: a pass judged from the held render (plan::base_pass,
-        // held_parts) is, for it, its own terms alone, so the reference's split is checked too.
-        scene::SceneState state = plan::pass_state(task, setup, pass);
-        if (plan::base_pass(task, pass) || !plan::held_parts(task, pass).empty())
-          state = plan::with_terms(task, state, pass.terms);
-        std::optional<Image> expected = oracle::render(task, mesh->second, state, setup.width, setup.height);
-        // The same tolerance the grader judges submissions with, sensitivity included.
-        const spec::JudgedTerm* judged =
-            pass.kind == plan::PassKind::isolated ? task.judged(pass.terms.front()) : nullptr;
-        const std::vector<float> tolerance = judge::tolerance_image(
-            *expected, judged ? judged->tolerance : task.tolerance, (*session)->sensitivity(s, pass));
-        const judge::ValueMode mode = pass.kind == plan::PassKind::isolated ? judge::ValueMode::contribution
-                                                                            : judge::ValueMode::display;
-        const judge::Comparison c =
-            judge::compare({&*expected, &reference, &tolerance, task.tolerance.edge_radius, mode});
-        const judge::CoverageComparison coverage = judge::compare_coverage(*expected, reference, 1);
-        OracleRow row{setup.name,
-                      pass.name,
-                      c.fail_fraction(),
-                      c.worst_excess,
-                      c.non_finite,
-                      coverage.mismatch_fraction(),
-                      false,
-                      ""};
-        row.ok = c.non_finite == 0 && row.fail_fraction <= task.tolerance.max_fail_fraction &&
-                 row.coverage_mismatch <= task.tolerance.max_fail_fraction;
-        if (row.coverage_mismatch > task.tolerance.max_fail_fraction) {
-          const spec::Scene& scene = task.scenes[setup.scene];
-          const std::string shape =
-              scene.mesh.shape == "obj" ? "the OBJ mesh " + scene.mesh.file : "its " + scene.mesh.shape;
-          char text[512];
-          std::snprintf(text, sizeof text,
-                        "the reference and the CPU oracle cover different pixels: %.0f%% of the %zu either "
-                        "covers, in scene '%s' (%s, drawn at %d px). An object that small or thin on screen is "
-                        "rasterized differently by each renderer: make it larger (the camera closer, a larger "
-                        "scale) or the scene's resolution higher; an object cut by the near plane or partly "
-                        "behind the camera shows the same",
-                        row.coverage_mismatch * 100, coverage.union_covered, scene.name.c_str(), shape.c_str(),
-                        setup.width);
-          row.coverage_advice = text;
-        }
-        if (callbacks.on_oracle) callbacks.on_oracle(row);
-        result.oracle.push_back(row);
+      for (const plan::Pass& pass : plan::standard_passes(task_)) {
+        const OracleRow row = oracle_row(s, pass, mesh->second);
+        if (callbacks_.on_oracle) callbacks_.on_oracle(row);
+        result_.oracle.push_back(row);
       }
     }
+    if (std::any_of(result_.oracle.begin(), result_.oracle.end(), [](const OracleRow& r) { return !r.ok; }))
+      result_.oracle_hints = oracle_hints(task_, result_.oracle);
+    return {};
   }
-  if (std::any_of(result.oracle.begin(), result.oracle.end(), [](const OracleRow& r) { return !r.ok; }))
-    result.oracle_hints = oracle_hints(task, result.oracle);
-  return result;
+
+  TaskVerification& result() { return result_; }
+
+ private:
+  // Counts a failing report's library mistakes, each once, against the codes its label gives.
+  void count_diagnosis(const Report& report, const std::optional<std::set<std::string>>& labelled) {
+    if (report.verdict != Verdict::fail) return;
+    DiagnosisFigures& d = result_.diagnosis;
+    ++d.failing;
+    std::set<std::string> names;
+    for (const Finding& f : report.findings)
+      if (const MistakeCode* m = explaining_mistake(f)) names.insert(m->code);
+    if (!names.empty()) ++d.named;
+    for (const std::string& name : names) {
+      ++d.names;
+      if (!labelled)
+        ++d.unlabelled;
+      else if (labelled->contains(name))
+        ++d.right;
+    }
+  }
+
+  // The reference's render of one pass of setup `s` against the oracle's, with the tolerance the
+  // grader judges submissions with (sensitivity included), and advice when they cover different
+  // pixels.
+  OracleRow oracle_row(std::size_t s, const plan::Pass& pass, const scene::Mesh& mesh) {
+    const plan::Setup& setup = session_.setups()[s];
+    const Image& reference = session_.reference_render(s, pass);
+    // The oracle can switch any term: a pass judged from the held render (plan::base_pass,
+    // held_parts) is, for it, its own terms alone, so the reference's split is checked too.
+    scene::SceneState state = plan::pass_state(task_, setup, pass);
+    if (plan::base_pass(task_, pass) || !plan::held_parts(task_, pass).empty())
+      state = plan::with_terms(task_, state, pass.terms);
+    std::optional<Image> expected = oracle::render(task_, mesh, state, setup.width, setup.height);
+    const spec::JudgedTerm* judged =
+        pass.kind == plan::PassKind::isolated ? task_.judged(pass.terms.front()) : nullptr;
+    const std::vector<float> tolerance = judge::tolerance_image(
+        *expected, judged ? judged->tolerance : task_.tolerance, session_.sensitivity(s, pass));
+    const judge::ValueMode mode =
+        pass.kind == plan::PassKind::isolated ? judge::ValueMode::contribution : judge::ValueMode::display;
+    const judge::Comparison c =
+        judge::compare({&*expected, &reference, &tolerance, task_.tolerance.edge_radius, mode});
+    const judge::CoverageComparison coverage = judge::compare_coverage(*expected, reference, 1);
+    OracleRow row{setup.name,   pass.name, c.fail_fraction(), c.worst_excess, c.non_finite,
+                  coverage.mismatch_fraction(), false, ""};
+    row.ok = c.non_finite == 0 && row.fail_fraction <= task_.tolerance.max_fail_fraction &&
+             row.coverage_mismatch <= task_.tolerance.max_fail_fraction;
+    if (row.coverage_mismatch > task_.tolerance.max_fail_fraction) {
+      const spec::Scene& scene = task_.scenes[setup.scene];
+      const std::string shape =
+          scene.mesh.shape == "obj" ? "the OBJ mesh " + scene.mesh.file : "its " + scene.mesh.shape;
+      char text[512];
+      std::snprintf(text, sizeof text,
+                    "the reference and the CPU oracle cover different pixels: %.0f%% of the %zu either "
+                    "covers, in scene '%s' (%s, drawn at %d px). An object that small or thin on screen is "
+                    "rasterized differently by each renderer: make it larger (the camera closer, a larger "
+                    "scale) or the scene's resolution higher; an object cut by the near plane or partly "
+                    "behind the camera shows the same",
+                    row.coverage_mismatch * 100, coverage.union_covered, scene.name.c_str(), shape.c_str(),
+                    setup.width);
+      row.coverage_advice = text;
+    }
+    return row;
+  }
+
+  const spec::Task& task_;
+  Session& session_;
+  const VerifyCallbacks& callbacks_;
+  const bool scoped_;
+  TaskVerification result_;
+};
+
+}  // namespace
+
+Result<TaskVerification> verify_task(const spec::Task& whole_task, const std::vector<Sample>& samples,
+                                     const CheckOptions& options, const VerifyCallbacks& callbacks,
+                                     const std::vector<std::string>& only) {
+  const bool scoped = !only.empty();
+  const Result<spec::Task> scoped_task = scoped ? spec::only_scenes(whole_task, only) : whole_task;
+  if (!scoped_task) return std::unexpected(scoped_task.error());
+  const spec::Task& task = *scoped_task;
+  auto session = Session::open(task, options);
+  if (!session) return std::unexpected(session.error());
+  Verifier verifier(task, **session, callbacks, scoped);
+  verifier.samples(samples);
+  verifier.mistakes();
+  verifier.scaling();
+  verifier.redundant_scenes();
+  if (auto checked = verifier.oracle(); !checked) return std::unexpected(checked.error());
+  return std::move(verifier.result());
 }
 
 }  // namespace grader::runner
