@@ -137,6 +137,108 @@ Result<std::map<std::size_t, StudentResult>> grade_mutants(const spec::Task& tas
 
 }  // namespace
 
+namespace {
+
+// The rounds of mutate_task over the mutants of one task, graded in `work`.
+class MutationRounds {
+ public:
+  MutationRounds(const spec::Task& task, const std::vector<frontend::Mutant>& mutants, const MutateOptions& options,
+                 fs::path work, const std::function<void(const MutantOutcome&)>& on_mutant, MutationRun& run)
+      : task_(task), mutants_(mutants), options_(options), work_(std::move(work)), on_mutant_(on_mutant), run_(run) {}
+
+  // Every mutant on the task's scenes: killed, timed out or invalid, or a survivor (returned).
+  Result<std::vector<std::size_t>> on_the_task() {
+    std::set<std::string> library;
+    for (const spec::Mistake& m : task_.mistakes) library.insert(m.code);
+    std::vector<std::size_t> all(mutants_.size());
+    for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+    const auto round = std::chrono::steady_clock::now();
+    auto graded = grade_mutants(task_, mutants_, all, options_, work_, "task");
+    run_.figures.task = seconds_since(round);
+    if (!graded) return std::unexpected(graded.error());
+    std::vector<std::size_t> survivors;
+    for (std::size_t i = 0; i < mutants_.size(); ++i) {
+      const StudentResult& result = graded->at(i);
+      MutantOutcome outcome;
+      outcome.mutant = mutants_[i];
+      outcome.verdict = result.verdict;
+      outcome.wrong.insert(result.wrong.begin(), result.wrong.end());
+      for (const FindingCode& code : result.codes)
+        if (const auto* mistake = std::get_if<MistakeCode>(&code); mistake && library.contains(mistake->code))
+          outcome.named.insert(mistake->code);
+      outcome.seconds = result.seconds;
+      if (outcome.verdict == Verdict::timeout) {
+        // Its report is the unfinished one, with no time of its own: it took the limit.
+        outcome.fate = MutantFate::timed_out;
+        outcome.seconds = options_.timeout_seconds;
+      } else if (outcome.verdict == Verdict::fail || outcome.verdict == Verdict::crash) {
+        outcome.fate = MutantFate::killed;
+      } else if (outcome.verdict != Verdict::pass) {
+        outcome.fate = MutantFate::invalid;
+      } else {
+        survivors.push_back(i);
+      }
+      if (on_mutant_ && outcome.verdict != Verdict::pass) on_mutant_(outcome);
+      run_.mutants.push_back(std::move(outcome));
+    }
+    return survivors;
+  }
+
+  // The survivors on the battery: a blind spot where one fails there (with the battery's first
+  // setup that shows it), else returned to be graded at the tolerance's floor.
+  Result<std::vector<std::size_t>> on_the_battery(const std::vector<std::size_t>& survivors) {
+    std::vector<std::size_t> passing;
+    if (survivors.empty()) return passing;
+    const spec::Task battery = battery_task(task_);
+    run_.figures.battery_setups = plan::setups(battery, battery.resolution, battery.resolution).size();
+    const auto round = std::chrono::steady_clock::now();
+    auto again = grade_mutants(battery, mutants_, survivors, options_, work_, "battery");
+    run_.figures.battery = seconds_since(round);
+    if (!again) return std::unexpected(again.error());
+    for (std::size_t index : survivors) {
+      MutantOutcome& outcome = run_.mutants[index];
+      const StudentResult& result = again->at(index);
+      outcome.seconds += result.seconds;
+      if (result.verdict == Verdict::pass) {
+        passing.push_back(index);
+        continue;
+      }
+      outcome.fate = MutantFate::blind_spot;
+      // The first setup where some term is wrong, in the report's order (by label).
+      if (!result.wrong_setups.empty()) outcome.killer = result.wrong_setups.front();
+      if (on_mutant_) on_mutant_(outcome);
+    }
+    return passing;
+  }
+
+  // Those that pass the battery, on it at the tolerance's floor: equivalent or below tolerance.
+  Result<void> at_the_floor(const std::vector<std::size_t>& passing) {
+    if (passing.empty()) return {};
+    const auto round = std::chrono::steady_clock::now();
+    auto strict = grade_mutants(battery_task(task_, true), mutants_, passing, options_, work_, "strict");
+    run_.figures.strict = seconds_since(round);
+    if (!strict) return std::unexpected(strict.error());
+    for (std::size_t index : passing) {
+      MutantOutcome& outcome = run_.mutants[index];
+      const StudentResult& result = strict->at(index);
+      outcome.seconds += result.seconds;
+      outcome.fate = result.verdict == Verdict::pass ? MutantFate::equivalent : MutantFate::below_tolerance;
+      if (on_mutant_) on_mutant_(outcome);
+    }
+    return {};
+  }
+
+ private:
+  const spec::Task& task_;
+  const std::vector<frontend::Mutant>& mutants_;
+  const MutateOptions& options_;
+  const fs::path work_;
+  const std::function<void(const MutantOutcome&)>& on_mutant_;
+  MutationRun& run_;
+};
+
+}  // namespace
+
 Result<MutationRun> mutate_task(const spec::Task& task, const MutateOptions& options,
                                 const std::function<void(const MutantOutcome&)>& on_mutant) {
   const auto start = std::chrono::steady_clock::now();
@@ -145,6 +247,7 @@ Result<MutationRun> mutate_task(const spec::Task& task, const MutateOptions& opt
   const std::vector<frontend::Mutant> mutants = frontend::generate_mutants(
       {task.vertex_file, (*sources)[0]}, {task.fragment_file, (*sources)[1]}, task.interface);
   MutationRun run;
+  run.task = task.name;
   run.figures.generate = seconds_since(start);
   char pattern[] = "/tmp/grader-mutants-XXXXXX";
   if (::mkdtemp(pattern) == nullptr) return fail("cannot make a folder for the mutants under /tmp");
@@ -156,80 +259,12 @@ Result<MutationRun> mutate_task(const spec::Task& task, const MutateOptions& opt
       fs::remove_all(folder, ec);
     }
   } cleanup{work};
-
-  run.task = task.name;
-  std::set<std::string> library;
-  for (const spec::Mistake& m : task.mistakes) library.insert(m.code);
-  // Every mutant on the task's scenes.
-  std::vector<std::size_t> all(mutants.size());
-  for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
-  auto round = std::chrono::steady_clock::now();
-  auto graded = grade_mutants(task, mutants, all, options, work, "task");
-  run.figures.task = seconds_since(round);
-  if (!graded) return std::unexpected(graded.error());
-  std::vector<std::size_t> survivors;
-  for (std::size_t i = 0; i < mutants.size(); ++i) {
-    const StudentResult& result = graded->at(i);
-    MutantOutcome outcome;
-    outcome.mutant = mutants[i];
-    outcome.verdict = result.verdict;
-    outcome.wrong.insert(result.wrong.begin(), result.wrong.end());
-    for (const FindingCode& code : result.codes)
-      if (const auto* mistake = std::get_if<MistakeCode>(&code); mistake && library.contains(mistake->code))
-        outcome.named.insert(mistake->code);
-    outcome.seconds = result.seconds;
-    if (outcome.verdict == Verdict::timeout) {
-      // Its report is the unfinished one, with no time of its own: it took the limit.
-      outcome.fate = MutantFate::timed_out;
-      outcome.seconds = options.timeout_seconds;
-    } else if (outcome.verdict == Verdict::fail || outcome.verdict == Verdict::crash) {
-      outcome.fate = MutantFate::killed;
-    }
-    else if (outcome.verdict != Verdict::pass)
-      outcome.fate = MutantFate::invalid;
-    else
-      survivors.push_back(i);
-    if (on_mutant && outcome.verdict != Verdict::pass) on_mutant(outcome);
-    run.mutants.push_back(std::move(outcome));
-  }
-  // The survivors on the battery, then those that pass it on the battery at the tolerance's
-  // floor.
-  std::vector<std::size_t> passing;
-  if (!survivors.empty()) {
-    const spec::Task battery = battery_task(task);
-    const std::vector<plan::Setup> setups = plan::setups(battery, battery.resolution, battery.resolution);
-    run.figures.battery_setups = setups.size();
-    round = std::chrono::steady_clock::now();
-    auto again = grade_mutants(battery, mutants, survivors, options, work, "battery");
-    run.figures.battery = seconds_since(round);
-    if (!again) return std::unexpected(again.error());
-    for (std::size_t index : survivors) {
-      MutantOutcome& outcome = run.mutants[index];
-      const StudentResult& result = again->at(index);
-      outcome.seconds += result.seconds;
-      if (result.verdict == Verdict::pass) {
-        passing.push_back(index);
-        continue;
-      }
-      outcome.fate = MutantFate::blind_spot;
-      // The first setup where some term is wrong, in the report's order (by label).
-      if (!result.wrong_setups.empty()) outcome.killer = result.wrong_setups.front();
-      if (on_mutant) on_mutant(outcome);
-    }
-  }
-  if (!passing.empty()) {
-    round = std::chrono::steady_clock::now();
-    auto strict = grade_mutants(battery_task(task, true), mutants, passing, options, work, "strict");
-    run.figures.strict = seconds_since(round);
-    if (!strict) return std::unexpected(strict.error());
-    for (std::size_t index : passing) {
-      MutantOutcome& outcome = run.mutants[index];
-      const StudentResult& result = strict->at(index);
-      outcome.seconds += result.seconds;
-      outcome.fate = result.verdict == Verdict::pass ? MutantFate::equivalent : MutantFate::below_tolerance;
-      if (on_mutant) on_mutant(outcome);
-    }
-  }
+  MutationRounds rounds(task, mutants, options, work, on_mutant, run);
+  auto survivors = rounds.on_the_task();
+  if (!survivors) return std::unexpected(survivors.error());
+  auto passing = rounds.on_the_battery(*survivors);
+  if (!passing) return std::unexpected(passing.error());
+  if (auto floored = rounds.at_the_floor(*passing); !floored) return std::unexpected(floored.error());
   run.figures.seconds = seconds_since(start);
   return run;
 }

@@ -78,6 +78,92 @@ IsolationResult ending_at_limit(int status, int done_code, bool ready, double se
   return result;
 }
 
+namespace {
+
+// In the child: its own process group, ended with the grader, under the memory limit; runs the
+// work, tells the parent "R" when it is ready and "D" with the exit code when it is done.
+[[noreturn]] void child_body(const std::function<int(const std::function<void()>& ready)>& work,
+                             const IsolationLimits& limits, int ready_fd) {
+  setpgid(0, 0);                     // its own group, so a timeout also ends what it started
+  prctl(PR_SET_PDEATHSIG, SIGKILL);  // and it ends with the grader, however that ends
+  limit_memory(limits.memory_bytes);
+  auto ready = [ready_fd] { [[maybe_unused]] const ssize_t n = ::write(ready_fd, "R", 1); };
+  int code = 2;
+  try {
+    code = work(ready);
+  } catch (...) {
+    code = 2;
+  }
+  std::fflush(nullptr);
+  // "D" and the exit code: the work is done (its report delivered), so a time limit that
+  // strikes while the process ends is not a timeout.
+  const char done[2] = {'D', static_cast<char>(code)};
+  [[maybe_unused]] const ssize_t n = ::write(ready_fd, done, sizeof done);
+  _exit(code);
+}
+
+// How a child that ended on its own ended: exited, out of memory, or killed by a signal.
+IsolationResult ending_of(int status, const IsolationLimits& limits) {
+  IsolationResult result;
+  if (ran_out_of_memory(status) && limits.memory_bytes > 0) {
+    result.ending = IsolationResult::Ending::crashed;
+    result.out_of_memory = true;
+    result.message = describe_ending(status, limits.memory_bytes);
+  } else if (WIFEXITED(status)) {
+    result.ending = IsolationResult::Ending::exited;
+    result.exit_code = WEXITSTATUS(status);
+  } else if (WIFSIGNALED(status)) {
+    result.ending = IsolationResult::Ending::crashed;
+    result.signal = WTERMSIG(status);
+    result.message = std::string("the worker process died of signal ") + std::to_string(result.signal) +
+                     " (" + strsignal(result.signal) + ")";
+  }
+  return result;
+}
+
+// In the parent: waits for `child`, listening on `from_child`, and kills it past its time (the
+// limit from when it is ready; before that the start-up allowance, or the limit if longer).
+IsolationResult watch_child(pid_t child, int from_child, const IsolationLimits& limits) {
+  auto start = std::chrono::steady_clock::now();
+  bool ready = false;
+  int done_code = -1;  // the exit code the work reported as done with, -1 until then
+  // Reads what the child has said: "R" (ready: the student's time starts now), "D" and a code.
+  auto listen = [&] {
+    for (char byte; ::read(from_child, &byte, 1) == 1;) {
+      if (byte == 'R' && !ready) {
+        ready = true;
+        start = std::chrono::steady_clock::now();
+      } else if (byte == 'D' && ::read(from_child, &byte, 1) == 1) {
+        done_code = static_cast<unsigned char>(byte);
+      }
+    }
+  };
+  int status = 0;
+  for (;;) {
+    const pid_t done = waitpid(child, &status, WNOHANG);
+    if (done == child) break;
+    if (done < 0 && errno != EINTR) {
+      IsolationResult lost;
+      lost.message = std::string("lost the worker process: ") + std::strerror(errno);
+      return lost;
+    }
+    listen();
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double allowed = ready ? limits.seconds : std::max(limits.seconds, kStartupSeconds);
+    if (limits.seconds > 0 && elapsed > allowed) {
+      kill(-child, SIGKILL);
+      kill(child, SIGKILL);
+      waitpid(child, &status, 0);
+      listen();  // what it said before the kill
+      return ending_at_limit(status, done_code, ready, allowed);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(elapsed < 1.0 ? 2 : 20));
+  }
+  return ending_of(status, limits);
+}
+
+}  // namespace
+
 IsolationResult run_isolated(const std::function<int(const std::function<void()>& ready)>& work,
                              const IsolationLimits& limits) {
   IsolationResult result;
@@ -95,78 +181,13 @@ IsolationResult run_isolated(const std::function<int(const std::function<void()>
     return result;
   }
   if (child == 0) {
-    setpgid(0, 0);                     // its own group, so a timeout also ends what it started
-    prctl(PR_SET_PDEATHSIG, SIGKILL);  // and it ends with the grader, however that ends
     close(ready_pipe[0]);
-    limit_memory(limits.memory_bytes);
-    const int ready_fd = ready_pipe[1];
-    auto ready = [ready_fd] { [[maybe_unused]] const ssize_t n = ::write(ready_fd, "R", 1); };
-    int code = 2;
-    try {
-      code = work(ready);
-    } catch (...) {
-      code = 2;
-    }
-    std::fflush(nullptr);
-    // "D" and the exit code: the work is done (its report delivered), so a time limit that
-    // strikes while the process ends is not a timeout.
-    const char done[2] = {'D', static_cast<char>(code)};
-    [[maybe_unused]] const ssize_t n = ::write(ready_fd, done, sizeof done);
-    _exit(code);
+    child_body(work, limits, ready_pipe[1]);
   }
   close(ready_pipe[1]);
   fcntl(ready_pipe[0], F_SETFL, O_NONBLOCK);
-  auto start = std::chrono::steady_clock::now();
-  bool ready = false;
-  int done_code = -1;  // the exit code the work reported as done with, -1 until then
-  // Reads what the child has said: "R" (ready: the student's time starts now), "D" and a code.
-  auto listen = [&] {
-    for (char byte; ::read(ready_pipe[0], &byte, 1) == 1;) {
-      if (byte == 'R' && !ready) {
-        ready = true;
-        start = std::chrono::steady_clock::now();
-      } else if (byte == 'D' && ::read(ready_pipe[0], &byte, 1) == 1) {
-        done_code = static_cast<unsigned char>(byte);
-      }
-    }
-  };
-  int status = 0;
-  for (;;) {
-    const pid_t done = waitpid(child, &status, WNOHANG);
-    if (done == child) break;
-    if (done < 0 && errno != EINTR) {
-      result.message = std::string("lost the worker process: ") + std::strerror(errno);
-      close(ready_pipe[0]);
-      return result;
-    }
-    listen();
-    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    // Before it is ready, the work has the start-up allowance (or the limit, if longer).
-    const double allowed = ready ? limits.seconds : std::max(limits.seconds, kStartupSeconds);
-    if (limits.seconds > 0 && elapsed > allowed) {
-      kill(-child, SIGKILL);
-      kill(child, SIGKILL);
-      waitpid(child, &status, 0);
-      listen();  // what it said before the kill
-      close(ready_pipe[0]);
-      return ending_at_limit(status, done_code, ready, allowed);
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(elapsed < 1.0 ? 2 : 20));
-  }
+  result = watch_child(child, ready_pipe[0], limits);
   close(ready_pipe[0]);
-  if (ran_out_of_memory(status) && limits.memory_bytes > 0) {
-    result.ending = IsolationResult::Ending::crashed;
-    result.out_of_memory = true;
-    result.message = describe_ending(status, limits.memory_bytes);
-  } else if (WIFEXITED(status)) {
-    result.ending = IsolationResult::Ending::exited;
-    result.exit_code = WEXITSTATUS(status);
-  } else if (WIFSIGNALED(status)) {
-    result.ending = IsolationResult::Ending::crashed;
-    result.signal = WTERMSIG(status);
-    result.message = std::string("the worker process died of signal ") + std::to_string(result.signal) +
-                     " (" + strsignal(result.signal) + ")";
-  }
   return result;
 }
 
