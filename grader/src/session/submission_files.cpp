@@ -6,8 +6,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <system_error>
+#include <utility>
 #include <vector>
 
 #include "report/markup.h"
@@ -91,6 +93,78 @@ std::size_t first_non_ascii_code(const std::string& text) {
 
 }  // namespace
 
+namespace {
+
+// What stops a path from being read as the shader file, in words: missing, a link out of the
+// folder or to nowhere, a folder, a device, too large. Nothing when it is a regular file.
+std::optional<std::string> file_problem(const std::string& path, const std::string& display_name,
+                                        const std::string& folder) {
+  std::error_code ec;
+  const fs::file_status link_status = fs::symlink_status(path, ec);
+  if (ec && ec != std::errc::no_such_file_or_directory)  // e.g. a folder nobody may read
+    return "cannot read " + display_name + " (" + ec.message() +
+           "); check that the submission folder and the file may be read";
+  if (ec || !fs::exists(link_status))
+    return "the file " + display_name + " is missing; the task expects it in the submission";
+  const bool is_link = fs::is_symlink(link_status);
+  const fs::file_status status = fs::status(path, ec);
+  if (is_link && ec == std::errc::too_many_symbolic_link_levels)
+    return display_name + " is a link that leads back to itself (a loop of links); submit the file itself";
+  if (!folder.empty()) {
+    std::error_code canonical_ec;
+    const fs::path real = fs::weakly_canonical(path, canonical_ec);
+    const fs::path root = fs::weakly_canonical(folder, canonical_ec);
+    const auto rel = real.lexically_relative(root);
+    if (canonical_ec || rel.empty() || rel.native().starts_with(".."))
+      return display_name + " is a link to a file outside the submission folder; submit the file itself";
+  }
+  if (is_link && (ec == std::errc::no_such_file_or_directory || !fs::exists(status)))
+    return display_name + " is a link to a file that does not exist; submit the file itself";
+  if (ec && ec != std::errc::no_such_file_or_directory)
+    return "cannot read " + display_name + " (" + ec.message() + ")";
+  if (fs::is_directory(status)) return display_name + " is a folder; the task expects a file of that name";
+  if (!fs::is_regular_file(status))
+    return display_name + " is not a regular file (a device, pipe or socket); submit the file itself";
+  const auto size = fs::file_size(path, ec);
+  if (ec) return "cannot read " + display_name + " (" + ec.message() + ")";
+  if (size > kMaxShaderBytes)
+    return display_name + " is " + with_commas(size) + " bytes; shader files may be at most " +
+           with_commas(kMaxShaderBytes) + " bytes (" + std::to_string(kMaxShaderBytes / 1024) + " KiB)";
+  return std::nullopt;
+}
+
+// What stops a file's text from being GLSL source, in words and at the byte where it starts:
+// NUL bytes, bytes that are not UTF-8, a byte-order mark, a character GLSL code may not hold.
+std::optional<std::pair<std::size_t, std::string>> text_problem(const std::string& content,
+                                                                const std::string& display_name) {
+  if (const auto nul = content.find('\0'); nul != std::string::npos)
+    return std::pair{nul, display_name + " is not a text file (it holds NUL bytes)"};
+  for (std::size_t i = 0; i < content.size();) {
+    const std::size_t n = report::utf8_sequence_length(content, i);
+    if (n == 0)
+      return std::pair{i, display_name + " is not UTF-8 text: the byte " +
+                              hex_byte(static_cast<unsigned char>(content[i])) +
+                              " here is not UTF-8 (an editor saved it as Latin-1 or Windows-1252?); save the "
+                              "file as UTF-8 (plain ASCII is fine)"};
+    i += n;
+  }
+  if (content.starts_with("\xEF\xBB\xBF"))
+    return std::pair{std::size_t{0},
+                     display_name +
+                         " starts with a byte-order mark (an invisible character some editors put first), "
+                         "which GLSL does not accept; save the file as UTF-8 without BOM"};
+  if (const std::size_t odd = first_non_ascii_code(content); odd != std::string::npos) {
+    const std::string character = content.substr(odd, report::utf8_sequence_length(content, odd));
+    return std::pair{odd, "the character '" + character +
+                              "' is not allowed in GLSL code, which is plain ASCII "
+                              "(comments may hold any text); a curly quote or an accented letter often comes "
+                              "from copying code out of a document: type it again"};
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
 std::expected<std::string, Diagnostic> read_shader_file(const std::string& path,
                                                         const std::string& display_name,
                                                         const std::string& stage, const std::string& folder) {
@@ -102,42 +176,7 @@ std::expected<std::string, Diagnostic> read_shader_file(const std::string& path,
     d.message = std::move(message);
     return std::unexpected(d);
   };
-  std::error_code ec;
-  const fs::file_status link_status = fs::symlink_status(path, ec);
-  if (ec && ec != std::errc::no_such_file_or_directory)  // e.g. a folder nobody may read
-    return problem("cannot read " + display_name + " (" + ec.message() +
-                   "); check that the submission folder and the file may be read");
-  if (ec || !fs::exists(link_status))
-    return problem("the file " + display_name + " is missing; the task expects it in the submission");
-  const bool is_link = fs::is_symlink(link_status);
-  const fs::file_status status = fs::status(path, ec);
-  if (is_link && ec == std::errc::too_many_symbolic_link_levels)
-    return problem(display_name +
-                   " is a link that leads back to itself (a loop of links); submit the file itself");
-  if (!folder.empty()) {
-    std::error_code canonical_ec;
-    const fs::path real = fs::weakly_canonical(path, canonical_ec);
-    const fs::path root = fs::weakly_canonical(folder, canonical_ec);
-    const auto rel = real.lexically_relative(root);
-    if (canonical_ec || rel.empty() || rel.native().starts_with(".."))
-      return problem(display_name +
-                     " is a link to a file outside the submission folder; submit the file itself");
-  }
-  if (is_link && (ec == std::errc::no_such_file_or_directory || !fs::exists(status)))
-    return problem(display_name + " is a link to a file that does not exist; submit the file itself");
-  if (ec && ec != std::errc::no_such_file_or_directory)
-    return problem("cannot read " + display_name + " (" + ec.message() + ")");
-  if (fs::is_directory(status))
-    return problem(display_name + " is a folder; the task expects a file of that name");
-  if (!fs::is_regular_file(status))
-    return problem(display_name +
-                   " is not a regular file (a device, pipe or socket); submit the file itself");
-  const auto size = fs::file_size(path, ec);
-  if (ec) return problem("cannot read " + display_name + " (" + ec.message() + ")");
-  if (size > kMaxShaderBytes)
-    return problem(display_name + " is " + with_commas(size) + " bytes; shader files may be at most " +
-                   with_commas(kMaxShaderBytes) + " bytes (" + std::to_string(kMaxShaderBytes / 1024) +
-                   " KiB)");
+  if (std::optional<std::string> refused = file_problem(path, display_name, folder)) return problem(*refused);
   std::ifstream in(path, std::ios::binary);
   if (!in) return problem("cannot read " + display_name + "; check that the file may be read");
   std::ostringstream text;
@@ -145,40 +184,11 @@ std::expected<std::string, Diagnostic> read_shader_file(const std::string& path,
   std::string content = text.str();
   if (in.bad()) return problem("cannot read " + display_name);
   if (content.empty()) return problem(display_name + " is empty");
-  auto at = [&](std::size_t byte) {
-    const auto [line, column] = place_of(content, byte);
+  if (auto bad = text_problem(content, display_name)) {
+    const auto [line, column] = place_of(content, bad->first);
     d.where.line = line;
     d.where.column = column;
-  };
-  if (const auto nul = content.find('\0'); nul != std::string::npos) {
-    at(nul);
-    return problem(display_name + " is not a text file (it holds NUL bytes)");
-  }
-  for (std::size_t i = 0; i < content.size();) {
-    const std::size_t n = report::utf8_sequence_length(content, i);
-    if (n == 0) {
-      at(i);
-      return problem(display_name + " is not UTF-8 text: the byte " +
-                     hex_byte(static_cast<unsigned char>(content[i])) +
-                     " here is not UTF-8 (an editor saved it as Latin-1 or Windows-1252?); save the file "
-                     "as UTF-8 (plain ASCII is fine)");
-    }
-    i += n;
-  }
-  if (content.starts_with("\xEF\xBB\xBF")) {
-    at(0);
-    return problem(
-        display_name +
-        " starts with a byte-order mark (an invisible character some editors put first), which GLSL "
-        "does not accept; save the file as UTF-8 without BOM");
-  }
-  if (const std::size_t odd = first_non_ascii_code(content); odd != std::string::npos) {
-    at(odd);
-    const std::string character = content.substr(odd, report::utf8_sequence_length(content, odd));
-    return problem("the character '" + character +
-                   "' is not allowed in GLSL code, which is plain ASCII "
-                   "(comments may hold any text); a curly quote or an accented letter often comes from "
-                   "copying code out of a document: type it again");
+    return problem(std::move(bad->second));
   }
   return content;
 }
@@ -203,31 +213,35 @@ std::string loosely(std::string name) {
 
 }  // namespace
 
-std::expected<std::string, FileProblem> find_shader_file(const std::string& folder,
-                                                         const std::vector<std::string>& names,
-                                                         const std::string& stage, const SearchLimits& limits) {
-  std::error_code ec;
-  for (const std::string& name : names)
-    if (fs::exists(fs::symlink_status(fs::path(folder) / name, ec))) return name;
-  // Below the folder, breadth first (the shallowest folders, where shaders are, first), skipping
-  // what never holds a submission; bounded in entries and in time. The files of those names at
-  // the shallowest depth that has any are the candidates; the shader files and the near misses
-  // are kept for the message.
+namespace {
+
+// What a search below the folder found: the files of the task's names at the shallowest depth
+// that has any (the candidates), and for the message the shader files, the near misses of the
+// names, the links to folders (not followed), and whether it stopped short.
+struct SearchFound {
   std::vector<std::string> candidates, shaders, near_misses, links;
+  std::size_t seen = 0;
+  bool cut_short = false;
+  std::chrono::steady_clock::time_point start;
+};
+
+// Below the folder, breadth first (the shallowest folders, where shaders are, first), skipping
+// what never holds a submission; bounded in entries and in time.
+SearchFound search_below(const std::string& folder, const std::vector<std::string>& names,
+                         const SearchLimits& limits) {
+  SearchFound found;
   std::vector<std::string> loose_names;
   for (const std::string& name : names) loose_names.push_back(loosely(name));
   std::vector<fs::path> level = {fs::path(folder)};
-  std::size_t seen = 0;
-  bool cut_short = false;
-  const auto start = std::chrono::steady_clock::now();
-  for (int depth = 0; !level.empty() && candidates.empty() && !cut_short; ++depth) {
+  found.start = std::chrono::steady_clock::now();
+  for (int depth = 0; !level.empty() && found.candidates.empty() && !found.cut_short; ++depth) {
     std::vector<fs::path> next;
     for (const fs::path& dir : level) {
       std::error_code dir_ec;
       fs::directory_iterator it(dir, fs::directory_options::skip_permission_denied, dir_ec);
       for (; !dir_ec && it != fs::directory_iterator(); it.increment(dir_ec)) {
-        if (++seen > limits.entries || std::chrono::steady_clock::now() - start > limits.time) {
-          cut_short = true;
+        if (++found.seen > limits.entries || std::chrono::steady_clock::now() - found.start > limits.time) {
+          found.cut_short = true;
           break;
         }
         const fs::path& p = it->path();
@@ -236,7 +250,7 @@ std::expected<std::string, FileProblem> find_shader_file(const std::string& fold
         // A link to a folder is not followed (it could lead out of the submission).
         if (it->is_directory(type_ec)) {
           if (it->is_symlink(type_ec))
-            links.push_back(p.lexically_relative(folder).generic_string());
+            found.links.push_back(p.lexically_relative(folder).generic_string());
           else if (!skipped_folder(file))
             next.push_back(p);
           continue;
@@ -244,31 +258,37 @@ std::expected<std::string, FileProblem> find_shader_file(const std::string& fold
         if (!it->is_regular_file(type_ec) && !it->is_symlink(type_ec)) continue;
         const std::string relative = p.lexically_relative(folder).generic_string();
         if (std::find(names.begin(), names.end(), file) != names.end()) {
-          if (depth > 0) candidates.push_back(relative);  // the folder's own is found above
+          if (depth > 0) found.candidates.push_back(relative);  // the folder's own is found above
         } else if (std::find(loose_names.begin(), loose_names.end(), loosely(file)) != loose_names.end()) {
-          near_misses.push_back(relative);
+          found.near_misses.push_back(relative);
         }
         const std::string extension = p.extension().string();
         for (const char* shader : {".glsl", ".vert", ".frag", ".vs", ".fs", ".vsh", ".fsh"})
-          if (extension == shader) shaders.push_back(relative);
+          if (extension == shader) found.shaders.push_back(relative);
       }
-      if (cut_short) break;
+      if (found.cut_short) break;
     }
     std::sort(next.begin(), next.end());
     level = std::move(next);
   }
-  std::sort(candidates.begin(), candidates.end());
-  std::sort(shaders.begin(), shaders.end());
-  std::sort(near_misses.begin(), near_misses.end());
-  if (candidates.size() == 1) return candidates.front();
-  auto listing = [](const std::vector<std::string>& files, const char* last) {
-    std::string out;
-    const std::size_t shown = std::min<std::size_t>(files.size(), 8);
-    for (std::size_t i = 0; i < shown; ++i)
-      out += (i == 0 ? "" : i + 1 == shown && files.size() <= 8 ? last : ", ") + files[i];
-    if (files.size() > 8) out += ", and " + std::to_string(files.size() - 8) + " more";
-    return out;
-  };
+  for (std::vector<std::string>* list : {&found.candidates, &found.shaders, &found.near_misses, &found.links})
+    std::sort(list->begin(), list->end());
+  return found;
+}
+
+// "a, b and c": at most eight files, then how many more.
+std::string listing(const std::vector<std::string>& files, const char* last) {
+  std::string out;
+  const std::size_t shown = std::min<std::size_t>(files.size(), 8);
+  for (std::size_t i = 0; i < shown; ++i)
+    out += (i == 0 ? "" : i + 1 == shown && files.size() <= 8 ? last : ", ") + files[i];
+  if (files.size() > 8) out += ", and " + std::to_string(files.size() - 8) + " more";
+  return out;
+}
+
+// Why the search found no one file: several at one depth, or none, with what it found instead.
+FileProblem not_found(const SearchFound& found, const std::vector<std::string>& names, const std::string& stage,
+                      const SearchLimits& limits) {
   const std::string& name = names.front();
   // "phong_frag.glsl", or "default_frag.glsl or phong_frag.glsl" for a task that takes either.
   const std::string accepted = listing(names, " or ");
@@ -277,31 +297,48 @@ std::expected<std::string, FileProblem> find_shader_file(const std::string& fold
   d.stage = stage;
   d.where.file = name;
   d.source = "grader";
-  if (candidates.size() > 1) {
-    d.message = "the submission holds " + std::to_string(candidates.size()) + " files named " + accepted +
-                " at the same depth (" + listing(candidates, ", ") + "); the grader cannot tell which to grade: keep one";
-    return std::unexpected(problem);
+  if (found.candidates.size() > 1) {
+    d.message = "the submission holds " + std::to_string(found.candidates.size()) + " files named " + accepted +
+                " at the same depth (" + listing(found.candidates, ", ") +
+                "); the grader cannot tell which to grade: keep one";
+    return problem;
   }
   problem.missing = true;
-  if (!near_misses.empty())
-    d.message = "the file " + accepted + " is missing, but the submission holds " + listing(near_misses, ", ") +
+  if (!found.near_misses.empty())
+    d.message = "the file " + accepted + " is missing, but the submission holds " +
+                listing(found.near_misses, ", ") +
                 ", which differs only in upper and lower case or in spaces at its ends: rename it to " + name;
-  else if (shaders.empty())
-    d.message = "the file " + accepted + " is missing; the task expects it in the submission, and the submission holds "
-                "no shader file" + (cut_short ? " where the grader looked" : " at all");
+  else if (found.shaders.empty())
+    d.message = "the file " + accepted +
+                " is missing; the task expects it in the submission, and the submission holds "
+                "no shader file" +
+                (found.cut_short ? " where the grader looked" : " at all");
   else
     d.message = "the file " + accepted + " is missing; the task expects it in the submission, which holds " +
-                listing(shaders, ", ") + ": rename yours to " + name;
-  std::sort(links.begin(), links.end());
-  if (!links.empty())
-    d.message += " (the grader follows no link to a folder, and the submission has " + listing(links, " and ") +
-                 ": put the files themselves there)";
-  if (cut_short)
-    d.message += ". The search stopped after " + std::to_string(limits.entries < seen ? limits.entries : seen) +
-                 " entries" + (std::chrono::steady_clock::now() - start > limits.time ? " (its time ran out)" : "") +
+                listing(found.shaders, ", ") + ": rename yours to " + name;
+  if (!found.links.empty())
+    d.message += " (the grader follows no link to a folder, and the submission has " +
+                 listing(found.links, " and ") + ": put the files themselves there)";
+  if (found.cut_short)
+    d.message += ". The search stopped after " +
+                 std::to_string(limits.entries < found.seen ? limits.entries : found.seen) + " entries" +
+                 (std::chrono::steady_clock::now() - found.start > limits.time ? " (its time ran out)" : "") +
                  " without reaching every folder: put the shader files at the top of the submission, or leave "
                  "build folders and copies of other projects out";
-  return std::unexpected(problem);
+  return problem;
+}
+
+}  // namespace
+
+std::expected<std::string, FileProblem> find_shader_file(const std::string& folder,
+                                                         const std::vector<std::string>& names,
+                                                         const std::string& stage, const SearchLimits& limits) {
+  std::error_code ec;
+  for (const std::string& name : names)
+    if (fs::exists(fs::symlink_status(fs::path(folder) / name, ec))) return name;
+  const SearchFound found = search_below(folder, names, limits);
+  if (found.candidates.size() == 1) return found.candidates.front();
+  return std::unexpected(not_found(found, names, stage, limits));
 }
 
 std::expected<FolderFile, FileProblem> read_folder_file(const std::string& folder,
