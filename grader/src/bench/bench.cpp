@@ -1,3 +1,6 @@
+// `grader bench` (bench.h): stage times, check latency, bulk throughput, the bare-minimum and
+// naive baselines, mutate's timing. Long because it is one command of many measurements, each a
+// function of its own (sweep.cpp has the sweeps).
 #include "bench/bench.h"
 
 #include <sys/resource.h>

@@ -1,3 +1,6 @@
+// The class's books for `grade` (bulk.h): which students, which shard, what an earlier run left
+// (resume), each report written and read back, while classroom/worker_pool.cpp runs the
+// processes. One thing: the class's side of a run.
 #include "classroom/bulk.h"
 
 #include <signal.h>

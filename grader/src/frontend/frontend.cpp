@@ -1,3 +1,6 @@
+// The front end (frontend.h): glslang compiles each stage, its log read into diagnostics with
+// file, line and column, the course's #version rule, and the program's reflection. One thing:
+// what glslang says of two shader files.
 #include "frontend/frontend.h"
 
 #include <algorithm>
@@ -408,6 +411,64 @@ const Variable* find_uniform(const std::vector<Variable>& uniforms, const std::s
 
 // Longer than a screen on purpose: glslang's shader and program objects must live until the
 // reflection has been read, so parse, link and reflection stay in one scope.
+namespace {
+
+// The linked program's uniforms, attributes and outputs as glslang reflects them, with the
+// initializers and locations the declarations give.
+void reflect_interface(glslang::TProgram& program, const Declared& declared, Analysis& result) {
+  const std::map<std::string, std::string>& initializers = declared.uniform_initializers;
+  for (int i = 0; i < program.getNumUniformVariables(); ++i) {
+    const glslang::TObjectReflection& u = program.getUniform(i);
+    // An array of a plain type is named by its first element ("uWeights[0]"): the array's name.
+    // Members of structs and of arrays of structs keep their path ("lights[1].position").
+    std::string name = u.name;
+    if (name.size() > 3 && name.compare(name.size() - 3, 3, "[0]") == 0) name.resize(name.size() - 3);
+    const auto initializer = initializers.find(name);
+    result.uniforms.push_back({name, gl_type_name(u.glDefineType), -1, std::max(u.size, 1),
+                               initializer == initializers.end() ? "" : initializer->second});
+  }
+  const std::map<std::string, int>& locations = declared.attribute_locations;
+  for (int i = 0; i < program.getNumPipeInputs(); ++i) {
+    const glslang::TObjectReflection& in = program.getPipeInput(i);
+    if (in.name.rfind("gl_", 0) == 0) continue;
+    const auto location = locations.find(in.name);
+    result.attributes.push_back(
+        {in.name, gl_type_name(in.glDefineType), location == locations.end() ? -1 : location->second});
+  }
+  for (int i = 0; i < program.getNumPipeOutputs(); ++i) {
+    const glslang::TObjectReflection& out = program.getPipeOutput(i);
+    if (out.name.rfind("gl_", 0) == 0) continue;
+    result.outputs.push_back({out.name, gl_type_name(out.glDefineType)});
+  }
+
+}
+
+// What the vertex stage passes on and the fragment stage reads: the outputs of a program of the
+// vertex stage alone that a program of the fragment stage alone takes in (the reflection of the
+// whole program names only its first stage's inputs and last stage's outputs).
+void reflect_varyings(glslang::TShader& vs, glslang::TShader& fs, Analysis& result) {
+  glslang::TProgram vertex_only, fragment_only;
+  vertex_only.addShader(&vs);
+  fragment_only.addShader(&fs);
+  // EShReflectionIntermediateIO: a one-stage program's own outputs (or inputs) are its pipe
+  // outputs (inputs); without it glslang reflects vertex inputs and fragment outputs only.
+  const auto options = static_cast<EShReflectionOptions>(EShReflectionIntermediateIO);
+  if (vertex_only.link(kMessages) && vertex_only.buildReflection(options) && fragment_only.link(kMessages) &&
+      fragment_only.buildReflection(options)) {
+    std::set<std::string> read;
+    for (int i = 0; i < fragment_only.getNumPipeInputs(); ++i)
+      read.insert(fragment_only.getPipeInput(i).name);
+    for (int i = 0; i < vertex_only.getNumPipeOutputs(); ++i) {
+      const glslang::TObjectReflection& out = vertex_only.getPipeOutput(i);
+      if (out.name.rfind("gl_", 0) == 0 || !read.count(out.name)) continue;
+      result.varyings.push_back({out.name, gl_type_name(out.glDefineType)});
+      result.varying_components += gl_type_components(out.glDefineType) * std::max(out.size, 1);
+    }
+  }
+}
+
+}  // namespace
+
 Analysis analyze(const ShaderFile& vertex, const ShaderFile& fragment) {
   init_glslang();
   Analysis result;
@@ -443,52 +504,8 @@ Analysis analyze(const ShaderFile& vertex, const ShaderFile& fragment) {
 
   program.buildReflection(EShReflectionDefault | EShReflectionSeparateBuffers);
   const Declared declared = read_declarations(compiled[0], compiled[1]);
-  const std::map<std::string, std::string>& initializers = declared.uniform_initializers;
-  for (int i = 0; i < program.getNumUniformVariables(); ++i) {
-    const glslang::TObjectReflection& u = program.getUniform(i);
-    // An array of a plain type is named by its first element ("uWeights[0]"): the array's name.
-    // Members of structs and of arrays of structs keep their path ("lights[1].position").
-    std::string name = u.name;
-    if (name.size() > 3 && name.compare(name.size() - 3, 3, "[0]") == 0) name.resize(name.size() - 3);
-    const auto initializer = initializers.find(name);
-    result.uniforms.push_back({name, gl_type_name(u.glDefineType), -1, std::max(u.size, 1),
-                               initializer == initializers.end() ? "" : initializer->second});
-  }
-  const std::map<std::string, int>& locations = declared.attribute_locations;
-  for (int i = 0; i < program.getNumPipeInputs(); ++i) {
-    const glslang::TObjectReflection& in = program.getPipeInput(i);
-    if (in.name.rfind("gl_", 0) == 0) continue;
-    const auto location = locations.find(in.name);
-    result.attributes.push_back(
-        {in.name, gl_type_name(in.glDefineType), location == locations.end() ? -1 : location->second});
-  }
-  for (int i = 0; i < program.getNumPipeOutputs(); ++i) {
-    const glslang::TObjectReflection& out = program.getPipeOutput(i);
-    if (out.name.rfind("gl_", 0) == 0) continue;
-    result.outputs.push_back({out.name, gl_type_name(out.glDefineType)});
-  }
-
-  // What the vertex stage passes on and the fragment stage reads: the outputs of a program of
-  // the vertex stage alone that a program of the fragment stage alone takes in (the reflection
-  // of the whole program names only its first stage's inputs and last stage's outputs).
-  glslang::TProgram vertex_only, fragment_only;
-  vertex_only.addShader(&vs);
-  fragment_only.addShader(&fs);
-  // EShReflectionIntermediateIO: a one-stage program's own outputs (or inputs) are its pipe
-  // outputs (inputs); without it glslang reflects vertex inputs and fragment outputs only.
-  const auto options = static_cast<EShReflectionOptions>(EShReflectionIntermediateIO);
-  if (vertex_only.link(kMessages) && vertex_only.buildReflection(options) && fragment_only.link(kMessages) &&
-      fragment_only.buildReflection(options)) {
-    std::set<std::string> read;
-    for (int i = 0; i < fragment_only.getNumPipeInputs(); ++i)
-      read.insert(fragment_only.getPipeInput(i).name);
-    for (int i = 0; i < vertex_only.getNumPipeOutputs(); ++i) {
-      const glslang::TObjectReflection& out = vertex_only.getPipeOutput(i);
-      if (out.name.rfind("gl_", 0) == 0 || !read.count(out.name)) continue;
-      result.varyings.push_back({out.name, gl_type_name(out.glDefineType)});
-      result.varying_components += gl_type_components(out.glDefineType) * std::max(out.size, 1);
-    }
-  }
+  reflect_interface(program, declared, result);
+  reflect_varyings(vs, fs, result);
   return result;
 }
 

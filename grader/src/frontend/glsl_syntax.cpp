@@ -1,3 +1,6 @@
+// A reader of GLSL's syntax with places and types (glsl_syntax.h): tokens, declarations,
+// expressions and statements, enough for the interface check and the mutants. Long because it is
+// one recursive-descent reader, a function a rule of the grammar.
 #include "frontend/glsl_syntax.h"
 
 #include <algorithm>

@@ -1,3 +1,5 @@
+// One-change mutants of a reference (mutants.h): every operator and where it applies. Long
+// because it is one table of operators, each a few lines over the syntax tree of glsl_syntax.h.
 #include "frontend/mutants.h"
 
 #include <algorithm>

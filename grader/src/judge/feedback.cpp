@@ -244,46 +244,35 @@ Finding chosen_finding(const spec::Task& task, const TermVerdict& v) {
 
 // Longer than a screen on purpose: one paragraph of the student's wording per way a term can be
 // wrong (TermFault), side by side so that they read alike.
-Finding term_finding(const spec::Task& task, const TermVerdict& v) {
-  Finding f;
-  f.severity = Severity::error;
-  f.term = v.term;
+namespace {
+
+// The words of a term that is not finite: NaN and Inf each have their usual causes.
+void word_non_finite(const TermVerdict& v, const std::string& name, const std::string& where, Finding& f) {
+  bool inf_at_pixel = false, nan_at_pixel = false;
+  if (v.pixel)
+    for (float c : v.pixel->actual) {
+      inf_at_pixel = inf_at_pixel || std::isinf(c);
+      nan_at_pixel = nan_at_pixel || std::isnan(c);
+    }
+  const std::string kind = nan_at_pixel   ? "NaN (not a number)"
+                           : inf_at_pixel ? "Inf (an overflow)"
+                                          : "NaN or Inf";
+  f.message = "Your " + name + " term produces NaN or Inf (values that are not finite numbers) on " +
+              std::to_string(v.worst_non_finite) + (v.worst_non_finite == 1 ? " pixel" : " pixels") +
+              where + "; at the pixel shown it is " + kind + ".";
+  f.hint =
+      "NaN usually comes from pow() of a negative base or normalize() of a zero vector: clamp the "
+      "base with max(..., 0.0) before calling pow. Inf comes from an overflow, such as pow() of a "
+      "base above 1, which a vector that is not normalized gives.";
+}
+
+// The message and hint of a lighting term wrong in the way `v.how` says (a strength off, when it
+// is only that).
+void word_the_fault(const spec::Task& task, const TermVerdict& v, const std::string& where, Finding& f) {
   const std::string name = spec::term_name(v.term);
-  const std::string where = in_scene(task, v.worst_setup);
-  f.scene = v.worst_setup;
-  if (v.pixel) {
-    f.pixel = std::array<int, 2>{v.pixel->x, v.pixel->y};
-    f.expected = v.pixel->expected;
-    f.actual = v.pixel->actual;
-    if (v.term != Term::geometry && std::isfinite(v.pixel->tolerance)) f.tolerance = v.pixel->tolerance;
-  }
-  if (v.term == Term::geometry) {
-    f.code = TermFaultCode{Term::geometry, TermFault::misplaced};
-    f.message = "The object is not where it should be on screen" + where + " (" + percent(v.fail_fraction) +
-                " of its pixels are off).";
-    f.hint = "Transform the position by both matrices: " + recipe(task, v.term);
-    return f;
-  }
-  f.code = TermFaultCode{v.term, v.how};
   const std::string share = percent(v.fail_fraction) + " of the object";
   if (v.how == TermFault::nan) {
-    // NaN (an undefined result) and Inf (an overflow) each have their usual causes.
-    bool inf_at_pixel = false, nan_at_pixel = false;
-    if (v.pixel)
-      for (float c : v.pixel->actual) {
-        inf_at_pixel = inf_at_pixel || std::isinf(c);
-        nan_at_pixel = nan_at_pixel || std::isnan(c);
-      }
-    const std::string kind = nan_at_pixel   ? "NaN (not a number)"
-                             : inf_at_pixel ? "Inf (an overflow)"
-                                            : "NaN or Inf";
-    f.message = "Your " + name + " term produces NaN or Inf (values that are not finite numbers) on " +
-                std::to_string(v.worst_non_finite) + (v.worst_non_finite == 1 ? " pixel" : " pixels") +
-                where + "; at the pixel shown it is " + kind + ".";
-    f.hint =
-        "NaN usually comes from pow() of a negative base or normalize() of a zero vector: clamp the "
-        "base with max(..., 0.0) before calling pow. Inf comes from an overflow, such as pow() of a "
-        "base above 1, which a vector that is not normalized gives.";
+    word_non_finite(v, name, where, f);
   } else if (v.how == TermFault::negative) {
     f.message = "Your " + name + " light goes below zero on " + share + where +
                 "; alone it looks black, but it darkens the other terms.";
@@ -330,6 +319,31 @@ Finding term_finding(const spec::Task& task, const TermVerdict& v) {
     f.message = "Your " + name + " term differs from the expected one on " + share + where + ".";
     f.hint = "Compare with the lecture's formula: " + recipe(task, v.term);
   }
+}
+
+}  // namespace
+
+Finding term_finding(const spec::Task& task, const TermVerdict& v) {
+  Finding f;
+  f.severity = Severity::error;
+  f.term = v.term;
+  const std::string where = in_scene(task, v.worst_setup);
+  f.scene = v.worst_setup;
+  if (v.pixel) {
+    f.pixel = std::array<int, 2>{v.pixel->x, v.pixel->y};
+    f.expected = v.pixel->expected;
+    f.actual = v.pixel->actual;
+    if (v.term != Term::geometry && std::isfinite(v.pixel->tolerance)) f.tolerance = v.pixel->tolerance;
+  }
+  if (v.term == Term::geometry) {
+    f.code = TermFaultCode{Term::geometry, TermFault::misplaced};
+    f.message = "The object is not where it should be on screen" + where + " (" + percent(v.fail_fraction) +
+                " of its pixels are off).";
+    f.hint = "Transform the position by both matrices: " + recipe(task, v.term);
+    return f;
+  }
+  f.code = TermFaultCode{v.term, v.how};
+  word_the_fault(task, v, where, f);
   return f;
 }
 

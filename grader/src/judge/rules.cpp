@@ -237,6 +237,78 @@ std::optional<float> term_scale(const spec::Task& task, Term term, const PassRen
   return factor;
 }
 
+namespace {
+
+// The excess of the unswitched term's submission over its reference, fitted as the term itself
+// and the other terms' references (`parts`) at `pixels`; what the fit kept and their shares.
+struct LeakFit {
+  std::vector<std::size_t> kept;  // of parts
+  std::vector<double> share;      // of each kept part
+  double own_share = 0;
+  double own_norm = 0, excess_norm = 0;  // energy of the term's reference, and of the excess
+};
+
+// None when the fit's equations have no solution.
+std::optional<LeakFit> fit_leaks(const PassRender& base, const std::vector<const Image*>& parts,
+                                 const std::vector<std::size_t>& pixels) {
+  LeakFit fit;
+  std::vector<std::size_t>& kept = fit.kept;
+  std::vector<double>& share = fit.share;
+  double& own_share = fit.own_share;
+  double& own_norm = fit.own_norm;
+  double& excess_norm = fit.excess_norm;
+  // The excess of the submission over the reference as a sum of other terms' references: least
+  // squares over every pixel and channel, the terms with a share of at most 5% dropped. The
+  // unswitched term's own reference is in the fit as well: an excess that is mostly the term
+  // itself, brighter (a coefficient left out, a spot factor ignored), is its own error, not
+  // another term's light.
+  for (std::size_t k = 0; k < parts.size(); ++k) {
+    double norm = 0;
+    for (std::size_t i : pixels)
+      for (std::size_t c = 0; c < 3; ++c) norm += std::abs(parts[k]->rgba[i * 4 + c]);
+    if (norm > 0) kept.push_back(k);  // a term dark here cannot be in the excess
+  }
+  // The term's own reference joins the fit where it shows at all.
+  for (std::size_t i : pixels)
+    for (std::size_t c = 0; c < 3; ++c) {
+      const double r = base.reference.rgba[i * 4 + c];
+      const double e = base.submission.rgba[i * 4 + c] - r;
+      own_norm += r * r;
+      excess_norm += e * e;
+    }
+  const bool with_own = own_norm > 0;
+  while (!kept.empty()) {
+    std::vector<const Image*> basis;
+    if (with_own) basis.push_back(&base.reference);
+    for (std::size_t k : kept) basis.push_back(parts[k]);
+    const std::size_t n = basis.size();
+    std::vector<std::vector<double>> a(n, std::vector<double>(n, 0.0));
+    std::vector<double> b(n, 0.0);
+    for (std::size_t i : pixels)
+      for (std::size_t c = 0; c < 3; ++c) {
+        const double excess = base.submission.rgba[i * 4 + c] - base.reference.rgba[i * 4 + c];
+        for (std::size_t j = 0; j < n; ++j) {
+          const double pj = basis[j]->rgba[i * 4 + c];
+          b[j] += pj * excess;
+          for (std::size_t k = 0; k < n; ++k) a[j][k] += pj * basis[k]->rgba[i * 4 + c];
+        }
+      }
+    const std::optional<std::vector<double>> x = solve(a, b);
+    if (!x) return std::nullopt;
+    const std::ptrdiff_t first = with_own ? 1 : 0;
+    const auto weak = std::find_if(x->begin() + first, x->end(), [](double v) { return v <= 0.05; });
+    if (weak == x->end()) {
+      own_share = with_own ? x->front() : 0.0;
+      share.assign(x->begin() + first, x->end());
+      break;
+    }
+    kept.erase(kept.begin() + (weak - x->begin() - first));
+  }
+  return fit;
+}
+
+}  // namespace
+
 bool blame_unswitched_leaks(const spec::Task& task, const SetupRenders& renders,
                             const std::vector<std::uint8_t>* ignore, std::vector<TermCheck>& checks) {
   const std::optional<Term> unswitched = spec::unswitched_term(task);
@@ -261,60 +333,13 @@ bool blame_unswitched_leaks(const spec::Task& task, const SetupRenders& renders,
     for (const Image* part : parts) usable = usable && finite_covered(*part, i);
     if (usable) pixels.push_back(i);
   }
-  // The excess of the submission over the reference as a sum of other terms' references: least
-  // squares over every pixel and channel, the terms with a share of at most 5% dropped. The
-  // unswitched term's own reference is in the fit as well: an excess that is mostly the term
-  // itself, brighter (a coefficient left out, a spot factor ignored), is its own error, not
-  // another term's light.
-  std::vector<std::size_t> kept;
-  for (std::size_t k = 0; k < others.size(); ++k) {
-    double norm = 0;
-    for (std::size_t i : pixels)
-      for (std::size_t c = 0; c < 3; ++c) norm += std::abs(parts[k]->rgba[i * 4 + c]);
-    if (norm > 0) kept.push_back(k);  // a term dark here cannot be in the excess
-  }
-  // The term's own reference joins the fit where it shows at all.
-  double own_norm = 0, excess_norm = 0;
-  for (std::size_t i : pixels)
-    for (std::size_t c = 0; c < 3; ++c) {
-      const double r = base.reference.rgba[i * 4 + c];
-      const double e = base.submission.rgba[i * 4 + c] - r;
-      own_norm += r * r;
-      excess_norm += e * e;
-    }
-  const bool with_own = own_norm > 0;
-  std::vector<double> share;
-  double own_share = 0;
-  while (!kept.empty()) {
-    std::vector<const Image*> basis;
-    if (with_own) basis.push_back(&base.reference);
-    for (std::size_t k : kept) basis.push_back(parts[k]);
-    const std::size_t n = basis.size();
-    std::vector<std::vector<double>> a(n, std::vector<double>(n, 0.0));
-    std::vector<double> b(n, 0.0);
-    for (std::size_t i : pixels)
-      for (std::size_t c = 0; c < 3; ++c) {
-        const double excess = base.submission.rgba[i * 4 + c] - base.reference.rgba[i * 4 + c];
-        for (std::size_t j = 0; j < n; ++j) {
-          const double pj = basis[j]->rgba[i * 4 + c];
-          b[j] += pj * excess;
-          for (std::size_t k = 0; k < n; ++k) a[j][k] += pj * basis[k]->rgba[i * 4 + c];
-        }
-      }
-    const std::optional<std::vector<double>> x = solve(a, b);
-    if (!x) return false;
-    const std::ptrdiff_t first = with_own ? 1 : 0;
-    const auto weak = std::find_if(x->begin() + first, x->end(), [](double v) { return v <= 0.05; });
-    if (weak == x->end()) {
-      own_share = with_own ? x->front() : 0.0;
-      share.assign(x->begin() + first, x->end());
-      break;
-    }
-    kept.erase(kept.begin() + (weak - x->begin() - first));
-  }
+  const std::optional<LeakFit> fit = fit_leaks(base, parts, pixels);
+  if (!fit) return false;
+  const std::vector<std::size_t>& kept = fit->kept;
+  const std::vector<double>& share = fit->share;
   // How much of the excess the term itself, brighter or darker, accounts for: more than 5% of it
   // (in energy) is the term's own error.
-  if (kept.empty() || own_share * own_share * own_norm > 0.05 * excess_norm) return false;
+  if (kept.empty() || fit->own_share * fit->own_share * fit->own_norm > 0.05 * fit->excess_norm) return false;
   // The unswitched term's render with those shares taken away must match its reference.
   Image rest = base.submission;
   for (std::size_t i = 0; i < rest.pixel_count(); ++i)

@@ -184,6 +184,95 @@ scene::SceneState pass_state(const spec::Task& task, const Setup& setup, const P
   return state;
 }
 
+namespace {
+
+// What the grader sets a role's uniform to: the matrices and the camera of the state, the
+// material's values, or those of `light`. One case a role: long because it is one switch.
+UniformData role_value(Role role, const scene::SceneState& state, const scene::LightState& light) {
+  const spec::Material& m = state.material;
+  UniformData value = 0.0f;
+  switch (role) {
+    case Role::projection:
+      value = state.projection;
+      break;
+    case Role::view:
+      value = state.view;
+      break;
+    case Role::model:
+      value = state.model;
+      break;
+    case Role::model_view:
+      value = state.model_view;
+      break;
+    case Role::normal_matrix:
+      value = state.normal_matrix;
+      break;
+    case Role::camera_position:
+      value = state.camera_position;
+      break;
+    case Role::ka:
+      value = m.ka;
+      break;
+    case Role::kd:
+      value = m.kd;
+      break;
+    case Role::ks:
+      value = m.ks;
+      break;
+    case Role::ke:
+      value = m.ke;
+      break;
+    case Role::shininess:
+      value = m.shininess;
+      break;
+    case Role::object_colour:
+      value = m.colour;
+      break;
+    case Role::light_ambient:
+      value = light.ambient;
+      break;
+    case Role::light_diffuse:
+      value = light.diffuse;
+      break;
+    case Role::light_specular:
+      value = light.specular;
+      break;
+    case Role::light_colour:
+      value = light.diffuse;
+      break;
+    case Role::light_position:
+      value = light.position;
+      break;
+    case Role::light_direction:
+      value = light.direction;
+      break;
+    case Role::spot_direction:
+      value = light.direction;
+      break;
+    case Role::spot_cos_cutoff:
+      value = light.spot_cos_cutoff;
+      break;
+    case Role::spot_cutoff_degrees:
+      value = glm::degrees(std::acos(std::clamp(light.spot_cos_cutoff, -1.0f, 1.0f)));
+      break;
+    case Role::spot_exponent:
+      value = light.spot_exponent;
+      break;
+    case Role::attenuation_constant:
+      value = light.attenuation.x;
+      break;
+    case Role::attenuation_linear:
+      value = light.attenuation.y;
+      break;
+    case Role::attenuation_quadratic:
+      value = light.attenuation.z;
+      break;
+  }
+  return value;
+}
+
+}  // namespace
+
 UniformSet bind(const spec::Interface& interface, const scene::SceneState& state) {
   UniformSet out;
   out.reserve(interface.uniforms.size());
@@ -192,86 +281,7 @@ UniformSet bind(const spec::Interface& interface, const scene::SceneState& state
     const scene::LightState& light = b.light < static_cast<int>(state.lights.size())
                                          ? state.lights[static_cast<std::size_t>(b.light)]
                                          : dark;
-    const spec::Material& m = state.material;
-    UniformData value = 0.0f;
-    switch (b.role) {
-      case Role::projection:
-        value = state.projection;
-        break;
-      case Role::view:
-        value = state.view;
-        break;
-      case Role::model:
-        value = state.model;
-        break;
-      case Role::model_view:
-        value = state.model_view;
-        break;
-      case Role::normal_matrix:
-        value = state.normal_matrix;
-        break;
-      case Role::camera_position:
-        value = state.camera_position;
-        break;
-      case Role::ka:
-        value = m.ka;
-        break;
-      case Role::kd:
-        value = m.kd;
-        break;
-      case Role::ks:
-        value = m.ks;
-        break;
-      case Role::ke:
-        value = m.ke;
-        break;
-      case Role::shininess:
-        value = m.shininess;
-        break;
-      case Role::object_colour:
-        value = m.colour;
-        break;
-      case Role::light_ambient:
-        value = light.ambient;
-        break;
-      case Role::light_diffuse:
-        value = light.diffuse;
-        break;
-      case Role::light_specular:
-        value = light.specular;
-        break;
-      case Role::light_colour:
-        value = light.diffuse;
-        break;
-      case Role::light_position:
-        value = light.position;
-        break;
-      case Role::light_direction:
-        value = light.direction;
-        break;
-      case Role::spot_direction:
-        value = light.direction;
-        break;
-      case Role::spot_cos_cutoff:
-        value = light.spot_cos_cutoff;
-        break;
-      case Role::spot_cutoff_degrees:
-        value = glm::degrees(std::acos(std::clamp(light.spot_cos_cutoff, -1.0f, 1.0f)));
-        break;
-      case Role::spot_exponent:
-        value = light.spot_exponent;
-        break;
-      case Role::attenuation_constant:
-        value = light.attenuation.x;
-        break;
-      case Role::attenuation_linear:
-        value = light.attenuation.y;
-        break;
-      case Role::attenuation_quadratic:
-        value = light.attenuation.z;
-        break;
-    }
-    out.push_back({b.name, value});
+    out.push_back({b.name, role_value(b.role, state, light)});
   }
   for (const spec::FixedUniform& f : interface.fixed)
     std::visit(

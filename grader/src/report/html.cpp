@@ -1,3 +1,6 @@
+// The HTML pages (html.h): one submission's report and the class index, with their style sheet
+// and scripts inline (a page opened from a folder loads nothing else). Long because the pages
+// carry their own CSS and JavaScript; one writer.
 #include "report/html.h"
 
 #include <algorithm>

@@ -1,3 +1,6 @@
+// Every draw of a session and what is kept of it (render_store.h): the reference's renders and
+// their sensitivity, the submission's, the library mistakes', the held split by moving the light
+// and the eye, and the caches. One thing: where renders come from.
 #include "session/render_store.h"
 
 #include <algorithm>

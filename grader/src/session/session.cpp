@@ -1,3 +1,6 @@
+// One submission's grading session (session.h): the executor that runs read, compile,
+// interface, build, render, judge, diagnose and images, a step each, then builds the report once.
+// One thing, in the order a submission goes through it.
 #include "session/session.h"
 
 #include <algorithm>

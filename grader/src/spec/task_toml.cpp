@@ -1,5 +1,6 @@
 // Reading task.toml with toml++: every node carries its source position, so each error names
-// file, line and column.
+// file, line and column. Only the reading (the task's queries are in task.cpp); long because the
+// task file has many tables, each read and checked by a function of its own.
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
