@@ -10,7 +10,10 @@
 #include "checks/verify.h"
 #include "grader/grader.h"
 #include "session/session.h"
+#include "support/files.h"
 #include "support/temp_folder.h"
+
+using grader::support::read_file;
 
 namespace grader::runner {
 namespace {
@@ -21,8 +24,7 @@ const std::string kMini = std::string(GRADER_SOURCE_DIR) + "/tests/data/tasks/ph
 
 // The mini task's text with its reference folder replaced by `folder` (the copy lives elsewhere).
 std::string mini_task_text(const std::string& folder) {
-  std::ifstream in(kMini + "/task.toml");
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::string text = read_file(kMini + "/task.toml");
   const std::string from = "folder = \"../../../../reference/phong\"";
   text.replace(text.find(from), from.size(), "folder = \"" + folder + "\"");
   return text;

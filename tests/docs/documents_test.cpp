@@ -11,16 +11,15 @@
 
 #include <gtest/gtest.h>
 
+#include "support/files.h"
+
+using grader::support::read_file;
+
 namespace {
 
 namespace fs = std::filesystem;
 
 const fs::path kRoot = GRADER_SOURCE_DIR;
-
-std::string slurp(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
 
 // The repository's own text files: sources, scripts, task files, documents; not build folders,
 // not git's, not the sample submissions and meshes (data, not documentation).
@@ -50,7 +49,7 @@ TEST(Documents, EveryDocumentTheRepositoryNamesExists) {
   std::size_t citations = 0;
   for (const fs::path& file : text_files()) {
     if (file == fs::path(__FILE__)) continue;  // its comments name an example
-    const std::string text = slurp(file);
+    const std::string text = read_file(file);
     for (auto m = std::sregex_iterator(text.begin(), text.end(), cited); m != std::sregex_iterator(); ++m) {
       ++citations;
       const fs::path document = kRoot / "docs" / (*m)[1].str();
@@ -59,7 +58,7 @@ TEST(Documents, EveryDocumentTheRepositoryNamesExists) {
       ASSERT_TRUE(fs::is_regular_file(document)) << where << " names " << (*m)[0] << ", which does not exist";
       if ((*m)[2].matched) {
         const std::string heading = "\n## " + (*m)[2].str() + ". ";
-        EXPECT_NE(slurp(document).find(heading), std::string::npos)
+        EXPECT_NE(read_file(document).find(heading), std::string::npos)
             << where << " cites " << (*m)[0] << ", but " << document.filename() << " has no section "
             << (*m)[2];
       }
@@ -75,7 +74,7 @@ TEST(Documents, EveryLinkBetweenDocumentsLeadsToAFile) {
     if (entry.path().extension() == ".md") documents.push_back(entry.path());
   for (const fs::path& document : documents) {
     if (!fs::exists(document)) continue;
-    const std::string text = slurp(document);
+    const std::string text = read_file(document);
     for (auto m = std::sregex_iterator(text.begin(), text.end(), link); m != std::sregex_iterator(); ++m) {
       const fs::path target = (document.parent_path() / (*m)[1].str()).lexically_normal();
       EXPECT_TRUE(fs::exists(target)) << document.lexically_relative(kRoot).string() << ":"
@@ -90,7 +89,7 @@ TEST(Documents, NothingPointsAtPagesOutsideTheRepository) {
   const std::regex outside(R"(\.\./shared\b|\b(CONTRACT|JUDGING|STACK|STYLE|DESIGN)\.md\b)");
   for (const fs::path& file : text_files()) {
     if (file == fs::path(__FILE__)) continue;
-    const std::string text = slurp(file);
+    const std::string text = read_file(file);
     std::smatch m;
     if (std::regex_search(text, m, outside))
       ADD_FAILURE() << file.lexically_relative(kRoot).string() << ":"

@@ -12,7 +12,10 @@
 #include <gtest/gtest.h>
 
 #include "command.h"
+#include "support/files.h"
 #include "support/temp_folder.h"
+
+using grader::support::read_file;
 
 namespace grader::testing {
 namespace {
@@ -62,8 +65,7 @@ TEST(Courses, ADeclaredNameTheReferenceLacksOrOfTheWrongTypeIsAnErrorAtItsLine) 
   const fs::path& dir = dir_folder.path();
   fs::create_directories(dir);
   fs::copy(kData + "course-world/reference", dir / "reference");
-  std::ifstream in(kData + "course-world/task.toml");
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string text = read_file(kData + "course-world/task.toml");
   const auto line_of = [&](const std::string& t, const std::string& needle) {
     return std::to_string(1 + std::count(t.begin(), t.begin() + static_cast<long>(t.find(needle)), '\n'));
   };
@@ -104,8 +106,7 @@ TEST(Courses, UniformsTheTaskFixesAreSetInEverySetup) {
   fs::create_directories(dir / "task");
   fs::create_directories(dir / "student");
   const std::string root = GRADER_SOURCE_DIR;
-  std::ifstream in(root + "/tasks/phong/task.toml");
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::string text = read_file(root + "/tasks/phong/task.toml");
   for (const std::string from : {"\"../../reference/phong\"", "\"../meshes/"}) {
     const std::string to = from == "\"../meshes/" ? "\"" + root + "/tasks/meshes/" : "\"" + root + "/reference/phong\"";
     for (auto at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size()))
@@ -156,8 +157,7 @@ class FrameworkCopy : public grader::support::TempFolderTest {
     fs::create_directories(dir_ / "task");
     fs::create_directories(dir_ / "none");  // no samples
     fs::copy(std::string(GRADER_SOURCE_DIR) + "/reference/framework-phong", dir_ / "reference");
-    std::ifstream in(std::string(GRADER_SOURCE_DIR) + "/tasks/framework-phong/task.toml");
-    text_.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    text_ = read_file(std::string(GRADER_SOURCE_DIR) + "/tasks/framework-phong/task.toml");
     text_ = replaced(text_, "folder = \"../../reference/framework-phong\"", "folder = \"../reference\"");
   }
   static std::string replaced(std::string t, const std::string& from, const std::string& to) {
@@ -177,9 +177,7 @@ class FrameworkCopy : public grader::support::TempFolderTest {
       while (text_.find(from) != std::string::npos)
         text_ = replaced(text_, from, from.substr(0, 5) + (from[1] == 'a' ? "0.1," : "0.5,"));
     const fs::path frag_file = dir_ / "reference" / "framework_frag.glsl";
-    std::ifstream in(frag_file);
-    frag_.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-    in.close();
+    frag_ = read_file(frag_file);
     frag_ = replaced(frag_, "uniform float uAmbientStrength;", "const float uAmbientStrength = 0.1;");
     frag_ = replaced(frag_, "uniform float uSpecularStrength;\n", "");
     frag_ = replaced(frag_, "const float uAmbientStrength = 0.1;", "const float uAmbientStrength = 0.1;\nconst float uSpecularStrength = 0.5;");
@@ -313,9 +311,7 @@ TEST_F(FrameworkCopy, AnExponentEachStudentPicksIsFittedWithTheStrengths) {
 }
 
 TEST_F(FrameworkCopy, VerifySaysTheReferenceReadsAUniformTheTaskNeverSets) {
-  std::ifstream in(dir_ / "reference" / "framework_frag.glsl");
-  std::string frag((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  in.close();
+  std::string frag = read_file(dir_ / "reference" / "framework_frag.glsl");
   frag = replaced(frag, "uniform vec3 uColor;", "uniform vec3 uColor;\nuniform float uGain;");
   frag = replaced(frag, "    fb_color = (ambient + diffuse + specular) * uColor;",
                   "    fb_color = (ambient + diffuse + specular) * uColor * uGain;");
@@ -347,8 +343,7 @@ class FrameworkStudent : public grader::support::TempFolderTest {
     const fs::path reference = fs::path(GRADER_SOURCE_DIR) / "reference" / task;
     fs::copy(reference / "framework_vert.glsl", dir_ / "student" / "framework_vert.glsl",
              fs::copy_options::overwrite_existing);
-    std::ifstream in(reference / "framework_frag.glsl");
-    std::string frag((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::string frag = read_file(reference / "framework_frag.glsl");
     const auto at = frag.find(from);
     EXPECT_NE(at, std::string::npos) << from;
     if (at == std::string::npos) return "";

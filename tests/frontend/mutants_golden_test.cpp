@@ -20,18 +20,14 @@
 
 #include "frontend/mutants.h"
 #include "grader/grader.h"
+#include "support/files.h"
+
+using grader::support::read_file;
 
 namespace grader::frontend {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string read(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 // FNV-1a, 64 bits: the same on every machine (std::hash is not).
 std::uint64_t fnv1a(const std::string& text) {
@@ -76,8 +72,8 @@ std::string task_listing() {
     Result<spec::Task> task = load_task(name);
     EXPECT_TRUE(task.has_value()) << format_problem(task.error());
     if (!task) continue;
-    const ShaderFile vertex{task->vertex_file, read(fs::path(task->reference_dir) / task->vertex_file)};
-    const ShaderFile fragment{task->fragment_file, read(fs::path(task->reference_dir) / task->fragment_file)};
+    const ShaderFile vertex{task->vertex_file, read_file(fs::path(task->reference_dir) / task->vertex_file)};
+    const ShaderFile fragment{task->fragment_file, read_file(fs::path(task->reference_dir) / task->fragment_file)};
     out += listing(fs::path(name).filename().string(), generate_mutants(vertex, fragment, task->interface));
   }
   return out;
@@ -90,7 +86,7 @@ TEST(MutantsGolden, EveryTasksReferenceHasTheListedMutants) {
     std::ofstream(write, std::ios::binary) << now;
     GTEST_SKIP() << "wrote " << write;
   }
-  const std::string expected = read(golden);
+  const std::string expected = read_file(golden);
   ASSERT_FALSE(expected.empty()) << golden;
   if (now == expected) return;
   // The first line that differs, and the counts.
@@ -126,7 +122,7 @@ TEST(MutantsGolden, CorpusForComparison) {
     for (const fs::path& folder : folders) {
       const fs::path v = folder / task->vertex_file, f = folder / task->fragment_file;
       if (!fs::is_regular_file(v) || !fs::is_regular_file(f)) continue;
-      const ShaderFile vertex{task->vertex_file, read(v)}, fragment{task->fragment_file, read(f)};
+      const ShaderFile vertex{task->vertex_file, read_file(v)}, fragment{task->fragment_file, read_file(f)};
       out << listing(label + "/" + folder.filename().string(), generate_mutants(vertex, fragment, task->interface));
     }
   }

@@ -12,16 +12,12 @@
 #include <gtest/gtest.h>
 
 #include "grader/grader.h"
+#include "support/files.h"
+
+using grader::support::read_file;
 
 namespace grader::frontend {
 namespace {
-
-std::string read(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 // The one region where two texts differ: [begin, end_a) in a, [begin, end_b) in b.
 struct Difference {
@@ -44,8 +40,8 @@ Reference reference_of(const std::string& task_name) {
   Result<spec::Task> task = load_task(task_name);
   EXPECT_TRUE(task.has_value()) << format_problem(task.error());
   Reference r{*task, {}, {}};
-  r.vertex = {task->vertex_file, read(task->reference_dir + "/" + task->vertex_file)};
-  r.fragment = {task->fragment_file, read(task->reference_dir + "/" + task->fragment_file)};
+  r.vertex = {task->vertex_file, read_file(task->reference_dir + "/" + task->vertex_file)};
+  r.fragment = {task->fragment_file, read_file(task->reference_dir + "/" + task->fragment_file)};
   return r;
 }
 

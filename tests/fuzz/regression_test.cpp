@@ -8,7 +8,10 @@
 
 #include <gtest/gtest.h>
 
+#include "support/files.h"
 #include "targets.h"
+
+using grader::support::read_file;
 
 namespace grader::fuzz {
 namespace {
@@ -23,8 +26,7 @@ TEST(FuzzRegression, EveryInputAFuzzerFoundIsReadWithoutACrash) {
     for (const auto& entry : fs::directory_iterator(root / target.name)) {
       if (!entry.is_regular_file() || entry.path().filename() == "README.md") continue;
       SCOPED_TRACE(entry.path().string());
-      std::ifstream in(entry.path(), std::ios::binary);
-      const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+      const std::string bytes = read_file(entry.path());
       target.run(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size());
       ++inputs;
     }

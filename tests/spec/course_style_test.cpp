@@ -15,23 +15,21 @@
 #include "grader/problem.h"
 #include "plan/plan.h"
 #include "spec/task.h"
+#include "support/files.h"
 #include "support/temp_folder.h"
+
+using grader::support::read_file;
 
 namespace grader::spec {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string read(const fs::path& path) {
-  std::ifstream in(path);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
 class CourseStyle : public grader::support::TempFolderTest {
  protected:
   // A shipped task's file with its reference folder made absolute, edited by `edit`.
   std::string task_text(const std::string& task) {
-    std::string text = read(fs::path(GRADER_SOURCE_DIR) / "tasks" / task / "task.toml");
+    std::string text = read_file(fs::path(GRADER_SOURCE_DIR) / "tasks" / task / "task.toml");
     replace(text, "folder = \"../../reference/" + task + "\"",
             "folder = \"" + std::string(GRADER_SOURCE_DIR) + "/reference/" + task + "\"");
     return text;

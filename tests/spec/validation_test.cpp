@@ -13,7 +13,10 @@
 
 #include "grader/problem.h"
 #include "spec/task.h"
+#include "support/files.h"
 #include "support/temp_folder.h"
+
+using grader::support::read_file;
 
 namespace grader::spec {
 namespace {
@@ -22,11 +25,6 @@ namespace fs = std::filesystem;
 
 const std::string kMini = std::string(GRADER_SOURCE_DIR) + "/tests/data/tasks/phong-mini";
 const std::string kReference = std::string(GRADER_SOURCE_DIR) + "/reference/phong";
-
-std::string read(const std::string& path) {
-  std::ifstream in(path);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
 
 void write(const fs::path& path, const std::string& text) {
   fs::create_directories(path.parent_path());
@@ -50,7 +48,7 @@ class SpecValidation : public grader::support::TempFolderTest {
  protected:
   void SetUp() override {
     grader::support::TempFolderTest::SetUp();
-    text_ = read(kMini + "/task.toml");
+    text_ = read_file(kMini + "/task.toml");
     replace(text_, "folder = \"../../../../reference/phong\"", "folder = \"" + kReference + "\"");
   }
   Result<Task> load() {

@@ -90,7 +90,10 @@ std::vector<report::JUnitCase> student_cases(const std::string& task,
     c.name = r.student;
     if (r.verdict != Verdict::pass) {
       c.failure = verdict_name(r.verdict);
-      for (const FindingCode& code : r.codes) c.failure += " " + report::code_name(code);
+      for (const FindingCode& code : r.codes) {
+        c.failure += ' ';  // piece by piece: GCC 12 -O3 warns falsely (-Wrestrict) on " " + a temporary
+        c.failure += report::code_name(code);
+      }
       // Crashed or out of time: not judged, an error; any other verdict is the student's.
       c.error = r.verdict == Verdict::crash || r.verdict == Verdict::timeout;
       c.type = verdict_name(r.verdict);

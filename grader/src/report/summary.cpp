@@ -103,12 +103,19 @@ nlohmann::json class_summary(const std::string& task, const std::vector<StudentR
 // The row's terms and codes as the CSV and the class index list them.
 std::string spelled_terms(const std::vector<spec::Term>& terms, const char* separator) {
   std::string out;
-  for (spec::Term term : terms) out += (out.empty() ? "" : separator) + std::string(spec::term_name(term));
+  // Piece by piece: GCC 12 at -O3 warns falsely (-Wrestrict) on "..." + a string made in place.
+  for (spec::Term term : terms) {
+    if (!out.empty()) out += separator;
+    out += spec::term_name(term);
+  }
   return out;
 }
 std::string spelled_codes(const std::vector<FindingCode>& codes) {
   std::string out;
-  for (const FindingCode& code : codes) out += (out.empty() ? "" : " ") + code_name(code);
+  for (const FindingCode& code : codes) {
+    if (!out.empty()) out += ' ';
+    out += code_name(code);
+  }
   return out;
 }
 

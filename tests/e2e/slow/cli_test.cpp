@@ -22,7 +22,10 @@
 
 #include "e2e/command.h"
 #include "grader/grader.h"
+#include "support/files.h"
 #include "support/temp_folder.h"
+
+using grader::support::read_file;
 
 namespace {
 
@@ -30,7 +33,6 @@ namespace fs = std::filesystem;
 
 using grader::testing::CommandResult;
 using grader::testing::read_json;
-using grader::testing::slurp;
 
 CommandResult run(const std::string& arguments, const std::string& environment = "") {
   return grader::testing::run_grader(arguments, environment);
@@ -170,7 +172,7 @@ namespace {
 // clear answer, never a crash, a hang or a misleading message.
 TEST_F(CliTest, ALineDirectiveWithAMissingSemicolonIsACompileErrorOnTheFilesOwnLine) {
   fs::copy(sample("phong", "reference"), dir_ / "s");
-  std::string text = slurp(dir_ / "s" / "phong_frag.glsl");
+  std::string text = read_file(dir_ / "s" / "phong_frag.glsl");
   text.insert(text.find('\n') + 1, "#line 2147483640\n");
   const auto at = text.find("vec3 n = normalize(vNormal);");
   ASSERT_NE(at, std::string::npos);
@@ -215,7 +217,7 @@ TEST_F(CliTest, AMemoryLimitTooSmallForTheDriverSaysSoWithTheOptionToChange) {
 // A scene whose object the camera never sees cannot tell right from wrong: the task is refused
 // at that scene, naming it, before any submission is judged.
 TEST_F(CliTest, ASceneThatDrawsNothingIsRefusedAtItsLine) {
-  std::string text = slurp(fs::path(GRADER_SOURCE_DIR) / "tests/data/tasks/phong-mini/task.toml");
+  std::string text = read_file(fs::path(GRADER_SOURCE_DIR) / "tests/data/tasks/phong-mini/task.toml");
   const std::string folder = "folder = \"../../../../reference/phong\"";
   ASSERT_NE(text.find(folder), std::string::npos);
   text.replace(text.find(folder), folder.size(),
@@ -255,8 +257,7 @@ TEST_F(CliTest, VerifyPassesForEveryShippedTaskAndWritesJUnit) {
       run("verify --samples " + std::string(GRADER_SOURCE_DIR) + "/submissions --junit " + junit.string());
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find(" passed, 0 failed"), std::string::npos) << r.output;
-  std::ifstream in(junit);
-  const std::string xml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string xml = read_file(junit);
   EXPECT_NE(xml.find("<testsuite name=\"phong\""), std::string::npos);
   EXPECT_EQ(xml.find("<failure"), std::string::npos) << xml;
   const std::string xmllint = "xmllint --noout --schema " + std::string(GRADER_SOURCE_DIR) +
@@ -318,7 +319,7 @@ TEST_P(SoftpipeTest, GivesTheSameVerdictsOnTheHardCases) {
   fs::create_directories(samples / cases.task);
   for (const auto& entry :
        fs::directory_iterator(std::string(GRADER_SOURCE_DIR) + "/submissions/" + cases.task))
-    if (slurp(entry.path() / "expect.toml").find("verdict = \"pass\"") != std::string::npos)
+    if (read_file(entry.path() / "expect.toml").find("verdict = \"pass\"") != std::string::npos)
       fs::copy(entry.path(), samples / cases.task / entry.path().filename(), fs::copy_options::recursive);
   std::string arguments = std::string("verify ") + cases.task + " --samples " + samples.string();
   if (*cases.scenes) arguments += std::string(" --scenes ") + cases.scenes;
@@ -392,8 +393,7 @@ TEST_F(CliTest, WatchGradesAgainWhenAShaderIsSaved) {
     _exit(127);
   }
   auto count = [&](const std::string& what) {
-    std::ifstream in(log);
-    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::string text = read_file(log);
     std::size_t n = 0;
     for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
     return n;
@@ -428,8 +428,8 @@ Streams run_apart(const std::string& arguments, const fs::path& dir) {
   const std::string command =
       std::string(GRADER_BINARY) + " " + arguments + " > " + out.string() + " 2> " + err.string();
   const int status = std::system(command.c_str());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, grader::testing::slurp(out),
-          grader::testing::slurp(err)};
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, read_file(out),
+          read_file(err)};
 }
 
 TEST_F(CliTest, VersionComesFromTheProject) {
@@ -531,14 +531,14 @@ TEST_F(CliTest, EveryReportCarriesTheTasksDigest) {
   EXPECT_EQ(digest.size(), 32u) << digest;
   EXPECT_EQ(read_json(dir_ / "gs.json")["extra_data"]["task_digest"], digest);
   EXPECT_EQ(read_json(dir_ / "pl.json")["task_digest"], digest);
-  EXPECT_NE(slurp(out / "report.html").find(digest.substr(0, 16)), std::string::npos);
+  EXPECT_NE(read_file(out / "report.html").find(digest.substr(0, 16)), std::string::npos);
   // The same task in another folder is the same task; one changed word makes another.
   const fs::path copy = dir_ / "tasks" / "phong";
   fs::create_directories(copy.parent_path());
   fs::copy(std::string(GRADER_SOURCE_DIR) + "/tasks/phong", copy, fs::copy_options::recursive);
   fs::copy(std::string(GRADER_SOURCE_DIR) + "/tasks/meshes", copy.parent_path() / "meshes",
            fs::copy_options::recursive);
-  std::string toml = slurp(copy / "task.toml");
+  std::string toml = read_file(copy / "task.toml");
   const std::string folder_line = "folder = \"../../reference/phong\"";
   toml.replace(toml.find(folder_line), folder_line.size(),
                "folder = \"" + std::string(GRADER_SOURCE_DIR) + "/reference/phong\"");
@@ -565,7 +565,7 @@ TEST_F(CliTest, AScenesOwnResolutionIsWhatItIsDrawnAndReportedAt) {
   EXPECT_EQ(report["scenes"]["sphere/key"]["resolution"], 128);
   EXPECT_EQ(report["scenes"]["tiny-far/key"]["resolution"], 64);
   EXPECT_EQ(report["scenes"]["tiny-far/key"]["wrong"], nlohmann::json::array({"diffuse"}));
-  const std::string html = slurp(out / "report.html");
+  const std::string html = read_file(out / "report.html");
   EXPECT_NE(html.find("at 128 x 128 pixels (some scenes at 64 x 64)"), std::string::npos);
   ASSERT_EQ(
       run("check phong " + folder + " --resolution 96 --json " + (dir_ / "r96.json").string() + " --quiet")

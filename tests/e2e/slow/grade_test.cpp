@@ -19,7 +19,10 @@
 
 #include "e2e/command.h"
 #include "report/markup.h"
+#include "support/files.h"
 #include "support/temp_folder.h"
+
+using grader::support::read_file;
 
 namespace {
 
@@ -27,7 +30,6 @@ namespace fs = std::filesystem;
 
 using grader::testing::CommandResult;
 using grader::testing::read_json;
-using grader::testing::slurp;
 
 CommandResult grader(const std::string& arguments, const std::string& environment = "") {
   return grader::testing::run_grader(arguments, environment);
@@ -84,7 +86,7 @@ class GradeTest : public grader::support::TempFolderTest {
   std::string all_reports() {
     std::string text;
     for (const auto& entry : fs::recursive_directory_iterator(dir_ / "out"))
-      if (entry.is_regular_file()) text += slurp(entry.path());
+      if (entry.is_regular_file()) text += read_file(entry.path());
     return text;
   }
 
@@ -131,10 +133,10 @@ TEST_F(GradeTest, EverySubmissionGetsItsReportAndHostileOnesCostOnlyThemselves) 
   EXPECT_EQ(summary["verdicts"]["timeout"], 1);
   EXPECT_EQ(summary["verdicts"]["compile_error"], 6);
   EXPECT_EQ(summary["verdicts"]["missing_file"], 1);
-  const std::string csv = slurp(dir_ / "out" / "summary.csv");
+  const std::string csv = read_file(dir_ / "out" / "summary.csv");
   EXPECT_EQ(csv.rfind("student,verdict,score,max_score,wrong_terms,findings\n", 0), 0u);
   EXPECT_NE(csv.find("bob,fail,6,10,diffuse,diffuse.not_clamped"), std::string::npos) << csv;
-  const std::string junit = slurp(dir_ / "junit.xml");
+  const std::string junit = read_file(dir_ / "junit.xml");
   // A time limit is an error (the submission could not be judged), the other verdicts failures.
   EXPECT_NE(junit.find("tests=\"12\" failures=\"9\" errors=\"1\""), std::string::npos) << junit;
   // Each case takes the time its report says grading took.
@@ -325,7 +327,7 @@ TEST_F(GradeTest, AKillMinusNineLosesNothingAndTheResumeGradesNothingTwice) {
     b.erase("timing");
     if (student == "loop") continue;  // its timeout was 30 s in the killed run, 4 s here
     EXPECT_EQ(a, b) << student;
-    EXPECT_EQ(slurp(entry.path() / "report.html"), slurp(out / student / "report.html")) << student;
+    EXPECT_EQ(read_file(entry.path() / "report.html"), read_file(out / student / "report.html")) << student;
   }
   for (const auto& entry : fs::recursive_directory_iterator(out))  // nothing left of the killed run
     EXPECT_EQ(entry.path().filename().string().find(".tmp"), std::string::npos) << entry.path();
@@ -377,13 +379,13 @@ TEST_F(GradeTest, ReportsAreTheSameWhateverTheWorkerCount) {
     // The page and its pictures hold no timing at all.
     for (const auto& file : fs::recursive_directory_iterator(entry.path())) {
       if (file.path().extension() != ".html" && file.path().extension() != ".png") continue;
-      EXPECT_EQ(slurp(file.path()), slurp(dir_ / "three" / fs::relative(file.path(), dir_ / "one")))
+      EXPECT_EQ(read_file(file.path()), read_file(dir_ / "three" / fs::relative(file.path(), dir_ / "one")))
           << file.path();
     }
   }
   EXPECT_TRUE(fs::exists(dir_ / "one" / "bob" / "report.html"));
-  EXPECT_EQ(slurp(dir_ / "one" / "summary.csv"), slurp(dir_ / "three" / "summary.csv"));
-  EXPECT_EQ(slurp(dir_ / "one" / "index.html"), slurp(dir_ / "three" / "index.html"));
+  EXPECT_EQ(read_file(dir_ / "one" / "summary.csv"), read_file(dir_ / "three" / "summary.csv"));
+  EXPECT_EQ(read_file(dir_ / "one" / "index.html"), read_file(dir_ / "three" / "index.html"));
 }
 
 TEST_F(GradeTest, ShardsSplitTheClassAndTogetherCoverIt) {
@@ -420,7 +422,7 @@ TEST_F(GradeTest, ShardsSplitTheClassAndTogetherCoverIt) {
   EXPECT_EQ(summary["students"], 12);
   EXPECT_EQ(summary["task"], "phong");
   EXPECT_EQ(summary["verdicts"]["timeout"], 1) << summary.dump(2);
-  const std::string index = slurp(dir_ / "out" / "index.html");
+  const std::string index = read_file(dir_ / "out" / "index.html");
   EXPECT_NE(index.find("<a href=\"alice/report.html\">alice</a>"), std::string::npos);
   EXPECT_NE(index.find("<a href=\"binary/report.json\">binary</a>"), std::string::npos);
   // A report lost from a shard (a disk that was not shared, a student removed by hand) is noticed.
@@ -456,7 +458,7 @@ namespace {
 // scripts/bundle builds is stood in for by this build installed as one (the same components).
 TEST_F(GradeTest, TheGradescopePackageBuiltAsDocumentedInstallsAndWritesResultsJson) {
   const fs::path autograder = dir_ / "autograder", zip = dir_ / "autograder.zip", bundle = dir_ / "bundle";
-  const std::string readme = slurp(fs::path(GRADER_SOURCE_DIR) / "gradescope" / "README.md");
+  const std::string readme = read_file(fs::path(GRADER_SOURCE_DIR) / "gradescope" / "README.md");
   ASSERT_NE(readme.find("`gradescope/make-zip autograder.zip`"), std::string::npos)
       << "the README no longer documents the command this test runs";
   for (const char* component : {"grader", "data"})
@@ -484,7 +486,7 @@ TEST_F(GradeTest, TheGradescopePackageBuiltAsDocumentedInstallsAndWritesResultsJ
                                   (source / "setup.sh").string() + " --check > /dev/null";
   ASSERT_EQ(std::system(setup_check.c_str()), 0);
   // It installs only Mesa's run-time packages, on either Ubuntu the README names.
-  const std::string setup = slurp(source / "setup.sh");
+  const std::string setup = read_file(source / "setup.sh");
   EXPECT_NE(setup.find("libegl1 libegl-mesa0 libgl1-mesa-dri;"), std::string::npos);
   EXPECT_EQ(setup.find("libosmesa6"), std::string::npos) << "OSMesa is optional, and gone from newer Mesa";
   EXPECT_EQ(setup.find("setup-deps"), std::string::npos) << "setup.sh must not build";
@@ -531,7 +533,7 @@ TEST_F(GradeTest, TheGradescopePackageBuiltAsDocumentedInstallsAndWritesResultsJ
   ASSERT_EQ(std::system(command.c_str()), 0);
   nlohmann::json broken;
   ASSERT_NO_THROW(broken = read_json(autograder / "results" / "results.json"))
-      << slurp(autograder / "results" / "results.json");
+      << read_file(autograder / "results" / "results.json");
   EXPECT_EQ(broken["score"], 0);
   EXPECT_NE(broken["output"].get<std::string>().find("no such task"), std::string::npos) << broken.dump(2);
 }
@@ -571,7 +573,7 @@ TEST_F(GradeTest, ThePrairieLearnEntrypointWritesResultsJsonInTheGradeLayout) {
   ASSERT_EQ(fail["images"].size(), 3u) << fail.dump(2).substr(0, 2000);
   EXPECT_EQ(fail["images"][0]["url"].get<std::string>().rfind("data:image/png;base64,iVBORw0KGgo", 0), 0u);
   EXPECT_NE(fail["images"][0]["label"].get<std::string>().find("diffuse"), std::string::npos);
-  EXPECT_LT(slurp(dir_ / "fail" / "results" / "results.json").size(), 1000u * 1000u);
+  EXPECT_LT(read_file(dir_ / "fail" / "results" / "results.json").size(), 1000u * 1000u);
 
   // A compile error: not gradable, and says where.
   const nlohmann::json broken =
@@ -611,8 +613,8 @@ std::string replaced(std::string text, const std::string& from, const std::strin
 
 TEST_F(GradeTest, OddTextAndFolderNamesGetAClearReportAndTheRunFinishes) {
   const fs::path odd = dir_ / "odd", out = dir_ / "odd-out";
-  const std::string vert = slurp(kSamples / "reference" / "phong_vert.glsl"),
-                    frag = slurp(kSamples / "reference" / "phong_frag.glsl");
+  const std::string vert = read_file(kSamples / "reference" / "phong_vert.glsl"),
+                    frag = read_file(kSamples / "reference" / "phong_frag.glsl");
   auto student = [&](const std::string& name, const std::string& fragment) {
     fs::create_directories(odd / name);
     std::ofstream(odd / name / "phong_vert.glsl", std::ios::binary) << vert;
@@ -659,7 +661,7 @@ TEST_F(GradeTest, OddTextAndFolderNamesGetAClearReportAndTheRunFinishes) {
   // Every file written is valid UTF-8, and not a byte of the file behind the link is in any.
   for (const auto& entry : fs::recursive_directory_iterator(out)) {
     if (!entry.is_regular_file() || entry.path().extension() == ".png") continue;
-    const std::string text = slurp(entry.path());
+    const std::string text = read_file(entry.path());
     EXPECT_EQ(grader::report::valid_utf8(text), text) << entry.path();
     EXPECT_EQ(text.find("THE-SECRET-ANSWER-42"), std::string::npos) << entry.path();
   }

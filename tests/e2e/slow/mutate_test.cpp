@@ -10,7 +10,10 @@
 #include <nlohmann/json.hpp>
 
 #include "e2e/command.h"
+#include "support/files.h"
 #include "support/temp_folder.h"
+
+using grader::support::read_file;
 
 namespace grader::testing {
 namespace {
@@ -57,8 +60,7 @@ TEST_F(Mutate, PhongsMutantsAreKilledOrExplainedAndTheUnexplainedBecomeDrafts) {
     ++folders;
     EXPECT_TRUE(fs::exists(entry.path() / "phong_vert.glsl")) << entry.path();
     EXPECT_TRUE(fs::exists(entry.path() / "phong_frag.glsl")) << entry.path();
-    std::ifstream in(entry.path() / "mistake.toml");
-    const std::string toml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::string toml = read_file(entry.path() / "mistake.toml");
     EXPECT_NE(toml.find("terms = [\""), std::string::npos) << toml;
     EXPECT_NE(toml.find("message = \"\""), std::string::npos) << toml;
   }

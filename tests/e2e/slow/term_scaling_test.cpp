@@ -13,7 +13,10 @@
 
 #include "grader/grader.h"
 #include "session/session.h"
+#include "support/files.h"
 #include "support/temp_folder.h"
+
+using grader::support::read_file;
 
 namespace grader {
 namespace {
@@ -27,20 +30,13 @@ struct Mutant {
   fs::path folder;
 };
 
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 // The mutants of one task: for the reference's line that sums the lighting terms into the
 // output (fragColor, or Gouraud's vColour), one mutant per term named there and per scale.
 std::vector<Mutant> mutants_of(const spec::Task& task, const fs::path& root) {
   static const std::regex sum_line(R"(^\s*(fragColor|vColour)\s*=.*(ambient|diffuse|specular|emission))");
   std::vector<Mutant> out;
   for (const std::string& file : {task.vertex_file, task.fragment_file}) {
-    const std::string text = read_text(fs::path(task.reference_dir) / file);
+    const std::string text = read_file(fs::path(task.reference_dir) / file);
     std::istringstream lines(text);
     std::string line;
     std::size_t offset = 0;
