@@ -25,7 +25,7 @@
 #include "core/input_file.h"
 #include "core/install_paths.h"
 #include "grader/grader.h"
-#include "report/json.h"
+#include "report/outputs.h"
 #include "report/junit.h"
 #include "report/summary.h"
 #include "session/isolate.h"
@@ -47,11 +47,7 @@ int grader_error(const std::string& message) {
 int grader_error(const grader::Problem& problem) { return grader_error(grader::format_problem(problem)); }
 
 // Every output-file option takes "-" for standard output.
-grader::Result<void> write_output(const std::string& path, const std::string& text) {
-  if (path != "-") return grader::report::write_file_atomically(path, text);
-  std::cout << text << std::flush;
-  return {};
-}
+using grader::report::write_output;
 
 // While an output goes to standard output ("-"), what the command prints for people goes to
 // standard error instead, so that the output stays whole.
@@ -526,11 +522,8 @@ int run_bench(BenchArgs& b, const char* argv0) {
   std::ostream& text = b.json == "-" ? std::cerr : std::cout;
   auto result = grader::bench::run(b.options, text);
   if (!result) return grader_error(result.error());
-  const std::string dumped = result->dump(2) + "\n";
-  if (b.json == "-")
-    std::cout << dumped << std::flush;
-  else if (!b.json.empty())
-    if (auto written = grader::report::write_file_atomically(b.json, dumped); !written)
+  if (!b.json.empty())
+    if (auto written = write_output(b.json, result->dump(2) + "\n"); !written)
       return grader_error(written.error());
   return kPass;
 }

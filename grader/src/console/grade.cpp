@@ -2,7 +2,6 @@
 
 #include <chrono>
 #include <cstdio>
-#include <map>
 
 #include "report/markup.h"
 
@@ -42,10 +41,8 @@ std::function<void(const runner::GradeProgress&)> progress_printer(bool tty, std
 
 void print_grade_totals(const std::vector<report::StudentRow>& rows, const std::string& suffix,
                         const std::string& out_dir, std::ostream& out) {
-  std::map<std::string, std::size_t> verdicts;
-  for (const report::StudentRow& row : rows) ++verdicts[verdict_name(row.verdict)];
   out << rows.size() << " submissions:";
-  for (const auto& [verdict, count] : verdicts) out << " " << count << " " << verdict;
+  for (const auto& [verdict, count] : report::class_figures(rows).verdicts) out << " " << count << " " << verdict;
   out << "\nreports and summary" << suffix << ".json, summary" << suffix << ".csv"
       << (suffix.empty() ? ", index.html" : "") << " in " << out_dir << "\n";
 }

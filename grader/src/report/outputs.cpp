@@ -8,16 +8,12 @@
 #include "report/prairielearn.h"
 
 namespace grader::report {
-namespace {
 
-// A file, or standard output for "-".
 Result<void> write_output(const std::string& path, const std::string& text) {
   if (path != "-") return write_file_atomically(path, text);
   std::cout << text << std::flush;
   return {};
 }
-
-}  // namespace
 
 Result<void> write_outputs(const Report& report, const OutputFiles& files) {
   if (!files.html.empty())

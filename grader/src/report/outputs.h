@@ -13,6 +13,10 @@
 
 namespace grader::report {
 
+// One output file, written whole or not at all (write_file_atomically), or standard output for
+// "-": what every output-file option of the commands takes.
+Result<void> write_output(const std::string& path, const std::string& text);
+
 // Where each file goes; an empty path is not written, "-" is standard output.
 struct OutputFiles {
   std::string html;          // the HTML report (submission_html)
