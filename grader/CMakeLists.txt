@@ -97,9 +97,11 @@ grader_layer(classroom LAYERS session report PRIVATE Threads::Threads)
 grader_layer(checks LAYERS classroom session core spec frontend scene plan judge oracle report
   PRIVATE grader_toml)
 grader_layer(bench LAYERS checks classroom session core spec scene plan engine report)
+# `grader init`: a task folder from a reference's shaders (roles guessed, the model fitted).
+grader_layer(init LAYERS checks session core spec frontend)
 # What the commands print for people and the files `check` leaves: the runner's results on the
 # terminal, through the report writers.
-grader_layer(console LAYERS checks classroom report spec)
+grader_layer(console LAYERS checks classroom report spec init)
 if(GRADER_TEST_HOOKS)
   target_compile_definitions(grader_classroom PRIVATE GRADER_TEST_HOOKS=1)
 endif()

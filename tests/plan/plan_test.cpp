@@ -62,6 +62,14 @@ T value(const UniformSet& set, const char* name) {
   return d ? std::get<T>(*d) : T{};
 }
 
+// A light's position: set with its w (1 at a point or spot light, 0 for a directional light,
+// whose xyz is then the way toward it); `w` is checked.
+glm::vec3 position_value(const UniformSet& set, const char* name, float w = 1.0f) {
+  const glm::vec4 p = value<glm::vec4>(set, name);
+  EXPECT_EQ(p.w, w) << name;
+  return glm::vec3(p);
+}
+
 float angle_degrees(glm::vec3 a, glm::vec3 b) {
   const float c = glm::dot(glm::normalize(a), glm::normalize(b));
   return glm::degrees(std::acos(std::clamp(c, -1.0f, 1.0f)));
@@ -126,8 +134,10 @@ TEST(Perturbations, TurnADirectionalLightsDirectionAboutTwoAxes) {
   const glm::vec3 direction = value<glm::vec3>(base, "uLightDirection");
   glm::vec3 turned[2];
   for (std::size_t i = 0; i < 2; ++i) {
-    EXPECT_EQ(changed(base, p[i]), Names{"uLightDirection"});
+    // The position of a directional light is the way toward it (w = 0): it turns alike.
+    EXPECT_EQ(changed(base, p[i]), (Names{"uLightPosition", "uLightDirection"}));
     turned[i] = value<glm::vec3>(p[i], "uLightDirection");
+    EXPECT_EQ(position_value(p[i], "uLightPosition", 0.0f), -turned[i]);
     EXPECT_NEAR(angle_degrees(direction, turned[i]), kDegrees, 0.02f * kDegrees);
   }
   // About two different axes: the two turned directions are not the same.
@@ -142,10 +152,10 @@ TEST(Perturbations, TurnAPointLightsPositionAboutTheObjectsCentre) {
   const std::vector<UniformSet> p = perturbed(task, setup, kDegrees);
   ASSERT_GE(p.size(), 2u);
   const glm::vec3 centre = glm::vec3(value<glm::mat4>(base, "uModelViewMatrix")[3]);
-  const glm::vec3 offset = value<glm::vec3>(base, "uLightPosition") - centre;
+  const glm::vec3 offset = position_value(base, "uLightPosition") - centre;
   for (std::size_t i = 0; i < 2; ++i) {
     EXPECT_EQ(changed(base, p[i]), Names{"uLightPosition"});
-    const glm::vec3 moved = value<glm::vec3>(p[i], "uLightPosition") - centre;
+    const glm::vec3 moved = position_value(p[i], "uLightPosition") - centre;
     EXPECT_NEAR(glm::length(moved), glm::length(offset), 1e-4f);  // as far from the object
     EXPECT_NEAR(angle_degrees(offset, moved), kDegrees, 0.02f * kDegrees);
   }
@@ -181,7 +191,7 @@ TEST(Perturbations, ALightOnTheObjectsCentreStillGivesFiniteValues) {
   task.lights[0].lights[0].position = task.scenes[0].model.translate;
   const plan::Setup setup = setups(task, 64, 64).at(0);
   for (const UniformSet& u : perturbed(task, setup, kDegrees)) {
-    const glm::vec3 position = value<glm::vec3>(u, "uLightPosition");
+    const glm::vec3 position = position_value(u, "uLightPosition");
     EXPECT_TRUE(std::isfinite(position.x) && std::isfinite(position.y) && std::isfinite(position.z));
   }
 }
@@ -267,7 +277,7 @@ TEST(Passes, WorldSpaceSetsTheModelViewProjectionAndCameraConsistently) {
   const glm::mat4 model_view = value<glm::mat4>(u, "uModelViewMatrix");
   for (int c = 0; c < 4; ++c)
     for (int r = 0; r < 4; ++r) EXPECT_NEAR((view * model)[c][r], model_view[c][r], 1e-5f);
-  EXPECT_EQ(value<glm::vec3>(u, "uLightPosition"), glm::vec3(2.0f, 1.8f, 2.5f));
+  EXPECT_EQ(position_value(u, "uLightPosition"), glm::vec3(2.0f, 1.8f, 2.5f));
   EXPECT_EQ(value<glm::vec3>(u, "uEye"), task.scenes[0].camera.eye);
   // The eye seen from the camera is the origin.
   EXPECT_NEAR(glm::length(glm::vec3(view * glm::vec4(task.scenes[0].camera.eye, 1.0f))), 0.0f, 1e-5f);

@@ -669,8 +669,10 @@ TEST(SpecInterface, EachMistakeInTheDeclarationIsNamedAtItsLine) {
                               "light_diffuse = ")
                 .message.find("names 1 light, but other per-light roles name 2"),
             std::string::npos);
-  // A role the model needs: the directional light of kMinimal needs its direction.
-  EXPECT_NE(interface_problem("light_direction = \"uLightDirection\"\n", "", "[interface.uniforms]")
+  // A role the model needs: the directional light of kMinimal needs its direction (or a light
+  // position, which a vec4 gives with w = 0).
+  EXPECT_NE(interface_problem("light_direction = \"uLightDirection\"\nlight_position = \"uLightPosition\"\n",
+                              "", "[interface.uniforms]")
                 .message.find("needs 'light_direction' (light 'key' has a directional light)"),
             std::string::npos);
   EXPECT_NE(interface_problem("[model]\nlighting = \"phong\"", "[model]\nlighting = \"toon\"", "lighting = ")

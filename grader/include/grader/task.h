@@ -44,6 +44,9 @@ struct MeshSpec {
   float major = 0.7f, minor = 0.3f;
   int rings = 48, sides = 24;  // torus
   std::string file;            // obj: resolved path
+  // Added to every vertex in object space: a mesh far from its own origin (as many modelled
+  // files are), which the scene's model transform may bring back into view.
+  glm::vec3 offset{0.0f};
   SourceLoc where;
 };
 
@@ -126,6 +129,11 @@ enum class Role {
   attenuation_constant,  // float, per light: c, l and q of 1 / (c + l d + q d^2)
   attenuation_linear,
   attenuation_quadratic,
+  model_view_projection,  // mat4: object space -> clip space (projection * view * model)
+  view_projection,        // mat4: world space -> clip space (projection * view)
+  light_intensity,        // vec3, per light: one intensity for the diffuse and specular terms,
+                          // beside light_ambient (the textbook's La and L)
+  light_count,            // int: how many lights the setup has (a loop over a light array)
 };
 
 struct RoleInfo {
@@ -213,6 +221,9 @@ struct Interface {
   // term then zeroes only its coefficient.
   bool shared_light_colour() const;
   bool constant(Role role) const;
+  // Whether a term's light intensity is shared with another term (light_colour: every term;
+  // light_intensity: diffuse and specular), so isolating the term zeroes its coefficient only.
+  bool shares_intensity(Term term) const;
   // Whether each student picks this role's value (it is in `free`).
   bool is_free(Role role) const;
 };
@@ -229,6 +240,9 @@ struct Model {
   Shading shading = Shading::fragment;
   bool attenuation = false;         // point and spot lights fade with distance
   bool ambient_attenuated = false;  // attenuation and the spot factor scale ambient too
+  // The ambient term lit by each light (ka times the light's ambient intensity, per light), or
+  // the material's ambient alone, once, whatever the lights (`ambient + emission + the lights`).
+  bool ambient_per_light = true;
   SourceLoc where;
 };
 
@@ -284,6 +298,15 @@ struct Mistake {
   SourceLoc where;
 };
 
+// The GLSL the course writes: a version and a profile ("#version 410 core", "#version 300 es").
+struct GlslVersion {
+  int number = 330;  // 330, 400, 410, 420, 430, 440, 450; 300 with es
+  bool es = false;
+  SourceLoc where;
+};
+// "330 core", "300 es": as a #version line spells it after the word.
+std::string glsl_spelling(const GlslVersion& version);
+
 struct Task {
   std::string name;
   std::string title;
@@ -295,6 +318,7 @@ struct Task {
   // framework whose stock shaders are default_frag.glsl and whose assignment asks for
   // phong_frag.glsl takes either.
   std::vector<std::string> vertex_names, fragment_names;
+  GlslVersion glsl;           // [files] glsl: every file of the task says it in its #version line
   std::string reference_dir;  // resolved
   SourceLoc reference_where;  // where the task file names it
   Interface interface;

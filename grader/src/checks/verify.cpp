@@ -55,7 +55,7 @@ std::vector<std::string> oracle_hints(const spec::Task& task, const std::vector<
   auto sources = read_reference(task);
   if (!sources) return hints;
   const frontend::Analysis analysis =
-      frontend::analyze({task.vertex_file, (*sources)[0]}, {task.fragment_file, (*sources)[1]});
+      frontend::analyze({task.vertex_file, (*sources)[0]}, {task.fragment_file, (*sources)[1]}, task.glsl);
   if (!analysis.linked) return hints;
   for (const frontend::UnsetUniform& u : frontend::check_interface(analysis, task).unset)
     hints.push_back("the reference reads '" + u.name + "', which the task neither declares nor fixes, so it " +

@@ -20,6 +20,7 @@
 #include "classroom/merge.h"
 #include "console/check.h"
 #include "console/grade.h"
+#include "console/init.h"
 #include "console/verify.h"
 #include "core/edit_distance.h"
 #include "core/input_file.h"
@@ -446,6 +447,37 @@ int run_mutate(const MutateArgs& m) {
   return totals->blind_spots ? kFail : kPass;
 }
 
+struct InitArgs {
+  std::string vertex, fragment, out_dir, name, backend = "egl";
+};
+
+CLI::App* add_init(CLI::App& app, InitArgs& i) {
+  CLI::App* init = app.add_subcommand(
+      "init", "Write a task folder from reference shaders: roles guessed, the lighting model fitted, verified.");
+  init->add_option("--vert", i.vertex, "the reference's vertex shader")->required();
+  init->add_option("--frag", i.fragment, "the reference's fragment shader")->required();
+  init->add_option("--out", i.out_dir, "the task folder to write (default: one named after the task, here)");
+  init->add_option("--name", i.name, "the task's name (default: the reference's folder's name)");
+  init->add_option("--backend", i.backend, "egl (default), egl-device or osmesa");
+  return init;
+}
+
+// `grader init --vert V --frag F`: exit 0 when the written task verifies, 1 when it was written
+// but no model agrees or verify fails, 2 when nothing could be written.
+int run_init(const InitArgs& i) {
+  auto backend = grader::engine::parse_backend(i.backend);
+  if (!backend) return grader_error(backend.error());
+  grader::init::InitRequest request;
+  request.vertex = i.vertex;
+  request.fragment = i.fragment;
+  request.out_dir = i.out_dir;
+  request.name = i.name;
+  request.options.backend = *backend;
+  auto outcome = grader::console::init(request, std::cout);
+  if (!outcome) return grader_error(outcome.error());
+  return outcome->agreed && outcome->verified ? kPass : kFail;
+}
+
 CLI::App* add_grade(CLI::App& app, GradeArgs& g) {
   CLI::App* grade = app.add_subcommand("grade", "Grade a whole class: one sub-folder per student.");
   grade->add_option("TASK", g.task, "task folder, or the name of one under tasks/")->required();
@@ -583,6 +615,8 @@ static int run(int argc, char** argv) {
   CLI::App* grade = add_grade(app, g);
   MutateArgs mu;
   CLI::App* mutate = add_mutate(app, mu);
+  InitArgs in;
+  CLI::App* init = add_init(app, in);
   std::string merge_dir;
   CLI::App* merge = app.add_subcommand("merge", "Build the class summary from the reports of every shard.");
   merge->add_option("DIR", merge_dir, "the --out folder the shards wrote into")->required();
@@ -605,6 +639,7 @@ static int run(int argc, char** argv) {
     return grader::bench::render_one(r.task, r.folder, r.setup, r.pass, r.resolution, r.out);
   if (verify->parsed()) return run_verify(v, use_colour(v.junit_path == "-" ? STDERR_FILENO : STDOUT_FILENO));
   if (mutate->parsed()) return run_mutate(mu);
+  if (init->parsed()) return run_init(in);
   return kGraderError;
 }
 

@@ -269,8 +269,18 @@ class GlEngine final : public Engine {
             else if (declared == GL_FLOAT) gl_.Uniform1f(location, value.x);
             else gl_.Uniform3fv(location, 1, glm::value_ptr(value));
           }
-          else if constexpr (std::is_same_v<T, glm::mat3>)
-            gl_.UniformMatrix3fv(location, 1, GL_FALSE, glm::value_ptr(value));
+          else if constexpr (std::is_same_v<T, glm::vec4>) {
+            // A light position with its w: whole into a vec4; into a vec3, a point's position,
+            // and 0 for a directional light (w = 0), which a vec3 position cannot carry.
+            const glm::vec3 position = value.w != 0.0f ? glm::vec3(value) : glm::vec3(0.0f);
+            if (declared == GL_FLOAT_VEC4) gl_.Uniform4f(location, value.x, value.y, value.z, value.w);
+            else gl_.Uniform3fv(location, 1, glm::value_ptr(position));
+          }
+          else if constexpr (std::is_same_v<T, glm::mat3>) {
+            // A normal matrix declared as a mat4 (u_worldInverseTranspose): the 3x3 in its corner.
+            if (declared == GL_FLOAT_MAT4) gl_.UniformMatrix4fv(location, 1, GL_FALSE, glm::value_ptr(glm::mat4(value)));
+            else gl_.UniformMatrix3fv(location, 1, GL_FALSE, glm::value_ptr(value));
+          }
           else
             gl_.UniformMatrix4fv(location, 1, GL_FALSE, glm::value_ptr(value));
         },

@@ -258,11 +258,17 @@ void parse_glslang_log(const std::string& log, const std::string& stage, const S
   }
 }
 
-// The course's GLSL is 3.30 core. glslang takes 330 only as the default for a file without a
-// #version, and accepts any other version a file names; the grader's GL context may too. A
-// file that names another version (or none, which GL reads as 1.10) is refused here, at its
-// #version line, so it is not graded under rules the course does not teach.
-void check_version(const ShaderFile& file, const std::string& stage, std::vector<Diagnostic>& out) {
+// The course's GLSL is the task's ([files] glsl; 3.30 core unless it says otherwise). glslang
+// takes the task's version only as the default for a file without a #version, and accepts any
+// other version a file names; the grader's GL context may too. A file that names another
+// version (or none, which GL reads as 1.10) is refused here, at its #version line, so it is not
+// graded under rules the course does not teach.
+void check_version(const ShaderFile& file, const std::string& stage, const spec::GlslVersion& glsl,
+                   std::vector<Diagnostic>& out) {
+  const std::string wanted = std::to_string(glsl.number);
+  const std::string line = "#version " + spec::glsl_spelling(glsl);
+  const std::string named = glsl.es ? "GLSL ES " + wanted.substr(0, 1) + "." + wanted.substr(1)
+                                    : "GLSL " + wanted.substr(0, 1) + "." + wanted.substr(1) + " core";
   static const std::regex directive(R"(^\s*#\s*version\b\s*(\S*)\s*(\S*)\s*(?://.*)?$)");
   const std::vector<std::string> lines = split_lines(file.text);
   Diagnostic d;
@@ -275,19 +281,18 @@ void check_version(const ShaderFile& file, const std::string& stage, std::vector
     if (!std::regex_match(lines[i], m, directive)) continue;
     const std::string version = m[1];
     const std::string profile = m[2];
-    if (version == "330" && (profile.empty() || profile == "core")) return;
+    if (version == wanted && (glsl.es ? profile == "es" : profile.empty() || profile == "core")) return;
     d.where.line = static_cast<int>(i) + 1;
     d.where.column = static_cast<int>(lines[i].find('#')) + 1;
     d.message = "this file asks for '#version " + version + (profile.empty() ? "" : " " + profile) +
-                "', but the course's shaders are GLSL 3.30 core: write '#version 330 core' instead";
+                "', but the course's shaders are " + named + ": write '" + line + "' instead";
     out.push_back(std::move(d));
     return;
   }
   d.where.line = 1;
   d.where.column = 1;
-  d.message =
-      "this file has no '#version' line, so GL reads it as GLSL 1.10, which a core profile refuses: "
-      "start it with '#version 330 core'";
+  d.message = "this file has no '#version' line, so GL reads it as GLSL 1.10, which the course does not "
+              "use: start it with '" + line + "'";
   out.push_back(std::move(d));
 }
 
@@ -469,7 +474,7 @@ void reflect_varyings(glslang::TShader& vs, glslang::TShader& fs, Analysis& resu
 
 }  // namespace
 
-Analysis analyze(const ShaderFile& vertex, const ShaderFile& fragment) {
+Analysis analyze(const ShaderFile& vertex, const ShaderFile& fragment, const spec::GlslVersion& glsl) {
   init_glslang();
   Analysis result;
   glslang::TShader vs(EShLangVertex);
@@ -484,10 +489,11 @@ Analysis analyze(const ShaderFile& vertex, const ShaderFile& fragment) {
     shader.setStringsWithLengthsAndNames(&text, &length, &name, 1);
     shader.setAutoMapLocations(false);
     // No includer is given: glslang refuses #include, which is what we want.
-    const bool ok = shader.parse(GetDefaultResources(), 330, ECoreProfile, false, false, kMessages);
+    const bool ok = shader.parse(GetDefaultResources(), glsl.number, glsl.es ? EEsProfile : ECoreProfile, false,
+                                 false, kMessages);
     parse_glslang_log(shader.getInfoLog(), stage, file, result.diagnostics);
     const std::size_t before = result.diagnostics.size();
-    check_version(file, stage, result.diagnostics);
+    check_version(file, stage, glsl, result.diagnostics);
     return ok && result.diagnostics.size() == before;
   };
   result.vertex_compiled = compile(vs, vertex, "vertex");

@@ -1,5 +1,5 @@
-// The front end: glslang compiles each stage as desktop GLSL 330 core before the driver sees
-// it, turns its messages into diagnostics placed in the student's files, and reflects the
+// The front end: glslang compiles each stage in the task's GLSL (330 core unless the task says
+// another version or 300 es) before the driver sees it, turns its messages into diagnostics placed in the student's files, and reflects the
 // linked program's interface. It never resolves #include.
 #pragma once
 
@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "grader/finding.h"
+#include "grader/task.h"
 
 namespace grader::frontend {
 
@@ -41,7 +42,8 @@ struct Analysis {
   int varying_components = 0;        // the floats they hold (a vec3 3, a mat3 9, an array each element's)
 };
 
-Analysis analyze(const ShaderFile& vertex, const ShaderFile& fragment);
+// `glsl`: the version and profile every file must name in its #version line.
+Analysis analyze(const ShaderFile& vertex, const ShaderFile& fragment, const spec::GlslVersion& glsl = {});
 
 // glslang's one set-up per process; every use of glslang calls it first.
 void init_glslang();

@@ -81,7 +81,7 @@ dvec3 shade(const spec::Model& model, const Terms& terms, const Values& u, const
       factor *= c >= light.spot_cos_cutoff ? std::pow(std::max(c, 0.0), light.spot_exponent) : 0.0;
     }
     const dvec3 ambient = u.ka * light.ambient * (model.ambient_attenuated ? factor : 1.0);
-    if (terms.ambient) colour += ambient;
+    if (terms.ambient && model.ambient_per_light) colour += ambient;
     const double n_dot_l = glm::dot(n, l);
     if (terms.diffuse) colour += u.kd * light.diffuse * std::max(n_dot_l, 0.0) * factor;
     if (terms.specular && (n_dot_l > 0 || !model.highlight_gated)) {
@@ -95,6 +95,8 @@ dvec3 shade(const spec::Model& model, const Terms& terms, const Values& u, const
       colour += u.ks * light.specular * std::pow(base, u.shininess) * factor;
     }
   }
+  // An ambient term that no light lights: the material's, once.
+  if (terms.ambient && !model.ambient_per_light) colour += u.ka;
   if (terms.emission) colour += u.ke;
   return colour;
 }

@@ -135,9 +135,11 @@ glm::vec3& coefficient(spec::Material& m, spec::Term term) {
 
 // Switches a term off: its coefficient and, with a light intensity per term, its intensity on
 // every light.
-void switch_off(scene::SceneState& state, spec::Term term, bool shared_colour) {
+// `shared`: the term's light intensity is shared with another term
+// (spec::Interface::shares_intensity), so only its coefficient goes dark.
+void switch_off(scene::SceneState& state, spec::Term term, bool shared) {
   coefficient(state.material, term) = glm::vec3(0.0f);
-  if (shared_colour) return;
+  if (shared) return;
   for (scene::LightState& light : state.lights) {
     if (term == spec::Term::ambient) light.ambient = glm::vec3(0.0f);
     if (term == spec::Term::diffuse) light.diffuse = glm::vec3(0.0f);
@@ -175,7 +177,7 @@ scene::SceneState pass_state(const spec::Task& task, const Setup& setup, const P
   const std::vector<spec::Term> unswitched = spec::unswitched_terms(task);
   for (spec::Term term : spec::kLightingTerms)
     if (!contains(pass.terms, term) && !contains(unswitched, term))
-      switch_off(state, term, task.interface.shared_light_colour());
+      switch_off(state, term, task.interface.shares_intensity(term));
   if (pass.kind == PassKind::dark && !unswitched.empty()) {
     state.material.colour = glm::vec3(0.0f);
     for (scene::LightState& light : state.lights) light.ambient = light.diffuse = light.specular = glm::vec3(0.0f);
@@ -188,7 +190,8 @@ namespace {
 
 // What the grader sets a role's uniform to: the matrices and the camera of the state, the
 // material's values, or those of `light`. One case a role: long because it is one switch.
-UniformData role_value(Role role, const scene::SceneState& state, const scene::LightState& light) {
+UniformData role_value(Role role, const scene::SceneState& state, const scene::LightState& light,
+                       int light_count) {
   const spec::Material& m = state.material;
   UniformData value = 0.0f;
   switch (role) {
@@ -238,10 +241,14 @@ UniformData role_value(Role role, const scene::SceneState& state, const scene::L
       value = light.specular;
       break;
     case Role::light_colour:
+    case Role::light_intensity:
       value = light.diffuse;
       break;
     case Role::light_position:
-      value = light.position;
+      // w = 1 at a point or spot light's position; w = 0 for a directional light, whose xyz is
+      // then the way toward it (a vec3 uniform takes xyz, and a directional light's is 0).
+      value = light.kind == spec::LightKind::directional ? glm::vec4(-light.direction, 0.0f)
+                                                         : glm::vec4(light.position, 1.0f);
       break;
     case Role::light_direction:
       value = light.direction;
@@ -267,6 +274,15 @@ UniformData role_value(Role role, const scene::SceneState& state, const scene::L
     case Role::attenuation_quadratic:
       value = light.attenuation.z;
       break;
+    case Role::model_view_projection:
+      value = state.projection * state.model_view;
+      break;
+    case Role::view_projection:
+      value = state.projection * state.view;
+      break;
+    case Role::light_count:
+      value = light_count;
+      break;
   }
   return value;
 }
@@ -281,7 +297,7 @@ UniformSet bind(const spec::Interface& interface, const scene::SceneState& state
     const scene::LightState& light = b.light < static_cast<int>(state.lights.size())
                                          ? state.lights[static_cast<std::size_t>(b.light)]
                                          : dark;
-    out.push_back({b.name, role_value(b.role, state, light)});
+    out.push_back({b.name, role_value(b.role, state, light, static_cast<int>(state.lights.size()))});
   }
   for (const spec::FixedUniform& f : interface.fixed)
     std::visit(
@@ -305,7 +321,7 @@ scene::SceneState with_terms(const spec::Task& task, const scene::SceneState& st
                              const std::vector<spec::Term>& terms) {
   scene::SceneState out = state;
   for (spec::Term term : spec::kLightingTerms)
-    if (!contains(terms, term)) switch_off(out, term, task.interface.shared_light_colour());
+    if (!contains(terms, term)) switch_off(out, term, task.interface.shares_intensity(term));
   return out;
 }
 

@@ -27,7 +27,8 @@ bool is_held(const spec::Task& task, spec::Term term) {
 std::string mesh_key(const spec::MeshSpec& m) {
   return m.shape + ":" + std::to_string(m.slices) + "x" + std::to_string(m.stacks) + ":" +
          std::to_string(m.divisions) + ":" + std::to_string(m.major) + "," + std::to_string(m.minor) + ":" +
-         std::to_string(m.rings) + "x" + std::to_string(m.sides) + ":" + m.file;
+         std::to_string(m.rings) + "x" + std::to_string(m.sides) + ":" + std::to_string(m.offset.x) + "," +
+         std::to_string(m.offset.y) + "," + std::to_string(m.offset.z) + ":" + m.file;
 }
 
 }  // namespace

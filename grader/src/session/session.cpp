@@ -143,6 +143,18 @@ Result<void> Session::check_declared_names(const frontend::Analysis& reference) 
                                "', which " + role.name +
                                " is declared as here and the task needs: the name is misspelt, or the "
                                "reference computes it otherwise");
+    // A directional light placed by its light_position alone needs the vec4 that carries w = 0.
+    const bool directional_slot = std::any_of(task_.lights.begin(), task_.lights.end(), [&](const spec::LightSetup& l) {
+      return b.light < static_cast<int>(l.lights.size()) &&
+             l.lights[static_cast<std::size_t>(b.light)].kind == spec::LightKind::directional;
+    });
+    if (b.role == spec::Role::light_position && found != nullptr && found->type != "vec4" && directional_slot &&
+        task_.interface.find(spec::Role::light_direction, b.light) == nullptr &&
+        (task_.judged(spec::Term::diffuse) || task_.judged(spec::Term::specular)))
+      return fail(b.where, "'" + b.name + "' is a vec3 in the reference (" + task_.reference_dir +
+                               "), which cannot carry a directional light, and no light_direction is "
+                               "declared for that light: declare light_direction, or a vec4 light position "
+                               "(w = 0 for a directional light)");
   }
   return {};
 }
@@ -153,7 +165,7 @@ Result<void> Session::build_reference() {
   if (!read) return std::unexpected(read.error());
   const std::array<std::string, 2>& sources = *read;
   const frontend::Analysis analysis =
-      frontend::analyze({task_.vertex_file, sources[0]}, {task_.fragment_file, sources[1]});
+      frontend::analyze({task_.vertex_file, sources[0]}, {task_.fragment_file, sources[1]}, task_.glsl);
   if (analysis.linked)
     if (Result<void> declared = check_declared_names(analysis); !declared) return declared;
   const frontend::InterfaceCheck interface = frontend::check_interface(analysis, task_);
@@ -269,7 +281,7 @@ bool Session::read_files(Grading& g) {
 // knowing. The driver's columns are taken where glslang gives none.
 bool Session::compile(Grading& g) {
   StageTimer frontend_timer(&StageTimes::frontend);
-  frontend::Analysis analysis = frontend::analyze({g.names[0], g.sources[0]}, {g.names[1], g.sources[1]});
+  frontend::Analysis analysis = frontend::analyze({g.names[0], g.sources[0]}, {g.names[1], g.sources[1]}, task_.glsl);
   g.diagnostics.insert(g.diagnostics.end(), analysis.diagnostics.begin(), analysis.diagnostics.end());
   frontend_timer.stop();
   if (analysis.vertex_compiled && analysis.fragment_compiled) {

@@ -32,6 +32,10 @@ const std::vector<RoleInfo>& roles() {
       {Role::attenuation_constant, "attenuation_constant", "float", true, std::nullopt},
       {Role::attenuation_linear, "attenuation_linear", "float", true, std::nullopt},
       {Role::attenuation_quadratic, "attenuation_quadratic", "float", true, std::nullopt},
+      {Role::model_view_projection, "model_view_projection", "mat4", false, std::nullopt},
+      {Role::view_projection, "view_projection", "mat4", false, std::nullopt},
+      {Role::light_intensity, "light_intensity", "vec3", true, std::nullopt},
+      {Role::light_count, "light_count", "int", false, std::nullopt},
   };
   return table;
 }
@@ -60,8 +64,14 @@ bool role_accepts(Role role, const std::string& glsl_type) {
   if (glsl_type == role_info(role).type) return true;
   const bool strength = role == Role::ka || role == Role::kd || role == Role::ks || role == Role::ke ||
                         role == Role::light_ambient || role == Role::light_diffuse ||
-                        role == Role::light_specular || role == Role::light_colour;
+                        role == Role::light_specular || role == Role::light_colour ||
+                        role == Role::light_intensity;
   const bool colour = strength || role == Role::object_colour;
+  // A vec4 light position: w = 1 for a point or spot light, 0 for a directional one, whose xyz
+  // is then the way toward the light (the textbook's Light.Position).
+  if (role == Role::light_position && glsl_type == "vec4") return true;
+  // A normal matrix declared as a mat4 (WebGL's u_worldInverseTranspose): the 3x3 in its corner.
+  if (role == Role::normal_matrix && glsl_type == "mat4") return true;
   return (colour && glsl_type == "vec4") || (strength && glsl_type == "float");
 }
 
@@ -70,6 +80,12 @@ bool Interface::constant(Role role) const {
 }
 
 bool Interface::is_free(Role role) const { return std::find(free.begin(), free.end(), role) != free.end(); }
+
+bool Interface::shares_intensity(Term term) const {
+  if (shared_light_colour()) return true;
+  return (term == Term::diffuse || term == Term::specular) &&
+         (find(Role::light_intensity) != nullptr || constant(Role::light_intensity));
+}
 
 bool Interface::shared_light_colour() const {
   return find(Role::light_colour) != nullptr || constant(Role::light_colour);
@@ -116,6 +132,7 @@ std::optional<glm::vec3> light_value(const Light& l, Role role) {
       return l.ambient;
     case Role::light_diffuse:
     case Role::light_colour:
+    case Role::light_intensity:
       return l.diffuse;
     case Role::light_specular:
       return l.specular;

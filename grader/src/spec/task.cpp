@@ -19,14 +19,29 @@ std::vector<NeededRole> needed_roles(const Task& task) {
       if (n.role == role && n.light == light) return;
     out.push_back({role, light, std::move(why)});
   };
-  need(Role::projection, "every position is projected");
-  if (in.find(Role::model_view)) {
-    need(Role::model_view, "the object is placed with it");
-  } else {
+  // The object is placed and projected by one of four ways of splitting the matrices: a
+  // model-view-projection matrix; a view-projection matrix beside the model matrix; the
+  // projection beside a model-view matrix; or the three apart. The lighting space's own
+  // matrix (model_view in view space, model in world space) is asked for below.
+  if (in.find(Role::model_view_projection)) {
+    need(Role::model_view_projection, "the object is placed and projected with it");
+  } else if (in.find(Role::view_projection)) {
+    need(Role::view_projection, "the object is projected with it");
     need(Role::model, "the object is placed with it");
-    need(Role::view, "the object is placed with it");
+  } else {
+    need(Role::projection, "every position is projected");
+    if (in.find(Role::model_view)) {
+      need(Role::model_view, "the object is placed with it");
+    } else {
+      need(Role::model, "the object is placed with it");
+      need(Role::view, "the object is placed with it");
+    }
   }
   const bool specular = task.judged(Term::specular) != nullptr;
+  const bool placed_in_view = in.find(Role::model_view) || (in.find(Role::model) && in.find(Role::view));
+  const bool shaded = task.model.headlight || task.judged(Term::diffuse) || task.judged(Term::specular);
+  if (in.space == Space::view && !placed_in_view && shaded)
+    need(Role::model_view, "this task lights in view space, where positions and normals are turned by it");
   if (in.space == Space::world) {
     need(Role::model, "this task lights in world space");
     if (specular || task.model.headlight)
@@ -55,6 +70,11 @@ std::vector<NeededRole> needed_roles(const Task& task) {
           need(Role::light_colour, judged, slot);
           continue;
         }
+        if (term == Term::ambient && !task.model.ambient_per_light) continue;  // ka alone
+        if (term != Term::ambient && in.shares_intensity(term)) {
+          need(Role::light_intensity, judged, slot);
+          continue;
+        }
         for (const RoleInfo& info : roles())
           if (info.term == term && info.per_light) need(info.role, judged, slot);
       }
@@ -62,7 +82,9 @@ std::vector<NeededRole> needed_roles(const Task& task) {
       const bool placed = task.judged(Term::diffuse) || task.judged(Term::specular) ||
                           (task.judged(Term::ambient) && task.model.ambient_attenuated);
       if (!placed) continue;
-      if (light.kind == LightKind::directional) need(Role::light_direction, why, slot);
+      // A vec4 light position carries a directional light too (w = 0).
+      if (light.kind == LightKind::directional && !in.find(Role::light_position, slot))
+        need(Role::light_direction, why, slot);
       if (light.kind == LightKind::point || light.kind == LightKind::spot) need(Role::light_position, why, slot);
       if (light.kind == LightKind::spot) {
         need(Role::spot_direction, why, slot);
@@ -75,6 +97,10 @@ std::vector<NeededRole> needed_roles(const Task& task) {
           need(role, "[model] has attenuation = true", slot);
     }
   return out;
+}
+
+std::string glsl_spelling(const GlslVersion& version) {
+  return std::to_string(version.number) + (version.es ? " es" : " core");
 }
 
 std::string setup_label(const SetupName& name) { return name.empty() ? "" : name.scene + "/" + name.light; }

@@ -207,7 +207,8 @@ MeshSpec read_mesh(const Reader& r, const toml::node& node, const fs::path& base
   mesh.where = r.where(node);
   const toml::table& t = r.table(node, "mesh");
   r.only_keys(t, "mesh",
-              {"shape", "slices", "stacks", "divisions", "major", "minor", "rings", "sides", "file"});
+              {"shape", "slices", "stacks", "divisions", "major", "minor", "rings", "sides", "file", "offset"});
+  if (auto* n = t.get("offset")) mesh.offset = r.vec3(*n, "mesh.offset");
   mesh.shape = r.string(*required(r, t, "shape", "mesh"), "mesh.shape");
   const std::set<std::string> shapes = {"sphere", "cube", "plane", "torus", "obj"};
   if (!shapes.contains(mesh.shape))
@@ -277,15 +278,25 @@ Material read_material(const Reader& r, const toml::node& node) {
   return material;
 }
 
-// One light of a setup. With one light colour for every term (`shared_colour`) it gives
-// `colour`; otherwise its intensity per term.
-Light read_light(const Reader& r, const std::string& what, const toml::node& node, bool shared_colour) {
+// How a task's lights give their intensities: one per term; one colour for every term
+// (light_colour); or an ambient one and one for the diffuse and specular terms (light_intensity).
+enum class LightColours { per_term, one_colour, ambient_and_intensity };
+
+LightColours light_colours(const Interface& in) {
+  if (in.shared_light_colour()) return LightColours::one_colour;
+  if (in.shares_intensity(Term::diffuse)) return LightColours::ambient_and_intensity;
+  return LightColours::per_term;
+}
+
+// One light of a setup: `colour` with one light colour for every term; `ambient` and
+// `intensity` with one intensity for diffuse and specular; otherwise its intensity per term.
+Light read_light(const Reader& r, const std::string& what, const toml::node& node, LightColours colours) {
   Light light;
   light.where = r.where(node);
   const toml::table& t = r.table(node, what);
   r.only_keys(t, what,
-              {"type", "direction", "position", "ambient", "diffuse", "specular", "colour", "cutoff",
-               "exponent", "attenuation", "description"});
+              {"type", "direction", "position", "ambient", "diffuse", "specular", "colour", "intensity",
+               "cutoff", "exponent", "attenuation", "description"});
   if (auto* n = t.get("description")) light.description = r.string(*n, what + ".description");
   light.kind = r.choice<LightKind>(*required(r, t, "type", what), what + ".type", "light type",
                                    "(choose directional, point, spot or headlight)",
@@ -307,7 +318,20 @@ Light read_light(const Reader& r, const std::string& what, const toml::node& nod
   else if (t.get("position"))
     r.error(*t.get("position"), headlight ? "a headlight sits at the camera: it has no position"
                                           : "a directional light has no position (give its direction)");
-  if (shared_colour) {
+  if (colours != LightColours::ambient_and_intensity && t.get("intensity"))
+    r.error(*t.get("intensity"),
+            "one intensity for the diffuse and specular terms needs the role light_intensity in "
+            "[interface.uniforms]");
+  if (colours == LightColours::ambient_and_intensity) {
+    for (const char* key : {"diffuse", "specular", "colour"})
+      if (t.get(key))
+        r.error(*t.get(key), std::string("this task has one intensity for the diffuse and specular terms "
+                                         "(light_intensity in [interface.uniforms]): give the light's "
+                                         "ambient and intensity, not its ") +
+                                 key);
+    if (auto* n = t.get("ambient")) light.ambient = r.colour(*n, what + ".ambient");
+    if (auto* n = t.get("intensity")) light.diffuse = light.specular = r.colour(*n, what + ".intensity");
+  } else if (colours == LightColours::one_colour) {
     for (const char* key : {"ambient", "diffuse", "specular"})
       if (t.get(key))
         r.error(*t.get(key), std::string("this task has one light colour for every term (light_colour in "
@@ -348,7 +372,7 @@ Light read_light(const Reader& r, const std::string& what, const toml::node& nod
 
 // A light setup: one light (a table) or several ([[lights.NAME]], an array of tables).
 LightSetup read_light_setup(const Reader& r, const std::string& name, const toml::node& node,
-                            bool shared_colour) {
+                            LightColours colours) {
   LightSetup setup;
   setup.name = name;
   setup.where = r.where(node);
@@ -357,9 +381,9 @@ LightSetup read_light_setup(const Reader& r, const std::string& name, const toml
     if (several->empty()) r.error(node, what + " must have at least one light");
     for (std::size_t i = 0; i < several->size(); ++i)
       setup.lights.push_back(read_light(r, what + " (its light " + std::to_string(i + 1) + ")",
-                                        *several->get(i), shared_colour));
+                                        *several->get(i), colours));
   } else {
-    setup.lights.push_back(read_light(r, what, node, shared_colour));
+    setup.lights.push_back(read_light(r, what, node, colours));
   }
   for (const Light& light : setup.lights)
     if (!light.description.empty())
@@ -419,6 +443,15 @@ void read_uniforms(const Reader& r, const toml::table& t, Interface& in) {
                           (count == 1 ? "" : "s") + ", but other per-light roles name " +
                           std::to_string(in.light_slots) + ": give every per-light role one name per light");
   }
+  if (in.find(Role::light_intensity) && in.shared_light_colour())
+    r.error(uniforms_node,
+            "[interface.uniforms] has both light_colour (one colour for every term) and light_intensity "
+            "(one for the diffuse and specular terms): keep the one the course framework sets");
+  for (Role pair : {Role::light_diffuse, Role::light_specular})
+    if (in.find(Role::light_intensity) && in.find(pair))
+      r.error(uniforms_node, std::string("[interface.uniforms] has both light_intensity (one intensity for the "
+                                         "diffuse and specular terms) and ") +
+                                 role_info(pair).name + ": choose one of the two");
   for (Role pair : {Role::light_ambient, Role::light_diffuse, Role::light_specular})
     if (in.shared_light_colour() && in.find(pair))
       r.error(uniforms_node,
@@ -484,7 +517,8 @@ void each_role(const Reader& r, const toml::table& t, const char* key, const Tak
 void read_constant_roles(const Reader& r, const toml::table& t, Interface& in) {
   each_role(r, t, "constants", [&](const toml::node& item, const std::string& name, Role role) {
     const RoleInfo& info = role_info(role);
-    const bool holdable = info.term.has_value() || role == Role::light_colour || role == Role::object_colour ||
+    const bool holdable = info.term.has_value() || role == Role::light_colour || role == Role::light_intensity ||
+                          role == Role::object_colour ||
                           role == Role::attenuation_constant || role == Role::attenuation_linear ||
                           role == Role::attenuation_quadratic || role == Role::spot_exponent;
     if (!holdable)
@@ -579,7 +613,8 @@ Model read_model(const Reader& r, const toml::node& node) {
   model.where = r.where(node);
   const toml::table& t = r.table(node, "[model]");
   r.only_keys(t, "[model]",
-              {"lighting", "highlight", "highlight_gated", "shading", "attenuation", "ambient_attenuated"});
+              {"lighting", "highlight", "highlight_gated", "shading", "attenuation", "ambient_attenuated",
+               "ambient"});
   model.headlight = r.choice<bool>(*required(r, t, "lighting", "[model]"), "model.lighting", "lighting",
                                    "(choose phong: the judged terms of the Phong model summed; or headlight: "
                                    "kd / 4 to kd by |n.v|)",
@@ -596,6 +631,14 @@ Model read_model(const Reader& r, const toml::node& node) {
   if (auto* n = t.get("attenuation")) model.attenuation = r.boolean(*n, "model.attenuation");
   if (auto* n = t.get("ambient_attenuated"))
     model.ambient_attenuated = r.boolean(*n, "model.ambient_attenuated");
+  if (auto* n = t.get("ambient"))
+    model.ambient_per_light = r.choice<bool>(
+        *n, "model.ambient", "ambient",
+        "(choose per_light: ka times each light's ambient intensity; or material: ka alone, once)",
+        {{"per_light", true}, {"material", false}});
+  if (!model.ambient_per_light && model.ambient_attenuated)
+    r.error(*t.get("ambient_attenuated"),
+            "an ambient term that no light lights (ambient = \"material\") cannot fade with a light");
   return model;
 }
 
@@ -646,10 +689,11 @@ void check_constants(const Task& task) {
 // error at the table; a light with an attenuation that the model does not apply, at the light.
 void check_needed_roles(const Reader& r, const toml::node& uniforms_node, const Task& task) {
   const Interface& in = task.interface;
-  if (!in.find(Role::model_view) && !(in.find(Role::model) && in.find(Role::view)))
+  if (!in.find(Role::model_view) && !(in.find(Role::model) && in.find(Role::view)) &&
+      !in.find(Role::model_view_projection) && !(in.find(Role::view_projection) && in.find(Role::model)))
     r.error(uniforms_node,
-            "[interface.uniforms] needs 'model_view', or both 'model' and 'view', so that the object can be "
-            "placed");
+            "[interface.uniforms] needs 'model_view', both 'model' and 'view', 'model_view_projection', or "
+            "'view_projection' with 'model', so that the object can be placed");
   if (in.find(Role::spot_cos_cutoff) && in.find(Role::spot_cutoff_degrees))
     r.error(uniforms_node,
             "[interface.uniforms] gives the spot cone twice (spot_cos_cutoff and "
@@ -699,9 +743,31 @@ std::vector<std::string> read_file_names(const Reader& r, const toml::table& fil
   return names;
 }
 
+// [files] glsl: the version and profile every file of the task names in its #version line.
+GlslVersion read_glsl(const Reader& r, const toml::node& node) {
+  GlslVersion glsl;
+  glsl.where = r.where(node);
+  const std::string text = r.string(node, "files.glsl");
+  static const std::vector<std::pair<std::string, GlslVersion>> known = {
+      {"330 core", {330, false, {}}}, {"400 core", {400, false, {}}}, {"410 core", {410, false, {}}},
+      {"420 core", {420, false, {}}}, {"430 core", {430, false, {}}}, {"440 core", {440, false, {}}},
+      {"450 core", {450, false, {}}}, {"300 es", {300, true, {}}}};
+  for (const auto& [spelling, version] : known)
+    if (text == spelling) {
+      glsl.number = version.number;
+      glsl.es = version.es;
+      return glsl;
+    }
+  r.error(node, "files.glsl is '" + text +
+                    "', which the grader does not compile: choose \"330 core\", \"400 core\" to \"450 core\", "
+                    "or \"300 es\"");
+  return glsl;
+}
+
 void read_files(const Reader& r, const toml::table& root, Task& task) {
   const toml::table& files = r.table(*required(r, root, "files", "the task file"), "[files]");
-  r.only_keys(files, "[files]", {"vertex", "fragment"});
+  r.only_keys(files, "[files]", {"vertex", "fragment", "glsl"});
+  if (auto* n = files.get("glsl")) task.glsl = read_glsl(r, *n);
   task.vertex_names = read_file_names(r, files, "vertex");
   task.fragment_names = read_file_names(r, files, "fragment");
   task.vertex_file = task.vertex_names.front();
@@ -861,7 +927,7 @@ Task read_task(const Reader& r, const toml::table& root) {
   const toml::table& lights = r.table(*required(r, root, "lights", "the task file"), "[lights]");
   for (const auto& [key, value] : lights)
     task.lights.push_back(
-        read_light_setup(r, std::string(key.str()), value, task.interface.shared_light_colour()));
+        read_light_setup(r, std::string(key.str()), value, light_colours(task.interface)));
   if (task.lights.empty()) r.error(lights, "[lights] must define at least one light setup");
 
   const toml::node& scenes_node = read_scenes(r, root, base_dir, task);
