@@ -113,7 +113,14 @@ std::vector<std::string> list_tasks();
 // context, reference renders): what follows is the submission's own time.
 // An error (exit 2) says the grader could not do its job: the task or its reference is broken,
 // or there is no rendering backend. Everything the student causes is in the Report instead.
+// `on_warning`, when given, hears of a task whose reference disagrees with its own declared
+// [model] (declared_model_warning): grading goes on, but the task may be wrong.
 Result<Report> check(const spec::Task& task, const Submission& submission, const CheckOptions& options,
-                     const std::function<void()>& on_ready = {});
+                     const std::function<void()>& on_ready = {},
+                     const std::function<void(const std::string&)>& on_warning = {});
+
+// What check's on_warning hears, for a whole class before it is graded: empty when the task's
+// reference agrees with the CPU evaluation of its [model] in every setup.
+Result<std::string> reference_warning(const spec::Task& task, const CheckOptions& options);
 
 }  // namespace grader

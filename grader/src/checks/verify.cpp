@@ -10,6 +10,7 @@
 #include "oracle/oracle.h"
 #include "report/names.h"
 #include "scene/mesh.h"
+#include "session/model_fit.h"
 #include "session/session.h"
 #include "session/submission_files.h"
 
@@ -80,6 +81,31 @@ std::vector<std::string> oracle_hints(const spec::Task& task, const std::vector<
                       "Turn them by the inverse transpose, or give the scene a uniform scale");
   }
   return hints;
+}
+
+// The declared uniforms the reference never reads and the model does not need (a normal matrix
+// the reference computes otherwise, a light direction of a task with point lights only): a
+// student who reads one is graded with it, so it is a warning, not an error.
+std::vector<std::string> unused_declarations(const spec::Task& task) {
+  std::vector<std::string> out;
+  auto sources = read_reference(task);
+  if (!sources) return out;
+  const frontend::Analysis analysis =
+      frontend::analyze({task.vertex_file, (*sources)[0]}, {task.fragment_file, (*sources)[1]}, task.glsl);
+  if (!analysis.linked) return out;
+  const std::vector<spec::NeededRole> needed = spec::needed_roles(task);
+  for (const spec::UniformBinding& b : task.interface.uniforms) {
+    if (frontend::find_uniform(analysis.uniforms, b.name) != nullptr) continue;
+    const bool is_needed = std::any_of(needed.begin(), needed.end(), [&](const spec::NeededRole& n) {
+      return n.role == b.role && n.light == b.light;
+    });
+    if (is_needed) continue;
+    out.push_back("'" + b.name + "' (" + spec::role_info(b.role).name +
+                  ") is declared, but the reference never reads it and the model does not need it: the grader "
+                  "sets it for students who read it; leave it out of [interface.uniforms] if the course's "
+                  "framework does not set it either");
+  }
+  return out;
 }
 
 }  // namespace
@@ -222,12 +248,29 @@ class Verifier {
         result_.oracle.push_back(row);
       }
     }
-    if (std::any_of(result_.oracle.begin(), result_.oracle.end(), [](const OracleRow& r) { return !r.ok; }))
+    if (std::any_of(result_.oracle.begin(), result_.oracle.end(), [](const OracleRow& r) { return !r.ok; })) {
       result_.oracle_hints = oracle_hints(task_, result_.oracle);
+      if (Result<void> fitted = model_hints(); !fitted) return fitted;
+    }
     return {};
   }
 
   TaskVerification& result() { return result_; }
+
+  // Where the declared model disagrees: each [model] key whose other value makes the CPU oracle
+  // agree with the reference in every setup, as a hint naming the key.
+  Result<void> model_hints() {
+    std::vector<ModelCandidate> candidates;
+    const std::vector<ModelVariation> variations = model_variations(task_);
+    for (const ModelVariation& v : variations) candidates.push_back({v.model, plan::lighting_terms(task_)});
+    Result<std::vector<ModelFit>> fits = fit_models(task_, session_, candidates);
+    if (!fits) return std::unexpected(fits.error());
+    for (std::size_t i = 0; i < fits->size(); ++i)
+      if ((*fits)[i].agrees())
+        result_.oracle_hints.push_back("the reference agrees with the CPU oracle in every setup with [model] " +
+                                       variations[i].key_and_value + ": check that key in " + task_.spec_path);
+    return {};
+  }
 
  private:
   // Counts a failing report's library mistakes, each once, against the codes its label gives.
@@ -300,6 +343,20 @@ class Verifier {
 
 }  // namespace
 
+// Where the reference lights in the other space: a hint naming [interface] space when the
+// declared model agrees there in every setup; empty otherwise (or when that task cannot open).
+std::string space_hint(const spec::Task& task, const CheckOptions& options) {
+  spec::Task flipped = task;
+  flipped.interface.space = task.interface.space == spec::Space::view ? spec::Space::world : spec::Space::view;
+  auto session = Session::open(flipped, options);
+  if (!session) return "";
+  Result<std::vector<ModelFit>> fits = fit_models(flipped, **session, {{task.model, plan::lighting_terms(task)}});
+  if (!fits || !fits->front().agrees()) return "";
+  return std::string("the reference agrees with the CPU oracle in every setup when it lights in ") +
+         (flipped.interface.space == spec::Space::view ? "view" : "world") + " space: check [interface] space in " +
+         task.spec_path;
+}
+
 Result<TaskVerification> verify_task(const spec::Task& whole_task, const std::vector<Sample>& samples,
                                      const CheckOptions& options, const VerifyCallbacks& callbacks,
                                      const std::vector<std::string>& only) {
@@ -315,7 +372,12 @@ Result<TaskVerification> verify_task(const spec::Task& whole_task, const std::ve
   verifier.scaling();
   verifier.redundant_scenes();
   if (auto checked = verifier.oracle(); !checked) return std::unexpected(checked.error());
-  return std::move(verifier.result());
+  TaskVerification& result = verifier.result();
+  result.warnings = unused_declarations(task);
+  if (std::any_of(result.oracle.begin(), result.oracle.end(), [](const OracleRow& r) { return !r.ok; }))
+    result.oracle_hints.push_back(space_hint(task, options));
+  std::erase(result.oracle_hints, std::string());
+  return std::move(result);
 }
 
 }  // namespace grader::runner

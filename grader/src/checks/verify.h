@@ -96,6 +96,9 @@ struct TaskVerification {
   // matrix in a scene that scales unevenly.
   std::vector<std::string> oracle_hints;
   std::vector<ScalingRow> scaling;              // per lighting term, per kScalingFactors
+  // What verify says without failing: declared uniforms the reference never reads and the model
+  // does not need.
+  std::vector<std::string> warnings;
   bool ok() const;
 };
 

@@ -222,7 +222,9 @@ int run_check(const CheckArgs& given) {
                                                     ? " (lower --resolution, or raise --memory-mb)"
                                                     : " (raise --memory-mb, or give 0 for no limit)"));
   const CheckWork work = [&](const std::function<void()>& ready) -> int {
-    auto report = grader::check(*task, submission, options, ready);
+    auto report = grader::check(*task, submission, options, ready, [](const std::string& warning) {
+      std::cerr << "grader: warning: " << warning << "\n";
+    });
     if (!report)
       return grader_error(grader::runner::with_memory_hint(grader::format_problem(report.error()), memory));
     // Compile errors name the files as the user gave them, so an editor can jump there: the
@@ -315,6 +317,11 @@ int run_grade(const GradeArgs& a) {
   if (grader::Result<void> fits = grader::spec::check_memory(*task, task->resolution, options.memory_bytes);
       !fits)
     return grader_error(fits.error().message + " (raise --memory-mb, or give 0 for no limit)");
+  // A task whose reference disagrees with its own model grades the class against a wrong picture.
+  if (grader::Result<std::string> warning = grader::reference_warning(*task, options.check); !warning)
+    return grader_error(warning.error());
+  else if (!warning->empty())
+    std::cerr << "grader: warning: " << *warning << "\n";
   std::signal(SIGINT, on_interrupt);
   std::signal(SIGTERM, on_interrupt);
   const bool tty = isatty(STDERR_FILENO) != 0;

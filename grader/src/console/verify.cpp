@@ -132,6 +132,7 @@ void print_figures(const spec::Task& task, const runner::TaskVerification& verif
   for (const std::string& hint : verified.oracle_hints)
     out << "task " << task.name << ": the reference disagrees with the oracle; " << hint << "\n";
   if (task.interface.shared_light_colour()) out << report::shared_colour_line(task.name);
+  for (const std::string& warning : verified.warnings) out << "task " << task.name << ": warning: " << warning << "\n";
 }
 
 }  // namespace

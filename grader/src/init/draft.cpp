@@ -179,8 +179,9 @@ std::string material_text(const Guesses& g, const Draft& d, const SceneText& s) 
   // With an object colour, the strengths are small numbers beside it (the lecture's scalars).
   if (coloured) parts.push_back("colour = " + vec(colour[p]));
   auto add = [&](const char* key, Role role, glm::vec3 value) {
-    const float step = static_cast<float>(p);
-    if (coloured) value = glm::vec3(key[1] == 'a' ? 0.1f + 0.05f * step : key[1] == 'd' ? 1.0f : 0.5f - 0.1f * step);
+    // Strengths beside the object's colour: ambient, specular and emission (diffuse 1).
+    static const float strength_a[] = {0.15f, 0.3f, 0.2f}, strength_s[] = {0.5f, 0.35f, 0.3f};
+    if (coloured) value = glm::vec3(key[1] == 'a' ? strength_a[p] : key[1] == 'd' ? 1.0f : strength_s[p]);
     if (constant(d, role)) value = glm::vec3(1.0f);
     parts.push_back(std::string(key) + " = " + vec(grey_if(g, role, value)));
   };
@@ -249,7 +250,7 @@ std::vector<SceneText> battery_scenes(const Guesses& g, const Draft& d) {
                       "{ scale = [1.3, 1.3, 1.3], rotate = [0.0, 0.0, 30.0] }", "{ eye = [0.8, 1.2, 3.8] }",
                       lights({"key", "coloured"}), false, 0, 48.0f, 1});
   scenes.push_back({"coarse-sphere", "a coarse sphere with large facets", "{ shape = \"sphere\", slices = 8, stacks = 6 }",
-                    "{ rotate = [10.0, 20.0, 0.0] }", "", lights({"key"}), false, 0, 16.0f, 2});
+                    "{ rotate = [10.0, 20.0, 0.0] }", "", lights({"key", "coloured", "above"}), false, 0, 16.0f, 2});
   scenes.push_back({"torus", "a torus seen from above", "{ shape = \"torus\", major = 0.75, minor = 0.35, rings = 48, sides = 24 }",
                     "{ rotate = [30.0, 0.0, 15.0] }", "{ eye = [0.0, 2.2, 3.2] }", lights({"coloured", "near"}),
                     false, 0, 8.0f, 1});
@@ -261,6 +262,19 @@ std::vector<SceneText> battery_scenes(const Guesses& g, const Draft& d) {
   scenes.push_back({"plane", "a floor seen in perspective", "{ shape = \"plane\", divisions = 8 }",
                     "{ scale = [2.0, 2.0, 2.0], rotate = [-70.0, 0.0, 0.0] }", "{ eye = [0.0, 0.6, 3.0] }",
                     lights({"above"}), false, 0, 16.0f, 0});
+  // One quad from just above, in strong perspective: what a vertex shader computes for the
+  // fragments (a view or light vector interpolated) is far off inside it.
+  scenes.push_back({"perspective-plane", "a large plane seen from just above, in strong perspective",
+                    "{ shape = \"plane\", divisions = 1 }", "", "{ eye = [0.0, -1.8, 0.45], target = [0.0, 0.2, 0.0] }",
+                    lights({"above", "key"}), false, 0, 16.0f, 1});
+  // The back of an open surface, turned toward the camera.
+  scenes.push_back({"plane-back", "the back of a plane, turned a little", "{ shape = \"plane\", divisions = 4 }",
+                    "{ rotate = [10.0, 160.0, 0.0] }", "", lights({"key", "behind"}), false, 0, 16.0f, 2});
+  // A dull, wide highlight lit from behind: a highlight not gated by n.l > 0 shows on the unlit
+  // side, as a ring around the silhouette.
+  if (specular)
+    scenes.push_back({"dull-sphere", "a sphere with a wide, dull highlight, lit from behind", sphere,
+                      "{ rotate = [15.0, -25.0, 0.0] }", "", lights({"behind", "back"}), false, 0, 3.0f, 1});
   if (specular)
     scenes.push_back({"sharp-highlight", "a sphere with a small, sharp highlight, a hard case", sphere,
                       "{ rotate = [0.0, 20.0, 0.0] }", "", lights({"key"}), true, 0, 256.0f, 0});

@@ -172,7 +172,8 @@ std::optional<Rule> surface_role(const std::string& type, const Parts& p) {
   const auto& w = p.member_words;
   const bool vector = type == "vec3" || type == "vec4";
   const bool scalar = type == "float";
-  if (type == "vec3" && (contains(j, {"eye", "camera", "cam", "viewer", "viewpos", "viewposition"})))
+  if (type == "vec3" && (contains(j, {"eye", "camera", "cam", "viewer", "viewpos"}) ||
+                         (contains(j, {"view"}) && contains(j, {"pos"}))))
     return Rule{Role::camera_position, "a vec3 named for the eye or camera"};
   if (scalar && (contains(j, {"shin", "gloss", "specularexponent", "specularpower", "specpower", "phongexp"}) ||
                  any_word(w, {"ns", "exponent", "power", "n", "alpha"})))
@@ -306,12 +307,12 @@ Guesses guess(const frontend::Analysis& analysis) {
     } else if (contains(j, {"norm"}) || any_word(p.member_words, {"n"})) {
       which = spec::Attribute::normal;
       why = "named for a normal";
-    } else if (contains(j, {"tex", "uv", "coord"}) || any_word(p.member_words, {"st"})) {
-      which = spec::Attribute::texcoord;
-      why = "named for texture coordinates";
-    } else if (contains(j, {"pos", "vert", "vertex"}) || any_word(p.member_words, {"p"})) {
+    } else if (contains(j, {"pos"}) || any_word(p.member_words, {"p", "vertex", "vert"})) {
       which = spec::Attribute::position;
       why = "named for a position";
+    } else if (contains(j, {"texc", "uv", "coord", "texture"}) || any_word(p.member_words, {"st", "tex"})) {
+      which = spec::Attribute::texcoord;
+      why = "named for texture coordinates";
     }
     const bool taken = which && std::any_of(out.attributes.begin(), out.attributes.end(),
                                             [&](const AttributeGuess& g) { return g.attribute == *which; });

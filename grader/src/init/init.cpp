@@ -5,7 +5,7 @@
 #include <fstream>
 #include <regex>
 
-#include "checks/model_fit.h"
+#include "session/model_fit.h"
 #include "core/input_file.h"
 #include "init/draft.h"
 #include "session/session.h"

@@ -5,6 +5,7 @@
 
 #include "core/install_paths.h"
 #include "grader/grader.h"
+#include "session/model_fit.h"
 #include "session/render_cache.h"
 #include "session/session.h"
 
@@ -63,11 +64,21 @@ Result<spec::Task> load_task(const std::string& name_or_path) {
 }
 
 Result<Report> check(const spec::Task& task, const Submission& submission, const CheckOptions& options,
-                     const std::function<void()>& on_ready) {
+                     const std::function<void()>& on_ready,
+                     const std::function<void(const std::string&)>& on_warning) {
   auto session = runner::Session::open(task, options);
   if (!session) return std::unexpected(session.error());
+  if (on_warning)
+    if (Result<std::string> warning = runner::declared_model_warning(task, **session); warning && !warning->empty())
+      on_warning(*warning);
   if (on_ready) on_ready();
   return (*session)->check(submission);
+}
+
+Result<std::string> reference_warning(const spec::Task& task, const CheckOptions& options) {
+  auto session = runner::Session::open(task, options);
+  if (!session) return std::unexpected(session.error());
+  return runner::declared_model_warning(task, **session);
 }
 
 }  // namespace grader

@@ -1,7 +1,8 @@
 // Which lighting model a reference computes: its full render of every setup against the CPU
 // oracle's for each candidate model (and set of judged terms), as verify's oracle check compares
 // them. `grader init` picks the model with it; `grader verify` names the [model] key to check
-// when the declared model disagrees and a neighbour of it agrees.
+// when the declared model disagrees and a neighbour of it agrees; `check` and `grade` warn when
+// the declared model disagrees (declared_model_warning).
 #pragma once
 
 #include <string>
@@ -42,5 +43,10 @@ struct ModelVariation {
   std::string key_and_value;
 };
 std::vector<ModelVariation> model_variations(const spec::Task& task);
+
+// When the reference disagrees with the CPU evaluation of the task's own [model] in some setup
+// (what `grader verify` fails on), a warning for whoever grades with it: how many setups, the
+// worst, and to run verify. Empty when they agree.
+Result<std::string> declared_model_warning(const spec::Task& task, Session& session);
 
 }  // namespace grader::runner

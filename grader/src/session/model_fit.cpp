@@ -1,6 +1,7 @@
-#include "checks/model_fit.h"
+#include "session/model_fit.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <map>
 
 #include "judge/compare.h"
@@ -117,6 +118,19 @@ std::vector<ModelVariation> model_variations(const spec::Task& task) {
     vary([](spec::Model& v) { v.ambient_attenuated = !v.ambient_attenuated; },
          std::string("ambient_attenuated = ") + (m.ambient_attenuated ? "false" : "true"));
   return out;
+}
+
+Result<std::string> declared_model_warning(const spec::Task& task, Session& session) {
+  Result<std::vector<ModelFit>> fits = fit_models(task, session, {{task.model, plan::lighting_terms(task)}});
+  if (!fits) return std::unexpected(fits.error());
+  const ModelFit& fit = fits->front();
+  if (fit.disagreeing == 0) return std::string();
+  char share[32];
+  std::snprintf(share, sizeof share, "%.1f%%", fit.worst * 100);
+  return "the task's reference disagrees with the CPU evaluation of its own [model] in " +
+         std::to_string(fit.disagreeing) + " of " + std::to_string(fit.setups) + " setups (worst " +
+         spec::setup_label(fit.worst_setup) + ", " + share + " of its pixels), so it may grade right work " +
+         "as wrong: run `grader verify " + task.folder + "` before grading with it";
 }
 
 }  // namespace grader::runner
