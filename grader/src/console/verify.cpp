@@ -131,7 +131,13 @@ void print_figures(const spec::Task& task, const runner::TaskVerification& verif
   out << report::scaling_line(task.name, scaling);
   for (const std::string& hint : verified.oracle_hints)
     out << "task " << task.name << ": the reference disagrees with the oracle; " << hint << "\n";
-  if (task.interface.shared_light_colour()) out << report::shared_colour_line(task.name);
+  if (task.interface.shared_light_colour()) {
+    std::vector<spec::Term> terms;
+    for (spec::Term term : spec::kLightingTerms)
+      if (task.judged(term)) terms.push_back(term);
+    if (terms.size() >= 2)
+      out << report::shared_colour_line(task.name, spec::term_name(terms[1]), spec::term_name(terms[0]));
+  }
   for (const std::string& warning : verified.warnings) out << "task " << task.name << ": warning: " << warning << "\n";
 }
 

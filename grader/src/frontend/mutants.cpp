@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cctype>
 #include <map>
+#include <regex>
 #include <optional>
 #include <set>
 #include <string_view>
@@ -135,6 +136,10 @@ class Sites {
     if (e->kind == Expression::Kind::identifier && e->variable != nullptr &&
         e->variable->storage == Storage::uniform)
       uniform_uses_.push_back(e->begin);
+    // The type of each access as written ("Light.Position": a vec4), for a constant of its type.
+    if (e->kind == Expression::Kind::identifier || e->kind == Expression::Kind::member ||
+        e->kind == Expression::Kind::index)
+      access_types_[{e->begin, e->end}] = e->type.float_name();
   }
 
   void add_uniform_edits() {
@@ -156,9 +161,12 @@ class Sites {
       }
       if (binding == nullptr) continue;
       const spec::RoleInfo& role = spec::role_info(binding->role);
-      if (std::string(role.type) == "vec3" || std::string(role.type) == "float")
+      // A constant of the type the shader declares (a vec4 light position, a float strength).
+      const auto declared = access_types_.find({at, end});
+      const std::string type = declared != access_types_.end() ? declared->second : "";
+      if (type == "vec3" || type == "float" || type == "vec4")
         edits.push_back({MutationOperator::uniform_constant, at, end,
-                         std::string(role.type) == "vec3" ? "vec3(0.5)" : "1.0"});
+                         type == "vec3" ? "vec3(0.5)" : type == "vec4" ? "vec4(0.5, 0.5, 0.5, 1.0)" : "1.0"});
       for (const spec::UniformBinding& other : interface_.uniforms) {
         if (other.name == binding->name || std::string(spec::role_info(other.role).type) != role.type)
           continue;
@@ -239,6 +247,7 @@ class Sites {
   const glsl::Syntax& syntax_;
   const spec::Interface& interface_;
   std::set<std::string> uniform_roots_;  // the uniforms this stage declares
+  std::map<std::pair<std::size_t, std::size_t>, std::string> access_types_;  // text span -> its float type
   std::vector<std::size_t> uniform_uses_;
 };
 
@@ -284,12 +293,23 @@ VertexStage vertex_stage_of(const glsl::Syntax& syntax) {
   return stage;
 }
 
-// Where declarations can go that every function sees: after the #version line.
+// Where declarations can go that every function sees: after the #version line, and after the
+// default precision statements that follow it (GLSL ES needs one before a float is declared).
 std::size_t after_version(const std::string& text) {
   const std::size_t version = text.find("#version");
   if (version == std::string::npos) return 0;
-  const std::size_t eol = text.find('\n', version);
-  return eol == std::string::npos ? text.size() : eol + 1;
+  std::size_t eol = text.find('\n', version);
+  std::size_t at = eol == std::string::npos ? text.size() : eol + 1;
+  static const std::regex precision(R"(^\s*precision\s+\w+\s+\w+\s*;.*(\n|$))");
+  for (std::size_t line = at; line < text.size();) {
+    const std::size_t end = text.find('\n', line);
+    const std::string content = text.substr(line, end == std::string::npos ? std::string::npos : end - line + 1);
+    std::smatch m;
+    if (std::regex_match(content, m, precision)) at = end == std::string::npos ? text.size() : end + 1;
+    else if (content.find_first_not_of(" \t\r\n") != std::string::npos && content.find("//") != content.find_first_not_of(" \t")) break;
+    line = end == std::string::npos ? text.size() : end + 1;
+  }
+  return at;
 }
 
 constexpr std::string_view moved_name = "grader_moved";

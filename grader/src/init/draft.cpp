@@ -240,7 +240,7 @@ std::vector<SceneText> battery_scenes(const Guesses& g, const Draft& d) {
     return names;
   };
   scenes.push_back({"sphere", "a rotated sphere", sphere, "{ rotate = [20.0, 35.0, 0.0] }", "",
-                    lights({"key", "back", "behind"}), false, 0, 20.0f, 0});
+                    lights({"key", "back", "behind", "sun"}), false, 0, 20.0f, 0});
   if (normal_matrix)
     scenes.push_back({"ellipsoid", "a sphere stretched unevenly, by a non-uniform scale", sphere,
                       "{ scale = [1.6, 0.6, 1.0], rotate = [0.0, 0.0, 30.0] }", "{ eye = [0.8, 1.2, 3.8] }",
@@ -250,7 +250,7 @@ std::vector<SceneText> battery_scenes(const Guesses& g, const Draft& d) {
                       "{ scale = [1.3, 1.3, 1.3], rotate = [0.0, 0.0, 30.0] }", "{ eye = [0.8, 1.2, 3.8] }",
                       lights({"key", "coloured"}), false, 0, 48.0f, 1});
   scenes.push_back({"coarse-sphere", "a coarse sphere with large facets", "{ shape = \"sphere\", slices = 8, stacks = 6 }",
-                    "{ rotate = [10.0, 20.0, 0.0] }", "", lights({"key", "coloured", "above"}), false, 0, 16.0f, 2});
+                    "{ rotate = [10.0, 20.0, 0.0] }", "", lights({"key", "coloured", "above", "sun"}), false, 0, 16.0f, 2});
   scenes.push_back({"torus", "a torus seen from above", "{ shape = \"torus\", major = 0.75, minor = 0.35, rings = 48, sides = 24 }",
                     "{ rotate = [30.0, 0.0, 15.0] }", "{ eye = [0.0, 2.2, 3.2] }", lights({"coloured", "near"}),
                     false, 0, 8.0f, 1});

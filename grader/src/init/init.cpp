@@ -151,7 +151,7 @@ Result<InitOutcome> init_task(const InitRequest& request) {
                                !g.has(Role::spot_direction) &&
                                (g.has(Role::kd) || g.has(Role::ks) || !g.has(Role::light_ambient));
   std::vector<Trial> trials;
-  std::string first_problem;
+  std::string first_problem, first_text;
   for (spec::Space space : spaces(g))
     for (const TermChoice& terms : term_choices(g, headlight_light)) {
       Draft draft{name, vertex_name, fragment_name, glsl, space, {}, terms.terms, terms.constants, headlight_light, ""};
@@ -159,7 +159,10 @@ Result<InitOutcome> init_task(const InitRequest& request) {
       draft.model.ambient_per_light = models(g, terms, headlight_light).back().model.ambient_per_light;
       Result<spec::Task> task = spec::parse_task(task_text(g, draft), outcome.task_file);
       if (!task) {
-        if (first_problem.empty()) first_problem = format_problem(task.error());
+        if (first_problem.empty()) {
+          first_problem = format_problem(task.error());
+          first_text = task_text(g, draft);
+        }
         continue;
       }
       auto session = runner::Session::open(*task, request.options);
@@ -177,9 +180,17 @@ Result<InitOutcome> init_task(const InitRequest& request) {
         trials.push_back({d, fit});
       }
     }
-  if (trials.empty())
-    return fail("no task could be made from these shaders' uniforms as guessed:\n  " + first_problem +
-                "\nName the roles in a task file by hand (docs/tasks.md section 5)");
+  // The draft that would not open is left for the instructor to correct by hand.
+  if (trials.empty()) {
+    std::string guessed;
+    for (const UniformGuess& u : g.uniforms)
+      guessed += "\n  " + u.name + " (" + u.type + "): " +
+                 (u.role ? std::string(spec::role_info(*u.role).name) : std::string("could not guess"));
+    if (!first_text.empty()) (void)write_file(outcome.task_file, first_text);
+    return fail("the task drafted from these guesses does not open:\n  " + first_problem + "\nThe guesses:" +
+                guessed + "\nCorrect the draft in " + outcome.task_file +
+                " (docs/tasks.md section 5 lists the roles), then run `grader verify " + outcome.folder + "`");
+  }
   // Fewest disagreeing setups, then the smallest worst share; the earlier (the defaults) on a tie.
   std::stable_sort(trials.begin(), trials.end(), [](const Trial& a, const Trial& b) {
     if (a.fit.disagreeing != b.fit.disagreeing) return a.fit.disagreeing < b.fit.disagreeing;

@@ -123,12 +123,16 @@ std::string diagnosis_line(const std::string& task, std::size_t failing, std::si
   return out + "\n";
 }
 
-std::string shared_colour_line(const std::string& task) {
-  return "task " + task +
-         ": one light colour for every term, so isolating a term zeroes only the other terms' coefficients: "
-         "a "
-         "term built from another term's coefficient (diffuse from the ambient one) shows in that term's "
-         "render too and both are blamed, where a light intensity per term would blame it alone\n";
+std::string shared_colour_line(const std::string& task, const std::string& built, const std::string& from) {
+  std::string line = "task " + task;
+  line += ": one light colour for every term, so isolating a term zeroes only the other terms' coefficients: a "
+          "term built from another term's coefficient (";
+  line += built;
+  line += " from the ";
+  line += from;
+  line += " one) shows in that term's render too and both are blamed, where a light intensity per term would "
+          "blame it alone\n";
+  return line;
 }
 
 std::string factor_text(float factor) {

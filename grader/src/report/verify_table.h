@@ -58,7 +58,9 @@ std::string diagnosis_line(const std::string& task, std::size_t failing, std::si
                            std::size_t right, std::size_t unlabelled);
 
 // For a task with one light colour for every term: what its renders can no longer tell apart.
-std::string shared_colour_line(const std::string& task);
+// `built`, `from`: two of the task's judged terms, for the example ("diffuse", "ambient").
+std::string shared_colour_line(const std::string& task, const std::string& built = "diffuse",
+                               const std::string& from = "ambient");
 
 // A scale factor as the lines print it: "0.9".
 std::string factor_text(float factor);

@@ -5,6 +5,7 @@
 // render split by moving the light and the eye (section 13), as the slides' shader verbatim
 // needs. On each shipped task where they apply, every sample and every library mistake is graded
 // each way; one test per task, so that ctest spreads them over the cores.
+#include <algorithm>
 #include <cstdlib>
 #include <map>
 #include <string>
@@ -33,7 +34,8 @@ bool compared(const spec::Task& task) {
   return task.judged(spec::Term::diffuse) && spec::unswitched_terms(task).empty() && !task.model.headlight;
 }
 
-const std::vector<std::string> kTasks = {"blinn", "diffuse", "emission", "flat", "gouraud", "phong", "point", "spot"};
+const std::vector<std::string> kTasks = {"blinn",  "diffuse", "emission", "flat",
+                                         "gouraud", "phong",  "point",   "spot", "textbook-ads"};
 
 TEST(BasePass, EveryTaskWhereTheWaysApplyIsCompared) {
   std::vector<std::string> found;
@@ -151,7 +153,11 @@ TEST_P(BasePassTask, TheWaysOfTellingTermsApartGiveTheVerdictsOfIsolation) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Shipped, BasePassTask, ::testing::ValuesIn(kTasks),
-                         [](const ::testing::TestParamInfo<std::string>& param) { return param.param; });
+                         [](const ::testing::TestParamInfo<std::string>& param) {
+                           std::string name = param.param;  // a test's name has no '-'
+                           std::replace(name.begin(), name.end(), '-', '_');
+                           return name;
+                         });
 
 }  // namespace
 }  // namespace grader
