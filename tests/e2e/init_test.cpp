@@ -181,6 +181,113 @@ void main() {
   EXPECT_NE(text.find("highlight = \"blinn\""), std::string::npos) << text;
 }
 
+// A homework framework: vec4 material colours, the material's ambient added once (`ambient +
+// emission + the lights`), light arrays with a count uniform, positions as vec4 (w per light),
+// a switch, and an ungated Blinn-Phong highlight.
+TEST_F(Init, AHomeworkFrameworksLightArraysAndCountAreGuessedAndItsAmbientIsTheMaterials) {
+  write("hw_vert.glsl", R"(#version 330 core
+layout (location = 0) in vec3 position;
+layout (location = 1) in vec3 normal;
+uniform mat4 projection;
+uniform mat4 modelview;
+out vec4 myvertex;
+out vec3 mynormal;
+void main() {
+  gl_Position = projection * modelview * vec4(position, 1.0);
+  myvertex = vec4(position, 1.0);
+  mynormal = normal;
+}
+)");
+  write("hw_frag.glsl", R"(#version 330 core
+in vec4 myvertex;
+in vec3 mynormal;
+out vec4 fragColor;
+uniform mat4 modelview;
+uniform bool enablelighting;
+uniform int numused;
+uniform vec4 lightposn[10];
+uniform vec4 lightcolor[10];
+uniform vec4 ambient;
+uniform vec4 diffuse;
+uniform vec4 specular;
+uniform vec4 emission;
+uniform float shininess;
+vec4 ComputeLight(vec3 direction, vec4 lightcolor, vec3 normal, vec3 halfvec) {
+  vec4 lambert = diffuse * lightcolor * max(dot(normal, direction), 0.0);
+  vec4 phong = specular * lightcolor * pow(max(dot(normal, halfvec), 0.0), shininess);
+  return lambert + phong;
+}
+void main() {
+  if (!enablelighting) { fragColor = vec4(1.0, 0.0, 1.0, 1.0); return; }
+  vec4 finalcolor = ambient + emission;
+  vec4 p4 = modelview * myvertex;
+  vec3 mypos = p4.xyz / p4.w;
+  vec3 eyedirn = normalize(-mypos);
+  vec3 n = normalize(mat3(transpose(inverse(modelview))) * mynormal);
+  for (int i = 0; i < numused; i++) {
+    vec3 direction = lightposn[i].w == 0.0 ? normalize(lightposn[i].xyz)
+                                           : normalize(lightposn[i].xyz / lightposn[i].w - mypos);
+    finalcolor += ComputeLight(direction, lightcolor[i], n, normalize(direction + eyedirn));
+  }
+  fragColor = vec4(finalcolor.rgb, 1.0);
+}
+)");
+  const CommandResult r = init((dir_ / "hw_vert.glsl").string(), (dir_ / "hw_frag.glsl").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string text = task_text();
+  EXPECT_NE(text.find("light_position = [\"lightposn[0]\", \"lightposn[1]\"]"), std::string::npos) << text;
+  EXPECT_NE(text.find("light_colour = [\"lightcolor[0]\", \"lightcolor[1]\"]"), std::string::npos) << text;
+  EXPECT_NE(text.find("light_count = \"numused\""), std::string::npos) << text;
+  EXPECT_NE(text.find("enablelighting = true"), std::string::npos) << text;
+  EXPECT_NE(text.find("ambient = \"material\""), std::string::npos) << text;
+  EXPECT_NE(text.find("highlight_gated = false"), std::string::npos) << text;
+  EXPECT_NE(text.find("[terms.emission]"), std::string::npos) << text;
+}
+
+// A view-projection matrix beside the model matrix, and a framework that feeds texture
+// coordinates and tangents (a cloth simulator's shaders).
+TEST_F(Init, AViewProjectionBesideTheModelMatrixPlacesTheObject) {
+  write("cloth_vert.glsl", R"(#version 330 core
+in vec3 in_position;
+in vec3 in_normal;
+in vec2 in_uv;
+in vec4 in_tangent;
+uniform mat4 u_model;
+uniform mat4 u_view_projection;
+out vec3 v_position;
+out vec3 v_normal;
+out vec2 v_uv;
+void main() {
+  vec4 world = u_model * vec4(in_position, 1.0);
+  v_position = world.xyz;
+  v_normal = mat3(u_model) * in_normal + 0.0 * in_tangent.xyz;
+  v_uv = in_uv;
+  gl_Position = u_view_projection * world;
+}
+)");
+  write("cloth_frag.glsl", R"(#version 330 core
+in vec3 v_position;
+in vec3 v_normal;
+in vec2 v_uv;
+uniform vec3 u_light_pos;
+uniform vec3 u_light_intensity;
+uniform vec3 u_color;
+out vec4 out_color;
+void main() {
+  vec3 l = normalize(u_light_pos - v_position);
+  out_color = vec4(u_color * u_light_intensity * max(dot(normalize(v_normal), l), 0.0) + 0.0 * vec3(v_uv, 0.0), 1.0);
+}
+)");
+  const CommandResult r = init((dir_ / "cloth_vert.glsl").string(), (dir_ / "cloth_frag.glsl").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string text = task_text();
+  EXPECT_NE(text.find("view_projection = \"u_view_projection\""), std::string::npos) << text;
+  EXPECT_NE(text.find("model = \"u_model\""), std::string::npos) << text;
+  EXPECT_NE(text.find("texcoord = \"in_uv\""), std::string::npos) << text;
+  EXPECT_NE(text.find("tangent = \"in_tangent\""), std::string::npos) << text;
+  EXPECT_NE(text.find("space = \"world\""), std::string::npos) << text;
+}
+
 TEST_F(Init, WhatCannotBeGuessedIsSaidAtItsPlaceAndNothingIsOverwritten) {
   write("v.glsl", R"(#version 330 core
 layout(location = 0) in vec3 aPosition;
@@ -216,6 +323,64 @@ TEST_F(Init, ShadersThatDoNotCompileAreAnErrorNamingTheLine) {
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("v.glsl:3"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(dir_ / "task"));
+}
+
+}  // namespace
+}  // namespace grader::testing
+
+namespace grader::testing {
+namespace {
+
+// A task whose [model] is wrong for its reference: verify names the key, and check and grade
+// warn before grading with it.
+class WrongModel : public support::TempFolderTest {
+ protected:
+  void SetUp() override {
+    TempFolderTest::SetUp();
+    fs::create_directories(dir_ / "task");
+    fs::create_directories(dir_ / "no-samples");
+    std::string text = read_file(kSource + "/tasks/point/task.toml");
+    const auto replace = [&](const std::string& from, const std::string& to) {
+      const auto at = text.find(from);
+      ASSERT_NE(at, std::string::npos) << from;
+      text.replace(at, from.size(), to);
+    };
+    replace("folder = \"../../reference/point\"", "folder = \"" + kSource + "/reference/point\"");
+    replace("highlight_gated = true", "highlight_gated = false");
+    // Its meshes are the shipped ones.
+    for (std::size_t at; (at = text.find("\"../meshes/")) != std::string::npos;)
+      text.replace(at, 11, "\"" + kSource + "/tasks/meshes/");
+    std::ofstream(dir_ / "task" / "task.toml") << text;
+  }
+};
+
+TEST_F(WrongModel, VerifyNamesTheKeyUnderWhichTheReferenceAgrees) {
+  const CommandResult r = run_grader("verify " + (dir_ / "task").string() + " --no-cache --samples " +
+                                     (dir_ / "no-samples").string());
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("the reference agrees with the CPU oracle in every setup with [model] highlight_gated = "
+                          "true: check that key"),
+            std::string::npos)
+      << r.output;
+}
+
+TEST_F(WrongModel, CheckAndGradeWarnBeforeGradingWithIt) {
+  const std::string sample = kSource + "/submissions/point/correct-manual-reflect-clamp";
+  ASSERT_TRUE(fs::exists(sample)) << sample;
+  const CommandResult check = run_grader("check " + (dir_ / "task").string() + " " + sample + " --no-cache");
+  EXPECT_NE(check.output.find("grader: warning: the task's reference disagrees with the CPU evaluation of its own "
+                              "[model]"),
+            std::string::npos)
+      << check.output;
+  EXPECT_NE(check.output.find("run `grader verify"), std::string::npos) << check.output;
+  fs::create_directories(dir_ / "class" / "ada");
+  fs::copy(sample, dir_ / "class" / "ada", fs::copy_options::recursive);
+  const CommandResult grade = run_grader("grade " + (dir_ / "task").string() + " " + (dir_ / "class").string() +
+                                         " --out " + (dir_ / "out").string() + " --no-cache --no-html");
+  EXPECT_NE(grade.output.find("grader: warning: the task's reference disagrees"), std::string::npos) << grade.output;
+  // A task whose reference agrees says nothing of the kind.
+  const CommandResult right = run_grader("check point " + sample + " --no-cache");
+  EXPECT_EQ(right.output.find("warning: the task's reference"), std::string::npos) << right.output;
 }
 
 }  // namespace

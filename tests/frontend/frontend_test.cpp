@@ -479,3 +479,98 @@ TEST(FrontendDriverLog, UnrecognisedLinesAreKeptWhole) {
 
 }  // namespace
 }  // namespace grader::frontend
+
+namespace grader::frontend {
+namespace {
+
+// kVertex under another #version line.
+ShaderFile vertex_with_version(const std::string& line) {
+  ShaderFile vertex = kVertex;
+  const std::string own = "#version 330 core\n";
+  vertex.text.replace(vertex.text.find(own), own.size(), line);
+  return vertex;
+}
+
+// The grader's own refusal of a file's #version line, or nullptr.
+const Diagnostic* version_refusal(const Analysis& a) {
+  const auto found = std::find_if(a.diagnostics.begin(), a.diagnostics.end(),
+                                  [](const Diagnostic& d) { return d.source == "grader"; });
+  return found == a.diagnostics.end() ? nullptr : &*found;
+}
+
+// [files] glsl = "410 core": every file names 4.10, with the core profile or none.
+TEST(FrontendAnalyze, ATasksGlsl410IsAcceptedAndOthersRefused) {
+  const spec::GlslVersion glsl{410, false, {}};
+  for (const char* fine : {"#version 410 core\n", "#version 410\n"}) {
+    SCOPED_TRACE(fine);
+    const Analysis a = analyze(vertex_with_version(fine), with_version(fine), glsl);
+    EXPECT_TRUE(a.vertex_compiled) << dump(a.diagnostics);
+    EXPECT_TRUE(a.fragment_compiled) << dump(a.diagnostics);
+    EXPECT_TRUE(a.linked) << dump(a.diagnostics);
+    EXPECT_EQ(error_count(a.diagnostics), 0u) << dump(a.diagnostics);
+    EXPECT_NE(std::find_if(a.uniforms.begin(), a.uniforms.end(),
+                           [](const Variable& v) { return v.name == "uNormalMatrix"; }),
+              a.uniforms.end());
+  }
+  const Analysis a = analyze(vertex_with_version("#version 410 core\n"),
+                             with_version("// lighting\n#version 330 core\n"), glsl);
+  EXPECT_TRUE(a.vertex_compiled) << dump(a.diagnostics);
+  EXPECT_FALSE(a.fragment_compiled);
+  EXPECT_FALSE(a.linked);
+  const Diagnostic* refusal = version_refusal(a);
+  ASSERT_NE(refusal, nullptr) << dump(a.diagnostics);
+  EXPECT_EQ(refusal->severity, Severity::error);
+  EXPECT_EQ(refusal->stage, "fragment");
+  EXPECT_EQ(refusal->where.file, "version_frag.glsl");
+  EXPECT_EQ(refusal->where.line, 2);
+  EXPECT_EQ(refusal->where.column, 1);
+  EXPECT_EQ(refusal->message,
+            "this file asks for '#version 330 core', but the course's shaders are GLSL 4.10 core: write "
+            "'#version 410 core' instead");
+  // A file without a #version line is told the task's.
+  const Analysis none = analyze(vertex_with_version(""), with_version("#version 410 core\n"), glsl);
+  EXPECT_FALSE(none.vertex_compiled);
+  ASSERT_NE(version_refusal(none), nullptr) << dump(none.diagnostics);
+  EXPECT_NE(version_refusal(none)->message.find("start it with '#version 410 core'"), std::string::npos)
+      << version_refusal(none)->message;
+}
+
+// [files] glsl = "300 es": the files name 3.00 es (a fragment shader with its precision).
+TEST(FrontendAnalyze, ATasksGlslEs300IsAcceptedAndCoreRefused) {
+  const spec::GlslVersion glsl{300, true, {}};
+  const Analysis a = analyze(vertex_with_version("#version 300 es\n"),
+                             with_version("#version 300 es\nprecision mediump float;\n"), glsl);
+  EXPECT_TRUE(a.vertex_compiled) << dump(a.diagnostics);
+  EXPECT_TRUE(a.fragment_compiled) << dump(a.diagnostics);
+  EXPECT_TRUE(a.linked) << dump(a.diagnostics);
+  EXPECT_EQ(error_count(a.diagnostics), 0u) << dump(a.diagnostics);
+  for (const char* other : {"#version 330 core\n", "#version 410 core\n"}) {
+    SCOPED_TRACE(other);
+    const Analysis core = analyze(vertex_with_version("#version 300 es\n"), with_version(other), glsl);
+    EXPECT_FALSE(core.fragment_compiled);
+    const Diagnostic* refusal = version_refusal(core);
+    ASSERT_NE(refusal, nullptr) << dump(core.diagnostics);
+    EXPECT_EQ(refusal->where.line, 1);
+    EXPECT_NE(
+        refusal->message.find("but the course's shaders are GLSL ES 3.00: write '#version 300 es' instead"),
+        std::string::npos)
+        << refusal->message;
+  }
+}
+
+// Without a task's glsl the course's GLSL is 3.30 core: 4.10 is refused.
+TEST(FrontendAnalyze, TheDefaultStillRefuses410) {
+  const Analysis a = analyze(kVertex, with_version("#version 410 core\n"));
+  EXPECT_FALSE(a.fragment_compiled);
+  const Diagnostic* refusal = version_refusal(a);
+  ASSERT_NE(refusal, nullptr) << dump(a.diagnostics);
+  EXPECT_EQ(refusal->message,
+            "this file asks for '#version 410 core', but the course's shaders are GLSL 3.30 core: write "
+            "'#version 330 core' instead");
+  const Analysis explicit_default = analyze(kVertex, with_version("#version 410\n"), spec::GlslVersion{});
+  ASSERT_NE(version_refusal(explicit_default), nullptr) << dump(explicit_default.diagnostics);
+  EXPECT_NE(version_refusal(explicit_default)->message.find("write '#version 330 core'"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace grader::frontend

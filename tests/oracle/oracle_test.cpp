@@ -313,3 +313,75 @@ INSTANTIATE_TEST_SUITE_P(Tasks, ShippedTask,
 
 }  // namespace
 }  // namespace grader::oracle
+
+namespace grader::oracle {
+namespace {
+
+// The ambient term where the sphere covers, as one value per channel: every covered pixel must
+// have it.
+glm::vec3 ambient_everywhere(const spec::Model& model, const spec::LightSetup& lights,
+                             const spec::Scene& scene) {
+  const Image image = render(model_task({Term::ambient}, model), scene::make_sphere(32, 16),
+                             scene::scene_state(scene, lights, 1.0f, spec::Space::view), 48, 48);
+  EXPECT_TRUE(image.is_covered(24, 24));
+  const glm::vec3 centre(image.channel(24, 24, 0), image.channel(24, 24, 1), image.channel(24, 24, 2));
+  for (int y = 0; y < 48; ++y)
+    for (int x = 0; x < 48; ++x)
+      if (image.is_covered(x, y)) {
+        for (int c = 0; c < 3; ++c) EXPECT_NEAR(image.channel(x, y, c), centre[c], 1e-6f) << x << "," << y;
+      }
+  return centre;
+}
+
+void expect_near(const glm::vec3& actual, const glm::vec3& expected) {
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(actual[c], expected[c], 1e-6f) << "channel " << c;
+}
+
+// [model] ambient = "material": ka (times the object's colour), once, whatever the lights and
+// their ambient intensities; per light (the default), ka times the sum of their ambient ones.
+TEST(Oracle, AnAmbientOfTheMaterialIsKaOnceAndPerLightTheSumOfTheLights) {
+  spec::Scene scene = sphere_scene();  // ka = (0.5, 0.25, 0.1)
+  scene.material.colour = {0.8f, 0.5f, 1.0f};
+  spec::LightSetup one = camera_light();
+  one.lights[0].ambient = {0.6f, 0.6f, 0.6f};
+  spec::LightSetup two = one;
+  two.lights.push_back(one.lights[0]);
+  two.lights[1].ambient = {0.2f, 0.4f, 0.8f};
+  two.lights[1].direction = {0.3f, -0.2f, -1.0f};
+  const glm::vec3 ka_colour(0.5f * 0.8f, 0.25f * 0.5f, 0.1f * 1.0f);
+
+  spec::Model material;
+  material.ambient_per_light = false;
+  expect_near(ambient_everywhere(material, one, scene), ka_colour);
+  expect_near(ambient_everywhere(material, two, scene), ka_colour);  // two lights do not double it
+  spec::LightSetup unlit = one;
+  unlit.lights[0].ambient = glm::vec3(0.0f);
+  expect_near(ambient_everywhere(material, unlit, scene), ka_colour);
+
+  const spec::Model per_light;
+  ASSERT_TRUE(per_light.ambient_per_light);
+  expect_near(ambient_everywhere(per_light, one, scene), ka_colour * glm::vec3(0.6f));
+  expect_near(ambient_everywhere(per_light, two, scene), ka_colour * glm::vec3(0.8f, 1.0f, 1.4f));
+  expect_near(ambient_everywhere(per_light, unlit, scene), glm::vec3(0.0f));
+}
+
+// With the diffuse term judged too, ambient = "material" changes only the ambient part.
+TEST(Oracle, AnAmbientOfTheMaterialLeavesTheDiffuseTermAsItIs) {
+  const spec::Scene scene = sphere_scene();
+  spec::LightSetup two = camera_light();
+  two.lights.push_back(two.lights[0]);
+  const scene::SceneState state = scene::scene_state(scene, two, 1.0f, spec::Space::view);
+  const scene::Mesh sphere = scene::make_sphere(32, 16);
+  spec::Model material;
+  material.ambient_per_light = false;
+  const Image once = render(model_task({Term::ambient, Term::diffuse}, material), sphere, state, 32, 32);
+  const Image each = render(model_task({Term::ambient, Term::diffuse}), sphere, state, 32, 32);
+  const Image diffuse = render(model_task({Term::diffuse}), sphere, state, 32, 32);
+  ASSERT_TRUE(once.is_covered(16, 16));
+  // Two lights of ambient 1: ka once, or ka twice (blue: ka 0.1).
+  EXPECT_NEAR(once.channel(16, 16, 2) - diffuse.channel(16, 16, 2), 0.1f, 1e-5f);
+  EXPECT_NEAR(each.channel(16, 16, 2) - diffuse.channel(16, 16, 2), 0.2f, 1e-5f);
+}
+
+}  // namespace
+}  // namespace grader::oracle

@@ -289,3 +289,164 @@ TEST(Passes, WorldSpaceSetsTheModelViewProjectionAndCameraConsistently) {
 
 }  // namespace
 }  // namespace grader::plan
+
+namespace grader::plan {
+namespace {
+
+void expect_near_matrix(const glm::mat4& actual, const glm::mat4& expected, float tolerance = 1e-5f) {
+  for (int c = 0; c < 4; ++c)
+    for (int r = 0; r < 4; ++r)
+      EXPECT_NEAR(actual[c][r], expected[c][r], tolerance) << "column " << c << " row " << r;
+}
+
+// The matrices that join several spaces: projection * model_view and projection * view, as the
+// state has them and as the scene's camera and transform make them.
+TEST(Bind, TheJoinedMatricesAreProductsOfTheStatesMatrices) {
+  spec::Task task = task_with(spec::LightKind::point);
+  task.scenes[0].camera.eye = {1.0f, 1.5f, 3.5f};
+  task.interface.uniforms.push_back({spec::Role::model_view_projection, 0, "uMVP", {}});
+  task.interface.uniforms.push_back({spec::Role::view_projection, 0, "uVP", {}});
+  const plan::Setup setup = setups(task, 64, 48).at(0);
+  const UniformSet u = bind(task.interface, setup.state);
+  const glm::mat4 mvp = value<glm::mat4>(u, "uMVP"), vp = value<glm::mat4>(u, "uVP");
+  expect_near_matrix(mvp, setup.state.projection * setup.state.model_view, 1e-6f);
+  expect_near_matrix(vp, setup.state.projection * setup.state.view, 1e-6f);
+  const spec::Scene& scene = task.scenes[0];
+  const glm::mat4 projection = scene::projection_matrix(scene.camera, 64.0f / 48.0f);
+  const glm::mat4 view = scene::view_matrix(scene.camera);
+  expect_near_matrix(mvp, projection * view * scene::model_matrix(scene.model));
+  expect_near_matrix(vp, projection * view);
+  // Not the identity, nor one of the factors alone.
+  EXPECT_NE(mvp, setup.state.projection);
+  EXPECT_NE(vp, setup.state.projection);
+  EXPECT_NE(mvp, vp);
+}
+
+// light_count: how many lights the setup has, an int, whatever the slots declared.
+TEST(Bind, TheLightCountIsTheSetupsNumberOfLights) {
+  spec::Task task = two_light_task(false);
+  task.interface.uniforms.push_back({spec::Role::light_count, 0, "numused", {}});
+  task.lights.push_back({"one", {task.lights[0].lights[0]}, "", {}});
+  task.scenes[0].lights = {"two", "one"};
+  const std::vector<plan::Setup> all = setups(task, 32, 32);
+  ASSERT_EQ(all.size(), 2u);
+  const UniformSet two = bind(task.interface, all[0].state);
+  const UniformSet one = bind(task.interface, all[1].state);
+  ASSERT_NE(find_uniform(two, "numused"), nullptr);
+  EXPECT_TRUE(std::holds_alternative<int>(*find_uniform(two, "numused")));
+  EXPECT_EQ(value<int>(two, "numused"), 2);
+  EXPECT_EQ(value<int>(one, "numused"), 1);
+  // Every pass of a setup, the dark one too: the lights are there, however dark.
+  EXPECT_EQ(value<int>(pass_uniforms(task, all[0], dark_pass()), "numused"), 2);
+}
+
+// light_position: a vec4, (position, 1) at a point or spot light and (-direction, 0) for a
+// directional light, in the lighting space.
+TEST(Bind, ALightPositionIsAVec4WhoseWSaysTheLightsKind) {
+  for (spec::LightKind kind : {spec::LightKind::point, spec::LightKind::spot}) {
+    SCOPED_TRACE(spec::light_kind_name(kind));
+    const spec::Task task = task_with(kind);
+    const plan::Setup setup = setups(task, 32, 32).at(0);
+    const UniformSet u = bind(task.interface, setup.state);
+    ASSERT_NE(find_uniform(u, "uLightPosition"), nullptr);
+    ASSERT_TRUE(std::holds_alternative<glm::vec4>(*find_uniform(u, "uLightPosition")));
+    const glm::vec4 position = value<glm::vec4>(u, "uLightPosition");
+    EXPECT_EQ(position, glm::vec4(setup.state.lights[0].position, 1.0f));
+    // View space: the world position seen from the camera.
+    const glm::vec4 seen = scene::view_matrix(task.scenes[0].camera) * glm::vec4(2.0f, 1.8f, 2.5f, 1.0f);
+    for (int i = 0; i < 4; ++i) EXPECT_NEAR(position[i], seen[i], 1e-5f) << i;
+  }
+  const spec::Task task = task_with(spec::LightKind::directional);
+  const plan::Setup setup = setups(task, 32, 32).at(0);
+  const UniformSet u = bind(task.interface, setup.state);
+  const glm::vec4 position = value<glm::vec4>(u, "uLightPosition");
+  EXPECT_EQ(position, glm::vec4(-setup.state.lights[0].direction, 0.0f));
+  EXPECT_EQ(glm::vec3(position), -value<glm::vec3>(u, "uLightDirection"));
+  // The way toward the light, in view space, a unit vector.
+  const glm::vec3 toward =
+      glm::normalize(glm::mat3(scene::view_matrix(task.scenes[0].camera)) * glm::vec3(1.0f, 0.8f, 1.0f));
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(position[i], toward[i], 1e-5f) << i;
+}
+
+// One intensity for the diffuse and specular terms (light_intensity, beside light_ambient).
+spec::Task intensity_task() {
+  spec::Task task = testing::course_framework_task();
+  spec::Interface& in = task.interface;
+  in.uniforms.clear();
+  in.uniforms.push_back({spec::Role::ka, 0, "Material.Ka", {}});
+  in.uniforms.push_back({spec::Role::kd, 0, "Material.Kd", {}});
+  in.uniforms.push_back({spec::Role::ks, 0, "Material.Ks", {}});
+  in.uniforms.push_back({spec::Role::light_ambient, 0, "Light.La", {}});
+  in.uniforms.push_back({spec::Role::light_intensity, 0, "Light.L", {}});
+  in.light_slots = 1;
+  task.terms = {
+      {spec::Term::ambient, 1.0, {}}, {spec::Term::diffuse, 1.0, {}}, {spec::Term::specular, 1.0, {}}};
+  spec::Light light;
+  light.ambient = glm::vec3(0.2f);
+  light.diffuse = light.specular = glm::vec3(0.7f);
+  task.lights.push_back({"key", {light}, "", {}});
+  spec::Scene scene;
+  scene.name = "sphere";
+  scene.material.ka = glm::vec3(0.3f);
+  scene.material.kd = glm::vec3(0.4f);
+  scene.material.ks = glm::vec3(0.5f);
+  scene.lights = {"key"};
+  task.scenes.push_back(scene);
+  return task;
+}
+
+// Isolating a term zeroes its coefficient; the light's intensity too, unless another term
+// shares it: the one intensity lights the diffuse and the specular terms, the ambient one only
+// the ambient term.
+TEST(Passes, OneIntensityForDiffuseAndSpecularStaysOnWhenEitherIsOff) {
+  const spec::Task task = intensity_task();
+  const plan::Setup setup = setups(task, 32, 32).at(0);
+  const scene::SceneState diffuse = pass_state(task, setup, isolated_pass(spec::Term::diffuse));
+  EXPECT_EQ(diffuse.material.kd, glm::vec3(0.4f));
+  EXPECT_EQ(diffuse.material.ka, glm::vec3(0.0f));
+  EXPECT_EQ(diffuse.material.ks, glm::vec3(0.0f));  // the specular term off by its coefficient
+  EXPECT_EQ(diffuse.lights.at(0).diffuse, glm::vec3(0.7f));
+  EXPECT_EQ(diffuse.lights.at(0).specular, glm::vec3(0.7f));
+  EXPECT_EQ(diffuse.lights.at(0).ambient, glm::vec3(0.0f));  // the ambient term off by its intensity too
+  const UniformSet diffuse_uniforms = pass_uniforms(task, setup, isolated_pass(spec::Term::diffuse));
+  EXPECT_EQ(value<glm::vec3>(diffuse_uniforms, "Light.L"), glm::vec3(0.7f));
+  EXPECT_EQ(value<glm::vec3>(diffuse_uniforms, "Light.La"), glm::vec3(0.0f));
+  EXPECT_EQ(value<glm::vec3>(diffuse_uniforms, "Material.Kd"), glm::vec3(0.4f));
+
+  const scene::SceneState specular = pass_state(task, setup, isolated_pass(spec::Term::specular));
+  EXPECT_EQ(specular.material.kd, glm::vec3(0.0f));
+  EXPECT_EQ(specular.material.ks, glm::vec3(0.5f));
+  EXPECT_EQ(specular.lights.at(0).diffuse, glm::vec3(0.7f));
+  EXPECT_EQ(specular.lights.at(0).ambient, glm::vec3(0.0f));
+
+  const scene::SceneState ambient = pass_state(task, setup, isolated_pass(spec::Term::ambient));
+  EXPECT_EQ(ambient.material.ka, glm::vec3(0.3f));
+  EXPECT_EQ(ambient.lights.at(0).ambient, glm::vec3(0.2f));
+  EXPECT_EQ(ambient.material.kd, glm::vec3(0.0f));
+  EXPECT_EQ(ambient.material.ks, glm::vec3(0.0f));
+  EXPECT_EQ(value<glm::vec3>(pass_uniforms(task, setup, isolated_pass(spec::Term::ambient)), "Light.L"),
+            glm::vec3(0.7f));
+
+  // The dark pass: every coefficient off, and the ambient intensity with it.
+  const scene::SceneState dark = pass_state(task, setup, dark_pass());
+  EXPECT_EQ(dark.material.ka + dark.material.kd + dark.material.ks, glm::vec3(0.0f));
+  EXPECT_EQ(dark.lights.at(0).ambient, glm::vec3(0.0f));
+  // with_terms, the oracle's switch, does the same.
+  const scene::SceneState only_diffuse = with_terms(task, setup.state, {spec::Term::diffuse});
+  EXPECT_EQ(only_diffuse.lights.at(0).diffuse, glm::vec3(0.7f));
+  EXPECT_EQ(only_diffuse.lights.at(0).ambient, glm::vec3(0.0f));
+  EXPECT_EQ(only_diffuse.material.ks, glm::vec3(0.0f));
+
+  // Without light_intensity (an intensity per term), isolating the diffuse term zeroes the
+  // light's specular intensity as well.
+  spec::Task per_term = task;
+  per_term.interface.uniforms.back() = {spec::Role::light_diffuse, 0, "Light.Ld", {}};
+  per_term.interface.uniforms.push_back({spec::Role::light_specular, 0, "Light.Ls", {}});
+  const scene::SceneState split =
+      pass_state(per_term, setups(per_term, 32, 32).at(0), isolated_pass(spec::Term::diffuse));
+  EXPECT_EQ(split.lights.at(0).diffuse, glm::vec3(0.7f));
+  EXPECT_EQ(split.lights.at(0).specular, glm::vec3(0.0f));
+}
+
+}  // namespace
+}  // namespace grader::plan

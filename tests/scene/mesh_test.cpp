@@ -613,3 +613,34 @@ TEST(MeshObj, ABareKeyIsCaughtByTheBuildersGuard) {
 
 }  // namespace
 }  // namespace grader::scene
+
+namespace grader::scene {
+namespace {
+
+// mesh.offset moves every position by it, in object space: the normals, texture coordinates,
+// tangents and triangles stay as the shape has them.
+TEST(MeshBuild, AnOffsetMovesEveryPositionAndNothingElse) {
+  const glm::vec3 offset(1.5f, -2.0f, 30.0f);
+  for (const char* shape : {"sphere", "cube", "plane", "torus", "obj"}) {
+    SCOPED_TRACE(shape);
+    spec::MeshSpec spec;
+    spec.shape = shape;
+    spec.file = mesh_path("cube_normals.obj");
+    const Result<Mesh> plain = build_mesh(spec);
+    ASSERT_TRUE(plain.has_value()) << format_problem(plain.error());
+    spec.offset = offset;
+    const Result<Mesh> moved = build_mesh(spec);
+    ASSERT_TRUE(moved.has_value()) << format_problem(moved.error());
+    ASSERT_EQ(moved->positions.size(), plain->positions.size());
+    ASSERT_FALSE(moved->positions.empty());
+    for (std::size_t i = 0; i < moved->positions.size(); ++i)
+      EXPECT_EQ(moved->positions[i], plain->positions[i] + offset) << "vertex " << i;
+    EXPECT_EQ(moved->normals, plain->normals);
+    EXPECT_EQ(moved->indices, plain->indices);
+    EXPECT_EQ(moved->texcoords, plain->texcoords);
+    EXPECT_EQ(moved->tangents, plain->tangents);
+  }
+}
+
+}  // namespace
+}  // namespace grader::scene

@@ -711,3 +711,379 @@ TEST(SpecInterface, LightsMustFitTheDeclaredInterfaceAndModel) {
 
 }  // namespace
 }  // namespace grader::spec
+
+namespace grader::spec {
+namespace {
+
+// Parses a whole task file's text (its own interface) that must fail and returns the problem.
+Problem parse_error_of(const std::string& text) {
+  Result<Task> task = parse_task(text, kSpecPath);
+  EXPECT_FALSE(task.has_value()) << "the task file was accepted";
+  if (task.has_value()) return {};
+  return task.error();
+}
+
+// kMinimal's lines with a key added to [files], after its fragment line (line 5).
+std::string with_files_key(const std::string& line) {
+  std::string text = kMinimal;
+  const std::string fragment = "fragment = \"mini_frag.glsl\"\n";
+  text.replace(text.find(fragment), fragment.size(), fragment + line);
+  return text;
+}
+
+// [files] glsl: the version and profile every file names; 330 core when the file says nothing.
+TEST(SpecGlsl, TheVersionAndProfileAreRead) {
+  Result<Task> plain = parse(kMinimal);
+  ASSERT_TRUE(plain.has_value()) << format_problem(plain.error());
+  EXPECT_EQ(plain->glsl.number, 330);
+  EXPECT_FALSE(plain->glsl.es);
+  Result<Task> desktop = parse(with_files_key("glsl = \"410 core\"\n"));
+  ASSERT_TRUE(desktop.has_value()) << format_problem(desktop.error());
+  EXPECT_EQ(desktop->glsl.number, 410);
+  EXPECT_FALSE(desktop->glsl.es);
+  EXPECT_EQ(desktop->glsl.where.line, 5);
+  EXPECT_EQ(glsl_spelling(desktop->glsl), "410 core");
+  Result<Task> es = parse(with_files_key("glsl = \"300 es\"\n"));
+  ASSERT_TRUE(es.has_value()) << format_problem(es.error());
+  EXPECT_EQ(es->glsl.number, 300);
+  EXPECT_TRUE(es->glsl.es);
+  EXPECT_EQ(glsl_spelling(es->glsl), "300 es");
+  for (const char* core : {"330 core", "400 core", "420 core", "430 core", "440 core", "450 core"}) {
+    Result<Task> task = parse(with_files_key("glsl = \"" + std::string(core) + "\"\n"));
+    ASSERT_TRUE(task.has_value()) << core << ": " << format_problem(task.error());
+    EXPECT_EQ(glsl_spelling(task->glsl), core);
+  }
+}
+
+TEST(SpecGlsl, AVersionTheGraderDoesNotCompileIsAnErrorAtItsLineNamingTheChoices) {
+  for (const char* other : {"460 core", "330 compatibility", "310 es"}) {
+    SCOPED_TRACE(other);
+    const Problem problem = parse_error(with_files_key("glsl = \"" + std::string(other) + "\"\n"));
+    EXPECT_EQ(format_problem(problem),
+              location(5, 8) + "files.glsl is '" + other +
+                  "', which the grader does not compile: choose \"330 core\", \"400 core\" to \"450 core\", "
+                  "or \"300 es\"");
+  }
+  const Problem number = parse_error(with_files_key("glsl = 410\n"));
+  EXPECT_EQ(number.where.line, 5);
+}
+
+// An interface of these uniforms in `space`, with the position and normal attributes and a
+// Phong model with `model` lines added: appended to kHead's, a light setup's and kScene's lines.
+std::string interface_of(const std::string& uniforms, const std::string& model = "",
+                         const std::string& space = "view") {
+  return "[interface]\nspace = \"" + space + "\"\n[interface.uniforms]\n" + uniforms +
+         "[interface.attributes]\nposition = \"aPosition\"\nnormal = \"aNormal\"\n"
+         "[model]\nlighting = \"phong\"\n" +
+         model;
+}
+
+// The line of the first `at` in `text`, counted from 1.
+int line_of(const std::string& text, const std::string& at) {
+  const std::size_t found = text.find(at);
+  EXPECT_NE(found, std::string::npos) << at;
+  return 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<long>(found), '\n'));
+}
+
+const std::string kWorldUniforms =
+    "normal_matrix = \"uNormalMatrix\"\n"
+    "ka = \"uKa\"\n"
+    "kd = \"uKd\"\n"
+    "light_ambient = \"uLightAmbient\"\n"
+    "light_diffuse = \"uLightDiffuse\"\n"
+    "light_direction = \"uLightDirection\"\n";
+
+// A model-view-projection matrix alone places and projects the object: in world space, beside
+// the model matrix, no projection or model-view matrix is needed.
+TEST(SpecInterface, AModelViewProjectionMatrixAlonePlacesAWorldSpaceTask) {
+  Result<Task> task = parse_task(
+      kMinimal +
+          interface_of("model_view_projection = \"MVP\"\nmodel = \"uModel\"\n" + kWorldUniforms, "", "world"),
+      kSpecPath);
+  ASSERT_TRUE(task.has_value()) << format_problem(task.error());
+  const Interface& in = task->interface;
+  EXPECT_EQ(in.space, Space::world);
+  ASSERT_NE(in.find(Role::model_view_projection), nullptr);
+  EXPECT_EQ(in.find(Role::model_view_projection)->name, "MVP");
+  EXPECT_EQ(in.find(Role::projection), nullptr);
+  EXPECT_EQ(in.find(Role::model_view), nullptr);
+  EXPECT_EQ(in.find(Role::view), nullptr);
+}
+
+// In view space the positions and normals are turned by the model-view matrix, which a
+// model-view-projection matrix does not give.
+TEST(SpecInterface, AModelViewProjectionMatrixAloneDoesNotLightInViewSpace) {
+  const std::string text = kMinimal + interface_of("model_view_projection = \"MVP\"\n" + kWorldUniforms);
+  const Problem problem = parse_error_of(text);
+  EXPECT_EQ(problem.where.line, line_of(text, "[interface.uniforms]"));
+  EXPECT_NE(problem.message.find("needs 'model_view' (this task lights in view space, where positions and "
+                                 "normals are turned by it)"),
+            std::string::npos)
+      << problem.message;
+  // Beside it, the model-view matrix is enough.
+  Result<Task> task = parse_task(
+      kMinimal + interface_of("model_view_projection = \"MVP\"\nmodel_view = \"uMV\"\n" + kWorldUniforms),
+      kSpecPath);
+  EXPECT_TRUE(task.has_value()) << format_problem(task.error());
+}
+
+// A view-projection matrix places the object beside the model matrix, and not without it.
+TEST(SpecInterface, AViewProjectionMatrixPlacesTheObjectWithTheModelMatrix) {
+  Result<Task> task = parse_task(
+      kMinimal +
+          interface_of("view_projection = \"u_viewProjection\"\nmodel = \"u_world\"\n" + kWorldUniforms, "",
+                       "world"),
+      kSpecPath);
+  ASSERT_TRUE(task.has_value()) << format_problem(task.error());
+  ASSERT_NE(task->interface.find(Role::view_projection), nullptr);
+  EXPECT_EQ(task->interface.find(Role::view_projection)->name, "u_viewProjection");
+  EXPECT_EQ(task->interface.find(Role::model)->name, "u_world");
+  const std::string alone =
+      kMinimal + interface_of("view_projection = \"u_viewProjection\"\n" + kWorldUniforms, "", "world");
+  const Problem problem = parse_error_of(alone);
+  EXPECT_EQ(problem.where.line, line_of(alone, "[interface.uniforms]"));
+  EXPECT_NE(problem.message.find("needs 'model_view', both 'model' and 'view', 'model_view_projection', or "
+                                 "'view_projection' with 'model', so that the object can be placed"),
+            std::string::npos)
+      << problem.message;
+}
+
+const std::string kIntensityUniforms =
+    "projection = \"ProjectionMatrix\"\n"
+    "model_view = \"ModelViewMatrix\"\n"
+    "ka = \"Material.Ka\"\n"
+    "kd = \"Material.Kd\"\n"
+    "light_ambient = \"Light.La\"\n"
+    "light_intensity = \"Light.L\"\n"
+    "light_position = \"Light.Position\"\n";
+
+const std::string kIntensityLight =
+    "[lights.key]\n"                    // 11
+    "type = \"directional\"\n"          // 12
+    "direction = [-1.0, -0.8, -1.0]\n"  // 13
+    "ambient = [0.25, 0.25, 0.3]\n"     // 14
+    "intensity = [0.9, 0.85, 0.8]\n";   // 15
+
+// light_intensity: a light gives its ambient intensity and one intensity, read into the diffuse
+// and the specular ones; its direction comes from the (vec4) light position.
+TEST(SpecInterface, OneIntensityForDiffuseAndSpecularIsReadIntoBoth) {
+  Result<Task> task =
+      parse_task(kHead + kIntensityLight + kScene + interface_of(kIntensityUniforms), kSpecPath);
+  ASSERT_TRUE(task.has_value()) << format_problem(task.error());
+  const Interface& in = task->interface;
+  EXPECT_EQ(in.find(Role::light_intensity)->name, "Light.L");
+  EXPECT_FALSE(in.shared_light_colour());
+  EXPECT_TRUE(in.shares_intensity(Term::diffuse));
+  EXPECT_FALSE(in.shares_intensity(Term::ambient));
+  const Light& key = task->light("key")->lights.at(0);
+  EXPECT_EQ(key.ambient, glm::vec3(0.25f, 0.25f, 0.3f));
+  EXPECT_EQ(key.diffuse, glm::vec3(0.9f, 0.85f, 0.8f));
+  EXPECT_EQ(key.specular, glm::vec3(0.9f, 0.85f, 0.8f));
+}
+
+TEST(SpecInterface, ALightsDiffuseBesideOneIntensityIsAnErrorAtItsLine) {
+  // kLight gives ambient (line 14) and diffuse (line 15).
+  const Problem diffuse = parse_error_of(kMinimal + interface_of(kIntensityUniforms));
+  EXPECT_EQ(diffuse.where.line, 15);
+  EXPECT_EQ(diffuse.where.column, 11);
+  EXPECT_NE(diffuse.message.find("give the light's ambient and intensity, not its diffuse"),
+            std::string::npos)
+      << diffuse.message;
+  const Problem colour = parse_error_of(kHead + kIntensityLight + "colour = [1, 1, 1]\n" + kScene +
+                                        interface_of(kIntensityUniforms));
+  EXPECT_EQ(colour.where.line, 16);
+  EXPECT_NE(colour.message.find("not its colour"), std::string::npos) << colour.message;
+  // An intensity where each term has its own.
+  const Problem per_term = parse_error_of(kHead + kIntensityLight + kScene + kInterface);
+  EXPECT_EQ(per_term.where.line, 15);
+  EXPECT_NE(per_term.message.find("needs the role light_intensity in [interface.uniforms]"),
+            std::string::npos)
+      << per_term.message;
+}
+
+TEST(SpecInterface, OneIntensityBesideALightColourOrADiffuseIntensityIsAnError) {
+  const std::string with_colour =
+      kHead + kIntensityLight + kScene + interface_of(kIntensityUniforms + "light_colour = \"Light.C\"\n");
+  const Problem colour = parse_error_of(with_colour);
+  EXPECT_EQ(colour.where.line, line_of(with_colour, "[interface.uniforms]"));
+  EXPECT_NE(colour.message.find("has both light_colour (one colour for every term) and light_intensity"),
+            std::string::npos)
+      << colour.message;
+  const std::string with_diffuse =
+      kHead + kIntensityLight + kScene + interface_of(kIntensityUniforms + "light_diffuse = \"Light.Ld\"\n");
+  const Problem diffuse = parse_error_of(with_diffuse);
+  EXPECT_EQ(diffuse.where.line, line_of(with_diffuse, "[interface.uniforms]"));
+  EXPECT_NE(
+      diffuse.message.find("has both light_intensity (one intensity for the diffuse and specular terms) "
+                           "and light_diffuse: choose one of the two"),
+      std::string::npos)
+      << diffuse.message;
+}
+
+// light_count: one int for the whole setup, not one per light.
+TEST(SpecInterface, ALightCountIsOneValue) {
+  Result<Task> task = parse_task(kMinimal + interface_of("projection = \"uP\"\nmodel_view = \"uMV\"\n" +
+                                                         kWorldUniforms + "light_count = \"numused\"\n"),
+                                 kSpecPath);
+  ASSERT_TRUE(task.has_value()) << format_problem(task.error());
+  ASSERT_NE(task->interface.find(Role::light_count), nullptr);
+  EXPECT_EQ(task->interface.find(Role::light_count)->name, "numused");
+  EXPECT_EQ(task->interface.light_slots, 1);  // no light slot of its own
+  EXPECT_NE(
+      interface_problem("ka = \"uKa\"", "ka = \"uKa\"\nlight_count = [\"n0\", \"n1\"]", "light_count = ")
+          .message.find("'light_count' is one value, not one per light"),
+      std::string::npos);
+}
+
+// [model] ambient = "material": ka alone, once, so no light's ambient intensity is needed.
+TEST(SpecModel, AnAmbientOfTheMaterialNeedsNoLightAmbient) {
+  const std::string uniforms =
+      "projection = \"uP\"\nmodel_view = \"uMV\"\nka = \"uKa\"\nkd = \"uKd\"\n"
+      "light_diffuse = \"uLightDiffuse\"\nlight_direction = \"uLightDirection\"\n";
+  Result<Task> material =
+      parse_task(kMinimal + interface_of(uniforms, "ambient = \"material\"\n"), kSpecPath);
+  ASSERT_TRUE(material.has_value()) << format_problem(material.error());
+  EXPECT_FALSE(material->model.ambient_per_light);
+  // Per light, the default, it is needed.
+  const std::string per_light = kMinimal + interface_of(uniforms);
+  const Problem problem = parse_error_of(per_light);
+  EXPECT_EQ(problem.where.line, line_of(per_light, "[interface.uniforms]"));
+  EXPECT_NE(problem.message.find("needs 'light_ambient' (the task judges the ambient term)"),
+            std::string::npos)
+      << problem.message;
+  Result<Task> spelt = parse_task(
+      kMinimal + interface_of(uniforms + "light_ambient = \"uLightAmbient\"\n", "ambient = \"per_light\"\n"),
+      kSpecPath);
+  ASSERT_TRUE(spelt.has_value()) << format_problem(spelt.error());
+  EXPECT_TRUE(spelt->model.ambient_per_light);
+  Result<Task> plain = parse(kMinimal);
+  ASSERT_TRUE(plain.has_value()) << format_problem(plain.error());
+  EXPECT_TRUE(plain->model.ambient_per_light);
+}
+
+TEST(SpecModel, AnAmbientOfTheMaterialCannotBeAttenuated) {
+  const std::string text =
+      kMinimal + interface_of(kWorldUniforms + "projection = \"uP\"\nmodel_view = \"uMV\"\n",
+                              "attenuation = true\nambient_attenuated = true\nambient = \"material\"\n");
+  const Problem problem = parse_error_of(text);
+  EXPECT_EQ(problem.where.line, line_of(text, "ambient_attenuated = "));
+  EXPECT_NE(problem.message.find("an ambient term that no light lights (ambient = \"material\") cannot fade "
+                                 "with a light"),
+            std::string::npos)
+      << problem.message;
+  const std::string unknown =
+      kMinimal +
+      interface_of(kWorldUniforms + "projection = \"uP\"\nmodel_view = \"uMV\"\n", "ambient = \"sky\"\n");
+  const Problem choice = parse_error_of(unknown);
+  EXPECT_EQ(choice.where.line, line_of(unknown, "ambient = \"sky\""));
+  EXPECT_NE(choice.message.find("per_light"), std::string::npos) << choice.message;
+  EXPECT_NE(choice.message.find("material"), std::string::npos) << choice.message;
+}
+
+// mesh.offset: added to every vertex in object space; none unless given.
+TEST(SpecTask, AMeshOffsetIsRead) {
+  std::string text = kMinimal;
+  const std::string mesh = "mesh = { shape = \"sphere\" }";
+  text.replace(text.find(mesh), mesh.size(), "mesh = { shape = \"sphere\", offset = [1.0, -2.0, 3.5] }");
+  Result<Task> task = parse(text);
+  ASSERT_TRUE(task.has_value()) << format_problem(task.error());
+  EXPECT_EQ(task->scenes.at(0).mesh.offset, glm::vec3(1.0f, -2.0f, 3.5f));
+  Result<Task> plain = parse(kMinimal);
+  ASSERT_TRUE(plain.has_value()) << format_problem(plain.error());
+  EXPECT_EQ(plain->scenes.at(0).mesh.offset, glm::vec3(0.0f));
+  text = kMinimal;
+  text.replace(text.find(mesh), mesh.size(), "mesh = { shape = \"sphere\", offset = [1.0, 2.0] }");
+  const Problem problem = parse_error(text);
+  EXPECT_EQ(problem.where.line, 18);
+  EXPECT_NE(problem.message.find("mesh.offset must be a list of three numbers"), std::string::npos)
+      << problem.message;
+}
+
+// A directional light needs light_direction unless a light position is declared for its slot
+// (a vec4 carries it with w = 0): per slot.
+TEST(SpecInterface, ADirectionalLightIsPlacedByItsDirectionOrItsSlotsPosition) {
+  const std::string two =
+      kHead +
+      "[[lights.key]]\ntype = \"directional\"\ndirection = [0, 0, -1]\nambient = [0.1, 0.1, 0.1]\n"
+      "diffuse = [1, 1, 1]\n"
+      "[[lights.key]]\ntype = \"directional\"\ndirection = [0, -1, 0]\nambient = [0.1, 0.1, 0.1]\n"
+      "diffuse = [1, 1, 1]\n" +
+      kScene;
+  const std::string uniforms =
+      "projection = \"uP\"\nmodel_view = \"uMV\"\nka = \"uKa\"\nkd = \"uKd\"\n"
+      "light_ambient = [\"uA0\", \"uA1\"]\nlight_diffuse = [\"uD0\", \"uD1\"]\n"
+      "light_position = [\"uPos0\", \"\"]\n";
+  const std::string text = two + interface_of(uniforms);
+  const Problem problem = parse_error_of(text);
+  EXPECT_EQ(problem.where.line, line_of(text, "[interface.uniforms]"));
+  EXPECT_NE(problem.message.find("needs 'light_direction' of light 2 (light 'key' has a directional light)"),
+            std::string::npos)
+      << problem.message;
+  Result<Task> task =
+      parse_task(two + interface_of(uniforms + "light_direction = [\"\", \"uDir1\"]\n"), kSpecPath);
+  ASSERT_TRUE(task.has_value()) << format_problem(task.error());
+  EXPECT_EQ(task->interface.find(Role::light_direction, 0), nullptr);
+  EXPECT_EQ(task->interface.find(Role::light_direction, 1)->name, "uDir1");
+  // kInterface's one light, without its direction: its position carries it.
+  std::string interface = kInterface;
+  const std::string direction = "light_direction = \"uLightDirection\"\n";
+  interface.erase(interface.find(direction), direction.size());
+  Result<Task> positioned = parse_task(kMinimal + interface, kSpecPath);
+  EXPECT_TRUE(positioned.has_value()) << format_problem(positioned.error());
+}
+
+// Which terms' light intensity is shared with another term: every term's with one light colour;
+// the diffuse and specular terms' with one intensity (a uniform or a constant).
+TEST(SpecInterface, SharesIntensity) {
+  Interface none;
+  for (Term term : kLightingTerms) EXPECT_FALSE(none.shares_intensity(term)) << term_name(term);
+  Interface colour;
+  colour.uniforms.push_back({Role::light_colour, 0, "uLightColor", {}});
+  for (Term term : kLightingTerms) EXPECT_TRUE(colour.shares_intensity(term)) << term_name(term);
+  Interface held_colour;
+  held_colour.constants = {Role::light_colour};
+  EXPECT_TRUE(held_colour.shares_intensity(Term::ambient));
+  Interface intensity;
+  intensity.uniforms.push_back({Role::light_ambient, 0, "Light.La", {}});
+  intensity.uniforms.push_back({Role::light_intensity, 0, "Light.L", {}});
+  Interface held_intensity;
+  held_intensity.constants = {Role::light_intensity};
+  for (const Interface* in : {&intensity, &held_intensity}) {
+    EXPECT_FALSE(in->shares_intensity(Term::ambient));
+    EXPECT_TRUE(in->shares_intensity(Term::diffuse));
+    EXPECT_TRUE(in->shares_intensity(Term::specular));
+    EXPECT_FALSE(in->shares_intensity(Term::emission));
+    EXPECT_FALSE(in->shared_light_colour());
+  }
+}
+
+// The types beyond a role's own that a uniform may be declared with.
+TEST(SpecRoles, TheNewRolesAndTheTypesTheyAccept) {
+  EXPECT_TRUE(role_accepts(Role::light_position, "vec3"));
+  EXPECT_TRUE(role_accepts(Role::light_position, "vec4"));  // w: point or directional
+  EXPECT_FALSE(role_accepts(Role::light_position, "float"));
+  EXPECT_FALSE(role_accepts(Role::light_direction, "vec4"));
+  EXPECT_TRUE(role_accepts(Role::normal_matrix, "mat3"));
+  EXPECT_TRUE(role_accepts(Role::normal_matrix, "mat4"));  // its corner
+  EXPECT_FALSE(role_accepts(Role::model_view, "mat3"));
+  EXPECT_TRUE(role_accepts(Role::light_intensity, "vec3"));
+  EXPECT_TRUE(role_accepts(Role::light_intensity, "vec4"));
+  EXPECT_TRUE(role_accepts(Role::light_intensity, "float"));
+  EXPECT_TRUE(role_accepts(Role::model_view_projection, "mat4"));
+  EXPECT_FALSE(role_accepts(Role::model_view_projection, "mat3"));
+  EXPECT_TRUE(role_accepts(Role::view_projection, "mat4"));
+  EXPECT_TRUE(role_accepts(Role::light_count, "int"));
+  EXPECT_FALSE(role_accepts(Role::light_count, "float"));
+  for (const char* name : {"model_view_projection", "view_projection", "light_intensity", "light_count"}) {
+    const std::optional<Role> role = parse_role(name);
+    ASSERT_TRUE(role.has_value()) << name;
+    EXPECT_STREQ(role_info(*role).name, name);
+  }
+  EXPECT_TRUE(role_info(Role::light_intensity).per_light);
+  EXPECT_FALSE(role_info(Role::light_count).per_light);
+  EXPECT_FALSE(role_info(Role::model_view_projection).per_light);
+  EXPECT_FALSE(role_info(Role::view_projection).per_light);
+}
+
+}  // namespace
+}  // namespace grader::spec

@@ -65,7 +65,7 @@ struct BatteryLight {
   spec::LightKind kind = spec::LightKind::directional;
   glm::vec3 direction{0.0f}, position{0.0f};
   std::string description;
-  int look = 0;  // 0: white-ish; 1: a different colour per term
+  int look = 0;  // 0: white-ish; 1: a different colour per term; 2: white-ish, a brighter ambient
   float cutoff = 25.0f, exponent = 4.0f;
 };
 
@@ -84,14 +84,18 @@ std::string light_table(const Guesses& g, const Draft& d, const BatteryLight& l,
     out << "attenuation = [1.0, 0.09, 0.032]\n";
   // Two lights share the brightness of one.
   const float share = lights > 1 ? 0.55f : 1.0f;
-  const glm::vec3 ambient = l.look == 0 ? glm::vec3(0.25f, 0.25f, 0.3f) : glm::vec3(0.1f, 0.35f, 0.15f);
-  const glm::vec3 diffuse = l.look == 0 ? glm::vec3(0.9f, 0.85f, 0.8f) : glm::vec3(0.3f, 0.5f, 1.0f);
-  const glm::vec3 specular = l.look == 0 ? glm::vec3(1.0f, 1.0f, 1.0f) : glm::vec3(1.0f, 0.6f, 0.2f);
+  // From behind, the ambient term is most of what shows: a brighter one there, so that an
+  // ambient term a tenth too dark is beyond the tolerance.
+  const glm::vec3 ambient = l.look == 2   ? glm::vec3(0.5f, 0.5f, 0.55f)
+                            : l.look == 0 ? glm::vec3(0.25f, 0.25f, 0.3f)
+                                          : glm::vec3(0.1f, 0.35f, 0.15f);
+  const glm::vec3 diffuse = l.look != 1 ? glm::vec3(0.9f, 0.85f, 0.8f) : glm::vec3(0.3f, 0.5f, 1.0f);
+  const glm::vec3 specular = l.look != 1 ? glm::vec3(1.0f, 1.0f, 1.0f) : glm::vec3(1.0f, 0.6f, 0.2f);
   switch (colours_of(g, d)) {
     case Colours::one_colour: {
       const glm::vec3 colour = constant(d, Role::light_colour)
                                    ? glm::vec3(1.0f)
-                                   : (l.look == 0 ? glm::vec3(1.0f, 0.95f, 0.9f) : glm::vec3(0.5f, 0.8f, 1.0f));
+                                   : (l.look != 1 ? glm::vec3(1.0f, 0.95f, 0.9f) : glm::vec3(0.5f, 0.8f, 1.0f));
       out << "colour = " << vec(grey_if(g, Role::light_colour, colour * share)) << "\n";
       break;
     }
@@ -134,7 +138,7 @@ BatteryLight battery_light(spec::LightKind kind, const std::string& which) {
   static const Place places[] = {
       {"key", {-1.0f, -0.8f, -1.0f}, {2.0f, 1.8f, 2.5f}, "from the upper right, in front of the object", 0},
       {"back", {-0.4f, -0.3f, 1.0f}, {0.8f, 0.6f, -2.5f}, "from behind the object, toward the camera", 0},
-      {"behind", {0.0f, 0.0f, 1.0f}, {0.0f, 0.0f, -3.0f}, "from exactly behind the object, toward the camera", 0},
+      {"behind", {0.0f, 0.0f, 1.0f}, {0.0f, 0.0f, -3.0f}, "from exactly behind the object, toward the camera", 2},
       {"coloured", {0.9f, -0.4f, -0.7f}, {-2.2f, 1.0f, 1.8f}, "from the left, in a different colour for each term", 1},
       {"near", {-1.0f, -0.8f, -1.0f}, {0.7f, 0.6f, 1.3f}, "close to the object, in front of it", 0},
       {"grazing", {-0.999550f, 0.0f, -0.029987f}, {4.0f, 0.0f, 0.12f}, "almost parallel to the surface, at grazing incidence", 0},
@@ -168,7 +172,7 @@ struct SceneText {
 };
 
 std::string material_text(const Guesses& g, const Draft& d, const SceneText& s) {
-  static const glm::vec3 ka[] = {{0.25f, 0.15f, 0.1f}, {0.2f, 0.2f, 0.3f}, {0.15f, 0.2f, 0.15f}};
+  static const glm::vec3 ka[] = {{0.25f, 0.15f, 0.1f}, {0.3f, 0.3f, 0.4f}, {0.15f, 0.2f, 0.15f}};
   static const glm::vec3 kd[] = {{0.2f, 0.5f, 0.65f}, {0.6f, 0.35f, 0.2f}, {0.45f, 0.55f, 0.3f}};
   static const glm::vec3 ks[] = {{0.5f, 0.5f, 0.4f}, {0.35f, 0.45f, 0.5f}, {0.4f, 0.4f, 0.4f}};
   static const glm::vec3 ke[] = {{0.1f, 0.05f, 0.15f}, {0.05f, 0.1f, 0.05f}, {0.1f, 0.1f, 0.0f}};

@@ -234,6 +234,9 @@ Guesses guess(const frontend::Analysis& analysis) {
     if (u.type == "mat4" || u.type == "mat3") rule = matrix_role(u.type, p);
     else if (in_light) rule = light_role(u.type, p);
     if (!rule && !in_light && u.type != "mat4" && u.type != "mat3") rule = surface_role(u.type, p);
+    // An int that counts, whatever it says it counts (a homework framework's numused).
+    if (!rule && u.type == "int" && contains(p.joined, {"count", "num", "used"}))
+      rule = Rule{Role::light_count, "an int that counts: the lights the setup has"};
     // A direction toward the light (WebGL's u_reverseLightDirection) is not the way it travels.
     if (rule && rule->role == Role::light_direction &&
         (contains(p.joined, {"reverse", "tolight", "toward"}) || any_word(p.member_words, {"to"}))) {
@@ -301,13 +304,15 @@ Guesses guess(const frontend::Analysis& analysis) {
     const std::string& j = p.joined;
     std::optional<spec::Attribute> which;
     const char* why = "";
+    // Named for a texture: the word "vertex" beside it does not make it a position ("VertexTexCoord").
+    const bool textured = contains(j, {"texc", "texture", "uv"}) || any_word(p.member_words, {"st", "tex"});
     if (contains(j, {"tangent"}) || any_word(p.member_words, {"tan", "t"})) {
       which = spec::Attribute::tangent;
       why = "named for a tangent";
     } else if (contains(j, {"norm"}) || any_word(p.member_words, {"n"})) {
       which = spec::Attribute::normal;
       why = "named for a normal";
-    } else if (contains(j, {"pos"}) || any_word(p.member_words, {"p", "vertex", "vert"})) {
+    } else if (contains(j, {"pos"}) || (!textured && any_word(p.member_words, {"p", "vertex", "vert"}))) {
       which = spec::Attribute::position;
       why = "named for a position";
     } else if (contains(j, {"texc", "uv", "coord", "texture"}) || any_word(p.member_words, {"st", "tex"})) {

@@ -73,15 +73,21 @@ std::vector<spec::Space> spaces(const Guesses& g) {
 std::vector<runner::ModelCandidate> models(const Guesses& g, const TermChoice& terms, bool headlight_light) {
   auto has = [&](spec::Term t) { return std::find(terms.terms.begin(), terms.terms.end(), t) != terms.terms.end(); };
   std::vector<runner::ModelCandidate> out;
-  const bool ambient_per_light = g.has(Role::light_ambient) || g.has(Role::light_colour) ||
-                                 std::find(terms.constants.begin(), terms.constants.end(), Role::light_colour) !=
-                                     terms.constants.end();
+  // The ambient term is lit by each light when the lights have an ambient intensity; with one
+  // light colour it may be (the lecture's a L) or not (a framework's `ambient + emission + the
+  // lights`): both are tried, the likelier first.
+  const bool coloured = g.has(Role::light_colour) ||
+                        std::find(terms.constants.begin(), terms.constants.end(), Role::light_colour) !=
+                            terms.constants.end();
+  std::vector<bool> ambient_ways = {g.has(Role::light_ambient) || coloured};
+  if (has(spec::Term::ambient) && coloured && !g.has(Role::light_ambient)) ambient_ways.push_back(false);
   if (headlight_light && has(spec::Term::diffuse) && terms.terms.size() == 1) {
     spec::Model m;
     m.headlight = true;
     out.push_back({m, terms.terms});
   }
   const bool attenuated = std::any_of(g.slots.begin(), g.slots.end(), [](const SlotKinds& k) { return k.attenuated; });
+  for (bool ambient_per_light : ambient_ways)
   for (spec::Shading shading : {spec::Shading::fragment, spec::Shading::vertex, spec::Shading::face})
     for (bool gated : {true, false})
       for (spec::Highlight highlight : {spec::Highlight::phong, spec::Highlight::blinn})
@@ -156,7 +162,7 @@ Result<InitOutcome> init_task(const InitRequest& request) {
     for (const TermChoice& terms : term_choices(g, headlight_light)) {
       Draft draft{name, vertex_name, fragment_name, glsl, space, {}, terms.terms, terms.constants, headlight_light, ""};
       draft.model.attenuation = std::any_of(g.slots.begin(), g.slots.end(), [](const SlotKinds& k) { return k.attenuated; });
-      draft.model.ambient_per_light = models(g, terms, headlight_light).back().model.ambient_per_light;
+      draft.model.ambient_per_light = models(g, terms, headlight_light).front().model.ambient_per_light;
       Result<spec::Task> task = spec::parse_task(task_text(g, draft), outcome.task_file);
       if (!task) {
         if (first_problem.empty()) {
