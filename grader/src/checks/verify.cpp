@@ -50,14 +50,22 @@ bool TaskVerification::ok() const {
 
 namespace {
 
+// The reference's reflection; none when it cannot be read or does not link (the session says why).
+std::optional<frontend::Analysis> reference_analysis(const spec::Task& task) {
+  auto sources = read_reference(task);
+  if (!sources) return std::nullopt;
+  frontend::Analysis analysis =
+      frontend::analyze({task.vertex_file, (*sources)[0]}, {task.fragment_file, (*sources)[1]}, task.glsl);
+  if (!analysis.linked) return std::nullopt;
+  return analysis;
+}
+
 // Why a reference may disagree with the oracle, from its shaders and the failing setups.
 std::vector<std::string> oracle_hints(const spec::Task& task, const std::vector<OracleRow>& rows) {
   std::vector<std::string> hints;
-  auto sources = read_reference(task);
-  if (!sources) return hints;
-  const frontend::Analysis analysis =
-      frontend::analyze({task.vertex_file, (*sources)[0]}, {task.fragment_file, (*sources)[1]}, task.glsl);
-  if (!analysis.linked) return hints;
+  const std::optional<frontend::Analysis> reflected = reference_analysis(task);
+  if (!reflected) return hints;
+  const frontend::Analysis& analysis = *reflected;
   for (const frontend::UnsetUniform& u : frontend::check_interface(analysis, task).unset)
     hints.push_back("the reference reads '" + u.name + "', which the task neither declares nor fixes, so it " +
                     (u.zero ? "stays zero" : "keeps its initializer") +
@@ -88,11 +96,9 @@ std::vector<std::string> oracle_hints(const spec::Task& task, const std::vector<
 // student who reads one is graded with it, so it is a warning, not an error.
 std::vector<std::string> unused_declarations(const spec::Task& task) {
   std::vector<std::string> out;
-  auto sources = read_reference(task);
-  if (!sources) return out;
-  const frontend::Analysis analysis =
-      frontend::analyze({task.vertex_file, (*sources)[0]}, {task.fragment_file, (*sources)[1]}, task.glsl);
-  if (!analysis.linked) return out;
+  const std::optional<frontend::Analysis> reflected = reference_analysis(task);
+  if (!reflected) return out;
+  const frontend::Analysis& analysis = *reflected;
   const std::vector<spec::NeededRole> needed = spec::needed_roles(task);
   for (const spec::UniformBinding& b : task.interface.uniforms) {
     if (frontend::find_uniform(analysis.uniforms, b.name) != nullptr) continue;
@@ -343,6 +349,8 @@ class Verifier {
 
 }  // namespace
 
+namespace {
+
 // Where the reference lights in the other space: a hint naming [interface] space when the
 // declared model agrees there in every setup; empty otherwise (or when that task cannot open).
 std::string space_hint(const spec::Task& task, const CheckOptions& options) {
@@ -356,6 +364,8 @@ std::string space_hint(const spec::Task& task, const CheckOptions& options) {
          (flipped.interface.space == spec::Space::view ? "view" : "world") + " space: check [interface] space in " +
          task.spec_path;
 }
+
+}  // namespace
 
 Result<TaskVerification> verify_task(const spec::Task& whole_task, const std::vector<Sample>& samples,
                                      const CheckOptions& options, const VerifyCallbacks& callbacks,

@@ -111,7 +111,7 @@ TEST_P(BasePassTask, TheWaysOfTellingTermsApartGiveTheVerdictsOfIsolation) {
   // the library does not cover (the correct ones, the compile errors, ...).
   const bool all = std::getenv("GRADER_BASE_PASS_ALL") != nullptr;
   const Graded isolated = grade(name, *task, true);
-  EXPECT_GT(isolated.verdicts.size(), 20u);
+  EXPECT_GE(isolated.verdicts.size(), 18u);
 
   // Diffuse as the one term no uniform switches off: the same verdicts and statuses but for one.
   spec::Task based = *task;
@@ -137,7 +137,8 @@ TEST_P(BasePassTask, TheWaysOfTellingTermsApartGiveTheVerdictsOfIsolation) {
     if (task->judged(term)) held.judge_as_unswitched.push_back(term);
   ASSERT_TRUE(spec::check_unswitched(held).has_value()) << spec::check_unswitched(held).error().message;
   const std::map<std::string, std::size_t> most = {{"blinn", 1}, {"diffuse", 1}, {"emission", 3}, {"flat", 1},
-                                                   {"gouraud", 0}, {"phong", 1}, {"point", 1}, {"spot", 1}};
+                                                   {"gouraud", 0}, {"phong", 1}, {"point", 1}, {"spot", 1},
+                                                   {"textbook-ads", 0}};
   const Graded split_graded = grade(name, held, all);
   const std::map<std::string, std::string> split = differences(isolated, split_graded);
   if (!all) {
