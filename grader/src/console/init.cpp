@@ -59,6 +59,7 @@ Result<init::InitOutcome> init(const init::InitRequest& request, std::ostream& o
       << v.oracle.size() << " passes agree, the reference " << (reference_passes ? "passes" : "does not pass")
       << ".\n";
   for (const std::string& hint : v.oracle_hints) out << "  hint: " << hint << "\n";
+  for (const std::string& warning : v.warnings) out << "  warning: " << warning << "\n";
   if (o.verified)
     out << "Next: read the guesses in " << o.task_file << ", then `grader mutate " << o.folder
         << "` to see which mistakes its scenes catch, and add mistakes and samples (docs/init.md).\n";

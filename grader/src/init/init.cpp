@@ -160,7 +160,16 @@ Result<InitOutcome> init_task(const InitRequest& request) {
   std::string first_problem, first_text;
   for (spec::Space space : spaces(g))
     for (const TermChoice& terms : term_choices(g, headlight_light)) {
-      Draft draft{name, vertex_name, fragment_name, glsl, space, {}, terms.terms, terms.constants, headlight_light, ""};
+      // Field by field: GCC 12 at -O3 takes a braced {} for the model as uninitialized.
+      Draft draft;
+      draft.name = name;
+      draft.vertex_file = vertex_name;
+      draft.fragment_file = fragment_name;
+      draft.glsl = glsl;
+      draft.space = space;
+      draft.terms = terms.terms;
+      draft.constants = terms.constants;
+      draft.headlight_light = headlight_light;
       draft.model.attenuation = std::any_of(g.slots.begin(), g.slots.end(), [](const SlotKinds& k) { return k.attenuated; });
       draft.model.ambient_per_light = models(g, terms, headlight_light).front().model.ambient_per_light;
       Result<spec::Task> task = spec::parse_task(task_text(g, draft), outcome.task_file);
