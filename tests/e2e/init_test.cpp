@@ -385,3 +385,33 @@ TEST_F(WrongModel, CheckAndGradeWarnBeforeGradingWithIt) {
 
 }  // namespace
 }  // namespace grader::testing
+
+namespace grader::testing {
+namespace {
+
+// A world-space course declared as lighting in view space: verify says which space fits.
+TEST(WrongSpace, VerifyNamesTheSpaceUnderWhichTheReferenceAgrees) {
+  support::ScopedTestFolder dir;
+  fs::create_directories(dir.path() / "task");
+  fs::create_directories(dir.path() / "no-samples");
+  const std::string course = kSource + "/tests/data/course-world";
+  std::string text = read_file(course + "/task.toml");
+  const auto replace = [&](const std::string& from, const std::string& to) {
+    const auto at = text.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+  };
+  replace("folder = \"reference\"", "folder = \"" + course + "/reference\"");
+  replace("space = \"world\"", "space = \"view\"");
+  std::ofstream(dir.path() / "task" / "task.toml") << text;
+  const CommandResult r = run_grader("verify " + (dir.path() / "task").string() + " --no-cache --samples " +
+                                     (dir.path() / "no-samples").string());
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("the reference agrees with the CPU oracle in every setup when it lights in world space: "
+                          "check [interface] space"),
+            std::string::npos)
+      << r.output;
+}
+
+}  // namespace
+}  // namespace grader::testing
