@@ -373,20 +373,23 @@ void write_interface(std::ostringstream& out, const Guesses& g, const Draft& d) 
 }  // namespace
 
 std::vector<TermChoice> term_choices(const Guesses& g, bool headlight_light) {
-  TermChoice base;
-  if (g.has(Role::ka)) base.terms.push_back(Term::ambient);
-  if (g.has(Role::kd)) base.terms.push_back(Term::diffuse);
-  if (g.has(Role::ks) || g.has(Role::shininess)) base.terms.push_back(Term::specular);
-  if (g.has(Role::ke)) base.terms.push_back(Term::emission);
-  if (headlight_light && !g.has(Role::light_colour)) base.constants.push_back(Role::light_colour);
-  std::vector<TermChoice> out = {base};
+  // Each choice built on its own (GCC 14 at -O2 warns falsely of copying one whose vectors grew).
   const bool lit = headlight_light || g.has(Role::light_direction) || g.has(Role::light_position);
-  if (!g.has(Role::kd) && lit) {
-    TermChoice held = base;
-    held.terms.insert(held.terms.begin() + (g.has(Role::ka) ? 1 : 0), Term::diffuse);
-    held.constants.insert(held.constants.begin(), Role::kd);
-    out.insert(out.begin(), held);  // the lecture's diffuse term is the likelier
-  }
+  auto choice = [&](bool held_diffuse) {
+    TermChoice c;
+    if (g.has(Role::ka)) c.terms.push_back(Term::ambient);
+    if (g.has(Role::kd) || held_diffuse) c.terms.push_back(Term::diffuse);
+    if (g.has(Role::ks) || g.has(Role::shininess)) c.terms.push_back(Term::specular);
+    if (g.has(Role::ke)) c.terms.push_back(Term::emission);
+    if (held_diffuse) c.constants.push_back(Role::kd);
+    if (headlight_light && !g.has(Role::light_colour)) c.constants.push_back(Role::light_colour);
+    return c;
+  };
+  std::vector<TermChoice> out;
+  // Where a light is placed and no diffuse coefficient declared, the lecture's diffuse term held
+  // at 1 in the shader is the likelier.
+  if (!g.has(Role::kd) && lit) out.push_back(choice(true));
+  out.push_back(choice(false));
   std::erase_if(out, [](const TermChoice& c) { return c.terms.empty(); });
   return out;
 }

@@ -247,6 +247,8 @@ Guesses guess(const frontend::Analysis& analysis) {
     if (rule) {
       g.role = rule->role;
       g.why = rule->why;
+      if (rule->role == Role::light_position && u.type == "vec4")
+        g.why += ", a vec4: the grader sets w = 1 for a point light and 0 for a directional one";
       if (spec::role_info(rule->role).per_light) g.light = slot(p);
     } else if (u.type == "bool" || u.type == "int") {
       g.fixed = true;

@@ -221,7 +221,8 @@ Result<InitOutcome> init_task(const InitRequest& request) {
   chosen.model_note =
       outcome.agreed
           ? "The CPU oracle agrees with the reference in every setup with this model (" +
-                std::to_string(agreeing) + " of the " + std::to_string(trials.size()) + " models tried do)."
+                std::to_string(agreeing) + " of the " + std::to_string(trials.size()) + " models tried " +
+                (agreeing == 1 ? "agrees" : "agree: the battery shows no difference between them") + ")."
           : "No model tried agrees with the reference in every setup: this one disagrees in " +
                 std::to_string(trials.front().fit.disagreeing) + " of " + std::to_string(trials.front().fit.setups) +
                 " (worst " + spec::setup_label(trials.front().fit.worst_setup) + ").";
