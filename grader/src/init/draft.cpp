@@ -360,6 +360,13 @@ void write_interface(std::ostringstream& out, const Guesses& g, const Draft& d) 
   }
   for (const std::string& a : g.unknown_attributes)
     out << "# could not guess: the input '" << a << "': name it position, normal, texcoord or tangent above\n";
+  // What the framework feeds though the reference reads none: a student who reads it is refused
+  // unless it is declared.
+  const bool has_texcoord = std::any_of(g.attributes.begin(), g.attributes.end(),
+                                        [](const AttributeGuess& a) { return a.attribute == spec::Attribute::texcoord; });
+  if (!has_texcoord)
+    out << "# texcoord = \"...\"   # the reference reads no texture coordinates: if your framework feeds them, "
+           "name them here, or a student's shader that reads them is refused\n";
   bool fixed_header = false;
   for (const UniformGuess& u : g.uniforms) {
     if (!u.fixed) continue;
