@@ -171,12 +171,14 @@ Result<InitOutcome> init_task(const InitRequest& request) {
       draft.constants = terms.constants;
       draft.headlight_light = headlight_light;
       draft.model.attenuation = std::any_of(g.slots.begin(), g.slots.end(), [](const SlotKinds& k) { return k.attenuated; });
-      draft.model.ambient_per_light = models(g, terms, headlight_light).front().model.ambient_per_light;
-      Result<spec::Task> task = spec::parse_task(task_text(g, draft), outcome.task_file);
+      const std::vector<runner::ModelCandidate> candidates = models(g, terms, headlight_light);
+      draft.model.ambient_per_light = candidates.front().model.ambient_per_light;
+      const std::string text = task_text(g, draft);
+      Result<spec::Task> task = spec::parse_task(text, outcome.task_file);
       if (!task) {
         if (first_problem.empty()) {
           first_problem = format_problem(task.error());
-          first_text = task_text(g, draft);
+          first_text = text;
         }
         continue;
       }
@@ -185,7 +187,6 @@ Result<InitOutcome> init_task(const InitRequest& request) {
         if (first_problem.empty()) first_problem = format_problem(session.error());
         continue;
       }
-      const std::vector<runner::ModelCandidate> candidates = models(g, terms, headlight_light);
       Result<std::vector<runner::ModelFit>> fits = runner::fit_models(*task, **session, candidates);
       if (!fits) return std::unexpected(fits.error());
       for (const runner::ModelFit& fit : *fits) {
