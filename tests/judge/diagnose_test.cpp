@@ -2,7 +2,11 @@
 // double for the mistakes' renders (no engine).
 #include "judge/diagnose.h"
 
+#include <cstdlib>
+#include <functional>
+#include <list>
 #include <map>
+#include <optional>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -65,12 +69,20 @@ std::vector<SetupRenders> submission(float diffuse, float full) {
 class FakeMistakes : public MistakeRenders {
  public:
   std::map<std::tuple<std::size_t, std::string>, Image> images;
+  // A family's renders: made from its parameter's value, by mistake.
+  std::map<std::size_t, std::function<Image(const std::string& value, const plan::Pass&)>> families;
   std::vector<std::string> asked;
-  const Image* mistake_render(std::size_t mistake, std::size_t, const plan::Pass& pass) override {
-    asked.push_back(std::to_string(mistake) + ":" + pass.name);
+  const Image* mistake_render(std::size_t mistake, const std::string& value, std::size_t,
+                              const plan::Pass& pass) override {
+    asked.push_back(std::to_string(mistake) + ":" + pass.name + (value.empty() ? "" : "@" + value));
+    if (auto family = families.find(mistake); family != families.end()) {
+      drawn.push_back(family->second(value, pass));
+      return &drawn.back();
+    }
     auto found = images.find({mistake, pass.name});
     return found == images.end() ? nullptr : &found->second;
   }
+  std::list<Image> drawn;
   std::map<std::string, Image> submission_images;  // by pass name
   const Image* submission_render(std::size_t, const plan::Pass& pass) override {
     asked.push_back("submission:" + pass.name);
@@ -227,6 +239,59 @@ TEST(Diagnose, GeometryThatDrawsNothingIsToldApartByTheCloseUp) {
   explain_findings(task, nothing_on_screen(), {Term::geometry}, mistakes, findings);
   EXPECT_EQ(findings[0].code, (FindingCode{TermFaultCode{Term::geometry, TermFault::misplaced}}));
   EXPECT_EQ(findings[0].hint.find("known mistake"), std::string::npos) << findings[0].hint;
+}
+
+// A family of words (which light scales the emission, say): each word is judged, and the one
+// whose renders agree is named, its label in the message.
+TEST(Diagnose, NamesTheWordOfAFamilyThatAgrees) {
+  spec::Task task = task_with_mistakes();
+  spec::Mistake family = mistake("diffuse.scaled_by_light", {Term::diffuse});
+  family.message = "The diffuse term is scaled by {value}.";
+  family.parameter = spec::MistakeParameter{"LIGHT", {"uLightA", "uLightB"}, {"the light A", "the light B"}, false, 0, 0, {}};
+  task.mistakes.push_back(family);
+  FakeMistakes mistakes;
+  mistakes.families[2] = [](const std::string& value, const plan::Pass&) {
+    return flat(value == "uLightB" ? 0.3f : 0.6f);
+  };
+  std::vector<Finding> findings{diffuse_finding()};
+  explain_findings(task, submission(0.3f, 0.3f), {Term::diffuse}, mistakes, findings);
+  EXPECT_EQ(findings[0].code, FindingCode{MistakeCode{"diffuse.scaled_by_light"}});
+  EXPECT_EQ(findings[0].message, "The diffuse term is scaled by the light B. It shows most in scene square/key.");
+  EXPECT_EQ(findings[0].mistake_parameter, "LIGHT");
+  EXPECT_EQ(findings[0].mistake_value, "uLightB");
+}
+
+// A number is fitted anywhere in its range, not only at its listed values: a student's 7.3 where
+// the library lists 1 and 57.3 is found, and named with the value that fits.
+TEST(Diagnose, FitsANumericParameterBetweenItsListedValues) {
+  spec::Task task = task_with_mistakes();
+  spec::Mistake family = mistake("diffuse.unit", {Term::diffuse});
+  family.parameter = spec::MistakeParameter{"UNIT", {"1.0", "57.3"}, {}, true, 0.5, 100, {}};
+  task.mistakes.push_back(family);
+  FakeMistakes mistakes;
+  mistakes.families[2] = [](const std::string& value, const plan::Pass&) {
+    return flat(0.05f * std::strtof(value.c_str(), nullptr));
+  };
+  const std::vector<SetupRenders> renders = submission(0.05f * 7.3f, 0.4f);
+  const std::optional<std::string> fitted = fit_parameter(task, renders, mistakes, 2);
+  ASSERT_TRUE(fitted);
+  EXPECT_NEAR(std::strtod(fitted->c_str(), nullptr), 7.3, 0.05);
+  std::vector<Finding> findings{diffuse_finding()};
+  explain_findings(task, renders, {Term::diffuse}, mistakes, findings);
+  EXPECT_EQ(findings[0].code, FindingCode{MistakeCode{"diffuse.unit"}});
+  EXPECT_NEAR(std::strtod(findings[0].mistake_value.c_str(), nullptr), 7.3, 0.05);
+  // Outside the range, nothing fits within tolerance and nothing is named.
+  std::vector<Finding> far{diffuse_finding()};
+  explain_findings(task, submission(0.001f, 0.4f), {Term::diffuse}, mistakes, far);
+  EXPECT_EQ(explaining_mistake(far[0]), nullptr);
+}
+
+// Without a numeric parameter there is nothing to fit.
+TEST(Diagnose, FitsNothingWithoutANumericParameter) {
+  const spec::Task task = task_with_mistakes();
+  FakeMistakes mistakes;
+  EXPECT_FALSE(fit_parameter(task, submission(0.25f, 0.4f), mistakes, 0));
+  EXPECT_TRUE(mistakes.asked.empty());
 }
 
 }  // namespace

@@ -347,3 +347,21 @@ TEST_F(ShaderSearch, ALinkToAFolderIsNamedAndASearchCutShortSaysSo) {
 
 }  // namespace
 }  // namespace grader::runner
+
+namespace grader::runner {
+namespace {
+
+// A family's macro goes right after the #version line (comments may come before it), or at the
+// top of a shader without one; nothing else moves.
+TEST(MistakeFiles, TheMacroGoesAfterTheVersionLine) {
+  EXPECT_EQ(insert_after_version("// a comment\n#version 330 core\nvoid main() {}\n", "#define S 2.0\n"),
+            "// a comment\n#version 330 core\n#define S 2.0\nvoid main() {}\n");
+  EXPECT_EQ(insert_after_version("void main() {}\n", "#define S 2.0\n"), "#define S 2.0\nvoid main() {}\n");
+  EXPECT_EQ(insert_after_version("#version 300 es", "#define S 2.0\n"), "#version 300 es\n#define S 2.0\n");
+  // "#version" inside a comment is not the directive.
+  EXPECT_EQ(insert_after_version("// see #version below\n#version 330 core\n", "#define S 1.0\n"),
+            "// see #version below\n#version 330 core\n#define S 1.0\n");
+}
+
+}  // namespace
+}  // namespace grader::runner

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <tuple>
 
 #include <gtest/gtest.h>
 
@@ -150,6 +151,52 @@ TEST_F(SpecValidation, AMistakeWithoutBothShadersIsRefused) {
   ASSERT_FALSE(task.has_value());
   EXPECT_EQ(task.error().where.file, (mistake / "mistake.toml").string());
   EXPECT_NE(task.error().message.find("has no phong_frag.glsl"), std::string::npos) << task.error().message;
+}
+
+// A mistake's [parameter]: numbers fitted over a range, or words with labels; each fault named at
+// its line in mistake.toml.
+TEST_F(SpecValidation, AMistakesParameterIsReadAndEachFaultNamedAtItsLine) {
+  const fs::path mistake = dir_ / "mistakes" / "scaled";
+  fs::create_directories(mistake);
+  fs::copy_file(kReference + "/phong_vert.glsl", mistake / "phong_vert.glsl");
+  fs::copy_file(kReference + "/phong_frag.glsl", mistake / "phong_frag.glsl");
+  const std::string head = "code = \"diffuse.scaled\"\nterms = [\"diffuse\"]\nmessage = \"m {value}\"\nhint = \"h\"\n";
+  write(mistake / "mistake.toml", head + "[parameter]\nname = \"SCALE\"\nvalues = [2, 0.5]\nrange = [0.25, 8.0]\n");
+  Result<Task> numbers = load();
+  ASSERT_TRUE(numbers.has_value()) << numbers.error().message;
+  ASSERT_EQ(numbers->mistakes.size(), 1u);
+  const auto& p = numbers->mistakes[0].parameter;
+  ASSERT_TRUE(p.has_value());
+  EXPECT_TRUE(p->numeric);
+  EXPECT_EQ(p->values, (std::vector<std::string>{"2.0", "0.5"}));
+  EXPECT_DOUBLE_EQ(p->low, 0.25);
+  EXPECT_DOUBLE_EQ(p->high, 8.0);
+  EXPECT_EQ(spec::with_parameter_value("m {value}", numbers->mistakes[0], "2.0"), "m 2.0");
+
+  write(mistake / "mistake.toml", head + "[parameter]\nname = \"LIGHT\"\nvalues = [\"uLightA\", \"uLightB\"]\n"
+                                         "labels = [\"light A\", \"light B\"]\n");
+  Result<Task> words = load();
+  ASSERT_TRUE(words.has_value()) << words.error().message;
+  EXPECT_FALSE(words->mistakes[0].parameter->numeric);
+  EXPECT_EQ(spec::with_parameter_value("by {value}, {value}", words->mistakes[0], "uLightB"), "by light B, light B");
+
+  for (const auto& [table, line, words_said] : {
+           std::tuple{"name = \"scale\"\nvalues = [1]\n", "name = \"scale\"", "macro name"},
+           std::tuple{"name = \"S\"\nvalues = [1, \"a\"]\n", "values = [1, \"a\"]", "all numbers or all strings"},
+           std::tuple{"name = \"S\"\nvalues = [\"a; }\"]\n", "values = [\"a; }\"]", "GLSL name or short expression"},
+           std::tuple{"name = \"S\"\nvalues = [2]\nrange = [3, 4]\n", "range = [3, 4]", "hold every one"},
+           std::tuple{"name = \"S\"\nvalues = [\"a\"]\nlabels = [\"x\", \"y\"]\n", "labels = ", "one label for each"},
+           std::tuple{"name = \"S\"\nvalues = [\"a\"]\nrange = [1, 2]\n", "range = [1, 2]", "range is for numbers"},
+           std::tuple{"name = \"S\"\nvalues = [1]\nstep = 2\n", "step = 2", "unknown key 'step'"}}) {
+    SCOPED_TRACE(table);
+    const std::string text = head + "[parameter]\n" + table;
+    write(mistake / "mistake.toml", text);
+    Result<Task> bad = load();
+    ASSERT_FALSE(bad.has_value());
+    EXPECT_EQ(bad.error().where.file, (mistake / "mistake.toml").string());
+    EXPECT_EQ(bad.error().where.line, line_of(text, line));
+    EXPECT_NE(bad.error().message.find(words_said), std::string::npos) << bad.error().message;
+  }
 }
 
 // A task path that is not a regular file is refused at once, saying what it is: a FIFO would

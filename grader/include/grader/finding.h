@@ -94,6 +94,10 @@ struct Finding {
   // When a library mistake explains the submission (the code is its MistakeCode): the share of
   // the compared pixels on which the two agree (within tolerance) where they agree least.
   double agreement = 0;
+  // When that mistake has a parameter (a family of mistakes): its name and the value that
+  // explains the submission, as GLSL spells it; empty otherwise.
+  std::string mistake_parameter;
+  std::string mistake_value;
 };
 
 // The library mistake that explains a finding, or null when none does.

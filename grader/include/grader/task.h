@@ -288,15 +288,39 @@ struct JudgedTerm {
 
 // A library mistake: a variant of the reference solution that makes one typical mistake, read
 // from tasks/<task>/mistakes/<name>/mistake.toml beside the variant's two shader files.
+// A library mistake's free parameter ([parameter] in mistake.toml, docs/tasks.md section 6): a
+// macro its shaders use, which the grader defines, so that one mistake stands for its family (an
+// angle unit, a scale, which light). A number is fitted anywhere in [low, high]; words are tried
+// one by one.
+struct MistakeParameter {
+  std::string name;                 // the macro: capitals, digits and '_'
+  std::vector<std::string> values;  // as GLSL spells them; `grader verify` grades each as the mistake
+  std::vector<std::string> labels;  // words only: what each means, for the student (may be empty)
+  bool numeric = false;
+  double low = 0, high = 0;  // numbers: where a student's value may lie
+  SourceLoc where;
+};
+
 struct Mistake {
   std::string name;  // the folder's name
   std::string folder;
   std::string code;         // stable, "<term>.<what>"
   std::vector<Term> terms;  // the terms it makes wrong
-  std::string message;      // for the student
+  std::string message;      // for the student; "{value}" stands for the parameter's value
   std::string hint;
   SourceLoc where;
+  std::optional<MistakeParameter> parameter;
 };
+
+// Whether a numeric parameter is searched and varied by its logarithm: a range of positive
+// numbers at least four times as wide at the top as at the bottom (a unit, a scale).
+inline bool searched_by_logarithm(const MistakeParameter& p) { return p.low > 0 && p.high >= 4 * p.low; }
+// What the student reads for a mistake's parameter value: its label, else the value itself.
+std::string parameter_label(const MistakeParameter& parameter, const std::string& value);
+// A number as GLSL spells a float (57.29578, 1.0, 2.5e-05).
+std::string glsl_float(double value);
+// The mistake's text (message or hint) with "{value}" replaced by the value's label.
+std::string with_parameter_value(const std::string& text, const Mistake& mistake, const std::string& value);
 
 // The GLSL the course writes: a version and a profile ("#version 410 core", "#version 300 es").
 struct GlslVersion {

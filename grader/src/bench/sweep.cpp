@@ -118,7 +118,10 @@ Result<void> time_submissions(const Point& point, const std::vector<runner::Samp
   std::vector<std::string> folders;
   for (const runner::Sample& s : samples)
     if (s.task == point.task.name) folders.push_back(s.folder);
-  for (const spec::Mistake& m : point.task.mistakes) folders.push_back(m.folder);
+  // A family's folder does not compile alone (its macro is the grader's to define): those are
+  // timed by verify's own rows.
+  for (const spec::Mistake& m : point.task.mistakes)
+    if (!m.parameter) folders.push_back(m.folder);
   for (const std::string& folder : folders) {
     const auto start = std::chrono::steady_clock::now();
     (*session)->check(Submission{folder, "", ""});

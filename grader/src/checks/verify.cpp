@@ -1,6 +1,9 @@
 #include "checks/verify.h"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
 #include <map>
 #include <set>
 
@@ -39,6 +42,18 @@ bool MistakeRow::ok() const {
   if (!scoped) return detected && named;
   const std::set<spec::Term> own(mistake.terms.begin(), mistake.terms.end());
   return within_own_terms(got_verdict, got_wrong, own);
+}
+
+std::vector<std::string> variation_values(const spec::MistakeParameter& parameter) {
+  if (!parameter.numeric || parameter.high <= parameter.low) return {};
+  const bool logarithmic = spec::searched_by_logarithm(parameter);
+  std::vector<std::string> out;
+  for (double share : {0.25, 0.5, 0.75}) {
+    const double value = logarithmic ? parameter.low * std::pow(parameter.high / parameter.low, share)
+                                     : parameter.low + share * (parameter.high - parameter.low);
+    out.push_back(spec::glsl_float(value));
+  }
+  return out;
 }
 
 bool TaskVerification::ok() const {
@@ -151,13 +166,67 @@ class Verifier {
     }
   }
 
-  // Mutation testing: each library mistake, graded as a submission.
-  void mistakes() {
+  // Mutation testing: each library mistake, graded as a submission; a family at each of its
+  // listed values.
+  Result<void> mistakes() {
     for (const spec::Mistake& mistake : task_.mistakes) {
-      const Report report = session_.check(Submission{mistake.folder, "", ""});
+      if (!mistake.parameter) {
+        grade_mistake(mistake, mistake.folder, "");
+        continue;
+      }
+      for (const std::string& value : mistake.parameter->values) {
+        Result<std::string> folder = variant_folder(mistake, value);
+        if (!folder) return std::unexpected(folder.error());
+        grade_mistake(mistake, *folder, value);
+      }
+    }
+    return {};
+  }
+
+  // Students' variations of each family with a numeric parameter: is the mistake still named?
+  Result<void> variations() {
+    for (const spec::Mistake& mistake : task_.mistakes) {
+      if (!mistake.parameter || !mistake.parameter->numeric) continue;
+      for (const std::string& value : variation_values(*mistake.parameter)) {
+        Result<std::string> folder = variant_folder(mistake, value);
+        if (!folder) return std::unexpected(folder.error());
+        const Report report = session_.check(Submission{*folder, "", ""});
+        count_diagnosis(report, std::set<std::string>{mistake.code});
+        VariationRow row{mistake, value, report.verdict, {}, false, {}};
+        for (const TermReport& term : report.terms)
+          if (term.status == TermStatus::wrong) row.got_wrong.insert(term.term);
+        for (const Finding& f : report.findings)
+          if (report::code_name(f.code) == mistake.code && explaining_mistake(f)) {
+            row.named = true;
+            row.named_value = f.mistake_value;
+          }
+        result_.variations.push_back(std::move(row));
+      }
+    }
+    return {};
+  }
+
+ private:
+  // A mistake's files with its parameter at `value`, in a folder of the scratch folder.
+  Result<std::string> variant_folder(const spec::Mistake& mistake, const std::string& value) {
+    if (scratch_.empty()) {
+      std::string pattern = (std::filesystem::temp_directory_path() / "grader-variants-XXXXXX").string();
+      if (::mkdtemp(pattern.data()) == nullptr) return fail("cannot make a folder for mistake variants under /tmp");
+      scratch_ = pattern;
+    }
+    const std::string folder = (std::filesystem::path(scratch_) / std::to_string(variants_++)).string();
+    if (Result<void> written = write_mistake_files(task_, mistake, value, folder); !written)
+      return std::unexpected(written.error());
+    return folder;
+  }
+
+  void grade_mistake(const spec::Mistake& mistake, const std::string& folder, const std::string& value) {
+    {
+      const Report report = session_.check(Submission{folder, "", ""});
       count_diagnosis(report, std::set<std::string>{mistake.code});
       MistakeRow row;
       row.mistake = mistake;
+      row.value = value;
       row.scoped = scoped_;
       row.got_verdict = report.verdict;
       for (const TermReport& term : report.terms)
@@ -180,6 +249,12 @@ class Verifier {
       if (callbacks_.on_mistake) callbacks_.on_mistake(row);
       result_.mistakes.push_back(std::move(row));
     }
+  }
+
+ public:
+  ~Verifier() {
+    std::error_code ec;
+    if (!scratch_.empty()) std::filesystem::remove_all(scratch_, ec);
   }
 
   // Term-scaling mutants: how small an error in each term the scenes catch. On some scenes only
@@ -345,6 +420,8 @@ class Verifier {
   const VerifyCallbacks& callbacks_;
   const bool scoped_;
   TaskVerification result_;
+  std::string scratch_;  // where the mistakes' variants are written; removed at the end
+  std::size_t variants_ = 0;
 };
 
 }  // namespace
@@ -378,7 +455,9 @@ Result<TaskVerification> verify_task(const spec::Task& whole_task, const std::ve
   if (!session) return std::unexpected(session.error());
   Verifier verifier(task, **session, callbacks, scoped);
   verifier.samples(samples);
-  verifier.mistakes();
+  if (auto graded = verifier.mistakes(); !graded) return std::unexpected(graded.error());
+  if (!scoped)
+    if (auto varied = verifier.variations(); !varied) return std::unexpected(varied.error());
   verifier.scaling();
   verifier.redundant_scenes();
   if (auto checked = verifier.oracle(); !checked) return std::unexpected(checked.error());

@@ -26,6 +26,7 @@ struct VerifyRow {
 
 struct MistakeRow {
   spec::Mistake mistake;
+  std::string value;  // its parameter's value, graded as the mistake; empty without a parameter
   Verdict got_verdict = Verdict::pass;
   std::set<spec::Term> got_wrong;
   bool detected = false;                     // verdict fail with exactly the mistake's terms wrong
@@ -68,6 +69,20 @@ struct DiagnosisFigures {
   std::size_t unlabelled = 0;
 };
 
+// A student's variation of a library mistake with a numeric parameter: the mistake at a value
+// verify generates (variation_values), graded as a submission. Recall is how many are named.
+struct VariationRow {
+  spec::Mistake mistake;
+  std::string value;  // as GLSL spells it
+  Verdict got_verdict = Verdict::pass;
+  std::set<spec::Term> got_wrong;
+  bool named = false;  // a finding carries the mistake's code
+  std::string named_value;  // the value the finding names
+};
+// The values a numeric parameter is varied to: a quarter, half and three quarters of its range
+// (by its logarithm when the range is positive and wide, as fit_parameter searches it).
+std::vector<std::string> variation_values(const spec::MistakeParameter& parameter);
+
 // A term-scaling mutant: the reference with one lighting term scaled by `factor`
 // (plan::pass_state), graded as a submission. Caught when that term is wrong; a mutant that
 // makes another term wrong is a fault of the judging and fails verify.
@@ -96,6 +111,7 @@ struct TaskVerification {
   // matrix in a scene that scales unevenly.
   std::vector<std::string> oracle_hints;
   std::vector<ScalingRow> scaling;              // per lighting term, per kScalingFactors
+  std::vector<VariationRow> variations;         // per mistake with a numeric parameter, variation_values
   // What verify says without failing: declared uniforms the reference never reads and the model
   // does not need.
   std::vector<std::string> warnings;

@@ -1,5 +1,6 @@
 #include "console/verify.h"
 
+#include <algorithm>
 #include <set>
 #include <utility>
 
@@ -10,6 +11,11 @@
 
 namespace grader::console {
 namespace {
+
+// A library mistake's row as verify prints it: its code, and its parameter's value in a family.
+std::string label(const runner::MistakeRow& row) {
+  return report::mistake_label(row.mistake.code, row.value);
+}
 
 // A mutant's outcome as the report writers take it.
 report::MutantRow mutant_row(const runner::MutantOutcome& o) {
@@ -68,13 +74,13 @@ class VerifyPrinter {
     const std::set<spec::Term> expected(row.mistake.terms.begin(), row.mistake.terms.end());
     report::VerifyLine line;
     line.ok = row.ok();
-    line.name = row.mistake.code;
+    line.name = label(row);
     line.verdict = row.got_verdict;
     line.wrong = row.got_wrong;
     line.seconds = row.seconds;
     line.failure = report::mistake_failure(row.detected, row.named, row.mistake.code, expected);
     out_ << report::verify_line(line, colour_) << std::flush;
-    count(line.ok, "mistake " + row.mistake.code, line.failure, row.seconds);
+    count(line.ok, "mistake " + line.name, line.failure, row.seconds);
   }
   void oracle(const runner::OracleRow& row) {
     if (!oracle_heading_) out_ << report::verify_heading(task_, report::VerifySection::oracle);
@@ -112,7 +118,7 @@ report::DetectionTable detection_table(const std::string& task, const runner::Ta
   table.setups = verified.setups;
   for (const runner::MistakeRow& row : verified.mistakes) {
     report::DetectionTable::Row line;
-    line.code = row.mistake.code;
+    line.code = label(row);
     line.detected_by = row.detected_by;
     table.rows.push_back(std::move(line));
   }
@@ -127,7 +133,15 @@ void print_figures(const spec::Task& task, const runner::TaskVerification& verif
                    const std::vector<report::ScalingOutcome>& scaling, std::ostream& out) {
   if (!verified.mistakes.empty()) out << report::detection_matrix(detection_table(task.name, verified));
   const runner::DiagnosisFigures& d = verified.diagnosis;
-  out << report::diagnosis_line(task.name, d.failing, d.named, d.names, d.right, d.unlabelled);
+  const auto varied_named = std::count_if(verified.variations.begin(), verified.variations.end(),
+                                          [](const runner::VariationRow& v) { return v.named; });
+  out << report::diagnosis_line(task.name, d.failing, d.named, d.names, d.right, d.unlabelled,
+                                verified.variations.size(), static_cast<std::size_t>(varied_named));
+  for (const runner::VariationRow& v : verified.variations)
+    if (!v.named)
+      out << report::variation_miss_line(
+          task.name, report::mistake_label(v.mistake.code, v.value), v.got_verdict,
+          v.got_wrong);
   out << report::scaling_line(task.name, scaling);
   for (const std::string& hint : verified.oracle_hints)
     out << "task " << task.name << ": the reference disagrees with the oracle; " << hint << "\n";

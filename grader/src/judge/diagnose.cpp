@@ -1,6 +1,10 @@
 #include "judge/diagnose.h"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <limits>
 #include <map>
 #include <optional>
 #include <tuple>
@@ -13,6 +17,7 @@ namespace {
 
 struct Candidate {
   std::size_t mistake;
+  std::string value;     // its parameter's value; empty without a parameter
   double agreement;      // the worst over the renders of every term it makes wrong
   double picture;        // on the full picture, to break ties
   bool picture_matches;  // the full picture agrees within tolerance in every setup
@@ -88,7 +93,7 @@ std::optional<CloseUp> agreeing_on_close_up(const spec::Task& task, std::size_t 
   for (Candidate c : lookalikes) {
     double agreement = 1.0;
     for (std::size_t s = 0; s < setups && agreement > 0; ++s) {
-      const Image* expected = renders.mistake_render(c.mistake, s, close_up);
+      const Image* expected = renders.mistake_render(c.mistake, c.value, s, close_up);
       StageTimer diagnose_timer(&StageTimes::diagnose);
       const std::optional<double> here =
           expected ? mistake_agreement(task, spec::Term::geometry, {{&submission[s], expected}})
@@ -105,12 +110,12 @@ std::optional<CloseUp> agreeing_on_close_up(const spec::Task& task, std::size_t 
   return result;
 }
 
-// How well mistake `m` explains the submission, or nothing when some render disagrees.
-// Term by term and setup by setup, so that a mistake that disagrees early costs no more
-// renders, loads or memory; the finding's own term (`first`) first, where most candidates fail.
+// How well mistake `m`, its parameter at `value`, explains the submission, or nothing when some
+// render disagrees. Term by term and setup by setup, so that a mistake that disagrees early costs
+// no more renders, loads or memory; the finding's own term (`first`) first, where most candidates fail.
 std::optional<Candidate> judge_mistake(const spec::Task& task, const std::vector<SetupRenders>& renders,
                                        const std::set<spec::Term>& wrong_terms, MistakeRenders& mistakes,
-                                       std::size_t m, spec::Term first) {
+                                       std::size_t m, const std::string& value, spec::Term first) {
   const spec::Mistake& mistake = task.mistakes[m];
   const plan::Pass full = plan::full_pass();
   double agreement = 1.0;
@@ -121,7 +126,7 @@ std::optional<Candidate> judge_mistake(const spec::Task& task, const std::vector
     const plan::Pass pass = term == spec::Term::geometry ? full : plan::isolated_pass(term);
     for (std::size_t s = 0; s < renders.size(); ++s) {
       const PassRender* submission = renders[s].find(pass.name);
-      const Image* expected = submission ? mistakes.mistake_render(m, s, pass) : nullptr;
+      const Image* expected = submission ? mistakes.mistake_render(m, value, s, pass) : nullptr;
       if (!expected) return std::nullopt;
       StageTimer diagnose_timer(&StageTimes::diagnose);
       const std::optional<double> here = mistake_agreement(task, term, {{&submission->submission, expected}});
@@ -132,7 +137,7 @@ std::optional<Candidate> judge_mistake(const spec::Task& task, const std::vector
   std::vector<std::pair<const Image*, const Image*>> pictures;
   for (std::size_t s = 0; s < renders.size(); ++s) {
     const PassRender* submission_full = renders[s].find(full.name);
-    const Image* expected_full = submission_full ? mistakes.mistake_render(m, s, full) : nullptr;
+    const Image* expected_full = submission_full ? mistakes.mistake_render(m, value, s, full) : nullptr;
     if (!expected_full) return std::nullopt;
     pictures.emplace_back(&submission_full->submission, expected_full);
   }
@@ -140,7 +145,131 @@ std::optional<Candidate> judge_mistake(const spec::Task& task, const std::vector
   StageTimer diagnose_timer(&StageTimes::diagnose);
   const std::set<spec::Term> terms(mistake.terms.begin(), mistake.terms.end());
   const PictureAgreement picture = picture_agreement(task, pictures);
-  return Candidate{m, agreement, picture.mean, picture.matches, terms == wrong_terms};
+  return Candidate{m, value, agreement, picture.mean, picture.matches, terms == wrong_terms};
+}
+
+// The squared distance of two renders of one pass: per covered pixel and channel, values capped
+// at 1 (as a term alone is judged, docs/judging.md section 3); a pixel only one covers, or NaN in
+// one only, counts as far as a channel can be.
+double distance(const Image& a, const Image& b) {
+  double sum = 0;
+  const std::size_t pixels = std::min(a.pixel_count(), b.pixel_count());
+  for (std::size_t i = 0; i < pixels; ++i) {
+    if (a.covered[i] != b.covered[i]) {
+      sum += 3.0;
+      continue;
+    }
+    if (!a.covered[i]) continue;
+    for (int c = 0; c < 3; ++c) {
+      const float x = a.rgba[i * 4 + c], y = b.rgba[i * 4 + c];
+      if (std::isnan(x) || std::isnan(y)) {
+        sum += std::isnan(x) == std::isnan(y) ? 0.0 : 1.0;
+        continue;
+      }
+      const double d = std::clamp(x, -1.0f, 1.0f) - std::clamp(y, -1.0f, 1.0f);
+      sum += d * d;
+    }
+  }
+  return sum;
+}
+
+}  // namespace
+
+std::optional<std::string> fit_parameter(const spec::Task& task, const std::vector<SetupRenders>& renders,
+                                         MistakeRenders& mistakes, std::size_t m) {
+  const spec::Mistake& mistake = task.mistakes[m];
+  if (!mistake.parameter || !mistake.parameter->numeric || renders.empty()) return std::nullopt;
+  const spec::MistakeParameter& parameter = *mistake.parameter;
+  // The evidence: the setups where the submission's renders of the mistake's terms are farthest
+  // from the reference's (the fit is then checked on every setup by judge_mistake).
+  std::vector<plan::Pass> passes;
+  for (spec::Term term : mistake.terms)
+    passes.push_back(term == spec::Term::geometry ? plan::full_pass() : plan::isolated_pass(term));
+  std::vector<std::pair<double, std::size_t>> by_evidence;
+  for (std::size_t s = 0; s < renders.size(); ++s) {
+    double d = 0;
+    for (const plan::Pass& pass : passes)
+      if (const PassRender* r = renders[s].find(pass.name)) d += distance(r->submission, r->reference);
+    by_evidence.emplace_back(d, s);
+  }
+  std::stable_sort(by_evidence.begin(), by_evidence.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  by_evidence.resize(std::min<std::size_t>(by_evidence.size(), kFitSetups));
+  // A wide range of positive numbers (a unit, a scale) is searched by its logarithm.
+  const bool logarithmic = spec::searched_by_logarithm(parameter);
+  const auto to_value = [&](double t) { return logarithmic ? std::exp(t) : t; };
+  const double low = logarithmic ? std::log(parameter.low) : parameter.low;
+  const double high = logarithmic ? std::log(parameter.high) : parameter.high;
+  std::map<std::string, double> seen;  // by the value as GLSL spells it
+  const auto cost = [&](double t) -> double {
+    const std::string value = spec::glsl_float(to_value(t));
+    if (auto found = seen.find(value); found != seen.end()) return found->second;
+    double sum = 0;
+    for (const auto& [evidence, s] : by_evidence)
+      for (const plan::Pass& pass : passes) {
+        const PassRender* r = renders[s].find(pass.name);
+        const Image* expected = r ? mistakes.mistake_render(m, value, s, pass) : nullptr;
+        if (!expected) return seen[value] = std::numeric_limits<double>::infinity();
+        StageTimer diagnose_timer(&StageTimes::diagnose);
+        sum += distance(r->submission, *expected);
+      }
+    return seen[value] = sum;
+  };
+  // A grid over the range and the listed values, then a golden-section search between the
+  // neighbours of the best.
+  std::vector<double> grid;
+  for (int i = 0; i < kFitGrid; ++i) grid.push_back(low + (high - low) * i / (kFitGrid - 1));
+  for (const std::string& listed : parameter.values) {
+    const double v = std::strtod(listed.c_str(), nullptr);
+    grid.push_back(logarithmic ? std::log(v) : v);
+  }
+  std::sort(grid.begin(), grid.end());
+  std::size_t best = 0;
+  for (std::size_t i = 0; i < grid.size(); ++i)
+    if (cost(grid[i]) < cost(grid[best])) best = i;
+  if (!std::isfinite(cost(grid[best]))) return std::nullopt;
+  double a = grid[best == 0 ? 0 : best - 1], b = grid[std::min(best + 1, grid.size() - 1)];
+  constexpr double kGolden = 0.6180339887498949;
+  double x1 = b - kGolden * (b - a), x2 = a + kGolden * (b - a);
+  double best_t = grid[best];
+  for (int i = 0; i < kFitSteps && b - a > 1e-9; ++i) {
+    if (cost(x1) < cost(x2)) {
+      b = x2;
+      x2 = x1;
+      x1 = b - kGolden * (b - a);
+    } else {
+      a = x1;
+      x1 = x2;
+      x2 = a + kGolden * (b - a);
+    }
+    for (double t : {x1, x2})
+      if (cost(t) < cost(best_t)) best_t = t;
+  }
+  // Students write round numbers (100, 57.3): the best rounded to one, two and three digits.
+  const double found = to_value(best_t);
+  for (int digits = 1; digits <= 3; ++digits) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.*g", digits, found);
+    const double round = std::strtod(text, nullptr);
+    if (round < parameter.low || round > parameter.high || (logarithmic && round <= 0)) continue;
+    const double t = logarithmic ? std::log(round) : round;
+    if (cost(t) <= cost(best_t)) best_t = t;
+  }
+  return spec::glsl_float(to_value(best_t));
+}
+
+namespace {
+
+// The values a mistake is judged at: none without a parameter, each word, or the fitted number
+// and the listed ones.
+std::vector<std::string> values_to_judge(const spec::Task& task, const std::vector<SetupRenders>& renders,
+                                         MistakeRenders& mistakes, std::size_t m) {
+  const spec::Mistake& mistake = task.mistakes[m];
+  if (!mistake.parameter) return {std::string()};
+  std::vector<std::string> values = mistake.parameter->values;
+  if (mistake.parameter->numeric)
+    if (std::optional<std::string> fitted = fit_parameter(task, renders, mistakes, m))
+      if (std::find(values.begin(), values.end(), *fitted) == values.end()) values.insert(values.begin(), *fitted);
+  return values;
 }
 
 }  // namespace
@@ -163,8 +292,15 @@ void explain_findings(const spec::Task& task, const std::vector<SetupRenders>& r
                                       [&](spec::Term t) { return wrong_terms.contains(t); });
       if (!within) continue;
       auto found = judged.find(m);
-      if (found == judged.end())
-        found = judged.emplace(m, judge_mistake(task, renders, wrong_terms, mistakes, m, *term)).first;
+      if (found == judged.end()) {
+        // Of a family, the value that agrees best stands for the mistake.
+        std::optional<Candidate> best;
+        for (const std::string& value : values_to_judge(task, renders, mistakes, m)) {
+          std::optional<Candidate> c = judge_mistake(task, renders, wrong_terms, mistakes, m, value, *term);
+          if (c && (!best || c->key() > best->key())) best = std::move(c);
+        }
+        found = judged.emplace(m, std::move(best)).first;
+      }
       if (found->second) agreeing.push_back(*found->second);
     }
     if (agreeing.empty()) continue;
@@ -173,7 +309,7 @@ void explain_findings(const spec::Task& task, const std::vector<SetupRenders>& r
                      [](const Candidate& a, const Candidate& b) { return a.key() > b.key(); });
     const Candidate& best = agreeing.front();
     if (!blank_evidence(task, renders, *term)) {
-      explain_with_mistake(task, finding, task.mistakes[best.mistake], best.agreement);
+      explain_with_mistake(task, finding, task.mistakes[best.mistake], best.value, best.agreement);
       continue;
     }
     // A tie is not evidence: on a blank render only the whole picture can confirm one mistake
@@ -188,12 +324,12 @@ void explain_findings(const spec::Task& task, const std::vector<SetupRenders>& r
       const std::optional<CloseUp> close = agreeing_on_close_up(task, renders.size(), mistakes, tied);
       if (close && close->drawn && close->agreeing.size() == 1) {
         const Candidate& only = close->agreeing.front();
-        explain_with_mistake(task, finding, task.mistakes[only.mistake], only.agreement);
+        explain_with_mistake(task, finding, task.mistakes[only.mistake], only.value, only.agreement);
         continue;
       }
       if (close) tied = close->agreeing;
     } else if (const std::optional<std::size_t> confirmed = confirmed_by_picture(tied)) {
-      explain_with_mistake(task, finding, task.mistakes[tied[*confirmed].mistake],
+      explain_with_mistake(task, finding, task.mistakes[tied[*confirmed].mistake], tied[*confirmed].value,
                            tied[*confirmed].agreement);
       continue;
     }

@@ -364,12 +364,16 @@ void list_lookalikes(Finding& finding, const std::vector<const spec::Mistake*>& 
 }
 
 void explain_with_mistake(const spec::Task& task, Finding& finding, const spec::Mistake& mistake,
-                          double agreement) {
+                          const std::string& value, double agreement) {
   finding.code = MistakeCode{mistake.code};
-  finding.message =
-      mistake.message + (finding.scene.empty() ? "" : " It shows most" + in_scene(task, finding.scene) + ".");
-  finding.hint = mistake.hint;
+  finding.message = spec::with_parameter_value(mistake.message, mistake, value) +
+                    (finding.scene.empty() ? "" : " It shows most" + in_scene(task, finding.scene) + ".");
+  finding.hint = spec::with_parameter_value(mistake.hint, mistake, value);
   finding.agreement = agreement;
+  if (mistake.parameter) {
+    finding.mistake_parameter = mistake.parameter->name;
+    finding.mistake_value = value.empty() ? mistake.parameter->values.front() : value;
+  }
 }
 
 }  // namespace grader::judge

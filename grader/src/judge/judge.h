@@ -160,9 +160,10 @@ struct PictureAgreement {
 };
 PictureAgreement picture_agreement(const spec::Task& task,
                                    const std::vector<std::pair<const Image*, const Image*>>& pairs);
-// Rewrites a term's finding to name the mistake that explains it.
+// Rewrites a term's finding to name the mistake that explains it, with its parameter at `value`
+// (empty without one): "{value}" in its message and hint becomes the value's label.
 void explain_with_mistake(const spec::Task& task, Finding& finding, const spec::Mistake& mistake,
-                          double agreement);
+                          const std::string& value, double agreement);
 // Adds to a term's finding the library mistakes that render it alike, none of which the renders
 // can tell apart from the others or confirm: the finding names none of them as the cause.
 void list_lookalikes(Finding& finding, const std::vector<const spec::Mistake*>& lookalikes);

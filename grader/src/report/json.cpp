@@ -155,8 +155,11 @@ nlohmann::json to_json(const Report& report) {
     if (f.expected) j["expected"] = colour(*f.expected);
     if (f.actual) j["actual"] = colour(*f.actual);
     if (f.tolerance) j["tolerance_at_pixel"] = number(*f.tolerance);
-    if (const MistakeCode* mistake = explaining_mistake(f))
+    if (const MistakeCode* mistake = explaining_mistake(f)) {
       j["mistake"] = {{"code", mistake->code}, {"agreement", std::round(f.agreement * 1e4) / 1e4}};
+      if (!f.mistake_parameter.empty())
+        j["mistake"]["parameter"] = {{"name", f.mistake_parameter}, {"value", f.mistake_value}};
+    }
     findings.push_back(j);
   }
   out["findings"] = findings;

@@ -106,7 +106,8 @@ std::string verify_totals(std::size_t passed, std::size_t failed) {
 }
 
 std::string diagnosis_line(const std::string& task, std::size_t failing, std::size_t named, std::size_t names,
-                           std::size_t right, std::size_t unlabelled) {
+                           std::size_t right, std::size_t unlabelled, std::size_t variations,
+                           std::size_t variations_named) {
   const std::size_t labelled = names - unlabelled;
   char text[256];
   std::snprintf(text, sizeof text,
@@ -120,7 +121,35 @@ std::string diagnosis_line(const std::string& task, std::size_t failing, std::si
     out += text;
   }
   if (unlabelled > 0) out += ", " + std::to_string(unlabelled) + " not labelled";
+  if (variations > 0) {
+    std::snprintf(text, sizeof text, "; variations of its families: %zu of %zu named (recall %.0f%%)",
+                  variations_named, variations,
+                  100.0 * static_cast<double>(variations_named) / static_cast<double>(variations));
+    out += text;
+  }
   return out + "\n";
+}
+
+std::string mistake_label(const std::string& code, const std::string& value) {
+  if (value.empty()) return code;
+  std::string label = code;
+  label += '(';
+  label += value;
+  label += ')';
+  return label;
+}
+
+std::string variation_miss_line(const std::string& task, const std::string& label, Verdict verdict,
+                                const std::set<spec::Term>& wrong) {
+  std::string line = "task " + task;
+  line += ": variation ";
+  line += label;
+  line += ": not named (";
+  line += verdict_name(verdict);
+  line += ' ';
+  line += bracketed(wrong);
+  line += ")\n";
+  return line;
 }
 
 std::string shared_colour_line(const std::string& task, const std::string& built, const std::string& from) {

@@ -54,8 +54,17 @@ std::string verify_totals(std::size_t passed, std::size_t failed);
 
 // "task <task>: diagnosis: a library mistake named for <named> of <failing> failing submissions;
 // <right> of <labelled names> names as labelled (precision <p>%)[, <unlabelled> not labelled]\n"
+// With variations (students' variations of the library's families, runner::VariationRow), it adds
+// "; variations of its families: <named> of <variations> named (recall <r>%)".
 std::string diagnosis_line(const std::string& task, std::size_t failing, std::size_t named, std::size_t names,
-                           std::size_t right, std::size_t unlabelled);
+                           std::size_t right, std::size_t unlabelled, std::size_t variations = 0,
+                           std::size_t variations_named = 0);
+// "<code>(<value>)": a library mistake of a family at one value of its parameter; the code alone
+// without one.
+std::string mistake_label(const std::string& code, const std::string& value);
+// "task <task>: variation <label>: not named (<verdict> [<terms>])\n": a variation missed.
+std::string variation_miss_line(const std::string& task, const std::string& label, Verdict verdict,
+                                const std::set<spec::Term>& wrong);
 
 // For a task with one light colour for every term: what its renders can no longer tell apart.
 // `built`, `from`: two of the task's judged terms, for the example ("diffuse", "ambient").

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <limits>
 
@@ -419,32 +420,57 @@ const std::vector<float>& RenderStore::sensitivity(std::size_t setup, const plan
   return sensitivity_cache_.emplace(key, std::move(result)).first->second;
 }
 
-RenderStore::MistakeProgram& RenderStore::mistake_program(std::size_t mistake) {
-  auto program = mistake_programs_.find(mistake);
+namespace {
+// A numeric parameter is a uniform of the grader's, so that a fit over its values builds one
+// program: the mistake's macro names it.
+constexpr const char* kParameterUniform = "grader_parameter";
+}  // namespace
+
+RenderStore::MistakeProgram& RenderStore::mistake_program(std::size_t mistake, const std::string& value) {
+  const spec::Mistake& m = task_.mistakes[mistake];
+  // Words each build a program of their own; a number is set as a uniform of the one program.
+  const std::string variant = m.parameter && !m.parameter->numeric ? value : std::string();
+  auto program = mistake_programs_.find({mistake, variant});
   if (program == mistake_programs_.end()) {
     // The sources are read now; the program is built only when a render is not on disk.
-    auto files = read_task_files(task_, task_.mistakes[mistake].folder, "mistake");
+    auto files = read_task_files(task_, m.folder, "mistake");
     MistakeProgram entry;
     if (files) {
+      if (m.parameter) {
+        // highp: a GLSL ES fragment shader has no default float precision before its own line.
+        const std::string& name = m.parameter->name;
+        const std::string lines =
+            m.parameter->numeric
+                ? std::string("uniform highp float ") + kParameterUniform + ";\n#define " + name + " " +
+                      kParameterUniform + "\n"
+                : "#define " + name + " " + (value.empty() ? m.parameter->values.front() : value) + "\n";
+        for (std::string& text : *files) text = insert_after_version(text, lines);
+      }
       entry.sources = (*files)[0] + '\0' + (*files)[1];
       entry.readable = true;
     }
-    program = mistake_programs_.emplace(mistake, std::move(entry)).first;
+    program = mistake_programs_.emplace(std::make_pair(mistake, variant), std::move(entry)).first;
   }
   return program->second;
 }
 
-const Image* RenderStore::mistake_render(std::size_t mistake, std::size_t setup, const plan::Pass& pass) {
-  MistakeProgram& entry = mistake_program(mistake);
+const Image* RenderStore::mistake_render(std::size_t mistake, const std::string& value, std::size_t setup,
+                                         const plan::Pass& pass) {
+  MistakeProgram& entry = mistake_program(mistake, value);
   if (!entry.readable) return nullptr;
-  const auto key = std::make_tuple(mistake, setup, pass.name);
+  const spec::Mistake& m = task_.mistakes[mistake];
+  const bool numeric = m.parameter && m.parameter->numeric;
+  const float number = numeric ? std::strtof((value.empty() ? m.parameter->values.front() : value).c_str(), nullptr)
+                               : 0.0f;
+  const auto key = std::make_tuple(mistake, value, setup, pass.name);
   auto found = mistake_cache_.find(key);
   if (found != mistake_cache_.end()) {
     // Used last, dropped last: the renders a diagnosis holds at once are always the newest.
     mistake_order_.splice(mistake_order_.end(), mistake_order_, found->second.second);
     return &found->second.first;
   }
-  auto draw = [&](const UniformSet& uniforms) -> std::optional<Image> {
+  auto draw = [&](UniformSet uniforms) -> std::optional<Image> {
+    if (numeric) set_uniform(uniforms, kParameterUniform, number);
     const CacheKey cache_key = render_key(entry.sources, setup, uniforms, "image");
     StageTimer load_timer(&StageTimes::cache);
     std::optional<Image> image = cache_.load_image(cache_key);

@@ -53,7 +53,8 @@ class RenderStore final : public judge::MistakeRenders {
   // How much the reference's render of a pass changes under small perturbations of its inputs
   // (plan::perturbations): measured for each term alone, summed for full and pair renders.
   const std::vector<float>& sensitivity(std::size_t setup, const plan::Pass& pass);
-  const Image* mistake_render(std::size_t mistake, std::size_t setup, const plan::Pass& pass) override;
+  const Image* mistake_render(std::size_t mistake, const std::string& value, std::size_t setup,
+                              const plan::Pass& pass) override;
   // Draws the program that set_submission_program() names (nullptr when none is).
   const Image* submission_render(std::size_t setup, const plan::Pass& pass) override;
   // The submission a diagnosis may draw more of; -1: none.
@@ -147,12 +148,13 @@ class RenderStore final : public judge::MistakeRenders {
     int id = -1;  // built on the first render that is not cached
     bool build_failed = false;
   };
-  std::map<std::size_t, MistakeProgram> mistake_programs_;
+  // By mistake and, for a parameter of words, the word (a number is a uniform of one program).
+  std::map<std::pair<std::size_t, std::string>, MistakeProgram> mistake_programs_;
   // A mistake's sources, read on first use (the program is built on its first render not on disk).
-  MistakeProgram& mistake_program(std::size_t mistake);
+  MistakeProgram& mistake_program(std::size_t mistake, const std::string& value);
   // The library mistakes' renders in memory, oldest dropped past a budget (the disk cache keeps
   // them all): a worker would otherwise hold hundreds of them for the whole class.
-  using MistakeKey = std::tuple<std::size_t, std::size_t, std::string>;
+  using MistakeKey = std::tuple<std::size_t, std::string, std::size_t, std::string>;
   std::list<MistakeKey> mistake_order_;  // least recently used first
   std::map<MistakeKey, std::pair<Image, std::list<MistakeKey>::iterator>> mistake_cache_;
   // Keeps a mistake's render in memory, dropping the least recently used past the budget.

@@ -364,4 +364,47 @@ Result<std::array<std::string, 2>> read_task_files(const spec::Task& task, const
   return sources;
 }
 
+std::string insert_after_version(const std::string& source, std::string lines) {
+  // The first #version directive that starts a line (comments may come before it).
+  std::size_t at = 0;
+  for (std::size_t found = source.find("#version"); found != std::string::npos;
+       found = source.find("#version", found + 1)) {
+    const std::size_t line_start = source.rfind('\n', found);
+    const std::size_t from = line_start == std::string::npos ? 0 : line_start + 1;
+    if (source.find_first_not_of(" \t", from) != found) continue;
+    const std::size_t eol = source.find('\n', found);
+    at = eol == std::string::npos ? source.size() : eol + 1;
+    break;
+  }
+  if (at == source.size() && !source.empty() && source.back() != '\n') lines.insert(lines.begin(), '\n');
+  std::string out = source;
+  out.insert(at, lines);
+  return out;
+}
+
+Result<std::array<std::string, 2>> read_mistake_files(const spec::Task& task, const spec::Mistake& mistake,
+                                                      const std::string& value) {
+  Result<std::array<std::string, 2>> files = read_task_files(task, mistake.folder, "mistake");
+  if (!files || !mistake.parameter) return files;
+  const std::string& defined = value.empty() ? mistake.parameter->values.front() : value;
+  for (std::string& text : *files) text = insert_after_version(text, "#define " + mistake.parameter->name + " " + defined + "\n");
+  return files;
+}
+
+Result<void> write_mistake_files(const spec::Task& task, const spec::Mistake& mistake, const std::string& value,
+                                 const std::string& folder) {
+  Result<std::array<std::string, 2>> files = read_mistake_files(task, mistake, value);
+  if (!files) return std::unexpected(files.error());
+  std::error_code ec;
+  fs::create_directories(folder, ec);
+  const std::string names[2] = {task.vertex_file, task.fragment_file};
+  for (std::size_t i = 0; i < 2; ++i) {
+    const fs::path path = fs::path(folder) / names[i];
+    std::ofstream out(path, std::ios::binary | std::ios::trunc);
+    out << (*files)[i];
+    if (!out.flush()) return fail("cannot write " + path.string());
+  }
+  return {};
+}
+
 }  // namespace grader::runner

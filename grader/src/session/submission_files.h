@@ -32,6 +32,17 @@ inline Result<std::array<std::string, 2>> read_reference(const spec::Task& task)
   return read_task_files(task, task.reference_dir, "reference");
 }
 
+// A library mistake's two files as the grader compiles them: with its parameter's macro defined
+// as `value` (right after the #version line) when it has a parameter; `value` empty: its first.
+Result<std::array<std::string, 2>> read_mistake_files(const spec::Task& task, const spec::Mistake& mistake,
+                                                      const std::string& value);
+// `source` with `lines` (each ending in a newline) after its #version line, at the top without one.
+std::string insert_after_version(const std::string& source, std::string lines);
+// Writes read_mistake_files' two files into `folder` (made when missing) under the task's file
+// names: a folder to grade as a submission, as `grader verify` grades each value of a family.
+Result<void> write_mistake_files(const spec::Task& task, const spec::Mistake& mistake, const std::string& value,
+                                 const std::string& folder);
+
 // Why a submission's shader file could not be had: the diagnostic for the report, and whether
 // the file is simply not there (the missing_file verdict) rather than there and unreadable.
 struct FileProblem {

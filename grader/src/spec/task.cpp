@@ -2,8 +2,10 @@
 // that task_toml.cpp reads (grader/task.h, spec/task.h). Nothing here reads a file.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/limits.h"
@@ -97,6 +99,34 @@ std::vector<NeededRole> needed_roles(const Task& task) {
           need(role, "[model] has attenuation = true", slot);
     }
   return out;
+}
+
+std::string parameter_label(const MistakeParameter& parameter, const std::string& value) {
+  for (std::size_t i = 0; i < parameter.values.size() && i < parameter.labels.size(); ++i)
+    if (parameter.values[i] == value) return parameter.labels[i];
+  return value;
+}
+
+std::string glsl_float(double value) {
+  char text[40];
+  std::snprintf(text, sizeof text, "%.7g", value);
+  std::string out = text;
+  if (out.find_first_of(".en") == std::string::npos) out += ".0";
+  return out;
+}
+
+std::string with_parameter_value(const std::string& text, const Mistake& mistake, const std::string& value) {
+  static constexpr std::string_view kPlaceholder = "{value}";
+  if (!mistake.parameter) return text;
+  const std::string label = parameter_label(*mistake.parameter, value);
+  std::string out;
+  for (std::size_t at = 0;;) {
+    const std::size_t found = text.find(kPlaceholder, at);
+    out.append(text, at, found == std::string::npos ? std::string::npos : found - at);
+    if (found == std::string::npos) return out;
+    out += label;
+    at = found + kPlaceholder.size();
+  }
 }
 
 std::string glsl_spelling(const GlslVersion& version) {

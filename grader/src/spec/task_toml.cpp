@@ -2,6 +2,7 @@
 // file, line and column. Only the reading (the task's queries are in task.cpp); long because the
 // task file has many tables, each read and checked by a function of its own.
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -9,6 +10,7 @@
 #include <limits>
 #include <set>
 #include <sstream>
+#include <string_view>
 #include <utility>
 
 #include <toml++/toml.h>
@@ -936,12 +938,75 @@ Task read_task(const Reader& r, const toml::table& root) {
   return task;
 }
 
+// A mistake's [parameter]: a macro, and the numbers or the words it may stand for.
+MistakeParameter read_parameter(const Reader& r, const toml::node& node) {
+  const toml::table& t = r.table(node, "[parameter]");
+  r.only_keys(t, "[parameter]", {"name", "values", "range", "labels"});
+  MistakeParameter parameter;
+  parameter.where = r.where(t);
+  const toml::node& name = *required(r, t, "name", "[parameter]");
+  parameter.name = r.string(name, "parameter.name");
+  const bool macro = parameter.name.size() <= 64 && !std::isdigit(static_cast<unsigned char>(parameter.name[0])) &&
+                     std::all_of(parameter.name.begin(), parameter.name.end(), [](char c) {
+                       return (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_';
+                     });
+  if (!macro || parameter.name.starts_with("GL_"))
+    r.error(name, "parameter.name must be a macro name of capitals, digits and '_' (like ANGLE_UNIT), not starting "
+                  "with GL_ or a digit");
+  const toml::node& values = *required(r, t, "values", "[parameter]");
+  const toml::array* list = values.as_array();
+  if (list == nullptr || list->empty())
+    r.error(values, "parameter.values must be a list of numbers or of strings, at least one");
+  parameter.numeric = (*list)[0].is_number();
+  double low = std::numeric_limits<double>::max(), high = std::numeric_limits<double>::lowest();
+  for (const toml::node& item : *list) {
+    if (item.is_number() != parameter.numeric)
+      r.error(item, "parameter.values must be all numbers or all strings");
+    if (parameter.numeric) {
+      const double value = r.number_in(item, "parameter.values", -1e6, 1e6);
+      low = std::min(low, value);
+      high = std::max(high, value);
+      parameter.values.push_back(glsl_float(value));
+      continue;
+    }
+    // What GLSL reads in place of the macro: a name or a short expression, never a line of its own.
+    const std::string word = r.string(item, "parameter.values");
+    const bool safe = word.size() <= 80 && std::all_of(word.begin(), word.end(), [](char c) {
+      return std::isalnum(static_cast<unsigned char>(c)) || std::string_view("_ .+-*/(),").find(c) != std::string_view::npos;
+    });
+    if (!safe)
+      r.error(item, "parameter.values: '" + word.substr(0, 80) +
+                        "' must be a GLSL name or short expression (letters, digits, _ . + - * / ( ) and ,)");
+    parameter.values.push_back(word);
+  }
+  if (auto* n = t.get("range")) {
+    if (!parameter.numeric) r.error(*n, "parameter.range is for numbers; words are tried one by one");
+    const toml::array* range = n->as_array();
+    if (range == nullptr || range->size() != 2) r.error(*n, "parameter.range must be two numbers, [low, high]");
+    parameter.low = r.number_in((*range)[0], "parameter.range", -1e6, 1e6);
+    parameter.high = r.number_in((*range)[1], "parameter.range", -1e6, 1e6);
+    if (parameter.high <= parameter.low) r.error(*n, "parameter.range must go from low to a higher high");
+    if (low < parameter.low || high > parameter.high)
+      r.error(*n, "parameter.range must hold every one of parameter.values");
+  } else if (parameter.numeric) {
+    parameter.low = low;
+    parameter.high = high;
+  }
+  if (auto* n = t.get("labels")) {
+    if (parameter.numeric) r.error(*n, "parameter.labels are for words; a number is shown as it is");
+    parameter.labels = r.strings(*n, "parameter.labels");
+    if (parameter.labels.size() != parameter.values.size())
+      r.error(*n, "parameter.labels needs one label for each of parameter.values");
+  }
+  return parameter;
+}
+
 Mistake read_mistake(const Reader& r, const toml::table& root, const Task& task, const fs::path& folder) {
   Mistake mistake;
   mistake.name = folder.filename().string();
   mistake.folder = folder.string();
   mistake.where = r.where(root);
-  r.only_keys(root, "mistake.toml", {"code", "terms", "message", "hint"});
+  r.only_keys(root, "mistake.toml", {"code", "terms", "message", "hint", "parameter"});
   const toml::node& code = *required(r, root, "code", "mistake.toml");
   mistake.code = r.string(code, "code");
   const bool code_ok = mistake.code.find('.') != std::string::npos &&
@@ -960,6 +1025,7 @@ Mistake read_mistake(const Reader& r, const toml::table& root, const Task& task,
   if (mistake.terms.empty()) r.error(terms, "a mistake makes at least one term wrong");
   mistake.message = r.string(*required(r, root, "message", "mistake.toml"), "message");
   mistake.hint = r.string(*required(r, root, "hint", "mistake.toml"), "hint");
+  if (auto* n = root.get("parameter")) mistake.parameter = read_parameter(r, *n);
   return mistake;
 }
 

@@ -48,7 +48,7 @@ void main() {
 
     // Emission: the surface's own light, the same everywhere, lit or not.
     // MISTAKE (emission.scaled_by_light): see mistake.toml
-    vec3 emission = uKe * uLightDiffuse;
+    vec3 emission = uKe * EMISSION_LIGHT;
 
     // Ambient: the same everywhere.
     vec3 ambient = uKa * uLightAmbient;

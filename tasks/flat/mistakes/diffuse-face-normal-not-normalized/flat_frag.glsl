@@ -36,7 +36,7 @@ void main() {
     // triangle, and in this order it points toward the camera. Its length depends on
     // the pixel size, so normalize.
     // MISTAKE (diffuse.face_normal_not_normalized): see mistake.toml
-    vec3 n = cross(dFdx(vPosition), dFdy(vPosition));
+    vec3 n = NORMAL_SCALE * cross(dFdx(vPosition), dFdy(vPosition));
 
     // From the point toward the light, per fragment.
     vec3 l = normalize(uLightPosition - vPosition);

@@ -3,7 +3,7 @@
 // Gouraud shading - fragment shader
 // MISTAKE (diffuse.per_vertex): see mistake.toml
 
-in vec3 vColour;
+VERTEX_COLOUR in vec3 vColour;
 
 out vec4 fragColor;
 

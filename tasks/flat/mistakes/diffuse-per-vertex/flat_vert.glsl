@@ -20,7 +20,7 @@ uniform vec3 uLightDiffuse;
 uniform vec3 uLightSpecular;
 uniform vec3 uLightPosition;
 
-out vec3 vColour;
+VERTEX_COLOUR out vec3 vColour;
 
 void main() {
     vec4 viewPosition = uModelViewMatrix * vec4(aPosition, 1.0);

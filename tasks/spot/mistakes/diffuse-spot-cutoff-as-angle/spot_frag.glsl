@@ -60,7 +60,7 @@ void main() {
     float c = dot(-l, d);
     float spot = 0.0;
     // MISTAKE (diffuse.spot_cutoff_as_angle): see mistake.toml
-    if (acos(c) <= uSpotCosCutoff) {
+    if (acos(c) * ANGLE_UNIT <= uSpotCosCutoff) {
         spot = pow(max(c, 0.0), uSpotExponent);
     }
 
