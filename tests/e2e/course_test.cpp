@@ -36,6 +36,9 @@ TEST(Courses, AWorldSpaceCourseWithTwoLightsAndAttenuationVerifies) {
   // and the CPU oracle of the declared model (Blinn-Phong, attenuation, two lights) agrees.
   EXPECT_NE(r.output.find("ok    correct-view-space"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("ok    mistake-sun-ignored"), std::string::npos) << r.output;
+  // Attenuation a few percent too weak: every pixel near the tolerance, the bias over the whole
+  // term one way, so specular is wrong too (docs/judging.md section 5).
+  EXPECT_NE(r.output.find("ok    mistake-attenuation-weak"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("reference against the CPU oracle"), std::string::npos) << r.output;
   EXPECT_EQ(r.output.find("one light colour"), std::string::npos) << r.output;
 }

@@ -2,6 +2,7 @@
 // modes, ignore masks, base subtraction and coverage.
 #include "judge/compare.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -150,6 +151,41 @@ TEST(CompareRegions, TheSupportAndTheLargestFarPatchAreCounted) {
   EXPECT_EQ(compare(in).largest_far_cluster, 1u);  // the speck alone
   // Without a floor there is no support.
   EXPECT_EQ(compare(s.inputs(0)).support, 0u);
+}
+
+// The bias over the support: the differences summed over the reference's magnitudes, on the
+// clean pixels (inside the object, not sensitive), and how much of them has that sign.
+TEST(CompareBias, AnErrorOfOneSignOverTheWholeTermIsMeasured) {
+  constexpr int kWide = 16;
+  Image reference = flat(0.4f, kWide, kWide);
+  Image darker = flat(0.4f * 0.95f, kWide, kWide);  // 0.02 off: within a tolerance of 0.0625
+  Renders s = make(reference, darker);
+  CompareInputs in = s.inputs(0, ValueMode::contribution);
+  in.visible_floor = kTol;
+  const Comparison c = compare(in);
+  EXPECT_EQ(c.failed, 0u);
+  EXPECT_EQ(c.bias_pixels, 14u * 14u);  // the border has neighbours outside the image
+  EXPECT_NEAR(c.bias, -0.05, 1e-6);
+  EXPECT_DOUBLE_EQ(c.bias_agreeing, 1.0);
+  EXPECT_NEAR(c.bias_mean, 0.02, 1e-6);
+  // Noise of both signs sums to nothing and agrees on half.
+  Image noisy = reference;
+  for (int y = 0; y < kWide; ++y)
+    for (int x = 0; x < kWide; ++x) set(noisy, x, y, (x + y) % 2 ? 0.42f : 0.38f);
+  Renders n = make(reference, noisy);
+  CompareInputs noise = n.inputs(0, ValueMode::contribution);
+  noise.visible_floor = kTol;
+  const Comparison nc = compare(noise);
+  EXPECT_NEAR(nc.bias, 0.0, 1e-6);
+  EXPECT_NEAR(nc.bias_agreeing, 0.5, 1e-6);
+  // Where the reference is sensitive (its tolerance above twice the floor) nothing is counted.
+  Renders sensitive = make(reference, darker);
+  std::fill(sensitive.tolerance_pixels.begin(), sensitive.tolerance_pixels.end(), 3 * kTol);
+  CompareInputs open = sensitive.inputs(0, ValueMode::contribution);
+  open.visible_floor = kTol;
+  EXPECT_EQ(compare(open).bias_pixels, 0u);
+  // Without a floor there is no support and no bias.
+  EXPECT_EQ(compare(s.inputs(0, ValueMode::contribution)).bias_pixels, 0u);
 }
 
 TEST(CompareImages, JustBelowAndAboveInOneImage) {

@@ -210,8 +210,8 @@ TEST(PairRule, NeitherHidingTheErrorBlamesBothTogether) {
   const Image ambient = row({0.1f, 0.1f, 0.1f}), diffuse = row({0.5f, 0.5f, 0.5f});
   renders.passes.push_back({plan::isolated_pass(Term::ambient), ambient, ambient, {}});
   renders.passes.push_back({plan::isolated_pass(Term::diffuse), diffuse, diffuse, {}});
-  std::vector<TermCheck> checks = {{Term::ambient, Status::ok, {}, TermFault::wrong, {}, {}},
-                                   {Term::diffuse, Status::ok, {}, TermFault::wrong, {}, {}}};
+  std::vector<TermCheck> checks = {{Term::ambient, Status::ok, {}, TermFault::wrong, {}, {}, {}},
+                                   {Term::diffuse, Status::ok, {}, TermFault::wrong, {}, {}, {}}};
   std::vector<plan::Pass> wanted;
   EXPECT_FALSE(blame_hidden_terms_with_pairs(task, renders, nullptr, checks, wanted));
   ASSERT_EQ(wanted.size(), 1u);
@@ -255,7 +255,7 @@ SetupJudgement setup_of(const std::string& scene, std::vector<TermCheck> checks)
 
 TermCheck check_with(Term term, Status status, TermFault how, std::optional<Term> partner,
                      std::size_t failed) {
-  TermCheck c{term, status, {}, how, partner, {}};
+  TermCheck c{term, status, {}, how, partner, {}, {}};
   c.comparison.compared = 100;
   c.comparison.failed = failed;
   return c;
@@ -433,6 +433,33 @@ TEST(Rules, ATermWrongOnlyByAFactorSaysTheFactor) {
   EXPECT_NEAR(*check.scale, 2.0f, 1e-4f);
   const PassRender reversed{plan::isolated_pass(Term::diffuse), row(diffuse), row(ramp(40, 0.6f, 0.05f)), {}};
   EXPECT_FALSE(term_scale(task, Term::diffuse, reversed, nullptr).has_value());
+}
+
+// A bias makes a term wrong when it is large enough, of one sign, on enough clean pixels, and
+// not a trace far under the tolerance.
+TEST(Rules, ABiasOfOneSignOverTheWholeTermFails) {
+  spec::Tolerance tolerance;  // 3/255
+  Comparison c;
+  c.compared = 1000;
+  c.support = 1000;
+  c.bias_pixels = 500;
+  c.bias = -0.05;
+  c.bias_agreeing = 1.0;
+  c.bias_mean = 0.004;  // about 1/255: a dim ambient term 5% too dark
+  EXPECT_TRUE(biased(c, tolerance));
+  EXPECT_TRUE(fails(c, tolerance));
+  Comparison small = c;
+  small.bias = -0.02;  // under kBiasShare
+  EXPECT_FALSE(fails(small, tolerance));
+  Comparison mixed = c;
+  mixed.bias_agreeing = 0.85;  // both signs: noise, or a correct formulation that differs
+  EXPECT_FALSE(fails(mixed, tolerance));
+  Comparison few = c;
+  few.bias_pixels = kMinBiasPixels - 1;  // a small highlight
+  EXPECT_FALSE(fails(few, tolerance));
+  Comparison trace = c;
+  trace.bias_mean = tolerance.absolute / 20;  // far under anything a display shows
+  EXPECT_FALSE(fails(trace, tolerance));
 }
 
 }  // namespace

@@ -129,6 +129,45 @@ ReferenceView prepare_reference(const Image& reference, const Image* base, Value
 // Longer than a screen on purpose: one pass over the pixels that does every per-pixel test
 // (coverage, NaN, the tolerance with its edge allowance, the worst pixel) at once, the
 // comparison's hot loop; split up, it would walk the image several times.
+namespace {
+
+// Whether the pixel and its 8 neighbours are covered in both renders: inside the object, where
+// neither the silhouette nor the position allowance moves a value.
+bool inside(const Image& a, const Image& b, int x, int y) {
+  for (int dy = -1; dy <= 1; ++dy)
+    for (int dx = -1; dx <= 1; ++dx) {
+      const int nx = x + dx, ny = y + dy;
+      if (nx < 0 || ny < 0 || nx >= a.width || ny >= a.height) return false;
+      const std::size_t j = a.index(nx, ny);
+      if (!a.covered[j] || !b.covered[j]) return false;
+    }
+  return true;
+}
+
+// The sums Comparison's bias is made of.
+struct BiasSums {
+  std::size_t pixels = 0;
+  double difference = 0, magnitude = 0, above = 0, below = 0;
+  void add(const std::array<float, 3>& expected, const std::array<float, 3>& actual) {
+    ++pixels;
+    for (int c = 0; c < 3; ++c) {
+      const double d = static_cast<double>(actual[c]) - expected[c];
+      difference += d;
+      magnitude += std::abs(expected[c]);
+      (d > 0 ? above : below) += std::abs(d);
+    }
+  }
+  void into(Comparison& c) const {
+    c.bias_pixels = pixels;
+    if (pixels == 0 || magnitude <= 0) return;
+    c.bias = difference / magnitude;
+    c.bias_agreeing = above + below > 0 ? std::max(above, below) / (above + below) : 0.0;
+    c.bias_mean = std::abs(difference) / (3.0 * static_cast<double>(pixels));
+  }
+};
+
+}  // namespace
+
 Comparison compare(const CompareInputs& in) {
   const Image& ref = *in.reference;
   const Image& sub = *in.submission;
@@ -144,6 +183,7 @@ Comparison compare(const CompareInputs& in) {
   ReferenceView made;
   if (in.view == nullptr) made = prepare_reference(ref, ref_base, in.mode);
   const ReferenceView& view = in.view != nullptr ? *in.view : made;
+  BiasSums bias;
   for (int y = 0; y < ref.height; ++y) {
     for (int x = 0; x < ref.width; ++x) {
       const std::size_t i = ref.index(x, y);
@@ -173,6 +213,8 @@ Comparison compare(const CompareInputs& in) {
         continue;
       }
       const std::array<float, 3> actual = value_at(sub, sub_base, i, in.mode);
+      if (shows && tolerance <= 2 * in.visible_floor && inside(ref, sub, x, y))
+        bias.add(view.value[i], actual);
       // Position deviation: the pixel matches if any reference pixel within the radius does.
       // Most match the pixel itself, so it is tried first.
       float best = std::numeric_limits<float>::infinity();
@@ -206,6 +248,7 @@ Comparison compare(const CompareInputs& in) {
   }
   if (result.failed > 0)
     result.largest_far_cluster = largest_far_cluster(result.excess, ref.width, ref.height);
+  bias.into(result);
   return result;
 }
 

@@ -52,6 +52,17 @@ struct Comparison {
   // 1). Large for a strong error on many pixels, small for a faint one, however many.
   double visible_error = 0;
 
+  // A bias over the term's support (docs/judging.md section 5), from its clean pixels: shown,
+  // inside the object (every neighbour covered in both renders), finite, and where the reference
+  // is not sensitive (its tolerance at most twice the floor). `bias` is the sum of the
+  // submission's differences over the sum of the reference's magnitudes there, channels added;
+  // `bias_agreeing` the share of the differences' magnitude that has the bias's sign (1 for an
+  // error of one sign); `bias_mean` the bias per pixel and channel, |sum of differences| / (3 n).
+  std::size_t bias_pixels = 0;
+  double bias = 0;
+  double bias_agreeing = 0;
+  double bias_mean = 0;
+
   double fail_fraction() const {
     return compared ? static_cast<double>(failed) / static_cast<double>(compared) : 0.0;
   }

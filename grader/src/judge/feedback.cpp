@@ -315,6 +315,13 @@ void word_the_fault(const spec::Task& task, const TermVerdict& v, const std::str
     f.message = "Your " + name + " term has the right shape but is " + factor + " times as bright as expected" +
                 where + ": its strength is off.";
     f.hint = strength_hint(task, v.term, *v.scale) + recipe(task, v.term);
+  } else if (v.bias) {
+    const long off = std::lround(std::abs(*v.bias) * 100);
+    f.message = "Your " + name + " term is " + std::to_string(std::max(off, 1L)) + "% too " +
+                (*v.bias < 0 ? "dark" : "bright") + " over the whole of its light" + where +
+                ": each pixel is only a little off, but all in the same direction.";
+    f.hint = "Look for a factor that is slightly off everywhere, such as an attenuation or a strength: " +
+             recipe(task, v.term);
   } else {
     f.message = "Your " + name + " term differs from the expected one on " + share + where + ".";
     f.hint = "Compare with the lecture's formula: " + recipe(task, v.term);

@@ -46,7 +46,7 @@ SetupJudgement judge_setup(const spec::Task& task, const SetupRenders& renders,
   const TermCheck geometry = judge_geometry(task, *renders.find("full"));
   if (task.judged(Term::geometry)) out.terms.push_back(geometry);
   if (geometry.status == Status::wrong) {
-    for (Term term : terms) out.terms.push_back({term, Status::untested, {}, TermFault::wrong, {}, {}});
+    for (Term term : terms) out.terms.push_back({term, Status::untested, {}, TermFault::wrong, {}, {}, {}});
     return out;
   }
 

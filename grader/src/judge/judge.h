@@ -78,6 +78,9 @@ struct TermCheck {
   // A term wrong only by a factor (its render matches the reference times this within
   // tolerance): a strength or a constant changed (term_scale).
   std::optional<float> scale;
+  // A term wrong by its bias alone (rules.h biased): every pixel near enough, the whole term off
+  // one way by this share (-0.05: 5% too dark).
+  std::optional<double> bias;
 };
 
 struct SetupJudgement {
@@ -122,6 +125,7 @@ struct TermVerdict {
   TermFault how = TermFault::wrong;  // as in TermCheck, from the worst setup
   std::optional<spec::Term> partner;
   std::optional<float> scale;  // as in TermCheck, from the worst setup
+  std::optional<double> bias;  // as in TermCheck, from the worst setup
   // A highlight right with an exponent of the student's ([interface] free): the exponent fitted.
   std::optional<float> exponent;
 };

@@ -73,6 +73,7 @@ void take_worst(TermVerdict& verdict, const TermCheck& check, const SetupJudgeme
   verdict.how = check.how;
   verdict.partner = check.partner;
   verdict.scale = check.scale;
+  verdict.bias = check.bias;
 }
 
 // The term that light no uniform controls is blamed on, if any.
@@ -94,13 +95,27 @@ const spec::Tolerance& tolerance_of(const spec::Task& task, Term term) {
   return judged ? judged->tolerance : task.tolerance;
 }
 
-bool fails(const Comparison& c, const spec::Tolerance& tolerance) {
+namespace {
+
+// fails() without the bias: an error some pixels show beyond tolerance.
+bool fails_at_pixels(const Comparison& c, const spec::Tolerance& tolerance) {
   if (c.non_finite > 0 || c.fail_fraction() > tolerance.max_fail_fraction) return true;
   // Where the term lives: a highlight covers far less than max_fail_fraction of most objects.
   const bool in_support =
       c.failed_in_support >= kMinFailingPixels &&
       static_cast<double>(c.failed_in_support) > tolerance.max_fail_fraction * static_cast<double>(c.support);
   return in_support || c.largest_far_cluster >= kMinFailingPixels;
+}
+
+}  // namespace
+
+bool fails(const Comparison& c, const spec::Tolerance& tolerance) {
+  return fails_at_pixels(c, tolerance) || biased(c, tolerance);
+}
+
+bool biased(const Comparison& c, const spec::Tolerance& tolerance) {
+  return c.bias_pixels >= kMinBiasPixels && std::abs(c.bias) >= kBiasShare && c.bias_agreeing >= kBiasAgreeing &&
+         c.bias_mean >= tolerance.absolute / 10;
 }
 
 float magnitude(const Image& image, std::size_t pixel) {
@@ -113,7 +128,7 @@ TermCheck judge_geometry(const spec::Task& task, const PassRender& full) {
   const CoverageComparison coverage =
       compare_coverage(full.reference, full.submission, tolerance.edge_radius);
   const bool wrong = coverage.mismatch_fraction() > tolerance.max_fail_fraction;
-  TermCheck check{Term::geometry, wrong ? Status::wrong : Status::ok, {}, TermFault::misplaced, {}, {}};
+  TermCheck check{Term::geometry, wrong ? Status::wrong : Status::ok, {}, TermFault::misplaced, {}, {}, {}};
   check.comparison.compared = coverage.union_covered;
   check.comparison.failed = coverage.mismatched;
   if (coverage.worst_pixel) {
@@ -155,12 +170,13 @@ TermCheck judge_term(const spec::Task& task, Term term, const PassRender& render
   inputs.view = &render.view(inputs.mode, inputs.reference_base);
   inputs.ignore = ignore;
   inputs.visible_floor = tolerance.absolute;
-  TermCheck check{term, Status::ok, compare(inputs), TermFault::wrong, {}, {}};
+  TermCheck check{term, Status::ok, compare(inputs), TermFault::wrong, {}, {}, {}};
   if (fails(check.comparison, tolerance)) {
     check.status = Status::wrong;
     check.how =
         classify_wrong_term(check.comparison, render.reference, render.submission, tolerance.absolute);
     if (check.how == TermFault::wrong && base == nullptr) check.scale = term_scale(task, term, render, ignore);
+    if (!fails_at_pixels(check.comparison, tolerance)) check.bias = check.comparison.bias;
   }
   return check;
 }

@@ -29,8 +29,20 @@ inline constexpr std::size_t kMinFailingPixels = 6;
 // the pixels where the reference shows (its support, at least kMinFailingPixels of them)
 // beyond tolerance; or a patch of kMinFailingPixels neighbouring pixels far beyond it
 // (Comparison::largest_far_cluster). The last two make an error confined to a small region,
-// such as a highlight, count however small a share of the object it is.
+// such as a highlight, count however small a share of the object it is. Or the term is biased.
 bool fails(const Comparison& comparison, const spec::Tolerance& tolerance);
+
+// A bias over the term's support (docs/judging.md section 5): on at least kMinBiasPixels clean
+// pixels, the submission's sum is off the reference's by kBiasShare or more, at least
+// kBiasAgreeing of the differences have that sign, and the bias per pixel and channel is at least
+// a tenth of the absolute tolerance. Each pixel may be within tolerance; an error of one sign over
+// the whole of a term is what noise does not make. Measured: correct formulations stay below
+// 0.13% where their differences agree (0.74% where they do not), a term scaled by 0.95 is 5% off
+// with every difference of one sign.
+inline constexpr std::size_t kMinBiasPixels = 100;
+inline constexpr double kBiasShare = 0.025;
+inline constexpr double kBiasAgreeing = 0.9;
+bool biased(const Comparison& comparison, const spec::Tolerance& tolerance);
 // The largest |channel| of a render at a pixel, as the term contributes it.
 float magnitude(const Image& image, std::size_t pixel);
 

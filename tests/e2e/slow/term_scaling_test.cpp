@@ -1,6 +1,8 @@
-// Errors confined to a small region count: every shipped task's reference with one lighting term
-// scaled by 0.75 or 0.9 in the line that sums the terms (a highlight dimmed by a quarter covers
-// far less than 1% of most objects). Each mutant is the reference with that one change.
+// Errors confined to a small region count, and so do errors spread thin: every shipped task's
+// reference with one lighting term scaled by 0.75 or 0.95 in the line that sums the terms (a
+// highlight dimmed by a quarter covers far less than 1% of most objects; a dim ambient term 5%
+// off is 1/255 in every pixel, which only the bias rule sees). Each mutant is the reference with
+// that one change.
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -45,7 +47,7 @@ std::vector<Mutant> mutants_of(const spec::Task& task, const fs::path& root) {
         for (spec::Term term : spec::kLightingTerms) {
           const std::regex word("\\b" + std::string(spec::term_name(term)) + "\\b");
           if (!std::regex_search(line, word)) continue;
-          for (const char* scale : {"0.75", "0.9"}) {
+          for (const char* scale : {"0.75", "0.95"}) {
             const fs::path folder = root / (task.name + "-" + spec::term_name(term) + "-" + scale);
             fs::create_directories(folder);
             fs::copy(task.reference_dir, folder,
@@ -65,11 +67,10 @@ std::vector<Mutant> mutants_of(const spec::Task& task, const fs::path& root) {
   return out;
 }
 
-TEST(TermScaling, EveryTermScaledByThreeQuartersIsWrongAndNothingElse) {
+TEST(TermScaling, EveryTermScaledBy95PercentIsWrongAndNothingElse) {
   const grader::support::ScopedTestFolder root_folder;
   const fs::path& root = root_folder.path();
-  std::size_t caught_09 = 0, mutants_09 = 0, mutants_075 = 0;
-  std::set<std::string> missed_09;
+  std::size_t mutants_095 = 0, mutants_075 = 0;
   for (const std::string& name : list_tasks()) {
     auto task = load_task(name);
     ASSERT_TRUE(task.has_value()) << format_problem(task.error());
@@ -83,8 +84,10 @@ TEST(TermScaling, EveryTermScaledByThreeQuartersIsWrongAndNothingElse) {
       std::set<spec::Term> wrong;
       for (const TermReport& t : report.terms)
         if (t.status == TermStatus::wrong) wrong.insert(t.term);
-      // Never blamed on another term.
-      EXPECT_TRUE(wrong.empty() || wrong == std::set<spec::Term>{m.term});
+      // Caught, and never blamed on another term: a quarter less by its pixels, 5% less (within
+      // tolerance at most pixels of a dim term) by its bias over the whole term.
+      EXPECT_EQ(report.verdict, Verdict::fail);
+      EXPECT_EQ(wrong, std::set<spec::Term>{m.term});
       // verify's term-scaling mutant, the reference drawn with the term's coefficient scaled,
       // is judged as this shader is: the two are the same mutant.
       const Report scaled =
@@ -93,29 +96,11 @@ TEST(TermScaling, EveryTermScaledByThreeQuartersIsWrongAndNothingElse) {
       for (const TermReport& t : scaled.terms)
         if (t.status == TermStatus::wrong) scaled_wrong.insert(t.term);
       EXPECT_EQ(scaled_wrong, wrong);
-      if (m.scale == "0.75") {
-        ++mutants_075;
-        EXPECT_EQ(report.verdict, Verdict::fail);
-        EXPECT_EQ(wrong, std::set<spec::Term>{m.term});
-      } else {
-        ++mutants_09;
-        if (!wrong.empty())
-          ++caught_09;
-        else
-          missed_09.insert(m.folder.filename().string());
-      }
+      ++(m.scale == "0.75" ? mutants_075 : mutants_095);
     }
   }
   EXPECT_EQ(mutants_075, 25u);
-  // A tenth less of a term is caught wherever it shows: every diffuse, specular and emission
-  // term (Gouraud's highlight by its fine-sphere scene, added when `grader mutate` found it
-  // missed), and the ambient term only in the ambient task (elsewhere k_a * i_a is near 0.075,
-  // a tenth of which is under the 3/255 absolute tolerance).
-  EXPECT_EQ(missed_09,
-            (std::set<std::string>{"blinn-ambient-0.9", "diffuse-ambient-0.9", "emission-ambient-0.9",
-                                   "flat-ambient-0.9", "gouraud-ambient-0.9", "phong-ambient-0.9",
-                                   "point-ambient-0.9", "spot-ambient-0.9"}));
-  EXPECT_EQ(caught_09 + missed_09.size(), mutants_09);
+  EXPECT_EQ(mutants_095, 25u);
 }
 
 }  // namespace
