@@ -21,6 +21,7 @@ struct Candidate {
   double agreement;      // the worst over the renders of every term it makes wrong
   double picture;        // on the full picture, to break ties
   bool picture_matches;  // the full picture agrees within tolerance in every setup
+  std::size_t pictures_matching;  // the setups where it does
   bool same_terms;       // makes exactly the terms wrong that the submission has wrong
   auto key() const { return std::make_tuple(same_terms, agreement, picture); }
 };
@@ -51,16 +52,28 @@ bool blank_evidence(const spec::Task& task, const std::vector<SetupRenders>& ren
 }
 
 // Of the look-alikes of a blank render (sorted best first), the one its full picture confirms:
-// the only one whose picture agrees within tolerance in every setup, else, when none does, the
-// one that agrees on at least half the object where the next agrees on a quarter of it less.
+// the only one whose picture agrees within tolerance in every setup; else, when none does, the
+// one whose picture agrees in three quarters of the `setups` where the next agrees in half as
+// many at most; else the one that agrees on at least half the object where the next agrees on a
+// quarter of it less.
 // Renders that a second mistake spoils in part still confirm the right one that way.
-std::optional<std::size_t> confirmed_by_picture(const std::vector<Candidate>& lookalikes) {
+std::optional<std::size_t> confirmed_by_picture(const std::vector<Candidate>& lookalikes, std::size_t setups) {
   std::optional<std::size_t> matching;
   std::size_t matches = 0;
   for (std::size_t i = 0; i < lookalikes.size(); ++i)
     if (lookalikes[i].picture_matches && matches++ == 0) matching = i;
   if (matches == 1) return matching;
   if (matches > 1 || lookalikes.empty()) return std::nullopt;
+  // Setup by setup: the one whose picture agrees in at least three quarters of the setups, where
+  // no other agrees in more than half as many (a second mistake may spoil a few setups for all).
+  std::vector<std::size_t> by_setups(lookalikes.size());
+  for (std::size_t i = 0; i < lookalikes.size(); ++i) by_setups[i] = i;
+  std::stable_sort(by_setups.begin(), by_setups.end(), [&](std::size_t a, std::size_t b) {
+    return lookalikes[a].pictures_matching > lookalikes[b].pictures_matching;
+  });
+  const std::size_t most = lookalikes[by_setups.front()].pictures_matching;
+  const std::size_t next = by_setups.size() > 1 ? lookalikes[by_setups[1]].pictures_matching : 0;
+  if (4 * most >= 3 * setups && 2 * next <= most) return by_setups.front();
   std::vector<const Candidate*> by_picture;
   for (const Candidate& c : lookalikes) by_picture.push_back(&c);
   std::stable_sort(by_picture.begin(), by_picture.end(),
@@ -145,7 +158,8 @@ std::optional<Candidate> judge_mistake(const spec::Task& task, const std::vector
   StageTimer diagnose_timer(&StageTimes::diagnose);
   const std::set<spec::Term> terms(mistake.terms.begin(), mistake.terms.end());
   const PictureAgreement picture = picture_agreement(task, pictures);
-  return Candidate{m, value, agreement, picture.mean, picture.matches, terms == wrong_terms};
+  return Candidate{m, value, agreement, picture.mean, picture.matches, picture.setups_matching,
+                   terms == wrong_terms};
 }
 
 // The squared distance of two renders of one pass: per covered pixel and channel, values capped
@@ -328,7 +342,7 @@ void explain_findings(const spec::Task& task, const std::vector<SetupRenders>& r
         continue;
       }
       if (close) tied = close->agreeing;
-    } else if (const std::optional<std::size_t> confirmed = confirmed_by_picture(tied)) {
+    } else if (const std::optional<std::size_t> confirmed = confirmed_by_picture(tied, renders.size())) {
       explain_with_mistake(task, finding, task.mistakes[tied[*confirmed].mistake], tied[*confirmed].value,
                            tied[*confirmed].agreement);
       continue;

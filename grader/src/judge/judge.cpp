@@ -118,6 +118,7 @@ PictureAgreement picture_agreement(const spec::Task& task,
   // every candidate alike, the other scenes still tell the candidates apart.
   double sum = 0;
   bool matches = !pairs.empty();
+  std::size_t setups_matching = 0;
   for (const auto& [submission, mistake] : pairs) {
     const std::vector<float> tolerance = tolerance_image(*mistake, task.tolerance);
     CompareInputs inputs{mistake, submission, &tolerance, task.tolerance.edge_radius, ValueMode::display};
@@ -126,9 +127,12 @@ PictureAgreement picture_agreement(const spec::Task& task,
         compare_coverage(*mistake, *submission, task.tolerance.edge_radius).mismatch_fraction();
     const Comparison c = compare(inputs);
     sum += std::max(c.fail_fraction(), coverage);
-    if (fails(c, task.tolerance) || coverage > task.tolerance.max_fail_fraction) matches = false;
+    if (fails(c, task.tolerance) || coverage > task.tolerance.max_fail_fraction)
+      matches = false;
+    else
+      ++setups_matching;
   }
-  return {pairs.empty() ? 0.0 : 1.0 - sum / static_cast<double>(pairs.size()), matches};
+  return {pairs.empty() ? 0.0 : 1.0 - sum / static_cast<double>(pairs.size()), matches, setups_matching};
 }
 
 Judgement combine(const spec::Task& task, const std::vector<SetupJudgement>& setups) {

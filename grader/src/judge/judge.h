@@ -161,6 +161,7 @@ std::optional<double> mistake_agreement(const spec::Task& task, spec::Term term,
 struct PictureAgreement {
   double mean = 0;
   bool matches = false;
+  std::size_t setups_matching = 0;  // the setups whose picture agrees within tolerance
 };
 PictureAgreement picture_agreement(const spec::Task& task,
                                    const std::vector<std::pair<const Image*, const Image*>>& pairs);

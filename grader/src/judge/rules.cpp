@@ -505,7 +505,8 @@ TermVerdict judge_term_over_setups(const spec::JudgedTerm& judged, const std::ve
       if (check.status != Status::wrong) continue;
       ++verdict.setups_wrong;
       verdict.non_finite += check.comparison.non_finite;
-      scaled = scaled && check.scale.has_value();
+      // A setup wrong by its bias alone (each pixel within tolerance) does not gainsay a factor.
+      scaled = scaled && (check.scale.has_value() || check.bias.has_value());
       if (check.scale) low = std::min(low, *check.scale), high = std::max(high, *check.scale);
       if (worst == nullptr || shows_better(check, setup, *worst, *worst_setup, hard_scenes)) {
         worst = &check;

@@ -49,8 +49,9 @@ TEST_F(Mutate, PhongsMutantsAreKilledOrExplainedAndTheUnexplainedBecomeDrafts) {
   for (const nlohmann::json& m : phong["mutants"]) fate[m["change"].get<std::string>()] = m["fate"];
   // reflect(-l, -n) is reflect(-l, n): the same highlight.
   EXPECT_EQ(fate["fragment line 60: n -> -n"], "equivalent");
-  // A tenth of the ambient term is under the 3/255 floor.
-  EXPECT_EQ(fate["fragment line 68: ambient -> (0.9 * ambient)"], "below tolerance");
+  // A tenth of the ambient term is under the 3/255 floor in every pixel, but of one sign over the
+  // whole term: the bias rule kills it (docs/judging.md section 5).
+  EXPECT_EQ(fate["fragment line 68: ambient -> (0.9 * ambient)"], "killed");
   EXPECT_EQ(fate["fragment line 51: max(nDotL, 0.0) -> nDotL"], "killed");
   // The killed mutants that no library mistake names became draft mistake folders: the two
   // files and a mistake.toml with the wrong terms and a message left to write. The library's
