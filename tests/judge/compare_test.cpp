@@ -152,6 +152,35 @@ TEST(CompareRegions, TheSupportAndTheLargestFarPatchAreCounted) {
   EXPECT_EQ(compare(s.inputs(0)).support, 0u);
 }
 
+// For partial credit: the failing pixels' error for their size, summed (a dim pixel off by half
+// of itself counts as a bright one off by half of itself; a black one against the floor), and
+// whether the submission shows light at all.
+TEST(CompareRegions, TheRelativeErrorOfTheFailingPixelsIsSummedAndLightIsNoticed) {
+  Image reference = flat(0.0f);
+  for (int y = 1; y <= 3; ++y)
+    for (int x = 1; x <= 3; ++x) set(reference, x, y, 0.8f);
+  set(reference, 5, 5, 0.2f);
+  Renders s = make(reference, reference);
+  set(s.submission, 1, 1, 0.4f);      // half of 0.8 too dark: 0.5
+  set(s.submission, 5, 5, 0.1f);      // half of 0.2 too dark: 0.5
+  set(s.submission, 7, 7, 2 * kTol);  // where the reference is black: 2 floors
+  set_channel(s.submission, 2, 2, 0, std::numeric_limits<float>::quiet_NaN());  // not summed
+  CompareInputs in = s.inputs(0, ValueMode::contribution);
+  in.visible_floor = kTol;
+  const Comparison c = compare(in);
+  EXPECT_EQ(c.failed, 4u);
+  EXPECT_EQ(c.non_finite, 1u);
+  EXPECT_NEAR(c.relative_error, 0.5 + 0.5 + 2.0, 1e-5);
+  EXPECT_TRUE(c.submission_shows);
+  // A submission dark everywhere shows nothing; neither does one without a floor to show above.
+  Renders dark = make(reference, flat(0.0f));
+  CompareInputs dark_in = dark.inputs(0, ValueMode::contribution);
+  dark_in.visible_floor = kTol;
+  EXPECT_FALSE(compare(dark_in).submission_shows);
+  EXPECT_NEAR(compare(dark_in).relative_error, 10.0, 1e-5);  // ten lit pixels, each wholly off
+  EXPECT_FALSE(compare(s.inputs(0)).submission_shows);
+}
+
 TEST(CompareImages, JustBelowAndAboveInOneImage) {
   // Filament's imagediff style: probe both sides of the threshold in one run.
   Renders s = make(flat(0.25f), flat(0.25f));

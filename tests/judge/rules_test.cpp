@@ -285,6 +285,51 @@ TEST(CombineRules, ATermDarkInOneSetupButLitInAnotherIsWrongNotMissing) {
             TermFault::missing);
 }
 
+// For partial credit, each setup where a term was judged gives its figures: the failing pixels
+// over its support (over the compared pixels without one), their mean relative error, and
+// whether no figure measures it there (NaN, missing, a pair); right where it is explained by a
+// partner wrong alone elsewhere.
+TEST(CombineRules, EachJudgedSetupGivesHowWidelyAndHowFarTheTermIsOff) {
+  TermCheck highlight = check_with(Term::specular, Status::wrong, TermFault::wrong, std::nullopt, 6);
+  highlight.comparison.support = 24;
+  highlight.comparison.relative_error = 1.5;  // over six pixels: 0.25 each
+  highlight.comparison.submission_shows = true;
+  TermCheck unexpected = check_with(Term::specular, Status::wrong, TermFault::unexpected, std::nullopt, 40);
+  unexpected.comparison.relative_error = 80;
+  unexpected.comparison.submission_shows = true;
+  TermCheck nan = check_with(Term::specular, Status::wrong, TermFault::nan, std::nullopt, 10);
+  nan.comparison.non_finite = 4;
+  nan.comparison.relative_error = 3;  // over the six finite ones
+  TermCheck together = check_with(Term::specular, Status::wrong, TermFault::wrong_together, Term::diffuse, 5);
+  TermCheck explained = together;
+  TermCheck right = check_with(Term::specular, Status::ok, TermFault::wrong, std::nullopt, 0);
+  const std::vector<SetupJudgement> setups = {setup_of("a", {highlight}), setup_of("b", {unexpected}),
+                                              setup_of("c", {nan}), setup_of("d", {together}),
+                                              setup_of("e", {right})};
+  const spec::Task task = three_terms();
+  const TermVerdict v = judge_term_over_setups(task.terms[2], setups, terms_wrong_alone(setups));
+  ASSERT_EQ(v.setups.size(), 5u);
+  EXPECT_EQ(spec::setup_label(v.setups[0].setup), "a/key");
+  EXPECT_TRUE(v.setups[0].wrong);
+  EXPECT_FALSE(v.setups[0].lost);
+  EXPECT_DOUBLE_EQ(v.setups[0].share, 0.25);
+  EXPECT_DOUBLE_EQ(v.setups[0].error, 0.25);
+  EXPECT_FALSE(v.setups[0].dark);
+  EXPECT_DOUBLE_EQ(v.setups[1].share, 0.4);  // no support: of the compared pixels
+  EXPECT_DOUBLE_EQ(v.setups[1].error, 2.0);
+  EXPECT_TRUE(v.setups[2].lost);
+  EXPECT_DOUBLE_EQ(v.setups[2].error, 0.5);
+  EXPECT_TRUE(v.setups[3].lost);
+  EXPECT_FALSE(v.setups[4].wrong);
+  EXPECT_TRUE(v.setups[4].dark);
+  // Wrong only together with diffuse, which is wrong alone elsewhere: right there.
+  TermCheck diffuse_alone = check_with(Term::diffuse, Status::wrong, TermFault::wrong, std::nullopt, 30);
+  const std::vector<SetupJudgement> cleared = {setup_of("a", {explained}), setup_of("b", {diffuse_alone})};
+  const TermVerdict w = judge_term_over_setups(task.terms[2], cleared, terms_wrong_alone(cleared));
+  ASSERT_EQ(w.setups.size(), 1u);
+  EXPECT_FALSE(w.setups[0].wrong);
+}
+
 TEST(CombineRules, WrongTogetherIsExplainedByAPartnerWrongAloneElsewhere) {
   const std::vector<SetupJudgement> setups = {
       setup_of("a", {check_with(Term::ambient, Status::wrong, TermFault::wrong_together, Term::diffuse, 5),

@@ -20,6 +20,21 @@ const char* severity_name(Severity severity);
 // (report::term_status_name).
 enum class TermStatus { ok, wrong, untested };
 
+// How a judged term is off in one setup where it was judged: the figures partial credit is made
+// of (docs/judging.md section 9), from the judge to the report.
+struct SetupFigures {
+  spec::SetupName setup;
+  bool wrong = false;  // false: right there (or wrong only beside a term wrong alone elsewhere)
+  // Off there in a way no figure of the term alone measures, so the setup loses everything:
+  // NaN or Inf, no light where the reference has some, or wrong only beside another term.
+  bool lost = false;
+  // The failing pixels over the pixels where the reference shows the term (over the compared
+  // pixels when it shows nowhere), at most 1; and their mean relative error (largest channel).
+  double share = 0;
+  double error = 0;
+  bool dark = false;  // the submission's render of the term shows no light there, right or wrong
+};
+
 // A message from a compiler or linker, placed in the student's file.
 struct Diagnostic {
   std::string stage;  // "vertex", "fragment" or "link"

@@ -126,6 +126,48 @@ ReferenceView prepare_reference(const Image& reference, const Image* base, Value
   return view;
 }
 
+namespace {
+
+// For partial credit (report/score.cpp): the sum over the finite failing pixels of how far off
+// each is for its size, |submission - reference| / max(|reference|, floor) on its largest
+// channel, so that a dim pixel off by a little counts as much as a bright one off by as much of
+// itself. Its own pass over the failing pixels, after the comparison's: few pixels, and the hot
+// loop stays as it is.
+double summed_relative_error(const Comparison& result, const Image& sub, const Image* sub_base,
+                             const ReferenceView& view, ValueMode mode, float floor) {
+  double sum = 0;
+  for (std::size_t i = 0; i < result.failing.size(); ++i) {
+    if (!result.failing[i] || std::isnan(result.excess[i])) continue;
+    if (!view.matchable[i]) {
+      sum += 1.0;  // nothing to match there: wholly off
+      continue;
+    }
+    const std::array<float, 3> actual = value_at(sub, sub_base, i, mode);
+    float worst = 0;
+    for (std::size_t c = 0; c < 3; ++c)
+      worst = std::max(worst,
+                       std::abs(actual[c] - view.value[i][c]) / std::max(std::abs(view.value[i][c]), floor));
+    sum += worst;
+  }
+  return sum;
+}
+
+// Whether the submission shows light at a compared pixel (Comparison::submission_shows); it
+// stops at the first, so a term that shows costs little.
+bool shows_light(const CompareInputs& in, const Image* sub_base) {
+  const Image& ref = *in.reference;
+  const Image& sub = *in.submission;
+  for (std::size_t i = 0; i < sub.pixel_count(); ++i) {
+    if (!ref.covered[i] || !sub.covered[i] || (in.ignore != nullptr && (*in.ignore)[i])) continue;
+    if (!finite_rgb(sub, i) || (sub_base != nullptr && !finite_rgb(*sub_base, i))) continue;
+    const std::array<float, 3> v = value_at(sub, sub_base, i, in.mode);
+    if (std::max({std::abs(v[0]), std::abs(v[1]), std::abs(v[2])}) > in.visible_floor) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
 // Longer than a screen on purpose: one pass over the pixels that does every per-pixel test
 // (coverage, NaN, the tolerance with its edge allowance, the worst pixel) at once, the
 // comparison's hot loop; split up, it would walk the image several times.
@@ -206,6 +248,10 @@ Comparison compare(const CompareInputs& in) {
   }
   if (result.failed > 0)
     result.largest_far_cluster = largest_far_cluster(result.excess, ref.width, ref.height);
+  if (result.failed > result.non_finite)
+    result.relative_error = summed_relative_error(result, sub, sub_base, view, in.mode,
+                                                  std::max(in.visible_floor, spec::kQuantizationFloor));
+  if (in.visible_floor >= 0) result.submission_shows = shows_light(in, sub_base);
   return result;
 }
 

@@ -51,6 +51,15 @@ struct Comparison {
   // difference as a display shows it (both values clamped to [0, 1]; a non-finite pixel counts
   // 1). Large for a strong error on many pixels, small for a faint one, however many.
   double visible_error = 0;
+  // How far off the failing pixels are for their size: the sum over the finite ones of
+  // |submission - reference| / max(|reference|, floor) on the largest channel, the floor the
+  // term's absolute tolerance (CompareInputs::visible_floor, never below what a display shows).
+  // Partial credit divides it by their number (report/score.h).
+  double relative_error = 0;
+  // With a visible_floor: whether the submission shows light anywhere it was compared (a
+  // channel's magnitude above the floor). A term dark in every setup is absent, however many
+  // setups it is right in for having nothing to show there (report/score.h).
+  bool submission_shows = false;
 
   double fail_fraction() const {
     return compared ? static_cast<double>(failed) / static_cast<double>(compared) : 0.0;

@@ -124,6 +124,9 @@ struct TermVerdict {
   std::optional<float> scale;  // as in TermCheck, from the worst setup
   // A highlight right with an exponent of the student's ([interface] free): the exponent fitted.
   std::optional<float> exponent;
+  // Per setup where it was judged, in setup order: how widely and how far it is off there, for
+  // partial credit (report/score.h).
+  std::vector<SetupFigures> setups;
 };
 
 struct Judgement {

@@ -75,6 +75,30 @@ void take_worst(TermVerdict& verdict, const TermCheck& check, const SetupJudgeme
   verdict.scale = check.scale;
 }
 
+// How a term is off in one setup where it was judged, for partial credit (report/score.cpp):
+// right there when its check is ok or explained elsewhere. The share of failing pixels is over
+// the term's support (the pixels where the reference shows it), so a highlight is not diluted
+// by the rest of the object, but counts every failing pixel, so light where the term should be
+// dark counts too (a diffuse term below zero on the unlit side, which is outside the support).
+SetupFigures figures_in(const TermCheck& check, const spec::SetupName& setup,
+                        const std::set<Term>& wrong_alone) {
+  SetupFigures out;
+  out.setup = setup;
+  out.dark = !check.comparison.submission_shows;
+  if (check.status != Status::wrong || explained_elsewhere(check, wrong_alone)) return out;
+  const Comparison& c = check.comparison;
+  out.wrong = true;
+  // No figure of the term alone measures these: its render has NaN or Inf, it is dark where it
+  // should be lit, or it is wrong only beside another term (the comparison is the pair's).
+  out.lost = c.non_finite > 0 || check.how == TermFault::missing || check.how == TermFault::wrong_together ||
+             check.how == TermFault::hidden_negative;
+  const std::size_t of = c.support > 0 ? c.support : c.compared;
+  out.share = of > 0 ? std::min(1.0, static_cast<double>(c.failed) / static_cast<double>(of)) : 0.0;
+  const std::size_t finite = c.failed - c.non_finite;
+  out.error = finite > 0 ? c.relative_error / static_cast<double>(finite) : 0.0;
+  return out;
+}
+
 // The term that light no uniform controls is blamed on, if any.
 std::optional<Term> uncontrolled_light_term(const spec::Task& task,
                                             const std::vector<TermVerdict>& verdicts) {
@@ -482,6 +506,7 @@ TermVerdict judge_term_over_setups(const spec::JudgedTerm& judged, const std::ve
     for (const TermCheck& check : setup.terms) {
       if (check.term != judged.term || check.status == Status::untested) continue;
       ++verdict.setups_judged;
+      verdict.setups.push_back(figures_in(check, setup.name, wrong_alone));
       if (explained_elsewhere(check, wrong_alone)) continue;
       if (check.comparison.support > 0 && (check.status == Status::ok || check.how != TermFault::missing))
         shown = true;
