@@ -280,6 +280,56 @@ TEST(SpecTask, UnknownKeyReportsItsLine) {
   EXPECT_EQ(format_problem(problem).rfind(kSpecPath + ":22:", 0), 0u) << format_problem(problem);
 }
 
+// [score]: all or nothing by default; partial with its scale, each number in its range, the
+// scale only with partial credit, and no key but these, each error at its line.
+TEST(SpecTask, TheScoreTableChoosesPartialCreditAndItsScale) {
+  Result<Task> plain = parse(kMinimal);
+  ASSERT_TRUE(plain.has_value()) << format_problem(plain.error());
+  EXPECT_EQ(plain->score.credit, Credit::all_or_nothing);
+  Result<Task> partial = parse(kMinimal + "[score]\ncredit = \"partial\"\n");
+  ASSERT_TRUE(partial.has_value()) << format_problem(partial.error());
+  EXPECT_EQ(partial->score.credit, Credit::partial);
+  EXPECT_DOUBLE_EQ(partial->score.widely, 0.25);
+  EXPECT_DOUBLE_EQ(partial->score.far, 0.5);
+  EXPECT_DOUBLE_EQ(partial->score.most, 0.9);
+  EXPECT_EQ(partial->score.where.line, 20);
+  Result<Task> scaled = parse(kMinimal + "[score]\ncredit = \"partial\"\nwidely = 1\nfar = 10\nmost = 0\n");
+  ASSERT_TRUE(scaled.has_value()) << format_problem(scaled.error());
+  EXPECT_DOUBLE_EQ(scaled->score.widely, 1.0);
+  EXPECT_DOUBLE_EQ(scaled->score.far, 10.0);
+  EXPECT_DOUBLE_EQ(scaled->score.most, 0.0);
+  Result<Task> stated = parse(kMinimal + "[score]\ncredit = \"all_or_nothing\"\n");
+  ASSERT_TRUE(stated.has_value()) << format_problem(stated.error());
+  EXPECT_EQ(stated->score.credit, Credit::all_or_nothing);
+}
+
+TEST(SpecTask, AScoreTableThatCannotBeMeantIsAnErrorAtItsLine) {
+  struct Case {
+    std::string lines;  // after [score] at line 20
+    int line;
+    std::string says;
+  };
+  const std::vector<Case> cases = {
+      {"credit = \"partial\"\nwidley = 0.5\n", 22,
+       "unknown key 'widley' in [score] (expected one of: credit, widely, far, most)"},
+      {"credit = \"some\"\n", 21, "unknown credit 'some'"},
+      {"widely = 0.5\n", 21, "score.widely scales partial credit, and this task gives a wrong term nothing"},
+      {"credit = \"all_or_nothing\"\nmost = 0.5\n", 22, "set credit = \"partial\" or leave it out"},
+      {"credit = \"partial\"\nwidely = 0\n", 22, "score.widely is 0, but must be above 0"},
+      {"credit = \"partial\"\nwidely = 1.5\n", 22, "score.widely is 1.5, but must be between 0 and 1"},
+      {"credit = \"partial\"\nfar = 0\n", 22, "score.far is 0, but must be above 0"},
+      {"credit = \"partial\"\nfar = 11\n", 22, "score.far is 11, but must be between 0 and 10"},
+      {"credit = \"partial\"\nmost = 1\n", 22, "score.most is 1, but must be below 1"},
+      {"credit = \"partial\"\nmost = -0.1\n", 22, "score.most is -0.1, but must be between 0 and 1"},
+      {"credit = \"partial\"\nfar = \"far\"\n", 22, "score.far must be a number"},
+  };
+  for (const Case& c : cases) {
+    const Problem problem = parse_error(kMinimal + "[score]\n" + c.lines);
+    EXPECT_EQ(problem.where.line, c.line) << c.lines << format_problem(problem);
+    EXPECT_NE(problem.message.find(c.says), std::string::npos) << c.lines << problem.message;
+  }
+}
+
 TEST(SpecTask, UnknownTopLevelKeyIsAnError) {
   const Problem problem = parse_error("resolutoin = 64\n" + kMinimal);
   EXPECT_EQ(problem.where.line, 1);

@@ -280,6 +280,20 @@ struct Tolerance {
 // What an 8-bit display cannot show: no tolerance is tighter than half a step.
 inline constexpr float kQuantizationFloor = 0.5f / 255.0f;
 
+// How a wrong term is scored ([score]; docs/judging.md section 9): it earns nothing (today's rule
+// and the default), or part of its weight by how widely and how far it is off.
+enum class Credit { all_or_nothing, partial };
+struct ScoreRule {
+  Credit credit = Credit::all_or_nothing;
+  // Partial credit: in a setup, the share of the term's pixels beyond tolerance and their mean
+  // relative error at which that setup loses everything; and the most a wrong term earns, so
+  // that a failing submission never gets full marks.
+  double widely = 0.25;
+  double far = 0.5;
+  double most = 0.9;
+  SourceLoc where;
+};
+
 struct JudgedTerm {
   Term term;
   double weight = 1.0;
@@ -325,6 +339,7 @@ struct Task {
   Model model;
   std::vector<JudgedTerm> terms;  // geometry first, then the lighting terms in enum order
   double max_score = 10.0;
+  ScoreRule score;  // [score]: how a wrong term is scored
   int resolution = 128;
   Tolerance tolerance;  // defaults for every term
   std::vector<LightSetup> lights;

@@ -823,6 +823,45 @@ void read_terms(const Reader& r, const toml::table& root, Task& task) {
             [&](const JudgedTerm& a, const JudgedTerm& b) { return rank(a.term) < rank(b.term); });
 }
 
+// [score]: how a wrong term is scored. all_or_nothing (the default) gives it nothing; partial
+// gives it part of its weight by how widely and how far it is off (docs/judging.md section 9),
+// with the figures at which a setup loses everything and a cap, which all_or_nothing has no use
+// for: given there they would say a scale the report does not apply.
+ScoreRule read_score(const Reader& r, const toml::node& node) {
+  ScoreRule rule;
+  rule.where = r.where(node);
+  const toml::table& t = r.table(node, "[score]");
+  r.only_keys(t, "[score]", {"credit", "widely", "far", "most"});
+  if (auto* n = t.get("credit"))
+    rule.credit =
+        r.choice<Credit>(*n, "score.credit", "credit",
+                         "(choose all_or_nothing: a wrong term earns nothing; or partial: part of its "
+                         "weight, by how widely and how far it is off)",
+                         {{"all_or_nothing", Credit::all_or_nothing}, {"partial", Credit::partial}});
+  for (const char* key : {"widely", "far", "most"})
+    if (rule.credit != Credit::partial && t.get(key))
+      r.error(*t.get(key),
+              std::string("score.") + key +
+                  " scales partial credit, and this task gives a wrong term nothing: set credit = "
+                  "\"partial\" or leave it out");
+  // Each bound is open where the rule would not make sense at it: a share or an error of 0 at
+  // which everything is lost, or a wrong term that earns its whole weight.
+  const auto open_bound = [&](const char* key, double value, bool above, double bound) {
+    if (above ? value > bound : value < bound) return value;
+    std::ostringstream message;
+    message << "score." << key << " is " << value << ", but must be " << (above ? "above " : "below ")
+            << bound;
+    r.error(*t.get(key), message.str());
+  };
+  if (auto* n = t.get("widely"))
+    rule.widely = open_bound("widely", r.number_in(*n, "score.widely", 0.0, 1.0), true, 0.0);
+  if (auto* n = t.get("far"))
+    rule.far = open_bound("far", r.number_in(*n, "score.far", 0.0, 10.0), true, 0.0);
+  if (auto* n = t.get("most"))
+    rule.most = open_bound("most", r.number_in(*n, "score.most", 0.0, 1.0), false, 1.0);
+  return rule;
+}
+
 // One [[scenes]] table; `task` holds the light setups it may name, `names` the scenes' names
 // so far (its own is added).
 Scene read_scene(const Reader& r, const toml::node& node, const fs::path& base_dir, const Task& task,
@@ -903,7 +942,7 @@ Task read_task(const Reader& r, const toml::table& root) {
   task.folder = base_dir.string();
   r.only_keys(root, "the task file",
               {"name", "title", "max_score", "resolution", "files", "reference", "interface", "model",
-               "terms", "tolerance", "lights", "scenes"});
+               "terms", "tolerance", "score", "lights", "scenes"});
   task.name = r.string(*required(r, root, "name", "the task file"), "name");
   if (auto* n = root.get("title")) task.title = r.string(*n, "title");
   if (auto* n = root.get("max_score")) task.max_score = r.number_in(*n, "max_score", 0.0, 1e6);
@@ -923,6 +962,7 @@ Task read_task(const Reader& r, const toml::table& root) {
     task.tolerance = read_tolerance(r, t, task.tolerance, "tolerance");
   }
   read_terms(r, root, task);
+  if (auto* n = root.get("score")) task.score = read_score(r, *n);
 
   const toml::table& lights = r.table(*required(r, root, "lights", "the task file"), "[lights]");
   for (const auto& [key, value] : lights)
