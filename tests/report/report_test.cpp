@@ -142,6 +142,28 @@ TEST(ReportJson, ContractFields) {
   EXPECT_EQ(d.at("message"), "'colour' : undeclared identifier");
 }
 
+// The scale a wrong term is scored by, and what each term earns of its weight (report/score.h).
+TEST(ReportJson, TheCreditRuleAndEachTermsCredit) {
+  Report r = sample_report();
+  const nlohmann::json plain = to_json(r);
+  EXPECT_EQ(plain.at("credit"), nlohmann::json({{"rule", "all_or_nothing"}}));
+  EXPECT_EQ(plain.at("terms").at("ambient").at("credit"), 1.0);
+  EXPECT_EQ(plain.at("terms").at("diffuse").at("credit"), 0.0);
+  EXPECT_EQ(plain.at("terms").at("specular").at("credit"), 0.0);
+  r.score_rule.credit = spec::Credit::partial;
+  r.score_rule.widely = 0.5;
+  // Off in two of five setups: 0.1 of its pixels 0.25 off for its size loses 0.2 * 0.5 there, NaN
+  // loses everything.
+  for (int i = 0; i < 5; ++i) r.terms[1].setups.push_back({{"s" + std::to_string(i), "key"}});
+  r.terms[1].setups[1] = {{"s1", "key"}, true, false, 0.1, 0.25};
+  r.terms[1].setups[3] = {{"s3", "key"}, true, true, 0.01, 0.0};
+  const nlohmann::json partial = to_json(r);
+  EXPECT_EQ(partial.at("credit"),
+            nlohmann::json({{"rule", "partial"}, {"widely", 0.5}, {"far", 0.5}, {"most", 0.9}}));
+  EXPECT_DOUBLE_EQ(partial.at("terms").at("diffuse").at("credit").get<double>(), 0.78);  // 1 - 1.1 / 5
+  EXPECT_EQ(partial.at("terms").at("specular").at("credit"), 0.0);                       // untested
+}
+
 // For disputes: the version and the command that grades the same files again, quoted for a shell.
 TEST(ReportJson, SaysWhichGraderWroteItAndHowToGradeAgain) {
   Report r;
@@ -270,6 +292,25 @@ TEST(ReportText, NoAnsiEscapesWithoutColour) {
   EXPECT_NE(text.find("Clamp the cosine"), std::string::npos) << text;
   EXPECT_NE(text.find("(12, 40)"), std::string::npos) << text;
   EXPECT_NE(text.find("-0.300"), std::string::npos) << text;
+}
+
+// Under partial credit, a wrong term says what it still earns, and why; under all or nothing,
+// nothing is added.
+TEST(ReportText, AWrongTermSaysWhatItEarnsUnderPartialCredit) {
+  Report r = sample_report();
+  for (int i = 0; i < 5; ++i) r.terms[1].setups.push_back({{"s" + std::to_string(i), "key"}});
+  r.terms[1].setups[2] = {{"s2", "key"}, true, false, 0.037, 0.1};
+  r.terms[1].setups_wrong = 1;
+  EXPECT_EQ(summary(r, false).find("earns"), std::string::npos);
+  r.score_rule.credit = spec::Credit::partial;
+  const std::string text = summary(r, false);
+  EXPECT_NE(
+      text.find(
+          "  diffuse   wrong  (earns 0.90 of its weight: off on 3.7% of its pixels in 1 of 5 setups)\n"),
+      std::string::npos)
+      << text;
+  EXPECT_NE(text.find("  ambient   ok\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("  specular  untested\n"), std::string::npos) << text;
 }
 
 TEST(ReportText, ColourAddsAnsiEscapes) {

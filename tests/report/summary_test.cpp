@@ -15,6 +15,7 @@
 #include "report/junit.h"
 #include "report/markup.h"
 #include "report/prairielearn.h"
+#include "report/score.h"
 #include "report/summary.h"
 #include "report/text.h"
 
@@ -145,6 +146,30 @@ TEST(GradescopeResults, TheTestsAddUpToTheScoreAndTheMaximum) {
   const nlohmann::json l = gradescope_results(thirds);
   EXPECT_NEAR(sum_of(l["tests"], "score"), l["score"].get<double>(), 1e-9);
   EXPECT_NEAR(l["score"].get<double>(), thirds.score, 0.011);
+}
+
+// Under partial credit a wrong term's test earns its share of the points times its credit, the
+// same as the report's score counts it, and says why.
+TEST(GradescopeResults, APartiallyRightTermEarnsItsCreditOfItsPoints) {
+  Report r = diffuse_not_clamped("n.l is not clamped.");
+  r.score_rule.credit = spec::Credit::partial;
+  TermReport& diffuse = r.terms[2];
+  for (int i = 0; i < 4; ++i) diffuse.setups.push_back({{"s" + std::to_string(i), "key"}});
+  diffuse.setups[0] = {{"s0", "key"}, true, false, 1.0, 1.0};  // lost: 1 - 1 / 4
+  diffuse.setups_judged = 4;
+  diffuse.setups_wrong = 1;
+  r.score = score_of(r);
+  ASSERT_DOUBLE_EQ(r.score, 2 + 4 * 0.75 + 4);
+  const nlohmann::json j = gradescope_results(r);
+  EXPECT_DOUBLE_EQ(j["tests"][1]["score"].get<double>(), 3);
+  EXPECT_DOUBLE_EQ(j["score"].get<double>(), 9);
+  EXPECT_EQ(j["tests"][1]["status"], "failed");
+  const std::string output = j["tests"][1]["output"];
+  EXPECT_NE(output.find("This term earns 0.75 of its weight: off on 100.0% of its pixels in 1 of 4 setups."),
+            std::string::npos)
+      << output;
+  const nlohmann::json p = prairielearn_results(r);
+  EXPECT_DOUBLE_EQ(p["score"].get<double>(), 0.9);
 }
 
 // Markdown, which Gradescope renders: the findings as list items with their marks escaped, the

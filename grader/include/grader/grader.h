@@ -36,6 +36,8 @@ struct TermReport {
   std::size_t non_finite = 0;  // NaN or Inf pixels, all setups
   float tolerance = 0;         // absolute, per channel
   float max_fail_fraction = 0;
+  TermFault fault = TermFault::wrong;  // how it is wrong, from worst_scene, as its finding says
+  std::vector<SetupFigures> setups;    // per setup where it was judged, in the report's order
 };
 
 // One scene under one light setup: which terms it found wrong.
@@ -62,6 +64,7 @@ struct Report {
   Verdict verdict = Verdict::fail;
   double score = 0;
   double max_score = 0;
+  spec::ScoreRule score_rule;  // the task's: how a wrong term is scored (report/score.h)
   std::vector<TermReport> terms;
   std::vector<SceneReport> scenes;
   std::vector<Finding> findings;

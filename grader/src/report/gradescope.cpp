@@ -73,6 +73,8 @@ nlohmann::json gradescope_results(const Report& report) {
     std::ostringstream output;
     for (const Finding* f : test.findings) write_finding(output, *f);
     if (const std::string loss = unexplained_loss(report, test); !loss.empty()) output << loss << "\n";
+    if (const std::string note = credit_note(report, test); !note.empty())
+      output << markdown_text(note) << "\n";
     t["output"] = output.str();
     t["output_format"] = "md";
     // The codes of its findings, for filtering and statistics on Gradescope.

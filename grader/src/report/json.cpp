@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "report/markup.h"
+#include "report/score.h"
 
 namespace grader::report {
 namespace {
@@ -93,6 +94,12 @@ std::string shell_word(const std::string& word) {
   return out + "'";
 }
 
+// The scale a wrong term is scored by, as the task's [score] gives it.
+nlohmann::json credit_rule(const spec::ScoreRule& rule) {
+  if (rule.credit == spec::Credit::all_or_nothing) return {{"rule", "all_or_nothing"}};
+  return {{"rule", "partial"}, {"widely", rule.widely}, {"far", rule.far}, {"most", rule.most}};
+}
+
 }  // namespace
 
 std::string reproduce_command(const Report& report) {
@@ -114,11 +121,15 @@ nlohmann::json to_json(const Report& report) {
   out["verdict"] = verdict_name(report.verdict);
   out["score"] = std::round(report.score * 100) / 100;
   out["max_score"] = report.max_score;
+  out["credit"] = credit_rule(report.score_rule);
+  const std::vector<double> credits = term_credits(report);  // the share of its weight each earns
+  std::size_t index = 0;
   nlohmann::json terms = nlohmann::json::object();
   for (const TermReport& term : report.terms) {
     nlohmann::json t;
     t["status"] = term_status_name(term.status);
     t["weight"] = term.weight;
+    t["credit"] = credits[index++];
     if (term.status != TermStatus::untested) {
       t["scenes_judged"] = term.setups_judged;
       t["scenes_wrong"] = term.setups_wrong;

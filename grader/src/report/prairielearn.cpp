@@ -80,6 +80,7 @@ nlohmann::json prairielearn_results(const Report& report, const std::vector<Pict
         write_where(output, *f);
       }
       if (const std::string loss = unexplained_loss(report, test); !loss.empty()) message << loss << "\n";
+      if (const std::string note = credit_note(report, test); !note.empty()) message << note << "\n";
       if (message.str().empty()) message << "Right on every scene and light.\n";
       const std::string name = spec::term_name(test.term->term);
       tests.push_back({{"name", name},

@@ -13,8 +13,9 @@ namespace grader::report {
 struct TermTest {
   const TermReport* term = nullptr;
   double max_points = 0;  // its share of the task's max_score, in hundredths
-  double points = 0;      // max_points when earned, else 0
-  bool earned = false;
+  double points = 0;      // max_points times its credit, in hundredths
+  double credit = 0;      // the share of its points it earns (report/score.h)
+  bool earned = false;    // all of them
   // Right, named by no error, yet not earned: it pays for an error no single term explains.
   bool docked = false;
   std::vector<const Finding*> findings;  // on its term, in the report's order
@@ -29,6 +30,10 @@ std::vector<TermTest> term_tests(const Report& report);
 // Why a test earned nothing that has no finding of its own ("" when it has, or earned):
 // untested because the geometry is wrong or grading stopped, or docked.
 std::string unexplained_loss(const Report& report, const TermTest& test);
+
+// For a wrong term under the partial rule, what part of its points it earns and why ("This term
+// earns 0.86 of its weight: off on 3.7% of its pixels in 1 of 12 setups."); "" otherwise.
+std::string credit_note(const Report& report, const TermTest& test);
 
 // The findings that belong to no test: no term, or a term that scores nothing (geometry).
 std::vector<const Finding*> general_findings(const Report& report, const std::vector<TermTest>& tests);

@@ -6,6 +6,7 @@
 
 #include "report/json.h"
 #include "report/markup.h"
+#include "report/score.h"
 
 namespace grader::report {
 
@@ -29,11 +30,18 @@ std::string summary(const Report& report, bool colour, const std::map<std::strin
   std::snprintf(score, sizeof score, "%.1f / %.0f", report.score, report.max_score);
   out << report.task << ": " << paint(passed ? "32;1" : "31;1", verdict_name(report.verdict)) << "  (score "
       << score << ")\n";
-  for (const TermReport& term : report.terms) {
+  const std::vector<double> credits = term_credits(report);
+  for (std::size_t i = 0; i < report.terms.size(); ++i) {
+    const TermReport& term = report.terms[i];
     const char* code = term.status == TermStatus::ok ? "32" : term.status == TermStatus::wrong ? "31" : "33";
     const std::string name = spec::term_name(term.term);
     out << "  " << name << std::string(name.size() < 10 ? 10 - name.size() : 1, ' ')
-        << paint(code, term_status_name(term.status)) << "\n";
+        << paint(code, term_status_name(term.status));
+    // Under partial credit, what a wrong term still earns, and why.
+    if (report.score_rule.credit == spec::Credit::partial && term.status == TermStatus::wrong &&
+        term.weight > 0)
+      out << "  (" << credit_text(report, term, credits[i]) << ")";
+    out << "\n";
   }
   // A mistake that makes several terms wrong has a finding per term with the same words:
   // print them once, with every term's pixel under it.

@@ -506,6 +506,8 @@ Report Session::report_of(Grading& g) const {
       term.non_finite = v.non_finite;
       term.tolerance = v.tolerance.absolute;
       term.max_fail_fraction = v.tolerance.max_fail_fraction;
+      term.fault = v.how;
+      term.setups = v.setups;
       report.terms.push_back(term);
     }
   }

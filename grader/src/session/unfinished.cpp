@@ -10,6 +10,7 @@ Report untested_report(const spec::Task& task, const std::string& submission) {
   report.task = task.name;
   report.submission = submission;
   report.max_score = task.max_score;
+  report.score_rule = task.score;
   for (const spec::JudgedTerm& judged : task.terms) {
     TermReport term;
     term.term = judged.term;
