@@ -132,12 +132,15 @@ TEST_P(BasePassTask, TheWaysOfTellingTermsApartGiveTheVerdictsOfIsolation) {
   // light-dependent ambient term; a held ambient term that reads the emission's switch) is
   // blamed on a neighbouring term as well (docs/judging.md section 13). How many of each task's
   // differ, at most (all samples: 15 of 366 when this was written); the verdict never changes.
+  // phong's second is specular.shininess_hardcoded: a highlight of another exponent leaves a
+  // little of itself in the held diffuse part, of one sign over the whole term, which the bias
+  // rule (docs/judging.md section 5) sees there.
   spec::Task held = *task;
   for (spec::Term term : {spec::Term::ambient, spec::Term::diffuse, spec::Term::specular})
     if (task->judged(term)) held.judge_as_unswitched.push_back(term);
   ASSERT_TRUE(spec::check_unswitched(held).has_value()) << spec::check_unswitched(held).error().message;
   const std::map<std::string, std::size_t> most = {{"blinn", 1}, {"diffuse", 1}, {"emission", 3}, {"flat", 1},
-                                                   {"gouraud", 0}, {"phong", 1}, {"point", 1}, {"spot", 1},
+                                                   {"gouraud", 0}, {"phong", 2}, {"point", 1}, {"spot", 1},
                                                    {"textbook-ads", 0}};
   const Graded split_graded = grade(name, held, all);
   const std::map<std::string, std::string> split = differences(isolated, split_graded);
