@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "grader/grader.h"
+#include "report/html.h"
 #include "report/json.h"
 #include "report/markup.h"
 #include "report/text.h"
@@ -311,6 +312,21 @@ TEST(ReportText, AWrongTermSaysWhatItEarnsUnderPartialCredit) {
       << text;
   EXPECT_NE(text.find("  ambient   ok\n"), std::string::npos) << text;
   EXPECT_NE(text.find("  specular  untested\n"), std::string::npos) << text;
+}
+
+// The HTML report says it too, beside the term, and only under partial credit.
+TEST(ReportHtml, AWrongTermSaysWhatItEarnsUnderPartialCredit) {
+  Report r = sample_report();
+  for (int i = 0; i < 5; ++i) r.terms[1].setups.push_back({{"s" + std::to_string(i), "key"}});
+  r.terms[1].setups[2] = {{"s2", "key"}, true, false, 0.037, 0.1};
+  r.terms[1].setups_wrong = 1;
+  EXPECT_EQ(submission_html(r).find("class=\"credit\""), std::string::npos);
+  r.score_rule.credit = spec::Credit::partial;
+  const std::string html = submission_html(r);
+  EXPECT_NE(html.find("<span class=\"credit\">(earns 0.90 of its weight: off on 3.7% of its pixels in 1 of 5 "
+                      "setups)</span>"),
+            std::string::npos)
+      << html;
 }
 
 TEST(ReportText, ColourAddsAnsiEscapes) {

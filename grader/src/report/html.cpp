@@ -12,6 +12,7 @@
 
 #include "report/images.h"
 #include "report/json.h"
+#include "report/score.h"
 #include "report/markup.h"
 
 namespace grader::report {
@@ -470,10 +471,17 @@ std::string submission_html(const Report& report) {
        << "</b>, " << esc(report.submission) << "</div>\n</header>\n<main>\n";
   if (!report.terms.empty()) {
     body << "<section id=\"terms\">\n<h2>Terms</h2>\n<ul class=\"terms\">\n";
-    for (const TermReport& term : report.terms)
+    const std::vector<double> credits = term_credits(report);
+    for (std::size_t i = 0; i < report.terms.size(); ++i) {
+      const TermReport& term = report.terms[i];
       body << "<li data-term=\"" << spec::term_name(term.term) << "\">" << spec::term_name(term.term)
            << ": <span class=\"status-" << term_status_name(term.status) << "\">"
-           << term_status_name(term.status) << "</span></li>\n";
+           << term_status_name(term.status) << "</span>";
+      // Under partial credit, what a wrong term still earns, and why (as the text report says it).
+      if (report.score_rule.credit == spec::Credit::partial && term.status == TermStatus::wrong && term.weight > 0)
+        body << " <span class=\"credit\">(" << esc(credit_text(report, term, credits[i])) << ")</span>";
+      body << "</li>\n";
+    }
     body << "</ul>\n</section>\n";
   }
   body << diagnostics_section(report) << findings_section(report);
