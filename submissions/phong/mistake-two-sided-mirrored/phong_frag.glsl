@@ -6,13 +6,13 @@ in vec3 vNormal;
 uniform vec3 uKa, uKd, uKs;
 uniform float uShininess;
 uniform vec3 uLightAmbient, uLightDiffuse, uLightSpecular;
-uniform vec3 uLightPosition;
+uniform vec3 uLightDirection;
 out vec4 fragColor;
 
 void main() {
     vec3 n = normalize(vNormal);
     if (!gl_FrontFacing) n = -n;  // light the back of the surface too
-    vec3 l = normalize(uLightPosition - vPosition);
+    vec3 l = normalize(-uLightDirection);
     vec3 v = normalize(-vPosition);
     float nl = dot(n, l);
     vec3 colour = uKa * uLightAmbient + uKd * uLightDiffuse * max(nl, 0.0);
