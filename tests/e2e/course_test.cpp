@@ -218,7 +218,8 @@ class FrameworkCopy : public grader::support::TempFolderTest {
 // A reference that disagrees with the oracle: verify names the likely cause. The framework's
 // stock vertex shader turns normals by the model-view matrix, which a non-uniform scale tilts.
 TEST_F(FrameworkCopy, VerifySaysTheReferenceTurnsNormalsByTheModelViewUnderAnUnevenScale) {
-  text_ = replaced(text_, "model = { rotate = [20.0, 35.0, 0.0] }", "model = { scale = [1.6, 0.6, 1.0], rotate = [20.0, 35.0, 0.0] }");
+  text_ = replaced(text_, "model = { scale = [-1.0, 1.0, 1.0], rotate = [20.0, 35.0, 0.0] }",
+                   "model = { scale = [-1.6, 0.6, 1.0], rotate = [20.0, 35.0, 0.0] }");
   const CommandResult r = verify();
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_NE(r.output.find("the reference reads no normal matrix, and scene 'sphere' scales unevenly"),
