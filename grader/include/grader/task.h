@@ -329,6 +329,9 @@ struct Mistake {
 // Whether a numeric parameter is searched and varied by its logarithm: a range of positive
 // numbers at least four times as wide at the top as at the bottom (a unit, a scale).
 inline bool searched_by_logarithm(const MistakeParameter& p) { return p.low > 0 && p.high >= 4 * p.low; }
+// The value a family is drawn at: `value`, or its first listed value when `value` is empty (a
+// tool that names none, as verify's rows of the library do not).
+const std::string& parameter_value(const MistakeParameter& parameter, const std::string& value);
 // What the student reads for a mistake's parameter value: its label, else the value itself.
 std::string parameter_label(const MistakeParameter& parameter, const std::string& value);
 // A number as GLSL spells a float (57.29578, 1.0, 2.5e-05).

@@ -93,11 +93,17 @@ Result<std::vector<Sample>> find_samples(const std::string& root) {
   return out;
 }
 
+std::set<spec::Term> wrong_terms(const Report& report) {
+  std::set<spec::Term> wrong;
+  for (const TermReport& term : report.terms)
+    if (term.status == TermStatus::wrong) wrong.insert(term.term);
+  return wrong;
+}
+
 SampleOutcome compare_with_expectation(const Sample& sample, const Report& report) {
   SampleOutcome outcome;
   outcome.got_verdict = report.verdict;
-  for (const TermReport& term : report.terms)
-    if (term.status == TermStatus::wrong) outcome.got_wrong.insert(term.term);
+  outcome.got_wrong = wrong_terms(report);
   for (const Finding& f : report.findings)
     if (f.severity == Severity::error) outcome.got_codes.insert(report::code_name(f.code));
   outcome.matches = outcome.got_verdict == sample.verdict && outcome.got_wrong == sample.wrong &&

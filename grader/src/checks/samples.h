@@ -36,6 +36,8 @@ struct SampleOutcome {
 };
 
 SampleOutcome compare_with_expectation(const Sample& sample, const Report& report);
+// The terms a report has wrong.
+std::set<spec::Term> wrong_terms(const Report& report);
 
 // Where the bundled samples are: ./submissions, else the source tree's.
 std::string default_samples_root();

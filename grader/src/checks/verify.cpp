@@ -142,6 +142,10 @@ class Verifier {
     result_.task = task.name;
     result_.renderer = session.renderer();
   }
+  ~Verifier() {
+    std::error_code ec;
+    if (!scratch_.empty()) std::filesystem::remove_all(scratch_, ec);
+  }
 
   // The reference and every sample of the task, each against its label.
   void samples(const std::vector<Sample>& samples) {
@@ -192,9 +196,7 @@ class Verifier {
         if (!folder) return std::unexpected(folder.error());
         const Report report = session_.check(Submission{*folder, "", ""});
         count_diagnosis(report, std::set<std::string>{mistake.code});
-        VariationRow row{mistake, value, report.verdict, {}, false, {}};
-        for (const TermReport& term : report.terms)
-          if (term.status == TermStatus::wrong) row.got_wrong.insert(term.term);
+        VariationRow row{mistake, value, report.verdict, wrong_terms(report), false, {}};
         for (const Finding& f : report.findings)
           if (report::code_name(f.code) == mistake.code && explaining_mistake(f)) {
             row.named = true;
@@ -204,57 +206,6 @@ class Verifier {
       }
     }
     return {};
-  }
-
- private:
-  // A mistake's files with its parameter at `value`, in a folder of the scratch folder.
-  Result<std::string> variant_folder(const spec::Mistake& mistake, const std::string& value) {
-    if (scratch_.empty()) {
-      std::string pattern = (std::filesystem::temp_directory_path() / "grader-variants-XXXXXX").string();
-      if (::mkdtemp(pattern.data()) == nullptr) return fail("cannot make a folder for mistake variants under /tmp");
-      scratch_ = pattern;
-    }
-    const std::string folder = (std::filesystem::path(scratch_) / std::to_string(variants_++)).string();
-    if (Result<void> written = write_mistake_files(task_, mistake, value, folder); !written)
-      return std::unexpected(written.error());
-    return folder;
-  }
-
-  void grade_mistake(const spec::Mistake& mistake, const std::string& folder, const std::string& value) {
-    {
-      const Report report = session_.check(Submission{folder, "", ""});
-      count_diagnosis(report, std::set<std::string>{mistake.code});
-      MistakeRow row;
-      row.mistake = mistake;
-      row.value = value;
-      row.scoped = scoped_;
-      row.got_verdict = report.verdict;
-      for (const TermReport& term : report.terms)
-        if (term.status == TermStatus::wrong) row.got_wrong.insert(term.term);
-      const std::set<spec::Term> expected(mistake.terms.begin(), mistake.terms.end());
-      row.detected = report.verdict == Verdict::fail && row.got_wrong == expected;
-      // Named as the report names it: a term's own finding may carry the same code.
-      row.named = std::any_of(report.findings.begin(), report.findings.end(),
-                              [&](const Finding& f) { return report::code_name(f.code) == mistake.code; });
-      for (const SceneReport& scene : report.scenes) {
-        const bool shows = std::any_of(scene.wrong.begin(), scene.wrong.end(),
-                                       [&](spec::Term term) { return expected.contains(term); });
-        if (shows) row.detected_by.push_back(scene.name);
-      }
-      row.seconds = report.seconds;
-      row.weakest_fail_fraction = 1.0;
-      for (const TermReport& term : report.terms)
-        if (expected.contains(term.term))
-          row.weakest_fail_fraction = std::min(row.weakest_fail_fraction, term.fail_fraction);
-      if (callbacks_.on_mistake) callbacks_.on_mistake(row);
-      result_.mistakes.push_back(std::move(row));
-    }
-  }
-
- public:
-  ~Verifier() {
-    std::error_code ec;
-    if (!scratch_.empty()) std::filesystem::remove_all(scratch_, ec);
   }
 
   // Term-scaling mutants: how small an error in each term the scenes catch. On some scenes only
@@ -354,6 +305,48 @@ class Verifier {
   }
 
  private:
+  // A mistake's files with its parameter at `value`, in a folder of the scratch folder.
+  Result<std::string> variant_folder(const spec::Mistake& mistake, const std::string& value) {
+    if (scratch_.empty()) {
+      std::string pattern = (std::filesystem::temp_directory_path() / "grader-variants-XXXXXX").string();
+      if (::mkdtemp(pattern.data()) == nullptr) return fail("cannot make a folder for mistake variants under /tmp");
+      scratch_ = pattern;
+    }
+    const std::string folder = (std::filesystem::path(scratch_) / std::to_string(variants_++)).string();
+    if (Result<void> written = write_mistake_files(task_, mistake, value, folder); !written)
+      return std::unexpected(written.error());
+    return folder;
+  }
+
+  // Grades one library mistake (at `value` of its parameter, in `folder`) as a submission.
+  void grade_mistake(const spec::Mistake& mistake, const std::string& folder, const std::string& value) {
+    const Report report = session_.check(Submission{folder, "", ""});
+    count_diagnosis(report, std::set<std::string>{mistake.code});
+    MistakeRow row;
+    row.mistake = mistake;
+    row.value = value;
+    row.scoped = scoped_;
+    row.got_verdict = report.verdict;
+    row.got_wrong = wrong_terms(report);
+    const std::set<spec::Term> expected(mistake.terms.begin(), mistake.terms.end());
+    row.detected = report.verdict == Verdict::fail && row.got_wrong == expected;
+    // Named as the report names it: a term's own finding may carry the same code.
+    row.named = std::any_of(report.findings.begin(), report.findings.end(),
+                            [&](const Finding& f) { return report::code_name(f.code) == mistake.code; });
+    for (const SceneReport& scene : report.scenes) {
+      const bool shows = std::any_of(scene.wrong.begin(), scene.wrong.end(),
+                                     [&](spec::Term term) { return expected.contains(term); });
+      if (shows) row.detected_by.push_back(scene.name);
+    }
+    row.seconds = report.seconds;
+    row.weakest_fail_fraction = 1.0;
+    for (const TermReport& term : report.terms)
+      if (expected.contains(term.term))
+        row.weakest_fail_fraction = std::min(row.weakest_fail_fraction, term.fail_fraction);
+    if (callbacks_.on_mistake) callbacks_.on_mistake(row);
+    result_.mistakes.push_back(std::move(row));
+  }
+
   // Counts a failing report's library mistakes, each once, against the codes its label gives.
   void count_diagnosis(const Report& report, const std::optional<std::set<std::string>>& labelled) {
     if (report.verdict != Verdict::fail) return;

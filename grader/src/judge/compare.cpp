@@ -128,47 +128,17 @@ ReferenceView prepare_reference(const Image& reference, const Image* base, Value
 
 namespace {
 
-// For partial credit (report/score.cpp): the sum over the finite failing pixels of how far off
-// each is for its size, |submission - reference| / max(|reference|, floor) on its largest
-// channel, so that a dim pixel off by a little counts as much as a bright one off by as much of
-// itself. Its own pass over the failing pixels, after the comparison's: few pixels, and the hot
-// loop stays as it is.
-double summed_relative_error(const Comparison& result, const Image& sub, const Image* sub_base,
-                             const ReferenceView& view, ValueMode mode, float floor) {
-  double sum = 0;
-  for (std::size_t i = 0; i < result.failing.size(); ++i) {
-    if (!result.failing[i] || std::isnan(result.excess[i])) continue;
-    if (!view.matchable[i]) {
-      sum += 1.0;  // nothing to match there: wholly off
-      continue;
-    }
-    const std::array<float, 3> actual = value_at(sub, sub_base, i, mode);
-    float worst = 0;
-    for (std::size_t c = 0; c < 3; ++c)
-      worst = std::max(worst,
-                       std::abs(actual[c] - view.value[i][c]) / std::max(std::abs(view.value[i][c]), floor));
-    sum += worst;
-  }
-  return sum;
+// For partial credit (report/score.cpp): how far off a failing pixel is for its size,
+// |submission - reference| / max(|reference|, floor) on its largest channel, so that a dim pixel
+// off by a little counts as much as a bright one off by as much of itself; 1 where the reference
+// has nothing to match there.
+float relative_error_at(const ReferenceView& view, std::size_t i, const std::array<float, 3>& actual, float floor) {
+  if (!view.matchable[i]) return 1.0f;
+  float worst = 0;
+  for (std::size_t c = 0; c < 3; ++c)
+    worst = std::max(worst, std::abs(actual[c] - view.value[i][c]) / std::max(std::abs(view.value[i][c]), floor));
+  return worst;
 }
-
-// Whether the submission shows light at a compared pixel (Comparison::submission_shows); it
-// stops at the first, so a term that shows costs little.
-bool shows_light(const CompareInputs& in, const Image* sub_base) {
-  const Image& ref = *in.reference;
-  const Image& sub = *in.submission;
-  for (std::size_t i = 0; i < sub.pixel_count(); ++i) {
-    if (!ref.covered[i] || !sub.covered[i] || (in.ignore != nullptr && (*in.ignore)[i])) continue;
-    if (!finite_rgb(sub, i) || (sub_base != nullptr && !finite_rgb(*sub_base, i))) continue;
-    const std::array<float, 3> v = value_at(sub, sub_base, i, in.mode);
-    if (std::max({std::abs(v[0]), std::abs(v[1]), std::abs(v[2])}) > in.visible_floor) return true;
-  }
-  return false;
-}
-
-}  // namespace
-
-namespace {
 
 // Whether the pixel and its 8 neighbours are covered in both renders: inside the object, where
 // neither the silhouette nor the position allowance moves a value.
@@ -226,6 +196,7 @@ Comparison compare(const CompareInputs& in) {
   if (in.view == nullptr) made = prepare_reference(ref, ref_base, in.mode);
   const ReferenceView& view = in.view != nullptr ? *in.view : made;
   BiasSums bias;
+  const float relative_floor = std::max(in.visible_floor, spec::kQuantizationFloor);
   for (int y = 0; y < ref.height; ++y) {
     for (int x = 0; x < ref.width; ++x) {
       const std::size_t i = ref.index(x, y);
@@ -255,6 +226,9 @@ Comparison compare(const CompareInputs& in) {
         continue;
       }
       const std::array<float, 3> actual = value_at(sub, sub_base, i, in.mode);
+      if (in.visible_floor >= 0 && !result.submission_shows &&
+          std::max({std::abs(actual[0]), std::abs(actual[1]), std::abs(actual[2])}) > in.visible_floor)
+        result.submission_shows = true;
       if (shows && tolerance <= 2 * in.visible_floor && inside(ref, sub, x, y))
         bias.add(view.value[i], actual);
       // Position deviation: the pixel matches if any reference pixel within the radius does.
@@ -276,6 +250,7 @@ Comparison compare(const CompareInputs& in) {
       ++result.failed;
       if (shows) ++result.failed_in_support;
       result.failing[i] = 1;
+      result.relative_error += relative_error_at(view, i, actual, relative_floor);
       const float excess = best - tolerance;
       const std::array<float, 3> expected = value_at(ref, ref_base, i, in.mode);
       result.visible_error += displayed_difference(expected, actual);
@@ -291,10 +266,6 @@ Comparison compare(const CompareInputs& in) {
   if (result.failed > 0)
     result.largest_far_cluster = largest_far_cluster(result.excess, ref.width, ref.height);
   bias.into(result);
-  if (result.failed > result.non_finite)
-    result.relative_error = summed_relative_error(result, sub, sub_base, view, in.mode,
-                                                  std::max(in.visible_floor, spec::kQuantizationFloor));
-  if (in.visible_floor >= 0) result.submission_shows = shows_light(in, sub_base);
   return result;
 }
 

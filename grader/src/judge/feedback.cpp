@@ -379,7 +379,7 @@ void explain_with_mistake(const spec::Task& task, Finding& finding, const spec::
   finding.agreement = agreement;
   if (mistake.parameter) {
     finding.mistake_parameter = mistake.parameter->name;
-    finding.mistake_value = value.empty() ? mistake.parameter->values.front() : value;
+    finding.mistake_value = spec::parameter_value(*mistake.parameter, value);
   }
 }
 

@@ -432,20 +432,16 @@ RenderStore::MistakeProgram& RenderStore::mistake_program(std::size_t mistake, c
   const std::string variant = m.parameter && !m.parameter->numeric ? value : std::string();
   auto program = mistake_programs_.find({mistake, variant});
   if (program == mistake_programs_.end()) {
-    // The sources are read now; the program is built only when a render is not on disk.
-    auto files = read_task_files(task_, m.folder, "mistake");
+    // The sources are read now; the program is built only when a render is not on disk. A
+    // number's macro names the uniform, declared beside it (highp: a GLSL ES fragment shader has
+    // no default float precision before its own line).
+    const bool numeric = m.parameter && m.parameter->numeric;
+    auto files = read_mistake_files(task_, m, numeric ? std::string(kParameterUniform) : value);
     MistakeProgram entry;
     if (files) {
-      if (m.parameter) {
-        // highp: a GLSL ES fragment shader has no default float precision before its own line.
-        const std::string& name = m.parameter->name;
-        const std::string lines =
-            m.parameter->numeric
-                ? std::string("uniform highp float ") + kParameterUniform + ";\n#define " + name + " " +
-                      kParameterUniform + "\n"
-                : "#define " + name + " " + (value.empty() ? m.parameter->values.front() : value) + "\n";
-        for (std::string& text : *files) text = insert_after_version(text, lines);
-      }
+      if (numeric)
+        for (std::string& text : *files)
+          text = insert_after_version(text, std::string("uniform highp float ") + kParameterUniform + ";\n");
       entry.sources = (*files)[0] + '\0' + (*files)[1];
       entry.readable = true;
     }
@@ -460,8 +456,7 @@ const Image* RenderStore::mistake_render(std::size_t mistake, const std::string&
   if (!entry.readable) return nullptr;
   const spec::Mistake& m = task_.mistakes[mistake];
   const bool numeric = m.parameter && m.parameter->numeric;
-  const float number = numeric ? std::strtof((value.empty() ? m.parameter->values.front() : value).c_str(), nullptr)
-                               : 0.0f;
+  const float number = numeric ? std::strtof(spec::parameter_value(*m.parameter, value).c_str(), nullptr) : 0.0f;
   const auto key = std::make_tuple(mistake, value, setup, pass.name);
   auto found = mistake_cache_.find(key);
   if (found != mistake_cache_.end()) {

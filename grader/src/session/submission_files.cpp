@@ -386,8 +386,9 @@ Result<std::array<std::string, 2>> read_mistake_files(const spec::Task& task, co
                                                       const std::string& value) {
   Result<std::array<std::string, 2>> files = read_task_files(task, mistake.folder, "mistake");
   if (!files || !mistake.parameter) return files;
-  const std::string& defined = value.empty() ? mistake.parameter->values.front() : value;
-  for (std::string& text : *files) text = insert_after_version(text, "#define " + mistake.parameter->name + " " + defined + "\n");
+  const std::string line =
+      "#define " + mistake.parameter->name + " " + spec::parameter_value(*mistake.parameter, value) + "\n";
+  for (std::string& text : *files) text = insert_after_version(text, line);
   return files;
 }
 

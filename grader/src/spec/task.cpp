@@ -101,6 +101,10 @@ std::vector<NeededRole> needed_roles(const Task& task) {
   return out;
 }
 
+const std::string& parameter_value(const MistakeParameter& parameter, const std::string& value) {
+  return value.empty() ? parameter.values.front() : value;
+}
+
 std::string parameter_label(const MistakeParameter& parameter, const std::string& value) {
   for (std::size_t i = 0; i < parameter.values.size() && i < parameter.labels.size(); ++i)
     if (parameter.values[i] == value) return parameter.labels[i];
