@@ -43,6 +43,8 @@ find_package(nlohmann_json CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(tomlplusplus CONFIG REQUIRED)
 find_package(tinyobjloader CONFIG REQUIRED)
+# zlib packs the pixels a report's readout reads (report/images.h, pixel_data_path).
+find_package(ZLIB REQUIRED)
 
 # A portable grader (scripts/bundle, the Gradescope zip): libstdc++ and libgcc linked in
 # statically and toml++ and tinyobjloader compiled in from their headers, so that it needs no

@@ -85,7 +85,7 @@ grader_layer(plan LAYERS core scene spec)
 grader_layer(engine LAYERS core scene PRIVATE PkgConfig::EGL ${CMAKE_DL_LIBS})  # OSMesa: dlopen
 grader_layer(judge LAYERS core plan spec)
 grader_layer(oracle LAYERS core scene spec)
-grader_layer(report LAYERS core judge HEADERS images PRIVATE ${CMAKE_DL_LIBS})
+grader_layer(report LAYERS core judge HEADERS images PRIVATE ${CMAKE_DL_LIBS} ZLIB::ZLIB)
 # Every report says which grader wrote it (project(VERSION) above).
 target_compile_definitions(grader_report PRIVATE GRADER_VERSION="${PROJECT_VERSION}")
 # The runner, one folder per job: one submission's session (and a child process that watches

@@ -166,5 +166,44 @@ TEST(MergeRows, OneMistakeOnTwoTermsIsOneCodeOfTheStudent) {
   EXPECT_EQ(result->wrong, (std::vector<spec::Term>{spec::Term::diffuse, spec::Term::specular}));
 }
 
+
+// The class index's word on a student whose shaders were not judged: the first error (not a
+// warning before it) with its place, one line, cut short on a character's boundary.
+TEST(SummaryRow, AStudentNotJudgedCarriesTheirFirstErrorWithItsPlace) {
+  StudentResult result;
+  result.verdict = Verdict::compile_error;
+  Diagnostic warning;
+  warning.where = {"phong.vert", 3, 1};
+  warning.severity = Severity::warning;
+  warning.message = "'attribute' is deprecated";
+  Diagnostic error;
+  error.where = {"phong.frag", 12, 5};
+  error.message = "'normalise' : no matching overloaded function found\nsecond line";
+  result.diagnostics = {warning, error};
+  EXPECT_EQ(summary_row("dan", result, "/nonexistent").problem,
+            "phong.frag:12:5: 'normalise' : no matching overloaded function found");
+  // Long, and with a character of two bytes where it is cut.
+  result.diagnostics = {error};
+  result.diagnostics[0].message = std::string(135, 'x') + "\xC3\xA9\xC3\xA9\xC3\xA9" + std::string(40, 'y');
+  const std::string cut = summary_row("dan", result, "/nonexistent").problem;
+  EXPECT_LE(cut.size(), 160u);
+  EXPECT_TRUE(cut.ends_with("...")) << cut;
+  const std::string kept = cut.substr(0, cut.size() - 3);
+  EXPECT_NE(static_cast<unsigned char>(kept.back()) & 0xC0, 0xC0u) << "cut after a lead byte";
+  if ((static_cast<unsigned char>(kept.back()) & 0xC0) == 0x80) {
+    EXPECT_EQ(static_cast<unsigned char>(kept[kept.size() - 2]), 0xC3u);
+  }
+  // Out of time: no compiler message, the feedback's first line.
+  StudentResult slow;
+  slow.verdict = Verdict::timeout;
+  slow.feedback = {"Grading took longer than 10 s.\nTry: look for a loop"};
+  EXPECT_EQ(summary_row("erin", slow, "/nonexistent").problem, "Grading took longer than 10 s.");
+  // Judged students carry none.
+  StudentResult judged;
+  judged.verdict = Verdict::fail;
+  judged.diagnostics = {warning};
+  EXPECT_EQ(summary_row("fay", judged, "/nonexistent").problem, "");
+}
+
 }  // namespace
 }  // namespace grader::runner

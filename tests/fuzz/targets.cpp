@@ -134,7 +134,7 @@ void writers(const std::uint8_t* data, std::size_t size) {
   const std::string terminal = report::summary(r, false);
   require(valid_utf8(terminal) == terminal, "the terminal text is not UTF-8");
   require(!has_control(terminal, true), "the terminal text holds a control character");
-  report::StudentRow row{parts[0], Verdict::fail, 5, 10, {spec::Term::diffuse}, {report::parse_code(parts[3])}, true};
+  report::StudentRow row{parts[0], Verdict::fail, 5, 10, {spec::Term::diffuse}, {report::parse_code(parts[3])}, true, parts[0]};
   const std::string csv = report::class_csv({row});
   require(valid_utf8(csv) == csv, "the CSV is not UTF-8");
   const std::string line = csv.substr(csv.find('\n') + 1);

@@ -153,7 +153,7 @@ TEST(HostileOutputs, RandomHostileTextStaysInertInEveryOutputFormat) {
       EXPECT_FALSE(byte == 0xc2 && i + 1 < terminal.size() && static_cast<unsigned char>(terminal[i + 1]) >= 0x80 &&
                    static_cast<unsigned char>(terminal[i + 1]) <= 0x9f);
     }
-    rows.push_back({text, Verdict::fail, 5, 10, {spec::Term::diffuse}, {MistakeCode{text}}, true});
+    rows.push_back({text, Verdict::fail, 5, 10, {spec::Term::diffuse}, {MistakeCode{text}}, true, text});
     JUnitCase c;
     c.suite = "phong";
     c.name = text;

@@ -93,8 +93,9 @@ TEST(HtmlSubmission, AWrongTermShowsItsWordsAndTheScenesWhereItShowsMost) {
       EXPECT_NE(html.find("src=\"sphere-key/" + std::string(pass) + "_" + kind + ".png\""),
                 std::string::npos);
     // Its pixels read out under the pointer, from the script written beside the pictures.
+    // The keyboard's cursor starts on the ringed pixel.
     EXPECT_NE(html.find("<div class=\"row\" data-pass=\"" + std::string(pass) +
-                        "\" data-pixels=\"sphere-key/" + pass + "\">"),
+                        "\" data-pixels=\"sphere-key/" + pass + "\" data-x=\"64\" data-y=\"32\">"),
               std::string::npos);
     EXPECT_NE(html.find("<script src=\"sphere-key/" + std::string(pass) + "_pixels.js\"></script>"),
               std::string::npos);
@@ -107,7 +108,15 @@ TEST(HtmlSubmission, AWrongTermShowsItsWordsAndTheScenesWhereItShowsMost) {
                       "scene sphere under light key\""),
             std::string::npos);
   EXPECT_NE(html.find("href=\"sphere-key/specular_tolerance.png\""), std::string::npos);
-  EXPECT_GE(count(html, "<button type=\"button\" class=\"swap\""), 2u);
+  // The swap is a checkbox the style sheet follows (it works without JavaScript); no button
+  // in the page does nothing without it.
+  EXPECT_GE(count(html, "<input type=\"checkbox\" class=\"swap\">"), 2u);
+  EXPECT_EQ(count(html, "<button"), 0u);
+  // Each readout has an id of its own (the pictures name it) and says it needs JavaScript.
+  EXPECT_NE(html.find("<p class=\"readout\" id=\"readout-1\" aria-live=\"polite\">The pixel readout needs "
+                      "JavaScript"),
+            std::string::npos);
+  EXPECT_NE(html.find("id=\"readout-2\""), std::string::npos);
   EXPECT_NE(html.find("left:50.39%;top:25.39%"), std::string::npos);  // pixel (64, 32) of 128
   EXPECT_NE(html.find("the reference is (0.900, 0.900, 0.900) and yours (0.100, 0.100, 0.100)"),
             std::string::npos);
@@ -195,11 +204,11 @@ TEST(HtmlIndex, LinksEveryStudentSortablyWithTheClassMistakesInWords) {
   mistake.message = "n.l is not clamped.";
   task.mistakes.push_back(mistake);
   const std::vector<StudentRow> rows = {
-      {"<b>ob & chloé", Verdict::fail, 6, 10, {spec::Term::diffuse}, {MistakeCode{"diffuse.not_clamped"}}},
-      {"alice", Verdict::pass, 10, 10, {}, {}},
-      {"dan", Verdict::compile_error, 0, 10, {}, {}},
+      {"<b>ob & chloé", Verdict::fail, 6, 10, {spec::Term::diffuse}, {MistakeCode{"diffuse.not_clamped"}}, true, ""},
+      {"alice", Verdict::pass, 10, 10, {}, {}, true, ""},
+      {"dan", Verdict::compile_error, 0, 10, {}, {}, true, "phong.frag:12:3: 'normalise' : no matching <overload>"},
       {"erin", Verdict::fail, 8, 10, {spec::Term::ambient},
-       {TermFaultCode{spec::Term::ambient, TermFault::wrong}, Rule::light_uncontrolled}},
+       {TermFaultCode{spec::Term::ambient, TermFault::wrong}, Rule::light_uncontrolled}, true, ""},
   };
   const std::string html = class_index_html(task, rows);
   EXPECT_NE(html.find("4 students"), std::string::npos);
@@ -212,7 +221,18 @@ TEST(HtmlIndex, LinksEveryStudentSortablyWithTheClassMistakesInWords) {
   EXPECT_NE(html.find("data-value=\"0-pass\""), std::string::npos);
   EXPECT_NE(html.find("data-value=\"3-compile_error\""), std::string::npos);
   EXPECT_NE(html.find("data-value=\"6.0000\""), std::string::npos);
-  EXPECT_NE(html.find("<th data-key=\"score\" data-type=\"number\">"), std::string::npos);
+  EXPECT_NE(html.find("<th data-key=\"score\" data-type=\"number\">Score</th>"), std::string::npos);
+  // The headers become buttons by the script only; without it a line says sorting needs it.
+  EXPECT_EQ(count(html, "<button"), 0u);
+  EXPECT_NE(html.find("<noscript><p class=\"needs-script\">Sorting the table by a column needs JavaScript"),
+            std::string::npos);
+  // A student whose shaders were not judged: another colour than a fail, and the first message
+  // with its file and line.
+  EXPECT_NE(html.find("class=\"status-error\">compile_error</td>"), std::string::npos);
+  EXPECT_NE(html.find("<span class=\"problem\">phong.frag:12:3: &#39;normalise&#39; : no matching &lt;overload&gt;</span>"),
+            std::string::npos)
+      << html;
+  EXPECT_NE(html.find("class=\"status-wrong\">fail</td>"), std::string::npos);
   // The class's mistakes in the library's words.
   EXPECT_NE(html.find("<td>n.l is not clamped.</td><td><code>diffuse.not_clamped</code>"), std::string::npos);
   // A finding no library mistake explains: a sentence, not its code again.

@@ -25,7 +25,7 @@ namespace {
 StudentRow row(const std::string& student, double score, const std::vector<std::string>& codes = {}) {
   std::vector<FindingCode> typed;
   for (const std::string& code : codes) typed.push_back(parse_code(code));
-  return {student, score == 10 ? Verdict::pass : Verdict::fail, score, 10, {}, std::move(typed), true};
+  return {student, score == 10 ? Verdict::pass : Verdict::fail, score, 10, {}, std::move(typed), true, ""};
 }
 
 TEST(ClassSummary, CommonFindingsCountEachStudentOnceWithTheShareToFourDecimals) {

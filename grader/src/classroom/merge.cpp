@@ -71,6 +71,24 @@ report::StudentRow summary_row(const std::string& student, const StudentResult& 
   row.wrong = result.wrong;
   row.codes = result.codes;
   row.has_html = file_exists(fs::path(dir) / student / "report.html");
+  if (result.verdict != Verdict::pass && result.verdict != Verdict::fail) {
+    const Diagnostic* first = nullptr;
+    for (const Diagnostic& d : result.diagnostics)
+      if (first == nullptr || (d.severity == Severity::error && first->severity != Severity::error)) first = &d;
+    if (first != nullptr) {
+      const std::string place = report::diagnostic_place(*first, first->where.file);
+      row.problem = (place.empty() ? std::string() : place + ": ") + first->message;
+    } else if (!result.feedback.empty()) {
+      row.problem = result.feedback.front();
+    }
+    // The first line, and not a page of it: the student's own report has the rest.
+    row.problem = row.problem.substr(0, row.problem.find('\n'));
+    if (row.problem.size() > 160) {
+      std::size_t cut = 157;  // not inside a UTF-8 character
+      while (cut > 0 && (static_cast<unsigned char>(row.problem[cut]) & 0xC0) == 0x80) --cut;
+      row.problem = row.problem.substr(0, cut) + "...";
+    }
+  }
   return row;
 }
 

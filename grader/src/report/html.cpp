@@ -20,24 +20,36 @@ namespace {
 
 std::string esc(const std::string& text) { return escape_markup(text); }
 
-// One style sheet for both pages: readable without it, no web fonts, light and dark schemes.
+// One style sheet for both pages: readable without it, no web fonts, a light and a dark scheme
+// that each paint their own background (every text colour holds 4.5:1 against the page, the
+// code box and a marked line; the key's swatches and the bars' tracks have an edge of 3:1;
+// tests/e2e/browser checks both schemes with axe-core). The banners keep white on a deep
+// colour in both schemes.
 constexpr const char* kStyle = R"css(
-:root { color-scheme: light dark; --ok: #1a7f37; --wrong: #c62828; --untested: #9a6700;
-  --muted: #6b7280; --line: #d0d7de; --mark: #fff3b0; --code: #f6f8fa; }
-@media (prefers-color-scheme: dark) { :root { --line: #3d444d; --mark: #4d3d00; --code: #161b22;
-  --muted: #9ba3af; } }
+:root { color-scheme: light dark; --page: #ffffff; --text: #1f2328; --ok: #1a7f37; --wrong: #c62828;
+  --untested: #9a6700; --muted: #57606a; --link: #0969da; --line: #d0d7de; --edge: #57606a;
+  --mark: #fff3b0; --code: #f6f8fa; --track: #e5e7eb; --banner-fail: #b42318; --banner-pass: #1a7f37;
+  --banner-class: #374151; --focus: #0969da; }
+@media (prefers-color-scheme: dark) { :root { --page: #0d1117; --text: #e6edf3; --ok: #3fb950;
+  --wrong: #ff7b72; --untested: #d29922; --muted: #9198a1; --link: #4493f8; --line: #3d444d;
+  --edge: #9198a1; --mark: #4d3d00; --code: #161b22; --track: #30363d; --focus: #4493f8; } }
 * { box-sizing: border-box; }
-body { font: 15px/1.5 system-ui, sans-serif; margin: 0 auto; max-width: 72rem; padding: 0 1rem 3rem; }
-header.banner { border-radius: 0 0 10px 10px; padding: 1rem 1.25rem; color: #fff; background: var(--wrong); }
-header.banner.pass { background: var(--ok); }
-header.banner.class { background: #374151; }
+html { background: var(--page); color: var(--text); }
+body { font: 15px/1.5 system-ui, sans-serif; margin: 0 auto; max-width: 72rem; padding: 0 1rem 3rem;
+  background: var(--page); color: var(--text); }
+a { color: var(--link); }
+:focus-visible { outline: 3px solid var(--focus); outline-offset: 2px; }
+header.banner { border-radius: 0 0 10px 10px; padding: 1rem 1.25rem; color: #fff; background: var(--banner-fail); }
+header.banner.pass { background: var(--banner-pass); }
+header.banner.class { background: var(--banner-class); }
+header.banner a { color: #fff; }
 td.score { white-space: nowrap; }
 header.banner .verdict { font-size: 1.6rem; font-weight: 650; margin: 0; }
 header.banner .score { font-size: 1.2rem; }
-header.banner .meta { opacity: .9; }
 h2 { margin-top: 2rem; border-bottom: 1px solid var(--line); }
 code, pre, .listing { font-family: ui-monospace, monospace; font-size: 13px; }
 .status-ok { color: var(--ok); } .status-wrong { color: var(--wrong); } .status-untested { color: var(--untested); }
+.status-error { color: var(--untested); }
 ul.terms { list-style: none; padding: 0; display: flex; flex-wrap: wrap; gap: .5rem 1.5rem; }
 ul.terms li { font-weight: 600; }
 article.finding { border: 1px solid var(--line); border-left: 6px solid var(--wrong); border-radius: 6px;
@@ -50,77 +62,136 @@ article.finding h3 { margin-bottom: .25rem; }
 .row h4 { flex-basis: 100%; margin: .5rem 0 0; }
 figure { margin: 0; text-align: center; }
 figcaption { font-size: 13px; color: var(--muted); max-width: 256px; }
+figcaption label { color: var(--text); cursor: pointer; }
 .stack { position: relative; width: 256px; height: 256px; }
 .stack img { position: absolute; inset: 0; width: 256px; height: 256px; image-rendering: pixelated;
   border: 1px solid var(--line); }
 .flip .ref { visibility: hidden; }
-.flip:hover .ref, .flip.swapped .ref { visibility: visible; }
-.flip:hover.swapped .ref { visibility: hidden; }
-.readout { font-size: .9rem; color: #374151; min-height: 1.3em; }
+.flip:has(input.swap:checked) .ref, .flip .stack:hover .ref { visibility: visible; }
+.flip:has(input.swap:checked) .stack:hover .ref { visibility: hidden; }
+.readout { font-size: .9rem; color: var(--muted); min-height: 1.3em; flex-basis: 100%; margin: 0; }
 .marker { position: absolute; width: 18px; height: 18px; margin: -9px 0 0 -9px; border: 2px solid #ff0;
   border-radius: 50%; box-shadow: 0 0 0 1px #000; pointer-events: none; }
+.cursor { position: absolute; border: 2px solid #fff; outline: 2px solid #000; pointer-events: none; display: none; }
+.stack:focus-visible .cursor, .stack.reading .cursor { display: block; }
 button { font: inherit; padding: .2rem .6rem; cursor: pointer; }
 .legend span.swatch { display: inline-block; width: 1em; height: 1em; vertical-align: -.15em;
-  border: 1px solid var(--line); margin-right: .3em; }
+  border: 1px solid var(--edge); margin-right: .3em; }
 .listing { border: 1px solid var(--line); border-radius: 6px; background: var(--code); overflow-x: auto;
   margin: .5rem 0 1rem; }
 .listing table { border-collapse: collapse; width: 100%; }
 .listing td { padding: 0 .6rem; white-space: pre; vertical-align: top; }
 .listing td.ln { text-align: right; color: var(--muted); user-select: none; width: 1%; }
 .listing tr.marked { background: var(--mark); }
+.listing tr.marked td.ln { color: var(--text); font-weight: 600; }
 .listing tr.message td { white-space: pre-wrap; color: var(--wrong); font-weight: 600; }
 .listing tr.message.warning td { color: var(--untested); }
 .listing tr.gap td { color: var(--muted); }
 table.data { border-collapse: collapse; width: 100%; }
 table.data th, table.data td { text-align: left; padding: .3rem .6rem; border-bottom: 1px solid var(--line); }
-table.data th button { border: 0; background: none; font-weight: 700; padding: 0; }
+table.data th button { border: 0; background: none; color: inherit; font-weight: 700; padding: 0; }
 table.data th[aria-sort="ascending"] button::after { content: " \25B2"; }
 table.data th[aria-sort="descending"] button::after { content: " \25BC"; }
-.track { display: inline-block; width: 8rem; height: .9em; background: #e5e7eb; vertical-align: -.1em;
-  border-radius: 2px; overflow: hidden; }
+.track { display: inline-block; width: 8rem; height: .9em; background: var(--track); vertical-align: -.1em;
+  border-radius: 2px; overflow: hidden; border: 1px solid var(--edge); }
 .bar { display: block; height: 100%; min-width: 2px; background: var(--wrong); }
+.needs-script { color: var(--muted); font-size: .9rem; }
 footer { margin-top: 3rem; color: var(--muted); font-size: 13px; }
 )css";
 
-constexpr const char* kSwapScript = R"js(
-for (const button of document.querySelectorAll("button.swap")) {
-  button.addEventListener("click", () => {
-    const figure = button.closest("figure");
-    const swapped = figure.classList.toggle("swapped");
-    button.setAttribute("aria-pressed", swapped ? "true" : "false");
-    button.textContent = swapped ? "Showing the reference: show yours" : "Showing yours: show the reference";
-  });
+// The report's script: the pixel readout, by pointer and by keyboard. Without JavaScript the
+// page loses only this (the swap is a checkbox that CSS follows, and the readout's paragraph
+// says what it would do).
+constexpr const char* kReportScript = R"js(
+// The pass's pixels, from its pixels script (report/images.h, pixel_data_path): nine planes,
+// each row as differences from the left, zlib-compressed.
+async function unpack(data) {
+  const packed = Uint8Array.from(atob(data.z), (c) => c.charCodeAt(0));
+  const stream = new Blob([packed]).stream().pipeThrough(new DecompressionStream("deflate"));
+  const p = new Uint8Array(await new Response(stream).arrayBuffer());
+  if (p.length !== data.w * data.h * 9) throw new Error("the pixels script is cut short");
+  for (let row = 0; row < 9 * data.h; ++row)
+    for (let x = 1, i = row * data.w + 1; x < data.w; ++x, ++i) p[i] += p[i - 1];
+  return p;
 }
-// Under the pointer, the pixel of a finding's pictures: the reference's, yours and the
-// tolerance there, from the pass's pixels script (report/images.h, pixel_data_path).
 for (const row of document.querySelectorAll(".row[data-pixels]")) {
   const data = (window.graderPixels || {})[row.dataset.pixels];
   const out = row.querySelector(".readout");
   if (!data || !out) continue;
-  const bytes = (text) => Uint8Array.from(atob(text), (c) => c.charCodeAt(0));
-  const ref = bytes(data.ref), sub = bytes(data.sub), tol = bytes(data.tol);
-  const colour = (a, i) => a[i * 4 + 3] === 0 ? "nothing (no object)" : a[i * 4 + 3] === 1 ? "NaN or infinity" :
-      "(" + [0, 1, 2].map((k) => (a[i * 4 + k] / 255).toFixed(3)).join(", ") + ")";
-  const idle = out.textContent;
-  for (const stack of row.querySelectorAll(".stack")) {
+  if (typeof DecompressionStream === "undefined") {
+    out.textContent = "This browser cannot unpack the pixel readout (it needs DecompressionStream: " +
+        "Chrome 80, Firefox 113, Safari 16.4 or newer); the pictures and numbers above are all there.";
+    continue;
+  }
+  const n = data.w * data.h;
+  const stacks = [...row.querySelectorAll(".stack")];
+  const ringed = [Number(row.dataset.x ?? data.w >> 1), Number(row.dataset.y ?? data.h >> 1)];
+  let pixels = null, at = ringed.slice();
+  unpack(data).then((p) => {
+    pixels = p;
+    out.textContent = "Point at a picture to read its pixel: the reference, yours and the tolerance there. " +
+        "Or press Tab to reach a picture and move over it with the arrow keys (Shift: 8 pixels, Home: the ringed pixel).";
+    for (const stack of stacks) {
+      const cursor = document.createElement("span");
+      cursor.className = "cursor";
+      cursor.style.width = cursor.style.height = (100 / data.w) + "%";
+      stack.appendChild(cursor);
+      stack.tabIndex = 0;
+      stack.setAttribute("role", "group");
+      stack.setAttribute("aria-label", (stack.querySelector("img") || {}).alt +
+          ". Arrow keys move a cursor over the picture; its pixel is read out below it.");
+      if (out.id) stack.setAttribute("aria-describedby", out.id);
+    }
+  }, (e) => { out.textContent = "The pixel readout could not be unpacked (" + e.message + ")."; });
+  const colour = (first, i) => pixels[(first + 3) * n + i] === 0 ? "nothing (no object)" :
+      pixels[(first + 3) * n + i] === 1 ? "NaN or infinity" :
+      "(" + [0, 1, 2].map((k) => (pixels[(first + k) * n + i] / 255).toFixed(3)).join(", ") + ")";
+  const read = (x, y) => {
+    at = [x, y];
+    const i = y * data.w + x, tol = pixels[8 * n + i];
+    out.textContent = "Pixel (" + x + ", " + y + ") from the top left: reference " + colour(0, i) +
+        ", yours " + colour(4, i) + ", tolerance " + (tol >= 255 ? "0.25 or more" : (tol / 1020).toFixed(3)) +
+        " (as the pictures show them, in steps of 1/255).";
+    for (const cursor of row.querySelectorAll(".cursor")) {
+      cursor.style.left = (100 * x / data.w) + "%";
+      cursor.style.top = (100 * y / data.h) + "%";
+    }
+  };
+  for (const stack of stacks) {
     stack.addEventListener("mousemove", (e) => {
+      if (!pixels) return;
       const r = stack.getBoundingClientRect();
-      const x = Math.max(0, Math.min(data.w - 1, Math.floor((e.clientX - r.left) / r.width * data.w)));
-      const y = Math.max(0, Math.min(data.h - 1, Math.floor((e.clientY - r.top) / r.height * data.h)));
-      const i = y * data.w + x;
-      out.textContent = "Pixel (" + x + ", " + y + ") from the top left: reference " + colour(ref, i) +
-          ", yours " + colour(sub, i) + ", tolerance " + (tol[i] >= 255 ? "0.25 or more" : (tol[i] / 1020).toFixed(3)) +
-          " (as the pictures show them, in steps of 1/255).";
+      read(Math.max(0, Math.min(data.w - 1, Math.floor((e.clientX - r.left) / r.width * data.w))),
+           Math.max(0, Math.min(data.h - 1, Math.floor((e.clientY - r.top) / r.height * data.h))));
     });
-    stack.addEventListener("mouseleave", () => { out.textContent = idle; });
+    stack.addEventListener("focus", () => { if (pixels) { stack.classList.add("reading"); read(at[0], at[1]); } });
+    stack.addEventListener("blur", () => stack.classList.remove("reading"));
+    stack.addEventListener("keydown", (e) => {
+      if (!pixels) return;
+      const step = e.shiftKey ? 8 : 1;
+      const moves = {ArrowLeft: [-step, 0], ArrowRight: [step, 0], ArrowUp: [0, -step], ArrowDown: [0, step]};
+      let [x, y] = at;
+      if (e.key === "Home") [x, y] = ringed;
+      else if (moves[e.key]) { x += moves[e.key][0]; y += moves[e.key][1]; }
+      else return;
+      e.preventDefault();
+      read(Math.max(0, Math.min(data.w - 1, x)), Math.max(0, Math.min(data.h - 1, y)));
+    });
   }
 }
 )js";
 
+// The class index's script: the column headers become sort buttons (without JavaScript they
+// stay plain headers, and a line under the table says sorting needs it).
 constexpr const char* kSortScript = R"js(
 const table = document.getElementById("students");
 for (const header of table.querySelectorAll("th[data-key]")) {
-  header.querySelector("button").addEventListener("click", () => {
+  const button = document.createElement("button");
+  button.type = "button";
+  button.textContent = header.textContent;
+  header.textContent = "";
+  header.appendChild(button);
+  button.addEventListener("click", () => {
     const column = [...header.parentNode.children].indexOf(header);
     const ascending = header.getAttribute("aria-sort") !== "ascending";
     for (const other of table.querySelectorAll("th[data-key]")) other.removeAttribute("aria-sort");
@@ -201,12 +272,21 @@ std::string image(const std::string& path, const std::string& alt, const char* c
          "\" alt=\"" + esc(alt) + "\" width=\"256\" height=\"256\">";
 }
 
+// Where a ring is (marker), as the readout's starting pixel: data-x and data-y of its row.
+std::string ring_pixel(const Finding* f) {
+  if (f == nullptr || !f->pixel) return "";
+  return " data-x=\"" + std::to_string((*f->pixel)[0]) + "\" data-y=\"" + std::to_string((*f->pixel)[1]) + "\"";
+}
+
 // One pass of one setup: the swap control, reference, submission and heat map side by side.
 // `names_setup`: the title says which scene and light already (else the pictures' alt text adds
 // it). `heading`: its title's level, one below the section it is in ("h3", "h4"). `readout`: the
-// row reads its pixels out under the pointer (its pixels script was written beside it).
+// row reads its pixels out under the pointer and the keyboard's cursor (its pixels script was
+// written beside it), numbered so that its paragraph has an id of its own; 0: no readout.
+// `ringed`: the finding whose pixel is ringed, where the keyboard's cursor starts.
 std::string pass_row(const spec::SetupName& setup, const std::string& pass, const std::string& title,
-                     bool names_setup, const std::string& ring, const char* heading, bool readout = false) {
+                     bool names_setup, const std::string& ring, const char* heading, int readout = 0,
+                     const Finding* ringed = nullptr) {
   const std::string reference = image_path(setup, pass, "reference");
   const std::string submission = image_path(setup, pass, "submission");
   const std::string difference = image_path(setup, pass, "difference");
@@ -215,23 +295,26 @@ std::string pass_row(const spec::SetupName& setup, const std::string& pass, cons
       names_setup ? title : title + ", scene " + setup.scene + " under light " + setup.light;
   std::ostringstream out;
   // The reference, then yours with the control that shows the reference in its place (no second
-  // copy of the reference), then the heat map.
+  // copy of the reference), then the heat map. The control is a checkbox that the style sheet
+  // follows, so it works without JavaScript.
   out << "<div class=\"row\" data-pass=\"" << esc(pass) << "\"";
-  if (readout) out << " data-pixels=\"" << esc(pixel_data_key(setup, pass)) << "\"";
+  if (readout > 0) out << " data-pixels=\"" << esc(pixel_data_key(setup, pass)) << "\"" << ring_pixel(ringed);
   out << ">\n<" << heading << ">" << esc(title) << "</" << heading << ">\n"
       << "<figure><div class=\"stack\">" << image(reference, "The reference: " + what) << ring
       << "</div><figcaption>Reference</figcaption></figure>\n"
       << "<figure class=\"flip\"><div class=\"stack\">" << image(submission, "Yours: " + what, "sub")
       << image(reference, "The reference, in place of yours: " + what, "ref") << ring << "</div>\n"
-      << "<figcaption>Yours <button type=\"button\" class=\"swap\" aria-pressed=\"false\">Showing yours: "
-         "show the reference</button><br>or hold the pointer over the picture</figcaption></figure>\n"
+      << "<figcaption>Yours; <label><input type=\"checkbox\" class=\"swap\"> show the reference in its "
+         "place</label>, or hold the pointer over the picture</figcaption></figure>\n"
       << "<figure><div class=\"stack\">"
       << image(difference, "Where yours differs from the reference (the heat map): " + what) << ring
       << "</div><figcaption>Difference (key below; <a href=\"" << esc(image_path(setup, pass, "tolerance"))
       << "\">tolerance</a>)</figcaption></figure>\n";
-  if (readout)
-    out << "<p class=\"readout\" aria-live=\"polite\">Point at a picture to read its pixel: the reference, "
-           "yours and the tolerance there.</p>\n<script src=\""
+  if (readout > 0)
+    out << "<p class=\"readout\" id=\"readout-" << readout
+        << "\" aria-live=\"polite\">The pixel readout needs JavaScript: with it on, point at a picture, or "
+           "reach it with the Tab key and the arrow keys, to read the reference, yours and the tolerance "
+           "at a pixel.</p>\n<script src=\""
         << esc(pixel_data_path(setup, pass)) << "\"></script>\n";
   out << "</div>\n";
   return out.str();
@@ -275,6 +358,7 @@ std::string findings_section(const Report& report) {
   const std::vector<std::pair<spec::SetupName, std::string>> readouts = readout_passes(report.findings);
   std::vector<bool> shown(report.findings.size(), false);
   std::size_t count = 0;
+  int readout_rows = 0;
   for (std::size_t i = 0; i < report.findings.size(); ++i) {
     const Finding& f = report.findings[i];
     if (shown[i] || f.severity == Severity::info) continue;
@@ -323,15 +407,17 @@ std::string findings_section(const Report& report) {
       const std::string ring = marker(*g, setup_resolution(report, g->scene));
       // The passes whose pixels the session wrote (report::readout_passes) offer the readout.
       auto readout = [&](const std::string& pass) {
-        return std::find(readouts.begin(), readouts.end(), std::pair{g->scene, pass}) != readouts.end();
+        return std::find(readouts.begin(), readouts.end(), std::pair{g->scene, pass}) != readouts.end()
+                   ? ++readout_rows
+                   : 0;
       };
       if (std::find(full_rows.begin(), full_rows.end(), g->scene) == full_rows.end()) {
         full_rows.push_back(g->scene);
         out << pass_row(g->scene, "full", "The whole picture, " + scene_words(report, g->scene), true, ring,
-                        "h4", readout("full"));
+                        "h4", readout("full"), g);
       }
       if (is_lighting_term(term))
-        out << pass_row(g->scene, term, "The " + term + " term alone", false, ring, "h4", readout(term));
+        out << pass_row(g->scene, term, "The " + term + " term alone", false, ring, "h4", readout(term), g);
     }
     out << "</article>\n";
   }
@@ -503,7 +589,7 @@ std::string submission_html(const Report& report) {
     body << " (digest <code>" << esc(report.task_digest.substr(0, 16)) << "</code>)";
   body << "; again with <code>" << esc(reproduce_command(report)) << "</code>.</footer>\n";
   body << "</main>\n";
-  return page(report.task + ": " + verdict_name(report.verdict), body.str(), kSwapScript);
+  return page(report.task + ": " + verdict_name(report.verdict), body.str(), kReportScript);
 }
 
 std::string class_index_html(const spec::Task& task, const std::vector<StudentRow>& rows) {
@@ -539,23 +625,30 @@ std::string class_index_html(const spec::Task& task, const std::vector<StudentRo
     }
     body << "</tbody></table>\n";
   }
+  // The headers become sort buttons by the script; without it they stay plain headers.
   body << "</section>\n<section>\n<h2>Students</h2>\n<table class=\"data\" id=\"students\">\n<thead><tr>"
-       << "<th data-key=\"student\"><button type=\"button\">Student</button></th>"
-       << "<th data-key=\"verdict\"><button type=\"button\">Verdict</button></th>"
-       << "<th data-key=\"score\" data-type=\"number\"><button type=\"button\">Score</button></th>"
+       << "<th data-key=\"student\">Student</th><th data-key=\"verdict\">Verdict</th>"
+       << "<th data-key=\"score\" data-type=\"number\">Score</th>"
        << "<th>Wrong terms</th><th>Findings</th></tr></thead>\n<tbody>\n";
   for (const StudentRow& row : rows) {
     const std::string wrong = spelled_terms(row.wrong, ", "), codes = spelled_codes(row.codes);
     const std::string verdict = verdict_name(row.verdict);
+    // pass and fail are the student's lighting; any other verdict (it did not compile, link or
+    // run) is another colour, and its first message is in the findings cell.
+    const char* status = row.verdict == Verdict::pass ? "ok" : row.verdict == Verdict::fail ? "wrong" : "error";
     body << "<tr><td data-value=\"" << esc(row.student) << "\"><a href=\"" << esc(url_segment(row.student))
          << (row.has_html ? "/report.html" : "/report.json") << "\">" << esc(row.student)
          << "</a></td><td data-value=\"" << static_cast<int>(row.verdict) << "-" << esc(verdict)
-         << "\" class=\"status-" << (row.verdict == Verdict::pass ? "ok" : "wrong") << "\">" << esc(verdict)
-         << "</td><td class=\"score\" data-value=\"" << number(row.score, "%.4f") << "\">"
-         << number(row.score) << " / " << number(row.max_score, "%.0f") << "</td><td>" << esc(wrong)
-         << "</td><td><code>" << esc(codes) << "</code></td></tr>\n";
+         << "\" class=\"status-" << status << "\">" << esc(verdict) << "</td><td class=\"score\" data-value=\""
+         << number(row.score, "%.4f") << "\">" << number(row.score) << " / " << number(row.max_score, "%.0f")
+         << "</td><td>" << esc(wrong) << "</td><td>";
+    if (!codes.empty()) body << "<code>" << esc(codes) << "</code>";
+    if (!row.problem.empty()) body << (codes.empty() ? "" : "<br>") << "<span class=\"problem\">" << esc(row.problem) << "</span>";
+    body << "</td></tr>\n";
   }
-  body << "</tbody></table>\n</section>\n</main>\n";
+  body << "</tbody></table>\n<noscript><p class=\"needs-script\">Sorting the table by a column needs "
+          "JavaScript; without it the students are in the order of their folders' names.</p></noscript>\n"
+          "</section>\n</main>\n";
   return page(task.name + ": class report", body.str(), kSortScript);
 }
 

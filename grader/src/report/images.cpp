@@ -12,6 +12,8 @@
 #include <mutex>
 #include <utility>
 
+#include <zlib.h>
+
 #include "core/install_paths.h"
 #include "images/image_module.h"
 #include "report/json.h"
@@ -174,36 +176,51 @@ std::string pixel_data_path(const spec::SetupName& setup, const std::string& pas
   return pixel_data_key(setup, pass) + "_pixels.js";
 }
 
-namespace {
-
-// What write_renders' pixel_data_path script holds for one pass.
-std::string pixel_data_script(const spec::SetupName& setup, const judge::PassRender& pass,
-                              const std::vector<float>& tolerance) {
+// What write_renders' pixel_data_path script holds for one pass (images.h says the layout):
+// nine planes of a byte a pixel, each row stored as differences from the pixel on its left
+// (the smooth shading of a lit object is then mostly small numbers, as in PNG's Sub filter),
+// compressed with zlib. Colour where nothing is covered is 0, so the background costs nothing.
+// A 128 x 128 pass: 147 KB of bytes, about 5 to 10 KB written.
+Result<std::string> pixel_data_script(const spec::SetupName& setup, const judge::PassRender& pass,
+                                      const std::vector<float>& tolerance) {
   const Image& ref = pass.reference;
-  auto colours = [](const Image& image) {
-    std::string bytes(image.pixel_count() * 4, '\0');
-    for (std::size_t i = 0; i < image.pixel_count(); ++i) {
+  const std::size_t n = ref.pixel_count();
+  std::string planes(n * kPixelPlanes, '\0');
+  auto plane = [&](std::size_t index) { return planes.data() + index * n; };
+  auto colours = [&](const Image& image, std::size_t first) {
+    for (std::size_t i = 0; i < n; ++i) {
       bool finite = true;
+      for (std::size_t k = 0; k < 3; ++k) finite = finite && std::isfinite(image.rgba[i * 4 + k]);
+      const bool covered = image.covered[i];
       for (std::size_t k = 0; k < 3; ++k) {
         const float v = image.rgba[i * 4 + k];
-        finite = finite && std::isfinite(v);
-        bytes[i * 4 + k] =
-            static_cast<char>(std::isfinite(v) ? std::lround(std::clamp(v, 0.0f, 1.0f) * 255) : 0);
+        plane(first + k)[i] =
+            static_cast<char>(covered && std::isfinite(v) ? std::lround(std::clamp(v, 0.0f, 1.0f) * 255) : 0);
       }
-      bytes[i * 4 + 3] = static_cast<char>(!image.covered[i] ? 0 : finite ? 255 : 1);
+      plane(first + 3)[i] = static_cast<char>(!covered ? 0 : finite ? 255 : 1);
     }
-    return bytes;
   };
-  std::string tol(tolerance.size(), '\0');
-  for (std::size_t i = 0; i < tolerance.size(); ++i)
-    tol[i] = static_cast<char>(std::lround(std::clamp(tolerance[i], 0.0f, 0.25f) * 1020));
+  colours(ref, 0);
+  colours(pass.submission, 4);
+  for (std::size_t i = 0; i < n && i < tolerance.size(); ++i)
+    plane(8)[i] = static_cast<char>(std::lround(std::clamp(tolerance[i], 0.0f, 0.25f) * 1020));
+  // Each row as differences from the left (mod 256), from the right end so each step reads
+  // the pixel before it unchanged.
+  const auto w = static_cast<std::size_t>(ref.width);
+  for (std::size_t row = 0; w > 0 && row < planes.size() / w; ++row)
+    for (std::size_t x = w - 1; x > 0; --x)
+      planes[row * w + x] = static_cast<char>(static_cast<unsigned char>(planes[row * w + x]) -
+                                              static_cast<unsigned char>(planes[row * w + x - 1]));
+  uLongf size = compressBound(static_cast<uLong>(planes.size()));
+  std::string packed(size, '\0');
+  if (compress2(reinterpret_cast<Bytef*>(packed.data()), &size, reinterpret_cast<const Bytef*>(planes.data()),
+                static_cast<uLong>(planes.size()), Z_BEST_COMPRESSION) != Z_OK)
+    return fail("zlib could not compress the pixels of " + pixel_data_key(setup, pass.pass.name) + " (out of memory?)");
+  packed.resize(size);
   return "(window.graderPixels = window.graderPixels || {})[\"" + pixel_data_key(setup, pass.pass.name) +
-         "\"] = {w: " + std::to_string(ref.width) + ", h: " + std::to_string(ref.height) + ", ref: \"" +
-         base64(colours(ref)) + "\", sub: \"" + base64(colours(pass.submission)) + "\", tol: \"" +
-         base64(tol) + "\"};\n";
+         "\"] = {w: " + std::to_string(ref.width) + ", h: " + std::to_string(ref.height) + ", z: \"" +
+         base64(packed) + "\"};\n";
 }
-
-}  // namespace
 
 Result<WrittenImages> write_renders(const std::string& dir, const spec::Task& task,
                                     const std::vector<judge::SetupRenders>& renders,
@@ -260,12 +277,14 @@ Result<WrittenImages> write_renders(const std::string& dir, const spec::Task& ta
       if (auto ok = write_image(path("tolerance", "png"), w, h, tolerance_picture(tolerance)); !ok)
         return std::unexpected(ok.error());
       if (std::find(options.readout.begin(), options.readout.end(), std::pair{setup.name, pass.pass.name}) !=
-          options.readout.end())
-        if (auto ok =
-                write_file_atomically((fs::path(dir) / pixel_data_path(setup.name, pass.pass.name)).string(),
-                                      pixel_data_script(setup.name, pass, tolerance));
+          options.readout.end()) {
+        const Result<std::string> script = pixel_data_script(setup.name, pass, tolerance);
+        if (!script) return std::unexpected(script.error());
+        if (auto ok = write_file_atomically((fs::path(dir) / pixel_data_path(setup.name, pass.pass.name)).string(),
+                                            *script);
             !ok)
           return std::unexpected(ok.error());
+      }
       if (options.exr) {
         std::vector<float> rgb(tolerance.size() * 3);
         for (std::size_t i = 0; i < tolerance.size(); ++i)

@@ -29,13 +29,21 @@ struct ImageOptions {
 };
 
 // "<scene>-<light>/<pass>_pixels.js": a script that adds the pass's pixels, as the pictures
-// show them, to window.graderPixels["<scene>-<light>/<pass>"] = {w, h, ref, sub, tol}. ref and
-// sub: base64 of 4 bytes a pixel, the colour in 1/255 steps and 255 (covered), 1 (NaN or
-// infinity) or 0 (not covered); tol: base64 of a byte a pixel, the tolerance in 1/1020 steps,
-// 255 for 0.25 or more. A page that is opened from a folder can read no picture's pixels
-// (file:// pictures are another origin), so it reads these.
+// show them, to window.graderPixels["<scene>-<light>/<pass>"] = {w, h, z}. z: base64 of the
+// zlib stream (RFC 1950, what a browser's DecompressionStream("deflate") reads) of
+// kPixelPlanes planes of w * h bytes, rows from the top: the reference's red, green, blue and
+// state, the submission's four likewise, the tolerance. A colour is in 1/255 steps (0 where
+// nothing is covered); a state is 255 (covered), 1 (NaN or infinity) or 0 (not covered); the
+// tolerance is in 1/1020 steps, 255 for 0.25 or more. Each row of each plane is stored as
+// differences (mod 256) from the byte on its left, the first byte as it is. A page that is
+// opened from a folder can read no picture's pixels (file:// pictures are another origin), so
+// it reads these; the HTML's readout script unpacks them.
+inline constexpr std::size_t kPixelPlanes = 9;
 std::string pixel_data_path(const spec::SetupName& setup, const std::string& pass);
 std::string pixel_data_key(const spec::SetupName& setup, const std::string& pass);
+// That script for one pass, with the tolerance image it was judged with (write_renders writes it).
+Result<std::string> pixel_data_script(const spec::SetupName& setup, const judge::PassRender& pass,
+                                      const std::vector<float>& tolerance);
 
 // The passes whose pixels a report reads out under the pointer, from its findings: for each
 // error finding with a scene, that setup's whole picture and, for a lighting term, the term

@@ -22,6 +22,10 @@ struct StudentRow {
   std::vector<spec::Term> wrong;
   std::vector<FindingCode> codes;
   bool has_html = true;  // <student>/report.html exists (the class index links to it, else to report.json)
+  // For a submission that was not judged (it did not compile, link or run): its first error
+  // message with its place, "fragment.glsl:12:5: 'normalise' : no matching overloaded
+  // function found" (the class index shows it); empty otherwise.
+  std::string problem;
 };
 
 // What the class summary and the class index say of a class, before either spells it.
