@@ -1,6 +1,6 @@
 // The HTML reports in a real browser: headless Chromium (Debian's `chromium`, installed by
 // scripts/setup-deps --for-tests) opens every kind of page the grader writes (a failing, a
-// passing and a compile error's report, a class index and its students' reports) in a light
+// passing, a compile error's and a link error's report, a class index and a student's report) in a light
 // and a dark colour scheme, runs axe-core on each (WCAG 2.1 A and AA and axe's best practices;
 // the npm package that setup-deps --for-tests installs in tests/e2e/browser/node_modules) and
 // fails on any violation. The pixel readout is driven by the mouse and by the keyboard; the
@@ -404,7 +404,8 @@ TEST_F(BrowserTest, EveryKindOfPagePassesAxeCoreInTheLightAndTheDarkScheme) {
   const fs::path samples = fs::path(GRADER_SOURCE_DIR) / "submissions/phong";
   std::vector<std::pair<std::string, fs::path>> pages;
   for (const auto& [sample, verdict] : std::vector<std::pair<std::string, int>>{
-           {"mistake-reflect-wrong-sign", 1}, {"correct-clamp", 0}, {"compile-error-typo", 1}}) {
+           {"mistake-reflect-wrong-sign", 1}, {"correct-clamp", 0}, {"compile-error-typo", 1},
+           {"link-error-varying-type-mismatch", 1}}) {
     const fs::path out = dir_ / sample;
     CommandResult r = run_grader("check phong '" + (samples / sample).string() + "' --out '" + out.string() + "' --quiet");
     ASSERT_EQ(r.exit_code, verdict) << r.output;
