@@ -422,7 +422,8 @@ TEST_F(BrowserTest, EveryKindOfPagePassesAxeCoreInTheLightAndTheDarkScheme) {
   for (const bool dark : {false, true}) {
     for (const auto& [name, page] : pages) {
       SCOPED_TRACE(name + (dark ? ", dark scheme" : ", light scheme"));
-      const BrowserRun run = open_in_browser(page, kScheme, dir_ / "scratch", {.dark = dark});
+      const BrowserRun run =
+          open_in_browser(page, std::string(kImages) + kAccessibility + kScheme, dir_ / "scratch", {.dark = dark});
       const nlohmann::json& result = run.result;
       ASSERT_TRUE(result.is_object() && !result.empty()) << run.output;
       EXPECT_FALSE(result.contains("harness_error")) << result.dump(2);
@@ -432,6 +433,8 @@ TEST_F(BrowserTest, EveryKindOfPagePassesAxeCoreInTheLightAndTheDarkScheme) {
       if (dark) EXPECT_LT(result["page_luminance"].get<double>(), 0.05) << result["page"];
       else EXPECT_GT(result["page_luminance"].get<double>(), 0.9) << result["page"];
       EXPECT_EQ(result["edges"], nlohmann::json::array()) << "edges under 3:1";
+      EXPECT_EQ(result["accessibility"], nlohmann::json::array()) << result["accessibility"].dump(2);
+      EXPECT_EQ(result["broken"], nlohmann::json::array()) << result.dump(2);
       EXPECT_EQ(result["axe"], nlohmann::json::array()) << result["axe"].dump(2);
     }
   }
