@@ -127,6 +127,44 @@ TEST_F(BenchTest, DistinctGradesAClassOfDifferentProgramsWithTheStageTable) {
   EXPECT_GT(d["stages_per_submission"]["compile"].get<double>(), 0.0);
 }
 
+// An instructor's own class: grade, the loop of `grader check` and the bare minimum over the same
+// students in one run, the stage table, and the slowest students by name (a student who does not
+// compile costs next to nothing, so is last).
+TEST_F(BenchTest, AClassOfOnesOwnIsTimedAsGradedBesideTheCheckLoopAndTheBareMinimum) {
+  const fs::path samples = fs::path(GRADER_SOURCE_DIR) / "submissions/phong";
+  const fs::path root = dir_ / "my class";
+  fs::create_directories(root);
+  for (const char* student : {"correct-clamp", "compile-error-typo", "mistake-half-lambert"})
+    fs::copy(samples / student, root / student, fs::copy_options::recursive);
+  const fs::path out = dir_ / "class.json";
+  const auto result = run_grader("bench phong --class '" + root.string() + "' --quick --workers 2 --json " + out.string());
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_NE(result.output.find("xargs -P 2 of `grader check`"), std::string::npos) << result.output;
+  EXPECT_NE(result.output.find("slowest students"), std::string::npos);
+  const nlohmann::json j = read_json(out);
+  const nlohmann::json& c = j["class"];
+  EXPECT_EQ(c["students"], 3);
+  EXPECT_EQ(c["grade"]["submissions"], 3);
+  EXPECT_GT(c["grade"]["seconds"].get<double>(), 0.0);
+  EXPECT_GT(c["check_loop"]["seconds"].get<double>(), 0.0);
+  EXPECT_EQ(c["check_loop"]["workers"], 2);
+  EXPECT_GT(c["ours_over_bare"].get<double>(), 0.0);
+  EXPECT_GT(c["stages_per_student"]["first_draw"].get<double>(), 0.0) << "each program new to the session";
+  ASSERT_EQ(c["slowest"].size(), 3u);
+  EXPECT_EQ(c["slowest"][2]["student"], "compile-error-typo") << c["slowest"].dump(2);
+  double shares = 0;
+  for (const auto& s : c["slowest"]) shares += s["share"].get<double>();
+  EXPECT_NEAR(shares, 1.0, 1e-9);
+  EXPECT_FALSE(j.contains("tasks") && !j["tasks"].empty()) << "--class runs nothing else";
+  // What a person can get wrong: no such folder, and a class with no task or two.
+  EXPECT_EQ(run_grader("bench phong --class " + (dir_ / "nowhere").string()).exit_code, 2);
+  EXPECT_NE(run_grader("bench phong --class " + (dir_ / "nowhere").string()).output.find("does not exist"),
+            std::string::npos);
+  const auto two = run_grader("bench phong blinn --class '" + root.string() + "'");
+  EXPECT_EQ(two.exit_code, 2);
+  EXPECT_NE(two.output.find("exactly one task"), std::string::npos) << two.output;
+}
+
 TEST_F(BenchTest, MistakesOfAPersonAreUsageErrors) {
   for (const std::string arguments :
        {"bench no-such-task", "bench phong --sweep bogus", "bench phong --sweep resolution --resolutions 0",

@@ -184,7 +184,7 @@ Result<json> warm_and_steady(const TaskContext& c, const Environment& environmen
 
 // The bare minimum: one context, the programs, exactly the draws grading needs, read back;
 // no front end, comparison, diagnosis or report.
-Result<json> bare_minimum(const TaskContext& c) {
+Result<json> bare_minimum(const TaskContext& c, const Environment& environment = {}) {
   return in_child([&]() -> Result<json> {
     tune_heap();  // as the session does (core/heap.h)
     const spec::Task& task = c.task;
@@ -257,7 +257,7 @@ Result<json> bare_minimum(const TaskContext& c) {
                 {"draws_per_submission", static_cast<double>(draws) / static_cast<double>(c.corpus.size())},
                 {"samples", samples},
                 {"peak_rss_mb", peak_rss_mb()}};
-  });
+  }, environment);
 }
 
 // The corpus repeated into `root` until it holds at least `target` submissions, "<copy>-<name>".
@@ -704,6 +704,111 @@ Result<json> distinct_class(const spec::Task& task, const std::vector<runner::Sa
               {"session_peak_rss_mb", (*stages)["peak_rss_mb"]}};
 }
 
+// An instructor's own class (--class DIR), each student's program new to the session as at a
+// deadline: `grade` of the folder as it runs by default, timed from outside; the same class
+// through `xargs -P` of `grader check` (what a course without `grade` would script); the stage
+// table of a worker's session over it; the bare minimum over the same programs, in alternating
+// rounds with ours; and the students whose shaders cost the most, named.
+Result<json> instructor_class(const spec::Task& task, const BenchOptions& options, const std::string& cache_dir,
+                              const std::string& scratch, std::ostream& out) {
+  std::vector<runner::Sample> students;
+  for (const std::string& name : runner::list_students(options.class_dir))
+    students.push_back({task.name, name, (fs::path(options.class_dir) / name).string(), "", Verdict::pass, {}, {}});
+  if (students.empty())
+    return fail("the class folder '" + options.class_dir + "' holds no student folders");
+  TaskContext c{task, students, options, cache_dir, scratch};
+  // Mesa's shader cache off throughout: else each phase would find the programs the one before
+  // it compiled, and a deadline's class is new to the machine.
+  const Environment fresh = {{"MESA_SHADER_CACHE_DISABLE", "true"}};
+  auto graded = grade_timed(c, options.class_dir, students.size(), fresh, "class", {});
+  if (!graded) return std::unexpected(graded.error());
+  // The loop of `grader check`, one process per student, as many at once as `grade` has workers.
+  const int workers = (*graded)["workers"].get<int>();
+  const fs::path list = fs::path(scratch) / "class-folders.txt";
+  {
+    std::ofstream folders(list, std::ios::binary);
+    for (const runner::Sample& s : students) folders << s.folder << '\0';
+  }
+  const ProcessRun loop = run_process({"xargs", "-0", "-P", std::to_string(workers), "-n", "1", "-a", list.string(),
+                                       options.grader_binary, "check", task.spec_path, "--quiet", "--cache",
+                                       cache_dir},
+                                      fresh);
+  // xargs: 123 when some check exited 1 to 125 (a student who fails: a verdict, not a failure).
+  if (loop.exit_code != 0 && loop.exit_code != 123)
+    return fail("the `xargs -P` loop of `grader check` exited with status " + std::to_string(loop.exit_code));
+  const double n = static_cast<double>(students.size());
+  std::vector<double> ours, bares;
+  json stages, bare, slow;
+  for (int round = 0; round < (options.quick ? 1 : 3); ++round) {
+    auto ours_round = warm_and_steady(c, fresh, /*corpus_unseen=*/true);
+    if (!ours_round) return std::unexpected(ours_round.error());
+    auto bare_round = bare_minimum(c, fresh);
+    if (!bare_round) return std::unexpected(bare_round.error());
+    ours.push_back((*ours_round)["steady"]["total"].get<double>());
+    bares.push_back((*bare_round)["per_submission_ms"].get<double>());
+    if (round == 0) {
+      stages = *ours_round;
+      bare = *bare_round;
+    }
+  }
+  // The slowest students, by the first round's time in the session, with their own draws'
+  // time in the bare minimum beside it (what their shader alone costs).
+  std::vector<std::pair<double, std::string>> by_time;
+  std::map<std::string, double> bare_seconds;
+  for (const json& s : bare["samples"]) bare_seconds[s["name"].get<std::string>()] = s["seconds"].get<double>();
+  double class_seconds = 0;
+  for (const json& s : stages["samples"]) {
+    by_time.emplace_back(s["seconds"].get<double>(), s["name"].get<std::string>());
+    class_seconds += s["seconds"].get<double>();
+  }
+  std::sort(by_time.rbegin(), by_time.rend());
+  for (std::size_t i = 0; i < by_time.size() && i < 5; ++i)
+    slow.push_back({{"student", by_time[i].second},
+                    {"seconds", by_time[i].first},
+                    {"share", class_seconds > 0 ? by_time[i].first / class_seconds : 0.0},
+                    {"bare_seconds", bare_seconds[by_time[i].second]}});
+  const double ours_ms = median(ours), bare_ms = median(bares);
+  char line[512];
+  std::snprintf(line, sizeof line, "task %s: the class in %s, %zu students\n", task.name.c_str(),
+                options.class_dir.c_str(), students.size());
+  out << line;
+  std::snprintf(line, sizeof line,
+                "  grade (report.html and its pictures), %d workers: %.2f s, %.1f students/s; peak RSS %.0f MB "
+                "per worker\n",
+                workers, (*graded)["seconds"].get<double>(), (*graded)["per_second"].get<double>(),
+                (*graded)["peak_rss_mb_per_worker"].get<double>());
+  out << line;
+  std::snprintf(line, sizeof line,
+                "  xargs -P %d of `grader check` (a process per student): %.2f s, %.1f students/s (%.2fx "
+                "grade's time)\n",
+                workers, loop.seconds, n / loop.seconds, loop.seconds / (*graded)["seconds"].get<double>());
+  out << line;
+  std::snprintf(line, sizeof line,
+                "  per student in one session, each program new to it: ours %.1f ms, bare minimum %.1f ms "
+                "(medians of %zu alternating rounds): ours/bare %.2fx\n",
+                ours_ms, bare_ms, ours.size(), ours_ms / bare_ms);
+  out << line;
+  print_stages(out, json(), json(), stages["steady"], json(), students.size());
+  out << "  slowest students (time in the session; their draws alone in the bare minimum):\n";
+  for (const json& s : slow) {
+    std::snprintf(line, sizeof line, "    %-32s %8.0f ms  %4.1f%% of the class  bare %6.0f ms%s\n",
+                  s["student"].get<std::string>().c_str(), 1000 * s["seconds"].get<double>(),
+                  100 * s["share"].get<double>(), 1000 * s["bare_seconds"].get<double>(),
+                  s["seconds"].get<double>() >= 1.0 ? "  (a second or more: worth a look before the deadline)" : "");
+    out << line;
+  }
+  return json{{"task", task.name},
+              {"folder", options.class_dir},
+              {"students", students.size()},
+              {"grade", *graded},
+              {"check_loop", {{"workers", workers}, {"seconds", loop.seconds}, {"per_second", n / loop.seconds},
+                              {"peak_rss_mb", loop.peak_rss_mb}}},
+              {"stages_per_student", stages["steady"]},
+              {"ratio_rounds", {{"ours_per_student_ms", ours}, {"bare_per_student_ms", bares}}},
+              {"ours_over_bare", ours_ms / bare_ms},
+              {"slowest", slow}};
+}
+
 // `grader mutate TASK` as a person runs it, a fresh process timed from outside: once with an
 // empty render cache, then `runs` times with it warm, with one worker and with `workers`. The
 // mutants' count and the time of each round come from its JSON.
@@ -855,6 +960,11 @@ Result<void> validate(BenchOptions& o) {
   for (const std::string& b : o.backends)
     if (b != "softpipe" && !engine::parse_backend(b))
       return fail("unknown backend '" + b + "' (choose egl, egl-device, osmesa or softpipe)");
+  if (!o.class_dir.empty()) {
+    std::error_code ec;
+    if (!fs::is_directory(o.class_dir, ec)) return fail("the class folder '" + o.class_dir + "' does not exist");
+    if (o.tasks.size() != 1) return fail(std::string("--class needs exactly one task, the one the class is graded by"));
+  }
   if (o.bulk_submissions < 0 || o.latency_runs < 0 || o.naive_renders < 0 || o.workers < 0 ||
       o.mutate_runs < 0)
     return fail(std::string("counts must not be negative"));
@@ -888,6 +998,13 @@ Result<json> run(const BenchOptions& options, std::ostream& out) {
     auto task = load_task(name);
     if (!task) return std::unexpected(task.error());
     tasks.push_back(std::move(*task));
+  }
+  if (!options.class_dir.empty()) {
+    auto measured = instructor_class(tasks.front(), options, cache, scratch, out);
+    if (!measured) return fail("task " + tasks.front().name + ": " + measured.error().message);
+    result["class"] = *measured;
+    out << std::flush;
+    return result;
   }
   if (!options.sweep_only) {
     for (const spec::Task& task : tasks) {

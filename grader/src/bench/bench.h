@@ -2,7 +2,9 @@
 // check goes, stage by stage; the latency of `grader check` as a student runs it; bulk throughput
 // and peak memory per worker; two baselines run beside it (the bare minimum and a naive harness);
 // a class of distinct programs with Mesa's shader cache off, throughput and stage table
-// (--distinct); the time of `grader mutate` with one worker and with several (--mutate); and
+// (--distinct); an instructor's own class (--class DIR: grade, the xargs loop of check, the bare
+// minimum, the stage table, the slowest students); the time of `grader mutate` with one worker
+// and with several (--mutate); and
 // sweeps of the settings (resolution, scene set, backend, llvmpipe threads) against the error
 // they cost (mistakes missed, correct formulations failed, worst tolerance excess).
 //
@@ -31,6 +33,7 @@ struct BenchOptions {
   bool mutate = false;             // also time `grader mutate` of each task
   int mutate_runs = 0;             // its runs per worker count; 0: 3 (quick: 1)
   std::string samples_root;        // the sample corpus: <root>/<task>/<sample>/
+  std::string class_dir;           // --class: an instructor's class, one folder a student; only it is timed
   std::string grader_binary;       // run for check latency and the naive harness
   int workers = 0;                 // bulk; 0: the number of cores
   int bulk_submissions = 0;        // at least this many in the bulk run; 0: 200 (quick: 6)

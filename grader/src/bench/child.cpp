@@ -120,7 +120,7 @@ ProcessRun run_process(const std::vector<std::string>& argv, const Environment& 
   ProcessRun run;
   const auto start = std::chrono::steady_clock::now();
   pid_t pid = -1;
-  if (posix_spawn(&pid, args[0], &actions, nullptr, args.data(), envp.data()) == 0) {
+  if (posix_spawnp(&pid, args[0], &actions, nullptr, args.data(), envp.data()) == 0) {
     int status = 0;
     rusage usage{};
     while (wait4(pid, &status, 0, &usage) < 0 && errno == EINTR) {

@@ -539,6 +539,9 @@ CLI::App* add_bench(CLI::App& app, BenchArgs& b) {
   bench->add_option("--backends", b.sweep_backends, "sweep: egl, osmesa, softpipe (default all three)");
   bench->add_option("--threads", b.sweep_threads, "sweep: LP_NUM_THREADS values (default 1,2)");
   bench->add_flag("--sweep-only", b.options.sweep_only, "only the sweeps (and --distinct, --mutate)");
+  bench->add_option("--class", b.options.class_dir,
+                    "time this class (one folder a student) as `grade` grades it, beside the bare minimum and "
+                    "an xargs loop of `grader check`, and name the slowest students; nothing else is run");
   bench->add_flag("--distinct", b.options.distinct,
                   "also grade a class of --submissions distinct programs (the samples made distinct), Mesa's "
                   "shader cache off, with the stage table");

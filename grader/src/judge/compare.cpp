@@ -18,17 +18,22 @@ namespace {
   return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]);
 }
 
+// Channel by channel in scalars, not a loop over an array: the loop stored each channel alone and
+// the caller read two of them back in one load, which stalled on every pixel (store-to-load
+// forwarding; perf put 15% of the comparison on that one load).
 [[gnu::always_inline]] inline std::array<float, 3> value_at(const Image& image, const Image* base,
                                                             std::size_t pixel, ValueMode mode) {
-  std::array<float, 3> out;
-  for (std::size_t c = 0; c < 3; ++c) {
-    // The base is taken away before the display's clamp: a picture that saturates with the
-    // base added is still right without it.
-    float v = image.rgba[pixel * 4 + c];
-    if (base != nullptr) v -= base->rgba[pixel * 4 + c];
-    out[c] = read(v, mode);
+  // The base is taken away before the display's clamp: a picture that saturates with the base
+  // added is still right without it.
+  const float* p = &image.rgba[pixel * 4];
+  float r = p[0], g = p[1], b = p[2];
+  if (base != nullptr) {
+    const float* q = &base->rgba[pixel * 4];
+    r -= q[0];
+    g -= q[1];
+    b -= q[2];
   }
-  return out;
+  return {read(r, mode), read(g, mode), read(b, mode)};
 }
 
 [[gnu::always_inline]] inline float max_channel_difference(const std::array<float, 3>& a,
@@ -114,7 +119,7 @@ float displayed_difference(const std::array<float, 3>& a, const std::array<float
 
 }  // namespace
 
-ReferenceView prepare_reference(const Image& reference, const Image* base, ValueMode mode) {
+ReferenceView prepare_reference(const Image& reference, const Image* base, ValueMode mode, bool interior) {
   ReferenceView view;
   view.value.resize(reference.pixel_count());
   view.matchable.assign(reference.pixel_count(), 0);
@@ -123,6 +128,17 @@ ReferenceView prepare_reference(const Image& reference, const Image* base, Value
     view.matchable[j] = 1;
     view.value[j] = value_at(reference, base, j, mode);
   }
+  if (!interior) return view;
+  view.interior.assign(reference.pixel_count(), 0);
+  const int w = reference.width;
+  for (int y = 1; y + 1 < reference.height; ++y)
+    for (int x = 1; x + 1 < w; ++x) {
+      const std::uint8_t* above = &reference.covered[reference.index(x - 1, y - 1)];
+      const std::uint8_t* row = above + w;
+      const std::uint8_t* below = row + w;
+      view.interior[reference.index(x, y)] =
+          above[0] && above[1] && above[2] && row[0] && row[1] && row[2] && below[0] && below[1] && below[2];
+    }
   return view;
 }
 
@@ -141,30 +157,35 @@ float relative_error_at(const ReferenceView& view, std::size_t i, const std::arr
 }
 
 // Whether the pixel and its 8 neighbours are covered in both renders: inside the object, where
-// neither the silhouette nor the position allowance moves a value.
-bool inside(const Image& a, const Image& b, int x, int y) {
-  for (int dy = -1; dy <= 1; ++dy)
-    for (int dx = -1; dx <= 1; ++dx) {
-      const int nx = x + dx, ny = y + dy;
-      if (nx < 0 || ny < 0 || nx >= a.width || ny >= a.height) return false;
-      const std::size_t j = a.index(nx, ny);
-      if (!a.covered[j] || !b.covered[j]) return false;
-    }
-  return true;
+// neither the silhouette nor the position allowance moves a value. The reference's half is
+// ReferenceView::interior (which also keeps the 8 neighbours on the image).
+[[gnu::always_inline]] inline bool inside(const ReferenceView& view, const Image& sub, std::size_t i) {
+  if (!view.interior[i]) return false;
+  const auto w = static_cast<std::size_t>(sub.width);
+  const std::uint8_t* row = &sub.covered[i - 1];
+  return row[-w] && row[1 - w] && row[2 - w] && row[0] && row[2] && row[w] && row[w + 1] && row[w + 2];
 }
 
 // The sums Comparison's bias is made of.
 struct BiasSums {
   std::size_t pixels = 0;
   double difference = 0, magnitude = 0, above = 0, below = 0;
-  void add(const std::array<float, 3>& expected, const std::array<float, 3>& actual) {
+  // The pixel's three channels summed in float, then added to the sums in double: a quarter of
+  // the double additions (each a link in a chain the loop waits on), no branch on the sign.
+  [[gnu::always_inline]] void add(const std::array<float, 3>& expected, const std::array<float, 3>& actual) {
     ++pixels;
+    float d_sum = 0, m_sum = 0, up = 0, down = 0;
     for (int c = 0; c < 3; ++c) {
-      const double d = static_cast<double>(actual[c]) - expected[c];
-      difference += d;
-      magnitude += std::abs(expected[c]);
-      (d > 0 ? above : below) += std::abs(d);
+      const float d = actual[c] - expected[c];
+      d_sum += d;
+      m_sum += std::abs(expected[c]);
+      up += std::max(d, 0.0f);
+      down += std::max(-d, 0.0f);
     }
+    difference += d_sum;
+    magnitude += m_sum;
+    above += up;
+    below += down;
   }
   void into(Comparison& c) const {
     c.bias_pixels = pixels;
@@ -193,7 +214,7 @@ Comparison compare(const CompareInputs& in) {
   // or kept by the caller across submissions. Reading it all first measured faster than
   // reading it as needed, even for a comparison made once (diagnosis).
   ReferenceView made;
-  if (in.view == nullptr) made = prepare_reference(ref, ref_base, in.mode);
+  if (in.view == nullptr) made = prepare_reference(ref, ref_base, in.mode, /*interior=*/in.visible_floor >= 0);
   const ReferenceView& view = in.view != nullptr ? *in.view : made;
   BiasSums bias;
   const float relative_floor = std::max(in.visible_floor, spec::kQuantizationFloor);
@@ -229,7 +250,7 @@ Comparison compare(const CompareInputs& in) {
       if (in.visible_floor >= 0 && !result.submission_shows &&
           std::max({std::abs(actual[0]), std::abs(actual[1]), std::abs(actual[2])}) > in.visible_floor)
         result.submission_shows = true;
-      if (shows && tolerance <= 2 * in.visible_floor && inside(ref, sub, x, y))
+      if (shows && tolerance <= 2 * in.visible_floor && inside(view, sub, i))
         bias.add(view.value[i], actual);
       // Position deviation: the pixel matches if any reference pixel within the radius does.
       // Most match the pixel itself, so it is tried first.

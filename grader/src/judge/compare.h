@@ -96,8 +96,13 @@ std::vector<float> sensitivity_image(const Image& reference, const std::vector<I
 struct ReferenceView {
   std::vector<std::array<float, 3>> value;
   std::vector<std::uint8_t> matchable;
+  // 1 where the reference covers the pixel and its 8 neighbours (none off the image): half of
+  // "inside the object" for the bias sums; compare() checks the submission's half.
+  std::vector<std::uint8_t> interior;
 };
-ReferenceView prepare_reference(const Image& reference, const Image* base, ValueMode mode);
+// `interior`: make ReferenceView::interior too (a comparison without a visible floor, which sums
+// no bias, has no use for it).
+ReferenceView prepare_reference(const Image& reference, const Image* base, ValueMode mode, bool interior = true);
 
 struct CompareInputs {
   const Image* reference = nullptr;
