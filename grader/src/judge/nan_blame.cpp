@@ -55,14 +55,20 @@ void count_pixel(NanEvidence& evidence, const std::vector<const PassRender*>& is
 }  // namespace
 
 std::vector<std::uint8_t> shared_nan_mask(const spec::Task& task, const SetupRenders& renders) {
-  std::vector<std::vector<std::uint8_t>> masks;
+  // Straight from the renders, pixel by pixel: no mask per term (three allocations and three
+  // walks of a setup for every submission, where almost always no pixel is NaN).
+  std::vector<const Image*> images;
   for (Term term : plan::lighting_terms(task))
-    if (const PassRender* render = renders.find(spec::term_name(term)))
-      masks.push_back(non_finite_mask(render->submission));
-  std::vector<std::uint8_t> shared(masks.empty() ? 0 : masks.front().size(), 0);
+    if (const PassRender* render = renders.find(spec::term_name(term))) images.push_back(&render->submission);
+  std::vector<std::uint8_t> shared(images.empty() ? 0 : images.front()->pixel_count(), 0);
+  std::erase_if(images, [&](const Image* image) { return image->pixel_count() != shared.size(); });
+  if (images.size() < 2) return shared;
   for (std::size_t i = 0; i < shared.size(); ++i) {
     int with_nan = 0;
-    for (const auto& mask : masks) with_nan += mask[i];
+    for (const Image* image : images) {
+      const float* p = &image->rgba[i * 4];
+      with_nan += image->covered[i] && !(std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2])) ? 1 : 0;
+    }
     shared[i] = with_nan >= 2 ? 1 : 0;
   }
   return shared;
