@@ -127,6 +127,7 @@ for (const row of document.querySelectorAll(".row[data-pixels]")) {
   const stacks = [...row.querySelectorAll(".stack")];
   const ringed = [Number(row.dataset.x ?? data.w >> 1), Number(row.dataset.y ?? data.h >> 1)];
   let pixels = null, at = ringed.slice();
+  out.textContent = "Unpacking the pictures' pixels for the readout...";
   unpack(data).then((p) => {
     pixels = p;
     out.textContent = "Point at a picture to read its pixel: the reference, yours and the tolerance there. " +
