@@ -43,13 +43,16 @@ find_package(nlohmann_json CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(tomlplusplus CONFIG REQUIRED)
 find_package(tinyobjloader CONFIG REQUIRED)
-# zlib packs the pixels a report's readout reads (report/images.h, pixel_data_path).
-find_package(ZLIB REQUIRED)
-
-# A portable grader (scripts/bundle, the Gradescope zip): libstdc++ and libgcc linked in
+# A portable grader (scripts/bundle, the Gradescope zip): libstdc++, libgcc and zlib linked in
 # statically and toml++ and tinyobjloader compiled in from their headers, so that it needs no
 # more of the machine it runs on than glibc and EGL (Ubuntu 22.04 has them).
-option(GRADER_PORTABLE "Link the C++ run time, toml++ and tinyobjloader into the grader" OFF)
+option(GRADER_PORTABLE "Link the C++ run time, toml++, tinyobjloader and zlib into the grader" OFF)
+# zlib packs the pixels a report's readout reads (report/images.h, pixel_data_path); the
+# portable grader links its static library (zlib1g-dev has it), so it needs no libz.so.
+if(GRADER_PORTABLE)
+  set(ZLIB_USE_STATIC_LIBS ON)
+endif()
+find_package(ZLIB REQUIRED)
 add_library(grader_toml INTERFACE)
 add_library(grader_tinyobj INTERFACE)
 if(GRADER_PORTABLE)
