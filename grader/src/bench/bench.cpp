@@ -791,10 +791,10 @@ Result<json> instructor_class(const spec::Task& task, const BenchOptions& option
   print_stages(out, json(), json(), stages["steady"], json(), students.size());
   out << "  slowest students (time in the session; their draws alone in the bare minimum):\n";
   for (const json& s : slow) {
-    std::snprintf(line, sizeof line, "    %-32s %8.0f ms  %4.1f%% of the class  bare %6.0f ms%s\n",
-                  s["student"].get<std::string>().c_str(), 1000 * s["seconds"].get<double>(),
-                  100 * s["share"].get<double>(), 1000 * s["bare_seconds"].get<double>(),
-                  s["seconds"].get<double>() >= 1.0 ? "  (a second or more: worth a look before the deadline)" : "");
+    std::snprintf(line, sizeof line, "    %7.0f ms  %4.1f%% of the class  bare %6.0f ms  %s%s\n",
+                  1000 * s["seconds"].get<double>(), 100 * s["share"].get<double>(),
+                  1000 * s["bare_seconds"].get<double>(), s["student"].get<std::string>().c_str(),
+                  s["seconds"].get<double>() >= 1.0 ? " (a second or more: worth a look before the deadline)" : "");
     out << line;
   }
   return json{{"task", task.name},
