@@ -139,7 +139,7 @@ TEST_F(BenchTest, AClassOfOnesOwnIsTimedAsGradedBesideTheCheckLoopAndTheBareMini
   const fs::path out = dir_ / "class.json";
   const auto result = run_grader("bench phong --class '" + root.string() + "' --quick --workers 2 --json " + out.string());
   ASSERT_EQ(result.exit_code, 0) << result.output;
-  EXPECT_NE(result.output.find("xargs -P 2 of `grader check`"), std::string::npos) << result.output;
+  EXPECT_NE(result.output.find("xargs -P 2 of `grader check --quiet`"), std::string::npos) << result.output;
   EXPECT_NE(result.output.find("slowest students"), std::string::npos);
   const nlohmann::json j = read_json(out);
   const nlohmann::json& c = j["class"];

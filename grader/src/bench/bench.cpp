@@ -779,8 +779,8 @@ Result<json> instructor_class(const spec::Task& task, const BenchOptions& option
                 (*graded)["peak_rss_mb_per_worker"].get<double>());
   out << line;
   std::snprintf(line, sizeof line,
-                "  xargs -P %d of `grader check` (a process per student): %.2f s, %.1f students/s (%.2fx "
-                "grade's time)\n",
+                "  xargs -P %d of `grader check --quiet` (a process per student, no report written): %.2f s, "
+                "%.1f students/s (%.2fx grade's time)\n",
                 workers, loop.seconds, n / loop.seconds, loop.seconds / (*graded)["seconds"].get<double>());
   out << line;
   std::snprintf(line, sizeof line,
