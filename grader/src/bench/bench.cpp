@@ -534,14 +534,16 @@ std::string rendered_sample(const TaskContext& c, const json& warm) {
 // Ours and the bare minimum per submission, in alternating rounds (each in a fresh child): the
 // draws dominate both and drift from minute to minute on a shared machine, so the ratio is taken
 // of the medians of rounds run side by side, not of one run of each. The first round is the
-// one already run (`warm`, `bare`).
+// one already run (`warm`, `bare`); the others run as it did (`environment`, `corpus_unseen`:
+// warm_and_steady's).
 Result<void> ratio_rounds(const TaskContext& c, const json& warm, const json& bare, std::vector<double>& ours,
-                          std::vector<double>& bares) {
+                          std::vector<double>& bares, const Environment& environment = {},
+                          bool corpus_unseen = false) {
   ours = {warm["steady"]["total"].get<double>()};
   bares = {bare["per_submission_ms"].get<double>()};
   for (int round = 1; round < (c.options.quick ? 1 : 3); ++round) {
-    auto ours_again = warm_and_steady(c);
-    auto bare_again = bare_minimum(c);
+    auto ours_again = warm_and_steady(c, environment, corpus_unseen);
+    auto bare_again = bare_minimum(c, environment);
     if (!ours_again) return std::unexpected(ours_again.error());
     if (!bare_again) return std::unexpected(bare_again.error());
     ours.push_back((*ours_again)["steady"]["total"].get<double>());
@@ -737,20 +739,16 @@ Result<json> instructor_class(const spec::Task& task, const BenchOptions& option
   if (loop.exit_code != 0 && loop.exit_code != 123)
     return fail("the `xargs -P` loop of `grader check` exited with status " + std::to_string(loop.exit_code));
   const double n = static_cast<double>(students.size());
+  auto first = warm_and_steady(c, fresh, /*corpus_unseen=*/true);
+  if (!first) return std::unexpected(first.error());
+  auto first_bare = bare_minimum(c, fresh);
+  if (!first_bare) return std::unexpected(first_bare.error());
+  const json& stages = *first;
+  const json& bare = *first_bare;
   std::vector<double> ours, bares;
-  json stages, bare, slow;
-  for (int round = 0; round < (options.quick ? 1 : 3); ++round) {
-    auto ours_round = warm_and_steady(c, fresh, /*corpus_unseen=*/true);
-    if (!ours_round) return std::unexpected(ours_round.error());
-    auto bare_round = bare_minimum(c, fresh);
-    if (!bare_round) return std::unexpected(bare_round.error());
-    ours.push_back((*ours_round)["steady"]["total"].get<double>());
-    bares.push_back((*bare_round)["per_submission_ms"].get<double>());
-    if (round == 0) {
-      stages = *ours_round;
-      bare = *bare_round;
-    }
-  }
+  if (Result<void> rounds = ratio_rounds(c, stages, bare, ours, bares, fresh, true); !rounds)
+    return std::unexpected(rounds.error());
+  json slow;
   // The slowest students, by the first round's time in the session, with their own draws'
   // time in the bare minimum beside it (what their shader alone costs).
   std::vector<std::pair<double, std::string>> by_time;
