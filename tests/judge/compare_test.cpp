@@ -91,8 +91,9 @@ TEST(CompareImages, IdenticalImagesHaveNoFailures) {
   EXPECT_EQ(c.non_finite, 0u);
   EXPECT_DOUBLE_EQ(c.fail_fraction(), 0.0);
   EXPECT_FALSE(c.worst.has_value());
-  ASSERT_EQ(c.failing.size(), static_cast<std::size_t>(kSize * kSize));
-  for (std::uint8_t f : c.failing) EXPECT_EQ(f, 0);
+  // Nothing failed: no per-pixel maps are made (Comparison::failing).
+  EXPECT_TRUE(c.failing.empty());
+  EXPECT_TRUE(c.excess.empty());
 }
 
 TEST(CompareImages, JustBelowTolerancePasses) {

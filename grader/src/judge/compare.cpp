@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <limits>
 
 namespace grader::judge {
 namespace {
@@ -45,7 +47,7 @@ namespace {
 
 std::vector<float> tolerance_image(const Image& reference, const spec::Tolerance& tolerance,
                                    const std::vector<float>& sensitivity) {
-  std::vector<float> out(reference.pixel_count(), std::max(tolerance.absolute, spec::kQuantizationFloor));
+  std::vector<float> out(reference.pixel_count(), uniform_tolerance(tolerance));
   if (sensitivity.size() == out.size())
     for (std::size_t i = 0; i < out.size(); ++i)
       if (std::isfinite(sensitivity[i])) out[i] += tolerance.sensitivity * sensitivity[i];
@@ -126,7 +128,8 @@ ReferenceView prepare_reference(const Image& reference, const Image* base, Value
   for (std::size_t j = 0; j < reference.pixel_count(); ++j) {
     if (!reference.covered[j] || !finite_rgb(reference, j)) continue;
     view.matchable[j] = 1;
-    view.value[j] = value_at(reference, base, j, mode);
+    const std::array<float, 3> v = value_at(reference, base, j, mode);
+    view.value[j] = {v[0], v[1], v[2], 0.0f};
   }
   if (!interior) return view;
   view.interior.assign(reference.pixel_count(), 0);
@@ -147,12 +150,11 @@ namespace {
 // For partial credit (report/score.cpp): how far off a failing pixel is for its size,
 // |submission - reference| / max(|reference|, floor) on its largest channel, so that a dim pixel
 // off by a little counts as much as a bright one off by as much of itself; 1 where the reference
-// has nothing to match there.
-float relative_error_at(const ReferenceView& view, std::size_t i, const std::array<float, 3>& actual, float floor) {
-  if (!view.matchable[i]) return 1.0f;
+// has nothing to match there (the caller's).
+float relative_error_at(const std::array<float, 3>& expected, const std::array<float, 3>& actual, float floor) {
   float worst = 0;
   for (std::size_t c = 0; c < 3; ++c)
-    worst = std::max(worst, std::abs(actual[c] - view.value[i][c]) / std::max(std::abs(view.value[i][c]), floor));
+    worst = std::max(worst, std::abs(actual[c] - expected[c]) / std::max(std::abs(expected[c]), floor));
   return worst;
 }
 
@@ -198,89 +200,197 @@ struct BiasSums {
 
 }  // namespace
 
+namespace {
+
+// The fast path's arithmetic: one pixel's RGBA in one vector of four floats (GCC's and Clang's
+// vector extension, SSE on x86-64, NEON on ARM), the same IEEE operations per channel as the
+// scalar helpers above, so both give the same bits.
+using F4 = float __attribute__((vector_size(16)));
+using I4 = std::int32_t __attribute__((vector_size(16)));
+
+[[gnu::always_inline]] inline F4 load4(const float* p) {
+  F4 v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+
+template <ValueMode kMode>
+[[gnu::always_inline]] inline F4 read4(F4 v) {
+  const F4 one{1.0f, 1.0f, 1.0f, 1.0f};
+  if constexpr (kMode == ValueMode::display) {
+    const F4 zero{};
+    v = v < zero ? zero : v;
+  }
+  return v > one ? one : v;
+}
+
+[[gnu::always_inline]] inline F4 abs4(F4 v) { return reinterpret_cast<F4>(reinterpret_cast<I4>(v) & 0x7fffffff); }
+
+// As std::max({r, g, b}) picks, NaN included: the first of the largest by operator<.
+[[gnu::always_inline]] inline float max3(F4 v) {
+  float m = v[0];
+  if (m < v[1]) m = v[1];
+  if (m < v[2]) m = v[2];
+  return m;
+}
+
+// The reference as one comparison reads it: from a ReferenceView (kView), or straight from the
+// images (a comparison made once: the diagnosis's, with a mistake's render as the reference).
+template <ValueMode kMode, bool kBase, bool kView>
+struct ReferenceReader {
+  const Image& image;
+  const Image* base;
+  const ReferenceView* view;
+
+  [[gnu::always_inline]] bool matchable(std::size_t j) const {
+    if constexpr (kView) return view->matchable[j] != 0;
+    return image.covered[j] && finite_rgb(image, j);
+  }
+  // Only where matchable.
+  [[gnu::always_inline]] std::array<float, 3> value(std::size_t j) const {
+    if constexpr (kView) return {view->value[j][0], view->value[j][1], view->value[j][2]};
+    return value_at(image, kBase ? base : nullptr, j, kMode);
+  }
+  [[gnu::always_inline]] F4 value4(std::size_t j) const {
+    if constexpr (kView) return load4(view->value[j].data());
+    F4 v = load4(&image.rgba[j * 4]);
+    if constexpr (kBase) v -= load4(&base->rgba[j * 4]);
+    return read4<kMode>(v);
+  }
+};
+
 // Longer than a screen on purpose: one pass over the pixels that does every per-pixel test
 // (coverage, NaN, the tolerance with its edge allowance, the worst pixel) at once, the
-// comparison's hot loop; split up, it would walk the image several times.
-Comparison compare(const CompareInputs& in) {
+// comparison's hot loop; split up, it would walk the image several times. Most pixels take the
+// fast path: both covered, finite, and within tolerance of the reference's own pixel, decided
+// without a branch per channel; the rest take the slow path, which is the whole definition.
+template <ValueMode kMode, bool kBase, bool kView>
+Comparison compare_pixels(const CompareInputs& in, const ReferenceView* view) {
   const Image& ref = *in.reference;
   const Image& sub = *in.submission;
+  const Image* ref_base = kBase ? in.reference_base : nullptr;
+  const Image* sub_base = kBase ? in.submission_base : nullptr;
+  const ReferenceReader<kMode, kBase, kView> reference{ref, ref_base, view};
   Comparison result;
-  result.failing.assign(ref.pixel_count(), 0);
-  result.excess.assign(ref.pixel_count(), 0.0f);
-  const bool base_usable = in.reference_base != nullptr && in.submission_base != nullptr;
-  const Image* ref_base = base_usable ? in.reference_base : nullptr;
-  const Image* sub_base = base_usable ? in.submission_base : nullptr;
-  // The reference as compared, read once (each pixel is a neighbour of up to (2r+1)^2 others),
-  // or kept by the caller across submissions. Reading it all first measured faster than
-  // reading it as needed, even for a comparison made once (diagnosis).
-  ReferenceView made;
-  if (in.view == nullptr) made = prepare_reference(ref, ref_base, in.mode, /*interior=*/in.visible_floor >= 0);
-  const ReferenceView& view = in.view != nullptr ? *in.view : made;
   BiasSums bias;
+  const bool has_floor = in.visible_floor >= 0;
+  // Above every value when there is no floor: nothing shows, no bias is summed.
+  const float floor = has_floor ? in.visible_floor : std::numeric_limits<float>::infinity();
   const float relative_floor = std::max(in.visible_floor, spec::kQuantizationFloor);
-  for (int y = 0; y < ref.height; ++y) {
-    for (int x = 0; x < ref.width; ++x) {
-      const std::size_t i = ref.index(x, y);
-      if (!ref.covered[i] || !sub.covered[i]) continue;
-      if (in.ignore != nullptr && (*in.ignore)[i]) continue;
-      ++result.compared;
-      const bool shows = in.visible_floor >= 0 && view.matchable[i] &&
-                         std::max({std::abs(view.value[i][0]), std::abs(view.value[i][1]),
-                                   std::abs(view.value[i][2])}) > in.visible_floor;
-      if (shows) ++result.support;
-      const float tolerance = (*in.tolerance)[i];
-      if (in.nan_matches_nan && !finite_rgb(sub, i) && !finite_rgb(ref, i)) continue;
-      if (!finite_rgb(sub, i) || (sub_base && !finite_rgb(*sub_base, i))) {
-        ++result.non_finite;
-        ++result.failed;
-        if (shows) ++result.failed_in_support;
-        result.failing[i] = 1;
-        result.visible_error += 1.0;
-        result.excess[i] = std::nanf("");
-        if (!result.first_non_finite) {
-          const float nan = std::nanf("");
-          PixelReport report{x, y, value_at(ref, ref_base, i, in.mode), {}, nan, tolerance};
-          const float* p = &sub.rgba[i * 4];
-          report.actual = {p[0], p[1], p[2]};
-          result.first_non_finite = report;
-        }
-        continue;
+  // A uniform tolerance is read with a stride of 0.
+  const float* tolerances = in.tolerance != nullptr ? in.tolerance->data() : &in.uniform_tolerance;
+  const std::size_t tolerance_stride = in.tolerance != nullptr ? 1 : 0;
+  const std::uint8_t* ignore = in.ignore != nullptr ? in.ignore->data() : nullptr;
+  const std::size_t pixels = ref.pixel_count();
+
+  // A pixel that failed, or that the fast path could not accept: the definition, step by step.
+  auto slow = [&](std::size_t i, int x, int y, bool shows, float tolerance) {
+    auto fail_here = [&] {
+      if (result.failing.empty()) {
+        result.failing.assign(pixels, 0);
+        result.excess.assign(pixels, 0.0f);
       }
-      const std::array<float, 3> actual = value_at(sub, sub_base, i, in.mode);
-      if (in.visible_floor >= 0 && !result.submission_shows &&
-          std::max({std::abs(actual[0]), std::abs(actual[1]), std::abs(actual[2])}) > in.visible_floor)
-        result.submission_shows = true;
-      if (shows && tolerance <= 2 * in.visible_floor && inside(view, sub, i))
-        bias.add(view.value[i], actual);
-      // Position deviation: the pixel matches if any reference pixel within the radius does.
-      // Most match the pixel itself, so it is tried first.
-      float best = std::numeric_limits<float>::infinity();
-      if (view.matchable[i]) best = max_channel_difference(view.value[i], actual);
-      for (int dy = -in.radius; dy <= in.radius && best > tolerance; ++dy) {
-        for (int dx = -in.radius; dx <= in.radius; ++dx) {
-          const int nx = x + dx, ny = y + dy;
-          if (nx < 0 || ny < 0 || nx >= ref.width || ny >= ref.height) continue;
-          const std::size_t j = ref.index(nx, ny);
-          if (!view.matchable[j]) continue;
-          const float d = max_channel_difference(view.value[j], actual);
-          best = std::min(best, d);
-          if (best <= tolerance) break;
-        }
-      }
-      if (best <= tolerance) continue;
       ++result.failed;
       if (shows) ++result.failed_in_support;
       result.failing[i] = 1;
-      result.relative_error += relative_error_at(view, i, actual, relative_floor);
-      const float excess = best - tolerance;
-      const std::array<float, 3> expected = value_at(ref, ref_base, i, in.mode);
-      result.visible_error += displayed_difference(expected, actual);
-      const float brighter = (actual[0] + actual[1] + actual[2]) - (expected[0] + expected[1] + expected[2]);
-      result.excess[i] = std::copysign(best / tolerance, brighter);
-      if (!result.worst || excess > result.worst_excess) {
-        result.worst_excess = excess;
-        result.worst =
-            PixelReport{x, y, expected, actual, max_channel_difference(expected, actual), tolerance};
+    };
+    if (in.nan_matches_nan && !finite_rgb(sub, i) && !finite_rgb(ref, i)) return;
+    if (!finite_rgb(sub, i) || (sub_base && !finite_rgb(*sub_base, i))) {
+      ++result.non_finite;
+      fail_here();
+      result.visible_error += 1.0;
+      result.excess[i] = std::nanf("");
+      if (!result.first_non_finite) {
+        const float nan = std::nanf("");
+        PixelReport report{x, y, value_at(ref, ref_base, i, kMode), {}, nan, tolerance};
+        const float* p = &sub.rgba[i * 4];
+        report.actual = {p[0], p[1], p[2]};
+        result.first_non_finite = report;
+      }
+      return;
+    }
+    const std::array<float, 3> actual = value_at(sub, sub_base, i, kMode);
+    if (has_floor && !result.submission_shows &&
+        std::max({std::abs(actual[0]), std::abs(actual[1]), std::abs(actual[2])}) > floor)
+      result.submission_shows = true;
+    if constexpr (kView)
+      if (shows && tolerance <= 2 * floor && inside(*view, sub, i)) bias.add(reference.value(i), actual);
+    // Position deviation: the pixel matches if any reference pixel within the radius does.
+    // Most match the pixel itself, so it is tried first.
+    float best = std::numeric_limits<float>::infinity();
+    if (reference.matchable(i)) best = max_channel_difference(reference.value(i), actual);
+    for (int dy = -in.radius; dy <= in.radius && best > tolerance; ++dy) {
+      for (int dx = -in.radius; dx <= in.radius; ++dx) {
+        const int nx = x + dx, ny = y + dy;
+        if (nx < 0 || ny < 0 || nx >= ref.width || ny >= ref.height) continue;
+        const std::size_t j = ref.index(nx, ny);
+        if (!reference.matchable(j)) continue;
+        const float d = max_channel_difference(reference.value(j), actual);
+        best = std::min(best, d);
+        if (best <= tolerance) break;
+      }
+    }
+    if (best <= tolerance) return;
+    fail_here();
+    if (reference.matchable(i))
+      result.relative_error += relative_error_at(reference.value(i), actual, relative_floor);
+    else
+      result.relative_error += 1.0f;
+    const float excess = best - tolerance;
+    const std::array<float, 3> expected = value_at(ref, ref_base, i, kMode);
+    result.visible_error += displayed_difference(expected, actual);
+    const float brighter = (actual[0] + actual[1] + actual[2]) - (expected[0] + expected[1] + expected[2]);
+    result.excess[i] = std::copysign(best / tolerance, brighter);
+    if (!result.worst || excess > result.worst_excess) {
+      result.worst_excess = excess;
+      result.worst = PixelReport{x, y, expected, actual, max_channel_difference(expected, actual), tolerance};
+    }
+  };
+
+  const std::uint8_t* ref_covered = ref.covered.data();
+  const std::uint8_t* sub_covered = sub.covered.data();
+  for (int y = 0; y < ref.height; ++y) {
+    const std::size_t row = ref.index(0, y);
+    for (int x = 0; x < ref.width; ++x) {
+      const std::size_t i = row + static_cast<std::size_t>(x);
+      // Eight pixels at once where neither render covers any (the background).
+      if (x + 8 <= ref.width) {
+        std::uint64_t a, b;
+        std::memcpy(&a, ref_covered + i, 8);
+        std::memcpy(&b, sub_covered + i, 8);
+        if ((a & b) == 0) {
+          x += 7;
+          continue;
+        }
+      }
+      if (!(ref_covered[i] & sub_covered[i])) continue;
+      if (ignore != nullptr && ignore[i]) continue;
+      ++result.compared;
+      const bool matchable = reference.matchable(i);
+      const F4 expected = reference.value4(i);
+      const bool shows = matchable && max3(abs4(expected)) > floor;
+      if (shows) ++result.support;
+      const float tolerance = tolerances[i * tolerance_stride];
+      // Accepted here only when certainly within tolerance: finite (an overflowing sum is sent
+      // to the slow path too), matchable, every channel near enough (NaN is never near).
+      F4 raw = load4(&sub.rgba[i * 4]);
+      float channels = raw[0] + raw[1] + raw[2];
+      if constexpr (kBase) {
+        const F4 under = load4(&sub_base->rgba[i * 4]);
+        channels += under[0] + under[1] + under[2];
+        raw -= under;
+      }
+      const F4 actual = read4<kMode>(raw);
+      const I4 near = abs4(expected - actual) <= F4{tolerance, tolerance, tolerance, tolerance};
+      if (!(matchable && channels * 0.0f == 0.0f && (near[0] & near[1] & near[2]))) {
+        slow(i, x, y, shows, tolerance);
+        continue;
+      }
+      if (has_floor) {
+        if (max3(abs4(actual)) > floor) result.submission_shows = true;
+        if constexpr (kView)
+          if (shows && tolerance <= 2 * floor && inside(*view, sub, i))
+            bias.add({expected[0], expected[1], expected[2]}, {actual[0], actual[1], actual[2]});
       }
     }
   }
@@ -288,6 +398,30 @@ Comparison compare(const CompareInputs& in) {
     result.largest_far_cluster = largest_far_cluster(result.excess, ref.width, ref.height);
   bias.into(result);
   return result;
+}
+
+template <ValueMode kMode>
+Comparison compare_in_mode(const CompareInputs& in, bool base, const ReferenceView* view) {
+  if (base) return view ? compare_pixels<kMode, true, true>(in, view) : compare_pixels<kMode, true, false>(in, nullptr);
+  return view ? compare_pixels<kMode, false, true>(in, view) : compare_pixels<kMode, false, false>(in, nullptr);
+}
+
+}  // namespace
+
+Comparison compare(const CompareInputs& in) {
+  const bool base = in.reference_base != nullptr && in.submission_base != nullptr;
+  // The reference is read once into a view (each pixel is a neighbour of up to (2r+1)^2 others)
+  // when the caller keeps one, or when a bias is summed (it needs ReferenceView::interior);
+  // otherwise straight from the images: a comparison made once (the diagnosis's) mostly reads each
+  // reference pixel once, on the fast path.
+  ReferenceView made;
+  const ReferenceView* view = in.view;
+  if (view == nullptr && in.visible_floor >= 0) {
+    made = prepare_reference(*in.reference, base ? in.reference_base : nullptr, in.mode);
+    view = &made;
+  }
+  if (in.mode == ValueMode::display) return compare_in_mode<ValueMode::display>(in, base, view);
+  return compare_in_mode<ValueMode::contribution>(in, base, view);
 }
 
 CoverageComparison compare_coverage(const Image& reference, const Image& submission, int radius) {

@@ -2,6 +2,7 @@
 // nothing here touches GL.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <optional>
@@ -34,6 +35,8 @@ struct Comparison {
   float worst_excess = 0;      // largest (difference - tolerance) of a failing pixel
   std::optional<PixelReport> worst;
   std::optional<PixelReport> first_non_finite;
+  // `failing` and `excess` are empty when no pixel failed (most comparisons of a class): read
+  // them through their size.
   std::vector<std::uint8_t> failing;  // per pixel, 1 where it failed
   // Per pixel, for the difference heat maps: 0 where it matched or was not compared; where it
   // failed, how many times the tolerance the difference is, positive where the submission is
@@ -84,6 +87,11 @@ struct Comparison {
 // spot cone's edge.
 std::vector<float> tolerance_image(const Image& reference, const spec::Tolerance& tolerance,
                                    const std::vector<float>& sensitivity = {});
+// The tolerance image's value without a sensitivity, the same at every pixel
+// (CompareInputs::uniform_tolerance).
+inline float uniform_tolerance(const spec::Tolerance& tolerance) {
+  return std::max(tolerance.absolute, spec::kQuantizationFloor);
+}
 
 // Per pixel, the largest channel difference between `reference` and any of `perturbed`
 // (pixels that only one covers count as unchanged: coverage has its own allowance).
@@ -94,7 +102,7 @@ std::vector<float> sensitivity_image(const Image& reference, const std::vector<I
 // depends on the reference alone, so a session that compares many submissions with the same
 // reference makes it once (PassRender::view).
 struct ReferenceView {
-  std::vector<std::array<float, 3>> value;
+  std::vector<std::array<float, 4>> value;  // red, green, blue and 0: one vector load a pixel
   std::vector<std::uint8_t> matchable;
   // 1 where the reference covers the pixel and its 8 neighbours (none off the image): half of
   // "inside the object" for the bias sums; compare() checks the submission's half.
@@ -107,6 +115,8 @@ ReferenceView prepare_reference(const Image& reference, const Image* base, Value
 struct CompareInputs {
   const Image* reference = nullptr;
   const Image* submission = nullptr;
+  // Per pixel, how far a channel may be off (tolerance_image); nullptr: `uniform_tolerance`
+  // everywhere (the tolerance image of a render without its sensitivity, made for nothing).
   const std::vector<float>* tolerance = nullptr;
   int radius = 1;  // a pixel may match any reference pixel this near
   ValueMode mode = ValueMode::display;
@@ -121,6 +131,7 @@ struct CompareInputs {
   // When not negative: a reference pixel "shows" where a channel's magnitude is above it (the
   // term's absolute tolerance), and Comparison::support counts those pixels.
   float visible_floor = -1.0f;
+  float uniform_tolerance = 0.0f;  // read when `tolerance` is nullptr
 };
 
 // How many times its tolerance a pixel's difference must be for it to count in a far cluster.

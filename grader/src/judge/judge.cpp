@@ -95,9 +95,8 @@ std::optional<double> mistake_agreement(const spec::Task& task, Term term,
     if (term == Term::geometry) {
       fraction = compare_coverage(*mistake, *submission, tolerance.edge_radius).mismatch_fraction();
     } else {
-      const std::vector<float> tolerance_pixels = tolerance_image(*mistake, tolerance);
-      CompareInputs inputs{mistake, submission, &tolerance_pixels, tolerance.edge_radius,
-                           ValueMode::contribution};
+      CompareInputs inputs{mistake, submission, nullptr, tolerance.edge_radius, ValueMode::contribution};
+      inputs.uniform_tolerance = uniform_tolerance(tolerance);
       inputs.nan_matches_nan = true;
       const Comparison c = compare(inputs);
       fraction = c.fail_fraction();
@@ -120,8 +119,8 @@ PictureAgreement picture_agreement(const spec::Task& task,
   bool matches = !pairs.empty();
   std::size_t setups_matching = 0;
   for (const auto& [submission, mistake] : pairs) {
-    const std::vector<float> tolerance = tolerance_image(*mistake, task.tolerance);
-    CompareInputs inputs{mistake, submission, &tolerance, task.tolerance.edge_radius, ValueMode::display};
+    CompareInputs inputs{mistake, submission, nullptr, task.tolerance.edge_radius, ValueMode::display};
+    inputs.uniform_tolerance = uniform_tolerance(task.tolerance);
     inputs.nan_matches_nan = true;
     const double coverage =
         compare_coverage(*mistake, *submission, task.tolerance.edge_radius).mismatch_fraction();
