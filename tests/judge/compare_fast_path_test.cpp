@@ -1,9 +1,9 @@
 // compare() takes a fast path for the pixels within tolerance of their own reference pixel and
 // the step-by-step definition for the rest (judge/compare.cpp). These tests hold it to that
 // definition, written out here in plain scalar code as it stood before the fast path, on images
-// made to be hard: values a hair either side of the tolerance, NaN and Inf in every input,
+// made to be hard (and the largest far cluster against a flood fill): values a hair either side of the tolerance, NaN and Inf in every input,
 // overflowing bases, negative light, holes in the coverage, ignore masks, a visible floor, a
-// kept view or none, a tolerance image or a uniform one.
+// kept view or none, a tolerance image or a uniform one, giving up early or not.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -140,6 +140,33 @@ Comparison definition(const CompareInputs& in) {
   if (r.failed > 0) {
     r.failing = failing;
     r.excess = excess;
+    // The largest 8-connected group of far pixels, by a flood fill from each.
+    auto far = [&](std::size_t i) { return std::isnan(excess[i]) || std::abs(excess[i]) >= kFarBeyond; };
+    std::vector<std::uint8_t> seen(n, 0);
+    for (std::size_t start = 0; start < n; ++start) {
+      if (seen[start] || !far(start)) continue;
+      std::vector<std::size_t> stack{start};
+      seen[start] = 1;
+      std::size_t size = 0;
+      while (!stack.empty()) {
+        const std::size_t i = stack.back();
+        stack.pop_back();
+        ++size;
+        const int x = static_cast<int>(i % static_cast<std::size_t>(ref.width));
+        const int y = static_cast<int>(i / static_cast<std::size_t>(ref.width));
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) {
+            const int nx = x + dx, ny = y + dy;
+            if (nx < 0 || ny < 0 || nx >= ref.width || ny >= ref.height) continue;
+            const std::size_t j = ref.index(nx, ny);
+            if (!seen[j] && far(j)) {
+              seen[j] = 1;
+              stack.push_back(j);
+            }
+          }
+      }
+      r.largest_far_cluster = std::max(r.largest_far_cluster, size);
+    }
   }
   r.bias_pixels = bias_pixels;
   // NaN in the reference's base makes the sums NaN, and the bias NaN (not 0: "m_sum <= 0" is false).
@@ -217,6 +244,7 @@ void expect_same(const Comparison& a, const Comparison& b) {
   EXPECT_EQ(a.failed_in_support, b.failed_in_support);
   EXPECT_EQ(a.submission_shows, b.submission_shows);
   EXPECT_EQ(a.failing, b.failing);
+  EXPECT_EQ(a.largest_far_cluster, b.largest_far_cluster);
   ASSERT_EQ(a.excess.size(), b.excess.size());
   for (std::size_t i = 0; i < a.excess.size(); ++i)
     if (!std::isnan(a.excess[i]) || !std::isnan(b.excess[i])) {
@@ -244,7 +272,7 @@ void expect_same(const Comparison& a, const Comparison& b) {
 }
 
 TEST(CompareFastPath, GivesWhatTheDefinitionGivesOnHardImagesInEveryConfiguration) {
-  std::size_t configurations = 0, failed_pixels = 0, accepted = 0, biased = 0;
+  std::size_t configurations = 0, failed_pixels = 0, accepted = 0, biased = 0, clustered = 0, gave_up = 0;
   for (std::uint32_t seed = 1; seed <= 6; ++seed) {
     // Widths that are not a multiple of 8 (the background is skipped 8 pixels at a time).
     const Case c = hard_case(seed, seed % 2 ? 37 : 40, 29);
@@ -277,11 +305,28 @@ TEST(CompareFastPath, GivesWhatTheDefinitionGivesOnHardImagesInEveryConfiguratio
                                                     << uniform << " floor " << floor << " ignore " << ignore
                                                     << " nan=nan " << nan_matches_nan << " radius " << radius);
                     const Comparison fast = compare(in);
-                    expect_same(fast, definition(in));
+                    const Comparison defined = definition(in);
+                    expect_same(fast, defined);
+                    // Giving up early (the diagnosis's question: more than this share failed?)
+                    // gives the same answer, and the whole comparison when it does not give up.
+                    for (double share : {0.01, 0.3, 0.9}) {
+                      CompareInputs quick = in;
+                      quick.give_up_above = share;
+                      const Comparison q = compare(quick);
+                      EXPECT_EQ(q.fail_fraction() > share, defined.fail_fraction() > share) << share;
+                      if (q.gave_up) {
+                        EXPECT_EQ(q.compared, defined.compared);
+                        EXPECT_LE(q.failed, defined.failed);
+                        gave_up += 1;
+                      } else {
+                        expect_same(q, defined);
+                      }
+                    }
                     ++configurations;
                     failed_pixels += fast.failed;
                     accepted += fast.compared - fast.failed;
                     biased += fast.bias_pixels;
+                    clustered += fast.largest_far_cluster > 1 && fast.largest_far_cluster < fast.failed;
                   }
   }
   // The cases exercise both paths, and a good share of each.
@@ -289,6 +334,9 @@ TEST(CompareFastPath, GivesWhatTheDefinitionGivesOnHardImagesInEveryConfiguratio
   EXPECT_GT(failed_pixels, configurations * 50);
   EXPECT_GT(accepted, configurations * 200);
   EXPECT_GT(biased, configurations * 20);
+  EXPECT_GT(clustered, configurations / 2);  // groups of many shapes, not one blob
+  EXPECT_GT(gave_up, configurations / 2);
+  EXPECT_LT(gave_up, configurations * 3);
 }
 
 // A submission within tolerance everywhere takes the fast path at every pixel: what it counts

@@ -315,21 +315,23 @@ TEST(CompareNonFinite, NanNeverHidesInsideTheNeighbourhood) {
   EXPECT_EQ(c.non_finite, 1u);
 }
 
-TEST(CompareNonFinite, MaskMarksCoveredNonFinitePixels) {
+TEST(CompareNonFinite, AnImageSaysWhichCoveredPixelsAreNotFinite) {
   Image image = flat(0.5f);
-  set_channel(image, 1, 0, 2, std::numeric_limits<float>::quiet_NaN());
-  set_channel(image, 2, 0, 0, std::numeric_limits<float>::infinity());
+  EXPECT_FALSE(image.any_non_finite_covered());
+  // Finite, but too large to add up in a float: the quick walk's doubt, settled pixel by pixel.
+  set_channel(image, 0, 1, 0, 3e38f);
+  set_channel(image, 0, 1, 1, 3e38f);
+  EXPECT_TRUE(image.finite_at(image.index(0, 1)));
+  EXPECT_FALSE(image.any_non_finite_covered());
   set_channel(image, 3, 0, 1, std::numeric_limits<float>::quiet_NaN());
   image.covered[image.index(3, 0)] = 0;  // not drawn: not the student's fault
-  const std::vector<std::uint8_t> mask = non_finite_mask(image);
-  ASSERT_EQ(mask.size(), image.pixel_count());
-  EXPECT_EQ(mask[image.index(0, 0)], 0);
-  EXPECT_EQ(mask[image.index(1, 0)], 1);
-  EXPECT_EQ(mask[image.index(2, 0)], 1);
-  EXPECT_EQ(mask[image.index(3, 0)], 0);
-  std::size_t count = 0;
-  for (std::uint8_t m : mask) count += m;
-  EXPECT_EQ(count, 2u);
+  EXPECT_FALSE(image.any_non_finite_covered());
+  set_channel(image, 1, 0, 2, std::numeric_limits<float>::quiet_NaN());
+  set_channel(image, 2, 0, 0, -std::numeric_limits<float>::infinity());
+  EXPECT_TRUE(image.any_non_finite_covered());
+  EXPECT_TRUE(image.finite_at(image.index(0, 0)));
+  EXPECT_FALSE(image.finite_at(image.index(1, 0)));
+  EXPECT_FALSE(image.finite_at(image.index(2, 0)));
 }
 
 TEST(CompareValueMode, ContributionKeepsNegativeValues) {

@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <vector>
 
 namespace grader {
@@ -30,6 +32,29 @@ struct Image {
   float channel(int x, int y, int c) const { return rgba[index(x, y) * 4 + c]; }
   bool is_covered(int x, int y) const { return covered[index(x, y)] != 0; }
   std::size_t pixel_count() const { return covered.size(); }
+  // Whether the pixel's red, green and blue are all finite (neither NaN nor Inf).
+  bool finite_at(std::size_t pixel) const {
+    const float* p = &rgba[pixel * 4];
+    return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]);
+  }
+  // Whether a covered pixel holds NaN or Inf: first one walk over every value in order (a value
+  // times 0 is 0 only when it is finite; the flags or-ed, so that it vectorises), then, where that
+  // walk saw any (in an alpha, or off the object, perhaps), the exact test pixel by pixel.
+  bool any_non_finite_covered() const {
+    using F4 = float __attribute__((vector_size(16)));
+    using I4 = std::int32_t __attribute__((vector_size(16)));
+    I4 finite = {-1, -1, -1, -1};
+    for (std::size_t i = 0; i + 4 <= rgba.size(); i += 4) {
+      F4 v;
+      std::memcpy(&v, &rgba[i], sizeof v);
+      finite &= v * 0.0f == F4{};
+    }
+    const bool doubt = !(finite[0] & finite[1] & finite[2] & finite[3]);
+    if (!doubt) return false;
+    for (std::size_t i = 0; i < covered.size(); ++i)
+      if (covered[i] && !finite_at(i)) return true;
+    return false;  // only sums too large for a float
+  }
   // Whether the object covers any pixel.
   bool any_covered() const {
     return std::find(covered.begin(), covered.end(), std::uint8_t{1}) != covered.end();

@@ -15,10 +15,7 @@ namespace {
   return std::min(value, 1.0f);
 }
 
-[[gnu::always_inline]] inline bool finite_rgb(const Image& image, std::size_t pixel) {
-  const float* p = &image.rgba[pixel * 4];
-  return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]);
-}
+[[gnu::always_inline]] inline bool finite_rgb(const Image& image, std::size_t pixel) { return image.finite_at(pixel); }
 
 // Channel by channel in scalars, not a loop over an array: the loop stored each channel alone and
 // the caller read two of them back in one load, which stalled on every pixel (store-to-load
@@ -38,10 +35,6 @@ namespace {
   return {read(r, mode), read(g, mode), read(b, mode)};
 }
 
-[[gnu::always_inline]] inline float max_channel_difference(const std::array<float, 3>& a,
-                                                           const std::array<float, 3>& b) {
-  return std::max({std::abs(a[0] - b[0]), std::abs(a[1] - b[1]), std::abs(a[2] - b[2])});
-}
 
 }  // namespace
 
@@ -70,54 +63,55 @@ std::vector<float> sensitivity_image(const Image& reference, const std::vector<I
   return out;
 }
 
-std::vector<std::uint8_t> non_finite_mask(const Image& image) {
-  std::vector<std::uint8_t> mask(image.pixel_count(), 0);
-  for (std::size_t i = 0; i < mask.size(); ++i) mask[i] = image.covered[i] && !finite_rgb(image, i) ? 1 : 0;
-  return mask;
-}
-
 namespace {
 
 // The largest 8-connected group of pixels whose excess is at least kFarBeyond in magnitude, or
-// NaN (not finite), by a flood fill from each such pixel not yet in a group.
+// NaN (not finite). Row by row, as runs of such pixels: a run joins the runs of the row above
+// that touch it (overlapping, or diagonally at an end), kept as a union-find over the runs. A
+// failing picture is a few runs a row, so this walks the excess once and does little else (a
+// flood fill from each pixel measured a third of a failing comparison).
 std::size_t largest_far_cluster(const std::vector<float>& excess, int width, int height) {
   auto far = [&](std::size_t i) { return std::isnan(excess[i]) || std::abs(excess[i]) >= kFarBeyond; };
-  std::vector<std::uint8_t> seen(excess.size(), 0);
-  std::vector<std::size_t> stack;
-  std::size_t largest = 0;
-  for (std::size_t start = 0; start < excess.size(); ++start) {
-    if (seen[start] || !far(start)) continue;
-    std::size_t size = 0;
-    seen[start] = 1;
-    stack.push_back(start);
-    while (!stack.empty()) {
-      const std::size_t i = stack.back();
-      stack.pop_back();
-      ++size;
-      const int x = static_cast<int>(i % static_cast<std::size_t>(width));
-      const int y = static_cast<int>(i / static_cast<std::size_t>(width));
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-          const int nx = x + dx, ny = y + dy;
-          if (nx < 0 || ny < 0 || nx >= width || ny >= height) continue;
-          const std::size_t j = static_cast<std::size_t>(ny) * static_cast<std::size_t>(width) + nx;
-          if (seen[j] || !far(j)) continue;
-          seen[j] = 1;
-          stack.push_back(j);
-        }
+  struct Run {
+    int first, last;  // columns, inclusive
+  };
+  std::vector<Run> runs;
+  std::vector<std::size_t> parent, size;
+  auto root = [&](std::size_t r) {
+    while (parent[r] != r) r = parent[r] = parent[parent[r]];
+    return r;
+  };
+  std::size_t above_begin = 0, above_end = 0;  // the runs of the row above
+  for (int y = 0; y < height; ++y) {
+    const std::size_t row = static_cast<std::size_t>(y) * static_cast<std::size_t>(width);
+    const std::size_t row_begin = runs.size();
+    std::size_t above = above_begin;
+    for (int x = 0; x < width; ++x) {
+      if (!far(row + static_cast<std::size_t>(x))) continue;
+      const int first = x;
+      while (x + 1 < width && far(row + static_cast<std::size_t>(x) + 1)) ++x;
+      const std::size_t r = runs.size();
+      runs.push_back({first, x});
+      parent.push_back(r);
+      size.push_back(static_cast<std::size_t>(x - first + 1));
+      // The runs above that end left of this one's reach touch no later run either.
+      while (above < above_end && runs[above].last + 1 < first) ++above;
+      for (std::size_t a = above; a < above_end && runs[a].first <= x + 1; ++a) {
+        const std::size_t ra = root(a), rr = root(r);
+        if (ra == rr) continue;
+        parent[rr] = ra;
+        size[ra] += size[rr];
+      }
     }
-    largest = std::max(largest, size);
+    above_begin = row_begin;
+    above_end = runs.size();
   }
+  std::size_t largest = 0;
+  for (std::size_t r = 0; r < runs.size(); ++r)
+    if (parent[r] == r) largest = std::max(largest, size[r]);
   return largest;
 }
 
-// The largest channel difference of two colours as a display shows them, clamped to [0, 1].
-float displayed_difference(const std::array<float, 3>& a, const std::array<float, 3>& b) {
-  float d = 0;
-  for (int c = 0; c < 3; ++c)
-    d = std::max(d, std::abs(std::clamp(a[c], 0.0f, 1.0f) - std::clamp(b[c], 0.0f, 1.0f)));
-  return d;
-}
 
 }  // namespace
 
@@ -147,16 +141,6 @@ ReferenceView prepare_reference(const Image& reference, const Image* base, Value
 
 namespace {
 
-// For partial credit (report/score.cpp): how far off a failing pixel is for its size,
-// |submission - reference| / max(|reference|, floor) on its largest channel, so that a dim pixel
-// off by a little counts as much as a bright one off by as much of itself; 1 where the reference
-// has nothing to match there (the caller's).
-float relative_error_at(const std::array<float, 3>& expected, const std::array<float, 3>& actual, float floor) {
-  float worst = 0;
-  for (std::size_t c = 0; c < 3; ++c)
-    worst = std::max(worst, std::abs(actual[c] - expected[c]) / std::max(std::abs(expected[c]), floor));
-  return worst;
-}
 
 // Whether the pixel and its 8 neighbours are covered in both renders: inside the object, where
 // neither the silhouette nor the position allowance moves a value. The reference's half is
@@ -234,6 +218,14 @@ template <ValueMode kMode>
   return m;
 }
 
+// As a running std::max from 0 over red, green and blue picks: a NaN channel is passed over.
+[[gnu::always_inline]] inline float max3_from_zero(F4 v) {
+  float m = 0;
+  m = std::max(m, v[0]);
+  m = std::max(m, v[1]);
+  return std::max(m, v[2]);
+}
+
 // The reference as one comparison reads it: from a ReferenceView (kView), or straight from the
 // images (a comparison made once: the diagnosis's, with a mistake's render as the reference).
 template <ValueMode kMode, bool kBase, bool kView>
@@ -309,46 +301,69 @@ Comparison compare_pixels(const CompareInputs& in, const ReferenceView* view) {
       }
       return;
     }
-    const std::array<float, 3> actual = value_at(sub, sub_base, i, kMode);
-    if (has_floor && !result.submission_shows &&
-        std::max({std::abs(actual[0]), std::abs(actual[1]), std::abs(actual[2])}) > floor)
-      result.submission_shows = true;
+    F4 raw = load4(&sub.rgba[i * 4]);
+    if constexpr (kBase) raw -= load4(&sub_base->rgba[i * 4]);
+    const F4 actual4 = read4<kMode>(raw);
+    const std::array<float, 3> actual{actual4[0], actual4[1], actual4[2]};
+    if (has_floor && !result.submission_shows && max3(abs4(actual4)) > floor) result.submission_shows = true;
     if constexpr (kView)
       if (shows && tolerance <= 2 * floor && inside(*view, sub, i)) bias.add(reference.value(i), actual);
     // Position deviation: the pixel matches if any reference pixel within the radius does.
     // Most match the pixel itself, so it is tried first.
     float best = std::numeric_limits<float>::infinity();
-    if (reference.matchable(i)) best = max_channel_difference(reference.value(i), actual);
-    for (int dy = -in.radius; dy <= in.radius && best > tolerance; ++dy) {
-      for (int dx = -in.radius; dx <= in.radius; ++dx) {
-        const int nx = x + dx, ny = y + dy;
-        if (nx < 0 || ny < 0 || nx >= ref.width || ny >= ref.height) continue;
-        const std::size_t j = ref.index(nx, ny);
-        if (!reference.matchable(j)) continue;
-        const float d = max_channel_difference(reference.value(j), actual);
-        best = std::min(best, d);
-        if (best <= tolerance) break;
+    if (reference.matchable(i)) best = max3(abs4(reference.value4(i) - actual4));
+    if (best > tolerance) {
+      const int x0 = std::max(x - in.radius, 0), x1 = std::min(x + in.radius, ref.width - 1);
+      const int y0 = std::max(y - in.radius, 0), y1 = std::min(y + in.radius, ref.height - 1);
+      for (int ny = y0; ny <= y1 && best > tolerance; ++ny) {
+        for (int nx = x0; nx <= x1; ++nx) {
+          const std::size_t j = ref.index(nx, ny);
+          if (!reference.matchable(j)) continue;
+          best = std::min(best, max3(abs4(reference.value4(j) - actual4)));
+          if (best <= tolerance) break;
+        }
       }
     }
     if (best <= tolerance) return;
     fail_here();
-    if (reference.matchable(i))
-      result.relative_error += relative_error_at(reference.value(i), actual, relative_floor);
-    else
+    if (reference.matchable(i)) {
+      // For partial credit (report/score.cpp): how far off the pixel is for its size,
+      // |submission - reference| / max(|reference|, floor) on its largest channel, so that a dim
+      // pixel off by a little counts as much as a bright one off by as much of itself; 1 where
+      // the reference has nothing to match there.
+      const F4 expected4 = reference.value4(i);
+      F4 size = abs4(expected4);
+      const F4 floor4{relative_floor, relative_floor, relative_floor, relative_floor};
+      size = size < floor4 ? floor4 : size;
+      result.relative_error += max3_from_zero(abs4(actual4 - expected4) / size);
+    } else {
       result.relative_error += 1.0f;
+    }
     const float excess = best - tolerance;
-    const std::array<float, 3> expected = value_at(ref, ref_base, i, kMode);
-    result.visible_error += displayed_difference(expected, actual);
+    F4 expected_raw = load4(&ref.rgba[i * 4]);
+    if constexpr (kBase) expected_raw -= load4(&ref_base->rgba[i * 4]);
+    const F4 expected4 = read4<kMode>(expected_raw);
+    const std::array<float, 3> expected{expected4[0], expected4[1], expected4[2]};
+    // How plainly a person sees it: the largest channel difference with both clamped to [0, 1].
+    result.visible_error += max3_from_zero(abs4(read4<ValueMode::display>(expected4) - read4<ValueMode::display>(actual4)));
     const float brighter = (actual[0] + actual[1] + actual[2]) - (expected[0] + expected[1] + expected[2]);
     result.excess[i] = std::copysign(best / tolerance, brighter);
     if (!result.worst || excess > result.worst_excess) {
       result.worst_excess = excess;
-      result.worst = PixelReport{x, y, expected, actual, max_channel_difference(expected, actual), tolerance};
+      result.worst = PixelReport{x, y, expected, actual, max3(abs4(expected4 - actual4)), tolerance};
     }
   };
 
   const std::uint8_t* ref_covered = ref.covered.data();
   const std::uint8_t* sub_covered = sub.covered.data();
+  // Giving up early needs the number of pixels that will be compared, counted first.
+  std::size_t give_up_at = std::numeric_limits<std::size_t>::max();
+  std::size_t to_compare = 0;
+  if (in.give_up_above >= 0) {
+    for (std::size_t i = 0; i < pixels; ++i)
+      to_compare += (ref_covered[i] & sub_covered[i] & (ignore != nullptr ? !ignore[i] : 1)) != 0;
+    give_up_at = static_cast<std::size_t>(in.give_up_above * static_cast<double>(to_compare));
+  }
   for (int y = 0; y < ref.height; ++y) {
     const std::size_t row = ref.index(0, y);
     for (int x = 0; x < ref.width; ++x) {
@@ -384,6 +399,11 @@ Comparison compare_pixels(const CompareInputs& in, const ReferenceView* view) {
       const I4 near = abs4(expected - actual) <= F4{tolerance, tolerance, tolerance, tolerance};
       if (!(matchable && channels * 0.0f == 0.0f && (near[0] & near[1] & near[2]))) {
         slow(i, x, y, shows, tolerance);
+        if (result.failed > give_up_at) {
+          result.compared = to_compare;
+          result.gave_up = true;
+          return result;
+        }
         continue;
       }
       if (has_floor) {

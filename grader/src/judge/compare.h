@@ -75,6 +75,10 @@ struct Comparison {
   double bias_agreeing = 0;
   double bias_mean = 0;
 
+  // Stopped early (CompareInputs::give_up_above): `compared` counts every pixel it would have
+  // compared, `failed` those failed so far (already too many); nothing else is complete.
+  bool gave_up = false;
+
   double fail_fraction() const {
     return compared ? static_cast<double>(failed) / static_cast<double>(compared) : 0.0;
   }
@@ -132,6 +136,9 @@ struct CompareInputs {
   // term's absolute tolerance), and Comparison::support counts those pixels.
   float visible_floor = -1.0f;
   float uniform_tolerance = 0.0f;  // read when `tolerance` is nullptr
+  // When not negative: stop as soon as more than this share of the pixels compared has failed,
+  // for a caller that needs only to know that (Comparison::gave_up).
+  double give_up_above = -1.0;
 };
 
 // How many times its tolerance a pixel's difference must be for it to count in a far cluster.
@@ -151,8 +158,5 @@ struct CoverageComparison {
 
 // Where the object lands: coverage differences away from the reference's silhouette.
 CoverageComparison compare_coverage(const Image& reference, const Image& submission, int radius);
-
-// Pixels (covered by the submission) where any channel is NaN or Inf.
-std::vector<std::uint8_t> non_finite_mask(const Image& image);
 
 }  // namespace grader::judge

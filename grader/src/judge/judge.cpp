@@ -98,11 +98,13 @@ std::optional<double> mistake_agreement(const spec::Task& task, Term term,
       CompareInputs inputs{mistake, submission, nullptr, tolerance.edge_radius, ValueMode::contribution};
       inputs.uniform_tolerance = uniform_tolerance(tolerance);
       inputs.nan_matches_nan = true;
+      // Only whether it fails by more than the tolerance allows, and by how much when it does not.
+      inputs.give_up_above = tolerance.max_fail_fraction;
+      // Coverage must agree too (compare() looks only where both cover); it is the cheaper, so first.
+      fraction = compare_coverage(*mistake, *submission, tolerance.edge_radius).mismatch_fraction();
+      if (fraction > tolerance.max_fail_fraction) return std::nullopt;
       const Comparison c = compare(inputs);
-      fraction = c.fail_fraction();
-      // Coverage must agree too: compare() looks only where both cover.
-      fraction = std::max(fraction,
-                          compare_coverage(*mistake, *submission, tolerance.edge_radius).mismatch_fraction());
+      fraction = std::max(fraction, c.fail_fraction());
     }
     if (fraction > tolerance.max_fail_fraction) return std::nullopt;
     worst = std::max(worst, fraction);

@@ -56,19 +56,19 @@ void count_pixel(NanEvidence& evidence, const std::vector<const PassRender*>& is
 
 std::vector<std::uint8_t> shared_nan_mask(const spec::Task& task, const SetupRenders& renders) {
   // Straight from the renders, pixel by pixel: no mask per term (three allocations and three
-  // walks of a setup for every submission, where almost always no pixel is NaN).
+  // walks of a setup for every submission, where almost always no pixel is NaN); and only the
+  // renders that hold any NaN or Inf, found by one branchless walk each.
   std::vector<const Image*> images;
   for (Term term : plan::lighting_terms(task))
     if (const PassRender* render = renders.find(spec::term_name(term))) images.push_back(&render->submission);
   std::vector<std::uint8_t> shared(images.empty() ? 0 : images.front()->pixel_count(), 0);
-  std::erase_if(images, [&](const Image* image) { return image->pixel_count() != shared.size(); });
+  std::erase_if(images, [&](const Image* image) {
+    return image->pixel_count() != shared.size() || !image->any_non_finite_covered();
+  });
   if (images.size() < 2) return shared;
   for (std::size_t i = 0; i < shared.size(); ++i) {
     int with_nan = 0;
-    for (const Image* image : images) {
-      const float* p = &image->rgba[i * 4];
-      with_nan += image->covered[i] && !(std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2])) ? 1 : 0;
-    }
+    for (const Image* image : images) with_nan += image->covered[i] && !image->finite_at(i) ? 1 : 0;
     shared[i] = with_nan >= 2 ? 1 : 0;
   }
   return shared;

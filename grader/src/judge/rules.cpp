@@ -234,8 +234,7 @@ std::optional<std::vector<double>> solve(std::vector<std::vector<double>> a, std
 }
 
 bool finite_covered(const Image& image, std::size_t i) {
-  const float* p = &image.rgba[i * 4];
-  return image.covered[i] && std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]);
+  return image.covered[i] && image.finite_at(i);
 }
 
 }  // namespace
