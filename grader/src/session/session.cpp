@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <future>
 #include <filesystem>
 #include <mutex>
 #include <optional>
@@ -99,6 +100,16 @@ Result<std::unique_ptr<Session>> Session::open(const spec::Task& task, const Che
   std::unique_ptr<Session> session(new Session(task, options));
   session->task_digest_ = task_digest(task);
   const int size = options.resolution > 0 ? options.resolution : task.resolution;
+  // glslang's first parse in a process (its built-in symbol tables, some 30 ms) is the
+  // reference's, and needs no GL: it runs on a thread of its own while the GL context is made
+  // (loading the driver, some 50 ms on llvmpipe), which needs no glslang. A fresh `grader check`
+  // and each worker of `grade` wait for the longer of the two, not for both.
+  Result<std::array<std::string, 2>> reference = read_reference(session->task_);
+  std::future<frontend::Analysis> analysis;
+  if (reference)
+    analysis = std::async(std::launch::async, [&task = session->task_, &sources = *reference] {
+      return frontend::analyze({task.vertex_file, sources[0]}, {task.fragment_file, sources[1]}, task.glsl);
+    });
   StageTimer context_timer(&StageTimes::context);
   auto engine = engine::Engine::create(options.backend);
   context_timer.stop();
@@ -110,7 +121,8 @@ Result<std::unique_ptr<Session>> Session::open(const spec::Task& task, const Che
   session->store_ = std::make_unique<RenderStore>(
       session->task_, *session->engine_, plan::setups(session->task_, size, size), size, options.cache_dir);
   session->store_->cache().trim(RenderCache::default_max_bytes());
-  if (auto built = session->build_reference(); !built) return std::unexpected(built.error());
+  if (!reference) return std::unexpected(reference.error());
+  if (auto built = session->build_reference(*reference, analysis.get()); !built) return std::unexpected(built.error());
   if (auto meshes = session->store_->load_meshes(); !meshes) return std::unexpected(meshes.error());
   if (auto prepared = session->prepare_reference_passes(); !prepared)
     return std::unexpected(prepared.error());
@@ -160,12 +172,7 @@ Result<void> Session::check_declared_names(const frontend::Analysis& reference) 
 }
 
 // The reference solution: it must compile and link, or the task is broken.
-Result<void> Session::build_reference() {
-  auto read = read_reference(task_);
-  if (!read) return std::unexpected(read.error());
-  const std::array<std::string, 2>& sources = *read;
-  const frontend::Analysis analysis =
-      frontend::analyze({task_.vertex_file, sources[0]}, {task_.fragment_file, sources[1]}, task_.glsl);
+Result<void> Session::build_reference(const std::array<std::string, 2>& sources, const frontend::Analysis& analysis) {
   if (analysis.linked)
     if (Result<void> declared = check_declared_names(analysis); !declared) return declared;
   const frontend::InterfaceCheck interface = frontend::check_interface(analysis, task_);

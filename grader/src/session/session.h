@@ -5,6 +5,7 @@
 // function that says whether grading goes on, and builds the report once, at the end.
 #pragma once
 
+#include <array>
 #include <memory>
 #include <string>
 #include <vector>
@@ -40,7 +41,8 @@ class Session {
  private:
   Session(const spec::Task& task, const CheckOptions& options) : task_(task), options_(options) {}
   // What open() does after the engine is made: each returns the reason the task is broken.
-  Result<void> build_reference();
+  // The reference's sources and glslang's analysis of them (made beside the GL context: open()).
+  Result<void> build_reference(const std::array<std::string, 2>& sources, const frontend::Analysis& analysis);
   Result<void> check_declared_names(const frontend::Analysis& reference) const;
   Result<void> prepare_reference_passes();
 
