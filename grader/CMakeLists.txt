@@ -93,6 +93,8 @@ target_compile_definitions(grader_report PRIVATE GRADER_VERSION="${PROJECT_VERSI
 # samples and mutants as a class. All three share the namespace grader::runner.
 grader_layer(session LAYERS core spec frontend scene plan engine judge oracle report
   PRIVATE Threads::Threads)
+# The declared-model warning kept in the render cache is keyed by the version that made it.
+target_compile_definitions(grader_session PRIVATE GRADER_VERSION="${PROJECT_VERSION}")
 grader_layer(classroom LAYERS session report PRIVATE Threads::Threads)
 grader_layer(checks LAYERS classroom session core spec frontend scene plan judge oracle report
   PRIVATE grader_toml)

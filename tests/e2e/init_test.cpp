@@ -364,6 +364,29 @@ TEST_F(WrongModel, VerifyNamesTheKeyUnderWhichTheReferenceAgrees) {
       << r.output;
 }
 
+// The warning is a function of the task's files, kept in the render cache beside the renders
+// (a fresh check does not fit the model again): kept, it is given again; with the task mended, the
+// kept one is not (its key is the task's files).
+TEST_F(WrongModel, TheWarningIsKeptInTheRenderCacheAndGoesWhenTheTaskIsMended) {
+  const std::string sample = kSource + "/submissions/point/correct-manual-reflect-clamp";
+  const std::string cache = (dir_ / "cache").string();
+  const std::string check = "check " + (dir_ / "task").string() + " " + sample + " --cache " + cache;
+  const std::string warning = "grader: warning: the task's reference disagrees";
+  const CommandResult first = run_grader(check);
+  EXPECT_NE(first.output.find(warning), std::string::npos) << first.output;
+  std::size_t texts = 0;
+  for (const auto& entry : fs::recursive_directory_iterator(cache))
+    texts += entry.path().extension() == ".text";
+  EXPECT_EQ(texts, 1u);
+  const CommandResult again = run_grader(check);
+  EXPECT_NE(again.output.find(warning), std::string::npos) << again.output;
+  std::string text = read_file((dir_ / "task" / "task.toml").string());
+  text.replace(text.find("highlight_gated = false"), 23, "highlight_gated = true");
+  std::ofstream(dir_ / "task" / "task.toml") << text;
+  const CommandResult mended = run_grader(check);
+  EXPECT_EQ(mended.output.find(warning), std::string::npos) << mended.output;
+}
+
 TEST_F(WrongModel, CheckAndGradeWarnBeforeGradingWithIt) {
   const std::string sample = kSource + "/submissions/point/correct-manual-reflect-clamp";
   ASSERT_TRUE(fs::exists(sample)) << sample;

@@ -18,6 +18,32 @@ TEST(Isolate, PassesTheExitCodeThrough) {
   EXPECT_EQ(r.exit_code, 7);
 }
 
+// `grader check` does not wait for its child to end once the report is out (the ending of a GL
+// driver's threads and a large heap): the same answers, whatever the work did.
+TEST(Isolate, NotWaitingForTheChildToEndGivesTheSameAnswers) {
+  IsolationLimits early{10.0, 0};
+  early.wait_for_exit = false;
+  const IsolationResult done = run_isolated([] { return 7; }, early);
+  EXPECT_EQ(done.ending, IsolationResult::Ending::exited);
+  EXPECT_EQ(done.exit_code, 7);
+  const IsolationResult crashed = run_isolated(
+      [] {
+        std::raise(SIGSEGV);
+        return 0;
+      },
+      early);
+  EXPECT_EQ(crashed.ending, IsolationResult::Ending::crashed);
+  early.seconds = 0.3;
+  const IsolationResult slow = run_isolated(
+      [](const std::function<void()>& ready) {
+        ready();
+        std::this_thread::sleep_for(std::chrono::seconds(30));
+        return 0;
+      },
+      early);
+  EXPECT_EQ(slow.ending, IsolationResult::Ending::timed_out);
+}
+
 TEST(Isolate, StopsWorkThatRunsTooLong) {
   const IsolationResult r = run_isolated(
       [] {

@@ -170,7 +170,8 @@ int watch_check(const CheckArgs& a, const grader::spec::Task& task, const grader
 // why it did not finish.
 int isolated_check(const CheckArgs& a, const grader::spec::Task& task, const grader::Submission& submission,
                    const CheckWork& work, std::size_t memory) {
-  const IsolationResult ended = grader::runner::run_isolated(work, {a.timeout, memory});
+  // The process ends right after: it does not wait for the child's own ending once the report is out.
+  const IsolationResult ended = grader::runner::run_isolated(work, {a.timeout, memory, false});
   switch (ended.ending) {
     case IsolationResult::Ending::exited:
       return ended.exit_code;

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <fcntl.h>
+#include <poll.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -148,6 +149,12 @@ IsolationResult watch_child(pid_t child, int from_child, const IsolationLimits& 
       return lost;
     }
     listen();
+    if (done_code >= 0 && !limits.wait_for_exit) {
+      IsolationResult finished;
+      finished.ending = IsolationResult::Ending::exited;
+      finished.exit_code = done_code;
+      return finished;
+    }
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const double allowed = ready ? limits.seconds : std::max(limits.seconds, kStartupSeconds);
     if (limits.seconds > 0 && elapsed > allowed) {
@@ -157,7 +164,14 @@ IsolationResult watch_child(pid_t child, int from_child, const IsolationLimits& 
       listen();  // what it said before the kill
       return ending_at_limit(status, done_code, ready, allowed);
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(elapsed < 1.0 ? 2 : 20));
+    // Until the child says something or ends (its end closes the pipe), at most until its time
+    // is up and no more than 20 ms (a sleep of its own here measured 2 to 20 ms late).
+    const double left = limits.seconds > 0 ? allowed - elapsed : 1.0;
+    pollfd said{from_child, POLLIN, 0};
+    const int woke = poll(&said, 1, std::clamp(static_cast<int>(left * 1000) + 1, 1, 20));
+    // The pipe closed: the child is ending; waitpid above sees it end (a moment later).
+    if (woke > 0 && (said.revents & (POLLHUP | POLLERR)) != 0 && (said.revents & POLLIN) == 0)
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
   }
   return ending_of(status, limits);
 }

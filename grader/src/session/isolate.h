@@ -15,6 +15,10 @@ namespace grader::runner {
 struct IsolationLimits {
   double seconds = 60.0;  // wall clock, from when the work says it is ready; <= 0: none
   std::size_t memory_bytes = kDefaultMemoryBytes;  // address space; 0: none
+  // false: return as soon as the work says it is done (its report delivered), while the child
+  // process still ends (a GL driver's threads, a large heap: some milliseconds), and leave the
+  // child unreaped: for a caller that exits next (`grader check`), never for one that loops.
+  bool wait_for_exit = true;
 };
 
 // How long a child may take to get ready (its GL context and the reference): a cold driver on a

@@ -120,10 +120,10 @@ std::vector<ModelVariation> model_variations(const spec::Task& task) {
   return out;
 }
 
-Result<std::string> declared_model_warning(const spec::Task& task, Session& session) {
-  Result<std::vector<ModelFit>> fits = fit_models(task, session, {{task.model, plan::lighting_terms(task)}});
-  if (!fits) return std::unexpected(fits.error());
-  const ModelFit& fit = fits->front();
+namespace {
+
+// What `grader check` and `grade` say of a reference that disagrees with its own [model].
+std::string warning_of(const spec::Task& task, const ModelFit& fit) {
   if (fit.disagreeing == 0) return std::string();
   char share[32];
   std::snprintf(share, sizeof share, "%.1f%%", fit.worst * 100);
@@ -131,6 +131,30 @@ Result<std::string> declared_model_warning(const spec::Task& task, Session& sess
          std::to_string(fit.disagreeing) + " of " + std::to_string(fit.setups) + " setups (worst " +
          spec::setup_label(fit.worst_setup) + ", " + share + " of its pixels), so it may grade right work " +
          "as wrong: run `grader verify " + task.folder + "` before grading with it";
+}
+
+}  // namespace
+
+Result<std::string> declared_model_warning(const spec::Task& task, Session& session) {
+  // A function of the task's files and folder, the renderer and the setups as drawn (a caller
+  // may change the scenes or the size in memory), kept in the render cache beside the renders it is made
+  // of: a check in a fresh process would otherwise spend some 13 ms on it every time.
+  CacheKey key;
+  key.add(std::string("declared model warning 1 ") + GRADER_VERSION).add(session.task_digest()).add(session.renderer());
+  key.add(task.folder);  // the warning names it
+  key.add(describe_model(task.model, plan::lighting_terms(task)));
+  key.add(&task.tolerance.absolute, sizeof task.tolerance.absolute)
+      .add(&task.tolerance.sensitivity, sizeof task.tolerance.sensitivity)
+      .add(&task.tolerance.max_fail_fraction, sizeof task.tolerance.max_fail_fraction)
+      .add(static_cast<std::int64_t>(task.tolerance.edge_radius));
+  for (const plan::Setup& s : session.setups())
+    key.add(spec::setup_label(s.name)).add(static_cast<std::int64_t>(s.width)).add(static_cast<std::int64_t>(s.height));
+  if (std::optional<std::string> kept = session.cache().load_text(key)) return *kept;
+  Result<std::vector<ModelFit>> fits = fit_models(task, session, {{task.model, plan::lighting_terms(task)}});
+  if (!fits) return std::unexpected(fits.error());
+  std::string warning = warning_of(task, fits->front());
+  session.cache().store_text(key, warning);
+  return warning;
 }
 
 }  // namespace grader::runner

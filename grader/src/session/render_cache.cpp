@@ -232,4 +232,22 @@ void RenderCache::store_floats(const CacheKey& key, const std::vector<float>& va
   write(key, "floats", bytes);
 }
 
+std::optional<std::string> RenderCache::load_text(const CacheKey& key) const {
+  std::optional<OpenEntry> entry = open(key, "text");
+  if (!entry) return std::nullopt;
+  std::string bytes(entry->size, '\0');
+  if (entry->size < sizeof kMagic || !entry->in.read(bytes.data(), static_cast<std::streamsize>(bytes.size())) ||
+      std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0) {
+    ++misses_;
+    return std::nullopt;
+  }
+  touch(entry->file);
+  ++hits_;
+  return bytes.substr(sizeof kMagic);
+}
+
+void RenderCache::store_text(const CacheKey& key, const std::string& text) const {
+  write(key, "text", std::string(kMagic, sizeof kMagic) + text);
+}
+
 }  // namespace grader::runner

@@ -45,6 +45,9 @@ class RenderCache {
   void store_image(const CacheKey& key, const Image& image) const;
   std::optional<std::vector<float>> load_floats(const CacheKey& key) const;
   void store_floats(const CacheKey& key, const std::vector<float>& values) const;
+  // A short text derived from renders (the declared-model warning: session/model_fit.h).
+  std::optional<std::string> load_text(const CacheKey& key) const;
+  void store_text(const CacheKey& key, const std::string& text) const;
 
   // Keeps the cache under `max_bytes`: removes the entries used longest ago (a hit renews an
   // entry) until it is under three quarters of it. Scans at most once an hour; returns how

@@ -98,7 +98,7 @@ struct Session::Grading {
 Result<std::unique_ptr<Session>> Session::open(const spec::Task& task, const CheckOptions& options) {
   tune_heap();  // core/heap.h: llvmpipe's per-draw memory kept, huge pages
   std::unique_ptr<Session> session(new Session(task, options));
-  session->task_digest_ = task_digest(task);
+  session->task_digest_ = runner::task_digest(task);
   const int size = options.resolution > 0 ? options.resolution : task.resolution;
   // glslang's first parse in a process (its built-in symbol tables, some 30 ms) is the
   // reference's, and needs no GL: it runs on a thread of its own while the GL context is made

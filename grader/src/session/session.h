@@ -28,6 +28,8 @@ class Session {
   // (plan::pass_state): verify grades the reference so as the term-scaling mutants.
   Report check_scaled(const Submission& submission, const plan::TermScale& scale);
   const std::string& renderer() const { return store_->renderer(); }
+  // session/task_digest.h: every file of the task, its reference and its meshes.
+  const std::string& task_digest() const { return task_digest_; }
   const RenderCache& cache() const { return store_->cache(); }
   const std::vector<plan::Setup>& setups() const { return store_->setups(); }
   int resolution() const { return store_->resolution(); }
