@@ -127,6 +127,35 @@ TEST_F(BenchTest, DistinctGradesAClassOfDifferentProgramsWithTheStageTable) {
   EXPECT_GT(d["stages_per_submission"]["compile"].get<double>(), 0.0);
 }
 
+// How the time to grade grows with the class: classes of each size graded and timed, a line fitted
+// through them to 2000 students, and the curve drawn where --plots asks.
+TEST_F(BenchTest, ScalingTimesClassesOfEachSizeAndDrawsTheCurve) {
+  const fs::path out = dir_ / "scaling.json";
+  const fs::path plots = dir_ / "plots";
+  const auto result = run_grader("bench phong --sweep-only --scaling --class-sizes 2,4 --workers 2 --plots " +
+                                 plots.string() + " --json " + out.string());
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_NE(result.output.find("time to grade a class of distinct programs"), std::string::npos) << result.output;
+  EXPECT_NE(result.output.find("2000 students:"), std::string::npos) << result.output;
+  const nlohmann::json j = read_json(out);
+  ASSERT_EQ(j["scaling"].size(), 1u);
+  const nlohmann::json& s = j["scaling"][0];
+  ASSERT_EQ(s["classes"].size(), 2u);
+  EXPECT_EQ(s["classes"][0]["students"], 2);
+  EXPECT_EQ(s["classes"][1]["students"], 4);
+  EXPECT_GT(s["classes"][1]["seconds"].get<double>(), 0.0);
+  ASSERT_TRUE(s.contains("fit")) << s.dump();
+  EXPECT_TRUE(fs::exists(plots / "phong-class-size.svg"));
+  EXPECT_NE(result.output.find("phong-class-size.svg"), std::string::npos);
+  // A size alone draws no line: refused before anything runs.
+  const auto one = run_grader("bench phong --sweep-only --scaling --class-sizes 5");
+  EXPECT_EQ(one.exit_code, 2) << one.output;
+  EXPECT_NE(one.output.find("two sizes or more"), std::string::npos) << one.output;
+  const auto bad = run_grader("bench phong --scaling --class-sizes 5,x");
+  EXPECT_EQ(bad.exit_code, 2) << bad.output;
+  EXPECT_NE(bad.output.find("bad class size 'x'"), std::string::npos) << bad.output;
+}
+
 // An instructor's own class: grade, the loop of `grader check` and the bare minimum over the same
 // students in one run, the stage table, and the slowest students by name (a student who does not
 // compile costs next to nothing, so is last).

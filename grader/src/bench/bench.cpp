@@ -21,6 +21,7 @@
 #include <system_error>
 
 #include "bench/child.h"
+#include "bench/plots.h"
 #include "bench/sweep.h"
 #include "checks/samples.h"
 #include "classroom/bulk.h"
@@ -263,13 +264,16 @@ Result<json> bare_minimum(const TaskContext& c, const Environment& environment =
 // The corpus repeated into `root` until it holds at least `target` submissions, "<copy>-<name>".
 // `distinct`: each copy's shader files end in a comment of their own, so that no two programs
 // are the same text (no shader cache, ours or Mesa's, serves one from another), as in a class.
-std::vector<runner::Sample> class_of(const TaskContext& c, int target, const fs::path& root, bool distinct) {
+// `exact`: exactly `target` of them (the last copy cut short).
+std::vector<runner::Sample> class_of(const TaskContext& c, int target, const fs::path& root, bool distinct,
+                                     bool exact = false) {
   std::error_code ec;
   fs::remove_all(root, ec);
   fs::create_directories(root, ec);
   std::vector<runner::Sample> out;
   for (int copy = 0; out.size() < static_cast<std::size_t>(target); ++copy)
     for (const runner::Sample& s : c.corpus) {
+      if (exact && out.size() >= static_cast<std::size_t>(target)) break;
       char prefix[16];
       std::snprintf(prefix, sizeof prefix, "%03d-", copy);
       runner::Sample student = s;
@@ -706,6 +710,67 @@ Result<json> distinct_class(const spec::Task& task, const std::vector<runner::Sa
               {"session_peak_rss_mb", (*stages)["peak_rss_mb"]}};
 }
 
+// How the time to grade a class grows with its size (--scaling): classes of distinct programs
+// (class_of) of each size, graded as at a deadline (`grade` as it runs by default, report.html
+// and pictures, Mesa's shader cache off), timed from outside; a line fitted to them, read at
+// 2,000 students and against the budgets (bench/plots.h). One class of the smallest size is
+// graded first, untimed, so that every timed class finds the reference's renders on disk.
+Result<json> scaling_curve(const spec::Task& task, const std::vector<runner::Sample>& all,
+                           const BenchOptions& options, const std::string& cache_dir, const std::string& scratch,
+                           std::ostream& out) {
+  const std::vector<runner::Sample> corpus = corpus_of(task, all, options.quick);
+  std::vector<int> sizes = options.class_sizes;
+  if (sizes.empty()) sizes = options.quick ? std::vector<int>{3, 6} : std::vector<int>{25, 50, 100, 200};
+  std::sort(sizes.begin(), sizes.end());
+  const Environment no_mesa_cache = {{"MESA_SHADER_CACHE_DISABLE", "true"}};
+  TaskContext c{task, corpus, options, cache_dir, scratch};
+  const fs::path warm_root = fs::path(scratch) / "class-scale-warm";
+  if (auto warm = grade_timed(c, warm_root, class_of(c, sizes.front(), warm_root, true, true).size(), no_mesa_cache,
+                              "scale-warm", {});
+      !warm)
+    return std::unexpected(warm.error());
+  json classes = json::array();
+  std::vector<std::pair<double, double>> points;
+  int workers = 0;
+  out << "task " << task.name << ": time to grade a class of distinct programs (report.html and pictures, Mesa's "
+         "shader cache off)\n";
+  for (int size : sizes) {
+    const fs::path root = fs::path(scratch) / ("class-scale-" + std::to_string(size));
+    const std::size_t students = class_of(c, size, root, true, true).size();
+    auto graded = grade_timed(c, root, students, no_mesa_cache, "scale-" + std::to_string(size), {});
+    if (!graded) return std::unexpected(graded.error());
+    workers = (*graded)["workers"].get<int>();
+    const double seconds = (*graded)["seconds"].get<double>();
+    points.emplace_back(static_cast<double>(students), seconds);
+    classes.push_back({{"students", students}, {"seconds", seconds}, {"per_second", (*graded)["per_second"]},
+                       {"peak_rss_mb_per_worker", (*graded)["peak_rss_mb_per_worker"]}});
+    char line[256];
+    std::snprintf(line, sizeof line, "  %5zu students: %7.2f s, %5.1f students/s\n", students, seconds,
+                  (*graded)["per_second"].get<double>());
+    out << line;
+  }
+  json result = {{"task", task.name}, {"workers", workers}, {"classes", classes}};
+  if (const std::optional<Affine> fit = fit_affine(points)) {
+    result["fit"] = {{"seconds", fit->a}, {"seconds_per_student", fit->b}};
+    result["at_2000_students_seconds"] = fit->a + fit->b * kLargestClass;
+    json within = json::array();
+    char line[320];
+    std::snprintf(line, sizeof line, "  fitted: %.1f s + %.1f ms a student; 2000 students: %.0f s (%.1f min)", fit->a,
+                  fit->b * 1000, fit->a + fit->b * kLargestClass, (fit->a + fit->b * kLargestClass) / 60);
+    out << line;
+    for (double budget : kBudgets) {
+      const std::optional<double> n = class_within(*fit, budget);
+      within.push_back({{"budget_seconds", budget}, {"students", n ? json(*n) : json(nullptr)}});
+      std::snprintf(line, sizeof line, "; within %.0f min: %s", budget / 60,
+                    n ? (std::to_string(static_cast<long long>(*n)) + " students").c_str() : "none");
+      out << line;
+    }
+    out << "\n";
+    result["within"] = within;
+  }
+  return result;
+}
+
 // An instructor's own class (--class DIR), each student's program new to the session as at a
 // deadline: `grade` of the folder as it runs by default, timed from outside; the same class
 // through `xargs -P` of `grader check` (what a course without `grade` would script); the stage
@@ -933,7 +998,8 @@ Result<void> numbers(const std::string& text, const char* what, std::vector<int>
 }  // namespace
 
 Result<void> parse_lists(BenchOptions& o, const std::string& axes, const std::string& resolutions,
-                         const std::string& backends, const std::string& threads) {
+                         const std::string& backends, const std::string& threads, const std::string& class_sizes) {
+  if (Result<void> read = numbers(class_sizes, "class size", o.class_sizes); !read) return read;
   for (const std::string& axis : split_list(axes)) {
     if (axis == "all")
       o.sweep.assign(std::begin(kSweepAxes), std::end(kSweepAxes));
@@ -955,6 +1021,11 @@ Result<void> validate(BenchOptions& o) {
     if (r < 1 || r > 4096) return fail("bad resolution " + std::to_string(r) + " (1 to 4096 pixels)");
   for (int t : o.threads)
     if (t < 0 || t > 64) return fail("bad llvmpipe thread count " + std::to_string(t) + " (0 to 64)");
+  for (int n : o.class_sizes)
+    if (n < 1 || n > 100000) return fail("bad class size " + std::to_string(n) + " (1 to 100000 students)");
+  if (!o.class_sizes.empty() && !o.scaling) return fail(std::string("--class-sizes needs --scaling"));
+  if (o.scaling && std::set<int>(o.class_sizes.begin(), o.class_sizes.end()).size() == 1)
+    return fail(std::string("--class-sizes needs two sizes or more to draw a line through"));
   for (const std::string& b : o.backends)
     if (b != "softpipe" && !engine::parse_backend(b))
       return fail("unknown backend '" + b + "' (choose egl, egl-device, osmesa or softpipe)");
@@ -1035,6 +1106,13 @@ Result<json> run(const BenchOptions& options, std::ostream& out) {
     if (!measured) return fail("task " + task.name + ": " + measured.error().message);
     result["distinct"].push_back(*measured);
   }
+  result["scaling"] = json::array();
+  for (const spec::Task& task : tasks) {
+    if (!options.scaling) break;
+    auto measured = scaling_curve(task, *samples, options, cache, scratch, out);
+    if (!measured) return fail("task " + task.name + ": " + measured.error().message);
+    result["scaling"].push_back(*measured);
+  }
   result["mutate"] = json::array();
   for (const spec::Task& task : tasks) {
     if (!options.mutate) break;
@@ -1048,6 +1126,8 @@ Result<json> run(const BenchOptions& options, std::ostream& out) {
     if (!swept) return fail("task " + task.name + ": " + swept.error().message);
     result["sweep"].push_back(*swept);
   }
+  if (!options.plots_dir.empty())
+    if (Result<void> drawn = write_plots(result, options.plots_dir, out); !drawn) return std::unexpected(drawn.error());
   out << std::flush;
   return result;
 }

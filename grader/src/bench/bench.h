@@ -43,12 +43,16 @@ struct BenchOptions {
   std::vector<int> resolutions;    // empty: 32 64 256 and the task's (quick: 32 and the task's)
   std::vector<std::string> backends = {"egl", "osmesa", "softpipe"};
   std::vector<int> threads;  // LP_NUM_THREADS; empty: 1 2
+  bool scaling = false;          // also grade classes of growing size, distinct programs (bench/plots.h)
+  std::vector<int> class_sizes;  // their sizes; empty: 25 50 100 200 (quick: 3 6)
+  std::string plots_dir;         // write the curves measured as SVG here (bench/plots.h); empty: none
 };
 
 // The comma-separated lists of the command line ("all" and "none" for the axes) read into
 // `options`; a problem (in no file) at the first item that is not a whole number.
 Result<void> parse_lists(BenchOptions& options, const std::string& axes, const std::string& resolutions,
-                         const std::string& backends, const std::string& threads);
+                         const std::string& backends, const std::string& threads,
+                         const std::string& class_sizes = "");
 
 // A problem with the options (unknown task, bad sweep value): the one for exit code 2. A task
 // that does not load gives its own problem, with its place.

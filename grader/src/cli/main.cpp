@@ -517,7 +517,7 @@ CLI::App* add_grade(CLI::App& app, GradeArgs& g) {
 
 struct BenchArgs {
   grader::bench::BenchOptions options;
-  std::string json, sweep_axes, sweep_resolutions, sweep_backends, sweep_threads;
+  std::string json, sweep_axes, sweep_resolutions, sweep_backends, sweep_threads, class_sizes;
 };
 
 CLI::App* add_bench(CLI::App& app, BenchArgs& b) {
@@ -550,12 +550,19 @@ CLI::App* add_bench(CLI::App& app, BenchArgs& b) {
                   "also time `grader mutate` of each task: one worker and --workers, fresh processes");
   bench->add_option("--mutate-runs", b.options.mutate_runs,
                     "`grader mutate` runs per worker count (default 3)");
+  bench->add_flag("--scaling", b.options.scaling,
+                  "also time `grade` of classes of growing size (distinct programs, Mesa's shader cache off) and "
+                  "fit a line to 2000 students");
+  bench->add_option("--class-sizes", b.class_sizes, "--scaling: the sizes, comma-separated (default 25,50,100,200)");
+  bench->add_option("--plots", b.options.plots_dir,
+                    "write the curves this run measured as SVG here (--scaling: class size; --sweep resolution: "
+                    "time against error and against resolution)");
   return bench;
 }
 
 int run_bench(BenchArgs& b, const char* argv0) {
   if (grader::Result<void> parsed = grader::bench::parse_lists(b.options, b.sweep_axes, b.sweep_resolutions,
-                                                               b.sweep_backends, b.sweep_threads);
+                                                               b.sweep_backends, b.sweep_threads, b.class_sizes);
       !parsed)
     return grader_error(parsed.error());
   if (grader::Result<void> valid = grader::bench::validate(b.options); !valid)
