@@ -1099,27 +1099,29 @@ Result<json> run(const BenchOptions& options, std::ostream& out) {
     for (const json& r : result["tasks"])
       if (r["task"] == "phong") result["targets"] = targets(r, out);
   }
-  result["distinct"] = json::array();
-  for (const spec::Task& task : tasks) {
-    if (!options.distinct) break;
-    auto measured = distinct_class(task, *samples, options, cache, scratch, out);
-    if (!measured) return fail("task " + task.name + ": " + measured.error().message);
-    result["distinct"].push_back(*measured);
-  }
-  result["scaling"] = json::array();
-  for (const spec::Task& task : tasks) {
-    if (!options.scaling) break;
-    auto measured = scaling_curve(task, *samples, options, cache, scratch, out);
-    if (!measured) return fail("task " + task.name + ": " + measured.error().message);
-    result["scaling"].push_back(*measured);
-  }
-  result["mutate"] = json::array();
-  for (const spec::Task& task : tasks) {
-    if (!options.mutate) break;
-    auto timed = mutate_timing(task, options, scratch, out);
-    if (!timed) return fail("task " + task.name + ": " + timed.error().message);
-    result["mutate"].push_back(*timed);
-  }
+  // The measurements made of each task when asked for, each under its key.
+  auto each_task = [&](bool wanted, const char* key, const auto& measure) -> Result<void> {
+    result[key] = json::array();
+    for (const spec::Task& task : tasks) {
+      if (!wanted) break;
+      auto measured = measure(task);
+      if (!measured) return fail("task " + task.name + ": " + measured.error().message);
+      result[key].push_back(*measured);
+    }
+    return {};
+  };
+  if (Result<void> r = each_task(options.distinct, "distinct",
+                                 [&](const spec::Task& t) { return distinct_class(t, *samples, options, cache, scratch, out); });
+      !r)
+    return std::unexpected(r.error());
+  if (Result<void> r = each_task(options.scaling, "scaling",
+                                 [&](const spec::Task& t) { return scaling_curve(t, *samples, options, cache, scratch, out); });
+      !r)
+    return std::unexpected(r.error());
+  if (Result<void> r = each_task(options.mutate, "mutate",
+                                 [&](const spec::Task& t) { return mutate_timing(t, options, scratch, out); });
+      !r)
+    return std::unexpected(r.error());
   for (const spec::Task& task : tasks) {
     if (options.sweep.empty()) break;
     auto swept = sweep_task(task, *samples, options, cache, out);
