@@ -166,8 +166,13 @@ std::string svg(const Plot& plot) {
     const PlotSeries& series = plot.series[s];
     const std::string colour = kColours[s % (sizeof kColours / sizeof kColours[0])];
     std::string path;
-    for (const auto& [x, y] : series.points)
-      if (drawn(x, y)) path += (path.empty() ? "" : " ") + number(X(x)) + "," + number(Y(y));
+    for (const auto& [x, y] : series.points) {
+      if (!drawn(x, y)) continue;
+      if (!path.empty()) path += ' ';
+      path += number(X(x));
+      path += ',';
+      path += number(Y(y));
+    }
     if (series.line && !path.empty())
       o += "<polyline points=\"" + path + "\" fill=\"none\" stroke=\"" + colour + "\" stroke-width=\"2\"" +
            (series.dashed ? " stroke-dasharray=\"6 4\"" : "") + "/>\n";
