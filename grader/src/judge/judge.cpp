@@ -37,7 +37,7 @@ const ReferenceView& PassRender::view(ValueMode mode, const Image* base) const {
 }
 
 SetupJudgement judge_setup(const spec::Task& task, const SetupRenders& renders,
-                           const std::vector<bool>* nan_blame) {
+                           const std::vector<bool>* nan_blame, const std::vector<std::uint8_t>* shared_given) {
   SetupJudgement out;
   out.name = renders.name;
   const std::vector<Term> terms = plan::lighting_terms(task);
@@ -52,7 +52,8 @@ SetupJudgement judge_setup(const spec::Task& task, const SetupRenders& renders,
 
   // 2. The dark pass. Its light, when there is some, is subtracted from every render below so
   // that it is not blamed on every term at once.
-  const std::vector<std::uint8_t> shared = shared_nan_mask(task, renders);
+  const std::vector<std::uint8_t> made = shared_given ? std::vector<std::uint8_t>() : shared_nan_mask(task, renders);
+  const std::vector<std::uint8_t>& shared = shared_given ? *shared_given : made;
   const PassRender& dark = *renders.find("dark");
   const DarkPassVerdict dark_verdict = judge_dark_pass(task, dark, shared);
   out.dark = dark_verdict.comparison;

@@ -99,7 +99,9 @@ struct SetupJudgement {
 // terms that overflowed (blame_overflow), and the rest of it by the first of blame_zero_reference,
 // blame_clear_majority, blame_leftovers_on_overflow and blame_every_term that names a term.
 // One flag per plan::lighting_terms(task).
-std::vector<bool> blame_shared_nan(const spec::Task& task, const std::vector<SetupRenders>& setups);
+// `masks`: shared_nan_mask of each setup, when the caller made them (judge_setup reads them too).
+std::vector<bool> blame_shared_nan(const spec::Task& task, const std::vector<SetupRenders>& setups,
+                                   const std::vector<std::vector<std::uint8_t>>* masks = nullptr);
 // Pixels where the renders of two or more isolated terms hold NaN or Inf.
 std::vector<std::uint8_t> shared_nan_mask(const spec::Task& task, const SetupRenders& renders);
 
@@ -107,8 +109,10 @@ std::vector<std::uint8_t> shared_nan_mask(const spec::Task& task, const SetupRen
 // (judge/rules.h, docs/judging.md section 8). `nan_blame` (from blame_shared_nan over all
 // setups) says which terms the NaN shared between terms is blamed on; without it, this setup
 // alone decides.
+// `shared`: shared_nan_mask(task, renders), when the caller made it.
 SetupJudgement judge_setup(const spec::Task& task, const SetupRenders& renders,
-                           const std::vector<bool>* nan_blame = nullptr);
+                           const std::vector<bool>* nan_blame = nullptr,
+                           const std::vector<std::uint8_t>* shared = nullptr);
 
 struct TermVerdict {
   spec::Term term;

@@ -74,13 +74,17 @@ std::vector<std::uint8_t> shared_nan_mask(const spec::Task& task, const SetupRen
   return shared;
 }
 
-NanEvidence count_shared_nan(const spec::Task& task, const std::vector<SetupRenders>& setups) {
+NanEvidence count_shared_nan(const spec::Task& task, const std::vector<SetupRenders>& setups,
+                             const std::vector<std::vector<std::uint8_t>>* masks) {
   const std::vector<Term> terms = plan::lighting_terms(task);
   std::vector<float> floors;
   for (Term term : terms) floors.push_back(tolerance_of(task, term).absolute);
   NanEvidence evidence(terms.size());
-  for (const SetupRenders& renders : setups) {
-    const std::vector<std::uint8_t> shared = shared_nan_mask(task, renders);
+  for (std::size_t s = 0; s < setups.size(); ++s) {
+    const SetupRenders& renders = setups[s];
+    const std::vector<std::uint8_t> made =
+        masks != nullptr && s < masks->size() ? std::vector<std::uint8_t>() : shared_nan_mask(task, renders);
+    const std::vector<std::uint8_t>& shared = masks != nullptr && s < masks->size() ? (*masks)[s] : made;
     std::vector<const PassRender*> isolated(terms.size(), nullptr);
     for (std::size_t t = 0; t < terms.size(); ++t) isolated[t] = renders.find(spec::term_name(terms[t]));
     for (std::size_t i = 0; i < shared.size(); ++i)
@@ -124,8 +128,9 @@ std::vector<bool> blame_leftovers_on_overflow(const std::vector<bool>& overflow)
 
 std::vector<bool> blame_every_term(std::size_t terms) { return std::vector<bool>(terms, true); }
 
-std::vector<bool> blame_shared_nan(const spec::Task& task, const std::vector<SetupRenders>& setups) {
-  const NanEvidence evidence = count_shared_nan(task, setups);
+std::vector<bool> blame_shared_nan(const spec::Task& task, const std::vector<SetupRenders>& setups,
+                                   const std::vector<std::vector<std::uint8_t>>* masks) {
+  const NanEvidence evidence = count_shared_nan(task, setups, masks);
   if (evidence.shared == 0) return std::vector<bool>(evidence.terms(), false);
   // 1. Inf in a term's own render: that term overflowed.
   const std::vector<bool> overflow = blame_overflow(evidence);

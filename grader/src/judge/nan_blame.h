@@ -33,7 +33,8 @@ struct NanEvidence {
 // \param setups  every setup's renders; each must hold the isolated pass of every lighting
 //                term for its pixels to count (a missing pass counts as neither Inf nor zero)
 // \return        the counts, summed over the setups
-NanEvidence count_shared_nan(const spec::Task& task, const std::vector<SetupRenders>& setups);
+NanEvidence count_shared_nan(const spec::Task& task, const std::vector<SetupRenders>& setups,
+                             const std::vector<std::vector<std::uint8_t>>* masks = nullptr);
 
 // Rule 1, overflow: a term whose own render holds Inf (0 * Inf is NaN in the others).
 // \param evidence  from count_shared_nan

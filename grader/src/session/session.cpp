@@ -370,17 +370,21 @@ bool Session::render_and_judge(Grading& g) {
       g.renders[s].passes.push_back(store_->render_submission(g.program, s, pass, g.scale));
   }
   StageTimer nan_timer(&StageTimes::compare);
-  const std::vector<bool> nan_blame = judge::blame_shared_nan(task_, g.renders);
+  // The NaN that several terms' renders share, per setup, made once: for its blame over all
+  // setups and for judging each (a pair drawn later does not change it: it reads the terms alone).
+  std::vector<std::vector<std::uint8_t>> shared;
+  for (const judge::SetupRenders& renders : g.renders) shared.push_back(judge::shared_nan_mask(task_, renders));
+  const std::vector<bool> nan_blame = judge::blame_shared_nan(task_, g.renders, &shared);
   nan_timer.stop();
   for (std::size_t s = 0; s < setups.size(); ++s) {
     StageTimer compare_timer(&StageTimes::compare);
-    judge::SetupJudgement judgement = judge::judge_setup(task_, g.renders[s], &nan_blame);
+    judge::SetupJudgement judgement = judge::judge_setup(task_, g.renders[s], &nan_blame, &shared[s]);
     compare_timer.stop();
     if (!judgement.pairs_wanted.empty()) {
       for (const plan::Pass& pass : judgement.pairs_wanted)
         g.renders[s].passes.push_back(store_->render_submission(g.program, s, pass, g.scale));
       StageTimer again_timer(&StageTimes::compare);
-      judgement = judge::judge_setup(task_, g.renders[s], &nan_blame);
+      judgement = judge::judge_setup(task_, g.renders[s], &nan_blame, &shared[s]);
     }
     g.setups.push_back(std::move(judgement));
   }
