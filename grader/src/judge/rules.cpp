@@ -262,6 +262,8 @@ bool matches_scaled(const spec::Task& task, Term term, const Image& reference, f
   CompareInputs inputs{&scaled, &submission, &tolerance_pixels, tolerance.edge_radius, ValueMode::contribution};
   inputs.ignore = ignore;
   inputs.visible_floor = tolerance.absolute;
+  // More failing than the tolerance allows fails whatever else is found (fails_at_pixels).
+  inputs.give_up_above = tolerance.max_fail_fraction;
   return !fails(compare(inputs), tolerance);
 }
 
@@ -391,6 +393,7 @@ bool blame_unswitched_leaks(const spec::Task& task, const SetupRenders& renders,
   inputs.view = &base.view(inputs.mode, nullptr);
   inputs.ignore = ignore;
   inputs.visible_floor = tolerance.absolute;
+  inputs.give_up_above = tolerance.max_fail_fraction;  // kept only when it passes
   const Comparison corrected = compare(inputs);
   if (fails(corrected, tolerance)) return false;
   own.status = Status::ok;
