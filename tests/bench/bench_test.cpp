@@ -198,7 +198,8 @@ TEST_F(BenchTest, MistakesOfAPersonAreUsageErrors) {
   for (const std::string arguments :
        {"bench no-such-task", "bench phong --sweep bogus", "bench phong --sweep resolution --resolutions 0",
         "bench phong --sweep resolution --resolutions abc", "bench phong --sweep threads --threads -1",
-        "bench phong --sweep backend --backends vulkan"}) {
+        "bench phong --sweep backend --backends vulkan", "bench phong --class . --plots out",
+        "bench phong --class-sizes 10,20", "bench phong --scaling --class-sizes 0,10"}) {
     SCOPED_TRACE(arguments);
     const auto result = run_grader(arguments);
     EXPECT_EQ(result.exit_code, 2) << result.output;

@@ -1033,6 +1033,8 @@ Result<void> validate(BenchOptions& o) {
     std::error_code ec;
     if (!fs::is_directory(o.class_dir, ec)) return fail("the class folder '" + o.class_dir + "' does not exist");
     if (o.tasks.size() != 1) return fail(std::string("--class needs exactly one task, the one the class is graded by"));
+    if (o.scaling || !o.plots_dir.empty())
+      return fail(std::string("--class times that class and nothing else: give --scaling and --plots without it"));
   }
   if (o.bulk_submissions < 0 || o.latency_runs < 0 || o.naive_renders < 0 || o.workers < 0 ||
       o.mutate_runs < 0)
