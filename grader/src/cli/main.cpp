@@ -555,8 +555,8 @@ CLI::App* add_bench(CLI::App& app, BenchArgs& b) {
                   "fit a line to 2000 students");
   bench->add_option("--class-sizes", b.class_sizes, "--scaling: the sizes, comma-separated (default 25,50,100,200)");
   bench->add_option("--plots", b.options.plots_dir,
-                    "write the curves this run measured as SVG here (--scaling: class size; --sweep resolution: "
-                    "time against error and against resolution)");
+                    "write the curves this run measured as SVG here (--scaling: class size; --sweep: time against "
+                    "error; --sweep resolution: time against resolution too)");
   return bench;
 }
 
