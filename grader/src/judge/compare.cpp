@@ -407,7 +407,7 @@ Comparison compare_pixels(const CompareInputs& in, const ReferenceView* view) {
         continue;
       }
       if (has_floor) {
-        if (max3(abs4(actual)) > floor) result.submission_shows = true;
+        if (!result.submission_shows && max3(abs4(actual)) > floor) result.submission_shows = true;
         if constexpr (kView)
           if (shows && tolerance <= 2 * floor && inside(*view, sub, i))
             bias.add({expected[0], expected[1], expected[2]}, {actual[0], actual[1], actual[2]});
