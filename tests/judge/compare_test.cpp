@@ -318,14 +318,14 @@ TEST(CompareNonFinite, NanNeverHidesInsideTheNeighbourhood) {
 TEST(CompareNonFinite, AnImageSaysWhichCoveredPixelsAreNotFinite) {
   Image image = flat(0.5f);
   EXPECT_FALSE(image.any_non_finite_covered());
-  // Finite, but too large to add up in a float: the quick walk's doubt, settled pixel by pixel.
+  // Finite however large.
   set_channel(image, 0, 1, 0, 3e38f);
   set_channel(image, 0, 1, 1, 3e38f);
   EXPECT_TRUE(image.finite_at(image.index(0, 1)));
   EXPECT_FALSE(image.any_non_finite_covered());
   set_channel(image, 3, 0, 1, std::numeric_limits<float>::quiet_NaN());
-  image.covered[image.index(3, 0)] = 0;  // not drawn: not the student's fault
-  EXPECT_FALSE(image.any_non_finite_covered());
+  image.covered[image.index(3, 0)] = 0;  // not drawn: not the student's fault (the quick walk's
+  EXPECT_FALSE(image.any_non_finite_covered());  // doubt, settled pixel by pixel)
   set_channel(image, 1, 0, 2, std::numeric_limits<float>::quiet_NaN());
   set_channel(image, 2, 0, 0, -std::numeric_limits<float>::infinity());
   EXPECT_TRUE(image.any_non_finite_covered());

@@ -1,7 +1,10 @@
 #include "bench/plots.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <tuple>
 #include <filesystem>
 #include <fstream>
 #include <ostream>
@@ -55,14 +58,20 @@ Plot class_size_plot(const json& scaling) {
   return plot;
 }
 
+// A plot of a task's sweep, titled and with its axes named.
+Plot sweep_plot(const json& sweep, const std::string& what, std::string x_label, std::string y_label) {
+  Plot plot;
+  plot.title = sweep["task"].get<std::string>() + ": " + what;
+  plot.x_label = std::move(x_label);
+  plot.y_label = std::move(y_label);
+  return plot;
+}
+
 // Misjudged samples (mistakes missed, right work failed, other verdicts off) against the time
 // per submission, one point per sweep setting.
 Plot error_plot(const json& sweep) {
-  Plot plot;
-  const std::string task = sweep["task"].get<std::string>();
-  plot.title = task + ": speed against error, one point per setting";
-  plot.x_label = "ms per submission (check of every sample, cache warm)";
-  plot.y_label = "samples misjudged";
+  Plot plot = sweep_plot(sweep, "speed against error, one point per setting",
+                         "ms per submission (check of every sample, cache warm)", "samples misjudged");
   PlotSeries points{"sweep points", {}, {}, false, false, true};
   for (const json& p : sweep["points"]) {
     const double wrong = p["mistakes_missed"].get<double>() + p["correct_failed"].get<double>() +
@@ -80,30 +89,24 @@ Plot error_plot(const json& sweep) {
 
 // Time per submission against the resolution, each point labelled with what it misjudges.
 Plot resolution_plot(const json& sweep) {
-  Plot plot;
-  const std::string task = sweep["task"].get<std::string>();
-  plot.title = task + ": time against resolution";
-  plot.x_label = "resolution, pixels a side";
-  plot.y_label = "ms per submission";
+  Plot plot = sweep_plot(sweep, "time against resolution", "resolution, pixels a side", "ms per submission");
   plot.log_x = true;
-  std::vector<std::pair<double, std::string>> rows;
-  std::vector<std::pair<double, double>> points;
+  std::vector<std::tuple<double, double, std::string>> rows;  // pixels, ms, what it misjudges
   for (const json& p : sweep["points"]) {
     const std::string axis = p["axis"].get<std::string>();
     if (axis != "resolution" && axis != "default") continue;
     const double px = axis == "default" ? sweep["resolution"].get<double>() : std::atof(p["value"].get<std::string>().c_str());
     const int missed = p["mistakes_missed"].get<int>(), failed = p["correct_failed"].get<int>();
-    points.emplace_back(px, p["ms_per_submission"].get<double>());
-    rows.emplace_back(px, missed + failed == 0 ? "loses nothing"
-                                               : std::to_string(missed) + " missed, " + std::to_string(failed) + " failed");
+    rows.emplace_back(px, p["ms_per_submission"].get<double>(),
+                      missed + failed == 0 ? "loses nothing"
+                                           : std::to_string(missed) + " missed, " + std::to_string(failed) + " failed");
   }
-  std::vector<std::size_t> order(points.size());
-  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return points[a].first < points[b].first; });
+  std::stable_sort(rows.begin(), rows.end(),
+                   [](const auto& a, const auto& b) { return std::get<0>(a) < std::get<0>(b); });
   PlotSeries series{"ms per submission", {}, {}, true, false, true};
-  for (std::size_t i : order) {
-    series.points.push_back(points[i]);
-    series.labels.push_back(rows[i].second);
+  for (const auto& [px, ms, label] : rows) {
+    series.points.emplace_back(px, ms);
+    series.labels.push_back(label);
   }
   plot.series.push_back(series);
   plot.description = "The sweep's resolutions and the task's own, each verified and timed: the time per submission, "

@@ -37,9 +37,9 @@ struct Image {
     const float* p = &rgba[pixel * 4];
     return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]);
   }
-  // Whether a covered pixel holds NaN or Inf: first one walk over every value in order (a value
-  // times 0 is 0 only when it is finite; the flags or-ed, so that it vectorises), then, where that
-  // walk saw any (in an alpha, or off the object, perhaps), the exact test pixel by pixel.
+  // Whether a covered pixel holds NaN or Inf: first one walk over every value in order, four at a
+  // time (a value times 0 is 0 only when it is finite), then, only where that walk saw one (it may
+  // be in an alpha, or off the object), the exact test pixel by pixel.
   bool any_non_finite_covered() const {
     using F4 = float __attribute__((vector_size(16)));
     using I4 = std::int32_t __attribute__((vector_size(16)));
@@ -53,7 +53,7 @@ struct Image {
     if (!doubt) return false;
     for (std::size_t i = 0; i < covered.size(); ++i)
       if (covered[i] && !finite_at(i)) return true;
-    return false;  // only sums too large for a float
+    return false;  // only in an alpha or off the object
   }
   // Whether the object covers any pixel.
   bool any_covered() const {

@@ -15,8 +15,6 @@ namespace {
   return std::min(value, 1.0f);
 }
 
-[[gnu::always_inline]] inline bool finite_rgb(const Image& image, std::size_t pixel) { return image.finite_at(pixel); }
-
 // Channel by channel in scalars, not a loop over an array: the loop stored each channel alone and
 // the caller read two of them back in one load, which stalled on every pixel (store-to-load
 // forwarding; perf put 15% of the comparison on that one load).
@@ -34,7 +32,6 @@ namespace {
   }
   return {read(r, mode), read(g, mode), read(b, mode)};
 }
-
 
 }  // namespace
 
@@ -112,7 +109,6 @@ std::size_t largest_far_cluster(const std::vector<float>& excess, int width, int
   return largest;
 }
 
-
 }  // namespace
 
 ReferenceView prepare_reference(const Image& reference, const Image* base, ValueMode mode, bool interior) {
@@ -120,7 +116,7 @@ ReferenceView prepare_reference(const Image& reference, const Image* base, Value
   view.value.resize(reference.pixel_count());
   view.matchable.assign(reference.pixel_count(), 0);
   for (std::size_t j = 0; j < reference.pixel_count(); ++j) {
-    if (!reference.covered[j] || !finite_rgb(reference, j)) continue;
+    if (!reference.covered[j] || !reference.finite_at(j)) continue;
     view.matchable[j] = 1;
     const std::array<float, 3> v = value_at(reference, base, j, mode);
     view.value[j] = {v[0], v[1], v[2], 0.0f};
@@ -140,7 +136,6 @@ ReferenceView prepare_reference(const Image& reference, const Image* base, Value
 }
 
 namespace {
-
 
 // Whether the pixel and its 8 neighbours are covered in both renders: inside the object, where
 // neither the silhouette nor the position allowance moves a value. The reference's half is
@@ -181,10 +176,6 @@ struct BiasSums {
     c.bias_mean = std::abs(difference) / (3.0 * static_cast<double>(pixels));
   }
 };
-
-}  // namespace
-
-namespace {
 
 // The fast path's arithmetic: one pixel's RGBA in one vector of four floats (GCC's and Clang's
 // vector extension, SSE on x86-64, NEON on ARM), the same IEEE operations per channel as the
@@ -236,7 +227,7 @@ struct ReferenceReader {
 
   [[gnu::always_inline]] bool matchable(std::size_t j) const {
     if constexpr (kView) return view->matchable[j] != 0;
-    return image.covered[j] && finite_rgb(image, j);
+    return image.covered[j] && image.finite_at(j);
   }
   // Only where matchable.
   [[gnu::always_inline]] std::array<float, 3> value(std::size_t j) const {
@@ -286,8 +277,8 @@ Comparison compare_pixels(const CompareInputs& in, const ReferenceView* view) {
       if (shows) ++result.failed_in_support;
       result.failing[i] = 1;
     };
-    if (in.nan_matches_nan && !finite_rgb(sub, i) && !finite_rgb(ref, i)) return;
-    if (!finite_rgb(sub, i) || (sub_base && !finite_rgb(*sub_base, i))) {
+    if (in.nan_matches_nan && !sub.finite_at(i) && !ref.finite_at(i)) return;
+    if (!sub.finite_at(i) || (sub_base && !sub_base->finite_at(i))) {
       ++result.non_finite;
       fail_here();
       result.visible_error += 1.0;
@@ -326,12 +317,16 @@ Comparison compare_pixels(const CompareInputs& in, const ReferenceView* view) {
     }
     if (best <= tolerance) return;
     fail_here();
+    // The reference's pixel as read (where it is matchable, the same bits as the view holds).
+    F4 expected_raw = load4(&ref.rgba[i * 4]);
+    if constexpr (kBase) expected_raw -= load4(&ref_base->rgba[i * 4]);
+    const F4 expected4 = read4<kMode>(expected_raw);
+    const std::array<float, 3> expected{expected4[0], expected4[1], expected4[2]};
     if (reference.matchable(i)) {
       // For partial credit (report/score.cpp): how far off the pixel is for its size,
       // |submission - reference| / max(|reference|, floor) on its largest channel, so that a dim
       // pixel off by a little counts as much as a bright one off by as much of itself; 1 where
       // the reference has nothing to match there.
-      const F4 expected4 = reference.value4(i);
       F4 size = abs4(expected4);
       const F4 floor4{relative_floor, relative_floor, relative_floor, relative_floor};
       size = size < floor4 ? floor4 : size;
@@ -340,10 +335,6 @@ Comparison compare_pixels(const CompareInputs& in, const ReferenceView* view) {
       result.relative_error += 1.0f;
     }
     const float excess = best - tolerance;
-    F4 expected_raw = load4(&ref.rgba[i * 4]);
-    if constexpr (kBase) expected_raw -= load4(&ref_base->rgba[i * 4]);
-    const F4 expected4 = read4<kMode>(expected_raw);
-    const std::array<float, 3> expected{expected4[0], expected4[1], expected4[2]};
     // How plainly a person sees it: the largest channel difference with both clamped to [0, 1].
     result.visible_error += max3_from_zero(abs4(read4<ValueMode::display>(expected4) - read4<ValueMode::display>(actual4)));
     const float brighter = (actual[0] + actual[1] + actual[2]) - (expected[0] + expected[1] + expected[2]);

@@ -80,11 +80,14 @@ NanEvidence count_shared_nan(const spec::Task& task, const std::vector<SetupRend
   std::vector<float> floors;
   for (Term term : terms) floors.push_back(tolerance_of(task, term).absolute);
   NanEvidence evidence(terms.size());
+  std::vector<std::vector<std::uint8_t>> made;
+  if (masks == nullptr) {
+    for (const SetupRenders& renders : setups) made.push_back(shared_nan_mask(task, renders));
+    masks = &made;
+  }
   for (std::size_t s = 0; s < setups.size(); ++s) {
     const SetupRenders& renders = setups[s];
-    const std::vector<std::uint8_t> made =
-        masks != nullptr && s < masks->size() ? std::vector<std::uint8_t>() : shared_nan_mask(task, renders);
-    const std::vector<std::uint8_t>& shared = masks != nullptr && s < masks->size() ? (*masks)[s] : made;
+    const std::vector<std::uint8_t>& shared = (*masks)[s];
     std::vector<const PassRender*> isolated(terms.size(), nullptr);
     for (std::size_t t = 0; t < terms.size(); ++t) isolated[t] = renders.find(spec::term_name(terms[t]));
     for (std::size_t i = 0; i < shared.size(); ++i)

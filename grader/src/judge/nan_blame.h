@@ -32,6 +32,8 @@ struct NanEvidence {
 //                a reference counts as zero (not covered counts as zero too)
 // \param setups  every setup's renders; each must hold the isolated pass of every lighting
 //                term for its pixels to count (a missing pass counts as neither Inf nor zero)
+// \param masks   shared_nan_mask of each setup, one per setup, when the caller made them;
+//                nullptr: made here
 // \return        the counts, summed over the setups
 NanEvidence count_shared_nan(const spec::Task& task, const std::vector<SetupRenders>& setups,
                              const std::vector<std::vector<std::uint8_t>>* masks = nullptr);

@@ -139,10 +139,11 @@ Result<std::string> declared_model_warning(const spec::Task& task, Session& sess
   // A function of the task's files and folder, the renderer and the setups as drawn (a caller
   // may change the scenes or the size in memory), kept in the render cache beside the renders it is made
   // of: a check in a fresh process would otherwise spend some 13 ms on it every time.
+  const std::vector<spec::Term> terms = plan::lighting_terms(task);
   CacheKey key;
   key.add(std::string("declared model warning 1 ") + GRADER_VERSION).add(session.task_digest()).add(session.renderer());
   key.add(task.folder);  // the warning names it
-  key.add(describe_model(task.model, plan::lighting_terms(task)));
+  key.add(describe_model(task.model, terms));
   key.add(&task.tolerance.absolute, sizeof task.tolerance.absolute)
       .add(&task.tolerance.sensitivity, sizeof task.tolerance.sensitivity)
       .add(&task.tolerance.max_fail_fraction, sizeof task.tolerance.max_fail_fraction)
@@ -150,7 +151,7 @@ Result<std::string> declared_model_warning(const spec::Task& task, Session& sess
   for (const plan::Setup& s : session.setups())
     key.add(spec::setup_label(s.name)).add(static_cast<std::int64_t>(s.width)).add(static_cast<std::int64_t>(s.height));
   if (std::optional<std::string> kept = session.cache().load_text(key)) return *kept;
-  Result<std::vector<ModelFit>> fits = fit_models(task, session, {{task.model, plan::lighting_terms(task)}});
+  Result<std::vector<ModelFit>> fits = fit_models(task, session, {{task.model, terms}});
   if (!fits) return std::unexpected(fits.error());
   std::string warning = warning_of(task, fits->front());
   session.cache().store_text(key, warning);
