@@ -4,7 +4,11 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <cstdlib>
+#include <cstring>
+#include <malloc.h>
+#include <thread>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -96,6 +100,41 @@ TEST(Heap, GraderHugePagesZeroTurnsHugePagesOff) {
                        tune_heap();
                        if (heap_has_huge_pages()) return 1;
                        return bytes_advised_huge() == before ? 0 : 2;
+                     }),
+            0);
+}
+
+// How many arenas glibc's malloc has made in this process (malloc_info: one <heap nr="..."> each).
+int arenas() {
+  char* text = nullptr;
+  std::size_t size = 0;
+  FILE* out = open_memstream(&text, &size);
+  malloc_info(0, out);
+  std::fclose(out);
+  int count = 0;
+  for (const char* at = text; (at = std::strstr(at, "<heap nr=")) != nullptr; ++at) ++count;
+  std::free(text);
+  return count;
+}
+
+// The session judges on a thread of its own (session/session.cpp): what that thread allocates
+// comes from the same tuned heap, not from an arena of its own that is neither kept nor huge
+// (a fresh check measured 20 ms slower with one).
+TEST(Heap, OtherThreadsAllocateFromTheTunedHeapToo) {
+  SKIP_IF_TUNED_ALREADY();
+  EXPECT_EQ(in_child(nullptr,
+                     [] {
+                       tune_heap();
+                       std::thread other([] {
+                         void* block = std::malloc(std::size_t{1} << 20);
+                         static_cast<volatile char*>(block)[4321] = 1;
+                         std::free(block);
+                         void* small = std::malloc(100);
+                         static_cast<volatile char*>(small)[7] = 1;
+                         std::free(small);
+                       });
+                       other.join();
+                       return arenas() == 1 ? 0 : 1;
                      }),
             0);
 }

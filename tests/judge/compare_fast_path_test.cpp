@@ -366,5 +366,66 @@ TEST(CompareFastPath, APictureWithinToleranceEverywhereStillShowsLightAndItsBias
   expect_same(c, definition(in));
 }
 
+// compare_coverage() skips eight pixels at once where both renders cover the same of them; the
+// definition looks at every pixel. Widths that are and are not multiples of eight, coverage bytes
+// other than 1 (anything not zero is covered), radius 0 to 2.
+CoverageComparison coverage_definition(const Image& reference, const Image& submission, int radius) {
+  CoverageComparison result;
+  for (int y = 0; y < reference.height; ++y)
+    for (int x = 0; x < reference.width; ++x) {
+      const bool r = reference.covered[reference.index(x, y)] != 0;
+      const bool s = submission.covered[submission.index(x, y)] != 0;
+      if (r || s) ++result.union_covered;
+      if (r == s) continue;
+      bool near_edge = false;
+      for (int ny = y - radius; ny <= y + radius; ++ny)
+        for (int nx = x - radius; nx <= x + radius; ++nx)
+          if (nx >= 0 && ny >= 0 && nx < reference.width && ny < reference.height &&
+              (reference.covered[reference.index(nx, ny)] != 0) != r)
+            near_edge = true;
+      if (near_edge) continue;
+      ++result.mismatched;
+      if (!result.worst_pixel) {
+        result.worst_pixel = std::array<int, 2>{x, y};
+        result.reference_covered_here = r;
+      }
+    }
+  return result;
+}
+
+TEST(CompareFastPath, CoverageGivesWhatTheDefinitionGives) {
+  std::mt19937 random(7);
+  const std::uint8_t bytes[] = {0, 1, 2, 0x80, 0x7f, 0xff};
+  int configurations = 0;
+  for (const int width : {5, 8, 13, 16, 31}) {
+    for (const int height : {1, 6}) {
+      for (int trial = 0; trial < 12; ++trial) {
+        Image reference(width, height), submission(width, height);
+        // A disc, then holes and specks of either render, some pixels of both the same.
+        for (int y = 0; y < height; ++y)
+          for (int x = 0; x < width; ++x) {
+            const std::size_t i = reference.index(x, y);
+            const bool inside_disc = (x - width / 2) * (x - width / 2) * 4 < width * width;
+            reference.covered[i] = inside_disc ? bytes[1 + random() % 5] : 0;
+            submission.covered[i] = reference.covered[i];
+            const unsigned roll = static_cast<unsigned>(random() % 10);
+            if (trial > 0 && roll == 0) submission.covered[i] = submission.covered[i] ? 0 : bytes[random() % 6];
+            if (trial > 0 && roll == 1) reference.covered[i] = bytes[random() % 6];
+          }
+        for (const int radius : {0, 1, 2}) {
+          const CoverageComparison fast = compare_coverage(reference, submission, radius);
+          const CoverageComparison slow = coverage_definition(reference, submission, radius);
+          EXPECT_EQ(fast.union_covered, slow.union_covered) << width << "x" << height << " trial " << trial;
+          EXPECT_EQ(fast.mismatched, slow.mismatched) << width << "x" << height << " trial " << trial;
+          EXPECT_EQ(fast.worst_pixel, slow.worst_pixel) << width << "x" << height << " trial " << trial;
+          EXPECT_EQ(fast.reference_covered_here, slow.reference_covered_here);
+          ++configurations;
+        }
+      }
+    }
+  }
+  EXPECT_EQ(configurations, 5 * 2 * 12 * 3);
+}
+
 }  // namespace
 }  // namespace grader::judge

@@ -100,6 +100,10 @@ struct CheckOptions {
   // Where renders of the grader's own programs are kept between runs (session/render_cache.h);
   // empty: not kept. load_task's callers usually pass default_cache_dir().
   std::string cache_dir;
+  // Judge each setup on a thread of its own while the next setup is drawn: one check's time less
+  // most of its judging where a core is to spare. Off where every core already runs a worker
+  // (`grade` with as many workers as cores), where it only adds contention. Same verdicts.
+  bool parallel_judging = true;
 };
 
 // $GRADER_CACHE_DIR, else $XDG_CACHE_HOME/shader-grader, else ~/.cache/shader-grader.

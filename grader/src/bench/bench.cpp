@@ -70,6 +70,8 @@ json stage_json(const StageTimes& t, double total_seconds, double count) {
     j[s.key] = t.*(s.field) * 1000 / count;
     sum += t.*(s.field);
   }
+  // Judging on its own thread while the draws go on: beside the check's time, not in it.
+  j["compare_beside"] = t.compare_beside * 1000 / count;
   j["other"] = std::max(0.0, total_seconds - sum) * 1000 / count;
   j["total"] = total_seconds * 1000 / count;
   j["renders"] = static_cast<double>(t.renders + t.first_renders) / count;
@@ -398,7 +400,10 @@ void print_stages(std::ostream& out, const json& cold, const json& warm, const j
                   cell(fresh, key, format).c_str());
     out << line;
   };
-  for (const StageName& s : kStages) row(s.key, s.label, "%.1f");
+  for (const StageName& s : kStages) {
+    row(s.key, s.label, "%.1f");
+    if (s.field == &StageTimes::compare) row("compare_beside", "  beside the draws (thread)", "%.1f");
+  }
   row("other", "other (unattributed)", "%.1f");
   row("total", "total", "%.1f");
   row("renders", "renders", "%.1f");
@@ -655,7 +660,7 @@ json targets(const json& r, std::ostream& out) {
       r["slowest_stage"]["check_warm"].get<std::string>());
   add("bulk, submissions/s", per_second, ">= 8", per_second >= 8,
       r["slowest_stage"]["per_submission"].get<std::string>());
-  add("ours / bare minimum", bare, "<= 1.3", bare <= 1.3, r["slowest_stage"]["over_bare"].get<std::string>());
+  add("ours / bare minimum", bare, "<= 1.1", bare <= 1.1, r["slowest_stage"]["over_bare"].get<std::string>());
   if (r.contains("bulk_no_html")) {
     const double plain = r["bulk_no_html"]["per_second"].get<double>();
     add("bulk --no-html, submissions/s", plain, ">= 8", plain >= 8,

@@ -201,7 +201,7 @@ class ClassRun {
   void write_and_finish(std::size_t index, const Report& report);
   void take(const WorkerPool::Outcome& outcome);
   void stopping(std::size_t in_flight);
-  WorkerPool::Open worker_body(const ImageWriter* writer) const;
+  WorkerPool::Open worker_body(const ImageWriter* writer, bool parallel_judging) const;
   Result<void> grade_in_worker(Session& session, std::size_t index) const;
 
   const spec::Task& task_;
@@ -360,12 +360,13 @@ Result<void> ClassRun::grade_in_worker(Session& session, std::size_t index) cons
 
 // What each worker runs: it sends its pictures to `writer` (when there is one), opens one
 // grading session, then grades submission after submission with it.
-WorkerPool::Open ClassRun::worker_body(const ImageWriter* writer) const {
-  return [this, writer]() -> Result<WorkerPool::Job> {
+WorkerPool::Open ClassRun::worker_body(const ImageWriter* writer, bool parallel_judging) const {
+  return [this, writer, parallel_judging]() -> Result<WorkerPool::Job> {
     if (writer) writer->use();
     inject_slow_start();
     CheckOptions check_options = options_.check;
     check_options.images = CheckOptions::Images::shown;  // the pictures report.html shows, no more
+    check_options.parallel_judging = check_options.parallel_judging && parallel_judging;
     auto session = Session::open(task_, check_options);
     if (!session) return std::unexpected(session.error());
     std::shared_ptr<Session> opened(std::move(*session));
@@ -383,7 +384,11 @@ Result<void> ClassRun::grade(const std::vector<std::size_t>& todo, const volatil
   IsolationLimits limits;
   limits.seconds = options_.timeout_seconds;
   limits.memory_bytes = options_.memory_bytes;
-  const WorkerPool pool(options_.workers, limits, worker_body(writer.get()));
+  // A judging thread per worker only where the workers leave a core free: with every core
+  // taken it measured 3% fewer submissions a second (contention), with one to spare a check 10%
+  // quicker (README, "The grader's own cost").
+  const bool spare_core = WorkerPool::pool_size(options_.workers, todo.size()) < WorkerPool::cores();
+  const WorkerPool pool(options_.workers, limits, worker_body(writer.get(), spare_core));
   WorkerPool::Listener listener;
   listener.outcome = [this](const WorkerPool::Outcome& outcome) { take(outcome); };
   listener.give_out = [this] { return write_error_.empty(); };

@@ -158,9 +158,7 @@ Worker Run::start_worker() {
 // Starts the workers: `processes_` (0: one per core), no more than there are jobs, none for no
 // jobs. Returns why none could be started, if none could.
 Result<void> Run::start_workers() {
-  const int wanted =
-      processes_ > 0 ? processes_ : static_cast<int>(std::max(1L, sysconf(_SC_NPROCESSORS_ONLN)));
-  const int pool = std::max(1, std::min<int>(wanted, static_cast<int>(jobs_.size())));
+  const int pool = WorkerPool::pool_size(processes_, jobs_.size());
   for (int i = 0; i < pool && !jobs_.empty(); ++i) workers_.push_back(start_worker());
   if (!jobs_.empty() &&
       std::none_of(workers_.begin(), workers_.end(), [](const Worker& w) { return w.pid > 0; }))
@@ -328,6 +326,13 @@ WorkerPool::End Run::go() {
 WorkerPool::End WorkerPool::run(const std::vector<std::size_t>& jobs, const volatile int* stop_requested,
                                 const Listener& listener) const {
   return Run(workers_, limits_, open_, jobs, stop_requested, listener).go();
+}
+
+int WorkerPool::cores() { return static_cast<int>(std::max(1L, sysconf(_SC_NPROCESSORS_ONLN))); }
+
+int WorkerPool::pool_size(int workers, std::size_t jobs) {
+  const int wanted = workers > 0 ? workers : cores();
+  return std::max(1, static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(wanted), jobs)));
 }
 
 }  // namespace grader::runner

@@ -86,6 +86,11 @@ class WorkerPool {
   End run(const std::vector<std::size_t>& jobs, const volatile int* stop_requested,
           const Listener& listener) const;
 
+  // How many workers a run of `jobs` jobs starts: `workers` (0: one per core), no more than there
+  // are jobs, at least one.
+  static int pool_size(int workers, std::size_t jobs);
+  static int cores();
+
  private:
   int workers_;
   IsolationLimits limits_;

@@ -57,6 +57,10 @@ void tune_heap() {
   std::call_once(once, [] {
     mallopt(M_TRIM_THRESHOLD, kTrimThreshold);
     mallopt(M_MMAP_THRESHOLD, 64 << 20);  // serve blocks below 64 MiB from the heap
+    // Every thread allocates from this one heap (the session's judging thread, glslang's first
+    // parse, llvmpipe's own): an arena of a thread's own is neither kept by the threshold above
+    // nor huge, and its first use faulted in 4 KiB pages (a fresh check, 20 ms).
+    mallopt(M_ARENA_MAX, 1);
     if (huge_pages_wanted()) huge_pages = reserve_huge_heap();
   });
 }

@@ -8,7 +8,8 @@ namespace grader {
 // Keeps freed memory in the process (llvmpipe frees and takes again large blocks every draw)
 // and, unless GRADER_HUGE_PAGES=0, asks the kernel for transparent huge pages on the first
 // kHugeHeapBytes of the heap, so that the memory a check touches for the first time is faulted
-// in 2 MiB at a time rather than 4 KiB. Safe to call any number of times, from any thread.
+// in 2 MiB at a time rather than 4 KiB; every thread allocates from that one heap (no arena of
+// its own). Safe to call any number of times, from any thread.
 void tune_heap();
 
 // How much of the heap tune_heap() asks huge pages for. Below the trim threshold (256 MiB), so

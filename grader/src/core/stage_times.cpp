@@ -15,6 +15,7 @@ StageTimes& StageTimes::operator+=(const StageTimes& o) {
   readback += o.readback;
   cache += o.cache;
   compare += o.compare;
+  compare_beside += o.compare_beside;
   diagnose += o.diagnose;
   report += o.report;
   renders += o.renders;

@@ -17,7 +17,10 @@ struct StageTimes {
   double draws = 0;       // every later draw, up to glFinish
   double readback = 0;    // glReadPixels and the row flip
   double cache = 0;       // loading and storing renders of the grader's own programs on disk
-  double compare = 0;     // judging: tolerance images, comparison, term verdicts
+  double compare = 0;     // judging: tolerance images, comparison, term verdicts, as the check waits for it
+  // Judging done on a thread of its own while the draws go on (session/session.cpp): not part of
+  // the check's time, and so in no sum of the stages; what the check still waits for is `compare`.
+  double compare_beside = 0;
   double diagnose = 0;    // matching wrong terms against the mistake library (renders excluded)
   double report = 0;      // the JSON report and the terminal summary (timed by the caller)
   std::size_t renders = 0;

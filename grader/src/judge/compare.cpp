@@ -435,12 +435,37 @@ Comparison compare(const CompareInputs& in) {
   return compare_in_mode<ValueMode::contribution>(in, base, view);
 }
 
+namespace {
+
+// The high bit of each of the eight bytes that is not zero.
+[[gnu::always_inline]] inline std::uint64_t nonzero_bytes(std::uint64_t w) {
+  constexpr std::uint64_t kLow7 = 0x7f7f7f7f7f7f7f7fULL, kHigh = 0x8080808080808080ULL;
+  return (((w & kLow7) + kLow7) | w) & kHigh;
+}
+
+}  // namespace
+
 CoverageComparison compare_coverage(const Image& reference, const Image& submission, int radius) {
   CoverageComparison result;
+  const std::uint8_t* ref_covered = reference.covered.data();
+  const std::uint8_t* sub_covered = submission.covered.data();
   for (int y = 0; y < reference.height; ++y) {
     for (int x = 0; x < reference.width; ++x) {
       const std::size_t i = reference.index(x, y);
-      const bool r = reference.covered[i] != 0, s = submission.covered[i] != 0;
+      // Eight pixels at once where both cover the same of them (most of the image): only the
+      // union to count.
+      if (x + 8 <= reference.width) {
+        std::uint64_t a, b;
+        std::memcpy(&a, ref_covered + i, 8);
+        std::memcpy(&b, sub_covered + i, 8);
+        const std::uint64_t in_a = nonzero_bytes(a), in_b = nonzero_bytes(b);
+        if (in_a == in_b) {
+          result.union_covered += static_cast<std::size_t>(__builtin_popcountll(in_a));
+          x += 7;
+          continue;
+        }
+      }
+      const bool r = ref_covered[i] != 0, s = sub_covered[i] != 0;
       if (r || s) ++result.union_covered;
       if (r == s) continue;
       // Excused when the reference's silhouette passes within the radius.

@@ -13,6 +13,7 @@
 
 #include "core/heap.h"
 #include "report/score.h"
+#include "core/serial_jobs.h"
 #include "core/stage_times.h"
 #include "frontend/frontend.h"
 #include "frontend/interface.h"
@@ -359,26 +360,68 @@ bool Session::build(Grading& g) {
   return false;
 }
 
-// Every standard pass of every setup, judged setup by setup (judge::judge_setup); the pairs of
-// terms a setup asks for are drawn and that setup judged again; then the verdicts combined.
+// Every standard pass of every setup, judged setup by setup (judge::judge_setup) beside the
+// draws of the next; the pairs of terms a setup asks for are drawn and that setup judged again;
+// then the verdicts combined.
 bool Session::render_and_judge(Grading& g) {
   const std::vector<plan::Setup>& setups = store_->setups();
+  const std::size_t terms = plan::lighting_terms(task_).size();
   g.renders.resize(setups.size());
-  for (std::size_t s = 0; s < setups.size(); ++s) {
-    g.renders[s].name = setups[s].name;
-    for (const plan::Pass& pass : plan::standard_passes(task_))
-      g.renders[s].passes.push_back(store_->render_submission(g.program, s, pass, g.scale));
+  // Each setup is judged on a thread of its own as soon as its renders are drawn, while this
+  // thread (the GL context's) draws the next setup's: judging is pure functions over the setup's
+  // own renders (judge/), and nothing else touches them until its result is taken. A setup
+  // whose terms share NaN is judged here at the end instead, once the blame over every setup
+  // is known (docs/judging.md section 4); without such NaN the blame changes nothing. Without
+  // CheckOptions::parallel_judging the same is done here, setup after setup.
+  struct Judged {
+    std::vector<std::uint8_t> shared;  // the setup's shared-NaN mask
+    std::optional<judge::SetupJudgement> judgement;  // none when the blame is needed first
+    double seconds = 0;
+  };
+  std::vector<Judged> judged;
+  {
+    std::optional<SerialJobs> judging;
+    if (options_.parallel_judging) judging.emplace();
+    std::vector<std::future<Judged>> pending;
+    for (std::size_t s = 0; s < setups.size(); ++s) {
+      g.renders[s].name = setups[s].name;
+      for (const plan::Pass& pass : plan::standard_passes(task_))
+        g.renders[s].passes.push_back(store_->render_submission(g.program, s, pass, g.scale));
+      auto judge_alone = [this, &renders = g.renders[s], terms] {
+        const auto start = std::chrono::steady_clock::now();
+        Judged out;
+        out.shared = judge::shared_nan_mask(task_, renders);
+        if (std::find(out.shared.begin(), out.shared.end(), 1) == out.shared.end()) {
+          const std::vector<bool> no_blame(terms, false);
+          out.judgement = judge::judge_setup(task_, renders, &no_blame, &out.shared);
+        }
+        out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        return out;
+      };
+      if (judging) {
+        pending.push_back(judging->add(judge_alone));
+      } else {
+        judged.push_back(judge_alone());
+        if (StageTimes* times = active_stage_times()) times->compare += judged.back().seconds;
+      }
+    }
+    // What judging still takes once the last setup is drawn is what the check waits for.
+    StageTimer wait_timer(&StageTimes::compare);
+    for (std::future<Judged>& p : pending) {
+      judged.push_back(p.get());
+      if (StageTimes* times = active_stage_times()) times->compare_beside += judged.back().seconds;
+    }
   }
   StageTimer nan_timer(&StageTimes::compare);
-  // The NaN that several terms' renders share, per setup, made once: for its blame over all
-  // setups and for judging each (a pair drawn later does not change it: it reads the terms alone).
+  // The NaN that several terms' renders share, per setup: its blame over all setups.
   std::vector<std::vector<std::uint8_t>> shared;
-  for (const judge::SetupRenders& renders : g.renders) shared.push_back(judge::shared_nan_mask(task_, renders));
+  for (Judged& j : judged) shared.push_back(std::move(j.shared));
   const std::vector<bool> nan_blame = judge::blame_shared_nan(task_, g.renders, &shared);
   nan_timer.stop();
   for (std::size_t s = 0; s < setups.size(); ++s) {
     StageTimer compare_timer(&StageTimes::compare);
-    judge::SetupJudgement judgement = judge::judge_setup(task_, g.renders[s], &nan_blame, &shared[s]);
+    judge::SetupJudgement judgement = judged[s].judgement ? std::move(*judged[s].judgement)
+                                                          : judge::judge_setup(task_, g.renders[s], &nan_blame, &shared[s]);
     compare_timer.stop();
     if (!judgement.pairs_wanted.empty()) {
       for (const plan::Pass& pass : judgement.pairs_wanted)
