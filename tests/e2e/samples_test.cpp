@@ -3,6 +3,8 @@
 // of the grader's judgment: a correct formulation that fails, or a mistake that passes, is a bug.
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <map>
 #include <set>
 
@@ -128,6 +130,59 @@ TEST(SampleCorpus, EachTaskHasReferenceCorrectVariantsMistakesAndACompileError) 
       EXPECT_TRUE(wrong_terms[task_name].contains(spec::term_name(judged.term)))
           << spec::term_name(judged.term);
   }
+}
+
+// A session judges each setup beside the next setup's draws (CheckOptions::parallel_judging);
+// `grade` turns that off where its workers take every core. Both must give the same reports, to
+// the last figure: every phong sample, and a submission whose diffuse and specular share NaN in
+// every lit pixel (its setups wait for the blame over all setups, the path judged at the end).
+TEST(SampleCorpus, JudgingBesideTheDrawsGivesTheSameReportsAsJudgingAfterThem) {
+  auto task = load_task("phong");
+  ASSERT_TRUE(task.has_value());
+  CheckOptions beside, after;
+  beside.parallel_judging = true;
+  after.parallel_judging = false;
+  auto with_thread = runner::Session::open(*task, beside);
+  auto without = runner::Session::open(*task, after);
+  ASSERT_TRUE(with_thread.has_value() && without.has_value());
+
+  std::vector<std::string> folders;
+  for (const Sample& s : samples())
+    if (s.task == "phong") folders.push_back(s.folder);
+  // The reference with its normal made NaN: normalize() of a zero vector.
+  const fs::path nan_folder = fs::path(::testing::TempDir()) / "judging-beside-nan";
+  fs::create_directories(nan_folder);
+  const fs::path reference = fs::path(task->reference_dir);
+  fs::copy_file(reference / task->vertex_file, nan_folder / task->vertex_file, fs::copy_options::overwrite_existing);
+  {
+    std::ifstream in(reference / task->fragment_file);
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::string from = "vec3 n = normalize(vNormal);";
+    ASSERT_NE(text.find(from), std::string::npos);
+    text.replace(text.find(from), from.size(), "vec3 n = normalize(vNormal * 0.0);");
+    std::ofstream(nan_folder / task->fragment_file) << text;
+  }
+  folders.push_back(nan_folder.string());
+  ASSERT_GE(folders.size(), 20u);
+
+  auto without_timing = [](const Report& report) {
+    nlohmann::json json = report::to_json(report);
+    json.erase("timing");
+    return json.dump(1);
+  };
+  bool saw_nan = false;
+  for (const std::string& folder : folders) {
+    SCOPED_TRACE(folder);
+    const Report a = (*with_thread)->check(Submission{folder, "", ""});
+    const Report b = (*without)->check(Submission{folder, "", ""});
+    EXPECT_EQ(without_timing(a), without_timing(b));
+    if (folder == nan_folder.string()) {
+      EXPECT_EQ(a.verdict, Verdict::fail);
+      saw_nan = without_timing(a).find("nan") != std::string::npos ||
+                without_timing(a).find("NaN") != std::string::npos;
+    }
+  }
+  EXPECT_TRUE(saw_nan) << "the NaN submission's report names no NaN";
 }
 
 }  // namespace
