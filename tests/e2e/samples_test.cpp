@@ -185,5 +185,54 @@ TEST(SampleCorpus, JudgingBesideTheDrawsGivesTheSameReportsAsJudgingAfterThem) {
   EXPECT_TRUE(saw_nan) << "the NaN submission's report names no NaN";
 }
 
+// A submission handed over in memory (`grader serve`'s uploads) is judged as the same files in a
+// folder are; its report names the files as they came, and a name a client chose is made safe.
+TEST(SampleCorpus, ASubmissionInMemoryIsJudgedAsTheSameFilesInAFolder) {
+  auto task = load_task("phong");
+  ASSERT_TRUE(task.has_value());
+  runner::Session& session = session_for("phong");
+  auto read = [](const fs::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  auto judged_part = [](const Report& report) {
+    nlohmann::json json = report::to_json(report);
+    for (const char* key : {"timing", "submission", "reproduce"}) json.erase(key);
+    return json.dump(1);
+  };
+  int compared = 0;
+  for (const Sample& s : samples()) {
+    if (s.task != "phong" || !fs::exists(fs::path(s.folder) / task->vertex_file) ||
+        !fs::exists(fs::path(s.folder) / task->fragment_file))
+      continue;
+    SCOPED_TRACE(s.name);
+    Submission uploaded;
+    uploaded.files = std::array<InMemoryFile, 2>{
+        InMemoryFile{task->vertex_file, read(fs::path(s.folder) / task->vertex_file)},
+        InMemoryFile{task->fragment_file, read(fs::path(s.folder) / task->fragment_file)}};
+    const Report from_memory = session.check(uploaded);
+    const Report from_folder = session.check(Submission{s.folder, "", ""});
+    EXPECT_EQ(judged_part(from_memory), judged_part(from_folder));
+    EXPECT_EQ(from_memory.submission_files, (std::vector<std::string>{task->vertex_file, task->fragment_file}));
+    ++compared;
+  }
+  EXPECT_GE(compared, 30);
+
+  // Hostile names, and a file that cannot be a shader.
+  const fs::path reference(task->reference_dir);
+  Submission hostile;
+  hostile.files = std::array<InMemoryFile, 2>{
+      InMemoryFile{"C:\\hw\\my\nvert<b>.glsl", read(reference / task->vertex_file)},
+      InMemoryFile{"frag.glsl", std::string("\x89PNG\r\n\x1a\n\0\0", 10)}};
+  const Report refused = session.check(hostile);
+  EXPECT_EQ(refused.verdict, Verdict::compile_error);
+  ASSERT_FALSE(refused.diagnostics.empty());
+  EXPECT_EQ(refused.diagnostics.back().where.file, "frag.glsl");
+  EXPECT_NE(refused.diagnostics.back().message.find("not a text file"), std::string::npos);
+  EXPECT_EQ(refused.submission_files, (std::vector<std::string>{"my_vert<b>.glsl", "frag.glsl"}));
+  const std::string json = report::to_json(refused).dump();
+  EXPECT_EQ(json.find("C:"), std::string::npos) << json;
+}
+
 }  // namespace
 }  // namespace grader

@@ -353,6 +353,45 @@ namespace {
 
 // A family's macro goes right after the #version line (comments may come before it), or at the
 // top of a shader without one; nothing else moves.
+// An uploaded shader (grader serve) never touches the disk: its text gets the checks a file's
+// content gets, and its name, which a client chose, is made safe to show.
+TEST(UploadedShader, ItsTextIsCheckedAsAFilesIs) {
+  EXPECT_EQ(check_shader_text(kShader, "phong_frag.glsl", "fragment").value(), kShader);
+  auto empty = check_shader_text("", "phong_frag.glsl", "fragment");
+  ASSERT_FALSE(empty.has_value());
+  EXPECT_EQ(empty.error().message, "phong_frag.glsl is empty");
+  auto large = check_shader_text(std::string(kMaxShaderBytes + 1, '/'), "big.glsl", "vertex");
+  ASSERT_FALSE(large.has_value());
+  EXPECT_NE(large.error().message.find("big.glsl is 262,145 bytes"), std::string::npos) << large.error().message;
+  EXPECT_EQ(large.error().stage, "vertex");
+  EXPECT_EQ(large.error().where.file, "big.glsl");
+  auto binary = check_shader_text(std::string("#version 330 core\nvoid main() {}\n\0\x7f", 35), "a.glsl", "vertex");
+  ASSERT_FALSE(binary.has_value());
+  EXPECT_NE(binary.error().message.find("not a text file"), std::string::npos);
+  EXPECT_EQ(binary.error().where.line, 3);
+  auto latin1 = check_shader_text("#version 330 core\n// caf\xe9\n", "a.glsl", "fragment");
+  ASSERT_FALSE(latin1.has_value());
+  EXPECT_NE(latin1.error().message.find("not UTF-8"), std::string::npos);
+  EXPECT_EQ(latin1.error().where.line, 2);
+}
+
+TEST(UploadedShader, ItsNameIsTheLastPartOfThePathWithNothingThatCouldMisleadOrBreakAnOutput) {
+  EXPECT_EQ(upload_name("phong.frag", "x.glsl"), "phong.frag");
+  EXPECT_EQ(upload_name("C:\\Users\\ana\\hw3\\phong.frag", "x.glsl"), "phong.frag");
+  EXPECT_EQ(upload_name("../../etc/passwd", "x.glsl"), "passwd");
+  EXPECT_EQ(upload_name("a\nb\rc\td\x1b[31m.glsl", "x.glsl"), "a_b_c_d_[31m.glsl");
+  EXPECT_EQ(upload_name("it's \"mine\" `x`.glsl", "x.glsl"), "it_s _mine_ _x_.glsl");
+  EXPECT_EQ(upload_name("", "phong_frag.glsl"), "phong_frag.glsl");
+  EXPECT_EQ(upload_name("dir/", "phong_frag.glsl"), "phong_frag.glsl");
+  EXPECT_EQ(upload_name("..", "phong_frag.glsl"), "phong_frag.glsl");
+  EXPECT_EQ(upload_name("caf\xe9.glsl", "phong_frag.glsl"), "phong_frag.glsl");  // Latin-1: not shown
+  EXPECT_EQ(upload_name("\xc3\xa9t\xc3\xa9.glsl", "x.glsl"), "\xc3\xa9t\xc3\xa9.glsl");  // UTF-8 kept
+  // At most 100 bytes, never cut inside a character.
+  const std::string long_name = upload_name(std::string(99, 'a') + "\xc3\xa9" + std::string(50, 'b'), "x.glsl");
+  EXPECT_EQ(long_name, std::string(99, 'a'));
+  EXPECT_EQ(upload_name(std::string(300, 'z'), "x.glsl"), std::string(100, 'z'));
+}
+
 TEST(MistakeFiles, TheMacroGoesAfterTheVersionLine) {
   EXPECT_EQ(insert_after_version("// a comment\n#version 330 core\nvoid main() {}\n", "#define S 2.0\n"),
             "// a comment\n#version 330 core\n#define S 2.0\nvoid main() {}\n");

@@ -4,6 +4,7 @@
 // which prints what they return (README.md, "Architecture").
 #pragma once
 
+#include <array>
 #include <expected>
 #include <functional>
 #include <optional>
@@ -82,11 +83,21 @@ struct Report {
   std::vector<std::pair<spec::SetupName, std::string>> imaged_passes;
 };
 
-// Where the shaders come from: a folder holding the task's files, or two explicit files.
+// A shader handed over in memory, with the name it came with (an upload's file name).
+struct InMemoryFile {
+  std::string name;
+  std::string text;
+};
+
+// Where the shaders come from: a folder holding the task's files, two explicit files, or the two
+// files in memory (vertex, fragment), when `files` is set: nothing of them is read from disk or
+// written to it. Their text is checked as a file's is (size, text only, not empty) and their
+// names as untrusted (session/submission_files.h, upload_name).
 struct Submission {
   std::string folder;
   std::string vertex_path;
   std::string fragment_path;
+  std::optional<std::array<InMemoryFile, 2>> files = std::nullopt;
 };
 
 struct CheckOptions {

@@ -258,7 +258,15 @@ bool Session::read_files(Grading& g) {
     const char* stage = i == 0 ? "vertex" : "fragment";
     // In a folder: one of the task's file names, in it or below it (then named by its path there).
     std::expected<FolderFile, FileProblem> file;
-    if (s.folder.empty()) {
+    if (s.files) {
+      // In memory (an upload): named as it came, its text checked as a file's is.
+      const InMemoryFile& given = (*s.files)[static_cast<std::size_t>(i)];
+      const std::string name = upload_name(given.name, (*task_names[i]).front());
+      g.names[i] = name;  // the report names it as it came, even when its text is refused
+      auto text = check_shader_text(given.text, name, stage);
+      file = text ? std::expected<FolderFile, FileProblem>(FolderFile{name, std::move(*text)})
+                  : std::unexpected(FileProblem{text.error(), false});
+    } else if (s.folder.empty()) {
       const std::string& path = i == 0 ? s.vertex_path : s.fragment_path;
       const std::string name = fs::path(path).filename().string();
       auto text = read_shader_file(path, name, stage, "");
@@ -523,6 +531,13 @@ Report Session::report_of(Grading& g) const {
   const Submission& s = g.submission;
   Report report = untested_report(task_, s.folder.empty() ? s.vertex_path + " " + s.fragment_path : s.folder);
   if (s.folder.empty()) report.submission_files = {s.vertex_path, s.fragment_path};
+  if (s.files) {
+    // Uploaded: the report names the files as they came (the reproduce command is then the one
+    // a student runs on the files they have).
+    report.submission_files = {g.names[0].empty() ? task_.vertex_file : g.names[0],
+                               g.names[1].empty() ? task_.fragment_file : g.names[1]};
+    report.submission = report.submission_files[0] + " " + report.submission_files[1];
+  }
   report.task_digest = task_digest_;
   report.renderer = renderer();
   report.resolution = store_->resolution();

@@ -163,19 +163,25 @@ std::optional<std::pair<std::size_t, std::string>> text_problem(const std::strin
   return std::nullopt;
 }
 
+// The grader's own diagnostic about a shader file of `stage`, shown as `display_name`.
+std::unexpected<Diagnostic> file_diagnostic(const std::string& display_name, const std::string& stage,
+                                            std::string message, int line = 0, int column = 0) {
+  Diagnostic d;
+  d.stage = stage;
+  d.where.file = display_name;
+  d.where.line = line;
+  d.where.column = column;
+  d.source = "grader";
+  d.message = std::move(message);
+  return std::unexpected(std::move(d));
+}
+
 }  // namespace
 
 std::expected<std::string, Diagnostic> read_shader_file(const std::string& path,
                                                         const std::string& display_name,
                                                         const std::string& stage, const std::string& folder) {
-  Diagnostic d;
-  d.stage = stage;
-  d.where.file = display_name;
-  d.source = "grader";
-  auto problem = [&](std::string message) {
-    d.message = std::move(message);
-    return std::unexpected(d);
-  };
+  auto problem = [&](std::string message) { return file_diagnostic(display_name, stage, std::move(message)); };
   if (std::optional<std::string> refused = file_problem(path, display_name, folder)) return problem(*refused);
   std::ifstream in(path, std::ios::binary);
   if (!in) return problem("cannot read " + display_name + "; check that the file may be read");
@@ -183,14 +189,44 @@ std::expected<std::string, Diagnostic> read_shader_file(const std::string& path,
   text << in.rdbuf();
   std::string content = text.str();
   if (in.bad()) return problem("cannot read " + display_name);
-  if (content.empty()) return problem(display_name + " is empty");
-  if (auto bad = text_problem(content, display_name)) {
-    const auto [line, column] = place_of(content, bad->first);
-    d.where.line = line;
-    d.where.column = column;
-    return problem(std::move(bad->second));
+  return check_shader_text(std::move(content), display_name, stage);
+}
+
+std::expected<std::string, Diagnostic> check_shader_text(std::string text, const std::string& display_name,
+                                                         const std::string& stage) {
+  auto problem = [&](std::string message) { return file_diagnostic(display_name, stage, std::move(message)); };
+  if (text.empty()) return problem(display_name + " is empty");
+  if (text.size() > kMaxShaderBytes)
+    return problem(display_name + " is " + with_commas(text.size()) + " bytes; shader files may be at most " +
+                   with_commas(kMaxShaderBytes) + " bytes (" + std::to_string(kMaxShaderBytes / 1024) + " KiB)");
+  if (auto bad = text_problem(text, display_name)) {
+    const auto [line, column] = place_of(text, bad->first);
+    return file_diagnostic(display_name, stage, std::move(bad->second), line, column);
   }
-  return content;
+  return text;
+}
+
+std::string upload_name(const std::string& given, const std::string& fallback) {
+  constexpr std::size_t kMaxName = 100;
+  const std::size_t slash = given.find_last_of("/\\");
+  std::string name = slash == std::string::npos ? given : given.substr(slash + 1);
+  for (char& c : name) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u < 0x20 || u == 0x7f || c == '"' || c == '\'' || c == '`') c = '_';
+  }
+  if (name.size() > kMaxName) {
+    std::size_t cut = kMaxName;
+    while (cut > 0 && (static_cast<unsigned char>(name[cut]) & 0xC0) == 0x80) --cut;  // a character's start
+    name.resize(cut);
+  }
+  // Not UTF-8 (a name from a Latin-1 machine): shown as its bytes would mislead, so not shown.
+  for (std::size_t i = 0; i < name.size();) {
+    const std::size_t n = report::utf8_sequence_length(name, i);
+    if (n == 0) return fallback;
+    i += n;
+  }
+  if (name.empty() || name == "." || name == "..") return fallback;
+  return name;
 }
 
 namespace {

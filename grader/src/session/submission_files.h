@@ -23,6 +23,16 @@ std::expected<std::string, Diagnostic> read_shader_file(const std::string& path,
                                                         const std::string& display_name,
                                                         const std::string& stage, const std::string& folder);
 
+// A shader's text from elsewhere than a file (an upload), checked as a file's content is: not
+// empty, at most kMaxShaderBytes, text GLSL can hold. A problem comes back as a diagnostic at
+// the byte where it starts.
+std::expected<std::string, Diagnostic> check_shader_text(std::string text, const std::string& display_name,
+                                                         const std::string& stage);
+// The name an uploaded file is shown by: the last part of the path it came with (a browser may
+// send "C:\hw3\phong.frag"), every control character and quote replaced by '_', at most 100
+// bytes (cut at a UTF-8 character's start), and `fallback` when nothing is left.
+std::string upload_name(const std::string& given, const std::string& fallback);
+
 // The task's two files in one of the grader's own folders (the reference, a library mistake),
 // read as a submission's are; the problem says what the folder is (`what`: "reference").
 Result<std::array<std::string, 2>> read_task_files(const spec::Task& task, const std::string& folder,
