@@ -25,6 +25,7 @@
 #include "bench/sweep.h"
 #include "checks/samples.h"
 #include "classroom/bulk.h"
+#include "classroom/worker_pool.h"
 #include "core/heap.h"
 #include "core/stage_times.h"
 #include "engine/engine.h"
@@ -299,8 +300,7 @@ Result<json> grade_timed(const TaskContext& c, const fs::path& root, std::size_t
   std::error_code ec;
   const fs::path out = fs::path(c.scratch) / ("results-" + label);
   fs::remove_all(out, ec);
-  const int workers = c.options.workers > 0 ? c.options.workers
-                                            : static_cast<int>(std::max(1L, sysconf(_SC_NPROCESSORS_ONLN)));
+  const int workers = c.options.workers > 0 ? c.options.workers : runner::WorkerPool::cores();
   // As a person runs it: `grader grade` in its own process, timed from outside.
   std::vector<std::string> argv = {c.options.grader_binary,
                                    "grade",
@@ -882,8 +882,7 @@ Result<json> instructor_class(const spec::Task& task, const BenchOptions& option
 // mutants' count and the time of each round come from its JSON.
 Result<json> mutate_timing(const spec::Task& task, const BenchOptions& options, const std::string& scratch,
                            std::ostream& out) {
-  const int workers =
-      options.workers > 0 ? options.workers : static_cast<int>(std::max(1L, sysconf(_SC_NPROCESSORS_ONLN)));
+  const int workers = options.workers > 0 ? options.workers : runner::WorkerPool::cores();
   const int runs = options.mutate_runs > 0 ? options.mutate_runs : (options.quick ? 1 : 3);
   const std::string cache = (fs::path(scratch) / ("mutate-cache-" + task.name)).string();
   const std::string figures = (fs::path(scratch) / "mutate.json").string();

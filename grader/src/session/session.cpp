@@ -532,11 +532,10 @@ Report Session::report_of(Grading& g) const {
   Report report = untested_report(task_, s.folder.empty() ? s.vertex_path + " " + s.fragment_path : s.folder);
   if (s.folder.empty()) report.submission_files = {s.vertex_path, s.fragment_path};
   if (s.files) {
-    // Uploaded: the report names the files as they came (the reproduce command is then the one
-    // a student runs on the files they have).
-    report.submission_files = {g.names[0].empty() ? task_.vertex_file : g.names[0],
-                               g.names[1].empty() ? task_.fragment_file : g.names[1]};
-    report.submission = report.submission_files[0] + " " + report.submission_files[1];
+    // Uploaded: the report names the files as they came (read_files names both, refused or not;
+    // the reproduce command is then the one a student runs on the files they have).
+    report.submission_files = {g.names[0], g.names[1]};
+    report.submission = g.names[0] + " " + g.names[1];
   }
   report.task_digest = task_digest_;
   report.renderer = renderer();

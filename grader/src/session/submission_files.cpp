@@ -95,6 +95,12 @@ std::size_t first_non_ascii_code(const std::string& text) {
 
 namespace {
 
+// A shader over the size limit, with its size: a file's on disk or an upload's.
+std::string too_large(const std::string& display_name, std::uintmax_t size) {
+  return display_name + " is " + with_commas(size) + " bytes; shader files may be at most " +
+         with_commas(kMaxShaderBytes) + " bytes (" + std::to_string(kMaxShaderBytes / 1024) + " KiB)";
+}
+
 // What stops a path from being read as the shader file, in words: missing, a link out of the
 // folder or to nowhere, a folder, a device, too large. Nothing when it is a regular file.
 std::optional<std::string> file_problem(const std::string& path, const std::string& display_name,
@@ -127,9 +133,7 @@ std::optional<std::string> file_problem(const std::string& path, const std::stri
     return display_name + " is not a regular file (a device, pipe or socket); submit the file itself";
   const auto size = fs::file_size(path, ec);
   if (ec) return "cannot read " + display_name + " (" + ec.message() + ")";
-  if (size > kMaxShaderBytes)
-    return display_name + " is " + with_commas(size) + " bytes; shader files may be at most " +
-           with_commas(kMaxShaderBytes) + " bytes (" + std::to_string(kMaxShaderBytes / 1024) + " KiB)";
+  if (size > kMaxShaderBytes) return too_large(display_name, size);
   return std::nullopt;
 }
 
@@ -196,9 +200,7 @@ std::expected<std::string, Diagnostic> check_shader_text(std::string text, const
                                                          const std::string& stage) {
   auto problem = [&](std::string message) { return file_diagnostic(display_name, stage, std::move(message)); };
   if (text.empty()) return problem(display_name + " is empty");
-  if (text.size() > kMaxShaderBytes)
-    return problem(display_name + " is " + with_commas(text.size()) + " bytes; shader files may be at most " +
-                   with_commas(kMaxShaderBytes) + " bytes (" + std::to_string(kMaxShaderBytes / 1024) + " KiB)");
+  if (text.size() > kMaxShaderBytes) return problem(too_large(display_name, text.size()));
   if (auto bad = text_problem(text, display_name)) {
     const auto [line, column] = place_of(text, bad->first);
     return file_diagnostic(display_name, stage, std::move(bad->second), line, column);
