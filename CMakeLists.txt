@@ -53,6 +53,17 @@ if(GRADER_PORTABLE)
   set(ZLIB_USE_STATIC_LIBS ON)
 endif()
 find_package(ZLIB REQUIRED)
+# `grader serve` (grader/src/serve/, docs/serve.md): libmicrohttpd for HTTP, libseccomp for
+# the workers' syscall filter. Left out of the portable grader (the Gradescope zip grades, it
+# does not serve), which needs no more of its machine than glibc and EGL.
+option(GRADER_SERVE "Build grader serve (libmicrohttpd, libseccomp)" ON)
+if(GRADER_PORTABLE)
+  set(GRADER_SERVE OFF)
+endif()
+if(GRADER_SERVE)
+  pkg_check_modules(MHD REQUIRED IMPORTED_TARGET libmicrohttpd>=0.9.71)
+  pkg_check_modules(SECCOMP REQUIRED IMPORTED_TARGET libseccomp>=2.5)
+endif()
 add_library(grader_toml INTERFACE)
 add_library(grader_tinyobj INTERFACE)
 if(GRADER_PORTABLE)

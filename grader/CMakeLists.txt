@@ -104,6 +104,11 @@ grader_layer(init LAYERS checks session core spec frontend)
 # What the commands print for people and the files `check` leaves: the runner's results on the
 # terminal, through the report writers.
 grader_layer(console LAYERS checks classroom report spec init)
+# `grader serve` (docs/serve.md): the HTTP side, the worker processes that grade, their sandbox.
+if(GRADER_SERVE)
+  grader_layer(serve LAYERS session report spec core engine PRIVATE PkgConfig::MHD PkgConfig::SECCOMP
+    Threads::Threads)
+endif()
 if(GRADER_TEST_HOOKS)
   target_compile_definitions(grader_classroom PRIVATE GRADER_TEST_HOOKS=1)
 endif()
@@ -111,6 +116,10 @@ endif()
 # Everything, for the tests and the fuzzers, which may include any header.
 add_library(grader_lib INTERFACE)
 target_link_libraries(grader_lib INTERFACE grader_bench grader_console)
+if(GRADER_SERVE)
+  target_link_libraries(grader_lib INTERFACE grader_serve)
+  target_compile_definitions(grader_lib INTERFACE GRADER_HAVE_SERVE=1)
+endif()
 target_include_directories(grader_lib INTERFACE "${GRADER_SRC}")
 
 # Image files (PNG/EXR through OpenImageIO) live in a module that is loaded only when images
@@ -124,6 +133,9 @@ set_target_properties(grader_images PROPERTIES PREFIX "" OUTPUT_NAME "grader_ima
 # The command line: it includes the layers it calls (not the engine, the judge or the front
 # end), and sees what their headers include.
 set(GRADER_CLI_LAYERS bench checks classroom console core report session spec)
+if(GRADER_SERVE)
+  list(APPEND GRADER_CLI_LAYERS serve)
+endif()
 set(cli_sees cli)
 foreach(layer IN LISTS GRADER_CLI_LAYERS)
   get_property(theirs GLOBAL PROPERTY GRADER_SEES_${layer})
@@ -135,6 +147,10 @@ set(cli_view "${GRADER_LAYER_VIEWS}/cli")
 add_executable(grader src/cli/main.cpp)
 target_include_directories(grader PRIVATE "${cli_view}")
 target_link_libraries(grader PRIVATE grader_bench grader_console CLI11::CLI11)
+if(GRADER_SERVE)
+  target_link_libraries(grader PRIVATE grader_serve)
+  target_compile_definitions(grader PRIVATE GRADER_HAVE_SERVE=1)
+endif()
 target_compile_definitions(grader PRIVATE GRADER_VERSION="${PROJECT_VERSION}")
 grader_layer_includes(grader cli cli ${GRADER_CLI_LAYERS})
 set_property(GLOBAL PROPERTY GRADER_USES_cli ${GRADER_CLI_LAYERS})

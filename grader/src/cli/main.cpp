@@ -33,6 +33,10 @@
 #include "session/unfinished.h"
 #include "session/watch.h"
 #include "spec/task.h"
+#ifdef GRADER_HAVE_SERVE
+#include "serve/command.h"
+#include "serve/worker.h"
+#endif
 
 namespace {
 
@@ -85,6 +89,61 @@ extern "C" void on_interrupt(int signal) {
   g_stop = g_stop + 1;
   g_signal = signal;
 }
+
+#ifdef GRADER_HAVE_SERVE
+CLI::App* add_serve(CLI::App& app, grader::serve::ServeCommand& s, int& memory_mb, int& max_upload_kb,
+                    bool& no_cache, bool& no_sandbox) {
+  CLI::App* serve = app.add_subcommand(
+      "serve", "Serve a page and an API where students check their shaders from a browser (docs/serve.md).");
+  serve->add_option("TASK", s.tasks, "tasks to offer, folders or names under tasks/ (default: all)");
+  serve->add_option("--host", s.server.host, "address to listen on (default: loopback only)")->capture_default_str();
+  serve->add_option("--port", s.server.port, "port to listen on; 0: any free one")
+      ->check(CLI::Range(0, 65535))
+      ->capture_default_str();
+  serve->add_option("--workers", s.workers, "worker processes that grade (default: the number of cores)")
+      ->check(CLI::Range(0, 256));
+  serve->add_option("--timeout", s.timeout, "seconds per check before it is stopped (verdict timeout)")
+      ->check(CLI::Range(0.1, 3600.0))
+      ->capture_default_str();
+  serve->add_option("--memory-mb", memory_mb, "address-space limit per worker, MiB; 0: no limit")
+      ->check(CLI::Range(0, 1 << 20))
+      ->capture_default_str();
+  serve->add_option("--queue", s.queue, "checks waiting for a worker, at most (then 503)")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  serve->add_option("--max-upload-kb", max_upload_kb, "a check's whole request, KiB, at most (then 413)")
+      ->check(CLI::Range(16, 1 << 20))
+      ->capture_default_str();
+  serve->add_option("--rate", s.server.rate_per_minute, "checks per minute per client address; 0: no limit")
+      ->check(CLI::Range(0.0, 1e6))
+      ->capture_default_str();
+  serve->add_option("--burst", s.server.burst, "checks a client may send at once before --rate applies")
+      ->check(CLI::Range(1.0, 1e6))
+      ->capture_default_str();
+  serve->add_option("--request-timeout", s.server.request_seconds, "seconds a request's upload may take (then 408)")
+      ->check(CLI::Range(1.0, 3600.0))
+      ->capture_default_str();
+  serve->add_option("--idle-timeout", s.server.idle_seconds, "seconds a connection may send nothing")
+      ->check(CLI::Range(1.0, 3600.0))
+      ->capture_default_str();
+  serve->add_option("--connections", s.server.connections, "connections open at once, at most")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  serve->add_option("--connections-per-client", s.server.connections_per_client,
+                    "connections one client address may hold open")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  serve->add_option("--token-file", s.token_file, "a file whose first line is the course password the API asks for");
+  serve->add_option("--keep", s.server.keep_dir, "keep each check's files and report in a folder of its own here");
+  serve->add_flag("--trust-proxy", s.server.forwarded,
+                  "the client is the last address of X-Forwarded-For (behind a reverse proxy only)");
+  serve->add_option("--backend", s.backend, "egl (default), egl-device or osmesa");
+  serve->add_option("--cache", s.cache_dir, "keep renders of the reference here")->capture_default_str();
+  serve->add_flag("--no-cache", no_cache, "render everything afresh and keep nothing");
+  serve->add_flag("--no-sandbox", no_sandbox, "no syscall filter in the workers (for debugging only)");
+  return serve;
+}
+#endif
 
 struct CheckArgs {
   std::string task, folder, vertex, fragment, backend = "egl";
@@ -642,6 +701,19 @@ static int run(int argc, char** argv) {
   CLI::App* bench = add_bench(app, b);
   RenderArgs r;
   CLI::App* bench_render = add_bench_render(app, r);
+#ifdef GRADER_HAVE_SERVE
+  grader::serve::ServeCommand sv;
+  sv.cache_dir = grader::default_cache_dir();
+  int serve_memory_mb = static_cast<int>(grader::kDefaultMemoryBytes >> 20);
+  int serve_upload_kb = static_cast<int>(sv.server.max_request_bytes >> 10);
+  bool serve_no_cache = false, serve_no_sandbox = false;
+  CLI::App* serve = add_serve(app, sv, serve_memory_mb, serve_upload_kb, serve_no_cache, serve_no_sandbox);
+  // The worker `serve` starts: no options of its own (they come over its pipe).
+  CLI::App* serve_worker = app.add_subcommand("serve-worker", "")->group("");
+#else
+  CLI::App* serve = app.add_subcommand("serve", "Serve a page and an API for students (not in this build)");
+  serve->allow_extras();
+#endif
   if (std::optional<std::string> unknown = unknown_command(app, argc, argv)) return grader_error(*unknown);
   try {
     app.parse(argc, argv);
@@ -650,6 +722,22 @@ static int run(int argc, char** argv) {
     return code == 0 ? 0 : kGraderError;
   }
   if (check->parsed()) return run_check(a);
+#ifdef GRADER_HAVE_SERVE
+  if (serve_worker->parsed()) return grader::serve::worker_main();
+  if (serve->parsed()) {
+    sv.memory_bytes = static_cast<std::size_t>(serve_memory_mb) << 20;
+    sv.server.max_request_bytes = static_cast<std::size_t>(serve_upload_kb) << 10;
+    if (serve_no_cache) sv.cache_dir.clear();
+    sv.sandbox = !serve_no_sandbox;
+    std::signal(SIGINT, on_interrupt);
+    std::signal(SIGTERM, on_interrupt);
+    return grader::serve::run_serve(sv, &g_stop);
+  }
+#else
+  if (serve->parsed())
+    return grader_error("this grader was built without `serve` (a portable build, or GRADER_SERVE=OFF): build "
+                        "it from source as docs/building.md says to serve students from a browser");
+#endif
   if (grade->parsed()) return run_grade(g);
   if (merge->parsed()) return run_merge(merge_dir);
   if (bench->parsed()) return run_bench(b, argv[0]);
