@@ -45,6 +45,21 @@ grader_test_binary(grader_tests unit ${GRADER_UNIT_TESTS} fuzz/targets.cpp)
 target_link_libraries(grader_tests PRIVATE ZLIB::ZLIB)  # reads the readout's pixels back (report/images_test)
 grader_test_binary(grader_e2e_tests e2e ${GRADER_E2E_TESTS})
 grader_test_binary(grader_e2e_slow_tests e2e-slow ${GRADER_E2E_SLOW_TESTS})
+# libcurl (libcurl4-openssl-dev, `scripts/setup-deps --for-tests`): the tests of `grader serve`
+# send real HTTP requests with it (tests/support/serve_client.h). Without it they are skipped
+# and say why.
+if(GRADER_SERVE)
+  pkg_check_modules(CURL IMPORTED_TARGET libcurl)
+  if(CURL_FOUND)
+    foreach(binary grader_e2e_tests grader_e2e_slow_tests)
+      target_link_libraries(${binary} PRIVATE PkgConfig::CURL)
+      target_compile_definitions(${binary} PRIVATE GRADER_HAVE_CURL=1)
+    endforeach()
+  else()
+    message(STATUS "libcurl not found: the tests of grader serve are skipped "
+                   "(scripts/setup-deps --for-tests installs it)")
+  endif()
+endif()
 grader_test_binary(grader_browser_tests e2e-browser ${GRADER_BROWSER_TESTS})
 grader_test_binary(grader_bench_tests slow ${GRADER_BENCH_TESTS})
 

@@ -92,8 +92,18 @@ void CheckPool::State::spawn(Worker& w) {
   std::vector<char*> argv;
   for (const std::string& a : options.command) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
+  // Its environment, with Mesa's shader cache off: that cache would write what the driver
+  // compiles of every student's shader to disk (~/.cache/mesa_shader_cache), and nothing a
+  // student sends is written unless --keep asks.
+  std::vector<std::string> environment;
+  for (char** e = environ; *e != nullptr; ++e)
+    if (!std::string_view(*e).starts_with("MESA_SHADER_CACHE_DISABLE=")) environment.emplace_back(*e);
+  environment.emplace_back("MESA_SHADER_CACHE_DISABLE=true");
+  std::vector<char*> envp;
+  for (std::string& e : environment) envp.push_back(e.data());
+  envp.push_back(nullptr);
   pid_t pid = -1;
-  const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), envp.data());
   posix_spawn_file_actions_destroy(&actions);
   ::close(down[0]);
   ::close(up[1]);
