@@ -12,12 +12,14 @@ void RateLimiter::forget_full(Clock::time_point now) {
     else
       ++it;
   }
+  if (buckets_.size() > kForgetAll) buckets_.clear();
+  sweep_at_ = std::max(kForgetAbove, 2 * buckets_.size());
 }
 
 std::optional<int> RateLimiter::take(const std::string& client, Clock::time_point now) {
   if (per_minute_ <= 0) return std::nullopt;
   std::lock_guard lock(mutex_);
-  if (buckets_.size() > kForgetAbove) forget_full(now);
+  if (buckets_.size() > sweep_at_) forget_full(now);
   auto [it, fresh] = buckets_.try_emplace(client, Bucket{burst_, now});
   Bucket& b = it->second;
   if (!fresh) {
