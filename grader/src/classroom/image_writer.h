@@ -1,7 +1,8 @@
 // The process that writes the image files of every worker of a `grade` run. Writing a PNG
 // needs the OpenImageIO module, about 120 MB resident once loaded (report/images.h); loaded
 // in one process for the whole run, it costs that once instead of once per worker. Workers
-// send it their files over a Unix socket (report::set_image_encoder), and it answers each.
+// send it their files over a Unix socket (report::set_image_encoder), and it answers each; a
+// picture kept in memory (report::png_bytes, for `serve`) it encodes and sends back instead.
 #pragma once
 
 #include <sys/types.h>
@@ -23,8 +24,9 @@ class ImageWriter {
   ImageWriter& operator=(const ImageWriter&) = delete;
 
   // In a worker: from now on this process's image files are written by the writer (through
-  // report::set_image_encoder). False when it cannot be reached; they are then written here,
-  // as without a writer.
+  // report::set_image_encoder), and its in-memory PNGs are encoded there and their bytes sent
+  // back (report::set_png_encoder). False when it cannot be reached; they are then encoded
+  // here, as without a writer.
   bool use() const;
 
  private:

@@ -24,11 +24,17 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// The module's entry points; `encode` is null in a module older than its in-memory writer.
+struct ImageModule {
+  GraderWriteImageFn write = nullptr;
+  GraderEncodeImageFn encode = nullptr;
+};
+
 // Finds and loads the module once: $GRADER_IMAGES_MODULE, else beside the executable (where
 // the build puts it) or where an installed tree keeps it (core/install_paths.h).
-Result<GraderWriteImageFn> load_writer() {
+Result<ImageModule> load_module() {
   static std::once_flag once;
-  static GraderWriteImageFn writer = nullptr;
+  static ImageModule module;
   static std::string error;
   std::call_once(once, [] {
     std::vector<fs::path> candidates;
@@ -44,14 +50,17 @@ Result<GraderWriteImageFn> load_writer() {
         error = dlerror();
         continue;
       }
-      writer = reinterpret_cast<GraderWriteImageFn>(dlsym(handle, kGraderWriteImageSymbol));
-      if (writer != nullptr) return;
+      module.write = reinterpret_cast<GraderWriteImageFn>(dlsym(handle, kGraderWriteImageSymbol));
+      if (module.write != nullptr) {
+        module.encode = reinterpret_cast<GraderEncodeImageFn>(dlsym(handle, kGraderEncodeImageSymbol));
+        return;
+      }
       error = "the image module lacks " + std::string(kGraderWriteImageSymbol);
     }
     if (error.empty()) error = "the image module grader_images.so was not found";
   });
-  if (writer == nullptr) return fail(error);
-  return writer;
+  if (module.write == nullptr) return fail(error);
+  return module;
 }
 
 std::string file_name(std::string text) {
@@ -73,15 +82,44 @@ ImageEncoder& image_encoder() {
   return encoder;
 }
 
+// What png_bytes encodes through (set_png_encoder); empty: encode_png.
+PngEncoder& png_encoder() {
+  static PngEncoder encoder;
+  return encoder;
+}
+
 }  // namespace
 
 Result<void> encode_image(const std::string& path, int width, int height, const std::vector<float>& rgb) {
-  auto writer = load_writer();
-  if (!writer) return std::unexpected(writer.error());
+  auto module = load_module();
+  if (!module) return std::unexpected(module.error());
   char error[512] = {0};
-  if ((*writer)(path.c_str(), width, height, 3, rgb.data(), error, sizeof error) != 0)
+  if (module->write(path.c_str(), width, height, 3, rgb.data(), error, sizeof error) != 0)
     return fail(std::string(error));
   return {};
+}
+
+Result<std::string> encode_png(int width, int height, const std::vector<float>& rgb) {
+  auto module = load_module();
+  if (!module) return std::unexpected(module.error());
+  if (module->encode == nullptr)
+    return fail("the image module lacks " + std::string(kGraderEncodeImageSymbol) +
+                " (it is older than this grader), so it cannot encode a picture into memory");
+  std::string bytes;
+  char error[512] = {0};
+  const GraderImageBytesFn take = [](void* context, const unsigned char* data, std::size_t size) {
+    static_cast<std::string*>(context)->assign(reinterpret_cast<const char*>(data), size);
+  };
+  if (module->encode("png", width, height, 3, rgb.data(), take, &bytes, error, sizeof error) != 0)
+    return fail(std::string(error));
+  return bytes;
+}
+
+void set_png_encoder(PngEncoder encoder) { png_encoder() = std::move(encoder); }
+
+Result<std::string> png_bytes(int width, int height, const std::vector<float>& rgb) {
+  const PngEncoder& encoder = png_encoder();
+  return encoder ? encoder(width, height, rgb) : encode_png(width, height, rgb);
 }
 
 void set_image_encoder(ImageEncoder encoder) { image_encoder() = std::move(encoder); }
@@ -222,7 +260,50 @@ Result<std::string> pixel_data_script(const spec::SetupName& setup, const judge:
          base64(packed) + "\"};\n";
 }
 
+Result<void> FolderFiles::image(const std::string& path, int width, int height,
+                                const std::vector<float>& rgb) {
+  const fs::path file = fs::path(dir_) / path;
+  std::error_code ec;
+  fs::create_directories(file.parent_path(), ec);
+  if (ec) return fail("cannot create " + file.parent_path().string());
+  return write_image(file.string(), width, height, rgb);
+}
+
+Result<void> FolderFiles::text(const std::string& path, const std::string& content) {
+  return write_file_atomically((fs::path(dir_) / path).string(), content);
+}
+
+Result<void> MemoryFiles::image(const std::string& path, int width, int height,
+                                const std::vector<float>& rgb) {
+  if (!path.ends_with(".png"))
+    return fail("cannot keep " + path +
+                " in memory: the in-memory report holds PNG pictures only (EXR "
+                "files are written to a folder, check --out DIR --exr)");
+  Result<std::string> bytes = png_bytes(width, height, rgb);
+  if (!bytes) return std::unexpected(bytes.error());
+  files_[path] = std::move(*bytes);
+  return {};
+}
+
+Result<void> MemoryFiles::text(const std::string& path, const std::string& content) {
+  files_[path] = content;
+  return {};
+}
+
+const std::string* MemoryFiles::find(const std::string& path) const {
+  const auto found = files_.find(path);
+  return found == files_.end() ? nullptr : &found->second;
+}
+
 Result<WrittenImages> write_renders(const std::string& dir, const spec::Task& task,
+                                    const std::vector<judge::SetupRenders>& renders,
+                                    const std::vector<judge::SetupJudgement>& judgements,
+                                    const ImageOptions& options) {
+  FolderFiles folder(dir);
+  return write_renders(folder, task, renders, judgements, options);
+}
+
+Result<WrittenImages> write_renders(RenderSink& files, const spec::Task& task,
                                     const std::vector<judge::SetupRenders>& renders,
                                     const std::vector<judge::SetupJudgement>& judgements,
                                     const ImageOptions& options) {
@@ -233,25 +314,21 @@ Result<WrittenImages> write_renders(const std::string& dir, const spec::Task& ta
         std::find(options.setups.begin(), options.setups.end(), setup.name) == options.setups.end())
       continue;
     const judge::SetupJudgement* judgement = s < judgements.size() ? &judgements[s] : nullptr;
-    std::error_code ec;
-    const fs::path folder = fs::path(dir) / setup_folder(setup.name);
-    fs::create_directories(folder, ec);
-    if (ec) return fail("cannot create " + folder.string());
     written.setups.push_back(setup.name);
     for (const judge::PassRender& pass : setup.passes) {
       if (!options.passes.empty() &&
           std::find(options.passes.begin(), options.passes.end(), pass.pass.name) == options.passes.end())
         continue;
-      auto path = [&](const char* kind, const char* extension) {
-        return (fs::path(dir) / image_path(setup.name, pass.pass.name, kind, extension)).string();
-      };
       const int w = pass.reference.width, h = pass.reference.height;
-      for (auto [image, who] :
+      auto image = [&](const char* kind, const char* extension, const std::vector<float>& rgb) {
+        return files.image(image_path(setup.name, pass.pass.name, kind, extension), w, h, rgb);
+      };
+      for (auto [render, who] :
            {std::pair{&pass.reference, "reference"}, std::pair{&pass.submission, "submission"}}) {
-        const std::vector<float> rgb = rgb_of(*image);
-        if (auto ok = write_image(path(who, "png"), w, h, rgb); !ok) return std::unexpected(ok.error());
+        const std::vector<float> rgb = rgb_of(*render);
+        if (auto ok = image(who, "png", rgb); !ok) return std::unexpected(ok.error());
         if (options.exr)
-          if (auto ok = write_image(path(who, "exr"), w, h, rgb); !ok) return std::unexpected(ok.error());
+          if (auto ok = image(who, "exr", rgb); !ok) return std::unexpected(ok.error());
       }
       // The comparison that judged this pass; pairs are judged inside judge_setup only.
       const judge::Comparison* comparison = nullptr;
@@ -266,31 +343,27 @@ Result<WrittenImages> write_renders(const std::string& dir, const spec::Task& ta
         static const std::vector<float> none;
         const std::vector<float> heat =
             difference_heat_map(pass.reference, pass.submission, comparison ? comparison->excess : none);
-        if (auto ok = write_image(path("difference", "png"), w, h, heat); !ok)
-          return std::unexpected(ok.error());
+        if (auto ok = image("difference", "png", heat); !ok) return std::unexpected(ok.error());
         written.passes.emplace_back(setup.name, pass.pass.name);
       }
       const spec::JudgedTerm* judged =
           pass.pass.kind == plan::PassKind::isolated ? task.judged(pass.pass.terms.front()) : nullptr;
       const std::vector<float>& tolerance =
           pass.tolerance(judged ? judged->tolerance : task.tolerance, /*with_sensitivity=*/true);
-      if (auto ok = write_image(path("tolerance", "png"), w, h, tolerance_picture(tolerance)); !ok)
+      if (auto ok = image("tolerance", "png", tolerance_picture(tolerance)); !ok)
         return std::unexpected(ok.error());
       if (std::find(options.readout.begin(), options.readout.end(), std::pair{setup.name, pass.pass.name}) !=
           options.readout.end()) {
         const Result<std::string> script = pixel_data_script(setup.name, pass, tolerance);
         if (!script) return std::unexpected(script.error());
-        if (auto ok = write_file_atomically((fs::path(dir) / pixel_data_path(setup.name, pass.pass.name)).string(),
-                                            *script);
-            !ok)
+        if (auto ok = files.text(pixel_data_path(setup.name, pass.pass.name), *script); !ok)
           return std::unexpected(ok.error());
       }
       if (options.exr) {
         std::vector<float> rgb(tolerance.size() * 3);
         for (std::size_t i = 0; i < tolerance.size(); ++i)
           rgb[i * 3] = rgb[i * 3 + 1] = rgb[i * 3 + 2] = tolerance[i];
-        if (auto ok = write_image(path("tolerance", "exr"), w, h, rgb); !ok)
-          return std::unexpected(ok.error());
+        if (auto ok = image("tolerance", "exr", rgb); !ok) return std::unexpected(ok.error());
       }
     }
   }

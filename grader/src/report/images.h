@@ -1,10 +1,12 @@
-// Image files of the renders (--out): what a person looks at to see a lighting mistake.
-// OpenImageIO lives in a module loaded only here (it costs ~0.4 s of start-up per process).
+// Image files of the renders (--out), in a folder or in memory: what a person looks at to see
+// a lighting mistake. OpenImageIO lives in a module loaded only here (it costs ~0.4 s of
+// start-up per process).
 #pragma once
 
 #include <array>
 #include <expected>
 #include <functional>
+#include <map>
 #include <string>
 #include <utility>
 #include <vector>
@@ -51,6 +53,46 @@ Result<std::string> pixel_data_script(const spec::SetupName& setup, const judge:
 // offers the readout on exactly these.
 std::vector<std::pair<spec::SetupName, std::string>> readout_passes(const std::vector<Finding>& findings);
 
+// Where write_renders puts its files, each named by its path relative to the report
+// (image_path, pixel_data_path): a folder (FolderFiles: `check --out`, `grade`) or memory
+// (MemoryFiles: `serve`, whose uploads never touch the disk).
+class RenderSink {
+ public:
+  virtual ~RenderSink() = default;
+  // One picture, RGB floats as encode_image takes them, its format from the path's extension.
+  virtual Result<void> image(const std::string& path, int width, int height,
+                             const std::vector<float>& rgb) = 0;
+  // One text file (a pixels script).
+  virtual Result<void> text(const std::string& path, const std::string& content) = 0;
+};
+
+// The files in the folder `dir` (its folders made as they are needed), each whole or not at
+// all: the pictures through write_image, the scripts through write_file_atomically.
+class FolderFiles final : public RenderSink {
+ public:
+  explicit FolderFiles(std::string dir) : dir_(std::move(dir)) {}
+  Result<void> image(const std::string& path, int width, int height, const std::vector<float>& rgb) override;
+  Result<void> text(const std::string& path, const std::string& content) override;
+
+ private:
+  std::string dir_;
+};
+
+// The files in memory, relative path -> bytes; nothing is written anywhere. A PNG is encoded
+// by png_bytes, the bytes FolderFiles writes for the same image. An EXR is refused: a page
+// shows none, and serve asks for PNG only.
+class MemoryFiles final : public RenderSink {
+ public:
+  Result<void> image(const std::string& path, int width, int height, const std::vector<float>& rgb) override;
+  Result<void> text(const std::string& path, const std::string& content) override;
+  const std::map<std::string, std::string>& files() const { return files_; }
+  // The bytes of the file at `path`, or nullptr when there is none.
+  const std::string* find(const std::string& path) const;
+
+ private:
+  std::map<std::string, std::string> files_;
+};
+
 // For each setup and pass: the reference and the submission (PNG, clamped as a display shows
 // them), the difference heat map of the comparison that judged it (difference_heat_map) and
 // the tolerance image (tolerance_picture); with `exr`, the renders and the tolerance as float
@@ -61,10 +103,15 @@ struct WrittenImages {
   std::vector<spec::SetupName> setups;
   std::vector<std::pair<spec::SetupName, std::string>> passes;
 };
+Result<WrittenImages> write_renders(RenderSink& files, const spec::Task& task,
+                                    const std::vector<judge::SetupRenders>& renders,
+                                    const std::vector<judge::SetupJudgement>& judgements,
+                                    const ImageOptions& options);
+// The same into the folder `dir` (FolderFiles).
 Result<WrittenImages> write_renders(const std::string& dir, const spec::Task& task,
-                                                   const std::vector<judge::SetupRenders>& renders,
-                                                   const std::vector<judge::SetupJudgement>& judgements,
-                                                   const ImageOptions& options);
+                                    const std::vector<judge::SetupRenders>& renders,
+                                    const std::vector<judge::SetupJudgement>& judgements,
+                                    const ImageOptions& options);
 
 // The heat map's colours, which the HTML key shows too. Each stays distinct from every other
 // for a viewer with protanopia or deuteranopia as well (tests/report/html_test.cpp simulates
@@ -110,5 +157,19 @@ void set_image_encoder(ImageEncoder encoder);
 // One image file (as encode_image), written whole or not at all: encoded to a temporary
 // through the encoder, then renamed.
 Result<void> write_image(const std::string& path, int width, int height, const std::vector<float>& rgb);
+
+// One image as the bytes of a PNG file, encoded here, into memory, through the OpenImageIO
+// module: the bytes encode_image writes to a ".png" path for the same image (one encoder, the
+// same settings), and no file is opened for them.
+Result<std::string> encode_png(int width, int height, const std::vector<float>& rgb);
+
+// What png_bytes encodes through: encode_png unless set otherwise (as set_image_encoder for
+// files; classroom/image_writer.h sets both in a process whose images the writer encodes).
+using PngEncoder = std::function<Result<std::string>(int width, int height, const std::vector<float>& rgb)>;
+// Sets it for this process; an empty one: encode_png again.
+void set_png_encoder(PngEncoder encoder);
+
+// One image's PNG bytes (as encode_png), through the encoder set.
+Result<std::string> png_bytes(int width, int height, const std::vector<float>& rgb);
 
 }  // namespace grader::report
