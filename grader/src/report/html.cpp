@@ -268,6 +268,39 @@ std::string marker(const Finding& f, int resolution) {
          "%\"></span>";
 }
 
+// How the page names the files beside it (report/images.h): by their paths, or, for a page
+// that must stand alone (submission_html with files), each file `held` has inline: a picture as
+// a data URI, a pixels script as the script itself. A file it lacks stays named by its path.
+struct PageFiles {
+  const MemoryFiles* held = nullptr;
+
+  // What a src or href names: the path, or the picture as "data:image/png;base64,...".
+  std::string url(const std::string& path) const {
+    const std::string* bytes = held ? held->find(path) : nullptr;
+    return bytes ? png_data_uri(*bytes) : path;
+  }
+  // The script element that runs a pixels script.
+  std::string script(const std::string& path) const {
+    const std::string* text = held ? held->find(path) : nullptr;
+    return text ? "<script>" + inline_script(*text) + "</script>"
+                : "<script src=\"" + esc(path) + "\"></script>";
+  }
+  // A script's text inside <script>...</script>, where "</" would end the element (at
+  // "</script") and "<!--" would change how the rest is read: their "/" and "!" escaped, which
+  // a JavaScript string reads as the same characters (a pixels script could hold them only in
+  // a string: its key is a file name, its pixels base64).
+  static std::string inline_script(const std::string& text) {
+    std::string out;
+    out.reserve(text.size());
+    for (std::size_t i = 0; i < text.size(); ++i) {
+      out += text[i];
+      if (text[i] == '<' && (text.compare(i + 1, 1, "/") == 0 || text.compare(i + 1, 3, "!--") == 0))
+        out += '\\';
+    }
+    return out;
+  }
+};
+
 std::string image(const std::string& path, const std::string& alt, const char* cls = nullptr) {
   return std::string("<img") + (cls ? std::string(" class=\"") + cls + "\"" : "") + " src=\"" + esc(path) +
          "\" alt=\"" + esc(alt) + "\" width=\"256\" height=\"256\">";
@@ -285,12 +318,12 @@ std::string ring_pixel(const Finding* f) {
 // row reads its pixels out under the pointer and the keyboard's cursor (its pixels script was
 // written beside it), numbered so that its paragraph has an id of its own; 0: no readout.
 // `ringed`: the finding whose pixel is ringed, where the keyboard's cursor starts.
-std::string pass_row(const spec::SetupName& setup, const std::string& pass, const std::string& title,
-                     bool names_setup, const std::string& ring, const char* heading, int readout = 0,
-                     const Finding* ringed = nullptr) {
-  const std::string reference = image_path(setup, pass, "reference");
-  const std::string submission = image_path(setup, pass, "submission");
-  const std::string difference = image_path(setup, pass, "difference");
+std::string pass_row(const PageFiles& files, const spec::SetupName& setup, const std::string& pass,
+                     const std::string& title, bool names_setup, const std::string& ring, const char* heading,
+                     int readout = 0, const Finding* ringed = nullptr) {
+  const std::string reference = files.url(image_path(setup, pass, "reference"));
+  const std::string submission = files.url(image_path(setup, pass, "submission"));
+  const std::string difference = files.url(image_path(setup, pass, "difference"));
   // What each picture is, for those who cannot see it: which of the three, the pass, the setup.
   const std::string what =
       names_setup ? title : title + ", scene " + setup.scene + " under light " + setup.light;
@@ -309,14 +342,14 @@ std::string pass_row(const spec::SetupName& setup, const std::string& pass, cons
          "place</label>, or hold the pointer over the picture</figcaption></figure>\n"
       << "<figure><div class=\"stack\">"
       << image(difference, "Where yours differs from the reference (the heat map): " + what) << ring
-      << "</div><figcaption>Difference (key below; <a href=\"" << esc(image_path(setup, pass, "tolerance"))
-      << "\">tolerance</a>)</figcaption></figure>\n";
+      << "</div><figcaption>Difference (key below; <a href=\""
+      << esc(files.url(image_path(setup, pass, "tolerance"))) << "\">tolerance</a>)</figcaption></figure>\n";
   if (readout > 0)
     out << "<p class=\"readout\" id=\"readout-" << readout
         << "\" aria-live=\"polite\">The pixel readout needs JavaScript: with it on, point at a picture, or "
            "reach it with the Tab key and the arrow keys, to read the reference, yours and the tolerance "
-           "at a pixel.</p>\n<script src=\""
-        << esc(pixel_data_path(setup, pass)) << "\"></script>\n";
+           "at a pixel.</p>\n"
+        << files.script(pixel_data_path(setup, pass)) << "\n";
   out << "</div>\n";
   return out.str();
 }
@@ -354,7 +387,7 @@ bool is_lighting_term(const std::string& term) {
 }
 
 // Findings with the same code and words (a mistake that makes several terms wrong) as one.
-std::string findings_section(const Report& report) {
+std::string findings_section(const Report& report, const PageFiles& files) {
   std::ostringstream out;
   const std::vector<std::pair<spec::SetupName, std::string>> readouts = readout_passes(report.findings);
   std::vector<bool> shown(report.findings.size(), false);
@@ -414,11 +447,12 @@ std::string findings_section(const Report& report) {
       };
       if (std::find(full_rows.begin(), full_rows.end(), g->scene) == full_rows.end()) {
         full_rows.push_back(g->scene);
-        out << pass_row(g->scene, "full", "The whole picture, " + scene_words(report, g->scene), true, ring,
-                        "h4", readout("full"), g);
+        out << pass_row(files, g->scene, "full", "The whole picture, " + scene_words(report, g->scene), true,
+                        ring, "h4", readout("full"), g);
       }
       if (is_lighting_term(term))
-        out << pass_row(g->scene, term, "The " + term + " term alone", false, ring, "h4", readout(term), g);
+        out << pass_row(files, g->scene, term, "The " + term + " term alone", false, ring, "h4",
+                        readout(term), g);
     }
     out << "</article>\n";
   }
@@ -508,7 +542,7 @@ std::string diagnostics_section(const Report& report) {
   return out.str();
 }
 
-std::string gallery_section(const Report& report) {
+std::string gallery_section(const Report& report, const PageFiles& files) {
   if (report.imaged_setups.empty()) return "";
   std::ostringstream out;
   out << "<section id=\"scenes\">\n<h2>Every scene</h2>\n";
@@ -520,7 +554,7 @@ std::string gallery_section(const Report& report) {
         wrong += spec::term_name(term);
       }
     out << pass_row(
-        setup, "full",
+        files, setup, "full",
         scene_words(report, setup) +
             (wrong.empty() ? std::string(": every term within tolerance here") : ": wrong here: " + wrong),
         true, "", "h3");
@@ -544,9 +578,7 @@ std::string legend() {
          "other terms switched off, so a wrong term shows by itself.</p>\n</section>\n";
 }
 
-}  // namespace
-
-std::string submission_html(const Report& report) {
+std::string submission_page(const Report& report, const PageFiles& files) {
   std::size_t wrong = 0;
   for (const TermReport& term : report.terms) wrong += term.status == TermStatus::wrong ? 1 : 0;
   std::ostringstream body;
@@ -571,8 +603,8 @@ std::string submission_html(const Report& report) {
     }
     body << "</ul>\n</section>\n";
   }
-  body << diagnostics_section(report) << findings_section(report);
-  if (!report.imaged_setups.empty()) body << gallery_section(report) << legend();
+  body << diagnostics_section(report) << findings_section(report, files);
+  if (!report.imaged_setups.empty()) body << gallery_section(report, files) << legend();
   body << "<footer>";
   if (report.verdict == Verdict::pass || report.verdict == Verdict::fail) {
     body << "Rendered by " << esc(report.renderer) << " at " << report.resolution << " x "
@@ -591,6 +623,14 @@ std::string submission_html(const Report& report) {
   body << "; again with <code>" << esc(reproduce_command(report)) << "</code>.</footer>\n";
   body << "</main>\n";
   return page(report.task + ": " + verdict_name(report.verdict), body.str(), kReportScript);
+}
+
+}  // namespace
+
+std::string submission_html(const Report& report) { return submission_page(report, PageFiles{}); }
+
+std::string submission_html(const Report& report, const MemoryFiles& files) {
+  return submission_page(report, PageFiles{&files});
 }
 
 std::string class_index_html(const spec::Task& task, const std::vector<StudentRow>& rows) {

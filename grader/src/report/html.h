@@ -1,12 +1,13 @@
 // The HTML reports: one page per submission (`check --out`, `grade`) and the class index of
 // `grade`. Self-contained: styles and script inline, images beside the page (report/images.h
-// names them), nothing fetched from a network.
+// names them), nothing fetched from a network; for `serve`, a page with its images inline too.
 #pragma once
 
 #include <string>
 #include <vector>
 
 #include "grader/grader.h"
+#include "report/images.h"
 #include "report/summary.h"
 
 namespace grader::report {
@@ -17,6 +18,12 @@ namespace grader::report {
 // side with a control (and hover) that swaps them, and the difference heat map; compile errors
 // in the source with the line marked.
 std::string submission_html(const Report& report);
+// The same page as one string that needs no file beside it (`serve` shows it in a sandboxed
+// frame, through srcdoc): each picture and pixels script it names that `files` holds is inline,
+// a picture (and the tolerance link) as a data:image/png;base64 URI, a pixels script as the
+// text of its <script> element. Byte for byte submission_html's page but for those references;
+// a file `files` lacks stays named by its path.
+std::string submission_html(const Report& report, const MemoryFiles& files);
 
 // The class index, written as index.html beside the students' folders: every student linked
 // to <student>/report.html, sortable by student, verdict and score, with the verdict counts

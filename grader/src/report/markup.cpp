@@ -175,4 +175,6 @@ std::string base64(std::string_view bytes) {
   return out;
 }
 
+std::string png_data_uri(std::string_view png) { return "data:image/png;base64," + base64(png); }
+
 }  // namespace grader::report

@@ -42,4 +42,7 @@ std::string url_segment(const std::string& text);
 // `bytes` in base64 (RFC 4648, with padding), for data URIs and data held in a page.
 std::string base64(std::string_view bytes);
 
+// "data:image/png;base64,...": a PNG file's bytes as a URI (an HTML page's or a JSON's picture).
+std::string png_data_uri(std::string_view png);
+
 }  // namespace grader::report

@@ -47,8 +47,6 @@ bool prairielearn_gradable(Verdict verdict) {
          verdict != Verdict::interface_error;
 }
 
-std::string png_data_uri(const std::string& png) { return "data:image/png;base64," + base64(png); }
-
 nlohmann::json prairielearn_results(const Report& report, const std::vector<Picture>& pictures) {
   nlohmann::json out;
   const bool gradable = prairielearn_gradable(report.verdict);

@@ -32,9 +32,6 @@ std::vector<Picture> prairielearn_pictures(const Report& report, const std::stri
 // The results, with as many of `pictures` (in their order) as fit under the size limit.
 nlohmann::json prairielearn_results(const Report& report, const std::vector<Picture>& pictures = {});
 
-// "data:image/png;base64,..."
-std::string png_data_uri(const std::string& png);
-
 // Whether PrairieLearn should grade it at all (false: compile, link and interface errors).
 bool prairielearn_gradable(Verdict verdict);
 

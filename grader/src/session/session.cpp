@@ -12,14 +12,15 @@
 #include <set>
 
 #include "core/heap.h"
-#include "report/score.h"
 #include "core/serial_jobs.h"
 #include "core/stage_times.h"
 #include "frontend/frontend.h"
 #include "frontend/interface.h"
 #include "judge/diagnose.h"
 #include "judge/judge.h"
+#include "report/html.h"
 #include "report/images.h"
+#include "report/score.h"
 #include "session/free_exponent.h"
 #include "session/submission_files.h"
 #include "session/task_digest.h"
@@ -71,7 +72,7 @@ report::ImageOptions shown_images(const judge::Judgement& judgement, const std::
 
 struct Session::Grading {
   Submission submission;
-  std::string out_dir;
+  report::RenderSink* images = nullptr;  // where write_images puts them; none when null
   std::optional<plan::TermScale> scale;  // check_scaled's
   std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
   // read_files
@@ -222,19 +223,33 @@ Result<void> Session::prepare_reference_passes() {
 }
 
 Report Session::check(const Submission& submission, const std::string& out_dir) {
-  return run_steps(submission, out_dir, std::nullopt);
+  if (out_dir.empty()) return run_steps(submission, nullptr, std::nullopt);
+  report::FolderFiles folder(out_dir);
+  return run_steps(submission, &folder, std::nullopt);
+}
+
+Report Session::check(const Submission& submission, report::RenderSink& images) {
+  return run_steps(submission, &images, std::nullopt);
+}
+
+Session::Page Session::check_page(const Submission& submission) {
+  report::MemoryFiles images;
+  Page page;
+  page.report = check(submission, images);
+  page.html = report::submission_html(page.report, images);
+  return page;
 }
 
 Report Session::check_scaled(const Submission& submission, const plan::TermScale& scale) {
-  return run_steps(submission, "", scale);
+  return run_steps(submission, nullptr, scale);
 }
 
-Report Session::run_steps(const Submission& submission, const std::string& out_dir,
+Report Session::run_steps(const Submission& submission, report::RenderSink* images,
                           const std::optional<plan::TermScale>& scale) {
   store_->reset_count();
   Grading g;
   g.submission = submission;
-  g.out_dir = out_dir;
+  g.images = images;
   g.scale = scale;
   using Step = bool (Session::*)(Grading&);
   static constexpr Step kSteps[] = {
@@ -504,16 +519,16 @@ bool Session::diagnose(Grading& g) {
   return true;
 }
 
-// The pictures, when an output folder is given; a folder that cannot be written is a warning
-// in the report, not a failed grading.
+// The pictures, when there is somewhere to put them (an output folder, memory); a folder that
+// cannot be written is a warning in the report, not a failed grading.
 bool Session::write_images(Grading& g) {
-  if (g.out_dir.empty()) return true;
+  if (g.images == nullptr) return true;
   report::ImageOptions images;
   if (options_.images == CheckOptions::Images::shown)
     images = shown_images(*g.judgement, g.findings, g.setups);
   images.exr = options_.exr;
   images.readout = report::readout_passes(g.findings);
-  if (auto written = report::write_renders(g.out_dir, task_, g.renders, g.setups, images); !written) {
+  if (auto written = report::write_renders(*g.images, task_, g.renders, g.setups, images); !written) {
     Finding f;
     f.severity = Severity::warning;
     f.code = Rule::output_images;

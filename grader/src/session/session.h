@@ -16,6 +16,10 @@
 #include "plan/plan.h"
 #include "session/render_store.h"
 
+namespace grader::report {
+class RenderSink;
+}
+
 namespace grader::runner {
 
 class Session {
@@ -24,6 +28,19 @@ class Session {
   Report check(const Submission& submission) { return check(submission, options_.out_dir); }
   // The same, with the images (CheckOptions::images) written to `out_dir` (none when empty).
   Report check(const Submission& submission, const std::string& out_dir);
+  // The same, with the same images put into `images` instead (report::MemoryFiles: kept in
+  // memory, for `serve`); the report names them (imaged_setups, imaged_passes) as a folder's.
+  Report check(const Submission& submission, report::RenderSink& images);
+  // A report and its HTML page as one string with its pictures and pixels scripts inline
+  // (report::submission_html with the files), the images kept in memory: with `files` set in
+  // the submission, the grader reads none of it from disk and writes nothing. (Mesa keeps
+  // compiled programs in its own disk cache unless MESA_SHADER_CACHE_DISABLE=true is set before
+  // the session opens.) What `serve` answers.
+  struct Page {
+    Report report;
+    std::string html;
+  };
+  Page check_page(const Submission& submission);
   // The submission with one lighting term scaled in every render it is judged on
   // (plan::pass_state): verify grades the reference so as the term-scaling mutants.
   Report check_scaled(const Submission& submission, const plan::TermScale& scale);
@@ -50,7 +67,7 @@ class Session {
 
   // One submission's way through check(): what each step found, for the next and the report.
   struct Grading;
-  Report run_steps(const Submission& submission, const std::string& out_dir,
+  Report run_steps(const Submission& submission, report::RenderSink* images,
                    const std::optional<plan::TermScale>& scale);
   // The steps, in order. Each returns false when grading stops there (the verdict is set).
   bool read_files(Grading& g);
