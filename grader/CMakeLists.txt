@@ -106,7 +106,7 @@ grader_layer(init LAYERS checks session core spec frontend)
 grader_layer(console LAYERS checks classroom report spec init)
 # `grader serve` (docs/serve.md): the HTTP side, the worker processes that grade, their sandbox.
 if(GRADER_SERVE)
-  grader_layer(serve LAYERS session report spec core engine PRIVATE PkgConfig::MHD PkgConfig::SECCOMP
+  grader_layer(serve LAYERS classroom session report spec core engine PRIVATE PkgConfig::MHD PkgConfig::SECCOMP
     Threads::Threads)
 endif()
 if(GRADER_TEST_HOOKS)

@@ -84,14 +84,19 @@ class ServeProcess {
     }
     return false;
   }
-  // Its worker processes (its children).
+  // Its worker processes.
   std::vector<pid_t> workers() const {
     // Each thread's children: the workers are started by the pool's thread, not the main one.
     std::vector<pid_t> found;
     std::error_code ec;
     for (const auto& task : std::filesystem::directory_iterator("/proc/" + std::to_string(pid_) + "/task", ec)) {
       std::ifstream children(task.path() / "children");
-      for (pid_t p; children >> p;) found.push_back(p);
+      for (pid_t p; children >> p;) {
+        // Not the image writer, a fork of the server: the workers run `grader serve-worker`.
+        std::ifstream in("/proc/" + std::to_string(p) + "/cmdline");
+        const std::string command(std::istreambuf_iterator<char>(in), {});
+        if (command.find("serve-worker") != std::string::npos) found.push_back(p);
+      }
     }
     return found;
   }

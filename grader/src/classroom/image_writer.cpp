@@ -202,15 +202,20 @@ ImageWriter::~ImageWriter() {
 }
 
 bool ImageWriter::use() const {
+  if (!use(name_)) return false;
+  ::close(listener_);  // a worker never accepts
+  return true;
+}
+
+bool ImageWriter::use(const std::string& name) {
   const int fd = ::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
   if (fd < 0) return false;
   socklen_t length = 0;
-  const sockaddr_un address = address_of(name_, length);
+  const sockaddr_un address = address_of(name, length);
   if (::connect(fd, reinterpret_cast<const sockaddr*>(&address), length) != 0) {
     ::close(fd);
     return false;
   }
-  ::close(listener_);  // a worker never accepts
   // The descriptor stays open while either encoder is set: every image goes through it.
   auto connection = std::make_shared<Connection>(fd);
   report::set_image_encoder(

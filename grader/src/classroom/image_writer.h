@@ -28,6 +28,9 @@ class ImageWriter {
   // back (report::set_png_encoder). False when it cannot be reached; they are then encoded
   // here, as without a writer.
   bool use() const;
+  // The same in a program of its own (a `serve` worker), which knows the writer by its name.
+  static bool use(const std::string& name);
+  const std::string& name() const { return name_; }
 
  private:
   ImageWriter(pid_t pid, int listener, std::string name)

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <thread>
 
+#include "classroom/image_writer.h"
 #include "core/install_paths.h"
 #include "grader/task.h"
 #include "report/markup.h"
@@ -81,6 +82,9 @@ int run_serve(const ServeCommand& command, const volatile int* stop) {
   pool.worker.open_at_start = std::min<std::size_t>(tasks.size(), kSessionsPerWorker);
   pool.worker.sandbox = command.sandbox;
   pool.command = {executable_path().string(), "serve-worker"};
+  // One process encodes every worker's pictures (started while this process has one thread).
+  auto writer = runner::ImageWriter::start();
+  if (writer) pool.worker.image_writer = (*writer)->name();
   auto started_pool = CheckPool::start(pool);
   if (!started_pool) return refuse(format_problem(started_pool.error()));
   auto started = Server::start(tasks, server, std::move(*started_pool));

@@ -151,7 +151,8 @@ void CheckPool::State::failed_start(Worker& w, const std::string& why) {
 bool CheckPool::State::give(Worker& w, Pending& job) {
   const CheckRequest& r = job.request;
   const Frame frame{'C',
-                    {std::to_string(r.task), r.files[0].name, r.files[0].text, r.files[1].name, r.files[1].text}};
+                    {std::to_string(r.task), r.files[0].name, r.files[0].text, r.files[1].name, r.files[1].text,
+                     r.page ? "page" : ""}};
   if (!write_frame(w.to, frame)) return false;
   w.started = Clock::now();
   w.tasks.insert(r.task);

@@ -22,6 +22,7 @@ namespace grader::serve {
 struct CheckRequest {
   std::size_t task = 0;  // the task's number in WorkerOptions::tasks
   std::array<InMemoryFile, 2> files;
+  bool page = false;  // the HTML page as well, pictures inlined
 };
 
 // How a check ended.

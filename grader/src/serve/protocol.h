@@ -2,10 +2,12 @@
 // type byte, a length (4 bytes, little-endian) and that many bytes, which hold strings each
 // with a length of its own. The worker's texts come back whole or the frame is refused: a
 // worker that writes anything else has broken, and is replaced.
-//   server -> worker  'C' check: the task's number, the vertex file's name and text, the
-//                     fragment file's name and text
+//   server -> worker  'O' options, first (serve/worker.h, options_frame)
+//                     'C' check: the task's number, the vertex file's name and text, the
+//                     fragment file's name and text, and "page" when the HTML page is wanted
 //   worker -> server  'R' ready (every task it opens at start is open)
 //                     'A' answer: the report as JSON, the HTML page with its pictures inlined
+//                     (empty when not wanted)
 //                     'E' the check could not be done (a task whose session does not open): why
 //                     'F' the worker cannot start at all: why
 #pragma once

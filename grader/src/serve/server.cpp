@@ -258,6 +258,7 @@ MHD_Result Server::State::finish_check(MHD_Connection* c, Request& r) {
     }
     CheckRequest request;
     request.task = r.task;
+    request.page = r.with_html;
     for (int i = 0; i < 2; ++i) request.files[static_cast<std::size_t>(i)] = {r.fields[i].filename, r.fields[i].text};
     // Suspended before the pool can answer, so that its answer always finds the request waiting.
     MHD_suspend_connection(c);

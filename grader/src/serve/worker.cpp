@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "classroom/image_writer.h"
 #include "report/html.h"
 #include "report/json.h"
 #include "serve/protocol.h"
@@ -37,6 +38,7 @@ Result<WorkerOptions> options_of(const std::string& text) {
     o.memory_bytes = j.at("memory_bytes").get<std::size_t>();
     o.open_at_start = j.at("open_at_start").get<std::size_t>();
     o.sandbox = j.at("sandbox").get<bool>();
+    o.image_writer = j.at("image_writer").get<std::string>();
   } catch (const json::exception& e) {
     return fail(std::string("the worker's options: ") + e.what());
   }
@@ -72,7 +74,7 @@ class Sessions {
 
 // One check: the frame's files graded in memory; the report as JSON and its page.
 Frame answer(Sessions& sessions, const Frame& request) {
-  if (request.type != 'C' || request.fields.size() != 5 || request.fields[0].size() > 9)
+  if (request.type != 'C' || request.fields.size() != 6 || request.fields[0].size() > 9)
     return Frame{'E', {"the server sent a request the worker cannot read"}};
   std::size_t task = 0;
   try {
@@ -85,8 +87,11 @@ Frame answer(Sessions& sessions, const Frame& request) {
   Submission submission;
   submission.files = std::array<InMemoryFile, 2>{InMemoryFile{request.fields[1], request.fields[2]},
                                                  InMemoryFile{request.fields[3], request.fields[4]}};
-  const Report report = (*session)->check(submission, "");
-  return Frame{'A', {report::dump_json(report::to_json(report)), report::submission_html(report)}};
+  // The report and, when asked for, its page with the pictures inlined: all in memory (nothing
+  // written to disk). Without the page no picture is made.
+  if (request.fields[5] != "page") return Frame{'A', {report::dump_json(report::to_json((*session)->check(submission, ""))), ""}};
+  const runner::Session::Page page = (*session)->check_page(submission);
+  return Frame{'A', {report::dump_json(report::to_json(page.report)), page.html}};
 }
 
 }  // namespace
@@ -99,7 +104,8 @@ std::string options_frame(const WorkerOptions& o) {
                   {"parallel_judging", o.check.parallel_judging},
                   {"memory_bytes", o.memory_bytes},
                   {"open_at_start", o.open_at_start},
-                  {"sandbox", o.sandbox}};
+                  {"sandbox", o.sandbox},
+                  {"image_writer", o.image_writer}};
   return encode_frame(Frame{'O', {j.dump()}});
 }
 
@@ -118,6 +124,10 @@ int worker_main() {
   auto options = options_of(first->fields[0]);
   if (!options) return refuse(format_problem(options.error()));
   runner::limit_memory(options->memory_bytes);
+  // Its pictures are encoded by the one image writer (its OpenImageIO module loaded once for
+  // every worker); without one, here.
+  if (!options->image_writer.empty() && !runner::ImageWriter::use(options->image_writer))
+    std::cerr << "grader serve: worker " << ::getpid() << " cannot reach the image writer: it encodes its own pictures\n";
   Sessions sessions(*options);
   for (std::size_t t = 0; t < std::min(options->open_at_start, options->tasks.size()); ++t)
     if (auto opened = sessions.get(t); !opened)

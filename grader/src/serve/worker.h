@@ -20,6 +20,7 @@ struct WorkerOptions {
   std::size_t memory_bytes = 0;    // its address-space limit; 0 none
   std::size_t open_at_start = 1;   // how many of the tasks it opens before it says it is ready
   bool sandbox = true;             // enter_sandbox once ready (off: tests that need a debugger)
+  std::string image_writer;        // the image writer's name (runner::ImageWriter), "" none
 };
 
 // How many grading sessions (a GL context each, the reference's renders) a worker keeps open.

@@ -18,6 +18,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "e2e/browser/chromium.h"
 #include "e2e/command.h"
 #include "support/temp_folder.h"
 
@@ -25,28 +26,6 @@ namespace grader::testing {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string find_chromium() {
-  if (const char* env = std::getenv("CHROMIUM")) return env;
-  const char* path = std::getenv("PATH");
-  std::string dirs = path ? path : "/usr/bin:/bin";
-  for (const char* name : {"chromium", "chromium-browser", "google-chrome", "google-chrome-stable"}) {
-    std::size_t start = 0;
-    while (start <= dirs.size()) {
-      const std::size_t end = std::min(dirs.find(':', start), dirs.size());
-      const fs::path candidate = fs::path(dirs.substr(start, end - start)) / name;
-      if (::access(candidate.c_str(), X_OK) == 0) return candidate.string();
-      start = end + 1;
-    }
-  }
-  return "";
-}
-
-// axe-core's script: $AXE_CORE, else where `npm ci` in tests/e2e/browser puts it.
-fs::path axe_core() {
-  if (const char* env = std::getenv("AXE_CORE")) return env;
-  return fs::path(GRADER_SOURCE_DIR) / "tests/e2e/browser/node_modules/axe-core/axe.min.js";
-}
 
 struct BrowserOptions {
   bool dark = false;     // prefers-color-scheme: dark (Chromium's --force-dark-mode)
@@ -81,17 +60,14 @@ BrowserRun open_in_browser(const fs::path& page, const std::string& harness_scri
       << fs::absolute(axe_core()).string() << "';\n"
       << "      s.onload = ok; s.onerror = () => bad(new Error('axe-core did not load: run scripts/setup-deps --for-tests'));\n"
       << "      d.head.appendChild(s); });\n"
-      << "    const r = await w.axe.run(d, {runOnly: {type: 'tag', values: ['wcag2a', 'wcag2aa', 'wcag21a', 'wcag21aa', 'best-practice']}});\n"
-      << "    return r.violations.map(v => ({id: v.id, impact: v.impact, help: v.help,\n"
-      << "      nodes: v.nodes.slice(0, 3).map(n => n.target.join(' ') + ': ' + n.failureSummary)}));\n"
+      << "    return (" << kAxeViolations << ")(await w.axe.run(d, {" << kAxeRules << "}));\n"
       << "  };\n"
       << "  try {\n"
       << harness_script << "\n  } catch (e) { out.harness_error = String(e && e.stack || e); }\n"
       << "  document.getElementById('result').textContent = JSON.stringify(out);\n"
       << "});\n</script></body></html>\n";
   const std::string chromium = find_chromium();
-  EXPECT_FALSE(chromium.empty())
-      << "Chromium is needed for this test: scripts/setup-deps --for-tests installs it";
+  EXPECT_FALSE(chromium.empty()) << kNoChromium;
   if (chromium.empty()) return run;
   const std::string command =
       "timeout 120 '" + chromium +
