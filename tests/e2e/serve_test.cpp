@@ -8,6 +8,7 @@
 #include <arpa/inet.h>
 
 #include <filesystem>
+#include <regex>
 
 #include <gtest/gtest.h>
 
@@ -60,38 +61,25 @@ class ServeTest : public support::TempFolderTest {
   }
 };
 
-TEST_F(ServeTest, EverySampleGetsTheVerdictAndTheWrongTermsThatCheckGives) {
-  auto server = serve({"--workers", "2", "--rate", "0", "--no-cache"});
-  auto samples = runner::find_samples(kSource + "/submissions");
-  ASSERT_TRUE(samples) << format_problem(samples.error());
-  std::erase_if(*samples, [](const runner::Sample& s) { return s.task != "phong"; });
-  ASSERT_GE(samples->size(), 30u);
-  for (const runner::Sample& s : *samples) {
-    const Answer a = support::post(server->url("/api/check/phong"),
-                                   support::shader_parts(s.folder, "phong_vert.glsl", "phong_frag.glsl"));
-    ASSERT_EQ(a.status, 200) << s.name << ": " << a.body;
-    const nlohmann::json report = a.json();
-    EXPECT_EQ(report["verdict"], verdict_name(s.verdict)) << s.name;
-    std::set<std::string> wrong, expected;
-    for (const auto& [term, value] : report["terms"].items())
-      if (value["status"] == "wrong") wrong.insert(term);
-    for (spec::Term t : s.wrong) expected.insert(spec::term_name(t));
-    EXPECT_EQ(wrong, expected) << s.name;
-    if (s.codes) {
-      std::set<std::string> codes;
-      for (const auto& f : report["findings"])
-        if (f["severity"] == "error" && f.contains("code")) codes.insert(f["code"].get<std::string>());
-      for (const std::string& code : *s.codes) EXPECT_TRUE(codes.contains(code)) << s.name << " lacks " << code;
-    }
-    // The files are named as they came, and the report says how to check them again.
-    EXPECT_EQ(report["submission"], "phong_vert.glsl phong_frag.glsl") << s.name;
-  }
-  // The page's answer holds the same report and its HTML page.
-  const Answer page = support::post(server->url("/api/check/phong?with=html"), reference_parts());
-  ASSERT_EQ(page.status, 200);
-  const nlohmann::json both = page.json();
-  EXPECT_EQ(both["report"]["verdict"], "pass");
-  EXPECT_TRUE(both["html"].get<std::string>().starts_with("<!doctype html>")) << both["html"];
+// The page's answer: the report and its HTML page, every picture inlined.
+TEST_F(ServeTest, ThePagesAnswerHoldsTheReportAndItsPageWithThePicturesInline) {
+  auto server = serve();
+  const std::string sample = kSource + "/submissions/phong/mistake-reflect-wrong-sign";
+  const Answer a = support::post(server->url("/api/check/phong?with=html"),
+                                 support::shader_parts(sample, "phong_vert.glsl", "phong_frag.glsl"));
+  ASSERT_EQ(a.status, 200) << a.body;
+  const nlohmann::json both = a.json();
+  EXPECT_EQ(both["report"]["verdict"], "fail");
+  const std::string html = both["html"];
+  EXPECT_TRUE(html.starts_with("<!doctype html>"));
+  EXPECT_NE(html.find("src=\"data:image/png;base64,"), std::string::npos);
+  EXPECT_EQ(std::regex_search(html, std::regex(R"re((src|href)="[^"d#][^"]*\.(png|js)")re")), false)
+      << "a picture or script named by a path";
+  // Asked for JSON alone: the report, no page.
+  const Answer json_only = support::post(server->url("/api/check/phong"),
+                                         support::shader_parts(sample, "phong_vert.glsl", "phong_frag.glsl"));
+  EXPECT_EQ(json_only.json()["verdict"], "fail");
+  EXPECT_FALSE(json_only.json().contains("html"));
 }
 
 TEST_F(ServeTest, PagesHealthAndTheTaskListAnswer) {

@@ -18,6 +18,10 @@ class GlContext {
   virtual void* proc(const char* name) = 0;
   // Which platform was used, e.g. "egl (surfaceless)".
   virtual std::string platform() const = 0;
+  // Makes it the current context of the calling thread again: a process with several contexts
+  // (a `serve` worker, a session per task) draws into whichever was made current last, not the
+  // newest. False when it cannot be.
+  virtual bool make_current() = 0;
 };
 
 // What a backend whose library is absent says (OSMesa, gone from Mesa after 25.0), and how its

@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cstring>
+#include <map>
+#include <mutex>
 #include <vector>
 
 #include "engine/context.h"
@@ -16,17 +18,45 @@ std::string egl_error(const char* what) {
   return std::string(what) + " failed (EGL error " + code + ")";
 }
 
+// How many contexts of this process each display holds: EGL hands out one display per
+// platform and device, and eglTerminate ends every context on it, so a display is terminated
+// only with its last context (several sessions in one process share it).
+std::map<EGLDisplay, int>& display_users() {
+  static std::map<EGLDisplay, int> users;
+  return users;
+}
+std::mutex& display_mutex() {
+  static std::mutex mutex;
+  return mutex;
+}
+void use_display(EGLDisplay display) {
+  std::lock_guard lock(display_mutex());
+  ++display_users()[display];
+}
+// Terminates `display` unless another context of this process is on it.
+void leave_display(EGLDisplay display) {
+  std::lock_guard lock(display_mutex());
+  auto it = display_users().find(display);
+  if (it != display_users().end() && --it->second > 0) return;
+  if (it != display_users().end()) display_users().erase(it);
+  eglTerminate(display);
+}
+
 class EglContext final : public GlContext {
  public:
   EglContext(EGLDisplay display, EGLContext context, std::string platform)
       : display_(display), context_(context), platform_(std::move(platform)) {}
   ~EglContext() override {
-    eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+    if (eglGetCurrentContext() == context_) eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
     eglDestroyContext(display_, context_);
-    eglTerminate(display_);
+    leave_display(display_);
   }
   void* proc(const char* name) override { return reinterpret_cast<void*>(eglGetProcAddress(name)); }
   std::string platform() const override { return platform_; }
+  bool make_current() override {
+    return eglGetCurrentContext() == context_ ||
+           eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, context_) == EGL_TRUE;
+  }
 
  private:
   EGLDisplay display_;
@@ -38,9 +68,10 @@ class EglContext final : public GlContext {
 Result<std::unique_ptr<GlContext>> open_on(EGLDisplay display, const std::string& platform) {
   EGLint major = 0, minor = 0;
   if (!eglInitialize(display, &major, &minor)) return fail(egl_error("eglInitialize"));
+  use_display(display);
   auto give_up = [&](const char* what) {
     std::string message = egl_error(what);
-    eglTerminate(display);
+    leave_display(display);
     return fail(message);
   };
   if (!eglBindAPI(EGL_OPENGL_API)) return give_up("eglBindAPI(OpenGL)");
@@ -66,7 +97,7 @@ Result<std::unique_ptr<GlContext>> open_on(EGLDisplay display, const std::string
   if (!eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, context)) {
     std::string message = egl_error("eglMakeCurrent(no surface)");
     eglDestroyContext(display, context);
-    eglTerminate(display);
+    leave_display(display);
     return fail(message);
   }
   return std::make_unique<EglContext>(display, context, platform);

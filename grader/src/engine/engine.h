@@ -47,6 +47,9 @@ class Engine {
 
   // e.g. "llvmpipe (LLVM 15.0.6, 256 bits) / 4.5 (Core Profile) Mesa 22.3.6 / egl (surfaceless)"
   virtual std::string description() const = 0;
+  // Makes the engine's context current on the calling thread: every other call assumes it is
+  // (several engines in one process: the one made current last draws). False if it cannot be.
+  virtual bool make_current() = 0;
   virtual ProgramBuild build_program(const ProgramSource& source) = 0;
   virtual void release_program(int program) = 0;
   // Feeds each vertex its position (w = 1), its normal (w = 0, as a direction), and where the

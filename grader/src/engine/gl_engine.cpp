@@ -50,6 +50,7 @@ class GlEngine final : public Engine {
   }
 
   ~GlEngine() override {
+    context_->make_current();  // its objects, not those of whichever context is current
     for (auto& [id, program] : programs_) gl_.DeleteProgram(program.program);
     for (GpuMesh& mesh : meshes_) {
       gl_.DeleteBuffers(1, &mesh.vertex_buffer);
@@ -61,6 +62,7 @@ class GlEngine final : public Engine {
   }
 
   std::string description() const override { return description_; }
+  bool make_current() override { return context_->make_current(); }
 
   ProgramBuild build_program(const ProgramSource& source) override {
     ProgramBuild build;

@@ -80,6 +80,9 @@ class OsmesaContext final : public GlContext {
   ~OsmesaContext() override { osmesa().destroy(context_); }
   void* proc(const char* name) override { return reinterpret_cast<void*>(osmesa().get_proc(name)); }
   std::string platform() const override { return "osmesa"; }
+  bool make_current() override {
+    return osmesa().make_current(context_, buffer.data(), kGlUnsignedByte, 1, 1) != 0;
+  }
 
   // OSMesa needs a colour buffer to make a context current; the engine renders into its own
   // framebuffer object, so a 1x1 buffer is enough.

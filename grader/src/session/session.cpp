@@ -246,6 +246,8 @@ Report Session::check_scaled(const Submission& submission, const plan::TermScale
 
 Report Session::run_steps(const Submission& submission, report::RenderSink* images,
                           const std::optional<plan::TermScale>& scale) {
+  // This session's context, which another session in the same process may have replaced.
+  engine_->make_current();
   store_->reset_count();
   Grading g;
   g.submission = submission;

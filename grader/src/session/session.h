@@ -25,6 +25,10 @@ namespace grader::runner {
 class Session {
  public:
   static Result<std::unique_ptr<Session>> open(const spec::Task& task, const CheckOptions& options);
+  // Its GL objects go with its own context current, whichever another session made current.
+  ~Session() {
+    if (engine_) engine_->make_current();
+  }
   Report check(const Submission& submission) { return check(submission, options_.out_dir); }
   // The same, with the images (CheckOptions::images) written to `out_dir` (none when empty).
   Report check(const Submission& submission, const std::string& out_dir);
@@ -51,9 +55,11 @@ class Session {
   const std::vector<plan::Setup>& setups() const { return store_->setups(); }
   int resolution() const { return store_->resolution(); }
   const Image& reference_render(std::size_t setup, const plan::Pass& pass) {
+    engine_->make_current();
     return store_->reference_render(setup, pass);
   }
   const std::vector<float>& sensitivity(std::size_t setup, const plan::Pass& pass) {
+    engine_->make_current();
     return store_->sensitivity(setup, pass);
   }
 
