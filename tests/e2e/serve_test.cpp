@@ -82,6 +82,55 @@ TEST_F(ServeTest, ThePagesAnswerHoldsTheReportAndItsPageWithThePicturesInline) {
   EXPECT_FALSE(json_only.json().contains("html"));
 }
 
+// Two tasks in one worker, checked in turn: each check is judged by its own task's session.
+TEST_F(ServeTest, TwoTasksCheckedInTurnByOneWorkerEachGetTheirOwnVerdicts) {
+  auto server = serve({"diffuse", "--workers", "1", "--rate", "0"});
+  const std::string diffuse = kSource + "/submissions/diffuse";
+  for (int round = 0; round < 2; ++round) {
+    Answer a = support::post(server->url("/api/check/phong"), reference_parts());
+    EXPECT_EQ(a.json()["verdict"], "pass") << a.body;
+    a = support::post(server->url("/api/check/diffuse"),
+                      support::shader_parts(diffuse + "/mistake-diffuse-not-clamped", "diffuse_vert.glsl",
+                                            "diffuse_frag.glsl"));
+    EXPECT_EQ(a.json()["verdict"], "fail");
+    EXPECT_NE(a.body.find("diffuse.not_clamped"), std::string::npos) << a.body;
+    a = support::post(server->url("/api/check/phong"), support::shader_parts(kSource + "/submissions/phong/mistake-reflect-wrong-sign",
+                                                                           "phong_vert.glsl", "phong_frag.glsl"));
+    EXPECT_EQ(a.json()["verdict"], "fail");
+    EXPECT_NE(a.body.find("\"specular\""), std::string::npos);
+  }
+}
+
+// A task whose reference does not compile: no worker can start; the health check and every
+// check say why, and the server stays up.
+TEST_F(ServeTest, WhenNoWorkerCanStartTheHealthCheckAndEveryCheckSayWhy) {
+  fs::copy(kSource + "/tasks/phong", dir_ / "task", fs::copy_options::recursive);
+  fs::copy(kSource + "/tasks/meshes", dir_ / "meshes", fs::copy_options::recursive);  // the task's ../meshes
+  fs::copy(kSource + "/reference/phong", dir_ / "reference", fs::copy_options::recursive);
+  std::ofstream(dir_ / "reference/phong_frag.glsl", std::ios::app) << "\nthis is not GLSL\n";
+  std::string spec = support::file_text((dir_ / "task/task.toml").string());
+  spec = std::regex_replace(spec, std::regex(R"(folder = "../../reference/phong")"),
+                            "folder = \"" + (dir_ / "reference").string() + "\"");
+  std::ofstream(dir_ / "task/task.toml") << spec;
+  ServeProcess server({(dir_ / "task").string()}, (dir_ / "serve.log").string());
+  Answer health;
+  for (int i = 0; i < 200 && !server.exited(); ++i) {
+    if (server.port() == 0) server.wait_ready(0.1);
+    if (server.port() != 0) {
+      health = support::get(server.url("/healthz"));
+      if (health.json().contains("trouble")) break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  ASSERT_EQ(health.status, 503) << health.body << server.log();
+  EXPECT_NE(health.json()["trouble"].get<std::string>().find("phong_frag.glsl"), std::string::npos) << health.body;
+  const Answer a = support::post(server.url("/api/check/phong"), reference_parts());
+  EXPECT_EQ(a.status, 503) << a.body;
+  EXPECT_NE(a.json().value("error", "").find("cannot check shaders at the moment"), std::string::npos) << a.body;
+  EXPECT_TRUE(a.headers.contains("retry-after"));
+  EXPECT_FALSE(server.exited()) << "the server stays up";
+}
+
 TEST_F(ServeTest, PagesHealthAndTheTaskListAnswer) {
   auto server = serve();
   const Answer health = support::get(server->url("/healthz"));
