@@ -170,6 +170,12 @@ TEST_F(ServeTest, RequestsItCannotTakeGetTheirStatusAndAReason) {
   EXPECT_EQ(a.status, 404);
   EXPECT_NE(error_of(a).find("no task called 'nope'"), std::string::npos);
 
+  // A name that is not UTF-8, or that holds markup: named back as valid, inert JSON.
+  a = support::post(server->url("/api/check/%FF%3Cb%3E"), parts);
+  EXPECT_EQ(a.status, 404);
+  EXPECT_TRUE(a.json().is_object()) << a.body;
+  EXPECT_NE(error_of(a).find("\xEF\xBF\xBD<b>"), std::string::npos) << a.body;
+
   a = support::get(check);
   EXPECT_EQ(a.status, 405);
 

@@ -161,7 +161,7 @@ TEST(Pages, TheIndexListsEveryTaskByItsTitleEscaped) {
 
 TEST(Pages, TheTaskPageHasLabelledInputsAndItsDataCannotCloseTheScript) {
   const TaskEntry task{"phong", "Phong", {"phong_vert.glsl", "default_vert.glsl"}, {"</script><b>.frag"}};
-  const std::string page = task_page(task, false, 640 * 1024);
+  const std::string page = task_page(task, false, 640 * 1024, 256 * 1024);
   EXPECT_NE(page.find("<label for=\"vertex\">"), std::string::npos);
   EXPECT_NE(page.find("id=\"vertex\" name=\"vertex\""), std::string::npos);
   EXPECT_NE(page.find("<label for=\"fragment\">"), std::string::npos);
@@ -170,7 +170,7 @@ TEST(Pages, TheTaskPageHasLabelledInputsAndItsDataCannotCloseTheScript) {
   EXPECT_NE(page.find("&lt;/script&gt;&lt;b&gt;.frag"), std::string::npos);
   EXPECT_NE(page.find("sandbox=\"allow-scripts\""), std::string::npos) << "the report runs in a sandboxed frame";
   EXPECT_EQ(page.find("type=\"password\""), std::string::npos);
-  EXPECT_NE(task_page(task, true, 1024).find("type=\"password\""), std::string::npos);
+  EXPECT_NE(task_page(task, true, 1024, 1024).find("type=\"password\""), std::string::npos);
 }
 
 }  // namespace

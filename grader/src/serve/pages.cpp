@@ -24,9 +24,15 @@ std::string head(const std::string& title) {
          "ul.tasks li{margin:.4rem 0}\n"
          "form{display:grid;gap:1rem;max-width:40rem}\n"
          ".drop{border:2px dashed #666;border-radius:.5rem;padding:1rem;display:grid;gap:.75rem}\n"
+         // One column that may be narrower than a file input's own width: else the input widens
+         // the form and its box past a phone's screen.
+         "form,.drop{grid-template-columns:minmax(0,1fr)}\n"
          ".drop.over{background:#fef3c7;border-color:#d97706}\n"
          "label{font-weight:600;display:block}\n"
-         "input[type=file],input[type=password]{font:inherit;max-width:100%}\n"
+         // Controls at least 44 px high, big enough to tap (WCAG 2.5.5), the file input's button too.
+         "input[type=file],input[type=password]{font:inherit;max-width:100%;min-height:44px}\n"
+         "input[type=file]::file-selector-button{font:inherit;min-height:44px;padding:.25rem 1rem;"
+         "margin-right:.75rem}\n"
          "button{font:inherit;padding:.5rem 1.25rem;border-radius:.375rem;border:1px solid #1e3a8a;"
          "background:#1e40af;color:#fff;justify-self:start;min-height:44px}\n"
          "button[disabled]{opacity:.6}\n"
@@ -51,7 +57,8 @@ std::string index_page(const std::vector<TaskEntry>& tasks) {
   return out.str();
 }
 
-std::string task_page(const TaskEntry& t, bool password, std::size_t max_upload_bytes) {
+std::string task_page(const TaskEntry& t, bool password, std::size_t max_upload_bytes,
+                      std::size_t max_file_bytes) {
   const std::string title = t.title.empty() ? t.name : t.title;
   const auto names = [](const std::vector<std::string>& list) {
     std::string text;
@@ -64,7 +71,8 @@ std::string task_page(const TaskEntry& t, bool password, std::size_t max_upload_
                          {"vertex", t.vertex_names},
                          {"fragment", t.fragment_names},
                          {"password", password},
-                         {"maxBytes", max_upload_bytes}};
+                         {"maxBytes", max_upload_bytes},
+                         {"maxFileBytes", max_file_bytes}};
   std::string json = data.dump(-1, ' ', true);
   for (std::size_t at = 0; (at = json.find('<', at)) != std::string::npos;) json.replace(at, 1, "\\u003c");
   std::ostringstream out;
@@ -136,6 +144,15 @@ std::string task_page(const TaskEntry& t, bool password, std::size_t max_upload_
       if (!inputs[stage].files.length) {
         say('Choose your ' + stage + ' shader first.', true); inputs[stage].focus(); return;
       }
+    for (const stage of ['vertex', 'fragment']) {
+      const file = inputs[stage].files[0];
+      if (file.size > task.maxFileBytes) {
+        say(file.name + ' is ' + Math.ceil(file.size / 1024) + ' KiB; a shader file may be at most ' +
+            Math.floor(task.maxFileBytes / 1024) + ' KiB.', true);
+        inputs[stage].focus();
+        return;
+      }
+    }
     const size = inputs.vertex.files[0].size + inputs.fragment.files[0].size;
     if (size > task.maxBytes) {
       say('These files are ' + Math.ceil(size / 1024) + ' KiB together; the server takes at most ' +

@@ -21,7 +21,10 @@ struct TaskEntry {
 std::string index_page(const std::vector<TaskEntry>& tasks);
 // GET /tasks/<name>. `password`: the server asks for the course password (--token-file), so the
 // page asks for it once and sends it with every check.
-std::string task_page(const TaskEntry& task, bool password, std::size_t max_upload_bytes);
+// `max_upload_bytes`: a check's whole request; `max_file_bytes`: one shader file (the page says
+// so before it sends a file that is over either).
+std::string task_page(const TaskEntry& task, bool password, std::size_t max_upload_bytes,
+                      std::size_t max_file_bytes);
 // The Content-Security-Policy the pages are sent with: nothing from elsewhere, the checks sent to
 // this server only, the report's pictures as data: URIs.
 inline constexpr const char* kPagePolicy =

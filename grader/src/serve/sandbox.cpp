@@ -47,9 +47,10 @@ Result<void> enter_sandbox() {
   // clone: threads only. A new process (no CLONE_THREAD) is refused; clone3, whose flags sit in
   // memory the filter cannot read, answers ENOSYS, and glibc then makes its threads with clone.
   const int clone = seccomp_syscall_resolve_name("clone");
-  if (int rc = seccomp_rule_add(filter.get(), refuse, clone, 1,
-                                SCMP_A0(SCMP_CMP_MASKED_EQ, CLONE_THREAD, 0));
-      rc != 0)
+  // The first argument, flags, masked with CLONE_THREAD, equal to 0 (SCMP_A0 spelt out: the
+  // macro is a C compound literal).
+  const scmp_arg_cmp no_thread{0, SCMP_CMP_MASKED_EQ, CLONE_THREAD, 0};
+  if (int rc = seccomp_rule_add_array(filter.get(), refuse, clone, 1, &no_thread); rc != 0)
     return fail("seccomp: cannot limit clone: " + std::string(std::strerror(-rc)));
   const int clone3 = seccomp_syscall_resolve_name("clone3");
   if (clone3 != __NR_SCMP_ERROR)

@@ -297,7 +297,9 @@ MHD_Result Server::State::finish_check(MHD_Connection* c, Request& r) {
     keep(r, *answer, 200);
     if (!r.with_html) return respond(c, MHD_HTTP_OK, report_json, "application/json; charset=utf-8");
     // The page's answer: both in one object (the report's JSON inserted as it is).
-    return respond(c, MHD_HTTP_OK, "{\"report\": " + report_json + ", \"html\": " + json(html).dump() + "}",
+    return respond(c, MHD_HTTP_OK,
+                   "{\"report\": " + report_json + ", \"html\": " +
+                       json(html).dump(-1, ' ', false, json::error_handler_t::replace) + "}",
                    "application/json; charset=utf-8");
   };
   const auto unfinished = [&](runner::Unfinished why, const std::string& what) {
@@ -399,8 +401,14 @@ namespace {
 MHD_Result on_request(void* cls, MHD_Connection* c, const char* url, const char* method, const char*,
                       const char* data, size_t* size, void** context) {
   if (*context == nullptr) *context = new Request;
-  return static_cast<Server::State*>(cls)->handle(c, url ? url : "", method, data, size,
-                                                  *static_cast<Request*>(*context));
+  // Nothing a request does may take the server down: what throws (memory, say) is a 500.
+  try {
+    return static_cast<Server::State*>(cls)->handle(c, url ? url : "", method, data, size,
+                                                    *static_cast<Request*>(*context));
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "grader serve: internal error: %s\n", e.what());
+    return refuse(c, MHD_HTTP_INTERNAL_SERVER_ERROR, "The server could not answer this request (an internal error).");
+  }
 }
 
 void on_completed(void*, MHD_Connection*, void** context, MHD_RequestTerminationCode) {
@@ -430,7 +438,8 @@ Result<std::unique_ptr<Server>> Server::start(std::vector<spec::Task> tasks, con
   state->limiter = std::make_unique<RateLimiter>(options.rate_per_minute, options.burst);
   for (const spec::Task& t : tasks) {
     state->entries.push_back(TaskEntry{t.name, t.title, t.vertex_names, t.fragment_names});
-    state->pages.push_back(task_page(state->entries.back(), !options.token.empty(), options.max_request_bytes));
+    state->pages.push_back(task_page(state->entries.back(), !options.token.empty(), options.max_request_bytes,
+                                     runner::kMaxShaderBytes));
   }
   state->index = index_page(state->entries);
   state->tasks = std::move(tasks);

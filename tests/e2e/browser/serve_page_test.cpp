@@ -20,6 +20,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <functional>
 #include <optional>
 #include <regex>
@@ -92,7 +93,7 @@ bool read_more(int fd, std::string& into, Clock::time_point deadline, const std:
     if (left <= 0) fail("nothing came within " + std::to_string(kWait.count()) + " s: " + waiting_for);
     pollfd p{fd, POLLIN, 0};
     const int ready = ::poll(&p, 1, static_cast<int>(left));
-    if (ready < 0 && errno == EINTR) continue;
+    if (ready < 0 && errno != EINTR) fail(std::string("poll: ") + std::strerror(errno));
     if (ready <= 0) continue;
     char buffer[65536];
     const ssize_t n = ::read(fd, buffer, sizeof buffer);
@@ -134,14 +135,17 @@ class Child {
   }
   Child(const Child&) = delete;
   Child& operator=(const Child&) = delete;
+  // How it ended ("exit status 1", "killed by signal 11"), or "" while it runs.
+  std::string ended() const {
+    siginfo_t info{};
+    if (::waitid(P_PID, pid_, &info, WEXITED | WNOHANG | WNOWAIT) != 0 || info.si_pid != pid_) return "";
+    return info.si_code == CLD_EXITED ? "exit status " + std::to_string(info.si_status)
+                                      : "killed by signal " + std::to_string(info.si_status);
+  }
   ~Child() {
     ::kill(pid_, SIGTERM);
-    for (int i = 0; i < 100; ++i) {
-      siginfo_t info{};
-      // WNOWAIT: it stays a zombie, which keeps its group's number from being reused below.
-      if (::waitid(P_PID, pid_, &info, WEXITED | WNOHANG | WNOWAIT) == 0 && info.si_pid == pid_) break;
-      std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    }
+    // ended() leaves it a zombie, which keeps its group's number from being reused below.
+    for (int i = 0; i < 100 && ended().empty(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
     ::kill(-pid_, SIGKILL);  // what it started and left behind, or itself if SIGTERM did not stop it
     ::waitpid(pid_, nullptr, 0);
   }
@@ -174,6 +178,11 @@ class Server {
   }
   std::string url(const std::string& path) const { return origin_ + path; }
   const std::string& origin() const { return origin_; }
+  // What it wrote to its standard error, and whether it still runs.
+  std::string log() const {
+    const std::string ended = process_->ended();
+    return file_text(log_) + (ended.empty() ? "(still running)" : "(it ended: " + ended + ")");
+  }
 
  private:
   fs::path log_;
@@ -188,12 +197,12 @@ class Server {
 class Browser {
  public:
   Browser(const std::string& chromium, const fs::path& scratch) {
-    std::signal(SIGPIPE, SIG_IGN);  // a write to a Chromium that died fails, it does not kill the test
     const auto [their_in, our_out] = make_pipe();
-    const auto [our_in, their_out] = make_pipe();
+    Fd theirs_in(their_in);
     to_.fd = our_out;
+    const auto [our_in, their_out] = make_pipe();
+    Fd theirs_out(their_out);
     from_.fd = our_in;
-    Fd theirs_in(their_in), theirs_out(their_out);
     process_.emplace(std::vector<std::string>{chromium, "--headless", "--no-sandbox", "--disable-gpu",
                                               "--disable-background-networking", "--disable-component-update",
                                               "--disable-sync", "--disable-quic", "--disable-dev-shm-usage",
@@ -275,9 +284,10 @@ class Browser {
     return last_id_;
   }
 
-  // The next message from Chromium. An event is kept (events_, unclaimed_); a frame that runs in
-  // a process of its own (the report's sandboxed frame does) attaches as a target and waits
-  // until its console and errors are reported to us, so that none of its errors is missed.
+  // The next message from Chromium. An event is kept (events_, unclaimed_). A frame that runs in
+  // a process of its own (the report's sandboxed frame does) attaches as a target of its own:
+  // its console and errors are turned on at once (Runtime.enable and Log.enable also report
+  // what came before them), and if it waits for that, it is let go on.
   json next(Clock::time_point deadline, const std::string& waiting_for) {
     std::size_t end;
     while ((end = buffer_.find('\0')) == std::string::npos)
@@ -288,15 +298,22 @@ class Browser {
     if (message.contains("method")) {
       events_.push_back(message);
       unclaimed_.push_back(message);
-      if (message["method"] == "Target.attachedToTarget" && message["params"].value("waitingForDebugger", false)) {
-        const std::string session = message["params"]["sessionId"];
-        for (const char* method : {"Runtime.enable", "Log.enable", "Runtime.runIfWaitingForDebugger"})
-          send(method, json::object(), session);  // their answers are not waited for
+      if (message["method"] == "Target.attachedToTarget" && message.contains("sessionId")) {
+        const json& attached = message["params"];
+        const std::string session = attached["sessionId"];
+        send("Runtime.enable", json::object(), session);  // their answers are not waited for
+        send("Log.enable", json::object(), session);
+        if (attached.value("waitingForDebugger", false)) send("Runtime.runIfWaitingForDebugger", json::object(), session);
       }
     }
     return message;
   }
 
+  // While it runs, a write to a Chromium that died fails (and says so); it does not kill the test.
+  struct IgnoreSigpipe {
+    void (*before)(int) = std::signal(SIGPIPE, SIG_IGN);
+    ~IgnoreSigpipe() { std::signal(SIGPIPE, before); }
+  } sigpipe_;
   Fd to_, from_;  // declared before the process: closed after it stopped
   std::optional<Child> process_;
   std::string buffer_;
@@ -400,8 +417,6 @@ struct Tab {
   }
 };
 
-const fs::path kSamples = fs::path(GRADER_SOURCE_DIR) / "submissions/phong";
-
 // A sample of phong as its expect.toml describes it.
 runner::Sample phong_sample(const std::string& name) {
   auto samples = runner::find_samples(GRADER_SOURCE_DIR "/submissions");
@@ -414,8 +429,6 @@ runner::Sample phong_sample(const std::string& name) {
 // What has the focus, as a student would name it: its id, else its tag and text.
 constexpr const char* kFocused =
     "(e => e.id || e.tagName.toLowerCase() + ': ' + e.textContent.trim())(document.activeElement)";
-constexpr const char* kResultShown = "!document.getElementById('result').hidden && "
-                                     "document.getElementById('result').getClientRects().length > 0";
 
 class ServePageTest : public support::TempFolderTest {
  protected:
@@ -437,16 +450,31 @@ class ServePageTest : public support::TempFolderTest {
       EXPECT_NO_THROW(browser_->call("Browser.getVersion"));  // a round trip: what was written by now has come
       EXPECT_EQ(browser_->errors(), std::vector<std::string>{}) << "errors in the console";
     }
+    if (HasFailure() && server_) std::cerr << "grader serve's standard error:\n" << server_->log() << "\n";
     tab_.reset();
     browser_.reset();
     server_.reset();
     TempFolderTest::TearDown();
   }
 
-  // Gives the task page's two inputs these files.
-  void choose(const fs::path& vertex, const fs::path& fragment) {
-    tab_->set_file("vertex", vertex);
-    tab_->set_file("fragment", fragment);
+  // Gives the task page's two inputs a submission folder's files.
+  void choose(const fs::path& folder) {
+    tab_->set_file("vertex", folder / "phong_vert.glsl");
+    tab_->set_file("fragment", folder / "phong_frag.glsl");
+  }
+  // Sends them with the page's button, and waits until the report is shown.
+  void check(const fs::path& folder) {
+    choose(folder);
+    tab_->eval("document.getElementById('send').click()");
+    wait_for_report();
+  }
+  // Waits until the page shows a report; fails at once, with what it said, if it shows an error.
+  void wait_for_report() {
+    tab_->until("document.getElementById('result').getClientRects().length > 0 || "
+                "document.getElementById('status').className === 'error'",
+                "the report shown");
+    if (tab_->eval("document.getElementById('status').className") == "error")
+      fail("the page said: " + tab_->eval("document.getElementById('status').textContent").get<std::string>());
   }
 
   std::optional<Server> server_;
@@ -461,11 +489,11 @@ TEST_F(ServePageTest, AnUploadThroughTheFileInputsShowsTheReport) {
   Tab& tab = *tab_;
   tab.go(server_->url("/tasks/phong"));
   EXPECT_EQ(tab.eval("document.getElementById('result').hidden"), true) << "no report before a check";
-  choose(fs::path(sample.folder) / "phong_vert.glsl", fs::path(sample.folder) / "phong_frag.glsl");
+  choose(sample.folder);
   EXPECT_EQ(tab.eval("[...document.querySelectorAll('input[type=file]')].map(i => i.files[0].name)"),
             json({"phong_vert.glsl", "phong_frag.glsl"}));
   tab.eval("document.getElementById('send').click()");
-  tab.until(kResultShown, "the report shown");
+  wait_for_report();
   const json page = tab.eval(R"js(({
     summary: document.getElementById('summary').textContent,
     status: document.getElementById('status').textContent,
@@ -534,12 +562,12 @@ TEST_F(ServePageTest, TheKeyboardAloneReachesTheFilesAndTheButtonAndSends) {
   EXPECT_EQ(tab.eval(kFocused), "vertex");
   // With the files chosen, back on the button by Tab, Space sends them.
   const runner::Sample sample = phong_sample("mistake-reflect-wrong-sign");
-  choose(fs::path(sample.folder) / "phong_vert.glsl", fs::path(sample.folder) / "phong_frag.glsl");
+  choose(sample.folder);
   tab.press("Tab");
   tab.press("Tab");
   ASSERT_EQ(tab.eval(kFocused), "send");
   tab.press(" ");
-  tab.until(kResultShown, "the report shown after Space on the button");
+  wait_for_report();
   EXPECT_EQ(tab.eval(kFocused), "result-title");
   EXPECT_TRUE(tab.eval("document.getElementById('summary').textContent").get<std::string>().starts_with("Verdict: fail"));
   // Shift+Tab from the report's heading is the button again; Enter checks once more (a new
@@ -568,9 +596,7 @@ TEST_F(ServePageTest, AxeCoreFindsNoViolationOnTheIndexTheTaskPageOrTheReport) {
   EXPECT_EQ(tab.eval("document.getElementById('status').className"), "error");
   EXPECT_EQ(tab.axe(), json::array()) << "the task's page with an error";
   const runner::Sample sample = phong_sample("mistake-reflect-wrong-sign");
-  choose(fs::path(sample.folder) / "phong_vert.glsl", fs::path(sample.folder) / "phong_frag.glsl");
-  tab.eval("document.getElementById('send').click()");
-  tab.until(kResultShown, "the report shown");
+  check(sample.folder);
   EXPECT_EQ(tab.axe(), json::array()) << "the task's page with a report";
   Tab frame = tab.report_frame();
   EXPECT_EQ(frame.axe(), json::array()) << "the report in its frame";
@@ -616,9 +642,7 @@ TEST_F(ServePageTest, OnAPhoneThePageFitsItsWidthAndItsControlsAreBigEnoughToTap
       }
     }
     // And with the report shown, its frame as wide as the phone at most.
-    choose(fs::path(sample.folder) / "phong_vert.glsl", fs::path(sample.folder) / "phong_frag.glsl");
-    tab.eval("document.getElementById('send').click()");
-    tab.until(kResultShown, "the report shown");
+    check(sample.folder);
     const json shown = tab.eval(kMeasure);
     EXPECT_EQ(shown["inner"], width) << shown.dump();
     EXPECT_LE(shown["scroll"].get<int>(), width) << "the page scrolls sideways: " << shown.dump();
@@ -646,21 +670,23 @@ TEST_F(ServePageTest, AMissingOrTooLargeFileIsShownAsAnError) {
   tab.eval("document.getElementById('send').click()");
   EXPECT_EQ(tab.eval(kStatus), json({{"text", "Choose your fragment shader first."}, {"error", true},
                                      {"role", "status"}, {"focused", "fragment"}, {"result", false}}));
-  // Files larger together than the server takes (640 KiB): said before anything is sent.
-  const fs::path large = dir_ / "phong_vert.glsl";
-  std::ofstream(large) << file_text(reference / "phong_vert.glsl") << "// " << std::string(700 << 10, 'x') << "\n";
-  choose(large, reference / "phong_frag.glsl");
+  // A file larger than the server takes (256 KiB a file): said before anything is sent.
+  const fs::path large = dir_ / "large";
+  fs::create_directories(large);
+  std::ofstream(large / "phong_vert.glsl") << file_text(reference / "phong_vert.glsl") << "// "
+                                           << std::string(700 << 10, 'x') << "\n";
+  fs::copy_file(reference / "phong_frag.glsl", large / "phong_frag.glsl");
+  choose(large);
   tab.eval("document.getElementById('send').click()");
   const json too_large = tab.eval(kStatus);
   EXPECT_TRUE(std::regex_match(too_large["text"].get<std::string>(),
-                               std::regex(R"(These files are 70[0-9] KiB together; the server takes at most 640 KiB\.)")))
+                               std::regex(R"(phong_vert\.glsl is 70[0-9] KiB; a shader file may be at most 256 KiB\.)")))
       << too_large["text"];
   EXPECT_EQ(too_large["error"], true);
   EXPECT_EQ(too_large["result"], false);
+  EXPECT_EQ(too_large["focused"], "vertex");
   // Put right, the error goes: the reference passes.
-  tab.set_file("vertex", reference / "phong_vert.glsl");
-  tab.eval("document.getElementById('send').click()");
-  tab.until(kResultShown, "the report shown");
+  check(reference);
   EXPECT_EQ(tab.eval(kStatus)["error"], false);
   EXPECT_TRUE(tab.eval("document.getElementById('summary').textContent").get<std::string>().starts_with("Verdict: pass"));
 }
