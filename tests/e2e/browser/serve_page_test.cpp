@@ -544,6 +544,32 @@ TEST_F(ServePageTest, AnUploadThroughTheFileInputsShowsTheReport) {
   EXPECT_EQ(report["parent"], "out of reach");
 }
 
+// Both files dropped on the page at once, in either order: each goes to the input its name
+// fits, and the check goes as with the inputs.
+TEST_F(ServePageTest, BothFilesDroppedAtOnceGoToTheirInputsAndAreChecked) {
+  const runner::Sample sample = phong_sample("mistake-reflect-wrong-sign");
+  Tab& tab = *tab_;
+  tab.go(server_->url("/tasks/phong"));
+  const json at = tab.eval(R"js((() => {
+    const r = document.getElementById('drop').getBoundingClientRect();
+    return {x: r.x + r.width / 2, y: r.y + r.height / 2};
+  })())js");
+  const fs::path folder = sample.folder;
+  const json data = {{"items", json::array()},
+                     {"files", {fs::absolute(folder / "phong_frag.glsl").string(), fs::absolute(folder / "phong_vert.glsl").string()}},
+                     {"dragOperationsMask", 1}};
+  for (const char* type : {"dragEnter", "dragOver", "drop"})
+    tab.call("Input.dispatchDragEvent", {{"type", type}, {"x", at["x"]}, {"y", at["y"]}, {"data", data}});
+  tab.until("document.getElementById('status').textContent.startsWith('Files taken')", "the dropped files taken");
+  EXPECT_EQ(tab.eval("[...document.querySelectorAll('input[type=file]')].map(i => i.id + ':' + i.files[0].name)"),
+            json({"vertex:phong_vert.glsl", "fragment:phong_frag.glsl"}));
+  EXPECT_EQ(tab.eval("document.getElementById('drop').classList.contains('over')"), false) << "the highlight goes";
+  tab.eval("document.getElementById('send').click()");
+  wait_for_report();
+  EXPECT_TRUE(tab.eval("document.getElementById('summary').textContent").get<std::string>().starts_with(
+      "Verdict: " + std::string(verdict_name(sample.verdict))));
+}
+
 TEST_F(ServePageTest, TheKeyboardAloneReachesTheFilesAndTheButtonAndSends) {
   Tab& tab = *tab_;
   tab.go(server_->url("/tasks/phong"));
