@@ -711,8 +711,11 @@ static int run(int argc, char** argv) {
   // The worker `serve` starts: no options of its own (they come over its pipe).
   CLI::App* serve_worker = app.add_subcommand("serve-worker", "")->group("");
 #else
-  CLI::App* serve = app.add_subcommand("serve", "Serve a page and an API for students (not in this build)");
-  serve->allow_extras();
+  app.add_subcommand("serve", "Serve a page and an API for students (not in this build)");
+  // Whatever follows it, the command says why it cannot run (before its arguments are read).
+  if (argc > 1 && std::string(argv[1]) == "serve")
+    return grader_error("this grader was built without `serve` (a portable build, or GRADER_SERVE=OFF): build "
+                        "it from source as docs/building.md says to serve students from a browser");
 #endif
   if (std::optional<std::string> unknown = unknown_command(app, argc, argv)) return grader_error(*unknown);
   try {
@@ -733,10 +736,6 @@ static int run(int argc, char** argv) {
     std::signal(SIGTERM, on_interrupt);
     return grader::serve::run_serve(sv, &g_stop);
   }
-#else
-  if (serve->parsed())
-    return grader_error("this grader was built without `serve` (a portable build, or GRADER_SERVE=OFF): build "
-                        "it from source as docs/building.md says to serve students from a browser");
 #endif
   if (grade->parsed()) return run_grade(g);
   if (merge->parsed()) return run_merge(merge_dir);
