@@ -21,13 +21,15 @@ std::string egl_error(const char* what) {
 // How many contexts of this process each display holds: EGL hands out one display per
 // platform and device, and eglTerminate ends every context on it, so a display is terminated
 // only with its last context (several sessions in one process share it).
+// Never destroyed: a context may outlive static destruction (a test's sessions kept in a static
+// are ended after every function-local static made later, this map included).
 std::map<EGLDisplay, int>& display_users() {
-  static std::map<EGLDisplay, int> users;
-  return users;
+  static auto* users = new std::map<EGLDisplay, int>;
+  return *users;
 }
 std::mutex& display_mutex() {
-  static std::mutex mutex;
-  return mutex;
+  static auto* mutex = new std::mutex;
+  return *mutex;
 }
 void use_display(EGLDisplay display) {
   std::lock_guard lock(display_mutex());
