@@ -1,15 +1,14 @@
 #include "serve/command.h"
 
-#include <unistd.h>
 
 #include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <sstream>
 #include <thread>
 
 #include "classroom/image_writer.h"
+#include "classroom/worker_pool.h"
 #include "core/install_paths.h"
 #include "grader/task.h"
 #include "report/markup.h"
@@ -70,14 +69,13 @@ int run_serve(const ServeCommand& command, const volatile int* stop) {
   }
   auto backend = engine::parse_backend(command.backend);
   if (!backend) return refuse(format_problem(backend.error()));
-  pool.workers = command.workers > 0 ? command.workers
-                                     : static_cast<int>(std::max(1L, sysconf(_SC_NPROCESSORS_ONLN)));
+  pool.workers = command.workers > 0 ? command.workers : runner::WorkerPool::cores();
   pool.seconds = command.timeout;
   pool.queue = command.queue;
   pool.worker.check.backend = *backend;
   pool.worker.check.cache_dir = command.cache_dir;
   // A judging thread per worker only where the workers leave a core free (as `grade` does).
-  pool.worker.check.parallel_judging = pool.workers < static_cast<int>(std::max(1L, sysconf(_SC_NPROCESSORS_ONLN)));
+  pool.worker.check.parallel_judging = pool.workers < runner::WorkerPool::cores();
   pool.worker.memory_bytes = command.memory_bytes;
   pool.worker.open_at_start = std::min<std::size_t>(tasks.size(), kSessionsPerWorker);
   pool.worker.sandbox = command.sandbox;

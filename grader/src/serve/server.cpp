@@ -51,6 +51,7 @@ struct Request {
   int refused = 0;
   std::string refusal;
   bool submitted = false;
+  bool queue_full = false;  // the pool had no room for it: refused once it is woken
   std::mutex mutex;  // guards `answer`, set on the pool's thread
   std::optional<CheckAnswer> answer;
   ~Request() {
@@ -70,7 +71,6 @@ struct Server::State {
   std::unique_ptr<RateLimiter> limiter;
   MHD_Daemon* daemon = nullptr;
   std::atomic<unsigned long> kept{0};
-  std::mutex keep_mutex;
 
   MHD_Result handle(MHD_Connection* c, const std::string& url, const std::string& method, const char* data,
                     std::size_t* size, Request& r);
@@ -249,8 +249,8 @@ MHD_Result Server::State::finish_check(MHD_Connection* c, Request& r) {
     for (int i = 0; i < 2; ++i) {
       const char* field = i == 0 ? "vertex" : "fragment";
       if (r.fields[i].count == 0)
-        return refuse(c, MHD_HTTP_BAD_REQUEST, std::string("The field '") + field + "' is missing: send the " +
-                                                   (i == 0 ? "vertex" : "fragment") + " shader in it.");
+        return refuse(c, MHD_HTTP_BAD_REQUEST,
+                      std::string("The field '") + field + "' is missing: send the " + field + " shader in it.");
       if (r.fields[i].count > 1)
         return refuse(c, MHD_HTTP_BAD_REQUEST,
                       std::string("The field '") + field + "' came " + std::to_string(r.fields[i].count) +
@@ -271,16 +271,19 @@ MHD_Result Server::State::finish_check(MHD_Connection* c, Request& r) {
       MHD_resume_connection(c);
     });
     if (!queued) {
-      CheckAnswer full;
-      full.kind = CheckAnswer::Kind::stopped;
-      full.why = "queue";
-      {
-        std::lock_guard lock(r.mutex);
-        r.answer = std::move(full);
-      }
+      r.queue_full = true;  // said once the library calls again (it cannot be said while suspended)
       MHD_resume_connection(c);
     }
     return MHD_YES;
+  }
+  if (r.queue_full) {
+    const PoolStatus s = pool->status();
+    const double seconds =
+        std::max(1.0, s.mean_check_seconds) * static_cast<double>(s.queued + 1) / std::max(1, s.workers);
+    const std::string wait = std::to_string(static_cast<int>(std::ceil(seconds)));
+    return refuse(c, MHD_HTTP_SERVICE_UNAVAILABLE,
+                  "The server is checking many submissions right now: send yours again in " + wait + " s.",
+                  {{"Retry-After", wait}});
   }
   std::optional<CheckAnswer> answer;
   {
@@ -327,15 +330,6 @@ MHD_Result Server::State::finish_check(MHD_Connection* c, Request& r) {
                     "The server could not check shaders for this task: " + answer->why +
                         " (this is the server's problem, not your shaders': tell the teaching staff).");
     case Kind::stopped:
-      if (answer->why == "queue") {
-        const PoolStatus s = pool->status();
-        const double seconds = std::max(1.0, s.mean_check_seconds) * static_cast<double>(s.queued + 1) /
-                               std::max(1, s.workers);
-        const std::string wait = std::to_string(static_cast<int>(std::ceil(seconds)));
-        return refuse(c, MHD_HTTP_SERVICE_UNAVAILABLE,
-                      "The server is checking many submissions right now: send yours again in " + wait + " s.",
-                      {{"Retry-After", wait}});
-      }
       return refuse(c, MHD_HTTP_SERVICE_UNAVAILABLE, "The server could not check these files: " + answer->why + ".",
                     {{"Retry-After", "10"}});
   }

@@ -60,9 +60,11 @@ class Sessions {
     if (task >= options_.tasks.size()) return fail("no task number " + std::to_string(task));
     auto spec = load_task(options_.tasks[task]);
     if (!spec) return std::unexpected(spec.error());
+    // The least used goes first, so that no more than kSessionsPerWorker are open at any time
+    // (the worker's memory limit counts them all).
+    if (open_.size() >= kSessionsPerWorker) open_.pop_back();
     auto session = runner::Session::open(*spec, options_.check);
     if (!session) return std::unexpected(session.error());
-    if (open_.size() >= kSessionsPerWorker) open_.pop_back();
     open_.emplace_front(task, std::move(*session));
     return open_.front().second.get();
   }
