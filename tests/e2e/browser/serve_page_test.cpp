@@ -35,6 +35,7 @@
 
 #include "checks/samples.h"
 #include "e2e/browser/chromium.h"
+#include "support/serve_process.h"
 #include "support/temp_folder.h"
 
 extern char** environ;
@@ -104,7 +105,7 @@ bool read_more(int fd, std::string& into, Clock::time_point deadline, const std:
   }
 }
 
-// A process the test started, in a process group of its own (Chromium and the server each start
+// A process the test started, in a process group of its own (Chromium starts
 // more), stopped when this goes, whether the test passed or not: SIGTERM, and at most 10 s
 // later SIGKILL to the whole group. `fds`: (a descriptor of ours, its number in the child); the
 // child's standard output and error go to `log`, unless `fds` gives it another standard output.
@@ -152,43 +153,6 @@ class Child {
 
  private:
   pid_t pid_ = -1;
-};
-
-// `grader serve phong --port 0 --workers 1 --no-cache`, started as a person starts it: ready once
-// its standard output says so, and stopped when this goes. Its standard error goes to serve.log.
-class Server {
- public:
-  explicit Server(const fs::path& scratch) : log_(scratch / "serve.log") {
-    const auto [read_end, write_end] = make_pipe();
-    out_.fd = read_end;
-    Fd writer(write_end);
-    process_.emplace(std::vector<std::string>{GRADER_BINARY, "serve", "phong", "--port", "0", "--workers", "1",
-                                              "--no-cache"},
-                     std::vector<std::pair<int, int>>{{write_end, 1}}, log_);
-    writer.reset();  // its end only: the pipe ends when the server does
-    const auto deadline = Clock::now() + kWait;
-    std::string said;
-    while (said.find("grader serve: ready") == std::string::npos)
-      if (!read_more(out_.fd, said, deadline, "grader serve did not say it was ready: " + said + file_text(log_)))
-        fail("grader serve stopped before it was ready: " + said + file_text(log_));
-    std::smatch port;
-    if (!std::regex_search(said, port, std::regex(R"(grader serve: http://127\.0\.0\.1:([0-9]+)/)")))
-      fail("grader serve did not say its address: " + said);
-    origin_ = "http://127.0.0.1:" + port[1].str();
-  }
-  std::string url(const std::string& path) const { return origin_ + path; }
-  const std::string& origin() const { return origin_; }
-  // What it wrote to its standard error, and whether it still runs.
-  std::string log() const {
-    const std::string ended = process_->ended();
-    return file_text(log_) + (ended.empty() ? "(still running)" : "(it ended: " + ended + ")");
-  }
-
- private:
-  fs::path log_;
-  Fd out_;  // kept open while it runs: what it says as it stops must not kill it with SIGPIPE
-  std::optional<Child> process_;
-  std::string origin_;
 };
 
 // Headless Chromium, driven through the DevTools protocol on a pipe (--remote-debugging-pipe):
@@ -439,7 +403,10 @@ class ServePageTest : public support::TempFolderTest {
 #endif
     const std::string chromium = find_chromium();
     ASSERT_FALSE(chromium.empty()) << kNoChromium;
-    server_.emplace(dir_);
+    // phong, one worker, nothing cached: what it says goes to serve.log in the test's folder.
+    server_.emplace(std::vector<std::string>{"phong", "--workers", "1", "--no-cache"}, (dir_ / "serve.log").string());
+    ASSERT_TRUE(server_->wait_ready(static_cast<double>(kWait.count())))
+        << "grader serve did not say it was ready: " << server_->log();
     browser_.emplace(chromium, dir_);
     tab_.emplace(Tab::open(*browser_));
   }
@@ -450,7 +417,9 @@ class ServePageTest : public support::TempFolderTest {
       EXPECT_NO_THROW(browser_->call("Browser.getVersion"));  // a round trip: what was written by now has come
       EXPECT_EQ(browser_->errors(), std::vector<std::string>{}) << "errors in the console";
     }
-    if (HasFailure() && server_) std::cerr << "grader serve's standard error:\n" << server_->log() << "\n";
+    if (HasFailure() && server_)
+      std::cerr << "grader serve's output:\n"
+                << server_->log() << (server_->exited() ? "(it had ended)" : "(still running)") << "\n";
     tab_.reset();
     browser_.reset();
     server_.reset();
@@ -477,7 +446,7 @@ class ServePageTest : public support::TempFolderTest {
       fail("the page said: " + tab_->eval("document.getElementById('status').textContent").get<std::string>());
   }
 
-  std::optional<Server> server_;
+  std::optional<support::ServeProcess> server_;
   std::optional<Browser> browser_;
   std::optional<Tab> tab_;
 };
@@ -512,7 +481,7 @@ TEST_F(ServePageTest, AnUploadThroughTheFileInputsShowsTheReport) {
       << page["summary"];
   EXPECT_EQ(page["status"], "Checked: the report is below.");
   EXPECT_EQ(page["status_class"], "");
-  EXPECT_TRUE(page["json"].get<std::string>().starts_with("blob:" + server_->origin() + "/")) << page["json"];
+  EXPECT_TRUE(page["json"].get<std::string>().starts_with("blob:" + server_->url(""))) << page["json"];
   EXPECT_EQ(page["download"], "report.json");
   EXPECT_NE(page["srcdoc"].get<std::string>().find("<header class=\"banner\" data-verdict=\"fail\">"), std::string::npos)
       << page["srcdoc"].get<std::string>().substr(0, 2000);
