@@ -145,6 +145,33 @@ TEST(Diagnose, NamesTheMistakeWhoseRendersAgree) {
   for (const std::string& call : mistakes.asked) EXPECT_EQ(call.rfind("0:", 0), 0u) << call;
 }
 
+// The full pictures of every setup are drawn only to break a tie: a mistake that alone agrees on
+// its term is named without them; two that agree as well on it are told apart by them.
+TEST(Diagnose, TheFullPictureIsDrawnOnlyToBreakATie) {
+  spec::Task task = task_with_mistakes();
+  task.mistakes.push_back(mistake("diffuse.quartered", {Term::diffuse}));
+  FakeMistakes mistakes;
+  mistakes.images[{0, "diffuse"}] = flat(0.25f);
+  mistakes.images[{0, "full"}] = flat(0.9f);  // unlike the submission's, but never looked at
+  mistakes.images[{2, "diffuse"}] = flat(0.6f);  // disagrees
+  std::vector<Finding> findings{diffuse_finding()};
+  explain_findings(task, submission(0.25f, 0.4f), {Term::diffuse}, mistakes, findings);
+  ASSERT_NE(explaining_mistake(findings[0]), nullptr);
+  EXPECT_EQ(explaining_mistake(findings[0])->code, "diffuse.halved");
+  EXPECT_EQ(mistakes.asked, (std::vector<std::string>{"0:diffuse", "2:diffuse"}));
+
+  // Both agree on the diffuse term alone: the one whose picture is the submission's is named,
+  // though it comes later in the library.
+  mistakes.images[{2, "diffuse"}] = flat(0.25f);
+  mistakes.images[{2, "full"}] = flat(0.4f);
+  mistakes.asked.clear();
+  findings = {diffuse_finding()};
+  explain_findings(task, submission(0.25f, 0.4f), {Term::diffuse}, mistakes, findings);
+  ASSERT_NE(explaining_mistake(findings[0]), nullptr);
+  EXPECT_EQ(explaining_mistake(findings[0])->code, "diffuse.quartered");
+  EXPECT_EQ(mistakes.asked, (std::vector<std::string>{"0:diffuse", "2:diffuse", "2:full", "0:full"}));
+}
+
 // A tie is not evidence: when the term alone is black, every mistake that leaves it black
 // agrees; only the whole picture can confirm one, and when it does not, none is named.
 TEST(Diagnose, OnABlackTermOnlyTheWholePictureConfirmsAMistake) {

@@ -19,12 +19,39 @@ struct Candidate {
   std::size_t mistake;
   std::string value;     // its parameter's value; empty without a parameter
   double agreement;      // the worst over the renders of every term it makes wrong
-  double picture;        // on the full picture, to break ties
-  bool picture_matches;  // the full picture agrees within tolerance in every setup
-  std::size_t pictures_matching;  // the setups where it does
   bool same_terms;       // makes exactly the terms wrong that the submission has wrong
-  auto key() const { return std::make_tuple(same_terms, agreement, picture); }
+  // On the full picture, to break ties: made only when a tie asks for it (picture_of), since a
+  // candidate that agrees on its terms is most often the only one, and the full pictures of every
+  // setup are as many renders and comparisons again.
+  std::optional<PictureAgreement> picture;
 };
+
+// The candidate's agreement on the full picture of every setup (judge::picture_agreement), made
+// once. Its full renders exist whenever its terms' did (the same program draws them); should one
+// not, the picture agrees nowhere.
+const PictureAgreement& picture_of(const spec::Task& task, const std::vector<SetupRenders>& renders,
+                                   MistakeRenders& mistakes, Candidate& c) {
+  if (c.picture) return *c.picture;
+  const plan::Pass full = plan::full_pass();
+  std::vector<std::pair<const Image*, const Image*>> pictures;
+  for (std::size_t s = 0; s < renders.size(); ++s) {
+    const PassRender* submission_full = renders[s].find(full.name);
+    const Image* expected_full = submission_full ? mistakes.mistake_render(c.mistake, c.value, s, full) : nullptr;
+    if (!expected_full) return *(c.picture = PictureAgreement{});
+    pictures.emplace_back(&submission_full->submission, expected_full);
+  }
+  StageTimer diagnose_timer(&StageTimes::diagnose);
+  return *(c.picture = picture_agreement(task, pictures));
+}
+
+// Whether `a` explains the submission better than `b`: the one that makes exactly the submission's
+// wrong terms wrong, then the better agreement on them, then on the full picture (made only here).
+bool better(const spec::Task& task, const std::vector<SetupRenders>& renders, MistakeRenders& mistakes,
+            Candidate& a, Candidate& b) {
+  if (a.same_terms != b.same_terms) return a.same_terms;
+  if (a.agreement != b.agreement) return a.agreement > b.agreement;
+  return picture_of(task, renders, mistakes, a).mean > picture_of(task, renders, mistakes, b).mean;
+}
 
 // Whether the submission's render that a mistake of `term` is matched on is, as far as matching
 // can tell, blank in every setup: a black render would agree with the term alone (no more than
@@ -61,7 +88,7 @@ std::optional<std::size_t> confirmed_by_picture(const std::vector<Candidate>& lo
   std::optional<std::size_t> matching;
   std::size_t matches = 0;
   for (std::size_t i = 0; i < lookalikes.size(); ++i)
-    if (lookalikes[i].picture_matches && matches++ == 0) matching = i;
+    if (lookalikes[i].picture->matches && matches++ == 0) matching = i;
   if (matches == 1) return matching;
   if (matches > 1 || lookalikes.empty()) return std::nullopt;
   // Setup by setup: the one whose picture agrees in at least three quarters of the setups, where
@@ -69,18 +96,18 @@ std::optional<std::size_t> confirmed_by_picture(const std::vector<Candidate>& lo
   std::vector<std::size_t> by_setups(lookalikes.size());
   for (std::size_t i = 0; i < lookalikes.size(); ++i) by_setups[i] = i;
   std::stable_sort(by_setups.begin(), by_setups.end(), [&](std::size_t a, std::size_t b) {
-    return lookalikes[a].pictures_matching > lookalikes[b].pictures_matching;
+    return lookalikes[a].picture->setups_matching > lookalikes[b].picture->setups_matching;
   });
-  const std::size_t most = lookalikes[by_setups.front()].pictures_matching;
-  const std::size_t next = by_setups.size() > 1 ? lookalikes[by_setups[1]].pictures_matching : 0;
+  const std::size_t most = lookalikes[by_setups.front()].picture->setups_matching;
+  const std::size_t next = by_setups.size() > 1 ? lookalikes[by_setups[1]].picture->setups_matching : 0;
   if (4 * most >= 3 * setups && 2 * next <= most) return by_setups.front();
   std::vector<const Candidate*> by_picture;
   for (const Candidate& c : lookalikes) by_picture.push_back(&c);
   std::stable_sort(by_picture.begin(), by_picture.end(),
-                   [](const Candidate* a, const Candidate* b) { return a->picture > b->picture; });
+                   [](const Candidate* a, const Candidate* b) { return a->picture->mean > b->picture->mean; });
   const Candidate& top = *by_picture.front();
-  if (top.picture < 0.5) return std::nullopt;
-  if (by_picture.size() > 1 && top.picture - by_picture[1]->picture < 0.25) return std::nullopt;
+  if (top.picture->mean < 0.5) return std::nullopt;
+  if (by_picture.size() > 1 && top.picture->mean - by_picture[1]->picture->mean < 0.25) return std::nullopt;
   return static_cast<std::size_t>(&top - lookalikes.data());
 }
 
@@ -147,19 +174,9 @@ std::optional<Candidate> judge_mistake(const spec::Task& task, const std::vector
       agreement = std::min(agreement, *here);
     }
   }
-  std::vector<std::pair<const Image*, const Image*>> pictures;
-  for (std::size_t s = 0; s < renders.size(); ++s) {
-    const PassRender* submission_full = renders[s].find(full.name);
-    const Image* expected_full = submission_full ? mistakes.mistake_render(m, value, s, full) : nullptr;
-    if (!expected_full) return std::nullopt;
-    pictures.emplace_back(&submission_full->submission, expected_full);
-  }
   if (renders.empty() || mistake.terms.empty()) return std::nullopt;
-  StageTimer diagnose_timer(&StageTimes::diagnose);
   const std::set<spec::Term> terms(mistake.terms.begin(), mistake.terms.end());
-  const PictureAgreement picture = picture_agreement(task, pictures);
-  return Candidate{m, value, agreement, picture.mean, picture.matches, picture.setups_matching,
-                   terms == wrong_terms};
+  return Candidate{m, value, agreement, terms == wrong_terms, std::nullopt};
 }
 
 // The squared distance of two renders of one pass: per covered pixel and channel, values capped
@@ -297,7 +314,7 @@ void explain_findings(const spec::Task& task, const std::vector<SetupRenders>& r
     const auto* code = std::get_if<TermFaultCode>(&finding.code);
     if (finding.severity != Severity::error || !code || finding.term != code->term) continue;
     const std::optional<spec::Term> term = code->term;
-    std::vector<Candidate> agreeing;
+    std::vector<Candidate*> agreeing;  // into `judged`, in the library's order
     for (std::size_t m = 0; m < task.mistakes.size(); ++m) {
       const spec::Mistake& mistake = task.mistakes[m];
       if (std::find(mistake.terms.begin(), mistake.terms.end(), *term) == mistake.terms.end()) continue;
@@ -311,27 +328,32 @@ void explain_findings(const spec::Task& task, const std::vector<SetupRenders>& r
         std::optional<Candidate> best;
         for (const std::string& value : values_to_judge(task, renders, mistakes, m)) {
           std::optional<Candidate> c = judge_mistake(task, renders, wrong_terms, mistakes, m, value, *term);
-          if (c && (!best || c->key() > best->key())) best = std::move(c);
+          if (c && (!best || better(task, renders, mistakes, *c, *best))) best = std::move(c);
         }
         found = judged.emplace(m, std::move(best)).first;
       }
-      if (found->second) agreeing.push_back(*found->second);
+      if (found->second) agreeing.push_back(&*found->second);
     }
     if (agreeing.empty()) continue;
-    // Best first; of equals, the first in the library.
-    std::stable_sort(agreeing.begin(), agreeing.end(),
-                     [](const Candidate& a, const Candidate& b) { return a.key() > b.key(); });
-    const Candidate& best = agreeing.front();
+    const auto is_better = [&](Candidate* a, Candidate* b) { return better(task, renders, mistakes, *a, *b); };
     if (!blank_evidence(task, renders, *term)) {
-      explain_with_mistake(task, finding, task.mistakes[best.mistake], best.value, best.agreement);
+      // The best; of equals, the first in the library.
+      Candidate* best = agreeing.front();
+      for (Candidate* c : agreeing)
+        if (c != best && is_better(c, best)) best = c;
+      explain_with_mistake(task, finding, task.mistakes[best->mistake], best->value, best->agreement);
       continue;
     }
     // A tie is not evidence: on a blank render only the whole picture can confirm one mistake
     // (confirmed_by_picture), and for geometry, whose evidence is the whole picture, only the
-    // close-up (agreeing_on_close_up). Else the finding names none and lists the look-alikes.
+    // close-up (agreeing_on_close_up). Else the finding names none and lists the look-alikes,
+    // best first (of equals, the first in the library).
+    for (Candidate* c : agreeing) picture_of(task, renders, mistakes, *c);
+    std::stable_sort(agreeing.begin(), agreeing.end(), is_better);
+    const Candidate& best = *agreeing.front();
     std::vector<Candidate> tied;
-    for (const Candidate& c : agreeing)
-      if (c.same_terms == best.same_terms) tied.push_back(c);
+    for (const Candidate* c : agreeing)
+      if (c->same_terms == best.same_terms) tied.push_back(*c);
     if (*term == spec::Term::geometry) {
       // The one whose close-up agrees, when the close-up draws something; when it draws
       // nothing either, the mistakes that agree are still a tie.
