@@ -83,6 +83,25 @@ TEST_F(RenderCacheTest, ADamagedEntryIsAMissNotACrash) {
   EXPECT_TRUE(cache.load_image(key).has_value());
 }
 
+// A hit marks its entry used (for trim) only when the mark is an hour old: reading the cache
+// does not write to the disk on every hit.
+TEST_F(RenderCacheTest, AHitRenewsItsEntryAtMostOnceAnHour) {
+  RenderCache cache(dir_.string());
+  const CacheKey key = CacheKey().add("renewed");
+  cache.store_image(key, sample_image());
+  fs::path file;
+  for (const auto& entry : fs::recursive_directory_iterator(dir_))
+    if (entry.is_regular_file()) file = entry.path();
+  ASSERT_FALSE(file.empty());
+  const auto now = fs::file_time_type::clock::now();
+  fs::last_write_time(file, now - std::chrono::minutes(10));
+  ASSERT_TRUE(cache.load_image(key).has_value());
+  EXPECT_LT(fs::last_write_time(file), now - std::chrono::minutes(9));
+  fs::last_write_time(file, now - std::chrono::hours(2));
+  ASSERT_TRUE(cache.load_image(key).has_value());
+  EXPECT_GT(fs::last_write_time(file), now - std::chrono::minutes(1));
+}
+
 TEST_F(RenderCacheTest, OffMeansNothingIsWritten) {
   RenderCache cache("");
   EXPECT_FALSE(cache.enabled());

@@ -1,6 +1,10 @@
 #include "session/render_cache.h"
 
+#include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
+
+#include <cerrno>
 
 #include <algorithm>
 #include <chrono>
@@ -9,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <utility>
 
 #include <glm/gtc/type_ptr.hpp>
 
@@ -84,23 +89,46 @@ std::string RenderCache::path(const CacheKey& key, const char* kind) const {
   return dir_ + "/" + hex.substr(0, 2) + "/" + hex + "." + kind;
 }
 
+RenderCache::OpenEntry::OpenEntry(OpenEntry&& other) noexcept
+    : fd(std::exchange(other.fd, -1)), size(other.size), used_seconds(other.used_seconds) {}
+
+RenderCache::OpenEntry::~OpenEntry() {
+  if (fd >= 0) ::close(fd);
+}
+
+bool RenderCache::OpenEntry::read(void* to, std::size_t count) const {
+  auto* at = static_cast<char*>(to);
+  while (count > 0) {
+    const ssize_t got = ::read(fd, at, count);
+    if (got < 0 && errno == EINTR) continue;
+    if (got <= 0) return false;
+    at += got;
+    count -= static_cast<std::size_t>(got);
+  }
+  return true;
+}
+
+// POSIX calls, not a stream: a hit is read straight into its pixels (a stream's buffer copied
+// each one once more, and opening one cost as much again).
 std::optional<RenderCache::OpenEntry> RenderCache::open(const CacheKey& key, const char* kind) const {
   if (!enabled()) return std::nullopt;
-  OpenEntry entry{std::ifstream(), path(key, kind), 0};
-  entry.in.open(entry.file, std::ios::binary | std::ios::ate);
-  const std::streamoff size = entry.in ? static_cast<std::streamoff>(entry.in.tellg()) : -1;
-  if (size < 0) {
+  OpenEntry entry;
+  entry.fd = ::open(path(key, kind).c_str(), O_RDONLY | O_CLOEXEC);
+  struct stat status {};
+  if (entry.fd < 0 || ::fstat(entry.fd, &status) != 0 || !S_ISREG(status.st_mode)) {
     ++misses_;
     return std::nullopt;
   }
-  entry.size = static_cast<std::size_t>(size);
-  entry.in.seekg(0);
+  entry.size = static_cast<std::size_t>(status.st_size);
+  entry.used_seconds = static_cast<std::int64_t>(status.st_mtim.tv_sec);
   return entry;
 }
 
-void RenderCache::touch(const std::string& file) {
-  std::error_code ec;
-  fs::last_write_time(file, fs::file_time_type::clock::now(), ec);
+void RenderCache::touch(const OpenEntry& entry) {
+  struct timespec now {};
+  ::clock_gettime(CLOCK_REALTIME, &now);
+  if (now.tv_sec - entry.used_seconds < 3600) return;
+  ::futimens(entry.fd, nullptr);  // now; a cache that cannot be marked is only trimmed sooner
 }
 
 std::uintmax_t RenderCache::default_max_bytes() {
@@ -175,8 +203,7 @@ std::optional<Image> RenderCache::load_image(const CacheKey& key) const {
   char magic[sizeof kMagic];
   std::int32_t size[2];
   const std::size_t header = sizeof magic + sizeof size;
-  if (entry->size < header || !entry->in.read(magic, sizeof magic) ||
-      !entry->in.read(reinterpret_cast<char*>(size), sizeof size) ||
+  if (entry->size < header || !entry->read(magic, sizeof magic) || !entry->read(size, sizeof size) ||
       std::memcmp(magic, kMagic, sizeof kMagic) != 0 || size[0] <= 0 || size[1] <= 0 || size[0] > 8192 ||
       size[1] > 8192) {
     ++misses_;
@@ -184,14 +211,12 @@ std::optional<Image> RenderCache::load_image(const CacheKey& key) const {
   }
   Image image(size[0], size[1]);
   const std::size_t colour = image.rgba.size() * sizeof(float);
-  if (entry->size != header + colour + image.covered.size() ||
-      !entry->in.read(reinterpret_cast<char*>(image.rgba.data()), static_cast<std::streamsize>(colour)) ||
-      !entry->in.read(reinterpret_cast<char*>(image.covered.data()),
-                      static_cast<std::streamsize>(image.covered.size()))) {
+  if (entry->size != header + colour + image.covered.size() || !entry->read(image.rgba.data(), colour) ||
+      !entry->read(image.covered.data(), image.covered.size())) {
     ++misses_;  // damaged or cut short: render again
     return std::nullopt;
   }
-  touch(entry->file);
+  touch(*entry);
   ++hits_;
   return image;
 }
@@ -211,17 +236,16 @@ std::optional<std::vector<float>> RenderCache::load_floats(const CacheKey& key) 
   if (!entry) return std::nullopt;
   char magic[sizeof kMagic];
   if (entry->size < sizeof magic || (entry->size - sizeof magic) % sizeof(float) != 0 ||
-      !entry->in.read(magic, sizeof magic) || std::memcmp(magic, kMagic, sizeof kMagic) != 0) {
+      !entry->read(magic, sizeof magic) || std::memcmp(magic, kMagic, sizeof kMagic) != 0) {
     ++misses_;
     return std::nullopt;
   }
   std::vector<float> values((entry->size - sizeof magic) / sizeof(float));
-  if (!entry->in.read(reinterpret_cast<char*>(values.data()),
-                      static_cast<std::streamsize>(values.size() * sizeof(float)))) {
+  if (!entry->read(values.data(), values.size() * sizeof(float))) {
     ++misses_;
     return std::nullopt;
   }
-  touch(entry->file);
+  touch(*entry);
   ++hits_;
   return values;
 }
@@ -236,12 +260,12 @@ std::optional<std::string> RenderCache::load_text(const CacheKey& key) const {
   std::optional<OpenEntry> entry = open(key, "text");
   if (!entry) return std::nullopt;
   std::string bytes(entry->size, '\0');
-  if (entry->size < sizeof kMagic || !entry->in.read(bytes.data(), static_cast<std::streamsize>(bytes.size())) ||
+  if (entry->size < sizeof kMagic || !entry->read(bytes.data(), bytes.size()) ||
       std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0) {
     ++misses_;
     return std::nullopt;
   }
-  touch(entry->file);
+  touch(*entry);
   ++hits_;
   return bytes.substr(sizeof kMagic);
 }

@@ -7,7 +7,6 @@
 #pragma once
 
 #include <cstdint>
-#include <fstream>
 #include <optional>
 #include <string>
 #include <vector>
@@ -50,8 +49,8 @@ class RenderCache {
   void store_text(const CacheKey& key, const std::string& text) const;
 
   // Keeps the cache under `max_bytes`: removes the entries used longest ago (a hit renews an
-  // entry) until it is under three quarters of it. Scans at most once an hour; returns how
-  // many entries it removed.
+  // entry, at most once an hour) until it is under three quarters of it. Scans at most once an
+  // hour; returns how many entries it removed.
   std::size_t trim(std::uintmax_t max_bytes) const;
   // $GRADER_CACHE_MAX_MB, default 2048.
   static std::uintmax_t default_max_bytes();
@@ -61,15 +60,23 @@ class RenderCache {
 
  private:
   std::string path(const CacheKey& key, const char* kind) const;
-  // An entry's file opened at its start, with its size; nothing when it is absent (a miss).
+  // An entry's file opened at its start, with its size and when it was last marked used;
+  // nothing when it is absent (a miss). Closed with the object.
   struct OpenEntry {
-    std::ifstream in;
-    std::string file;
+    int fd = -1;
     std::size_t size = 0;
+    std::int64_t used_seconds = 0;  // its modification time
+    OpenEntry() = default;
+    OpenEntry(OpenEntry&& other) noexcept;
+    OpenEntry& operator=(OpenEntry&&) = delete;
+    ~OpenEntry();
+    // Exactly `size` bytes into `to`; false when the file ends first or cannot be read.
+    bool read(void* to, std::size_t size) const;
   };
   std::optional<OpenEntry> open(const CacheKey& key, const char* kind) const;
-  // Marks an entry read in full as used now, so that trim() drops it last.
-  static void touch(const std::string& file);
+  // Marks an entry read in full as used now, so that trim() drops it last: at most once an hour
+  // (trim() looks at most once an hour, and a hit must not write to the disk each time).
+  static void touch(const OpenEntry& entry);
   void write(const CacheKey& key, const char* kind, const std::string& bytes) const;
 
   std::string dir_;
