@@ -24,6 +24,13 @@ class RenderCacheTest : public grader::support::TempFolderTest {
     grader::support::TempFolderTest::SetUp();
     fs::remove_all(dir_);  // the cache makes its own folder
   }
+  // The one entry the cache holds.
+  fs::path only_entry() const {
+    fs::path file;
+    for (const auto& entry : fs::recursive_directory_iterator(dir_))
+      if (entry.is_regular_file()) file = entry.path();
+    return file;
+  }
 };
 
 Image sample_image() {
@@ -71,9 +78,7 @@ TEST_F(RenderCacheTest, ADamagedEntryIsAMissNotACrash) {
   RenderCache cache(dir_.string());
   const CacheKey key = CacheKey().add("damaged");
   cache.store_image(key, sample_image());
-  fs::path file;
-  for (const auto& entry : fs::recursive_directory_iterator(dir_))
-    if (entry.is_regular_file()) file = entry.path();
+  const fs::path file = only_entry();
   ASSERT_FALSE(file.empty());
   fs::resize_file(file, fs::file_size(file) / 2);
   EXPECT_FALSE(cache.load_image(key).has_value());
@@ -89,9 +94,7 @@ TEST_F(RenderCacheTest, AHitRenewsItsEntryAtMostOnceAnHour) {
   RenderCache cache(dir_.string());
   const CacheKey key = CacheKey().add("renewed");
   cache.store_image(key, sample_image());
-  fs::path file;
-  for (const auto& entry : fs::recursive_directory_iterator(dir_))
-    if (entry.is_regular_file()) file = entry.path();
+  const fs::path file = only_entry();
   ASSERT_FALSE(file.empty());
   const auto now = fs::file_time_type::clock::now();
   fs::last_write_time(file, now - std::chrono::minutes(10));
