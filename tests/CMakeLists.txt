@@ -39,7 +39,15 @@ function(grader_test_binary name label)
   endif()
   add_dependencies(${name} grader)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS ${label})
+  # The unit tests run with glibc filling every block it hands out and takes back
+  # (MALLOC_PERTURB_): a read of freed memory then fails here, not by chance on another machine
+  # (docs/building.md section 3). About a tenth more time for them; the e2e tests, which grade
+  # whole classes in child processes, would take a third more.
+  set(environment "")
+  if(label STREQUAL "unit")
+    set(environment ENVIRONMENT "MALLOC_PERTURB_=165")
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS ${label} ${environment})
 endfunction()
 grader_test_binary(grader_tests unit ${GRADER_UNIT_TESTS} fuzz/targets.cpp)
 target_link_libraries(grader_tests PRIVATE ZLIB::ZLIB)  # reads the readout's pixels back (report/images_test)

@@ -214,7 +214,8 @@ TEST(InterfaceCheck, UnknownAttributeIsNotDrivable) {
   std::string scalar = vertex;
   scalar.replace(scalar.find("in vec2 aTexCoord"), 17, "in float aTexCoord");
   scalar.replace(scalar.find("vec3(aTexCoord, 1.0)"), 20, "vec3(aTexCoord)");
-  const Finding* type = find_code(check(scalar, fragment_source("", ""), task), "interface.attribute_type");
+  const InterfaceCheck scalar_check = check(scalar, fragment_source("", ""), task);
+  const Finding* type = find_code(scalar_check, "interface.attribute_type");
   ASSERT_NE(type, nullptr);
   EXPECT_NE(type->message.find("declared as float, but the grader gives a vec2"), std::string::npos) << type->message;
 }
