@@ -41,8 +41,8 @@ function(grader_test_binary name label)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
   # The unit tests run with glibc filling every block it hands out and takes back
   # (MALLOC_PERTURB_): a read of freed memory then fails here, not by chance on another machine
-  # (docs/building.md section 3). About a tenth more time for them; the e2e tests, which grade
-  # whole classes in child processes, would take a third more.
+  # (docs/building.md section 3). Nothing measurable for them under ctest; the e2e tests, which
+  # grade whole classes in child processes, would take a third more.
   set(environment "")
   if(label STREQUAL "unit")
     set(environment ENVIRONMENT "MALLOC_PERTURB_=165")

@@ -24,6 +24,9 @@ namespace fs = std::filesystem;
 
 constexpr char kMagic[8] = {'G', 'R', 'C', 'A', 'C', 'H', 'E', '1'};
 
+// How often trim() looks, and so how fresh an entry's mark of use needs to be (touch).
+constexpr std::chrono::seconds kTrimInterval = std::chrono::hours(1);
+
 }  // namespace
 
 CacheKey& CacheKey::add(const void* data, std::size_t size) {
@@ -108,8 +111,8 @@ bool RenderCache::OpenEntry::read(void* to, std::size_t count) const {
   return true;
 }
 
-// POSIX calls, not a stream: a hit is read straight into its pixels (a stream's buffer copied
-// each one once more, and opening one cost as much again).
+// POSIX calls, not a stream: a hit is read straight into its pixels, with no stream buffer
+// between (a 128 px entry from the page cache: 32 us through an ifstream, 27 us so).
 std::optional<RenderCache::OpenEntry> RenderCache::open(const CacheKey& key, const char* kind) const {
   if (!enabled()) return std::nullopt;
   OpenEntry entry;
@@ -127,7 +130,7 @@ std::optional<RenderCache::OpenEntry> RenderCache::open(const CacheKey& key, con
 void RenderCache::touch(const OpenEntry& entry) {
   struct timespec now {};
   ::clock_gettime(CLOCK_REALTIME, &now);
-  if (now.tv_sec - entry.used_seconds < 3600) return;
+  if (now.tv_sec - entry.used_seconds < kTrimInterval.count()) return;
   ::futimens(entry.fd, nullptr);  // now; a cache that cannot be marked is only trimmed sooner
 }
 
@@ -145,7 +148,7 @@ std::size_t RenderCache::trim(std::uintmax_t max_bytes) const {
   std::error_code ec;
   const fs::path marker = fs::path(dir_) / ".last-trim";
   const auto now = fs::file_time_type::clock::now();
-  if (fs::exists(marker, ec) && now - fs::last_write_time(marker, ec) < std::chrono::hours(1)) return 0;
+  if (fs::exists(marker, ec) && now - fs::last_write_time(marker, ec) < kTrimInterval) return 0;
   fs::create_directories(dir_, ec);
   std::ofstream(marker, std::ios::trunc) << "";
   struct Entry {

@@ -70,8 +70,8 @@ class RenderCache {
     OpenEntry(OpenEntry&& other) noexcept;
     OpenEntry& operator=(OpenEntry&&) = delete;
     ~OpenEntry();
-    // Exactly `size` bytes into `to`; false when the file ends first or cannot be read.
-    bool read(void* to, std::size_t size) const;
+    // Exactly `count` bytes into `to`; false when the file ends first or cannot be read.
+    bool read(void* to, std::size_t count) const;
   };
   std::optional<OpenEntry> open(const CacheKey& key, const char* kind) const;
   // Marks an entry read in full as used now, so that trim() drops it last: at most once an hour
